@@ -1,0 +1,1 @@
+# bridge/app: see the issue that builds it.

@@ -1,0 +1,1 @@
+# bridge/mcap: see the issue that builds it.

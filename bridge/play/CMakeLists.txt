@@ -1,0 +1,1 @@
+# bridge/play: see the issue that builds it.

@@ -1,0 +1,1 @@
+# bridge/record: see the issue that builds it.

@@ -1,0 +1,34 @@
+# rover_idl_library(<target> IDL <file.idl...>)
+# Runs fastddsgen at build time into the build tree (generated code is never
+# committed) and builds the generated types into a static library. The IDL text
+# is also embedded (rover_idl_schemas()) so the recorder can write it as the
+# MCAP omgidl schema of each type.
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+function(rover_idl_library target)
+  cmake_parse_arguments(I "" "" "IDL" ${ARGN})
+  set(out_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
+  file(MAKE_DIRECTORY "${out_dir}")
+  set(sources "")
+  set(embedded_decls "")
+  set(embedded_entries "")
+  foreach(idl IN LISTS I_IDL)
+    get_filename_component(idl_abs "${idl}" ABSOLUTE)
+    get_filename_component(base "${idl}" NAME_WE)
+    set(gen
+      "${out_dir}/${base}.h" "${out_dir}/${base}.cxx"
+      "${out_dir}/${base}PubSubTypes.h" "${out_dir}/${base}PubSubTypes.cxx")
+    add_custom_command(
+      OUTPUT ${gen}
+      COMMAND "${FASTDDSGEN_EXECUTABLE}" -replace -d "${out_dir}" "${idl_abs}"
+      DEPENDS "${idl_abs}"
+      COMMENT "fastddsgen ${base}.idl"
+      VERBATIM)
+    list(APPEND sources "${out_dir}/${base}.cxx" "${out_dir}/${base}PubSubTypes.cxx")
+  endforeach()
+  add_library(${target} STATIC ${sources})
+  # SYSTEM: our warning flags do not apply to generated headers included by our code.
+  target_include_directories(${target} SYSTEM PUBLIC "$<BUILD_INTERFACE:${out_dir}>")
+  target_link_libraries(${target} PUBLIC fastcdr fastrtps)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()

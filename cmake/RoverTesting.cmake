@@ -1,0 +1,32 @@
+# rover_cc_test(NAME <name> SOURCES <src...> LIBS <lib...> [LABELS <label...>] [TIMEOUT <s>])
+# One GoogleTest executable registered with CTest next to the library it tests
+# (Abseil's absl_cc_test pattern). Test cases are discovered when ctest runs, not at
+# build time, so a sanitizer build does not run tests while it compiles.
+function(rover_cc_test)
+  if(NOT ROVERLINK_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  rover_target_warnings(${T_NAME})
+  gtest_discover_tests(${T_NAME}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+# rover_cc_benchmark(NAME <name> SOURCES <src...> LIBS <lib...>)
+# A Google Benchmark executable; benchmarks are run by scripts/bench.sh, never by ctest.
+function(rover_cc_benchmark)
+  if(NOT ROVERLINK_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
+  rover_target_warnings(${B_NAME})
+  set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endfunction()

@@ -1,0 +1,14 @@
+# rover::common: the one logger, clocks (injectable), small shared helpers.
+# No DDS, no OpenCV: every layer may depend on it.
+add_library(rover_common
+  src/log.cpp
+  src/clock.cpp
+  src/stats.cpp)
+add_library(rover::common ALIAS rover_common)
+target_include_directories(rover_common PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_common PUBLIC spdlog::spdlog fmt::fmt Threads::Threads)
+rover_target_warnings(rover_common)
+
+rover_cc_test(NAME common_test
+  SOURCES test/clock_test.cpp test/stats_test.cpp
+  LIBS rover::common)

@@ -1,0 +1,30 @@
+#include "rover/common/clock.hpp"
+
+#include <cerrno>
+#include <ctime>
+
+namespace rover {
+namespace {
+int64_t Read(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
+int64_t SystemClock::MonotonicNs() const { return Read(CLOCK_MONOTONIC); }
+int64_t SystemClock::WallNs() const { return Read(CLOCK_REALTIME); }
+
+const SystemClock& SystemClock::Instance() {
+  static const SystemClock clock;
+  return clock;
+}
+
+void SleepUntilMonotonicNs(int64_t deadline_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+}
+
+}  // namespace rover

@@ -1,0 +1,27 @@
+#include "rover/common/clock.hpp"
+
+#include <gtest/gtest.h>
+
+namespace rover {
+namespace {
+
+TEST(ManualClock, MovesOnlyWhenAdvanced) {
+  ManualClock clock(5'000, 100);
+  EXPECT_EQ(clock.MonotonicNs(), 5'000);
+  EXPECT_EQ(clock.WallNs(), 5'100);
+  clock.AdvanceS(0.5);
+  EXPECT_EQ(clock.MonotonicNs(), 5'000 + 500'000'000);
+  EXPECT_EQ(clock.WallNs() - clock.MonotonicNs(), 100);
+}
+
+TEST(SystemClock, MonotonicNeverGoesBackAndSleepUntilReachesDeadline) {
+  const auto& clock = SystemClock::Instance();
+  const int64_t t0 = clock.MonotonicNs();
+  SleepUntilMonotonicNs(t0 + 2'000'000);
+  EXPECT_GE(clock.MonotonicNs(), t0 + 2'000'000);
+  // Wall time is after 2020-01-01 on any sane machine.
+  EXPECT_GT(clock.WallNs(), int64_t{1'577'836'800} * 1'000'000'000);
+}
+
+}  // namespace
+}  // namespace rover

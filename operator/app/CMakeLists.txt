@@ -1,0 +1,1 @@
+# operator/app: see the issue that builds it.

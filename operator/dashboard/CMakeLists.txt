@@ -1,0 +1,1 @@
+# operator/dashboard: see the issue that builds it.

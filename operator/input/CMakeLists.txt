@@ -1,0 +1,1 @@
+# operator/input: see the issue that builds it.

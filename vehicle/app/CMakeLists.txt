@@ -1,0 +1,1 @@
+# vehicle/app: see the issue that builds it.

@@ -1,0 +1,1 @@
+# vehicle/control: see the issue that builds it.

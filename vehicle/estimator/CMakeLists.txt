@@ -1,0 +1,1 @@
+# vehicle/estimator: see the issue that builds it.

@@ -1,0 +1,1 @@
+# vehicle/sim: see the issue that builds it.
