@@ -1,1 +1,178 @@
-// placeholder
+#include "rover/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <arpa/inet.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <string>
+
+#include "rover/common/log.hpp"
+
+namespace rover::dds {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+namespace {
+
+bool IsIpv4(const std::string& text) {
+  in_addr addr{};
+  return inet_pton(AF_INET, text.c_str(), &addr) == 1;
+}
+
+Locator_t UdpLocator(const std::string& address) {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, address);
+  // Port 0: Fast DDS fills in the well-known ports of the domain for each
+  // participant id it probes (maxInitialPeersRange of them).
+  return locator;
+}
+
+bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos,
+              std::string* error) {
+  qos->name(options.name);
+  auto& builtin = qos->wire_protocol().builtin;
+  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s);
+  builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(options.announcement_period_s);
+
+  auto& transport = qos->transport();
+  transport.use_builtin_transports = false;
+  if (options.shared_memory) {
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  }
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->maxInitialPeersRange = options.max_initial_peers_range;
+
+  if (options.mode == NetworkMode::kLocalhost) {
+    // Bind and send on loopback only; discover peers by unicast on 127.0.0.1.
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    builtin.initialPeersList.push_back(UdpLocator("127.0.0.1"));
+    builtin.metatrafficUnicastLocatorList.push_back(UdpLocator("127.0.0.1"));
+    qos->wire_protocol().default_unicast_locator_list.push_back(UdpLocator("127.0.0.1"));
+  } else {
+    for (const auto& address : options.interfaces) {
+      if (!IsIpv4(address)) {
+        *error = "invalid interface address '" + address + "' (expected IPv4, e.g. 10.0.0.2)";
+        return false;
+      }
+      udp->interfaceWhiteList.push_back(address);
+    }
+    for (const auto& peer : options.peers) {
+      if (!IsIpv4(peer)) {
+        *error = "invalid discovery peer '" + peer + "' (expected IPv4, e.g. 10.0.0.1)";
+        return false;
+      }
+      builtin.initialPeersList.push_back(UdpLocator(peer));
+    }
+    if (!options.peers.empty() && options.interfaces.size() == 1) {
+      // Unicast-only discovery on one interface: listen there, no multicast.
+      builtin.metatrafficUnicastLocatorList.push_back(UdpLocator(options.interfaces.front()));
+      qos->wire_protocol().default_unicast_locator_list.push_back(
+          UdpLocator(options.interfaces.front()));
+    }
+  }
+  transport.user_transports.push_back(udp);
+  return true;
+}
+
+}  // namespace
+
+int ResolveDomainId(int requested, std::string* error) {
+  int id = requested;
+  if (id < 0) {
+    const char* env = std::getenv("ROS_DOMAIN_ID");
+    if (env == nullptr || *env == '\0') return 0;
+    char* end = nullptr;
+    errno = 0;
+    const long parsed = std::strtol(env, &end, 10);
+    if (errno != 0 || end == env || *end != '\0') {
+      *error = std::string("ROS_DOMAIN_ID='") + env + "' is not a number";
+      return -1;
+    }
+    id = static_cast<int>(parsed);
+  }
+  // Fast DDS's port mapping (7400 + 250 * domain + ...) stays below 65535 up to 232.
+  if (id < 0 || id > 232) {
+    *error = "domain id " + std::to_string(id) + " out of range 0..232";
+    return -1;
+  }
+  return id;
+}
+
+std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options,
+                                                 std::string* error) {
+  std::string local_error;
+  if (error == nullptr) error = &local_error;
+  const int domain = ResolveDomainId(options.domain_id, error);
+  if (domain < 0) return nullptr;
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  std::unique_ptr<Participant> self(new Participant());
+  self->domain_id_ = domain;
+
+  if (options.mode == NetworkMode::kProfile) {
+    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
+      *error = "cannot load DDS profile file '" + options.profile_file + "'";
+      return nullptr;
+    }
+    self->participant_ = factory->create_participant_with_profile(
+        static_cast<fdds::DomainId_t>(domain), options.profile_name);
+    if (self->participant_ == nullptr) {
+      *error = "no participant profile '" + options.profile_name + "' in '" +
+               options.profile_file + "'";
+      return nullptr;
+    }
+  } else {
+    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+    if (!BuildQos(options, &qos, error)) return nullptr;
+    self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+    if (self->participant_ == nullptr) {
+      *error = "Fast DDS could not create a participant on domain " + std::to_string(domain);
+      return nullptr;
+    }
+  }
+  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
+    *error = "Fast DDS could not create a publisher/subscriber";
+    return nullptr;
+  }
+  ROVER_LOG_DEBUG("participant '{}' on domain {}", options.name, domain);
+  return self;
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  // Writers and readers are owned by their RAII wrappers, which must be destroyed
+  // first; anything left is removed here so the participant can go.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TopicDataType* type) {
+  fdds::TypeSupport support(type);  // owns `type` from here on
+  const std::string type_name = support.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) return nullptr;
+  }
+  if (auto* existing = dynamic_cast<fdds::Topic*>(participant_->lookup_topicdescription(topic_name))) {
+    return existing;
+  }
+  return participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+}
+
+}  // namespace rover::dds

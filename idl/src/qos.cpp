@@ -1,1 +1,42 @@
-// placeholder
+#include "rover/dds/qos.hpp"
+
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+
+namespace rover::dds {
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+template <class Qos>
+void Apply(const topics::QosSpec& spec, Qos* qos) {
+  qos->reliability().kind = spec.reliability == topics::Reliability::kReliable
+                                ? fdds::RELIABLE_RELIABILITY_QOS
+                                : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos->durability().kind = spec.durability == topics::Durability::kTransientLocal
+                               ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                               : fdds::VOLATILE_DURABILITY_QOS;
+  qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos->history().depth = spec.history_depth;
+  if (spec.deadline_s > 0.0) {
+    qos->deadline().period = eprosima::fastrtps::Duration_t(spec.deadline_s);
+  }
+}
+}  // namespace
+
+fdds::DataWriterQos WriterQos(const topics::QosSpec& spec) {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  Apply(spec, &qos);
+  // Preallocated payloads with realloc: the generated types hold strings/sequences.
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos ReaderQos(const topics::QosSpec& spec) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  Apply(spec, &qos);
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+}  // namespace rover::dds

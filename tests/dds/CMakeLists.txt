@@ -1,1 +1,13 @@
-# tests/dds
+# The DDS layer across real OS processes.
+add_executable(dds_test_peer dds_test_peer.cpp)
+target_link_libraries(dds_test_peer PRIVATE rover::dds CLI11::CLI11)
+rover_target_warnings(dds_test_peer)
+
+rover_cc_test(NAME dds_layer_test
+  SOURCES dds_layer_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS dds
+  TIMEOUT 120)
+target_compile_definitions(dds_layer_test PRIVATE
+  ROVER_DDS_TEST_PEER="$<TARGET_FILE:dds_test_peer>")
+add_dependencies(dds_layer_test dds_test_peer)

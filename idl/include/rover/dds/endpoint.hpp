@@ -1,0 +1,208 @@
+#pragma once
+// Typed RAII DDS endpoints over fastddsgen's generated PubSubTypes.
+//
+//   auto writer = dds::Writer<rover::msg::VehicleStatePubSubType>::Create(
+//       participant, topics::kState, &error);
+//   writer->Write(state);
+//
+//   auto reader = dds::Reader<rover::msg::BodyTwistCommandPubSubType>::Create(
+//       participant, topics::kRoverCmd,
+//       [&](const rover::msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {...},
+//       &error);
+//
+// Callbacks run on Fast DDS's listener thread. No exception ever escapes into
+// Fast DDS: a throwing callback is logged and counted, the sample is dropped.
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "rover/common/log.hpp"
+#include "rover/dds/participant.hpp"
+#include "rover/dds/qos.hpp"
+#include "rover/idl/topics.hpp"
+
+namespace rover::dds {
+
+/// What a reader knows about a sample besides its data.
+struct SampleMeta {
+  int64_t source_timestamp_ns = 0;     ///< writer's clock when written (Unix epoch)
+  int64_t reception_timestamp_ns = 0;  ///< reader's clock when received (Unix epoch)
+};
+
+inline int64_t ToNs(const eprosima::fastrtps::rtps::Time_t& t) {
+  return static_cast<int64_t>(t.seconds()) * 1'000'000'000 + static_cast<int64_t>(t.nanosec());
+}
+
+template <class PubSubT>
+class Writer {
+ public:
+  using Data = typename PubSubT::type;
+
+  [[nodiscard]] static std::unique_ptr<Writer> Create(Participant& participant,
+                                                      const topics::TopicSpec& spec,
+                                                      std::string* error) {
+    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
+    if (topic == nullptr) {
+      *error = "cannot create topic " + std::string(spec.name);
+      return nullptr;
+    }
+    std::unique_ptr<Writer> self(new Writer(participant));
+    self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos),
+                                                               &self->listener_);
+    if (self->writer_ == nullptr) {
+      *error = "cannot create a writer on " + std::string(spec.name);
+      return nullptr;
+    }
+    return self;
+  }
+
+  ~Writer() {
+    if (writer_ != nullptr) participant_.publisher()->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes one sample; false when Fast DDS refused it (e.g. history full).
+  bool Write(const Data& sample) {
+    return writer_->write(const_cast<Data*>(&sample));  // Fast DDS 2.x takes void*
+  }
+
+  [[nodiscard]] int MatchedReaders() const { return listener_.matched.load(); }
+
+  /// Waits until at least `count` readers matched; false on timeout.
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (MatchedReaders() < count) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  [[nodiscard]] eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
+
+ private:
+  explicit Writer(Participant& participant) : participant_(participant) {}
+
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+      matched.store(s.current_count);
+    }
+    std::atomic<int> matched{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+template <class PubSubT>
+class Reader {
+ public:
+  using Data = typename PubSubT::type;
+  using Callback = std::function<void(const Data&, const SampleMeta&)>;
+
+  [[nodiscard]] static std::unique_ptr<Reader> Create(Participant& participant,
+                                                      const topics::TopicSpec& spec,
+                                                      Callback on_sample, std::string* error) {
+    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
+    if (topic == nullptr) {
+      *error = "cannot create topic " + std::string(spec.name);
+      return nullptr;
+    }
+    std::unique_ptr<Reader> self(new Reader(participant, std::move(on_sample)));
+    self->topic_name_ = std::string(spec.name);
+    self->reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(spec.qos),
+                                                                &self->listener_);
+    if (self->reader_ == nullptr) {
+      *error = "cannot create a reader on " + std::string(spec.name);
+      return nullptr;
+    }
+    return self;
+  }
+
+  ~Reader() {
+    if (reader_ != nullptr) {
+      // Detach the listener first so no callback runs while we tear down.
+      reader_->set_listener(nullptr);
+      participant_.subscriber()->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  [[nodiscard]] int MatchedWriters() const { return listener_.matched.load(); }
+  [[nodiscard]] uint64_t SamplesReceived() const { return listener_.received.load(); }
+  [[nodiscard]] uint64_t CallbackErrors() const { return listener_.errors.load(); }
+
+  bool WaitForWriters(int count, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (MatchedWriters() < count) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+ private:
+  Reader(Participant& participant, Callback on_sample)
+      : participant_(participant), listener_(this, std::move(on_sample)) {}
+
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    Listener(Reader* owner, Callback cb) : self(owner), on_sample(std::move(cb)) {}
+
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      eprosima::fastdds::dds::SampleInfo info;
+      // `scratch` is reused across samples so steady-state takes do not allocate
+      // (beyond what the type's strings/sequences need).
+      while (reader->take_next_sample(&scratch, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        received.fetch_add(1);
+        SampleMeta meta{ToNs(info.source_timestamp), ToNs(info.reception_timestamp)};
+        try {
+          on_sample(scratch, meta);
+        } catch (const std::exception& e) {
+          errors.fetch_add(1);
+          ROVER_LOG_ERROR("{}: sample handler failed: {}", self->topic_name_, e.what());
+        } catch (...) {
+          errors.fetch_add(1);
+          ROVER_LOG_ERROR("{}: sample handler failed with a non-standard exception",
+                          self->topic_name_);
+        }
+      }
+    }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+      matched.store(s.current_count);
+    }
+
+    Reader* self;
+    Callback on_sample;
+    Data scratch;
+    std::atomic<int> matched{0};
+    std::atomic<uint64_t> received{0};
+    std::atomic<uint64_t> errors{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  std::string topic_name_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace rover::dds

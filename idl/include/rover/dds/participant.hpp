@@ -1,0 +1,87 @@
+#pragma once
+// The small DDS layer every process uses: a participant built from a network
+// profile, and typed RAII writers/readers (rover/dds/endpoint.hpp).
+//
+// Default profile: localhost only. Shared memory plus UDPv4 restricted to
+// 127.0.0.1, with unicast discovery to 127.0.0.1 (loopback has no multicast), like
+// ROS_LOCALHOST_ONLY=1: nothing leaves the machine. Real networks are explicit:
+// a list of interface addresses to use and/or a list of discovery peers, or a
+// Fast DDS XML profile file.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Topic;
+class TopicDataType;
+class Publisher;
+class Subscriber;
+}  // namespace eprosima::fastdds::dds
+
+namespace rover::dds {
+
+enum class NetworkMode {
+  kLocalhost,  ///< default: SHM + UDPv4 on 127.0.0.1, unicast discovery to 127.0.0.1
+  kNetwork,    ///< UDPv4 on the given interfaces (all when empty), discovery to peers
+  kProfile,    ///< everything from a Fast DDS XML profile file
+};
+
+struct ParticipantOptions {
+  /// DDS domain id; -1 means "ROS_DOMAIN_ID from the environment, else 0".
+  int domain_id = -1;
+  std::string name = "roverlink";
+  NetworkMode mode = NetworkMode::kLocalhost;
+  /// kNetwork: IPv4 addresses of the interfaces to use (empty = all interfaces).
+  std::vector<std::string> interfaces;
+  /// kNetwork: IPv4 addresses of discovery peers (unicast). Empty = multicast discovery.
+  std::vector<std::string> peers;
+  /// Shared-memory transport (same-host peers). Off for tests that must prove the
+  /// traffic crosses a network link.
+  bool shared_memory = true;
+  /// kProfile: XML file and the participant profile name in it.
+  std::string profile_file;
+  std::string profile_name;
+  /// How many participant ids Fast DDS probes on each unicast peer (its default, 4,
+  /// is too few when a test starts several processes on one host).
+  uint32_t max_initial_peers_range = 32;
+  /// Discovery lease: a peer that vanishes without saying goodbye is dropped after it.
+  double lease_duration_s = 3.0;
+  double announcement_period_s = 0.5;
+};
+
+/// Resolves the domain id: an explicit value >= 0 wins, else $ROS_DOMAIN_ID, else 0.
+/// Returns -1 and sets *error on an invalid id (not 0..232, or a non-numeric env value).
+[[nodiscard]] int ResolveDomainId(int requested, std::string* error);
+
+/// One DDS participant and its publisher/subscriber. Owns every entity created
+/// through it; destruction deletes them in order (clean shutdown).
+class Participant {
+ public:
+  /// Creates the participant; nullptr with *error filled on failure.
+  [[nodiscard]] static std::unique_ptr<Participant> Create(const ParticipantOptions& options,
+                                                          std::string* error);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  [[nodiscard]] int domain_id() const { return domain_id_; }
+  [[nodiscard]] eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
+  [[nodiscard]] eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  [[nodiscard]] eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+
+  /// Finds or creates the topic; registers the type (ownership of `type` passes to
+  /// the participant when it is newly registered, else it is deleted). nullptr on failure.
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic_name,
+                                          eprosima::fastdds::dds::TopicDataType* type);
+
+ private:
+  Participant() = default;
+  int domain_id_ = 0;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+};
+
+}  // namespace rover::dds

@@ -1,0 +1,68 @@
+// A second OS process for the DDS layer tests: publishes N ordered commands on a
+// test topic over the default (localhost) profile, then waits for the reader to
+// acknowledge them all before it exits.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <thread>
+
+#include "rover/common/log.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"DDS layer test peer: publishes N ordered samples"};
+  int domain = -1;
+  int count = 100;
+  std::string topic = "rt/test/ordered";
+  double match_timeout_s = 20.0;
+  app.add_option("--domain", domain, "DDS domain id")->required();
+  app.add_option("--count", count, "samples to publish")->check(CLI::PositiveNumber);
+  app.add_option("--topic", topic, "topic name");
+  app.add_option("--match-timeout", match_timeout_s, "seconds to wait for the reader");
+  CLI11_PARSE(app, argc, argv);
+  rover::log::Init("dds_test_peer");
+
+  ROVER_LOG_INFO("starting");
+  rover::dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = "dds_test_peer";
+  std::string error;
+  auto participant = rover::dds::Participant::Create(options, &error);
+  if (!participant) {
+    ROVER_LOG_ERROR("{}", error);
+    return 1;
+  }
+  rover::topics::TopicSpec spec{"", rover::topics::kRoverCmd.type_name,
+                                {rover::topics::Reliability::kReliable,
+                                 rover::topics::Durability::kVolatile, count, 0.0}};
+  spec.name = topic;
+  auto writer = rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
+      *participant, spec, &error);
+  if (!writer) {
+    ROVER_LOG_ERROR("{}", error);
+    return 1;
+  }
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(match_timeout_s * 1000));
+  if (!writer->WaitForReaders(1, timeout)) {
+    ROVER_LOG_ERROR("no reader matched within {} s", match_timeout_s);
+    return 3;
+  }
+  ROVER_LOG_INFO("reader matched");
+  for (int i = 1; i <= count; ++i) {
+    rover::msg::BodyTwistCommand cmd;
+    cmd.vehicle_id("test");
+    cmd.seq(static_cast<uint64_t>(i));
+    cmd.stamp_ns(i);
+    cmd.twist().linear_mps().x(0.001 * i);
+    cmd.enable(true);
+    if (!writer->Write(cmd)) {
+      ROVER_LOG_ERROR("write {} failed", i);
+      return 4;
+    }
+  }
+  // Reliable delivery: wait until every sample is acknowledged before leaving.
+  writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+  ROVER_LOG_INFO("published {} samples", count);
+  return 0;
+}

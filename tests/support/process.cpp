@@ -1,0 +1,127 @@
+#include "process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace rover::testing {
+
+std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
+                                        ProcessOptions options) {
+  if (argv_in.empty()) return nullptr;
+  std::vector<std::string> argv = options.netns_exec;
+  argv.insert(argv.end(), argv_in.begin(), argv_in.end());
+
+  std::unique_ptr<Process> self(new Process());
+  if (options.log_path.empty()) {
+    std::string base = argv_in[0].substr(argv_in[0].find_last_of('/') + 1);
+    options.log_path = "/tmp/" + base + "-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(FreshDomainId()) + ".log";
+  }
+  self->log_path_ = options.log_path;
+
+  // Build everything the child needs before fork: only async-signal-safe calls after.
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  std::vector<std::string> env_storage;
+  for (char** e = environ; *e != nullptr; ++e) env_storage.emplace_back(*e);
+  for (const auto& e : options.extra_env) env_storage.push_back(e);
+  std::vector<char*> envp;
+  for (auto& e : env_storage) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const int log_fd = ::open(self->log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd < 0) return nullptr;
+
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(log_fd);
+    return nullptr;
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    ::execvpe(args[0], args.data(), envp.data());
+    const char msg[] = "exec failed\n";
+    [[maybe_unused]] auto n = ::write(STDERR_FILENO, msg, sizeof(msg) - 1);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also from the parent, so Signal() works right away
+  ::close(log_fd);
+  self->pid_ = pid;
+  return self;
+}
+
+Process::~Process() {
+  if (pid_ > 0) Stop(std::chrono::milliseconds(2000));
+}
+
+bool Process::Running() {
+  if (exit_code_) return false;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    // Take the rest of the group with it (helpers it may have started).
+    ::kill(-pid_, SIGKILL);
+    return false;
+  }
+  return true;
+}
+
+void Process::Signal(int signal_number) const {
+  if (pid_ > 0) ::kill(-pid_, signal_number);
+}
+
+std::optional<int> Process::Wait(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (Running()) {
+    if (std::chrono::steady_clock::now() > end) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return exit_code_;
+}
+
+int Process::Stop(std::chrono::milliseconds grace) {
+  if (!Running()) return *exit_code_;
+  Signal(SIGCONT);  // a SIGSTOPped child cannot handle SIGTERM
+  Signal(SIGTERM);
+  if (auto code = Wait(grace)) return *code;
+  Signal(SIGKILL);
+  auto code = Wait(std::chrono::milliseconds(5000));
+  return code.value_or(-1);
+}
+
+std::string Process::LogTail(std::size_t max_bytes) const {
+  std::string text = ReadFile(log_path_);
+  if (text.size() > max_bytes) text = "..." + text.substr(text.size() - max_bytes);
+  return "---- " + log_path_ + " ----\n" + text;
+}
+
+int FreshDomainId() {
+  static std::atomic<int> counter{0};
+  return 100 + static_cast<int>((static_cast<unsigned>(::getpid()) * 7u +
+                                 static_cast<unsigned>(counter++)) % 100u);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace rover::testing

@@ -1,0 +1,76 @@
+#pragma once
+// Child processes for multi-process tests: each child runs in its own process
+// group, its stdout+stderr go to a log file, and the destructor kills the whole
+// group (SIGTERM, then SIGKILL) and reaps it, so a failing test leaves nothing
+// running. Logs are kept and can be printed on failure.
+#include <sys/types.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rover::testing {
+
+struct ProcessOptions {
+  std::string log_path;                ///< stdout+stderr; empty = /tmp/<name>-<pid>.log
+  std::vector<std::string> extra_env;  ///< "KEY=VALUE" entries added to the environment
+  std::vector<std::string> netns_exec; ///< prefix, e.g. {"ip", "netns", "exec", "hostA"}
+};
+
+class Process {
+ public:
+  /// Starts argv[0] (a path) with its arguments. nullptr if fork/exec failed.
+  [[nodiscard]] static std::unique_ptr<Process> Start(const std::vector<std::string>& argv,
+                                                      ProcessOptions options = {});
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+  [[nodiscard]] const std::string& log_path() const { return log_path_; }
+  /// True while the child has not exited (reaps it if it has).
+  [[nodiscard]] bool Running();
+  /// Sends a signal to the child's process group.
+  void Signal(int signal_number) const;
+  /// Waits for exit; the exit code (128 + signal when killed), nullopt on timeout.
+  std::optional<int> Wait(std::chrono::milliseconds timeout);
+  /// SIGTERM, wait up to `grace`, then SIGKILL; returns the exit code.
+  int Stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
+  /// The last `max_bytes` of the log, for failure messages.
+  [[nodiscard]] std::string LogTail(std::size_t max_bytes = 4000) const;
+
+ private:
+  Process() = default;
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+  std::string log_path_;
+};
+
+/// A DDS domain id for one test run: distinct per process and per call, in 100..199,
+/// so parallel ctest jobs do not see each other's traffic.
+int FreshDomainId();
+
+/// Waits until `predicate()` is true or the timeout passes; returns the predicate.
+template <class Predicate>
+bool WaitUntil(Predicate predicate, std::chrono::milliseconds timeout,
+               std::chrono::milliseconds poll = std::chrono::milliseconds(10));
+
+/// Reads a whole file; empty if missing.
+std::string ReadFile(const std::string& path);
+
+}  // namespace rover::testing
+
+#include <thread>
+
+template <class Predicate>
+bool rover::testing::WaitUntil(Predicate predicate, std::chrono::milliseconds timeout,
+                               std::chrono::milliseconds poll) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!predicate()) {
+    if (std::chrono::steady_clock::now() > end) return predicate();
+    std::this_thread::sleep_for(poll);
+  }
+  return true;
+}
