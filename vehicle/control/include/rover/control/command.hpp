@@ -1,0 +1,43 @@
+#pragma once
+// Plain command types of the control layer (no DDS: the app converts from IDL).
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace rover::control {
+
+/// Body twist V_WB_B as [omega; v] = [wx, wy, wz, vx, vy, vz] in [rad/s, m/s].
+using Twist = Eigen::Matrix<double, 6, 1>;
+
+/// Axis indices into Twist, so code says kVx instead of 3.
+enum Axis : int { kWx = 0, kWy = 1, kWz = 2, kVx = 3, kVy = 4, kVz = 5 };
+inline constexpr std::array<const char*, 6> kAxisNames{"wx", "wy", "wz", "vx", "vy", "vz"};
+
+/// rt/rover/cmd (BodyTwistCommand), as the controller sees it.
+struct BodyTwistCommand {
+  std::string vehicle_id;
+  int64_t stamp_ns = 0;  ///< sender's wall clock [ns since epoch]
+  uint64_t seq = 0;
+  std::string operator_id;
+  Twist twist = Twist::Zero();
+  bool enable = false;
+};
+
+/// rt/cmd_vel (ROS 2 Twist): no id, stamp or seq; freshness is by arrival only.
+struct CmdVel {
+  Twist twist = Twist::Zero();
+};
+
+/// rt/rover/estop.
+struct EmergencyStop {
+  std::string vehicle_id;
+  int64_t stamp_ns = 0;
+  uint64_t seq = 0;
+  std::string operator_id;
+  bool engaged = false;
+  std::string reason;
+};
+
+}  // namespace rover::control
