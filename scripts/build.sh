@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Configures and builds roverlink (after installing what it needs).
+#   scripts/build.sh [--preset-like options via env]
+# Environment: BUILD_DIR (default build), BUILD_TYPE (RelWithDebInfo),
+#              SANITIZE ("" | address | thread), WERROR (ON in CI, else OFF), JOBS.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+if [[ -f tests/interop/mcap_reader/package-lock.json ]]; then
+  bash scripts/setup-node.sh
+fi
+
+BUILD_DIR=${BUILD_DIR:-build}
+BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
+SANITIZE=${SANITIZE:-}
+if [[ -n "${CI:-}" ]]; then WERROR=${WERROR:-ON}; else WERROR=${WERROR:-OFF}; fi
+JOBS=${JOBS:-$(nproc)}
+
+start=$(date +%s)
+echo "build: configuring ${BUILD_DIR} (${BUILD_TYPE}${SANITIZE:+, sanitize=$SANITIZE}, werror=${WERROR})"
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
+  -DROVERLINK_SANITIZE="$SANITIZE" -DROVERLINK_WERROR="$WERROR" >"$BUILD_DIR.configure.log" 2>&1 || {
+  cat "$BUILD_DIR.configure.log" >&2
+  exit 1
+}
+echo "build: compiling with ${JOBS} jobs"
+cmake --build "$BUILD_DIR" -j "$JOBS"
+echo "build: done in $(( $(date +%s) - start )) s"
