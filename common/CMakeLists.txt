@@ -9,6 +9,13 @@ target_include_directories(rover_common PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURREN
 target_link_libraries(rover_common PUBLIC spdlog::spdlog fmt::fmt Threads::Threads)
 rover_target_warnings(rover_common)
 
+# TOML config helpers for the processes' config files.
+add_library(rover_toml_config src/toml_config.cpp)
+add_library(rover::toml_config ALIAS rover_toml_config)
+target_include_directories(rover_toml_config PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_toml_config PUBLIC tomlplusplus::tomlplusplus fmt::fmt)
+rover_target_warnings(rover_toml_config)
+
 rover_cc_test(NAME common_test
-  SOURCES test/clock_test.cpp test/stats_test.cpp
-  LIBS rover::common)
+  SOURCES test/clock_test.cpp test/stats_test.cpp test/toml_config_test.cpp
+  LIBS rover::common rover::toml_config)
