@@ -1,1 +1,30 @@
-# vehicle/app: see the issue that builds it.
+# rover-vehicle: the vehicle process.
+#   rover::vehicle_core  config, plant interface + simulator plant, the control cycle (no DDS)
+#   rover-vehicle        the executable: DDS endpoints, fixed-rate loop, signals
+add_library(rover_vehicle_core
+  src/config.cpp
+  src/cycle.cpp
+  src/plant.cpp)
+add_library(rover::vehicle_core ALIAS rover_vehicle_core)
+target_include_directories(rover_vehicle_core PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>")
+target_link_libraries(rover_vehicle_core
+  PUBLIC rover::control rover::model rover::sim rover::estimator rover::common
+  PRIVATE rover::model_config rover::toml_config)
+rover_target_warnings(rover_vehicle_core)
+
+add_executable(rover_vehicle
+  src/main.cpp
+  src/convert.cpp
+  src/dds_plant.cpp)
+set_target_properties(rover_vehicle PROPERTIES OUTPUT_NAME rover-vehicle
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli)
+rover_target_warnings(rover_vehicle)
+
+rover_cc_test(NAME vehicle_core_test
+  SOURCES test/config_test.cpp test/cycle_test.cpp
+  LIBS rover::vehicle_core)
+target_compile_definitions(vehicle_core_test PRIVATE
+  ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,89 @@
+#pragma once
+// The DDS command-line options every roverlink process shares, so that
+// `--domain`, `--network`, `--interface`, `--peer`, `--no-shm` and `--dds-profile`
+// mean the same everywhere. Header-only (CLI11).
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "rover/dds/participant.hpp"
+
+namespace rover::dds {
+
+struct DdsCliOptions {
+  int domain_id = -1;
+  std::string network = "localhost";
+  std::vector<std::string> interfaces;
+  std::vector<std::string> peers;
+  bool no_shm = false;
+  std::string profile_file;
+  std::string profile_name = "roverlink";
+};
+
+inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
+  app.add_option("--domain", o->domain_id,
+                 "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232))
+      ->group("DDS");
+  app.add_option("--network", o->network,
+                 "localhost: shared memory + UDP on 127.0.0.1 only (default); "
+                 "udp: UDPv4 on --interface addresses with --peer discovery")
+      ->check(CLI::IsMember({"localhost", "udp"}))
+      ->group("DDS");
+  app.add_option("--interface", o->interfaces,
+                 "with --network udp: IPv4 address of an interface to use (repeatable)")
+      ->group("DDS");
+  app.add_option("--peer", o->peers,
+                 "with --network udp: IPv4 address of a discovery peer (repeatable)")
+      ->group("DDS");
+  app.add_flag("--no-shm", o->no_shm, "disable the shared-memory transport")->group("DDS");
+  app.add_option("--dds-profile", o->profile_file,
+                 "Fast DDS XML profile file (overrides --network)")
+      ->check(CLI::ExistingFile)
+      ->group("DDS");
+  app.add_option("--dds-profile-name", o->profile_name,
+                 "participant profile name in --dds-profile")
+      ->group("DDS");
+}
+
+inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std::string& name) {
+  ParticipantOptions p;
+  p.domain_id = o.domain_id;
+  p.name = name;
+  p.shared_memory = !o.no_shm;
+  if (!o.profile_file.empty()) {
+    p.mode = NetworkMode::kProfile;
+    p.profile_file = o.profile_file;
+    p.profile_name = o.profile_name;
+  } else if (o.network == "udp") {
+    p.mode = NetworkMode::kNetwork;
+    p.interfaces = o.interfaces;
+    p.peers = o.peers;
+  }
+  return p;
+}
+
+/// Runs CLI11's parser with the project's exit-code convention: --help prints and
+/// returns 0; a usage error prints the message and a hint and returns 2; -1 = go on.
+inline int ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << app.version() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n"
+              << "Run with --help for more information.\n";
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace rover::dds

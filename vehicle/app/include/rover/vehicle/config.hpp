@@ -1,0 +1,47 @@
+#pragma once
+// rover-vehicle's configuration: a TOML file (config/vehicle.toml documents every
+// key and its default) that command-line flags override. Pure: no DDS.
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "rover/control/controller.hpp"
+#include "rover/model/geometry.hpp"
+
+namespace rover::vehicle {
+
+struct SimConfig {
+  std::string course = "flat";   ///< built-in course name or a terrain file path
+  uint32_t seed = 1;
+  bool sensor_noise = true;
+  bool joint_encoders = true;    ///< simulate passive-joint encoders
+  double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = course start
+  double rate_hz = 200.0;        ///< sensor/plant rate (substeps of the control loop)
+};
+
+struct VehicleConfig {
+  std::string vehicle_id = "rover1";
+  double loop_rate_hz = 100.0;
+  double state_rate_hz = 50.0;
+  double diagnostics_rate_hz = 1.0;
+  control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
+  model::Geometry geometry;
+  std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)
+  SimConfig sim;
+  bool estimator_use_joint_encoders = true;
+  /// DDS plant: no sensor frame for this long -> stop (fail safe).
+  double sensor_timeout_s = 0.1;
+  double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes
+  double duration_s = 0.0;             ///< stop after this long (0 = until a signal)
+  std::string log_level = "info";
+};
+
+/// Loads a TOML file over the defaults in *config. False with *error (file:line
+/// for syntax errors, the key's dotted name for bad values or unknown keys).
+[[nodiscard]] bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* config,
+                                         std::string* error);
+
+/// Checks cross-field consistency after flags were applied (rates, plant kind).
+[[nodiscard]] bool ValidateVehicleConfig(const VehicleConfig& config, std::string* error);
+
+}  // namespace rover::vehicle

@@ -1,0 +1,92 @@
+#pragma once
+// One control cycle of the vehicle, without DDS: command handling (controller),
+// configuration estimate (estimator), inverse velocity model with saturation,
+// then after the plant ran: forward model (measured twist, slip), statics and the
+// traction ellipsoid, the climb check. The app runs it at a fixed rate and
+// publishes what it returns.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/common/clock.hpp"
+#include "rover/control/controller.hpp"
+#include "rover/estimator/estimator.hpp"
+#include "rover/model/model.hpp"
+#include "rover/sim/sensor_frame.hpp"
+#include "rover/sim/simulator.hpp"
+#include "rover/vehicle/config.hpp"
+
+namespace rover::vehicle {
+
+using estimator::PodEstimate;  ///< alpha, beta, rates, 4x4 covariance, gamma, contact
+
+struct ConfigurationEstimate {
+  model::Configuration config;  ///< what the model uses this cycle
+  PodEstimate front;
+  PodEstimate rear;
+  bool valid = false;           ///< false until the estimator has seen sensor data
+};
+
+/// Turns sensor frames into the configuration estimate. The vehicle uses the
+/// passive-joint estimator (rover::estimator); tests may use simulator truth.
+class ConfigurationSource {
+ public:
+  virtual ~ConfigurationSource() = default;
+  virtual void Update(const sim::SensorFrame& frame) = 0;
+  [[nodiscard]] virtual const ConfigurationEstimate& Estimate() const = 0;
+};
+
+struct CycleOutput {
+  control::ControlOutput control;
+  model::InverseResult inverse;       ///< wheel rates commanded (after saturation)
+  model::WheelRates wheel_command_radps = model::WheelRates::Zero();
+  bool wheels_enabled = false;
+  model::WheelRates wheel_measured_radps = model::WheelRates::Zero();
+  model::ForwardResult forward;       ///< measured twist and slip residual
+  model::TractionResult traction;
+  model::ClimbCheck climb;
+  ConfigurationEstimate estimate;
+  bool plant_healthy = true;
+  const char* plant_detail = "";
+};
+
+class VehicleCycle {
+ public:
+  VehicleCycle(const VehicleConfig& config, const Clock& clock,
+               std::unique_ptr<ConfigurationSource> estimator);
+
+  /// Command side: call from any thread but serialised with Compute (the app's mutex).
+  control::Controller& controller() { return controller_; }
+
+  /// Computes this period's wheel rates from the commands and the current estimate.
+  /// `plant_healthy` false forces a stop (fail safe) with `plant_detail` as the reason.
+  const CycleOutput& Compute(double dt_s, bool plant_healthy, const char* plant_detail);
+
+  /// After the plant ran: feeds the new sensor frames to the estimator, then runs
+  /// the forward model on the measured wheel rates, and statics/traction.
+  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames);
+
+  [[nodiscard]] const CycleOutput& output() const { return out_; }
+
+ private:
+  VehicleConfig config_;
+  control::Controller controller_;
+  std::unique_ptr<ConfigurationSource> estimator_;
+  CycleOutput out_;
+  bool last_singular_ = false;
+};
+
+/// The simulator's truth as the configuration source (for tests and `--estimator truth`).
+class TruthConfigurationSource final : public ConfigurationSource {
+ public:
+  explicit TruthConfigurationSource(const sim::GroundTruth* truth) : truth_(truth) {}
+  void Update(const sim::SensorFrame& frame) override;
+  [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
+
+ private:
+  const sim::GroundTruth* truth_;
+  ConfigurationEstimate estimate_;
+};
+
+}  // namespace rover::vehicle

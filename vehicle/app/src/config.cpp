@@ -1,0 +1,159 @@
+#include "rover/vehicle/config.hpp"
+
+#include <fmt/format.h>
+
+#include "rover/common/toml_config.hpp"
+#include "rover/model/config.hpp"
+
+namespace rover::vehicle {
+namespace {
+using config::CheckKnownKeys;
+using config::ReadBool;
+using config::ReadDouble;
+using config::ReadInt;
+using config::ReadString;
+
+bool LoadLimits(const toml::table& t, control::TwistLimits* limits, std::string* error) {
+  if (!CheckKnownKeys(t, "limits", {"wx", "wy", "wz", "vx", "vy", "vz"}, error)) return false;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const char* axis = control::kAxisNames[i];
+    const toml::table* a = t[axis].as_table();
+    if (a == nullptr) {
+      if (t.contains(axis)) {
+        *error = fmt::format("limits.{}: expected a table {{ max = .., accel = .., decel = .. }}", axis);
+        return false;
+      }
+      continue;
+    }
+    const std::string prefix = fmt::format("limits.{}", axis);
+    auto& lim = limits->axes[i];
+    if (!CheckKnownKeys(*a, prefix, {"max", "accel", "decel", "stop_decel"}, error) ||
+        !ReadDouble(*a, prefix, "max", 0, 10, &lim.max_abs, error) ||
+        !ReadDouble(*a, prefix, "accel", 0, 1000, &lim.max_accel, error) ||
+        !ReadDouble(*a, prefix, "decel", 0, 1000, &lim.max_decel, error) ||
+        !ReadDouble(*a, prefix, "stop_decel", 0, 1000, &lim.stop_decel, error)) {
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::string* error) {
+  toml::table root;
+  if (!config::ParseFile(path, &root, error)) return false;
+  VehicleConfig c = *out;
+  auto fail = [&](const std::string& e) {
+    *error = path + ": " + e;
+    return false;
+  };
+  std::string e;
+  if (!CheckKnownKeys(root, "",
+                      {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command",
+                       "limits", "geometry", "sim", "estimator", "climb", "dds_plant"},
+                      &e) ||
+      !ReadString(root, "", "vehicle_id", &c.vehicle_id, &e) ||
+      !ReadString(root, "", "log_level", &c.log_level, &e) ||
+      !ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s, &e) ||
+      !ReadString(root, "", "plant", &c.plant, &e)) {
+    return fail(e);
+  }
+  if (const toml::table* t = root["loop"].as_table()) {
+    if (!CheckKnownKeys(*t, "loop", {"rate_hz", "state_rate_hz", "diagnostics_rate_hz"}, &e) ||
+        !ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz, &e) ||
+        !ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz, &e) ||
+        !ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz, &e)) {
+      return fail(e);
+    }
+  }
+  if (const toml::table* t = root["command"].as_table()) {
+    long long rc_prio = c.control.rover_cmd_priority;
+    long long cv_prio = c.control.cmd_vel_priority;
+    if (!CheckKnownKeys(*t, "command",
+                        {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s",
+                         "max_stamp_future_s", "rover_cmd_priority", "cmd_vel_priority",
+                         "degraded_limit_scale"},
+                        &e) ||
+        !ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s, &e) ||
+        !ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s, &e) ||
+        !ReadDouble(*t, "command", "max_stamp_age_s", 0.001, 60, &c.control.max_stamp_age_s, &e) ||
+        !ReadDouble(*t, "command", "max_stamp_future_s", 0, 60, &c.control.max_stamp_future_s, &e) ||
+        !ReadInt(*t, "command", "rover_cmd_priority", 0, 1000, &rc_prio, &e) ||
+        !ReadInt(*t, "command", "cmd_vel_priority", 0, 1000, &cv_prio, &e) ||
+        !ReadDouble(*t, "command", "degraded_limit_scale", 0, 1, &c.control.degraded_limit_scale, &e)) {
+      return fail(e);
+    }
+    c.control.rover_cmd_priority = static_cast<int>(rc_prio);
+    c.control.cmd_vel_priority = static_cast<int>(cv_prio);
+  }
+  if (const toml::table* t = root["limits"].as_table()) {
+    if (!LoadLimits(*t, &c.control.limits, &e)) return fail(e);
+  }
+  if (const toml::table* t = root["geometry"].as_table()) {
+    if (!model::LoadGeometryFromToml(*t, &c.geometry, &e)) return fail(e);
+  }
+  if (const toml::table* t = root["sim"].as_table()) {
+    long long seed = c.sim.seed;
+    if (!CheckKnownKeys(*t, "sim", {"course", "seed", "sensor_noise", "joint_encoders",
+                                    "start_x_m", "rate_hz"}, &e) ||
+        !ReadString(*t, "sim", "course", &c.sim.course, &e) ||
+        !ReadInt(*t, "sim", "seed", 0, 4294967295LL, &seed, &e) ||
+        !ReadBool(*t, "sim", "sensor_noise", &c.sim.sensor_noise, &e) ||
+        !ReadBool(*t, "sim", "joint_encoders", &c.sim.joint_encoders, &e) ||
+        !ReadDouble(*t, "sim", "start_x_m", -1e4, 1e4, &c.sim.start_x_m, &e) ||
+        !ReadDouble(*t, "sim", "rate_hz", 1, 10000, &c.sim.rate_hz, &e)) {
+      return fail(e);
+    }
+    c.sim.seed = static_cast<uint32_t>(seed);
+  }
+  if (const toml::table* t = root["estimator"].as_table()) {
+    if (!CheckKnownKeys(*t, "estimator", {"use_joint_encoders"}, &e) ||
+        !ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders, &e)) {
+      return fail(e);
+    }
+  }
+  if (const toml::table* t = root["climb"].as_table()) {
+    if (!CheckKnownKeys(*t, "climb", {"step_height_m"}, &e) ||
+        !ReadDouble(*t, "climb", "step_height_m", 0, 5, &c.climb_step_height_m, &e)) {
+      return fail(e);
+    }
+  }
+  if (const toml::table* t = root["dds_plant"].as_table()) {
+    if (!CheckKnownKeys(*t, "dds_plant", {"sensor_timeout_s"}, &e) ||
+        !ReadDouble(*t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c.sensor_timeout_s, &e)) {
+      return fail(e);
+    }
+  }
+  c.control.vehicle_id = c.vehicle_id;
+  *out = std::move(c);
+  return true;
+}
+
+bool ValidateVehicleConfig(const VehicleConfig& c, std::string* error) {
+  if (c.vehicle_id.empty()) {
+    *error = "vehicle_id must not be empty";
+    return false;
+  }
+  if (c.plant != "sim" && c.plant != "dds") {
+    *error = "plant must be 'sim' or 'dds', got '" + c.plant + "'";
+    return false;
+  }
+  if (c.state_rate_hz > c.loop_rate_hz) {
+    *error = fmt::format("loop.state_rate_hz ({}) must not exceed loop.rate_hz ({})",
+                         c.state_rate_hz, c.loop_rate_hz);
+    return false;
+  }
+  if (c.sim.rate_hz < c.loop_rate_hz) {
+    *error = fmt::format("sim.rate_hz ({}) must be at least loop.rate_hz ({})", c.sim.rate_hz,
+                         c.loop_rate_hz);
+    return false;
+  }
+  if (c.control.cmd_timeout_s * c.loop_rate_hz < 2.0) {
+    *error = fmt::format("command.cmd_timeout_s ({} s) must span at least two loop periods",
+                         c.control.cmd_timeout_s);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace rover::vehicle

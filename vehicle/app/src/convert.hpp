@@ -1,0 +1,30 @@
+#pragma once
+// Conversions at the DDS edge of the vehicle: IDL <-> the pure libraries' types.
+#include "geometry_msgsPubSubTypes.h"
+#include "rover/control/command.hpp"
+#include "rover/sim/sensor_frame.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::vehicle {
+
+control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in);
+control::CmdVel FromIdl(const geometry_msgs::msg::dds_::Twist_& in);
+control::EmergencyStop FromIdl(const msg::EmergencyStop& in);
+/// Sensor frame from real drivers; stamp_s from stamp_ns.
+sim::SensorFrame FromIdl(const msg::SensorFrame& in);
+
+struct StateExtras {
+  int64_t stamp_ns = 0;
+  uint64_t seq = 0;
+  const sim::GroundTruth* truth = nullptr;  ///< pose source with the simulator
+};
+void ToIdl(const VehicleConfig& config, const CycleOutput& cycle, const StateExtras& extras,
+           msg::VehicleState* out);
+void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,
+           const std::vector<double>& terrain_z_m, int64_t stamp_ns, msg::VehicleDescription* out);
+
+msg::VehicleMode ToIdl(control::Mode mode);
+
+}  // namespace rover::vehicle

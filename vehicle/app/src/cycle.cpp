@@ -1,0 +1,72 @@
+#include "rover/vehicle/cycle.hpp"
+
+namespace rover::vehicle {
+
+VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
+                           std::unique_ptr<ConfigurationSource> estimator)
+    : config_(config), controller_(config.control, clock), estimator_(std::move(estimator)) {
+  out_.estimate = estimator_->Estimate();
+}
+
+const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
+                                         const char* plant_detail) {
+  out_.plant_healthy = plant_healthy;
+  out_.plant_detail = plant_detail;
+  out_.control = controller_.Step(dt_s, last_singular_);
+  out_.estimate = estimator_->Estimate();
+
+  const model::Twist V_WB_B(out_.control.limited);
+  out_.inverse = model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
+                                        config_.geometry.wheel_rate_limit_radps);
+  last_singular_ = out_.inverse.singular;
+
+  // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
+  // estimator without data never gets motion.
+  const bool allow = !out_.control.zero_now && plant_healthy && out_.estimate.valid;
+  if (!plant_healthy) {
+    out_.control.mode = control::Mode::kStopped;
+    out_.control.detail = plant_detail;
+  } else if (!out_.estimate.valid && out_.control.mode == control::Mode::kDriving) {
+    out_.control.mode = control::Mode::kStopped;
+    out_.control.detail = "waiting for sensor data";
+  }
+  out_.wheels_enabled = allow;
+  out_.wheel_command_radps = allow ? out_.inverse.wheel_rates_radps : model::WheelRates::Zero();
+  return out_;
+}
+
+const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames) {
+  for (const auto& frame : frames) {
+    estimator_->Update(frame);
+    if (frame.wheels.valid) {
+      for (std::size_t i = 0; i < model::kNumWheels; ++i) {
+        out_.wheel_measured_radps[static_cast<Eigen::Index>(i)] = frame.wheels.rate_radps[i];
+      }
+    }
+  }
+  out_.estimate = estimator_->Estimate();
+  out_.forward = model::ForwardVelocity(config_.geometry, out_.estimate.config,
+                                        out_.wheel_measured_radps);
+  out_.traction = model::Traction(config_.geometry, out_.estimate.config,
+                                  config_.geometry.wheel_torque_limit_nm);
+  out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
+                                model::DefaultClimbLoads(config_.geometry));
+  return out_;
+}
+
+void TruthConfigurationSource::Update(const sim::SensorFrame& /*frame*/) {
+  if (truth_ == nullptr) return;
+  estimate_.config = truth_->config;
+  auto fill = [](const model::EndPodAngles& a, bool contact, PodEstimate* p) {
+    p->alpha_rad = a.alpha_rad;
+    p->beta_rad = a.beta_rad;
+    p->gamma_rad = a.gamma_rad;
+    p->in_contact = contact;
+    p->covariance.fill(0.0);
+  };
+  fill(truth_->config.front, truth_->in_contact[1], &estimate_.front);
+  fill(truth_->config.rear, truth_->in_contact[2], &estimate_.rear);
+  estimate_.valid = true;
+}
+
+}  // namespace rover::vehicle

@@ -1,0 +1,62 @@
+#include "dds_plant.hpp"
+
+#include "convert.hpp"
+
+namespace rover::vehicle {
+
+std::unique_ptr<DdsPlant> DdsPlant::Create(dds::Participant& participant,
+                                           const std::string& vehicle_id, double sensor_timeout_s,
+                                           const Clock& clock, std::string* error) {
+  std::unique_ptr<DdsPlant> self(new DdsPlant(vehicle_id, sensor_timeout_s, clock));
+  self->writer_ =
+      dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, error);
+  if (!self->writer_) return nullptr;
+  DdsPlant* raw = self.get();
+  self->reader_ = dds::Reader<msg::SensorFramePubSubType>::Create(
+      participant, topics::kSensors,
+      [raw](const msg::SensorFrame& frame, const dds::SampleMeta&) {
+        if (frame.vehicle_id() != raw->vehicle_id_) return;
+        std::lock_guard<std::mutex> lock(raw->mutex_);
+        // Bounded: if the loop stalls, keep the newest frames only.
+        if (raw->pending_.size() >= 64) raw->pending_.erase(raw->pending_.begin());
+        raw->pending_.push_back(FromIdl(frame));
+        raw->last_frame_mono_ns_ = raw->clock_.MonotonicNs();
+      },
+      error);
+  if (!self->reader_) return nullptr;
+  self->pending_.reserve(64);
+  return self;
+}
+
+void DdsPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double /*dt_s*/) {
+  command_.vehicle_id(vehicle_id_);
+  command_.stamp_ns(clock_.WallNs());
+  command_.seq(++seq_);
+  command_.enable(enable);
+  for (std::size_t i = 0; i < 6; ++i) {
+    command_.wheel_rate_radps()[i] = enable ? wheel_rates_radps[static_cast<Eigen::Index>(i)] : 0.0;
+  }
+  writer_->Write(command_);
+}
+
+void DdsPlant::TakeSensorFrames(std::vector<sim::SensorFrame>* frames) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  frames->insert(frames->end(), pending_.begin(), pending_.end());
+  pending_.clear();
+}
+
+bool DdsPlant::Healthy(const char** why) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (last_frame_mono_ns_ < 0) {
+    *why = "plant: no sensor frame from the drivers yet";
+    return false;
+  }
+  if (NsToS(clock_.MonotonicNs() - last_frame_mono_ns_) > sensor_timeout_s_) {
+    *why = "plant: sensor frames stale (drivers silent)";
+    return false;
+  }
+  *why = "";
+  return true;
+}
+
+}  // namespace rover::vehicle

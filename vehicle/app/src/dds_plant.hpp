@@ -1,0 +1,44 @@
+#pragma once
+// Real drivers as the plant: wheel setpoints out on rt/rover/wheel_cmd, sensor
+// frames in on rt/rover/sensors. Stale sensor data makes the plant unhealthy,
+// which stops the vehicle (fail safe).
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "rover/common/clock.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/vehicle/plant.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::vehicle {
+
+class DdsPlant final : public Plant {
+ public:
+  /// nullptr with *error when the endpoints cannot be created.
+  static std::unique_ptr<DdsPlant> Create(dds::Participant& participant,
+                                          const std::string& vehicle_id, double sensor_timeout_s,
+                                          const Clock& clock, std::string* error);
+  void Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) override;
+  void TakeSensorFrames(std::vector<sim::SensorFrame>* frames) override;
+  [[nodiscard]] bool Healthy(const char** why) const override;
+  [[nodiscard]] const char* Kind() const override { return "dds"; }
+
+ private:
+  DdsPlant(std::string vehicle_id, double sensor_timeout_s, const Clock& clock)
+      : vehicle_id_(std::move(vehicle_id)), sensor_timeout_s_(sensor_timeout_s), clock_(clock) {}
+
+  std::string vehicle_id_;
+  double sensor_timeout_s_;
+  const Clock& clock_;
+  std::unique_ptr<dds::Writer<msg::WheelCommandPubSubType>> writer_;
+  std::unique_ptr<dds::Reader<msg::SensorFramePubSubType>> reader_;
+  mutable std::mutex mutex_;
+  std::vector<sim::SensorFrame> pending_;
+  int64_t last_frame_mono_ns_ = -1;
+  uint64_t seq_ = 0;
+  msg::WheelCommand command_;
+};
+
+}  // namespace rover::vehicle

@@ -1,0 +1,35 @@
+#pragma once
+// The passive-joint estimator (rover::estimator) as the vehicle's configuration source.
+#include <memory>
+
+#include "rover/estimator/estimator.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
+
+namespace rover::vehicle {
+
+class EstimatorSource final : public ConfigurationSource {
+ public:
+  explicit EstimatorSource(estimator::EstimatorOptions options) : estimator_(std::move(options)) {}
+  void Update(const sim::SensorFrame& frame) override {
+    const auto& out = estimator_.Update(frame);
+    estimate_.config = out.configuration;
+    estimate_.front = out.front;
+    estimate_.rear = out.rear;
+    estimate_.valid = out.initialized;
+  }
+  [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
+
+ private:
+  estimator::Estimator estimator_;
+  ConfigurationEstimate estimate_;
+};
+
+inline std::unique_ptr<ConfigurationSource> MakeEstimatorSource(const VehicleConfig& config) {
+  estimator::EstimatorOptions options;
+  options.geometry = config.geometry;
+  options.use_joint_encoders = config.estimator_use_joint_encoders;
+  return std::make_unique<EstimatorSource>(std::move(options));
+}
+
+}  // namespace rover::vehicle

@@ -1,0 +1,356 @@
+// rover-vehicle: the vehicle process. A fixed-rate control loop that turns operator
+// commands into six wheel rates through the kineto-static model, over the built-in
+// simulator (default) or real drivers (--plant dds), and publishes its state.
+//
+// Exit codes: 0 clean stop (SIGINT/SIGTERM or --duration), 1 runtime failure,
+// 2 usage or configuration error.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "convert.hpp"
+#include "dds_plant.hpp"
+#include "estimator_source.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/common/stats.hpp"
+#include "rover/dds/cli.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/sim/terrain.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
+#include "rover/vehicle/plant.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+using rover::NsToS;
+using rover::SToNs;
+namespace msg = rover::msg;
+namespace topics = rover::topics;
+
+struct Options {
+  std::string config_file;
+  std::string estimator = "estimator";  // or "truth" (simulator only)
+  rover::dds::DdsCliOptions dds;
+};
+
+int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
+  const auto& clock = rover::SystemClock::Instance();
+  std::string error;
+  auto participant = rover::dds::Participant::Create(
+      rover::dds::ToParticipantOptions(options.dds, "rover-vehicle/" + config.vehicle_id), &error);
+  if (!participant) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+
+  // Plant.
+  std::unique_ptr<rover::vehicle::Plant> plant;
+  std::vector<double> terrain_x, terrain_z;
+  if (config.plant == "sim") {
+    rover::sim::SimOptions sim;
+    sim.geometry = config.geometry;
+    auto course = rover::sim::BuiltinCourse(config.sim.course);
+    if (!course.ok()) course = rover::sim::LoadTerrainFile(config.sim.course);
+    if (!course.ok()) {
+      ROVER_LOG_ERROR("terrain: {}", course.error);
+      return 2;
+    }
+    sim.course = *course.course;
+    sim.seed = config.sim.seed;
+    sim.sensor_noise = config.sim.sensor_noise;
+    sim.joint_encoders_enabled = config.sim.joint_encoders;
+    sim.start_x_m = config.sim.start_x_m;
+    for (const auto& p : sim.course.left) {
+      terrain_x.push_back(p.x_m);
+      terrain_z.push_back(p.z_m);
+    }
+    plant = std::make_unique<rover::vehicle::SimPlant>(sim, config.loop_rate_hz, config.sim.rate_hz);
+  } else {
+    plant = rover::vehicle::DdsPlant::Create(*participant, config.vehicle_id,
+                                             config.sensor_timeout_s, clock, &error);
+    if (!plant) {
+      ROVER_LOG_ERROR("DDS plant: {}", error);
+      return 1;
+    }
+  }
+
+  std::unique_ptr<rover::vehicle::ConfigurationSource> source;
+  if (options.estimator == "truth") {
+    if (plant->Truth() == nullptr) {
+      ROVER_LOG_ERROR("--estimator truth needs the simulator plant");
+      return 2;
+    }
+    source = std::make_unique<rover::vehicle::TruthConfigurationSource>(plant->Truth());
+  } else {
+    source = rover::vehicle::MakeEstimatorSource(config);
+  }
+  rover::vehicle::VehicleCycle cycle(config, clock, std::move(source));
+  std::mutex cycle_mutex;  // serialises DDS callbacks with the control cycle
+
+  // Endpoints.
+  using rover::dds::Reader;
+  using rover::dds::SampleMeta;
+  using rover::dds::Writer;
+  auto state_writer = Writer<msg::VehicleStatePubSubType>::Create(*participant, topics::kState, &error);
+  auto desc_writer =
+      Writer<msg::VehicleDescriptionPubSubType>::Create(*participant, topics::kDescription, &error);
+  auto diag_writer =
+      Writer<msg::DiagnosticsPubSubType>::Create(*participant, topics::kDiagnostics, &error);
+  if (!state_writer || !desc_writer || !diag_writer) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+  std::atomic<uint64_t> commands_received{0};
+  auto cmd_reader = Reader<msg::BodyTwistCommandPubSubType>::Create(
+      *participant, topics::kRoverCmd,
+      [&](const msg::BodyTwistCommand& in, const SampleMeta&) {
+        const auto cmd = rover::vehicle::FromIdl(in);
+        std::lock_guard<std::mutex> lock(cycle_mutex);
+        const auto verdict = cycle.controller().OnCommand(cmd);
+        if (verdict != rover::control::Verdict::kOtherVehicle) commands_received.fetch_add(1);
+        if (verdict == rover::control::Verdict::kNonFinite ||
+            verdict == rover::control::Verdict::kStale) {
+          ROVER_LOG_WARN("rt/rover/cmd seq {} from '{}': {}", cmd.seq, cmd.operator_id,
+                         rover::control::VerdictName(verdict));
+        }
+      },
+      &error);
+  auto cmd_vel_reader = Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
+      *participant, topics::kCmdVel,
+      [&](const geometry_msgs::msg::dds_::Twist_& in, const SampleMeta&) {
+        std::lock_guard<std::mutex> lock(cycle_mutex);
+        commands_received.fetch_add(1);
+        if (cycle.controller().OnCmdVel(rover::vehicle::FromIdl(in)) ==
+            rover::control::Verdict::kNonFinite) {
+          ROVER_LOG_WARN("rt/cmd_vel: rejected a non-finite twist");
+        }
+      },
+      &error);
+  auto estop_reader = Reader<msg::EmergencyStopPubSubType>::Create(
+      *participant, topics::kEstop,
+      [&](const msg::EmergencyStop& in, const SampleMeta&) {
+        const auto e = rover::vehicle::FromIdl(in);
+        std::lock_guard<std::mutex> lock(cycle_mutex);
+        if (cycle.controller().OnEmergencyStop(e)) {
+          if (e.engaged) {
+            ROVER_LOG_WARN("E-STOP engaged by '{}': {}", e.operator_id, e.reason);
+          } else {
+            ROVER_LOG_INFO("e-stop cleared by '{}'; waiting for a fresh enabled command",
+                           e.operator_id);
+          }
+        }
+      },
+      &error);
+  if (!cmd_reader || !cmd_vel_reader || !estop_reader) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+
+  msg::VehicleDescription description;
+  rover::vehicle::ToIdl(config, terrain_x, terrain_z, clock.WallNs(), &description);
+  desc_writer->Write(description);
+
+  const double period_s = 1.0 / config.loop_rate_hz;
+  const int64_t period_ns = SToNs(period_s);
+  const int state_every =
+      std::max(1, static_cast<int>(std::lround(config.loop_rate_hz / config.state_rate_hz)));
+  const int64_t diag_period_ns = SToNs(1.0 / config.diagnostics_rate_hz);
+  ROVER_LOG_INFO("vehicle '{}' up: domain {}, plant {}, loop {} Hz, state {} Hz, cmd_timeout {} s",
+                 config.vehicle_id, participant->domain_id(), plant->Kind(), config.loop_rate_hz,
+                 config.loop_rate_hz / state_every, config.control.cmd_timeout_s);
+
+  rover::RollingStats period_stats(1000), compute_stats(1000);
+  std::vector<rover::sim::SensorFrame> frames;
+  frames.reserve(64);
+  msg::VehicleState state;
+  msg::Diagnostics diag;
+  uint64_t cycles = 0, missed = 0, state_seq = 0, diag_seq = 0;
+  uint64_t commands_at_last_diag = 0;
+  rover::control::Mode last_mode = rover::control::Mode::kStarting;
+  const int64_t start_ns = clock.MonotonicNs();
+  int64_t next_ns = start_ns + period_ns;
+  int64_t last_cycle_ns = start_ns;
+  int64_t next_diag_ns = start_ns + diag_period_ns;
+  const int64_t end_ns = config.duration_s > 0 ? start_ns + SToNs(config.duration_s) : INT64_MAX;
+
+  while (!g_stop.load() && clock.MonotonicNs() < end_ns) {
+    rover::SleepUntilMonotonicNs(next_ns);
+    if (g_stop.load()) break;
+    const int64_t wake_ns = clock.MonotonicNs();
+    period_stats.Add(NsToS(wake_ns - last_cycle_ns));
+    last_cycle_ns = wake_ns;
+
+    const char* why = "";
+    const bool healthy = plant->Healthy(&why);
+    rover::vehicle::CycleOutput out;
+    {
+      std::lock_guard<std::mutex> lock(cycle_mutex);
+      const auto& computed = cycle.Compute(period_s, healthy, why);
+      plant->Apply(computed.wheel_command_radps, computed.wheels_enabled, period_s);
+      frames.clear();
+      plant->TakeSensorFrames(&frames);
+      out = cycle.Observe(frames);
+    }
+    const int64_t done_ns = clock.MonotonicNs();
+    compute_stats.Add(NsToS(done_ns - wake_ns));
+    ++cycles;
+    if (out.control.mode != last_mode) {
+      ROVER_LOG_INFO("mode {} -> {}{}{}", rover::control::ModeName(last_mode),
+                     rover::control::ModeName(out.control.mode), *out.control.detail ? ": " : "",
+                     out.control.detail);
+      last_mode = out.control.mode;
+    }
+
+    if (cycles % static_cast<uint64_t>(state_every) == 0) {
+      rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
+      rover::vehicle::ToIdl(config, out, extras, &state);
+      state_writer->Write(state);
+    }
+    if (done_ns >= next_diag_ns) {
+      const auto& counters = cycle.controller().counters();
+      const uint64_t cmds = commands_received.load();
+      diag.vehicle_id(config.vehicle_id);
+      diag.stamp_ns(clock.WallNs());
+      diag.seq(++diag_seq);
+      diag.loop_rate_hz(config.loop_rate_hz);
+      diag.period_p50_s(period_stats.Percentile(50));
+      diag.period_p99_s(period_stats.Percentile(99));
+      diag.period_max_s(period_stats.Max());
+      diag.compute_p50_s(compute_stats.Percentile(50));
+      diag.compute_p99_s(compute_stats.Percentile(99));
+      diag.compute_max_s(compute_stats.Max());
+      diag.cycles(cycles);
+      diag.missed_deadlines(missed);
+      diag.command_rate_hz(static_cast<double>(cmds - commands_at_last_diag) /
+                           NsToS(diag_period_ns));
+      commands_at_last_diag = cmds;
+      diag.rejected_nonfinite(counters.nonfinite);
+      diag.clamped_out_of_range(counters.clamped);
+      diag.rejected_stale(counters.stale);
+      diag.rejected_old_seq(counters.old_seq);
+      diag.ignored_other_vehicle(counters.other_vehicle);
+      diag.estop_events(counters.estop_events);
+      diag.watchdog_trips(counters.watchdog_trips);
+      msg::DiagnosticValue plant_kv;
+      plant_kv.key("plant");
+      plant_kv.value(std::string(plant->Kind()) + (healthy ? " ok" : std::string(" ") + why));
+      diag.values({plant_kv});
+      diag_writer->Write(diag);
+      next_diag_ns += diag_period_ns;
+    }
+
+    next_ns += period_ns;
+    const int64_t now_ns = clock.MonotonicNs();
+    if (now_ns > next_ns) {
+      // Overran a whole period: count it and re-anchor instead of bursting to catch up.
+      missed += static_cast<uint64_t>((now_ns - next_ns) / period_ns + 1);
+      next_ns = now_ns + period_ns;
+    }
+  }
+
+  // Shutdown: zero wheel rates first, then say so, then leave.
+  plant->Apply(rover::model::WheelRates::Zero(), false, period_s);
+  {
+    std::lock_guard<std::mutex> lock(cycle_mutex);
+    rover::vehicle::CycleOutput out = cycle.output();
+    out.wheel_command_radps.setZero();
+    out.control.mode = rover::control::Mode::kStopped;
+    out.control.detail = "vehicle shutting down";
+    out.control.limited.setZero();
+    rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
+    rover::vehicle::ToIdl(config, out, extras, &state);
+    state_writer->Write(state);
+  }
+  ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
+                 config.vehicle_id, cycles, missed);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  rover::vehicle::VehicleConfig config;
+  Options options;
+
+  // Pass 1: the config file, so that flags (pass 2) override what it says.
+  {
+    CLI::App pre;
+    pre.allow_extras();
+    pre.set_help_flag();
+    pre.add_option("--config", options.config_file);
+    try {
+      pre.parse(argc, argv);
+    } catch (const CLI::ParseError&) {
+    }
+    if (!options.config_file.empty()) {
+      std::string error;
+      if (!rover::vehicle::LoadVehicleConfigFile(options.config_file, &config, &error)) {
+        std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
+        return 2;
+      }
+    }
+  }
+
+  CLI::App app{
+      "rover-vehicle: the vehicle process of roverlink. Runs the fixed-rate control loop\n"
+      "(commands -> limits -> inverse velocity model -> six wheel rates) over the built-in\n"
+      "simulator or real drivers, and publishes rt/rover/state, description, diagnostics.\n"
+      "Stops (fail safe) whenever commands are missing, stale or invalid.",
+      "rover-vehicle"};
+  app.add_option("--config", options.config_file, "TOML config file (see config/vehicle.toml)");
+  app.add_option("--vehicle-id", config.vehicle_id, "vehicle id (DDS key of every topic)");
+  app.add_option("--rate", config.loop_rate_hz, "control loop rate [Hz]")->check(CLI::Range(1.0, 2000.0));
+  app.add_option("--state-rate", config.state_rate_hz, "rt/rover/state rate [Hz]")
+      ->check(CLI::Range(0.1, 2000.0));
+  app.add_option("--cmd-timeout", config.control.cmd_timeout_s,
+                 "stop when no valid command for this long [s]")
+      ->check(CLI::Range(0.01, 10.0));
+  app.add_option("--plant", config.plant, "sim (built-in simulator) or dds (real drivers)")
+      ->check(CLI::IsMember({"sim", "dds"}));
+  app.add_option("--course", config.sim.course,
+                 "simulator terrain: built-in name (flat, ramp15, step40, stairs, side, rough) "
+                 "or a terrain file");
+  app.add_option("--seed", config.sim.seed, "simulator seed");
+  app.add_option("--start-x", config.sim.start_x_m, "simulator start position on the course [m]");
+  app.add_flag("!--no-joint-encoders", config.sim.joint_encoders,
+               "simulate no passive-joint encoders (IMU-only estimation)");
+  app.add_flag("!--no-sensor-noise", config.sim.sensor_noise, "simulate exact sensors");
+  app.add_option("--estimator", options.estimator,
+                 "configuration source: estimator (default) or truth (simulator truth)")
+      ->check(CLI::IsMember({"estimator", "truth"}));
+  app.add_option("--step-height", config.climb_step_height_m,
+                 "step height assumed by the published climb margin [m]");
+  app.add_option("--duration", config.duration_s, "stop after this long [s] (0 = until a signal)");
+  app.add_option("--log-level", config.log_level, "trace, debug, info, warn, error, off");
+  rover::dds::AddDdsOptions(app, &options.dds);
+  if (const int code = rover::dds::ParseCommandLine(app, argc, argv); code >= 0) return code;
+
+  config.control.vehicle_id = config.vehicle_id;
+  rover::log::Level level{};
+  if (!rover::log::ParseLevel(config.log_level, &level)) {
+    std::fprintf(stderr, "rover-vehicle: unknown log level '%s'\n", config.log_level.c_str());
+    return 2;
+  }
+  std::string error;
+  if (!rover::vehicle::ValidateVehicleConfig(config, &error)) {
+    std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
+    return 2;
+  }
+  rover::log::Init("rover-vehicle", level);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    return Run(config, options);
+  } catch (const std::exception& e) {
+    ROVER_LOG_ERROR("fatal: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,77 @@
+#include "rover/vehicle/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace rover::vehicle {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
+  VehicleConfig config;
+  std::string error;
+  ASSERT_TRUE(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml",
+                                    &config, &error))
+      << error;
+  const VehicleConfig defaults;
+  EXPECT_EQ(config.vehicle_id, defaults.vehicle_id);
+  EXPECT_EQ(config.loop_rate_hz, defaults.loop_rate_hz);
+  EXPECT_EQ(config.control.cmd_timeout_s, defaults.control.cmd_timeout_s);
+  EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs,
+            defaults.control.limits.axes[control::kVx].max_abs);
+  EXPECT_EQ(config.geometry.wheel_radius_m, defaults.geometry.wheel_radius_m);
+  EXPECT_TRUE(ValidateVehicleConfig(config, &error)) << error;
+}
+
+TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
+  VehicleConfig config;
+  std::string error;
+  const auto good = Write("vehicle_good.toml",
+                          "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\n"
+                          "[limits]\nvx = { max = 0.5, accel = 1.0 }\n[sim]\ncourse = 'step40'\n");
+  ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
+  EXPECT_EQ(config.vehicle_id, "r7");
+  EXPECT_EQ(config.control.vehicle_id, "r7");
+  EXPECT_EQ(config.loop_rate_hz, 50.0);
+  EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs, 0.5);
+  EXPECT_EQ(config.control.limits.axes[control::kVx].max_decel, 1.5);  // untouched
+  EXPECT_EQ(config.sim.course, "step40");
+
+  VehicleConfig unchanged;
+  const auto bad = Write("vehicle_bad.toml", "[loop]\nrate_hz = 0\n");
+  EXPECT_FALSE(LoadVehicleConfigFile(bad, &unchanged, &error));
+  EXPECT_NE(error.find("loop.rate_hz: must be in [1, 2000], got 0"), std::string::npos) << error;
+  EXPECT_EQ(unchanged.loop_rate_hz, 100.0);  // nothing applied on error
+
+  const auto typo = Write("vehicle_typo.toml", "[comand]\ncmd_timeout_s = 1\n");
+  EXPECT_FALSE(LoadVehicleConfigFile(typo, &unchanged, &error));
+  EXPECT_NE(error.find("unknown key 'comand'"), std::string::npos) << error;
+
+  const auto geometry = Write("vehicle_geom.toml", "[geometry]\nwheel_radius_m = -1\n");
+  EXPECT_FALSE(LoadVehicleConfigFile(geometry, &unchanged, &error));
+  EXPECT_NE(error.find("wheel_radius_m"), std::string::npos) << error;
+}
+
+TEST(VehicleConfig, ValidationCatchesInconsistentSettings) {
+  VehicleConfig config;
+  std::string error;
+  config.plant = "hardware";
+  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+  EXPECT_NE(error.find("plant"), std::string::npos);
+  config = VehicleConfig{};
+  config.state_rate_hz = 500;
+  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+  config = VehicleConfig{};
+  config.control.cmd_timeout_s = 0.015;  // less than two periods at 100 Hz
+  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+}
+
+}  // namespace
+}  // namespace rover::vehicle

@@ -1,0 +1,143 @@
+// The vehicle's control cycle over the simulator plant, with an injected clock:
+// commands drive the simulated rover, a stop makes the wheels stop, an e-stop
+// zeroes them in the same cycle.
+#include "rover/vehicle/cycle.hpp"
+
+#include <gtest/gtest.h>
+
+#include "estimator_source.hpp"
+#include "rover/sim/terrain.hpp"
+#include "rover/vehicle/plant.hpp"
+
+namespace rover::vehicle {
+namespace {
+
+constexpr double kDt = 0.01;
+
+class CycleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim::SimOptions sim;
+    sim.geometry = config_.geometry;
+    sim.course = *sim::BuiltinCourse("flat").course;
+    sim.seed = 3;
+    plant_ = std::make_unique<SimPlant>(sim, 100.0, 200.0);
+  }
+  void Make(bool truth) {
+    std::unique_ptr<ConfigurationSource> source;
+    if (truth) {
+      source = std::make_unique<TruthConfigurationSource>(plant_->Truth());
+    } else {
+      source = MakeEstimatorSource(config_);
+    }
+    cycle_ = std::make_unique<VehicleCycle>(config_, clock_, std::move(source));
+    // Prime the estimator with one plant step at rest.
+    plant_->Apply(model::WheelRates::Zero(), false, kDt);
+    std::vector<sim::SensorFrame> frames;
+    plant_->TakeSensorFrames(&frames);
+    cycle_->Observe(frames);
+  }
+  control::BodyTwistCommand Cmd(double vx, double wz = 0.0) {
+    control::BodyTwistCommand c;
+    c.vehicle_id = config_.vehicle_id;
+    c.operator_id = "test";
+    c.seq = ++seq_;
+    c.stamp_ns = clock_.WallNs();
+    c.twist[control::kVx] = vx;
+    c.twist[control::kWz] = wz;
+    c.enable = true;
+    return c;
+  }
+  void DriveForwardAndCheck();
+  const CycleOutput& Tick() {
+    clock_.AdvanceS(kDt);
+    const auto& out = cycle_->Compute(kDt, true, "");
+    plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+    std::vector<sim::SensorFrame> frames;
+    plant_->TakeSensorFrames(&frames);
+    return cycle_->Observe(frames);
+  }
+
+  VehicleConfig config_;
+  ManualClock clock_;
+  std::unique_ptr<SimPlant> plant_;
+  std::unique_ptr<VehicleCycle> cycle_;
+  uint64_t seq_ = 0;
+};
+
+TEST_F(CycleTest, CommandedForwardSpeedMovesTheSimulatedRover) {
+  Make(/*truth=*/true);
+  DriveForwardAndCheck();
+}
+
+TEST_F(CycleTest, ClosedLoopWithTheEstimatorFollowsTheCommandFromRest) {
+  Make(/*truth=*/false);
+  DriveForwardAndCheck();
+}
+
+void CycleTest::DriveForwardAndCheck() {
+  const double x0 = plant_->Truth()->X_WB.translation().x();
+  for (int i = 0; i < 300; ++i) {
+    cycle_->controller().OnCommand(Cmd(0.3));
+    Tick();
+  }
+  const auto& out = cycle_->output();
+  EXPECT_EQ(out.control.mode, control::Mode::kDriving);
+  // 3 s at 0.3 m/s after a 0.375 s ramp at 0.8 m/s^2: 0.3 * (3 - 0.375 / 2) = 0.84 m.
+  const double dx = plant_->Truth()->X_WB.translation().x() - x0;
+  EXPECT_NEAR(dx, 0.84375, 0.02);
+  // The forward model on measured wheel rates sees the same speed, with little slip.
+  EXPECT_NEAR(out.forward.V_WB_B.linear().x(), 0.3, 0.01);
+  EXPECT_LT(out.forward.residual_norm, 0.01);
+  // Flat ground: all six wheels turn at v / R.
+  for (int w = 0; w < 6; ++w) EXPECT_NEAR(out.wheel_command_radps[w], 0.3 / 0.24, 0.02);
+}
+
+TEST_F(CycleTest, WatchdogStopsTheWheelsAfterTheCommandTimeout) {
+  Make(/*truth=*/true);
+  for (int i = 0; i < 100; ++i) {
+    cycle_->controller().OnCommand(Cmd(0.3));
+    Tick();
+  }
+  int cycles_to_zero = 0;
+  while (Tick().wheel_command_radps.norm() > 0.0 && cycles_to_zero < 100) ++cycles_to_zero;
+  // cmd_timeout 0.25 s = 25 cycles, then at most 2 cycles of stop ramp.
+  EXPECT_LE(cycles_to_zero, 27);
+  EXPECT_GE(cycles_to_zero, 24);
+  EXPECT_EQ(cycle_->output().control.mode, control::Mode::kStoppedNoCommand);
+}
+
+TEST_F(CycleTest, EstopZeroesTheWheelsInTheSameCycle) {
+  Make(/*truth=*/true);
+  for (int i = 0; i < 100; ++i) {
+    cycle_->controller().OnCommand(Cmd(0.3, 0.2));
+    Tick();
+  }
+  ASSERT_GT(cycle_->output().wheel_command_radps.norm(), 1.0);
+  control::EmergencyStop e;
+  e.vehicle_id = config_.vehicle_id;
+  e.operator_id = "test";
+  e.seq = 1;
+  e.stamp_ns = clock_.WallNs();
+  e.engaged = true;
+  cycle_->controller().OnEmergencyStop(e);
+  cycle_->controller().OnCommand(Cmd(0.3, 0.2));
+  const auto& out = Tick();
+  EXPECT_EQ(out.control.mode, control::Mode::kEstop);
+  EXPECT_FALSE(out.wheels_enabled);
+  EXPECT_EQ(out.wheel_command_radps.norm(), 0.0);
+}
+
+TEST_F(CycleTest, AnUnhealthyPlantNeverGetsMotion) {
+  Make(/*truth=*/true);
+  cycle_->controller().OnCommand(Cmd(0.3));
+  clock_.AdvanceS(kDt);
+  const auto& out = cycle_->Compute(kDt, false, "plant: sensor frames stale");
+  EXPECT_FALSE(out.wheels_enabled);
+  EXPECT_EQ(out.wheel_command_radps.norm(), 0.0);
+  EXPECT_EQ(out.control.mode, control::Mode::kStopped);
+  EXPECT_STREQ(out.control.detail, "plant: sensor frames stale");
+}
+
+}  // namespace
+}  // namespace rover::vehicle
