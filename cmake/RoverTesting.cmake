@@ -1,4 +1,5 @@
-# rover_cc_test(NAME <name> SOURCES <src...> LIBS <lib...> [LABELS <label...>] [TIMEOUT <s>])
+# rover_cc_test(NAME <name> SOURCES <src...> LIBS <lib...> [LABELS <label...>] [TIMEOUT <s>]
+#               [RESOURCE_LOCK <name>])
 # One GoogleTest executable registered with CTest next to the library it tests
 # (Abseil's absl_cc_test pattern). Test cases are discovered when ctest runs, not at
 # build time, so a sanitizer build does not run tests while it compiles.
@@ -6,16 +7,22 @@ function(rover_cc_test)
   if(NOT ROVERLINK_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   rover_target_warnings(${T_NAME})
+  set(extra_properties "")
+  if(T_RESOURCE_LOCK)
+    set(extra_properties RESOURCE_LOCK ${T_RESOURCE_LOCK})
+  endif()
+  # Test names read "<executable>.<Suite>.<Test>", so `ctest -R model_` selects a component.
   gtest_discover_tests(${T_NAME}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+    TEST_PREFIX "${T_NAME}."
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} ${extra_properties})
 endfunction()
 
 # rover_cc_benchmark(NAME <name> SOURCES <src...> LIBS <lib...>)

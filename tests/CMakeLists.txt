@@ -9,3 +9,4 @@ target_include_directories(rover_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR
 rover_target_warnings(rover_test_support)
 
 add_subdirectory(dds)
+add_subdirectory(integration)

@@ -131,11 +131,9 @@ TEST_F(ControllerTest, WatchdogStopsWithinTimeoutPlusRampAndLatches) {
   ControlOutput out = Run(24);
   EXPECT_EQ(out.mode, Mode::kDriving);
   EXPECT_NEAR(out.limited[kVx], 0.3, 1e-9);
-  // Past the timeout: stop ramp at 20 m/s^2 -> 0.3 m/s takes 0.015 s (2 cycles).
+  // Past the timeout: the stop ramp (50 m/s^2) takes 0.3 m/s to zero in one cycle.
   out = Run(2);
   EXPECT_EQ(out.mode, Mode::kStoppedNoCommand);
-  EXPECT_LT(out.limited[kVx], 0.3);
-  out = Run(2);
   EXPECT_EQ(out.limited[kVx], 0.0);
   EXPECT_EQ(controller_.counters().watchdog_trips, 1u);
   // Still latched when the source resumes with an *old* command (replay).

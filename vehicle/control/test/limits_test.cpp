@@ -15,7 +15,7 @@ TEST(RateLimit, AcceleratesAndDeceleratesAtTheirOwnRates) {
   cur[kVx] = 1.0;
   tgt[kVx] = 0.0;
   EXPECT_NEAR(RateLimit(cur, tgt, 0.1, limits, false)[kVx], 0.85, 1e-12);  // 1.5 m/s^2
-  EXPECT_NEAR(RateLimit(cur, tgt, 0.01, limits, true)[kVx], 0.8, 1e-12);   // 20 m/s^2
+  EXPECT_NEAR(RateLimit(cur, tgt, 0.01, limits, true)[kVx], 0.5, 1e-12);   // 50 m/s^2
 }
 
 TEST(RateLimit, ReversingBrakesThroughZeroFirst) {

@@ -18,14 +18,18 @@ struct AxisLimit {
 /// kinematically controllable (MODEL.md: mobility 4), so their limits are zero.
 /// vz (lifting the central pod by driving the end pods together) is feasible only
 /// while the central wheels can unload: a small limit.
+/// stop_decel is how hard a watchdog or disable stop brakes: the default stops
+/// 0.5 m/s within one 100 Hz cycle, so that a vehicle that loses its operator has
+/// zero wheel rates within cmd_timeout + 2 periods. Set it to the platform's real
+/// braking capability.
 struct TwistLimits {
   std::array<AxisLimit, 6> axes{{
-      {0.0, 0.0, 0.0, 40.0},   // wx
-      {0.3, 1.0, 2.0, 40.0},   // wy
-      {1.0, 2.0, 4.0, 40.0},   // wz
-      {1.0, 0.8, 1.5, 20.0},   // vx
-      {0.0, 0.0, 0.0, 20.0},   // vy
-      {0.1, 0.3, 0.5, 20.0},   // vz
+      {0.0, 0.0, 0.0, 100.0},  // wx
+      {0.3, 1.0, 2.0, 100.0},  // wy
+      {1.0, 2.0, 4.0, 100.0},  // wz
+      {1.0, 0.8, 1.5, 50.0},   // vx
+      {0.0, 0.0, 0.0, 50.0},   // vy
+      {0.1, 0.3, 0.5, 50.0},   // vz
   }};
 };
 

@@ -1,0 +1,22 @@
+# Multi-process integration tests: the real executables as separate processes on
+# a private DDS domain each. RESOURCE_LOCK keeps them from running at the same time
+# (two cores: concurrent real-time loops would measure the machine, not the code).
+add_executable(rover_test_commander test_commander.cpp)
+target_link_libraries(rover_test_commander PRIVATE rover::dds rover::dds_cli)
+set_target_properties(rover_test_commander PROPERTIES OUTPUT_NAME test_commander
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+rover_target_warnings(rover_test_commander)
+
+set(ROVER_INTEGRATION_DEFS
+  ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
+  ROVER_TEST_COMMANDER_BIN="$<TARGET_FILE:rover_test_commander>"
+  ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+rover_cc_test(NAME vehicle_failsafe_test
+  SOURCES vehicle_failsafe_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration
+  TIMEOUT 180
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(vehicle_failsafe_test PRIVATE ${ROVER_INTEGRATION_DEFS})
+add_dependencies(vehicle_failsafe_test rover_vehicle rover_test_commander)
