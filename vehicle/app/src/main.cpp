@@ -202,14 +202,17 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns));
     ++cycles;
-    if (out.control.mode != last_mode) {
+    const bool mode_changed = out.control.mode != last_mode;
+    if (mode_changed) {
       ROVER_LOG_INFO("mode {} -> {}{}{}", rover::control::ModeName(last_mode),
                      rover::control::ModeName(out.control.mode), *out.control.detail ? ": " : "",
                      out.control.detail);
       last_mode = out.control.mode;
     }
 
-    if (cycles % static_cast<uint64_t>(state_every) == 0) {
+    // State at its rate, and at once on a mode change (operators see stops without
+    // waiting for the next slot).
+    if (mode_changed || cycles % static_cast<uint64_t>(state_every) == 0) {
       rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
       rover::vehicle::ToIdl(config, out, extras, &state);
       state_writer->Write(state);
