@@ -1,1 +1,1 @@
-# vehicle/estimator: see the issue that builds it.
+# vehicle/estimator: see the issue that builds it (in progress).

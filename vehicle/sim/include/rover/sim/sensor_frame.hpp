@@ -1,0 +1,51 @@
+#pragma once
+// The plain sensor frame the vehicle's estimator consumes: what the simulator produces
+// and what a hardware plant would fill from its drivers. No DDS, no allocation.
+#include <Eigen/Core>
+
+#include <array>
+
+namespace rover::sim {
+
+/// One strap-down IMU sample, in the IMU's own frame (B for the body IMU, Pj for pod j).
+struct ImuSample {
+  bool valid = false;                                   ///< false during a dropout
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  ///< angular velocity of the frame in W
+  Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  ///< specific force (+g up at rest)
+};
+
+/// Six wheel encoders, in the wheel order of rover/model/geometry.hpp
+/// [front right, front left, central right, central left, rear right, rear left].
+struct WheelEncoderSample {
+  bool valid = false;
+  std::array<double, 6> angle_rad{};   ///< accumulated wheel angle, quantised to the encoder count
+  std::array<double, 6> rate_radps{};  ///< motor driver's speed estimate
+};
+
+/// Passive pitch/roll joint encoders of one end pod (optional hardware).
+struct JointEncoderSample {
+  bool valid = false;
+  double alpha_rad = 0.0;
+  double beta_rad = 0.0;
+};
+
+/// Everything sampled at one instant (200 Hz in the default vehicle loop).
+struct SensorFrame {
+  double stamp_s = 0.0;  ///< sample time on the plant's clock [s]
+  double dt_s = 0.0;     ///< time since the previous frame [s] (0 for the first)
+  ImuSample body_imu;
+  ImuSample front_imu;  ///< IMU on pod 1
+  ImuSample rear_imu;   ///< IMU on pod 2
+  WheelEncoderSample wheels;
+  JointEncoderSample front_joints;
+  JointEncoderSample rear_joints;
+
+  [[nodiscard]] const ImuSample& pod_imu(int j) const { return j == 1 ? front_imu : rear_imu; }
+  [[nodiscard]] ImuSample& pod_imu(int j) { return j == 1 ? front_imu : rear_imu; }
+  [[nodiscard]] const JointEncoderSample& pod_joints(int j) const {
+    return j == 1 ? front_joints : rear_joints;
+  }
+  [[nodiscard]] JointEncoderSample& pod_joints(int j) { return j == 1 ? front_joints : rear_joints; }
+};
+
+}  // namespace rover::sim

@@ -1,0 +1,196 @@
+#pragma once
+// Quasi-static kinematic plant of the articulated six-wheel rover over a terrain course
+// (docs/TERRAIN.md "The plant"). It is the independent check of the kineto-static
+// model: it uses only the mechanism's geometry data (rover/model/geometry.hpp), never
+// the reciprocal-screw model.
+//
+// How a step is solved (all of it sagittal, plus a per-pod roll):
+//  * Wheel-centre paths. For each wheel track (left, right) the set of positions where a
+//    wheel of radius R touches the ground without penetrating it is the track's profile
+//    dilated by a disc of radius R (sampled every `path_resolution_m`). A pod's axle
+//    midpoint Cj follows the mean of its left and right paths, parametrised by arc
+//    length s. Rolling without slip moves Cj along its path by R * (mean wheel angle),
+//    so the path's arc length is exactly the wheel travel (also around step edges).
+//  * Sagittal loop closure. Unknowns u = (x_O, z_O, theta, alpha1, alpha2, s1, s2, s0):
+//    body origin O on the course axis and height, body pitch, pitch joints, path
+//    positions. Constraints: C1 = P(s1) and C2 = P(s2) (end pods always on the ground);
+//    C0 = P(s0) while the central pod is in contact. The wheel rates give target path
+//    positions s_j*; a Gauss-Newton least-squares solve (constraints as stiff
+//    penalties) finds the configuration closest to the targets. What the wheels rolled
+//    but the mechanism could not follow is the longitudinal slip of that pod.
+//  * Central pod unloading. Each step first solves without the central constraint,
+//    holding the body pitch (the one free direction when only the end pods carry the
+//    body, for pivots at O); if that leaves the central wheel above its path, the
+//    central pod is lifted and its wheels spin freely; otherwise the step is re-solved
+//    with the central wheel on the ground. Quasi-static: no dynamics, no loads.
+//  * Roll. The pod's world roll is asin((zc_left - zc_right) / 2d) at its axle, the
+//    body's from the central axle; beta_j = roll_j - roll_body (decoupled from the
+//    sagittal solve: a small-roll simplification).
+//  * Heading. Yaw rate = mean over in-contact pods of R (wR - wL) / 2d; lateral skid is
+//    free (the monocycles cannot follow a yaw of the whole vehicle without it). The
+//    terrain is evaluated along the distance travelled (the course axis is unrolled
+//    along the rover's track), so turning never leaves the course.
+//  * Truth orientations R_WB = Rz(yaw) Ry(theta) Rx(roll_body), R_WPj = R_WB Ry(alpha_j)
+//    Rx(beta_j) (MODEL.md "Mechanism") are exact for the mechanism; the IMU samples are
+//    generated from them. Accelerometers see gravity only (quasi-static: no inertial
+//    accelerations), plus bias and white noise.
+//
+// Deterministic for a seed: all noise comes from one std::mt19937 seeded from
+// SimOptions::seed. Step() does not allocate.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "rover/model/geometry.hpp"
+#include "rover/sim/sensor_frame.hpp"
+#include "rover/sim/terrain.hpp"
+
+namespace rover::sim {
+
+using model::WheelRates;
+
+/// Which sensor a dropout silences.
+enum class SensorId { kBodyImu, kFrontImu, kRearImu, kWheelEncoders, kFrontJoints, kRearJoints };
+
+/// The sensor delivers no valid sample for t in [t0_s, t1_s).
+struct Dropout {
+  SensorId sensor = SensorId::kBodyImu;
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+};
+
+/// IMU error model; white noise as a density (per-sample sigma = density / sqrt(dt)),
+/// biases constant per run, drawn from N(0, sigma) with the run's seed.
+struct ImuNoise {
+  double gyro_noise_density_radps_rthz = 3.0e-4;
+  double gyro_bias_sigma_radps = 1.0e-3;
+  double accel_noise_density_mps2_rthz = 1.5e-3;
+  double accel_bias_sigma_mps2 = 0.02;
+};
+
+struct SimOptions {
+  model::Geometry geometry;
+  /// The course; an empty course (no profile) is flat ground.
+  TerrainCourse course;
+  /// Body origin's start on the course axis; NaN = course.start_x_m.
+  double start_x_m = std::numeric_limits<double>::quiet_NaN();
+  std::uint32_t seed = 1;
+  double path_resolution_m = 0.002;  ///< sampling of the wheel-centre paths
+  bool sensor_noise = true;          ///< false: exact sensors (no noise, no bias)
+  ImuNoise imu;
+  bool joint_encoders_enabled = true;
+  double joint_encoder_noise_rad = 0.1 * 3.14159265358979323846 / 180.0;
+  double wheel_encoder_counts_per_rev = 65536.0;
+  double wheel_rate_noise_radps = 0.002;
+  std::vector<Dropout> dropouts;
+};
+
+/// Slip of one pod: what its wheels commanded minus what the mechanism did.
+struct PodSlip {
+  double longitudinal_mps = 0.0;  ///< actual minus rolled path speed [m/s] (0 when lifted)
+  double yaw_radps = 0.0;         ///< pod's differential yaw rate minus body yaw rate
+};
+
+/// Ground truth after a step. Pods indexed j = 0 central, 1 front, 2 rear.
+struct GroundTruth {
+  double time_s = 0.0;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< body pose (O) in W
+  double yaw_rad = 0.0;
+  double pitch_rad = 0.0;  ///< body pitch theta (right-handed about y: + nose down)
+  double roll_rad = 0.0;   ///< body roll
+  std::array<Eigen::Matrix3d, 3> R_WP{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity(),
+                                      Eigen::Matrix3d::Identity()};  ///< [0] = R_WB
+  model::Configuration config;  ///< alpha, beta, gamma per end pod and gamma0
+  std::array<bool, 3> in_contact{true, true, true};
+  std::array<PodSlip, 3> slip{};
+  std::array<Eigen::Vector3d, 3> p_WC{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                      Eigen::Vector3d::Zero()};  ///< axle midpoints
+  std::array<double, 3> path_s_m{};    ///< arc length of each axle midpoint on its path
+  double course_x_m = 0.0;             ///< O on the course axis
+  double central_clearance_m = 0.0;    ///< central wheel above its path (0 in contact)
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();   ///< body angular velocity [rad/s]
+  Eigen::Vector3d v_WO_B = Eigen::Vector3d::Zero();   ///< velocity of O, in B [m/s]
+};
+
+enum class StepStatus { kOk, kInvalidInput };
+
+class Simulator {
+ public:
+  /// Precomputes the wheel-centre paths. Throws std::invalid_argument on a broken
+  /// precondition (non-positive radius/track/resolution).
+  explicit Simulator(SimOptions options);
+
+  /// Advances by dt_s (0 < dt_s <= 1) with the six wheel rates [rad/s] (clamped to the
+  /// geometry's rate limit; non-finite rates count as 0). Produces one SensorFrame.
+  /// Returns kInvalidInput (and does nothing) for a bad dt_s.
+  StepStatus Step(const WheelRates& cmd, double dt_s);
+
+  [[nodiscard]] const GroundTruth& Truth() const { return truth_; }
+  [[nodiscard]] const SensorFrame& LatestSensors() const { return frame_; }
+  [[nodiscard]] const SimOptions& Options() const { return options_; }
+
+  /// The simulator's own no-slip wheel rates for a forward path speed [m/s] and yaw rate
+  /// [rad/s] from the current state (a test oracle, derived from the plant's constraint
+  /// solve, not from the model): every in-contact pod's wheels roll exactly the path
+  /// length that the mechanism travels when all pods aim for `speed_mps`.
+  [[nodiscard]] WheelRates NoSlipWheelRates(double speed_mps, double yaw_rate_radps = 0.0,
+                                            double dt_s = 0.005) const;
+
+  /// Wheel-centre path height of the mean track (left/right) at course x [m].
+  [[nodiscard]] double PathHeightAt(double x_m) const;
+
+ private:
+  using Vec8 = Eigen::Matrix<double, 8, 1>;
+  struct PathPoint {
+    Eigen::Vector2d p;        ///< (x, z)
+    Eigen::Vector2d tangent;  ///< unit
+  };
+  struct Result {
+    Vec8 u;
+    bool central_contact = true;
+  };
+
+  [[nodiscard]] PathPoint PathAt(double s) const;
+  [[nodiscard]] double PathSAtX(double x_m) const;
+  [[nodiscard]] double TrackHeightAt(const std::vector<double>& zc, double x_m) const;
+  void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
+             double theta_ref, double z_ref) const;
+  [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h) const;
+  [[nodiscard]] Eigen::Vector2d AxleC(const Vec8& u, int j) const;
+  void UpdateTruth(const Vec8& u, bool central_contact, double dt_s, const WheelRates& cmd,
+                   const std::array<double, 3>& ds_cmd);
+  void Sample(double dt_s, const WheelRates& cmd);
+  [[nodiscard]] bool Dropped(SensorId id) const;
+
+  SimOptions options_;
+  // Sagittal vectors (x, z) of the geometry.
+  Eigen::Vector2d p_OJ_[3];
+  Eigen::Vector2d p_JC_[3];
+  Eigen::Vector2d p_OC0_;
+  // Wheel-centre paths sampled on a grid x_i = grid_x0_ + i * dx_.
+  double grid_x0_ = 0.0;
+  double dx_ = 0.002;
+  std::vector<double> zc_left_, zc_right_, zc_mid_;
+  std::vector<double> path_s_;  ///< cumulative arc length of the mean path at x_i
+
+  Vec8 u_ = Vec8::Zero();
+  bool central_contact_ = true;
+  double yaw_ = 0.0;
+  double yaw_rate_ = 0.0;
+  Eigen::Vector2d p_W_xy_ = Eigen::Vector2d::Zero();
+  std::array<double, 6> wheel_angle_rad_{};
+
+  GroundTruth truth_;
+  SensorFrame frame_;
+  std::array<Eigen::Matrix3d, 3> R_prev_;
+  std::mt19937 rng_;
+  std::array<Eigen::Vector3d, 3> gyro_bias_;
+  std::array<Eigen::Vector3d, 3> accel_bias_;
+};
+
+}  // namespace rover::sim

@@ -1,0 +1,208 @@
+#include "rover/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace rover::sim {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+SimOptions Course(const char* name, std::uint32_t seed = 1) {
+  SimOptions o;
+  const TerrainParseResult r = BuiltinCourse(name);
+  EXPECT_TRUE(r.ok()) << r.error;
+  if (r.ok()) o.course = *r.course;
+  o.seed = seed;
+  return o;
+}
+
+TEST(Simulator, FlatGroundBodySpeedIsWheelRateTimesRadius) {
+  Simulator sim(Course("flat"));
+  const double w = 1.25;  // rad/s
+  const WheelRates cmd = WheelRates::Constant(w);
+  const double x0 = sim.Truth().X_WB.translation().x();
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(sim.Step(cmd, 0.005), StepStatus::kOk);
+  const double R = sim.Options().geometry.wheel_radius_m;
+  // Exact up to the solver's tolerance: flat ground needs no slip at equal rates.
+  EXPECT_NEAR(sim.Truth().X_WB.translation().x() - x0, w * R * 2.0, 1e-9);
+  EXPECT_NEAR(sim.Truth().v_WO_B.x(), w * R, 1e-9);
+  EXPECT_NEAR(sim.Truth().pitch_rad, 0.0, 1e-12);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_TRUE(sim.Truth().in_contact[static_cast<std::size_t>(j)]);
+    EXPECT_NEAR(sim.Truth().slip[static_cast<std::size_t>(j)].longitudinal_mps, 0.0, 1e-9);
+  }
+  EXPECT_NEAR(sim.Truth().config.front.alpha_rad, 0.0, 1e-12);
+  EXPECT_NEAR(sim.Truth().config.front.gamma_rad, 0.0, 1e-12);
+}
+
+
+// Drives with the simulator's own no-slip rates at `speed` until the body origin passes
+// course x `x_end`, calling `check` after every 5 ms step.
+template <typename F>
+void Drive(Simulator& sim, double speed, double x_end, F check) {
+  for (int k = 0; k < 20000 && sim.Truth().course_x_m < x_end; ++k) {
+    ASSERT_EQ(sim.Step(sim.NoSlipWheelRates(speed), 0.005), StepStatus::kOk);
+    check(sim.Truth());
+  }
+  ASSERT_GE(sim.Truth().course_x_m, x_end) << "rover got stuck";
+}
+
+TEST(Simulator, RampPodsTakeTheRampRelativeAngle) {
+  // ramp15: flat to x = 2.5, 15 deg up to x = 5.5. While all three axles are on the
+  // slope, the end pods sit at the ramp angle: their world pitch theta + alpha_j is the
+  // ramp's -15 deg (nose up) and their contact angle is ~0. Tolerance 1 deg: the
+  // body's pitch moves a little on the transitions (held by the solver's pitch damping).
+  Simulator sim(Course("ramp15"));
+  int checked = 0;
+  Drive(sim, 0.3, 4.0, [&](const GroundTruth& t) {
+    const double x1 = t.course_x_m + 0.55;
+    const double x2 = t.course_x_m - 0.55;
+    if (x2 > 2.5 + 0.3 && x1 < 5.5 - 0.3) {
+      ++checked;
+      for (int j = 1; j <= 2; ++j) {
+        const auto& a = t.config.end_pod(j);
+        EXPECT_NEAR(t.pitch_rad + a.alpha_rad, -15.0 * kDeg, 1.0 * kDeg);
+        EXPECT_NEAR(a.gamma_rad, 0.0, 1.0 * kDeg);
+      }
+      EXPECT_TRUE(t.in_contact[0]);
+    }
+  });
+  EXPECT_GT(checked, 100);
+  // Back on flat ground at the top: everything returns to zero.
+  Drive(sim, 0.3, 7.5, [](const GroundTruth&) {});
+  EXPECT_NEAR(sim.Truth().config.front.alpha_rad, 0.0, 0.2 * kDeg);
+  EXPECT_NEAR(sim.Truth().config.rear.alpha_rad, 0.0, 0.2 * kDeg);
+  EXPECT_NEAR(sim.Truth().X_WB.translation().z(), 3.0 * std::tan(15.0 * kDeg) + 0.12, 0.01);
+}
+
+TEST(Simulator, ClimbsTheStepAndTheStairs) {
+  for (const char* name : {"step40", "stairs"}) {
+    Simulator sim(Course(name));
+    bool lifted = false;
+    double min_gamma = 0.0;
+    Drive(sim, 0.3, 5.5, [&](const GroundTruth& t) {
+      lifted = lifted || !t.in_contact[0];
+      min_gamma = std::min(min_gamma, t.config.front.gamma_rad);
+      // End pods' axles always ride exactly on their wheel-centre paths.
+      for (int j = 1; j <= 2; ++j) {
+        const Eigen::Vector3d& c = t.p_WC[static_cast<std::size_t>(j)];
+        EXPECT_NEAR(c.z(), sim.PathHeightAt(t.course_x_m + (c.x() - t.X_WB.translation().x())), 2e-3);
+      }
+    });
+    const double top = std::string(name) == "step40" ? 0.40 : 0.85;
+    EXPECT_NEAR(sim.Truth().p_WC[1].z(), top + 0.24, 1e-6) << name;
+    EXPECT_NEAR(sim.Truth().p_WC[2].z(), top + 0.24, 1e-6) << name;
+    // A riser turns the front contact almost vertical (MODEL.md: gamma -> -90 deg).
+    if (std::string(name) == "step40") {
+      EXPECT_TRUE(lifted) << "the central pod should unload while the front pod climbs";
+      EXPECT_LT(min_gamma, -80.0 * kDeg);
+    }
+  }
+}
+
+TEST(Simulator, EqualRatesOnTheStepShowAsSlip) {
+  Simulator sim(Course("step40"));
+  double max_slip = 0.0;
+  for (int k = 0; k < 1400; ++k) {
+    sim.Step(WheelRates::Constant(0.3 / 0.24), 0.005);
+    for (const PodSlip& s : sim.Truth().slip) max_slip = std::max(max_slip, std::abs(s.longitudinal_mps));
+  }
+  EXPECT_GT(max_slip, 0.05);  // the geometry cannot follow equal wheel speeds over a riser
+}
+
+TEST(Simulator, SideCourseMovesTheRollJoints) {
+  Simulator sim(Course("side"));
+  double max_beta = 0.0;
+  double min_beta = 0.0;
+  Drive(sim, 0.3, 8.0, [&](const GroundTruth& t) {
+    for (int j = 1; j <= 2; ++j) {
+      max_beta = std::max(max_beta, t.config.end_pod(j).beta_rad);
+      min_beta = std::min(min_beta, t.config.end_pod(j).beta_rad);
+    }
+  });
+  // A 0.12 m plank under the left wheels of a 0.60 m track: asin(0.12 / 0.6) = 11.5 deg
+  // at the pod while the body is still level; the body rolls too once it is on it.
+  EXPECT_GT(max_beta, 8.0 * kDeg);
+  EXPECT_LT(min_beta, -6.0 * kDeg);
+}
+
+TEST(Simulator, DeterministicForASeed) {
+  auto run = [](std::uint32_t seed) {
+    SimOptions o = Course("rough", seed);
+    Simulator sim(o);
+    std::vector<double> out;
+    for (int k = 0; k < 600; ++k) {
+      sim.Step(WheelRates::Constant(1.2), 0.005);
+      const SensorFrame& f = sim.LatestSensors();
+      out.push_back(f.body_imu.gyro_radps.y());
+      out.push_back(f.front_imu.accel_mps2.x());
+      out.push_back(f.wheels.rate_radps[2]);
+      out.push_back(sim.Truth().config.front.alpha_rad);
+    }
+    return out;
+  };
+  const auto a = run(5);
+  const auto b = run(5);
+  const auto c = run(6);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Simulator, SensorsMatchTruthWithoutNoise) {
+  SimOptions o = Course("stairs");
+  o.sensor_noise = false;
+  Simulator sim(o);
+  Drive(sim, 0.3, 3.0, [&](const GroundTruth& t) {
+    const SensorFrame& f = sim.LatestSensors();
+    // Gravity in each IMU frame: accel = R_WS^T * (0, 0, g).
+    const Eigen::Vector3d g{0.0, 0.0, 9.8};
+    EXPECT_LT((f.front_imu.accel_mps2 - t.R_WP[1].transpose() * g).norm(), 1e-9);
+    EXPECT_LT((f.body_imu.gyro_radps - t.w_WB_B).norm(), 1e-9);
+    EXPECT_NEAR(f.front_joints.alpha_rad, t.config.front.alpha_rad, 1e-12);
+  });
+}
+
+TEST(Simulator, DropoutsInvalidateTheRequestedSensor) {
+  SimOptions o = Course("flat");
+  o.dropouts.push_back({SensorId::kFrontImu, 0.5, 1.5});
+  o.joint_encoders_enabled = false;
+  Simulator sim(o);
+  for (int k = 1; k <= 400; ++k) {
+    sim.Step(WheelRates::Constant(1.0), 0.005);
+    const double t = sim.Truth().time_s;
+    const bool in_window = t >= 0.5 && t < 1.5;
+    ASSERT_EQ(sim.LatestSensors().front_imu.valid, !in_window) << t;
+    ASSERT_TRUE(sim.LatestSensors().rear_imu.valid);
+    ASSERT_FALSE(sim.LatestSensors().front_joints.valid);
+  }
+}
+
+TEST(Simulator, BadStepInputIsRejectedNotFatal) {
+  Simulator sim(Course("flat"));
+  EXPECT_EQ(sim.Step(WheelRates::Constant(1.0), 0.0), StepStatus::kInvalidInput);
+  EXPECT_EQ(sim.Step(WheelRates::Constant(1.0), std::nan("")), StepStatus::kInvalidInput);
+  WheelRates bad = WheelRates::Constant(1.0);
+  bad(3) = std::nan("");
+  EXPECT_EQ(sim.Step(bad, 0.005), StepStatus::kOk);
+  EXPECT_TRUE(sim.Truth().X_WB.matrix().allFinite());
+  // Rates beyond the motor limit are clamped.
+  EXPECT_EQ(sim.Step(WheelRates::Constant(1e9), 0.005), StepStatus::kOk);
+  EXPECT_EQ(sim.LatestSensors().wheels.rate_radps[0] > 0.0, true);
+  EXPECT_LT(sim.LatestSensors().wheels.rate_radps[0], 8.1);
+}
+
+TEST(Simulator, TurningOnFlatGroundIntegratesHeading) {
+  SimOptions o = Course("flat");
+  Simulator sim(o);
+  for (int k = 0; k < 200; ++k) sim.Step(sim.NoSlipWheelRates(0.2, 0.5), 0.005);
+  EXPECT_NEAR(sim.Truth().yaw_rad, 0.5, 1e-9);
+  EXPECT_NEAR(sim.Truth().w_WB_B.z(), 0.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace rover::sim
