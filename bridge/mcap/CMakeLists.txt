@@ -1,1 +1,68 @@
-# bridge/mcap: see the issue that builds it.
+# bridge/mcap: the pure MCAP writer / reader / info / recover library (zstd + lz4, no DDS).
+#   rover::mcap   used by bridge/record, bridge/play and bridge/app
+add_library(rover_mcap
+  src/compression.cpp
+  src/crc32.cpp
+  src/info.cpp
+  src/io.cpp
+  src/reader.cpp
+  src/recover.cpp
+  src/status.cpp
+  src/wire.cpp
+  src/writer.cpp)
+add_library(rover::mcap ALIAS rover_mcap)
+target_include_directories(rover_mcap PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_mcap PRIVATE zstd::libzstd_shared PkgConfig::LZ4)
+rover_target_warnings(rover_mcap)
+
+# Our tests are registered as <executable>.<Suite>.<Test> so `ctest -R mcap_` selects
+# them all (rover_cc_test has no name prefix option; same flags and libraries otherwise).
+function(rover_mcap_test)
+  if(NOT ROVERLINK_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  rover_target_warnings(${T_NAME})
+  gtest_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}." DISCOVERY_MODE PRE_TEST
+    PROPERTIES TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+rover_mcap_test(NAME mcap_test
+  SOURCES test/test_files.cpp test/roundtrip_test.cpp test/malformed_test.cpp test/recover_test.cpp
+  LIBS rover::mcap)
+
+# The fuzz entry point, also run by g++ builds as a bounded seeded-mutation pass.
+rover_mcap_test(NAME mcap_fuzz_smoke
+  SOURCES test/test_files.cpp test/reader_fuzz.cpp test/fuzz_smoke_test.cpp
+  LIBS rover::mcap)
+
+# Independent reader: Node @mcap/core + @foxglove/omgidl-serialization decode what we wrote.
+rover_mcap_test(NAME mcap_node_reader
+  SOURCES test/node_reader_test.cpp
+  LIBS rover::mcap rover::idl rover::schemas nlohmann_json::nlohmann_json)
+if(TARGET mcap_node_reader)
+  target_compile_definitions(mcap_node_reader PRIVATE
+    ROVER_MCAP_NODE_READER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_reader")
+endif()
+
+rover_cc_benchmark(NAME mcap_bench SOURCES bench/mcap_bench.cpp LIBS rover::mcap)
+
+# libFuzzer build of the reader (clang only): -DROVERLINK_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+option(ROVERLINK_FUZZ "Build the libFuzzer target mcap_reader_fuzzer (needs clang)" OFF)
+if(ROVERLINK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROVERLINK_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_executable(mcap_reader_fuzzer test/reader_fuzz.cpp)
+  target_link_libraries(mcap_reader_fuzzer PRIVATE rover::mcap)
+  target_compile_options(mcap_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(mcap_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  # The library is instrumented too, so coverage guides the fuzzer into the parser.
+  target_compile_options(rover_mcap PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  target_link_options(rover_mcap INTERFACE -fsanitize=address,undefined)
+endif()

@@ -1,0 +1,105 @@
+#pragma once
+// Where MCAP bytes go and come from. The writer and reader only see these
+// interfaces, so tests use memory buffers and the recorder uses files.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/mcap/status.hpp"
+
+namespace rover::mcap {
+
+/// A sink for the writer: appends bytes in order.
+class IWritable {
+ public:
+  virtual ~IWritable() = default;
+  [[nodiscard]] virtual Status Write(const std::byte* data, std::size_t size) = 0;
+  /// Hands everything written so far to the OS (and, if sync, to the disk), so a killed
+  /// process does not lose it.
+  [[nodiscard]] virtual Status Flush(bool sync) = 0;
+  /// Ends the sink (closes a file). Further writes fail.
+  [[nodiscard]] virtual Status Close() = 0;
+  /// [bytes] written so far.
+  [[nodiscard]] virtual std::uint64_t Size() const = 0;
+};
+
+/// Random-access source for the reader.
+class IReadable {
+ public:
+  virtual ~IReadable() = default;
+  /// [bytes] total size.
+  [[nodiscard]] virtual std::uint64_t Size() const = 0;
+  /// Reads exactly size bytes at offset into out (resized). Precondition checked, not
+  /// assumed: offset + size beyond Size() is a kTruncated status, not a crash.
+  [[nodiscard]] virtual Status Read(std::uint64_t offset, std::uint64_t size,
+                                    std::vector<std::byte>& out) = 0;
+};
+
+/// A file written with buffered stdio; Flush() is fflush (+ fsync when asked).
+class FileWritable final : public IWritable {
+ public:
+  [[nodiscard]] static Result<std::unique_ptr<FileWritable>> Create(const std::string& path);
+  ~FileWritable() override;
+  FileWritable(const FileWritable&) = delete;
+  FileWritable& operator=(const FileWritable&) = delete;
+
+  Status Write(const std::byte* data, std::size_t size) override;
+  Status Flush(bool sync) override;
+  Status Close() override;
+  std::uint64_t Size() const override { return size_; }
+
+ private:
+  FileWritable(std::FILE* file, std::string path);
+  std::FILE* file_;
+  std::string path_;
+  std::uint64_t size_ = 0;
+};
+
+/// Bytes kept in memory (tests, fuzzing, benchmarks).
+class BufferWritable final : public IWritable {
+ public:
+  Status Write(const std::byte* data, std::size_t size) override;
+  Status Flush(bool /*sync*/) override { return Status::Ok(); }
+  Status Close() override { return Status::Ok(); }
+  std::uint64_t Size() const override { return bytes_.size(); }
+  [[nodiscard]] const std::vector<std::byte>& bytes() const { return bytes_; }
+  [[nodiscard]] std::vector<std::byte>& bytes() { return bytes_; }
+
+ private:
+  std::vector<std::byte> bytes_;
+};
+
+/// A file read with pread(2).
+class FileReadable final : public IReadable {
+ public:
+  [[nodiscard]] static Result<std::unique_ptr<FileReadable>> Open(const std::string& path);
+  ~FileReadable() override;
+  FileReadable(const FileReadable&) = delete;
+  FileReadable& operator=(const FileReadable&) = delete;
+
+  std::uint64_t Size() const override { return size_; }
+  Status Read(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& out) override;
+
+ private:
+  FileReadable(int fd, std::uint64_t size, std::string path);
+  int fd_;
+  std::uint64_t size_;
+  std::string path_;
+};
+
+/// A memory buffer (copied in, or moved in).
+class BufferReadable final : public IReadable {
+ public:
+  explicit BufferReadable(std::vector<std::byte> bytes) : bytes_(std::move(bytes)) {}
+  BufferReadable(const void* data, std::size_t size);
+  std::uint64_t Size() const override { return bytes_.size(); }
+  Status Read(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& out) override;
+
+ private:
+  std::vector<std::byte> bytes_;
+};
+
+}  // namespace rover::mcap

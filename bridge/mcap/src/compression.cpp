@@ -1,0 +1,106 @@
+#include "compression.hpp"
+
+#include <lz4frame.h>
+#include <zstd.h>
+
+namespace rover::mcap {
+
+Compressor::Compressor(Compression compression, int level) : compression_(compression), level_(level) {
+  if (compression_ == Compression::kZstd) zstd_cctx_ = ZSTD_createCCtx();
+}
+
+Compressor::~Compressor() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_)); }
+
+Status Compressor::Compress(const std::uint8_t* src, std::size_t size, std::vector<std::uint8_t>& dst) {
+  switch (compression_) {
+    case Compression::kNone:
+      dst.assign(src, src + size);
+      return Status::Ok();
+    case Compression::kZstd: {
+      if (zstd_cctx_ == nullptr) return Status(StatusCode::kIoError, "zstd context allocation failed");
+      dst.resize(ZSTD_compressBound(size));
+      const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_), dst.data(), dst.size(),
+                                              src, size, level_ == 0 ? 1 : level_);
+      if (ZSTD_isError(n) != 0u) return Status(StatusCode::kIoError, std::string("zstd: ") + ZSTD_getErrorName(n));
+      dst.resize(n);
+      return Status::Ok();
+    }
+    case Compression::kLz4: {
+      LZ4F_preferences_t prefs{};
+      prefs.frameInfo.contentSize = size;  // lets readers check the size before inflating
+      prefs.compressionLevel = level_;
+      dst.resize(LZ4F_compressFrameBound(size, &prefs));
+      const std::size_t n = LZ4F_compressFrame(dst.data(), dst.size(), src, size, &prefs);
+      if (LZ4F_isError(n) != 0u) return Status(StatusCode::kIoError, std::string("lz4: ") + LZ4F_getErrorName(n));
+      dst.resize(n);
+      return Status::Ok();
+    }
+  }
+  return Status(StatusCode::kUnsupported, "unknown compression");
+}
+
+Status Decompress(const std::string& compression, const std::uint8_t* src, std::size_t size,
+                  std::uint64_t uncompressed_size, std::vector<std::uint8_t>& dst) {
+  if (compression.empty()) {
+    if (size != uncompressed_size) {
+      return Status(StatusCode::kMalformed, "uncompressed chunk has " + std::to_string(size) +
+                                                " bytes of records but declares " +
+                                                std::to_string(uncompressed_size));
+    }
+    dst.assign(src, src + size);
+    return Status::Ok();
+  }
+  if (compression == "zstd") {
+    const unsigned long long declared = ZSTD_getFrameContentSize(src, size);
+    if (declared == ZSTD_CONTENTSIZE_ERROR) return Status(StatusCode::kDecompressError, "not a zstd frame");
+    if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != uncompressed_size) {
+      return Status(StatusCode::kDecompressError, "zstd frame holds " + std::to_string(declared) +
+                                                      " bytes, chunk declares " + std::to_string(uncompressed_size));
+    }
+    dst.resize(static_cast<std::size_t>(uncompressed_size));
+    const std::size_t n = ZSTD_decompress(dst.data(), dst.size(), src, size);
+    if (ZSTD_isError(n) != 0u) return Status(StatusCode::kDecompressError, std::string("zstd: ") + ZSTD_getErrorName(n));
+    if (n != uncompressed_size) {
+      return Status(StatusCode::kDecompressError, "zstd produced " + std::to_string(n) + " bytes, chunk declares " +
+                                                      std::to_string(uncompressed_size));
+    }
+    return Status::Ok();
+  }
+  if (compression == "lz4") {
+    LZ4F_dctx* dctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION)) != 0u) {
+      return Status(StatusCode::kDecompressError, "lz4 context allocation failed");
+    }
+    dst.resize(static_cast<std::size_t>(uncompressed_size));
+    std::size_t in_pos = 0;
+    std::size_t out_pos = 0;
+    Status status;
+    while (true) {
+      std::size_t out_n = dst.size() - out_pos;
+      std::size_t in_n = size - in_pos;
+      const std::size_t hint = LZ4F_decompress(dctx, dst.data() + out_pos, &out_n, src + in_pos, &in_n, nullptr);
+      if (LZ4F_isError(hint) != 0u) {
+        status = Status(StatusCode::kDecompressError, std::string("lz4: ") + LZ4F_getErrorName(hint));
+        break;
+      }
+      in_pos += in_n;
+      out_pos += out_n;
+      if (hint == 0) break;  // frame complete
+      if (in_n == 0 && out_n == 0) {
+        status = Status(StatusCode::kDecompressError,
+                        in_pos >= size ? "lz4 frame is truncated" : "lz4 frame holds more than the declared size");
+        break;
+      }
+    }
+    LZ4F_freeDecompressionContext(dctx);
+    if (!status.ok()) return status;
+    if (out_pos != uncompressed_size) {
+      return Status(StatusCode::kDecompressError, "lz4 produced " + std::to_string(out_pos) +
+                                                      " bytes, chunk declares " + std::to_string(uncompressed_size));
+    }
+    return Status::Ok();
+  }
+  return Status(StatusCode::kUnsupported, "unknown chunk compression '" + compression + "'");
+}
+
+}  // namespace rover::mcap

@@ -1,0 +1,75 @@
+// The fuzz entry point run over a bounded number of seeded mutations of valid files, so
+// every build (g++ included) gets a fuzz pass without libFuzzer.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_files.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+
+namespace rover::mcap {
+namespace {
+
+std::vector<std::uint8_t> Seed(Compression c, bool close) {
+  test::TestFileSpec spec;
+  spec.compression = c;
+  spec.channels = 3;
+  spec.messages = 60;
+  spec.chunk_size_bytes = 512;
+  spec.flush_every = close ? 0 : 20;
+  const auto f = test::MakeTestFile(spec, close);
+  const auto* p = reinterpret_cast<const std::uint8_t*>(f.bytes.data());
+  return {p, p + f.bytes.size()};
+}
+
+TEST(McapFuzzSmoke, TwentyThousandSeededMutationsNeverCrash) {
+  const std::vector<std::vector<std::uint8_t>> seeds = {
+      Seed(Compression::kNone, true), Seed(Compression::kZstd, true), Seed(Compression::kLz4, true),
+      Seed(Compression::kZstd, false)};
+  std::mt19937 rng(20240607);
+  auto uniform = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  constexpr int kIterations = 20000;
+  for (int i = 0; i < kIterations; ++i) {
+    std::vector<std::uint8_t> b = seeds[static_cast<std::size_t>(i) % seeds.size()];
+    const int mutations = 1 + static_cast<int>(uniform(4));
+    for (int m = 0; m < mutations && !b.empty(); ++m) {
+      switch (uniform(6)) {
+        case 0:  // bit flip
+          b[uniform(b.size())] ^= static_cast<std::uint8_t>(1u << uniform(8));
+          break;
+        case 1:  // random byte
+          b[uniform(b.size())] = static_cast<std::uint8_t>(uniform(256));
+          break;
+        case 2:  // truncate
+          b.resize(uniform(b.size()));
+          break;
+        case 3: {  // a huge or off-by-some 64-bit length somewhere
+          if (b.size() < 8) break;
+          const std::size_t at = uniform(b.size() - 7);
+          const std::uint64_t v = uniform(2) == 0 ? ~std::uint64_t{0} >> uniform(64) : uniform(1 << 16);
+          for (int k = 0; k < 8; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(v >> (8 * k));
+          break;
+        }
+        case 4: {  // duplicate a block
+          const std::size_t from = uniform(b.size());
+          const std::size_t len = std::min<std::size_t>(uniform(64) + 1, b.size() - from);
+          const std::vector<std::uint8_t> piece(b.begin() + static_cast<std::ptrdiff_t>(from),
+                                                b.begin() + static_cast<std::ptrdiff_t>(from + len));
+          b.insert(b.begin() + static_cast<std::ptrdiff_t>(uniform(b.size())), piece.begin(), piece.end());
+          break;
+        }
+        default: {  // erase a block
+          const std::size_t from = uniform(b.size());
+          const std::size_t len = std::min<std::size_t>(uniform(64) + 1, b.size() - from);
+          b.erase(b.begin() + static_cast<std::ptrdiff_t>(from), b.begin() + static_cast<std::ptrdiff_t>(from + len));
+          break;
+        }
+      }
+    }
+    ASSERT_EQ(LLVMFuzzerTestOneInput(b.data(), b.size()), 0);
+  }
+}
+
+}  // namespace
+}  // namespace rover::mcap
