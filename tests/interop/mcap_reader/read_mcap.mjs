@@ -148,10 +148,11 @@ async function main() {
   } finally {
     await handle.close();
   }
-  process.exit(errors.length === 0 ? 0 : 1);
+  // exitCode, not exit(): exit() can cut a large stdout write to a pipe short.
+  process.exitCode = errors.length === 0 ? 0 : 1;
 }
 
 main().catch((err) => {
   process.stdout.write(`${JSON.stringify({ errors: [String(err?.stack ?? err)] })}\n`);
-  process.exit(1);
+  process.exitCode = 1;
 });
