@@ -1,6 +1,7 @@
 // Writer throughput for 100-byte messages, chunked + indexed with compression none /
 // zstd / lz4, side by side with a plain sequential fwrite of the same bytes; and reader
-// throughput over the files written. Files go to /tmp (page cache; no fsync).
+// throughput over the files written. Files go to /tmp (page cache; no fsync); rates are
+// per wall-clock second (UseRealTime), since file I/O is part of what is measured.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -104,13 +105,13 @@ void BM_ReadMcap(benchmark::State& state, Compression compression, const char* n
   state.SetItemsProcessed(state.iterations() * kMessagesPerIteration);
 }
 
-BENCHMARK(BM_WritePlainFwrite)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_WriteMcap, none, Compression::kNone, "none")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_WriteMcap, zstd, Compression::kZstd, "zstd")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_WriteMcap, lz4, Compression::kLz4, "lz4")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadMcap, none, Compression::kNone, "none")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadMcap, zstd, Compression::kZstd, "zstd")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadMcap, lz4, Compression::kLz4, "lz4")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WritePlainFwrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteMcap, none, Compression::kNone, "none")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteMcap, zstd, Compression::kZstd, "zstd")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteMcap, lz4, Compression::kLz4, "lz4")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReadMcap, none, Compression::kNone, "none")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReadMcap, zstd, Compression::kZstd, "zstd")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReadMcap, lz4, Compression::kLz4, "lz4")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace rover::mcap
