@@ -8,6 +8,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -100,9 +101,14 @@ InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& 
   Vector6 b_inv;
   out.singular_rows = SafeInverseB(rs.b_diag, options.b_singular_tol, &b_inv);
 
-  // Conditioning of D over the four nominally controllable rates (vx, vz, wy, wz).
-  const Eigen::JacobiSVD<Matrix6> svd(rs.D);
-  const Vector6& sv = svd.singularValues();
+  // Conditioning of D over the four nominally controllable rates (vx, vz, wy, wz):
+  // sigma_1 / sigma_4. The singular values come from the eigenvalues of D^T D
+  // (tridiagonal QR, about 4x cheaper than a 6x6 JacobiSVD on the hot path); squaring
+  // costs accuracy only below sqrt(eps) sigma_1 ~ 1.5e-8 sigma_1, far beneath the
+  // thresholds (max_d_condition 1e6, rank_rel_tol 1e-6).
+  Eigen::SelfAdjointEigenSolver<Matrix6> eig(rs.D.transpose() * rs.D, Eigen::EigenvaluesOnly);
+  Vector6 sv;  // descending
+  for (int k = 0; k < 6; ++k) sv(k) = std::sqrt(std::max(eig.eigenvalues()(5 - k), 0.0));
   out.d_rank = 0;
   for (int k = 0; k < 6; ++k) {
     if (sv(k) > options.rank_rel_tol * sv(0)) ++out.d_rank;

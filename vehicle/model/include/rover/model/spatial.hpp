@@ -9,6 +9,7 @@
 // Everything here is fixed-size and allocation-free.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace rover::model {
 
@@ -17,11 +18,19 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 /// Rotation about y by angle_rad, right-handed (positive = nose down): x -> (c, 0, -s).
 [[nodiscard]] inline Eigen::Matrix3d RotY(double angle_rad) {
-  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double c = std::cos(angle_rad);
+  const double s = std::sin(angle_rad);
+  Eigen::Matrix3d r;
+  r << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+  return r;
 }
 /// Rotation about x by angle_rad, right-handed.
 [[nodiscard]] inline Eigen::Matrix3d RotX(double angle_rad) {
-  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const double c = std::cos(angle_rad);
+  const double s = std::sin(angle_rad);
+  Eigen::Matrix3d r;
+  r << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+  return r;
 }
 
 /// Skew-symmetric matrix: Skew(p) * a = p x a.
