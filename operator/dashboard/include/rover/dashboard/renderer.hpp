@@ -1,0 +1,99 @@
+#pragma once
+// The headless traction dashboard: DashboardInput -> 1280x720 BGR image (fixed
+// layout; resize the result if another size is needed)
+// (OpenCV core/imgproc only, Hershey fonts, no display). Pure: the same input
+// gives the same pixels.
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "rover/dashboard/dashboard_input.hpp"
+
+namespace rover::dashboard {
+
+struct DashboardOptions {
+  double side_view_px_per_m = 230.0;  ///< side view scale [px/m]
+  double timeline_window_s = 20.0;    ///< sigma timeline span [s]
+  /// Unit printed next to sigma: sqrt(det(Gf Gf^T)) with G in 1/m (wheel torque
+  /// to body force) is 1/m^2; set it if the vehicle scales sigma differently.
+  std::string sigma_unit = "1/m^2";
+};
+
+/// A 2-D ellipse in a plane [units of its semi-axes].
+struct Ellipse2d {
+  double major = kNoData;      ///< semi-axis
+  double minor = kNoData;      ///< semi-axis
+  double angle_rad = kNoData;  ///< elevation of the major axis from the first plane axis
+};
+
+/// Orthogonal projection (shadow) of the 3-D ellipsoid {A u : |u| <= 1},
+/// A = [axis_0 s_0, axis_1 s_1, axis_2 s_2], onto the x-z plane of its frame:
+/// the ellipse with shape matrix P A A^T P^T, P selecting rows x and z. Used for
+/// the moment ellipsoid (mx horizontal, mz vertical) in the side view; NaN in,
+/// NaN out.
+[[nodiscard]] Ellipse2d ProjectEllipsoidToXZ(const std::array<double, 3>& semi_axes,
+                                             const std::array<double, 9>& axes_col_major);
+
+/// Body pitch about y_W [rad] (+ = nose down, MODEL.md) from q_WB: the angle of
+/// x_B in the x-z plane of W. NaN for a non-finite or zero quaternion.
+[[nodiscard]] double BodyPitchRad(const Quat& q_WB);
+
+/// Where things were drawn in the last frame, so tests and tools can measure.
+struct Layout {
+  cv::Rect banner;
+  cv::Rect side_view;
+  cv::Rect sigma_panel;
+  cv::Rect twist_panel;
+  cv::Rect wheel_panel;
+  cv::Rect estimator_panel;
+  cv::Rect link_panel;
+  /// The ellipse overlay: a square around the body origin O in the side view
+  /// that contains both ellipses (drawn clipped to side_view).
+  cv::Rect ellipse_overlay;
+  cv::Point2d ellipse_center_px;   ///< O in image pixels
+  double px_per_newton = 0.0;      ///< force ellipse scale (0 = not drawn)
+  double px_per_newton_meter = 0.0;///< moment ellipse scale (0 = not drawn)
+  /// Rotation of B's x-z plane in the image [rad]: the ellipses are drawn in
+  /// B, so an ellipse axis at elevation e in B appears at elevation
+  /// e - body_pitch in the image (image y points down).
+  double body_pitch_rad = 0.0;
+  double px_per_meter = 0.0;       ///< side view scale
+};
+
+/// Colors (BGR) of the elements tests look for. The force ellipse color is not
+/// used by anything else inside the overlay region.
+namespace colors {
+inline const cv::Scalar kBackground{24, 24, 24};
+inline const cv::Scalar kForceEllipse{255, 0, 255};   // magenta
+inline const cv::Scalar kMomentEllipse{255, 255, 0};  // cyan
+}  // namespace colors
+
+/// Banner color per mode: DRIVING green, STOPPED / STOPPED_NO_COMMAND amber,
+/// ESTOP red, DEGRADED orange, STARTING and NO DATA grey.
+[[nodiscard]] cv::Scalar ModeColor(Mode mode);
+
+class DashboardRenderer {
+ public:
+  explicit DashboardRenderer(DashboardOptions options = {});
+
+  /// Renders into an internal buffer (reused across frames, no allocation in
+  /// steady state) and returns it; valid until the next Render().
+  const cv::Mat& Render(const DashboardInput& input);
+
+  [[nodiscard]] const Layout& layout() const { return layout_; }
+  /// Labels of the fields the last frame drew as "no data" (for tests and
+  /// the app's log), e.g. "sigma", "wheel_rate_measured[2]".
+  [[nodiscard]] const std::vector<std::string>& no_data_fields() const { return no_data_; }
+  [[nodiscard]] const DashboardOptions& options() const { return options_; }
+
+ private:
+  class Frame;
+  DashboardOptions options_;
+  cv::Mat canvas_;
+  Layout layout_;
+  std::vector<std::string> no_data_;
+};
+
+}  // namespace rover::dashboard

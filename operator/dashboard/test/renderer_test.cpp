@@ -1,0 +1,373 @@
+#include "rover/dashboard/renderer.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "test_states.hpp"
+
+namespace rover::dashboard {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+bool Contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+/// Pixels of the force ellipse color (within a small distance: anti-aliased
+/// stroke centres are the exact color, the edge blends are excluded).
+std::vector<cv::Point> ColorPixels(const cv::Mat& img, const cv::Rect& region,
+                                   const cv::Scalar& color, double max_dist = 40.0) {
+  std::vector<cv::Point> out;
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    for (int x = region.x; x < region.x + region.width; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const double d = std::sqrt(std::pow(p[0] - color[0], 2) + std::pow(p[1] - color[1], 2) +
+                                 std::pow(p[2] - color[2], 2));
+      if (d <= max_dist) out.push_back({x, y});
+    }
+  }
+  return out;
+}
+
+struct EllipseCase {
+  double major_n;
+  double minor_n;
+  double angle_deg;  // elevation of the major axis in B
+  double pitch_deg;  // body pitch, + nose down
+};
+
+class ForceEllipseGeometry : public ::testing::TestWithParam<EllipseCase> {};
+
+// The acceptance test of the overlay: the drawn ellipse's extent along its
+// major and minor axes equals the state's semi-axes times px_per_newton.
+TEST_P(ForceEllipseGeometry, DrawnExtentAndAxisRatioMatchSemiAxes) {
+  const EllipseCase c = GetParam();
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.state.traction.sagittal_semi_axes_n = {c.major_n, c.minor_n};
+  in.state.traction.sagittal_major_angle_rad = c.angle_deg * kDeg;
+  in.state.orientation_wb = testing::PitchQuat(c.pitch_deg * kDeg);
+  DashboardRenderer renderer;
+  const cv::Mat& img = renderer.Render(in);
+  const Layout& L = renderer.layout();
+  ASSERT_GT(L.px_per_newton, 0.0);
+  EXPECT_NEAR(L.body_pitch_rad, c.pitch_deg * kDeg, 1e-9);
+  // The full-scale semi-axis is 150 px at a 1-2-5 value >= the major axis.
+  EXPECT_LE(c.major_n * L.px_per_newton, 150.0 + 1e-9);
+  EXPECT_GE(c.major_n * L.px_per_newton, 60.0);
+
+  const auto pixels = ColorPixels(img, L.ellipse_overlay, colors::kForceEllipse);
+  ASSERT_GT(pixels.size(), 100u);
+  // Major axis in the image: elevation (angle - pitch), image y points down.
+  const double e = (c.angle_deg - c.pitch_deg) * kDeg;
+  const cv::Point2d u(std::cos(e), -std::sin(e));
+  const cv::Point2d v(std::sin(e), std::cos(e));
+  double along_major = 0.0;
+  double along_minor = 0.0;
+  for (const cv::Point& p : pixels) {
+    const cv::Point2d d(p.x - L.ellipse_center_px.x, p.y - L.ellipse_center_px.y);
+    along_major = std::max(along_major, std::abs(d.dot(u)));
+    along_minor = std::max(along_minor, std::abs(d.dot(v)));
+  }
+  const double a_px = c.major_n * L.px_per_newton;
+  const double b_px = c.minor_n * L.px_per_newton;
+  // Tolerance: the stroke is 2 px wide (its outer half adds ~1 px), plus pixel
+  // rounding of the centre and the anti-aliasing color threshold: 3 px.
+  EXPECT_NEAR(along_major, a_px, 3.0);
+  EXPECT_NEAR(along_minor, b_px, 3.0);
+  // Axis ratio, with the same 3 px allowance propagated.
+  const double ratio_tol = 3.0 * (1.0 / b_px + a_px / (b_px * b_px));
+  EXPECT_NEAR(along_major / along_minor, c.major_n / c.minor_n, ratio_tol);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ForceEllipseGeometry,
+                         ::testing::Values(EllipseCase{380.0, 150.0, 25.0, 0.0},
+                                           EllipseCase{380.0, 150.0, 25.0, -8.0},
+                                           EllipseCase{200.0, 200.0, 0.0, 0.0},
+                                           EllipseCase{90.0, 30.0, 90.0, 5.0},
+                                           EllipseCase{1234.0, 700.0, -40.0, 0.0}));
+
+TEST(ForceEllipseGeometry, ScaleIsTheNextOneTwoFiveValue) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  in.state.traction.sagittal_semi_axes_n = {380.0, 150.0};
+  renderer.Render(in);
+  EXPECT_DOUBLE_EQ(renderer.layout().px_per_newton, 150.0 / 500.0);
+  in.state.traction.sagittal_semi_axes_n = {200.0, 10.0};
+  renderer.Render(in);
+  EXPECT_DOUBLE_EQ(renderer.layout().px_per_newton, 150.0 / 200.0);
+  // Moment ellipse of the sample: major 120 N*m -> full scale 200 N*m.
+  EXPECT_DOUBLE_EQ(renderer.layout().px_per_newton_meter, 150.0 / 200.0);
+  // The overlay is centred on O inside the side view.
+  EXPECT_TRUE(renderer.layout().side_view.contains(
+      cv::Point(static_cast<int>(renderer.layout().ellipse_center_px.x),
+                static_cast<int>(renderer.layout().ellipse_center_px.y))));
+}
+
+TEST(ProjectEllipsoidToXZ, RotatedAboutYKeepsXZAxes) {
+  // Axes = columns of Ry(20 deg): the y axis (70) projects to nothing, the
+  // others stay in the x-z plane: semi-axes 120 and 30, major at -20 deg elevation.
+  const double c = std::cos(20.0 * kDeg);
+  const double s = std::sin(20.0 * kDeg);
+  const Ellipse2d e = ProjectEllipsoidToXZ({120.0, 70.0, 30.0}, {c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c});
+  EXPECT_NEAR(e.major, 120.0, 1e-9);
+  EXPECT_NEAR(e.minor, 30.0, 1e-9);
+  EXPECT_NEAR(e.angle_rad, -20.0 * kDeg, 1e-12);
+}
+
+TEST(ProjectEllipsoidToXZ, AxisAlongYProjectsToItsXZShadow) {
+  // Semi-axes (100 along y, 50 along x, 20 along z): shadow is 50 x 20 at 0 deg.
+  const Ellipse2d e = ProjectEllipsoidToXZ({100.0, 50.0, 20.0}, {0, 1, 0, 1, 0, 0, 0, 0, 1});
+  EXPECT_NEAR(e.major, 50.0, 1e-9);
+  EXPECT_NEAR(e.minor, 20.0, 1e-9);
+  EXPECT_NEAR(e.angle_rad, 0.0, 1e-12);
+  const Ellipse2d bad = ProjectEllipsoidToXZ({100.0, kNoData, 20.0}, {0, 1, 0, 1, 0, 0, 0, 0, 1});
+  EXPECT_TRUE(std::isnan(bad.major));
+}
+
+TEST(BodyPitch, FromQuaternionNoseDownPositive) {
+  EXPECT_NEAR(BodyPitchRad(testing::PitchQuat(0.3)), 0.3, 1e-12);
+  EXPECT_NEAR(BodyPitchRad(testing::PitchQuat(-1.2)), -1.2, 1e-12);
+  // Unnormalized quaternions are normalized first.
+  Quat q = testing::PitchQuat(0.3);
+  q = {2 * q.w, 2 * q.x, 2 * q.y, 2 * q.z};
+  EXPECT_NEAR(BodyPitchRad(q), 0.3, 1e-12);
+  // A yaw does not change the pitch of x_B in the x-z plane when pitch is 0.
+  EXPECT_NEAR(BodyPitchRad({std::cos(0.4), 0.0, 0.0, std::sin(0.4)}), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(BodyPitchRad({0, 0, 0, 0})));
+  EXPECT_TRUE(std::isnan(BodyPitchRad(Quat{})));
+}
+
+class BannerColor : public ::testing::TestWithParam<Mode> {};
+
+TEST_P(BannerColor, MatchesTheMode) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.state.mode = GetParam();
+  DashboardRenderer renderer;
+  const cv::Mat& img = renderer.Render(in);
+  const cv::Rect b = renderer.layout().banner;
+  const cv::Scalar want = ModeColor(GetParam());
+  // Corners and the gap between the mode text and the detail text hold no text.
+  for (const cv::Point p : {cv::Point(b.x + 3, b.y + 3), cv::Point(b.x + b.width - 4, b.y + 3),
+                            cv::Point(b.x + 3, b.y + b.height - 4), cv::Point(b.x + 380, b.y + 45)}) {
+    const cv::Vec3b px = img.at<cv::Vec3b>(p);
+    EXPECT_EQ(px[0], want[0]) << p;
+    EXPECT_EQ(px[1], want[1]) << p;
+    EXPECT_EQ(px[2], want[2]) << p;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModes, BannerColor,
+                         ::testing::Values(Mode::kDriving, Mode::kStopped, Mode::kStoppedNoCommand,
+                                           Mode::kEstop, Mode::kDegraded, Mode::kStarting,
+                                           Mode::kNoState));
+
+TEST(BannerColor, ColorsAreTheDocumentedOnes) {
+  // BGR: DRIVING green, STOPPED amber, ESTOP red, DEGRADED orange, STARTING grey.
+  const cv::Scalar g = ModeColor(Mode::kDriving);
+  EXPECT_GT(g[1], g[0] + 80);
+  EXPECT_GT(g[1], g[2] + 80);
+  const cv::Scalar red = ModeColor(Mode::kEstop);
+  EXPECT_GT(red[2], red[1] + 120);
+  EXPECT_EQ(ModeColor(Mode::kStopped), ModeColor(Mode::kStoppedNoCommand));
+  const cv::Scalar amber = ModeColor(Mode::kStopped);
+  const cv::Scalar orange = ModeColor(Mode::kDegraded);
+  EXPECT_GT(amber[1], orange[1]);  // amber is yellower than orange
+  EXPECT_EQ(ModeColor(Mode::kStarting), ModeColor(Mode::kNoState));
+  EXPECT_NE(ModeColor(Mode::kStarting), amber);
+}
+
+TEST(BannerColor, NoStateIsGreyWhateverTheModeField) {
+  DashboardInput in;
+  in.state.mode = Mode::kDriving;  // stale value, but has_state = false
+  DashboardRenderer renderer;
+  const cv::Mat& img = renderer.Render(in);
+  const cv::Vec3b px = img.at<cv::Vec3b>(3, 3);
+  EXPECT_EQ(px[1], ModeColor(Mode::kNoState)[1]);
+  EXPECT_EQ(ModeName(Mode::kNoState), "NO DATA");
+}
+
+double RegionDiff(const cv::Mat& a, const cv::Mat& b, const cv::Rect& r) {
+  cv::Mat d;
+  cv::absdiff(a(r), b(r), d);
+  return cv::sum(d)[0] + cv::sum(d)[1] + cv::sum(d)[2];
+}
+
+TEST(NoData, EmptyInputRendersNoDataEverywhere) {
+  DashboardRenderer renderer;
+  cv::Mat img;
+  ASSERT_NO_THROW(img = renderer.Render(DashboardInput{}).clone());
+  EXPECT_EQ(img.cols, 1280);
+  EXPECT_EQ(img.rows, 720);
+  const auto& nd = renderer.no_data_fields();
+  for (const char* f : {"state", "description", "force_ellipse", "moment_ellipse", "sigma",
+                        "sigma_c", "history", "twist", "wheel_rates", "estimator", "command_age",
+                        "state_rate", "diagnostics"}) {
+    EXPECT_TRUE(Contains(nd, f)) << f;
+  }
+  EXPECT_EQ(renderer.layout().px_per_newton, 0.0);
+  EXPECT_TRUE(ColorPixels(img, renderer.layout().ellipse_overlay, colors::kForceEllipse).empty());
+}
+
+TEST(NoData, ValidSampleHasNoMissingFields) {
+  History history;
+  DashboardRenderer renderer;
+  renderer.Render(testing::StepClimbInput(history));
+  EXPECT_TRUE(renderer.no_data_fields().empty())
+      << "first: " << (renderer.no_data_fields().empty() ? "" : renderer.no_data_fields()[0]);
+}
+
+TEST(NoData, NanEllipseIsNotDrawnAndSaysSo) {
+  History history;
+  const DashboardInput good = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  const cv::Mat valid = renderer.Render(good).clone();
+  DashboardInput bad = good;
+  bad.state.traction.sagittal_semi_axes_n[1] = kNoData;
+  bad.state.traction.moment_axes_b[4] = std::numeric_limits<double>::infinity();
+  const cv::Mat img = renderer.Render(bad).clone();
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "force_ellipse"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "moment_ellipse"));
+  EXPECT_EQ(renderer.layout().px_per_newton, 0.0);
+  EXPECT_TRUE(ColorPixels(img, renderer.layout().ellipse_overlay, colors::kForceEllipse).empty());
+  EXPECT_GT(RegionDiff(valid, img, renderer.layout().side_view), 0.0);
+  // Negative semi-axes are invalid, not mirrored.
+  bad = good;
+  bad.state.traction.sagittal_semi_axes_n = {-100.0, 50.0};
+  renderer.Render(bad);
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "force_ellipse"));
+}
+
+TEST(NoData, SingleNanFieldsChangeOnlyTheirPanel) {
+  History history;
+  const DashboardInput good = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  const cv::Mat valid = renderer.Render(good).clone();
+  const Layout L = renderer.layout();
+
+  DashboardInput bad = good;
+  bad.state.wheel_rate_measured_radps[2] = kNoData;
+  cv::Mat img = renderer.Render(bad).clone();
+  EXPECT_EQ(renderer.no_data_fields(), std::vector<std::string>{"wheel_rate_measured[2]"});
+  EXPECT_GT(RegionDiff(valid, img, L.wheel_panel), 0.0);
+  EXPECT_EQ(RegionDiff(valid, img, L.twist_panel), 0.0);
+  EXPECT_EQ(RegionDiff(valid, img, L.side_view), 0.0);
+
+  bad = good;
+  bad.state.sigma = std::nan("");
+  bad.state.climb_margin = -std::numeric_limits<double>::infinity();
+  img = renderer.Render(bad).clone();
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "sigma"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "climb_margin"));
+  EXPECT_GT(RegionDiff(valid, img, L.sigma_panel), 0.0);
+  EXPECT_EQ(RegionDiff(valid, img, L.wheel_panel), 0.0);
+
+  bad = good;
+  bad.state.front.alpha_rad = kNoData;
+  bad.state.rear.beta_sigma_rad = kNoData;
+  img = renderer.Render(bad).clone();
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "front.alpha"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "rear.beta_sigma"));
+  EXPECT_GT(RegionDiff(valid, img, L.estimator_panel), 0.0);
+  EXPECT_GT(RegionDiff(valid, img, L.side_view), 0.0);
+
+  bad = good;
+  bad.link.state_latency_s = kNoData;
+  bad.diagnostics.has_diagnostics = false;
+  img = renderer.Render(bad).clone();
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "state_latency"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "diagnostics"));
+  EXPECT_GT(RegionDiff(valid, img, L.link_panel), 0.0);
+
+  bad = good;
+  bad.history = nullptr;
+  img = renderer.Render(bad).clone();
+  EXPECT_EQ(renderer.no_data_fields(), std::vector<std::string>{"history"});
+  EXPECT_GT(RegionDiff(valid, img, L.sigma_panel), 0.0);
+}
+
+// Any mix of NaN, infinities, huge and negative values must render without a
+// throw or crash (fixed seed; each trial corrupts a random subset of fields).
+TEST(NoData, RandomGarbageNeverCrashes) {
+  std::mt19937 rng(7);
+  const double specials[] = {kNoData, std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(), 1e300, -1e300, 0.0,
+                             -1.0, 1e-300, std::numeric_limits<double>::max()};
+  auto pick = [&](double& v) {
+    if (rng() % 3 == 0) v = specials[rng() % std::size(specials)];
+  };
+  DashboardRenderer renderer;
+  for (int trial = 0; trial < 200; ++trial) {
+    History history(8);
+    DashboardInput in = testing::StepClimbInput(history);
+    VehicleView& s = in.state;
+    for (double* v : {&s.b_min_abs, &s.d_condition, &s.commanded.vx_mps, &s.limited.wz_radps,
+                      &s.measured.vz_mps, &s.slip_residual_mps, &s.saturation_scale,
+                      &s.front.alpha_rad, &s.front.beta_rad, &s.front.gamma_rad, &s.rear.alpha_rad,
+                      &s.rear.gamma_rad, &s.gamma0_rad, &s.sigma, &s.sigma_c,
+                      &s.traction.sagittal_semi_axes_n[0], &s.traction.sagittal_semi_axes_n[1],
+                      &s.traction.sagittal_major_angle_rad, &s.traction.moment_semi_axes_nm[0],
+                      &s.traction.moment_axes_b[2], &s.climb_margin, &s.position_w_m.x,
+                      &s.position_w_m.z, &s.orientation_wb.w, &s.orientation_wb.y,
+                      &s.command_age_s, &s.wheel_rate_command_radps[0],
+                      &s.wheel_rate_measured_radps[5], &in.description.wheel_radius_m,
+                      &in.description.wheel_rate_limit_radps, &in.description.max_linear_mps[0],
+                      &in.description.front.axle_pod_m.x, &in.description.cmd_timeout_s,
+                      &in.description.terrain_x_m[1], &in.description.terrain_z_m[2],
+                      &in.link.state_rate_hz, &in.link.state_age_s, &in.diagnostics.loop_rate_hz}) {
+      pick(*v);
+    }
+    if (rng() % 4 == 0) in.description.terrain_z_m.pop_back();  // mismatched lengths
+    if (rng() % 4 == 0) s.mode = static_cast<Mode>(rng() % 7);
+    if (rng() % 5 == 0) s.mode_detail = std::string(500, 'x');
+    for (int i = 0; i < 12; ++i) {
+      HistorySample h{100.0 + i * 0.02, 0.5, 0.5};
+      pick(h.t_s);
+      pick(h.sigma);
+      pick(h.sigma_c);
+      history.Push(h);
+    }
+    cv::Mat img;
+    ASSERT_NO_THROW(img = renderer.Render(in)) << "trial " << trial;
+    ASSERT_EQ(img.size(), cv::Size(1280, 720));
+    // Garbage is rendered as no data, not caught as a render error.
+    ASSERT_FALSE(Contains(renderer.no_data_fields(), "render_error")) << "trial " << trial;
+  }
+}
+
+TEST(History, RingKeepsTheNewestInOrder) {
+  History h(3);
+  EXPECT_TRUE(h.empty());
+  for (int i = 0; i < 5; ++i) h.Push({static_cast<double>(i), 0.0, 0.0});
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_EQ(h[0].t_s, 2.0);
+  EXPECT_EQ(h[2].t_s, 4.0);
+  EXPECT_EQ(h.back().t_s, 4.0);
+  h.Clear();
+  EXPECT_TRUE(h.empty());
+  History zero(0);  // capacity is at least 1
+  zero.Push({1.0, 0.0, 0.0});
+  EXPECT_EQ(zero.size(), 1u);
+}
+
+TEST(Renderer, SameInputSamePixels) {
+  History history;
+  const DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer a;
+  DashboardRenderer b;
+  const cv::Mat first = a.Render(in).clone();
+  a.Render(DashboardInput{});
+  const cv::Mat again = a.Render(in).clone();
+  EXPECT_EQ(cv::norm(first, again, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(first, b.Render(in), cv::NORM_INF), 0.0);
+}
+
+}  // namespace
+}  // namespace rover::dashboard

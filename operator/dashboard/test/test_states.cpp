@@ -1,0 +1,102 @@
+#include "test_states.hpp"
+
+#include <cmath>
+#include <algorithm>
+#include <random>
+
+namespace rover::dashboard::testing {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Quat PitchQuat(double pitch_rad) {
+  return {std::cos(0.5 * pitch_rad), 0.0, std::sin(0.5 * pitch_rad), 0.0};
+}
+
+DescriptionView DefaultDescription() {
+  DescriptionView d;
+  d.has_description = true;
+  d.model_name = "roburoc6-default";
+  d.wheel_radius_m = 0.24;
+  d.half_track_m = 0.30;
+  d.central_axle_b_m = {0.0, 0.0, 0.12};
+  d.front.pivot_b_m = {0.0, 0.0, 0.0};
+  d.front.axle_pod_m = {0.55, 0.0, 0.12};
+  d.rear.pivot_b_m = {0.0, 0.0, 0.0};
+  d.rear.axle_pod_m = {-0.55, 0.0, 0.12};
+  d.wheel_rate_limit_radps = 8.0;
+  d.wheel_torque_limit_nm = 40.0;
+  d.max_linear_mps = {1.0, 0.0, 0.2};
+  d.max_angular_radps = {0.0, 0.5, 1.0};
+  d.state_rate_hz = 50.0;
+  d.cmd_timeout_s = 0.5;
+  d.terrain_name = "step_0.30m";
+  // Flat to x = 1.084 m, a vertical face, then a 0.30 m plateau.
+  d.terrain_x_m = {-5.0, 1.084, 1.084, 6.0};
+  d.terrain_z_m = {0.0, 0.0, 0.30, 0.30};
+  return d;
+}
+
+DashboardInput StepClimbInput(History& history) {
+  DashboardInput in;
+  in.description = DefaultDescription();
+  VehicleView& s = in.state;
+  s.has_state = true;
+  s.vehicle_id = "rover1";
+  s.stamp_ns = 1'797'178'500'123'000'000;
+  s.seq = 4711;
+  s.mode = Mode::kDriving;
+  s.mode_detail = "following rover/cmd";
+  s.b_min_abs = 0.41;
+  s.d_condition = 4.2;
+  s.commanded = {0.0, 0.0, 0.05, 0.30, 0.0, 0.0};
+  s.limited = {0.0, 0.0, 0.05, 0.25, 0.0, 0.0};
+  s.measured = {0.0, 0.01, 0.04, 0.22, 0.0, 0.01};
+  s.slip_residual_mps = 0.012;
+  s.saturation_scale = 0.83;
+  s.wheel_rate_command_radps = {1.6, 0.9, 1.2, 0.8, 1.1, 0.9};
+  s.wheel_rate_measured_radps = {1.5, 1.0, 1.1, 0.8, 1.0, 1.0};
+  // Front pod pitched nose-up 20 deg onto the step edge (contact 60 deg up).
+  s.front = {-20.0 * kDeg, 1.0 * kDeg, -40.0 * kDeg, 0.6 * kDeg, 1.1 * kDeg, 2.0 * kDeg, true, true};
+  s.rear = {0.5 * kDeg, -0.5 * kDeg, 0.0, 0.3 * kDeg, 0.7 * kDeg, 1.0 * kDeg, true, true};
+  s.gamma0_rad = 0.0;
+  s.sigma = 0.73;
+  s.sigma_c = 0.91;
+  s.traction.wheel_torque_limit_nm = 40.0;
+  s.traction.force_semi_axes_n = {380.0, 150.0, 90.0};
+  s.traction.sagittal_semi_axes_n = {380.0, 150.0};
+  s.traction.sagittal_major_angle_rad = 25.0 * kDeg;
+  s.traction.moment_semi_axes_nm = {120.0, 70.0, 30.0};
+  // Axes: rotated about y by 20 deg (columns x', y, z').
+  const double c = std::cos(20.0 * kDeg);
+  const double sn = std::sin(20.0 * kDeg);
+  s.traction.moment_axes_b = {c, 0.0, -sn, 0.0, 1.0, 0.0, sn, 0.0, c};
+  s.climb_step_height_m = 0.30;
+  s.climb_margin = 1.30;
+  s.position_w_m = {0.40, 0.0, 0.12};
+  s.orientation_wb = PitchQuat(-2.0 * kDeg);
+  s.command_age_s = 0.012;
+  s.command_source = "rover/cmd";
+  s.last_command_seq = 1203;
+  in.diagnostics = {true, 100.0, 0.0102, 0.00031, 0, 0, 2};
+  in.link.state_rate_hz = 49.8;
+  in.link.state_latency_s = 0.0021;
+  in.link.state_age_s = 0.008;
+  in.link.command_rate_hz = 50.0;
+  in.link.commands_sent = 1203;
+  in.link.input_source = "mission";
+  in.link.input_detail = "segment 3/7 (vx=0.3)";
+  in.wall_ns = s.stamp_ns;
+
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  history.Clear();
+  for (int i = 0; i < 1000; ++i) {
+    const double t = 100.0 + i * 0.02;
+    const double ramp = std::clamp((i - 600) / 300.0, 0.0, 1.0);  // climbing starts at -8 s
+    history.Push({t, 0.2 + 0.53 * ramp + noise(rng), 0.05 + 0.86 * ramp + noise(rng)});
+  }
+  in.history = &history;
+  return in;
+}
+
+}  // namespace rover::dashboard::testing
