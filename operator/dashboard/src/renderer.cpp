@@ -302,7 +302,6 @@ class DashboardRenderer::Frame {
     double pitch = s_.has_state ? BodyPitchRad(s_.orientation_wb) : kNoData;
     if (!Ok(pitch)) {
       MarkNoData("orientation");
-      TextIn(roi, "body pitch: no data (drawn level)", {300, 56}, 0.42, kNoDataColor);
       pitch = 0.0;
     }
     layout_.body_pitch_rad = pitch;
@@ -501,7 +500,7 @@ class DashboardRenderer::Frame {
     EllipseOverlay(roi, B2P({0.0, 0.0}), pitch);
     TextIn(roi, "body pitch " + (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))
                                      ? SignedNum(pitch * kRadToDeg, 1) + " deg (+ nose down)"
-                                     : std::string("no data")),
+                                     : std::string("no data (drawn level)")),
            {r.width - 300, 20}, 0.42, kText);
   }
 
@@ -516,7 +515,7 @@ class DashboardRenderer::Frame {
     // Top left, clear of the overlay square (which starts 162 px right of the
     // panel edge) so the ellipse colors appear only in the ellipses there.
     const int legend_x = 60;
-    int legend_y = 30;
+    int legend_y = 18;
     // Moment ellipsoid shadow on B's x-z plane (mx horizontal, mz vertical).
     const Ellipse2d m = s_.has_state ? ProjectEllipsoidToXZ(t.moment_semi_axes_nm, t.moment_axes_b)
                                      : Ellipse2d{};
@@ -535,7 +534,7 @@ class DashboardRenderer::Frame {
       MarkNoData("moment_ellipse");
       TextIn(roi, "moment ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
     }
-    legend_y += 36;
+    legend_y += 26;
     // Sagittal force ellipse (fx horizontal, fz vertical), from the state's fields.
     const double a = s_.has_state ? t.sagittal_semi_axes_n[0] : kNoData;
     const double b = s_.has_state ? t.sagittal_semi_axes_n[1] : kNoData;
@@ -551,17 +550,16 @@ class DashboardRenderer::Frame {
                colors::kForceEllipse, 2);
       TextIn(roi, "force (fx-fz) " + Sci(0.5 * full) + " N", {legend_x, legend_y + 22}, 0.4,
              kText);
-      TextIn(roi, "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N", {legend_x, legend_y + 46},
-             0.4, kText);
-      TextIn(roi, "major at " + SignedNum(phi * kRadToDeg, 0) + " deg in B", {legend_x, legend_y + 64},
-             0.4, kText);
+      TextIn(roi, "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N, major at " +
+                      SignedNum(phi * kRadToDeg, 0) + " deg in B",
+             {legend_x, legend_y + 46}, 0.4, kText);
     } else {
       MarkNoData("force_ellipse");
       TextIn(roi, "force ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
     }
     const double tau = s_.has_state ? t.wheel_torque_limit_nm : kNoData;
     TextIn(roi, "tau_max " + (Ok(tau) ? Num(tau, 0) + " N*m" : std::string("no data")),
-           {legend_x, legend_y + 82}, 0.4, Ok(tau) ? kDim : kNoDataColor);
+           {legend_x, legend_y + 64}, 0.4, Ok(tau) ? kDim : kNoDataColor);
   }
 
   /// Ellipse centred at c with semi-axes (a, b) [px], major axis at elevation
