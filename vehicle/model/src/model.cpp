@@ -96,6 +96,12 @@ InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& 
                               const Twist& V_WB_B, double wheel_rate_limit_radps,
                               const ModelOptions& options) {
   InverseResult out;
+  if (!V_WB_B.coeffs().allFinite() || !rs.D.allFinite() || !rs.b_diag.allFinite()) {
+    out.invalid_input = true;  // never let NaN reach the motors
+    out.singular = true;
+    out.d_condition = std::numeric_limits<double>::infinity();
+    return out;
+  }
   out.b_diag = rs.b_diag;
   out.b_min_abs = rs.b_diag.cwiseAbs().minCoeff();
   Vector6 b_inv;

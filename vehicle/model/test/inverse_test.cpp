@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "rover/model/model.hpp"
 #include "test_util.hpp"
@@ -133,6 +134,20 @@ TEST(InverseModel, SaturationScalesAllWheelsAndKeepsTwistDirection) {
     const double cos_angle = fwd.V_WB_B.coeffs().normalized().dot(fwd_free.V_WB_B.coeffs().normalized());
     EXPECT_NEAR(cos_angle, 1.0, 1e-12);
   }
+}
+
+TEST(InverseModel, NonFiniteInputGivesZeroRatesAndIsFlagged) {
+  const double nan = std::nan("");
+  InverseResult inv = InverseVelocity(Geometry{}, Configuration{},
+                                      Twist(Eigen::Vector3d(0, 0, nan), Eigen::Vector3d(0.5, 0, 0)), 8.0);
+  EXPECT_TRUE(inv.invalid_input);
+  EXPECT_TRUE(inv.singular);
+  EXPECT_TRUE(inv.wheel_rates_radps.isZero(0.0));
+  Configuration c;
+  c.front.gamma_rad = std::numeric_limits<double>::infinity();
+  inv = InverseVelocity(Geometry{}, c, Twist(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0, 0)), 8.0);
+  EXPECT_TRUE(inv.invalid_input);
+  EXPECT_TRUE(inv.wheel_rates_radps.isZero(0.0));
 }
 
 TEST(InverseModel, SmallCommandIsNotSaturated) {

@@ -21,7 +21,7 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 template <typename Derived>
 nlohmann::json ToJson(const Eigen::MatrixBase<Derived>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i) + 0.0);  // -0.0 -> 0.0
   return a;
 }
 
@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
   out["d_condition"] = std::isfinite(inv.d_condition) ? nlohmann::json(inv.d_condition)
                                                       : nlohmann::json("inf");
   out["d_rank"] = inv.d_rank;
+  out["invalid_input"] = inv.invalid_input;
   out["forward"] = {{"twist", TwistToJson(fwd.V_WB_B)},
                     {"residual", ToJson(fwd.residual)},
                     {"residual_norm", fwd.residual_norm},

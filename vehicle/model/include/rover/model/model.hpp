@@ -46,6 +46,8 @@ struct InverseResult {
   double b_min_abs = 0.0;                ///< min_i |B_ii|
   double d_condition = 0.0;              ///< sigma_1 / sigma_4 of D (4 controllable rates)
   int d_rank = 0;                        ///< numerical rank of D
+  /// The twist or the configuration had a NaN/Inf: all outputs are zero.
+  bool invalid_input = false;
 };
 
 /// Inverse velocity model (MODEL.md "Inverse velocity model", paper eq. 9):
@@ -53,7 +55,8 @@ struct InverseResult {
 /// if max |theta_dot| > limit, all six rates are multiplied by limit / max, which
 /// realises the commanded twist scaled by that factor (direction preserved).
 /// Rows with |B_ii| < tol are set to zero and flagged instead of divided through.
-/// A non-positive or non-finite limit disables saturation.
+/// A non-positive or non-finite limit disables saturation. A non-finite twist or
+/// configuration gives zero wheel rates with invalid_input and singular set.
 [[nodiscard]] InverseResult InverseVelocity(const Geometry& geometry, const Configuration& config,
                                             const Twist& V_WB_B, double wheel_rate_limit_radps,
                                             const ModelOptions& options = ModelOptions{});
