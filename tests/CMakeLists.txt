@@ -10,3 +10,5 @@ rover_target_warnings(rover_test_support)
 
 add_subdirectory(dds)
 add_subdirectory(integration)
+add_subdirectory(bridge)
+add_subdirectory(operator)

@@ -1,1 +1,9 @@
-# bridge/app: see the issue that builds it.
+# bridge/app: the rover-bridge executable (record, play, info, recover).
+add_executable(rover_bridge src/main.cpp)
+set_target_properties(rover_bridge PROPERTIES
+  OUTPUT_NAME rover-bridge
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(rover_bridge PRIVATE
+  rover::bridge_record rover::bridge_play rover::mcap rover::dds rover::common
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+rover_target_warnings(rover_bridge)

@@ -1,0 +1,422 @@
+// rover-bridge: record DDS traffic to MCAP, play it back, inspect and repair files.
+//
+//   rover-bridge record [-o out.mcap] [--topic PATTERN]... [--exclude PATTERN]...
+//   rover-bridge play <file.mcap> [--rate F] [--start-offset S] [--loop] [--topic P]...
+//   rover-bridge info <file.mcap> [--json]
+//   rover-bridge recover <in.mcap> [-o out.mcap]
+//
+// Exit codes: 0 ok, 1 runtime error (unreadable/corrupt file, DDS failure), 2 usage.
+// Logs and progress go to stderr; `info --json` prints JSON on stdout.
+#include <CLI/CLI.hpp>
+
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rover/common/log.hpp"
+#include "rover/dds/participant.hpp"
+#include "rover/mcap/info.hpp"
+#include "rover/mcap/reader.hpp"
+#include "rover/mcap/recover.hpp"
+#include "rover/play/player.hpp"
+#include "rover/record/recorder.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnSignal(int /*signal*/) { g_stop.store(true); }
+
+void InstallSignalHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+struct DdsOptions {
+  int domain = -1;
+};
+
+void AddDdsOptions(CLI::App* app, DdsOptions* options) {
+  app->add_option("--domain", options->domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+}
+
+std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name) {
+  rover::dds::ParticipantOptions options;  // the localhost-only default profile
+  options.domain_id = dds.domain;
+  options.name = name;
+  std::string error;
+  auto participant = rover::dds::Participant::Create(options, &error);
+  if (!participant) std::fprintf(stderr, "rover-bridge: %s\n", error.c_str());
+  return participant;
+}
+
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+}
+
+double Mb(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+
+std::string DefaultOutputName() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char name[64];
+  std::strftime(name, sizeof(name), "rover_%Y%m%d_%H%M%S.mcap", &local);
+  return name;
+}
+
+// --- record ---------------------------------------------------------------------------
+struct RecordArgs {
+  DdsOptions dds;
+  std::string output;
+  std::vector<std::string> topics;
+  std::vector<std::string> exclude;
+  std::string compression = "zstd";
+  double flush_interval_s = 1.0;
+  double split_size_mb = 0.0;
+  double split_duration_s = 0.0;
+  double duration_s = 0.0;
+  double progress_interval_s = 5.0;
+  double chunk_size_kb = 1024.0;
+};
+
+int RunRecord(const RecordArgs& args) {
+  rover::record::RecorderOptions options;
+  options.output_path = args.output.empty() ? DefaultOutputName() : args.output;
+  options.filter = rover::record::TopicFilter(args.topics, args.exclude);
+  options.compression = args.compression == "lz4"    ? rover::mcap::Compression::kLz4
+                        : args.compression == "none" ? rover::mcap::Compression::kNone
+                                                     : rover::mcap::Compression::kZstd;
+  options.flush_interval_s = args.flush_interval_s;
+  options.split_size_bytes = static_cast<std::uint64_t>(args.split_size_mb * 1024.0 * 1024.0);
+  options.split_duration_s = args.split_duration_s;
+  options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
+
+  auto participant = MakeParticipant(args.dds, "rover-bridge-record");
+  if (!participant) return kExitRuntime;
+  std::string error;
+  auto recorder = rover::record::Recorder::Create(*participant, options, &error);
+  if (!recorder) {
+    std::fprintf(stderr, "rover-bridge record: %s\n", error.c_str());
+    return kExitRuntime;
+  }
+  std::fprintf(stderr, "recording domain %d to %s (%s, flush every %.2f s); Ctrl-C to stop\n",
+               participant->domain_id(), options.output_path.c_str(), args.compression.c_str(),
+               options.flush_interval_s);
+
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const double cpu_start = CpuSeconds();
+  auto next_progress = start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(args.progress_interval_s));
+  while (!g_stop.load() && !recorder->Failed()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    if (args.duration_s > 0.0 && elapsed >= args.duration_s) break;
+    if (args.progress_interval_s > 0.0 && now >= next_progress) {
+      const auto s = recorder->Stats();
+      std::fprintf(stderr, "[%7.1f s] %llu msgs  %.2f MB  %zu topics  %llu dropped\n", elapsed,
+                   static_cast<unsigned long long>(s.written), Mb(s.file_bytes), s.topics,
+                   static_cast<unsigned long long>(s.dropped));
+      next_progress += std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(args.progress_interval_s));
+    }
+  }
+  const rover::mcap::Status status = recorder->Stop();
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const double cpu = CpuSeconds() - cpu_start;
+  const auto s = recorder->Stats();
+  std::fprintf(stderr, "\nrecording summary\n");
+  for (const auto& file : s.files) std::fprintf(stderr, "  file: %s\n", file.c_str());
+  for (const auto& t : recorder->Topics()) {
+    std::fprintf(stderr, "  %-32s %-36s %8llu msgs  %9.3f MB  %s/%s%s%s\n", t.topic.c_str(), t.type_name.c_str(),
+                 static_cast<unsigned long long>(t.messages), Mb(t.bytes), t.reliability.c_str(),
+                 t.durability.c_str(), t.has_schema ? "" : "  (no schema)",
+                 t.dropped > 0 ? ("  DROPPED " + std::to_string(t.dropped)).c_str() : "");
+  }
+  std::fprintf(stderr,
+               "  recorded %llu messages (%.3f MB payload, %.3f MB on disk) on %zu topics in %.2f s; "
+               "received %llu, dropped %llu; queue high water %llu; cpu %.2f s (%.1f%%)\n",
+               static_cast<unsigned long long>(s.written), Mb(s.payload_bytes), Mb(s.file_bytes), s.topics, elapsed,
+               static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.dropped),
+               static_cast<unsigned long long>(s.queue_high_water), cpu,
+               elapsed > 0.0 ? 100.0 * cpu / elapsed : 0.0);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
+    return kExitRuntime;
+  }
+  return kExitOk;
+}
+
+// --- play -----------------------------------------------------------------------------
+struct PlayArgs {
+  DdsOptions dds;
+  std::string input;
+  std::vector<std::string> topics;
+  std::vector<std::string> exclude;
+  double rate = 1.0;
+  double start_offset_s = 0.0;
+  bool loop = false;
+  int wait_subscribers = 0;
+  double wait_timeout_s = 10.0;
+  bool allow_incomplete = false;
+};
+
+int RunPlay(const PlayArgs& args) {
+  rover::play::PlayerOptions options;
+  options.input_path = args.input;
+  options.filter = rover::record::TopicFilter(args.topics, args.exclude);
+  options.rate = args.rate;
+  options.start_offset_s = args.start_offset_s;
+  options.loop = args.loop;
+  options.wait_subscribers = args.wait_subscribers;
+  options.wait_timeout_s = args.wait_timeout_s;
+  options.allow_incomplete = args.allow_incomplete;
+  {
+    // Check the file before DDS starts: a bad path fails fast and clearly.
+    rover::mcap::Reader probe;
+    const rover::mcap::Status status = probe.Open(args.input);
+    if (!status.ok()) {
+      std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", args.input.c_str(), status.ToString().c_str());
+      return kExitRuntime;
+    }
+  }
+  auto participant = MakeParticipant(args.dds, "rover-bridge-play");
+  if (!participant) return kExitRuntime;
+  std::string error;
+  auto player = rover::play::Player::Create(*participant, options, &error);
+  if (!player) {
+    std::fprintf(stderr, "rover-bridge play: %s\n", error.c_str());
+    return kExitRuntime;
+  }
+  std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", args.input.c_str(),
+               participant->domain_id(), player->duration_s(), args.rate, args.loop ? " (loop)" : "");
+  for (const auto& t : player->topics()) {
+    std::fprintf(stderr, "  %-32s %-36s %s/%s%s\n", t.topic.c_str(), t.type_name.c_str(), t.reliability.c_str(),
+                 t.durability.c_str(),
+                 t.keyed ? (t.exact_keys ? "  keyed" : "  keyed (key = payload hash: type unknown)") : "");
+  }
+  const rover::mcap::Status status = player->Run(g_stop, [](const rover::play::PlayerStats& s) {
+    std::fprintf(stderr, "[%7.1f s] %llu published\n", s.elapsed_s, static_cast<unsigned long long>(s.published));
+  });
+  const auto s = player->stats();
+  std::fprintf(stderr, "play summary: %llu messages published in %.2f s, %llu refused, %llu passes%s\n",
+               static_cast<unsigned long long>(s.published), s.elapsed_s, static_cast<unsigned long long>(s.failed),
+               static_cast<unsigned long long>(s.loops), g_stop.load() ? " (interrupted)" : "");
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-bridge play: %s\n", status.ToString().c_str());
+    return kExitRuntime;
+  }
+  return kExitOk;
+}
+
+// --- info -----------------------------------------------------------------------------
+nlohmann::json InfoJson(const rover::mcap::FileInfo& info) {
+  nlohmann::json j;
+  j["file_size_bytes"] = info.file_size_bytes;
+  j["profile"] = info.profile;
+  j["library"] = info.library;
+  j["complete"] = info.complete;
+  j["used_summary"] = info.used_summary;
+  j["message_count"] = info.message_count;
+  j["start_time_ns"] = info.start_time;
+  j["end_time_ns"] = info.end_time;
+  j["duration_s"] = info.duration_s;
+  j["schema_count"] = info.schema_count;
+  j["chunk_count"] = info.chunks.size();
+  nlohmann::json channels = nlohmann::json::array();
+  for (const auto& c : info.channels) {
+    channels.push_back({{"id", c.id},
+                        {"topic", c.topic},
+                        {"schema_name", c.schema_name},
+                        {"schema_encoding", c.schema_encoding},
+                        {"message_encoding", c.message_encoding},
+                        {"message_count", c.message_count},
+                        {"rate_hz", c.rate_hz},
+                        {"metadata", c.metadata}});
+  }
+  j["channels"] = channels;
+  nlohmann::json compression = nlohmann::json::object();
+  for (const auto& [name, c] : info.compression) {
+    compression[name.empty() ? "none" : name] = {{"chunks", c.chunks},
+                                                 {"compressed_bytes", c.compressed_bytes},
+                                                 {"uncompressed_bytes", c.uncompressed_bytes}};
+  }
+  j["compression"] = compression;
+  j["warnings"] = info.warnings;
+  return j;
+}
+
+int RunInfo(const std::string& path, bool json) {
+  rover::mcap::Reader reader;
+  const rover::mcap::Status status = reader.Open(path);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-bridge info: cannot read %s: %s\n", path.c_str(), status.ToString().c_str());
+    return kExitRuntime;
+  }
+  const rover::mcap::FileInfo info = rover::mcap::Describe(reader);
+  if (json) {
+    std::printf("%s\n", InfoJson(info).dump(1).c_str());
+  } else {
+    std::printf("file: %s\n%s", path.c_str(), rover::mcap::FormatInfo(info).c_str());
+  }
+  if (!info.complete || !reader.warnings().empty()) {
+    // Still shown (what could be read), but a damaged file is not "ok" to scripts.
+    std::fprintf(stderr, "rover-bridge info: %s is %s; `rover-bridge recover %s` rebuilds it\n", path.c_str(),
+                 info.complete ? "damaged" : "incomplete (no summary/footer)", path.c_str());
+    for (const auto& w : reader.warnings()) std::fprintf(stderr, "  warning: %s\n", w.c_str());
+    return kExitRuntime;
+  }
+  return kExitOk;
+}
+
+// --- recover --------------------------------------------------------------------------
+std::string DefaultRecoveredName(const std::string& input) {
+  const std::size_t slash = input.find_last_of('/');
+  const std::size_t dot = input.find_last_of('.');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? input.substr(0, dot) : input) + ".recovered.mcap";
+}
+
+int RunRecover(const std::string& input, std::string output) {
+  if (output.empty()) output = DefaultRecoveredName(input);
+  if (output == input) {
+    std::fprintf(stderr, "rover-bridge recover: output must differ from the input (%s)\n", input.c_str());
+    return kExitUsage;
+  }
+  const auto report = rover::mcap::Recover(input, output);
+  if (!report.ok()) {
+    std::fprintf(stderr, "rover-bridge recover: cannot recover %s: %s\n", input.c_str(),
+                 report.status().ToString().c_str());
+    std::remove(output.c_str());  // never leave a half-written output behind
+    return kExitRuntime;
+  }
+  const auto& r = report.value();
+  std::fprintf(stderr, "%s\n", rover::mcap::FormatRecoverReport(r).c_str());
+  const double span_s = r.last_log_time > r.first_log_time
+                            ? static_cast<double>(r.last_log_time - r.first_log_time) * 1e-9
+                            : 0.0;
+  std::fprintf(stderr,
+               "recovered %llu messages (%.3f s of data, up to log time %llu ns) into %s; lost %llu bytes of "
+               "torn tail and %llu corrupt chunks%s\n",
+               static_cast<unsigned long long>(r.messages_recovered), span_s,
+               static_cast<unsigned long long>(r.last_log_time), output.c_str(),
+               static_cast<unsigned long long>(r.bytes_lost), static_cast<unsigned long long>(r.chunks_corrupt),
+               r.input_was_complete ? " (the input was already complete)" : "");
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
+
+  RecordArgs record_args;
+  auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
+  AddDdsOptions(record, &record_args.dds);
+  record->add_option("-o,--output", record_args.output, "output file (default rover_<date>_<time>.mcap)");
+  record->add_option("--topic", record_args.topics, "record only topics matching (wildcards * ?), repeatable");
+  record->add_option("--exclude", record_args.exclude, "never record topics matching, repeatable");
+  record->add_option("--compression", record_args.compression, "chunk compression")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+  record->add_option("--flush-interval", record_args.flush_interval_s,
+                     "[s] flush at least this often (bounds the loss on a crash)")
+      ->check(CLI::Range(0.01, 3600.0));
+  record->add_option("--split-size", record_args.split_size_mb, "[MB] start a new numbered file at this size")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--split-duration", record_args.split_duration_s,
+                     "[s] start a new numbered file after this span")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--duration", record_args.duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--progress-interval", record_args.progress_interval_s, "[s] progress lines (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--chunk-size", record_args.chunk_size_kb, "[KiB] uncompressed chunk size")
+      ->check(CLI::Range(1.0, 1048576.0));
+
+  PlayArgs play_args;
+  auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
+  AddDdsOptions(play, &play_args.dds);
+  play->add_option("file", play_args.input, "MCAP file")->required();
+  play->add_option("--rate", play_args.rate, "speed factor (2 = twice as fast)")->check(CLI::Range(0.001, 1000.0));
+  play->add_option("--start-offset", play_args.start_offset_s, "[s] skip this much of the start")
+      ->check(CLI::NonNegativeNumber);
+  play->add_flag("--loop", play_args.loop, "repeat until Ctrl-C");
+  play->add_option("--topic", play_args.topics, "play only topics matching (wildcards * ?), repeatable");
+  play->add_option("--exclude", play_args.exclude, "never play topics matching, repeatable");
+  play->add_option("--wait-subscribers", play_args.wait_subscribers,
+                   "wait until every topic has this many subscribers before starting")
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--wait-timeout", play_args.wait_timeout_s, "[s] for --wait-subscribers")
+      ->check(CLI::PositiveNumber);
+  play->add_flag("--allow-incomplete", play_args.allow_incomplete,
+                 "play an unfinished recording (skipping corrupt chunks) instead of refusing");
+
+  std::string info_path;
+  bool info_json = false;
+  auto* info = app.add_subcommand("info", "topics, types, counts, rates, duration, size, compression");
+  info->add_option("file", info_path, "MCAP file")->required();
+  info->add_flag("--json", info_json, "print JSON on stdout");
+
+  std::string recover_in;
+  std::string recover_out;
+  auto* recover = app.add_subcommand("recover", "rebuild the summary of an unfinished or damaged recording");
+  recover->add_option("file", recover_in, "input MCAP file")->required();
+  recover->add_option("-o,--output", recover_out, "output file (default <input>.recovered.mcap)");
+
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string name = argv[1];
+    if (name != "record" && name != "play" && name != "info" && name != "recover") {
+      std::fprintf(stderr, "rover-bridge: unknown subcommand '%s' (record, play, info, recover; see --help)\n",
+                   name.c_str());
+      return kExitUsage;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the usage error
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  rover::log::Level level = rover::log::Level::kInfo;
+  if (!rover::log::ParseLevel(log_level, &level)) {
+    std::fprintf(stderr, "rover-bridge: invalid --log-level '%s'\n", log_level.c_str());
+    return kExitUsage;
+  }
+  rover::log::Init("rover-bridge", level);
+
+  if (*record) {
+    InstallSignalHandlers();
+    return RunRecord(record_args);
+  }
+  if (*play) {
+    InstallSignalHandlers();
+    return RunPlay(play_args);
+  }
+  if (*info) return RunInfo(info_path, info_json);
+  if (*recover) return RunRecover(recover_in, recover_out);
+  return kExitUsage;
+}

@@ -1,0 +1,248 @@
+#include "rover/play/player.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "rover/common/log.hpp"
+#include "rover/mcap/reader.hpp"
+#include "rover/record/qos_metadata.hpp"
+#include "rover/record/raw_type.hpp"
+
+namespace rover::play {
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using record::Durability;
+using record::Reliability;
+
+struct Player::Impl {
+  struct Listener final : fdds::DataWriterListener {
+    void on_publication_matched(fdds::DataWriter* /*writer*/, const fdds::PublicationMatchedStatus& s) override {
+      matched.store(s.current_count);
+    }
+    std::atomic<int> matched{0};
+  };
+  struct Output {
+    fdds::DataWriter* writer = nullptr;
+    std::unique_ptr<Listener> listener;
+  };
+
+  explicit Impl(dds::Participant& p) : participant(p) {}
+
+  ~Impl() {
+    for (auto& [id, out] : outputs) {
+      if (out.writer == nullptr) continue;
+      out.writer->set_listener(nullptr);
+      participant.publisher()->delete_datawriter(out.writer);
+    }
+  }
+
+  static fdds::DataWriterQos WriterQos(const record::TopicDescription& d) {
+    fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+    qos.reliability().kind =
+        d.qos.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    switch (d.qos.durability) {
+      case Durability::kVolatile: qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS; break;
+      case Durability::kTransientLocal: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
+      // The player keeps nothing beyond its own lifetime: transient/persistent offered
+      // as transient local still serves late joiners while it runs.
+      case Durability::kTransient:
+      case Durability::kPersistent: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
+    }
+    if (d.qos.reliability == Reliability::kReliable) {
+      // KEEP_ALL: a slow subscriber makes write() wait (up to max_blocking_time)
+      // instead of losing samples, as a reliable original would have delivered them.
+      qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      qos.resource_limits().max_instances = 64;
+      qos.resource_limits().max_samples_per_instance = 10000;
+      qos.resource_limits().max_samples = 64 * 10000;
+      qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5.0);
+    } else {
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.history().depth = 1;
+      qos.resource_limits().max_instances = 64;
+      qos.resource_limits().max_samples_per_instance = 1;
+      qos.resource_limits().max_samples = 64;
+    }
+    qos.resource_limits().allocated_samples = 64;
+    qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+    return qos;
+  }
+
+  dds::Participant& participant;
+  PlayerOptions options;
+  mcap::Reader reader;
+  std::map<std::uint16_t, Output> outputs;  // by channel id
+  std::vector<PlayedTopic> topics;
+  std::set<std::string> topic_names;
+  mcap::Timestamp first_time = 0;  // [ns] log time where playback starts
+  mcap::Timestamp last_time = 0;
+  PlayerStats stats;
+};
+
+std::unique_ptr<Player> Player::Create(dds::Participant& participant, const PlayerOptions& options,
+                                       std::string* error) {
+  if (!(options.rate > 0.0)) {
+    *error = "--rate must be > 0";
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>(participant);
+  impl->options = options;
+  const mcap::Status status = impl->reader.Open(options.input_path);
+  if (!status.ok()) {
+    *error = "cannot read " + options.input_path + ": " + status.ToString();
+    return nullptr;
+  }
+  if (!impl->reader.complete() && !options.allow_incomplete) {
+    *error = options.input_path + " is incomplete (" +
+             (impl->reader.warnings().empty() ? std::string("no summary") : impl->reader.warnings().front()) +
+             "); run `rover-bridge recover` on it first, or play it with --allow-incomplete";
+    return nullptr;
+  }
+  for (const auto& w : impl->reader.warnings()) ROVER_LOG_WARN("{}: {}", options.input_path, w);
+
+  for (const auto& [id, channel] : impl->reader.channels()) {
+    if (!options.filter.Accepts(channel.topic)) continue;
+    if (channel.message_encoding != "cdr") {
+      ROVER_LOG_WARN("{}: message encoding '{}' is not cdr, skipped", channel.topic, channel.message_encoding);
+      continue;
+    }
+    std::string meta_error;
+    auto description = record::FromMetadata(channel.topic, channel.metadata, &meta_error);
+    if (!description) {
+      *error = meta_error;
+      return nullptr;
+    }
+    if (description->type_name.empty()) {
+      // Not recorded by rover-bridge: fall back to the schema name.
+      const auto schema = impl->reader.schemas().find(channel.schema_id);
+      if (schema == impl->reader.schemas().end()) {
+        ROVER_LOG_WARN("{}: no type name in metadata and no schema, skipped", channel.topic);
+        continue;
+      }
+      description->type_name = schema->second.name;
+    }
+    auto* type = new record::RawType(description->type_name, description->keyed);
+    const bool exact_keys = type->has_typed_key();
+    auto* topic = participant.GetTopic(channel.topic, type);
+    if (topic == nullptr) {
+      *error = channel.topic + ": cannot create the topic with type " + description->type_name;
+      return nullptr;
+    }
+    Impl::Output out;
+    out.listener = std::make_unique<Impl::Listener>();
+    out.writer = participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
+    if (out.writer == nullptr) {
+      *error = channel.topic + ": cannot create a writer";
+      return nullptr;
+    }
+    impl->outputs.emplace(id, std::move(out));
+    if (impl->topic_names.insert(channel.topic).second) {
+      impl->topics.push_back({channel.topic, description->type_name,
+                              record::ReliabilityName(description->qos.reliability),
+                              record::DurabilityName(description->qos.durability), description->keyed,
+                              exact_keys});
+    }
+  }
+  if (impl->outputs.empty()) {
+    *error = "no channel of " + options.input_path + " is selected for playback";
+    return nullptr;
+  }
+  const auto& stats = impl->reader.statistics();
+  const auto offset_ns = static_cast<mcap::Timestamp>(std::max(0.0, options.start_offset_s) * 1e9);
+  impl->first_time = stats.message_start_time + offset_ns;
+  impl->last_time = std::max(stats.message_end_time, impl->first_time);
+  return std::unique_ptr<Player>(new Player(std::move(impl)));
+}
+
+Player::Player(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Player::~Player() = default;
+
+const std::vector<PlayedTopic>& Player::topics() const { return impl_->topics; }
+
+double Player::duration_s() const {
+  return static_cast<double>(impl_->last_time - impl_->first_time) * 1e-9;
+}
+
+PlayerStats Player::stats() const { return impl_->stats; }
+
+mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress) {
+  Impl& d = *impl_;
+  using Clock = std::chrono::steady_clock;
+  const auto run_start = Clock::now();
+  if (d.options.wait_subscribers > 0) {
+    const auto deadline = run_start + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(d.options.wait_timeout_s));
+    const auto all_matched = [&d] {
+      return std::all_of(d.outputs.begin(), d.outputs.end(), [&d](const auto& entry) {
+        return entry.second.listener->matched.load() >= d.options.wait_subscribers;
+      });
+    };
+    while (!all_matched() && !stop.load()) {
+      if (Clock::now() > deadline) {
+        return {mcap::StatusCode::kIoError, "subscribers did not match within " +
+                                                std::to_string(d.options.wait_timeout_s) + " s"};
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  auto next_progress = Clock::now() + std::chrono::seconds(1);
+  record::RawSample sample;
+  mcap::Status read_status;
+  do {
+    mcap::ReadMessagesOptions read_options;
+    read_options.start_time = d.first_time;
+    read_options.skip_corrupt_chunks = d.options.allow_incomplete;
+    const auto pass_start = Clock::now();
+    mcap::ReadMessagesStats read_stats;
+    read_status = d.reader.ReadMessages(
+        read_options,
+        [&](const mcap::MessageView& view) {
+          const auto it = d.outputs.find(view.channel.id);
+          if (it == d.outputs.end()) return !stop.load();
+          // Original spacing: the message goes out (log_time - first) / rate after the
+          // pass started; sleep in short steps so a stop request is seen promptly.
+          const double offset_s = static_cast<double>(view.message.log_time - d.first_time) * 1e-9 / d.options.rate;
+          const auto due = pass_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(offset_s));
+          while (!stop.load()) {
+            const auto now = Clock::now();
+            if (now >= due) break;
+            std::this_thread::sleep_for(std::min<Clock::duration>(due - now, std::chrono::milliseconds(100)));
+          }
+          if (stop.load()) return false;
+          sample.bytes.assign(view.message.data, view.message.data + view.message.data_size);
+          if (it->second.writer->write(&sample)) {
+            ++d.stats.published;
+          } else {
+            ++d.stats.failed;
+          }
+          if (progress && Clock::now() >= next_progress) {
+            d.stats.elapsed_s = std::chrono::duration<double>(Clock::now() - run_start).count();
+            progress(d.stats);
+            next_progress += std::chrono::seconds(1);
+          }
+          return true;
+        },
+        &read_stats);
+    d.stats.skipped_chunks += read_stats.chunks_skipped;
+    if (!read_status.ok()) break;
+    if (!stop.load()) ++d.stats.loops;
+  } while (d.options.loop && !stop.load());
+  // Reliable subscribers get the tail before the writers go away.
+  for (auto& [id, out] : d.outputs) {
+    (void)out.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0));
+  }
+  d.stats.elapsed_s = std::chrono::duration<double>(Clock::now() - run_start).count();
+  return read_status;
+}
+
+}  // namespace rover::play

@@ -1,0 +1,95 @@
+#pragma once
+// DDS -> MCAP recorder. Discovers remote writers through the participant listener,
+// subscribes to each accepted topic with a raw reader (RawType: the payload bytes as
+// received, never deserialized) whose reliability and durability mirror the writer's,
+// and hands every sample through a bounded queue to one writer thread that owns the
+// MCAP file (DDS callbacks never touch the disk).
+//
+//   auto recorder = record::Recorder::Create(participant, options, &error);
+//   ... recorder->Stats() ...
+//   recorder->Stop();   // drains the queue, writes the summary, closes the file
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/dds/participant.hpp"
+#include "rover/mcap/records.hpp"
+#include "rover/mcap/status.hpp"
+#include "rover/record/topic_filter.hpp"
+
+namespace rover::record {
+
+struct RecorderOptions {
+  /// Output file. With splitting, "<stem>_000<ext>", "<stem>_001<ext>", ...
+  std::string output_path = "recording.mcap";
+  TopicFilter filter;
+  mcap::Compression compression = mcap::Compression::kZstd;
+  /// [bytes] uncompressed chunk size target.
+  std::uint64_t chunk_size_bytes = 1024 * 1024;
+  /// [s] the open chunk is closed and handed to the OS at least this often, which bounds
+  /// what a SIGKILL can lose.
+  double flush_interval_s = 1.0;
+  /// [bytes] start a new file once this size is reached; 0 = never.
+  std::uint64_t split_size_bytes = 0;
+  /// [s] start a new file once its messages span this long; 0 = never.
+  double split_duration_s = 0.0;
+  /// Bounds of the DDS -> writer queue; a sample arriving at a full queue is dropped
+  /// (and counted) rather than blocking Fast DDS.
+  std::size_t queue_max_messages = 200000;
+  std::uint64_t queue_max_bytes = std::uint64_t{512} * 1024 * 1024;
+};
+
+struct TopicStats {
+  std::string topic;
+  std::string type_name;
+  bool has_schema = false;  ///< false = recorded schema-less (type unknown to the contract)
+  std::string reliability;
+  std::string durability;
+  std::uint64_t messages = 0;  ///< written to the file(s)
+  std::uint64_t bytes = 0;     ///< [bytes] payload
+  std::uint64_t dropped = 0;   ///< queue full
+};
+
+struct RecorderStats {
+  std::uint64_t received = 0;  ///< samples taken from DDS
+  std::uint64_t written = 0;   ///< messages written to MCAP
+  std::uint64_t dropped = 0;   ///< lost at a full queue
+  std::uint64_t payload_bytes = 0;
+  std::uint64_t file_bytes = 0;  ///< [bytes] all files so far
+  std::uint64_t queue_high_water = 0;  ///< most messages ever waiting
+  std::size_t topics = 0;
+  std::vector<std::string> files;
+  std::string error;  ///< first write error ("" = none); the recorder stops writing on one
+};
+
+class Recorder {
+ public:
+  /// Opens the first output file and starts listening for writers. nullptr and *error
+  /// when the file cannot be created.
+  [[nodiscard]] static std::unique_ptr<Recorder> Create(dds::Participant& participant,
+                                                        const RecorderOptions& options, std::string* error);
+  /// Stops (as Stop()) if still running.
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Deletes the readers, writes what is queued, closes the file. Idempotent.
+  [[nodiscard]] mcap::Status Stop();
+
+  [[nodiscard]] RecorderStats Stats() const;
+  [[nodiscard]] std::vector<TopicStats> Topics() const;
+  /// True once a write error stopped the recording (see Stats().error).
+  [[nodiscard]] bool Failed() const;
+
+  struct Impl;
+
+ private:
+  explicit Recorder(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The path of split file `index` of `path`: "a/rec.mcap", 2 -> "a/rec_002.mcap".
+[[nodiscard]] std::string SplitPath(const std::string& path, std::size_t index);
+
+}  // namespace rover::record

@@ -1,0 +1,32 @@
+# rover-bridge across real processes: the recorder and player executables against a
+# test publisher, the project's MCAP reader and the independent Node reader.
+add_executable(bridge_test_publisher bridge_test_publisher.cpp)
+target_link_libraries(bridge_test_publisher PRIVATE rover::bridge_record rover::dds rover::idl rover::common CLI11::CLI11)
+rover_target_warnings(bridge_test_publisher)
+
+set(BRIDGE_TEST_DEFS
+  ROVER_BRIDGE_EXE="$<TARGET_FILE:rover_bridge>"
+  ROVER_BRIDGE_PUBLISHER="$<TARGET_FILE:bridge_test_publisher>"
+  ROVER_MCAP_NODE_READER_DIR="${CMAKE_SOURCE_DIR}/tests/interop/mcap_reader")
+
+rover_bridge_test(NAME bridge_test
+  SOURCES bridge_test.cpp bridge_test_support.cpp
+  LIBS rover::mcap rover::dds rover::idl rover::test_support nlohmann_json::nlohmann_json
+  LABELS dds
+  TIMEOUT 180)
+if(TARGET bridge_test)
+  target_compile_definitions(bridge_test PRIVATE ${BRIDGE_TEST_DEFS})
+  add_dependencies(bridge_test rover_bridge bridge_test_publisher)
+endif()
+
+# 10 kHz of state-sized messages for 10 s, zero loss (benchmark-style; numbers in
+# docs/bench-bridge.md).
+rover_bridge_test(NAME bridge_slow_test
+  SOURCES bridge_slow_test.cpp bridge_test_support.cpp
+  LIBS rover::mcap rover::dds rover::idl rover::test_support nlohmann_json::nlohmann_json
+  LABELS slow
+  TIMEOUT 300)
+if(TARGET bridge_slow_test)
+  target_compile_definitions(bridge_slow_test PRIVATE ${BRIDGE_TEST_DEFS})
+  add_dependencies(bridge_slow_test rover_bridge bridge_test_publisher)
+endif()

@@ -1,0 +1,43 @@
+// Recording from DDS at 10 kHz: 100 000 state-sized messages (VehicleState, ~0.9 kB
+// of CDR) over 10 s from a reliable KEEP_ALL writer, recorded with zero loss.
+// Labelled "slow"; the achieved numbers are in docs/bench-bridge.md.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "bridge_test_support.hpp"
+#include "rover/mcap/reader.hpp"
+
+namespace rover::bridge_test {
+namespace {
+
+TEST(BridgeRecordLoad, TenKilohertzForTenSecondsWithZeroLoss) {
+  PublisherRun run;
+  run.count = 100000;
+  run.rate_hz = 10000.0;
+  run.reliable = true;
+  run.keep_all = true;
+  RecordingResult rec;
+  ASSERT_TRUE(RecordPublisherRun(run, &rec));
+  const auto summary = rec.recorder_log.find("recording summary");
+  ASSERT_NE(summary, std::string::npos) << rec.recorder_log;
+  // Printed for docs/bench-bridge.md (throughput, CPU, queue high water).
+  std::printf("%s\n%s\n", rec.recorder_log.substr(summary).c_str(), rec.publisher_log.c_str());
+  EXPECT_NE(rec.recorder_log.find("dropped 0"), std::string::npos) << rec.recorder_log;
+
+  rover::mcap::Reader reader;
+  ASSERT_TRUE(reader.Open(rec.path).ok());
+  EXPECT_TRUE(reader.complete());
+  EXPECT_EQ(reader.statistics().message_count, 100000u);
+  const auto states = ReadStates(rec.path);
+  ASSERT_EQ(states.size(), 100000u);
+  std::size_t out_of_order = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    if (states[i].state.seq() != i + 1) ++out_of_order;
+  }
+  EXPECT_EQ(out_of_order, 0u);
+}
+
+}  // namespace
+}  // namespace rover::bridge_test
