@@ -10,3 +10,4 @@ rover_target_warnings(rover_test_support)
 
 add_subdirectory(dds)
 add_subdirectory(integration)
+add_subdirectory(interop)
