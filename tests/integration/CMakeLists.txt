@@ -20,3 +20,19 @@ rover_cc_test(NAME vehicle_failsafe_test
   RESOURCE_LOCK rover_stack)
 target_compile_definitions(vehicle_failsafe_test PRIVATE ${ROVER_INTEGRATION_DEFS})
 add_dependencies(vehicle_failsafe_test rover_vehicle rover_test_commander)
+
+add_executable(rover_state_probe state_probe.cpp)
+target_link_libraries(rover_state_probe PRIVATE rover::dds rover::dds_cli)
+set_target_properties(rover_state_probe PROPERTIES OUTPUT_NAME state_probe
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+rover_target_warnings(rover_state_probe)
+list(APPEND ROVER_INTEGRATION_DEFS ROVER_STATE_PROBE_BIN="$<TARGET_FILE:rover_state_probe>")
+
+rover_cc_test(NAME scenarios_test
+  SOURCES scenarios_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration
+  TIMEOUT 240
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS})
+add_dependencies(scenarios_test rover_vehicle rover_test_commander rover_state_probe)

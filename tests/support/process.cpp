@@ -1,6 +1,8 @@
 #include "process.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,6 +69,7 @@ std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
 
 Process::~Process() {
   if (pid_ > 0) Stop(std::chrono::milliseconds(2000));
+  RemoveStaleSharedMemory();
 }
 
 bool Process::Running() {
@@ -115,6 +118,36 @@ int FreshDomainId() {
   static std::atomic<int> counter{0};
   return 100 + static_cast<int>((static_cast<unsigned>(::getpid()) * 7u +
                                  static_cast<unsigned>(counter++)) % 100u);
+}
+
+int RemoveStaleSharedMemory() {
+  const std::string dir = "/dev/shm/";
+  std::vector<std::string> locks;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string name = e->d_name;
+      if (name.rfind("fastrtps_", 0) == 0 && name.size() > 3 &&
+          name.compare(name.size() - 3, 3, "_el") == 0) {
+        locks.push_back(name);
+      }
+    }
+    ::closedir(d);
+  }
+  int removed = 0;
+  for (const auto& lock_name : locks) {
+    const std::string lock_path = dir + lock_name;
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    const bool stale = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (stale) {
+      const std::string segment = lock_path.substr(0, lock_path.size() - 3);
+      ::unlink(segment.c_str());
+      ::unlink(lock_path.c_str());
+      ++removed;
+    }
+    ::close(fd);  // releases the flock if we took it
+  }
+  return removed;
 }
 
 std::string ReadFile(const std::string& path) {

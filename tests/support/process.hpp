@@ -57,6 +57,12 @@ template <class Predicate>
 bool WaitUntil(Predicate predicate, std::chrono::milliseconds timeout,
                std::chrono::milliseconds poll = std::chrono::milliseconds(10));
 
+/// Removes Fast DDS shared-memory files in /dev/shm whose owner is gone (a process
+/// killed with SIGKILL cannot remove its segments). A segment "fastrtps_X" is
+/// stale when nobody holds the flock on its "fastrtps_X_el" companion. Live
+/// segments of other processes are never touched. Returns how many were removed.
+int RemoveStaleSharedMemory();
+
 /// Reads a whole file; empty if missing.
 std::string ReadFile(const std::string& path);
 

@@ -1,0 +1,196 @@
+// Whole-stack scenarios with real processes on a private DDS domain each:
+// e-stop latching, two vehicles on one domain, and two "hosts" (network
+// namespaces joined by a veth pair) with the link cut and restored.
+#include <signal.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "process.hpp"
+#include "rover/common/clock.hpp"
+#include "state_monitor.hpp"
+
+namespace rover::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+class Stack : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = FreshDomainId();
+    dds::ParticipantOptions options;
+    options.domain_id = domain_;
+    options.name = "scenarios_test";
+    std::string error;
+    participant_ = dds::Participant::Create(options, &error);
+    ASSERT_TRUE(participant_) << error;
+  }
+  std::unique_ptr<Process> Vehicle(const std::string& id) {
+    return Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_), "--vehicle-id",
+                           id, "--course", "flat"});
+  }
+  std::unique_ptr<Process> Commander(const std::string& id, std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{ROVER_TEST_COMMANDER_BIN, "--domain", std::to_string(domain_),
+                                  "--vehicle-id", id};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return Process::Start(argv);
+  }
+  static bool Latest(const StateMonitor& m, msg::VehicleState* s) { return m.HasLatest(s); }
+  static bool ModeIs(const StateMonitor& m, msg::VehicleMode mode) {
+    msg::VehicleState s;
+    return m.HasLatest(&s) && s.mode() == mode;
+  }
+
+  int domain_ = 0;
+  std::unique_ptr<dds::Participant> participant_;
+};
+
+TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
+  StateMonitor monitor(*participant_, "rover1");
+  auto vehicle = Vehicle("rover1");
+  auto commander = Commander("rover1", {"--vx", "0.3"});
+  ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_DRIVING); }, 20s))
+      << vehicle->LogTail();
+
+  auto engage = Commander("rover1", {"--estop"});
+  ASSERT_EQ(engage->Wait(20s).value_or(-1), 0) << engage->LogTail();
+  ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_ESTOP); }, 5s)) << vehicle->LogTail();
+  // Fresh enabled commands keep arriving for 2 s: the e-stop holds, wheels at zero.
+  std::this_thread::sleep_for(2s);
+  msg::VehicleState s;
+  ASSERT_TRUE(Latest(monitor, &s));
+  EXPECT_EQ(s.mode(), msg::MODE_ESTOP);
+  EXPECT_TRUE(s.estop_latched());
+  EXPECT_EQ(MaxAbsWheelCommand(s), 0.0);
+  // Every state since the engage has zero wheels.
+  bool seen_estop = false;
+  for (const auto& st : monitor.Snapshot()) {
+    if (st.mode() == msg::MODE_ESTOP) seen_estop = true;
+    if (seen_estop) {
+      EXPECT_EQ(MaxAbsWheelCommand(st), 0.0) << "moved during e-stop, seq " << st.seq();
+    }
+  }
+
+  auto clear = Commander("rover1", {"--clear-estop"});
+  ASSERT_EQ(clear->Wait(20s).value_or(-1), 0) << clear->LogTail();
+  // Cleared explicitly: the streaming commander's fresh enabled commands drive again.
+  EXPECT_TRUE(WaitUntil([&] {
+    msg::VehicleState st;
+    return Latest(monitor, &st) && st.mode() == msg::MODE_DRIVING && MaxAbsWheelCommand(st) > 1.0;
+  }, 10s)) << vehicle->LogTail();
+}
+
+TEST_F(Stack, TwoVehiclesOnOneDomainOnlyTheCommandedOneMoves) {
+  StateMonitor one(*participant_, "rover1");
+  StateMonitor two(*participant_, "rover2");
+  auto v1 = Vehicle("rover1");
+  auto v2 = Vehicle("rover2");
+  auto commander = Commander("rover1", {"--vx", "0.3"});
+  ASSERT_TRUE(WaitUntil([&] { return ModeIs(one, msg::MODE_DRIVING); }, 20s)) << v1->LogTail();
+  ASSERT_TRUE(WaitUntil([&] { return two.Count() > 50; }, 10s)) << v2->LogTail();
+  std::this_thread::sleep_for(2s);
+  msg::VehicleState s1, s2;
+  ASSERT_TRUE(Latest(one, &s1));
+  ASSERT_TRUE(Latest(two, &s2));
+  EXPECT_GT(s1.position_w_m().x(), 0.3);
+  for (const auto& st : two.Snapshot()) {
+    EXPECT_EQ(MaxAbsWheelCommand(st), 0.0);
+    EXPECT_EQ(st.mode(), msg::MODE_STARTING) << st.mode_detail();
+  }
+  EXPECT_NEAR(s2.position_w_m().x(), two.Snapshot().front().position_w_m().x(), 1e-6);
+}
+
+// Two hosts on one machine: network namespaces joined by a veth pair, each with its
+// own address; DDS uses only that link (UDP on the veth addresses, no shared memory).
+class NetnsPair {
+ public:
+  NetnsPair() {
+    const std::string tag = std::to_string(::getpid() % 100000);
+    a_ = "rl_a_" + tag;
+    b_ = "rl_b_" + tag;
+    va_ = "rlva" + tag;
+    vb_ = "rlvb" + tag;
+    ok_ = Run("ip netns add " + a_) && Run("ip netns add " + b_) &&
+          Run("ip link add " + va_ + " type veth peer name " + vb_) &&
+          Run("ip link set " + va_ + " netns " + a_) && Run("ip link set " + vb_ + " netns " + b_) &&
+          Run(In(a_) + "ip addr add " + kAddrA + "/24 dev " + va_) &&
+          Run(In(b_) + "ip addr add " + kAddrB + "/24 dev " + vb_) &&
+          Run(In(a_) + "ip link set lo up") && Run(In(b_) + "ip link set lo up") && LinkUp(true);
+  }
+  ~NetnsPair() {
+    Run("ip netns del " + a_ + " 2>/dev/null");
+    Run("ip netns del " + b_ + " 2>/dev/null");
+  }
+  bool ok() const { return ok_; }
+  bool LinkUp(bool up) {
+    const std::string state = up ? " up" : " down";
+    return Run(In(a_) + "ip link set " + va_ + state) && Run(In(b_) + "ip link set " + vb_ + state);
+  }
+  std::vector<std::string> ExecIn(bool host_a) const {
+    return {"ip", "netns", "exec", host_a ? a_ : b_};
+  }
+  static constexpr const char* kAddrA = "10.231.77.1";
+  static constexpr const char* kAddrB = "10.231.77.2";
+
+ private:
+  static std::string In(const std::string& ns) { return "ip netns exec " + ns + " "; }
+  static bool Run(const std::string& cmd) { return std::system(cmd.c_str()) == 0; }
+  std::string a_, b_, va_, vb_;
+  bool ok_ = false;
+};
+
+int CountLines(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
+  return n;
+}
+
+TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  NetnsPair hosts;
+  ASSERT_TRUE(hosts.ok()) << "could not create the network namespaces";
+  const std::string d = std::to_string(domain_);
+  auto udp = [&](const char* self, const char* peer) {
+    return std::vector<std::string>{"--network", "udp", "--interface", self, "--peer", peer, "--no-shm"};
+  };
+  std::vector<std::string> vargv{ROVER_VEHICLE_BIN, "--domain", d, "--course", "flat"};
+  for (auto& a : udp(NetnsPair::kAddrA, NetnsPair::kAddrB)) vargv.push_back(a);
+  auto vehicle = Process::Start(vargv, ProcessOptions{"", {}, hosts.ExecIn(true)});
+  std::vector<std::string> cargv{ROVER_TEST_COMMANDER_BIN, "--domain", d, "--vx", "0.3"};
+  for (auto& a : udp(NetnsPair::kAddrB, NetnsPair::kAddrA)) cargv.push_back(a);
+  auto commander = Process::Start(cargv, ProcessOptions{"", {}, hosts.ExecIn(false)});
+  std::vector<std::string> pargv{ROVER_STATE_PROBE_BIN, "--domain", d, "--every", "5"};
+  for (auto& a : udp(NetnsPair::kAddrB, NetnsPair::kAddrA)) pargv.push_back(a);
+  auto probe = Process::Start(pargv, ProcessOptions{"", {}, hosts.ExecIn(false)});
+  ASSERT_TRUE(vehicle && commander && probe);
+
+  auto vehicle_log = [&] { return ReadFile(vehicle->log_path()); };
+  ASSERT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> DRIVING") >= 1; }, 30s))
+      << vehicle->LogTail() << commander->LogTail();
+  // State crosses the link to host B too.
+  ASSERT_TRUE(WaitUntil([&] { return CountLines(ReadFile(probe->log_path()), "state ") > 5; }, 10s))
+      << probe->LogTail();
+
+  ASSERT_TRUE(hosts.LinkUp(false));
+  EXPECT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> STOPPED_NO_COMMAND") >= 1; }, 5s))
+      << vehicle->LogTail();
+  const int probe_lines_at_cut = CountLines(ReadFile(probe->log_path()), "state ");
+  std::this_thread::sleep_for(1s);
+  EXPECT_LE(CountLines(ReadFile(probe->log_path()), "state "), probe_lines_at_cut + 1)
+      << "state still crossing a cut link?";
+
+  ASSERT_TRUE(hosts.LinkUp(true));
+  // Restored: the commander's fresh commands reach the vehicle again and it drives.
+  EXPECT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> DRIVING") >= 2; }, 30s))
+      << vehicle->LogTail();
+  EXPECT_TRUE(WaitUntil([&] {
+    return CountLines(ReadFile(probe->log_path()), "state ") > probe_lines_at_cut + 5;
+  }, 30s)) << probe->LogTail();
+}
+
+}  // namespace
+}  // namespace rover::testing
