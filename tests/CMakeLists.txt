@@ -10,7 +10,6 @@ rover_target_warnings(rover_test_support)
 
 add_subdirectory(dds)
 add_subdirectory(integration)
-add_subdirectory(integration)
 add_subdirectory(interop)
 add_subdirectory(bridge)
 add_subdirectory(operator)
