@@ -55,4 +55,7 @@ add_subdirectory(operator)
 add_subdirectory(bridge)
 if(ROVERLINK_BUILD_TESTS)
   add_subdirectory(tests)
+  if(ROVERLINK_BUILD_BENCHMARKS)
+    add_subdirectory(bench)  # uses the test harness to start processes
+  endif()
 endif()

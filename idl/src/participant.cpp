@@ -56,13 +56,19 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
   }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->maxInitialPeersRange = options.max_initial_peers_range;
+  // The kernel default (212 KiB) overflows when a recorder takes 10 kHz of state;
+  // the kernel caps this at net.core.rmem_max / wmem_max.
+  udp->receiveBufferSize = options.socket_buffer_bytes;
+  udp->sendBufferSize = options.socket_buffer_bytes;
 
   if (options.mode == NetworkMode::kLocalhost) {
     // Bind and send on loopback only; discover peers by unicast on 127.0.0.1.
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
     builtin.initialPeersList.push_back(UdpLocator("127.0.0.1"));
+    // Discovery traffic on UDP loopback only (no multicast locators at all). User
+    // data keeps Fast DDS's defaults: shared memory between local processes, UDP on
+    // the allowed interface (127.0.0.1) otherwise.
     builtin.metatrafficUnicastLocatorList.push_back(UdpLocator("127.0.0.1"));
-    qos->wire_protocol().default_unicast_locator_list.push_back(UdpLocator("127.0.0.1"));
   } else {
     for (const auto& address : options.interfaces) {
       if (!IsIpv4(address)) {

@@ -59,12 +59,16 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
     return fail(e);
   }
   if (const toml::table* t = root["loop"].as_table()) {
-    if (!CheckKnownKeys(*t, "loop", {"rate_hz", "state_rate_hz", "diagnostics_rate_hz"}, &e) ||
+    long long rt = c.realtime_priority;
+    if (!CheckKnownKeys(*t, "loop",
+                        {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority"}, &e) ||
+        !ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt, &e) ||
         !ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz, &e) ||
         !ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz, &e) ||
         !ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz, &e)) {
       return fail(e);
     }
+    c.realtime_priority = static_cast<int>(rt);
   }
   if (const toml::table* t = root["command"].as_table()) {
     long long rc_prio = c.control.rover_cmd_priority;

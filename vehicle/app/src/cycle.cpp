@@ -6,6 +6,9 @@ VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                            std::unique_ptr<ConfigurationSource> estimator)
     : config_(config), controller_(config.control, clock), estimator_(std::move(estimator)) {
   out_.estimate = estimator_->Estimate();
+  // The step-climb check depends on geometry and loads only: once.
+  out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
+                                model::DefaultClimbLoads(config_.geometry));
 }
 
 const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
@@ -35,7 +38,8 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   return out_;
 }
 
-const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames) {
+const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames,
+                                         bool publish) {
   for (const auto& frame : frames) {
     estimator_->Update(frame);
     if (frame.wheels.valid) {
@@ -45,12 +49,11 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
     }
   }
   out_.estimate = estimator_->Estimate();
+  if (!publish) return out_;
   out_.forward = model::ForwardVelocity(config_.geometry, out_.estimate.config,
                                         out_.wheel_measured_radps);
   out_.traction = model::Traction(config_.geometry, out_.estimate.config,
                                   config_.geometry.wheel_torque_limit_nm);
-  out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
-                                model::DefaultClimbLoads(config_.geometry));
   return out_;
 }
 

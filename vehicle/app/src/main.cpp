@@ -6,8 +6,13 @@
 // 2 usage or configuration error.
 #include <CLI/CLI.hpp>
 
+#include <sched.h>
+#include <sys/mman.h>
+
 #include <atomic>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <mutex>
 #include <thread>
@@ -158,6 +163,22 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   rover::vehicle::ToIdl(config, terrain_x, terrain_z, clock.WallNs(), &description);
   desc_writer->Write(description);
 
+  // Real-time scheduling for this (the loop) thread only: DDS threads were created
+  // above and keep normal priority.
+  if (config.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = config.realtime_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      ROVER_LOG_WARN("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling",
+                     config.realtime_priority, std::strerror(errno));
+    } else {
+      if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        ROVER_LOG_WARN("mlockall failed ({}); page faults may add jitter", std::strerror(errno));
+      }
+      ROVER_LOG_INFO("loop thread: SCHED_FIFO priority {}", config.realtime_priority);
+    }
+  }
+
   const double period_s = 1.0 / config.loop_rate_hz;
   const int64_t period_ns = SToNs(period_s);
   const int state_every =
@@ -190,19 +211,22 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
 
     const char* why = "";
     const bool healthy = plant->Healthy(&why);
-    rover::vehicle::CycleOutput out;
+    ++cycles;
+    const bool state_slot = cycles % static_cast<uint64_t>(state_every) == 0;
+    rover::control::Mode mode;
     {
       std::lock_guard<std::mutex> lock(cycle_mutex);
       const auto& computed = cycle.Compute(period_s, healthy, why);
       plant->Apply(computed.wheel_command_radps, computed.wheels_enabled, period_s);
       frames.clear();
       plant->TakeSensorFrames(&frames);
-      out = cycle.Observe(frames);
+      mode = computed.control.mode;
+      cycle.Observe(frames, state_slot || mode != last_mode);
     }
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns));
-    ++cycles;
-    const bool mode_changed = out.control.mode != last_mode;
+    const auto& out = cycle.output();  // only this thread calls Compute/Observe
+    const bool mode_changed = mode != last_mode;
     if (mode_changed) {
       ROVER_LOG_INFO("mode {} -> {}{}{}", rover::control::ModeName(last_mode),
                      rover::control::ModeName(out.control.mode), *out.control.detail ? ": " : "",
@@ -212,7 +236,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
 
     // State at its rate, and at once on a mode change (operators see stops without
     // waiting for the next slot).
-    if (mode_changed || cycles % static_cast<uint64_t>(state_every) == 0) {
+    if (mode_changed || state_slot) {
       rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
       rover::vehicle::ToIdl(config, out, extras, &state);
       state_writer->Write(state);
@@ -311,6 +335,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", options.config_file, "TOML config file (see config/vehicle.toml)");
   app.add_option("--vehicle-id", config.vehicle_id, "vehicle id (DDS key of every topic)");
   app.add_option("--rate", config.loop_rate_hz, "control loop rate [Hz]")->check(CLI::Range(1.0, 2000.0));
+  app.add_option("--rt-priority", config.realtime_priority,
+                 "SCHED_FIFO priority of the loop thread (1..99, 0 = off; needs root)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--state-rate", config.state_rate_hz, "rt/rover/state rate [Hz]")
       ->check(CLI::Range(0.1, 2000.0));
   app.add_option("--cmd-timeout", config.control.cmd_timeout_s,

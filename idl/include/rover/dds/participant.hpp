@@ -46,6 +46,8 @@ struct ParticipantOptions {
   /// How many participant ids Fast DDS probes on each unicast peer (its default, 4,
   /// is too few when a test starts several processes on one host).
   uint32_t max_initial_peers_range = 32;
+  /// UDP socket send/receive buffer size [bytes] (capped by the kernel's rmem_max/wmem_max).
+  uint32_t socket_buffer_bytes = 1u << 20;
   /// Discovery lease: a peer that vanishes without saying goodbye is dropped after it.
   double lease_duration_s = 3.0;
   double announcement_period_s = 0.5;

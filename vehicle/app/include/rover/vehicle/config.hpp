@@ -24,6 +24,9 @@ struct VehicleConfig {
   double loop_rate_hz = 100.0;
   double state_rate_hz = 50.0;
   double diagnostics_rate_hz = 1.0;
+  /// SCHED_FIFO priority of the loop thread (1..99; 0 = normal scheduling). Needs
+  /// root or CAP_SYS_NICE; without it the vehicle warns and runs normally.
+  int realtime_priority = 0;
   control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
   std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)

@@ -63,9 +63,11 @@ class VehicleCycle {
   /// `plant_healthy` false forces a stop (fail safe) with `plant_detail` as the reason.
   const CycleOutput& Compute(double dt_s, bool plant_healthy, const char* plant_detail);
 
-  /// After the plant ran: feeds the new sensor frames to the estimator, then runs
-  /// the forward model on the measured wheel rates, and statics/traction.
-  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames);
+  /// After the plant ran: feeds the new sensor frames to the estimator. With
+  /// `publish` it also runs what only the published state needs: the forward model
+  /// on the measured wheel rates (measured twist, slip) and statics/traction, so a
+  /// 100 Hz loop publishing at 50 Hz pays for them every other cycle.
+  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames, bool publish = true);
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }
 

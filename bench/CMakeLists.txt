@@ -1,0 +1,5 @@
+# Whole-stack benchmarks (run by hand or by scripts/bench.sh; never by ctest).
+add_executable(stack_bench stack_bench.cpp)
+target_link_libraries(stack_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
+set_target_properties(stack_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(stack_bench)

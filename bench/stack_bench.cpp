@@ -1,0 +1,345 @@
+// End-to-end measurements of the running stack (issue 8 / issue 5 benchmarks),
+// side by side in one run:
+//  1. command -> wheel setpoint latency through rover-vehicle (DDS plant: this
+//     process plays the drivers, publishing sensor frames and reading
+//     rt/rover/wheel_cmd), against a raw Fast DDS ping-pong of the same payload
+//     (BodyTwistCommand) over the same transport (localhost profile);
+//  2. time from process start to the first rt/rover/state received;
+//  3. CPU per process at nominal rates (vehicle on the simulator, operator
+//     driving a mission, bridge recording), and the vehicle's own loop timing
+//     from rt/rover/diagnostics.
+// Prints a markdown report. Not a test: numbers, no pass/fail.
+//
+//   stack_bench --bin-dir build/bin [--seconds 20]
+//   stack_bench pong --domain N        (the ping-pong echo peer; started by the above)
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "process.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/common/stats.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using rover::NsToS;
+namespace msg = rover::msg;
+namespace topics = rover::topics;
+const rover::SystemClock& Clock() { return rover::SystemClock::Instance(); }
+
+constexpr rover::topics::TopicSpec kPing{"rt/bench/ping", "rover::msg::BodyTwistCommand",
+                                         rover::topics::kRoverCmd.qos};
+constexpr rover::topics::TopicSpec kPong{"rt/bench/pong", "rover::msg::BodyTwistCommand",
+                                         rover::topics::kRoverCmd.qos};
+
+std::unique_ptr<rover::dds::Participant> MakeParticipant(int domain, const std::string& name) {
+  rover::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = name;
+  std::string error;
+  auto p = rover::dds::Participant::Create(o, &error);
+  if (!p) {
+    std::fprintf(stderr, "stack_bench: %s\n", error.c_str());
+    std::exit(1);
+  }
+  return p;
+}
+
+int RunPong(int domain) {
+  auto participant = MakeParticipant(domain, "stack_bench_pong");
+  std::string error;
+  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPong, &error);
+  auto reader = rover::dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
+      *participant, kPing,
+      [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) { writer->Write(c); }, &error);
+  if (!writer || !reader) return 1;
+  while (getppid() != 1) std::this_thread::sleep_for(100ms);  // until the parent goes
+  return 0;
+}
+
+struct Percentiles {
+  double p50_us = 0, p99_us = 0, max_us = 0;
+  std::size_t n = 0;
+};
+Percentiles Summarise(const std::vector<double>& seconds) {
+  Percentiles p;
+  p.n = seconds.size();
+  p.p50_us = rover::Percentile(seconds, 50) * 1e6;
+  p.p99_us = rover::Percentile(seconds, 99) * 1e6;
+  p.max_us = rover::Percentile(seconds, 100) * 1e6;
+  return p;
+}
+
+Percentiles MeasurePingPong(const std::string& self, int samples) {
+  const int domain = rover::testing::FreshDomainId();
+  auto participant = MakeParticipant(domain, "stack_bench_ping");
+  std::string error;
+  std::mutex m;
+  std::vector<double> rtt_half;
+  std::atomic<int64_t> sent_ns{0};
+  std::atomic<uint64_t> waiting_seq{0};
+  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPing, &error);
+  auto reader = rover::dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
+      *participant, kPong,
+      [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) {
+        if (c.seq() != waiting_seq.load()) return;
+        const double half = NsToS(Clock().MonotonicNs() - sent_ns.load()) / 2.0;
+        std::lock_guard<std::mutex> lock(m);
+        rtt_half.push_back(half);
+      },
+      &error);
+  auto pong = rover::testing::Process::Start({self, "pong", "--domain", std::to_string(domain)});
+  writer->WaitForReaders(1, 20s);
+  reader->WaitForWriters(1, 20s);
+  std::this_thread::sleep_for(500ms);
+  msg::BodyTwistCommand c;
+  c.vehicle_id("rover1");
+  for (int i = 1; i <= samples; ++i) {
+    c.seq(static_cast<uint64_t>(i));
+    c.stamp_ns(Clock().WallNs());
+    waiting_seq.store(static_cast<uint64_t>(i));
+    sent_ns.store(Clock().MonotonicNs());
+    writer->Write(c);
+    std::this_thread::sleep_for(10ms);  // 100 Hz, like the control loop
+  }
+  std::lock_guard<std::mutex> lock(m);
+  return Summarise(rtt_half);
+}
+
+// The vehicle with the DDS plant; this process is its drivers.
+Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds) {
+  const int domain = rover::testing::FreshDomainId();
+  auto participant = MakeParticipant(domain, "stack_bench_drivers");
+  std::string error;
+  std::mutex m;
+  double last_wheel = 0.0;
+  std::vector<double> latencies;
+  int64_t toggle_ns = 0;
+  double value_at_toggle = 0.0, target = 0.2;
+  bool waiting = false;
+  std::array<double, 6> echo{};
+
+  auto wheel_reader = rover::dds::Reader<msg::WheelCommandPubSubType>::Create(
+      *participant, topics::kWheelCmd,
+      [&](const msg::WheelCommand& w, const rover::dds::SampleMeta&) {
+        const int64_t now = Clock().MonotonicNs();
+        std::lock_guard<std::mutex> lock(m);
+        last_wheel = w.wheel_rate_radps()[0];
+        echo = w.wheel_rate_radps();
+        // The first setpoint that moved toward the new target by more than the
+        // estimator's noise (one cycle of the 0.8 m/s^2 ramp is 0.033 rad/s).
+        const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
+        if (waiting && toward > 0.01) {
+          latencies.push_back(NsToS(now - toggle_ns));
+          waiting = false;
+        }
+      },
+      &error);
+  auto sensors = rover::dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
+  auto commands = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
+  auto vehicle = rover::testing::Process::Start(
+      {bin_dir + "/rover-vehicle", "--domain", std::to_string(domain), "--plant", "dds",
+       "--log-level", "warn"});
+  std::atomic<bool> stop{false};
+  std::thread drivers([&] {
+    msg::SensorFrame f;
+    f.vehicle_id("rover1");
+    for (auto* imu : {&f.imu_body(), &f.imu_front(), &f.imu_rear()}) {
+      imu->valid(true);
+      imu->accel_mps2().z(9.8);
+    }
+    f.joint_encoders_valid(true);
+    uint64_t seq = 0;
+    int64_t next = Clock().MonotonicNs();
+    while (!stop.load()) {
+      f.seq(++seq);
+      f.stamp_ns(Clock().WallNs());
+      {
+        std::lock_guard<std::mutex> lock(m);
+        f.wheel_rate_radps(echo);
+      }
+      sensors->Write(f);
+      next += rover::SToNs(1.0 / 200.0);
+      rover::SleepUntilMonotonicNs(next);
+    }
+  });
+  commands->WaitForReaders(1, 20s);
+  msg::BodyTwistCommand c;
+  c.vehicle_id("rover1");
+  c.operator_id("stack_bench");
+  c.enable(true);
+  uint64_t seq = static_cast<uint64_t>(Clock().WallNs() / 1000);
+  const int64_t start = Clock().MonotonicNs();
+  int64_t next = start;
+  int64_t next_toggle = start + rover::SToNs(2.0);  // let it settle first
+  while (NsToS(Clock().MonotonicNs() - start) < seconds) {
+    const int64_t now = Clock().MonotonicNs();
+    if (now >= next_toggle) {
+      std::lock_guard<std::mutex> lock(m);
+      target = target == 0.2 ? 0.3 : 0.2;
+      value_at_toggle = last_wheel;
+      toggle_ns = Clock().MonotonicNs();
+      waiting = true;
+      next_toggle += rover::SToNs(0.5);
+    }
+    c.seq(++seq);
+    c.stamp_ns(Clock().WallNs());
+    c.twist().linear_mps().x(target);
+    commands->Write(c);
+    next += rover::SToNs(1.0 / 50.0);
+    // A toggle is sent as soon as it is due, not at the next 50 Hz slot.
+    rover::SleepUntilMonotonicNs(std::min(next, next_toggle));
+  }
+  stop.store(true);
+  drivers.join();
+  std::lock_guard<std::mutex> lock(m);
+  return Summarise(latencies);
+}
+
+Percentiles MeasureStartToFirstState(const std::string& bin_dir, int runs) {
+  std::vector<double> times;
+  for (int i = 0; i < runs; ++i) {
+    const int domain = rover::testing::FreshDomainId();
+    auto participant = MakeParticipant(domain, "stack_bench_start");
+    std::string error;
+    std::atomic<int64_t> first_ns{0};
+    auto reader = rover::dds::Reader<msg::VehicleStatePubSubType>::Create(
+        *participant, topics::kState,
+        [&](const msg::VehicleState&, const rover::dds::SampleMeta&) {
+          int64_t expected = 0;
+          first_ns.compare_exchange_strong(expected, Clock().MonotonicNs());
+        },
+        &error);
+    const int64_t t0 = Clock().MonotonicNs();
+    auto vehicle = rover::testing::Process::Start(
+        {bin_dir + "/rover-vehicle", "--domain", std::to_string(domain), "--log-level", "warn"});
+    rover::testing::WaitUntil([&] { return first_ns.load() != 0; }, 20s, 1ms);
+    if (first_ns.load() != 0) times.push_back(NsToS(first_ns.load() - t0));
+  }
+  return Summarise(times);
+}
+
+double CpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(in, line);
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::istringstream ss(line.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && ss >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+struct CpuReport {
+  double vehicle_pct = 0, operator_pct = 0, bridge_pct = 0;
+  msg::Diagnostics diag;
+  bool have_diag = false;
+};
+
+CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
+  const int domain = rover::testing::FreshDomainId();
+  auto participant = MakeParticipant(domain, "stack_bench_cpu");
+  std::string error;
+  std::mutex m;
+  CpuReport report;
+  auto diag_reader = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
+      *participant, topics::kDiagnostics,
+      [&](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
+        std::lock_guard<std::mutex> lock(m);
+        report.diag = d;
+        report.have_diag = true;
+      },
+      &error);
+  const std::string dir = "/tmp/stack_bench_" + std::to_string(getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/mission.txt") << "1.0 hold\n" << seconds + 5 << " vx=0.3 wz=0.05\n";
+  const std::string d = std::to_string(domain);
+  auto vehicle = rover::testing::Process::Start({bin_dir + "/rover-vehicle", "--domain", d, "--log-level", "warn"});
+  auto bridge = rover::testing::Process::Start(
+      {bin_dir + "/rover-bridge", "record", "--domain", d, "-o", dir + "/bench.mcap"});
+  auto op = rover::testing::Process::Start({bin_dir + "/rover-operator", "--domain", d, "--mission",
+                                            dir + "/mission.txt", "--output-dir", dir + "/snap",
+                                            "--snapshot-period", "1"});
+  std::this_thread::sleep_for(3s);  // discovery and start-up are not "nominal"
+  const double v0 = CpuSeconds(vehicle->pid()), o0 = CpuSeconds(op->pid()),
+               b0 = CpuSeconds(bridge->pid());
+  const int64_t t0 = Clock().MonotonicNs();
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
+  const double wall = NsToS(Clock().MonotonicNs() - t0);
+  report.vehicle_pct = 100.0 * (CpuSeconds(vehicle->pid()) - v0) / wall;
+  report.operator_pct = 100.0 * (CpuSeconds(op->pid()) - o0) / wall;
+  report.bridge_pct = 100.0 * (CpuSeconds(bridge->pid()) - b0) / wall;
+  std::system(("rm -rf " + dir).c_str());
+  return report;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"roverlink end-to-end benchmarks", "stack_bench"};
+  std::string bin_dir = "build/bin";
+  double seconds = 20.0;
+  int domain = -1;
+  app.add_option("--bin-dir", bin_dir, "where rover-vehicle, rover-operator, rover-bridge are");
+  app.add_option("--seconds", seconds, "length of each timed run [s]");
+  auto* pong = app.add_subcommand("pong", "echo peer for the raw ping-pong");
+  pong->add_option("--domain", domain)->required();
+  CLI11_PARSE(app, argc, argv);
+  rover::log::Init("stack_bench", rover::log::Level::kWarn);
+  if (*pong) return RunPong(domain);
+
+  char self[4096] = {};
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  const std::string self_path(self, n > 0 ? static_cast<std::size_t>(n) : 0);
+
+  std::fprintf(stderr, "stack_bench: raw ping-pong ...\n");
+  const Percentiles raw = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
+  std::fprintf(stderr, "stack_bench: command -> wheel setpoint through rover-vehicle ...\n");
+  const Percentiles stack = MeasureStackLatency(bin_dir, seconds);
+  std::fprintf(stderr, "stack_bench: start to first state ...\n");
+  const Percentiles start = MeasureStartToFirstState(bin_dir, 5);
+  std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
+  const CpuReport cpu = MeasureCpu(bin_dir, seconds);
+
+  std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
+  std::printf("| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | %.0f us |\n",
+              raw.n, raw.p50_us, raw.p99_us, raw.max_us);
+  std::printf("| command -> wheel setpoint through rover-vehicle (100 Hz loop, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
+              stack.n, stack.p50_us, stack.p99_us, stack.max_us);
+  std::printf("| ratio stack / raw | | %.1f | %.1f | |\n", stack.p50_us / raw.p50_us,
+              stack.p99_us / raw.p99_us);
+  std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
+              start.n, start.p50_us / 1000, start.p99_us / 1000, start.max_us / 1000);
+  std::printf("CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
+              "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
+              seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);
+  if (cpu.have_diag) {
+    const auto& d = cpu.diag;
+    const double period = 1.0 / d.loop_rate_hz();
+    std::printf("rover-vehicle loop (rt/rover/diagnostics, last 1000 cycles, operator and bridge running):\n"
+                "compute p50 %.1f us, p99 %.1f us, max %.1f us; period p50 %.3f ms, p99 %.3f ms "
+                "(jitter p99 %.1f %% of the period), max %.3f ms; missed deadlines %llu of %llu cycles\n",
+                d.compute_p50_s() * 1e6, d.compute_p99_s() * 1e6, d.compute_max_s() * 1e6,
+                d.period_p50_s() * 1e3, d.period_p99_s() * 1e3,
+                100.0 * std::abs(d.period_p99_s() - period) / period, d.period_max_s() * 1e3,
+                static_cast<unsigned long long>(d.missed_deadlines()),
+                static_cast<unsigned long long>(d.cycles()));
+  }
+  return 0;
+}
