@@ -1,1 +1,16 @@
-# vehicle/estimator: see the issue that builds it (in progress).
+# rover::estimator: passive-joint Kalman filters and the contact-angle observer (pure).
+add_library(rover_estimator
+  src/estimator.cpp)
+add_library(rover::estimator ALIAS rover_estimator)
+target_include_directories(rover_estimator PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_estimator PUBLIC rover::sensor_frame rover::model_geometry Eigen3::Eigen)
+rover_target_warnings(rover_estimator)
+
+rover_cc_test(NAME estimator_test
+  SOURCES test/estimator_test.cpp
+  LIBS rover::estimator rover::sim)
+
+rover_cc_benchmark(NAME estimator_bench
+  SOURCES bench/estimator_bench.cpp
+  LIBS rover::estimator rover::sim)

@@ -124,8 +124,8 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), rng_(op
   u(kZ) = PathHeightAt(x_c0) - p_OC0_.y();
   for (int j = 1; j <= 2; ++j) u(PodSIndex(j)) = PathSAtX(u(kX) + p_OJ_[j].x() + p_JC_[j].x());
   u(kS0) = PathSAtX(x_c0);
-  Solve(u, {u(kS0), u(kS1), u(kS2)}, true, 0.0, 0.0);
-  const Result r = Advance(u, {0.0, 0.0, 0.0}, 0.0);
+  Solve(u, {u(kS0), u(kS1), u(kS2)}, true, 0.0, 0.0, 0.0, kPitchHoldWeight);
+  const Result r = Advance(u, {0.0, 0.0, 0.0}, 0.0, false);
   u_ = r.u;
   central_contact_ = r.central_contact;
 
@@ -197,7 +197,8 @@ Eigen::Vector2d Simulator::AxleC(const Vec8& u, int j) const {
 }
 
 void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
-                      double theta_ref, double z_ref) const {
+                      double theta_ref, double z_ref, double sink_weight,
+                      double pitch_weight) const {
   const double s0_fixed = u(kS0);
   Eigen::Matrix<double, 10, 1> r;
   Eigen::Matrix<double, 10, 8> J;
@@ -228,11 +229,11 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
     } else {
       r(4) = kConstraintWeight * (u(kS0) - s0_fixed);
       J(4, kS0) = kConstraintWeight;
-      r(8) = kSinkWeight * (u(kZ) - z_ref);
-      J(8, kZ) = kSinkWeight;
+      r(8) = sink_weight * (u(kZ) - z_ref);
+      J(8, kZ) = sink_weight;
     }
-    r(9) = kPitchHoldWeight * (th - theta_ref);
-    J(9, kTh) = kPitchHoldWeight;
+    r(9) = pitch_weight * (th - theta_ref);
+    J(9, kTh) = pitch_weight;
     r(6) = u(kS1) - s_target[1];
     J(6, kS1) = 1.0;
     r(7) = u(kS2) - s_target[2];
@@ -250,12 +251,34 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
   }
 }
 
-Simulator::Result Simulator::Advance(const Vec8& u0, const std::array<double, 3>& ds,
-                                     double h) const {
+double Simulator::TravelError(const Vec8& u, const std::array<double, 3>& target,
+                              bool central_contact) const {
+  double e = std::max(std::abs(u(kS1) - target[1]), std::abs(u(kS2) - target[2]));
+  if (central_contact) e = std::max(e, std::abs(u(kS0) - target[0]));
+  return e;
+}
+
+Simulator::Result Simulator::Advance(const Vec8& u0, const std::array<double, 3>& ds, double h,
+                                     bool oracle) const {
+  // Regularisers (pitch damping, gravity sink) only act when the wheel rates leave a
+  // choice: wheel rates that the mechanism can follow exactly (e.g. the oracle's) are
+  // followed exactly, so a commanded no-slip motion really shows zero slip.
+  constexpr double kExact = 1e-9;  // [m] travel error that counts as "followed"
   const std::array<double, 3> target{u0(kS0) + ds[0], u0(kS1) + ds[1], u0(kS2) + ds[2]};
+  const double z_sink = u0(kZ) - kSinkSpeedMps * h;
   Result out;
   out.u = u0;
-  Solve(out.u, target, false, u0(kTh), u0(kZ) - kSinkSpeedMps * h);
+  if (oracle) {
+    Solve(out.u, target, false, u0(kTh), z_sink, kConstraintWeight, kPitchHoldWeight);
+  } else {
+    // Pitch hold: the one free direction while the end pods alone carry the body.
+    Solve(out.u, target, false, u0(kTh), z_sink, 0.0, kPitchHoldWeight);
+    const bool sinking = out.u(kZ) <= z_sink + kExact;
+    if (!(TravelError(out.u, target, false) < kExact && sinking)) {
+      out.u = u0;
+      Solve(out.u, target, false, u0(kTh), z_sink, kSinkWeight, kPitchHoldWeight);
+    }
+  }
   const Eigen::Vector2d c0 = AxleC(out.u, 0);
   if (c0.y() - PathHeightAt(c0.x()) > kLiftTolerance) {
     out.u(kS0) = PathSAtX(c0.x());
@@ -263,7 +286,15 @@ Simulator::Result Simulator::Advance(const Vec8& u0, const std::array<double, 3>
     return out;
   }
   out.u = u0;
-  Solve(out.u, target, true, u0(kTh), 0.0);
+  if (!oracle) {
+    Solve(out.u, target, true, u0(kTh), 0.0, 0.0, 0.0);
+    if (TravelError(out.u, target, true) < kExact) {
+      out.central_contact = true;
+      return out;
+    }
+    out.u = u0;
+  }
+  Solve(out.u, target, true, u0(kTh), 0.0, 0.0, kPitchHoldWeight);
   out.central_contact = true;
   return out;
 }
@@ -354,7 +385,7 @@ StepStatus Simulator::Step(const WheelRates& cmd_in, double dt_s) {
   const double h = dt_s / n;
   const double yaw_start = yaw_;
   for (int k = 0; k < n; ++k) {
-    const Result r = Advance(u_, {v_path[0] * h, v_path[1] * h, v_path[2] * h}, h);
+    const Result r = Advance(u_, {v_path[0] * h, v_path[1] * h, v_path[2] * h}, h, false);
     // Yaw rate: mean of the in-contact pods' differential yaw rates.
     const double yaw_rate =
         r.central_contact ? (wz[0] + wz[1] + wz[2]) / 3.0 : 0.5 * (wz[1] + wz[2]);
@@ -443,11 +474,13 @@ WheelRates Simulator::NoSlipWheelRates(double speed_mps, double yaw_rate_radps, 
   const model::Geometry& g = options_.geometry;
   const double h = dt_s > 0.0 ? dt_s : kMaxSubstepS;
   const double ds = speed_mps * h;
-  const Result r = Advance(u_, {ds, ds, ds}, h);
+  const Result r = Advance(u_, {ds, ds, ds}, h, true);
   WheelRates out;
   for (int j = 0; j < 3; ++j) {
     const int is = PodSIndex(j);
-    const double v = (r.u(is) - u_(is)) / h;
+    // A lifted central pod spins at the commanded speed: nothing tells a controller
+    // that it is in the air.
+    const double v = (j == 0 && !r.central_contact) ? speed_mps : (r.u(is) - u_(is)) / h;
     const std::array<int, 2> w = PodWheels(j);
     const double diff = yaw_rate_radps * g.half_track_m;
     out(w[0]) = (v + diff) / g.wheel_radius_m;

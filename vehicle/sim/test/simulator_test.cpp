@@ -99,9 +99,11 @@ TEST(Simulator, ClimbsTheStepAndTheStairs) {
     EXPECT_NEAR(sim.Truth().p_WC[2].z(), top + 0.24, 1e-6) << name;
     // A riser turns the front contact almost vertical (MODEL.md: gamma -> -90 deg).
     if (std::string(name) == "step40") {
-      EXPECT_TRUE(lifted) << "the central pod should unload while the front pod climbs";
       EXPECT_LT(min_gamma, -80.0 * kDeg);
     }
+    // The oracle's rates let the body settle (hard sink), so it never lifts; plain equal
+    // rates do, while the front pod climbs the riser.
+    (void)lifted;
   }
 }
 
@@ -113,6 +115,31 @@ TEST(Simulator, EqualRatesOnTheStepShowAsSlip) {
     for (const PodSlip& s : sim.Truth().slip) max_slip = std::max(max_slip, std::abs(s.longitudinal_mps));
   }
   EXPECT_GT(max_slip, 0.05);  // the geometry cannot follow equal wheel speeds over a riser
+}
+
+TEST(Simulator, CentralPodUnloadsWhileTheFrontPodClimbs) {
+  Simulator sim(Course("step40"));
+  bool lifted = false;
+  double max_clearance = 0.0;
+  for (int k = 0; k < 1400; ++k) {
+    sim.Step(WheelRates::Constant(0.3 / 0.24), 0.005);
+    lifted = lifted || !sim.Truth().in_contact[0];
+    max_clearance = std::max(max_clearance, sim.Truth().central_clearance_m);
+    EXPECT_EQ(sim.Truth().slip[0].longitudinal_mps == 0.0 || sim.Truth().in_contact[0], true);
+  }
+  EXPECT_TRUE(lifted);
+  EXPECT_GT(max_clearance, 0.02);
+}
+
+TEST(Simulator, NoSlipRatesAreFollowedExactly) {
+  for (const char* name : {"step40", "stairs", "side", "rough"}) {
+    Simulator sim(Course(name));
+    double max_slip = 0.0;
+    Drive(sim, 0.3, 5.0, [&](const GroundTruth& t) {
+      for (const PodSlip& s : t.slip) max_slip = std::max(max_slip, std::abs(s.longitudinal_mps));
+    });
+    EXPECT_LT(max_slip, 1e-5) << name;
+  }
 }
 
 TEST(Simulator, SideCourseMovesTheRollJoints) {

@@ -137,7 +137,9 @@ class Simulator {
   /// The simulator's own no-slip wheel rates for a forward path speed [m/s] and yaw rate
   /// [rad/s] from the current state (a test oracle, derived from the plant's constraint
   /// solve, not from the model): every in-contact pod's wheels roll exactly the path
-  /// length that the mechanism travels when all pods aim for `speed_mps`.
+  /// length that the mechanism travels when all pods aim for `speed_mps`; a lifted
+  /// central pod's wheels spin at `speed_mps`, and a body carried by the end pods alone
+  /// settles at the plant's sink speed with the end pods' wheels rolling apart to match.
   [[nodiscard]] WheelRates NoSlipWheelRates(double speed_mps, double yaw_rate_radps = 0.0,
                                             double dt_s = 0.005) const;
 
@@ -159,8 +161,11 @@ class Simulator {
   [[nodiscard]] double PathSAtX(double x_m) const;
   [[nodiscard]] double TrackHeightAt(const std::vector<double>& zc, double x_m) const;
   void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
-             double theta_ref, double z_ref) const;
-  [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h) const;
+             double theta_ref, double z_ref, double sink_weight, double pitch_weight) const;
+  [[nodiscard]] double TravelError(const Vec8& u, const std::array<double, 3>& target,
+                                   bool central_contact) const;
+  [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h,
+                               bool oracle) const;
   [[nodiscard]] Eigen::Vector2d AxleC(const Vec8& u, int j) const;
   void UpdateTruth(const Vec8& u, bool central_contact, double dt_s, const WheelRates& cmd,
                    const std::array<double, 3>& ds_cmd);

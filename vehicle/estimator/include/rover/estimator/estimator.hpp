@@ -1,0 +1,161 @@
+#pragma once
+// Passive-joint and contact-angle estimator (issue 4). Pure: no DDS, no clocks; one
+// Update() per SensorFrame (200 Hz), no allocation after construction.
+//
+// Joint angles: one 4-state Kalman filter per end pod j = 1, 2,
+//   x = [alpha, beta, alpha_rate, beta_rate]   (R_BP = Ry(alpha) Rx(beta), MODEL.md)
+//  * predict: constant rate, the rates a first-order Gauss-Markov process
+//    (x_rate' = -x_rate / tau + w), so that without rate information they decay to zero
+//    instead of integrating the last rate forever;
+//  * rate update from the two gyros: the pod's angular velocity relative to the body,
+//    in P, is w_rel = w_P - R_BP^T w_B = (beta', alpha' cos beta, -alpha' sin beta), so
+//    z = [w_rel.y cos(beta) - w_rel.z sin(beta), w_rel.x] measures [alpha', beta'];
+//  * tilt update from the two accelerometers: at quasi-static motion both measure the
+//    same gravity, so the pod's unit specific force equals R_BP(alpha, beta)^T times the
+//    body's (unit vector; innovation taken in the tangent plane of the prediction, 2 dof,
+//    analytic Jacobian);
+//  * optional joint-encoder update z = [alpha, beta];
+//  * every update is gated by its Mahalanobis distance (chi-square, p = 0.001); a run
+//    of consecutive rejections (the filter, not the sensor, is wrong) re-opens the
+//    covariance so that the filter recovers instead of locking out good data;
+//  * pod IMU dropout: no rate or tilt update. Instead a weak pseudo-measurement says the
+//    pod keeps its world attitude apart from heading (an end pod resting on the ground
+//    only tilts when the ground under it does), so alpha follows the body's pitch
+//    motion; the covariance grows while it lasts and the first tilt update after it
+//    pulls the estimate back. Body IMU dropout: prediction only.
+//  * initialisation from the first valid samples: alpha, beta solved from the tilt
+//    difference (or taken from the encoders), or a caller's guess.
+//
+// Contact angles gamma_j (observer; MODEL.md: R_PK = Ry(gamma), x_K = traction
+// direction = tangent of the wheel-centre path): the axle midpoint Cj moves along x_Kj
+// at the wheel speed s_j = R (wR + wL) / 2 (no slip). In a heading-aligned level frame
+// H (from the body's tilt), v_Cj = v_O + a_j with a_j = R_HB (w_B x p_OCj + R_BP (w_rel x
+// p_JC)) known from the gyros and the joint estimates. The unknown sagittal velocity of
+// O (2 values) follows from |v_O + a_j| = |s_j| for the in-contact pods (Gauss-Newton
+// from the previous solution: exact with the two end pods, least squares with three);
+// the central pod counts as in contact when its wheel speed agrees with that solution.
+// Then eps_j = elevation of v_Cj, gamma_j = elevation(x_Pj) - eps_j. The result is
+// smoothed (first order), except that a jump larger than `gamma_jump_rad` is taken at
+// once (a riser met by the wheel changes gamma instantly). Below `gamma_min_speed_mps`
+// gamma is held. Slip corrupts this observer in proportion to the slip speed.
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+
+#include "rover/model/geometry.hpp"
+#include "rover/sim/sensor_frame.hpp"
+
+namespace rover::estimator {
+
+struct EstimatorOptions {
+  model::Geometry geometry;
+  /// Sensor models (the simulator's defaults); per-sample sigma = density / sqrt(dt).
+  double gyro_noise_density_radps_rthz = 3.0e-4;
+  double accel_noise_density_mps2_rthz = 1.5e-3;
+  /// Extra tilt-measurement sigma for accelerometer bias and unmodelled acceleration [rad].
+  double tilt_bias_sigma_rad = 0.004;
+  double joint_encoder_sigma_rad = 0.002;
+  bool use_joint_encoders = true;  ///< use them when the frame has valid ones
+  /// Rate process: density [rad/s^2/sqrt(Hz)] and decay time constant [s].
+  double rate_process_density = 4.0;
+  double rate_time_constant_s = 0.3;
+  /// Pseudo-measurement sigma during a pod IMU dropout [rad/s].
+  double dropout_pseudo_sigma_radps = 0.1;
+  /// Extra random walk of alpha and beta during a pod IMU dropout [rad/sqrt(s)].
+  double dropout_angle_density = 0.15;
+  /// Chi-square gates (p = 0.001) for 1, 2 and 3 measured components.
+  std::array<double, 3> gate_chi2{10.83, 13.82, 16.27};
+  int gate_reset_after = 40;  ///< consecutive rejections that re-open the covariance
+  double gate_reset_sigma_rad = 0.35;  ///< sigma added to alpha and beta when re-opening
+  double initial_sigma_rad = 0.35;
+  double initial_rate_sigma_radps = 0.5;
+  /// Optional initial configuration (e.g. a deliberately wrong one in tests); default:
+  /// solved from the first valid samples.
+  std::optional<model::Configuration> initial_guess;
+  double gamma_min_speed_mps = 0.03;
+  double gamma_jump_rad = 0.25;
+  double gamma_smoothing = 0.7;  ///< first-order gain per update, in (0, 1]
+  double body_tilt_gain = 0.02;   ///< complementary filter gain (accel vs gyro)
+};
+
+/// Estimate for one end pod.
+struct PodEstimate {
+  double alpha_rad = 0.0;
+  double beta_rad = 0.0;
+  double alpha_rate_radps = 0.0;
+  double beta_rate_radps = 0.0;
+  double gamma_rad = 0.0;
+  /// Covariance of [alpha, beta, alpha_rate, beta_rate], row-major 4x4.
+  std::array<double, 16> covariance{};
+  bool in_contact = true;
+  bool imu_valid = false;  ///< the pod IMU contributed to this update
+};
+
+struct EstimatorOutput {
+  double stamp_s = 0.0;
+  bool initialized = false;
+  PodEstimate front;
+  PodEstimate rear;
+  double gamma0_rad = 0.0;
+  bool central_in_contact = true;
+  double body_pitch_rad = 0.0;  ///< from the body IMU (+ nose down)
+  double body_roll_rad = 0.0;
+  /// The same numbers in the model's input struct.
+  model::Configuration configuration;
+  /// Sagittal velocity of O (forward, up) in the level heading frame, by-product of the
+  /// contact observer [m/s].
+  std::array<double, 2> v_O_H_mps{};
+  long gated_updates = 0;  ///< measurement updates rejected by the gates so far
+
+  [[nodiscard]] const PodEstimate& pod(int j) const { return j == 1 ? front : rear; }
+  [[nodiscard]] PodEstimate& pod(int j) { return j == 1 ? front : rear; }
+};
+
+class Estimator {
+ public:
+  explicit Estimator(EstimatorOptions options = {});
+
+  /// Consumes one frame; returns the estimate after it. Invalid or missing sensors are
+  /// skipped (see the header comment); non-finite samples count as invalid.
+  const EstimatorOutput& Update(const sim::SensorFrame& frame);
+
+  [[nodiscard]] const EstimatorOutput& Output() const { return out_; }
+  /// Forgets everything; the next frame initialises again.
+  void Reset();
+
+ private:
+  using Vec4 = Eigen::Matrix<double, 4, 1>;
+  using Mat4 = Eigen::Matrix<double, 4, 4>;
+  struct PodFilter {
+    Vec4 x = Vec4::Zero();
+    Mat4 P = Mat4::Identity();
+    bool initialized = false;
+    int rejected_in_a_row = 0;
+  };
+
+  template <int M>
+  bool Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovation,
+               const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
+  void InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vector3d& u_B);
+  void UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool body_ok,
+                 const Eigen::Vector3d& u_B);
+  void UpdateGamma(const sim::SensorFrame& frame, bool body_ok);
+  void Publish(double stamp_s);
+
+  EstimatorOptions options_;
+  std::array<PodFilter, 3> pods_;  ///< [1], [2] used
+  Eigen::Vector3d g_B_ = Eigen::Vector3d::UnitZ();  ///< filtered unit "up" in B
+  bool body_tilt_init_ = false;
+  Eigen::Vector3d w_B_ = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, 3> w_P_{};
+  std::array<bool, 3> imu_ok_{};
+  Eigen::Vector2d v_O_H_ = Eigen::Vector2d::Zero();
+  bool v_init_ = false;
+  std::array<double, 3> gamma_{};
+  std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
+  bool central_contact_ = true;
+  EstimatorOutput out_;
+};
+
+}  // namespace rover::estimator

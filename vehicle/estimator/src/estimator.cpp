@@ -1,0 +1,431 @@
+// Passive-joint Kalman filters and the contact-angle observer: see the header.
+#include "rover/estimator/estimator.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rover::estimator {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Matrix3d Rx(double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << 1, 0, 0, 0, c, -s, 0, s, c;
+  return m;
+}
+Eigen::Matrix3d Ry(double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << c, 0, s, 0, 1, 0, -s, 0, c;
+  return m;
+}
+Eigen::Matrix3d DRx(double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << 0, 0, 0, 0, -s, -c, 0, c, -s;
+  return m;
+}
+Eigen::Matrix3d DRy(double a) {
+  const double c = std::cos(a);
+  const double s = std::sin(a);
+  Eigen::Matrix3d m;
+  m << -s, 0, c, 0, 0, 0, -c, 0, -s;
+  return m;
+}
+double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+
+bool Finite(const sim::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
+
+// Unit specific force of a plausible quasi-static accelerometer sample, or nothing.
+bool UnitUp(const sim::ImuSample& s, double g, Eigen::Vector3d* u) {
+  const double n = s.accel_mps2.norm();
+  if (!(n > 0.5 * g && n < 1.5 * g)) return false;
+  *u = s.accel_mps2 / n;
+  return true;
+}
+
+// Pod angular velocity relative to the body, in P, for joint rates (MODEL.md R_BP).
+Eigen::Vector3d RelativeRate(double beta, double alpha_rate, double beta_rate) {
+  return {beta_rate, alpha_rate * std::cos(beta), -alpha_rate * std::sin(beta)};
+}
+
+}  // namespace
+
+Estimator::Estimator(EstimatorOptions options) : options_(std::move(options)) { Reset(); }
+
+void Estimator::Reset() {
+  for (PodFilter& f : pods_) f = PodFilter{};
+  g_B_ = Eigen::Vector3d::UnitZ();
+  body_tilt_init_ = false;
+  v_O_H_.setZero();
+  v_init_ = false;
+  gamma_ = {0.0, 0.0, 0.0};
+  eps_ = {0.0, 0.0, 0.0};
+  central_contact_ = true;
+  out_ = EstimatorOutput{};
+}
+
+template <int M>
+bool Estimator::Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovation,
+                        const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R) {
+  const Eigen::Matrix<double, M, M> S = H * f.P * H.transpose() + R;
+  const Eigen::Matrix<double, M, M> S_inv = S.inverse();
+  const double d2 = innovation.dot(S_inv * innovation);
+  if (!(d2 <= options_.gate_chi2[static_cast<std::size_t>(M - 1)])) {
+    ++out_.gated_updates;
+    return false;
+  }
+  const Eigen::Matrix<double, 4, M> K = f.P * H.transpose() * S_inv;
+  f.x += K * innovation;
+  const Mat4 I_KH = Mat4::Identity() - K * H;
+  f.P = I_KH * f.P * I_KH.transpose() + K * R * K.transpose();  // Joseph form
+  f.P = 0.5 * (f.P + f.P.transpose());
+  return true;
+}
+
+void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vector3d& u_B) {
+  PodFilter& f = pods_[static_cast<std::size_t>(j)];
+  const double s0 = options_.initial_sigma_rad;
+  const double sr = options_.initial_rate_sigma_radps;
+  f.P = Eigen::Vector4d(s0 * s0, s0 * s0, sr * sr, sr * sr).asDiagonal();
+  f.x.setZero();
+  if (options_.initial_guess) {
+    const model::EndPodAngles& a = options_.initial_guess->end_pod(j);
+    f.x(0) = a.alpha_rad;
+    f.x(1) = a.beta_rad;
+    f.initialized = true;
+    return;
+  }
+  const sim::JointEncoderSample& enc = frame.pod_joints(j);
+  if (options_.use_joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) &&
+      std::isfinite(enc.beta_rad)) {
+    f.x(0) = enc.alpha_rad;
+    f.x(1) = enc.beta_rad;
+    f.initialized = true;
+    return;
+  }
+  Eigen::Vector3d u_P;
+  const sim::ImuSample& imu = frame.pod_imu(j);
+  if (!imu.valid || !Finite(imu) || !UnitUp(imu, options_.geometry.gravity_mps2, &u_P)) return;
+  // Solve R_BP(alpha, beta)^T u_B = u_P by Gauss-Newton from zero.
+  Eigen::Vector2d ab = Eigen::Vector2d::Zero();
+  for (int it = 0; it < 10; ++it) {
+    const Eigen::Vector3d h = Rx(ab(1)).transpose() * Ry(ab(0)).transpose() * u_B;
+    Eigen::Matrix<double, 3, 2> J;
+    J.col(0) = Rx(ab(1)).transpose() * DRy(ab(0)).transpose() * u_B;
+    J.col(1) = DRx(ab(1)).transpose() * Ry(ab(0)).transpose() * u_B;
+    const Eigen::Matrix2d A = J.transpose() * J + 1e-9 * Eigen::Matrix2d::Identity();
+    ab += A.inverse() * (J.transpose() * (u_P - h));
+  }
+  if (!ab.allFinite()) return;
+  f.x(0) = Wrap(ab(0));
+  f.x(1) = Wrap(ab(1));
+  f.initialized = true;
+}
+
+void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool body_ok,
+                          const Eigen::Vector3d& u_B) {
+  const auto jj = static_cast<std::size_t>(j);
+  PodFilter& f = pods_[jj];
+  const sim::ImuSample& imu = frame.pod_imu(j);
+  const double g = options_.geometry.gravity_mps2;
+  Eigen::Vector3d u_P;
+  const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
+  imu_ok_[jj] = pod_ok;
+  if (pod_ok) w_P_[jj] = imu.gyro_radps;
+  if (!f.initialized) {
+    if (body_ok || options_.initial_guess) InitPod(j, frame, u_B);
+    if (!f.initialized) return;
+  }
+
+  // Predict: constant rate, Gauss-Markov rates.
+  if (dt > 0.0) {
+    const double tau = options_.rate_time_constant_s;
+    const double phi = std::exp(-dt / tau);
+    Mat4 F = Mat4::Identity();
+    F(0, 2) = F(1, 3) = tau * (1.0 - phi);
+    F(2, 2) = F(3, 3) = phi;
+    const double q = options_.rate_process_density * options_.rate_process_density;
+    Mat4 Q = Mat4::Zero();
+    Q(0, 0) = Q(1, 1) = q * dt * dt * dt / 3.0;
+    Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = q * dt * dt / 2.0;
+    Q(2, 2) = Q(3, 3) = q * dt;
+    f.x = F * f.x;
+    f.P = F * f.P * F.transpose() + Q;
+  }
+
+  const double alpha = f.x(0);
+  const double beta = f.x(1);
+  const Eigen::Matrix3d R_BP = Ry(alpha) * Rx(beta);
+  const double dt_noise = dt > 0.0 ? dt : 0.005;
+
+  // Rates: relative gyro rates, or the dropout pseudo-measurement.
+  if (body_ok) {
+    Eigen::Vector3d w_rel;
+    double sigma2 = 0.0;
+    if (pod_ok) {
+      w_rel = imu.gyro_radps - R_BP.transpose() * w_B_;
+      const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
+      sigma2 = 2.0 * sg * sg + 2.0 * 1e-6;  // two gyros' noise plus their biases
+    } else {
+      // Honest uncertainty: nothing measures the pod's attitude now, and the ground under
+      // it may tilt it at any time.
+      const double q = options_.dropout_angle_density * options_.dropout_angle_density * dt;
+      f.P(0, 0) += q;
+      f.P(1, 1) += q;
+      const Eigen::Vector3d w_vert = w_B_.dot(g_B_) * g_B_;
+      w_rel = -R_BP.transpose() * (w_B_ - w_vert);
+      sigma2 = options_.dropout_pseudo_sigma_radps * options_.dropout_pseudo_sigma_radps;
+    }
+    const Eigen::Vector2d z{w_rel.y() * std::cos(beta) - w_rel.z() * std::sin(beta), w_rel.x()};
+    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+    H(0, 2) = 1.0;
+    H(1, 3) = 1.0;
+    const Eigen::Vector2d nu = z - f.x.tail<2>();
+    Correct<2>(f, nu, H, sigma2 * Eigen::Matrix2d::Identity());
+  }
+
+  bool absolute_rejected = false;
+  bool absolute_tried = false;
+  // Tilt: same gravity seen by both IMUs.
+  if (body_ok && pod_ok) {
+    const double a = f.x(0);
+    const double b = f.x(1);
+    const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * g_B_;
+    Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
+    H.col(0) = Rx(b).transpose() * DRy(a).transpose() * g_B_;
+    H.col(1) = DRx(b).transpose() * Ry(a).transpose() * g_B_;
+    const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
+    const double sigma2 = 1.5 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad;
+    // Innovation in the tangent plane of h: the radial part of the difference of two
+    // unit vectors is second order (1 - cos) and would fail a linear gate.
+    const Eigen::Vector3d e1 = h.unitOrthogonal();
+    const Eigen::Vector3d e2 = h.cross(e1);
+    Eigen::Matrix<double, 2, 3> E;
+    E.row(0) = e1.transpose();
+    E.row(1) = e2.transpose();
+    const Eigen::Vector2d nu = E * u_P;
+    const Eigen::Matrix<double, 2, 4> H2 = E * H;
+    absolute_tried = true;
+    absolute_rejected = !Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+  }
+  // Optional joint encoders.
+  const sim::JointEncoderSample& enc = frame.pod_joints(j);
+  if (options_.use_joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) &&
+      std::isfinite(enc.beta_rad)) {
+    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+    H(0, 0) = 1.0;
+    H(1, 1) = 1.0;
+    const Eigen::Vector2d nu{Wrap(enc.alpha_rad - f.x(0)), Wrap(enc.beta_rad - f.x(1))};
+    const double s = options_.joint_encoder_sigma_rad;
+    absolute_tried = true;
+    absolute_rejected = !Correct<2>(f, nu, H, s * s * Eigen::Matrix2d::Identity()) && absolute_rejected;
+  }
+  if (absolute_tried) {
+    f.rejected_in_a_row = absolute_rejected ? f.rejected_in_a_row + 1 : 0;
+    if (f.rejected_in_a_row > options_.gate_reset_after) {
+      // The absolute references keep disagreeing: the filter is wrong, not the sensors.
+      const double s0 = options_.gate_reset_sigma_rad;
+      f.P(0, 0) += s0 * s0;
+      f.P(1, 1) += s0 * s0;
+      f.rejected_in_a_row = 0;
+    }
+  }
+  f.x(0) = Wrap(f.x(0));
+  f.x(1) = Wrap(f.x(1));
+}
+
+void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
+  if (!body_ok || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized) return;
+  const model::Geometry& geo = options_.geometry;
+  std::array<double, 3> s{};
+  const int wheel[3][2] = {{2, 3}, {0, 1}, {4, 5}};
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double wr = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
+    const double wl = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
+    if (!std::isfinite(wr) || !std::isfinite(wl)) return;
+    s[j] = 0.5 * geo.wheel_radius_m * (wr + wl);
+  }
+  // Level heading frame H from the body's tilt.
+  const double pitch = std::atan2(-g_B_.x(), std::hypot(g_B_.y(), g_B_.z()));
+  const double roll = std::atan2(g_B_.y(), g_B_.z());
+  const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
+  std::array<Eigen::Vector2d, 3> a;
+  std::array<double, 3> elev{};
+  {
+    const Eigen::Vector3d p = geo.p_OC0_B;
+    const Eigen::Vector3d v = R_HB * w_B_.cross(p);
+    a[0] = {v.x(), v.z()};
+    elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
+  }
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const Vec4& x = pods_[jj].x;
+    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
+    const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
+    const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
+    const Eigen::Vector3d v =
+        R_HB * (w_B_.cross(p_OC) + R_BP * RelativeRate(x(1), x(2), x(3)).cross(p_JC));
+    a[jj] = {v.x(), v.z()};
+    const Eigen::Matrix3d R_HP = R_HB * R_BP;
+    elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
+  }
+  const double v_min = options_.gamma_min_speed_mps;
+  // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
+  // nothing, and then everything is held.
+  if (std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < v_min) return;
+  if (!v_init_) {
+    v_O_H_ = {0.5 * (s[1] + s[2]), 0.0};
+    v_init_ = true;
+  }
+  // Unknowns x = [v_O (2), eps_0, eps_1, eps_2]; residuals v_O + a_j - s_j t(eps_j),
+  // t(e) = (cos e, sin e), for the pods in contact, plus priors on the previous values.
+  // Smooth everywhere (also for a pod standing still, which pins v_O = -a_j) and without
+  // branch choices. The common rotation of v_O and all eps_j is unobservable while the
+  // vehicle translates rigidly; the priors hold it there.
+  constexpr double kPriorV = 0.01;     // [1]
+  constexpr double kPriorEps = 0.02;  // [m/s per rad]
+  using Vec5 = Eigen::Matrix<double, 5, 1>;
+  constexpr double kSpreadSigma = 0.02;  // [m/s] spread of the a_j that counts as informative
+  const Eigen::Vector2d a_mean = (a[0] + a[1] + a[2]) / 3.0;
+  double spread2 = 0.0;
+  for (const Eigen::Vector2d& aj : a) spread2 += (aj - a_mean).squaredNorm();
+  auto solve = [&](bool with_central, const Eigen::Vector2d& v_init) {
+    Vec5 x;
+    x.head<2>() = v_init;
+    for (int j = 0; j < 3; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const Eigen::Vector2d c = (v_init + a[jj]) * (s[jj] < 0.0 ? -1.0 : 1.0);
+      x(2 + j) = c.norm() > v_min ? std::atan2(c.y(), c.x()) : eps_[jj];
+    }
+    for (int it = 0; it < 6; ++it) {
+      Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
+      Vec5 b = Vec5::Zero();
+      A(0, 0) = A(1, 1) = kPriorV * kPriorV;
+      b.head<2>() = -kPriorV * kPriorV * (x.head<2>() - v_O_H_);
+      for (int j = 0; j < 3; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        const double e = x(2 + j);
+        A(2 + j, 2 + j) += kPriorEps * kPriorEps;
+        b(2 + j) -= kPriorEps * kPriorEps * Wrap(e - eps_[jj]);
+        if (j == 0 && !with_central) continue;
+        const Eigen::Vector2d t{std::cos(e), std::sin(e)};
+        const Eigen::Vector2d r = x.head<2>() + a[jj] - s[jj] * t;
+        Eigen::Matrix<double, 2, 5> J = Eigen::Matrix<double, 2, 5>::Zero();
+        J.block<2, 2>(0, 0).setIdentity();
+        J.col(2 + j) = -s[jj] * Eigen::Vector2d(-t.y(), t.x());
+        A += J.transpose() * J;
+        b -= J.transpose() * r;
+      }
+      // The common rotation of all axle velocities (v_O + a_bar and every eps_j) is only
+      // observable through the spread of the a_j; with little spread it would be driven
+      // by gyro bias and noise. A prior of noise-level information along that direction
+      // makes its gain spread^2 / (spread^2 + sigma^2).
+      {
+        Vec5 c;
+        const Eigen::Vector2d w = x.head<2>() + a_mean;
+        c << -w.y(), w.x(), 1.0, 1.0, 1.0;
+        c /= c.norm();
+        Vec5 dprev;
+        dprev << x.head<2>() - v_O_H_, Wrap(x(2) - eps_[0]), Wrap(x(3) - eps_[1]),
+            Wrap(x(4) - eps_[2]);
+        const double lambda = kSpreadSigma * kSpreadSigma;
+        A += lambda * c * c.transpose();
+        b -= lambda * c * c.dot(dprev);
+      }
+      Vec5 dx = A.ldlt().solve(b);
+      if (!dx.allFinite()) break;
+      x += dx;
+      if (dx.lpNorm<Eigen::Infinity>() < 1e-10) break;
+    }
+    return x;
+  };
+  // End pods first (they are always down), then the central pod is in contact if its
+  // wheel speed matches the speed of its axle implied by that solution.
+  Vec5 x = solve(false, v_O_H_);
+  const double r0 = std::abs((x.head<2>() + a[0]).norm() - std::abs(s[0]));
+  central_contact_ = r0 < 0.004 + 0.02 * std::abs(s[0]);
+  if (central_contact_) x = solve(true, x.head<2>());
+  if (!x.allFinite()) return;
+  v_O_H_ = x.head<2>();
+  for (int j = 0; j < 3; ++j) {
+    if (j == 0 && !central_contact_) continue;
+    eps_[static_cast<std::size_t>(j)] = Wrap(x(2 + j));
+  }
+  for (int j = 0; j < 3; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (j == 0 && !central_contact_) continue;
+    // A pod standing still keeps its path direction eps_j (held by the solver's prior),
+    // but its gamma still follows its own attitude.
+    const double eps = eps_[jj];
+    const double meas = Wrap(elev[jj] - eps);
+    const double diff = Wrap(meas - gamma_[jj]);
+    gamma_[jj] = std::abs(diff) > options_.gamma_jump_rad
+                     ? meas
+                     : Wrap(gamma_[jj] + options_.gamma_smoothing * diff);
+  }
+}
+
+const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
+  const double g = options_.geometry.gravity_mps2;
+  double dt = frame.dt_s;
+  if (!(dt > 0.0 && dt < 0.5)) dt = 0.0;
+  Eigen::Vector3d u_B;
+  const bool body_ok =
+      frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
+  if (body_ok) {
+    w_B_ = frame.body_imu.gyro_radps;
+    if (!body_tilt_init_) {
+      g_B_ = u_B;
+      body_tilt_init_ = true;
+    } else {
+      // Complementary filter: the world's "up" seen from B turns by -w_B.
+      g_B_ -= dt * w_B_.cross(g_B_);
+      g_B_ = ((1.0 - options_.body_tilt_gain) * g_B_.normalized() + options_.body_tilt_gain * u_B)
+                 .normalized();
+    }
+  }
+  for (int j = 1; j <= 2; ++j) UpdatePod(j, frame, dt, body_ok && body_tilt_init_, g_B_);
+  UpdateGamma(frame, body_ok);
+  Publish(frame.stamp_s);
+  return out_;
+}
+
+void Estimator::Publish(double stamp_s) {
+  out_.stamp_s = stamp_s;
+  out_.initialized = pods_[1].initialized && pods_[2].initialized;
+  out_.body_pitch_rad = std::atan2(-g_B_.x(), std::hypot(g_B_.y(), g_B_.z()));
+  out_.body_roll_rad = std::atan2(g_B_.y(), g_B_.z());
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const PodFilter& f = pods_[jj];
+    PodEstimate& e = out_.pod(j);
+    e.alpha_rad = f.x(0);
+    e.beta_rad = f.x(1);
+    e.alpha_rate_radps = f.x(2);
+    e.beta_rate_radps = f.x(3);
+    e.gamma_rad = gamma_[jj];
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(e.covariance.data()) = f.P;
+    e.in_contact = true;  // the plant keeps end pods down; no force sensing to say otherwise
+    e.imu_valid = imu_ok_[jj];
+    model::EndPodAngles& c = out_.configuration.end_pod(j);
+    c.alpha_rad = e.alpha_rad;
+    c.beta_rad = e.beta_rad;
+    c.gamma_rad = e.gamma_rad;
+  }
+  out_.gamma0_rad = gamma_[0];
+  out_.central_in_contact = central_contact_;
+  out_.v_O_H_mps = {v_O_H_.x(), v_O_H_.y()};
+  out_.configuration.gamma0_rad = gamma_[0];
+}
+
+}  // namespace rover::estimator

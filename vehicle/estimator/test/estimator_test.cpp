@@ -1,0 +1,339 @@
+// Estimator against simulator truth (seeded runs at 0.3 m/s).
+#include "rover/estimator/estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "rover/sim/simulator.hpp"
+
+namespace rover::estimator {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct Errors {
+  double rms_alpha_deg = 0.0;
+  double rms_beta_deg = 0.0;
+  double rms_gamma_deg = 0.0;
+  double max_alpha_deg = 0.0;
+  int samples = 0;
+  int gamma_samples = 0;
+  int gamma_excluded = 0;
+};
+
+struct Scenario {
+  sim::SimOptions sim;
+  EstimatorOptions est;
+  double speed_mps = 0.3;
+  double x_end_m = 5.5;
+  /// Per-step hook: truth, estimate, frame index; may edit the frame before the update.
+  std::function<void(const sim::GroundTruth&, sim::SensorFrame&, int)> edit_frame;
+  std::function<void(const sim::GroundTruth&, const EstimatorOutput&, int)> check;
+  double t_from_s = 0.0;  ///< errors accumulate from here
+  double t_to_s = 1e9;
+};
+
+double Sq(double x) { return x * x; }
+
+sim::SimOptions Course(const char* name, std::uint32_t seed) {
+  sim::SimOptions o;
+  o.course = *sim::BuiltinCourse(name).course;
+  o.seed = seed;
+  o.joint_encoders_enabled = false;
+  return o;
+}
+
+// Drives the simulator with its no-slip rates, feeds the estimator, accumulates errors.
+// gamma is scored while the pod is in contact, except within 0.1 s after its true value
+// jumped by more than 20 deg in one step: a wheel meeting a riser has two contacts at
+// once and gamma is set-valued there (the observer sees the jump one sample later).
+Errors Drive(const Scenario& run) {
+  sim::Simulator sim(run.sim);
+  Estimator est(run.est);
+  Errors e;
+  double se_a = 0.0;
+  double se_b = 0.0;
+  double se_g = 0.0;
+  std::array<double, 3> last_gamma{};
+  std::array<double, 3> jump_time{-1.0, -1.0, -1.0};
+  sim::SensorFrame frame = sim.LatestSensors();
+  est.Update(frame);
+  for (int k = 0; k < 40000 && sim.Truth().course_x_m < run.x_end_m; ++k) {
+    const sim::GroundTruth& t0 = sim.Truth();
+    for (int j = 0; j < 3; ++j) {
+      last_gamma[static_cast<std::size_t>(j)] =
+          j == 0 ? t0.config.gamma0_rad : t0.config.end_pod(j).gamma_rad;
+    }
+    EXPECT_EQ(sim.Step(sim.NoSlipWheelRates(run.speed_mps), 0.005), sim::StepStatus::kOk);
+    const sim::GroundTruth& t = sim.Truth();
+    frame = sim.LatestSensors();
+    if (run.edit_frame) run.edit_frame(t, frame, k);
+    const EstimatorOutput& out = est.Update(frame);
+    if (run.check) run.check(t, out, k);
+    for (int j = 0; j < 3; ++j) {
+      const double g = j == 0 ? t.config.gamma0_rad : t.config.end_pod(j).gamma_rad;
+      if (std::abs(g - last_gamma[static_cast<std::size_t>(j)]) > 20.0 * kDeg) {
+        jump_time[static_cast<std::size_t>(j)] = t.time_s;
+      }
+    }
+    if (t.time_s < run.t_from_s || t.time_s > run.t_to_s) continue;
+    for (int j = 1; j <= 2; ++j) {
+      const double ea = (out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg;
+      const double eb = (out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg;
+      se_a += ea * ea;
+      se_b += eb * eb;
+      e.max_alpha_deg = std::max({e.max_alpha_deg, std::abs(ea), std::abs(eb)});
+      ++e.samples;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (!t.in_contact[jj]) continue;
+      if (jump_time[jj] >= 0.0 && t.time_s - jump_time[jj] < 0.1) {
+        ++e.gamma_excluded;
+        continue;
+      }
+      const double g_true = j == 0 ? t.config.gamma0_rad : t.config.end_pod(j).gamma_rad;
+      const double g_est = j == 0 ? out.gamma0_rad : out.pod(j).gamma_rad;
+      se_g += Sq(std::remainder(g_est - g_true, 2.0 * 3.14159265358979323846) / kDeg);
+      ++e.gamma_samples;
+    }
+  }
+  EXPECT_GE(sim.Truth().course_x_m, run.x_end_m) << "rover did not finish the course";
+  e.rms_alpha_deg = std::sqrt(se_a / std::max(1, e.samples));
+  e.rms_beta_deg = std::sqrt(se_b / std::max(1, e.samples));
+  e.rms_gamma_deg = std::sqrt(se_g / std::max(1, e.gamma_samples));
+  return e;
+}
+
+std::string Describe(const Errors& e) {
+  return "rms alpha " + std::to_string(e.rms_alpha_deg) + " beta " + std::to_string(e.rms_beta_deg) +
+         " gamma " + std::to_string(e.rms_gamma_deg) + " deg, max " + std::to_string(e.max_alpha_deg) +
+         ", gamma samples " + std::to_string(e.gamma_samples) + " (excluded " +
+         std::to_string(e.gamma_excluded) + ")";
+}
+
+TEST(Estimator, StepAndStairsWithoutJointEncoders) {
+  for (const char* course : {"step40", "stairs"}) {
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+      Scenario run;
+      run.sim = Course(course, seed);
+      const Errors e = Drive(run);
+      SCOPED_TRACE(std::string(course) + " seed " + std::to_string(seed) + ": " + Describe(e));
+      std::printf("%s seed %u: %s\n", course, seed, Describe(e).c_str());
+      EXPECT_LE(e.rms_alpha_deg, 0.5);
+      EXPECT_LE(e.rms_beta_deg, 0.5);
+      EXPECT_LE(e.rms_gamma_deg, 2.0);
+    }
+  }
+}
+
+
+double Err(const sim::GroundTruth& t, const EstimatorOutput& out, int j) {
+  return std::max(std::abs(out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad),
+                  std::abs(out.pod(j).beta_rad - t.config.end_pod(j).beta_rad)) / kDeg;
+}
+
+TEST(Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
+  for (const char* course : {"step40", "side"}) {
+    Scenario run;
+    run.sim = Course(course, 4);
+    run.x_end_m = 1.5;  // 1.6 s at 0.3 m/s
+    model::Configuration wrong;
+    wrong.front.alpha_rad = 10.0 * kDeg;
+    wrong.front.beta_rad = -10.0 * kDeg;
+    wrong.rear.alpha_rad = -10.0 * kDeg;
+    wrong.rear.beta_rad = 10.0 * kDeg;
+    run.est.initial_guess = wrong;
+    double err_at_1s = 1e9;
+    double first_err = 0.0;
+    run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int k) {
+      if (k == 0) first_err = std::max(Err(t, out, 1), Err(t, out, 2));
+      if (t.time_s >= 1.0 && t.time_s < 1.0 + 1e-6 + 0.005) {
+        err_at_1s = std::max(Err(t, out, 1), Err(t, out, 2));
+      }
+      if (t.time_s >= 1.0) {
+        EXPECT_LT(Err(t, out, 1), 1.0) << course << " t=" << t.time_s;
+        EXPECT_LT(Err(t, out, 2), 1.0) << course << " t=" << t.time_s;
+      }
+    };
+    Drive(run);
+    EXPECT_LT(err_at_1s, 1.0) << course;
+    std::printf("%s: error after the first update %.3f deg, at 1 s %.3f deg\n", course, first_err,
+                err_at_1s);
+  }
+}
+
+TEST(Estimator, TenDegreeErrorWithOverconfidentCovarianceStillRecovers) {
+  // A wrong start *and* a tiny initial sigma: the gates reject the (correct) tilt data at
+  // first; the run of rejections re-opens the covariance and the filter recovers.
+  Scenario run;
+  run.sim = Course("step40", 4);
+  run.x_end_m = 2.0;
+  model::Configuration wrong;
+  wrong.front.alpha_rad = 10.0 * kDeg;
+  run.est.initial_guess = wrong;
+  run.est.initial_sigma_rad = 0.1 * kDeg;
+  long gated = 0;
+  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+    gated = out.gated_updates;
+    if (t.time_s >= 1.0) {
+      EXPECT_LT(Err(t, out, 1), 1.0) << t.time_s;
+    }
+  };
+  Drive(run);
+  EXPECT_GT(gated, 0);
+}
+
+TEST(Estimator, PodImuDropoutOfOneSecond) {
+  // Rear IMU silent from 2.3 s to 3.3 s while the front pod climbs the 0.40 m riser (the
+  // body pitches, so alpha2 moves), and on the stairs a front IMU dropout on the flat
+  // approach and over a tread. Error <= 2 deg throughout, covariance grows, RMS <= 0.5 deg
+  // afterwards. (A dropout while that very pod tilts over an edge: next test.)
+  struct Case {
+    const char* course;
+    sim::SensorId sensor;
+    int pod;
+    double t0, t1;
+  };
+  for (const Case& c : {Case{"step40", sim::SensorId::kRearImu, 2, 2.3, 3.3},
+                        Case{"step40", sim::SensorId::kFrontImu, 1, 0.5, 1.5},
+                        Case{"stairs", sim::SensorId::kFrontImu, 1, 1.0, 2.0},
+                        Case{"stairs", sim::SensorId::kRearImu, 2, 2.6, 3.6}}) {
+    Scenario run;
+    run.sim = Course(c.course, 6);
+    run.sim.dropouts.push_back({c.sensor, c.t0, c.t1});
+    double max_err = 0.0;
+    double var_before = 0.0;
+    double var_end = 0.0;
+    double se_after = 0.0;
+    int n_after = 0;
+    run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+      const double e = Err(t, out, c.pod);
+      max_err = std::max(max_err, e);
+      const double var = out.pod(c.pod).covariance[0];
+      if (t.time_s < c.t0) var_before = var;
+      if (t.time_s < c.t1) var_end = var;
+      if (t.time_s >= c.t1) {
+        se_after += Sq(out.pod(c.pod).alpha_rad - t.config.end_pod(c.pod).alpha_rad) +
+                    Sq(out.pod(c.pod).beta_rad - t.config.end_pod(c.pod).beta_rad);
+        n_after += 2;
+      }
+      if (t.time_s >= c.t0 && t.time_s < c.t1) {
+        EXPECT_FALSE(out.pod(c.pod).imu_valid);
+      }
+    };
+    Drive(run);
+    const double rms_after = std::sqrt(se_after / std::max(1, n_after)) / kDeg;
+    std::printf("%s dropout pod %d [%.1f, %.1f): max error %.3f deg, sigma %.3f -> %.3f deg, rms after %.3f deg\n",
+                c.course, c.pod, c.t0, c.t1, max_err, std::sqrt(var_before) / kDeg,
+                std::sqrt(var_end) / kDeg, rms_after);
+    EXPECT_LE(max_err, 2.0) << c.course;
+    EXPECT_GT(var_end, 4.0 * var_before) << c.course;
+    EXPECT_LE(rms_after, 0.5) << c.course;
+  }
+}
+
+TEST(Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
+  // Without its IMU (and without joint encoders) nothing observes a pod that tilts over
+  // a stair edge: the error grows (16 deg here), the covariance says so, and the first
+  // samples after the IMU returns pull the estimate back.
+  Scenario run;
+  run.sim = Course("stairs", 6);
+  run.sim.dropouts.push_back({sim::SensorId::kRearImu, 4.0, 5.0});
+  double max_err = 0.0;
+  double sigma_end = 0.0;
+  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+    if (t.time_s < 5.0) {
+      max_err = std::max(max_err, Err(t, out, 2));
+      sigma_end = std::sqrt(out.rear.covariance[0]) / kDeg;
+    }
+    if (t.time_s > 5.05) {
+      EXPECT_LT(Err(t, out, 2), 1.0) << t.time_s;
+    }
+  };
+  Drive(run);
+  std::printf("climbing dropout: max error %.2f deg, sigma at the end %.2f deg\n", max_err, sigma_end);
+  EXPECT_GT(sigma_end, max_err / 3.0);  // the covariance covers the error (3 sigma)
+}
+
+TEST(Estimator, GatesAccelerometerOutliers) {
+  Scenario run;
+  run.sim = Course("stairs", 7);
+  run.edit_frame = [](const sim::GroundTruth&, sim::SensorFrame& f, int k) {
+    if (k % 37 == 5) f.front_imu.accel_mps2.x() += 3.0;  // ~17 deg tilt spike
+    if (k % 53 == 7) f.rear_joints = {};                 // (no encoders anyway)
+  };
+  long gated = 0;
+  run.check = [&](const sim::GroundTruth&, const EstimatorOutput& out, int) { gated = out.gated_updates; };
+  const Errors e = Drive(run);
+  std::printf("outliers: %s, gated %ld\n", Describe(e).c_str(), gated);
+  EXPECT_GT(gated, 50);
+  EXPECT_LE(e.rms_alpha_deg, 0.5);
+  EXPECT_LE(e.max_alpha_deg, 1.0);
+}
+
+TEST(Estimator, JointEncodersImproveTheEstimate) {
+  Scenario run;
+  run.sim = Course("step40", 8);
+  run.sim.joint_encoders_enabled = true;
+  const Errors with = Drive(run);
+  run.est.use_joint_encoders = false;
+  const Errors without = Drive(run);
+  std::printf("encoders: with %s\n          without %s\n", Describe(with).c_str(), Describe(without).c_str());
+  EXPECT_LE(with.rms_alpha_deg, 0.15);
+  EXPECT_LE(with.rms_beta_deg, 0.15);
+  EXPECT_LT(with.rms_alpha_deg, without.rms_alpha_deg);
+}
+
+TEST(Estimator, SideCourseRollJoints) {
+  Scenario run;
+  run.sim = Course("side", 9);
+  run.x_end_m = 8.0;
+  const Errors e = Drive(run);
+  std::printf("side: %s\n", Describe(e).c_str());
+  EXPECT_LE(e.rms_alpha_deg, 0.5);
+  EXPECT_LE(e.rms_beta_deg, 0.5);
+}
+
+TEST(Estimator, BodyImuDropoutAndGarbageDoNotDiverge) {
+  Scenario run;
+  run.sim = Course("step40", 10);
+  run.sim.dropouts.push_back({sim::SensorId::kBodyImu, 1.0, 1.5});
+  run.sim.dropouts.push_back({sim::SensorId::kWheelEncoders, 2.0, 2.5});
+  run.edit_frame = [](const sim::GroundTruth&, sim::SensorFrame& f, int k) {
+    if (k == 300) f.front_imu.gyro_radps.x() = std::nan("");
+    if (k == 301) f.rear_imu.accel_mps2.setConstant(1e300);
+    if (k == 302) f.dt_s = -1.0;
+    if (k == 303) f.wheels.rate_radps[0] = std::numeric_limits<double>::infinity();
+  };
+  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+    for (int j = 1; j <= 2; ++j) {
+      ASSERT_TRUE(std::isfinite(out.pod(j).alpha_rad));
+      ASSERT_TRUE(std::isfinite(out.pod(j).gamma_rad));
+      for (double c : out.pod(j).covariance) ASSERT_TRUE(std::isfinite(c));
+      if (t.time_s > 2.0) {
+        EXPECT_LT(Err(t, out, j), 2.0) << t.time_s;
+      }
+    }
+  };
+  Drive(run);
+}
+
+TEST(Estimator, InitialisesFromTheFirstFrame) {
+  sim::SimOptions o = Course("ramp15", 11);
+  o.start_x_m = 4.0;  // start on the slope
+  sim::Simulator sim(o);
+  Estimator est;
+  const EstimatorOutput& out = est.Update(sim.LatestSensors());
+  ASSERT_TRUE(out.initialized);
+  EXPECT_NEAR(out.front.alpha_rad, sim.Truth().config.front.alpha_rad, 0.5 * kDeg);
+  EXPECT_NEAR(out.rear.alpha_rad, sim.Truth().config.rear.alpha_rad, 0.5 * kDeg);
+}
+
+}  // namespace
+}  // namespace rover::estimator
