@@ -1,0 +1,63 @@
+#pragma once
+// rover-operator's configuration: a TOML file (config/operator.toml documents
+// every key and its default) loaded first, then command-line flags override it.
+// Pure: no DDS, no files other than the one read.
+#include <string>
+
+#include "rover/input/joystick.hpp"
+#include "rover/input/keyboard_teleop.hpp"
+
+namespace rover::op {
+
+struct DashboardConfig {
+  std::string output_dir = "operator-output";  ///< PNG snapshots go here (created if missing)
+  double snapshot_period_s = 2.0;  ///< PNG every this long [s]; 0 = off (SIGUSR1 and exit still snap)
+  std::string video_file;          ///< "" = no video; MJPG in an .avi (path as given)
+  double video_fps = 5.0;          ///< video frame rate [Hz]
+  double publish_frames_hz = 0.0;  ///< JPEG frames on rt/rover/dashboard/compressed [Hz]; 0 = off
+  int jpeg_quality = 80;           ///< 0..100
+  int png_compression = 1;         ///< 0..9 (1: fast)
+  double history_s = 30.0;         ///< sigma timeline memory [s]
+};
+
+struct LinkConfig {
+  double lost_timeout_s = 0.5;  ///< no state for longer than this -> LINK LOST
+  double rate_window_s = 1.0;   ///< state/command rates are counted over this window [s]
+};
+
+struct EstopConfig {
+  double heartbeat_period_s = 1.0;  ///< re-send the current e-stop sample (same seq) this often
+  double ack_timeout_s = 5.0;       ///< one-shot --estop/--clear-estop: wait this long for a
+                                    ///< vehicle reader to match and acknowledge
+};
+
+struct MissionConfig {
+  /// The mission clock starts at the first state of the vehicle; give up
+  /// (exit 1) when none arrives within this long [s]. 0 = start at once.
+  double wait_for_vehicle_s = 10.0;
+  bool hold = false;  ///< after the last segment keep sending stop until a signal
+};
+
+struct OperatorConfig {
+  std::string vehicle_id = "rover1";
+  std::string operator_id = "operator";
+  std::string log_level = "info";
+  double command_rate_hz = 50.0;  ///< rt/rover/cmd publish rate (absolute deadlines)
+  LinkConfig link;
+  EstopConfig estop;
+  DashboardConfig dashboard;
+  MissionConfig mission;
+  input::KeyboardTeleopOptions keyboard;
+  input::JoystickTeleopOptions joystick;
+};
+
+/// Loads a TOML file over the defaults in *config. False with *error
+/// ("file:line:col: ..." for syntax errors, "file: key: ..." for bad values
+/// and unknown keys); *config is unchanged on failure.
+[[nodiscard]] bool LoadOperatorConfigFile(const std::string& path, OperatorConfig* config,
+                                          std::string* error);
+
+/// Cross-field checks after the flags were applied.
+[[nodiscard]] bool ValidateOperatorConfig(const OperatorConfig& config, std::string* error);
+
+}  // namespace rover::op
