@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "bridge_test_support.hpp"
 #include "rover/mcap/reader.hpp"
@@ -32,11 +33,15 @@ TEST(BridgeRecordLoad, TenKilohertzForTenSecondsWithZeroLoss) {
   EXPECT_EQ(reader.statistics().message_count, 100000u);
   const auto states = ReadStates(rec.path);
   ASSERT_EQ(states.size(), 100000u);
-  std::size_t out_of_order = 0;
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    if (states[i].state.seq() != i + 1) ++out_of_order;
+  // Every seq exactly once. (Not in log_time order: log_time is the reception time, and
+  // a sample repaired by the reliable protocol is received after later ones.)
+  std::vector<std::uint8_t> seen(100001, 0);
+  std::size_t bad = 0;
+  for (const auto& m : states) {
+    const std::uint64_t seq = m.state.seq();
+    if (seq == 0 || seq > 100000 || seen[seq]++ != 0) ++bad;
   }
-  EXPECT_EQ(out_of_order, 0u);
+  EXPECT_EQ(bad, 0u);
 }
 
 }  // namespace

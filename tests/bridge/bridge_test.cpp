@@ -109,8 +109,12 @@ TEST(BridgeRecord, RecordsPublisherRunWithExactCountsSchemasAndQos) {
 
   // Payloads decode with the generated type; times are plausible: publish_time is the
   // sample's source timestamp (taken just after stamp_ns), log_time the reception.
-  const auto states = ReadStates(rec.path);
+  auto states = ReadStates(rec.path);
   ASSERT_EQ(states.size(), 200u);
+  // By seq: log_time is the reception time, and a sample the reliable protocol had to
+  // repair arrives after later ones.
+  std::sort(states.begin(), states.end(),
+            [](const StateMessage& a, const StateMessage& b) { return a.state.seq() < b.state.seq(); });
   for (std::size_t i = 0; i < states.size(); ++i) {
     const auto& m = states[i];
     EXPECT_EQ(m.state.seq(), i + 1);
@@ -297,9 +301,13 @@ TEST(BridgeRecover, KillNineLosesAtMostTheFlushInterval) {
   ASSERT_TRUE(reader.Open(recovered).ok());
   EXPECT_TRUE(reader.complete());
   EXPECT_TRUE(reader.Verify().ok());
-  const auto states = ReadStates(recovered);
+  auto states = ReadStates(recovered);
   ASSERT_GT(states.size(), 100u);  // ~3 s at 200 Hz were recorded, minus the tail
+  std::sort(states.begin(), states.end(),
+            [](const StateMessage& a, const StateMessage& b) { return a.state.seq() < b.state.seq(); });
   for (std::size_t i = 0; i < states.size(); ++i) ASSERT_EQ(states[i].state.seq(), i + 1);  // no holes
+  std::uint64_t last_publish_time = 0;
+  for (const auto& m : states) last_publish_time = std::max(last_publish_time, m.publish_time);
   // What the publisher had sent when the recorder died, from its own stamps and rate.
   const double first_stamp_s = static_cast<double>(states.front().state.stamp_ns()) * 1e-9;
   const double sent = 1.0 + (static_cast<double>(kill_ns) * 1e-9 - first_stamp_s) * kRateHz;
@@ -308,7 +316,7 @@ TEST(BridgeRecover, KillNineLosesAtMostTheFlushInterval) {
   // DDS path (samples in flight are not yet "received").
   EXPECT_LE(lost, (kFlushS + 0.25) * kRateHz) << "sent " << sent << " recovered " << states.size();
   EXPECT_GE(lost, -2.0);  // never more than was sent (rounding)
-  const double tail_s = static_cast<double>(kill_ns) * 1e-9 - static_cast<double>(states.back().publish_time) * 1e-9;
+  const double tail_s = static_cast<double>(kill_ns) * 1e-9 - static_cast<double>(last_publish_time) * 1e-9;
   EXPECT_LE(tail_s, kFlushS + 0.25);
 }
 

@@ -56,6 +56,11 @@ fdds::DataWriterQos Qos(bool reliable, bool transient_local, bool keep_all) {
     qos.history().depth = 1;
   }
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (reliable) {
+    // At 10 kHz a sample lost in a transport queue stalls an in-order reliable reader
+    // until the next heartbeat makes it NACK; Fast DDS's default period is 3 s.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0.05);
+  }
   return qos;
 }
 
@@ -156,7 +161,12 @@ int main(int argc, char** argv) {
   int failed = 0;
   rover::record::RawSample raw;
   for (int i = 1; i <= count; ++i) {
-    std::this_thread::sleep_until(start + period * (i - 1));
+    // Paced in 1 ms steps (ten samples per step at 10 kHz): a sleep per 100 us sample
+    // costs more than the write on a loaded host, and late wake-ups turn into bursts anyway.
+    const auto due = start + period * (i - 1);
+    if (due > std::chrono::steady_clock::now() + std::chrono::milliseconds(1) || period > std::chrono::milliseconds(1)) {
+      std::this_thread::sleep_until(due);
+    }
     const auto seq = static_cast<std::uint64_t>(i);
     rover::msg::VehicleState s = rover::bridge_test::StateSample(seq, WallNs());
     if (!state_out.writer->write(&s)) ++failed;
@@ -168,10 +178,13 @@ int main(int argc, char** argv) {
       if (!unknown_out.writer->write(&raw)) ++failed;
     }
   }
+  const double send_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (Output* out : {&estop_out, &state_out, &unknown_out}) {
-    if (out->writer != nullptr) (void)out->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10.0));
+    if (out->writer != nullptr) (void)out->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30.0));
   }
-  std::printf("published %d failed %d\n", count, failed);
+  const double acked_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("published %d failed %d in %.2f s (%.0f Hz achieved), all acknowledged after %.2f s\n", count, failed,
+              send_s, send_s > 0.0 ? count / send_s : 0.0, acked_s);
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
   for (Output* out : {&estop_out, &state_out, &unknown_out}) {

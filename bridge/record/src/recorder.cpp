@@ -10,6 +10,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -56,6 +57,9 @@ std::uint64_t ToNs(const rtps::Time_t& t) {
                           static_cast<std::int64_t>(t.nanosec());
   return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
 }
+
+constexpr std::size_t kWakeBatch = 256;
+constexpr int kWriterPollMs = 10;
 
 // One sample on its way to the file.
 struct Item {
@@ -245,6 +249,10 @@ struct Recorder::Impl {
         queue_bytes += size;
         queue.push_back(std::move(item));
         if (queue.size() > queue_high_water) queue_high_water = queue.size();
+        // No wake-up per sample (a futex call and a context switch each, 10k/s at
+        // 10 kHz): the writer polls every kWriterPollMs and is woken early only when a
+        // batch has piled up.
+        if (queue.size() != kWakeBatch) continue;
       }
       queue_cv.notify_one();
     }
@@ -353,7 +361,8 @@ struct Recorder::Impl {
       bool finish = false;
       {
         std::unique_lock<std::mutex> lock(queue_mutex);
-        queue_cv.wait_until(lock, next_flush, [this] { return !queue.empty() || writer_stop; });
+        const auto poll_until = std::min(next_flush, Clock::now() + std::chrono::milliseconds(kWriterPollMs));
+        queue_cv.wait_until(lock, poll_until, [this] { return queue.size() >= kWakeBatch || writer_stop; });
         batch.swap(queue);
         queue_bytes = 0;
         finish = writer_stop && batch.empty();
