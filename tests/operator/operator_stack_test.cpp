@@ -1,0 +1,207 @@
+// rover-operator driving a real rover-vehicle (simulator, flat course): the
+// mission moves the rover by about speed x time, snapshots exist and decode as
+// PNG, the mission end exits 0; a malformed mission exits 2 naming the line;
+// link lost / restored are logged; the one-shot e-stop latches and clears.
+#include <signal.h>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "process.hpp"
+#include "rover/common/clock.hpp"
+#include "state_monitor.hpp"
+
+namespace rover::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+std::vector<std::string> PngFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() == ".png") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class OperatorStack : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = FreshDomainId();
+    dds::ParticipantOptions options;
+    options.domain_id = domain_;
+    options.name = "operator_stack_test";
+    std::string error;
+    participant_ = dds::Participant::Create(options, &error);
+    ASSERT_TRUE(participant_) << error;
+    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
+    ASSERT_TRUE(monitor_->ok());
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    out_dir_ = ::testing::TempDir() + "/operator_stack_" + info->name() + "_" +
+               std::to_string(::getpid());
+    fs::remove_all(out_dir_);
+  }
+  void StartVehicle() {
+    vehicle_ = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_),
+                               "--vehicle-id", "rover1", "--course", "flat"});
+    ASSERT_TRUE(vehicle_);
+    ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle_->LogTail();
+  }
+  std::vector<std::string> OperatorArgs(std::vector<std::string> extra) const {
+    std::vector<std::string> argv{ROVER_OPERATOR_BIN, "--config",
+                                  ROVER_SOURCE_DIR "/config/operator.toml", "--domain",
+                                  std::to_string(domain_), "--output-dir", out_dir_};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  }
+
+  int domain_ = 0;
+  std::string out_dir_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<StateMonitor> monitor_;
+  std::unique_ptr<Process> vehicle_;
+};
+
+TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsArePng) {
+  StartVehicle();
+  msg::VehicleState first;
+  ASSERT_TRUE(monitor_->HasLatest(&first));
+  // short_flat.mission: 0.5 s hold, 3.0 s at vx = 0.3 m/s, 0.5 s hold.
+  auto op = Process::Start(OperatorArgs(
+      {"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission", "--snapshot-period", "1"}));
+  ASSERT_TRUE(op);
+  const auto code = op->Wait(60s);
+  ASSERT_TRUE(code.has_value()) << "operator did not finish\n" << op->LogTail();
+  EXPECT_EQ(*code, 0) << op->LogTail();
+
+  const auto states = monitor_->Snapshot();
+  ASSERT_FALSE(states.empty());
+  const double dx = states.back().position_w_m().x() - first.position_w_m().x();
+  // 3.0 s x 0.3 m/s = 0.90 m, less ~0.06 m for the 0.8 m/s^2 ramp up and plus a
+  // little for the ramp down; the band also covers slip and 50 Hz timing.
+  EXPECT_GT(dx, 0.70) << op->LogTail();
+  EXPECT_LT(dx, 1.05) << op->LogTail();
+  double max_vx = 0.0;
+  bool drove = false, stopped_after = false;
+  for (const auto& s : states) {
+    max_vx = std::max(max_vx, s.limited_twist().linear_mps().x());
+    if (s.mode() == msg::MODE_DRIVING) drove = true;
+    if (drove && s.mode() == msg::MODE_STOPPED) stopped_after = true;
+  }
+  EXPECT_TRUE(drove);
+  EXPECT_TRUE(stopped_after) << "the final hold segment / exit stop reaches the vehicle";
+  EXPECT_NEAR(max_vx, 0.3, 1e-6) << "the commanded speed, after the vehicle's limits";
+
+  const auto log = ReadFile(op->log_path());
+  EXPECT_NE(log.find("mission start"), std::string::npos) << log;
+  EXPECT_NE(log.find("segment 2/3 (line 3): drive vx=0.30 m/s for 3.0 s"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("mission finished"), std::string::npos) << log;
+  EXPECT_NE(log.find("mode STOPPED -> DRIVING"), std::string::npos) << log;
+
+  // Periodic snapshots (1 s over a ~4.5 s run) and the exit one, all valid PNGs.
+  const auto pngs = PngFiles(out_dir_);
+  ASSERT_GE(pngs.size(), 3u) << op->LogTail();
+  bool exit_snapshot = false;
+  for (const auto& path : pngs) {
+    const auto bytes = ReadFile(path);
+    ASSERT_GE(bytes.size(), 8u) << path;
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << path;
+    const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    ASSERT_FALSE(image.empty()) << path << " does not decode";
+    EXPECT_EQ(image.cols, 1280);
+    EXPECT_EQ(image.rows, 720);
+    if (path.find("-exit.png") != std::string::npos) exit_snapshot = true;
+  }
+  EXPECT_TRUE(exit_snapshot);
+}
+
+TEST_F(OperatorStack, MalformedMissionExitsTwoAndNamesTheLine) {
+  const std::string path = out_dir_ + ".mission";
+  std::ofstream(path) << "1.0 hold\n# comment\n2.0 vx=0.3\n3.0 vq=1\n";
+  auto op = Process::Start(OperatorArgs({"--mission", path}));
+  ASSERT_TRUE(op);
+  const auto code = op->Wait(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 2);
+  const auto log = ReadFile(op->log_path());
+  EXPECT_NE(log.find("line 4: unknown key 'vq'"), std::string::npos) << log;
+  EXPECT_TRUE(PngFiles(out_dir_).empty()) << "nothing runs on a bad mission";
+}
+
+TEST_F(OperatorStack, LinkLostAndRestoredAreLoggedAndSigtermExitsCleanly) {
+  StartVehicle();
+  auto op = Process::Start(OperatorArgs({"--idle", "--snapshot-period", "0"}));
+  ASSERT_TRUE(op);
+  ASSERT_TRUE(WaitUntil([&] { return ReadFile(op->log_path()).find("mode ") != std::string::npos; },
+                        20s))
+      << op->LogTail();
+  vehicle_->Signal(SIGSTOP);  // freeze the vehicle: no state for > 0.5 s
+  ASSERT_TRUE(WaitUntil(
+      [&] { return ReadFile(op->log_path()).find("link to rover1 lost") != std::string::npos; },
+      10s))
+      << op->LogTail();
+  vehicle_->Signal(SIGCONT);
+  ASSERT_TRUE(WaitUntil(
+      [&] { return ReadFile(op->log_path()).find("link to rover1 restored") != std::string::npos; },
+      10s))
+      << op->LogTail();
+  op->Signal(SIGUSR1);
+  ASSERT_TRUE(WaitUntil([&] { return PngFiles(out_dir_).size() == 1; }, 10s)) << op->LogTail();
+  op->Signal(SIGTERM);
+  const auto code = op->Wait(10s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << op->LogTail();
+  const auto pngs = PngFiles(out_dir_);
+  ASSERT_EQ(pngs.size(), 2u) << "one on SIGUSR1, one at exit";
+  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(), [](const std::string& p) {
+    return p.find("-sigusr1.png") != std::string::npos;
+  }));
+  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(), [](const std::string& p) {
+    return p.find("-exit.png") != std::string::npos;
+  }));
+}
+
+TEST_F(OperatorStack, OneShotEstopLatchesAndClearReleasesAndNoVehicleFails) {
+  StartVehicle();
+  auto engage = Process::Start(OperatorArgs({"--estop", "--reason", "test"}));
+  ASSERT_TRUE(engage);
+  auto code = engage->Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << engage->LogTail();
+  EXPECT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && s.estop_latched() && s.mode() == msg::MODE_ESTOP;
+      },
+      5s));
+  auto clear = Process::Start(OperatorArgs({"--clear-estop"}));
+  ASSERT_TRUE(clear);
+  code = clear->Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << clear->LogTail();
+  EXPECT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && !s.estop_latched();
+      },
+      5s))
+      << vehicle_->LogTail();
+
+  // No vehicle (a fresh domain): nobody acknowledges -> exit 1.
+  auto lonely = Process::Start({ROVER_OPERATOR_BIN, "--domain", std::to_string(FreshDomainId()),
+                                "--estop", "--estop-timeout", "1"});
+  ASSERT_TRUE(lonely);
+  code = lonely->Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1) << lonely->LogTail();
+}
+
+}  // namespace
+}  // namespace rover::testing
