@@ -56,12 +56,14 @@ void AddDdsOptions(CLI::App* app, DdsOptions* options) {
       ->check(CLI::Range(0, 232));
 }
 
-std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name) {
+std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name,
+                                                         bool disabled = false) {
   rover::dds::ParticipantOptions options;  // the localhost-only default profile
   options.domain_id = dds.domain;
   options.name = name;
   std::string error;
-  auto participant = rover::dds::Participant::Create(options, &error);
+  auto participant = disabled ? rover::record::CreateDisabledParticipant(options, &error)
+                              : rover::dds::Participant::Create(options, &error);
   if (!participant) std::fprintf(stderr, "rover-bridge: %s\n", error.c_str());
   return participant;
 }
@@ -111,7 +113,7 @@ int RunRecord(const RecordArgs& args) {
   options.split_duration_s = args.split_duration_s;
   options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
 
-  auto participant = MakeParticipant(args.dds, "rover-bridge-record");
+  auto participant = MakeParticipant(args.dds, "rover-bridge-record", /*disabled=*/true);
   if (!participant) return kExitRuntime;
   std::string error;
   auto recorder = rover::record::Recorder::Create(*participant, options, &error);

@@ -1,6 +1,8 @@
 #include "rover/record/recorder.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -450,6 +452,14 @@ std::unique_ptr<Recorder> Recorder::Create(dds::Participant& participant, const 
   impl->control_thread = std::thread([p = impl.get()] { p->ControlLoop(); });
   // Discovery callbacks need no status mask; they are delivered to any listener.
   participant.native()->set_listener(&impl->discovery_listener, fdds::StatusMask::none());
+  // A participant created disabled (CreateDisabledParticipant) starts discovery only
+  // now, with the listener in place, so no writer can be discovered unseen.
+  if (!participant.native()->is_enabled() && participant.native()->enable() != ReturnCode_t::RETCODE_OK) {
+    *error = "cannot enable the DDS participant";
+    std::unique_ptr<Recorder> failed(new Recorder(std::move(impl)));
+    (void)failed->Stop();
+    return nullptr;
+  }
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
 }
 
@@ -541,5 +551,18 @@ std::vector<TopicStats> Recorder::Topics() const {
 }
 
 bool Recorder::Failed() const { return impl_->failed.load(); }
+
+std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
+                                                          std::string* error) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantFactoryQos saved;
+  factory->get_qos(saved);
+  fdds::DomainParticipantFactoryQos disabled = saved;
+  disabled.entity_factory().autoenable_created_entities = false;
+  factory->set_qos(disabled);
+  auto participant = dds::Participant::Create(options, error);
+  factory->set_qos(saved);
+  return participant;
+}
 
 }  // namespace rover::record

@@ -65,7 +65,8 @@ struct RecorderStats {
 
 class Recorder {
  public:
-  /// Opens the first output file and starts listening for writers. nullptr and *error
+  /// Opens the first output file and starts listening for writers (enabling the
+  /// participant if it was created disabled, see CreateDisabledParticipant). nullptr and *error
   /// when the file cannot be created.
   [[nodiscard]] static std::unique_ptr<Recorder> Create(dds::Participant& participant,
                                                         const RecorderOptions& options, std::string* error);
@@ -88,6 +89,12 @@ class Recorder {
   explicit Recorder(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// A participant like dds::Participant::Create makes, but not yet enabled: pass it to
+/// Recorder::Create, which enables it once its discovery listener is attached (else a
+/// writer discovered in between, on a busy host, would never be recorded).
+[[nodiscard]] std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
+                                                                        std::string* error);
 
 /// The path of split file `index` of `path`: "a/rec.mcap", 2 -> "a/rec_002.mcap".
 [[nodiscard]] std::string SplitPath(const std::string& path, std::size_t index);
