@@ -139,6 +139,37 @@ TEST(BridgeRecord, RecordsPublisherRunWithExactCountsSchemasAndQos) {
   EXPECT_NE(info_json.log.find("\"message_count\": 221"), std::string::npos) << info_json.log;
 }
 
+TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
+  PublisherRun run;
+  run.count = 300;
+  run.rate_hz = 100.0;  // 3 s -> three or four 1 s files
+  run.estop = true;     // excluded below
+  run.recorder_args = {"--split-duration", "1", "--topic", "rt/rover/*", "--exclude", "rt/rover/estop",
+                       "--compression", "none"};
+  RecordingResult rec;
+  ASSERT_TRUE(RecordPublisherRun(run, &rec));
+  const std::string stem = rec.path.substr(0, rec.path.size() - std::string(".mcap").size());
+  std::uint64_t total = 0;
+  std::size_t files = 0;
+  for (; files < 10; ++files) {
+    char suffix[16];
+    std::snprintf(suffix, sizeof(suffix), "_%03zu.mcap", files);
+    if (!fs::exists(stem + suffix)) break;
+    rover::mcap::Reader reader;
+    ASSERT_TRUE(reader.Open(stem + suffix).ok()) << stem + suffix;
+    EXPECT_TRUE(reader.complete());
+    EXPECT_EQ(FindChannel(reader, "rt/rover/estop"), nullptr);
+    const auto* state = FindChannel(reader, "rt/rover/state");
+    ASSERT_NE(state, nullptr);
+    total += reader.statistics().channel_message_counts.at(state->id);
+    // Each file spans at most the split duration (+ one 10 ms period).
+    EXPECT_LE(reader.statistics().message_end_time - reader.statistics().message_start_time, 1'010'000'000u);
+  }
+  EXPECT_GE(files, 3u) << rec.recorder_log;
+  EXPECT_EQ(total, 300u) << rec.recorder_log;
+  EXPECT_NE(rec.recorder_log.find("not recording rt/rover/estop"), std::string::npos) << rec.recorder_log;
+}
+
 // --- 2. the independent reader ------------------------------------------------------
 TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
   const fs::path reader_dir = ROVER_MCAP_NODE_READER_DIR;
