@@ -278,7 +278,11 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
     a[jj] = {v.x(), v.z()};
     const Eigen::Matrix3d R_HP = R_HB * R_BP;
     elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
+    // A wheel rolls by its absolute rotation: encoder rate plus its pod's pitch rate.
+    const Eigen::Vector3d w_P_H = R_HB * (w_B_ + R_BP * RelativeRate(x(1), x(2), x(3)));
+    s[jj] += geo.wheel_radius_m * w_P_H.y();
   }
+  s[0] += geo.wheel_radius_m * (R_HB * w_B_).y();
   const double v_min = options_.gamma_min_speed_mps;
   // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
   // nothing, and then everything is held.

@@ -117,7 +117,7 @@ std::string Describe(const Errors& e) {
          std::to_string(e.gamma_excluded) + ")";
 }
 
-TEST(Estimator, StepAndStairsWithoutJointEncoders) {
+TEST(estimator_Estimator, StepAndStairsWithoutJointEncoders) {
   for (const char* course : {"step40", "stairs"}) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {
       Scenario run;
@@ -138,7 +138,7 @@ double Err(const sim::GroundTruth& t, const EstimatorOutput& out, int j) {
                   std::abs(out.pod(j).beta_rad - t.config.end_pod(j).beta_rad)) / kDeg;
 }
 
-TEST(Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
+TEST(estimator_Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
   for (const char* course : {"step40", "side"}) {
     Scenario run;
     run.sim = Course(course, 4);
@@ -168,7 +168,7 @@ TEST(Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
   }
 }
 
-TEST(Estimator, TenDegreeErrorWithOverconfidentCovarianceStillRecovers) {
+TEST(estimator_Estimator, TenDegreeErrorWithOverconfidentCovarianceStillRecovers) {
   // A wrong start *and* a tiny initial sigma: the gates reject the (correct) tilt data at
   // first; the run of rejections re-opens the covariance and the filter recovers.
   Scenario run;
@@ -189,7 +189,7 @@ TEST(Estimator, TenDegreeErrorWithOverconfidentCovarianceStillRecovers) {
   EXPECT_GT(gated, 0);
 }
 
-TEST(Estimator, PodImuDropoutOfOneSecond) {
+TEST(estimator_Estimator, PodImuDropoutOfOneSecond) {
   // Rear IMU silent from 2.3 s to 3.3 s while the front pod climbs the 0.40 m riser (the
   // body pitches, so alpha2 moves), and on the stairs a front IMU dropout on the flat
   // approach and over a tread. Error <= 2 deg throughout, covariance grows, RMS <= 0.5 deg
@@ -238,7 +238,7 @@ TEST(Estimator, PodImuDropoutOfOneSecond) {
   }
 }
 
-TEST(Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
+TEST(estimator_Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
   // Without its IMU (and without joint encoders) nothing observes a pod that tilts over
   // a stair edge: the error grows (16 deg here), the covariance says so, and the first
   // samples after the IMU returns pull the estimate back.
@@ -261,7 +261,7 @@ TEST(Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
   EXPECT_GT(sigma_end, max_err / 3.0);  // the covariance covers the error (3 sigma)
 }
 
-TEST(Estimator, GatesAccelerometerOutliers) {
+TEST(estimator_Estimator, GatesAccelerometerOutliers) {
   Scenario run;
   run.sim = Course("stairs", 7);
   run.edit_frame = [](const sim::GroundTruth&, sim::SensorFrame& f, int k) {
@@ -277,7 +277,7 @@ TEST(Estimator, GatesAccelerometerOutliers) {
   EXPECT_LE(e.max_alpha_deg, 1.0);
 }
 
-TEST(Estimator, JointEncodersImproveTheEstimate) {
+TEST(estimator_Estimator, JointEncodersImproveTheEstimate) {
   Scenario run;
   run.sim = Course("step40", 8);
   run.sim.joint_encoders_enabled = true;
@@ -290,7 +290,7 @@ TEST(Estimator, JointEncodersImproveTheEstimate) {
   EXPECT_LT(with.rms_alpha_deg, without.rms_alpha_deg);
 }
 
-TEST(Estimator, SideCourseRollJoints) {
+TEST(estimator_Estimator, SideCourseRollJoints) {
   Scenario run;
   run.sim = Course("side", 9);
   run.x_end_m = 8.0;
@@ -300,7 +300,7 @@ TEST(Estimator, SideCourseRollJoints) {
   EXPECT_LE(e.rms_beta_deg, 0.5);
 }
 
-TEST(Estimator, BodyImuDropoutAndGarbageDoNotDiverge) {
+TEST(estimator_Estimator, BodyImuDropoutAndGarbageDoNotDiverge) {
   Scenario run;
   run.sim = Course("step40", 10);
   run.sim.dropouts.push_back({sim::SensorId::kBodyImu, 1.0, 1.5});
@@ -324,7 +324,7 @@ TEST(Estimator, BodyImuDropoutAndGarbageDoNotDiverge) {
   Drive(run);
 }
 
-TEST(Estimator, InitialisesFromTheFirstFrame) {
+TEST(estimator_Estimator, InitialisesFromTheFirstFrame) {
   sim::SimOptions o = Course("ramp15", 11);
   o.start_x_m = 4.0;  // start on the slope
   sim::Simulator sim(o);

@@ -200,6 +200,7 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
                       double theta_ref, double z_ref, double sink_weight,
                       double pitch_weight) const {
   const double s0_fixed = u(kS0);
+  const double R = options_.geometry.wheel_radius_m;
   Eigen::Matrix<double, 10, 1> r;
   Eigen::Matrix<double, 10, 8> J;
   for (int it = 0; it < 8; ++it) {
@@ -224,8 +225,9 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
       J.block<2, 2>(4, kX) = kConstraintWeight * Eigen::Matrix2d::Identity();
       J.block<2, 1>(4, kTh) = kConstraintWeight * DRot(th, p_OC0_);
       J.block<2, 1>(4, kS0) = -kConstraintWeight * P.tangent;
-      r(8) = u(kS0) - s_target[0];
+      r(8) = Rolled(u, 0) - s_target[0];
       J(8, kS0) = 1.0;
+      J(8, kTh) = -R;
     } else {
       r(4) = kConstraintWeight * (u(kS0) - s0_fixed);
       J(4, kS0) = kConstraintWeight;
@@ -234,10 +236,12 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
     }
     r(9) = pitch_weight * (th - theta_ref);
     J(9, kTh) = pitch_weight;
-    r(6) = u(kS1) - s_target[1];
+    r(6) = Rolled(u, 1) - s_target[1];
     J(6, kS1) = 1.0;
-    r(7) = u(kS2) - s_target[2];
+    J(6, kTh) = J(6, kA1) = -R;
+    r(7) = Rolled(u, 2) - s_target[2];
     J(7, kS2) = 1.0;
+    J(7, kTh) = J(7, kA2) = -R;
     Eigen::Matrix<double, 8, 8> H = J.transpose() * J;
     H.diagonal().array() += 1e-12;
     Vec8 delta = -H.ldlt().solve(J.transpose() * r);
@@ -251,10 +255,15 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
   }
 }
 
+double Simulator::Rolled(const Vec8& u, int j) const {
+  const double pitch = j == 0 ? u(kTh) : u(kTh) + u(PodAlphaIndex(j));
+  return u(PodSIndex(j)) - options_.geometry.wheel_radius_m * pitch;
+}
+
 double Simulator::TravelError(const Vec8& u, const std::array<double, 3>& target,
                               bool central_contact) const {
-  double e = std::max(std::abs(u(kS1) - target[1]), std::abs(u(kS2) - target[2]));
-  if (central_contact) e = std::max(e, std::abs(u(kS0) - target[0]));
+  double e = std::max(std::abs(Rolled(u, 1) - target[1]), std::abs(Rolled(u, 2) - target[2]));
+  if (central_contact) e = std::max(e, std::abs(Rolled(u, 0) - target[0]));
   return e;
 }
 
@@ -264,7 +273,8 @@ Simulator::Result Simulator::Advance(const Vec8& u0, const std::array<double, 3>
   // choice: wheel rates that the mechanism can follow exactly (e.g. the oracle's) are
   // followed exactly, so a commanded no-slip motion really shows zero slip.
   constexpr double kExact = 1e-9;  // [m] travel error that counts as "followed"
-  const std::array<double, 3> target{u0(kS0) + ds[0], u0(kS1) + ds[1], u0(kS2) + ds[2]};
+  const std::array<double, 3> target{Rolled(u0, 0) + ds[0], Rolled(u0, 1) + ds[1],
+                                     Rolled(u0, 2) + ds[2]};
   const double z_sink = u0(kZ) - kSinkSpeedMps * h;
   Result out;
   out.u = u0;
@@ -347,18 +357,20 @@ void Simulator::UpdateTruth(const Vec8& u, bool central_contact, double dt_s, co
   const double R = g.wheel_radius_m;
   for (int j = 0; j < 3; ++j) {
     const auto jj = static_cast<std::size_t>(j);
-    const int is = PodSIndex(j);
     const std::array<int, 2> w = PodWheels(j);
     PodSlip& slip = t.slip[jj];
     if (dt_s > 0.0 && t.in_contact[jj]) {
-      slip.longitudinal_mps = (u(is) - t.path_s_m[jj] - ds_cmd[jj]) / dt_s;
+      slip.longitudinal_mps = (Rolled(u, j) - rolled_prev_[jj] - ds_cmd[jj]) / dt_s;
       const double wz = R * (cmd(w[0]) - cmd(w[1])) / (2.0 * d);
       slip.yaw_radps = wz - yaw_rate_;
     } else {
       slip = PodSlip{};
     }
   }
-  for (int j = 0; j < 3; ++j) t.path_s_m[static_cast<std::size_t>(j)] = u(PodSIndex(j));
+  for (int j = 0; j < 3; ++j) {
+    t.path_s_m[static_cast<std::size_t>(j)] = u(PodSIndex(j));
+    rolled_prev_[static_cast<std::size_t>(j)] = Rolled(u, j);
+  }
   t.v_WO_B = dt_s > 0.0 ? Eigen::Vector3d(R_WB.transpose() * (p_WO - p_WO_old) / dt_s)
                         : Eigen::Vector3d::Zero();
 }
@@ -477,10 +489,9 @@ WheelRates Simulator::NoSlipWheelRates(double speed_mps, double yaw_rate_radps, 
   const Result r = Advance(u_, {ds, ds, ds}, h, true);
   WheelRates out;
   for (int j = 0; j < 3; ++j) {
-    const int is = PodSIndex(j);
     // A lifted central pod spins at the commanded speed: nothing tells a controller
     // that it is in the air.
-    const double v = (j == 0 && !r.central_contact) ? speed_mps : (r.u(is) - u_(is)) / h;
+    const double v = (j == 0 && !r.central_contact) ? speed_mps : (Rolled(r.u, j) - Rolled(u_, j)) / h;
     const std::array<int, 2> w = PodWheels(j);
     const double diff = yaw_rate_radps * g.half_track_m;
     out(w[0]) = (v + diff) / g.wheel_radius_m;

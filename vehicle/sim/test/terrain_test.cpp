@@ -8,7 +8,7 @@
 namespace rover::sim {
 namespace {
 
-TEST(TerrainParser, BuiltinsParse) {
+TEST(sim_TerrainParser, BuiltinsParse) {
   for (const std::string& name : BuiltinCourseNames()) {
     const TerrainParseResult r = BuiltinCourse(name);
     ASSERT_TRUE(r.ok()) << name << ": " << r.error;
@@ -18,7 +18,7 @@ TEST(TerrainParser, BuiltinsParse) {
   EXPECT_FALSE(BuiltinCourse("moon").ok());
 }
 
-TEST(TerrainParser, StairsGeometryMatchesIssue) {
+TEST(sim_TerrainParser, StairsGeometryMatchesIssue) {
   const TerrainParseResult r = BuiltinCourse("stairs");
   ASSERT_TRUE(r.ok());
   const auto& left = r.course->left;
@@ -29,7 +29,7 @@ TEST(TerrainParser, StairsGeometryMatchesIssue) {
   EXPECT_NEAR(TerrainCourse::HeightAt(left, 20.0), 0.85, 1e-12);
 }
 
-TEST(TerrainParser, RampAndSideHeights) {
+TEST(sim_TerrainParser, RampAndSideHeights) {
   const TerrainParseResult r = ParseTerrain(
       "name t\nramp 2 15\nside left 0.1 2 0.5 # plank\nsegment flat 1\n", "t.txt");
   ASSERT_TRUE(r.ok()) << r.error;
@@ -40,7 +40,7 @@ TEST(TerrainParser, RampAndSideHeights) {
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 4.5), top, 1e-12);
 }
 
-TEST(TerrainParser, RoughIsSeeded) {
+TEST(sim_TerrainParser, RoughIsSeeded) {
   const auto a = ParseTerrain("rough 3 0.05 0.8 5\n");
   const auto b = ParseTerrain("rough 3 0.05 0.8 5\n");
   const auto c = ParseTerrain("rough 4 0.05 0.8 5\n");
@@ -59,7 +59,7 @@ struct BadInput {
   const char* message;  // expected substring
 };
 
-TEST(TerrainParser, MalformedInputsGiveLineNumberedErrors) {
+TEST(sim_TerrainParser, MalformedInputsGiveLineNumberedErrors) {
   const BadInput cases[] = {
       {"name a\nflat 2\n\n# c\nflat 1\nflat 1\nstep -2\n", 7,
        "terrain.txt:7: expected a positive step height, got '-2'"},
@@ -89,14 +89,14 @@ TEST(TerrainParser, MalformedInputsGiveLineNumberedErrors) {
   }
 }
 
-TEST(TerrainParser, CommentsBlankLinesAndCrlfAreAccepted) {
+TEST(sim_TerrainParser, CommentsBlankLinesAndCrlfAreAccepted) {
   const TerrainParseResult r = ParseTerrain("# hi\r\n\r\n  name  x  # n\r\nflat 2\r\nstep 0.1\r\n");
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.course->name, "x");
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 2.5), 0.1, 1e-12);
 }
 
-TEST(TerrainParser, RandomGarbageNeverCrashes) {
+TEST(sim_TerrainParser, RandomGarbageNeverCrashes) {
   std::mt19937 rng(1234);
   const std::string alphabet = "flatrmpsideghou 0123456789.-+e#\n\t\r\x01\xff";
   for (int i = 0; i < 2000; ++i) {
@@ -111,7 +111,7 @@ TEST(TerrainParser, RandomGarbageNeverCrashes) {
   }
 }
 
-TEST(TerrainParser, MissingFileIsAnError) {
+TEST(sim_TerrainParser, MissingFileIsAnError) {
   const TerrainParseResult r = LoadTerrainFile("/nonexistent/terrain.txt");
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.error.find("cannot open"), std::string::npos);

@@ -28,7 +28,8 @@
 //
 // Contact angles gamma_j (observer; MODEL.md: R_PK = Ry(gamma), x_K = traction
 // direction = tangent of the wheel-centre path): the axle midpoint Cj moves along x_Kj
-// at the wheel speed s_j = R (wR + wL) / 2 (no slip). In a heading-aligned level frame
+// at the rolling speed s_j = R ((wR + wL) / 2 + pitch rate of pod j) (no slip; the
+// encoders measure the wheels relative to their pod). In a heading-aligned level frame
 // H (from the body's tilt), v_Cj = v_O + a_j with a_j = R_HB (w_B x p_OCj + R_BP (w_rel x
 // p_JC)) known from the gyros and the joint estimates. The unknown sagittal velocity of
 // O (2 values) follows from |v_O + a_j| = |s_j| for the in-contact pods (Gauss-Newton

@@ -9,8 +9,10 @@
 //    wheel of radius R touches the ground without penetrating it is the track's profile
 //    dilated by a disc of radius R (sampled every `path_resolution_m`). A pod's axle
 //    midpoint Cj follows the mean of its left and right paths, parametrised by arc
-//    length s. Rolling without slip moves Cj along its path by R * (mean wheel angle),
-//    so the path's arc length is exactly the wheel travel (also around step edges).
+//    length s. Rolling without slip moves Cj along its path by R times the wheels'
+//    absolute rotation, i.e. ds = R (dtheta_wheel + dphi_pod), dphi_pod the pod's own
+//    pitch change (the encoders measure the wheel relative to its pod); the path's arc
+//    length is exactly the rolled distance, also around step edges.
 //  * Sagittal loop closure. Unknowns u = (x_O, z_O, theta, alpha1, alpha2, s1, s2, s0):
 //    body origin O on the course axis and height, body pitch, pitch joints, path
 //    positions. Constraints: C1 = P(s1) and C2 = P(s2) (end pods always on the ground);
@@ -162,6 +164,9 @@ class Simulator {
   [[nodiscard]] double TrackHeightAt(const std::vector<double>& zc, double x_m) const;
   void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
              double theta_ref, double z_ref, double sink_weight, double pitch_weight) const;
+  /// Path position minus R times the pod's world pitch: what the wheel angle measures
+  /// (the wheel's rotation relative to its pod plus the pod's own pitch is what rolls).
+  [[nodiscard]] double Rolled(const Vec8& u, int j) const;
   [[nodiscard]] double TravelError(const Vec8& u, const std::array<double, 3>& target,
                                    bool central_contact) const;
   [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h,
@@ -189,6 +194,7 @@ class Simulator {
   double yaw_rate_ = 0.0;
   Eigen::Vector2d p_W_xy_ = Eigen::Vector2d::Zero();
   std::array<double, 6> wheel_angle_rad_{};
+  std::array<double, 3> rolled_prev_{};
 
   GroundTruth truth_;
   SensorFrame frame_;
