@@ -109,8 +109,12 @@ TEST(BridgeRecord, RecordsPublisherRunWithExactCountsSchemasAndQos) {
 
   // Payloads decode with the generated type; times are plausible: publish_time is the
   // sample's source timestamp (taken just after stamp_ns), log_time the reception.
-  const auto states = ReadStates(rec.path);
+  auto states = ReadStates(rec.path);
   ASSERT_EQ(states.size(), 200u);
+  // By seq: log_time is the reception time, and a sample the reliable protocol had to
+  // repair arrives after later ones.
+  std::sort(states.begin(), states.end(),
+            [](const StateMessage& a, const StateMessage& b) { return a.state.seq() < b.state.seq(); });
   for (std::size_t i = 0; i < states.size(); ++i) {
     const auto& m = states[i];
     EXPECT_EQ(m.state.seq(), i + 1);
@@ -133,6 +137,37 @@ TEST(BridgeRecord, RecordsPublisherRunWithExactCountsSchemasAndQos) {
   const auto info_json = RunCommand({ROVER_BRIDGE_EXE, "info", rec.path, "--json"});
   EXPECT_EQ(info_json.exit_code, 0) << info_json.log;
   EXPECT_NE(info_json.log.find("\"message_count\": 221"), std::string::npos) << info_json.log;
+}
+
+TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
+  PublisherRun run;
+  run.count = 300;
+  run.rate_hz = 100.0;  // 3 s -> three or four 1 s files
+  run.estop = true;     // excluded below
+  run.recorder_args = {"--split-duration", "1", "--topic", "rt/rover/*", "--exclude", "rt/rover/estop",
+                       "--compression", "none"};
+  RecordingResult rec;
+  ASSERT_TRUE(RecordPublisherRun(run, &rec));
+  const std::string stem = rec.path.substr(0, rec.path.size() - std::string(".mcap").size());
+  std::uint64_t total = 0;
+  std::size_t files = 0;
+  for (; files < 10; ++files) {
+    char suffix[16];
+    std::snprintf(suffix, sizeof(suffix), "_%03zu.mcap", files);
+    if (!fs::exists(stem + suffix)) break;
+    rover::mcap::Reader reader;
+    ASSERT_TRUE(reader.Open(stem + suffix).ok()) << stem + suffix;
+    EXPECT_TRUE(reader.complete());
+    EXPECT_EQ(FindChannel(reader, "rt/rover/estop"), nullptr);
+    const auto* state = FindChannel(reader, "rt/rover/state");
+    ASSERT_NE(state, nullptr);
+    total += reader.statistics().channel_message_counts.at(state->id);
+    // Each file spans at most the split duration (+ one 10 ms period).
+    EXPECT_LE(reader.statistics().message_end_time - reader.statistics().message_start_time, 1'010'000'000u);
+  }
+  EXPECT_GE(files, 3u) << rec.recorder_log;
+  EXPECT_EQ(total, 300u) << rec.recorder_log;
+  EXPECT_NE(rec.recorder_log.find("not recording rt/rover/estop"), std::string::npos) << rec.recorder_log;
 }
 
 // --- 2. the independent reader ------------------------------------------------------
@@ -297,9 +332,13 @@ TEST(BridgeRecover, KillNineLosesAtMostTheFlushInterval) {
   ASSERT_TRUE(reader.Open(recovered).ok());
   EXPECT_TRUE(reader.complete());
   EXPECT_TRUE(reader.Verify().ok());
-  const auto states = ReadStates(recovered);
+  auto states = ReadStates(recovered);
   ASSERT_GT(states.size(), 100u);  // ~3 s at 200 Hz were recorded, minus the tail
+  std::sort(states.begin(), states.end(),
+            [](const StateMessage& a, const StateMessage& b) { return a.state.seq() < b.state.seq(); });
   for (std::size_t i = 0; i < states.size(); ++i) ASSERT_EQ(states[i].state.seq(), i + 1);  // no holes
+  std::uint64_t last_publish_time = 0;
+  for (const auto& m : states) last_publish_time = std::max(last_publish_time, m.publish_time);
   // What the publisher had sent when the recorder died, from its own stamps and rate.
   const double first_stamp_s = static_cast<double>(states.front().state.stamp_ns()) * 1e-9;
   const double sent = 1.0 + (static_cast<double>(kill_ns) * 1e-9 - first_stamp_s) * kRateHz;
@@ -308,7 +347,7 @@ TEST(BridgeRecover, KillNineLosesAtMostTheFlushInterval) {
   // DDS path (samples in flight are not yet "received").
   EXPECT_LE(lost, (kFlushS + 0.25) * kRateHz) << "sent " << sent << " recovered " << states.size();
   EXPECT_GE(lost, -2.0);  // never more than was sent (rounding)
-  const double tail_s = static_cast<double>(kill_ns) * 1e-9 - static_cast<double>(states.back().publish_time) * 1e-9;
+  const double tail_s = static_cast<double>(kill_ns) * 1e-9 - static_cast<double>(last_publish_time) * 1e-9;
   EXPECT_LE(tail_s, kFlushS + 0.25);
 }
 

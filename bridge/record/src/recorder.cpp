@@ -1,6 +1,8 @@
 #include "rover/record/recorder.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -10,6 +12,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -56,6 +59,9 @@ std::uint64_t ToNs(const rtps::Time_t& t) {
                           static_cast<std::int64_t>(t.nanosec());
   return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
 }
+
+constexpr std::size_t kWakeBatch = 256;
+constexpr int kWriterPollMs = 10;
 
 // One sample on its way to the file.
 struct Item {
@@ -245,6 +251,10 @@ struct Recorder::Impl {
         queue_bytes += size;
         queue.push_back(std::move(item));
         if (queue.size() > queue_high_water) queue_high_water = queue.size();
+        // No wake-up per sample (a futex call and a context switch each, 10k/s at
+        // 10 kHz): the writer polls every kWriterPollMs and is woken early only when a
+        // batch has piled up.
+        if (queue.size() != kWakeBatch) continue;
       }
       queue_cv.notify_one();
     }
@@ -353,7 +363,8 @@ struct Recorder::Impl {
       bool finish = false;
       {
         std::unique_lock<std::mutex> lock(queue_mutex);
-        queue_cv.wait_until(lock, next_flush, [this] { return !queue.empty() || writer_stop; });
+        const auto poll_until = std::min(next_flush, Clock::now() + std::chrono::milliseconds(kWriterPollMs));
+        queue_cv.wait_until(lock, poll_until, [this] { return queue.size() >= kWakeBatch || writer_stop; });
         batch.swap(queue);
         queue_bytes = 0;
         finish = writer_stop && batch.empty();
@@ -441,6 +452,14 @@ std::unique_ptr<Recorder> Recorder::Create(dds::Participant& participant, const 
   impl->control_thread = std::thread([p = impl.get()] { p->ControlLoop(); });
   // Discovery callbacks need no status mask; they are delivered to any listener.
   participant.native()->set_listener(&impl->discovery_listener, fdds::StatusMask::none());
+  // A participant created disabled (CreateDisabledParticipant) starts discovery only
+  // now, with the listener in place, so no writer can be discovered unseen.
+  if (!participant.native()->is_enabled() && participant.native()->enable() != ReturnCode_t::RETCODE_OK) {
+    *error = "cannot enable the DDS participant";
+    std::unique_ptr<Recorder> failed(new Recorder(std::move(impl)));
+    (void)failed->Stop();
+    return nullptr;
+  }
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
 }
 
@@ -532,5 +551,18 @@ std::vector<TopicStats> Recorder::Topics() const {
 }
 
 bool Recorder::Failed() const { return impl_->failed.load(); }
+
+std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
+                                                          std::string* error) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantFactoryQos saved;
+  factory->get_qos(saved);
+  fdds::DomainParticipantFactoryQos disabled = saved;
+  disabled.entity_factory().autoenable_created_entities = false;
+  factory->set_qos(disabled);
+  auto participant = dds::Participant::Create(options, error);
+  factory->set_qos(saved);
+  return participant;
+}
 
 }  // namespace rover::record
