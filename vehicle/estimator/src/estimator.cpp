@@ -301,8 +301,6 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   using Vec5 = Eigen::Matrix<double, 5, 1>;
   constexpr double kSpreadSigma = 0.02;  // [m/s] spread of the a_j that counts as informative
   const Eigen::Vector2d a_mean = (a[0] + a[1] + a[2]) / 3.0;
-  double spread2 = 0.0;
-  for (const Eigen::Vector2d& aj : a) spread2 += (aj - a_mean).squaredNorm();
   auto solve = [&](bool with_central, const Eigen::Vector2d& v_init) {
     Vec5 x;
     x.head<2>() = v_init;

@@ -31,14 +31,18 @@
 // at the rolling speed s_j = R ((wR + wL) / 2 + pitch rate of pod j) (no slip; the
 // encoders measure the wheels relative to their pod). In a heading-aligned level frame
 // H (from the body's tilt), v_Cj = v_O + a_j with a_j = R_HB (w_B x p_OCj + R_BP (w_rel x
-// p_JC)) known from the gyros and the joint estimates. The unknown sagittal velocity of
-// O (2 values) follows from |v_O + a_j| = |s_j| for the in-contact pods (Gauss-Newton
-// from the previous solution: exact with the two end pods, least squares with three);
-// the central pod counts as in contact when its wheel speed agrees with that solution.
-// Then eps_j = elevation of v_Cj, gamma_j = elevation(x_Pj) - eps_j. The result is
-// smoothed (first order), except that a jump larger than `gamma_jump_rad` is taken at
-// once (a riser met by the wheel changes gamma instantly). Below `gamma_min_speed_mps`
-// gamma is held. Slip corrupts this observer in proportion to the slip speed.
+// p_JC)) known from the gyros and the joint estimates. Unknowns [v_O (2), eps_0..2]
+// (eps_j = elevation of v_Cj) solve v_O + a_j = s_j (cos eps_j, sin eps_j) for the
+// in-contact pods by Gauss-Newton from the previous solution, with weak priors on it.
+// The common rotation of all axle velocities is only observable through the spread of
+// the a_j (the vehicle deforming); a prior of noise-level information along it keeps
+// gyro bias from turning it while the vehicle translates rigidly, so gamma is in effect
+// integrated through the transitions. The end pods are always in contact (the plant
+// keeps them down); the central pod counts as in contact when its rolling speed matches
+// the speed of its axle implied by the end pods. gamma_j = elevation(x_Pj) - eps_j,
+// smoothed (first order) except that a jump larger than `gamma_jump_rad` is taken at
+// once (a wheel meeting a riser). Slip corrupts this observer in proportion to the slip
+// speed; at rest everything is held.
 #include <Eigen/Core>
 
 #include <array>

@@ -20,6 +20,11 @@
 //    positions s_j*; a Gauss-Newton least-squares solve (constraints as stiff
 //    penalties) finds the configuration closest to the targets. What the wheels rolled
 //    but the mechanism could not follow is the longitudinal slip of that pod.
+//  * Regularisers only where the rates leave a choice: rates the mechanism can follow
+//    exactly are followed exactly (zero slip). Otherwise a viscous body-pitch damping
+//    (body pitch about the central axle is the "squat" freedom a travel fit would use
+//    freely) and, while the central pod is lifted, a gravity stand-in (the body sinks at
+//    0.1 m/s, slipping the end pods apart) pick the motion.
 //  * Central pod unloading. Each step first solves without the central constraint,
 //    holding the body pitch (the one free direction when only the end pods carry the
 //    body, for pivots at O); if that leaves the central wheel above its path, the
