@@ -35,7 +35,9 @@ rover_cc_test(NAME operator_core_test
   SOURCES test/config_test.cpp test/commands_test.cpp test/link_health_test.cpp
           test/render_schedule_test.cpp test/convert_test.cpp
   LIBS rover::operator_convert rover::common)
-target_compile_definitions(operator_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET operator_core_test)  # absent with ROVERLINK_BUILD_TESTS=OFF
+  target_compile_definitions(operator_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # The app path of one frame: wire state -> FromIdl -> render -> PNG / JPEG.
 rover_cc_benchmark(NAME operator_bench

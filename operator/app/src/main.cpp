@@ -514,14 +514,26 @@ int Run(const rover::op::OperatorConfig& config, const Options& options, Source 
         if (out.segment_index != last_segment) {
           last_segment = out.segment_index;
           if (out.segment_index) {
-            ROVER_LOG_INFO("mission {}", rover::op::DescribeSegment(player->mission(), *out.segment_index));
+            db::Vec3 p;
+            {
+              std::lock_guard<std::mutex> lock(shared.mutex);
+              p = shared.state.position_w_m;
+            }
+            ROVER_LOG_INFO("mission {} (vehicle at x={:.2f} z={:.2f} m)",
+                           rover::op::DescribeSegment(player->mission(), *out.segment_index), p.x,
+                           p.z);
           }
         }
         command = out.command;
         if (out.finished) {
           if (!mission_done_logged) {
-            ROVER_LOG_INFO("mission finished after {:.1f} s: stop sent{}",
-                           NsToS(now - mission_start_mono),
+            db::Vec3 p;
+            {
+              std::lock_guard<std::mutex> lock(shared.mutex);
+              p = shared.state.position_w_m;
+            }
+            ROVER_LOG_INFO("mission finished after {:.1f} s (vehicle at x={:.2f} z={:.2f} m): stop sent{}",
+                           NsToS(now - mission_start_mono), p.x, p.z,
                            config.mission.hold ? "; holding (stop until a signal)" : "");
             mission_done_logged = true;
           }
