@@ -3,7 +3,7 @@
 # loops must not share the two cores with another stack test.
 rover_cc_test(NAME operator_stack_test
   SOURCES operator_stack_test.cpp
-  LIBS rover::dds rover::test_support OpenCV::imgcodecs OpenCV::core
+  LIBS rover::dds rover::test_support OpenCV::imgcodecs OpenCV::videoio OpenCV::core
   LABELS integration
   TIMEOUT 180
   RESOURCE_LOCK rover_stack)

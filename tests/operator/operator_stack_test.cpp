@@ -6,10 +6,15 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "foxglove_msgsPubSubTypes.h"
 #include "process.hpp"
 #include "rover/common/clock.hpp"
 #include "state_monitor.hpp"
@@ -47,8 +52,13 @@ class OperatorStack : public ::testing::Test {
                std::to_string(::getpid());
     fs::remove_all(out_dir_);
   }
+  // $ROVER_TEST_VEHICLE_BIN runs the tests against another rover-vehicle build.
+  static std::string VehicleBin() {
+    const char* env = std::getenv("ROVER_TEST_VEHICLE_BIN");
+    return env != nullptr && *env != '\0' ? env : ROVER_VEHICLE_BIN;
+  }
   void StartVehicle() {
-    vehicle_ = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_),
+    vehicle_ = Process::Start({VehicleBin(), "--domain", std::to_string(domain_),
                                "--vehicle-id", "rover1", "--course", "flat"});
     ASSERT_TRUE(vehicle_);
     ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle_->LogTail();
@@ -72,9 +82,24 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
   StartVehicle();
   msg::VehicleState first;
   ASSERT_TRUE(monitor_->HasLatest(&first));
+  // The published dashboard frames (what the bridge records).
+  std::atomic<int> jpeg_frames{0};
+  std::string error;
+  auto frames = dds::Reader<foxglove::CompressedImagePubSubType>::Create(
+      *participant_, topics::kDashboardImage,
+      [&](const foxglove::CompressedImage& img, const dds::SampleMeta&) {
+        if (img.format() == "jpeg" && img.data().size() > 2 && img.data()[0] == 0xFF &&
+            img.data()[1] == 0xD8 && img.timestamp().sec() > 0) {
+          jpeg_frames.fetch_add(1);
+        }
+      },
+      &error);
+  ASSERT_TRUE(frames) << error;
+  const std::string video = out_dir_ + "/dashboard.avi";
   // short_flat.mission: 0.5 s hold, 3.0 s at vx = 0.3 m/s, 0.5 s hold.
-  auto op = Process::Start(OperatorArgs(
-      {"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission", "--snapshot-period", "1"}));
+  auto op = Process::Start(OperatorArgs({"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission",
+                                         "--snapshot-period", "1", "--video", video,
+                                         "--video-fps", "5", "--publish-frames", "2"}));
   ASSERT_TRUE(op);
   const auto code = op->Wait(60s);
   ASSERT_TRUE(code.has_value()) << "operator did not finish\n" << op->LogTail();
@@ -120,6 +145,17 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
     if (path.find("-exit.png") != std::string::npos) exit_snapshot = true;
   }
   EXPECT_TRUE(exit_snapshot);
+
+  // ~4 s at 2 Hz: a few JPEG frames arrived (best effort, so not all 8 need to).
+  EXPECT_GE(jpeg_frames.load(), 3);
+  // The video holds 1280x720 frames at 5 Hz (~20 over the run, plus the exit frame).
+  cv::VideoCapture capture(video);
+  ASSERT_TRUE(capture.isOpened()) << video;
+  cv::Mat frame;
+  ASSERT_TRUE(capture.read(frame));
+  EXPECT_EQ(frame.cols, 1280);
+  EXPECT_EQ(frame.rows, 720);
+  EXPECT_GE(capture.get(cv::CAP_PROP_FRAME_COUNT), 15.0);
 }
 
 TEST_F(OperatorStack, MalformedMissionExitsTwoAndNamesTheLine) {
