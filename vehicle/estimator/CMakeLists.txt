@@ -14,3 +14,9 @@ rover_cc_test(NAME estimator_test
 rover_cc_benchmark(NAME estimator_bench
   SOURCES bench/estimator_bench.cpp
   LIBS rover::estimator rover::sim)
+
+# Closed loop with the kineto-static model: only this test links rover::model (the
+# estimator library stays independent of it).
+rover_cc_test(NAME estimator_closed_loop_test
+  SOURCES test/estimator_closed_loop_test.cpp
+  LIBS rover::estimator rover::sim rover::model)

@@ -299,7 +299,12 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   constexpr double kPriorV = 0.01;     // [1]
   constexpr double kPriorEps = 0.02;  // [m/s per rad]
   using Vec5 = Eigen::Matrix<double, 5, 1>;
-  constexpr double kSpreadSigma = 0.02;  // [m/s] spread of the a_j that counts as informative
+  const double kSpreadSigma = options_.gamma_common_sigma_mps;
+  const double dt_g = frame.dt_s > 0.0 && frame.dt_s < 0.5 ? frame.dt_s : 0.005;
+  // Absolute level anchor (header, "Closed loop"); off for a non-positive or infinite tau.
+  const double tau_level = options_.gamma_level_time_constant_s;
+  const double lambda_abs =
+      tau_level > 0.0 ? kSpreadSigma * kSpreadSigma * dt_g / tau_level : 0.0;
   const Eigen::Vector2d a_mean = (a[0] + a[1] + a[2]) / 3.0;
   auto solve = [&](bool with_central, const Eigen::Vector2d& v_init) {
     Vec5 x;
@@ -325,8 +330,13 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
         Eigen::Matrix<double, 2, 5> J = Eigen::Matrix<double, 2, 5>::Zero();
         J.block<2, 2>(0, 0).setIdentity();
         J.col(2 + j) = -s[jj] * Eigen::Vector2d(-t.y(), t.x());
-        A += J.transpose() * J;
-        b -= J.transpose() * r;
+        // Weight: full across the track (direction), w_along along it (speed, where slip
+        // enters): W = n n^T + w_along^2 t t^T.
+        const Eigen::Vector2d nrm{-t.y(), t.x()};
+        const Eigen::Matrix2d W =
+            nrm * nrm.transpose() + options_.gamma_along_weight * options_.gamma_along_weight * t * t.transpose();
+        A += J.transpose() * W * J;
+        b -= J.transpose() * W * r;
       }
       // The common rotation of all axle velocities (v_O + a_bar and every eps_j) is only
       // observable through the spread of the a_j; with little spread it would be driven
@@ -336,13 +346,28 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
         Vec5 c;
         const Eigen::Vector2d w = x.head<2>() + a_mean;
         c << -w.y(), w.x(), 1.0, 1.0, 1.0;
-        c /= c.norm();
+        const double c_norm = c.norm();
+        c /= c_norm;
         Vec5 dprev;
         dprev << x.head<2>() - v_O_H_, Wrap(x(2) - eps_[0]), Wrap(x(3) - eps_[1]),
             Wrap(x(4) - eps_[2]);
         const double lambda = kSpreadSigma * kSpreadSigma;
         A += lambda * c * c.transpose();
         b -= lambda * c * c.dot(dprev);
+        // Absolute anchor: the common angle phi = mean over the pods in contact of
+        // (eps_j - elev_j) = -mean gamma, pulled toward 0 along c only.
+        if (lambda_abs > 0.0) {
+          double phi = 0.0;
+          int n = 0;
+          for (int j = 0; j < 3; ++j) {
+            if (j == 0 && !with_central) continue;
+            phi += Wrap(x(2 + j) - elev[static_cast<std::size_t>(j)]);
+            ++n;
+          }
+          phi /= static_cast<double>(n);  // n >= 2: the end pods always count
+          A += lambda_abs * c * c.transpose();
+          b -= lambda_abs * c * (phi * c_norm);
+        }
       }
       Vec5 dx = A.ldlt().solve(b);
       if (!dx.allFinite()) break;

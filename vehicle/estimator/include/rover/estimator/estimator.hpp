@@ -43,9 +43,27 @@
 // smoothed (first order) except that a jump larger than `gamma_jump_rad` is taken at
 // once (a wheel meeting a riser). Slip corrupts this observer in proportion to the slip
 // speed; at rest everything is held.
+//
+// Closed loop (wheel rates from rover::model::InverseVelocity on this estimate; test
+// estimator_closed_loop_test.cpp): the common rotation has no absolute reference, and
+// with the default priors a slip-induced speed mismatch between the pods (the model's
+// rates on a slightly wrong gamma) is fitted as a common rotation through the tiny
+// a_j spread, which makes the rates worse: a positive feedback (flat, seed 3: gamma
+// 0.3 rad after 1 s). Two optional remedies: a stronger common-rotation random walk
+// (`gamma_common_sigma_mps`) and a weak absolute anchor toward mean gamma = 0 along
+// the common direction only (`gamma_level_time_constant_s`; per update a quadratic
+// prior of weight sigma^2 dt / tau on phi |c|, phi = mean of eps_j - elev(x_Pj), c the
+// common-rotation direction, so that without information the common mode decays with
+// time constant tau and differential gamma is not biased). sigma = 0.1 m/s, tau = 1 s
+// hold flat ground in closed loop (0.3 deg RMS, seeds 1..3, straight and turning) but
+// cost the step40 open-loop run its 2 deg (4.8 deg RMS); the defaults keep the step
+// behaviour. Neither fixes ramp/step/stairs in closed loop (the model's rates make the
+// plant slip there, also with the true configuration): that needs a slip-aware
+// observer (open).
 #include <Eigen/Core>
 
 #include <array>
+#include <limits>
 #include <optional>
 
 #include "rover/model/geometry.hpp"
@@ -80,6 +98,18 @@ struct EstimatorOptions {
   std::optional<model::Configuration> initial_guess;
   double gamma_min_speed_mps = 0.03;
   double gamma_jump_rad = 0.25;
+  /// Random-walk prior on the common rotation of all axle velocities, as the spread of
+  /// the a_j [m/s] that counts as informative (gain spread^2 / (spread^2 + sigma^2) per
+  /// update). Larger: more robust against slip in closed loop, but slower through the
+  /// common rotation on steps (step40 open loop: 1.3 deg RMS at 0.02, 4.8 at 0.1).
+  double gamma_common_sigma_mps = 0.02;
+  /// Time constant [s] of the weak absolute anchor of the common rotation toward
+  /// "ground parallel to each pod" (mean gamma = 0), acting along the common direction
+  /// only; infinity (default) = off. See the observer section above.
+  double gamma_level_time_constant_s = std::numeric_limits<double>::infinity();
+  /// Weight of the along-track (speed) component of each axle's velocity residual
+  /// relative to the across-track one; < 1 discounts slip-corrupted speeds.
+  double gamma_along_weight = 1.0;
   double gamma_smoothing = 0.7;  ///< first-order gain per update, in (0, 1]
   double body_tilt_gain = 0.02;   ///< complementary filter gain (accel vs gyro)
 };
