@@ -37,6 +37,14 @@ using rover::NsToS;
 namespace msg = rover::msg;
 namespace topics = rover::topics;
 const rover::SystemClock& Clock() { return rover::SystemClock::Instance(); }
+std::vector<std::string> g_vehicle_args;  // e.g. --rt-priority=40
+
+std::vector<std::string> VehicleArgv(const std::string& bin_dir, std::vector<std::string> args) {
+  std::vector<std::string> argv{bin_dir + "/rover-vehicle"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.insert(argv.end(), g_vehicle_args.begin(), g_vehicle_args.end());
+  return argv;
+}
 
 constexpr rover::topics::TopicSpec kPing{"rt/bench/ping", "rover::msg::BodyTwistCommand",
                                          rover::topics::kRoverCmd.qos};
@@ -148,9 +156,8 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds) {
       &error);
   auto sensors = rover::dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
   auto commands = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  auto vehicle = rover::testing::Process::Start(
-      {bin_dir + "/rover-vehicle", "--domain", std::to_string(domain), "--plant", "dds",
-       "--log-level", "warn"});
+  auto vehicle = rover::testing::Process::Start(VehicleArgv(
+      bin_dir, {"--domain", std::to_string(domain), "--plant", "dds", "--log-level", "warn"}));
   std::atomic<bool> stop{false};
   std::thread drivers([&] {
     msg::SensorFrame f;
@@ -223,7 +230,7 @@ Percentiles MeasureStartToFirstState(const std::string& bin_dir, int runs) {
         &error);
     const int64_t t0 = Clock().MonotonicNs();
     auto vehicle = rover::testing::Process::Start(
-        {bin_dir + "/rover-vehicle", "--domain", std::to_string(domain), "--log-level", "warn"});
+        VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--log-level", "warn"}));
     rover::testing::WaitUntil([&] { return first_ns.load() != 0; }, 20s, 1ms);
     if (first_ns.load() != 0) times.push_back(NsToS(first_ns.load() - t0));
   }
@@ -270,7 +277,8 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   std::system(("mkdir -p " + dir).c_str());
   std::ofstream(dir + "/mission.txt") << "1.0 hold\n" << seconds + 5 << " vx=0.3 wz=0.05\n";
   const std::string d = std::to_string(domain);
-  auto vehicle = rover::testing::Process::Start({bin_dir + "/rover-vehicle", "--domain", d, "--log-level", "warn"});
+  auto vehicle =
+      rover::testing::Process::Start(VehicleArgv(bin_dir, {"--domain", d, "--log-level", "warn"}));
   auto bridge = rover::testing::Process::Start(
       {bin_dir + "/rover-bridge", "record", "--domain", d, "-o", dir + "/bench.mcap"});
   auto op = rover::testing::Process::Start({bin_dir + "/rover-operator", "--domain", d, "--mission",
@@ -298,6 +306,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--bin-dir", bin_dir, "where rover-vehicle, rover-operator, rover-bridge are");
   app.add_option("--seconds", seconds, "length of each timed run [s]");
+  app.add_option("--vehicle-arg", g_vehicle_args, "extra argument for rover-vehicle (repeatable)");
   auto* pong = app.add_subcommand("pong", "echo peer for the raw ping-pong");
   pong->add_option("--domain", domain)->required();
   CLI11_PARSE(app, argc, argv);
@@ -329,6 +338,12 @@ int main(int argc, char** argv) {
   std::printf("CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
               "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
               seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);
+  for (const auto& kv : cpu.diag.values()) {
+    if (kv.key() == "plant_step_p99_us") {
+      std::printf("(simulator plant substeps, excluded from compute: p99 %s us per cycle)\n",
+                  kv.value().c_str());
+    }
+  }
   if (cpu.have_diag) {
     const auto& d = cpu.diag;
     const double period = 1.0 / d.loop_rate_hz();

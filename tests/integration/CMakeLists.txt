@@ -36,3 +36,14 @@ rover_cc_test(NAME scenarios_test
   RESOURCE_LOCK rover_stack)
 target_compile_definitions(scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS})
 add_dependencies(scenarios_test rover_vehicle rover_test_commander rover_state_probe)
+
+rover_cc_test(NAME stack_scenarios_test
+  SOURCES stack_scenarios_test.cpp
+  LIBS rover::dds rover::mcap rover::test_support
+  LABELS integration
+  TIMEOUT 300
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(stack_scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS}
+  ROVER_OPERATOR_BIN="$<TARGET_FILE:rover_operator>"
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
+add_dependencies(stack_scenarios_test rover_vehicle rover_operator rover_bridge)

@@ -26,5 +26,6 @@ rover_target_warnings(rover_vehicle)
 rover_cc_test(NAME vehicle_core_test
   SOURCES test/config_test.cpp test/cycle_test.cpp
   LIBS rover::vehicle_core)
-target_compile_definitions(vehicle_core_test PRIVATE
-  ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET vehicle_core_test)
+  target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -29,7 +29,8 @@ rover_target_warnings(rover_model_config)
 add_executable(rover_model_tool tool/rover_model_main.cpp)
 target_link_libraries(rover_model_tool PRIVATE
   rover::model rover::model_config CLI11::CLI11 nlohmann_json::nlohmann_json)
-set_target_properties(rover_model_tool PROPERTIES OUTPUT_NAME rover-model)
+set_target_properties(rover_model_tool PROPERTIES OUTPUT_NAME rover-model
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 rover_target_warnings(rover_model_tool)
 
 # Like rover_cc_test, plus TEST_PREFIX so that `ctest -R model_` selects exactly this

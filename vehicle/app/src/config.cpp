@@ -111,8 +111,15 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
     c.sim.seed = static_cast<uint32_t>(seed);
   }
   if (const toml::table* t = root["estimator"].as_table()) {
-    if (!CheckKnownKeys(*t, "estimator", {"use_joint_encoders"}, &e) ||
-        !ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders, &e)) {
+    if (!CheckKnownKeys(*t, "estimator",
+                        {"use_joint_encoders", "gamma_common_sigma_mps",
+                         "gamma_level_time_constant_s"},
+                        &e) ||
+        !ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders, &e) ||
+        !ReadDouble(*t, "estimator", "gamma_common_sigma_mps", 1e-6, 10,
+                    &c.estimator_gamma_common_sigma_mps, &e) ||
+        !ReadDouble(*t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
+                    &c.estimator_gamma_level_time_constant_s, &e)) {
       return fail(e);
     }
   }

@@ -29,6 +29,8 @@ inline std::unique_ptr<ConfigurationSource> MakeEstimatorSource(const VehicleCon
   estimator::EstimatorOptions options;
   options.geometry = config.geometry;
   options.use_joint_encoders = config.estimator_use_joint_encoders;
+  options.gamma_common_sigma_mps = config.estimator_gamma_common_sigma_mps;
+  options.gamma_level_time_constant_s = config.estimator_gamma_level_time_constant_s;
   return std::make_unique<EstimatorSource>(std::move(options));
 }
 

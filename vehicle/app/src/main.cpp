@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <cstdio>
@@ -73,8 +74,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     sim.sensor_noise = config.sim.sensor_noise;
     sim.joint_encoders_enabled = config.sim.joint_encoders;
     sim.start_x_m = config.sim.start_x_m;
+    // The simulator's W starts at the body's start on the course (x along the
+    // unrolled track), so the published profile is shifted into W as well.
+    const double start_x =
+        std::isnan(sim.start_x_m) ? sim.course.start_x_m : sim.start_x_m;
     for (const auto& p : sim.course.left) {
-      terrain_x.push_back(p.x_m);
+      terrain_x.push_back(p.x_m - start_x);
       terrain_z.push_back(p.z_m);
     }
     plant = std::make_unique<rover::vehicle::SimPlant>(sim, config.loop_rate_hz, config.sim.rate_hz);
@@ -188,7 +193,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
                  config.vehicle_id, participant->domain_id(), plant->Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / state_every, config.control.cmd_timeout_s);
 
-  rover::RollingStats period_stats(1000), compute_stats(1000);
+  rover::RollingStats period_stats(1000), compute_stats(1000), plant_stats(1000);
   std::vector<rover::sim::SensorFrame> frames;
   frames.reserve(64);
   msg::VehicleState state;
@@ -214,17 +219,23 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     ++cycles;
     const bool state_slot = cycles % static_cast<uint64_t>(state_every) == 0;
     rover::control::Mode mode;
+    int64_t plant_ns = 0;
     {
       std::lock_guard<std::mutex> lock(cycle_mutex);
       const auto& computed = cycle.Compute(period_s, healthy, why);
+      // The plant's time (the simulator's substeps, or a DDS write) is measured
+      // apart from the vehicle's own compute: with real drivers it is not ours.
+      const int64_t plant_start_ns = clock.MonotonicNs();
       plant->Apply(computed.wheel_command_radps, computed.wheels_enabled, period_s);
       frames.clear();
       plant->TakeSensorFrames(&frames);
+      plant_ns = clock.MonotonicNs() - plant_start_ns;
       mode = computed.control.mode;
       cycle.Observe(frames, state_slot || mode != last_mode);
     }
     const int64_t done_ns = clock.MonotonicNs();
-    compute_stats.Add(NsToS(done_ns - wake_ns));
+    compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
+    plant_stats.Add(NsToS(plant_ns));
     const auto& out = cycle.output();  // only this thread calls Compute/Observe
     const bool mode_changed = mode != last_mode;
     if (mode_changed) {
@@ -266,10 +277,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       diag.ignored_other_vehicle(counters.other_vehicle);
       diag.estop_events(counters.estop_events);
       diag.watchdog_trips(counters.watchdog_trips);
-      msg::DiagnosticValue plant_kv;
+      msg::DiagnosticValue plant_kv, plant_time_kv;
       plant_kv.key("plant");
       plant_kv.value(std::string(plant->Kind()) + (healthy ? " ok" : std::string(" ") + why));
-      diag.values({plant_kv});
+      plant_time_kv.key("plant_step_p99_us");
+      plant_time_kv.value(fmt::format("{:.1f}", plant_stats.Percentile(99) * 1e6));
+      diag.values({plant_kv, plant_time_kv});
       diag_writer->Write(diag);
       next_diag_ns += diag_period_ns;
     }

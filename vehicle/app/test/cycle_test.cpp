@@ -48,7 +48,9 @@ class CycleTest : public ::testing::Test {
     c.enable = true;
     return c;
   }
-  void DriveForwardAndCheck();
+  // dx_tol [m], wheel_tol [rad/s]: tight with the true configuration, looser with
+  // the estimate (IMU noise and bias leave its angles a fraction of a degree off).
+  void DriveForwardAndCheck(double dx_tol, double wheel_tol);
   const CycleOutput& Tick() {
     clock_.AdvanceS(kDt);
     const auto& out = cycle_->Compute(kDt, true, "");
@@ -67,15 +69,15 @@ class CycleTest : public ::testing::Test {
 
 TEST_F(CycleTest, CommandedForwardSpeedMovesTheSimulatedRover) {
   Make(/*truth=*/true);
-  DriveForwardAndCheck();
+  DriveForwardAndCheck(0.02, 0.02);
 }
 
 TEST_F(CycleTest, ClosedLoopWithTheEstimatorFollowsTheCommandFromRest) {
   Make(/*truth=*/false);
-  DriveForwardAndCheck();
+  DriveForwardAndCheck(0.05, 0.04);
 }
 
-void CycleTest::DriveForwardAndCheck() {
+void CycleTest::DriveForwardAndCheck(double dx_tol, double wheel_tol) {
   const double x0 = plant_->Truth()->X_WB.translation().x();
   for (int i = 0; i < 300; ++i) {
     cycle_->controller().OnCommand(Cmd(0.3));
@@ -85,12 +87,12 @@ void CycleTest::DriveForwardAndCheck() {
   EXPECT_EQ(out.control.mode, control::Mode::kDriving);
   // 3 s at 0.3 m/s after a 0.375 s ramp at 0.8 m/s^2: 0.3 * (3 - 0.375 / 2) = 0.84 m.
   const double dx = plant_->Truth()->X_WB.translation().x() - x0;
-  EXPECT_NEAR(dx, 0.84375, 0.02);
+  EXPECT_NEAR(dx, 0.84375, dx_tol);
   // The forward model on measured wheel rates sees the same speed, with little slip.
   EXPECT_NEAR(out.forward.V_WB_B.linear().x(), 0.3, 0.01);
   EXPECT_LT(out.forward.residual_norm, 0.01);
   // Flat ground: all six wheels turn at v / R.
-  for (int w = 0; w < 6; ++w) EXPECT_NEAR(out.wheel_command_radps[w], 0.3 / 0.24, 0.02);
+  for (int w = 0; w < 6; ++w) EXPECT_NEAR(out.wheel_command_radps[w], 0.3 / 0.24, wheel_tol);
 }
 
 TEST_F(CycleTest, WatchdogStopsTheWheelsAfterTheCommandTimeout) {

@@ -32,6 +32,13 @@ struct VehicleConfig {
   std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)
   SimConfig sim;
   bool estimator_use_joint_encoders = true;
+  /// Contact-angle observer settings (rover::estimator::EstimatorOptions). The
+  /// vehicle runs it in closed loop (its wheel rates come from the estimate), where
+  /// the observer's unanchored common rotation feeds back through the model; these
+  /// defaults anchor it (docs/BENCHMARKS.md and the estimator header give the
+  /// trade-off against open-loop accuracy on steps).
+  double estimator_gamma_common_sigma_mps = 0.1;
+  double estimator_gamma_level_time_constant_s = 1.0;
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes

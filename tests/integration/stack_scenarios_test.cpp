@@ -1,0 +1,171 @@
+// The whole stack as it is deployed: rover-vehicle, rover-operator and
+// rover-bridge as separate processes on a private DDS domain.
+//  1. The demo: the operator drives the step-climb mission over the step course
+//     while the bridge records; the rover climbs the step, the recording holds the
+//     expected topics and counts, snapshots exist.
+//  2./3. The operator killed (SIGKILL) or frozen (SIGSTOP) mid-drive: the vehicle
+//     stops within cmd_timeout + 2 periods; it moves again only on fresh enabled
+//     commands (a restarted operator, or the resumed one).
+#include <signal.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "process.hpp"
+#include "rover/mcap/reader.hpp"
+#include "state_monitor.hpp"
+
+namespace rover::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+constexpr double kCmdTimeoutS = 0.25;
+constexpr double kPeriodS = 0.01;
+
+class StackScenario : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = FreshDomainId();
+    out_ = fs::temp_directory_path() / ("roverlink_stack_" + std::to_string(::getpid()) + "_" +
+                                        std::to_string(domain_));
+    fs::remove_all(out_);
+    fs::create_directories(out_);
+    dds::ParticipantOptions options;
+    options.domain_id = domain_;
+    options.name = "stack_scenarios_test";
+    std::string error;
+    participant_ = dds::Participant::Create(options, &error);
+    ASSERT_TRUE(participant_) << error;
+    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
+  }
+  void TearDown() override { fs::remove_all(out_); }
+
+  std::string D() const { return std::to_string(domain_); }
+  std::unique_ptr<Process> Operator(const std::string& mission, const std::string& tag) {
+    return Process::Start({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", mission, "--output-dir",
+                           (out_ / ("snapshots-" + tag)).string(), "--snapshot-period", "1",
+                           "--wait-for-vehicle", "20"});
+  }
+  std::string WriteMission(const std::string& name, const std::string& text) {
+    const auto path = out_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  bool WaitDriving(std::chrono::milliseconds timeout) {
+    return WaitUntil([&] {
+      msg::VehicleState s;
+      return monitor_->HasLatest(&s) && s.mode() == msg::MODE_DRIVING && MaxAbsWheelCommand(s) > 1.0;
+    }, timeout);
+  }
+  void ExpectStoppedInTime(std::size_t from_index, const std::string& what) {
+    ASSERT_TRUE(WaitUntil([&] {
+      msg::VehicleState s;
+      return monitor_->HasLatest(&s) && MaxAbsWheelCommand(s) == 0.0;
+    }, 5s)) << what;
+    const auto states = monitor_->Snapshot();
+    for (std::size_t i = from_index; i < states.size(); ++i) {
+      if (MaxAbsWheelCommand(states[i]) > 0.0) continue;
+      EXPECT_EQ(states[i].mode(), msg::MODE_STOPPED_NO_COMMAND) << what;
+      EXPECT_LE(states[i].command_age_s(), kCmdTimeoutS + 2 * kPeriodS)
+          << what << ": zero wheels " << states[i].command_age_s() << " s after the last command";
+      return;
+    }
+    ADD_FAILURE() << what << ": no zero-wheel state";
+  }
+
+  int domain_ = 0;
+  fs::path out_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<StateMonitor> monitor_;
+};
+
+int CountPngs(const fs::path& dir) {
+  int n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".png") continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    char sig[8] = {};
+    in.read(sig, 8);
+    if (std::string(sig, 8) == std::string("\x89PNG\r\n\x1a\n", 8)) ++n;
+  }
+  return n;
+}
+
+TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
+  const std::string recording = (out_ / "demo.mcap").string();
+  auto bridge = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording});
+  // The contact-angle observer does not yet hold the step in closed loop (issue 4 is
+  // open on that), so the demo drives the model with the simulator's configuration.
+  auto vehicle = Process::Start(
+      {ROVER_VEHICLE_BIN, "--domain", D(), "--course", "step40", "--estimator", "truth"});
+  ASSERT_TRUE(bridge && vehicle);
+  ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
+  msg::VehicleState start;
+  ASSERT_TRUE(monitor_->HasLatest(&start));
+  auto op = Operator(std::string(ROVER_SOURCE_DIR) + "/missions/step_climb.mission", "demo");
+  const auto code = op->Wait(60s);
+  ASSERT_TRUE(code.has_value()) << op->LogTail();
+  EXPECT_EQ(*code, 0) << op->LogTail();
+  std::this_thread::sleep_for(500ms);
+  msg::VehicleState end;
+  ASSERT_TRUE(monitor_->HasLatest(&end));
+  // The step (0.40 m, at course x = 2.5 m) is behind all three pods and O is 0.40 m
+  // higher: the rover climbed it.
+  EXPECT_GT(end.position_w_m().x() - start.position_w_m().x(), 2.5) << vehicle->LogTail();
+  EXPECT_NEAR(end.position_w_m().z() - start.position_w_m().z(), 0.40, 0.05) << vehicle->LogTail();
+  EXPECT_GT(CountPngs(out_ / "snapshots-demo"), 5);
+
+  // Stop the recorder cleanly, then read the file back.
+  bridge->Signal(SIGINT);
+  ASSERT_EQ(bridge->Wait(20s).value_or(-1), 0) << bridge->LogTail();
+  rover::mcap::Reader reader;
+  ASSERT_TRUE(reader.Open(recording).ok()) << bridge->LogTail();
+  std::map<std::string, uint64_t> counts;
+  for (const auto& [id, channel] : reader.channels()) {
+    const auto it = reader.statistics().channel_message_counts.find(id);
+    counts[channel.topic] = it == reader.statistics().channel_message_counts.end() ? 0 : it->second;
+  }
+  // ~15 s of mission plus start-up: state at 50 Hz, commands at 50 Hz, diagnostics at 1 Hz.
+  EXPECT_GT(counts["rt/rover/state"], 50u * 12u);
+  EXPECT_GT(counts["rt/rover/cmd"], 50u * 12u);
+  EXPECT_EQ(counts["rt/rover/description"], 1u);
+  EXPECT_GE(counts["rt/rover/diagnostics"], 10u);
+  for (const auto& [id, schema] : reader.schemas()) EXPECT_EQ(schema.encoding, "omgidl") << schema.name;
+}
+
+TEST_F(StackScenario, OperatorKilledMidDriveStopsTheVehicleAndOnlyAFreshOperatorRestartsIt) {
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
+  auto op = Operator(mission, "killed");
+  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  const std::size_t before = monitor_->Count();
+  op->Signal(SIGKILL);
+  ExpectStoppedInTime(before, "operator SIGKILL");
+  std::this_thread::sleep_for(1s);
+  msg::VehicleState s;
+  ASSERT_TRUE(monitor_->HasLatest(&s));
+  EXPECT_EQ(MaxAbsWheelCommand(s), 0.0) << "moved with no operator";
+  auto again = Operator(mission, "restarted");
+  EXPECT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << again->LogTail();
+}
+
+TEST_F(StackScenario, OperatorFrozenMidDriveStopsTheVehicleAndResumesOnFreshCommands) {
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
+  auto op = Operator(mission, "frozen");
+  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  const std::size_t before = monitor_->Count();
+  op->Signal(SIGSTOP);
+  ExpectStoppedInTime(before, "operator SIGSTOP");
+  std::this_thread::sleep_for(1s);
+  op->Signal(SIGCONT);
+  EXPECT_TRUE(WaitDriving(10s)) << vehicle->LogTail() << op->LogTail();
+}
+
+}  // namespace
+}  // namespace rover::testing
