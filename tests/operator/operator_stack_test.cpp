@@ -171,6 +171,50 @@ TEST_F(OperatorStack, MalformedMissionExitsTwoAndNamesTheLine) {
   EXPECT_TRUE(PngFiles(out_dir_).empty()) << "nothing runs on a bad mission";
 }
 
+TEST_F(OperatorStack, MissionWithoutAVehicleGivesUpWithExitOne) {
+  auto op = Process::Start(OperatorArgs({"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission",
+                                         "--wait-for-vehicle", "1"}));
+  ASSERT_TRUE(op);
+  const auto code = op->Wait(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1) << op->LogTail();
+  EXPECT_NE(ReadFile(op->log_path()).find("no state from vehicle 'rover1' within 1 s"),
+            std::string::npos)
+      << op->LogTail();
+}
+
+TEST_F(OperatorStack, MissionEstopLatchesAndClearThenAFreshEnableDrivesAgain) {
+  StartVehicle();
+  const std::string path = out_dir_ + "-estop.mission";
+  std::ofstream(path) << "0.5 hold\n1.0 vx=0.3\n0.5 estop\n0.5 clear_estop\n0.5 hold\n"
+                         "1.0 vx=0.2\n0.3 hold\n";
+  auto op = Process::Start(OperatorArgs({"--mission", path, "--snapshot-period", "0"}));
+  ASSERT_TRUE(op);
+  const auto code = op->Wait(40s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << op->LogTail();
+  // The state stream shows DRIVING -> ESTOP -> (cleared) -> DRIVING again, and
+  // the heartbeats (same seq) never re-latched or re-cleared it.
+  int phase = 0;  // 0 before the first drive, 1 driving, 2 e-stop, 3 cleared, 4 driving again
+  for (const auto& s : monitor_->Snapshot()) {
+    if (phase == 0 && s.mode() == msg::MODE_DRIVING) phase = 1;
+    if (phase == 1 && s.mode() == msg::MODE_ESTOP && s.estop_latched()) phase = 2;
+    if (phase == 2 && !s.estop_latched()) phase = 3;
+    if (phase == 3 && s.mode() == msg::MODE_DRIVING) phase = 4;
+    if (phase == 4) {
+      EXPECT_FALSE(s.estop_latched());
+    }
+  }
+  EXPECT_EQ(phase, 4) << op->LogTail() << vehicle_->LogTail();
+  const auto vlog = ReadFile(vehicle_->log_path());
+  std::size_t engaged = 0;
+  for (std::size_t at = vlog.find("E-STOP engaged"); at != std::string::npos;
+       at = vlog.find("E-STOP engaged", at + 1)) {
+    ++engaged;
+  }
+  EXPECT_EQ(engaged, 1u) << vlog;
+}
+
 TEST_F(OperatorStack, LinkLostAndRestoredAreLoggedAndSigtermExitsCleanly) {
   StartVehicle();
   auto op = Process::Start(OperatorArgs({"--idle", "--snapshot-period", "0"}));
