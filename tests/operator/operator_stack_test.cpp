@@ -215,6 +215,43 @@ TEST_F(OperatorStack, MissionEstopLatchesAndClearThenAFreshEnableDrivesAgain) {
   EXPECT_EQ(engaged, 1u) << vlog;
 }
 
+TEST_F(OperatorStack, SigtermWhileDrivingSendsTheStopFirstThenExitsZero) {
+  StartVehicle();
+  const std::string path = out_dir_ + "-long.mission";
+  std::ofstream(path) << "0.3 hold\n60 vx=0.3\n";
+  auto op = Process::Start(OperatorArgs({"--mission", path, "--snapshot-period", "0"}));
+  ASSERT_TRUE(op);
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && s.mode() == msg::MODE_DRIVING;
+      },
+      20s))
+      << op->LogTail();
+  const std::size_t before = monitor_->Count();
+  op->Signal(SIGTERM);
+  const auto code = op->Wait(10s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << op->LogTail();
+  // The vehicle stops on the operator's disabled command (MODE_STOPPED), not
+  // on its watchdog (MODE_STOPPED_NO_COMMAND) a cmd_timeout later.
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && s.mode() != msg::MODE_DRIVING;
+      },
+      5s));
+  const auto states = monitor_->Snapshot();
+  for (std::size_t i = before; i < states.size(); ++i) {
+    if (states[i].mode() == msg::MODE_DRIVING) continue;
+    EXPECT_EQ(states[i].mode(), msg::MODE_STOPPED) << states[i].mode_detail();
+    break;
+  }
+  const auto pngs = PngFiles(out_dir_);
+  ASSERT_EQ(pngs.size(), 1u) << "the exit snapshot";
+  EXPECT_NE(pngs[0].find("-exit.png"), std::string::npos);
+}
+
 TEST_F(OperatorStack, LinkLostAndRestoredAreLoggedAndSigtermExitsCleanly) {
   StartVehicle();
   auto op = Process::Start(OperatorArgs({"--idle", "--snapshot-period", "0"}));
