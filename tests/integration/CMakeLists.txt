@@ -39,7 +39,7 @@ add_dependencies(scenarios_test rover_vehicle rover_test_commander rover_state_p
 
 rover_cc_test(NAME stack_scenarios_test
   SOURCES stack_scenarios_test.cpp
-  LIBS rover::dds rover::mcap rover::test_support
+  LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300
   RESOURCE_LOCK rover_stack)

@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -136,6 +139,67 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   EXPECT_EQ(counts["rt/rover/description"], 1u);
   EXPECT_GE(counts["rt/rover/diagnostics"], 10u);
   for (const auto& [id, schema] : reader.schemas()) EXPECT_EQ(schema.encoding, "omgidl") << schema.name;
+
+  // An independent reader (Foxglove's MCAP and OMG IDL packages, on Node) decodes the
+  // recorded VehicleState; its values equal what the vehicle published to us.
+  const fs::path node_dir = fs::path(ROVER_SOURCE_DIR) / "tests/interop/mcap_reader";
+  if (!fs::exists(node_dir / "node_modules")) {
+    if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
+    GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";
+  }
+  const std::string cmd = "node '" + (node_dir / "read_mcap.mjs").string() + "' '" + recording +
+                          "' --last 200 2>&1";
+  std::string out;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buf[65536];
+  while (std::size_t n = std::fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  ASSERT_EQ(WEXITSTATUS(status), 0) << out.substr(0, 2000);
+  const auto json = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(json.is_discarded()) << out.substr(0, 2000);
+  EXPECT_TRUE(json["summaryMatches"].get<bool>());
+  const auto& topic = json["topics"]["rt/rover/state"];
+  EXPECT_EQ(topic["schemaName"].get<std::string>(), "rover::msg::VehicleState");
+  std::map<uint64_t, msg::VehicleState> published;
+  for (const auto& st : monitor_->Snapshot()) published[st.seq()] = st;
+  int compared = 0;
+  for (const auto& m : topic["lastMessages"]) {
+    const auto& v = m["message"];
+    const auto it = published.find(std::stoull(v["seq"].get<std::string>()));
+    if (it == published.end()) continue;  // best effort: one of the two readers missed it
+    const msg::VehicleState& e = it->second;
+    ++compared;
+    EXPECT_EQ(v["vehicle_id"].get<std::string>(), e.vehicle_id());
+    EXPECT_EQ(v["stamp_ns"].get<std::string>(), std::to_string(e.stamp_ns()));
+    EXPECT_EQ(v["mode"].get<int>(), static_cast<int>(e.mode()));
+    EXPECT_EQ(v["position_w_m"]["x"].get<double>(), e.position_w_m().x());
+    EXPECT_EQ(v["sigma"].get<double>(), e.sigma());
+    EXPECT_EQ(v["traction"]["sagittal_semi_axes_n"][0].get<double>(),
+              e.traction().sagittal_semi_axes_n()[0]);
+    for (std::size_t k = 0; k < 6; ++k) {
+      EXPECT_EQ(v["wheel_rate_command_radps"][k].get<double>(), e.wheel_rate_command_radps()[k]);
+    }
+  }
+  EXPECT_GT(compared, 150) << "too few recorded states matched what the vehicle published";
+}
+
+TEST_F(StackScenario, VehicleRestartedTheOperatorShowsLinkLossAndRecovery) {
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
+  auto op = Operator(mission, "restart");
+  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  auto op_log = [&] { return ReadFile(op->log_path()); };
+  vehicle->Signal(SIGKILL);
+  vehicle->Wait(5s);
+  EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 lost") != std::string::npos; }, 5s))
+      << op->LogTail();
+  auto restarted = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 restored") != std::string::npos; },
+                        20s))
+      << op->LogTail() << restarted->LogTail();
+  // The new vehicle process obeys the running operator's fresh enabled commands.
+  EXPECT_TRUE(WaitDriving(20s)) << restarted->LogTail();
 }
 
 TEST_F(StackScenario, OperatorKilledMidDriveStopsTheVehicleAndOnlyAFreshOperatorRestartsIt) {
