@@ -23,7 +23,16 @@ ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
 COPY scripts/setup.sh /src/scripts/setup.sh
 RUN bash /src/scripts/setup.sh && apt-get clean && rm -rf /var/lib/apt/lists/*
 
-COPY . /src
+# Only what CMake reads (tests/ too: see ROVER_BUILD_TESTS), so a change in docs/,
+# scripts/ or docker/ does not invalidate the compile layer.
+COPY CMakeLists.txt /src/
+COPY cmake/ /src/cmake/
+COPY common/ /src/common/
+COPY idl/ /src/idl/
+COPY vehicle/ /src/vehicle/
+COPY operator/ /src/operator/
+COPY bridge/ /src/bridge/
+COPY tests/ /src/tests/
 # ROVER_TARGETS: which executables to build (all three by default; the smoke test
 # can narrow it while a component is missing). JOBS: parallel compile jobs.
 ARG ROVER_TARGETS="rover_vehicle rover_operator rover_bridge"

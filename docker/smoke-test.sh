@@ -17,7 +17,8 @@
 #   3. builds $BASE_IMAGE (Debian bookworm, debootstrap --variant=minbase from the
 #      mirror apt uses here, then `docker import`) when the tag is missing -- no
 #      registry is ever contacted;
-#   4. builds the build and runtime images (docker/Dockerfile, context = repo root);
+#   4. builds the runtime image (docker/Dockerfile, context = repo root) and tags the
+#      build stage as $BUILD_IMAGE (for its size and for debugging);
 #   5. runs docker/compose.yaml: vehicle + recorder, then the operator's mission;
 #      waits for the operator to exit, stops the others (SIGTERM);
 #   6. checks: operator exit 0, >= 1 non-empty PNG (signature), one non-empty MCAP
@@ -158,7 +159,7 @@ if [[ $mode == base ]]; then step "done (--base-only)"; exit 0; fi
 # docker build with a progress line every 60 s (the C++ build takes a while on 2 cores).
 build_image() {
   local tag=$1 log=$2; shift 2
-  DOCKER_BUILDKIT=0 docker build --network host -f "$here/Dockerfile" \
+  DOCKER_BUILDKIT=0 docker build --force-rm --network host -f "$here/Dockerfile" \
       --build-arg BASE_IMAGE="$BASE_IMAGE" --build-arg JOBS="$JOBS" \
       --build-arg ROVER_TARGETS="$ROVER_TARGETS" -t "$tag" "$@" "$repo" >"$log" 2>&1 &
   local pid=$! last="" next=$(( $(date +%s) + 60 ))
@@ -174,10 +175,13 @@ build_image() {
 }
 t=$(date +%s)
 if [[ $build == 1 ]]; then
-  step "building $BUILD_IMAGE (stage build; targets: $ROVER_TARGETS; log $LOG_DIR/build-stage.log)"
-  build_image "$BUILD_IMAGE" "$LOG_DIR/build-stage.log" --target build
-  step "building $ROVER_IMAGE (stage runtime; log $LOG_DIR/runtime-stage.log)"
-  build_image "$ROVER_IMAGE" "$LOG_DIR/runtime-stage.log"
+  # One build for both stages (two builds would compile twice whenever a file of the
+  # context changes in between); the build stage's last layer is then tagged.
+  step "building $ROVER_IMAGE (both stages; targets: $ROVER_TARGETS; log $LOG_DIR/image-build.log)"
+  build_image "$ROVER_IMAGE" "$LOG_DIR/image-build.log"
+  build_id=$(awk '/^Step [0-9]+\/[0-9]+ : FROM .* AS runtime/ {print last; exit} /^ ---> [0-9a-f]+$/ {last=$2}' \
+      "$LOG_DIR/image-build.log")
+  if [[ -n $build_id ]]; then docker tag "$build_id" "$BUILD_IMAGE"; else step "could not find the build stage's image id"; fi
 else
   step "--no-build: using the existing images"
 fi
