@@ -4,6 +4,6 @@ set_target_properties(rover_bridge PROPERTIES
   OUTPUT_NAME rover-bridge
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(rover_bridge PRIVATE
-  rover::bridge_record rover::bridge_play rover::mcap rover::dds rover::common
+  rover::bridge_record rover::bridge_play rover::mcap rover::dds rover::dds_cli rover::common
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 rover_target_warnings(rover_bridge)

@@ -20,7 +20,7 @@ if(TARGET bridge_test)
 endif()
 
 # 10 kHz of state-sized messages for 10 s, zero loss (benchmark-style; numbers in
-# docs/bench-bridge.md).
+# docs/BENCHMARKS.md).
 rover_bridge_test(NAME bridge_slow_test
   SOURCES bridge_slow_test.cpp bridge_test_support.cpp
   LIBS rover::mcap rover::dds rover::idl rover::test_support nlohmann_json::nlohmann_json

@@ -1,6 +1,6 @@
 // Recording from DDS at 10 kHz: 100 000 state-sized messages (VehicleState, ~0.9 kB
 // of CDR) over 10 s from a reliable KEEP_ALL writer, recorded with zero loss.
-// Labelled "slow"; the achieved numbers are in docs/bench-bridge.md.
+// Labelled "slow"; the achieved numbers are in docs/BENCHMARKS.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -23,7 +23,7 @@ TEST(BridgeRecordLoad, TenKilohertzForTenSecondsWithZeroLoss) {
   ASSERT_TRUE(RecordPublisherRun(run, &rec));
   const auto summary = rec.recorder_log.find("recording summary");
   ASSERT_NE(summary, std::string::npos) << rec.recorder_log;
-  // Printed for docs/bench-bridge.md (throughput, CPU, queue high water).
+  // Printed for docs/BENCHMARKS.md (throughput, CPU, queue high water).
   std::printf("%s\n%s\n", rec.recorder_log.substr(summary).c_str(), rec.publisher_log.c_str());
   EXPECT_NE(rec.recorder_log.find("dropped 0"), std::string::npos) << rec.recorder_log;
 

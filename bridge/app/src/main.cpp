@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rover/common/log.hpp"
+#include "rover/dds/cli.hpp"
 #include "rover/dds/participant.hpp"
 #include "rover/mcap/info.hpp"
 #include "rover/mcap/reader.hpp"
@@ -47,20 +48,15 @@ void InstallSignalHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-struct DdsOptions {
-  int domain = -1;
-};
+// The DDS options every roverlink process shares (--domain, --network, --interface,
+// --peer, --no-shm, --dds-profile): rover/dds/cli.hpp.
+using DdsOptions = rover::dds::DdsCliOptions;
 
-void AddDdsOptions(CLI::App* app, DdsOptions* options) {
-  app->add_option("--domain", options->domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
-      ->check(CLI::Range(0, 232));
-}
+void AddDdsOptions(CLI::App* app, DdsOptions* options) { rover::dds::AddDdsOptions(*app, options); }
 
 std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name,
                                                          bool disabled = false) {
-  rover::dds::ParticipantOptions options;  // the localhost-only default profile
-  options.domain_id = dds.domain;
-  options.name = name;
+  const rover::dds::ParticipantOptions options = rover::dds::ToParticipantOptions(dds, name);
   std::string error;
   auto participant = disabled ? rover::record::CreateDisabledParticipant(options, &error)
                               : rover::dds::Participant::Create(options, &error);

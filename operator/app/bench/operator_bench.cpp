@@ -1,7 +1,7 @@
 // The operator app's per-frame path, from the wire types: VehicleState +
 // VehicleDescription + Diagnostics -> FromIdl -> render -> PNG (snapshot) or
 // JPEG -> CompressedImage (published frame). The renderer alone is measured in
-// operator/dashboard/bench (docs/bench-dashboard.md); this measures what the
+// operator/dashboard/bench (docs/BENCHMARKS.md); this measures what the
 // app adds and the whole path it runs on its render thread.
 #include <benchmark/benchmark.h>
 
