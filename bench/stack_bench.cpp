@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -190,6 +191,8 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds) {
   const int64_t start = Clock().MonotonicNs();
   int64_t next = start;
   int64_t next_toggle = start + rover::SToNs(2.0);  // let it settle first
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> phase(0.0, 0.01);
   while (NsToS(Clock().MonotonicNs() - start) < seconds) {
     const int64_t now = Clock().MonotonicNs();
     if (now >= next_toggle) {
@@ -198,7 +201,9 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds) {
       value_at_toggle = last_wheel;
       toggle_ns = Clock().MonotonicNs();
       waiting = true;
-      next_toggle += rover::SToNs(0.5);
+      // 0.5 s plus a seeded random part: a fixed interval (50 loop periods) would
+      // lock the toggles to one phase of the vehicle's loop and measure one latency.
+      next_toggle += rover::SToNs(0.5 + phase(rng));
     }
     c.seq(++seq);
     c.stamp_ns(Clock().WallNs());

@@ -14,15 +14,21 @@ function(rover_cc_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   rover_target_warnings(${T_NAME})
-  set(extra_properties "")
+  # Build the property list pairwise: an empty LABELS value would otherwise swallow
+  # the next key (and a list value would split into several arguments).
+  set(extra_properties TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    string(REPLACE ";" "\\;" labels "${T_LABELS}")
+    list(APPEND extra_properties LABELS "${labels}")
+  endif()
   if(T_RESOURCE_LOCK)
-    set(extra_properties RESOURCE_LOCK ${T_RESOURCE_LOCK})
+    list(APPEND extra_properties RESOURCE_LOCK ${T_RESOURCE_LOCK})
   endif()
   # Test names read "<executable>.<Suite>.<Test>", so `ctest -R model_` selects a component.
   gtest_discover_tests(${T_NAME}
     DISCOVERY_MODE PRE_TEST
     TEST_PREFIX "${T_NAME}."
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} ${extra_properties})
+    PROPERTIES ${extra_properties})
 endfunction()
 
 # rover_cc_benchmark(NAME <name> SOURCES <src...> LIBS <lib...>)

@@ -6,6 +6,10 @@ target_include_directories(rover_estimator PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_estimator PUBLIC rover::sensor_frame rover::model_geometry Eigen3::Eigen)
 rover_target_warnings(rover_estimator)
+# Small fixed-size Eigen filters updated twice per control cycle: -O3 as for rover::model.
+if(CMAKE_BUILD_TYPE MATCHES "Rel")
+  target_compile_options(rover_estimator PRIVATE -O3)
+endif()
 
 rover_cc_test(NAME estimator_test
   SOURCES test/estimator_test.cpp

@@ -16,6 +16,11 @@ target_include_directories(rover_model PUBLIC
 target_link_libraries(rover_model PUBLIC rover::model_geometry Eigen3::Eigen)
 set_target_properties(rover_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 rover_target_warnings(rover_model)
+# The per-cycle path is small fixed-size Eigen code: -O3 (unrolling, vectorising the
+# 6x6 products) is measurably faster than the default -O2 (docs/BENCHMARKS.md).
+if(CMAKE_BUILD_TYPE MATCHES "Rel")
+  target_compile_options(rover_model PRIVATE -O3)
+endif()
 
 # rover::model_config: Geometry from the vehicle's TOML config ([geometry] table).
 add_library(rover_model_config
