@@ -321,21 +321,12 @@ int main(int argc, char** argv) {
   Options options;
 
   // Pass 1: the config file, so that flags (pass 2) override what it says.
-  {
-    CLI::App pre;
-    pre.allow_extras();
-    pre.set_help_flag();
-    pre.add_option("--config", options.config_file);
-    try {
-      pre.parse(argc, argv);
-    } catch (const CLI::ParseError&) {
-    }
-    if (!options.config_file.empty()) {
-      std::string error;
-      if (!rover::vehicle::LoadVehicleConfigFile(options.config_file, &config, &error)) {
-        std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
-        return 2;
-      }
+  options.config_file = rover::dds::PreParseConfigPath(argc, argv);
+  if (!options.config_file.empty()) {
+    std::string error;
+    if (!rover::vehicle::LoadVehicleConfigFile(options.config_file, &config, &error)) {
+      std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
+      return 2;
     }
   }
 

@@ -64,6 +64,23 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
   return p;
 }
 
+/// The value of --config on the command line, before the real parse: processes load
+/// the config file first so that every other flag (parsed afterwards into the same
+/// variables) overrides what the file says. Empty when absent.
+inline std::string PreParseConfigPath(int argc, char** argv) {
+  CLI::App pre;
+  pre.allow_extras();
+  pre.set_help_flag();
+  std::string path;
+  pre.add_option("--config", path);
+  try {
+    pre.parse(argc, argv);
+  } catch (const CLI::ParseError&) {
+    // Reported by the real parse.
+  }
+  return path;
+}
+
 /// Runs CLI11's parser with the project's exit-code convention: --help prints and
 /// returns 0; a usage error prints the message and a hint and returns 2; -1 = go on.
 inline int ParseCommandLine(CLI::App& app, int argc, char** argv) {
