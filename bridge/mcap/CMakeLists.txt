@@ -15,34 +15,20 @@ target_include_directories(rover_mcap PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_
 target_link_libraries(rover_mcap PRIVATE zstd::libzstd_shared PkgConfig::LZ4)
 rover_target_warnings(rover_mcap)
 
-# Our tests are registered as <executable>.<Suite>.<Test> so `ctest -R mcap_` selects
-# them all (rover_cc_test has no name prefix option; same flags and libraries otherwise).
-function(rover_mcap_test)
-  if(NOT ROVERLINK_BUILD_TESTS)
-    return()
-  endif()
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  if(NOT T_TIMEOUT)
-    set(T_TIMEOUT 300)
-  endif()
-  add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
-  rover_target_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}." DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${T_TIMEOUT})
-endfunction()
-
-rover_mcap_test(NAME mcap_test
+rover_cc_test(NAME mcap_test
+  TIMEOUT 300
   SOURCES test/test_files.cpp test/roundtrip_test.cpp test/malformed_test.cpp test/recover_test.cpp
   LIBS rover::mcap)
 
 # The fuzz entry point, also run by g++ builds as a bounded seeded-mutation pass.
-rover_mcap_test(NAME mcap_fuzz_smoke
+rover_cc_test(NAME mcap_fuzz_smoke
+  TIMEOUT 300
   SOURCES test/test_files.cpp test/reader_fuzz.cpp test/fuzz_smoke_test.cpp
   LIBS rover::mcap)
 
 # Independent reader: Node @mcap/core + @foxglove/omgidl-serialization decode what we wrote.
-rover_mcap_test(NAME mcap_node_reader
+rover_cc_test(NAME mcap_node_reader
+  TIMEOUT 300
   SOURCES test/node_reader_test.cpp
   LIBS rover::mcap rover::idl rover::schemas nlohmann_json::nlohmann_json)
 if(TARGET mcap_node_reader)

@@ -14,25 +14,6 @@ target_link_libraries(rover_bridge_record
   PRIVATE rover::idl rover::schemas rover::common Threads::Threads)
 rover_target_warnings(rover_bridge_record)
 
-# rover_bridge_test(NAME .. SOURCES .. LIBS .. [LABELS ..] [TIMEOUT s]): a GoogleTest
-# executable whose CTest names are prefixed "bridge_<name>." so `ctest -R bridge_`
-# selects every bridge test (rover_cc_test has no prefix option). Also used by
-# tests/bridge (CMake functions are global once defined; bridge/ is added first).
-function(rover_bridge_test)
-  if(NOT ROVERLINK_BUILD_TESTS)
-    return()
-  endif()
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
-  if(NOT T_TIMEOUT)
-    set(T_TIMEOUT 120)
-  endif()
-  add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
-  rover_target_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}." DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
-endfunction()
-
-rover_bridge_test(NAME bridge_record_unit
+rover_cc_test(NAME bridge_record_unit
   SOURCES test/topic_filter_test.cpp test/qos_metadata_test.cpp
   LIBS rover::bridge_record)

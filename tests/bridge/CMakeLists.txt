@@ -9,7 +9,7 @@ set(BRIDGE_TEST_DEFS
   ROVER_BRIDGE_PUBLISHER="$<TARGET_FILE:bridge_test_publisher>"
   ROVER_MCAP_NODE_READER_DIR="${CMAKE_SOURCE_DIR}/tests/interop/mcap_reader")
 
-rover_bridge_test(NAME bridge_test
+rover_cc_test(NAME bridge_test
   SOURCES bridge_test.cpp bridge_test_support.cpp
   LIBS rover::mcap rover::dds rover::idl rover::test_support nlohmann_json::nlohmann_json
   LABELS dds
@@ -21,7 +21,7 @@ endif()
 
 # 10 kHz of state-sized messages for 10 s, zero loss (benchmark-style; numbers in
 # docs/BENCHMARKS.md).
-rover_bridge_test(NAME bridge_slow_test
+rover_cc_test(NAME bridge_slow_test
   SOURCES bridge_slow_test.cpp bridge_test_support.cpp
   LIBS rover::mcap rover::dds rover::idl rover::test_support nlohmann_json::nlohmann_json
   LABELS slow

@@ -38,23 +38,7 @@ set_target_properties(rover_model_tool PROPERTIES OUTPUT_NAME rover-model
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 rover_target_warnings(rover_model_tool)
 
-# Like rover_cc_test, plus TEST_PREFIX so that `ctest -R model_` selects exactly this
-# component's test cases (rover_cc_test names them by suite only).
-function(rover_model_test)
-  if(NOT ROVERLINK_BUILD_TESTS)
-    return()
-  endif()
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
-  add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  rover_target_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME}
-    TEST_PREFIX "${T_NAME}."
-    DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT 120)
-endfunction()
-
-rover_model_test(NAME model_test
+rover_cc_test(NAME model_test
   SOURCES
     test/spatial_test.cpp
     test/screws_test.cpp
@@ -64,11 +48,11 @@ rover_model_test(NAME model_test
   LIBS rover::model)
 
 # Separate executable: it replaces the global operator new/delete to count allocations.
-rover_model_test(NAME model_alloc_test
+rover_cc_test(NAME model_alloc_test
   SOURCES test/alloc_test.cpp
   LIBS rover::model)
 
-rover_model_test(NAME model_config_test
+rover_cc_test(NAME model_config_test
   SOURCES test/config_test.cpp
   LIBS rover::model_config)
 
