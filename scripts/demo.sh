@@ -26,11 +26,12 @@ trap cleanup EXIT
 echo "demo: DDS domain $DOMAIN, course $COURSE, mission $MISSION, output $OUT/"
 "$BIN/rover-bridge" record --domain "$DOMAIN" -o "$OUT/recording.mcap" >"$OUT/bridge.log" 2>&1 &
 pids+=($!)
-# --estimator truth: the model runs on the simulator's configuration, because the
-# passive-joint estimator's contact-angle observer does not yet hold a 0.40 m step in
-# closed loop (it does on flat ground and turns; see docs/BENCHMARKS.md).
+# The vehicle drives the model on its own estimate (DEMO_ESTIMATOR=truth: on the
+# simulator's configuration instead). It climbs the 0.40 m step with it (12 of 13 runs
+# measured), but the contact angles it shows during and after the climb can be tens of
+# degrees off: issue 4, docs/BENCHMARKS.md.
 "$BIN/rover-vehicle" --domain "$DOMAIN" --course "$COURSE" --config config/vehicle.toml \
-  --estimator "${DEMO_ESTIMATOR:-truth}" \
+  --estimator "${DEMO_ESTIMATOR:-estimator}" \
   >"$OUT/vehicle.log" 2>&1 &
 pids+=($!)
 sleep 1

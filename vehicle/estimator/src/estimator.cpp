@@ -386,7 +386,14 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   v_O_H_ = x.head<2>();
   for (int j = 0; j < 3; ++j) {
     if (j == 0 && !central_contact_) continue;
-    eps_[static_cast<std::size_t>(j)] = Wrap(x(2 + j));
+    // The wheel-centre path over a height profile runs forward: its tangent's x
+    // component is >= 0 (a riser is +-90 deg). The solve works with velocities, whose
+    // direction can be backward (a pod slipping or driven in reverse), and an elevation
+    // beyond +-100 deg would make gamma jump by half a turn and the model drive that
+    // pod's wheels backward: in closed loop that fed back until the rover stalled.
+    double e = Wrap(x(2 + j));
+    if (std::cos(e) < -0.17) e = Wrap(e + kPi);
+    eps_[static_cast<std::size_t>(j)] = e;
   }
   for (int j = 0; j < 3; ++j) {
     const auto jj = static_cast<std::size_t>(j);

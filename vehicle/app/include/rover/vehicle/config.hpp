@@ -38,7 +38,7 @@ struct VehicleConfig {
   /// defaults anchor it (docs/BENCHMARKS.md and the estimator header give the
   /// trade-off against open-loop accuracy on steps).
   double estimator_gamma_common_sigma_mps = 0.1;
-  double estimator_gamma_level_time_constant_s = 1.0;
+  double estimator_gamma_level_time_constant_s = 1.5;
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes

@@ -57,9 +57,13 @@
 // time constant tau and differential gamma is not biased). sigma = 0.1 m/s, tau = 1 s
 // hold flat ground in closed loop (0.3 deg RMS, seeds 1..3, straight and turning) but
 // cost the step40 open-loop run its 2 deg (4.8 deg RMS); the defaults keep the step
-// behaviour. Neither fixes ramp/step/stairs in closed loop (the model's rates make the
-// plant slip there, also with the true configuration): that needs a slip-aware
-// observer (open).
+// behaviour (the vehicle uses sigma 0.1 m/s, tau 1.5 s). Path elevations eps_j are kept
+// within +-100 deg (a wheel-centre path over a height profile runs forward): without
+// that a slipping pod's backward velocity flipped gamma by half a turn and the closed
+// loop stalled at risers. With it the rover climbs ramp, step and stairs on its own
+// estimate, but gamma is then 15-40 deg RMS off (slip of up to 0.2 m/s on every wheel
+// while a pod climbs, also with the true configuration): a slip-aware observer is
+// still needed (open; docs/BENCHMARKS.md).
 #include <Eigen/Core>
 
 #include <array>
