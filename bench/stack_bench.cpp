@@ -18,6 +18,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -127,11 +128,22 @@ Percentiles MeasurePingPong(const std::string& self, int samples) {
 }
 
 // The vehicle with the DDS plant; this process is its drivers.
-Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds) {
+// Also returns the vehicle's last rt/rover/diagnostics of the run (*diag_out): its
+// loop timing with the DDS plant, i.e. without the simulator's substeps in the thread.
+Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
+                                msg::Diagnostics* diag_out, bool* have_diag) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
   std::string error;
   std::mutex m;
+  auto diag_reader = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
+      *participant, topics::kDiagnostics,
+      [&](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
+        std::lock_guard<std::mutex> lock(m);
+        *diag_out = d;
+        *have_diag = true;
+      },
+      &error);
   double last_wheel = 0.0;
   std::vector<double> latencies;
   int64_t toggle_ns = 0;
@@ -295,6 +307,14 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   const int64_t t0 = Clock().MonotonicNs();
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
   const double wall = NsToS(Clock().MonotonicNs() - t0);
+  // A process that died (or never started) would read as "0 % CPU": fail instead.
+  for (auto* p : {vehicle.get(), bridge.get(), op.get()}) {
+    if (p == nullptr || !p->Running()) {
+      std::fprintf(stderr, "stack_bench: a process of the CPU run is not running%s%s\n",
+                   p != nullptr ? "; its log:\n" : "", p != nullptr ? p->LogTail().c_str() : "");
+      std::exit(1);
+    }
+  }
   report.vehicle_pct = 100.0 * (CpuSeconds(vehicle->pid()) - v0) / wall;
   report.operator_pct = 100.0 * (CpuSeconds(op->pid()) - o0) / wall;
   report.bridge_pct = 100.0 * (CpuSeconds(bridge->pid()) - b0) / wall;
@@ -318,6 +338,15 @@ int main(int argc, char** argv) {
   rover::log::Init("stack_bench", rover::log::Level::kWarn);
   if (*pong) return RunPong(domain);
 
+  for (const char* exe : {"rover-vehicle", "rover-operator", "rover-bridge"}) {
+    const std::string path = bin_dir + "/" + exe;
+    if (access(path.c_str(), X_OK) != 0) {
+      std::fprintf(stderr, "stack_bench: %s is not an executable; build first (scripts/build.sh) or pass --bin-dir\n",
+                   path.c_str());
+      return 1;
+    }
+  }
+
   char self[4096] = {};
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
   const std::string self_path(self, n > 0 ? static_cast<std::size_t>(n) : 0);
@@ -325,7 +354,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "stack_bench: raw ping-pong ...\n");
   const Percentiles raw = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
   std::fprintf(stderr, "stack_bench: command -> wheel setpoint through rover-vehicle ...\n");
-  const Percentiles stack = MeasureStackLatency(bin_dir, seconds);
+  msg::Diagnostics dds_plant_diag;
+  bool have_dds_plant_diag = false;
+  const Percentiles stack =
+      MeasureStackLatency(bin_dir, seconds, &dds_plant_diag, &have_dds_plant_diag);
   std::fprintf(stderr, "stack_bench: start to first state ...\n");
   const Percentiles start = MeasureStartToFirstState(bin_dir, 5);
   std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
@@ -349,17 +381,24 @@ int main(int argc, char** argv) {
                   kv.value().c_str());
     }
   }
-  if (cpu.have_diag) {
-    const auto& d = cpu.diag;
+  const auto print_loop = [](const char* what, const msg::Diagnostics& d) {
     const double period = 1.0 / d.loop_rate_hz();
-    std::printf("rover-vehicle loop (rt/rover/diagnostics, last 1000 cycles, operator and bridge running):\n"
+    std::printf("%s:\n"
                 "compute p50 %.1f us, p99 %.1f us, max %.1f us; period p50 %.3f ms, p99 %.3f ms "
                 "(jitter p99 %.1f %% of the period), max %.3f ms; missed deadlines %llu of %llu cycles\n",
-                d.compute_p50_s() * 1e6, d.compute_p99_s() * 1e6, d.compute_max_s() * 1e6,
+                what, d.compute_p50_s() * 1e6, d.compute_p99_s() * 1e6, d.compute_max_s() * 1e6,
                 d.period_p50_s() * 1e3, d.period_p99_s() * 1e3,
                 100.0 * std::abs(d.period_p99_s() - period) / period, d.period_max_s() * 1e3,
                 static_cast<unsigned long long>(d.missed_deadlines()),
                 static_cast<unsigned long long>(d.cycles()));
+  };
+  if (have_dds_plant_diag) {
+    print_loop("rover-vehicle loop with the DDS plant (drivers emulated by this bench, 200 Hz frames; last 1000 cycles)",
+               dds_plant_diag);
+  }
+  if (cpu.have_diag) {
+    print_loop("rover-vehicle loop on the simulator (last 1000 cycles, operator and bridge running)",
+               cpu.diag);
   }
   return 0;
 }

@@ -38,8 +38,7 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   return out_;
 }
 
-const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames,
-                                         bool publish) {
+const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames) {
   for (const auto& frame : frames) {
     estimator_->Update(frame);
     if (frame.wheels.valid) {
@@ -49,12 +48,14 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
     }
   }
   out_.estimate = estimator_->Estimate();
-  if (!publish) return out_;
-  out_.forward = model::ForwardVelocity(config_.geometry, out_.estimate.config,
-                                        out_.wheel_measured_radps);
-  out_.traction = model::Traction(config_.geometry, out_.estimate.config,
-                                  config_.geometry.wheel_torque_limit_nm);
   return out_;
+}
+
+void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {
+  out->forward = model::ForwardVelocity(config.geometry, out->estimate.config,
+                                        out->wheel_measured_radps);
+  out->traction = model::Traction(config.geometry, out->estimate.config,
+                                  config.geometry.wheel_torque_limit_nm);
 }
 
 void TruthConfigurationSource::Update(const sim::SensorFrame& /*frame*/) {

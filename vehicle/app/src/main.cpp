@@ -8,6 +8,7 @@
 
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <atomic>
 #include <cerrno>
@@ -15,6 +16,7 @@
 #include <csignal>
 #include <cstring>
 #include <cstdio>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -23,6 +25,7 @@
 #include "estimator_source.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
+#include "rover/common/pi_mutex.hpp"
 #include "rover/common/stats.hpp"
 #include "rover/dds/cli.hpp"
 #include "rover/dds/endpoint.hpp"
@@ -103,7 +106,9 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     source = rover::vehicle::MakeEstimatorSource(config);
   }
   rover::vehicle::VehicleCycle cycle(config, clock, std::move(source));
-  std::mutex cycle_mutex;  // serialises DDS callbacks with the control cycle
+  // Serialises DDS callbacks with the control cycle; priority inheritance because the
+  // loop thread may be SCHED_FIFO and the callbacks are not (rover/common/pi_mutex.hpp).
+  rover::PiMutex cycle_mutex;
 
   // Endpoints.
   using rover::dds::Reader;
@@ -123,7 +128,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       *participant, topics::kRoverCmd,
       [&](const msg::BodyTwistCommand& in, const SampleMeta&) {
         const auto cmd = rover::vehicle::FromIdl(in);
-        std::lock_guard<std::mutex> lock(cycle_mutex);
+        std::lock_guard<rover::PiMutex> lock(cycle_mutex);
         const auto verdict = cycle.controller().OnCommand(cmd);
         if (verdict != rover::control::Verdict::kOtherVehicle) commands_received.fetch_add(1);
         if (verdict == rover::control::Verdict::kNonFinite ||
@@ -136,7 +141,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   auto cmd_vel_reader = Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
       *participant, topics::kCmdVel,
       [&](const geometry_msgs::msg::dds_::Twist_& in, const SampleMeta&) {
-        std::lock_guard<std::mutex> lock(cycle_mutex);
+        std::lock_guard<rover::PiMutex> lock(cycle_mutex);
         commands_received.fetch_add(1);
         if (cycle.controller().OnCmdVel(rover::vehicle::FromIdl(in)) ==
             rover::control::Verdict::kNonFinite) {
@@ -148,7 +153,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       *participant, topics::kEstop,
       [&](const msg::EmergencyStop& in, const SampleMeta&) {
         const auto e = rover::vehicle::FromIdl(in);
-        std::lock_guard<std::mutex> lock(cycle_mutex);
+        std::lock_guard<rover::PiMutex> lock(cycle_mutex);
         if (cycle.controller().OnEmergencyStop(e)) {
           if (e.engaged) {
             ROVER_LOG_WARN("E-STOP engaged by '{}': {}", e.operator_id, e.reason);
@@ -184,6 +189,9 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     }
   }
 
+  // Timer slack (50 us by default for normal threads) would be added to every wake-up.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  const int64_t spin_ns = SToNs(config.spin_us * 1e-6);
   const double period_s = 1.0 / config.loop_rate_hz;
   const int64_t period_ns = SToNs(period_s);
   const int state_every =
@@ -193,12 +201,116 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
                  config.vehicle_id, participant->domain_id(), plant->Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / state_every, config.control.cmd_timeout_s);
 
+  // rt/rover/state is written by its own thread at normal priority: the forward model
+  // and traction ellipsoid it needs (monitoring, no control decision depends on them),
+  // the IDL conversion and the DDS write stay out of the control loop. The loop hands
+  // over a copy of the cycle's output; a slow writer only ever sees the newest one.
+  // rt/rover/diagnostics likewise, once per diagnostics period.
+  struct StateMailbox {
+    rover::PiMutex mutex;
+    std::condition_variable_any ready;
+    bool pending = false;
+    bool stop = false;
+    rover::vehicle::CycleOutput cycle;
+    rover::sim::GroundTruth truth;
+    bool has_truth = false;
+    int64_t stamp_ns = 0;
+    uint64_t seq = 0;
+    bool diag_pending = false;
+    rover::RollingStats period_stats{1000}, compute_stats{1000}, plant_stats{1000};
+    rover::control::Counters counters;
+    uint64_t cycles = 0, missed = 0;
+    double command_rate_hz = 0.0;
+    bool plant_healthy = true;
+    const char* plant_why = "";
+    int64_t diag_stamp_ns = 0;
+  } box;
+  std::thread state_thread([&] {
+    rover::vehicle::CycleOutput c;
+    rover::sim::GroundTruth truth;
+    msg::VehicleState state_msg;
+    rover::RollingStats period{1000}, compute{1000}, plant_time{1000};
+    rover::control::Counters counters;
+    uint64_t diag_seq = 0;
+    for (;;) {
+      rover::vehicle::StateExtras extras;
+      bool state_due = false;
+      bool diag_due = false;
+      uint64_t n_cycles = 0, n_missed = 0;
+      double cmd_rate = 0.0;
+      bool healthy = true;
+      std::string why;
+      int64_t diag_stamp = 0;
+      {
+        std::unique_lock<rover::PiMutex> lock(box.mutex);
+        box.ready.wait(lock, [&] { return box.pending || box.diag_pending || box.stop; });
+        if (!box.pending && !box.diag_pending) return;  // stopping, nothing left to write
+        if (box.pending) {
+          c = box.cycle;
+          truth = box.truth;
+          extras = {box.stamp_ns, box.seq, box.has_truth ? &truth : nullptr};
+          box.pending = false;
+          state_due = true;
+        }
+        if (box.diag_pending) {
+          period = box.period_stats;
+          compute = box.compute_stats;
+          plant_time = box.plant_stats;
+          counters = box.counters;
+          n_cycles = box.cycles;
+          n_missed = box.missed;
+          cmd_rate = box.command_rate_hz;
+          healthy = box.plant_healthy;
+          why = box.plant_why;
+          diag_stamp = box.diag_stamp_ns;
+          box.diag_pending = false;
+          diag_due = true;
+        }
+      }
+      if (state_due) {
+        rover::vehicle::ComputeMonitoring(config, &c);
+        rover::vehicle::ToIdl(config, c, extras, &state_msg);
+        state_writer->Write(state_msg);
+      }
+      if (diag_due) {
+        msg::Diagnostics diag;
+        diag.vehicle_id(config.vehicle_id);
+        diag.stamp_ns(diag_stamp);
+        diag.seq(++diag_seq);
+        diag.loop_rate_hz(config.loop_rate_hz);
+        diag.period_p50_s(period.Percentile(50));
+        diag.period_p99_s(period.Percentile(99));
+        diag.period_max_s(period.Max());
+        diag.compute_p50_s(compute.Percentile(50));
+        diag.compute_p99_s(compute.Percentile(99));
+        diag.compute_max_s(compute.Max());
+        diag.cycles(n_cycles);
+        diag.missed_deadlines(n_missed);
+        diag.command_rate_hz(cmd_rate);
+        diag.rejected_nonfinite(counters.nonfinite);
+        diag.clamped_out_of_range(counters.clamped);
+        diag.rejected_stale(counters.stale);
+        diag.rejected_old_seq(counters.old_seq);
+        diag.ignored_other_vehicle(counters.other_vehicle);
+        diag.estop_events(counters.estop_events);
+        diag.watchdog_trips(counters.watchdog_trips);
+        msg::DiagnosticValue plant_kv, plant_time_kv;
+        plant_kv.key("plant");
+        plant_kv.value(std::string(plant->Kind()) + (healthy ? " ok" : " " + why));
+        plant_time_kv.key("plant_step_p99_us");
+        plant_time_kv.value(fmt::format("{:.1f}", plant_time.Percentile(99) * 1e6));
+        diag.values({plant_kv, plant_time_kv});
+        diag_writer->Write(diag);
+      }
+    }
+  });
+
   rover::RollingStats period_stats(1000), compute_stats(1000), plant_stats(1000);
   std::vector<rover::sim::SensorFrame> frames;
   frames.reserve(64);
   msg::VehicleState state;
-  msg::Diagnostics diag;
-  uint64_t cycles = 0, missed = 0, state_seq = 0, diag_seq = 0;
+  rover::control::Counters counters_now;
+  uint64_t cycles = 0, missed = 0, state_seq = 0;
   uint64_t commands_at_last_diag = 0;
   rover::control::Mode last_mode = rover::control::Mode::kStarting;
   const int64_t start_ns = clock.MonotonicNs();
@@ -208,7 +320,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   const int64_t end_ns = config.duration_s > 0 ? start_ns + SToNs(config.duration_s) : INT64_MAX;
 
   while (!g_stop.load() && clock.MonotonicNs() < end_ns) {
-    rover::SleepUntilMonotonicNs(next_ns);
+    rover::SleepUntilMonotonicNs(next_ns, spin_ns);
     if (g_stop.load()) break;
     const int64_t wake_ns = clock.MonotonicNs();
     period_stats.Add(NsToS(wake_ns - last_cycle_ns));
@@ -221,7 +333,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     rover::control::Mode mode;
     int64_t plant_ns = 0;
     {
-      std::lock_guard<std::mutex> lock(cycle_mutex);
+      std::lock_guard<rover::PiMutex> lock(cycle_mutex);
       const auto& computed = cycle.Compute(period_s, healthy, why);
       // The plant's time (the simulator's substeps, or a DDS write) is measured
       // apart from the vehicle's own compute: with real drivers it is not ours.
@@ -231,7 +343,8 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       plant->TakeSensorFrames(&frames);
       plant_ns = clock.MonotonicNs() - plant_start_ns;
       mode = computed.control.mode;
-      cycle.Observe(frames, state_slot || mode != last_mode);
+      cycle.Observe(frames);
+      counters_now = cycle.controller().counters();
     }
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
@@ -248,42 +361,38 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     // State at its rate, and at once on a mode change (operators see stops without
     // waiting for the next slot).
     if (mode_changed || state_slot) {
-      rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
-      rover::vehicle::ToIdl(config, out, extras, &state);
-      state_writer->Write(state);
+      {
+        std::lock_guard<rover::PiMutex> lock(box.mutex);
+        box.cycle = out;
+        box.has_truth = plant->Truth() != nullptr;
+        if (box.has_truth) box.truth = *plant->Truth();
+        box.stamp_ns = clock.WallNs();
+        box.seq = ++state_seq;
+        box.pending = true;
+      }
+      box.ready.notify_one();
     }
     if (done_ns >= next_diag_ns) {
-      const auto& counters = cycle.controller().counters();
+      // Hand the numbers over; percentiles, formatting and the write happen on the
+      // state thread (copying into same-capacity buffers does not allocate).
       const uint64_t cmds = commands_received.load();
-      diag.vehicle_id(config.vehicle_id);
-      diag.stamp_ns(clock.WallNs());
-      diag.seq(++diag_seq);
-      diag.loop_rate_hz(config.loop_rate_hz);
-      diag.period_p50_s(period_stats.Percentile(50));
-      diag.period_p99_s(period_stats.Percentile(99));
-      diag.period_max_s(period_stats.Max());
-      diag.compute_p50_s(compute_stats.Percentile(50));
-      diag.compute_p99_s(compute_stats.Percentile(99));
-      diag.compute_max_s(compute_stats.Max());
-      diag.cycles(cycles);
-      diag.missed_deadlines(missed);
-      diag.command_rate_hz(static_cast<double>(cmds - commands_at_last_diag) /
-                           NsToS(diag_period_ns));
+      {
+        std::lock_guard<rover::PiMutex> lock(box.mutex);
+        box.period_stats = period_stats;
+        box.compute_stats = compute_stats;
+        box.plant_stats = plant_stats;
+        box.counters = counters_now;
+        box.cycles = cycles;
+        box.missed = missed;
+        box.command_rate_hz =
+            static_cast<double>(cmds - commands_at_last_diag) / NsToS(diag_period_ns);
+        box.plant_healthy = healthy;
+        box.plant_why = why;
+        box.diag_stamp_ns = clock.WallNs();
+        box.diag_pending = true;
+      }
+      box.ready.notify_one();
       commands_at_last_diag = cmds;
-      diag.rejected_nonfinite(counters.nonfinite);
-      diag.clamped_out_of_range(counters.clamped);
-      diag.rejected_stale(counters.stale);
-      diag.rejected_old_seq(counters.old_seq);
-      diag.ignored_other_vehicle(counters.other_vehicle);
-      diag.estop_events(counters.estop_events);
-      diag.watchdog_trips(counters.watchdog_trips);
-      msg::DiagnosticValue plant_kv, plant_time_kv;
-      plant_kv.key("plant");
-      plant_kv.value(std::string(plant->Kind()) + (healthy ? " ok" : std::string(" ") + why));
-      plant_time_kv.key("plant_step_p99_us");
-      plant_time_kv.value(fmt::format("{:.1f}", plant_stats.Percentile(99) * 1e6));
-      diag.values({plant_kv, plant_time_kv});
-      diag_writer->Write(diag);
       next_diag_ns += diag_period_ns;
     }
 
@@ -299,12 +408,19 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // Shutdown: zero wheel rates first, then say so, then leave.
   plant->Apply(rover::model::WheelRates::Zero(), false, period_s);
   {
-    std::lock_guard<std::mutex> lock(cycle_mutex);
+    std::lock_guard<rover::PiMutex> lock(box.mutex);
+    box.stop = true;
+  }
+  box.ready.notify_one();
+  state_thread.join();  // writes what was pending, so the last word is ours below
+  {
+    std::lock_guard<rover::PiMutex> lock(cycle_mutex);
     rover::vehicle::CycleOutput out = cycle.output();
     out.wheel_command_radps.setZero();
     out.control.mode = rover::control::Mode::kStopped;
     out.control.detail = "vehicle shutting down";
     out.control.limited.setZero();
+    rover::vehicle::ComputeMonitoring(config, &out);
     rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
     rover::vehicle::ToIdl(config, out, extras, &state);
     state_writer->Write(state);
@@ -342,6 +458,9 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", config.realtime_priority,
                  "SCHED_FIFO priority of the loop thread (1..99, 0 = off; needs root)")
       ->check(CLI::Range(0, 99));
+  app.add_option("--spin-us", config.spin_us,
+                 "busy-wait this long before each deadline instead of sleeping [us] (0 = off)")
+      ->check(CLI::Range(0.0, 5000.0));
   app.add_option("--state-rate", config.state_rate_hz, "rt/rover/state rate [Hz]")
       ->check(CLI::Range(0.1, 2000.0));
   app.add_option("--cmd-timeout", config.control.cmd_timeout_s,

@@ -34,12 +34,13 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
   VehicleConfig config;
   std::string error;
   const auto good = Write("vehicle_good.toml",
-                          "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\n"
+                          "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\nspin_us = 150\n"
                           "[limits]\nvx = { max = 0.5, accel = 1.0 }\n[sim]\ncourse = 'step40'\n");
   ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
   EXPECT_EQ(config.vehicle_id, "r7");
   EXPECT_EQ(config.control.vehicle_id, "r7");
   EXPECT_EQ(config.loop_rate_hz, 50.0);
+  EXPECT_EQ(config.spin_us, 150.0);
   EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs, 0.5);
   EXPECT_EQ(config.control.limits.axes[control::kVx].max_decel, 1.5);  // untouched
   EXPECT_EQ(config.sim.course, "step40");

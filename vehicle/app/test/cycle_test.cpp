@@ -83,7 +83,8 @@ void CycleTest::DriveForwardAndCheck(double dx_tol, double wheel_tol) {
     cycle_->controller().OnCommand(Cmd(0.3));
     Tick();
   }
-  const auto& out = cycle_->output();
+  CycleOutput out = cycle_->output();
+  ComputeMonitoring(config_, &out);  // what the state-publishing thread adds
   EXPECT_EQ(out.control.mode, control::Mode::kDriving);
   // 3 s at 0.3 m/s after a 0.375 s ramp at 0.8 m/s^2: 0.3 * (3 - 0.375 / 2) = 0.84 m.
   const double dx = plant_->Truth()->X_WB.translation().x() - x0;

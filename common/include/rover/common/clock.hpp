@@ -46,6 +46,11 @@ class ManualClock final : public Clock {
 /// so a periodic loop does not accumulate drift. Returns early on a signal.
 void SleepUntilMonotonicNs(int64_t deadline_ns);
 
+/// The same, but sleeps only until `spin_ns` before the deadline and busy-waits the
+/// rest: the thread is already running (no timer slack, no wake-up from an idle CPU
+/// state) when the deadline comes, for the price of spin_ns of CPU per call.
+void SleepUntilMonotonicNs(int64_t deadline_ns, int64_t spin_ns);
+
 constexpr double NsToS(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 constexpr int64_t SToNs(double s) { return static_cast<int64_t>(s * 1e9); }
 

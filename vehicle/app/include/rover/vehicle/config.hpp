@@ -27,6 +27,9 @@ struct VehicleConfig {
   /// SCHED_FIFO priority of the loop thread (1..99; 0 = normal scheduling). Needs
   /// root or CAP_SYS_NICE; without it the vehicle warns and runs normally.
   int realtime_priority = 0;
+  /// Busy-wait this long before each deadline instead of sleeping [us] (0 = off):
+  /// trades that much CPU per cycle for a punctual wake-up (docs/BENCHMARKS.md).
+  double spin_us = 0.0;
   control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
   std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)

@@ -63,11 +63,9 @@ class VehicleCycle {
   /// `plant_healthy` false forces a stop (fail safe) with `plant_detail` as the reason.
   const CycleOutput& Compute(double dt_s, bool plant_healthy, const char* plant_detail);
 
-  /// After the plant ran: feeds the new sensor frames to the estimator. With
-  /// `publish` it also runs what only the published state needs: the forward model
-  /// on the measured wheel rates (measured twist, slip) and statics/traction, so a
-  /// 100 Hz loop publishing at 50 Hz pays for them every other cycle.
-  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames, bool publish = true);
+  /// After the plant ran: feeds the new sensor frames to the estimator and keeps the
+  /// measured wheel rates. What only the published state needs is ComputeMonitoring.
+  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames);
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }
 
@@ -78,6 +76,12 @@ class VehicleCycle {
   CycleOutput out_;
   bool last_singular_ = false;
 };
+
+/// What only the published state needs, on a copy of a cycle's output: the forward
+/// model on the measured wheel rates (measured twist, slip residual) and the statics /
+/// traction ellipsoid. The vehicle runs it on its state-publishing thread, off the
+/// control loop: no control decision depends on it.
+void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out);
 
 /// The simulator's truth as the configuration source (for tests and `--estimator truth`).
 class TruthConfigurationSource final : public ConfigurationSource {
