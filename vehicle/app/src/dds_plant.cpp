@@ -16,7 +16,7 @@ std::unique_ptr<DdsPlant> DdsPlant::Create(dds::Participant& participant,
       participant, topics::kSensors,
       [raw](const msg::SensorFrame& frame, const dds::SampleMeta&) {
         if (frame.vehicle_id() != raw->vehicle_id_) return;
-        std::lock_guard<std::mutex> lock(raw->mutex_);
+        std::lock_guard<rover::PiMutex> lock(raw->mutex_);
         // Bounded: if the loop stalls, keep the newest frames only.
         if (raw->pending_.size() >= 64) raw->pending_.erase(raw->pending_.begin());
         raw->pending_.push_back(FromIdl(frame));
@@ -40,13 +40,13 @@ void DdsPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, do
 }
 
 void DdsPlant::TakeSensorFrames(std::vector<sim::SensorFrame>* frames) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<rover::PiMutex> lock(mutex_);
   frames->insert(frames->end(), pending_.begin(), pending_.end());
   pending_.clear();
 }
 
 bool DdsPlant::Healthy(const char** why) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<rover::PiMutex> lock(mutex_);
   if (last_frame_mono_ns_ < 0) {
     *why = "plant: no sensor frame from the drivers yet";
     return false;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rover/common/clock.hpp"
+#include "rover/common/pi_mutex.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/vehicle/plant.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -34,7 +35,8 @@ class DdsPlant final : public Plant {
   const Clock& clock_;
   std::unique_ptr<dds::Writer<msg::WheelCommandPubSubType>> writer_;
   std::unique_ptr<dds::Reader<msg::SensorFramePubSubType>> reader_;
-  mutable std::mutex mutex_;
+  // Shared with the DDS listener thread; priority inheritance for a SCHED_FIFO loop.
+  mutable rover::PiMutex mutex_;
   std::vector<sim::SensorFrame> pending_;
   int64_t last_frame_mono_ns_ = -1;
   uint64_t seq_ = 0;

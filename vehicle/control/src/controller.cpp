@@ -205,8 +205,11 @@ ControlOutput Controller::Step(double dt_s, bool singular) {
   }
   out.source = source;
 
+  if (singular) last_singular_mono_ns_ = now_mono;
+  const bool degraded = last_singular_mono_ns_ >= 0 &&
+                        NsToS(now_mono - last_singular_mono_ns_) < config_.degraded_hold_s;
   TwistLimits limits = config_.limits;
-  if (singular) {
+  if (degraded) {
     for (auto& axis : limits.axes) axis.max_abs *= config_.degraded_limit_scale;
   }
 
@@ -233,8 +236,8 @@ ControlOutput Controller::Step(double dt_s, bool singular) {
     } else {
       target = ClampToLimits(selected->twist, limits).twist;
       stopping = false;
-      out.mode = singular ? Mode::kDegraded : Mode::kDriving;
-      out.detail = singular ? "near a singular configuration: limits scaled down" : "";
+      out.mode = degraded ? Mode::kDegraded : Mode::kDriving;
+      out.detail = degraded ? "near a singular configuration: limits scaled down" : "";
     }
   }
   limited_ = RateLimit(limited_, target, dt_s, limits, stopping);

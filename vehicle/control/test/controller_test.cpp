@@ -236,6 +236,33 @@ TEST_F(ControllerTest, SingularConfigurationDegradesLimits) {
   EXPECT_NEAR(out.limited[kVx], 0.3, 1e-9);  // 1.0 m/s limit scaled by 0.3
 }
 
+TEST_F(ControllerTest, DegradedModeHoldsUntilTheConfigurationStaysRegular) {
+  // The singular flag flickers (one cycle on, a few off): the mode stays DEGRADED and
+  // leaves it only degraded_hold_s (0.3 s) after the last singular cycle.
+  ControlOutput out;
+  int mode_changes = 0;
+  Mode last = Mode::kStarting;
+  for (int i = 0; i < 100; ++i) {
+    controller_.OnCommand(Cmd(0.2));
+    clock_.AdvanceS(kDt);
+    out = controller_.Step(kDt, /*singular=*/i % 5 == 0);
+    if (i > 0 && out.mode != last) ++mode_changes;
+    last = out.mode;
+    EXPECT_EQ(out.mode, Mode::kDegraded) << "cycle " << i;
+  }
+  EXPECT_EQ(mode_changes, 0);
+  int regular_cycles = 0;
+  while (out.mode == Mode::kDegraded && regular_cycles < 1000) {
+    controller_.OnCommand(Cmd(0.2));
+    clock_.AdvanceS(kDt);
+    out = controller_.Step(kDt, false);
+    ++regular_cycles;
+  }
+  EXPECT_EQ(out.mode, Mode::kDriving);
+  // The last singular cycle was 4 cycles before the loop ended; 0.3 s in all.
+  EXPECT_NEAR((regular_cycles + 4) * kDt, 0.3, kDt + 1e-9);
+}
+
 TEST_F(ControllerTest, CommandAgeIsReported) {
   EXPECT_EQ(controller_.Step(kDt, false).command_age_s, -1.0);
   controller_.OnCommand(Cmd(0.1));

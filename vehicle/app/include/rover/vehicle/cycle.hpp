@@ -1,9 +1,10 @@
 #pragma once
 // One control cycle of the vehicle, without DDS: command handling (controller),
-// configuration estimate (estimator), inverse velocity model with saturation,
-// then after the plant ran: forward model (measured twist, slip), statics and the
-// traction ellipsoid, the climb check. The app runs it at a fixed rate and
-// publishes what it returns.
+// configuration estimate (estimator), inverse velocity model with saturation, and
+// after the plant ran the new sensor frames into the estimator. The app runs it at a
+// fixed rate; what only the published state needs (forward model: measured twist and
+// slip; statics and the traction ellipsoid) is ComputeMonitoring, which the app runs
+// on its state thread on a copy.
 #include <array>
 #include <memory>
 #include <string>

@@ -61,6 +61,10 @@ struct ControllerConfig {
   /// Near a singular configuration the vehicle keeps driving with every velocity
   /// limit scaled by this factor (degraded mode).
   double degraded_limit_scale = 0.3;
+  /// Degraded mode lasts until the configuration has been regular this long [s]: the
+  /// model's singular flag flickers near the boundary (climbing a step, many times a
+  /// second), and the mode, the limits and the operator's banner should not.
+  double degraded_hold_s = 0.3;
 };
 
 struct Counters {
@@ -123,6 +127,7 @@ class Controller {
   std::map<std::string, uint64_t> last_estop_seq_by_operator_;
   uint64_t last_accepted_seq_ = 0;
   int64_t last_accept_mono_ns_ = -1;
+  int64_t last_singular_mono_ns_ = -1;
   Source last_source_ = Source::kNone;
   bool ever_commanded_ = false;
   bool latched_ = false;           // watchdog or e-stop clear: waiting for a fresh enable
