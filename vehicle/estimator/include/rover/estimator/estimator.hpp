@@ -60,8 +60,8 @@
 // behaviour (the vehicle uses sigma 0.1 m/s, tau 1.5 s). Path elevations eps_j are kept
 // within +-100 deg (a wheel-centre path over a height profile runs forward): without
 // that a slipping pod's backward velocity flipped gamma by half a turn and the closed
-// loop stalled at risers. With it the rover climbs ramp, step and stairs on its own
-// estimate, but gamma is then 15-40 deg RMS off (slip of up to 0.2 m/s on every wheel
+// loop stalled at risers. With it the rover climbs ramp and stairs on its own estimate
+// (20 of 20 seeds) and the step in 15 of 20, but gamma is then 15-40 deg RMS off (slip of up to 0.2 m/s on every wheel
 // while a pod climbs, also with the true configuration): a slip-aware observer is
 // still needed (open; docs/BENCHMARKS.md).
 #include <Eigen/Core>
