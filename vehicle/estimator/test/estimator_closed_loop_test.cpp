@@ -194,11 +194,11 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
 // (config/vehicle.toml [estimator]: common sigma 0.1 m/s, level anchor 1.5 s) from rest
 // over the ramp, the step and the stairs, seeds 1..20. Before the contact-path
 // elevations were kept within +-100 deg (estimator.cpp) the rover stalled at the riser
-// in every run. Progress is asserted, as a count: the closed loop is chaotic (a 1e-7
-// change of the observer's solver tolerance turns some step runs from climbing to
-// stalling), the step still stalls in some seeds, and gamma itself is far from its
-// open-loop accuracy (15-40 deg RMS: the model's rates on a wrong gamma make every
-// wheel slip, and the observer reads speeds). Issue 4 keeps that open.
+// in every run. Progress is asserted, as a count with margin: the closed loop is
+// chaotic (a 1e-7 change of the observer's solver tolerance turns some step runs from
+// climbing to stalling), the step still stalls in some seeds, and gamma itself is far
+// from its open-loop accuracy (15-40 deg RMS: the model's rates on a wrong gamma make
+// every wheel slip, and the observer reads speeds). Issue 4 keeps that open.
 TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
   for (const char* course : {"ramp15", "step40", "stairs"}) {
     int reached = 0;
@@ -216,8 +216,10 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
       EXPECT_LE(r.rms_beta_deg, 0.5) << Describe(run, r);
     }
     std::printf("%s: reached the end in %d of 20 seeds\n", course, reached);
-    // Measured when this test was written: ramp15 20, step40 15, stairs 20.
-    EXPECT_GE(reached, std::string(course) == "step40" ? 15 : 20) << course;
+    // Measured when this test was written: ramp15 20, step40 15, stairs 20. The bounds
+    // leave room for the chaos (a change of rounding moves a few seeds either way) and
+    // still catch the failure this guards against: before the fix none climbed.
+    EXPECT_GE(reached, std::string(course) == "step40" ? 12 : 18) << course;
   }
 }
 
