@@ -33,10 +33,7 @@ void SleepUntilMonotonicNs(int64_t deadline_ns, int64_t spin_ns) {
     return;
   }
   SleepUntilMonotonicNs(deadline_ns - spin_ns);
-  for (;;) {
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    if (static_cast<int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec >= deadline_ns) return;
+  while (Read(CLOCK_MONOTONIC) < deadline_ns) {
   }
 }
 

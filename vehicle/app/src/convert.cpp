@@ -1,6 +1,9 @@
 #include "convert.hpp"
 
 #include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <string>
 
 namespace rover::vehicle {
 namespace {
@@ -48,6 +51,38 @@ void ToIdl(const model::EndPodGeometry& g, msg::PodGeometry* out) {
   out->mass_kg(g.mass_kg);
 }
 }  // namespace
+
+void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind,
+           uint64_t seq, msg::Diagnostics* out) {
+  out->vehicle_id(config.vehicle_id);
+  out->stamp_ns(loop.stamp_ns);
+  out->seq(seq);
+  out->loop_rate_hz(config.loop_rate_hz);
+  out->period_p50_s(loop.period_s.Percentile(50));
+  out->period_p99_s(loop.period_s.Percentile(99));
+  out->period_max_s(loop.period_s.Max());
+  out->compute_p50_s(loop.compute_s.Percentile(50));
+  out->compute_p99_s(loop.compute_s.Percentile(99));
+  out->compute_max_s(loop.compute_s.Max());
+  out->cycles(loop.cycles);
+  out->missed_deadlines(loop.missed_deadlines);
+  out->command_rate_hz(loop.command_rate_hz);
+  const control::Counters& c = loop.counters;
+  out->rejected_nonfinite(c.nonfinite);
+  out->clamped_out_of_range(c.clamped);
+  out->rejected_stale(c.stale);
+  out->rejected_old_seq(c.old_seq);
+  out->ignored_other_vehicle(c.other_vehicle);
+  out->estop_events(c.estop_events);
+  out->watchdog_trips(c.watchdog_trips);
+  msg::DiagnosticValue plant_kv, plant_time_kv;
+  plant_kv.key("plant");
+  plant_kv.value(std::string(plant_kind) +
+                 (loop.plant_healthy ? " ok" : std::string(" ") + loop.plant_detail));
+  plant_time_kv.key("plant_step_p99_us");
+  plant_time_kv.value(fmt::format("{:.1f}", loop.plant_s.Percentile(99) * 1e6));
+  out->values({plant_kv, plant_time_kv});
+}
 
 msg::VehicleMode ToIdl(control::Mode mode) {
   switch (mode) {

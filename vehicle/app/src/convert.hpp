@@ -1,7 +1,9 @@
 #pragma once
 // Conversions at the DDS edge of the vehicle: IDL <-> the pure libraries' types.
 #include "geometry_msgsPubSubTypes.h"
+#include "rover/common/stats.hpp"
 #include "rover/control/command.hpp"
+#include "rover/control/controller.hpp"
 #include "rover/sim/sensor_frame.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
@@ -24,6 +26,24 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& cycle, const StateExt
            msg::VehicleState* out);
 void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,
            const std::vector<double>& terrain_z_m, int64_t stamp_ns, msg::VehicleDescription* out);
+
+/// What the control loop hands over once per diagnostics period (copied whole: the
+/// stats buffers keep their capacity, so the copy does not allocate).
+struct LoopDiagnostics {
+  RollingStats period_s{1000};
+  RollingStats compute_s{1000};
+  RollingStats plant_s{1000};
+  control::Counters counters;
+  uint64_t cycles = 0;
+  uint64_t missed_deadlines = 0;
+  double command_rate_hz = 0.0;
+  bool plant_healthy = true;
+  const char* plant_detail = "";  ///< a static string from Plant::Healthy
+  int64_t stamp_ns = 0;
+};
+/// Percentiles and formatting: call off the control loop.
+void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind,
+           uint64_t seq, msg::Diagnostics* out);
 
 msg::VehicleMode ToIdl(control::Mode mode);
 

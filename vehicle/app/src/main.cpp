@@ -206,111 +206,72 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // the IDL conversion and the DDS write stay out of the control loop. The loop hands
   // over a copy of the cycle's output; a slow writer only ever sees the newest one.
   // rt/rover/diagnostics likewise, once per diagnostics period.
-  struct StateMailbox {
-    rover::PiMutex mutex;
-    std::condition_variable_any ready;
-    bool pending = false;
-    bool stop = false;
+  uint64_t state_seq = 0;
+  struct StateSnapshot {
     rover::vehicle::CycleOutput cycle;
     rover::sim::GroundTruth truth;
     bool has_truth = false;
     int64_t stamp_ns = 0;
     uint64_t seq = 0;
+  };
+  struct Mailbox {
+    rover::PiMutex mutex;
+    std::condition_variable_any ready;
+    bool stop = false;
+    bool state_pending = false;
     bool diag_pending = false;
-    rover::RollingStats period_stats{1000}, compute_stats{1000}, plant_stats{1000};
-    rover::control::Counters counters;
-    uint64_t cycles = 0, missed = 0;
-    double command_rate_hz = 0.0;
-    bool plant_healthy = true;
-    const char* plant_why = "";
-    int64_t diag_stamp_ns = 0;
+    StateSnapshot state;
+    rover::vehicle::LoopDiagnostics diag;
   } box;
   std::thread state_thread([&] {
-    rover::vehicle::CycleOutput c;
-    rover::sim::GroundTruth truth;
+    StateSnapshot snap;
+    rover::vehicle::LoopDiagnostics loop;
     msg::VehicleState state_msg;
-    rover::RollingStats period{1000}, compute{1000}, plant_time{1000};
-    rover::control::Counters counters;
+    msg::Diagnostics diag_msg;
     uint64_t diag_seq = 0;
     for (;;) {
-      rover::vehicle::StateExtras extras;
       bool state_due = false;
       bool diag_due = false;
-      uint64_t n_cycles = 0, n_missed = 0;
-      double cmd_rate = 0.0;
-      bool healthy = true;
-      std::string why;
-      int64_t diag_stamp = 0;
       {
         std::unique_lock<rover::PiMutex> lock(box.mutex);
-        box.ready.wait(lock, [&] { return box.pending || box.diag_pending || box.stop; });
-        if (!box.pending && !box.diag_pending) return;  // stopping, nothing left to write
-        if (box.pending) {
-          c = box.cycle;
-          truth = box.truth;
-          extras = {box.stamp_ns, box.seq, box.has_truth ? &truth : nullptr};
-          box.pending = false;
-          state_due = true;
-        }
-        if (box.diag_pending) {
-          period = box.period_stats;
-          compute = box.compute_stats;
-          plant_time = box.plant_stats;
-          counters = box.counters;
-          n_cycles = box.cycles;
-          n_missed = box.missed;
-          cmd_rate = box.command_rate_hz;
-          healthy = box.plant_healthy;
-          why = box.plant_why;
-          diag_stamp = box.diag_stamp_ns;
-          box.diag_pending = false;
-          diag_due = true;
-        }
+        box.ready.wait(lock, [&] { return box.state_pending || box.diag_pending || box.stop; });
+        if (!box.state_pending && !box.diag_pending) return;  // stopping, all written
+        if ((state_due = box.state_pending)) snap = box.state;
+        if ((diag_due = box.diag_pending)) loop = box.diag;
+        box.state_pending = box.diag_pending = false;
       }
       if (state_due) {
-        rover::vehicle::ComputeMonitoring(config, &c);
-        rover::vehicle::ToIdl(config, c, extras, &state_msg);
+        rover::vehicle::ComputeMonitoring(config, &snap.cycle);
+        const rover::vehicle::StateExtras extras{snap.stamp_ns, snap.seq,
+                                                 snap.has_truth ? &snap.truth : nullptr};
+        rover::vehicle::ToIdl(config, snap.cycle, extras, &state_msg);
         state_writer->Write(state_msg);
       }
       if (diag_due) {
-        msg::Diagnostics diag;
-        diag.vehicle_id(config.vehicle_id);
-        diag.stamp_ns(diag_stamp);
-        diag.seq(++diag_seq);
-        diag.loop_rate_hz(config.loop_rate_hz);
-        diag.period_p50_s(period.Percentile(50));
-        diag.period_p99_s(period.Percentile(99));
-        diag.period_max_s(period.Max());
-        diag.compute_p50_s(compute.Percentile(50));
-        diag.compute_p99_s(compute.Percentile(99));
-        diag.compute_max_s(compute.Max());
-        diag.cycles(n_cycles);
-        diag.missed_deadlines(n_missed);
-        diag.command_rate_hz(cmd_rate);
-        diag.rejected_nonfinite(counters.nonfinite);
-        diag.clamped_out_of_range(counters.clamped);
-        diag.rejected_stale(counters.stale);
-        diag.rejected_old_seq(counters.old_seq);
-        diag.ignored_other_vehicle(counters.other_vehicle);
-        diag.estop_events(counters.estop_events);
-        diag.watchdog_trips(counters.watchdog_trips);
-        msg::DiagnosticValue plant_kv, plant_time_kv;
-        plant_kv.key("plant");
-        plant_kv.value(std::string(plant->Kind()) + (healthy ? " ok" : " " + why));
-        plant_time_kv.key("plant_step_p99_us");
-        plant_time_kv.value(fmt::format("{:.1f}", plant_time.Percentile(99) * 1e6));
-        diag.values({plant_kv, plant_time_kv});
-        diag_writer->Write(diag);
+        rover::vehicle::ToIdl(config, loop, plant->Kind(), ++diag_seq, &diag_msg);
+        diag_writer->Write(diag_msg);
       }
     }
   });
+  // The loop's side: a copy under the lock, then a wake-up.
+  const auto post_state = [&](const rover::vehicle::CycleOutput& out) {
+    {
+      std::lock_guard<rover::PiMutex> lock(box.mutex);
+      box.state.cycle = out;
+      box.state.has_truth = plant->Truth() != nullptr;
+      if (box.state.has_truth) box.state.truth = *plant->Truth();
+      box.state.stamp_ns = clock.WallNs();
+      box.state.seq = ++state_seq;
+      box.state_pending = true;
+    }
+    box.ready.notify_one();
+  };
 
   rover::RollingStats period_stats(1000), compute_stats(1000), plant_stats(1000);
   std::vector<rover::sim::SensorFrame> frames;
   frames.reserve(64);
-  msg::VehicleState state;
-  rover::control::Counters counters_now;
-  uint64_t cycles = 0, missed = 0, state_seq = 0;
+  rover::control::Counters counters;  // read under cycle_mutex when diagnostics are due
+  uint64_t cycles = 0, missed = 0;
   uint64_t commands_at_last_diag = 0;
   rover::control::Mode last_mode = rover::control::Mode::kStarting;
   const int64_t start_ns = clock.MonotonicNs();
@@ -332,6 +293,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     const bool state_slot = cycles % static_cast<uint64_t>(state_every) == 0;
     rover::control::Mode mode;
     int64_t plant_ns = 0;
+    const bool diag_due = wake_ns >= next_diag_ns;
     {
       std::lock_guard<rover::PiMutex> lock(cycle_mutex);
       const auto& computed = cycle.Compute(period_s, healthy, why);
@@ -344,7 +306,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       plant_ns = clock.MonotonicNs() - plant_start_ns;
       mode = computed.control.mode;
       cycle.Observe(frames);
-      counters_now = cycle.controller().counters();
+      if (diag_due) counters = cycle.controller().counters();
     }
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
@@ -360,35 +322,24 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
 
     // State at its rate, and at once on a mode change (operators see stops without
     // waiting for the next slot).
-    if (mode_changed || state_slot) {
-      {
-        std::lock_guard<rover::PiMutex> lock(box.mutex);
-        box.cycle = out;
-        box.has_truth = plant->Truth() != nullptr;
-        if (box.has_truth) box.truth = *plant->Truth();
-        box.stamp_ns = clock.WallNs();
-        box.seq = ++state_seq;
-        box.pending = true;
-      }
-      box.ready.notify_one();
-    }
-    if (done_ns >= next_diag_ns) {
-      // Hand the numbers over; percentiles, formatting and the write happen on the
-      // state thread (copying into same-capacity buffers does not allocate).
+    if (mode_changed || state_slot) post_state(out);
+    if (diag_due) {
+      // Percentiles, formatting and the write happen on the state thread.
       const uint64_t cmds = commands_received.load();
       {
         std::lock_guard<rover::PiMutex> lock(box.mutex);
-        box.period_stats = period_stats;
-        box.compute_stats = compute_stats;
-        box.plant_stats = plant_stats;
-        box.counters = counters_now;
-        box.cycles = cycles;
-        box.missed = missed;
-        box.command_rate_hz =
+        rover::vehicle::LoopDiagnostics& d = box.diag;
+        d.period_s = period_stats;
+        d.compute_s = compute_stats;
+        d.plant_s = plant_stats;
+        d.counters = counters;
+        d.cycles = cycles;
+        d.missed_deadlines = missed;
+        d.command_rate_hz =
             static_cast<double>(cmds - commands_at_last_diag) / NsToS(diag_period_ns);
-        box.plant_healthy = healthy;
-        box.plant_why = why;
-        box.diag_stamp_ns = clock.WallNs();
+        d.plant_healthy = healthy;
+        d.plant_detail = why;
+        d.stamp_ns = clock.WallNs();
         box.diag_pending = true;
       }
       box.ready.notify_one();
@@ -405,26 +356,27 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     }
   }
 
-  // Shutdown: zero wheel rates first, then say so, then leave.
+  // Shutdown: zero wheel rates first, then say so (through the state thread, which
+  // writes everything still pending before it ends), then leave.
   plant->Apply(rover::model::WheelRates::Zero(), false, period_s);
+  {
+    rover::vehicle::CycleOutput out;
+    {
+      std::lock_guard<rover::PiMutex> lock(cycle_mutex);
+      out = cycle.output();
+    }
+    out.wheel_command_radps.setZero();
+    out.control.mode = rover::control::Mode::kStopped;
+    out.control.detail = "vehicle shutting down";
+    out.control.limited.setZero();
+    post_state(out);
+  }
   {
     std::lock_guard<rover::PiMutex> lock(box.mutex);
     box.stop = true;
   }
   box.ready.notify_one();
-  state_thread.join();  // writes what was pending, so the last word is ours below
-  {
-    std::lock_guard<rover::PiMutex> lock(cycle_mutex);
-    rover::vehicle::CycleOutput out = cycle.output();
-    out.wheel_command_radps.setZero();
-    out.control.mode = rover::control::Mode::kStopped;
-    out.control.detail = "vehicle shutting down";
-    out.control.limited.setZero();
-    rover::vehicle::ComputeMonitoring(config, &out);
-    rover::vehicle::StateExtras extras{clock.WallNs(), ++state_seq, plant->Truth()};
-    rover::vehicle::ToIdl(config, out, extras, &state);
-    state_writer->Write(state);
-  }
+  state_thread.join();
   ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
                  config.vehicle_id, cycles, missed);
   return 0;
