@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,6 +46,7 @@ std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
   const int log_fd = ::open(self->log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) return nullptr;
 
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(log_fd);
@@ -52,6 +54,11 @@ std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
   }
   if (pid == 0) {
     ::setpgid(0, 0);
+    // Die with the test: a test process that crashes or is killed (a sanitizer abort,
+    // ctest's timeout) runs no destructor, and a vehicle left running keeps publishing
+    // on its domain id, which a later test may draw again.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before the prctl
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY);
