@@ -32,11 +32,9 @@ struct LoopRun {
   double wz_radps = 0.0;
   double duration_s = 1e9;  ///< stop after this time ...
   double x_end_m = 1e9;     ///< ... or when O passes this course position
-  /// Observer tuning (EstimatorOptions): the defaults there are tuned for the step and
-  /// stairs courses and drift in closed loop on flat ground (seed 3); these flat-ground
-  /// settings anchor the common rotation (see the header's observer section).
-  double common_sigma_mps = EstimatorOptions{}.gamma_common_sigma_mps;
-  double level_time_constant_s = EstimatorOptions{}.gamma_level_time_constant_s;
+  /// Observer tuning (EstimatorOptions): the vehicle's, as every run here uses them.
+  double common_sigma_mps = kVehicleCommonSigmaMps;
+  double level_time_constant_s = kVehicleLevelTimeConstantS;
 };
 
 struct LoopResult {
@@ -165,8 +163,6 @@ TEST(estimator_ClosedLoop, FlatStraightFromRestFollowsTheCommand) {
     LoopRun run;
     run.seed = seed;
     run.duration_s = 10.0;
-    run.common_sigma_mps = kVehicleCommonSigmaMps;
-    run.level_time_constant_s = kVehicleLevelTimeConstantS;
     const LoopResult r = DriveClosedLoop(run);
     ExpectAccurate(run, r);
     // Forward progress of the body within 5% of the commanded distance (10 s at 0.3 m/s
@@ -181,8 +177,6 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
     LoopRun run;
     run.seed = seed;
     run.duration_s = 10.0;
-    run.common_sigma_mps = kVehicleCommonSigmaMps;
-    run.level_time_constant_s = kVehicleLevelTimeConstantS;
     run.wz_radps = 0.2;
     const LoopResult r = DriveClosedLoop(run);
     ExpectAccurate(run, r);
@@ -208,8 +202,6 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
       run.seed = seed;
       run.x_end_m = 5.5;      // same course section as estimator_test.cpp
       run.duration_s = 30.0;  // 4.5 m at 0.3 m/s is 15 s
-      run.common_sigma_mps = kVehicleCommonSigmaMps;
-      run.level_time_constant_s = kVehicleLevelTimeConstantS;
       const LoopResult r = DriveClosedLoop(run);
       std::printf("%s\n", Describe(run, r).c_str());
       if (r.reached_end) ++reached;
