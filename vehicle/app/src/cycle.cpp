@@ -18,7 +18,10 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   out_.control = controller_.Step(dt_s, last_singular_);
   out_.estimate = estimator_->Estimate();
 
-  const model::Twist V_WB_B(out_.control.limited);
+  // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
+  // a body-frame forward velocity on a slope under a level body asks for slip.
+  const model::Twist V_WB_B =
+      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
   out_.inverse = model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
                                         config_.geometry.wheel_rate_limit_radps);
   last_singular_ = out_.inverse.singular;

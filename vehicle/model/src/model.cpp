@@ -85,6 +85,18 @@ Eigen::Matrix2d MonocycleJacobianInverse(const Geometry& geometry) {
   return ja_inv;
 }
 
+Twist AlongCentralGround(const Configuration& config, const Twist& V_WB_B) {
+  const double c = std::cos(config.gamma0_rad);
+  const double s = std::sin(config.gamma0_rad);
+  Twist out = V_WB_B;
+  const double vx = V_WB_B.linear().x();
+  const double vz = V_WB_B.linear().z();
+  // Ry(g) = [c 0 s; 0 1 0; -s 0 c]
+  out.linear().x() = c * vx + s * vz;
+  out.linear().z() = -s * vx + c * vz;
+  return out;
+}
+
 InverseResult InverseVelocity(const Geometry& geometry, const Configuration& config,
                               const Twist& V_WB_B, double wheel_rate_limit_radps,
                               const ModelOptions& options) {

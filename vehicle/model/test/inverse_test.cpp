@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "rover/model/model.hpp"
 #include "test_util.hpp"
 
@@ -155,6 +157,30 @@ TEST(InverseModel, SmallCommandIsNotSaturated) {
   const InverseResult inv = InverseVelocity(Geometry{}, Configuration{}, V, 8.0);
   EXPECT_FALSE(inv.saturated);
   EXPECT_DOUBLE_EQ(inv.saturation_scale, 1.0);
+}
+
+TEST(InverseModel, AlongCentralGroundTurnsTheSagittalVelocityOntoXK0) {
+  const Twist V(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.3, 0.05, 0.0));
+  Configuration cfg;
+  // Flat (gamma0 = 0): unchanged.
+  EXPECT_LT((AlongCentralGround(cfg, V).coeffs() - V.coeffs()).norm(), 1e-15);
+  // A level body on a 15 deg up-slope: gamma0 = -15 deg (nose-up ground), x_K0 =
+  // Ry(gamma0) x = (cos 15, 0, sin 15): forward becomes up the slope, same speed.
+  cfg.gamma0_rad = -15.0 * 3.14159265358979323846 / 180.0;
+  const Twist U = AlongCentralGround(cfg, V);
+  const Eigen::Vector3d x_K0 = Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) *
+                               Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(U.linear().x(), 0.3 * x_K0.x(), 1e-15);
+  EXPECT_NEAR(U.linear().z(), 0.3 * x_K0.z(), 1e-15);
+  EXPECT_GT(U.linear().z(), 0.0);
+  EXPECT_DOUBLE_EQ(U.linear().y(), 0.05);
+  EXPECT_LT((U.angular() - V.angular()).norm(), 1e-15);
+  EXPECT_NEAR(U.linear().norm(), V.linear().norm(), 1e-15);
+  // A commanded vertical rate goes along the contact normal z_K0.
+  const Twist W(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 0.1));
+  const Eigen::Vector3d z_K0 = Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) *
+                               Eigen::Vector3d::UnitZ();
+  EXPECT_LT((AlongCentralGround(cfg, W).linear() - 0.1 * z_K0).norm(), 1e-15);
 }
 
 }  // namespace

@@ -148,5 +148,41 @@ TEST(sim_Loop, ForwardSlipResidualSmallWithTrueConfigurationLargeWithWrongOne) {
   }
 }
 
+// The vehicle's control law with the TRUE configuration, against the plant's own no-slip
+// rates for the same speed (the largest wheel's difference, as a rim speed): the
+// operator's forward laid onto the central pod's ground (model::AlongCentralGround)
+// agrees with what the mechanism can do; a body-frame forward velocity on the ramp
+// (where the body stays level and the central ground is at -15 deg) does not.
+double RampRateMismatchRms(bool along_ground) {
+  Simulator sim(Course("ramp15"));
+  const model::Geometry& g = sim.Options().geometry;
+  const double speed_mps = 0.3;
+  double se = 0.0;
+  int n = 0;
+  for (int k = 0; k < 6000 && sim.Truth().course_x_m < 5.5; ++k) {
+    const model::Configuration& cfg = sim.Truth().config;
+    const model::Twist V = along_ground ? model::AlongCentralGround(cfg, BodyTwist(speed_mps, 0.0))
+                                        : BodyTwist(speed_mps, 0.0);
+    const model::InverseResult inv = model::InverseVelocity(g, cfg, V, g.wheel_rate_limit_radps);
+    const double d =
+        (inv.wheel_rates_radps - sim.NoSlipWheelRates(speed_mps)).cwiseAbs().maxCoeff() *
+        g.wheel_radius_m;
+    se += d * d;
+    ++n;
+    EXPECT_EQ(sim.Step(inv.wheel_rates_radps, 0.005), StepStatus::kOk);
+  }
+  EXPECT_GE(sim.Truth().course_x_m, 5.5);
+  return std::sqrt(se / std::max(1, n));
+}
+
+TEST(sim_Loop, ForwardAlongTheCentralGroundKeepsTheRatesAdmissibleOnTheRamp) {
+  const double along = RampRateMismatchRms(true);
+  const double body = RampRateMismatchRms(false);
+  std::printf("ramp15, model on the true configuration: rate mismatch RMS %.4f m/s along the "
+              "central ground, %.4f m/s body-frame forward\n", along, body);
+  EXPECT_LT(along, 0.008);      // measured 0.004 (transitions at the ramp's ends)
+  EXPECT_GT(body, 3.0 * along);  // measured 0.022
+}
+
 }  // namespace
 }  // namespace rover::sim

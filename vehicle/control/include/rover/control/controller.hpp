@@ -82,7 +82,8 @@ struct ControlOutput {
   Mode mode = Mode::kStarting;
   const char* detail = "";      ///< static text: why this mode
   Twist commanded = Twist::Zero();  ///< selected source's twist (validated, unclamped)
-  Twist limited = Twist::Zero();    ///< after clamp and rate limits: what the model gets
+  Twist limited = Twist::Zero();    ///< after clamp and rate limits (operator terms: the vehicle
+                                    ///< lays forward onto the central ground for the model)
   bool zero_now = false;        ///< e-stop: wheel rates to zero this cycle, no ramp
   Source source = Source::kNone;
   double command_age_s = -1.0;  ///< since the last accepted command; -1 = never

@@ -66,6 +66,18 @@ struct InverseResult {
                                             const Twist& V_WB_B, double wheel_rate_limit_radps,
                                             const ModelOptions& options = ModelOptions{});
 
+/// The operator's twist with its sagittal velocity laid onto the central pod's ground:
+/// v' = Ry(gamma0) v, so "forward" is along the central traction direction x_K0 and a
+/// commanded vertical rate along the contact normal z_K0; angular rates and lateral
+/// velocity unchanged (MODEL.md: R_PK = Ry(gamma), C_0 above O). A body-frame forward
+/// velocity is only admissible while the central ground is parallel to the body
+/// (gamma0 = 0): on a slope under a level body it pushes the central wheels into the
+/// ground, and the inverse model's rates then disagree with what the mechanism can do
+/// (slip: 0.022 m/s RMS over the ramp15 course at 0.3 m/s, 0.004 m/s laid onto the
+/// ground; estimator_closed_loop_test.cpp). The vehicle applies this before
+/// InverseVelocity; the model itself stays the paper's q_a = B^-1 D V.
+[[nodiscard]] Twist AlongCentralGround(const Configuration& config, const Twist& V_WB_B);
+
 /// Result of the forward model (odometry and slip).
 struct ForwardResult {
   Twist V_WB_B;                          ///< least-squares twist in the controllable subspace
