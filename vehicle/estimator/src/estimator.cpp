@@ -354,17 +354,14 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
         const double lambda = kSpreadSigma * kSpreadSigma;
         A += lambda * c * c.transpose();
         b -= lambda * c * c.dot(dprev);
-        // Absolute anchor: the common angle phi = mean over the pods in contact of
-        // (eps_j - elev_j) = -mean gamma, pulled toward 0 along c only.
+        // Absolute anchor: the common angle phi = mean over the END pods of
+        // (eps_j - elev_j) = -their mean gamma, pulled toward 0 along c only. The end
+        // pods hang on their pitch joints and on uniform ground lie near parallel to it
+        // (|gamma| < 1 deg in the plant) whatever the body's pitch; the central pod is
+        // rigid with the body, whose pitch over the ground is free (a level body on the
+        // ramp: gamma0 = -15 deg; after the step: +14 deg), so it does not count.
         if (lambda_abs > 0.0) {
-          double phi = 0.0;
-          int n = 0;
-          for (int j = 0; j < 3; ++j) {
-            if (j == 0 && !with_central) continue;
-            phi += Wrap(x(2 + j) - elev[static_cast<std::size_t>(j)]);
-            ++n;
-          }
-          phi /= static_cast<double>(n);  // n >= 2: the end pods always count
+          const double phi = 0.5 * (Wrap(x(3) - elev[1]) + Wrap(x(4) - elev[2]));
           A += lambda_abs * c * c.transpose();
           b -= lambda_abs * c * (phi * c_norm);
         }

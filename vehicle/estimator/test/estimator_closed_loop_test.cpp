@@ -35,6 +35,12 @@ struct LoopRun {
   /// Observer tuning (EstimatorOptions): the vehicle's, as every run here uses them.
   double common_sigma_mps = kVehicleCommonSigmaMps;
   double level_time_constant_s = kVehicleLevelTimeConstantS;
+  /// The model runs on the simulator's TRUE configuration instead of the estimate: the
+  /// vehicle's control law with perfect knowledge, the estimator only observing.
+  bool model_on_truth = false;
+  /// Lay the commanded forward velocity onto the central pod's ground first
+  /// (model::AlongCentralGround), as the vehicle does; false: body-frame forward.
+  bool along_ground = true;
 };
 
 struct LoopResult {
@@ -94,9 +100,11 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
     const EstimatorOutput& prev = est.Output();
     model::WheelRates rates = model::WheelRates::Zero();
     if (prev.initialized) {
-      const model::Twist V(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
-      const model::InverseResult inv =
-          model::InverseVelocity(g, prev.configuration, V, g.wheel_rate_limit_radps);
+      const model::Configuration& used = run.model_on_truth ? t0.config : prev.configuration;
+      const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
+      const model::Twist V = run.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
+      const model::InverseResult inv = model::InverseVelocity(
+          g, used, V, g.wheel_rate_limit_radps);
       EXPECT_FALSE(inv.invalid_input);
       if (inv.singular) ++r.singular_steps;
       rates = inv.wheel_rates_radps;
@@ -184,15 +192,15 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
   }
 }
 
-// The rover climbs with its own estimate: the vehicle's observer settings
-// (config/vehicle.toml [estimator]: common sigma 0.1 m/s, level anchor 1.5 s) from rest
-// over the ramp, the step and the stairs, seeds 1..20. Before the contact-path
-// elevations were kept within +-100 deg (estimator.cpp) the rover stalled at the riser
-// in every run. Progress is asserted, as a count with margin: the closed loop is
-// chaotic (a 1e-7 change of the observer's solver tolerance turns some step runs from
-// climbing to stalling), the step still stalls in some seeds, and gamma itself is far
-// from its open-loop accuracy (15-40 deg RMS: the model's rates on a wrong gamma make
-// every wheel slip, and the observer reads speeds). Issue 4 keeps that open.
+// The rover climbs with its own estimate: the vehicle's control law (forward laid onto
+// the central pod's ground, then the inverse model on the estimate) and observer
+// settings (config/vehicle.toml [estimator]: common sigma 0.1 m/s, level anchor 1.5 s
+// on the end pods) from rest over the ramp, the step and the stairs, seeds 1..20.
+// Before the contact-path elevations were kept within +-100 deg (estimator.cpp) the
+// rover stalled at the riser in every run; with a body-frame forward velocity it still
+// stalled on the step in 5 of 20. Progress is asserted as a count with margin: the
+// closed loop is chaotic (a 1e-7 change of the observer's solver tolerance turned
+// step runs from climbing to stalling).
 TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
   for (const char* course : {"ramp15", "step40", "stairs"}) {
     int reached = 0;
@@ -208,10 +216,54 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
       EXPECT_LE(r.rms_beta_deg, 0.5) << Describe(run, r);
     }
     std::printf("%s: reached the end in %d of 20 seeds\n", course, reached);
-    // Measured when this test was written: ramp15 20, step40 15, stairs 20. The bounds
-    // leave room for the chaos (a change of rounding moves a few seeds either way) and
-    // still catch the failure this guards against: before the fix none climbed.
-    EXPECT_GE(reached, std::string(course) == "step40" ? 12 : 18) << course;
+    // Measured when written: 20 of 20 on each course (body-frame forward: 20, 15, 20).
+    EXPECT_GE(reached, 18) << course;
+  }
+}
+
+// On the ramp the closed loop now holds gamma near its open-loop accuracy; with a
+// body-frame forward velocity the rates disagree with the mechanism (a level body on a
+// slope), every wheel slips, and gamma drifts by 15 deg or more.
+TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    LoopRun run;
+    run.course = "ramp15";
+    run.seed = seed;
+    run.x_end_m = 5.5;
+    run.duration_s = 30.0;
+    const LoopResult along = DriveClosedLoop(run);
+    std::printf("along the ground: %s\n", Describe(run, along).c_str());
+    EXPECT_TRUE(along.reached_end);
+    EXPECT_LE(along.rms_alpha_deg, 0.5);
+    EXPECT_LE(along.rms_beta_deg, 0.5);
+    EXPECT_LE(along.rms_gamma_deg, 3.0) << Describe(run, along);  // measured 1.9-2.4
+    run.along_ground = false;
+    const LoopResult body = DriveClosedLoop(run);
+    std::printf("body-frame forward: %s\n", Describe(run, body).c_str());
+    EXPECT_GT(body.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, body);
+  }
+}
+
+// With the TRUE configuration in the model (the observer only watching), the control
+// law alone: along the ground the observer stays within a few degrees over the step and
+// the stairs; a body-frame forward velocity makes the plant slip enough to cost it
+// 12-24 deg. (Open loop, estimator_test.cpp, drives the plant's own no-slip rates.)
+TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
+  for (const char* course : {"step40", "stairs"}) {
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+      LoopRun run;
+      run.course = course;
+      run.seed = seed;
+      run.x_end_m = 5.5;
+      run.duration_s = 30.0;
+      run.model_on_truth = true;
+      const LoopResult r = DriveClosedLoop(run);
+      std::printf("model on truth: %s\n", Describe(run, r).c_str());
+      EXPECT_TRUE(r.reached_end);
+      EXPECT_LE(r.rms_alpha_deg, 0.5);
+      EXPECT_LE(r.rms_beta_deg, 0.5);
+      EXPECT_LE(r.rms_gamma_deg, 5.0) << Describe(run, r);
+    }
   }
 }
 

@@ -44,26 +44,35 @@
 // once (a wheel meeting a riser). Slip corrupts this observer in proportion to the slip
 // speed; at rest everything is held.
 //
-// Closed loop (wheel rates from rover::model::InverseVelocity on this estimate; test
-// estimator_closed_loop_test.cpp): the common rotation has no absolute reference, and
+// Closed loop (wheel rates from rover::model::InverseVelocity on this estimate;
+// test estimator_closed_loop_test.cpp): the common rotation has no absolute reference, and
 // with the default priors a slip-induced speed mismatch between the pods (the model's
 // rates on a slightly wrong gamma) is fitted as a common rotation through the tiny
 // a_j spread, which makes the rates worse: a positive feedback (flat, seed 3: gamma
 // 0.3 rad after 1 s). Two optional remedies: a stronger common-rotation random walk
-// (`gamma_common_sigma_mps`) and a weak absolute anchor toward mean gamma = 0 along
-// the common direction only (`gamma_level_time_constant_s`; per update a quadratic
-// prior of weight sigma^2 dt / tau on phi |c|, phi = mean of eps_j - elev(x_Pj), c the
-// common-rotation direction, so that without information the common mode decays with
-// time constant tau and differential gamma is not biased). sigma = 0.1 m/s, tau = 1 s
-// hold flat ground in closed loop (0.3 deg RMS, seeds 1..3, straight and turning) but
-// cost the step40 open-loop run its 2 deg (4.8 deg RMS); the defaults keep the step
-// behaviour (the vehicle uses sigma 0.1 m/s, tau 1.5 s). Path elevations eps_j are kept
-// within +-100 deg (a wheel-centre path over a height profile runs forward): without
-// that a slipping pod's backward velocity flipped gamma by half a turn and the closed
-// loop stalled at risers. With it the rover climbs ramp and stairs on its own estimate
-// (20 of 20 seeds) and the step in 15 of 20, but gamma is then 15-40 deg RMS off (slip of up to 0.2 m/s on every wheel
-// while a pod climbs, also with the true configuration): a slip-aware observer is
-// still needed (open; docs/BENCHMARKS.md).
+// (`gamma_common_sigma_mps`) and a weak absolute anchor toward "the END pods lie
+// parallel to their ground" along the common direction only
+// (`gamma_level_time_constant_s`; per update a quadratic prior of weight sigma^2 dt / tau
+// on phi |c|, phi = mean over the end pods of eps_j - elev(x_Pj), c the common-rotation
+// direction, so that without information the common mode decays with time constant tau
+// and differential gamma is not biased). The end pods hang on their pitch joints and on
+// uniform ground stay within ~1 deg of parallel to it whatever the body does; the
+// central pod is rigid with the body, whose pitch over the ground is free (a level body
+// on the ramp has gamma0 = -15 deg), so it is left out of the anchor. sigma = 0.1 m/s,
+// tau = 1 s hold flat ground in closed loop (0.3 deg RMS, seeds 1..3, straight and
+// turning) but cost the step40 open-loop run its 2 deg (4.8 deg RMS); the defaults keep
+// the step behaviour (the vehicle uses sigma 0.1 m/s, tau 1.5 s). Path elevations eps_j
+// are kept within +-100 deg (a wheel-centre path over a height profile runs forward):
+// without that a slipping pod's backward velocity flipped gamma by half a turn and the
+// closed loop stalled at risers.
+//
+// This observer reads speeds, so slip corrupts it. The vehicle keeps its own rates
+// admissible by laying the commanded forward velocity onto the central pod's ground
+// (rover::model::AlongCentralGround): with that, closed loop on the vehicle's settings,
+// gamma is ~2 deg RMS on the ramp and the rover climbs ramp, step and stairs on its
+// own estimate (20 of 20 seeds each); over the step and the stairs gamma is still
+// 13-39 deg RMS off, from the second or so after each riser contact, when the model's
+// rates on the lagging estimate make every wheel slip (docs/BENCHMARKS.md).
 #include <Eigen/Core>
 
 #include <array>
@@ -108,7 +117,7 @@ struct EstimatorOptions {
   /// common rotation on steps (step40 open loop: 1.3 deg RMS at 0.02, 4.8 at 0.1).
   double gamma_common_sigma_mps = 0.02;
   /// Time constant [s] of the weak absolute anchor of the common rotation toward
-  /// "ground parallel to each pod" (mean gamma = 0), acting along the common direction
+  /// "the end pods parallel to their ground" (their mean gamma = 0), acting along the common direction
   /// only; infinity (default) = off. See the observer section above.
   double gamma_level_time_constant_s = std::numeric_limits<double>::infinity();
   /// Weight of the along-track (speed) component of each axle's velocity residual
