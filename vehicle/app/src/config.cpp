@@ -62,9 +62,10 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
     long long rt = c.realtime_priority;
     if (!CheckKnownKeys(*t, "loop",
                         {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority",
-                         "spin_us"},
+                         "spin_us", "warm_caches"},
                         &e) ||
         !ReadDouble(*t, "loop", "spin_us", 0, 5000, &c.spin_us, &e) ||
+        !ReadBool(*t, "loop", "warm_caches", &c.warm_caches, &e) ||
         !ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt, &e) ||
         !ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz, &e) ||
         !ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz, &e) ||

@@ -50,8 +50,22 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
       }
     }
   }
+  if (!frames.empty()) {
+    last_frame_ = frames.back();
+    has_frame_ = true;
+  }
   out_.estimate = estimator_->Estimate();
   return out_;
+}
+
+void VehicleCycle::Rehearse() {
+  // Only the loop thread writes out_ and the estimator; the controller (shared with
+  // the DDS callbacks) is not touched.
+  const model::Twist V_WB_B =
+      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
+  rehearsal_ = model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
+                                      config_.geometry.wheel_rate_limit_radps);
+  if (has_frame_) estimator_->Rehearse(last_frame_);
 }
 
 void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {

@@ -19,9 +19,14 @@ class EstimatorSource final : public ConfigurationSource {
     estimate_.valid = out.initialized;
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
+  void Rehearse(const sim::SensorFrame& frame) override {
+    scratch_ = estimator_;  // fixed-size members only: a copy, no allocation
+    scratch_.Update(frame);
+  }
 
  private:
   estimator::Estimator estimator_;
+  estimator::Estimator scratch_{estimator_};
   ConfigurationEstimate estimate_;
 };
 

@@ -192,6 +192,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // Timer slack (50 us by default for normal threads) would be added to every wake-up.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const int64_t spin_ns = SToNs(config.spin_us * 1e-6);
+  const bool warm = spin_ns > 0 && config.warm_caches;
   const double period_s = 1.0 / config.loop_rate_hz;
   const int64_t period_ns = SToNs(period_s);
   const int state_every =
@@ -281,6 +282,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   const int64_t end_ns = config.duration_s > 0 ? start_ns + SToNs(config.duration_s) : INT64_MAX;
 
   while (!g_stop.load() && clock.MonotonicNs() < end_ns) {
+    if (warm) {
+      // The spin window starts here: use its first microseconds to bring the cycle's
+      // code and data back into the caches, then spin to the deadline.
+      rover::SleepUntilMonotonicNs(next_ns - spin_ns);
+      cycle.Rehearse();
+    }
     rover::SleepUntilMonotonicNs(next_ns, spin_ns);
     if (g_stop.load()) break;
     const int64_t wake_ns = clock.MonotonicNs();
@@ -413,6 +420,9 @@ int main(int argc, char** argv) {
   app.add_option("--spin-us", config.spin_us,
                  "busy-wait this long before each deadline instead of sleeping [us] (0 = off)")
       ->check(CLI::Range(0.0, 5000.0));
+  app.add_flag("--warm-caches,!--no-warm-caches", config.warm_caches,
+               "with --spin-us: rehearse the cycle on scratch copies at the start of the spin "
+               "window, so the deadline's compute runs on warm caches (default on)");
   app.add_option("--state-rate", config.state_rate_hz, "rt/rover/state rate [Hz]")
       ->check(CLI::Range(0.1, 2000.0));
   app.add_option("--cmd-timeout", config.control.cmd_timeout_s,

@@ -142,5 +142,52 @@ TEST_F(CycleTest, AnUnhealthyPlantNeverGetsMotion) {
   EXPECT_STREQ(out.control.detail, "plant: sensor frames stale");
 }
 
+// The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two
+// identical vehicles on identical plants (same seed, course with a step, so the
+// estimator's contact observer and the model's ground-following turn are exercised),
+// one rehearsing before every cycle, give bit-identical wheel commands and estimates.
+TEST(CycleRehearse, ChangesNoOutputBitForBit) {
+  VehicleConfig config;
+  ManualClock clock_a, clock_b;
+  sim::SimOptions sim;
+  sim.geometry = config.geometry;
+  sim.course = *sim::BuiltinCourse("step40").course;
+  sim.seed = 5;
+  SimPlant plant_a(sim, 100.0, 200.0), plant_b(sim, 100.0, 200.0);
+  VehicleCycle a(config, clock_a, MakeEstimatorSource(config));
+  VehicleCycle b(config, clock_b, MakeEstimatorSource(config));
+  std::vector<sim::SensorFrame> frames;
+  auto tick = [&](VehicleCycle& c, SimPlant& p, ManualClock& clk, bool rehearse, uint64_t seq) {
+    control::BodyTwistCommand cmd;
+    cmd.vehicle_id = config.vehicle_id;
+    cmd.operator_id = "test";
+    cmd.seq = seq;
+    cmd.stamp_ns = clk.WallNs();
+    cmd.twist[control::kVx] = 0.3;
+    cmd.enable = true;
+    c.controller().OnCommand(cmd);
+    if (rehearse) c.Rehearse();
+    clk.AdvanceS(kDt);
+    const auto& out = c.Compute(kDt, true, "");
+    p.Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+    frames.clear();
+    p.TakeSensorFrames(&frames);
+    return c.Observe(frames);
+  };
+  int moving = 0;
+  for (uint64_t k = 1; k <= 800; ++k) {
+    const CycleOutput& oa = tick(a, plant_a, clock_a, /*rehearse=*/false, k);
+    const CycleOutput& ob = tick(b, plant_b, clock_b, /*rehearse=*/true, k);
+    ASSERT_EQ(oa.wheel_command_radps, ob.wheel_command_radps) << "cycle " << k;
+    ASSERT_EQ(oa.estimate.config.gamma0_rad, ob.estimate.config.gamma0_rad) << "cycle " << k;
+    ASSERT_EQ(oa.estimate.front.gamma_rad, ob.estimate.front.gamma_rad) << "cycle " << k;
+    ASSERT_EQ(oa.estimate.rear.alpha_rad, ob.estimate.rear.alpha_rad) << "cycle " << k;
+    if (oa.wheel_command_radps.norm() > 1.0) ++moving;
+  }
+  EXPECT_GT(moving, 600);
+  // 8 s at 0.3 m/s from x = 1: the front pod has met the riser at 1.7 m.
+  EXPECT_GT(plant_a.Truth()->course_x_m, 2.5);
+}
+
 }  // namespace
 }  // namespace rover::vehicle

@@ -30,6 +30,9 @@ struct VehicleConfig {
   /// Busy-wait this long before each deadline instead of sleeping [us] (0 = off):
   /// trades that much CPU per cycle for a punctual wake-up (docs/BENCHMARKS.md).
   double spin_us = 0.0;
+  /// With spin_us > 0: at the start of the spin window, rehearse the cycle on scratch
+  /// copies (VehicleCycle::Rehearse) so that the deadline's compute runs on warm caches.
+  bool warm_caches = true;
   control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
   std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)

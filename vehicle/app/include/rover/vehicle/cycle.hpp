@@ -36,6 +36,9 @@ class ConfigurationSource {
   virtual ~ConfigurationSource() = default;
   virtual void Update(const sim::SensorFrame& frame) = 0;
   [[nodiscard]] virtual const ConfigurationEstimate& Estimate() const = 0;
+  /// Runs an update on a scratch copy, leaving the estimate untouched: a cache warm-up
+  /// (see VehicleCycle::Rehearse). Default: nothing.
+  virtual void Rehearse(const sim::SensorFrame& /*frame*/) {}
 };
 
 struct CycleOutput {
@@ -68,6 +71,13 @@ class VehicleCycle {
   /// measured wheel rates. What only the published state needs is ComputeMonitoring.
   const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames);
 
+  /// Cache warm-up, results discarded, no state changed: the inverse model on the
+  /// current estimate and an estimator update of the last frame on a scratch copy. The
+  /// app calls it at the start of its spin window before a deadline: the loop sleeps
+  /// ~8 ms per cycle while other processes evict its code and data, and refetching
+  /// them made the cycle's compute 2-3x its hot time (docs/BENCHMARKS.md).
+  void Rehearse();
+
   [[nodiscard]] const CycleOutput& output() const { return out_; }
 
  private:
@@ -76,6 +86,9 @@ class VehicleCycle {
   std::unique_ptr<ConfigurationSource> estimator_;
   CycleOutput out_;
   bool last_singular_ = false;
+  sim::SensorFrame last_frame_;
+  bool has_frame_ = false;
+  model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed
 };
 
 /// What only the published state needs, on a copy of a cycle's output: the forward
