@@ -41,7 +41,11 @@ Eigen::Matrix3d DRy(double a) {
   m << -s, 0, c, 0, 0, 0, -c, 0, -s;
   return m;
 }
-double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+// Into [-pi, pi]. std::remainder(a, 2 pi) returns a itself for |a| <= pi (the quotient
+// rounds to 0; at exactly 0.5 ties go to even, 0), so the fast path is bit-identical; it
+// matters because libm's remainder was a fifth of the update's time (perf), and
+// nearly every call here is already in range.
+double Wrap(double a) { return (a >= -kPi && a <= kPi) ? a : std::remainder(a, 2.0 * kPi); }
 
 bool Finite(const sim::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
 
