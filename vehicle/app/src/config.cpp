@@ -60,19 +60,22 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
   }
   if (const toml::table* t = root["loop"].as_table()) {
     long long rt = c.realtime_priority;
+    long long cpu = c.loop_cpu;
     if (!CheckKnownKeys(*t, "loop",
                         {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority",
-                         "spin_us", "warm_caches"},
+                         "spin_us", "warm_caches", "cpu"},
                         &e) ||
         !ReadDouble(*t, "loop", "spin_us", 0, 5000, &c.spin_us, &e) ||
         !ReadBool(*t, "loop", "warm_caches", &c.warm_caches, &e) ||
         !ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt, &e) ||
+        !ReadInt(*t, "loop", "cpu", -1, 1023, &cpu, &e) ||
         !ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz, &e) ||
         !ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz, &e) ||
         !ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz, &e)) {
       return fail(e);
     }
     c.realtime_priority = static_cast<int>(rt);
+    c.loop_cpu = static_cast<int>(cpu);
   }
   if (const toml::table* t = root["command"].as_table()) {
     long long rc_prio = c.control.rover_cmd_priority;

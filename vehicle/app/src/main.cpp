@@ -173,22 +173,6 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   rover::vehicle::ToIdl(config, terrain_x, terrain_z, clock.WallNs(), &description);
   desc_writer->Write(description);
 
-  // Real-time scheduling for this (the loop) thread only: DDS threads were created
-  // above and keep normal priority.
-  if (config.realtime_priority > 0) {
-    sched_param param{};
-    param.sched_priority = config.realtime_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-      ROVER_LOG_WARN("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling",
-                     config.realtime_priority, std::strerror(errno));
-    } else {
-      if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-        ROVER_LOG_WARN("mlockall failed ({}); page faults may add jitter", std::strerror(errno));
-      }
-      ROVER_LOG_INFO("loop thread: SCHED_FIFO priority {}", config.realtime_priority);
-    }
-  }
-
   // Timer slack (50 us by default for normal threads) would be added to every wake-up.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const int64_t spin_ns = SToNs(config.spin_us * 1e-6);
@@ -254,6 +238,36 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
       }
     }
   });
+  // Real-time scheduling and CPU pinning for this (the loop) thread only. Threads
+  // inherit both from their creator, so this comes after every other thread exists:
+  // the DDS threads (created with the participant) and the state thread above keep
+  // normal scheduling.
+  if (config.loop_cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(config.loop_cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      ROVER_LOG_WARN("cannot pin the loop thread to CPU {} ({}); running unpinned",
+                     config.loop_cpu, std::strerror(errno));
+    } else {
+      ROVER_LOG_INFO("loop thread: pinned to CPU {}", config.loop_cpu);
+    }
+  }
+  if (config.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = config.realtime_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      ROVER_LOG_WARN("cannot use SCHED_FIFO priority {} ({}); running with normal scheduling",
+                     config.realtime_priority, std::strerror(errno));
+    } else {
+      if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        ROVER_LOG_WARN("mlockall failed ({}); page faults may add jitter", std::strerror(errno));
+      }
+      ROVER_LOG_INFO("loop thread: SCHED_FIFO priority {}", config.realtime_priority);
+    }
+  }
+
+
   // The loop's side: a copy under the lock, then a wake-up.
   const auto post_state = [&](const rover::vehicle::CycleOutput& out) {
     {
@@ -420,6 +434,8 @@ int main(int argc, char** argv) {
   app.add_option("--spin-us", config.spin_us,
                  "busy-wait this long before each deadline instead of sleeping [us] (0 = off)")
       ->check(CLI::Range(0.0, 5000.0));
+  app.add_option("--cpu", config.loop_cpu, "pin the loop thread to this CPU (-1 = off)")
+      ->check(CLI::Range(-1, 1023));
   app.add_flag("--warm-caches,!--no-warm-caches", config.warm_caches,
                "with --spin-us: rehearse the cycle on scratch copies at the start of the spin "
                "window, so the deadline's compute runs on warm caches (default on)");

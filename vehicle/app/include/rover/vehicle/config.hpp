@@ -33,6 +33,9 @@ struct VehicleConfig {
   /// With spin_us > 0: at the start of the spin window, rehearse the cycle on scratch
   /// copies (VehicleCycle::Rehearse) so that the deadline's compute runs on warm caches.
   bool warm_caches = true;
+  /// Pin the loop thread to this CPU (-1 = no pinning); with real-time scheduling, a
+  /// CPU that the busy interrupts do not go to (docs/CONTROL.md).
+  int loop_cpu = -1;
   control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
   std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)
