@@ -2,7 +2,16 @@
 // publisher dies (SIGKILL) or freezes (SIGSTOP), the vehicle's published state
 // shows zero wheel rates within cmd_timeout + 2 loop periods, and it moves again
 // only on fresh enabled commands.
+#include <sched.h>
 #include <signal.h>
+#include <sys/types.h>
+
+#include <dirent.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -129,6 +138,53 @@ TEST_F(VehicleFailsafe, SigtermZeroesTheWheelsAndExitsCleanly) {
   msg::VehicleState last;
   monitor_->HasLatest(&last);
   EXPECT_EQ(MaxAbsWheelCommand(last), 0.0);
+}
+
+// With --rt-priority only the loop thread runs at SCHED_FIFO: the DDS threads and the
+// state thread (DDS writes, monitoring) keep normal scheduling. Threads inherit the
+// policy of their creator; the state thread once did not keep normal scheduling.
+TEST(VehicleRealtime, OnlyTheLoopThreadIsRealtime) {
+  const int domain = FreshDomainId();
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain),
+                                 "--vehicle-id", "rover-rt", "--course", "flat",
+                                 "--rt-priority", "5", "--duration", "20"});
+  ASSERT_TRUE(vehicle);
+  auto log = [&] {
+    std::ifstream in(vehicle->log_path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        const std::string text = log();
+        return text.find("loop thread: SCHED_FIFO") != std::string::npos ||
+               text.find("cannot use SCHED_FIFO") != std::string::npos;
+      },
+      20s))
+      << vehicle->LogTail();
+  if (log().find("cannot use SCHED_FIFO") != std::string::npos) {
+    GTEST_SKIP() << "no permission for SCHED_FIFO here (needs root or CAP_SYS_NICE)";
+  }
+  std::this_thread::sleep_for(200ms);  // the loop runs; every thread exists
+  const std::string task_dir = "/proc/" + std::to_string(vehicle->pid()) + "/task";
+  DIR* dir = opendir(task_dir.c_str());
+  ASSERT_NE(dir, nullptr);
+  int fifo = 0;
+  int normal = 0;
+  while (const dirent* e = readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    const int policy = sched_getscheduler(static_cast<pid_t>(std::stoi(e->d_name)));
+    if (policy == SCHED_FIFO) ++fifo;
+    if (policy == SCHED_OTHER) ++normal;
+  }
+  closedir(dir);
+  EXPECT_EQ(fifo, 1) << "threads at SCHED_FIFO";
+  EXPECT_GE(normal, 2) << "at least the state thread and the DDS threads";
+  vehicle->Signal(SIGTERM);
+  const auto code = vehicle->Wait(10s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << vehicle->LogTail();
 }
 
 }  // namespace
