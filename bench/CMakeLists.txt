@@ -3,3 +3,9 @@ add_executable(stack_bench stack_bench.cpp)
 target_link_libraries(stack_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
 set_target_properties(stack_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(stack_bench)
+
+# The machine's interruption floor for a spinning real-time thread (docs/BENCHMARKS.md).
+add_executable(interruptions interruptions.cpp)
+target_link_libraries(interruptions PRIVATE CLI11::CLI11)
+set_target_properties(interruptions PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(interruptions)
