@@ -267,7 +267,6 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     }
   }
 
-
   // The loop's side: a copy under the lock, then a wake-up.
   const auto post_state = [&](const rover::vehicle::CycleOutput& out) {
     {
