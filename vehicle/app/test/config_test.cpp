@@ -27,6 +27,8 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs,
             defaults.control.limits.axes[control::kVx].max_abs);
   EXPECT_EQ(config.geometry.wheel_radius_m, defaults.geometry.wheel_radius_m);
+  EXPECT_EQ(config.warm_caches, defaults.warm_caches);
+  EXPECT_EQ(config.loop_cpu, defaults.loop_cpu);
   EXPECT_TRUE(ValidateVehicleConfig(config, &error)) << error;
 }
 
@@ -35,12 +37,15 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
   std::string error;
   const auto good = Write("vehicle_good.toml",
                           "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\nspin_us = 150\n"
+                          "warm_caches = false\ncpu = 1\n"
                           "[limits]\nvx = { max = 0.5, accel = 1.0 }\n[sim]\ncourse = 'step40'\n");
   ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
   EXPECT_EQ(config.vehicle_id, "r7");
   EXPECT_EQ(config.control.vehicle_id, "r7");
   EXPECT_EQ(config.loop_rate_hz, 50.0);
   EXPECT_EQ(config.spin_us, 150.0);
+  EXPECT_FALSE(config.warm_caches);
+  EXPECT_EQ(config.loop_cpu, 1);
   EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs, 0.5);
   EXPECT_EQ(config.control.limits.axes[control::kVx].max_decel, 1.5);  // untouched
   EXPECT_EQ(config.sim.course, "step40");
@@ -50,6 +55,10 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
   EXPECT_FALSE(LoadVehicleConfigFile(bad, &unchanged, &error));
   EXPECT_NE(error.find("loop.rate_hz: must be in [1, 2000], got 0"), std::string::npos) << error;
   EXPECT_EQ(unchanged.loop_rate_hz, 100.0);  // nothing applied on error
+
+  const auto cpu = Write("vehicle_cpu.toml", "[loop]\ncpu = -2\n");
+  EXPECT_FALSE(LoadVehicleConfigFile(cpu, &unchanged, &error));
+  EXPECT_NE(error.find("loop.cpu"), std::string::npos) << error;
 
   const auto typo = Write("vehicle_typo.toml", "[comand]\ncmd_timeout_s = 1\n");
   EXPECT_FALSE(LoadVehicleConfigFile(typo, &unchanged, &error));
