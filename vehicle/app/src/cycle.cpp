@@ -18,12 +18,7 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   out_.control = controller_.Step(dt_s, last_singular_);
   out_.estimate = estimator_->Estimate();
 
-  // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
-  // a body-frame forward velocity on a slope under a level body asks for slip.
-  const model::Twist V_WB_B =
-      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
-  out_.inverse = model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
-                                        config_.geometry.wheel_rate_limit_radps);
+  out_.inverse = InverseOnEstimate();
   last_singular_ = out_.inverse.singular;
 
   // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
@@ -58,13 +53,19 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
   return out_;
 }
 
+model::InverseResult VehicleCycle::InverseOnEstimate() const {
+  // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
+  // a body-frame forward velocity on a slope under a level body asks for slip.
+  const model::Twist V_WB_B =
+      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
+  return model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
+                                config_.geometry.wheel_rate_limit_radps);
+}
+
 void VehicleCycle::Rehearse() {
   // Only the loop thread writes out_ and the estimator; the controller (shared with
   // the DDS callbacks) is not touched.
-  const model::Twist V_WB_B =
-      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
-  rehearsal_ = model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
-                                      config_.geometry.wheel_rate_limit_radps);
+  rehearsal_ = InverseOnEstimate();
   if (has_frame_) estimator_->Rehearse(last_frame_);
 }
 

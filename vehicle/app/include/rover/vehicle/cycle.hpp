@@ -81,6 +81,9 @@ class VehicleCycle {
   [[nodiscard]] const CycleOutput& output() const { return out_; }
 
  private:
+  /// The inverse model on the current estimate and the limited command.
+  [[nodiscard]] model::InverseResult InverseOnEstimate() const;
+
   VehicleConfig config_;
   control::Controller controller_;
   std::unique_ptr<ConfigurationSource> estimator_;
