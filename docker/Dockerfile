@@ -23,8 +23,8 @@ ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
 COPY scripts/setup.sh /src/scripts/setup.sh
 RUN bash /src/scripts/setup.sh && apt-get clean && rm -rf /var/lib/apt/lists/*
 
-# Only what CMake reads (tests/ too: see ROVER_BUILD_TESTS), so a change in docs/,
-# scripts/ or docker/ does not invalidate the compile layer.
+# Only what CMake reads (the image configures without tests), so a change in docs/,
+# scripts/, tests/ or docker/ does not invalidate the compile layer.
 COPY CMakeLists.txt /src/
 COPY cmake/ /src/cmake/
 COPY common/ /src/common/
@@ -32,20 +32,16 @@ COPY idl/ /src/idl/
 COPY vehicle/ /src/vehicle/
 COPY operator/ /src/operator/
 COPY bridge/ /src/bridge/
-COPY tests/ /src/tests/
 # ROVER_TARGETS: which executables to build (all three by default; the smoke test
 # can narrow it while a component is missing). JOBS: parallel compile jobs.
 ARG ROVER_TARGETS="rover_vehicle rover_operator rover_bridge"
 ARG JOBS=2
 ARG BUILD_TYPE=Release
-# ROVER_BUILD_TESTS: only decides what CMake *configures*; the --target list below
-# compiles no test either way. ON by default because a -DROVERLINK_BUILD_TESTS=OFF
-# configure currently fails (vehicle/app and operator/app set compile definitions on
-# their test targets unconditionally); set OFF once that is guarded.
-ARG ROVER_BUILD_TESTS=ON
+# Tests are not configured here: they run on the host (scripts/test.sh), and the
+# --target list below compiles only the three executables.
 RUN cmake -S /src -B /build -G Ninja \
         -DCMAKE_BUILD_TYPE=${BUILD_TYPE} \
-        -DROVERLINK_BUILD_TESTS=${ROVER_BUILD_TESTS} -DROVERLINK_BUILD_BENCHMARKS=OFF -DROVERLINK_WERROR=OFF \
+        -DROVERLINK_BUILD_TESTS=OFF -DROVERLINK_BUILD_BENCHMARKS=OFF -DROVERLINK_WERROR=OFF \
     && cmake --build /build -j ${JOBS} --target ${ROVER_TARGETS} \
     && mkdir -p /out/bin \
     && for exe in /build/bin/rover-*; do strip --strip-unneeded -o "/out/bin/${exe##*/}" "$exe"; done \
