@@ -29,3 +29,14 @@ rover_cc_test(NAME vehicle_core_test
 if(TARGET vehicle_core_test)
   target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The command line as a user meets it: --help, unknown or bad options, a bad or
+# missing config file (exit 2 with a message naming the culprit), flags over the file.
+if(ROVERLINK_BUILD_TESTS)
+  foreach(mode help unknown_option bad_flag bad_config missing_config flag_overrides)
+    add_test(NAME vehicle_cli_${mode}
+      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_vehicle> -DMODE=${mode} -DDOMAIN=231
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
+  endforeach()
+  set_tests_properties(vehicle_cli_flag_overrides PROPERTIES RESOURCE_LOCK rover_stack)
+endif()

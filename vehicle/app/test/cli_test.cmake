@@ -1,0 +1,67 @@
+# Runs rover-vehicle (path in TOOL) and checks its command line for MODE:
+#   help            --help -> exit 0, documents the config file and the real-time flags
+#   unknown_option  unknown flag -> exit 2 and a message naming it
+#   bad_flag        out-of-range flag value -> exit 2 and a message naming the flag
+#   bad_config      out-of-range value in a config file -> exit 2 naming file and key
+#   missing_config  config file that does not exist -> exit 2 naming the file
+#   flag_overrides  a config file's loop.rate_hz, then --rate over it (runs 0.3 s on
+#                   DOMAIN, loopback only) -> exit 0 and the rate it logs
+cmake_minimum_required(VERSION 3.22)
+
+function(run)
+  execute_process(COMMAND "${TOOL}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err TIMEOUT 30)
+  set(rc "${rc}" PARENT_SCOPE)
+  set(text "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_rc want)
+  if(NOT rc STREQUAL "${want}")
+    message(FATAL_ERROR "expected exit ${want}, got ${rc}:\n${text}")
+  endif()
+endfunction()
+
+function(expect_text needle)
+  string(FIND "${text}" "${needle}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected '${needle}' in:\n${text}")
+  endif()
+endfunction()
+
+set(dir "${CMAKE_CURRENT_BINARY_DIR}/vehicle_cli_${MODE}")
+file(MAKE_DIRECTORY "${dir}")
+
+if(MODE STREQUAL "help")
+  run(--help)
+  expect_rc(0)
+  foreach(flag --config --rt-priority --spin-us --cpu --cmd-timeout --plant --course)
+    expect_text("${flag}")
+  endforeach()
+elseif(MODE STREQUAL "unknown_option")
+  run(--no-such-flag)
+  expect_rc(2)
+  expect_text("--no-such-flag")
+elseif(MODE STREQUAL "bad_flag")
+  run(--rate 0)
+  expect_rc(2)
+  expect_text("--rate")
+elseif(MODE STREQUAL "bad_config")
+  file(WRITE "${dir}/bad.toml" "[loop]\nrate_hz = 0\n")
+  run(--config "${dir}/bad.toml")
+  expect_rc(2)
+  expect_text("bad.toml: loop.rate_hz: must be in [1, 2000], got 0")
+elseif(MODE STREQUAL "missing_config")
+  run(--config "${dir}/missing.toml")
+  expect_rc(2)
+  expect_text("missing.toml")
+elseif(MODE STREQUAL "flag_overrides")
+  file(WRITE "${dir}/rate.toml" "[loop]\nrate_hz = 80\n")
+  run(--config "${dir}/rate.toml" --domain ${DOMAIN} --duration 0.3)
+  expect_rc(0)
+  expect_text("loop 80 Hz")
+  run(--config "${dir}/rate.toml" --rate 120 --domain ${DOMAIN} --duration 0.3)
+  expect_rc(0)
+  expect_text("loop 120 Hz")
+else()
+  message(FATAL_ERROR "unknown MODE ${MODE}")
+endif()
