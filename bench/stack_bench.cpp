@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -127,23 +128,40 @@ Percentiles MeasurePingPong(const std::string& self, int samples) {
   return Summarise(rtt_half);
 }
 
+// The newest rt/rover/diagnostics seen on a participant: the vehicle's own loop timing.
+class LatestDiagnostics {
+ public:
+  explicit LatestDiagnostics(rover::dds::Participant& participant) {
+    std::string error;
+    reader_ = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
+        participant, topics::kDiagnostics,
+        [this](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
+          std::lock_guard<std::mutex> lock(m_);
+          latest_ = d;
+        },
+        &error);
+  }
+  [[nodiscard]] std::optional<msg::Diagnostics> Get() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return latest_;
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::optional<msg::Diagnostics> latest_;
+  std::unique_ptr<rover::dds::Reader<msg::DiagnosticsPubSubType>> reader_;  // last: goes first
+};
+
 // The vehicle with the DDS plant; this process is its drivers.
 // Also returns the vehicle's last rt/rover/diagnostics of the run (*diag_out): its
 // loop timing with the DDS plant, i.e. without the simulator's substeps in the thread.
 Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
-                                msg::Diagnostics* diag_out, bool* have_diag) {
+                                std::optional<msg::Diagnostics>* diag_out) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
   std::string error;
   std::mutex m;
-  auto diag_reader = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
-      *participant, topics::kDiagnostics,
-      [&](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
-        std::lock_guard<std::mutex> lock(m);
-        *diag_out = d;
-        *have_diag = true;
-      },
-      &error);
+  LatestDiagnostics diagnostics(*participant);
   double last_wheel = 0.0;
   std::vector<double> latencies;
   int64_t toggle_ns = 0;
@@ -227,6 +245,7 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
   }
   stop.store(true);
   drivers.join();
+  *diag_out = diagnostics.Get();
   std::lock_guard<std::mutex> lock(m);
   return Summarise(latencies);
 }
@@ -272,24 +291,14 @@ double CpuSeconds(pid_t pid) {
 
 struct CpuReport {
   double vehicle_pct = 0, operator_pct = 0, bridge_pct = 0;
-  msg::Diagnostics diag;
-  bool have_diag = false;
+  std::optional<msg::Diagnostics> diag;
 };
 
 CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_cpu");
-  std::string error;
-  std::mutex m;
   CpuReport report;
-  auto diag_reader = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
-      *participant, topics::kDiagnostics,
-      [&](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
-        std::lock_guard<std::mutex> lock(m);
-        report.diag = d;
-        report.have_diag = true;
-      },
-      &error);
+  LatestDiagnostics diagnostics(*participant);
   const std::string dir = "/tmp/stack_bench_" + std::to_string(getpid());
   std::system(("mkdir -p " + dir).c_str());
   std::ofstream(dir + "/mission.txt") << "1.0 hold\n" << seconds + 5 << " vx=0.3 wz=0.05\n";
@@ -318,6 +327,7 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   report.vehicle_pct = 100.0 * (CpuSeconds(vehicle->pid()) - v0) / wall;
   report.operator_pct = 100.0 * (CpuSeconds(op->pid()) - o0) / wall;
   report.bridge_pct = 100.0 * (CpuSeconds(bridge->pid()) - b0) / wall;
+  report.diag = diagnostics.Get();
   std::system(("rm -rf " + dir).c_str());
   return report;
 }
@@ -354,10 +364,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "stack_bench: raw ping-pong ...\n");
   const Percentiles raw = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
   std::fprintf(stderr, "stack_bench: command -> wheel setpoint through rover-vehicle ...\n");
-  msg::Diagnostics dds_plant_diag;
-  bool have_dds_plant_diag = false;
-  const Percentiles stack =
-      MeasureStackLatency(bin_dir, seconds, &dds_plant_diag, &have_dds_plant_diag);
+  std::optional<msg::Diagnostics> dds_plant_diag;
+  const Percentiles stack = MeasureStackLatency(bin_dir, seconds, &dds_plant_diag);
   std::fprintf(stderr, "stack_bench: start to first state ...\n");
   const Percentiles start = MeasureStartToFirstState(bin_dir, 5);
   std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
@@ -375,10 +383,12 @@ int main(int argc, char** argv) {
   std::printf("CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
               "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
               seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);
-  for (const auto& kv : cpu.diag.values()) {
-    if (kv.key() == "plant_step_p99_us") {
-      std::printf("(simulator plant substeps, excluded from compute: p99 %s us per cycle)\n",
-                  kv.value().c_str());
+  if (cpu.diag) {
+    for (const auto& kv : cpu.diag->values()) {
+      if (kv.key() == "plant_step_p99_us") {
+        std::printf("(simulator plant substeps, excluded from compute: p99 %s us per cycle)\n",
+                    kv.value().c_str());
+      }
     }
   }
   const auto print_loop = [](const char* what, const msg::Diagnostics& d) {
@@ -392,13 +402,13 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(d.missed_deadlines()),
                 static_cast<unsigned long long>(d.cycles()));
   };
-  if (have_dds_plant_diag) {
+  if (dds_plant_diag) {
     print_loop("rover-vehicle loop with the DDS plant (drivers emulated by this bench, 200 Hz frames; last 1000 cycles)",
-               dds_plant_diag);
+               *dds_plant_diag);
   }
-  if (cpu.have_diag) {
+  if (cpu.diag) {
     print_loop("rover-vehicle loop on the simulator (last 1000 cycles, operator and bridge running)",
-               cpu.diag);
+               *cpu.diag);
   }
   return 0;
 }
