@@ -314,20 +314,23 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     rover::control::Mode mode;
     int64_t plant_ns = 0;
     const bool diag_due = wake_ns >= next_diag_ns;
+    // The lock covers what the DDS callbacks share (the controller) and nothing else:
+    // plant, estimator and the cycle's output are this thread's alone.
+    const rover::vehicle::CycleOutput* computed = nullptr;
     {
       std::lock_guard<rover::PiMutex> lock(cycle_mutex);
-      const auto& computed = cycle.Compute(period_s, healthy, why);
-      // The plant's time (the simulator's substeps, or a DDS write) is measured
-      // apart from the vehicle's own compute: with real drivers it is not ours.
-      const int64_t plant_start_ns = clock.MonotonicNs();
-      plant->Apply(computed.wheel_command_radps, computed.wheels_enabled, period_s);
-      frames.clear();
-      plant->TakeSensorFrames(&frames);
-      plant_ns = clock.MonotonicNs() - plant_start_ns;
-      mode = computed.control.mode;
-      cycle.Observe(frames);
+      computed = &cycle.Compute(period_s, healthy, why);
       if (diag_due) counters = cycle.controller().counters();
     }
+    mode = computed->control.mode;
+    // The plant's time (the simulator's substeps, or a DDS write) is measured apart
+    // from the vehicle's own compute: with real drivers it is not ours.
+    const int64_t plant_start_ns = clock.MonotonicNs();
+    plant->Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
+    frames.clear();
+    plant->TakeSensorFrames(&frames);
+    plant_ns = clock.MonotonicNs() - plant_start_ns;
+    cycle.Observe(frames);
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
     plant_stats.Add(NsToS(plant_ns));
