@@ -6,7 +6,7 @@
 // Not a test: numbers, no pass/fail. Needs root (or CAP_SYS_NICE) for SCHED_FIFO;
 // without it the numbers are for normal scheduling and say so.
 //
-//   interruptions [--seconds 1] [--cpu N ...] [--rt-priority 40]
+//   interruptions [--seconds 0.9] [--cpu N ...] [--rt-priority 40]
 //
 // Keep --seconds short: a thread spinning at SCHED_FIFO is throttled by the kernel
 // after 0.95 s of every second (sched_rt_runtime_us) and that 50 ms shows as a gap.
@@ -58,13 +58,21 @@ Gaps Spin(double seconds) {
 int main(int argc, char** argv) {
   CLI::App app{"interruptions: how often a spinning real-time thread loses the CPU, and for how long"};
   double seconds = 0.9;
-  std::vector<int> cpus{0, 1};
+  std::vector<int> cpus;  // default: every CPU this process may run on
   int rt_priority = 40;
   app.add_option("--seconds", seconds, "spin this long per CPU [s]")->check(CLI::Range(0.01, 10.0));
-  app.add_option("--cpu", cpus, "CPUs to measure (repeatable; default 0 1)");
+  app.add_option("--cpu", cpus, "CPUs to measure (repeatable; default: all allowed)");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  if (cpus.empty()) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    sched_getaffinity(0, sizeof allowed, &allowed);
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+      if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
+    }
+  }
 
   bool fifo = false;
   if (rt_priority > 0) {
