@@ -3,12 +3,14 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -28,8 +30,9 @@ std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
   std::unique_ptr<Process> self(new Process());
   if (options.log_path.empty()) {
     std::string base = argv_in[0].substr(argv_in[0].find_last_of('/') + 1);
+    static std::atomic<int> log_counter{0};
     options.log_path = "/tmp/" + base + "-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(FreshDomainId()) + ".log";
+                       std::to_string(log_counter++) + ".log";
   }
   self->log_path_ = options.log_path;
 
@@ -122,9 +125,28 @@ std::string Process::LogTail(std::size_t max_bytes) const {
 }
 
 int FreshDomainId() {
-  static std::atomic<int> counter{0};
-  return 100 + static_cast<int>((static_cast<unsigned>(::getpid()) * 7u +
-                                 static_cast<unsigned>(counter++)) % 100u);
+  // Each id is reserved machine-wide by an exclusive flock on a lock file that this
+  // process keeps open until it exits (the kernel drops the lock then, even after a
+  // SIGKILL). Two test processes, of one ctest run or of two checkouts building side by
+  // side, therefore never get the same id while both live.
+  constexpr int kFirst = 100;
+  constexpr int kCount = 100;
+  static std::atomic<unsigned> next{static_cast<unsigned>(::getpid()) * 7u};
+  const std::string dir = "/tmp/roverlink-test-domains";
+  ::mkdir(dir.c_str(), 01777);
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    for (int i = 0; i < kCount; ++i) {
+      const int id = kFirst + static_cast<int>(next++ % kCount);
+      const std::string path = dir + "/" + std::to_string(id) + ".lock";
+      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return id;  // fd stays open: the reservation
+      ::close(fd);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::fprintf(stderr, "FreshDomainId: all %d test domain ids are in use\n", kCount);
+  std::abort();
 }
 
 int RemoveStaleSharedMemory() {

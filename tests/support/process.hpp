@@ -48,8 +48,9 @@ class Process {
   std::string log_path_;
 };
 
-/// A DDS domain id for one test run: distinct per process and per call, in 100..199,
-/// so parallel ctest jobs do not see each other's traffic.
+/// A DDS domain id for one test run, in 100..199: reserved machine-wide (a lock file
+/// held until this process exits), so no two live test processes share one, whether
+/// they belong to one ctest run or to two builds running side by side.
 int FreshDomainId();
 
 /// Waits until `predicate()` is true or the timeout passes; returns the predicate.
