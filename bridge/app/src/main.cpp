@@ -236,6 +236,7 @@ nlohmann::json InfoJson(const rover::mcap::FileInfo& info) {
   j["library"] = info.library;
   j["complete"] = info.complete;
   j["used_summary"] = info.used_summary;
+  j["scan_reason"] = info.scan_reason;
   j["message_count"] = info.message_count;
   j["start_time_ns"] = info.start_time;
   j["end_time_ns"] = info.end_time;

@@ -3,6 +3,8 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <cstring>
+
 namespace rover::mcap {
 
 Compressor::Compressor(Compression compression, int level) : compression_(compression), level_(level) {
@@ -39,15 +41,22 @@ Status Compressor::Compress(const std::uint8_t* src, std::size_t size, std::vect
   return Status(StatusCode::kUnsupported, "unknown compression");
 }
 
-Status Decompress(const std::string& compression, const std::uint8_t* src, std::size_t size,
-                  std::uint64_t uncompressed_size, std::vector<std::uint8_t>& dst) {
+Decompressor::Decompressor() = default;
+
+Decompressor::~Decompressor() {
+  ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_dctx_));
+  if (lz4_dctx_ != nullptr) LZ4F_freeDecompressionContext(static_cast<LZ4F_dctx*>(lz4_dctx_));
+}
+
+Status Decompressor::Decompress(const std::string& compression, const std::uint8_t* src, std::size_t size,
+                                std::uint64_t uncompressed_size, std::uint8_t* dst) {
   if (compression.empty()) {
     if (size != uncompressed_size) {
       return Status(StatusCode::kMalformed, "uncompressed chunk has " + std::to_string(size) +
                                                 " bytes of records but declares " +
                                                 std::to_string(uncompressed_size));
     }
-    dst.assign(src, src + size);
+    if (size > 0) std::memcpy(dst, src, size);
     return Status::Ok();
   }
   if (compression == "zstd") {
@@ -57,8 +66,10 @@ Status Decompress(const std::string& compression, const std::uint8_t* src, std::
       return Status(StatusCode::kDecompressError, "zstd frame holds " + std::to_string(declared) +
                                                       " bytes, chunk declares " + std::to_string(uncompressed_size));
     }
-    dst.resize(static_cast<std::size_t>(uncompressed_size));
-    const std::size_t n = ZSTD_decompress(dst.data(), dst.size(), src, size);
+    if (zstd_dctx_ == nullptr) zstd_dctx_ = ZSTD_createDCtx();
+    if (zstd_dctx_ == nullptr) return Status(StatusCode::kDecompressError, "zstd context allocation failed");
+    const std::size_t n = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_dctx_), dst,
+                                              static_cast<std::size_t>(uncompressed_size), src, size);
     if (ZSTD_isError(n) != 0u) return Status(StatusCode::kDecompressError, std::string("zstd: ") + ZSTD_getErrorName(n));
     if (n != uncompressed_size) {
       return Status(StatusCode::kDecompressError, "zstd produced " + std::to_string(n) + " bytes, chunk declares " +
@@ -67,33 +78,33 @@ Status Decompress(const std::string& compression, const std::uint8_t* src, std::
     return Status::Ok();
   }
   if (compression == "lz4") {
-    LZ4F_dctx* dctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION)) != 0u) {
-      return Status(StatusCode::kDecompressError, "lz4 context allocation failed");
+    if (lz4_dctx_ == nullptr) {
+      LZ4F_dctx* dctx = nullptr;
+      if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION)) != 0u) {
+        return Status(StatusCode::kDecompressError, "lz4 context allocation failed");
+      }
+      lz4_dctx_ = dctx;
     }
-    dst.resize(static_cast<std::size_t>(uncompressed_size));
+    auto* dctx = static_cast<LZ4F_dctx*>(lz4_dctx_);
+    LZ4F_resetDecompressionContext(dctx);  // a failed frame leaves it mid-frame
+    const auto out_size = static_cast<std::size_t>(uncompressed_size);
     std::size_t in_pos = 0;
     std::size_t out_pos = 0;
-    Status status;
     while (true) {
-      std::size_t out_n = dst.size() - out_pos;
+      std::size_t out_n = out_size - out_pos;
       std::size_t in_n = size - in_pos;
-      const std::size_t hint = LZ4F_decompress(dctx, dst.data() + out_pos, &out_n, src + in_pos, &in_n, nullptr);
+      const std::size_t hint = LZ4F_decompress(dctx, dst + out_pos, &out_n, src + in_pos, &in_n, nullptr);
       if (LZ4F_isError(hint) != 0u) {
-        status = Status(StatusCode::kDecompressError, std::string("lz4: ") + LZ4F_getErrorName(hint));
-        break;
+        return Status(StatusCode::kDecompressError, std::string("lz4: ") + LZ4F_getErrorName(hint));
       }
       in_pos += in_n;
       out_pos += out_n;
       if (hint == 0) break;  // frame complete
       if (in_n == 0 && out_n == 0) {
-        status = Status(StatusCode::kDecompressError,
-                        in_pos >= size ? "lz4 frame is truncated" : "lz4 frame holds more than the declared size");
-        break;
+        return Status(StatusCode::kDecompressError,
+                      in_pos >= size ? "lz4 frame is truncated" : "lz4 frame holds more than the declared size");
       }
     }
-    LZ4F_freeDecompressionContext(dctx);
-    if (!status.ok()) return status;
     if (out_pos != uncompressed_size) {
       return Status(StatusCode::kDecompressError, "lz4 produced " + std::to_string(out_pos) +
                                                       " bytes, chunk declares " + std::to_string(uncompressed_size));

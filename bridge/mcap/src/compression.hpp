@@ -25,10 +25,22 @@ class Compressor {
   void* zstd_cctx_ = nullptr;
 };
 
-/// Decompresses a chunk's records, which must come out exactly uncompressed_size bytes.
-/// The caller has already bounded uncompressed_size (it is allocated up front).
-[[nodiscard]] Status Decompress(const std::string& compression, const std::uint8_t* src,
-                                std::size_t size, std::uint64_t uncompressed_size,
-                                std::vector<std::uint8_t>& dst);
+/// Reusable decompression contexts for one reader (a context per chunk would cost an
+/// allocation and a table setup each time).
+class Decompressor {
+ public:
+  Decompressor();
+  ~Decompressor();
+  Decompressor(const Decompressor&) = delete;
+  Decompressor& operator=(const Decompressor&) = delete;
+  /// Decompresses a chunk's records into dst, which holds uncompressed_size bytes; they
+  /// must come out exactly that size. The caller has already bounded uncompressed_size.
+  [[nodiscard]] Status Decompress(const std::string& compression, const std::uint8_t* src, std::size_t size,
+                                  std::uint64_t uncompressed_size, std::uint8_t* dst);
+
+ private:
+  void* zstd_dctx_ = nullptr;
+  void* lz4_dctx_ = nullptr;
+};
 
 }  // namespace rover::mcap

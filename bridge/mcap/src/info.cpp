@@ -15,6 +15,7 @@ FileInfo Describe(const Reader& reader) {
   info.library = reader.header().library;
   info.complete = reader.complete();
   info.used_summary = reader.used_summary();
+  info.scan_reason = reader.scan_reason();
   info.message_count = stats.message_count;
   info.start_time = stats.message_start_time;
   info.end_time = stats.message_end_time;
@@ -67,8 +68,11 @@ std::string FormatInfo(const FileInfo& info) {
   std::string out;
   Append(out, "size:        %" PRIu64 " bytes%s\n", info.file_size_bytes,
          info.complete ? "" : "  (UNFINISHED: no footer; run `recover`)");
+  const std::string index = !info.used_summary          ? "scanned"
+                            : info.scan_reason.empty() ? "summary"
+                                                       : "summary + scan (" + info.scan_reason + ")";
   Append(out, "library:     %s  profile: '%s'  index: %s\n", info.library.c_str(), info.profile.c_str(),
-         info.used_summary ? "summary" : "scanned");
+         index.c_str());
   Append(out, "messages:    %" PRIu64 "\n", info.message_count);
   Append(out, "duration:    %.3f s  (start %" PRIu64 " ns, end %" PRIu64 " ns)\n", info.duration_s, info.start_time,
          info.end_time);

@@ -34,17 +34,23 @@ inline void StoreU16(std::uint8_t* p, std::uint16_t v) {
   p[0] = static_cast<std::uint8_t>(v);
   p[1] = static_cast<std::uint8_t>(v >> 8);
 }
+// Loads are single unaligned moves (memcpy) on a little-endian host, the byte order
+// MCAP uses; the reader's hot loop is mostly these.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the MCAP loads below assume a little-endian host");
 inline std::uint64_t LoadU64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof(v));
   return v;
 }
 inline std::uint32_t LoadU32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 inline std::uint16_t LoadU16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+  std::uint16_t v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
 }
 inline void PutBytes(Bytes& b, const void* data, std::size_t size) {
   const auto* p = static_cast<const std::uint8_t*>(data);

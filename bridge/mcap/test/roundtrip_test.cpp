@@ -95,7 +95,9 @@ TEST(McapWriter, UnchunkedFilesAreReadByScanning) {
   const test::TestFile file = MakeTestFile(spec);
   Reader reader;
   ASSERT_TRUE(reader.Open(Buf(file.bytes)).ok());
-  EXPECT_FALSE(reader.used_summary());  // no chunk indexes: the summary cannot locate messages
+  EXPECT_TRUE(reader.used_summary());  // schemas, channels and statistics
+  EXPECT_TRUE(reader.scanned());       // no chunk indexes: the messages are found by a scan
+  EXPECT_TRUE(reader.warnings().empty());
   Status status;
   EXPECT_TRUE(ReadAll(reader, &status) == file.messages);
   EXPECT_TRUE(status.ok());

@@ -32,6 +32,9 @@ struct FileInfo {
   std::string library;
   bool complete = false;      ///< footer present
   bool used_summary = false;  ///< read through the summary (else scanned)
+  /// Why a valid summary was completed by a scan of the data section ("" = it was not):
+  /// every summary group is optional, so this is not damage.
+  std::string scan_reason;
   std::uint64_t message_count = 0;
   Timestamp start_time = 0;  ///< [ns]
   Timestamp end_time = 0;    ///< [ns]

@@ -36,6 +36,9 @@ class IReadable {
   /// assumed: offset + size beyond Size() is a kTruncated status, not a crash.
   [[nodiscard]] virtual Status Read(std::uint64_t offset, std::uint64_t size,
                                     std::vector<std::byte>& out) = 0;
+  /// All Size() bytes when they sit in memory (BufferReadable), else nullptr;
+  /// the reader then parses in place instead of copying each record out.
+  [[nodiscard]] virtual const std::byte* Data() const { return nullptr; }
 };
 
 /// A file written with buffered stdio; Flush() is fflush (+ fsync when asked).
@@ -72,7 +75,9 @@ class BufferWritable final : public IWritable {
   std::vector<std::byte> bytes_;
 };
 
-/// A file read with pread(2).
+/// A file read with pread(2), a whole record (a 1 MiB chunk) per call into the caller's
+/// reused buffer. Not mmap(2): on the virtual machines measured (docs/BENCHMARKS.md) the
+/// first touch of every mapped page cost more than copying it out of the page cache.
 class FileReadable final : public IReadable {
  public:
   [[nodiscard]] static Result<std::unique_ptr<FileReadable>> Open(const std::string& path);
@@ -97,6 +102,7 @@ class BufferReadable final : public IReadable {
   BufferReadable(const void* data, std::size_t size);
   std::uint64_t Size() const override { return bytes_.size(); }
   Status Read(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& out) override;
+  const std::byte* Data() const override { return bytes_.empty() ? nullptr : bytes_.data(); }
 
  private:
   std::vector<std::byte> bytes_;

@@ -1,9 +1,13 @@
 #pragma once
-// MCAP reader for untrusted files. Open() takes the fast path through the summary when
-// the footer, summary and its CRC check out, and otherwise scans the file record by
-// record (an unfinished recording, a damaged summary). Nothing here throws on bad input
-// or allocates more than the file could hold (and ReaderOptions caps that): problems are
-// Status values and warnings().
+// MCAP reader for untrusted files, lenient where the specification asks readers to be
+// (records longer than the fields known, any subset of the summary groups, repeated
+// schemas and channels, schema-less channels, attachments and metadata with or without
+// indexes, chunks with or without message indexes, unknown opcodes, log times out of
+// order). Open() takes what the summary holds and scans the data section for whatever
+// it lacks; it scans the whole file when there is no valid footer or summary (an
+// unfinished recording, a damaged summary). Nothing here throws on bad input or
+// allocates more than the file could hold (and ReaderOptions caps that): problems are
+// Status values and warnings(). Design notes: docs/MCAP.md.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -19,6 +23,8 @@
 
 namespace rover::mcap {
 
+class Decompressor;
+
 struct ReaderOptions {
   /// Ignore the summary and scan the data section (what Recover() does).
   bool force_scan = false;
@@ -26,6 +32,11 @@ struct ReaderOptions {
   std::uint64_t max_record_bytes = std::uint64_t{1} << 30;
   /// Check each chunk's uncompressed CRC when it is read.
   bool verify_chunk_crcs = true;
+};
+
+enum class ReadOrder {
+  kLogTime,  ///< by log_time, ties in file order (what playback needs)
+  kFile,     ///< as stored: chunk by chunk, records in chunk order (cheapest)
 };
 
 struct ReadMessagesOptions {
@@ -37,6 +48,7 @@ struct ReadMessagesOptions {
   /// Skip chunks that fail (CRC, decompression, framing) and go on, instead of
   /// stopping with their error.
   bool skip_corrupt_chunks = false;
+  ReadOrder order = ReadOrder::kLogTime;
 };
 
 /// A message handed to the callback; data is valid only during the call.
@@ -50,6 +62,7 @@ struct ReadMessagesStats {
   std::uint64_t messages = 0;        ///< delivered to the callback
   std::uint64_t chunks_read = 0;
   std::uint64_t chunks_skipped = 0;  ///< corrupt ones, with skip_corrupt_chunks
+  std::uint64_t unknown_channel_messages = 0;  ///< skipped: no Channel record precedes them
   std::vector<std::string> errors;   ///< why each skipped chunk was skipped
 };
 
@@ -80,8 +93,13 @@ class Reader {
   [[nodiscard]] const std::vector<Metadata>& metadata() const { return metadata_; }
   /// The file's Statistics record, or (scan) counts of what the scan found.
   [[nodiscard]] const Statistics& statistics() const { return statistics_; }
-  /// True when the summary was used (the fast path).
+  /// True when the summary was used (valid footer, summary and CRC).
   [[nodiscard]] bool used_summary() const { return used_summary_; }
+  /// True when the data section was scanned: no usable summary, or one that lacks a
+  /// group the reader needs (then what it lacks came from the scan; not an error).
+  [[nodiscard]] bool scanned() const { return scanned_; }
+  /// Why a valid summary was completed by a scan ("" when it was not).
+  [[nodiscard]] const std::string& scan_reason() const { return scan_reason_; }
   /// True when the file ends with a valid footer and magic.
   [[nodiscard]] bool complete() const { return complete_; }
   /// [bytes] end of the last intact record of the data section (scan), or file size.
@@ -91,28 +109,48 @@ class Reader {
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  // A unit of message reading: a chunk, or one message record outside chunks.
+  // A unit of message reading: a chunk, or a run of records outside chunks that holds
+  // messages (an unchunked file), read in place like a chunk's records.
   struct Block {
     Timestamp start_time = 0;
     Timestamp end_time = 0;
     std::uint64_t offset = 0;
-    std::uint64_t length = 0;  // whole record
+    std::uint64_t length = 0;  // whole record(s)
     bool is_chunk = true;
+  };
+  // Bytes of one loaded block; reused across blocks so reading allocates per buffer
+  // growth, never per message.
+  struct BlockBuffer {
+    std::vector<std::byte> raw;         // the record as read (when the input is not in memory)
+    std::vector<std::uint8_t> records;  // decompressed records (capacity only grows)
+  };
+  // A record's content, in the input's memory or in a scratch buffer.
+  struct RecordView {
+    std::uint8_t opcode = 0;
+    const std::uint8_t* content = nullptr;
+    std::uint64_t length = 0;
   };
 
   Status OpenImpl(std::shared_ptr<IReadable> input, const ReaderOptions& options);
   Status ReadSummary(std::uint64_t summary_start, std::uint64_t footer_offset, std::uint32_t summary_crc,
                      std::uint64_t summary_offset_start);
+  std::string MissingFromSummary(bool have_chunk_indexes, bool have_stats) const;
   Status Scan();
+  Status Fetch(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& scratch, const std::uint8_t*& out);
+  Status RecordAt(std::uint64_t offset, std::vector<std::byte>& scratch, RecordView& out);
   Status ReadRecordAt(std::uint64_t offset, std::uint8_t& opcode, std::vector<std::uint8_t>& content);
-  Status LoadChunk(const Block& block, std::vector<std::uint8_t>& records);
-  Status ParseChunkHeader(const std::vector<std::uint8_t>& content, std::uint64_t offset, ChunkIndex& out,
+  /// The block's records: in place (uncompressed, in memory) or decompressed into buffer.
+  Status LoadBlock(const Block& block, BlockBuffer& buffer, const std::uint8_t*& records, std::uint64_t& size);
+  Status ParseChunkHeader(const std::uint8_t* content, std::uint64_t length, std::uint64_t offset, ChunkIndex& out,
                           std::uint64_t& records_pos, std::uint32_t& crc) const;
-  void AddSchemaOrChannel(std::uint8_t opcode, const std::uint8_t* data, std::uint64_t size);
+  /// Adds a schema or channel record unless its id is known (the first one wins).
+  /// Returns the id of a newly added channel, 0 otherwise.
+  std::uint16_t AddSchemaOrChannel(std::uint8_t opcode, const std::uint8_t* data, std::uint64_t size);
   void Clear();
 
   ReaderOptions options_;
   std::shared_ptr<IReadable> input_;
+  const std::uint8_t* data_ = nullptr;  // the input's bytes when in memory
   std::uint64_t file_size_ = 0;
   Header header_;
   std::map<std::uint16_t, Schema> schemas_;
@@ -124,6 +162,8 @@ class Reader {
   Statistics statistics_;
   std::vector<Block> blocks_;
   bool used_summary_ = false;
+  bool scanned_ = false;
+  std::string scan_reason_;
   bool complete_ = false;
   std::uint64_t valid_data_end_ = 0;
   std::uint64_t data_end_offset_ = 0;  // offset of the Data End record, 0 if not seen
@@ -133,6 +173,8 @@ class Reader {
   std::uint32_t summary_crc_ = 0;
   std::vector<std::string> warnings_;
   std::vector<std::byte> io_;
+  std::vector<std::byte> prefix_io_;  // record prefixes, apart from their content (no refill)
+  std::shared_ptr<Decompressor> decompressor_;  // shared: Reader stays movable with it incomplete here
 };
 
 }  // namespace rover::mcap
