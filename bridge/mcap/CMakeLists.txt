@@ -25,6 +25,10 @@ rover_cc_test(NAME mcap_fuzz_smoke
   TIMEOUT 300
   SOURCES test/test_files.cpp test/reader_fuzz.cpp test/fuzz_smoke_test.cpp
   LIBS rover::mcap)
+if(TARGET mcap_fuzz_smoke)
+  target_compile_definitions(mcap_fuzz_smoke PRIVATE
+    ROVER_MCAP_FEATURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_features")
+endif()
 
 # Independent reader: Node @mcap/core + @foxglove/omgidl-serialization decode what we wrote.
 rover_cc_test(NAME mcap_node_reader
@@ -34,6 +38,17 @@ rover_cc_test(NAME mcap_node_reader
 if(TARGET mcap_node_reader)
   target_compile_definitions(mcap_node_reader PRIVATE
     ROVER_MCAP_NODE_READER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_reader")
+endif()
+
+# Files from another writer (@mcap/core's record builders, tests/interop/mcap_features)
+# covering every combination of the spec's optional features; recover checked by Node.
+rover_cc_test(NAME mcap_feature_files
+  TIMEOUT 300
+  SOURCES test/test_files.cpp test/feature_files_test.cpp
+  LIBS rover::mcap nlohmann_json::nlohmann_json)
+if(TARGET mcap_feature_files)
+  target_compile_definitions(mcap_feature_files PRIVATE
+    ROVER_MCAP_FEATURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_features")
 endif()
 
 rover_cc_benchmark(NAME mcap_bench SOURCES bench/mcap_bench.cpp LIBS rover::mcap)

@@ -2,6 +2,10 @@
 // every build (g++ included) gets a fuzz pass without libFuzzer.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "test_files.hpp"
@@ -23,10 +27,34 @@ std::vector<std::uint8_t> Seed(Compression c, bool close) {
   return {p, p + f.bytes.size()};
 }
 
+// Every 16th file of tests/interop/mcap_features (another writer, every optional
+// feature of the spec), when its Node tools are installed; none otherwise.
+std::vector<std::vector<std::uint8_t>> FeatureFileSeeds() {
+  namespace fs = std::filesystem;
+  const fs::path tool_dir = ROVER_MCAP_FEATURES_DIR;
+  std::vector<std::vector<std::uint8_t>> out;
+  if (!fs::exists(tool_dir / "node_modules" / "@mcap" / "core")) return out;
+  const fs::path dir = fs::path(::testing::TempDir()) / "mcap_fuzz_seeds";
+  fs::remove_all(dir);
+  const std::string command =
+      "node '" + (tool_dir / "generate.mjs").string() + "' '" + dir.string() + "' >/dev/null 2>&1";
+  if (std::system(command.c_str()) != 0) return out;
+  for (int i = 0; fs::exists(dir / ("f" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".mcap"));
+       i += 16) {
+    std::ifstream in(dir / ("f" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".mcap"),
+                     std::ios::binary);
+    out.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  fs::remove_all(dir);
+  return out;
+}
+
 TEST(McapFuzzSmoke, TwentyThousandSeededMutationsNeverCrash) {
-  const std::vector<std::vector<std::uint8_t>> seeds = {
+  std::vector<std::vector<std::uint8_t>> seeds = {
       Seed(Compression::kNone, true), Seed(Compression::kZstd, true), Seed(Compression::kLz4, true),
       Seed(Compression::kZstd, false)};
+  for (auto& s : FeatureFileSeeds()) seeds.push_back(std::move(s));
+  RecordProperty("seeds", static_cast<int>(seeds.size()));
   std::mt19937 rng(20240607);
   auto uniform = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
   constexpr int kIterations = 20000;

@@ -1,6 +1,8 @@
 // libFuzzer entry point for the reader: open, read every message, describe, verify and
 // recover an arbitrary byte string. Built by clang with -fsanitize=fuzzer
-// (ROVERLINK_FUZZ) and, with g++, into mcap_fuzz_smoke's bounded mutation pass.
+// (ROVERLINK_FUZZ) and, with g++, into mcap_fuzz_smoke's bounded mutation pass. Seeds:
+// the feature files of tests/interop/mcap_features, e.g.
+//   node tests/interop/mcap_features/generate.mjs corpus && build/.../mcap_reader_fuzzer corpus
 #include <cstddef>
 #include <cstdint>
 #include <memory>
