@@ -6,6 +6,7 @@ add_library(rover_bridge_record
   src/qos_metadata.cpp
   src/raw_type.cpp
   src/recorder.cpp
+  src/ros2_profile.cpp
   src/topic_filter.cpp)
 add_library(rover::bridge_record ALIAS rover_bridge_record)
 target_include_directories(rover_bridge_record PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -15,5 +16,5 @@ target_link_libraries(rover_bridge_record
 rover_target_warnings(rover_bridge_record)
 
 rover_cc_test(NAME bridge_record_unit
-  SOURCES test/topic_filter_test.cpp test/qos_metadata_test.cpp
+  SOURCES test/topic_filter_test.cpp test/qos_metadata_test.cpp test/ros2_profile_test.cpp
   LIBS rover::bridge_record)

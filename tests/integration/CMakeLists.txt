@@ -47,3 +47,15 @@ target_compile_definitions(stack_scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS
   ROVER_OPERATOR_BIN="$<TARGET_FILE:rover_operator>"
   ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
 add_dependencies(stack_scenarios_test rover_vehicle rover_operator rover_bridge)
+
+# rover-bridge on the running vehicle: split files each with the latched description;
+# the ros2 profile decoded by Foxglove's ROS 2 decoders (tests/interop/ros2_reader).
+rover_cc_test(NAME bridge_recording_test
+  SOURCES bridge_recording_test.cpp
+  LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 300
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(bridge_recording_test PRIVATE ${ROVER_INTEGRATION_DEFS}
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
+add_dependencies(bridge_recording_test rover_vehicle rover_bridge)

@@ -27,6 +27,7 @@
 #include "rover/mcap/info.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/mcap/recover.hpp"
+#include "rover/record/ros2_profile.hpp"
 #include "rover/play/player.hpp"
 #include "rover/record/recorder.hpp"
 
@@ -95,6 +96,7 @@ struct RecordArgs {
   double duration_s = 0.0;
   double progress_interval_s = 5.0;
   double chunk_size_kb = 1024.0;
+  std::string profile = "dds";
 };
 
 int RunRecord(const RecordArgs& args) {
@@ -108,6 +110,7 @@ int RunRecord(const RecordArgs& args) {
   options.split_size_bytes = static_cast<std::uint64_t>(args.split_size_mb * 1024.0 * 1024.0);
   options.split_duration_s = args.split_duration_s;
   options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
+  options.profile = args.profile == "ros2" ? std::string(rover::record::kRos2Profile) : std::string();
 
   auto participant = MakeParticipant(args.dds, "rover-bridge-record", /*disabled=*/true);
   if (!participant) return kExitRuntime;
@@ -355,6 +358,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   record->add_option("--chunk-size", record_args.chunk_size_kb, "[KiB] uncompressed chunk size")
       ->check(CLI::Range(1.0, 1048576.0));
+  record->add_option("--profile", record_args.profile,
+                     "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
+                     "offered_qos_profiles)")
+      ->check(CLI::IsMember({"dds", "ros2"}));
 
   PlayArgs play_args;
   auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "rover/mcap/reader.hpp"
 #include "rover/record/qos_metadata.hpp"
 #include "rover/record/raw_type.hpp"
+#include "rover/record/ros2_profile.hpp"
 
 namespace rover::play {
 namespace fdds = eprosima::fastdds::dds;
@@ -110,17 +112,48 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
   }
   for (const auto& w : impl->reader.warnings()) ROVER_LOG_WARN("{}: {}", options.input_path, w);
 
+  const bool ros2_file = impl->reader.header().profile == record::kRos2Profile;
   for (const auto& [id, channel] : impl->reader.channels()) {
-    if (!options.filter.Accepts(channel.topic)) continue;
+    // The ros2 profile (rosbag2, or record --profile ros2): ROS names, QoS as
+    // offered_qos_profiles; the DDS names are ROS 2's mapping of them.
+    const bool ros2 = ros2_file || channel.metadata.count(std::string(record::kOfferedQosKey)) > 0;
+    const std::string dds_topic = ros2 ? record::DdsTopicName(channel.topic) : channel.topic;
+    if (!options.filter.Accepts(channel.topic) && !options.filter.Accepts(dds_topic)) continue;
     if (channel.message_encoding != "cdr") {
       ROVER_LOG_WARN("{}: message encoding '{}' is not cdr, skipped", channel.topic, channel.message_encoding);
       continue;
     }
     std::string meta_error;
-    auto description = record::FromMetadata(channel.topic, channel.metadata, &meta_error);
-    if (!description) {
-      *error = meta_error;
-      return nullptr;
+    std::optional<record::TopicDescription> description;
+    if (ros2) {
+      description = record::TopicDescription{};
+      description->topic = dds_topic;
+      const auto qos = channel.metadata.find(std::string(record::kOfferedQosKey));
+      if (qos != channel.metadata.end()) {
+        auto parsed = record::ParseOfferedQosProfiles(qos->second, &meta_error);
+        if (!parsed) {
+          *error = channel.topic + ": " + meta_error;
+          return nullptr;
+        }
+        description->qos = *parsed;
+      }
+      const auto schema = impl->reader.schemas().find(channel.schema_id);
+      const auto type = schema != impl->reader.schemas().end() ? record::DdsTypeName(schema->second.name)
+                                                                : std::nullopt;
+      if (!type) {
+        ROVER_LOG_WARN("{}: no ROS type name (pkg/msg/Type) in its schema, skipped", channel.topic);
+        continue;
+      }
+      description->type_name = *type;
+      // Keyed or not is not in a ros2 recording: the contract's type knows.
+      const auto known = record::MakeKnownTypeSupport(*type);
+      description->keyed = known != nullptr && known->m_isGetKeyDefined;
+    } else {
+      description = record::FromMetadata(channel.topic, channel.metadata, &meta_error);
+      if (!description) {
+        *error = meta_error;
+        return nullptr;
+      }
     }
     if (description->type_name.empty()) {
       // Not recorded by rover-bridge: fall back to the schema name.
@@ -133,9 +166,9 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
     }
     auto* type = new record::RawType(description->type_name, description->keyed);
     const bool exact_keys = type->has_typed_key();
-    auto* topic = participant.GetTopic(channel.topic, type);
+    auto* topic = participant.GetTopic(dds_topic, type);
     if (topic == nullptr) {
-      *error = channel.topic + ": cannot create the topic with type " + description->type_name;
+      *error = dds_topic + ": cannot create the topic with type " + description->type_name;
       return nullptr;
     }
     Impl::Output out;
@@ -146,8 +179,8 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
       return nullptr;
     }
     impl->outputs.emplace(id, std::move(out));
-    if (impl->topic_names.insert(channel.topic).second) {
-      impl->topics.push_back({channel.topic, description->type_name,
+    if (impl->topic_names.insert(dds_topic).second) {
+      impl->topics.push_back({dds_topic, description->type_name,
                               record::ReliabilityName(description->qos.reliability),
                               record::DurabilityName(description->qos.durability), description->keyed,
                               exact_keys});

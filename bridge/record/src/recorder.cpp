@@ -13,12 +13,14 @@
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <set>
 #include <mutex>
@@ -30,6 +32,7 @@
 #include "rover/mcap/writer.hpp"
 #include "rover/record/qos_metadata.hpp"
 #include "rover/record/raw_type.hpp"
+#include "rover/record/ros2_profile.hpp"
 
 namespace rover::record {
 namespace fdds = eprosima::fastdds::dds;
@@ -69,6 +72,7 @@ struct Item {
   mcap::Timestamp log_time = 0;
   mcap::Timestamp publish_time = 0;
   std::vector<std::byte> bytes;
+  rtps::InstanceHandle_t instance;  // the sample's instance (latched topics keep one per instance)
 };
 
 struct DiscoveredWriter {
@@ -238,6 +242,7 @@ struct Recorder::Impl {
       const std::uint64_t reception = ToNs(info.reception_timestamp);
       item.log_time = reception != 0 ? reception : static_cast<std::uint64_t>(WallNs());
       item.publish_time = ToNs(info.source_timestamp);
+      item.instance = info.instance_handle;
       item.bytes = std::move(sample.bytes);
       sample.bytes.clear();
       const std::size_t size = item.bytes.size();
@@ -264,6 +269,7 @@ struct Recorder::Impl {
   mcap::Status OpenFile() {
     const std::string path = Splitting() ? SplitPath(options.output_path, file_index) : options.output_path;
     mcap::WriterOptions writer_options;
+    writer_options.profile = options.profile;
     writer_options.compression = options.compression;
     writer_options.chunk_size_bytes = options.chunk_size_bytes;
     mcap::Status status = writer.Open(path, writer_options);
@@ -279,6 +285,32 @@ struct Recorder::Impl {
   }
 
   bool Splitting() const { return options.split_size_bytes > 0 || options.split_duration_s > 0.0; }
+  bool Ros2() const { return options.profile == kRos2Profile; }
+
+  bool Latched(std::uint32_t topic_index) {
+    std::lock_guard<std::mutex> lock(topics_mutex);
+    return topics[topic_index]->description.qos.durability != Durability::kVolatile;
+  }
+
+  // A new split file first gets the last sample of every latched topic instance, in the
+  // order they were received, stamped with the log time of the message that opens the
+  // file (their original time lies in an earlier file; play would wait for the gap).
+  mcap::Status WriteLatched(mcap::Timestamp log_time) {
+    std::vector<const Item*> items;
+    for (const auto& [key, item] : latched) items.push_back(&item);
+    std::stable_sort(items.begin(), items.end(),
+                     [](const Item* a, const Item* b) { return a->log_time < b->log_time; });
+    for (const Item* item : items) {
+      Item copy;
+      copy.topic_index = item->topic_index;
+      copy.log_time = log_time;
+      copy.publish_time = item->publish_time;
+      copy.instance = item->instance;
+      copy.bytes = item->bytes;
+      if (mcap::Status status = WriteToFile(copy); !status.ok()) return status;
+    }
+    return mcap::Status::Ok();
+  }
 
   mcap::Status CloseFile() {
     const std::uint64_t size = writer.BytesWritten();
@@ -295,12 +327,24 @@ struct Recorder::Impl {
       description = topics[topic_index]->description;
     }
     std::uint16_t schema_id = 0;
-    if (const auto schema = idl::SchemaForType(description.type_name)) {
+    mcap::Channel channel_record{0, 0, description.topic, "cdr", ToMetadata(description)};
+    if (Ros2()) {
+      // rosbag2's layout: ROS names, a ros2idl schema, the QoS as offered_qos_profiles.
+      // A type the contract does not define has no schema (rosbag2 needs its package).
+      channel_record.topic = Ros2TopicName(description.topic);
+      channel_record.metadata = {{std::string(kOfferedQosKey), OfferedQosProfilesYaml(description.qos)}};
+      if (const auto text = Ros2IdlSchema(description.type_name)) {
+        auto id = writer.AddSchema({0, Ros2TypeName(description.type_name), "ros2idl", *text});
+        if (!id.ok()) return id.status();
+        schema_id = id.value();
+      }
+    } else if (const auto schema = idl::SchemaForType(description.type_name)) {
       auto id = writer.AddSchema({0, schema->name, schema->encoding, schema->text});
       if (!id.ok()) return id.status();
       schema_id = id.value();
     }
-    auto channel = writer.AddChannel({0, schema_id, description.topic, "cdr", ToMetadata(description)});
+    channel_record.schema_id = schema_id;
+    auto channel = writer.AddChannel(channel_record);
     if (!channel.ok()) return channel.status();
     if (channel_ids.size() <= topic_index) {
       channel_ids.resize(topic_index + 1, 0);
@@ -322,8 +366,26 @@ struct Recorder::Impl {
         ++file_index;
         status = OpenFile();
         if (!status.ok()) return status;
+        status = WriteLatched(item.log_time);
+        if (!status.ok()) return status;
       }
     }
+    if (Splitting() && Latched(item.topic_index)) {
+      std::array<std::uint8_t, 20> key{};
+      std::memcpy(key.data(), &item.topic_index, 4);
+      std::memcpy(key.data() + 4, item.instance.value, 16);
+      Item& kept = latched[key];
+      kept.topic_index = item.topic_index;
+      kept.log_time = item.log_time;
+      kept.publish_time = item.publish_time;
+      kept.instance = item.instance;
+      kept.bytes = item.bytes;
+    }
+    return WriteToFile(item);
+  }
+
+  // Writes one sample into the open file (no split decision).
+  mcap::Status WriteToFile(const Item& item) {
     auto channel = ChannelFor(item.topic_index);
     if (!channel.ok()) return channel.status();
     if (file_first_log_time == 0) file_first_log_time = item.log_time;
@@ -417,6 +479,9 @@ struct Recorder::Impl {
   bool writer_stop = false;  // guarded by queue_mutex
 
   mcap::Writer writer;
+  // Last sample per (topic index, instance handle) of the transient-local topics, kept
+  // while splitting (writer thread only).
+  std::map<std::array<std::uint8_t, 20>, Item> latched;
   std::vector<std::uint16_t> channel_ids;  // by topic index, for the open file (0 = not yet)
   std::vector<std::uint32_t> sequences;
   std::size_t file_index = 0;

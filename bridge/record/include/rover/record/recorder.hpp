@@ -3,7 +3,9 @@
 // subscribes to each accepted topic with a raw reader (RawType: the payload bytes as
 // received, never deserialized) whose reliability and durability mirror the writer's,
 // and hands every sample through a bounded queue to one writer thread that owns the
-// MCAP file (DDS callbacks never touch the disk).
+// MCAP file (DDS callbacks never touch the disk). Each split file opens with the last
+// sample of every transient-local topic instance (description, e-stop), re-stamped
+// with the file's first log time, so that every file stands on its own.
 //
 //   auto recorder = record::Recorder::Create(participant, options, &error);
 //   ... recorder->Stats() ...
@@ -38,6 +40,9 @@ struct RecorderOptions {
   /// (and counted) rather than blocking Fast DDS.
   std::size_t queue_max_messages = 200000;
   std::uint64_t queue_max_bytes = std::uint64_t{512} * 1024 * 1024;
+  /// "" = roverlink's DDS profile (DDS topic and type names, omgidl schemas, QoS keys
+  /// of qos_metadata.hpp); "ros2" = what rosbag2 writes (ros2_profile.hpp).
+  std::string profile;
 };
 
 struct TopicStats {

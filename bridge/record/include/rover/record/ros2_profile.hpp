@@ -1,0 +1,49 @@
+#pragma once
+// The MCAP `ros2` profile as rosbag2's MCAP storage plugin writes it, for the
+// contract's DDS types: ROS topic names ("/rover/state" for the DDS topic
+// "rt/rover/state"), ROS type names ("rover_msgs/msg/VehicleState",
+// "geometry_msgs/msg/Twist" for "geometry_msgs::msg::dds_::Twist_"), `ros2idl`
+// schemas (the type's IDL, then each type it uses after a separator line and
+// "IDL: <type>"), and the channel metadata `offered_qos_profiles` in rosbag2's YAML.
+// The CDR payloads are the same bytes in both profiles. Pure, no DDS. Design notes:
+// docs/MCAP.md.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "rover/record/qos_metadata.hpp"
+
+namespace rover::record {
+
+/// The MCAP header profile of ROS 2 recordings.
+inline constexpr std::string_view kRos2Profile = "ros2";
+/// Channel metadata key of the publishers' QoS (a YAML list, as rosbag2 writes it).
+inline constexpr std::string_view kOfferedQosKey = "offered_qos_profiles";
+
+/// "rt/rover/state" -> "/rover/state"; a name without the ROS prefix gets a leading '/'.
+[[nodiscard]] std::string Ros2TopicName(std::string_view dds_topic);
+/// "/rover/state" -> "rt/rover/state" (the DDS topic ROS 2 publishes /rover/state on).
+[[nodiscard]] std::string DdsTopicName(std::string_view ros2_topic);
+
+/// The ROS type name of a DDS type name. Contract types take their package from the IDL
+/// file that defines them ("rover::msg::VehicleState" -> "rover_msgs/msg/VehicleState");
+/// ROS 2's own mangling is undone ("pkg::msg::dds_::T_" -> "pkg/msg/T").
+[[nodiscard]] std::string Ros2TypeName(std::string_view dds_type);
+/// The DDS type name of a ROS type name: the contract's type if it defines one, else
+/// ROS 2's mangling ("pkg/msg/T" -> "pkg::msg::dds_::T_"); nullopt if not "pkg/msg/T".
+[[nodiscard]] std::optional<std::string> DdsTypeName(std::string_view ros2_type);
+
+/// The `ros2idl` schema text of a contract type (nullopt for a type it does not define):
+/// the type's definition in ROS naming, then every type it depends on.
+[[nodiscard]] std::optional<std::string> Ros2IdlSchema(std::string_view dds_type);
+
+/// offered_qos_profiles for one discovered publisher, in rosbag2's YAML (the numeric
+/// enum form every rosbag2 release reads): history unknown (3) with depth 0, as rosbag2
+/// records publishers whose history discovery does not reveal; infinite durations.
+[[nodiscard]] std::string OfferedQosProfilesYaml(const TopicQos& qos);
+/// Reliability and durability of the first profile of an offered_qos_profiles value,
+/// numeric or named ("reliable", "transient_local", ...); nullopt and *error when it
+/// cannot be read.
+[[nodiscard]] std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::string* error);
+
+}  // namespace rover::record

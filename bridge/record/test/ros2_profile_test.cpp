@@ -1,0 +1,81 @@
+#include "rover/record/ros2_profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include "rover/idl/schemas.hpp"
+
+namespace rover::record {
+namespace {
+
+TEST(Ros2Profile, TopicNamesFollowRos2sMapping) {
+  EXPECT_EQ(Ros2TopicName("rt/rover/state"), "/rover/state");
+  EXPECT_EQ(Ros2TopicName("rt/cmd_vel"), "/cmd_vel");
+  EXPECT_EQ(Ros2TopicName("plain_dds_topic"), "/plain_dds_topic");
+  EXPECT_EQ(DdsTopicName("/rover/state"), "rt/rover/state");
+  EXPECT_EQ(DdsTopicName("/cmd_vel"), "rt/cmd_vel");
+}
+
+TEST(Ros2Profile, TypeNamesTakeThePackageOfTheirIdlFileAndUndoRos2Mangling) {
+  EXPECT_EQ(Ros2TypeName("rover::msg::VehicleState"), "rover_msgs/msg/VehicleState");
+  EXPECT_EQ(Ros2TypeName("::rover::msg::VehicleDescription"), "rover_msgs/msg/VehicleDescription");
+  EXPECT_EQ(Ros2TypeName("geometry_msgs::msg::dds_::Twist_"), "geometry_msgs/msg/Twist");
+  EXPECT_EQ(Ros2TypeName("sensor_msgs::msg::dds_::Imu_"), "sensor_msgs/msg/Imu");  // not in the contract
+  // Back: every contract type maps to itself; an unknown ROS type to ROS 2's mangling.
+  for (const std::string& t : idl::KnownTypeNames()) EXPECT_EQ(DdsTypeName(Ros2TypeName(t)).value_or(""), t) << t;
+  EXPECT_EQ(DdsTypeName("sensor_msgs/msg/Imu").value_or(""), "sensor_msgs::msg::dds_::Imu_");
+  EXPECT_FALSE(DdsTypeName("rover::msg::VehicleState").has_value());
+  EXPECT_FALSE(DdsTypeName("pkg/srv/Thing").has_value());
+}
+
+TEST(Ros2Profile, Ros2idlSchemaHoldsTheTypeThenEachDependencyOnceInRosNaming) {
+  const auto twist = Ros2IdlSchema("geometry_msgs::msg::dds_::Twist_");
+  ASSERT_TRUE(twist.has_value());
+  EXPECT_EQ(*twist,
+            "module geometry_msgs {\n  module msg {\n    struct Twist {\n"
+            "      geometry_msgs::msg::Vector3 linear;\n      geometry_msgs::msg::Vector3 angular;\n"
+            "    };\n  };\n};\n\n" +
+                std::string(80, '=') +
+                "\nIDL: geometry_msgs/msg/Vector3\nmodule geometry_msgs {\n  module msg {\n    struct Vector3 {\n"
+                "      double x;\n      double y;\n      double z;\n    };\n  };\n};\n");
+  const auto state = Ros2IdlSchema("rover::msg::VehicleState");
+  ASSERT_TRUE(state.has_value());
+  EXPECT_EQ(state->rfind("module rover_msgs {\n  module msg {\n    struct VehicleState {\n", 0), 0u);
+  for (const char* dep : {"VehicleMode", "BodyTwist", "Vector3", "EndPodEstimate", "TractionEllipsoid", "Quaternion"}) {
+    const std::string header = "\nIDL: rover_msgs/msg/" + std::string(dep) + "\n";
+    const std::size_t at = state->find(header);
+    EXPECT_NE(at, std::string::npos) << dep;
+    EXPECT_EQ(state->find(header, at + 1), std::string::npos) << dep << " twice";
+  }
+  EXPECT_EQ(state->find("rover::"), std::string::npos);  // no DDS scoped name is left
+  EXPECT_EQ(state->find("//"), std::string::npos);
+  EXPECT_FALSE(Ros2IdlSchema("rover::msg::VehicleMode").has_value());  // an enum, not a message
+  EXPECT_FALSE(Ros2IdlSchema("sensor_msgs::msg::dds_::Imu_").has_value());
+}
+
+TEST(Ros2Profile, OfferedQosProfilesRoundTripAndAcceptNamedValues) {
+  for (const Reliability r : {Reliability::kReliable, Reliability::kBestEffort}) {
+    for (const Durability d : {Durability::kVolatile, Durability::kTransientLocal}) {
+      const std::string yaml = OfferedQosProfilesYaml({r, d});
+      EXPECT_EQ(yaml.rfind("- history: 3\n  depth: 0\n  reliability: ", 0), 0u) << yaml;
+      std::string error;
+      const auto back = ParseOfferedQosProfiles(yaml, &error);
+      ASSERT_TRUE(back.has_value()) << error;
+      EXPECT_EQ(back->reliability, r);
+      EXPECT_EQ(back->durability, d);
+    }
+  }
+  std::string error;
+  const auto named = ParseOfferedQosProfiles(
+      "- history: unknown\n  depth: 0\n  reliability: best_effort\n  durability: transient_local\n"
+      "- history: unknown\n  reliability: reliable\n  durability: volatile\n",
+      &error);
+  ASSERT_TRUE(named.has_value()) << error;
+  EXPECT_EQ(named->reliability, Reliability::kBestEffort);  // the first publisher's
+  EXPECT_EQ(named->durability, Durability::kTransientLocal);
+  EXPECT_FALSE(ParseOfferedQosProfiles("- reliability: 7\n  durability: 1\n", &error).has_value());
+  EXPECT_NE(error.find("reliability '7'"), std::string::npos) << error;
+  EXPECT_FALSE(ParseOfferedQosProfiles("nothing", &error).has_value());
+}
+
+}  // namespace
+}  // namespace rover::record
