@@ -12,7 +12,8 @@ add_library(rover_mcap
   src/writer.cpp)
 add_library(rover::mcap ALIAS rover_mcap)
 target_include_directories(rover_mcap PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_mcap PRIVATE zstd::libzstd_shared PkgConfig::LZ4)
+find_package(ZLIB REQUIRED)  # its crc32
+target_link_libraries(rover_mcap PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
 rover_target_warnings(rover_mcap)
 
 rover_cc_test(NAME mcap_test

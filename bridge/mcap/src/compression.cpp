@@ -88,12 +88,16 @@ Status Decompressor::Decompress(const std::string& compression, const std::uint8
     auto* dctx = static_cast<LZ4F_dctx*>(lz4_dctx_);
     LZ4F_resetDecompressionContext(dctx);  // a failed frame leaves it mid-frame
     const auto out_size = static_cast<std::size_t>(uncompressed_size);
+    // The output stays put until the frame is done: linked blocks need no copy of the
+    // history into the context (what stableDst = 0 costs, a second pass over the data).
+    LZ4F_decompressOptions_t options{};
+    options.stableDst = 1;
     std::size_t in_pos = 0;
     std::size_t out_pos = 0;
     while (true) {
       std::size_t out_n = out_size - out_pos;
       std::size_t in_n = size - in_pos;
-      const std::size_t hint = LZ4F_decompress(dctx, dst + out_pos, &out_n, src + in_pos, &in_n, nullptr);
+      const std::size_t hint = LZ4F_decompress(dctx, dst + out_pos, &out_n, src + in_pos, &in_n, &options);
       if (LZ4F_isError(hint) != 0u) {
         return Status(StatusCode::kDecompressError, std::string("lz4: ") + LZ4F_getErrorName(hint));
       }

@@ -7,6 +7,8 @@
 // metadata. Each must read with exactly the manifest's content; each (and each cut at
 // seeded random offsets) must recover every intact record into a file that this reader
 // and @mcap/core (check.mjs) accept.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -157,7 +159,8 @@ class McapFeatureFiles : public ::testing::Test {
   static void SetUpTestSuite() {
     tool_dir_ = fs::path(ROVER_MCAP_FEATURES_DIR);
     if (!fs::exists(tool_dir_ / "node_modules" / "@mcap" / "core")) return;
-    dir_ = fs::path(::testing::TempDir()) / "mcap_feature_files";
+    // Per process: ctest runs each test case of this binary as its own process, in parallel.
+    dir_ = fs::path(::testing::TempDir()) / ("mcap_feature_files_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     int rc = -1;

@@ -1,5 +1,7 @@
 // The fuzz entry point run over a bounded number of seeded mutations of valid files, so
 // every build (g++ included) gets a fuzz pass without libFuzzer.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -34,7 +36,7 @@ std::vector<std::vector<std::uint8_t>> FeatureFileSeeds() {
   const fs::path tool_dir = ROVER_MCAP_FEATURES_DIR;
   std::vector<std::vector<std::uint8_t>> out;
   if (!fs::exists(tool_dir / "node_modules" / "@mcap" / "core")) return out;
-  const fs::path dir = fs::path(::testing::TempDir()) / "mcap_fuzz_seeds";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("mcap_fuzz_seeds_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string command =
       "node '" + (tool_dir / "generate.mjs").string() + "' '" + dir.string() + "' >/dev/null 2>&1";
