@@ -655,9 +655,10 @@ Status Reader::ReadMessages(const ReadMessagesOptions& options, const MessageCal
             run->entries.push_back({log_time, p, len});
           }
         } else if (op == kSchemaOp || op == kChannelOp) {
+          const std::size_t schemas_before = schemas_.size();
           const std::uint16_t added = AddSchemaOrChannel(op, base + p, len);
           if (added != 0) route(added);
-          if (op == kSchemaOp) {
+          if (schemas_.size() != schemas_before) {
             for (const auto& [id, channel] : channels_) route(id);  // a channel may have waited for it
           }
         }
