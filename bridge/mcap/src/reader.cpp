@@ -300,8 +300,10 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
     valid_data_end_ = file_size_;
     std::sort(chunk_indexes_.begin(), chunk_indexes_.end(),
               [](const ChunkIndex& a, const ChunkIndex& b) { return a.chunk_start_offset < b.chunk_start_offset; });
-    for (const ChunkIndex& ci : chunk_indexes_) {
-      blocks_.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, ci.chunk_length, true});
+    for (std::size_t i = 0; i < chunk_indexes_.size(); ++i) {
+      const ChunkIndex& ci = chunk_indexes_[i];
+      blocks_.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, ci.chunk_length, true,
+                         static_cast<std::ptrdiff_t>(i)});
     }
     return Status::Ok();
   }
@@ -399,7 +401,7 @@ Status Reader::Scan() {
   std::set<std::uint64_t> known_metadata;
   for (const MetadataIndex& mi : metadata_indexes_) known_metadata.insert(mi.offset);
   // The open run of loose records (outside chunks) that holds messages.
-  Block loose{0, 0, 0, 0, false};
+  Block loose{0, 0, 0, 0, false, -1};
   bool loose_open = false;
   auto close_loose = [&] {
     if (loose_open) blocks_.push_back(loose);
@@ -444,7 +446,7 @@ Status Reader::Scan() {
         const Timestamp log_time = wire::LoadU64(rec.content + 6);
         if (loose_open && pos + record_length - loose.offset > kLooseBlockBytes) close_loose();
         if (!loose_open) {
-          loose = Block{log_time, log_time, pos, 0, false};
+          loose = Block{log_time, log_time, pos, 0, false, -1};
           loose_open = true;
         }
         loose.start_time = std::min(loose.start_time, log_time);
@@ -463,7 +465,7 @@ Status Reader::Scan() {
           break;
         }
         chunk_indexes_.push_back(ci);
-        const Block block{ci.message_start_time, ci.message_end_time, pos, record_length, true};
+        const Block block{ci.message_start_time, ci.message_end_time, pos, record_length, true, -1};
         ++statistics_.chunk_count;
         const std::uint8_t* records = nullptr;
         std::uint64_t size = 0;
@@ -559,11 +561,24 @@ Status Reader::ReadMessages(const ReadMessagesOptions& options, const MessageCal
   ReadMessagesStats& st = stats != nullptr ? *stats : local;
   st = ReadMessagesStats{};
 
+  // With a topic filter, a chunk whose message indexes name only known, unwanted
+  // channels is not read at all (an indexed read); one naming none, or a channel not
+  // yet known (defined inside a chunk), is.
+  auto holds_wanted = [&](const Block& b) {
+    if (options.topics.empty() || b.chunk_index < 0) return true;
+    const auto& offsets = chunk_indexes_[static_cast<std::size_t>(b.chunk_index)].message_index_offsets;
+    if (offsets.empty()) return true;
+    for (const auto& [id, offset] : offsets) {
+      const auto it = channels_.find(id);
+      if (it == channels_.end() || options.topics.count(it->second.topic) > 0) return true;
+    }
+    return false;
+  };
   std::vector<std::size_t> order;  // indexes into blocks_
   order.reserve(blocks_.size());
   for (std::size_t i = 0; i < blocks_.size(); ++i) {
     const Block& b = blocks_[i];
-    if (b.end_time >= options.start_time && b.start_time <= options.end_time) order.push_back(i);
+    if (b.end_time >= options.start_time && b.start_time <= options.end_time && holds_wanted(b)) order.push_back(i);
   }
   const bool by_time = options.order == ReadOrder::kLogTime;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {

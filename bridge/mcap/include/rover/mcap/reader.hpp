@@ -117,6 +117,9 @@ class Reader {
     std::uint64_t offset = 0;
     std::uint64_t length = 0;  // whole record(s)
     bool is_chunk = true;
+    // The chunk's index in chunk_indexes_ when it came from the summary (its message
+    // index offsets name the channels it holds), else -1.
+    std::ptrdiff_t chunk_index = -1;
   };
   // Bytes of one loaded block; reused across blocks so reading allocates per buffer
   // growth, never per message.
