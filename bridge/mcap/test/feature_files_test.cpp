@@ -119,6 +119,17 @@ void ExpectContent(Reader& reader, const Expected& e, const std::string& where) 
   std::sort(expected_sorted.begin(), expected_sorted.end(), by_sequence);
   EXPECT_TRUE(unordered == expected_sorted);
 
+  // A topic filter (message indexes, where there are any, let chunks be skipped).
+  ReadMessagesOptions alpha;
+  alpha.topics = {"/alpha"};
+  const auto only_alpha = test::ReadAll(reader, &status, alpha);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  std::vector<test::ExpectedMessage> expected_alpha;
+  for (const auto& m : e.messages) {
+    if (m.channel_id == 1) expected_alpha.push_back(m);
+  }
+  EXPECT_TRUE(only_alpha == expected_alpha);
+
   for (const json& s : e.schemas) {
     const auto it = reader.schemas().find(s.at("id").get<std::uint16_t>());
     ASSERT_NE(it, reader.schemas().end()) << "schema " << s.at("id");
