@@ -199,10 +199,10 @@ class McapFeatureFiles : public ::testing::Test {
   static inline std::string error_;
 };
 
-TEST_F(McapFeatureFiles, EveryFeatureCombinationReadsExactlyWithAndWithoutTheSummary) {
-  for (const json& entry : manifest_) {
+void ReadsExactlyWithAndWithoutTheSummary(const json& manifest, const fs::path& dir) {
+  for (const json& entry : manifest) {
     const std::string name = entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
-    const auto bytes = ReadBytes(dir_ / entry.at("file").get<std::string>());
+    const auto bytes = ReadBytes(dir / entry.at("file").get<std::string>());
     const Expected all = ExpectedUpTo(entry, bytes.size());
     for (const bool scan : {false, true}) {
       Reader reader;
@@ -218,11 +218,11 @@ TEST_F(McapFeatureFiles, EveryFeatureCombinationReadsExactlyWithAndWithoutTheSum
   }
 }
 
-TEST_F(McapFeatureFiles, InfoAcceptsEveryFileWithExactCounts) {
-  for (const json& entry : manifest_) {
+void InfoAcceptsEveryFileWithExactCounts(const json& manifest, const fs::path& dir) {
+  for (const json& entry : manifest) {
     const std::string name = entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
     Reader reader;
-    ASSERT_TRUE(reader.Open((dir_ / entry.at("file").get<std::string>()).string()).ok()) << name;
+    ASSERT_TRUE(reader.Open((dir / entry.at("file").get<std::string>()).string()).ok()) << name;
     const FileInfo info = Describe(reader);
     EXPECT_TRUE(info.complete) << name;
     EXPECT_TRUE(info.warnings.empty()) << name << ": " << FormatInfo(info);
@@ -247,15 +247,16 @@ TEST_F(McapFeatureFiles, InfoAcceptsEveryFileWithExactCounts) {
   }
 }
 
-TEST_F(McapFeatureFiles, RecoverKeepsEveryIntactRecordOfWholeAndCutFiles) {
-  const fs::path out_dir = dir_ / "recovered";
+void RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(const json& manifest, const fs::path& dir,
+                                                    const fs::path& tool_dir) {
+  const fs::path out_dir = dir / "recovered";
   fs::create_directories(out_dir);
   std::mt19937 rng(16016);
   std::vector<std::string> outputs;
-  for (const json& entry : manifest_) {
+  for (const json& entry : manifest) {
     const std::string file = entry.at("file").get<std::string>();
     const std::string name = file + " [" + entry.at("features").get<std::string>() + "]";
-    const auto bytes = ReadBytes(dir_ / file);
+    const auto bytes = ReadBytes(dir / file);
     std::vector<std::size_t> cuts = {bytes.size()};
     for (int k = 0; k < 2; ++k) cuts.push_back(std::uniform_int_distribution<std::size_t>(8, bytes.size() - 1)(rng));
     for (const std::size_t cut : cuts) {
@@ -277,7 +278,7 @@ TEST_F(McapFeatureFiles, RecoverKeepsEveryIntactRecordOfWholeAndCutFiles) {
     }
   }
   // Foxglove's reader opens every recovered file through its summary.
-  std::string command = "node '" + (tool_dir_ / "check.mjs").string() + "' --indexed";
+  std::string command = "node '" + (tool_dir / "check.mjs").string() + "' --indexed";
   for (const std::string& o : outputs) command += " '" + o + "'";
   int rc = -1;
   const std::string out = RunCommand(command + " 2>&1", &rc);
@@ -292,6 +293,22 @@ TEST_F(McapFeatureFiles, RecoverKeepsEveryIntactRecordOfWholeAndCutFiles) {
   }
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(ok, outputs.size());
+}
+
+// One test (one generation of the 511 files): ctest runs each test case as a process.
+TEST_F(McapFeatureFiles, EveryFeatureCombinationReadsDescribesAndRecovers) {
+  {
+    SCOPED_TRACE("read through the summary and by scan");
+    ReadsExactlyWithAndWithoutTheSummary(manifest_, dir_);
+  }
+  {
+    SCOPED_TRACE("info");
+    InfoAcceptsEveryFileWithExactCounts(manifest_, dir_);
+  }
+  {
+    SCOPED_TRACE("recover whole and cut files");
+    RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(manifest_, dir_, tool_dir_);
+  }
 }
 
 }  // namespace
