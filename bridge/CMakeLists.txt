@@ -3,4 +3,6 @@
 add_subdirectory(mcap)
 add_subdirectory(record)
 add_subdirectory(play)
+add_subdirectory(live)
+add_subdirectory(scene)
 add_subdirectory(app)

@@ -33,6 +33,8 @@ packages=(
   nodejs npm procps iproute2 psmisc python3
   # DDS interop peer
   cyclonedds-dev cyclonedds-tools
+  # live Foxglove WebSocket server (rover-bridge live): websocketpp on standalone asio, TLS
+  libwebsocketpp-dev libasio-dev libssl-dev openssl
 )
 if [[ $want_docker == 1 ]]; then
   packages+=(docker.io debootstrap)

@@ -4,6 +4,7 @@
 //   rover-bridge play <file.mcap> [--rate F] [--start-offset S] [--loop] [--topic P]...
 //   rover-bridge info <file.mcap> [--json]
 //   rover-bridge recover <in.mcap> [-o out.mcap]
+//   rover-bridge live [--port N] [--allow-publish TOPIC]... [--topic P]... (Foxglove WebSocket)
 //
 // Exit codes: 0 ok, 1 runtime error (unreadable/corrupt file, DDS failure), 2 usage.
 // Logs and progress go to stderr; `info --json` prints JSON on stdout.
@@ -29,6 +30,7 @@
 #include "rover/mcap/recover.hpp"
 #include "rover/play/player.hpp"
 #include "rover/record/recorder.hpp"
+#include "live.hpp"
 
 namespace {
 
@@ -95,6 +97,8 @@ struct RecordArgs {
   double duration_s = 0.0;
   double progress_interval_s = 5.0;
   double chunk_size_kb = 1024.0;
+  bool live = false;  // --live: serve Foxglove while recording (live.hpp)
+  rover::bridge_app::LiveArgs live_args;
 };
 
 int RunRecord(const RecordArgs& args) {
@@ -109,9 +113,20 @@ int RunRecord(const RecordArgs& args) {
   options.split_duration_s = args.split_duration_s;
   options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
 
+  std::string error;
+  std::unique_ptr<rover::bridge_app::LiveSession> live;
+  if (args.live) {
+    bool usage_error = false;
+    live = rover::bridge_app::LiveSession::Start(args.live_args, args.dds, &error, &usage_error);
+    if (!live) {
+      std::fprintf(stderr, "rover-bridge record --live: %s\n", error.c_str());
+      return usage_error ? kExitUsage : kExitRuntime;
+    }
+    options.observer = live->observer();
+    std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
+  }
   auto participant = MakeParticipant(args.dds, "rover-bridge-record", /*disabled=*/true);
   if (!participant) return kExitRuntime;
-  std::string error;
   auto recorder = rover::record::Recorder::Create(*participant, options, &error);
   if (!recorder) {
     std::fprintf(stderr, "rover-bridge record: %s\n", error.c_str());
@@ -128,6 +143,7 @@ int RunRecord(const RecordArgs& args) {
                                    std::chrono::duration<double>(args.progress_interval_s));
   while (!g_stop.load() && !recorder->Failed()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (live) live->Tick();
     const auto now = Clock::now();
     const double elapsed = std::chrono::duration<double>(now - start).count();
     if (args.duration_s > 0.0 && elapsed >= args.duration_s) break;
@@ -136,11 +152,13 @@ int RunRecord(const RecordArgs& args) {
       std::fprintf(stderr, "[%7.1f s] %llu msgs  %.2f MB  %zu topics  %llu dropped\n", elapsed,
                    static_cast<unsigned long long>(s.written), Mb(s.file_bytes), s.topics,
                    static_cast<unsigned long long>(s.dropped));
+      if (live) std::fprintf(stderr, "          %s\n", live->ProgressLine().c_str());
       next_progress += std::chrono::duration_cast<Clock::duration>(
           std::chrono::duration<double>(args.progress_interval_s));
     }
   }
   const rover::mcap::Status status = recorder->Stop();
+  if (live) live->Stop();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   const double cpu = CpuSeconds() - cpu_start;
   const auto s = recorder->Stats();
@@ -373,6 +391,25 @@ int main(int argc, char** argv) {
   play->add_flag("--allow-incomplete", play_args.allow_incomplete,
                  "play an unfinished recording (skipping corrupt chunks) instead of refusing");
 
+  record->add_flag("--live", record_args.live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
+  rover::bridge_app::AddLiveOptions(record, &record_args.live_args, /*for_record=*/true);
+
+  DdsOptions live_dds;
+  rover::bridge_app::LiveArgs live_args;
+  std::vector<std::string> live_topics;
+  std::vector<std::string> live_exclude;
+  double live_duration_s = 0.0;
+  double live_progress_s = 5.0;
+  auto* live = app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
+  AddDdsOptions(live, &live_dds);
+  rover::bridge_app::AddLiveOptions(live, &live_args, /*for_record=*/false);
+  live->add_option("--topic", live_topics, "serve only topics matching (wildcards * ?), repeatable");
+  live->add_option("--exclude", live_exclude, "never serve topics matching, repeatable");
+  live->add_option("--duration", live_duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  live->add_option("--progress-interval", live_progress_s, "[s] progress lines with per-client drops (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+
   std::string info_path;
   bool info_json = false;
   auto* info = app.add_subcommand("info", "topics, types, counts, rates, duration, size, compression");
@@ -387,8 +424,8 @@ int main(int argc, char** argv) {
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string name = argv[1];
-    if (name != "record" && name != "play" && name != "info" && name != "recover") {
-      std::fprintf(stderr, "rover-bridge: unknown subcommand '%s' (record, play, info, recover; see --help)\n",
+    if (name != "record" && name != "play" && name != "info" && name != "recover" && name != "live") {
+      std::fprintf(stderr, "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
                    name.c_str());
       return kExitUsage;
     }
@@ -413,6 +450,11 @@ int main(int argc, char** argv) {
   if (*play) {
     InstallSignalHandlers();
     return RunPlay(play_args);
+  }
+  if (*live) {
+    InstallSignalHandlers();
+    return rover::bridge_app::RunLive(live_args, live_dds, live_topics, live_exclude, live_duration_s,
+                                      live_progress_s, g_stop);
   }
   if (*info) return RunInfo(info_path, info_json);
   if (*recover) return RunRecover(recover_in, recover_out);

@@ -83,6 +83,9 @@ struct Recorder::Impl {
   struct ReaderListener final : fdds::DataReaderListener {
     ReaderListener(Impl* owner, std::uint32_t index) : impl(owner), topic_index(index) {}
     void on_data_available(fdds::DataReader* reader) override { impl->OnData(reader, topic_index); }
+    void on_subscription_matched(fdds::DataReader* /*reader*/, const fdds::SubscriptionMatchedStatus& status) override {
+      if (impl->options.observer != nullptr) impl->options.observer->OnWriters(topic_index, status.current_count);
+    }
     Impl* impl;
     std::uint32_t topic_index;
   };
@@ -206,6 +209,7 @@ struct Recorder::Impl {
     const auto index = static_cast<std::uint32_t>(topic_count.load());
     state->listener = std::make_unique<ReaderListener>(this, index);
     TopicState* raw_state = state.get();
+    if (options.observer != nullptr) options.observer->OnTopic(index, description);
     {
       // Publish the state before the reader exists: its first callback may come at once.
       std::lock_guard<std::mutex> lock(topics_mutex);
@@ -238,6 +242,8 @@ struct Recorder::Impl {
       const std::uint64_t reception = ToNs(info.reception_timestamp);
       item.log_time = reception != 0 ? reception : static_cast<std::uint64_t>(WallNs());
       item.publish_time = ToNs(info.source_timestamp);
+      if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);
+      if (!options.write_file) continue;
       item.bytes = std::move(sample.bytes);
       sample.bytes.clear();
       const std::size_t size = item.bytes.size();
@@ -442,13 +448,13 @@ struct Recorder::Impl {
 std::unique_ptr<Recorder> Recorder::Create(dds::Participant& participant, const RecorderOptions& options,
                                            std::string* error) {
   auto impl = std::make_unique<Impl>(participant, options);
-  const mcap::Status status = impl->OpenFile();
+  const mcap::Status status = options.write_file ? impl->OpenFile() : mcap::Status::Ok();
   if (!status.ok()) {
     *error = "cannot create " + options.output_path + ": " + status.ToString();
     return nullptr;
   }
   impl->own_prefix = participant.native()->guid().guidPrefix;
-  impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
+  if (options.write_file) impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
   impl->control_thread = std::thread([p = impl.get()] { p->ControlLoop(); });
   // Discovery callbacks need no status mask; they are delivered to any listener.
   participant.native()->set_listener(&impl->discovery_listener, fdds::StatusMask::none());
@@ -497,8 +503,10 @@ mcap::Status Recorder::Stop() {
   }
   d.queue_cv.notify_all();
   if (d.writer_thread.joinable()) d.writer_thread.join();
-  mcap::Status status = d.writer.Close();
-  if (!status.ok()) d.Fail(status);
+  if (d.options.write_file) {
+    mcap::Status status = d.writer.Close();
+    if (!status.ok()) d.Fail(status);
+  }
   {
     std::lock_guard<std::mutex> lock(d.stats_mutex);
     std::uint64_t total = 0;

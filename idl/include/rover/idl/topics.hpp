@@ -63,6 +63,21 @@ inline constexpr std::array<TopicSpec, 9> kAllTopics{kCmdVel,     kRoverCmd,   k
                                                      kState,      kDescription, kDiagnostics,
                                                      kWheelCmd,   kSensors,    kDashboardImage};
 
+// The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
+// scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate
+// (newest wins), scene entities at a lower rate (reliable: a panel must not miss the
+// entity that replaces the last one).
+inline constexpr TopicSpec kSceneTransforms{
+    "rt/rover/scene/transforms", "foxglove::FrameTransforms",
+    {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
+inline constexpr TopicSpec kSceneUpdate{"rt/rover/scene/update", "foxglove::SceneUpdate",
+                                        {Reliability::kReliable, Durability::kVolatile, 1, 0.0}};
+// rover-bridge live's own health at 1 Hz (clients, per-client sends and drops).
+inline constexpr TopicSpec kLiveStatus{"rt/rover/bridge/live", "rover::msg::Diagnostics",
+                                       {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
+// The live server's topics (kept apart from kAllTopics, which the vehicle stack owns).
+inline constexpr std::array<TopicSpec, 3> kLiveTopics{kSceneTransforms, kSceneUpdate, kLiveStatus};
+
 /// The ROS 2 topic name of a DDS topic name ("rt/rover/state" -> "/rover/state").
 constexpr std::string_view RosName(std::string_view dds_name) {
   return dds_name.substr(0, 3) == "rt/" ? dds_name.substr(2) : dds_name;

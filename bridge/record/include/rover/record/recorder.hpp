@@ -16,9 +16,25 @@
 #include "rover/dds/participant.hpp"
 #include "rover/mcap/records.hpp"
 #include "rover/mcap/status.hpp"
+#include "rover/record/qos_metadata.hpp"
 #include "rover/record/topic_filter.hpp"
 
 namespace rover::record {
+
+/// Sees what the recorder sees, to serve it live (rover-bridge live / record --live)
+/// from the same discovery, filters and raw readers. Indices are the recorder's topic
+/// indices (stable, never reused). Every call may come from a Fast DDS thread and must
+/// return at once: copy, queue, never block.
+class SampleObserver {
+ public:
+  virtual ~SampleObserver() = default;
+  /// The recorder subscribed to a new topic (before its first sample).
+  virtual void OnTopic(std::uint32_t index, const TopicDescription& description) = 0;
+  /// The number of writers matched to the topic's reader changed (0: it vanished).
+  virtual void OnWriters(std::uint32_t index, int writers) = 0;
+  /// One raw sample (CDR, encapsulation header included) with its receive time.
+  virtual void OnSample(std::uint32_t index, std::uint64_t log_time_ns, const std::vector<std::byte>& bytes) = 0;
+};
 
 struct RecorderOptions {
   /// Output file. With splitting, "<stem>_000<ext>", "<stem>_001<ext>", ...
@@ -38,6 +54,11 @@ struct RecorderOptions {
   /// (and counted) rather than blocking Fast DDS.
   std::size_t queue_max_messages = 200000;
   std::uint64_t queue_max_bytes = std::uint64_t{512} * 1024 * 1024;
+  /// Live serving hook (not owned; must outlive the recorder); nullptr = none.
+  SampleObserver* observer = nullptr;
+  /// false: no file at all (rover-bridge live): discovery and readers only, every
+  /// sample goes to the observer.
+  bool write_file = true;
 };
 
 struct TopicStats {

@@ -1,0 +1,353 @@
+#include "live.hpp"
+
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "foxglove_msgsPubSubTypes.h"
+#include "geometry_msgsPubSubTypes.h"
+#include "rover/common/log.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/dds/participant.hpp"
+#include "rover/idl/topics.hpp"
+#include "rover/live/recorder_feed.hpp"
+#include "rover/live/server.hpp"
+#include "rover/scene/scene.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::bridge_app {
+namespace {
+
+std::int64_t WallNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Client messages, published on DDS with each topic's own QoS (topics.hpp). Writers
+// exist only for the topics the operator allowed.
+class DdsPublishSink final : public live::PublishSink {
+ public:
+  bool Create(dds::Participant& participant, const std::vector<std::string>& allowed, std::string* error) {
+    for (const auto& topic : allowed) {
+      if (topic == topics::kCmdVel.name && !cmd_vel_) {
+        cmd_vel_ = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(participant, topics::kCmdVel, error);
+        if (!cmd_vel_) return false;
+      } else if (topic == topics::kRoverCmd.name && !cmd_) {
+        cmd_ = dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, error);
+        if (!cmd_) return false;
+      } else if (topic == topics::kEstop.name && !estop_) {
+        estop_ = dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(participant, topics::kEstop, error);
+        if (!estop_) return false;
+      }
+    }
+    return true;
+  }
+
+  bool Publish(const std::string& topic, const live::PublishSample& sample, std::string* error) override {
+    bool ok = false;
+    if (const auto* twist = std::get_if<geometry_msgs::msg::dds_::Twist_>(&sample)) {
+      ok = topic == topics::kCmdVel.name && cmd_vel_ && cmd_vel_->Write(*twist);
+    } else if (const auto* cmd = std::get_if<rover::msg::BodyTwistCommand>(&sample)) {
+      ok = topic == topics::kRoverCmd.name && cmd_ && cmd_->Write(*cmd);
+    } else if (const auto* estop = std::get_if<rover::msg::EmergencyStop>(&sample)) {
+      ok = topic == topics::kEstop.name && estop_ && estop_->Write(*estop);
+    }
+    if (!ok) *error = "the DDS writer refused the sample";
+    return ok;
+  }
+
+ private:
+  std::unique_ptr<dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>> cmd_vel_;
+  std::unique_ptr<dds::Writer<rover::msg::BodyTwistCommandPubSubType>> cmd_;
+  std::unique_ptr<dds::Writer<rover::msg::EmergencyStopPubSubType>> estop_;
+};
+
+// rt/rover/state + rt/rover/description -> the scene topics, in the bridge: the
+// vehicle's loop stays free of visualisation work, and the scene exists wherever a
+// bridge serves or records (docs/LIVE.md).
+class ScenePublisher {
+ public:
+  bool Create(dds::Participant& participant, double rate_hz, std::string* error) {
+    period_ns_ = rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
+    transforms_ = dds::Writer<foxglove::FrameTransformsPubSubType>::Create(participant, topics::kSceneTransforms, error);
+    if (!transforms_) return false;
+    update_ = dds::Writer<foxglove::SceneUpdatePubSubType>::Create(participant, topics::kSceneUpdate, error);
+    if (!update_) return false;
+    description_ = dds::Reader<rover::msg::VehicleDescriptionPubSubType>::Create(
+        participant, topics::kDescription,
+        [this](const rover::msg::VehicleDescription& d, const dds::SampleMeta&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          builder_.SetDescription(d);
+        },
+        error);
+    if (!description_) return false;
+    state_ = dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
+        participant, topics::kState, [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); },
+        error);
+    return state_ != nullptr;
+  }
+  ~ScenePublisher() {
+    // Readers first: no callback may run into deleted writers.
+    state_.reset();
+    description_.reset();
+  }
+
+ private:
+  void OnState(const rover::msg::VehicleState& s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    transforms_->Write(builder_.Transforms(s));
+    if (period_ns_ > 0 && s.stamp_ns() - last_update_ns_ < period_ns_ && s.stamp_ns() >= last_update_ns_) return;
+    last_update_ns_ = s.stamp_ns();
+    update_->Write(builder_.Update(s));
+  }
+
+  std::mutex mutex_;
+  scene::SceneBuilder builder_;
+  std::int64_t period_ns_ = 0;
+  std::int64_t last_update_ns_ = 0;
+  std::unique_ptr<dds::Writer<foxglove::FrameTransformsPubSubType>> transforms_;
+  std::unique_ptr<dds::Writer<foxglove::SceneUpdatePubSubType>> update_;
+  std::unique_ptr<dds::Reader<rover::msg::VehicleDescriptionPubSubType>> description_;
+  std::unique_ptr<dds::Reader<rover::msg::VehicleStatePubSubType>> state_;
+};
+
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+}
+
+}  // namespace
+
+void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
+  const std::string group = for_record ? "live serving (with --live)" : "server";
+  app->add_option("--address", a->address, "bind address (default 127.0.0.1; anything else is reachable from the network)")
+      ->group(group);
+  app->add_option("--port", a->port, "TCP port (0 = any free port, printed at start)")
+      ->check(CLI::Range(0, 65535))
+      ->group(group);
+  app->add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve wss:// (with --tls-key)")
+      ->check(CLI::ExistingFile)
+      ->group(group);
+  app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile)->group(group);
+  app->add_option("--max-clients", a->max_clients, "connections beyond this are refused")
+      ->check(CLI::Range(1, 1000))
+      ->group(group);
+  app->add_option("--send-buffer", a->send_buffer_kib,
+                  "[KiB] per-client unsent data limit; messages beyond it are dropped for that client")
+      ->check(CLI::Range(16.0, 1048576.0))
+      ->group(group);
+  app->add_option("--max-client-message", a->max_client_message_kib,
+                  "[KiB] larger client messages are refused with a status")
+      ->check(CLI::Range(1.0, 65536.0))
+      ->group(group);
+  app->add_option("--allow-publish", a->allow_publish,
+                  "let clients publish on TOPIC (rt/cmd_vel, rt/rover/cmd or rt/rover/estop), repeatable; "
+                  "default: clients cannot publish")
+      ->group(group);
+  if (for_record) {
+    a->scene = false;
+    app->add_flag("--scene", a->scene, "also publish the 3D scene topics (rt/rover/scene/*) so they are recorded")
+        ->group(group);
+  } else {
+    app->add_flag("--scene,!--no-scene", a->scene, "publish the 3D scene topics rt/rover/scene/* (default on)")->group(group);
+  }
+  app->add_option("--scene-rate", a->scene_rate_hz,
+                  "[Hz] SceneUpdate rate (transforms follow every state sample); 0 = every state")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->group(group);
+}
+
+struct LiveSession::Impl {
+  LiveArgs args;
+  std::unique_ptr<dds::Participant> participant;  // scene, status, client publishes
+  DdsPublishSink sink;
+  std::unique_ptr<ScenePublisher> scene;
+  std::unique_ptr<dds::Writer<rover::msg::DiagnosticsPubSubType>> status;
+  live::RecorderFeed feed;
+  std::unique_ptr<live::Server> server;
+  std::chrono::steady_clock::time_point next_status;
+  std::uint64_t status_seq = 0;
+};
+
+LiveSession::LiveSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LiveSession::~LiveSession() { Stop(); }
+
+std::unique_ptr<LiveSession> LiveSession::Start(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
+                                                std::string* error, bool* usage_error) {
+  *usage_error = false;
+  for (const auto& topic : args.allow_publish) {
+    if (!live::IsPublishable(topic)) {
+      *error = "--allow-publish " + topic + ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop";
+      *usage_error = true;
+      return nullptr;
+    }
+  }
+  if (args.tls_cert.empty() != args.tls_key.empty()) {
+    *error = "TLS needs both --tls-cert and --tls-key";
+    *usage_error = true;
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->args = args;
+  // A participant of its own: the recorder ignores its own participant's writers, and
+  // the scene and status topics must be served like any other.
+  impl->participant =
+      dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"), error);
+  if (!impl->participant) return nullptr;
+  if (!impl->sink.Create(*impl->participant, args.allow_publish, error)) return nullptr;
+  impl->status = dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus, error);
+  if (!impl->status) return nullptr;
+  if (args.scene) {
+    impl->scene = std::make_unique<ScenePublisher>();
+    if (!impl->scene->Create(*impl->participant, args.scene_rate_hz, error)) return nullptr;
+  }
+  live::ServerOptions options;
+  options.address = args.address;
+  options.port = static_cast<std::uint16_t>(args.port);
+  options.tls_cert_path = args.tls_cert;
+  options.tls_key_path = args.tls_key;
+  options.max_clients = args.max_clients;
+  options.send_buffer_limit_bytes = static_cast<std::size_t>(args.send_buffer_kib * 1024.0);
+  options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);
+  options.allow_publish = args.allow_publish;
+  impl->server = live::Server::Start(options, &impl->sink, error);
+  if (!impl->server) return nullptr;
+  impl->feed.Attach(impl->server.get());
+  if (!live::IsLoopbackAddress(args.address)) {
+    ROVER_LOG_WARN("live: listening on {} — reachable from other machines{}; bind 127.0.0.1 unless you mean it",
+                   args.address, args.tls_cert.empty() ? " without TLS" : "");
+  }
+  impl->next_status = std::chrono::steady_clock::now();
+  return std::unique_ptr<LiveSession>(new LiveSession(std::move(impl)));
+}
+
+record::SampleObserver* LiveSession::observer() { return &impl_->feed; }
+
+std::string LiveSession::Url() const {
+  const bool v6 = impl_->args.address.find(':') != std::string::npos;
+  return std::string(impl_->server->tls() ? "wss://" : "ws://") + (v6 ? "[" : "") + impl_->args.address +
+         (v6 ? "]" : "") + ":" + std::to_string(impl_->server->port());
+}
+
+void LiveSession::Tick() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now < impl_->next_status || impl_->args.status_interval_s <= 0.0) return;
+  impl_->next_status = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(impl_->args.status_interval_s));
+  const live::ServerStats s = impl_->server->Stats();
+  rover::msg::Diagnostics d;
+  d.vehicle_id("rover-bridge-live");
+  d.stamp_ns(WallNs());
+  d.seq(++impl_->status_seq);
+  auto add = [&d](const std::string& key, const std::string& value) {
+    rover::msg::DiagnosticValue v;
+    v.key(key);
+    v.value(value);
+    d.values().push_back(std::move(v));
+  };
+  add("url", Url());
+  add("clients", std::to_string(s.clients.size()));
+  add("channels", std::to_string(s.channels));
+  add("connections", std::to_string(s.connections));
+  add("rejected_connections", std::to_string(s.rejected));
+  add("inbox_dropped", std::to_string(s.inbox_dropped));
+  add("published", std::to_string(s.published));
+  add("refused", std::to_string(s.refused));
+  for (const auto& c : s.clients) {
+    const std::string p = "client." + std::to_string(c.id) + ".";
+    add(p + "address", c.address);
+    add(p + "subscriptions", std::to_string(c.subscriptions));
+    add(p + "sent", std::to_string(c.sent));
+    add(p + "dropped", std::to_string(c.dropped));
+    add(p + "buffered_bytes", std::to_string(c.buffered_bytes));
+    add(p + "published", std::to_string(c.published));
+    add(p + "refused", std::to_string(c.refused));
+  }
+  impl_->status->Write(d);
+}
+
+std::string LiveSession::ProgressLine() const {
+  const live::ServerStats s = impl_->server->Stats();
+  char head[160];
+  std::snprintf(head, sizeof(head), "live: %zu clients, %zu channels, %llu published, %llu refused", s.clients.size(),
+                s.channels, static_cast<unsigned long long>(s.published), static_cast<unsigned long long>(s.refused));
+  std::string line = head;
+  for (const auto& c : s.clients) {
+    char part[200];
+    std::snprintf(part, sizeof(part), "; client %u %s: %llu sent, %llu dropped, %zu KiB buffered", c.id,
+                  c.address.c_str(), static_cast<unsigned long long>(c.sent),
+                  static_cast<unsigned long long>(c.dropped), c.buffered_bytes / 1024);
+    line += part;
+  }
+  return line;
+}
+
+void LiveSession::Stop() {
+  if (!impl_) return;
+  impl_->scene.reset();
+  if (impl_->server) impl_->server->Stop();
+}
+
+int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const std::vector<std::string>& topic_allow,
+            const std::vector<std::string>& topic_deny, double duration_s, double progress_interval_s,
+            const std::atomic<bool>& stop) {
+  std::string error;
+  bool usage_error = false;
+  auto session = LiveSession::Start(args, dds_options, &error, &usage_error);
+  if (!session) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
+    return usage_error ? 2 : 1;
+  }
+  record::RecorderOptions options;
+  options.filter = record::TopicFilter(topic_allow, topic_deny);
+  options.observer = session->observer();
+  options.write_file = false;
+  auto participant = record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"),
+                                                       &error);
+  if (!participant) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
+    return 1;
+  }
+  auto recorder = record::Recorder::Create(*participant, options, &error);
+  if (!recorder) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "serving domain %d on %s (Foxglove: Open connection -> Foxglove WebSocket); %s; Ctrl-C to stop\n",
+               participant->domain_id(), session->Url().c_str(),
+               args.allow_publish.empty() ? "clients cannot publish" : "clients may publish on the allowed topics");
+  std::fflush(stderr);
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const double cpu_start = CpuSeconds();
+  auto next_progress = start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(progress_interval_s));
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    session->Tick();
+    const auto now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    if (duration_s > 0.0 && elapsed >= duration_s) break;
+    if (progress_interval_s > 0.0 && now >= next_progress) {
+      const auto rs = recorder->Stats();
+      std::fprintf(stderr, "[%7.1f s] %llu samples on %zu topics; cpu %.1f%%; %s\n", elapsed,
+                   static_cast<unsigned long long>(rs.received), rs.topics,
+                   100.0 * (CpuSeconds() - cpu_start) / std::max(elapsed, 1e-3), session->ProgressLine().c_str());
+      std::fflush(stderr);
+      next_progress += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_interval_s));
+    }
+  }
+  (void)recorder->Stop();
+  const std::string last = session->ProgressLine();
+  session->Stop();
+  std::fprintf(stderr, "live summary: %s\n", last.c_str());
+  return 0;
+}
+
+}  // namespace rover::bridge_app

@@ -1,0 +1,66 @@
+#pragma once
+// rover-bridge live / record --live: the Foxglove WebSocket server and the 3D scene
+// publisher, wired to the recorder through record::SampleObserver. Kept apart from
+// main.cpp so the record/play/info/recover code stays as it is.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/dds/cli.hpp"
+#include "rover/record/recorder.hpp"
+
+namespace rover::bridge_app {
+
+struct LiveArgs {
+  std::string address = "127.0.0.1";
+  int port = 8765;
+  std::string tls_cert;
+  std::string tls_key;
+  int max_clients = 8;
+  double send_buffer_kib = 4096.0;
+  double max_client_message_kib = 64.0;
+  std::vector<std::string> allow_publish;
+  bool scene = true;
+  double scene_rate_hz = 10.0;
+  double status_interval_s = 1.0;
+};
+
+/// The server and scene options; `record` adds them behind --live (scene off by default there).
+void AddLiveOptions(CLI::App* app, LiveArgs* args, bool for_record);
+
+class LiveSession {
+ public:
+  /// Starts the scene publisher (if enabled) and the server; nullptr and *error on a
+  /// bad option (exit code 2) or a DDS / socket failure (*usage_error false).
+  [[nodiscard]] static std::unique_ptr<LiveSession> Start(const LiveArgs& args, const dds::DdsCliOptions& dds,
+                                                          std::string* error, bool* usage_error);
+  ~LiveSession();
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
+
+  /// The hook for RecorderOptions::observer.
+  [[nodiscard]] record::SampleObserver* observer();
+  /// Call often from the main loop: publishes the status topic at its interval.
+  void Tick();
+  /// One line for --progress output: clients, per-client sent / dropped / buffered.
+  [[nodiscard]] std::string ProgressLine() const;
+  [[nodiscard]] std::string Url() const;
+  void Stop();
+
+  struct Impl;
+
+ private:
+  explicit LiveSession(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// rover-bridge live: serve every discovered topic (filters as `record`) until Ctrl-C.
+int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds, const std::vector<std::string>& topics,
+            const std::vector<std::string>& exclude, double duration_s, double progress_interval_s,
+            const std::atomic<bool>& stop);
+
+}  // namespace rover::bridge_app

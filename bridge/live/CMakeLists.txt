@@ -1,0 +1,29 @@
+# bridge/live: the Foxglove WebSocket server of `rover-bridge live` (docs/LIVE.md).
+#   rover::live_protocol  pure: protocol messages and client-publish conversion (no sockets, no DDS)
+#   rover::live           the websocketpp server and its feed from the recorder
+find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(rover_live_protocol
+  src/protocol.cpp
+  src/client_publish.cpp)
+add_library(rover::live_protocol ALIAS rover_live_protocol)
+target_include_directories(rover_live_protocol PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_live_protocol
+  PUBLIC rover::idl
+  PRIVATE rover::topics nlohmann_json::nlohmann_json)
+rover_target_warnings(rover_live_protocol)
+
+add_library(rover_live
+  src/server.cpp
+  src/recorder_feed.cpp)
+add_library(rover::live ALIAS rover_live)
+target_include_directories(rover_live PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+target_link_libraries(rover_live
+  PUBLIC rover::live_protocol rover::bridge_record
+  PRIVATE rover::schemas rover::common OpenSSL::SSL OpenSSL::Crypto Threads::Threads)
+rover_target_warnings(rover_live)
+
+rover_cc_test(NAME live_unit
+  SOURCES test/protocol_test.cpp test/client_publish_test.cpp
+  LIBS rover::live_protocol nlohmann_json::nlohmann_json)

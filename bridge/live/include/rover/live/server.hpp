@@ -1,0 +1,104 @@
+#pragma once
+// The Foxglove WebSocket server of rover-bridge live (websocketpp on standalone asio,
+// one network thread, optional TLS). Channels and samples come in from any thread
+// through a bounded inbox and never block the caller; each client has its own
+// send-buffer limit, and what would exceed it is dropped and counted for that client
+// alone, so a stalled client slows nobody else. Design notes: docs/LIVE.md.
+//
+//   auto server = live::Server::Start(options, &sink, &error);
+//   server->AddChannel({id, topic, "cdr", schema_name, schema_text});
+//   server->Broadcast(id, receive_time_ns, bytes, size);   // from a DDS callback
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rover/live/client_publish.hpp"
+#include "rover/live/protocol.hpp"
+
+namespace rover::live {
+
+struct ServerOptions {
+  std::string address = "127.0.0.1";  ///< bind address; loopback unless told otherwise
+  std::uint16_t port = 8765;           ///< 0 = any free port (see Server::port())
+  std::string name = "rover-bridge";
+  std::string tls_cert_path;  ///< PEM certificate chain; with tls_key_path: wss://
+  std::string tls_key_path;   ///< PEM private key
+  int max_clients = 8;        ///< more are refused at the handshake (HTTP 503)
+  /// [bytes] per client: a message that would push the client's unsent data past this
+  /// is dropped for that client and counted.
+  std::size_t send_buffer_limit_bytes = std::size_t{4} * 1024 * 1024;
+  /// [bytes] a client message larger than this is refused with a status.
+  std::size_t max_client_message_bytes = 64 * 1024;
+  /// [bytes] the DDS -> network-thread inbox; a sample arriving at a full inbox is
+  /// dropped (and counted) rather than blocking the DDS callback.
+  std::size_t inbox_limit_bytes = std::size_t{64} * 1024 * 1024;
+  /// Topics clients may publish on (each must be IsPublishable); empty = no clientPublish.
+  std::vector<std::string> allow_publish;
+};
+
+/// Publishes a converted client message on DDS; runs on the network thread.
+class PublishSink {
+ public:
+  virtual ~PublishSink() = default;
+  virtual bool Publish(const std::string& topic, const PublishSample& sample, std::string* error) = 0;
+};
+
+struct ClientStats {
+  std::uint32_t id = 0;
+  std::string address;
+  std::size_t subscriptions = 0;
+  std::uint64_t sent = 0;          ///< message-data frames queued to the socket
+  std::uint64_t dropped = 0;       ///< frames dropped at the send-buffer limit
+  std::uint64_t bytes_sent = 0;
+  std::size_t buffered_bytes = 0;  ///< unsent right now
+  std::uint64_t statuses = 0;      ///< status messages sent to it
+  std::uint64_t published = 0;     ///< its messages published on DDS
+  std::uint64_t refused = 0;       ///< its requests or messages refused
+};
+
+struct ServerStats {
+  std::size_t channels = 0;
+  std::uint64_t connections = 0;  ///< accepted since start
+  std::uint64_t rejected = 0;     ///< handshakes refused (subprotocol, max clients)
+  std::uint64_t inbox_dropped = 0;
+  std::uint64_t published = 0;
+  std::uint64_t refused = 0;
+  std::vector<ClientStats> clients;
+};
+
+class Server {
+ public:
+  /// Binds and starts the network thread. nullptr and *error on a bad address, a port
+  /// in use, or an unreadable TLS certificate or key.
+  [[nodiscard]] static std::unique_ptr<Server> Start(const ServerOptions& options, PublishSink* sink,
+                                                     std::string* error);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  [[nodiscard]] std::uint16_t port() const;
+  [[nodiscard]] bool tls() const;
+  /// Advertises a channel to every client (and to each new one). Thread-safe.
+  void AddChannel(const Channel& channel);
+  /// Unadvertises it; its subscriptions end. Thread-safe.
+  void RemoveChannel(std::uint32_t channel_id);
+  /// Sends one sample to every client subscribed to the channel. Thread-safe, never
+  /// blocks; cheap when nobody is subscribed.
+  void Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data, std::size_t size);
+  [[nodiscard]] ServerStats Stats() const;
+  /// Closes every connection and joins the network thread. Idempotent.
+  void Stop();
+
+  class Impl;
+
+ private:
+  explicit Server(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// True for 127.0.0.0/8, ::1 and "localhost".
+[[nodiscard]] bool IsLoopbackAddress(const std::string& address);
+
+}  // namespace rover::live
