@@ -9,3 +9,9 @@ add_executable(interruptions interruptions.cpp)
 target_link_libraries(interruptions PRIVATE CLI11::CLI11)
 set_target_properties(interruptions PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(interruptions)
+
+# rover-bridge live: WebSocket vs raw DDS latency, CPU per client (docs/BENCHMARKS.md).
+add_executable(live_bench live_bench.cpp)
+target_link_libraries(live_bench PRIVATE rover::dds rover::test_support CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(live_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(live_bench)

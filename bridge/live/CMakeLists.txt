@@ -27,3 +27,6 @@ rover_target_warnings(rover_live)
 rover_cc_test(NAME live_unit
   SOURCES test/protocol_test.cpp test/client_publish_test.cpp
   LIBS rover::live_protocol nlohmann_json::nlohmann_json)
+# asio's scheduler trips -Wnull-dereference after inlining (a false positive inside
+# the system headers, reported at our call site); keep the warning everywhere else.
+set_source_files_properties(src/server.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")

@@ -30,3 +30,19 @@ if(TARGET bridge_slow_test)
   target_compile_definitions(bridge_slow_test PRIVATE ${BRIDGE_TEST_DEFS})
   add_dependencies(bridge_slow_test rover_bridge bridge_test_publisher)
 endif()
+
+# rover-bridge live with a real rover-vehicle and the Node Foxglove WebSocket client
+# (tests/interop/ws_client). About 60 s; real-time loops, hence the stack lock.
+rover_cc_test(NAME live_test
+  SOURCES live_test.cpp
+  LIBS rover::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 300
+  RESOURCE_LOCK rover_stack)
+if(TARGET live_test)
+  target_compile_definitions(live_test PRIVATE
+    ROVER_BRIDGE_EXE="$<TARGET_FILE:rover_bridge>"
+    ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
+    ROVER_WS_CLIENT_DIR="${CMAKE_SOURCE_DIR}/tests/interop/ws_client")
+  add_dependencies(live_test rover_bridge rover_vehicle)
+endif()

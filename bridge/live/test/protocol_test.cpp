@@ -43,17 +43,22 @@ TEST(Protocol, MessageDataFrameLayout) {
 }
 
 TEST(Protocol, ParsesClientOps) {
-  const auto& sub = As<SubscribeOp>(ParseClientText(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3}]})"));
+  const ClientOp op1 = ParseClientText(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3}]})");
+  const auto& sub = As<SubscribeOp>(op1);
   ASSERT_EQ(sub.subscriptions.size(), 1u);
   EXPECT_EQ(sub.subscriptions[0].channel_id, 3u);
-  EXPECT_EQ(As<UnsubscribeOp>(ParseClientText(R"({"op":"unsubscribe","subscriptionIds":[0,1]})")).subscription_ids.size(), 2u);
-  const auto& adv = As<ClientAdvertiseOp>(ParseClientText(
-      R"({"op":"advertise","channels":[{"id":1,"topic":"rt/cmd_vel","encoding":"json","schemaName":"geometry_msgs/msg/Twist"}]})"));
-  EXPECT_EQ(adv.channels[0].topic, "rt/cmd_vel");
-  EXPECT_EQ(As<ClientUnadvertiseOp>(ParseClientText(R"({"op":"unadvertise","channelIds":[1]})")).channel_ids[0], 1u);
-  EXPECT_EQ(As<UnsupportedOp>(ParseClientText(R"({"op":"getParameters","parameterNames":[]})")).op, "getParameters");
+  const ClientOp op2 = ParseClientText(R"({"op":"unsubscribe","subscriptionIds":[0,1]})");
+  EXPECT_EQ(As<UnsubscribeOp>(op2).subscription_ids.size(), 2u);
+  const ClientOp op3 = ParseClientText(
+      R"({"op":"advertise","channels":[{"id":1,"topic":"rt/cmd_vel","encoding":"json","schemaName":"geometry_msgs/msg/Twist"}]})");
+  EXPECT_EQ(As<ClientAdvertiseOp>(op3).channels[0].topic, "rt/cmd_vel");
+  const ClientOp op4 = ParseClientText(R"({"op":"unadvertise","channelIds":[1]})");
+  EXPECT_EQ(As<ClientUnadvertiseOp>(op4).channel_ids[0], 1u);
+  const ClientOp op5 = ParseClientText(R"({"op":"getParameters","parameterNames":[]})");
+  EXPECT_EQ(As<UnsupportedOp>(op5).op, "getParameters");
   const std::byte msg[6] = {std::byte{1}, std::byte{2}, std::byte{0}, std::byte{0}, std::byte{0}, std::byte{'x'}};
-  const auto& m = As<ClientMessageOp>(ParseClientBinary(msg, 6));
+  const ClientOp op6 = ParseClientBinary(msg, 6);
+  const auto& m = As<ClientMessageOp>(op6);
   EXPECT_EQ(m.channel_id, 2u);
   EXPECT_EQ(m.payload.size(), 1u);
 }

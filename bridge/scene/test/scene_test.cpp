@@ -115,7 +115,9 @@ TEST(Scene, ColourRampAndNonFiniteInput) {
   const auto tf = builder.Transforms(state);
   for (const auto& t : tf.transforms()) EXPECT_TRUE(std::isfinite(t.translation().x()));
   for (const auto& e : update.entities()) {
-    if (e.id() == "traction_force") EXPECT_TRUE(e.spheres().empty());
+    if (e.id() == "traction_force") {
+      EXPECT_TRUE(e.spheres().empty());
+    }
   }
 }
 

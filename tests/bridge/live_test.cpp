@@ -1,0 +1,323 @@
+// rover-bridge live against a real rover-vehicle, checked by a Node client built on
+// Foxglove's @foxglove/ws-protocol and @foxglove/omgidl-serialization
+// (tests/interop/ws_client): streaming and decoding, client publish allowed and
+// refused, every kind of bad input next to a second client, a stalled client next
+// to a healthy one, TLS, the client limit and option errors.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using rover::testing::Process;
+using rover::testing::WaitUntil;
+namespace fs = std::filesystem;
+
+const fs::path kClientDir = ROVER_WS_CLIENT_DIR;
+
+std::string Temp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("rover_live_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+class LiveTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kClientDir / "node_modules" / "@foxglove" / "ws-protocol")) {
+      GTEST_SKIP() << "node_modules missing in " << kClientDir << ": run scripts/setup-node.sh";
+    }
+    domain_ = rover::testing::FreshDomainId();
+  }
+
+  void StartVehicle() {
+    vehicle_ = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_), "--vehicle-id", "rover1",
+                               "--course", "flat"});
+    ASSERT_TRUE(vehicle_);
+  }
+
+  // Starts the bridge on a free port (--port 0) and reads the URL it prints.
+  void StartBridge(std::vector<std::string> extra) {
+    std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "live", "--domain", std::to_string(domain_), "--port", "0",
+                                     "--progress-interval", "1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    bridge_ = Process::Start(argv);
+    ASSERT_TRUE(bridge_);
+    const std::regex url_re(R"((wss?://127\.0\.0\.1:[0-9]+))");
+    ASSERT_TRUE(WaitUntil(
+        [&] {
+          std::smatch m;
+          const std::string log = rover::testing::ReadFile(bridge_->log_path());
+          if (!std::regex_search(log, m, url_re)) return false;
+          url_ = m[1];
+          return true;
+        },
+        15s))
+        << bridge_->LogTail();
+  }
+
+  std::unique_ptr<Process> StartClient(const std::string& mode, const std::string& out,
+                                       std::vector<std::string> extra, const std::string& url = "") {
+    std::vector<std::string> argv = {"/usr/bin/env", "node", (kClientDir / "ws_client.mjs").string(), "--url",
+                                     url.empty() ? url_ : url, "--mode", mode, "--out", out};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    rover::testing::ProcessOptions options;
+    options.extra_env = {"NODE_TLS_REJECT_UNAUTHORIZED=0"};  // the TLS test's self-signed certificate
+    return Process::Start(argv, options);
+  }
+
+  json RunClient(const std::string& mode, std::vector<std::string> extra, std::chrono::seconds timeout,
+                 const std::string& url = "") {
+    const std::string out = Temp(mode + "_" + std::to_string(++runs_) + ".json");
+    auto client = StartClient(mode, out, std::move(extra), url);
+    EXPECT_TRUE(client);
+    if (!client) return json{};
+    return Finish(*client, out, timeout);
+  }
+
+  json Finish(Process& client, const std::string& out, std::chrono::seconds timeout) {
+    const auto code = client.Wait(timeout);
+    const std::string text = rover::testing::ReadFile(out);
+    EXPECT_TRUE(code.has_value()) << "client timed out: " << client.LogTail();
+    json j = json::parse(text, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << "client output: " << text << "\n" << client.LogTail();
+    if (j.is_discarded()) return json{};
+    EXPECT_EQ(code.value_or(-1), 0) << j.dump(1) << "\n" << client.LogTail() << "\nbridge:\n" << bridge_->LogTail();
+    return j;
+  }
+
+  // Waits until the vehicle's state is advertised (the vehicle is up and discovered).
+  void WaitForState() {
+    const json j = RunClient("watch", {"--topics", "rt/rover/state", "--seconds", "0.5", "--wait-topics",
+                                       "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms"},
+                             30s);
+    ASSERT_TRUE(j.contains("topics")) << j.dump(1);
+  }
+
+  static bool HasStatusContaining(const json& statuses, const std::string& text) {
+    for (const auto& s : statuses) {
+      const std::string m = s.is_string() ? s.get<std::string>() : s.value("message", "");
+      if (m.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+  static long VmRssKib(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
+    }
+    return -1;
+  }
+
+  int domain_ = 0;
+  int runs_ = 0;
+  std::string url_;
+  std::unique_ptr<Process> vehicle_;
+  std::unique_ptr<Process> bridge_;
+};
+
+TEST_F(LiveTest, StreamsStateAtFullRateAndTheScene) {
+  StartVehicle();
+  StartBridge({});
+  WaitForState();
+  const json j = RunClient("watch",
+                           {"--topics", "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms", "--seconds",
+                            "5"},
+                           30s);
+  ASSERT_TRUE(j.contains("stats")) << j.dump(1);
+  EXPECT_EQ(j["serverInfo"]["name"], "rover-bridge");
+  EXPECT_EQ(j["serverInfo"]["capabilities"].size(), 0u) << "clientPublish must be off by default";
+  const auto& topics = j["topics"];
+  for (const char* t : {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics", "rt/rover/scene/update",
+                        "rt/rover/scene/transforms", "rt/rover/bridge/live"}) {
+    EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end()) << t << " not advertised: " << topics.dump();
+  }
+  const auto& state = j["stats"]["rt/rover/state"];
+  EXPECT_EQ(state["decodeErrors"], 0) << state.dump();
+  EXPECT_GE(state["rateHz"].get<double>(), 45.0) << state.dump();
+  const auto& update = j["stats"]["rt/rover/scene/update"];
+  EXPECT_GT(update["count"].get<int>(), 10) << update.dump();
+  EXPECT_EQ(update["decodeErrors"], 0) << update.dump();
+  bool force_ellipsoid = false;
+  for (const auto& e : update["sample"]["entities"]) {
+    if (e["id"] == "traction_force") force_ellipsoid = e["spheres"] == 1;
+  }
+  EXPECT_TRUE(force_ellipsoid) << update.dump();
+  const auto& tf = j["stats"]["rt/rover/scene/transforms"];
+  EXPECT_GE(tf["rateHz"].get<double>(), 45.0) << tf.dump();
+  EXPECT_EQ(tf["decodeErrors"], 0) << tf.dump();
+  const auto& frames = tf["sample"]["frames"];
+  EXPECT_NE(std::find(frames.begin(), frames.end(), "world->body"), frames.end()) << frames.dump();
+  EXPECT_NE(std::find(frames.begin(), frames.end(), "pod_front->contact_front"), frames.end()) << frames.dump();
+}
+
+TEST_F(LiveTest, AllowedPublishDrivesTheVehicleOtherTopicsAreRefused) {
+  StartVehicle();
+  StartBridge({"--allow-publish", "rt/cmd_vel"});
+  WaitForState();
+  // Not allowed: rt/rover/cmd (only rt/cmd_vel was given).
+  const json refused = RunClient("publish", {"--publish-topic", "rt/rover/cmd", "--seconds", "1"}, 30s);
+  EXPECT_TRUE(HasStatusContaining(refused["newStatuses"], "not allowed")) << refused.dump(1);
+  ASSERT_TRUE(refused["after"].is_object()) << refused.dump(1);
+  EXPECT_NE(refused["after"]["command_source"], "cmd_vel");
+  EXPECT_LT(std::abs(refused["after"]["position_x"].get<double>() - refused["before"]["position_x"].get<double>()),
+            0.02);
+
+  const json j = RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "3"}, 30s);
+  ASSERT_TRUE(j["after"].is_object()) << j.dump(1);
+  EXPECT_NE(std::find(j["serverInfo"]["capabilities"].begin(), j["serverInfo"]["capabilities"].end(), "clientPublish"),
+            j["serverInfo"]["capabilities"].end());
+  for (const auto& s : j["newStatuses"]) EXPECT_NE(s["level"], 2) << s.dump();
+  EXPECT_EQ(j["after"]["command_source"], "cmd_vel") << j.dump(1);
+  EXPECT_GT(j["after"]["measured_vx"].get<double>(), 0.15) << j.dump(1);
+  EXPECT_GT(j["after"]["position_x"].get<double>() - j["before"]["position_x"].get<double>(), 0.4) << j.dump(1);
+
+  // cdr encoding, written by Foxglove's own OMG IDL writer, is accepted too.
+  const json cdr = RunClient("publish", {"--encoding", "cdr", "--vx", "0.2", "--seconds", "1"}, 30s);
+  for (const auto& s : cdr["newStatuses"]) EXPECT_NE(s["level"], 2) << s.dump();
+  EXPECT_EQ(cdr["after"]["command_source"], "cmd_vel") << cdr.dump(1);
+}
+
+TEST_F(LiveTest, PublishIsRefusedByDefault) {
+  StartVehicle();
+  StartBridge({});
+  WaitForState();
+  const json j = RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "2"}, 30s);
+  ASSERT_TRUE(j["after"].is_object()) << j.dump(1);
+  EXPECT_TRUE(HasStatusContaining(j["newStatuses"], "client publish is disabled")) << j.dump(1);
+  EXPECT_NE(j["after"]["command_source"], "cmd_vel");
+  EXPECT_LT(std::abs(j["after"]["position_x"].get<double>() - j["before"]["position_x"].get<double>()), 0.02);
+}
+
+TEST_F(LiveTest, EveryBadInputGetsAStatusAndOthersAreServed) {
+  StartVehicle();
+  StartBridge({"--allow-publish", "rt/cmd_vel"});
+  WaitForState();
+  const std::string watch_out = Temp("timeline.json");
+  auto watcher = StartClient("timeline", watch_out, {"--seconds", "8"});
+  ASSERT_TRUE(watcher);
+  std::this_thread::sleep_for(1500ms);
+  const json bad = RunClient("bad", {}, 40s);
+  const json seen = Finish(*watcher, watch_out, 40s);
+  ASSERT_TRUE(bad["cases"].is_array()) << bad.dump(1);
+  EXPECT_EQ(bad["cases"].size(), 19u);
+  for (const auto& c : bad["cases"]) {
+    if (c["name"] == "advertise the allowed topic") continue;  // accepted silently: the next cases use it
+    EXPECT_GE(c["statuses"].size(), 1u) << "no status for " << c["name"];
+  }
+  EXPECT_FALSE(bad["closed"].get<bool>()) << "the server dropped the misbehaving client";
+  EXPECT_GT(bad["stats"]["rt/rover/state"]["count"].get<int>(), 20) << "bad client no longer served";
+  // The other client: never interrupted (every full second >= 40 states, >= 45 Hz overall).
+  ASSERT_TRUE(seen["buckets"].is_array()) << seen.dump(1);
+  for (const auto& n : seen["buckets"]) EXPECT_GE(n.get<int>(), 40) << seen["buckets"].dump();
+  EXPECT_GE(seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), 45.0);
+  // Nothing was published: the vehicle never took a cmd_vel.
+  EXPECT_NE(seen["stats"]["rt/rover/state"]["last"]["command_source"], "cmd_vel") << seen.dump(1);
+  EXPECT_TRUE(bridge_->Running());
+}
+
+TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
+  StartVehicle();
+  StartBridge({"--send-buffer", "256"});
+  WaitForState();
+  const std::string stall_out = Temp("stalled.json");
+  const std::string watch_out = Temp("healthy.json");
+  auto stalled = StartClient("watch", stall_out,
+                             {"--topics", "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms,"
+                                          "rt/rover/description,rt/rover/diagnostics",
+                              "--seconds", "13", "--stall-after", "1", "--stall-for", "10"});
+  ASSERT_TRUE(stalled);
+  std::this_thread::sleep_for(1500ms);  // the stall begins
+  const long rss_start = VmRssKib(bridge_->pid());
+  auto healthy = StartClient("timeline", watch_out, {"--seconds", "9"});
+  ASSERT_TRUE(healthy);
+  long rss_max = rss_start;
+  for (int i = 0; i < 18; ++i) {
+    std::this_thread::sleep_for(500ms);
+    rss_max = std::max(rss_max, VmRssKib(bridge_->pid()));
+  }
+  const json seen = Finish(*healthy, watch_out, 30s);
+  const json s = Finish(*stalled, stall_out, 30s);
+  ASSERT_TRUE(seen["buckets"].is_array()) << seen.dump(1);
+  for (const auto& n : seen["buckets"]) EXPECT_GE(n.get<int>(), 40) << seen["buckets"].dump();
+  EXPECT_GE(seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), 45.0);
+  // The stalled client's drops are counted (progress lines: "client N ...: X sent, Y dropped").
+  const std::string log = rover::testing::ReadFile(bridge_->log_path());
+  const std::regex dropped_re(R"(client [0-9]+ [^:]+: [0-9]+ sent, ([0-9]+) dropped)");
+  long max_dropped = 0;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), dropped_re); it != std::sregex_iterator(); ++it) {
+    max_dropped = std::max(max_dropped, std::stol((*it)[1]));
+  }
+  EXPECT_GT(max_dropped, 50) << bridge_->LogTail();
+  // Bounded: the send buffer is 256 KiB; allow generous slack for allocator noise.
+  EXPECT_LT(rss_max - rss_start, 32 * 1024) << "bridge RSS grew from " << rss_start << " to " << rss_max << " KiB";
+  // After the stall the stalled client is served again.
+  EXPECT_GT(s["stats"]["rt/rover/state"]["count"].get<int>(), s["stalledCount"].get<int>()) << s.dump(1);
+}
+
+TEST_F(LiveTest, ServesOverTlsWithASelfSignedCertificate) {
+  const std::string cert = Temp("cert.pem");
+  const std::string key = Temp("key.pem");
+  const std::string cmd = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=127.0.0.1 -keyout '" + key +
+                          "' -out '" + cert + "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "openssl failed";
+  StartVehicle();
+  StartBridge({"--tls-cert", cert, "--tls-key", key});
+  ASSERT_EQ(url_.rfind("wss://", 0), 0u) << url_;
+  const json j = RunClient("watch", {"--topics", "rt/rover/state", "--seconds", "2", "--wait-topics", "rt/rover/state"},
+                           30s);
+  EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 40) << j.dump(1);
+  // Plain ws:// to a TLS server does not connect.
+  const std::string plain = "ws://" + url_.substr(6);
+  const std::string out = Temp("plain.json");
+  auto client = StartClient("watch", out, {"--seconds", "1"}, plain);
+  ASSERT_TRUE(client);
+  const auto code = client->Wait(20s);
+  EXPECT_NE(code.value_or(0), 0);
+}
+
+TEST_F(LiveTest, MaxClientsAndOptionErrors) {
+  StartBridge({"--max-clients", "1"});
+  const std::string first_out = Temp("first.json");
+  auto first = StartClient("watch", first_out, {"--topics", "rt/rover/bridge/live", "--seconds", "3"});
+  ASSERT_TRUE(first);
+  std::this_thread::sleep_for(1500ms);
+  const std::string second_out = Temp("second.json");
+  auto second = StartClient("watch", second_out, {"--seconds", "1"});
+  ASSERT_TRUE(second);
+  EXPECT_NE(second->Wait(20s).value_or(0), 0) << "a second client was accepted with --max-clients 1";
+  EXPECT_NE(rover::testing::ReadFile(second_out).find("503"), std::string::npos)
+      << rover::testing::ReadFile(second_out);
+  const json j = Finish(*first, first_out, 20s);
+  EXPECT_GT(j["stats"]["rt/rover/bridge/live"]["count"].get<int>(), 0) << j.dump(1);  // status topic decodes
+
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--allow-publish", "rt/rover/state"},
+                                                                {"--tls-cert", ROVER_BRIDGE_EXE},
+                                                                {"--address", "not-an-address"}}) {
+    std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "live", "--domain", std::to_string(domain_), "--port", "0"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    auto p = Process::Start(argv);
+    ASSERT_TRUE(p);
+    const auto code = p->Wait(20s);
+    ASSERT_TRUE(code.has_value()) << args[0];
+    EXPECT_NE(*code, 0) << args[0] << ": " << p->LogTail();
+  }
+}
+
+}  // namespace
