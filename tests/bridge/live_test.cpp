@@ -8,7 +8,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -151,6 +153,9 @@ TEST_F(LiveTest, StreamsStateAtFullRateAndTheScene) {
   const auto& state = j["stats"]["rt/rover/state"];
   EXPECT_EQ(state["decodeErrors"], 0) << state.dump();
   EXPECT_GE(state["rateHz"].get<double>(), 45.0) << state.dump();
+  std::printf("state %.1f Hz, scene update %.1f Hz, transforms %.1f Hz over 5 s\n", state["rateHz"].get<double>(),
+              j["stats"]["rt/rover/scene/update"]["rateHz"].get<double>(),
+              j["stats"]["rt/rover/scene/transforms"]["rateHz"].get<double>());
   const auto& update = j["stats"]["rt/rover/scene/update"];
   EXPECT_GT(update["count"].get<int>(), 10) << update.dump();
   EXPECT_EQ(update["decodeErrors"], 0) << update.dump();
@@ -234,7 +239,7 @@ TEST_F(LiveTest, EveryBadInputGetsAStatusAndOthersAreServed) {
 
 TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
   StartVehicle();
-  StartBridge({"--send-buffer", "256"});
+  StartBridge({"--send-buffer", "64", "--scene-rate", "50"});
   WaitForState();
   const std::string stall_out = Temp("stalled.json");
   const std::string watch_out = Temp("healthy.json");
@@ -259,13 +264,17 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
   EXPECT_GE(seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), 45.0);
   // The stalled client's drops are counted (progress lines: "client N ...: X sent, Y dropped").
   const std::string log = rover::testing::ReadFile(bridge_->log_path());
-  const std::regex dropped_re(R"(client [0-9]+ [^:]+: [0-9]+ sent, ([0-9]+) dropped)");
+  const std::regex dropped_re(R"(client [0-9]+ \S+: [0-9]+ sent, ([0-9]+) dropped)");
   long max_dropped = 0;
   for (auto it = std::sregex_iterator(log.begin(), log.end(), dropped_re); it != std::sregex_iterator(); ++it) {
     max_dropped = std::max(max_dropped, std::stol((*it)[1]));
   }
   EXPECT_GT(max_dropped, 50) << bridge_->LogTail();
-  // Bounded: the send buffer is 256 KiB; allow generous slack for allocator noise.
+  int min_bucket = 1 << 30;
+  for (const auto& n : seen["buckets"]) min_bucket = std::min(min_bucket, n.get<int>());
+  std::printf("stalled client: %ld dropped; healthy client %.1f Hz, slowest second %d; bridge VmRSS %ld -> max %ld KiB\n",
+              max_dropped, seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), min_bucket, rss_start, rss_max);
+  // Bounded: the send buffer is 64 KiB; allow generous slack for allocator noise.
   EXPECT_LT(rss_max - rss_start, 32 * 1024) << "bridge RSS grew from " << rss_start << " to " << rss_max << " KiB";
   // After the stall the stalled client is served again.
   EXPECT_GT(s["stats"]["rt/rover/state"]["count"].get<int>(), s["stalledCount"].get<int>()) << s.dump(1);

@@ -492,6 +492,7 @@ class TransportImpl final : public Server::Impl {
       }
     });
     SetTls();
+    SetSocketOptions();
     asio::ip::address address = asio::ip::make_address(options_.address == "localhost" ? "127.0.0.1" : options_.address, ec);
     if (ec) {
       *error = "invalid --address '" + options_.address + "': " + ec.message();
@@ -566,6 +567,17 @@ class TransportImpl final : public Server::Impl {
   }
 
   void SetTls();
+
+  // Set on the listening socket before bind: accepted sockets inherit it (Linux).
+  void SetSocketOptions() {
+    const std::size_t bytes = options_.socket_send_buffer_bytes;
+    endpoint_.set_tcp_pre_bind_handler([bytes](auto acceptor) {
+      std::error_code ec;
+      if (bytes > 0) acceptor->set_option(asio::socket_base::send_buffer_size(static_cast<int>(bytes)), ec);
+      acceptor->set_option(asio::ip::tcp::no_delay(true), ec);
+      return std::error_code();
+    });
+  }
 
   Endpoint endpoint_;
   std::shared_ptr<asio::ssl::context> tls_context_;

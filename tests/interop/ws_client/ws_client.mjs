@@ -220,17 +220,27 @@ async function modePublish() {
   const twist = { linear: { x: vx, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 0 } };
   const end = Date.now() + seconds * 1000;
   let sent = 0;
+  let maxMeasuredVx = -Infinity;
+  const sources = new Set();
   while (Date.now() < end) {
     const data = writer ? writer.writeMessage(twist) : new TextEncoder().encode(JSON.stringify(twist));
     c.client.sendMessage(channelId, data);
     sent += 1;
     await sleep(50);
+    const s = stats["rt/rover/state"].last;
+    if (s) {
+      maxMeasuredVx = Math.max(maxMeasuredVx, s.measured_twist.linear_mps.x);
+      sources.add(s.command_source);
+    }
   }
-  await sleep(300);
+  // The state while the twists were still arriving (the vehicle's cmd_vel watchdog
+  // stops it 0.25 s after the last one).
   const after = stats["rt/rover/state"].last;
+  await sleep(300);
   const pick = (s) => s && { command_source: s.command_source, measured_vx: s.measured_twist.linear_mps.x,
                               position_x: s.position_w_m.x, last_command_seq: s.last_command_seq.toString() };
-  const result = { ...base(c), mode, sent, before: pick(before), after: pick(after),
+  const result = { ...base(c), mode, sent, before: pick(before), after: pick(after), maxMeasuredVx,
+                   commandSources: [...sources],
                    newStatuses: c.statuses.slice(statusesBefore) };
   c.client.close();
   return result;

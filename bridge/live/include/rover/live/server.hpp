@@ -29,6 +29,11 @@ struct ServerOptions {
   /// [bytes] per client: a message that would push the client's unsent data past this
   /// is dropped for that client and counted.
   std::size_t send_buffer_limit_bytes = std::size_t{4} * 1024 * 1024;
+  /// [bytes] the kernel's send buffer of each client socket (SO_SNDBUF; 0 = the
+  /// kernel's autotuning, which grows to tcp_wmem's maximum, 4 MiB here). Fixed, so
+  /// a stalled client's backlog shows up in send_buffer_limit_bytes instead of
+  /// hiding in the kernel for many seconds.
+  std::size_t socket_send_buffer_bytes = 256 * 1024;
   /// [bytes] a client message larger than this is refused with a status.
   std::size_t max_client_message_bytes = 64 * 1024;
   /// [bytes] the DDS -> network-thread inbox; a sample arriving at a full inbox is
