@@ -129,8 +129,9 @@ int main(int argc, char** argv) {
   if (*reader) return RunReader(reader_domain, seconds, reader_out);
 
   const int domain = rover::testing::FreshDomainId();
-  auto bridge = Process::Start({bin_dir + "/rover-bridge", "live", "--domain", std::to_string(domain), "--port", "0",
-                                "--no-scene", "--progress-interval", "0", "--log-level", "warn"});
+  auto bridge = Process::Start({bin_dir + "/rover-bridge", "--log-level", "warn", "live", "--domain",
+                                std::to_string(domain), "--port", "0", "--no-scene", "--progress-interval", "0",
+                                "--max-clients", "16"});
   std::string url;
   const std::regex url_re(R"((ws://127\.0\.0\.1:[0-9]+))");
   if (!bridge || !rover::testing::WaitUntil(

@@ -45,4 +45,7 @@ if(TARGET live_test)
     ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
     ROVER_WS_CLIENT_DIR="${CMAKE_SOURCE_DIR}/tests/interop/ws_client")
   add_dependencies(live_test rover_bridge rover_vehicle)
+  # nlohmann::json's string accessors trip GCC 12's -Wnull-dereference after inlining
+  # (a false positive inside the header).
+  target_compile_options(live_test PRIVATE -Wno-null-dereference)
 endif()

@@ -330,3 +330,57 @@ TEST_F(LiveTest, MaxClientsAndOptionErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(LiveTest, VanishedTopicsAreUnadvertised) {
+  StartVehicle();
+  StartBridge({});
+  WaitForState();
+  const std::string out = Temp("vanish.json");
+  auto watcher = StartClient("watch", out, {"--topics", "rt/rover/state", "--seconds", "6"});
+  ASSERT_TRUE(watcher);
+  std::this_thread::sleep_for(2s);
+  (void)vehicle_->Stop();  // SIGTERM: a clean exit, its writers leave at once
+  const json j = Finish(*watcher, out, 30s);
+  const auto& gone = j["unadvertised"];
+  EXPECT_NE(std::find(gone.begin(), gone.end(), "rt/rover/state"), gone.end()) << j.dump(1);
+  EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 50);
+}
+
+TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
+  StartVehicle();
+  const std::string mcap = Temp("live.mcap");
+  std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "record", "--domain", std::to_string(domain_), "-o", mcap,
+                                   "--live", "--scene", "--port", "0", "--duration", "8"};
+  bridge_ = Process::Start(argv);
+  ASSERT_TRUE(bridge_);
+  const std::regex url_re(R"((ws://127\.0\.0\.1:[0-9]+))");
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        std::smatch m;
+        const std::string log = rover::testing::ReadFile(bridge_->log_path());
+        if (!std::regex_search(log, m, url_re)) return false;
+        url_ = m[1];
+        return true;
+      },
+      15s))
+      << bridge_->LogTail();
+  const json j = RunClient("watch", {"--topics", "rt/rover/state,rt/rover/scene/update", "--seconds", "2",
+                                     "--wait-topics", "rt/rover/state,rt/rover/scene/update"},
+                           30s);
+  EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 60) << j.dump(1);
+  EXPECT_GT(j["stats"]["rt/rover/scene/update"]["count"].get<int>(), 5) << j.dump(1);
+  const auto code = bridge_->Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << bridge_->LogTail();
+  auto info = Process::Start({ROVER_BRIDGE_EXE, "info", mcap, "--json"});
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->Wait(30s).value_or(-1), 0) << info->LogTail();
+  const std::string text = rover::testing::ReadFile(info->log_path());
+  for (const char* topic : {"\"rt/rover/state\"", "\"rt/rover/scene/update\"", "\"rt/rover/scene/transforms\""}) {
+    EXPECT_NE(text.find(topic), std::string::npos) << topic << " not recorded:\n" << text.substr(0, 2000);
+  }
+}
+
+}  // namespace
