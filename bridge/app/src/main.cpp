@@ -345,7 +345,8 @@ int RunRecover(const std::string& input, std::string output) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files"};
+  CLI::App app{"rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files, "
+               "serve them live to Foxglove"};
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
