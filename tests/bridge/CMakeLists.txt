@@ -32,7 +32,7 @@ if(TARGET bridge_slow_test)
 endif()
 
 # rover-bridge live with a real rover-vehicle and the Node Foxglove WebSocket client
-# (tests/interop/ws_client). About 60 s; real-time loops, hence the stack lock.
+# (tests/interop/ws_client). About 85 s; real-time loops, hence the stack lock.
 rover_cc_test(NAME live_test
   SOURCES live_test.cpp
   LIBS rover::test_support nlohmann_json::nlohmann_json
