@@ -15,3 +15,6 @@ add_executable(live_bench live_bench.cpp)
 target_link_libraries(live_bench PRIVATE rover::dds rover::test_support CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(live_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(live_bench)
+# std::istreambuf_iterator and nlohmann::json trip GCC 12's -Wnull-dereference after
+# inlining (false positives inside the system headers).
+target_compile_options(live_bench PRIVATE -Wno-null-dereference)
