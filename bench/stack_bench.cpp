@@ -155,8 +155,13 @@ class LatestDiagnostics {
 // The vehicle with the DDS plant; this process is its drivers.
 // Also returns the vehicle's last rt/rover/diagnostics of the run (*diag_out): its
 // loop timing with the DDS plant, i.e. without the simulator's substeps in the thread.
-Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
-                                std::optional<msg::Diagnostics>* diag_out) {
+// event_driven: the vehicle's default (a command reaches the drivers from the DDS
+// callback); false runs it with --no-event-driven (the setpoint waits for the next cycle).
+// *noise_out: the largest change between two successive setpoints at a steady command
+// (the detector's floor; it must stay well under kMovedRadps).
+constexpr double kMovedRadps = 1e-4;
+Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds, bool event_driven,
+                                std::optional<msg::Diagnostics>* diag_out, double* noise_out) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
   std::string error;
@@ -168,18 +173,26 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
   double value_at_toggle = 0.0, target = 0.2;
   bool waiting = false;
   std::array<double, 6> echo{};
+  double noise = 0.0;
 
   auto wheel_reader = rover::dds::Reader<msg::WheelCommandPubSubType>::Create(
       *participant, topics::kWheelCmd,
       [&](const msg::WheelCommand& w, const rover::dds::SampleMeta&) {
         const int64_t now = Clock().MonotonicNs();
         std::lock_guard<std::mutex> lock(m);
+        // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
+        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3) {
+          noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
+        }
         last_wheel = w.wheel_rate_radps()[0];
         echo = w.wheel_rate_radps();
-        // The first setpoint that moved toward the new target by more than the
-        // estimator's noise (one cycle of the 0.8 m/s^2 ramp is 0.033 rad/s).
+        // The first setpoint that moved toward the new target. The rate limit allows
+        // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
+        // application moves it by 3.3 dt: the threshold must be far below one loop
+        // period's step (0.033 rad/s) or the event path's first setpoint is missed,
+        // and above the setpoints' jitter at a steady command (reported).
         const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-        if (waiting && toward > 0.01) {
+        if (waiting && toward > kMovedRadps) {
           latencies.push_back(NsToS(now - toggle_ns));
           waiting = false;
         }
@@ -187,8 +200,10 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
       &error);
   auto sensors = rover::dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
   auto commands = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  auto vehicle = rover::testing::Process::Start(VehicleArgv(
-      bin_dir, {"--domain", std::to_string(domain), "--plant", "dds", "--log-level", "warn"}));
+  std::vector<std::string> args{"--domain", std::to_string(domain), "--plant", "dds",
+                                "--log-level", "warn"};
+  if (!event_driven) args.push_back("--no-event-driven");
+  auto vehicle = rover::testing::Process::Start(VehicleArgv(bin_dir, args));
   std::atomic<bool> stop{false};
   std::thread drivers([&] {
     msg::SensorFrame f;
@@ -247,6 +262,7 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds,
   drivers.join();
   *diag_out = diagnostics.Get();
   std::lock_guard<std::mutex> lock(m);
+  *noise_out = noise;
   return Summarise(latencies);
 }
 
@@ -364,8 +380,12 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "stack_bench: raw ping-pong ...\n");
   const Percentiles raw = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
   std::fprintf(stderr, "stack_bench: command -> wheel setpoint through rover-vehicle ...\n");
-  std::optional<msg::Diagnostics> dds_plant_diag;
-  const Percentiles stack = MeasureStackLatency(bin_dir, seconds, &dds_plant_diag);
+  std::optional<msg::Diagnostics> dds_plant_diag, loop_bound_diag;
+  double noise = 0.0, loop_noise = 0.0;
+  const Percentiles stack = MeasureStackLatency(bin_dir, seconds, true, &dds_plant_diag, &noise);
+  std::fprintf(stderr, "stack_bench: the same, loop-bound (--no-event-driven) ...\n");
+  const Percentiles loop_bound =
+      MeasureStackLatency(bin_dir, seconds, false, &loop_bound_diag, &loop_noise);
   std::fprintf(stderr, "stack_bench: start to first state ...\n");
   const Percentiles start = MeasureStartToFirstState(bin_dir, 5);
   std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
@@ -374,12 +394,19 @@ int main(int argc, char** argv) {
   std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
   std::printf("| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | %.0f us |\n",
               raw.n, raw.p50_us, raw.p99_us, raw.max_us);
-  std::printf("| command -> wheel setpoint through rover-vehicle (100 Hz loop, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
+  std::printf("| command -> wheel setpoint through rover-vehicle (event-driven, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
               stack.n, stack.p50_us, stack.p99_us, stack.max_us);
-  std::printf("| ratio stack / raw | | %.1f | %.1f | |\n", stack.p50_us / raw.p50_us,
+  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50_us / raw.p50_us,
               stack.p99_us / raw.p99_us);
+  std::printf("| command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
+              loop_bound.n, loop_bound.p50_us, loop_bound.p99_us, loop_bound.max_us);
+  std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50_us / raw.p50_us,
+              loop_bound.p99_us / raw.p99_us);
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
               start.n, start.p50_us / 1000, start.p99_us / 1000, start.max_us / 1000);
+  std::printf("(detector: first setpoint moved > %.0e rad/s toward the new target; setpoint "
+              "jitter at a steady command: %.1e rad/s event-driven, %.1e rad/s loop-bound)\n\n",
+              kMovedRadps, noise, loop_noise);
   std::printf("CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
               "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
               seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);

@@ -18,10 +18,17 @@ function(rover_idl_library target)
     set(gen
       "${out_dir}/${base}.h" "${out_dir}/${base}.cxx"
       "${out_dir}/${base}PubSubTypes.h" "${out_dir}/${base}PubSubTypes.cxx")
+    # Generated into a scratch directory first: fastddsgen also regenerates the files
+    # an IDL includes, and two commands must not rewrite the same output.
+    set(scratch "${out_dir}/.${base}")
     add_custom_command(
       OUTPUT ${gen}
-      COMMAND "${FASTDDSGEN_EXECUTABLE}" -replace -d "${out_dir}" "${idl_abs}"
-      DEPENDS "${idl_abs}"
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${scratch}"
+      COMMAND "${FASTDDSGEN_EXECUTABLE}" -replace -d "${scratch}" "${idl_abs}"
+      COMMAND "${CMAKE_COMMAND}" -E copy_if_different
+              "${scratch}/${base}.h" "${scratch}/${base}.cxx"
+              "${scratch}/${base}PubSubTypes.h" "${scratch}/${base}PubSubTypes.cxx" "${out_dir}"
+      DEPENDS ${I_IDL}
       COMMENT "fastddsgen ${base}.idl"
       VERBATIM)
     list(APPEND sources "${out_dir}/${base}.cxx" "${out_dir}/${base}PubSubTypes.cxx")

@@ -6,7 +6,8 @@
 set(ROVER_IDL_FILES
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/geometry_msgs.idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/rover_msgs.idl"
-  "${CMAKE_CURRENT_SOURCE_DIR}/msg/foxglove_msgs.idl")
+  "${CMAKE_CURRENT_SOURCE_DIR}/msg/foxglove_msgs.idl"
+  "${CMAKE_CURRENT_SOURCE_DIR}/msg/ros2_msgs.idl")
 
 rover_idl_library(rover_idl IDL ${ROVER_IDL_FILES})
 add_library(rover::idl ALIAS rover_idl)
@@ -17,6 +18,15 @@ set(ROVER_EMBEDDED_IDL "")
 foreach(idl IN LISTS ROVER_IDL_FILES)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${idl}")
   file(READ "${idl}" text)
+  # MCAP schemas are self-contained: inline each `#include "x.idl"` (one level, the
+  # contract's files include only files without includes).
+  string(REGEX MATCHALL "#include \"[^\"]+\"" includes "${text}")
+  foreach(inc IN LISTS includes)
+    string(REGEX REPLACE "#include \"([^\"]+)\"" "\\1" inc_file "${inc}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/msg/${inc_file}")
+    file(READ "${CMAKE_CURRENT_SOURCE_DIR}/msg/${inc_file}" inc_text)
+    string(REPLACE "${inc}" "${inc_text}" text "${text}")
+  endforeach()
   get_filename_component(base "${idl}" NAME)
   string(APPEND ROVER_EMBEDDED_IDL "    {\"${base}\", R\"rover_idl(${text})rover_idl\"},\n")
 endforeach()

@@ -33,6 +33,8 @@ packages=(
   nodejs npm procps iproute2 psmisc python3
   # DDS interop peer
   cyclonedds-dev cyclonedds-tools
+  # URDF check of rt/robot_description (check_urdf)
+  liburdfdom-tools
 )
 if [[ $want_docker == 1 ]]; then
   packages+=(docker.io debootstrap)

@@ -45,3 +45,20 @@ TEST(Schemas, StructNamesFollowModulesAndIgnoreComments) {
 
 }  // namespace
 }  // namespace rover::idl
+
+namespace rover::idl {
+namespace {
+
+TEST(Schemas, Ros2StandardTopicsHaveSelfContainedSchemas) {
+  for (const auto& topic : topics::kRos2Topics) {
+    const auto schema = SchemaForType(topic.type_name);
+    ASSERT_TRUE(schema.has_value()) << topic.type_name;
+    EXPECT_EQ(schema->name, topic.type_name);
+    EXPECT_EQ(schema->text.find("#include"), std::string::npos) << schema->file_name;
+    // The inlined include brings the types the file refers to.
+    EXPECT_NE(schema->text.find("struct Vector3_"), std::string::npos) << schema->file_name;
+  }
+}
+
+}  // namespace
+}  // namespace rover::idl

@@ -47,3 +47,15 @@ target_compile_definitions(stack_scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS
   ROVER_OPERATOR_BIN="$<TARGET_FILE:rover_operator>"
   ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
 add_dependencies(stack_scenarios_test rover_vehicle rover_operator rover_bridge)
+
+# ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recording with
+# tests/interop/ros2_reader (Node).
+rover_cc_test(NAME ros2_outputs_test
+  SOURCES ros2_outputs_test.cpp
+  LIBS rover::dds rover::model rover::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 180
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(ros2_outputs_test PRIVATE ${ROVER_INTEGRATION_DEFS}
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
+add_dependencies(ros2_outputs_test rover_vehicle rover_bridge rover_test_commander)

@@ -17,14 +17,15 @@ rover_target_warnings(rover_vehicle_core)
 add_executable(rover_vehicle
   src/main.cpp
   src/convert.cpp
-  src/dds_plant.cpp)
+  src/dds_plant.cpp
+  src/ros_outputs.cpp)
 set_target_properties(rover_vehicle PROPERTIES OUTPUT_NAME rover-vehicle
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli)
+target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli rover::ros)
 rover_target_warnings(rover_vehicle)
 
 rover_cc_test(NAME vehicle_core_test
-  SOURCES test/config_test.cpp test/cycle_test.cpp
+  SOURCES test/config_test.cpp test/cycle_test.cpp test/event_path_test.cpp
   LIBS rover::vehicle_core)
 if(TARGET vehicle_core_test)
   target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,5 +9,5 @@ target_link_libraries(rover_control PUBLIC Eigen3::Eigen rover::common)
 rover_target_warnings(rover_control)
 
 rover_cc_test(NAME control_test
-  SOURCES test/controller_test.cpp test/limits_test.cpp
+  SOURCES test/controller_test.cpp test/limits_test.cpp test/cmd_vel_stamped_test.cpp
   LIBS rover::control)

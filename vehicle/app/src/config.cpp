@@ -50,7 +50,8 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
   std::string e;
   if (!CheckKnownKeys(root, "",
                       {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command",
-                       "limits", "geometry", "sim", "estimator", "climb", "dds_plant"},
+                       "limits", "geometry", "sim", "estimator", "climb", "dds_plant",
+                       "cmd_vel", "ros"},
                       &e) ||
       !ReadString(root, "", "vehicle_id", &c.vehicle_id, &e) ||
       !ReadString(root, "", "log_level", &c.log_level, &e) ||
@@ -83,8 +84,9 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
     if (!CheckKnownKeys(*t, "command",
                         {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s",
                          "max_stamp_future_s", "rover_cmd_priority", "cmd_vel_priority",
-                         "degraded_limit_scale", "degraded_hold_s"},
+                         "degraded_limit_scale", "degraded_hold_s", "event_driven"},
                         &e) ||
+        !ReadBool(*t, "command", "event_driven", &c.event_driven, &e) ||
         !ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s, &e) ||
         !ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s, &e) ||
         !ReadDouble(*t, "command", "max_stamp_age_s", 0.001, 60, &c.control.max_stamp_age_s, &e) ||
@@ -143,6 +145,23 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
       return fail(e);
     }
   }
+  if (const toml::table* t = root["cmd_vel"].as_table()) {
+    if (!CheckKnownKeys(*t, "cmd_vel", {"stamped"}, &e) ||
+        !ReadBool(*t, "cmd_vel", "stamped", &c.cmd_vel_stamped, &e)) {
+      return fail(e);
+    }
+  }
+  if (const toml::table* t = root["ros"].as_table()) {
+    if (!CheckKnownKeys(*t, "ros",
+                        {"enabled", "odom_frame", "base_frame", "frame_prefix", "robot_name"}, &e) ||
+        !ReadBool(*t, "ros", "enabled", &c.ros.enabled, &e) ||
+        !ReadString(*t, "ros", "odom_frame", &c.ros.odom_frame, &e) ||
+        !ReadString(*t, "ros", "base_frame", &c.ros.base_frame, &e) ||
+        !ReadString(*t, "ros", "frame_prefix", &c.ros.frame_prefix, &e) ||
+        !ReadString(*t, "ros", "robot_name", &c.ros.robot_name, &e)) {
+      return fail(e);
+    }
+  }
   c.control.vehicle_id = c.vehicle_id;
   *out = std::move(c);
   return true;
@@ -165,6 +184,12 @@ bool ValidateVehicleConfig(const VehicleConfig& c, std::string* error) {
   if (c.sim.rate_hz < c.loop_rate_hz) {
     *error = fmt::format("sim.rate_hz ({}) must be at least loop.rate_hz ({})", c.sim.rate_hz,
                          c.loop_rate_hz);
+    return false;
+  }
+  if (c.ros.odom_frame.empty() || c.ros.base_frame.empty() || c.ros.robot_name.empty() ||
+      c.ros.odom_frame == c.ros.frame_prefix + c.ros.base_frame) {
+    *error = "ros.odom_frame, ros.base_frame and ros.robot_name must be non-empty, and the "
+             "odom and base frames distinct";
     return false;
   }
   if (c.control.cmd_timeout_s * c.loop_rate_hz < 2.0) {

@@ -1,10 +1,13 @@
 #include "rover/vehicle/cycle.hpp"
 
+#include <algorithm>
+
 namespace rover::vehicle {
 
 VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                            std::unique_ptr<ConfigurationSource> estimator)
-    : config_(config), controller_(config.control, clock), estimator_(std::move(estimator)) {
+    : config_(config), clock_(clock), controller_(config.control, clock),
+      estimator_(std::move(estimator)) {
   out_.estimate = estimator_->Estimate();
   // The step-climb check depends on geometry and loads only: once.
   out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
@@ -15,8 +18,18 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
                                          const char* plant_detail) {
   out_.plant_healthy = plant_healthy;
   out_.plant_detail = plant_detail;
-  out_.control = controller_.Step(dt_s, last_singular_);
+  // After an event-driven application the limits step over the time since it, so
+  // that the two paths together never exceed an acceleration limit.
+  const int64_t now_ns = clock_.MonotonicNs();
+  const double step_s = applied_since_compute_
+                            ? std::clamp(NsToS(now_ns - last_apply_mono_ns_), 0.0, dt_s)
+                            : dt_s;
+  last_apply_mono_ns_ = now_ns;
+  applied_since_compute_ = false;
+  out_.control = controller_.Step(step_s, last_singular_);
   out_.estimate = estimator_->Estimate();
+  shared_estimate_ = out_.estimate;
+  shared_plant_healthy_ = plant_healthy;
 
   out_.inverse = InverseOnEstimate();
   last_singular_ = out_.inverse.singular;
@@ -43,6 +56,8 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
       for (std::size_t i = 0; i < model::kNumWheels; ++i) {
         out_.wheel_measured_radps[static_cast<Eigen::Index>(i)] = frame.wheels.rate_radps[i];
       }
+      out_.wheel_angle_rad = frame.wheels.angle_rad;
+      out_.wheel_stamp_s = frame.stamp_s;
     }
   }
   if (!frames.empty()) {
@@ -54,12 +69,34 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& fr
 }
 
 model::InverseResult VehicleCycle::InverseOnEstimate() const {
+  return InverseOn(out_.estimate, out_.control.limited);
+}
+
+model::InverseResult VehicleCycle::InverseOn(const ConfigurationEstimate& estimate,
+                                             const control::Twist& limited) const {
   // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
   // a body-frame forward velocity on a slope under a level body asks for slip.
-  const model::Twist V_WB_B =
-      model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
-  return model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
+  const model::Twist V_WB_B = model::AlongCentralGround(estimate.config, model::Twist(limited));
+  return model::InverseVelocity(config_.geometry, estimate.config, V_WB_B,
                                 config_.geometry.wheel_rate_limit_radps);
+}
+
+const CommandApplication& VehicleCycle::ApplyNow() {
+  const int64_t now_ns = clock_.MonotonicNs();
+  // Before the first cycle there is nothing to ramp from: no time has passed.
+  application_.dt_s = last_apply_mono_ns_ < 0 ? 0.0 : std::max(0.0, NsToS(now_ns - last_apply_mono_ns_));
+  last_apply_mono_ns_ = now_ns;
+  applied_since_compute_ = true;
+  application_.control = controller_.Step(application_.dt_s, last_singular_);
+  application_.inverse = InverseOn(shared_estimate_, application_.control.limited);
+  last_singular_ = application_.inverse.singular;
+  // The same fail-safe gates as Compute.
+  const bool allow =
+      !application_.control.zero_now && shared_plant_healthy_ && shared_estimate_.valid;
+  application_.wheels_enabled = allow;
+  application_.wheel_command_radps =
+      allow ? application_.inverse.wheel_rates_radps : model::WheelRates::Zero();
+  return application_;
 }
 
 void VehicleCycle::Rehearse() {

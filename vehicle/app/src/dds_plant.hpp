@@ -25,6 +25,7 @@ class DdsPlant final : public Plant {
   void TakeSensorFrames(std::vector<sim::SensorFrame>* frames) override;
   [[nodiscard]] bool Healthy(const char** why) const override;
   [[nodiscard]] const char* Kind() const override { return "dds"; }
+  [[nodiscard]] bool TakesSetpointsBetweenCycles() const override { return true; }
 
  private:
   DdsPlant(std::string vehicle_id, double sensor_timeout_s, const Clock& clock)

@@ -23,6 +23,7 @@
 #include "convert.hpp"
 #include "dds_plant.hpp"
 #include "estimator_source.hpp"
+#include "ros_outputs.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/pi_mutex.hpp"
@@ -109,6 +110,19 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // Serialises DDS callbacks with the control cycle; priority inheritance because the
   // loop thread may be SCHED_FIFO and the callbacks are not (rover/common/pi_mutex.hpp).
   rover::PiMutex cycle_mutex;
+  // Event-driven command path (docs/CONTROL.md): with a plant that takes setpoints
+  // between cycles (real drivers), an accepted command goes through the limits and the
+  // inverse model and out to the plant in the DDS callback, under cycle_mutex; the loop
+  // then writes its own setpoints under the same lock, so the two never interleave.
+  const bool event_path = config.event_driven && plant->TakesSetpointsBetweenCycles();
+  std::atomic<uint64_t> events_applied{0};
+  bool shutting_down = false;  // under cycle_mutex
+  const auto apply_now = [&] {  // the caller holds cycle_mutex
+    if (!event_path || shutting_down) return;
+    const auto& a = cycle.ApplyNow();
+    plant->Apply(a.wheel_command_radps, a.wheels_enabled, 0.0);
+    events_applied.fetch_add(1, std::memory_order_relaxed);
+  };
 
   // Endpoints.
   using rover::dds::Reader;
@@ -131,6 +145,10 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
         std::lock_guard<rover::PiMutex> lock(cycle_mutex);
         const auto verdict = cycle.controller().OnCommand(cmd);
         if (verdict != rover::control::Verdict::kOtherVehicle) commands_received.fetch_add(1);
+        if (verdict == rover::control::Verdict::kAccepted ||
+            verdict == rover::control::Verdict::kClamped) {
+          apply_now();
+        }
         if (verdict == rover::control::Verdict::kNonFinite ||
             verdict == rover::control::Verdict::kStale) {
           ROVER_LOG_WARN("rt/rover/cmd seq {} from '{}': {}", cmd.seq, cmd.operator_id,
@@ -138,17 +156,36 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
         }
       },
       &error);
-  auto cmd_vel_reader = Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
-      *participant, topics::kCmdVel,
-      [&](const geometry_msgs::msg::dds_::Twist_& in, const SampleMeta&) {
-        std::lock_guard<rover::PiMutex> lock(cycle_mutex);
-        commands_received.fetch_add(1);
-        if (cycle.controller().OnCmdVel(rover::vehicle::FromIdl(in)) ==
-            rover::control::Verdict::kNonFinite) {
-          ROVER_LOG_WARN("rt/cmd_vel: rejected a non-finite twist");
-        }
-      },
-      &error);
+  // rt/cmd_vel: a Twist, or a TwistStamped with cmd_vel.stamped (one type per topic).
+  const auto on_cmd_vel = [&](const rover::control::CmdVel& cmd) {
+    std::lock_guard<rover::PiMutex> lock(cycle_mutex);
+    commands_received.fetch_add(1);
+    const auto verdict = cycle.controller().OnCmdVel(cmd);
+    if (verdict == rover::control::Verdict::kNonFinite) {
+      ROVER_LOG_WARN("rt/cmd_vel: rejected a non-finite twist");
+    } else if (verdict == rover::control::Verdict::kStale) {
+      ROVER_LOG_DEBUG("rt/cmd_vel: rejected a stale stamp");
+    } else {
+      apply_now();
+    }
+  };
+  std::unique_ptr<Reader<geometry_msgs::msg::dds_::Twist_PubSubType>> cmd_vel_reader;
+  std::unique_ptr<Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>> cmd_vel_stamped_reader;
+  if (config.cmd_vel_stamped) {
+    cmd_vel_stamped_reader = Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>::Create(
+        *participant, topics::kCmdVelStamped,
+        [&](const geometry_msgs::msg::dds_::TwistStamped_& in, const SampleMeta&) {
+          on_cmd_vel(rover::vehicle::FromIdl(in));
+        },
+        &error);
+  } else {
+    cmd_vel_reader = Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
+        *participant, topics::kCmdVel,
+        [&](const geometry_msgs::msg::dds_::Twist_& in, const SampleMeta&) {
+          on_cmd_vel(rover::vehicle::FromIdl(in));
+        },
+        &error);
+  }
   auto estop_reader = Reader<msg::EmergencyStopPubSubType>::Create(
       *participant, topics::kEstop,
       [&](const msg::EmergencyStop& in, const SampleMeta&) {
@@ -164,7 +201,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
         }
       },
       &error);
-  if (!cmd_reader || !cmd_vel_reader || !estop_reader) {
+  if (!cmd_reader || (!cmd_vel_reader && !cmd_vel_stamped_reader) || !estop_reader) {
     ROVER_LOG_ERROR("DDS: {}", error);
     return 1;
   }
@@ -172,6 +209,14 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   msg::VehicleDescription description;
   rover::vehicle::ToIdl(config, terrain_x, terrain_z, clock.WallNs(), &description);
   desc_writer->Write(description);
+  std::unique_ptr<rover::vehicle::RosOutputs> ros_outputs;
+  if (config.ros.enabled) {
+    ros_outputs = rover::vehicle::RosOutputs::Create(*participant, config, clock.WallNs(), &error);
+    if (!ros_outputs) {
+      ROVER_LOG_ERROR("DDS (ROS 2 outputs): {}", error);
+      return 1;
+    }
+  }
 
   // Timer slack (50 us by default for normal threads) would be added to every wake-up.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
@@ -231,10 +276,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
                                                  snap.has_truth ? &snap.truth : nullptr};
         rover::vehicle::ToIdl(config, snap.cycle, extras, &state_msg);
         state_writer->Write(state_msg);
+        if (ros_outputs) ros_outputs->PublishState(snap.cycle, snap.stamp_ns);
       }
       if (diag_due) {
         rover::vehicle::ToIdl(config, loop, plant->Kind(), ++diag_seq, &diag_msg);
         diag_writer->Write(diag_msg);
+        if (ros_outputs) ros_outputs->PublishDiagnostics(loop, snap.cycle, plant->Kind(), loop.stamp_ns);
       }
     }
   });
@@ -317,20 +364,30 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     // The lock covers what the DDS callbacks share (the controller) and nothing else:
     // plant, estimator and the cycle's output are this thread's alone.
     const rover::vehicle::CycleOutput* computed = nullptr;
+    int64_t plant_start_ns = 0;
     {
       std::lock_guard<rover::PiMutex> lock(cycle_mutex);
       computed = &cycle.Compute(period_s, healthy, why);
       if (diag_due) counters = cycle.controller().counters();
+      // With the event path the setpoint write is serialised with the callbacks' writes.
+      plant_start_ns = clock.MonotonicNs();
+      if (event_path) plant->Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
     }
     mode = computed->control.mode;
     // The plant's time (the simulator's substeps, or a DDS write) is measured apart
     // from the vehicle's own compute: with real drivers it is not ours.
-    const int64_t plant_start_ns = clock.MonotonicNs();
-    plant->Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
+    if (!event_path) {
+      plant_start_ns = clock.MonotonicNs();
+      plant->Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
+    }
     frames.clear();
     plant->TakeSensorFrames(&frames);
     plant_ns = clock.MonotonicNs() - plant_start_ns;
     cycle.Observe(frames);
+    if (event_path) {
+      std::lock_guard<rover::PiMutex> lock(cycle_mutex);
+      cycle.ShareEstimate();
+    }
     const int64_t done_ns = clock.MonotonicNs();
     compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
     plant_stats.Add(NsToS(plant_ns));
@@ -381,7 +438,11 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
 
   // Shutdown: zero wheel rates first, then say so (through the state thread, which
   // writes everything still pending before it ends), then leave.
-  plant->Apply(rover::model::WheelRates::Zero(), false, period_s);
+  {
+    std::lock_guard<rover::PiMutex> lock(cycle_mutex);
+    shutting_down = true;  // no event-driven setpoint after the zero one
+    plant->Apply(rover::model::WheelRates::Zero(), false, period_s);
+  }
   {
     rover::vehicle::CycleOutput out;
     {
@@ -461,6 +522,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"estimator", "truth"}));
   app.add_option("--step-height", config.climb_step_height_m,
                  "step height assumed by the published climb margin [m]");
+  app.add_flag("--cmd-vel-stamped,!--no-cmd-vel-stamped", config.cmd_vel_stamped,
+               "rt/cmd_vel is a geometry_msgs/msg/TwistStamped (stamp checked against "
+               "cmd_vel_timeout_s and max_stamp_future_s) instead of a Twist");
+  app.add_flag("--event-driven,!--no-event-driven", config.event_driven,
+               "with real drivers (--plant dds), apply an accepted command at once instead of "
+               "at the next cycle (default on)");
+  app.add_flag("--ros-outputs,!--no-ros-outputs", config.ros.enabled,
+               "publish rt/odom, rt/tf, rt/tf_static, rt/joint_states, rt/diagnostics, "
+               "rt/robot_description (default on)");
   app.add_option("--duration", config.duration_s, "stop after this long [s] (0 = until a signal)");
   app.add_option("--log-level", config.log_level, "trace, debug, info, warn, error, off");
   rover::dds::AddDdsOptions(app, &options.dds);

@@ -129,6 +129,18 @@ Verdict Controller::OnCmdVel(const CmdVel& command) {
     cmd_vel_.stop_reason = "rejected a non-finite (NaN/Inf) cmd_vel";
     return Verdict::kNonFinite;
   }
+  if (command.stamped) {
+    const double age_s = NsToS(now_wall - command.stamp_ns);
+    if (age_s > config_.cmd_vel_timeout_s || -age_s > config_.max_stamp_future_s) {
+      ++counters_.stale;
+      ++counters_.stale_cmd_vel;
+      cmd_vel_.twist.setZero();
+      cmd_vel_.enable = false;
+      cmd_vel_.stop_reason = age_s > 0 ? "rejected a stale cmd_vel (stamp too old)"
+                                       : "rejected a cmd_vel stamped in the future";
+      return Verdict::kStale;
+    }
+  }
   ++counters_.accepted;
   const bool clamped = ClampToLimits(command.twist, config_.limits).clamped;
   if (clamped) ++counters_.clamped;

@@ -63,6 +63,31 @@ inline constexpr std::array<TopicSpec, 9> kAllTopics{kCmdVel,     kRoverCmd,   k
                                                      kState,      kDescription, kDiagnostics,
                                                      kWheelCmd,   kSensors,    kDashboardImage};
 
+// ROS 2 standard outputs of the vehicle (docs/ROS2.md), written by its state thread.
+// rt/cmd_vel as geometry_msgs/msg/TwistStamped when the vehicle runs with
+// cmd_vel.stamped = true (same topic name, the other ROS 2 type, same QoS).
+inline constexpr TopicSpec kCmdVelStamped{"rt/cmd_vel", "geometry_msgs::msg::dds_::TwistStamped_",
+                                          {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
+// QoS as ROS 2's defaults for these topics: reliable keep-last sensor-style streams,
+// transient local for what a late joiner needs once (tf_static, robot_description).
+inline constexpr TopicSpec kOdom{"rt/odom", "nav_msgs::msg::dds_::Odometry_",
+                                 {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
+inline constexpr TopicSpec kTf{"rt/tf", "tf2_msgs::msg::dds_::TFMessage_",
+                               {Reliability::kReliable, Durability::kVolatile, 100, 0.0}};
+inline constexpr TopicSpec kTfStatic{"rt/tf_static", "tf2_msgs::msg::dds_::TFMessage_",
+                                     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
+inline constexpr TopicSpec kJointStates{"rt/joint_states", "sensor_msgs::msg::dds_::JointState_",
+                                        {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
+inline constexpr TopicSpec kRosDiagnostics{
+    "rt/diagnostics", "diagnostic_msgs::msg::dds_::DiagnosticArray_",
+    {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
+inline constexpr TopicSpec kRobotDescription{
+    "rt/robot_description", "std_msgs::msg::dds_::String_",
+    {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
+inline constexpr std::array<TopicSpec, 7> kRos2Topics{kCmdVelStamped, kOdom,          kTf,
+                                                      kTfStatic,      kJointStates,   kRosDiagnostics,
+                                                      kRobotDescription};
+
 /// The ROS 2 topic name of a DDS topic name ("rt/rover/state" -> "/rover/state").
 constexpr std::string_view RosName(std::string_view dds_name) {
   return dds_name.substr(0, 3) == "rt/" ? dds_name.substr(2) : dds_name;

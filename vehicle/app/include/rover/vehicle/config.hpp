@@ -19,6 +19,15 @@ struct SimConfig {
   double rate_hz = 200.0;        ///< sensor/plant rate (substeps of the control loop)
 };
 
+/// The ROS 2 standard outputs (docs/ROS2.md): frame names per REP-105.
+struct RosConfig {
+  bool enabled = true;
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string frame_prefix;            ///< prepended to every robot frame and joint name
+  std::string robot_name = "roverlink_rover";  ///< the URDF's robot name
+};
+
 struct VehicleConfig {
   std::string vehicle_id = "rover1";
   double loop_rate_hz = 100.0;
@@ -53,6 +62,11 @@ struct VehicleConfig {
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes
   double duration_s = 0.0;             ///< stop after this long (0 = until a signal)
   std::string log_level = "info";
+  /// rt/cmd_vel as geometry_msgs/msg/TwistStamped (stamp checked) instead of Twist.
+  bool cmd_vel_stamped = false;
+  /// Accepted commands reach the (DDS) plant at once instead of at the next cycle.
+  bool event_driven = true;
+  RosConfig ros;
 };
 
 /// Loads a TOML file over the defaults in *config. False with *error (file:line

@@ -53,6 +53,19 @@ struct CycleOutput {
   ConfigurationEstimate estimate;
   bool plant_healthy = true;
   const char* plant_detail = "";
+  /// Accumulated wheel angles of the newest encoder sample and its plant time
+  /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
+  std::array<double, model::kNumWheels> wheel_angle_rad{};
+  double wheel_stamp_s = -1.0;
+};
+
+/// What the event-driven command path computed (VehicleCycle::ApplyNow).
+struct CommandApplication {
+  control::ControlOutput control;
+  model::InverseResult inverse;
+  model::WheelRates wheel_command_radps = model::WheelRates::Zero();
+  bool wheels_enabled = false;
+  double dt_s = 0.0;  ///< the rate limits' time step: since the previous application
 };
 
 class VehicleCycle {
@@ -80,11 +93,27 @@ class VehicleCycle {
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }
 
+  /// Event-driven command path (docs/CONTROL.md "The loop and its threads"): right
+  /// after the controller accepted a command, one controller step over the time since
+  /// the previous application (an ApplyNow or a Compute), the inverse model on the
+  /// latest shared estimate, and the fail-safe gates of Compute with the plant health
+  /// Compute last saw. Call with the app's command lock held, like controller(); it
+  /// touches neither the estimator nor output(). The next Compute then steps the
+  /// limits over the time since this application instead of a whole period.
+  const CommandApplication& ApplyNow();
+
+  /// Loop thread, with the command lock held, after Observe: the estimate ApplyNow
+  /// uses (Compute shares the one it used as well).
+  void ShareEstimate() { shared_estimate_ = out_.estimate; }
+
  private:
   /// The inverse model on the current estimate and the limited command.
   [[nodiscard]] model::InverseResult InverseOnEstimate() const;
+  [[nodiscard]] model::InverseResult InverseOn(const ConfigurationEstimate& estimate,
+                                               const control::Twist& limited) const;
 
   VehicleConfig config_;
+  const Clock& clock_;
   control::Controller controller_;
   std::unique_ptr<ConfigurationSource> estimator_;
   CycleOutput out_;
@@ -92,6 +121,12 @@ class VehicleCycle {
   sim::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed
+  // Shared by Compute and ApplyNow (both under the app's command lock).
+  ConfigurationEstimate shared_estimate_;
+  bool shared_plant_healthy_ = false;
+  int64_t last_apply_mono_ns_ = -1;
+  bool applied_since_compute_ = false;
+  CommandApplication application_;
 };
 
 /// What only the published state needs, on a copy of a cycle's output: the forward

@@ -26,6 +26,9 @@ class Plant {
   /// Ground truth when the plant knows it (the simulator), else nullptr.
   [[nodiscard]] virtual const sim::GroundTruth* Truth() const { return nullptr; }
   [[nodiscard]] virtual const char* Kind() const = 0;
+  /// True when Apply only hands a setpoint over (no plant time passes), so the
+  /// event-driven command path may call it between cycles (docs/CONTROL.md).
+  [[nodiscard]] virtual bool TakesSetpointsBetweenCycles() const { return false; }
 };
 
 /// The built-in simulator as the plant: each control period is split into

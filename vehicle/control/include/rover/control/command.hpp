@@ -26,8 +26,11 @@ struct BodyTwistCommand {
 };
 
 /// rt/cmd_vel (ROS 2 Twist): no id, stamp or seq; freshness is by arrival only.
+/// As a ROS 2 TwistStamped (stamped = true) its header stamp is checked as well.
 struct CmdVel {
   Twist twist = Twist::Zero();
+  bool stamped = false;
+  int64_t stamp_ns = 0;  ///< header.stamp [ns since epoch], with stamped
 };
 
 /// rt/rover/estop.

@@ -11,6 +11,8 @@
 //   future than max_stamp_future -> stale: rejected and the source commands zero;
 //   out-of-range -> clamped to the limits and reported.
 // - rt/cmd_vel (ROS Twist) has no id, stamp or seq: freshness is by arrival only.
+//   As a TwistStamped, a stamp older than cmd_vel_timeout or further in the future
+//   than max_stamp_future -> stale: rejected, counted, and the source commands zero.
 // - Arbitration (twist_mux-like): each source has a priority and a timeout; the
 //   highest-priority source whose last valid sample is younger than its timeout
 //   drives. Defaults: rover/cmd 100 (timeout cmd_timeout), cmd_vel 10.
@@ -76,6 +78,7 @@ struct Counters {
   uint64_t other_vehicle = 0;
   uint64_t estop_events = 0;
   uint64_t watchdog_trips = 0;
+  uint64_t stale_cmd_vel = 0;  ///< stamped cmd_vel rejected as stale (also in `stale`)
 };
 
 struct ControlOutput {

@@ -1,0 +1,156 @@
+// The event-driven command path (VehicleCycle::ApplyNow) between fixed-rate cycles:
+// a 1 kHz command burst is rate-limited over the real time between applications, so
+// no acceleration limit is exceeded whichever path applied a setpoint; the fail-safe
+// gates hold on the event path too.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "rover/sim/terrain.hpp"
+#include "rover/vehicle/cycle.hpp"
+#include "rover/vehicle/plant.hpp"
+
+namespace rover::vehicle {
+namespace {
+
+constexpr double kDt = 0.01;
+
+class EventPathTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim::SimOptions sim;
+    sim.geometry = config_.geometry;
+    sim.course = *sim::BuiltinCourse("flat").course;
+    sim.seed = 5;
+    plant_ = std::make_unique<SimPlant>(sim, 100.0, 200.0);
+    cycle_ = std::make_unique<VehicleCycle>(
+        config_, clock_, std::make_unique<TruthConfigurationSource>(plant_->Truth()));
+    plant_->Apply(model::WheelRates::Zero(), false, kDt);
+    Observe();
+  }
+  void Observe() {
+    std::vector<sim::SensorFrame> frames;
+    plant_->TakeSensorFrames(&frames);
+    cycle_->Observe(frames);
+    cycle_->ShareEstimate();
+  }
+  control::BodyTwistCommand Cmd(double vx, double wz) {
+    control::BodyTwistCommand c;
+    c.vehicle_id = config_.vehicle_id;
+    c.operator_id = "burst";
+    c.seq = ++seq_;
+    c.stamp_ns = clock_.WallNs();
+    c.twist[control::kVx] = vx;
+    c.twist[control::kWz] = wz;
+    c.enable = true;
+    return c;
+  }
+  // Largest per-axis change the limits allow from `cur` toward `tgt` in dt.
+  static double Allowed(const control::AxisLimit& lim, double cur, double tgt, double dt) {
+    const bool speeding_up = cur * tgt >= 0.0 && std::abs(tgt) > std::abs(cur);
+    return (speeding_up ? lim.max_accel : lim.max_decel) * dt + 1e-12;
+  }
+
+  VehicleConfig config_;
+  ManualClock clock_;
+  std::unique_ptr<SimPlant> plant_;
+  std::unique_ptr<VehicleCycle> cycle_;
+  uint64_t seq_ = 0;
+};
+
+TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> vx(-1.0, 1.0), wz(-1.0, 1.0);
+  const auto& limits = config_.control.limits.axes;
+  control::Twist previous = control::Twist::Zero();
+  control::Twist target = control::Twist::Zero();
+  int64_t previous_ns = clock_.MonotonicNs();
+  int events = 0, cycles = 0, moved = 0;
+  const auto check = [&](const control::Twist& limited) {
+    const double dt = NsToS(clock_.MonotonicNs() - previous_ns);
+    for (int axis : {control::kVx, control::kWz}) {
+      const double delta = std::abs(limited[axis] - previous[axis]);
+      ASSERT_LE(delta, Allowed(limits[static_cast<std::size_t>(axis)], previous[axis],
+                               target[axis], dt))
+          << "axis " << control::kAxisNames[static_cast<std::size_t>(axis)] << " after " << events
+          << " events, " << cycles << " cycles (dt " << dt << " s)";
+      if (delta > 0.0) ++moved;
+    }
+    previous = limited;
+    previous_ns = clock_.MonotonicNs();
+  };
+  // 3 s: a command every 1 ms (a new random target every 50 ms, so the ramps matter),
+  // a fixed-rate cycle every 10 ms in between, as the vehicle interleaves them.
+  double cmd_vx = 0.0, cmd_wz = 0.0;
+  int64_t advance_ns = 1000000;
+  for (int ms = 1; ms <= 3000; ++ms) {
+    clock_.AdvanceNs(advance_ns);
+    advance_ns = 1000000;
+    if (ms % 50 == 1) {
+      cmd_vx = vx(rng);
+      cmd_wz = wz(rng);
+    }
+    ASSERT_NE(cycle_->controller().OnCommand(Cmd(cmd_vx, cmd_wz)), control::Verdict::kStale);
+    target[control::kVx] = cmd_vx;
+    target[control::kWz] = cmd_wz;
+    const auto& a = cycle_->ApplyNow();
+    ++events;
+    check(a.control.limited);
+    EXPECT_TRUE(a.wheels_enabled);
+    if (ms % 10 == 5) {  // the loop's cycle, half-way between two events
+      clock_.AdvanceNs(500000);
+      const auto& out = cycle_->Compute(kDt, true, "");
+      ++cycles;
+      check(out.control.limited);
+      plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+      Observe();
+      advance_ns = 500000;  // back on the 1 ms event grid
+    }
+  }
+  EXPECT_EQ(events, 3000);
+  EXPECT_EQ(cycles, 300);
+  EXPECT_GT(moved, 3000);  // the ramps did move on most applications
+}
+
+TEST_F(EventPathTest, SteadyBurstReachesTheTargetAtTheAccelerationLimit) {
+  // 0 -> 0.8 m/s at 0.8 m/s^2 takes 1 s whether it is applied by 1 kHz events, by the
+  // 100 Hz loop, or both: the limits integrate over time, not over applications.
+  (void)cycle_->Compute(kDt, true, "");  // t = 0: the first application
+  for (int ms = 1; ms <= 500; ++ms) {
+    clock_.AdvanceNs(1000000);
+    (void)cycle_->controller().OnCommand(Cmd(0.8, 0.0));
+    (void)cycle_->ApplyNow();
+    if (ms % 10 == 0) (void)cycle_->Compute(kDt, true, "");
+  }
+  EXPECT_NEAR(cycle_->ApplyNow().control.limited[control::kVx], 0.4, 1e-9);
+}
+
+TEST_F(EventPathTest, FailSafeGatesHoldOnTheEventPath) {
+  (void)cycle_->Compute(kDt, true, "");
+  clock_.AdvanceS(kDt);
+  (void)cycle_->controller().OnCommand(Cmd(0.5, 0.0));
+  clock_.AdvanceS(kDt);
+  EXPECT_TRUE(cycle_->ApplyNow().wheels_enabled);
+  // E-stop: zero at once on the next application.
+  control::EmergencyStop e;
+  e.vehicle_id = config_.vehicle_id;
+  e.operator_id = "burst";
+  e.seq = 1;
+  e.stamp_ns = clock_.WallNs();
+  e.engaged = true;
+  ASSERT_TRUE(cycle_->controller().OnEmergencyStop(e));
+  clock_.AdvanceS(0.001);
+  const auto& stopped = cycle_->ApplyNow();
+  EXPECT_FALSE(stopped.wheels_enabled);
+  EXPECT_TRUE(stopped.wheel_command_radps.isZero());
+  // An unhealthy plant (as the loop last saw it) never gets motion from an event either.
+  EventPathTest::TearDown();
+  SetUp();
+  (void)cycle_->Compute(kDt, false, "plant: test");
+  (void)cycle_->controller().OnCommand(Cmd(0.5, 0.0));
+  clock_.AdvanceS(kDt);
+  EXPECT_FALSE(cycle_->ApplyNow().wheels_enabled);
+}
+
+}  // namespace
+}  // namespace rover::vehicle

@@ -1,0 +1,69 @@
+// rt/cmd_vel as a ROS 2 TwistStamped: the header stamp is checked against
+// cmd_vel_timeout_s (too old) and max_stamp_future_s (too far ahead); a rejected
+// sample is counted and makes the source command zero, so a stale stream never moves
+// the vehicle, while a fresh one drives as an unstamped Twist does.
+#include <gtest/gtest.h>
+
+#include "rover/control/controller.hpp"
+
+namespace rover::control {
+namespace {
+
+constexpr double kDt = 0.01;
+
+CmdVel Stamped(double vx, int64_t stamp_ns) {
+  CmdVel c;
+  c.twist[kVx] = vx;
+  c.stamped = true;
+  c.stamp_ns = stamp_ns;
+  return c;
+}
+
+TEST(CmdVelStamped, FreshStampsDriveStaleAndFutureStampsAreRejectedAndCounted) {
+  ManualClock clock;
+  Controller controller(ControllerConfig{}, clock);
+  ControlOutput out;
+  for (int i = 0; i < 100; ++i) {
+    clock.AdvanceS(kDt);
+    EXPECT_EQ(controller.OnCmdVel(Stamped(0.5, clock.WallNs())), Verdict::kAccepted);
+    out = controller.Step(kDt, false);
+  }
+  EXPECT_EQ(out.mode, Mode::kDriving);
+  EXPECT_GT(out.limited[kVx], 0.4);
+
+  // Stamps 0.3 s old (cmd_vel_timeout 0.25 s) or 0.6 s ahead (max_stamp_future 0.5 s).
+  for (int i = 0; i < 50; ++i) {
+    clock.AdvanceS(kDt);
+    const int64_t stamp = clock.WallNs() + (i % 2 == 0 ? -SToNs(0.3) : SToNs(0.6));
+    EXPECT_EQ(controller.OnCmdVel(Stamped(0.5, stamp)), Verdict::kStale);
+    out = controller.Step(kDt, false);
+  }
+  EXPECT_EQ(out.mode, Mode::kStopped);
+  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(controller.counters().stale_cmd_vel, 50u);
+  EXPECT_EQ(controller.counters().stale, 50u);
+}
+
+TEST(CmdVelStamped, AStaleStreamFromStartNeverMoves) {
+  ManualClock clock;
+  Controller controller(ControllerConfig{}, clock);
+  for (int i = 0; i < 200; ++i) {
+    clock.AdvanceS(kDt);
+    (void)controller.OnCmdVel(Stamped(0.8, clock.WallNs() - SToNs(1.0)));
+    const auto out = controller.Step(kDt, false);
+    ASSERT_EQ(out.limited[kVx], 0.0) << i;
+    ASSERT_NE(out.mode, Mode::kDriving) << i;
+  }
+}
+
+TEST(CmdVelStamped, UnstampedTwistsAreUnchecked) {
+  ManualClock clock;
+  Controller controller(ControllerConfig{}, clock);
+  CmdVel c;
+  c.twist[kVx] = 0.5;
+  c.stamp_ns = -SToNs(100.0);  // ignored without `stamped`
+  EXPECT_EQ(controller.OnCmdVel(c), Verdict::kAccepted);
+}
+
+}  // namespace
+}  // namespace rover::control

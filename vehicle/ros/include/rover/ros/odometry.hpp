@@ -1,0 +1,59 @@
+#pragma once
+// Dead reckoning for rt/odom: the forward model's body twist, integrated on SE(3), with
+// a covariance that grows with distance, turning, slip and the contact-angle
+// uncertainty (docs/ROS2.md gives the model and its constants). Pure.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "rover/model/spatial.hpp"
+
+namespace rover::ros {
+
+/// Growth of the odometry covariance (docs/ROS2.md). Variances are in odom axes.
+struct OdometryNoise {
+  double distance_m2_per_m = 1e-4;      ///< position variance per metre travelled
+  double heading_rad2_per_rad = 1e-3;   ///< yaw variance per radian turned
+  double heading_rad2_per_m = 1e-4;     ///< yaw variance per metre travelled
+  double slip_time_s = 1.0;             ///< slip (residual [m/s]) acts as a random walk over this
+  double slip_yaw_lever_m = 0.3;        ///< slip turns the heading over this lever (half track)
+  double twist_base_mps = 0.01;         ///< std of a measured linear rate without slip
+  double twist_base_radps = 0.01;       ///< std of a measured angular rate without slip
+  double unobservable_variance = 1e3;   ///< roll rate: not measured by the wheels
+};
+
+struct OdometryInput {
+  model::Twist V_WB_B;            ///< mean body twist over dt (forward model) [rad/s, m/s]
+  double dt_s = 0.0;
+  double slip_residual_mps = 0.0; ///< forward-model residual norm
+  double gamma_variance_rad2 = 0.0;  ///< largest contact-angle variance of the pods
+};
+
+class DeadReckoning {
+ public:
+  explicit DeadReckoning(OdometryNoise noise = {}) : noise_(noise) {}
+
+  /// Integrates one interval (midpoint rule on the rotation). Ignores a non-finite or
+  /// non-positive dt and non-finite twists (the pose keeps its last value).
+  void Update(const OdometryInput& in);
+
+  [[nodiscard]] const Eigen::Vector3d& position_m() const { return p_; }
+  [[nodiscard]] const Eigen::Quaterniond& orientation() const { return q_; }
+  [[nodiscard]] double distance_m() const { return distance_m_; }
+  /// Row-major 6x6 over (x, y, z, rot x, rot y, rot z), as nav_msgs/Odometry.
+  [[nodiscard]] Eigen::Matrix<double, 6, 6> PoseCovariance() const;
+  /// The twist's covariance for the last interval, in base_link (x, y, z, rot x, y, z).
+  [[nodiscard]] Eigen::Matrix<double, 6, 6> TwistCovariance() const;
+  [[nodiscard]] const model::Twist& last_twist() const { return twist_; }
+
+ private:
+  OdometryNoise noise_;
+  Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  double distance_m_ = 0.0;
+  Eigen::Matrix<double, 6, 1> pose_var_ = Eigen::Matrix<double, 6, 1>::Zero();
+  model::Twist twist_;
+  double slip_ = 0.0;
+  double gamma_var_ = 0.0;
+};
+
+}  // namespace rover::ros

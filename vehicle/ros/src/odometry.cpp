@@ -1,0 +1,61 @@
+#include "rover/ros/odometry.hpp"
+
+#include <cmath>
+
+namespace rover::ros {
+namespace {
+Eigen::Quaterniond Exp(const Eigen::Vector3d& rotation_vector) {
+  const double angle = rotation_vector.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation_vector / angle));
+}
+}  // namespace
+
+void DeadReckoning::Update(const OdometryInput& in) {
+  if (!std::isfinite(in.dt_s) || in.dt_s <= 0.0 || !in.V_WB_B.coeffs().allFinite()) return;
+  const double dt = in.dt_s;
+  const Eigen::Vector3d w = in.V_WB_B.angular();
+  const Eigen::Vector3d v = in.V_WB_B.linear();
+  // The translation is taken at the interval's mid rotation: exact for a constant
+  // twist on a circle to second order.
+  const Eigen::Quaterniond q_mid = q_ * Exp(0.5 * dt * w);
+  const Eigen::Vector3d dp = q_mid * (v * dt);
+  p_ += dp;
+  q_ = (q_ * Exp(dt * w)).normalized();
+  const double ds = dp.norm();
+  distance_m_ += ds;
+  twist_ = in.V_WB_B;
+  slip_ = std::isfinite(in.slip_residual_mps) ? in.slip_residual_mps : 0.0;
+  gamma_var_ = std::isfinite(in.gamma_variance_rad2) ? std::max(0.0, in.gamma_variance_rad2) : 0.0;
+
+  // Variance growth (random walks): with distance, with slip over time, and with the
+  // contact angle's uncertainty, which tilts the forward model's velocity by gamma's
+  // error (a position error of ds * sigma_gamma per step, mostly vertical).
+  const double slip_var = noise_.slip_time_s * slip_ * slip_ * dt;
+  const double q_xy = noise_.distance_m2_per_m * ds + slip_var + gamma_var_ * ds * ds;
+  const double q_z = q_xy + gamma_var_ * ds * ds;
+  const double turn = std::abs(w.z()) * dt;
+  const double q_yaw = noise_.heading_rad2_per_rad * turn + noise_.heading_rad2_per_m * ds +
+                       slip_var / (noise_.slip_yaw_lever_m * noise_.slip_yaw_lever_m);
+  pose_var_(0) += q_xy;
+  pose_var_(1) += q_xy;
+  pose_var_(2) += q_z;
+  pose_var_(3) += noise_.heading_rad2_per_m * ds;
+  pose_var_(4) += noise_.heading_rad2_per_m * ds + gamma_var_ * ds;
+  pose_var_(5) += q_yaw;
+}
+
+Eigen::Matrix<double, 6, 6> DeadReckoning::PoseCovariance() const {
+  return pose_var_.asDiagonal();
+}
+
+Eigen::Matrix<double, 6, 6> DeadReckoning::TwistCovariance() const {
+  const double lin = noise_.twist_base_mps * noise_.twist_base_mps + slip_ * slip_ +
+                     gamma_var_ * twist_.linear().squaredNorm();
+  const double ang = noise_.twist_base_radps * noise_.twist_base_radps + slip_ * slip_;
+  Eigen::Matrix<double, 6, 1> var;
+  var << lin, lin, lin, noise_.unobservable_variance, ang, ang;
+  return var.asDiagonal();
+}
+
+}  // namespace rover::ros
