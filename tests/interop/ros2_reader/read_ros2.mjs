@@ -129,8 +129,9 @@ async function main() {
   for (const topic of ["rt/odom", "rt/tf", "rt/tf_static", "rt/joint_states", "rt/diagnostics", "rt/robot_description"]) {
     if (!out.counts[topic]) out.errors.push(`${topic}: no message decoded`);
   }
+  // exitCode, not exit(): a pipe takes the write asynchronously, exit() would cut it.
   process.stdout.write(JSON.stringify(out) + "\n");
-  process.exit(out.errors.length === 0 ? 0 : 1);
+  process.exitCode = out.errors.length === 0 ? 0 : 1;
 }
 
 main().catch((e) => {

@@ -145,13 +145,14 @@ void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
   pose.orientation().w(odometry_.orientation().w());
   Copy6x6(odometry_.PoseCovariance(), &odom_msg_.pose().covariance());
   // The twist measured now: the forward model on the newest measured wheel rates
-  // (ComputeMonitoring), in base_link.
+  // (ComputeMonitoring), in base_link; lateral velocity and roll rate zero, as the
+  // dead reckoning holds them (rover::ros::DeadReckoning).
   const auto& V = out.forward.V_WB_B;
   auto& tw = odom_msg_.twist().twist();
   tw.linear().x(V.linear().x());
-  tw.linear().y(V.linear().y());
+  tw.linear().y(0.0);
   tw.linear().z(V.linear().z());
-  tw.angular().x(V.angular().x());
+  tw.angular().x(0.0);
   tw.angular().y(V.angular().y());
   tw.angular().z(V.angular().z());
   Copy6x6(odometry_.TwistCovariance(), &odom_msg_.twist().covariance());

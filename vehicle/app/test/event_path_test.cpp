@@ -96,7 +96,8 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
     const auto& a = cycle_->ApplyNow();
     ++events;
     check(a.control.limited);
-    EXPECT_TRUE(a.wheels_enabled);
+    // Before the loop's first cycle the plant's health is unknown: no motion (fail safe).
+    EXPECT_EQ(a.wheels_enabled, cycles > 0);
     if (ms % 10 == 5) {  // the loop's cycle, half-way between two events
       clock_.AdvanceNs(500000);
       const auto& out = cycle_->Compute(kDt, true, "");

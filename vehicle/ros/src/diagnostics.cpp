@@ -4,9 +4,9 @@
 
 namespace rover::ros {
 namespace {
-std::string Num(double v, const char* fmt = "%.6g") {
+std::string Num(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
+  std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
 std::string Num(uint64_t v) { return std::to_string(v); }

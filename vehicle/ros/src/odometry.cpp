@@ -14,8 +14,14 @@ Eigen::Quaterniond Exp(const Eigen::Vector3d& rotation_vector) {
 void DeadReckoning::Update(const OdometryInput& in) {
   if (!std::isfinite(in.dt_s) || in.dt_s <= 0.0 || !in.V_WB_B.coeffs().allFinite()) return;
   const double dt = in.dt_s;
-  const Eigen::Vector3d w = in.V_WB_B.angular();
-  const Eigen::Vector3d v = in.V_WB_B.linear();
+  // Wheels cannot measure lateral velocity or roll rate (the rover cannot move that way
+  // without slip): the forward model's values there are estimate noise (the roll
+  // estimates tilt its controllable subspace a little), so they are held at zero,
+  // as wheel odometry does for a differential drive.
+  Eigen::Vector3d w = in.V_WB_B.angular();
+  Eigen::Vector3d v = in.V_WB_B.linear();
+  w.x() = 0.0;
+  v.y() = 0.0;
   // The translation is taken at the interval's mid rotation: exact for a constant
   // twist on a circle to second order.
   const Eigen::Quaterniond q_mid = q_ * Exp(0.5 * dt * w);
@@ -24,7 +30,7 @@ void DeadReckoning::Update(const OdometryInput& in) {
   q_ = (q_ * Exp(dt * w)).normalized();
   const double ds = dp.norm();
   distance_m_ += ds;
-  twist_ = in.V_WB_B;
+  twist_ = model::Twist(w, v);
   slip_ = std::isfinite(in.slip_residual_mps) ? in.slip_residual_mps : 0.0;
   gamma_var_ = std::isfinite(in.gamma_variance_rad2) ? std::max(0.0, in.gamma_variance_rad2) : 0.0;
 
