@@ -174,6 +174,7 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds, bool
   bool waiting = false;
   std::array<double, 6> echo{};
   double noise = 0.0;
+  bool last_enable = false;
 
   auto wheel_reader = rover::dds::Reader<msg::WheelCommandPubSubType>::Create(
       *participant, topics::kWheelCmd,
@@ -181,9 +182,13 @@ Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds, bool
         const int64_t now = Clock().MonotonicNs();
         std::lock_guard<std::mutex> lock(m);
         // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
-        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3) {
+        // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
+        // machine) are not jitter.
+        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() &&
+            last_enable) {
           noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
         }
+        last_enable = w.enable();
         last_wheel = w.wheel_rate_radps()[0];
         echo = w.wheel_rate_radps();
         // The first setpoint that moved toward the new target. The rate limit allows

@@ -59,3 +59,13 @@ rover_cc_test(NAME ros2_outputs_test
 target_compile_definitions(ros2_outputs_test PRIVATE ${ROVER_INTEGRATION_DEFS}
   ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
 add_dependencies(ros2_outputs_test rover_vehicle rover_bridge rover_test_commander)
+
+# The event-driven command path on the real process with the DDS plant: a 1 kHz burst.
+rover_cc_test(NAME event_path_integration_test
+  SOURCES event_path_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration
+  TIMEOUT 120
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(event_path_integration_test PRIVATE ${ROVER_INTEGRATION_DEFS})
+add_dependencies(event_path_integration_test rover_vehicle)
