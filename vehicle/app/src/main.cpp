@@ -115,13 +115,11 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // inverse model and out to the plant in the DDS callback, under cycle_mutex; the loop
   // then writes its own setpoints under the same lock, so the two never interleave.
   const bool event_path = config.event_driven && plant->TakesSetpointsBetweenCycles();
-  std::atomic<uint64_t> events_applied{0};
   bool shutting_down = false;  // under cycle_mutex
   const auto apply_now = [&] {  // the caller holds cycle_mutex
     if (!event_path || shutting_down) return;
     const auto& a = cycle.ApplyNow();
     plant->Apply(a.wheel_command_radps, a.wheels_enabled, 0.0);
-    events_applied.fetch_add(1, std::memory_order_relaxed);
   };
 
   // Endpoints.
@@ -361,8 +359,9 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     rover::control::Mode mode;
     int64_t plant_ns = 0;
     const bool diag_due = wake_ns >= next_diag_ns;
-    // The lock covers what the DDS callbacks share (the controller) and nothing else:
-    // plant, estimator and the cycle's output are this thread's alone.
+    // The lock covers what the DDS callbacks share (the controller; with the event path
+    // also the setpoint write and the estimate copy) and nothing else: the estimator and
+    // the cycle's output are this thread's alone.
     const rover::vehicle::CycleOutput* computed = nullptr;
     int64_t plant_start_ns = 0;
     {
