@@ -36,6 +36,8 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   # live Foxglove WebSocket server (rover-bridge live): websocketpp on standalone asio, TLS
   libwebsocketpp-dev libasio-dev libssl-dev openssl
+  # URDF check of rt/robot_description (check_urdf)
+  liburdfdom-tools
 )
 if [[ $want_docker == 1 ]]; then
   packages+=(docker.io debootstrap)

@@ -59,3 +59,25 @@ rover_cc_test(NAME bridge_recording_test
 target_compile_definitions(bridge_recording_test PRIVATE ${ROVER_INTEGRATION_DEFS}
   ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
 add_dependencies(bridge_recording_test rover_vehicle rover_bridge)
+
+# ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recording with
+# tests/interop/ros2_std_reader (Node).
+rover_cc_test(NAME ros2_outputs_test
+  SOURCES ros2_outputs_test.cpp
+  LIBS rover::dds rover::model rover::test_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 180
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(ros2_outputs_test PRIVATE ${ROVER_INTEGRATION_DEFS}
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
+add_dependencies(ros2_outputs_test rover_vehicle rover_bridge rover_test_commander)
+
+# The event-driven command path on the real process with the DDS plant: a 1 kHz burst.
+rover_cc_test(NAME event_path_integration_test
+  SOURCES event_path_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration
+  TIMEOUT 120
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(event_path_integration_test PRIVATE ${ROVER_INTEGRATION_DEFS})
+add_dependencies(event_path_integration_test rover_vehicle)
