@@ -49,6 +49,7 @@ if(ROVERLINK_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(security)
 add_subdirectory(idl)
 add_subdirectory(vehicle)
 add_subdirectory(operator)

@@ -28,13 +28,14 @@ RUN bash /src/scripts/setup.sh && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY CMakeLists.txt /src/
 COPY cmake/ /src/cmake/
 COPY common/ /src/common/
+COPY security/ /src/security/
 COPY idl/ /src/idl/
 COPY vehicle/ /src/vehicle/
 COPY operator/ /src/operator/
 COPY bridge/ /src/bridge/
-# ROVER_TARGETS: which executables to build (all three by default; the smoke test
-# can narrow it while a component is missing). JOBS: parallel compile jobs.
-ARG ROVER_TARGETS="rover_vehicle rover_operator rover_bridge"
+# ROVER_TARGETS: which executables to build (all three and rover-keystore by default;
+# the smoke test can narrow it while a component is missing). JOBS: parallel compile jobs.
+ARG ROVER_TARGETS="rover_vehicle rover_operator rover_bridge rover_keystore"
 ARG JOBS=2
 ARG BUILD_TYPE=Release
 # Tests are not configured here: they run on the host (scripts/test.sh), and the

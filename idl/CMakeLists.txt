@@ -35,10 +35,12 @@ target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CUR
 
 add_library(rover_dds
   src/participant.cpp
-  src/qos.cpp)
+  src/qos.cpp
+  src/security.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_dds PUBLIC rover::idl rover::topics rover::common fastrtps fastcdr)
+target_link_libraries(rover_dds PUBLIC rover::idl rover::topics rover::common fastrtps fastcdr
+  PRIVATE rover::security)
 rover_target_warnings(rover_dds)
 
 # Shared DDS command-line options (header-only, CLI11).

@@ -15,9 +15,12 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <string>
 
 #include "rover/common/log.hpp"
+#include "rover/security/keystore.hpp"
 
 namespace rover::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -95,6 +98,31 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
   return true;
 }
 
+/// The DDS Security plugin properties for one enclave (file: URIs into the
+/// keystore). The paths are absolute so a later chdir cannot break them.
+void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticipantQos* qos) {
+  const auto f = rover::security::EnclavePaths(security.keystore, security.enclave);
+  const auto uri = [](const std::string& path) {
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(path, ec);
+    return "file:" + (ec ? path : absolute.lexically_normal().string());
+  };
+  auto& props = qos->properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.cert));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // The participant name travels in clear text in every discovery announcement
+  // (SPDP is never encrypted, DDS Security 1.1 sec. 7.4.1.3): a secured participant
+  // announces only its enclave, not the operator or vehicle id in its name.
+  qos->name("roverlink/" + security.enclave);
+}
+
 }  // namespace
 
 int ResolveDomainId(int requested, std::string* error) {
@@ -126,6 +154,12 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   const int domain = ResolveDomainId(options.domain_id, error);
   if (domain < 0) return nullptr;
 
+  if (options.security.enabled() &&
+      !CheckEnclave(options.security, static_cast<int64_t>(std::time(nullptr)), error)) {
+    *error = "security: " + *error;
+    return nullptr;
+  }
+
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::unique_ptr<Participant> self(new Participant());
   self->domain_id_ = domain;
@@ -135,19 +169,27 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
       *error = "cannot load DDS profile file '" + options.profile_file + "'";
       return nullptr;
     }
-    self->participant_ = factory->create_participant_with_profile(
-        static_cast<fdds::DomainId_t>(domain), options.profile_name);
-    if (self->participant_ == nullptr) {
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
       *error = "no participant profile '" + options.profile_name + "' in '" +
                options.profile_file + "'";
+      return nullptr;
+    }
+    if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
+    self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+    if (self->participant_ == nullptr) {
+      *error = "Fast DDS could not create a participant from profile '" + options.profile_name + "'" +
+               (options.security.enabled() ? " with security (see its log above)" : "");
       return nullptr;
     }
   } else {
     fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
     if (!BuildQos(options, &qos, error)) return nullptr;
+    if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
     self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
     if (self->participant_ == nullptr) {
-      *error = "Fast DDS could not create a participant on domain " + std::to_string(domain);
+      *error = "Fast DDS could not create a participant on domain " + std::to_string(domain) +
+               (options.security.enabled() ? " with security (see its log above)" : "");
       return nullptr;
     }
   }

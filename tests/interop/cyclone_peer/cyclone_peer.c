@@ -2,7 +2,10 @@
  * the vehicle through the ROS 2 topic rt/cmd_vel (geometry_msgs Twist) and reads
  * rt/rover/state, with types compiled by Cyclone's own idlc from roverlink's IDL.
  *
- *   cyclone_peer <domain> <vehicle_id> <vx_mps> <duration_s>
+ *   cyclone_peer <domain> <vehicle_id> <vx_mps> <duration_s> [--also-rover-cmd]
+ *
+ * --also-rover-cmd: publish rover::msg::BodyTwistCommand on rt/rover/cmd too (the
+ * security tests use the peer as a rogue on both command topics).
  *
  * Prints one line per state sample it reads ("state seq mode x wheel0") and a final
  * summary line "summary states=N moved_m=D driving=0|1". Exit 0 when it read state
@@ -25,10 +28,11 @@ static double now_s(void) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    fprintf(stderr, "usage: cyclone_peer <domain> <vehicle_id> <vx_mps> <duration_s>\n");
+  if (argc != 5 && !(argc == 6 && strcmp(argv[5], "--also-rover-cmd") == 0)) {
+    fprintf(stderr, "usage: cyclone_peer <domain> <vehicle_id> <vx_mps> <duration_s> [--also-rover-cmd]\n");
     return 2;
   }
+  const int also_rover_cmd = argc == 6;
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
   const char* vehicle_id = argv[2];
   const double vx = atof(argv[3]);
@@ -50,6 +54,20 @@ int main(int argc, char** argv) {
   dds_qos_t* state_qos = dds_create_qos();
   dds_qset_reliability(state_qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(state_qos, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qos_t* rover_cmd_qos = dds_create_qos();
+  dds_qset_reliability(rover_cmd_qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(rover_cmd_qos, DDS_HISTORY_KEEP_LAST, 1);
+  dds_entity_t rover_cmd_writer = 0;
+  if (also_rover_cmd) {
+    dds_entity_t rover_cmd_topic = dds_create_topic(participant, &rover_msg_BodyTwistCommand_desc,
+                                                    "rt/rover/cmd", rover_cmd_qos, NULL);
+    rover_cmd_writer = dds_create_writer(participant, rover_cmd_topic, rover_cmd_qos, NULL);
+    if (rover_cmd_topic < 0 || rover_cmd_writer < 0) {
+      fprintf(stderr, "cyclone_peer: cannot create the rt/rover/cmd writer\n");
+      return 1;
+    }
+  }
+
   dds_entity_t state_topic = dds_create_topic(participant, &rover_msg_VehicleState_desc,
                                               "rt/rover/state", state_qos, NULL);
   dds_entity_t reader = dds_create_reader(participant, state_topic, state_qos, NULL);
@@ -69,6 +87,21 @@ int main(int argc, char** argv) {
     memset(&cmd, 0, sizeof(cmd));
     cmd.linear.x = vx;
     dds_write(writer, &cmd);
+    if (also_rover_cmd) {
+      struct timespec wall;
+      clock_gettime(CLOCK_REALTIME, &wall);
+      static unsigned long long seq = 0;
+      if (seq == 0) seq = (unsigned long long)wall.tv_sec * 1000000ULL;
+      rover_msg_BodyTwistCommand body;
+      memset(&body, 0, sizeof(body));
+      body.vehicle_id = (char*)vehicle_id;
+      body.operator_id = (char*)"cyclone_peer";
+      body.stamp_ns = (int64_t)wall.tv_sec * 1000000000LL + wall.tv_nsec;
+      body.seq = ++seq;
+      body.twist.linear_mps.x = vx;
+      body.enable = true;
+      dds_write(rover_cmd_writer, &body);
+    }
 
     samples[0] = NULL;
     int n;
@@ -97,6 +130,7 @@ int main(int argc, char** argv) {
   printf("summary states=%d moved_m=%.4f driving=%d\n", states, x_last - x0, driving);
   dds_delete_qos(cmd_qos);
   dds_delete_qos(state_qos);
+  dds_delete_qos(rover_cmd_qos);
   dds_delete(participant);
   return (states > 0 && driving && x_last - x0 > 0.05) ? 0 : 1;
 }

@@ -1,9 +1,11 @@
 #pragma once
 // The DDS command-line options every roverlink process shares, so that
-// `--domain`, `--network`, `--interface`, `--peer`, `--no-shm` and `--dds-profile`
-// mean the same everywhere. Header-only (CLI11).
+// `--domain`, `--network`, `--interface`, `--peer`, `--no-shm`, `--dds-profile` and
+// `--security-keystore`/`--security-enclave` mean the same everywhere. Header-only (CLI11).
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,11 @@ struct DdsCliOptions {
   bool no_shm = false;
   std::string profile_file;
   std::string profile_name = "roverlink";
+  std::string security_keystore;
+  std::string security_enclave;
+  /// Resolved from the two flags and the ROS 2 environment when the command line
+  /// is parsed (AddDdsOptions' parse-complete check).
+  SecurityOptions security;
 };
 
 inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
@@ -45,6 +52,26 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--dds-profile-name", o->profile_name,
                  "participant profile name in --dds-profile")
       ->group("DDS");
+  app.add_option("--security-keystore", o->security_keystore,
+                 "DDS Security keystore directory (rover-keystore init); turns security on "
+                 "(default: $ROS_SECURITY_KEYSTORE when ROS_SECURITY_ENABLE=true)")
+      ->group("Security");
+  app.add_option("--security-enclave", o->security_enclave,
+                 "enclave in the keystore whose identity and permissions to use "
+                 "(default: $ROS_SECURITY_ENCLAVE_OVERRIDE)")
+      ->group("Security");
+  // Security is checked when parsing completes, before any participant exists: a
+  // missing, unreadable, mis-signed or expired file is then a usage/configuration
+  // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
+  app.parse_complete_callback([o] {
+    std::string error;
+    const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
+    if (!ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security, &error) ||
+        (o->security.enabled() &&
+         !CheckEnclave(o->security, static_cast<int64_t>(std::time(nullptr)), &error))) {
+      throw CLI::ValidationError("security", error);
+    }
+  });
 }
 
 inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std::string& name) {
@@ -52,6 +79,7 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
   p.domain_id = o.domain_id;
   p.name = name;
   p.shared_memory = !o.no_shm;
+  p.security = o.security;
   if (!o.profile_file.empty()) {
     p.mode = NetworkMode::kProfile;
     p.profile_file = o.profile_file;

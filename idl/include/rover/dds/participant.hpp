@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "rover/dds/security.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class Topic;
@@ -51,6 +53,10 @@ struct ParticipantOptions {
   /// Discovery lease: a peer that vanishes without saying goodbye is dropped after it.
   double lease_duration_s = 3.0;
   double announcement_period_s = 0.5;
+  /// DDS Security (authentication, access control, encryption) from a keystore
+  /// enclave; off when security.keystore is empty. Create() checks the enclave's
+  /// files first and fails naming the file rather than start unsecured.
+  SecurityOptions security;
 };
 
 /// Resolves the domain id: an explicit value >= 0 wins, else $ROS_DOMAIN_ID, else 0.

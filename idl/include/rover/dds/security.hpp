@@ -1,0 +1,35 @@
+#pragma once
+// DDS Security for every roverlink participant: which keystore and enclave to use
+// (flags, else the ROS 2 environment variables), and the check that runs before a
+// secured participant is created. Enforce only: when security is requested and any
+// file is missing, unreadable, mis-signed or expired, the process refuses to start
+// (exit 2) naming the file and the reason; it never falls back to an unsecured
+// participant. docs/SECURITY.md.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace rover::dds {
+
+struct SecurityOptions {
+  std::string keystore;  ///< keystore directory; empty = security off
+  std::string enclave;   ///< enclave name inside it (e.g. "operator")
+  [[nodiscard]] bool enabled() const { return !keystore.empty(); }
+};
+
+/// Looks an environment variable up; nullptr when unset (tests pass their own).
+using EnvLookup = std::function<const char*(const char*)>;
+
+/// Resolves the security options from the flags and, where a flag is empty, the
+/// ROS 2 variables: ROS_SECURITY_ENABLE=true with ROS_SECURITY_KEYSTORE, and
+/// ROS_SECURITY_ENCLAVE_OVERRIDE for the enclave. ROS_SECURITY_STRATEGY must be
+/// unset or Enforce. False with *error on a contradiction (e.g. security enabled
+/// but no keystore, or no enclave).
+[[nodiscard]] bool ResolveSecurityOptions(const std::string& keystore_flag, const std::string& enclave_flag,
+                                          const EnvLookup& env, SecurityOptions* out, std::string* error);
+
+/// Checks every file the enclave needs at `now_unix_s` (rover::security::VerifyEnclave);
+/// false with *error = one "file: reason" line per problem.
+[[nodiscard]] bool CheckEnclave(const SecurityOptions& options, int64_t now_unix_s, std::string* error);
+
+}  // namespace rover::dds

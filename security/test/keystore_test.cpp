@@ -1,0 +1,155 @@
+// The keystore as a participant will use it: what init + create-enclave write
+// verifies, and each way an enclave can go bad is reported against the right file.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rover/security/keystore.hpp"
+
+namespace rover::security {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int64_t kDayS = 86400;
+
+class Keystore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("roverlink_keystore_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    now_ = static_cast<int64_t>(std::time(nullptr));
+    ASSERT_TRUE(Init(dir_.string()).ok);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Status Init(const std::string& where) {
+    InitOptions o;
+    o.ca_validity = {now_ - 60, now_ + 10 * kDayS};
+    return InitKeystore(where, o);
+  }
+  Status Create(const std::string& where, const std::string& name, const std::string& role, Validity v) {
+    EnclaveOptions o;
+    EXPECT_TRUE(RoleRules(role, &o.rules));
+    o.validity = v;
+    return CreateEnclave(where, name, o);
+  }
+  Validity Valid() const { return {now_ - 60, now_ + kDayS}; }
+  static std::string Slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static bool Mentions(const std::vector<Problem>& problems, const std::string& file, const std::string& words) {
+    for (const auto& p : problems) {
+      if (p.file == file && p.reason.find(words) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+  fs::path dir_;
+  int64_t now_ = 0;
+};
+
+TEST_F(Keystore, CreatedEnclaveVerifiesAndHasTheSros2Layout) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  const auto f = EnclavePaths(dir_.string(), "/operator");
+  for (const auto& p : {f.identity_ca, f.cert, f.key, f.permissions_ca, f.governance, f.permissions}) {
+    EXPECT_TRUE(fs::exists(p)) << p;
+  }
+  const auto problems = VerifyEnclave(f, now_);
+  for (const auto& p : problems) ADD_FAILURE() << p.file << ": " << p.reason;
+  EXPECT_EQ(ListEnclaves(dir_.string()), std::vector<std::string>{"operator"});
+}
+
+TEST_F(Keystore, PrivateKeysAreOwnerOnly) {
+  ASSERT_TRUE(Create(dir_.string(), "vehicle", "vehicle", Valid()).ok);
+  for (const auto& p : {EnclavePaths(dir_.string(), "vehicle").key, (dir_ / "private/identity_ca.key.pem").string(),
+                        (dir_ / "private/permissions_ca.key.pem").string()}) {
+    struct stat st {};
+    ASSERT_EQ(::stat(p.c_str(), &st), 0) << p;
+    EXPECT_EQ(st.st_mode & 0777, 0600u) << p;
+  }
+}
+
+TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
+  ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok);
+  const std::string xml = Slurp(EnclavePaths(dir_.string(), "monitor").dir + "/permissions.xml");
+  EXPECT_NE(xml.find("<subject_name>CN=monitor,O=roverlink</subject_name>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<topic>rt/rover/state</topic>"), std::string::npos);
+  EXPECT_EQ(xml.find("<publish>"), std::string::npos) << "a monitor publishes nothing";
+  EXPECT_NE(xml.find("<default>DENY</default>"), std::string::npos);
+}
+
+TEST_F(Keystore, TamperedPermissionsFailTheSignature) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  std::string text = Slurp(f.permissions);
+  const auto at = text.find("rt/rover/state");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "rt/rover/cmd__");
+  std::ofstream(f.permissions) << text;
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.permissions, "signature does not verify"));
+}
+
+TEST_F(Keystore, ExpiredAndNotYetValidCertificatesAreNamed) {
+  ASSERT_TRUE(Create(dir_.string(), "old", "operator", {now_ - 3 * kDayS, now_ - 2 * kDayS}).ok);
+  const auto old = EnclavePaths(dir_.string(), "old");
+  const auto problems = VerifyEnclave(old, now_);
+  EXPECT_TRUE(Mentions(problems, old.cert, "expired")) << problems.size();
+  EXPECT_TRUE(Mentions(problems, old.permissions, "expired"));
+  ASSERT_TRUE(Create(dir_.string(), "future", "operator", {now_ + kDayS, now_ + 2 * kDayS}).ok);
+  const auto future = EnclavePaths(dir_.string(), "future");
+  EXPECT_TRUE(Mentions(VerifyEnclave(future, now_), future.cert, "not valid before"));
+  EXPECT_TRUE(VerifyEnclave(future, now_ + kDayS + 10).empty());
+}
+
+TEST_F(Keystore, CertificateFromAnotherCaIsNotAccepted) {
+  const fs::path other = dir_.string() + "_other";
+  fs::remove_all(other);
+  ASSERT_TRUE(Init(other.string()).ok);
+  ASSERT_TRUE(Create(other.string(), "operator", "operator", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  const auto o = EnclavePaths(other.string(), "operator");
+  fs::copy_file(o.cert, f.cert, fs::copy_options::overwrite_existing);
+  fs::copy_file(o.key, f.key, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.cert, "not issued by the identity CA"));
+  // Permissions signed by the other keystore's permissions CA do not verify either.
+  fs::copy_file(o.permissions, f.permissions, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.permissions, "signature does not verify"));
+  fs::remove_all(other);
+}
+
+TEST_F(Keystore, MissingFilesAndForeignKeysAreNamed) {
+  ASSERT_TRUE(Create(dir_.string(), "a", "operator", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "b", "operator", Valid()).ok);
+  const auto a = EnclavePaths(dir_.string(), "a");
+  fs::copy_file(EnclavePaths(dir_.string(), "b").key, a.key, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Mentions(VerifyEnclave(a, now_), a.key, "does not belong"));
+  fs::remove(a.governance);
+  EXPECT_TRUE(Mentions(VerifyEnclave(a, now_), a.governance, "missing"));
+  const auto none = EnclavePaths(dir_.string(), "nobody");
+  EXPECT_TRUE(Mentions(VerifyEnclave(none, now_), none.dir, "missing enclave directory"));
+}
+
+TEST_F(Keystore, InitRefusesToReplaceCas) {
+  const auto status = Init(dir_.string());
+  EXPECT_FALSE(status.ok);
+  EXPECT_NE(status.error.find("refusing"), std::string::npos) << status.error;
+}
+
+TEST(KeystoreTime, UtcRoundTrips) {
+  EXPECT_EQ(ParseUtc("1970-01-01T00:00:00"), 0);
+  EXPECT_EQ(FormatUtc(ParseUtc("2026-12-15T06:40:01")), "2026-12-15T06:40:01");
+  EXPECT_EQ(ParseUtc("2026-12-15"), -1);
+}
+
+}  // namespace
+}  // namespace rover::security

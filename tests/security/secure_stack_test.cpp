@@ -1,0 +1,409 @@
+// DDS Security with the real executables: a keystore made by rover-keystore inside
+// the test, the vehicle, operator, recorder and probes each on their own enclave.
+//  - the secured stack drives a mission and the recorder enclave records it;
+//  - rogue peers (an unsecured Fast DDS participant, the Cyclone DDS peer) publish
+//    rt/cmd_vel and rt/rover/cmd: no wheel moves, they read no state;
+//  - an enclave without permission to publish rt/rover/cmd, an identity from another
+//    CA and an expired certificate get nowhere; the executable whose own files are
+//    bad exits 2 naming the file;
+//  - on the wire (UDP on loopback, no shared memory): a marker in operator_id is in
+//    the datagrams of an unsecured run and in none of a secured run.
+#include <arpa/inet.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <netinet/ip.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "geometry_msgsPubSubTypes.h"
+#include "process.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/mcap/reader.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+/// Runs a short-lived command (the keystore tool) and returns its exit code.
+int Run(const std::vector<std::string>& argv, std::string* log = nullptr) {
+  auto p = Process::Start(argv);
+  if (!p) return -1;
+  const int code = p->Wait(30s).value_or(-1);
+  if (log != nullptr) *log = ReadFile(p->log_path());
+  return code;
+}
+
+/// Keeps every rt/rover/state sample of rover1 that one participant receives.
+class StateWatch {
+ public:
+  explicit StateWatch(dds::Participant& participant) {
+    std::string error;
+    reader_ = dds::Reader<msg::VehicleStatePubSubType>::Create(
+        participant, topics::kState,
+        [this](const msg::VehicleState& s, const dds::SampleMeta&) {
+          if (s.vehicle_id() != "rover1") return;
+          double m = 0.0;
+          for (double w : s.wheel_rate_command_radps()) m = std::max(m, std::abs(w));
+          count_.fetch_add(1);
+          max_wheel_.store(std::max(max_wheel_.load(), m));
+          last_wheel_.store(m);
+        },
+        &error);
+  }
+  [[nodiscard]] long count() const { return count_.load(); }
+  [[nodiscard]] double max_wheel() const { return max_wheel_.load(); }
+  [[nodiscard]] double last_wheel() const { return last_wheel_.load(); }
+  void ResetMax() { max_wheel_.store(0.0); }
+
+ private:
+  std::atomic<long> count_{0};
+  std::atomic<double> max_wheel_{0.0};
+  std::atomic<double> last_wheel_{0.0};
+  std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> reader_;
+};
+
+class SecureStack : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = FreshDomainId();
+    dir_ = fs::temp_directory_path() / ("roverlink_secure_" + std::to_string(::getpid()) + "_" + D());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    keystore_ = (dir_ / "keystore").string();
+    ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "init", keystore_}), 0);
+    for (const char* e : {"vehicle", "operator", "recorder", "monitor"}) {
+      ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, e}), 0) << e;
+    }
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string D() const { return std::to_string(domain_); }
+  std::vector<std::string> Sec(const std::string& enclave, const std::string& keystore = "") const {
+    return {"--security-keystore", keystore.empty() ? keystore_ : keystore, "--security-enclave", enclave};
+  }
+  static std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }
+  std::unique_ptr<Process> Vehicle(const std::vector<std::string>& extra = {}) {
+    return Process::Start(Cat({ROVER_VEHICLE_BIN, "--domain", D(), "--vehicle-id", "rover1", "--course", "flat",
+                               "--estimator", "truth"},
+                              extra));
+  }
+  /// A participant in this process: secured with `enclave`, or unsecured (a rogue).
+  std::unique_ptr<dds::Participant> Participant(const std::string& enclave, const std::string& keystore = "") {
+    dds::ParticipantOptions o;
+    o.domain_id = domain_;
+    o.name = "secure_stack_test";
+    if (!enclave.empty()) o.security = {keystore.empty() ? keystore_ : keystore, enclave};
+    std::string error;
+    auto p = dds::Participant::Create(o, &error);
+    EXPECT_TRUE(p) << error;
+    return p;
+  }
+  std::string WriteMission(const std::string& text) {
+    const auto path = dir_ / "test.mission";
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  int domain_ = 0;
+  fs::path dir_;
+  std::string keystore_;
+};
+
+TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
+  const std::string recording = (dir_ / "secure.mcap").string();
+  auto bridge = Process::Start(Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording}, Sec("recorder")));
+  auto vehicle = Vehicle(Sec("vehicle"));
+  ASSERT_TRUE(bridge && vehicle);
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+  auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", WriteMission("0.5 hold\n3 vx=0.3\n0.5 hold\n"),
+                                "--output-dir", (dir_ / "snapshots").string(), "--wait-for-vehicle", "20"},
+                               Sec("operator")));
+  ASSERT_TRUE(op);
+  ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
+  EXPECT_GT(watch.max_wheel(), 1.0) << "the secured operator did not drive the vehicle";
+  std::this_thread::sleep_for(300ms);
+  bridge->Signal(SIGINT);
+  ASSERT_EQ(bridge->Wait(20s).value_or(-1), 0) << bridge->LogTail();
+
+  rover::mcap::Reader reader;
+  ASSERT_TRUE(reader.Open(recording).ok()) << bridge->LogTail();
+  rover::msg::VehicleStatePubSubType state_type;
+  rover::msg::BodyTwistCommandPubSubType cmd_type;
+  long states = 0, commands = 0, driving = 0;
+  bool decode_failed = false;
+  rover::mcap::ReadMessagesOptions options;
+  options.topics = {"rt/rover/state", "rt/rover/cmd"};
+  const auto read = reader.ReadMessages(options, [&](const rover::mcap::MessageView& view) {
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(view.message.data_size));
+    std::memcpy(payload.data, view.message.data, view.message.data_size);
+    payload.length = static_cast<std::uint32_t>(view.message.data_size);
+    if (view.channel.topic == "rt/rover/state") {
+      msg::VehicleState s;
+      if (!state_type.deserialize(&payload, &s) || s.vehicle_id() != "rover1") return !(decode_failed = true);
+      ++states;
+      if (s.mode() == msg::MODE_DRIVING) ++driving;
+    } else {
+      msg::BodyTwistCommand c;
+      if (!cmd_type.deserialize(&payload, &c) || c.vehicle_id() != "rover1") return !(decode_failed = true);
+      ++commands;
+    }
+    return true;
+  });
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  EXPECT_FALSE(decode_failed) << "a recorded payload does not decode";
+  // ~4 s of mission at 50 Hz each.
+  EXPECT_GT(states, 150);
+  EXPECT_GT(commands, 150);
+  EXPECT_GT(driving, 100);
+}
+
+TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
+  auto vehicle = Vehicle(Sec("vehicle"));
+  ASSERT_TRUE(vehicle);
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+
+  // Rogue 1: an unsecured Fast DDS participant on the same domain, in this process.
+  auto rogue = Participant("");
+  ASSERT_TRUE(rogue);
+  std::string error;
+  auto cmd_vel = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*rogue, topics::kCmdVel, &error);
+  auto rover_cmd = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*rogue, topics::kRoverCmd, &error);
+  ASSERT_TRUE(cmd_vel && rover_cmd) << error;
+  StateWatch rogue_watch(*rogue);
+  // Rogue 2: the Cyclone DDS peer, also publishing both command topics.
+#ifdef ROVER_CYCLONE_PEER_BIN
+  auto cyclone = Process::Start({ROVER_CYCLONE_PEER_BIN, D(), "rover1", "0.5", "5", "--also-rover-cmd"},
+                                ProcessOptions{"", {std::string("CYCLONEDDS_URI=file://") + ROVER_CYCLONE_CONFIG}, {}});
+  ASSERT_TRUE(cyclone);
+#endif
+  watch.ResetMax();
+  const long before = watch.count();
+  msg::BodyTwistCommand cmd;
+  cmd.vehicle_id("rover1");
+  cmd.operator_id("rogue");
+  cmd.enable(true);
+  cmd.twist().linear_mps().x(0.5);
+  geometry_msgs::msg::dds_::Twist_ twist;
+  twist.linear().x(0.5);
+  uint64_t seq = static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  for (int i = 0; i < 250; ++i) {  // 5 s at 50 Hz
+    cmd.seq(++seq);
+    cmd.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                     std::chrono::system_clock::now().time_since_epoch())
+                     .count());
+    rover_cmd->Write(cmd);
+    cmd_vel->Write(twist);
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_GT(watch.count() - before, 150) << "the secured monitor must keep seeing state";
+  EXPECT_EQ(watch.max_wheel(), 0.0) << "a rogue command moved a wheel";
+  EXPECT_EQ(rogue_watch.count(), 0) << "the unsecured participant read state";
+  EXPECT_EQ(cmd_vel->MatchedReaders() + rover_cmd->MatchedReaders(), 0);
+#ifdef ROVER_CYCLONE_PEER_BIN
+  const auto code = cyclone->Wait(20s);
+  ASSERT_TRUE(code.has_value()) << cyclone->LogTail();
+  const std::string log = ReadFile(cyclone->log_path());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(summary states=(\d+))"))) << cyclone->LogTail();
+  EXPECT_EQ(m[1], "0") << "the Cyclone DDS peer read state";
+  EXPECT_EQ(*code, 1) << cyclone->LogTail();
+#endif
+  EXPECT_EQ(watch.max_wheel(), 0.0) << "a rogue command moved a wheel";
+
+  // Positive control: the secured operator identity does drive this vehicle.
+  auto commander = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"}, Sec("operator")));
+  EXPECT_TRUE(WaitUntil([&] { return watch.last_wheel() > 1.0; }, 20s)) << commander->LogTail();
+}
+
+TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
+  auto vehicle = Vehicle(Sec("vehicle"));
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(vehicle && monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+
+  // A valid identity whose permissions do not allow rt/rover/cmd (the monitor role):
+  // access control refuses its writer, so it cannot even publish.
+  auto spectator = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("monitor")));
+  ASSERT_TRUE(spectator);
+  const auto code = spectator->Wait(20s);
+  ASSERT_TRUE(code.has_value()) << spectator->LogTail();
+  EXPECT_EQ(*code, 1) << spectator->LogTail();
+  EXPECT_NE(ReadFile(spectator->log_path()).find("cannot create a writer on rt/rover/cmd"), std::string::npos)
+      << spectator->LogTail();
+
+  // An operator and a probe whose identities come from another keystore's CAs.
+  const std::string other = (dir_ / "other").string();
+  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "init", other}), 0);
+  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", other, "operator"}), 0);
+  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", other, "monitor"}), 0);
+  watch.ResetMax();
+  const long before = watch.count();
+  auto foreign = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("operator", other)));
+  auto probe = Process::Start(Cat({ROVER_STATE_PROBE_BIN, "--domain", D(), "--duration", "5"}, Sec("monitor", other)));
+  ASSERT_TRUE(foreign && probe);
+  ASSERT_TRUE(probe->Wait(30s).has_value()) << probe->LogTail();
+  EXPECT_TRUE(foreign->Running()) << "the foreign operator runs (its own keystore is consistent)" << foreign->LogTail();
+  EXPECT_GT(watch.count() - before, 150);
+  EXPECT_EQ(watch.max_wheel(), 0.0) << "an identity from another CA drove the vehicle";
+  EXPECT_EQ(ReadFile(probe->log_path()).find("state "), std::string::npos)
+      << "an identity from another CA read state: " << probe->LogTail();
+}
+
+TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
+  // Expired certificate (and grant).
+  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "expired", "--role", "vehicle", "--not-before",
+                 "2020-01-01T00:00:00", "--not-after", "2020-02-01T00:00:00"}),
+            0);
+  std::string log;
+  auto vehicle = Vehicle(Sec("expired"));
+  ASSERT_EQ(vehicle->Wait(20s).value_or(-1), 2) << vehicle->LogTail();
+  log = ReadFile(vehicle->log_path());
+  EXPECT_NE(log.find("enclaves/expired/cert.pem: certificate expired on 2020-02-01"), std::string::npos) << log;
+
+  // The same through the ROS 2 environment variables.
+  auto by_env = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"},
+                               ProcessOptions{"",
+                                              {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Enforce",
+                                               "ROS_SECURITY_KEYSTORE=" + keystore_,
+                                               "ROS_SECURITY_ENCLAVE_OVERRIDE=expired"},
+                                              {}});
+  ASSERT_EQ(by_env->Wait(20s).value_or(-1), 2) << by_env->LogTail();
+  EXPECT_NE(ReadFile(by_env->log_path()).find("cert.pem: certificate expired"), std::string::npos);
+
+  // Tampered permissions: the signature no longer verifies.
+  const std::string permissions = keystore_ + "/enclaves/operator/permissions.p7s";
+  std::string text = ReadFile(permissions);
+  const auto at = text.find("<topic>rt/rover/state</topic>");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 29, "<topic>*</topic>             ");
+  std::ofstream(permissions) << text;
+  auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--idle"}, Sec("operator")));
+  ASSERT_EQ(op->Wait(20s).value_or(-1), 2) << op->LogTail();
+  EXPECT_NE(ReadFile(op->log_path()).find("operator/permissions.p7s: signature does not verify"), std::string::npos)
+      << op->LogTail();
+
+  // A missing enclave, a missing keystore, Permissive: usage errors, never an unsecured start.
+  auto recorder = Process::Start(Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", (dir_ / "x.mcap").string()},
+                                     Sec("nobody")));
+  EXPECT_EQ(recorder->Wait(20s).value_or(-1), 2) << recorder->LogTail();
+  EXPECT_NE(ReadFile(recorder->log_path()).find("enclaves/nobody: missing enclave directory"), std::string::npos);
+  auto permissive = Process::Start({ROVER_VEHICLE_BIN, "--domain", D()},
+                                   ProcessOptions{"",
+                                                  {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Permissive",
+                                                   "ROS_SECURITY_KEYSTORE=" + keystore_,
+                                                   "ROS_SECURITY_ENCLAVE_OVERRIDE=vehicle"},
+                                                  {}});
+  EXPECT_EQ(permissive->Wait(20s).value_or(-1), 2) << permissive->LogTail();
+  auto no_keystore = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--security-enclave", "vehicle"});
+  EXPECT_EQ(no_keystore->Wait(20s).value_or(-1), 2) << no_keystore->LogTail();
+}
+
+/// Captures IPv4/UDP datagrams on the loopback interface (AF_PACKET: needs
+/// CAP_NET_RAW) and counts those to the domain's ports and those holding `marker`.
+class LoopbackCapture {
+ public:
+  LoopbackCapture(std::string marker, int domain) : marker_(std::move(marker)), domain_(domain) {
+    fd_ = ::socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_IP));
+    if (fd_ < 0) return;
+    sockaddr_ll addr{};
+    addr.sll_family = AF_PACKET;
+    addr.sll_protocol = htons(ETH_P_IP);
+    addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+    timeval tv{0, 100000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    thread_ = std::thread([this] { Loop(); });
+  }
+  ~LoopbackCapture() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] bool ok() const { return fd_ >= 0; }
+  [[nodiscard]] long domain_datagrams() const { return domain_datagrams_.load(); }
+  [[nodiscard]] long with_marker() const { return with_marker_.load(); }
+
+ private:
+  void Loop() {
+    std::vector<unsigned char> buf(65536);
+    // Fast DDS's ports for a domain: 7400 + 250 * domain + [0, 250).
+    const int base = 7400 + 250 * domain_;
+    while (!stop_.load()) {
+      const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
+      if (n < static_cast<ssize_t>(sizeof(iphdr) + 8)) continue;
+      const auto* ip = reinterpret_cast<const iphdr*>(buf.data());
+      if (ip->version != 4 || ip->protocol != IPPROTO_UDP) continue;
+      const std::size_t ihl = static_cast<std::size_t>(ip->ihl) * 4;
+      if (static_cast<std::size_t>(n) < ihl + 8) continue;
+      const int dport = (buf[ihl + 2] << 8) | buf[ihl + 3];
+      if (dport < base || dport >= base + 250) continue;
+      domain_datagrams_.fetch_add(1);
+      const std::string payload(reinterpret_cast<const char*>(buf.data() + ihl + 8), static_cast<std::size_t>(n) - ihl - 8);
+      if (payload.find(marker_) != std::string::npos) with_marker_.fetch_add(1);
+    }
+  }
+
+  std::string marker_;
+  int domain_;
+  int fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> domain_datagrams_{0};
+  std::atomic<long> with_marker_{0};
+  std::thread thread_;
+};
+
+TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
+  const std::string marker = "ZQX-roverlink-marker-" + D();
+  const std::string mission = WriteMission("0.3 hold\n2.5 vx=0.2\n0.3 hold\n");
+  for (const bool secured : {false, true}) {
+    SCOPED_TRACE(secured ? "secured" : "unsecured");
+    LoopbackCapture capture(marker, domain_);
+    if (!capture.ok()) GTEST_SKIP() << "no raw socket (needs CAP_NET_RAW, e.g. root): " << std::strerror(errno);
+    auto vehicle = Vehicle(Cat({"--no-shm"}, secured ? Sec("vehicle") : std::vector<std::string>{}));
+    auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--no-shm", "--operator-id", marker,
+                                  "--mission", mission, "--output-dir", (dir_ / "snap").string(),
+                                  "--wait-for-vehicle", "20"},
+                                 secured ? Sec("operator") : std::vector<std::string>{}));
+    ASSERT_TRUE(vehicle && op);
+    ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
+    EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();
+    // Both runs put a lot of DDS traffic on loopback; only the unsecured one shows the marker.
+    EXPECT_GT(capture.domain_datagrams(), 200);
+    if (secured) {
+      EXPECT_EQ(capture.with_marker(), 0) << "the marker crossed the wire in clear text";
+    } else {
+      EXPECT_GT(capture.with_marker(), 100) << "the capture did not see the commands";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rover::testing
