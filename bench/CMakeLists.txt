@@ -9,3 +9,9 @@ add_executable(interruptions interruptions.cpp)
 target_link_libraries(interruptions PRIVATE CLI11::CLI11)
 set_target_properties(interruptions PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(interruptions)
+
+# What DDS Security costs: latency, start-up and CPU, secured vs unsecured (docs/BENCHMARKS.md).
+add_executable(secure_bench secure_bench.cpp)
+target_link_libraries(secure_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
+set_target_properties(secure_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(secure_bench)

@@ -5,6 +5,8 @@
 #   rover-bridge   (records every DDS topic to MCAP)
 # Output: demo-output/ with PNG snapshots, a video, recording.mcap and logs.
 # Everything stays on this machine (localhost-only DDS profile).
+# DEMO_SECURE=1: the same, secured with DDS Security (docs/SECURITY.md): a throw-away
+# keystore in demo-output/keystore, one enclave per process.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -16,6 +18,21 @@ COURSE=${DEMO_COURSE:-step40}
 MISSION=${DEMO_MISSION:-missions/step_climb.mission}
 rm -rf "$OUT" && mkdir -p "$OUT/snapshots"
 
+# Security: empty arrays = unsecured; with DEMO_SECURE=1 each process gets its enclave.
+sec_vehicle=() sec_operator=() sec_recorder=()
+if [[ "${DEMO_SECURE:-0}" == 1 ]]; then
+  KEYSTORE="$OUT/keystore"
+  "$BIN/rover-keystore" init "$KEYSTORE" >"$OUT/keystore.log"
+  for enclave in vehicle operator recorder; do
+    "$BIN/rover-keystore" create-enclave "$KEYSTORE" "$enclave" --days 1 >>"$OUT/keystore.log"
+  done
+  "$BIN/rover-keystore" verify "$KEYSTORE" >>"$OUT/keystore.log"
+  sec_vehicle=(--security-keystore "$KEYSTORE" --security-enclave vehicle)
+  sec_operator=(--security-keystore "$KEYSTORE" --security-enclave operator)
+  sec_recorder=(--security-keystore "$KEYSTORE" --security-enclave recorder)
+  echo "demo: secured (DDS Security, keystore $KEYSTORE: enclaves vehicle, operator, recorder)"
+fi
+
 pids=()
 cleanup() {
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
@@ -24,19 +41,19 @@ cleanup() {
 trap cleanup EXIT
 
 echo "demo: DDS domain $DOMAIN, course $COURSE, mission $MISSION, output $OUT/"
-"$BIN/rover-bridge" record --domain "$DOMAIN" -o "$OUT/recording.mcap" >"$OUT/bridge.log" 2>&1 &
+"$BIN/rover-bridge" record --domain "$DOMAIN" ${sec_recorder[@]+"${sec_recorder[@]}"} -o "$OUT/recording.mcap" >"$OUT/bridge.log" 2>&1 &
 pids+=($!)
 # The vehicle drives the model on its own estimate (DEMO_ESTIMATOR=truth: on the
 # simulator's configuration instead). It climbs the 0.40 m step with it (12 of 13 runs
 # measured), but the contact angles it shows during and after the climb can be tens of
 # degrees off: issue 4, docs/BENCHMARKS.md.
 "$BIN/rover-vehicle" --domain "$DOMAIN" --course "$COURSE" --config config/vehicle.toml \
-  --estimator "${DEMO_ESTIMATOR:-estimator}" \
+  --estimator "${DEMO_ESTIMATOR:-estimator}" ${sec_vehicle[@]+"${sec_vehicle[@]}"} \
   >"$OUT/vehicle.log" 2>&1 &
 pids+=($!)
 sleep 1
 echo "demo: operator driving (progress in $OUT/operator.log)"
-if ! "$BIN/rover-operator" --domain "$DOMAIN" --mission "$MISSION" --output-dir "$OUT/snapshots" \
+if ! "$BIN/rover-operator" --domain "$DOMAIN" ${sec_operator[@]+"${sec_operator[@]}"} --mission "$MISSION" --output-dir "$OUT/snapshots" \
   --wait-for-vehicle 20 --snapshot-period 1 --video "$OUT/dashboard.avi" --publish-frames 2 >"$OUT/operator.log" 2>&1; then
   echo "demo: operator failed; last lines:" >&2
   tail -n 20 "$OUT/operator.log" >&2

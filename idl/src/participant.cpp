@@ -99,13 +99,13 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
 }
 
 /// The DDS Security plugin properties for one enclave (file: URIs into the
-/// keystore). The paths are absolute so a later chdir cannot break them.
+/// keystore, "file://" + absolute path: Fast DDS accepts no other form).
 void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticipantQos* qos) {
   const auto f = rover::security::EnclavePaths(security.keystore, security.enclave);
   const auto uri = [](const std::string& path) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(path, ec);
-    return "file:" + (ec ? path : absolute.lexically_normal().string());
+    return "file://" + (ec ? path : absolute.lexically_normal().string());
   };
   auto& props = qos->properties().properties();
   props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
