@@ -50,4 +50,5 @@ target_link_libraries(rover_dds_cli INTERFACE rover::dds CLI11::CLI11)
 
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp
+    test/security_options_test.cpp
   LIBS rover::idl rover::schemas rover::topics rover::dds)

@@ -33,6 +33,8 @@ packages=(
   nodejs npm procps iproute2 psmisc python3
   # DDS interop peer
   cyclonedds-dev cyclonedds-tools
+  # DDS Security keystore (rover-keystore, the executables' enclave check): libcrypto
+  libssl-dev
 )
 if [[ $want_docker == 1 ]]; then
   packages+=(docker.io debootstrap)
