@@ -28,6 +28,9 @@ echo "bench: stack_bench (about 2 minutes)"
 echo "bench: stack_bench with the vehicle loop on SCHED_FIFO and a 2 ms spin (needs root)"
 "$BUILD_DIR/bench/stack_bench" --bin-dir "$BUILD_DIR/bin" --seconds "${STACK_SECONDS:-20}" \
   --vehicle-arg=--rt-priority=40 --vehicle-arg=--spin-us=2000 | tee "$OUT/stack_bench_rt.md"
+echo "bench: secure_bench (DDS Security vs unsecured, about 2 minutes)"
+"$BUILD_DIR/bench/secure_bench" --bin-dir "$BUILD_DIR/bin" --seconds "${STACK_SECONDS:-20}" \
+  | tee "$OUT/secure_bench.md"
 echo "bench: interruptions (the machine's floor for a spinning SCHED_FIFO thread)"
 "$BUILD_DIR/bench/interruptions" | tee "$OUT/interruptions.md"
 echo "bench: results in $OUT/"

@@ -454,6 +454,12 @@ bool RoleRules(const std::string& role, Rules* rules) {
   } else if (role == "recorder") {
     rules->publish = {};
     rules->subscribe = {"*"};
+  } else if (role == "live") {
+    // rover-bridge live (Foxglove WebSocket server): reads everything, publishes its
+    // 3D scene and its own health. Letting its WebSocket clients drive is a decision
+    // to make explicitly (--publish rt/cmd_vel ...): it turns every client into an operator.
+    rules->publish = {"rt/rover/scene/*", "rt/rover/bridge/*"};
+    rules->subscribe = {"*"};
   } else if (role == "player") {
     rules->publish = {"*"};
     rules->subscribe = {};
@@ -467,7 +473,9 @@ bool RoleRules(const std::string& role, Rules* rules) {
   return true;
 }
 
-std::vector<std::string> RoleNames() { return {"operator", "vehicle", "plant", "recorder", "player", "monitor"}; }
+std::vector<std::string> RoleNames() {
+  return {"operator", "vehicle", "plant", "recorder", "live", "player", "monitor"};
+}
 
 std::string GovernanceXml(int domain_min, int domain_max) {
   std::ostringstream x;

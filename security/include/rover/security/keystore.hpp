@@ -54,8 +54,8 @@ struct Rules {
   std::vector<std::string> subscribe;
 };
 
-/// The default rules of a known role (operator, vehicle, plant, recorder, player,
-/// monitor); false for an unknown role.
+/// The default rules of a known role (operator, vehicle, plant, recorder, live,
+/// player, monitor); false for an unknown role.
 [[nodiscard]] bool RoleRules(const std::string& role, Rules* rules);
 /// The known role names, for help texts.
 [[nodiscard]] std::vector<std::string> RoleNames();
