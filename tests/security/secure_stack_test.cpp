@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -39,7 +40,7 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 /// Runs a short-lived command (the keystore tool) and returns its exit code.
-int Run(const std::vector<std::string>& argv, std::string* log = nullptr) {
+int RunTool(const std::vector<std::string>& argv, std::string* log = nullptr) {
   auto p = Process::Start(argv);
   if (!p) return -1;
   const int code = p->Wait(30s).value_or(-1);
@@ -84,9 +85,9 @@ class SecureStack : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     keystore_ = (dir_ / "keystore").string();
-    ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "init", keystore_}), 0);
+    ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "init", keystore_}), 0);
     for (const char* e : {"vehicle", "operator", "recorder", "monitor"}) {
-      ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, e}), 0) << e;
+      ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, e}), 0) << e;
     }
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -257,9 +258,9 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
 
   // An operator and a probe whose identities come from another keystore's CAs.
   const std::string other = (dir_ / "other").string();
-  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "init", other}), 0);
-  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", other, "operator"}), 0);
-  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", other, "monitor"}), 0);
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "init", other}), 0);
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", other, "operator"}), 0);
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", other, "monitor"}), 0);
   watch.ResetMax();
   const long before = watch.count();
   auto foreign = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("operator", other)));
@@ -275,7 +276,7 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
 
 TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
   // Expired certificate (and grant).
-  ASSERT_EQ(Run({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "expired", "--role", "vehicle", "--not-before",
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "expired", "--role", "vehicle", "--not-before",
                  "2020-01-01T00:00:00", "--not-after", "2020-02-01T00:00:00"}),
             0);
   std::string log;
@@ -395,6 +396,8 @@ TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
     ASSERT_TRUE(vehicle && op);
     ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
     EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();
+    std::printf("%s run: %ld UDP datagrams of the domain on lo, %ld with the marker\n",
+                secured ? "secured" : "unsecured", capture.domain_datagrams(), capture.with_marker());
     // Both runs put a lot of DDS traffic on loopback; only the unsecured one shows the marker.
     EXPECT_GT(capture.domain_datagrams(), 200);
     if (secured) {
