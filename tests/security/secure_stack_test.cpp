@@ -4,8 +4,8 @@
 //  - rogue peers (an unsecured Fast DDS participant, the Cyclone DDS peer) publish
 //    rt/cmd_vel and rt/rover/cmd: no wheel moves, they read no state;
 //  - an enclave without permission to publish rt/rover/cmd, an identity from another
-//    CA and an expired certificate get nowhere; the executable whose own files are
-//    bad exits 2 naming the file;
+//    CA and a certificate that expired while its process ran get nowhere; the
+//    executable whose own files are bad (expired, tampered) exits 2 naming the file;
 //  - on the wire (UDP on loopback, no shared memory): a marker in operator_id is in
 //    the datagrams of an unsecured run and in none of a secured run.
 #include <arpa/inet.h>
@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -272,6 +273,44 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
   EXPECT_EQ(watch.max_wheel(), 0.0) << "an identity from another CA drove the vehicle";
   EXPECT_EQ(ReadFile(probe->log_path()).find("state "), std::string::npos)
       << "an identity from another CA read state: " << probe->LogTail();
+}
+
+TEST_F(SecureStack, CertificateThatExpiredWhileRunningIsRejectedByPeers) {
+  // Fast DDS refuses to create a participant on an expired identity, so the only way
+  // to meet a peer with an expired certificate is a participant that outlives it: an
+  // operator whose certificate and grant end a few seconds from now.
+  const auto utc = [](std::chrono::system_clock::time_point t) {
+    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+    std::tm tm{};
+    gmtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    return std::string(buf);
+  };
+  const auto now = std::chrono::system_clock::now();
+  const auto expiry = now + 4s;
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "shortlived", "--role", "operator",
+                     "--not-before", utc(now - 60s), "--not-after", utc(expiry)}),
+            0);
+  auto commander = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("shortlived")));
+  ASSERT_TRUE(commander);
+  std::this_thread::sleep_until(expiry + 1500ms);
+  ASSERT_TRUE(commander->Running()) << commander->LogTail();
+  // Now the vehicle (and a monitor) join and meet the expired operator.
+  auto vehicle = Vehicle(Sec("vehicle"));
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(vehicle && monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+  const long before = watch.count();
+  std::this_thread::sleep_for(4s);
+  EXPECT_GT(watch.count() - before, 100);
+  EXPECT_EQ(watch.max_wheel(), 0.0) << "an operator with an expired certificate drove the vehicle";
+  // And it can no longer start with it: exit 2, naming the file.
+  auto again = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D()}, Sec("shortlived")));
+  ASSERT_EQ(again->Wait(20s).value_or(-1), 2) << again->LogTail();
+  EXPECT_NE(ReadFile(again->log_path()).find("shortlived/cert.pem: certificate expired"), std::string::npos)
+      << again->LogTail();
 }
 
 TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
