@@ -63,6 +63,7 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   // Security is checked when parsing completes, before any participant exists: a
   // missing, unreadable, mis-signed or expired file is then a usage/configuration
   // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
+  // (This takes the app's parse-complete callback: a main must not set its own.)
   app.parse_complete_callback([o] {
     std::string error;
     const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
@@ -80,6 +81,11 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
   p.name = name;
   p.shared_memory = !o.no_shm;
   p.security = o.security;
+  if (!p.security.enabled() && !o.security_keystore.empty()) {
+    // Filled in without a parse (e.g. from a config file): still secured, and
+    // Participant::Create checks the enclave, so a mistake fails closed.
+    p.security = {o.security_keystore, o.security_enclave};
+  }
   if (!o.profile_file.empty()) {
     p.mode = NetworkMode::kProfile;
     p.profile_file = o.profile_file;
