@@ -18,3 +18,9 @@ rover_target_warnings(live_bench)
 # std::istreambuf_iterator and nlohmann::json trip GCC 12's -Wnull-dereference after
 # inlining (false positives inside the system headers).
 target_compile_options(live_bench PRIVATE -Wno-null-dereference)
+
+# What DDS Security costs: latency, start-up and CPU, secured vs unsecured (docs/BENCHMARKS.md).
+add_executable(secure_bench secure_bench.cpp)
+target_link_libraries(secure_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
+set_target_properties(secure_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(secure_bench)

@@ -45,10 +45,12 @@ target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CUR
 
 add_library(rover_dds
   src/participant.cpp
-  src/qos.cpp)
+  src/qos.cpp
+  src/security.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_dds PUBLIC rover::idl rover::topics rover::common fastrtps fastcdr)
+target_link_libraries(rover_dds PUBLIC rover::idl rover::topics rover::common fastrtps fastcdr
+  PRIVATE rover::security)
 rover_target_warnings(rover_dds)
 
 # Shared DDS command-line options (header-only, CLI11).
@@ -58,4 +60,5 @@ target_link_libraries(rover_dds_cli INTERFACE rover::dds CLI11::CLI11)
 
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp
+    test/security_options_test.cpp
   LIBS rover::idl rover::schemas rover::topics rover::dds)

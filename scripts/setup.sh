@@ -35,9 +35,11 @@ packages=(
   # DDS interop peer
   cyclonedds-dev cyclonedds-tools
   # live Foxglove WebSocket server (rover-bridge live): websocketpp on standalone asio, TLS
-  libwebsocketpp-dev libasio-dev libssl-dev openssl
+  libwebsocketpp-dev libasio-dev openssl
   # URDF check of rt/robot_description (check_urdf)
   liburdfdom-tools
+  # TLS (live server), DDS Security keystore (rover-keystore, the executables' enclave check)
+  libssl-dev
 )
 if [[ $want_docker == 1 ]]; then
   packages+=(docker.io debootstrap)
