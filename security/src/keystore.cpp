@@ -439,13 +439,18 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
 
 bool RoleRules(const std::string& role, Rules* rules) {
   // Wire names (rt/...): DDS Security matches the DDS topic name, not the ROS name.
-  const std::vector<std::string> views = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics",
-                                          "rt/rover/dashboard/*"};
+  // The vehicle's ROS 2 standard outputs (docs/ROS2.md) are views too.
+  const std::vector<std::string> ros2_outputs = {"rt/odom",        "rt/tf",          "rt/tf_static",
+                                                 "rt/joint_states", "rt/diagnostics", "rt/robot_description"};
+  std::vector<std::string> views = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics",
+                                    "rt/rover/dashboard/*"};
+  views.insert(views.end(), ros2_outputs.begin(), ros2_outputs.end());
   if (role == "operator") {
     rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*"};
     rules->subscribe = views;
   } else if (role == "vehicle") {
     rules->publish = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics", "rt/rover/wheel_cmd"};
+    rules->publish.insert(rules->publish.end(), ros2_outputs.begin(), ros2_outputs.end());
     rules->subscribe = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/sensors"};
   } else if (role == "plant") {
     // A real drive/sensor driver on the plant topics.
