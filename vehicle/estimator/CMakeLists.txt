@@ -23,4 +23,4 @@ rover_cc_benchmark(NAME estimator_bench
 # estimator library stays independent of it).
 rover_cc_test(NAME estimator_closed_loop_test
   SOURCES test/estimator_closed_loop_test.cpp
-  LIBS rover::estimator rover::sim rover::model)
+  LIBS rover::estimator rover::sim rover::model rover::control)

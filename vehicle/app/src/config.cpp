@@ -83,7 +83,8 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
     if (!CheckKnownKeys(*t, "command",
                         {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s",
                          "max_stamp_future_s", "rover_cmd_priority", "cmd_vel_priority",
-                         "degraded_limit_scale", "degraded_hold_s"},
+                         "degraded_limit_scale", "degraded_hold_s", "wheel_accel_limit_radps2",
+                         "singular_exit_b", "inverse_b_damping"},
                         &e) ||
         !ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s, &e) ||
         !ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s, &e) ||
@@ -92,7 +93,11 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
         !ReadInt(*t, "command", "rover_cmd_priority", 0, 1000, &rc_prio, &e) ||
         !ReadInt(*t, "command", "cmd_vel_priority", 0, 1000, &cv_prio, &e) ||
         !ReadDouble(*t, "command", "degraded_limit_scale", 0, 1, &c.control.degraded_limit_scale, &e) ||
-        !ReadDouble(*t, "command", "degraded_hold_s", 0, 10, &c.control.degraded_hold_s, &e)) {
+        !ReadDouble(*t, "command", "degraded_hold_s", 0, 10, &c.control.degraded_hold_s, &e) ||
+        !ReadDouble(*t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
+                    &c.wheel_shaper.wheel_accel_limit_radps2, &e) ||
+        !ReadDouble(*t, "command", "singular_exit_b", 0, 1, &c.wheel_shaper.singular_exit_b, &e) ||
+        !ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping, &e)) {
       return fail(e);
     }
     c.control.rover_cmd_priority = static_cast<int>(rc_prio);

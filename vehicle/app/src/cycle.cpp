@@ -4,7 +4,10 @@ namespace rover::vehicle {
 
 VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                            std::unique_ptr<ConfigurationSource> estimator)
-    : config_(config), controller_(config.control, clock), estimator_(std::move(estimator)) {
+    : config_(config),
+      controller_(config.control, clock),
+      estimator_(std::move(estimator)),
+      wheel_shaper_(config.wheel_shaper) {
   out_.estimate = estimator_->Estimate();
   // The step-climb check depends on geometry and loads only: once.
   out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
@@ -19,7 +22,6 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   out_.estimate = estimator_->Estimate();
 
   out_.inverse = InverseOnEstimate();
-  last_singular_ = out_.inverse.singular;
 
   // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
   // estimator without data never gets motion.
@@ -32,7 +34,13 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
     out_.control.detail = "waiting for sensor data";
   }
   out_.wheels_enabled = allow;
-  out_.wheel_command_radps = allow ? out_.inverse.wheel_rates_radps : model::WheelRates::Zero();
+  // Every wheel command through the acceleration limit (a stop is immediate); the
+  // singular flag the controller sees next cycle has hysteresis.
+  out_.wheel_command_radps = wheel_shaper_.Step(out_.inverse.wheel_rates_radps, out_.inverse.singular,
+                                                out_.inverse.b_min_abs, allow, dt_s,
+                                                out_.control.mode == control::Mode::kDriving ||
+                                                    out_.control.mode == control::Mode::kDegraded);
+  last_singular_ = wheel_shaper_.singular();
   return out_;
 }
 
@@ -58,8 +66,10 @@ model::InverseResult VehicleCycle::InverseOnEstimate() const {
   // a body-frame forward velocity on a slope under a level body asks for slip.
   const model::Twist V_WB_B =
       model::AlongCentralGround(out_.estimate.config, model::Twist(out_.control.limited));
+  model::ModelOptions options;
+  options.b_damping = config_.inverse_b_damping;
   return model::InverseVelocity(config_.geometry, out_.estimate.config, V_WB_B,
-                                config_.geometry.wheel_rate_limit_radps);
+                                config_.geometry.wheel_rate_limit_radps, options);
 }
 
 void VehicleCycle::Rehearse() {

@@ -69,9 +69,17 @@ Estimator::Estimator(EstimatorOptions options) : options_(std::move(options)) { 
 void Estimator::Reset() {
   for (PodFilter& f : pods_) f = PodFilter{};
   g_B_ = Eigen::Vector3d::UnitZ();
+  u_B_raw_ = Eigen::Vector3d::UnitZ();
+  raw_body_ok_ = false;
+  w_P_prev_ok_ = {false, false, false};
   body_tilt_init_ = false;
   v_O_H_.setZero();
   v_init_ = false;
+  v_I_.setZero();
+  a_bias_H_.setZero();
+  slip_ = {0.0, 0.0, 0.0};
+  slipping_ = {false, false, false};
+  gamma_sigma_ = {0.5, 0.5, 0.5};
   gamma_ = {0.0, 0.0, 0.0};
   eps_ = {0.0, 0.0, 0.0};
   central_contact_ = true;
@@ -145,7 +153,14 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
   Eigen::Vector3d u_P;
   const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
   imu_ok_[jj] = pod_ok;
-  if (pod_ok) w_P_[jj] = imu.gyro_radps;
+  // The previous pod gyro sample, if the last frame had a valid one (angular
+  // acceleration for the tilt update).
+  const bool prev_gyro_ok = w_P_prev_ok_[jj] && pod_ok;
+  if (pod_ok) {
+    w_P_prev_[jj] = w_P_[jj];
+    w_P_[jj] = imu.gyro_radps;
+  }
+  w_P_prev_ok_[jj] = pod_ok;
   if (!f.initialized) {
     if (body_ok || options_.initial_guess) InitPod(j, frame, u_B);
     if (!f.initialized) return;
@@ -200,8 +215,46 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
 
   bool absolute_rejected = false;
   bool absolute_tried = false;
-  // Tilt: same gravity seen by both IMUs.
-  if (body_ok && pod_ok) {
+  // Tilt, with the motion model (the default): both IMUs see the same specific force
+  // (gravity plus the vehicle's common acceleration) apart from the relative
+  // acceleration of their points, so the pod's specific force, corrected for its
+  // centripetal part, is compared with the body's sample of the same instant.
+  if (options_.tilt_motion_model && body_ok && pod_ok && raw_body_ok_) {
+    const double a = f.x(0);
+    const double b = f.x(1);
+    const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * u_B_raw_;
+    Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
+    H.col(0) = Rx(b).transpose() * DRy(a).transpose() * u_B_raw_;
+    H.col(1) = DRx(b).transpose() * Ry(a).transpose() * u_B_raw_;
+    const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
+    // p_C - p_O = R_WB p_OJ + R_WP p_JC, so in P the relative acceleration is
+    // w_dot x p_JC + w x (w x p_JC) (w: the pod's own gyro) plus the body's rotation
+    // over p_OJ (zero for the default geometry). The centripetal parts are removed; the
+    // angular acceleration (a differenced gyro, too noisy to subtract) and a difference
+    // of the two magnitudes (a contact event felt differently by pod and body) widen
+    // the measurement's sigma.
+    const Eigen::Vector3d& p_JC = options_.geometry.end_pod(j).p_JC_P;
+    const Eigen::Vector3d& p_OJ = options_.geometry.end_pod(j).p_OJ_B;
+    const Eigen::Vector3d& w_P = imu.gyro_radps;
+    const Eigen::Vector3d f_P = imu.accel_mps2 - w_P.cross(w_P.cross(p_JC)) -
+                                R_BP.transpose() * w_B_.cross(w_B_.cross(p_OJ));
+    const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
+    const double dw = dt > 0.0 && prev_gyro_ok ? (w_P - w_P_prev_[jj]).norm() : 0.0;
+    const double w_dot = std::max(0.0, dw - 4.0 * sg) / dt_noise;
+    const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
+    const double sigma2 = 2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad +
+                          rel * rel;
+    const Eigen::Vector3d e1 = h.unitOrthogonal();
+    const Eigen::Vector3d e2 = h.cross(e1);
+    Eigen::Matrix<double, 2, 3> E;
+    E.row(0) = e1.transpose();
+    E.row(1) = e2.transpose();
+    const Eigen::Vector2d nu = E * f_P.normalized();
+    const Eigen::Matrix<double, 2, 4> H2 = E * H;
+    absolute_tried = true;
+    absolute_rejected = !Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+  } else if (body_ok && pod_ok) {
+    // Gravity-only model: the same gravity seen by both IMUs.
     const double a = f.x(0);
     const double b = f.x(1);
     const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * g_B_;
@@ -288,12 +341,52 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   }
   s[0] += geo.wheel_radius_m * (R_HB * w_B_).y();
   const double v_min = options_.gamma_min_speed_mps;
+  const double dt_i = frame.dt_s > 0.0 && frame.dt_s < 0.5 ? frame.dt_s : 0.0;
+  const bool inertial = options_.inertial_velocity && v_init_;
+  if (inertial) {
+    // Strap-down: the body's specific force in H minus gravity is the acceleration of O
+    // (the body IMU sits at O); the sagittal components only (H turns with the heading,
+    // a turn's centripetal part is lateral).
+    const Eigen::Vector3d f_H = R_HB * frame.body_imu.accel_mps2;
+    const Eigen::Vector2d a_H{f_H.x(), f_H.z() - options_.geometry.gravity_mps2};
+    v_I_ += dt_i * (a_H - a_bias_H_);
+  }
   // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
   // nothing, and then everything is held.
-  if (std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < v_min) return;
+  if (std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < v_min) {
+    if (v_init_ && options_.inertial_velocity) {
+      // At rest the wheels are a reliable zero-velocity reference.
+      v_I_ *= 0.9;
+      v_O_H_ = v_I_;
+    }
+    return;
+  }
   if (!v_init_) {
     v_O_H_ = {0.5 * (s[1] + s[2]), 0.0};
+    v_I_ = v_O_H_;
     v_init_ = true;
+  }
+  // Slip test against the inertial prediction of each axle's velocity along its path:
+  // a pod whose wheels turn faster or slower than its axle moves is slipping, and its
+  // wheel speed is then no measurement of the motion. With every pod slipping alike
+  // (the body blocked at a riser) the pods agree with each other, not with the IMU.
+  const Eigen::Vector2d d_I =
+      v_O_H_.norm() > v_min ? Eigen::Vector2d(v_O_H_.normalized()) : Eigen::Vector2d(1.0, 0.0);
+  std::array<double, 3> w_along{1.0, 1.0, 1.0};
+  bool any_slip = false;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const Eigen::Vector2d t{std::cos(eps_[j]), std::sin(eps_[j])};
+    // Without the inertial velocity the reference is the last solution (slip shows
+    // only as disagreement between the pods).
+    const double along = t.dot((options_.inertial_velocity ? v_I_ : v_O_H_) + a[j]);
+    slip_[j] = s[j] - along;
+    slipping_[j] = options_.inertial_velocity &&
+                   std::abs(slip_[j]) > options_.slip_threshold_mps + options_.slip_fraction * std::abs(s[j]);
+    if (j == 0 && !central_contact_) slipping_[j] = false;
+    if (slipping_[j]) {
+      w_along[j] = options_.slip_along_weight;
+      any_slip = true;
+    }
   }
   // Unknowns x = [v_O (2), eps_0, eps_1, eps_2]; residuals v_O + a_j - s_j t(eps_j),
   // t(e) = (cos e, sin e), for the pods in contact, plus priors on the previous values.
@@ -323,6 +416,15 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
       Vec5 b = Vec5::Zero();
       A(0, 0) = A(1, 1) = kPriorV * kPriorV;
       b.head<2>() = -kPriorV * kPriorV * (x.head<2>() - v_O_H_);
+      if (options_.inertial_velocity) {
+        // Along the direction of travel only: the IMU measures how fast O moves (what
+        // slipping wheels get wrong); the direction is the contacts' business, and the
+        // vertical velocity integrated from the accelerometer drifts with its bias and
+        // the tilt error, which nothing here observes.
+        const double wi = options_.inertial_weight * options_.inertial_weight;
+        A.block<2, 2>(0, 0) += wi * d_I * d_I.transpose();
+        b.head<2>() -= wi * d_I * d_I.dot(x.head<2>() - v_I_);
+      }
       for (int j = 0; j < 3; ++j) {
         const auto jj = static_cast<std::size_t>(j);
         const double e = x(2 + j);
@@ -337,8 +439,8 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
         // Weight: full across the track (direction), w_along along it (speed, where slip
         // enters): W = n n^T + w_along^2 t t^T.
         const Eigen::Vector2d nrm{-t.y(), t.x()};
-        const Eigen::Matrix2d W =
-            nrm * nrm.transpose() + options_.gamma_along_weight * options_.gamma_along_weight * t * t.transpose();
+        const double wa = options_.gamma_along_weight * w_along[jj];
+        const Eigen::Matrix2d W = nrm * nrm.transpose() + wa * wa * t * t.transpose();
         A += J.transpose() * W * J;
         b -= J.transpose() * W * r;
       }
@@ -385,6 +487,17 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   if (central_contact_) x = solve(true, x.head<2>());
   if (!x.allFinite()) return;
   v_O_H_ = x.head<2>();
+  if (options_.inertial_velocity && dt_i > 0.0) {
+    // Complementary fusion: the odometric solution pulls the inertial velocity back
+    // (fast while no pod slips, slowly while one does: the bound on its drift), and the
+    // persistent part of the difference is learnt as an acceleration bias (accelerometer
+    // bias and the tilt error of H).
+    const double d = d_I.dot(v_O_H_ - v_I_);
+    const double tau = any_slip ? options_.inertial_tau_slip_s : options_.inertial_tau_s;
+    // Across the direction of travel the inertial velocity is the solution's.
+    v_I_ = v_O_H_ - d_I * d + std::min(1.0, dt_i / tau) * d * d_I;
+    if (!any_slip) a_bias_H_ -= (dt_i / (options_.inertial_bias_tau_s * options_.inertial_tau_s)) * d * d_I;
+  }
   for (int j = 0; j < 3; ++j) {
     if (j == 0 && !central_contact_) continue;
     // The wheel-centre path over a height profile runs forward: its tangent's x
@@ -403,6 +516,13 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
     // but its gamma still follows its own attitude.
     const double eps = eps_[jj];
     const double meas = Wrap(elev[jj] - eps);
+    // Uncertainty: the direction error of the axle's velocity from the velocity's
+    // uncertainty (larger while the pod slips) over its speed, plus a floor.
+    {
+      const double speed = std::max(0.05, (v_O_H_ + a[jj]).norm());
+      const double sv = slipping_[jj] ? 0.05 : 0.01;
+      gamma_sigma_[jj] = std::hypot(0.01, sv / speed);
+    }
     const double diff = Wrap(meas - gamma_[jj]);
     gamma_[jj] = std::abs(diff) > options_.gamma_jump_rad
                      ? meas
@@ -417,16 +537,27 @@ const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
   Eigen::Vector3d u_B;
   const bool body_ok =
       frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
+  raw_body_ok_ = body_ok;
   if (body_ok) {
+    u_B_raw_ = u_B;
+    raw_body_norm_ = frame.body_imu.accel_mps2.norm();
     w_B_ = frame.body_imu.gyro_radps;
     if (!body_tilt_init_) {
       g_B_ = u_B;
       body_tilt_init_ = true;
     } else {
-      // Complementary filter: the world's "up" seen from B turns by -w_B.
+      // Complementary filter: the world's "up" seen from B turns by -w_B. With the
+      // motion model the accelerometer's gain falls off with the magnitude's departure
+      // from g (an impact, a vertical acceleration), so that those samples barely tilt
+      // the estimate; a horizontal acceleration leaves the magnitude near g and is
+      // averaged out by the filter's time constant (0.25 s).
+      double k = options_.body_tilt_gain;
+      if (options_.tilt_motion_model) {
+        const double dev = (raw_body_norm_ - g) / (0.05 * g);
+        k /= 1.0 + dev * dev;
+      }
       g_B_ -= dt * w_B_.cross(g_B_);
-      g_B_ = ((1.0 - options_.body_tilt_gain) * g_B_.normalized() + options_.body_tilt_gain * u_B)
-                 .normalized();
+      g_B_ = ((1.0 - k) * g_B_.normalized() + k * u_B).normalized();
     }
   }
   for (int j = 1; j <= 2; ++j) UpdatePod(j, frame, dt, body_ok && body_tilt_init_, g_B_);
@@ -460,6 +591,10 @@ void Estimator::Publish(double stamp_s) {
   out_.gamma0_rad = gamma_[0];
   out_.central_in_contact = central_contact_;
   out_.v_O_H_mps = {v_O_H_.x(), v_O_H_.y()};
+  out_.v_inertial_H_mps = {v_I_.x(), v_I_.y()};
+  out_.slip_mps = slip_;
+  out_.slipping = slipping_;
+  out_.gamma_sigma_rad = gamma_sigma_;
   out_.configuration.gamma0_rad = gamma_[0];
 }
 

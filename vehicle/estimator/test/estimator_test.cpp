@@ -26,9 +26,18 @@ struct Errors {
   int gamma_excluded = 0;
 };
 
+// The estimator's sensor model for Course()'s legacy IMU (see there).
+EstimatorOptions LegacyImuEstimatorOptions() {
+  EstimatorOptions o;
+  o.tilt_motion_model = false;
+  o.gyro_noise_density_radps_rthz = 3.0e-4;
+  o.accel_noise_density_mps2_rthz = 1.5e-3;
+  return o;
+}
+
 struct Scenario {
   sim::SimOptions sim;
-  EstimatorOptions est;
+  EstimatorOptions est = LegacyImuEstimatorOptions();
   double speed_mps = 0.3;
   double x_end_m = 5.5;
   /// Per-step hook: truth, estimate, frame index; may edit the frame before the update.
@@ -45,6 +54,16 @@ sim::SimOptions Course(const char* name, std::uint32_t seed) {
   o.course = *sim::BuiltinCourse(name).course;
   o.seed = seed;
   o.joint_encoders_enabled = false;
+  // The accuracy targets here (issue 4) are for the IMU model the simulator had then:
+  // gravity-only accelerometers, constant biases, these densities. The default since is
+  // a BMI088 with the motion acceleration of each IMU's point and drifting biases; the
+  // estimator on it is measured in closed loop (estimator_closed_loop_test.cpp) and
+  // open loop in docs/BENCHMARKS.md.
+  o.imu.motion_acceleration = false;
+  o.imu.gyro_noise_density_radps_rthz = 3.0e-4;
+  o.imu.accel_noise_density_mps2_rthz = 1.5e-3;
+  o.imu.gyro_bias_walk_radps_rts = 0.0;
+  o.imu.accel_bias_walk_mps2_rts = 0.0;
   return o;
 }
 

@@ -118,6 +118,13 @@ InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& 
   out.b_min_abs = rs.b_diag.cwiseAbs().minCoeff();
   Vector6 b_inv;
   out.singular_rows = SafeInverseB(rs.b_diag, options.b_singular_tol, &b_inv);
+  if (options.b_damping > 0.0) {
+    const double lam = options.b_damping;
+    for (int i = 0; i < 6; ++i) {
+      const double b = rs.b_diag(i);
+      if (std::isfinite(b) && std::abs(b) < 2.0 * lam) b_inv(i) = b / (0.75 * b * b + lam * lam);
+    }
+  }
 
   // Conditioning of D over the four nominally controllable rates (vx, vz, wy, wz):
   // sigma_1 / sigma_4. The singular values come from the eigenvalues of D^T D

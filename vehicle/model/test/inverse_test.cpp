@@ -2,6 +2,7 @@
 // configurations, and the saturation rule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -95,6 +96,32 @@ TEST(InverseModel, SingularConfigurationIsReportedNotDividedThrough) {
     EXPECT_NEAR(inv.qa(2), 0.5, 1e-12);
     EXPECT_NEAR(inv.qa(3), 0.3, 1e-12);
   }
+}
+
+// The damped inverse (ModelOptions::b_damping): through the singularity at
+// gamma1 = -90 deg the wheel rates stay bounded and change continuously; away from it
+// (|B_ii| >= 2 lambda) it is the raw inverse.
+TEST(InverseModel, DampedInverseIsBoundedAndContinuousThroughASingularity) {
+  const Geometry g;
+  ModelOptions damped;
+  damped.b_damping = 0.1;
+  const Twist V(Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0.3, 0, 0));
+  double prev_qa0 = std::numeric_limits<double>::quiet_NaN();
+  double raw_max = 0.0;
+  for (double gamma_deg = -60.0; gamma_deg >= -120.0; gamma_deg -= 0.05) {
+    Configuration c;
+    c.front.gamma_rad = gamma_deg * testing::kPi / 180.0;
+    const InverseResult raw = InverseVelocity(g, c, V, 0.0);
+    const InverseResult inv = InverseVelocity(g, c, V, 0.0, damped);
+    raw_max = std::max(raw_max, std::abs(raw.qa(0)));
+    ASSERT_TRUE(inv.wheel_rates_radps.allFinite());
+    // |qa0| <= 0.58 / lambda * |(D V)_0|, and (D V)_0 <= 0.5 here.
+    EXPECT_LE(std::abs(inv.qa(0)), 0.58 / 0.1 * 0.5 + 1e-9) << gamma_deg;
+    if (std::abs(inv.b_diag(0)) >= 0.2) EXPECT_DOUBLE_EQ(inv.qa(0), raw.qa(0)) << gamma_deg;
+    if (!std::isnan(prev_qa0)) EXPECT_LT(std::abs(inv.qa(0) - prev_qa0), 0.05) << gamma_deg;
+    prev_qa0 = inv.qa(0);
+  }
+  EXPECT_GT(raw_max, 20.0);  // the raw inverse does jump: 0.5 / ~0.01 near the tolerance
 }
 
 TEST(InverseModel, LambdaSingularityOfRollingRowIsReported) {

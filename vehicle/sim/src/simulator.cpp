@@ -141,6 +141,8 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), rng_(op
   const WheelRates zero = WheelRates::Zero();
   UpdateTruth(u_, central_contact_, 0.0, zero, {0.0, 0.0, 0.0});
   for (std::size_t k = 0; k < 3; ++k) R_prev_[k] = truth_.R_WP[k];
+  p_imu_prev_ = {truth_.X_WB.translation(), truth_.p_WC[1], truth_.p_WC[2]};
+  for (auto& v : v_imu_prev_) v.setZero();
   Sample(0.0, zero);
 }
 
@@ -440,7 +442,26 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
   const Eigen::Vector3d g_W{0.0, 0.0, options_.geometry.gravity_mps2};
   const SensorId ids[3] = {SensorId::kBodyImu, SensorId::kFrontImu, SensorId::kRearImu};
   ImuSample* imus[3] = {&frame_.body_imu, &frame_.front_imu, &frame_.rear_imu};
+  const std::array<Eigen::Vector3d, 3> p_imu{truth_.X_WB.translation(), truth_.p_WC[1],
+                                             truth_.p_WC[2]};
+  const double walk_g = noisy ? options_.imu.gyro_bias_walk_radps_rts * std::sqrt(dt_s) : 0.0;
+  const double walk_a = noisy ? options_.imu.accel_bias_walk_mps2_rts * std::sqrt(dt_s) : 0.0;
   for (std::size_t k = 0; k < 3; ++k) {
+    // Motion acceleration of the IMU's point: the change of its mean velocity over the
+    // last two frames (what an integrating accelerometer's velocity increments give).
+    Eigen::Vector3d a_W = Eigen::Vector3d::Zero();
+    if (dt_s > 0.0) {
+      const Eigen::Vector3d v = (p_imu[k] - p_imu_prev_[k]) / dt_s;
+      a_W = (v - v_imu_prev_[k]) / dt_s;
+      v_imu_prev_[k] = v;
+      p_imu_prev_[k] = p_imu[k];
+    }
+    if (!options_.imu.motion_acceleration) a_W.setZero();
+    truth_.a_W[k] = a_W;
+    // Drawn only with a drift model (an option fixed per run), so that a run without
+    // drift keeps the random sequence of the constant-bias model.
+    if (walk_g > 0.0) gyro_bias_[k] += noise3(walk_g);
+    if (walk_a > 0.0) accel_bias_[k] += noise3(walk_a);
     const Eigen::Matrix3d& R_now = truth_.R_WP[k];
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
     if (dt_s > 0.0) {
@@ -455,7 +476,7 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     s.valid = !Dropped(ids[k]);
     if (s.valid) {
       s.gyro_radps = w + gyro_bias_[k] + ng;
-      s.accel_mps2 = R_now.transpose() * g_W + accel_bias_[k] + na;
+      s.accel_mps2 = R_now.transpose() * (a_W + g_W) + accel_bias_[k] + na;
     } else {
       s.gyro_radps.setZero();
       s.accel_mps2.setZero();

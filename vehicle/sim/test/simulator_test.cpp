@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -184,6 +186,7 @@ TEST(sim_Simulator, DeterministicForASeed) {
 TEST(sim_Simulator, SensorsMatchTruthWithoutNoise) {
   SimOptions o = Course("stairs");
   o.sensor_noise = false;
+  o.imu.motion_acceleration = false;  // the gravity-only accelerometer
   Simulator sim(o);
   Drive(sim, 0.3, 3.0, [&](const GroundTruth& t) {
     const SensorFrame& f = sim.LatestSensors();
@@ -193,6 +196,52 @@ TEST(sim_Simulator, SensorsMatchTruthWithoutNoise) {
     EXPECT_LT((f.body_imu.gyro_radps - t.w_WB_B).norm(), 1e-9);
     EXPECT_NEAR(f.front_joints.alpha_rad, t.config.front.alpha_rad, 1e-12);
   });
+}
+
+// With motion acceleration (the default) each accelerometer measures R^T (a + g) with
+// a the second difference of its point's position over the frames (O for the body,
+// the axle midpoint for a pod), and the bias drifts as a random walk.
+TEST(sim_Simulator, AccelerometersMeasureTheMotionAccelerationOfTheirPoint) {
+  SimOptions o = Course("step40");
+  o.sensor_noise = false;
+  Simulator sim(o);
+  const Eigen::Vector3d g{0.0, 0.0, 9.8};
+  const double dt = 0.005;
+  std::array<Eigen::Vector3d, 3> p1{sim.Truth().X_WB.translation(), sim.Truth().p_WC[1],
+                                    sim.Truth().p_WC[2]};
+  std::array<Eigen::Vector3d, 3> p0 = p1;
+  double max_a = 0.0;
+  for (int k = 0; k < 1200; ++k) {
+    ASSERT_EQ(sim.Step(model::WheelRates::Constant(0.3 / 0.24), dt), StepStatus::kOk);
+    const GroundTruth& t = sim.Truth();
+    const std::array<Eigen::Vector3d, 3> p2{t.X_WB.translation(), t.p_WC[1], t.p_WC[2]};
+    const SensorFrame& f = sim.LatestSensors();
+    const sim::ImuSample* imu[3] = {&f.body_imu, &f.front_imu, &f.rear_imu};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Eigen::Vector3d a = k == 0 ? Eigen::Vector3d((p2[i] - p1[i]) / (dt * dt))
+                                       : Eigen::Vector3d((p2[i] - 2.0 * p1[i] + p0[i]) / (dt * dt));
+      EXPECT_LT((t.a_W[i] - a).norm(), 1e-6 * std::max(1.0, a.norm())) << k << " " << i;
+      EXPECT_LT((imu[i]->accel_mps2 - t.R_WP[i].transpose() * (a + g)).norm(), 1e-6 * std::max(1.0, a.norm()));
+      max_a = std::max(max_a, a.norm());
+    }
+    p0 = p1;
+    p1 = p2;
+  }
+  EXPECT_GT(max_a, 1.0);  // the riser contact decelerates the rover: not quasi-static
+}
+
+TEST(sim_Simulator, AccelerometerBiasDrifts) {
+  SimOptions o = Course("flat");
+  o.imu.accel_noise_density_mps2_rthz = 0.0;
+  o.imu.gyro_noise_density_radps_rthz = 0.0;
+  Simulator sim(o);
+  const Eigen::Vector3d a0 = sim.LatestSensors().body_imu.accel_mps2;
+  for (int k = 0; k < 12000; ++k) ASSERT_EQ(sim.Step(model::WheelRates::Zero(), 0.005), StepStatus::kOk);
+  // At rest: only the bias moves; after 60 s its random walk is ~0.26e-3 * sqrt(60) = 2 mm/s^2
+  // per axis. Non-zero and bounded.
+  const double drift = (sim.LatestSensors().body_imu.accel_mps2 - a0).norm();
+  EXPECT_GT(drift, 1e-4);
+  EXPECT_LT(drift, 0.02);
 }
 
 TEST(sim_Simulator, DropoutsInvalidateTheRequestedSensor) {

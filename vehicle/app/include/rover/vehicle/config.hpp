@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rover/control/controller.hpp"
+#include "rover/control/wheel_shaper.hpp"
 #include "rover/model/geometry.hpp"
 
 namespace rover::vehicle {
@@ -48,6 +49,10 @@ struct VehicleConfig {
   /// trade-off against open-loop accuracy on steps).
   double estimator_gamma_common_sigma_mps = 0.1;
   double estimator_gamma_level_time_constant_s = 1.5;
+  /// Wheel commands (docs/CONTROL.md "Wheel commands"): per-wheel acceleration limit,
+  /// singular-flag exit threshold, and the damping of the inverse model's B^-1.
+  control::WheelShaperOptions wheel_shaper;
+  double inverse_b_damping = 0.1;
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes

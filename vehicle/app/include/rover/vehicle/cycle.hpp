@@ -12,6 +12,7 @@
 
 #include "rover/common/clock.hpp"
 #include "rover/control/controller.hpp"
+#include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/estimator.hpp"
 #include "rover/model/model.hpp"
 #include "rover/sim/sensor_frame.hpp"
@@ -89,6 +90,7 @@ class VehicleCycle {
   std::unique_ptr<ConfigurationSource> estimator_;
   CycleOutput out_;
   bool last_singular_ = false;
+  control::WheelShaper wheel_shaper_;  ///< acceleration limit, singular hysteresis
   sim::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed

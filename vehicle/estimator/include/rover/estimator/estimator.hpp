@@ -87,8 +87,8 @@ namespace rover::estimator {
 struct EstimatorOptions {
   model::Geometry geometry;
   /// Sensor models (the simulator's defaults); per-sample sigma = density / sqrt(dt).
-  double gyro_noise_density_radps_rthz = 3.0e-4;
-  double accel_noise_density_mps2_rthz = 1.5e-3;
+  double gyro_noise_density_radps_rthz = 2.44e-4;
+  double accel_noise_density_mps2_rthz = 1.72e-3;
   /// Extra tilt-measurement sigma for accelerometer bias and unmodelled acceleration [rad].
   double tilt_bias_sigma_rad = 0.004;
   double joint_encoder_sigma_rad = 0.002;
@@ -124,7 +124,32 @@ struct EstimatorOptions {
   /// relative to the across-track one; < 1 discounts slip-corrupted speeds.
   double gamma_along_weight = 1.0;
   double gamma_smoothing = 0.7;  ///< first-order gain per update, in (0, 1]
+  /// Inertial velocity of O (docs/ESTIMATOR.md "Inertial velocity"): the body
+  /// accelerometer's specific force integrated in the level frame, fused with the wheel
+  /// odometry of the pods that do not slip. Off by default: measured in closed loop it
+  /// made step40 worse (docs/ESTIMATOR.md); kept as an option for the next attempt.
+  bool inertial_velocity = false;
+  /// Weight of the inertial velocity as a prior on v_O in the contact solve, relative
+  /// to one pod's wheel speed (1).
+  double inertial_weight = 0.7;
+  /// A pod slips when its wheel speed departs from the inertial prediction of its axle
+  /// speed by more than this plus `slip_fraction` of its speed [m/s].
+  double slip_threshold_mps = 0.03;
+  double slip_fraction = 0.15;
+  /// Along-track weight of a slipping pod's wheel speed (a non-slipping pod has 1).
+  double slip_along_weight = 0.02;
+  /// Time constants [s] pulling the inertial velocity toward the odometric solution
+  /// while no pod slips, and while some does (its drift bound), and of the inertial
+  /// acceleration bias estimate.
+  double inertial_tau_s = 0.4;
+  double inertial_tau_slip_s = 3.0;
+  double inertial_bias_tau_s = 4.0;
   double body_tilt_gain = 0.02;   ///< complementary filter gain (accel vs gyro)
+  /// The accelerometers measure the motion acceleration of their points too (a real
+  /// IMU; the simulator's default): tilt updates compare the pod with the body sample
+  /// of the same instant, corrected for the pod's centripetal acceleration, with a
+  /// sigma widened by angular acceleration and impacts. false: gravity-only model.
+  bool tilt_motion_model = true;
 };
 
 /// Estimate for one end pod.
@@ -154,6 +179,14 @@ struct EstimatorOutput {
   /// Sagittal velocity of O (forward, up) in the level heading frame, by-product of the
   /// contact observer [m/s].
   std::array<double, 2> v_O_H_mps{};
+  /// Inertial velocity of O (forward, up) in the level heading frame [m/s].
+  std::array<double, 2> v_inertial_H_mps{};
+  /// Per pod [central, front, rear]: wheel speed minus the axle's speed along its path
+  /// (the estimated longitudinal slip, + = wheels faster) [m/s], and the slip flag.
+  std::array<double, 3> slip_mps{};
+  std::array<bool, 3> slipping{};
+  /// 1-sigma uncertainty of gamma per pod [central, front, rear] [rad].
+  std::array<double, 3> gamma_sigma_rad{};
   long gated_updates = 0;  ///< measurement updates rejected by the gates so far
 
   [[nodiscard]] const PodEstimate& pod(int j) const { return j == 1 ? front : rear; }
@@ -194,12 +227,22 @@ class Estimator {
   EstimatorOptions options_;
   std::array<PodFilter, 3> pods_;  ///< [1], [2] used
   Eigen::Vector3d g_B_ = Eigen::Vector3d::UnitZ();  ///< filtered unit "up" in B
+  Eigen::Vector3d u_B_raw_ = Eigen::Vector3d::UnitZ();  ///< this frame's unit specific force
+  double raw_body_norm_ = 9.81;
+  bool raw_body_ok_ = false;
+  std::array<Eigen::Vector3d, 3> w_P_prev_{};
+  std::array<bool, 3> w_P_prev_ok_{};  ///< the last frame had a valid pod gyro sample
   bool body_tilt_init_ = false;
   Eigen::Vector3d w_B_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 3> w_P_{};
   std::array<bool, 3> imu_ok_{};
   Eigen::Vector2d v_O_H_ = Eigen::Vector2d::Zero();
   bool v_init_ = false;
+  Eigen::Vector2d v_I_ = Eigen::Vector2d::Zero();     ///< inertial velocity of O in H
+  Eigen::Vector2d a_bias_H_ = Eigen::Vector2d::Zero();  ///< its acceleration bias
+  std::array<double, 3> slip_{};
+  std::array<bool, 3> slipping_{};
+  std::array<double, 3> gamma_sigma_{};
   std::array<double, 3> gamma_{};
   std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
   bool central_contact_ = true;

@@ -20,6 +20,12 @@ namespace rover::model {
 struct ModelOptions {
   /// |B_ii| below this is singular: that q_a row is zeroed and flagged, never divided.
   double b_singular_tol = 1e-2;
+  /// Damped inverse of B in the inverse model (docs/CONTROL.md "Wheel commands"):
+  /// lambda > 0 replaces 1/b by b / (0.75 b^2 + lambda^2) for |b| < 2 lambda (equal at
+  /// |b| = 2 lambda, 0 at b = 0, at most 0.58 / lambda), so the rates stay bounded and
+  /// continuous through a singular configuration instead of jumping to the limit or to
+  /// zero. 0 (default): the raw inverse with singular rows zeroed.
+  double b_damping = 0.0;
   /// A singular value of D below rank_rel_tol * sigma_max(D) is outside the
   /// controllable subspace (forward model, rank, conditioning).
   double rank_rel_tol = 1e-6;

@@ -39,8 +39,12 @@
 //    along the rover's track), so turning never leaves the course.
 //  * Truth orientations R_WB = Rz(yaw) Ry(theta) Rx(roll_body), R_WPj = R_WB Ry(alpha_j)
 //    Rx(beta_j) (MODEL.md "Mechanism") are exact for the mechanism; the IMU samples are
-//    generated from them. Accelerometers see gravity only (quasi-static: no inertial
-//    accelerations), plus bias and white noise.
+//    generated from them. Accelerometers measure the specific force of their frame's
+//    point (body IMU at O, pod IMUs at the axle midpoints Cj): R^T (a + g), with a
+//    the point's acceleration from the plant's own trajectory (the change of the mean
+//    velocity over the last two frames, as an integrating IMU reports it), plus bias
+//    (a residual after at-rest calibration, drifting as a random walk) and white noise
+//    (docs/TERRAIN.md "Sensors": figures of a Bosch BMI088).
 //
 // Deterministic for a seed: all noise comes from one std::mt19937 seeded from
 // SimOptions::seed. Step() does not allocate.
@@ -71,13 +75,19 @@ struct Dropout {
   double t1_s = 0.0;
 };
 
-/// IMU error model; white noise as a density (per-sample sigma = density / sqrt(dt)),
-/// biases constant per run, drawn from N(0, sigma) with the run's seed.
+/// IMU error model (defaults: a Bosch BMI088, docs/TERRAIN.md "Sensors"); white noise
+/// as a density (per-sample sigma = density / sqrt(dt)); the initial bias is drawn from
+/// N(0, sigma) with the run's seed (the residual after an at-rest calibration), then
+/// drifts as a random walk (density * sqrt(dt) per sample).
 struct ImuNoise {
-  double gyro_noise_density_radps_rthz = 3.0e-4;
+  double gyro_noise_density_radps_rthz = 2.44e-4;   ///< 0.014 deg/s/sqrt(Hz)
   double gyro_bias_sigma_radps = 1.0e-3;
-  double accel_noise_density_mps2_rthz = 1.5e-3;
+  double gyro_bias_walk_radps_rts = 3.5e-5;
+  double accel_noise_density_mps2_rthz = 1.72e-3;   ///< 175 ug/sqrt(Hz)
   double accel_bias_sigma_mps2 = 0.02;
+  double accel_bias_walk_mps2_rts = 2.6e-4;
+  /// false: the accelerometers see gravity only (the former quasi-static model).
+  bool motion_acceleration = true;
 };
 
 struct SimOptions {
@@ -122,6 +132,9 @@ struct GroundTruth {
   double central_clearance_m = 0.0;    ///< central wheel above its path (0 in contact)
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();   ///< body angular velocity [rad/s]
   Eigen::Vector3d v_WO_B = Eigen::Vector3d::Zero();   ///< velocity of O, in B [m/s]
+  /// Acceleration of each IMU's point (O, C1, C2) in W that the accelerometers saw [m/s^2].
+  std::array<Eigen::Vector3d, 3> a_W{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d::Zero()};
 };
 
 enum class StepStatus { kOk, kInvalidInput };
@@ -207,6 +220,9 @@ class Simulator {
   std::mt19937 rng_;
   std::array<Eigen::Vector3d, 3> gyro_bias_;
   std::array<Eigen::Vector3d, 3> accel_bias_;
+  // The IMU points' previous positions and mean velocities (motion acceleration).
+  std::array<Eigen::Vector3d, 3> p_imu_prev_;
+  std::array<Eigen::Vector3d, 3> v_imu_prev_;
 };
 
 }  // namespace rover::sim
