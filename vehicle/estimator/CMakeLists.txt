@@ -24,3 +24,8 @@ rover_cc_benchmark(NAME estimator_bench
 rover_cc_test(NAME estimator_closed_loop_test
   SOURCES test/estimator_closed_loop_test.cpp
   LIBS rover::estimator rover::sim rover::model rover::control)
+
+# Separate executable: it replaces the global operator new/delete to count allocations.
+rover_cc_test(NAME estimator_alloc_test
+  SOURCES test/alloc_test.cpp
+  LIBS rover::estimator rover::sim rover::control)

@@ -1,78 +1,15 @@
 #pragma once
-// Passive-joint and contact-angle estimator (issue 4). Pure: no DDS, no clocks; one
-// Update() per SensorFrame (200 Hz), no allocation after construction.
-//
-// Joint angles: one 4-state Kalman filter per end pod j = 1, 2,
-//   x = [alpha, beta, alpha_rate, beta_rate]   (R_BP = Ry(alpha) Rx(beta), MODEL.md)
-//  * predict: constant rate, the rates a first-order Gauss-Markov process
-//    (x_rate' = -x_rate / tau + w), so that without rate information they decay to zero
-//    instead of integrating the last rate forever;
-//  * rate update from the two gyros: the pod's angular velocity relative to the body,
-//    in P, is w_rel = w_P - R_BP^T w_B = (beta', alpha' cos beta, -alpha' sin beta), so
-//    z = [w_rel.y cos(beta) - w_rel.z sin(beta), w_rel.x] measures [alpha', beta'];
-//  * tilt update from the two accelerometers: at quasi-static motion both measure the
-//    same gravity, so the pod's unit specific force equals R_BP(alpha, beta)^T times the
-//    body's (unit vector; innovation taken in the tangent plane of the prediction, 2 dof,
-//    analytic Jacobian);
-//  * optional joint-encoder update z = [alpha, beta];
-//  * every update is gated by its Mahalanobis distance (chi-square, p = 0.001); a run
-//    of consecutive rejections (the filter, not the sensor, is wrong) re-opens the
-//    covariance so that the filter recovers instead of locking out good data;
-//  * pod IMU dropout: no rate or tilt update. Instead a weak pseudo-measurement says the
-//    pod keeps its world attitude apart from heading (an end pod resting on the ground
-//    only tilts when the ground under it does), so alpha follows the body's pitch
-//    motion; the covariance grows while it lasts and the first tilt update after it
-//    pulls the estimate back. Body IMU dropout: prediction only.
-//  * initialisation from the first valid samples: alpha, beta solved from the tilt
-//    difference (or taken from the encoders), or a caller's guess.
-//
-// Contact angles gamma_j (observer; MODEL.md: R_PK = Ry(gamma), x_K = traction
-// direction = tangent of the wheel-centre path): the axle midpoint Cj moves along x_Kj
-// at the rolling speed s_j = R ((wR + wL) / 2 + pitch rate of pod j) (no slip; the
-// encoders measure the wheels relative to their pod). In a heading-aligned level frame
-// H (from the body's tilt), v_Cj = v_O + a_j with a_j = R_HB (w_B x p_OCj + R_BP (w_rel x
-// p_JC)) known from the gyros and the joint estimates. Unknowns [v_O (2), eps_0..2]
-// (eps_j = elevation of v_Cj) solve v_O + a_j = s_j (cos eps_j, sin eps_j) for the
-// in-contact pods by Gauss-Newton from the previous solution, with weak priors on it.
-// The common rotation of all axle velocities is only observable through the spread of
-// the a_j (the vehicle deforming); a prior of noise-level information along it keeps
-// gyro bias from turning it while the vehicle translates rigidly, so gamma is in effect
-// integrated through the transitions. The end pods are always in contact (the plant
-// keeps them down); the central pod counts as in contact when its rolling speed matches
-// the speed of its axle implied by the end pods. gamma_j = elevation(x_Pj) - eps_j,
-// smoothed (first order) except that a jump larger than `gamma_jump_rad` is taken at
-// once (a wheel meeting a riser). Slip corrupts this observer in proportion to the slip
-// speed; at rest everything is held.
-//
-// Closed loop (wheel rates from rover::model::InverseVelocity on this estimate;
-// test estimator_closed_loop_test.cpp): the common rotation has no absolute reference, and
-// with the default priors a slip-induced speed mismatch between the pods (the model's
-// rates on a slightly wrong gamma) is fitted as a common rotation through the tiny
-// a_j spread, which makes the rates worse: a positive feedback (flat, seed 3: gamma
-// 0.3 rad after 1 s). Two optional remedies: a stronger common-rotation random walk
-// (`gamma_common_sigma_mps`) and a weak absolute anchor toward "the END pods lie
-// parallel to their ground" along the common direction only
-// (`gamma_level_time_constant_s`; per update a quadratic prior of weight sigma^2 dt / tau
-// on phi |c|, phi = mean over the end pods of eps_j - elev(x_Pj), c the common-rotation
-// direction, so that without information the common mode decays with time constant tau
-// and differential gamma is not biased). The end pods hang on their pitch joints and on
-// uniform ground stay within ~1 deg of parallel to it whatever the body does; the
-// central pod is rigid with the body, whose pitch over the ground is free (a level body
-// on the ramp has gamma0 = -15 deg), so it is left out of the anchor. sigma = 0.1 m/s,
-// tau = 1 s hold flat ground in closed loop (0.3 deg RMS, seeds 1..3, straight and
-// turning) but cost the step40 open-loop run its 2 deg (4.8 deg RMS); the defaults keep
-// the step behaviour (the vehicle uses sigma 0.1 m/s, tau 1.5 s). Path elevations eps_j
-// are kept within +-100 deg (a wheel-centre path over a height profile runs forward):
-// without that a slipping pod's backward velocity flipped gamma by half a turn and the
-// closed loop stalled at risers.
-//
-// This observer reads speeds, so slip corrupts it. The vehicle keeps its own rates
-// admissible by laying the commanded forward velocity onto the central pod's ground
-// (rover::model::AlongCentralGround): with that, closed loop on the vehicle's settings,
-// gamma is ~2 deg RMS on the ramp and the rover climbs ramp, step and stairs on its
-// own estimate (20 of 20 seeds each); over the step and the stairs gamma is still
-// 13-39 deg RMS off, from the second or so after each riser contact, when the model's
-// rates on the lagging estimate make every wheel slip (docs/BENCHMARKS.md).
+// Passive-joint and contact-angle estimator. Pure: no DDS, no clocks; one Update() per
+// SensorFrame (200 Hz), no allocation after construction. It knows only the sensors
+// (IMUs, wheel encoders, optional joint encoders) and the vehicle's geometry.
+//  * alpha, beta per end pod: a 4-state Kalman filter each (gyro rates, accelerometer
+//    tilt with the motion model of the IMUs' points, optional joint encoders, gates);
+//  * gamma per pod: a contact observer that fits the axle velocities in a level
+//    heading frame to the pods' rolling speeds (non-penetration across the track,
+//    wheel speed along it), with priors on the common rotation and a weak level anchor;
+//  * per pod: a slip estimate and the gamma uncertainty (outputs), and an optional
+//    inertial velocity fused with the odometry (off by default: measured worse).
+// Design, the reasons for each choice, and the measurements: docs/ESTIMATOR.md.
 #include <Eigen/Core>
 
 #include <array>
