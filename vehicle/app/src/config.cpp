@@ -39,6 +39,15 @@ bool LoadLimits(const toml::table& t, control::TwistLimits* limits, std::string*
 }
 }  // namespace
 
+// An angle given in degrees (0..180) into radians.
+static bool ReadDegrees(const toml::table& t, const char* table, const char* key, double* rad,
+                 std::string* e) {
+  double deg = *rad * 180.0 / 3.14159265358979323846;
+  if (!ReadDouble(t, table, key, 0, 180, &deg, e)) return false;
+  *rad = deg * 3.14159265358979323846 / 180.0;
+  return true;
+}
+
 bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::string* error) {
   toml::table root;
   if (!config::ParseFile(path, &root, error)) return false;
@@ -84,7 +93,8 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
                         {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s",
                          "max_stamp_future_s", "rover_cmd_priority", "cmd_vel_priority",
                          "degraded_limit_scale", "degraded_hold_s", "wheel_accel_limit_radps2",
-                         "singular_exit_b", "inverse_b_damping"},
+                         "singular_exit_b", "inverse_b_damping", "estimate_uncertain_enter_deg",
+                         "estimate_uncertain_exit_deg"},
                         &e) ||
         !ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s, &e) ||
         !ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s, &e) ||
@@ -97,7 +107,9 @@ bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* out, std::str
         !ReadDouble(*t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
                     &c.wheel_shaper.wheel_accel_limit_radps2, &e) ||
         !ReadDouble(*t, "command", "singular_exit_b", 0, 1, &c.wheel_shaper.singular_exit_b, &e) ||
-        !ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping, &e)) {
+        !ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping, &e) ||
+        !ReadDegrees(*t, "command", "estimate_uncertain_enter_deg", &c.estimate_uncertain_enter_rad, &e) ||
+        !ReadDegrees(*t, "command", "estimate_uncertain_exit_deg", &c.estimate_uncertain_exit_rad, &e)) {
       return fail(e);
     }
     c.control.rover_cmd_priority = static_cast<int>(rc_prio);

@@ -1,5 +1,7 @@
 #include "rover/vehicle/cycle.hpp"
 
+#include <algorithm>
+
 namespace rover::vehicle {
 
 VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
@@ -18,8 +20,13 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
                                          const char* plant_detail) {
   out_.plant_healthy = plant_healthy;
   out_.plant_detail = plant_detail;
-  out_.control = controller_.Step(dt_s, last_singular_);
   out_.estimate = estimator_->Estimate();
+  // Degraded mode on an uncertain estimate, with hysteresis on the largest gamma sigma.
+  const auto& sig = out_.estimate.gamma_sigma_rad;
+  const double worst = std::max({sig[0], sig[1], sig[2]});
+  if (!uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
+  if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
+  out_.control = controller_.Step(dt_s, last_singular_, uncertain_);
 
   out_.inverse = InverseOnEstimate();
 

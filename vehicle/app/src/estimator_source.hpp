@@ -17,6 +17,8 @@ class EstimatorSource final : public ConfigurationSource {
     estimate_.front = out.front;
     estimate_.rear = out.rear;
     estimate_.valid = out.initialized;
+    estimate_.slip_mps = out.slip_mps;
+    estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   void Rehearse(const sim::SensorFrame& frame) override {

@@ -29,7 +29,27 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.geometry.wheel_radius_m, defaults.geometry.wheel_radius_m);
   EXPECT_EQ(config.warm_caches, defaults.warm_caches);
   EXPECT_EQ(config.loop_cpu, defaults.loop_cpu);
+  EXPECT_EQ(config.wheel_shaper.wheel_accel_limit_radps2, defaults.wheel_shaper.wheel_accel_limit_radps2);
+  EXPECT_EQ(config.wheel_shaper.singular_exit_b, defaults.wheel_shaper.singular_exit_b);
+  EXPECT_EQ(config.inverse_b_damping, defaults.inverse_b_damping);
+  EXPECT_DOUBLE_EQ(config.estimate_uncertain_enter_rad, defaults.estimate_uncertain_enter_rad);
+  EXPECT_DOUBLE_EQ(config.estimate_uncertain_exit_rad, defaults.estimate_uncertain_exit_rad);
   EXPECT_TRUE(ValidateVehicleConfig(config, &error)) << error;
+}
+
+TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
+  VehicleConfig config;
+  std::string error;
+  const auto good = Write("vehicle_wheels.toml",
+                          "[command]\nwheel_accel_limit_radps2 = 20\ninverse_b_damping = 0.05\n"
+                          "estimate_uncertain_enter_deg = 12\nestimate_uncertain_exit_deg = 6\n");
+  ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
+  EXPECT_EQ(config.wheel_shaper.wheel_accel_limit_radps2, 20.0);
+  EXPECT_EQ(config.inverse_b_damping, 0.05);
+  EXPECT_NEAR(config.estimate_uncertain_enter_rad, 12.0 * 3.14159265358979323846 / 180.0, 1e-15);
+  const auto bad = Write("vehicle_wheels_bad.toml", "[command]\ninverse_b_damping = 2\n");
+  EXPECT_FALSE(LoadVehicleConfigFile(bad, &config, &error));
+  EXPECT_NE(error.find("command.inverse_b_damping"), std::string::npos) << error;
 }
 
 TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {

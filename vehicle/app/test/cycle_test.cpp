@@ -142,6 +142,64 @@ TEST_F(CycleTest, AnUnhealthyPlantNeverGetsMotion) {
   EXPECT_STREQ(out.control.detail, "plant: sensor frames stale");
 }
 
+// A configuration source whose gamma uncertainty the test sets.
+class ScriptedSource final : public ConfigurationSource {
+ public:
+  ScriptedSource() { estimate_.valid = true; }
+  void Update(const sim::SensorFrame& /*frame*/) override {}
+  [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
+  ConfigurationEstimate estimate_;
+};
+
+// An uncertain estimate (largest gamma sigma above 10 deg) drives degraded (limits x
+// 0.3), with hysteresis: it stays degraded until the sigma is below 5 deg, then for
+// degraded_hold_s; the mode changes once per transition, not per cycle.
+TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
+  VehicleConfig config;
+  ManualClock clock;
+  auto src = std::make_unique<ScriptedSource>();
+  ScriptedSource* source = src.get();
+  VehicleCycle cycle(config, clock, std::move(src));
+  uint64_t seq = 0;
+  auto tick = [&](double sigma_deg) {
+    source->estimate_.gamma_sigma_rad = {0.0, sigma_deg * 3.14159265358979323846 / 180.0, 0.0};
+    control::BodyTwistCommand cmd;
+    cmd.vehicle_id = config.vehicle_id;
+    cmd.operator_id = "test";
+    cmd.seq = ++seq;
+    cmd.stamp_ns = clock.WallNs();
+    cmd.twist[control::kVx] = 0.6;
+    cmd.enable = true;
+    cycle.controller().OnCommand(cmd);
+    clock.AdvanceS(kDt);
+    return cycle.Compute(kDt, true, "").control;
+  };
+  for (int i = 0; i < 200; ++i) tick(2.0);
+  EXPECT_EQ(tick(2.0).mode, control::Mode::kDriving);
+  EXPECT_NEAR(tick(2.0).limited[control::kVx], 0.6, 1e-9);
+  int transitions = 0;
+  control::Mode last = control::Mode::kDriving;
+  auto count = [&](const control::ControlOutput& o) {
+    if (o.mode != last) ++transitions;
+    last = o.mode;
+    return o;
+  };
+  const control::ControlOutput up = count(tick(12.0));
+  EXPECT_EQ(up.mode, control::Mode::kDegraded);
+  EXPECT_STREQ(up.detail, "configuration estimate uncertain: limits scaled down");
+  EXPECT_TRUE(cycle.uncertain());
+  // Between the thresholds, flickering: stays degraded, no new transitions.
+  for (int i = 0; i < 100; ++i) count(tick(i % 2 == 0 ? 7.0 : 11.0));
+  EXPECT_TRUE(cycle.uncertain());
+  EXPECT_EQ(last, control::Mode::kDegraded);
+  EXPECT_LE(tick(7.0).limited[control::kVx], 0.3 * 1.0 + 1e-9);  // vx max 1.0 x 0.3
+  // Below the exit threshold: after the hold it drives at full limits again.
+  for (int i = 0; i < 100; ++i) count(tick(4.0));
+  EXPECT_FALSE(cycle.uncertain());
+  EXPECT_EQ(last, control::Mode::kDriving);
+  EXPECT_EQ(transitions, 2);
+}
+
 // The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two
 // identical vehicles on identical plants (same seed, course with a step, so the
 // estimator's contact observer and the model's ground-following turn are exercised),

@@ -177,7 +177,7 @@ bool Controller::OnEmergencyStop(const EmergencyStop& message) {
   return true;
 }
 
-ControlOutput Controller::Step(double dt_s, bool singular) {
+ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
   ControlOutput out;
   const int64_t now_mono = clock_.MonotonicNs();
   out.command_age_s = last_accept_mono_ns_ < 0 ? -1.0 : NsToS(now_mono - last_accept_mono_ns_);
@@ -205,7 +205,10 @@ ControlOutput Controller::Step(double dt_s, bool singular) {
   }
   out.source = source;
 
-  if (singular) last_singular_mono_ns_ = now_mono;
+  if (singular || uncertain) {
+    last_singular_mono_ns_ = now_mono;
+    degraded_by_uncertainty_ = !singular;
+  }
   const bool degraded = last_singular_mono_ns_ >= 0 &&
                         NsToS(now_mono - last_singular_mono_ns_) < config_.degraded_hold_s;
   TwistLimits limits = config_.limits;
@@ -237,7 +240,10 @@ ControlOutput Controller::Step(double dt_s, bool singular) {
       target = ClampToLimits(selected->twist, limits).twist;
       stopping = false;
       out.mode = degraded ? Mode::kDegraded : Mode::kDriving;
-      out.detail = degraded ? "near a singular configuration: limits scaled down" : "";
+      out.detail = !degraded ? ""
+                   : degraded_by_uncertainty_
+                       ? "configuration estimate uncertain: limits scaled down"
+                       : "near a singular configuration: limits scaled down";
     }
   }
   limited_ = RateLimit(limited_, target, dt_s, limits, stopping);

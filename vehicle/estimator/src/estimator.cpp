@@ -125,7 +125,7 @@ void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vecto
     f.initialized = true;
     return;
   }
-  Eigen::Vector3d u_P;
+  Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
   const sim::ImuSample& imu = frame.pod_imu(j);
   if (!imu.valid || !Finite(imu) || !UnitUp(imu, options_.geometry.gravity_mps2, &u_P)) return;
   // Solve R_BP(alpha, beta)^T u_B = u_P by Gauss-Newton from zero.
@@ -150,7 +150,7 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
   PodFilter& f = pods_[jj];
   const sim::ImuSample& imu = frame.pod_imu(j);
   const double g = options_.geometry.gravity_mps2;
-  Eigen::Vector3d u_P;
+  Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
   const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
   imu_ok_[jj] = pod_ok;
   // The previous pod gyro sample, if the last frame had a valid one (angular
@@ -516,12 +516,19 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
     // but its gamma still follows its own attitude.
     const double eps = eps_[jj];
     const double meas = Wrap(elev[jj] - eps);
-    // Uncertainty: the direction error of the axle's velocity from the velocity's
-    // uncertainty (larger while the pod slips) over its speed, plus a floor.
+    // Uncertainty: the direction error of the axle's velocity, from what the solution
+    // leaves unexplained of this pod's rolling speed (the pods disagree: slip) plus a
+    // 0.01 m/s floor (0.05 while flagged slipping), over the axle's speed; held as a
+    // peak that decays with 0.5 s, so that one consistent sample does not clear it.
     {
-      const double speed = std::max(0.05, (v_O_H_ + a[jj]).norm());
-      const double sv = slipping_[jj] ? 0.05 : 0.01;
-      gamma_sigma_[jj] = std::hypot(0.01, sv / speed);
+      const Eigen::Vector2d v_C = v_O_H_ + a[jj];
+      const double speed = std::max(0.05, v_C.norm());
+      const Eigen::Vector2d t{std::cos(eps), std::sin(eps)};
+      const double resid = std::abs(t.dot(v_C) - s[jj]);
+      const double sv = resid + (slipping_[jj] ? 0.05 : 0.01);
+      const double inst = std::hypot(0.01, std::min(1.0, sv / speed));
+      const double decay = std::exp(-dt_g / 0.5);
+      gamma_sigma_[jj] = std::max(inst, decay * gamma_sigma_[jj] + (1.0 - decay) * inst);
     }
     const double diff = Wrap(meas - gamma_[jj]);
     gamma_[jj] = std::abs(diff) > options_.gamma_jump_rad

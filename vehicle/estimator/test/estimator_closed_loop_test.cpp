@@ -403,6 +403,8 @@ struct CourseSummary {
   double worst_recovery_s = 0.0;
   double worst_no_slip_share = 1.0;
   double worst_rate_ratio = 0.0;
+  int seeds_rate_ratio_ok = 0;  ///< seeds whose commands stayed <= twice the no-slip rates
+  double worst_rate_step_radps = 0.0;
 };
 
 CourseSummary MeasureCourse(const char* course, double duration_s) {
@@ -422,6 +424,8 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
     sum.worst_no_slip_share =
         std::min(sum.worst_no_slip_share, static_cast<double>(r.cycles_rates_no_slip) / std::max(1, r.cycles));
     sum.worst_rate_ratio = std::max(sum.worst_rate_ratio, r.max_rate_ratio);
+    if (r.max_rate_ratio <= 1.0) ++sum.seeds_rate_ratio_ok;
+    sum.worst_rate_step_radps = std::max(sum.worst_rate_step_radps, r.max_rate_step_radps);
   }
   std::printf("%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
               "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",
@@ -444,12 +448,51 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
   std::printf("%s\n", Measurements(run, r).c_str());
 }
 
-TEST(estimator_ClosedLoopMeasure, Step40) { MeasureCourse("step40", 30.0); }
-TEST(estimator_ClosedLoopMeasure, Stairs) { MeasureCourse("stairs", 30.0); }
-TEST(estimator_ClosedLoopMeasure, Ramp15) { MeasureCourse("ramp15", 30.0); }
-TEST(estimator_ClosedLoopMeasure, Flat) { MeasureCourse("flat", 10.0); }
-TEST(estimator_ClosedLoopMeasure, Side) { MeasureCourse("side", 10.0); }
-TEST(estimator_ClosedLoopMeasure, Rough) { MeasureCourse("rough", 10.0); }
+// What every course asserts: the wheel acceleration limit holds on every command
+// (12 rad/s^2 x 5 ms) and the joints stay near issue 15's 0.5 deg (measured up to 0.50
+// on the step; asserted with margin, the closed loop being chaotic).
+void ExpectCommon(const CourseSummary& s) {
+  EXPECT_LE(s.worst_rate_step_radps, control::WheelShaperOptions{}.wheel_accel_limit_radps2 * kDt + 1e-9);
+  EXPECT_LE(s.worst_alpha_beta_deg, 0.6);
+}
+
+// Issue 15's targets that do not hold yet are printed, not asserted (docs/BENCHMARKS.md):
+// gamma <= 3 deg on step40 and stairs (measured 11-45), recovery <= 0.3 s (0.8-2.4),
+// >= 95 % no-slip cycles (37-84 %). Asserted: what holds, as regression guards.
+TEST(estimator_ClosedLoopMeasure, Step40) {
+  const CourseSummary s = MeasureCourse("step40", 30.0);
+  ExpectCommon(s);
+  EXPECT_GE(s.reached, 18);
+  EXPECT_GE(s.seeds_rate_ratio_ok, 17);  // measured 19 of 20
+}
+TEST(estimator_ClosedLoopMeasure, Stairs) {
+  const CourseSummary s = MeasureCourse("stairs", 30.0);
+  ExpectCommon(s);
+  EXPECT_GE(s.reached, 18);
+  EXPECT_GE(s.seeds_rate_ratio_ok, 18);  // measured 20 of 20 (worst 0.80)
+}
+TEST(estimator_ClosedLoopMeasure, Ramp15) {
+  const CourseSummary s = MeasureCourse("ramp15", 30.0);
+  ExpectCommon(s);
+  EXPECT_GE(s.reached, 18);
+  EXPECT_LE(s.worst_gamma_deg, 3.0);  // target 2; measured 2.35
+  EXPECT_GE(s.worst_no_slip_share, 0.95);
+}
+TEST(estimator_ClosedLoopMeasure, Flat) {
+  const CourseSummary s = MeasureCourse("flat", 10.0);
+  ExpectCommon(s);
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 0.71
+}
+TEST(estimator_ClosedLoopMeasure, Side) {
+  const CourseSummary s = MeasureCourse("side", 10.0);
+  ExpectCommon(s);
+  EXPECT_LE(s.worst_gamma_deg, 4.0);  // target 2; measured 3.43
+}
+TEST(estimator_ClosedLoopMeasure, Rough) {
+  const CourseSummary s = MeasureCourse("rough", 10.0);
+  ExpectCommon(s);
+  EXPECT_LE(s.worst_gamma_deg, 3.5);  // target 2; measured 2.50
+}
 
 }  // namespace
 }  // namespace rover::estimator

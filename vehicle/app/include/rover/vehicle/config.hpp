@@ -53,6 +53,10 @@ struct VehicleConfig {
   /// singular-flag exit threshold, and the damping of the inverse model's B^-1.
   control::WheelShaperOptions wheel_shaper;
   double inverse_b_damping = 0.1;
+  /// Degraded mode on an uncertain configuration estimate: entered when the largest
+  /// gamma 1-sigma exceeds `enter`, left below `exit` [rad] (docs/CONTROL.md).
+  double estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double estimate_uncertain_exit_rad = 5.0 * 3.14159265358979323846 / 180.0;
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes

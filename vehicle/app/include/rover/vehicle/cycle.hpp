@@ -28,6 +28,10 @@ struct ConfigurationEstimate {
   PodEstimate front;
   PodEstimate rear;
   bool valid = false;           ///< false until the estimator has seen sensor data
+  /// Per pod [central, front, rear]: estimated longitudinal slip [m/s] and gamma
+  /// 1-sigma [rad] (estimator::EstimatorOutput; zero from the truth source).
+  std::array<double, 3> slip_mps{};
+  std::array<double, 3> gamma_sigma_rad{};
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the
@@ -80,6 +84,9 @@ class VehicleCycle {
   void Rehearse();
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }
+  /// The estimate is uncertain beyond `estimate_uncertain_enter_rad` (and not yet back
+  /// below `estimate_uncertain_exit_rad`): the controller drives degraded.
+  [[nodiscard]] bool uncertain() const { return uncertain_; }
 
  private:
   /// The inverse model on the current estimate and the limited command.
@@ -91,6 +98,7 @@ class VehicleCycle {
   CycleOutput out_;
   bool last_singular_ = false;
   control::WheelShaper wheel_shaper_;  ///< acceleration limit, singular hysteresis
+  bool uncertain_ = false;  ///< gamma uncertainty beyond the threshold (hysteresis)
   sim::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed

@@ -101,7 +101,9 @@ class Controller {
   bool OnEmergencyStop(const EmergencyStop& message);
 
   /// One control cycle of length dt_s. `singular` comes from the model (last cycle).
-  ControlOutput Step(double dt_s, bool singular);
+  /// `uncertain`: the configuration estimate is uncertain beyond the vehicle's
+  /// threshold (with hysteresis, the vehicle's); it degrades the limits like `singular`.
+  ControlOutput Step(double dt_s, bool singular, bool uncertain = false);
 
   [[nodiscard]] const Counters& counters() const { return counters_; }
   [[nodiscard]] const ControllerConfig& config() const { return config_; }
@@ -129,6 +131,7 @@ class Controller {
   uint64_t last_accepted_seq_ = 0;
   int64_t last_accept_mono_ns_ = -1;
   int64_t last_singular_mono_ns_ = -1;
+  bool degraded_by_uncertainty_ = false;  ///< the last trigger was the estimate, not B
   Source last_source_ = Source::kNone;
   bool ever_commanded_ = false;
   bool latched_ = false;           // watchdog or e-stop clear: waiting for a fresh enable
