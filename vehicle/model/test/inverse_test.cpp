@@ -117,8 +117,12 @@ TEST(InverseModel, DampedInverseIsBoundedAndContinuousThroughASingularity) {
     ASSERT_TRUE(inv.wheel_rates_radps.allFinite());
     // |qa0| <= 0.58 / lambda * |(D V)_0|, and (D V)_0 <= 0.5 here.
     EXPECT_LE(std::abs(inv.qa(0)), 0.58 / 0.1 * 0.5 + 1e-9) << gamma_deg;
-    if (std::abs(inv.b_diag(0)) >= 0.2) EXPECT_DOUBLE_EQ(inv.qa(0), raw.qa(0)) << gamma_deg;
-    if (!std::isnan(prev_qa0)) EXPECT_LT(std::abs(inv.qa(0) - prev_qa0), 0.05) << gamma_deg;
+    if (std::abs(inv.b_diag(0)) >= 0.2) {
+      EXPECT_DOUBLE_EQ(inv.qa(0), raw.qa(0)) << gamma_deg;
+    }
+    if (!std::isnan(prev_qa0)) {
+      EXPECT_LT(std::abs(inv.qa(0) - prev_qa0), 0.05) << gamma_deg;
+    }
     prev_qa0 = inv.qa(0);
   }
   EXPECT_GT(raw_max, 20.0);  // the raw inverse does jump: 0.5 / ~0.01 near the tolerance
