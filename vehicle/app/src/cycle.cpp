@@ -7,7 +7,7 @@ namespace rover::vehicle {
 VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                            std::unique_ptr<ConfigurationSource> estimator)
     : config_(config), clock_(clock), controller_(config.control, clock),
-      estimator_(std::move(estimator)) {
+      estimator_(std::move(estimator)), wheel_shaper_(config.wheel_shaper) {
   out_.estimate = estimator_->Estimate();
   // The step-climb check depends on geometry and loads only: once.
   out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
@@ -26,13 +26,17 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
                             : dt_s;
   last_apply_mono_ns_ = now_ns;
   applied_since_compute_ = false;
-  out_.control = controller_.Step(step_s, last_singular_);
   out_.estimate = estimator_->Estimate();
   shared_estimate_ = out_.estimate;
   shared_plant_healthy_ = plant_healthy;
+  // Degraded mode on an uncertain estimate, with hysteresis on the largest gamma sigma.
+  const auto& sig = out_.estimate.gamma_sigma_rad;
+  const double worst = std::max({sig[0], sig[1], sig[2]});
+  if (!uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
+  if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
+  out_.control = controller_.Step(step_s, last_singular_, uncertain_);
 
   out_.inverse = InverseOnEstimate();
-  last_singular_ = out_.inverse.singular;
 
   // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
   // estimator without data never gets motion.
@@ -45,7 +49,14 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
     out_.control.detail = "waiting for sensor data";
   }
   out_.wheels_enabled = allow;
-  out_.wheel_command_radps = allow ? out_.inverse.wheel_rates_radps : model::WheelRates::Zero();
+  // Every wheel command through the acceleration limit (a stop is immediate); the
+  // singular flag the controller sees next cycle has hysteresis. The event path shares
+  // the shaper, so its step is the time since the last application of either path.
+  out_.wheel_command_radps = wheel_shaper_.Step(out_.inverse.wheel_rates_radps, out_.inverse.singular,
+                                                out_.inverse.b_min_abs, allow, step_s,
+                                                out_.control.mode == control::Mode::kDriving ||
+                                                    out_.control.mode == control::Mode::kDegraded);
+  last_singular_ = wheel_shaper_.singular();
   return out_;
 }
 
@@ -77,8 +88,10 @@ model::InverseResult VehicleCycle::InverseOn(const ConfigurationEstimate& estima
   // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
   // a body-frame forward velocity on a slope under a level body asks for slip.
   const model::Twist V_WB_B = model::AlongCentralGround(estimate.config, model::Twist(limited));
+  model::ModelOptions options;
+  options.b_damping = config_.inverse_b_damping;
   return model::InverseVelocity(config_.geometry, estimate.config, V_WB_B,
-                                config_.geometry.wheel_rate_limit_radps);
+                                config_.geometry.wheel_rate_limit_radps, options);
 }
 
 const CommandApplication& VehicleCycle::ApplyNow() {
@@ -87,15 +100,18 @@ const CommandApplication& VehicleCycle::ApplyNow() {
   application_.dt_s = last_apply_mono_ns_ < 0 ? 0.0 : std::max(0.0, NsToS(now_ns - last_apply_mono_ns_));
   last_apply_mono_ns_ = now_ns;
   applied_since_compute_ = true;
-  application_.control = controller_.Step(application_.dt_s, last_singular_);
+  application_.control = controller_.Step(application_.dt_s, last_singular_, uncertain_);
   application_.inverse = InverseOn(shared_estimate_, application_.control.limited);
-  last_singular_ = application_.inverse.singular;
-  // The same fail-safe gates as Compute.
+  // The same fail-safe gates and wheel shaping as Compute.
   const bool allow =
       !application_.control.zero_now && shared_plant_healthy_ && shared_estimate_.valid;
   application_.wheels_enabled = allow;
-  application_.wheel_command_radps =
-      allow ? application_.inverse.wheel_rates_radps : model::WheelRates::Zero();
+  application_.wheel_command_radps = wheel_shaper_.Step(
+      application_.inverse.wheel_rates_radps, application_.inverse.singular,
+      application_.inverse.b_min_abs, allow, application_.dt_s,
+      application_.control.mode == control::Mode::kDriving ||
+          application_.control.mode == control::Mode::kDegraded);
+  last_singular_ = wheel_shaper_.singular();
   return application_;
 }
 

@@ -121,7 +121,9 @@ void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
       in.V_WB_B = fwd.V_WB_B;
       in.dt_s = dt;
       in.slip_residual_mps = fwd.residual_norm;
-      in.gamma_variance_rad2 = 0.0;  // the contact-angle observer reports no variance yet
+      const auto& sigma = out.estimate.gamma_sigma_rad;
+      const double gamma_sigma_max = std::max({sigma[0], sigma[1], sigma[2]});
+      in.gamma_variance_rad2 = gamma_sigma_max * gamma_sigma_max;
       odometry_.Update(in);
     }
     if (!has_previous_ || out.wheel_stamp_s > previous_stamp_s_) {
@@ -210,7 +212,10 @@ void RosOutputs::PublishDiagnostics(const LoopDiagnostics& loop, const CycleOutp
     var = std::max({var, pod->covariance[0], pod->covariance[5]});
   }
   in.alpha_sigma_max_rad = std::sqrt(std::max(0.0, var));
-  in.gamma_sigma_max_rad = 0.0;  // no contact-angle variance from the observer yet
+  {
+    const auto& sigma = latest.estimate.gamma_sigma_rad;
+    in.gamma_sigma_max_rad = std::max({sigma[0], sigma[1], sigma[2]});
+  }
   in.singular = latest.inverse.singular;
   in.plant_kind = plant_kind;
   in.plant_healthy = loop.plant_healthy;

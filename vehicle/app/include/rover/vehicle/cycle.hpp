@@ -12,6 +12,7 @@
 
 #include "rover/common/clock.hpp"
 #include "rover/control/controller.hpp"
+#include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/estimator.hpp"
 #include "rover/model/model.hpp"
 #include "rover/sim/sensor_frame.hpp"
@@ -27,6 +28,10 @@ struct ConfigurationEstimate {
   PodEstimate front;
   PodEstimate rear;
   bool valid = false;           ///< false until the estimator has seen sensor data
+  /// Per pod [central, front, rear]: estimated longitudinal slip [m/s] and gamma
+  /// 1-sigma [rad] (estimator::EstimatorOutput; zero from the truth source).
+  std::array<double, 3> slip_mps{};
+  std::array<double, 3> gamma_sigma_rad{};
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the
@@ -92,6 +97,9 @@ class VehicleCycle {
   void Rehearse();
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }
+  /// The estimate is uncertain beyond `estimate_uncertain_enter_rad` (and not yet back
+  /// below `estimate_uncertain_exit_rad`): the controller drives degraded.
+  [[nodiscard]] bool uncertain() const { return uncertain_; }
 
   /// Event-driven command path (docs/CONTROL.md "The loop and its threads"): right
   /// after the controller accepted a command, one controller step over the time since
@@ -118,6 +126,8 @@ class VehicleCycle {
   std::unique_ptr<ConfigurationSource> estimator_;
   CycleOutput out_;
   bool last_singular_ = false;
+  control::WheelShaper wheel_shaper_;  ///< acceleration limit, singular hysteresis
+  bool uncertain_ = false;  ///< gamma uncertainty beyond the threshold (hysteresis)
   sim::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed
