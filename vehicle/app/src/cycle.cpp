@@ -32,7 +32,8 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   // Degraded mode on an uncertain estimate, with hysteresis on the largest gamma sigma.
   const auto& sig = out_.estimate.gamma_sigma_rad;
   const double worst = std::max({sig[0], sig[1], sig[2]});
-  if (!uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
+  const bool check_uncertain = config_.estimate_uncertain_enter_rad > 0.0;
+  if (check_uncertain && !uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
   if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
   out_.control = controller_.Step(step_s, last_singular_, uncertain_);
 

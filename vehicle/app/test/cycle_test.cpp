@@ -156,6 +156,7 @@ class ScriptedSource final : public ConfigurationSource {
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleConfig config;
+  config.estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;  // off by default
   ManualClock clock;
   auto src = std::make_unique<ScriptedSource>();
   ScriptedSource* source = src.get();

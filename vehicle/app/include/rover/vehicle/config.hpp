@@ -64,7 +64,9 @@ struct VehicleConfig {
   double inverse_b_damping = 0.1;
   /// Degraded mode on an uncertain configuration estimate: entered when the largest
   /// gamma 1-sigma exceeds `enter`, left below `exit` [rad] (docs/CONTROL.md).
-  double estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  /// 0 = off (the default): from rest the gamma uncertainty stays above 10 deg until the
+  /// observer has seen motion, so the mode would hold every start degraded.
+  double estimate_uncertain_enter_rad = 0.0;
   double estimate_uncertain_exit_rad = 5.0 * 3.14159265358979323846 / 180.0;
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
