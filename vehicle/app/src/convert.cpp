@@ -1,6 +1,7 @@
 #include "convert.hpp"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <fmt/format.h>
 
 #include <string>
@@ -197,6 +198,14 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& c, const StateExtras&
   out->command_source(control::SourceName(c.control.source));
   out->last_command_seq(c.control.last_command_seq);
   out->estop_latched(c.control.estop_latched);
+  // The estimator indexes pods [central, front, rear]; the wire uses the wheel order.
+  constexpr std::array<std::size_t, 3> kWirePod{1, 0, 2};
+  for (std::size_t k = 0; k < 3; ++k) {
+    out->pod_slip_mps()[k] = c.estimate.slip_mps[kWirePod[k]];
+    out->pod_slipping()[k] = c.estimate.slipping[kWirePod[k]];
+    out->gamma_sigma_rad()[k] = c.estimate.gamma_sigma_rad[kWirePod[k]];
+  }
+  out->estimate_uncertain(c.estimate_uncertain);
 }
 
 void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,

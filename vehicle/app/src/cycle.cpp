@@ -35,6 +35,7 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   const bool check_uncertain = config_.estimate_uncertain_enter_rad > 0.0;
   if (check_uncertain && !uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
   if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
+  out_.estimate_uncertain = uncertain_;
   out_.control = controller_.Step(step_s, last_singular_, uncertain_);
 
   out_.inverse = InverseOnEstimate();

@@ -18,6 +18,7 @@ class EstimatorSource final : public ConfigurationSource {
     estimate_.rear = out.rear;
     estimate_.valid = out.initialized;
     estimate_.slip_mps = out.slip_mps;
+    estimate_.slipping = out.slipping;
     estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }

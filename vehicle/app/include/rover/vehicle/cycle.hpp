@@ -31,6 +31,7 @@ struct ConfigurationEstimate {
   /// Per pod [central, front, rear]: estimated longitudinal slip [m/s] and gamma
   /// 1-sigma [rad] (estimator::EstimatorOutput; zero from the truth source).
   std::array<double, 3> slip_mps{};
+  std::array<bool, 3> slipping{};
   std::array<double, 3> gamma_sigma_rad{};
 };
 
@@ -56,6 +57,8 @@ struct CycleOutput {
   model::TractionResult traction;
   model::ClimbCheck climb;
   ConfigurationEstimate estimate;
+  /// The estimate is uncertain beyond the configured threshold (the controller drives degraded).
+  bool estimate_uncertain = false;
   bool plant_healthy = true;
   const char* plant_detail = "";
   /// Accumulated wheel angles of the newest encoder sample and its plant time
