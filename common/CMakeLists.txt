@@ -3,7 +3,8 @@
 add_library(rover_common
   src/log.cpp
   src/clock.cpp
-  src/stats.cpp)
+  src/stats.cpp
+  src/status.cpp)
 add_library(rover::common ALIAS rover_common)
 target_include_directories(rover_common PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_common PUBLIC spdlog::spdlog fmt::fmt Threads::Threads)
@@ -17,5 +18,5 @@ target_link_libraries(rover_toml_config PUBLIC tomlplusplus::tomlplusplus fmt::f
 rover_target_warnings(rover_toml_config)
 
 rover_cc_test(NAME common_test
-  SOURCES test/clock_test.cpp test/stats_test.cpp test/toml_config_test.cpp
+  SOURCES test/clock_test.cpp test/stats_test.cpp test/status_test.cpp test/toml_config_test.cpp
   LIBS rover::common rover::toml_config)

@@ -7,13 +7,12 @@ add_library(rover_mcap
   src/io.cpp
   src/reader.cpp
   src/recover.cpp
-  src/status.cpp
   src/wire.cpp
   src/writer.cpp)
 add_library(rover::mcap ALIAS rover_mcap)
 target_include_directories(rover_mcap PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 find_package(ZLIB REQUIRED)  # its crc32
-target_link_libraries(rover_mcap PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
+target_link_libraries(rover_mcap PUBLIC rover::common PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
 rover_target_warnings(rover_mcap)
 
 rover_cc_test(NAME mcap_test

@@ -7,6 +7,15 @@
 
 namespace rover::mcap {
 
+const char* CompressionName(Compression compression) {
+  switch (compression) {
+    case Compression::kNone: return "";
+    case Compression::kZstd: return "zstd";
+    case Compression::kLz4: return "lz4";
+  }
+  return "";
+}
+
 Compressor::Compressor(Compression compression, int level) : compression_(compression), level_(level) {
   if (compression_ == Compression::kZstd) zstd_cctx_ = ZSTD_createCCtx();
 }

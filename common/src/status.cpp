@@ -1,19 +1,23 @@
-#include "rover/mcap/records.hpp"
-#include "rover/mcap/status.hpp"
+#include "rover/common/status.hpp"
 
-namespace rover::mcap {
+namespace rover {
 
 const char* StatusCodeName(StatusCode code) {
   switch (code) {
     case StatusCode::kOk: return "ok";
-    case StatusCode::kIoError: return "i/o error";
     case StatusCode::kInvalidArgument: return "invalid argument";
-    case StatusCode::kBadMagic: return "not an MCAP file";
+    case StatusCode::kNotFound: return "not found";
+    case StatusCode::kIoError: return "i/o error";
+    case StatusCode::kParseError: return "parse error";
+    case StatusCode::kUnavailable: return "unavailable";
+    case StatusCode::kPermissionDenied: return "permission denied";
+    case StatusCode::kBadMagic: return "bad magic";
     case StatusCode::kTruncated: return "truncated";
     case StatusCode::kMalformed: return "malformed";
     case StatusCode::kCrcMismatch: return "crc mismatch";
     case StatusCode::kDecompressError: return "decompression error";
     case StatusCode::kUnsupported: return "unsupported";
+    case StatusCode::kInternal: return "internal error";
   }
   return "unknown";
 }
@@ -23,13 +27,4 @@ std::string Status::ToString() const {
   return std::string(StatusCodeName(code_)) + ": " + message_;
 }
 
-const char* CompressionName(Compression compression) {
-  switch (compression) {
-    case Compression::kNone: return "";
-    case Compression::kZstd: return "zstd";
-    case Compression::kLz4: return "lz4";
-  }
-  return "";
-}
-
-}  // namespace rover::mcap
+}  // namespace rover
