@@ -1,16 +1,18 @@
 # rover-vehicle: the vehicle process.
-#   rover::vehicle_core  config, plant interface + simulator plant, the control cycle (no DDS)
-#   rover-vehicle        the executable: DDS endpoints, fixed-rate loop, signals
+#   rover::vehicle_core  config, the control cycle and the fixed-rate loop with its command
+#                        path and zero-wheel guard (no DDS; the plant contract is rover::hw)
+#   rover-vehicle        the executable: plant factory, DDS endpoints and plant, state
+#                        publisher, real-time configuration, signals (docs/VEHICLE.md)
 add_library(rover_vehicle_core
   src/config.cpp
   src/cycle.cpp
-  src/plant.cpp)
+  src/loop.cpp)
 add_library(rover::vehicle_core ALIAS rover_vehicle_core)
 target_include_directories(rover_vehicle_core PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>")
 target_link_libraries(rover_vehicle_core
-  PUBLIC rover::control rover::model rover::sim rover::estimator rover::common
+  PUBLIC rover::hw rover::control rover::model rover::sim rover::estimator rover::common
   PRIVATE rover::model_config rover::toml_config)
 rover_target_warnings(rover_vehicle_core)
 
@@ -18,14 +20,18 @@ add_executable(rover_vehicle
   src/main.cpp
   src/convert.cpp
   src/dds_plant.cpp
-  src/ros_outputs.cpp)
+  src/endpoints.cpp
+  src/plant_factory.cpp
+  src/realtime.cpp
+  src/ros_outputs.cpp
+  src/state_publisher.cpp)
 set_target_properties(rover_vehicle PROPERTIES OUTPUT_NAME rover-vehicle
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli rover::ros)
 rover_target_warnings(rover_vehicle)
 
 rover_cc_test(NAME vehicle_core_test
-  SOURCES test/config_test.cpp test/cycle_test.cpp test/event_path_test.cpp
+  SOURCES test/config_test.cpp test/cycle_test.cpp test/event_path_test.cpp test/loop_test.cpp
   LIBS rover::vehicle_core)
 if(TARGET vehicle_core_test)
   target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

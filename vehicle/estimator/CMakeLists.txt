@@ -4,7 +4,7 @@ add_library(rover_estimator
 add_library(rover::estimator ALIAS rover_estimator)
 target_include_directories(rover_estimator PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_estimator PUBLIC rover::sensor_frame rover::model_geometry Eigen3::Eigen)
+target_link_libraries(rover_estimator PUBLIC rover::hw rover::model_geometry Eigen3::Eigen)
 rover_target_warnings(rover_estimator)
 # Small fixed-size Eigen filters updated twice per control cycle: -O3 as for rover::model.
 if(CMAKE_BUILD_TYPE MATCHES "Rel")

@@ -1,18 +1,12 @@
-# rover::sensor_frame: the plain sensor frame (header only) shared by the simulator, the
-# estimator and a hardware plant.
-add_library(rover_sensor_frame INTERFACE)
-add_library(rover::sensor_frame ALIAS rover_sensor_frame)
-target_include_directories(rover_sensor_frame INTERFACE
-  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_sensor_frame INTERFACE Eigen3::Eigen)
-
-# rover::sim: terrain courses and the quasi-static kinematic plant (pure, no DDS).
+# rover::sim: terrain courses and the quasi-static kinematic plant (pure, no DDS), and
+# SimPlant, the simulator as an adapter of the plant contract (rover::hw).
 add_library(rover_sim
   src/terrain.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/sim_plant.cpp)
 add_library(rover::sim ALIAS rover_sim)
 target_include_directories(rover_sim PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_sim PUBLIC rover::sensor_frame rover::model_geometry Eigen3::Eigen)
+target_link_libraries(rover_sim PUBLIC rover::hw rover::model_geometry Eigen3::Eigen)
 rover_target_warnings(rover_sim)
 
 rover_cc_test(NAME sim_test

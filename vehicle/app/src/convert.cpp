@@ -33,8 +33,8 @@ void ToIdl(const PodEstimate& p, msg::EndPodEstimate* out) {
   out->gamma_variance_rad2(0.0);  // the gamma observer reports no variance
   out->in_contact(p.in_contact);
 }
-sim::ImuSample FromIdl(const msg::ImuSample& s) {
-  sim::ImuSample out;
+hw::ImuSample FromIdl(const msg::ImuSample& s) {
+  hw::ImuSample out;
   out.valid = s.valid();
   out.gyro_radps = {s.gyro_radps().x(), s.gyro_radps().y(), s.gyro_radps().z()};
   out.accel_mps2 = {s.accel_mps2().x(), s.accel_mps2().y(), s.accel_mps2().z()};
@@ -79,7 +79,7 @@ void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char*
   msg::DiagnosticValue plant_kv, plant_time_kv;
   plant_kv.key("plant");
   plant_kv.value(std::string(plant_kind) +
-                 (loop.plant_healthy ? " ok" : std::string(" ") + loop.plant_detail));
+                 (loop.plant.ok ? " ok" : std::string(" ") + loop.plant.reason));
   plant_time_kv.key("plant_step_p99_us");
   plant_time_kv.value(fmt::format("{:.1f}", loop.plant_s.Percentile(99) * 1e6));
   out->values({plant_kv, plant_time_kv});
@@ -126,8 +126,8 @@ control::EmergencyStop FromIdl(const msg::EmergencyStop& in) {
   return out;
 }
 
-sim::SensorFrame FromIdl(const msg::SensorFrame& in) {
-  sim::SensorFrame out;
+hw::SensorFrame FromIdl(const msg::SensorFrame& in) {
+  hw::SensorFrame out;
   out.stamp_s = static_cast<double>(in.stamp_ns()) * 1e-9;
   out.body_imu = FromIdl(in.imu_body());
   out.front_imu = FromIdl(in.imu_front());

@@ -1,10 +1,11 @@
 #pragma once
 // Conversions at the DDS edge of the vehicle: IDL <-> the pure libraries' types.
 #include "geometry_msgsPubSubTypes.h"
+#include "loop.hpp"
 #include "rover/common/stats.hpp"
 #include "rover/control/command.hpp"
 #include "rover/control/controller.hpp"
-#include "rover/sim/sensor_frame.hpp"
+#include "rover/hw/sensor_frame.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -15,7 +16,7 @@ control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in);
 control::CmdVel FromIdl(const geometry_msgs::msg::dds_::Twist_& in);
 control::EmergencyStop FromIdl(const msg::EmergencyStop& in);
 /// Sensor frame from real drivers; stamp_s from stamp_ns.
-sim::SensorFrame FromIdl(const msg::SensorFrame& in);
+hw::SensorFrame FromIdl(const msg::SensorFrame& in);
 
 struct StateExtras {
   int64_t stamp_ns = 0;
@@ -27,20 +28,6 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& cycle, const StateExt
 void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,
            const std::vector<double>& terrain_z_m, int64_t stamp_ns, msg::VehicleDescription* out);
 
-/// What the control loop hands over once per diagnostics period (copied whole: the
-/// stats buffers keep their capacity, so the copy does not allocate).
-struct LoopDiagnostics {
-  RollingStats period_s{1000};
-  RollingStats compute_s{1000};
-  RollingStats plant_s{1000};
-  control::Counters counters;
-  uint64_t cycles = 0;
-  uint64_t missed_deadlines = 0;
-  double command_rate_hz = 0.0;
-  bool plant_healthy = true;
-  const char* plant_detail = "";  ///< a static string from Plant::Healthy
-  int64_t stamp_ns = 0;
-};
 /// Percentiles and formatting: call off the control loop.
 void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind,
            uint64_t seq, msg::Diagnostics* out);

@@ -14,10 +14,8 @@ VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                                 model::DefaultClimbLoads(config_.geometry));
 }
 
-const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
-                                         const char* plant_detail) {
-  out_.plant_healthy = plant_healthy;
-  out_.plant_detail = plant_detail;
+const CycleOutput& VehicleCycle::Compute(double dt_s, const hw::Health& plant) {
+  out_.plant = plant;
   // After an event-driven application the limits step over the time since it, so
   // that the two paths together never exceed an acceleration limit.
   const int64_t now_ns = clock_.MonotonicNs();
@@ -28,7 +26,7 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   applied_since_compute_ = false;
   out_.estimate = estimator_->Estimate();
   shared_estimate_ = out_.estimate;
-  shared_plant_healthy_ = plant_healthy;
+  shared_plant_ = plant;
   // Degraded mode on an uncertain estimate, with hysteresis on the largest gamma sigma.
   const auto& sig = out_.estimate.gamma_sigma_rad;
   const double worst = std::max({sig[0], sig[1], sig[2]});
@@ -37,32 +35,38 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, bool plant_healthy,
   if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
   out_.estimate_uncertain = uncertain_;
   out_.control = controller_.Step(step_s, last_singular_, uncertain_);
-
-  out_.inverse = InverseOnEstimate();
-
-  // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
-  // estimator without data never gets motion.
-  const bool allow = !out_.control.zero_now && plant_healthy && out_.estimate.valid;
-  if (!plant_healthy) {
-    out_.control.mode = control::Mode::kStopped;
-    out_.control.detail = plant_detail;
-  } else if (!out_.estimate.valid && out_.control.mode == control::Mode::kDriving) {
-    out_.control.mode = control::Mode::kStopped;
-    out_.control.detail = "waiting for sensor data";
-  }
-  out_.wheels_enabled = allow;
-  // Every wheel command through the acceleration limit (a stop is immediate); the
-  // singular flag the controller sees next cycle has hysteresis. The event path shares
-  // the shaper, so its step is the time since the last application of either path.
-  out_.wheel_command_radps = wheel_shaper_.Step(out_.inverse.wheel_rates_radps, out_.inverse.singular,
-                                                out_.inverse.b_min_abs, allow, step_s,
-                                                out_.control.mode == control::Mode::kDriving ||
-                                                    out_.control.mode == control::Mode::kDegraded);
-  last_singular_ = wheel_shaper_.singular();
+  GateAndShape(out_.estimate, plant, step_s, &out_.control, &out_.inverse,
+               &out_.wheel_command_radps, &out_.wheels_enabled);
   return out_;
 }
 
-const CycleOutput& VehicleCycle::Observe(const std::vector<sim::SensorFrame>& frames) {
+void VehicleCycle::GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant,
+                                double step_s, control::ControlOutput* control,
+                                model::InverseResult* inverse,
+                                model::WheelRates* wheel_command_radps, bool* wheels_enabled) {
+  *inverse = InverseOn(estimate, control->limited);
+  // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
+  // estimator without data never gets motion.
+  const bool allow = !control->zero_now && plant.ok && estimate.valid;
+  if (!plant.ok) {
+    control->mode = control::Mode::kStopped;
+    control->detail = plant.reason;
+  } else if (!estimate.valid && control->mode == control::Mode::kDriving) {
+    control->mode = control::Mode::kStopped;
+    control->detail = "waiting for sensor data";
+  }
+  *wheels_enabled = allow;
+  // Every wheel command through the acceleration limit (a stop is immediate); the
+  // singular flag the controller sees next has hysteresis. Both paths share the
+  // shaper, so its step is the time since the last application of either path.
+  *wheel_command_radps = wheel_shaper_.Step(inverse->wheel_rates_radps, inverse->singular,
+                                            inverse->b_min_abs, allow, step_s,
+                                            control->mode == control::Mode::kDriving ||
+                                                control->mode == control::Mode::kDegraded);
+  last_singular_ = wheel_shaper_.singular();
+}
+
+const CycleOutput& VehicleCycle::Observe(const std::vector<hw::SensorFrame>& frames) {
   for (const auto& frame : frames) {
     estimator_->Update(frame);
     if (frame.wheels.valid) {
@@ -103,17 +107,9 @@ const CommandApplication& VehicleCycle::ApplyNow() {
   last_apply_mono_ns_ = now_ns;
   applied_since_compute_ = true;
   application_.control = controller_.Step(application_.dt_s, last_singular_, uncertain_);
-  application_.inverse = InverseOn(shared_estimate_, application_.control.limited);
-  // The same fail-safe gates and wheel shaping as Compute.
-  const bool allow =
-      !application_.control.zero_now && shared_plant_healthy_ && shared_estimate_.valid;
-  application_.wheels_enabled = allow;
-  application_.wheel_command_radps = wheel_shaper_.Step(
-      application_.inverse.wheel_rates_radps, application_.inverse.singular,
-      application_.inverse.b_min_abs, allow, application_.dt_s,
-      application_.control.mode == control::Mode::kDriving ||
-          application_.control.mode == control::Mode::kDegraded);
-  last_singular_ = wheel_shaper_.singular();
+  GateAndShape(shared_estimate_, shared_plant_, application_.dt_s, &application_.control,
+               &application_.inverse, &application_.wheel_command_radps,
+               &application_.wheels_enabled);
   return application_;
 }
 
@@ -131,7 +127,7 @@ void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {
                                   config.geometry.wheel_torque_limit_nm);
 }
 
-void TruthConfigurationSource::Update(const sim::SensorFrame& /*frame*/) {
+void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
   if (truth_ == nullptr) return;
   estimate_.config = truth_->config;
   auto fill = [](const model::EndPodAngles& a, bool contact, PodEstimate* p) {

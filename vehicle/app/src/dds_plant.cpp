@@ -4,13 +4,14 @@
 
 namespace rover::vehicle {
 
-std::unique_ptr<DdsPlant> DdsPlant::Create(dds::Participant& participant,
-                                           const std::string& vehicle_id, double sensor_timeout_s,
-                                           const Clock& clock, std::string* error) {
+Result<std::unique_ptr<DdsPlant>> DdsPlant::Create(dds::Participant& participant,
+                                                   const std::string& vehicle_id,
+                                                   double sensor_timeout_s, const Clock& clock) {
   std::unique_ptr<DdsPlant> self(new DdsPlant(vehicle_id, sensor_timeout_s, clock));
+  std::string error;
   self->writer_ =
-      dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, error);
-  if (!self->writer_) return nullptr;
+      dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, &error);
+  if (!self->writer_) return Status(StatusCode::kUnavailable, "DDS plant: " + error);
   DdsPlant* raw = self.get();
   self->reader_ = dds::Reader<msg::SensorFramePubSubType>::Create(
       participant, topics::kSensors,
@@ -22,10 +23,10 @@ std::unique_ptr<DdsPlant> DdsPlant::Create(dds::Participant& participant,
         raw->pending_.push_back(FromIdl(frame));
         raw->last_frame_mono_ns_ = raw->clock_.MonotonicNs();
       },
-      error);
-  if (!self->reader_) return nullptr;
+      &error);
+  if (!self->reader_) return Status(StatusCode::kUnavailable, "DDS plant: " + error);
   self->pending_.reserve(64);
-  return self;
+  return Result<std::unique_ptr<DdsPlant>>(std::move(self));
 }
 
 void DdsPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double /*dt_s*/) {
@@ -39,24 +40,19 @@ void DdsPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, do
   writer_->Write(command_);
 }
 
-void DdsPlant::TakeSensorFrames(std::vector<sim::SensorFrame>* frames) {
+void DdsPlant::TakeSensorFrames(std::vector<hw::SensorFrame>* frames) {
   std::lock_guard<rover::PiMutex> lock(mutex_);
   frames->insert(frames->end(), pending_.begin(), pending_.end());
   pending_.clear();
 }
 
-bool DdsPlant::Healthy(const char** why) const {
+hw::Health DdsPlant::CheckHealth() const {
   std::lock_guard<rover::PiMutex> lock(mutex_);
-  if (last_frame_mono_ns_ < 0) {
-    *why = "plant: no sensor frame from the drivers yet";
-    return false;
-  }
+  if (last_frame_mono_ns_ < 0) return hw::Health::Fault("plant: no sensor frame from the drivers yet");
   if (NsToS(clock_.MonotonicNs() - last_frame_mono_ns_) > sensor_timeout_s_) {
-    *why = "plant: sensor frames stale (drivers silent)";
-    return false;
+    return hw::Health::Fault("plant: sensor frames stale (drivers silent)");
   }
-  *why = "";
-  return true;
+  return hw::Health::Ok();
 }
 
 }  // namespace rover::vehicle

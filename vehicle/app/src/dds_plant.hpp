@@ -1,7 +1,7 @@
 #pragma once
-// Real drivers as the plant: wheel setpoints out on rt/rover/wheel_cmd, sensor
-// frames in on rt/rover/sensors. Stale sensor data makes the plant unhealthy,
-// which stops the vehicle (fail safe).
+// Real drivers as the plant (an adapter of rover/hw/plant.hpp): wheel setpoints out on
+// rt/rover/wheel_cmd, sensor frames in on rt/rover/sensors. Stale sensor data makes
+// the plant unhealthy, which stops the vehicle (fail safe).
 #include <memory>
 #include <mutex>
 #include <string>
@@ -9,21 +9,22 @@
 
 #include "rover/common/clock.hpp"
 #include "rover/common/pi_mutex.hpp"
+#include "rover/common/status.hpp"
 #include "rover/dds/endpoint.hpp"
-#include "rover/vehicle/plant.hpp"
+#include "rover/hw/plant.hpp"
 #include "rover_msgsPubSubTypes.h"
 
 namespace rover::vehicle {
 
-class DdsPlant final : public Plant {
+class DdsPlant final : public hw::Plant {
  public:
-  /// nullptr with *error when the endpoints cannot be created.
-  static std::unique_ptr<DdsPlant> Create(dds::Participant& participant,
-                                          const std::string& vehicle_id, double sensor_timeout_s,
-                                          const Clock& clock, std::string* error);
+  /// kUnavailable naming the topic when the endpoints cannot be created.
+  static Result<std::unique_ptr<DdsPlant>> Create(dds::Participant& participant,
+                                                  const std::string& vehicle_id,
+                                                  double sensor_timeout_s, const Clock& clock);
   void Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) override;
-  void TakeSensorFrames(std::vector<sim::SensorFrame>* frames) override;
-  [[nodiscard]] bool Healthy(const char** why) const override;
+  void TakeSensorFrames(std::vector<hw::SensorFrame>* frames) override;
+  [[nodiscard]] hw::Health CheckHealth() const override;
   [[nodiscard]] const char* Kind() const override { return "dds"; }
   [[nodiscard]] bool TakesSetpointsBetweenCycles() const override { return true; }
 
@@ -38,7 +39,7 @@ class DdsPlant final : public Plant {
   std::unique_ptr<dds::Reader<msg::SensorFramePubSubType>> reader_;
   // Shared with the DDS listener thread; priority inheritance for a SCHED_FIFO loop.
   mutable rover::PiMutex mutex_;
-  std::vector<sim::SensorFrame> pending_;
+  std::vector<hw::SensorFrame> pending_;
   int64_t last_frame_mono_ns_ = -1;
   uint64_t seq_ = 0;
   msg::WheelCommand command_;

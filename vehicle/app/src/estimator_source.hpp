@@ -11,7 +11,7 @@ namespace rover::vehicle {
 class EstimatorSource final : public ConfigurationSource {
  public:
   explicit EstimatorSource(estimator::EstimatorOptions options) : estimator_(std::move(options)) {}
-  void Update(const sim::SensorFrame& frame) override {
+  void Update(const hw::SensorFrame& frame) override {
     const auto& out = estimator_.Update(frame);
     estimate_.config = out.configuration;
     estimate_.front = out.front;
@@ -22,7 +22,7 @@ class EstimatorSource final : public ConfigurationSource {
     estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
-  void Rehearse(const sim::SensorFrame& frame) override {
+  void Rehearse(const hw::SensorFrame& frame) override {
     scratch_ = estimator_;  // fixed-size members only: a copy, no allocation
     scratch_.Update(frame);
   }

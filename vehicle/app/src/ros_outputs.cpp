@@ -218,8 +218,8 @@ void RosOutputs::PublishDiagnostics(const LoopDiagnostics& loop, const CycleOutp
   }
   in.singular = latest.inverse.singular;
   in.plant_kind = plant_kind;
-  in.plant_healthy = loop.plant_healthy;
-  in.plant_detail = loop.plant_detail;
+  in.plant_healthy = loop.plant.ok;
+  in.plant_detail = loop.plant.reason;
   previous_counters_ = c;
   previous_missed_ = loop.missed_deadlines;
 

@@ -5,66 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "estimator_source.hpp"
-#include "rover/sim/terrain.hpp"
-#include "rover/vehicle/plant.hpp"
+#include "sim_vehicle_fixture.hpp"
 
 namespace rover::vehicle {
 namespace {
 
-constexpr double kDt = 0.01;
-
-class CycleTest : public ::testing::Test {
+class CycleTest : public SimVehicleTest {
  protected:
-  void SetUp() override {
-    sim::SimOptions sim;
-    sim.geometry = config_.geometry;
-    sim.course = *sim::BuiltinCourse("flat").course;
-    sim.seed = 3;
-    plant_ = std::make_unique<SimPlant>(sim, 100.0, 200.0);
-  }
-  void Make(bool truth) {
-    std::unique_ptr<ConfigurationSource> source;
-    if (truth) {
-      source = std::make_unique<TruthConfigurationSource>(plant_->Truth());
-    } else {
-      source = MakeEstimatorSource(config_);
-    }
-    cycle_ = std::make_unique<VehicleCycle>(config_, clock_, std::move(source));
-    // Prime the estimator with one plant step at rest.
-    plant_->Apply(model::WheelRates::Zero(), false, kDt);
-    std::vector<sim::SensorFrame> frames;
-    plant_->TakeSensorFrames(&frames);
-    cycle_->Observe(frames);
-  }
-  control::BodyTwistCommand Cmd(double vx, double wz = 0.0) {
-    control::BodyTwistCommand c;
-    c.vehicle_id = config_.vehicle_id;
-    c.operator_id = "test";
-    c.seq = ++seq_;
-    c.stamp_ns = clock_.WallNs();
-    c.twist[control::kVx] = vx;
-    c.twist[control::kWz] = wz;
-    c.enable = true;
-    return c;
-  }
   // dx_tol [m], wheel_tol [rad/s]: tight with the true configuration, looser with
   // the estimate (IMU noise and bias leave its angles a fraction of a degree off).
   void DriveForwardAndCheck(double dx_tol, double wheel_tol);
-  const CycleOutput& Tick() {
-    clock_.AdvanceS(kDt);
-    const auto& out = cycle_->Compute(kDt, true, "");
-    plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
-    std::vector<sim::SensorFrame> frames;
-    plant_->TakeSensorFrames(&frames);
-    return cycle_->Observe(frames);
-  }
-
-  VehicleConfig config_;
-  ManualClock clock_;
-  std::unique_ptr<SimPlant> plant_;
-  std::unique_ptr<VehicleCycle> cycle_;
-  uint64_t seq_ = 0;
 };
 
 TEST_F(CycleTest, CommandedForwardSpeedMovesTheSimulatedRover) {
@@ -105,8 +58,10 @@ TEST_F(CycleTest, WatchdogStopsTheWheelsAfterTheCommandTimeout) {
   int cycles_to_zero = 0;
   while (Tick().wheel_command_radps.norm() > 0.0 && cycles_to_zero < 100) ++cycles_to_zero;
   // cmd_timeout 0.25 s = 25 cycles, then at most 2 cycles of stop ramp.
-  EXPECT_LE(cycles_to_zero, 27);
-  EXPECT_GE(cycles_to_zero, 24);
+  const int timeout_cycles = static_cast<int>(std::lround(config_.control.cmd_timeout_s / kDt));
+  ASSERT_EQ(timeout_cycles, 25);
+  EXPECT_LE(cycles_to_zero, timeout_cycles + 2);
+  EXPECT_GE(cycles_to_zero, timeout_cycles - 1);
   EXPECT_EQ(cycle_->output().control.mode, control::Mode::kStoppedNoCommand);
 }
 
@@ -117,13 +72,7 @@ TEST_F(CycleTest, EstopZeroesTheWheelsInTheSameCycle) {
     Tick();
   }
   ASSERT_GT(cycle_->output().wheel_command_radps.norm(), 1.0);
-  control::EmergencyStop e;
-  e.vehicle_id = config_.vehicle_id;
-  e.operator_id = "test";
-  e.seq = 1;
-  e.stamp_ns = clock_.WallNs();
-  e.engaged = true;
-  cycle_->controller().OnEmergencyStop(e);
+  cycle_->controller().OnEmergencyStop(TestEstop(config_, clock_, 1, /*engaged=*/true));
   cycle_->controller().OnCommand(Cmd(0.3, 0.2));
   const auto& out = Tick();
   EXPECT_EQ(out.control.mode, control::Mode::kEstop);
@@ -135,7 +84,7 @@ TEST_F(CycleTest, AnUnhealthyPlantNeverGetsMotion) {
   Make(/*truth=*/true);
   cycle_->controller().OnCommand(Cmd(0.3));
   clock_.AdvanceS(kDt);
-  const auto& out = cycle_->Compute(kDt, false, "plant: sensor frames stale");
+  const auto& out = cycle_->Compute(kDt, hw::Health::Fault("plant: sensor frames stale"));
   EXPECT_FALSE(out.wheels_enabled);
   EXPECT_EQ(out.wheel_command_radps.norm(), 0.0);
   EXPECT_EQ(out.control.mode, control::Mode::kStopped);
@@ -146,7 +95,7 @@ TEST_F(CycleTest, AnUnhealthyPlantNeverGetsMotion) {
 class ScriptedSource final : public ConfigurationSource {
  public:
   ScriptedSource() { estimate_.valid = true; }
-  void Update(const sim::SensorFrame& /*frame*/) override {}
+  void Update(const hw::SensorFrame& /*frame*/) override {}
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   ConfigurationEstimate estimate_;
 };
@@ -155,8 +104,11 @@ class ScriptedSource final : public ConfigurationSource {
 // 0.3), with hysteresis: it stays degraded until the sigma is below 5 deg, then for
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
-  VehicleConfig config;
+  VehicleConfig config = TestVehicleConfig();
   config.estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;  // off by default
+  config.estimate_uncertain_exit_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  config.control.degraded_limit_scale = 0.3;
+  config.control.degraded_hold_s = 0.3;
   ManualClock clock;
   auto src = std::make_unique<ScriptedSource>();
   ScriptedSource* source = src.get();
@@ -164,16 +116,9 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   uint64_t seq = 0;
   auto tick = [&](double sigma_deg) {
     source->estimate_.gamma_sigma_rad = {0.0, sigma_deg * 3.14159265358979323846 / 180.0, 0.0};
-    control::BodyTwistCommand cmd;
-    cmd.vehicle_id = config.vehicle_id;
-    cmd.operator_id = "test";
-    cmd.seq = ++seq;
-    cmd.stamp_ns = clock.WallNs();
-    cmd.twist[control::kVx] = 0.6;
-    cmd.enable = true;
-    cycle.controller().OnCommand(cmd);
+    cycle.controller().OnCommand(TestCommand(config, clock, ++seq, 0.6));
     clock.AdvanceS(kDt);
-    return cycle.Compute(kDt, true, "").control;
+    return cycle.Compute(kDt, hw::Health::Ok()).control;
   };
   for (int i = 0; i < 200; ++i) tick(2.0);
   EXPECT_EQ(tick(2.0).mode, control::Mode::kDriving);
@@ -206,28 +151,20 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
 // estimator's contact observer and the model's ground-following turn are exercised),
 // one rehearsing before every cycle, give bit-identical wheel commands and estimates.
 TEST(CycleRehearse, ChangesNoOutputBitForBit) {
-  VehicleConfig config;
+  const VehicleConfig config = TestVehicleConfig();
   ManualClock clock_a, clock_b;
-  sim::SimOptions sim;
-  sim.geometry = config.geometry;
-  sim.course = *sim::BuiltinCourse("step40").course;
-  sim.seed = 5;
-  SimPlant plant_a(sim, 100.0, 200.0), plant_b(sim, 100.0, 200.0);
+  const sim::SimOptions sim = TestSimOptions(config, "step40", 5);
+  sim::SimPlant plant_a(sim, config.loop_rate_hz, config.sim.rate_hz);
+  sim::SimPlant plant_b(sim, config.loop_rate_hz, config.sim.rate_hz);
   VehicleCycle a(config, clock_a, MakeEstimatorSource(config));
   VehicleCycle b(config, clock_b, MakeEstimatorSource(config));
-  std::vector<sim::SensorFrame> frames;
-  auto tick = [&](VehicleCycle& c, SimPlant& p, ManualClock& clk, bool rehearse, uint64_t seq) {
-    control::BodyTwistCommand cmd;
-    cmd.vehicle_id = config.vehicle_id;
-    cmd.operator_id = "test";
-    cmd.seq = seq;
-    cmd.stamp_ns = clk.WallNs();
-    cmd.twist[control::kVx] = 0.3;
-    cmd.enable = true;
-    c.controller().OnCommand(cmd);
+  std::vector<hw::SensorFrame> frames;
+  auto tick = [&](VehicleCycle& c, sim::SimPlant& p, ManualClock& clk, bool rehearse,
+                  uint64_t seq) {
+    c.controller().OnCommand(TestCommand(config, clk, seq, 0.3));
     if (rehearse) c.Rehearse();
     clk.AdvanceS(kDt);
-    const auto& out = c.Compute(kDt, true, "");
+    const auto& out = c.Compute(kDt, hw::Health::Ok());
     p.Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
     frames.clear();
     p.TakeSensorFrames(&frames);

@@ -6,56 +6,23 @@
 
 #include <random>
 
-#include "rover/sim/terrain.hpp"
 #include "rover/vehicle/cycle.hpp"
-#include "rover/vehicle/plant.hpp"
+#include "sim_vehicle_fixture.hpp"
 
 namespace rover::vehicle {
 namespace {
 
-constexpr double kDt = 0.01;
-
-class EventPathTest : public ::testing::Test {
+class EventPathTest : public SimVehicleTest {
  protected:
-  void SetUp() override {
-    sim::SimOptions sim;
-    sim.geometry = config_.geometry;
-    sim.course = *sim::BuiltinCourse("flat").course;
-    sim.seed = 5;
-    plant_ = std::make_unique<SimPlant>(sim, 100.0, 200.0);
-    cycle_ = std::make_unique<VehicleCycle>(
-        config_, clock_, std::make_unique<TruthConfigurationSource>(plant_->Truth()));
-    plant_->Apply(model::WheelRates::Zero(), false, kDt);
-    Observe();
-  }
-  void Observe() {
-    std::vector<sim::SensorFrame> frames;
-    plant_->TakeSensorFrames(&frames);
-    cycle_->Observe(frames);
-    cycle_->ShareEstimate();
-  }
+  void SetUp() override { Make(/*truth=*/true, "flat", /*seed=*/5); }
   control::BodyTwistCommand Cmd(double vx, double wz) {
-    control::BodyTwistCommand c;
-    c.vehicle_id = config_.vehicle_id;
-    c.operator_id = "burst";
-    c.seq = ++seq_;
-    c.stamp_ns = clock_.WallNs();
-    c.twist[control::kVx] = vx;
-    c.twist[control::kWz] = wz;
-    c.enable = true;
-    return c;
+    return TestCommand(config_, clock_, ++seq_, vx, wz, "burst");
   }
   // Largest per-axis change the limits allow from `cur` toward `tgt` in dt.
   static double Allowed(const control::AxisLimit& lim, double cur, double tgt, double dt) {
     const bool speeding_up = cur * tgt >= 0.0 && std::abs(tgt) > std::abs(cur);
     return (speeding_up ? lim.max_accel : lim.max_decel) * dt + 1e-12;
   }
-
-  VehicleConfig config_;
-  ManualClock clock_;
-  std::unique_ptr<SimPlant> plant_;
-  std::unique_ptr<VehicleCycle> cycle_;
-  uint64_t seq_ = 0;
 };
 
 TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
@@ -100,7 +67,7 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
     EXPECT_EQ(a.wheels_enabled, cycles > 0);
     if (ms % 10 == 5) {  // the loop's cycle, half-way between two events
       clock_.AdvanceNs(500000);
-      const auto& out = cycle_->Compute(kDt, true, "");
+      const auto& out = cycle_->Compute(kDt, hw::Health::Ok());
       ++cycles;
       check(out.control.limited);
       plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
@@ -116,30 +83,24 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
 TEST_F(EventPathTest, SteadyBurstReachesTheTargetAtTheAccelerationLimit) {
   // 0 -> 0.8 m/s at 0.8 m/s^2 takes 1 s whether it is applied by 1 kHz events, by the
   // 100 Hz loop, or both: the limits integrate over time, not over applications.
-  (void)cycle_->Compute(kDt, true, "");  // t = 0: the first application
+  (void)cycle_->Compute(kDt, hw::Health::Ok());  // t = 0: the first application
   for (int ms = 1; ms <= 500; ++ms) {
     clock_.AdvanceNs(1000000);
     (void)cycle_->controller().OnCommand(Cmd(0.8, 0.0));
     (void)cycle_->ApplyNow();
-    if (ms % 10 == 0) (void)cycle_->Compute(kDt, true, "");
+    if (ms % 10 == 0) (void)cycle_->Compute(kDt, hw::Health::Ok());
   }
   EXPECT_NEAR(cycle_->ApplyNow().control.limited[control::kVx], 0.4, 1e-9);
 }
 
 TEST_F(EventPathTest, FailSafeGatesHoldOnTheEventPath) {
-  (void)cycle_->Compute(kDt, true, "");
+  (void)cycle_->Compute(kDt, hw::Health::Ok());
   clock_.AdvanceS(kDt);
   (void)cycle_->controller().OnCommand(Cmd(0.5, 0.0));
   clock_.AdvanceS(kDt);
   EXPECT_TRUE(cycle_->ApplyNow().wheels_enabled);
   // E-stop: zero at once on the next application.
-  control::EmergencyStop e;
-  e.vehicle_id = config_.vehicle_id;
-  e.operator_id = "burst";
-  e.seq = 1;
-  e.stamp_ns = clock_.WallNs();
-  e.engaged = true;
-  ASSERT_TRUE(cycle_->controller().OnEmergencyStop(e));
+  ASSERT_TRUE(cycle_->controller().OnEmergencyStop(TestEstop(config_, clock_, 1, /*engaged=*/true)));
   clock_.AdvanceS(0.001);
   const auto& stopped = cycle_->ApplyNow();
   EXPECT_FALSE(stopped.wheels_enabled);
@@ -147,7 +108,7 @@ TEST_F(EventPathTest, FailSafeGatesHoldOnTheEventPath) {
   // An unhealthy plant (as the loop last saw it) never gets motion from an event either.
   EventPathTest::TearDown();
   SetUp();
-  (void)cycle_->Compute(kDt, false, "plant: test");
+  (void)cycle_->Compute(kDt, hw::Health::Fault("plant: test"));
   (void)cycle_->controller().OnCommand(Cmd(0.5, 0.0));
   clock_.AdvanceS(kDt);
   EXPECT_FALSE(cycle_->ApplyNow().wheels_enabled);

@@ -13,7 +13,7 @@ void BM_EstimatorUpdate(benchmark::State& state) {
   o.course = *rover::sim::BuiltinCourse("stairs").course;
   o.joint_encoders_enabled = false;
   rover::sim::Simulator sim(o);
-  std::vector<rover::sim::SensorFrame> frames;
+  std::vector<rover::hw::SensorFrame> frames;
   for (int k = 0; k < 3000; ++k) {
     sim.Step(sim.NoSlipWheelRates(0.3), 0.005);
     frames.push_back(sim.LatestSensors());

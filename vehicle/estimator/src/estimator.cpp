@@ -47,10 +47,10 @@ Eigen::Matrix3d DRy(double a) {
 // nearly every call here is already in range.
 double Wrap(double a) { return (a >= -kPi && a <= kPi) ? a : std::remainder(a, 2.0 * kPi); }
 
-bool Finite(const sim::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
+bool Finite(const hw::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
 
 // Unit specific force of a plausible quasi-static accelerometer sample, or nothing.
-bool UnitUp(const sim::ImuSample& s, double g, Eigen::Vector3d* u) {
+bool UnitUp(const hw::ImuSample& s, double g, Eigen::Vector3d* u) {
   const double n = s.accel_mps2.norm();
   if (!(n > 0.5 * g && n < 1.5 * g)) return false;
   *u = s.accel_mps2 / n;
@@ -104,7 +104,7 @@ bool Estimator::Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovat
   return true;
 }
 
-void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vector3d& u_B) {
+void Estimator::InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B) {
   PodFilter& f = pods_[static_cast<std::size_t>(j)];
   const double s0 = options_.initial_sigma_rad;
   const double sr = options_.initial_rate_sigma_radps;
@@ -117,7 +117,7 @@ void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vecto
     f.initialized = true;
     return;
   }
-  const sim::JointEncoderSample& enc = frame.pod_joints(j);
+  const hw::JointEncoderSample& enc = frame.pod_joints(j);
   if (options_.use_joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) &&
       std::isfinite(enc.beta_rad)) {
     f.x(0) = enc.alpha_rad;
@@ -126,7 +126,7 @@ void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vecto
     return;
   }
   Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
-  const sim::ImuSample& imu = frame.pod_imu(j);
+  const hw::ImuSample& imu = frame.pod_imu(j);
   if (!imu.valid || !Finite(imu) || !UnitUp(imu, options_.geometry.gravity_mps2, &u_P)) return;
   // Solve R_BP(alpha, beta)^T u_B = u_P by Gauss-Newton from zero.
   Eigen::Vector2d ab = Eigen::Vector2d::Zero();
@@ -144,11 +144,11 @@ void Estimator::InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vecto
   f.initialized = true;
 }
 
-void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool body_ok,
+void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok,
                           const Eigen::Vector3d& u_B) {
   const auto jj = static_cast<std::size_t>(j);
   PodFilter& f = pods_[jj];
-  const sim::ImuSample& imu = frame.pod_imu(j);
+  const hw::ImuSample& imu = frame.pod_imu(j);
   const double g = options_.geometry.gravity_mps2;
   Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
   const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
@@ -276,7 +276,7 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
     absolute_rejected = !Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
   }
   // Optional joint encoders.
-  const sim::JointEncoderSample& enc = frame.pod_joints(j);
+  const hw::JointEncoderSample& enc = frame.pod_joints(j);
   if (options_.use_joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) &&
       std::isfinite(enc.beta_rad)) {
     Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
@@ -301,7 +301,7 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
   f.x(1) = Wrap(f.x(1));
 }
 
-void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
+void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   if (!body_ok || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized) return;
   const model::Geometry& geo = options_.geometry;
   std::array<double, 3> s{};
@@ -537,7 +537,7 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   }
 }
 
-const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
+const EstimatorOutput& Estimator::Update(const hw::SensorFrame& frame) {
   const double g = options_.geometry.gravity_mps2;
   double dt = frame.dt_s;
   if (!(dt > 0.0 && dt < 0.5)) dt = 0.0;

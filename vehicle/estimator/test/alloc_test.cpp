@@ -46,7 +46,7 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   so.course = *sim::BuiltinCourse("stairs").course;
   so.joint_encoders_enabled = false;
   sim::Simulator sim(so);
-  std::vector<sim::SensorFrame> frames;
+  std::vector<hw::SensorFrame> frames;
   frames.reserve(2000);
   for (int k = 0; k < 2000; ++k) {
     sim.Step(sim.NoSlipWheelRates(0.3), 0.005);
@@ -61,7 +61,7 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   control::WheelShaper shaper;
   const long before = g_allocations.load();
   double sum = 0.0;
-  for (const sim::SensorFrame& f : frames) {
+  for (const hw::SensorFrame& f : frames) {
     sum += ea.Update(f).front.gamma_rad + eb.Update(f).rear.alpha_rad;
     sum += shaper.Step(control::WheelVector::Constant(1.0), false, 1.0, true, 0.005)(0);
   }

@@ -41,7 +41,7 @@ struct Scenario {
   double speed_mps = 0.3;
   double x_end_m = 5.5;
   /// Per-step hook: truth, estimate, frame index; may edit the frame before the update.
-  std::function<void(const sim::GroundTruth&, sim::SensorFrame&, int)> edit_frame;
+  std::function<void(const sim::GroundTruth&, hw::SensorFrame&, int)> edit_frame;
   std::function<void(const sim::GroundTruth&, const EstimatorOutput&, int)> check;
   double t_from_s = 0.0;  ///< errors accumulate from here
   double t_to_s = 1e9;
@@ -80,7 +80,7 @@ Errors Drive(const Scenario& run) {
   double se_g = 0.0;
   std::array<double, 3> last_gamma{};
   std::array<double, 3> jump_time{-1.0, -1.0, -1.0};
-  sim::SensorFrame frame = sim.LatestSensors();
+  hw::SensorFrame frame = sim.LatestSensors();
   est.Update(frame);
   for (int k = 0; k < 40000 && sim.Truth().course_x_m < run.x_end_m; ++k) {
     const sim::GroundTruth& t0 = sim.Truth();
@@ -283,7 +283,7 @@ TEST(estimator_Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
 TEST(estimator_Estimator, GatesAccelerometerOutliers) {
   Scenario run;
   run.sim = Course("stairs", 7);
-  run.edit_frame = [](const sim::GroundTruth&, sim::SensorFrame& f, int k) {
+  run.edit_frame = [](const sim::GroundTruth&, hw::SensorFrame& f, int k) {
     if (k % 37 == 5) f.front_imu.accel_mps2.x() += 3.0;  // ~17 deg tilt spike
     if (k % 53 == 7) f.rear_joints = {};                 // (no encoders anyway)
   };
@@ -324,7 +324,7 @@ TEST(estimator_Estimator, BodyImuDropoutAndGarbageDoNotDiverge) {
   run.sim = Course("step40", 10);
   run.sim.dropouts.push_back({sim::SensorId::kBodyImu, 1.0, 1.5});
   run.sim.dropouts.push_back({sim::SensorId::kWheelEncoders, 2.0, 2.5});
-  run.edit_frame = [](const sim::GroundTruth&, sim::SensorFrame& f, int k) {
+  run.edit_frame = [](const sim::GroundTruth&, hw::SensorFrame& f, int k) {
     if (k == 300) f.front_imu.gyro_radps.x() = std::nan("");
     if (k == 301) f.rear_imu.accel_mps2.setConstant(1e300);
     if (k == 302) f.dt_s = -1.0;

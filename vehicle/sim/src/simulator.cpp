@@ -441,7 +441,7 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
   frame_.dt_s = dt_s;
   const Eigen::Vector3d g_W{0.0, 0.0, options_.geometry.gravity_mps2};
   const SensorId ids[3] = {SensorId::kBodyImu, SensorId::kFrontImu, SensorId::kRearImu};
-  ImuSample* imus[3] = {&frame_.body_imu, &frame_.front_imu, &frame_.rear_imu};
+  hw::ImuSample* imus[3] = {&frame_.body_imu, &frame_.front_imu, &frame_.rear_imu};
   const std::array<Eigen::Vector3d, 3> p_imu{truth_.X_WB.translation(), truth_.p_WC[1],
                                              truth_.p_WC[2]};
   const double walk_g = noisy ? options_.imu.gyro_bias_walk_radps_rts * std::sqrt(dt_s) : 0.0;
@@ -470,7 +470,7 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     }
     R_prev_[k] = R_now;
     if (k == 0) truth_.w_WB_B = w;
-    ImuSample& s = *imus[k];
+    hw::ImuSample& s = *imus[k];
     const Eigen::Vector3d ng = noise3(sg);
     const Eigen::Vector3d na = noise3(sa);
     s.valid = !Dropped(ids[k]);
@@ -492,7 +492,7 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
   }
   const SensorId jid[2] = {SensorId::kFrontJoints, SensorId::kRearJoints};
   for (int j = 1; j <= 2; ++j) {
-    JointEncoderSample& je = frame_.pod_joints(j);
+    hw::JointEncoderSample& je = frame_.pod_joints(j);
     const double na = n01(rng_);
     const double nb = n01(rng_);
     const double sj = noisy ? options_.joint_encoder_noise_rad : 0.0;

@@ -168,7 +168,7 @@ TEST(sim_Simulator, DeterministicForASeed) {
     std::vector<double> out;
     for (int k = 0; k < 600; ++k) {
       sim.Step(WheelRates::Constant(1.2), 0.005);
-      const SensorFrame& f = sim.LatestSensors();
+      const hw::SensorFrame& f = sim.LatestSensors();
       out.push_back(f.body_imu.gyro_radps.y());
       out.push_back(f.front_imu.accel_mps2.x());
       out.push_back(f.wheels.rate_radps[2]);
@@ -189,7 +189,7 @@ TEST(sim_Simulator, SensorsMatchTruthWithoutNoise) {
   o.imu.motion_acceleration = false;  // the gravity-only accelerometer
   Simulator sim(o);
   Drive(sim, 0.3, 3.0, [&](const GroundTruth& t) {
-    const SensorFrame& f = sim.LatestSensors();
+    const hw::SensorFrame& f = sim.LatestSensors();
     // Gravity in each IMU frame: accel = R_WS^T * (0, 0, g).
     const Eigen::Vector3d g{0.0, 0.0, 9.8};
     EXPECT_LT((f.front_imu.accel_mps2 - t.R_WP[1].transpose() * g).norm(), 1e-9);
@@ -215,8 +215,8 @@ TEST(sim_Simulator, AccelerometersMeasureTheMotionAccelerationOfTheirPoint) {
     ASSERT_EQ(sim.Step(model::WheelRates::Constant(0.3 / 0.24), dt), StepStatus::kOk);
     const GroundTruth& t = sim.Truth();
     const std::array<Eigen::Vector3d, 3> p2{t.X_WB.translation(), t.p_WC[1], t.p_WC[2]};
-    const SensorFrame& f = sim.LatestSensors();
-    const sim::ImuSample* imu[3] = {&f.body_imu, &f.front_imu, &f.rear_imu};
+    const hw::SensorFrame& f = sim.LatestSensors();
+    const hw::ImuSample* imu[3] = {&f.body_imu, &f.front_imu, &f.rear_imu};
     for (std::size_t i = 0; i < 3; ++i) {
       const Eigen::Vector3d a = k == 0 ? Eigen::Vector3d((p2[i] - p1[i]) / (dt * dt))
                                        : Eigen::Vector3d((p2[i] - 2.0 * p1[i] + p0[i]) / (dt * dt));

@@ -15,7 +15,8 @@
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/estimator.hpp"
 #include "rover/model/model.hpp"
-#include "rover/sim/sensor_frame.hpp"
+#include "rover/hw/plant.hpp"
+#include "rover/hw/sensor_frame.hpp"
 #include "rover/sim/simulator.hpp"
 #include "rover/vehicle/config.hpp"
 
@@ -40,11 +41,11 @@ struct ConfigurationEstimate {
 class ConfigurationSource {
  public:
   virtual ~ConfigurationSource() = default;
-  virtual void Update(const sim::SensorFrame& frame) = 0;
+  virtual void Update(const hw::SensorFrame& frame) = 0;
   [[nodiscard]] virtual const ConfigurationEstimate& Estimate() const = 0;
   /// Runs an update on a scratch copy, leaving the estimate untouched: a cache warm-up
   /// (see VehicleCycle::Rehearse). Default: nothing.
-  virtual void Rehearse(const sim::SensorFrame& /*frame*/) {}
+  virtual void Rehearse(const hw::SensorFrame& /*frame*/) {}
 };
 
 struct CycleOutput {
@@ -59,8 +60,7 @@ struct CycleOutput {
   ConfigurationEstimate estimate;
   /// The estimate is uncertain beyond the configured threshold (the controller drives degraded).
   bool estimate_uncertain = false;
-  bool plant_healthy = true;
-  const char* plant_detail = "";
+  hw::Health plant;                   ///< as the loop saw it this cycle
   /// Accumulated wheel angles of the newest encoder sample and its plant time
   /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
   std::array<double, model::kNumWheels> wheel_angle_rad{};
@@ -85,12 +85,12 @@ class VehicleCycle {
   control::Controller& controller() { return controller_; }
 
   /// Computes this period's wheel rates from the commands and the current estimate.
-  /// `plant_healthy` false forces a stop (fail safe) with `plant_detail` as the reason.
-  const CycleOutput& Compute(double dt_s, bool plant_healthy, const char* plant_detail);
+  /// An unhealthy `plant` forces a stop (fail safe) with its reason as the detail.
+  const CycleOutput& Compute(double dt_s, const hw::Health& plant);
 
   /// After the plant ran: feeds the new sensor frames to the estimator and keeps the
   /// measured wheel rates. What only the published state needs is ComputeMonitoring.
-  const CycleOutput& Observe(const std::vector<sim::SensorFrame>& frames);
+  const CycleOutput& Observe(const std::vector<hw::SensorFrame>& frames);
 
   /// Cache warm-up, results discarded, no state changed: the inverse model on the
   /// current estimate and an estimator update of the last frame on a scratch copy. The
@@ -122,6 +122,14 @@ class VehicleCycle {
   [[nodiscard]] model::InverseResult InverseOnEstimate() const;
   [[nodiscard]] model::InverseResult InverseOn(const ConfigurationEstimate& estimate,
                                                const control::Twist& limited) const;
+  /// The tail both paths share after the controller step: the inverse model on
+  /// `estimate`, the fail-safe gates (e-stop, plant health, estimate valid; the mode
+  /// and detail say why), the wheel shaping over `step_s` and the singular flag's
+  /// hysteresis for the next controller step.
+  void GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant,
+                    double step_s, control::ControlOutput* control,
+                    model::InverseResult* inverse, model::WheelRates* wheel_command_radps,
+                    bool* wheels_enabled);
 
   VehicleConfig config_;
   const Clock& clock_;
@@ -131,12 +139,13 @@ class VehicleCycle {
   bool last_singular_ = false;
   control::WheelShaper wheel_shaper_;  ///< acceleration limit, singular hysteresis
   bool uncertain_ = false;  ///< gamma uncertainty beyond the threshold (hysteresis)
-  sim::SensorFrame last_frame_;
+  hw::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed
   // Shared by Compute and ApplyNow (both under the app's command lock).
   ConfigurationEstimate shared_estimate_;
-  bool shared_plant_healthy_ = false;
+  /// Unknown until the first Compute: no motion from an event before it (fail safe).
+  hw::Health shared_plant_ = hw::Health::Fault("plant: not checked yet");
   int64_t last_apply_mono_ns_ = -1;
   bool applied_since_compute_ = false;
   CommandApplication application_;
@@ -152,7 +161,7 @@ void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out);
 class TruthConfigurationSource final : public ConfigurationSource {
  public:
   explicit TruthConfigurationSource(const sim::GroundTruth* truth) : truth_(truth) {}
-  void Update(const sim::SensorFrame& frame) override;
+  void Update(const hw::SensorFrame& frame) override;
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
 
  private:

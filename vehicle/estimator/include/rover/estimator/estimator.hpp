@@ -17,7 +17,7 @@
 #include <optional>
 
 #include "rover/model/geometry.hpp"
-#include "rover/sim/sensor_frame.hpp"
+#include "rover/hw/sensor_frame.hpp"
 
 namespace rover::estimator {
 
@@ -136,7 +136,7 @@ class Estimator {
 
   /// Consumes one frame; returns the estimate after it. Invalid or missing sensors are
   /// skipped (see the header comment); non-finite samples count as invalid.
-  const EstimatorOutput& Update(const sim::SensorFrame& frame);
+  const EstimatorOutput& Update(const hw::SensorFrame& frame);
 
   [[nodiscard]] const EstimatorOutput& Output() const { return out_; }
   /// Forgets everything; the next frame initialises again.
@@ -155,10 +155,10 @@ class Estimator {
   template <int M>
   bool Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovation,
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
-  void InitPod(int j, const sim::SensorFrame& frame, const Eigen::Vector3d& u_B);
-  void UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool body_ok,
+  void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
+  void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok,
                  const Eigen::Vector3d& u_B);
-  void UpdateGamma(const sim::SensorFrame& frame, bool body_ok);
+  void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   void Publish(double stamp_s);
 
   EstimatorOptions options_;

@@ -58,7 +58,7 @@
 #include <vector>
 
 #include "rover/model/geometry.hpp"
-#include "rover/sim/sensor_frame.hpp"
+#include "rover/hw/sensor_frame.hpp"
 #include "rover/sim/terrain.hpp"
 
 namespace rover::sim {
@@ -151,7 +151,7 @@ class Simulator {
   StepStatus Step(const WheelRates& cmd, double dt_s);
 
   [[nodiscard]] const GroundTruth& Truth() const { return truth_; }
-  [[nodiscard]] const SensorFrame& LatestSensors() const { return frame_; }
+  [[nodiscard]] const hw::SensorFrame& LatestSensors() const { return frame_; }
   [[nodiscard]] const SimOptions& Options() const { return options_; }
 
   /// The simulator's own no-slip wheel rates for a forward path speed [m/s] and yaw rate
@@ -215,7 +215,7 @@ class Simulator {
   std::array<double, 3> rolled_prev_{};
 
   GroundTruth truth_;
-  SensorFrame frame_;
+  hw::SensorFrame frame_;
   std::array<Eigen::Matrix3d, 3> R_prev_;
   std::mt19937 rng_;
   std::array<Eigen::Vector3d, 3> gyro_bias_;

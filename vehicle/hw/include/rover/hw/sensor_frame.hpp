@@ -1,11 +1,12 @@
 #pragma once
-// The plain sensor frame the vehicle's estimator consumes: what the simulator produces
-// and what a hardware plant would fill from its drivers. No DDS, no allocation.
+// The plain sensor frame the vehicle's estimator consumes: what a plant delivers
+// (rover/hw/plant.hpp), whether the simulator produces it or real drivers fill it.
+// No DDS, no allocation.
 #include <Eigen/Core>
 
 #include <array>
 
-namespace rover::sim {
+namespace rover::hw {
 
 /// One strap-down IMU sample, in the IMU's own frame (B for the body IMU, Pj for pod j).
 struct ImuSample {
@@ -48,4 +49,4 @@ struct SensorFrame {
   [[nodiscard]] JointEncoderSample& pod_joints(int j) { return j == 1 ? front_joints : rear_joints; }
 };
 
-}  // namespace rover::sim
+}  // namespace rover::hw

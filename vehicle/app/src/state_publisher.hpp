@@ -1,0 +1,68 @@
+#pragma once
+// rt/rover/state and rt/rover/diagnostics (and the ROS 2 outputs) from their own
+// thread at normal priority (docs/CONTROL.md "The loop and its threads"): the forward
+// model and traction ellipsoid the state needs (monitoring, no control decision
+// depends on them), the IDL conversion and the DDS writes stay out of the control
+// loop. The loop posts a copy of the cycle's output; a slow writer only ever sees the
+// newest one. The destructor writes what is still pending, then joins the thread.
+#include <condition_variable>
+#include <cstdint>
+#include <thread>
+
+#include "endpoints.hpp"
+#include "loop.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/pi_mutex.hpp"
+#include "rover/sim/simulator.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
+
+namespace rover::vehicle {
+
+class StatePublisher final : public StateSink {
+ public:
+  /// `truth` (the simulator's, else nullptr) is read by PostState on the loop thread,
+  /// the one that steps the simulator. `endpoints` must outlive the publisher.
+  StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
+                 const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock);
+  ~StatePublisher() override;
+  StatePublisher(const StatePublisher&) = delete;
+  StatePublisher& operator=(const StatePublisher&) = delete;
+
+  void PostState(const CycleOutput& out) override;
+  void PostDiagnostics(const LoopDiagnostics& diagnostics) override;
+
+ private:
+  struct Snapshot {
+    CycleOutput cycle;
+    sim::GroundTruth truth;
+    bool has_truth = false;
+    int64_t stamp_ns = 0;
+    uint64_t seq = 0;
+  };
+  void Loop();
+  void Write(Snapshot& snap);
+  void Write(const LoopDiagnostics& loop, const Snapshot& latest);
+
+  const VehicleConfig& config_;
+  VehicleEndpoints& endpoints_;
+  const char* plant_kind_;
+  const sim::GroundTruth* truth_;
+  const Clock& clock_;
+  uint64_t state_seq_ = 0;  // loop thread
+  // The mailbox between the loop and the thread.
+  rover::PiMutex mutex_;
+  std::condition_variable_any ready_;
+  bool stop_ = false;
+  bool state_pending_ = false;
+  bool diag_pending_ = false;
+  Snapshot state_;
+  LoopDiagnostics diag_;
+  // The thread's own.
+  msg::VehicleState state_msg_;
+  msg::Diagnostics diag_msg_;
+  uint64_t diag_seq_ = 0;
+  std::thread thread_;  // last: starts once everything above exists
+};
+
+}  // namespace rover::vehicle
