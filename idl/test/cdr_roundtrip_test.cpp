@@ -150,6 +150,8 @@ TEST(TypeNames, GeneratedNamesMatchTheTopicTable) {
   EXPECT_EQ(rover::msg::WheelCommandPubSubType().getName(), rover::topics::kWheelCmd.type_name);
   EXPECT_EQ(rover::msg::SensorFramePubSubType().getName(), rover::topics::kSensors.type_name);
   EXPECT_EQ(foxglove::CompressedImagePubSubType().getName(), rover::topics::kDashboardImage.type_name);
+  EXPECT_EQ(rover::msg::SimTruthPubSubType().getName(), rover::topics::kSimTruth.type_name);
+  EXPECT_TRUE(rover::msg::SimTruthPubSubType().m_isGetKeyDefined);
   // Keyed per-vehicle types expose a key; the ROS type does not.
   EXPECT_TRUE(rover::msg::VehicleStatePubSubType().m_isGetKeyDefined);
   EXPECT_FALSE(geometry_msgs::msg::dds_::Twist_PubSubType().m_isGetKeyDefined);

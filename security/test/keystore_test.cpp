@@ -87,6 +87,32 @@ TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
   EXPECT_NE(xml.find("<default>DENY</default>"), std::string::npos);
 }
 
+TEST_F(Keystore, SimulatorTruthIsPublishedByTheVehicleAndReadByTheViews) {
+  // rt/rover/sim/truth (the simulator's ground truth): the vehicle writes it; operator,
+  // monitor, recorder and live read it (the last two read every topic).
+  for (const char* role : {"vehicle", "operator", "monitor"}) {
+    ASSERT_TRUE(Create(dir_.string(), role, role, Valid()).ok) << role;
+    const std::string xml = Slurp(EnclavePaths(dir_.string(), role).dir + "/permissions.xml");
+    const auto truth = xml.find("<topic>rt/rover/sim/truth</topic>");
+    ASSERT_NE(truth, std::string::npos) << role;
+    const auto subscribe = xml.find("<subscribe>");
+    ASSERT_NE(subscribe, std::string::npos) << role;
+    // The vehicle's grant lists it under <publish> (before <subscribe>), the views' under <subscribe>.
+    if (std::string(role) == "vehicle") {
+      EXPECT_LT(truth, subscribe) << xml;
+      EXPECT_EQ(xml.find("<topic>rt/rover/sim/truth</topic>", subscribe), std::string::npos) << xml;
+    } else {
+      EXPECT_GT(truth, subscribe) << xml;
+    }
+  }
+  Rules recorder;
+  ASSERT_TRUE(RoleRules("recorder", &recorder));
+  EXPECT_EQ(recorder.subscribe, std::vector<std::string>{"*"});
+  Rules live;
+  ASSERT_TRUE(RoleRules("live", &live));
+  EXPECT_EQ(live.subscribe, std::vector<std::string>{"*"});
+}
+
 TEST_F(Keystore, TamperedPermissionsFailTheSignature) {
   ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
   const auto f = EnclavePaths(dir_.string(), "operator");

@@ -81,3 +81,15 @@ rover_cc_test(NAME event_path_integration_test
   RESOURCE_LOCK rover_stack)
 target_compile_definitions(event_path_integration_test PRIVATE ${ROVER_INTEGRATION_DEFS})
 add_dependencies(event_path_integration_test rover_vehicle)
+
+# rt/rover/sim/truth (issue 15): the recorded gamma error (state joined with truth)
+# against the vehicle's in-process figure; absent with --plant dds.
+rover_cc_test(NAME sim_truth_test
+  SOURCES sim_truth_test.cpp
+  LIBS rover::dds rover::mcap rover::sim rover::test_support
+  LABELS integration
+  TIMEOUT 180
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(sim_truth_test PRIVATE ${ROVER_INTEGRATION_DEFS}
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>")
+add_dependencies(sim_truth_test rover_vehicle rover_bridge rover_test_commander)

@@ -18,7 +18,8 @@ add_executable(rover_vehicle
   src/main.cpp
   src/convert.cpp
   src/dds_plant.cpp
-  src/ros_outputs.cpp)
+  src/ros_outputs.cpp
+  src/truth_publisher.cpp)
 set_target_properties(rover_vehicle PROPERTIES OUTPUT_NAME rover-vehicle
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli rover::ros)
@@ -30,6 +31,11 @@ rover_cc_test(NAME vehicle_core_test
 if(TARGET vehicle_core_test)
   target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The IDL conversions at the vehicle's DDS edge (no DDS entities: CDR round trips).
+rover_cc_test(NAME vehicle_convert_test
+  SOURCES test/convert_test.cpp src/convert.cpp
+  LIBS rover::vehicle_core rover::idl)
 
 # The command line as a user meets it: --help, unknown or bad options, a bad or
 # missing config file (exit 2 with a message naming the culprit), flags over the file.

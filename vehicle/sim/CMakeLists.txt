@@ -9,14 +9,15 @@ target_link_libraries(rover_sensor_frame INTERFACE Eigen3::Eigen)
 # rover::sim: terrain courses and the quasi-static kinematic plant (pure, no DDS).
 add_library(rover_sim
   src/terrain.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/gamma_error.cpp)
 add_library(rover::sim ALIAS rover_sim)
 target_include_directories(rover_sim PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_sim PUBLIC rover::sensor_frame rover::model_geometry Eigen3::Eigen)
 rover_target_warnings(rover_sim)
 
 rover_cc_test(NAME sim_test
-  SOURCES test/terrain_test.cpp test/simulator_test.cpp
+  SOURCES test/terrain_test.cpp test/simulator_test.cpp test/gamma_error_test.cpp
   LIBS rover::sim)
 
 rover_cc_benchmark(NAME sim_bench

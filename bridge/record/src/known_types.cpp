@@ -29,6 +29,8 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeKnownTypeSupport(cons
       {"rover::msg::PodGeometry", [] { return std::make_unique<rover::msg::PodGeometryPubSubType>(); }},
       {"rover::msg::DiagnosticValue", [] { return std::make_unique<rover::msg::DiagnosticValuePubSubType>(); }},
       {"rover::msg::ImuSample", [] { return std::make_unique<rover::msg::ImuSamplePubSubType>(); }},
+      {"rover::msg::SimTruth", [] { return std::make_unique<rover::msg::SimTruthPubSubType>(); }},
+      {"rover::msg::EndPodTruth", [] { return std::make_unique<rover::msg::EndPodTruthPubSubType>(); }},
       {"geometry_msgs::msg::dds_::Vector3_", [] { return std::make_unique<geometry_msgs::msg::dds_::Vector3_PubSubType>(); }},
       {"geometry_msgs::msg::dds_::Twist_", [] { return std::make_unique<geometry_msgs::msg::dds_::Twist_PubSubType>(); }},
       {"foxglove::Time", [] { return std::make_unique<foxglove::TimePubSubType>(); }},

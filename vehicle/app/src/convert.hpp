@@ -47,4 +47,9 @@ void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char*
 
 msg::VehicleMode ToIdl(control::Mode mode);
 
+/// rt/rover/sim/truth from the simulator's truth, stamped with the stamp and seq of
+/// the VehicleState it pairs with (docs/ROS2.md "Simulator truth").
+void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns,
+           uint64_t seq, msg::SimTruth* out);
+
 }  // namespace rover::vehicle

@@ -24,6 +24,7 @@
 #include "dds_plant.hpp"
 #include "estimator_source.hpp"
 #include "ros_outputs.hpp"
+#include "truth_publisher.hpp"  // [sim truth] rt/rover/sim/truth + in-process gamma error
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/pi_mutex.hpp"
@@ -132,6 +133,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   auto diag_writer =
       Writer<msg::DiagnosticsPubSubType>::Create(*participant, topics::kDiagnostics, &error);
   if (!state_writer || !desc_writer || !diag_writer) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+  // [sim truth] inert (no writer, no topic) unless the plant is the simulator.
+  auto truth_publisher = rover::vehicle::SimTruthPublisher::Create(*participant, config, plant->Truth(), &error);
+  if (!truth_publisher) {
     ROVER_LOG_ERROR("DDS: {}", error);
     return 1;
   }
@@ -274,10 +281,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
                                                  snap.has_truth ? &snap.truth : nullptr};
         rover::vehicle::ToIdl(config, snap.cycle, extras, &state_msg);
         state_writer->Write(state_msg);
+        if (snap.has_truth) truth_publisher->Publish(snap.truth, snap.stamp_ns, snap.seq);  // [sim truth]
         if (ros_outputs) ros_outputs->PublishState(snap.cycle, snap.stamp_ns);
       }
       if (diag_due) {
         rover::vehicle::ToIdl(config, loop, plant->Kind(), ++diag_seq, &diag_msg);
+        truth_publisher->AddDiagnostics(&diag_msg);  // [sim truth]
         diag_writer->Write(diag_msg);
         if (ros_outputs) ros_outputs->PublishDiagnostics(loop, snap.cycle, plant->Kind(), loop.stamp_ns);
       }
@@ -391,6 +400,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     compute_stats.Add(NsToS(done_ns - wake_ns - plant_ns));
     plant_stats.Add(NsToS(plant_ns));
     const auto& out = cycle.output();  // only this thread calls Compute/Observe
+    truth_publisher->Observe(out);  // [sim truth] score the estimate against the truth
     const bool mode_changed = mode != last_mode;
     if (mode_changed) {
       ROVER_LOG_INFO("mode {} -> {}{}{}", rover::control::ModeName(last_mode),
@@ -460,6 +470,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   }
   box.ready.notify_one();
   state_thread.join();
+  truth_publisher->LogSummary();  // [sim truth]
   ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
                  config.vehicle_id, cycles, missed);
   return 0;

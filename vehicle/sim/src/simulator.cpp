@@ -370,6 +370,19 @@ void Simulator::UpdateTruth(const Vec8& u, bool central_contact, double dt_s, co
     }
   }
   for (int j = 0; j < 3; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const std::array<int, 2> w = PodWheels(j);
+    if (dt_s > 0.0 && t.in_contact[jj]) {
+      const double mean = (Rolled(u, j) - rolled_prev_[jj]) / (R * dt_s);
+      const double half_diff = yaw_rate_ * d / R;
+      t.no_slip_wheel_rates_radps(w[0]) = mean + half_diff;
+      t.no_slip_wheel_rates_radps(w[1]) = mean - half_diff;
+    } else {
+      t.no_slip_wheel_rates_radps(w[0]) = cmd(w[0]);
+      t.no_slip_wheel_rates_radps(w[1]) = cmd(w[1]);
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
     t.path_s_m[static_cast<std::size_t>(j)] = u(PodSIndex(j));
     rolled_prev_[static_cast<std::size_t>(j)] = Rolled(u, j);
   }

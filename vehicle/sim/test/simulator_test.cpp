@@ -281,5 +281,53 @@ TEST(sim_Simulator, TurningOnFlatGroundIntegratesHeading) {
   EXPECT_NEAR(sim.Truth().w_WB_B.z(), 0.5, 1e-6);
 }
 
+// GroundTruth::no_slip_wheel_rates_radps: for a straight drive it is the command plus
+// each pod's longitudinal slip over R (the closed-loop tests' "no-slip rates of the
+// motion that happened"); driving the plant's own no-slip rates, it is those rates;
+// turning, the left/right difference is the body's yaw rate.
+TEST(sim_Simulator, NoSlipWheelRatesOfTheMotionThatHappened) {
+  const int pod_of_wheel[6] = {1, 1, 0, 0, 2, 2};
+  Simulator sim(Course("step40"));
+  const double R = sim.Options().geometry.wheel_radius_m;
+  double max_diff = 0.0;
+  double max_slip_term = 0.0;
+  bool lifted_seen = false;
+  for (int k = 0; k < 1400; ++k) {
+    const WheelRates cmd = WheelRates::Constant(0.3 / 0.24);
+    ASSERT_EQ(sim.Step(cmd, 0.005), StepStatus::kOk);
+    const GroundTruth& t = sim.Truth();
+    lifted_seen = lifted_seen || !t.in_contact[0];
+    for (int i = 0; i < 6; ++i) {
+      const double slip = t.slip[static_cast<std::size_t>(pod_of_wheel[i])].longitudinal_mps;
+      max_diff = std::max(max_diff, std::abs(t.no_slip_wheel_rates_radps(i) - (cmd(i) + slip / R)));
+      max_slip_term = std::max(max_slip_term, std::abs(slip / R));
+    }
+  }
+  EXPECT_TRUE(lifted_seen);  // the lifted central pod's case was covered
+  EXPECT_GT(max_slip_term, 0.2);  // the riser makes the equal rates slip: a real check
+  EXPECT_LT(max_diff, 1e-9);
+
+  Simulator exact(Course("stairs"));
+  double max_oracle_diff = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const WheelRates cmd = exact.NoSlipWheelRates(0.3);
+    ASSERT_EQ(exact.Step(cmd, 0.005), StepStatus::kOk);
+    max_oracle_diff = std::max(max_oracle_diff, (exact.Truth().no_slip_wheel_rates_radps - cmd).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(max_oracle_diff, 1e-4);
+
+  Simulator turning(Course("flat"));
+  WheelRates cmd = WheelRates::Constant(1.0);
+  for (int i : {0, 2, 4}) cmd(i) = 1.5;  // right wheels faster: a left turn
+  for (int k = 0; k < 100; ++k) ASSERT_EQ(turning.Step(cmd, 0.005), StepStatus::kOk);
+  const GroundTruth& t = turning.Truth();
+  const double d = turning.Options().geometry.half_track_m;
+  for (int i : {0, 2, 4}) {
+    EXPECT_NEAR(t.no_slip_wheel_rates_radps(i) - t.no_slip_wheel_rates_radps(i + 1),
+                2.0 * t.w_WB_B.z() * d / R, 1e-6);
+    EXPECT_NEAR(t.no_slip_wheel_rates_radps(i), 1.5, 1e-6);  // flat, straight-track rolling
+  }
+}
+
 }  // namespace
 }  // namespace rover::sim

@@ -59,9 +59,19 @@ inline constexpr TopicSpec kDashboardImage{
     "rt/rover/dashboard/compressed", "foxglove::CompressedImage",
     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
 
-inline constexpr std::array<TopicSpec, 9> kAllTopics{kCmdVel,     kRoverCmd,   kEstop,
+// The simulator's ground truth (rover::msg::SimTruth), one sample per VehicleState
+// and only with the built-in simulator: it is the reference that estimate-vs-truth
+// plots and recorded gamma errors are computed from, so unlike the state it is
+// reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s history at 50 Hz
+// (50 samples per vehicle), so a reader that stalls briefly loses nothing; volatile:
+// a late joiner needs no old truth.
+inline constexpr TopicSpec kSimTruth{"rt/rover/sim/truth", "rover::msg::SimTruth",
+                                     {Reliability::kReliable, Durability::kVolatile, 50, 0.0}};
+
+inline constexpr std::array<TopicSpec, 10> kAllTopics{kCmdVel,     kRoverCmd,   kEstop,
                                                      kState,      kDescription, kDiagnostics,
-                                                     kWheelCmd,   kSensors,    kDashboardImage};
+                                                     kWheelCmd,   kSensors,    kDashboardImage,
+                                                     kSimTruth};
 
 // The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
 // scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate

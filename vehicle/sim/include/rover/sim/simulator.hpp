@@ -135,6 +135,13 @@ struct GroundTruth {
   /// Acceleration of each IMU's point (O, C1, C2) in W that the accelerometers saw [m/s^2].
   std::array<Eigen::Vector3d, 3> a_W{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                      Eigen::Vector3d::Zero()};
+  /// The wheel rates (model wheel order) that would have rolled without slip for the
+  /// motion of the last step: an in-contact pod's rolled path progress (arc length
+  /// minus R times its pitch change) over R dt, plus (right) or minus (left) the body's
+  /// yaw rate times half-track over R. For a straight drive this is the command plus
+  /// the pod's longitudinal slip over R. A lifted pod's wheels spin freely (any rate
+  /// rolls without slip): its commanded rates.
+  WheelRates no_slip_wheel_rates_radps = WheelRates::Zero();
 };
 
 enum class StepStatus { kOk, kInvalidInput };

@@ -1,0 +1,64 @@
+#pragma once
+// rt/rover/sim/truth and the in-process gamma error of the vehicle's estimate, when
+// the plant is the built-in simulator (docs/ROS2.md "Simulator truth"). With a plant
+// that knows no truth (real drivers) it is inert: no writer, so the topic does not
+// exist, and nothing is scored.
+//
+// Threads: Observe runs on the control loop (once per cycle, no allocation, a short
+// priority-inheriting lock); Publish, AddDiagnostics and LogSummary on the state
+// thread or at shutdown.
+#include <memory>
+#include <string>
+
+#include "rover/common/pi_mutex.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/sim/gamma_error.hpp"
+#include "rover/sim/simulator.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::vehicle {
+
+class SimTruthPublisher {
+ public:
+  /// `truth` is the plant's (Plant::Truth(), nullptr for real drivers), read by Observe
+  /// on the loop thread. Returns nullptr with *error when the writer cannot be created.
+  [[nodiscard]] static std::unique_ptr<SimTruthPublisher> Create(dds::Participant& participant,
+                                                                 const VehicleConfig& config,
+                                                                 const sim::GroundTruth* truth,
+                                                                 std::string* error);
+
+  [[nodiscard]] bool active() const { return truth_ != nullptr; }
+
+  /// Loop thread, after the cycle observed the plant's new sensor frames: scores the
+  /// estimate the cycle now holds against the truth of the same instant.
+  void Observe(const CycleOutput& out);
+
+  /// State thread, right after the VehicleState of this stamp and seq was written:
+  /// the truth that state was taken with.
+  void Publish(const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq);
+
+  /// Appends the run's gamma error so far to rt/rover/diagnostics' values
+  /// (sim_gamma_rms_deg_{front,central,rear}, sim_gamma_samples, sim_gamma_excluded).
+  void AddDiagnostics(msg::Diagnostics* diag) const;
+
+  /// Logs the run's gamma error (at shutdown).
+  void LogSummary() const;
+
+  /// The run's gamma error so far, pods in the wire order [front, central, rear].
+  [[nodiscard]] sim::GammaErrorSummary Summary() const;
+
+ private:
+  SimTruthPublisher(const VehicleConfig& config, const sim::GroundTruth* truth)
+      : config_(config), truth_(truth) {}
+
+  VehicleConfig config_;
+  const sim::GroundTruth* truth_;
+  std::unique_ptr<dds::Writer<msg::SimTruthPubSubType>> writer_;
+  msg::SimTruth msg_;
+  mutable PiMutex mutex_;  ///< guards accumulator_ (loop thread writes, state thread reads)
+  sim::GammaErrorAccumulator accumulator_;
+};
+
+}  // namespace rover::vehicle
