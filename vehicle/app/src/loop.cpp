@@ -170,6 +170,7 @@ void ControlLoop::Step(int64_t wake_ns) {
   compute_stats_.Add(NsToS(clock_.MonotonicNs() - wake_ns - plant_ns));
   plant_stats_.Add(NsToS(plant_ns));
   const auto& out = cycle_.output();  // only this thread calls Compute/Observe
+  sink_.OnObserved(out);
   const bool mode_changed = mode != last_mode_;
   if (mode_changed) LogModeChange(out);
   // State at its rate, and at once on a mode change (operators see stops without

@@ -39,6 +39,9 @@ class StateSink {
   virtual ~StateSink() = default;
   virtual void PostState(const CycleOutput& out) = 0;
   virtual void PostDiagnostics(const LoopDiagnostics& diagnostics) = 0;
+  /// Every cycle, once the estimate has seen the plant's new sensor frames (the
+  /// simulator's truth is of the same instant): scoring, never I/O. Default: nothing.
+  virtual void OnObserved(const CycleOutput& /*out*/) {}
 };
 
 /// What the DDS listener threads share with the loop, under one lock with priority

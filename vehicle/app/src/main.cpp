@@ -24,6 +24,7 @@
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "state_publisher.hpp"
+#include "truth_publisher.hpp"
 
 namespace {
 
@@ -148,7 +149,10 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   ROVER_LOG_INFO("vehicle '{}' up: domain {}, plant {}, loop {} Hz, state {} Hz, cmd_timeout {} s",
                  config.vehicle_id, participant->domain_id(), plant.Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / schedule.state_every, config.control.cmd_timeout_s);
-  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), setup->truth, clock);
+  // rt/rover/sim/truth and the in-process gamma error (inert without the simulator).
+  auto sim_truth = vehicle::SimTruthPublisher::Create(*participant, config, setup->truth, &error);
+  if (!sim_truth) return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + error));
+  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), setup->truth, clock, *sim_truth);
   // After every other thread exists (the DDS threads, the publisher's): they keep
   // normal scheduling.
   vehicle::ConfigureRealtimeLoopThread(config);
@@ -156,6 +160,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // Returns with the wheels commanded to zero and the final state posted; throws with
   // the wheels commanded to zero.
   loop.Run(g_stop);
+  sim_truth->LogSummary();
   ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
                  config.vehicle_id, loop.cycles(), loop.missed_deadlines());
   return 0;

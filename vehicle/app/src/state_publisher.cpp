@@ -8,9 +8,9 @@ namespace rover::vehicle {
 
 StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
                                const char* plant_kind, const sim::GroundTruth* truth,
-                               const Clock& clock)
+                               const Clock& clock, SimTruthPublisher& sim_truth)
     : config_(config), endpoints_(endpoints), plant_kind_(plant_kind), truth_(truth),
-      clock_(clock), thread_([this] { Loop(); }) {}
+      clock_(clock), sim_truth_(sim_truth), thread_([this] { Loop(); }) {}
 
 StatePublisher::~StatePublisher() {
   {
@@ -68,11 +68,14 @@ void StatePublisher::Write(Snapshot& snap) {
   const StateExtras extras{snap.stamp_ns, snap.seq, snap.has_truth ? &snap.truth : nullptr};
   ToIdl(config_, snap.cycle, extras, &state_msg_);
   endpoints_.state->Write(state_msg_);
+  // The truth this state was taken with, same stamp and seq (readers join on them).
+  if (snap.has_truth) sim_truth_.Publish(snap.truth, snap.stamp_ns, snap.seq);
   if (endpoints_.ros) endpoints_.ros->PublishState(snap.cycle, snap.stamp_ns);
 }
 
 void StatePublisher::Write(const LoopDiagnostics& loop, const Snapshot& latest) {
   ToIdl(config_, loop, plant_kind_, ++diag_seq_, &diag_msg_);
+  sim_truth_.AddDiagnostics(&diag_msg_);
   endpoints_.diagnostics->Write(diag_msg_);
   if (endpoints_.ros) {
     endpoints_.ros->PublishDiagnostics(loop, latest.cycle, plant_kind_, loop.stamp_ns);

@@ -16,21 +16,25 @@
 #include "rover/sim/simulator.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
+#include "truth_publisher.hpp"
 
 namespace rover::vehicle {
 
 class StatePublisher final : public StateSink {
  public:
   /// `truth` (the simulator's, else nullptr) is read by PostState on the loop thread,
-  /// the one that steps the simulator. `endpoints` must outlive the publisher.
+  /// the one that steps the simulator. `endpoints` and `sim_truth` (rt/rover/sim/truth
+  /// and the in-process gamma error; inert without a simulator) must outlive it.
   StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
-                 const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock);
+                 const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock,
+                 SimTruthPublisher& sim_truth);
   ~StatePublisher() override;
   StatePublisher(const StatePublisher&) = delete;
   StatePublisher& operator=(const StatePublisher&) = delete;
 
   void PostState(const CycleOutput& out) override;
   void PostDiagnostics(const LoopDiagnostics& diagnostics) override;
+  void OnObserved(const CycleOutput& out) override { sim_truth_.Observe(out); }
 
  private:
   struct Snapshot {
@@ -49,6 +53,7 @@ class StatePublisher final : public StateSink {
   const char* plant_kind_;
   const sim::GroundTruth* truth_;
   const Clock& clock_;
+  SimTruthPublisher& sim_truth_;
   uint64_t state_seq_ = 0;  // loop thread
   // The mailbox between the loop and the thread.
   rover::PiMutex mutex_;
