@@ -1,3 +1,9 @@
+# rover::units: kPi and the degree/radian conversions, header-only, no dependencies
+# (the pure libraries use it too).
+add_library(rover_units INTERFACE)
+add_library(rover::units ALIAS rover_units)
+target_include_directories(rover_units INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
+
 # rover::common: the one logger, clocks (injectable), small shared helpers.
 # No DDS, no OpenCV: every layer may depend on it.
 add_library(rover_common
@@ -8,14 +14,22 @@ add_library(rover_common
 add_library(rover::common ALIAS rover_common)
 target_include_directories(rover_common PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_common PUBLIC spdlog::spdlog fmt::fmt Threads::Threads)
+# Every log level compiled in, for every target that logs (they all link rover_common);
+# the level is a runtime choice (rover/common/log.hpp).
+target_compile_definitions(rover_common PUBLIC SPDLOG_ACTIVE_LEVEL=SPDLOG_LEVEL_TRACE)
 rover_target_warnings(rover_common)
 
 # TOML config helpers for the processes' config files.
 add_library(rover_toml_config src/toml_config.cpp)
 add_library(rover::toml_config ALIAS rover_toml_config)
 target_include_directories(rover_toml_config PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_toml_config PUBLIC tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(rover_toml_config PUBLIC rover::common tomlplusplus::tomlplusplus fmt::fmt)
 rover_target_warnings(rover_toml_config)
+
+# The config-then-flags command-line prologue of the executables (header-only).
+add_library(rover_cli_config INTERFACE)
+add_library(rover::cli_config ALIAS rover_cli_config)
+target_link_libraries(rover_cli_config INTERFACE rover::common CLI11::CLI11)
 
 rover_cc_test(NAME common_test
   SOURCES test/clock_test.cpp test/stats_test.cpp test/status_test.cpp test/toml_config_test.cpp

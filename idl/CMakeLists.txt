@@ -56,7 +56,7 @@ rover_target_warnings(rover_dds)
 # Shared DDS command-line options (header-only, CLI11).
 add_library(rover_dds_cli INTERFACE)
 add_library(rover::dds_cli ALIAS rover_dds_cli)
-target_link_libraries(rover_dds_cli INTERFACE rover::dds CLI11::CLI11)
+target_link_libraries(rover_dds_cli INTERFACE rover::dds rover::cli_config CLI11::CLI11)
 
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp

@@ -6,11 +6,11 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(rover_security src/keystore.cpp)
 add_library(rover::security ALIAS rover_security)
 target_include_directories(rover_security PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_security PRIVATE OpenSSL::Crypto)
+target_link_libraries(rover_security PUBLIC rover::common PRIVATE OpenSSL::Crypto)
 rover_target_warnings(rover_security)
 
 add_executable(rover_keystore app/src/main.cpp)
-target_link_libraries(rover_keystore PRIVATE rover::security CLI11::CLI11)
+target_link_libraries(rover_keystore PRIVATE rover::security rover::cli_config CLI11::CLI11)
 set_target_properties(rover_keystore PROPERTIES OUTPUT_NAME rover-keystore
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 rover_target_warnings(rover_keystore)

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+
+#include "rover/common/status.hpp"
 
 namespace rover {
 
 RollingStats::RollingStats(std::size_t capacity) : samples_(capacity, 0.0) {
-  if (capacity == 0) throw std::invalid_argument("RollingStats: capacity must be > 0");
+  ROVER_CHECK(capacity > 0, "RollingStats: capacity must be > 0");
 }
 
 void RollingStats::Add(double value) {

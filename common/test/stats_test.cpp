@@ -19,11 +19,14 @@ TEST(RollingStats, PercentilesByNearestRankOverRetainedWindow) {
   EXPECT_DOUBLE_EQ(stats.Max(), 1000);
 }
 
-TEST(RollingStats, EmptyReportsZeroAndZeroCapacityThrows) {
+TEST(RollingStats, EmptyReportsZero) {
   RollingStats stats(4);
   EXPECT_EQ(stats.Percentile(50), 0.0);
   EXPECT_EQ(stats.Max(), 0.0);
-  EXPECT_THROW(RollingStats(0), std::invalid_argument);
+}
+
+TEST(RollingStatsDeathTest, ZeroCapacityIsAProgrammingError) {
+  EXPECT_DEATH(RollingStats(0), "capacity > 0");
 }
 
 }  // namespace

@@ -154,10 +154,12 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   const int domain = ResolveDomainId(options.domain_id, error);
   if (domain < 0) return nullptr;
 
-  if (options.security.enabled() &&
-      !CheckEnclave(options.security, static_cast<int64_t>(std::time(nullptr)), error)) {
-    *error = "security: " + *error;
-    return nullptr;
+  if (options.security.enabled()) {
+    const Status status = CheckEnclave(options.security, static_cast<int64_t>(std::time(nullptr)));
+    if (!status.ok()) {
+      *error = "security: " + status.message();
+      return nullptr;
+    }
   }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();

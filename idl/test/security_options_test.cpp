@@ -20,11 +20,14 @@ struct Env {
   }
 };
 
+// The message of a failed call, "" when it succeeded.
+std::string Error(const Status& status) { return status.ok() ? "" : status.message(); }
+
 TEST(SecurityOptions, OffWhenNothingAsksForIt) {
   Env env{{{"ROS_SECURITY_KEYSTORE", "/ks"}}};  // a keystore alone does not enable it (ROS 2 semantics)
   SecurityOptions out;
   std::string error;
-  ASSERT_TRUE(ResolveSecurityOptions("", "", env.lookup(), &out, &error)) << error;
+  ASSERT_EQ(Error(ResolveSecurityOptions("", "", env.lookup(), &out)), "");
   EXPECT_FALSE(out.enabled());
 }
 
@@ -33,10 +36,10 @@ TEST(SecurityOptions, FlagsWinOverTheEnvironment) {
            {"ROS_SECURITY_ENCLAVE_OVERRIDE", "env_enclave"}}};
   SecurityOptions out;
   std::string error;
-  ASSERT_TRUE(ResolveSecurityOptions("/flag", "flag_enclave", env.lookup(), &out, &error)) << error;
+  ASSERT_EQ(Error(ResolveSecurityOptions("/flag", "flag_enclave", env.lookup(), &out)), "");
   EXPECT_EQ(out.keystore, "/flag");
   EXPECT_EQ(out.enclave, "flag_enclave");
-  ASSERT_TRUE(ResolveSecurityOptions("", "", env.lookup(), &out, &error)) << error;
+  ASSERT_EQ(Error(ResolveSecurityOptions("", "", env.lookup(), &out)), "");
   EXPECT_EQ(out.keystore, "/env");
   EXPECT_EQ(out.enclave, "env_enclave");
 }
@@ -45,11 +48,14 @@ TEST(SecurityOptions, RequestedButIncompleteIsAnError) {
   SecurityOptions out;
   std::string error;
   Env enabled_only{{{"ROS_SECURITY_ENABLE", "true"}}};
-  EXPECT_FALSE(ResolveSecurityOptions("", "", enabled_only.lookup(), &out, &error));
+  error = Error(ResolveSecurityOptions("", "", enabled_only.lookup(), &out));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("no keystore"), std::string::npos) << error;
-  EXPECT_FALSE(ResolveSecurityOptions("/ks", "", Env{}.lookup(), &out, &error));
+  error = Error(ResolveSecurityOptions("/ks", "", Env{}.lookup(), &out));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("no enclave"), std::string::npos) << error;
-  EXPECT_FALSE(ResolveSecurityOptions("", "vehicle", Env{}.lookup(), &out, &error));
+  error = Error(ResolveSecurityOptions("", "vehicle", Env{}.lookup(), &out));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("--security-enclave"), std::string::npos) << error;
 }
 
@@ -57,17 +63,20 @@ TEST(SecurityOptions, OnlyEnforceIsAccepted) {
   SecurityOptions out;
   std::string error;
   Env permissive{{{"ROS_SECURITY_STRATEGY", "Permissive"}}};
-  EXPECT_FALSE(ResolveSecurityOptions("/ks", "vehicle", permissive.lookup(), &out, &error));
+  error = Error(ResolveSecurityOptions("/ks", "vehicle", permissive.lookup(), &out));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("Permissive"), std::string::npos) << error;
   Env enforce{{{"ROS_SECURITY_STRATEGY", "Enforce"}}};
-  EXPECT_TRUE(ResolveSecurityOptions("/ks", "vehicle", enforce.lookup(), &out, &error)) << error;
+  EXPECT_EQ(Error(ResolveSecurityOptions("/ks", "vehicle", enforce.lookup(), &out)), "");
   Env typo{{{"ROS_SECURITY_ENABLE", "yes"}}};
-  EXPECT_FALSE(ResolveSecurityOptions("", "", typo.lookup(), &out, &error));
+  error = Error(ResolveSecurityOptions("", "", typo.lookup(), &out));
+  EXPECT_FALSE(error.empty());
 }
 
 TEST(SecurityOptions, MissingEnclaveIsNamed) {
   std::string error;
-  EXPECT_FALSE(CheckEnclave({"/nonexistent-keystore", "vehicle"}, 0, &error));
+  error = Error(CheckEnclave({"/nonexistent-keystore", "vehicle"}, 0));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("/nonexistent-keystore/enclaves/vehicle: missing enclave directory"), std::string::npos)
       << error;
 }

@@ -69,7 +69,7 @@ bool ReadFile(const std::string& path, std::string* text, std::string* why) {
 Status WriteFile(const std::string& path, const std::string& text, mode_t mode) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
-  if (fd < 0) return Status::Error(tmp + ": cannot create (" + std::strerror(errno) + ")");
+  if (fd < 0) return Status(StatusCode::kIoError, tmp + ": cannot create (" + std::strerror(errno) + ")");
   ::fchmod(fd, mode);  // O_CREAT's mode is filtered by the umask; this is not
   std::size_t done = 0;
   while (done < text.size()) {
@@ -78,13 +78,13 @@ Status WriteFile(const std::string& path, const std::string& text, mode_t mode) 
       if (errno == EINTR) continue;
       const std::string why = std::strerror(errno);
       ::close(fd);
-      return Status::Error(tmp + ": write failed (" + why + ")");
+      return Status(StatusCode::kIoError, tmp + ": write failed (" + why + ")");
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) return Status::Error(tmp + ": write failed");
+  if (::fsync(fd) != 0 || ::close(fd) != 0) return Status(StatusCode::kIoError, tmp + ": write failed");
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    return Status::Error(path + ": cannot rename into place (" + std::strerror(errno) + ")");
+    return Status(StatusCode::kIoError, path + ": cannot rename into place (" + std::strerror(errno) + ")");
   }
   return Status::Ok();
 }
@@ -316,26 +316,26 @@ Status LoadCa(const std::string& keystore, const std::string& which, Ca* ca) {
   const std::string cert_path = keystore + "/public/" + which + ".cert.pem";
   const std::string key_path = keystore + "/private/" + which + ".key.pem";
   std::string text, why;
-  if (!ReadFile(cert_path, &text, &why)) return Status::Error(cert_path + ": " + why + " (run rover-keystore init)");
+  if (!ReadFile(cert_path, &text, &why)) return Status(StatusCode::kIoError, cert_path + ": " + why + " (run rover-keystore init)");
   ca->cert = ParseCert(text);
-  if (!ca->cert) return Status::Error(cert_path + ": not a PEM certificate");
-  if (!ReadFile(key_path, &text, &why)) return Status::Error(key_path + ": " + why);
+  if (!ca->cert) return Status(StatusCode::kParseError, cert_path + ": not a PEM certificate");
+  if (!ReadFile(key_path, &text, &why)) return Status(StatusCode::kIoError, key_path + ": " + why);
   ca->key = ParseKey(text);
-  if (!ca->key) return Status::Error(key_path + ": not a PEM private key");
+  if (!ca->key) return Status(StatusCode::kParseError, key_path + ": not a PEM private key");
   return Status::Ok();
 }
 
 Status MakeDirs(const std::string& dir, mode_t mode) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) return Status::Error(dir + ": cannot create directory (" + ec.message() + ")");
-  if (::chmod(dir.c_str(), mode) != 0) return Status::Error(dir + ": cannot chmod");
+  if (ec) return Status(StatusCode::kIoError, dir + ": cannot create directory (" + ec.message() + ")");
+  if (::chmod(dir.c_str(), mode) != 0) return Status(StatusCode::kIoError, dir + ": cannot chmod");
   return Status::Ok();
 }
 
 Status CopyInto(const std::string& from, const std::string& to) {
   std::string text, why;
-  if (!ReadFile(from, &text, &why)) return Status::Error(from + ": " + why);
+  if (!ReadFile(from, &text, &why)) return Status(StatusCode::kIoError, from + ": " + why);
   return WriteFile(to, text, 0644);
 }
 
@@ -555,24 +555,24 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
   for (const char* which : {"identity_ca", "permissions_ca"}) {
     const std::string key_path = keystore + "/private/" + which + ".key.pem";
     if (fs::exists(key_path)) {
-      return Status::Error(key_path + ": exists; refusing to replace a CA (every enclave would be invalidated)");
+      return Status(StatusCode::kInvalidArgument, key_path + ": exists; refusing to replace a CA (every enclave would be invalidated)");
     }
   }
-  if (auto s = MakeDirs(keystore + "/public", 0755); !s.ok) return s;
-  if (auto s = MakeDirs(keystore + "/private", 0700); !s.ok) return s;
-  if (auto s = MakeDirs(keystore + "/enclaves", 0755); !s.ok) return s;
+  if (auto s = MakeDirs(keystore + "/public", 0755); !s.ok()) return s;
+  if (auto s = MakeDirs(keystore + "/private", 0700); !s.ok()) return s;
+  if (auto s = MakeDirs(keystore + "/enclaves", 0755); !s.ok()) return s;
   for (const char* which : {"identity_ca", "permissions_ca"}) {
     auto key = NewKey();
-    if (!key) return Status::Error(std::string("cannot generate the ") + which + " key: " + OpenSslError());
+    if (!key) return Status(StatusCode::kInternal, std::string("cannot generate the ") + which + " key: " + OpenSslError());
     auto cert = MakeCert(std::string("roverlink ") + which, options.organization, key.get(), nullptr, nullptr,
                          options.ca_validity, true);
-    if (!cert) return Status::Error(std::string("cannot create the ") + which + " certificate: " + OpenSslError());
-    if (auto s = WriteFile(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600); !s.ok) return s;
-    if (auto s = WriteFile(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644); !s.ok) return s;
+    if (!cert) return Status(StatusCode::kInternal, std::string("cannot create the ") + which + " certificate: " + OpenSslError());
+    if (auto s = WriteFile(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600); !s.ok()) return s;
+    if (auto s = WriteFile(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644); !s.ok()) return s;
   }
   if (auto s = WriteFile(keystore + "/enclaves/governance.xml",
                          GovernanceXml(options.domain_min, options.domain_max), 0644);
-      !s.ok) {
+      !s.ok()) {
     return s;
   }
   return ResignGovernance(keystore);
@@ -580,18 +580,18 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
 
 Status ResignGovernance(const std::string& keystore) {
   Ca ca;
-  if (auto s = LoadCa(keystore, "permissions_ca", &ca); !s.ok) return s;
+  if (auto s = LoadCa(keystore, "permissions_ca", &ca); !s.ok()) return s;
   const std::string xml_path = keystore + "/enclaves/governance.xml";
   std::string xml, why;
-  if (!ReadFile(xml_path, &xml, &why)) return Status::Error(xml_path + ": " + why);
+  if (!ReadFile(xml_path, &xml, &why)) return Status(StatusCode::kIoError, xml_path + ": " + why);
   std::string signed_text;
   if (!SignSmime(xml, ca.cert.get(), ca.key.get(), &signed_text)) {
-    return Status::Error(xml_path + ": cannot sign: " + OpenSslError());
+    return Status(StatusCode::kInternal, xml_path + ": cannot sign: " + OpenSslError());
   }
   const std::string p7s = keystore + "/enclaves/governance.p7s";
-  if (auto s = WriteFile(p7s, signed_text, 0644); !s.ok) return s;
+  if (auto s = WriteFile(p7s, signed_text, 0644); !s.ok()) return s;
   for (const auto& name : ListEnclaves(keystore)) {
-    if (auto s = CopyInto(p7s, EnclavePaths(keystore, name).governance); !s.ok) return s;
+    if (auto s = CopyInto(p7s, EnclavePaths(keystore, name).governance); !s.ok()) return s;
   }
   return Status::Ok();
 }
@@ -599,19 +599,19 @@ Status ResignGovernance(const std::string& keystore) {
 Status CreateEnclave(const std::string& keystore, const std::string& raw_name, const EnclaveOptions& options) {
   const std::string name = Normalize(raw_name);
   if (!ValidEnclaveName(name)) {
-    return Status::Error("invalid enclave name '" + raw_name + "' (letters, digits, _ - . and / between parts)");
+    return Status(StatusCode::kInvalidArgument, "invalid enclave name '" + raw_name + "' (letters, digits, _ - . and / between parts)");
   }
   if (options.validity.not_after_unix_s <= options.validity.not_before_unix_s) {
-    return Status::Error("enclave '" + name + "': validity ends before it starts");
+    return Status(StatusCode::kInvalidArgument, "enclave '" + name + "': validity ends before it starts");
   }
   Ca identity, permissions;
-  if (auto s = LoadCa(keystore, "identity_ca", &identity); !s.ok) return s;
-  if (auto s = LoadCa(keystore, "permissions_ca", &permissions); !s.ok) return s;
+  if (auto s = LoadCa(keystore, "identity_ca", &identity); !s.ok()) return s;
+  if (auto s = LoadCa(keystore, "permissions_ca", &permissions); !s.ok()) return s;
   const EnclaveFiles f = EnclavePaths(keystore, name);
-  if (auto s = MakeDirs(f.dir, 0755); !s.ok) return s;
+  if (auto s = MakeDirs(f.dir, 0755); !s.ok()) return s;
 
   auto key = NewKey();
-  if (!key) return Status::Error("cannot generate a key for '" + name + "': " + OpenSslError());
+  if (!key) return Status(StatusCode::kInternal, "cannot generate a key for '" + name + "': " + OpenSslError());
   // The organisation of the identity CA, so every subject reads CN=<enclave>,O=<org>.
   std::string organization = "roverlink";
   const X509_NAME* ca_name = X509_get_subject_name(identity.cert.get());
@@ -620,20 +620,20 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name, c
     organization = org;
   }
   auto cert = MakeCert(name, organization, key.get(), identity.cert.get(), identity.key.get(), options.validity, false);
-  if (!cert) return Status::Error("cannot create the certificate of '" + name + "': " + OpenSslError());
+  if (!cert) return Status(StatusCode::kInternal, "cannot create the certificate of '" + name + "': " + OpenSslError());
   const std::string subject = NameRfc2253(X509_get_subject_name(cert.get()));
   const std::string xml = PermissionsXml(name, subject, options.rules, options.validity, options.domain_min,
                                          options.domain_max);
   std::string signed_permissions;
   if (!SignSmime(xml, permissions.cert.get(), permissions.key.get(), &signed_permissions)) {
-    return Status::Error("cannot sign the permissions of '" + name + "': " + OpenSslError());
+    return Status(StatusCode::kInternal, "cannot sign the permissions of '" + name + "': " + OpenSslError());
   }
-  if (auto s = WriteFile(f.key, KeyPem(key.get()), 0600); !s.ok) return s;
-  if (auto s = WriteFile(f.cert, CertPem(cert.get()), 0644); !s.ok) return s;
-  if (auto s = WriteFile(f.dir + "/permissions.xml", xml, 0644); !s.ok) return s;
-  if (auto s = WriteFile(f.permissions, signed_permissions, 0644); !s.ok) return s;
-  if (auto s = CopyInto(keystore + "/public/identity_ca.cert.pem", f.identity_ca); !s.ok) return s;
-  if (auto s = CopyInto(keystore + "/public/permissions_ca.cert.pem", f.permissions_ca); !s.ok) return s;
+  if (auto s = WriteFile(f.key, KeyPem(key.get()), 0600); !s.ok()) return s;
+  if (auto s = WriteFile(f.cert, CertPem(cert.get()), 0644); !s.ok()) return s;
+  if (auto s = WriteFile(f.dir + "/permissions.xml", xml, 0644); !s.ok()) return s;
+  if (auto s = WriteFile(f.permissions, signed_permissions, 0644); !s.ok()) return s;
+  if (auto s = CopyInto(keystore + "/public/identity_ca.cert.pem", f.identity_ca); !s.ok()) return s;
+  if (auto s = CopyInto(keystore + "/public/permissions_ca.cert.pem", f.permissions_ca); !s.ok()) return s;
   return CopyInto(keystore + "/enclaves/governance.p7s", f.governance);
 }
 

@@ -24,7 +24,7 @@ class Keystore : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("roverlink_keystore_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     now_ = static_cast<int64_t>(std::time(nullptr));
-    ASSERT_TRUE(Init(dir_.string()).ok);
+    ASSERT_TRUE(Init(dir_.string()).ok());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -58,7 +58,7 @@ class Keystore : public ::testing::Test {
 };
 
 TEST_F(Keystore, CreatedEnclaveVerifiesAndHasTheSros2Layout) {
-  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
   const auto f = EnclavePaths(dir_.string(), "/operator");
   for (const auto& p : {f.identity_ca, f.cert, f.key, f.permissions_ca, f.governance, f.permissions}) {
     EXPECT_TRUE(fs::exists(p)) << p;
@@ -69,7 +69,7 @@ TEST_F(Keystore, CreatedEnclaveVerifiesAndHasTheSros2Layout) {
 }
 
 TEST_F(Keystore, PrivateKeysAreOwnerOnly) {
-  ASSERT_TRUE(Create(dir_.string(), "vehicle", "vehicle", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "vehicle", "vehicle", Valid()).ok());
   for (const auto& p : {EnclavePaths(dir_.string(), "vehicle").key, (dir_ / "private/identity_ca.key.pem").string(),
                         (dir_ / "private/permissions_ca.key.pem").string()}) {
     struct stat st {};
@@ -79,7 +79,7 @@ TEST_F(Keystore, PrivateKeysAreOwnerOnly) {
 }
 
 TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
-  ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok());
   const std::string xml = Slurp(EnclavePaths(dir_.string(), "monitor").dir + "/permissions.xml");
   EXPECT_NE(xml.find("<subject_name>CN=monitor,O=roverlink</subject_name>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<topic>rt/rover/state</topic>"), std::string::npos);
@@ -88,7 +88,7 @@ TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
 }
 
 TEST_F(Keystore, TamperedPermissionsFailTheSignature) {
-  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
   const auto f = EnclavePaths(dir_.string(), "operator");
   std::string text = Slurp(f.permissions);
   const auto at = text.find("rt/rover/state");
@@ -99,12 +99,12 @@ TEST_F(Keystore, TamperedPermissionsFailTheSignature) {
 }
 
 TEST_F(Keystore, ExpiredAndNotYetValidCertificatesAreNamed) {
-  ASSERT_TRUE(Create(dir_.string(), "old", "operator", {now_ - 3 * kDayS, now_ - 2 * kDayS}).ok);
+  ASSERT_TRUE(Create(dir_.string(), "old", "operator", {now_ - 3 * kDayS, now_ - 2 * kDayS}).ok());
   const auto old = EnclavePaths(dir_.string(), "old");
   const auto problems = VerifyEnclave(old, now_);
   EXPECT_TRUE(Mentions(problems, old.cert, "expired")) << problems.size();
   EXPECT_TRUE(Mentions(problems, old.permissions, "expired"));
-  ASSERT_TRUE(Create(dir_.string(), "future", "operator", {now_ + kDayS, now_ + 2 * kDayS}).ok);
+  ASSERT_TRUE(Create(dir_.string(), "future", "operator", {now_ + kDayS, now_ + 2 * kDayS}).ok());
   const auto future = EnclavePaths(dir_.string(), "future");
   EXPECT_TRUE(Mentions(VerifyEnclave(future, now_), future.cert, "not valid before"));
   EXPECT_TRUE(VerifyEnclave(future, now_ + kDayS + 10).empty());
@@ -113,9 +113,9 @@ TEST_F(Keystore, ExpiredAndNotYetValidCertificatesAreNamed) {
 TEST_F(Keystore, CertificateFromAnotherCaIsNotAccepted) {
   const fs::path other = dir_.string() + "_other";
   fs::remove_all(other);
-  ASSERT_TRUE(Init(other.string()).ok);
-  ASSERT_TRUE(Create(other.string(), "operator", "operator", Valid()).ok);
-  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok);
+  ASSERT_TRUE(Init(other.string()).ok());
+  ASSERT_TRUE(Create(other.string(), "operator", "operator", Valid()).ok());
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
   const auto f = EnclavePaths(dir_.string(), "operator");
   const auto o = EnclavePaths(other.string(), "operator");
   fs::copy_file(o.cert, f.cert, fs::copy_options::overwrite_existing);
@@ -128,8 +128,8 @@ TEST_F(Keystore, CertificateFromAnotherCaIsNotAccepted) {
 }
 
 TEST_F(Keystore, MissingFilesAndForeignKeysAreNamed) {
-  ASSERT_TRUE(Create(dir_.string(), "a", "operator", Valid()).ok);
-  ASSERT_TRUE(Create(dir_.string(), "b", "operator", Valid()).ok);
+  ASSERT_TRUE(Create(dir_.string(), "a", "operator", Valid()).ok());
+  ASSERT_TRUE(Create(dir_.string(), "b", "operator", Valid()).ok());
   const auto a = EnclavePaths(dir_.string(), "a");
   fs::copy_file(EnclavePaths(dir_.string(), "b").key, a.key, fs::copy_options::overwrite_existing);
   EXPECT_TRUE(Mentions(VerifyEnclave(a, now_), a.key, "does not belong"));
@@ -141,8 +141,8 @@ TEST_F(Keystore, MissingFilesAndForeignKeysAreNamed) {
 
 TEST_F(Keystore, InitRefusesToReplaceCas) {
   const auto status = Init(dir_.string());
-  EXPECT_FALSE(status.ok);
-  EXPECT_NE(status.error.find("refusing"), std::string::npos) << status.error;
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("refusing"), std::string::npos) << status.message();
 }
 
 TEST(KeystoreTime, UtcRoundTrips) {

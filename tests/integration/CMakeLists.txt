@@ -21,6 +21,15 @@ rover_cc_test(NAME vehicle_failsafe_test
 target_compile_definitions(vehicle_failsafe_test PRIVATE ${ROVER_INTEGRATION_DEFS})
 add_dependencies(vehicle_failsafe_test rover_vehicle rover_test_commander)
 
+rover_cc_test(NAME log_level_test
+  SOURCES log_level_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration
+  TIMEOUT 120
+  RESOURCE_LOCK rover_stack)
+target_compile_definitions(log_level_test PRIVATE ${ROVER_INTEGRATION_DEFS})
+add_dependencies(log_level_test rover_vehicle)
+
 add_executable(rover_state_probe state_probe.cpp)
 target_link_libraries(rover_state_probe PRIVATE rover::dds rover::dds_cli)
 set_target_properties(rover_state_probe PROPERTIES OUTPUT_NAME state_probe

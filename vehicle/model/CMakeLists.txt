@@ -3,7 +3,7 @@ add_library(rover_model_geometry INTERFACE)
 add_library(rover::model_geometry ALIAS rover_model_geometry)
 target_include_directories(rover_model_geometry INTERFACE
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_model_geometry INTERFACE Eigen3::Eigen)
+target_link_libraries(rover_model_geometry INTERFACE Eigen3::Eigen rover::units)
 
 # rover::model: the kineto-static model (docs/MODEL.md). Eigen only, allocation-free
 # per-cycle calls.
@@ -26,14 +26,14 @@ endif()
 add_library(rover_model_config
   src/config.cpp)
 add_library(rover::model_config ALIAS rover_model_config)
-target_link_libraries(rover_model_config PUBLIC rover::model_geometry tomlplusplus::tomlplusplus)
+target_link_libraries(rover_model_config PUBLIC rover::model_geometry rover::toml_config)
 set_target_properties(rover_model_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 rover_target_warnings(rover_model_config)
 
 # rover-model: evaluates the model for one configuration and twist, prints JSON.
 add_executable(rover_model_tool tool/rover_model_main.cpp)
 target_link_libraries(rover_model_tool PRIVATE
-  rover::model rover::model_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+  rover::model rover::model_config rover::cli_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(rover_model_tool PROPERTIES OUTPUT_NAME rover-model
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 rover_target_warnings(rover_model_tool)
@@ -65,6 +65,9 @@ if(ROVERLINK_BUILD_TESTS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
   add_test(NAME model_cli_unknown_option
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_model_tool> -DMODE=unknown_option
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
+  add_test(NAME model_cli_bad_config
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_model_tool> -DMODE=bad_config
             -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
   add_test(NAME model_cli_help
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_model_tool> -DMODE=help

@@ -178,34 +178,34 @@ struct LiveSession::Impl {
 LiveSession::LiveSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LiveSession::~LiveSession() { Stop(); }
 
-std::unique_ptr<LiveSession> LiveSession::Start(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
-                                                std::string* error, bool* usage_error) {
-  *usage_error = false;
+Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
+                                                        const dds::DdsCliOptions& dds_options) {
   for (const auto& topic : args.allow_publish) {
     if (!live::IsPublishable(topic)) {
-      *error = "--allow-publish " + topic + ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop";
-      *usage_error = true;
-      return nullptr;
+      return Status(StatusCode::kInvalidArgument,
+                    "--allow-publish " + topic + ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
     }
   }
   if (args.tls_cert.empty() != args.tls_key.empty()) {
-    *error = "TLS needs both --tls-cert and --tls-key";
-    *usage_error = true;
-    return nullptr;
+    return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
   }
+  // DDS and socket failures below are runtime errors (kUnavailable: exit code 1).
+  std::string error_text;
+  std::string* error = &error_text;
+  const auto fail = [&] { return Status(StatusCode::kUnavailable, error_text); };
   auto impl = std::make_unique<Impl>();
   impl->args = args;
   // A participant of its own: the recorder ignores its own participant's writers, and
   // the scene and status topics must be served like any other.
   impl->participant =
       dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"), error);
-  if (!impl->participant) return nullptr;
-  if (!impl->sink.Create(*impl->participant, args.allow_publish, error)) return nullptr;
+  if (!impl->participant) return fail();
+  if (!impl->sink.Create(*impl->participant, args.allow_publish, error)) return fail();
   impl->status = dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus, error);
-  if (!impl->status) return nullptr;
+  if (!impl->status) return fail();
   if (args.scene) {
     impl->scene = std::make_unique<ScenePublisher>();
-    if (!impl->scene->Create(*impl->participant, args.scene_rate_hz, error)) return nullptr;
+    if (!impl->scene->Create(*impl->participant, args.scene_rate_hz, error)) return fail();
   }
   live::ServerOptions options;
   options.address = args.address;
@@ -217,7 +217,7 @@ std::unique_ptr<LiveSession> LiveSession::Start(const LiveArgs& args, const dds:
   options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);
   options.allow_publish = args.allow_publish;
   impl->server = live::Server::Start(options, &impl->sink, error);
-  if (!impl->server) return nullptr;
+  if (!impl->server) return fail();
   impl->feed.Attach(impl->server.get());
   if (!live::IsLoopbackAddress(args.address)) {
     ROVER_LOG_WARN("live: listening on {} — reachable from other machines{}; bind 127.0.0.1 unless you mean it",
@@ -297,13 +297,13 @@ void LiveSession::Stop() {
 int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const std::vector<std::string>& topic_allow,
             const std::vector<std::string>& topic_deny, double duration_s, double progress_interval_s,
             const std::atomic<bool>& stop) {
-  std::string error;
-  bool usage_error = false;
-  auto session = LiveSession::Start(args, dds_options, &error, &usage_error);
-  if (!session) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
-    return usage_error ? 2 : 1;
+  auto started = LiveSession::Start(args, dds_options);
+  if (!started.ok()) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", started.status().message().c_str());
+    return started.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
   }
+  std::unique_ptr<LiveSession> session = std::move(started).value();
+  std::string error;
   record::RecorderOptions options;
   options.filter = record::TopicFilter(topic_allow, topic_deny);
   options.observer = session->observer();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/dds/cli.hpp"
 #include "rover/record/recorder.hpp"
 
@@ -34,10 +35,10 @@ void AddLiveOptions(CLI::App* app, LiveArgs* args, bool for_record);
 
 class LiveSession {
  public:
-  /// Starts the scene publisher (if enabled) and the server; nullptr and *error on a
-  /// bad option (exit code 2) or a DDS / socket failure (*usage_error false).
-  [[nodiscard]] static std::unique_ptr<LiveSession> Start(const LiveArgs& args, const dds::DdsCliOptions& dds,
-                                                          std::string* error, bool* usage_error);
+  /// Starts the scene publisher (if enabled) and the server. Errors: kInvalidArgument
+  /// for a bad option (exit code 2), kUnavailable for a DDS or socket failure (exit 1).
+  [[nodiscard]] static Result<std::unique_ptr<LiveSession>> Start(const LiveArgs& args,
+                                                                  const dds::DdsCliOptions& dds);
   ~LiveSession();
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/cli.hpp"
 #include "rover/dds/participant.hpp"
@@ -35,9 +36,9 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRuntime = 1;
-constexpr int kExitUsage = 2;
+using rover::cli::kExitOk;
+using rover::cli::kExitRuntime;
+using rover::cli::kExitUsage;
 
 std::atomic<bool> g_stop{false};
 
@@ -119,12 +120,12 @@ int RunRecord(const RecordArgs& args) {
   std::string error;
   std::unique_ptr<rover::bridge_app::LiveSession> live;
   if (args.live) {
-    bool usage_error = false;
-    live = rover::bridge_app::LiveSession::Start(args.live_args, args.dds, &error, &usage_error);
-    if (!live) {
-      std::fprintf(stderr, "rover-bridge record --live: %s\n", error.c_str());
-      return usage_error ? kExitUsage : kExitRuntime;
+    auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.dds);
+    if (!started.ok()) {
+      std::fprintf(stderr, "rover-bridge record --live: %s\n", started.status().message().c_str());
+      return started.status().code() == rover::StatusCode::kInvalidArgument ? kExitUsage : kExitRuntime;
     }
+    live = std::move(started).value();
     options.observer = live->observer();
     std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
   }
@@ -188,35 +189,24 @@ int RunRecord(const RecordArgs& args) {
 }
 
 // --- play -----------------------------------------------------------------------------
+// The flags fill the player's own options; only the topic patterns need a step (the
+// filter is built from both lists once they are parsed).
 struct PlayArgs {
   DdsOptions dds;
-  std::string input;
+  rover::play::PlayerOptions player;
   std::vector<std::string> topics;
   std::vector<std::string> exclude;
-  double rate = 1.0;
-  double start_offset_s = 0.0;
-  bool loop = false;
-  int wait_subscribers = 0;
-  double wait_timeout_s = 10.0;
-  bool allow_incomplete = false;
 };
 
 int RunPlay(const PlayArgs& args) {
-  rover::play::PlayerOptions options;
-  options.input_path = args.input;
+  rover::play::PlayerOptions options = args.player;
   options.filter = rover::record::TopicFilter(args.topics, args.exclude);
-  options.rate = args.rate;
-  options.start_offset_s = args.start_offset_s;
-  options.loop = args.loop;
-  options.wait_subscribers = args.wait_subscribers;
-  options.wait_timeout_s = args.wait_timeout_s;
-  options.allow_incomplete = args.allow_incomplete;
   {
     // Check the file before DDS starts: a bad path fails fast and clearly.
     rover::mcap::Reader probe;
-    const rover::mcap::Status status = probe.Open(args.input);
+    const rover::mcap::Status status = probe.Open(options.input_path);
     if (!status.ok()) {
-      std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", args.input.c_str(), status.ToString().c_str());
+      std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", options.input_path.c_str(), status.ToString().c_str());
       return kExitRuntime;
     }
   }
@@ -228,8 +218,8 @@ int RunPlay(const PlayArgs& args) {
     std::fprintf(stderr, "rover-bridge play: %s\n", error.c_str());
     return kExitRuntime;
   }
-  std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", args.input.c_str(),
-               participant->domain_id(), player->duration_s(), args.rate, args.loop ? " (loop)" : "");
+  std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", options.input_path.c_str(),
+               participant->domain_id(), player->duration_s(), options.rate, options.loop ? " (loop)" : "");
   for (const auto& t : player->topics()) {
     std::fprintf(stderr, "  %-32s %-36s %s/%s%s\n", t.topic.c_str(), t.type_name.c_str(), t.reliability.c_str(),
                  t.durability.c_str(),
@@ -385,19 +375,19 @@ int main(int argc, char** argv) {
   PlayArgs play_args;
   auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
   AddDdsOptions(play, &play_args.dds);
-  play->add_option("file", play_args.input, "MCAP file")->required();
-  play->add_option("--rate", play_args.rate, "speed factor (2 = twice as fast)")->check(CLI::Range(0.001, 1000.0));
-  play->add_option("--start-offset", play_args.start_offset_s, "[s] skip this much of the start")
+  play->add_option("file", play_args.player.input_path, "MCAP file")->required();
+  play->add_option("--rate", play_args.player.rate, "speed factor (2 = twice as fast)")->check(CLI::Range(0.001, 1000.0));
+  play->add_option("--start-offset", play_args.player.start_offset_s, "[s] skip this much of the start")
       ->check(CLI::NonNegativeNumber);
-  play->add_flag("--loop", play_args.loop, "repeat until Ctrl-C");
+  play->add_flag("--loop", play_args.player.loop, "repeat until Ctrl-C");
   play->add_option("--topic", play_args.topics, "play only topics matching (wildcards * ?), repeatable");
   play->add_option("--exclude", play_args.exclude, "never play topics matching, repeatable");
-  play->add_option("--wait-subscribers", play_args.wait_subscribers,
+  play->add_option("--wait-subscribers", play_args.player.wait_subscribers,
                    "wait until every topic has this many subscribers before starting")
       ->check(CLI::NonNegativeNumber);
-  play->add_option("--wait-timeout", play_args.wait_timeout_s, "[s] for --wait-subscribers")
+  play->add_option("--wait-timeout", play_args.player.wait_timeout_s, "[s] for --wait-subscribers")
       ->check(CLI::PositiveNumber);
-  play->add_flag("--allow-incomplete", play_args.allow_incomplete,
+  play->add_flag("--allow-incomplete", play_args.player.allow_incomplete,
                  "play an unfinished recording (skipping corrupt chunks) instead of refusing");
 
   record->add_flag("--live", record_args.live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
@@ -439,17 +429,9 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help or the usage error
-    return code == 0 ? kExitOk : kExitUsage;
-  }
+  if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
   rover::log::Level level = rover::log::Level::kInfo;
-  if (!rover::log::ParseLevel(log_level, &level)) {
-    std::fprintf(stderr, "rover-bridge: invalid --log-level '%s'\n", log_level.c_str());
-    return kExitUsage;
-  }
+  if (const auto code = rover::cli::ParseLogLevel("rover-bridge", log_level, &level)) return *code;
   rover::log::Init("rover-bridge", level);
 
   if (*record) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "rover/model/screws.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::scene {
 namespace {
@@ -227,8 +228,8 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
     e.cubes().push_back(cube);
     entities.push_back(std::move(e));
   }
-  const Eigen::Quaterniond wheel_axis_y(Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
-  const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-M_PI / 2.0, Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond wheel_axis_y(Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
+  const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-rover::kPi / 2.0, Eigen::Vector3d::UnitY()));
   for (int pod = 0; pod < 3; ++pod) {
     const std::string name = kPodNames[static_cast<std::size_t>(pod)];
     const Eigen::Vector3d C = AxleInPod(geometry_, pod);

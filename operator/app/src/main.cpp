@@ -641,9 +641,9 @@ int main(int argc, char** argv) {
   // Pass 1: the config file, so that flags (pass 2) override what it says.
   options.config_file = rover::dds::PreParseConfigPath(argc, argv);
   if (!options.config_file.empty()) {
-    std::string error;
-    if (!rover::op::LoadOperatorConfigFile(options.config_file, &config, &error)) {
-      std::fprintf(stderr, "rover-operator: %s\n", error.c_str());
+    if (const rover::Status status = rover::op::LoadOperatorConfigFile(options.config_file, &config);
+        !status.ok()) {
+      std::fprintf(stderr, "rover-operator: %s\n", status.message().c_str());
       return 2;
     }
   }
@@ -724,8 +724,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string error;
-  if (!rover::op::ValidateOperatorConfig(config, &error)) {
-    std::fprintf(stderr, "rover-operator: %s\n", error.c_str());
+  if (const rover::Status status = rover::op::ValidateOperatorConfig(config); !status.ok()) {
+    std::fprintf(stderr, "rover-operator: %s\n", status.message().c_str());
     return 2;
   }
   std::optional<rover::input::Mission> mission;

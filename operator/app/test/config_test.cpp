@@ -16,11 +16,13 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// The message of a failed load or validation, "" when it succeeded.
+std::string Error(const Status& status) { return status.ok() ? "" : status.message(); }
+
 TEST(OperatorConfig, CommittedFileLoadsAndEqualsTheDefaults) {
   OperatorConfig config;
   std::string error;
-  ASSERT_TRUE(LoadOperatorConfigFile(ROVER_SOURCE_DIR "/config/operator.toml", &config, &error))
-      << error;
+  ASSERT_EQ(Error(LoadOperatorConfigFile(ROVER_SOURCE_DIR "/config/operator.toml", &config)), "");
   const OperatorConfig d;
   EXPECT_EQ(config.vehicle_id, d.vehicle_id);
   EXPECT_EQ(config.operator_id, d.operator_id);
@@ -36,7 +38,7 @@ TEST(OperatorConfig, CommittedFileLoadsAndEqualsTheDefaults) {
   EXPECT_EQ(config.joystick.vx.axis, d.joystick.vx.axis);
   EXPECT_DOUBLE_EQ(config.joystick.vx.scale, d.joystick.vx.scale);
   EXPECT_EQ(config.joystick.deadman_button, d.joystick.deadman_button);
-  EXPECT_TRUE(ValidateOperatorConfig(config, &error)) << error;
+  EXPECT_EQ(Error(ValidateOperatorConfig(config)), "");
 }
 
 TEST(OperatorConfig, ValuesOverrideDefaults) {
@@ -46,7 +48,7 @@ TEST(OperatorConfig, ValuesOverrideDefaults) {
                               "[joystick]\nwz = { axis = 3, scale = 0.8 }\n");
   OperatorConfig config;
   std::string error;
-  ASSERT_TRUE(LoadOperatorConfigFile(path, &config, &error)) << error;
+  ASSERT_EQ(Error(LoadOperatorConfigFile(path, &config)), "");
   EXPECT_EQ(config.vehicle_id, "rover7");
   EXPECT_DOUBLE_EQ(config.command_rate_hz, 20.0);
   EXPECT_DOUBLE_EQ(config.dashboard.snapshot_period_s, 0.0);
@@ -73,7 +75,8 @@ TEST_P(OperatorConfigErrors, NameTheProblemAndLeaveTheConfigUnchanged) {
   OperatorConfig config;
   config.vehicle_id = "before";
   std::string error;
-  EXPECT_FALSE(LoadOperatorConfigFile(path, &config, &error));
+  error = Error(LoadOperatorConfigFile(path, &config));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find(c.expected), std::string::npos) << "error was: " << error;
   EXPECT_NE(error.find(path), std::string::npos) << "the error names the file: " << error;
   EXPECT_EQ(config.vehicle_id, "before");
@@ -96,7 +99,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(OperatorConfig, MissingFileIsAnError) {
   OperatorConfig config;
   std::string error;
-  EXPECT_FALSE(LoadOperatorConfigFile("/nonexistent/operator.toml", &config, &error));
+  error = Error(LoadOperatorConfigFile("/nonexistent/operator.toml", &config));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("/nonexistent/operator.toml"), std::string::npos) << error;
 }
 
@@ -104,14 +108,17 @@ TEST(OperatorConfig, ValidationRejectsInconsistentValues) {
   std::string error;
   OperatorConfig c;
   c.vehicle_id.clear();
-  EXPECT_FALSE(ValidateOperatorConfig(c, &error));
+  error = Error(ValidateOperatorConfig(c));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("vehicle_id"), std::string::npos);
   c = OperatorConfig{};
   c.keyboard.linear_speed_mps = 3.0;  // above max_linear_speed_mps = 2
-  EXPECT_FALSE(ValidateOperatorConfig(c, &error));
+  error = Error(ValidateOperatorConfig(c));
+  EXPECT_FALSE(error.empty());
   c = OperatorConfig{};
   c.joystick.estop_button = c.joystick.deadman_button;
-  EXPECT_FALSE(ValidateOperatorConfig(c, &error));
+  error = Error(ValidateOperatorConfig(c));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("buttons must differ"), std::string::npos);
 }
 

@@ -9,15 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/security/keystore.hpp"
 
 namespace sec = rover::security;
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+using rover::cli::kExitOk;
+constexpr int kExitFailure = rover::cli::kExitRuntime;
+using rover::cli::kExitUsage;
 constexpr int64_t kDayS = 86400;
 
 /// The validity window from --not-before/--not-after (UTC) or now + --days.
@@ -103,12 +104,7 @@ int main(int argc, char** argv) {
   verify->add_option("names", names, "enclaves to check");
   verify->add_option("--at", at, "check as of this time, YYYY-MM-DDTHH:MM:SS UTC (default now)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
+  if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
 
   if (*init) {
     if (domain_min > domain_max) {
@@ -120,8 +116,8 @@ int main(int argc, char** argv) {
     options.domain_min = domain_min;
     options.domain_max = domain_max;
     const auto status = sec::InitKeystore(keystore, options);
-    if (!status.ok) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.error.c_str());
+    if (!status.ok()) {
+      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
       return kExitFailure;
     }
     std::printf("keystore %s: identity CA, permissions CA and governance created (CAs valid until %s UTC)\n",
@@ -152,8 +148,8 @@ int main(int argc, char** argv) {
     options.domain_min = domain_min;
     options.domain_max = domain_max;
     const auto status = sec::CreateEnclave(keystore, enclave, options);
-    if (!status.ok) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.error.c_str());
+    if (!status.ok()) {
+      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
       return kExitFailure;
     }
     std::printf("enclave %s: %s (valid %s .. %s UTC; publish [%s], subscribe [%s])\n", enclave.c_str(),
@@ -165,8 +161,8 @@ int main(int argc, char** argv) {
   }
   if (*resign) {
     const auto status = sec::ResignGovernance(keystore);
-    if (!status.ok) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.error.c_str());
+    if (!status.ok()) {
+      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
       return kExitFailure;
     }
     std::printf("governance re-signed and copied into %zu enclaves\n", sec::ListEnclaves(keystore).size());

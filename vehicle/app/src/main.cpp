@@ -475,8 +475,9 @@ int main(int argc, char** argv) {
   options.config_file = rover::dds::PreParseConfigPath(argc, argv);
   if (!options.config_file.empty()) {
     std::string error;
-    if (!rover::vehicle::LoadVehicleConfigFile(options.config_file, &config, &error)) {
-      std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
+    if (const rover::Status status = rover::vehicle::LoadVehicleConfigFile(options.config_file, &config);
+        !status.ok()) {
+      std::fprintf(stderr, "rover-vehicle: %s\n", status.message().c_str());
       return 2;
     }
   }
@@ -542,8 +543,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string error;
-  if (!rover::vehicle::ValidateVehicleConfig(config, &error)) {
-    std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
+  if (const rover::Status status = rover::vehicle::ValidateVehicleConfig(config); !status.ok()) {
+    std::fprintf(stderr, "rover-vehicle: %s\n", status.message().c_str());
     return 2;
   }
   rover::log::Init("rover-vehicle", level);

@@ -4,9 +4,13 @@
 
 #include <cstdio>
 #include <fstream>
+#include "rover/common/units.hpp"
 
 namespace rover::vehicle {
 namespace {
+
+// The message of a failed load or validation, "" when it succeeded.
+std::string Error(const Status& status) { return status.ok() ? "" : status.message(); }
 
 std::string Write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
@@ -17,9 +21,8 @@ std::string Write(const std::string& name, const std::string& text) {
 TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   VehicleConfig config;
   std::string error;
-  ASSERT_TRUE(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml",
-                                    &config, &error))
-      << error;
+  ASSERT_EQ(Error(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml",
+                                    &config)), "");
   const VehicleConfig defaults;
   EXPECT_EQ(config.vehicle_id, defaults.vehicle_id);
   EXPECT_EQ(config.loop_rate_hz, defaults.loop_rate_hz);
@@ -34,7 +37,7 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.inverse_b_damping, defaults.inverse_b_damping);
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_enter_rad, defaults.estimate_uncertain_enter_rad);
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_exit_rad, defaults.estimate_uncertain_exit_rad);
-  EXPECT_TRUE(ValidateVehicleConfig(config, &error)) << error;
+  EXPECT_EQ(Error(ValidateVehicleConfig(config)), "");
 }
 
 TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
@@ -43,12 +46,13 @@ TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
   const auto good = Write("vehicle_wheels.toml",
                           "[command]\nwheel_accel_limit_radps2 = 20\ninverse_b_damping = 0.05\n"
                           "estimate_uncertain_enter_deg = 12\nestimate_uncertain_exit_deg = 6\n");
-  ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
+  ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
   EXPECT_EQ(config.wheel_shaper.wheel_accel_limit_radps2, 20.0);
   EXPECT_EQ(config.inverse_b_damping, 0.05);
-  EXPECT_NEAR(config.estimate_uncertain_enter_rad, 12.0 * 3.14159265358979323846 / 180.0, 1e-15);
+  EXPECT_NEAR(config.estimate_uncertain_enter_rad, rover::DegToRad(12.0), 1e-15);
   const auto bad = Write("vehicle_wheels_bad.toml", "[command]\ninverse_b_damping = 2\n");
-  EXPECT_FALSE(LoadVehicleConfigFile(bad, &config, &error));
+  error = Error(LoadVehicleConfigFile(bad, &config));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("command.inverse_b_damping"), std::string::npos) << error;
 }
 
@@ -59,7 +63,7 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
                           "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\nspin_us = 150\n"
                           "warm_caches = false\ncpu = 1\n"
                           "[limits]\nvx = { max = 0.5, accel = 1.0 }\n[sim]\ncourse = 'step40'\n");
-  ASSERT_TRUE(LoadVehicleConfigFile(good, &config, &error)) << error;
+  ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
   EXPECT_EQ(config.vehicle_id, "r7");
   EXPECT_EQ(config.control.vehicle_id, "r7");
   EXPECT_EQ(config.loop_rate_hz, 50.0);
@@ -72,20 +76,24 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
 
   VehicleConfig unchanged;
   const auto bad = Write("vehicle_bad.toml", "[loop]\nrate_hz = 0\n");
-  EXPECT_FALSE(LoadVehicleConfigFile(bad, &unchanged, &error));
+  error = Error(LoadVehicleConfigFile(bad, &unchanged));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("loop.rate_hz: must be in [1, 2000], got 0"), std::string::npos) << error;
   EXPECT_EQ(unchanged.loop_rate_hz, 100.0);  // nothing applied on error
 
   const auto cpu = Write("vehicle_cpu.toml", "[loop]\ncpu = -2\n");
-  EXPECT_FALSE(LoadVehicleConfigFile(cpu, &unchanged, &error));
+  error = Error(LoadVehicleConfigFile(cpu, &unchanged));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("loop.cpu"), std::string::npos) << error;
 
   const auto typo = Write("vehicle_typo.toml", "[comand]\ncmd_timeout_s = 1\n");
-  EXPECT_FALSE(LoadVehicleConfigFile(typo, &unchanged, &error));
+  error = Error(LoadVehicleConfigFile(typo, &unchanged));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("unknown key 'comand'"), std::string::npos) << error;
 
   const auto geometry = Write("vehicle_geom.toml", "[geometry]\nwheel_radius_m = -1\n");
-  EXPECT_FALSE(LoadVehicleConfigFile(geometry, &unchanged, &error));
+  error = Error(LoadVehicleConfigFile(geometry, &unchanged));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("wheel_radius_m"), std::string::npos) << error;
 }
 
@@ -93,14 +101,17 @@ TEST(VehicleConfig, ValidationCatchesInconsistentSettings) {
   VehicleConfig config;
   std::string error;
   config.plant = "hardware";
-  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+  error = Error(ValidateVehicleConfig(config));
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("plant"), std::string::npos);
   config = VehicleConfig{};
   config.state_rate_hz = 500;
-  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+  error = Error(ValidateVehicleConfig(config));
+  EXPECT_FALSE(error.empty());
   config = VehicleConfig{};
   config.control.cmd_timeout_s = 0.015;  // less than two periods at 100 Hz
-  EXPECT_FALSE(ValidateVehicleConfig(config, &error));
+  error = Error(ValidateVehicleConfig(config));
+  EXPECT_FALSE(error.empty());
 }
 
 }  // namespace

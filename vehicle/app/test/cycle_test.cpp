@@ -8,6 +8,7 @@
 #include "estimator_source.hpp"
 #include "rover/sim/terrain.hpp"
 #include "rover/vehicle/plant.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::vehicle {
 namespace {
@@ -156,14 +157,14 @@ class ScriptedSource final : public ConfigurationSource {
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleConfig config;
-  config.estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;  // off by default
+  config.estimate_uncertain_enter_rad = rover::DegToRad(10.0);  // off by default
   ManualClock clock;
   auto src = std::make_unique<ScriptedSource>();
   ScriptedSource* source = src.get();
   VehicleCycle cycle(config, clock, std::move(src));
   uint64_t seq = 0;
   auto tick = [&](double sigma_deg) {
-    source->estimate_.gamma_sigma_rad = {0.0, sigma_deg * 3.14159265358979323846 / 180.0, 0.0};
+    source->estimate_.gamma_sigma_rad = {0.0, rover::DegToRad(sigma_deg), 0.0};
     control::BodyTwistCommand cmd;
     cmd.vehicle_id = config.vehicle_id;
     cmd.operator_id = "test";

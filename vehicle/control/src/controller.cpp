@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rover/common/log.hpp"
+
 namespace rover::control {
 
 const char* ModeName(Mode mode) {
@@ -94,6 +96,11 @@ Verdict Controller::OnCommand(const BodyTwistCommand& command) {
     ++counters_.stale;
     stop_source(age_s > 0 ? "rejected a stale command (stamp too old)"
                           : "rejected a command stamped in the future");
+    // The clocks of operator and vehicle disagree, or the link delays: the field
+    // engineer's first question, so the numbers go to the debug log.
+    ROVER_LOG_DEBUG("rover_cmd seq {} from '{}': stamp {:.3f} s {} (limits {} s old, {} s ahead)",
+                    command.seq, command.operator_id, std::abs(age_s), age_s > 0 ? "old" : "ahead",
+                    config_.max_stamp_age_s, config_.max_stamp_future_s);
     return Verdict::kStale;
   }
 
@@ -236,6 +243,10 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
       ++counters_.watchdog_trips;
       Latch(clock_.WallNs());
       latch_needs_rover_cmd_ = false;
+      ROVER_LOG_DEBUG("watchdog: no valid command for {} s (rover_cmd timeout {} s, cmd_vel {} s): "
+                      "stop latched until a fresh enabled command",
+                      last_accept_mono_ns_ < 0 ? -1.0 : NsToS(now_mono - last_accept_mono_ns_),
+                      config_.cmd_timeout_s, config_.cmd_vel_timeout_s);
     }
     out.mode = ever_commanded_ ? Mode::kStoppedNoCommand : Mode::kStarting;
     out.detail = ever_commanded_ ? "no valid command within cmd_timeout" : "no command yet";

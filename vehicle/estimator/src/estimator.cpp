@@ -7,26 +7,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include "rover/common/units.hpp"
+#include "rover/model/spatial.hpp"
 
 namespace rover::estimator {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rover::kPi;
 
-Eigen::Matrix3d Rx(double a) {
-  const double c = std::cos(a);
-  const double s = std::sin(a);
-  Eigen::Matrix3d m;
-  m << 1, 0, 0, 0, c, -s, 0, s, c;
-  return m;
-}
-Eigen::Matrix3d Ry(double a) {
-  const double c = std::cos(a);
-  const double s = std::sin(a);
-  Eigen::Matrix3d m;
-  m << c, 0, s, 0, 1, 0, -s, 0, c;
-  return m;
-}
+// The model's rotations (rover/model/spatial.hpp), under the short names used here.
+constexpr auto* Rx = &model::RotX;
+constexpr auto* Ry = &model::RotY;
 Eigen::Matrix3d DRx(double a) {
   const double c = std::cos(a);
   const double s = std::sin(a);

@@ -18,12 +18,13 @@
 #include "rover/estimator/estimator.hpp"
 #include "rover/model/model.hpp"
 #include "rover/sim/simulator.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::estimator {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using rover::kPi;
+constexpr double kDeg = rover::kDegToRad;
 constexpr double kDt = 0.005;         // the sensor rate (200 Hz); control runs at it too
 constexpr double kAccelMps2 = 0.8;    // the vehicle controller's acceleration limit
 // The vehicle's observer settings (config/vehicle.toml [estimator]).

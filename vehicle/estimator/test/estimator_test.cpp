@@ -10,11 +10,12 @@
 #include <vector>
 
 #include "rover/sim/simulator.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::estimator {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = rover::kDegToRad;
 
 struct Errors {
   double rms_alpha_deg = 0.0;
@@ -118,7 +119,7 @@ Errors Drive(const Scenario& run) {
       }
       const double g_true = j == 0 ? t.config.gamma0_rad : t.config.end_pod(j).gamma_rad;
       const double g_est = j == 0 ? out.gamma0_rad : out.pod(j).gamma_rad;
-      se_g += Sq(std::remainder(g_est - g_true, 2.0 * 3.14159265358979323846) / kDeg);
+      se_g += Sq(std::remainder(g_est - g_true, 2.0 * rover::kPi) / kDeg);
       ++e.gamma_samples;
     }
   }

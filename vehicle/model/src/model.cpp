@@ -19,11 +19,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "rover/common/units.hpp"
 
 namespace rover::model {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Rows of the singular B entries, and B^-1 with those entries set to zero.
 std::uint8_t SafeInverseB(const Vector6& b_diag, double tol, Vector6* b_inv) {

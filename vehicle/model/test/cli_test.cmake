@@ -3,6 +3,7 @@
 #   bad_value       non-numeric value -> exit code 2 and a message naming the option
 #   unknown_option  unknown flag -> exit code 2
 #   help            --help -> exit 0 and documents the flags
+#   bad_config      --config with a missing file or a bad value -> exit 2 naming it
 cmake_minimum_required(VERSION 3.22)
 
 # CMake's if() compares integers only: convert a non-negative decimal to micro-units.
@@ -70,6 +71,20 @@ elseif(MODE STREQUAL "unknown_option")
   endif()
   if(NOT err MATCHES "speed")
     message(FATAL_ERROR "error message does not name the option: ${err}")
+  endif()
+elseif(MODE STREQUAL "bad_config")
+  execute_process(COMMAND "${TOOL}" --config /nonexistent/rover-model.toml RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "/nonexistent/rover-model.toml")
+    message(FATAL_ERROR "expected exit code 2 naming the missing config, got ${rc}: ${err}")
+  endif()
+  set(bad "${CMAKE_CURRENT_BINARY_DIR}/model_cli_bad_config.toml")
+  file(WRITE "${bad}" "[geometry]\nwheel_radius_m = -0.1\n")
+  execute_process(COMMAND "${TOOL}" --config "${bad}" --vx 0.1 RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  file(REMOVE "${bad}")
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "geometry.wheel_radius_m: must be finite and > 0")
+    message(FATAL_ERROR "expected exit code 2 naming the bad key, got ${rc}: ${err}")
   endif()
 elseif(MODE STREQUAL "help")
   execute_process(COMMAND "${TOOL}" --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)

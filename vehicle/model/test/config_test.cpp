@@ -21,8 +21,8 @@ p_OJ_B = [0.1, 0, -0.02]
 mass_kg = 55
 )");
   Geometry g;
-  std::string error;
-  ASSERT_TRUE(LoadGeometryFromToml(t, &g, &error)) << error;
+  const Status status = LoadGeometryFromToml(t, &g);
+  ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_DOUBLE_EQ(g.wheel_radius_m, 0.25);
   EXPECT_DOUBLE_EQ(g.friction_mu, 0.7);
   EXPECT_DOUBLE_EQ(g.p_OC0_B.z(), 0.1);
@@ -46,14 +46,15 @@ TEST(GeometryConfig, BadValuesGiveClearErrorsAndLeaveGeometryUnchanged) {
       {"p_OC0_B = [0.0, 0.1]", "geometry.p_OC0_B: expected an array of 3 numbers"},
       {"[rear]\np_JC_P = [0.0, true, 0.1]", "geometry.rear.p_JC_P[1]: expected a finite number"},
       {"[front]\nmass_kg = -5", "geometry.front.mass_kg: must be finite and >= 0"},
-      {"wheel_radius = 0.3", "geometry.wheel_radius: unknown key"},
+      {"wheel_radius = 0.3", "unknown key 'geometry.wheel_radius'"},
       {"front = 3", "geometry.front: expected a table"},
   };
   for (const BadCase& bad : cases) {
     Geometry g;
     g.wheel_radius_m = 0.3;
-    std::string error;
-    EXPECT_FALSE(LoadGeometryFromToml(Parse(bad.toml), &g, &error)) << bad.toml;
+    const Status status = LoadGeometryFromToml(Parse(bad.toml), &g);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << bad.toml;
+    const std::string& error = status.message();
     EXPECT_NE(error.find(bad.expected_error_part), std::string::npos)
         << "error was: " << error;
     EXPECT_DOUBLE_EQ(g.wheel_radius_m, 0.3);
@@ -68,18 +69,19 @@ TEST(GeometryConfig, FileLoaderReportsPathAndSyntaxErrors) {
     f << "[vehicle]\nrate_hz = 100\n[geometry]\nhalf_track_m = 0.35\n";
   }
   Geometry g;
-  std::string error;
-  ASSERT_TRUE(LoadGeometryFromTomlFile(path, &g, &error)) << error;
+  Status status = LoadGeometryFromTomlFile(path, &g);
+  ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_DOUBLE_EQ(g.half_track_m, 0.35);
   {
     std::ofstream f(path);
     f << "[geometry]\nhalf_track_m = = 0.35\n";
   }
-  EXPECT_FALSE(LoadGeometryFromTomlFile(path, &g, &error));
-  EXPECT_NE(error.find(path), std::string::npos) << error;
-  EXPECT_NE(error.find("line 2"), std::string::npos) << error;
-  EXPECT_FALSE(LoadGeometryFromTomlFile(path + ".missing", &g, &error));
-  EXPECT_NE(error.find(".missing"), std::string::npos) << error;
+  status = LoadGeometryFromTomlFile(path, &g);
+  EXPECT_EQ(status.code(), StatusCode::kParseError);
+  EXPECT_EQ(status.message().rfind(path + ":2:", 0), 0u) << status.message();  // file:line:col
+  status = LoadGeometryFromTomlFile(path + ".missing", &g);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(".missing"), std::string::npos) << status.message();
   std::remove(path.c_str());
 }
 

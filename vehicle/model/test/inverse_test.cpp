@@ -10,6 +10,7 @@
 
 #include "rover/model/model.hpp"
 #include "test_util.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::model {
 namespace {
@@ -197,7 +198,7 @@ TEST(InverseModel, AlongCentralGroundTurnsTheSagittalVelocityOntoXK0) {
   EXPECT_LT((AlongCentralGround(cfg, V).coeffs() - V.coeffs()).norm(), 1e-15);
   // A level body on a 15 deg up-slope: gamma0 = -15 deg (nose-up ground), x_K0 =
   // Ry(gamma0) x = (cos 15, 0, sin 15): forward becomes up the slope, same speed.
-  cfg.gamma0_rad = -15.0 * 3.14159265358979323846 / 180.0;
+  cfg.gamma0_rad = rover::DegToRad(-15.0);
   const Twist U = AlongCentralGround(cfg, V);
   const Eigen::Vector3d x_K0 = Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) *
                                Eigen::Vector3d::UnitX();

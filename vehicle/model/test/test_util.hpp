@@ -3,10 +3,11 @@
 #include <random>
 
 #include "rover/model/model.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::model::testing {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using rover::kPi;
 
 inline double Uniform(std::mt19937* rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(*rng);

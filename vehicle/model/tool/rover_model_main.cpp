@@ -10,13 +10,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/model/config.hpp"
 #include "rover/model/model.hpp"
+#include "rover/common/units.hpp"
 
 namespace {
 
-constexpr int kExitUsage = 2;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+using rover::cli::kExitUsage;
+using rover::kDegToRad;
 
 template <typename Derived>
 nlohmann::json ToJson(const Eigen::MatrixBase<Derived>& v) {
@@ -75,7 +77,15 @@ int main(int argc, char** argv) {
   double torque_limit = NAN;
   double front_load = NAN;
   double pushing_load = NAN;
+  // The config first (pass 1), so that the flags below override the geometry it sets.
+  Geometry geometry;
   std::string config_path;
+  if (const auto code = rover::cli::LoadConfigFile(
+          "rover-model", argc, argv, &config_path, [&](const std::string& path) {
+            return rover::Annotate(LoadGeometryFromTomlFile(path, &geometry), "--config");
+          })) {
+    return *code;
+  }
 
   app.add_option("--alpha1-deg", a1, "front pod pitch joint angle alpha1 [deg]");
   app.add_option("--beta1-deg", b1, "front pod roll joint angle beta1 [deg]");
@@ -104,14 +114,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path,
                  "TOML file whose [geometry] table overrides MODEL.md's default geometry");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);  // prints the message and a hint to stderr
-    return kExitUsage;
-  }
+  if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
 
   for (double v : {a1, b1, g1, a2, b2, g2, g0, wx, wy, wz, vx, vy, vz, step_height_m}) {
     if (!std::isfinite(v)) {
@@ -120,14 +123,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  Geometry geometry;
-  if (!config_path.empty()) {
-    std::string error;
-    if (!LoadGeometryFromTomlFile(config_path, &geometry, &error)) {
-      std::cerr << "rover-model: --config: " << error << "\n";
-      return kExitUsage;
-    }
-  }
   if (std::isnan(rate_limit)) rate_limit = geometry.wheel_rate_limit_radps;
   if (std::isnan(torque_limit)) torque_limit = geometry.wheel_torque_limit_nm;
   ClimbLoads loads = DefaultClimbLoads(geometry);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "rover/common/units.hpp"
 
 namespace rover::ros {
 namespace {
@@ -24,11 +25,11 @@ TEST(DeadReckoning, StraightLineAndFullCircle) {
 
   // One full circle of radius 1 m at 50 Hz: back at the start to well under a millimetre.
   DeadReckoning circle;
-  const double wz = 0.5, v = 0.5, T = 2 * M_PI / wz;
+  const double wz = 0.5, v = 0.5, T = 2 * rover::kPi / wz;
   const int n = static_cast<int>(std::lround(T / 0.02));
   for (int i = 0; i < n; ++i) circle.Update(In(v, wz, T / n));
   EXPECT_LT(circle.position_m().norm(), 1e-3);
-  EXPECT_NEAR(circle.distance_m(), 2 * M_PI, 1e-3);
+  EXPECT_NEAR(circle.distance_m(), 2 * rover::kPi, 1e-3);
 }
 
 TEST(DeadReckoning, CovarianceGrowsWithDistanceAndMoreWithSlip) {

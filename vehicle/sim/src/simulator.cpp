@@ -5,7 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+
+#include "rover/common/status.hpp"
 
 namespace rover::sim {
 namespace {
@@ -66,11 +67,10 @@ std::array<int, 2> PodWheels(int j) {
 
 Simulator::Simulator(SimOptions options) : options_(std::move(options)), rng_(options_.seed) {
   const model::Geometry& g = options_.geometry;
-  if (!(g.wheel_radius_m > 0.0) || !(g.half_track_m > 0.0) || !(options_.path_resolution_m > 0.0) ||
-      !(options_.path_resolution_m <= 0.05)) {
-    throw std::invalid_argument(
-        "Simulator: requires wheel_radius_m > 0, half_track_m > 0, 0 < path_resolution_m <= 0.05");
-  }
+  // The config loaders check these for user input; here they are preconditions.
+  ROVER_CHECK(g.wheel_radius_m > 0.0 && g.half_track_m > 0.0 && options_.path_resolution_m > 0.0 &&
+                  options_.path_resolution_m <= 0.05,
+              "Simulator: requires wheel_radius_m > 0, half_track_m > 0, 0 < path_resolution_m <= 0.05");
   p_OC0_ = Sagittal(g.p_OC0_B);
   for (int j = 1; j <= 2; ++j) {
     p_OJ_[j] = Sagittal(g.end_pod(j).p_OJ_B);

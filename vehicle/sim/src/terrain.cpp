@@ -10,11 +10,12 @@
 #include <random>
 #include <sstream>
 #include <system_error>
+#include "rover/common/units.hpp"
 
 namespace rover::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rover::kPi;
 // Bounds that keep a course physically meaningful and its memory bounded, whatever
 // the input: the simulator samples the course every few millimetres.
 constexpr double kMaxCourseLengthM = 200.0;

@@ -12,11 +12,12 @@
 #include "rover/model/model.hpp"
 #include "rover/model/screws.hpp"
 #include "rover/sim/simulator.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name) {
   SimOptions o;

@@ -8,11 +8,12 @@
 #include <cmath>
 #include <string>
 #include <vector>
+#include "rover/common/units.hpp"
 
 namespace rover::sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name, std::uint32_t seed = 1) {
   SimOptions o;

@@ -4,6 +4,7 @@
 
 #include <random>
 #include <string>
+#include "rover/common/units.hpp"
 
 namespace rover::sim {
 namespace {
@@ -33,7 +34,7 @@ TEST(sim_TerrainParser, RampAndSideHeights) {
   const TerrainParseResult r = ParseTerrain(
       "name t\nramp 2 15\nside left 0.1 2 0.5 # plank\nsegment flat 1\n", "t.txt");
   ASSERT_TRUE(r.ok()) << r.error;
-  const double top = 2.0 * std::tan(15.0 * 3.14159265358979323846 / 180.0);
+  const double top = 2.0 * std::tan(rover::DegToRad(15.0));
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 1.0), 0.5 * top, 1e-12);
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 3.0), top + 0.1, 1e-12);
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->right, 3.0), top, 1e-12);

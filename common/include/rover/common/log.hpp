@@ -4,8 +4,13 @@
 //
 //   ROVER_LOG_INFO("vehicle {} up at {} Hz", id, rate_hz);
 //
-// Debug and trace calls compile to nothing in release builds (NDEBUG) unless
-// ROVER_LOG_KEEP_DEBUG is defined, so they cost nothing in the control loop.
+// Every level is compiled in (the build defines SPDLOG_ACTIVE_LEVEL=SPDLOG_LEVEL_TRACE
+// for the project's targets) and chosen at run time (--log-level): a debug or trace
+// call below the runtime level costs one level comparison, and its arguments are not
+// evaluated, so they may stay in the control loop.
+#ifndef SPDLOG_ACTIVE_LEVEL
+#define SPDLOG_ACTIVE_LEVEL SPDLOG_LEVEL_TRACE
+#endif
 #include <spdlog/spdlog.h>
 
 #include <string>
@@ -29,10 +34,16 @@ void SetLevel(Level level);
 #define ROVER_LOG_INFO(...) SPDLOG_INFO(__VA_ARGS__)
 #define ROVER_LOG_WARN(...) SPDLOG_WARN(__VA_ARGS__)
 #define ROVER_LOG_ERROR(...) SPDLOG_ERROR(__VA_ARGS__)
-#if defined(NDEBUG) && !defined(ROVER_LOG_KEEP_DEBUG)
-#define ROVER_LOG_DEBUG(...) (void)0
-#define ROVER_LOG_TRACE(...) (void)0
-#else
-#define ROVER_LOG_DEBUG(...) SPDLOG_DEBUG(__VA_ARGS__)
-#define ROVER_LOG_TRACE(...) SPDLOG_TRACE(__VA_ARGS__)
-#endif
+// The level test comes first so that a disabled call does not evaluate its arguments.
+#define ROVER_LOG_DEBUG(...)                                                        \
+  do {                                                                              \
+    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::debug)) {       \
+      SPDLOG_DEBUG(__VA_ARGS__);                                                    \
+    }                                                                               \
+  } while (false)
+#define ROVER_LOG_TRACE(...)                                                        \
+  do {                                                                              \
+    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::trace)) {       \
+      SPDLOG_TRACE(__VA_ARGS__);                                                    \
+    }                                                                               \
+  } while (false)

@@ -8,6 +8,7 @@
 //    with the file, line and condition, in every build type.
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <utility>
@@ -76,6 +77,22 @@ class [[nodiscard]] Result {
   Status status_;
 };
 
+/// The same code with "prefix: " before the message (e.g. the file a key came from);
+/// an ok Status stays ok.
+[[nodiscard]] inline Status Annotate(const Status& status, const std::string& prefix) {
+  if (status.ok()) return status;
+  return Status(status.code(), prefix + ": " + status.message());
+}
+
+/// The first non-ok Status of a list (all are evaluated): for a loader's chain of
+/// reads into a scratch copy, where only the first error is reported.
+[[nodiscard]] inline Status FirstError(std::initializer_list<Status> statuses) {
+  for (const Status& s : statuses) {
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 namespace detail {
 [[noreturn]] inline void CheckFailed(const char* file, int line, const char* condition,
                                      const char* message) {
@@ -93,4 +110,11 @@ namespace detail {
 #define ROVER_CHECK(condition, message)                                              \
   do {                                                                               \
     if (!(condition)) ::rover::detail::CheckFailed(__FILE__, __LINE__, #condition, message); \
+  } while (false)
+
+/// Returns the Status of `expr` from the calling function when it is not ok.
+#define ROVER_RETURN_IF_ERROR(expr)                 \
+  do {                                              \
+    ::rover::Status rover_status_ = (expr);         \
+    if (!rover_status_.ok()) return rover_status_;  \
   } while (false)

@@ -6,9 +6,11 @@
 
 #include <cstdlib>
 #include <ctime>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/dds/participant.hpp"
 
 namespace rover::dds {
@@ -65,13 +67,12 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
   // (This takes the app's parse-complete callback: a main must not set its own.)
   app.parse_complete_callback([o] {
-    std::string error;
     const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
-    if (!ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security, &error) ||
-        (o->security.enabled() &&
-         !CheckEnclave(o->security, static_cast<int64_t>(std::time(nullptr)), &error))) {
-      throw CLI::ValidationError("security", error);
+    Status status = ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security);
+    if (status.ok() && o->security.enabled()) {
+      status = CheckEnclave(o->security, static_cast<int64_t>(std::time(nullptr)));
     }
+    if (!status.ok()) throw CLI::ValidationError("security", status.message());
   });
 }
 
@@ -98,43 +99,16 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
   return p;
 }
 
-/// The value of --config on the command line, before the real parse: processes load
-/// the config file first so that every other flag (parsed afterwards into the same
-/// variables) overrides what the file says. Empty when absent.
+/// The value of --config before the real parse (rover/common/cli_config.hpp).
 inline std::string PreParseConfigPath(int argc, char** argv) {
-  CLI::App pre;
-  pre.allow_extras();
-  pre.set_help_flag();
-  std::string path;
-  pre.add_option("--config", path);
-  try {
-    pre.parse(argc, argv);
-  } catch (const CLI::ParseError&) {
-    // Reported by the real parse.
-  }
-  return path;
+  return cli::PreParseConfigPath(argc, argv);
 }
 
-/// Runs CLI11's parser with the project's exit-code convention: --help prints and
-/// returns 0; a usage error prints the message and a hint and returns 2; -1 = go on.
+/// CLI11's parse with the project's exit codes (rover::cli::ParseFlags): 0 after --help,
+/// 2 on a usage error, -1 = go on.
 inline int ParseCommandLine(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::CallForAllHelp&) {
-    std::cout << app.help("", CLI::AppFormatMode::All);
-    return 0;
-  } catch (const CLI::CallForVersion&) {
-    std::cout << app.version() << "\n";
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n"
-              << "Run with --help for more information.\n";
-    return 2;
-  }
-  return -1;
+  const std::optional<int> code = cli::ParseFlags(app, argc, argv);
+  return code ? *code : -1;
 }
 
 }  // namespace rover::dds

@@ -61,6 +61,7 @@ class Writer {
       return nullptr;
     }
     std::unique_ptr<Writer> self(new Writer(participant));
+    self->listener_.topic_name = std::string(spec.name);
     self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos),
                                                                &self->listener_);
     if (self->writer_ == nullptr) {
@@ -102,7 +103,11 @@ class Writer {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
       matched.store(s.current_count);
+      // Discovery problems (domain, QoS, security) show here first.
+      ROVER_LOG_DEBUG("writer {}: {} a reader, {} matched now", topic_name,
+                      s.current_count_change > 0 ? "matched" : "lost", s.current_count);
     }
+    std::string topic_name;  // set before the writer exists, read-only afterwards
     std::atomic<int> matched{0};
   };
 
@@ -189,6 +194,8 @@ class Reader {
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       matched.store(s.current_count);
+      ROVER_LOG_DEBUG("reader {}: {} a writer, {} matched now", self->topic_name_,
+                      s.current_count_change > 0 ? "matched" : "lost", s.current_count);
     }
 
     Reader* self;

@@ -9,6 +9,8 @@
 #include <functional>
 #include <string>
 
+#include "rover/common/status.hpp"
+
 namespace rover::dds {
 
 struct SecurityOptions {
@@ -23,13 +25,14 @@ using EnvLookup = std::function<const char*(const char*)>;
 /// Resolves the security options from the flags and, where a flag is empty, the
 /// ROS 2 variables: ROS_SECURITY_ENABLE=true with ROS_SECURITY_KEYSTORE, and
 /// ROS_SECURITY_ENCLAVE_OVERRIDE for the enclave. ROS_SECURITY_STRATEGY must be
-/// unset or Enforce. False with *error on a contradiction (e.g. security enabled
-/// but no keystore, or no enclave).
-[[nodiscard]] bool ResolveSecurityOptions(const std::string& keystore_flag, const std::string& enclave_flag,
-                                          const EnvLookup& env, SecurityOptions* out, std::string* error);
+/// unset or Enforce. A kInvalidArgument Status on a contradiction (e.g. security
+/// enabled but no keystore, or no enclave).
+[[nodiscard]] Status ResolveSecurityOptions(const std::string& keystore_flag,
+                                            const std::string& enclave_flag, const EnvLookup& env,
+                                            SecurityOptions* out);
 
 /// Checks every file the enclave needs at `now_unix_s` (rover::security::VerifyEnclave);
-/// false with *error = one "file: reason" line per problem.
-[[nodiscard]] bool CheckEnclave(const SecurityOptions& options, int64_t now_unix_s, std::string* error);
+/// a kPermissionDenied Status with one "file: reason" line per problem.
+[[nodiscard]] Status CheckEnclave(const SecurityOptions& options, int64_t now_unix_s);
 
 }  // namespace rover::dds

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "rover/common/status.hpp"
+
 namespace rover::security {
 
 /// The seven files one participant (an enclave) needs, as paths.
@@ -80,13 +82,10 @@ struct EnclaveOptions {
   int domain_max = 232;
 };
 
-/// Result of a keystore operation: ok, or an error naming the file.
-struct [[nodiscard]] Status {
-  bool ok = true;
-  std::string error;
-  static Status Ok() { return {}; }
-  static Status Error(std::string message) { return {false, std::move(message)}; }
-};
+/// Result of a keystore operation: the project's Status (docs/ERRORS.md), whose
+/// message names the file.
+using ::rover::Status;
+using ::rover::StatusCode;
 
 /// Creates the keystore: both CAs (EC prime256v1, self-signed), the default
 /// governance, signed. Refuses to overwrite an existing CA.

@@ -4,6 +4,8 @@
 // Pure: no DDS, no files other than the one read.
 #include <string>
 
+#include "rover/common/status.hpp"
+
 #include "rover/input/joystick.hpp"
 #include "rover/input/keyboard_teleop.hpp"
 
@@ -51,13 +53,12 @@ struct OperatorConfig {
   input::JoystickTeleopOptions joystick;
 };
 
-/// Loads a TOML file over the defaults in *config. False with *error
-/// ("file:line:col: ..." for syntax errors, "file: key: ..." for bad values
-/// and unknown keys); *config is unchanged on failure.
-[[nodiscard]] bool LoadOperatorConfigFile(const std::string& path, OperatorConfig* config,
-                                          std::string* error);
+/// Loads a TOML file over the defaults in *config. The error reads "file:line:col: ..."
+/// for syntax errors (kParseError), "file: key: ..." for bad values and unknown keys
+/// (kInvalidArgument); *config is unchanged on failure.
+[[nodiscard]] Status LoadOperatorConfigFile(const std::string& path, OperatorConfig* config);
 
 /// Cross-field checks after the flags were applied.
-[[nodiscard]] bool ValidateOperatorConfig(const OperatorConfig& config, std::string* error);
+[[nodiscard]] Status ValidateOperatorConfig(const OperatorConfig& config);
 
 }  // namespace rover::op

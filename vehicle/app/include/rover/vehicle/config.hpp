@@ -8,6 +8,8 @@
 #include "rover/control/controller.hpp"
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/model/geometry.hpp"
+#include "rover/common/status.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::vehicle {
 
@@ -67,7 +69,7 @@ struct VehicleConfig {
   /// 0 = off (the default): from rest the gamma uncertainty stays above 10 deg until the
   /// observer has seen motion, so the mode would hold every start degraded.
   double estimate_uncertain_enter_rad = 0.0;
-  double estimate_uncertain_exit_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  double estimate_uncertain_exit_rad = DegToRad(5.0);
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes
@@ -80,12 +82,12 @@ struct VehicleConfig {
   RosConfig ros;
 };
 
-/// Loads a TOML file over the defaults in *config. False with *error (file:line
-/// for syntax errors, the key's dotted name for bad values or unknown keys).
-[[nodiscard]] bool LoadVehicleConfigFile(const std::string& path, VehicleConfig* config,
-                                         std::string* error);
+/// Loads a TOML file over the defaults in *config (unchanged on an error). The error
+/// names the file and, for syntax errors, line:col (kParseError), or the key's dotted
+/// name for bad values or unknown keys (kInvalidArgument).
+[[nodiscard]] Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* config);
 
 /// Checks cross-field consistency after flags were applied (rates, plant kind).
-[[nodiscard]] bool ValidateVehicleConfig(const VehicleConfig& config, std::string* error);
+[[nodiscard]] Status ValidateVehicleConfig(const VehicleConfig& config);
 
 }  // namespace rover::vehicle

@@ -22,19 +22,19 @@
 
 #include <toml++/toml.h>
 
+#include "rover/common/status.hpp"
 #include "rover/model/geometry.hpp"
 
 namespace rover::model {
 
 /// Reads the keys above from `geometry_table` (the [geometry] table itself) into
-/// *geometry, starting from its current values. On a bad value returns false, leaves
-/// *geometry unchanged and sets *error to e.g. "geometry.wheel_radius_m: must be > 0,
-/// got -0.1".
-[[nodiscard]] bool LoadGeometryFromToml(const toml::table& geometry_table, Geometry* geometry,
-                                        std::string* error);
+/// *geometry, starting from its current values. On a bad value leaves *geometry
+/// unchanged and returns a kInvalidArgument Status such as "geometry.wheel_radius_m:
+/// must be finite and > 0, got -0.1".
+[[nodiscard]] Status LoadGeometryFromToml(const toml::table& geometry_table, Geometry* geometry);
 
-/// Parses a TOML file and loads its [geometry] table (absent table: defaults kept).
-[[nodiscard]] bool LoadGeometryFromTomlFile(const std::string& path, Geometry* geometry,
-                                            std::string* error);
+/// Parses a TOML file and loads its [geometry] table (absent table: defaults kept);
+/// errors start with the file's path ("file:line:col: ..." for a syntax error).
+[[nodiscard]] Status LoadGeometryFromTomlFile(const std::string& path, Geometry* geometry);
 
 }  // namespace rover::model

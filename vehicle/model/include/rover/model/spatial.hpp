@@ -40,42 +40,36 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
   return s;
 }
 
+/// The shared part of the spatial vectors: six coordinates [angular; linear]. `Tag`
+/// keeps a twist and a wrench distinct types (adding one to the other, or transforming
+/// a wrench with a twist's adjoint, does not compile).
+template <class Tag>
+class SpatialVector {
+ public:
+  SpatialVector() : coeffs_(Vector6::Zero()) {}
+  explicit SpatialVector(const Vector6& angular_linear) : coeffs_(angular_linear) {}
+  SpatialVector(const Eigen::Vector3d& angular, const Eigen::Vector3d& linear) {
+    coeffs_ << angular, linear;
+  }
+
+  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> angular() const { return coeffs_.head<3>(); }
+  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> angular() { return coeffs_.head<3>(); }
+  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> linear() const { return coeffs_.tail<3>(); }
+  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> linear() { return coeffs_.tail<3>(); }
+  /// The six coordinates [angular; linear].
+  [[nodiscard]] const Vector6& coeffs() const { return coeffs_; }
+  [[nodiscard]] Vector6& coeffs() { return coeffs_; }
+
+ private:
+  Vector6 coeffs_;
+};
+
+struct TwistTag {};
+struct WrenchTag {};
 /// Spatial velocity [omega; v] [rad/s; m/s].
-class Twist {
- public:
-  Twist() : coeffs_(Vector6::Zero()) {}
-  explicit Twist(const Vector6& omega_v) : coeffs_(omega_v) {}
-  Twist(const Eigen::Vector3d& omega, const Eigen::Vector3d& v) { coeffs_ << omega, v; }
-
-  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> angular() const { return coeffs_.head<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> angular() { return coeffs_.head<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> linear() const { return coeffs_.tail<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> linear() { return coeffs_.tail<3>(); }
-  /// The six coordinates [omega; v].
-  [[nodiscard]] const Vector6& coeffs() const { return coeffs_; }
-  [[nodiscard]] Vector6& coeffs() { return coeffs_; }
-
- private:
-  Vector6 coeffs_;
-};
-
+using Twist = SpatialVector<TwistTag>;
 /// Spatial force [m; f] [N m; N].
-class Wrench {
- public:
-  Wrench() : coeffs_(Vector6::Zero()) {}
-  explicit Wrench(const Vector6& m_f) : coeffs_(m_f) {}
-  Wrench(const Eigen::Vector3d& m, const Eigen::Vector3d& f) { coeffs_ << m, f; }
-
-  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> angular() const { return coeffs_.head<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> angular() { return coeffs_.head<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> linear() const { return coeffs_.tail<3>(); }
-  [[nodiscard]] Eigen::VectorBlock<Vector6, 3> linear() { return coeffs_.tail<3>(); }
-  [[nodiscard]] const Vector6& coeffs() const { return coeffs_; }
-  [[nodiscard]] Vector6& coeffs() { return coeffs_; }
-
- private:
-  Vector6 coeffs_;
-};
+using Wrench = SpatialVector<WrenchTag>;
 
 /// Reciprocal product (instantaneous power) m.omega + f.v of a wrench and a twist
 /// referred to the same point and expressed in the same frame [W].

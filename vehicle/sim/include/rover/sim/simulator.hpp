@@ -58,6 +58,7 @@
 #include <vector>
 
 #include "rover/model/geometry.hpp"
+#include "rover/common/units.hpp"
 #include "rover/sim/sensor_frame.hpp"
 #include "rover/sim/terrain.hpp"
 
@@ -101,7 +102,7 @@ struct SimOptions {
   bool sensor_noise = true;          ///< false: exact sensors (no noise, no bias)
   ImuNoise imu;
   bool joint_encoders_enabled = true;
-  double joint_encoder_noise_rad = 0.1 * 3.14159265358979323846 / 180.0;
+  double joint_encoder_noise_rad = DegToRad(0.1);
   double wheel_encoder_counts_per_rev = 65536.0;
   double wheel_rate_noise_radps = 0.002;
   std::vector<Dropout> dropouts;
@@ -141,8 +142,8 @@ enum class StepStatus { kOk, kInvalidInput };
 
 class Simulator {
  public:
-  /// Precomputes the wheel-centre paths. Throws std::invalid_argument on a broken
-  /// precondition (non-positive radius/track/resolution).
+  /// Precomputes the wheel-centre paths. Precondition (ROVER_CHECK): positive radius,
+  /// track and resolution (the config loaders reject such values from users).
   explicit Simulator(SimOptions options);
 
   /// Advances by dt_s (0 < dt_s <= 1) with the six wheel rates [rad/s] (clamped to the
