@@ -16,6 +16,7 @@
 #include "loop.hpp"
 #include "plant_factory.hpp"
 #include "realtime.hpp"
+#include "rover/common/cli_config.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/status.hpp"
@@ -93,14 +94,10 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
 int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& config,
                      Options& options) {
   // Pass 1: the config file, so that flags (pass 2) override what it says.
-  options.config_file = rover::dds::PreParseConfigPath(argc, argv);
-  if (!options.config_file.empty()) {
-    std::string error;
-    if (!rover::vehicle::LoadVehicleConfigFile(options.config_file, &config, &error)) {
-      std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
-      return 2;
-    }
-  }
+  if (const auto code = rover::cli::LoadConfigFile(
+          "rover-vehicle", argc, argv, &options.config_file,
+          [&](const std::string& path) { return rover::vehicle::LoadVehicleConfigFile(path, &config); }))
+    return *code;
   CLI::App app{
       "rover-vehicle: the vehicle process of roverlink. Runs the fixed-rate control loop\n"
       "(commands -> limits -> inverse velocity model -> six wheel rates) over the built-in\n"
@@ -110,14 +107,11 @@ int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& confi
   AddOptions(app, config, options);
   if (const int code = rover::dds::ParseCommandLine(app, argc, argv); code >= 0) return code;
   config.control.vehicle_id = config.vehicle_id;
-  if (!rover::log::ParseLevel(config.log_level, &options.log_level)) {
-    std::fprintf(stderr, "rover-vehicle: unknown log level '%s'\n", config.log_level.c_str());
-    return 2;
-  }
-  std::string error;
-  if (!rover::vehicle::ValidateVehicleConfig(config, &error)) {
-    std::fprintf(stderr, "rover-vehicle: %s\n", error.c_str());
-    return 2;
+  if (const auto code = rover::cli::ParseLogLevel("rover-vehicle", config.log_level, &options.log_level))
+    return *code;
+  if (const rover::Status status = rover::vehicle::ValidateVehicleConfig(config); !status.ok()) {
+    std::fprintf(stderr, "rover-vehicle: %s\n", status.message().c_str());
+    return rover::cli::kExitUsage;
   }
   return -1;
 }

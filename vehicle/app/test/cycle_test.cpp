@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "estimator_source.hpp"
+#include "rover/common/units.hpp"
 #include "sim_vehicle_fixture.hpp"
 
 namespace rover::vehicle {
@@ -105,8 +106,8 @@ class ScriptedSource final : public ConfigurationSource {
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleConfig config = TestVehicleConfig();
-  config.estimate_uncertain_enter_rad = 10.0 * 3.14159265358979323846 / 180.0;  // off by default
-  config.estimate_uncertain_exit_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  config.estimate_uncertain_enter_rad = rover::DegToRad(10.0);  // off by default
+  config.estimate_uncertain_exit_rad = rover::DegToRad(5.0);
   config.control.degraded_limit_scale = 0.3;
   config.control.degraded_hold_s = 0.3;
   ManualClock clock;
@@ -115,7 +116,7 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleCycle cycle(config, clock, std::move(src));
   uint64_t seq = 0;
   auto tick = [&](double sigma_deg) {
-    source->estimate_.gamma_sigma_rad = {0.0, sigma_deg * 3.14159265358979323846 / 180.0, 0.0};
+    source->estimate_.gamma_sigma_rad = {0.0, rover::DegToRad(sigma_deg), 0.0};
     cycle.controller().OnCommand(TestCommand(config, clock, ++seq, 0.6));
     clock.AdvanceS(kDt);
     return cycle.Compute(kDt, hw::Health::Ok()).control;
