@@ -2,11 +2,27 @@
 # scenarios (integration/) and interop with independent readers and peers (interop/).
 # Unit tests live next to the library they test.
 
-# Child-process management shared by every multi-process test.
-add_library(rover_test_support support/process.cpp)
+# Child-process management shared by every multi-process test, and (header-only, for
+# the tests that also link rover::dds) the stack tests' fixture and stop checks.
+add_library(rover_test_support support/process.cpp support/command.cpp)
 add_library(rover::test_support ALIAS rover_test_support)
 target_include_directories(rover_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
+target_link_libraries(rover_test_support PUBLIC nlohmann_json::nlohmann_json)
+
+# Gives a non-C++ test (a CMake script) its domain id from FreshDomainId().
+add_executable(rover_with_fresh_domain support/with_fresh_domain.cpp)
+target_link_libraries(rover_with_fresh_domain PRIVATE rover_test_support)
+set_target_properties(rover_with_fresh_domain PROPERTIES OUTPUT_NAME with_fresh_domain
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+rover_target_warnings(rover_with_fresh_domain)
 rover_target_warnings(rover_test_support)
+
+# Counting global operator new/delete for "no allocation per cycle" tests (one
+# executable each: it replaces the allocator of the whole program).
+add_library(rover_alloc_counter support/alloc_counter.cpp)
+add_library(rover::alloc_counter ALIAS rover_alloc_counter)
+target_include_directories(rover_alloc_counter PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
+rover_target_warnings(rover_alloc_counter)
 
 add_subdirectory(dds)
 add_subdirectory(integration)

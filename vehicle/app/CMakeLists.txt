@@ -36,7 +36,8 @@ endif()
 if(ROVERLINK_BUILD_TESTS)
   foreach(mode help unknown_option bad_flag bad_config missing_config flag_overrides)
     add_test(NAME vehicle_cli_${mode}
-      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_vehicle> -DMODE=${mode} -DDOMAIN=231
+      COMMAND $<TARGET_FILE:rover_with_fresh_domain>
+              ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_vehicle> -DMODE=${mode} -DDOMAIN=@DOMAIN@
               -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
   endforeach()
   set_tests_properties(vehicle_cli_flag_overrides PROPERTIES RESOURCE_LOCK rover_stack)

@@ -28,4 +28,4 @@ rover_cc_test(NAME estimator_closed_loop_test
 # Separate executable: it replaces the global operator new/delete to count allocations.
 rover_cc_test(NAME estimator_alloc_test
   SOURCES test/alloc_test.cpp
-  LIBS rover::estimator rover::sim rover::control)
+  LIBS rover::estimator rover::sim rover::control rover::alloc_counter)

@@ -50,7 +50,7 @@ rover_cc_test(NAME model_test
 # Separate executable: it replaces the global operator new/delete to count allocations.
 rover_cc_test(NAME model_alloc_test
   SOURCES test/alloc_test.cpp
-  LIBS rover::model)
+  LIBS rover::model rover::alloc_counter)
 
 rover_cc_test(NAME model_config_test
   SOURCES test/config_test.cpp

@@ -1,7 +1,9 @@
 // Estimator::Update and the wheel-command shaping perform no heap allocation per cycle:
-// this executable replaces the global operator new/delete with counting versions and
-// brackets the calls (the pattern of vehicle/model/test/alloc_test.cpp).
+// this executable links the counting operator new/delete of tests/support
+// (rover::alloc_counter) and brackets the calls.
 #include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -13,30 +15,15 @@
 #include "rover/estimator/estimator.hpp"
 #include "rover/sim/simulator.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-int* volatile g_sink = nullptr;  // volatile: the compiler may not elide new/delete
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using rover::testing::AllocationCount;
 
 namespace rover::estimator {
 namespace {
 
 TEST(estimator_NoAllocation, CountingOperatorNewSeesTestAllocations) {
-  const long before = g_allocations.load();
-  g_sink = new int(3);
-  delete g_sink;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  const long before = AllocationCount();
+  rover::testing::AllocateOnceForTheCounter();
+  EXPECT_EQ(AllocationCount() - before, 1);
 }
 
 // Recorded stair frames (with motion acceleration, impacts, slip-free rates), then
@@ -59,7 +46,7 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   Estimator ea(a);
   Estimator eb(b);
   control::WheelShaper shaper;
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   double sum = 0.0;
   for (const sim::SensorFrame& f : frames) {
     sum += ea.Update(f).front.gamma_rad + eb.Update(f).rear.alpha_rad;
@@ -68,7 +55,7 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   ea.Reset();
   // (The first frames start from rest at full speed: an impact the tilt init skips.)
   for (std::size_t k = 0; k < 20; ++k) sum += ea.Update(frames[k]).front.alpha_rad;
-  const long after = g_allocations.load();
+  const long after = AllocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_TRUE(ea.Output().initialized);

@@ -1,6 +1,8 @@
-// The per-cycle calls perform no heap allocation: this executable replaces the global
-// operator new/delete with counting versions and brackets the calls.
+// The per-cycle calls perform no heap allocation: this executable links the counting
+// operator new/delete of tests/support (rover::alloc_counter) and brackets the calls.
 #include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
 
 #include <atomic>
 #include <cstdlib>
@@ -8,30 +10,15 @@
 
 #include "rover/model/model.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-int* volatile g_sink = nullptr;  // volatile: the compiler may not elide new/delete
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using rover::testing::AllocationCount;
 
 namespace rover::model {
 namespace {
 
 TEST(NoAllocation, CountingOperatorNewSeesTestAllocations) {
-  const long before = g_allocations.load();
-  g_sink = new int(3);  // the counter works, so a zero below means something
-  delete g_sink;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  const long before = AllocationCount();
+  rover::testing::AllocateOnceForTheCounter();  // the counter works, so a zero below means something
+  EXPECT_EQ(AllocationCount() - before, 1);
 }
 
 TEST(NoAllocation, InverseForwardAndTractionDoNotAllocate) {
@@ -44,14 +31,14 @@ TEST(NoAllocation, InverseForwardAndTractionDoNotAllocate) {
   singular.front.gamma_rad = -1.5707963267948966;
   const Twist V(Eigen::Vector3d(0.0, 0.1, 0.4), Eigen::Vector3d(2.0, 0.0, 0.05));
 
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   const InverseResult inv = InverseVelocity(g, c, V, 4.0);  // saturates
   const InverseResult inv_singular = InverseVelocity(g, singular, V, 4.0);
   const ForwardResult fwd = ForwardVelocity(g, c, inv.wheel_rates_radps);
   const TractionResult tr = Traction(g, c, 40.0);
   const ClimbCheck cc = StepClimb(g, 0.4, DefaultClimbLoads(g));
   const ReciprocalSystem rs = ComputeReciprocalSystemNumeric(g, c);
-  const long after = g_allocations.load();
+  const long after = AllocationCount();
 
   EXPECT_EQ(after - before, 0);
   // Use the results so nothing is optimised away, and check they are meaningful.
