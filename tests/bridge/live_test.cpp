@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "vehicle_args.hpp"
 
 namespace {
 
@@ -47,8 +48,8 @@ class LiveTest : public ::testing::Test {
   }
 
   void StartVehicle() {
-    vehicle_ = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_), "--vehicle-id", "rover1",
-                               "--course", "flat"});
+    vehicle_ = Process::Start(
+        rover::testing::VehicleArgv(ROVER_VEHICLE_BIN, domain_, {"--vehicle-id", "rover1", "--course", "flat"}));
     ASSERT_TRUE(vehicle_);
   }
 
@@ -57,19 +58,16 @@ class LiveTest : public ::testing::Test {
     std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "live", "--domain", std::to_string(domain_), "--port", "0",
                                      "--progress-interval", "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
+    StartBridgeProcess(argv);
+  }
+
+  // Starts a bridge command that serves on port 0 and reads the URL it prints.
+  void StartBridgeProcess(const std::vector<std::string>& argv) {
     bridge_ = Process::Start(argv);
     ASSERT_TRUE(bridge_);
-    const std::regex url_re(R"((wss?://127\.0\.0\.1:[0-9]+))");
-    ASSERT_TRUE(WaitUntil(
-        [&] {
-          std::smatch m;
-          const std::string log = rover::testing::ReadFile(bridge_->log_path());
-          if (!std::regex_search(log, m, url_re)) return false;
-          url_ = m[1];
-          return true;
-        },
-        15s))
-        << bridge_->LogTail();
+    const auto url = rover::testing::WaitForLogMatch(*bridge_, R"((wss?://127\.0\.0\.1:[0-9]+))", 15s);
+    ASSERT_TRUE(url) << bridge_->LogTail();
+    url_ = *url;
   }
 
   std::unique_ptr<Process> StartClient(const std::string& mode, const std::string& out,
@@ -353,19 +351,7 @@ TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
   const std::string mcap = Temp("live.mcap");
   std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "record", "--domain", std::to_string(domain_), "-o", mcap,
                                    "--live", "--scene", "--port", "0", "--duration", "8"};
-  bridge_ = Process::Start(argv);
-  ASSERT_TRUE(bridge_);
-  const std::regex url_re(R"((ws://127\.0\.0\.1:[0-9]+))");
-  ASSERT_TRUE(WaitUntil(
-      [&] {
-        std::smatch m;
-        const std::string log = rover::testing::ReadFile(bridge_->log_path());
-        if (!std::regex_search(log, m, url_re)) return false;
-        url_ = m[1];
-        return true;
-      },
-      15s))
-      << bridge_->LogTail();
+  StartBridgeProcess(argv);
   const json j = RunClient("watch", {"--topics", "rt/rover/state,rt/rover/scene/update", "--seconds", "2",
                                      "--wait-topics", "rt/rover/state,rt/rover/scene/update"},
                            30s);

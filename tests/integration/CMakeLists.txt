@@ -49,7 +49,7 @@ target_compile_definitions(stack_scenarios_test PRIVATE ${ROVER_INTEGRATION_DEFS
 add_dependencies(stack_scenarios_test rover_vehicle rover_operator rover_bridge)
 
 # rover-bridge on the running vehicle: split files each with the latched description;
-# the ros2 profile decoded by Foxglove's ROS 2 decoders (tests/interop/ros2_reader).
+# the ros2 profile decoded by Foxglove's ROS 2 decoders (tests/interop/mcap_reader/read_ros2.mjs).
 rover_cc_test(NAME bridge_recording_test
   SOURCES bridge_recording_test.cpp
   LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
@@ -61,7 +61,7 @@ target_compile_definitions(bridge_recording_test PRIVATE ${ROVER_INTEGRATION_DEF
 add_dependencies(bridge_recording_test rover_vehicle rover_bridge)
 
 # ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recording with
-# tests/interop/ros2_std_reader (Node).
+# tests/interop/mcap_reader/read_ros2_std.mjs (Node).
 rover_cc_test(NAME ros2_outputs_test
   SOURCES ros2_outputs_test.cpp
   LIBS rover::dds rover::model rover::test_support nlohmann_json::nlohmann_json

@@ -2,9 +2,10 @@
 //  1. Split recording: every file opens on its own, with rt/rover/description (a
 //     transient-local topic published once) written first.
 //  2. `record --profile ros2`: the file is what rosbag2 writes (ROS names and types,
-//     ros2idl schemas, offered_qos_profiles); Foxglove's ROS 2 decoders (Node) decode
-//     /rover/state field by field as the vehicle published it, and /cmd_vel as the
-//     test published it; `play` publishes the ros2 recording back on DDS.
+//     ros2idl schemas, offered_qos_profiles); Foxglove's ROS 2 decoders (Node,
+//     tests/interop/mcap_reader/read_ros2.mjs) decode /rover/state field by field as the
+//     vehicle published it, and /cmd_vel as the test published it; `play` publishes the
+//     ros2 recording back on DDS.
 #include <signal.h>
 
 #include <gtest/gtest.h>
@@ -12,15 +13,13 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 
 #include "geometry_msgsPubSubTypes.h"
-#include "process.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/mcap/reader.hpp"
-#include "state_monitor.hpp"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
@@ -28,59 +27,27 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-std::string RunCommand(const std::string& command, int* exit_code) {
-  std::string out;
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buf[65536];
-  while (std::size_t n = std::fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
-class BridgeRecording : public ::testing::Test {
+class BridgeRecording : public StackTest {
  protected:
-  void SetUp() override {
-    domain_ = FreshDomainId();
-    out_ = fs::temp_directory_path() /
-           ("roverlink_bridge_rec_" + std::to_string(::getpid()) + "_" + std::to_string(domain_));
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    dds::ParticipantOptions options;
-    options.domain_id = domain_;
-    options.name = "bridge_recording_test";
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
-    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
-  }
-  void TearDown() override { fs::remove_all(out_); }
-  std::string D() const { return std::to_string(domain_); }
-
   // Records the vehicle for about `seconds` of its states; returns the bridge's exit code.
   int RecordVehicle(const std::vector<std::string>& record_args, double seconds,
                     const std::function<void()>& while_recording = {}) {
     std::vector<std::string> args = {ROVER_BRIDGE_BIN, "record", "--domain", D(), "--flush-interval", "0.2"};
     args.insert(args.end(), record_args.begin(), record_args.end());
     bridge_ = Process::Start(args);
-    vehicle_ = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+    vehicle_ = Process::Start(Vehicle({"--course", "flat"}));
     if (!bridge_ || !vehicle_) return -1;
     if (!WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) return -2;
     const std::size_t first = monitor_->Count();
     if (while_recording) while_recording();
-    // 50 Hz states: wait for the count rather than the clock (a loaded machine is slow).
-    const auto wanted = first + static_cast<std::size_t>(seconds * 50.0);
+    // Count states rather than the clock (a loaded machine is slow).
+    const auto wanted = first + static_cast<std::size_t>(seconds * kStateRateHz);
     if (!WaitUntil([&] { return monitor_->Count() >= wanted; }, 60s)) return -3;
     std::this_thread::sleep_for(300ms);  // the bridge's reader is a hop behind ours
     bridge_->Signal(SIGINT);
     return bridge_->Wait(20s).value_or(-4);
   }
 
-  int domain_ = 0;
-  fs::path out_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<StateMonitor> monitor_;
   std::unique_ptr<Process> bridge_;
   std::unique_ptr<Process> vehicle_;
 };
@@ -162,47 +129,29 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
             std::string::npos);  // transient local
   for (const auto& [topic, c] : channels) EXPECT_EQ(topic.rfind("rt/", 0), std::string::npos) << topic;
 
-  const fs::path node_dir = fs::path(ROVER_SOURCE_DIR) / "tests/interop/ros2_reader";
-  if (!fs::exists(node_dir / "node_modules")) {
-    if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
-    GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";
-  }
-  int rc = -1;
-  const std::string out =
-      RunCommand("node '" + (node_dir / "read_ros2.mjs").string() + "' '" + recording + "' --last 500 2>&1", &rc);
-  ASSERT_EQ(rc, 0) << out.substr(0, 3000);
-  const auto json = nlohmann::json::parse(out, nullptr, false);
-  ASSERT_FALSE(json.is_discarded()) << out.substr(0, 2000);
+  ROVER_REQUIRE_NODE_READERS();
+  nlohmann::json json;
+  const CommandResult read = RunNodeReader("read_ros2.mjs", recording, "--last 500", &json);
+  ASSERT_EQ(read.exit_code, 0) << read.output.substr(0, 3000);
+  ASSERT_FALSE(json.is_discarded()) << read.output.substr(0, 2000);
   EXPECT_EQ(json["profile"].get<std::string>(), "ros2");
-  std::map<std::uint64_t, msg::VehicleState> published;
-  for (const auto& st : monitor_->Snapshot()) published[st.seq()] = st;
-  int compared = 0;
-  for (const auto& m : json["topics"]["/rover/state"]["lastMessages"]) {
-    const auto& v = m["message"];
-    const auto it = published.find(std::stoull(v["seq"].get<std::string>()));
-    if (it == published.end()) continue;  // best effort: one of the two readers missed it
-    const msg::VehicleState& e = it->second;
-    ++compared;
-    EXPECT_EQ(v["vehicle_id"].get<std::string>(), e.vehicle_id());
-    EXPECT_EQ(v["stamp_ns"].get<std::string>(), std::to_string(e.stamp_ns()));
-    EXPECT_EQ(v["mode"].get<int>(), static_cast<int>(e.mode()));
-    EXPECT_EQ(v["mode_detail"].get<std::string>(), e.mode_detail());
-    EXPECT_EQ(v["singular"].get<bool>(), e.singular());
-    EXPECT_EQ(v["commanded_twist"]["linear_mps"]["x"].get<double>(), e.commanded_twist().linear_mps().x());
-    EXPECT_EQ(v["position_w_m"]["x"].get<double>(), e.position_w_m().x());
-    EXPECT_EQ(v["position_w_m"]["z"].get<double>(), e.position_w_m().z());
-    EXPECT_EQ(v["orientation_wb"]["w"].get<double>(), e.orientation_wb().w());
-    EXPECT_EQ(v["front"]["alpha_rad"].get<double>(), e.front().alpha_rad());
-    EXPECT_EQ(v["sigma"].get<double>(), e.sigma());
-    EXPECT_EQ(v["traction"]["sagittal_semi_axes_n"][0].get<double>(), e.traction().sagittal_semi_axes_n()[0]);
-    for (std::size_t k = 0; k < 6; ++k) {
-      EXPECT_EQ(v["wheel_rate_command_radps"][k].get<double>(), e.wheel_rate_command_radps()[k]);
-      EXPECT_EQ(v["wheel_rate_measured_radps"][k].get<double>(), e.wheel_rate_measured_radps()[k]);
-    }
-    EXPECT_EQ(v["command_source"].get<std::string>(), e.command_source());
-    EXPECT_EQ(v["last_command_seq"].get<std::string>(), std::to_string(e.last_command_seq()));
-    EXPECT_EQ(v["estop_latched"].get<bool>(), e.estop_latched());
-  }
+  const int compared = ForEachRecordedState(
+      json["topics"]["/rover/state"]["lastMessages"], *monitor_,
+      [](const nlohmann::json& v, const msg::VehicleState& e) {
+        ExpectSameStateFields(v, e);
+        EXPECT_EQ(v["mode_detail"].get<std::string>(), e.mode_detail());
+        EXPECT_EQ(v["singular"].get<bool>(), e.singular());
+        EXPECT_EQ(v["commanded_twist"]["linear_mps"]["x"].get<double>(), e.commanded_twist().linear_mps().x());
+        EXPECT_EQ(v["position_w_m"]["z"].get<double>(), e.position_w_m().z());
+        EXPECT_EQ(v["orientation_wb"]["w"].get<double>(), e.orientation_wb().w());
+        EXPECT_EQ(v["front"]["alpha_rad"].get<double>(), e.front().alpha_rad());
+        for (std::size_t k = 0; k < 6; ++k) {
+          EXPECT_EQ(v["wheel_rate_measured_radps"][k].get<double>(), e.wheel_rate_measured_radps()[k]);
+        }
+        EXPECT_EQ(v["command_source"].get<std::string>(), e.command_source());
+        EXPECT_EQ(v["last_command_seq"].get<std::string>(), std::to_string(e.last_command_seq()));
+        EXPECT_EQ(v["estop_latched"].get<bool>(), e.estop_latched());
+      });
   EXPECT_GT(compared, 100) << "too few recorded states matched what the vehicle published";
   const auto& twists = json["topics"]["/cmd_vel"]["lastMessages"];
   ASSERT_EQ(twists.size(), static_cast<std::size_t>(kTwists));
@@ -227,6 +176,8 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
   ASSERT_TRUE(play_code.has_value()) << play->LogTail();
   EXPECT_EQ(*play_code, 0) << play->LogTail();
   const auto back = replayed.Snapshot();
+  std::map<std::uint64_t, msg::VehicleState> published;
+  for (const auto& st : monitor_->Snapshot()) published[st.seq()] = st;
   EXPECT_GT(back.size(), 100u) << play->LogTail();
   int same = 0;
   for (const auto& s : back) {

@@ -13,10 +13,11 @@
 #include <random>
 #include <thread>
 
-#include "process.hpp"
+#include "fake_drivers.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover_msgsPubSubTypes.h"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
@@ -39,45 +40,16 @@ TEST(EventPath, OneKilohertzBurstIsRateLimitedOverRealTime) {
   };
   std::mutex m;
   std::vector<Setpoint> setpoints;
-  std::array<double, 6> echo{};
-  auto wheel_reader = dds::Reader<msg::WheelCommandPubSubType>::Create(
-      *participant, topics::kWheelCmd,
-      [&](const msg::WheelCommand& w, const dds::SampleMeta&) {
-        std::lock_guard<std::mutex> lock(m);
-        setpoints.push_back({w.stamp_ns(), w.wheel_rate_radps(), w.enable()});
-        echo = w.wheel_rate_radps();
-      },
-      &error);
-  auto sensors = dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
+  FakeDrivers drivers(*participant, [&](const msg::WheelCommand& w, int64_t) {
+    std::lock_guard<std::mutex> lock(m);
+    setpoints.push_back({w.stamp_ns(), w.wheel_rate_radps(), w.enable()});
+  });
+  ASSERT_TRUE(drivers.ok()) << drivers.error();
   auto commands = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  ASSERT_TRUE(wheel_reader && sensors && commands) << error;
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain), "--plant",
-                                 "dds", "--log-level", "warn"});
+  ASSERT_TRUE(commands) << error;
+  auto vehicle = Process::Start(VehicleArgv(ROVER_VEHICLE_BIN, domain, {"--plant", "dds", "--log-level", "warn"}));
   ASSERT_TRUE(vehicle);
   const auto& clock = SystemClock::Instance();
-  std::atomic<bool> stop{false};
-  std::thread drivers([&] {
-    msg::SensorFrame f;
-    f.vehicle_id("rover1");
-    for (auto* imu : {&f.imu_body(), &f.imu_front(), &f.imu_rear()}) {
-      imu->valid(true);
-      imu->accel_mps2().z(9.8);
-    }
-    f.joint_encoders_valid(true);
-    uint64_t seq = 0;
-    int64_t next = clock.MonotonicNs();
-    while (!stop.load()) {
-      f.seq(++seq);
-      f.stamp_ns(clock.WallNs());
-      {
-        std::lock_guard<std::mutex> lock(m);
-        f.wheel_rate_radps(echo);
-      }
-      sensors->Write(f);
-      next += SToNs(1.0 / 200.0);
-      SleepUntilMonotonicNs(next);
-    }
-  });
   ASSERT_TRUE(commands->WaitForReaders(1, 20s)) << vehicle->LogTail();
   ASSERT_TRUE(WaitUntil([&] {
     std::lock_guard<std::mutex> lock(m);
@@ -108,8 +80,6 @@ TEST(EventPath, OneKilohertzBurstIsRateLimitedOverRealTime) {
     next += SToNs(0.001);
     SleepUntilMonotonicNs(next);
   }
-  stop.store(true);
-  drivers.join();
   vehicle->Signal(SIGINT);
   ASSERT_TRUE(vehicle->Wait(10s).has_value());
 

@@ -1,7 +1,7 @@
 // rover-vehicle in the ROS 2 ecosystem, end to end on a private DDS domain:
 //  1. A recording of the running vehicle (rover-bridge record) decodes with an
-//     independent ROS 2 decoder (tests/interop/ros2_std_reader: Foxglove's ROS 2 CDR reader
-//     with the standard ROS 2 definitions): Odometry, TFMessage (tf and tf_static),
+//     independent ROS 2 decoder (tests/interop/mcap_reader/read_ros2_std.mjs: Foxglove's
+//     ROS 2 CDR reader with the standard ROS 2 definitions): Odometry, TFMessage (tf and tf_static),
 //     JointState, DiagnosticArray, String. The TF tree is complete and its wheel
 //     centres are the model's geometry at the published joint angles (1 mm); odometry
 //     on `flat` tracks the simulator's truth within 2 % of the distance travelled; the
@@ -14,18 +14,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 
-#include "process.hpp"
 #include "rover/common/clock.hpp"
 #include "ros2_msgsPubSubTypes.h"
 #include "rover/model/screws.hpp"
-#include "state_monitor.hpp"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
@@ -33,44 +31,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-std::string RunCommand(const std::string& cmd, int* status) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) {
-    *status = -1;
-    return out;
-  }
-  char buf[65536];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  *status = ::pclose(p);
-  return out;
-}
-
-class Ros2Outputs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    domain_ = FreshDomainId();
-    out_ = fs::temp_directory_path() /
-           ("roverlink_ros2_" + std::to_string(::getpid()) + "_" + std::to_string(domain_));
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    dds::ParticipantOptions options;
-    options.domain_id = domain_;
-    options.name = "ros2_outputs_test";
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
-    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
-  }
-  void TearDown() override { fs::remove_all(out_); }
-  std::string D() const { return std::to_string(domain_); }
-
-  int domain_ = 0;
-  fs::path out_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<StateMonitor> monitor_;
-};
+class Ros2Outputs : public StackTest {};
 
 Eigen::Isometry3d ToIso(const nlohmann::json& t) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -83,17 +44,34 @@ Eigen::Isometry3d ToIso(const nlohmann::json& t) {
 }
 
 TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTruth) {
-  const fs::path node_dir = fs::path(ROVER_SOURCE_DIR) / "tests/interop/ros2_std_reader";
-  if (!fs::exists(node_dir / "node_modules")) {
-    if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
-    GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";
-  }
+  ROVER_REQUIRE_NODE_READERS();
   const std::string recording = (out_ / "ros2.mcap").string();
+  // rt/diagnostics as the bridge records it: the test waits for a stopped-state sample.
+  std::mutex diag_mutex;
+  std::vector<diagnostic_msgs::msg::dds_::DiagnosticArray_> diags;
+  std::string error;
+  auto diag_reader = dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
+      *participant_, topics::kRosDiagnostics,
+      [&](const diagnostic_msgs::msg::dds_::DiagnosticArray_& d, const dds::SampleMeta&) {
+        std::lock_guard<std::mutex> lock(diag_mutex);
+        diags.push_back(d);
+      },
+      &error);
+  ASSERT_TRUE(diag_reader) << error;
   auto bridge = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording});
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  auto vehicle = Process::Start(Vehicle({"--course", "flat"}));
   ASSERT_TRUE(bridge && vehicle);
   ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
-  std::this_thread::sleep_for(1s);  // the recorder discovers every topic
+  // The recorder has a reader on every ROS 2 topic the checks below decode (it creates
+  // one per discovered topic and says so), so the drive is recorded from its start.
+  ASSERT_TRUE(WaitUntil([&] {
+    const std::string log = ReadFile(bridge->log_path());
+    for (const char* topic : {"rt/odom ", "rt/tf ", "rt/tf_static ", "rt/joint_states ", "rt/diagnostics ",
+                              "rt/robot_description "}) {
+      if (log.find(std::string("recording ") + topic) == std::string::npos) return false;
+    }
+    return true;
+  }, 20s)) << bridge->LogTail();
   // 4 s forward (the simulator's truth is along the unrolled track), then the watchdog
   // stops the rover.
   auto cmd = Process::Start(
@@ -105,18 +83,25 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
     return monitor_->HasLatest(&s) && s.mode() == msg::MODE_STOPPED_NO_COMMAND &&
            std::abs(s.measured_twist().linear_mps().x()) < 1e-3;
   }, 10s)) << vehicle->LogTail();
-  std::this_thread::sleep_for(1500ms);  // a diagnostics period in the stopped state
+  // A diagnostics sample published in the stopped state (the watchdog status warns).
+  std::size_t diags_at_stop = 0;
+  {
+    std::lock_guard<std::mutex> lock(diag_mutex);
+    diags_at_stop = diags.size();
+  }
+  ASSERT_TRUE(WaitUntil([&] {
+    std::lock_guard<std::mutex> lock(diag_mutex);
+    return diags.size() > diags_at_stop + 1;
+  }, 10s)) << vehicle->LogTail();
   vehicle->Signal(SIGINT);
   ASSERT_TRUE(vehicle->Wait(10s).has_value());
   bridge->Signal(SIGINT);
   ASSERT_TRUE(bridge->Wait(20s).has_value()) << bridge->LogTail();
 
-  int status = 0;
-  const std::string text = RunCommand(
-      "node '" + (node_dir / "read_ros2.mjs").string() + "' '" + recording + "' 2>&1", &status);
-  ASSERT_EQ(status, 0) << text.substr(0, 3000);
-  const auto json = nlohmann::json::parse(text, nullptr, false);
-  ASSERT_FALSE(json.is_discarded()) << text.substr(0, 2000);
+  nlohmann::json json;
+  const CommandResult read = RunNodeReader("read_ros2_std.mjs", recording, "", &json);
+  ASSERT_EQ(read.exit_code, 0) << read.output.substr(0, 3000);
+  ASSERT_FALSE(json.is_discarded()) << read.output.substr(0, 2000);
   EXPECT_GT(json["counts"]["rt/odom"].get<int>(), 100);
   EXPECT_GT(json["counts"]["rt/tf"].get<int>(), 100);
   EXPECT_GT(json["counts"]["rt/joint_states"].get<int>(), 100);
@@ -213,9 +198,9 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   const std::string urdf_path = (out_ / "rover.urdf").string();
   std::ofstream(urdf_path) << urdf;
   if (std::system("command -v check_urdf >/dev/null 2>&1") == 0) {
-    const std::string check = RunCommand("check_urdf '" + urdf_path + "' 2>&1", &status);
-    EXPECT_EQ(status, 0) << check;
-    EXPECT_NE(check.find("Successfully Parsed XML"), std::string::npos) << check;
+    const CommandResult check = RunCommand("check_urdf '" + urdf_path + "' 2>&1");
+    EXPECT_EQ(check.exit_code, 0) << check.output;
+    EXPECT_NE(check.output.find("Successfully Parsed XML"), std::string::npos) << check.output;
   } else if (std::getenv("CI") != nullptr) {
     ADD_FAILURE() << "check_urdf missing (liburdfdom-tools: scripts/setup.sh)";
   }
@@ -282,8 +267,7 @@ TEST_F(Ros2Outputs, StampedTwistsDriveAndAStaleStreamDoesNotMove) {
   ASSERT_TRUE(diag_reader) << error;
   StampedCmdVel cmd(*participant_);
   ASSERT_TRUE(cmd.ok());
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat",
-                                 "--cmd-vel-stamped", "--estimator", "truth"});
+  auto vehicle = Process::Start(Vehicle({"--course", "flat", "--cmd-vel-stamped", "--estimator", "truth"}));
   ASSERT_TRUE(vehicle);
   ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
   ASSERT_TRUE(cmd.writer().WaitForReaders(1, 20s));

@@ -9,29 +9,17 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "process.hpp"
-#include "rover/common/clock.hpp"
-#include "state_monitor.hpp"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
 
 using namespace std::chrono_literals;
 
-class Stack : public ::testing::Test {
+class Stack : public StackTest {
  protected:
-  void SetUp() override {
-    domain_ = FreshDomainId();
-    dds::ParticipantOptions options;
-    options.domain_id = domain_;
-    options.name = "scenarios_test";
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
-  }
-  std::unique_ptr<Process> Vehicle(const std::string& id) {
-    return Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain_), "--vehicle-id",
-                           id, "--course", "flat"});
+  std::unique_ptr<Process> StartVehicle(const std::string& id) {
+    return Process::Start(Vehicle({"--vehicle-id", id, "--course", "flat"}));
   }
   std::unique_ptr<Process> Commander(const std::string& id, std::vector<std::string> extra = {}) {
     std::vector<std::string> argv{ROVER_TEST_COMMANDER_BIN, "--domain", std::to_string(domain_),
@@ -44,14 +32,11 @@ class Stack : public ::testing::Test {
     msg::VehicleState s;
     return m.HasLatest(&s) && s.mode() == mode;
   }
-
-  int domain_ = 0;
-  std::unique_ptr<dds::Participant> participant_;
 };
 
 TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
   StateMonitor monitor(*participant_, "rover1");
-  auto vehicle = Vehicle("rover1");
+  auto vehicle = StartVehicle("rover1");
   auto commander = Commander("rover1", {"--vx", "0.3"});
   ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_DRIVING); }, 20s))
       << vehicle->LogTail();
@@ -59,8 +44,8 @@ TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
   auto engage = Commander("rover1", {"--estop"});
   ASSERT_EQ(engage->Wait(20s).value_or(-1), 0) << engage->LogTail();
   ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_ESTOP); }, 5s)) << vehicle->LogTail();
-  // Fresh enabled commands keep arriving for 2 s: the e-stop holds, wheels at zero.
-  std::this_thread::sleep_for(2s);
+  // Fresh enabled commands keep arriving for 2 s of states: the e-stop holds, wheels at zero.
+  ASSERT_TRUE(WaitForStates(monitor, monitor.Count() + static_cast<std::size_t>(2 * kStateRateHz), 20s));
   msg::VehicleState s;
   ASSERT_TRUE(Latest(monitor, &s));
   EXPECT_EQ(s.mode(), msg::MODE_ESTOP);
@@ -87,12 +72,13 @@ TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
 TEST_F(Stack, TwoVehiclesOnOneDomainOnlyTheCommandedOneMoves) {
   StateMonitor one(*participant_, "rover1");
   StateMonitor two(*participant_, "rover2");
-  auto v1 = Vehicle("rover1");
-  auto v2 = Vehicle("rover2");
+  auto v1 = StartVehicle("rover1");
+  auto v2 = StartVehicle("rover2");
   auto commander = Commander("rover1", {"--vx", "0.3"});
   ASSERT_TRUE(WaitUntil([&] { return ModeIs(one, msg::MODE_DRIVING); }, 20s)) << v1->LogTail();
   ASSERT_TRUE(WaitUntil([&] { return two.Count() > 50; }, 10s)) << v2->LogTail();
-  std::this_thread::sleep_for(2s);
+  // Two seconds of rover1's states driving.
+  ASSERT_TRUE(WaitForStates(one, one.Count() + static_cast<std::size_t>(2 * kStateRateHz), 20s));
   msg::VehicleState s1, s2;
   ASSERT_TRUE(Latest(one, &s1));
   ASSERT_TRUE(Latest(two, &s2));
@@ -143,6 +129,25 @@ class NetnsPair {
   bool ok_ = false;
 };
 
+// state_probe's lines: "state <stamp_ns> <mode> <max|wheel cmd|> <x_m> <z_m> <seq>".
+struct ProbeState {
+  int mode = -1;
+  double max_wheel = 0.0;
+};
+std::vector<ProbeState> ParseProbe(const std::string& text) {
+  std::vector<ProbeState> states;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string tag;
+    long long stamp = 0;
+    ProbeState s;
+    if (fields >> tag >> stamp >> s.mode >> s.max_wheel && tag == "state") states.push_back(s);
+  }
+  return states;
+}
+
 int CountLines(const std::string& text, const std::string& needle) {
   int n = 0;
   for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
@@ -157,7 +162,7 @@ TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
   auto udp = [&](const char* self, const char* peer) {
     return std::vector<std::string>{"--network", "udp", "--interface", self, "--peer", peer, "--no-shm"};
   };
-  std::vector<std::string> vargv{ROVER_VEHICLE_BIN, "--domain", d, "--course", "flat"};
+  std::vector<std::string> vargv = Vehicle({"--course", "flat"});
   for (auto& a : udp(NetnsPair::kAddrA, NetnsPair::kAddrB)) vargv.push_back(a);
   auto vehicle = Process::Start(vargv, ProcessOptions{"", {}, hosts.ExecIn(true)});
   std::vector<std::string> cargv{ROVER_TEST_COMMANDER_BIN, "--domain", d, "--vx", "0.3"};
@@ -168,28 +173,34 @@ TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
   auto probe = Process::Start(pargv, ProcessOptions{"", {}, hosts.ExecIn(false)});
   ASSERT_TRUE(vehicle && commander && probe);
 
-  auto vehicle_log = [&] { return ReadFile(vehicle->log_path()); };
-  ASSERT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> DRIVING") >= 1; }, 30s))
-      << vehicle->LogTail() << commander->LogTail();
-  // State crosses the link to host B too.
-  ASSERT_TRUE(WaitUntil([&] { return CountLines(ReadFile(probe->log_path()), "state ") > 5; }, 10s))
-      << probe->LogTail();
+  // Host B sees the vehicle's published state through the probe; while the link is cut
+  // nobody outside host A can, so the watchdog's stop is read from the vehicle's log.
+  auto probe_states = [&] { return ParseProbe(ReadFile(probe->log_path())); };
+  const auto driving_seen = [&](std::size_t from) {
+    const auto states = probe_states();
+    for (std::size_t i = from; i < states.size(); ++i) {
+      if (states[i].mode == msg::MODE_DRIVING && states[i].max_wheel > 1.0) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(WaitUntil([&] { return driving_seen(0); }, 30s))
+      << vehicle->LogTail() << commander->LogTail() << probe->LogTail();
 
   ASSERT_TRUE(hosts.LinkUp(false));
+  auto vehicle_log = [&] { return ReadFile(vehicle->log_path()); };
   EXPECT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> STOPPED_NO_COMMAND") >= 1; }, 5s))
       << vehicle->LogTail();
-  const int probe_lines_at_cut = CountLines(ReadFile(probe->log_path()), "state ");
+  const std::size_t probe_lines_at_cut = probe_states().size();
+  // One second of the vehicle's own states (its log counts none): the probe gets nothing.
   std::this_thread::sleep_for(1s);
-  EXPECT_LE(CountLines(ReadFile(probe->log_path()), "state "), probe_lines_at_cut + 1)
-      << "state still crossing a cut link?";
+  EXPECT_LE(probe_states().size(), probe_lines_at_cut + 1) << "state still crossing a cut link?";
 
   ASSERT_TRUE(hosts.LinkUp(true));
-  // Restored: the commander's fresh commands reach the vehicle again and it drives.
-  EXPECT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> DRIVING") >= 2; }, 30s))
-      << vehicle->LogTail();
-  EXPECT_TRUE(WaitUntil([&] {
-    return CountLines(ReadFile(probe->log_path()), "state ") > probe_lines_at_cut + 5;
-  }, 30s)) << probe->LogTail();
+  // Restored: state crosses again, and the commander's fresh commands drive the vehicle
+  // (host B sees it stopped first, then driving).
+  EXPECT_TRUE(WaitUntil([&] { return probe_states().size() > probe_lines_at_cut + 5; }, 30s))
+      << probe->LogTail();
+  EXPECT_TRUE(WaitUntil([&] { return driving_seen(probe_lines_at_cut); }, 30s)) << vehicle->LogTail();
 }
 
 }  // namespace

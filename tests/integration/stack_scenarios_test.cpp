@@ -12,42 +12,21 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
-#include "process.hpp"
 #include "rover/mcap/reader.hpp"
-#include "state_monitor.hpp"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-constexpr double kCmdTimeoutS = 0.25;
-constexpr double kPeriodS = 0.01;
 
-class StackScenario : public ::testing::Test {
+class StackScenario : public StackTest {
  protected:
-  void SetUp() override {
-    domain_ = FreshDomainId();
-    out_ = fs::temp_directory_path() / ("roverlink_stack_" + std::to_string(::getpid()) + "_" +
-                                        std::to_string(domain_));
-    fs::remove_all(out_);
-    fs::create_directories(out_);
-    dds::ParticipantOptions options;
-    options.domain_id = domain_;
-    options.name = "stack_scenarios_test";
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
-    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
-  }
-  void TearDown() override { fs::remove_all(out_); }
-
-  std::string D() const { return std::to_string(domain_); }
   std::unique_ptr<Process> Operator(const std::string& mission, const std::string& tag) {
     return Process::Start({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", mission, "--output-dir",
                            (out_ / ("snapshots-" + tag)).string(), "--snapshot-period", "1",
@@ -58,32 +37,6 @@ class StackScenario : public ::testing::Test {
     std::ofstream(path) << text;
     return path.string();
   }
-  bool WaitDriving(std::chrono::milliseconds timeout) {
-    return WaitUntil([&] {
-      msg::VehicleState s;
-      return monitor_->HasLatest(&s) && s.mode() == msg::MODE_DRIVING && MaxAbsWheelCommand(s) > 1.0;
-    }, timeout);
-  }
-  void ExpectStoppedInTime(std::size_t from_index, const std::string& what) {
-    ASSERT_TRUE(WaitUntil([&] {
-      msg::VehicleState s;
-      return monitor_->HasLatest(&s) && MaxAbsWheelCommand(s) == 0.0;
-    }, 5s)) << what;
-    const auto states = monitor_->Snapshot();
-    for (std::size_t i = from_index; i < states.size(); ++i) {
-      if (MaxAbsWheelCommand(states[i]) > 0.0) continue;
-      EXPECT_EQ(states[i].mode(), msg::MODE_STOPPED_NO_COMMAND) << what;
-      EXPECT_LE(states[i].command_age_s(), kCmdTimeoutS + 2 * kPeriodS)
-          << what << ": zero wheels " << states[i].command_age_s() << " s after the last command";
-      return;
-    }
-    ADD_FAILURE() << what << ": no zero-wheel state";
-  }
-
-  int domain_ = 0;
-  fs::path out_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<StateMonitor> monitor_;
 };
 
 int CountPngs(const fs::path& dir) {
@@ -107,8 +60,7 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   // scripts/demo.sh runs) the live climb succeeded in 18 of 18 runs, but that closed loop
   // depends on DDS timing and is chaotic, so it is asserted seeded, without DDS, in
   // vehicle/estimator/test/estimator_closed_loop_test.cpp (20 of 20 seeds).
-  auto vehicle = Process::Start(
-      {ROVER_VEHICLE_BIN, "--domain", D(), "--course", "step40", "--estimator", "truth"});
+  auto vehicle = Process::Start(Vehicle({"--course", "step40", "--estimator", "truth"}));
   ASSERT_TRUE(bridge && vehicle);
   ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
   msg::VehicleState start;
@@ -117,7 +69,7 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   const auto code = op->Wait(60s);
   ASSERT_TRUE(code.has_value()) << op->LogTail();
   EXPECT_EQ(*code, 0) << op->LogTail();
-  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(WaitAtRest(*monitor_, 10s)) << vehicle->LogTail();
   msg::VehicleState end;
   ASSERT_TRUE(monitor_->HasLatest(&end));
   // The step (0.40 m, at course x = 2.5 m) is behind all three pods and O is 0.40 m
@@ -145,93 +97,66 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
 
   // An independent reader (Foxglove's MCAP and OMG IDL packages, on Node) decodes the
   // recorded VehicleState; its values equal what the vehicle published to us.
-  const fs::path node_dir = fs::path(ROVER_SOURCE_DIR) / "tests/interop/mcap_reader";
-  if (!fs::exists(node_dir / "node_modules")) {
-    if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
-    GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";
-  }
-  const std::string cmd = "node '" + (node_dir / "read_mcap.mjs").string() + "' '" + recording +
-                          "' --last 200 2>&1";
-  std::string out;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buf[65536];
-  while (std::size_t n = std::fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  ASSERT_EQ(WEXITSTATUS(status), 0) << out.substr(0, 2000);
-  const auto json = nlohmann::json::parse(out, nullptr, false);
-  ASSERT_FALSE(json.is_discarded()) << out.substr(0, 2000);
+  ROVER_REQUIRE_NODE_READERS();
+  nlohmann::json json;
+  const CommandResult read = RunNodeReader("read_mcap.mjs", recording, "--last 200", &json);
+  ASSERT_EQ(read.exit_code, 0) << read.output.substr(0, 2000);
+  ASSERT_FALSE(json.is_discarded()) << read.output.substr(0, 2000);
   EXPECT_TRUE(json["summaryMatches"].get<bool>());
   const auto& topic = json["topics"]["rt/rover/state"];
   EXPECT_EQ(topic["schemaName"].get<std::string>(), "rover::msg::VehicleState");
-  std::map<uint64_t, msg::VehicleState> published;
-  for (const auto& st : monitor_->Snapshot()) published[st.seq()] = st;
-  int compared = 0;
-  for (const auto& m : topic["lastMessages"]) {
-    const auto& v = m["message"];
-    const auto it = published.find(std::stoull(v["seq"].get<std::string>()));
-    if (it == published.end()) continue;  // best effort: one of the two readers missed it
-    const msg::VehicleState& e = it->second;
-    ++compared;
-    EXPECT_EQ(v["vehicle_id"].get<std::string>(), e.vehicle_id());
-    EXPECT_EQ(v["stamp_ns"].get<std::string>(), std::to_string(e.stamp_ns()));
-    EXPECT_EQ(v["mode"].get<int>(), static_cast<int>(e.mode()));
-    EXPECT_EQ(v["position_w_m"]["x"].get<double>(), e.position_w_m().x());
-    EXPECT_EQ(v["sigma"].get<double>(), e.sigma());
-    EXPECT_EQ(v["traction"]["sagittal_semi_axes_n"][0].get<double>(),
-              e.traction().sagittal_semi_axes_n()[0]);
-    for (std::size_t k = 0; k < 6; ++k) {
-      EXPECT_EQ(v["wheel_rate_command_radps"][k].get<double>(), e.wheel_rate_command_radps()[k]);
-    }
-  }
+  const int compared = ForEachRecordedState(topic["lastMessages"], *monitor_, ExpectSameStateFields);
   EXPECT_GT(compared, 150) << "too few recorded states matched what the vehicle published";
 }
 
 TEST_F(StackScenario, VehicleRestartedTheOperatorShowsLinkLossAndRecovery) {
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  auto vehicle = Process::Start(Vehicle({"--course", "flat"}));
   const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
   auto op = Operator(mission, "restart");
-  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  ASSERT_TRUE(WaitDriving(*monitor_, 30s)) << vehicle->LogTail() << op->LogTail();
   auto op_log = [&] { return ReadFile(op->log_path()); };
   vehicle->Signal(SIGKILL);
   vehicle->Wait(5s);
   EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 lost") != std::string::npos; }, 5s))
       << op->LogTail();
-  auto restarted = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  auto restarted = Process::Start(Vehicle({"--course", "flat"}));
   EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 restored") != std::string::npos; },
                         20s))
       << op->LogTail() << restarted->LogTail();
   // The new vehicle process obeys the running operator's fresh enabled commands.
-  EXPECT_TRUE(WaitDriving(20s)) << restarted->LogTail();
+  EXPECT_TRUE(WaitDriving(*monitor_, 20s)) << restarted->LogTail();
 }
 
 TEST_F(StackScenario, OperatorKilledMidDriveStopsTheVehicleAndOnlyAFreshOperatorRestartsIt) {
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  auto vehicle = Process::Start(Vehicle({"--course", "flat"}));
   const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
   auto op = Operator(mission, "killed");
-  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  ASSERT_TRUE(WaitDriving(*monitor_, 30s)) << vehicle->LogTail() << op->LogTail();
   const std::size_t before = monitor_->Count();
   op->Signal(SIGKILL);
-  ExpectStoppedInTime(before, "operator SIGKILL");
-  std::this_thread::sleep_for(1s);
-  msg::VehicleState s;
-  ASSERT_TRUE(monitor_->HasLatest(&s));
-  EXPECT_EQ(MaxAbsWheelCommand(s), 0.0) << "moved with no operator";
+  ExpectWatchdogStopInTime(*monitor_, before, "operator SIGKILL");
+  // A second of states with nobody commanding: every one at zero.
+  const std::size_t stopped = monitor_->Count();
+  ASSERT_TRUE(WaitForStates(*monitor_, stopped + static_cast<std::size_t>(kStateRateHz), 10s));
+  ExpectWheelsZeroSince(*monitor_, stopped, "moved with no operator");
   auto again = Operator(mission, "restarted");
-  EXPECT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << again->LogTail();
+  EXPECT_TRUE(WaitDriving(*monitor_, 30s)) << vehicle->LogTail() << again->LogTail();
 }
 
 TEST_F(StackScenario, OperatorFrozenMidDriveStopsTheVehicleAndResumesOnFreshCommands) {
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"});
+  auto vehicle = Process::Start(Vehicle({"--course", "flat"}));
   const auto mission = WriteMission("long.mission", "0.5 hold\n60 vx=0.3\n");
   auto op = Operator(mission, "frozen");
-  ASSERT_TRUE(WaitDriving(30s)) << vehicle->LogTail() << op->LogTail();
+  ASSERT_TRUE(WaitDriving(*monitor_, 30s)) << vehicle->LogTail() << op->LogTail();
   const std::size_t before = monitor_->Count();
   op->Signal(SIGSTOP);
-  ExpectStoppedInTime(before, "operator SIGSTOP");
-  std::this_thread::sleep_for(1s);
+  ExpectWatchdogStopInTime(*monitor_, before, "operator SIGSTOP");
+  // Frozen for a second of states, all at zero, then resumed.
+  const std::size_t stopped = monitor_->Count();
+  ASSERT_TRUE(WaitForStates(*monitor_, stopped + static_cast<std::size_t>(kStateRateHz), 10s));
+  ExpectWheelsZeroSince(*monitor_, stopped, "moved while the operator was frozen");
   op->Signal(SIGCONT);
-  EXPECT_TRUE(WaitDriving(10s)) << vehicle->LogTail() << op->LogTail();
+  EXPECT_TRUE(WaitDriving(*monitor_, 10s)) << vehicle->LogTail() << op->LogTail();
 }
 
 }  // namespace

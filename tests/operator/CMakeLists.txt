@@ -7,7 +7,6 @@ rover_cc_test(NAME operator_stack_test
   LABELS integration
   TIMEOUT 180
   RESOURCE_LOCK rover_stack)
-target_include_directories(operator_stack_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/integration")
 target_compile_definitions(operator_stack_test PRIVATE
   ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
   ROVER_OPERATOR_BIN="$<TARGET_FILE:rover_operator>"

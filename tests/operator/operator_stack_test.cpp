@@ -17,7 +17,7 @@
 #include "foxglove_msgsPubSubTypes.h"
 #include "process.hpp"
 #include "rover/common/clock.hpp"
-#include "state_monitor.hpp"
+#include "stack_test.hpp"
 
 namespace rover::testing {
 namespace {
@@ -35,22 +35,11 @@ std::vector<std::string> PngFiles(const std::string& dir) {
   return out;
 }
 
-class OperatorStack : public ::testing::Test {
+class OperatorStack : public StackTest {
  protected:
   void SetUp() override {
-    domain_ = FreshDomainId();
-    dds::ParticipantOptions options;
-    options.domain_id = domain_;
-    options.name = "operator_stack_test";
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
-    monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
-    ASSERT_TRUE(monitor_->ok());
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    out_dir_ = ::testing::TempDir() + "/operator_stack_" + info->name() + "_" +
-               std::to_string(::getpid());
-    fs::remove_all(out_dir_);
+    StackTest::SetUp();
+    out_dir_ = (out_ / "operator").string();  // the operator makes it
   }
   // $ROVER_TEST_VEHICLE_BIN runs the tests against another rover-vehicle build.
   static std::string VehicleBin() {
@@ -58,8 +47,7 @@ class OperatorStack : public ::testing::Test {
     return env != nullptr && *env != '\0' ? env : ROVER_VEHICLE_BIN;
   }
   void StartVehicle() {
-    vehicle_ = Process::Start({VehicleBin(), "--domain", std::to_string(domain_),
-                               "--vehicle-id", "rover1", "--course", "flat"});
+    vehicle_ = Process::Start(VehicleArgv(VehicleBin(), domain_, {"--vehicle-id", "rover1", "--course", "flat"}));
     ASSERT_TRUE(vehicle_);
     ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle_->LogTail();
   }
@@ -71,10 +59,7 @@ class OperatorStack : public ::testing::Test {
     return argv;
   }
 
-  int domain_ = 0;
   std::string out_dir_;
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<StateMonitor> monitor_;
   std::unique_ptr<Process> vehicle_;
 };
 
@@ -206,13 +191,14 @@ TEST_F(OperatorStack, MissionEstopLatchesAndClearThenAFreshEnableDrivesAgain) {
     }
   }
   EXPECT_EQ(phase, 4) << op->LogTail() << vehicle_->LogTail();
-  const auto vlog = ReadFile(vehicle_->log_path());
+  // Latched once in the published state: the heartbeats did not re-latch it.
   std::size_t engaged = 0;
-  for (std::size_t at = vlog.find("E-STOP engaged"); at != std::string::npos;
-       at = vlog.find("E-STOP engaged", at + 1)) {
-    ++engaged;
+  bool latched = false;
+  for (const auto& s : monitor_->Snapshot()) {
+    if (s.estop_latched() && !latched) ++engaged;
+    latched = s.estop_latched();
   }
-  EXPECT_EQ(engaged, 1u) << vlog;
+  EXPECT_EQ(engaged, 1u) << vehicle_->LogTail();
 }
 
 TEST_F(OperatorStack, SigtermWhileDrivingSendsTheStopFirstThenExitsZero) {

@@ -33,6 +33,7 @@
 #include "rover/dds/endpoint.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover_msgsPubSubTypes.h"
+#include "vehicle_args.hpp"
 
 namespace rover::testing {
 namespace {
@@ -102,9 +103,8 @@ class SecureStack : public ::testing::Test {
     return a;
   }
   std::unique_ptr<Process> Vehicle(const std::vector<std::string>& extra = {}) {
-    return Process::Start(Cat({ROVER_VEHICLE_BIN, "--domain", D(), "--vehicle-id", "rover1", "--course", "flat",
-                               "--estimator", "truth"},
-                              extra));
+    return Process::Start(
+        VehicleArgv(ROVER_VEHICLE_BIN, domain_, Cat({"--vehicle-id", "rover1", "--course", "flat", "--estimator", "truth"}, extra)));
   }
   /// A participant in this process: secured with `enclave`, or unsecured (a rogue).
   std::unique_ptr<dds::Participant> Participant(const std::string& enclave, const std::string& keystore = "") {
@@ -302,9 +302,9 @@ TEST_F(SecureStack, CertificateThatExpiredWhileRunningIsRejectedByPeers) {
   ASSERT_TRUE(vehicle && monitor_participant);
   StateWatch watch(*monitor_participant);
   ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+  // Four seconds of states (the commander keeps sending all the while).
   const long before = watch.count();
-  std::this_thread::sleep_for(4s);
-  EXPECT_GT(watch.count() - before, 100);
+  EXPECT_TRUE(WaitUntil([&] { return watch.count() - before >= static_cast<long>(4 * kStateRateHz); }, 30s));
   EXPECT_EQ(watch.max_wheel(), 0.0) << "an operator with an expired certificate drove the vehicle";
   // And it can no longer start with it: exit 2, naming the file.
   auto again = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D()}, Sec("shortlived")));

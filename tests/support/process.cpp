@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -184,6 +185,22 @@ std::string ReadFile(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::optional<std::string> WaitForLogMatch(const Process& process, const std::string& pattern,
+                                           std::chrono::milliseconds timeout) {
+  const std::regex re(pattern);
+  std::optional<std::string> found;
+  WaitUntil(
+      [&] {
+        std::smatch m;
+        const std::string log = ReadFile(process.log_path());
+        if (!std::regex_search(log, m, re)) return false;
+        found = m.size() > 1 ? m[1].str() : m[0].str();
+        return true;
+      },
+      timeout);
+  return found;
 }
 
 }  // namespace rover::testing

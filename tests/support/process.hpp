@@ -67,6 +67,12 @@ int RemoveStaleSharedMemory();
 /// Reads a whole file; empty if missing.
 std::string ReadFile(const std::string& path);
 
+/// Waits until the process's log matches `pattern` (ECMAScript) and returns the match's
+/// first group (the whole match if it has none); nullopt on timeout. For what a process
+/// prints once and a test needs, e.g. the URL of a server started on port 0.
+std::optional<std::string> WaitForLogMatch(const Process& process, const std::string& pattern,
+                                           std::chrono::milliseconds timeout);
+
 }  // namespace rover::testing
 
 #include <thread>

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "process.hpp"
+#include "vehicle_args.hpp"
 
 namespace rover::testing {
 namespace {
@@ -14,8 +15,7 @@ using namespace std::chrono_literals;
 
 TEST(CycloneInterop, CycloneDdsPeerDrivesTheVehicleOverCmdVelAndReadsItsState) {
   const int domain = FreshDomainId();
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain),
-                                 "--vehicle-id", "rover1", "--course", "flat"});
+  auto vehicle = Process::Start(VehicleArgv(ROVER_VEHICLE_BIN, domain, {"--vehicle-id", "rover1", "--course", "flat"}));
   ASSERT_TRUE(vehicle);
   auto peer = Process::Start(
       {ROVER_CYCLONE_PEER_BIN, std::to_string(domain), "rover1", "0.3", "6"},

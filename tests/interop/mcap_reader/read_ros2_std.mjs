@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Independent ROS 2 decoder for roverlink interop tests.
 //
-//   node read_ros2.mjs <file.mcap>
+//   node read_ros2_std.mjs <file.mcap>
 //
 // Opens a recording with @mcap/core and decodes the vehicle's ROS 2 standard topics
 // with Foxglove's ROS 2 CDR deserializer (@foxglove/rosmsg2-serialization) and the
@@ -15,15 +15,10 @@
 //   diagnostics       the last rt/diagnostics (statuses with level, name, values)
 //   robot_description the URDF text
 //   errors            decode errors (exit code 1 when any, or a topic is missing)
-import { open } from "node:fs/promises";
-import process from "node:process";
-
 import { ros2humble } from "@foxglove/rosmsg-msgs-common";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
-import decompressLZ4 from "@foxglove/wasm-lz4";
-import * as zstd from "@foxglove/wasm-zstd";
-import { McapIndexedReader } from "@mcap/core";
-import { FileHandleReadable } from "@mcap/nodejs";
+
+import { parseArgs, run, withMcap } from "./mcap_open.mjs";
 
 const TOPICS = {
   "rt/odom": "nav_msgs/Odometry",
@@ -54,24 +49,10 @@ const tfOut = (t) => ({
 });
 
 async function main() {
-  const path = process.argv[2];
-  if (!path) {
-    process.stderr.write("usage: node read_ros2.mjs <file.mcap>\n");
-    process.exit(2);
-  }
-  await zstd.isLoaded;
-  await decompressLZ4.isLoaded;
-  const handle = await open(path, "r");
+  const { path } = parseArgs("read_ros2_std.mjs", { withLast: false });
   const out = { counts: {}, odom: [], tf: [], tf_static: [], joint_states: [], diagnostics: null,
                 robot_description: null, cmd_vel: 0, errors: [] };
-  try {
-    const reader = await McapIndexedReader.Initialize({
-      readable: new FileHandleReadable(handle),
-      decompressHandlers: {
-        zstd: (buffer, size) => zstd.decompress(buffer, Number(size)),
-        lz4: (buffer, size) => decompressLZ4(buffer, Number(size)),
-      },
-    });
+  await withMcap(path, async (reader) => {
     const channels = new Map();
     for (const ch of reader.channelsById.values()) {
       const type = TOPICS[ch.topic];
@@ -123,18 +104,11 @@ async function main() {
           break;
       }
     }
-  } finally {
-    await handle.close();
-  }
+  });
   for (const topic of ["rt/odom", "rt/tf", "rt/tf_static", "rt/joint_states", "rt/diagnostics", "rt/robot_description"]) {
     if (!out.counts[topic]) out.errors.push(`${topic}: no message decoded`);
   }
-  // exitCode, not exit(): a pipe takes the write asynchronously, exit() would cut it.
-  process.stdout.write(JSON.stringify(out) + "\n");
-  process.exitCode = out.errors.length === 0 ? 0 : 1;
+  return out;
 }
 
-main().catch((e) => {
-  process.stderr.write(`read_ros2: ${e.stack ?? e}\n`);
-  process.exit(1);
-});
+run(main, { indent: 0 });
