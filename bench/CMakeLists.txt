@@ -1,6 +1,13 @@
 # Whole-stack benchmarks (run by hand or by scripts/bench.sh; never by ctest).
+# Their shared harness: participants, percentiles, CPU time, the command -> wheel
+# latency run with this process as the drivers, start -> first state.
+add_library(rover_bench_harness STATIC harness.cpp)
+target_include_directories(rover_bench_harness PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rover_bench_harness PUBLIC rover::dds rover::test_support rover::common)
+rover_target_warnings(rover_bench_harness)
+
 add_executable(stack_bench stack_bench.cpp)
-target_link_libraries(stack_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
+target_link_libraries(stack_bench PRIVATE rover_bench_harness CLI11::CLI11)
 set_target_properties(stack_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(stack_bench)
 
@@ -12,7 +19,7 @@ rover_target_warnings(interruptions)
 
 # rover-bridge live: WebSocket vs raw DDS latency, CPU per client (docs/BENCHMARKS.md).
 add_executable(live_bench live_bench.cpp)
-target_link_libraries(live_bench PRIVATE rover::dds rover::test_support CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(live_bench PRIVATE rover_bench_harness CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(live_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(live_bench)
 # std::istreambuf_iterator and nlohmann::json trip GCC 12's -Wnull-dereference after
@@ -21,6 +28,6 @@ target_compile_options(live_bench PRIVATE -Wno-null-dereference)
 
 # What DDS Security costs: latency, start-up and CPU, secured vs unsecured (docs/BENCHMARKS.md).
 add_executable(secure_bench secure_bench.cpp)
-target_link_libraries(secure_bench PRIVATE rover::dds rover::test_support CLI11::CLI11)
+target_link_libraries(secure_bench PRIVATE rover_bench_harness CLI11::CLI11)
 set_target_properties(secure_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(secure_bench)

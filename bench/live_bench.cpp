@@ -19,11 +19,11 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "harness.hpp"
 #include "process.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
@@ -39,20 +39,8 @@ std::int64_t WallNs() {
       .count();
 }
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-
 std::unique_ptr<rover::dds::Participant> MakeParticipant(int domain, const std::string& name) {
-  rover::dds::ParticipantOptions options;
-  options.domain_id = domain;
-  options.name = name;
-  std::string error;
-  auto p = rover::dds::Participant::Create(options, &error);
-  if (!p) std::fprintf(stderr, "live_bench: %s\n", error.c_str());
-  return p;
+  return rover::bench::MakeParticipant("live_bench", domain, name);
 }
 
 int RunReader(int domain, double seconds, const std::string& out) {
@@ -77,27 +65,10 @@ int RunReader(int domain, double seconds, const std::string& out) {
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   measuring.store(false);
   std::lock_guard<std::mutex> lock(mutex);
-  nlohmann::json j = {{"samples", latencies_us.size()},
-                      {"p50_us", Quantile(latencies_us, 0.5)},
-                      {"p99_us", Quantile(latencies_us, 0.99)}};
+  const rover::bench::Percentiles p = rover::bench::Summarise(latencies_us);
+  nlohmann::json j = {{"samples", p.n}, {"p50_us", p.p50}, {"p99_us", p.p99}};
   std::ofstream(out) << j.dump();
   return 0;
-}
-
-double CpuSecondsOf(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close = text.rfind(')');
-  if (close == std::string::npos) return 0.0;
-  std::istringstream fields(text.substr(close + 2));
-  std::string f;
-  double utime = 0;
-  double stime = 0;
-  for (int i = 3; i <= 15 && fields >> f; ++i) {
-    if (i == 14) utime = std::stod(f);
-    if (i == 15) stime = std::stod(f);
-  }
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 nlohmann::json ReadJson(const std::string& path) {
@@ -132,17 +103,9 @@ int main(int argc, char** argv) {
   auto bridge = Process::Start({bin_dir + "/rover-bridge", "--log-level", "warn", "live", "--domain",
                                 std::to_string(domain), "--port", "0", "--no-scene", "--progress-interval", "0",
                                 "--max-clients", "16"});
-  std::string url;
-  const std::regex url_re(R"((ws://127\.0\.0\.1:[0-9]+))");
-  if (!bridge || !rover::testing::WaitUntil(
-                     [&] {
-                       std::smatch m;
-                       const std::string log = rover::testing::ReadFile(bridge->log_path());
-                       if (!std::regex_search(log, m, url_re)) return false;
-                       url = m[1];
-                       return true;
-                     },
-                     15s)) {
+  const auto url = bridge ? rover::testing::WaitForLogMatch(*bridge, R"((ws://127\.0\.0\.1:[0-9]+))", 15s)
+                         : std::nullopt;
+  if (!url) {
     std::fprintf(stderr, "live_bench: the bridge did not start\n");
     return 1;
   }
@@ -180,9 +143,9 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   double idle_cpu_pct = 0.0;
   {
-    const double c0 = CpuSecondsOf(bridge->pid());
+    const double c0 = rover::bench::CpuSeconds(bridge->pid());
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-    idle_cpu_pct = 100.0 * (CpuSecondsOf(bridge->pid()) - c0) / seconds;
+    idle_cpu_pct = 100.0 * (rover::bench::CpuSeconds(bridge->pid()) - c0) / seconds;
   }
   for (const int clients : {1, 10}) {
     const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(clients);
@@ -190,14 +153,14 @@ int main(int argc, char** argv) {
     const std::string raw_out = "/tmp/live_bench_raw_" + tag + ".json";
     auto raw = Process::Start({self, "reader", "--domain", std::to_string(domain), "--seconds",
                                std::to_string(seconds), "--out", raw_out});
-    auto node = Process::Start({"/usr/bin/env", "node", client_dir + "/ws_client.mjs", "--url", url, "--mode", "bench",
+    auto node = Process::Start({"/usr/bin/env", "node", client_dir + "/ws_client.mjs", "--url", *url, "--mode", "bench",
                                 "--connections", std::to_string(clients), "--seconds", std::to_string(seconds),
                                 "--out", ws_out});
     std::this_thread::sleep_for(1500ms);  // connections made, warm-up under way
-    const double c0 = CpuSecondsOf(bridge->pid());
+    const double c0 = rover::bench::CpuSeconds(bridge->pid());
     const auto t0 = std::chrono::steady_clock::now();
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds - 1.0));
-    const double cpu = CpuSecondsOf(bridge->pid()) - c0;
+    const double cpu = rover::bench::CpuSeconds(bridge->pid()) - c0;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     (void)node->Wait(std::chrono::seconds(static_cast<int>(seconds) + 30));
     (void)raw->Wait(std::chrono::seconds(static_cast<int>(seconds) + 30));

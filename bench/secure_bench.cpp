@@ -14,31 +14,25 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
-#include <random>
-#include <sstream>
 #include <thread>
 
+#include "harness.hpp"
 #include "process.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
-#include "rover/common/stats.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover_msgsPubSubTypes.h"
 
 namespace {
 
 using namespace std::chrono_literals;
-using rover::NsToS;
 namespace msg = rover::msg;
 namespace topics = rover::topics;
 namespace fs = std::filesystem;
-const rover::SystemClock& Clock() { return rover::SystemClock::Instance(); }
 
 std::string g_bin;       // build/bin
 std::string g_keystore;  // the temporary keystore
@@ -54,151 +48,39 @@ std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::
 }
 
 std::unique_ptr<rover::dds::Participant> BenchParticipant(int domain, bool secured) {
-  rover::dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.name = "secure_bench";
-  if (secured) o.security = {g_keystore, "bench"};
-  std::string error;
-  auto p = rover::dds::Participant::Create(o, &error);
-  if (!p) {
-    std::fprintf(stderr, "secure_bench: %s\n", error.c_str());
-    std::exit(1);
-  }
-  return p;
+  rover::dds::SecurityOptions security;
+  if (secured) security = {g_keystore, "bench"};
+  return rover::bench::MakeParticipant("secure_bench", domain, "secure_bench", security);
 }
 
-struct Percentiles {
-  double p50 = 0, p99 = 0, max = 0;
-  std::size_t n = 0;
-};
-Percentiles Summarise(const std::vector<double>& v) {
-  return {rover::Percentile(v, 50), rover::Percentile(v, 99), rover::Percentile(v, 100), v.size()};
-}
+using rover::bench::Percentiles;
+using rover::bench::Summarise;
 
+// The same method as stack_bench (rover::bench::MeasureCommandToWheel); the detector
+// threshold is one ramp step (0.01 rad/s), as this comparison has always used.
 Percentiles MeasureLatency(bool secured, double seconds) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = BenchParticipant(domain, secured);
-  std::string error;
-  std::mutex m;
-  double last_wheel = 0.0, value_at_toggle = 0.0, target = 0.2;
-  std::vector<double> latencies;
-  int64_t toggle_ns = 0;
-  bool waiting = false;
-  std::array<double, 6> echo{};
-  auto wheel_reader = rover::dds::Reader<msg::WheelCommandPubSubType>::Create(
-      *participant, topics::kWheelCmd,
-      [&](const msg::WheelCommand& w, const rover::dds::SampleMeta&) {
-        const int64_t now = Clock().MonotonicNs();
-        std::lock_guard<std::mutex> lock(m);
-        last_wheel = w.wheel_rate_radps()[0];
-        echo = w.wheel_rate_radps();
-        // First setpoint that moved toward the new target beyond one ramp step.
-        const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-        if (waiting && toward > 0.01) {
-          latencies.push_back(NsToS(now - toggle_ns));
-          waiting = false;
-        }
-      },
-      &error);
-  auto sensors = rover::dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
-  auto commands = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  if (!wheel_reader || !sensors || !commands) {
-    std::fprintf(stderr, "secure_bench: %s\n", error.c_str());
-    std::exit(1);
-  }
-  auto vehicle = rover::testing::Process::Start(Cat(
+  rover::bench::WheelLatencyOptions options;
+  options.tool = "secure_bench";
+  options.vehicle_argv = Cat(
       {g_bin + "/rover-vehicle", "--domain", std::to_string(domain), "--plant", "dds", "--log-level", "warn"},
-      Sec(secured, "vehicle")));
-  std::atomic<bool> stop{false};
-  std::thread drivers([&] {
-    msg::SensorFrame f;
-    f.vehicle_id("rover1");
-    for (auto* imu : {&f.imu_body(), &f.imu_front(), &f.imu_rear()}) {
-      imu->valid(true);
-      imu->accel_mps2().z(9.8);
-    }
-    f.joint_encoders_valid(true);
-    uint64_t seq = 0;
-    int64_t next = Clock().MonotonicNs();
-    while (!stop.load()) {
-      f.seq(++seq);
-      f.stamp_ns(Clock().WallNs());
-      {
-        std::lock_guard<std::mutex> lock(m);
-        f.wheel_rate_radps(echo);
-      }
-      sensors->Write(f);
-      next += rover::SToNs(1.0 / 200.0);
-      rover::SleepUntilMonotonicNs(next);
-    }
-  });
-  commands->WaitForReaders(1, 30s);
-  msg::BodyTwistCommand c;
-  c.vehicle_id("rover1");
-  c.operator_id("secure_bench");
-  c.enable(true);
-  uint64_t seq = static_cast<uint64_t>(Clock().WallNs() / 1000);
-  const int64_t start = Clock().MonotonicNs();
-  int64_t next = start;
-  int64_t next_toggle = start + rover::SToNs(2.0);
-  std::mt19937 rng(20261215);
-  std::uniform_real_distribution<double> phase(0.0, 0.01);
-  while (NsToS(Clock().MonotonicNs() - start) < seconds) {
-    if (Clock().MonotonicNs() >= next_toggle) {
-      std::lock_guard<std::mutex> lock(m);
-      target = target == 0.2 ? 0.3 : 0.2;
-      value_at_toggle = last_wheel;
-      toggle_ns = Clock().MonotonicNs();
-      waiting = true;
-      next_toggle += rover::SToNs(0.5 + phase(rng));  // seeded jitter: not phase-locked to the loop
-    }
-    c.seq(++seq);
-    c.stamp_ns(Clock().WallNs());
-    c.twist().linear_mps().x(target);
-    commands->Write(c);
-    next += rover::SToNs(1.0 / 50.0);
-    rover::SleepUntilMonotonicNs(std::min(next, next_toggle));
-  }
-  stop.store(true);
-  drivers.join();
-  std::lock_guard<std::mutex> lock(m);
-  return Summarise(latencies);
+      Sec(secured, "vehicle"));
+  options.seconds = seconds;
+  options.moved_radps = 0.01;
+  options.seed = 20261215;
+  options.discovery_timeout = 30s;
+  return rover::bench::MeasureCommandToWheel(*participant, options).latency_s;
 }
 
 double StartToFirstState(bool secured) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = BenchParticipant(domain, secured);
-  std::string error;
-  std::atomic<int64_t> first_ns{0};
-  auto reader = rover::dds::Reader<msg::VehicleStatePubSubType>::Create(
-      *participant, topics::kState,
-      [&](const msg::VehicleState&, const rover::dds::SampleMeta&) {
-        int64_t expected = 0;
-        first_ns.compare_exchange_strong(expected, Clock().MonotonicNs());
-      },
-      &error);
-  const int64_t t0 = Clock().MonotonicNs();
-  auto vehicle = rover::testing::Process::Start(
+  return rover::bench::StartToFirstState(
+      *participant,
       Cat({g_bin + "/rover-vehicle", "--domain", std::to_string(domain), "--log-level", "warn"},
-          Sec(secured, "vehicle")));
-  rover::testing::WaitUntil([&] { return first_ns.load() != 0; }, 30s, 1ms);
-  return first_ns.load() == 0 ? -1.0 : NsToS(first_ns.load() - t0);
-}
-
-double CpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  std::getline(in, line);
-  const auto close = line.rfind(')');
-  if (close == std::string::npos) return 0.0;
-  std::istringstream ss(line.substr(close + 2));
-  std::string field;
-  double utime = 0, stime = 0;
-  for (int i = 3; i <= 15 && ss >> field; ++i) {
-    if (i == 14) utime = std::stod(field);
-    if (i == 15) stime = std::stod(field);
-  }
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+          Sec(secured, "vehicle")),
+      30s);
 }
 
 struct Cpu {
@@ -217,23 +99,10 @@ Cpu MeasureCpu(bool secured, double seconds, const fs::path& dir) {
       Cat({g_bin + "/rover-operator", "--domain", d, "--mission", (dir / "mission.txt").string(), "--output-dir",
            (dir / "snap").string(), "--snapshot-period", "1", "--wait-for-vehicle", "20"},
           Sec(secured, "operator")));
-  std::this_thread::sleep_for(4s);  // discovery, handshakes and start-up are not "nominal"
-  const double v0 = CpuSeconds(vehicle->pid()), o0 = CpuSeconds(op->pid()), b0 = CpuSeconds(bridge->pid());
-  const int64_t t0 = Clock().MonotonicNs();
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
-  const double wall = NsToS(Clock().MonotonicNs() - t0);
-  for (auto* p : {vehicle.get(), bridge.get(), op.get()}) {
-    if (p == nullptr || !p->Running()) {
-      std::fprintf(stderr, "secure_bench: a process of the CPU run is not running%s%s\n",
-                   p != nullptr ? "; its log:\n" : "", p != nullptr ? p->LogTail().c_str() : "");
-      std::exit(1);
-    }
-  }
-  Cpu c;
-  c.vehicle = 100.0 * (CpuSeconds(vehicle->pid()) - v0) / wall;
-  c.op = 100.0 * (CpuSeconds(op->pid()) - o0) / wall;
-  c.bridge = 100.0 * (CpuSeconds(bridge->pid()) - b0) / wall;
-  return c;
+  // Discovery, handshakes and start-up are not "nominal".
+  const std::vector<double> pct =
+      rover::bench::MeasureCpuPercent("secure_bench", {vehicle.get(), op.get(), bridge.get()}, 4s, seconds);
+  return Cpu{pct[0], pct[1], pct[2]};
 }
 
 int RunTool(const std::vector<std::string>& argv) {

@@ -26,6 +26,7 @@
 #include <sstream>
 #include <thread>
 
+#include "harness.hpp"
 #include "process.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
@@ -55,16 +56,7 @@ constexpr rover::topics::TopicSpec kPong{"rt/bench/pong", "rover::msg::BodyTwist
                                          rover::topics::kRoverCmd.qos};
 
 std::unique_ptr<rover::dds::Participant> MakeParticipant(int domain, const std::string& name) {
-  rover::dds::ParticipantOptions o;
-  o.domain_id = domain;
-  o.name = name;
-  std::string error;
-  auto p = rover::dds::Participant::Create(o, &error);
-  if (!p) {
-    std::fprintf(stderr, "stack_bench: %s\n", error.c_str());
-    std::exit(1);
-  }
-  return p;
+  return rover::bench::MakeParticipant("stack_bench", domain, name);
 }
 
 int RunPong(int domain) {
@@ -79,18 +71,8 @@ int RunPong(int domain) {
   return 0;
 }
 
-struct Percentiles {
-  double p50_us = 0, p99_us = 0, max_us = 0;
-  std::size_t n = 0;
-};
-Percentiles Summarise(const std::vector<double>& seconds) {
-  Percentiles p;
-  p.n = seconds.size();
-  p.p50_us = rover::Percentile(seconds, 50) * 1e6;
-  p.p99_us = rover::Percentile(seconds, 99) * 1e6;
-  p.max_us = rover::Percentile(seconds, 100) * 1e6;
-  return p;
-}
+using rover::bench::Percentiles;
+using rover::bench::Summarise;
 
 Percentiles MeasurePingPong(const std::string& self, int samples) {
   const int domain = rover::testing::FreshDomainId();
@@ -128,147 +110,22 @@ Percentiles MeasurePingPong(const std::string& self, int samples) {
   return Summarise(rtt_half);
 }
 
-// The newest rt/rover/diagnostics seen on a participant: the vehicle's own loop timing.
-class LatestDiagnostics {
- public:
-  explicit LatestDiagnostics(rover::dds::Participant& participant) {
-    std::string error;
-    reader_ = rover::dds::Reader<msg::DiagnosticsPubSubType>::Create(
-        participant, topics::kDiagnostics,
-        [this](const msg::Diagnostics& d, const rover::dds::SampleMeta&) {
-          std::lock_guard<std::mutex> lock(m_);
-          latest_ = d;
-        },
-        &error);
-  }
-  [[nodiscard]] std::optional<msg::Diagnostics> Get() const {
-    std::lock_guard<std::mutex> lock(m_);
-    return latest_;
-  }
-
- private:
-  mutable std::mutex m_;
-  std::optional<msg::Diagnostics> latest_;
-  std::unique_ptr<rover::dds::Reader<msg::DiagnosticsPubSubType>> reader_;  // last: goes first
-};
-
-// The vehicle with the DDS plant; this process is its drivers.
-// Also returns the vehicle's last rt/rover/diagnostics of the run (*diag_out): its
-// loop timing with the DDS plant, i.e. without the simulator's substeps in the thread.
+// The vehicle with the DDS plant; this process is its drivers (rover::bench).
 // event_driven: the vehicle's default (a command reaches the drivers from the DDS
 // callback); false runs it with --no-event-driven (the setpoint waits for the next cycle).
-// *noise_out: the largest change between two successive setpoints at a steady command
-// (the detector's floor; it must stay well under kMovedRadps).
 constexpr double kMovedRadps = 1e-4;
-Percentiles MeasureStackLatency(const std::string& bin_dir, double seconds, bool event_driven,
-                                std::optional<msg::Diagnostics>* diag_out, double* noise_out) {
+rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, double seconds, bool event_driven) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
-  std::string error;
-  std::mutex m;
-  LatestDiagnostics diagnostics(*participant);
-  double last_wheel = 0.0;
-  std::vector<double> latencies;
-  int64_t toggle_ns = 0;
-  double value_at_toggle = 0.0, target = 0.2;
-  bool waiting = false;
-  std::array<double, 6> echo{};
-  double noise = 0.0;
-  bool last_enable = false;
-
-  auto wheel_reader = rover::dds::Reader<msg::WheelCommandPubSubType>::Create(
-      *participant, topics::kWheelCmd,
-      [&](const msg::WheelCommand& w, const rover::dds::SampleMeta&) {
-        const int64_t now = Clock().MonotonicNs();
-        std::lock_guard<std::mutex> lock(m);
-        // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
-        // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
-        // machine) are not jitter.
-        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() &&
-            last_enable) {
-          noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
-        }
-        last_enable = w.enable();
-        last_wheel = w.wheel_rate_radps()[0];
-        echo = w.wheel_rate_radps();
-        // The first setpoint that moved toward the new target. The rate limit allows
-        // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
-        // application moves it by 3.3 dt: the threshold must be far below one loop
-        // period's step (0.033 rad/s) or the event path's first setpoint is missed,
-        // and above the setpoints' jitter at a steady command (reported).
-        const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-        if (waiting && toward > kMovedRadps) {
-          latencies.push_back(NsToS(now - toggle_ns));
-          waiting = false;
-        }
-      },
-      &error);
-  auto sensors = rover::dds::Writer<msg::SensorFramePubSubType>::Create(*participant, topics::kSensors, &error);
-  auto commands = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  std::vector<std::string> args{"--domain", std::to_string(domain), "--plant", "dds",
-                                "--log-level", "warn"};
-  if (!event_driven) args.push_back("--no-event-driven");
-  auto vehicle = rover::testing::Process::Start(VehicleArgv(bin_dir, args));
-  std::atomic<bool> stop{false};
-  std::thread drivers([&] {
-    msg::SensorFrame f;
-    f.vehicle_id("rover1");
-    for (auto* imu : {&f.imu_body(), &f.imu_front(), &f.imu_rear()}) {
-      imu->valid(true);
-      imu->accel_mps2().z(9.8);
-    }
-    f.joint_encoders_valid(true);
-    uint64_t seq = 0;
-    int64_t next = Clock().MonotonicNs();
-    while (!stop.load()) {
-      f.seq(++seq);
-      f.stamp_ns(Clock().WallNs());
-      {
-        std::lock_guard<std::mutex> lock(m);
-        f.wheel_rate_radps(echo);
-      }
-      sensors->Write(f);
-      next += rover::SToNs(1.0 / 200.0);
-      rover::SleepUntilMonotonicNs(next);
-    }
-  });
-  commands->WaitForReaders(1, 20s);
-  msg::BodyTwistCommand c;
-  c.vehicle_id("rover1");
-  c.operator_id("stack_bench");
-  c.enable(true);
-  uint64_t seq = static_cast<uint64_t>(Clock().WallNs() / 1000);
-  const int64_t start = Clock().MonotonicNs();
-  int64_t next = start;
-  int64_t next_toggle = start + rover::SToNs(2.0);  // let it settle first
-  std::mt19937 rng(20261213);
-  std::uniform_real_distribution<double> phase(0.0, 0.01);
-  while (NsToS(Clock().MonotonicNs() - start) < seconds) {
-    const int64_t now = Clock().MonotonicNs();
-    if (now >= next_toggle) {
-      std::lock_guard<std::mutex> lock(m);
-      target = target == 0.2 ? 0.3 : 0.2;
-      value_at_toggle = last_wheel;
-      toggle_ns = Clock().MonotonicNs();
-      waiting = true;
-      // 0.5 s plus a seeded random part: a fixed interval (50 loop periods) would
-      // lock the toggles to one phase of the vehicle's loop and measure one latency.
-      next_toggle += rover::SToNs(0.5 + phase(rng));
-    }
-    c.seq(++seq);
-    c.stamp_ns(Clock().WallNs());
-    c.twist().linear_mps().x(target);
-    commands->Write(c);
-    next += rover::SToNs(1.0 / 50.0);
-    // A toggle is sent as soon as it is due, not at the next 50 Hz slot.
-    rover::SleepUntilMonotonicNs(std::min(next, next_toggle));
-  }
-  stop.store(true);
-  drivers.join();
-  *diag_out = diagnostics.Get();
-  std::lock_guard<std::mutex> lock(m);
-  *noise_out = noise;
-  return Summarise(latencies);
+  rover::bench::WheelLatencyOptions options;
+  options.tool = "stack_bench";
+  options.vehicle_argv = VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--plant", "dds",
+                                               "--log-level", "warn"});
+  if (!event_driven) options.vehicle_argv.push_back("--no-event-driven");
+  options.seconds = seconds;
+  options.moved_radps = kMovedRadps;
+  options.seed = 20261213;
+  return rover::bench::MeasureCommandToWheel(*participant, options);
 }
 
 Percentiles MeasureStartToFirstState(const std::string& bin_dir, int runs) {
@@ -276,38 +133,11 @@ Percentiles MeasureStartToFirstState(const std::string& bin_dir, int runs) {
   for (int i = 0; i < runs; ++i) {
     const int domain = rover::testing::FreshDomainId();
     auto participant = MakeParticipant(domain, "stack_bench_start");
-    std::string error;
-    std::atomic<int64_t> first_ns{0};
-    auto reader = rover::dds::Reader<msg::VehicleStatePubSubType>::Create(
-        *participant, topics::kState,
-        [&](const msg::VehicleState&, const rover::dds::SampleMeta&) {
-          int64_t expected = 0;
-          first_ns.compare_exchange_strong(expected, Clock().MonotonicNs());
-        },
-        &error);
-    const int64_t t0 = Clock().MonotonicNs();
-    auto vehicle = rover::testing::Process::Start(
-        VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--log-level", "warn"}));
-    rover::testing::WaitUntil([&] { return first_ns.load() != 0; }, 20s, 1ms);
-    if (first_ns.load() != 0) times.push_back(NsToS(first_ns.load() - t0));
+    const double t = rover::bench::StartToFirstState(
+        *participant, VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--log-level", "warn"}), 20s);
+    if (t > 0) times.push_back(t);
   }
   return Summarise(times);
-}
-
-double CpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  std::getline(in, line);
-  const auto close = line.rfind(')');
-  if (close == std::string::npos) return 0.0;
-  std::istringstream ss(line.substr(close + 2));
-  std::string field;
-  double utime = 0, stime = 0;
-  for (int i = 3; i <= 15 && ss >> field; ++i) {
-    if (i == 14) utime = std::stod(field);
-    if (i == 15) stime = std::stod(field);
-  }
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 struct CpuReport {
@@ -319,7 +149,7 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_cpu");
   CpuReport report;
-  LatestDiagnostics diagnostics(*participant);
+  rover::bench::LatestDiagnostics diagnostics(*participant);
   const std::string dir = "/tmp/stack_bench_" + std::to_string(getpid());
   std::system(("mkdir -p " + dir).c_str());
   std::ofstream(dir + "/mission.txt") << "1.0 hold\n" << seconds + 5 << " vx=0.3 wz=0.05\n";
@@ -331,23 +161,11 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   auto op = rover::testing::Process::Start({bin_dir + "/rover-operator", "--domain", d, "--mission",
                                             dir + "/mission.txt", "--output-dir", dir + "/snap",
                                             "--snapshot-period", "1"});
-  std::this_thread::sleep_for(3s);  // discovery and start-up are not "nominal"
-  const double v0 = CpuSeconds(vehicle->pid()), o0 = CpuSeconds(op->pid()),
-               b0 = CpuSeconds(bridge->pid());
-  const int64_t t0 = Clock().MonotonicNs();
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
-  const double wall = NsToS(Clock().MonotonicNs() - t0);
-  // A process that died (or never started) would read as "0 % CPU": fail instead.
-  for (auto* p : {vehicle.get(), bridge.get(), op.get()}) {
-    if (p == nullptr || !p->Running()) {
-      std::fprintf(stderr, "stack_bench: a process of the CPU run is not running%s%s\n",
-                   p != nullptr ? "; its log:\n" : "", p != nullptr ? p->LogTail().c_str() : "");
-      std::exit(1);
-    }
-  }
-  report.vehicle_pct = 100.0 * (CpuSeconds(vehicle->pid()) - v0) / wall;
-  report.operator_pct = 100.0 * (CpuSeconds(op->pid()) - o0) / wall;
-  report.bridge_pct = 100.0 * (CpuSeconds(bridge->pid()) - b0) / wall;
+  const std::vector<double> cpu = rover::bench::MeasureCpuPercent(
+      "stack_bench", {vehicle.get(), op.get(), bridge.get()}, 3s, seconds);
+  report.vehicle_pct = cpu[0];
+  report.operator_pct = cpu[1];
+  report.bridge_pct = cpu[2];
   report.diag = diagnostics.Get();
   std::system(("rm -rf " + dir).c_str());
   return report;
@@ -383,32 +201,35 @@ int main(int argc, char** argv) {
   const std::string self_path(self, n > 0 ? static_cast<std::size_t>(n) : 0);
 
   std::fprintf(stderr, "stack_bench: raw ping-pong ...\n");
-  const Percentiles raw = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
+  const Percentiles raw_s = MeasurePingPong(self_path, static_cast<int>(seconds * 100));
+  const Percentiles raw = Percentiles{raw_s.p50 * 1e6, raw_s.p99 * 1e6, raw_s.max * 1e6, raw_s.n};
   std::fprintf(stderr, "stack_bench: command -> wheel setpoint through rover-vehicle ...\n");
-  std::optional<msg::Diagnostics> dds_plant_diag, loop_bound_diag;
-  double noise = 0.0, loop_noise = 0.0;
-  const Percentiles stack = MeasureStackLatency(bin_dir, seconds, true, &dds_plant_diag, &noise);
+  const rover::bench::WheelLatency event_run = MeasureStackLatency(bin_dir, seconds, true);
   std::fprintf(stderr, "stack_bench: the same, loop-bound (--no-event-driven) ...\n");
-  const Percentiles loop_bound =
-      MeasureStackLatency(bin_dir, seconds, false, &loop_bound_diag, &loop_noise);
+  const rover::bench::WheelLatency loop_run = MeasureStackLatency(bin_dir, seconds, false);
+  // In microseconds for the report.
+  const auto us = [](Percentiles p) { return Percentiles{p.p50 * 1e6, p.p99 * 1e6, p.max * 1e6, p.n}; };
+  const Percentiles stack = us(event_run.latency_s), loop_bound = us(loop_run.latency_s);
+  const std::optional<msg::Diagnostics>& dds_plant_diag = event_run.diagnostics;
+  const double noise = event_run.noise_radps, loop_noise = loop_run.noise_radps;
   std::fprintf(stderr, "stack_bench: start to first state ...\n");
-  const Percentiles start = MeasureStartToFirstState(bin_dir, 5);
+  const Percentiles start = us(MeasureStartToFirstState(bin_dir, 5));
   std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
   const CpuReport cpu = MeasureCpu(bin_dir, seconds);
 
   std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
   std::printf("| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              raw.n, raw.p50_us, raw.p99_us, raw.max_us);
+              raw.n, raw.p50, raw.p99, raw.max);
   std::printf("| command -> wheel setpoint through rover-vehicle (event-driven, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              stack.n, stack.p50_us, stack.p99_us, stack.max_us);
-  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50_us / raw.p50_us,
-              stack.p99_us / raw.p99_us);
+              stack.n, stack.p50, stack.p99, stack.max);
+  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50 / raw.p50,
+              stack.p99 / raw.p99);
   std::printf("| command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              loop_bound.n, loop_bound.p50_us, loop_bound.p99_us, loop_bound.max_us);
-  std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50_us / raw.p50_us,
-              loop_bound.p99_us / raw.p99_us);
+              loop_bound.n, loop_bound.p50, loop_bound.p99, loop_bound.max);
+  std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50 / raw.p50,
+              loop_bound.p99 / raw.p99);
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
-              start.n, start.p50_us / 1000, start.p99_us / 1000, start.max_us / 1000);
+              start.n, start.p50 / 1000, start.p99 / 1000, start.max / 1000);
   std::printf("(detector: first setpoint moved > %.0e rad/s toward the new target; setpoint "
               "jitter at a steady command: %.1e rad/s event-driven, %.1e rad/s loop-bound)\n\n",
               kMovedRadps, noise, loop_noise);

@@ -1,0 +1,188 @@
+#include "harness.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "fake_drivers.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/stats.hpp"
+
+namespace rover::bench {
+namespace {
+const SystemClock& Clock() { return SystemClock::Instance(); }
+}  // namespace
+
+std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int domain, const std::string& name,
+                                                  const dds::SecurityOptions& security) {
+  dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = name;
+  o.security = security;
+  std::string error;
+  auto p = dds::Participant::Create(o, &error);
+  if (!p) {
+    std::fprintf(stderr, "%s: %s\n", tool.c_str(), error.c_str());
+    std::exit(1);
+  }
+  return p;
+}
+
+Percentiles Summarise(const std::vector<double>& samples) {
+  return {Percentile(samples, 50), Percentile(samples, 99), Percentile(samples, 100), samples.size()};
+}
+
+double CpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(in, line);
+  const auto close = line.rfind(')');  // the command name may hold spaces and parentheses
+  if (close == std::string::npos) return 0.0;
+  std::istringstream ss(line.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && ss >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+std::vector<double> MeasureCpuPercent(const std::string& tool, const std::vector<testing::Process*>& processes,
+                                      std::chrono::milliseconds warmup, double seconds) {
+  std::this_thread::sleep_for(warmup);
+  std::vector<double> start;
+  for (testing::Process* p : processes) start.push_back(p != nullptr ? CpuSeconds(p->pid()) : 0.0);
+  const int64_t t0 = Clock().MonotonicNs();
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
+  const double wall = NsToS(Clock().MonotonicNs() - t0);
+  std::vector<double> percent;
+  for (std::size_t i = 0; i < processes.size(); ++i) {
+    testing::Process* p = processes[i];
+    if (p == nullptr || !p->Running()) {
+      std::fprintf(stderr, "%s: a process of the CPU run is not running%s%s\n", tool.c_str(),
+                   p != nullptr ? "; its log:\n" : "", p != nullptr ? p->LogTail().c_str() : "");
+      std::exit(1);
+    }
+    percent.push_back(100.0 * (CpuSeconds(p->pid()) - start[i]) / wall);
+  }
+  return percent;
+}
+
+LatestDiagnostics::LatestDiagnostics(dds::Participant& participant) {
+  std::string error;
+  reader_ = dds::Reader<msg::DiagnosticsPubSubType>::Create(
+      participant, topics::kDiagnostics,
+      [this](const msg::Diagnostics& d, const dds::SampleMeta&) {
+        std::lock_guard<std::mutex> lock(m_);
+        latest_ = d;
+      },
+      &error);
+}
+
+std::optional<msg::Diagnostics> LatestDiagnostics::Get() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return latest_;
+}
+
+WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLatencyOptions& options) {
+  std::mutex m;
+  LatestDiagnostics diagnostics(participant);
+  double last_wheel = 0.0;
+  std::vector<double> latencies;
+  int64_t toggle_ns = 0;
+  double value_at_toggle = 0.0, target = 0.2;
+  bool waiting = false;
+  double noise = 0.0;
+  bool last_enable = false;
+  testing::FakeDrivers drivers(participant, [&](const msg::WheelCommand& w, int64_t now) {
+    std::lock_guard<std::mutex> lock(m);
+    // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
+    // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
+    // machine) are not jitter.
+    if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
+      noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
+    }
+    last_enable = w.enable();
+    last_wheel = w.wheel_rate_radps()[0];
+    // The first setpoint that moved toward the new target. The rate limit allows
+    // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
+    // application moves it by 3.3 dt: the threshold must be far below one loop
+    // period's step (0.033 rad/s) or the event path's first setpoint is missed,
+    // and above the setpoints' jitter at a steady command (reported).
+    const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
+    if (waiting && toward > options.moved_radps) {
+      latencies.push_back(NsToS(now - toggle_ns));
+      waiting = false;
+    }
+  });
+  std::string error;
+  auto commands = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, &error);
+  if (!drivers.ok() || !commands) {
+    std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(), error.c_str());
+    std::exit(1);
+  }
+  auto vehicle = testing::Process::Start(options.vehicle_argv);
+  commands->WaitForReaders(1, options.discovery_timeout);
+  msg::BodyTwistCommand c;
+  c.vehicle_id("rover1");
+  c.operator_id(options.tool);
+  c.enable(true);
+  uint64_t seq = static_cast<uint64_t>(Clock().WallNs() / 1000);
+  const int64_t start = Clock().MonotonicNs();
+  int64_t next = start;
+  int64_t next_toggle = start + SToNs(2.0);  // let it settle first
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> phase(0.0, 0.01);
+  while (NsToS(Clock().MonotonicNs() - start) < options.seconds) {
+    const int64_t now = Clock().MonotonicNs();
+    if (now >= next_toggle) {
+      std::lock_guard<std::mutex> lock(m);
+      target = target == 0.2 ? 0.3 : 0.2;
+      value_at_toggle = last_wheel;
+      toggle_ns = Clock().MonotonicNs();
+      waiting = true;
+      next_toggle += SToNs(0.5 + phase(rng));
+    }
+    c.seq(++seq);
+    c.stamp_ns(Clock().WallNs());
+    c.twist().linear_mps().x(target);
+    commands->Write(c);
+    next += SToNs(1.0 / 50.0);
+    // A toggle is sent as soon as it is due, not at the next 50 Hz slot.
+    SleepUntilMonotonicNs(std::min(next, next_toggle));
+  }
+  WheelLatency result;
+  result.diagnostics = diagnostics.Get();
+  std::lock_guard<std::mutex> lock(m);
+  result.noise_radps = noise;
+  result.latency_s = Summarise(latencies);
+  return result;
+}
+
+double StartToFirstState(dds::Participant& participant, const std::vector<std::string>& vehicle_argv,
+                         std::chrono::seconds timeout) {
+  std::string error;
+  std::atomic<int64_t> first_ns{0};
+  auto reader = dds::Reader<msg::VehicleStatePubSubType>::Create(
+      participant, topics::kState,
+      [&](const msg::VehicleState&, const dds::SampleMeta&) {
+        int64_t expected = 0;
+        first_ns.compare_exchange_strong(expected, Clock().MonotonicNs());
+      },
+      &error);
+  const int64_t t0 = Clock().MonotonicNs();
+  auto vehicle = testing::Process::Start(vehicle_argv);
+  testing::WaitUntil([&] { return first_ns.load() != 0; }, timeout, std::chrono::milliseconds(1));
+  return first_ns.load() == 0 ? -1.0 : NsToS(first_ns.load() - t0);
+}
+
+}  // namespace rover::bench
