@@ -24,7 +24,14 @@ target_link_libraries(rover_operator_convert
   PRIVATE fmt::fmt)
 rover_target_warnings(rover_operator_convert)
 
-add_executable(rover_operator src/main.cpp)
+add_executable(rover_operator
+  src/main.cpp
+  src/options.cpp
+  src/command_sources.cpp
+  src/subscriptions.cpp
+  src/dashboard_output.cpp
+  src/run.cpp
+  src/estop_once.cpp)
 set_target_properties(rover_operator PROPERTIES OUTPUT_NAME rover-operator
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(rover_operator PRIVATE

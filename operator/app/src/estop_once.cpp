@@ -1,0 +1,59 @@
+#include <cmath>
+
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/idl/topics.hpp"
+#include "rover/operator/commands.hpp"
+#include "rover/operator/convert.hpp"
+#include "rover_msgsPubSubTypes.h"
+#include "run.hpp"
+
+namespace rover::op::app {
+
+int RunEstopOnce(const OperatorConfig& config, const Options& options, bool engage) {
+  const auto& clock = rover::SystemClock::Instance();
+  std::string error;
+  auto participant = rover::dds::Participant::Create(
+      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id), &error);
+  if (!participant) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+  auto writer =
+      rover::dds::Writer<msg::EmergencyStopPubSubType>::Create(*participant, topics::kEstop, &error);
+  if (!writer) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+  const auto timeout = std::chrono::milliseconds(rover::SToNs(config.estop.ack_timeout_s) / 1'000'000);
+  if (!writer->WaitForReaders(1, timeout)) {
+    ROVER_LOG_ERROR("no reader of {} within {} s: is vehicle '{}' running on this domain?",
+                    topics::kEstop.name, config.estop.ack_timeout_s, config.vehicle_id);
+    return 1;
+  }
+  EstopSequencer sequencer(clock.WallNs(), config.estop.heartbeat_period_s);
+  const std::string reason = options.reason.empty()
+                                 ? (engage ? "operator --estop" : "operator --clear-estop")
+                                 : options.reason;
+  const auto e = engage ? sequencer.Engage(clock.WallNs(), clock.MonotonicNs(), reason)
+                        : sequencer.Clear(clock.WallNs(), clock.MonotonicNs(), reason);
+  msg::EmergencyStop sample;
+  ToIdl(e, config.vehicle_id, config.operator_id, &sample);
+  if (!writer->Write(sample)) {
+    ROVER_LOG_ERROR("DDS refused the e-stop sample");
+    return 1;
+  }
+  const auto ack_s = static_cast<int32_t>(std::ceil(config.estop.ack_timeout_s));
+  if (writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(ack_s, 0)) !=
+      ReturnCode_t::RETCODE_OK) {
+    ROVER_LOG_ERROR("e-stop {} for '{}' sent but not acknowledged within {} s",
+                    engage ? "engage" : "clear", config.vehicle_id, ack_s);
+    return 1;
+  }
+  ROVER_LOG_INFO("e-stop {} for '{}' acknowledged (seq {})", engage ? "ENGAGE" : "clear",
+                 config.vehicle_id, e.seq);
+  return 0;
+}
+
+}  // namespace rover::op::app

@@ -1,0 +1,205 @@
+#include "run.hpp"
+
+#include "command_sources.hpp"
+#include "dashboard_output.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/idl/topics.hpp"
+#include "rover/operator/commands.hpp"
+#include "rover/operator/convert.hpp"
+#include "rover_msgsPubSubTypes.h"
+#include "subscriptions.hpp"
+
+namespace rover::op::app {
+namespace {
+
+using rover::dds::Writer;
+using CmdWriter = Writer<msg::BodyTwistCommandPubSubType>;
+using EstopWriter = Writer<msg::EmergencyStopPubSubType>;
+
+/// The operator's outgoing topics; both null when monitoring only.
+struct CommandEndpoints {
+  std::unique_ptr<CmdWriter> cmd;
+  std::unique_ptr<EstopWriter> estop;
+};
+
+/// New e-stop samples on request of a source, and the heartbeat that
+/// re-sends the current one. Does nothing without a writer.
+class EstopOutput final : public EstopSender {
+ public:
+  EstopOutput(const OperatorConfig& config, EstopWriter* writer, int64_t start_wall_ns)
+      : config_(config), writer_(writer), sequencer_(start_wall_ns, config.estop.heartbeat_period_s) {}
+
+  void Send(rover::input::EstopAction action, const std::string& why) override {
+    if (action == rover::input::EstopAction::kNone || writer_ == nullptr) return;
+    const auto& clock = rover::SystemClock::Instance();
+    const auto e = action == rover::input::EstopAction::kEngage
+                       ? sequencer_.Engage(clock.WallNs(), clock.MonotonicNs(), why)
+                       : sequencer_.Clear(clock.WallNs(), clock.MonotonicNs(), why);
+    ToIdl(e, config_.vehicle_id, config_.operator_id, &msg_);
+    writer_->Write(msg_);
+    ROVER_LOG_WARN("e-stop {} sent to '{}' (seq {}): {}", e.engaged ? "ENGAGE" : "CLEAR",
+                   config_.vehicle_id, e.seq, why);
+  }
+
+  void Heartbeat(int64_t now_mono_ns) {
+    if (writer_ == nullptr) return;
+    if (const auto hb = sequencer_.Heartbeat(now_mono_ns)) {
+      ToIdl(*hb, config_.vehicle_id, config_.operator_id, &msg_);
+      writer_->Write(msg_);
+    }
+  }
+
+ private:
+  const OperatorConfig& config_;
+  EstopWriter* writer_;
+  EstopSequencer sequencer_;
+  msg::EmergencyStop msg_;
+};
+
+/// Sends the disabled zero command when it goes out of scope, however the
+/// command loop ends (source quit, signal, exception), so the vehicle stops
+/// now and not at its watchdog. Waits for the acknowledgement (at most 0.5 s).
+class StopOnExit {
+ public:
+  StopOnExit(const OperatorConfig& config, CmdWriter* writer, CommandSequencer& commands,
+             const PeriodicDeadline& deadline)
+      : config_(config), writer_(writer), commands_(commands), deadline_(deadline) {}
+  StopOnExit(const StopOnExit&) = delete;
+  StopOnExit& operator=(const StopOnExit&) = delete;
+  ~StopOnExit() {
+    if (writer_ == nullptr) return;
+    msg::BodyTwistCommand cmd;
+    ToIdl(commands_.Next(rover::input::Command{}, rover::SystemClock::Instance().WallNs()),
+          config_.vehicle_id, config_.operator_id, &cmd);
+    writer_->Write(cmd);
+    writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+    ROVER_LOG_INFO("stop sent to '{}' (seq {}); {} command(s) sent, {} missed deadline(s)",
+                   config_.vehicle_id, cmd.seq(), commands_.sent(), deadline_.missed());
+  }
+
+ private:
+  const OperatorConfig& config_;
+  CmdWriter* writer_;
+  CommandSequencer& commands_;
+  const PeriodicDeadline& deadline_;
+};
+
+/// One command period: link health, the source's poll, the command (and the
+/// e-stop heartbeat) on the wire, the shared counters.
+class CommandLoop {
+ public:
+  CommandLoop(const OperatorConfig& config, Shared& shared, CommandSource& source,
+              EstopOutput& estops, CmdWriter* cmd_writer, CommandSequencer& commands)
+      : config_(config), shared_(shared), source_(source), estops_(estops),
+        cmd_writer_(cmd_writer), commands_(commands) {}
+
+  /// False when the source quits (then exit_code() says how).
+  bool Step(int64_t now) {
+    CheckLink(now);
+    const SourcePoll poll = source_.Poll(now);
+    if (poll.quit) {
+      exit_code_ = poll.exit_code;
+      return false;
+    }
+    const auto& clock = rover::SystemClock::Instance();
+    if (cmd_writer_ != nullptr) {
+      estops_.Heartbeat(now);
+      ToIdl(commands_.Next(poll.command, clock.WallNs()), config_.vehicle_id, config_.operator_id,
+            &cmd_msg_);
+      cmd_writer_->Write(cmd_msg_);
+    }
+    std::lock_guard<std::mutex> lock(shared_.mutex);
+    if (cmd_writer_ != nullptr) shared_.command_rate.Add(now);
+    shared_.commands_sent = commands_.sent();
+    shared_.input_detail = source_.detail();
+    return true;
+  }
+  [[nodiscard]] int exit_code() const { return exit_code_; }
+
+ private:
+  void CheckLink(int64_t now) {
+    bool lost = false;
+    {
+      std::lock_guard<std::mutex> lock(shared_.mutex);
+      lost = shared_.link.Update(now) == LinkEvent::kLost;
+    }
+    if (lost) {
+      ROVER_LOG_WARN("link to {} lost (no state for more than {} s)", config_.vehicle_id,
+                     config_.link.lost_timeout_s);
+    }
+  }
+
+  const OperatorConfig& config_;
+  Shared& shared_;
+  CommandSource& source_;
+  EstopOutput& estops_;
+  CmdWriter* cmd_writer_;
+  CommandSequencer& commands_;
+  msg::BodyTwistCommand cmd_msg_;
+  int exit_code_ = 0;
+};
+
+bool CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out,
+                            std::string* error) {
+  out->cmd = CmdWriter::Create(participant, topics::kRoverCmd, error);
+  out->estop = EstopWriter::Create(participant, topics::kEstop, error);
+  return out->cmd && out->estop;
+}
+
+}  // namespace
+
+int Run(const OperatorConfig& config, const Options& options,
+        std::optional<rover::input::Mission> mission) {
+  const auto& clock = rover::SystemClock::Instance();
+  std::string error;
+  auto participant = rover::dds::Participant::Create(
+      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id), &error);
+  if (!participant) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+  Shared shared(config);
+  Subscriptions subs;
+  CommandEndpoints out;
+  const bool commanding = options.source != Source::kIdle;
+  if (!Subscribe(*participant, config, shared, &subs, &error) ||
+      (commanding && !CreateCommandEndpoints(*participant, &out, &error))) {
+    ROVER_LOG_ERROR("DDS: {}", error);
+    return 1;
+  }
+
+  // Destruction order is the shutdown order: the stop command (StopOnExit),
+  // then the source (the keyboard restores the terminal), then the dashboard's
+  // exit snapshot.
+  DashboardOutput dashboard(config, shared, SourceName(options.source), *participant);
+  EstopOutput estops(config, out.estop.get(), clock.WallNs());
+  int exit_code = 0;
+  auto source = MakeCommandSource(config, options, std::move(mission), shared, estops, &exit_code);
+  if (!source) return exit_code;
+  if (!dashboard.Open(&error)) {
+    ROVER_LOG_ERROR("dashboard: {}", error);
+    return 1;
+  }
+  dashboard.Start();
+
+  const int64_t start_mono = clock.MonotonicNs();
+  CommandSequencer commands(clock.WallNs());
+  PeriodicDeadline deadline(start_mono, rover::SToNs(1.0 / config.command_rate_hz));
+  ROVER_LOG_INFO("operator '{}' -> vehicle '{}': domain {}, source {}, {} Hz, output {}",
+                 config.operator_id, config.vehicle_id, participant->domain_id(),
+                 SourceName(options.source), config.command_rate_hz, config.dashboard.output_dir);
+  source->Start(start_mono);
+  CommandLoop loop(config, shared, *source, estops, out.cmd.get(), commands);
+  StopOnExit stop(config, out.cmd.get(), commands, deadline);
+  while (!g_stop.load()) {
+    rover::SleepUntilMonotonicNs(deadline.deadline_ns());
+    if (g_stop.load()) break;
+    if (!loop.Step(clock.MonotonicNs())) break;
+    deadline.Advance(clock.MonotonicNs());
+  }
+  return loop.exit_code();
+}
+
+}  // namespace rover::op::app

@@ -1,0 +1,79 @@
+#include "subscriptions.hpp"
+
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/idl/topics.hpp"
+#include "rover/operator/convert.hpp"
+
+namespace rover::op::app {
+namespace {
+
+namespace db = rover::dashboard;
+using rover::dds::Reader;
+using rover::dds::SampleMeta;
+
+// One state sample: shared state, history and link first (under the lock),
+// the log lines after it.
+void OnState(Shared& shared, const std::string& id, const msg::VehicleState& s) {
+  const auto& clock = rover::SystemClock::Instance();
+  const int64_t mono = clock.MonotonicNs();
+  const int64_t wall = clock.WallNs();
+  LinkEvent event;
+  std::string mode_log;
+  bool estop_changed = false;
+  {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    event = shared.link.OnState(mono, wall, s.stamp_ns(), s.command_age_s());
+    shared.state = FromIdl(s);
+    shared.history.Push(db::HistorySample{rover::NsToS(mono), s.sigma(), s.sigma_c()});
+    if (!shared.have_mode || s.mode() != shared.last_mode) {
+      mode_log = (shared.have_mode ? ModeText(shared.last_mode) + " -> " : "") + ModeText(s.mode());
+      if (!s.mode_detail().empty()) mode_log += " (" + s.mode_detail() + ")";
+      shared.have_mode = true;
+      shared.last_mode = s.mode();
+    }
+    estop_changed = s.estop_latched() != shared.last_estop;
+    shared.last_estop = s.estop_latched();
+  }
+  if (event == LinkEvent::kRestored) ROVER_LOG_INFO("link to {} restored", id);
+  if (!mode_log.empty()) ROVER_LOG_INFO("vehicle {}: mode {}", id, mode_log);
+  if (estop_changed) {
+    ROVER_LOG_WARN("vehicle {}: e-stop {}", id, s.estop_latched() ? "LATCHED" : "released");
+  }
+}
+
+}  // namespace
+
+bool Subscribe(rover::dds::Participant& participant, const OperatorConfig& config, Shared& shared,
+               Subscriptions* subs, std::string* error) {
+  const std::string id = config.vehicle_id;
+  subs->state = Reader<msg::VehicleStatePubSubType>::Create(
+      participant, topics::kState,
+      [&shared, id](const msg::VehicleState& s, const SampleMeta&) {
+        if (s.vehicle_id() == id) OnState(shared, id, s);
+      },
+      error);
+  subs->description = Reader<msg::VehicleDescriptionPubSubType>::Create(
+      participant, topics::kDescription,
+      [&shared, id](const msg::VehicleDescription& d, const SampleMeta&) {
+        if (d.vehicle_id() != id) return;
+        {
+          std::lock_guard<std::mutex> lock(shared.mutex);
+          shared.description = FromIdl(d);
+        }
+        ROVER_LOG_INFO("vehicle {}: description '{}' (terrain '{}', {} Hz state)", id,
+                       d.model_name(), d.terrain_name(), d.state_rate_hz());
+      },
+      error);
+  subs->diagnostics = Reader<msg::DiagnosticsPubSubType>::Create(
+      participant, topics::kDiagnostics,
+      [&shared, id](const msg::Diagnostics& d, const SampleMeta&) {
+        if (d.vehicle_id() != id) return;
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        shared.diagnostics = FromIdl(d);
+      },
+      error);
+  return subs->state && subs->description && subs->diagnostics;
+}
+
+}  // namespace rover::op::app

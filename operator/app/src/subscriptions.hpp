@@ -1,0 +1,24 @@
+#pragma once
+// The vehicle-side subscriptions of rover-operator: state (link health,
+// history, mode and e-stop logs), description, diagnostics, all filtered by
+// vehicle_id, writing into Shared.
+#include <memory>
+#include <string>
+
+#include "app_state.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover_msgsPubSubTypes.h"
+
+namespace rover::op::app {
+
+struct Subscriptions {
+  std::unique_ptr<rover::dds::Reader<msg::VehicleStatePubSubType>> state;
+  std::unique_ptr<rover::dds::Reader<msg::VehicleDescriptionPubSubType>> description;
+  std::unique_ptr<rover::dds::Reader<msg::DiagnosticsPubSubType>> diagnostics;
+};
+
+/// All three readers, or false with *error. `shared` must outlive *subs.
+[[nodiscard]] bool Subscribe(rover::dds::Participant& participant, const OperatorConfig& config,
+                             Shared& shared, Subscriptions* subs, std::string* error);
+
+}  // namespace rover::op::app
