@@ -4,6 +4,13 @@
 add_library(rover_dashboard
   src/dashboard_input.cpp
   src/renderer.cpp
+  src/panel_banner.cpp
+  src/panel_side_view.cpp
+  src/panel_sigma.cpp
+  src/panel_twist.cpp
+  src/panel_wheels.cpp
+  src/panel_estimator.cpp
+  src/panel_link.cpp
   src/snapshot.cpp)
 add_library(rover::dashboard ALIAS rover_dashboard)
 target_include_directories(rover_dashboard PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -34,4 +41,10 @@ endif()
 
 rover_cc_benchmark(NAME dashboard_bench
   SOURCES bench/dashboard_bench.cpp test/test_states.cpp
+  LIBS rover::dashboard)
+
+# Steady-state rendering does not allocate: its own executable, because it
+# replaces the global operator new with a counting one.
+rover_cc_test(NAME dashboard_alloc_test
+  SOURCES test/alloc_test.cpp test/test_states.cpp
   LIBS rover::dashboard)

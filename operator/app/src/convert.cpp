@@ -109,6 +109,12 @@ db::VehicleView FromIdl(const msg::VehicleState& s) {
   v.command_source = s.command_source();
   v.last_command_seq = s.last_command_seq();
   v.estop_latched = s.estop_latched();
+  for (std::size_t k = 0; k < 3; ++k) {
+    v.confidence.pod_slip_mps[k] = s.pod_slip_mps()[k];
+    v.confidence.pod_slipping[k] = s.pod_slipping()[k];
+    v.confidence.gamma_sigma_rad[k] = s.gamma_sigma_rad()[k];
+  }
+  v.confidence.estimate_uncertain = s.estimate_uncertain();
   return v;
 }
 

@@ -66,6 +66,22 @@ TEST(FromIdlState, CopiesFieldsAndTakesSquareRootsOfVariances) {
   EXPECT_DOUBLE_EQ(v.command_age_s, 0.012);
 }
 
+TEST(FromIdlState, CopiesTheEstimateConfidenceInWheelOrder) {
+  auto s = PlausibleState();
+  s.pod_slip_mps({0.05, -0.01, 0.2});
+  s.pod_slipping({false, false, true});
+  s.gamma_sigma_rad({0.02, 0.01, 0.3});
+  s.estimate_uncertain(true);
+  const auto v = FromIdl(s);
+  EXPECT_DOUBLE_EQ(v.confidence.pod_slip_mps[0], 0.05);
+  EXPECT_DOUBLE_EQ(v.confidence.pod_slip_mps[1], -0.01);
+  EXPECT_DOUBLE_EQ(v.confidence.pod_slip_mps[2], 0.2);
+  EXPECT_FALSE(v.confidence.pod_slipping[0]);
+  EXPECT_TRUE(v.confidence.pod_slipping[2]);
+  EXPECT_DOUBLE_EQ(v.confidence.gamma_sigma_rad[2], 0.3);
+  EXPECT_TRUE(v.confidence.estimate_uncertain);
+}
+
 TEST(FromIdlState, NegativeOrNonFiniteVarianceIsNoDataNotAnError) {
   auto s = PlausibleState();
   std::array<double, 16> cov{};

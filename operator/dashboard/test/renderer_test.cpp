@@ -371,3 +371,85 @@ TEST(Renderer, SameInputSamePixels) {
 
 }  // namespace
 }  // namespace rover::dashboard
+
+namespace rover::dashboard {
+namespace {
+
+int CountNear(const cv::Mat& img, const cv::Rect& region, const cv::Scalar& color, double max_dist) {
+  int n = 0;
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    for (int x = region.x; x < region.x + region.width; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const double d = std::sqrt(std::pow(p[0] - color[0], 2) + std::pow(p[1] - color[1], 2) +
+                                 std::pow(p[2] - color[2], 2));
+      if (d <= max_dist) ++n;
+    }
+  }
+  return n;
+}
+
+// The estimate's confidence reaches the picture: the gamma 1-sigma band at
+// each contact direction, the numbers in the estimator panel, and the badge.
+TEST(EstimateConfidence, GammaBandWidthFollowsSigma) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  in.state.confidence.gamma_sigma_rad = {2.0 * kDeg, 1.0 * kDeg, 1.0 * kDeg};
+  const int narrow = CountNear(renderer.Render(in), renderer.layout().side_view, cv::Scalar(45, 95, 45), 6.0);
+  EXPECT_NEAR(renderer.layout().gamma_band_half_angle_rad[0], 2.0 * kDeg, 1e-12);
+  in.state.confidence.gamma_sigma_rad = {20.0 * kDeg, 1.0 * kDeg, 1.0 * kDeg};
+  const int wide = CountNear(renderer.Render(in), renderer.layout().side_view, cv::Scalar(45, 95, 45), 6.0);
+  EXPECT_NEAR(renderer.layout().gamma_band_half_angle_rad[0], 20.0 * kDeg, 1e-12);
+  EXPECT_GT(wide, narrow + 200) << "a 10x wider band covers more of the side view";
+  // Slipping turns the band orange; no sigma draws no band.
+  in.state.confidence.pod_slipping = {true, false, false};
+  const int orange = CountNear(renderer.Render(in), renderer.layout().side_view, cv::Scalar(20, 90, 170), 6.0);
+  EXPECT_GT(orange, 200);
+  in.state.confidence.gamma_sigma_rad = {kNoData, kNoData, kNoData};
+  renderer.Render(in);
+  EXPECT_EQ(renderer.layout().gamma_band_half_angle_rad[0], 0.0);
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "front.gamma_sigma") == false)
+      << "the end pod's own gamma variance is the fallback";
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "central.gamma_sigma"));
+}
+
+TEST(EstimateConfidence, UncertainEstimateShowsTheDegradedBadge) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  renderer.Render(in);
+  EXPECT_TRUE(renderer.layout().uncertain_badge.empty());
+  const int before = CountNear(renderer.Render(in), renderer.layout().estimator_panel,
+                               colors::kUncertainBadge, 10.0);
+  EXPECT_EQ(before, 0);
+  in.state.confidence.estimate_uncertain = true;
+  const cv::Mat& img = renderer.Render(in);
+  const cv::Rect badge = renderer.layout().uncertain_badge;
+  ASSERT_FALSE(badge.empty());
+  EXPECT_TRUE((badge & renderer.layout().estimator_panel) == badge);
+  EXPECT_GT(CountNear(img, badge, colors::kUncertainBadge, 10.0), badge.area() / 2);
+}
+
+TEST(EstimateConfidence, SlipAndSigmaNumbersChangeTheTextPanel) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  const cv::Mat first = renderer.Render(in).clone();
+  const cv::Rect panel = renderer.layout().estimator_panel;
+  in.state.confidence.pod_slip_mps[1] = 0.35;
+  const cv::Mat slip = renderer.Render(in).clone();
+  EXPECT_GT(cv::norm(first(panel), slip(panel), cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(first(renderer.layout().link_panel), slip(renderer.layout().link_panel),
+                     cv::NORM_L1), 0.0);
+  in.state.confidence.gamma_sigma_rad[2] = 7.0 * kDeg;
+  const cv::Mat sigma = renderer.Render(in).clone();
+  EXPECT_GT(cv::norm(slip(panel), sigma(panel), cv::NORM_L1), 0.0);
+  in.state.confidence.pod_slip_mps = {kNoData, kNoData, kNoData};
+  renderer.Render(in);
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "front.slip"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "central.slip"));
+  EXPECT_TRUE(Contains(renderer.no_data_fields(), "rear.slip"));
+}
+
+}  // namespace
+}  // namespace rover::dashboard

@@ -10,12 +10,21 @@
 int main(int argc, char** argv) {
   using namespace rover::dashboard;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dashboard_sample <out.png> [nodata]\n");
+    std::fprintf(stderr, "usage: dashboard_sample <out.png> [nodata|uncertain]\n");
     return 2;
   }
   History history;
   DashboardInput in = testing::StepClimbInput(history);
   if (argc > 2 && std::string(argv[2]) == "nodata") in = DashboardInput{};
+  if (argc > 2 && std::string(argv[2]) == "uncertain") {
+    // The degraded look: front pod slipping, wide gamma sigma, estimate uncertain.
+    in.state.mode = Mode::kDegraded;
+    in.state.mode_detail = "speed limited: uncertain estimate";
+    in.state.confidence.estimate_uncertain = true;
+    in.state.confidence.pod_slipping = {true, false, false};
+    in.state.confidence.pod_slip_mps = {0.21, 0.01, -0.02};
+    in.state.confidence.gamma_sigma_rad = {0.25, 0.05, 0.02};
+  }
   DashboardRenderer renderer;
   const auto png = EncodePng(renderer.Render(in));
   std::ofstream(argv[1], std::ios::binary)

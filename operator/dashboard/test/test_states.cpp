@@ -77,6 +77,10 @@ DashboardInput StepClimbInput(History& history) {
   s.command_age_s = 0.012;
   s.command_source = "rover/cmd";
   s.last_command_seq = 1203;
+  s.confidence.pod_slip_mps = {0.04, 0.01, -0.02};
+  s.confidence.pod_slipping = {false, false, false};
+  s.confidence.gamma_sigma_rad = {2.0 * kDeg, 1.5 * kDeg, 1.0 * kDeg};
+  s.confidence.estimate_uncertain = false;
   in.diagnostics = {true, 100.0, 0.0102, 0.00031, 0, 0, 2};
   in.link.state_rate_hz = 49.8;
   in.link.state_latency_s = 0.0021;

@@ -71,6 +71,16 @@ struct TractionView {
   double sagittal_major_angle_rad = kNoData;  ///< elevation of the major axis, +x_B toward +z_B
 };
 
+/// Confidence of the configuration estimate (VehicleState's pod_slip_mps,
+/// pod_slipping, gamma_sigma_rad, estimate_uncertain), per pod in the order
+/// [front, central, rear].
+struct ConfidenceView {
+  std::array<double, 3> pod_slip_mps{kNoData, kNoData, kNoData};  ///< + = wheels faster than the axle
+  std::array<bool, 3> pod_slipping{false, false, false};
+  std::array<double, 3> gamma_sigma_rad{kNoData, kNoData, kNoData};  ///< 1-sigma of each contact angle
+  bool estimate_uncertain = false;  ///< the vehicle drives degraded on it
+};
+
 /// rover::msg::VehicleState.
 struct VehicleView {
   bool has_state = false;  ///< false: nothing received yet, everything renders "no data"
@@ -105,6 +115,7 @@ struct VehicleView {
   std::string command_source;
   uint64_t last_command_seq = 0;
   bool estop_latched = false;
+  ConfidenceView confidence;
 };
 
 /// rover::msg::PodGeometry.

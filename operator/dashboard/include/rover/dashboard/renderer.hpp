@@ -60,6 +60,12 @@ struct Layout {
   /// e - body_pitch in the image (image y points down).
   double body_pitch_rad = 0.0;
   double px_per_meter = 0.0;       ///< side view scale
+  /// Half angle of the gamma 1-sigma band drawn at each contact direction
+  /// [rad], per pod [front, central, rear]; 0 = not drawn.
+  std::array<double, 3> gamma_band_half_angle_rad{0.0, 0.0, 0.0};
+  /// The "DEGRADED: uncertain estimate" badge (empty when the estimate is not
+  /// uncertain).
+  cv::Rect uncertain_badge;
 };
 
 /// Colors (BGR) of the elements tests look for. The force ellipse color is not
@@ -68,6 +74,7 @@ namespace colors {
 inline const cv::Scalar kBackground{24, 24, 24};
 inline const cv::Scalar kForceEllipse{255, 0, 255};   // magenta
 inline const cv::Scalar kMomentEllipse{255, 255, 0};  // cyan
+inline const cv::Scalar kUncertainBadge{0, 120, 255};  // orange
 }  // namespace colors
 
 /// Banner color per mode: DRIVING green, STOPPED / STOPPED_NO_COMMAND amber,
@@ -90,10 +97,18 @@ class DashboardRenderer {
 
  private:
   class Frame;
+  /// Point buffers the panels reuse from frame to frame (terrain profile,
+  /// its filled area, one timeline series).
+  struct Scratch {
+    std::vector<cv::Point> terrain_px;
+    std::vector<cv::Point> terrain_fill_px;
+    std::vector<cv::Point> series_px;
+  };
   DashboardOptions options_;
   cv::Mat canvas_;
   Layout layout_;
   std::vector<std::string> no_data_;
+  Scratch scratch_;
 };
 
 }  // namespace rover::dashboard

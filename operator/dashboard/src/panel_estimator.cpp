@@ -1,0 +1,116 @@
+// The estimator panel: passive joints and contact angles with their 1-sigma,
+// per-pod slip, and whether the vehicle drives degraded on an uncertain
+// estimate.
+#include "frame.hpp"
+
+namespace rover::dashboard {
+namespace {
+constexpr int kHeaderBaseline = 36;
+constexpr int kFirstRowBaseline = 56;
+constexpr int kRowPitch = 18;
+constexpr int kBottomInset = 12;  ///< the |B|min line, from the panel's bottom
+// Columns, from the text inset.
+constexpr int kAlphaColumn = 56;
+constexpr int kBetaColumn = 164;
+constexpr int kGammaColumn = 272;
+constexpr int kSlipColumn = 390;
+constexpr int kContactColumn = 446;
+constexpr double kScale = 0.38;
+constexpr double kWarnSigmaDeg = 3.0;  ///< a 1-sigma above this is drawn in the warning color
+// The badge at the right of the title line.
+constexpr int kBadgeWidth = 226;
+constexpr int kBadgeHeight = 20;
+constexpr int kBadgeTop = 4;
+}  // namespace
+
+void DashboardRenderer::Frame::EstimatorPanel() {
+  const cv::Rect& r = layout_.estimator_panel;
+  PanelFrame(r, "estimate +/- 1 sigma [deg]");
+  if (!s_.has_state) {
+    NoDataPanel(r, "estimator");
+    return;
+  }
+  const ConfidenceView& c = s_.confidence;
+  const int x0 = r.x + layout::kTitleInsetX;
+  const cv::Rect badge(r.x + r.width - kBadgeWidth - 6, r.y + kBadgeTop, kBadgeWidth, kBadgeHeight);
+  if (c.estimate_uncertain) {
+    layout_.uncertain_badge = badge;
+    cv::rectangle(img_, badge, colors::kUncertainBadge, cv::FILLED);
+    Text("DEGRADED: uncertain estimate", {badge.x + 7, badge.y + 15}, 0.42, {0, 0, 0}, 1);
+  } else {
+    Text("estimate confident", {badge.x + 100, badge.y + 15}, kScale, kGood);
+  }
+  const int yh = r.y + kHeaderBaseline;
+  Text("alpha", {x0 + kAlphaColumn, yh}, kScale, kDim);
+  Text("beta", {x0 + kBetaColumn, yh}, kScale, kDim);
+  Text("gamma", {x0 + kGammaColumn, yh}, kScale, kDim);
+  Text("slip", {x0 + kSlipColumn, yh}, kScale, kDim);
+  Text("contact", {x0 + kContactColumn, yh}, kScale, kDim);
+
+  // Rows in the wire order [front, central, rear]; the central pod has no
+  // passive joints and no contact flag.
+  static constexpr const char* kNames[3] = {"front", "central", "rear"};
+  static constexpr const char* kLabels[3][7] = {
+      {"front.alpha", "front.alpha_sigma", "front.beta", "front.beta_sigma", "front.gamma",
+       "front.gamma_sigma", "front.slip"},
+      {"", "", "", "", "gamma0", "central.gamma_sigma", "central.slip"},
+      {"rear.alpha", "rear.alpha_sigma", "rear.beta", "rear.beta_sigma", "rear.gamma",
+       "rear.gamma_sigma", "rear.slip"}};
+  const EndPodView* pods[3] = {&s_.front, nullptr, &s_.rear};
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const EndPodView* p = pods[i];
+    const int y = r.y + kFirstRowBaseline + i * kRowPitch;
+    Text(kNames[i], {x0, y}, kScale, kText);
+    auto pm = [&](int column, double v, double sd, const char* lv, const char* ls) {
+      const int x = x0 + column;
+      if (!Ok(v)) {
+        MarkNoData(lv);
+        Text("no data", {x, y}, kScale, kNoDataColor);
+        return;
+      }
+      std::string t = SignedNum(v * kRadToDeg, 1);
+      if (Ok(sd)) {
+        t += " +/- " + Num(sd * kRadToDeg, 2);
+      } else {
+        MarkNoData(ls);
+        t += " +/- ?";
+      }
+      Text(t, {x, y}, kScale, Ok(sd) && sd * kRadToDeg > kWarnSigmaDeg ? kWarn : kText);
+    };
+    if (p != nullptr) {
+      pm(kAlphaColumn, p->alpha_rad, p->alpha_sigma_rad, kLabels[i][0], kLabels[i][1]);
+      pm(kBetaColumn, p->beta_rad, p->beta_sigma_rad, kLabels[i][2], kLabels[i][3]);
+    } else {
+      Text("-", {x0 + kAlphaColumn, y}, kScale, kDim);
+      Text("-", {x0 + kBetaColumn, y}, kScale, kDim);
+    }
+    const double gamma = p != nullptr ? p->gamma_rad : s_.gamma0_rad;
+    // The state's per-pod sigma; an end pod's own estimate message as fallback.
+    double gamma_sd = c.gamma_sigma_rad[k];
+    if (!Ok(gamma_sd) && p != nullptr) gamma_sd = p->gamma_sigma_rad;
+    pm(kGammaColumn, gamma, gamma_sd, kLabels[i][4], kLabels[i][5]);
+    Value(kLabels[i][6], c.pod_slip_mps[k], 3, "", {x0 + kSlipColumn, y}, kScale,
+          c.pod_slipping[k] ? kBad : kText, true);
+    if (p == nullptr) {
+      Text("-", {x0 + kContactColumn + 10, y}, kScale, kDim);
+    } else if (p->has_contact) {
+      Text(p->in_contact ? "yes" : "NO", {x0 + kContactColumn + 10, y}, kScale,
+           p->in_contact ? kGood : kWarn);
+    } else {
+      MarkNoData(i == 0 ? "front.contact" : "rear.contact");
+      Text("no data", {x0 + kContactColumn, y}, kScale, kNoDataColor);
+    }
+  }
+  const int y = r.y + r.height - kBottomInset;
+  Text("|B|min", {x0, y}, 0.42, kDim);
+  Value("b_min_abs", s_.b_min_abs, 3, "", {x0 + 55, y}, 0.42);
+  Text("cond(D)", {x0 + 125, y}, 0.42, kDim);
+  Value("d_condition", s_.d_condition, 1, "", {x0 + 190, y}, 0.42);
+  if (s_.singular) Text("SINGULAR", {x0 + 250, y}, 0.45, kBad, 1);
+  if (c.pod_slipping[0] || c.pod_slipping[1] || c.pod_slipping[2]) {
+    Text("SLIPPING", {x0 + 340, y}, 0.45, kBad, 1);
+  }
+}
+
+}  // namespace rover::dashboard

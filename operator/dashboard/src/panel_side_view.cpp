@@ -1,0 +1,362 @@
+// The side view: terrain, the rover in x-z of W, contact directions, and the
+// traction ellipse overlay around the body origin O.
+#include "frame.hpp"
+
+namespace rover::dashboard {
+namespace {
+constexpr double kContactArrowM = 0.22;      ///< length of a contact direction arrow [m]
+constexpr double kBandMaxHalfAngleRad = 1.0; ///< wider 1-sigma bands are drawn at this (57 deg)
+constexpr int kBandArcPoints = 17;           ///< polygon points on the band's arc
+}  // namespace
+
+/// The 1-sigma band of a contact direction: a wedge from the contact point G
+/// over elevations elev_b +/- gamma sigma, orange when the pod slips. Records
+/// the half angle drawn in layout_.gamma_band_half_angle_rad (0 = none).
+template <typename B2PFn>
+void DashboardRenderer::Frame::GammaBand(cv::Mat& roi, int wire_pod, P2 g_b, double elev_b,
+                                         const B2PFn& b2p) {
+  if (!s_.has_state) return;
+  const auto& c = s_.confidence;
+  const double sigma = c.gamma_sigma_rad[static_cast<std::size_t>(wire_pod)];
+  if (!Ok(sigma) || sigma <= 0.0) return;
+  const double half = std::min(sigma, kBandMaxHalfAngleRad);
+  layout_.gamma_band_half_angle_rad[static_cast<std::size_t>(wire_pod)] = half;
+  cv::Point pts[kBandArcPoints + 1];
+  const cv::Point2d apex = b2p(g_b);
+  pts[0] = Pt(apex.x, apex.y);
+  for (int k = 0; k < kBandArcPoints; ++k) {
+    const double e = elev_b - half + 2.0 * half * k / (kBandArcPoints - 1);
+    const cv::Point2d q = b2p(P2{g_b.x + kContactArrowM * std::cos(e), g_b.z + kContactArrowM * std::sin(e)});
+    pts[k + 1] = Pt(q.x, q.y);
+  }
+  const bool slipping = c.pod_slipping[static_cast<std::size_t>(wire_pod)];
+  cv::fillConvexPoly(roi, pts, kBandArcPoints + 1, slipping ? kBandSlipping : kBand, cv::LINE_AA);
+  if (slipping && Ok(c.pod_slip_mps[static_cast<std::size_t>(wire_pod)])) {
+    TextIn(roi, "SLIP " + SignedNum(c.pod_slip_mps[static_cast<std::size_t>(wire_pod)], 2) + " m/s",
+           Pt(apex.x - 40, apex.y + 16), 0.38, kWarn);
+  }
+}
+
+SideGeometry DashboardRenderer::Frame::ResolveGeometry() {
+  SideGeometry g;  // MODEL.md default geometry unless the description says otherwise
+  if (!d_.has_description) return g;
+  // Implausible geometry (negative radius, metres-long pods) is drawn with
+  // the defaults rather than trusted.
+  auto plausible = [](double v, double lo, double hi) { return Ok(v) && v >= lo && v <= hi; };
+  if (plausible(d_.wheel_radius_m, 0.01, 2.0)) g.R = d_.wheel_radius_m;
+  if (plausible(d_.central_axle_b_m.x, -3.0, 3.0) && plausible(d_.central_axle_b_m.z, -3.0, 3.0)) {
+    g.C0 = {d_.central_axle_b_m.x, d_.central_axle_b_m.z};
+  }
+  const PodGeometryView* pods[2] = {&d_.front, &d_.rear};
+  for (int i = 0; i < 2; ++i) {
+    const auto& p = *pods[i];
+    if (plausible(p.pivot_b_m.x, -3.0, 3.0) && plausible(p.pivot_b_m.z, -3.0, 3.0)) {
+      g.J[i] = {p.pivot_b_m.x, p.pivot_b_m.z};
+    }
+    if (plausible(p.axle_pod_m.x, -3.0, 3.0) && plausible(p.axle_pod_m.z, -3.0, 3.0)) {
+      g.JC[i] = {p.axle_pod_m.x, p.axle_pod_m.z};
+    }
+  }
+  return g;
+}
+
+void DashboardRenderer::Frame::SideView() {
+  const cv::Rect& r = layout_.side_view;
+  PanelFrame(r, "side view (x-z of W)");
+  cv::Mat roi = img_(r);
+  const double ppm = o_.side_view_px_per_m;
+  layout_.px_per_meter = ppm;
+  const SideGeometry g = ResolveGeometry();
+  if (!d_.has_description) {
+    MarkNoData("description");
+    TextIn(roi, "no description: default geometry", {300, 38}, 0.42, kNoDataColor);
+  }
+
+  const bool has_pos = s_.has_state && Ok(s_.position_w_m.x) && Ok(s_.position_w_m.z);
+  const double X = has_pos ? s_.position_w_m.x : 0.0;
+  const double Z = has_pos ? s_.position_w_m.z : 0.12;
+  double pitch = s_.has_state ? BodyPitchRad(s_.orientation_wb) : kNoData;
+  if (!Ok(pitch)) {
+    MarkNoData("orientation");
+    pitch = 0.0;
+  }
+  layout_.body_pitch_rad = pitch;
+  const double cx = r.width * 0.42;
+  const double cy = r.height * 0.56;
+  // World (x, z) -> local pixel; camera follows the body origin O.
+  auto W2P = [&](P2 w) { return cv::Point2d(cx + (w.x - X) * ppm, cy - (w.z - Z) * ppm); };
+  auto B2W = [&](P2 b) {
+    const P2 rw = RotY(b, pitch);
+    return P2{X + rw.x, Z + rw.z};
+  };
+  auto B2P = [&](P2 b) { return W2P(B2W(b)); };
+
+  // Terrain (world frame), when known and the rover's position is known.
+  const bool terrain_known = d_.terrain_x_m.size() >= 2 &&
+                             d_.terrain_x_m.size() == d_.terrain_z_m.size();
+  if (terrain_known && has_pos) {
+    // Reused buffers: no allocation once they have grown to the profile's size.
+    std::vector<cv::Point>& poly = scratch_.terrain_px;
+    poly.clear();
+    const double x_min = X - cx / ppm - 1.0;
+    const double x_max = X + (r.width - cx) / ppm + 1.0;
+    // Clip each segment to the visible x range (interpolating z), so long
+    // segments that start off-screen still draw.
+    auto add = [&](double x, double z) {
+      const cv::Point2d p = W2P({x, z});
+      const cv::Point q = Pt(p.x, std::clamp(p.y, -1000.0, 3000.0));
+      if (poly.empty() || poly.back() != q) poly.push_back(q);
+    };
+    for (std::size_t i = 0; i + 1 < d_.terrain_x_m.size(); ++i) {
+      double xa = d_.terrain_x_m[i];
+      double za = d_.terrain_z_m[i];
+      double xb = d_.terrain_x_m[i + 1];
+      double zb = d_.terrain_z_m[i + 1];
+      if (!Ok(xa) || !Ok(za) || !Ok(xb) || !Ok(zb) || xb < xa) continue;  // profile must be ordered
+      if (xb < x_min || xa > x_max) continue;
+      if (xb > xa) {
+        const double slope = (zb - za) / (xb - xa);
+        if (xa < x_min) { za += slope * (x_min - xa); xa = x_min; }
+        if (xb > x_max) { zb -= slope * (xb - x_max); xb = x_max; }
+      }
+      add(xa, za);
+      add(xb, zb);
+    }
+    if (poly.size() >= 2) {
+      std::vector<cv::Point>& fill = scratch_.terrain_fill_px;
+      fill.assign(poly.begin(), poly.end());
+      fill.push_back({poly.back().x, r.height});
+      fill.push_back({poly.front().x, r.height});
+      const cv::Point* fill_pts = fill.data();
+      const int fill_n = static_cast<int>(fill.size());
+      cv::fillPoly(roi, &fill_pts, &fill_n, 1, kTerrainFill, cv::LINE_AA);
+      const cv::Point* line_pts = poly.data();
+      const int line_n = static_cast<int>(poly.size());
+      cv::polylines(roi, &line_pts, &line_n, 1, false, kTerrainLine, 2, cv::LINE_AA);
+    }
+    TextIn(roi, "terrain: " + (d_.terrain_name.empty() ? std::string("profile") : d_.terrain_name),
+           {8, r.height - 30}, 0.42, kDim);
+  } else {
+    TextIn(roi, "terrain: unknown", {8, r.height - 30}, 0.42, kDim);
+  }
+
+  // World x ticks every 0.5 m along the bottom, and a 0.5 m scale bar.
+  {
+    const double x0 = X - cx / ppm;
+    const double x1 = X + (r.width - cx) / ppm;
+    // Integer loop: with an absurd X (1e300) "x += 0.5" would never advance.
+    const double first = std::ceil(x0 / 0.5) * 0.5;
+    for (int k = 0; k < 64; ++k) {
+      const double x = first + 0.5 * k;
+      if (!(x <= x1)) break;
+      const int px = static_cast<int>(std::lround(cx + (x - X) * ppm));
+      cv::line(roi, {px, r.height - 12}, {px, r.height - 4}, kDim, 1);
+      if (px > 30 && px < r.width - 60) {
+        TextIn(roi, Num(x, 1), {px - 12, r.height - 15}, 0.35, kDim);
+      }
+    }
+    TextIn(roi, has_pos ? "x_W [m]" : "x_W [m] (position: no data)", {r.width - 220, r.height - 30},
+           0.4, has_pos ? kDim : kNoDataColor);
+    if (!has_pos) MarkNoData("position");
+    const int bar = static_cast<int>(std::lround(0.5 * ppm));
+    const int y0 = 185;
+    cv::line(roi, {14, y0}, {14, y0 + bar}, kText, 2);
+    cv::line(roi, {10, y0}, {18, y0}, kText, 1);
+    cv::line(roi, {10, y0 + bar}, {18, y0 + bar}, kText, 1);
+    TextIn(roi, "0.5 m", {22, y0 + bar / 2 + 5}, 0.42, kText);
+  }
+
+  // The rover: central body, three pods, wheels, joints, traction directions.
+  const double alpha[2] = {s_.has_state ? s_.front.alpha_rad : kNoData,
+                           s_.has_state ? s_.rear.alpha_rad : kNoData};
+  const double beta[2] = {s_.has_state ? s_.front.beta_rad : kNoData,
+                          s_.has_state ? s_.rear.beta_rad : kNoData};
+  const double gamma[2] = {s_.has_state ? s_.front.gamma_rad : kNoData,
+                           s_.has_state ? s_.rear.gamma_rad : kNoData};
+  const EndPodView* pods[2] = {&s_.front, &s_.rear};
+  const double R_px = g.R * ppm;
+  auto draw_wheel = [&](P2 c_b) {
+    const cv::Point2d c = B2P(c_b);
+    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kWheel, cv::FILLED,
+               cv::LINE_AA);
+    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kPod, 2, cv::LINE_AA);
+    cv::circle(roi, Pt(c.x, c.y), 4, kPod, cv::FILLED, cv::LINE_AA);
+  };
+  auto draw_traction = [&](int wire_pod, P2 c_b, double contact_elev_b, bool known,
+                           bool in_contact, const std::string& label) {
+    // x_K at elevation e in B; z_K = x_K rotated +90 deg; G = C - R z_K.
+    if (!known) return;
+    const P2 xk{std::cos(contact_elev_b), std::sin(contact_elev_b)};
+    const P2 zk{-xk.z, xk.x};
+    const P2 g_b{c_b.x - g.R * zk.x, c_b.z - g.R * zk.z};
+    const cv::Point2d gp = B2P(g_b);
+    const cv::Point2d tip = B2P({g_b.x + kContactArrowM * xk.x, g_b.z + kContactArrowM * xk.z});
+    GammaBand(roi, wire_pod, g_b, contact_elev_b, B2P);
+    const cv::Scalar col = in_contact ? kTraction : kDim;
+    cv::circle(roi, Pt(gp.x, gp.y), 4, col, cv::FILLED, cv::LINE_AA);
+    cv::arrowedLine(roi, Pt(gp.x, gp.y), Pt(tip.x, tip.y), col, 2, cv::LINE_AA, 0, 0.25);
+    TextIn(roi, label, Pt(tip.x + 4, tip.y + 4), 0.38, col);
+  };
+
+  // Central pod (pod 0): wheel at C0, contact angle gamma0.
+  draw_wheel(g.C0);
+  // End pods: C_j = J_j + Ry(alpha_j) Rx(beta_j) p_JC (sagittal projection).
+  P2 C[2];
+  bool pod_known[2];
+  for (int i = 0; i < 2; ++i) {
+    pod_known[i] = Ok(alpha[i]);
+    const double a = pod_known[i] ? alpha[i] : 0.0;
+    const double b = Ok(beta[i]) ? beta[i] : 0.0;
+    const P2 jc_rolled{g.JC[i].x, g.JC[i].z * std::cos(b)};  // Rx(beta) on (x, 0, z)
+    const P2 jc_b = RotY(jc_rolled, a);
+    C[i] = {g.J[i].x + jc_b.x, g.J[i].z + jc_b.z};
+    const cv::Point2d jp = B2P(g.J[i]);
+    const cv::Point2d cp = B2P(C[i]);
+    cv::line(roi, Pt(jp.x, jp.y), Pt(cp.x, cp.y), pod_known[i] ? kPod : kNoDataColor, 7,
+             cv::LINE_AA);
+    draw_wheel(C[i]);
+  }
+  // Body bracket from O up to the body, and the joints at J.
+  {
+    const cv::Point2d o = B2P({0.0, 0.0});
+    const cv::Point2d top = B2P({0.0, 0.20});
+    cv::line(roi, Pt(o.x, o.y), Pt(top.x, top.y), kRoverBody, 6, cv::LINE_AA);
+    const cv::Point2d c0 = B2P(g.C0);
+    cv::line(roi, Pt(o.x, o.y), Pt(c0.x, c0.y), kPod, 4, cv::LINE_AA);
+  }
+  // Central body outline on top of the wheels (it sits between them in y).
+  static constexpr P2 kBodyOutline[4] = {{-0.30, 0.20}, {0.30, 0.20}, {0.30, 0.40}, {-0.30, 0.40}};
+  cv::Point body_px[4];
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d q = B2P(kBodyOutline[k]);
+    body_px[k] = Pt(q.x, q.y);
+  }
+  const cv::Point* body_pts = body_px;
+  const int body_n = 4;
+  cv::polylines(roi, &body_pts, &body_n, 1, true, kRoverBody, 2, cv::LINE_AA);
+
+  const char* pod_names[2] = {"front", "rear"};
+  for (int i = 0; i < 2; ++i) {
+    const cv::Point2d jp = B2P(g.J[i]);
+    cv::circle(roi, Pt(jp.x, jp.y), 6, kJoint, 2, cv::LINE_AA);
+    const cv::Point2d cp = B2P(C[i]);
+    const int lx = static_cast<int>(std::lround(cp.x)) + (i == 0 ? -20 : -110);
+    const int ly = static_cast<int>(std::lround(cp.y - R_px - 12));
+    std::string label = std::string(i == 0 ? "alpha1 " : "alpha2 ");
+    if (pod_known[i]) {
+      label += SignedNum(alpha[i] * kRadToDeg, 1) + " deg";
+      TextIn(roi, label, {lx, ly}, 0.42, kJoint);
+    } else {
+      MarkNoData(i == 0 ? "front.alpha" : "rear.alpha");
+      TextIn(roi, label + "no data", {lx, ly}, 0.42, kNoDataColor);
+    }
+    const bool g_known = pod_known[i] && Ok(gamma[i]);
+    const bool contact = !pods[i]->has_contact || pods[i]->in_contact;
+    // Elevation of x_K in B: -(alpha + gamma) (rotations about y are nose-down).
+    const double elev_b = g_known ? -(alpha[i] + gamma[i]) : 0.0;
+    const double elev_w = elev_b - pitch;
+    draw_traction(i == 0 ? 0 : 2, C[i], elev_b, g_known, contact,
+                  g_known ? std::string("x_K") + (i == 0 ? "1 " : "2 ") +
+                                SignedNum(elev_w * kRadToDeg, 0) + " deg"
+                          : std::string());
+    if (!g_known) {
+      MarkNoData(i == 0 ? "front.gamma" : "rear.gamma");
+      const cv::Point2d c = B2P(C[i]);
+      TextIn(roi, std::string(pod_names[i]) + " contact: no data", Pt(c.x - 60, c.y + R_px + 18),
+             0.38, kNoDataColor);
+    }
+  }
+  {
+    const bool known = s_.has_state && Ok(s_.gamma0_rad);
+    const double elev_b = known ? -s_.gamma0_rad : 0.0;
+    draw_traction(1, g.C0, elev_b, known, true,
+                  known ? "x_K0 " + SignedNum((elev_b - pitch) * kRadToDeg, 0) + " deg"
+                        : std::string());
+    if (!known) MarkNoData("gamma0");
+  }
+  // B axes at O: x_B (red), z_B (blue).
+  {
+    const cv::Point2d o = B2P({0.0, 0.0});
+    const cv::Point2d xb = B2P({0.12, 0.0});
+    const cv::Point2d zb = B2P({0.0, 0.12});
+    cv::arrowedLine(roi, Pt(o.x, o.y), Pt(xb.x, xb.y), cv::Scalar(60, 60, 255), 2, cv::LINE_AA, 0, 0.3);
+    cv::arrowedLine(roi, Pt(o.x, o.y), Pt(zb.x, zb.y), cv::Scalar(255, 120, 60), 2, cv::LINE_AA, 0, 0.3);
+  }
+  EllipseOverlay(roi, B2P({0.0, 0.0}), pitch);
+  TextIn(roi, "body pitch " + (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))
+                                   ? SignedNum(pitch * kRadToDeg, 1) + " deg (+ nose down)"
+                                   : std::string("no data (drawn level)")),
+         {r.width - 300, 20}, 0.42, kText);
+}
+
+void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, double pitch) {
+  const cv::Rect& r = layout_.side_view;
+  constexpr double kRadiusPx = 150.0;  // full-scale semi-axis on screen
+  layout_.ellipse_center_px = {o_px.x + r.x, o_px.y + r.y};
+  layout_.ellipse_overlay = cv::Rect(Pt(o_px.x + r.x - kRadiusPx - 4, o_px.y + r.y - kRadiusPx - 4),
+                                     cv::Size(static_cast<int>(2 * kRadiusPx + 9),
+                                              static_cast<int>(2 * kRadiusPx + 9))) & r;
+  const TractionView& t = s_.traction;
+  // Top left, clear of the overlay square (which starts 162 px right of the
+  // panel edge) so the ellipse colors appear only in the ellipses there.
+  const int legend_x = 60;
+  int legend_y = 18;
+  // Moment ellipsoid shadow on B's x-z plane (mx horizontal, mz vertical).
+  const Ellipse2d m = s_.has_state ? ProjectEllipsoidToXZ(t.moment_semi_axes_nm, t.moment_axes_b)
+                                   : Ellipse2d{};
+  if (Ok(m.major) && m.major > 0.0 && Ok(m.minor) && Ok(m.angle_rad)) {
+    const double full = NiceCeil(m.major);
+    const double ppnm = kRadiusPx / full;  // full > 0 and finite: NiceCeil's contract
+    layout_.px_per_newton_meter = ppnm;
+    DrawEllipse(roi, o_px, m.major * ppnm, m.minor * ppnm, m.angle_rad - pitch,
+                colors::kMomentEllipse, 1);
+    const int bar = static_cast<int>(std::lround(0.5 * full * ppnm));
+    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28},
+             colors::kMomentEllipse, 2);
+    TextIn(roi, "moment (mx-mz) " + Sci(0.5 * full) + " N*m", {legend_x, legend_y + 22}, 0.4,
+           kText);
+  } else {
+    MarkNoData("moment_ellipse");
+    TextIn(roi, "moment ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
+  }
+  legend_y += 26;
+  // Sagittal force ellipse (fx horizontal, fz vertical), from the state's fields.
+  const double a = s_.has_state ? t.sagittal_semi_axes_n[0] : kNoData;
+  const double b = s_.has_state ? t.sagittal_semi_axes_n[1] : kNoData;
+  const double phi = s_.has_state ? t.sagittal_major_angle_rad : kNoData;
+  if (Ok(a) && Ok(b) && Ok(phi) && a > 0.0 && b >= 0.0) {
+    const double major = std::max(a, b);
+    const double full = NiceCeil(major);
+    const double ppn = kRadiusPx / full;
+    layout_.px_per_newton = ppn;
+    DrawEllipse(roi, o_px, a * ppn, b * ppn, phi - pitch, colors::kForceEllipse, 2);
+    const int bar = static_cast<int>(std::lround(0.5 * full * ppn));
+    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28},
+             colors::kForceEllipse, 2);
+    TextIn(roi, "force (fx-fz) " + Sci(0.5 * full) + " N", {legend_x, legend_y + 22}, 0.4,
+           kText);
+    TextIn(roi, "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N, major at " +
+                    SignedNum(phi * kRadToDeg, 0) + " deg in B",
+           {legend_x, legend_y + 46}, 0.4, kText);
+  } else {
+    MarkNoData("force_ellipse");
+    TextIn(roi, "force ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
+  }
+  const double tau = s_.has_state ? t.wheel_torque_limit_nm : kNoData;
+  TextIn(roi, "tau_max " + (Ok(tau) ? Num(tau, 0) + " N*m" : std::string("no data")),
+         {legend_x, legend_y + 64}, 0.4, Ok(tau) ? kDim : kNoDataColor);
+}
+
+/// Ellipse centred at c with semi-axes (a, b) [px], major axis at elevation
+/// e_img [rad] in the image (counter-clockwise on screen, image y down).
+void DashboardRenderer::Frame::DrawEllipse(cv::Mat& roi, cv::Point2d c, double a, double b, double e_img,
+                        const cv::Scalar& color, int thickness) {
+  // cv::ellipse's angle turns +x toward +y (down), i.e. clockwise on screen.
+  if (!Ok(a) || !Ok(b) || !Ok(e_img) || !Ok(c.x) || !Ok(c.y) || a > 1e5 || b > 1e5) return;
+  const cv::RotatedRect box(cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)),
+                            cv::Size2f(static_cast<float>(2.0 * a), static_cast<float>(2.0 * b)),
+                            static_cast<float>(-e_img * kRadToDeg));
+  cv::ellipse(roi, box, color, thickness, cv::LINE_AA);
+}
+
+}  // namespace rover::dashboard
