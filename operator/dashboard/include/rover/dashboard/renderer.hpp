@@ -85,8 +85,10 @@ class DashboardRenderer {
  public:
   explicit DashboardRenderer(DashboardOptions options = {});
 
-  /// Renders into an internal buffer (reused across frames, no allocation in
-  /// steady state) and returns it; valid until the next Render().
+  /// Renders into an internal buffer (reused across frames, like the point
+  /// buffers of the terrain and the timeline) and returns it; valid until the
+  /// next Render(). Not yet allocation-free: OpenCV's text and anti-aliased
+  /// shape calls allocate scratch inside OpenCV (test/alloc_test.cpp).
   const cv::Mat& Render(const DashboardInput& input);
 
   [[nodiscard]] const Layout& layout() const { return layout_; }
