@@ -76,7 +76,11 @@ void Estimator::Reset() {
   v_O_H_.setZero();
   v_init_ = false;
   v_I_.setZero();
-  a_bias_H_.setZero();
+  xi_.setZero();
+  Pi_.setIdentity();
+  g_I_ = Eigen::Vector3d::UnitZ();
+  acc_lp_.setZero();
+  inertial_init_ = false;
   slip_ = {0.0, 0.0, 0.0};
   slipping_ = {false, false, false};
   gamma_sigma_ = {0.5, 0.5, 0.5};
@@ -187,11 +191,15 @@ void Estimator::UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool 
   const Eigen::Matrix3d R_BP = Ry(alpha) * Rx(beta);
   const double dt_noise = dt > 0.0 ? dt : 0.005;
 
-  // Rates: relative gyro rates, or the dropout pseudo-measurement.
-  if (body_ok) {
+  // Rates: relative gyro rates, or the dropout pseudo-measurement. A gyro sample is
+  // good whatever its accelerometer reads: at an impact (a wheel meeting a riser) the
+  // specific force fails the tilt plausibility test while the pod turns fastest, and
+  // the dropout pseudo-measurement (the pod keeps its world attitude) was then wrong.
+  const bool pod_gyro_ok = imu.valid && Finite(imu);
+  if (body_gyro_ok_ && body_tilt_init_) {
     Eigen::Vector3d w_rel;
     double sigma2 = 0.0;
-    if (pod_ok) {
+    if (pod_gyro_ok) {
       w_rel = imu.gyro_radps - R_BP.transpose() * w_B_;
       const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
       sigma2 = 2.0 * sg * sg + 2.0 * 1e-6;  // two gyros' noise plus their biases
@@ -341,52 +349,22 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   }
   s[0] += geo.wheel_radius_m * (R_HB * w_B_).y();
   const double v_min = options_.gamma_min_speed_mps;
-  const double dt_i = frame.dt_s > 0.0 && frame.dt_s < 0.5 ? frame.dt_s : 0.0;
-  const bool inertial = options_.inertial_velocity && v_init_;
-  if (inertial) {
-    // Strap-down: the body's specific force in H minus gravity is the acceleration of O
-    // (the body IMU sits at O); the sagittal components only (H turns with the heading,
-    // a turn's centripetal part is lateral).
-    const Eigen::Vector3d f_H = R_HB * frame.body_imu.accel_mps2;
-    const Eigen::Vector2d a_H{f_H.x(), f_H.z() - options_.geometry.gravity_mps2};
-    v_I_ += dt_i * (a_H - a_bias_H_);
-  }
   // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
   // nothing, and then everything is held.
   if (std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < v_min) {
-    if (v_init_ && options_.inertial_velocity) {
-      // At rest the wheels are a reliable zero-velocity reference.
-      v_I_ *= 0.9;
-      v_O_H_ = v_I_;
-    }
     return;
   }
   if (!v_init_) {
     v_O_H_ = {0.5 * (s[1] + s[2]), 0.0};
-    v_I_ = v_O_H_;
     v_init_ = true;
   }
-  // Slip test against the inertial prediction of each axle's velocity along its path:
-  // a pod whose wheels turn faster or slower than its axle moves is slipping, and its
-  // wheel speed is then no measurement of the motion. With every pod slipping alike
-  // (the body blocked at a riser) the pods agree with each other, not with the IMU.
-  const Eigen::Vector2d d_I =
-      v_O_H_.norm() > v_min ? Eigen::Vector2d(v_O_H_.normalized()) : Eigen::Vector2d(1.0, 0.0);
+  // Slip shows here only as disagreement between the pods (the last solution is the
+  // reference).
   std::array<double, 3> w_along{1.0, 1.0, 1.0};
-  bool any_slip = false;
   for (std::size_t j = 0; j < 3; ++j) {
     const Eigen::Vector2d t{std::cos(eps_[j]), std::sin(eps_[j])};
-    // Without the inertial velocity the reference is the last solution (slip shows
-    // only as disagreement between the pods).
-    const double along = t.dot((options_.inertial_velocity ? v_I_ : v_O_H_) + a[j]);
-    slip_[j] = s[j] - along;
-    slipping_[j] = options_.inertial_velocity &&
-                   std::abs(slip_[j]) > options_.slip_threshold_mps + options_.slip_fraction * std::abs(s[j]);
-    if (j == 0 && !central_contact_) slipping_[j] = false;
-    if (slipping_[j]) {
-      w_along[j] = options_.slip_along_weight;
-      any_slip = true;
-    }
+    slip_[j] = s[j] - t.dot(v_O_H_ + a[j]);
+    slipping_[j] = false;
   }
   // Unknowns x = [v_O (2), eps_0, eps_1, eps_2]; residuals v_O + a_j - s_j t(eps_j),
   // t(e) = (cos e, sin e), for the pods in contact, plus priors on the previous values.
@@ -416,15 +394,6 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
       Vec5 b = Vec5::Zero();
       A(0, 0) = A(1, 1) = kPriorV * kPriorV;
       b.head<2>() = -kPriorV * kPriorV * (x.head<2>() - v_O_H_);
-      if (options_.inertial_velocity) {
-        // Along the direction of travel only: the IMU measures how fast O moves (what
-        // slipping wheels get wrong); the direction is the contacts' business, and the
-        // vertical velocity integrated from the accelerometer drifts with its bias and
-        // the tilt error, which nothing here observes.
-        const double wi = options_.inertial_weight * options_.inertial_weight;
-        A.block<2, 2>(0, 0) += wi * d_I * d_I.transpose();
-        b.head<2>() -= wi * d_I * d_I.dot(x.head<2>() - v_I_);
-      }
       for (int j = 0; j < 3; ++j) {
         const auto jj = static_cast<std::size_t>(j);
         const double e = x(2 + j);
@@ -487,17 +456,6 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   if (central_contact_) x = solve(true, x.head<2>());
   if (!x.allFinite()) return;
   v_O_H_ = x.head<2>();
-  if (options_.inertial_velocity && dt_i > 0.0) {
-    // Complementary fusion: the odometric solution pulls the inertial velocity back
-    // (fast while no pod slips, slowly while one does: the bound on its drift), and the
-    // persistent part of the difference is learnt as an acceleration bias (accelerometer
-    // bias and the tilt error of H).
-    const double d = d_I.dot(v_O_H_ - v_I_);
-    const double tau = any_slip ? options_.inertial_tau_slip_s : options_.inertial_tau_s;
-    // Across the direction of travel the inertial velocity is the solution's.
-    v_I_ = v_O_H_ - d_I * d + std::min(1.0, dt_i / tau) * d * d_I;
-    if (!any_slip) a_bias_H_ -= (dt_i / (options_.inertial_bias_tau_s * options_.inertial_tau_s)) * d * d_I;
-  }
   for (int j = 0; j < 3; ++j) {
     if (j == 0 && !central_contact_) continue;
     // The wheel-centre path over a height profile runs forward: its tangent's x
@@ -537,6 +495,203 @@ void Estimator::UpdateGamma(const sim::SensorFrame& frame, bool body_ok) {
   }
 }
 
+// The inertial design (docs/ESTIMATOR.md "Inertial velocity"): the axle midpoint Cj stays
+// on its wheel-centre path whatever the wheels slip, so v_Cj = v_O + a_j is along the
+// path's tangent; with v_O from the IMU (fused with the wheel speeds of the pods that
+// do not slip), every moving pod's path direction is the direction of v_O + a_j.
+void Estimator::UpdateGammaInertial(const sim::SensorFrame& frame, double dt) {
+  const sim::ImuSample& imu = frame.body_imu;
+  if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized ||
+      !pods_[2].initialized || !body_tilt_init_) {
+    return;
+  }
+  const model::Geometry& geo = options_.geometry;
+  const double g = geo.gravity_mps2;
+  const Eigen::Vector3d& w_B = imu.gyro_radps;
+  std::array<double, 3> s{};
+  const int wheel[3][2] = {{2, 3}, {0, 1}, {4, 5}};
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double wr = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
+    const double wl = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
+    if (!std::isfinite(wr) || !std::isfinite(wl)) return;
+    s[j] = 0.5 * geo.wheel_radius_m * (wr + wl);
+  }
+  const double v_min = options_.gamma_min_speed_mps;
+  if (!inertial_init_) {
+    // The attitude from the complementary filter's first samples (at rest: exact up to
+    // the accelerometer bias); the velocity from the wheels (zero from rest).
+    g_I_ = g_B_;
+    xi_.setZero();
+    xi_(0) = 0.5 * (s[1] + s[2]);
+    Pi_.setZero();
+    Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
+    Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
+    acc_lp_.setZero();
+    inertial_init_ = true;
+  } else if (dt > 0.0) {
+    // Gyro-propagated attitude: no accelerometer in the short term, so that neither an
+    // acceleration nor an impact tilts the frame the specific force is integrated in.
+    g_I_ -= dt * w_B.cross(g_I_);
+    g_I_.normalize();
+  }
+  const double pitch = std::atan2(-g_I_.x(), std::hypot(g_I_.y(), g_I_.z()));
+  const double roll = std::atan2(g_I_.y(), g_I_.z());
+  const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
+  std::array<Eigen::Vector2d, 3> a;
+  std::array<double, 3> elev{};
+  {
+    const Eigen::Vector3d v = R_HB * w_B.cross(geo.p_OC0_B);
+    a[0] = {v.x(), v.z()};
+    elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
+  }
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const Vec4& x = pods_[jj].x;
+    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
+    const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
+    const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
+    const Eigen::Vector3d w_rel_B = R_BP * RelativeRate(x(1), x(2), x(3));
+    const Eigen::Vector3d v = R_HB * (w_B.cross(p_OC) + w_rel_B.cross(R_BP * p_JC));
+    a[jj] = {v.x(), v.z()};
+    const Eigen::Matrix3d R_HP = R_HB * R_BP;
+    elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
+    // A wheel rolls by its absolute rotation: encoder rate plus its pod's pitch rate.
+    s[jj] += geo.wheel_radius_m * (R_HB * (w_B + w_rel_B)).y();
+  }
+  s[0] += geo.wheel_radius_m * (R_HB * w_B).y();
+
+  // Predict: the body IMU sits at O, so its specific force in H minus gravity is O's
+  // acceleration (sagittal components; a turn's centripetal part is lateral). Impacts
+  // are integrated like any sample: the velocity change they carry is exact.
+  const Eigen::Vector2d v_prev = xi_.head<2>();
+  if (dt > 0.0) {
+    const Eigen::Vector3d f_H = R_HB * imu.accel_mps2;
+    const Eigen::Vector2d a_H{f_H.x(), f_H.z() - g};
+    xi_.head<2>() += dt * (a_H - xi_.tail<2>());
+    Mat4 F = Mat4::Identity();
+    F(0, 2) = F(1, 3) = -dt;
+    Pi_ = F * Pi_ * F.transpose();
+    const double qa = options_.inertial_accel_density * options_.inertial_accel_density * dt;
+    const double qb = options_.inertial_bias_density * options_.inertial_bias_density * dt;
+    Pi_(0, 0) += qa;
+    Pi_(1, 1) += qa;
+    Pi_(2, 2) += qb;
+    Pi_(3, 3) += qb;
+  }
+  // Scalar Kalman update of the filter with h = H x.
+  auto correct = [&](const Vec4& H, double nu, double r2) {
+    const Vec4 PH = Pi_ * H;
+    const double S = H.dot(PH) + r2;
+    const Vec4 K = PH / S;
+    xi_ += K * nu;
+    Pi_ -= K * PH.transpose();
+    Pi_ = 0.5 * (Pi_ + Pi_.transpose());
+  };
+  auto tangent = [&](std::size_t j, double* speed) {
+    const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
+    *speed = v_C.norm();
+    Eigen::Vector2d t = *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed)
+                                      : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
+    // Wheel-centre paths over a height profile run forward (a riser is +-90 deg).
+    if (t.x() < -0.17) t = -t;
+    return t;
+  };
+  const double w_norm = w_B.norm();
+  const bool at_rest = std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min &&
+                       w_norm < 0.02;
+  if (at_rest) {
+    // Wheels stopped and nothing turning: the vehicle stands (zero-velocity update; it
+    // is also what teaches the filter its acceleration bias before the start).
+    const double r2 = 0.003 * 0.003;
+    for (int i = 0; i < 2; ++i) {
+      Vec4 H = Vec4::Zero();
+      H(i) = 1.0;
+      correct(H, -xi_(i), r2);
+    }
+    slip_ = {0.0, 0.0, 0.0};
+    slipping_ = {false, false, false};
+  } else {
+    // Slip test of every pod against the inertial prediction of its axle's speed along
+    // its path (threshold widened by the prediction's own sigma, so that a drifting
+    // reference does not flag rolling pods); then the wheel speeds of the pods that
+    // roll correct the filter. When every pod disagrees (the rover blocked at a riser,
+    // all wheels spinning), the inertial prediction carries on alone.
+    const double r2 = options_.wheel_speed_sigma_mps * options_.wheel_speed_sigma_mps;
+    for (std::size_t j = 0; j < 3; ++j) {
+      double speed = 0.0;
+      const Eigen::Vector2d t = tangent(j, &speed);
+      const double pred = t.dot(xi_.head<2>() + a[j]);
+      const double sig = std::sqrt(std::max(0.0, t.dot(Pi_.block<2, 2>(0, 0) * t)));
+      slip_[j] = s[j] - pred;
+      slipping_[j] = std::abs(slip_[j]) > options_.slip_threshold_mps +
+                                               options_.slip_fraction * std::abs(s[j]) + 3.0 * sig;
+    }
+    for (std::size_t j : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
+      if (slipping_[j]) continue;
+      double speed = 0.0;
+      const Eigen::Vector2d t = tangent(j, &speed);
+      Vec4 H = Vec4::Zero();
+      H.head<2>() = t;
+      correct(H, s[j] - t.dot(xi_.head<2>() + a[j]), r2);
+    }
+    // Weak anchor of what the wheel speeds cannot see while the vehicle translates
+    // rigidly (the common rotation, i.e. the vertical velocity that the accelerometer
+    // bias drifts): an end pod moving within the gate of its own x axis is taken as
+    // parallel to its ground. A pod on an edge or up a riser is outside the gate.
+    const double ra = options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps;
+    for (std::size_t j : {std::size_t{1}, std::size_t{2}}) {
+      const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
+      const double speed = v_C.norm();
+      if (speed < v_min) continue;
+      const Eigen::Vector2d n{-std::sin(elev[j]), std::cos(elev[j])};
+      const double dn = n.dot(v_C);
+      if (std::abs(dn) > std::sin(options_.inertial_anchor_gate_rad) * speed) continue;
+      Vec4 H = Vec4::Zero();
+      H.head<2>() = n;
+      correct(H, -dn, ra);
+    }
+  }
+  if (dt > 0.0) {
+    // The accelerometer corrects the inertial attitude only slowly, and only while the
+    // specific force is g and the fused velocity steady (no motion acceleration to take
+    // for a tilt); the bias states absorb the rest (g times the tilt error).
+    const Eigen::Vector2d acc = (xi_.head<2>() - v_prev) / dt;
+    acc_lp_ += std::min(1.0, dt / 0.2) * (acc - acc_lp_);
+    const double fn = imu.accel_mps2.norm();
+    if (std::abs(fn - g) < 0.02 * g && acc_lp_.norm() < 0.05 && w_norm < 0.05) {
+      const double k = std::min(1.0, dt / options_.inertial_tilt_time_constant_s);
+      g_I_ = ((1.0 - k) * g_I_ + k * imu.accel_mps2 / fn).normalized();
+    }
+  }
+  central_contact_ = !slipping_[0];
+  v_O_H_ = xi_.head<2>();
+  v_I_ = xi_.head<2>();
+  v_init_ = true;
+  const double dt_g = dt > 0.0 ? dt : 0.005;
+  const Eigen::Matrix2d Pv = Pi_.block<2, 2>(0, 0);
+  for (std::size_t j = 0; j < 3; ++j) {
+    double speed = 0.0;
+    const Eigen::Vector2d t = tangent(j, &speed);
+    const Eigen::Vector2d n{-t.y(), t.x()};
+    const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
+    // A pod moving faster than its velocity's uncertainty: its path direction is the
+    // direction of its axle's velocity; otherwise (the rover standing, all wheels
+    // spinning) the direction is undefined and held.
+    if (speed > std::max(v_min, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
+    const double meas = Wrap(elev[j] - eps_[j]);
+    {
+      const double sv = sig_n + (slipping_[j] ? 0.02 : 0.005);
+      const double inst = std::hypot(0.01, std::min(1.0, sv / std::max(0.05, speed)));
+      const double decay = std::exp(-dt_g / 0.5);
+      gamma_sigma_[j] = std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst);
+    }
+    const double diff = Wrap(meas - gamma_[j]);
+    gamma_[j] = std::abs(diff) > options_.gamma_jump_rad
+                    ? meas
+                    : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
+  }
+}
+
 const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
   const double g = options_.geometry.gravity_mps2;
   double dt = frame.dt_s;
@@ -545,6 +700,8 @@ const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
   const bool body_ok =
       frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
   raw_body_ok_ = body_ok;
+  body_gyro_ok_ = frame.body_imu.valid && Finite(frame.body_imu);
+  if (body_gyro_ok_) w_B_ = frame.body_imu.gyro_radps;
   if (body_ok) {
     u_B_raw_ = u_B;
     raw_body_norm_ = frame.body_imu.accel_mps2.norm();
@@ -568,7 +725,11 @@ const EstimatorOutput& Estimator::Update(const sim::SensorFrame& frame) {
     }
   }
   for (int j = 1; j <= 2; ++j) UpdatePod(j, frame, dt, body_ok && body_tilt_init_, g_B_);
-  UpdateGamma(frame, body_ok);
+  if (options_.inertial_velocity && options_.tilt_motion_model) {
+    UpdateGammaInertial(frame, dt);
+  } else {
+    UpdateGamma(frame, body_ok);
+  }
   Publish(frame.stamp_s);
   return out_;
 }

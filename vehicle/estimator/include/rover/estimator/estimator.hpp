@@ -4,11 +4,11 @@
 // (IMUs, wheel encoders, optional joint encoders) and the vehicle's geometry.
 //  * alpha, beta per end pod: a 4-state Kalman filter each (gyro rates, accelerometer
 //    tilt with the motion model of the IMUs' points, optional joint encoders, gates);
-//  * gamma per pod: a contact observer that fits the axle velocities in a level
-//    heading frame to the pods' rolling speeds (non-penetration across the track,
-//    wheel speed along it), with priors on the common rotation and a weak level anchor;
-//  * per pod: a slip estimate and the gamma uncertainty (outputs), and an optional
-//    inertial velocity fused with the odometry (off by default: measured worse).
+//  * gamma per pod (default): the direction of each axle's velocity v_O + a_j, with v_O
+//    a strap-down inertial velocity fused with the wheel speeds of the pods that do not
+//    slip (4-state Kalman filter); option: the odometric contact observer (wheel speeds
+//    only, priors on the common rotation and a weak level anchor);
+//  * per pod: a slip estimate, the slip flag and the gamma uncertainty (outputs).
 // Design, the reasons for each choice, and the measurements: docs/ESTIMATOR.md.
 #include <Eigen/Core>
 
@@ -61,26 +61,34 @@ struct EstimatorOptions {
   /// relative to the across-track one; < 1 discounts slip-corrupted speeds.
   double gamma_along_weight = 1.0;
   double gamma_smoothing = 0.7;  ///< first-order gain per update, in (0, 1]
-  /// Inertial velocity of O (docs/ESTIMATOR.md "Inertial velocity"): the body
-  /// accelerometer's specific force integrated in the level frame, fused with the wheel
-  /// odometry of the pods that do not slip. Off by default: measured in closed loop it
-  /// made step40 worse (docs/ESTIMATOR.md); kept as an option for the next attempt.
-  bool inertial_velocity = false;
-  /// Weight of the inertial velocity as a prior on v_O in the contact solve, relative
-  /// to one pod's wheel speed (1).
-  double inertial_weight = 0.7;
+  /// Inertial velocity of O (docs/ESTIMATOR.md "Inertial velocity"): a strap-down
+  /// velocity of O in the sagittal plane of the level heading frame (body accelerometer,
+  /// gyro-propagated attitude), fused in a 4-state Kalman filter [v (2), accel bias (2)]
+  /// with the wheel speeds of the pods that do not slip (gated against the inertial
+  /// prediction); every moving pod's path direction is then the direction of v_O + a_j.
+  /// Needs accelerometers that measure the motion (`tilt_motion_model`); off with the
+  /// gravity-only model.
+  bool inertial_velocity = true;
   /// A pod slips when its wheel speed departs from the inertial prediction of its axle
-  /// speed by more than this plus `slip_fraction` of its speed [m/s].
-  double slip_threshold_mps = 0.03;
-  double slip_fraction = 0.15;
-  /// Along-track weight of a slipping pod's wheel speed (a non-slipping pod has 1).
-  double slip_along_weight = 0.02;
-  /// Time constants [s] pulling the inertial velocity toward the odometric solution
-  /// while no pod slips, and while some does (its drift bound), and of the inertial
-  /// acceleration bias estimate.
-  double inertial_tau_s = 0.4;
-  double inertial_tau_slip_s = 3.0;
-  double inertial_bias_tau_s = 4.0;
+  /// speed by more than this plus `slip_fraction` of its speed plus 3 sigma of the
+  /// prediction [m/s].
+  double slip_threshold_mps = 0.02;
+  double slip_fraction = 0.08;
+  /// Wheel-speed measurement sigma of a pod that rolls [m/s].
+  double wheel_speed_sigma_mps = 0.15;
+  /// Process noise of the inertial velocity [m/s^2/sqrt(Hz)] (accelerometer noise, the
+  /// sample timing at impacts, the tilt error's change) and of the acceleration bias
+  /// [m/s^2/sqrt(s)] (accelerometer drift plus g times the gyro-propagated tilt drift).
+  double inertial_accel_density = 0.02;
+  double inertial_bias_density = 0.04;
+  /// Weak anchor of the vertical velocity: an end pod whose path direction is within
+  /// `inertial_anchor_gate_rad` of its own x axis is taken as parallel to its ground,
+  /// with this sigma on the normal component of its axle velocity [m/s].
+  double inertial_anchor_sigma_mps = 0.3;
+  double inertial_anchor_gate_rad = 0.14;
+  /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
+  /// when the specific force is within 2 % of g and the fused velocity is steady).
+  double inertial_tilt_time_constant_s = 5.0;
   double body_tilt_gain = 0.02;   ///< complementary filter gain (accel vs gyro)
   /// The accelerometers measure the motion acceleration of their points too (a real
   /// IMU; the simulator's default): tilt updates compare the pod with the body sample
@@ -159,6 +167,7 @@ class Estimator {
   void UpdatePod(int j, const sim::SensorFrame& frame, double dt, bool body_ok,
                  const Eigen::Vector3d& u_B);
   void UpdateGamma(const sim::SensorFrame& frame, bool body_ok);
+  void UpdateGammaInertial(const sim::SensorFrame& frame, double dt);
   void Publish(double stamp_s);
 
   EstimatorOptions options_;
@@ -167,6 +176,7 @@ class Estimator {
   Eigen::Vector3d u_B_raw_ = Eigen::Vector3d::UnitZ();  ///< this frame's unit specific force
   double raw_body_norm_ = 9.81;
   bool raw_body_ok_ = false;
+  bool body_gyro_ok_ = false;  ///< this frame has a valid body gyro sample
   std::array<Eigen::Vector3d, 3> w_P_prev_{};
   std::array<bool, 3> w_P_prev_ok_{};  ///< the last frame had a valid pod gyro sample
   bool body_tilt_init_ = false;
@@ -176,7 +186,13 @@ class Estimator {
   Eigen::Vector2d v_O_H_ = Eigen::Vector2d::Zero();
   bool v_init_ = false;
   Eigen::Vector2d v_I_ = Eigen::Vector2d::Zero();     ///< inertial velocity of O in H
-  Eigen::Vector2d a_bias_H_ = Eigen::Vector2d::Zero();  ///< its acceleration bias
+  /// The inertial filter: x = [v_O (2), acceleration bias (2)] in H, its covariance, the
+  /// inertial attitude (unit up in B, gyro-propagated) and the fused acceleration.
+  Vec4 xi_ = Vec4::Zero();
+  Mat4 Pi_ = Mat4::Identity();
+  Eigen::Vector3d g_I_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector2d acc_lp_ = Eigen::Vector2d::Zero();
+  bool inertial_init_ = false;
   std::array<double, 3> slip_{};
   std::array<bool, 3> slipping_{};
   std::array<double, 3> gamma_sigma_{};
