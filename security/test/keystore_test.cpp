@@ -91,7 +91,7 @@ TEST_F(Keystore, SimulatorTruthIsPublishedByTheVehicleAndReadByTheViews) {
   // rt/rover/sim/truth (the simulator's ground truth): the vehicle writes it; operator,
   // monitor, recorder and live read it (the last two read every topic).
   for (const char* role : {"vehicle", "operator", "monitor"}) {
-    ASSERT_TRUE(Create(dir_.string(), role, role, Valid()).ok) << role;
+    ASSERT_TRUE(Create(dir_.string(), role, role, Valid()).ok()) << role;
     const std::string xml = Slurp(EnclavePaths(dir_.string(), role).dir + "/permissions.xml");
     const auto truth = xml.find("<topic>rt/rover/sim/truth</topic>");
     ASSERT_NE(truth, std::string::npos) << role;
