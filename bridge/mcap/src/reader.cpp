@@ -124,12 +124,12 @@ Status Reader::OpenImpl(std::shared_ptr<IReadable> input, const ReaderOptions& o
   data_ = reinterpret_cast<const std::uint8_t*>(input_->Data());
   decompressor_ = std::make_shared<Decompressor>();
   if (file_size_ < kMagic.size()) {
-    return Status(StatusCode::kBadMagic, "file is " + std::to_string(file_size_) + " bytes, shorter than the magic");
+    return Status(StatusCode::kBadMagic, "not an MCAP file: it is " + std::to_string(file_size_) + " bytes, shorter than the magic");
   }
   const std::uint8_t* magic = nullptr;
   if (Status s = Fetch(0, kMagic.size(), io_, magic); !s.ok()) return s;
   if (!std::equal(kMagic.begin(), kMagic.end(), magic)) {
-    return Status(StatusCode::kBadMagic, "the file does not start with the MCAP v0 magic");
+    return Status(StatusCode::kBadMagic, "not an MCAP file: it does not start with the MCAP v0 magic");
   }
   valid_data_end_ = kMagic.size();
   RecordView header;
