@@ -2,7 +2,8 @@
 # Configures and builds roverlink (after installing what it needs).
 #   scripts/build.sh [--preset-like options via env]
 # Environment: BUILD_DIR (default build), BUILD_TYPE (RelWithDebInfo),
-#              SANITIZE ("" | address | thread), WERROR (ON in CI, else OFF), JOBS.
+#              SANITIZE ("" | address | thread), WERROR (ON in CI, else OFF), JOBS,
+#              BENCHMARKS (ON | OFF: build the Google Benchmark targets, default ON).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -15,11 +16,13 @@ BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
 SANITIZE=${SANITIZE:-}
 if [[ -n "${CI:-}" ]]; then WERROR=${WERROR:-ON}; else WERROR=${WERROR:-OFF}; fi
 JOBS=${JOBS:-$(nproc)}
+BENCHMARKS=${BENCHMARKS:-ON}
 
 start=$(date +%s)
 echo "build: configuring ${BUILD_DIR} (${BUILD_TYPE}${SANITIZE:+, sanitize=$SANITIZE}, werror=${WERROR})"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
-  -DROVERLINK_SANITIZE="$SANITIZE" -DROVERLINK_WERROR="$WERROR" >"$BUILD_DIR.configure.log" 2>&1 || {
+  -DROVERLINK_SANITIZE="$SANITIZE" -DROVERLINK_WERROR="$WERROR" \
+  -DROVERLINK_BUILD_BENCHMARKS="$BENCHMARKS" >"$BUILD_DIR.configure.log" 2>&1 || {
   cat "$BUILD_DIR.configure.log" >&2
   exit 1
 }

@@ -28,8 +28,8 @@ packages=(
   # MCAP compression
   libzstd-dev liblz4-dev
   zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; the format check (.clang-format, scripts/check-format.sh)
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format
   # independent readers (npm) and multi-process tests
   nodejs npm procps iproute2 psmisc python3
   # DDS interop peer
