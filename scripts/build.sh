@@ -12,8 +12,9 @@ if [[ -f tests/interop/mcap_reader/package-lock.json ]]; then
 fi
 
 BUILD_DIR=${BUILD_DIR:-build}
-BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}
 SANITIZE=${SANITIZE:-}
+# Sanitizer builds default to the Sanitize build type (-O1 -g1, cmake/RoverSanitizers.cmake).
+if [[ -n "$SANITIZE" ]]; then BUILD_TYPE=${BUILD_TYPE:-Sanitize}; else BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}; fi
 if [[ -n "${CI:-}" ]]; then WERROR=${WERROR:-ON}; else WERROR=${WERROR:-OFF}; fi
 JOBS=${JOBS:-$(nproc)}
 BENCHMARKS=${BENCHMARKS:-ON}
