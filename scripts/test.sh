@@ -27,7 +27,10 @@ if [[ "${SANITIZER_PASS:-1}" != 0 ]]; then
   stage_start=$(date +%s)
   ASAN_DIR=${ASAN_BUILD_DIR:-build-asan}
   echo "test: sanitizer pass (ASan + UBSan) in $ASAN_DIR"
-  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF bash scripts/build.sh
+  # Warnings as errors stay the normal build's job: -O1 (Sanitize) and -O2 warn about
+  # different things (-Wmaybe-uninitialized depends on inlining), and this stage checks
+  # run-time behaviour.
+  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF WERROR=OFF bash scripts/build.sh
   # shellcheck source=scripts/sanitizer-options.sh
   . scripts/sanitizer-options.sh
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 --timeout 900 -LE 'interop|slow' ${CTEST_ARGS:-}
