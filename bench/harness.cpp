@@ -21,7 +21,8 @@ namespace {
 const SystemClock& Clock() { return SystemClock::Instance(); }
 }  // namespace
 
-std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int domain, const std::string& name,
+std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int domain,
+                                                  const std::string& name,
                                                   const dds::SecurityOptions& security) {
   dds::ParticipantOptions o;
   o.domain_id = domain;
@@ -56,7 +57,8 @@ double CpuSeconds(pid_t pid) {
   return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
-std::vector<double> MeasureCpuPercent(const std::string& tool, const std::vector<testing::Process*>& processes,
+std::vector<double> MeasureCpuPercent(const std::string& tool,
+                                      const std::vector<testing::Process*>& processes,
                                       std::chrono::milliseconds warmup, double seconds) {
   std::this_thread::sleep_for(warmup);
   std::vector<double> start;
@@ -125,7 +127,8 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
     }
   });
   std::string error;
-  auto commands = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, &error);
+  auto commands =
+      dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, &error);
   if (!drivers.ok() || !commands) {
     std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(), error.c_str());
     std::exit(1);

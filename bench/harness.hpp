@@ -21,7 +21,8 @@
 namespace rover::bench {
 
 /// A participant on `domain`; prints `tool: <error>` and exits 1 if it cannot be made.
-std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int domain, const std::string& name,
+std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int domain,
+                                                  const std::string& name,
                                                   const dds::SecurityOptions& security = {});
 
 struct Percentiles {
@@ -36,7 +37,8 @@ double CpuSeconds(pid_t pid);
 /// Each process's CPU over `seconds` after `warmup` (discovery and start-up are not
 /// "nominal") [% of one core]. A process that died (or never started) would read as
 /// 0 %: this prints its log and exits 1 instead.
-std::vector<double> MeasureCpuPercent(const std::string& tool, const std::vector<testing::Process*>& processes,
+std::vector<double> MeasureCpuPercent(const std::string& tool,
+                                      const std::vector<testing::Process*>& processes,
                                       std::chrono::milliseconds warmup, double seconds);
 
 /// The newest rt/rover/diagnostics seen on a participant: the vehicle's own loop timing.

@@ -79,9 +79,12 @@ int main(int argc, char** argv) {
     sched_param p{};
     p.sched_priority = rt_priority;
     fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
-    if (!fifo) std::fprintf(stderr, "interruptions: no SCHED_FIFO (%s); normal scheduling\n", std::strerror(errno));
+    if (!fifo)
+      std::fprintf(stderr, "interruptions: no SCHED_FIFO (%s); normal scheduling\n", std::strerror(errno));
   }
-  std::printf("| CPU | scheduling | reads | gaps > 5 us /s | > 10 us /s | > 20 us /s | > 50 us /s | > 100 us /s | > 1 ms /s | max gap |\n");
+  std::printf(
+      "| CPU | scheduling | reads | gaps > 5 us /s | > 10 us /s | > 20 us /s | > 50 us /s | > 100 us /s | > "
+      "1 ms /s | max gap |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int cpu : cpus) {
     cpu_set_t set;

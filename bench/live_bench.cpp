@@ -35,7 +35,8 @@ using namespace std::chrono_literals;
 using rover::testing::Process;
 
 std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -101,10 +102,10 @@ int main(int argc, char** argv) {
 
   const int domain = rover::testing::FreshDomainId();
   auto bridge = Process::Start({bin_dir + "/rover-bridge", "--log-level", "warn", "live", "--domain",
-                                std::to_string(domain), "--port", "0", "--no-scene", "--progress-interval", "0",
-                                "--max-clients", "16"});
-  const auto url = bridge ? rover::testing::WaitForLogMatch(*bridge, R"((ws://127\.0\.0\.1:[0-9]+))", 15s)
-                         : std::nullopt;
+                                std::to_string(domain), "--port", "0", "--no-scene", "--progress-interval",
+                                "0", "--max-clients", "16"});
+  const auto url =
+      bridge ? rover::testing::WaitForLogMatch(*bridge, R"((ws://127\.0\.0\.1:[0-9]+))", 15s) : std::nullopt;
   if (!url) {
     std::fprintf(stderr, "live_bench: the bridge did not start\n");
     return 1;
@@ -112,8 +113,8 @@ int main(int argc, char** argv) {
   auto participant = MakeParticipant(domain, "live-bench-publisher");
   if (!participant) return 1;
   std::string error;
-  auto writer = rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant, rover::topics::kState,
-                                                                             &error);
+  auto writer = rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant,
+                                                                               rover::topics::kState, &error);
   if (!writer) return 1;
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
@@ -153,9 +154,9 @@ int main(int argc, char** argv) {
     const std::string raw_out = "/tmp/live_bench_raw_" + tag + ".json";
     auto raw = Process::Start({self, "reader", "--domain", std::to_string(domain), "--seconds",
                                std::to_string(seconds), "--out", raw_out});
-    auto node = Process::Start({"/usr/bin/env", "node", client_dir + "/ws_client.mjs", "--url", *url, "--mode", "bench",
-                                "--connections", std::to_string(clients), "--seconds", std::to_string(seconds),
-                                "--out", ws_out});
+    auto node = Process::Start({"/usr/bin/env", "node", client_dir + "/ws_client.mjs", "--url", *url,
+                                "--mode", "bench", "--connections", std::to_string(clients), "--seconds",
+                                std::to_string(seconds), "--out", ws_out});
     std::this_thread::sleep_for(1500ms);  // connections made, warm-up under way
     const double c0 = rover::bench::CpuSeconds(bridge->pid());
     const auto t0 = std::chrono::steady_clock::now();
@@ -171,15 +172,17 @@ int main(int argc, char** argv) {
   bridge->Stop();
 
   std::printf("### rover-bridge live (VehicleState at %.0f Hz, %.0f s per row)\n\n", rate_hz, seconds);
-  std::printf("| clients | WebSocket p50 / p99 [us] | raw DDS p50 / p99 [us] | ratio p50 / p99 | WS samples | bridge CPU | per client |\n");
+  std::printf(
+      "| clients | WebSocket p50 / p99 [us] | raw DDS p50 / p99 [us] | ratio p50 / p99 | WS samples | bridge "
+      "CPU | per client |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows) {
     const double ws50 = r.ws.value("p50_us", 0.0);
     const double ws99 = r.ws.value("p99_us", 0.0);
     const double raw50 = r.raw.value("p50_us", 0.0);
     const double raw99 = r.raw.value("p99_us", 0.0);
-    std::printf("| %d | %.0f / %.0f | %.0f / %.0f | %.1f / %.1f | %d | %.2f %% | %.2f %% |\n", r.clients, ws50, ws99,
-                raw50, raw99, raw50 > 0 ? ws50 / raw50 : 0.0, raw99 > 0 ? ws99 / raw99 : 0.0,
+    std::printf("| %d | %.0f / %.0f | %.0f / %.0f | %.1f / %.1f | %d | %.2f %% | %.2f %% |\n", r.clients,
+                ws50, ws99, raw50, raw99, raw50 > 0 ? ws50 / raw50 : 0.0, raw99 > 0 ? ws99 / raw99 : 0.0,
                 r.ws.value("samples", 0), r.cpu_pct, (r.cpu_pct - idle_cpu_pct) / r.clients);
   }
   std::printf("\nbridge CPU with no client: %.2f %% (the per-client column subtracts it)\n", idle_cpu_pct);

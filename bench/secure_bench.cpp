@@ -96,8 +96,8 @@ Cpu MeasureCpu(bool secured, double seconds, const fs::path& dir) {
       Cat({g_bin + "/rover-bridge", "record", "--domain", d, "-o", (dir / "bench.mcap").string()},
           Sec(secured, "recorder")));
   auto op = rover::testing::Process::Start(
-      Cat({g_bin + "/rover-operator", "--domain", d, "--mission", (dir / "mission.txt").string(), "--output-dir",
-           (dir / "snap").string(), "--snapshot-period", "1", "--wait-for-vehicle", "20"},
+      Cat({g_bin + "/rover-operator", "--domain", d, "--mission", (dir / "mission.txt").string(),
+           "--output-dir", (dir / "snap").string(), "--snapshot-period", "1", "--wait-for-vehicle", "20"},
           Sec(secured, "operator")));
   // Discovery, handshakes and start-up are not "nominal".
   const std::vector<double> pct =
@@ -108,7 +108,8 @@ Cpu MeasureCpu(bool secured, double seconds, const fs::path& dir) {
 int RunTool(const std::vector<std::string>& argv) {
   auto p = rover::testing::Process::Start(argv);
   const int code = p ? p->Wait(30s).value_or(-1) : -1;
-  if (code != 0) std::fprintf(stderr, "secure_bench: %s failed:\n%s\n", argv[1].c_str(), p ? p->LogTail().c_str() : "");
+  if (code != 0)
+    std::fprintf(stderr, "secure_bench: %s failed:\n%s\n", argv[1].c_str(), p ? p->LogTail().c_str() : "");
   return code;
 }
 
@@ -119,7 +120,8 @@ int main(int argc, char** argv) {
   std::string bin_dir = "build/bin";
   double seconds = 15.0;
   int start_runs = 5;
-  app.add_option("--bin-dir", bin_dir, "where rover-vehicle, rover-operator, rover-bridge, rover-keystore are");
+  app.add_option("--bin-dir", bin_dir,
+                 "where rover-vehicle, rover-operator, rover-bridge, rover-keystore are");
   app.add_option("--seconds", seconds, "length of each latency and CPU run [s]")->check(CLI::PositiveNumber);
   app.add_option("--start-runs", start_runs, "start-up measurements per mode")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -142,7 +144,8 @@ int main(int argc, char** argv) {
     if (RunTool({tool, "create-enclave", g_keystore, e}) != 0) return 1;
   }
   // This process plays the drivers and the operator: it may publish and read anything.
-  if (RunTool({tool, "create-enclave", g_keystore, "bench", "--publish", "*", "--subscribe", "*"}) != 0) return 1;
+  if (RunTool({tool, "create-enclave", g_keystore, "bench", "--publish", "*", "--subscribe", "*"}) != 0)
+    return 1;
 
   Percentiles latency[2];
   std::vector<double> starts[2];
@@ -167,21 +170,22 @@ int main(int argc, char** argv) {
   const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
   std::printf("| measurement | unsecured | secured | ratio secured / unsecured |\n|---|---:|---:|---:|\n");
   std::printf("| command -> wheel setpoint p50 (n = %zu / %zu) | %.0f us | %.0f us | %.2f |\n", latency[0].n,
-              latency[1].n, latency[0].p50 * 1e6, latency[1].p50 * 1e6, ratio(latency[1].p50, latency[0].p50));
+              latency[1].n, latency[0].p50 * 1e6, latency[1].p50 * 1e6,
+              ratio(latency[1].p50, latency[0].p50));
   std::printf("| command -> wheel setpoint p99 | %.0f us | %.0f us | %.2f |\n", latency[0].p99 * 1e6,
               latency[1].p99 * 1e6, ratio(latency[1].p99, latency[0].p99));
   std::printf("| command -> wheel setpoint max | %.0f us | %.0f us | %.2f |\n", latency[0].max * 1e6,
               latency[1].max * 1e6, ratio(latency[1].max, latency[0].max));
-  std::printf("| start -> first rt/rover/state p50 (n = %zu / %zu) | %.0f ms | %.0f ms | %.2f |\n", s0.n, s1.n,
-              s0.p50 * 1e3, s1.p50 * 1e3, ratio(s1.p50, s0.p50));
-  std::printf("| start -> first rt/rover/state max | %.0f ms | %.0f ms | %.2f |\n", s0.max * 1e3, s1.max * 1e3,
-              ratio(s1.max, s0.max));
-  std::printf("| CPU rover-vehicle (simulator, 100 Hz) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].vehicle, cpu[1].vehicle,
-              ratio(cpu[1].vehicle, cpu[0].vehicle));
-  std::printf("| CPU rover-operator (mission, dashboard) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].op, cpu[1].op,
-              ratio(cpu[1].op, cpu[0].op));
-  std::printf("| CPU rover-bridge record (all topics) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].bridge, cpu[1].bridge,
-              ratio(cpu[1].bridge, cpu[0].bridge));
+  std::printf("| start -> first rt/rover/state p50 (n = %zu / %zu) | %.0f ms | %.0f ms | %.2f |\n", s0.n,
+              s1.n, s0.p50 * 1e3, s1.p50 * 1e3, ratio(s1.p50, s0.p50));
+  std::printf("| start -> first rt/rover/state max | %.0f ms | %.0f ms | %.2f |\n", s0.max * 1e3,
+              s1.max * 1e3, ratio(s1.max, s0.max));
+  std::printf("| CPU rover-vehicle (simulator, 100 Hz) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].vehicle,
+              cpu[1].vehicle, ratio(cpu[1].vehicle, cpu[0].vehicle));
+  std::printf("| CPU rover-operator (mission, dashboard) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].op,
+              cpu[1].op, ratio(cpu[1].op, cpu[0].op));
+  std::printf("| CPU rover-bridge record (all topics) | %.1f %% | %.1f %% | %.2f |\n", cpu[0].bridge,
+              cpu[1].bridge, ratio(cpu[1].bridge, cpu[0].bridge));
   std::printf("\nCPU over %.0f s each, 100 %% = one core.\n", seconds);
   return 0;
 }

@@ -114,13 +114,14 @@ Percentiles MeasurePingPong(const std::string& self, int samples) {
 // event_driven: the vehicle's default (a command reaches the drivers from the DDS
 // callback); false runs it with --no-event-driven (the setpoint waits for the next cycle).
 constexpr double kMovedRadps = 1e-4;
-rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, double seconds, bool event_driven) {
+rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, double seconds,
+                                               bool event_driven) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
   rover::bench::WheelLatencyOptions options;
   options.tool = "stack_bench";
-  options.vehicle_argv = VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--plant", "dds",
-                                               "--log-level", "warn"});
+  options.vehicle_argv =
+      VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--plant", "dds", "--log-level", "warn"});
   if (!event_driven) options.vehicle_argv.push_back("--no-event-driven");
   options.seconds = seconds;
   options.moved_radps = kMovedRadps;
@@ -154,15 +155,14 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   std::system(("mkdir -p " + dir).c_str());
   std::ofstream(dir + "/mission.txt") << "1.0 hold\n" << seconds + 5 << " vx=0.3 wz=0.05\n";
   const std::string d = std::to_string(domain);
-  auto vehicle =
-      rover::testing::Process::Start(VehicleArgv(bin_dir, {"--domain", d, "--log-level", "warn"}));
+  auto vehicle = rover::testing::Process::Start(VehicleArgv(bin_dir, {"--domain", d, "--log-level", "warn"}));
   auto bridge = rover::testing::Process::Start(
       {bin_dir + "/rover-bridge", "record", "--domain", d, "-o", dir + "/bench.mcap"});
   auto op = rover::testing::Process::Start({bin_dir + "/rover-operator", "--domain", d, "--mission",
                                             dir + "/mission.txt", "--output-dir", dir + "/snap",
                                             "--snapshot-period", "1"});
-  const std::vector<double> cpu = rover::bench::MeasureCpuPercent(
-      "stack_bench", {vehicle.get(), op.get(), bridge.get()}, 3s, seconds);
+  const std::vector<double> cpu =
+      rover::bench::MeasureCpuPercent("stack_bench", {vehicle.get(), op.get(), bridge.get()}, 3s, seconds);
   report.vehicle_pct = cpu[0];
   report.operator_pct = cpu[1];
   report.bridge_pct = cpu[2];
@@ -190,7 +190,8 @@ int main(int argc, char** argv) {
   for (const char* exe : {"rover-vehicle", "rover-operator", "rover-bridge"}) {
     const std::string path = bin_dir + "/" + exe;
     if (access(path.c_str(), X_OK) != 0) {
-      std::fprintf(stderr, "stack_bench: %s is not an executable; build first (scripts/build.sh) or pass --bin-dir\n",
+      std::fprintf(stderr,
+                   "stack_bench: %s is not an executable; build first (scripts/build.sh) or pass --bin-dir\n",
                    path.c_str());
       return 1;
     }
@@ -218,24 +219,31 @@ int main(int argc, char** argv) {
   const CpuReport cpu = MeasureCpu(bin_dir, seconds);
 
   std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
-  std::printf("| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              raw.n, raw.p50, raw.p99, raw.max);
-  std::printf("| command -> wheel setpoint through rover-vehicle (event-driven, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              stack.n, stack.p50, stack.p99, stack.max);
-  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50 / raw.p50,
-              stack.p99 / raw.p99);
-  std::printf("| command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant) | %zu | %.0f us | %.0f us | %.0f us |\n",
-              loop_bound.n, loop_bound.p50, loop_bound.p99, loop_bound.max);
+  std::printf(
+      "| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | "
+      "%.0f us |\n",
+      raw.n, raw.p50, raw.p99, raw.max);
+  std::printf(
+      "| command -> wheel setpoint through rover-vehicle (event-driven, DDS plant) | %zu | %.0f us | %.0f us "
+      "| %.0f us |\n",
+      stack.n, stack.p50, stack.p99, stack.max);
+  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50 / raw.p50, stack.p99 / raw.p99);
+  std::printf(
+      "| command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant) | %zu | %.0f us | "
+      "%.0f us | %.0f us |\n",
+      loop_bound.n, loop_bound.p50, loop_bound.p99, loop_bound.max);
   std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50 / raw.p50,
               loop_bound.p99 / raw.p99);
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
               start.n, start.p50 / 1000, start.p99 / 1000, start.max / 1000);
-  std::printf("(detector: first setpoint moved > %.0e rad/s toward the new target; setpoint "
-              "jitter at a steady command: %.1e rad/s event-driven, %.1e rad/s loop-bound)\n\n",
-              kMovedRadps, noise, loop_noise);
-  std::printf("CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
-              "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
-              seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);
+  std::printf(
+      "(detector: first setpoint moved > %.0e rad/s toward the new target; setpoint "
+      "jitter at a steady command: %.1e rad/s event-driven, %.1e rad/s loop-bound)\n\n",
+      kMovedRadps, noise, loop_noise);
+  std::printf(
+      "CPU at nominal rates over %.0f s (100 %% = one core): rover-vehicle %.1f %%, "
+      "rover-operator %.1f %%, rover-bridge record %.1f %%\n\n",
+      seconds, cpu.vehicle_pct, cpu.operator_pct, cpu.bridge_pct);
   if (cpu.diag) {
     for (const auto& kv : cpu.diag->values()) {
       if (kv.key() == "plant_step_p99_us") {
@@ -246,18 +254,20 @@ int main(int argc, char** argv) {
   }
   const auto print_loop = [](const char* what, const msg::Diagnostics& d) {
     const double period = 1.0 / d.loop_rate_hz();
-    std::printf("%s:\n"
-                "compute p50 %.1f us, p99 %.1f us, max %.1f us; period p50 %.3f ms, p99 %.3f ms "
-                "(jitter p99 %.1f %% of the period), max %.3f ms; missed deadlines %llu of %llu cycles\n",
-                what, d.compute_p50_s() * 1e6, d.compute_p99_s() * 1e6, d.compute_max_s() * 1e6,
-                d.period_p50_s() * 1e3, d.period_p99_s() * 1e3,
-                100.0 * std::abs(d.period_p99_s() - period) / period, d.period_max_s() * 1e3,
-                static_cast<unsigned long long>(d.missed_deadlines()),
-                static_cast<unsigned long long>(d.cycles()));
+    std::printf(
+        "%s:\n"
+        "compute p50 %.1f us, p99 %.1f us, max %.1f us; period p50 %.3f ms, p99 %.3f ms "
+        "(jitter p99 %.1f %% of the period), max %.3f ms; missed deadlines %llu of %llu cycles\n",
+        what, d.compute_p50_s() * 1e6, d.compute_p99_s() * 1e6, d.compute_max_s() * 1e6,
+        d.period_p50_s() * 1e3, d.period_p99_s() * 1e3, 100.0 * std::abs(d.period_p99_s() - period) / period,
+        d.period_max_s() * 1e3, static_cast<unsigned long long>(d.missed_deadlines()),
+        static_cast<unsigned long long>(d.cycles()));
   };
   if (dds_plant_diag) {
-    print_loop("rover-vehicle loop with the DDS plant (drivers emulated by this bench, 200 Hz frames; last 1000 cycles)",
-               *dds_plant_diag);
+    print_loop(
+        "rover-vehicle loop with the DDS plant (drivers emulated by this bench, 200 Hz frames; last 1000 "
+        "cycles)",
+        *dds_plant_diag);
   }
   if (cpu.diag) {
     print_loop("rover-vehicle loop on the simulator (last 1000 cycles, operator and bridge running)",

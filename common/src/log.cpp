@@ -28,7 +28,10 @@ void Init(std::string_view process_name, Level level) {
 }
 
 bool ParseLevel(std::string_view text, Level* level) {
-  struct Entry { std::string_view name; Level level; };
+  struct Entry {
+    std::string_view name;
+    Level level;
+  };
   static constexpr Entry kEntries[] = {{"trace", Level::kTrace}, {"debug", Level::kDebug},
                                        {"info", Level::kInfo},   {"warn", Level::kWarn},
                                        {"error", Level::kError}, {"off", Level::kOff}};

@@ -23,9 +23,8 @@ void RollingStats::Clear() {
 }
 
 double RollingStats::Percentile(double p) const {
-  return rover::Percentile(std::vector<double>(samples_.begin(),
-                                               samples_.begin() + static_cast<std::ptrdiff_t>(count_)),
-                           p);
+  return rover::Percentile(
+      std::vector<double>(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(count_)), p);
 }
 
 double RollingStats::Max() const {
@@ -45,8 +44,7 @@ double Percentile(std::vector<double> values, double p) {
   std::sort(values.begin(), values.end());
   const double clamped = std::clamp(p, 0.0, 100.0);
   // Nearest rank: the smallest value with at least p% of the samples at or below it.
-  const auto rank = static_cast<std::size_t>(
-      std::ceil(clamped / 100.0 * static_cast<double>(values.size())));
+  const auto rank = static_cast<std::size_t>(std::ceil(clamped / 100.0 * static_cast<double>(values.size())));
   return values[rank == 0 ? 0 : rank - 1];
 }
 

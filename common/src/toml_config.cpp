@@ -12,9 +12,7 @@ std::string Name(std::string_view prefix, std::string_view key) {
   return prefix.empty() ? std::string(key) : fmt::format("{}.{}", prefix, key);
 }
 
-Status Invalid(std::string message) {
-  return Status(StatusCode::kInvalidArgument, std::move(message));
-}
+Status Invalid(std::string message) { return Status(StatusCode::kInvalidArgument, std::move(message)); }
 
 std::string Describe(const toml::node& node) {
   std::ostringstream os;
@@ -23,8 +21,8 @@ std::string Describe(const toml::node& node) {
 }
 
 // A number (integer or float, not a boolean) at `key`; nullopt-like false when absent.
-Status Number(const toml::table& table, std::string_view prefix, std::string_view key,
-              bool* present, double* value) {
+Status Number(const toml::table& table, std::string_view prefix, std::string_view key, bool* present,
+              double* value) {
   *present = false;
   const toml::node* node = table.get(key);
   if (node == nullptr) return Status::Ok();
@@ -40,8 +38,8 @@ Status Number(const toml::table& table, std::string_view prefix, std::string_vie
 }
 }  // namespace
 
-Status ReadDouble(const toml::table& table, std::string_view prefix, std::string_view key,
-                  double min, double max, double* out) {
+Status ReadDouble(const toml::table& table, std::string_view prefix, std::string_view key, double min,
+                  double max, double* out) {
   bool present = false;
   double value = 0.0;
   ROVER_RETURN_IF_ERROR(Number(table, prefix, key, &present, &value));
@@ -53,8 +51,7 @@ Status ReadDouble(const toml::table& table, std::string_view prefix, std::string
   return Status::Ok();
 }
 
-Status ReadPositive(const toml::table& table, std::string_view prefix, std::string_view key,
-                    double* out) {
+Status ReadPositive(const toml::table& table, std::string_view prefix, std::string_view key, double* out) {
   bool present = false;
   double value = 0.0;
   ROVER_RETURN_IF_ERROR(Number(table, prefix, key, &present, &value));
@@ -66,8 +63,7 @@ Status ReadPositive(const toml::table& table, std::string_view prefix, std::stri
   return Status::Ok();
 }
 
-Status ReadNonNegative(const toml::table& table, std::string_view prefix, std::string_view key,
-                       double* out) {
+Status ReadNonNegative(const toml::table& table, std::string_view prefix, std::string_view key, double* out) {
   bool present = false;
   double value = 0.0;
   ROVER_RETURN_IF_ERROR(Number(table, prefix, key, &present, &value));
@@ -85,16 +81,16 @@ Status ReadVector3(const toml::table& table, std::string_view prefix, std::strin
   if (node == nullptr) return Status::Ok();
   const toml::array* arr = node->as_array();
   if (arr == nullptr || arr->size() != 3) {
-    return Invalid(fmt::format("{}: expected an array of 3 numbers [x, y, z], got {}",
-                               Name(prefix, key), Describe(*node)));
+    return Invalid(fmt::format("{}: expected an array of 3 numbers [x, y, z], got {}", Name(prefix, key),
+                               Describe(*node)));
   }
   std::array<double, 3> v{};
   for (std::size_t i = 0; i < 3; ++i) {
     const toml::node& e = *arr->get(i);
     const std::optional<double> x = e.value<double>();
     if (!x || e.is_boolean() || !std::isfinite(*x)) {
-      return Invalid(fmt::format("{}[{}]: expected a finite number, got {}", Name(prefix, key), i,
-                                 Describe(e)));
+      return Invalid(
+          fmt::format("{}[{}]: expected a finite number, got {}", Name(prefix, key), i, Describe(e)));
     }
     v[i] = *x;
   }
@@ -102,8 +98,8 @@ Status ReadVector3(const toml::table& table, std::string_view prefix, std::strin
   return Status::Ok();
 }
 
-Status ReadInt(const toml::table& table, std::string_view prefix, std::string_view key,
-               long long min, long long max, long long* out) {
+Status ReadInt(const toml::table& table, std::string_view prefix, std::string_view key, long long min,
+               long long max, long long* out) {
   const toml::node* node = table.get(key);
   if (node == nullptr) return Status::Ok();
   const auto* i = node->as_integer();
@@ -116,8 +112,7 @@ Status ReadInt(const toml::table& table, std::string_view prefix, std::string_vi
   return Status::Ok();
 }
 
-Status ReadBool(const toml::table& table, std::string_view prefix, std::string_view key,
-                bool* out) {
+Status ReadBool(const toml::table& table, std::string_view prefix, std::string_view key, bool* out) {
   const toml::node* node = table.get(key);
   if (node == nullptr) return Status::Ok();
   const auto* b = node->as_boolean();
@@ -126,8 +121,7 @@ Status ReadBool(const toml::table& table, std::string_view prefix, std::string_v
   return Status::Ok();
 }
 
-Status ReadString(const toml::table& table, std::string_view prefix, std::string_view key,
-                  std::string* out) {
+Status ReadString(const toml::table& table, std::string_view prefix, std::string_view key, std::string* out) {
   const toml::node* node = table.get(key);
   if (node == nullptr) return Status::Ok();
   const auto* s = node->as_string();
@@ -141,8 +135,7 @@ Status CheckKnownKeys(const toml::table& table, std::string_view prefix,
   for (const auto& [k, v] : table) {
     const std::string_view key = k.str();
     if (std::find(known.begin(), known.end(), key) == known.end()) {
-      return Invalid(fmt::format("unknown key '{}' (known: {})", Name(prefix, key),
-                                 fmt::join(known, ", ")));
+      return Invalid(fmt::format("unknown key '{}' (known: {})", Name(prefix, key), fmt::join(known, ", ")));
     }
   }
   return Status::Ok();
@@ -150,11 +143,10 @@ Status CheckKnownKeys(const toml::table& table, std::string_view prefix,
 
 Result<toml::table> ParseFile(const std::string& path) {
   auto describe = [&](const toml::parse_error& err) {
-    const StatusCode code =
-        err.source().begin.line == 0 ? StatusCode::kNotFound : StatusCode::kParseError;
+    const StatusCode code = err.source().begin.line == 0 ? StatusCode::kNotFound : StatusCode::kParseError;
     if (err.source().begin.line == 0) return Status(code, fmt::format("{}: {}", path, err.description()));
-    return Status(code, fmt::format("{}:{}:{}: {}", path, err.source().begin.line,
-                                    err.source().begin.column, err.description()));
+    return Status(code, fmt::format("{}:{}:{}: {}", path, err.source().begin.line, err.source().begin.column,
+                                    err.description()));
   };
 #if TOML_EXCEPTIONS
   try {

@@ -9,7 +9,8 @@ namespace rover {
 namespace {
 
 Result<int> ParsePositive(int v) {
-  if (v <= 0) return Status(StatusCode::kInvalidArgument, "expected a positive value, got " + std::to_string(v));
+  if (v <= 0)
+    return Status(StatusCode::kInvalidArgument, "expected a positive value, got " + std::to_string(v));
   return v;
 }
 

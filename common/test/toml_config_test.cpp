@@ -29,8 +29,9 @@ TEST(TomlConfig, ReadsTypedValuesWithRangeChecksNamingTheKey) {
 }
 
 TEST(TomlConfig, BoundsAndVectors) {
-  const toml::table t = toml::parse("neg = -0.1\nzero = 0\nv = [1, 2.5, 3]\nshort = [1, 2]\n"
-                                    "bad = [1, true, 3]\n");
+  const toml::table t = toml::parse(
+      "neg = -0.1\nzero = 0\nv = [1, 2.5, 3]\nshort = [1, 2]\n"
+      "bad = [1, true, 3]\n");
   double x = 7.0;
   EXPECT_EQ(ReadPositive(t, "g", "neg", &x).message(), "g.neg: must be finite and > 0, got -0.1");
   EXPECT_EQ(ReadPositive(t, "g", "zero", &x).message(), "g.zero: must be finite and > 0, got 0");
@@ -40,7 +41,8 @@ TEST(TomlConfig, BoundsAndVectors) {
   std::array<double, 3> v{};
   ASSERT_TRUE(ReadVector3(t, "g", "v", &v).ok());
   EXPECT_EQ(v[1], 2.5);
-  EXPECT_EQ(ReadVector3(t, "g", "short", &v).message().rfind("g.short: expected an array of 3 numbers", 0), 0u);
+  EXPECT_EQ(ReadVector3(t, "g", "short", &v).message().rfind("g.short: expected an array of 3 numbers", 0),
+            0u);
   EXPECT_EQ(ReadVector3(t, "g", "bad", &v).message(), "g.bad[1]: expected a finite number, got true");
   EXPECT_EQ(v[1], 2.5);  // unchanged on an error
 }
@@ -56,8 +58,7 @@ TEST(TomlConfig, FirstErrorAndAnnotate) {
 
 TEST(TomlConfig, UnknownKeysAreErrors) {
   const toml::table t = toml::parse("rate_hz = 100\nrate_hzz = 3\n");
-  EXPECT_EQ(CheckKnownKeys(t, "loop", {"rate_hz"}).message(),
-            "unknown key 'loop.rate_hzz' (known: rate_hz)");
+  EXPECT_EQ(CheckKnownKeys(t, "loop", {"rate_hz"}).message(), "unknown key 'loop.rate_hzz' (known: rate_hz)");
 }
 
 TEST(TomlConfig, SyntaxErrorsCarryFileLineAndColumn) {

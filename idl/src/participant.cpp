@@ -43,8 +43,7 @@ Locator_t UdpLocator(const std::string& address) {
   return locator;
 }
 
-bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos,
-              std::string* error) {
+bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos, std::string* error) {
   qos->name(options.name);
   auto& builtin = qos->wire_protocol().builtin;
   builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s);
@@ -90,8 +89,7 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
     if (!options.peers.empty() && options.interfaces.size() == 1) {
       // Unicast-only discovery on one interface: listen there, no multicast.
       builtin.metatrafficUnicastLocatorList.push_back(UdpLocator(options.interfaces.front()));
-      qos->wire_protocol().default_unicast_locator_list.push_back(
-          UdpLocator(options.interfaces.front()));
+      qos->wire_protocol().default_unicast_locator_list.push_back(UdpLocator(options.interfaces.front()));
     }
   }
   transport.user_transports.push_back(udp);
@@ -147,8 +145,7 @@ int ResolveDomainId(int requested, std::string* error) {
   return id;
 }
 
-std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options,
-                                                 std::string* error) {
+std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options, std::string* error) {
   std::string local_error;
   if (error == nullptr) error = &local_error;
   const int domain = ResolveDomainId(options.domain_id, error);
@@ -173,8 +170,7 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
     }
     fdds::DomainParticipantQos qos;
     if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
-      *error = "no participant profile '" + options.profile_name + "' in '" +
-               options.profile_file + "'";
+      *error = "no participant profile '" + options.profile_name + "' in '" + options.profile_file + "'";
       return nullptr;
     }
     if (options.security.enabled()) AddSecurityProperties(options.security, &qos);

@@ -26,16 +26,14 @@ fdds::DataWriterQos WriterQos(const topics::QosSpec& spec) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   Apply(spec, &qos);
   // Preallocated payloads with realloc: the generated types hold strings/sequences.
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return qos;
 }
 
 fdds::DataReaderQos ReaderQos(const topics::QosSpec& spec) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   Apply(spec, &qos);
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return qos;
 }
 

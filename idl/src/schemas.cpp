@@ -24,8 +24,7 @@ std::vector<std::string> Tokenize(std::string_view text) {
       ++i;
     } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
       const std::size_t start = i;
-      while (i < text.size() &&
-             (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_')) {
+      while (i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_')) {
         ++i;
       }
       tokens.emplace_back(text.substr(start, i - start));

@@ -15,27 +15,32 @@ Status ResolveSecurityOptions(const std::string& keystore_flag, const std::strin
   *out = SecurityOptions{};
   const std::string enable = get("ROS_SECURITY_ENABLE");
   if (!enable.empty() && enable != "true" && enable != "false") {
-    return Status(StatusCode::kInvalidArgument, "ROS_SECURITY_ENABLE='" + enable + "' (expected true or false)");
+    return Status(StatusCode::kInvalidArgument,
+                  "ROS_SECURITY_ENABLE='" + enable + "' (expected true or false)");
   }
   // Security is on when a flag asks for it or ROS 2's switch is on; flags win.
   const bool requested = !keystore_flag.empty() || !enclave_flag.empty() || enable == "true";
   if (!requested) return Status::Ok();
   const std::string strategy = get("ROS_SECURITY_STRATEGY");
   if (!strategy.empty() && strategy != "Enforce") {
-    return Status(StatusCode::kInvalidArgument, "ROS_SECURITY_STRATEGY='" + strategy +
-             "': roverlink only enforces (a participant without its credentials never starts unsecured); "
-             "unset it or set Enforce");
+    return Status(
+        StatusCode::kInvalidArgument,
+        "ROS_SECURITY_STRATEGY='" + strategy +
+            "': roverlink only enforces (a participant without its credentials never starts unsecured); "
+            "unset it or set Enforce");
   }
   out->keystore = !keystore_flag.empty() ? keystore_flag : get("ROS_SECURITY_KEYSTORE");
   out->enclave = !enclave_flag.empty() ? enclave_flag : get("ROS_SECURITY_ENCLAVE_OVERRIDE");
   if (out->keystore.empty()) {
-    return Status(StatusCode::kInvalidArgument, "security requested (" +
-             std::string(!enclave_flag.empty() ? "--security-enclave" : "ROS_SECURITY_ENABLE=true") +
-             ") but no keystore: give --security-keystore DIR or set ROS_SECURITY_KEYSTORE");
+    return Status(StatusCode::kInvalidArgument,
+                  "security requested (" +
+                      std::string(!enclave_flag.empty() ? "--security-enclave" : "ROS_SECURITY_ENABLE=true") +
+                      ") but no keystore: give --security-keystore DIR or set ROS_SECURITY_KEYSTORE");
   }
   if (out->enclave.empty()) {
-    return Status(StatusCode::kInvalidArgument, "security requested with keystore '" + out->keystore +
-             "' but no enclave: give --security-enclave NAME or set ROS_SECURITY_ENCLAVE_OVERRIDE");
+    return Status(StatusCode::kInvalidArgument,
+                  "security requested with keystore '" + out->keystore +
+                      "' but no enclave: give --security-enclave NAME or set ROS_SECURITY_ENCLAVE_OVERRIDE");
   }
   return Status::Ok();
 }

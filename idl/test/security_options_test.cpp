@@ -32,7 +32,8 @@ TEST(SecurityOptions, OffWhenNothingAsksForIt) {
 }
 
 TEST(SecurityOptions, FlagsWinOverTheEnvironment) {
-  Env env{{{"ROS_SECURITY_ENABLE", "true"}, {"ROS_SECURITY_KEYSTORE", "/env"},
+  Env env{{{"ROS_SECURITY_ENABLE", "true"},
+           {"ROS_SECURITY_KEYSTORE", "/env"},
            {"ROS_SECURITY_ENCLAVE_OVERRIDE", "env_enclave"}}};
   SecurityOptions out;
   std::string error;
@@ -77,7 +78,8 @@ TEST(SecurityOptions, MissingEnclaveIsNamed) {
   std::string error;
   error = Error(CheckEnclave({"/nonexistent-keystore", "vehicle"}, 0));
   EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("/nonexistent-keystore/enclaves/vehicle: missing enclave directory"), std::string::npos)
+  EXPECT_NE(error.find("/nonexistent-keystore/enclaves/vehicle: missing enclave directory"),
+            std::string::npos)
       << error;
 }
 

@@ -29,12 +29,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct BioFree { void operator()(BIO* p) const { BIO_free_all(p); } };
-struct X509Free { void operator()(X509* p) const { X509_free(p); } };
-struct KeyFree { void operator()(EVP_PKEY* p) const { EVP_PKEY_free(p); } };
-struct Pkcs7Free { void operator()(PKCS7* p) const { PKCS7_free(p); } };
-struct StoreFree { void operator()(X509_STORE* p) const { X509_STORE_free(p); } };
-struct StoreCtxFree { void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); } };
+struct BioFree {
+  void operator()(BIO* p) const { BIO_free_all(p); }
+};
+struct X509Free {
+  void operator()(X509* p) const { X509_free(p); }
+};
+struct KeyFree {
+  void operator()(EVP_PKEY* p) const { EVP_PKEY_free(p); }
+};
+struct Pkcs7Free {
+  void operator()(PKCS7* p) const { PKCS7_free(p); }
+};
+struct StoreFree {
+  void operator()(X509_STORE* p) const { X509_STORE_free(p); }
+};
+struct StoreCtxFree {
+  void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
+};
 using BioPtr = std::unique_ptr<BIO, BioFree>;
 using CertPtr = std::unique_ptr<X509, X509Free>;
 using KeyPtr = std::unique_ptr<EVP_PKEY, KeyFree>;
@@ -174,8 +186,8 @@ bool AddExtension(X509* cert, X509* issuer, int nid, const char* value) {
 
 /// A certificate for `key` named CN=<common_name>, O=<organization>; self-signed
 /// when `issuer` is null (a CA), else signed by `issuer`/`issuer_key`.
-CertPtr MakeCert(const std::string& common_name, const std::string& organization, EVP_PKEY* key,
-                 X509* issuer, EVP_PKEY* issuer_key, const Validity& validity, bool is_ca) {
+CertPtr MakeCert(const std::string& common_name, const std::string& organization, EVP_PKEY* key, X509* issuer,
+                 EVP_PKEY* issuer_key, const Validity& validity, bool is_ca) {
   CertPtr cert(X509_new());
   if (!cert) return nullptr;
   X509_set_version(cert.get(), 2);
@@ -193,14 +205,15 @@ CertPtr MakeCert(const std::string& common_name, const std::string& organization
                              reinterpret_cast<const unsigned char*>(common_name.c_str()), -1, -1, 0);
   X509* signer = issuer != nullptr ? issuer : cert.get();
   X509_set_issuer_name(cert.get(), X509_get_subject_name(signer));
-  const bool ok =
-      AddExtension(cert.get(), signer, NID_basic_constraints, is_ca ? "critical,CA:TRUE" : "critical,CA:FALSE") &&
-      // A CA signs certificates and, here, the governance and permissions documents
-      // itself (S/MIME), hence digitalSignature.
-      AddExtension(cert.get(), signer, NID_key_usage,
-                   is_ca ? "critical,digitalSignature,keyCertSign,cRLSign" : "critical,digitalSignature,keyAgreement") &&
-      AddExtension(cert.get(), signer, NID_subject_key_identifier, "hash") &&
-      (is_ca || AddExtension(cert.get(), signer, NID_authority_key_identifier, "keyid:always"));
+  const bool ok = AddExtension(cert.get(), signer, NID_basic_constraints,
+                               is_ca ? "critical,CA:TRUE" : "critical,CA:FALSE") &&
+                  // A CA signs certificates and, here, the governance and permissions documents
+                  // itself (S/MIME), hence digitalSignature.
+                  AddExtension(cert.get(), signer, NID_key_usage,
+                               is_ca ? "critical,digitalSignature,keyCertSign,cRLSign"
+                                     : "critical,digitalSignature,keyAgreement") &&
+                  AddExtension(cert.get(), signer, NID_subject_key_identifier, "hash") &&
+                  (is_ca || AddExtension(cert.get(), signer, NID_authority_key_identifier, "keyid:always"));
   if (!ok) return nullptr;
   if (X509_sign(cert.get(), issuer_key != nullptr ? issuer_key : key, EVP_sha256()) == 0) return nullptr;
   return cert;
@@ -316,7 +329,8 @@ Status LoadCa(const std::string& keystore, const std::string& which, Ca* ca) {
   const std::string cert_path = keystore + "/public/" + which + ".cert.pem";
   const std::string key_path = keystore + "/private/" + which + ".key.pem";
   std::string text, why;
-  if (!ReadFile(cert_path, &text, &why)) return Status(StatusCode::kIoError, cert_path + ": " + why + " (run rover-keystore init)");
+  if (!ReadFile(cert_path, &text, &why))
+    return Status(StatusCode::kIoError, cert_path + ": " + why + " (run rover-keystore init)");
   ca->cert = ParseCert(text);
   if (!ca->cert) return Status(StatusCode::kParseError, cert_path + ": not a PEM certificate");
   if (!ReadFile(key_path, &text, &why)) return Status(StatusCode::kIoError, key_path + ": " + why);
@@ -373,10 +387,12 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
     if (!key) problems.push_back({f.key, "not a PEM private key (or encrypted)"});
   }
   if (identity_ca) {
-    if (auto p = DateProblem(identity_ca.get(), now_unix_s); !p.empty()) problems.push_back({f.identity_ca, p});
+    if (auto p = DateProblem(identity_ca.get(), now_unix_s); !p.empty())
+      problems.push_back({f.identity_ca, p});
   }
   if (permissions_ca) {
-    if (auto p = DateProblem(permissions_ca.get(), now_unix_s); !p.empty()) problems.push_back({f.permissions_ca, p});
+    if (auto p = DateProblem(permissions_ca.get(), now_unix_s); !p.empty())
+      problems.push_back({f.permissions_ca, p});
   }
   std::string subject;
   if (cert) {
@@ -394,8 +410,8 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
         const int err = X509_STORE_CTX_get_error(ctx.get());
         // Date problems are reported above with the dates; name the others.
         if (err != X509_V_ERR_CERT_HAS_EXPIRED && err != X509_V_ERR_CERT_NOT_YET_VALID) {
-          problems.push_back({f.cert, std::string("not issued by the identity CA in ") + f.identity_ca + ": " +
-                                          X509_verify_cert_error_string(err)});
+          problems.push_back({f.cert, std::string("not issued by the identity CA in ") + f.identity_ca +
+                                          ": " + X509_verify_cert_error_string(err)});
         }
       }
       ERR_clear_error();
@@ -425,9 +441,11 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
         if (not_before < 0 || not_after < 0) {
           problems.push_back({f.permissions, "grant for " + subject + " has no readable validity dates"});
         } else if (now_unix_s < not_before) {
-          problems.push_back({f.permissions, "grant for " + subject + " not valid before " + FormatUtc(not_before) + " UTC"});
+          problems.push_back({f.permissions, "grant for " + subject + " not valid before " +
+                                                 FormatUtc(not_before) + " UTC"});
         } else if (now_unix_s > not_after) {
-          problems.push_back({f.permissions, "grant for " + subject + " expired on " + FormatUtc(not_after) + " UTC"});
+          problems.push_back(
+              {f.permissions, "grant for " + subject + " expired on " + FormatUtc(not_after) + " UTC"});
         }
         break;
       }
@@ -440,7 +458,7 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
 bool RoleRules(const std::string& role, Rules* rules) {
   // Wire names (rt/...): DDS Security matches the DDS topic name, not the ROS name.
   // The vehicle's ROS 2 standard outputs (docs/ROS2.md) are views too.
-  const std::vector<std::string> ros2_outputs = {"rt/odom",        "rt/tf",          "rt/tf_static",
+  const std::vector<std::string> ros2_outputs = {"rt/odom",         "rt/tf",          "rt/tf_static",
                                                  "rt/joint_states", "rt/diagnostics", "rt/robot_description"};
   std::vector<std::string> views = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics",
                                     "rt/rover/dashboard/*", "rt/rover/sim/truth"};
@@ -487,10 +505,14 @@ std::string GovernanceXml(int domain_min, int domain_max) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
        "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\"\n"
-       "     xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
+       "     "
+       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
+       "omg_shared_ca_governance.xsd\">\n"
        "  <domain_access_rules>\n"
        "    <domain_rule>\n"
-       "      <domains><id_range><min>" << domain_min << "</min><max>" << domain_max << "</max></id_range></domains>\n"
+       "      <domains><id_range><min>"
+    << domain_min << "</min><max>" << domain_max
+    << "</max></id_range></domains>\n"
        "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
        "      <enable_join_access_control>true</enable_join_access_control>\n"
        "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -501,7 +523,9 @@ std::string GovernanceXml(int domain_min, int domain_max) {
   // other topic alike: a topic that matches no rule could not be created at all.
   for (const char* expression : {"rt/rover/*", "rt/cmd_vel", "*"}) {
     x << "        <topic_rule>\n"
-         "          <topic_expression>" << expression << "</topic_expression>\n"
+         "          <topic_expression>"
+      << expression
+      << "</topic_expression>\n"
          "          <enable_discovery_protection>true</enable_discovery_protection>\n"
          "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
          "          <enable_read_access_control>true</enable_read_access_control>\n"
@@ -522,17 +546,28 @@ std::string PermissionsXml(const std::string& grant_name, const std::string& sub
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
        "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\"\n"
-       "     xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd\">\n"
+       "     "
+       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
+       "omg_shared_ca_permissions.xsd\">\n"
        "  <permissions>\n"
-       "    <grant name=\"" << XmlEscape(grant_name) << "\">\n"
-       "      <subject_name>" << XmlEscape(subject) << "</subject_name>\n"
+       "    <grant name=\""
+    << XmlEscape(grant_name)
+    << "\">\n"
+       "      <subject_name>"
+    << XmlEscape(subject)
+    << "</subject_name>\n"
        "      <validity>\n"
-       "        <not_before>" << FormatUtc(validity.not_before_unix_s) << "</not_before>\n"
-       "        <not_after>" << FormatUtc(validity.not_after_unix_s) << "</not_after>\n"
+       "        <not_before>"
+    << FormatUtc(validity.not_before_unix_s)
+    << "</not_before>\n"
+       "        <not_after>"
+    << FormatUtc(validity.not_after_unix_s)
+    << "</not_after>\n"
        "      </validity>\n";
   if (!rules.publish.empty() || !rules.subscribe.empty()) {
     x << "      <allow_rule>\n"
-         "        <domains><id_range><min>" << domain_min << "</min><max>" << domain_max << "</max></id_range></domains>\n";
+         "        <domains><id_range><min>"
+      << domain_min << "</min><max>" << domain_max << "</max></id_range></domains>\n";
     if (!rules.publish.empty()) {
       x << "        <publish>\n          <topics>\n";
       for (const auto& t : rules.publish) x << "            <topic>" << XmlEscape(t) << "</topic>\n";
@@ -556,7 +591,8 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
   for (const char* which : {"identity_ca", "permissions_ca"}) {
     const std::string key_path = keystore + "/private/" + which + ".key.pem";
     if (fs::exists(key_path)) {
-      return Status(StatusCode::kInvalidArgument, key_path + ": exists; refusing to replace a CA (every enclave would be invalidated)");
+      return Status(StatusCode::kInvalidArgument,
+                    key_path + ": exists; refusing to replace a CA (every enclave would be invalidated)");
     }
   }
   if (auto s = MakeDirs(keystore + "/public", 0755); !s.ok()) return s;
@@ -564,12 +600,18 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
   if (auto s = MakeDirs(keystore + "/enclaves", 0755); !s.ok()) return s;
   for (const char* which : {"identity_ca", "permissions_ca"}) {
     auto key = NewKey();
-    if (!key) return Status(StatusCode::kInternal, std::string("cannot generate the ") + which + " key: " + OpenSslError());
+    if (!key)
+      return Status(StatusCode::kInternal,
+                    std::string("cannot generate the ") + which + " key: " + OpenSslError());
     auto cert = MakeCert(std::string("roverlink ") + which, options.organization, key.get(), nullptr, nullptr,
                          options.ca_validity, true);
-    if (!cert) return Status(StatusCode::kInternal, std::string("cannot create the ") + which + " certificate: " + OpenSslError());
-    if (auto s = WriteFile(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600); !s.ok()) return s;
-    if (auto s = WriteFile(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644); !s.ok()) return s;
+    if (!cert)
+      return Status(StatusCode::kInternal,
+                    std::string("cannot create the ") + which + " certificate: " + OpenSslError());
+    if (auto s = WriteFile(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600); !s.ok())
+      return s;
+    if (auto s = WriteFile(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644); !s.ok())
+      return s;
   }
   if (auto s = WriteFile(keystore + "/enclaves/governance.xml",
                          GovernanceXml(options.domain_min, options.domain_max), 0644);
@@ -597,10 +639,12 @@ Status ResignGovernance(const std::string& keystore) {
   return Status::Ok();
 }
 
-Status CreateEnclave(const std::string& keystore, const std::string& raw_name, const EnclaveOptions& options) {
+Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
+                     const EnclaveOptions& options) {
   const std::string name = Normalize(raw_name);
   if (!ValidEnclaveName(name)) {
-    return Status(StatusCode::kInvalidArgument, "invalid enclave name '" + raw_name + "' (letters, digits, _ - . and / between parts)");
+    return Status(StatusCode::kInvalidArgument,
+                  "invalid enclave name '" + raw_name + "' (letters, digits, _ - . and / between parts)");
   }
   if (options.validity.not_after_unix_s <= options.validity.not_before_unix_s) {
     return Status(StatusCode::kInvalidArgument, "enclave '" + name + "': validity ends before it starts");
@@ -612,7 +656,8 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name, c
   if (auto s = MakeDirs(f.dir, 0755); !s.ok()) return s;
 
   auto key = NewKey();
-  if (!key) return Status(StatusCode::kInternal, "cannot generate a key for '" + name + "': " + OpenSslError());
+  if (!key)
+    return Status(StatusCode::kInternal, "cannot generate a key for '" + name + "': " + OpenSslError());
   // The organisation of the identity CA, so every subject reads CN=<enclave>,O=<org>.
   std::string organization = "roverlink";
   const X509_NAME* ca_name = X509_get_subject_name(identity.cert.get());
@@ -620,11 +665,14 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name, c
   if (X509_NAME_get_text_by_NID(const_cast<X509_NAME*>(ca_name), NID_organizationName, org, sizeof org) > 0) {
     organization = org;
   }
-  auto cert = MakeCert(name, organization, key.get(), identity.cert.get(), identity.key.get(), options.validity, false);
-  if (!cert) return Status(StatusCode::kInternal, "cannot create the certificate of '" + name + "': " + OpenSslError());
+  auto cert = MakeCert(name, organization, key.get(), identity.cert.get(), identity.key.get(),
+                       options.validity, false);
+  if (!cert)
+    return Status(StatusCode::kInternal,
+                  "cannot create the certificate of '" + name + "': " + OpenSslError());
   const std::string subject = NameRfc2253(X509_get_subject_name(cert.get()));
-  const std::string xml = PermissionsXml(name, subject, options.rules, options.validity, options.domain_min,
-                                         options.domain_max);
+  const std::string xml =
+      PermissionsXml(name, subject, options.rules, options.validity, options.domain_min, options.domain_max);
   std::string signed_permissions;
   if (!SignSmime(xml, permissions.cert.get(), permissions.key.get(), &signed_permissions)) {
     return Status(StatusCode::kInternal, "cannot sign the permissions of '" + name + "': " + OpenSslError());
@@ -665,7 +713,8 @@ std::string FormatUtc(int64_t unix_s) {
 int64_t ParseUtc(const std::string& raw) {
   std::string text = raw;
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())) != 0) text.pop_back();
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())) != 0) text.erase(text.begin());
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())) != 0)
+    text.erase(text.begin());
   if (!text.empty() && text.back() == 'Z') text.pop_back();
   std::tm tm{};
   const char* end = strptime(text.c_str(), "%Y-%m-%dT%H:%M:%S", &tm);

@@ -46,7 +46,8 @@ class Keystore : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  static bool Mentions(const std::vector<Problem>& problems, const std::string& file, const std::string& words) {
+  static bool Mentions(const std::vector<Problem>& problems, const std::string& file,
+                       const std::string& words) {
     for (const auto& p : problems) {
       if (p.file == file && p.reason.find(words) != std::string::npos) return true;
     }
@@ -70,8 +71,9 @@ TEST_F(Keystore, CreatedEnclaveVerifiesAndHasTheSros2Layout) {
 
 TEST_F(Keystore, PrivateKeysAreOwnerOnly) {
   ASSERT_TRUE(Create(dir_.string(), "vehicle", "vehicle", Valid()).ok());
-  for (const auto& p : {EnclavePaths(dir_.string(), "vehicle").key, (dir_ / "private/identity_ca.key.pem").string(),
-                        (dir_ / "private/permissions_ca.key.pem").string()}) {
+  for (const auto& p :
+       {EnclavePaths(dir_.string(), "vehicle").key, (dir_ / "private/identity_ca.key.pem").string(),
+        (dir_ / "private/permissions_ca.key.pem").string()}) {
     struct stat st {};
     ASSERT_EQ(::stat(p.c_str(), &st), 0) << p;
     EXPECT_EQ(st.st_mode & 0777, 0600u) << p;

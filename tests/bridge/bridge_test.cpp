@@ -38,7 +38,8 @@ const rover::mcap::Channel* FindChannel(const rover::mcap::Reader& reader, const
 }
 
 std::int64_t WallNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -144,8 +145,8 @@ TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
   run.count = 300;
   run.rate_hz = 100.0;  // 3 s -> three or four 1 s files
   run.estop = true;     // excluded below
-  run.recorder_args = {"--split-duration", "1", "--topic", "rt/rover/*", "--exclude", "rt/rover/estop",
-                       "--compression", "none"};
+  run.recorder_args = {"--split-duration", "1",   "--topic", "rt/rover/*", "--exclude", "rt/rover/estop",
+                       "--compression",    "none"};
   RecordingResult rec;
   ASSERT_TRUE(RecordPublisherRun(run, &rec));
   const std::string stem = rec.path.substr(0, rec.path.size() - std::string(".mcap").size());
@@ -174,7 +175,8 @@ TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
 TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
   const fs::path reader_dir = ROVER_MCAP_NODE_READER_DIR;
   if (!fs::exists(reader_dir / "node_modules" / "@mcap" / "core")) {
-    GTEST_SKIP() << "node_modules missing in " << reader_dir << ": run `npm ci --prefix tests/interop/mcap_reader`";
+    GTEST_SKIP() << "node_modules missing in " << reader_dir
+                 << ": run `npm ci --prefix tests/interop/mcap_reader`";
   }
   PublisherRun run;
   run.count = 60;
@@ -235,7 +237,8 @@ struct Received {
 };
 
 // Plays `path` (state topic only) to a subscriber in this process; fills `received`.
-void PlayTo(const std::string& path, const std::vector<std::string>& extra, Received* received, std::size_t expect) {
+void PlayTo(const std::string& path, const std::vector<std::string>& extra, Received* received,
+            std::size_t expect) {
   const int domain = rover::testing::FreshDomainId();
   rover::dds::ParticipantOptions options;
   options.domain_id = domain;
@@ -243,21 +246,32 @@ void PlayTo(const std::string& path, const std::vector<std::string>& extra, Rece
   std::string error;
   auto participant = rover::dds::Participant::Create(options, &error);
   ASSERT_NE(participant, nullptr) << error;
-  const rover::topics::TopicSpec spec{"rt/rover/state", "rover::msg::VehicleState",
-                                      {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile,
-                                       1000, 0.0}};
+  const rover::topics::TopicSpec spec{
+      "rt/rover/state",
+      "rover::msg::VehicleState",
+      {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile, 1000, 0.0}};
   auto reader = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
       *participant, spec,
       [received](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
         std::lock_guard<std::mutex> lock(received->mutex);
         received->seqs.push_back(s.seq());
         received->times_s.push_back(t);
       },
       &error);
   ASSERT_NE(reader, nullptr) << error;
-  std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "play", path, "--domain", std::to_string(domain),
-                                   "--topic", "rt/rover/state", "--wait-subscribers", "1", "--wait-timeout", "20"};
+  std::vector<std::string> argv = {ROVER_BRIDGE_EXE,
+                                   "play",
+                                   path,
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--topic",
+                                   "rt/rover/state",
+                                   "--wait-subscribers",
+                                   "1",
+                                   "--wait-timeout",
+                                   "20"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   const auto play = RunCommand(argv, 60s);
   ASSERT_EQ(play.exit_code, 0) << play.log;
@@ -303,15 +317,18 @@ TEST(BridgeRecover, KillNineLosesAtMostTheFlushInterval) {
   constexpr double kFlushS = 0.5;
   rover::testing::ProcessOptions recorder_options;
   recorder_options.log_path = TempPath("recorder.log");
-  auto recorder = rover::testing::Process::Start({ROVER_BRIDGE_EXE, "record", "--domain", std::to_string(domain), "-o",
-                                                  path, "--flush-interval", "0.5", "--progress-interval", "1"},
-                                                 recorder_options);
+  auto recorder =
+      rover::testing::Process::Start({ROVER_BRIDGE_EXE, "record", "--domain", std::to_string(domain), "-o",
+                                      path, "--flush-interval", "0.5", "--progress-interval", "1"},
+                                     recorder_options);
   ASSERT_NE(recorder, nullptr);
-  auto publisher = rover::testing::Process::Start({ROVER_BRIDGE_PUBLISHER, "--domain", std::to_string(domain),
-                                                   "--count", "100000", "--rate", "200", "--reliable", "--keep-all"});
+  auto publisher =
+      rover::testing::Process::Start({ROVER_BRIDGE_PUBLISHER, "--domain", std::to_string(domain), "--count",
+                                      "100000", "--rate", "200", "--reliable", "--keep-all"});
   ASSERT_NE(publisher, nullptr);
   ASSERT_TRUE(rover::testing::WaitUntil(
-      [&] { return rover::testing::ReadFile(publisher->log_path()).find("matched") != std::string::npos; }, 30s))
+      [&] { return rover::testing::ReadFile(publisher->log_path()).find("matched") != std::string::npos; },
+      30s))
       << publisher->LogTail();
   // Let it record a few flush intervals' worth, then kill it without warning.
   std::this_thread::sleep_for(3s);
@@ -403,7 +420,8 @@ TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
   const std::string empty = TempPath("empty.mcap");
   WriteBytes(empty, {});
   const std::string truncated = TempPath("truncated.mcap");
-  WriteBytes(truncated, std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
+  WriteBytes(truncated,
+             std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
   const std::string corrupt = TempPath("bitflip.mcap");
   {
     auto flipped = bytes;
@@ -447,7 +465,8 @@ TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
     ASSERT_TRUE(result.exit_code.has_value()) << "hung: " << result.log;
     EXPECT_EQ(*result.exit_code, c.exit_code) << result.log;  // a crash would be 128 + signal
     std::string lower = result.log;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char ch) { return std::tolower(ch); });
     std::string says = c.says;
     std::transform(says.begin(), says.end(), says.begin(), [](unsigned char ch) { return std::tolower(ch); });
     EXPECT_NE(lower.find(says), std::string::npos) << result.log;

@@ -30,7 +30,8 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 struct MatchListener final : fdds::DataWriterListener {
-  void on_publication_matched(fdds::DataWriter* /*writer*/, const fdds::PublicationMatchedStatus& s) override {
+  void on_publication_matched(fdds::DataWriter* /*writer*/,
+                              const fdds::PublicationMatchedStatus& s) override {
     matched.store(s.current_count);
   }
   std::atomic<int> matched{0};
@@ -44,7 +45,8 @@ struct Output {
 fdds::DataWriterQos Qos(bool reliable, bool transient_local, bool keep_all) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  qos.durability().kind =
+      transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   if (keep_all) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     qos.resource_limits().max_samples = 100000;
@@ -65,7 +67,8 @@ fdds::DataWriterQos Qos(bool reliable, bool transient_local, bool keep_all) {
 }
 
 std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -87,9 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "VehicleState samples")->check(CLI::NonNegativeNumber);
   app.add_option("--rate", rate_hz, "[Hz]")->check(CLI::PositiveNumber);
   app.add_flag("--reliable", reliable, "reliable state writer (the contract's is best effort)");
-  app.add_flag("--keep-all", keep_all, "KEEP_ALL history on the state writer (write blocks, never overwrites)");
+  app.add_flag("--keep-all", keep_all,
+               "KEEP_ALL history on the state writer (write blocks, never overwrites)");
   app.add_flag("--estop", estop, "publish one transient-local EmergencyStop first");
-  app.add_flag("--unknown", unknown, std::string("also publish raw samples typed ") + rover::bridge_test::kUnknownType);
+  app.add_flag("--unknown", unknown,
+               std::string("also publish raw samples typed ") + rover::bridge_test::kUnknownType);
   app.add_option("--wait-readers", wait_readers, "readers each writer waits for before publishing");
   app.add_option("--match-timeout", match_timeout_s, "[s]");
   app.add_option("--linger", linger_s, "[s] stay after the last sample");
@@ -109,7 +114,8 @@ int main(int argc, char** argv) {
 
   Output estop_out;
   if (estop) {
-    auto* topic = participant->GetTopic(std::string(rover::topics::kEstop.name), new rover::msg::EmergencyStopPubSubType());
+    auto* topic = participant->GetTopic(std::string(rover::topics::kEstop.name),
+                                        new rover::msg::EmergencyStopPubSubType());
     estop_out.writer = publisher->create_datawriter(topic, Qos(true, true, false), estop_out.listener.get());
     if (topic == nullptr || estop_out.writer == nullptr) return 1;
     rover::msg::EmergencyStop e;
@@ -126,9 +132,11 @@ int main(int argc, char** argv) {
 
   Output state_out;
   {
-    auto* topic = participant->GetTopic(std::string(rover::topics::kState.name), new rover::msg::VehicleStatePubSubType());
+    auto* topic = participant->GetTopic(std::string(rover::topics::kState.name),
+                                        new rover::msg::VehicleStatePubSubType());
     if (topic == nullptr) return 1;
-    state_out.writer = publisher->create_datawriter(topic, Qos(reliable, false, keep_all), state_out.listener.get());
+    state_out.writer =
+        publisher->create_datawriter(topic, Qos(reliable, false, keep_all), state_out.listener.get());
     if (state_out.writer == nullptr) return 1;
   }
   Output unknown_out;
@@ -136,12 +144,14 @@ int main(int argc, char** argv) {
     auto* topic = participant->GetTopic(rover::bridge_test::kUnknownTopic,
                                         new rover::record::RawType(rover::bridge_test::kUnknownType, false));
     if (topic == nullptr) return 1;
-    unknown_out.writer = publisher->create_datawriter(topic, Qos(true, false, true), unknown_out.listener.get());
+    unknown_out.writer =
+        publisher->create_datawriter(topic, Qos(true, false, true), unknown_out.listener.get());
     if (unknown_out.writer == nullptr) return 1;
   }
 
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                std::chrono::duration<double>(match_timeout_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(match_timeout_s));
   for (Output* out : {&state_out, &unknown_out}) {
     if (out->writer == nullptr) continue;
     while (out->listener->matched.load() < wait_readers) {
@@ -164,7 +174,8 @@ int main(int argc, char** argv) {
     // Paced in 1 ms steps (ten samples per step at 10 kHz): a sleep per 100 us sample
     // costs more than the write on a loaded host, and late wake-ups turn into bursts anyway.
     const auto due = start + period * (i - 1);
-    if (due > std::chrono::steady_clock::now() + std::chrono::milliseconds(1) || period > std::chrono::milliseconds(1)) {
+    if (due > std::chrono::steady_clock::now() + std::chrono::milliseconds(1) ||
+        period > std::chrono::milliseconds(1)) {
       std::this_thread::sleep_until(due);
     }
     const auto seq = static_cast<std::uint64_t>(i);
@@ -180,11 +191,12 @@ int main(int argc, char** argv) {
   }
   const double send_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (Output* out : {&estop_out, &state_out, &unknown_out}) {
-    if (out->writer != nullptr) (void)out->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30.0));
+    if (out->writer != nullptr)
+      (void)out->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30.0));
   }
   const double acked_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("published %d failed %d in %.2f s (%.0f Hz achieved), all acknowledged after %.2f s\n", count, failed,
-              send_s, send_s > 0.0 ? count / send_s : 0.0, acked_s);
+  std::printf("published %d failed %d in %.2f s (%.0f Hz achieved), all acknowledged after %.2f s\n", count,
+              failed, send_s, send_s > 0.0 ? count / send_s : 0.0, acked_s);
   std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
   for (Output* out : {&estop_out, &state_out, &unknown_out}) {

@@ -33,21 +33,23 @@ RunResult RunCommand(const std::vector<std::string>& argv, std::chrono::millisec
 
 std::string TempPath(const std::string& name) {
   static std::atomic<int> counter{0};
-  return ::testing::TempDir() + "bridge-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + name;
+  return ::testing::TempDir() + "bridge-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
+         "-" + name;
 }
 
 bool RecordPublisherRun(const PublisherRun& run, RecordingResult* out) {
   out->domain = rover::testing::FreshDomainId();
   out->path = TempPath("recording.mcap");
   const std::string domain = std::to_string(out->domain);
-  std::vector<std::string> publisher_argv = {ROVER_BRIDGE_PUBLISHER, "--domain", domain, "--count",
-                                             std::to_string(run.count), "--rate", std::to_string(run.rate_hz)};
+  std::vector<std::string> publisher_argv = {
+      ROVER_BRIDGE_PUBLISHER,     "--domain", domain, "--count", std::to_string(run.count), "--rate",
+      std::to_string(run.rate_hz)};
   if (run.reliable) publisher_argv.push_back("--reliable");
   if (run.keep_all) publisher_argv.push_back("--keep-all");
   if (run.estop) publisher_argv.push_back("--estop");
   if (run.unknown) publisher_argv.push_back("--unknown");
-  std::vector<std::string> recorder_argv = {ROVER_BRIDGE_EXE, "record", "--domain", domain, "-o", out->path,
-                                            "--progress-interval", "1"};
+  std::vector<std::string> recorder_argv = {
+      ROVER_BRIDGE_EXE, "record", "--domain", domain, "-o", out->path, "--progress-interval", "1"};
   recorder_argv.insert(recorder_argv.end(), run.recorder_args.begin(), run.recorder_args.end());
 
   std::unique_ptr<rover::testing::Process> publisher;
@@ -61,7 +63,10 @@ bool RecordPublisherRun(const PublisherRun& run, RecordingResult* out) {
     publisher = rover::testing::Process::Start(publisher_argv, publisher_options);
     if (!publisher) return ADD_FAILURE() << "cannot start the publisher", false;
     if (!rover::testing::WaitUntil(
-            [&] { return rover::testing::ReadFile(publisher->log_path()).find("estop published") != std::string::npos; },
+            [&] {
+              return rover::testing::ReadFile(publisher->log_path()).find("estop published") !=
+                     std::string::npos;
+            },
             20s)) {
       out->publisher_log = publisher->LogTail();
       return ADD_FAILURE() << "publisher did not publish the e-stop:\n" << out->publisher_log, false;
@@ -82,11 +87,14 @@ bool RecordPublisherRun(const PublisherRun& run, RecordingResult* out) {
   out->recorder_log = rover::testing::ReadFile(recorder->log_path());
   if (publisher_exit != 0) {
     return ADD_FAILURE() << "publisher exit " << publisher_exit.value_or(-1) << ":\n"
-                         << out->publisher_log << "\nrecorder:\n" << out->recorder_log,
+                         << out->publisher_log << "\nrecorder:\n"
+                         << out->recorder_log,
            false;
   }
   if (recorder_exit != 0) {
-    return ADD_FAILURE() << "recorder exit " << recorder_exit.value_or(-1) << ":\n" << out->recorder_log, false;
+    return ADD_FAILURE() << "recorder exit " << recorder_exit.value_or(-1) << ":\n"
+                         << out->recorder_log,
+           false;
   }
   return true;
 }
@@ -118,7 +126,8 @@ std::vector<StateMessage> ReadStates(const std::string& path, const std::string&
     return true;
   });
   if (!read.ok() || decode_failed) {
-    ADD_FAILURE() << path << ": " << (decode_failed ? "a VehicleState payload does not decode" : read.ToString());
+    ADD_FAILURE() << path << ": "
+                  << (decode_failed ? "a VehicleState payload does not decode" : read.ToString());
     return {};
   }
   return out;

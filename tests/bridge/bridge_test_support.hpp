@@ -18,7 +18,8 @@ struct RunResult {
 };
 
 /// Runs a command to completion (killing it after `timeout`).
-RunResult RunCommand(const std::vector<std::string>& argv, std::chrono::milliseconds timeout = std::chrono::seconds(60));
+RunResult RunCommand(const std::vector<std::string>& argv,
+                     std::chrono::milliseconds timeout = std::chrono::seconds(60));
 
 /// A fresh path under the test temp dir.
 std::string TempPath(const std::string& name);
@@ -28,8 +29,8 @@ struct PublisherRun {
   double rate_hz = 50.0;
   bool reliable = true;
   bool keep_all = true;
-  bool estop = false;    ///< published before the recorder starts (late joiner)
-  bool unknown = false;  ///< a topic of a type the contract does not know
+  bool estop = false;                      ///< published before the recorder starts (late joiner)
+  bool unknown = false;                    ///< a topic of a type the contract does not know
   std::vector<std::string> recorder_args;  ///< extra `record` arguments
 };
 

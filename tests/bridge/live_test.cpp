@@ -48,15 +48,16 @@ class LiveTest : public ::testing::Test {
   }
 
   void StartVehicle() {
-    vehicle_ = Process::Start(
-        rover::testing::VehicleArgv(ROVER_VEHICLE_BIN, domain_, {"--vehicle-id", "rover1", "--course", "flat"}));
+    vehicle_ = Process::Start(rover::testing::VehicleArgv(ROVER_VEHICLE_BIN, domain_,
+                                                          {"--vehicle-id", "rover1", "--course", "flat"}));
     ASSERT_TRUE(vehicle_);
   }
 
   // Starts the bridge on a free port (--port 0) and reads the URL it prints.
   void StartBridge(std::vector<std::string> extra) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "live", "--domain", std::to_string(domain_), "--port", "0",
-                                     "--progress-interval", "1"};
+    std::vector<std::string> argv = {ROVER_BRIDGE_EXE,        "live",   "--domain",
+                                     std::to_string(domain_), "--port", "0",
+                                     "--progress-interval",   "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     StartBridgeProcess(argv);
   }
@@ -72,8 +73,15 @@ class LiveTest : public ::testing::Test {
 
   std::unique_ptr<Process> StartClient(const std::string& mode, const std::string& out,
                                        std::vector<std::string> extra, const std::string& url = "") {
-    std::vector<std::string> argv = {"/usr/bin/env", "node", (kClientDir / "ws_client.mjs").string(), "--url",
-                                     url.empty() ? url_ : url, "--mode", mode, "--out", out};
+    std::vector<std::string> argv = {"/usr/bin/env",
+                                     "node",
+                                     (kClientDir / "ws_client.mjs").string(),
+                                     "--url",
+                                     url.empty() ? url_ : url,
+                                     "--mode",
+                                     mode,
+                                     "--out",
+                                     out};
     argv.insert(argv.end(), extra.begin(), extra.end());
     rover::testing::ProcessOptions options;
     options.extra_env = {"NODE_TLS_REJECT_UNAUTHORIZED=0"};  // the TLS test's self-signed certificate
@@ -96,14 +104,17 @@ class LiveTest : public ::testing::Test {
     json j = json::parse(text, nullptr, false);
     EXPECT_FALSE(j.is_discarded()) << "client output: " << text << "\n" << client.LogTail();
     if (j.is_discarded()) return json{};
-    EXPECT_EQ(code.value_or(-1), 0) << j.dump(1) << "\n" << client.LogTail() << "\nbridge:\n" << bridge_->LogTail();
+    EXPECT_EQ(code.value_or(-1), 0) << j.dump(1) << "\n"
+                                    << client.LogTail() << "\nbridge:\n"
+                                    << bridge_->LogTail();
     return j;
   }
 
   // Waits until the vehicle's state is advertised (the vehicle is up and discovered).
   void WaitForState() {
-    const json j = RunClient("watch", {"--topics", "rt/rover/state", "--seconds", "0.5", "--wait-topics",
-                                       "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms"},
+    const json j = RunClient("watch",
+                             {"--topics", "rt/rover/state", "--seconds", "0.5", "--wait-topics",
+                              "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms"},
                              30s);
     ASSERT_TRUE(j.contains("topics")) << j.dump(1);
   }
@@ -136,23 +147,23 @@ TEST_F(LiveTest, StreamsStateAtFullRateAndTheScene) {
   StartVehicle();
   StartBridge({});
   WaitForState();
-  const json j = RunClient("watch",
-                           {"--topics", "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms", "--seconds",
-                            "5"},
-                           30s);
+  const json j = RunClient(
+      "watch",
+      {"--topics", "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms", "--seconds", "5"}, 30s);
   ASSERT_TRUE(j.contains("stats")) << j.dump(1);
   EXPECT_EQ(j["serverInfo"]["name"], "rover-bridge");
   EXPECT_EQ(j["serverInfo"]["capabilities"].size(), 0u) << "clientPublish must be off by default";
   const auto& topics = j["topics"];
-  for (const char* t : {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics", "rt/rover/scene/update",
-                        "rt/rover/scene/transforms", "rt/rover/bridge/live"}) {
-    EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end()) << t << " not advertised: " << topics.dump();
+  for (const char* t : {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics",
+                        "rt/rover/scene/update", "rt/rover/scene/transforms", "rt/rover/bridge/live"}) {
+    EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end())
+        << t << " not advertised: " << topics.dump();
   }
   const auto& state = j["stats"]["rt/rover/state"];
   EXPECT_EQ(state["decodeErrors"], 0) << state.dump();
   EXPECT_GE(state["rateHz"].get<double>(), 45.0) << state.dump();
-  std::printf("state %.1f Hz, scene update %.1f Hz, transforms %.1f Hz over 5 s\n", state["rateHz"].get<double>(),
-              j["stats"]["rt/rover/scene/update"]["rateHz"].get<double>(),
+  std::printf("state %.1f Hz, scene update %.1f Hz, transforms %.1f Hz over 5 s\n",
+              state["rateHz"].get<double>(), j["stats"]["rt/rover/scene/update"]["rateHz"].get<double>(),
               j["stats"]["rt/rover/scene/transforms"]["rateHz"].get<double>());
   const auto& update = j["stats"]["rt/rover/scene/update"];
   EXPECT_GT(update["count"].get<int>(), 10) << update.dump();
@@ -167,7 +178,8 @@ TEST_F(LiveTest, StreamsStateAtFullRateAndTheScene) {
   EXPECT_EQ(tf["decodeErrors"], 0) << tf.dump();
   const auto& frames = tf["sample"]["frames"];
   EXPECT_NE(std::find(frames.begin(), frames.end(), "world->body"), frames.end()) << frames.dump();
-  EXPECT_NE(std::find(frames.begin(), frames.end(), "pod_front->contact_front"), frames.end()) << frames.dump();
+  EXPECT_NE(std::find(frames.begin(), frames.end(), "pod_front->contact_front"), frames.end())
+      << frames.dump();
 }
 
 TEST_F(LiveTest, AllowedPublishDrivesTheVehicleOtherTopicsAreRefused) {
@@ -179,17 +191,21 @@ TEST_F(LiveTest, AllowedPublishDrivesTheVehicleOtherTopicsAreRefused) {
   EXPECT_TRUE(HasStatusContaining(refused["newStatuses"], "not allowed")) << refused.dump(1);
   ASSERT_TRUE(refused["after"].is_object()) << refused.dump(1);
   EXPECT_NE(refused["after"]["command_source"], "cmd_vel");
-  EXPECT_LT(std::abs(refused["after"]["position_x"].get<double>() - refused["before"]["position_x"].get<double>()),
-            0.02);
+  EXPECT_LT(
+      std::abs(refused["after"]["position_x"].get<double>() - refused["before"]["position_x"].get<double>()),
+      0.02);
 
-  const json j = RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "3"}, 30s);
+  const json j =
+      RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "3"}, 30s);
   ASSERT_TRUE(j["after"].is_object()) << j.dump(1);
-  EXPECT_NE(std::find(j["serverInfo"]["capabilities"].begin(), j["serverInfo"]["capabilities"].end(), "clientPublish"),
+  EXPECT_NE(std::find(j["serverInfo"]["capabilities"].begin(), j["serverInfo"]["capabilities"].end(),
+                      "clientPublish"),
             j["serverInfo"]["capabilities"].end());
   for (const auto& s : j["newStatuses"]) EXPECT_NE(s["level"], 2) << s.dump();
   EXPECT_EQ(j["after"]["command_source"], "cmd_vel") << j.dump(1);
   EXPECT_GT(j["after"]["measured_vx"].get<double>(), 0.15) << j.dump(1);
-  EXPECT_GT(j["after"]["position_x"].get<double>() - j["before"]["position_x"].get<double>(), 0.4) << j.dump(1);
+  EXPECT_GT(j["after"]["position_x"].get<double>() - j["before"]["position_x"].get<double>(), 0.4)
+      << j.dump(1);
 
   // cdr encoding, written by Foxglove's own OMG IDL writer, is accepted too.
   const json cdr = RunClient("publish", {"--encoding", "cdr", "--vx", "0.2", "--seconds", "1"}, 30s);
@@ -201,7 +217,8 @@ TEST_F(LiveTest, PublishIsRefusedByDefault) {
   StartVehicle();
   StartBridge({});
   WaitForState();
-  const json j = RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "2"}, 30s);
+  const json j =
+      RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "2"}, 30s);
   ASSERT_TRUE(j["after"].is_object()) << j.dump(1);
   EXPECT_TRUE(HasStatusContaining(j["newStatuses"], "client publish is disabled")) << j.dump(1);
   EXPECT_NE(j["after"]["command_source"], "cmd_vel");
@@ -242,8 +259,9 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
   const std::string stall_out = Temp("stalled.json");
   const std::string watch_out = Temp("healthy.json");
   auto stalled = StartClient("watch", stall_out,
-                             {"--topics", "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms,"
-                                          "rt/rover/description,rt/rover/diagnostics",
+                             {"--topics",
+                              "rt/rover/state,rt/rover/scene/update,rt/rover/scene/transforms,"
+                              "rt/rover/description,rt/rover/diagnostics",
                               "--seconds", "13", "--stall-after", "1", "--stall-for", "10"});
   ASSERT_TRUE(stalled);
   std::this_thread::sleep_for(1500ms);  // the stall begins
@@ -264,16 +282,20 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
   const std::string log = rover::testing::ReadFile(bridge_->log_path());
   const std::regex dropped_re(R"(client [0-9]+ \S+: [0-9]+ sent, ([0-9]+) dropped)");
   long max_dropped = 0;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), dropped_re); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), dropped_re); it != std::sregex_iterator();
+       ++it) {
     max_dropped = std::max(max_dropped, std::stol((*it)[1]));
   }
   EXPECT_GT(max_dropped, 50) << bridge_->LogTail();
   int min_bucket = 1 << 30;
   for (const auto& n : seen["buckets"]) min_bucket = std::min(min_bucket, n.get<int>());
-  std::printf("stalled client: %ld dropped; healthy client %.1f Hz, slowest second %d; bridge VmRSS %ld -> max %ld KiB\n",
-              max_dropped, seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), min_bucket, rss_start, rss_max);
+  std::printf(
+      "stalled client: %ld dropped; healthy client %.1f Hz, slowest second %d; bridge VmRSS %ld -> max %ld "
+      "KiB\n",
+      max_dropped, seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), min_bucket, rss_start, rss_max);
   // Bounded: the send buffer is 64 KiB; allow generous slack for allocator noise.
-  EXPECT_LT(rss_max - rss_start, 32 * 1024) << "bridge RSS grew from " << rss_start << " to " << rss_max << " KiB";
+  EXPECT_LT(rss_max - rss_start, 32 * 1024)
+      << "bridge RSS grew from " << rss_start << " to " << rss_max << " KiB";
   // After the stall the stalled client is served again.
   EXPECT_GT(s["stats"]["rt/rover/state"]["count"].get<int>(), s["stalledCount"].get<int>()) << s.dump(1);
 }
@@ -281,14 +303,14 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
 TEST_F(LiveTest, ServesOverTlsWithASelfSignedCertificate) {
   const std::string cert = Temp("cert.pem");
   const std::string key = Temp("key.pem");
-  const std::string cmd = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=127.0.0.1 -keyout '" + key +
-                          "' -out '" + cert + "' >/dev/null 2>&1";
+  const std::string cmd = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=127.0.0.1 -keyout '" +
+                          key + "' -out '" + cert + "' >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "openssl failed";
   StartVehicle();
   StartBridge({"--tls-cert", cert, "--tls-key", key});
   ASSERT_EQ(url_.rfind("wss://", 0), 0u) << url_;
-  const json j = RunClient("watch", {"--topics", "rt/rover/state", "--seconds", "2", "--wait-topics", "rt/rover/state"},
-                           30s);
+  const json j = RunClient(
+      "watch", {"--topics", "rt/rover/state", "--seconds", "2", "--wait-topics", "rt/rover/state"}, 30s);
   EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 40) << j.dump(1);
   // Plain ws:// to a TLS server does not connect.
   const std::string plain = "ws://" + url_.substr(6);
@@ -317,7 +339,8 @@ TEST_F(LiveTest, MaxClientsAndOptionErrors) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"--allow-publish", "rt/rover/state"},
                                                                 {"--tls-cert", ROVER_BRIDGE_EXE},
                                                                 {"--address", "not-an-address"}}) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "live", "--domain", std::to_string(domain_), "--port", "0"};
+    std::vector<std::string> argv = {ROVER_BRIDGE_EXE,        "live",   "--domain",
+                                     std::to_string(domain_), "--port", "0"};
     argv.insert(argv.end(), args.begin(), args.end());
     auto p = Process::Start(argv);
     ASSERT_TRUE(p);
@@ -349,11 +372,22 @@ TEST_F(LiveTest, VanishedTopicsAreUnadvertised) {
 TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
   StartVehicle();
   const std::string mcap = Temp("live.mcap");
-  std::vector<std::string> argv = {ROVER_BRIDGE_EXE, "record", "--domain", std::to_string(domain_), "-o", mcap,
-                                   "--live", "--scene", "--port", "0", "--duration", "8"};
+  std::vector<std::string> argv = {ROVER_BRIDGE_EXE,
+                                   "record",
+                                   "--domain",
+                                   std::to_string(domain_),
+                                   "-o",
+                                   mcap,
+                                   "--live",
+                                   "--scene",
+                                   "--port",
+                                   "0",
+                                   "--duration",
+                                   "8"};
   StartBridgeProcess(argv);
-  const json j = RunClient("watch", {"--topics", "rt/rover/state,rt/rover/scene/update", "--seconds", "2",
-                                     "--wait-topics", "rt/rover/state,rt/rover/scene/update"},
+  const json j = RunClient("watch",
+                           {"--topics", "rt/rover/state,rt/rover/scene/update", "--seconds", "2",
+                            "--wait-topics", "rt/rover/state,rt/rover/scene/update"},
                            30s);
   EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 60) << j.dump(1);
   EXPECT_GT(j["stats"]["rt/rover/scene/update"]["count"].get<int>(), 5) << j.dump(1);
@@ -364,7 +398,8 @@ TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
   ASSERT_TRUE(info);
   EXPECT_EQ(info->Wait(30s).value_or(-1), 0) << info->LogTail();
   const std::string text = rover::testing::ReadFile(info->log_path());
-  for (const char* topic : {"\"rt/rover/state\"", "\"rt/rover/scene/update\"", "\"rt/rover/scene/transforms\""}) {
+  for (const char* topic :
+       {"\"rt/rover/state\"", "\"rt/rover/scene/update\"", "\"rt/rover/scene/transforms\""}) {
     EXPECT_NE(text.find(topic), std::string::npos) << topic << " not recorded:\n" << text.substr(0, 2000);
   }
 }

@@ -32,7 +32,8 @@ TEST(DdsTwoProcess, DeliversOrderedSamplesOverTheDefaultProfile) {
 
   std::mutex mutex;
   std::vector<uint64_t> seqs;
-  topics::TopicSpec spec{"rt/test/ordered", topics::kRoverCmd.type_name,
+  topics::TopicSpec spec{"rt/test/ordered",
+                         topics::kRoverCmd.type_name,
                          {topics::Reliability::kReliable, topics::Durability::kVolatile, kCount, 0}};
   auto reader = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
       *participant, spec,
@@ -44,8 +45,8 @@ TEST(DdsTwoProcess, DeliversOrderedSamplesOverTheDefaultProfile) {
       &error);
   ASSERT_TRUE(reader) << error;
 
-  auto peer = testing::Process::Start({ROVER_DDS_TEST_PEER, "--domain", std::to_string(domain),
-                                       "--count", std::to_string(kCount)});
+  auto peer = testing::Process::Start(
+      {ROVER_DDS_TEST_PEER, "--domain", std::to_string(domain), "--count", std::to_string(kCount)});
   ASSERT_TRUE(peer);
   const bool all = testing::WaitUntil(
       [&] {
@@ -158,12 +159,12 @@ TEST(DdsReader, AThrowingCallbackIsCountedAndNeverEscapes) {
   std::string error;
   auto participant = dds::Participant::Create(options, &error);
   ASSERT_TRUE(participant) << error;
-  topics::TopicSpec spec{"rt/test/throwing", topics::kRoverCmd.type_name,
+  topics::TopicSpec spec{"rt/test/throwing",
+                         topics::kRoverCmd.type_name,
                          {topics::Reliability::kReliable, topics::Durability::kVolatile, 10, 0}};
   auto reader = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
       *participant, spec,
-      [](const msg::BodyTwistCommand&, const dds::SampleMeta&) { throw std::runtime_error("boom"); },
-      &error);
+      [](const msg::BodyTwistCommand&, const dds::SampleMeta&) { throw std::runtime_error("boom"); }, &error);
   ASSERT_TRUE(reader) << error;
   auto writer = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, spec, &error);
   ASSERT_TRUE(writer) << error;

@@ -33,12 +33,13 @@ int main(int argc, char** argv) {
     ROVER_LOG_ERROR("{}", error);
     return 1;
   }
-  rover::topics::TopicSpec spec{"", rover::topics::kRoverCmd.type_name,
-                                {rover::topics::Reliability::kReliable,
-                                 rover::topics::Durability::kVolatile, count, 0.0}};
+  rover::topics::TopicSpec spec{
+      "",
+      rover::topics::kRoverCmd.type_name,
+      {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile, count, 0.0}};
   spec.name = topic;
-  auto writer = rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
-      *participant, spec, &error);
+  auto writer =
+      rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(*participant, spec, &error);
   if (!writer) {
     ROVER_LOG_ERROR("{}", error);
     return 1;

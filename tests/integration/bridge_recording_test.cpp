@@ -79,11 +79,14 @@ TEST_F(BridgeRecording, EverySplitFileOpensWithTheLatchedDescription) {
     // It is the file's first message: a tool opening only this file has it at once.
     mcap::Timestamp first_time = 0;
     std::string first_topic;
-    ASSERT_TRUE(reader.ReadMessages({}, [&](const mcap::MessageView& m) {
-      first_time = m.message.log_time;
-      first_topic = m.channel.topic;
-      return false;
-    }).ok());
+    ASSERT_TRUE(reader
+                    .ReadMessages({},
+                                  [&](const mcap::MessageView& m) {
+                                    first_time = m.message.log_time;
+                                    first_topic = m.channel.topic;
+                                    return false;
+                                  })
+                    .ok());
     EXPECT_EQ(first_topic, "rt/rover/description");
     EXPECT_EQ(first_time, reader.statistics().message_start_time);
   }
@@ -92,7 +95,8 @@ TEST_F(BridgeRecording, EverySplitFileOpensWithTheLatchedDescription) {
 TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack) {
   const std::string recording = (out_ / "ros2.mcap").string();
   std::string error;
-  auto cmd_vel = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*participant_, topics::kCmdVel, &error);
+  auto cmd_vel =
+      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*participant_, topics::kCmdVel, &error);
   ASSERT_TRUE(cmd_vel) << error;
   constexpr int kTwists = 10;
   const int code = RecordVehicle({"-o", recording, "--profile", "ros2"}, 3.0, [&] {
@@ -112,10 +116,10 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
   EXPECT_EQ(reader.header().profile, "ros2");
   std::map<std::string, const mcap::Channel*> channels;
   for (const auto& [id, channel] : reader.channels()) channels[channel.topic] = &channel;
-  for (const auto& [topic, type] : std::map<std::string, std::string>{
-           {"/rover/state", "rover_msgs/msg/VehicleState"},
-           {"/rover/description", "rover_msgs/msg/VehicleDescription"},
-           {"/cmd_vel", "geometry_msgs/msg/Twist"}}) {
+  for (const auto& [topic, type] :
+       std::map<std::string, std::string>{{"/rover/state", "rover_msgs/msg/VehicleState"},
+                                          {"/rover/description", "rover_msgs/msg/VehicleDescription"},
+                                          {"/cmd_vel", "geometry_msgs/msg/Twist"}}) {
     ASSERT_EQ(channels.count(topic), 1u) << topic;
     const mcap::Channel& c = *channels[topic];
     EXPECT_EQ(c.message_encoding, "cdr");
@@ -141,7 +145,8 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
         ExpectSameStateFields(v, e);
         EXPECT_EQ(v["mode_detail"].get<std::string>(), e.mode_detail());
         EXPECT_EQ(v["singular"].get<bool>(), e.singular());
-        EXPECT_EQ(v["commanded_twist"]["linear_mps"]["x"].get<double>(), e.commanded_twist().linear_mps().x());
+        EXPECT_EQ(v["commanded_twist"]["linear_mps"]["x"].get<double>(),
+                  e.commanded_twist().linear_mps().x());
         EXPECT_EQ(v["position_w_m"]["z"].get<double>(), e.position_w_m().z());
         EXPECT_EQ(v["orientation_wb"]["w"].get<double>(), e.orientation_wb().w());
         EXPECT_EQ(v["front"]["alpha_rad"].get<double>(), e.front().alpha_rad());

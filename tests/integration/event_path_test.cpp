@@ -45,16 +45,21 @@ TEST(EventPath, OneKilohertzBurstIsRateLimitedOverRealTime) {
     setpoints.push_back({w.stamp_ns(), w.wheel_rate_radps(), w.enable()});
   });
   ASSERT_TRUE(drivers.ok()) << drivers.error();
-  auto commands = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
+  auto commands =
+      dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
   ASSERT_TRUE(commands) << error;
-  auto vehicle = Process::Start(VehicleArgv(ROVER_VEHICLE_BIN, domain, {"--plant", "dds", "--log-level", "warn"}));
+  auto vehicle =
+      Process::Start(VehicleArgv(ROVER_VEHICLE_BIN, domain, {"--plant", "dds", "--log-level", "warn"}));
   ASSERT_TRUE(vehicle);
   const auto& clock = SystemClock::Instance();
   ASSERT_TRUE(commands->WaitForReaders(1, 20s)) << vehicle->LogTail();
-  ASSERT_TRUE(WaitUntil([&] {
-    std::lock_guard<std::mutex> lock(m);
-    return setpoints.size() > 50;
-  }, 20s)) << vehicle->LogTail();
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(m);
+        return setpoints.size() > 50;
+      },
+      20s))
+      << vehicle->LogTail();
 
   msg::BodyTwistCommand c;
   c.vehicle_id("rover1");

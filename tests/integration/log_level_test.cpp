@@ -36,9 +36,8 @@ std::string RunVehicle(const std::string& level) {
   if (!participant) return {};
   StateMonitor monitor(*participant, "rover1");
   EXPECT_TRUE(monitor.ok());
-  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain),
-                                 "--vehicle-id", "rover1", "--course", "flat", "--duration",
-                                 "3", "--log-level", level});
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain), "--vehicle-id",
+                                 "rover1", "--course", "flat", "--duration", "3", "--log-level", level});
   EXPECT_TRUE(vehicle);
   if (!vehicle) return {};
   // The vehicle publishes state once its writer matched our reader.

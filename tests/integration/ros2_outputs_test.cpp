@@ -36,8 +36,8 @@ class Ros2Outputs : public StackTest {};
 Eigen::Isometry3d ToIso(const nlohmann::json& t) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(t["t"][0], t["t"][1], t["t"][2]);
-  X.linear() = Eigen::Quaterniond(t["q"][3].get<double>(), t["q"][0].get<double>(),
-                                  t["q"][1].get<double>(), t["q"][2].get<double>())
+  X.linear() = Eigen::Quaterniond(t["q"][3].get<double>(), t["q"][0].get<double>(), t["q"][1].get<double>(),
+                                  t["q"][2].get<double>())
                    .normalized()
                    .toRotationMatrix();
   return X;
@@ -64,35 +64,43 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
   // The recorder has a reader on every ROS 2 topic the checks below decode (it creates
   // one per discovered topic and says so), so the drive is recorded from its start.
-  ASSERT_TRUE(WaitUntil([&] {
-    const std::string log = ReadFile(bridge->log_path());
-    for (const char* topic : {"rt/odom ", "rt/tf ", "rt/tf_static ", "rt/joint_states ", "rt/diagnostics ",
-                              "rt/robot_description "}) {
-      if (log.find(std::string("recording ") + topic) == std::string::npos) return false;
-    }
-    return true;
-  }, 20s)) << bridge->LogTail();
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        const std::string log = ReadFile(bridge->log_path());
+        for (const char* topic : {"rt/odom ", "rt/tf ", "rt/tf_static ", "rt/joint_states ",
+                                  "rt/diagnostics ", "rt/robot_description "}) {
+          if (log.find(std::string("recording ") + topic) == std::string::npos) return false;
+        }
+        return true;
+      },
+      20s))
+      << bridge->LogTail();
   // 4 s forward (the simulator's truth is along the unrolled track), then the watchdog
   // stops the rover.
-  auto cmd = Process::Start(
-      {ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5", "--duration", "4"});
+  auto cmd = Process::Start({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5", "--duration", "4"});
   ASSERT_TRUE(cmd);
   ASSERT_TRUE(cmd->Wait(30s).has_value());
-  ASSERT_TRUE(WaitUntil([&] {
-    msg::VehicleState s;
-    return monitor_->HasLatest(&s) && s.mode() == msg::MODE_STOPPED_NO_COMMAND &&
-           std::abs(s.measured_twist().linear_mps().x()) < 1e-3;
-  }, 10s)) << vehicle->LogTail();
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && s.mode() == msg::MODE_STOPPED_NO_COMMAND &&
+               std::abs(s.measured_twist().linear_mps().x()) < 1e-3;
+      },
+      10s))
+      << vehicle->LogTail();
   // A diagnostics sample published in the stopped state (the watchdog status warns).
   std::size_t diags_at_stop = 0;
   {
     std::lock_guard<std::mutex> lock(diag_mutex);
     diags_at_stop = diags.size();
   }
-  ASSERT_TRUE(WaitUntil([&] {
-    std::lock_guard<std::mutex> lock(diag_mutex);
-    return diags.size() > diags_at_stop + 1;
-  }, 10s)) << vehicle->LogTail();
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(diag_mutex);
+        return diags.size() > diags_at_stop + 1;
+      },
+      10s))
+      << vehicle->LogTail();
   vehicle->Signal(SIGINT);
   ASSERT_TRUE(vehicle->Wait(10s).has_value());
   bridge->Signal(SIGINT);
@@ -121,15 +129,16 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   const auto& odom = json["odom"].back();
   EXPECT_EQ(odom["frame"], "odom");
   EXPECT_EQ(odom["child"], "base_link");
-  const double err = std::hypot(odom["p"][0].get<double>() - truth.x(),
-                                odom["p"][1].get<double>() - truth.y());
+  const double err =
+      std::hypot(odom["p"][0].get<double>() - truth.x(), odom["p"][1].get<double>() - truth.y());
   EXPECT_GT(travelled, 1.5);
-  EXPECT_LE(err, 0.02 * travelled) << "odometry " << odom["p"] << " truth (" << truth.x() << ", "
-                                   << truth.y() << "), travelled " << travelled << " m";
+  EXPECT_LE(err, 0.02 * travelled) << "odometry " << odom["p"] << " truth (" << truth.x() << ", " << truth.y()
+                                   << "), travelled " << travelled << " m";
   std::printf("odometry error %.4f m over %.3f m travelled (%.2f %%)\n", err, travelled,
               100.0 * err / travelled);
   if (std::getenv("ROS2_OUTPUTS_DEBUG") != nullptr) {
-    for (std::size_t i = 0; i < json["odom"].size(); i += 25) std::printf("odom %s\n", json["odom"][i].dump().c_str());
+    for (std::size_t i = 0; i < json["odom"].size(); i += 25)
+      std::printf("odom %s\n", json["odom"][i].dump().c_str());
     std::printf("js %s\n", json["joint_states"].back().dump().c_str());
   }
   // The pose covariance grew along the way.
@@ -178,9 +187,12 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
     config.front.beta_rad = q["front_roll_joint"];
     config.rear.alpha_rad = q["rear_pitch_joint"];
     config.rear.beta_rad = q["rear_roll_joint"];
-    const std::array<std::pair<const char*, int>, 6> wheels{{{"front_right", 1}, {"front_left", 1},
-                                                             {"central_right", 0}, {"central_left", 0},
-                                                             {"rear_right", 2}, {"rear_left", 2}}};
+    const std::array<std::pair<const char*, int>, 6> wheels{{{"front_right", 1},
+                                                             {"front_left", 1},
+                                                             {"central_right", 0},
+                                                             {"central_left", 0},
+                                                             {"rear_right", 2},
+                                                             {"rear_left", 2}}};
     for (std::size_t w = 0; w < 6; ++w) {
       const model::PodFrames f = model::ComputePodFrames(geometry, config, wheels[w].second);
       const Eigen::Vector3d expected =
@@ -206,7 +218,8 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   }
   std::set<std::string> urdf_moving;
   const std::regex joint_re("<joint name=\"([^\"]+)\" type=\"(revolute|continuous)\">");
-  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re); it != std::sregex_iterator();
+       ++it) {
     urdf_moving.insert((*it)[1]);
   }
   std::set<std::string> js_names;
@@ -221,7 +234,7 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   EXPECT_EQ(diag[1]["name"], "rover-vehicle: watchdog");
   EXPECT_EQ(diag[1]["level"], 1) << diag[1];
   EXPECT_LT(diag[3]["level"].get<int>(), 2) << diag[3];  // the estimator has an estimate
-  EXPECT_EQ(diag[4]["level"], 0) << diag[4];  // plant healthy
+  EXPECT_EQ(diag[4]["level"], 0) << diag[4];             // plant healthy
 }
 
 class StampedCmdVel {
@@ -283,20 +296,22 @@ TEST_F(Ros2Outputs, StampedTwistsDriveAndAStaleStreamDoesNotMove) {
   }
   EXPECT_LT(std::abs(states.back().position_w_m().x()), 1e-3);
   // ... and the rejections are counted in rt/diagnostics' command-source status.
-  ASSERT_TRUE(WaitUntil([&] {
-    std::lock_guard<std::mutex> lock(m);
-    for (const auto& d : diags) {
-      for (const auto& s : d.status()) {
-        if (s.name() != "rover-vehicle: command source") continue;
-        for (const auto& kv : s.values()) {
-          if (kv.key() == "rejected_stale_cmd_vel_last_period" && kv.value() != "0" && s.level() == 1) {
-            return true;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(m);
+        for (const auto& d : diags) {
+          for (const auto& s : d.status()) {
+            if (s.name() != "rover-vehicle: command source") continue;
+            for (const auto& kv : s.values()) {
+              if (kv.key() == "rejected_stale_cmd_vel_last_period" && kv.value() != "0" && s.level() == 1) {
+                return true;
+              }
+            }
           }
         }
-      }
-    }
-    return false;
-  }, 5s));
+        return false;
+      },
+      5s));
 
   // Fresh stamps drive it.
   cmd.Send(0.5, 0.0, 2.0);

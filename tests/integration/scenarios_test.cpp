@@ -38,8 +38,7 @@ TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
   StateMonitor monitor(*participant_, "rover1");
   auto vehicle = StartVehicle("rover1");
   auto commander = Commander("rover1", {"--vx", "0.3"});
-  ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_DRIVING); }, 20s))
-      << vehicle->LogTail();
+  ASSERT_TRUE(WaitUntil([&] { return ModeIs(monitor, msg::MODE_DRIVING); }, 20s)) << vehicle->LogTail();
 
   auto engage = Commander("rover1", {"--estop"});
   ASSERT_EQ(engage->Wait(20s).value_or(-1), 0) << engage->LogTail();
@@ -63,10 +62,13 @@ TEST_F(Stack, EstopLatchesAndIsClearedOnlyExplicitly) {
   auto clear = Commander("rover1", {"--clear-estop"});
   ASSERT_EQ(clear->Wait(20s).value_or(-1), 0) << clear->LogTail();
   // Cleared explicitly: the streaming commander's fresh enabled commands drive again.
-  EXPECT_TRUE(WaitUntil([&] {
-    msg::VehicleState st;
-    return Latest(monitor, &st) && st.mode() == msg::MODE_DRIVING && MaxAbsWheelCommand(st) > 1.0;
-  }, 10s)) << vehicle->LogTail();
+  EXPECT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState st;
+        return Latest(monitor, &st) && st.mode() == msg::MODE_DRIVING && MaxAbsWheelCommand(st) > 1.0;
+      },
+      10s))
+      << vehicle->LogTail();
 }
 
 TEST_F(Stack, TwoVehiclesOnOneDomainOnlyTheCommandedOneMoves) {
@@ -104,8 +106,8 @@ class NetnsPair {
           Run("ip link add " + va_ + " type veth peer name " + vb_) &&
           Run("ip link set " + va_ + " netns " + a_) && Run("ip link set " + vb_ + " netns " + b_) &&
           Run(In(a_) + "ip addr add " + kAddrA + "/24 dev " + va_) &&
-          Run(In(b_) + "ip addr add " + kAddrB + "/24 dev " + vb_) &&
-          Run(In(a_) + "ip link set lo up") && Run(In(b_) + "ip link set lo up") && LinkUp(true);
+          Run(In(b_) + "ip addr add " + kAddrB + "/24 dev " + vb_) && Run(In(a_) + "ip link set lo up") &&
+          Run(In(b_) + "ip link set lo up") && LinkUp(true);
   }
   ~NetnsPair() {
     Run("ip netns del " + a_ + " 2>/dev/null");
@@ -116,9 +118,7 @@ class NetnsPair {
     const std::string state = up ? " up" : " down";
     return Run(In(a_) + "ip link set " + va_ + state) && Run(In(b_) + "ip link set " + vb_ + state);
   }
-  std::vector<std::string> ExecIn(bool host_a) const {
-    return {"ip", "netns", "exec", host_a ? a_ : b_};
-  }
+  std::vector<std::string> ExecIn(bool host_a) const { return {"ip", "netns", "exec", host_a ? a_ : b_}; }
   static constexpr const char* kAddrA = "10.231.77.1";
   static constexpr const char* kAddrB = "10.231.77.2";
 

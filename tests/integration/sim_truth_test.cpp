@@ -74,26 +74,39 @@ Recording Read(const std::string& path) {
   mcap::ReadMessagesOptions options;
   options.topics = {std::string(topics::kState.name), std::string(topics::kSimTruth.name),
                     std::string(topics::kDiagnostics.name)};
-  EXPECT_TRUE(reader.ReadMessages(options, [&](const mcap::MessageView& m) {
-    if (m.channel.topic == topics::kState.name) {
-      msg::VehicleState s;
-      if (Decode<msg::VehicleStatePubSubType>(m.message, &s)) r.states[s.seq()] = s; else ++r.undecodable;
-    } else if (m.channel.topic == topics::kSimTruth.name) {
-      msg::SimTruth t;
-      if (Decode<msg::SimTruthPubSubType>(m.message, &t)) r.truths[t.seq()] = t; else ++r.undecodable;
-    } else {
-      msg::Diagnostics d;
-      if (Decode<msg::DiagnosticsPubSubType>(m.message, &d)) r.diagnostics.push_back(d); else ++r.undecodable;
-    }
-    return true;
-  }).ok());
+  EXPECT_TRUE(reader
+                  .ReadMessages(options,
+                                [&](const mcap::MessageView& m) {
+                                  if (m.channel.topic == topics::kState.name) {
+                                    msg::VehicleState s;
+                                    if (Decode<msg::VehicleStatePubSubType>(m.message, &s))
+                                      r.states[s.seq()] = s;
+                                    else
+                                      ++r.undecodable;
+                                  } else if (m.channel.topic == topics::kSimTruth.name) {
+                                    msg::SimTruth t;
+                                    if (Decode<msg::SimTruthPubSubType>(m.message, &t))
+                                      r.truths[t.seq()] = t;
+                                    else
+                                      ++r.undecodable;
+                                  } else {
+                                    msg::Diagnostics d;
+                                    if (Decode<msg::DiagnosticsPubSubType>(m.message, &d))
+                                      r.diagnostics.push_back(d);
+                                    else
+                                      ++r.undecodable;
+                                  }
+                                  return true;
+                                })
+                  .ok());
   return r;
 }
 
 // The vehicle's shutdown line: "... rms_deg front=F central=C rear=R ... samples=a/b/c ...".
 bool ParseVehicleFigure(const std::string& log, std::array<double, 3>* rms_deg,
                         std::array<double, 3>* samples) {
-  const std::regex line(R"(rms_deg front=([0-9.]+) central=([0-9.]+) rear=([0-9.]+).* samples=([0-9]+)/([0-9]+)/([0-9]+))");
+  const std::regex line(
+      R"(rms_deg front=([0-9.]+) central=([0-9.]+) rear=([0-9.]+).* samples=([0-9]+)/([0-9]+)/([0-9]+))");
   std::smatch m;
   if (!std::regex_search(log, m, line)) return false;
   for (std::size_t j = 0; j < 3; ++j) {
@@ -117,7 +130,8 @@ class SimTruth : public ::testing::Test {
 
   // Starts the recorder and waits until it records `topic` (reader created).
   std::unique_ptr<Process> StartRecorder(const std::string& file) {
-    return Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "--flush-interval", "0.2", "-o", file});
+    return Process::Start(
+        {ROVER_BRIDGE_BIN, "record", "--domain", D(), "--flush-interval", "0.2", "-o", file});
   }
   static bool Records(const Process& p, const std::string& topic) {
     return Slurp(p.log_path()).find("recording " + topic + " ") != std::string::npos;
@@ -134,9 +148,9 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
   auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "step40", "--seed", "3",
                                  "--no-joint-encoders", "--estimator", "estimator"});
   ASSERT_TRUE(vehicle);
-  ASSERT_TRUE(WaitUntil([&] {
-    return Records(*bridge, "rt/rover/state") && Records(*bridge, "rt/rover/sim/truth");
-  }, 30s)) << bridge->LogTail() << vehicle->LogTail();
+  ASSERT_TRUE(WaitUntil(
+      [&] { return Records(*bridge, "rt/rover/state") && Records(*bridge, "rt/rover/sim/truth"); }, 30s))
+      << bridge->LogTail() << vehicle->LogTail();
   std::this_thread::sleep_for(1s);  // the readers match; the vehicle stands meanwhile
   // Forward at 0.3 m/s until all three pods have climbed the 0.40 m step (the front
   // wheels meet it 2.5 m ahead of the body's start less 0.31 m, the rear ones leave it
@@ -163,10 +177,12 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
   ASSERT_TRUE(truth_reader) << error;
   auto commander = Process::Start({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"});
   ASSERT_TRUE(commander);
-  const bool crossed = WaitUntil([&] {
-    std::lock_guard<std::mutex> lock(mutex);
-    return x_now - x_start > 3.6;
-  }, 90s, 50ms);
+  const bool crossed = WaitUntil(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return x_now - x_start > 3.6;
+      },
+      90s, 50ms);
   commander->Signal(SIGINT);
   EXPECT_EQ(commander->Wait(20s).value_or(-1), 0) << commander->LogTail();
   truth_reader.reset();
@@ -228,12 +244,13 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
     EXPECT_GE(recorded.jumps[2], 1u);
   }
   for (std::size_t j = 0; j < 3; ++j) {
-    std::printf("pod %zu (front, central, rear): gamma RMS in process %.3f deg (%.0f cycles), "
-                "recording %.3f deg (%llu samples, %llu excluded, %llu jumps)\n",
-                j, vehicle_rms[j], vehicle_samples[j], recorded.rms_deg[j],
-                static_cast<unsigned long long>(recorded.samples[j]),
-                static_cast<unsigned long long>(recorded.excluded[j]),
-                static_cast<unsigned long long>(recorded.jumps[j]));
+    std::printf(
+        "pod %zu (front, central, rear): gamma RMS in process %.3f deg (%.0f cycles), "
+        "recording %.3f deg (%llu samples, %llu excluded, %llu jumps)\n",
+        j, vehicle_rms[j], vehicle_samples[j], recorded.rms_deg[j],
+        static_cast<unsigned long long>(recorded.samples[j]),
+        static_cast<unsigned long long>(recorded.excluded[j]),
+        static_cast<unsigned long long>(recorded.jumps[j]));
     EXPECT_GT(recorded.samples[j], 200u);
     EXPECT_NEAR(recorded.rms_deg[j], vehicle_rms[j], 1.0) << "pod " << j;
   }

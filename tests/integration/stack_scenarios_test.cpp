@@ -120,8 +120,7 @@ TEST_F(StackScenario, VehicleRestartedTheOperatorShowsLinkLossAndRecovery) {
   EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 lost") != std::string::npos; }, 5s))
       << op->LogTail();
   auto restarted = Process::Start(Vehicle({"--course", "flat"}));
-  EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 restored") != std::string::npos; },
-                        20s))
+  EXPECT_TRUE(WaitUntil([&] { return op_log().find("link to rover1 restored") != std::string::npos; }, 20s))
       << op->LogTail() << restarted->LogTail();
   // The new vehicle process obeys the running operator's fresh enabled commands.
   EXPECT_TRUE(WaitDriving(*monitor_, 20s)) << restarted->LogTail();

@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
         double max_wheel = 0.0;
         for (double w : s.wheel_rate_command_radps()) max_wheel = std::max(max_wheel, std::abs(w));
         std::printf("state %lld %d %.4f %.4f %.4f %llu\n", static_cast<long long>(s.stamp_ns()),
-                    static_cast<int>(s.mode()), max_wheel, s.position_w_m().x(),
-                    s.position_w_m().z(), static_cast<unsigned long long>(s.seq()));
+                    static_cast<int>(s.mode()), max_wheel, s.position_w_m().x(), s.position_w_m().z(),
+                    static_cast<unsigned long long>(s.seq()));
         std::fflush(stdout);
       },
       &error);

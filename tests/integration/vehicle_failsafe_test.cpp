@@ -29,8 +29,8 @@ class VehicleFailsafe : public StackTest {
     ASSERT_TRUE(vehicle_);
   }
   std::unique_ptr<Process> StartCommander() {
-    return Process::Start({ROVER_TEST_COMMANDER_BIN, "--domain", std::to_string(domain_),
-                           "--vehicle-id", "rover1", "--vx", "0.3"});
+    return Process::Start({ROVER_TEST_COMMANDER_BIN, "--domain", std::to_string(domain_), "--vehicle-id",
+                           "rover1", "--vx", "0.3"});
   }
   std::unique_ptr<Process> vehicle_;
 };
@@ -68,10 +68,12 @@ TEST_F(VehicleFailsafe, SigtermZeroesTheWheelsAndExitsCleanly) {
   ASSERT_TRUE(WaitDriving(*monitor_, 20s)) << vehicle_->LogTail();
   vehicle_->Signal(SIGTERM);
   ExpectExit(*vehicle_, 0, 10s, "rover-vehicle after SIGTERM");
-  ASSERT_TRUE(WaitUntil([&] {
-    msg::VehicleState s;
-    return monitor_->HasLatest(&s) && s.mode_detail() == "vehicle shutting down";
-  }, 2s));
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        msg::VehicleState s;
+        return monitor_->HasLatest(&s) && s.mode_detail() == "vehicle shutting down";
+      },
+      2s));
   msg::VehicleState last;
   monitor_->HasLatest(&last);
   EXPECT_EQ(MaxAbsWheelCommand(last), 0.0);

@@ -47,14 +47,19 @@ class OperatorStack : public StackTest {
     return env != nullptr && *env != '\0' ? env : ROVER_VEHICLE_BIN;
   }
   void StartVehicle() {
-    vehicle_ = Process::Start(VehicleArgv(VehicleBin(), domain_, {"--vehicle-id", "rover1", "--course", "flat"}));
+    vehicle_ =
+        Process::Start(VehicleArgv(VehicleBin(), domain_, {"--vehicle-id", "rover1", "--course", "flat"}));
     ASSERT_TRUE(vehicle_);
     ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle_->LogTail();
   }
   std::vector<std::string> OperatorArgs(std::vector<std::string> extra) const {
-    std::vector<std::string> argv{ROVER_OPERATOR_BIN, "--config",
-                                  ROVER_SOURCE_DIR "/config/operator.toml", "--domain",
-                                  std::to_string(domain_), "--output-dir", out_dir_};
+    std::vector<std::string> argv{ROVER_OPERATOR_BIN,
+                                  "--config",
+                                  ROVER_SOURCE_DIR "/config/operator.toml",
+                                  "--domain",
+                                  std::to_string(domain_),
+                                  "--output-dir",
+                                  out_dir_};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
   }
@@ -82,9 +87,9 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
   ASSERT_TRUE(frames) << error;
   const std::string video = out_dir_ + "/dashboard.avi";
   // short_flat.mission: 0.5 s hold, 3.0 s at vx = 0.3 m/s, 0.5 s hold.
-  auto op = Process::Start(OperatorArgs({"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission",
-                                         "--snapshot-period", "1", "--video", video,
-                                         "--video-fps", "5", "--publish-frames", "2"}));
+  auto op = Process::Start(
+      OperatorArgs({"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission", "--snapshot-period", "1",
+                    "--video", video, "--video-fps", "5", "--publish-frames", "2"}));
   ASSERT_TRUE(op);
   const auto code = op->Wait(60s);
   ASSERT_TRUE(code.has_value()) << "operator did not finish\n" << op->LogTail();
@@ -110,8 +115,7 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
 
   const auto log = ReadFile(op->log_path());
   EXPECT_NE(log.find("mission start"), std::string::npos) << log;
-  EXPECT_NE(log.find("segment 2/3 (line 3): drive vx=0.30 m/s for 3.0 s"), std::string::npos)
-      << log;
+  EXPECT_NE(log.find("segment 2/3 (line 3): drive vx=0.30 m/s for 3.0 s"), std::string::npos) << log;
   EXPECT_NE(log.find("mission finished"), std::string::npos) << log;
   EXPECT_NE(log.find("mode STOPPED -> DRIVING"), std::string::npos) << log;
 
@@ -157,14 +161,13 @@ TEST_F(OperatorStack, MalformedMissionExitsTwoAndNamesTheLine) {
 }
 
 TEST_F(OperatorStack, MissionWithoutAVehicleGivesUpWithExitOne) {
-  auto op = Process::Start(OperatorArgs({"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission",
-                                         "--wait-for-vehicle", "1"}));
+  auto op = Process::Start(OperatorArgs(
+      {"--mission", ROVER_SOURCE_DIR "/missions/short_flat.mission", "--wait-for-vehicle", "1"}));
   ASSERT_TRUE(op);
   const auto code = op->Wait(20s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 1) << op->LogTail();
-  EXPECT_NE(ReadFile(op->log_path()).find("no state from vehicle 'rover1' within 1 s"),
-            std::string::npos)
+  EXPECT_NE(ReadFile(op->log_path()).find("no state from vehicle 'rover1' within 1 s"), std::string::npos)
       << op->LogTail();
 }
 
@@ -242,18 +245,15 @@ TEST_F(OperatorStack, LinkLostAndRestoredAreLoggedAndSigtermExitsCleanly) {
   StartVehicle();
   auto op = Process::Start(OperatorArgs({"--idle", "--snapshot-period", "0"}));
   ASSERT_TRUE(op);
-  ASSERT_TRUE(WaitUntil([&] { return ReadFile(op->log_path()).find("mode ") != std::string::npos; },
-                        20s))
+  ASSERT_TRUE(WaitUntil([&] { return ReadFile(op->log_path()).find("mode ") != std::string::npos; }, 20s))
       << op->LogTail();
   vehicle_->Signal(SIGSTOP);  // freeze the vehicle: no state for > 0.5 s
   ASSERT_TRUE(WaitUntil(
-      [&] { return ReadFile(op->log_path()).find("link to rover1 lost") != std::string::npos; },
-      10s))
+      [&] { return ReadFile(op->log_path()).find("link to rover1 lost") != std::string::npos; }, 10s))
       << op->LogTail();
   vehicle_->Signal(SIGCONT);
   ASSERT_TRUE(WaitUntil(
-      [&] { return ReadFile(op->log_path()).find("link to rover1 restored") != std::string::npos; },
-      10s))
+      [&] { return ReadFile(op->log_path()).find("link to rover1 restored") != std::string::npos; }, 10s))
       << op->LogTail();
   op->Signal(SIGUSR1);
   ASSERT_TRUE(WaitUntil([&] { return PngFiles(out_dir_).size() == 1; }, 10s)) << op->LogTail();
@@ -263,12 +263,10 @@ TEST_F(OperatorStack, LinkLostAndRestoredAreLoggedAndSigtermExitsCleanly) {
   EXPECT_EQ(*code, 0) << op->LogTail();
   const auto pngs = PngFiles(out_dir_);
   ASSERT_EQ(pngs.size(), 2u) << "one on SIGUSR1, one at exit";
-  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(), [](const std::string& p) {
-    return p.find("-sigusr1.png") != std::string::npos;
-  }));
-  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(), [](const std::string& p) {
-    return p.find("-exit.png") != std::string::npos;
-  }));
+  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(),
+                          [](const std::string& p) { return p.find("-sigusr1.png") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(pngs.begin(), pngs.end(),
+                          [](const std::string& p) { return p.find("-exit.png") != std::string::npos; }));
 }
 
 TEST_F(OperatorStack, OneShotEstopLatchesAndClearReleasesAndNoVehicleFails) {
@@ -298,8 +296,8 @@ TEST_F(OperatorStack, OneShotEstopLatchesAndClearReleasesAndNoVehicleFails) {
       << vehicle_->LogTail();
 
   // No vehicle (a fresh domain): nobody acknowledges -> exit 1.
-  auto lonely = Process::Start({ROVER_OPERATOR_BIN, "--domain", std::to_string(FreshDomainId()),
-                                "--estop", "--estop-timeout", "1"});
+  auto lonely = Process::Start(
+      {ROVER_OPERATOR_BIN, "--domain", std::to_string(FreshDomainId()), "--estop", "--estop-timeout", "1"});
   ASSERT_TRUE(lonely);
   code = lonely->Wait(30s);
   ASSERT_TRUE(code.has_value());

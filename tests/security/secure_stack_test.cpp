@@ -104,10 +104,12 @@ class SecureStack : public ::testing::Test {
   }
   std::unique_ptr<Process> Vehicle(const std::vector<std::string>& extra = {}) {
     return Process::Start(
-        VehicleArgv(ROVER_VEHICLE_BIN, domain_, Cat({"--vehicle-id", "rover1", "--course", "flat", "--estimator", "truth"}, extra)));
+        VehicleArgv(ROVER_VEHICLE_BIN, domain_,
+                    Cat({"--vehicle-id", "rover1", "--course", "flat", "--estimator", "truth"}, extra)));
   }
   /// A participant in this process: secured with `enclave`, or unsecured (a rogue).
-  std::unique_ptr<dds::Participant> Participant(const std::string& enclave, const std::string& keystore = "") {
+  std::unique_ptr<dds::Participant> Participant(const std::string& enclave,
+                                                const std::string& keystore = "") {
     dds::ParticipantOptions o;
     o.domain_id = domain_;
     o.name = "secure_stack_test";
@@ -130,16 +132,18 @@ class SecureStack : public ::testing::Test {
 
 TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
   const std::string recording = (dir_ / "secure.mcap").string();
-  auto bridge = Process::Start(Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording}, Sec("recorder")));
+  auto bridge =
+      Process::Start(Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording}, Sec("recorder")));
   auto vehicle = Vehicle(Sec("vehicle"));
   ASSERT_TRUE(bridge && vehicle);
   auto monitor_participant = Participant("monitor");
   ASSERT_TRUE(monitor_participant);
   StateWatch watch(*monitor_participant);
   ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
-  auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", WriteMission("0.5 hold\n3 vx=0.3\n0.5 hold\n"),
-                                "--output-dir", (dir_ / "snapshots").string(), "--wait-for-vehicle", "20"},
-                               Sec("operator")));
+  auto op = Process::Start(
+      Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", WriteMission("0.5 hold\n3 vx=0.3\n0.5 hold\n"),
+           "--output-dir", (dir_ / "snapshots").string(), "--wait-for-vehicle", "20"},
+          Sec("operator")));
   ASSERT_TRUE(op);
   ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
   EXPECT_GT(watch.max_wheel(), 1.0) << "the secured operator did not drive the vehicle";
@@ -191,14 +195,16 @@ TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
   auto rogue = Participant("");
   ASSERT_TRUE(rogue);
   std::string error;
-  auto cmd_vel = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*rogue, topics::kCmdVel, &error);
+  auto cmd_vel =
+      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*rogue, topics::kCmdVel, &error);
   auto rover_cmd = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*rogue, topics::kRoverCmd, &error);
   ASSERT_TRUE(cmd_vel && rover_cmd) << error;
   StateWatch rogue_watch(*rogue);
   // Rogue 2: the Cyclone DDS peer, also publishing both command topics.
 #ifdef ROVER_CYCLONE_PEER_BIN
-  auto cyclone = Process::Start({ROVER_CYCLONE_PEER_BIN, D(), "rover1", "0.5", "5", "--also-rover-cmd"},
-                                ProcessOptions{"", {std::string("CYCLONEDDS_URI=file://") + ROVER_CYCLONE_CONFIG}, {}});
+  auto cyclone =
+      Process::Start({ROVER_CYCLONE_PEER_BIN, D(), "rover1", "0.5", "5", "--also-rover-cmd"},
+                     ProcessOptions{"", {std::string("CYCLONEDDS_URI=file://") + ROVER_CYCLONE_CONFIG}, {}});
   ASSERT_TRUE(cyclone);
 #endif
   watch.ResetMax();
@@ -236,7 +242,8 @@ TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
   EXPECT_EQ(watch.max_wheel(), 0.0) << "a rogue command moved a wheel";
 
   // Positive control: the secured operator identity does drive this vehicle.
-  auto commander = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"}, Sec("operator")));
+  auto commander =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"}, Sec("operator")));
   EXPECT_TRUE(WaitUntil([&] { return watch.last_wheel() > 1.0; }, 20s)) << commander->LogTail();
 }
 
@@ -249,7 +256,8 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
 
   // A valid identity whose permissions do not allow rt/rover/cmd (the monitor role):
   // access control refuses its writer, so it cannot even publish.
-  auto spectator = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("monitor")));
+  auto spectator =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("monitor")));
   ASSERT_TRUE(spectator);
   const auto code = spectator->Wait(20s);
   ASSERT_TRUE(code.has_value()) << spectator->LogTail();
@@ -264,11 +272,14 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", other, "monitor"}), 0);
   watch.ResetMax();
   const long before = watch.count();
-  auto foreign = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("operator", other)));
-  auto probe = Process::Start(Cat({ROVER_STATE_PROBE_BIN, "--domain", D(), "--duration", "5"}, Sec("monitor", other)));
+  auto foreign =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("operator", other)));
+  auto probe =
+      Process::Start(Cat({ROVER_STATE_PROBE_BIN, "--domain", D(), "--duration", "5"}, Sec("monitor", other)));
   ASSERT_TRUE(foreign && probe);
   ASSERT_TRUE(probe->Wait(30s).has_value()) << probe->LogTail();
-  EXPECT_TRUE(foreign->Running()) << "the foreign operator runs (its own keystore is consistent)" << foreign->LogTail();
+  EXPECT_TRUE(foreign->Running()) << "the foreign operator runs (its own keystore is consistent)"
+                                  << foreign->LogTail();
   EXPECT_GT(watch.count() - before, 150);
   EXPECT_EQ(watch.max_wheel(), 0.0) << "an identity from another CA drove the vehicle";
   EXPECT_EQ(ReadFile(probe->log_path()).find("state "), std::string::npos)
@@ -292,7 +303,8 @@ TEST_F(SecureStack, CertificateThatExpiredWhileRunningIsRejectedByPeers) {
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "shortlived", "--role", "operator",
                      "--not-before", utc(now - 60s), "--not-after", utc(expiry)}),
             0);
-  auto commander = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("shortlived")));
+  auto commander =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("shortlived")));
   ASSERT_TRUE(commander);
   std::this_thread::sleep_until(expiry + 1500ms);
   ASSERT_TRUE(commander->Running()) << commander->LogTail();
@@ -315,22 +327,23 @@ TEST_F(SecureStack, CertificateThatExpiredWhileRunningIsRejectedByPeers) {
 
 TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
   // Expired certificate (and grant).
-  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "expired", "--role", "vehicle", "--not-before",
-                 "2020-01-01T00:00:00", "--not-after", "2020-02-01T00:00:00"}),
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "expired", "--role", "vehicle",
+                     "--not-before", "2020-01-01T00:00:00", "--not-after", "2020-02-01T00:00:00"}),
             0);
   std::string log;
   auto vehicle = Vehicle(Sec("expired"));
   ASSERT_EQ(vehicle->Wait(20s).value_or(-1), 2) << vehicle->LogTail();
   log = ReadFile(vehicle->log_path());
-  EXPECT_NE(log.find("enclaves/expired/cert.pem: certificate expired on 2020-02-01"), std::string::npos) << log;
+  EXPECT_NE(log.find("enclaves/expired/cert.pem: certificate expired on 2020-02-01"), std::string::npos)
+      << log;
 
   // The same through the ROS 2 environment variables.
-  auto by_env = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"},
-                               ProcessOptions{"",
-                                              {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Enforce",
-                                               "ROS_SECURITY_KEYSTORE=" + keystore_,
-                                               "ROS_SECURITY_ENCLAVE_OVERRIDE=expired"},
-                                              {}});
+  auto by_env = Process::Start(
+      {ROVER_VEHICLE_BIN, "--domain", D(), "--course", "flat"},
+      ProcessOptions{"",
+                     {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Enforce",
+                      "ROS_SECURITY_KEYSTORE=" + keystore_, "ROS_SECURITY_ENCLAVE_OVERRIDE=expired"},
+                     {}});
   ASSERT_EQ(by_env->Wait(20s).value_or(-1), 2) << by_env->LogTail();
   EXPECT_NE(ReadFile(by_env->log_path()).find("cert.pem: certificate expired"), std::string::npos);
 
@@ -343,20 +356,22 @@ TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
   std::ofstream(permissions) << text;
   auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--idle"}, Sec("operator")));
   ASSERT_EQ(op->Wait(20s).value_or(-1), 2) << op->LogTail();
-  EXPECT_NE(ReadFile(op->log_path()).find("operator/permissions.p7s: signature does not verify"), std::string::npos)
+  EXPECT_NE(ReadFile(op->log_path()).find("operator/permissions.p7s: signature does not verify"),
+            std::string::npos)
       << op->LogTail();
 
   // A missing enclave, a missing keystore, Permissive: usage errors, never an unsecured start.
-  auto recorder = Process::Start(Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", (dir_ / "x.mcap").string()},
-                                     Sec("nobody")));
+  auto recorder = Process::Start(
+      Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", (dir_ / "x.mcap").string()}, Sec("nobody")));
   EXPECT_EQ(recorder->Wait(20s).value_or(-1), 2) << recorder->LogTail();
-  EXPECT_NE(ReadFile(recorder->log_path()).find("enclaves/nobody: missing enclave directory"), std::string::npos);
-  auto permissive = Process::Start({ROVER_VEHICLE_BIN, "--domain", D()},
-                                   ProcessOptions{"",
-                                                  {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Permissive",
-                                                   "ROS_SECURITY_KEYSTORE=" + keystore_,
-                                                   "ROS_SECURITY_ENCLAVE_OVERRIDE=vehicle"},
-                                                  {}});
+  EXPECT_NE(ReadFile(recorder->log_path()).find("enclaves/nobody: missing enclave directory"),
+            std::string::npos);
+  auto permissive = Process::Start(
+      {ROVER_VEHICLE_BIN, "--domain", D()},
+      ProcessOptions{"",
+                     {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Permissive",
+                      "ROS_SECURITY_KEYSTORE=" + keystore_, "ROS_SECURITY_ENCLAVE_OVERRIDE=vehicle"},
+                     {}});
   EXPECT_EQ(permissive->Wait(20s).value_or(-1), 2) << permissive->LogTail();
   auto no_keystore = Process::Start({ROVER_VEHICLE_BIN, "--domain", D(), "--security-enclave", "vehicle"});
   EXPECT_EQ(no_keystore->Wait(20s).value_or(-1), 2) << no_keystore->LogTail();
@@ -406,7 +421,8 @@ class LoopbackCapture {
       const int dport = (buf[ihl + 2] << 8) | buf[ihl + 3];
       if (dport < base || dport >= base + 250) continue;
       domain_datagrams_.fetch_add(1);
-      const std::string payload(reinterpret_cast<const char*>(buf.data() + ihl + 8), static_cast<std::size_t>(n) - ihl - 8);
+      const std::string payload(reinterpret_cast<const char*>(buf.data() + ihl + 8),
+                                static_cast<std::size_t>(n) - ihl - 8);
       if (payload.find(marker_) != std::string::npos) with_marker_.fetch_add(1);
     }
   }
@@ -426,12 +442,13 @@ TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
   for (const bool secured : {false, true}) {
     SCOPED_TRACE(secured ? "secured" : "unsecured");
     LoopbackCapture capture(marker, domain_);
-    if (!capture.ok()) GTEST_SKIP() << "no raw socket (needs CAP_NET_RAW, e.g. root): " << std::strerror(errno);
+    if (!capture.ok())
+      GTEST_SKIP() << "no raw socket (needs CAP_NET_RAW, e.g. root): " << std::strerror(errno);
     auto vehicle = Vehicle(Cat({"--no-shm"}, secured ? Sec("vehicle") : std::vector<std::string>{}));
-    auto op = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--no-shm", "--operator-id", marker,
-                                  "--mission", mission, "--output-dir", (dir_ / "snap").string(),
-                                  "--wait-for-vehicle", "20"},
-                                 secured ? Sec("operator") : std::vector<std::string>{}));
+    auto op = Process::Start(
+        Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--no-shm", "--operator-id", marker, "--mission", mission,
+             "--output-dir", (dir_ / "snap").string(), "--wait-for-vehicle", "20"},
+            secured ? Sec("operator") : std::vector<std::string>{}));
     ASSERT_TRUE(vehicle && op);
     ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
     EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();

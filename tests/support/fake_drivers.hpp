@@ -35,7 +35,8 @@ class FakeDrivers {
           if (on_setpoint_) on_setpoint_(w, now);
         },
         &error_);
-    if (reader_) writer_ = dds::Writer<msg::SensorFramePubSubType>::Create(participant, topics::kSensors, &error_);
+    if (reader_)
+      writer_ = dds::Writer<msg::SensorFramePubSubType>::Create(participant, topics::kSensors, &error_);
     if (writer_) thread_ = std::thread([this] { Run(); });
   }
   ~FakeDrivers() {

@@ -22,8 +22,7 @@ extern char** environ;
 
 namespace rover::testing {
 
-std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
-                                        ProcessOptions options) {
+std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in, ProcessOptions options) {
   if (argv_in.empty()) return nullptr;
   std::vector<std::string> argv = options.netns_exec;
   argv.insert(argv.end(), argv_in.begin(), argv_in.end());
@@ -32,8 +31,8 @@ std::unique_ptr<Process> Process::Start(const std::vector<std::string>& argv_in,
   if (options.log_path.empty()) {
     std::string base = argv_in[0].substr(argv_in[0].find_last_of('/') + 1);
     static std::atomic<int> log_counter{0};
-    options.log_path = "/tmp/" + base + "-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(log_counter++) + ".log";
+    options.log_path =
+        "/tmp/" + base + "-" + std::to_string(::getpid()) + "-" + std::to_string(log_counter++) + ".log";
   }
   self->log_path_ = options.log_path;
 

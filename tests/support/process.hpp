@@ -14,9 +14,9 @@
 namespace rover::testing {
 
 struct ProcessOptions {
-  std::string log_path;                ///< stdout+stderr; empty = /tmp/<name>-<pid>.log
-  std::vector<std::string> extra_env;  ///< "KEY=VALUE" entries added to the environment
-  std::vector<std::string> netns_exec; ///< prefix, e.g. {"ip", "netns", "exec", "hostA"}
+  std::string log_path;                 ///< stdout+stderr; empty = /tmp/<name>-<pid>.log
+  std::vector<std::string> extra_env;   ///< "KEY=VALUE" entries added to the environment
+  std::vector<std::string> netns_exec;  ///< prefix, e.g. {"ip", "netns", "exec", "hostA"}
 };
 
 class Process {

@@ -122,16 +122,19 @@ inline void ExpectWatchdogStopInTime(const StateMonitor& monitor, std::size_t fr
 }
 
 /// Every state published from `from_index` on has zero wheel commands.
-inline void ExpectWheelsZeroSince(const StateMonitor& monitor, std::size_t from_index, const std::string& what) {
+inline void ExpectWheelsZeroSince(const StateMonitor& monitor, std::size_t from_index,
+                                  const std::string& what) {
   const auto states = monitor.Snapshot();
   ASSERT_GT(states.size(), from_index) << what << ": no state published since";
   for (std::size_t i = from_index; i < states.size(); ++i) {
-    ASSERT_EQ(MaxAbsWheelCommand(states[i]), 0.0) << what << ": moved, state " << i << " seq " << states[i].seq();
+    ASSERT_EQ(MaxAbsWheelCommand(states[i]), 0.0)
+        << what << ": moved, state " << i << " seq " << states[i].seq();
   }
 }
 
 /// The process exits within `timeout` with `code`.
-inline void ExpectExit(Process& process, int code, std::chrono::milliseconds timeout, const std::string& what) {
+inline void ExpectExit(Process& process, int code, std::chrono::milliseconds timeout,
+                       const std::string& what) {
   const auto exit_code = process.Wait(timeout);
   ASSERT_TRUE(exit_code.has_value()) << what << " did not exit\n" << process.LogTail();
   EXPECT_EQ(*exit_code, code) << what << "\n" << process.LogTail();
@@ -179,8 +182,8 @@ inline std::filesystem::path NodeReaderDir() {
 /// it is not JSON); returns the command's result for failure messages.
 inline CommandResult RunNodeReader(const std::string& script, const std::string& recording,
                                    const std::string& args, nlohmann::json* json) {
-  CommandResult r = RunCommand("node '" + (NodeReaderDir() / script).string() + "' '" + recording + "' " +
-                               args + " 2>&1");
+  CommandResult r =
+      RunCommand("node '" + (NodeReaderDir() / script).string() + "' '" + recording + "' " + args + " 2>&1");
   *json = nlohmann::json::parse(r.output, nullptr, false);
   return r;
 }
@@ -189,11 +192,11 @@ inline CommandResult RunNodeReader(const std::string& script, const std::string&
 
 /// Skips the test when the Node readers are not installed (fails in CI, where
 /// scripts/setup-node.sh has run).
-#define ROVER_REQUIRE_NODE_READERS()                                                         \
-  do {                                                                                       \
-    if (!std::filesystem::exists(::rover::testing::NodeReaderDir() / "node_modules")) {      \
+#define ROVER_REQUIRE_NODE_READERS()                                                             \
+  do {                                                                                           \
+    if (!std::filesystem::exists(::rover::testing::NodeReaderDir() / "node_modules")) {          \
       if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh"; \
-      GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";                    \
-    }                                                                                        \
+      GTEST_SKIP() << "node_modules missing (run scripts/setup-node.sh)";                        \
+    }                                                                                            \
   } while (false)
 #endif  // ROVER_SOURCE_DIR

@@ -12,8 +12,7 @@ namespace rover::testing {
 
 class StateMonitor {
  public:
-  StateMonitor(dds::Participant& participant, std::string vehicle_id)
-      : vehicle_id_(std::move(vehicle_id)) {
+  StateMonitor(dds::Participant& participant, std::string vehicle_id) : vehicle_id_(std::move(vehicle_id)) {
     std::string error;
     reader_ = dds::Reader<msg::VehicleStatePubSubType>::Create(
         participant, topics::kState,

@@ -23,7 +23,8 @@ namespace rover::bridge_app {
 namespace {
 
 std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -34,10 +35,12 @@ class DdsPublishSink final : public live::PublishSink {
   bool Create(dds::Participant& participant, const std::vector<std::string>& allowed, std::string* error) {
     for (const auto& topic : allowed) {
       if (topic == topics::kCmdVel.name && !cmd_vel_) {
-        cmd_vel_ = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(participant, topics::kCmdVel, error);
+        cmd_vel_ = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(participant,
+                                                                                   topics::kCmdVel, error);
         if (!cmd_vel_) return false;
       } else if (topic == topics::kRoverCmd.name && !cmd_) {
-        cmd_ = dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, error);
+        cmd_ = dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd,
+                                                                           error);
         if (!cmd_) return false;
       } else if (topic == topics::kEstop.name && !estop_) {
         estop_ = dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(participant, topics::kEstop, error);
@@ -73,7 +76,8 @@ class ScenePublisher {
  public:
   bool Create(dds::Participant& participant, double rate_hz, std::string* error) {
     period_ns_ = rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
-    transforms_ = dds::Writer<foxglove::FrameTransformsPubSubType>::Create(participant, topics::kSceneTransforms, error);
+    transforms_ = dds::Writer<foxglove::FrameTransformsPubSubType>::Create(participant,
+                                                                           topics::kSceneTransforms, error);
     if (!transforms_) return false;
     update_ = dds::Writer<foxglove::SceneUpdatePubSubType>::Create(participant, topics::kSceneUpdate, error);
     if (!update_) return false;
@@ -86,8 +90,8 @@ class ScenePublisher {
         error);
     if (!description_) return false;
     state_ = dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
-        participant, topics::kState, [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); },
-        error);
+        participant, topics::kState,
+        [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); }, error);
     return state_ != nullptr;
   }
   ~ScenePublisher() {
@@ -100,7 +104,8 @@ class ScenePublisher {
   void OnState(const rover::msg::VehicleState& s) {
     std::lock_guard<std::mutex> lock(mutex_);
     transforms_->Write(builder_.Transforms(s));
-    if (period_ns_ > 0 && s.stamp_ns() - last_update_ns_ < period_ns_ && s.stamp_ns() >= last_update_ns_) return;
+    if (period_ns_ > 0 && s.stamp_ns() - last_update_ns_ < period_ns_ && s.stamp_ns() >= last_update_ns_)
+      return;
     last_update_ns_ = s.stamp_ns();
     update_->Write(builder_.Update(s));
   }
@@ -126,7 +131,8 @@ double CpuSeconds() {
 
 void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
   const std::string group = for_record ? "live serving (with --live)" : "server";
-  app->add_option("--address", a->address, "bind address (default 127.0.0.1; anything else is reachable from the network)")
+  app->add_option("--address", a->address,
+                  "bind address (default 127.0.0.1; anything else is reachable from the network)")
       ->group(group);
   app->add_option("--port", a->port, "TCP port (0 = any free port, printed at start)")
       ->check(CLI::Range(0, 65535))
@@ -134,7 +140,9 @@ void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
   app->add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve wss:// (with --tls-key)")
       ->check(CLI::ExistingFile)
       ->group(group);
-  app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile)->group(group);
+  app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")
+      ->check(CLI::ExistingFile)
+      ->group(group);
   app->add_option("--max-clients", a->max_clients, "connections beyond this are refused")
       ->check(CLI::Range(1, 1000))
       ->group(group);
@@ -152,10 +160,13 @@ void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
       ->group(group);
   if (for_record) {
     a->scene = false;
-    app->add_flag("--scene", a->scene, "also publish the 3D scene topics (rt/rover/scene/*) so they are recorded")
+    app->add_flag("--scene", a->scene,
+                  "also publish the 3D scene topics (rt/rover/scene/*) so they are recorded")
         ->group(group);
   } else {
-    app->add_flag("--scene,!--no-scene", a->scene, "publish the 3D scene topics rt/rover/scene/* (default on)")->group(group);
+    app->add_flag("--scene,!--no-scene", a->scene,
+                  "publish the 3D scene topics rt/rover/scene/* (default on)")
+        ->group(group);
   }
   app->add_option("--scene-rate", a->scene_rate_hz,
                   "[Hz] SceneUpdate rate (transforms follow every state sample); 0 = every state")
@@ -183,7 +194,8 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   for (const auto& topic : args.allow_publish) {
     if (!live::IsPublishable(topic)) {
       return Status(StatusCode::kInvalidArgument,
-                    "--allow-publish " + topic + ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
+                    "--allow-publish " + topic +
+                        ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
     }
   }
   if (args.tls_cert.empty() != args.tls_key.empty()) {
@@ -201,7 +213,8 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
       dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"), error);
   if (!impl->participant) return fail();
   if (!impl->sink.Create(*impl->participant, args.allow_publish, error)) return fail();
-  impl->status = dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus, error);
+  impl->status =
+      dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus, error);
   if (!impl->status) return fail();
   if (args.scene) {
     impl->scene = std::make_unique<ScenePublisher>();
@@ -220,8 +233,9 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   if (!impl->server) return fail();
   impl->feed.Attach(impl->server.get());
   if (!live::IsLoopbackAddress(args.address)) {
-    ROVER_LOG_WARN("live: listening on {} — reachable from other machines{}; bind 127.0.0.1 unless you mean it",
-                   args.address, args.tls_cert.empty() ? " without TLS" : "");
+    ROVER_LOG_WARN(
+        "live: listening on {} — reachable from other machines{}; bind 127.0.0.1 unless you mean it",
+        args.address, args.tls_cert.empty() ? " without TLS" : "");
   }
   impl->next_status = std::chrono::steady_clock::now();
   return std::unique_ptr<LiveSession>(new LiveSession(std::move(impl)));
@@ -275,8 +289,9 @@ void LiveSession::Tick() {
 std::string LiveSession::ProgressLine() const {
   const live::ServerStats s = impl_->server->Stats();
   char head[160];
-  std::snprintf(head, sizeof(head), "live: %zu clients, %zu channels, %llu published, %llu refused", s.clients.size(),
-                s.channels, static_cast<unsigned long long>(s.published), static_cast<unsigned long long>(s.refused));
+  std::snprintf(head, sizeof(head), "live: %zu clients, %zu channels, %llu published, %llu refused",
+                s.clients.size(), s.channels, static_cast<unsigned long long>(s.published),
+                static_cast<unsigned long long>(s.refused));
   std::string line = head;
   for (const auto& c : s.clients) {
     char part[200];
@@ -294,9 +309,9 @@ void LiveSession::Stop() {
   if (impl_->server) impl_->server->Stop();
 }
 
-int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const std::vector<std::string>& topic_allow,
-            const std::vector<std::string>& topic_deny, double duration_s, double progress_interval_s,
-            const std::atomic<bool>& stop) {
+int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
+            const std::vector<std::string>& topic_allow, const std::vector<std::string>& topic_deny,
+            double duration_s, double progress_interval_s, const std::atomic<bool>& stop) {
   auto started = LiveSession::Start(args, dds_options);
   if (!started.ok()) {
     std::fprintf(stderr, "rover-bridge live: %s\n", started.status().message().c_str());
@@ -308,8 +323,8 @@ int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const s
   options.filter = record::TopicFilter(topic_allow, topic_deny);
   options.observer = session->observer();
   options.write_file = false;
-  auto participant = record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"),
-                                                       &error);
+  auto participant =
+      record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"), &error);
   if (!participant) {
     std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
     return 1;
@@ -319,15 +334,17 @@ int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const s
     std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
     return 1;
   }
-  std::fprintf(stderr, "serving domain %d on %s (Foxglove: Open connection -> Foxglove WebSocket); %s; Ctrl-C to stop\n",
-               participant->domain_id(), session->Url().c_str(),
-               args.allow_publish.empty() ? "clients cannot publish" : "clients may publish on the allowed topics");
+  std::fprintf(
+      stderr,
+      "serving domain %d on %s (Foxglove: Open connection -> Foxglove WebSocket); %s; Ctrl-C to stop\n",
+      participant->domain_id(), session->Url().c_str(),
+      args.allow_publish.empty() ? "clients cannot publish" : "clients may publish on the allowed topics");
   std::fflush(stderr);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const double cpu_start = CpuSeconds();
-  auto next_progress = start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(progress_interval_s));
+  auto next_progress =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_interval_s));
   while (!stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     session->Tick();
@@ -338,9 +355,11 @@ int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options, const s
       const auto rs = recorder->Stats();
       std::fprintf(stderr, "[%7.1f s] %llu samples on %zu topics; cpu %.1f%%; %s\n", elapsed,
                    static_cast<unsigned long long>(rs.received), rs.topics,
-                   100.0 * (CpuSeconds() - cpu_start) / std::max(elapsed, 1e-3), session->ProgressLine().c_str());
+                   100.0 * (CpuSeconds() - cpu_start) / std::max(elapsed, 1e-3),
+                   session->ProgressLine().c_str());
       std::fflush(stderr);
-      next_progress += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_interval_s));
+      next_progress +=
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_interval_s));
     }
   }
   (void)recorder->Stop();

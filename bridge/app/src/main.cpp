@@ -169,18 +169,18 @@ int RunRecord(const RecordArgs& args) {
   std::fprintf(stderr, "\nrecording summary\n");
   for (const auto& file : s.files) std::fprintf(stderr, "  file: %s\n", file.c_str());
   for (const auto& t : recorder->Topics()) {
-    std::fprintf(stderr, "  %-32s %-36s %8llu msgs  %9.3f MB  %s/%s%s%s\n", t.topic.c_str(), t.type_name.c_str(),
-                 static_cast<unsigned long long>(t.messages), Mb(t.bytes), t.reliability.c_str(),
-                 t.durability.c_str(), t.has_schema ? "" : "  (no schema)",
+    std::fprintf(stderr, "  %-32s %-36s %8llu msgs  %9.3f MB  %s/%s%s%s\n", t.topic.c_str(),
+                 t.type_name.c_str(), static_cast<unsigned long long>(t.messages), Mb(t.bytes),
+                 t.reliability.c_str(), t.durability.c_str(), t.has_schema ? "" : "  (no schema)",
                  t.dropped > 0 ? ("  DROPPED " + std::to_string(t.dropped)).c_str() : "");
   }
-  std::fprintf(stderr,
-               "  recorded %llu messages (%.3f MB payload, %.3f MB on disk) on %zu topics in %.2f s; "
-               "received %llu, dropped %llu; queue high water %llu; cpu %.2f s (%.1f%%)\n",
-               static_cast<unsigned long long>(s.written), Mb(s.payload_bytes), Mb(s.file_bytes), s.topics, elapsed,
-               static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.dropped),
-               static_cast<unsigned long long>(s.queue_high_water), cpu,
-               elapsed > 0.0 ? 100.0 * cpu / elapsed : 0.0);
+  std::fprintf(
+      stderr,
+      "  recorded %llu messages (%.3f MB payload, %.3f MB on disk) on %zu topics in %.2f s; "
+      "received %llu, dropped %llu; queue high water %llu; cpu %.2f s (%.1f%%)\n",
+      static_cast<unsigned long long>(s.written), Mb(s.payload_bytes), Mb(s.file_bytes), s.topics, elapsed,
+      static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.dropped),
+      static_cast<unsigned long long>(s.queue_high_water), cpu, elapsed > 0.0 ? 100.0 * cpu / elapsed : 0.0);
   if (!status.ok()) {
     std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
     return kExitRuntime;
@@ -206,7 +206,8 @@ int RunPlay(const PlayArgs& args) {
     rover::mcap::Reader probe;
     const rover::mcap::Status status = probe.Open(options.input_path);
     if (!status.ok()) {
-      std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", options.input_path.c_str(), status.ToString().c_str());
+      std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", options.input_path.c_str(),
+                   status.ToString().c_str());
       return kExitRuntime;
     }
   }
@@ -221,17 +222,19 @@ int RunPlay(const PlayArgs& args) {
   std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", options.input_path.c_str(),
                participant->domain_id(), player->duration_s(), options.rate, options.loop ? " (loop)" : "");
   for (const auto& t : player->topics()) {
-    std::fprintf(stderr, "  %-32s %-36s %s/%s%s\n", t.topic.c_str(), t.type_name.c_str(), t.reliability.c_str(),
-                 t.durability.c_str(),
+    std::fprintf(stderr, "  %-32s %-36s %s/%s%s\n", t.topic.c_str(), t.type_name.c_str(),
+                 t.reliability.c_str(), t.durability.c_str(),
                  t.keyed ? (t.exact_keys ? "  keyed" : "  keyed (key = payload hash: type unknown)") : "");
   }
   const rover::mcap::Status status = player->Run(g_stop, [](const rover::play::PlayerStats& s) {
-    std::fprintf(stderr, "[%7.1f s] %llu published\n", s.elapsed_s, static_cast<unsigned long long>(s.published));
+    std::fprintf(stderr, "[%7.1f s] %llu published\n", s.elapsed_s,
+                 static_cast<unsigned long long>(s.published));
   });
   const auto s = player->stats();
   std::fprintf(stderr, "play summary: %llu messages published in %.2f s, %llu refused, %llu passes%s\n",
-               static_cast<unsigned long long>(s.published), s.elapsed_s, static_cast<unsigned long long>(s.failed),
-               static_cast<unsigned long long>(s.loops), g_stop.load() ? " (interrupted)" : "");
+               static_cast<unsigned long long>(s.published), s.elapsed_s,
+               static_cast<unsigned long long>(s.failed), static_cast<unsigned long long>(s.loops),
+               g_stop.load() ? " (interrupted)" : "");
   if (!status.ok()) {
     std::fprintf(stderr, "rover-bridge play: %s\n", status.ToString().c_str());
     return kExitRuntime;
@@ -331,7 +334,8 @@ int RunRecover(const std::string& input, std::string output) {
                "torn tail and %llu corrupt chunks%s\n",
                static_cast<unsigned long long>(r.messages_recovered), span_s,
                static_cast<unsigned long long>(r.last_log_time), output.c_str(),
-               static_cast<unsigned long long>(r.bytes_lost), static_cast<unsigned long long>(r.chunks_corrupt),
+               static_cast<unsigned long long>(r.bytes_lost),
+               static_cast<unsigned long long>(r.chunks_corrupt),
                r.input_was_complete ? " (the input was already complete)" : "");
   return kExitOk;
 }
@@ -339,8 +343,9 @@ int RunRecover(const std::string& input, std::string output) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files, "
-               "serve them live to Foxglove"};
+  CLI::App app{
+      "rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files, "
+      "serve them live to Foxglove"};
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
@@ -349,34 +354,41 @@ int main(int argc, char** argv) {
   auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
   AddDdsOptions(record, &record_args.dds);
   record->add_option("-o,--output", record_args.output, "output file (default rover_<date>_<time>.mcap)");
-  record->add_option("--topic", record_args.topics, "record only topics matching (wildcards * ?), repeatable");
+  record->add_option("--topic", record_args.topics,
+                     "record only topics matching (wildcards * ?), repeatable");
   record->add_option("--exclude", record_args.exclude, "never record topics matching, repeatable");
   record->add_option("--compression", record_args.compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
-  record->add_option("--flush-interval", record_args.flush_interval_s,
-                     "[s] flush at least this often (bounds the loss on a crash)")
+  record
+      ->add_option("--flush-interval", record_args.flush_interval_s,
+                   "[s] flush at least this often (bounds the loss on a crash)")
       ->check(CLI::Range(0.01, 3600.0));
   record->add_option("--split-size", record_args.split_size_mb, "[MB] start a new numbered file at this size")
       ->check(CLI::NonNegativeNumber);
-  record->add_option("--split-duration", record_args.split_duration_s,
-                     "[s] start a new numbered file after this span")
+  record
+      ->add_option("--split-duration", record_args.split_duration_s,
+                   "[s] start a new numbered file after this span")
       ->check(CLI::NonNegativeNumber);
-  record->add_option("--duration", record_args.duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
+  record
+      ->add_option("--duration", record_args.duration_s,
+                   "[s] stop by itself after this long (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   record->add_option("--progress-interval", record_args.progress_interval_s, "[s] progress lines (0 = none)")
       ->check(CLI::NonNegativeNumber);
   record->add_option("--chunk-size", record_args.chunk_size_kb, "[KiB] uncompressed chunk size")
       ->check(CLI::Range(1.0, 1048576.0));
-  record->add_option("--profile", record_args.profile,
-                     "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
-                     "offered_qos_profiles)")
+  record
+      ->add_option("--profile", record_args.profile,
+                   "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
+                   "offered_qos_profiles)")
       ->check(CLI::IsMember({"dds", "ros2"}));
 
   PlayArgs play_args;
   auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
   AddDdsOptions(play, &play_args.dds);
   play->add_option("file", play_args.player.input_path, "MCAP file")->required();
-  play->add_option("--rate", play_args.player.rate, "speed factor (2 = twice as fast)")->check(CLI::Range(0.001, 1000.0));
+  play->add_option("--rate", play_args.player.rate, "speed factor (2 = twice as fast)")
+      ->check(CLI::Range(0.001, 1000.0));
   play->add_option("--start-offset", play_args.player.start_offset_s, "[s] skip this much of the start")
       ->check(CLI::NonNegativeNumber);
   play->add_flag("--loop", play_args.player.loop, "repeat until Ctrl-C");
@@ -390,7 +402,8 @@ int main(int argc, char** argv) {
   play->add_flag("--allow-incomplete", play_args.player.allow_incomplete,
                  "play an unfinished recording (skipping corrupt chunks) instead of refusing");
 
-  record->add_flag("--live", record_args.live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
+  record->add_flag("--live", record_args.live,
+                   "also serve the topics to Foxglove over WebSocket (see `live --help`)");
   rover::bridge_app::AddLiveOptions(record, &record_args.live_args, /*for_record=*/true);
 
   DdsOptions live_dds;
@@ -399,14 +412,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> live_exclude;
   double live_duration_s = 0.0;
   double live_progress_s = 5.0;
-  auto* live = app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
+  auto* live =
+      app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
   AddDdsOptions(live, &live_dds);
   rover::bridge_app::AddLiveOptions(live, &live_args, /*for_record=*/false);
   live->add_option("--topic", live_topics, "serve only topics matching (wildcards * ?), repeatable");
   live->add_option("--exclude", live_exclude, "never serve topics matching, repeatable");
   live->add_option("--duration", live_duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
-  live->add_option("--progress-interval", live_progress_s, "[s] progress lines with per-client drops (0 = none)")
+  live->add_option("--progress-interval", live_progress_s,
+                   "[s] progress lines with per-client drops (0 = none)")
       ->check(CLI::NonNegativeNumber);
 
   std::string info_path;
@@ -424,7 +439,8 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string name = argv[1];
     if (name != "record" && name != "play" && name != "info" && name != "recover" && name != "live") {
-      std::fprintf(stderr, "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
+      std::fprintf(stderr,
+                   "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
                    name.c_str());
       return kExitUsage;
     }

@@ -32,8 +32,8 @@ bool OnlyKeys(const json& object, std::initializer_list<const char*> allowed, co
   return true;
 }
 
-bool FiniteNumber(const json& object, const char* key, double* out, const std::string& where, std::string* error,
-                  bool required) {
+bool FiniteNumber(const json& object, const char* key, double* out, const std::string& where,
+                  std::string* error, bool required) {
   const auto it = object.find(key);
   if (it == object.end()) {
     if (!required) return true;
@@ -83,8 +83,8 @@ bool ParseVector(const json& parent, const char* key, Vec* out, const std::strin
   return true;
 }
 
-bool GetString(const json& object, const char* key, std::string* out, const std::string& where, std::string* error,
-               bool required) {
+bool GetString(const json& object, const char* key, std::string* out, const std::string& where,
+               std::string* error, bool required) {
   const auto it = object.find(key);
   if (it == object.end()) {
     if (required) *error = where + ": missing field '" + key + "'";
@@ -123,12 +123,13 @@ bool GetUnsigned(const json& object, const char* key, std::uint64_t* out, const 
   return true;
 }
 
-bool GetSigned(const json& object, const char* key, std::int64_t* out, const std::string& where, std::string* error) {
+bool GetSigned(const json& object, const char* key, std::int64_t* out, const std::string& where,
+               std::string* error) {
   const auto it = object.find(key);
   if (it == object.end()) return true;
   if (!it->is_number_integer() ||
-      (it->is_number_unsigned() && it->get<std::uint64_t>() > static_cast<std::uint64_t>(
-                                                                  std::numeric_limits<std::int64_t>::max()))) {
+      (it->is_number_unsigned() &&
+       it->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))) {
     *error = where + "." + key + " must be an integer";
     return false;
   }
@@ -151,7 +152,8 @@ std::optional<PublishSample> TwistFromJson(const json& j, std::string* error) {
   return PublishSample{twist};
 }
 
-std::optional<PublishSample> CommandFromJson(const json& j, const ConvertContext& context, std::string* error) {
+std::optional<PublishSample> CommandFromJson(const json& j, const ConvertContext& context,
+                                             std::string* error) {
   const std::string where = "BodyTwistCommand";
   if (!OnlyKeys(j, {"vehicle_id", "stamp_ns", "seq", "operator_id", "twist", "enable"}, where, error)) {
     return std::nullopt;
@@ -164,8 +166,8 @@ std::optional<PublishSample> CommandFromJson(const json& j, const ConvertContext
   bool enable = false;
   if (!GetString(j, "vehicle_id", &vehicle_id, where, error, true) ||
       !GetString(j, "operator_id", &operator_id, where, error, false) ||
-      !GetUnsigned(j, "seq", &seq, where, error, true) || !GetSigned(j, "stamp_ns", &stamp_ns, where, error) ||
-      !GetBool(j, "enable", &enable, where, error)) {
+      !GetUnsigned(j, "seq", &seq, where, error, true) ||
+      !GetSigned(j, "stamp_ns", &stamp_ns, where, error) || !GetBool(j, "enable", &enable, where, error)) {
     return std::nullopt;
   }
   const auto twist = j.find("twist");
@@ -206,7 +208,8 @@ std::optional<PublishSample> EstopFromJson(const json& j, const ConvertContext& 
   bool engaged = false;
   if (!GetString(j, "vehicle_id", &vehicle_id, where, error, true) ||
       !GetString(j, "operator_id", &operator_id, where, error, false) ||
-      !GetString(j, "reason", &reason, where, error, false) || !GetUnsigned(j, "seq", &seq, where, error, true) ||
+      !GetString(j, "reason", &reason, where, error, false) ||
+      !GetUnsigned(j, "seq", &seq, where, error, true) ||
       !GetSigned(j, "stamp_ns", &stamp_ns, where, error) || !GetBool(j, "engaged", &engaged, where, error)) {
     return std::nullopt;
   }
@@ -222,7 +225,9 @@ std::optional<PublishSample> EstopFromJson(const json& j, const ConvertContext& 
 bool Finite(const geometry_msgs::msg::dds_::Vector3_& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
-bool Finite(const rover::msg::Vector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool Finite(const rover::msg::Vector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 // CDR with its 4-byte encapsulation header, as DDS carries it and as Foxglove's
 // Publish panel produces for a cdr channel.

@@ -148,9 +148,12 @@ ClientOp ParseClientText(std::string_view text) {
     if (std::holds_alternative<ParseError>(r)) return r;
     return out;
   }
-  static const char* const kKnownUnsupported[] = {"getParameters",    "setParameters",
-                                                  "subscribeParameterUpdates", "unsubscribeParameterUpdates",
-                                                  "subscribeConnectionGraph",  "unsubscribeConnectionGraph",
+  static const char* const kKnownUnsupported[] = {"getParameters",
+                                                  "setParameters",
+                                                  "subscribeParameterUpdates",
+                                                  "unsubscribeParameterUpdates",
+                                                  "subscribeConnectionGraph",
+                                                  "unsubscribeConnectionGraph",
                                                   "fetchAsset"};
   for (const char* name : kKnownUnsupported) {
     if (op == name) return UnsupportedOp{op};

@@ -49,7 +49,8 @@ void RecorderFeed::Update(std::uint32_t index) {
   }
 }
 
-void RecorderFeed::OnSample(std::uint32_t index, std::uint64_t log_time_ns, const std::vector<std::byte>& bytes) {
+void RecorderFeed::OnSample(std::uint32_t index, std::uint64_t log_time_ns,
+                            const std::vector<std::byte>& bytes) {
   Server* server = nullptr;
   {
     std::lock_guard<std::mutex> lock(mutex_);

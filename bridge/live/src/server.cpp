@@ -26,7 +26,8 @@ using websocketpp::connection_hdl;
 namespace asio = websocketpp::lib::asio;
 
 std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -84,7 +85,8 @@ class Server::Impl {
     if (wake) asio::post(io_, [this] { Drain(); });
   }
 
-  void Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data, std::size_t size) {
+  void Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data,
+                 std::size_t size) {
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
       if (subscribed_.count(channel_id) == 0) return;  // nobody wants it: no copy at all
@@ -175,8 +177,8 @@ class Server::Impl {
   void OnClose(connection_hdl hdl) {
     const auto it = clients_.find(hdl);
     if (it == clients_.end()) return;
-    ROVER_LOG_INFO("live: client {} ({}) disconnected: {} sent, {} dropped", it->second.id, it->second.address,
-                   it->second.stats.sent, it->second.stats.dropped);
+    ROVER_LOG_INFO("live: client {} ({}) disconnected: {} sent, {} dropped", it->second.id,
+                   it->second.address, it->second.stats.sent, it->second.stats.dropped);
     for (const auto& [channel, sub] : it->second.subscription_by_channel) Unsubscribed(channel);
     clients_.erase(it);
     PublishStats();
@@ -192,8 +194,9 @@ class Server::Impl {
     if (it == clients_.end()) return;
     ClientState& client = it->second;
     if (payload.size() > options_.max_client_message_bytes) {
-      Refuse(hdl, client, "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
-                              std::to_string(options_.max_client_message_bytes));
+      Refuse(hdl, client,
+             "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
+                 std::to_string(options_.max_client_message_bytes));
       return;
     }
     Handle(hdl, client, ParseClientText(payload));
@@ -204,11 +207,13 @@ class Server::Impl {
     if (it == clients_.end()) return;
     ClientState& client = it->second;
     if (payload.size() > options_.max_client_message_bytes) {
-      Refuse(hdl, client, "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
-                              std::to_string(options_.max_client_message_bytes));
+      Refuse(hdl, client,
+             "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
+                 std::to_string(options_.max_client_message_bytes));
       return;
     }
-    Handle(hdl, client, ParseClientBinary(reinterpret_cast<const std::byte*>(payload.data()), payload.size()));
+    Handle(hdl, client,
+           ParseClientBinary(reinterpret_cast<const std::byte*>(payload.data()), payload.size()));
   }
 
   void Shutdown_Common() {
@@ -304,28 +309,32 @@ class Server::Impl {
 
   void ClientAdvertise(connection_hdl hdl, ClientState& client, const ClientAdvertiseOp& op) {
     if (allow_.empty()) {
-      return Refuse(hdl, client,
-                    "client publish is disabled on this server (rover-bridge live --allow-publish TOPIC enables it "
-                    "for rt/cmd_vel, rt/rover/cmd, rt/rover/estop)");
+      return Refuse(
+          hdl, client,
+          "client publish is disabled on this server (rover-bridge live --allow-publish TOPIC enables it "
+          "for rt/cmd_vel, rt/rover/cmd, rt/rover/estop)");
     }
     for (const auto& channel : op.channels) {
       if (allow_.count(channel.topic) == 0) {
-        Refuse(hdl, client, "advertise: publishing on '" + channel.topic.substr(0, 128) +
-                                "' is not allowed (allowed: " + AllowedList() + ")");
+        Refuse(hdl, client,
+               "advertise: publishing on '" + channel.topic.substr(0, 128) +
+                   "' is not allowed (allowed: " + AllowedList() + ")");
         continue;
       }
       if (channel.encoding != "json" && channel.encoding != "cdr") {
-        Refuse(hdl, client, "advertise: unsupported encoding '" + channel.encoding.substr(0, 32) +
-                                "' on " + channel.topic + " (json or cdr)");
+        Refuse(hdl, client,
+               "advertise: unsupported encoding '" + channel.encoding.substr(0, 32) + "' on " +
+                   channel.topic + " (json or cdr)");
         continue;
       }
       if (client.client_channels.count(channel.id) != 0) {
-        Refuse(hdl, client, "advertise: client channel id " + std::to_string(channel.id) + " is already in use");
+        Refuse(hdl, client,
+               "advertise: client channel id " + std::to_string(channel.id) + " is already in use");
         continue;
       }
       client.client_channels[channel.id] = channel;
-      ROVER_LOG_INFO("live: client {} advertised {} ({}) as channel {}", client.id, channel.topic, channel.encoding,
-                     channel.id);
+      ROVER_LOG_INFO("live: client {} advertised {} ({}) as channel {}", client.id, channel.topic,
+                     channel.encoding, channel.id);
     }
   }
 
@@ -341,15 +350,16 @@ class Server::Impl {
     if (allow_.empty()) return Refuse(hdl, client, "client publish is disabled on this server");
     const auto it = client.client_channels.find(op.channel_id);
     if (it == client.client_channels.end()) {
-      return Refuse(hdl, client, "message on unknown client channel " + std::to_string(op.channel_id) +
-                                     " (advertise it first)");
+      return Refuse(
+          hdl, client,
+          "message on unknown client channel " + std::to_string(op.channel_id) + " (advertise it first)");
     }
     const ClientChannel& channel = it->second;
     ConvertContext context;
     context.now_ns = WallNs();
     std::string error;
-    const auto sample = ConvertClientMessage(channel.topic, channel.encoding, op.payload.data(), op.payload.size(),
-                                             context, &error);
+    const auto sample = ConvertClientMessage(channel.topic, channel.encoding, op.payload.data(),
+                                             op.payload.size(), context, &error);
     if (!sample) return Refuse(hdl, client, channel.topic + ": " + error + "; nothing was published");
     if (sink_ == nullptr || !sink_->Publish(channel.topic, *sample, &error)) {
       return Refuse(hdl, client, channel.topic + ": publish failed: " + error);
@@ -459,8 +469,7 @@ class TransportImpl final : public Server::Impl {
   using Endpoint = websocketpp::server<Config>;
   using MessagePtr = typename Endpoint::message_ptr;
 
-  TransportImpl(ServerOptions options, PublishSink* sink,
-                std::shared_ptr<asio::ssl::context> tls_context)
+  TransportImpl(ServerOptions options, PublishSink* sink, std::shared_ptr<asio::ssl::context> tls_context)
       : Impl(std::move(options), sink), tls_context_(std::move(tls_context)) {}
 
   bool Listen(std::string* error) override {
@@ -493,14 +502,16 @@ class TransportImpl final : public Server::Impl {
     });
     SetTls();
     SetSocketOptions();
-    asio::ip::address address = asio::ip::make_address(options_.address == "localhost" ? "127.0.0.1" : options_.address, ec);
+    asio::ip::address address =
+        asio::ip::make_address(options_.address == "localhost" ? "127.0.0.1" : options_.address, ec);
     if (ec) {
       *error = "invalid --address '" + options_.address + "': " + ec.message();
       return false;
     }
     endpoint_.listen(asio::ip::tcp::endpoint(address, options_.port), ec);
     if (ec) {
-      *error = "cannot listen on " + options_.address + ":" + std::to_string(options_.port) + ": " + ec.message();
+      *error =
+          "cannot listen on " + options_.address + ":" + std::to_string(options_.port) + ": " + ec.message();
       return false;
     }
     endpoint_.start_accept(ec);
@@ -597,7 +608,8 @@ void TransportImpl<websocketpp::config::asio_tls>::SetTls() {
 std::unique_ptr<Server> Server::Start(const ServerOptions& options, PublishSink* sink, std::string* error) {
   for (const auto& topic : options.allow_publish) {
     if (!IsPublishable(topic)) {
-      *error = "--allow-publish " + topic + ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop";
+      *error = "--allow-publish " + topic +
+               ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop";
       return nullptr;
     }
   }
@@ -642,7 +654,8 @@ std::uint16_t Server::port() const { return impl_->port(); }
 bool Server::tls() const { return impl_->tls(); }
 void Server::AddChannel(const Channel& channel) { impl_->Post(AddEvent{channel}, 0); }
 void Server::RemoveChannel(std::uint32_t channel_id) { impl_->Post(RemoveEvent{channel_id}, 0); }
-void Server::Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data, std::size_t size) {
+void Server::Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data,
+                       std::size_t size) {
   impl_->Broadcast(channel_id, timestamp_ns, data, size);
 }
 ServerStats Server::Stats() const { return impl_->Stats(); }

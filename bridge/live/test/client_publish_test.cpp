@@ -14,8 +14,8 @@ namespace {
 std::optional<PublishSample> Json(std::string_view topic, std::string_view text, std::string* error) {
   ConvertContext context;
   context.now_ns = 42;
-  return ConvertClientMessage(topic, "json", reinterpret_cast<const std::byte*>(text.data()), text.size(), context,
-                              error);
+  return ConvertClientMessage(topic, "json", reinterpret_cast<const std::byte*>(text.data()), text.size(),
+                              context, error);
 }
 
 template <class T>
@@ -40,7 +40,8 @@ TEST(ClientPublish, OnlyThreeTopicsArePublishable) {
 
 TEST(ClientPublish, TeleopTwistJson) {
   std::string error;
-  const auto s = Json("rt/cmd_vel", R"({"linear":{"x":0.5,"y":0,"z":0},"angular":{"x":0,"y":0,"z":0.2}})", &error);
+  const auto s =
+      Json("rt/cmd_vel", R"({"linear":{"x":0.5,"y":0,"z":0},"angular":{"x":0,"y":0,"z":0.2}})", &error);
   ASSERT_TRUE(s) << error;
   const auto& t = std::get<geometry_msgs::msg::dds_::Twist_>(*s);
   EXPECT_DOUBLE_EQ(t.linear().x(), 0.5);
@@ -48,9 +49,9 @@ TEST(ClientPublish, TeleopTwistJson) {
 }
 
 TEST(ClientPublish, BadJsonIsRefusedWithAReason) {
-  for (const char* text : {"not json", "[1,2]", "{}", R"({"linear":{"x":"fast"}})", R"({"linear":{"x":1e999}})",
-                           R"({"linear":{"x":NaN}})", R"({"linear":{"q":1}})", R"({"speed":1})",
-                           R"({"linear":[1,2,3]})"}) {
+  for (const char* text :
+       {"not json", "[1,2]", "{}", R"({"linear":{"x":"fast"}})", R"({"linear":{"x":1e999}})",
+        R"({"linear":{"x":NaN}})", R"({"linear":{"q":1}})", R"({"speed":1})", R"({"linear":[1,2,3]})"}) {
     std::string error;
     EXPECT_FALSE(Json("rt/cmd_vel", text, &error)) << text;
     EXPECT_FALSE(error.empty()) << text;
@@ -59,9 +60,10 @@ TEST(ClientPublish, BadJsonIsRefusedWithAReason) {
 
 TEST(ClientPublish, RoverCommandAndEstopJson) {
   std::string error;
-  auto s = Json("rt/rover/cmd",
-                R"({"vehicle_id":"rover1","seq":3,"enable":true,"twist":{"linear_mps":{"x":0.3},"angular_radps":{"z":0.1}}})",
-                &error);
+  auto s = Json(
+      "rt/rover/cmd",
+      R"({"vehicle_id":"rover1","seq":3,"enable":true,"twist":{"linear_mps":{"x":0.3},"angular_radps":{"z":0.1}}})",
+      &error);
   ASSERT_TRUE(s) << error;
   const auto& cmd = std::get<rover::msg::BodyTwistCommand>(*s);
   EXPECT_EQ(cmd.vehicle_id(), "rover1");
@@ -89,7 +91,8 @@ TEST(ClientPublish, CdrRoundTripAndGarbage) {
   EXPECT_FALSE(ConvertClientMessage("rt/cmd_vel", "cdr", bytes.data(), 10, context, &error));  // truncated
   twist.angular().z(std::numeric_limits<double>::quiet_NaN());
   const auto nan_bytes = Cdr(twist);
-  EXPECT_FALSE(ConvertClientMessage("rt/cmd_vel", "cdr", nan_bytes.data(), nan_bytes.size(), context, &error));
+  EXPECT_FALSE(
+      ConvertClientMessage("rt/cmd_vel", "cdr", nan_bytes.data(), nan_bytes.size(), context, &error));
   EXPECT_NE(error.find("finite"), std::string::npos);
   EXPECT_FALSE(ConvertClientMessage("rt/cmd_vel", "protobuf", bytes.data(), bytes.size(), context, &error));
 }

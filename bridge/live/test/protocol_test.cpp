@@ -10,9 +10,9 @@ namespace {
 
 template <class T>
 const T& As(const ClientOp& op) {
-  EXPECT_TRUE(std::holds_alternative<T>(op)) << (std::holds_alternative<ParseError>(op)
-                                                     ? std::get<ParseError>(op).message
-                                                     : std::string("other op"));
+  EXPECT_TRUE(std::holds_alternative<T>(op))
+      << (std::holds_alternative<ParseError>(op) ? std::get<ParseError>(op).message
+                                                 : std::string("other op"));
   return std::get<T>(op);
 }
 
@@ -22,7 +22,8 @@ TEST(Protocol, ServerMessagesAreTheSpecsJson) {
   EXPECT_EQ(j["op"], "serverInfo");
   EXPECT_EQ(j["capabilities"][0], "clientPublish");
   EXPECT_EQ(j["supportedEncodings"][1], "cdr");
-  const auto adv = nlohmann::json::parse(AdvertiseJson({{7, "rt/rover/state", "cdr", "rover::msg::VehicleState", "module x {};", "omgidl"}}));
+  const auto adv = nlohmann::json::parse(
+      AdvertiseJson({{7, "rt/rover/state", "cdr", "rover::msg::VehicleState", "module x {};", "omgidl"}}));
   EXPECT_EQ(adv["op"], "advertise");
   EXPECT_EQ(adv["channels"][0]["id"], 7);
   EXPECT_EQ(adv["channels"][0]["schemaEncoding"], "omgidl");
@@ -56,7 +57,8 @@ TEST(Protocol, ParsesClientOps) {
   EXPECT_EQ(As<ClientUnadvertiseOp>(op4).channel_ids[0], 1u);
   const ClientOp op5 = ParseClientText(R"({"op":"getParameters","parameterNames":[]})");
   EXPECT_EQ(As<UnsupportedOp>(op5).op, "getParameters");
-  const std::byte msg[6] = {std::byte{1}, std::byte{2}, std::byte{0}, std::byte{0}, std::byte{0}, std::byte{'x'}};
+  const std::byte msg[6] = {std::byte{1}, std::byte{2}, std::byte{0},
+                            std::byte{0}, std::byte{0}, std::byte{'x'}};
   const ClientOp op6 = ParseClientBinary(msg, 6);
   const auto& m = As<ClientMessageOp>(op6);
   EXPECT_EQ(m.channel_id, 2u);
@@ -64,11 +66,12 @@ TEST(Protocol, ParsesClientOps) {
 }
 
 TEST(Protocol, RejectsMalformedInput) {
-  for (const char* text : {"", "{", "[]", "42", R"({"op":7})", R"({"op":"frobnicate"})",
-                           R"({"op":"subscribe"})", R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})",
-                           R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
-                           R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":4294967296}]})",
-                           R"({"op":"advertise","channels":[{"id":1}]})", R"({"op":"unsubscribe","subscriptionIds":"0"})"}) {
+  for (const char* text :
+       {"", "{", "[]", "42", R"({"op":7})", R"({"op":"frobnicate"})", R"({"op":"subscribe"})",
+        R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})",
+        R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
+        R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":4294967296}]})",
+        R"({"op":"advertise","channels":[{"id":1}]})", R"({"op":"unsubscribe","subscriptionIds":"0"})"}) {
     EXPECT_TRUE(std::holds_alternative<ParseError>(ParseClientText(text))) << text;
   }
   const std::byte short_frame[3] = {std::byte{1}, std::byte{0}, std::byte{0}};

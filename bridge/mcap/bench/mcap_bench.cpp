@@ -42,23 +42,25 @@ std::vector<std::vector<std::byte>> Payloads() {
 
 std::string PathFor(const char* name) { return std::string("/tmp/mcap_bench_") + name + ".mcap"; }
 
-void WriteFile(const std::string& path, Compression compression, const std::vector<std::vector<std::byte>>& payloads,
-               int messages = kMessagesPerIteration) {
+void WriteFile(const std::string& path, Compression compression,
+               const std::vector<std::vector<std::byte>>& payloads, int messages = kMessagesPerIteration) {
   Writer writer;
   WriterOptions options;
   options.compression = compression;
   if (!writer.Open(path, options).ok()) std::abort();
   std::vector<std::uint16_t> channels;
   for (int c = 0; c < kChannels; ++c) {
-    const auto schema = writer.AddSchema({0, "bench::Msg" + std::to_string(c), "omgidl", "struct Msg { octet d[96]; };"});
-    channels.push_back(writer.AddChannel({0, schema.value(), "/bench/" + std::to_string(c), "cdr", {}}).value());
+    const auto schema =
+        writer.AddSchema({0, "bench::Msg" + std::to_string(c), "omgidl", "struct Msg { octet d[96]; };"});
+    channels.push_back(
+        writer.AddChannel({0, schema.value(), "/bench/" + std::to_string(c), "cdr", {}}).value());
   }
   Timestamp t = 1'700'000'000'000'000'000ULL;
   for (int i = 0; i < messages; ++i) {
     const auto& p = payloads[static_cast<std::size_t>(i) & 255u];
     t += 100'000;  // 10 kHz
-    const Status s = writer.Write({channels[static_cast<std::size_t>(i % kChannels)], static_cast<std::uint32_t>(i), t,
-                                   t - 500, p.data(), p.size()});
+    const Status s = writer.Write({channels[static_cast<std::size_t>(i % kChannels)],
+                                   static_cast<std::uint32_t>(i), t, t - 500, p.data(), p.size()});
     if (!s.ok()) std::abort();
   }
   if (!writer.Close().ok()) std::abort();
@@ -69,7 +71,8 @@ void BM_WriteMcap(benchmark::State& state, Compression compression, const char* 
   const std::string path = PathFor(name);
   for (auto _ : state) WriteFile(path, compression, payloads);
   state.SetItemsProcessed(state.iterations() * kMessagesPerIteration);
-  state.SetBytesProcessed(state.iterations() * kMessagesPerIteration * static_cast<std::int64_t>(kPayloadBytes));
+  state.SetBytesProcessed(state.iterations() * kMessagesPerIteration *
+                          static_cast<std::int64_t>(kPayloadBytes));
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f != nullptr) {
     std::fseek(f, 0, SEEK_END);
@@ -92,7 +95,8 @@ void BM_WritePlainFwrite(benchmark::State& state) {
     std::fclose(f);
   }
   state.SetItemsProcessed(state.iterations() * kMessagesPerIteration);
-  state.SetBytesProcessed(state.iterations() * kMessagesPerIteration * static_cast<std::int64_t>(kPayloadBytes));
+  state.SetBytesProcessed(state.iterations() * kMessagesPerIteration *
+                          static_cast<std::int64_t>(kPayloadBytes));
   std::remove(path.c_str());
 }
 
@@ -104,7 +108,8 @@ double ThreadCpuNs() {
   return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
 }
 double WallNs() {
-  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // The floor: the file read front to back with read(2) into a 1 MiB buffer, touching
@@ -129,7 +134,8 @@ std::uint64_t PlainRead(const std::string& path) {
 // CPU second. Manual time = the read's wall time.
 constexpr int kReadMessages = 1000000;
 
-void BM_ReadMcap(benchmark::State& state, Compression compression, ReadOrder order, bool crcs, const char* name) {
+void BM_ReadMcap(benchmark::State& state, Compression compression, ReadOrder order, bool crcs,
+                 const char* name) {
   const std::string path = PathFor((std::string("read_") + name).c_str());
   WriteFile(path, compression, Payloads(), kReadMessages);
   double read_cpu = 0.0;
@@ -165,11 +171,16 @@ void BM_ReadMcap(benchmark::State& state, Compression compression, ReadOrder ord
 }
 
 BENCHMARK(BM_WritePlainFwrite)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_WriteMcap, none, Compression::kNone, "none")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_WriteMcap, zstd, Compression::kZstd, "zstd")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteMcap, none, Compression::kNone, "none")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteMcap, zstd, Compression::kZstd, "zstd")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_WriteMcap, lz4, Compression::kLz4, "lz4")->Unit(benchmark::kMillisecond)->UseRealTime();
-#define ROVER_READ_BENCH(label, compression, order, crcs)                                         \
-  BENCHMARK_CAPTURE(BM_ReadMcap, label, compression, order, crcs, #label)->Unit(benchmark::kMillisecond) \
+#define ROVER_READ_BENCH(label, compression, order, crcs)                 \
+  BENCHMARK_CAPTURE(BM_ReadMcap, label, compression, order, crcs, #label) \
+      ->Unit(benchmark::kMillisecond)                                     \
       ->UseManualTime()
 ROVER_READ_BENCH(none_indexed, Compression::kNone, ReadOrder::kFile, false);
 ROVER_READ_BENCH(none_time_ordered, Compression::kNone, ReadOrder::kLogTime, false);

@@ -24,15 +24,14 @@ Compressor::~Compressor() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_)); 
 
 Status Compressor::Compress(const std::uint8_t* src, std::size_t size, std::vector<std::uint8_t>& dst) {
   switch (compression_) {
-    case Compression::kNone:
-      dst.assign(src, src + size);
-      return Status::Ok();
+    case Compression::kNone: dst.assign(src, src + size); return Status::Ok();
     case Compression::kZstd: {
       if (zstd_cctx_ == nullptr) return Status(StatusCode::kIoError, "zstd context allocation failed");
       dst.resize(ZSTD_compressBound(size));
       const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_cctx_), dst.data(), dst.size(),
                                               src, size, level_ == 0 ? 1 : level_);
-      if (ZSTD_isError(n) != 0u) return Status(StatusCode::kIoError, std::string("zstd: ") + ZSTD_getErrorName(n));
+      if (ZSTD_isError(n) != 0u)
+        return Status(StatusCode::kIoError, std::string("zstd: ") + ZSTD_getErrorName(n));
       dst.resize(n);
       return Status::Ok();
     }
@@ -42,7 +41,8 @@ Status Compressor::Compress(const std::uint8_t* src, std::size_t size, std::vect
       prefs.compressionLevel = level_;
       dst.resize(LZ4F_compressFrameBound(size, &prefs));
       const std::size_t n = LZ4F_compressFrame(dst.data(), dst.size(), src, size, &prefs);
-      if (LZ4F_isError(n) != 0u) return Status(StatusCode::kIoError, std::string("lz4: ") + LZ4F_getErrorName(n));
+      if (LZ4F_isError(n) != 0u)
+        return Status(StatusCode::kIoError, std::string("lz4: ") + LZ4F_getErrorName(n));
       dst.resize(n);
       return Status::Ok();
     }
@@ -73,15 +73,18 @@ Status Decompressor::Decompress(const std::string& compression, const std::uint8
     if (declared == ZSTD_CONTENTSIZE_ERROR) return Status(StatusCode::kDecompressError, "not a zstd frame");
     if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != uncompressed_size) {
       return Status(StatusCode::kDecompressError, "zstd frame holds " + std::to_string(declared) +
-                                                      " bytes, chunk declares " + std::to_string(uncompressed_size));
+                                                      " bytes, chunk declares " +
+                                                      std::to_string(uncompressed_size));
     }
     if (zstd_dctx_ == nullptr) zstd_dctx_ = ZSTD_createDCtx();
     if (zstd_dctx_ == nullptr) return Status(StatusCode::kDecompressError, "zstd context allocation failed");
     const std::size_t n = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_dctx_), dst,
                                               static_cast<std::size_t>(uncompressed_size), src, size);
-    if (ZSTD_isError(n) != 0u) return Status(StatusCode::kDecompressError, std::string("zstd: ") + ZSTD_getErrorName(n));
+    if (ZSTD_isError(n) != 0u)
+      return Status(StatusCode::kDecompressError, std::string("zstd: ") + ZSTD_getErrorName(n));
     if (n != uncompressed_size) {
-      return Status(StatusCode::kDecompressError, "zstd produced " + std::to_string(n) + " bytes, chunk declares " +
+      return Status(StatusCode::kDecompressError, "zstd produced " + std::to_string(n) +
+                                                      " bytes, chunk declares " +
                                                       std::to_string(uncompressed_size));
     }
     return Status::Ok();
@@ -114,13 +117,15 @@ Status Decompressor::Decompress(const std::string& compression, const std::uint8
       out_pos += out_n;
       if (hint == 0) break;  // frame complete
       if (in_n == 0 && out_n == 0) {
-        return Status(StatusCode::kDecompressError,
-                      in_pos >= size ? "lz4 frame is truncated" : "lz4 frame holds more than the declared size");
+        return Status(StatusCode::kDecompressError, in_pos >= size
+                                                        ? "lz4 frame is truncated"
+                                                        : "lz4 frame holds more than the declared size");
       }
     }
     if (out_pos != uncompressed_size) {
       return Status(StatusCode::kDecompressError, "lz4 produced " + std::to_string(out_pos) +
-                                                      " bytes, chunk declares " + std::to_string(uncompressed_size));
+                                                      " bytes, chunk declares " +
+                                                      std::to_string(uncompressed_size));
     }
     return Status::Ok();
   }

@@ -9,7 +9,8 @@ namespace rover::mcap {
 // full pass over every byte read or written. zlib takes and returns the finished value,
 // the accumulator keeps the inverted running state.
 void Crc32Accumulator::Update(const void* data, std::size_t size) {
-  const auto crc = static_cast<std::uint32_t>(::crc32_z(state_ ^ 0xFFFFFFFFu, static_cast<const Bytef*>(data), size));
+  const auto crc =
+      static_cast<std::uint32_t>(::crc32_z(state_ ^ 0xFFFFFFFFu, static_cast<const Bytef*>(data), size));
   state_ = crc ^ 0xFFFFFFFFu;
 }
 

@@ -19,7 +19,8 @@ FileInfo Describe(const Reader& reader) {
   info.message_count = stats.message_count;
   info.start_time = stats.message_start_time;
   info.end_time = stats.message_end_time;
-  info.duration_s = info.end_time > info.start_time ? static_cast<double>(info.end_time - info.start_time) * 1e-9 : 0.0;
+  info.duration_s =
+      info.end_time > info.start_time ? static_cast<double>(info.end_time - info.start_time) * 1e-9 : 0.0;
   info.schema_count = static_cast<std::uint32_t>(reader.schemas().size());
   info.attachment_count = static_cast<std::uint32_t>(reader.attachment_indexes().size());
   info.metadata_count = static_cast<std::uint32_t>(reader.metadata().size());
@@ -68,14 +69,14 @@ std::string FormatInfo(const FileInfo& info) {
   std::string out;
   Append(out, "size:        %" PRIu64 " bytes%s\n", info.file_size_bytes,
          info.complete ? "" : "  (UNFINISHED: no footer; run `recover`)");
-  const std::string index = !info.used_summary          ? "scanned"
+  const std::string index = !info.used_summary         ? "scanned"
                             : info.scan_reason.empty() ? "summary"
                                                        : "summary + scan (" + info.scan_reason + ")";
   Append(out, "library:     %s  profile: '%s'  index: %s\n", info.library.c_str(), info.profile.c_str(),
          index.c_str());
   Append(out, "messages:    %" PRIu64 "\n", info.message_count);
-  Append(out, "duration:    %.3f s  (start %" PRIu64 " ns, end %" PRIu64 " ns)\n", info.duration_s, info.start_time,
-         info.end_time);
+  Append(out, "duration:    %.3f s  (start %" PRIu64 " ns, end %" PRIu64 " ns)\n", info.duration_s,
+         info.start_time, info.end_time);
   for (const auto& [name, c] : info.compression) {
     const double ratio = c.compressed_bytes > 0 ? static_cast<double>(c.uncompressed_bytes) /
                                                       static_cast<double>(c.compressed_bytes)
@@ -86,9 +87,9 @@ std::string FormatInfo(const FileInfo& info) {
   Append(out, "channels:    %zu  schemas: %u  attachments: %u  metadata: %u\n", info.channels.size(),
          info.schema_count, info.attachment_count, info.metadata_count);
   for (const ChannelInfo& c : info.channels) {
-    Append(out, "  (%u) %-32s %-36s %10" PRIu64 " msgs %9.2f Hz  %s\n", static_cast<unsigned>(c.id), c.topic.c_str(),
-           c.schema_name.empty() ? "(no schema)" : c.schema_name.c_str(), c.message_count, c.rate_hz,
-           c.message_encoding.c_str());
+    Append(out, "  (%u) %-32s %-36s %10" PRIu64 " msgs %9.2f Hz  %s\n", static_cast<unsigned>(c.id),
+           c.topic.c_str(), c.schema_name.empty() ? "(no schema)" : c.schema_name.c_str(), c.message_count,
+           c.rate_hz, c.message_encoding.c_str());
   }
   for (const std::string& w : info.warnings) out += "warning: " + w + "\n";
   return out;

@@ -40,7 +40,8 @@ Status FileWritable::Write(const std::byte* data, std::size_t size) {
 
 Status FileWritable::Flush(bool sync) {
   if (file_ == nullptr) return Status(StatusCode::kIoError, "flush of closed file '" + path_ + "'");
-  if (std::fflush(file_) != 0) return Status(StatusCode::kIoError, "flush of '" + path_ + "' failed: " + Errno());
+  if (std::fflush(file_) != 0)
+    return Status(StatusCode::kIoError, "flush of '" + path_ + "' failed: " + Errno());
   if (sync && ::fsync(::fileno(file_)) != 0) {
     return Status(StatusCode::kIoError, "fsync of '" + path_ + "' failed: " + Errno());
   }
@@ -79,8 +80,8 @@ FileReadable::~FileReadable() { ::close(fd_); }
 Status FileReadable::Read(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& out) {
   if (offset > size_ || size > size_ - offset) {
     return Status(StatusCode::kTruncated, "read of " + std::to_string(size) + " bytes at offset " +
-                                              std::to_string(offset) + " past the end of '" + path_ +
-                                              "' (" + std::to_string(size_) + " bytes)");
+                                              std::to_string(offset) + " past the end of '" + path_ + "' (" +
+                                              std::to_string(size_) + " bytes)");
   }
   out.resize(static_cast<std::size_t>(size));
   std::uint64_t done = 0;

@@ -15,7 +15,9 @@ namespace {
 
 std::string At(std::uint64_t offset) { return " at offset " + std::to_string(offset); }
 
-const std::uint8_t* U8(const std::vector<std::byte>& v) { return reinterpret_cast<const std::uint8_t*>(v.data()); }
+const std::uint8_t* U8(const std::vector<std::byte>& v) {
+  return reinterpret_cast<const std::uint8_t*>(v.data());
+}
 
 constexpr auto kSchemaOp = static_cast<std::uint8_t>(Opcode::kSchema);
 constexpr auto kChannelOp = static_cast<std::uint8_t>(Opcode::kChannel);
@@ -40,8 +42,8 @@ Status Reader::Fetch(std::uint64_t offset, std::uint64_t size, std::vector<std::
                      const std::uint8_t*& out) {
   if (offset > file_size_ || size > file_size_ - offset) {
     return Status(StatusCode::kTruncated, "read of " + std::to_string(size) + " bytes" + At(offset) +
-                                              " runs past the end of the file (" + std::to_string(file_size_) +
-                                              " bytes)");
+                                              " runs past the end of the file (" +
+                                              std::to_string(file_size_) + " bytes)");
   }
   if (data_ != nullptr) {
     out = data_ + offset;
@@ -69,8 +71,8 @@ Status Reader::RecordAt(std::uint64_t offset, std::vector<std::byte>& scratch, R
   }
   if (out.length > options_.max_record_bytes) {
     return Status(StatusCode::kMalformed, "record" + At(offset) + " declares " + std::to_string(out.length) +
-                                              " bytes, above the " + std::to_string(options_.max_record_bytes) +
-                                              "-byte cap");
+                                              " bytes, above the " +
+                                              std::to_string(options_.max_record_bytes) + "-byte cap");
   }
   return Fetch(offset + wire::kRecordPrefixBytes, out.length, scratch, out.content);
 }
@@ -124,7 +126,8 @@ Status Reader::OpenImpl(std::shared_ptr<IReadable> input, const ReaderOptions& o
   data_ = reinterpret_cast<const std::uint8_t*>(input_->Data());
   decompressor_ = std::make_shared<Decompressor>();
   if (file_size_ < kMagic.size()) {
-    return Status(StatusCode::kBadMagic, "not an MCAP file: it is " + std::to_string(file_size_) + " bytes, shorter than the magic");
+    return Status(StatusCode::kBadMagic,
+                  "not an MCAP file: it is " + std::to_string(file_size_) + " bytes, shorter than the magic");
   }
   const std::uint8_t* magic = nullptr;
   if (Status s = Fetch(0, kMagic.size(), io_, magic); !s.ok()) return s;
@@ -190,7 +193,8 @@ std::string Reader::MissingFromSummary(bool have_chunk_indexes, bool have_stats)
   if (st.attachment_count > attachment_indexes_.size()) return "no index for some attachments";
   if (st.metadata_count > metadata_indexes_.size()) return "no index for some metadata";
   for (const auto& [id, n] : st.channel_message_counts) {
-    if (n > 0 && channels_.count(id) == 0) return "channel " + std::to_string(id) + " only in the data section";
+    if (n > 0 && channels_.count(id) == 0)
+      return "channel " + std::to_string(id) + " only in the data section";
   }
   for (const ChunkIndex& ci : chunk_indexes_) {
     for (const auto& [id, offset] : ci.message_index_offsets) {
@@ -205,8 +209,8 @@ std::string Reader::MissingFromSummary(bool have_chunk_indexes, bool have_stats)
   return {};
 }
 
-Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_offset, std::uint32_t summary_crc,
-                           std::uint64_t summary_offset_start) {
+Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_offset,
+                           std::uint32_t summary_crc, std::uint64_t summary_offset_start) {
   if (summary_start < valid_data_end_ || summary_start > footer_offset) {
     return Status(StatusCode::kMalformed, "footer's summary_start " + std::to_string(summary_start) +
                                               " lies outside the file's data");
@@ -214,8 +218,8 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
   // The CRC covers the summary through the footer's summary_offset_start field.
   const std::uint64_t crc_end = footer_offset + 1 + 8 + 8 + 8;
   if (crc_end - summary_start > options_.max_record_bytes) {
-    return Status(StatusCode::kMalformed, "summary of " + std::to_string(crc_end - summary_start) +
-                                              " bytes is above the cap");
+    return Status(StatusCode::kMalformed,
+                  "summary of " + std::to_string(crc_end - summary_start) + " bytes is above the cap");
   }
   std::vector<std::byte> scratch;
   const std::uint8_t* bytes = nullptr;
@@ -228,7 +232,8 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
     }
   }
   std::uint64_t end = footer_offset;
-  if (summary_offset_start != 0 && summary_offset_start >= summary_start && summary_offset_start <= footer_offset) {
+  if (summary_offset_start != 0 && summary_offset_start >= summary_start &&
+      summary_offset_start <= footer_offset) {
     end = summary_offset_start;
   }
   Cursor c(bytes, end - summary_start);
@@ -245,15 +250,14 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
     bool ok = true;
     switch (static_cast<Opcode>(op)) {
       case Opcode::kSchema:
-      case Opcode::kChannel:
-        (void)AddSchemaOrChannel(op, c.here(), len);
-        break;
+      case Opcode::kChannel: (void)AddSchemaOrChannel(op, c.here(), len); break;
       case Opcode::kChunkIndex: {
         ChunkIndex ci;
         ok = wire::ParseChunkIndex(body, ci);
         if (ok && (ci.chunk_start_offset < valid_data_end_ || ci.chunk_start_offset > summary_start ||
                    ci.chunk_length > summary_start - ci.chunk_start_offset)) {
-          return Status(StatusCode::kMalformed, "chunk index" + At(record_offset) + " points outside the data");
+          return Status(StatusCode::kMalformed,
+                        "chunk index" + At(record_offset) + " points outside the data");
         }
         if (ok) chunk_indexes_.push_back(std::move(ci));
         have_chunk_indexes = true;
@@ -275,8 +279,7 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
         ok = wire::ParseStatistics(body, statistics_);
         have_stats = ok;
         break;
-      default:
-        break;  // summary offsets and unknown opcodes: skipped, as the spec says
+      default: break;  // summary offsets and unknown opcodes: skipped, as the spec says
     }
     if (!ok) {
       return Status(StatusCode::kMalformed,
@@ -298,12 +301,13 @@ Status Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t footer_off
   scan_reason_ = MissingFromSummary(have_chunk_indexes, have_stats);
   if (scan_reason_.empty()) {
     valid_data_end_ = file_size_;
-    std::sort(chunk_indexes_.begin(), chunk_indexes_.end(),
-              [](const ChunkIndex& a, const ChunkIndex& b) { return a.chunk_start_offset < b.chunk_start_offset; });
+    std::sort(chunk_indexes_.begin(), chunk_indexes_.end(), [](const ChunkIndex& a, const ChunkIndex& b) {
+      return a.chunk_start_offset < b.chunk_start_offset;
+    });
     for (std::size_t i = 0; i < chunk_indexes_.size(); ++i) {
       const ChunkIndex& ci = chunk_indexes_[i];
-      blocks_.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, ci.chunk_length, true,
-                         static_cast<std::ptrdiff_t>(i)});
+      blocks_.push_back({ci.message_start_time, ci.message_end_time, ci.chunk_start_offset, ci.chunk_length,
+                         true, static_cast<std::ptrdiff_t>(i)});
     }
     return Status::Ok();
   }
@@ -326,7 +330,8 @@ Status Reader::ParseChunkHeader(const std::uint8_t* content, std::uint64_t lengt
     return Status(StatusCode::kMalformed, "chunk" + At(offset) + " has a malformed header");
   }
   if (ci.uncompressed_size > options_.max_record_bytes) {
-    return Status(StatusCode::kMalformed, "chunk" + At(offset) + " declares " + std::to_string(ci.uncompressed_size) +
+    return Status(StatusCode::kMalformed, "chunk" + At(offset) + " declares " +
+                                              std::to_string(ci.uncompressed_size) +
                                               " uncompressed bytes, above the cap");
   }
   records_pos = c.pos();
@@ -359,7 +364,8 @@ Status Reader::LoadBlock(const Block& block, BlockBuffer& buffer, const std::uin
   if (ci.compression.empty()) {
     if (ci.compressed_size != ci.uncompressed_size) {
       return Status(StatusCode::kMalformed, "chunk" + At(block.offset) + ": uncompressed chunk has " +
-                                                std::to_string(ci.compressed_size) + " bytes of records but declares " +
+                                                std::to_string(ci.compressed_size) +
+                                                " bytes of records but declares " +
                                                 std::to_string(ci.uncompressed_size));
     }
     records = r.content + pos;  // in place: no copy
@@ -367,8 +373,8 @@ Status Reader::LoadBlock(const Block& block, BlockBuffer& buffer, const std::uin
     const auto n = static_cast<std::size_t>(ci.uncompressed_size);
     if (buffer.records.size() < n) buffer.records.resize(n);
     if (Status s = decompressor_->Decompress(ci.compression, r.content + pos,
-                                             static_cast<std::size_t>(ci.compressed_size), ci.uncompressed_size,
-                                             buffer.records.data());
+                                             static_cast<std::size_t>(ci.compressed_size),
+                                             ci.uncompressed_size, buffer.records.data());
         !s.ok()) {
       return Status(s.code(), "chunk" + At(block.offset) + ": " + s.message());
     }
@@ -379,7 +385,8 @@ Status Reader::LoadBlock(const Block& block, BlockBuffer& buffer, const std::uin
     const std::uint32_t actual = Crc32(records, static_cast<std::size_t>(size));
     if (actual != crc) {
       return Status(StatusCode::kCrcMismatch, "chunk" + At(block.offset) + ": records CRC is " +
-                                                  std::to_string(actual) + ", chunk says " + std::to_string(crc));
+                                                  std::to_string(actual) + ", chunk says " +
+                                                  std::to_string(crc));
     }
   }
   return Status::Ok();
@@ -391,7 +398,8 @@ Status Reader::Scan() {
   bool in_summary = false;
   std::map<std::uint16_t, std::uint64_t> counts;
   auto note_time = [&](Timestamp t) {
-    if (statistics_.message_count == 0 || t < statistics_.message_start_time) statistics_.message_start_time = t;
+    if (statistics_.message_count == 0 || t < statistics_.message_start_time)
+      statistics_.message_start_time = t;
     if (statistics_.message_count == 0 || t > statistics_.message_end_time) statistics_.message_end_time = t;
     ++statistics_.message_count;
   };
@@ -411,7 +419,8 @@ Status Reader::Scan() {
   std::vector<std::byte> scratch;
   while (true) {
     if (pos == file_size_) {
-      if (!complete_) warnings_.push_back("the file ends after " + std::to_string(pos) + " bytes without a footer");
+      if (!complete_)
+        warnings_.push_back("the file ends after " + std::to_string(pos) + " bytes without a footer");
       break;
     }
     RecordView rec;
@@ -536,12 +545,12 @@ Status Reader::Scan() {
         // A footer without Data End: the data section simply ends here.
         if (pos + record_length + kMagic.size() == file_size_) valid_data_end_ = file_size_;
         break;
-      default:
-        break;  // message indexes (rebuilt from chunks), unknown opcodes: skipped per spec
+      default: break;  // message indexes (rebuilt from chunks), unknown opcodes: skipped per spec
     }
     if (op == static_cast<std::uint8_t>(Opcode::kFooter)) break;
     pos += record_length;
-    if (!used_summary_ && (!in_summary || op == static_cast<std::uint8_t>(Opcode::kDataEnd))) valid_data_end_ = pos;
+    if (!used_summary_ && (!in_summary || op == static_cast<std::uint8_t>(Opcode::kDataEnd)))
+      valid_data_end_ = pos;
   }
   close_loose();
   std::sort(attachment_indexes_.begin(), attachment_indexes_.end(),
@@ -556,7 +565,8 @@ Status Reader::Scan() {
 
 Status Reader::ReadMessages(const ReadMessagesOptions& options, const MessageCallback& callback,
                             ReadMessagesStats* stats) {
-  if (input_ == nullptr) return Status(StatusCode::kInvalidArgument, "ReadMessages before a successful Open()");
+  if (input_ == nullptr)
+    return Status(StatusCode::kInvalidArgument, "ReadMessages before a successful Open()");
   ReadMessagesStats local;
   ReadMessagesStats& st = stats != nullptr ? *stats : local;
   st = ReadMessagesStats{};
@@ -578,7 +588,8 @@ Status Reader::ReadMessages(const ReadMessagesOptions& options, const MessageCal
   order.reserve(blocks_.size());
   for (std::size_t i = 0; i < blocks_.size(); ++i) {
     const Block& b = blocks_[i];
-    if (b.end_time >= options.start_time && b.start_time <= options.end_time && holds_wanted(b)) order.push_back(i);
+    if (b.end_time >= options.start_time && b.start_time <= options.end_time && holds_wanted(b))
+      order.push_back(i);
   }
   const bool by_time = options.order == ReadOrder::kLogTime;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -664,7 +675,8 @@ Status Reader::ReadMessages(const ReadMessagesOptions& options, const MessageCal
           const Timestamp log_time = wire::LoadU64(base + p + 6);
           if (channel_id >= routes.size() || routes[channel_id].channel == nullptr) {
             ++st.unknown_channel_messages;
-          } else if (routes[channel_id].wanted && log_time >= options.start_time && log_time <= options.end_time) {
+          } else if (routes[channel_id].wanted && log_time >= options.start_time &&
+                     log_time <= options.end_time) {
             if (log_time < last) sorted = false;
             last = log_time;
             run->entries.push_back({log_time, p, len});
@@ -783,8 +795,8 @@ Result<Attachment> Reader::ReadAttachment(const AttachmentIndex& index) {
   Attachment a;
   std::uint64_t size = 0;
   std::uint32_t crc = 0;
-  if (!c.U64(a.log_time) || !c.U64(a.create_time) || !c.String(a.name) || !c.String(a.media_type) || !c.U64(size) ||
-      size > c.remaining()) {
+  if (!c.U64(a.log_time) || !c.U64(a.create_time) || !c.String(a.name) || !c.String(a.media_type) ||
+      !c.U64(size) || size > c.remaining()) {
     return Status(StatusCode::kMalformed, "malformed attachment" + At(index.offset));
   }
   const auto* data = reinterpret_cast<const std::byte*>(c.here());

@@ -20,7 +20,8 @@ class BorrowedWritable final : public IWritable {
 
 }  // namespace
 
-Result<RecoverReport> Recover(std::shared_ptr<IReadable> input, IWritable& output, const RecoverOptions& options) {
+Result<RecoverReport> Recover(std::shared_ptr<IReadable> input, IWritable& output,
+                              const RecoverOptions& options) {
   RecoverReport report;
   Reader reader;
   ReaderOptions reader_options;
@@ -36,7 +37,9 @@ Result<RecoverReport> Recover(std::shared_ptr<IReadable> input, IWritable& outpu
   writer_options.profile = reader.header().profile;
   if (options.keep_input_compression && !reader.chunk_indexes().empty()) {
     const std::string& c = reader.chunk_indexes().front().compression;
-    writer_options.compression = c == "zstd" ? Compression::kZstd : c == "lz4" ? Compression::kLz4 : Compression::kNone;
+    writer_options.compression = c == "zstd"  ? Compression::kZstd
+                                 : c == "lz4" ? Compression::kLz4
+                                              : Compression::kNone;
   }
   Writer writer;
   if (Status s = writer.Open(std::make_unique<BorrowedWritable>(output), writer_options); !s.ok()) return s;
@@ -98,7 +101,8 @@ Result<RecoverReport> Recover(std::shared_ptr<IReadable> input, IWritable& outpu
 Result<RecoverReport> Recover(const std::string& input_path, const std::string& output_path,
                               const RecoverOptions& options) {
   if (input_path == output_path) {
-    return Status(StatusCode::kInvalidArgument, "recover must write a new file, not '" + input_path + "' itself");
+    return Status(StatusCode::kInvalidArgument,
+                  "recover must write a new file, not '" + input_path + "' itself");
   }
   auto input = FileReadable::Open(input_path);
   if (!input.ok()) return input.status();
@@ -112,12 +116,14 @@ Result<RecoverReport> Recover(const std::string& input_path, const std::string& 
 
 std::string FormatRecoverReport(const RecoverReport& r) {
   std::string out = "recovered " + std::to_string(r.messages_recovered) + " messages in " +
-                    std::to_string(r.chunks_recovered) + " chunks (" + std::to_string(r.channels) + " channels, " +
-                    std::to_string(r.schemas) + " schemas)";
+                    std::to_string(r.chunks_recovered) + " chunks (" + std::to_string(r.channels) +
+                    " channels, " + std::to_string(r.schemas) + " schemas)";
   if (r.chunks_corrupt > 0) out += "; skipped " + std::to_string(r.chunks_corrupt) + " corrupt chunks";
-  out += "; lost " + std::to_string(r.bytes_lost) + " bytes of torn tail out of " + std::to_string(r.input_size_bytes);
+  out += "; lost " + std::to_string(r.bytes_lost) + " bytes of torn tail out of " +
+         std::to_string(r.input_size_bytes);
   if (r.messages_recovered > 0) {
-    out += "; log time " + std::to_string(r.first_log_time) + " .. " + std::to_string(r.last_log_time) + " ns";
+    out +=
+        "; log time " + std::to_string(r.first_log_time) + " .. " + std::to_string(r.last_log_time) + " ns";
   }
   if (r.input_was_complete) out += " (the input was already complete)";
   out += "\n";

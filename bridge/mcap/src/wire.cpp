@@ -124,22 +124,20 @@ bool ParseSchema(Cursor c, Schema& s) {
 }
 
 bool ParseChannel(Cursor c, Channel& ch) {
-  return c.U16(ch.id) && c.U16(ch.schema_id) && c.String(ch.topic) &&
-         c.String(ch.message_encoding) && c.StringMap(ch.metadata);
+  return c.U16(ch.id) && c.U16(ch.schema_id) && c.String(ch.topic) && c.String(ch.message_encoding) &&
+         c.StringMap(ch.metadata);
 }
 
 bool ParseChunkIndex(Cursor c, ChunkIndex& ci) {
-  return c.U64(ci.message_start_time) && c.U64(ci.message_end_time) &&
-         c.U64(ci.chunk_start_offset) && c.U64(ci.chunk_length) &&
-         c.U16U64Map(ci.message_index_offsets) && c.U64(ci.message_index_length) &&
+  return c.U64(ci.message_start_time) && c.U64(ci.message_end_time) && c.U64(ci.chunk_start_offset) &&
+         c.U64(ci.chunk_length) && c.U16U64Map(ci.message_index_offsets) && c.U64(ci.message_index_length) &&
          c.String(ci.compression) && c.U64(ci.compressed_size) && c.U64(ci.uncompressed_size);
 }
 
 bool ParseStatistics(Cursor c, Statistics& s) {
   return c.U64(s.message_count) && c.U16(s.schema_count) && c.U32(s.channel_count) &&
          c.U32(s.attachment_count) && c.U32(s.metadata_count) && c.U32(s.chunk_count) &&
-         c.U64(s.message_start_time) && c.U64(s.message_end_time) &&
-         c.U16U64Map(s.channel_message_counts);
+         c.U64(s.message_start_time) && c.U64(s.message_end_time) && c.U16U64Map(s.channel_message_counts);
 }
 
 bool ParseMetadata(Cursor c, Metadata& m) { return c.String(m.name) && c.StringMap(m.metadata); }

@@ -51,7 +51,8 @@ Status Writer::Open(std::unique_ptr<IWritable> output, const WriterOptions& opti
   output_ = std::move(output);
   closed_output_.reset();
   compressor_ = std::make_unique<Compressor>(options_.compression, options_.compression_level);
-  chunk_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(options_.chunk_size_bytes, 64u << 20)) + 4096);
+  chunk_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(options_.chunk_size_bytes, 64u << 20)) +
+                 4096);
   Bytes b(kMagic.begin(), kMagic.end());
   Bytes content;
   wire::SerializeHeader(content, Header{options_.profile, options_.library});
@@ -83,13 +84,14 @@ Result<std::uint16_t> Writer::AddSchema(const Schema& schema) {
     for (const Schema& existing : schemas_) {
       if (existing.id != s.id) continue;
       if (existing.name == s.name && existing.encoding == s.encoding && existing.data == s.data) return s.id;
-      return Status(StatusCode::kInvalidArgument, "schema id " + std::to_string(s.id) + " already holds '" +
-                                                      existing.name + "'");
+      return Status(StatusCode::kInvalidArgument,
+                    "schema id " + std::to_string(s.id) + " already holds '" + existing.name + "'");
     }
   } else {
     std::uint16_t max_id = 0;
     for (const Schema& existing : schemas_) {
-      if (existing.name == s.name && existing.encoding == s.encoding && existing.data == s.data) return existing.id;
+      if (existing.name == s.name && existing.encoding == s.encoding && existing.data == s.data)
+        return existing.id;
       max_id = std::max(max_id, existing.id);
     }
     if (max_id == 0xFFFF) return Status(StatusCode::kInvalidArgument, "no schema ids left");
@@ -110,8 +112,8 @@ Result<std::uint16_t> Writer::AddChannel(const Channel& channel) {
   Channel c = channel;
   if (c.schema_id != 0 &&
       std::none_of(schemas_.begin(), schemas_.end(), [&](const Schema& s) { return s.id == c.schema_id; })) {
-    return Status(StatusCode::kInvalidArgument, "channel '" + c.topic + "' refers to unknown schema id " +
-                                                    std::to_string(c.schema_id));
+    return Status(StatusCode::kInvalidArgument,
+                  "channel '" + c.topic + "' refers to unknown schema id " + std::to_string(c.schema_id));
   }
   std::uint16_t max_id = 0;
   for (const Channel& existing : channels_) {
@@ -120,8 +122,8 @@ Result<std::uint16_t> Writer::AddChannel(const Channel& channel) {
           existing.message_encoding == c.message_encoding && existing.metadata == c.metadata) {
         return c.id;
       }
-      return Status(StatusCode::kInvalidArgument, "channel id " + std::to_string(c.id) + " already holds '" +
-                                                      existing.topic + "'");
+      return Status(StatusCode::kInvalidArgument,
+                    "channel id " + std::to_string(c.id) + " already holds '" + existing.topic + "'");
     }
     max_id = std::max(max_id, existing.id);
   }
@@ -149,9 +151,11 @@ Result<std::uint16_t> Writer::AddChannel(const Channel& channel) {
 Status Writer::Write(const Message& m) {
   if (!IsOpen()) return Status(StatusCode::kInvalidArgument, "Write on a closed writer");
   if (m.channel_id >= channel_known_.size() || !channel_known_[m.channel_id]) {
-    return Status(StatusCode::kInvalidArgument, "message on unknown channel id " + std::to_string(m.channel_id));
+    return Status(StatusCode::kInvalidArgument,
+                  "message on unknown channel id " + std::to_string(m.channel_id));
   }
-  if (m.data_size > 0 && m.data == nullptr) return Status(StatusCode::kInvalidArgument, "message data is null");
+  if (m.data_size > 0 && m.data == nullptr)
+    return Status(StatusCode::kInvalidArgument, "message data is null");
   const std::uint64_t content_size = wire::kMessagePrefixBytes + m.data_size;
   Bytes* dst = options_.chunked ? &chunk_ : &scratch_;
   if (!options_.chunked) scratch_.clear();
@@ -167,7 +171,8 @@ Status Writer::Write(const Message& m) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(m.data);
   dst->insert(dst->end(), data, data + m.data_size);
 
-  if (stats_.message_count == 0 || m.log_time < stats_.message_start_time) stats_.message_start_time = m.log_time;
+  if (stats_.message_count == 0 || m.log_time < stats_.message_start_time)
+    stats_.message_start_time = m.log_time;
   if (stats_.message_count == 0 || m.log_time > stats_.message_end_time) stats_.message_end_time = m.log_time;
   ++stats_.message_count;
   ++stats_.channel_message_counts[m.channel_id];
@@ -270,7 +275,8 @@ Status Writer::WriteAttachment(const Attachment& a) {
   wire::PutU32(content, options_.crcs ? Crc32(content.data(), content.size()) : 0);
   Bytes record;
   wire::AppendRecord(record, Opcode::kAttachment, content);
-  AttachmentIndex index{offset_, record.size(), a.log_time, a.create_time, a.data.size(), a.name, a.media_type};
+  AttachmentIndex index{offset_,       record.size(), a.log_time,  a.create_time,
+                        a.data.size(), a.name,        a.media_type};
   if (Status s = WriteRaw(record); !s.ok()) return s;
   attachment_indexes_.push_back(std::move(index));
   ++stats_.attachment_count;
@@ -318,7 +324,8 @@ Status Writer::Close() {
       }
       groups.push_back({op, start, offset_ - start});
     };
-    write_group(Opcode::kSchema, schemas_.size(), [&](Bytes& b, std::size_t i) { wire::SerializeSchema(b, schemas_[i]); });
+    write_group(Opcode::kSchema, schemas_.size(),
+                [&](Bytes& b, std::size_t i) { wire::SerializeSchema(b, schemas_[i]); });
     write_group(Opcode::kChannel, channels_.size(),
                 [&](Bytes& b, std::size_t i) { wire::SerializeChannel(b, channels_[i]); });
     write_group(Opcode::kChunkIndex, chunk_indexes_.size(),

@@ -57,7 +57,9 @@ void WriteBytes(const fs::path& path, const std::vector<std::byte>& bytes) {
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) { return std::make_shared<BufferReadable>(std::move(b)); }
+std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
+  return std::make_shared<BufferReadable>(std::move(b));
+}
 
 test::ExpectedMessage FromJson(const json& m) {
   test::ExpectedMessage e;
@@ -84,8 +86,8 @@ Expected ExpectedUpTo(const json& entry, std::uint64_t cut) {
     if (m.at("end").get<std::uint64_t>() <= cut) e.messages.push_back(FromJson(m));
   }
   for (const char* group : {"schemas", "channels", "attachments", "metadata"}) {
-    std::vector<json>& out = std::string(group) == "schemas"    ? e.schemas
-                             : std::string(group) == "channels" ? e.channels
+    std::vector<json>& out = std::string(group) == "schemas"       ? e.schemas
+                             : std::string(group) == "channels"    ? e.channels
                              : std::string(group) == "attachments" ? e.attachments
                                                                    : e.metadata;
     for (const auto& r : entry.at(group)) {
@@ -103,8 +105,9 @@ void ExpectContent(Reader& reader, const Expected& e, const std::string& where) 
   EXPECT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(got.size(), e.messages.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
-    ASSERT_TRUE(got[i] == e.messages[i]) << "message " << i << ": sequence " << got[i].sequence << " log time "
-                                         << got[i].log_time << ", expected sequence " << e.messages[i].sequence;
+    ASSERT_TRUE(got[i] == e.messages[i])
+        << "message " << i << ": sequence " << got[i].sequence << " log time " << got[i].log_time
+        << ", expected sequence " << e.messages[i].sequence;
   }
   // File order: the same messages.
   ReadMessagesOptions file_order;
@@ -161,7 +164,8 @@ void ExpectContent(Reader& reader, const Expected& e, const std::string& where) 
   ASSERT_EQ(reader.metadata().size(), e.metadata.size());
   for (std::size_t i = 0; i < e.metadata.size(); ++i) {
     EXPECT_EQ(reader.metadata()[i].name, e.metadata[i].at("name").get<std::string>());
-    EXPECT_EQ(reader.metadata()[i].metadata, (e.metadata[i].at("metadata").get<std::map<std::string, std::string>>()));
+    EXPECT_EQ(reader.metadata()[i].metadata,
+              (e.metadata[i].at("metadata").get<std::map<std::string, std::string>>()));
   }
 }
 
@@ -175,7 +179,8 @@ class McapFeatureFiles : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     int rc = -1;
-    const std::string out = RunCommand("node '" + (tool_dir_ / "generate.mjs").string() + "' '" + dir_.string() + "' 2>&1", &rc);
+    const std::string out =
+        RunCommand("node '" + (tool_dir_ / "generate.mjs").string() + "' '" + dir_.string() + "' 2>&1", &rc);
     if (rc != 0) {
       error_ = "generate.mjs failed (" + std::to_string(rc) + "): " + out;
       return;
@@ -201,7 +206,8 @@ class McapFeatureFiles : public ::testing::Test {
 
 void ReadsExactlyWithAndWithoutTheSummary(const json& manifest, const fs::path& dir) {
   for (const json& entry : manifest) {
-    const std::string name = entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
+    const std::string name =
+        entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
     const auto bytes = ReadBytes(dir / entry.at("file").get<std::string>());
     const Expected all = ExpectedUpTo(entry, bytes.size());
     for (const bool scan : {false, true}) {
@@ -220,7 +226,8 @@ void ReadsExactlyWithAndWithoutTheSummary(const json& manifest, const fs::path& 
 
 void InfoAcceptsEveryFileWithExactCounts(const json& manifest, const fs::path& dir) {
   for (const json& entry : manifest) {
-    const std::string name = entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
+    const std::string name =
+        entry.at("file").get<std::string>() + " [" + entry.at("features").get<std::string>() + "]";
     Reader reader;
     ASSERT_TRUE(reader.Open((dir / entry.at("file").get<std::string>()).string()).ok()) << name;
     const FileInfo info = Describe(reader);
@@ -240,7 +247,8 @@ void InfoAcceptsEveryFileWithExactCounts(const json& manifest, const fs::path& d
       first = std::min(first, t);
       last = std::max(last, t);
     }
-    for (const ChannelInfo& c : info.channels) EXPECT_EQ(c.message_count, counts[c.id]) << name << " " << c.topic;
+    for (const ChannelInfo& c : info.channels)
+      EXPECT_EQ(c.message_count, counts[c.id]) << name << " " << c.topic;
     EXPECT_EQ(info.start_time, first) << name;
     EXPECT_EQ(info.end_time, last) << name;
     if (::testing::Test::HasFailure()) return;
@@ -248,7 +256,7 @@ void InfoAcceptsEveryFileWithExactCounts(const json& manifest, const fs::path& d
 }
 
 void RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(const json& manifest, const fs::path& dir,
-                                                    const fs::path& tool_dir) {
+                                                     const fs::path& tool_dir) {
   const fs::path out_dir = dir / "recovered";
   fs::create_directories(out_dir);
   std::mt19937 rng(16016);
@@ -258,9 +266,11 @@ void RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(const json& manifest, const
     const std::string name = file + " [" + entry.at("features").get<std::string>() + "]";
     const auto bytes = ReadBytes(dir / file);
     std::vector<std::size_t> cuts = {bytes.size()};
-    for (int k = 0; k < 2; ++k) cuts.push_back(std::uniform_int_distribution<std::size_t>(8, bytes.size() - 1)(rng));
+    for (int k = 0; k < 2; ++k)
+      cuts.push_back(std::uniform_int_distribution<std::size_t>(8, bytes.size() - 1)(rng));
     for (const std::size_t cut : cuts) {
-      const std::string where = name + " cut at " + std::to_string(cut) + " of " + std::to_string(bytes.size());
+      const std::string where =
+          name + " cut at " + std::to_string(cut) + " of " + std::to_string(bytes.size());
       std::vector<std::byte> input(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(cut));
       BufferWritable output;
       auto report = Recover(Buf(input), output);

@@ -41,9 +41,17 @@ std::vector<std::vector<std::uint8_t>> FeatureFileSeeds() {
   const std::string command =
       "node '" + (tool_dir / "generate.mjs").string() + "' '" + dir.string() + "' >/dev/null 2>&1";
   if (std::system(command.c_str()) != 0) return out;
-  for (int i = 0; fs::exists(dir / ("f" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".mcap"));
+  for (int i = 0; fs::exists(dir / ("f" +
+                                    std::string(i < 10    ? "00"
+                                                : i < 100 ? "0"
+                                                          : "") +
+                                    std::to_string(i) + ".mcap"));
        i += 16) {
-    std::ifstream in(dir / ("f" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".mcap"),
+    std::ifstream in(dir / ("f" +
+                            std::string(i < 10    ? "00"
+                                        : i < 100 ? "0"
+                                                  : "") +
+                            std::to_string(i) + ".mcap"),
                      std::ios::binary);
     out.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   }
@@ -78,7 +86,8 @@ TEST(McapFuzzSmoke, TwentyThousandSeededMutationsNeverCrash) {
           if (b.size() < 8) break;
           const std::size_t at = uniform(b.size() - 7);
           const std::uint64_t v = uniform(2) == 0 ? ~std::uint64_t{0} >> uniform(64) : uniform(1 << 16);
-          for (int k = 0; k < 8; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(v >> (8 * k));
+          for (int k = 0; k < 8; ++k)
+            b[at + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(v >> (8 * k));
           break;
         }
         case 4: {  // duplicate a block
@@ -92,7 +101,8 @@ TEST(McapFuzzSmoke, TwentyThousandSeededMutationsNeverCrash) {
         default: {  // erase a block
           const std::size_t from = uniform(b.size());
           const std::size_t len = std::min<std::size_t>(uniform(64) + 1, b.size() - from);
-          b.erase(b.begin() + static_cast<std::ptrdiff_t>(from), b.begin() + static_cast<std::ptrdiff_t>(from + len));
+          b.erase(b.begin() + static_cast<std::ptrdiff_t>(from),
+                  b.begin() + static_cast<std::ptrdiff_t>(from + len));
           break;
         }
       }

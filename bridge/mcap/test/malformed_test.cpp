@@ -13,7 +13,9 @@ namespace {
 
 using test::ExpectedMessage;
 
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) { return std::make_shared<BufferReadable>(std::move(b)); }
+std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
+  return std::make_shared<BufferReadable>(std::move(b));
+}
 
 // Messages read from a damaged file must be genuine: each equals the original with
 // the same sequence number (sequences are unique in the test files).
@@ -107,11 +109,18 @@ TEST(McapMalformed, FlippedChunkRecordsAreReportedAsCrcMismatch) {
   ReadMessagesStats stats;
   const auto got = [&] {
     std::vector<ExpectedMessage> v;
-    EXPECT_TRUE(reader.ReadMessages(skip, [&](const MessageView& m) {
-      v.push_back({m.message.channel_id, m.message.sequence, m.message.log_time, m.message.publish_time,
-                   std::vector<std::byte>(m.message.data, m.message.data + m.message.data_size)});
-      return true;
-    }, &stats).ok());
+    EXPECT_TRUE(reader
+                    .ReadMessages(
+                        skip,
+                        [&](const MessageView& m) {
+                          v.push_back(
+                              {m.message.channel_id, m.message.sequence, m.message.log_time,
+                               m.message.publish_time,
+                               std::vector<std::byte>(m.message.data, m.message.data + m.message.data_size)});
+                          return true;
+                        },
+                        &stats)
+                    .ok());
     return v;
   }();
   EXPECT_EQ(stats.chunks_skipped, 1u);

@@ -68,8 +68,11 @@ TEST(McapNodeReader, FoxgloveDecodesVehicleStateFieldsAsWritten) {
       ASSERT_TRUE(writer.Open(path, options).ok());
       const auto schema_id = writer.AddSchema({0, schema->name, schema->encoding, schema->text});
       ASSERT_TRUE(schema_id.ok());
-      const auto channel = writer.AddChannel(
-          {0, schema_id.value(), "rt/rover/state", "cdr", {{"reliability", "best_effort"}, {"durability", "volatile"}}});
+      const auto channel = writer.AddChannel({0,
+                                              schema_id.value(),
+                                              "rt/rover/state",
+                                              "cdr",
+                                              {{"reliability", "best_effort"}, {"durability", "volatile"}}});
       ASSERT_TRUE(channel.ok());
       rover::msg::VehicleStatePubSubType support;
       for (int i = 0; i < kSamples; ++i) {

@@ -11,7 +11,9 @@
 namespace rover::mcap {
 namespace {
 
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) { return std::make_shared<BufferReadable>(std::move(b)); }
+std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
+  return std::make_shared<BufferReadable>(std::move(b));
+}
 
 struct Recovered {
   RecoverReport report;
@@ -28,7 +30,7 @@ Recovered RecoverBuffer(const std::vector<std::byte>& in) {
 TEST(McapRecover, KilledMidChunkKeepsEverythingUpToTheLastFlush) {
   test::TestFileSpec spec;
   spec.messages = 4000;
-  spec.flush_every = 500;          // the recorder's 1 s flush tick
+  spec.flush_every = 500;           // the recorder's 1 s flush tick
   spec.chunk_size_bytes = 1 << 20;  // chunks close only on flush
   const test::TestFile full = test::MakeTestFile(spec, /*close=*/false);
   ASSERT_EQ(full.flush_points.size(), 8u);
@@ -59,8 +61,8 @@ TEST(McapRecover, KilledMidChunkKeepsEverythingUpToTheLastFlush) {
     Status status;
     const auto got = test::ReadAll(reader, &status);
     ASSERT_TRUE(status.ok());
-    const std::vector<test::ExpectedMessage> expected(full.messages.begin(),
-                                                      full.messages.begin() + static_cast<std::ptrdiff_t>(flushed_messages));
+    const std::vector<test::ExpectedMessage> expected(
+        full.messages.begin(), full.messages.begin() + static_cast<std::ptrdiff_t>(flushed_messages));
     EXPECT_TRUE(got == expected);
   }
 }
@@ -78,8 +80,8 @@ TEST(McapRecover, MessageIndexesAreRebuiltWhenTheKillHitThem) {
   const ChunkIndex& last = r.chunk_indexes().back();
   // Cut after the last chunk record but inside its message indexes.
   const std::size_t cut = last.chunk_start_offset + last.chunk_length + 5;
-  const Recovered rec =
-      RecoverBuffer(std::vector<std::byte>(full.bytes.begin(), full.bytes.begin() + static_cast<std::ptrdiff_t>(cut)));
+  const Recovered rec = RecoverBuffer(
+      std::vector<std::byte>(full.bytes.begin(), full.bytes.begin() + static_cast<std::ptrdiff_t>(cut)));
   EXPECT_EQ(rec.report.messages_recovered, 1000u);
   EXPECT_EQ(rec.report.bytes_lost, 5u);
 }
@@ -116,7 +118,8 @@ TEST(McapRecover, WorksOnFilesAndRefusesToOverwriteItsInput) {
   const std::string out = ::testing::TempDir() + "mcap_recover_out.mcap";
   {
     std::ofstream f(in, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(file.bytes.data()), static_cast<std::streamsize>(file.bytes.size()));
+    f.write(reinterpret_cast<const char*>(file.bytes.data()),
+            static_cast<std::streamsize>(file.bytes.size()));
   }
   auto r = Recover(in, out);
   ASSERT_TRUE(r.ok()) << r.status().ToString();

@@ -17,7 +17,9 @@ using test::MakeTestFile;
 using test::ReadAll;
 using test::TestFileSpec;
 
-std::shared_ptr<IReadable> Buf(const std::vector<std::byte>& b) { return std::make_shared<BufferReadable>(b); }
+std::shared_ptr<IReadable> Buf(const std::vector<std::byte>& b) {
+  return std::make_shared<BufferReadable>(b);
+}
 
 TEST(Crc32, MatchesTheIeeeCheckValue) {
   // The standard check value of CRC-32/ISO-HDLC for "123456789".
@@ -48,7 +50,8 @@ TEST_P(McapRoundTrip, EveryMessageComesBackThroughSummaryAndScan) {
     EXPECT_EQ(reader.schemas().size(), 12u);
     EXPECT_EQ(reader.statistics().message_count, 5000u);
     EXPECT_GT(reader.chunk_indexes().size(), 10u);  // 16 KiB chunks of ~120-byte records
-    for (const ChunkIndex& ci : reader.chunk_indexes()) EXPECT_EQ(ci.compression, CompressionName(GetParam()));
+    for (const ChunkIndex& ci : reader.chunk_indexes())
+      EXPECT_EQ(ci.compression, CompressionName(GetParam()));
     Status status;
     const auto got = ReadAll(reader, &status);
     ASSERT_TRUE(status.ok()) << status.ToString();
@@ -86,7 +89,9 @@ TEST_P(McapRoundTrip, TopicAndTimeFiltersSelectExactlyTheMatchingMessages) {
 INSTANTIATE_TEST_SUITE_P(AllCompressions, McapRoundTrip,
                          ::testing::Values(Compression::kNone, Compression::kZstd, Compression::kLz4),
                          [](const auto& param_info) {
-                           return std::string(param_info.param == Compression::kNone ? "none" : CompressionName(param_info.param));
+                           return std::string(param_info.param == Compression::kNone
+                                                  ? "none"
+                                                  : CompressionName(param_info.param));
                          });
 
 TEST(McapWriter, UnchunkedFilesAreReadByScanning) {
@@ -191,7 +196,8 @@ TEST(McapInfo, DescribesTopicsCountsRatesAndCompression) {
   const double duration_s =
       static_cast<double>(file.messages.back().log_time - file.messages.front().log_time) * 1e-9;
   EXPECT_DOUBLE_EQ(info.duration_s, duration_s);
-  EXPECT_NEAR(info.channels[0].rate_hz, static_cast<double>(info.channels[0].message_count) / duration_s, 1e-9);
+  EXPECT_NEAR(info.channels[0].rate_hz, static_cast<double>(info.channels[0].message_count) / duration_s,
+              1e-9);
   ASSERT_EQ(info.compression.count("zstd"), 1u);
   EXPECT_LT(info.compression.at("zstd").compressed_bytes, info.compression.at("zstd").uncompressed_bytes);
   const std::string text = FormatInfo(info);
@@ -244,7 +250,8 @@ TEST(McapWriter, SplitByClosingAndReopening) {
   for (int part = 0; part < 3; ++part) {
     ASSERT_TRUE(w.Open(std::make_unique<BufferWritable>()).ok());
     const std::uint16_t ch = w.AddChannel({0, 0, "/t", "cdr", {}}).value();
-    for (std::uint32_t i = 0; i < 10; ++i) ASSERT_TRUE(w.Write({ch, i, i + 100u * static_cast<unsigned>(part), 0, nullptr, 0}).ok());
+    for (std::uint32_t i = 0; i < 10; ++i)
+      ASSERT_TRUE(w.Write({ch, i, i + 100u * static_cast<unsigned>(part), 0, nullptr, 0}).ok());
     ASSERT_TRUE(w.Close().ok());
     auto out = w.ReleaseOutput();
     files.push_back(static_cast<BufferWritable*>(out.get())->bytes());

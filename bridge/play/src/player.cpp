@@ -28,7 +28,8 @@ using record::Reliability;
 
 struct Player::Impl {
   struct Listener final : fdds::DataWriterListener {
-    void on_publication_matched(fdds::DataWriter* /*writer*/, const fdds::PublicationMatchedStatus& s) override {
+    void on_publication_matched(fdds::DataWriter* /*writer*/,
+                                const fdds::PublicationMatchedStatus& s) override {
       matched.store(s.current_count);
     }
     std::atomic<int> matched{0};
@@ -50,8 +51,8 @@ struct Player::Impl {
 
   static fdds::DataWriterQos WriterQos(const record::TopicDescription& d) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-    qos.reliability().kind =
-        d.qos.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.reliability().kind = d.qos.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
     switch (d.qos.durability) {
       case Durability::kVolatile: qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS; break;
       case Durability::kTransientLocal: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
@@ -120,7 +121,8 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
     const std::string dds_topic = ros2 ? record::DdsTopicName(channel.topic) : channel.topic;
     if (!options.filter.Accepts(channel.topic) && !options.filter.Accepts(dds_topic)) continue;
     if (channel.message_encoding != "cdr") {
-      ROVER_LOG_WARN("{}: message encoding '{}' is not cdr, skipped", channel.topic, channel.message_encoding);
+      ROVER_LOG_WARN("{}: message encoding '{}' is not cdr, skipped", channel.topic,
+                     channel.message_encoding);
       continue;
     }
     std::string meta_error;
@@ -138,8 +140,8 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
         description->qos = *parsed;
       }
       const auto schema = impl->reader.schemas().find(channel.schema_id);
-      const auto type = schema != impl->reader.schemas().end() ? record::DdsTypeName(schema->second.name)
-                                                                : std::nullopt;
+      const auto type =
+          schema != impl->reader.schemas().end() ? record::DdsTypeName(schema->second.name) : std::nullopt;
       if (!type) {
         ROVER_LOG_WARN("{}: no ROS type name (pkg/msg/Type) in its schema, skipped", channel.topic);
         continue;
@@ -173,17 +175,17 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
     }
     Impl::Output out;
     out.listener = std::make_unique<Impl::Listener>();
-    out.writer = participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
+    out.writer =
+        participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
     if (out.writer == nullptr) {
       *error = channel.topic + ": cannot create a writer";
       return nullptr;
     }
     impl->outputs.emplace(id, std::move(out));
     if (impl->topic_names.insert(dds_topic).second) {
-      impl->topics.push_back({dds_topic, description->type_name,
-                              record::ReliabilityName(description->qos.reliability),
-                              record::DurabilityName(description->qos.durability), description->keyed,
-                              exact_keys});
+      impl->topics.push_back(
+          {dds_topic, description->type_name, record::ReliabilityName(description->qos.reliability),
+           record::DurabilityName(description->qos.durability), description->keyed, exact_keys});
     }
   }
   if (impl->outputs.empty()) {
@@ -202,9 +204,7 @@ Player::~Player() = default;
 
 const std::vector<PlayedTopic>& Player::topics() const { return impl_->topics; }
 
-double Player::duration_s() const {
-  return static_cast<double>(impl_->last_time - impl_->first_time) * 1e-9;
-}
+double Player::duration_s() const { return static_cast<double>(impl_->last_time - impl_->first_time) * 1e-9; }
 
 PlayerStats Player::stats() const { return impl_->stats; }
 
@@ -222,8 +222,8 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
     };
     while (!all_matched() && !stop.load()) {
       if (Clock::now() > deadline) {
-        return {mcap::StatusCode::kIoError, "subscribers did not match within " +
-                                                std::to_string(d.options.wait_timeout_s) + " s"};
+        return {mcap::StatusCode::kIoError,
+                "subscribers did not match within " + std::to_string(d.options.wait_timeout_s) + " s"};
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -244,8 +244,10 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
           if (it == d.outputs.end()) return !stop.load();
           // Original spacing: the message goes out (log_time - first) / rate after the
           // pass started; sleep in short steps so a stop request is seen promptly.
-          const double offset_s = static_cast<double>(view.message.log_time - d.first_time) * 1e-9 / d.options.rate;
-          const auto due = pass_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(offset_s));
+          const double offset_s =
+              static_cast<double>(view.message.log_time - d.first_time) * 1e-9 / d.options.rate;
+          const auto due = pass_start + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(offset_s));
           while (!stop.load()) {
             const auto now = Clock::now();
             if (now >= due) break;

@@ -58,8 +58,8 @@ std::int64_t WallNs() {
 }
 
 std::uint64_t ToNs(const rtps::Time_t& t) {
-  const std::int64_t ns = static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 +
-                          static_cast<std::int64_t>(t.nanosec());
+  const std::int64_t ns =
+      static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
   return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
 }
 
@@ -87,8 +87,10 @@ struct Recorder::Impl {
   struct ReaderListener final : fdds::DataReaderListener {
     ReaderListener(Impl* owner, std::uint32_t index) : impl(owner), topic_index(index) {}
     void on_data_available(fdds::DataReader* reader) override { impl->OnData(reader, topic_index); }
-    void on_subscription_matched(fdds::DataReader* /*reader*/, const fdds::SubscriptionMatchedStatus& status) override {
-      if (impl->options.observer != nullptr) impl->options.observer->OnWriters(topic_index, status.current_count);
+    void on_subscription_matched(fdds::DataReader* /*reader*/,
+                                 const fdds::SubscriptionMatchedStatus& status) override {
+      if (impl->options.observer != nullptr)
+        impl->options.observer->OnWriters(topic_index, status.current_count);
     }
     Impl* impl;
     std::uint32_t topic_index;
@@ -123,10 +125,12 @@ struct Recorder::Impl {
     found.description.type_name = SchemaNameOf(data.typeName().to_string());
     found.description.keyed = data.topicKind() == rtps::WITH_KEY;
     found.description.qos.reliability = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS
-                                             ? Reliability::kReliable
-                                             : Reliability::kBestEffort;
+                                            ? Reliability::kReliable
+                                            : Reliability::kBestEffort;
     switch (data.m_qos.m_durability.kind) {
-      case fdds::TRANSIENT_LOCAL_DURABILITY_QOS: found.description.qos.durability = Durability::kTransientLocal; break;
+      case fdds::TRANSIENT_LOCAL_DURABILITY_QOS:
+        found.description.qos.durability = Durability::kTransientLocal;
+        break;
       case fdds::TRANSIENT_DURABILITY_QOS: found.description.qos.durability = Durability::kTransient; break;
       case fdds::PERSISTENT_DURABILITY_QOS: found.description.qos.durability = Durability::kPersistent; break;
       default: found.description.qos.durability = Durability::kVolatile; break;
@@ -173,16 +177,18 @@ struct Recorder::Impl {
                     description.qos.reliability != Reliability::kReliable) ||
                    (have.qos.durability != Durability::kVolatile &&
                     description.qos.durability == Durability::kVolatile)) {
-          ROVER_LOG_WARN("{}: another writer offers weaker QoS ({}, {}) than the first ({}, {}); "
-                         "it does not match the recorder's reader",
-                         description.topic, ReliabilityName(description.qos.reliability),
-                         DurabilityName(description.qos.durability), ReliabilityName(have.qos.reliability),
-                         DurabilityName(have.qos.durability));
+          ROVER_LOG_WARN(
+              "{}: another writer offers weaker QoS ({}, {}) than the first ({}, {}); "
+              "it does not match the recorder's reader",
+              description.topic, ReliabilityName(description.qos.reliability),
+              DurabilityName(description.qos.durability), ReliabilityName(have.qos.reliability),
+              DurabilityName(have.qos.durability));
         }
         return;
       }
     }
-    auto* topic = participant.GetTopic(description.topic, new RawType(description.type_name, description.keyed));
+    auto* topic =
+        participant.GetTopic(description.topic, new RawType(description.type_name, description.keyed));
     if (topic == nullptr) {
       ROVER_LOG_ERROR("{}: cannot create the topic with type {}", description.topic, description.type_name);
       return;
@@ -470,7 +476,7 @@ struct Recorder::Impl {
   std::mutex pending_mutex;
   std::condition_variable pending_cv;
   std::deque<DiscoveredWriter> pending;
-  bool stopping = false;  // guarded by pending_mutex
+  bool stopping = false;                 // guarded by pending_mutex
   std::set<std::string> ignored_topics;  // control thread only
 
   mutable std::mutex topics_mutex;
@@ -626,7 +632,7 @@ std::vector<TopicStats> Recorder::Topics() const {
 bool Recorder::Failed() const { return impl_->failed.load(); }
 
 std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
-                                                          std::string* error) {
+                                                            std::string* error) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantFactoryQos saved;
   factory->get_qos(saved);

@@ -16,7 +16,8 @@ std::vector<std::string> SplitScoped(std::string_view name) {
   std::size_t start = 0;
   while (true) {
     const std::size_t at = name.find("::", start);
-    parts.emplace_back(name.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    parts.emplace_back(
+        name.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
     if (at == std::string_view::npos) break;
     start = at + 2;
   }
@@ -183,7 +184,8 @@ std::string ToRosText(const Definition& d, std::vector<std::string>* deps) {
     }
     // A (possibly scoped) name.
     std::size_t k = i;
-    while (k < t.size() && (IsIdent(t[k]) || t.compare(k, 2, "::") == 0)) k += t.compare(k, 2, "::") == 0 ? 2 : 1;
+    while (k < t.size() && (IsIdent(t[k]) || t.compare(k, 2, "::") == 0))
+      k += t.compare(k, 2, "::") == 0 ? 2 : 1;
     const std::string name = t.substr(i, k - i);
     if (name.find("::") != std::string::npos && all.count(name) > 0) {
       const RosName r = RosNameOfDefinition(name);
@@ -289,8 +291,8 @@ std::string OfferedQosProfilesYaml(const TopicQos& qos) {
   const int durability = qos.durability == Durability::kVolatile ? 2 : 1;
   const std::string infinite = "\n    sec: 2147483647\n    nsec: 4294967295";
   return "- history: 3\n  depth: 0\n  reliability: " + std::to_string(reliability) +
-         "\n  durability: " + std::to_string(durability) + "\n  deadline:" + infinite + "\n  lifespan:" + infinite +
-         "\n  liveliness: 1\n  liveliness_lease_duration:" + infinite +
+         "\n  durability: " + std::to_string(durability) + "\n  deadline:" + infinite +
+         "\n  lifespan:" + infinite + "\n  liveliness: 1\n  liveliness_lease_duration:" + infinite +
          "\n  avoid_ros_namespace_conventions: false";
 }
 
@@ -302,7 +304,8 @@ std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::stri
   std::size_t start = 0;
   while (start <= yaml.size()) {
     const std::size_t end = yaml.find('\n', start);
-    std::string_view line = yaml.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    std::string_view line =
+        yaml.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
     start = end == std::string_view::npos ? yaml.size() + 1 : end + 1;
     const std::size_t dash = line.find_first_not_of(' ');
     if (dash != std::string_view::npos && line[dash] == '-') {

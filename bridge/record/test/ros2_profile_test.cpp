@@ -21,7 +21,8 @@ TEST(Ros2Profile, TypeNamesTakeThePackageOfTheirIdlFileAndUndoRos2Mangling) {
   EXPECT_EQ(Ros2TypeName("geometry_msgs::msg::dds_::Twist_"), "geometry_msgs/msg/Twist");
   EXPECT_EQ(Ros2TypeName("sensor_msgs::msg::dds_::Imu_"), "sensor_msgs/msg/Imu");  // not in the contract
   // Back: every contract type maps to itself; an unknown ROS type to ROS 2's mangling.
-  for (const std::string& t : idl::KnownTypeNames()) EXPECT_EQ(DdsTypeName(Ros2TypeName(t)).value_or(""), t) << t;
+  for (const std::string& t : idl::KnownTypeNames())
+    EXPECT_EQ(DdsTypeName(Ros2TypeName(t)).value_or(""), t) << t;
   EXPECT_EQ(DdsTypeName("sensor_msgs/msg/Imu").value_or(""), "sensor_msgs::msg::dds_::Imu_");
   EXPECT_FALSE(DdsTypeName("rover::msg::VehicleState").has_value());
   EXPECT_FALSE(DdsTypeName("pkg/srv/Thing").has_value());
@@ -30,17 +31,19 @@ TEST(Ros2Profile, TypeNamesTakeThePackageOfTheirIdlFileAndUndoRos2Mangling) {
 TEST(Ros2Profile, Ros2idlSchemaHoldsTheTypeThenEachDependencyOnceInRosNaming) {
   const auto twist = Ros2IdlSchema("geometry_msgs::msg::dds_::Twist_");
   ASSERT_TRUE(twist.has_value());
-  EXPECT_EQ(*twist,
-            "module geometry_msgs {\n  module msg {\n    struct Twist {\n"
-            "      geometry_msgs::msg::Vector3 linear;\n      geometry_msgs::msg::Vector3 angular;\n"
-            "    };\n  };\n};\n\n" +
-                std::string(80, '=') +
-                "\nIDL: geometry_msgs/msg/Vector3\nmodule geometry_msgs {\n  module msg {\n    struct Vector3 {\n"
-                "      double x;\n      double y;\n      double z;\n    };\n  };\n};\n");
+  EXPECT_EQ(
+      *twist,
+      "module geometry_msgs {\n  module msg {\n    struct Twist {\n"
+      "      geometry_msgs::msg::Vector3 linear;\n      geometry_msgs::msg::Vector3 angular;\n"
+      "    };\n  };\n};\n\n" +
+          std::string(80, '=') +
+          "\nIDL: geometry_msgs/msg/Vector3\nmodule geometry_msgs {\n  module msg {\n    struct Vector3 {\n"
+          "      double x;\n      double y;\n      double z;\n    };\n  };\n};\n");
   const auto state = Ros2IdlSchema("rover::msg::VehicleState");
   ASSERT_TRUE(state.has_value());
   EXPECT_EQ(state->rfind("module rover_msgs {\n  module msg {\n    struct VehicleState {\n", 0), 0u);
-  for (const char* dep : {"VehicleMode", "BodyTwist", "Vector3", "EndPodEstimate", "TractionEllipsoid", "Quaternion"}) {
+  for (const char* dep :
+       {"VehicleMode", "BodyTwist", "Vector3", "EndPodEstimate", "TractionEllipsoid", "Quaternion"}) {
     const std::string header = "\nIDL: rover_msgs/msg/" + std::string(dep) + "\n";
     const std::size_t at = state->find(header);
     EXPECT_NE(at, std::string::npos) << dep;

@@ -42,7 +42,8 @@ foxglove::Quaternion Quat(const Eigen::Quaterniond& q) {
   return out;
 }
 
-foxglove::ObjectPose Pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+foxglove::ObjectPose Pose(const Eigen::Vector3d& p,
+                          const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
   foxglove::ObjectPose pose;
   pose.position(Vec(p));
   pose.orientation(Quat(q));
@@ -73,8 +74,10 @@ Eigen::Vector3d FromMsg(const rover::msg::Vector3& v, const Eigen::Vector3d& fal
 
 model::Configuration ConfigurationOf(const rover::msg::VehicleState& state) {
   model::Configuration c;
-  c.front = {Finite(state.front().alpha_rad()), Finite(state.front().beta_rad()), Finite(state.front().gamma_rad())};
-  c.rear = {Finite(state.rear().alpha_rad()), Finite(state.rear().beta_rad()), Finite(state.rear().gamma_rad())};
+  c.front = {Finite(state.front().alpha_rad()), Finite(state.front().beta_rad()),
+             Finite(state.front().gamma_rad())};
+  c.rear = {Finite(state.rear().alpha_rad()), Finite(state.rear().beta_rad()),
+            Finite(state.rear().gamma_rad())};
   c.gamma0_rad = Finite(state.gamma0_rad());
   return c;
 }
@@ -104,8 +107,8 @@ Eigen::Vector3d AxleInPod(const model::Geometry& g, int pod) {
   return pod == model::kCentralPod ? g.p_OC0_B : g.end_pod(pod).p_JC_P;
 }
 
-foxglove::FrameTransform Transform(const foxglove::Time& t, const std::string& parent, const std::string& child,
-                                   const Eigen::Isometry3d& X) {
+foxglove::FrameTransform Transform(const foxglove::Time& t, const std::string& parent,
+                                   const std::string& child, const Eigen::Isometry3d& X) {
   foxglove::FrameTransform tf;
   tf.timestamp(t);
   tf.parent_frame_id(parent);
@@ -161,8 +164,10 @@ model::Geometry GeometryFromDescription(const rover::msg::VehicleDescription& d)
   return g;
 }
 
-foxglove::RgbaColor TractionColor(double climb_margin, double sigma, double sigma_max, const SceneOptions& o) {
-  const double strength = (std::isfinite(sigma) && sigma_max > 0.0) ? std::clamp(sigma / sigma_max, 0.0, 1.0) : 0.0;
+foxglove::RgbaColor TractionColor(double climb_margin, double sigma, double sigma_max,
+                                  const SceneOptions& o) {
+  const double strength =
+      (std::isfinite(sigma) && sigma_max > 0.0) ? std::clamp(sigma / sigma_max, 0.0, 1.0) : 0.0;
   const double alpha = 0.25 + 0.5 * strength;
   if (!std::isfinite(climb_margin)) return Rgba(0.6, 0.6, 0.6, alpha);
   const double span = std::max(o.margin_green - o.margin_red, 1e-9);
@@ -201,7 +206,8 @@ foxglove::FrameTransforms SceneBuilder::Transforms(const rover::msg::VehicleStat
     const Eigen::Vector3d C = AxleInPod(geometry_, pod);
     for (int side = 0; side < 2; ++side) {
       Eigen::Isometry3d X_PW = Eigen::Isometry3d::Identity();
-      X_PW.translation() = C + Eigen::Vector3d(0.0, side == 0 ? -geometry_.half_track_m : geometry_.half_track_m, 0.0);
+      X_PW.translation() =
+          C + Eigen::Vector3d(0.0, side == 0 ? -geometry_.half_track_m : geometry_.half_track_m, 0.0);
       list.push_back(Transform(t, pod_frame, "wheel_" + name + "_" + WheelSide(side), X_PW));
     }
     // K from the model, expressed in the pod frame.
@@ -228,7 +234,8 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
     e.cubes().push_back(cube);
     entities.push_back(std::move(e));
   }
-  const Eigen::Quaterniond wheel_axis_y(Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
+  const Eigen::Quaterniond wheel_axis_y(
+      Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
   const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-rover::kPi / 2.0, Eigen::Vector3d::UnitY()));
   for (int pod = 0; pod < 3; ++pod) {
     const std::string name = kPodNames[static_cast<std::size_t>(pod)];
@@ -300,8 +307,9 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
   const auto& tr = state.traction();
   if (std::isfinite(state.sigma())) sigma_max_ = std::max(sigma_max_, state.sigma());
   if (std::isfinite(state.sigma_c())) sigma_c_max_ = std::max(sigma_c_max_, state.sigma_c());
-  const auto add_ellipsoid = [&](const char* id, const std::array<double, 3>& semi, const std::array<double, 9>& axes,
-                                 double scale, double height, double index, double index_max) {
+  const auto add_ellipsoid = [&](const char* id, const std::array<double, 3>& semi,
+                                 const std::array<double, 9>& axes, double scale, double height, double index,
+                                 double index_max) {
     auto e = Entity(t, "body", id);
     Eigen::Quaterniond q;
     const bool finite = std::isfinite(semi[0]) && std::isfinite(semi[1]) && std::isfinite(semi[2]);
@@ -318,8 +326,9 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
   };
   add_ellipsoid("traction_force", tr.force_semi_axes_n(), tr.force_axes_b(), options_.force_scale_m_per_n,
                 options_.force_ellipsoid_height_m, state.sigma(), sigma_max_);
-  add_ellipsoid("traction_moment", tr.moment_semi_axes_nm(), tr.moment_axes_b(), options_.moment_scale_m_per_nm,
-                options_.moment_ellipsoid_height_m, state.sigma_c(), sigma_c_max_);
+  add_ellipsoid("traction_moment", tr.moment_semi_axes_nm(), tr.moment_axes_b(),
+                options_.moment_scale_m_per_nm, options_.moment_ellipsoid_height_m, state.sigma_c(),
+                sigma_c_max_);
   {
     auto e = Entity(t, "body", "traction_label");
     foxglove::TextPrimitive text;
@@ -329,8 +338,8 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
     text.scale_invariant(true);
     text.color(Rgba(1.0, 1.0, 1.0, 1.0));
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "sigma %.3g  sigma_c %.3f  climb margin %.2f", state.sigma(), state.sigma_c(),
-                  state.climb_margin());
+    std::snprintf(buf, sizeof(buf), "sigma %.3g  sigma_c %.3f  climb margin %.2f", state.sigma(),
+                  state.sigma_c(), state.climb_margin());
     text.text(buf);
     e.texts().push_back(text);
     entities.push_back(std::move(e));

@@ -64,7 +64,8 @@ TEST(Scene, FrameTreeMatchesTheModel) {
   for (const auto& [pod, name] : {std::pair{model::kFrontPod, "front"}, std::pair{model::kRearPod, "rear"},
                                   std::pair{model::kCentralPod, "central"}}) {
     const auto f = model::ComputePodFrames(g, c, pod);
-    const Eigen::Isometry3d X_BK = Iso(by_child[std::string("pod_") + name]) * Iso(by_child[std::string("contact_") + name]);
+    const Eigen::Isometry3d X_BK =
+        Iso(by_child[std::string("pod_") + name]) * Iso(by_child[std::string("contact_") + name]);
     EXPECT_LT((X_BK.translation() - f.X_BK.translation()).norm(), 1e-9) << name;
     EXPECT_LT((X_BK.linear() - f.X_BK.rotation()).norm(), 1e-9) << name;
   }
@@ -87,8 +88,8 @@ TEST(Scene, EllipsoidsAreOrientedAndScaled) {
   EXPECT_EQ(force->frame_id(), "body");
   EXPECT_NEAR(s.size().x(), 2 * 400.0 * options.force_scale_m_per_n, 1e-12);
   EXPECT_NEAR(s.size().z(), 2 * 100.0 * options.force_scale_m_per_n, 1e-12);
-  const Eigen::Quaterniond q(s.pose().orientation().w(), s.pose().orientation().x(), s.pose().orientation().y(),
-                             s.pose().orientation().z());
+  const Eigen::Quaterniond q(s.pose().orientation().w(), s.pose().orientation().x(),
+                             s.pose().orientation().y(), s.pose().orientation().z());
   // The sphere's x axis is the largest semi-axis: z of B.
   EXPECT_LT((q * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
   EXPECT_LT((q * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitX()).norm(), 1e-9);

@@ -91,7 +91,7 @@ struct Scene {
     d.cmd_timeout_s(0.25);
     d.terrain_name("step40");
     std::vector<double> x, z;
-      for (int i = 0; i <= 140; ++i) {  // every 10 cm, the step at 3.5 m
+    for (int i = 0; i <= 140; ++i) {  // every 10 cm, the step at 3.5 m
       const double xi = 0.1 * i;
       x.push_back(xi);
       z.push_back(xi < 3.5 ? 0.0 : 0.40);

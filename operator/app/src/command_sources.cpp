@@ -56,9 +56,9 @@ class MissionSource final : public CommandSource {
       if (!config_.mission.hold) poll.quit = true;
       detail_ = "finished";
     } else {
-      detail_ = out.segment_index ? fmt::format("segment {}/{}", *out.segment_index + 1,
-                                                player_.mission().segments.size())
-                                  : "";
+      detail_ = out.segment_index
+                    ? fmt::format("segment {}/{}", *out.segment_index + 1, player_.mission().segments.size())
+                    : "";
     }
     return poll;
   }
@@ -77,8 +77,8 @@ class MissionSource final : public CommandSource {
       ROVER_LOG_INFO("mission start: {} segment(s), {:.1f} s", player_.mission().segments.size(),
                      player_.TotalDurationS());
     } else if (SecondsSinceStart(now) > config_.mission.wait_for_vehicle_s) {
-      ROVER_LOG_ERROR("no state from vehicle '{}' within {} s; mission not started",
-                      config_.vehicle_id, config_.mission.wait_for_vehicle_s);
+      ROVER_LOG_ERROR("no state from vehicle '{}' within {} s; mission not started", config_.vehicle_id,
+                      config_.mission.wait_for_vehicle_s);
       poll.quit = true;
       poll.exit_code = 1;
     }
@@ -190,9 +190,8 @@ class JoystickSource final : public CommandSource {
 double CommandSource::SecondsSinceStart(int64_t now_ns) const { return NsToS(now_ns - start_ns_); }
 
 std::unique_ptr<CommandSource> MakeCommandSource(const OperatorConfig& config, const Options& options,
-                                                 std::optional<rover::input::Mission> mission,
-                                                 Shared& shared, EstopSender& estops,
-                                                 int* exit_code) {
+                                                 std::optional<rover::input::Mission> mission, Shared& shared,
+                                                 EstopSender& estops, int* exit_code) {
   switch (options.source) {
     case Source::kMission:
       return std::make_unique<MissionSource>(std::move(*mission), config, shared, estops);
@@ -217,8 +216,7 @@ std::unique_ptr<CommandSource> MakeCommandSource(const OperatorConfig& config, c
                      config.joystick.deadman_button);
       return joystick;
     }
-    default:
-      return std::make_unique<IdleSource>();
+    default: return std::make_unique<IdleSource>();
   }
 }
 

@@ -45,8 +45,10 @@ class CommandSource {
 /// The source that options.source names, or null after logging why (then
 /// *exit_code says how to exit). Idle and the one-shot e-stops give the
 /// monitor-only source that sends nothing.
-[[nodiscard]] std::unique_ptr<CommandSource> MakeCommandSource(
-    const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission,
-    Shared& shared, EstopSender& estops, int* exit_code);
+[[nodiscard]] std::unique_ptr<CommandSource> MakeCommandSource(const OperatorConfig& config,
+                                                               const Options& options,
+                                                               std::optional<rover::input::Mission> mission,
+                                                               Shared& shared, EstopSender& estops,
+                                                               int* exit_code);
 
 }  // namespace rover::op::app

@@ -38,8 +38,7 @@ EstopSequencer::EstopSequencer(int64_t start_wall_ns, double heartbeat_period_s)
     : seq_(InitialSeq(start_wall_ns)),
       period_ns_(std::max<int64_t>(1, static_cast<int64_t>(heartbeat_period_s * 1e9))) {}
 
-OutgoingEstop EstopSequencer::Make(bool engaged, int64_t wall_ns, int64_t mono_ns,
-                                   std::string reason) {
+OutgoingEstop EstopSequencer::Make(bool engaged, int64_t wall_ns, int64_t mono_ns, std::string reason) {
   OutgoingEstop e;
   e.seq = ++seq_;
   // A clear must be stamped after the engage it releases (the vehicle checks).

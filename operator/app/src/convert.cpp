@@ -154,9 +154,8 @@ db::DiagnosticsView FromIdl(const msg::Diagnostics& d) {
   return v;
 }
 
-db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz,
-                            uint64_t commands_sent, std::string input_source,
-                            std::string input_detail) {
+db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz, uint64_t commands_sent,
+                            std::string input_source, std::string input_detail) {
   db::LinkHealth h;
   if (link.ever_received) {
     h.state_rate_hz = link.state_rate_hz;
@@ -173,8 +172,8 @@ db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz,
   return h;
 }
 
-void ToIdl(const OutgoingCommand& c, const std::string& vehicle_id,
-           const std::string& operator_id, msg::BodyTwistCommand* out) {
+void ToIdl(const OutgoingCommand& c, const std::string& vehicle_id, const std::string& operator_id,
+           msg::BodyTwistCommand* out) {
   out->vehicle_id(vehicle_id);
   out->operator_id(operator_id);
   out->stamp_ns(c.stamp_ns);

@@ -14,8 +14,7 @@ namespace {
 
 namespace db = rover::dashboard;
 
-bool WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes,
-                         std::string* error) {
+bool WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes, std::string* error) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -40,8 +39,8 @@ bool WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& by
 
 }  // namespace
 
-DashboardOutput::DashboardOutput(const OperatorConfig& config, Shared& shared,
-                                 const char* source_name, rover::dds::Participant& participant)
+DashboardOutput::DashboardOutput(const OperatorConfig& config, Shared& shared, const char* source_name,
+                                 rover::dds::Participant& participant)
     : config_(config),
       shared_(shared),
       source_name_(source_name),
@@ -94,8 +93,8 @@ void DashboardOutput::Finish() {
   if (thread_.joinable()) thread_.join();
   RenderAndEmit(true, !config_.dashboard.video_file.empty(), false, "exit");
   if (video_.isOpened()) video_.release();
-  ROVER_LOG_INFO("dashboard: {} snapshot(s) in {}, {} video frame(s), {} published frame(s)",
-                 snapshots_, config_.dashboard.output_dir, video_frames_, published_frames_);
+  ROVER_LOG_INFO("dashboard: {} snapshot(s) in {}, {} video frame(s), {} published frame(s)", snapshots_,
+                 config_.dashboard.output_dir, video_frames_, published_frames_);
 }
 
 void DashboardOutput::Loop() {

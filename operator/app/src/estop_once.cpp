@@ -33,9 +33,8 @@ int RunEstopOnce(const OperatorConfig& config, const Options& options, bool enga
     return 1;
   }
   EstopSequencer sequencer(clock.WallNs(), config.estop.heartbeat_period_s);
-  const std::string reason = options.reason.empty()
-                                 ? (engage ? "operator --estop" : "operator --clear-estop")
-                                 : options.reason;
+  const std::string reason =
+      options.reason.empty() ? (engage ? "operator --estop" : "operator --clear-estop") : options.reason;
   const auto e = engage ? sequencer.Engage(clock.WallNs(), clock.MonotonicNs(), reason)
                         : sequencer.Clear(clock.WallNs(), clock.MonotonicNs(), reason);
   msg::EmergencyStop sample;
@@ -47,12 +46,12 @@ int RunEstopOnce(const OperatorConfig& config, const Options& options, bool enga
   const auto ack_s = static_cast<int32_t>(std::ceil(config.estop.ack_timeout_s));
   if (writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(ack_s, 0)) !=
       ReturnCode_t::RETCODE_OK) {
-    ROVER_LOG_ERROR("e-stop {} for '{}' sent but not acknowledged within {} s",
-                    engage ? "engage" : "clear", config.vehicle_id, ack_s);
+    ROVER_LOG_ERROR("e-stop {} for '{}' sent but not acknowledged within {} s", engage ? "engage" : "clear",
+                    config.vehicle_id, ack_s);
     return 1;
   }
-  ROVER_LOG_INFO("e-stop {} for '{}' acknowledged (seq {})", engage ? "ENGAGE" : "clear",
-                 config.vehicle_id, e.seq);
+  ROVER_LOG_INFO("e-stop {} for '{}' acknowledged (seq {})", engage ? "ENGAGE" : "clear", config.vehicle_id,
+                 e.seq);
   return 0;
 }
 

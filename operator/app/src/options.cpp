@@ -28,15 +28,14 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
   f.mission = app.add_option("--mission", options.mission_file,
                              "play a mission script (operator/input/MISSION.md), then stop "
                              "and exit 0");
-  f.keyboard = app.add_flag("--keyboard", options.keyboard,
-                            "keyboard teleop in this terminal (works in tmux/ssh)");
+  f.keyboard =
+      app.add_flag("--keyboard", options.keyboard, "keyboard teleop in this terminal (works in tmux/ssh)");
   f.joystick = app.add_option("--joystick", options.joystick_path,
                               "Linux joystick device, e.g. /dev/input/js0 (deadman button)");
   f.idle = app.add_flag("--idle", options.idle, "send no commands: dashboard/monitor only");
-  f.estop = app.add_flag("--estop", options.estop,
-                         "send one e-stop ENGAGE and exit (0 = acknowledged)");
-  f.clear_estop = app.add_flag("--clear-estop", options.clear_estop,
-                               "send one e-stop clear and exit (0 = acknowledged)");
+  f.estop = app.add_flag("--estop", options.estop, "send one e-stop ENGAGE and exit (0 = acknowledged)");
+  f.clear_estop =
+      app.add_flag("--clear-estop", options.clear_estop, "send one e-stop clear and exit (0 = acknowledged)");
   app.add_option("--reason", options.reason, "reason text of --estop/--clear-estop");
   app.add_option("--estop-timeout", config.estop.ack_timeout_s,
                  "--estop/--clear-estop: wait this long for a reader and its ack [s]")
@@ -44,10 +43,8 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
   app.add_flag("--hold", config.mission.hold, "after the mission keep sending stop until a signal");
   app.add_option("--vehicle-id", config.vehicle_id, "vehicle to command and monitor");
   app.add_option("--operator-id", config.operator_id, "operator_id of every command");
-  app.add_option("--rate", config.command_rate_hz, "rt/rover/cmd rate [Hz]")
-      ->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--link-timeout", config.link.lost_timeout_s,
-                 "LINK LOST after no state for this long [s]")
+  app.add_option("--rate", config.command_rate_hz, "rt/rover/cmd rate [Hz]")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--link-timeout", config.link.lost_timeout_s, "LINK LOST after no state for this long [s]")
       ->check(CLI::Range(0.01, 60.0));
   app.add_option("--wait-for-vehicle", config.mission.wait_for_vehicle_s,
                  "mission: wait this long for the first state before giving up [s] (0 = start at once)")
@@ -70,9 +67,9 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
 /// Exactly one source flag; returns it, or nothing after reporting the count.
 std::optional<Source> ChooseSource(const SourceFlags& f) {
   const std::pair<CLI::Option*, Source> flags[] = {
-      {f.mission, Source::kMission},     {f.keyboard, Source::kKeyboard},
-      {f.joystick, Source::kJoystick},   {f.idle, Source::kIdle},
-      {f.estop, Source::kEstopOnce},     {f.clear_estop, Source::kClearEstopOnce}};
+      {f.mission, Source::kMission},   {f.keyboard, Source::kKeyboard},
+      {f.joystick, Source::kJoystick}, {f.idle, Source::kIdle},
+      {f.estop, Source::kEstopOnce},   {f.clear_estop, Source::kClearEstopOnce}};
   int count = 0;
   Source source = Source::kIdle;
   for (const auto& [option, s] : flags) {
@@ -102,8 +99,7 @@ bool ReadWholeFile(const std::string& path, std::string* out) {
 
 }  // namespace
 
-std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* config,
-                                    Options* options) {
+std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* config, Options* options) {
   // Pass 1: the config file, so that flags (pass 2) override what it says.
   if (const auto code = rover::cli::LoadConfigFile(
           "rover-operator", argc, argv, &options->config_file,

@@ -71,8 +71,8 @@ std::string DescribeSegment(const input::Mission& mission, std::size_t index) {
       break;
     }
   }
-  return fmt::format("segment {}/{} (line {}): {} for {:.1f} s", index + 1,
-                     mission.segments.size(), s.source_line, what, s.duration_s);
+  return fmt::format("segment {}/{} (line {}): {} for {:.1f} s", index + 1, mission.segments.size(),
+                     s.source_line, what, s.duration_s);
 }
 
 }  // namespace rover::op

@@ -39,8 +39,8 @@ class EstopOutput final : public EstopSender {
                        : sequencer_.Clear(clock.WallNs(), clock.MonotonicNs(), why);
     ToIdl(e, config_.vehicle_id, config_.operator_id, &msg_);
     writer_->Write(msg_);
-    ROVER_LOG_WARN("e-stop {} sent to '{}' (seq {}): {}", e.engaged ? "ENGAGE" : "CLEAR",
-                   config_.vehicle_id, e.seq, why);
+    ROVER_LOG_WARN("e-stop {} sent to '{}' (seq {}): {}", e.engaged ? "ENGAGE" : "CLEAR", config_.vehicle_id,
+                   e.seq, why);
   }
 
   void Heartbeat(int64_t now_mono_ns) {
@@ -90,10 +90,14 @@ class StopOnExit {
 /// e-stop heartbeat) on the wire, the shared counters.
 class CommandLoop {
  public:
-  CommandLoop(const OperatorConfig& config, Shared& shared, CommandSource& source,
-              EstopOutput& estops, CmdWriter* cmd_writer, CommandSequencer& commands)
-      : config_(config), shared_(shared), source_(source), estops_(estops),
-        cmd_writer_(cmd_writer), commands_(commands) {}
+  CommandLoop(const OperatorConfig& config, Shared& shared, CommandSource& source, EstopOutput& estops,
+              CmdWriter* cmd_writer, CommandSequencer& commands)
+      : config_(config),
+        shared_(shared),
+        source_(source),
+        estops_(estops),
+        cmd_writer_(cmd_writer),
+        commands_(commands) {}
 
   /// False when the source quits (then exit_code() says how).
   bool Step(int64_t now) {
@@ -106,8 +110,7 @@ class CommandLoop {
     const auto& clock = rover::SystemClock::Instance();
     if (cmd_writer_ != nullptr) {
       estops_.Heartbeat(now);
-      ToIdl(commands_.Next(poll.command, clock.WallNs()), config_.vehicle_id, config_.operator_id,
-            &cmd_msg_);
+      ToIdl(commands_.Next(poll.command, clock.WallNs()), config_.vehicle_id, config_.operator_id, &cmd_msg_);
       cmd_writer_->Write(cmd_msg_);
     }
     std::lock_guard<std::mutex> lock(shared_.mutex);
@@ -141,8 +144,7 @@ class CommandLoop {
   int exit_code_ = 0;
 };
 
-bool CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out,
-                            std::string* error) {
+bool CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out, std::string* error) {
   out->cmd = CmdWriter::Create(participant, topics::kRoverCmd, error);
   out->estop = EstopWriter::Create(participant, topics::kEstop, error);
   return out->cmd && out->estop;
@@ -150,8 +152,7 @@ bool CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoin
 
 }  // namespace
 
-int Run(const OperatorConfig& config, const Options& options,
-        std::optional<rover::input::Mission> mission) {
+int Run(const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission) {
   const auto& clock = rover::SystemClock::Instance();
   std::string error;
   auto participant = rover::dds::Participant::Create(
@@ -187,9 +188,9 @@ int Run(const OperatorConfig& config, const Options& options,
   const int64_t start_mono = clock.MonotonicNs();
   CommandSequencer commands(clock.WallNs());
   PeriodicDeadline deadline(start_mono, rover::SToNs(1.0 / config.command_rate_hz));
-  ROVER_LOG_INFO("operator '{}' -> vehicle '{}': domain {}, source {}, {} Hz, output {}",
-                 config.operator_id, config.vehicle_id, participant->domain_id(),
-                 SourceName(options.source), config.command_rate_hz, config.dashboard.output_dir);
+  ROVER_LOG_INFO("operator '{}' -> vehicle '{}': domain {}, source {}, {} Hz, output {}", config.operator_id,
+                 config.vehicle_id, participant->domain_id(), SourceName(options.source),
+                 config.command_rate_hz, config.dashboard.output_dir);
   source->Start(start_mono);
   CommandLoop loop(config, shared, *source, estops, out.cmd.get(), commands);
   StopOnExit stop(config, out.cmd.get(), commands, deadline);

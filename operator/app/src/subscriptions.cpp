@@ -61,8 +61,8 @@ bool Subscribe(rover::dds::Participant& participant, const OperatorConfig& confi
           std::lock_guard<std::mutex> lock(shared.mutex);
           shared.description = FromIdl(d);
         }
-        ROVER_LOG_INFO("vehicle {}: description '{}' (terrain '{}', {} Hz state)", id,
-                       d.model_name(), d.terrain_name(), d.state_rate_hz());
+        ROVER_LOG_INFO("vehicle {}: description '{}' (terrain '{}', {} Hz state)", id, d.model_name(),
+                       d.terrain_name(), d.state_rate_hz());
       },
       error);
   subs->diagnostics = Reader<msg::DiagnosticsPubSubType>::Create(

@@ -127,7 +127,7 @@ TEST(PeriodicDeadline, AdvancesByWholePeriodsWithoutDrift) {
 
 TEST(PeriodicDeadline, AnOverrunIsCountedAndReanchored) {
   PeriodicDeadline d(0, 20'000'000);
-  d.Advance(75'000'000);  // work finished 3.75 periods after start
+  d.Advance(75'000'000);      // work finished 3.75 periods after start
   EXPECT_EQ(d.missed(), 2u);  // deadlines at 40 and 60 ms passed unserved
   EXPECT_EQ(d.deadline_ns(), 95'000'000);
 }

@@ -75,8 +75,7 @@ TEST(LinkMonitor, LostExactlyOnceAfterTheTimeoutThenRestored) {
   EXPECT_EQ(link.OnState(clock.MonotonicNs(), clock.WallNs(), clock.WallNs() - kMs, 0.0),
             LinkEvent::kRestored);
   EXPECT_FALSE(link.lost());
-  EXPECT_EQ(link.OnState(clock.MonotonicNs(), clock.WallNs(), clock.WallNs() - kMs, 0.0),
-            LinkEvent::kNone);
+  EXPECT_EQ(link.OnState(clock.MonotonicNs(), clock.WallNs(), clock.WallNs() - kMs, 0.0), LinkEvent::kNone);
 }
 
 TEST(LinkMonitor, LatencyIncludesClockOffsetAndCanBeNegative) {

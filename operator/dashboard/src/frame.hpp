@@ -30,9 +30,9 @@ inline const cv::Scalar kNoDataColor{110, 110, 200};  // muted red: clearly "mis
 inline const cv::Scalar kGood{90, 200, 90};
 inline const cv::Scalar kWarn{40, 180, 240};
 inline const cv::Scalar kBad{60, 60, 230};
-inline const cv::Scalar kCmd{230, 160, 60};   // blue-ish
-inline const cv::Scalar kLim{60, 210, 230};   // yellow
-inline const cv::Scalar kMeas{100, 220, 100}; // green
+inline const cv::Scalar kCmd{230, 160, 60};    // blue-ish
+inline const cv::Scalar kLim{60, 210, 230};    // yellow
+inline const cv::Scalar kMeas{100, 220, 100};  // green
 inline const cv::Scalar kSigma{60, 200, 255};
 inline const cv::Scalar kSigmaC{230, 160, 60};
 inline const cv::Scalar kTerrainFill{40, 58, 78};
@@ -42,8 +42,8 @@ inline const cv::Scalar kPod{200, 200, 200};
 inline const cv::Scalar kWheel{70, 70, 70};
 inline const cv::Scalar kJoint{0, 200, 255};
 inline const cv::Scalar kTraction{80, 230, 80};
-inline const cv::Scalar kBand{45, 95, 45};          // gamma 1-sigma band: dark green
-inline const cv::Scalar kBandSlipping{20, 90, 170}; // ... of a slipping pod: dark orange
+inline const cv::Scalar kBand{45, 95, 45};           // gamma 1-sigma band: dark green
+inline const cv::Scalar kBandSlipping{20, 90, 170};  // ... of a slipping pod: dark orange
 
 inline bool Ok(double v) { return std::isfinite(v); }
 
@@ -86,9 +86,7 @@ inline double NiceCeil3(double v) {
 /// Pixel from a double coordinate; clamped so absurd inputs (1e300, NaN) give
 /// an off-screen point instead of an out-of-range conversion.
 inline cv::Point Pt(double x, double y) {
-  auto c = [](double v) {
-    return Ok(v) ? static_cast<int>(std::lround(std::clamp(v, -1e6, 1e6))) : -100000;
-  };
+  auto c = [](double v) { return Ok(v) ? static_cast<int>(std::lround(std::clamp(v, -1e6, 1e6))) : -100000; };
   return {c(x), c(y)};
 }
 
@@ -117,10 +115,10 @@ inline const cv::Rect kTwistPanel{768, 56, 504, 176};
 inline const cv::Rect kWheelPanel{768, 238, 504, 186};
 inline const cv::Rect kEstimatorPanel{768, 430, 504, 140};
 inline const cv::Rect kLinkPanel{768, 576, 504, 136};
-constexpr int kTitleInsetX = 8;          ///< panel title and first column, from the panel's left edge
-constexpr int kTitleBaseline = 18;       ///< panel title baseline, from the panel's top
-constexpr double kTitleScale = 0.5;      ///< panel title font scale
-constexpr double kNoDataPanelScale = 0.8;///< the big "no data" of an empty panel
+constexpr int kTitleInsetX = 8;            ///< panel title and first column, from the panel's left edge
+constexpr int kTitleBaseline = 18;         ///< panel title baseline, from the panel's top
+constexpr double kTitleScale = 0.5;        ///< panel title font scale
+constexpr double kNoDataPanelScale = 0.8;  ///< the big "no data" of an empty panel
 }  // namespace layout
 
 using namespace render_detail;  // internal header: the panels use the helpers unqualified
@@ -130,33 +128,39 @@ using namespace render_detail;  // internal header: the panels use the helpers u
 struct SideGeometry {
   double R = 0.24;
   P2 C0{0.0, 0.12};
-  P2 J[2]{{0.0, 0.0}, {0.0, 0.0}};     // front, rear
+  P2 J[2]{{0.0, 0.0}, {0.0, 0.0}};  // front, rear
   P2 JC[2]{{0.55, 0.12}, {-0.55, 0.12}};
 };
 
 /// One frame's drawing state; every panel is one method, defined in its own file.
 class DashboardRenderer::Frame {
  public:
-  Frame(const DashboardOptions& options, const DashboardInput& input, cv::Mat& canvas,
-        Layout& layout, std::vector<std::string>& no_data, Scratch& scratch)
-      : o_(options), in_(input), s_(input.state), d_(input.description), img_(canvas),
-        layout_(layout), no_data_(no_data), scratch_(scratch) {}
+  Frame(const DashboardOptions& options, const DashboardInput& input, cv::Mat& canvas, Layout& layout,
+        std::vector<std::string>& no_data, Scratch& scratch)
+      : o_(options),
+        in_(input),
+        s_(input.state),
+        d_(input.description),
+        img_(canvas),
+        layout_(layout),
+        no_data_(no_data),
+        scratch_(scratch) {}
 
   void Draw();
 
  private:
   // ---- small helpers ---------------------------------------------------------
-  void Text(const std::string& text, cv::Point at, double scale = 0.45,
-            const cv::Scalar& color = kText, int thickness = 1) {
+  void Text(const std::string& text, cv::Point at, double scale = 0.45, const cv::Scalar& color = kText,
+            int thickness = 1) {
     cv::putText(img_, text, at, kFont, scale, color, thickness, cv::LINE_AA);
   }
-  void TextIn(cv::Mat& roi, const std::string& text, cv::Point at, double scale,
-              const cv::Scalar& color, int thickness = 1) {
+  void TextIn(cv::Mat& roi, const std::string& text, cv::Point at, double scale, const cv::Scalar& color,
+              int thickness = 1) {
     cv::putText(roi, text, at, kFont, scale, color, thickness, cv::LINE_AA);
   }
   /// The value, or "no data" (recorded under label) when it is not finite.
-  void Value(const char* label, double v, int decimals, const char* unit, cv::Point at,
-             double scale = 0.45, const cv::Scalar& color = kText, bool sign = false) {
+  void Value(const char* label, double v, int decimals, const char* unit, cv::Point at, double scale = 0.45,
+             const cv::Scalar& color = kText, bool sign = false) {
     if (!Ok(v)) {
       MarkNoData(label);
       Text("no data", at, scale, kNoDataColor);
@@ -173,13 +177,12 @@ class DashboardRenderer::Frame {
   void PanelFrame(const cv::Rect& r, const std::string& title) {
     cv::rectangle(img_, r, kPanel, cv::FILLED);
     cv::rectangle(img_, r, kBorder, 1);
-    Text(title, {r.x + layout::kTitleInsetX, r.y + layout::kTitleBaseline}, layout::kTitleScale,
-         kText, 1);
+    Text(title, {r.x + layout::kTitleInsetX, r.y + layout::kTitleBaseline}, layout::kTitleScale, kText, 1);
   }
   void NoDataPanel(const cv::Rect& r, const char* label) {
     MarkNoData(label);
-    Text("no data", {r.x + r.width / 2 - 45, r.y + r.height / 2 + 8}, layout::kNoDataPanelScale,
-         kNoDataColor, 2);
+    Text("no data", {r.x + r.width / 2 - 45, r.y + r.height / 2 + 8}, layout::kNoDataPanelScale, kNoDataColor,
+         2);
   }
 
   // ---- panels (panel_*.cpp) --------------------------------------------------

@@ -54,8 +54,8 @@ void DashboardRenderer::Frame::EstimatorPanel() {
       {"front.alpha", "front.alpha_sigma", "front.beta", "front.beta_sigma", "front.gamma",
        "front.gamma_sigma", "front.slip"},
       {"", "", "", "", "gamma0", "central.gamma_sigma", "central.slip"},
-      {"rear.alpha", "rear.alpha_sigma", "rear.beta", "rear.beta_sigma", "rear.gamma",
-       "rear.gamma_sigma", "rear.slip"}};
+      {"rear.alpha", "rear.alpha_sigma", "rear.beta", "rear.beta_sigma", "rear.gamma", "rear.gamma_sigma",
+       "rear.slip"}};
   const EndPodView* pods[3] = {&s_.front, nullptr, &s_.rear};
   for (int i = 0; i < 3; ++i) {
     const auto k = static_cast<std::size_t>(i);

@@ -32,14 +32,13 @@ void DashboardRenderer::Frame::LinkPanel() {
   y += 20;
   Text("state rate", {x0, y}, 0.42, kDim);
   const double nominal = d_.state_rate_hz;
-  const cv::Scalar rate_col = Ok(l.state_rate_hz) && Ok(nominal)
-                                  ? (l.state_rate_hz < 0.8 * nominal ? kWarn : kGood)
-                                  : kText;
+  const cv::Scalar rate_col =
+      Ok(l.state_rate_hz) && Ok(nominal) ? (l.state_rate_hz < 0.8 * nominal ? kWarn : kGood) : kText;
   Value("state_rate", l.state_rate_hz, 1, "Hz", {xv, y}, 0.42, rate_col);
   if (Ok(nominal)) Text("(nominal " + Num(nominal, 0) + ")", {xv + 80, y}, 0.4, kDim);
   Text("latency", {xv + 190, y}, 0.42, kDim);
-  Value("state_latency", Ok(l.state_latency_s) ? l.state_latency_s * 1e3 : kNoData, 1, "ms",
-        {xv + 255, y}, 0.42);
+  Value("state_latency", Ok(l.state_latency_s) ? l.state_latency_s * 1e3 : kNoData, 1, "ms", {xv + 255, y},
+        0.42);
   y += 20;
   Text("state age", {x0, y}, 0.42, kDim);
   Value("state_age", Ok(l.state_age_s) ? l.state_age_s * 1e3 : kNoData, 0, "ms", {xv, y}, 0.42,
@@ -63,8 +62,7 @@ void DashboardRenderer::Frame::LinkPanel() {
   Text("vehicle loop", {x0, y}, 0.42, kDim);
   const DiagnosticsView& dg = in_.diagnostics;
   if (dg.has_diagnostics) {
-    std::string t = (Ok(dg.loop_rate_hz) ? Num(dg.loop_rate_hz, 0) + " Hz" : std::string("? Hz")) +
-                    "  p99 " +
+    std::string t = (Ok(dg.loop_rate_hz) ? Num(dg.loop_rate_hz, 0) + " Hz" : std::string("? Hz")) + "  p99 " +
                     (Ok(dg.compute_p99_s) ? Num(dg.compute_p99_s * 1e3, 2) + " ms" : std::string("?")) +
                     "  missed " + std::to_string(dg.missed_deadlines) + "  watchdog " +
                     std::to_string(dg.watchdog_trips) + "  rej " + std::to_string(dg.rejected_total);

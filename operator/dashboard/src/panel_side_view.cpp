@@ -4,9 +4,9 @@
 
 namespace rover::dashboard {
 namespace {
-constexpr double kContactArrowM = 0.22;      ///< length of a contact direction arrow [m]
-constexpr double kBandMaxHalfAngleRad = 1.0; ///< wider 1-sigma bands are drawn at this (57 deg)
-constexpr int kBandArcPoints = 17;           ///< polygon points on the band's arc
+constexpr double kContactArrowM = 0.22;       ///< length of a contact direction arrow [m]
+constexpr double kBandMaxHalfAngleRad = 1.0;  ///< wider 1-sigma bands are drawn at this (57 deg)
+constexpr int kBandArcPoints = 17;            ///< polygon points on the band's arc
 }  // namespace
 
 /// The 1-sigma band of a contact direction: a wedge from the contact point G
@@ -92,8 +92,7 @@ void DashboardRenderer::Frame::SideView() {
   auto B2P = [&](P2 b) { return W2P(B2W(b)); };
 
   // Terrain (world frame), when known and the rover's position is known.
-  const bool terrain_known = d_.terrain_x_m.size() >= 2 &&
-                             d_.terrain_x_m.size() == d_.terrain_z_m.size();
+  const bool terrain_known = d_.terrain_x_m.size() >= 2 && d_.terrain_x_m.size() == d_.terrain_z_m.size();
   if (terrain_known && has_pos) {
     // Reused buffers: no allocation once they have grown to the profile's size.
     std::vector<cv::Point>& poly = scratch_.terrain_px;
@@ -116,8 +115,14 @@ void DashboardRenderer::Frame::SideView() {
       if (xb < x_min || xa > x_max) continue;
       if (xb > xa) {
         const double slope = (zb - za) / (xb - xa);
-        if (xa < x_min) { za += slope * (x_min - xa); xa = x_min; }
-        if (xb > x_max) { zb -= slope * (xb - x_max); xb = x_max; }
+        if (xa < x_min) {
+          za += slope * (x_min - xa);
+          xa = x_min;
+        }
+        if (xb > x_max) {
+          zb -= slope * (xb - x_max);
+          xb = x_max;
+        }
       }
       add(xa, za);
       add(xb, zb);
@@ -155,8 +160,8 @@ void DashboardRenderer::Frame::SideView() {
         TextIn(roi, Num(x, 1), {px - 12, r.height - 15}, 0.35, kDim);
       }
     }
-    TextIn(roi, has_pos ? "x_W [m]" : "x_W [m] (position: no data)", {r.width - 220, r.height - 30},
-           0.4, has_pos ? kDim : kNoDataColor);
+    TextIn(roi, has_pos ? "x_W [m]" : "x_W [m] (position: no data)", {r.width - 220, r.height - 30}, 0.4,
+           has_pos ? kDim : kNoDataColor);
     if (!has_pos) MarkNoData("position");
     const int bar = static_cast<int>(std::lround(0.5 * ppm));
     const int y0 = 185;
@@ -177,13 +182,12 @@ void DashboardRenderer::Frame::SideView() {
   const double R_px = g.R * ppm;
   auto draw_wheel = [&](P2 c_b) {
     const cv::Point2d c = B2P(c_b);
-    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kWheel, cv::FILLED,
-               cv::LINE_AA);
+    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kWheel, cv::FILLED, cv::LINE_AA);
     cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kPod, 2, cv::LINE_AA);
     cv::circle(roi, Pt(c.x, c.y), 4, kPod, cv::FILLED, cv::LINE_AA);
   };
-  auto draw_traction = [&](int wire_pod, P2 c_b, double contact_elev_b, bool known,
-                           bool in_contact, const std::string& label) {
+  auto draw_traction = [&](int wire_pod, P2 c_b, double contact_elev_b, bool known, bool in_contact,
+                           const std::string& label) {
     // x_K at elevation e in B; z_K = x_K rotated +90 deg; G = C - R z_K.
     if (!known) return;
     const P2 xk{std::cos(contact_elev_b), std::sin(contact_elev_b)};
@@ -212,8 +216,7 @@ void DashboardRenderer::Frame::SideView() {
     C[i] = {g.J[i].x + jc_b.x, g.J[i].z + jc_b.z};
     const cv::Point2d jp = B2P(g.J[i]);
     const cv::Point2d cp = B2P(C[i]);
-    cv::line(roi, Pt(jp.x, jp.y), Pt(cp.x, cp.y), pod_known[i] ? kPod : kNoDataColor, 7,
-             cv::LINE_AA);
+    cv::line(roi, Pt(jp.x, jp.y), Pt(cp.x, cp.y), pod_known[i] ? kPod : kNoDataColor, 7, cv::LINE_AA);
     draw_wheel(C[i]);
   }
   // Body bracket from O up to the body, and the joints at J.
@@ -255,23 +258,22 @@ void DashboardRenderer::Frame::SideView() {
     // Elevation of x_K in B: -(alpha + gamma) (rotations about y are nose-down).
     const double elev_b = g_known ? -(alpha[i] + gamma[i]) : 0.0;
     const double elev_w = elev_b - pitch;
-    draw_traction(i == 0 ? 0 : 2, C[i], elev_b, g_known, contact,
-                  g_known ? std::string("x_K") + (i == 0 ? "1 " : "2 ") +
-                                SignedNum(elev_w * kRadToDeg, 0) + " deg"
-                          : std::string());
+    draw_traction(
+        i == 0 ? 0 : 2, C[i], elev_b, g_known, contact,
+        g_known ? std::string("x_K") + (i == 0 ? "1 " : "2 ") + SignedNum(elev_w * kRadToDeg, 0) + " deg"
+                : std::string());
     if (!g_known) {
       MarkNoData(i == 0 ? "front.gamma" : "rear.gamma");
       const cv::Point2d c = B2P(C[i]);
-      TextIn(roi, std::string(pod_names[i]) + " contact: no data", Pt(c.x - 60, c.y + R_px + 18),
-             0.38, kNoDataColor);
+      TextIn(roi, std::string(pod_names[i]) + " contact: no data", Pt(c.x - 60, c.y + R_px + 18), 0.38,
+             kNoDataColor);
     }
   }
   {
     const bool known = s_.has_state && Ok(s_.gamma0_rad);
     const double elev_b = known ? -s_.gamma0_rad : 0.0;
     draw_traction(1, g.C0, elev_b, known, true,
-                  known ? "x_K0 " + SignedNum((elev_b - pitch) * kRadToDeg, 0) + " deg"
-                        : std::string());
+                  known ? "x_K0 " + SignedNum((elev_b - pitch) * kRadToDeg, 0) + " deg" : std::string());
     if (!known) MarkNoData("gamma0");
   }
   // B axes at O: x_B (red), z_B (blue).
@@ -283,9 +285,10 @@ void DashboardRenderer::Frame::SideView() {
     cv::arrowedLine(roi, Pt(o.x, o.y), Pt(zb.x, zb.y), cv::Scalar(255, 120, 60), 2, cv::LINE_AA, 0, 0.3);
   }
   EllipseOverlay(roi, B2P({0.0, 0.0}), pitch);
-  TextIn(roi, "body pitch " + (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))
-                                   ? SignedNum(pitch * kRadToDeg, 1) + " deg (+ nose down)"
-                                   : std::string("no data (drawn level)")),
+  TextIn(roi,
+         "body pitch " + (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))
+                              ? SignedNum(pitch * kRadToDeg, 1) + " deg (+ nose down)"
+                              : std::string("no data (drawn level)")),
          {r.width - 300, 20}, 0.42, kText);
 }
 
@@ -293,28 +296,26 @@ void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, do
   const cv::Rect& r = layout_.side_view;
   constexpr double kRadiusPx = 150.0;  // full-scale semi-axis on screen
   layout_.ellipse_center_px = {o_px.x + r.x, o_px.y + r.y};
-  layout_.ellipse_overlay = cv::Rect(Pt(o_px.x + r.x - kRadiusPx - 4, o_px.y + r.y - kRadiusPx - 4),
-                                     cv::Size(static_cast<int>(2 * kRadiusPx + 9),
-                                              static_cast<int>(2 * kRadiusPx + 9))) & r;
+  layout_.ellipse_overlay =
+      cv::Rect(Pt(o_px.x + r.x - kRadiusPx - 4, o_px.y + r.y - kRadiusPx - 4),
+               cv::Size(static_cast<int>(2 * kRadiusPx + 9), static_cast<int>(2 * kRadiusPx + 9))) &
+      r;
   const TractionView& t = s_.traction;
   // Top left, clear of the overlay square (which starts 162 px right of the
   // panel edge) so the ellipse colors appear only in the ellipses there.
   const int legend_x = 60;
   int legend_y = 18;
   // Moment ellipsoid shadow on B's x-z plane (mx horizontal, mz vertical).
-  const Ellipse2d m = s_.has_state ? ProjectEllipsoidToXZ(t.moment_semi_axes_nm, t.moment_axes_b)
-                                   : Ellipse2d{};
+  const Ellipse2d m =
+      s_.has_state ? ProjectEllipsoidToXZ(t.moment_semi_axes_nm, t.moment_axes_b) : Ellipse2d{};
   if (Ok(m.major) && m.major > 0.0 && Ok(m.minor) && Ok(m.angle_rad)) {
     const double full = NiceCeil(m.major);
     const double ppnm = kRadiusPx / full;  // full > 0 and finite: NiceCeil's contract
     layout_.px_per_newton_meter = ppnm;
-    DrawEllipse(roi, o_px, m.major * ppnm, m.minor * ppnm, m.angle_rad - pitch,
-                colors::kMomentEllipse, 1);
+    DrawEllipse(roi, o_px, m.major * ppnm, m.minor * ppnm, m.angle_rad - pitch, colors::kMomentEllipse, 1);
     const int bar = static_cast<int>(std::lround(0.5 * full * ppnm));
-    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28},
-             colors::kMomentEllipse, 2);
-    TextIn(roi, "moment (mx-mz) " + Sci(0.5 * full) + " N*m", {legend_x, legend_y + 22}, 0.4,
-           kText);
+    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28}, colors::kMomentEllipse, 2);
+    TextIn(roi, "moment (mx-mz) " + Sci(0.5 * full) + " N*m", {legend_x, legend_y + 22}, 0.4, kText);
   } else {
     MarkNoData("moment_ellipse");
     TextIn(roi, "moment ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
@@ -331,12 +332,11 @@ void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, do
     layout_.px_per_newton = ppn;
     DrawEllipse(roi, o_px, a * ppn, b * ppn, phi - pitch, colors::kForceEllipse, 2);
     const int bar = static_cast<int>(std::lround(0.5 * full * ppn));
-    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28},
-             colors::kForceEllipse, 2);
-    TextIn(roi, "force (fx-fz) " + Sci(0.5 * full) + " N", {legend_x, legend_y + 22}, 0.4,
-           kText);
-    TextIn(roi, "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N, major at " +
-                    SignedNum(phi * kRadToDeg, 0) + " deg in B",
+    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28}, colors::kForceEllipse, 2);
+    TextIn(roi, "force (fx-fz) " + Sci(0.5 * full) + " N", {legend_x, legend_y + 22}, 0.4, kText);
+    TextIn(roi,
+           "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N, major at " + SignedNum(phi * kRadToDeg, 0) +
+               " deg in B",
            {legend_x, legend_y + 46}, 0.4, kText);
   } else {
     MarkNoData("force_ellipse");
@@ -350,7 +350,7 @@ void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, do
 /// Ellipse centred at c with semi-axes (a, b) [px], major axis at elevation
 /// e_img [rad] in the image (counter-clockwise on screen, image y down).
 void DashboardRenderer::Frame::DrawEllipse(cv::Mat& roi, cv::Point2d c, double a, double b, double e_img,
-                        const cv::Scalar& color, int thickness) {
+                                           const cv::Scalar& color, int thickness) {
   // cv::ellipse's angle turns +x toward +y (down), i.e. clockwise on screen.
   if (!Ok(a) || !Ok(b) || !Ok(e_img) || !Ok(c.x) || !Ok(c.y) || a > 1e5 || b > 1e5) return;
   const cv::RotatedRect box(cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)),

@@ -16,8 +16,7 @@ void DashboardRenderer::Frame::SigmaPanel() {
   if (Ok(sc)) {
     const double f = std::clamp(sc / 1.5, 0.0, 1.0);
     const cv::Scalar col = sc < 0.2 ? kBad : sc < 0.5 ? kWarn : kGood;
-    cv::rectangle(img_, cv::Rect(gx, gy, static_cast<int>(std::lround(f * gw)), 22), col,
-                  cv::FILLED);
+    cv::rectangle(img_, cv::Rect(gx, gy, static_cast<int>(std::lround(f * gw)), 22), col, cv::FILLED);
   }
   cv::rectangle(img_, cv::Rect(gx, gy, gw, 22), kBorder, 1);
   for (int k = 0; k <= 3; ++k) {

@@ -6,9 +6,9 @@ namespace {
 constexpr int kHeaderBaseline = 40;  ///< the cmd / limited / measured legend
 constexpr int kFirstRowBaseline = 62;
 constexpr int kRowPitch = 28;
-constexpr int kValueColumn = 100;    ///< first value column, from the text inset
-constexpr int kValuePitch = 70;      ///< between the cmd, limited and measured columns
-constexpr int kBarX = 306;           ///< bar area, from the panel's left edge
+constexpr int kValueColumn = 100;  ///< first value column, from the text inset
+constexpr int kValuePitch = 70;    ///< between the cmd, limited and measured columns
+constexpr int kBarX = 306;         ///< bar area, from the panel's left edge
 constexpr int kBarWidth = 130;
 }  // namespace
 
@@ -45,11 +45,10 @@ void DashboardRenderer::Frame::TwistPanel() {
     Text(std::string(row.name) + " [" + row.unit + "]", {x0, y}, 0.45, kText);
     const double v[3] = {s_.commanded.*row.field, s_.limited.*row.field, s_.measured.*row.field};
     const cv::Scalar col[3] = {kCmd, kLim, kMeas};
-    static constexpr const char* kLabels[4][3] = {
-        {"commanded.vx", "limited.vx", "measured.vx"},
-        {"commanded.vz", "limited.vz", "measured.vz"},
-        {"commanded.wy", "limited.wy", "measured.wy"},
-        {"commanded.wz", "limited.wz", "measured.wz"}};
+    static constexpr const char* kLabels[4][3] = {{"commanded.vx", "limited.vx", "measured.vx"},
+                                                  {"commanded.vz", "limited.vz", "measured.vz"},
+                                                  {"commanded.wy", "limited.wy", "measured.wy"},
+                                                  {"commanded.wz", "limited.wz", "measured.wz"}};
     double full = Ok(row.limit) && row.limit > 0.0 ? row.limit : 0.0;
     if (full == 0.0) {
       for (double x : v) full = std::max(full, Ok(x) ? std::abs(x) : 0.0);

@@ -29,9 +29,9 @@ void DashboardRenderer::Frame::WheelPanel() {
   static constexpr const char* kCmdLabels[6] = {"wheel_rate_command[0]", "wheel_rate_command[1]",
                                                 "wheel_rate_command[2]", "wheel_rate_command[3]",
                                                 "wheel_rate_command[4]", "wheel_rate_command[5]"};
-  static constexpr const char* kMeasLabels[6] = {
-      "wheel_rate_measured[0]", "wheel_rate_measured[1]", "wheel_rate_measured[2]",
-      "wheel_rate_measured[3]", "wheel_rate_measured[4]", "wheel_rate_measured[5]"};
+  static constexpr const char* kMeasLabels[6] = {"wheel_rate_measured[0]", "wheel_rate_measured[1]",
+                                                 "wheel_rate_measured[2]", "wheel_rate_measured[3]",
+                                                 "wheel_rate_measured[4]", "wheel_rate_measured[5]"};
   auto x_of = [&](double v) {
     return cxb + static_cast<int>(std::lround(std::clamp(v / full, -1.0, 1.0) * bw / 2));
   };

@@ -9,13 +9,13 @@ namespace rover::dashboard {
 
 cv::Scalar ModeColor(Mode mode) {
   switch (mode) {
-    case Mode::kDriving: return {60, 180, 60};          // green
+    case Mode::kDriving: return {60, 180, 60};  // green
     case Mode::kStopped:
-    case Mode::kStoppedNoCommand: return {0, 190, 255}; // amber
-    case Mode::kEstop: return {40, 40, 220};            // red
-    case Mode::kDegraded: return {0, 120, 255};         // orange
+    case Mode::kStoppedNoCommand: return {0, 190, 255};  // amber
+    case Mode::kEstop: return {40, 40, 220};             // red
+    case Mode::kDegraded: return {0, 120, 255};          // orange
     case Mode::kStarting:
-    case Mode::kNoState: return {128, 128, 128};         // grey
+    case Mode::kNoState: return {128, 128, 128};  // grey
   }
   return {128, 128, 128};
 }
@@ -95,8 +95,8 @@ const cv::Mat& DashboardRenderer::Render(const DashboardInput& input) {
     // must never take the operator down. Show the failure instead.
     canvas_.setTo(colors::kBackground);
     no_data_.assign(1, "render_error");
-    cv::putText(canvas_, std::string("render error: ") + e.what(), {20, 360}, kFont, 0.5,
-                kNoDataColor, 1, cv::LINE_AA);
+    cv::putText(canvas_, std::string("render error: ") + e.what(), {20, 360}, kFont, 0.5, kNoDataColor, 1,
+                cv::LINE_AA);
   }
   return canvas_;
 }

@@ -43,9 +43,8 @@ std::string FormatUtcBasic(int64_t unix_ns) {
   std::tm tm{};
   if (gmtime_r(&t, &tm) == nullptr) return "00000000T000000.000Z";
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%04d%02d%02dT%02d%02d%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>(rem_ns / 1'000'000));
+  std::snprintf(buf, sizeof buf, "%04d%02d%02dT%02d%02d%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(rem_ns / 1'000'000));
   return buf;
 }
 

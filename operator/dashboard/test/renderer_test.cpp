@@ -20,8 +20,8 @@ bool Contains(const std::vector<std::string>& v, const std::string& s) {
 
 /// Pixels of the force ellipse color (within a small distance: anti-aliased
 /// stroke centres are the exact color, the edge blends are excluded).
-std::vector<cv::Point> ColorPixels(const cv::Mat& img, const cv::Rect& region,
-                                   const cv::Scalar& color, double max_dist = 40.0) {
+std::vector<cv::Point> ColorPixels(const cv::Mat& img, const cv::Rect& region, const cv::Scalar& color,
+                                   double max_dist = 40.0) {
   std::vector<cv::Point> out;
   for (int y = region.y; y < region.y + region.height; ++y) {
     for (int x = region.x; x < region.x + region.width; ++x) {
@@ -166,8 +166,7 @@ TEST_P(BannerColor, MatchesTheMode) {
 
 INSTANTIATE_TEST_SUITE_P(AllModes, BannerColor,
                          ::testing::Values(Mode::kDriving, Mode::kStopped, Mode::kStoppedNoCommand,
-                                           Mode::kEstop, Mode::kDegraded, Mode::kStarting,
-                                           Mode::kNoState));
+                                           Mode::kEstop, Mode::kDegraded, Mode::kStarting, Mode::kNoState));
 
 TEST(BannerColor, ColorsAreTheDocumentedOnes) {
   // BGR: DRIVING green, STOPPED amber, ESTOP red, DEGRADED orange, STARTING grey.
@@ -207,9 +206,9 @@ TEST(NoData, EmptyInputRendersNoDataEverywhere) {
   EXPECT_EQ(img.cols, 1280);
   EXPECT_EQ(img.rows, 720);
   const auto& nd = renderer.no_data_fields();
-  for (const char* f : {"state", "description", "force_ellipse", "moment_ellipse", "sigma",
-                        "sigma_c", "history", "twist", "wheel_rates", "estimator", "command_age",
-                        "state_rate", "diagnostics"}) {
+  for (const char* f :
+       {"state", "description", "force_ellipse", "moment_ellipse", "sigma", "sigma_c", "history", "twist",
+        "wheel_rates", "estimator", "command_age", "state_rate", "diagnostics"}) {
     EXPECT_TRUE(Contains(nd, f)) << f;
   }
   EXPECT_EQ(renderer.layout().px_per_newton, 0.0);
@@ -297,9 +296,15 @@ TEST(NoData, SingleNanFieldsChangeOnlyTheirPanel) {
 // throw or crash (fixed seed; each trial corrupts a random subset of fields).
 TEST(NoData, RandomGarbageNeverCrashes) {
   std::mt19937 rng(7);
-  const double specials[] = {kNoData, std::numeric_limits<double>::infinity(),
-                             -std::numeric_limits<double>::infinity(), 1e300, -1e300, 0.0,
-                             -1.0, 1e-300, std::numeric_limits<double>::max()};
+  const double specials[] = {kNoData,
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             1e300,
+                             -1e300,
+                             0.0,
+                             -1.0,
+                             1e-300,
+                             std::numeric_limits<double>::max()};
   auto pick = [&](double& v) {
     if (rng() % 3 == 0) v = specials[rng() % std::size(specials)];
   };
@@ -308,20 +313,44 @@ TEST(NoData, RandomGarbageNeverCrashes) {
     History history(8);
     DashboardInput in = testing::StepClimbInput(history);
     VehicleView& s = in.state;
-    for (double* v : {&s.b_min_abs, &s.d_condition, &s.commanded.vx_mps, &s.limited.wz_radps,
-                      &s.measured.vz_mps, &s.slip_residual_mps, &s.saturation_scale,
-                      &s.front.alpha_rad, &s.front.beta_rad, &s.front.gamma_rad, &s.rear.alpha_rad,
-                      &s.rear.gamma_rad, &s.gamma0_rad, &s.sigma, &s.sigma_c,
-                      &s.traction.sagittal_semi_axes_n[0], &s.traction.sagittal_semi_axes_n[1],
-                      &s.traction.sagittal_major_angle_rad, &s.traction.moment_semi_axes_nm[0],
-                      &s.traction.moment_axes_b[2], &s.climb_margin, &s.position_w_m.x,
-                      &s.position_w_m.z, &s.orientation_wb.w, &s.orientation_wb.y,
-                      &s.command_age_s, &s.wheel_rate_command_radps[0],
-                      &s.wheel_rate_measured_radps[5], &in.description.wheel_radius_m,
-                      &in.description.wheel_rate_limit_radps, &in.description.max_linear_mps[0],
-                      &in.description.front.axle_pod_m.x, &in.description.cmd_timeout_s,
-                      &in.description.terrain_x_m[1], &in.description.terrain_z_m[2],
-                      &in.link.state_rate_hz, &in.link.state_age_s, &in.diagnostics.loop_rate_hz}) {
+    for (double* v : {&s.b_min_abs,
+                      &s.d_condition,
+                      &s.commanded.vx_mps,
+                      &s.limited.wz_radps,
+                      &s.measured.vz_mps,
+                      &s.slip_residual_mps,
+                      &s.saturation_scale,
+                      &s.front.alpha_rad,
+                      &s.front.beta_rad,
+                      &s.front.gamma_rad,
+                      &s.rear.alpha_rad,
+                      &s.rear.gamma_rad,
+                      &s.gamma0_rad,
+                      &s.sigma,
+                      &s.sigma_c,
+                      &s.traction.sagittal_semi_axes_n[0],
+                      &s.traction.sagittal_semi_axes_n[1],
+                      &s.traction.sagittal_major_angle_rad,
+                      &s.traction.moment_semi_axes_nm[0],
+                      &s.traction.moment_axes_b[2],
+                      &s.climb_margin,
+                      &s.position_w_m.x,
+                      &s.position_w_m.z,
+                      &s.orientation_wb.w,
+                      &s.orientation_wb.y,
+                      &s.command_age_s,
+                      &s.wheel_rate_command_radps[0],
+                      &s.wheel_rate_measured_radps[5],
+                      &in.description.wheel_radius_m,
+                      &in.description.wheel_rate_limit_radps,
+                      &in.description.max_linear_mps[0],
+                      &in.description.front.axle_pod_m.x,
+                      &in.description.cmd_timeout_s,
+                      &in.description.terrain_x_m[1],
+                      &in.description.terrain_z_m[2],
+                      &in.link.state_rate_hz,
+                      &in.link.state_age_s,
+                      &in.diagnostics.loop_rate_hz}) {
       pick(*v);
     }
     if (rng() % 4 == 0) in.description.terrain_z_m.pop_back();  // mismatched lengths
@@ -403,7 +432,8 @@ TEST(EstimateConfidence, GammaBandWidthFollowsSigma) {
   EXPECT_GT(wide, narrow + 200) << "a 10x wider band covers more of the side view";
   // Slipping turns the band orange; no sigma draws no band.
   in.state.confidence.pod_slipping = {true, false, false};
-  const int orange = CountNear(renderer.Render(in), renderer.layout().side_view, cv::Scalar(20, 90, 170), 6.0);
+  const int orange =
+      CountNear(renderer.Render(in), renderer.layout().side_view, cv::Scalar(20, 90, 170), 6.0);
   EXPECT_GT(orange, 200);
   in.state.confidence.gamma_sigma_rad = {kNoData, kNoData, kNoData};
   renderer.Render(in);
@@ -419,8 +449,8 @@ TEST(EstimateConfidence, UncertainEstimateShowsTheDegradedBadge) {
   DashboardRenderer renderer;
   renderer.Render(in);
   EXPECT_TRUE(renderer.layout().uncertain_badge.empty());
-  const int before = CountNear(renderer.Render(in), renderer.layout().estimator_panel,
-                               colors::kUncertainBadge, 10.0);
+  const int before =
+      CountNear(renderer.Render(in), renderer.layout().estimator_panel, colors::kUncertainBadge, 10.0);
   EXPECT_EQ(before, 0);
   in.state.confidence.estimate_uncertain = true;
   const cv::Mat& img = renderer.Render(in);
@@ -439,8 +469,8 @@ TEST(EstimateConfidence, SlipAndSigmaNumbersChangeTheTextPanel) {
   in.state.confidence.pod_slip_mps[1] = 0.35;
   const cv::Mat slip = renderer.Render(in).clone();
   EXPECT_GT(cv::norm(first(panel), slip(panel), cv::NORM_L1), 0.0);
-  EXPECT_EQ(cv::norm(first(renderer.layout().link_panel), slip(renderer.layout().link_panel),
-                     cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(first(renderer.layout().link_panel), slip(renderer.layout().link_panel), cv::NORM_L1),
+            0.0);
   in.state.confidence.gamma_sigma_rad[2] = 7.0 * kDeg;
   const cv::Mat sigma = renderer.Render(in).clone();
   EXPECT_GT(cv::norm(slip(panel), sigma(panel), cv::NORM_L1), 0.0);

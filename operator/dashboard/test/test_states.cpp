@@ -8,9 +8,7 @@ namespace rover::dashboard::testing {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-Quat PitchQuat(double pitch_rad) {
-  return {std::cos(0.5 * pitch_rad), 0.0, std::sin(0.5 * pitch_rad), 0.0};
-}
+Quat PitchQuat(double pitch_rad) { return {std::cos(0.5 * pitch_rad), 0.0, std::sin(0.5 * pitch_rad), 0.0}; }
 
 DescriptionView DefaultDescription() {
   DescriptionView d;

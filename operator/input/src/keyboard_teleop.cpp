@@ -47,19 +47,17 @@ KeyEffect KeyboardTeleop::OnKey(char key, double t_s) {
   last_key_ = key;
   last_key_s_ = t_s;
   auto scale = [&](double linear, double angular) {
-    linear_speed_mps_ = std::clamp(linear_speed_mps_ * linear, options_.min_speed,
-                                   options_.max_linear_speed_mps);
-    angular_speed_radps_ = std::clamp(angular_speed_radps_ * angular, options_.min_speed,
-                                      options_.max_angular_speed_radps);
+    linear_speed_mps_ =
+        std::clamp(linear_speed_mps_ * linear, options_.min_speed, options_.max_linear_speed_mps);
+    angular_speed_radps_ =
+        std::clamp(angular_speed_radps_ * angular, options_.min_speed, options_.max_angular_speed_radps);
     return KeyEffect::kSpeedChange;
   };
   const double up = options_.speed_step_up;
   const double down = options_.speed_step_down;
   switch (key) {
     case 'k':
-    case ' ':
-      moving_ = false;
-      return KeyEffect::kStop;
+    case ' ': moving_ = false; return KeyEffect::kStop;
     case 'q': return scale(up, up);
     case 'z': return scale(down, down);
     case 'w': return scale(up, 1.0);
@@ -106,8 +104,7 @@ EstopAction KeyboardTeleop::TakeEstopAction() {
 
 std::string KeyboardTeleop::StatusLine() const {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "speed %.2f m/s  turn %.2f rad/s", linear_speed_mps_,
-                angular_speed_radps_);
+  std::snprintf(buf, sizeof buf, "speed %.2f m/s  turn %.2f rad/s", linear_speed_mps_, angular_speed_radps_);
   return buf;
 }
 

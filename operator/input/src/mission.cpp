@@ -119,14 +119,12 @@ MissionParseResult ParseMission(std::string_view text, const MissionParseOptions
     segment.duration_s = duration;
 
     bool line_ok = true;
-    if (words.size() >= 2 &&
-        (words[1] == "hold" || words[1] == "estop" || words[1] == "clear_estop")) {
+    if (words.size() >= 2 && (words[1] == "hold" || words[1] == "estop" || words[1] == "clear_estop")) {
       segment.kind = words[1] == "hold"    ? SegmentKind::kHold
                      : words[1] == "estop" ? SegmentKind::kEstop
                                            : SegmentKind::kClearEstop;
       if (words.size() > 2) {
-        fail(line_number, "unexpected " + Quote(words[2]) + " after '" +
-                              std::string(words[1]) + "'");
+        fail(line_number, "unexpected " + Quote(words[2]) + " after '" + std::string(words[1]) + "'");
         line_ok = false;
       }
     } else {
@@ -136,8 +134,10 @@ MissionParseResult ParseMission(std::string_view text, const MissionParseOptions
         const std::string_view word = words[w];
         const std::size_t eq = word.find('=');
         if (eq == std::string_view::npos) {
-          fail(line_number, "expected key=value (keys vx vy vz wx wy wz) or hold/estop/"
-                            "clear_estop, got " + Quote(word));
+          fail(line_number,
+               "expected key=value (keys vx vy vz wx wy wz) or hold/estop/"
+               "clear_estop, got " +
+                   Quote(word));
           line_ok = false;
           break;
         }
@@ -162,17 +162,16 @@ MissionParseResult ParseMission(std::string_view text, const MissionParseOptions
         seen[slot] = true;
         double value = 0.0;
         if (!ParseNumber(value_text, value) || !std::isfinite(value)) {
-          fail(line_number, "value of " + std::string(key) + " must be a finite number, got " +
-                                Quote(value_text));
+          fail(line_number,
+               "value of " + std::string(key) + " must be a finite number, got " + Quote(value_text));
           line_ok = false;
           break;
         }
         const bool linear = index < 3;
         const double limit = linear ? options.max_abs_linear_mps : options.max_abs_angular_radps;
         if (std::abs(value) > limit) {
-          fail(line_number, std::string(key) + "=" + std::string(value_text) +
-                                " exceeds the limit of " + std::to_string(limit) +
-                                (linear ? " m/s" : " rad/s"));
+          fail(line_number, std::string(key) + "=" + std::string(value_text) + " exceeds the limit of " +
+                                std::to_string(limit) + (linear ? " m/s" : " rad/s"));
           line_ok = false;
           break;
         }

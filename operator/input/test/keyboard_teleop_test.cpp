@@ -14,9 +14,9 @@ TEST(KeyboardTeleop, DirectionKeysFollowTeleopTwistKeyboard) {
     double vx, wz;
   };
   // (linear 0.5 m/s, angular 1.0 rad/s defaults)
-  for (const Case c : {Case{'i', 0.5, 0.0}, Case{',', -0.5, 0.0}, Case{'j', 0.0, 1.0},
-                       Case{'l', 0.0, -1.0}, Case{'u', 0.5, 1.0}, Case{'o', 0.5, -1.0},
-                       Case{'m', -0.5, -1.0}, Case{'.', -0.5, 1.0}}) {
+  for (const Case c :
+       {Case{'i', 0.5, 0.0}, Case{',', -0.5, 0.0}, Case{'j', 0.0, 1.0}, Case{'l', 0.0, -1.0},
+        Case{'u', 0.5, 1.0}, Case{'o', 0.5, -1.0}, Case{'m', -0.5, -1.0}, Case{'.', -0.5, 1.0}}) {
     EXPECT_EQ(teleop.OnKey(c.key, 10.0), KeyEffect::kMotion) << c.key;
     const Command cmd = teleop.CommandAt(10.0);
     EXPECT_TRUE(cmd.enable) << c.key;

@@ -21,8 +21,9 @@ Status LoadLimits(const toml::table& t, control::TwistLimits* limits) {
     const toml::table* a = t[axis].as_table();
     if (a == nullptr) {
       if (t.contains(axis)) {
-        return Status(StatusCode::kInvalidArgument,
-                      fmt::format("limits.{}: expected a table {{ max = .., accel = .., decel = .. }}", axis));
+        return Status(
+            StatusCode::kInvalidArgument,
+            fmt::format("limits.{}: expected a table {{ max = .., accel = .., decel = .. }}", axis));
       }
       continue;
     }
@@ -51,54 +52,60 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
   if (!parsed.ok()) return parsed.status();
   const toml::table& root = *parsed;
   VehicleConfig c = *out;
-  ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(root, "",
-                      {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command",
-                       "limits", "geometry", "sim", "estimator", "climb", "dds_plant",
-                       "cmd_vel", "ros"}),
-      ReadString(root, "", "vehicle_id", &c.vehicle_id),
-      ReadString(root, "", "log_level", &c.log_level),
-      ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
-      ReadString(root, "", "plant", &c.plant)}), path));
+  ROVER_RETURN_IF_ERROR(Annotate(
+      FirstError(
+          {CheckKnownKeys(root, "",
+                          {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command", "limits",
+                           "geometry", "sim", "estimator", "climb", "dds_plant", "cmd_vel", "ros"}),
+           ReadString(root, "", "vehicle_id", &c.vehicle_id), ReadString(root, "", "log_level", &c.log_level),
+           ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
+           ReadString(root, "", "plant", &c.plant)}),
+      path));
   if (const toml::table* t = root["loop"].as_table()) {
     long long rt = c.realtime_priority;
     long long cpu = c.loop_cpu;
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "loop",
-                        {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority",
-                         "spin_us", "warm_caches", "cpu"}),
-        ReadDouble(*t, "loop", "spin_us", 0, 5000, &c.spin_us),
-        ReadBool(*t, "loop", "warm_caches", &c.warm_caches),
-        ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt),
-        ReadInt(*t, "loop", "cpu", -1, 1023, &cpu),
-        ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz),
-        ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz),
-        ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError({CheckKnownKeys(*t, "loop",
+                                   {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority",
+                                    "spin_us", "warm_caches", "cpu"}),
+                    ReadDouble(*t, "loop", "spin_us", 0, 5000, &c.spin_us),
+                    ReadBool(*t, "loop", "warm_caches", &c.warm_caches),
+                    ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt),
+                    ReadInt(*t, "loop", "cpu", -1, 1023, &cpu),
+                    ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz),
+                    ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz),
+                    ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz)}),
+        path));
     c.realtime_priority = static_cast<int>(rt);
     c.loop_cpu = static_cast<int>(cpu);
   }
   if (const toml::table* t = root["command"].as_table()) {
     long long rc_prio = c.control.rover_cmd_priority;
     long long cv_prio = c.control.cmd_vel_priority;
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "command",
-                        {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s",
-                         "max_stamp_future_s", "rover_cmd_priority", "cmd_vel_priority",
-                         "degraded_limit_scale", "degraded_hold_s", "wheel_accel_limit_radps2",
-                         "singular_exit_b", "inverse_b_damping", "estimate_uncertain_enter_deg",
-                         "estimate_uncertain_exit_deg", "event_driven"}),
-        ReadBool(*t, "command", "event_driven", &c.event_driven),
-        ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s),
-        ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s),
-        ReadDouble(*t, "command", "max_stamp_age_s", 0.001, 60, &c.control.max_stamp_age_s),
-        ReadDouble(*t, "command", "max_stamp_future_s", 0, 60, &c.control.max_stamp_future_s),
-        ReadInt(*t, "command", "rover_cmd_priority", 0, 1000, &rc_prio),
-        ReadInt(*t, "command", "cmd_vel_priority", 0, 1000, &cv_prio),
-        ReadDouble(*t, "command", "degraded_limit_scale", 0, 1, &c.control.degraded_limit_scale),
-        ReadDouble(*t, "command", "degraded_hold_s", 0, 10, &c.control.degraded_hold_s),
-        ReadDouble(*t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
-                    &c.wheel_shaper.wheel_accel_limit_radps2),
-        ReadDouble(*t, "command", "singular_exit_b", 0, 1, &c.wheel_shaper.singular_exit_b),
-        ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping),
-        ReadDegrees(*t, "command", "estimate_uncertain_enter_deg", &c.estimate_uncertain_enter_rad),
-        ReadDegrees(*t, "command", "estimate_uncertain_exit_deg", &c.estimate_uncertain_exit_rad)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError(
+            {CheckKnownKeys(
+                 *t, "command",
+                 {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s", "max_stamp_future_s",
+                  "rover_cmd_priority", "cmd_vel_priority", "degraded_limit_scale", "degraded_hold_s",
+                  "wheel_accel_limit_radps2", "singular_exit_b", "inverse_b_damping",
+                  "estimate_uncertain_enter_deg", "estimate_uncertain_exit_deg", "event_driven"}),
+             ReadBool(*t, "command", "event_driven", &c.event_driven),
+             ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s),
+             ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s),
+             ReadDouble(*t, "command", "max_stamp_age_s", 0.001, 60, &c.control.max_stamp_age_s),
+             ReadDouble(*t, "command", "max_stamp_future_s", 0, 60, &c.control.max_stamp_future_s),
+             ReadInt(*t, "command", "rover_cmd_priority", 0, 1000, &rc_prio),
+             ReadInt(*t, "command", "cmd_vel_priority", 0, 1000, &cv_prio),
+             ReadDouble(*t, "command", "degraded_limit_scale", 0, 1, &c.control.degraded_limit_scale),
+             ReadDouble(*t, "command", "degraded_hold_s", 0, 10, &c.control.degraded_hold_s),
+             ReadDouble(*t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
+                        &c.wheel_shaper.wheel_accel_limit_radps2),
+             ReadDouble(*t, "command", "singular_exit_b", 0, 1, &c.wheel_shaper.singular_exit_b),
+             ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping),
+             ReadDegrees(*t, "command", "estimate_uncertain_enter_deg", &c.estimate_uncertain_enter_rad),
+             ReadDegrees(*t, "command", "estimate_uncertain_exit_deg", &c.estimate_uncertain_exit_rad)}),
+        path));
     c.control.rover_cmd_priority = static_cast<int>(rc_prio);
     c.control.cmd_vel_priority = static_cast<int>(cv_prio);
   }
@@ -110,46 +117,58 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
   }
   if (const toml::table* t = root["sim"].as_table()) {
     long long seed = c.sim.seed;
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "sim", {"course", "seed", "sensor_noise", "joint_encoders",
-                                    "start_x_m", "rate_hz"}),
-        ReadString(*t, "sim", "course", &c.sim.course),
-        ReadInt(*t, "sim", "seed", 0, 4294967295LL, &seed),
-        ReadBool(*t, "sim", "sensor_noise", &c.sim.sensor_noise),
-        ReadBool(*t, "sim", "joint_encoders", &c.sim.joint_encoders),
-        ReadDouble(*t, "sim", "start_x_m", -1e4, 1e4, &c.sim.start_x_m),
-        ReadDouble(*t, "sim", "rate_hz", 1, 10000, &c.sim.rate_hz)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError(
+            {CheckKnownKeys(*t, "sim",
+                            {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz"}),
+             ReadString(*t, "sim", "course", &c.sim.course),
+             ReadInt(*t, "sim", "seed", 0, 4294967295LL, &seed),
+             ReadBool(*t, "sim", "sensor_noise", &c.sim.sensor_noise),
+             ReadBool(*t, "sim", "joint_encoders", &c.sim.joint_encoders),
+             ReadDouble(*t, "sim", "start_x_m", -1e4, 1e4, &c.sim.start_x_m),
+             ReadDouble(*t, "sim", "rate_hz", 1, 10000, &c.sim.rate_hz)}),
+        path));
     c.sim.seed = static_cast<uint32_t>(seed);
   }
   if (const toml::table* t = root["estimator"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "estimator",
-                        {"use_joint_encoders", "gamma_common_sigma_mps",
-                         "gamma_level_time_constant_s"}),
-        ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders),
-        ReadDouble(*t, "estimator", "gamma_common_sigma_mps", 1e-6, 10,
-                    &c.estimator_gamma_common_sigma_mps),
-        ReadDouble(*t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
-                    &c.estimator_gamma_level_time_constant_s)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError(
+            {CheckKnownKeys(*t, "estimator",
+                            {"use_joint_encoders", "gamma_common_sigma_mps", "gamma_level_time_constant_s"}),
+             ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders),
+             ReadDouble(*t, "estimator", "gamma_common_sigma_mps", 1e-6, 10,
+                        &c.estimator_gamma_common_sigma_mps),
+             ReadDouble(*t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
+                        &c.estimator_gamma_level_time_constant_s)}),
+        path));
   }
   if (const toml::table* t = root["climb"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "climb", {"step_height_m"}),
-        ReadDouble(*t, "climb", "step_height_m", 0, 5, &c.climb_step_height_m)}), path));
+    ROVER_RETURN_IF_ERROR(
+        Annotate(FirstError({CheckKnownKeys(*t, "climb", {"step_height_m"}),
+                             ReadDouble(*t, "climb", "step_height_m", 0, 5, &c.climb_step_height_m)}),
+                 path));
   }
   if (const toml::table* t = root["dds_plant"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "dds_plant", {"sensor_timeout_s"}),
-        ReadDouble(*t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c.sensor_timeout_s)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError({CheckKnownKeys(*t, "dds_plant", {"sensor_timeout_s"}),
+                    ReadDouble(*t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c.sensor_timeout_s)}),
+        path));
   }
   if (const toml::table* t = root["cmd_vel"].as_table()) {
     ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "cmd_vel", {"stamped"}),
-        ReadBool(*t, "cmd_vel", "stamped", &c.cmd_vel_stamped)}), path));
+                                               ReadBool(*t, "cmd_vel", "stamped", &c.cmd_vel_stamped)}),
+                                   path));
   }
   if (const toml::table* t = root["ros"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "ros",
-                        {"enabled", "odom_frame", "base_frame", "frame_prefix", "robot_name"}),
-        ReadBool(*t, "ros", "enabled", &c.ros.enabled),
-        ReadString(*t, "ros", "odom_frame", &c.ros.odom_frame),
-        ReadString(*t, "ros", "base_frame", &c.ros.base_frame),
-        ReadString(*t, "ros", "frame_prefix", &c.ros.frame_prefix),
-        ReadString(*t, "ros", "robot_name", &c.ros.robot_name)}), path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError(
+            {CheckKnownKeys(*t, "ros", {"enabled", "odom_frame", "base_frame", "frame_prefix", "robot_name"}),
+             ReadBool(*t, "ros", "enabled", &c.ros.enabled),
+             ReadString(*t, "ros", "odom_frame", &c.ros.odom_frame),
+             ReadString(*t, "ros", "base_frame", &c.ros.base_frame),
+             ReadString(*t, "ros", "frame_prefix", &c.ros.frame_prefix),
+             ReadString(*t, "ros", "robot_name", &c.ros.robot_name)}),
+        path));
   }
   c.control.vehicle_id = c.vehicle_id;
   *out = std::move(c);
@@ -164,21 +183,25 @@ Status ValidateVehicleConfig(const VehicleConfig& c) {
     return Status(StatusCode::kInvalidArgument, "plant must be 'sim' or 'dds', got '" + c.plant + "'");
   }
   if (c.state_rate_hz > c.loop_rate_hz) {
-    return Status(StatusCode::kInvalidArgument, fmt::format("loop.state_rate_hz ({}) must not exceed loop.rate_hz ({})",
-                         c.state_rate_hz, c.loop_rate_hz));
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("loop.state_rate_hz ({}) must not exceed loop.rate_hz ({})", c.state_rate_hz,
+                              c.loop_rate_hz));
   }
   if (c.sim.rate_hz < c.loop_rate_hz) {
-    return Status(StatusCode::kInvalidArgument, fmt::format("sim.rate_hz ({}) must be at least loop.rate_hz ({})", c.sim.rate_hz,
-                         c.loop_rate_hz));
+    return Status(
+        StatusCode::kInvalidArgument,
+        fmt::format("sim.rate_hz ({}) must be at least loop.rate_hz ({})", c.sim.rate_hz, c.loop_rate_hz));
   }
   if (c.ros.odom_frame.empty() || c.ros.base_frame.empty() || c.ros.robot_name.empty() ||
       c.ros.odom_frame == c.ros.frame_prefix + c.ros.base_frame) {
-    return Status(StatusCode::kInvalidArgument, "ros.odom_frame, ros.base_frame and ros.robot_name must be non-empty, and the "
-             "odom and base frames distinct");
+    return Status(StatusCode::kInvalidArgument,
+                  "ros.odom_frame, ros.base_frame and ros.robot_name must be non-empty, and the "
+                  "odom and base frames distinct");
   }
   if (c.control.cmd_timeout_s * c.loop_rate_hz < 2.0) {
-    return Status(StatusCode::kInvalidArgument, fmt::format("command.cmd_timeout_s ({} s) must span at least two loop periods",
-                         c.control.cmd_timeout_s));
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("command.cmd_timeout_s ({} s) must span at least two loop periods",
+                              c.control.cmd_timeout_s));
   }
   return Status::Ok();
 }

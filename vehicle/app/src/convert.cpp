@@ -53,8 +53,8 @@ void ToIdl(const model::EndPodGeometry& g, msg::PodGeometry* out) {
 }
 }  // namespace
 
-void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind,
-           uint64_t seq, msg::Diagnostics* out) {
+void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind, uint64_t seq,
+           msg::Diagnostics* out) {
   out->vehicle_id(config.vehicle_id);
   out->stamp_ns(loop.stamp_ns);
   out->seq(seq);
@@ -78,8 +78,7 @@ void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char*
   out->watchdog_trips(c.watchdog_trips);
   msg::DiagnosticValue plant_kv, plant_time_kv;
   plant_kv.key("plant");
-  plant_kv.value(std::string(plant_kind) +
-                 (loop.plant.ok ? " ok" : std::string(" ") + loop.plant.reason));
+  plant_kv.value(std::string(plant_kind) + (loop.plant.ok ? " ok" : std::string(" ") + loop.plant.reason));
   plant_time_kv.key("plant_step_p99_us");
   plant_time_kv.value(fmt::format("{:.1f}", loop.plant_s.Percentile(99) * 1e6));
   out->values({plant_kv, plant_time_kv});
@@ -110,8 +109,8 @@ control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in) {
 
 control::CmdVel FromIdl(const geometry_msgs::msg::dds_::Twist_& in) {
   control::CmdVel out;
-  out.twist << in.angular().x(), in.angular().y(), in.angular().z(), in.linear().x(),
-      in.linear().y(), in.linear().z();
+  out.twist << in.angular().x(), in.angular().y(), in.angular().z(), in.linear().x(), in.linear().y(),
+      in.linear().z();
   return out;
 }
 
@@ -208,8 +207,8 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& c, const StateExtras&
   out->estimate_uncertain(c.estimate_uncertain);
 }
 
-void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns,
-           uint64_t seq, msg::SimTruth* out) {
+void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq,
+           msg::SimTruth* out) {
   out->vehicle_id(config.vehicle_id);
   out->stamp_ns(stamp_ns);
   out->seq(seq);

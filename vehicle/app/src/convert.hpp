@@ -29,14 +29,14 @@ void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,
            const std::vector<double>& terrain_z_m, int64_t stamp_ns, msg::VehicleDescription* out);
 
 /// Percentiles and formatting: call off the control loop.
-void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind,
-           uint64_t seq, msg::Diagnostics* out);
+void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char* plant_kind, uint64_t seq,
+           msg::Diagnostics* out);
 
 msg::VehicleMode ToIdl(control::Mode mode);
 
 /// rt/rover/sim/truth from the simulator's truth, stamped with the stamp and seq of
 /// the VehicleState it pairs with (docs/ROS2.md "Simulator truth").
-void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns,
-           uint64_t seq, msg::SimTruth* out);
+void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq,
+           msg::SimTruth* out);
 
 }  // namespace rover::vehicle

@@ -6,8 +6,11 @@ namespace rover::vehicle {
 
 VehicleCycle::VehicleCycle(const VehicleConfig& config, const Clock& clock,
                            std::unique_ptr<ConfigurationSource> estimator)
-    : config_(config), clock_(clock), controller_(config.control, clock),
-      estimator_(std::move(estimator)), wheel_shaper_(config.wheel_shaper) {
+    : config_(config),
+      clock_(clock),
+      controller_(config.control, clock),
+      estimator_(std::move(estimator)),
+      wheel_shaper_(config.wheel_shaper) {
   out_.estimate = estimator_->Estimate();
   // The step-climb check depends on geometry and loads only: once.
   out_.climb = model::StepClimb(config_.geometry, config_.climb_step_height_m,
@@ -19,9 +22,8 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, const hw::Health& plant) {
   // After an event-driven application the limits step over the time since it, so
   // that the two paths together never exceed an acceleration limit.
   const int64_t now_ns = clock_.MonotonicNs();
-  const double step_s = applied_since_compute_
-                            ? std::clamp(NsToS(now_ns - last_apply_mono_ns_), 0.0, dt_s)
-                            : dt_s;
+  const double step_s =
+      applied_since_compute_ ? std::clamp(NsToS(now_ns - last_apply_mono_ns_), 0.0, dt_s) : dt_s;
   last_apply_mono_ns_ = now_ns;
   applied_since_compute_ = false;
   out_.estimate = estimator_->Estimate();
@@ -35,14 +37,13 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, const hw::Health& plant) {
   if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
   out_.estimate_uncertain = uncertain_;
   out_.control = controller_.Step(step_s, last_singular_, uncertain_);
-  GateAndShape(out_.estimate, plant, step_s, &out_.control, &out_.inverse,
-               &out_.wheel_command_radps, &out_.wheels_enabled);
+  GateAndShape(out_.estimate, plant, step_s, &out_.control, &out_.inverse, &out_.wheel_command_radps,
+               &out_.wheels_enabled);
   return out_;
 }
 
-void VehicleCycle::GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant,
-                                double step_s, control::ControlOutput* control,
-                                model::InverseResult* inverse,
+void VehicleCycle::GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant, double step_s,
+                                control::ControlOutput* control, model::InverseResult* inverse,
                                 model::WheelRates* wheel_command_radps, bool* wheels_enabled) {
   *inverse = InverseOn(estimate, control->limited);
   // Fail safe: an e-stop zeroes the wheels at once; a plant we cannot trust or an
@@ -59,10 +60,9 @@ void VehicleCycle::GateAndShape(const ConfigurationEstimate& estimate, const hw:
   // Every wheel command through the acceleration limit (a stop is immediate); the
   // singular flag the controller sees next has hysteresis. Both paths share the
   // shaper, so its step is the time since the last application of either path.
-  *wheel_command_radps = wheel_shaper_.Step(inverse->wheel_rates_radps, inverse->singular,
-                                            inverse->b_min_abs, allow, step_s,
-                                            control->mode == control::Mode::kDriving ||
-                                                control->mode == control::Mode::kDegraded);
+  *wheel_command_radps = wheel_shaper_.Step(
+      inverse->wheel_rates_radps, inverse->singular, inverse->b_min_abs, allow, step_s,
+      control->mode == control::Mode::kDriving || control->mode == control::Mode::kDegraded);
   last_singular_ = wheel_shaper_.singular();
 }
 
@@ -108,8 +108,7 @@ const CommandApplication& VehicleCycle::ApplyNow() {
   applied_since_compute_ = true;
   application_.control = controller_.Step(application_.dt_s, last_singular_, uncertain_);
   GateAndShape(shared_estimate_, shared_plant_, application_.dt_s, &application_.control,
-               &application_.inverse, &application_.wheel_command_radps,
-               &application_.wheels_enabled);
+               &application_.inverse, &application_.wheel_command_radps, &application_.wheels_enabled);
   return application_;
 }
 
@@ -121,10 +120,9 @@ void VehicleCycle::Rehearse() {
 }
 
 void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {
-  out->forward = model::ForwardVelocity(config.geometry, out->estimate.config,
-                                        out->wheel_measured_radps);
-  out->traction = model::Traction(config.geometry, out->estimate.config,
-                                  config.geometry.wheel_torque_limit_nm);
+  out->forward = model::ForwardVelocity(config.geometry, out->estimate.config, out->wheel_measured_radps);
+  out->traction =
+      model::Traction(config.geometry, out->estimate.config, config.geometry.wheel_torque_limit_nm);
 }
 
 void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {

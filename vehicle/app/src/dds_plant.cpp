@@ -5,12 +5,11 @@
 namespace rover::vehicle {
 
 Result<std::unique_ptr<DdsPlant>> DdsPlant::Create(dds::Participant& participant,
-                                                   const std::string& vehicle_id,
-                                                   double sensor_timeout_s, const Clock& clock) {
+                                                   const std::string& vehicle_id, double sensor_timeout_s,
+                                                   const Clock& clock) {
   std::unique_ptr<DdsPlant> self(new DdsPlant(vehicle_id, sensor_timeout_s, clock));
   std::string error;
-  self->writer_ =
-      dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, &error);
+  self->writer_ = dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, &error);
   if (!self->writer_) return Status(StatusCode::kUnavailable, "DDS plant: " + error);
   DdsPlant* raw = self.get();
   self->reader_ = dds::Reader<msg::SensorFramePubSubType>::Create(

@@ -20,8 +20,8 @@ class DdsPlant final : public hw::Plant {
  public:
   /// kUnavailable naming the topic when the endpoints cannot be created.
   static Result<std::unique_ptr<DdsPlant>> Create(dds::Participant& participant,
-                                                  const std::string& vehicle_id,
-                                                  double sensor_timeout_s, const Clock& clock);
+                                                  const std::string& vehicle_id, double sensor_timeout_s,
+                                                  const Clock& clock);
   void Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) override;
   void TakeSensorFrames(std::vector<hw::SensorFrame>* frames) override;
   [[nodiscard]] hw::Health CheckHealth() const override;

@@ -27,9 +27,8 @@ struct VehicleEndpoints {
 
   /// The readers call `commands` from the DDS listener threads from the moment they
   /// exist: it must outlive the bundle. kUnavailable naming what failed.
-  static Result<VehicleEndpoints> Create(dds::Participant& participant,
-                                         const VehicleConfig& config, CommandPath& commands,
-                                         int64_t stamp_ns);
+  static Result<VehicleEndpoints> Create(dds::Participant& participant, const VehicleConfig& config,
+                                         CommandPath& commands, int64_t stamp_ns);
 
   /// rt/rover/description (transient local): once, at start.
   void PublishDescription(const VehicleConfig& config, const std::vector<double>& terrain_x_m,

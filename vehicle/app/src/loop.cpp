@@ -11,8 +11,7 @@
 namespace rover::vehicle {
 
 CommandPath::CommandPath(VehicleCycle& cycle, hw::Plant& plant, bool event_driven)
-    : cycle_(cycle), plant_(plant),
-      event_path_(event_driven && plant.TakesSetpointsBetweenCycles()) {}
+    : cycle_(cycle), plant_(plant), event_path_(event_driven && plant.TakesSetpointsBetweenCycles()) {}
 
 void CommandPath::ApplyNowLocked() {
   if (!event_path_ || shutting_down_) return;
@@ -52,8 +51,7 @@ void CommandPath::OnEmergencyStop(const control::EmergencyStop& estop) {
   if (estop.engaged) {
     ROVER_LOG_WARN("E-STOP engaged by '{}': {}", estop.operator_id, estop.reason);
   } else {
-    ROVER_LOG_INFO("e-stop cleared by '{}'; waiting for a fresh enabled command",
-                   estop.operator_id);
+    ROVER_LOG_INFO("e-stop cleared by '{}'; waiting for a fresh enabled command", estop.operator_id);
   }
 }
 
@@ -93,8 +91,12 @@ LoopSchedule LoopSchedule::From(const VehicleConfig& config) {
 
 ControlLoop::ControlLoop(const VehicleConfig& config, const Clock& clock, CommandPath& commands,
                          StateSink& sink)
-    : clock_(clock), commands_(commands), cycle_(commands.cycle()), plant_(commands.plant()),
-      sink_(sink), schedule_(LoopSchedule::From(config)) {
+    : clock_(clock),
+      commands_(commands),
+      cycle_(commands.cycle()),
+      plant_(commands.plant()),
+      sink_(sink),
+      schedule_(LoopSchedule::From(config)) {
   frames_.reserve(64);
 }
 
@@ -104,8 +106,7 @@ void ControlLoop::Run(const std::atomic<bool>& stop) {
   int64_t next_ns = start_ns + schedule_.period_ns;
   last_cycle_ns_ = start_ns;
   next_diag_ns_ = start_ns + schedule_.diag_period_ns;
-  const int64_t end_ns =
-      schedule_.duration_s > 0 ? start_ns + SToNs(schedule_.duration_s) : INT64_MAX;
+  const int64_t end_ns = schedule_.duration_s > 0 ? start_ns + SToNs(schedule_.duration_s) : INT64_MAX;
   while (!stop.load() && clock_.MonotonicNs() < end_ns) {
     if (schedule_.warm) {
       // The spin window starts here: use its first microseconds to bring the cycle's
@@ -180,9 +181,8 @@ void ControlLoop::Step(int64_t wake_ns) {
 }
 
 void ControlLoop::LogModeChange(const CycleOutput& out) {
-  ROVER_LOG_INFO("mode {} -> {}{}{}", control::ModeName(last_mode_),
-                 control::ModeName(out.control.mode), *out.control.detail ? ": " : "",
-                 out.control.detail);
+  ROVER_LOG_INFO("mode {} -> {}{}{}", control::ModeName(last_mode_), control::ModeName(out.control.mode),
+                 *out.control.detail ? ": " : "", out.control.detail);
   last_mode_ = out.control.mode;
 }
 
@@ -196,8 +196,7 @@ void ControlLoop::PostDiagnostics(const hw::Health& plant) {
   d.counters = counters_;
   d.cycles = cycles_;
   d.missed_deadlines = missed_;
-  d.command_rate_hz =
-      static_cast<double>(cmds - commands_at_last_diag_) / NsToS(schedule_.diag_period_ns);
+  d.command_rate_hz = static_cast<double>(cmds - commands_at_last_diag_) / NsToS(schedule_.diag_period_ns);
   d.plant = plant;
   d.stamp_ns = clock_.WallNs();
   sink_.PostDiagnostics(d);

@@ -104,9 +104,9 @@ class WheelZeroGuard {
 struct LoopSchedule {
   double period_s = 0.01;
   int64_t period_ns = 10000000;
-  int64_t spin_ns = 0;      ///< busy-wait before each deadline (0: sleep)
-  bool warm = false;        ///< rehearse the cycle at the start of the spin window
-  int state_every = 2;      ///< cycles per rt/rover/state slot
+  int64_t spin_ns = 0;  ///< busy-wait before each deadline (0: sleep)
+  bool warm = false;    ///< rehearse the cycle at the start of the spin window
+  int state_every = 2;  ///< cycles per rt/rover/state slot
   int64_t diag_period_ns = 1000000000;
   double duration_s = 0.0;  ///< 0: until stopped
 
@@ -115,8 +115,7 @@ struct LoopSchedule {
 
 class ControlLoop {
  public:
-  ControlLoop(const VehicleConfig& config, const Clock& clock, CommandPath& commands,
-              StateSink& sink);
+  ControlLoop(const VehicleConfig& config, const Clock& clock, CommandPath& commands, StateSink& sink);
 
   /// Runs at the configured rate on absolute deadlines (docs/CONTROL.md "The loop and
   /// its threads") until `stop` or the configured duration, then commands zero wheels

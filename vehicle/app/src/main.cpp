@@ -91,8 +91,7 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
 
 // The config file first, then the flags over it, then the checks across them. -1 to
 // go on, else the exit code (0 after --help, 2 for a usage or configuration error).
-int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& config,
-                     Options& options) {
+int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& config, Options& options) {
   // Pass 1: the config file, so that flags (pass 2) override what it says.
   if (const auto code = rover::cli::LoadConfigFile(
           "rover-vehicle", argc, argv, &options.config_file,

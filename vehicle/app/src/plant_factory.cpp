@@ -41,8 +41,7 @@ Result<PlantSetup> MakeSimPlant(const VehicleConfig& config) {
 
 }  // namespace
 
-Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& participant,
-                             const Clock& clock) {
+Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& participant, const Clock& clock) {
   if (config.plant == "sim") return MakeSimPlant(config);
   auto plant = DdsPlant::Create(participant, config.vehicle_id, config.sensor_timeout_s, clock);
   if (!plant.ok()) return plant.status();
@@ -51,8 +50,9 @@ Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& part
   return Result<PlantSetup>(std::move(setup));
 }
 
-Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(
-    const VehicleConfig& config, const std::string& estimator, const sim::GroundTruth* truth) {
+Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(const VehicleConfig& config,
+                                                                     const std::string& estimator,
+                                                                     const sim::GroundTruth* truth) {
   using Source = std::unique_ptr<ConfigurationSource>;
   if (estimator != "truth") return Source(MakeEstimatorSource(config));
   if (truth == nullptr) {
@@ -65,10 +65,8 @@ int ExitCodeFor(const Status& status) {
   switch (status.code()) {
     case StatusCode::kInvalidArgument:
     case StatusCode::kNotFound:
-    case StatusCode::kParseError:
-      return 2;
-    default:
-      return 1;
+    case StatusCode::kParseError: return 2;
+    default: return 1;
   }
 }
 

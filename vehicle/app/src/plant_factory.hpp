@@ -28,12 +28,12 @@ struct PlantSetup {
 /// kNotFound / kParseError naming the course for a terrain that is neither built in nor
 /// a readable terrain file (a configuration error); kUnavailable when the DDS plant's
 /// endpoints cannot be created.
-Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& participant,
-                             const Clock& clock);
+Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& participant, const Clock& clock);
 
 /// `estimator` "truth" (needs the simulator: kInvalidArgument otherwise) or "estimator".
-Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(
-    const VehicleConfig& config, const std::string& estimator, const sim::GroundTruth* truth);
+Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(const VehicleConfig& config,
+                                                                     const std::string& estimator,
+                                                                     const sim::GroundTruth* truth);
 
 /// The process's exit code for a failed factory: 2 for what the user configured
 /// (a bad value, a missing or malformed file), 1 for a runtime failure.

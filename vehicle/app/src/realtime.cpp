@@ -19,8 +19,8 @@ void ConfigureRealtimeLoopThread(const VehicleConfig& config) {
     CPU_ZERO(&set);
     CPU_SET(config.loop_cpu, &set);
     if (sched_setaffinity(0, sizeof set, &set) != 0) {
-      ROVER_LOG_WARN("cannot pin the loop thread to CPU {} ({}); running unpinned",
-                     config.loop_cpu, std::strerror(errno));
+      ROVER_LOG_WARN("cannot pin the loop thread to CPU {} ({}); running unpinned", config.loop_cpu,
+                     std::strerror(errno));
     } else {
       ROVER_LOG_INFO("loop thread: pinned to CPU {}", config.loop_cpu);
     }

@@ -64,9 +64,8 @@ RosOutputs::RosOutputs(const VehicleConfig& config)
       tree_(config.geometry,
             ros::FrameNames{config.ros.odom_frame, config.ros.base_frame, config.ros.frame_prefix}) {}
 
-std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant,
-                                               const VehicleConfig& config, int64_t stamp_ns,
-                                               std::string* error) {
+std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant, const VehicleConfig& config,
+                                               int64_t stamp_ns, std::string* error) {
   std::unique_ptr<RosOutputs> self(new RosOutputs(config));
   using dds::Writer;
   self->odom_ = Writer<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(participant, topics::kOdom, error);
@@ -112,8 +111,7 @@ void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
       const double dt = out.wheel_stamp_s - previous_stamp_s_;
       model::WheelRates mean_rates;
       for (std::size_t i = 0; i < model::kNumWheels; ++i) {
-        mean_rates[static_cast<Eigen::Index>(i)] =
-            (out.wheel_angle_rad[i] - previous_angle_rad_[i]) / dt;
+        mean_rates[static_cast<Eigen::Index>(i)] = (out.wheel_angle_rad[i] - previous_angle_rad_[i]) / dt;
       }
       const model::ForwardResult fwd =
           model::ForwardVelocity(config_.geometry, out.estimate.config, mean_rates);
@@ -163,8 +161,8 @@ void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
   // TF: odom -> base_link, then the moving joints.
   const auto moving = tree_.MovingTransforms(joints);
   tf_msg_.transforms().resize(1 + moving.size());
-  Fill(ros::Transform{config_.ros.odom_frame, base, odometry_.position_m(), odometry_.orientation()},
-       stamp, &tf_msg_.transforms()[0]);
+  Fill(ros::Transform{config_.ros.odom_frame, base, odometry_.position_m(), odometry_.orientation()}, stamp,
+       &tf_msg_.transforms()[0]);
   for (std::size_t i = 0; i < moving.size(); ++i) Fill(moving[i], stamp, &tf_msg_.transforms()[i + 1]);
   tf_->Write(tf_msg_);
 

@@ -22,15 +22,14 @@ class RosOutputs {
  public:
   /// nullptr with *error when an endpoint cannot be created. Writes rt/tf_static and
   /// rt/robot_description (transient local) once, here.
-  static std::unique_ptr<RosOutputs> Create(dds::Participant& participant,
-                                            const VehicleConfig& config, int64_t stamp_ns,
-                                            std::string* error);
+  static std::unique_ptr<RosOutputs> Create(dds::Participant& participant, const VehicleConfig& config,
+                                            int64_t stamp_ns, std::string* error);
 
   /// One state snapshot (after ComputeMonitoring): odometry, TF, joint states.
   void PublishState(const CycleOutput& out, int64_t stamp_ns);
   /// Once per diagnostics period, with the newest state snapshot.
-  void PublishDiagnostics(const LoopDiagnostics& loop, const CycleOutput& latest,
-                          const char* plant_kind, int64_t stamp_ns);
+  void PublishDiagnostics(const LoopDiagnostics& loop, const CycleOutput& latest, const char* plant_kind,
+                          int64_t stamp_ns);
 
   [[nodiscard]] const ros::RobotTree& tree() const { return tree_; }
 

@@ -7,10 +7,15 @@
 namespace rover::vehicle {
 
 StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
-                               const char* plant_kind, const sim::GroundTruth* truth,
-                               const Clock& clock, SimTruthPublisher& sim_truth)
-    : config_(config), endpoints_(endpoints), plant_kind_(plant_kind), truth_(truth),
-      clock_(clock), sim_truth_(sim_truth), thread_([this] { Loop(); }) {}
+                               const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock,
+                               SimTruthPublisher& sim_truth)
+    : config_(config),
+      endpoints_(endpoints),
+      plant_kind_(plant_kind),
+      truth_(truth),
+      clock_(clock),
+      sim_truth_(sim_truth),
+      thread_([this] { Loop(); }) {}
 
 StatePublisher::~StatePublisher() {
   {

@@ -25,9 +25,8 @@ class StatePublisher final : public StateSink {
   /// `truth` (the simulator's, else nullptr) is read by PostState on the loop thread,
   /// the one that steps the simulator. `endpoints` and `sim_truth` (rt/rover/sim/truth
   /// and the in-process gamma error; inert without a simulator) must outlive it.
-  StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
-                 const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock,
-                 SimTruthPublisher& sim_truth);
+  StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints, const char* plant_kind,
+                 const sim::GroundTruth* truth, const Clock& clock, SimTruthPublisher& sim_truth);
   ~StatePublisher() override;
   StatePublisher(const StatePublisher&) = delete;
   StatePublisher& operator=(const StatePublisher&) = delete;

@@ -26,7 +26,8 @@ void SimTruthPublisher::Observe(const CycleOutput& out) {
   const sim::GroundTruth& t = *truth_;
   const model::Configuration& e = out.estimate.config;
   // Wire order [front, central, rear]; the simulator indexes [central, front, rear].
-  const std::array<double, 3> truth_rad{t.config.front.gamma_rad, t.config.gamma0_rad, t.config.rear.gamma_rad};
+  const std::array<double, 3> truth_rad{t.config.front.gamma_rad, t.config.gamma0_rad,
+                                        t.config.rear.gamma_rad};
   const std::array<double, 3> estimate_rad{e.front.gamma_rad, e.gamma0_rad, e.rear.gamma_rad};
   const std::array<bool, 3> contact{t.in_contact[1], t.in_contact[0], t.in_contact[2]};
   std::lock_guard<PiMutex> lock(mutex_);
@@ -68,10 +69,10 @@ void SimTruthPublisher::LogSummary() const {
       "gamma error vs simulator truth (in-contact cycles, {:.1f} s after a > {:.0f} deg truth jump "
       "excluded): rms_deg front={:.3f} central={:.3f} rear={:.3f} max_deg front={:.2f} "
       "central={:.2f} rear={:.2f} samples={}/{}/{} excluded={}/{}/{} jumps={}/{}/{}",
-      accumulator_.options().exclusion_s, accumulator_.options().jump_threshold_rad * 180.0 / 3.14159265358979323846,
-      s.rms_deg[0], s.rms_deg[1], s.rms_deg[2], s.max_abs_deg[0], s.max_abs_deg[1], s.max_abs_deg[2],
-      s.samples[0], s.samples[1], s.samples[2], s.excluded[0], s.excluded[1], s.excluded[2], s.jumps[0],
-      s.jumps[1], s.jumps[2]);
+      accumulator_.options().exclusion_s,
+      accumulator_.options().jump_threshold_rad * 180.0 / 3.14159265358979323846, s.rms_deg[0], s.rms_deg[1],
+      s.rms_deg[2], s.max_abs_deg[0], s.max_abs_deg[1], s.max_abs_deg[2], s.samples[0], s.samples[1],
+      s.samples[2], s.excluded[0], s.excluded[1], s.excluded[2], s.jumps[0], s.jumps[1], s.jumps[2]);
 }
 
 }  // namespace rover::vehicle

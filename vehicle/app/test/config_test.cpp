@@ -21,8 +21,8 @@ std::string Write(const std::string& name, const std::string& text) {
 TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   VehicleConfig config;
   std::string error;
-  ASSERT_EQ(Error(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml",
-                                    &config)), "");
+  ASSERT_EQ(Error(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &config)),
+            "");
   const VehicleConfig defaults;
   EXPECT_EQ(config.vehicle_id, defaults.vehicle_id);
   EXPECT_EQ(config.loop_rate_hz, defaults.loop_rate_hz);

@@ -97,7 +97,8 @@ TEST(vehicle_Convert, SimTruthCarriesThePlantsTruthWithThePairedStampAndSeq) {
       ASSERT_DOUBLE_EQ(w.pod_yaw_slip_radps()[k3], t.slip[sim_pod[k3]].yaw_radps);
     }
     for (int i = 0; i < 6; ++i) {
-      ASSERT_DOUBLE_EQ(w.no_slip_wheel_rate_radps()[static_cast<std::size_t>(i)], t.no_slip_wheel_rates_radps(i));
+      ASSERT_DOUBLE_EQ(w.no_slip_wheel_rate_radps()[static_cast<std::size_t>(i)],
+                       t.no_slip_wheel_rates_radps(i));
     }
     if (std::abs(t.slip[1].longitudinal_mps) > 0.05) checked_slip = true;
     if (!t.in_contact[0]) {

@@ -160,8 +160,7 @@ TEST(CycleRehearse, ChangesNoOutputBitForBit) {
   VehicleCycle a(config, clock_a, MakeEstimatorSource(config));
   VehicleCycle b(config, clock_b, MakeEstimatorSource(config));
   std::vector<hw::SensorFrame> frames;
-  auto tick = [&](VehicleCycle& c, sim::SimPlant& p, ManualClock& clk, bool rehearse,
-                  uint64_t seq) {
+  auto tick = [&](VehicleCycle& c, sim::SimPlant& p, ManualClock& clk, bool rehearse, uint64_t seq) {
     c.controller().OnCommand(TestCommand(config, clk, seq, 0.3));
     if (rehearse) c.Rehearse();
     clk.AdvanceS(kDt);

@@ -37,8 +37,7 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
     const double dt = NsToS(clock_.MonotonicNs() - previous_ns);
     for (int axis : {control::kVx, control::kWz}) {
       const double delta = std::abs(limited[axis] - previous[axis]);
-      ASSERT_LE(delta, Allowed(limits[static_cast<std::size_t>(axis)], previous[axis],
-                               target[axis], dt))
+      ASSERT_LE(delta, Allowed(limits[static_cast<std::size_t>(axis)], previous[axis], target[axis], dt))
           << "axis " << control::kAxisNames[static_cast<std::size_t>(axis)] << " after " << events
           << " events, " << cycles << " cycles (dt " << dt << " s)";
       if (delta > 0.0) ++moved;

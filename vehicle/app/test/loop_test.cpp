@@ -80,8 +80,8 @@ class LoopTest : public ::testing::Test {
   }
   // Builds the vehicle around the plant and drives it at 0.3 m/s.
   void Start() {
-    cycle_ = std::make_unique<VehicleCycle>(
-        config_, clock_, std::make_unique<TruthConfigurationSource>(plant_.Truth()));
+    cycle_ = std::make_unique<VehicleCycle>(config_, clock_,
+                                            std::make_unique<TruthConfigurationSource>(plant_.Truth()));
     commands_ = std::make_unique<CommandPath>(*cycle_, plant_, config_.event_driven);
     loop_ = std::make_unique<ControlLoop>(config_, clock_, *commands_, sink_);
     commands_->OnCommand(TestCommand(config_, clock_, 1, 0.3));

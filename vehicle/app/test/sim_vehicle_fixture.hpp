@@ -34,8 +34,7 @@ inline VehicleConfig TestVehicleConfig() {
   return config;
 }
 
-inline sim::SimOptions TestSimOptions(const VehicleConfig& config, const std::string& course,
-                                      uint32_t seed) {
+inline sim::SimOptions TestSimOptions(const VehicleConfig& config, const std::string& course, uint32_t seed) {
   sim::SimOptions sim;
   sim.geometry = config.geometry;
   sim.course = *sim::BuiltinCourse(course).course;
@@ -43,9 +42,8 @@ inline sim::SimOptions TestSimOptions(const VehicleConfig& config, const std::st
   return sim;
 }
 
-inline control::BodyTwistCommand TestCommand(const VehicleConfig& config, const Clock& clock,
-                                             uint64_t seq, double vx, double wz = 0.0,
-                                             const char* operator_id = "test") {
+inline control::BodyTwistCommand TestCommand(const VehicleConfig& config, const Clock& clock, uint64_t seq,
+                                             double vx, double wz = 0.0, const char* operator_id = "test") {
   control::BodyTwistCommand c;
   c.vehicle_id = config.vehicle_id;
   c.operator_id = operator_id;
@@ -57,8 +55,8 @@ inline control::BodyTwistCommand TestCommand(const VehicleConfig& config, const 
   return c;
 }
 
-inline control::EmergencyStop TestEstop(const VehicleConfig& config, const Clock& clock,
-                                        uint64_t seq, bool engaged) {
+inline control::EmergencyStop TestEstop(const VehicleConfig& config, const Clock& clock, uint64_t seq,
+                                        bool engaged) {
   control::EmergencyStop e;
   e.vehicle_id = config.vehicle_id;
   e.operator_id = "test";
@@ -73,8 +71,8 @@ class SimVehicleTest : public ::testing::Test {
   /// The plant on `course` and a cycle on the simulator's truth (`truth`) or on the
   /// estimator, primed with one plant step at rest.
   void Make(bool truth, const std::string& course = "flat", uint32_t seed = 3) {
-    plant_ = std::make_unique<sim::SimPlant>(TestSimOptions(config_, course, seed),
-                                             config_.loop_rate_hz, config_.sim.rate_hz);
+    plant_ = std::make_unique<sim::SimPlant>(TestSimOptions(config_, course, seed), config_.loop_rate_hz,
+                                             config_.sim.rate_hz);
     std::unique_ptr<ConfigurationSource> source;
     if (truth) {
       source = std::make_unique<TruthConfigurationSource>(plant_->Truth());

@@ -143,8 +143,8 @@ Verdict Controller::OnCmdVel(const CmdVel& command) {
       ++counters_.stale_cmd_vel;
       cmd_vel_.twist.setZero();
       cmd_vel_.enable = false;
-      cmd_vel_.stop_reason = age_s > 0 ? "rejected a stale cmd_vel (stamp too old)"
-                                       : "rejected a cmd_vel stamped in the future";
+      cmd_vel_.stop_reason =
+          age_s > 0 ? "rejected a stale cmd_vel (stamp too old)" : "rejected a cmd_vel stamped in the future";
       return Verdict::kStale;
     }
   }
@@ -228,8 +228,8 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
     last_singular_mono_ns_ = now_mono;
     degraded_by_uncertainty_ = !singular;
   }
-  const bool degraded = last_singular_mono_ns_ >= 0 &&
-                        NsToS(now_mono - last_singular_mono_ns_) < config_.degraded_hold_s;
+  const bool degraded =
+      last_singular_mono_ns_ >= 0 && NsToS(now_mono - last_singular_mono_ns_) < config_.degraded_hold_s;
   TwistLimits limits = config_.limits;
   if (degraded) {
     for (auto& axis : limits.axes) axis.max_abs *= config_.degraded_limit_scale;
@@ -243,10 +243,11 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
       ++counters_.watchdog_trips;
       Latch(clock_.WallNs());
       latch_needs_rover_cmd_ = false;
-      ROVER_LOG_DEBUG("watchdog: no valid command for {} s (rover_cmd timeout {} s, cmd_vel {} s): "
-                      "stop latched until a fresh enabled command",
-                      last_accept_mono_ns_ < 0 ? -1.0 : NsToS(now_mono - last_accept_mono_ns_),
-                      config_.cmd_timeout_s, config_.cmd_vel_timeout_s);
+      ROVER_LOG_DEBUG(
+          "watchdog: no valid command for {} s (rover_cmd timeout {} s, cmd_vel {} s): "
+          "stop latched until a fresh enabled command",
+          last_accept_mono_ns_ < 0 ? -1.0 : NsToS(now_mono - last_accept_mono_ns_), config_.cmd_timeout_s,
+          config_.cmd_vel_timeout_s);
     }
     out.mode = ever_commanded_ ? Mode::kStoppedNoCommand : Mode::kStarting;
     out.detail = ever_commanded_ ? "no valid command within cmd_timeout" : "no command yet";
@@ -263,10 +264,9 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
       target = ClampToLimits(selected->twist, limits).twist;
       stopping = false;
       out.mode = degraded ? Mode::kDegraded : Mode::kDriving;
-      out.detail = !degraded ? ""
-                   : degraded_by_uncertainty_
-                       ? "configuration estimate uncertain: limits scaled down"
-                       : "near a singular configuration: limits scaled down";
+      out.detail = !degraded                  ? ""
+                   : degraded_by_uncertainty_ ? "configuration estimate uncertain: limits scaled down"
+                                              : "near a singular configuration: limits scaled down";
     }
   }
   limited_ = RateLimit(limited_, target, dt_s, limits, stopping);

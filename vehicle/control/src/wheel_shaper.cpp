@@ -6,8 +6,8 @@
 
 namespace rover::control {
 
-const WheelVector& WheelShaper::Step(const WheelVector& target, bool model_singular,
-                                     double b_min_abs, bool enabled, double dt_s, bool driving) {
+const WheelVector& WheelShaper::Step(const WheelVector& target, bool model_singular, double b_min_abs,
+                                     bool enabled, double dt_s, bool driving) {
   if (model_singular) {
     singular_ = true;
   } else if (singular_ && b_min_abs > options_.singular_exit_b) {

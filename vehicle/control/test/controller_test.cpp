@@ -76,7 +76,7 @@ TEST_F(ControllerTest, NonFiniteCommandsAreRejectedCountedAndStopTheSource) {
 }
 
 TEST_F(ControllerTest, OutOfRangeIsClampedAndReported) {
-  auto c = Cmd(5.0);  // limit 1.0 m/s
+  auto c = Cmd(5.0);   // limit 1.0 m/s
   c.twist[kVy] = 0.3;  // lateral velocity is not controllable: limit 0
   EXPECT_EQ(controller_.OnCommand(c), Verdict::kClamped);
   EXPECT_EQ(controller_.counters().clamped, 1u);

@@ -44,8 +44,8 @@ TEST(WheelShaper, DisabledZeroesAtOnce) {
 TEST(WheelShaper, StopRampsAreNotShaped) {
   WheelShaper s;
   for (int k = 0; k < 100; ++k) s.Step(WheelVector::Constant(1.0), false, 1.0, true, 0.01);
-  EXPECT_TRUE(s.Step(WheelVector::Constant(0.2), false, 1.0, true, 0.01, false)
-                  .isApprox(WheelVector::Constant(0.2)));
+  EXPECT_TRUE(
+      s.Step(WheelVector::Constant(0.2), false, 1.0, true, 0.01, false).isApprox(WheelVector::Constant(0.2)));
 }
 
 TEST(WheelShaper, SingularFlagHasHysteresis) {

@@ -235,14 +235,14 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
     const Eigen::Vector3d& p_JC = options_.geometry.end_pod(j).p_JC_P;
     const Eigen::Vector3d& p_OJ = options_.geometry.end_pod(j).p_OJ_B;
     const Eigen::Vector3d& w_P = imu.gyro_radps;
-    const Eigen::Vector3d f_P = imu.accel_mps2 - w_P.cross(w_P.cross(p_JC)) -
-                                R_BP.transpose() * w_B_.cross(w_B_.cross(p_OJ));
+    const Eigen::Vector3d f_P =
+        imu.accel_mps2 - w_P.cross(w_P.cross(p_JC)) - R_BP.transpose() * w_B_.cross(w_B_.cross(p_OJ));
     const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
     const double dw = dt > 0.0 && prev_gyro_ok ? (w_P - w_P_prev_[jj]).norm() : 0.0;
     const double w_dot = std::max(0.0, dw - 4.0 * sg) / dt_noise;
     const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
-    const double sigma2 = 2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad +
-                          rel * rel;
+    const double sigma2 =
+        2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad + rel * rel;
     const Eigen::Vector3d e1 = h.unitOrthogonal();
     const Eigen::Vector3d e2 = h.cross(e1);
     Eigen::Matrix<double, 2, 3> E;
@@ -329,8 +329,7 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
     const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
     const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
     const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
-    const Eigen::Vector3d v =
-        R_HB * (w_B_.cross(p_OC) + R_BP * RelativeRate(x(1), x(2), x(3)).cross(p_JC));
+    const Eigen::Vector3d v = R_HB * (w_B_.cross(p_OC) + R_BP * RelativeRate(x(1), x(2), x(3)).cross(p_JC));
     a[jj] = {v.x(), v.z()};
     const Eigen::Matrix3d R_HP = R_HB * R_BP;
     elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
@@ -362,15 +361,14 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   // Smooth everywhere (also for a pod standing still, which pins v_O = -a_j) and without
   // branch choices. The common rotation of v_O and all eps_j is unobservable while the
   // vehicle translates rigidly; the priors hold it there.
-  constexpr double kPriorV = 0.01;     // [1]
+  constexpr double kPriorV = 0.01;    // [1]
   constexpr double kPriorEps = 0.02;  // [m/s per rad]
   using Vec5 = Eigen::Matrix<double, 5, 1>;
   const double kSpreadSigma = options_.gamma_common_sigma_mps;
   const double dt_g = frame.dt_s > 0.0 && frame.dt_s < 0.5 ? frame.dt_s : 0.005;
   // Absolute level anchor (header, "Closed loop"); off for a non-positive or infinite tau.
   const double tau_level = options_.gamma_level_time_constant_s;
-  const double lambda_abs =
-      tau_level > 0.0 ? kSpreadSigma * kSpreadSigma * dt_g / tau_level : 0.0;
+  const double lambda_abs = tau_level > 0.0 ? kSpreadSigma * kSpreadSigma * dt_g / tau_level : 0.0;
   const Eigen::Vector2d a_mean = (a[0] + a[1] + a[2]) / 3.0;
   auto solve = [&](bool with_central, const Eigen::Vector2d& v_init) {
     Vec5 x;
@@ -415,8 +413,7 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
         const double c_norm = c.norm();
         c /= c_norm;
         Vec5 dprev;
-        dprev << x.head<2>() - v_O_H_, Wrap(x(2) - eps_[0]), Wrap(x(3) - eps_[1]),
-            Wrap(x(4) - eps_[2]);
+        dprev << x.head<2>() - v_O_H_, Wrap(x(2) - eps_[0]), Wrap(x(3) - eps_[1]), Wrap(x(4) - eps_[2]);
         const double lambda = kSpreadSigma * kSpreadSigma;
         A += lambda * c * c.transpose();
         b -= lambda * c * c.dot(dprev);
@@ -480,9 +477,8 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
       gamma_sigma_[jj] = std::max(inst, decay * gamma_sigma_[jj] + (1.0 - decay) * inst);
     }
     const double diff = Wrap(meas - gamma_[jj]);
-    gamma_[jj] = std::abs(diff) > options_.gamma_jump_rad
-                     ? meas
-                     : Wrap(gamma_[jj] + options_.gamma_smoothing * diff);
+    gamma_[jj] =
+        std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[jj] + options_.gamma_smoothing * diff);
   }
 }
 
@@ -492,8 +488,8 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
 // do not slip), every moving pod's path direction is the direction of v_O + a_j.
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
-  if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized ||
-      !pods_[2].initialized || !body_tilt_init_) {
+  if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
+      !body_tilt_init_) {
     return;
   }
   const model::Geometry& geo = options_.geometry;
@@ -581,15 +577,15 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   auto tangent = [&](std::size_t j, double* speed) {
     const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
     *speed = v_C.norm();
-    Eigen::Vector2d t = *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed)
-                                      : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
+    Eigen::Vector2d t =
+        *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed) : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
     // Wheel-centre paths over a height profile run forward (a riser is +-90 deg).
     if (t.x() < -0.17) t = -t;
     return t;
   };
   const double w_norm = w_B.norm();
-  const bool at_rest = std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min &&
-                       w_norm < 0.02;
+  const bool at_rest =
+      std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min && w_norm < 0.02;
   if (at_rest) {
     // Wheels stopped and nothing turning: the vehicle stands (zero-velocity update; it
     // is also what teaches the filter its acceleration bias before the start).
@@ -614,8 +610,8 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       const double pred = t.dot(xi_.head<2>() + a[j]);
       const double sig = std::sqrt(std::max(0.0, t.dot(Pi_.block<2, 2>(0, 0) * t)));
       slip_[j] = s[j] - pred;
-      slipping_[j] = std::abs(slip_[j]) > options_.slip_threshold_mps +
-                                               options_.slip_fraction * std::abs(s[j]) + 3.0 * sig;
+      slipping_[j] = std::abs(slip_[j]) >
+                     options_.slip_threshold_mps + options_.slip_fraction * std::abs(s[j]) + 3.0 * sig;
     }
     for (std::size_t j : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
       if (slipping_[j]) continue;
@@ -677,9 +673,8 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       gamma_sigma_[j] = std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst);
     }
     const double diff = Wrap(meas - gamma_[j]);
-    gamma_[j] = std::abs(diff) > options_.gamma_jump_rad
-                    ? meas
-                    : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
+    gamma_[j] =
+        std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
   }
 }
 
@@ -688,8 +683,7 @@ const EstimatorOutput& Estimator::Update(const hw::SensorFrame& frame) {
   double dt = frame.dt_s;
   if (!(dt > 0.0 && dt < 0.5)) dt = 0.0;
   Eigen::Vector3d u_B;
-  const bool body_ok =
-      frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
+  const bool body_ok = frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
   raw_body_ok_ = body_ok;
   body_gyro_ok_ = frame.body_imu.valid && Finite(frame.body_imu);
   if (body_gyro_ok_) w_B_ = frame.body_imu.gyro_radps;

@@ -25,8 +25,8 @@ namespace {
 
 using rover::kPi;
 constexpr double kDeg = rover::kDegToRad;
-constexpr double kDt = 0.005;         // the sensor rate (200 Hz); control runs at it too
-constexpr double kAccelMps2 = 0.8;    // the vehicle controller's acceleration limit
+constexpr double kDt = 0.005;       // the sensor rate (200 Hz); control runs at it too
+constexpr double kAccelMps2 = 0.8;  // the vehicle controller's acceleration limit
 // The vehicle's observer settings (config/vehicle.toml [estimator]).
 constexpr double kVehicleCommonSigmaMps = 0.1;
 constexpr double kVehicleLevelTimeConstantS = 1.5;
@@ -78,12 +78,12 @@ struct LoopResult {
   // The issue-15 measurements (MeasureCourse prints them per course and seed).
   std::array<double, 3> rms_gamma_pod_deg{};  ///< [central, front, rear], same samples
   std::array<int, 3> gamma_pod_samples{};
-  int riser_contacts = 0;          ///< truth jumps > 20 deg (all pods)
-  double worst_recovery_s = 0.0;   ///< longest time from a jump to |error| < 10 deg
-  int unrecovered_contacts = 0;    ///< jumps after which the error never went below 10 deg
+  int riser_contacts = 0;         ///< truth jumps > 20 deg (all pods)
+  double worst_recovery_s = 0.0;  ///< longest time from a jump to |error| < 10 deg
+  int unrecovered_contacts = 0;   ///< jumps after which the error never went below 10 deg
   int cycles = 0;
-  int cycles_rates_no_slip = 0;    ///< every wheel within 0.05 rad/s or 5 % of no-slip
-  double max_rate_ratio = 0.0;     ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
+  int cycles_rates_no_slip = 0;      ///< every wheel within 0.05 rad/s or 5 % of no-slip
+  double max_rate_ratio = 0.0;       ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
   double max_rate_step_radps = 0.0;  ///< largest change of one wheel's command per cycle
 };
 
@@ -151,13 +151,14 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       const model::Configuration& used = run.model_on_truth ? t0.config : prev.configuration;
       const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
       const model::Twist V = run.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
-      const model::InverseResult inv = model::InverseVelocity(
-          g, used, V, g.wheel_rate_limit_radps, model_options);
+      const model::InverseResult inv =
+          model::InverseVelocity(g, used, V, g.wheel_rate_limit_radps, model_options);
       EXPECT_FALSE(inv.invalid_input);
       if (inv.singular) ++r.singular_steps;
-      rates = run.shaped ? model::WheelRates(shaper.Step(inv.wheel_rates_radps, inv.singular,
-                                                         inv.b_min_abs, true, kDt))
-                         : inv.wheel_rates_radps;
+      rates =
+          run.shaped
+              ? model::WheelRates(shaper.Step(inv.wheel_rates_radps, inv.singular, inv.b_min_abs, true, kDt))
+              : inv.wheel_rates_radps;
     }
     EXPECT_EQ(sim.Step(rates, kDt), sim::StepStatus::kOk);
     {
@@ -203,26 +204,32 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
     static std::array<Eigen::Vector3d, 3> trace_p_prev{};
     static double trace_a2_prev = 0.0;
     if (t.time_s >= run.trace_t0_s && t.time_s <= run.trace_t1_s) {
-      std::printf("   C dir true %6.1f %6.1f %6.1f | rear alpha rate est %6.3f true %6.3f | contact %d%d%d\n",
-                  std::atan2((t.p_WC[0] - trace_p_prev[0]).z(), (t.p_WC[0] - trace_p_prev[0]).head<2>().norm()) / kDeg,
-                  std::atan2((t.p_WC[1] - trace_p_prev[1]).z(), (t.p_WC[1] - trace_p_prev[1]).head<2>().norm()) / kDeg,
-                  std::atan2((t.p_WC[2] - trace_p_prev[2]).z(), (t.p_WC[2] - trace_p_prev[2]).head<2>().norm()) / kDeg,
-                  out.rear.alpha_rate_radps, (t.config.rear.alpha_rad - trace_a2_prev) / kDt,
-                  t.in_contact[0], t.in_contact[1], t.in_contact[2]);
+      std::printf(
+          "   C dir true %6.1f %6.1f %6.1f | rear alpha rate est %6.3f true %6.3f | contact %d%d%d\n",
+          std::atan2((t.p_WC[0] - trace_p_prev[0]).z(), (t.p_WC[0] - trace_p_prev[0]).head<2>().norm()) /
+              kDeg,
+          std::atan2((t.p_WC[1] - trace_p_prev[1]).z(), (t.p_WC[1] - trace_p_prev[1]).head<2>().norm()) /
+              kDeg,
+          std::atan2((t.p_WC[2] - trace_p_prev[2]).z(), (t.p_WC[2] - trace_p_prev[2]).head<2>().norm()) /
+              kDeg,
+          out.rear.alpha_rate_radps, (t.config.rear.alpha_rad - trace_a2_prev) / kDt, t.in_contact[0],
+          t.in_contact[1], t.in_contact[2]);
     }
     trace_p_prev = t.p_WC;
     trace_a2_prev = t.config.rear.alpha_rad;
     if (t.time_s >= run.trace_t0_s && t.time_s <= run.trace_t1_s) {
       const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
-      std::printf("t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f %.3f est %.3f %.3f in %.3f %.3f | slip true %.3f %.3f %.3f est %.3f %.3f %.3f %d%d%d | cmd %.2f %.2f %.2f\n",
-                  t.time_s, t.course_x_m, g_true[0] / kDeg, g_true[1] / kDeg, g_true[2] / kDeg,
-                  g_est[0] / kDeg, g_est[1] / kDeg, g_est[2] / kDeg, out.front.alpha_rad / kDeg,
-                  t.config.front.alpha_rad / kDeg, v_H.x(), v_H.z(), out.v_O_H_mps[0],
-                  out.v_O_H_mps[1], out.v_inertial_H_mps[0], out.v_inertial_H_mps[1],
-                  t.slip[0].longitudinal_mps, t.slip[1].longitudinal_mps, t.slip[2].longitudinal_mps,
-                  out.slip_mps[0], out.slip_mps[1], out.slip_mps[2], out.slipping[0], out.slipping[1],
-                  out.slipping[2], rates(2), rates(0), rates(4));
+      std::printf(
+          "t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f "
+          "%.3f est %.3f %.3f in %.3f %.3f | slip true %.3f %.3f %.3f est %.3f %.3f %.3f %d%d%d | cmd %.2f "
+          "%.2f %.2f\n",
+          t.time_s, t.course_x_m, g_true[0] / kDeg, g_true[1] / kDeg, g_true[2] / kDeg, g_est[0] / kDeg,
+          g_est[1] / kDeg, g_est[2] / kDeg, out.front.alpha_rad / kDeg, t.config.front.alpha_rad / kDeg,
+          v_H.x(), v_H.z(), out.v_O_H_mps[0], out.v_O_H_mps[1], out.v_inertial_H_mps[0],
+          out.v_inertial_H_mps[1], t.slip[0].longitudinal_mps, t.slip[1].longitudinal_mps,
+          t.slip[2].longitudinal_mps, out.slip_mps[0], out.slip_mps[1], out.slip_mps[2], out.slipping[0],
+          out.slipping[1], out.slipping[2], rates(2), rates(0), rates(4));
     }
     for (int j = 1; j <= 2; ++j) {
       se_a += std::pow((out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg, 2);
@@ -261,9 +268,9 @@ std::string Describe(const LoopRun& run, const LoopResult& r) {
   std::snprintf(buf, sizeof buf,
                 "%s seed %u vx %.2f wz %.2f: %.1f s, rms alpha %.3f beta %.3f gamma %.3f deg "
                 "(max %.2f, %d samples, %d excluded), travelled %.3f of %.3f m, %d singular",
-                run.course, run.seed, run.vx_mps, run.wz_radps, r.time_s, r.rms_alpha_deg,
-                r.rms_beta_deg, r.rms_gamma_deg, r.max_gamma_deg, r.gamma_samples,
-                r.gamma_excluded, r.travelled_m, r.commanded_m, r.singular_steps);
+                run.course, run.seed, run.vx_mps, run.wz_radps, r.time_s, r.rms_alpha_deg, r.rms_beta_deg,
+                r.rms_gamma_deg, r.max_gamma_deg, r.gamma_samples, r.gamma_excluded, r.travelled_m,
+                r.commanded_m, r.singular_steps);
   return buf;
 }
 
@@ -273,9 +280,8 @@ std::string Measurements(const LoopRun& run, const LoopResult& r) {
                 "%-7s seed %2u: gamma rms c/f/r %5.2f %5.2f %5.2f deg, alpha %.2f beta %.2f, "
                 "%d contacts worst recovery %.2f s (%d never), rates no-slip %5.1f %%, "
                 "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, %s",
-                run.course, run.seed, r.rms_gamma_pod_deg[0], r.rms_gamma_pod_deg[1],
-                r.rms_gamma_pod_deg[2], r.rms_alpha_deg, r.rms_beta_deg, r.riser_contacts,
-                r.worst_recovery_s, r.unrecovered_contacts,
+                run.course, run.seed, r.rms_gamma_pod_deg[0], r.rms_gamma_pod_deg[1], r.rms_gamma_pod_deg[2],
+                r.rms_alpha_deg, r.rms_beta_deg, r.riser_contacts, r.worst_recovery_s, r.unrecovered_contacts,
                 100.0 * r.cycles_rates_no_slip / std::max(1, r.cycles), r.max_rate_ratio,
                 r.max_rate_step_radps, r.reached_end ? "reached the end" : "DID NOT REACH THE END");
   return buf;
@@ -441,8 +447,8 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
     worst_pod[seed - 1] = *std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end());
     sum.worst_alpha_beta_deg = std::max({sum.worst_alpha_beta_deg, r.rms_alpha_deg, r.rms_beta_deg});
     sum.worst_recovery_s = std::max(sum.worst_recovery_s, r.worst_recovery_s);
-    sum.worst_no_slip_share =
-        std::min(sum.worst_no_slip_share, static_cast<double>(r.cycles_rates_no_slip) / std::max(1, r.cycles));
+    sum.worst_no_slip_share = std::min(sum.worst_no_slip_share,
+                                       static_cast<double>(r.cycles_rates_no_slip) / std::max(1, r.cycles));
     sum.worst_rate_ratio = std::max(sum.worst_rate_ratio, r.max_rate_ratio);
     if (r.max_rate_ratio <= 1.0) ++sum.seeds_rate_ratio_ok;
     sum.worst_rate_step_radps = std::max(sum.worst_rate_step_radps, r.max_rate_step_radps);
@@ -450,10 +456,11 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
   std::sort(worst_pod.begin(), worst_pod.end());
   sum.median_worst_pod_gamma_deg = 0.5 * (worst_pod[9] + worst_pod[10]);
   std::printf("%s: median worst-pod gamma %.2f deg\n", course, sum.median_worst_pod_gamma_deg);
-  std::printf("%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
-              "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",
-              course, sum.reached, sum.worst_gamma_deg, sum.worst_alpha_beta_deg,
-              sum.worst_recovery_s, 100.0 * sum.worst_no_slip_share, sum.worst_rate_ratio);
+  std::printf(
+      "%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
+      "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",
+      course, sum.reached, sum.worst_gamma_deg, sum.worst_alpha_beta_deg, sum.worst_recovery_s,
+      100.0 * sum.worst_no_slip_share, sum.worst_rate_ratio);
   return sum;
 }
 
@@ -461,7 +468,8 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
 TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
   LoopRun run;
   run.course = std::getenv("TRACE_COURSE") ? std::getenv("TRACE_COURSE") : "step40";
-  run.seed = std::getenv("TRACE_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("TRACE_SEED"))) : 1u;
+  run.seed =
+      std::getenv("TRACE_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("TRACE_SEED"))) : 1u;
   if (const char* e = std::getenv("TRACE_INERTIAL")) run.inertial = std::atoi(e) != 0;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
@@ -490,8 +498,8 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);  // measured 2.76 (median seed 2.06)
-  EXPECT_LE(s.worst_recovery_s, 0.3);  // measured 0.01
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.76 (median seed 2.06)
+  EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.925
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
@@ -499,8 +507,8 @@ TEST(estimator_ClosedLoopMeasure, Stairs) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);  // measured 2.84 (median seed 1.95)
-  EXPECT_LE(s.worst_recovery_s, 0.3);  // measured 0.01
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.84 (median seed 1.95)
+  EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.930
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {

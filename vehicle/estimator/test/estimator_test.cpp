@@ -152,10 +152,10 @@ TEST(estimator_Estimator, StepAndStairsWithoutJointEncoders) {
   }
 }
 
-
 double Err(const sim::GroundTruth& t, const EstimatorOutput& out, int j) {
   return std::max(std::abs(out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad),
-                  std::abs(out.pod(j).beta_rad - t.config.end_pod(j).beta_rad)) / kDeg;
+                  std::abs(out.pod(j).beta_rad - t.config.end_pod(j).beta_rad)) /
+         kDeg;
 }
 
 TEST(estimator_Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
@@ -183,8 +183,7 @@ TEST(estimator_Estimator, TenDegreeInitialErrorConvergesWithinOneSecond) {
     };
     Drive(run);
     EXPECT_LT(err_at_1s, 1.0) << course;
-    std::printf("%s: error after the first update %.3f deg, at 1 s %.3f deg\n", course, first_err,
-                err_at_1s);
+    std::printf("%s: error after the first update %.3f deg, at 1 s %.3f deg\n", course, first_err, err_at_1s);
   }
 }
 
@@ -249,9 +248,10 @@ TEST(estimator_Estimator, PodImuDropoutOfOneSecond) {
     };
     Drive(run);
     const double rms_after = std::sqrt(se_after / std::max(1, n_after)) / kDeg;
-    std::printf("%s dropout pod %d [%.1f, %.1f): max error %.3f deg, sigma %.3f -> %.3f deg, rms after %.3f deg\n",
-                c.course, c.pod, c.t0, c.t1, max_err, std::sqrt(var_before) / kDeg,
-                std::sqrt(var_end) / kDeg, rms_after);
+    std::printf(
+        "%s dropout pod %d [%.1f, %.1f): max error %.3f deg, sigma %.3f -> %.3f deg, rms after %.3f deg\n",
+        c.course, c.pod, c.t0, c.t1, max_err, std::sqrt(var_before) / kDeg, std::sqrt(var_end) / kDeg,
+        rms_after);
     EXPECT_LE(max_err, 2.0) << c.course;
     EXPECT_GT(var_end, 4.0 * var_before) << c.course;
     EXPECT_LE(rms_after, 0.5) << c.course;

@@ -37,21 +37,17 @@ Status ReadEndPod(const toml::table& root, const char* name, EndPodGeometry* pod
 Status LoadGeometryFromToml(const toml::table& t, Geometry* geometry) {
   Geometry g = *geometry;  // commit only if everything parses
   const std::string p = "geometry";
-  ROVER_RETURN_IF_ERROR(FirstError({
-      CheckKnownKeys(t, p,
-                     {"wheel_radius_m", "half_track_m", "p_OC0_B", "central_mass_kg",
-                      "friction_mu", "gravity_mps2", "wheel_rate_limit_radps",
-                      "wheel_torque_limit_nm", "front", "rear"}),
-      ReadPositive(t, p, "wheel_radius_m", &g.wheel_radius_m),
-      ReadPositive(t, p, "half_track_m", &g.half_track_m),
-      ReadVector3(t, p, "p_OC0_B", &g.p_OC0_B),
-      ReadNonNegative(t, p, "central_mass_kg", &g.central_mass_kg),
-      ReadPositive(t, p, "friction_mu", &g.friction_mu),
-      ReadPositive(t, p, "gravity_mps2", &g.gravity_mps2),
-      ReadPositive(t, p, "wheel_rate_limit_radps", &g.wheel_rate_limit_radps),
-      ReadPositive(t, p, "wheel_torque_limit_nm", &g.wheel_torque_limit_nm),
-      ReadEndPod(t, "front", &g.front),
-      ReadEndPod(t, "rear", &g.rear)}));
+  ROVER_RETURN_IF_ERROR(FirstError(
+      {CheckKnownKeys(t, p,
+                      {"wheel_radius_m", "half_track_m", "p_OC0_B", "central_mass_kg", "friction_mu",
+                       "gravity_mps2", "wheel_rate_limit_radps", "wheel_torque_limit_nm", "front", "rear"}),
+       ReadPositive(t, p, "wheel_radius_m", &g.wheel_radius_m),
+       ReadPositive(t, p, "half_track_m", &g.half_track_m), ReadVector3(t, p, "p_OC0_B", &g.p_OC0_B),
+       ReadNonNegative(t, p, "central_mass_kg", &g.central_mass_kg),
+       ReadPositive(t, p, "friction_mu", &g.friction_mu), ReadPositive(t, p, "gravity_mps2", &g.gravity_mps2),
+       ReadPositive(t, p, "wheel_rate_limit_radps", &g.wheel_rate_limit_radps),
+       ReadPositive(t, p, "wheel_torque_limit_nm", &g.wheel_torque_limit_nm),
+       ReadEndPod(t, "front", &g.front), ReadEndPod(t, "rear", &g.rear)}));
   *geometry = g;
   return Status::Ok();
 }

@@ -24,7 +24,6 @@
 namespace rover::model {
 namespace {
 
-
 // Rows of the singular B entries, and B^-1 with those entries set to zero.
 std::uint8_t SafeInverseB(const Vector6& b_diag, double tol, Vector6* b_inv) {
   std::uint8_t singular = 0;
@@ -97,16 +96,14 @@ Twist AlongCentralGround(const Configuration& config, const Twist& V_WB_B) {
   return out;
 }
 
-InverseResult InverseVelocity(const Geometry& geometry, const Configuration& config,
-                              const Twist& V_WB_B, double wheel_rate_limit_radps,
-                              const ModelOptions& options) {
-  return InverseVelocity(geometry, ComputeReciprocalSystem(geometry, config), V_WB_B,
-                         wheel_rate_limit_radps, options);
+InverseResult InverseVelocity(const Geometry& geometry, const Configuration& config, const Twist& V_WB_B,
+                              double wheel_rate_limit_radps, const ModelOptions& options) {
+  return InverseVelocity(geometry, ComputeReciprocalSystem(geometry, config), V_WB_B, wheel_rate_limit_radps,
+                         options);
 }
 
-InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& rs,
-                              const Twist& V_WB_B, double wheel_rate_limit_radps,
-                              const ModelOptions& options) {
+InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& rs, const Twist& V_WB_B,
+                              double wheel_rate_limit_radps, const ModelOptions& options) {
   InverseResult out;
   if (!V_WB_B.coeffs().allFinite() || !rs.D.allFinite() || !rs.b_diag.allFinite()) {
     out.invalid_input = true;  // never let NaN reach the motors
@@ -163,8 +160,7 @@ InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& 
 
 ForwardResult ForwardVelocity(const Geometry& geometry, const Configuration& config,
                               const WheelRates& wheel_rates_radps, const ModelOptions& options) {
-  return ForwardVelocity(geometry, ComputeReciprocalSystem(geometry, config), wheel_rates_radps,
-                         options);
+  return ForwardVelocity(geometry, ComputeReciprocalSystem(geometry, config), wheel_rates_radps, options);
 }
 
 ForwardResult ForwardVelocity(const Geometry& geometry, const ReciprocalSystem& rs,
@@ -196,20 +192,18 @@ ForwardResult ForwardVelocity(const Geometry& geometry, const ReciprocalSystem& 
 
 double ContactDirectionIndex(double eps1_rad, double eps0_rad, double eps2_rad) {
   Eigen::Matrix<double, 2, 3> A;
-  A << std::cos(eps1_rad), std::cos(eps0_rad), std::cos(eps2_rad), std::sin(eps1_rad),
-      std::sin(eps0_rad), std::sin(eps2_rad);
+  A << std::cos(eps1_rad), std::cos(eps0_rad), std::cos(eps2_rad), std::sin(eps1_rad), std::sin(eps0_rad),
+      std::sin(eps2_rad);
   return std::sqrt(std::max((A * A.transpose()).determinant(), 0.0));
 }
 
-TractionResult Traction(const Geometry& geometry, const Configuration& config,
-                        double torque_limit_nm, const ModelOptions& options) {
-  return Traction(geometry, ComputeReciprocalSystem(geometry, config), config, torque_limit_nm,
-                  options);
+TractionResult Traction(const Geometry& geometry, const Configuration& config, double torque_limit_nm,
+                        const ModelOptions& options) {
+  return Traction(geometry, ComputeReciprocalSystem(geometry, config), config, torque_limit_nm, options);
 }
 
-TractionResult Traction(const Geometry& geometry, const ReciprocalSystem& rs,
-                        const Configuration& config, double torque_limit_nm,
-                        const ModelOptions& options) {
+TractionResult Traction(const Geometry& geometry, const ReciprocalSystem& rs, const Configuration& config,
+                        double torque_limit_nm, const ModelOptions& options) {
   TractionResult out;
   Vector6 b_inv;
   out.singular_rows = SafeInverseB(rs.b_diag, options.b_singular_tol, &b_inv);
@@ -219,8 +213,7 @@ TractionResult Traction(const Geometry& geometry, const ReciprocalSystem& rs,
   const Eigen::Matrix2d ja_inv_t = MonocycleJacobianInverse(geometry).transpose();
   Matrix6 binv_jainvt = Matrix6::Zero();
   for (int blk = 0; blk < 3; ++blk) {
-    binv_jainvt.block<2, 2>(2 * blk, 2 * blk) =
-        b_inv.segment<2>(2 * blk).asDiagonal() * ja_inv_t;
+    binv_jainvt.block<2, 2>(2 * blk, 2 * blk) = b_inv.segment<2>(2 * blk).asDiagonal() * ja_inv_t;
   }
   out.G = rs.D.transpose() * binv_jainvt;
 
@@ -245,16 +238,13 @@ TractionResult Traction(const Geometry& geometry, const ReciprocalSystem& rs,
   out.sagittal.major_axis_elevation_rad = elev;
 
   const double eps1 = Elevation(ComputePodFrames(geometry, config, kFrontPod).X_BK.rotation().col(0));
-  const double eps0 =
-      Elevation(ComputePodFrames(geometry, config, kCentralPod).X_BK.rotation().col(0));
+  const double eps0 = Elevation(ComputePodFrames(geometry, config, kCentralPod).X_BK.rotation().col(0));
   const double eps2 = Elevation(ComputePodFrames(geometry, config, kRearPod).X_BK.rotation().col(0));
   out.sigma_c = ContactDirectionIndex(eps1, eps0, eps2);
   return out;
 }
 
-double FlatA0(const Geometry& geometry) {
-  return geometry.wheel_radius_m - geometry.p_OC0_B.z();
-}
+double FlatA0(const Geometry& geometry) { return geometry.wheel_radius_m - geometry.p_OC0_B.z(); }
 
 double FlatTanLambda(const Geometry& geometry, int pod) {
   const EndPodGeometry& g = geometry.end_pod(pod);
@@ -264,23 +254,23 @@ double FlatTanLambda(const Geometry& geometry, int pod) {
   return dz / dx;
 }
 
-WheelRates PlanarFlatWheelRates(const Geometry& geometry, double vx_mps, double vz_mps,
-                                double wy_radps, double wz_radps) {
+WheelRates PlanarFlatWheelRates(const Geometry& geometry, double vx_mps, double vz_mps, double wy_radps,
+                                double wz_radps) {
   // W4j is the unit force (c, 0, s)lambda_j through J_j; at O it adds a moment
   // (p_OJ x f).y = jz c - jx s, hence the wy term (zero for J = O, MODEL.md's case).
   const double R = geometry.wheel_radius_m;
   const double d = geometry.half_track_m;
   WheelRates w;
   const double rates[3][2] = {
-      {wz_radps, vx_mps + FlatTanLambda(geometry, kFrontPod) * vz_mps +
-                     (geometry.front.p_OJ_B.z() -
-                      geometry.front.p_OJ_B.x() * FlatTanLambda(geometry, kFrontPod)) *
-                         wy_radps},
+      {wz_radps,
+       vx_mps + FlatTanLambda(geometry, kFrontPod) * vz_mps +
+           (geometry.front.p_OJ_B.z() - geometry.front.p_OJ_B.x() * FlatTanLambda(geometry, kFrontPod)) *
+               wy_radps},
       {wz_radps, vx_mps - FlatA0(geometry) * wy_radps},
-      {wz_radps, vx_mps + FlatTanLambda(geometry, kRearPod) * vz_mps +
-                     (geometry.rear.p_OJ_B.z() -
-                      geometry.rear.p_OJ_B.x() * FlatTanLambda(geometry, kRearPod)) *
-                         wy_radps}};
+      {wz_radps,
+       vx_mps + FlatTanLambda(geometry, kRearPod) * vz_mps +
+           (geometry.rear.p_OJ_B.z() - geometry.rear.p_OJ_B.x() * FlatTanLambda(geometry, kRearPod)) *
+               wy_radps}};
   for (int blk = 0; blk < 3; ++blk) {
     const double wz = rates[blk][0];
     const double vx = rates[blk][1];
@@ -293,8 +283,7 @@ WheelRates PlanarFlatWheelRates(const Geometry& geometry, double vx_mps, double 
 ClimbLoads DefaultClimbLoads(const Geometry& geometry) {
   ClimbLoads loads;
   loads.front_pod_load_n = geometry.front.mass_kg * geometry.gravity_mps2;
-  loads.pushing_normal_load_n =
-      (geometry.central_mass_kg + geometry.rear.mass_kg) * geometry.gravity_mps2;
+  loads.pushing_normal_load_n = (geometry.central_mass_kg + geometry.rear.mass_kg) * geometry.gravity_mps2;
   return loads;
 }
 

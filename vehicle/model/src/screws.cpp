@@ -159,8 +159,7 @@ ReciprocalSystem ComputeReciprocalSystem(const Geometry& geometry, const Configu
   return rs;
 }
 
-ReciprocalSystem ComputeReciprocalSystemNumeric(const Geometry& geometry,
-                                                const Configuration& config) {
+ReciprocalSystem ComputeReciprocalSystemNumeric(const Geometry& geometry, const Configuration& config) {
   ReciprocalSystem rs;
   CentralRows(ComputePodFrames(geometry, config, kCentralPod), &rs);
   for (int pod : {kFrontPod, kRearPod}) {

@@ -55,8 +55,7 @@ TEST(GeometryConfig, BadValuesGiveClearErrorsAndLeaveGeometryUnchanged) {
     const Status status = LoadGeometryFromToml(Parse(bad.toml), &g);
     EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << bad.toml;
     const std::string& error = status.message();
-    EXPECT_NE(error.find(bad.expected_error_part), std::string::npos)
-        << "error was: " << error;
+    EXPECT_NE(error.find(bad.expected_error_part), std::string::npos) << "error was: " << error;
     EXPECT_DOUBLE_EQ(g.wheel_radius_m, 0.3);
     EXPECT_DOUBLE_EQ(g.front.mass_kg, 50.0);
   }

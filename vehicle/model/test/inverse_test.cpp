@@ -25,7 +25,7 @@ TEST(InverseModel, FlatGroundTanLambdaOfDefaultGeometry) {
   EXPECT_NEAR(rs.D(1, 5) / rs.D(1, 3), -0.12 / 0.55, 1e-14);
   EXPECT_NEAR(rs.D(5, 5) / rs.D(5, 3), +0.12 / 0.55, 1e-14);
   EXPECT_NEAR(rs.b_diag(1), 0.55 / std::hypot(0.55, 0.12), 1e-14);  // B = cos(lambda1)
-  EXPECT_NEAR(rs.D(3, 1), -0.12, 1e-14);  // W40 moment about y: -a0
+  EXPECT_NEAR(rs.D(3, 1), -0.12, 1e-14);                            // W40 moment about y: -a0
 }
 
 TEST(InverseModel, FlatGroundMatchesPaperEq10) {
@@ -50,15 +50,15 @@ TEST(InverseModel, FlatGroundMatchesPaperEq10) {
     EXPECT_TRUE(inv.qa.isApprox(qa_expected, 1e-13)) << inv.qa.transpose();
     WheelRates expected;
     for (int blk = 0; blk < 3; ++blk) {
-      expected(2 * blk) = (d * qa_expected(2 * blk) + qa_expected(2 * blk + 1)) / R;      // right
+      expected(2 * blk) = (d * qa_expected(2 * blk) + qa_expected(2 * blk + 1)) / R;       // right
       expected(2 * blk + 1) = (-d * qa_expected(2 * blk) + qa_expected(2 * blk + 1)) / R;  // left
     }
     EXPECT_TRUE(inv.wheel_rates_radps.isApprox(expected, 1e-13));
     EXPECT_TRUE(PlanarFlatWheelRates(g, vx, vz, wy, wz).isApprox(expected, 1e-13));
     // Lateral rate and roll rate are not controllable: they change nothing.
     const Twist V_extra(Eigen::Vector3d(0.7, wy, wz), Eigen::Vector3d(vx, 0.4, vz));
-    EXPECT_TRUE(InverseVelocity(g, Configuration{}, V_extra, 0.0)
-                    .wheel_rates_radps.isApprox(expected, 1e-13));
+    EXPECT_TRUE(
+        InverseVelocity(g, Configuration{}, V_extra, 0.0).wheel_rates_radps.isApprox(expected, 1e-13));
     EXPECT_DOUBLE_EQ(inv.saturation_scale, 1.0);
     EXPECT_EQ(inv.d_rank, 4);
   }
@@ -90,7 +90,7 @@ TEST(InverseModel, SingularConfigurationIsReportedNotDividedThrough) {
     EXPECT_TRUE(inv.singular) << gamma_deg;
     EXPECT_EQ(inv.singular_rows & 0x1, 0x1) << gamma_deg;  // row wz1
     EXPECT_LT(inv.b_min_abs, 2e-3);
-    EXPECT_EQ(inv.qa(0), 0.0);                // zeroed, not D.V / ~0
+    EXPECT_EQ(inv.qa(0), 0.0);  // zeroed, not D.V / ~0
     EXPECT_TRUE(inv.wheel_rates_radps.allFinite());
     EXPECT_LT(inv.wheel_rates_radps.cwiseAbs().maxCoeff(), 10.0);
     // The other rows are still the regular solution.
@@ -159,8 +159,7 @@ TEST(InverseModel, SaturationScalesAllWheelsAndKeepsTwistDirection) {
     EXPECT_TRUE(inv.saturated);
     EXPECT_NEAR(inv.saturation_scale, limit / peak, 1e-15);
     EXPECT_NEAR(inv.wheel_rates_radps.cwiseAbs().maxCoeff(), limit, 1e-12);
-    EXPECT_TRUE(inv.wheel_rates_radps.isApprox(inv.saturation_scale * free_run.wheel_rates_radps,
-                                               1e-14));
+    EXPECT_TRUE(inv.wheel_rates_radps.isApprox(inv.saturation_scale * free_run.wheel_rates_radps, 1e-14));
     // The realised twist (forward model) is the command scaled: same direction.
     const ForwardResult fwd_free = ForwardVelocity(g, c, free_run.wheel_rates_radps);
     const ForwardResult fwd = ForwardVelocity(g, c, inv.wheel_rates_radps);
@@ -200,8 +199,8 @@ TEST(InverseModel, AlongCentralGroundTurnsTheSagittalVelocityOntoXK0) {
   // Ry(gamma0) x = (cos 15, 0, sin 15): forward becomes up the slope, same speed.
   cfg.gamma0_rad = rover::DegToRad(-15.0);
   const Twist U = AlongCentralGround(cfg, V);
-  const Eigen::Vector3d x_K0 = Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) *
-                               Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x_K0 =
+      Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(U.linear().x(), 0.3 * x_K0.x(), 1e-15);
   EXPECT_NEAR(U.linear().z(), 0.3 * x_K0.z(), 1e-15);
   EXPECT_GT(U.linear().z(), 0.0);
@@ -210,8 +209,8 @@ TEST(InverseModel, AlongCentralGroundTurnsTheSagittalVelocityOntoXK0) {
   EXPECT_NEAR(U.linear().norm(), V.linear().norm(), 1e-15);
   // A commanded vertical rate goes along the contact normal z_K0.
   const Twist W(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 0.1));
-  const Eigen::Vector3d z_K0 = Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) *
-                               Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z_K0 =
+      Eigen::AngleAxisd(cfg.gamma0_rad, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ();
   EXPECT_LT((AlongCentralGround(cfg, W).linear() - 0.1 * z_K0).norm(), 1e-15);
 }
 

@@ -71,7 +71,7 @@ TEST(ReciprocalScrews, DefaultGeometryBetaZeroGivesCoupleAboutUAndForceAlongGJ) 
   for (int pod : {kFrontPod, kRearPod}) {
     const Wrench& W3 = rs.rows[static_cast<std::size_t>(QaIndex(pod, 3))];
     const Wrench& W4 = rs.rows[static_cast<std::size_t>(QaIndex(pod, 4))];
-    EXPECT_TRUE(W3.linear().isZero(kTol));       // pure couple ...
+    EXPECT_TRUE(W3.linear().isZero(kTol));        // pure couple ...
     EXPECT_NEAR(W3.angular().norm(), 1.0, kTol);  // ... of unit size
     EXPECT_NEAR(W3.angular().y(), 0.0, kTol);     // normal to y_B
     EXPECT_NEAR(W4.linear().norm(), 1.0, kTol);   // unit force ...
@@ -128,10 +128,9 @@ TEST(ReciprocalScrews, BetaZeroMatchesPaperEq9On200RandomAlphaGamma) {
       const double lambda = std::atan(p_GJ_K.z() / p_GJ_K.x());
       const double phi = lambda - q.gamma_rad - q.alpha_rad;
       EXPECT_NEAR(std::cos(q.gamma_rad) * wz_j,
-                  std::sin(q.alpha_rad) * V.angular().x() + std::cos(q.alpha_rad) * V.angular().z(),
+                  std::sin(q.alpha_rad) * V.angular().x() + std::cos(q.alpha_rad) * V.angular().z(), 1e-12);
+      EXPECT_NEAR(std::cos(lambda) * vx_j, std::cos(phi) * V.linear().x() + std::sin(phi) * V.linear().z(),
                   1e-12);
-      EXPECT_NEAR(std::cos(lambda) * vx_j,
-                  std::cos(phi) * V.linear().x() + std::sin(phi) * V.linear().z(), 1e-12);
     }
   }
 }

@@ -79,10 +79,8 @@ namespace {
 
 TEST(Spatial, RotXRotYMatchAngleAxis) {
   for (double a : {-2.0, -0.3, 0.0, 0.7, 3.0}) {
-    EXPECT_TRUE(RotY(a).isApprox(
-        Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(), 1e-15));
-    EXPECT_TRUE(RotX(a).isApprox(
-        Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-15));
+    EXPECT_TRUE(RotY(a).isApprox(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(), 1e-15));
+    EXPECT_TRUE(RotX(a).isApprox(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-15));
   }
 }
 

@@ -42,14 +42,14 @@ inline Configuration RandomConfiguration(std::mt19937* rng, const Geometry& geom
 /// Pivots away from O and axles with a lateral offset: the general geometry.
 inline Geometry RandomGeometry(std::mt19937* rng) {
   Geometry g;
-  g.front.p_OJ_B = Eigen::Vector3d(Uniform(rng, 0.05, 0.3), Uniform(rng, -0.05, 0.05),
-                                   Uniform(rng, -0.1, 0.1));
-  g.rear.p_OJ_B = Eigen::Vector3d(Uniform(rng, -0.3, -0.05), Uniform(rng, -0.05, 0.05),
-                                  Uniform(rng, -0.1, 0.1));
-  g.front.p_JC_P = Eigen::Vector3d(Uniform(rng, 0.4, 0.6), Uniform(rng, -0.05, 0.05),
-                                   Uniform(rng, 0.05, 0.2));
-  g.rear.p_JC_P = Eigen::Vector3d(Uniform(rng, -0.6, -0.4), Uniform(rng, -0.05, 0.05),
-                                  Uniform(rng, 0.05, 0.2));
+  g.front.p_OJ_B =
+      Eigen::Vector3d(Uniform(rng, 0.05, 0.3), Uniform(rng, -0.05, 0.05), Uniform(rng, -0.1, 0.1));
+  g.rear.p_OJ_B =
+      Eigen::Vector3d(Uniform(rng, -0.3, -0.05), Uniform(rng, -0.05, 0.05), Uniform(rng, -0.1, 0.1));
+  g.front.p_JC_P =
+      Eigen::Vector3d(Uniform(rng, 0.4, 0.6), Uniform(rng, -0.05, 0.05), Uniform(rng, 0.05, 0.2));
+  g.rear.p_JC_P =
+      Eigen::Vector3d(Uniform(rng, -0.6, -0.4), Uniform(rng, -0.05, 0.05), Uniform(rng, 0.05, 0.2));
   g.p_OC0_B = Eigen::Vector3d(Uniform(rng, -0.05, 0.05), 0.0, Uniform(rng, 0.05, 0.2));
   return g;
 }

@@ -17,8 +17,8 @@
 
 namespace {
 
-using rover::cli::kExitUsage;
 using rover::kDegToRad;
+using rover::cli::kExitUsage;
 
 template <typename Derived>
 nlohmann::json ToJson(const Eigen::MatrixBase<Derived>& v) {
@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
   // The config first (pass 1), so that the flags below override the geometry it sets.
   Geometry geometry;
   std::string config_path;
-  if (const auto code = rover::cli::LoadConfigFile(
-          "rover-model", argc, argv, &config_path, [&](const std::string& path) {
+  if (const auto code =
+          rover::cli::LoadConfigFile("rover-model", argc, argv, &config_path, [&](const std::string& path) {
             return rover::Annotate(LoadGeometryFromTomlFile(path, &geometry), "--config");
           })) {
     return *code;
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   const ClimbCheck climb = StepClimb(geometry, step_height_m, loads);
 
   nlohmann::json out;
-  out["configuration_deg"] = {{"alpha1", a1}, {"beta1", b1}, {"gamma1", g1}, {"alpha2", a2},
+  out["configuration_deg"] = {{"alpha1", a1}, {"beta1", b1},  {"gamma1", g1}, {"alpha2", a2},
                               {"beta2", b2},  {"gamma2", g2}, {"gamma0", g0}};
   out["twist_command"] = TwistToJson(V_WB_B);
   out["b_diag"] = ToJson(rs.b_diag);
@@ -155,33 +155,32 @@ int main(int argc, char** argv) {
   out["singular_rows"] = RowList(inv.singular_rows);
   out["degenerate_rows"] = RowList(rs.degenerate_rows);
   out["b_min_abs"] = inv.b_min_abs;
-  out["d_condition"] = std::isfinite(inv.d_condition) ? nlohmann::json(inv.d_condition)
-                                                      : nlohmann::json("inf");
+  out["d_condition"] =
+      std::isfinite(inv.d_condition) ? nlohmann::json(inv.d_condition) : nlohmann::json("inf");
   out["d_rank"] = inv.d_rank;
   out["invalid_input"] = inv.invalid_input;
   out["forward"] = {{"twist", TwistToJson(fwd.V_WB_B)},
                     {"residual", ToJson(fwd.residual)},
                     {"residual_norm", fwd.residual_norm},
                     {"rank", fwd.rank}};
-  out["traction"] = {
-      {"torque_limit_nm", torque_limit},
-      {"sigma", tr.sigma},
-      {"sigma_c", tr.sigma_c},
-      {"force_ellipsoid_n", EllipsoidToJson(tr.force)},
-      {"moment_ellipsoid_nm", EllipsoidToJson(tr.moment)},
-      {"sagittal_ellipse_n",
-       {{"semi_axes", ToJson(tr.sagittal.semi_axes)},
-        {"major_axis_elevation_deg", tr.sagittal.major_axis_elevation_rad / kDegToRad}}}};
-  out["climb"] = {{"step_height_m", step_height_m},
-                  {"front_pod_load_n", loads.front_pod_load_n},
-                  {"pushing_normal_load_n", loads.pushing_normal_load_n},
-                  {"required_push_n", std::isfinite(climb.required_push_n)
-                                          ? nlohmann::json(climb.required_push_n)
-                                          : nlohmann::json("inf")},
-                  {"available_push_n", climb.available_push_n},
-                  {"margin", climb.margin},
-                  {"climbable", climb.climbable},
-                  {"eq11_valid", climb.eq11_valid}};
+  out["traction"] = {{"torque_limit_nm", torque_limit},
+                     {"sigma", tr.sigma},
+                     {"sigma_c", tr.sigma_c},
+                     {"force_ellipsoid_n", EllipsoidToJson(tr.force)},
+                     {"moment_ellipsoid_nm", EllipsoidToJson(tr.moment)},
+                     {"sagittal_ellipse_n",
+                      {{"semi_axes", ToJson(tr.sagittal.semi_axes)},
+                       {"major_axis_elevation_deg", tr.sagittal.major_axis_elevation_rad / kDegToRad}}}};
+  out["climb"] = {
+      {"step_height_m", step_height_m},
+      {"front_pod_load_n", loads.front_pod_load_n},
+      {"pushing_normal_load_n", loads.pushing_normal_load_n},
+      {"required_push_n",
+       std::isfinite(climb.required_push_n) ? nlohmann::json(climb.required_push_n) : nlohmann::json("inf")},
+      {"available_push_n", climb.available_push_n},
+      {"margin", climb.margin},
+      {"climbable", climb.climbable},
+      {"eq11_valid", climb.eq11_valid}};
   std::cout << out.dump(2) << "\n";
   return 0;
 }

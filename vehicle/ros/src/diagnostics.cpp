@@ -12,8 +12,7 @@ std::string Num(double v) {
 std::string Num(uint64_t v) { return std::to_string(v); }
 }  // namespace
 
-std::vector<DiagnosticStatus> BuildDiagnostics(const DiagnosticsInput& in,
-                                               const DiagnosticThresholds& th,
+std::vector<DiagnosticStatus> BuildDiagnostics(const DiagnosticsInput& in, const DiagnosticThresholds& th,
                                                const std::string& name_prefix) {
   std::vector<DiagnosticStatus> out;
   const double period_s = in.loop_rate_hz > 0 ? 1.0 / in.loop_rate_hz : 0.0;
@@ -49,13 +48,17 @@ std::vector<DiagnosticStatus> BuildDiagnostics(const DiagnosticsInput& in,
   } else if (!in.ever_commanded) {
     wd.message = "no command yet";
   }
-  wd.values = {{"mode", in.mode}, {"mode_detail", in.mode_detail},
+  wd.values = {{"mode", in.mode},
+               {"mode_detail", in.mode_detail},
                {"watchdog_trips", Num(in.watchdog_trips)},
                {"estop_latched", in.estop_latched ? "true" : "false"}};
   out.push_back(std::move(wd));
 
-  DiagnosticStatus src{Level::kOk, name_prefix + "command source",
-                       in.source.empty() ? "no active source" : in.source, in.hardware_id, {}};
+  DiagnosticStatus src{Level::kOk,
+                       name_prefix + "command source",
+                       in.source.empty() ? "no active source" : in.source,
+                       in.hardware_id,
+                       {}};
   if (in.rejected > 0) {
     src.level = Level::kWarn;
     src.message = "rejected commands in the last period";
@@ -97,8 +100,8 @@ std::vector<DiagnosticStatus> BuildDiagnostics(const DiagnosticsInput& in,
     plant.level = Level::kError;
     plant.message = in.plant_detail.empty() ? "unhealthy" : in.plant_detail;
   }
-  plant.values = {{"kind", in.plant_kind}, {"healthy", in.plant_healthy ? "true" : "false"},
-                  {"detail", in.plant_detail}};
+  plant.values = {
+      {"kind", in.plant_kind}, {"healthy", in.plant_healthy ? "true" : "false"}, {"detail", in.plant_detail}};
   out.push_back(std::move(plant));
   return out;
 }

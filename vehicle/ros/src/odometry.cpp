@@ -51,9 +51,7 @@ void DeadReckoning::Update(const OdometryInput& in) {
   pose_var_(5) += q_yaw;
 }
 
-Eigen::Matrix<double, 6, 6> DeadReckoning::PoseCovariance() const {
-  return pose_var_.asDiagonal();
-}
+Eigen::Matrix<double, 6, 6> DeadReckoning::PoseCovariance() const { return pose_var_.asDiagonal(); }
 
 Eigen::Matrix<double, 6, 6> DeadReckoning::TwistCovariance() const {
   const double lin = noise_.twist_base_mps * noise_.twist_base_mps + slip_ * slip_ +

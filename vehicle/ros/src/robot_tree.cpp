@@ -20,8 +20,12 @@ const char* PodName(int pod) {
   return pod == model::kFrontPod ? "front" : (pod == model::kRearPod ? "rear" : "central");
 }
 
-Eigen::Quaterniond AboutY(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); }
-Eigen::Quaterniond AboutX(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX())); }
+Eigen::Quaterniond AboutY(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()));
+}
+Eigen::Quaterniond AboutX(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()));
+}
 
 std::string Xyz(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -115,14 +119,14 @@ std::string RobotTree::Urdf(const std::string& robot_name) const {
   };
   const auto box = [&](const Eigen::Vector3d& at, double lx, double ly, double lz) {
     std::ostringstream v;
-    v << "<visual><origin xyz=\"" << Xyz(at) << "\" rpy=\"0 0 0\"/><geometry><box size=\"" << lx
-      << ' ' << ly << ' ' << lz << "\"/></geometry></visual>";
+    v << "<visual><origin xyz=\"" << Xyz(at) << "\" rpy=\"0 0 0\"/><geometry><box size=\"" << lx << ' ' << ly
+      << ' ' << lz << "\"/></geometry></visual>";
     return v.str();
   };
   const std::string wheel_visual = [&] {
     std::ostringstream v;
-    v << "<visual><origin xyz=\"0 0 0\" rpy=\"1.5707963267949 0 0\"/><geometry><cylinder radius=\""
-      << R << "\" length=\"" << 0.3 * R << "\"/></geometry></visual>";
+    v << "<visual><origin xyz=\"0 0 0\" rpy=\"1.5707963267949 0 0\"/><geometry><cylinder radius=\"" << R
+      << "\" length=\"" << 0.3 * R << "\"/></geometry></visual>";
     return v.str();
   }();
   const auto joint = [&](const std::string& name, const char* type, const std::string& parent,
@@ -156,8 +160,8 @@ std::string RobotTree::Urdf(const std::string& robot_name) const {
   for (const auto& t : MovingTransforms(rest)) {
     if (t.child.size() < 11 || t.child.compare(t.child.size() - 11, 11, "_wheel_link") != 0) continue;
     link(t.child, wheel_visual);
-    joint(t.child.substr(0, t.child.size() - 5) + "_joint", "continuous", t.parent, t.child,
-          t.translation, "0 1 0");
+    joint(t.child.substr(0, t.child.size() - 5) + "_joint", "continuous", t.parent, t.child, t.translation,
+          "0 1 0");
   }
   u << "</robot>\n";
   return u.str();

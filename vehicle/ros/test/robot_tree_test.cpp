@@ -65,7 +65,8 @@ TEST(RobotTree, UrdfJointsMatchTheJointStatesAndTheTree) {
   const std::string urdf = tree.Urdf("rover");
   const std::regex joint_re("<joint name=\"([^\"]+)\" type=\"([a-z]+)\">");
   std::map<std::string, std::string> types;
-  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re); it != std::sregex_iterator();
+       ++it) {
     types[(*it)[1]] = (*it)[2];
   }
   for (const auto& name : tree.moving_joints()) {

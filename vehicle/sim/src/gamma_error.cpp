@@ -40,7 +40,8 @@ void GammaErrorAccumulator::Add(double time_s, const std::array<double, 3>& trut
 GammaErrorSummary GammaErrorAccumulator::Summary() const {
   GammaErrorSummary out = summary_;
   for (std::size_t j = 0; j < 3; ++j) {
-    out.rms_deg[j] = out.samples[j] > 0 ? std::sqrt(sum_sq_deg2_[j] / static_cast<double>(out.samples[j])) : 0.0;
+    out.rms_deg[j] =
+        out.samples[j] > 0 ? std::sqrt(sum_sq_deg2_[j] / static_cast<double>(out.samples[j])) : 0.0;
   }
   return out;
 }

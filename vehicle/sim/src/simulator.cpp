@@ -176,8 +176,7 @@ Simulator::PathPoint Simulator::PathAt(double s) const {
     return out;
   }
   if (s >= path_s_.back()) {
-    out.p = {grid_x0_ + static_cast<double>(path_s_.size() - 1) * dx_ + (s - path_s_.back()),
-             zc_mid_.back()};
+    out.p = {grid_x0_ + static_cast<double>(path_s_.size() - 1) * dx_ + (s - path_s_.back()), zc_mid_.back()};
     out.tangent = {1.0, 0.0};
     return out;
   }
@@ -198,9 +197,8 @@ Eigen::Vector2d Simulator::AxleC(const Vec8& u, int j) const {
   return O + Rot(u(kTh), p_OJ_[j]) + Rot(u(kTh) + u(PodAlphaIndex(j)), p_JC_[j]);
 }
 
-void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
-                      double theta_ref, double z_ref, double sink_weight,
-                      double pitch_weight) const {
+void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact, double theta_ref,
+                      double z_ref, double sink_weight, double pitch_weight) const {
   const double s0_fixed = u(kS0);
   const double R = options_.geometry.wheel_radius_m;
   Eigen::Matrix<double, 10, 1> r;
@@ -275,8 +273,7 @@ Simulator::Result Simulator::Advance(const Vec8& u0, const std::array<double, 3>
   // choice: wheel rates that the mechanism can follow exactly (e.g. the oracle's) are
   // followed exactly, so a commanded no-slip motion really shows zero slip.
   constexpr double kExact = 1e-9;  // [m] travel error that counts as "followed"
-  const std::array<double, 3> target{Rolled(u0, 0) + ds[0], Rolled(u0, 1) + ds[1],
-                                     Rolled(u0, 2) + ds[2]};
+  const std::array<double, 3> target{Rolled(u0, 0) + ds[0], Rolled(u0, 1) + ds[1], Rolled(u0, 2) + ds[2]};
   const double z_sink = u0(kZ) - kSinkSpeedMps * h;
   Result out;
   out.u = u0;
@@ -386,8 +383,8 @@ void Simulator::UpdateTruth(const Vec8& u, bool central_contact, double dt_s, co
     t.path_s_m[static_cast<std::size_t>(j)] = u(PodSIndex(j));
     rolled_prev_[static_cast<std::size_t>(j)] = Rolled(u, j);
   }
-  t.v_WO_B = dt_s > 0.0 ? Eigen::Vector3d(R_WB.transpose() * (p_WO - p_WO_old) / dt_s)
-                        : Eigen::Vector3d::Zero();
+  t.v_WO_B =
+      dt_s > 0.0 ? Eigen::Vector3d(R_WB.transpose() * (p_WO - p_WO_old) / dt_s) : Eigen::Vector3d::Zero();
 }
 
 StepStatus Simulator::Step(const WheelRates& cmd_in, double dt_s) {
@@ -414,8 +411,7 @@ StepStatus Simulator::Step(const WheelRates& cmd_in, double dt_s) {
   for (int k = 0; k < n; ++k) {
     const Result r = Advance(u_, {v_path[0] * h, v_path[1] * h, v_path[2] * h}, h, false);
     // Yaw rate: mean of the in-contact pods' differential yaw rates.
-    const double yaw_rate =
-        r.central_contact ? (wz[0] + wz[1] + wz[2]) / 3.0 : 0.5 * (wz[1] + wz[2]);
+    const double yaw_rate = r.central_contact ? (wz[0] + wz[1] + wz[2]) / 3.0 : 0.5 * (wz[1] + wz[2]);
     const double yaw_mid = yaw_ + 0.5 * yaw_rate * h;
     const double dx = r.u(kX) - u_(kX);
     p_W_xy_ += dx * Eigen::Vector2d(std::cos(yaw_mid), std::sin(yaw_mid));
@@ -455,8 +451,7 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
   const Eigen::Vector3d g_W{0.0, 0.0, options_.geometry.gravity_mps2};
   const SensorId ids[3] = {SensorId::kBodyImu, SensorId::kFrontImu, SensorId::kRearImu};
   hw::ImuSample* imus[3] = {&frame_.body_imu, &frame_.front_imu, &frame_.rear_imu};
-  const std::array<Eigen::Vector3d, 3> p_imu{truth_.X_WB.translation(), truth_.p_WC[1],
-                                             truth_.p_WC[2]};
+  const std::array<Eigen::Vector3d, 3> p_imu{truth_.X_WB.translation(), truth_.p_WC[1], truth_.p_WC[2]};
   const double walk_g = noisy ? options_.imu.gyro_bias_walk_radps_rts * std::sqrt(dt_s) : 0.0;
   const double walk_a = noisy ? options_.imu.accel_bias_walk_mps2_rts * std::sqrt(dt_s) : 0.0;
   for (std::size_t k = 0; k < 3; ++k) {
@@ -500,8 +495,8 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
   for (std::size_t i = 0; i < 6; ++i) {
     const double nr = n01(rng_);
     frame_.wheels.angle_rad[i] = std::round(wheel_angle_rad_[i] / quantum) * quantum;
-    frame_.wheels.rate_radps[i] = cmd(static_cast<Eigen::Index>(i)) +
-                                  (noisy ? options_.wheel_rate_noise_radps * nr : 0.0);
+    frame_.wheels.rate_radps[i] =
+        cmd(static_cast<Eigen::Index>(i)) + (noisy ? options_.wheel_rate_noise_radps * nr : 0.0);
   }
   const SensorId jid[2] = {SensorId::kFrontJoints, SensorId::kRearJoints};
   for (int j = 1; j <= 2; ++j) {

@@ -115,15 +115,15 @@ class Builder {
              const char* usage) {
     const std::size_t n = l.tokens.size() - first;
     if (n < min_args || n > max_args) {
-      return Error(l.number, std::string("expected '") + usage + "', got " + std::to_string(n) +
-                                 " argument" + (n == 1 ? "" : "s"));
+      return Error(l.number, std::string("expected '") + usage + "', got " + std::to_string(n) + " argument" +
+                                 (n == 1 ? "" : "s"));
     }
     return true;
   }
 
   // A number with a range check; `what` names the quantity in the message.
-  bool Number(const Line& l, std::size_t index, const char* what, double lo, double hi,
-              bool lo_open, double* out) {
+  bool Number(const Line& l, std::size_t index, const char* what, double lo, double hi, bool lo_open,
+              double* out) {
     const std::string_view tok = l.tokens[index];
     double v = 0.0;
     if (!ParseDouble(tok, &v)) {
@@ -138,8 +138,8 @@ class Builder {
 
   bool Extend(const Line& l, double length_m) {
     if (X() + length_m > kMaxCourseLengthM + 1e-9) {
-      return Error(l.number, "course longer than " + std::to_string(static_cast<int>(kMaxCourseLengthM)) +
-                                 " m");
+      return Error(l.number,
+                   "course longer than " + std::to_string(static_cast<int>(kMaxCourseLengthM)) + " m");
     }
     return true;
   }
@@ -162,8 +162,7 @@ class Builder {
     }
     if (cmd == "start") {
       if (!Arity(l, 1, 1, 1, "start <x_m>")) return false;
-      return Number(l, 1, "a start position in [-50, 200] m", -50.0, 200.0, false,
-                    &course_.start_x_m);
+      return Number(l, 1, "a start position in [-50, 200] m", -50.0, 200.0, false, &course_.start_x_m);
     }
     std::string_view kind = cmd;
     if (cmd == "segment") {
@@ -185,8 +184,9 @@ class Builder {
       double deg = 0.0;
       if (!Number(l, first, "a positive ramp length", 0.0, kMaxCourseLengthM, true, &len)) return false;
       if (!Number(l, first + 1, "a ramp angle in (-60, 60) deg", -60.0, 60.0, true, &deg)) return false;
-      if (deg >= 60.0) return Error(l.number, "expected a ramp angle in (-60, 60) deg, got '" +
-                                                  Echo(l.tokens[first + 1]) + "'");
+      if (deg >= 60.0)
+        return Error(l.number,
+                     "expected a ramp angle in (-60, 60) deg, got '" + Echo(l.tokens[first + 1]) + "'");
       if (!Extend(l, len)) return false;
       const double z = Z() + len * std::tan(deg * kPi / 180.0);
       if (std::abs(z) > kMaxHeightM * 20.0) return Error(l.number, "ramp climbs too high");

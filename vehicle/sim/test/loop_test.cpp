@@ -136,10 +136,10 @@ TEST(sim_Loop, ForwardSlipResidualSmallWithTrueConfigurationLargeWithWrongOne) {
   error.gamma0_rad = 5.0 * kDeg;
   for (const char* course : {"ramp15", "step40"}) {
     const ResidualStats st = ForwardResiduals(course, error);
-    std::printf("%s: %d samples, slip residual with true configuration rms %.2e max %.2e, with "
-                "wrong configuration rms %.2e; model odometry error median %.2e p99 %.2e\n",
-                course, st.n, st.rms_true, st.max_true, st.rms_wrong, st.median_twist_error,
-                st.p99_twist_error);
+    std::printf(
+        "%s: %d samples, slip residual with true configuration rms %.2e max %.2e, with "
+        "wrong configuration rms %.2e; model odometry error median %.2e p99 %.2e\n",
+        course, st.n, st.rms_true, st.max_true, st.rms_wrong, st.median_twist_error, st.p99_twist_error);
     EXPECT_GT(st.n, 500);
     // 0.005: a few mm/s, the plant's one-step discretisation at kinks of the paths.
     EXPECT_LT(st.rms_true, 0.005) << course;
@@ -162,12 +162,11 @@ double RampRateMismatchRms(bool along_ground) {
   int n = 0;
   for (int k = 0; k < 6000 && sim.Truth().course_x_m < 5.5; ++k) {
     const model::Configuration& cfg = sim.Truth().config;
-    const model::Twist V = along_ground ? model::AlongCentralGround(cfg, BodyTwist(speed_mps, 0.0))
-                                        : BodyTwist(speed_mps, 0.0);
+    const model::Twist V =
+        along_ground ? model::AlongCentralGround(cfg, BodyTwist(speed_mps, 0.0)) : BodyTwist(speed_mps, 0.0);
     const model::InverseResult inv = model::InverseVelocity(g, cfg, V, g.wheel_rate_limit_radps);
     const double d =
-        (inv.wheel_rates_radps - sim.NoSlipWheelRates(speed_mps)).cwiseAbs().maxCoeff() *
-        g.wheel_radius_m;
+        (inv.wheel_rates_radps - sim.NoSlipWheelRates(speed_mps)).cwiseAbs().maxCoeff() * g.wheel_radius_m;
     se += d * d;
     ++n;
     EXPECT_EQ(sim.Step(inv.wheel_rates_radps, 0.005), StepStatus::kOk);
@@ -179,9 +178,11 @@ double RampRateMismatchRms(bool along_ground) {
 TEST(sim_Loop, ForwardAlongTheCentralGroundKeepsTheRatesAdmissibleOnTheRamp) {
   const double along = RampRateMismatchRms(true);
   const double body = RampRateMismatchRms(false);
-  std::printf("ramp15, model on the true configuration: rate mismatch RMS %.4f m/s along the "
-              "central ground, %.4f m/s body-frame forward\n", along, body);
-  EXPECT_LT(along, 0.008);      // measured 0.004 (transitions at the ramp's ends)
+  std::printf(
+      "ramp15, model on the true configuration: rate mismatch RMS %.4f m/s along the "
+      "central ground, %.4f m/s body-frame forward\n",
+      along, body);
+  EXPECT_LT(along, 0.008);       // measured 0.004 (transitions at the ramp's ends)
   EXPECT_GT(body, 3.0 * along);  // measured 0.022
 }
 

@@ -43,7 +43,6 @@ TEST(sim_Simulator, FlatGroundBodySpeedIsWheelRateTimesRadius) {
   EXPECT_NEAR(sim.Truth().config.front.gamma_rad, 0.0, 1e-12);
 }
 
-
 // Drives with the simulator's own no-slip rates at `speed` until the body origin passes
 // course x `x_end`, calling `check` after every 5 ms step.
 template <typename F>
@@ -208,8 +207,7 @@ TEST(sim_Simulator, AccelerometersMeasureTheMotionAccelerationOfTheirPoint) {
   Simulator sim(o);
   const Eigen::Vector3d g{0.0, 0.0, 9.8};
   const double dt = 0.005;
-  std::array<Eigen::Vector3d, 3> p1{sim.Truth().X_WB.translation(), sim.Truth().p_WC[1],
-                                    sim.Truth().p_WC[2]};
+  std::array<Eigen::Vector3d, 3> p1{sim.Truth().X_WB.translation(), sim.Truth().p_WC[1], sim.Truth().p_WC[2]};
   std::array<Eigen::Vector3d, 3> p0 = p1;
   double max_a = 0.0;
   for (int k = 0; k < 1200; ++k) {
@@ -222,7 +220,8 @@ TEST(sim_Simulator, AccelerometersMeasureTheMotionAccelerationOfTheirPoint) {
       const Eigen::Vector3d a = k == 0 ? Eigen::Vector3d((p2[i] - p1[i]) / (dt * dt))
                                        : Eigen::Vector3d((p2[i] - 2.0 * p1[i] + p0[i]) / (dt * dt));
       EXPECT_LT((t.a_W[i] - a).norm(), 1e-6 * std::max(1.0, a.norm())) << k << " " << i;
-      EXPECT_LT((imu[i]->accel_mps2 - t.R_WP[i].transpose() * (a + g)).norm(), 1e-6 * std::max(1.0, a.norm()));
+      EXPECT_LT((imu[i]->accel_mps2 - t.R_WP[i].transpose() * (a + g)).norm(),
+                1e-6 * std::max(1.0, a.norm()));
       max_a = std::max(max_a, a.norm());
     }
     p0 = p1;
@@ -304,7 +303,7 @@ TEST(sim_Simulator, NoSlipWheelRatesOfTheMotionThatHappened) {
       max_slip_term = std::max(max_slip_term, std::abs(slip / R));
     }
   }
-  EXPECT_TRUE(lifted_seen);  // the lifted central pod's case was covered
+  EXPECT_TRUE(lifted_seen);       // the lifted central pod's case was covered
   EXPECT_GT(max_slip_term, 0.2);  // the riser makes the equal rates slip: a real check
   EXPECT_LT(max_diff, 1e-9);
 
@@ -313,7 +312,8 @@ TEST(sim_Simulator, NoSlipWheelRatesOfTheMotionThatHappened) {
   for (int k = 0; k < 1000; ++k) {
     const WheelRates cmd = exact.NoSlipWheelRates(0.3);
     ASSERT_EQ(exact.Step(cmd, 0.005), StepStatus::kOk);
-    max_oracle_diff = std::max(max_oracle_diff, (exact.Truth().no_slip_wheel_rates_radps - cmd).cwiseAbs().maxCoeff());
+    max_oracle_diff =
+        std::max(max_oracle_diff, (exact.Truth().no_slip_wheel_rates_radps - cmd).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(max_oracle_diff, 1e-4);
 

@@ -31,8 +31,8 @@ TEST(sim_TerrainParser, StairsGeometryMatchesIssue) {
 }
 
 TEST(sim_TerrainParser, RampAndSideHeights) {
-  const TerrainParseResult r = ParseTerrain(
-      "name t\nramp 2 15\nside left 0.1 2 0.5 # plank\nsegment flat 1\n", "t.txt");
+  const TerrainParseResult r =
+      ParseTerrain("name t\nramp 2 15\nside left 0.1 2 0.5 # plank\nsegment flat 1\n", "t.txt");
   ASSERT_TRUE(r.ok()) << r.error;
   const double top = 2.0 * std::tan(rover::DegToRad(15.0));
   EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 1.0), 0.5 * top, 1e-12);
@@ -46,7 +46,8 @@ TEST(sim_TerrainParser, RoughIsSeeded) {
   const auto b = ParseTerrain("rough 3 0.05 0.8 5\n");
   const auto c = ParseTerrain("rough 4 0.05 0.8 5\n");
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
-  EXPECT_DOUBLE_EQ(TerrainCourse::HeightAt(a.course->left, 2.3), TerrainCourse::HeightAt(b.course->left, 2.3));
+  EXPECT_DOUBLE_EQ(TerrainCourse::HeightAt(a.course->left, 2.3),
+                   TerrainCourse::HeightAt(b.course->left, 2.3));
   EXPECT_NE(TerrainCourse::HeightAt(a.course->left, 2.3), TerrainCourse::HeightAt(c.course->left, 2.3));
   // Amplitude bound: a sum of sinusoids with weights summing to 1.
   for (double x = 0.0; x < 5.0; x += 0.01) {

@@ -91,8 +91,8 @@ template <class Load>
 
 /// --log-level's value into *level; kExitUsage with a message naming the value when it
 /// is not one of trace, debug, info, warn, error, off.
-[[nodiscard]] inline std::optional<int> ParseLogLevel(std::string_view program,
-                                                      const std::string& text, log::Level* level) {
+[[nodiscard]] inline std::optional<int> ParseLogLevel(std::string_view program, const std::string& text,
+                                                      log::Level* level) {
   if (log::ParseLevel(text, level)) return std::nullopt;
   std::fprintf(stderr, "%.*s: unknown log level '%s' (trace, debug, info, warn, error, off)\n",
                static_cast<int>(program.size()), program.data(), text.c_str());

@@ -35,15 +35,15 @@ void SetLevel(Level level);
 #define ROVER_LOG_WARN(...) SPDLOG_WARN(__VA_ARGS__)
 #define ROVER_LOG_ERROR(...) SPDLOG_ERROR(__VA_ARGS__)
 // The level test comes first so that a disabled call does not evaluate its arguments.
-#define ROVER_LOG_DEBUG(...)                                                        \
-  do {                                                                              \
-    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::debug)) {       \
-      SPDLOG_DEBUG(__VA_ARGS__);                                                    \
-    }                                                                               \
+#define ROVER_LOG_DEBUG(...)                                                  \
+  do {                                                                        \
+    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::debug)) { \
+      SPDLOG_DEBUG(__VA_ARGS__);                                              \
+    }                                                                         \
   } while (false)
-#define ROVER_LOG_TRACE(...)                                                        \
-  do {                                                                              \
-    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::trace)) {       \
-      SPDLOG_TRACE(__VA_ARGS__);                                                    \
-    }                                                                               \
+#define ROVER_LOG_TRACE(...)                                                  \
+  do {                                                                        \
+    if (::spdlog::default_logger_raw()->should_log(::spdlog::level::trace)) { \
+      SPDLOG_TRACE(__VA_ARGS__);                                              \
+    }                                                                         \
   } while (false)

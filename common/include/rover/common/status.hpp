@@ -17,19 +17,19 @@ namespace rover {
 
 enum class StatusCode {
   kOk,
-  kInvalidArgument,  ///< a value out of range or of the wrong kind (a caller's or user's)
-  kNotFound,         ///< a named file, key, course or enclave does not exist
-  kIoError,          ///< the operating system refused a read or write
-  kParseError,       ///< text that does not follow its format (TOML, terrain, mission)
-  kUnavailable,      ///< a resource that exists but cannot be used now (device, port)
-  kPermissionDenied, ///< credentials missing, invalid or not allowing the action
-  kBadMagic,         ///< a binary file of another format (or another major version)
-  kTruncated,        ///< a binary file ends inside a record
-  kMalformed,        ///< a record's fields do not fit its declared length, or absurd lengths
-  kCrcMismatch,      ///< a stored checksum does not match the bytes it covers
-  kDecompressError,  ///< zstd / lz4 failed, or the result has the wrong size
-  kUnsupported,      ///< a feature this build does not implement (e.g. a compression)
-  kInternal,         ///< a failure of a dependency that should not happen
+  kInvalidArgument,   ///< a value out of range or of the wrong kind (a caller's or user's)
+  kNotFound,          ///< a named file, key, course or enclave does not exist
+  kIoError,           ///< the operating system refused a read or write
+  kParseError,        ///< text that does not follow its format (TOML, terrain, mission)
+  kUnavailable,       ///< a resource that exists but cannot be used now (device, port)
+  kPermissionDenied,  ///< credentials missing, invalid or not allowing the action
+  kBadMagic,          ///< a binary file of another format (or another major version)
+  kTruncated,         ///< a binary file ends inside a record
+  kMalformed,         ///< a record's fields do not fit its declared length, or absurd lengths
+  kCrcMismatch,       ///< a stored checksum does not match the bytes it covers
+  kDecompressError,   ///< zstd / lz4 failed, or the result has the wrong size
+  kUnsupported,       ///< a feature this build does not implement (e.g. a compression)
+  kInternal,          ///< a failure of a dependency that should not happen
 };
 
 /// The name of a code ("crc mismatch"), for messages.
@@ -56,7 +56,7 @@ class [[nodiscard]] Status {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : value_(std::move(value)) {}         // NOLINT(google-explicit-constructor)
   Result(Status status) : status_(std::move(status)) {  // NOLINT(google-explicit-constructor)
     if (status_.ok()) status_ = Status(StatusCode::kInternal, "Result built from an ok Status");
   }
@@ -94,8 +94,7 @@ class [[nodiscard]] Result {
 }
 
 namespace detail {
-[[noreturn]] inline void CheckFailed(const char* file, int line, const char* condition,
-                                     const char* message) {
+[[noreturn]] inline void CheckFailed(const char* file, int line, const char* condition, const char* message) {
   std::fprintf(stderr, "%s:%d: precondition failed: %s%s%s\n", file, line, condition,
                message[0] != '\0' ? ": " : "", message);
   std::abort();
@@ -107,14 +106,14 @@ namespace detail {
 /// A precondition of the calling code (a programming error if false): aborts with the
 /// location, the condition and the message, in every build type. Not for user input:
 /// that gets a Status.
-#define ROVER_CHECK(condition, message)                                              \
-  do {                                                                               \
+#define ROVER_CHECK(condition, message)                                                      \
+  do {                                                                                       \
     if (!(condition)) ::rover::detail::CheckFailed(__FILE__, __LINE__, #condition, message); \
   } while (false)
 
 /// Returns the Status of `expr` from the calling function when it is not ok.
-#define ROVER_RETURN_IF_ERROR(expr)                 \
-  do {                                              \
-    ::rover::Status rover_status_ = (expr);         \
-    if (!rover_status_.ok()) return rover_status_;  \
+#define ROVER_RETURN_IF_ERROR(expr)                \
+  do {                                             \
+    ::rover::Status rover_status_ = (expr);        \
+    if (!rover_status_.ok()) return rover_status_; \
   } while (false)

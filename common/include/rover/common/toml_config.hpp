@@ -17,23 +17,23 @@
 namespace rover::config {
 
 /// An optional number (integer or float) in [min, max].
-[[nodiscard]] Status ReadDouble(const toml::table& table, std::string_view prefix,
-                                std::string_view key, double min, double max, double* out);
+[[nodiscard]] Status ReadDouble(const toml::table& table, std::string_view prefix, std::string_view key,
+                                double min, double max, double* out);
 /// An optional finite number > 0 ("must be finite and > 0, got -0.1").
-[[nodiscard]] Status ReadPositive(const toml::table& table, std::string_view prefix,
-                                  std::string_view key, double* out);
+[[nodiscard]] Status ReadPositive(const toml::table& table, std::string_view prefix, std::string_view key,
+                                  double* out);
 /// An optional finite number >= 0.
-[[nodiscard]] Status ReadNonNegative(const toml::table& table, std::string_view prefix,
-                                     std::string_view key, double* out);
+[[nodiscard]] Status ReadNonNegative(const toml::table& table, std::string_view prefix, std::string_view key,
+                                     double* out);
 /// An optional array of exactly three finite numbers.
-[[nodiscard]] Status ReadVector3(const toml::table& table, std::string_view prefix,
-                                 std::string_view key, std::array<double, 3>* out);
-[[nodiscard]] Status ReadInt(const toml::table& table, std::string_view prefix,
-                             std::string_view key, long long min, long long max, long long* out);
-[[nodiscard]] Status ReadBool(const toml::table& table, std::string_view prefix,
-                              std::string_view key, bool* out);
-[[nodiscard]] Status ReadString(const toml::table& table, std::string_view prefix,
-                                std::string_view key, std::string* out);
+[[nodiscard]] Status ReadVector3(const toml::table& table, std::string_view prefix, std::string_view key,
+                                 std::array<double, 3>* out);
+[[nodiscard]] Status ReadInt(const toml::table& table, std::string_view prefix, std::string_view key,
+                             long long min, long long max, long long* out);
+[[nodiscard]] Status ReadBool(const toml::table& table, std::string_view prefix, std::string_view key,
+                              bool* out);
+[[nodiscard]] Status ReadString(const toml::table& table, std::string_view prefix, std::string_view key,
+                                std::string* out);
 
 /// An error naming the first key of `table` not in `known`.
 [[nodiscard]] Status CheckKnownKeys(const toml::table& table, std::string_view prefix,

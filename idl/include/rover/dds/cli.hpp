@@ -31,8 +31,7 @@ struct DdsCliOptions {
 };
 
 inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
-  app.add_option("--domain", o->domain_id,
-                 "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+  app.add_option("--domain", o->domain_id, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
       ->check(CLI::Range(0, 232))
       ->group("DDS");
   app.add_option("--network", o->network,
@@ -43,16 +42,13 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--interface", o->interfaces,
                  "with --network udp: IPv4 address of an interface to use (repeatable)")
       ->group("DDS");
-  app.add_option("--peer", o->peers,
-                 "with --network udp: IPv4 address of a discovery peer (repeatable)")
+  app.add_option("--peer", o->peers, "with --network udp: IPv4 address of a discovery peer (repeatable)")
       ->group("DDS");
   app.add_flag("--no-shm", o->no_shm, "disable the shared-memory transport")->group("DDS");
-  app.add_option("--dds-profile", o->profile_file,
-                 "Fast DDS XML profile file (overrides --network)")
+  app.add_option("--dds-profile", o->profile_file, "Fast DDS XML profile file (overrides --network)")
       ->check(CLI::ExistingFile)
       ->group("DDS");
-  app.add_option("--dds-profile-name", o->profile_name,
-                 "participant profile name in --dds-profile")
+  app.add_option("--dds-profile-name", o->profile_name, "participant profile name in --dds-profile")
       ->group("DDS");
   app.add_option("--security-keystore", o->security_keystore,
                  "DDS Security keystore directory (rover-keystore init); turns security on "
@@ -100,9 +96,7 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
 }
 
 /// The value of --config before the real parse (rover/common/cli_config.hpp).
-inline std::string PreParseConfigPath(int argc, char** argv) {
-  return cli::PreParseConfigPath(argc, argv);
-}
+inline std::string PreParseConfigPath(int argc, char** argv) { return cli::PreParseConfigPath(argc, argv); }
 
 /// CLI11's parse with the project's exit codes (rover::cli::ParseFlags): 0 after --help,
 /// 2 on a usage error, -1 = go on.

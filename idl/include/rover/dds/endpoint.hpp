@@ -52,8 +52,7 @@ class Writer {
  public:
   using Data = typename PubSubT::type;
 
-  [[nodiscard]] static std::unique_ptr<Writer> Create(Participant& participant,
-                                                      const topics::TopicSpec& spec,
+  [[nodiscard]] static std::unique_ptr<Writer> Create(Participant& participant, const topics::TopicSpec& spec,
                                                       std::string* error) {
     auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
     if (topic == nullptr) {
@@ -62,8 +61,7 @@ class Writer {
     }
     std::unique_ptr<Writer> self(new Writer(participant));
     self->listener_.topic_name = std::string(spec.name);
-    self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos),
-                                                               &self->listener_);
+    self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos), &self->listener_);
     if (self->writer_ == nullptr) {
       *error = "cannot create a writer on " + std::string(spec.name);
       return nullptr;
@@ -122,8 +120,7 @@ class Reader {
   using Data = typename PubSubT::type;
   using Callback = std::function<void(const Data&, const SampleMeta&)>;
 
-  [[nodiscard]] static std::unique_ptr<Reader> Create(Participant& participant,
-                                                      const topics::TopicSpec& spec,
+  [[nodiscard]] static std::unique_ptr<Reader> Create(Participant& participant, const topics::TopicSpec& spec,
                                                       Callback on_sample, std::string* error) {
     auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
     if (topic == nullptr) {
@@ -132,8 +129,7 @@ class Reader {
     }
     std::unique_ptr<Reader> self(new Reader(participant, std::move(on_sample)));
     self->topic_name_ = std::string(spec.name);
-    self->reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(spec.qos),
-                                                                &self->listener_);
+    self->reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(spec.qos), &self->listener_);
     if (self->reader_ == nullptr) {
       *error = "cannot create a reader on " + std::string(spec.name);
       return nullptr;
@@ -186,8 +182,7 @@ class Reader {
           ROVER_LOG_ERROR("{}: sample handler failed: {}", self->topic_name_, e.what());
         } catch (...) {
           errors.fetch_add(1);
-          ROVER_LOG_ERROR("{}: sample handler failed with a non-standard exception",
-                          self->topic_name_);
+          ROVER_LOG_ERROR("{}: sample handler failed with a non-standard exception", self->topic_name_);
         }
       }
     }

@@ -69,7 +69,7 @@ class Participant {
  public:
   /// Creates the participant; nullptr with *error filled on failure.
   [[nodiscard]] static std::unique_ptr<Participant> Create(const ParticipantOptions& options,
-                                                          std::string* error);
+                                                           std::string* error);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

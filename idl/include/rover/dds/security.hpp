@@ -27,9 +27,8 @@ using EnvLookup = std::function<const char*(const char*)>;
 /// ROS_SECURITY_ENCLAVE_OVERRIDE for the enclave. ROS_SECURITY_STRATEGY must be
 /// unset or Enforce. A kInvalidArgument Status on a contradiction (e.g. security
 /// enabled but no keystore, or no enclave).
-[[nodiscard]] Status ResolveSecurityOptions(const std::string& keystore_flag,
-                                            const std::string& enclave_flag, const EnvLookup& env,
-                                            SecurityOptions* out);
+[[nodiscard]] Status ResolveSecurityOptions(const std::string& keystore_flag, const std::string& enclave_flag,
+                                            const EnvLookup& env, SecurityOptions* out);
 
 /// Checks every file the enclave needs at `now_unix_s` (rover::security::VerifyEnclave);
 /// a kPermissionDenied Status with one "file: reason" line per problem.

@@ -95,8 +95,7 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options);
 /// a certificate for subject CN=<name> signed by the identity CA, permissions with
 /// `options.rules` signed by the permissions CA, and copies of the CA
 /// certificates and the governance.
-Status CreateEnclave(const std::string& keystore, const std::string& name,
-                     const EnclaveOptions& options);
+Status CreateEnclave(const std::string& keystore, const std::string& name, const EnclaveOptions& options);
 
 /// Re-signs governance.xml (after an edit) and copies it into every enclave.
 Status ResignGovernance(const std::string& keystore);
@@ -110,8 +109,8 @@ Status ResignGovernance(const std::string& keystore);
 [[nodiscard]] std::string GovernanceXml(int domain_min, int domain_max);
 /// Permissions XML for one subject (RFC 2253 text, as Fast DDS compares it).
 [[nodiscard]] std::string PermissionsXml(const std::string& grant_name, const std::string& subject,
-                                         const Rules& rules, const Validity& validity,
-                                         int domain_min, int domain_max);
+                                         const Rules& rules, const Validity& validity, int domain_min,
+                                         int domain_max);
 
 /// "2026-12-15T06:40:00" (UTC) <-> seconds since the epoch; -1 when unparsable.
 [[nodiscard]] std::string FormatUtc(int64_t unix_s);

@@ -26,15 +26,17 @@ using PublishSample =
 [[nodiscard]] bool IsPublishable(std::string_view topic);
 
 struct ConvertContext {
-  std::int64_t now_ns = 0;             ///< fills a missing stamp_ns (the bridge's clock)
+  std::int64_t now_ns = 0;  ///< fills a missing stamp_ns (the bridge's clock)
   std::string default_operator_id = "foxglove";
 };
 
 /// Converts one client message on `topic` with `encoding` ("json" or "cdr"). On any
 /// problem (bad JSON, unknown or wrong-typed fields, non-finite numbers, CDR that does
 /// not decode, a topic not publishable) returns nullopt and says why in *error.
-[[nodiscard]] std::optional<PublishSample> ConvertClientMessage(std::string_view topic, std::string_view encoding,
+[[nodiscard]] std::optional<PublishSample> ConvertClientMessage(std::string_view topic,
+                                                                std::string_view encoding,
                                                                 const std::byte* data, std::size_t size,
-                                                                const ConvertContext& context, std::string* error);
+                                                                const ConvertContext& context,
+                                                                std::string* error);
 
 }  // namespace rover::live

@@ -78,8 +78,8 @@ struct ParseError {
   std::string message;
 };
 
-using ClientOp = std::variant<SubscribeOp, UnsubscribeOp, ClientAdvertiseOp, ClientUnadvertiseOp, ClientMessageOp,
-                              UnsupportedOp, ParseError>;
+using ClientOp = std::variant<SubscribeOp, UnsubscribeOp, ClientAdvertiseOp, ClientUnadvertiseOp,
+                              ClientMessageOp, UnsupportedOp, ParseError>;
 
 /// Parses a text frame. Never throws; every malformed input is a ParseError.
 [[nodiscard]] ClientOp ParseClientText(std::string_view text);

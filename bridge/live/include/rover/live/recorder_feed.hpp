@@ -28,7 +28,7 @@ class RecorderFeed final : public record::SampleObserver {
  private:
   struct TopicEntry {
     Channel channel;
-    bool servable = false;    // has a schema
+    bool servable = false;  // has a schema
     bool advertised = false;
     int writers = 0;
   };

@@ -21,7 +21,7 @@ namespace rover::live {
 
 struct ServerOptions {
   std::string address = "127.0.0.1";  ///< bind address; loopback unless told otherwise
-  std::uint16_t port = 8765;           ///< 0 = any free port (see Server::port())
+  std::uint16_t port = 8765;          ///< 0 = any free port (see Server::port())
   std::string name = "rover-bridge";
   std::string tls_cert_path;  ///< PEM certificate chain; with tls_key_path: wss://
   std::string tls_key_path;   ///< PEM private key
@@ -54,8 +54,8 @@ struct ClientStats {
   std::uint32_t id = 0;
   std::string address;
   std::size_t subscriptions = 0;
-  std::uint64_t sent = 0;          ///< message-data frames queued to the socket
-  std::uint64_t dropped = 0;       ///< frames dropped at the send-buffer limit
+  std::uint64_t sent = 0;     ///< message-data frames queued to the socket
+  std::uint64_t dropped = 0;  ///< frames dropped at the send-buffer limit
   std::uint64_t bytes_sent = 0;
   std::size_t buffered_bytes = 0;  ///< unsent right now
   std::uint64_t statuses = 0;      ///< status messages sent to it
@@ -91,7 +91,8 @@ class Server {
   void RemoveChannel(std::uint32_t channel_id);
   /// Sends one sample to every client subscribed to the channel. Thread-safe, never
   /// blocks; cheap when nobody is subscribed.
-  void Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data, std::size_t size);
+  void Broadcast(std::uint32_t channel_id, std::uint64_t timestamp_ns, const std::byte* data,
+                 std::size_t size);
   [[nodiscard]] ServerStats Stats() const;
   /// Closes every connection and joins the network thread. Idempotent.
   void Stop();

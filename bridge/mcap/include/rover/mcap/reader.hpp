@@ -59,11 +59,11 @@ struct MessageView {
 };
 
 struct ReadMessagesStats {
-  std::uint64_t messages = 0;        ///< delivered to the callback
+  std::uint64_t messages = 0;  ///< delivered to the callback
   std::uint64_t chunks_read = 0;
-  std::uint64_t chunks_skipped = 0;  ///< corrupt ones, with skip_corrupt_chunks
+  std::uint64_t chunks_skipped = 0;            ///< corrupt ones, with skip_corrupt_chunks
   std::uint64_t unknown_channel_messages = 0;  ///< skipped: no Channel record precedes them
-  std::vector<std::string> errors;   ///< why each skipped chunk was skipped
+  std::vector<std::string> errors;             ///< why each skipped chunk was skipped
 };
 
 /// Return false to stop reading.
@@ -139,13 +139,15 @@ class Reader {
                      std::uint64_t summary_offset_start);
   std::string MissingFromSummary(bool have_chunk_indexes, bool have_stats) const;
   Status Scan();
-  Status Fetch(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& scratch, const std::uint8_t*& out);
+  Status Fetch(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& scratch,
+               const std::uint8_t*& out);
   Status RecordAt(std::uint64_t offset, std::vector<std::byte>& scratch, RecordView& out);
   Status ReadRecordAt(std::uint64_t offset, std::uint8_t& opcode, std::vector<std::uint8_t>& content);
   /// The block's records: in place (uncompressed, in memory) or decompressed into buffer.
-  Status LoadBlock(const Block& block, BlockBuffer& buffer, const std::uint8_t*& records, std::uint64_t& size);
-  Status ParseChunkHeader(const std::uint8_t* content, std::uint64_t length, std::uint64_t offset, ChunkIndex& out,
-                          std::uint64_t& records_pos, std::uint32_t& crc) const;
+  Status LoadBlock(const Block& block, BlockBuffer& buffer, const std::uint8_t*& records,
+                   std::uint64_t& size);
+  Status ParseChunkHeader(const std::uint8_t* content, std::uint64_t length, std::uint64_t offset,
+                          ChunkIndex& out, std::uint64_t& records_pos, std::uint32_t& crc) const;
   /// Adds a schema or channel record unless its id is known (the first one wins).
   /// Returns the id of a newly added channel, 0 otherwise.
   std::uint16_t AddSchemaOrChannel(std::uint8_t opcode, const std::uint8_t* data, std::uint64_t size);
@@ -176,7 +178,7 @@ class Reader {
   std::uint32_t summary_crc_ = 0;
   std::vector<std::string> warnings_;
   std::vector<std::byte> io_;
-  std::vector<std::byte> prefix_io_;  // record prefixes, apart from their content (no refill)
+  std::vector<std::byte> prefix_io_;            // record prefixes, apart from their content (no refill)
   std::shared_ptr<Decompressor> decompressor_;  // shared: Reader stays movable with it incomplete here
 };
 

@@ -32,8 +32,8 @@ struct RecoverReport {
   std::uint64_t input_size_bytes = 0;
   std::uint64_t bytes_lost = 0;  ///< [bytes] torn tail after the last intact record
   bool input_was_complete = false;
-  Timestamp first_log_time = 0;  ///< [ns]
-  Timestamp last_log_time = 0;   ///< [ns] the last message kept
+  Timestamp first_log_time = 0;    ///< [ns]
+  Timestamp last_log_time = 0;     ///< [ns] the last message kept
   std::vector<std::string> notes;  ///< what was wrong with the input
 };
 

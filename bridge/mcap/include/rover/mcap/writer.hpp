@@ -96,7 +96,7 @@ class Writer {
   Crc32Accumulator data_crc_;
   Crc32Accumulator summary_crc_;
   bool in_summary_ = false;
-  std::vector<Schema> schemas_;    // by id order of registration
+  std::vector<Schema> schemas_;  // by id order of registration
   std::vector<Channel> channels_;
   std::vector<ChunkIndex> chunk_indexes_;
   std::vector<AttachmentIndex> attachment_indexes_;
@@ -105,7 +105,7 @@ class Writer {
   // The open chunk: uncompressed records and, per channel id, (log_time, offset) pairs.
   std::vector<std::uint8_t> chunk_;
   std::vector<std::vector<std::pair<Timestamp, std::uint64_t>>> chunk_message_index_;
-  std::vector<bool> channel_known_;  // by channel id
+  std::vector<bool> channel_known_;            // by channel id
   std::vector<std::uint16_t> chunk_channels_;  // channel ids with entries in the open chunk
   Timestamp chunk_start_time_ = 0;
   Timestamp chunk_end_time_ = 0;

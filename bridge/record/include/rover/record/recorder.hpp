@@ -35,7 +35,8 @@ class SampleObserver {
   /// The number of writers matched to the topic's reader changed (0: it vanished).
   virtual void OnWriters(std::uint32_t index, int writers) = 0;
   /// One raw sample (CDR, encapsulation header included) with its receive time.
-  virtual void OnSample(std::uint32_t index, std::uint64_t log_time_ns, const std::vector<std::byte>& bytes) = 0;
+  virtual void OnSample(std::uint32_t index, std::uint64_t log_time_ns,
+                        const std::vector<std::byte>& bytes) = 0;
 };
 
 struct RecorderOptions {
@@ -82,7 +83,7 @@ struct RecorderStats {
   std::uint64_t written = 0;   ///< messages written to MCAP
   std::uint64_t dropped = 0;   ///< lost at a full queue
   std::uint64_t payload_bytes = 0;
-  std::uint64_t file_bytes = 0;  ///< [bytes] all files so far
+  std::uint64_t file_bytes = 0;        ///< [bytes] all files so far
   std::uint64_t queue_high_water = 0;  ///< most messages ever waiting
   std::size_t topics = 0;
   std::vector<std::string> files;
@@ -119,8 +120,8 @@ class Recorder {
 /// A participant like dds::Participant::Create makes, but not yet enabled: pass it to
 /// Recorder::Create, which enables it once its discovery listener is attached (else a
 /// writer discovered in between, on a busy host, would never be recorded).
-[[nodiscard]] std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
-                                                                        std::string* error);
+[[nodiscard]] std::unique_ptr<dds::Participant> CreateDisabledParticipant(
+    const dds::ParticipantOptions& options, std::string* error);
 
 /// The path of split file `index` of `path`: "a/rec.mcap", 2 -> "a/rec_002.mcap".
 [[nodiscard]] std::string SplitPath(const std::string& path, std::size_t index);

@@ -32,10 +32,10 @@ namespace rover::op {
                                                  uint64_t commands_sent, std::string input_source,
                                                  std::string input_detail);
 
-void ToIdl(const OutgoingCommand& command, const std::string& vehicle_id,
-           const std::string& operator_id, msg::BodyTwistCommand* out);
-void ToIdl(const OutgoingEstop& estop, const std::string& vehicle_id,
-           const std::string& operator_id, msg::EmergencyStop* out);
+void ToIdl(const OutgoingCommand& command, const std::string& vehicle_id, const std::string& operator_id,
+           msg::BodyTwistCommand* out);
+void ToIdl(const OutgoingEstop& estop, const std::string& vehicle_id, const std::string& operator_id,
+           msg::EmergencyStop* out);
 /// JPEG/PNG bytes as Foxglove's CompressedImage, stamped with the wall time.
 void ToIdl(const std::vector<uint8_t>& bytes, const std::string& format, int64_t wall_ns,
            const std::string& frame_id, foxglove::CompressedImage* out);

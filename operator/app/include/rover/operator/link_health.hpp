@@ -29,12 +29,12 @@ enum class LinkEvent { kNone, kLost, kRestored };
 
 struct LinkSnapshot {
   bool ever_received = false;
-  bool lost = false;                ///< true while LINK LOST (after a first state)
+  bool lost = false;  ///< true while LINK LOST (after a first state)
   double state_rate_hz = 0.0;
-  double state_age_s = -1.0;        ///< now - last state received; -1 = never
-  double latency_s = 0.0;           ///< last receive wall time - stamp_ns (includes clock offset)
-  double latency_max_s = 0.0;       ///< largest latency since start or the last restore
-  double command_age_s = -1.0;      ///< the vehicle's view of our commands (last state)
+  double state_age_s = -1.0;    ///< now - last state received; -1 = never
+  double latency_s = 0.0;       ///< last receive wall time - stamp_ns (includes clock offset)
+  double latency_max_s = 0.0;   ///< largest latency since start or the last restore
+  double command_age_s = -1.0;  ///< the vehicle's view of our commands (last state)
   uint64_t states_received = 0;
   uint64_t lost_events = 0;
 };
@@ -45,8 +45,7 @@ class LinkMonitor {
 
   /// A state arrived: receive times and the state's stamp_ns and command_age_s.
   /// Returns kRestored when it ends a LINK LOST period.
-  LinkEvent OnState(int64_t receive_mono_ns, int64_t receive_wall_ns, int64_t stamp_ns,
-                    double command_age_s);
+  LinkEvent OnState(int64_t receive_mono_ns, int64_t receive_wall_ns, int64_t stamp_ns, double command_age_s);
   /// Checks the timeout at now; returns kLost once when no state came for more
   /// than lost_timeout_s after at least one state was received (before the
   /// first state the link is "waiting", not lost).

@@ -22,8 +22,7 @@ class RenderSchedule {
   /// Periods from rates; 0 turns a stream off. The first snapshot is due one
   /// period after start (the start has nothing to show yet); video and frames
   /// are due at once.
-  RenderSchedule(int64_t start_mono_ns, double snapshot_period_s, double video_fps,
-                 double frames_hz);
+  RenderSchedule(int64_t start_mono_ns, double snapshot_period_s, double video_fps, double frames_hz);
   /// What is due at now; each due stream advances to its next deadline (a late
   /// poll yields one render, not a burst).
   RenderDue Poll(int64_t now_mono_ns);

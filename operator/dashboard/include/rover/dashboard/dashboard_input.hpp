@@ -78,7 +78,7 @@ struct ConfidenceView {
   std::array<double, 3> pod_slip_mps{kNoData, kNoData, kNoData};  ///< + = wheels faster than the axle
   std::array<bool, 3> pod_slipping{false, false, false};
   std::array<double, 3> gamma_sigma_rad{kNoData, kNoData, kNoData};  ///< 1-sigma of each contact angle
-  bool estimate_uncertain = false;  ///< the vehicle drives degraded on it
+  bool estimate_uncertain = false;                                   ///< the vehicle drives degraded on it
 };
 
 /// rover::msg::VehicleState.
@@ -97,10 +97,8 @@ struct VehicleView {
   TwistView measured;
   double slip_residual_mps = kNoData;
   double saturation_scale = kNoData;
-  std::array<double, 6> wheel_rate_command_radps{kNoData, kNoData, kNoData,
-                                                 kNoData, kNoData, kNoData};
-  std::array<double, 6> wheel_rate_measured_radps{kNoData, kNoData, kNoData,
-                                                  kNoData, kNoData, kNoData};
+  std::array<double, 6> wheel_rate_command_radps{kNoData, kNoData, kNoData, kNoData, kNoData, kNoData};
+  std::array<double, 6> wheel_rate_measured_radps{kNoData, kNoData, kNoData, kNoData, kNoData, kNoData};
   EndPodView front;  ///< pod 1
   EndPodView rear;   ///< pod 2
   double gamma0_rad = kNoData;
@@ -164,8 +162,8 @@ struct LinkHealth {
   double state_age_s = kNoData;      ///< now - last state received
   double command_rate_hz = kNoData;  ///< operator's own publish rate
   uint64_t commands_sent = 0;
-  std::string input_source;          ///< "mission", "keyboard", "joystick"
-  std::string input_detail;          ///< e.g. "segment 3/7", speed line
+  std::string input_source;  ///< "mission", "keyboard", "joystick"
+  std::string input_detail;  ///< e.g. "segment 3/7", speed line
 };
 
 /// One point of the timelines.

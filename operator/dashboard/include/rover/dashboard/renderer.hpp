@@ -52,14 +52,14 @@ struct Layout {
   /// The ellipse overlay: a square around the body origin O in the side view
   /// that contains both ellipses (drawn clipped to side_view).
   cv::Rect ellipse_overlay;
-  cv::Point2d ellipse_center_px;   ///< O in image pixels
-  double px_per_newton = 0.0;      ///< force ellipse scale (0 = not drawn)
-  double px_per_newton_meter = 0.0;///< moment ellipse scale (0 = not drawn)
+  cv::Point2d ellipse_center_px;     ///< O in image pixels
+  double px_per_newton = 0.0;        ///< force ellipse scale (0 = not drawn)
+  double px_per_newton_meter = 0.0;  ///< moment ellipse scale (0 = not drawn)
   /// Rotation of B's x-z plane in the image [rad]: the ellipses are drawn in
   /// B, so an ellipse axis at elevation e in B appears at elevation
   /// e - body_pitch in the image (image y points down).
   double body_pitch_rad = 0.0;
-  double px_per_meter = 0.0;       ///< side view scale
+  double px_per_meter = 0.0;  ///< side view scale
   /// Half angle of the gamma 1-sigma band drawn at each contact direction
   /// [rad], per pod [front, central, rear]; 0 = not drawn.
   std::array<double, 3> gamma_band_half_angle_rad{0.0, 0.0, 0.0};
@@ -72,8 +72,8 @@ struct Layout {
 /// used by anything else inside the overlay region.
 namespace colors {
 inline const cv::Scalar kBackground{24, 24, 24};
-inline const cv::Scalar kForceEllipse{255, 0, 255};   // magenta
-inline const cv::Scalar kMomentEllipse{255, 255, 0};  // cyan
+inline const cv::Scalar kForceEllipse{255, 0, 255};    // magenta
+inline const cv::Scalar kMomentEllipse{255, 255, 0};   // cyan
 inline const cv::Scalar kUncertainBadge{0, 120, 255};  // orange
 }  // namespace colors
 

@@ -18,8 +18,8 @@ struct BodyTwist {
   double vz_mps = 0.0;
 
   [[nodiscard]] bool IsZero() const {
-    return wx_radps == 0.0 && wy_radps == 0.0 && wz_radps == 0.0 && vx_mps == 0.0 &&
-           vy_mps == 0.0 && vz_mps == 0.0;
+    return wx_radps == 0.0 && wy_radps == 0.0 && wz_radps == 0.0 && vx_mps == 0.0 && vy_mps == 0.0 &&
+           vz_mps == 0.0;
   }
   friend bool operator==(const BodyTwist& a, const BodyTwist& b) {
     return a.wx_radps == b.wx_radps && a.wy_radps == b.wy_radps && a.wz_radps == b.wz_radps &&

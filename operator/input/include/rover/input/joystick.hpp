@@ -17,8 +17,8 @@ struct JoystickEvent {
   uint32_t time_ms = 0;  ///< driver timestamp [ms], arbitrary origin
   int16_t value = 0;     ///< axis -32767..32767, button 0/1
   Type type = Type::kUnknown;
-  uint8_t number = 0;    ///< axis or button index
-  bool init = false;     ///< JS_EVENT_INIT: initial state sent on open, not a user action
+  uint8_t number = 0;  ///< axis or button index
+  bool init = false;   ///< JS_EVENT_INIT: initial state sent on open, not a user action
 };
 
 /// Where joystick bytes come from (a device fd in the app, a buffer in tests).
@@ -52,14 +52,14 @@ struct AxisMapping {
 };
 
 struct JoystickTeleopOptions {
-  AxisMapping vx{1, -0.5};   ///< left stick vertical -> vx [m/s]
-  AxisMapping wz{0, -1.0};   ///< left stick horizontal -> wz [rad/s] (left = +wz)
-  AxisMapping vz{4, -0.1};   ///< right stick vertical -> vz [m/s]
-  AxisMapping wy{-1, 0.0};   ///< pitch rate [rad/s], unmapped by default
-  double deadzone = 0.1;     ///< fraction of full scale treated as 0, then rescaled
-  int deadman_button = 4;    ///< must be held to drive (LB on common pads)
-  int estop_button = 1;      ///< press engages the e-stop (-1 = none)
-  int clear_estop_button = 7;///< press clears the e-stop (-1 = none)
+  AxisMapping vx{1, -0.5};     ///< left stick vertical -> vx [m/s]
+  AxisMapping wz{0, -1.0};     ///< left stick horizontal -> wz [rad/s] (left = +wz)
+  AxisMapping vz{4, -0.1};     ///< right stick vertical -> vz [m/s]
+  AxisMapping wy{-1, 0.0};     ///< pitch rate [rad/s], unmapped by default
+  double deadzone = 0.1;       ///< fraction of full scale treated as 0, then rescaled
+  int deadman_button = 4;      ///< must be held to drive (LB on common pads)
+  int estop_button = 1;        ///< press engages the e-stop (-1 = none)
+  int clear_estop_button = 7;  ///< press clears the e-stop (-1 = none)
 };
 
 /// Joystick state -> Command. The deadman must be pressed by the user after

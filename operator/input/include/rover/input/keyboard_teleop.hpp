@@ -18,12 +18,12 @@
 namespace rover::input {
 
 struct KeyboardTeleopOptions {
-  double linear_speed_mps = 0.5;     ///< initial |vx| for a motion key (teleop default)
-  double angular_speed_radps = 1.0;  ///< initial |wz|
-  double vertical_fraction = 0.2;    ///< |vz| = vertical_fraction * linear speed (t/b keys)
-  double max_linear_speed_mps = 2.0;      ///< q/w never step above this
+  double linear_speed_mps = 0.5;      ///< initial |vx| for a motion key (teleop default)
+  double angular_speed_radps = 1.0;   ///< initial |wz|
+  double vertical_fraction = 0.2;     ///< |vz| = vertical_fraction * linear speed (t/b keys)
+  double max_linear_speed_mps = 2.0;  ///< q/w never step above this
   double max_angular_speed_radps = 3.0;
-  double min_speed = 0.01;                ///< z/x/c never step below this (m/s or rad/s)
+  double min_speed = 0.01;  ///< z/x/c never step below this (m/s or rad/s)
   double speed_step_up = 1.1;
   double speed_step_down = 0.9;
   /// Motion stops this long after the last motion key [s] (key-repeat timeout).

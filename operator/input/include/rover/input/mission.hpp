@@ -72,8 +72,7 @@ struct MissionParseResult {
 };
 
 /// Parses a whole script. Never throws, accepts any bytes (CRLF, tabs, NUL).
-[[nodiscard]] MissionParseResult ParseMission(std::string_view text,
-                                              const MissionParseOptions& options = {});
+[[nodiscard]] MissionParseResult ParseMission(std::string_view text, const MissionParseOptions& options = {});
 
 /// What the player wants published at one instant.
 struct MissionOutput {

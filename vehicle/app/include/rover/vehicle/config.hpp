@@ -14,12 +14,12 @@
 namespace rover::vehicle {
 
 struct SimConfig {
-  std::string course = "flat";   ///< built-in course name or a terrain file path
+  std::string course = "flat";  ///< built-in course name or a terrain file path
   uint32_t seed = 1;
   bool sensor_noise = true;
-  bool joint_encoders = true;    ///< simulate passive-joint encoders
+  bool joint_encoders = true;                                   ///< simulate passive-joint encoders
   double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = course start
-  double rate_hz = 200.0;        ///< sensor/plant rate (substeps of the control loop)
+  double rate_hz = 200.0;  ///< sensor/plant rate (substeps of the control loop)
 };
 
 /// The ROS 2 standard outputs (docs/ROS2.md): frame names per REP-105.
@@ -27,7 +27,7 @@ struct RosConfig {
   bool enabled = true;
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
-  std::string frame_prefix;            ///< prepended to every robot frame and joint name
+  std::string frame_prefix;                    ///< prepended to every robot frame and joint name
   std::string robot_name = "roverlink_rover";  ///< the URDF's robot name
 };
 
@@ -48,9 +48,9 @@ struct VehicleConfig {
   /// Pin the loop thread to this CPU (-1 = no pinning); with real-time scheduling, a
   /// CPU that the busy interrupts do not go to (docs/CONTROL.md).
   int loop_cpu = -1;
-  control::ControllerConfig control;   ///< vehicle_id is kept equal to the one above
+  control::ControllerConfig control;  ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
-  std::string plant = "sim";           ///< "sim" (built-in simulator) or "dds" (drivers)
+  std::string plant = "sim";  ///< "sim" (built-in simulator) or "dds" (drivers)
   SimConfig sim;
   bool estimator_use_joint_encoders = true;
   /// Contact-angle observer settings (rover::estimator::EstimatorOptions). The
@@ -72,8 +72,8 @@ struct VehicleConfig {
   double estimate_uncertain_exit_rad = DegToRad(5.0);
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
-  double climb_step_height_m = 0.40;   ///< step height the published climb margin assumes
-  double duration_s = 0.0;             ///< stop after this long (0 = until a signal)
+  double climb_step_height_m = 0.40;  ///< step height the published climb margin assumes
+  double duration_s = 0.0;            ///< stop after this long (0 = until a signal)
   std::string log_level = "info";
   /// rt/cmd_vel as geometry_msgs/msg/TwistStamped (stamp checked) instead of Twist.
   bool cmd_vel_stamped = false;

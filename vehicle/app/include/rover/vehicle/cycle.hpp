@@ -28,7 +28,7 @@ struct ConfigurationEstimate {
   model::Configuration config;  ///< what the model uses this cycle
   PodEstimate front;
   PodEstimate rear;
-  bool valid = false;           ///< false until the estimator has seen sensor data
+  bool valid = false;  ///< false until the estimator has seen sensor data
   /// Per pod [central, front, rear]: estimated longitudinal slip [m/s] and gamma
   /// 1-sigma [rad] (estimator::EstimatorOutput; zero from the truth source).
   std::array<double, 3> slip_mps{};
@@ -50,17 +50,17 @@ class ConfigurationSource {
 
 struct CycleOutput {
   control::ControlOutput control;
-  model::InverseResult inverse;       ///< wheel rates commanded (after saturation)
+  model::InverseResult inverse;  ///< wheel rates commanded (after saturation)
   model::WheelRates wheel_command_radps = model::WheelRates::Zero();
   bool wheels_enabled = false;
   model::WheelRates wheel_measured_radps = model::WheelRates::Zero();
-  model::ForwardResult forward;       ///< measured twist and slip residual
+  model::ForwardResult forward;  ///< measured twist and slip residual
   model::TractionResult traction;
   model::ClimbCheck climb;
   ConfigurationEstimate estimate;
   /// The estimate is uncertain beyond the configured threshold (the controller drives degraded).
   bool estimate_uncertain = false;
-  hw::Health plant;                   ///< as the loop saw it this cycle
+  hw::Health plant;  ///< as the loop saw it this cycle
   /// Accumulated wheel angles of the newest encoder sample and its plant time
   /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
   std::array<double, model::kNumWheels> wheel_angle_rad{};
@@ -126,10 +126,9 @@ class VehicleCycle {
   /// `estimate`, the fail-safe gates (e-stop, plant health, estimate valid; the mode
   /// and detail say why), the wheel shaping over `step_s` and the singular flag's
   /// hysteresis for the next controller step.
-  void GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant,
-                    double step_s, control::ControlOutput* control,
-                    model::InverseResult* inverse, model::WheelRates* wheel_command_radps,
-                    bool* wheels_enabled);
+  void GateAndShape(const ConfigurationEstimate& estimate, const hw::Health& plant, double step_s,
+                    control::ControlOutput* control, model::InverseResult* inverse,
+                    model::WheelRates* wheel_command_radps, bool* wheels_enabled);
 
   VehicleConfig config_;
   const Clock& clock_;
@@ -138,7 +137,7 @@ class VehicleCycle {
   CycleOutput out_;
   bool last_singular_ = false;
   control::WheelShaper wheel_shaper_;  ///< acceleration limit, singular hysteresis
-  bool uncertain_ = false;  ///< gamma uncertainty beyond the threshold (hysteresis)
+  bool uncertain_ = false;             ///< gamma uncertainty beyond the threshold (hysteresis)
   hw::SensorFrame last_frame_;
   bool has_frame_ = false;
   model::InverseResult rehearsal_;  ///< Rehearse()'s result, kept so it is computed

@@ -40,11 +40,11 @@ enum class Mode { kStarting, kDriving, kStopped, kStoppedNoCommand, kEstop, kDeg
 
 enum class Verdict {
   kAccepted,
-  kClamped,        ///< accepted, some axis clamped to its limit
-  kNonFinite,      ///< rejected: NaN/Inf (source commands zero)
-  kStale,          ///< rejected: stamp too old or in the future (source commands zero)
-  kOldSeq,         ///< ignored: seq not newer than the last accepted
-  kOtherVehicle,   ///< ignored: addressed to another vehicle_id
+  kClamped,       ///< accepted, some axis clamped to its limit
+  kNonFinite,     ///< rejected: NaN/Inf (source commands zero)
+  kStale,         ///< rejected: stamp too old or in the future (source commands zero)
+  kOldSeq,        ///< ignored: seq not newer than the last accepted
+  kOtherVehicle,  ///< ignored: addressed to another vehicle_id
 };
 [[nodiscard]] const char* VerdictName(Verdict verdict);
 
@@ -53,10 +53,10 @@ enum class Source { kNone, kRoverCmd, kCmdVel };
 
 struct ControllerConfig {
   std::string vehicle_id = "rover1";
-  double cmd_timeout_s = 0.25;       ///< rt/rover/cmd: no valid sample this long -> stop
-  double cmd_vel_timeout_s = 0.25;   ///< rt/cmd_vel
-  double max_stamp_age_s = 0.5;      ///< at arrival; older -> stale
-  double max_stamp_future_s = 0.5;   ///< clock skew tolerance; further ahead -> stale
+  double cmd_timeout_s = 0.25;      ///< rt/rover/cmd: no valid sample this long -> stop
+  double cmd_vel_timeout_s = 0.25;  ///< rt/cmd_vel
+  double max_stamp_age_s = 0.5;     ///< at arrival; older -> stale
+  double max_stamp_future_s = 0.5;  ///< clock skew tolerance; further ahead -> stale
   int rover_cmd_priority = 100;
   int cmd_vel_priority = 10;
   TwistLimits limits;
@@ -83,11 +83,11 @@ struct Counters {
 
 struct ControlOutput {
   Mode mode = Mode::kStarting;
-  const char* detail = "";      ///< static text: why this mode
+  const char* detail = "";          ///< static text: why this mode
   Twist commanded = Twist::Zero();  ///< selected source's twist (validated, unclamped)
   Twist limited = Twist::Zero();    ///< after clamp and rate limits (operator terms: the vehicle
                                     ///< lays forward onto the central ground for the model)
-  bool zero_now = false;        ///< e-stop: wheel rates to zero this cycle, no ramp
+  bool zero_now = false;            ///< e-stop: wheel rates to zero this cycle, no ramp
   Source source = Source::kNone;
   double command_age_s = -1.0;  ///< since the last accepted command; -1 = never
   uint64_t last_command_seq = 0;
@@ -116,7 +116,7 @@ class Controller {
     bool has_sample = false;
     int64_t arrival_mono_ns = 0;
     int64_t arrival_wall_ns = 0;
-    int64_t stamp_ns = 0;          // sender stamp (rover/cmd), arrival wall time (cmd_vel)
+    int64_t stamp_ns = 0;  // sender stamp (rover/cmd), arrival wall time (cmd_vel)
     Twist twist = Twist::Zero();
     bool enable = false;
     const char* stop_reason = "";  // why enable is false
@@ -137,7 +137,7 @@ class Controller {
   bool degraded_by_uncertainty_ = false;  ///< the last trigger was the estimate, not B
   Source last_source_ = Source::kNone;
   bool ever_commanded_ = false;
-  bool latched_ = false;           // watchdog or e-stop clear: waiting for a fresh enable
+  bool latched_ = false;                // watchdog or e-stop clear: waiting for a fresh enable
   bool latch_needs_rover_cmd_ = false;  // e-stop clears need rt/rover/cmd to re-arm
   int64_t latch_wall_ns_ = 0;
   bool estop_ = false;

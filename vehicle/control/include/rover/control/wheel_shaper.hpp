@@ -30,8 +30,8 @@ class WheelShaper {
   /// One cycle: `target` the model's rates, `model_singular` and `b_min_abs` from the
   /// same evaluation, `enabled` false for a fail-safe zero, `driving` false for an
   /// unshaped stop ramp. Returns the command.
-  const WheelVector& Step(const WheelVector& target, bool model_singular, double b_min_abs,
-                          bool enabled, double dt_s, bool driving = true);
+  const WheelVector& Step(const WheelVector& target, bool model_singular, double b_min_abs, bool enabled,
+                          double dt_s, bool driving = true);
 
   [[nodiscard]] const WheelVector& command() const { return command_; }
   /// The singular flag with hysteresis.

@@ -39,7 +39,7 @@ struct EstimatorOptions {
   double dropout_angle_density = 0.15;
   /// Chi-square gates (p = 0.001) for 1, 2 and 3 measured components.
   std::array<double, 3> gate_chi2{10.83, 13.82, 16.27};
-  int gate_reset_after = 40;  ///< consecutive rejections that re-open the covariance
+  int gate_reset_after = 40;           ///< consecutive rejections that re-open the covariance
   double gate_reset_sigma_rad = 0.35;  ///< sigma added to alpha and beta when re-opening
   double initial_sigma_rad = 0.35;
   double initial_rate_sigma_radps = 0.5;
@@ -89,7 +89,7 @@ struct EstimatorOptions {
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
   /// when the specific force is within 2 % of g and the fused velocity is steady).
   double inertial_tilt_time_constant_s = 5.0;
-  double body_tilt_gain = 0.02;   ///< complementary filter gain (accel vs gyro)
+  double body_tilt_gain = 0.02;  ///< complementary filter gain (accel vs gyro)
   /// The accelerometers measure the motion acceleration of their points too (a real
   /// IMU; the simulator's default): tilt updates compare the pod with the body sample
   /// of the same instant, corrected for the pod's centripetal acceleration, with a
@@ -164,15 +164,14 @@ class Estimator {
   bool Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovation,
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
   void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
-  void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok,
-                 const Eigen::Vector3d& u_B);
+  void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok, const Eigen::Vector3d& u_B);
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
   void Publish(double stamp_s);
 
   EstimatorOptions options_;
-  std::array<PodFilter, 3> pods_;  ///< [1], [2] used
-  Eigen::Vector3d g_B_ = Eigen::Vector3d::UnitZ();  ///< filtered unit "up" in B
+  std::array<PodFilter, 3> pods_;                       ///< [1], [2] used
+  Eigen::Vector3d g_B_ = Eigen::Vector3d::UnitZ();      ///< filtered unit "up" in B
   Eigen::Vector3d u_B_raw_ = Eigen::Vector3d::UnitZ();  ///< this frame's unit specific force
   double raw_body_norm_ = 9.81;
   bool raw_body_ok_ = false;
@@ -185,7 +184,7 @@ class Estimator {
   std::array<bool, 3> imu_ok_{};
   Eigen::Vector2d v_O_H_ = Eigen::Vector2d::Zero();
   bool v_init_ = false;
-  Eigen::Vector2d v_I_ = Eigen::Vector2d::Zero();     ///< inertial velocity of O in H
+  Eigen::Vector2d v_I_ = Eigen::Vector2d::Zero();  ///< inertial velocity of O in H
   /// The inertial filter: x = [v_O (2), acceleration bias (2)] in H, its covariance, the
   /// inertial attitude (unit up in B, gyro-propagated) and the fused acceleration.
   Vec4 xi_ = Vec4::Zero();

@@ -10,7 +10,7 @@ namespace rover::hw {
 
 /// One strap-down IMU sample, in the IMU's own frame (B for the body IMU, Pj for pod j).
 struct ImuSample {
-  bool valid = false;                                   ///< false during a dropout
+  bool valid = false;                                    ///< false during a dropout
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  ///< angular velocity of the frame in W
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  ///< specific force (+g up at rest)
 };

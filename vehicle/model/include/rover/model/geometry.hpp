@@ -40,10 +40,10 @@ struct Geometry {
   double central_mass_kg = 50.0;
   EndPodGeometry front{Eigen::Vector3d::Zero(), Eigen::Vector3d{0.55, 0.0, 0.12}, 50.0};
   EndPodGeometry rear{Eigen::Vector3d::Zero(), Eigen::Vector3d{-0.55, 0.0, 0.12}, 50.0};
-  double friction_mu = 0.6;                 ///< wheel-ground friction (paper)
-  double gravity_mps2 = 9.8;                ///< g used by the statics checks
-  double wheel_rate_limit_radps = 8.0;      ///< per-wheel |theta_dot| limit (motor)
-  double wheel_torque_limit_nm = 40.0;      ///< per-wheel |tau| limit (ellipsoid scale)
+  double friction_mu = 0.6;             ///< wheel-ground friction (paper)
+  double gravity_mps2 = 9.8;            ///< g used by the statics checks
+  double wheel_rate_limit_radps = 8.0;  ///< per-wheel |theta_dot| limit (motor)
+  double wheel_torque_limit_nm = 40.0;  ///< per-wheel |tau| limit (ellipsoid scale)
 
   [[nodiscard]] const EndPodGeometry& end_pod(int j) const { return j == kFrontPod ? front : rear; }
   [[nodiscard]] EndPodGeometry& end_pod(int j) { return j == kFrontPod ? front : rear; }

@@ -43,15 +43,15 @@ struct ModelOptions {
 /// matching (scaled) actuated rate vector (wz1, vx1, wz0, vx0, wz2, vx2).
 struct InverseResult {
   WheelRates wheel_rates_radps = WheelRates::Zero();
-  Vector6 qa = Vector6::Zero();          ///< [rad/s, m/s] alternating
-  Vector6 b_diag = Vector6::Zero();      ///< B's diagonal
-  double saturation_scale = 1.0;         ///< in (0, 1]: factor applied to all six rates
+  Vector6 qa = Vector6::Zero();      ///< [rad/s, m/s] alternating
+  Vector6 b_diag = Vector6::Zero();  ///< B's diagonal
+  double saturation_scale = 1.0;     ///< in (0, 1]: factor applied to all six rates
   bool saturated = false;
-  bool singular = false;                 ///< some |B_ii| < tol or D ill-conditioned
-  std::uint8_t singular_rows = 0;        ///< bit i: q_a row i zeroed (|B_ii| < tol)
-  double b_min_abs = 0.0;                ///< min_i |B_ii|
-  double d_condition = 0.0;              ///< sigma_1 / sigma_4 of D (4 controllable rates)
-  int d_rank = 0;                        ///< numerical rank of D
+  bool singular = false;           ///< some |B_ii| < tol or D ill-conditioned
+  std::uint8_t singular_rows = 0;  ///< bit i: q_a row i zeroed (|B_ii| < tol)
+  double b_min_abs = 0.0;          ///< min_i |B_ii|
+  double d_condition = 0.0;        ///< sigma_1 / sigma_4 of D (4 controllable rates)
+  int d_rank = 0;                  ///< numerical rank of D
   /// The twist or the configuration had a NaN/Inf: all outputs are zero.
   bool invalid_input = false;
 };
@@ -86,10 +86,10 @@ struct InverseResult {
 
 /// Result of the forward model (odometry and slip).
 struct ForwardResult {
-  Twist V_WB_B;                          ///< least-squares twist in the controllable subspace
-  Vector6 residual = Vector6::Zero();    ///< B Ja theta_dot - D V (slip; zero without slip)
+  Twist V_WB_B;                        ///< least-squares twist in the controllable subspace
+  Vector6 residual = Vector6::Zero();  ///< B Ja theta_dot - D V (slip; zero without slip)
   double residual_norm = 0.0;
-  int rank = 0;                          ///< dimension of the controllable subspace used
+  int rank = 0;  ///< dimension of the controllable subspace used
 };
 
 /// Forward model (MODEL.md "Forward model"): solves B Ja theta_dot = D V in least
@@ -115,19 +115,18 @@ struct SagittalEllipse {
 
 /// Statics and traction (MODEL.md "Statics and the traction ellipsoid", paper §3).
 struct TractionResult {
-  Matrix6 G = Matrix6::Zero();   ///< F_B = G tau, G = D^T B^-1 Ja^-T (singular rows' B^-1 -> 0)
-  Ellipsoid3 force;              ///< rows fx, fy, fz of G, scaled by the torque limit
-  Ellipsoid3 moment;             ///< rows mx, my, mz of G, scaled by the torque limit
-  SagittalEllipse sagittal;      ///< rows fx, fz of G, scaled by the torque limit
-  double sigma = 0.0;            ///< paper eq. 12 for |tau| <= 1: sqrt(det(Gf Gf^T)) [1/m^2]
-  double sigma_c = 0.0;          ///< contact-direction index sqrt(det(A A^T)), A = [t1 t0 t2]
-  bool singular = false;         ///< some |B_ii| < tol (those columns of G are zero)
+  Matrix6 G = Matrix6::Zero();  ///< F_B = G tau, G = D^T B^-1 Ja^-T (singular rows' B^-1 -> 0)
+  Ellipsoid3 force;             ///< rows fx, fy, fz of G, scaled by the torque limit
+  Ellipsoid3 moment;            ///< rows mx, my, mz of G, scaled by the torque limit
+  SagittalEllipse sagittal;     ///< rows fx, fz of G, scaled by the torque limit
+  double sigma = 0.0;           ///< paper eq. 12 for |tau| <= 1: sqrt(det(Gf Gf^T)) [1/m^2]
+  double sigma_c = 0.0;         ///< contact-direction index sqrt(det(A A^T)), A = [t1 t0 t2]
+  bool singular = false;        ///< some |B_ii| < tol (those columns of G are zero)
   std::uint8_t singular_rows = 0;
 };
 
 [[nodiscard]] TractionResult Traction(const Geometry& geometry, const Configuration& config,
-                                      double torque_limit_nm,
-                                      const ModelOptions& options = ModelOptions{});
+                                      double torque_limit_nm, const ModelOptions& options = ModelOptions{});
 [[nodiscard]] TractionResult Traction(const Geometry& geometry, const ReciprocalSystem& rs,
                                       const Configuration& config, double torque_limit_nm,
                                       const ModelOptions& options = ModelOptions{});
@@ -138,7 +137,7 @@ struct TractionResult {
 
 /// Loads of the step-climb check [N].
 struct ClimbLoads {
-  double front_pod_load_n = 0.0;    ///< P: weight carried by the front pod
+  double front_pod_load_n = 0.0;       ///< P: weight carried by the front pod
   double pushing_normal_load_n = 0.0;  ///< normal load on the wheels that push (central + rear)
 };
 /// Loads from the geometry's masses and g (each pod carries its own weight).
@@ -156,17 +155,16 @@ struct ClimbCheck {
   double h_m = 0.0;               ///< contact height above the pivot
   double lever_l_m = 0.0;         ///< L: horizontal pivot-to-axle distance of the front pod
   bool climbable = false;
-  bool eq11_valid = false;        ///< step_height >= R (contact on the vertical face)
+  bool eq11_valid = false;  ///< step_height >= R (contact on the vertical face)
 };
-[[nodiscard]] ClimbCheck StepClimb(const Geometry& geometry, double step_height_m,
-                                   const ClimbLoads& loads);
+[[nodiscard]] ClimbCheck StepClimb(const Geometry& geometry, double step_height_m, const ClimbLoads& loads);
 
 /// Planar flat-ground closed form (paper eq. 10 and control model, MODEL.md check 1):
 /// alpha = beta = gamma = 0; wz_j = wz, vx1 = vx + tan(lambda1) vz, vx0 = vx - a0 wy,
 /// vx2 = vx + tan(lambda2) vz, then Ja^-1. No saturation. For the benchmark and as
 /// the reference of the general model.
-[[nodiscard]] WheelRates PlanarFlatWheelRates(const Geometry& geometry, double vx_mps,
-                                              double vz_mps, double wy_radps, double wz_radps);
+[[nodiscard]] WheelRates PlanarFlatWheelRates(const Geometry& geometry, double vx_mps, double vz_mps,
+                                              double wy_radps, double wz_radps);
 /// tan(lambda_j) of the flat configuration: elevation of the line G_j -> J_j.
 [[nodiscard]] double FlatTanLambda(const Geometry& geometry, int pod);
 /// a0: height of O above G0 on flat ground [m].

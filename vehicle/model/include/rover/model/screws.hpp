@@ -14,16 +14,15 @@ namespace rover::model {
 
 /// Kinematic frames of one pod in B, for the current configuration.
 struct PodFrames {
-  RigidTransform X_BK;            ///< contact frame K_j (origin C_j) in B
-  Eigen::Vector3d p_OC_B;         ///< axle midpoint C_j [m]
-  Eigen::Vector3d p_OG_B;         ///< contact point G_j = C_j - R z_K [m]
-  Eigen::Vector3d p_OJ_B;         ///< pivot J_j (zero for the central pod) [m]
-  Eigen::Vector3d x_link_B;       ///< roll-joint axis x_link = Ry(alpha) x (end pods)
+  RigidTransform X_BK;       ///< contact frame K_j (origin C_j) in B
+  Eigen::Vector3d p_OC_B;    ///< axle midpoint C_j [m]
+  Eigen::Vector3d p_OG_B;    ///< contact point G_j = C_j - R z_K [m]
+  Eigen::Vector3d p_OJ_B;    ///< pivot J_j (zero for the central pod) [m]
+  Eigen::Vector3d x_link_B;  ///< roll-joint axis x_link = Ry(alpha) x (end pods)
 };
 
 /// Frames of pod j (0 central, 1 front, 2 rear). R_BP = Ry(alpha) Rx(beta), R_PK = Ry(gamma).
-[[nodiscard]] PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config,
-                                         int pod);
+[[nodiscard]] PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config, int pod);
 
 /// Unit twists of one limb at O in B, in MODEL.md's order $1..$6:
 /// $1 lateral slip, $2 pitch over the contact line, $3 yaw (wz, actuated),
@@ -33,8 +32,7 @@ struct LimbScrews {
   std::array<Twist, 6> screws;
   int count = 6;
 };
-[[nodiscard]] LimbScrews ComputeLimbScrews(const Geometry& geometry, const Configuration& config,
-                                           int pod);
+[[nodiscard]] LimbScrews ComputeLimbScrews(const Geometry& geometry, const Configuration& config, int pod);
 
 /// B (diagonal) and D of B q_a = D V_WB_B (MODEL.md eqs. 5-9).
 /// Normalisation: an end-pod row W_ij is scaled to unit 6-norm when referred to the
@@ -42,9 +40,9 @@ struct LimbScrews {
 /// beta = 0 and "unit force" for W4; central rows are the paper's unit couple about
 /// z_K0 and unit force along x_K0 through G0. Signs make B_ii >= 0.
 struct ReciprocalSystem {
-  std::array<Wrench, 6> rows;    ///< W_ij at O in B, q_a order
+  std::array<Wrench, 6> rows;  ///< W_ij at O in B, q_a order
   Vector6 b_diag = Vector6::Zero();
-  Matrix6 D = Matrix6::Zero();   ///< rows[i].coeffs() transposed, [m; f] columns
+  Matrix6 D = Matrix6::Zero();  ///< rows[i].coeffs() transposed, [m; f] columns
   /// Bit i set: the reciprocal space of row i was not one-dimensional (the limb's
   /// other screws are dependent, e.g. gamma_j = -90 deg); the row is a fallback.
   std::uint8_t degenerate_rows = 0;
@@ -55,8 +53,7 @@ struct ReciprocalSystem {
 /// W4j = [a u; b1 x_K + b3 z_K] at J_j reciprocal to $1,$2,$3,$5,$6, the
 /// coefficients being the cross product of the two remaining linear conditions.
 /// With p_JC_P.y = 0 W4j is the pure force along G_j J_j (cos lambda_j = B).
-[[nodiscard]] ReciprocalSystem ComputeReciprocalSystem(const Geometry& geometry,
-                                                       const Configuration& config);
+[[nodiscard]] ReciprocalSystem ComputeReciprocalSystem(const Geometry& geometry, const Configuration& config);
 
 /// Numeric construction for the end pods: null space of the 5x6 matrix of the limb's
 /// other twists (fixed-size JacobiSVD), normalised as above. The central rows are the

@@ -48,9 +48,7 @@ class SpatialVector {
  public:
   SpatialVector() : coeffs_(Vector6::Zero()) {}
   explicit SpatialVector(const Vector6& angular_linear) : coeffs_(angular_linear) {}
-  SpatialVector(const Eigen::Vector3d& angular, const Eigen::Vector3d& linear) {
-    coeffs_ << angular, linear;
-  }
+  SpatialVector(const Eigen::Vector3d& angular, const Eigen::Vector3d& linear) { coeffs_ << angular, linear; }
 
   [[nodiscard]] Eigen::VectorBlock<const Vector6, 3> angular() const { return coeffs_.head<3>(); }
   [[nodiscard]] Eigen::VectorBlock<Vector6, 3> angular() { return coeffs_.head<3>(); }
@@ -96,8 +94,7 @@ using Wrench = SpatialVector<WrenchTag>;
 class RigidTransform {
  public:
   RigidTransform() : R_AB_(Eigen::Matrix3d::Identity()), p_AB_A_(Eigen::Vector3d::Zero()) {}
-  RigidTransform(const Eigen::Matrix3d& R_AB, const Eigen::Vector3d& p_AB_A)
-      : R_AB_(R_AB), p_AB_A_(p_AB_A) {}
+  RigidTransform(const Eigen::Matrix3d& R_AB, const Eigen::Vector3d& p_AB_A) : R_AB_(R_AB), p_AB_A_(p_AB_A) {}
 
   [[nodiscard]] const Eigen::Matrix3d& rotation() const { return R_AB_; }
   [[nodiscard]] const Eigen::Vector3d& translation() const { return p_AB_A_; }

@@ -11,20 +11,20 @@ namespace rover::ros {
 
 /// Growth of the odometry covariance (docs/ROS2.md). Variances are in odom axes.
 struct OdometryNoise {
-  double distance_m2_per_m = 1e-4;      ///< position variance per metre travelled
-  double heading_rad2_per_rad = 1e-3;   ///< yaw variance per radian turned
-  double heading_rad2_per_m = 1e-4;     ///< yaw variance per metre travelled
-  double slip_time_s = 1.0;             ///< slip (residual [m/s]) acts as a random walk over this
-  double slip_yaw_lever_m = 0.3;        ///< slip turns the heading over this lever (half track)
-  double twist_base_mps = 0.01;         ///< std of a measured linear rate without slip
-  double twist_base_radps = 0.01;       ///< std of a measured angular rate without slip
-  double unobservable_variance = 1e3;   ///< roll rate: not measured by the wheels
+  double distance_m2_per_m = 1e-4;     ///< position variance per metre travelled
+  double heading_rad2_per_rad = 1e-3;  ///< yaw variance per radian turned
+  double heading_rad2_per_m = 1e-4;    ///< yaw variance per metre travelled
+  double slip_time_s = 1.0;            ///< slip (residual [m/s]) acts as a random walk over this
+  double slip_yaw_lever_m = 0.3;       ///< slip turns the heading over this lever (half track)
+  double twist_base_mps = 0.01;        ///< std of a measured linear rate without slip
+  double twist_base_radps = 0.01;      ///< std of a measured angular rate without slip
+  double unobservable_variance = 1e3;  ///< roll rate: not measured by the wheels
 };
 
 struct OdometryInput {
-  model::Twist V_WB_B;            ///< mean body twist over dt (forward model) [rad/s, m/s]
+  model::Twist V_WB_B;  ///< mean body twist over dt (forward model) [rad/s, m/s]
   double dt_s = 0.0;
-  double slip_residual_mps = 0.0; ///< forward-model residual norm
+  double slip_residual_mps = 0.0;    ///< forward-model residual norm
   double gamma_variance_rad2 = 0.0;  ///< largest contact-angle variance of the pods
 };
 

@@ -20,12 +20,12 @@ struct GammaErrorOptions {
 };
 
 struct GammaErrorSummary {
-  std::array<double, 3> rms_deg{};         ///< per pod (the caller's pod order); 0 without samples
-  std::array<double, 3> max_abs_deg{};     ///< largest |error| among the scored samples
-  std::array<std::uint64_t, 3> samples{};  ///< scored samples
-  std::array<std::uint64_t, 3> excluded{}; ///< in contact but within exclusion_s after a jump
-  std::array<std::uint64_t, 3> jumps{};    ///< truth jumps beyond the threshold
-  std::uint64_t updates = 0;               ///< Add() calls
+  std::array<double, 3> rms_deg{};          ///< per pod (the caller's pod order); 0 without samples
+  std::array<double, 3> max_abs_deg{};      ///< largest |error| among the scored samples
+  std::array<std::uint64_t, 3> samples{};   ///< scored samples
+  std::array<std::uint64_t, 3> excluded{};  ///< in contact but within exclusion_s after a jump
+  std::array<std::uint64_t, 3> jumps{};     ///< truth jumps beyond the threshold
+  std::uint64_t updates = 0;                ///< Add() calls
 };
 
 class GammaErrorAccumulator {
@@ -35,8 +35,8 @@ class GammaErrorAccumulator {
   /// One sample: the simulator time [s], the true and estimated gamma [rad] and the
   /// contact flags of the three pods, in one pod order the caller keeps. A sample
   /// with a non-finite value is ignored for that pod (neither scored nor a jump).
-  void Add(double time_s, const std::array<double, 3>& truth_rad,
-           const std::array<double, 3>& estimate_rad, const std::array<bool, 3>& in_contact);
+  void Add(double time_s, const std::array<double, 3>& truth_rad, const std::array<double, 3>& estimate_rad,
+           const std::array<bool, 3>& in_contact);
 
   [[nodiscard]] GammaErrorSummary Summary() const;
   [[nodiscard]] const GammaErrorOptions& options() const { return options_; }

@@ -81,10 +81,10 @@ struct Dropout {
 /// N(0, sigma) with the run's seed (the residual after an at-rest calibration), then
 /// drifts as a random walk (density * sqrt(dt) per sample).
 struct ImuNoise {
-  double gyro_noise_density_radps_rthz = 2.44e-4;   ///< 0.014 deg/s/sqrt(Hz)
+  double gyro_noise_density_radps_rthz = 2.44e-4;  ///< 0.014 deg/s/sqrt(Hz)
   double gyro_bias_sigma_radps = 1.0e-3;
   double gyro_bias_walk_radps_rts = 3.5e-5;
-  double accel_noise_density_mps2_rthz = 1.72e-3;   ///< 175 ug/sqrt(Hz)
+  double accel_noise_density_mps2_rthz = 1.72e-3;  ///< 175 ug/sqrt(Hz)
   double accel_bias_sigma_mps2 = 0.02;
   double accel_bias_walk_mps2_rts = 2.6e-4;
   /// false: the accelerometers see gravity only (the former quasi-static model).
@@ -128,11 +128,11 @@ struct GroundTruth {
   std::array<PodSlip, 3> slip{};
   std::array<Eigen::Vector3d, 3> p_WC{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                       Eigen::Vector3d::Zero()};  ///< axle midpoints
-  std::array<double, 3> path_s_m{};    ///< arc length of each axle midpoint on its path
-  double course_x_m = 0.0;             ///< O on the course axis
-  double central_clearance_m = 0.0;    ///< central wheel above its path (0 in contact)
-  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();   ///< body angular velocity [rad/s]
-  Eigen::Vector3d v_WO_B = Eigen::Vector3d::Zero();   ///< velocity of O, in B [m/s]
+  std::array<double, 3> path_s_m{};                  ///< arc length of each axle midpoint on its path
+  double course_x_m = 0.0;                           ///< O on the course axis
+  double central_clearance_m = 0.0;                  ///< central wheel above its path (0 in contact)
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();  ///< body angular velocity [rad/s]
+  Eigen::Vector3d v_WO_B = Eigen::Vector3d::Zero();  ///< velocity of O, in B [m/s]
   /// Acceleration of each IMU's point (O, C1, C2) in W that the accelerometers saw [m/s^2].
   std::array<Eigen::Vector3d, 3> a_W{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                      Eigen::Vector3d::Zero()};
@@ -188,15 +188,14 @@ class Simulator {
   [[nodiscard]] PathPoint PathAt(double s) const;
   [[nodiscard]] double PathSAtX(double x_m) const;
   [[nodiscard]] double TrackHeightAt(const std::vector<double>& zc, double x_m) const;
-  void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact,
-             double theta_ref, double z_ref, double sink_weight, double pitch_weight) const;
+  void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact, double theta_ref,
+             double z_ref, double sink_weight, double pitch_weight) const;
   /// Path position minus R times the pod's world pitch: what the wheel angle measures
   /// (the wheel's rotation relative to its pod plus the pod's own pitch is what rolls).
   [[nodiscard]] double Rolled(const Vec8& u, int j) const;
   [[nodiscard]] double TravelError(const Vec8& u, const std::array<double, 3>& target,
                                    bool central_contact) const;
-  [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h,
-                               bool oracle) const;
+  [[nodiscard]] Result Advance(const Vec8& u0, const std::array<double, 3>& ds, double h, bool oracle) const;
   [[nodiscard]] Eigen::Vector2d AxleC(const Vec8& u, int j) const;
   void UpdateTruth(const Vec8& u, bool central_contact, double dt_s, const WheelRates& cmd,
                    const std::array<double, 3>& ds_cmd);
