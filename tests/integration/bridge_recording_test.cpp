@@ -76,7 +76,12 @@ TEST_F(BridgeRecording, EverySplitFileOpensWithTheLatchedDescription) {
     const auto& counts = reader.statistics().channel_message_counts;
     ASSERT_EQ(counts.count(description), 1u);
     EXPECT_GE(counts.at(description), 1u);
-    // It is the file's first message: a tool opening only this file has it at once.
+    // From the second file on it is the file's first message (the recorder writes the
+    // latched samples when it opens a file): a tool opening only that file has it at
+    // once. In the first file it comes when discovery delivers it, which may be after
+    // the first states (the recorder was started before the vehicle): present is what
+    // holds there.
+    if (file == files.front()) continue;
     mcap::Timestamp first_time = 0;
     std::string first_topic;
     ASSERT_TRUE(reader
