@@ -76,24 +76,30 @@ TEST_F(BridgeRecording, EverySplitFileOpensWithTheLatchedDescription) {
     const auto& counts = reader.statistics().channel_message_counts;
     ASSERT_EQ(counts.count(description), 1u);
     EXPECT_GE(counts.at(description), 1u);
-    // From the second file on it is the file's first message (the recorder writes the
-    // latched samples when it opens a file): a tool opening only that file has it at
-    // once. In the first file it comes when discovery delivers it, which may be after
-    // the first states (the recorder was started before the vehicle): present is what
-    // holds there.
+    // From the second file on it is among the latched samples the recorder writes when
+    // it opens a file (rt/rover/description, rt/tf_static, rt/robot_description, in
+    // any order), so before the file's first state: a tool opening only that file has
+    // it at once. In the first file it comes when discovery delivers it, which may be
+    // after the first states (the recorder was started before the vehicle): present is
+    // what holds there.
     if (file == files.front()) continue;
-    mcap::Timestamp first_time = 0;
-    std::string first_topic;
+    bool description_before_state = false;
+    bool saw_state = false;
     ASSERT_TRUE(reader
                     .ReadMessages({},
                                   [&](const mcap::MessageView& m) {
-                                    first_time = m.message.log_time;
-                                    first_topic = m.channel.topic;
-                                    return false;
+                                    if (m.channel.topic == "rt/rover/state") {
+                                      saw_state = true;
+                                      return false;
+                                    }
+                                    if (m.channel.topic == "rt/rover/description") {
+                                      description_before_state = true;
+                                    }
+                                    return true;
                                   })
                     .ok());
-    EXPECT_EQ(first_topic, "rt/rover/description");
-    EXPECT_EQ(first_time, reader.statistics().message_start_time);
+    EXPECT_TRUE(saw_state);
+    EXPECT_TRUE(description_before_state) << "the latched description comes after the first state";
   }
 }
 
