@@ -1,4 +1,5 @@
-// dashboard_sample <out.png> [mode]: renders the step-climb sample state.
+// dashboard_sample <out.png> [mode]: renders the step-climb sample state;
+// dashboard_sample --all <dir>: every test configuration to <dir>/<name>.png.
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -10,8 +11,19 @@
 int main(int argc, char** argv) {
   using namespace rover::dashboard;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dashboard_sample <out.png> [nodata|uncertain]\n");
+    std::fprintf(stderr, "usage: dashboard_sample <out.png> [nodata|uncertain] | --all <dir>\n");
     return 2;
+  }
+  if (std::string(argv[1]) == "--all" && argc > 2) {
+    History history;
+    DashboardRenderer renderer;
+    for (const auto& c : testing::AllConfigurations(history)) {
+      const auto png = EncodePng(renderer.Render(c.input));
+      std::ofstream(std::string(argv[2]) + "/" + c.name + ".png", std::ios::binary)
+          .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+      if (png.empty()) return 1;
+    }
+    return 0;
   }
   History history;
   DashboardInput in = testing::StepClimbInput(history);

@@ -101,4 +101,97 @@ DashboardInput StepClimbInput(History& history) {
   return in;
 }
 
+std::vector<NamedInput> AllConfigurations(History& history) {
+  const DashboardInput base = StepClimbInput(history);
+  std::vector<NamedInput> out;
+  out.push_back({"sample", base});
+  out.push_back({"nodata", DashboardInput{}});
+  {
+    DashboardInput in = base;
+    in.state.mode = Mode::kDegraded;
+    in.state.mode_detail = "speed limited: uncertain estimate";
+    in.state.confidence.estimate_uncertain = true;
+    in.state.confidence.pod_slipping = {true, false, false};
+    in.state.confidence.pod_slip_mps = {0.21, 0.01, -0.02};
+    in.state.confidence.gamma_sigma_rad = {0.25, 0.05, 0.02};
+    out.push_back({"uncertain", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.mode = Mode::kDegraded;
+    in.state.mode_detail = "all pods slipping";
+    in.state.confidence.estimate_uncertain = true;
+    in.state.confidence.pod_slipping = {true, true, true};
+    in.state.confidence.pod_slip_mps = {0.21, -0.15, 0.3};
+    in.state.confidence.gamma_sigma_rad = {1.4, 0.3, 0.1};
+    out.push_back({"slipping", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.mode = Mode::kEstop;
+    in.state.mode_detail = "e-stop pressed";
+    in.state.estop_latched = true;
+    in.state.singular = true;
+    in.state.b_min_abs = 0.0004;
+    in.state.d_condition = 1.2e6;
+    in.state.saturation_scale = 0.2;
+    in.state.wheel_rate_measured_radps = {9.0, -9.5, 0.0, 0.0, 8.5, -0.2};
+    out.push_back({"estop_singular", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.mode = Mode::kStoppedNoCommand;
+    in.state.mode_detail = "command timeout";
+    in.state.command_age_s = 0.9;
+    in.link.state_age_s = 2.5;
+    in.link.state_rate_hz = 12.0;
+    in.diagnostics.missed_deadlines = 3;
+    in.diagnostics.watchdog_trips = 1;
+    out.push_back({"stale", in});
+  }
+  {
+    DashboardInput in = base;
+    in.description = DescriptionView{};
+    out.push_back({"no_description", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.sigma = kNoData;
+    in.state.climb_margin = kNoData;
+    in.state.wheel_rate_measured_radps[2] = kNoData;
+    in.state.front.alpha_rad = kNoData;
+    in.state.rear.beta_sigma_rad = kNoData;
+    in.state.gamma0_rad = kNoData;
+    in.state.traction.sagittal_semi_axes_n[1] = kNoData;
+    in.state.traction.moment_axes_b[4] = kNoData;
+    in.state.orientation_wb = Quat{};
+    in.state.confidence.pod_slip_mps = {kNoData, kNoData, kNoData};
+    in.diagnostics.has_diagnostics = false;
+    in.link.state_latency_s = kNoData;
+    in.history = nullptr;
+    out.push_back({"nan_fields", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.front.in_contact = false;
+    in.state.rear.has_contact = false;
+    in.state.climb_margin = 0.6;
+    in.state.sigma_c = 0.15;
+    out.push_back({"lost_contact", in});
+  }
+  {
+    DashboardInput in = base;
+    in.state.mode = Mode::kStopped;
+    in.state.mode_detail = "waiting for a command";
+    in.state.command_age_s = -1.0;
+    in.state.command_source.clear();
+    in.description.wheel_rate_limit_radps = kNoData;
+    in.description.max_linear_mps = {kNoData, kNoData, kNoData};
+    in.link.input_source.clear();
+    in.link.input_detail.clear();
+    out.push_back({"stopped", in});
+  }
+  return out;
+}
+
 }  // namespace rover::dashboard::testing

@@ -1,5 +1,8 @@
 #pragma once
 // Synthetic dashboard inputs shared by the tests, the sample tool and the benchmark.
+#include <string>
+#include <vector>
+
 #include "rover/dashboard/dashboard_input.hpp"
 
 namespace rover::dashboard::testing {
@@ -10,6 +13,20 @@ DescriptionView DefaultDescription();
 /// Rover at a step with the front pod pitched up onto the edge, driving; fills
 /// history with 20 s of samples at 50 Hz (fixed-seed noise).
 DashboardInput StepClimbInput(History& history);
+
+/// One panel configuration the dashboard shows in use.
+struct NamedInput {
+  std::string name;
+  DashboardInput input;
+};
+
+/// Every configuration the tests render: the step-climb sample, no data at
+/// all, the uncertain estimate (degraded badge, a slipping pod, wide bands),
+/// all pods slipping, e-stop with a singular configuration, a stale link, no
+/// description (default geometry, no terrain), NaN fields across the panels,
+/// lost contact, stopped with no command ever received. history backs the
+/// inputs that have a timeline.
+std::vector<NamedInput> AllConfigurations(History& history);
 
 /// Quaternion of a pure pitch about y (+ = nose down).
 Quat PitchQuat(double pitch_rad);
