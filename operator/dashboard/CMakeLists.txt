@@ -11,6 +11,8 @@ add_library(rover_dashboard
   src/panel_wheels.cpp
   src/panel_estimator.cpp
   src/panel_link.cpp
+  src/raster.cpp
+  src/glyphs.cpp
   src/snapshot.cpp)
 add_library(rover::dashboard ALIAS rover_dashboard)
 target_include_directories(rover_dashboard PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -43,8 +45,8 @@ rover_cc_benchmark(NAME dashboard_bench
   SOURCES bench/dashboard_bench.cpp test/test_states.cpp
   LIBS rover::dashboard)
 
-# Steady-state rendering does not allocate: its own executable, because it
-# replaces the global operator new with a counting one.
+# Steady-state rendering does not allocate: its own executable, because the
+# counter replaces the global operator new with a counting one.
 rover_cc_test(NAME dashboard_alloc_test
   SOURCES test/alloc_test.cpp test/test_states.cpp
-  LIBS rover::dashboard)
+  LIBS rover::dashboard rover::alloc_counter)

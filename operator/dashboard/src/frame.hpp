@@ -8,9 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "glyphs.hpp"
+#include "raster.hpp"
 #include "rover/dashboard/renderer.hpp"
 
 namespace rover::dashboard {
@@ -20,7 +24,6 @@ constexpr int kWidth = 1280;
 constexpr int kHeight = 720;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 inline const cv::Scalar kPanel{36, 36, 36};
 inline const cv::Scalar kBorder{80, 80, 80};
@@ -47,21 +50,49 @@ inline const cv::Scalar kBandSlipping{20, 90, 170};  // ... of a slipping pod: d
 
 inline bool Ok(double v) { return std::isfinite(v); }
 
-inline std::string Num(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-inline std::string SignedNum(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%+.*f", decimals, v);
-  return buf;
-}
-inline std::string Sci(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
+/// A line of text built without allocation: fixed storage, numbers printed
+/// with snprintf into it; anything past the capacity is cut off.
+class TextBuf {
+ public:
+  static constexpr std::size_t kCapacity = 192;
+  TextBuf() { buf_[0] = '\0'; }
+  TextBuf(std::string_view s) { *this << s; }  // NOLINT: implicit, as for std::string
+  TextBuf& operator<<(std::string_view s) {
+    const std::size_t k = std::min(s.size(), kCapacity - 1 - n_);
+    std::memcpy(buf_ + n_, s.data(), k);
+    n_ += k;
+    buf_[n_] = '\0';
+    return *this;
+  }
+  TextBuf& operator<<(char c) { return *this << std::string_view(&c, 1); }
+  /// v with `decimals` decimals ("%.*f").
+  TextBuf& Fixed(double v, int decimals) { return Took(std::snprintf(End(), Room(), "%.*f", decimals, v)); }
+  /// The same with a sign ("%+.*f").
+  TextBuf& Signed(double v, int decimals) { return Took(std::snprintf(End(), Room(), "%+.*f", decimals, v)); }
+  /// Three significant digits ("%.3g").
+  TextBuf& Sci(double v) { return Took(std::snprintf(End(), Room(), "%.3g", v)); }
+  TextBuf& Int(unsigned long long v) { return Took(std::snprintf(End(), Room(), "%llu", v)); }
+  /// Cuts to `keep` characters plus "..." when longer than `max`.
+  void Ellipsize(std::size_t max, std::size_t keep) {
+    if (n_ <= max) return;
+    n_ = std::min(keep, n_);
+    buf_[n_] = '\0';
+    *this << "...";
+  }
+  [[nodiscard]] std::string_view view() const { return {buf_, n_}; }
+  [[nodiscard]] std::size_t size() const { return n_; }
+  operator std::string_view() const { return view(); }  // NOLINT: passes as text
+
+ private:
+  char* End() { return buf_ + n_; }
+  [[nodiscard]] std::size_t Room() const { return kCapacity - n_; }
+  TextBuf& Took(int printed) {
+    if (printed > 0) n_ = std::min(n_ + static_cast<std::size_t>(printed), kCapacity - 1);
+    return *this;
+  }
+  char buf_[kCapacity];
+  std::size_t n_ = 0;
+};
 
 /// Smallest 1, 2 or 5 x 10^k >= v (v > 0): stable plot ranges that change in steps.
 inline double NiceCeil(double v) {
@@ -136,7 +167,7 @@ struct SideGeometry {
 class DashboardRenderer::Frame {
  public:
   Frame(const DashboardOptions& options, const DashboardInput& input, cv::Mat& canvas, Layout& layout,
-        std::vector<std::string>& no_data, Scratch& scratch)
+        NoDataList& no_data, Scratch& scratch)
       : o_(options),
         in_(input),
         s_(input.state),
@@ -144,19 +175,22 @@ class DashboardRenderer::Frame {
         img_(canvas),
         layout_(layout),
         no_data_(no_data),
-        scratch_(scratch) {}
+        scratch_(scratch),
+        rs_(canvas, scratch.raster),
+        glyphs_(GlyphCache::Instance()) {}
 
   void Draw();
 
  private:
   // ---- small helpers ---------------------------------------------------------
-  void Text(const std::string& text, cv::Point at, double scale = 0.45, const cv::Scalar& color = kText,
+  void Text(std::string_view text, cv::Point at, double scale = 0.45, const cv::Scalar& color = kText,
             int thickness = 1) {
-    cv::putText(img_, text, at, kFont, scale, color, thickness, cv::LINE_AA);
+    TextIn(img_, text, at, scale, color, thickness);
   }
-  void TextIn(cv::Mat& roi, const std::string& text, cv::Point at, double scale, const cv::Scalar& color,
+  void TextIn(cv::Mat& roi, std::string_view text, cv::Point at, double scale, const cv::Scalar& color,
               int thickness = 1) {
-    cv::putText(roi, text, at, kFont, scale, color, thickness, cv::LINE_AA);
+    if (!GlyphCache::Cached(scale, thickness)) ++layout_.uncached_text;
+    glyphs_.Draw(roi, text, at, scale, thickness, color);
   }
   /// The value, or "no data" (recorded under label) when it is not finite.
   void Value(const char* label, double v, int decimals, const char* unit, cv::Point at, double scale = 0.45,
@@ -166,17 +200,19 @@ class DashboardRenderer::Frame {
       Text("no data", at, scale, kNoDataColor);
       return;
     }
-    std::string t = sign ? SignedNum(v, decimals) : Num(v, decimals);
-    if (unit[0] != '\0') {
-      t += ' ';
-      t += unit;
+    TextBuf t;
+    if (sign) {
+      t.Signed(v, decimals);
+    } else {
+      t.Fixed(v, decimals);
     }
+    if (unit[0] != '\0') t << ' ' << unit;
     Text(t, at, scale, color);
   }
-  void MarkNoData(const char* label) { no_data_.emplace_back(label); }
-  void PanelFrame(const cv::Rect& r, const std::string& title) {
-    cv::rectangle(img_, r, kPanel, cv::FILLED);
-    cv::rectangle(img_, r, kBorder, 1);
+  void MarkNoData(const char* label) { no_data_.Add(label); }
+  void PanelFrame(const cv::Rect& r, std::string_view title) {
+    rs_.FillRect(r, kPanel);
+    rs_.StrokeRect(r, kBorder);
     Text(title, {r.x + layout::kTitleInsetX, r.y + layout::kTitleBaseline}, layout::kTitleScale, kText, 1);
   }
   void NoDataPanel(const cv::Rect& r, const char* label) {
@@ -190,9 +226,9 @@ class DashboardRenderer::Frame {
   SideGeometry ResolveGeometry();
   void SideView();
   template <typename B2PFn>
-  void GammaBand(cv::Mat& roi, int wire_pod, P2 g_b, double elev_b, const B2PFn& b2p);
-  void EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, double pitch);
-  static void DrawEllipse(cv::Mat& roi, cv::Point2d c, double a, double b, double e_img,
+  void GammaBand(cv::Mat& roi, Raster& rr, int wire_pod, P2 g_b, double elev_b, const B2PFn& b2p);
+  void EllipseOverlay(cv::Mat& roi, Raster& rr, cv::Point2d o_px, double pitch);
+  static void DrawEllipse(Raster& roi, cv::Point2d c, double a, double b, double e_img,
                           const cv::Scalar& color, int thickness);
   void SigmaPanel();
   void Timeline(const cv::Rect& plot);
@@ -207,8 +243,10 @@ class DashboardRenderer::Frame {
   const DescriptionView& d_;
   cv::Mat& img_;
   Layout& layout_;
-  std::vector<std::string>& no_data_;
+  NoDataList& no_data_;
   Scratch& scratch_;
+  Raster rs_;  ///< draws on the whole canvas
+  const GlyphCache& glyphs_;
 };
 
 }  // namespace rover::dashboard

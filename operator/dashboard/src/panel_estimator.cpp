@@ -35,7 +35,7 @@ void DashboardRenderer::Frame::EstimatorPanel() {
   const cv::Rect badge(r.x + r.width - kBadgeWidth - 6, r.y + kBadgeTop, kBadgeWidth, kBadgeHeight);
   if (c.estimate_uncertain) {
     layout_.uncertain_badge = badge;
-    cv::rectangle(img_, badge, colors::kUncertainBadge, cv::FILLED);
+    rs_.FillRect(badge, colors::kUncertainBadge);
     Text("DEGRADED: uncertain estimate", {badge.x + 7, badge.y + 15}, 0.42, {0, 0, 0}, 1);
   } else {
     Text("estimate confident", {badge.x + 100, badge.y + 15}, kScale, kGood);
@@ -69,12 +69,14 @@ void DashboardRenderer::Frame::EstimatorPanel() {
         Text("no data", {x, y}, kScale, kNoDataColor);
         return;
       }
-      std::string t = SignedNum(v * kRadToDeg, 1);
+      TextBuf t;
+      t.Signed(v * kRadToDeg, 1);
       if (Ok(sd)) {
-        t += " +/- " + Num(sd * kRadToDeg, 2);
+        t << " +/- ";
+        t.Fixed(sd * kRadToDeg, 2);
       } else {
         MarkNoData(ls);
-        t += " +/- ?";
+        t << " +/- ?";
       }
       Text(t, {x, y}, kScale, Ok(sd) && sd * kRadToDeg > kWarnSigmaDeg ? kWarn : kText);
     };

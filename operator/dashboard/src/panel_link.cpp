@@ -17,17 +17,23 @@ void DashboardRenderer::Frame::LinkPanel() {
     Text("never received", {xv, y}, 0.42, kWarn);
   } else if (Ok(age)) {
     const cv::Scalar col = Ok(timeout) ? (age > timeout ? kBad : age > 0.5 * timeout ? kWarn : kGood) : kText;
-    std::string t = Num(age * 1e3, 0) + " ms";
-    if (Ok(timeout)) t += " (timeout " + Num(timeout * 1e3, 0) + " ms)";
+    TextBuf t;
+    t.Fixed(age * 1e3, 0) << " ms";
+    if (Ok(timeout)) {
+      t << " (timeout ";
+      t.Fixed(timeout * 1e3, 0) << " ms)";
+    }
     Text(t, {xv, y}, 0.42, col);
   } else {
     MarkNoData("command_age");
     Text("no data", {xv, y}, 0.42, kNoDataColor);
   }
   if (s_.has_state) {
-    Text((s_.command_source.empty() ? std::string("no source") : s_.command_source) + "  seq " +
-             std::to_string(s_.last_command_seq),
-         {xv + 230, y}, 0.4, kDim);
+    TextBuf t;
+    t << (s_.command_source.empty() ? std::string_view("no source") : std::string_view(s_.command_source))
+      << "  seq ";
+    t.Int(s_.last_command_seq);
+    Text(t, {xv + 230, y}, 0.4, kDim);
   }
   y += 20;
   Text("state rate", {x0, y}, 0.42, kDim);
@@ -35,7 +41,12 @@ void DashboardRenderer::Frame::LinkPanel() {
   const cv::Scalar rate_col =
       Ok(l.state_rate_hz) && Ok(nominal) ? (l.state_rate_hz < 0.8 * nominal ? kWarn : kGood) : kText;
   Value("state_rate", l.state_rate_hz, 1, "Hz", {xv, y}, 0.42, rate_col);
-  if (Ok(nominal)) Text("(nominal " + Num(nominal, 0) + ")", {xv + 80, y}, 0.4, kDim);
+  if (Ok(nominal)) {
+    TextBuf t;
+    t << "(nominal ";
+    t.Fixed(nominal, 0) << ")";
+    Text(t, {xv + 80, y}, 0.4, kDim);
+  }
   Text("latency", {xv + 190, y}, 0.42, kDim);
   Value("state_latency", Ok(l.state_latency_s) ? l.state_latency_s * 1e3 : kNoData, 1, "ms", {xv + 255, y},
         0.42);
@@ -51,21 +62,41 @@ void DashboardRenderer::Frame::LinkPanel() {
   }
   y += 20;
   Text("operator", {x0, y}, 0.42, kDim);
-  std::string op = l.input_source.empty() ? std::string("-") : l.input_source;
-  if (!l.input_detail.empty()) op += ": " + l.input_detail;
-  if (op.size() > 34) op = op.substr(0, 31) + "...";
-  Text(op, {xv, y}, 0.42, kText);
-  Text("sent " + std::to_string(l.commands_sent) +
-           (Ok(l.command_rate_hz) ? " @ " + Num(l.command_rate_hz, 1) + " Hz" : std::string()),
-       {xv + 250, y}, 0.36, kDim);
+  {
+    TextBuf op;
+    op << (l.input_source.empty() ? std::string_view("-") : std::string_view(l.input_source));
+    if (!l.input_detail.empty()) op << ": " << l.input_detail;
+    op.Ellipsize(34, 31);
+    Text(op, {xv, y}, 0.42, kText);
+    TextBuf sent;
+    sent << "sent ";
+    sent.Int(l.commands_sent);
+    if (Ok(l.command_rate_hz)) {
+      sent << " @ ";
+      sent.Fixed(l.command_rate_hz, 1) << " Hz";
+    }
+    Text(sent, {xv + 250, y}, 0.36, kDim);
+  }
   y += 20;
   Text("vehicle loop", {x0, y}, 0.42, kDim);
   const DiagnosticsView& dg = in_.diagnostics;
   if (dg.has_diagnostics) {
-    std::string t = (Ok(dg.loop_rate_hz) ? Num(dg.loop_rate_hz, 0) + " Hz" : std::string("? Hz")) + "  p99 " +
-                    (Ok(dg.compute_p99_s) ? Num(dg.compute_p99_s * 1e3, 2) + " ms" : std::string("?")) +
-                    "  missed " + std::to_string(dg.missed_deadlines) + "  watchdog " +
-                    std::to_string(dg.watchdog_trips) + "  rej " + std::to_string(dg.rejected_total);
+    TextBuf t;
+    if (Ok(dg.loop_rate_hz)) {
+      t.Fixed(dg.loop_rate_hz, 0) << " Hz";
+    } else {
+      t << "? Hz";
+    }
+    t << "  p99 ";
+    if (Ok(dg.compute_p99_s)) {
+      t.Fixed(dg.compute_p99_s * 1e3, 2) << " ms";
+    } else {
+      t << "?";
+    }
+    t << "  missed ";
+    t.Int(dg.missed_deadlines) << "  watchdog ";
+    t.Int(dg.watchdog_trips) << "  rej ";
+    t.Int(dg.rejected_total);
     Text(t, {xv, y}, 0.38, dg.missed_deadlines > 0 ? kWarn : kText);
   } else {
     MarkNoData("diagnostics");

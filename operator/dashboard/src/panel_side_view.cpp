@@ -13,7 +13,7 @@ constexpr int kBandArcPoints = 17;            ///< polygon points on the band's 
 /// over elevations elev_b +/- gamma sigma, orange when the pod slips. Records
 /// the half angle drawn in layout_.gamma_band_half_angle_rad (0 = none).
 template <typename B2PFn>
-void DashboardRenderer::Frame::GammaBand(cv::Mat& roi, int wire_pod, P2 g_b, double elev_b,
+void DashboardRenderer::Frame::GammaBand(cv::Mat& roi, Raster& rr, int wire_pod, P2 g_b, double elev_b,
                                          const B2PFn& b2p) {
   if (!s_.has_state) return;
   const auto& c = s_.confidence;
@@ -30,10 +30,11 @@ void DashboardRenderer::Frame::GammaBand(cv::Mat& roi, int wire_pod, P2 g_b, dou
     pts[k + 1] = Pt(q.x, q.y);
   }
   const bool slipping = c.pod_slipping[static_cast<std::size_t>(wire_pod)];
-  cv::fillConvexPoly(roi, pts, kBandArcPoints + 1, slipping ? kBandSlipping : kBand, cv::LINE_AA);
+  rr.FillPolygon(pts, kBandArcPoints + 1, slipping ? kBandSlipping : kBand);
   if (slipping && Ok(c.pod_slip_mps[static_cast<std::size_t>(wire_pod)])) {
-    TextIn(roi, "SLIP " + SignedNum(c.pod_slip_mps[static_cast<std::size_t>(wire_pod)], 2) + " m/s",
-           Pt(apex.x - 40, apex.y + 16), 0.38, kWarn);
+    TextBuf t("SLIP ");
+    t.Signed(c.pod_slip_mps[static_cast<std::size_t>(wire_pod)], 2) << " m/s";
+    TextIn(roi, t, Pt(apex.x - 40, apex.y + 16), 0.38, kWarn);
   }
 }
 
@@ -64,6 +65,7 @@ void DashboardRenderer::Frame::SideView() {
   const cv::Rect& r = layout_.side_view;
   PanelFrame(r, "side view (x-z of W)");
   cv::Mat roi = img_(r);
+  Raster rr(roi, scratch_.raster);
   const double ppm = o_.side_view_px_per_m;
   layout_.px_per_meter = ppm;
   const SideGeometry g = ResolveGeometry();
@@ -132,15 +134,12 @@ void DashboardRenderer::Frame::SideView() {
       fill.assign(poly.begin(), poly.end());
       fill.push_back({poly.back().x, r.height});
       fill.push_back({poly.front().x, r.height});
-      const cv::Point* fill_pts = fill.data();
-      const int fill_n = static_cast<int>(fill.size());
-      cv::fillPoly(roi, &fill_pts, &fill_n, 1, kTerrainFill, cv::LINE_AA);
-      const cv::Point* line_pts = poly.data();
-      const int line_n = static_cast<int>(poly.size());
-      cv::polylines(roi, &line_pts, &line_n, 1, false, kTerrainLine, 2, cv::LINE_AA);
+      rr.FillPolygon(fill.data(), static_cast<int>(fill.size()), kTerrainFill);
+      rr.Polyline(poly.data(), static_cast<int>(poly.size()), false, 2.0, kTerrainLine);
     }
-    TextIn(roi, "terrain: " + (d_.terrain_name.empty() ? std::string("profile") : d_.terrain_name),
-           {8, r.height - 30}, 0.42, kDim);
+    TextBuf t("terrain: ");
+    t << (d_.terrain_name.empty() ? std::string_view("profile") : std::string_view(d_.terrain_name));
+    TextIn(roi, t, {8, r.height - 30}, 0.42, kDim);
   } else {
     TextIn(roi, "terrain: unknown", {8, r.height - 30}, 0.42, kDim);
   }
@@ -155,9 +154,9 @@ void DashboardRenderer::Frame::SideView() {
       const double x = first + 0.5 * k;
       if (!(x <= x1)) break;
       const int px = static_cast<int>(std::lround(cx + (x - X) * ppm));
-      cv::line(roi, {px, r.height - 12}, {px, r.height - 4}, kDim, 1);
+      rr.FillRect(cv::Point(px, r.height - 12), cv::Point(px, r.height - 4), kDim);
       if (px > 30 && px < r.width - 60) {
-        TextIn(roi, Num(x, 1), {px - 12, r.height - 15}, 0.35, kDim);
+        TextIn(roi, TextBuf().Fixed(x, 1), {px - 12, r.height - 15}, 0.35, kDim);
       }
     }
     TextIn(roi, has_pos ? "x_W [m]" : "x_W [m] (position: no data)", {r.width - 220, r.height - 30}, 0.4,
@@ -165,9 +164,9 @@ void DashboardRenderer::Frame::SideView() {
     if (!has_pos) MarkNoData("position");
     const int bar = static_cast<int>(std::lround(0.5 * ppm));
     const int y0 = 185;
-    cv::line(roi, {14, y0}, {14, y0 + bar}, kText, 2);
-    cv::line(roi, {10, y0}, {18, y0}, kText, 1);
-    cv::line(roi, {10, y0 + bar}, {18, y0 + bar}, kText, 1);
+    rr.Line(cv::Point2d(14, y0), cv::Point2d(14, y0 + bar), 2.0, kText, false);
+    rr.FillRect(cv::Point(10, y0), cv::Point(18, y0), kText);
+    rr.FillRect(cv::Point(10, y0 + bar), cv::Point(18, y0 + bar), kText);
     TextIn(roi, "0.5 m", {22, y0 + bar / 2 + 5}, 0.42, kText);
   }
 
@@ -182,12 +181,13 @@ void DashboardRenderer::Frame::SideView() {
   const double R_px = g.R * ppm;
   auto draw_wheel = [&](P2 c_b) {
     const cv::Point2d c = B2P(c_b);
-    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kWheel, cv::FILLED, cv::LINE_AA);
-    cv::circle(roi, Pt(c.x, c.y), static_cast<int>(std::lround(R_px)), kPod, 2, cv::LINE_AA);
-    cv::circle(roi, Pt(c.x, c.y), 4, kPod, cv::FILLED, cv::LINE_AA);
+    const double radius = std::round(std::clamp(R_px, 0.0, 1e5));
+    rr.Disc(Pt(c.x, c.y), radius, kWheel);
+    rr.Ring(Pt(c.x, c.y), radius, 2.0, kPod);
+    rr.Disc(Pt(c.x, c.y), 4.0, kPod);
   };
   auto draw_traction = [&](int wire_pod, P2 c_b, double contact_elev_b, bool known, bool in_contact,
-                           const std::string& label) {
+                           std::string_view label) {
     // x_K at elevation e in B; z_K = x_K rotated +90 deg; G = C - R z_K.
     if (!known) return;
     const P2 xk{std::cos(contact_elev_b), std::sin(contact_elev_b)};
@@ -195,10 +195,10 @@ void DashboardRenderer::Frame::SideView() {
     const P2 g_b{c_b.x - g.R * zk.x, c_b.z - g.R * zk.z};
     const cv::Point2d gp = B2P(g_b);
     const cv::Point2d tip = B2P({g_b.x + kContactArrowM * xk.x, g_b.z + kContactArrowM * xk.z});
-    GammaBand(roi, wire_pod, g_b, contact_elev_b, B2P);
+    GammaBand(roi, rr, wire_pod, g_b, contact_elev_b, B2P);
     const cv::Scalar col = in_contact ? kTraction : kDim;
-    cv::circle(roi, Pt(gp.x, gp.y), 4, col, cv::FILLED, cv::LINE_AA);
-    cv::arrowedLine(roi, Pt(gp.x, gp.y), Pt(tip.x, tip.y), col, 2, cv::LINE_AA, 0, 0.25);
+    rr.Disc(Pt(gp.x, gp.y), 4.0, col);
+    rr.Arrow(Pt(gp.x, gp.y), Pt(tip.x, tip.y), 2.0, col, 0.25);
     TextIn(roi, label, Pt(tip.x + 4, tip.y + 4), 0.38, col);
   };
 
@@ -216,16 +216,16 @@ void DashboardRenderer::Frame::SideView() {
     C[i] = {g.J[i].x + jc_b.x, g.J[i].z + jc_b.z};
     const cv::Point2d jp = B2P(g.J[i]);
     const cv::Point2d cp = B2P(C[i]);
-    cv::line(roi, Pt(jp.x, jp.y), Pt(cp.x, cp.y), pod_known[i] ? kPod : kNoDataColor, 7, cv::LINE_AA);
+    rr.Line(Pt(jp.x, jp.y), Pt(cp.x, cp.y), 7.0, pod_known[i] ? kPod : kNoDataColor);
     draw_wheel(C[i]);
   }
   // Body bracket from O up to the body, and the joints at J.
   {
     const cv::Point2d o = B2P({0.0, 0.0});
     const cv::Point2d top = B2P({0.0, 0.20});
-    cv::line(roi, Pt(o.x, o.y), Pt(top.x, top.y), kRoverBody, 6, cv::LINE_AA);
+    rr.Line(Pt(o.x, o.y), Pt(top.x, top.y), 6.0, kRoverBody);
     const cv::Point2d c0 = B2P(g.C0);
-    cv::line(roi, Pt(o.x, o.y), Pt(c0.x, c0.y), kPod, 4, cv::LINE_AA);
+    rr.Line(Pt(o.x, o.y), Pt(c0.x, c0.y), 4.0, kPod);
   }
   // Central body outline on top of the wheels (it sits between them in y).
   static constexpr P2 kBodyOutline[4] = {{-0.30, 0.20}, {0.30, 0.20}, {0.30, 0.40}, {-0.30, 0.40}};
@@ -234,46 +234,48 @@ void DashboardRenderer::Frame::SideView() {
     const cv::Point2d q = B2P(kBodyOutline[k]);
     body_px[k] = Pt(q.x, q.y);
   }
-  const cv::Point* body_pts = body_px;
-  const int body_n = 4;
-  cv::polylines(roi, &body_pts, &body_n, 1, true, kRoverBody, 2, cv::LINE_AA);
+  rr.Polyline(body_px, 4, true, 2.0, kRoverBody);
 
   const char* pod_names[2] = {"front", "rear"};
   for (int i = 0; i < 2; ++i) {
     const cv::Point2d jp = B2P(g.J[i]);
-    cv::circle(roi, Pt(jp.x, jp.y), 6, kJoint, 2, cv::LINE_AA);
+    rr.Ring(Pt(jp.x, jp.y), 6.0, 2.0, kJoint);
     const cv::Point2d cp = B2P(C[i]);
     const int lx = static_cast<int>(std::lround(cp.x)) + (i == 0 ? -20 : -110);
     const int ly = static_cast<int>(std::lround(cp.y - R_px - 12));
-    std::string label = std::string(i == 0 ? "alpha1 " : "alpha2 ");
+    TextBuf label(i == 0 ? "alpha1 " : "alpha2 ");
     if (pod_known[i]) {
-      label += SignedNum(alpha[i] * kRadToDeg, 1) + " deg";
+      label.Signed(alpha[i] * kRadToDeg, 1) << " deg";
       TextIn(roi, label, {lx, ly}, 0.42, kJoint);
     } else {
       MarkNoData(i == 0 ? "front.alpha" : "rear.alpha");
-      TextIn(roi, label + "no data", {lx, ly}, 0.42, kNoDataColor);
+      label << "no data";
+      TextIn(roi, label, {lx, ly}, 0.42, kNoDataColor);
     }
     const bool g_known = pod_known[i] && Ok(gamma[i]);
     const bool contact = !pods[i]->has_contact || pods[i]->in_contact;
     // Elevation of x_K in B: -(alpha + gamma) (rotations about y are nose-down).
     const double elev_b = g_known ? -(alpha[i] + gamma[i]) : 0.0;
     const double elev_w = elev_b - pitch;
-    draw_traction(
-        i == 0 ? 0 : 2, C[i], elev_b, g_known, contact,
-        g_known ? std::string("x_K") + (i == 0 ? "1 " : "2 ") + SignedNum(elev_w * kRadToDeg, 0) + " deg"
-                : std::string());
+    TextBuf traction_label;
+    if (g_known) {
+      traction_label << "x_K" << (i == 0 ? "1 " : "2 ");
+      traction_label.Signed(elev_w * kRadToDeg, 0) << " deg";
+    }
+    draw_traction(i == 0 ? 0 : 2, C[i], elev_b, g_known, contact, traction_label);
     if (!g_known) {
       MarkNoData(i == 0 ? "front.gamma" : "rear.gamma");
       const cv::Point2d c = B2P(C[i]);
-      TextIn(roi, std::string(pod_names[i]) + " contact: no data", Pt(c.x - 60, c.y + R_px + 18), 0.38,
+      TextIn(roi, TextBuf(pod_names[i]) << " contact: no data", Pt(c.x - 60, c.y + R_px + 18), 0.38,
              kNoDataColor);
     }
   }
   {
     const bool known = s_.has_state && Ok(s_.gamma0_rad);
     const double elev_b = known ? -s_.gamma0_rad : 0.0;
-    draw_traction(1, g.C0, elev_b, known, true,
-                  known ? "x_K0 " + SignedNum((elev_b - pitch) * kRadToDeg, 0) + " deg" : std::string());
+    TextBuf label;
+    if (known) label.Signed((elev_b - pitch) * kRadToDeg, 0) << " deg";
+    draw_traction(1, g.C0, elev_b, known, true, known ? TextBuf("x_K0 ") << label.view() : TextBuf());
     if (!known) MarkNoData("gamma0");
   }
   // B axes at O: x_B (red), z_B (blue).
@@ -281,18 +283,20 @@ void DashboardRenderer::Frame::SideView() {
     const cv::Point2d o = B2P({0.0, 0.0});
     const cv::Point2d xb = B2P({0.12, 0.0});
     const cv::Point2d zb = B2P({0.0, 0.12});
-    cv::arrowedLine(roi, Pt(o.x, o.y), Pt(xb.x, xb.y), cv::Scalar(60, 60, 255), 2, cv::LINE_AA, 0, 0.3);
-    cv::arrowedLine(roi, Pt(o.x, o.y), Pt(zb.x, zb.y), cv::Scalar(255, 120, 60), 2, cv::LINE_AA, 0, 0.3);
+    rr.Arrow(Pt(o.x, o.y), Pt(xb.x, xb.y), 2.0, cv::Scalar(60, 60, 255), 0.3);
+    rr.Arrow(Pt(o.x, o.y), Pt(zb.x, zb.y), 2.0, cv::Scalar(255, 120, 60), 0.3);
   }
-  EllipseOverlay(roi, B2P({0.0, 0.0}), pitch);
-  TextIn(roi,
-         "body pitch " + (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))
-                              ? SignedNum(pitch * kRadToDeg, 1) + " deg (+ nose down)"
-                              : std::string("no data (drawn level)")),
-         {r.width - 300, 20}, 0.42, kText);
+  EllipseOverlay(roi, rr, B2P({0.0, 0.0}), pitch);
+  TextBuf pitch_text("body pitch ");
+  if (s_.has_state && Ok(BodyPitchRad(s_.orientation_wb))) {
+    pitch_text.Signed(pitch * kRadToDeg, 1) << " deg (+ nose down)";
+  } else {
+    pitch_text << "no data (drawn level)";
+  }
+  TextIn(roi, pitch_text, {r.width - 300, 20}, 0.42, kText);
 }
 
-void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, double pitch) {
+void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, Raster& rr, cv::Point2d o_px, double pitch) {
   const cv::Rect& r = layout_.side_view;
   constexpr double kRadiusPx = 150.0;  // full-scale semi-axis on screen
   layout_.ellipse_center_px = {o_px.x + r.x, o_px.y + r.y};
@@ -312,10 +316,11 @@ void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, do
     const double full = NiceCeil(m.major);
     const double ppnm = kRadiusPx / full;  // full > 0 and finite: NiceCeil's contract
     layout_.px_per_newton_meter = ppnm;
-    DrawEllipse(roi, o_px, m.major * ppnm, m.minor * ppnm, m.angle_rad - pitch, colors::kMomentEllipse, 1);
+    DrawEllipse(rr, o_px, m.major * ppnm, m.minor * ppnm, m.angle_rad - pitch, colors::kMomentEllipse, 1);
     const int bar = static_cast<int>(std::lround(0.5 * full * ppnm));
-    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28}, colors::kMomentEllipse, 2);
-    TextIn(roi, "moment (mx-mz) " + Sci(0.5 * full) + " N*m", {legend_x, legend_y + 22}, 0.4, kText);
+    rr.Line(cv::Point2d(legend_x, legend_y + 28), cv::Point2d(legend_x + bar, legend_y + 28), 2.0,
+            colors::kMomentEllipse, false);
+    TextIn(roi, TextBuf("moment (mx-mz) ").Sci(0.5 * full) << " N*m", {legend_x, legend_y + 22}, 0.4, kText);
   } else {
     MarkNoData("moment_ellipse");
     TextIn(roi, "moment ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
@@ -330,33 +335,36 @@ void DashboardRenderer::Frame::EllipseOverlay(cv::Mat& roi, cv::Point2d o_px, do
     const double full = NiceCeil(major);
     const double ppn = kRadiusPx / full;
     layout_.px_per_newton = ppn;
-    DrawEllipse(roi, o_px, a * ppn, b * ppn, phi - pitch, colors::kForceEllipse, 2);
+    DrawEllipse(rr, o_px, a * ppn, b * ppn, phi - pitch, colors::kForceEllipse, 2);
     const int bar = static_cast<int>(std::lround(0.5 * full * ppn));
-    cv::line(roi, {legend_x, legend_y + 28}, {legend_x + bar, legend_y + 28}, colors::kForceEllipse, 2);
-    TextIn(roi, "force (fx-fz) " + Sci(0.5 * full) + " N", {legend_x, legend_y + 22}, 0.4, kText);
-    TextIn(roi,
-           "semi-axes " + Num(a, 0) + " / " + Num(b, 0) + " N, major at " + SignedNum(phi * kRadToDeg, 0) +
-               " deg in B",
-           {legend_x, legend_y + 46}, 0.4, kText);
+    rr.Line(cv::Point2d(legend_x, legend_y + 28), cv::Point2d(legend_x + bar, legend_y + 28), 2.0,
+            colors::kForceEllipse, false);
+    TextIn(roi, TextBuf("force (fx-fz) ").Sci(0.5 * full) << " N", {legend_x, legend_y + 22}, 0.4, kText);
+    TextBuf axes("semi-axes ");
+    axes.Fixed(a, 0) << " / ";
+    axes.Fixed(b, 0) << " N, major at ";
+    axes.Signed(phi * kRadToDeg, 0) << " deg in B";
+    TextIn(roi, axes, {legend_x, legend_y + 46}, 0.4, kText);
   } else {
     MarkNoData("force_ellipse");
     TextIn(roi, "force ellipse: no data", {legend_x, legend_y + 22}, 0.4, kNoDataColor);
   }
   const double tau = s_.has_state ? t.wheel_torque_limit_nm : kNoData;
-  TextIn(roi, "tau_max " + (Ok(tau) ? Num(tau, 0) + " N*m" : std::string("no data")),
-         {legend_x, legend_y + 64}, 0.4, Ok(tau) ? kDim : kNoDataColor);
+  TextBuf tau_text("tau_max ");
+  if (Ok(tau)) {
+    tau_text.Fixed(tau, 0) << " N*m";
+  } else {
+    tau_text << "no data";
+  }
+  TextIn(roi, tau_text, {legend_x, legend_y + 64}, 0.4, Ok(tau) ? kDim : kNoDataColor);
 }
 
 /// Ellipse centred at c with semi-axes (a, b) [px], major axis at elevation
 /// e_img [rad] in the image (counter-clockwise on screen, image y down).
-void DashboardRenderer::Frame::DrawEllipse(cv::Mat& roi, cv::Point2d c, double a, double b, double e_img,
+void DashboardRenderer::Frame::DrawEllipse(Raster& roi, cv::Point2d c, double a, double b, double e_img,
                                            const cv::Scalar& color, int thickness) {
-  // cv::ellipse's angle turns +x toward +y (down), i.e. clockwise on screen.
   if (!Ok(a) || !Ok(b) || !Ok(e_img) || !Ok(c.x) || !Ok(c.y) || a > 1e5 || b > 1e5) return;
-  const cv::RotatedRect box(cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)),
-                            cv::Size2f(static_cast<float>(2.0 * a), static_cast<float>(2.0 * b)),
-                            static_cast<float>(-e_img * kRadToDeg));
-  cv::ellipse(roi, box, color, thickness, cv::LINE_AA);
+  roi.Ellipse(c, a, b, e_img, thickness, color);
 }
 
 }  // namespace rover::dashboard

@@ -12,23 +12,25 @@ void DashboardRenderer::Frame::SigmaPanel() {
   const int gw = 230;
   const double sc = s_.has_state ? s_.sigma_c : kNoData;
   Text("sigma_c (contact directions)", {gx, gy - 14}, 0.42, kDim);
-  cv::rectangle(img_, cv::Rect(gx, gy, gw, 22), cv::Scalar(60, 60, 60), cv::FILLED);
+  rs_.FillRect(cv::Rect(gx, gy, gw, 22), cv::Scalar(60, 60, 60));
   if (Ok(sc)) {
     const double f = std::clamp(sc / 1.5, 0.0, 1.0);
     const cv::Scalar col = sc < 0.2 ? kBad : sc < 0.5 ? kWarn : kGood;
-    cv::rectangle(img_, cv::Rect(gx, gy, static_cast<int>(std::lround(f * gw)), 22), col, cv::FILLED);
+    rs_.FillRect(cv::Rect(gx, gy, static_cast<int>(std::lround(f * gw)), 22), col);
   }
-  cv::rectangle(img_, cv::Rect(gx, gy, gw, 22), kBorder, 1);
+  rs_.StrokeRect(cv::Rect(gx, gy, gw, 22), kBorder);
   for (int k = 0; k <= 3; ++k) {
     const int x = gx + k * gw / 3;
-    cv::line(img_, {x, gy + 22}, {x, gy + 28}, kDim, 1);
-    Text(Num(0.5 * k, 1), {x - 8, gy + 42}, 0.35, kDim);
+    rs_.FillRect(cv::Point(x, gy + 22), cv::Point(x, gy + 28), kDim);
+    Text(TextBuf().Fixed(0.5 * k, 1), {x - 8, gy + 42}, 0.35, kDim);
   }
   Value("sigma_c", sc, 3, "", {gx + gw + 8, gy + 17}, 0.5);
   Text("sigma (physical)", {gx, gy + 70}, 0.42, kDim);
   const double sg = s_.has_state ? s_.sigma : kNoData;
   if (Ok(sg)) {
-    Text(Sci(sg) + " " + o_.sigma_unit, {gx, gy + 92}, 0.55, kSigma, 1);
+    TextBuf t;
+    t.Sci(sg) << " " << o_.sigma_unit;
+    Text(t, {gx, gy + 92}, 0.55, kSigma, 1);
   } else {
     MarkNoData("sigma");
     Text("no data", {gx, gy + 92}, 0.55, kNoDataColor);
@@ -37,8 +39,12 @@ void DashboardRenderer::Frame::SigmaPanel() {
   const double cm = s_.has_state ? s_.climb_margin : kNoData;
   const double step = s_.has_state ? s_.climb_step_height_m : kNoData;
   if (Ok(cm)) {
-    std::string t = Num(cm, 2);
-    if (Ok(step)) t += "  (step " + Num(step, 2) + " m)";
+    TextBuf t;
+    t.Fixed(cm, 2);
+    if (Ok(step)) {
+      t << "  (step ";
+      t.Fixed(step, 2) << " m)";
+    }
     Text(t, {gx, gy + 140}, 0.5, cm >= 1.0 ? kGood : kBad);
   } else {
     MarkNoData("climb_margin");
@@ -48,8 +54,8 @@ void DashboardRenderer::Frame::SigmaPanel() {
 }
 
 void DashboardRenderer::Frame::Timeline(const cv::Rect& plot) {
-  cv::rectangle(img_, plot, cv::Scalar(28, 28, 28), cv::FILLED);
-  cv::rectangle(img_, plot, kBorder, 1);
+  rs_.FillRect(plot, cv::Scalar(28, 28, 28));
+  rs_.StrokeRect(plot, kBorder);
   const double window = Ok(o_.timeline_window_s) ? std::clamp(o_.timeline_window_s, 1.0, 3600.0) : 20.0;
   const History* h = in_.history;
   // Right axis range for sigma: nice ceiling of the window's maximum.
@@ -67,21 +73,22 @@ void DashboardRenderer::Frame::Timeline(const cv::Rect& plot) {
   // Grid, time ticks every 5 s, left axis sigma_c 0..1.5, right axis sigma.
   for (int k = 0; k <= 3; ++k) {
     const int y = plot.y + plot.height - k * plot.height / 3;
-    cv::line(img_, {plot.x, y}, {plot.x + plot.width, y}, cv::Scalar(50, 50, 50), 1);
-    Text(Num(0.5 * k, 1), {plot.x - 28, y + 4}, 0.35, kSigmaC);
-    Text(Sci(sigma_full * k / 3.0), {plot.x + plot.width + 4, y + 4}, 0.35, kSigma);
+    rs_.FillRect(cv::Point(plot.x, y), cv::Point(plot.x + plot.width, y), cv::Scalar(50, 50, 50));
+    Text(TextBuf().Fixed(0.5 * k, 1), {plot.x - 28, y + 4}, 0.35, kSigmaC);
+    Text(TextBuf().Sci(sigma_full * k / 3.0), {plot.x + plot.width + 4, y + 4}, 0.35, kSigma);
   }
   const double t_step = NiceCeil(window / 6.0);  // at most ~6 time ticks
   for (int k = 0; k <= 12; ++k) {
     const double t = k * t_step;
     if (t > window + 1e-9) break;
     const int x = plot.x + plot.width - static_cast<int>(std::lround(t / window * plot.width));
-    cv::line(img_, {x, plot.y + plot.height}, {x, plot.y + plot.height + 5}, kDim, 1);
-    Text(t == 0.0 ? "0" : Num(-t, 0), {x - 8, plot.y + plot.height + 18}, 0.35, kDim);
+    rs_.FillRect(cv::Point(x, plot.y + plot.height), cv::Point(x, plot.y + plot.height + 5), kDim);
+    Text(t == 0.0 ? TextBuf("0") : TextBuf().Fixed(-t, 0), {x - 8, plot.y + plot.height + 18}, 0.35, kDim);
   }
   Text("t - now [s]", {plot.x + plot.width / 2 - 35, plot.y + plot.height + 32}, 0.38, kDim);
   Text("sigma_c [-] (left)", {plot.x, plot.y - 6}, 0.38, kSigmaC);
-  Text("sigma [" + o_.sigma_unit + "] (right)", {plot.x + plot.width - 150, plot.y - 6}, 0.38, kSigma);
+  Text(TextBuf() << "sigma [" << o_.sigma_unit << "] (right)", {plot.x + plot.width - 150, plot.y - 6}, 0.38,
+       kSigma);
   if (!have) {
     MarkNoData("history");
     Text("no data", {plot.x + plot.width / 2 - 40, plot.y + plot.height / 2 + 8}, 0.7, kNoDataColor, 2);
@@ -92,12 +99,8 @@ void DashboardRenderer::Frame::Timeline(const cv::Rect& plot) {
     std::vector<cv::Point>& run = scratch_.series_px;  // reused: reserved to the history's size
     run.clear();
     auto flush = [&] {
-      if (run.size() >= 2) {
-        const cv::Point* pts = run.data();
-        const int n = static_cast<int>(run.size());
-        cv::polylines(img_, &pts, &n, 1, false, color, 1, cv::LINE_AA);
-      }
-      if (run.size() == 1) cv::circle(img_, run[0], 1, color, cv::FILLED);
+      if (run.size() >= 2) rs_.Polyline(run.data(), static_cast<int>(run.size()), false, 1.0, color);
+      if (run.size() == 1) rs_.Disc(run[0], 1.0, color, false);
       run.clear();
     };
     for (std::size_t i = 0; i < h->size(); ++i) {

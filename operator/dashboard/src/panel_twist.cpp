@@ -42,7 +42,7 @@ void DashboardRenderer::Frame::TwistPanel() {
   for (int i = 0; i < 4; ++i) {
     const Row& row = rows[i];
     const int y = r.y + kFirstRowBaseline + i * kRowPitch;
-    Text(std::string(row.name) + " [" + row.unit + "]", {x0, y}, 0.45, kText);
+    Text(TextBuf() << row.name << " [" << row.unit << "]", {x0, y}, 0.45, kText);
     const double v[3] = {s_.commanded.*row.field, s_.limited.*row.field, s_.measured.*row.field};
     const cv::Scalar col[3] = {kCmd, kLim, kMeas};
     static constexpr const char* kLabels[4][3] = {{"commanded.vx", "limited.vx", "measured.vx"},
@@ -55,18 +55,18 @@ void DashboardRenderer::Frame::TwistPanel() {
       full = NiceCeil(std::max(full, 0.1));
     }
     const int cxb = bar_x + bar_w / 2;
-    cv::rectangle(img_, cv::Rect(bar_x, y - 14, bar_w, 20), cv::Scalar(28, 28, 28), cv::FILLED);
-    cv::line(img_, {cxb, y - 16}, {cxb, y + 8}, kDim, 1);
+    rs_.FillRect(cv::Rect(bar_x, y - 14, bar_w, 20), cv::Scalar(28, 28, 28));
+    rs_.FillRect(cv::Point(cxb, y - 16), cv::Point(cxb, y + 8), kDim);
     for (int k = 0; k < 3; ++k) {
       Value(kLabels[i][k], v[k], 3, "", {x0 + kValueColumn + k * kValuePitch, y}, 0.42, col[k], true);
       if (!Ok(v[k])) continue;
       const double f = std::clamp(v[k] / full, -1.0, 1.0);
       const int len = static_cast<int>(std::lround(f * bar_w / 2));
       const int yy = y - 12 + k * 6;
-      cv::rectangle(img_, cv::Point(std::min(cxb, cxb + len), yy),
-                    cv::Point(std::max(cxb, cxb + len), yy + 4), col[k], cv::FILLED);
+      rs_.FillRect(cv::Point(std::min(cxb, cxb + len), yy), cv::Point(std::max(cxb, cxb + len), yy + 4),
+                   col[k]);
     }
-    Text("+/-" + Num(full, full < 1.0 ? 2 : 1), {bar_x + bar_w + 6, y}, 0.36, kDim);
+    Text(TextBuf("+/-").Fixed(full, full < 1.0 ? 2 : 1), {bar_x + bar_w + 6, y}, 0.36, kDim);
   }
   const int y = r.y + r.height - 10;
   Text("saturation", {x0, y}, 0.42, kDim);

@@ -40,34 +40,33 @@ void DashboardRenderer::Frame::WheelPanel() {
   for (std::size_t i = 0; i < 6; ++i) {
     const int y = top + static_cast<int>(i) * row_h;
     Text(kNames[i], {r.x + 10, y + 14}, 0.42, kText);
-    cv::rectangle(img_, cv::Rect(bx, y, bw, row_h - 4), cv::Scalar(28, 28, 28), cv::FILLED);
+    rs_.FillRect(cv::Rect(bx, y, bw, row_h - 4), cv::Scalar(28, 28, 28));
     const double cmd = s_.wheel_rate_command_radps[i];
     const double meas = s_.wheel_rate_measured_radps[i];
     if (Ok(meas)) {
       const int xm = x_of(meas);
-      cv::rectangle(img_, cv::Point(std::min(cxb, xm), y + 3), cv::Point(std::max(cxb, xm), y + row_h - 7),
-                    has_limit && std::abs(meas) > limit ? kBad : kMeas, cv::FILLED);
+      rs_.FillRect(cv::Point(std::min(cxb, xm), y + 3), cv::Point(std::max(cxb, xm), y + row_h - 7),
+                   has_limit && std::abs(meas) > limit ? kBad : kMeas);
     }
     if (Ok(cmd)) {
       const int xc = x_of(cmd);
-      cv::rectangle(img_, cv::Point(std::min(cxb, xc), y + 1), cv::Point(std::max(cxb, xc), y + row_h - 5),
-                    kCmd, 1);
+      rs_.StrokeRect(cv::Point(std::min(cxb, xc), y + 1), cv::Point(std::max(cxb, xc), y + row_h - 5), kCmd);
     }
     Value(kCmdLabels[i], cmd, 2, "", {bx + bw + 10, y + 14}, 0.4, kCmd, true);
     Value(kMeasLabels[i], meas, 2, "", {bx + bw + 80, y + 14}, 0.4, kMeas, true);
   }
   const int bottom = top + 6 * row_h - 4;
-  cv::line(img_, {cxb, top - 2}, {cxb, bottom + 2}, kDim, 1);
+  rs_.FillRect(cv::Point(cxb, top - 2), cv::Point(cxb, bottom + 2), kDim);
   if (has_limit) {
     for (double v : {-limit, limit}) {
       const int x = x_of(v);
-      cv::line(img_, {x, top - 4}, {x, bottom + 4}, kBad, 2);
+      rs_.Line(cv::Point2d(x, top - 4), cv::Point2d(x, bottom + 4), 2.0, kBad, false);
     }
-    Text(SignedNum(-limit, 1), {x_of(-limit) - 18, bottom + 18}, 0.36, kBad);
-    Text(SignedNum(limit, 1), {x_of(limit) - 18, bottom + 18}, 0.36, kBad);
+    Text(TextBuf().Signed(-limit, 1), {x_of(-limit) - 18, bottom + 18}, 0.36, kBad);
+    Text(TextBuf().Signed(limit, 1), {x_of(limit) - 18, bottom + 18}, 0.36, kBad);
     Text("outline = command, bar = measured", {cxb - 110, bottom + 18}, 0.36, kDim);
   } else {
-    Text("limit: no data (scale " + SignedNum(full, 1) + ")", {bx, bottom + 18}, 0.36, kNoDataColor);
+    Text(TextBuf("limit: no data (scale ").Signed(full, 1) << ")", {bx, bottom + 18}, 0.36, kNoDataColor);
   }
   Text("cmd", {bx + bw + 16, r.y + 18}, 0.4, kCmd);
   Text("meas", {bx + bw + 84, r.y + 18}, 0.4, kMeas);

@@ -62,7 +62,7 @@ double BodyPitchRad(const Quat& q) {
 }
 
 void DashboardRenderer::Frame::Draw() {
-  img_.setTo(colors::kBackground);
+  rs_.Clear(colors::kBackground);
   layout_ = Layout{};
   layout_.banner = layout::kBanner;
   layout_.side_view = layout::kSideView;
@@ -80,13 +80,47 @@ void DashboardRenderer::Frame::Draw() {
   LinkPanel();
 }
 
+namespace render_detail {
+
+NoDataList::NoDataList(std::size_t capacity) {
+  // Longer than every label, so assigning one reuses the storage.
+  constexpr std::size_t kLabelCapacity = 40;
+  labels_.reserve(capacity);
+  spare_.reserve(capacity);
+  for (std::size_t i = 0; i < capacity; ++i) {
+    spare_.emplace_back();
+    spare_.back().reserve(kLabelCapacity);
+  }
+}
+
+void NoDataList::Clear() {
+  // Moving a string moves its buffer; the moved-from husks hold none.
+  for (std::string& s : labels_) spare_.push_back(std::move(s));
+  labels_.clear();
+}
+
+void NoDataList::Add(const char* label) {
+  if (spare_.empty()) {
+    labels_.emplace_back(label);  // beyond the preallocated count: allocates, still correct
+    return;
+  }
+  labels_.push_back(std::move(spare_.back()));
+  spare_.pop_back();
+  labels_.back().assign(label);
+}
+
+}  // namespace render_detail
+
 DashboardRenderer::DashboardRenderer(DashboardOptions options)
-    : options_(std::move(options)), canvas_(kHeight, kWidth, CV_8UC3) {
-  no_data_.reserve(64);
+    : options_(std::move(options)),
+      canvas_(kHeight, kWidth, CV_8UC3),
+      no_data_(128),
+      scratch_(kWidth, kHeight) {
+  (void)GlyphCache::Instance();  // built here, not in the first frame
 }
 
 const cv::Mat& DashboardRenderer::Render(const DashboardInput& input) {
-  no_data_.clear();
+  no_data_.Clear();
   try {
     Frame frame(options_, input, canvas_, layout_, no_data_, scratch_);
     frame.Draw();
@@ -94,9 +128,11 @@ const cv::Mat& DashboardRenderer::Render(const DashboardInput& input) {
     // Last line of defence: inputs are validated field by field, but a frame
     // must never take the operator down. Show the failure instead.
     canvas_.setTo(colors::kBackground);
-    no_data_.assign(1, "render_error");
-    cv::putText(canvas_, std::string("render error: ") + e.what(), {20, 360}, kFont, 0.5, kNoDataColor, 1,
-                cv::LINE_AA);
+    no_data_.Clear();
+    no_data_.Add("render_error");
+    TextBuf t;
+    t << "render error: " << e.what();
+    GlyphCache::Instance().Draw(canvas_, t, {20, 360}, 0.5, 1, kNoDataColor);
   }
   return canvas_;
 }

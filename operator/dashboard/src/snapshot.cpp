@@ -32,6 +32,13 @@ std::vector<uint8_t> EncodeJpeg(const cv::Mat& image, int quality) {
 }
 
 std::string FormatUtcBasic(int64_t unix_ns) {
+  char buf[40];
+  const std::size_t n = FormatUtcBasic(unix_ns, buf, sizeof buf);
+  return std::string(buf, n);
+}
+
+std::size_t FormatUtcBasic(int64_t unix_ns, char* out, std::size_t size) {
+  if (size == 0) return 0;
   // Floor division so times before 1970 still print a valid millisecond field.
   int64_t seconds = unix_ns / 1'000'000'000;
   int64_t rem_ns = unix_ns % 1'000'000'000;
@@ -41,11 +48,14 @@ std::string FormatUtcBasic(int64_t unix_ns) {
   }
   const auto t = static_cast<std::time_t>(seconds);
   std::tm tm{};
-  if (gmtime_r(&t, &tm) == nullptr) return "00000000T000000.000Z";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%04d%02d%02dT%02d%02d%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(rem_ns / 1'000'000));
-  return buf;
+  int n = 0;
+  if (gmtime_r(&t, &tm) == nullptr) {
+    n = std::snprintf(out, size, "%s", "00000000T000000.000Z");
+  } else {
+    n = std::snprintf(out, size, "%04d%02d%02dT%02d%02d%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                      tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(rem_ns / 1'000'000));
+  }
+  return n <= 0 ? 0 : std::min(static_cast<std::size_t>(n), size - 1);
 }
 
 SnapshotNamer::SnapshotNamer(std::string folder, std::string prefix)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "../src/glyphs.hpp"
 #include "test_states.hpp"
 
 namespace rover::dashboard {
@@ -479,6 +480,65 @@ TEST(EstimateConfidence, SlipAndSigmaNumbersChangeTheTextPanel) {
   EXPECT_TRUE(Contains(renderer.no_data_fields(), "front.slip"));
   EXPECT_TRUE(Contains(renderer.no_data_fields(), "central.slip"));
   EXPECT_TRUE(Contains(renderer.no_data_fields(), "rear.slip"));
+}
+
+}  // namespace
+}  // namespace rover::dashboard
+
+namespace rover::dashboard {
+namespace {
+
+// Text comes from the glyph cache: every size the panels use is cached, in
+// every configuration.
+TEST(GlyphCache, EverySizeUsedIsCached) {
+  History history;
+  DashboardRenderer renderer;
+  for (const auto& c : testing::AllConfigurations(history)) {
+    renderer.Render(c.input);
+    EXPECT_EQ(renderer.layout().uncached_text, 0) << c.name;
+  }
+}
+
+// The cached glyphs reproduce OpenCV's Hershey text: the same width as
+// cv::getTextSize, the same ink extent, and pixels within antialiasing of
+// cv::putText's (pen positions are rounded to whole pixels).
+TEST(GlyphCache, MatchesOpenCvText) {
+  const char* samples[] = {"no vehicle state received",
+                           "+0.300 +/- 1.10",
+                           "sigma [1/m^2] (right)",
+                           "DRIVING",
+                           "x_K1 +62 deg",
+                           "16:15:00.1 UTC",
+                           "~!@#$%^&*()_{}|:\"<>?"};
+  for (const auto& spec : render_detail::kFontSpecs) {
+    for (const char* text : samples) {
+      cv::Mat want(60, 760, CV_8UC3, cv::Scalar(20, 20, 20));
+      cv::putText(want, text, {6, 40}, cv::FONT_HERSHEY_SIMPLEX, spec.scale, cv::Scalar(220, 200, 90),
+                  spec.thickness, cv::LINE_AA);
+      cv::Mat got(want.size(), CV_8UC3, cv::Scalar(20, 20, 20));
+      render_detail::GlyphCache::Instance().Draw(got, text, {6, 40}, spec.scale, spec.thickness,
+                                                 cv::Scalar(220, 200, 90));
+      int base = 0;
+      EXPECT_EQ(render_detail::GlyphCache::Instance().Width(text, spec.scale, spec.thickness),
+                cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, spec.scale, spec.thickness, &base).width)
+          << text << " at " << spec.scale;
+      // Ink: clearly above the background (faint antialiasing fringes excluded).
+      cv::Mat want_ink;
+      cv::Mat got_ink;
+      cv::cvtColor(want, want_ink, cv::COLOR_BGR2GRAY);
+      cv::cvtColor(got, got_ink, cv::COLOR_BGR2GRAY);
+      want_ink = want_ink > 45;
+      got_ink = got_ink > 45;
+      const cv::Rect a = cv::boundingRect(want_ink);
+      const cv::Rect b = cv::boundingRect(got_ink);
+      EXPECT_LE(std::abs(a.x - b.x) + std::abs(a.width - b.width), 1) << text << " at " << spec.scale;
+      EXPECT_LE(std::abs(a.y - b.y) + std::abs(a.height - b.height), 1) << text << " at " << spec.scale;
+      cv::Mat d;
+      cv::absdiff(want(a), got(a), d);
+      const cv::Scalar mean = cv::mean(d);
+      EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3.0, 12.0) << text << " at " << spec.scale;
+    }
+  }
 }
 
 }  // namespace

@@ -66,6 +66,9 @@ struct Layout {
   /// The "DEGRADED: uncertain estimate" badge (empty when the estimate is not
   /// uncertain).
   cv::Rect uncertain_badge;
+  /// Strings drawn in a font size the glyph cache does not hold (drawn in
+  /// the nearest size it does); 0 unless a panel uses a new size.
+  int uncached_text = 0;
 };
 
 /// Colors (BGR) of the elements tests look for. The force ellipse color is not
@@ -81,35 +84,69 @@ inline const cv::Scalar kUncertainBadge{0, 120, 255};  // orange
 /// ESTOP red, DEGRADED orange, STARTING and NO DATA grey.
 [[nodiscard]] cv::Scalar ModeColor(Mode mode);
 
+namespace render_detail {
+
+/// Storage of the renderer's rasteriser (src/raster.hpp), allocated once at
+/// construction and reused by every frame: coverage is one float per pixel.
+struct RasterScratch {
+  RasterScratch(int max_width, int max_height);
+  int max_width;
+  int max_height;
+  std::vector<float> coverage;       ///< max_width x max_height, zero between shapes
+  std::vector<float> row_coverage;   ///< one row of a filled polygon
+  std::vector<float> row_interior;   ///< one row's fully covered runs, as differences
+  std::vector<cv::Point2d> outline;  ///< ellipse outline points
+};
+
+/// The labels of the fields a frame drew as "no data". The strings' storage
+/// is kept from frame to frame (Clear() moves them to a spare pool), so a
+/// steady-state frame does not allocate for them.
+class NoDataList {
+ public:
+  explicit NoDataList(std::size_t capacity);
+  void Clear();
+  void Add(const char* label);
+  [[nodiscard]] const std::vector<std::string>& labels() const { return labels_; }
+
+ private:
+  std::vector<std::string> labels_;
+  std::vector<std::string> spare_;
+};
+
+}  // namespace render_detail
+
 class DashboardRenderer {
  public:
   explicit DashboardRenderer(DashboardOptions options = {});
 
-  /// Renders into an internal buffer (reused across frames, like the point
-  /// buffers of the terrain and the timeline) and returns it; valid until the
-  /// next Render(). Not yet allocation-free: OpenCV's text and anti-aliased
-  /// shape calls allocate scratch inside OpenCV (test/alloc_test.cpp).
+  /// Renders into an internal buffer and returns it; valid until the next
+  /// Render(). After the first frame (which may grow the point buffers to the
+  /// terrain's and the timeline's size) a frame allocates nothing: text comes
+  /// from a glyph cache built at construction and shapes from the renderer's
+  /// own rasteriser (test/alloc_test.cpp).
   const cv::Mat& Render(const DashboardInput& input);
 
   [[nodiscard]] const Layout& layout() const { return layout_; }
   /// Labels of the fields the last frame drew as "no data" (for tests and
   /// the app's log), e.g. "sigma", "wheel_rate_measured[2]".
-  [[nodiscard]] const std::vector<std::string>& no_data_fields() const { return no_data_; }
+  [[nodiscard]] const std::vector<std::string>& no_data_fields() const { return no_data_.labels(); }
   [[nodiscard]] const DashboardOptions& options() const { return options_; }
 
  private:
   class Frame;
-  /// Point buffers the panels reuse from frame to frame (terrain profile,
-  /// its filled area, one timeline series).
+  /// Buffers the panels reuse from frame to frame (terrain profile, its
+  /// filled area, one timeline series, the rasteriser's coverage).
   struct Scratch {
+    Scratch(int width, int height) : raster(width, height) {}
     std::vector<cv::Point> terrain_px;
     std::vector<cv::Point> terrain_fill_px;
     std::vector<cv::Point> series_px;
+    render_detail::RasterScratch raster;
   };
   DashboardOptions options_;
   cv::Mat canvas_;
   Layout layout_;
-  std::vector<std::string> no_data_;
+  render_detail::NoDataList no_data_;
   Scratch scratch_;
 };
 

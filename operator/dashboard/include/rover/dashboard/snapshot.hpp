@@ -3,6 +3,7 @@
 // app writes the bytes), so everything is testable without a file system.
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +18,9 @@ namespace rover::dashboard {
 
 /// UTC ISO-8601 basic format with milliseconds: "20261213T161500.123Z".
 [[nodiscard]] std::string FormatUtcBasic(int64_t unix_ns);
+/// The same into out[0..size) without allocating (NUL-terminated when size > 0);
+/// returns the length written (20, or less when size is too small).
+std::size_t FormatUtcBasic(int64_t unix_ns, char* out, std::size_t size);
 
 /// Builds snapshot paths "<folder>/<prefix>-20261213T161500.123Z[-<tag>].<ext>".
 /// Two names requested for the same millisecond get "-1", "-2"... so no
