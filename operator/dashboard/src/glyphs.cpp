@@ -65,8 +65,8 @@ GlyphCache::GlyphCache() {
     cv::Mat canvas(h, w, CV_8UC1);
     for (int c = kFirst; c <= kLast; ++c) {
       const auto k = static_cast<std::size_t>(c - kFirst);
-      face.advance[k] = cv::getTextSize(std::string(1, static_cast<char>(c)), kFontFace, 1.0, 0, &base).width *
-                        spec.scale;
+      face.advance[k] =
+          cv::getTextSize(std::string(1, static_cast<char>(c)), kFontFace, 1.0, 0, &base).width * spec.scale;
       for (int j = 0; j < kPhases; ++j) {
         const int n_spaces = spaces[static_cast<std::size_t>(j)];
         const int pen_x = org.x + static_cast<int>(std::floor(n_spaces * space_px));
@@ -153,7 +153,12 @@ void GlyphCache::Draw(cv::Mat& img, std::string_view text, cv::Point org, double
       const uint8_t* m = pool_.data() + g.offset + static_cast<std::size_t>(y) * g.width;
       uint8_t* p = img.ptr<uint8_t>(y0 + y) + 3 * (x0 + cx0);
       for (int x = cx0; x < cx1; ++x, p += 3) {
-        if (m[x] != 0) Blend(p, col, m[x] * (1.0f / 255.0f));
+        const int a = m[x];
+        if (a == 0) continue;
+        // p + (color - p) * a / 255, in integers, rounded.
+        p[0] = static_cast<uint8_t>((p[0] * (255 - a) + col.b * a + 127) / 255);
+        p[1] = static_cast<uint8_t>((p[1] * (255 - a) + col.g * a + 127) / 255);
+        p[2] = static_cast<uint8_t>((p[2] * (255 - a) + col.r * a + 127) / 255);
       }
     }
   }

@@ -6,12 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace rover::dashboard::render_detail {
 namespace {
 
-constexpr int kSubRows = 4;            ///< sub-scanlines per pixel row of a filled polygon
-constexpr int kMaxCrossings = 256;     ///< edge crossings kept per sub-scanline (more are dropped)
+constexpr int kSubRows = 4;             ///< sub-scanlines per pixel row of a filled polygon
+constexpr int kMaxCrossings = 256;      ///< edge crossings kept per sub-scanline (more are dropped)
 constexpr int kMaxOutlinePoints = 720;  ///< ellipse outline resolution cap
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFar = 1e6;  ///< coordinates beyond this are clamped (absurd inputs)
@@ -62,14 +63,15 @@ void Raster::FillRect(cv::Point p1, cv::Point p2, const cv::Scalar& color) {
   const int y1 = std::min(h - 1, std::max(p1.y, p2.y));
   if (x1 < x0 || y1 < y0) return;
   const Bgr c = ToBgr(color);
-  for (int y = y0; y <= y1; ++y) {
-    uint8_t* p = img_.ptr<uint8_t>(y) + 3 * x0;
-    for (int x = x0; x <= x1; ++x, p += 3) {
-      p[0] = c.b;
-      p[1] = c.g;
-      p[2] = c.r;
-    }
+  uint8_t* first = img_.ptr<uint8_t>(y0) + 3 * x0;
+  uint8_t* p = first;
+  for (int x = x0; x <= x1; ++x, p += 3) {
+    p[0] = c.b;
+    p[1] = c.g;
+    p[2] = c.r;
   }
+  const std::size_t bytes = 3 * static_cast<std::size_t>(x1 - x0 + 1);
+  for (int y = y0 + 1; y <= y1; ++y) std::memcpy(img_.ptr<uint8_t>(y) + 3 * x0, first, bytes);
 }
 
 void Raster::FillRect(const cv::Rect& r, const cv::Scalar& color) {
@@ -91,7 +93,12 @@ void Raster::StrokeRect(const cv::Rect& r, const cv::Scalar& color) {
   StrokeRect(r.tl(), {r.x + r.width - 1, r.y + r.height - 1}, color);
 }
 
-void Raster::Clear(const cv::Scalar& color) { FillRect({0, 0}, {img_.cols - 1, img_.rows - 1}, color); }
+void Raster::Clear(const cv::Scalar& color) {
+  if (img_.rows <= 0 || img_.cols <= 0) return;
+  FillRect({0, 0}, {img_.cols - 1, 0}, color);
+  const std::size_t bytes = static_cast<std::size_t>(img_.cols) * 3;
+  for (int y = 1; y < img_.rows; ++y) std::memcpy(img_.ptr<uint8_t>(y), img_.ptr<uint8_t>(0), bytes);
+}
 
 void Raster::ClearCoverage(const Box& b) {
   for (int y = b.y0; y <= b.y1; ++y) {
@@ -103,7 +110,8 @@ void Raster::ClearCoverage(const Box& b) {
 void Raster::AddCapsule(cv::Point2d a, cv::Point2d b, double r, bool aa) {
   a = Finite(a);
   b = Finite(b);
-  const Box box = Clip(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y), r + 1.0);
+  const Box box =
+      Clip(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y), r + 1.0);
   if (box.empty()) return;
   const double dx = b.x - a.x;
   const double dy = b.y - a.y;
@@ -112,6 +120,8 @@ void Raster::AddCapsule(cv::Point2d a, cv::Point2d b, double r, bool aa) {
   // A long diagonal segment has a large box but a thin band: per row, only
   // the x range within r + 1 of the segment's line is visited.
   const double len = std::sqrt(len2);
+  const double reach = aa ? r + 0.5 : r + 1e-9;  // coverage is 0 from here on
+  const double reach2 = reach * reach;
   for (int y = box.y0; y <= box.y1; ++y) {
     int x_lo = box.x0;
     int x_hi = box.x1;
@@ -129,12 +139,13 @@ void Raster::AddCapsule(cv::Point2d a, cv::Point2d b, double r, bool aa) {
       const double t = std::clamp((px * dx + py * dy) * inv_len2, 0.0, 1.0);
       const double ex = px - t * dx;
       const double ey = py - t * dy;
-      const double d = std::sqrt(ex * ex + ey * ey);
+      const double d2 = ex * ex + ey * ey;
+      if (d2 >= reach2 || row[x] >= 1.0f) continue;  // outside the stroke, or already full
       float c = 0.0f;
       if (aa) {
-        c = static_cast<float>(std::clamp(r + 0.5 - d, 0.0, 1.0));
+        c = static_cast<float>(std::clamp(r + 0.5 - std::sqrt(d2), 0.0, 1.0));
       } else {
-        c = d <= r + 1e-9 ? 1.0f : 0.0f;
+        c = 1.0f;
       }
       row[x] = std::max(row[x], c);
     }
@@ -160,7 +171,8 @@ void Raster::Line(cv::Point2d a, cv::Point2d b, double thickness, const cv::Scal
   const double r = StrokeRadius(thickness, aa);
   a = Finite(a);
   b = Finite(b);
-  const Box box = Clip(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y), r + 1.0);
+  const Box box =
+      Clip(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y), r + 1.0);
   if (box.empty()) return;
   AddCapsule(a, b, r, aa);
   Composite(box, color);
@@ -183,7 +195,11 @@ void Raster::Polyline(const cv::Point* pts, int n, bool closed, double thickness
   const Box box = Clip(x_lo, y_lo, x_hi, y_hi, r + 1.0);
   if (box.empty()) return;
   if (n == 1) AddCapsule(pts[0], pts[0], r, aa);
-  for (int i = 0; i + 1 < n; ++i) AddCapsule(pts[i], pts[i + 1], r, aa);
+  for (int i = 0; i + 1 < n; ++i) {
+    // A repeated point adds nothing (the timeline has several samples per pixel).
+    if (i > 0 && pts[i + 1] == pts[i]) continue;
+    AddCapsule(pts[i], pts[i + 1], r, aa);
+  }
   if (closed && n > 2) AddCapsule(pts[n - 1], pts[0], r, aa);
   Composite(box, color);
 }
@@ -214,11 +230,27 @@ void Raster::Disc(cv::Point2d c, double r, const cv::Scalar& color, bool aa) {
   const Box box = Clip(c.x, c.y, c.x, c.y, r + 1.0);
   if (box.empty()) return;
   const Bgr col = ToBgr(color);
+  // Per row: the run inside r - 0.5 is fully covered (a plain fill); only the
+  // pixels between that and r + 0.5 need their distance.
+  const double outer = aa ? r + 0.5 : r;
+  const double inner = aa ? r - 0.5 : r;
   for (int y = box.y0; y <= box.y1; ++y) {
-    uint8_t* p = img_.ptr<uint8_t>(y);
     const double dy = y - c.y;
-    for (int x = box.x0; x <= box.x1; ++x) {
-      const double d = std::hypot(x - c.x, dy);
+    if (std::abs(dy) >= outer + 1e-9) continue;
+    const double half_out = std::sqrt(std::max(outer * outer - dy * dy, 0.0));
+    const double half_in = inner > std::abs(dy) ? std::sqrt(inner * inner - dy * dy) : -1.0;
+    const int xa = std::max(box.x0, static_cast<int>(std::floor(c.x - half_out)));
+    const int xb = std::min(box.x1, static_cast<int>(std::ceil(c.x + half_out)));
+    const int fa = half_in >= 0.0 ? static_cast<int>(std::ceil(c.x - half_in)) : xb + 1;
+    const int fb = half_in >= 0.0 ? static_cast<int>(std::floor(c.x + half_in)) : xb;
+    uint8_t* p = img_.ptr<uint8_t>(y);
+    for (int x = xa; x <= xb; ++x) {
+      if (x >= fa && x <= fb) {
+        Blend(p + 3 * x, col, 1.0f);
+        continue;
+      }
+      const double dx = x - c.x;
+      const double d = std::sqrt(dx * dx + dy * dy);
       const float a =
           aa ? static_cast<float>(std::clamp(r + 0.5 - d, 0.0, 1.0)) : (d <= r + 1e-9 ? 1.0f : 0.0f);
       if (a > 0.0f) Blend(p + 3 * x, col, a);
@@ -230,14 +262,29 @@ void Raster::Ring(cv::Point2d c, double r, double thickness, const cv::Scalar& c
   c = Finite(c);
   r = std::clamp(r, 0.0, kFar);
   const double half = 0.5 * StrokeRadius(thickness, true) + 0.25 * std::max(thickness, 1.0);
-  const Box box = Clip(c.x, c.y, c.x, c.y, r + half + 1.0);
+  const double outer = r + half + 0.5;
+  const double inner = r - half - 0.5;  // nothing inside this
+  const Box box = Clip(c.x, c.y, c.x, c.y, outer + 0.5);
   if (box.empty()) return;
   const Bgr col = ToBgr(color);
   for (int y = box.y0; y <= box.y1; ++y) {
-    uint8_t* p = img_.ptr<uint8_t>(y);
     const double dy = y - c.y;
-    for (int x = box.x0; x <= box.x1; ++x) {
-      const double d = std::abs(std::hypot(x - c.x, dy) - r);
+    if (std::abs(dy) >= outer) continue;
+    const double half_out = std::sqrt(outer * outer - dy * dy);
+    const double half_in = inner > std::abs(dy) ? std::sqrt(inner * inner - dy * dy) : -1.0;
+    const int xa = std::max(box.x0, static_cast<int>(std::floor(c.x - half_out)));
+    const int xb = std::min(box.x1, static_cast<int>(std::ceil(c.x + half_out)));
+    // The hole: pixels strictly inside `inner` have no coverage.
+    const int ha = half_in >= 0.0 ? static_cast<int>(std::floor(c.x - half_in)) + 1 : xb + 1;
+    const int hb = half_in >= 0.0 ? static_cast<int>(std::ceil(c.x + half_in)) - 1 : xb;
+    uint8_t* p = img_.ptr<uint8_t>(y);
+    for (int x = xa; x <= xb; ++x) {
+      if (x >= ha && x <= hb) {
+        x = hb;
+        continue;
+      }
+      const double dx = x - c.x;
+      const double d = std::abs(std::sqrt(dx * dx + dy * dy) - r);
       const float a = static_cast<float>(std::clamp(half + 0.5 - d, 0.0, 1.0));
       if (a > 0.0f) Blend(p + 3 * x, col, a);
     }
@@ -342,7 +389,9 @@ void Raster::FillPolygonImpl(const P* pts, int n, const cv::Scalar& color) {
   }
 }
 
-void Raster::FillPolygon(const cv::Point* pts, int n, const cv::Scalar& color) { FillPolygonImpl(pts, n, color); }
+void Raster::FillPolygon(const cv::Point* pts, int n, const cv::Scalar& color) {
+  FillPolygonImpl(pts, n, color);
+}
 void Raster::FillPolygon(const cv::Point2d* pts, int n, const cv::Scalar& color) {
   FillPolygonImpl(pts, n, color);
 }

@@ -65,7 +65,8 @@ class Raster {
   void Ring(cv::Point2d c, double r, double thickness, const cv::Scalar& color);
   /// Ellipse outline centred at c with semi-axes a, b [px], the a-axis at
   /// angle_rad from +x toward -y (counter-clockwise on screen).
-  void Ellipse(cv::Point2d c, double a, double b, double angle_rad, double thickness, const cv::Scalar& color);
+  void Ellipse(cv::Point2d c, double a, double b, double angle_rad, double thickness,
+               const cv::Scalar& color);
   /// Filled polygon (even-odd rule), anti-aliased edges: coverage from four
   /// sub-rows per pixel row and exact horizontal overlap.
   void FillPolygon(const cv::Point* pts, int n, const cv::Scalar& color);
