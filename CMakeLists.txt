@@ -22,6 +22,7 @@ option(ROVERLINK_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RoverWarnings)
 include(RoverSanitizers)
+include(RoverLinker)
 include(RoverTesting)
 include(RoverIdl)
 

@@ -11,6 +11,10 @@ function(rover_cc_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
+  # Instrumented builds run several times slower (cmake/RoverSanitizers.cmake).
+  if(ROVERLINK_TEST_TIMEOUT_SCALE GREATER 1)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${ROVERLINK_TEST_TIMEOUT_SCALE}")
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   rover_target_warnings(${T_NAME})
@@ -27,6 +31,7 @@ function(rover_cc_test)
   # Test names read "<executable>.<Suite>.<Test>", so `ctest -R model_` selects a component.
   gtest_discover_tests(${T_NAME}
     DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 30  # listing the cases of a sanitized binary on a loaded machine
     TEST_PREFIX "${T_NAME}."
     PROPERTIES ${extra_properties})
 endfunction()
@@ -42,4 +47,30 @@ function(rover_cc_benchmark)
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
   rover_target_warnings(${B_NAME})
   set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endfunction()
+
+# rover_stack_test(NAME <name> SOURCES <src...> LIBS <lib...> TIMEOUT <s> [USES <exe...>])
+# A multi-process test: the real executables started as child processes on a private
+# DDS domain. Label "integration"; RESOURCE_LOCK rover_stack keeps two of them from
+# sharing the two cores (their real-time loops would measure the machine). rover_vehicle
+# and every executable named in USES are built first and passed in as
+# ROVER_<NAME>_BIN (rover_test_commander -> ROVER_TEST_COMMANDER_BIN), with
+# ROVER_SOURCE_DIR for configs and courses.
+function(rover_stack_test)
+  cmake_parse_arguments(S "" "NAME;TIMEOUT" "SOURCES;LIBS;USES" ${ARGN})
+  rover_cc_test(NAME ${S_NAME} SOURCES ${S_SOURCES} LIBS ${S_LIBS}
+    LABELS integration TIMEOUT ${S_TIMEOUT} RESOURCE_LOCK rover_stack)
+  if(NOT TARGET ${S_NAME})
+    return()
+  endif()
+  set(uses rover_vehicle ${S_USES})
+  list(REMOVE_DUPLICATES uses)
+  set(defs ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  foreach(exe IN LISTS uses)
+    string(REGEX REPLACE "^rover_" "" short "${exe}")
+    string(TOUPPER "${short}" short)
+    list(APPEND defs ROVER_${short}_BIN="$<TARGET_FILE:${exe}>")
+  endforeach()
+  target_compile_definitions(${S_NAME} PRIVATE ${defs})
+  add_dependencies(${S_NAME} ${uses})
 endfunction()

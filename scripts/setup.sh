@@ -19,6 +19,8 @@ done
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates
+  # a fast linker (cmake/RoverLinker.cmake; the build falls back to GNU ld without it)
+  mold
   # DDS: Fast DDS 2.9 and its IDL code generator (needs a JRE)
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   # math, logging, CLI, config, JSON
