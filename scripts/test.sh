@@ -4,13 +4,12 @@
 #   1. format: every C++ file as .clang-format says (scripts/check-format.sh);
 #   2. the normal build (RelWithDebInfo, benchmarks built) and the whole suite
 #      (unit, multi-process, interop);
-#   3. with SANITIZER_PASS=1 only (not yet in CI): an ASan + UBSan build in build-asan
-#      (no benchmarks) and the unit and multi-process tests under it (labels interop
-#      and slow excluded). Measured on a fresh clone of this 2-core machine
-#      (2026-12-15): the build takes 965 s, and under ASan + UBSan at -O1 with asserts the
-#      simulator and estimator tests run so slowly (one estimator test over its 120 s
-#      timeout, 121 of 438 tests after 8 minutes) that the stage does not fit CI's
-#      45-minute budget next to stages 1-2 (19 minutes); README "Build and test time".
+#   3. the sanitizer stage (SANITIZER_PASS=1; .ci/run decides for CI): an ASan + UBSan build
+#      in build-asan (build type Sanitize, no benchmarks) and the unit and multi-process
+#      tests under it (labels interop and slow excluded, the closed-loop estimator
+#      measurements lightened, see SANITIZER_CTEST_EXCLUDE below). Any sanitizer
+#      report, from a test or from a process a test started, fails the stage.
+# Cost on this 2-core machine: README "Build and test time".
 # Environment: as scripts/build.sh; CTEST_ARGS adds ctest options to both test runs
 # (e.g. -R model); SANITIZER_PASS=1 adds stage 3.
 set -euo pipefail
@@ -19,6 +18,9 @@ start=$(date +%s)
 bash scripts/setup.sh
 stage_start=$(date +%s)
 bash scripts/check-format.sh
+echo "test: format check done in $(( $(date +%s) - stage_start )) s"
+
+stage_start=$(date +%s)
 bash scripts/build.sh
 BUILD_DIR=${BUILD_DIR:-build}
 echo "test: running ctest in $BUILD_DIR"
@@ -30,14 +32,36 @@ echo "test: build and tests done in $(( $(date +%s) - stage_start )) s"
 if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   stage_start=$(date +%s)
   ASAN_DIR=${ASAN_BUILD_DIR:-build-asan}
-  echo "test: sanitizer pass (ASan + UBSan) in $ASAN_DIR"
+  echo "test: sanitizer stage (ASan + UBSan) in $ASAN_DIR"
   # Warnings as errors stay the normal build's job: -O1 (Sanitize) and -O2 warn about
   # different things (-Wmaybe-uninitialized depends on inlining), and this stage checks
   # run-time behaviour.
   BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF WERROR=OFF bash scripts/build.sh
   # shellcheck source=scripts/sanitizer-options.sh
   . scripts/sanitizer-options.sh
-  ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 --timeout 900 -LE 'interop|slow' ${CTEST_ARGS:-}
-  echo "test: sanitizer pass done in $(( $(date +%s) - stage_start )) s"
+  # Every instrumented process (tests and the executables they start, whose stderr a
+  # test may not show) also writes its report to a file here; any file fails the stage.
+  reports="$ASAN_DIR/sanitizer-reports"
+  rm -rf "$reports" && mkdir -p "$reports"
+  export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$PWD/$reports/asan"
+  export UBSAN_OPTIONS="$UBSAN_OPTIONS:log_path=$PWD/$reports/ubsan"
+  # The closed-loop estimator measurements (20 seeds on each of six courses) are the
+  # one place where instrumented Eigen code is too slow for CI; the same closed loop
+  # still runs under the sanitizer in the 3-seed closed-loop tests, and all 20 seeds
+  # run in stage 2.
+  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.ClimbsRamp15StepAndStairsFromRest$'}
+  status=0
+  ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
+    ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} || status=$?
+  if compgen -G "$reports/*" >/dev/null; then
+    echo "test: sanitizer reports (every instrumented process writes here: $reports):" >&2
+    for f in "$reports"/*; do echo "== $f" >&2; cat "$f" >&2; done
+    status=1
+  fi
+  if [[ $status != 0 ]]; then
+    echo "test: sanitizer stage FAILED after $(( $(date +%s) - stage_start )) s" >&2
+    exit "$status"
+  fi
+  echo "test: sanitizer stage done in $(( $(date +%s) - stage_start )) s"
 fi
 echo "test: all done in $(( $(date +%s) - start )) s"
