@@ -30,7 +30,7 @@ case "$DEBUG_INFO" in
 esac
 
 start=$(date +%s)
-echo "build: configuring ${BUILD_DIR} (${BUILD_TYPE}${SANITIZE:+, sanitize=$SANITIZE}, werror=${WERROR}, debug info ${DEBUG_INFO})"
+echo "build: configuring ${BUILD_DIR} (${BUILD_TYPE}${SANITIZE:+, sanitize=$SANITIZE}, werror=${WERROR}$([[ $BUILD_TYPE == RelWithDebInfo ]] && echo ", debug info $DEBUG_INFO"))"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
   -DROVERLINK_SANITIZE="$SANITIZE" -DROVERLINK_WERROR="$WERROR" \
   -DROVERLINK_BUILD_BENCHMARKS="$BENCHMARKS" "${debug_flags[@]}" >"$BUILD_DIR.configure.log" 2>&1 || {
