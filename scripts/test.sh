@@ -40,11 +40,13 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # shellcheck source=scripts/sanitizer-options.sh
   . scripts/sanitizer-options.sh
   # Every instrumented process (tests and the executables they start, whose stderr a
-  # test may not show) also writes its report to a file here; any file fails the stage.
-  reports="$ASAN_DIR/sanitizer-reports"
+  # test may not show) writes its ASan / LeakSanitizer report to a file here; any file
+  # fails the stage. UBSan, linked with ASan, reports to stderr whatever log_path says
+  # (GCC 12), and halt_on_error ends the process with an error; its report lines are
+  # also looked for in ctest's output.
+  reports="$(cd "$ASAN_DIR" && pwd)/sanitizer-reports"
   rm -rf "$reports" && mkdir -p "$reports"
-  export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$PWD/$reports/asan"
-  export UBSAN_OPTIONS="$UBSAN_OPTIONS:log_path=$PWD/$reports/ubsan"
+  export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$reports/asan"
   # The closed-loop estimator measurements (20 seeds on each of six courses) are the
   # one place where instrumented Eigen code is too slow for CI; the same closed loop
   # still runs under the sanitizer in the 3-seed closed-loop tests, and all 20 seeds
@@ -52,7 +54,12 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.ClimbsRamp15StepAndStairsFromRest$'}
   status=0
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
-    ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} || status=$?
+    ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} 2>&1 |
+    tee "$ASAN_DIR/sanitizer-ctest.log" || status=$?
+  if grep -qE '^[^ ]+:[0-9]+:[0-9]+: runtime error: ' "$ASAN_DIR/sanitizer-ctest.log"; then
+    echo "test: UBSan reported in $ASAN_DIR/sanitizer-ctest.log" >&2
+    status=1
+  fi
   if compgen -G "$reports/*" >/dev/null; then
     echo "test: sanitizer reports (every instrumented process writes here: $reports):" >&2
     for f in "$reports"/*; do echo "== $f" >&2; cat "$f" >&2; done
