@@ -33,9 +33,10 @@ endif()
 # Eigen code lives on inlining: unoptimized (the Sanitize build before the fix above),
 # a simulator-driven estimator test ran over 600 s instead of 0.45 s, its profile flat
 # across Eigen's small accessors (data(), cols(), packet ops), and GCC inlines those
-# fully only from -O2 (-finline-small-functions). The vehicle's real-time loop runs this
-# code in the multi-process tests, so the fixed-size math libraries and their tests get
-# -O2; the DDS code and the rest stay at -O1.
+# fully only from -O2 (-finline-small-functions). At -O2 all of estimator_test takes 24
+# CPU seconds under ASan + UBSan (1 s uninstrumented). The vehicle's real-time loop runs
+# this code in the multi-process tests, so the fixed-size math libraries and their tests
+# get -O2; the DDS code and the rest stay at -O1.
 function(rover_sanitize_optimize)
   if(ROVERLINK_SANITIZE STREQUAL "")
     return()
