@@ -31,9 +31,10 @@ endif()
 # rover_sanitize_optimize(<dir>...): in a sanitizer build, every target defined in these
 # source directories compiles at -O2 instead of the Sanitize type's -O1. Instrumented
 # Eigen code lives on inlining: unoptimized (the Sanitize build before the fix above),
-# a simulator-driven estimator test ran over 600 s instead of 0.45 s, its profile flat
-# across Eigen's small accessors (data(), cols(), packet ops), and GCC inlines those
-# fully only from -O2 (-finline-small-functions). At -O2 all of estimator_test takes 24
+# a simulator-driven estimator test still ran after 600 s (0.45 s uninstrumented; on a
+# shared machine), its profile flat across Eigen's small accessors (data(), cols(),
+# packet ops), and GCC inlines those fully only from -O2 (-finline-small-functions).
+# At -O2 all of estimator_test takes 24
 # CPU seconds under ASan + UBSan (1 s uninstrumented). The vehicle's real-time loop runs
 # this code in the multi-process tests, so the fixed-size math libraries and their tests
 # get -O2; the DDS code and the rest stay at -O1.
