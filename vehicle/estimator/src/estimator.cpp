@@ -300,6 +300,38 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
   f.x(1) = Wrap(f.x(1));
 }
 
+// Both contact-angle designs need, per pod j (central, front, rear), in the level
+// heading frame H: the velocity of the axle midpoint Cj relative to O,
+// a_j = R_HB (w_B x p_OCj + w_rel_j x p_JCj) (sagittal components; w_rel_j the pod's
+// rotation relative to the body, from the joint filter, in B; zero for the central pod,
+// which is rigid with the body), the elevation of the pod's x axis, and the term the
+// pod's own pitch rate adds to its wheels' rolling speed (a wheel rolls by its absolute
+// rotation, encoder rate plus the pod's pitch rate).
+Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const {
+  const model::Geometry& geo = options_.geometry;
+  AxleKinematics k;
+  {
+    const Eigen::Vector3d v = R_HB * w_B.cross(geo.p_OC0_B);
+    k.a[0] = {v.x(), v.z()};
+    k.elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
+    k.pitch_speed_mps[0] = geo.wheel_radius_m * (R_HB * w_B).y();
+  }
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const Vec4& x = pods_[jj].x;
+    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
+    const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
+    const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
+    const Eigen::Vector3d w_rel_B = R_BP * RelativeRate(x(1), x(2), x(3));
+    const Eigen::Vector3d v = R_HB * (w_B.cross(p_OC) + w_rel_B.cross(R_BP * p_JC));
+    k.a[jj] = {v.x(), v.z()};
+    const Eigen::Matrix3d R_HP = R_HB * R_BP;
+    k.elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
+    k.pitch_speed_mps[jj] = geo.wheel_radius_m * (R_HB * (w_B + w_rel_B)).y();
+  }
+  return k;
+}
+
 void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   if (!body_ok || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized) return;
   const model::Geometry& geo = options_.geometry;
@@ -315,29 +347,10 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   const double pitch = std::atan2(-g_B_.x(), std::hypot(g_B_.y(), g_B_.z()));
   const double roll = std::atan2(g_B_.y(), g_B_.z());
   const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
-  std::array<Eigen::Vector2d, 3> a;
-  std::array<double, 3> elev{};
-  {
-    const Eigen::Vector3d p = geo.p_OC0_B;
-    const Eigen::Vector3d v = R_HB * w_B_.cross(p);
-    a[0] = {v.x(), v.z()};
-    elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
-  }
-  for (int j = 1; j <= 2; ++j) {
-    const auto jj = static_cast<std::size_t>(j);
-    const Vec4& x = pods_[jj].x;
-    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
-    const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
-    const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
-    const Eigen::Vector3d v = R_HB * (w_B_.cross(p_OC) + R_BP * RelativeRate(x(1), x(2), x(3)).cross(p_JC));
-    a[jj] = {v.x(), v.z()};
-    const Eigen::Matrix3d R_HP = R_HB * R_BP;
-    elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
-    // A wheel rolls by its absolute rotation: encoder rate plus its pod's pitch rate.
-    const Eigen::Vector3d w_P_H = R_HB * (w_B_ + R_BP * RelativeRate(x(1), x(2), x(3)));
-    s[jj] += geo.wheel_radius_m * w_P_H.y();
-  }
-  s[0] += geo.wheel_radius_m * (R_HB * w_B_).y();
+  const AxleKinematics axles = Axles(R_HB, w_B_);
+  const std::array<Eigen::Vector2d, 3>& a = axles.a;
+  const std::array<double, 3>& elev = axles.elev;
+  for (std::size_t j = 0; j < 3; ++j) s[j] += axles.pitch_speed_mps[j];
   const double v_min = options_.gamma_min_speed_mps;
   // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
   // nothing, and then everything is held.
@@ -524,28 +537,10 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const double pitch = std::atan2(-g_I_.x(), std::hypot(g_I_.y(), g_I_.z()));
   const double roll = std::atan2(g_I_.y(), g_I_.z());
   const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
-  std::array<Eigen::Vector2d, 3> a;
-  std::array<double, 3> elev{};
-  {
-    const Eigen::Vector3d v = R_HB * w_B.cross(geo.p_OC0_B);
-    a[0] = {v.x(), v.z()};
-    elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
-  }
-  for (int j = 1; j <= 2; ++j) {
-    const auto jj = static_cast<std::size_t>(j);
-    const Vec4& x = pods_[jj].x;
-    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
-    const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
-    const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
-    const Eigen::Vector3d w_rel_B = R_BP * RelativeRate(x(1), x(2), x(3));
-    const Eigen::Vector3d v = R_HB * (w_B.cross(p_OC) + w_rel_B.cross(R_BP * p_JC));
-    a[jj] = {v.x(), v.z()};
-    const Eigen::Matrix3d R_HP = R_HB * R_BP;
-    elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
-    // A wheel rolls by its absolute rotation: encoder rate plus its pod's pitch rate.
-    s[jj] += geo.wheel_radius_m * (R_HB * (w_B + w_rel_B)).y();
-  }
-  s[0] += geo.wheel_radius_m * (R_HB * w_B).y();
+  const AxleKinematics axles = Axles(R_HB, w_B);
+  const std::array<Eigen::Vector2d, 3>& a = axles.a;
+  const std::array<double, 3>& elev = axles.elev;
+  for (std::size_t j = 0; j < 3; ++j) s[j] += axles.pitch_speed_mps[j];
 
   // Predict: the body IMU sits at O, so its specific force in H minus gravity is O's
   // acceleration (sagittal components; a turn's centripetal part is lateral). Impacts

@@ -165,6 +165,15 @@ class Estimator {
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
   void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
   void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok, const Eigen::Vector3d& u_B);
+  /// Per pod [central, front, rear], in the level heading frame H: the sagittal velocity
+  /// of the axle midpoint relative to O (a_j), the elevation of the pod's x axis, and
+  /// the rolling-speed term of the pod's absolute pitch rate [m/s].
+  struct AxleKinematics {
+    std::array<Eigen::Vector2d, 3> a;
+    std::array<double, 3> elev{};
+    std::array<double, 3> pitch_speed_mps{};
+  };
+  [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
   void Publish(double stamp_s);
