@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "rover/common/status.hpp"
+#include "rover/model/spatial.hpp"
 
 namespace rover::sim {
 namespace {
@@ -46,8 +47,10 @@ Eigen::Vector2d DRot(double th, const Eigen::Vector2d& v) {
 }
 Eigen::Vector2d Sagittal(const Eigen::Vector3d& v) { return {v.x(), v.z()}; }
 
-Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
-Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+// The model's rotations (rover/model/spatial.hpp), under the short names used here; the
+// model has no yaw rotation (its frames are body-fixed), so that one stays local.
+constexpr auto* Rx = &model::RotX;
+constexpr auto* Ry = &model::RotY;
 Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 // Indices into the sagittal unknown vector u.
