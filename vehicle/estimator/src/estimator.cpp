@@ -620,7 +620,20 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     // rigidly (the common rotation, i.e. the vertical velocity that the accelerometer
     // bias drifts): an end pod moving within the gate of its own x axis is taken as
     // parallel to its ground. A pod on an edge or up a riser is outside the gate.
-    const double ra = options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps;
+    // An end pod's x axis is parallel to its ground only where the ground under it and
+    // under the central pod (which carries O) is one plane; a height or slope change
+    // between them (a ramp's foot, a plank under one side, rough ground) tilts the pod
+    // by a few degrees, inside the gate, and biased the anchor. On one plane both end
+    // pods are parallel to it and so to each other: a kink between them (the
+    // difference of their x-axis elevations) says the ground is not uniform, and the
+    // anchor's sigma grows with it. A large kink (beyond `inertial_anchor_kink_max_rad`)
+    // is one pod up a riser or on a step's top, where the gate already leaves that pod
+    // out and the other one's ground is uniform again: full weight there.
+    const double kink = std::abs(Wrap(elev[1] - elev[2]));
+    const double kr =
+        kink < options_.inertial_anchor_kink_max_rad ? kink / options_.inertial_anchor_kink_rad : 0.0;
+    const double ra =
+        options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
     for (std::size_t j : {std::size_t{1}, std::size_t{2}}) {
       const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
       const double speed = v_C.norm();

@@ -86,6 +86,11 @@ struct EstimatorOptions {
   /// with this sigma on the normal component of its axle velocity [m/s].
   double inertial_anchor_sigma_mps = 0.3;
   double inertial_anchor_gate_rad = 0.14;
+  /// The anchor's variance grows by (1 + (kink / this)^2), the kink being the
+  /// difference of the two end pods' x-axis elevations (non-uniform ground under the
+  /// vehicle), while the kink is below `inertial_anchor_kink_max_rad` [rad].
+  double inertial_anchor_kink_rad = 0.02;
+  double inertial_anchor_kink_max_rad = 0.2;
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
   /// when the specific force is within 2 % of g and the fused velocity is steady).
   double inertial_tilt_time_constant_s = 5.0;
