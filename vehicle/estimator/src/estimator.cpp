@@ -623,21 +623,34 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     // An end pod's x axis is parallel to its ground only where the ground under it and
     // under the central pod (which carries O) is one plane; a height or slope change
     // between them (a ramp's foot, a plank under one side, rough ground) tilts the pod
-    // by a few degrees, inside the gate, and biased the anchor. On one plane both end
-    // pods are parallel to it and so to each other: a kink between them (the
-    // difference of their x-axis elevations) says the ground is not uniform, and the
-    // anchor's sigma grows with it. A large kink (beyond `inertial_anchor_kink_max_rad`)
-    // is one pod up a riser or on a step's top, where the gate already leaves that pod
-    // out and the other one's ground is uniform again: full weight there.
+    // by a few degrees, inside the gate, and biased the anchor. Two signs of that, both
+    // from the sensors alone:
+    //  * the kink between the end pods (the difference of their x-axis elevations): on
+    //    one plane both are parallel to it and so to each other. The anchor's variance
+    //    grows with it. A kink beyond `inertial_anchor_kink_max_rad` is one pod up a
+    //    riser or on a step's top, which the gate already leaves out, and the other
+    //    pod's ground is usually the central pod's: full weight there;
+    //  * (below that kink) the pod's path direction against the central pod's: on one
+    //    plane all axles move in parallel. The angle between the two directions does not
+    //    depend on the common rotation the anchor is there to fix (both turn with it).
     const double kink = std::abs(Wrap(elev[1] - elev[2]));
-    const double kr =
-        kink < options_.inertial_anchor_kink_max_rad ? kink / options_.inertial_anchor_kink_rad : 0.0;
+    const bool kinked = kink >= options_.inertial_anchor_kink_max_rad;
+    const double kr = kinked ? 0.0 : kink / options_.inertial_anchor_kink_rad;
     const double ra =
         options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
+    double speed0 = 0.0;
+    const Eigen::Vector2d t0 = tangent(0, &speed0);
+    const bool central_path = !kinked && speed0 > v_min && !slipping_[0];
     for (std::size_t j : {std::size_t{1}, std::size_t{2}}) {
       const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
       const double speed = v_C.norm();
       if (speed < v_min) continue;
+      if (central_path) {
+        double speed_j = 0.0;
+        const Eigen::Vector2d tj = tangent(j, &speed_j);
+        const double cross = t0.x() * tj.y() - t0.y() * tj.x();
+        if (std::abs(std::atan2(cross, t0.dot(tj))) > options_.inertial_anchor_path_gate_rad) continue;
+      }
       const Eigen::Vector2d n{-std::sin(elev[j]), std::cos(elev[j])};
       const double dn = n.dot(v_C);
       if (std::abs(dn) > std::sin(options_.inertial_anchor_gate_rad) * speed) continue;

@@ -84,13 +84,16 @@ struct EstimatorOptions {
   /// Weak anchor of the vertical velocity: an end pod whose path direction is within
   /// `inertial_anchor_gate_rad` of its own x axis is taken as parallel to its ground,
   /// with this sigma on the normal component of its axle velocity [m/s].
-  double inertial_anchor_sigma_mps = 0.3;
+  double inertial_anchor_sigma_mps = 0.2;
   double inertial_anchor_gate_rad = 0.14;
-  /// The anchor's variance grows by (1 + (kink / this)^2), the kink being the
-  /// difference of the two end pods' x-axis elevations (non-uniform ground under the
-  /// vehicle), while the kink is below `inertial_anchor_kink_max_rad` [rad].
+  /// Signs of non-uniform ground under the vehicle (docs/ESTIMATOR.md): while the kink
+  /// between the end pods (difference of their x-axis elevations) is below
+  /// `inertial_anchor_kink_max_rad`, the anchor's variance grows by
+  /// (1 + (kink / inertial_anchor_kink_rad)^2), and a pod whose path direction departs
+  /// from the central pod's by more than `inertial_anchor_path_gate_rad` is left out [rad].
   double inertial_anchor_kink_rad = 0.02;
   double inertial_anchor_kink_max_rad = 0.2;
+  double inertial_anchor_path_gate_rad = 0.1;
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
   /// when the specific force is within 2 % of g and the fused velocity is steady).
   double inertial_tilt_time_constant_s = 5.0;
