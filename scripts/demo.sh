@@ -7,9 +7,10 @@
 # Everything stays on this machine (localhost-only DDS profile).
 # DEMO_SECURE=1: the same, secured with DDS Security (docs/SECURITY.md): a throw-away
 # keystore in demo-output/keystore, one enclave per process.
+# DEMO_BUILD=0: skip the build (scripts/demo-climbs.sh builds once for all its runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+if [[ "${DEMO_BUILD:-1}" != 0 ]]; then bash scripts/build.sh; fi
 BUILD_DIR=${BUILD_DIR:-build}
 BIN="$BUILD_DIR/bin"
 OUT=${DEMO_OUTPUT:-demo-output}
@@ -44,9 +45,8 @@ echo "demo: DDS domain $DOMAIN, course $COURSE, mission $MISSION, output $OUT/"
 "$BIN/rover-bridge" record --domain "$DOMAIN" ${sec_recorder[@]+"${sec_recorder[@]}"} -o "$OUT/recording.mcap" >"$OUT/bridge.log" 2>&1 &
 pids+=($!)
 # The vehicle drives the model on its own estimate (DEMO_ESTIMATOR=truth: on the
-# simulator's configuration instead). It climbs the 0.40 m step with it (12 of 13 runs
-# measured), but the contact angles it shows during and after the climb can be tens of
-# degrees off: issue 4, docs/BENCHMARKS.md.
+# simulator's configuration instead); scripts/demo-climbs.sh counts how many runs get
+# the rover over the step (docs/BENCHMARKS.md).
 "$BIN/rover-vehicle" --domain "$DOMAIN" --course "$COURSE" --config config/vehicle.toml \
   --estimator "${DEMO_ESTIMATOR:-estimator}" ${sec_vehicle[@]+"${sec_vehicle[@]}"} \
   >"$OUT/vehicle.log" 2>&1 &

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# How often does the live demo climb the step? Runs the demo's stack (scripts/demo.sh:
+# rover-vehicle on the step40 course driving on its own estimate, rover-operator with
+# missions/step_climb.mission, rover-bridge recording) N times, each run with its own
+# output directory and its own DDS domain, and decides per run from the recording
+# whether the rover got over the 0.40 m step. Prints one line per run and k/N.
+#   scripts/demo-climbs.sh [N]      (N defaults to 10)
+# Environment: DEMO_CLIMBS_OUTPUT (default demo-climbs-output; run i writes to
+# <it>/run-i), DEMO_BUILD=0 to skip the build, and what scripts/demo.sh reads
+# (BUILD_DIR, DEMO_ESTIMATOR, DEMO_SECURE).
+#
+# Criterion (per run, from the simulator's truth rt/rover/sim/truth in the recording,
+# not from the vehicle's estimate): the REAR pod's axle midpoint (the last axle to
+# climb) stands at least 0.37 m higher at the end of the run than at its start. It is
+# computed from the truth pose of B and the rear pod's joint angles with the geometry
+# of config/vehicle.toml [geometry.rear] (pivot at O, p_JC_P = (-0.55, 0, 0.12)). The
+# step is 0.40 m high: the rear axle is that much higher only with its wheels on the
+# step's top; a rover stalled at the riser, or with the rear wheels still on or below
+# it, fails. (The body's height alone would not do: with the front and central pods on
+# top the body is already most of the way up.)
+#
+# Domains: each run reserves an id in 100-199 with the same machine-wide lock files as
+# the tests' FreshDomainId() (/tmp/roverlink-test-domains/<id>.lock, flock), so runs
+# never share a domain with a test or another run on this machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+N=${1:-10}
+[[ "$N" =~ ^[1-9][0-9]*$ ]] || { echo "demo-climbs: N must be a positive integer (got '$N')" >&2; exit 2; }
+OUT=${DEMO_CLIMBS_OUTPUT:-demo-climbs-output}
+READER=tests/interop/mcap_reader
+[[ -d "$READER/node_modules" ]] || bash scripts/setup-node.sh
+if [[ "${DEMO_BUILD:-1}" != 0 ]]; then bash scripts/build.sh; fi
+rm -rf "$OUT" && mkdir -p "$OUT"
+LOCK_DIR=/tmp/roverlink-test-domains
+mkdir -p "$LOCK_DIR" && chmod 1777 "$LOCK_DIR" 2>/dev/null || true
+
+# Reserves a free domain id: opens its lock file on fd 9 and holds an exclusive flock
+# until release_domain (or this script's exit).
+reserve_domain() {
+  local start=$(( RANDOM % 100 )) i id
+  for (( i = 0; i < 100; ++i )); do
+    id=$(( 100 + (start + i) % 100 ))
+    exec 9>>"$LOCK_DIR/$id.lock"
+    if flock -n 9; then DOMAIN=$id; return 0; fi
+    exec 9>&-
+  done
+  echo "demo-climbs: all domain ids 100-199 are in use" >&2
+  return 1
+}
+release_domain() { exec 9>&-; }
+
+# Prints "<climbed 0|1> <rear axle rise [m]> <final course x [m]> <truth samples>" for a
+# recording.
+judge() {
+  # Run from the reader's directory so that its node_modules resolve.
+  local file
+  file=$(realpath "$1")
+  (cd "$READER" && node --input-type=module - "$file") <<'JS'
+import { decodeTopics, withMcap } from "./mcap_open.mjs";
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
+const path = process.argv[process.argv.length - 1];
+// Rear pod pivot and axle (config/vehicle.toml [geometry.rear]), R_BP = RotY(alpha) RotX(beta).
+const pJC = [-0.55, 0.0, 0.12];
+function rearAxleZ(t) {
+  const q = t.orientation_wb;
+  const [w, x, y, z] = [q.w, q.x, q.y, q.z];
+  // Third row of R_WB.
+  const r2 = [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)];
+  const a = t.rear.alpha_rad, b = t.rear.beta_rad;
+  const ca = Math.cos(a), sa = Math.sin(a), cb = Math.cos(b), sb = Math.sin(b);
+  // RotX(b) p, then RotY(a): p_B = R_BP p_JC.
+  const p1 = [pJC[0], cb * pJC[1] - sb * pJC[2], sb * pJC[1] + cb * pJC[2]];
+  const pB = [ca * p1[0] + sa * p1[2], p1[1], -sa * p1[0] + ca * p1[2]];
+  return t.position_w_m.z + r2[0] * pB[0] + r2[1] * pB[1] + r2[2] * pB[2];
+}
+await withMcap(path, async (reader) => {
+  const decoders = new Map();
+  for (const schema of reader.schemasById.values()) {
+    if (schema.encoding !== "omgidl" || !schema.name.endsWith("SimTruth")) continue;
+    decoders.set(schema.id, new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data))));
+  }
+  const errors = [];
+  const topics = await decodeTopics(reader, decoders, 1e9, errors);
+  const truth = topics["rt/rover/sim/truth"]?.lastMessages ?? [];
+  if (truth.length === 0 || errors.length > 0) {
+    process.stdout.write(`0 nan nan 0 ${errors.length ? errors[0] : "no rt/rover/sim/truth"}\n`);
+    return;
+  }
+  const first = truth[0].message, last = truth[truth.length - 1].message;
+  const rise = rearAxleZ(last) - rearAxleZ(first);
+  process.stdout.write(`${rise >= 0.37 ? 1 : 0} ${rise.toFixed(3)} ${last.course_x_m.toFixed(3)} ${truth.length}\n`);
+});
+JS
+}
+
+climbed=0
+for (( run = 1; run <= N; ++run )); do
+  reserve_domain
+  dir="$OUT/run-$run"
+  load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+  status=ok
+  if ! DEMO_BUILD=0 DEMO_OUTPUT="$dir" DEMO_DOMAIN="$DOMAIN" bash scripts/demo.sh >"$OUT/run-$run.log" 2>&1; then
+    status="demo.sh failed (see $OUT/run-$run.log)"
+  fi
+  release_domain
+  load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+  verdict="0 nan nan 0"
+  [[ -f "$dir/recording.mcap" ]] && verdict=$(judge "$dir/recording.mcap" 2>>"$OUT/run-$run.log" || echo "0 nan nan 0 reader failed")
+  read -r ok rise x n rest <<<"$verdict"
+  [[ "$status" == ok ]] || ok=0
+  climbed=$(( climbed + ok ))
+  printf 'run %2d: domain %d, %s, rear axle rose %s m, O at course x %s m (%s truth samples)%s, load %s -> %s: %s\n' \
+    "$run" "$DOMAIN" "$status" "$rise" "$x" "$n" "${rest:+ [$rest]}" "$load_before" "$load_after" \
+    "$([[ $ok == 1 ]] && echo climbed || echo 'DID NOT CLIMB')"
+done
+echo "demo-climbs: climbed the step in $climbed/$N runs (outputs in $OUT/)"
+[[ $climbed -eq $N ]]
