@@ -84,8 +84,16 @@ struct EstimatorOptions {
   /// Weak anchor of the vertical velocity: an end pod whose path direction is within
   /// `inertial_anchor_gate_rad` of its own x axis is taken as parallel to its ground,
   /// with this sigma on the normal component of its axle velocity [m/s].
-  double inertial_anchor_sigma_mps = 0.3;
+  double inertial_anchor_sigma_mps = 0.2;
   double inertial_anchor_gate_rad = 0.14;
+  /// Signs of non-uniform ground under the vehicle (docs/ESTIMATOR.md): while the kink
+  /// between the end pods (difference of their x-axis elevations) is below
+  /// `inertial_anchor_kink_max_rad`, the anchor's variance grows by
+  /// (1 + (kink / inertial_anchor_kink_rad)^2), and a pod whose path direction departs
+  /// from the central pod's by more than `inertial_anchor_path_gate_rad` is left out [rad].
+  double inertial_anchor_kink_rad = 0.02;
+  double inertial_anchor_kink_max_rad = 0.2;
+  double inertial_anchor_path_gate_rad = 0.1;
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
   /// when the specific force is within 2 % of g and the fused velocity is steady).
   double inertial_tilt_time_constant_s = 5.0;
@@ -165,6 +173,15 @@ class Estimator {
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
   void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
   void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok, const Eigen::Vector3d& u_B);
+  /// Per pod [central, front, rear], in the level heading frame H: the sagittal velocity
+  /// of the axle midpoint relative to O (a_j), the elevation of the pod's x axis, and
+  /// the rolling-speed term of the pod's absolute pitch rate [m/s].
+  struct AxleKinematics {
+    std::array<Eigen::Vector2d, 3> a;
+    std::array<double, 3> elev{};
+    std::array<double, 3> pitch_speed_mps{};
+  };
+  [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
   void Publish(double stamp_s);
