@@ -28,13 +28,12 @@ std::unique_ptr<dds::Participant> MakeParticipant(const std::string& tool, int d
   o.domain_id = domain;
   o.name = name;
   o.security = security;
-  std::string error;
-  auto p = dds::Participant::Create(o, &error);
-  if (!p) {
-    std::fprintf(stderr, "%s: %s\n", tool.c_str(), error.c_str());
+  auto p = dds::Participant::Create(o);
+  if (!p.ok()) {
+    std::fprintf(stderr, "%s: %s\n", tool.c_str(), p.status().message().c_str());
     std::exit(1);
   }
-  return p;
+  return std::move(p).value();
 }
 
 Percentiles Summarise(const std::vector<double>& samples) {
@@ -80,14 +79,12 @@ std::vector<double> MeasureCpuPercent(const std::string& tool,
 }
 
 LatestDiagnostics::LatestDiagnostics(dds::Participant& participant) {
-  std::string error;
-  reader_ = dds::Reader<msg::DiagnosticsPubSubType>::Create(
-      participant, topics::kDiagnostics,
-      [this](const msg::Diagnostics& d, const dds::SampleMeta&) {
+  auto reader = dds::Reader<msg::DiagnosticsPubSubType>::Create(
+      participant, topics::kDiagnostics, [this](const msg::Diagnostics& d, const dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(m_);
         latest_ = d;
-      },
-      &error);
+      });
+  if (reader.ok()) reader_ = std::move(reader).value();
 }
 
 std::optional<msg::Diagnostics> LatestDiagnostics::Get() const {
@@ -126,13 +123,13 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
       waiting = false;
     }
   });
-  std::string error;
-  auto commands =
-      dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd, &error);
-  if (!drivers.ok() || !commands) {
-    std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(), error.c_str());
+  auto created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd);
+  if (!drivers.ok() || !created.ok()) {
+    std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(),
+                 created.status().message().c_str());
     std::exit(1);
   }
+  const auto commands = std::move(created).value();
   auto vehicle = testing::Process::Start(options.vehicle_argv);
   commands->WaitForReaders(1, options.discovery_timeout);
   msg::BodyTwistCommand c;
@@ -173,15 +170,13 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
 
 double StartToFirstState(dds::Participant& participant, const std::vector<std::string>& vehicle_argv,
                          std::chrono::seconds timeout) {
-  std::string error;
   std::atomic<int64_t> first_ns{0};
   auto reader = dds::Reader<msg::VehicleStatePubSubType>::Create(
-      participant, topics::kState,
-      [&](const msg::VehicleState&, const dds::SampleMeta&) {
+      participant, topics::kState, [&](const msg::VehicleState&, const dds::SampleMeta&) {
         int64_t expected = 0;
         first_ns.compare_exchange_strong(expected, Clock().MonotonicNs());
-      },
-      &error);
+      });
+  if (!reader.ok()) return -1.0;
   const int64_t t0 = Clock().MonotonicNs();
   auto vehicle = testing::Process::Start(vehicle_argv);
   testing::WaitUntil([&] { return first_ns.load() != 0; }, timeout, std::chrono::milliseconds(1));

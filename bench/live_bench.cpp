@@ -50,17 +50,16 @@ int RunReader(int domain, double seconds, const std::string& out) {
   std::mutex mutex;
   std::vector<double> latencies_us;
   std::atomic<bool> measuring{false};
-  std::string error;
-  auto reader = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
+  auto reader_created = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
       *participant, rover::topics::kState,
       [&](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
         const double us = static_cast<double>(WallNs() - s.stamp_ns()) * 1e-3;
         if (!measuring.load()) return;
         std::lock_guard<std::mutex> lock(mutex);
         latencies_us.push_back(us);
-      },
-      &error);
-  if (!reader) return 1;
+      });
+  if (!reader_created.ok()) return 1;
+  auto reader = std::move(reader_created).value();
   std::this_thread::sleep_for(1s);  // the same warm-up as the Node client
   measuring.store(true);
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
@@ -112,10 +111,10 @@ int main(int argc, char** argv) {
   }
   auto participant = MakeParticipant(domain, "live-bench-publisher");
   if (!participant) return 1;
-  std::string error;
-  auto writer = rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant,
-                                                                               rover::topics::kState, &error);
-  if (!writer) return 1;
+  auto writer_created =
+      rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant, rover::topics::kState);
+  if (!writer_created.ok()) return 1;
+  auto writer = std::move(writer_created).value();
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
     rover::msg::VehicleState s;

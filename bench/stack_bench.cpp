@@ -61,12 +61,12 @@ std::unique_ptr<rover::dds::Participant> MakeParticipant(int domain, const std::
 
 int RunPong(int domain) {
   auto participant = MakeParticipant(domain, "stack_bench_pong");
-  std::string error;
-  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPong, &error);
+  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPong);
+  if (!writer.ok()) return 1;
   auto reader = rover::dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
       *participant, kPing,
-      [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) { writer->Write(c); }, &error);
-  if (!writer || !reader) return 1;
+      [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) { (*writer)->Write(c); });
+  if (!reader.ok()) return 1;
   while (getppid() != 1) std::this_thread::sleep_for(100ms);  // until the parent goes
   return 0;
 }
@@ -77,21 +77,20 @@ using rover::bench::Summarise;
 Percentiles MeasurePingPong(const std::string& self, int samples) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_ping");
-  std::string error;
   std::mutex m;
   std::vector<double> rtt_half;
   std::atomic<int64_t> sent_ns{0};
   std::atomic<uint64_t> waiting_seq{0};
-  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPing, &error);
+  auto writer = rover::dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, kPing).value();
   auto reader = rover::dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
-      *participant, kPong,
-      [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) {
-        if (c.seq() != waiting_seq.load()) return;
-        const double half = NsToS(Clock().MonotonicNs() - sent_ns.load()) / 2.0;
-        std::lock_guard<std::mutex> lock(m);
-        rtt_half.push_back(half);
-      },
-      &error);
+                    *participant, kPong,
+                    [&](const msg::BodyTwistCommand& c, const rover::dds::SampleMeta&) {
+                      if (c.seq() != waiting_seq.load()) return;
+                      const double half = NsToS(Clock().MonotonicNs() - sent_ns.load()) / 2.0;
+                      std::lock_guard<std::mutex> lock(m);
+                      rtt_half.push_back(half);
+                    })
+                    .value();
   auto pong = rover::testing::Process::Start({self, "pong", "--domain", std::to_string(domain)});
   writer->WaitForReaders(1, 20s);
   reader->WaitForWriters(1, 20s);

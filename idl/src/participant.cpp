@@ -43,7 +43,7 @@ Locator_t UdpLocator(const std::string& address) {
   return locator;
 }
 
-bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos, std::string* error) {
+Status BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
   qos->name(options.name);
   auto& builtin = qos->wire_protocol().builtin;
   builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s);
@@ -74,15 +74,15 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
   } else {
     for (const auto& address : options.interfaces) {
       if (!IsIpv4(address)) {
-        *error = "invalid interface address '" + address + "' (expected IPv4, e.g. 10.0.0.2)";
-        return false;
+        return Status(StatusCode::kInvalidArgument,
+                      "invalid interface address '" + address + "' (expected IPv4, e.g. 10.0.0.2)");
       }
       udp->interfaceWhiteList.push_back(address);
     }
     for (const auto& peer : options.peers) {
       if (!IsIpv4(peer)) {
-        *error = "invalid discovery peer '" + peer + "' (expected IPv4, e.g. 10.0.0.1)";
-        return false;
+        return Status(StatusCode::kInvalidArgument,
+                      "invalid discovery peer '" + peer + "' (expected IPv4, e.g. 10.0.0.1)");
       }
       builtin.initialPeersList.push_back(UdpLocator(peer));
     }
@@ -93,7 +93,7 @@ bool BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* qos
     }
   }
   transport.user_transports.push_back(udp);
-  return true;
+  return Status::Ok();
 }
 
 /// The DDS Security plugin properties for one enclave (file: URIs into the
@@ -123,7 +123,7 @@ void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticip
 
 }  // namespace
 
-int ResolveDomainId(int requested, std::string* error) {
+Result<int> ResolveDomainId(int requested) {
   int id = requested;
   if (id < 0) {
     const char* env = std::getenv("ROS_DOMAIN_ID");
@@ -132,73 +132,65 @@ int ResolveDomainId(int requested, std::string* error) {
     errno = 0;
     const long parsed = std::strtol(env, &end, 10);
     if (errno != 0 || end == env || *end != '\0') {
-      *error = std::string("ROS_DOMAIN_ID='") + env + "' is not a number";
-      return -1;
+      return Status(StatusCode::kInvalidArgument, std::string("ROS_DOMAIN_ID='") + env + "' is not a number");
     }
     id = static_cast<int>(parsed);
   }
   // Fast DDS's port mapping (7400 + 250 * domain + ...) stays below 65535 up to 232.
   if (id < 0 || id > 232) {
-    *error = "domain id " + std::to_string(id) + " out of range 0..232";
-    return -1;
+    return Status(StatusCode::kInvalidArgument, "domain id " + std::to_string(id) + " out of range 0..232");
   }
   return id;
 }
 
-std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& options, std::string* error) {
-  std::string local_error;
-  if (error == nullptr) error = &local_error;
-  const int domain = ResolveDomainId(options.domain_id, error);
-  if (domain < 0) return nullptr;
+Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
+  const Result<int> domain = ResolveDomainId(options.domain_id);
+  if (!domain.ok()) return domain.status();
 
   if (options.security.enabled()) {
     const Status status = CheckEnclave(options.security, static_cast<int64_t>(std::time(nullptr)));
-    if (!status.ok()) {
-      *error = "security: " + status.message();
-      return nullptr;
-    }
+    if (!status.ok()) return Annotate(status, "security");
   }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::unique_ptr<Participant> self(new Participant());
-  self->domain_id_ = domain;
+  self->domain_id_ = *domain;
+  const auto domain_id = static_cast<fdds::DomainId_t>(*domain);
+  const char* const secured = options.security.enabled() ? " with security (see its log above)" : "";
 
   if (options.mode == NetworkMode::kProfile) {
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-      *error = "cannot load DDS profile file '" + options.profile_file + "'";
-      return nullptr;
+      return Status(StatusCode::kInvalidArgument,
+                    "cannot load DDS profile file '" + options.profile_file + "'");
     }
     fdds::DomainParticipantQos qos;
     if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
-      *error = "no participant profile '" + options.profile_name + "' in '" + options.profile_file + "'";
-      return nullptr;
+      return Status(StatusCode::kInvalidArgument, "no participant profile '" + options.profile_name +
+                                                      "' in '" + options.profile_file + "'");
     }
     if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
-    self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+    self->participant_ = factory->create_participant(domain_id, qos);
     if (self->participant_ == nullptr) {
-      *error = "Fast DDS could not create a participant from profile '" + options.profile_name + "'" +
-               (options.security.enabled() ? " with security (see its log above)" : "");
-      return nullptr;
+      return Status(StatusCode::kUnavailable, "Fast DDS could not create a participant from profile '" +
+                                                  options.profile_name + "'" + secured);
     }
   } else {
     fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-    if (!BuildQos(options, &qos, error)) return nullptr;
+    ROVER_RETURN_IF_ERROR(BuildQos(options, &qos));
     if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
-    self->participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+    self->participant_ = factory->create_participant(domain_id, qos);
     if (self->participant_ == nullptr) {
-      *error = "Fast DDS could not create a participant on domain " + std::to_string(domain) +
-               (options.security.enabled() ? " with security (see its log above)" : "");
-      return nullptr;
+      return Status(StatusCode::kUnavailable,
+                    "Fast DDS could not create a participant on domain " + std::to_string(*domain) + secured);
     }
   }
   self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
-    *error = "Fast DDS could not create a publisher/subscriber";
-    return nullptr;
+    return Status(StatusCode::kUnavailable, "Fast DDS could not create a publisher/subscriber");
   }
-  ROVER_LOG_DEBUG("participant '{}' on domain {}", options.name, domain);
-  return self;
+  ROVER_LOG_DEBUG("participant '{}' on domain {}", options.name, *domain);
+  return Result<std::unique_ptr<Participant>>(std::move(self));
 }
 
 Participant::~Participant() {

@@ -30,17 +30,20 @@ TEST(Topics, QosMatchesTheDesign) {
 }
 
 TEST(DomainId, FlagBeatsEnvironmentAndBadValuesAreErrors) {
-  std::string error;
   ::setenv("ROS_DOMAIN_ID", "17", 1);
-  EXPECT_EQ(dds::ResolveDomainId(-1, &error), 17);
-  EXPECT_EQ(dds::ResolveDomainId(5, &error), 5);
+  EXPECT_EQ(dds::ResolveDomainId(-1).value(), 17);
+  EXPECT_EQ(dds::ResolveDomainId(5).value(), 5);
   ::setenv("ROS_DOMAIN_ID", "seventeen", 1);
-  EXPECT_EQ(dds::ResolveDomainId(-1, &error), -1);
-  EXPECT_NE(error.find("ROS_DOMAIN_ID"), std::string::npos);
+  const auto not_a_number = dds::ResolveDomainId(-1);
+  ASSERT_FALSE(not_a_number.ok());
+  EXPECT_EQ(not_a_number.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(not_a_number.status().message().find("ROS_DOMAIN_ID='seventeen'"), std::string::npos);
   ::unsetenv("ROS_DOMAIN_ID");
-  EXPECT_EQ(dds::ResolveDomainId(-1, &error), 0);
-  EXPECT_EQ(dds::ResolveDomainId(233, &error), -1);
-  EXPECT_NE(error.find("out of range"), std::string::npos);
+  EXPECT_EQ(dds::ResolveDomainId(-1).value(), 0);
+  const auto out_of_range = dds::ResolveDomainId(233);
+  ASSERT_FALSE(out_of_range.ok());
+  EXPECT_EQ(out_of_range.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(out_of_range.status().message().find("233 out of range"), std::string::npos);
 }
 
 }  // namespace

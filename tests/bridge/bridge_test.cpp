@@ -243,24 +243,23 @@ void PlayTo(const std::string& path, const std::vector<std::string>& extra, Rece
   rover::dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "bridge_test_subscriber";
-  std::string error;
-  auto participant = rover::dds::Participant::Create(options, &error);
-  ASSERT_NE(participant, nullptr) << error;
+  auto participant_created = rover::dds::Participant::Create(options);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
   const rover::topics::TopicSpec spec{
       "rt/rover/state",
       "rover::msg::VehicleState",
       {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile, 1000, 0.0}};
-  auto reader = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
-      *participant, spec,
-      [received](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
+  auto reader_created = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
+      *participant, spec, [received](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
         const double t =
             std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
         std::lock_guard<std::mutex> lock(received->mutex);
         received->seqs.push_back(s.seq());
         received->times_s.push_back(t);
-      },
-      &error);
-  ASSERT_NE(reader, nullptr) << error;
+      });
+  ASSERT_TRUE(reader_created.ok()) << reader_created.status().message();
+  auto reader = std::move(reader_created).value();
   std::vector<std::string> argv = {ROVER_BRIDGE_EXE,
                                    "play",
                                    path,

@@ -104,12 +104,12 @@ int main(int argc, char** argv) {
   rover::dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "bridge_test_publisher";
-  std::string error;
-  auto participant = rover::dds::Participant::Create(options, &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("{}", error);
+  auto participant_created = rover::dds::Participant::Create(options);
+  if (!participant_created.ok()) {
+    ROVER_LOG_ERROR("{}", participant_created.status().message());
     return 1;
   }
+  auto participant = std::move(participant_created).value();
   auto* publisher = participant->publisher();
 
   Output estop_out;

@@ -26,24 +26,23 @@ TEST(DdsTwoProcess, DeliversOrderedSamplesOverTheDefaultProfile) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "dds_layer_test";
-  std::string error;
-  auto participant = dds::Participant::Create(options, &error);
-  ASSERT_TRUE(participant) << error;
+  auto participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
 
   std::mutex mutex;
   std::vector<uint64_t> seqs;
   topics::TopicSpec spec{"rt/test/ordered",
                          topics::kRoverCmd.type_name,
                          {topics::Reliability::kReliable, topics::Durability::kVolatile, kCount, 0}};
-  auto reader = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
-      *participant, spec,
-      [&](const msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {
+  auto reader_created = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
+      *participant, spec, [&](const msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {
         EXPECT_GT(meta.reception_timestamp_ns, 0);
         std::lock_guard<std::mutex> lock(mutex);
         seqs.push_back(cmd.seq());
-      },
-      &error);
-  ASSERT_TRUE(reader) << error;
+      });
+  ASSERT_TRUE(reader_created.ok()) << reader_created.status().message();
+  auto reader = std::move(reader_created).value();
 
   auto peer = testing::Process::Start(
       {ROVER_DDS_TEST_PEER, "--domain", std::to_string(domain), "--count", std::to_string(kCount)});
@@ -113,14 +112,16 @@ std::vector<SocketRow> SocketTable(const std::string& table) {
 TEST(DdsLocalhostProfile, OpensNoSocketOnANonLoopbackAddress) {
   dds::ParticipantOptions options;
   options.domain_id = testing::FreshDomainId();
-  std::string error;
-  auto participant = dds::Participant::Create(options, &error);
-  ASSERT_TRUE(participant) << error;
-  auto writer = dds::Writer<msg::VehicleStatePubSubType>::Create(*participant, topics::kState, &error);
-  ASSERT_TRUE(writer) << error;
-  auto reader = dds::Reader<msg::VehicleStatePubSubType>::Create(
-      *participant, topics::kState, [](const msg::VehicleState&, const dds::SampleMeta&) {}, &error);
-  ASSERT_TRUE(reader) << error;
+  auto participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
+  auto writer_created = dds::Writer<msg::VehicleStatePubSubType>::Create(*participant, topics::kState);
+  ASSERT_TRUE(writer_created.ok()) << writer_created.status().message();
+  auto writer = std::move(writer_created).value();
+  auto reader_created = dds::Reader<msg::VehicleStatePubSubType>::Create(
+      *participant, topics::kState, [](const msg::VehicleState&, const dds::SampleMeta&) {});
+  ASSERT_TRUE(reader_created.ok()) << reader_created.status().message();
+  auto reader = std::move(reader_created).value();
   std::this_thread::sleep_for(500ms);  // let discovery open whatever it opens
 
   const auto inodes = OwnSocketInodes();
@@ -142,32 +143,38 @@ TEST(DdsParticipant, RejectsBadNetworkOptionsWithAClearError) {
   options.domain_id = testing::FreshDomainId();
   options.mode = dds::NetworkMode::kNetwork;
   options.peers = {"not-an-address"};
-  std::string error;
-  EXPECT_FALSE(dds::Participant::Create(options, &error));
-  EXPECT_NE(error.find("not-an-address"), std::string::npos) << error;
+  const auto bad_peer = dds::Participant::Create(options);
+  ASSERT_FALSE(bad_peer.ok());
+  EXPECT_EQ(bad_peer.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad_peer.status().message().find("not-an-address"), std::string::npos)
+      << bad_peer.status().message();
 
   options.mode = dds::NetworkMode::kProfile;
   options.profile_file = "/nonexistent/profile.xml";
-  error.clear();
-  EXPECT_FALSE(dds::Participant::Create(options, &error));
-  EXPECT_NE(error.find("/nonexistent/profile.xml"), std::string::npos) << error;
+  const auto bad_profile = dds::Participant::Create(options);
+  ASSERT_FALSE(bad_profile.ok());
+  EXPECT_EQ(bad_profile.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad_profile.status().message().find("/nonexistent/profile.xml"), std::string::npos)
+      << bad_profile.status().message();
 }
 
 TEST(DdsReader, AThrowingCallbackIsCountedAndNeverEscapes) {
   dds::ParticipantOptions options;
   options.domain_id = testing::FreshDomainId();
-  std::string error;
-  auto participant = dds::Participant::Create(options, &error);
-  ASSERT_TRUE(participant) << error;
+  auto participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
   topics::TopicSpec spec{"rt/test/throwing",
                          topics::kRoverCmd.type_name,
                          {topics::Reliability::kReliable, topics::Durability::kVolatile, 10, 0}};
-  auto reader = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
+  auto reader_created = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
       *participant, spec,
-      [](const msg::BodyTwistCommand&, const dds::SampleMeta&) { throw std::runtime_error("boom"); }, &error);
-  ASSERT_TRUE(reader) << error;
-  auto writer = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, spec, &error);
-  ASSERT_TRUE(writer) << error;
+      [](const msg::BodyTwistCommand&, const dds::SampleMeta&) { throw std::runtime_error("boom"); });
+  ASSERT_TRUE(reader_created.ok()) << reader_created.status().message();
+  auto reader = std::move(reader_created).value();
+  auto writer_created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, spec);
+  ASSERT_TRUE(writer_created.ok()) << writer_created.status().message();
+  auto writer = std::move(writer_created).value();
   ASSERT_TRUE(writer->WaitForReaders(1, 10s));
   msg::BodyTwistCommand cmd;
   for (int i = 0; i < 3; ++i) writer->Write(cmd);

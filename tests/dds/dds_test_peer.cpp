@@ -27,23 +27,24 @@ int main(int argc, char** argv) {
   rover::dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "dds_test_peer";
-  std::string error;
-  auto participant = rover::dds::Participant::Create(options, &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("{}", error);
+  auto participant_created = rover::dds::Participant::Create(options);
+  if (!participant_created.ok()) {
+    ROVER_LOG_ERROR("{}", participant_created.status().message());
     return 1;
   }
+  auto participant = std::move(participant_created).value();
   rover::topics::TopicSpec spec{
       "",
       rover::topics::kRoverCmd.type_name,
       {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile, count, 0.0}};
   spec.name = topic;
-  auto writer =
-      rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(*participant, spec, &error);
-  if (!writer) {
-    ROVER_LOG_ERROR("{}", error);
+  auto writer_created =
+      rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(*participant, spec);
+  if (!writer_created.ok()) {
+    ROVER_LOG_ERROR("{}", writer_created.status().message());
     return 1;
   }
+  auto writer = std::move(writer_created).value();
   const auto timeout = std::chrono::milliseconds(static_cast<int>(match_timeout_s * 1000));
   if (!writer->WaitForReaders(1, timeout)) {
     ROVER_LOG_ERROR("no reader matched within {} s", match_timeout_s);

@@ -105,10 +105,10 @@ TEST_F(BridgeRecording, EverySplitFileOpensWithTheLatchedDescription) {
 
 TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack) {
   const std::string recording = (out_ / "ros2.mcap").string();
-  std::string error;
-  auto cmd_vel =
-      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*participant_, topics::kCmdVel, &error);
-  ASSERT_TRUE(cmd_vel) << error;
+  auto cmd_vel_created =
+      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*participant_, topics::kCmdVel);
+  ASSERT_TRUE(cmd_vel_created.ok()) << cmd_vel_created.status().message();
+  auto cmd_vel = std::move(cmd_vel_created).value();
   constexpr int kTwists = 10;
   const int code = RecordVehicle({"-o", recording, "--profile", "ros2"}, 3.0, [&] {
     (void)cmd_vel->WaitForReaders(2, 5s);  // the vehicle's and the bridge's
@@ -182,8 +182,9 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
   dds::ParticipantOptions options;
   options.domain_id = play_domain;
   options.name = "bridge_recording_test_play";
-  auto play_participant = dds::Participant::Create(options, &error);
-  ASSERT_TRUE(play_participant) << error;
+  auto play_participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(play_participant_created.ok()) << play_participant_created.status().message();
+  auto play_participant = std::move(play_participant_created).value();
   StateMonitor replayed(*play_participant, "rover1");
   auto play = Process::Start({ROVER_BRIDGE_BIN, "play", recording, "--domain", std::to_string(play_domain),
                               "--rate", "4", "--topic", "/rover/state", "--wait-subscribers", "1"});

@@ -29,9 +29,9 @@ TEST(EventPath, OneKilohertzBurstIsRateLimitedOverRealTime) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "event_path_test";
-  std::string error;
-  auto participant = dds::Participant::Create(options, &error);
-  ASSERT_TRUE(participant) << error;
+  auto participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
 
   struct Setpoint {
     int64_t stamp_ns;
@@ -45,9 +45,10 @@ TEST(EventPath, OneKilohertzBurstIsRateLimitedOverRealTime) {
     setpoints.push_back({w.stamp_ns(), w.wheel_rate_radps(), w.enable()});
   });
   ASSERT_TRUE(drivers.ok()) << drivers.error();
-  auto commands =
-      dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd, &error);
-  ASSERT_TRUE(commands) << error;
+  auto commands_created =
+      dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*participant, topics::kRoverCmd);
+  ASSERT_TRUE(commands_created.ok()) << commands_created.status().message();
+  auto commands = std::move(commands_created).value();
   auto vehicle =
       Process::Start(VehicleArgv(ROVER_VEHICLE_BIN, domain, {"--plant", "dds", "--log-level", "warn"}));
   ASSERT_TRUE(vehicle);

@@ -30,10 +30,10 @@ std::string RunVehicle(const std::string& level) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = "log_level_test";
-  std::string error;
-  auto participant = dds::Participant::Create(options, &error);
-  EXPECT_TRUE(participant) << error;
-  if (!participant) return {};
+  auto created = dds::Participant::Create(options);
+  EXPECT_TRUE(created.ok()) << created.status().message();
+  if (!created.ok()) return {};
+  const auto participant = std::move(created).value();
   StateMonitor monitor(*participant, "rover1");
   EXPECT_TRUE(monitor.ok());
   auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", std::to_string(domain), "--vehicle-id",

@@ -49,15 +49,14 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   // rt/diagnostics as the bridge records it: the test waits for a stopped-state sample.
   std::mutex diag_mutex;
   std::vector<diagnostic_msgs::msg::dds_::DiagnosticArray_> diags;
-  std::string error;
-  auto diag_reader = dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
+  auto diag_reader_created = dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
       *participant_, topics::kRosDiagnostics,
       [&](const diagnostic_msgs::msg::dds_::DiagnosticArray_& d, const dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(diag_mutex);
         diags.push_back(d);
-      },
-      &error);
-  ASSERT_TRUE(diag_reader) << error;
+      });
+  ASSERT_TRUE(diag_reader_created.ok()) << diag_reader_created.status().message();
+  auto diag_reader = std::move(diag_reader_created).value();
   auto bridge = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording});
   auto vehicle = Process::Start(Vehicle({"--course", "flat"}));
   ASSERT_TRUE(bridge && vehicle);
@@ -240,9 +239,9 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
 class StampedCmdVel {
  public:
   explicit StampedCmdVel(dds::Participant& participant) {
-    std::string error;
-    writer_ = dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType>::Create(
-        participant, topics::kCmdVelStamped, &error);
+    auto writer = dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType>::Create(
+        participant, topics::kCmdVelStamped);
+    if (writer.ok()) writer_ = std::move(writer).value();
   }
   bool ok() const { return writer_ != nullptr; }
   // Sends at 50 Hz for `seconds`, stamped `age_s` in the past.
@@ -269,15 +268,14 @@ class StampedCmdVel {
 TEST_F(Ros2Outputs, StampedTwistsDriveAndAStaleStreamDoesNotMove) {
   std::mutex m;
   std::vector<diagnostic_msgs::msg::dds_::DiagnosticArray_> diags;
-  std::string error;
-  auto diag_reader = dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
+  auto diag_reader_created2 = dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
       *participant_, topics::kRosDiagnostics,
       [&](const diagnostic_msgs::msg::dds_::DiagnosticArray_& d, const dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(m);
         diags.push_back(d);
-      },
-      &error);
-  ASSERT_TRUE(diag_reader) << error;
+      });
+  ASSERT_TRUE(diag_reader_created2.ok()) << diag_reader_created2.status().message();
+  auto diag_reader = std::move(diag_reader_created2).value();
   StampedCmdVel cmd(*participant_);
   ASSERT_TRUE(cmd.ok());
   auto vehicle = Process::Start(Vehicle({"--course", "flat", "--cmd-vel-stamped", "--estimator", "truth"}));

@@ -160,21 +160,20 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
   dds::ParticipantOptions po;
   po.domain_id = domain_;
   po.name = "sim_truth_test";
-  std::string error;
-  auto participant = dds::Participant::Create(po, &error);
-  ASSERT_TRUE(participant) << error;
+  auto participant_created = dds::Participant::Create(po);
+  ASSERT_TRUE(participant_created.ok()) << participant_created.status().message();
+  auto participant = std::move(participant_created).value();
   std::mutex mutex;
   double x_start = std::nan("");
   double x_now = std::nan("");
-  auto truth_reader = dds::Reader<msg::SimTruthPubSubType>::Create(
-      *participant, topics::kSimTruth,
-      [&](const msg::SimTruth& t, const dds::SampleMeta&) {
+  auto truth_reader_created = dds::Reader<msg::SimTruthPubSubType>::Create(
+      *participant, topics::kSimTruth, [&](const msg::SimTruth& t, const dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(mutex);
         if (std::isnan(x_start)) x_start = t.course_x_m();
         x_now = t.course_x_m();
-      },
-      &error);
-  ASSERT_TRUE(truth_reader) << error;
+      });
+  ASSERT_TRUE(truth_reader_created.ok()) << truth_reader_created.status().message();
+  auto truth_reader = std::move(truth_reader_created).value();
   auto commander = Process::Start({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"});
   ASSERT_TRUE(commander);
   const bool crossed = WaitUntil(

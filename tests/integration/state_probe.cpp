@@ -33,15 +33,15 @@ int main(int argc, char** argv) {
   rover::log::Init("state_probe");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  std::string error;
-  auto participant =
-      rover::dds::Participant::Create(rover::dds::ToParticipantOptions(dds, "state_probe"), &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("{}", error);
+  auto participant_created =
+      rover::dds::Participant::Create(rover::dds::ToParticipantOptions(dds, "state_probe"));
+  if (!participant_created.ok()) {
+    ROVER_LOG_ERROR("{}", participant_created.status().message());
     return 1;
   }
+  auto participant = std::move(participant_created).value();
   std::atomic<long> n{0};
-  auto reader = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
+  auto reader_created = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
       *participant, rover::topics::kState,
       [&](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
         if (s.vehicle_id() != vehicle_id) return;
@@ -52,12 +52,12 @@ int main(int argc, char** argv) {
                     static_cast<int>(s.mode()), max_wheel, s.position_w_m().x(), s.position_w_m().z(),
                     static_cast<unsigned long long>(s.seq()));
         std::fflush(stdout);
-      },
-      &error);
-  if (!reader) {
-    ROVER_LOG_ERROR("{}", error);
+      });
+  if (!reader_created.ok()) {
+    ROVER_LOG_ERROR("{}", reader_created.status().message());
     return 1;
   }
+  auto reader = std::move(reader_created).value();
   const auto& clock = rover::SystemClock::Instance();
   const int64_t start = clock.MonotonicNs();
   while (!g_stop.load() && (duration_s <= 0 || rover::NsToS(clock.MonotonicNs() - start) < duration_s)) {

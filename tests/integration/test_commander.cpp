@@ -41,18 +41,19 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
 
-  std::string error;
-  auto participant =
-      rover::dds::Participant::Create(rover::dds::ToParticipantOptions(dds, "test_commander"), &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("{}", error);
+  auto participant_created =
+      rover::dds::Participant::Create(rover::dds::ToParticipantOptions(dds, "test_commander"));
+  if (!participant_created.ok()) {
+    ROVER_LOG_ERROR("{}", participant_created.status().message());
     return 1;
   }
+  auto participant = std::move(participant_created).value();
   const auto& clock = rover::SystemClock::Instance();
   if (estop || clear_estop) {
-    auto writer = rover::dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(
-        *participant, rover::topics::kEstop, &error);
-    if (!writer) return 1;
+    auto writer_created =
+        rover::dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(*participant, rover::topics::kEstop);
+    if (!writer_created.ok()) return 1;
+    auto writer = std::move(writer_created).value();
     writer->WaitForReaders(1, std::chrono::seconds(10));
     rover::msg::EmergencyStop e;
     e.vehicle_id(vehicle_id);
@@ -65,12 +66,13 @@ int main(int argc, char** argv) {
     writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
     return 0;
   }
-  auto writer = rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
-      *participant, rover::topics::kRoverCmd, &error);
-  if (!writer) {
-    ROVER_LOG_ERROR("{}", error);
+  auto cmd_writer_created = rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
+      *participant, rover::topics::kRoverCmd);
+  if (!cmd_writer_created.ok()) {
+    ROVER_LOG_ERROR("{}", cmd_writer_created.status().message());
     return 1;
   }
+  auto writer = std::move(cmd_writer_created).value();
   uint64_t seq = static_cast<uint64_t>(clock.WallNs() / 1000);
   const int64_t period_ns = rover::SToNs(1.0 / rate_hz);
   const int64_t start = clock.MonotonicNs();

@@ -74,17 +74,16 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
   ASSERT_TRUE(monitor_->HasLatest(&first));
   // The published dashboard frames (what the bridge records).
   std::atomic<int> jpeg_frames{0};
-  std::string error;
-  auto frames = dds::Reader<foxglove::CompressedImagePubSubType>::Create(
+  auto frames_created = dds::Reader<foxglove::CompressedImagePubSubType>::Create(
       *participant_, topics::kDashboardImage,
       [&](const foxglove::CompressedImage& img, const dds::SampleMeta&) {
         if (img.format() == "jpeg" && img.data().size() > 2 && img.data()[0] == 0xFF &&
             img.data()[1] == 0xD8 && img.timestamp().sec() > 0) {
           jpeg_frames.fetch_add(1);
         }
-      },
-      &error);
-  ASSERT_TRUE(frames) << error;
+      });
+  ASSERT_TRUE(frames_created.ok()) << frames_created.status().message();
+  auto frames = std::move(frames_created).value();
   const std::string video = out_dir_ + "/dashboard.avi";
   // short_flat.mission: 0.5 s hold, 3.0 s at vx = 0.3 m/s, 0.5 s hold.
   auto op = Process::Start(

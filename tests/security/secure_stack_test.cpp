@@ -54,18 +54,16 @@ int RunTool(const std::vector<std::string>& argv, std::string* log = nullptr) {
 class StateWatch {
  public:
   explicit StateWatch(dds::Participant& participant) {
-    std::string error;
-    reader_ = dds::Reader<msg::VehicleStatePubSubType>::Create(
-        participant, topics::kState,
-        [this](const msg::VehicleState& s, const dds::SampleMeta&) {
+    auto reader = dds::Reader<msg::VehicleStatePubSubType>::Create(
+        participant, topics::kState, [this](const msg::VehicleState& s, const dds::SampleMeta&) {
           if (s.vehicle_id() != "rover1") return;
           double m = 0.0;
           for (double w : s.wheel_rate_command_radps()) m = std::max(m, std::abs(w));
           count_.fetch_add(1);
           max_wheel_.store(std::max(max_wheel_.load(), m));
           last_wheel_.store(m);
-        },
-        &error);
+        });
+    if (reader.ok()) reader_ = std::move(reader).value();
   }
   [[nodiscard]] long count() const { return count_.load(); }
   [[nodiscard]] double max_wheel() const { return max_wheel_.load(); }
@@ -114,10 +112,9 @@ class SecureStack : public ::testing::Test {
     o.domain_id = domain_;
     o.name = "secure_stack_test";
     if (!enclave.empty()) o.security = {keystore.empty() ? keystore_ : keystore, enclave};
-    std::string error;
-    auto p = dds::Participant::Create(o, &error);
-    EXPECT_TRUE(p) << error;
-    return p;
+    auto p = dds::Participant::Create(o);
+    EXPECT_TRUE(p.ok()) << p.status().message();
+    return p.ok() ? std::move(p).value() : nullptr;
   }
   std::string WriteMission(const std::string& text) {
     const auto path = dir_ / "test.mission";
@@ -194,11 +191,13 @@ TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
   // Rogue 1: an unsecured Fast DDS participant on the same domain, in this process.
   auto rogue = Participant("");
   ASSERT_TRUE(rogue);
-  std::string error;
-  auto cmd_vel =
-      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*rogue, topics::kCmdVel, &error);
-  auto rover_cmd = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*rogue, topics::kRoverCmd, &error);
-  ASSERT_TRUE(cmd_vel && rover_cmd) << error;
+  auto cmd_vel_created =
+      dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(*rogue, topics::kCmdVel);
+  ASSERT_TRUE(cmd_vel_created.ok()) << cmd_vel_created.status().message();
+  auto rover_cmd_created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*rogue, topics::kRoverCmd);
+  ASSERT_TRUE(rover_cmd_created.ok()) << rover_cmd_created.status().message();
+  auto cmd_vel = std::move(cmd_vel_created).value();
+  auto rover_cmd = std::move(rover_cmd_created).value();
   StateWatch rogue_watch(*rogue);
   // Rogue 2: the Cyclone DDS peer, also publishing both command topics.
 #ifdef ROVER_CYCLONE_PEER_BIN

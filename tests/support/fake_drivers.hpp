@@ -24,20 +24,27 @@ class FakeDrivers {
 
   FakeDrivers(dds::Participant& participant, SetpointCallback on_setpoint, double frame_rate_hz = 200.0)
       : on_setpoint_(std::move(on_setpoint)), frame_rate_hz_(frame_rate_hz) {
-    reader_ = dds::Reader<msg::WheelCommandPubSubType>::Create(
-        participant, topics::kWheelCmd,
-        [this](const msg::WheelCommand& w, const dds::SampleMeta&) {
+    auto reader = dds::Reader<msg::WheelCommandPubSubType>::Create(
+        participant, topics::kWheelCmd, [this](const msg::WheelCommand& w, const dds::SampleMeta&) {
           const int64_t now = SystemClock::Instance().MonotonicNs();
           {
             std::lock_guard<std::mutex> lock(mutex_);
             echo_ = w.wheel_rate_radps();
           }
           if (on_setpoint_) on_setpoint_(w, now);
-        },
-        &error_);
-    if (reader_)
-      writer_ = dds::Writer<msg::SensorFramePubSubType>::Create(participant, topics::kSensors, &error_);
-    if (writer_) thread_ = std::thread([this] { Run(); });
+        });
+    if (!reader.ok()) {
+      error_ = reader.status().message();
+      return;
+    }
+    reader_ = std::move(reader).value();
+    auto writer = dds::Writer<msg::SensorFramePubSubType>::Create(participant, topics::kSensors);
+    if (!writer.ok()) {
+      error_ = writer.status().message();
+      return;
+    }
+    writer_ = std::move(writer).value();
+    thread_ = std::thread([this] { Run(); });
   }
   ~FakeDrivers() {
     stop_.store(true);

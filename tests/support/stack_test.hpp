@@ -39,9 +39,9 @@ class StackTest : public ::testing::Test {
     dds::ParticipantOptions options;
     options.domain_id = domain_;
     options.name = suite;
-    std::string error;
-    participant_ = dds::Participant::Create(options, &error);
-    ASSERT_TRUE(participant_) << error;
+    auto participant = dds::Participant::Create(options);
+    ASSERT_TRUE(participant.ok()) << participant.status().message();
+    participant_ = std::move(participant).value();
     monitor_ = std::make_unique<StateMonitor>(*participant_, "rover1");
     ASSERT_TRUE(monitor_->ok());
   }

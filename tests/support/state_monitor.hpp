@@ -13,16 +13,14 @@ namespace rover::testing {
 class StateMonitor {
  public:
   StateMonitor(dds::Participant& participant, std::string vehicle_id) : vehicle_id_(std::move(vehicle_id)) {
-    std::string error;
-    reader_ = dds::Reader<msg::VehicleStatePubSubType>::Create(
-        participant, topics::kState,
-        [this](const msg::VehicleState& s, const dds::SampleMeta& meta) {
+    auto reader = dds::Reader<msg::VehicleStatePubSubType>::Create(
+        participant, topics::kState, [this](const msg::VehicleState& s, const dds::SampleMeta& meta) {
           if (s.vehicle_id() != vehicle_id_) return;
           std::lock_guard<std::mutex> lock(mutex_);
           states_.push_back(s);
           received_ns_.push_back(meta.reception_timestamp_ns);
-        },
-        &error);
+        });
+    if (reader.ok()) reader_ = std::move(reader).value();
   }
   bool ok() const { return reader_ != nullptr; }
   std::vector<msg::VehicleState> Snapshot() const {

@@ -32,22 +32,20 @@ std::int64_t WallNs() {
 // exist only for the topics the operator allowed.
 class DdsPublishSink final : public live::PublishSink {
  public:
-  bool Create(dds::Participant& participant, const std::vector<std::string>& allowed, std::string* error) {
+  Status Create(dds::Participant& participant, const std::vector<std::string>& allowed) {
     for (const auto& topic : allowed) {
       if (topic == topics::kCmdVel.name && !cmd_vel_) {
-        cmd_vel_ = dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(participant,
-                                                                                   topics::kCmdVel, error);
-        if (!cmd_vel_) return false;
+        ROVER_ASSIGN_OR_RETURN(cmd_vel_, dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
+                                             participant, topics::kCmdVel));
       } else if (topic == topics::kRoverCmd.name && !cmd_) {
-        cmd_ = dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd,
-                                                                           error);
-        if (!cmd_) return false;
+        ROVER_ASSIGN_OR_RETURN(cmd_, dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
+                                         participant, topics::kRoverCmd));
       } else if (topic == topics::kEstop.name && !estop_) {
-        estop_ = dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(participant, topics::kEstop, error);
-        if (!estop_) return false;
+        ROVER_ASSIGN_OR_RETURN(
+            estop_, dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(participant, topics::kEstop));
       }
     }
-    return true;
+    return Status::Ok();
   }
 
   bool Publish(const std::string& topic, const live::PublishSample& sample, std::string* error) override {
@@ -74,25 +72,24 @@ class DdsPublishSink final : public live::PublishSink {
 // bridge serves or records (docs/LIVE.md).
 class ScenePublisher {
  public:
-  bool Create(dds::Participant& participant, double rate_hz, std::string* error) {
+  Status Create(dds::Participant& participant, double rate_hz) {
     period_ns_ = rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
-    transforms_ = dds::Writer<foxglove::FrameTransformsPubSubType>::Create(participant,
-                                                                           topics::kSceneTransforms, error);
-    if (!transforms_) return false;
-    update_ = dds::Writer<foxglove::SceneUpdatePubSubType>::Create(participant, topics::kSceneUpdate, error);
-    if (!update_) return false;
-    description_ = dds::Reader<rover::msg::VehicleDescriptionPubSubType>::Create(
-        participant, topics::kDescription,
-        [this](const rover::msg::VehicleDescription& d, const dds::SampleMeta&) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          builder_.SetDescription(d);
-        },
-        error);
-    if (!description_) return false;
-    state_ = dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
-        participant, topics::kState,
-        [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); }, error);
-    return state_ != nullptr;
+    ROVER_ASSIGN_OR_RETURN(transforms_, dds::Writer<foxglove::FrameTransformsPubSubType>::Create(
+                                            participant, topics::kSceneTransforms));
+    ROVER_ASSIGN_OR_RETURN(
+        update_, dds::Writer<foxglove::SceneUpdatePubSubType>::Create(participant, topics::kSceneUpdate));
+    ROVER_ASSIGN_OR_RETURN(description_,
+                           dds::Reader<rover::msg::VehicleDescriptionPubSubType>::Create(
+                               participant, topics::kDescription,
+                               [this](const rover::msg::VehicleDescription& d, const dds::SampleMeta&) {
+                                 std::lock_guard<std::mutex> lock(mutex_);
+                                 builder_.SetDescription(d);
+                               }));
+    ROVER_ASSIGN_OR_RETURN(
+        state_, dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
+                    participant, topics::kState,
+                    [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); }));
+    return Status::Ok();
   }
   ~ScenePublisher() {
     // Readers first: no callback may run into deleted writers.
@@ -202,23 +199,27 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
     return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
   }
   // DDS and socket failures below are runtime errors (kUnavailable: exit code 1).
+  const auto runtime = [](const Status& status) {
+    return Status(StatusCode::kUnavailable, status.message());
+  };
   std::string error_text;
-  std::string* error = &error_text;
-  const auto fail = [&] { return Status(StatusCode::kUnavailable, error_text); };
   auto impl = std::make_unique<Impl>();
   impl->args = args;
   // A participant of its own: the recorder ignores its own participant's writers, and
   // the scene and status topics must be served like any other.
-  impl->participant =
-      dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"), error);
-  if (!impl->participant) return fail();
-  if (!impl->sink.Create(*impl->participant, args.allow_publish, error)) return fail();
-  impl->status =
-      dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus, error);
-  if (!impl->status) return fail();
+  auto participant =
+      dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"));
+  if (!participant.ok()) return runtime(participant.status());
+  impl->participant = std::move(participant).value();
+  if (const Status s = impl->sink.Create(*impl->participant, args.allow_publish); !s.ok()) return runtime(s);
+  auto status_writer =
+      dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus);
+  if (!status_writer.ok()) return runtime(status_writer.status());
+  impl->status = std::move(status_writer).value();
   if (args.scene) {
     impl->scene = std::make_unique<ScenePublisher>();
-    if (!impl->scene->Create(*impl->participant, args.scene_rate_hz, error)) return fail();
+    if (const Status s = impl->scene->Create(*impl->participant, args.scene_rate_hz); !s.ok())
+      return runtime(s);
   }
   live::ServerOptions options;
   options.address = args.address;
@@ -229,8 +230,8 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   options.send_buffer_limit_bytes = static_cast<std::size_t>(args.send_buffer_kib * 1024.0);
   options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);
   options.allow_publish = args.allow_publish;
-  impl->server = live::Server::Start(options, &impl->sink, error);
-  if (!impl->server) return fail();
+  impl->server = live::Server::Start(options, &impl->sink, &error_text);
+  if (!impl->server) return Status(StatusCode::kUnavailable, error_text);
   impl->feed.Attach(impl->server.get());
   if (!live::IsLoopbackAddress(args.address)) {
     ROVER_LOG_WARN(
@@ -318,22 +319,23 @@ int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
     return started.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
   }
   std::unique_ptr<LiveSession> session = std::move(started).value();
-  std::string error;
   record::RecorderOptions options;
   options.filter = record::TopicFilter(topic_allow, topic_deny);
   options.observer = session->observer();
   options.write_file = false;
-  auto participant =
-      record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"), &error);
-  if (!participant) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
+  auto created_participant =
+      record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"));
+  if (!created_participant.ok()) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", created_participant.status().message().c_str());
     return 1;
   }
-  auto recorder = record::Recorder::Create(*participant, options, &error);
-  if (!recorder) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", error.c_str());
+  const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
+  auto created_recorder = record::Recorder::Create(*participant, options);
+  if (!created_recorder.ok()) {
+    std::fprintf(stderr, "rover-bridge live: %s\n", created_recorder.status().message().c_str());
     return 1;
   }
+  const std::unique_ptr<record::Recorder> recorder = std::move(created_recorder).value();
   std::fprintf(
       stderr,
       "serving domain %d on %s (Foxglove: Open connection -> Foxglove WebSocket); %s; Ctrl-C to stop\n",

@@ -61,11 +61,13 @@ void AddDdsOptions(CLI::App* app, DdsOptions* options) { rover::dds::AddDdsOptio
 std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name,
                                                          bool disabled = false) {
   const rover::dds::ParticipantOptions options = rover::dds::ToParticipantOptions(dds, name);
-  std::string error;
-  auto participant = disabled ? rover::record::CreateDisabledParticipant(options, &error)
-                              : rover::dds::Participant::Create(options, &error);
-  if (!participant) std::fprintf(stderr, "rover-bridge: %s\n", error.c_str());
-  return participant;
+  auto participant =
+      disabled ? rover::record::CreateDisabledParticipant(options) : rover::dds::Participant::Create(options);
+  if (!participant.ok()) {
+    std::fprintf(stderr, "rover-bridge: %s\n", participant.status().message().c_str());
+    return nullptr;
+  }
+  return std::move(participant).value();
 }
 
 double CpuSeconds() {
@@ -117,7 +119,6 @@ int RunRecord(const RecordArgs& args) {
   options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
   options.profile = args.profile == "ros2" ? std::string(rover::record::kRos2Profile) : std::string();
 
-  std::string error;
   std::unique_ptr<rover::bridge_app::LiveSession> live;
   if (args.live) {
     auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.dds);
@@ -131,11 +132,12 @@ int RunRecord(const RecordArgs& args) {
   }
   auto participant = MakeParticipant(args.dds, "rover-bridge-record", /*disabled=*/true);
   if (!participant) return kExitRuntime;
-  auto recorder = rover::record::Recorder::Create(*participant, options, &error);
-  if (!recorder) {
-    std::fprintf(stderr, "rover-bridge record: %s\n", error.c_str());
+  auto created = rover::record::Recorder::Create(*participant, options);
+  if (!created.ok()) {
+    std::fprintf(stderr, "rover-bridge record: %s\n", created.status().message().c_str());
     return kExitRuntime;
   }
+  const std::unique_ptr<rover::record::Recorder> recorder = std::move(created).value();
   std::fprintf(stderr, "recording domain %d to %s (%s, flush every %.2f s); Ctrl-C to stop\n",
                participant->domain_id(), options.output_path.c_str(), args.compression.c_str(),
                options.flush_interval_s);
@@ -213,12 +215,12 @@ int RunPlay(const PlayArgs& args) {
   }
   auto participant = MakeParticipant(args.dds, "rover-bridge-play");
   if (!participant) return kExitRuntime;
-  std::string error;
-  auto player = rover::play::Player::Create(*participant, options, &error);
-  if (!player) {
-    std::fprintf(stderr, "rover-bridge play: %s\n", error.c_str());
+  auto created = rover::play::Player::Create(*participant, options);
+  if (!created.ok()) {
+    std::fprintf(stderr, "rover-bridge play: %s\n", created.status().message().c_str());
     return kExitRuntime;
   }
+  const std::unique_ptr<rover::play::Player> player = std::move(created).value();
   std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", options.input_path.c_str(),
                participant->domain_id(), player->duration_s(), options.rate, options.loop ? " (loop)" : "");
   for (const auto& t : player->topics()) {

@@ -92,24 +92,19 @@ struct Player::Impl {
   PlayerStats stats;
 };
 
-std::unique_ptr<Player> Player::Create(dds::Participant& participant, const PlayerOptions& options,
-                                       std::string* error) {
-  if (!(options.rate > 0.0)) {
-    *error = "--rate must be > 0";
-    return nullptr;
-  }
+Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, const PlayerOptions& options) {
+  if (!(options.rate > 0.0)) return Status(StatusCode::kInvalidArgument, "--rate must be > 0");
   auto impl = std::make_unique<Impl>(participant);
   impl->options = options;
   const mcap::Status status = impl->reader.Open(options.input_path);
-  if (!status.ok()) {
-    *error = "cannot read " + options.input_path + ": " + status.ToString();
-    return nullptr;
-  }
+  if (!status.ok())
+    return Status(status.code(), "cannot read " + options.input_path + ": " + status.ToString());
   if (!impl->reader.complete() && !options.allow_incomplete) {
-    *error = options.input_path + " is incomplete (" +
-             (impl->reader.warnings().empty() ? std::string("no summary") : impl->reader.warnings().front()) +
-             "); run `rover-bridge recover` on it first, or play it with --allow-incomplete";
-    return nullptr;
+    return Status(
+        StatusCode::kTruncated,
+        options.input_path + " is incomplete (" +
+            (impl->reader.warnings().empty() ? std::string("no summary") : impl->reader.warnings().front()) +
+            "); run `rover-bridge recover` on it first, or play it with --allow-incomplete");
   }
   for (const auto& w : impl->reader.warnings()) ROVER_LOG_WARN("{}: {}", options.input_path, w);
 
@@ -133,10 +128,7 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
       const auto qos = channel.metadata.find(std::string(record::kOfferedQosKey));
       if (qos != channel.metadata.end()) {
         auto parsed = record::ParseOfferedQosProfiles(qos->second, &meta_error);
-        if (!parsed) {
-          *error = channel.topic + ": " + meta_error;
-          return nullptr;
-        }
+        if (!parsed) return Status(StatusCode::kParseError, channel.topic + ": " + meta_error);
         description->qos = *parsed;
       }
       const auto schema = impl->reader.schemas().find(channel.schema_id);
@@ -152,10 +144,7 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
       description->keyed = known != nullptr && known->m_isGetKeyDefined;
     } else {
       description = record::FromMetadata(channel.topic, channel.metadata, &meta_error);
-      if (!description) {
-        *error = meta_error;
-        return nullptr;
-      }
+      if (!description) return Status(StatusCode::kParseError, meta_error);
     }
     if (description->type_name.empty()) {
       // Not recorded by rover-bridge: fall back to the schema name.
@@ -170,17 +159,15 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
     const bool exact_keys = type->has_typed_key();
     auto* topic = participant.GetTopic(dds_topic, type);
     if (topic == nullptr) {
-      *error = dds_topic + ": cannot create the topic with type " + description->type_name;
-      return nullptr;
+      return Status(StatusCode::kInternal,
+                    dds_topic + ": cannot create the topic with type " + description->type_name);
     }
     Impl::Output out;
     out.listener = std::make_unique<Impl::Listener>();
     out.writer =
         participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
-    if (out.writer == nullptr) {
-      *error = channel.topic + ": cannot create a writer";
-      return nullptr;
-    }
+    if (out.writer == nullptr)
+      return Status(StatusCode::kInternal, channel.topic + ": cannot create a writer");
     impl->outputs.emplace(id, std::move(out));
     if (impl->topic_names.insert(dds_topic).second) {
       impl->topics.push_back(
@@ -189,14 +176,14 @@ std::unique_ptr<Player> Player::Create(dds::Participant& participant, const Play
     }
   }
   if (impl->outputs.empty()) {
-    *error = "no channel of " + options.input_path + " is selected for playback";
-    return nullptr;
+    return Status(StatusCode::kInvalidArgument,
+                  "no channel of " + options.input_path + " is selected for playback");
   }
   const auto& stats = impl->reader.statistics();
   const auto offset_ns = static_cast<mcap::Timestamp>(std::max(0.0, options.start_offset_s) * 1e9);
   impl->first_time = stats.message_start_time + offset_ns;
   impl->last_time = std::max(stats.message_end_time, impl->first_time);
-  return std::unique_ptr<Player>(new Player(std::move(impl)));
+  return Result<std::unique_ptr<Player>>(std::unique_ptr<Player>(new Player(std::move(impl))));
 }
 
 Player::Player(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -516,13 +516,12 @@ struct Recorder::Impl {
   mcap::Status stop_status;
 };
 
-std::unique_ptr<Recorder> Recorder::Create(dds::Participant& participant, const RecorderOptions& options,
-                                           std::string* error) {
+Result<std::unique_ptr<Recorder>> Recorder::Create(dds::Participant& participant,
+                                                   const RecorderOptions& options) {
   auto impl = std::make_unique<Impl>(participant, options);
   const mcap::Status status = options.write_file ? impl->OpenFile() : mcap::Status::Ok();
   if (!status.ok()) {
-    *error = "cannot create " + options.output_path + ": " + status.ToString();
-    return nullptr;
+    return Status(status.code(), "cannot create " + options.output_path + ": " + status.ToString());
   }
   impl->own_prefix = participant.native()->guid().guidPrefix;
   if (options.write_file) impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
@@ -532,12 +531,11 @@ std::unique_ptr<Recorder> Recorder::Create(dds::Participant& participant, const 
   // A participant created disabled (CreateDisabledParticipant) starts discovery only
   // now, with the listener in place, so no writer can be discovered unseen.
   if (!participant.native()->is_enabled() && participant.native()->enable() != ReturnCode_t::RETCODE_OK) {
-    *error = "cannot enable the DDS participant";
     std::unique_ptr<Recorder> failed(new Recorder(std::move(impl)));
     (void)failed->Stop();
-    return nullptr;
+    return Status(StatusCode::kUnavailable, "cannot enable the DDS participant");
   }
-  return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
+  return Result<std::unique_ptr<Recorder>>(std::unique_ptr<Recorder>(new Recorder(std::move(impl))));
 }
 
 Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -631,15 +629,14 @@ std::vector<TopicStats> Recorder::Topics() const {
 
 bool Recorder::Failed() const { return impl_->failed.load(); }
 
-std::unique_ptr<dds::Participant> CreateDisabledParticipant(const dds::ParticipantOptions& options,
-                                                            std::string* error) {
+Result<std::unique_ptr<dds::Participant>> CreateDisabledParticipant(const dds::ParticipantOptions& options) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantFactoryQos saved;
   factory->get_qos(saved);
   fdds::DomainParticipantFactoryQos disabled = saved;
   disabled.entity_factory().autoenable_created_entities = false;
   factory->set_qos(disabled);
-  auto participant = dds::Participant::Create(options, error);
+  auto participant = dds::Participant::Create(options);
   factory->set_qos(saved);
   return participant;
 }

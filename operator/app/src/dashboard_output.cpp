@@ -54,28 +54,26 @@ DashboardOutput::~DashboardOutput() {
   if (started_ && !finished_) Finish();
 }
 
-bool DashboardOutput::Open(std::string* error) {
+Status DashboardOutput::Open() {
   std::error_code ec;
   std::filesystem::create_directories(config_.dashboard.output_dir, ec);
   if (ec) {
-    *error = "cannot create output dir '" + config_.dashboard.output_dir + "': " + ec.message();
-    return false;
+    return Status(StatusCode::kIoError,
+                  "cannot create output dir '" + config_.dashboard.output_dir + "': " + ec.message());
   }
   if (!config_.dashboard.video_file.empty()) {
     video_.open(config_.dashboard.video_file, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
                 config_.dashboard.video_fps, cv::Size(1280, 720));
     if (!video_.isOpened()) {
-      *error = "cannot open video file '" + config_.dashboard.video_file +
-               "' (OpenCV VideoWriter, MJPG; use an .avi name)";
-      return false;
+      return Status(StatusCode::kIoError, "cannot open video file '" + config_.dashboard.video_file +
+                                              "' (OpenCV VideoWriter, MJPG; use an .avi name)");
     }
   }
   if (config_.dashboard.publish_frames_hz > 0.0) {
-    frame_writer_ = rover::dds::Writer<foxglove::CompressedImagePubSubType>::Create(
-        participant_, topics::kDashboardImage, error);
-    if (!frame_writer_) return false;
+    ROVER_ASSIGN_OR_RETURN(frame_writer_, rover::dds::Writer<foxglove::CompressedImagePubSubType>::Create(
+                                              participant_, topics::kDashboardImage));
   }
-  return true;
+  return Status::Ok();
 }
 
 void DashboardOutput::Start() {

@@ -29,8 +29,8 @@ class DashboardOutput {
   DashboardOutput(const DashboardOutput&) = delete;
   DashboardOutput& operator=(const DashboardOutput&) = delete;
 
-  /// The output directory, the video file and the frame writer.
-  [[nodiscard]] bool Open(std::string* error);
+  /// The output directory, the video file and the frame writer, or why one failed.
+  [[nodiscard]] Status Open();
   void Start();
   /// Stops the thread, then renders the exit snapshot (and the last video frame).
   void Finish();

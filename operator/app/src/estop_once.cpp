@@ -13,19 +13,18 @@ namespace rover::op::app {
 
 int RunEstopOnce(const OperatorConfig& config, const Options& options, bool engage) {
   const auto& clock = rover::SystemClock::Instance();
-  std::string error;
   auto participant = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id), &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("DDS: {}", error);
+      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id));
+  if (!participant.ok()) {
+    ROVER_LOG_ERROR("DDS: {}", participant.status().message());
     return 1;
   }
-  auto writer =
-      rover::dds::Writer<msg::EmergencyStopPubSubType>::Create(*participant, topics::kEstop, &error);
-  if (!writer) {
-    ROVER_LOG_ERROR("DDS: {}", error);
+  auto created = rover::dds::Writer<msg::EmergencyStopPubSubType>::Create(**participant, topics::kEstop);
+  if (!created.ok()) {
+    ROVER_LOG_ERROR("DDS: {}", created.status().message());
     return 1;
   }
+  const auto writer = std::move(created).value();
   const auto timeout = std::chrono::milliseconds(rover::SToNs(config.estop.ack_timeout_s) / 1'000'000);
   if (!writer->WaitForReaders(1, timeout)) {
     ROVER_LOG_ERROR("no reader of {} within {} s: is vehicle '{}' running on this domain?",

@@ -136,13 +136,15 @@ std::optional<rover::input::Mission> LoadMission(const std::string& path) {
   }
   auto parsed = rover::input::ParseMission(text);
   if (!parsed.ok()) {
+    // One bad line per line of the message, each printed after the file's name.
     std::fprintf(stderr, "rover-operator: %s: malformed mission:\n", path.c_str());
-    for (const auto& e : parsed.errors) {
-      std::fprintf(stderr, "%s: %s\n", path.c_str(), e.ToString().c_str());
+    std::istringstream lines(parsed.status().message());
+    for (std::string line; std::getline(lines, line);) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), line.c_str());
     }
     return std::nullopt;
   }
-  return std::move(parsed.mission);
+  return std::move(parsed).value();
 }
 
 }  // namespace rover::op::app

@@ -144,30 +144,31 @@ class CommandLoop {
   int exit_code_ = 0;
 };
 
-bool CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out, std::string* error) {
-  out->cmd = CmdWriter::Create(participant, topics::kRoverCmd, error);
-  out->estop = EstopWriter::Create(participant, topics::kEstop, error);
-  return out->cmd && out->estop;
+Status CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out) {
+  ROVER_ASSIGN_OR_RETURN(out->cmd, CmdWriter::Create(participant, topics::kRoverCmd));
+  ROVER_ASSIGN_OR_RETURN(out->estop, EstopWriter::Create(participant, topics::kEstop));
+  return Status::Ok();
 }
 
 }  // namespace
 
 int Run(const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission) {
   const auto& clock = rover::SystemClock::Instance();
-  std::string error;
-  auto participant = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id), &error);
-  if (!participant) {
-    ROVER_LOG_ERROR("DDS: {}", error);
+  auto created = rover::dds::Participant::Create(
+      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id));
+  if (!created.ok()) {
+    ROVER_LOG_ERROR("DDS: {}", created.status().message());
     return 1;
   }
+  const std::unique_ptr<rover::dds::Participant> participant = std::move(created).value();
   Shared shared(config);
   Subscriptions subs;
   CommandEndpoints out;
   const bool commanding = options.source != Source::kIdle;
-  if (!Subscribe(*participant, config, shared, &subs, &error) ||
-      (commanding && !CreateCommandEndpoints(*participant, &out, &error))) {
-    ROVER_LOG_ERROR("DDS: {}", error);
+  Status endpoints = Subscribe(*participant, config, shared, &subs);
+  if (endpoints.ok() && commanding) endpoints = CreateCommandEndpoints(*participant, &out);
+  if (!endpoints.ok()) {
+    ROVER_LOG_ERROR("DDS: {}", endpoints.message());
     return 1;
   }
 
@@ -179,8 +180,8 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
   int exit_code = 0;
   auto source = MakeCommandSource(config, options, std::move(mission), shared, estops, &exit_code);
   if (!source) return exit_code;
-  if (!dashboard.Open(&error)) {
-    ROVER_LOG_ERROR("dashboard: {}", error);
+  if (const Status opened = dashboard.Open(); !opened.ok()) {
+    ROVER_LOG_ERROR("dashboard: {}", opened.message());
     return 1;
   }
   dashboard.Start();

@@ -44,36 +44,34 @@ void OnState(Shared& shared, const std::string& id, const msg::VehicleState& s) 
 
 }  // namespace
 
-bool Subscribe(rover::dds::Participant& participant, const OperatorConfig& config, Shared& shared,
-               Subscriptions* subs, std::string* error) {
+Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& config, Shared& shared,
+                 Subscriptions* subs) {
   const std::string id = config.vehicle_id;
-  subs->state = Reader<msg::VehicleStatePubSubType>::Create(
-      participant, topics::kState,
-      [&shared, id](const msg::VehicleState& s, const SampleMeta&) {
-        if (s.vehicle_id() == id) OnState(shared, id, s);
-      },
-      error);
-  subs->description = Reader<msg::VehicleDescriptionPubSubType>::Create(
-      participant, topics::kDescription,
-      [&shared, id](const msg::VehicleDescription& d, const SampleMeta&) {
-        if (d.vehicle_id() != id) return;
-        {
-          std::lock_guard<std::mutex> lock(shared.mutex);
-          shared.description = FromIdl(d);
-        }
-        ROVER_LOG_INFO("vehicle {}: description '{}' (terrain '{}', {} Hz state)", id, d.model_name(),
-                       d.terrain_name(), d.state_rate_hz());
-      },
-      error);
-  subs->diagnostics = Reader<msg::DiagnosticsPubSubType>::Create(
-      participant, topics::kDiagnostics,
-      [&shared, id](const msg::Diagnostics& d, const SampleMeta&) {
-        if (d.vehicle_id() != id) return;
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        shared.diagnostics = FromIdl(d);
-      },
-      error);
-  return subs->state && subs->description && subs->diagnostics;
+  ROVER_ASSIGN_OR_RETURN(subs->state, Reader<msg::VehicleStatePubSubType>::Create(
+                                          participant, topics::kState,
+                                          [&shared, id](const msg::VehicleState& s, const SampleMeta&) {
+                                            if (s.vehicle_id() == id) OnState(shared, id, s);
+                                          }));
+  ROVER_ASSIGN_OR_RETURN(subs->description,
+                         Reader<msg::VehicleDescriptionPubSubType>::Create(
+                             participant, topics::kDescription,
+                             [&shared, id](const msg::VehicleDescription& d, const SampleMeta&) {
+                               if (d.vehicle_id() != id) return;
+                               {
+                                 std::lock_guard<std::mutex> lock(shared.mutex);
+                                 shared.description = FromIdl(d);
+                               }
+                               ROVER_LOG_INFO("vehicle {}: description '{}' (terrain '{}', {} Hz state)", id,
+                                              d.model_name(), d.terrain_name(), d.state_rate_hz());
+                             }));
+  ROVER_ASSIGN_OR_RETURN(subs->diagnostics, Reader<msg::DiagnosticsPubSubType>::Create(
+                                                participant, topics::kDiagnostics,
+                                                [&shared, id](const msg::Diagnostics& d, const SampleMeta&) {
+                                                  if (d.vehicle_id() != id) return;
+                                                  std::lock_guard<std::mutex> lock(shared.mutex);
+                                                  shared.diagnostics = FromIdl(d);
+                                                }));
+  return Status::Ok();
 }
 
 }  // namespace rover::op::app

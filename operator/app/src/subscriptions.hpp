@@ -17,8 +17,8 @@ struct Subscriptions {
   std::unique_ptr<rover::dds::Reader<msg::DiagnosticsPubSubType>> diagnostics;
 };
 
-/// All three readers, or false with *error. `shared` must outlive *subs.
-[[nodiscard]] bool Subscribe(rover::dds::Participant& participant, const OperatorConfig& config,
-                             Shared& shared, Subscriptions* subs, std::string* error);
+/// All three readers, or the reader's error. `shared` must outlive *subs.
+[[nodiscard]] Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& config,
+                               Shared& shared, Subscriptions* subs);
 
 }  // namespace rover::op::app

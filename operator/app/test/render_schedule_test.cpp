@@ -46,12 +46,11 @@ TEST(RenderSchedule, VideoAndFramesRunAtTheirOwnRates) {
 
 TEST(DescribeSegment, NamesIndexLineKindAndValues) {
   auto parsed = input::ParseMission("1.0 hold\n# c\n4.0 vx=0.3 wz=0.1\n0.5 estop\n");
-  ASSERT_TRUE(parsed.ok()) << parsed.ErrorText();
-  EXPECT_EQ(DescribeSegment(*parsed.mission, 0), "segment 1/3 (line 1): hold (stop) for 1.0 s");
-  EXPECT_EQ(DescribeSegment(*parsed.mission, 1),
-            "segment 2/3 (line 3): drive vx=0.30 m/s wz=0.10 rad/s for 4.0 s");
-  EXPECT_EQ(DescribeSegment(*parsed.mission, 2), "segment 3/3 (line 4): engage e-stop for 0.5 s");
-  EXPECT_EQ(DescribeSegment(*parsed.mission, 3), "mission finished");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+  EXPECT_EQ(DescribeSegment(*parsed, 0), "segment 1/3 (line 1): hold (stop) for 1.0 s");
+  EXPECT_EQ(DescribeSegment(*parsed, 1), "segment 2/3 (line 3): drive vx=0.30 m/s wz=0.10 rad/s for 4.0 s");
+  EXPECT_EQ(DescribeSegment(*parsed, 2), "segment 3/3 (line 4): engage e-stop for 0.5 s");
+  EXPECT_EQ(DescribeSegment(*parsed, 3), "mission finished");
 }
 
 }  // namespace

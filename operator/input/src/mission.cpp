@@ -61,27 +61,17 @@ double Mission::TotalDurationS() const {
   return total;
 }
 
-std::string MissionParseError::ToString() const {
-  if (line <= 0) return message;
-  return "line " + std::to_string(line) + ": " + message;
-}
-
-std::string MissionParseResult::ErrorText() const {
-  std::string text;
-  for (const auto& error : errors) {
-    text += error.ToString();
-    text += '\n';
-  }
-  return text;
-}
-
-MissionParseResult ParseMission(std::string_view text, const MissionParseOptions& options) {
-  MissionParseResult result;
+Result<Mission> ParseMission(std::string_view text, const MissionParseOptions& options) {
   Mission mission;
-  auto fail = [&](int line, std::string message) {
-    if (result.errors.size() < options.max_errors) {
-      result.errors.push_back({line, std::move(message)});
-    }
+  // Every bad line, one per line of text ("line 3: ..."; no prefix for line 0).
+  std::string errors;
+  std::size_t error_count = 0;
+  auto fail = [&](int line, const std::string& message) {
+    if (error_count >= options.max_errors) return;
+    if (error_count > 0) errors += '\n';
+    ++error_count;
+    if (line > 0) errors += "line " + std::to_string(line) + ": ";
+    errors += message;
   };
 
   int line_number = 0;
@@ -189,15 +179,15 @@ MissionParseResult ParseMission(std::string_view text, const MissionParseOptions
     if (end == text.size()) break;
   }
 
-  if (result.errors.empty() && mission.segments.empty()) {
+  if (error_count == 0 && mission.segments.empty()) {
     fail(0, "mission has no segments");
   }
-  if (result.errors.empty() && mission.TotalDurationS() <= 0.0) {
+  if (error_count == 0 && mission.TotalDurationS() <= 0.0) {
     // Only zero-length segments: it would end before the first command went out.
     fail(0, "mission has zero total duration");
   }
-  if (result.errors.empty()) result.mission = std::move(mission);
-  return result;
+  if (error_count > 0) return Status(StatusCode::kParseError, std::move(errors));
+  return Result<Mission>(std::move(mission));
 }
 
 MissionPlayer::MissionPlayer(Mission mission) : mission_(std::move(mission)) {

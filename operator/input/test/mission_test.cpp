@@ -2,11 +2,28 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace rover::input {
 namespace {
+
+// The lines of a failed parse's message: one bad line of the script each.
+std::vector<std::string> ErrorLines(const Result<Mission>& result) {
+  std::vector<std::string> lines;
+  std::istringstream in(result.status().message());
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// "line N: ..." -> N; 0 for a whole-script error (no prefix).
+int LineOf(const std::string& error) {
+  if (error.rfind("line ", 0) != 0) return 0;
+  return std::atoi(error.c_str() + 5);
+}
 
 TEST(MissionParser, ParsesEveryKindWithCommentsAndBlankLines) {
   const auto result = ParseMission(
@@ -19,8 +36,8 @@ TEST(MissionParser, ParsesEveryKindWithCommentsAndBlankLines) {
       "0.5 clear_estop\n"
       "2 vz=+0.05 wy=0.1 vy=0 wx=0\n"
       "1\n");
-  ASSERT_TRUE(result.ok()) << result.ErrorText();
-  const auto& s = result.mission->segments;
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  const auto& s = result->segments;
   ASSERT_EQ(s.size(), 7u);
   EXPECT_EQ(s[0].kind, SegmentKind::kHold);
   EXPECT_EQ(s[0].source_line, 3);
@@ -35,7 +52,7 @@ TEST(MissionParser, ParsesEveryKindWithCommentsAndBlankLines) {
   EXPECT_DOUBLE_EQ(s[5].twist.wy_radps, 0.1);
   EXPECT_TRUE(s[6].twist.IsZero());
   EXPECT_EQ(s[6].kind, SegmentKind::kDrive);
-  EXPECT_DOUBLE_EQ(result.mission->TotalDurationS(), 11.5);
+  EXPECT_DOUBLE_EQ(result->TotalDurationS(), 11.5);
 }
 
 struct BadCase {
@@ -50,10 +67,11 @@ TEST_P(MissionParserBadInput, ReportsTheLineAndReason) {
   const BadCase& c = GetParam();
   const auto result = ParseMission(c.text);
   ASSERT_FALSE(result.ok()) << c.text;
-  ASSERT_FALSE(result.errors.empty());
-  EXPECT_EQ(result.errors.front().line, c.line) << result.ErrorText();
-  EXPECT_NE(result.errors.front().message.find(c.what), std::string::npos)
-      << "message: " << result.errors.front().message;
+  EXPECT_EQ(result.status().code(), StatusCode::kParseError);
+  const auto errors = ErrorLines(result);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(LineOf(errors.front()), c.line) << result.status().message();
+  EXPECT_NE(errors.front().find(c.what), std::string::npos) << "message: " << errors.front();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -78,30 +96,31 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(MissionParser, CollectsEveryBadLineInOrder) {
   const auto result = ParseMission("1 vx=0.1\nbad\n2 hold\n3 vq=1\n4 vx=0.2\n5 vx=x\n");
-  ASSERT_EQ(result.errors.size(), 3u) << result.ErrorText();
-  EXPECT_EQ(result.errors[0].line, 2);
-  EXPECT_EQ(result.errors[1].line, 4);
-  EXPECT_EQ(result.errors[2].line, 6);
-  EXPECT_EQ(result.errors[1].ToString().rfind("line 4: ", 0), 0u);
-  EXPECT_FALSE(result.mission.has_value());
+  EXPECT_FALSE(result.ok());
+  const auto errors = ErrorLines(result);
+  ASSERT_EQ(errors.size(), 3u) << result.status().message();
+  EXPECT_EQ(LineOf(errors[0]), 2);
+  EXPECT_EQ(LineOf(errors[1]), 4);
+  EXPECT_EQ(LineOf(errors[2]), 6);
+  EXPECT_EQ(errors[1].rfind("line 4: ", 0), 0u);
 }
 
 TEST(MissionParser, ControlBytesAreQuotedNotEchoed) {
   const std::string text("1 v\x01\x1b[2J=1\n", 11);
   const auto result = ParseMission(text);
   ASSERT_FALSE(result.ok());
-  EXPECT_EQ(result.errors[0].message.find('\x1b'), std::string::npos);
-  EXPECT_NE(result.errors[0].message.find("\\x1b"), std::string::npos);
+  EXPECT_EQ(result.status().message().find('\x1b'), std::string::npos);
+  EXPECT_NE(result.status().message().find("\\x1b"), std::string::npos);
 }
 
 TEST(MissionParser, NulBytesAndLastLineWithoutNewline) {
   const std::string text("1 vx=0.1\n2 vx=0.2\0 wz=1", 23);
   const auto result = ParseMission(text);
   ASSERT_FALSE(result.ok());
-  EXPECT_EQ(result.errors[0].line, 2);
+  EXPECT_EQ(LineOf(ErrorLines(result).at(0)), 2);
   const auto ok = ParseMission("1 vx=0.1\n2 wz=0.5");
   ASSERT_TRUE(ok.ok());
-  EXPECT_DOUBLE_EQ(ok.mission->segments[1].twist.wz_radps, 0.5);
+  EXPECT_DOUBLE_EQ(ok->segments[1].twist.wz_radps, 0.5);
 }
 
 TEST(MissionParser, ErrorCountIsBounded) {
@@ -110,7 +129,7 @@ TEST(MissionParser, ErrorCountIsBounded) {
   MissionParseOptions options;
   options.max_errors = 10;
   const auto result = ParseMission(text, options);
-  EXPECT_EQ(result.errors.size(), 10u);
+  EXPECT_EQ(ErrorLines(result).size(), 10u);
 }
 
 // Random bytes (fixed seed) must never crash, throw, or produce a mission
@@ -129,9 +148,9 @@ TEST(MissionParser, RandomBytesNeverCrash) {
       }
     }
     const auto result = ParseMission(text);
-    EXPECT_NE(result.ok(), !result.errors.empty());
+    EXPECT_NE(result.ok(), !result.status().message().empty());
     if (result.ok()) {
-      for (const auto& s : result.mission->segments) {
+      for (const auto& s : result->segments) {
         ASSERT_TRUE(std::isfinite(s.duration_s));
         ASSERT_TRUE(std::isfinite(s.twist.vx_mps) && std::isfinite(s.twist.wz_radps));
       }
@@ -141,8 +160,8 @@ TEST(MissionParser, RandomBytesNeverCrash) {
 
 Mission MustParse(const char* text) {
   auto result = ParseMission(text);
-  EXPECT_TRUE(result.ok()) << result.ErrorText();
-  return result.mission.value_or(Mission{});
+  EXPECT_TRUE(result.ok()) << result.status().message();
+  return result.ok() ? std::move(result).value() : Mission{};
 }
 
 TEST(MissionPlayer, MapsElapsedTimeToSegments) {

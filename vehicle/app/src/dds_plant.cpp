@@ -8,22 +8,21 @@ Result<std::unique_ptr<DdsPlant>> DdsPlant::Create(dds::Participant& participant
                                                    const std::string& vehicle_id, double sensor_timeout_s,
                                                    const Clock& clock) {
   std::unique_ptr<DdsPlant> self(new DdsPlant(vehicle_id, sensor_timeout_s, clock));
-  std::string error;
-  self->writer_ = dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd, &error);
-  if (!self->writer_) return Status(StatusCode::kUnavailable, "DDS plant: " + error);
+  auto writer = dds::Writer<msg::WheelCommandPubSubType>::Create(participant, topics::kWheelCmd);
+  if (!writer.ok()) return Status(StatusCode::kUnavailable, "DDS plant: " + writer.status().message());
+  self->writer_ = std::move(writer).value();
   DdsPlant* raw = self.get();
-  self->reader_ = dds::Reader<msg::SensorFramePubSubType>::Create(
-      participant, topics::kSensors,
-      [raw](const msg::SensorFrame& frame, const dds::SampleMeta&) {
+  auto reader = dds::Reader<msg::SensorFramePubSubType>::Create(
+      participant, topics::kSensors, [raw](const msg::SensorFrame& frame, const dds::SampleMeta&) {
         if (frame.vehicle_id() != raw->vehicle_id_) return;
         std::lock_guard<rover::PiMutex> lock(raw->mutex_);
         // Bounded: if the loop stalls, keep the newest frames only.
         if (raw->pending_.size() >= 64) raw->pending_.erase(raw->pending_.begin());
         raw->pending_.push_back(FromIdl(frame));
         raw->last_frame_mono_ns_ = raw->clock_.MonotonicNs();
-      },
-      &error);
-  if (!self->reader_) return Status(StatusCode::kUnavailable, "DDS plant: " + error);
+      });
+  if (!reader.ok()) return Status(StatusCode::kUnavailable, "DDS plant: " + reader.status().message());
+  self->reader_ = std::move(reader).value();
   self->pending_.reserve(64);
   return Result<std::unique_ptr<DdsPlant>>(std::move(self));
 }

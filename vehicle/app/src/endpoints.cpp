@@ -5,7 +5,13 @@
 namespace rover::vehicle {
 namespace {
 
-Status DdsError(const std::string& error) { return Status(StatusCode::kUnavailable, "DDS: " + error); }
+// Moves a created endpoint into *out; a refusal is a runtime failure ("DDS: ...").
+template <class T>
+Status Take(Result<std::unique_ptr<T>> created, std::unique_ptr<T>* out, const std::string& what = "") {
+  if (!created.ok()) return Status(StatusCode::kUnavailable, "DDS: " + what + created.status().message());
+  *out = std::move(created).value();
+  return Status::Ok();
+}
 
 }  // namespace
 
@@ -16,34 +22,41 @@ Result<VehicleEndpoints> VehicleEndpoints::Create(dds::Participant& participant,
   using dds::Writer;
   using geometry_msgs::msg::dds_::Twist_;
   using geometry_msgs::msg::dds_::TwistStamped_;
-  std::string error;
   VehicleEndpoints e;
-  e.state = Writer<msg::VehicleStatePubSubType>::Create(participant, topics::kState, &error);
-  e.description =
-      Writer<msg::VehicleDescriptionPubSubType>::Create(participant, topics::kDescription, &error);
-  e.diagnostics = Writer<msg::DiagnosticsPubSubType>::Create(participant, topics::kDiagnostics, &error);
-  if (!e.state || !e.description || !e.diagnostics) return DdsError(error);
-  e.command = Reader<msg::BodyTwistCommandPubSubType>::Create(
-      participant, topics::kRoverCmd,
-      [&commands](const msg::BodyTwistCommand& in, const SampleMeta&) { commands.OnCommand(FromIdl(in)); },
-      &error);
+  ROVER_RETURN_IF_ERROR(
+      Take(Writer<msg::VehicleStatePubSubType>::Create(participant, topics::kState), &e.state));
+  ROVER_RETURN_IF_ERROR(Take(
+      Writer<msg::VehicleDescriptionPubSubType>::Create(participant, topics::kDescription), &e.description));
+  ROVER_RETURN_IF_ERROR(
+      Take(Writer<msg::DiagnosticsPubSubType>::Create(participant, topics::kDiagnostics), &e.diagnostics));
+  ROVER_RETURN_IF_ERROR(Take(Reader<msg::BodyTwistCommandPubSubType>::Create(
+                                 participant, topics::kRoverCmd,
+                                 [&commands](const msg::BodyTwistCommand& in, const SampleMeta&) {
+                                   commands.OnCommand(FromIdl(in));
+                                 }),
+                             &e.command));
   if (config.cmd_vel_stamped) {
-    e.cmd_vel_stamped = Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>::Create(
-        participant, topics::kCmdVelStamped,
-        [&commands](const TwistStamped_& in, const SampleMeta&) { commands.OnCmdVel(FromIdl(in)); }, &error);
+    ROVER_RETURN_IF_ERROR(
+        Take(Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>::Create(
+                 participant, topics::kCmdVelStamped,
+                 [&commands](const TwistStamped_& in, const SampleMeta&) { commands.OnCmdVel(FromIdl(in)); }),
+             &e.cmd_vel_stamped));
   } else {
-    e.cmd_vel = Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
-        participant, topics::kCmdVel,
-        [&commands](const Twist_& in, const SampleMeta&) { commands.OnCmdVel(FromIdl(in)); }, &error);
+    ROVER_RETURN_IF_ERROR(
+        Take(Reader<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
+                 participant, topics::kCmdVel,
+                 [&commands](const Twist_& in, const SampleMeta&) { commands.OnCmdVel(FromIdl(in)); }),
+             &e.cmd_vel));
   }
-  e.estop = Reader<msg::EmergencyStopPubSubType>::Create(
-      participant, topics::kEstop,
-      [&commands](const msg::EmergencyStop& in, const SampleMeta&) { commands.OnEmergencyStop(FromIdl(in)); },
-      &error);
-  if (!e.command || (!e.cmd_vel && !e.cmd_vel_stamped) || !e.estop) return DdsError(error);
+  ROVER_RETURN_IF_ERROR(Take(Reader<msg::EmergencyStopPubSubType>::Create(
+                                 participant, topics::kEstop,
+                                 [&commands](const msg::EmergencyStop& in, const SampleMeta&) {
+                                   commands.OnEmergencyStop(FromIdl(in));
+                                 }),
+                             &e.estop));
   if (config.ros.enabled) {
-    e.ros = RosOutputs::Create(participant, config, stamp_ns, &error);
-    if (!e.ros) return DdsError("(ROS 2 outputs) " + error);
+    ROVER_RETURN_IF_ERROR(
+        Take(RosOutputs::Create(participant, config, stamp_ns), &e.ros, "(ROS 2 outputs) "));
   }
   return Result<VehicleEndpoints>(std::move(e));
 }

@@ -123,10 +123,11 @@ int Fail(const rover::Status& status) {
 int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   namespace vehicle = rover::vehicle;
   const auto& clock = rover::SystemClock::Instance();
-  std::string error;
-  auto participant = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-vehicle/" + config.vehicle_id), &error);
-  if (!participant) return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + error));
+  auto created = rover::dds::Participant::Create(
+      rover::dds::ToParticipantOptions(options.dds, "rover-vehicle/" + config.vehicle_id));
+  if (!created.ok())
+    return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + created.status().message()));
+  const std::unique_ptr<rover::dds::Participant> participant = std::move(created).value();
   auto setup = vehicle::MakePlant(config, *participant, clock);
   if (!setup.ok()) return Fail(setup.status());
   rover::hw::Plant& plant = *setup->plant;
@@ -143,8 +144,11 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
                  config.vehicle_id, participant->domain_id(), plant.Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / schedule.state_every, config.control.cmd_timeout_s);
   // rt/rover/sim/truth and the in-process gamma error (inert without the simulator).
-  auto sim_truth = vehicle::SimTruthPublisher::Create(*participant, config, setup->truth, &error);
-  if (!sim_truth) return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + error));
+  auto created_truth = vehicle::SimTruthPublisher::Create(*participant, config, setup->truth);
+  if (!created_truth.ok()) {
+    return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + created_truth.status().message()));
+  }
+  const std::unique_ptr<vehicle::SimTruthPublisher> sim_truth = std::move(created_truth).value();
   vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), setup->truth, clock, *sim_truth);
   // After every other thread exists (the DDS threads, the publisher's): they keep
   // normal scheduling.

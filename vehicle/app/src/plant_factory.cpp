@@ -15,12 +15,9 @@ Result<PlantSetup> MakeSimPlant(const VehicleConfig& config) {
   sim.geometry = config.geometry;
   auto course = sim::BuiltinCourse(config.sim.course);
   if (!course.ok()) course = sim::LoadTerrainFile(config.sim.course);
-  if (!course.ok()) {
-    // Line 0: the file could not be read at all; otherwise its text is malformed.
-    return Status(course.error_line == 0 ? StatusCode::kNotFound : StatusCode::kParseError,
-                  "terrain: " + course.error);
-  }
-  sim.course = *course.course;
+  // kNotFound: neither a built-in name nor a readable file; kParseError: a malformed file.
+  if (!course.ok()) return Annotate(course.status(), "terrain");
+  sim.course = *course;
   sim.seed = config.sim.seed;
   sim.sensor_noise = config.sim.sensor_noise;
   sim.joint_encoders_enabled = config.sim.joint_encoders;

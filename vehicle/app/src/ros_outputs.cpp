@@ -64,26 +64,22 @@ RosOutputs::RosOutputs(const VehicleConfig& config)
       tree_(config.geometry,
             ros::FrameNames{config.ros.odom_frame, config.ros.base_frame, config.ros.frame_prefix}) {}
 
-std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant, const VehicleConfig& config,
-                                               int64_t stamp_ns, std::string* error) {
+Result<std::unique_ptr<RosOutputs>> RosOutputs::Create(dds::Participant& participant,
+                                                       const VehicleConfig& config, int64_t stamp_ns) {
   std::unique_ptr<RosOutputs> self(new RosOutputs(config));
   using dds::Writer;
-  self->odom_ = Writer<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(participant, topics::kOdom, error);
-  if (!self->odom_) return nullptr;
-  self->tf_ = Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTf, error);
-  if (!self->tf_) return nullptr;
-  self->tf_static_ =
-      Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTfStatic, error);
-  if (!self->tf_static_) return nullptr;
-  self->joints_ =
-      Writer<sensor_msgs::msg::dds_::JointState_PubSubType>::Create(participant, topics::kJointStates, error);
-  if (!self->joints_) return nullptr;
-  self->diag_ = Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
-      participant, topics::kRosDiagnostics, error);
-  if (!self->diag_) return nullptr;
-  self->description_ =
-      Writer<std_msgs::msg::dds_::String_PubSubType>::Create(participant, topics::kRobotDescription, error);
-  if (!self->description_) return nullptr;
+  ROVER_ASSIGN_OR_RETURN(
+      self->odom_, Writer<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(participant, topics::kOdom));
+  ROVER_ASSIGN_OR_RETURN(self->tf_,
+                         Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTf));
+  ROVER_ASSIGN_OR_RETURN(self->tf_static_, Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(
+                                               participant, topics::kTfStatic));
+  ROVER_ASSIGN_OR_RETURN(self->joints_, Writer<sensor_msgs::msg::dds_::JointState_PubSubType>::Create(
+                                            participant, topics::kJointStates));
+  ROVER_ASSIGN_OR_RETURN(self->diag_, Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
+                                          participant, topics::kRosDiagnostics));
+  ROVER_ASSIGN_OR_RETURN(self->description_, Writer<std_msgs::msg::dds_::String_PubSubType>::Create(
+                                                 participant, topics::kRobotDescription));
 
   const auto stamp = RosTime(stamp_ns);
   tf2_msgs::msg::dds_::TFMessage_ statics;
@@ -96,7 +92,7 @@ std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant, co
   std_msgs::msg::dds_::String_ urdf;
   urdf.data(self->tree_.Urdf(config.ros.robot_name));
   self->description_->Write(urdf);
-  return self;
+  return Result<std::unique_ptr<RosOutputs>>(std::move(self));
 }
 
 void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {

@@ -20,10 +20,11 @@ namespace rover::vehicle {
 
 class RosOutputs {
  public:
-  /// nullptr with *error when an endpoint cannot be created. Writes rt/tf_static and
+  /// The endpoint's error when one cannot be created. Writes rt/tf_static and
   /// rt/robot_description (transient local) once, here.
-  static std::unique_ptr<RosOutputs> Create(dds::Participant& participant, const VehicleConfig& config,
-                                            int64_t stamp_ns, std::string* error);
+  [[nodiscard]] static Result<std::unique_ptr<RosOutputs>> Create(dds::Participant& participant,
+                                                                  const VehicleConfig& config,
+                                                                  int64_t stamp_ns);
 
   /// One state snapshot (after ComputeMonitoring): odometry, TF, joint states.
   void PublishState(const CycleOutput& out, int64_t stamp_ns);

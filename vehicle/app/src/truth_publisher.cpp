@@ -10,15 +10,15 @@
 
 namespace rover::vehicle {
 
-std::unique_ptr<SimTruthPublisher> SimTruthPublisher::Create(dds::Participant& participant,
-                                                             const VehicleConfig& config,
-                                                             const sim::GroundTruth* truth,
-                                                             std::string* error) {
+Result<std::unique_ptr<SimTruthPublisher>> SimTruthPublisher::Create(dds::Participant& participant,
+                                                                     const VehicleConfig& config,
+                                                                     const sim::GroundTruth* truth) {
   std::unique_ptr<SimTruthPublisher> self(new SimTruthPublisher(config, truth));
-  if (truth == nullptr) return self;  // real drivers: no truth, no topic
-  self->writer_ = dds::Writer<msg::SimTruthPubSubType>::Create(participant, topics::kSimTruth, error);
-  if (!self->writer_) return nullptr;
-  return self;
+  if (truth != nullptr) {  // real drivers: no truth, no topic
+    ROVER_ASSIGN_OR_RETURN(self->writer_,
+                           dds::Writer<msg::SimTruthPubSubType>::Create(participant, topics::kSimTruth));
+  }
+  return Result<std::unique_ptr<SimTruthPublisher>>(std::move(self));
 }
 
 void SimTruthPublisher::Observe(const CycleOutput& out) {

@@ -23,11 +23,10 @@ namespace rover::vehicle {
 class SimTruthPublisher {
  public:
   /// `truth` is the plant's (Plant::Truth(), nullptr for real drivers), read by Observe
-  /// on the loop thread. Returns nullptr with *error when the writer cannot be created.
-  [[nodiscard]] static std::unique_ptr<SimTruthPublisher> Create(dds::Participant& participant,
-                                                                 const VehicleConfig& config,
-                                                                 const sim::GroundTruth* truth,
-                                                                 std::string* error);
+  /// on the loop thread. The writer's error when it cannot be created.
+  [[nodiscard]] static Result<std::unique_ptr<SimTruthPublisher>> Create(dds::Participant& participant,
+                                                                         const VehicleConfig& config,
+                                                                         const sim::GroundTruth* truth);
 
   [[nodiscard]] bool active() const { return truth_ != nullptr; }
 

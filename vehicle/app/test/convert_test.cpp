@@ -59,7 +59,7 @@ TEST(vehicle_Convert, SimTruthCarriesThePlantsTruthWithThePairedStampAndSeq) {
   config.vehicle_id = "rover7";
   sim::SimOptions so;
   so.geometry = config.geometry;
-  so.course = *sim::BuiltinCourse("step40").course;
+  so.course = sim::BuiltinCourse("step40").value();
   sim::Simulator sim(so);
   // Equal wheel rates over the riser: the pods slip and the central pod lifts.
   bool checked_slip = false;

@@ -10,7 +10,7 @@ namespace {
 // estimator is timed).
 void BM_EstimatorUpdate(benchmark::State& state) {
   rover::sim::SimOptions o;
-  o.course = *rover::sim::BuiltinCourse("stairs").course;
+  o.course = rover::sim::BuiltinCourse("stairs").value();
   o.joint_encoders_enabled = false;
   rover::sim::Simulator sim(o);
   std::vector<rover::hw::SensorFrame> frames;

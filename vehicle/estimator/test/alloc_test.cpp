@@ -30,7 +30,7 @@ TEST(estimator_NoAllocation, CountingOperatorNewSeesTestAllocations) {
 // every update path: both tilt models, the inertial option, a Reset.
 TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   sim::SimOptions so;
-  so.course = *sim::BuiltinCourse("stairs").course;
+  so.course = sim::BuiltinCourse("stairs").value();
   so.joint_encoders_enabled = false;
   sim::Simulator sim(so);
   std::vector<hw::SensorFrame> frames;

@@ -94,7 +94,7 @@ double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 // meeting a riser touches two faces at once: gamma is set-valued there).
 LoopResult DriveClosedLoop(const LoopRun& run) {
   sim::SimOptions so;
-  so.course = *sim::BuiltinCourse(run.course).course;
+  so.course = sim::BuiltinCourse(run.course).value();
   so.seed = run.seed;
   so.joint_encoders_enabled = false;
   so.sensor_noise = true;

@@ -52,7 +52,7 @@ double Sq(double x) { return x * x; }
 
 sim::SimOptions Course(const char* name, std::uint32_t seed) {
   sim::SimOptions o;
-  o.course = *sim::BuiltinCourse(name).course;
+  o.course = sim::BuiltinCourse(name).value();
   o.seed = seed;
   o.joint_encoders_enabled = false;
   // The accuracy targets here (issue 4) are for the IMU model the simulator had then:

@@ -80,7 +80,7 @@ class Builder {
     course_.start_x_m = 1.0;
   }
 
-  TerrainParseResult Run(std::string_view text) {
+  Result<TerrainCourse> Run(std::string_view text) {
     int number = 0;
     std::size_t pos = 0;
     while (pos <= text.size()) {
@@ -89,26 +89,17 @@ class Builder {
       ++number;
       const std::string_view raw = text.substr(pos, end - pos);
       Line line{number, Tokenize(raw)};
-      if (!line.tokens.empty() && !Handle(line)) return Fail();
+      if (!line.tokens.empty() && !Handle(line)) return Status(StatusCode::kParseError, error_);
       if (end == text.size()) break;
       pos = end + 1;
     }
-    TerrainParseResult result;
-    result.course = std::move(course_);
-    return result;
+    return Result<TerrainCourse>(std::move(course_));
   }
 
  private:
   bool Error(int line, const std::string& what) {
-    error_line_ = line;
     error_ = std::string(source_) + ":" + std::to_string(line) + ": " + what;
     return false;
-  }
-  TerrainParseResult Fail() {
-    TerrainParseResult r;
-    r.error = error_;
-    r.error_line = error_line_;
-    return r;
   }
 
   bool Arity(const Line& l, std::size_t first, std::size_t min_args, std::size_t max_args,
@@ -306,7 +297,6 @@ class Builder {
   std::string_view source_;
   TerrainCourse course_;
   std::string error_;
-  int error_line_ = 0;
 };
 
 }  // namespace
@@ -328,24 +318,18 @@ double TerrainCourse::HeightAt(const std::vector<ProfilePoint>& track, double x_
 
 double TerrainCourse::LengthM() const { return left.empty() ? 0.0 : left.back().x_m; }
 
-TerrainParseResult ParseTerrain(std::string_view text, std::string_view source_name) {
+Result<TerrainCourse> ParseTerrain(std::string_view text, std::string_view source_name) {
   try {
     Builder builder(source_name);
     return builder.Run(text);
   } catch (const std::exception& e) {  // only std::bad_alloc is possible here
-    TerrainParseResult r;
-    r.error = std::string(source_name) + ":0: " + e.what();
-    return r;
+    return Status(StatusCode::kInternal, std::string(source_name) + ": " + e.what());
   }
 }
 
-TerrainParseResult LoadTerrainFile(const std::string& path) {
+Result<TerrainCourse> LoadTerrainFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    TerrainParseResult r;
-    r.error = path + ":0: cannot open file";
-    return r;
-  }
+  if (!in) return Status(StatusCode::kNotFound, path + ": cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ParseTerrain(ss.str(), path);
@@ -373,13 +357,9 @@ std::string BuiltinCourseText(std::string_view name) {
   return {};
 }
 
-TerrainParseResult BuiltinCourse(std::string_view name) {
+Result<TerrainCourse> BuiltinCourse(std::string_view name) {
   const std::string text = BuiltinCourseText(name);
-  if (text.empty()) {
-    TerrainParseResult r;
-    r.error = "<builtin>:0: unknown built-in course '" + Echo(name) + "'";
-    return r;
-  }
+  if (text.empty()) return Status(StatusCode::kNotFound, "unknown built-in course '" + Echo(name) + "'");
   return ParseTerrain(text, std::string("<builtin:") + std::string(name) + ">");
 }
 

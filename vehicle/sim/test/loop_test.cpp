@@ -21,7 +21,7 @@ constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name) {
   SimOptions o;
-  o.course = *BuiltinCourse(name).course;
+  o.course = BuiltinCourse(name).value();
   return o;
 }
 

@@ -17,9 +17,9 @@ constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name, std::uint32_t seed = 1) {
   SimOptions o;
-  const TerrainParseResult r = BuiltinCourse(name);
-  EXPECT_TRUE(r.ok()) << r.error;
-  if (r.ok()) o.course = *r.course;
+  const Result<TerrainCourse> r = BuiltinCourse(name);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  if (r.ok()) o.course = *r;
   o.seed = seed;
   return o;
 }

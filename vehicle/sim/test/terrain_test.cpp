@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 #include <string>
 #include "rover/common/units.hpp"
@@ -11,18 +12,21 @@ namespace {
 
 TEST(sim_TerrainParser, BuiltinsParse) {
   for (const std::string& name : BuiltinCourseNames()) {
-    const TerrainParseResult r = BuiltinCourse(name);
-    ASSERT_TRUE(r.ok()) << name << ": " << r.error;
-    EXPECT_EQ(r.course->name, name);
-    EXPECT_GT(r.course->LengthM(), 5.0);
+    const Result<TerrainCourse> r = BuiltinCourse(name);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.status().ToString();
+    EXPECT_EQ(r->name, name);
+    EXPECT_GT(r->LengthM(), 5.0);
   }
-  EXPECT_FALSE(BuiltinCourse("moon").ok());
+  const Result<TerrainCourse> moon = BuiltinCourse("moon");
+  ASSERT_FALSE(moon.ok());
+  EXPECT_EQ(moon.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(moon.status().message().find("'moon'"), std::string::npos);
 }
 
 TEST(sim_TerrainParser, StairsGeometryMatchesIssue) {
-  const TerrainParseResult r = BuiltinCourse("stairs");
+  const Result<TerrainCourse> r = BuiltinCourse("stairs");
   ASSERT_TRUE(r.ok());
-  const auto& left = r.course->left;
+  const auto& left = r->left;
   // flat 2.5 m, then five 0.17 m rises with 0.28 m treads.
   EXPECT_DOUBLE_EQ(TerrainCourse::HeightAt(left, 2.49), 0.0);
   EXPECT_NEAR(TerrainCourse::HeightAt(left, 2.5 + 0.01), 0.17, 1e-12);
@@ -31,14 +35,14 @@ TEST(sim_TerrainParser, StairsGeometryMatchesIssue) {
 }
 
 TEST(sim_TerrainParser, RampAndSideHeights) {
-  const TerrainParseResult r =
+  const Result<TerrainCourse> r =
       ParseTerrain("name t\nramp 2 15\nside left 0.1 2 0.5 # plank\nsegment flat 1\n", "t.txt");
-  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
   const double top = 2.0 * std::tan(rover::DegToRad(15.0));
-  EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 1.0), 0.5 * top, 1e-12);
-  EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 3.0), top + 0.1, 1e-12);
-  EXPECT_NEAR(TerrainCourse::HeightAt(r.course->right, 3.0), top, 1e-12);
-  EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 4.5), top, 1e-12);
+  EXPECT_NEAR(TerrainCourse::HeightAt(r->left, 1.0), 0.5 * top, 1e-12);
+  EXPECT_NEAR(TerrainCourse::HeightAt(r->left, 3.0), top + 0.1, 1e-12);
+  EXPECT_NEAR(TerrainCourse::HeightAt(r->right, 3.0), top, 1e-12);
+  EXPECT_NEAR(TerrainCourse::HeightAt(r->left, 4.5), top, 1e-12);
 }
 
 TEST(sim_TerrainParser, RoughIsSeeded) {
@@ -46,12 +50,11 @@ TEST(sim_TerrainParser, RoughIsSeeded) {
   const auto b = ParseTerrain("rough 3 0.05 0.8 5\n");
   const auto c = ParseTerrain("rough 4 0.05 0.8 5\n");
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
-  EXPECT_DOUBLE_EQ(TerrainCourse::HeightAt(a.course->left, 2.3),
-                   TerrainCourse::HeightAt(b.course->left, 2.3));
-  EXPECT_NE(TerrainCourse::HeightAt(a.course->left, 2.3), TerrainCourse::HeightAt(c.course->left, 2.3));
+  EXPECT_DOUBLE_EQ(TerrainCourse::HeightAt(a->left, 2.3), TerrainCourse::HeightAt(b->left, 2.3));
+  EXPECT_NE(TerrainCourse::HeightAt(a->left, 2.3), TerrainCourse::HeightAt(c->left, 2.3));
   // Amplitude bound: a sum of sinusoids with weights summing to 1.
   for (double x = 0.0; x < 5.0; x += 0.01) {
-    EXPECT_LE(std::abs(TerrainCourse::HeightAt(a.course->left, x)), 0.05 + 1e-12);
+    EXPECT_LE(std::abs(TerrainCourse::HeightAt(a->left, x)), 0.05 + 1e-12);
   }
 }
 
@@ -84,18 +87,22 @@ TEST(sim_TerrainParser, MalformedInputsGiveLineNumberedErrors) {
       {"name\n", 1, "expected 'name <identifier>'"},
   };
   for (const BadInput& c : cases) {
-    const TerrainParseResult r = ParseTerrain(c.text, "terrain.txt");
-    EXPECT_FALSE(r.ok()) << c.text;
-    EXPECT_EQ(r.error_line, c.line) << c.text << " -> " << r.error;
-    EXPECT_NE(r.error.find(c.message), std::string::npos) << c.text << " -> " << r.error;
+    const Result<TerrainCourse> r = ParseTerrain(c.text, "terrain.txt");
+    ASSERT_FALSE(r.ok()) << c.text;
+    const std::string& message = r.status().message();
+    EXPECT_EQ(r.status().code(), StatusCode::kParseError) << c.text;
+    // "<source>:<line>: <what>"
+    EXPECT_EQ(message.rfind("terrain.txt:" + std::to_string(c.line) + ": ", 0), 0u)
+        << c.text << " -> " << message;
+    EXPECT_NE(message.find(c.message), std::string::npos) << c.text << " -> " << message;
   }
 }
 
 TEST(sim_TerrainParser, CommentsBlankLinesAndCrlfAreAccepted) {
-  const TerrainParseResult r = ParseTerrain("# hi\r\n\r\n  name  x  # n\r\nflat 2\r\nstep 0.1\r\n");
-  ASSERT_TRUE(r.ok()) << r.error;
-  EXPECT_EQ(r.course->name, "x");
-  EXPECT_NEAR(TerrainCourse::HeightAt(r.course->left, 2.5), 0.1, 1e-12);
+  const Result<TerrainCourse> r = ParseTerrain("# hi\r\n\r\n  name  x  # n\r\nflat 2\r\nstep 0.1\r\n");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->name, "x");
+  EXPECT_NEAR(TerrainCourse::HeightAt(r->left, 2.5), 0.1, 1e-12);
 }
 
 TEST(sim_TerrainParser, RandomGarbageNeverCrashes) {
@@ -105,18 +112,22 @@ TEST(sim_TerrainParser, RandomGarbageNeverCrashes) {
     std::string s;
     const auto len = rng() % 200;
     for (unsigned k = 0; k < len; ++k) s.push_back(alphabet[rng() % alphabet.size()]);
-    const TerrainParseResult r = ParseTerrain(s, "fuzz");
+    const Result<TerrainCourse> r = ParseTerrain(s, "fuzz");
     if (!r.ok()) {
-      EXPECT_EQ(r.error.rfind("fuzz:", 0), 0u) << r.error;
-      EXPECT_GT(r.error_line, 0);
+      const std::string& message = r.status().message();
+      EXPECT_EQ(r.status().code(), StatusCode::kParseError) << message;
+      ASSERT_EQ(message.rfind("fuzz:", 0), 0u) << message;
+      // A 1-based line number follows the source name.
+      EXPECT_GT(std::atoi(message.c_str() + 5), 0) << message;
     }
   }
 }
 
 TEST(sim_TerrainParser, MissingFileIsAnError) {
-  const TerrainParseResult r = LoadTerrainFile("/nonexistent/terrain.txt");
-  EXPECT_FALSE(r.ok());
-  EXPECT_NE(r.error.find("cannot open"), std::string::npos);
+  const Result<TerrainCourse> r = LoadTerrainFile("/nonexistent/terrain.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(r.status().message(), "/nonexistent/terrain.txt: cannot open file");
 }
 
 }  // namespace

@@ -117,3 +117,16 @@ namespace detail {
     ::rover::Status rover_status_ = (expr);        \
     if (!rover_status_.ok()) return rover_status_; \
   } while (false)
+
+#define ROVER_STATUS_CONCAT_INNER_(a, b) a##b
+#define ROVER_STATUS_CONCAT_(a, b) ROVER_STATUS_CONCAT_INNER_(a, b)
+
+/// `lhs = value of the Result expression`, or returns its Status from the calling
+/// function when it holds none: ROVER_ASSIGN_OR_RETURN(writer_, Writer<T>::Create(p, spec));
+/// `lhs` may declare a variable (`auto x`). One statement; not inside an unbraced if.
+#define ROVER_ASSIGN_OR_RETURN(lhs, ...) \
+  ROVER_ASSIGN_OR_RETURN_IMPL_(ROVER_STATUS_CONCAT_(rover_result_, __LINE__), lhs, __VA_ARGS__)
+#define ROVER_ASSIGN_OR_RETURN_IMPL_(result, lhs, ...) \
+  auto result = (__VA_ARGS__);                         \
+  if (!result.ok()) return result.status();            \
+  lhs = std::move(result).value()

@@ -1,14 +1,13 @@
 #pragma once
 // Typed RAII DDS endpoints over fastddsgen's generated PubSubTypes.
 //
-//   auto writer = dds::Writer<rover::msg::VehicleStatePubSubType>::Create(
-//       participant, topics::kState, &error);
-//   writer->Write(state);
+//   auto writer = dds::Writer<rover::msg::VehicleStatePubSubType>::Create(participant, topics::kState);
+//   if (!writer.ok()) return writer.status();     // a Result (docs/ERRORS.md)
+//   (*writer)->Write(state);
 //
 //   auto reader = dds::Reader<rover::msg::BodyTwistCommandPubSubType>::Create(
 //       participant, topics::kRoverCmd,
-//       [&](const rover::msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {...},
-//       &error);
+//       [&](const rover::msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {...});
 //
 // Callbacks run on Fast DDS's listener thread. No exception ever escapes into
 // Fast DDS: a throwing callback is logged and counted, the sample is dropped.
@@ -31,6 +30,7 @@
 #include <thread>
 
 #include "rover/common/log.hpp"
+#include "rover/common/status.hpp"
 #include "rover/dds/participant.hpp"
 #include "rover/dds/qos.hpp"
 #include "rover/idl/topics.hpp"
@@ -52,21 +52,19 @@ class Writer {
  public:
   using Data = typename PubSubT::type;
 
-  [[nodiscard]] static std::unique_ptr<Writer> Create(Participant& participant, const topics::TopicSpec& spec,
-                                                      std::string* error) {
+  /// The writer, or kInternal naming the topic when Fast DDS refuses it.
+  [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(Participant& participant,
+                                                              const topics::TopicSpec& spec) {
     auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
-    if (topic == nullptr) {
-      *error = "cannot create topic " + std::string(spec.name);
-      return nullptr;
-    }
+    if (topic == nullptr)
+      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
     std::unique_ptr<Writer> self(new Writer(participant));
     self->listener_.topic_name = std::string(spec.name);
     self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos), &self->listener_);
     if (self->writer_ == nullptr) {
-      *error = "cannot create a writer on " + std::string(spec.name);
-      return nullptr;
+      return Status(StatusCode::kInternal, "cannot create a writer on " + std::string(spec.name));
     }
-    return self;
+    return Result<std::unique_ptr<Writer>>(std::move(self));
   }
 
   ~Writer() {
@@ -120,21 +118,20 @@ class Reader {
   using Data = typename PubSubT::type;
   using Callback = std::function<void(const Data&, const SampleMeta&)>;
 
-  [[nodiscard]] static std::unique_ptr<Reader> Create(Participant& participant, const topics::TopicSpec& spec,
-                                                      Callback on_sample, std::string* error) {
+  /// The reader, or kInternal naming the topic when Fast DDS refuses it.
+  [[nodiscard]] static Result<std::unique_ptr<Reader>> Create(Participant& participant,
+                                                              const topics::TopicSpec& spec,
+                                                              Callback on_sample) {
     auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
-    if (topic == nullptr) {
-      *error = "cannot create topic " + std::string(spec.name);
-      return nullptr;
-    }
+    if (topic == nullptr)
+      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
     std::unique_ptr<Reader> self(new Reader(participant, std::move(on_sample)));
     self->topic_name_ = std::string(spec.name);
     self->reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(spec.qos), &self->listener_);
     if (self->reader_ == nullptr) {
-      *error = "cannot create a reader on " + std::string(spec.name);
-      return nullptr;
+      return Status(StatusCode::kInternal, "cannot create a reader on " + std::string(spec.name));
     }
-    return self;
+    return Result<std::unique_ptr<Reader>>(std::move(self));
   }
 
   ~Reader() {

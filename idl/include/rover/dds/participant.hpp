@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/dds/security.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -60,16 +61,17 @@ struct ParticipantOptions {
 };
 
 /// Resolves the domain id: an explicit value >= 0 wins, else $ROS_DOMAIN_ID, else 0.
-/// Returns -1 and sets *error on an invalid id (not 0..232, or a non-numeric env value).
-[[nodiscard]] int ResolveDomainId(int requested, std::string* error);
+/// kInvalidArgument naming the value for an id outside 0..232 or a non-numeric env value.
+[[nodiscard]] Result<int> ResolveDomainId(int requested);
 
 /// One DDS participant and its publisher/subscriber. Owns every entity created
 /// through it; destruction deletes them in order (clean shutdown).
 class Participant {
  public:
-  /// Creates the participant; nullptr with *error filled on failure.
-  [[nodiscard]] static std::unique_ptr<Participant> Create(const ParticipantOptions& options,
-                                                           std::string* error);
+  /// Creates the participant, or the reason there is none: kInvalidArgument for a bad
+  /// domain id, address or profile file, the enclave check's code ("security: ...") for
+  /// unusable credentials, kUnavailable when Fast DDS refuses.
+  [[nodiscard]] static Result<std::unique_ptr<Participant>> Create(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

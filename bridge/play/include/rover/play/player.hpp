@@ -50,10 +50,13 @@ struct PlayedTopic {
 
 class Player {
  public:
-  /// Opens the file and creates the writers; nullptr and *error on a missing, corrupt
-  /// or (without allow_incomplete) unfinished file, or when no channel is selected.
-  [[nodiscard]] static std::unique_ptr<Player> Create(dds::Participant& participant,
-                                                      const PlayerOptions& options, std::string* error);
+  /// Opens the file and creates the writers. The reason there is no player: the
+  /// reader's code for a missing or corrupt file ("cannot read <path>: ..."), kTruncated
+  /// for an unfinished file (without allow_incomplete), kParseError for a channel's bad
+  /// QoS metadata, kInvalidArgument for a bad rate or when no channel is selected,
+  /// kInternal when Fast DDS refuses a topic or writer.
+  [[nodiscard]] static Result<std::unique_ptr<Player>> Create(dds::Participant& participant,
+                                                              const PlayerOptions& options);
   ~Player();
   Player(const Player&) = delete;
   Player& operator=(const Player&) = delete;

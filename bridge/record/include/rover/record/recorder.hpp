@@ -7,9 +7,9 @@
 // sample of every transient-local topic instance (description, e-stop), re-stamped
 // with the file's first log time, so that every file stands on its own.
 //
-//   auto recorder = record::Recorder::Create(participant, options, &error);
-//   ... recorder->Stats() ...
-//   recorder->Stop();   // drains the queue, writes the summary, closes the file
+//   auto recorder = record::Recorder::Create(participant, options);  // a Result
+//   ... (*recorder)->Stats() ...
+//   (*recorder)->Stop();   // drains the queue, writes the summary, closes the file
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -93,10 +93,11 @@ struct RecorderStats {
 class Recorder {
  public:
   /// Opens the first output file and starts listening for writers (enabling the
-  /// participant if it was created disabled, see CreateDisabledParticipant). nullptr and *error
-  /// when the file cannot be created.
-  [[nodiscard]] static std::unique_ptr<Recorder> Create(dds::Participant& participant,
-                                                        const RecorderOptions& options, std::string* error);
+  /// participant if it was created disabled, see CreateDisabledParticipant). The file's
+  /// error ("cannot create <path>: ...") when it cannot be created, kUnavailable when
+  /// the participant cannot be enabled.
+  [[nodiscard]] static Result<std::unique_ptr<Recorder>> Create(dds::Participant& participant,
+                                                                const RecorderOptions& options);
   /// Stops (as Stop()) if still running.
   ~Recorder();
   Recorder(const Recorder&) = delete;
@@ -120,8 +121,8 @@ class Recorder {
 /// A participant like dds::Participant::Create makes, but not yet enabled: pass it to
 /// Recorder::Create, which enables it once its discovery listener is attached (else a
 /// writer discovered in between, on a busy host, would never be recorded).
-[[nodiscard]] std::unique_ptr<dds::Participant> CreateDisabledParticipant(
-    const dds::ParticipantOptions& options, std::string* error);
+[[nodiscard]] Result<std::unique_ptr<dds::Participant>> CreateDisabledParticipant(
+    const dds::ParticipantOptions& options);
 
 /// The path of split file `index` of `path`: "a/rec.mcap", 2 -> "a/rec_002.mcap".
 [[nodiscard]] std::string SplitPath(const std::string& path, std::size_t index);

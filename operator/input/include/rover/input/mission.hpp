@@ -28,6 +28,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/input/command.hpp"
 
 namespace rover::input {
@@ -46,13 +47,6 @@ struct Mission {
   [[nodiscard]] double TotalDurationS() const;
 };
 
-struct MissionParseError {
-  int line = 0;  ///< 1-based; 0 = the whole script (e.g. "no segments")
-  std::string message;
-  /// "line 3: unknown key 'vq' ..." (or the bare message for line 0).
-  [[nodiscard]] std::string ToString() const;
-};
-
 /// Limits a script must respect; anything outside is an error, not a clamp,
 /// so a typo (vx=30) is caught before the rover moves.
 struct MissionParseOptions {
@@ -62,17 +56,11 @@ struct MissionParseOptions {
   std::size_t max_errors = 50;  ///< stop collecting after this many
 };
 
-/// Value-or-error: mission is set iff errors is empty.
-struct MissionParseResult {
-  std::optional<Mission> mission;
-  std::vector<MissionParseError> errors;
-  [[nodiscard]] bool ok() const { return mission.has_value(); }
-  /// All errors, one per line of text.
-  [[nodiscard]] std::string ErrorText() const;
-};
-
 /// Parses a whole script. Never throws, accepts any bytes (CRLF, tabs, NUL).
-[[nodiscard]] MissionParseResult ParseMission(std::string_view text, const MissionParseOptions& options = {});
+/// A bad script is kParseError naming every bad line (up to options.max_errors), in
+/// script order, one per line of the message: "line 3: unknown key 'vq' ..." (a
+/// whole-script error such as "mission has no segments" has no line prefix).
+[[nodiscard]] Result<Mission> ParseMission(std::string_view text, const MissionParseOptions& options = {});
 
 /// What the player wants published at one instant.
 struct MissionOutput {

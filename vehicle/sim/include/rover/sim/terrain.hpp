@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rover/common/status.hpp"
+
 namespace rover::sim {
 
 /// One vertex of a piecewise-linear height profile. Two consecutive vertices with the
@@ -36,27 +38,21 @@ struct TerrainCourse {
   [[nodiscard]] double LengthM() const;
 };
 
-/// Value-or-error of the parser. `error` reads "<source>:<line>: <what>".
-struct TerrainParseResult {
-  std::optional<TerrainCourse> course;
-  std::string error;
-  int error_line = 0;  ///< 1-based line of the error, 0 when ok
-  [[nodiscard]] bool ok() const { return course.has_value(); }
-};
+/// Parses the text format of docs/TERRAIN.md. A malformed text is kParseError with the
+/// message "<source>:<line>: <what>" (line 1-based; `source_name` names the text:
+/// "terrain.txt:7: expected a positive step height, got '-2'"). Never throws.
+[[nodiscard]] Result<TerrainCourse> ParseTerrain(std::string_view text,
+                                                 std::string_view source_name = "<terrain>");
 
-/// Parses the text format of docs/TERRAIN.md. `source_name` prefixes error messages
-/// ("terrain.txt:7: expected a positive step height, got '-2'"). Never throws.
-[[nodiscard]] TerrainParseResult ParseTerrain(std::string_view text,
-                                              std::string_view source_name = "<terrain>");
-
-/// Reads and parses a file; an unreadable file is an error with line 0. Never throws.
-[[nodiscard]] TerrainParseResult LoadTerrainFile(const std::string& path);
+/// Reads and parses a file; an unreadable file is kNotFound ("<path>: cannot open
+/// file"), a malformed one as ParseTerrain. Never throws.
+[[nodiscard]] Result<TerrainCourse> LoadTerrainFile(const std::string& path);
 
 /// Names of the built-in courses: "flat", "ramp15", "step40", "stairs", "side", "rough".
 [[nodiscard]] std::vector<std::string> BuiltinCourseNames();
 /// The text of a built-in course (empty if the name is unknown).
 [[nodiscard]] std::string BuiltinCourseText(std::string_view name);
-/// A built-in course, parsed; error if the name is unknown.
-[[nodiscard]] TerrainParseResult BuiltinCourse(std::string_view name);
+/// A built-in course, parsed; kNotFound if the name is unknown.
+[[nodiscard]] Result<TerrainCourse> BuiltinCourse(std::string_view name);
 
 }  // namespace rover::sim
