@@ -10,7 +10,7 @@ namespace rover::idl {
 namespace {
 
 TEST(Schemas, EveryTopicTypeHasASelfContainedSchema) {
-  for (const auto& topic : topics::kAllTopics) {
+  for (const auto& topic : topics::kTopics) {
     const auto schema = SchemaForType(topic.type_name);
     ASSERT_TRUE(schema.has_value()) << topic.type_name;
     EXPECT_EQ(schema->name, topic.type_name);
@@ -50,7 +50,8 @@ namespace rover::idl {
 namespace {
 
 TEST(Schemas, Ros2StandardTopicsHaveSelfContainedSchemas) {
-  for (const auto& topic : topics::kRos2Topics) {
+  for (const auto& topic : topics::kTopics) {
+    if (topic.group != topics::TopicGroup::kRos2) continue;
     const auto schema = SchemaForType(topic.type_name);
     ASSERT_TRUE(schema.has_value()) << topic.type_name;
     EXPECT_EQ(schema->name, topic.type_name);

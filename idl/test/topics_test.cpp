@@ -4,6 +4,7 @@
 
 #include <set>
 #include <string>
+#include <utility>
 
 #include "rover/dds/participant.hpp"
 
@@ -11,12 +12,22 @@ namespace rover {
 namespace {
 
 TEST(Topics, RosNamingAndUniqueNames) {
-  std::set<std::string> names;
-  for (const auto& t : topics::kAllTopics) {
+  std::set<std::pair<std::string, topics::TopicGroup>> names;
+  std::set<std::pair<std::string, std::string>> name_types;
+  for (const auto& t : topics::kTopics) {
     EXPECT_EQ(t.name.substr(0, 3), "rt/") << t.name;
-    EXPECT_TRUE(names.insert(std::string(t.name)).second) << "duplicate " << t.name;
+    EXPECT_TRUE(names.insert({std::string(t.name), t.group}).second) << "duplicate " << t.name;
+    EXPECT_TRUE(name_types.insert({std::string(t.name), std::string(t.type_name)}).second) << t.name;
     EXPECT_GE(t.qos.history_depth, 1);
+    EXPECT_NE(t.group, topics::TopicGroup::kOther) << t.name;
+    // The named constants are the table's rows.
+    EXPECT_EQ(&topics::Topic(t.id), &t) << t.name;
   }
+  EXPECT_EQ(&topics::kState, &topics::kTopics[static_cast<std::size_t>(topics::TopicId::kState)]);
+  EXPECT_EQ(topics::kCmdVel.group, topics::TopicGroup::kStack);
+  EXPECT_EQ(topics::kSceneUpdate.group, topics::TopicGroup::kLive);
+  EXPECT_EQ(topics::kCmdVelStamped.group, topics::TopicGroup::kRos2);
+  EXPECT_EQ(topics::kCmdVelStamped.name, topics::kCmdVel.name);
   EXPECT_EQ(topics::RosName(topics::kState.name), "/rover/state");
   EXPECT_EQ(topics::RosName(topics::kCmdVel.name), "/cmd_vel");
 }

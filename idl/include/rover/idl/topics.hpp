@@ -7,7 +7,12 @@
 // Names follow ROS 2's mapping: a ROS topic /rover/state is the DDS topic
 // "rt/rover/state", so `ros2 topic echo /rover/state` finds it (with the type
 // support installed) and other vendors interoperate.
+//
+// One table, kTopics, one row per topic (name, type, QoS, group, id); the named
+// constants (kState, ...) are its rows. A topic is added as an id and a row: the
+// static_asserts below fail to compile when the two disagree.
 #include <array>
+#include <cstddef>
 #include <string_view>
 
 namespace rover::topics {
@@ -22,103 +27,225 @@ struct QosSpec {
   double deadline_s = 0.0;  ///< 0 = no deadline QoS
 };
 
+/// Who owns a topic.
+enum class TopicGroup {
+  kStack,  ///< roverlink's own stack: vehicle, operator, drivers, simulator
+  kLive,   ///< rover-bridge live's own (the 3D scene, its health)
+  kRos2,   ///< the vehicle's ROS 2 standard outputs (docs/ROS2.md)
+  kOther,  ///< not in the table (a test's own topic)
+};
+
+/// Every topic, in the order of the table's rows.
+enum class TopicId {
+  kCmdVel,
+  kRoverCmd,
+  kEstop,
+  kState,
+  kDescription,
+  kDiagnostics,
+  kWheelCmd,
+  kSensors,
+  kDashboardImage,
+  kSimTruth,
+  kSceneTransforms,
+  kSceneUpdate,
+  kLiveStatus,
+  kCmdVelStamped,
+  kOdom,
+  kTf,
+  kTfStatic,
+  kJointStates,
+  kRosDiagnostics,
+  kRobotDescription,
+  kCount,
+};
+
 struct TopicSpec {
   std::string_view name;       ///< DDS topic name ("rt/...")
   std::string_view type_name;  ///< DDS type name: the IDL's scoped name, no leading "::"
   QosSpec qos;
+  TopicGroup group = TopicGroup::kOther;
+  TopicId id = TopicId::kCount;  ///< kCount: not a row of kTopics (a test's own topic)
 };
 
-// The operator's commands (ROS 2 standard twist): any rate, reliable, keep last 10.
-inline constexpr TopicSpec kCmdVel{"rt/cmd_vel",
-                                   "geometry_msgs::msg::dds_::Twist_",
-                                   {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-// roverlink's own command: 50 Hz, latest wins. The deadline (0.1 s, five periods at
-// 50 Hz) lets both sides see a missed command stream in DDS status too; the
-// vehicle's own watchdog is what stops it.
-inline constexpr TopicSpec kRoverCmd{
-    "rt/rover/cmd", "rover::msg::BodyTwistCommand", {Reliability::kReliable, Durability::kVolatile, 1, 0.1}};
-// Emergency stop: transient local so a late-joining vehicle sees a latched e-stop.
-inline constexpr TopicSpec kEstop{"rt/rover/estop",
-                                  "rover::msg::EmergencyStop",
-                                  {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
-// Vehicle state at 50 Hz: best effort, only the newest sample matters.
-inline constexpr TopicSpec kState{
-    "rt/rover/state", "rover::msg::VehicleState", {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
-// Geometry and limits, published once: transient local for late joiners.
-inline constexpr TopicSpec kDescription{"rt/rover/description",
-                                        "rover::msg::VehicleDescription",
-                                        {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
-inline constexpr TopicSpec kDiagnostics{"rt/rover/diagnostics",
-                                        "rover::msg::Diagnostics",
-                                        {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-// Plant interface for real drivers: wheel setpoints at the loop rate (latest wins)
-// and sensor frames (200 Hz; the estimator wants every frame, so keep a few).
-inline constexpr TopicSpec kWheelCmd{"rt/rover/wheel_cmd",
-                                     "rover::msg::WheelCommand",
-                                     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
-inline constexpr TopicSpec kSensors{
-    "rt/rover/sensors", "rover::msg::SensorFrame", {Reliability::kReliable, Durability::kVolatile, 8, 0.0}};
-// The operator's dashboard as JPEG frames, in Foxglove's CompressedImage layout.
-inline constexpr TopicSpec kDashboardImage{"rt/rover/dashboard/compressed",
-                                           "foxglove::CompressedImage",
-                                           {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
+inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)> kTopics{{
+    // The operator's commands (ROS 2 standard twist): any rate, reliable, keep last 10.
+    {"rt/cmd_vel",
+     "geometry_msgs::msg::dds_::Twist_",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kStack,
+     TopicId::kCmdVel},
+    // roverlink's own command: 50 Hz, latest wins. The deadline (0.1 s, five periods at
+    // 50 Hz) lets both sides see a missed command stream in DDS status too; the
+    // vehicle's own watchdog is what stops it.
+    {"rt/rover/cmd",
+     "rover::msg::BodyTwistCommand",
+     {Reliability::kReliable, Durability::kVolatile, 1, 0.1},
+     TopicGroup::kStack,
+     TopicId::kRoverCmd},
+    // Emergency stop: transient local so a late-joining vehicle sees a latched e-stop.
+    {"rt/rover/estop",
+     "rover::msg::EmergencyStop",
+     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kEstop},
+    // Vehicle state at 50 Hz: best effort, only the newest sample matters.
+    {"rt/rover/state",
+     "rover::msg::VehicleState",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kState},
+    // Geometry and limits, published once: transient local for late joiners.
+    {"rt/rover/description",
+     "rover::msg::VehicleDescription",
+     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kDescription},
+    {"rt/rover/diagnostics",
+     "rover::msg::Diagnostics",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kStack,
+     TopicId::kDiagnostics},
+    // Plant interface for real drivers: wheel setpoints at the loop rate (latest wins)
+    // and sensor frames (200 Hz; the estimator wants every frame, so keep a few).
+    {"rt/rover/wheel_cmd",
+     "rover::msg::WheelCommand",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kWheelCmd},
+    {"rt/rover/sensors",
+     "rover::msg::SensorFrame",
+     {Reliability::kReliable, Durability::kVolatile, 8, 0.0},
+     TopicGroup::kStack,
+     TopicId::kSensors},
+    // The operator's dashboard as JPEG frames, in Foxglove's CompressedImage layout.
+    {"rt/rover/dashboard/compressed",
+     "foxglove::CompressedImage",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kDashboardImage},
+    // The simulator's ground truth (rover::msg::SimTruth), one sample per VehicleState
+    // and only with the built-in simulator: it is the reference that estimate-vs-truth
+    // plots and recorded gamma errors are computed from, so unlike the state it is
+    // reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s history at 50 Hz
+    // (50 samples per vehicle), so a reader that stalls briefly loses nothing; volatile:
+    // a late joiner needs no old truth.
+    {"rt/rover/sim/truth",
+     "rover::msg::SimTruth",
+     {Reliability::kReliable, Durability::kVolatile, 50, 0.0},
+     TopicGroup::kStack,
+     TopicId::kSimTruth},
 
-// The simulator's ground truth (rover::msg::SimTruth), one sample per VehicleState
-// and only with the built-in simulator: it is the reference that estimate-vs-truth
-// plots and recorded gamma errors are computed from, so unlike the state it is
-// reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s history at 50 Hz
-// (50 samples per vehicle), so a reader that stalls briefly loses nothing; volatile:
-// a late joiner needs no old truth.
-inline constexpr TopicSpec kSimTruth{
-    "rt/rover/sim/truth", "rover::msg::SimTruth", {Reliability::kReliable, Durability::kVolatile, 50, 0.0}};
+    // The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
+    // scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate
+    // (newest wins), scene entities at a lower rate (reliable: a panel must not miss the
+    // entity that replaces the last one).
+    {"rt/rover/scene/transforms",
+     "foxglove::FrameTransforms",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kLive,
+     TopicId::kSceneTransforms},
+    {"rt/rover/scene/update",
+     "foxglove::SceneUpdate",
+     {Reliability::kReliable, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kLive,
+     TopicId::kSceneUpdate},
+    // rover-bridge live's own health at 1 Hz (clients, per-client sends and drops).
+    {"rt/rover/bridge/live",
+     "rover::msg::Diagnostics",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kLive,
+     TopicId::kLiveStatus},
 
-inline constexpr std::array<TopicSpec, 10> kAllTopics{kCmdVel,         kRoverCmd,    kEstop,    kState,
-                                                      kDescription,    kDiagnostics, kWheelCmd, kSensors,
-                                                      kDashboardImage, kSimTruth};
+    // ROS 2 standard outputs of the vehicle (docs/ROS2.md), written by its state thread.
+    // rt/cmd_vel as geometry_msgs/msg/TwistStamped when the vehicle runs with
+    // cmd_vel.stamped = true (same topic name, the other ROS 2 type, same QoS).
+    {"rt/cmd_vel",
+     "geometry_msgs::msg::dds_::TwistStamped_",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kCmdVelStamped},
+    // QoS as ROS 2's defaults for these topics: reliable keep-last sensor-style streams,
+    // transient local for what a late joiner needs once (tf_static, robot_description).
+    {"rt/odom",
+     "nav_msgs::msg::dds_::Odometry_",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kOdom},
+    {"rt/tf",
+     "tf2_msgs::msg::dds_::TFMessage_",
+     {Reliability::kReliable, Durability::kVolatile, 100, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kTf},
+    {"rt/tf_static",
+     "tf2_msgs::msg::dds_::TFMessage_",
+     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kTfStatic},
+    {"rt/joint_states",
+     "sensor_msgs::msg::dds_::JointState_",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kJointStates},
+    {"rt/diagnostics",
+     "diagnostic_msgs::msg::dds_::DiagnosticArray_",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kRosDiagnostics},
+    {"rt/robot_description",
+     "std_msgs::msg::dds_::String_",
+     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
+     TopicGroup::kRos2,
+     TopicId::kRobotDescription},
+}};
 
-// The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
-// scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate
-// (newest wins), scene entities at a lower rate (reliable: a panel must not miss the
-// entity that replaces the last one).
-inline constexpr TopicSpec kSceneTransforms{"rt/rover/scene/transforms",
-                                            "foxglove::FrameTransforms",
-                                            {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0}};
-inline constexpr TopicSpec kSceneUpdate{"rt/rover/scene/update",
-                                        "foxglove::SceneUpdate",
-                                        {Reliability::kReliable, Durability::kVolatile, 1, 0.0}};
-// rover-bridge live's own health at 1 Hz (clients, per-client sends and drops).
-inline constexpr TopicSpec kLiveStatus{"rt/rover/bridge/live",
-                                       "rover::msg::Diagnostics",
-                                       {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-// The live server's topics (kept apart from kAllTopics, which the vehicle stack owns).
-inline constexpr std::array<TopicSpec, 3> kLiveTopics{kSceneTransforms, kSceneUpdate, kLiveStatus};
+/// The row of a topic.
+constexpr const TopicSpec& Topic(TopicId id) { return kTopics[static_cast<std::size_t>(id)]; }
 
-// ROS 2 standard outputs of the vehicle (docs/ROS2.md), written by its state thread.
-// rt/cmd_vel as geometry_msgs/msg/TwistStamped when the vehicle runs with
-// cmd_vel.stamped = true (same topic name, the other ROS 2 type, same QoS).
-inline constexpr TopicSpec kCmdVelStamped{"rt/cmd_vel",
-                                          "geometry_msgs::msg::dds_::TwistStamped_",
-                                          {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-// QoS as ROS 2's defaults for these topics: reliable keep-last sensor-style streams,
-// transient local for what a late joiner needs once (tf_static, robot_description).
-inline constexpr TopicSpec kOdom{
-    "rt/odom", "nav_msgs::msg::dds_::Odometry_", {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-inline constexpr TopicSpec kTf{
-    "rt/tf", "tf2_msgs::msg::dds_::TFMessage_", {Reliability::kReliable, Durability::kVolatile, 100, 0.0}};
-inline constexpr TopicSpec kTfStatic{"rt/tf_static",
-                                     "tf2_msgs::msg::dds_::TFMessage_",
-                                     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
-inline constexpr TopicSpec kJointStates{"rt/joint_states",
-                                        "sensor_msgs::msg::dds_::JointState_",
-                                        {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-inline constexpr TopicSpec kRosDiagnostics{"rt/diagnostics",
-                                           "diagnostic_msgs::msg::dds_::DiagnosticArray_",
-                                           {Reliability::kReliable, Durability::kVolatile, 10, 0.0}};
-inline constexpr TopicSpec kRobotDescription{"rt/robot_description",
-                                             "std_msgs::msg::dds_::String_",
-                                             {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0}};
-inline constexpr std::array<TopicSpec, 7> kRos2Topics{
-    kCmdVelStamped, kOdom, kTf, kTfStatic, kJointStates, kRosDiagnostics, kRobotDescription};
+namespace detail {
+constexpr bool RowsAreInIdOrder() {
+  for (std::size_t i = 0; i < kTopics.size(); ++i) {
+    if (static_cast<std::size_t>(kTopics[i].id) != i) return false;
+  }
+  return true;
+}
+constexpr bool RowsAreWellFormed() {
+  for (std::size_t i = 0; i < kTopics.size(); ++i) {
+    const TopicSpec& t = kTopics[i];
+    if (t.name.substr(0, 3) != "rt/" || t.type_name.empty() || t.qos.history_depth < 1) return false;
+    // A name appears once per group (rt/cmd_vel: Twist for the stack, TwistStamped
+    // among the ROS 2 outputs).
+    for (std::size_t k = 0; k < i; ++k) {
+      if (kTopics[k].name == t.name && kTopics[k].group == t.group) return false;
+    }
+  }
+  return true;
+}
+}  // namespace detail
+static_assert(detail::RowsAreInIdOrder(), "kTopics: one row per TopicId, in the enum's order");
+static_assert(detail::RowsAreWellFormed(),
+              "kTopics: names start with rt/, once per group; a type; history depth >= 1");
+
+inline constexpr const TopicSpec& kCmdVel = Topic(TopicId::kCmdVel);
+inline constexpr const TopicSpec& kRoverCmd = Topic(TopicId::kRoverCmd);
+inline constexpr const TopicSpec& kEstop = Topic(TopicId::kEstop);
+inline constexpr const TopicSpec& kState = Topic(TopicId::kState);
+inline constexpr const TopicSpec& kDescription = Topic(TopicId::kDescription);
+inline constexpr const TopicSpec& kDiagnostics = Topic(TopicId::kDiagnostics);
+inline constexpr const TopicSpec& kWheelCmd = Topic(TopicId::kWheelCmd);
+inline constexpr const TopicSpec& kSensors = Topic(TopicId::kSensors);
+inline constexpr const TopicSpec& kDashboardImage = Topic(TopicId::kDashboardImage);
+inline constexpr const TopicSpec& kSimTruth = Topic(TopicId::kSimTruth);
+inline constexpr const TopicSpec& kSceneTransforms = Topic(TopicId::kSceneTransforms);
+inline constexpr const TopicSpec& kSceneUpdate = Topic(TopicId::kSceneUpdate);
+inline constexpr const TopicSpec& kLiveStatus = Topic(TopicId::kLiveStatus);
+inline constexpr const TopicSpec& kCmdVelStamped = Topic(TopicId::kCmdVelStamped);
+inline constexpr const TopicSpec& kOdom = Topic(TopicId::kOdom);
+inline constexpr const TopicSpec& kTf = Topic(TopicId::kTf);
+inline constexpr const TopicSpec& kTfStatic = Topic(TopicId::kTfStatic);
+inline constexpr const TopicSpec& kJointStates = Topic(TopicId::kJointStates);
+inline constexpr const TopicSpec& kRosDiagnostics = Topic(TopicId::kRosDiagnostics);
+inline constexpr const TopicSpec& kRobotDescription = Topic(TopicId::kRobotDescription);
 
 /// The ROS 2 topic name of a DDS topic name ("rt/rover/state" -> "/rover/state").
 constexpr std::string_view RosName(std::string_view dds_name) {
