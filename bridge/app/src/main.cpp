@@ -342,6 +342,118 @@ int RunRecover(const std::string& input, std::string output) {
   return kExitOk;
 }
 
+// --- the command line ------------------------------------------------------------------
+// The option tables of the subcommands: each fills its own arguments.
+CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
+  auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
+  AddDdsOptions(record, &a->dds);
+  record->add_option("-o,--output", a->output, "output file (default rover_<date>_<time>.mcap)");
+  record->add_option("--topic", a->topics, "record only topics matching (wildcards * ?), repeatable");
+  record->add_option("--exclude", a->exclude, "never record topics matching, repeatable");
+  record->add_option("--compression", a->compression, "chunk compression")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+  record
+      ->add_option("--flush-interval", a->flush_interval_s,
+                   "[s] flush at least this often (bounds the loss on a crash)")
+      ->check(CLI::Range(0.01, 3600.0));
+  record->add_option("--split-size", a->split_size_mb, "[MB] start a new numbered file at this size")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--split-duration", a->split_duration_s, "[s] start a new numbered file after this span")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--duration", a->duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--progress-interval", a->progress_interval_s, "[s] progress lines (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  record->add_option("--chunk-size", a->chunk_size_kb, "[KiB] uncompressed chunk size")
+      ->check(CLI::Range(1.0, 1048576.0));
+  record
+      ->add_option("--profile", a->profile,
+                   "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
+                   "offered_qos_profiles)")
+      ->check(CLI::IsMember({"dds", "ros2"}));
+  record->add_flag("--live", a->live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
+  rover::bridge_app::AddLiveOptions(record, &a->live_args, /*for_record=*/true);
+  return record;
+}
+
+CLI::App* AddPlayCommand(CLI::App& app, PlayArgs* a) {
+  auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
+  AddDdsOptions(play, &a->dds);
+  play->add_option("file", a->player.input_path, "MCAP file")->required();
+  play->add_option("--rate", a->player.rate, "speed factor (2 = twice as fast)")
+      ->check(CLI::Range(0.001, 1000.0));
+  play->add_option("--start-offset", a->player.start_offset_s, "[s] skip this much of the start")
+      ->check(CLI::NonNegativeNumber);
+  play->add_flag("--loop", a->player.loop, "repeat until Ctrl-C");
+  play->add_option("--topic", a->topics, "play only topics matching (wildcards * ?), repeatable");
+  play->add_option("--exclude", a->exclude, "never play topics matching, repeatable");
+  play->add_option("--wait-subscribers", a->player.wait_subscribers,
+                   "wait until every topic has this many subscribers before starting")
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--wait-timeout", a->player.wait_timeout_s, "[s] for --wait-subscribers")
+      ->check(CLI::PositiveNumber);
+  play->add_flag("--allow-incomplete", a->player.allow_incomplete,
+                 "play an unfinished recording (skipping corrupt chunks) instead of refusing");
+  return play;
+}
+
+struct LiveCommandArgs {
+  DdsOptions dds;
+  rover::bridge_app::LiveArgs live;
+  std::vector<std::string> topics;
+  std::vector<std::string> exclude;
+  double duration_s = 0.0;
+  double progress_s = 5.0;
+};
+
+CLI::App* AddLiveCommand(CLI::App& app, LiveCommandArgs* a) {
+  auto* live =
+      app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
+  AddDdsOptions(live, &a->dds);
+  rover::bridge_app::AddLiveOptions(live, &a->live, /*for_record=*/false);
+  live->add_option("--topic", a->topics, "serve only topics matching (wildcards * ?), repeatable");
+  live->add_option("--exclude", a->exclude, "never serve topics matching, repeatable");
+  live->add_option("--duration", a->duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  live->add_option("--progress-interval", a->progress_s,
+                   "[s] progress lines with per-client drops (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  return live;
+}
+
+struct FileArgs {
+  std::string info_path;
+  bool info_json = false;
+  std::string recover_in;
+  std::string recover_out;
+};
+
+CLI::App* AddInfoCommand(CLI::App& app, FileArgs* a) {
+  auto* info = app.add_subcommand("info", "topics, types, counts, rates, duration, size, compression");
+  info->add_option("file", a->info_path, "MCAP file")->required();
+  info->add_flag("--json", a->info_json, "print JSON on stdout");
+  return info;
+}
+
+CLI::App* AddRecoverCommand(CLI::App& app, FileArgs* a) {
+  auto* recover = app.add_subcommand("recover", "rebuild the summary of an unfinished or damaged recording");
+  recover->add_option("file", a->recover_in, "input MCAP file")->required();
+  recover->add_option("-o,--output", a->recover_out, "output file (default <input>.recovered.mcap)");
+  return recover;
+}
+
+/// An unknown first word is a usage error naming it (CLI11's own message is vaguer).
+bool IsKnownSubcommand(int argc, char** argv) {
+  if (argc <= 1 || argv[1][0] == '-') return true;
+  const std::string name = argv[1];
+  if (name == "record" || name == "play" || name == "info" || name == "recover" || name == "live")
+    return true;
+  std::fprintf(stderr,
+               "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
+               name.c_str());
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -351,102 +463,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
-
   RecordArgs record_args;
-  auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
-  AddDdsOptions(record, &record_args.dds);
-  record->add_option("-o,--output", record_args.output, "output file (default rover_<date>_<time>.mcap)");
-  record->add_option("--topic", record_args.topics,
-                     "record only topics matching (wildcards * ?), repeatable");
-  record->add_option("--exclude", record_args.exclude, "never record topics matching, repeatable");
-  record->add_option("--compression", record_args.compression, "chunk compression")
-      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
-  record
-      ->add_option("--flush-interval", record_args.flush_interval_s,
-                   "[s] flush at least this often (bounds the loss on a crash)")
-      ->check(CLI::Range(0.01, 3600.0));
-  record->add_option("--split-size", record_args.split_size_mb, "[MB] start a new numbered file at this size")
-      ->check(CLI::NonNegativeNumber);
-  record
-      ->add_option("--split-duration", record_args.split_duration_s,
-                   "[s] start a new numbered file after this span")
-      ->check(CLI::NonNegativeNumber);
-  record
-      ->add_option("--duration", record_args.duration_s,
-                   "[s] stop by itself after this long (0 = until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--progress-interval", record_args.progress_interval_s, "[s] progress lines (0 = none)")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--chunk-size", record_args.chunk_size_kb, "[KiB] uncompressed chunk size")
-      ->check(CLI::Range(1.0, 1048576.0));
-  record
-      ->add_option("--profile", record_args.profile,
-                   "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
-                   "offered_qos_profiles)")
-      ->check(CLI::IsMember({"dds", "ros2"}));
-
   PlayArgs play_args;
-  auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
-  AddDdsOptions(play, &play_args.dds);
-  play->add_option("file", play_args.player.input_path, "MCAP file")->required();
-  play->add_option("--rate", play_args.player.rate, "speed factor (2 = twice as fast)")
-      ->check(CLI::Range(0.001, 1000.0));
-  play->add_option("--start-offset", play_args.player.start_offset_s, "[s] skip this much of the start")
-      ->check(CLI::NonNegativeNumber);
-  play->add_flag("--loop", play_args.player.loop, "repeat until Ctrl-C");
-  play->add_option("--topic", play_args.topics, "play only topics matching (wildcards * ?), repeatable");
-  play->add_option("--exclude", play_args.exclude, "never play topics matching, repeatable");
-  play->add_option("--wait-subscribers", play_args.player.wait_subscribers,
-                   "wait until every topic has this many subscribers before starting")
-      ->check(CLI::NonNegativeNumber);
-  play->add_option("--wait-timeout", play_args.player.wait_timeout_s, "[s] for --wait-subscribers")
-      ->check(CLI::PositiveNumber);
-  play->add_flag("--allow-incomplete", play_args.player.allow_incomplete,
-                 "play an unfinished recording (skipping corrupt chunks) instead of refusing");
+  LiveCommandArgs live_args;
+  FileArgs file_args;
+  const CLI::App* record = AddRecordCommand(app, &record_args);
+  const CLI::App* play = AddPlayCommand(app, &play_args);
+  const CLI::App* live = AddLiveCommand(app, &live_args);
+  const CLI::App* info = AddInfoCommand(app, &file_args);
+  const CLI::App* recover = AddRecoverCommand(app, &file_args);
 
-  record->add_flag("--live", record_args.live,
-                   "also serve the topics to Foxglove over WebSocket (see `live --help`)");
-  rover::bridge_app::AddLiveOptions(record, &record_args.live_args, /*for_record=*/true);
-
-  DdsOptions live_dds;
-  rover::bridge_app::LiveArgs live_args;
-  std::vector<std::string> live_topics;
-  std::vector<std::string> live_exclude;
-  double live_duration_s = 0.0;
-  double live_progress_s = 5.0;
-  auto* live =
-      app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
-  AddDdsOptions(live, &live_dds);
-  rover::bridge_app::AddLiveOptions(live, &live_args, /*for_record=*/false);
-  live->add_option("--topic", live_topics, "serve only topics matching (wildcards * ?), repeatable");
-  live->add_option("--exclude", live_exclude, "never serve topics matching, repeatable");
-  live->add_option("--duration", live_duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  live->add_option("--progress-interval", live_progress_s,
-                   "[s] progress lines with per-client drops (0 = none)")
-      ->check(CLI::NonNegativeNumber);
-
-  std::string info_path;
-  bool info_json = false;
-  auto* info = app.add_subcommand("info", "topics, types, counts, rates, duration, size, compression");
-  info->add_option("file", info_path, "MCAP file")->required();
-  info->add_flag("--json", info_json, "print JSON on stdout");
-
-  std::string recover_in;
-  std::string recover_out;
-  auto* recover = app.add_subcommand("recover", "rebuild the summary of an unfinished or damaged recording");
-  recover->add_option("file", recover_in, "input MCAP file")->required();
-  recover->add_option("-o,--output", recover_out, "output file (default <input>.recovered.mcap)");
-
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string name = argv[1];
-    if (name != "record" && name != "play" && name != "info" && name != "recover" && name != "live") {
-      std::fprintf(stderr,
-                   "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
-                   name.c_str());
-      return kExitUsage;
-    }
-  }
+  if (!IsKnownSubcommand(argc, argv)) return kExitUsage;
   if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
   rover::log::Level level = rover::log::Level::kInfo;
   if (const auto code = rover::cli::ParseLogLevel("rover-bridge", log_level, &level)) return *code;
@@ -462,10 +489,10 @@ int main(int argc, char** argv) {
   }
   if (*live) {
     InstallSignalHandlers();
-    return rover::bridge_app::RunLive(live_args, live_dds, live_topics, live_exclude, live_duration_s,
-                                      live_progress_s, g_stop);
+    return rover::bridge_app::RunLive(live_args.live, live_args.dds, live_args.topics, live_args.exclude,
+                                      live_args.duration_s, live_args.progress_s, g_stop);
   }
-  if (*info) return RunInfo(info_path, info_json);
-  if (*recover) return RunRecover(recover_in, recover_out);
+  if (*info) return RunInfo(file_args.info_path, file_args.info_json);
+  if (*recover) return RunRecover(file_args.recover_in, file_args.recover_out);
   return kExitUsage;
 }

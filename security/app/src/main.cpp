@@ -55,6 +55,179 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
+// Every subcommand's arguments (the option tables below fill them).
+struct Args {
+  std::string keystore;
+  std::string not_before, not_after;
+  int domain_min = 0, domain_max = 232;
+  double ca_days = 3650.0;  // init
+  // create-enclave
+  std::string enclave, role;
+  std::vector<std::string> publish, subscribe;
+  bool publish_given = false, subscribe_given = false;  // (replace the role's lists)
+  double enclave_days = 365.0;
+  // verify
+  std::vector<std::string> names;
+  std::string at;
+};
+
+struct Subcommands {
+  CLI::App* init = nullptr;
+  CLI::App* create = nullptr;
+  CLI::App* resign = nullptr;
+  CLI::App* list = nullptr;
+  CLI::App* verify = nullptr;
+};
+
+// The option tables of every subcommand.
+Subcommands AddSubcommands(CLI::App& app, Args& a) {
+  Subcommands sub;
+  sub.init =
+      app.add_subcommand("init", "create the identity CA, the permissions CA and the signed governance");
+  sub.init->add_option("keystore", a.keystore, "keystore directory")->required();
+  sub.init->add_option("--days", a.ca_days, "CA validity [days]")->check(CLI::PositiveNumber);
+  sub.init->add_option("--domain-min", a.domain_min, "governance applies from this domain id")
+      ->check(CLI::Range(0, 232));
+  sub.init->add_option("--domain-max", a.domain_max, "... up to this one")->check(CLI::Range(0, 232));
+
+  auto* create = sub.create = app.add_subcommand("create-enclave",
+                                                 "create (or rotate) one participant's key, certificate and "
+                                                 "signed permissions");
+  create->add_option("keystore", a.keystore, "keystore directory")->required();
+  create->add_option("name", a.enclave, "enclave name, e.g. operator or rover1/vehicle")->required();
+  create->add_option("--role", a.role,
+                     "default permissions of a role: " + Join(sec::RoleNames()) +
+                         " (default: the enclave's last name part when it is a role)");
+  create->add_option("--publish", a.publish,
+                     "topic the enclave may publish (DDS name, wildcards; repeatable; "
+                     "replaces the role's list)");
+  create->add_option("--subscribe", a.subscribe,
+                     "topic the enclave may subscribe (repeatable; replaces the role's list)");
+  create->add_option("--days", a.enclave_days, "validity of certificate and permissions [days]")
+      ->check(CLI::PositiveNumber);
+  create->add_option("--not-before", a.not_before, "validity start, YYYY-MM-DDTHH:MM:SS UTC (default now)");
+  create->add_option("--not-after", a.not_after,
+                     "validity end, YYYY-MM-DDTHH:MM:SS UTC (default start + --days)");
+  create->add_option("--domain-min", a.domain_min, "permissions apply from this domain id")
+      ->check(CLI::Range(0, 232));
+  create->add_option("--domain-max", a.domain_max, "... up to this one")->check(CLI::Range(0, 232));
+
+  sub.resign = app.add_subcommand("resign-governance",
+                                  "sign enclaves/governance.xml again after an edit and "
+                                  "copy it into every enclave");
+  sub.resign->add_option("keystore", a.keystore, "keystore directory")->required();
+
+  sub.list = app.add_subcommand("list", "list the enclaves");
+  sub.list->add_option("keystore", a.keystore, "keystore directory")->required();
+
+  sub.verify = app.add_subcommand("verify",
+                                  "check chains, signatures and validity dates of enclaves "
+                                  "(all when none is named)");
+  sub.verify->add_option("keystore", a.keystore, "keystore directory")->required();
+  sub.verify->add_option("names", a.names, "enclaves to check");
+  sub.verify->add_option("--at", a.at, "check as of this time, YYYY-MM-DDTHH:MM:SS UTC (default now)");
+  return sub;
+}
+
+int RunInit(const Args& a) {
+  if (a.domain_min > a.domain_max) {
+    std::fprintf(stderr, "rover-keystore: --domain-min > --domain-max\n");
+    return kExitUsage;
+  }
+  sec::InitOptions options;
+  if (!ResolveValidity("", "", a.ca_days, &options.ca_validity)) return kExitUsage;
+  options.domain_min = a.domain_min;
+  options.domain_max = a.domain_max;
+  const auto status = sec::InitKeystore(a.keystore, options);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+    return kExitFailure;
+  }
+  std::printf("keystore %s: identity CA, permissions CA and governance created (CAs valid until %s UTC)\n",
+              a.keystore.c_str(), sec::FormatUtc(options.ca_validity.not_after_unix_s).c_str());
+  return kExitOk;
+}
+
+/// The permissions of a new enclave: its role's (--role, else the last part of its
+/// name when that is a role), with --publish / --subscribe replacing the role's lists.
+/// False (a usage error, reported) for an unknown role or no rules at all.
+bool ResolveRules(const Args& a, sec::Rules* rules) {
+  std::string r = a.role;
+  if (r.empty()) {
+    const auto slash = a.enclave.find_last_of('/');
+    r = slash == std::string::npos ? a.enclave : a.enclave.substr(slash + 1);
+    if (!sec::RoleRules(r, rules)) r.clear();
+  }
+  if (!r.empty() && !sec::RoleRules(r, rules)) {
+    std::fprintf(stderr, "rover-keystore: unknown role '%s' (%s)\n", r.c_str(),
+                 Join(sec::RoleNames()).c_str());
+    return false;
+  }
+  if (a.publish_given) rules->publish = a.publish;
+  if (a.subscribe_given) rules->subscribe = a.subscribe;
+  if (r.empty() && !a.publish_given && !a.subscribe_given) {
+    std::fprintf(stderr,
+                 "rover-keystore: '%s' is not a role name: give --role (%s) or --publish/--subscribe\n",
+                 a.enclave.c_str(), Join(sec::RoleNames()).c_str());
+    return false;
+  }
+  return true;
+}
+
+int RunCreateEnclave(const Args& a) {
+  sec::EnclaveOptions options;
+  if (!ResolveValidity(a.not_before, a.not_after, a.enclave_days, &options.validity)) return kExitUsage;
+  if (!ResolveRules(a, &options.rules)) return kExitUsage;
+  options.domain_min = a.domain_min;
+  options.domain_max = a.domain_max;
+  const auto status = sec::CreateEnclave(a.keystore, a.enclave, options);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+    return kExitFailure;
+  }
+  std::printf("enclave %s: %s (valid %s .. %s UTC; publish [%s], subscribe [%s])\n", a.enclave.c_str(),
+              sec::EnclavePaths(a.keystore, a.enclave).dir.c_str(),
+              sec::FormatUtc(options.validity.not_before_unix_s).c_str(),
+              sec::FormatUtc(options.validity.not_after_unix_s).c_str(), Join(options.rules.publish).c_str(),
+              Join(options.rules.subscribe).c_str());
+  return kExitOk;
+}
+
+int RunResign(const Args& a) {
+  const auto status = sec::ResignGovernance(a.keystore);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+    return kExitFailure;
+  }
+  std::printf("governance re-signed and copied into %zu enclaves\n", sec::ListEnclaves(a.keystore).size());
+  return kExitOk;
+}
+
+int RunVerify(const Args& a) {
+  int64_t now = static_cast<int64_t>(std::time(nullptr));
+  if (!a.at.empty() && (now = sec::ParseUtc(a.at)) < 0) {
+    std::fprintf(stderr, "rover-keystore: --at '%s' is not YYYY-MM-DDTHH:MM:SS (UTC)\n", a.at.c_str());
+    return kExitUsage;
+  }
+  const std::vector<std::string> names = a.names.empty() ? sec::ListEnclaves(a.keystore) : a.names;
+  if (names.empty()) {
+    std::fprintf(stderr, "rover-keystore: %s holds no enclaves\n", a.keystore.c_str());
+    return kExitFailure;
+  }
+  int bad = 0;
+  for (const auto& name : names) {
+    const auto problems = sec::VerifyEnclave(sec::EnclavePaths(a.keystore, name), now);
+    if (problems.empty()) {
+      std::printf("%s: ok\n", name.c_str());
+      continue;
+    }
+    ++bad;
+    for (const auto& p : problems)
+      std::printf("%s: FAILED: %s: %s\n", name.c_str(), p.file.c_str(), p.reason.c_str());
+  }
+  return bad == 0 ? kExitOk : kExitFailure;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,154 +235,19 @@ int main(int argc, char** argv) {
       "rover-keystore: DDS Security keystore (identity CA, permissions CA, signed governance and "
       "per-enclave permissions) for roverlink, laid out like an SROS2 keystore"};
   app.require_subcommand(1);
-
-  std::string keystore;
-  std::string not_before, not_after;
-  int domain_min = 0, domain_max = 232;
-
-  auto* init =
-      app.add_subcommand("init", "create the identity CA, the permissions CA and the signed governance");
-  init->add_option("keystore", keystore, "keystore directory")->required();
-  double ca_days = 3650.0;
-  init->add_option("--days", ca_days, "CA validity [days]")->check(CLI::PositiveNumber);
-  init->add_option("--domain-min", domain_min, "governance applies from this domain id")
-      ->check(CLI::Range(0, 232));
-  init->add_option("--domain-max", domain_max, "... up to this one")->check(CLI::Range(0, 232));
-
-  std::string enclave, role;
-  std::vector<std::string> publish, subscribe;
-  double enclave_days = 365.0;
-  auto* create = app.add_subcommand("create-enclave",
-                                    "create (or rotate) one participant's key, certificate and "
-                                    "signed permissions");
-  create->add_option("keystore", keystore, "keystore directory")->required();
-  create->add_option("name", enclave, "enclave name, e.g. operator or rover1/vehicle")->required();
-  create->add_option("--role", role,
-                     "default permissions of a role: " + Join(sec::RoleNames()) +
-                         " (default: the enclave's last name part when it is a role)");
-  create->add_option("--publish", publish,
-                     "topic the enclave may publish (DDS name, wildcards; repeatable; "
-                     "replaces the role's list)");
-  create->add_option("--subscribe", subscribe,
-                     "topic the enclave may subscribe (repeatable; replaces the role's list)");
-  create->add_option("--days", enclave_days, "validity of certificate and permissions [days]")
-      ->check(CLI::PositiveNumber);
-  create->add_option("--not-before", not_before, "validity start, YYYY-MM-DDTHH:MM:SS UTC (default now)");
-  create->add_option("--not-after", not_after,
-                     "validity end, YYYY-MM-DDTHH:MM:SS UTC (default start + --days)");
-  create->add_option("--domain-min", domain_min, "permissions apply from this domain id")
-      ->check(CLI::Range(0, 232));
-  create->add_option("--domain-max", domain_max, "... up to this one")->check(CLI::Range(0, 232));
-
-  auto* resign = app.add_subcommand("resign-governance",
-                                    "sign enclaves/governance.xml again after an edit and "
-                                    "copy it into every enclave");
-  resign->add_option("keystore", keystore, "keystore directory")->required();
-
-  auto* list = app.add_subcommand("list", "list the enclaves");
-  list->add_option("keystore", keystore, "keystore directory")->required();
-
-  std::vector<std::string> names;
-  std::string at;
-  auto* verify = app.add_subcommand("verify",
-                                    "check chains, signatures and validity dates of enclaves "
-                                    "(all when none is named)");
-  verify->add_option("keystore", keystore, "keystore directory")->required();
-  verify->add_option("names", names, "enclaves to check");
-  verify->add_option("--at", at, "check as of this time, YYYY-MM-DDTHH:MM:SS UTC (default now)");
-
+  Args args;
+  const Subcommands sub = AddSubcommands(app, args);
   if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
+  args.publish_given = sub.create->count("--publish") > 0;
+  args.subscribe_given = sub.create->count("--subscribe") > 0;
 
-  if (*init) {
-    if (domain_min > domain_max) {
-      std::fprintf(stderr, "rover-keystore: --domain-min > --domain-max\n");
-      return kExitUsage;
-    }
-    sec::InitOptions options;
-    if (!ResolveValidity("", "", ca_days, &options.ca_validity)) return kExitUsage;
-    options.domain_min = domain_min;
-    options.domain_max = domain_max;
-    const auto status = sec::InitKeystore(keystore, options);
-    if (!status.ok()) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
-      return kExitFailure;
-    }
-    std::printf("keystore %s: identity CA, permissions CA and governance created (CAs valid until %s UTC)\n",
-                keystore.c_str(), sec::FormatUtc(options.ca_validity.not_after_unix_s).c_str());
+  if (*sub.init) return RunInit(args);
+  if (*sub.create) return RunCreateEnclave(args);
+  if (*sub.resign) return RunResign(args);
+  if (*sub.list) {
+    for (const auto& name : sec::ListEnclaves(args.keystore)) std::printf("%s\n", name.c_str());
     return kExitOk;
   }
-  if (*create) {
-    sec::EnclaveOptions options;
-    if (!ResolveValidity(not_before, not_after, enclave_days, &options.validity)) return kExitUsage;
-    std::string r = role;
-    if (r.empty()) {
-      const auto slash = enclave.find_last_of('/');
-      r = slash == std::string::npos ? enclave : enclave.substr(slash + 1);
-      if (!sec::RoleRules(r, &options.rules)) r.clear();
-    }
-    if (!r.empty() && !sec::RoleRules(r, &options.rules)) {
-      std::fprintf(stderr, "rover-keystore: unknown role '%s' (%s)\n", r.c_str(),
-                   Join(sec::RoleNames()).c_str());
-      return kExitUsage;
-    }
-    if (create->count("--publish") > 0) options.rules.publish = publish;
-    if (create->count("--subscribe") > 0) options.rules.subscribe = subscribe;
-    if (r.empty() && create->count("--publish") == 0 && create->count("--subscribe") == 0) {
-      std::fprintf(stderr,
-                   "rover-keystore: '%s' is not a role name: give --role (%s) or --publish/--subscribe\n",
-                   enclave.c_str(), Join(sec::RoleNames()).c_str());
-      return kExitUsage;
-    }
-    options.domain_min = domain_min;
-    options.domain_max = domain_max;
-    const auto status = sec::CreateEnclave(keystore, enclave, options);
-    if (!status.ok()) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
-      return kExitFailure;
-    }
-    std::printf("enclave %s: %s (valid %s .. %s UTC; publish [%s], subscribe [%s])\n", enclave.c_str(),
-                sec::EnclavePaths(keystore, enclave).dir.c_str(),
-                sec::FormatUtc(options.validity.not_before_unix_s).c_str(),
-                sec::FormatUtc(options.validity.not_after_unix_s).c_str(),
-                Join(options.rules.publish).c_str(), Join(options.rules.subscribe).c_str());
-    return kExitOk;
-  }
-  if (*resign) {
-    const auto status = sec::ResignGovernance(keystore);
-    if (!status.ok()) {
-      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
-      return kExitFailure;
-    }
-    std::printf("governance re-signed and copied into %zu enclaves\n", sec::ListEnclaves(keystore).size());
-    return kExitOk;
-  }
-  if (*list) {
-    for (const auto& name : sec::ListEnclaves(keystore)) std::printf("%s\n", name.c_str());
-    return kExitOk;
-  }
-  if (*verify) {
-    int64_t now = static_cast<int64_t>(std::time(nullptr));
-    if (!at.empty() && (now = sec::ParseUtc(at)) < 0) {
-      std::fprintf(stderr, "rover-keystore: --at '%s' is not YYYY-MM-DDTHH:MM:SS (UTC)\n", at.c_str());
-      return kExitUsage;
-    }
-    if (names.empty()) names = sec::ListEnclaves(keystore);
-    if (names.empty()) {
-      std::fprintf(stderr, "rover-keystore: %s holds no enclaves\n", keystore.c_str());
-      return kExitFailure;
-    }
-    int bad = 0;
-    for (const auto& name : names) {
-      const auto problems = sec::VerifyEnclave(sec::EnclavePaths(keystore, name), now);
-      if (problems.empty()) {
-        std::printf("%s: ok\n", name.c_str());
-        continue;
-      }
-      ++bad;
-      for (const auto& p : problems)
-        std::printf("%s: FAILED: %s: %s\n", name.c_str(), p.file.c_str(), p.reason.c_str());
-    }
-    return bad == 0 ? kExitOk : kExitFailure;
-  }
+  if (*sub.verify) return RunVerify(args);
   return kExitUsage;
 }

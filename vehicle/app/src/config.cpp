@@ -45,6 +45,127 @@ Status ReadDegrees(const toml::table& t, const char* table, const char* key, dou
   *rad = DegToRad(deg);
   return Status::Ok();
 }
+
+// One loader per table of vehicle.toml (config/vehicle.toml documents every key); each
+// fills the scratch copy only.
+Status LoadLoop(const toml::table& t, VehicleConfig* c) {
+  long long rt = c->realtime_priority;
+  long long cpu = c->loop_cpu;
+  ROVER_RETURN_IF_ERROR(FirstError(
+      {CheckKnownKeys(t, "loop",
+                      {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority", "spin_us",
+                       "warm_caches", "cpu"}),
+       ReadDouble(t, "loop", "spin_us", 0, 5000, &c->spin_us),
+       ReadBool(t, "loop", "warm_caches", &c->warm_caches),
+       ReadInt(t, "loop", "realtime_priority", 0, 99, &rt), ReadInt(t, "loop", "cpu", -1, 1023, &cpu),
+       ReadDouble(t, "loop", "rate_hz", 1, 2000, &c->loop_rate_hz),
+       ReadDouble(t, "loop", "state_rate_hz", 0.1, 2000, &c->state_rate_hz),
+       ReadDouble(t, "loop", "diagnostics_rate_hz", 0.01, 100, &c->diagnostics_rate_hz)}));
+  c->realtime_priority = static_cast<int>(rt);
+  c->loop_cpu = static_cast<int>(cpu);
+  return Status::Ok();
+}
+
+Status LoadCommand(const toml::table& t, VehicleConfig* c) {
+  long long rc_prio = c->control.rover_cmd_priority;
+  long long cv_prio = c->control.cmd_vel_priority;
+  ROVER_RETURN_IF_ERROR(FirstError(
+      {CheckKnownKeys(t, "command",
+                      {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s", "max_stamp_future_s",
+                       "rover_cmd_priority", "cmd_vel_priority", "degraded_limit_scale", "degraded_hold_s",
+                       "wheel_accel_limit_radps2", "singular_exit_b", "inverse_b_damping",
+                       "estimate_uncertain_enter_deg", "estimate_uncertain_exit_deg", "event_driven"}),
+       ReadBool(t, "command", "event_driven", &c->event_driven),
+       ReadDouble(t, "command", "cmd_timeout_s", 0.01, 10, &c->control.cmd_timeout_s),
+       ReadDouble(t, "command", "cmd_vel_timeout_s", 0.01, 10, &c->control.cmd_vel_timeout_s),
+       ReadDouble(t, "command", "max_stamp_age_s", 0.001, 60, &c->control.max_stamp_age_s),
+       ReadDouble(t, "command", "max_stamp_future_s", 0, 60, &c->control.max_stamp_future_s),
+       ReadInt(t, "command", "rover_cmd_priority", 0, 1000, &rc_prio),
+       ReadInt(t, "command", "cmd_vel_priority", 0, 1000, &cv_prio),
+       ReadDouble(t, "command", "degraded_limit_scale", 0, 1, &c->control.degraded_limit_scale),
+       ReadDouble(t, "command", "degraded_hold_s", 0, 10, &c->control.degraded_hold_s),
+       ReadDouble(t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
+                  &c->wheel_shaper.wheel_accel_limit_radps2),
+       ReadDouble(t, "command", "singular_exit_b", 0, 1, &c->wheel_shaper.singular_exit_b),
+       ReadDouble(t, "command", "inverse_b_damping", 0, 1, &c->inverse_b_damping),
+       ReadDegrees(t, "command", "estimate_uncertain_enter_deg", &c->estimate_uncertain_enter_rad),
+       ReadDegrees(t, "command", "estimate_uncertain_exit_deg", &c->estimate_uncertain_exit_rad)}));
+  c->control.rover_cmd_priority = static_cast<int>(rc_prio);
+  c->control.cmd_vel_priority = static_cast<int>(cv_prio);
+  return Status::Ok();
+}
+
+Status LoadLimitsTable(const toml::table& t, VehicleConfig* c) { return LoadLimits(t, &c->control.limits); }
+
+Status LoadGeometry(const toml::table& t, VehicleConfig* c) {
+  return model::LoadGeometryFromToml(t, &c->geometry);
+}
+
+Status LoadSim(const toml::table& t, VehicleConfig* c) {
+  long long seed = c->sim.seed;
+  ROVER_RETURN_IF_ERROR(FirstError(
+      {CheckKnownKeys(t, "sim", {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz"}),
+       ReadString(t, "sim", "course", &c->sim.course), ReadInt(t, "sim", "seed", 0, 4294967295LL, &seed),
+       ReadBool(t, "sim", "sensor_noise", &c->sim.sensor_noise),
+       ReadBool(t, "sim", "joint_encoders", &c->sim.joint_encoders),
+       ReadDouble(t, "sim", "start_x_m", -1e4, 1e4, &c->sim.start_x_m),
+       ReadDouble(t, "sim", "rate_hz", 1, 10000, &c->sim.rate_hz)}));
+  c->sim.seed = static_cast<uint32_t>(seed);
+  return Status::Ok();
+}
+
+Status LoadEstimator(const toml::table& t, VehicleConfig* c) {
+  return FirstError(
+      {CheckKnownKeys(t, "estimator",
+                      {"use_joint_encoders", "gamma_common_sigma_mps", "gamma_level_time_constant_s"}),
+       ReadBool(t, "estimator", "use_joint_encoders", &c->estimator_use_joint_encoders),
+       ReadDouble(t, "estimator", "gamma_common_sigma_mps", 1e-6, 10, &c->estimator_gamma_common_sigma_mps),
+       ReadDouble(t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
+                  &c->estimator_gamma_level_time_constant_s)});
+}
+
+Status LoadClimb(const toml::table& t, VehicleConfig* c) {
+  return FirstError({CheckKnownKeys(t, "climb", {"step_height_m"}),
+                     ReadDouble(t, "climb", "step_height_m", 0, 5, &c->climb_step_height_m)});
+}
+
+Status LoadDdsPlant(const toml::table& t, VehicleConfig* c) {
+  return FirstError({CheckKnownKeys(t, "dds_plant", {"sensor_timeout_s"}),
+                     ReadDouble(t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c->sensor_timeout_s)});
+}
+
+Status LoadCmdVel(const toml::table& t, VehicleConfig* c) {
+  return FirstError(
+      {CheckKnownKeys(t, "cmd_vel", {"stamped"}), ReadBool(t, "cmd_vel", "stamped", &c->cmd_vel_stamped)});
+}
+
+Status LoadRos(const toml::table& t, VehicleConfig* c) {
+  return FirstError(
+      {CheckKnownKeys(t, "ros", {"enabled", "odom_frame", "base_frame", "frame_prefix", "robot_name"}),
+       ReadBool(t, "ros", "enabled", &c->ros.enabled), ReadString(t, "ros", "odom_frame", &c->ros.odom_frame),
+       ReadString(t, "ros", "base_frame", &c->ros.base_frame),
+       ReadString(t, "ros", "frame_prefix", &c->ros.frame_prefix),
+       ReadString(t, "ros", "robot_name", &c->ros.robot_name)});
+}
+
+// The tables of vehicle.toml, in the order they are read.
+struct Section {
+  const char* name;
+  Status (*load)(const toml::table&, VehicleConfig*);
+};
+constexpr Section kSections[] = {
+    {"loop", LoadLoop},
+    {"command", LoadCommand},
+    {"limits", LoadLimitsTable},
+    {"geometry", LoadGeometry},
+    {"sim", LoadSim},
+    {"estimator", LoadEstimator},
+    {"climb", LoadClimb},
+    {"dds_plant", LoadDdsPlant},
+    {"cmd_vel", LoadCmdVel},
+    {"ros", LoadRos},
+};
+
 }  // namespace
 
 Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
@@ -61,114 +182,10 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
            ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
            ReadString(root, "", "plant", &c.plant)}),
       path));
-  if (const toml::table* t = root["loop"].as_table()) {
-    long long rt = c.realtime_priority;
-    long long cpu = c.loop_cpu;
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError({CheckKnownKeys(*t, "loop",
-                                   {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority",
-                                    "spin_us", "warm_caches", "cpu"}),
-                    ReadDouble(*t, "loop", "spin_us", 0, 5000, &c.spin_us),
-                    ReadBool(*t, "loop", "warm_caches", &c.warm_caches),
-                    ReadInt(*t, "loop", "realtime_priority", 0, 99, &rt),
-                    ReadInt(*t, "loop", "cpu", -1, 1023, &cpu),
-                    ReadDouble(*t, "loop", "rate_hz", 1, 2000, &c.loop_rate_hz),
-                    ReadDouble(*t, "loop", "state_rate_hz", 0.1, 2000, &c.state_rate_hz),
-                    ReadDouble(*t, "loop", "diagnostics_rate_hz", 0.01, 100, &c.diagnostics_rate_hz)}),
-        path));
-    c.realtime_priority = static_cast<int>(rt);
-    c.loop_cpu = static_cast<int>(cpu);
-  }
-  if (const toml::table* t = root["command"].as_table()) {
-    long long rc_prio = c.control.rover_cmd_priority;
-    long long cv_prio = c.control.cmd_vel_priority;
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError(
-            {CheckKnownKeys(
-                 *t, "command",
-                 {"cmd_timeout_s", "cmd_vel_timeout_s", "max_stamp_age_s", "max_stamp_future_s",
-                  "rover_cmd_priority", "cmd_vel_priority", "degraded_limit_scale", "degraded_hold_s",
-                  "wheel_accel_limit_radps2", "singular_exit_b", "inverse_b_damping",
-                  "estimate_uncertain_enter_deg", "estimate_uncertain_exit_deg", "event_driven"}),
-             ReadBool(*t, "command", "event_driven", &c.event_driven),
-             ReadDouble(*t, "command", "cmd_timeout_s", 0.01, 10, &c.control.cmd_timeout_s),
-             ReadDouble(*t, "command", "cmd_vel_timeout_s", 0.01, 10, &c.control.cmd_vel_timeout_s),
-             ReadDouble(*t, "command", "max_stamp_age_s", 0.001, 60, &c.control.max_stamp_age_s),
-             ReadDouble(*t, "command", "max_stamp_future_s", 0, 60, &c.control.max_stamp_future_s),
-             ReadInt(*t, "command", "rover_cmd_priority", 0, 1000, &rc_prio),
-             ReadInt(*t, "command", "cmd_vel_priority", 0, 1000, &cv_prio),
-             ReadDouble(*t, "command", "degraded_limit_scale", 0, 1, &c.control.degraded_limit_scale),
-             ReadDouble(*t, "command", "degraded_hold_s", 0, 10, &c.control.degraded_hold_s),
-             ReadDouble(*t, "command", "wheel_accel_limit_radps2", 0.1, 1e4,
-                        &c.wheel_shaper.wheel_accel_limit_radps2),
-             ReadDouble(*t, "command", "singular_exit_b", 0, 1, &c.wheel_shaper.singular_exit_b),
-             ReadDouble(*t, "command", "inverse_b_damping", 0, 1, &c.inverse_b_damping),
-             ReadDegrees(*t, "command", "estimate_uncertain_enter_deg", &c.estimate_uncertain_enter_rad),
-             ReadDegrees(*t, "command", "estimate_uncertain_exit_deg", &c.estimate_uncertain_exit_rad)}),
-        path));
-    c.control.rover_cmd_priority = static_cast<int>(rc_prio);
-    c.control.cmd_vel_priority = static_cast<int>(cv_prio);
-  }
-  if (const toml::table* t = root["limits"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(LoadLimits(*t, &c.control.limits), path));
-  }
-  if (const toml::table* t = root["geometry"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(model::LoadGeometryFromToml(*t, &c.geometry), path));
-  }
-  if (const toml::table* t = root["sim"].as_table()) {
-    long long seed = c.sim.seed;
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError(
-            {CheckKnownKeys(*t, "sim",
-                            {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz"}),
-             ReadString(*t, "sim", "course", &c.sim.course),
-             ReadInt(*t, "sim", "seed", 0, 4294967295LL, &seed),
-             ReadBool(*t, "sim", "sensor_noise", &c.sim.sensor_noise),
-             ReadBool(*t, "sim", "joint_encoders", &c.sim.joint_encoders),
-             ReadDouble(*t, "sim", "start_x_m", -1e4, 1e4, &c.sim.start_x_m),
-             ReadDouble(*t, "sim", "rate_hz", 1, 10000, &c.sim.rate_hz)}),
-        path));
-    c.sim.seed = static_cast<uint32_t>(seed);
-  }
-  if (const toml::table* t = root["estimator"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError(
-            {CheckKnownKeys(*t, "estimator",
-                            {"use_joint_encoders", "gamma_common_sigma_mps", "gamma_level_time_constant_s"}),
-             ReadBool(*t, "estimator", "use_joint_encoders", &c.estimator_use_joint_encoders),
-             ReadDouble(*t, "estimator", "gamma_common_sigma_mps", 1e-6, 10,
-                        &c.estimator_gamma_common_sigma_mps),
-             ReadDouble(*t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
-                        &c.estimator_gamma_level_time_constant_s)}),
-        path));
-  }
-  if (const toml::table* t = root["climb"].as_table()) {
-    ROVER_RETURN_IF_ERROR(
-        Annotate(FirstError({CheckKnownKeys(*t, "climb", {"step_height_m"}),
-                             ReadDouble(*t, "climb", "step_height_m", 0, 5, &c.climb_step_height_m)}),
-                 path));
-  }
-  if (const toml::table* t = root["dds_plant"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError({CheckKnownKeys(*t, "dds_plant", {"sensor_timeout_s"}),
-                    ReadDouble(*t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c.sensor_timeout_s)}),
-        path));
-  }
-  if (const toml::table* t = root["cmd_vel"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(FirstError({CheckKnownKeys(*t, "cmd_vel", {"stamped"}),
-                                               ReadBool(*t, "cmd_vel", "stamped", &c.cmd_vel_stamped)}),
-                                   path));
-  }
-  if (const toml::table* t = root["ros"].as_table()) {
-    ROVER_RETURN_IF_ERROR(Annotate(
-        FirstError(
-            {CheckKnownKeys(*t, "ros", {"enabled", "odom_frame", "base_frame", "frame_prefix", "robot_name"}),
-             ReadBool(*t, "ros", "enabled", &c.ros.enabled),
-             ReadString(*t, "ros", "odom_frame", &c.ros.odom_frame),
-             ReadString(*t, "ros", "base_frame", &c.ros.base_frame),
-             ReadString(*t, "ros", "frame_prefix", &c.ros.frame_prefix),
-             ReadString(*t, "ros", "robot_name", &c.ros.robot_name)}),
-        path));
+  for (const Section& section : kSections) {
+    if (const toml::table* t = root[section.name].as_table()) {
+      ROVER_RETURN_IF_ERROR(Annotate(section.load(*t, &c), path));
+    }
   }
   c.control.vehicle_id = c.vehicle_id;
   *out = std::move(c);
