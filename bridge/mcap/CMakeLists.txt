@@ -34,7 +34,7 @@ endif()
 rover_cc_test(NAME mcap_node_reader
   TIMEOUT 300
   SOURCES test/node_reader_test.cpp
-  LIBS rover::mcap rover::idl rover::schemas nlohmann_json::nlohmann_json)
+  LIBS rover::mcap rover::idl rover::schemas rover::test_support nlohmann_json::nlohmann_json)
 if(TARGET mcap_node_reader)
   target_compile_definitions(mcap_node_reader PRIVATE
     ROVER_MCAP_NODE_READER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_reader")
@@ -45,7 +45,7 @@ endif()
 rover_cc_test(NAME mcap_feature_files
   TIMEOUT 300
   SOURCES test/test_files.cpp test/feature_files_test.cpp
-  LIBS rover::mcap nlohmann_json::nlohmann_json)
+  LIBS rover::mcap rover::test_support nlohmann_json::nlohmann_json)
 if(TARGET mcap_feature_files)
   target_compile_definitions(mcap_feature_files PRIVATE
     ROVER_MCAP_FEATURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_features")

@@ -8,7 +8,7 @@ add_library(rover_ros
   src/diagnostics.cpp)
 add_library(rover::ros ALIAS rover_ros)
 target_include_directories(rover_ros PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_ros PUBLIC rover::model Eigen3::Eigen)
+target_link_libraries(rover_ros PUBLIC rover::model rover::estimator Eigen3::Eigen)
 rover_target_warnings(rover_ros)
 
 rover_cc_test(NAME ros_outputs_test

@@ -189,31 +189,30 @@ class Server::Impl {
     ++stats_.rejected;
   }
 
-  void OnText(connection_hdl hdl, const std::string& payload) {
+  // The client that sent an accepted message; nullptr when it is gone or the message
+  // is over the size limit (then refused).
+  ClientState* AcceptedSender(connection_hdl hdl, const std::string& payload) {
     const auto it = clients_.find(hdl);
-    if (it == clients_.end()) return;
+    if (it == clients_.end()) return nullptr;
     ClientState& client = it->second;
     if (payload.size() > options_.max_client_message_bytes) {
       Refuse(hdl, client,
              "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
                  std::to_string(options_.max_client_message_bytes));
-      return;
+      return nullptr;
     }
-    Handle(hdl, client, ParseClientText(payload));
+    return &client;
+  }
+
+  void OnText(connection_hdl hdl, const std::string& payload) {
+    if (ClientState* client = AcceptedSender(hdl, payload)) Handle(hdl, *client, ParseClientText(payload));
   }
 
   void OnBinary(connection_hdl hdl, const std::string& payload) {
-    const auto it = clients_.find(hdl);
-    if (it == clients_.end()) return;
-    ClientState& client = it->second;
-    if (payload.size() > options_.max_client_message_bytes) {
-      Refuse(hdl, client,
-             "message of " + std::to_string(payload.size()) + " bytes exceeds the limit of " +
-                 std::to_string(options_.max_client_message_bytes));
-      return;
+    if (ClientState* client = AcceptedSender(hdl, payload)) {
+      Handle(hdl, *client,
+             ParseClientBinary(reinterpret_cast<const std::byte*>(payload.data()), payload.size()));
     }
-    Handle(hdl, client,
-           ParseClientBinary(reinterpret_cast<const std::byte*>(payload.data()), payload.size()));
   }
 
   void Shutdown_Common() {

@@ -24,6 +24,7 @@
 #include "rover/mcap/info.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/mcap/recover.hpp"
+#include "command.hpp"
 #include "test_files.hpp"
 
 namespace rover::mcap {
@@ -32,17 +33,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string RunCommand(const std::string& command, int* exit_code) {
-  std::string out;
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+using rover::testing::CommandResult;
+using rover::testing::RunCommand;
 
 std::vector<std::byte> ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -178,11 +170,10 @@ class McapFeatureFiles : public ::testing::Test {
     dir_ = fs::path(::testing::TempDir()) / ("mcap_feature_files_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    int rc = -1;
-    const std::string out =
-        RunCommand("node '" + (tool_dir_ / "generate.mjs").string() + "' '" + dir_.string() + "' 2>&1", &rc);
-    if (rc != 0) {
-      error_ = "generate.mjs failed (" + std::to_string(rc) + "): " + out;
+    const CommandResult generated =
+        RunCommand("node '" + (tool_dir_ / "generate.mjs").string() + "' '" + dir_.string() + "' 2>&1");
+    if (generated.exit_code != 0) {
+      error_ = "generate.mjs failed (" + std::to_string(generated.exit_code) + "): " + generated.output;
       return;
     }
     std::ifstream in(dir_ / "manifest.json");
@@ -290,9 +281,8 @@ void RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(const json& manifest, const
   // Foxglove's reader opens every recovered file through its summary.
   std::string command = "node '" + (tool_dir / "check.mjs").string() + "' --indexed";
   for (const std::string& o : outputs) command += " '" + o + "'";
-  int rc = -1;
-  const std::string out = RunCommand(command + " 2>&1", &rc);
-  std::istringstream lines(out);
+  const CommandResult checked = RunCommand(command + " 2>&1");
+  std::istringstream lines(checked.output);
   std::size_t ok = 0;
   for (std::string line; std::getline(lines, line);) {
     if (line.empty()) continue;
@@ -301,7 +291,7 @@ void RecoverKeepsEveryIntactRecordOfWholeAndCutFiles(const json& manifest, const
     EXPECT_TRUE(r.at("ok").get<bool>()) << r.dump();
     if (r.at("ok").get<bool>()) ++ok;
   }
-  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(checked.exit_code, 0) << checked.output;
   EXPECT_EQ(ok, outputs.size());
 }
 

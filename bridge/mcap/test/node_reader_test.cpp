@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "command.hpp"
 #include "rover/idl/schemas.hpp"
 #include "rover/mcap/writer.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -20,17 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string RunCommand(const std::string& command, int* exit_code) {
-  std::string out;
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+using rover::testing::RunCommand;
 
 rover::msg::VehicleState Sample(int i) {
   rover::msg::VehicleState s;
@@ -90,11 +81,10 @@ TEST(McapNodeReader, FoxgloveDecodesVehicleStateFieldsAsWritten) {
       }
       ASSERT_TRUE(writer.Close().ok());
     }
-    int exit_code = -1;
-    const std::string out = RunCommand("node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + path +
-                                           "' --last " + std::to_string(kSamples) + " 2>&1",
-                                       &exit_code);
-    ASSERT_EQ(exit_code, 0) << out;
+    const auto result = RunCommand("node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + path +
+                                   "' --last " + std::to_string(kSamples) + " 2>&1");
+    const std::string& out = result.output;
+    ASSERT_EQ(result.exit_code, 0) << out;
     const auto json = nlohmann::json::parse(out, nullptr, false);
     ASSERT_FALSE(json.is_discarded()) << out;
     EXPECT_TRUE(json["summaryMatches"].get<bool>());

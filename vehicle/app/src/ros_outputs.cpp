@@ -31,18 +31,8 @@ void Copy6x6(const Eigen::Matrix<double, 6, 6>& m, std::array<double, 36>* out) 
 }
 
 ros::JointInputs Joints(const CycleOutput& out) {
-  ros::JointInputs in;
-  const auto& f = out.estimate.front;
-  const auto& r = out.estimate.rear;
-  in.front_alpha_rad = f.alpha_rad;
-  in.front_beta_rad = f.beta_rad;
-  in.rear_alpha_rad = r.alpha_rad;
-  in.rear_beta_rad = r.beta_rad;
-  in.front_alpha_rate_radps = f.alpha_rate_radps;
-  in.front_beta_rate_radps = f.beta_rate_radps;
-  in.rear_alpha_rate_radps = r.alpha_rate_radps;
-  in.rear_beta_rate_radps = r.beta_rate_radps;
-  in.wheel_angle_rad = out.wheel_angle_rad;
+  // The pods as the cycle's estimate holds them (the estimator's own type).
+  ros::JointInputs in{out.estimate.front, out.estimate.rear, out.wheel_angle_rad, {}};
   for (std::size_t i = 0; i < model::kNumWheels; ++i) {
     in.wheel_rate_radps[i] = out.wheel_measured_radps[static_cast<Eigen::Index>(i)];
   }

@@ -54,9 +54,9 @@ std::string RobotTree::WheelLink(std::size_t wheel) const {
 JointStateVector RobotTree::JointStates(const JointInputs& in) const {
   JointStateVector out;
   out.name = moving_joints_;
-  out.position = {in.front_alpha_rad, in.front_beta_rad, in.rear_alpha_rad, in.rear_beta_rad};
-  out.velocity = {in.front_alpha_rate_radps, in.front_beta_rate_radps, in.rear_alpha_rate_radps,
-                  in.rear_beta_rate_radps};
+  out.position = {in.front.alpha_rad, in.front.beta_rad, in.rear.alpha_rad, in.rear.beta_rad};
+  out.velocity = {in.front.alpha_rate_radps, in.front.beta_rate_radps, in.rear.alpha_rate_radps,
+                  in.rear.beta_rate_radps};
   for (std::size_t i = 0; i < model::kNumWheels; ++i) {
     out.position.push_back(in.wheel_angle_rad[i]);
     out.velocity.push_back(in.wheel_rate_radps[i]);
@@ -71,9 +71,9 @@ std::vector<Transform> RobotTree::MovingTransforms(const JointInputs& in) const 
     const std::string p = PodName(pod);
     const bool front = pod == model::kFrontPod;
     out.push_back({base, Frame(p + "_link"), geometry_.end_pod(pod).p_OJ_B,
-                   AboutY(front ? in.front_alpha_rad : in.rear_alpha_rad)});
+                   AboutY(front ? in.front.alpha_rad : in.rear.alpha_rad)});
     out.push_back({Frame(p + "_link"), Frame(p + "_pod_link"), Eigen::Vector3d::Zero(),
-                   AboutX(front ? in.front_beta_rad : in.rear_beta_rad)});
+                   AboutX(front ? in.front.beta_rad : in.rear.beta_rad)});
   }
   for (std::size_t w = 0; w < model::kNumWheels; ++w) {
     const int pod = kWheelPod[w];
@@ -100,8 +100,8 @@ Eigen::Vector3d RobotTree::WheelCentre_B(std::size_t wheel, const JointInputs& i
   const double side = Side(wheel) * geometry_.half_track_m;
   if (pod == model::kCentralPod) return geometry_.p_OC0_B + Eigen::Vector3d(0.0, side, 0.0);
   const bool front = pod == model::kFrontPod;
-  const Eigen::Matrix3d R_BP = model::RotY(front ? in.front_alpha_rad : in.rear_alpha_rad) *
-                               model::RotX(front ? in.front_beta_rad : in.rear_beta_rad);
+  const Eigen::Matrix3d R_BP = model::RotY(front ? in.front.alpha_rad : in.rear.alpha_rad) *
+                               model::RotX(front ? in.front.beta_rad : in.rear.beta_rad);
   const auto& g = geometry_.end_pod(pod);
   return g.p_OJ_B + R_BP * (g.p_JC_P + Eigen::Vector3d(0.0, side, 0.0));
 }

@@ -37,17 +37,17 @@ TEST(RobotTree, WheelCentresFromTfEqualTheModelsGeometry) {
   g.front.p_OJ_B = {0.05, 0.0, 0.01};  // not at O: the pivot offset must show up
   const RobotTree tree(g, FrameNames{});
   JointInputs in;
-  in.front_alpha_rad = -0.3;
-  in.front_beta_rad = 0.1;
-  in.rear_alpha_rad = 0.25;
-  in.rear_beta_rad = -0.15;
+  in.front.alpha_rad = -0.3;
+  in.front.beta_rad = 0.1;
+  in.rear.alpha_rad = 0.25;
+  in.rear.beta_rad = -0.15;
   in.wheel_angle_rad = {1.0, -2.0, 3.0, 0.5, -0.7, 12.0};
   const auto tf = tree.MovingTransforms(in);
   model::Configuration q;
-  q.front.alpha_rad = in.front_alpha_rad;
-  q.front.beta_rad = in.front_beta_rad;
-  q.rear.alpha_rad = in.rear_alpha_rad;
-  q.rear.beta_rad = in.rear_beta_rad;
+  q.front.alpha_rad = in.front.alpha_rad;
+  q.front.beta_rad = in.front.beta_rad;
+  q.rear.alpha_rad = in.rear.alpha_rad;
+  q.rear.beta_rad = in.rear.beta_rad;
   constexpr std::array<int, 6> kPod{1, 1, 0, 0, 2, 2};
   for (std::size_t w = 0; w < 6; ++w) {
     const Eigen::Vector3d from_tf = InBase(tf, "base_link", tree.WheelLink(w)).translation();

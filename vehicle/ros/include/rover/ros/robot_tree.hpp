@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "rover/estimator/estimator.hpp"
+
 #include "rover/model/geometry.hpp"
 
 namespace rover::ros {
@@ -38,12 +40,12 @@ struct Transform {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
 };
 
-/// What the moving joints are at one instant.
+/// What the moving joints are at one instant. The passive joints are the estimator's
+/// pod estimates as the vehicle holds them (alpha, beta and their rates; the rest of
+/// PodEstimate is not used here).
 struct JointInputs {
-  double front_alpha_rad = 0.0, front_beta_rad = 0.0;
-  double rear_alpha_rad = 0.0, rear_beta_rad = 0.0;
-  double front_alpha_rate_radps = 0.0, front_beta_rate_radps = 0.0;
-  double rear_alpha_rate_radps = 0.0, rear_beta_rate_radps = 0.0;
+  estimator::PodEstimate front;
+  estimator::PodEstimate rear;
   /// Model wheel order [FR, FL, CR, CL, RR, RL].
   std::array<double, model::kNumWheels> wheel_angle_rad{};
   std::array<double, model::kNumWheels> wheel_rate_radps{};
