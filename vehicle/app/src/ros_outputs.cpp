@@ -31,18 +31,8 @@ void Copy6x6(const Eigen::Matrix<double, 6, 6>& m, std::array<double, 36>* out) 
 }
 
 ros::JointInputs Joints(const CycleOutput& out) {
-  ros::JointInputs in;
-  const auto& f = out.estimate.front;
-  const auto& r = out.estimate.rear;
-  in.front_alpha_rad = f.alpha_rad;
-  in.front_beta_rad = f.beta_rad;
-  in.rear_alpha_rad = r.alpha_rad;
-  in.rear_beta_rad = r.beta_rad;
-  in.front_alpha_rate_radps = f.alpha_rate_radps;
-  in.front_beta_rate_radps = f.beta_rate_radps;
-  in.rear_alpha_rate_radps = r.alpha_rate_radps;
-  in.rear_beta_rate_radps = r.beta_rate_radps;
-  in.wheel_angle_rad = out.wheel_angle_rad;
+  // The pods as the cycle's estimate holds them (the estimator's own type).
+  ros::JointInputs in{out.estimate.front, out.estimate.rear, out.wheel_angle_rad, {}};
   for (std::size_t i = 0; i < model::kNumWheels; ++i) {
     in.wheel_rate_radps[i] = out.wheel_measured_radps[static_cast<Eigen::Index>(i)];
   }
@@ -64,26 +54,22 @@ RosOutputs::RosOutputs(const VehicleConfig& config)
       tree_(config.geometry,
             ros::FrameNames{config.ros.odom_frame, config.ros.base_frame, config.ros.frame_prefix}) {}
 
-std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant, const VehicleConfig& config,
-                                               int64_t stamp_ns, std::string* error) {
+Result<std::unique_ptr<RosOutputs>> RosOutputs::Create(dds::Participant& participant,
+                                                       const VehicleConfig& config, int64_t stamp_ns) {
   std::unique_ptr<RosOutputs> self(new RosOutputs(config));
   using dds::Writer;
-  self->odom_ = Writer<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(participant, topics::kOdom, error);
-  if (!self->odom_) return nullptr;
-  self->tf_ = Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTf, error);
-  if (!self->tf_) return nullptr;
-  self->tf_static_ =
-      Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTfStatic, error);
-  if (!self->tf_static_) return nullptr;
-  self->joints_ =
-      Writer<sensor_msgs::msg::dds_::JointState_PubSubType>::Create(participant, topics::kJointStates, error);
-  if (!self->joints_) return nullptr;
-  self->diag_ = Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
-      participant, topics::kRosDiagnostics, error);
-  if (!self->diag_) return nullptr;
-  self->description_ =
-      Writer<std_msgs::msg::dds_::String_PubSubType>::Create(participant, topics::kRobotDescription, error);
-  if (!self->description_) return nullptr;
+  ROVER_ASSIGN_OR_RETURN(
+      self->odom_, Writer<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(participant, topics::kOdom));
+  ROVER_ASSIGN_OR_RETURN(self->tf_,
+                         Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(participant, topics::kTf));
+  ROVER_ASSIGN_OR_RETURN(self->tf_static_, Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(
+                                               participant, topics::kTfStatic));
+  ROVER_ASSIGN_OR_RETURN(self->joints_, Writer<sensor_msgs::msg::dds_::JointState_PubSubType>::Create(
+                                            participant, topics::kJointStates));
+  ROVER_ASSIGN_OR_RETURN(self->diag_, Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>::Create(
+                                          participant, topics::kRosDiagnostics));
+  ROVER_ASSIGN_OR_RETURN(self->description_, Writer<std_msgs::msg::dds_::String_PubSubType>::Create(
+                                                 participant, topics::kRobotDescription));
 
   const auto stamp = RosTime(stamp_ns);
   tf2_msgs::msg::dds_::TFMessage_ statics;
@@ -96,7 +82,7 @@ std::unique_ptr<RosOutputs> RosOutputs::Create(dds::Participant& participant, co
   std_msgs::msg::dds_::String_ urdf;
   urdf.data(self->tree_.Urdf(config.ros.robot_name));
   self->description_->Write(urdf);
-  return self;
+  return Result<std::unique_ptr<RosOutputs>>(std::move(self));
 }
 
 void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
