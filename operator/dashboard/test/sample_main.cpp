@@ -1,4 +1,4 @@
-// dashboard_sample <out.png> [mode]: renders the step-climb sample state;
+// dashboard_sample <out.png> [name]: renders one test configuration (default sample);
 // dashboard_sample --all <dir>: every test configuration to <dir>/<name>.png.
 #include <cstdio>
 #include <fstream>
@@ -11,7 +11,7 @@
 int main(int argc, char** argv) {
   using namespace rover::dashboard;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dashboard_sample <out.png> [nodata|uncertain] | --all <dir>\n");
+    std::fprintf(stderr, "usage: dashboard_sample <out.png> [configuration name] | --all <dir>\n");
     return 2;
   }
   if (std::string(argv[1]) == "--all" && argc > 2) {
@@ -25,18 +25,20 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  // The named configuration from the tests' list (default "sample").
   History history;
-  DashboardInput in = testing::StepClimbInput(history);
-  if (argc > 2 && std::string(argv[2]) == "nodata") in = DashboardInput{};
-  if (argc > 2 && std::string(argv[2]) == "uncertain") {
-    // The degraded look: front pod slipping, wide gamma sigma, estimate uncertain.
-    in.state.mode = Mode::kDegraded;
-    in.state.mode_detail = "speed limited: uncertain estimate";
-    in.state.confidence.estimate_uncertain = true;
-    in.state.confidence.pod_slipping = {true, false, false};
-    in.state.confidence.pod_slip_mps = {0.21, 0.01, -0.02};
-    in.state.confidence.gamma_sigma_rad = {0.25, 0.05, 0.02};
+  const std::string wanted = argc > 2 ? argv[2] : "sample";
+  const auto configurations = testing::AllConfigurations(history);
+  const testing::NamedInput* chosen = nullptr;
+  for (const auto& c : configurations)
+    if (c.name == wanted) chosen = &c;
+  if (chosen == nullptr) {
+    std::fprintf(stderr, "dashboard_sample: unknown configuration '%s'; known:", wanted.c_str());
+    for (const auto& c : configurations) std::fprintf(stderr, " %s", c.name.c_str());
+    std::fprintf(stderr, "\n");
+    return 2;
   }
+  const DashboardInput& in = chosen->input;
   DashboardRenderer renderer;
   const auto png = EncodePng(renderer.Render(in));
   std::ofstream(argv[1], std::ios::binary)
