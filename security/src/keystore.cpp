@@ -29,30 +29,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct BioFree {
-  void operator()(BIO* p) const { BIO_free_all(p); }
+// An OpenSSL object owned by a unique_ptr that frees it with its own free function.
+template <auto kFree>
+struct FreeWith {
+  template <typename T>
+  void operator()(T* p) const {
+    kFree(p);
+  }
 };
-struct X509Free {
-  void operator()(X509* p) const { X509_free(p); }
-};
-struct KeyFree {
-  void operator()(EVP_PKEY* p) const { EVP_PKEY_free(p); }
-};
-struct Pkcs7Free {
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-};
-struct StoreFree {
-  void operator()(X509_STORE* p) const { X509_STORE_free(p); }
-};
-struct StoreCtxFree {
-  void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
-};
-using BioPtr = std::unique_ptr<BIO, BioFree>;
-using CertPtr = std::unique_ptr<X509, X509Free>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, KeyFree>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Pkcs7Free>;
-using StorePtr = std::unique_ptr<X509_STORE, StoreFree>;
-using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, StoreCtxFree>;
+using BioPtr = std::unique_ptr<BIO, FreeWith<BIO_free_all>>;
+using CertPtr = std::unique_ptr<X509, FreeWith<X509_free>>;
+using KeyPtr = std::unique_ptr<EVP_PKEY, FreeWith<EVP_PKEY_free>>;
+using Pkcs7Ptr = std::unique_ptr<PKCS7, FreeWith<PKCS7_free>>;
+using StorePtr = std::unique_ptr<X509_STORE, FreeWith<X509_STORE_free>>;
+using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, FreeWith<X509_STORE_CTX_free>>;
 
 /// The oldest OpenSSL error on this thread's queue (and clears the queue), for messages.
 std::string OpenSslError() {
