@@ -1,13 +1,15 @@
 # rover_cc_test(NAME <name> SOURCES <src...> LIBS <lib...> [LABELS <label...>] [TIMEOUT <s>]
-#               [RESOURCE_LOCK <name>])
+#               [RESOURCE_LOCK <name>] [GTEST_FILTER <expr>])
 # One GoogleTest executable registered with CTest next to the library it tests
 # (Abseil's absl_cc_test pattern). Test cases are discovered when ctest runs, not at
-# build time, so a sanitizer build does not run tests while it compiles.
+# build time, so a sanitizer build does not run tests while it compiles. GTEST_FILTER
+# limits the discovered cases (e.g. "-Suite.Case" for a case that gets its own ctest
+# entry with other properties).
 function(rover_cc_test)
   if(NOT ROVERLINK_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;RESOURCE_LOCK;GTEST_FILTER" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -28,8 +30,13 @@ function(rover_cc_test)
   if(T_RESOURCE_LOCK)
     list(APPEND extra_properties RESOURCE_LOCK ${T_RESOURCE_LOCK})
   endif()
+  set(filter)
+  if(T_GTEST_FILTER)
+    set(filter TEST_FILTER "${T_GTEST_FILTER}")
+  endif()
   # Test names read "<executable>.<Suite>.<Test>", so `ctest -R model_` selects a component.
   gtest_discover_tests(${T_NAME}
+    ${filter}
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 30  # listing the cases of a sanitized binary on a loaded machine
     TEST_PREFIX "${T_NAME}."
