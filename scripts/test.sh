@@ -4,14 +4,15 @@
 #   1. format: every C++ file as .clang-format says (scripts/check-format.sh);
 #   2. the normal build (RelWithDebInfo, benchmarks built) and the whole suite
 #      (unit, multi-process, interop);
-#   3. the sanitizer stage (SANITIZER_PASS=1; .ci/run decides for CI): an ASan + UBSan build
+#   3. the sanitizer stage (SANITIZER_PASS=1, which .ci/run sets): an ASan + UBSan build
 #      in build-asan (build type Sanitize, no benchmarks) and the unit and multi-process
 #      tests under it (labels interop and slow excluded, the closed-loop estimator
 #      measurements lightened, see SANITIZER_CTEST_EXCLUDE below). Any sanitizer
-#      report, from a test or from a process a test started, fails the stage.
+#      report, from a test or from a process a test started, fails the stage
+#      (the two exceptions: scripts/sanitizer-options.sh).
 # Cost on this 2-core machine: README "Build and test time".
 # Environment: as scripts/build.sh; CTEST_ARGS adds ctest options to both test runs
-# (e.g. -R model); SANITIZER_PASS=1 adds stage 3.
+# (e.g. -R model); SANITIZER_PASS=1 adds stage 3 (default 0 here, 1 in .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
