@@ -1,20 +1,24 @@
 # DDS Security with the real executables and a keystore made by rover-keystore.
 #
-# In the ASan build the expired-certificate case is its own ctest entry (and left out
-# of the discovered cases): every process of it meets a peer whose certificate expired,
-# and Debian's libfastrtps 2.9.1 leaks the X509 it rejects
-# (scripts/sanitizer-lsan.supp says where and how to remove this). Suppressing that
-# frame needs the slow unwinder (libcrypto, between malloc and the library frame, has
-# no frame pointers), which is too slow for the other secured tests; so both go to
-# this one entry only. ctest's environment, not the test code, carries them: the
-# test's own process runs a participant that meets the expired peer too, and its
-# options are read before main(); every child (keystore tool, vehicle, commander)
-# inherits them. The options are appended, so test.sh's log_path still sends every
-# report to build-asan/sanitizer-reports, and a leak anywhere else still fails.
-set(expiry_case SecureStack.CertificateThatExpiredWhileRunningIsRejectedByPeers)
-set(expiry_filter)
+# In the ASan build the two cases whose processes meet a peer certificate that the
+# library rejects (one that expired while running, one from another CA) are ctest
+# entries of their own (and left out of the discovered cases): Debian's libfastrtps
+# 2.9.1 leaks the X509 it rejects (scripts/sanitizer-lsan.supp says where and how to
+# remove this). Suppressing that frame needs the slow unwinder (libcrypto, between
+# malloc and the library frame, has no frame pointers), which is too slow for the
+# other secured tests; so both go to these two entries only. ctest's environment, not
+# the test code, carries them: the test's own process runs a participant that can meet
+# the rejected peer too, and its options are read before main(); every child (keystore
+# tool, vehicle, commander) inherits them. The options are appended, so test.sh's
+# log_path still sends every report to build-asan/sanitizer-reports, and any other leak
+# still fails.
+set(rejected_cert_cases
+  SecureStack.CertificateThatExpiredWhileRunningIsRejectedByPeers
+  SecureStack.WithoutPublishPermissionOrFromAnotherCaNothingDrives)
+set(rejected_cert_filter)
 if(ROVERLINK_SANITIZE STREQUAL "address")
-  set(expiry_filter "-${expiry_case}")
+  list(JOIN rejected_cert_cases ":" rejected_cert_filter)
+  set(rejected_cert_filter "-${rejected_cert_filter}")
 endif()
 rover_cc_test(NAME secure_stack_test
   SOURCES secure_stack_test.cpp
@@ -22,7 +26,7 @@ rover_cc_test(NAME secure_stack_test
   LABELS integration
   TIMEOUT 300
   RESOURCE_LOCK rover_stack
-  GTEST_FILTER "${expiry_filter}")
+  GTEST_FILTER "${rejected_cert_filter}")
 target_compile_definitions(secure_stack_test PRIVATE
   ROVER_KEYSTORE_BIN="$<TARGET_FILE:rover_keystore>"
   ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
@@ -39,12 +43,14 @@ if(TARGET cyclone_peer)
   add_dependencies(secure_stack_test cyclone_peer)
 endif()
 if(ROVERLINK_SANITIZE STREQUAL "address")
-  add_test(NAME secure_stack_test.${expiry_case} COMMAND secure_stack_test --gtest_filter=${expiry_case})
-  math(EXPR expiry_timeout "300 * ${ROVERLINK_TEST_TIMEOUT_SCALE}")
-  set_tests_properties(secure_stack_test.${expiry_case} PROPERTIES
-    LABELS integration TIMEOUT ${expiry_timeout} RESOURCE_LOCK rover_stack
-    # A renamed case would otherwise run nothing and pass.
-    FAIL_REGULAR_EXPRESSION "Running 0 tests"
-    ENVIRONMENT_MODIFICATION
-      "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0;LSAN_OPTIONS=string_append::suppressions=${PROJECT_SOURCE_DIR}/scripts/sanitizer-lsan.supp:print_suppressions=0")
+  math(EXPR rejected_cert_timeout "300 * ${ROVERLINK_TEST_TIMEOUT_SCALE}")
+  foreach(case IN LISTS rejected_cert_cases)
+    add_test(NAME secure_stack_test.${case} COMMAND secure_stack_test --gtest_filter=${case})
+    set_tests_properties(secure_stack_test.${case} PROPERTIES
+      LABELS integration TIMEOUT ${rejected_cert_timeout} RESOURCE_LOCK rover_stack
+      # A renamed case would otherwise run nothing and pass.
+      FAIL_REGULAR_EXPRESSION "Running 0 tests"
+      ENVIRONMENT_MODIFICATION
+        "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0;LSAN_OPTIONS=string_append::suppressions=${PROJECT_SOURCE_DIR}/scripts/sanitizer-lsan.supp:print_suppressions=0")
+  endforeach()
 endif()
