@@ -10,7 +10,7 @@ add_library(rover_live_protocol
 add_library(rover::live_protocol ALIAS rover_live_protocol)
 target_include_directories(rover_live_protocol PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_live_protocol
-  PUBLIC rover::idl
+  PUBLIC rover::idl rover::common
   PRIVATE rover::topics nlohmann_json::nlohmann_json)
 rover_target_warnings(rover_live_protocol)
 
@@ -27,6 +27,10 @@ rover_target_warnings(rover_live)
 rover_cc_test(NAME live_unit
   SOURCES test/protocol_test.cpp test/client_publish_test.cpp
   LIBS rover::live_protocol nlohmann_json::nlohmann_json)
+# Server::Start's refusals (options, TLS files, a port in use) on 127.0.0.1 only.
+rover_cc_test(NAME live_server_unit
+  SOURCES test/server_test.cpp
+  LIBS rover::live)
 # asio's scheduler trips -Wnull-dereference after inlining (a false positive inside
 # the system headers, reported at our call site); keep the warning everywhere else.
 set_source_files_properties(src/server.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")

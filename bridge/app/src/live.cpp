@@ -48,7 +48,7 @@ class DdsPublishSink final : public live::PublishSink {
     return Status::Ok();
   }
 
-  bool Publish(const std::string& topic, const live::PublishSample& sample, std::string* error) override {
+  Status Publish(const std::string& topic, const live::PublishSample& sample) override {
     bool ok = false;
     if (const auto* twist = std::get_if<geometry_msgs::msg::dds_::Twist_>(&sample)) {
       ok = topic == topics::kCmdVel.name && cmd_vel_ && cmd_vel_->Write(*twist);
@@ -57,8 +57,8 @@ class DdsPublishSink final : public live::PublishSink {
     } else if (const auto* estop = std::get_if<rover::msg::EmergencyStop>(&sample)) {
       ok = topic == topics::kEstop.name && estop_ && estop_->Write(*estop);
     }
-    if (!ok) *error = "the DDS writer refused the sample";
-    return ok;
+    if (!ok) return Status(StatusCode::kUnavailable, "the DDS writer refused the sample");
+    return Status::Ok();
   }
 
  private:
@@ -202,7 +202,6 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   const auto runtime = [](const Status& status) {
     return Status(StatusCode::kUnavailable, status.message());
   };
-  std::string error_text;
   auto impl = std::make_unique<Impl>();
   impl->args = args;
   // A participant of its own: the recorder ignores its own participant's writers, and
@@ -230,8 +229,11 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   options.send_buffer_limit_bytes = static_cast<std::size_t>(args.send_buffer_kib * 1024.0);
   options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);
   options.allow_publish = args.allow_publish;
-  impl->server = live::Server::Start(options, &impl->sink, &error_text);
-  if (!impl->server) return Status(StatusCode::kUnavailable, error_text);
+  // Every server failure stays a runtime error (exit 1), as before the Result: the
+  // option errors Server::Start also checks were refused above with exit code 2.
+  auto server = live::Server::Start(options, &impl->sink);
+  if (!server.ok()) return runtime(server.status());
+  impl->server = std::move(server).value();
   impl->feed.Attach(impl->server.get());
   if (!live::IsLoopbackAddress(args.address)) {
     ROVER_LOG_WARN(

@@ -63,7 +63,7 @@ struct ClientState {
 class Server::Impl {
  public:
   virtual ~Impl() = default;
-  virtual bool Listen(std::string* error) = 0;
+  virtual Status Listen() = 0;
   virtual void Run() = 0;
   virtual void Shutdown() = 0;  // network thread
   virtual std::uint16_t port() const = 0;
@@ -356,13 +356,16 @@ class Server::Impl {
     const ClientChannel& channel = it->second;
     ConvertContext context;
     context.now_ns = WallNs();
-    std::string error;
-    const auto sample = ConvertClientMessage(channel.topic, channel.encoding, op.payload.data(),
-                                             op.payload.size(), context, &error);
-    if (!sample) return Refuse(hdl, client, channel.topic + ": " + error + "; nothing was published");
-    if (sink_ == nullptr || !sink_->Publish(channel.topic, *sample, &error)) {
-      return Refuse(hdl, client, channel.topic + ": publish failed: " + error);
+    const auto sample =
+        ConvertClientMessage(channel.topic, channel.encoding, op.payload.data(), op.payload.size(), context);
+    if (!sample.ok()) {
+      return Refuse(hdl, client,
+                    channel.topic + ": " + sample.status().message() + "; nothing was published");
     }
+    const Status published = sink_ == nullptr ? Status(StatusCode::kUnavailable, "no DDS publisher")
+                                              : sink_->Publish(channel.topic, *sample);
+    if (!published.ok())
+      return Refuse(hdl, client, channel.topic + ": publish failed: " + published.message());
     ++client.stats.published;
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.published;
@@ -471,15 +474,12 @@ class TransportImpl final : public Server::Impl {
   TransportImpl(ServerOptions options, PublishSink* sink, std::shared_ptr<asio::ssl::context> tls_context)
       : Impl(std::move(options), sink), tls_context_(std::move(tls_context)) {}
 
-  bool Listen(std::string* error) override {
+  Status Listen() override {
     endpoint_.clear_access_channels(websocketpp::log::alevel::all);
     endpoint_.clear_error_channels(websocketpp::log::elevel::all);
     std::error_code ec;
     endpoint_.init_asio(&io_, ec);
-    if (ec) {
-      *error = "cannot initialise the network layer: " + ec.message();
-      return false;
-    }
+    if (ec) return Status(StatusCode::kInternal, "cannot initialise the network layer: " + ec.message());
     endpoint_.set_reuse_addr(true);
     // A hard ceiling well above the refused-with-status limit: websocketpp closes
     // the connection (1009) above it instead of buffering a huge frame.
@@ -504,23 +504,19 @@ class TransportImpl final : public Server::Impl {
     asio::ip::address address =
         asio::ip::make_address(options_.address == "localhost" ? "127.0.0.1" : options_.address, ec);
     if (ec) {
-      *error = "invalid --address '" + options_.address + "': " + ec.message();
-      return false;
+      return Status(StatusCode::kInvalidArgument,
+                    "invalid --address '" + options_.address + "': " + ec.message());
     }
     endpoint_.listen(asio::ip::tcp::endpoint(address, options_.port), ec);
     if (ec) {
-      *error =
-          "cannot listen on " + options_.address + ":" + std::to_string(options_.port) + ": " + ec.message();
-      return false;
+      return Status(StatusCode::kUnavailable, "cannot listen on " + options_.address + ":" +
+                                                  std::to_string(options_.port) + ": " + ec.message());
     }
     endpoint_.start_accept(ec);
-    if (ec) {
-      *error = "cannot accept connections: " + ec.message();
-      return false;
-    }
+    if (ec) return Status(StatusCode::kUnavailable, "cannot accept connections: " + ec.message());
     const auto local = endpoint_.get_local_endpoint(ec);
     port_ = ec ? options_.port : local.port();
-    return true;
+    return Status::Ok();
   }
 
   void Run() override { endpoint_.run(); }
@@ -604,23 +600,20 @@ void TransportImpl<websocketpp::config::asio_tls>::SetTls() {
 
 }  // namespace
 
-std::unique_ptr<Server> Server::Start(const ServerOptions& options, PublishSink* sink, std::string* error) {
+Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options, PublishSink* sink) {
   for (const auto& topic : options.allow_publish) {
     if (!IsPublishable(topic)) {
-      *error = "--allow-publish " + topic +
-               ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop";
-      return nullptr;
+      return Status(StatusCode::kInvalidArgument,
+                    "--allow-publish " + topic +
+                        ": clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
     }
   }
-  if (options.max_clients < 1) {
-    *error = "--max-clients must be at least 1";
-    return nullptr;
+  if (options.max_clients < 1)
+    return Status(StatusCode::kInvalidArgument, "--max-clients must be at least 1");
+  if (options.tls_cert_path.empty() != options.tls_key_path.empty()) {
+    return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
   }
   std::unique_ptr<Impl> impl;
-  if (options.tls_cert_path.empty() != options.tls_key_path.empty()) {
-    *error = "TLS needs both --tls-cert and --tls-key";
-    return nullptr;
-  }
   if (!options.tls_cert_path.empty()) {
     auto context = std::make_shared<asio::ssl::context>(asio::ssl::context::tls_server);
     std::error_code ec;
@@ -630,19 +623,19 @@ std::unique_ptr<Server> Server::Start(const ServerOptions& options, PublishSink*
                          ec);
     context->use_certificate_chain_file(options.tls_cert_path, ec);
     if (ec) {
-      *error = "cannot load the TLS certificate " + options.tls_cert_path + ": " + ec.message();
-      return nullptr;
+      return Status(StatusCode::kPermissionDenied,
+                    "cannot load the TLS certificate " + options.tls_cert_path + ": " + ec.message());
     }
     context->use_private_key_file(options.tls_key_path, asio::ssl::context::pem, ec);
     if (ec) {
-      *error = "cannot load the TLS key " + options.tls_key_path + ": " + ec.message();
-      return nullptr;
+      return Status(StatusCode::kPermissionDenied,
+                    "cannot load the TLS key " + options.tls_key_path + ": " + ec.message());
     }
     impl = std::make_unique<TransportImpl<websocketpp::config::asio_tls>>(options, sink, std::move(context));
   } else {
     impl = std::make_unique<TransportImpl<websocketpp::config::asio>>(options, sink, nullptr);
   }
-  if (!impl->Listen(error)) return nullptr;
+  ROVER_RETURN_IF_ERROR(impl->Listen());
   impl->StartThread();
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }

@@ -120,15 +120,14 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
                      channel.message_encoding);
       continue;
     }
-    std::string meta_error;
     std::optional<record::TopicDescription> description;
     if (ros2) {
       description = record::TopicDescription{};
       description->topic = dds_topic;
       const auto qos = channel.metadata.find(std::string(record::kOfferedQosKey));
       if (qos != channel.metadata.end()) {
-        auto parsed = record::ParseOfferedQosProfiles(qos->second, &meta_error);
-        if (!parsed) return Status(StatusCode::kParseError, channel.topic + ": " + meta_error);
+        auto parsed = record::ParseOfferedQosProfiles(qos->second);
+        if (!parsed.ok()) return Annotate(parsed.status(), channel.topic);
         description->qos = *parsed;
       }
       const auto schema = impl->reader.schemas().find(channel.schema_id);
@@ -143,8 +142,9 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       const auto known = record::MakeKnownTypeSupport(*type);
       description->keyed = known != nullptr && known->m_isGetKeyDefined;
     } else {
-      description = record::FromMetadata(channel.topic, channel.metadata, &meta_error);
-      if (!description) return Status(StatusCode::kParseError, meta_error);
+      auto parsed = record::FromMetadata(channel.topic, channel.metadata);
+      if (!parsed.ok()) return parsed.status();
+      description = std::move(parsed).value();
     }
     if (description->type_name.empty()) {
       // Not recorded by rover-bridge: fall back to the schema name.

@@ -27,9 +27,8 @@ std::map<std::string, std::string> ToMetadata(const TopicDescription& descriptio
           {"topic_kind", description.keyed ? "keyed" : "no_key"}};
 }
 
-std::optional<TopicDescription> FromMetadata(const std::string& topic,
-                                             const std::map<std::string, std::string>& metadata,
-                                             std::string* error) {
+Result<TopicDescription> FromMetadata(const std::string& topic,
+                                      const std::map<std::string, std::string>& metadata) {
   TopicDescription out;
   out.topic = topic;
   const auto get = [&metadata](const char* key) -> std::string {
@@ -42,8 +41,8 @@ std::optional<TopicDescription> FromMetadata(const std::string& topic,
   } else if (reliability == "best_effort") {
     out.qos.reliability = Reliability::kBestEffort;
   } else {
-    *error = topic + ": unknown reliability '" + reliability + "' in channel metadata";
-    return std::nullopt;
+    return Status(StatusCode::kParseError,
+                  topic + ": unknown reliability '" + reliability + "' in channel metadata");
   }
   const std::string durability = get("durability");
   if (durability.empty() || durability == "volatile") {
@@ -55,8 +54,8 @@ std::optional<TopicDescription> FromMetadata(const std::string& topic,
   } else if (durability == "persistent") {
     out.qos.durability = Durability::kPersistent;
   } else {
-    *error = topic + ": unknown durability '" + durability + "' in channel metadata";
-    return std::nullopt;
+    return Status(StatusCode::kParseError,
+                  topic + ": unknown durability '" + durability + "' in channel metadata");
   }
   const std::string kind = get("topic_kind");
   if (kind.empty() || kind == "no_key") {
@@ -64,8 +63,7 @@ std::optional<TopicDescription> FromMetadata(const std::string& topic,
   } else if (kind == "keyed") {
     out.keyed = true;
   } else {
-    *error = topic + ": unknown topic_kind '" + kind + "' in channel metadata";
-    return std::nullopt;
+    return Status(StatusCode::kParseError, topic + ": unknown topic_kind '" + kind + "' in channel metadata");
   }
   out.type_name = get("type_name");
   return out;

@@ -296,7 +296,7 @@ std::string OfferedQosProfilesYaml(const TopicQos& qos) {
          "\n  avoid_ros_namespace_conventions: false";
 }
 
-std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::string* error) {
+Result<TopicQos> ParseOfferedQosProfiles(std::string_view yaml) {
   TopicQos qos;
   bool in_first = false;
   bool have_reliability = false;
@@ -323,8 +323,7 @@ std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::stri
       } else if (value == "2" || value == "best_effort") {
         qos.reliability = Reliability::kBestEffort;
       } else {
-        *error = "unknown reliability '" + value + "' in offered_qos_profiles";
-        return std::nullopt;
+        return Status(StatusCode::kParseError, "unknown reliability '" + value + "' in offered_qos_profiles");
       }
       have_reliability = true;
     } else if (key == "durability") {
@@ -333,15 +332,13 @@ std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::stri
       } else if (value == "2" || value == "volatile" || value == "0" || value == "system_default") {
         qos.durability = Durability::kVolatile;
       } else {
-        *error = "unknown durability '" + value + "' in offered_qos_profiles";
-        return std::nullopt;
+        return Status(StatusCode::kParseError, "unknown durability '" + value + "' in offered_qos_profiles");
       }
       have_durability = true;
     }
   }
   if (!have_reliability || !have_durability) {
-    *error = "offered_qos_profiles has no reliability or durability";
-    return std::nullopt;
+    return Status(StatusCode::kParseError, "offered_qos_profiles has no reliability or durability");
   }
   return qos;
 }

@@ -16,24 +16,33 @@ TEST(QosMetadata, RoundTripsEveryField) {
   EXPECT_EQ(metadata.at("durability"), "transient_local");
   EXPECT_EQ(metadata.at("type_name"), "rover::msg::EmergencyStop");
   EXPECT_EQ(metadata.at("topic_kind"), "keyed");
-  std::string error;
-  const auto back = FromMetadata(d.topic, metadata, &error);
-  ASSERT_TRUE(back.has_value()) << error;
+  const auto back = FromMetadata(d.topic, metadata);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->type_name, d.type_name);
   EXPECT_TRUE(back->keyed);
   EXPECT_EQ(back->qos.reliability, Reliability::kReliable);
   EXPECT_EQ(back->qos.durability, Durability::kTransientLocal);
 }
 
-TEST(QosMetadata, MissingKeysTakeDefaultsAndUnknownValuesAreErrors) {
-  std::string error;
-  const auto defaults = FromMetadata("t", {}, &error);
-  ASSERT_TRUE(defaults.has_value());
+TEST(QosMetadata, MissingKeysTakeDefaults) {
+  const auto defaults = FromMetadata("t", {});
+  ASSERT_TRUE(defaults.ok()) << defaults.status().ToString();
   EXPECT_EQ(defaults->qos.reliability, Reliability::kReliable);
   EXPECT_EQ(defaults->qos.durability, Durability::kVolatile);
   EXPECT_FALSE(defaults->keyed);
-  EXPECT_FALSE(FromMetadata("t", {{"reliability", "sometimes"}}, &error).has_value());
-  EXPECT_NE(error.find("sometimes"), std::string::npos);
+}
+
+TEST(QosMetadata, UnknownValuesAreParseErrorsNamingTopicKeyAndValue) {
+  const auto reliability = FromMetadata("rt/a", {{"reliability", "sometimes"}});
+  ASSERT_FALSE(reliability.ok());
+  EXPECT_EQ(reliability.status().code(), rover::StatusCode::kParseError);
+  EXPECT_EQ(reliability.status().message(), "rt/a: unknown reliability 'sometimes' in channel metadata");
+  const auto durability = FromMetadata("rt/b", {{"durability", "eternal"}});
+  ASSERT_FALSE(durability.ok());
+  EXPECT_EQ(durability.status().message(), "rt/b: unknown durability 'eternal' in channel metadata");
+  const auto kind = FromMetadata("rt/c", {{"topic_kind", "maybe"}});
+  ASSERT_FALSE(kind.ok());
+  EXPECT_EQ(kind.status().message(), "rt/c: unknown topic_kind 'maybe' in channel metadata");
 }
 
 TEST(QosMetadata, SchemaNameDropsLeadingScope) {

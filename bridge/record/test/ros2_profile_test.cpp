@@ -60,24 +60,32 @@ TEST(Ros2Profile, OfferedQosProfilesRoundTripAndAcceptNamedValues) {
     for (const Durability d : {Durability::kVolatile, Durability::kTransientLocal}) {
       const std::string yaml = OfferedQosProfilesYaml({r, d});
       EXPECT_EQ(yaml.rfind("- history: 3\n  depth: 0\n  reliability: ", 0), 0u) << yaml;
-      std::string error;
-      const auto back = ParseOfferedQosProfiles(yaml, &error);
-      ASSERT_TRUE(back.has_value()) << error;
+      const auto back = ParseOfferedQosProfiles(yaml);
+      ASSERT_TRUE(back.ok()) << back.status().ToString();
       EXPECT_EQ(back->reliability, r);
       EXPECT_EQ(back->durability, d);
     }
   }
-  std::string error;
   const auto named = ParseOfferedQosProfiles(
       "- history: unknown\n  depth: 0\n  reliability: best_effort\n  durability: transient_local\n"
-      "- history: unknown\n  reliability: reliable\n  durability: volatile\n",
-      &error);
-  ASSERT_TRUE(named.has_value()) << error;
+      "- history: unknown\n  reliability: reliable\n  durability: volatile\n");
+  ASSERT_TRUE(named.ok()) << named.status().ToString();
   EXPECT_EQ(named->reliability, Reliability::kBestEffort);  // the first publisher's
   EXPECT_EQ(named->durability, Durability::kTransientLocal);
-  EXPECT_FALSE(ParseOfferedQosProfiles("- reliability: 7\n  durability: 1\n", &error).has_value());
-  EXPECT_NE(error.find("reliability '7'"), std::string::npos) << error;
-  EXPECT_FALSE(ParseOfferedQosProfiles("nothing", &error).has_value());
+}
+
+TEST(Ros2Profile, UnreadableOfferedQosProfilesNameTheFieldAndValue) {
+  const auto bad_reliability = ParseOfferedQosProfiles("- reliability: 7\n  durability: 1\n");
+  ASSERT_FALSE(bad_reliability.ok());
+  EXPECT_EQ(bad_reliability.status().code(), rover::StatusCode::kParseError);
+  EXPECT_EQ(bad_reliability.status().message(), "unknown reliability '7' in offered_qos_profiles");
+  const auto bad_durability = ParseOfferedQosProfiles("- reliability: 1\n  durability: forever\n");
+  ASSERT_FALSE(bad_durability.ok());
+  EXPECT_EQ(bad_durability.status().message(), "unknown durability 'forever' in offered_qos_profiles");
+  const auto missing = ParseOfferedQosProfiles("nothing");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), rover::StatusCode::kParseError);
+  EXPECT_EQ(missing.status().message(), "offered_qos_profiles has no reliability or durability");
 }
 
 }  // namespace

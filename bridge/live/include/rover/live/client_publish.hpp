@@ -6,13 +6,13 @@
 // (--allow-publish). Pure: the caller publishes the result on DDS.
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
 
 #include "geometry_msgs.h"
+#include "rover/common/status.hpp"
 #include "rover_msgs.h"
 
 namespace rover::live {
@@ -30,13 +30,13 @@ struct ConvertContext {
   std::string default_operator_id = "foxglove";
 };
 
-/// Converts one client message on `topic` with `encoding` ("json" or "cdr"). On any
-/// problem (bad JSON, unknown or wrong-typed fields, non-finite numbers, CDR that does
-/// not decode, a topic not publishable) returns nullopt and says why in *error.
-[[nodiscard]] std::optional<PublishSample> ConvertClientMessage(std::string_view topic,
-                                                                std::string_view encoding,
-                                                                const std::byte* data, std::size_t size,
-                                                                const ConvertContext& context,
-                                                                std::string* error);
+/// Converts one client message on `topic` with `encoding` ("json" or "cdr"). Every
+/// problem is a Status whose message names the field or the reason: a topic that is
+/// not publishable (kPermissionDenied), text that is not JSON (kParseError), unknown or
+/// wrong-typed fields, non-finite numbers or CDR that does not decode
+/// (kInvalidArgument), an encoding other than json or cdr (kUnsupported).
+[[nodiscard]] Result<PublishSample> ConvertClientMessage(std::string_view topic, std::string_view encoding,
+                                                         const std::byte* data, std::size_t size,
+                                                         const ConvertContext& context);
 
 }  // namespace rover::live

@@ -5,7 +5,7 @@
 // send-buffer limit, and what would exceed it is dropped and counted for that client
 // alone, so a stalled client slows nobody else. Design notes: docs/LIVE.md.
 //
-//   auto server = live::Server::Start(options, &sink, &error);
+//   ROVER_ASSIGN_OR_RETURN(auto server, live::Server::Start(options, &sink));
 //   server->AddChannel({id, topic, "cdr", schema_name, schema_text});
 //   server->Broadcast(id, receive_time_ns, bytes, size);   // from a DDS callback
 #include <cstddef>
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/live/client_publish.hpp"
 #include "rover/live/protocol.hpp"
 
@@ -43,11 +44,12 @@ struct ServerOptions {
   std::vector<std::string> allow_publish;
 };
 
-/// Publishes a converted client message on DDS; runs on the network thread.
+/// Publishes a converted client message on DDS; runs on the network thread. A refusal
+/// is a Status whose message the client gets after "<topic>: publish failed: ".
 class PublishSink {
  public:
   virtual ~PublishSink() = default;
-  virtual bool Publish(const std::string& topic, const PublishSample& sample, std::string* error) = 0;
+  [[nodiscard]] virtual Status Publish(const std::string& topic, const PublishSample& sample) = 0;
 };
 
 struct ClientStats {
@@ -75,10 +77,12 @@ struct ServerStats {
 
 class Server {
  public:
-  /// Binds and starts the network thread. nullptr and *error on a bad address, a port
-  /// in use, or an unreadable TLS certificate or key.
-  [[nodiscard]] static std::unique_ptr<Server> Start(const ServerOptions& options, PublishSink* sink,
-                                                     std::string* error);
+  /// Binds and starts the network thread. Errors: kInvalidArgument for a bad option
+  /// (a topic not publishable, max_clients < 1, a TLS certificate without its key or an
+  /// address that does not parse), kPermissionDenied for a TLS certificate or key that
+  /// does not load, kUnavailable when the port cannot be listened on, kInternal when
+  /// the network layer does not initialise.
+  [[nodiscard]] static Result<std::unique_ptr<Server>> Start(const ServerOptions& options, PublishSink* sink);
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

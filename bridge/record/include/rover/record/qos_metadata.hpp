@@ -4,8 +4,9 @@
 // transient_local | transient | persistent), "type_name" (the DDS type name) and
 // "topic_kind" (keyed | no_key). Pure, no DDS.
 #include <map>
-#include <optional>
 #include <string>
+
+#include "rover/common/status.hpp"
 
 namespace rover::record {
 
@@ -26,10 +27,9 @@ struct TopicDescription {
 
 [[nodiscard]] std::map<std::string, std::string> ToMetadata(const TopicDescription& description);
 /// Reads what ToMetadata wrote; missing keys take the defaults (reliable, volatile,
-/// no_key); an unknown value is an error (nullopt, *error says which).
-[[nodiscard]] std::optional<TopicDescription> FromMetadata(const std::string& topic,
-                                                           const std::map<std::string, std::string>& metadata,
-                                                           std::string* error);
+/// no_key); an unknown value is a kParseError naming the topic, the key and the value.
+[[nodiscard]] Result<TopicDescription> FromMetadata(const std::string& topic,
+                                                    const std::map<std::string, std::string>& metadata);
 
 [[nodiscard]] const char* ReliabilityName(Reliability reliability);
 [[nodiscard]] const char* DurabilityName(Durability durability);

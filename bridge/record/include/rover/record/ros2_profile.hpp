@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "rover/common/status.hpp"
 #include "rover/record/qos_metadata.hpp"
 
 namespace rover::record {
@@ -42,8 +43,8 @@ inline constexpr std::string_view kOfferedQosKey = "offered_qos_profiles";
 /// records publishers whose history discovery does not reveal; infinite durations.
 [[nodiscard]] std::string OfferedQosProfilesYaml(const TopicQos& qos);
 /// Reliability and durability of the first profile of an offered_qos_profiles value,
-/// numeric or named ("reliable", "transient_local", ...); nullopt and *error when it
-/// cannot be read.
-[[nodiscard]] std::optional<TopicQos> ParseOfferedQosProfiles(std::string_view yaml, std::string* error);
+/// numeric or named ("reliable", "transient_local", ...); a kParseError naming the
+/// field and its value when it cannot be read.
+[[nodiscard]] Result<TopicQos> ParseOfferedQosProfiles(std::string_view yaml);
 
 }  // namespace rover::record
