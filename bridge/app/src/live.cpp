@@ -312,9 +312,9 @@ void LiveSession::Stop() {
   if (impl_->server) impl_->server->Stop();
 }
 
-int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
-            const std::vector<std::string>& topic_allow, const std::vector<std::string>& topic_deny,
-            double duration_s, double progress_interval_s, const std::atomic<bool>& stop) {
+int RunLive(const LiveArgs& args, const TopicSelection& selection, double duration_s,
+            double progress_interval_s, const std::atomic<bool>& stop) {
+  const dds::DdsCliOptions& dds_options = selection.dds;
   auto started = LiveSession::Start(args, dds_options);
   if (!started.ok()) {
     std::fprintf(stderr, "rover-bridge live: %s\n", started.status().message().c_str());
@@ -322,7 +322,7 @@ int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds_options,
   }
   std::unique_ptr<LiveSession> session = std::move(started).value();
   record::RecorderOptions options;
-  options.filter = record::TopicFilter(topic_allow, topic_deny);
+  options.filter = selection.Filter();
   options.observer = session->observer();
   options.write_file = false;
   auto created_participant =

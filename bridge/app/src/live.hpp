@@ -13,6 +13,7 @@
 #include "rover/common/status.hpp"
 #include "rover/dds/cli.hpp"
 #include "rover/record/recorder.hpp"
+#include "topic_selection.hpp"
 
 namespace rover::bridge_app {
 
@@ -59,9 +60,8 @@ class LiveSession {
   std::unique_ptr<Impl> impl_;
 };
 
-/// rover-bridge live: serve every discovered topic (filters as `record`) until Ctrl-C.
-int RunLive(const LiveArgs& args, const dds::DdsCliOptions& dds, const std::vector<std::string>& topics,
-            const std::vector<std::string>& exclude, double duration_s, double progress_interval_s,
-            const std::atomic<bool>& stop);
+/// rover-bridge live: serve every selected topic (the same selection as `record`) until Ctrl-C.
+int RunLive(const LiveArgs& args, const TopicSelection& selection, double duration_s,
+            double progress_interval_s, const std::atomic<bool>& stop);
 
 }  // namespace rover::bridge_app

@@ -33,6 +33,7 @@
 #include "rover/play/player.hpp"
 #include "rover/record/recorder.hpp"
 #include "live.hpp"
+#include "topic_selection.hpp"
 
 namespace {
 
@@ -53,10 +54,10 @@ void InstallSignalHandlers() {
 }
 
 // The DDS options every roverlink process shares (--domain, --network, --interface,
-// --peer, --no-shm, --dds-profile): rover/dds/cli.hpp.
+// --peer, --no-shm, --dds-profile: rover/dds/cli.hpp) and the topic patterns, for
+// record, play and live alike (topic_selection.hpp).
 using DdsOptions = rover::dds::DdsCliOptions;
-
-void AddDdsOptions(CLI::App* app, DdsOptions* options) { rover::dds::AddDdsOptions(*app, options); }
+using rover::bridge_app::TopicSelection;
 
 std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name,
                                                          bool disabled = false) {
@@ -90,10 +91,8 @@ std::string DefaultOutputName() {
 
 // --- record ---------------------------------------------------------------------------
 struct RecordArgs {
-  DdsOptions dds;
+  TopicSelection selection;
   std::string output;
-  std::vector<std::string> topics;
-  std::vector<std::string> exclude;
   std::string compression = "zstd";
   double flush_interval_s = 1.0;
   double split_size_mb = 0.0;
@@ -109,7 +108,7 @@ struct RecordArgs {
 int RunRecord(const RecordArgs& args) {
   rover::record::RecorderOptions options;
   options.output_path = args.output.empty() ? DefaultOutputName() : args.output;
-  options.filter = rover::record::TopicFilter(args.topics, args.exclude);
+  options.filter = args.selection.Filter();
   options.compression = args.compression == "lz4"    ? rover::mcap::Compression::kLz4
                         : args.compression == "none" ? rover::mcap::Compression::kNone
                                                      : rover::mcap::Compression::kZstd;
@@ -121,7 +120,7 @@ int RunRecord(const RecordArgs& args) {
 
   std::unique_ptr<rover::bridge_app::LiveSession> live;
   if (args.live) {
-    auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.dds);
+    auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.selection.dds);
     if (!started.ok()) {
       std::fprintf(stderr, "rover-bridge record --live: %s\n", started.status().message().c_str());
       return started.status().code() == rover::StatusCode::kInvalidArgument ? kExitUsage : kExitRuntime;
@@ -130,7 +129,7 @@ int RunRecord(const RecordArgs& args) {
     options.observer = live->observer();
     std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
   }
-  auto participant = MakeParticipant(args.dds, "rover-bridge-record", /*disabled=*/true);
+  auto participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
   if (!participant) return kExitRuntime;
   auto created = rover::record::Recorder::Create(*participant, options);
   if (!created.ok()) {
@@ -194,15 +193,13 @@ int RunRecord(const RecordArgs& args) {
 // The flags fill the player's own options; only the topic patterns need a step (the
 // filter is built from both lists once they are parsed).
 struct PlayArgs {
-  DdsOptions dds;
+  TopicSelection selection;
   rover::play::PlayerOptions player;
-  std::vector<std::string> topics;
-  std::vector<std::string> exclude;
 };
 
 int RunPlay(const PlayArgs& args) {
   rover::play::PlayerOptions options = args.player;
-  options.filter = rover::record::TopicFilter(args.topics, args.exclude);
+  options.filter = args.selection.Filter();
   {
     // Check the file before DDS starts: a bad path fails fast and clearly.
     rover::mcap::Reader probe;
@@ -213,7 +210,7 @@ int RunPlay(const PlayArgs& args) {
       return kExitRuntime;
     }
   }
-  auto participant = MakeParticipant(args.dds, "rover-bridge-play");
+  auto participant = MakeParticipant(args.selection.dds, "rover-bridge-play");
   if (!participant) return kExitRuntime;
   auto created = rover::play::Player::Create(*participant, options);
   if (!created.ok()) {
@@ -346,10 +343,8 @@ int RunRecover(const std::string& input, std::string output) {
 // The option tables of the subcommands: each fills its own arguments.
 CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
   auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
-  AddDdsOptions(record, &a->dds);
+  rover::bridge_app::AddTopicSelection(record, &a->selection, "record");
   record->add_option("-o,--output", a->output, "output file (default rover_<date>_<time>.mcap)");
-  record->add_option("--topic", a->topics, "record only topics matching (wildcards * ?), repeatable");
-  record->add_option("--exclude", a->exclude, "never record topics matching, repeatable");
   record->add_option("--compression", a->compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   record
@@ -378,15 +373,13 @@ CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
 
 CLI::App* AddPlayCommand(CLI::App& app, PlayArgs* a) {
   auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
-  AddDdsOptions(play, &a->dds);
+  rover::bridge_app::AddTopicSelection(play, &a->selection, "play");
   play->add_option("file", a->player.input_path, "MCAP file")->required();
   play->add_option("--rate", a->player.rate, "speed factor (2 = twice as fast)")
       ->check(CLI::Range(0.001, 1000.0));
   play->add_option("--start-offset", a->player.start_offset_s, "[s] skip this much of the start")
       ->check(CLI::NonNegativeNumber);
   play->add_flag("--loop", a->player.loop, "repeat until Ctrl-C");
-  play->add_option("--topic", a->topics, "play only topics matching (wildcards * ?), repeatable");
-  play->add_option("--exclude", a->exclude, "never play topics matching, repeatable");
   play->add_option("--wait-subscribers", a->player.wait_subscribers,
                    "wait until every topic has this many subscribers before starting")
       ->check(CLI::NonNegativeNumber);
@@ -398,10 +391,8 @@ CLI::App* AddPlayCommand(CLI::App& app, PlayArgs* a) {
 }
 
 struct LiveCommandArgs {
-  DdsOptions dds;
+  TopicSelection selection;
   rover::bridge_app::LiveArgs live;
-  std::vector<std::string> topics;
-  std::vector<std::string> exclude;
   double duration_s = 0.0;
   double progress_s = 5.0;
 };
@@ -409,10 +400,8 @@ struct LiveCommandArgs {
 CLI::App* AddLiveCommand(CLI::App& app, LiveCommandArgs* a) {
   auto* live =
       app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
-  AddDdsOptions(live, &a->dds);
+  rover::bridge_app::AddTopicSelection(live, &a->selection, "serve");
   rover::bridge_app::AddLiveOptions(live, &a->live, /*for_record=*/false);
-  live->add_option("--topic", a->topics, "serve only topics matching (wildcards * ?), repeatable");
-  live->add_option("--exclude", a->exclude, "never serve topics matching, repeatable");
   live->add_option("--duration", a->duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   live->add_option("--progress-interval", a->progress_s,
@@ -489,8 +478,8 @@ int main(int argc, char** argv) {
   }
   if (*live) {
     InstallSignalHandlers();
-    return rover::bridge_app::RunLive(live_args.live, live_args.dds, live_args.topics, live_args.exclude,
-                                      live_args.duration_s, live_args.progress_s, g_stop);
+    return rover::bridge_app::RunLive(live_args.live, live_args.selection, live_args.duration_s,
+                                      live_args.progress_s, g_stop);
   }
   if (*info) return RunInfo(file_args.info_path, file_args.info_json);
   if (*recover) return RunRecover(file_args.recover_in, file_args.recover_out);
