@@ -7,6 +7,7 @@ target_include_directories(rover_units INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURR
 # rover::common: the one logger, clocks (injectable), small shared helpers.
 # No DDS, no OpenCV: every layer may depend on it.
 add_library(rover_common
+  src/atomic_file.cpp
   src/log.cpp
   src/clock.cpp
   src/stats.cpp
@@ -32,5 +33,6 @@ add_library(rover::cli_config ALIAS rover_cli_config)
 target_link_libraries(rover_cli_config INTERFACE rover::common CLI11::CLI11)
 
 rover_cc_test(NAME common_test
-  SOURCES test/clock_test.cpp test/stats_test.cpp test/status_test.cpp test/toml_config_test.cpp
+  SOURCES test/atomic_file_test.cpp test/clock_test.cpp test/stats_test.cpp test/status_test.cpp
+    test/toml_config_test.cpp
   LIBS rover::common rover::toml_config)

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
+#include "rover/common/atomic_file.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/idl/topics.hpp"
@@ -13,29 +13,6 @@ namespace rover::op::app {
 namespace {
 
 namespace db = rover::dashboard;
-
-bool WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      *error = "cannot write " + tmp;
-      return false;
-    }
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) {
-      *error = "write failed: " + tmp;
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    *error = "cannot rename " + tmp + ": " + ec.message();
-    return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -132,12 +109,13 @@ void DashboardOutput::RenderAndEmit(bool snapshot, bool video, bool frame, const
   const int64_t now_wall = clock.WallNs();
   CopyInput(clock.MonotonicNs(), now_wall);
   const cv::Mat& image = renderer_.Render(input_);
-  std::string error;
   if (snapshot) {
     const auto png = db::EncodePng(image, config_.dashboard.png_compression);
     const std::string path = namer_.Next(now_wall, "png", tag);
-    if (png.empty() || !WriteFileAtomically(path, png, &error)) {
-      ROVER_LOG_ERROR("snapshot: {}", png.empty() ? "PNG encode failed" : error);
+    const Status written =
+        png.empty() ? Status(StatusCode::kInternal, "PNG encode failed") : WriteFileAtomically(path, png);
+    if (!written.ok()) {
+      ROVER_LOG_ERROR("snapshot: {}", written.message());
     } else {
       ++snapshots_;
       if (!tag.empty()) ROVER_LOG_INFO("snapshot ({}): {}", tag, path);

@@ -12,10 +12,12 @@
 // error (DDS, device, no vehicle, e-stop not acknowledged), 2 usage or
 // configuration error (flags, config file, malformed mission file).
 #include <csignal>
+#include <cstdio>
 #include <exception>
 
 #include "app_state.hpp"
 #include "options.hpp"
+#include "rover/common/cli_config.hpp"
 #include "rover/common/log.hpp"
 #include "run.hpp"
 
@@ -56,8 +58,12 @@ int main(int argc, char** argv) {
   if (const auto code = app::ParseCommandLine(argc, argv, &config, &options)) return *code;
   std::optional<rover::input::Mission> mission;
   if (options.source == app::Source::kMission) {
-    mission = app::LoadMission(options.mission_file);
-    if (!mission) return 2;
+    auto loaded = app::LoadMission(options.mission_file);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "rover-operator: %s\n", loaded.status().message().c_str());
+      return rover::cli::kExitUsage;
+    }
+    mission = std::move(loaded).value();
   }
   rover::log::Init("rover-operator", options.log_level);
   app::InstallSignalHandlers();

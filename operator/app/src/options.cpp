@@ -128,23 +128,20 @@ std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* confi
   return std::nullopt;
 }
 
-std::optional<rover::input::Mission> LoadMission(const std::string& path) {
+Result<rover::input::Mission> LoadMission(const std::string& path) {
   std::string text;
   if (!ReadWholeFile(path, &text)) {
-    std::fprintf(stderr, "rover-operator: cannot read mission file '%s'\n", path.c_str());
-    return std::nullopt;
+    return Status(StatusCode::kNotFound, "cannot read mission file '" + path + "'");
   }
   auto parsed = rover::input::ParseMission(text);
   if (!parsed.ok()) {
-    // One bad line per line of the message, each printed after the file's name.
-    std::fprintf(stderr, "rover-operator: %s: malformed mission:\n", path.c_str());
+    // One bad line per line of the message, each after the file's name.
+    std::string message = path + ": malformed mission:";
     std::istringstream lines(parsed.status().message());
-    for (std::string line; std::getline(lines, line);) {
-      std::fprintf(stderr, "%s: %s\n", path.c_str(), line.c_str());
-    }
-    return std::nullopt;
+    for (std::string line; std::getline(lines, line);) message += "\n" + path + ": " + line;
+    return Status(parsed.status().code(), message);
   }
-  return std::move(parsed).value();
+  return parsed;
 }
 
 }  // namespace rover::op::app

@@ -15,8 +15,9 @@ namespace rover::op::app {
 [[nodiscard]] std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* config,
                                                   Options* options);
 
-/// Reads and parses --mission FILE; errors (line-numbered) go to stderr and
-/// the result is empty (exit 2).
-[[nodiscard]] std::optional<rover::input::Mission> LoadMission(const std::string& path);
+/// Reads and parses --mission FILE. kNotFound for a file that cannot be read; a
+/// malformed mission's message has one line per bad line, each after the file's name
+/// (both exit 2).
+[[nodiscard]] Result<rover::input::Mission> LoadMission(const std::string& path);
 
 }  // namespace rover::op::app
