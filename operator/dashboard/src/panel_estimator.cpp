@@ -1,6 +1,9 @@
 // The estimator panel: passive joints and contact angles with their 1-sigma,
 // per-pod slip, and whether the vehicle drives degraded on an uncertain
 // estimate.
+#include <algorithm>
+#include <string_view>
+
 #include "frame.hpp"
 
 namespace rover::dashboard {
@@ -21,6 +24,23 @@ constexpr double kWarnSigmaDeg = 3.0;  ///< a 1-sigma above this is drawn in the
 constexpr int kBadgeWidth = 226;
 constexpr int kBadgeHeight = 20;
 constexpr int kBadgeTop = 4;
+// The bottom line: |B|min, cond(D), then the SINGULAR and SLIPPING flags. Each item
+// starts at its column, or kItemGap after the text before it when that text is wider
+// than its column allows: a large cond(D) (near a singular configuration, exactly when
+// SINGULAR shows) pushes the flags right instead of running under them.
+constexpr double kBottomScale = 0.42;
+constexpr double kFlagScale = 0.45;
+constexpr int kFlagThickness = 1;
+constexpr int kBMinValueColumn = 55;
+constexpr int kConditionLabelColumn = 125;
+constexpr int kConditionValueColumn = 190;
+constexpr int kSingularColumn = 250;
+constexpr int kSlippingColumn = 340;
+constexpr int kItemGap = 10;           ///< [px] least space between two items of the bottom line
+constexpr int kBottomTextHeight = 12;  ///< [px] above the baseline, for Layout's rectangles
+/// A bottom-line number at or above this is shown with three significant digits
+/// ("1.2e+06"): the fixed form of a near-singular cond(D) would take a dozen digits.
+constexpr double kFixedFormLimit = 1e5;
 }  // namespace
 
 void DashboardRenderer::Frame::EstimatorPanel() {
@@ -105,13 +125,38 @@ void DashboardRenderer::Frame::EstimatorPanel() {
     }
   }
   const int y = r.y + r.height - kBottomInset;
-  Text("|B|min", {x0, y}, 0.42, kDim);
-  Value("b_min_abs", s_.b_min_abs, 3, "", {x0 + 55, y}, 0.42);
-  Text("cond(D)", {x0 + 125, y}, 0.42, kDim);
-  Value("d_condition", s_.d_condition, 1, "", {x0 + 190, y}, 0.42);
-  if (s_.singular) Text("SINGULAR", {x0 + 250, y}, 0.45, kBad, 1);
+  int line_end = x0 - kItemGap;  // right end of the last item drawn on the bottom line
+  const auto item = [&](std::string_view text, int column, double scale, const cv::Scalar& color,
+                        int thickness = 1) {
+    const int x = std::max(x0 + column, line_end + kItemGap);
+    Text(text, {x, y}, scale, color, thickness);
+    const int width = glyphs_.Width(text, scale, thickness);
+    line_end = x + width;
+    return cv::Rect(x, y - kBottomTextHeight, width, kBottomTextHeight);
+  };
+  const auto number = [&](const char* label, double v, int decimals, int column) {
+    if (!Ok(v)) {
+      MarkNoData(label);
+      return item("no data", column, kBottomScale, kNoDataColor);
+    }
+    TextBuf t;
+    if (v >= kFixedFormLimit) {
+      t.Sci(v);
+    } else {
+      t.Fixed(v, decimals);
+    }
+    return item(t, column, kBottomScale, kText);
+  };
+  item("|B|min", 0, kBottomScale, kDim);
+  number("b_min_abs", s_.b_min_abs, 3, kBMinValueColumn);
+  item("cond(D)", kConditionLabelColumn, kBottomScale, kDim);
+  layout_.condition_value = number("d_condition", s_.d_condition, 1, kConditionValueColumn);
+  layout_.singular_label = cv::Rect();
+  if (s_.singular) {
+    layout_.singular_label = item("SINGULAR", kSingularColumn, kFlagScale, kBad, kFlagThickness);
+  }
   if (c.pod_slipping[0] || c.pod_slipping[1] || c.pod_slipping[2]) {
-    Text("SLIPPING", {x0 + 340, y}, 0.45, kBad, 1);
+    item("SLIPPING", kSlippingColumn, kFlagScale, kBad, kFlagThickness);
   }
 }
 

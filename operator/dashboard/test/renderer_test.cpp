@@ -482,6 +482,31 @@ TEST(EstimateConfidence, SlipAndSigmaNumbersChangeTheTextPanel) {
   EXPECT_TRUE(Contains(renderer.no_data_fields(), "rear.slip"));
 }
 
+// The bottom line of the estimator panel: however large cond(D) gets near a singular
+// configuration, its value ends before the SINGULAR flag starts, and both stay inside
+// the panel.
+TEST(EstimatorPanel, LargeConditionNumberLeavesTheSingularFlagClear) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.state.singular = true;
+  in.state.confidence.pod_slipping = {true, true, true};
+  DashboardRenderer renderer;
+  for (const double condition : {4.2, 99999.9, 1.2e6, 3.4e17, 1e300}) {
+    in.state.d_condition = condition;
+    renderer.Render(in);
+    const Layout& l = renderer.layout();
+    ASSERT_FALSE(l.singular_label.empty()) << condition;
+    EXPECT_TRUE((l.condition_value & l.singular_label).empty())
+        << condition << ": value " << l.condition_value << ", flag " << l.singular_label;
+    EXPECT_GE(l.singular_label.x - (l.condition_value.x + l.condition_value.width), 8) << condition;
+    EXPECT_TRUE((l.condition_value & l.estimator_panel) == l.condition_value) << condition;
+    EXPECT_TRUE((l.singular_label & l.estimator_panel) == l.singular_label) << condition;
+  }
+  in.state.singular = false;
+  renderer.Render(in);
+  EXPECT_TRUE(renderer.layout().singular_label.empty());
+}
+
 }  // namespace
 }  // namespace rover::dashboard
 

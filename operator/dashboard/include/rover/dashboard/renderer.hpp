@@ -66,6 +66,10 @@ struct Layout {
   /// The "DEGRADED: uncertain estimate" badge (empty when the estimate is not
   /// uncertain).
   cv::Rect uncertain_badge;
+  /// The estimator panel's cond(D) value and SINGULAR flag (empty when not singular),
+  /// from the baseline up by the text height.
+  cv::Rect condition_value;
+  cv::Rect singular_label;
   /// Strings drawn in a font size the glyph cache does not hold (drawn in
   /// the nearest size it does); 0 unless a panel uses a new size.
   int uncached_text = 0;
