@@ -63,6 +63,12 @@ int ExitCodeFor(const Status& status) {
     case StatusCode::kInvalidArgument:
     case StatusCode::kNotFound:
     case StatusCode::kParseError: return 2;
+    // Everything else is the machine's failure, not the user's: kUnavailable (DDS, a
+    // device), kIoError, and kInternal, which includes running out of memory while
+    // the terrain parses (sim::ParseTerrain). The parser bounds every course (length,
+    // height, stair count), so no valid-looking file can ask for that much memory: the
+    // same file may load on the next try, and exit code 2 would wrongly tell the user
+    // to change the configuration. A resource failure is a runtime failure: 1.
     default: return 1;
   }
 }

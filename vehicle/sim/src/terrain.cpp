@@ -322,7 +322,10 @@ Result<TerrainCourse> ParseTerrain(std::string_view text, std::string_view sourc
   try {
     Builder builder(source_name);
     return builder.Run(text);
-  } catch (const std::exception& e) {  // only std::bad_alloc is possible here
+  } catch (const std::exception& e) {
+    // Only std::bad_alloc is possible here, and the course limits above keep a file
+    // from asking for it: a resource failure of the machine, hence kInternal (rover-
+    // vehicle exits 1 for it, not 2 as for a malformed file; vehicle::ExitCodeFor).
     return Status(StatusCode::kInternal, std::string(source_name) + ": " + e.what());
   }
 }
