@@ -32,19 +32,16 @@ if(TARGET bridge_slow_test)
 endif()
 
 # rover-bridge live with a real rover-vehicle and the Node Foxglove WebSocket client
-# (tests/interop/ws_client). About 85 s; real-time loops, hence the stack lock.
-rover_cc_test(NAME live_test
+# (tests/interop/ws_client). About 85 s; a stack test (rover_stack_test,
+# cmake/RoverTesting.cmake: label integration, the rover_stack lock for its real-time loops).
+rover_stack_test(NAME live_test
   SOURCES live_test.cpp
   LIBS rover::test_support nlohmann_json::nlohmann_json
-  LABELS integration
   TIMEOUT 300
-  RESOURCE_LOCK rover_stack)
+  USES rover_bridge)
 if(TARGET live_test)
   target_compile_definitions(live_test PRIVATE
-    ROVER_BRIDGE_EXE="$<TARGET_FILE:rover_bridge>"
-    ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
     ROVER_WS_CLIENT_DIR="${CMAKE_SOURCE_DIR}/tests/interop/ws_client")
-  add_dependencies(live_test rover_bridge rover_vehicle)
   # nlohmann::json's string accessors trip GCC 12's -Wnull-dereference after inlining
   # (a false positive inside the header).
   target_compile_options(live_test PRIVATE -Wno-null-dereference)

@@ -55,7 +55,7 @@ class LiveTest : public ::testing::Test {
 
   // Starts the bridge on a free port (--port 0) and reads the URL it prints.
   void StartBridge(std::vector<std::string> extra) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE,        "live",   "--domain",
+    std::vector<std::string> argv = {ROVER_BRIDGE_BIN,        "live",   "--domain",
                                      std::to_string(domain_), "--port", "0",
                                      "--progress-interval",   "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -337,9 +337,9 @@ TEST_F(LiveTest, MaxClientsAndOptionErrors) {
   EXPECT_GT(j["stats"]["rt/rover/bridge/live"]["count"].get<int>(), 0) << j.dump(1);  // status topic decodes
 
   for (const auto& args : std::vector<std::vector<std::string>>{{"--allow-publish", "rt/rover/state"},
-                                                                {"--tls-cert", ROVER_BRIDGE_EXE},
+                                                                {"--tls-cert", ROVER_BRIDGE_BIN},
                                                                 {"--address", "not-an-address"}}) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE,        "live",   "--domain",
+    std::vector<std::string> argv = {ROVER_BRIDGE_BIN,        "live",   "--domain",
                                      std::to_string(domain_), "--port", "0"};
     argv.insert(argv.end(), args.begin(), args.end());
     auto p = Process::Start(argv);
@@ -372,7 +372,7 @@ TEST_F(LiveTest, VanishedTopicsAreUnadvertised) {
 TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
   StartVehicle();
   const std::string mcap = Temp("live.mcap");
-  std::vector<std::string> argv = {ROVER_BRIDGE_EXE,
+  std::vector<std::string> argv = {ROVER_BRIDGE_BIN,
                                    "record",
                                    "--domain",
                                    std::to_string(domain_),
@@ -394,7 +394,7 @@ TEST_F(LiveTest, RecordLiveServesAndRecordsTheScene) {
   const auto code = bridge_->Wait(30s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << bridge_->LogTail();
-  auto info = Process::Start({ROVER_BRIDGE_EXE, "info", mcap, "--json"});
+  auto info = Process::Start({ROVER_BRIDGE_BIN, "info", mcap, "--json"});
   ASSERT_TRUE(info);
   EXPECT_EQ(info->Wait(30s).value_or(-1), 0) << info->LogTail();
   const std::string text = rover::testing::ReadFile(info->log_path());
