@@ -54,16 +54,24 @@ std::string OpenSslError() {
   return buffer;
 }
 
-bool ReadFile(const std::string& path, std::string* text, std::string* why) {
+/// The file's bytes, or kIoError saying why not ("missing (No such file or
+/// directory)"); the caller puts the path before it (Annotate) or beside it (Problem).
+Result<std::string> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    *why = std::string(errno == ENOENT ? "missing" : "unreadable") + " (" + std::strerror(errno) + ")";
-    return false;
+    return Status(StatusCode::kIoError, std::string(errno == ENOENT ? "missing" : "unreadable") + " (" +
+                                            std::strerror(errno) + ")");
   }
   std::ostringstream s;
   s << in.rdbuf();
-  *text = s.str();
-  return true;
+  return s.str();
+}
+
+/// The Result with "prefix: " before its message when it holds none.
+template <class T>
+Result<T> Annotated(Result<T> result, const std::string& prefix) {
+  if (!result.ok()) return Annotate(result.status(), prefix);
+  return result;
 }
 
 /// Writes atomically enough for a keystore (write, then rename); `mode` is applied
@@ -113,12 +121,12 @@ KeyPtr ParseKey(const std::string& pem) {
 
 /// Loads a certificate; nullptr with a Problem for `path` appended.
 CertPtr LoadCert(const std::string& path, std::vector<Problem>* problems) {
-  std::string text, why;
-  if (!ReadFile(path, &text, &why)) {
-    problems->push_back({path, why});
+  const auto text = ReadFile(path);
+  if (!text.ok()) {
+    problems->push_back({path, text.status().message()});
     return nullptr;
   }
-  auto cert = ParseCert(text);
+  auto cert = ParseCert(*text);
   if (!cert) problems->push_back({path, "not a PEM certificate: " + OpenSslError()});
   return cert;
 }
@@ -233,12 +241,12 @@ StorePtr StoreWith(X509* ca, int64_t now_unix_s) {
 /// Verifies an S/MIME document against the permissions CA; its content on success.
 bool VerifySmime(const std::string& path, X509* ca, int64_t now_unix_s, std::string* content,
                  std::vector<Problem>* problems) {
-  std::string text, why;
-  if (!ReadFile(path, &text, &why)) {
-    problems->push_back({path, why});
+  const auto text = ReadFile(path);
+  if (!text.ok()) {
+    problems->push_back({path, text.status().message()});
     return false;
   }
-  auto in = MemBio(text);
+  auto in = MemBio(*text);
   BIO* raw_data = nullptr;
   Pkcs7Ptr p7(SMIME_read_PKCS7(in.get(), &raw_data));
   BioPtr data(raw_data);
@@ -318,13 +326,15 @@ struct Ca {
 Status LoadCa(const std::string& keystore, const std::string& which, Ca* ca) {
   const std::string cert_path = keystore + "/public/" + which + ".cert.pem";
   const std::string key_path = keystore + "/private/" + which + ".key.pem";
-  std::string text, why;
-  if (!ReadFile(cert_path, &text, &why))
-    return Status(StatusCode::kIoError, cert_path + ": " + why + " (run rover-keystore init)");
-  ca->cert = ParseCert(text);
+  const auto cert_text = ReadFile(cert_path);
+  if (!cert_text.ok()) {
+    return Status(cert_text.status().code(),
+                  cert_path + ": " + cert_text.status().message() + " (run rover-keystore init)");
+  }
+  ca->cert = ParseCert(*cert_text);
   if (!ca->cert) return Status(StatusCode::kParseError, cert_path + ": not a PEM certificate");
-  if (!ReadFile(key_path, &text, &why)) return Status(StatusCode::kIoError, key_path + ": " + why);
-  ca->key = ParseKey(text);
+  ROVER_ASSIGN_OR_RETURN(const std::string key_text, Annotated(ReadFile(key_path), key_path));
+  ca->key = ParseKey(key_text);
   if (!ca->key) return Status(StatusCode::kParseError, key_path + ": not a PEM private key");
   return Status::Ok();
 }
@@ -338,8 +348,7 @@ Status MakeDirs(const std::string& dir, mode_t mode) {
 }
 
 Status CopyInto(const std::string& from, const std::string& to) {
-  std::string text, why;
-  if (!ReadFile(from, &text, &why)) return Status(StatusCode::kIoError, from + ": " + why);
+  ROVER_ASSIGN_OR_RETURN(const std::string text, Annotated(ReadFile(from), from));
   return WriteFile(to, text, 0644);
 }
 
@@ -367,12 +376,11 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
   auto identity_ca = LoadCert(f.identity_ca, &problems);
   auto cert = LoadCert(f.cert, &problems);
   auto permissions_ca = LoadCert(f.permissions_ca, &problems);
-  std::string key_text, why;
   KeyPtr key;
-  if (!ReadFile(f.key, &key_text, &why)) {
-    problems.push_back({f.key, why});
+  if (const auto key_text = ReadFile(f.key); !key_text.ok()) {
+    problems.push_back({f.key, key_text.status().message()});
   } else {
-    key = ParseKey(key_text);
+    key = ParseKey(*key_text);
     // Never echo the key's content, only that it did not parse.
     if (!key) problems.push_back({f.key, "not a PEM private key (or encrypted)"});
   }
@@ -615,8 +623,7 @@ Status ResignGovernance(const std::string& keystore) {
   Ca ca;
   if (auto s = LoadCa(keystore, "permissions_ca", &ca); !s.ok()) return s;
   const std::string xml_path = keystore + "/enclaves/governance.xml";
-  std::string xml, why;
-  if (!ReadFile(xml_path, &xml, &why)) return Status(StatusCode::kIoError, xml_path + ": " + why);
+  ROVER_ASSIGN_OR_RETURN(const std::string xml, Annotated(ReadFile(xml_path), xml_path));
   std::string signed_text;
   if (!SignSmime(xml, ca.cert.get(), ca.key.get(), &signed_text)) {
     return Status(StatusCode::kInternal, xml_path + ": cannot sign: " + OpenSslError());

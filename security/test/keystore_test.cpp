@@ -58,6 +58,26 @@ class Keystore : public ::testing::Test {
   int64_t now_ = 0;
 };
 
+// A keystore without its CAs: the error names the file, why it cannot be read, and
+// what to do; nothing is created.
+TEST_F(Keystore, MissingCaFilesNameTheFileAndTheCure) {
+  const fs::path empty = dir_ / "not_initialised";
+  fs::create_directories(empty);
+  const Status no_cert = Create(empty.string(), "operator", "operator", Valid());
+  ASSERT_FALSE(no_cert.ok());
+  EXPECT_EQ(no_cert.code(), StatusCode::kIoError);
+  EXPECT_EQ(no_cert.message(), (empty / "public" / "identity_ca.cert.pem").string() +
+                                   ": missing (No such file or directory) (run rover-keystore init)");
+  EXPECT_FALSE(fs::exists(empty / "enclaves"));
+  // The certificate present, its key gone.
+  fs::remove(dir_ / "private" / "permissions_ca.key.pem");
+  const Status no_key = ResignGovernance(dir_.string());
+  ASSERT_FALSE(no_key.ok());
+  EXPECT_EQ(no_key.code(), StatusCode::kIoError);
+  EXPECT_EQ(no_key.message(),
+            (dir_ / "private" / "permissions_ca.key.pem").string() + ": missing (No such file or directory)");
+}
+
 TEST_F(Keystore, CreatedEnclaveVerifiesAndHasTheSros2Layout) {
   ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
   const auto f = EnclavePaths(dir_.string(), "/operator");
