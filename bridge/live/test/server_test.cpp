@@ -30,8 +30,9 @@ TEST(ServerStart, BadOptionsAreInvalidArguments) {
   const auto not_publishable = Server::Start(state, nullptr);
   ASSERT_FALSE(not_publishable.ok());
   EXPECT_EQ(not_publishable.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(not_publishable.status().message(),
-            "--allow-publish rt/rover/state: clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
+  EXPECT_EQ(
+      not_publishable.status().message(),
+      "--allow-publish rt/rover/state: clients may only publish on rt/cmd_vel, rt/rover/cmd, rt/rover/estop");
 
   ServerOptions no_clients = Loopback();
   no_clients.max_clients = 0;
@@ -62,7 +63,8 @@ TEST(ServerStart, AnUnreadableCertificateNamesTheFile) {
   const auto started = Server::Start(tls, nullptr);
   ASSERT_FALSE(started.ok());
   EXPECT_EQ(started.status().code(), StatusCode::kPermissionDenied);
-  EXPECT_EQ(started.status().message().rfind("cannot load the TLS certificate /nonexistent/cert.pem: ", 0), 0u)
+  EXPECT_EQ(started.status().message().rfind("cannot load the TLS certificate /nonexistent/cert.pem: ", 0),
+            0u)
       << started.status().message();
 }
 
@@ -74,8 +76,9 @@ TEST(ServerStart, APortInUseIsUnavailable) {
   const auto second = Server::Start(same, nullptr);
   ASSERT_FALSE(second.ok()) << "two servers listen on port " << same.port;
   EXPECT_EQ(second.status().code(), StatusCode::kUnavailable);
-  EXPECT_EQ(second.status().message().rfind("cannot listen on 127.0.0.1:" + std::to_string(same.port) + ": ", 0),
-            0u)
+  EXPECT_EQ(
+      second.status().message().rfind("cannot listen on 127.0.0.1:" + std::to_string(same.port) + ": ", 0),
+      0u)
       << second.status().message();
   (*first)->Stop();
 }
