@@ -19,11 +19,15 @@ rover_cc_benchmark(NAME estimator_bench
   SOURCES bench/estimator_bench.cpp
   LIBS rover::estimator rover::sim)
 
-# Closed loop with the kineto-static model: only this test links rover::model (the
-# estimator library stays independent of it).
+# Closed loop with the kineto-static model and the vehicle's own control step
+# (rover::vehicle_core's VehicleCycle, config/vehicle.toml): only this test links them
+# (the estimator library stays independent of both).
 rover_cc_test(NAME estimator_closed_loop_test
   SOURCES test/estimator_closed_loop_test.cpp
-  LIBS rover::estimator rover::sim rover::model rover::control)
+  LIBS rover::estimator rover::sim rover::model rover::control rover::vehicle_core)
+if(TARGET estimator_closed_loop_test)
+  target_compile_definitions(estimator_closed_loop_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # Separate executable: it replaces the global operator new/delete to count allocations.
 rover_cc_test(NAME estimator_alloc_test

@@ -37,6 +37,7 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.inverse_b_damping, defaults.inverse_b_damping);
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_enter_rad, defaults.estimate_uncertain_enter_rad);
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_exit_rad, defaults.estimate_uncertain_exit_rad);
+  EXPECT_EQ(config.control.uncertain_limit_scale, defaults.control.uncertain_limit_scale);
   EXPECT_EQ(Error(ValidateVehicleConfig(config)), "");
 }
 
@@ -45,11 +46,13 @@ TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
   std::string error;
   const auto good = Write("vehicle_wheels.toml",
                           "[command]\nwheel_accel_limit_radps2 = 20\ninverse_b_damping = 0.05\n"
-                          "estimate_uncertain_enter_deg = 12\nestimate_uncertain_exit_deg = 6\n");
+                          "estimate_uncertain_enter_deg = 12\nestimate_uncertain_exit_deg = 6\n"
+                          "estimate_uncertain_limit_scale = 0.5\n");
   ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
   EXPECT_EQ(config.wheel_shaper.wheel_accel_limit_radps2, 20.0);
   EXPECT_EQ(config.inverse_b_damping, 0.05);
   EXPECT_NEAR(config.estimate_uncertain_enter_rad, rover::DegToRad(12.0), 1e-15);
+  EXPECT_EQ(config.control.uncertain_limit_scale, 0.5);
   const auto bad = Write("vehicle_wheels_bad.toml", "[command]\ninverse_b_damping = 2\n");
   error = Error(LoadVehicleConfigFile(bad, &config));
   EXPECT_FALSE(error.empty());

@@ -102,13 +102,14 @@ class ScriptedSource final : public ConfigurationSource {
 };
 
 // An uncertain estimate (largest gamma sigma above 10 deg) drives degraded (limits x
-// 0.3), with hysteresis: it stays degraded until the sigma is below 5 deg, then for
+// the uncertain scale), with hysteresis: it stays degraded until the sigma is below 5 deg, then for
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleConfig config = TestVehicleConfig();
   config.estimate_uncertain_enter_rad = rover::DegToRad(10.0);  // off by default
   config.estimate_uncertain_exit_rad = rover::DegToRad(5.0);
   config.control.degraded_limit_scale = 0.3;
+  config.control.uncertain_limit_scale = 0.2;  // its own scale, not the singular one
   config.control.degraded_hold_s = 0.3;
   ManualClock clock;
   auto src = std::make_unique<ScriptedSource>();
@@ -139,7 +140,9 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   for (int i = 0; i < 100; ++i) count(tick(i % 2 == 0 ? 7.0 : 11.0));
   EXPECT_TRUE(cycle.uncertain());
   EXPECT_EQ(last, control::Mode::kDegraded);
-  EXPECT_LE(tick(7.0).limited[control::kVx], 0.3 * 1.0 + 1e-9);  // vx max 1.0 x 0.3
+  // vx max 1.0 x the uncertain scale 0.2 (decelerating at 1.5 m/s^2 from 0.6 m/s: 0.27 s).
+  for (int i = 0; i < 30; ++i) count(tick(7.0));
+  EXPECT_NEAR(tick(7.0).limited[control::kVx], 0.2 * 1.0, 1e-9);
   // Below the exit threshold: after the hold it drives at full limits again.
   for (int i = 0; i < 100; ++i) count(tick(4.0));
   EXPECT_FALSE(cycle.uncertain());

@@ -232,7 +232,9 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
       last_singular_mono_ns_ >= 0 && NsToS(now_mono - last_singular_mono_ns_) < config_.degraded_hold_s;
   TwistLimits limits = config_.limits;
   if (degraded) {
-    for (auto& axis : limits.axes) axis.max_abs *= config_.degraded_limit_scale;
+    const double scale =
+        degraded_by_uncertainty_ ? config_.uncertain_limit_scale : config_.degraded_limit_scale;
+    for (auto& axis : limits.axes) axis.max_abs *= scale;
   }
 
   Twist target = Twist::Zero();

@@ -75,6 +75,8 @@ void Estimator::Reset() {
   slip_ = {0.0, 0.0, 0.0};
   slipping_ = {false, false, false};
   gamma_sigma_ = {0.5, 0.5, 0.5};
+  common_var_m2ps2_ = 0.0;
+  gamma_sigma_init_ = false;
   gamma_ = {0.0, 0.0, 0.0};
   eps_ = {0.0, 0.0, 0.0};
   central_contact_ = true;
@@ -499,6 +501,25 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
 // on its wheel-centre path whatever the wheels slip, so v_Cj = v_O + a_j is along the
 // path's tangent; with v_O from the IMU (fused with the wheel speeds of the pods that
 // do not slip), every moving pod's path direction is the direction of v_O + a_j.
+namespace {
+// The reported gamma 1-sigma with the inertial velocity (docs/ESTIMATOR.md "Slip and
+// uncertainty"). The vertical velocity (the common rotation of every axle's path) is
+// observed only by the level anchor and at rest; the wheel speeds, whose slip inside the
+// slip gate is correlated over seconds, are not counted for it. Its variance grows at
+// the drift measured while no anchor holds (0.02-0.04 m/s per second: accelerometer bias
+// and the slip that the wheel fusion lets through) ...
+constexpr double kCommonDriftVar = 0.03 * 0.03;  // [m^2/s^3]
+// ... from the zero-velocity update's sigma at rest.
+constexpr double kCommonRestVar = 0.003 * 0.003;  // [m^2/s^2]
+// The axle speed a direction is judged at: a velocity error e turns the path direction
+// by e / speed, but the slip that the model's rates on it cause is about e whatever the
+// speed, so below this speed (a start, the degraded speed) slowing down would only
+// raise the figure, not the error the vehicle can act on.
+constexpr double kSigmaSpeedFloorMps = 0.15;
+// Peak hold of the figure (decay time constant) so that it does not flicker per sample.
+constexpr double kSigmaHoldS = 0.3;
+}  // namespace
+
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
   if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
@@ -527,6 +548,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
     Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
     acc_lp_.setZero();
+    common_var_m2ps2_ = Pi_(1, 1);
     inertial_init_ = true;
   } else if (dt > 0.0) {
     // Gyro-propagated attitude: no accelerometer in the short term, so that neither an
@@ -559,6 +581,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     Pi_(1, 1) += qa;
     Pi_(2, 2) += qb;
     Pi_(3, 3) += qb;
+    common_var_m2ps2_ += kCommonDriftVar * dt;
   }
   // Scalar Kalman update of the filter with h = H x.
   auto correct = [&](const Vec4& H, double nu, double r2) {
@@ -590,6 +613,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       H(i) = 1.0;
       correct(H, -xi_(i), r2);
     }
+    common_var_m2ps2_ = kCommonRestVar;
     slip_ = {0.0, 0.0, 0.0};
     slipping_ = {false, false, false};
   } else {
@@ -657,6 +681,9 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       Vec4 H = Vec4::Zero();
       H.head<2>() = n;
       correct(H, -dn, ra);
+      // The same information on the common rotation alone (n.y of it is vertical).
+      const double r_up = ra / std::max(1e-3, n.y() * n.y());
+      common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
     }
   }
   if (dt > 0.0) {
@@ -688,15 +715,24 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     if (speed > std::max(v_min, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
     const double meas = Wrap(elev[j] - eps_[j]);
     {
-      const double sv = sig_n + (slipping_[j] ? 0.02 : 0.005);
-      const double inst = std::hypot(0.01, std::min(1.0, sv / std::max(0.05, speed)));
-      const double decay = std::exp(-dt_g / 0.5);
-      gamma_sigma_[j] = std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst);
+      // Across the path: the common rotation's uncertainty (vertical velocity, projected
+      // on the path normal), the filter's forward-velocity uncertainty (which turns a
+      // steep path: a pod on a riser), and a margin. Not the filter's full covariance:
+      // tuned for robustness (wheel sigma 0.15 m/s, bias walk 0.04), it says ~0.025 m/s
+      // across every path (5 deg at 0.3 m/s) where the error is ~1 deg.
+      const double sv = std::hypot(std::sqrt(common_var_m2ps2_) * std::abs(n.y()),
+                                   std::sqrt(std::max(0.0, Pv(0, 0))) * std::abs(n.x())) +
+                        (slipping_[j] ? 0.01 : 0.003);
+      const double inst = std::hypot(0.01, std::min(1.0, sv / std::max(kSigmaSpeedFloorMps, speed)));
+      const double decay = std::exp(-dt_g / kSigmaHoldS);
+      gamma_sigma_[j] =
+          gamma_sigma_init_ ? std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst) : inst;
     }
     const double diff = Wrap(meas - gamma_[j]);
     gamma_[j] =
         std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
   }
+  gamma_sigma_init_ = true;
 }
 
 const EstimatorOutput& Estimator::Update(const hw::SensorFrame& frame) {

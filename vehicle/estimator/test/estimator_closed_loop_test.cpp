@@ -1,8 +1,10 @@
-// The estimator in CLOSED LOOP, as the real vehicle runs it: every step the wheel rates
-// come from rover::model::InverseVelocity evaluated at the ESTIMATED configuration, so an
-// estimate error shows up in the wheel rates, the plant slips or deforms, and that motion
-// feeds back into the estimator. Starts from rest with an accel-limited ramp, joint
-// encoders disabled, sensor noise on, seeds 1..3.
+// The estimator in CLOSED LOOP, as the real vehicle runs it: every control cycle the
+// vehicle's own control step (rover::vehicle::VehicleCycle: the controller with its
+// limits and degraded modes, the inverse model on the ESTIMATED configuration, the wheel
+// shaping) with the vehicle's settings (config/vehicle.toml) computes the wheel rates, so
+// an estimate error shows up in the wheel rates, the plant slips or deforms, and that
+// motion feeds back into the estimator. Starts from rest, joint encoders disabled, sensor
+// noise on.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,27 +12,50 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
+#include "rover/common/clock.hpp"
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/estimator.hpp"
 #include "rover/model/model.hpp"
 #include "rover/sim/simulator.hpp"
 #include "rover/common/units.hpp"
+#include "rover/vehicle/config.hpp"
+#include "rover/vehicle/cycle.hpp"
 
 namespace rover::estimator {
 namespace {
 
 using rover::kPi;
 constexpr double kDeg = rover::kDegToRad;
-constexpr double kDt = 0.005;       // the sensor rate (200 Hz); control runs at it too
+constexpr double kDt = 0.005;       // the sensor rate (200 Hz)
 constexpr double kAccelMps2 = 0.8;  // the vehicle controller's acceleration limit
 // The vehicle's observer settings (config/vehicle.toml [estimator]).
 constexpr double kVehicleCommonSigmaMps = 0.1;
 constexpr double kVehicleLevelTimeConstantS = 1.5;
 constexpr double kVehicleBDamping = 0.1;  // [command] inverse_b_damping
+
+// The vehicle's settings as shipped: config/vehicle.toml over the defaults.
+const vehicle::VehicleConfig& VehicleSettings() {
+  static const vehicle::VehicleConfig config = [] {
+    vehicle::VehicleConfig c;
+    const Status st =
+        vehicle::LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &c);
+    if (!st.ok()) {
+      std::fprintf(stderr, "config/vehicle.toml: %s\n", st.message().c_str());
+      std::abort();
+    }
+    return c;
+  }();
+  return config;
+}
+
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
 struct LoopRun {
   const char* course = "flat";
@@ -45,12 +70,24 @@ struct LoopRun {
   /// The model runs on the simulator's TRUE configuration instead of the estimate: the
   /// vehicle's control law with perfect knowledge, the estimator only observing.
   bool model_on_truth = false;
+  /// true (default): the vehicle's own control step (VehicleCycle) at the vehicle's loop
+  /// rate with config/vehicle.toml. false: the law this harness had before, reimplemented
+  /// at the 200 Hz sensor rate (accel-limited ramp, inverse model, wheel shaper), kept
+  /// for the variants the vehicle cannot express (body-frame forward, unshaped rates).
+  bool vehicle_cycle = true;
   /// Lay the commanded forward velocity onto the central pod's ground first
   /// (model::AlongCentralGround), as the vehicle does; false: body-frame forward.
+  /// (vehicle_cycle = false only.)
   bool along_ground = true;
   /// The vehicle's wheel-command shaping (rover::control::WheelShaper: acceleration
   /// limit) and damped inverse (config/vehicle.toml [command]); false: raw rates.
+  /// (vehicle_cycle = false only.)
   bool shaped = true;
+  /// Degraded mode on an uncertain estimate (vehicle_cycle only): NaN = the vehicle's
+  /// configured thresholds and scale; otherwise these [deg] (enter 0 = off) and scale.
+  double uncertain_enter_deg = kUnset;
+  double uncertain_exit_deg = kUnset;
+  double uncertain_scale = kUnset;
   /// EstimatorOptions::inertial_velocity.
   bool inertial = EstimatorOptions{}.inertial_velocity;
   /// The IMU model the simulator had before issue 15 (gravity-only accelerometers,
@@ -60,6 +97,36 @@ struct LoopRun {
   /// Print a time series (t, truth and estimate) between these times.
   double trace_t0_s = 1e9;
   double trace_t1_s = -1.0;
+};
+
+// Calibration of the reported gamma sigma against the actual error (per sample, the
+// largest over the pods of each, as the vehicle's degraded mode uses the largest sigma):
+// for each sigma threshold, how many samples exceed it among those with a large error
+// (|error| > kLargeErrorDeg) and among the others, and among the cycles whose commands
+// missed the no-slip rates.
+constexpr std::array<double, 8> kSigmaThresholdsDeg{2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 15.0};
+constexpr double kLargeErrorDeg = 3.0;
+struct Calibration {
+  int large = 0;  ///< samples with the largest pod error above kLargeErrorDeg
+  int small = 0;
+  int moving = 0;  ///< small-error samples while the body moves faster than 0.05 m/s
+  int missed = 0;  ///< samples whose commands missed the no-slip rates
+  std::array<int, kSigmaThresholdsDeg.size()> large_above{};
+  std::array<int, kSigmaThresholdsDeg.size()> small_above{};
+  std::array<int, kSigmaThresholdsDeg.size()> moving_above{};
+  std::array<int, kSigmaThresholdsDeg.size()> missed_above{};
+  void Add(const Calibration& o) {
+    large += o.large;
+    small += o.small;
+    moving += o.moving;
+    missed += o.missed;
+    for (std::size_t i = 0; i < kSigmaThresholdsDeg.size(); ++i) {
+      large_above[i] += o.large_above[i];
+      small_above[i] += o.small_above[i];
+      moving_above[i] += o.moving_above[i];
+      missed_above[i] += o.missed_above[i];
+    }
+  }
 };
 
 struct LoopResult {
@@ -82,12 +149,44 @@ struct LoopResult {
   double worst_recovery_s = 0.0;  ///< longest time from a jump to |error| < 10 deg
   int unrecovered_contacts = 0;   ///< jumps after which the error never went below 10 deg
   int cycles = 0;
-  int cycles_rates_no_slip = 0;      ///< every wheel within 0.05 rad/s or 5 % of no-slip
-  double max_rate_ratio = 0.0;       ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
-  double max_rate_step_radps = 0.0;  ///< largest change of one wheel's command per cycle
+  int cycles_rates_no_slip = 0;        ///< every wheel within 0.05 rad/s or 5 % of no-slip
+  double max_rate_ratio = 0.0;         ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
+  double max_rate_step_radps = 0.0;    ///< largest change of one wheel's command per cycle
+  double control_period_s = kDt;       ///< the period the commands change at
+  int degraded_uncertain_samples = 0;  ///< samples driven degraded on an uncertain estimate
+  int uncertain_transitions = 0;       ///< changes of the vehicle's uncertain flag
+  Calibration calibration;
 };
 
 double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+
+// The estimator the harness owns (so that it can read every output) as the vehicle's
+// configuration source, filled like the vehicle's EstimatorSource; with `truth` the
+// model runs on the simulator's true configuration instead (the estimator watching).
+class HarnessSource final : public vehicle::ConfigurationSource {
+ public:
+  HarnessSource(Estimator* est, const sim::GroundTruth* truth) : est_(est), truth_(truth) {}
+  void Update(const hw::SensorFrame& frame) override {
+    const EstimatorOutput& out = est_->Update(frame);
+    estimate_.config = out.configuration;
+    estimate_.front = out.front;
+    estimate_.rear = out.rear;
+    estimate_.valid = out.initialized;
+    estimate_.slip_mps = out.slip_mps;
+    estimate_.slipping = out.slipping;
+    estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
+    if (truth_ != nullptr) {
+      estimate_.config = truth_->config;
+      estimate_.gamma_sigma_rad = {0.0, 0.0, 0.0};
+    }
+  }
+  [[nodiscard]] const vehicle::ConfigurationEstimate& Estimate() const override { return estimate_; }
+
+ private:
+  Estimator* est_;
+  const sim::GroundTruth* truth_;
+  vehicle::ConfigurationEstimate estimate_;
+};
 
 // Scores like estimator_test.cpp's Drive(): gamma while the pod is in contact, except
 // within 0.1 s after its true value jumped by more than 20 deg in one step (a wheel
@@ -124,7 +223,27 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
   if (run.shaped) model_options.b_damping = kVehicleBDamping;
   const double x0 = sim.Truth().course_x_m;
 
+  // The vehicle's control step with its settings; the simulator geometry is the same
+  // (config/vehicle.toml [geometry] are the model's defaults).
+  vehicle::VehicleConfig vc = VehicleSettings();
+  vc.geometry = g;
+  if (!std::isnan(run.uncertain_enter_deg)) vc.estimate_uncertain_enter_rad = run.uncertain_enter_deg * kDeg;
+  if (!std::isnan(run.uncertain_exit_deg)) vc.estimate_uncertain_exit_rad = run.uncertain_exit_deg * kDeg;
+  if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
+  ManualClock clock;
+  vehicle::VehicleCycle cycle(
+      vc, clock, std::make_unique<HarnessSource>(&est, run.model_on_truth ? &sim.Truth() : nullptr));
+  const double period_s = run.vehicle_cycle ? 1.0 / vc.loop_rate_hz : kDt;
+  // The simulator steps at the sensor rate (config sim.rate_hz, 200 Hz): two frames per
+  // 100 Hz vehicle cycle, as SimPlant splits the vehicle's period.
+  const int substeps =
+      run.vehicle_cycle ? std::max(1, static_cast<int>(std::lround(vc.sim.rate_hz / vc.loop_rate_hz))) : 1;
+  std::vector<hw::SensorFrame> frames(1);
+  std::uint64_t seq = 0;
+  bool last_uncertain = false;
+
   LoopResult r;
+  r.control_period_s = period_s;
   double se_a = 0.0;
   double se_b = 0.0;
   double se_g = 0.0;
@@ -133,34 +252,67 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
   std::array<double, 3> se_pod{};
   std::array<bool, 3> recovering{false, false, false};
   model::WheelRates last_rates = model::WheelRates::Zero();
-  est.Update(sim.LatestSensors());
+  if (run.vehicle_cycle) {
+    frames[0] = sim.LatestSensors();
+    cycle.Observe(frames);
+  } else {
+    est.Update(sim.LatestSensors());
+  }
   double v_cmd = 0.0;
   double w_cmd = 0.0;
+  model::WheelRates rates = model::WheelRates::Zero();
+  bool degraded_uncertain = false;
   for (int k = 0; k < 100000; ++k) {
     const sim::GroundTruth& t0 = sim.Truth();
     if (t0.time_s >= run.duration_s - 1e-9 || t0.course_x_m >= run.x_end_m) break;
     std::array<double, 3> last_gamma{t0.config.gamma0_rad, t0.config.front.gamma_rad,
                                      t0.config.rear.gamma_rad};
-    // Accel-limited ramp of both components, like the vehicle's controller.
-    const double dv = kAccelMps2 * kDt;
-    v_cmd = std::clamp(run.vx_mps, v_cmd - dv, v_cmd + dv);
-    w_cmd = std::clamp(run.wz_radps, w_cmd - dv, w_cmd + dv);
-    const EstimatorOutput& prev = est.Output();
-    model::WheelRates rates = model::WheelRates::Zero();
-    if (prev.initialized) {
-      const model::Configuration& used = run.model_on_truth ? t0.config : prev.configuration;
-      const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
-      const model::Twist V = run.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
-      const model::InverseResult inv =
-          model::InverseVelocity(g, used, V, g.wheel_rate_limit_radps, model_options);
-      EXPECT_FALSE(inv.invalid_input);
-      if (inv.singular) ++r.singular_steps;
-      rates =
-          run.shaped
-              ? model::WheelRates(shaper.Step(inv.wheel_rates_radps, inv.singular, inv.b_min_abs, true, kDt))
-              : inv.wheel_rates_radps;
+    if (run.vehicle_cycle) {
+      if (k % substeps == 0) {
+        // One vehicle cycle: a fresh operator command, the controller, the inverse model
+        // on the estimate, the gates and the wheel shaping.
+        control::BodyTwistCommand c;
+        c.vehicle_id = vc.vehicle_id;
+        c.operator_id = "closed-loop-harness";
+        c.seq = ++seq;
+        c.stamp_ns = clock.WallNs();
+        c.twist[control::kVx] = run.vx_mps;
+        c.twist[control::kWz] = run.wz_radps;
+        c.enable = true;
+        cycle.controller().OnCommand(c);
+        clock.AdvanceS(period_s);
+        const vehicle::CycleOutput& co = cycle.Compute(period_s, hw::Health::Ok());
+        EXPECT_FALSE(co.inverse.invalid_input);
+        if (co.inverse.singular) ++r.singular_steps;
+        rates = co.wheels_enabled ? co.wheel_command_radps : model::WheelRates::Zero();
+        v_cmd = co.control.limited[control::kVx];
+        degraded_uncertain = co.control.mode == control::Mode::kDegraded && co.estimate_uncertain;
+        if (co.estimate_uncertain != last_uncertain) ++r.uncertain_transitions;
+        last_uncertain = co.estimate_uncertain;
+      }
+    } else {
+      // Accel-limited ramp of both components, like the vehicle's controller.
+      const double dv = kAccelMps2 * kDt;
+      v_cmd = std::clamp(run.vx_mps, v_cmd - dv, v_cmd + dv);
+      w_cmd = std::clamp(run.wz_radps, w_cmd - dv, w_cmd + dv);
+      const EstimatorOutput& prev = est.Output();
+      rates = model::WheelRates::Zero();
+      if (prev.initialized) {
+        const model::Configuration& used = run.model_on_truth ? t0.config : prev.configuration;
+        const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
+        const model::Twist V = run.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
+        const model::InverseResult inv =
+            model::InverseVelocity(g, used, V, g.wheel_rate_limit_radps, model_options);
+        EXPECT_FALSE(inv.invalid_input);
+        if (inv.singular) ++r.singular_steps;
+        rates = run.shaped ? model::WheelRates(
+                                 shaper.Step(inv.wheel_rates_radps, inv.singular, inv.b_min_abs, true, kDt))
+                           : inv.wheel_rates_radps;
+      }
     }
-    EXPECT_EQ(sim.Step(rates, kDt), sim::StepStatus::kOk);
+    if (degraded_uncertain) ++r.degraded_uncertain_samples;
+    EXPECT_EQ(sim.Step(rates, period_s / substeps), sim::StepStatus::kOk);
+    bool sample_missed = false;
     {
       // The rates that would have rolled without slip for the motion that happened:
       // the command plus each pod's longitudinal slip speed over the wheel radius.
@@ -180,12 +332,19 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       last_rates = rates;
       ++r.cycles;
       if (ok) ++r.cycles_rates_no_slip;
+      sample_missed = !ok;
       r.max_rate_ratio = std::max(r.max_rate_ratio, max_cmd / std::max(0.1, 2.0 * max_ns));
     }
-    r.commanded_m += v_cmd * kDt;
+    r.commanded_m += v_cmd * (period_s / substeps);
     const sim::GroundTruth& t = sim.Truth();
-    r.travelled_m += t.v_WO_B.x() * kDt;
-    const EstimatorOutput& out = est.Update(sim.LatestSensors());
+    r.travelled_m += t.v_WO_B.x() * (period_s / substeps);
+    if (run.vehicle_cycle) {
+      frames[0] = sim.LatestSensors();
+      cycle.Observe(frames);
+    } else {
+      est.Update(sim.LatestSensors());
+    }
+    const EstimatorOutput& out = est.Output();
     const std::array<double, 3> g_true{t.config.gamma0_rad, t.config.front.gamma_rad,
                                        t.config.rear.gamma_rad};
     const std::array<double, 3> g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
@@ -236,6 +395,8 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       se_b += std::pow((out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg, 2);
       ++n_ab;
     }
+    double worst_err_deg = 0.0;
+    bool scored = false;
     for (std::size_t j = 0; j < 3; ++j) {
       if (!t.in_contact[j]) continue;
       if (jump_time[j] >= 0.0 && t.time_s - jump_time[j] < 0.1) {
@@ -248,6 +409,24 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       ++r.gamma_pod_samples[j];
       r.max_gamma_deg = std::max(r.max_gamma_deg, std::abs(e));
       ++r.gamma_samples;
+      worst_err_deg = std::max(worst_err_deg, std::abs(e));
+      scored = true;
+    }
+    {
+      Calibration& c = r.calibration;
+      const double sigma_deg =
+          std::max({out.gamma_sigma_rad[0], out.gamma_sigma_rad[1], out.gamma_sigma_rad[2]}) / kDeg;
+      const bool large = scored && worst_err_deg > kLargeErrorDeg;
+      const bool moving = t.v_WO_B.norm() > 0.05;
+      if (scored) ++(large ? c.large : c.small);
+      if (scored && !large && moving) ++c.moving;
+      if (sample_missed) ++c.missed;
+      for (std::size_t i = 0; i < kSigmaThresholdsDeg.size(); ++i) {
+        if (sigma_deg <= kSigmaThresholdsDeg[i]) continue;
+        if (scored) ++(large ? c.large_above[i] : c.small_above[i]);
+        if (scored && !large && moving) ++c.moving_above[i];
+        if (sample_missed) ++c.missed_above[i];
+      }
     }
   }
   r.rms_alpha_deg = std::sqrt(se_a / std::max(1, n_ab));
@@ -275,15 +454,18 @@ std::string Describe(const LoopRun& run, const LoopResult& r) {
 }
 
 std::string Measurements(const LoopRun& run, const LoopResult& r) {
-  char buf[500];
+  char buf[640];
   std::snprintf(buf, sizeof buf,
                 "%-7s seed %2u: gamma rms c/f/r %5.2f %5.2f %5.2f deg, alpha %.2f beta %.2f, "
                 "%d contacts worst recovery %.2f s (%d never), rates no-slip %5.1f %%, "
-                "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, %s",
+                "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, degraded (uncertain) %4.1f %% "
+                "(%d transitions), %s at %.2f s",
                 run.course, run.seed, r.rms_gamma_pod_deg[0], r.rms_gamma_pod_deg[1], r.rms_gamma_pod_deg[2],
                 r.rms_alpha_deg, r.rms_beta_deg, r.riser_contacts, r.worst_recovery_s, r.unrecovered_contacts,
                 100.0 * r.cycles_rates_no_slip / std::max(1, r.cycles), r.max_rate_ratio,
-                r.max_rate_step_radps, r.reached_end ? "reached the end" : "DID NOT REACH THE END");
+                r.max_rate_step_radps, 100.0 * r.degraded_uncertain_samples / std::max(1, r.cycles),
+                r.uncertain_transitions, r.reached_end ? "reached the end" : "DID NOT REACH THE END",
+                r.time_s);
   return buf;
 }
 
@@ -375,6 +557,7 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
     EXPECT_LE(along.rms_beta_deg, 0.5);
     EXPECT_LE(along.rms_gamma_deg, 3.0) << Describe(run, along);  // measured 1.9-2.4
     run.along_ground = false;
+    run.vehicle_cycle = false;  // the vehicle always drives along the ground
     const LoopResult body = DriveClosedLoop(run);
     std::printf("body-frame forward: %s\n", Describe(run, body).c_str());
     EXPECT_GT(body.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, body);
@@ -394,8 +577,11 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
       run.x_end_m = 5.5;
       run.duration_s = 30.0;
       run.model_on_truth = true;
-      // Set for the gravity-only IMU (docs/BENCHMARKS.md has the BMI088 figures).
+      // Set for the gravity-only IMU (docs/BENCHMARKS.md has the BMI088 figures) and
+      // the harness's former 200 Hz law; at the vehicle's 100 Hz cycle the gravity-only
+      // observer measured 4.2-7.1 deg on step40 here.
       run.legacy_imu = true;
+      run.vehicle_cycle = false;
       const LoopResult r = DriveClosedLoop(run);
       std::printf("model on truth: %s\n", Describe(run, r).c_str());
       EXPECT_TRUE(r.reached_end);
@@ -417,8 +603,10 @@ namespace {
 // per pod, alpha/beta RMS, the recovery after each riser contact, the share of cycles
 // whose commanded rates are within 0.05 rad/s or 5 % of the no-slip rates of the
 // motion that happened, the largest command against twice the largest no-slip rate,
-// and whether the rover reached the end. One test per course so that ctest runs them
-// in parallel.
+// and whether the rover reached the end; per course the share of time driven degraded on
+// an uncertain estimate, the time to the end, and the calibration of the reported gamma
+// sigma against the actual error (Calibration). One test per course so that ctest runs
+// them in parallel.
 struct CourseSummary {
   int reached = 0;
   double worst_gamma_deg = 0.0;
@@ -429,20 +617,57 @@ struct CourseSummary {
   int seeds_rate_ratio_ok = 0;  ///< seeds whose commands stayed <= twice the no-slip rates
   double worst_rate_step_radps = 0.0;
   double median_worst_pod_gamma_deg = 0.0;  ///< median over seeds of the worst pod's RMS
+  double median_no_slip_share = 0.0;
+  double control_period_s = kDt;
+  double degraded_share = 0.0;  ///< of all samples, driven degraded on an uncertain estimate
+  double worst_degraded_share = 0.0;
+  double mean_time_to_end_s = 0.0;  ///< over the seeds that reached the end
+  double worst_time_to_end_s = 0.0;
+  Calibration calibration;
 };
 
-CourseSummary MeasureCourse(const char* course, double duration_s) {
+void PrintCalibration(const char* course, const Calibration& c) {
+  std::printf(
+      "%s calibration: %d samples with |gamma error| > %.0f deg, %d below (%d of them moving), %d "
+      "missed no-slip\n",
+      course, c.large, kLargeErrorDeg, c.small, c.moving, c.missed);
+  for (std::size_t i = 0; i < kSigmaThresholdsDeg.size(); ++i) {
+    std::printf(
+        "%s   sigma > %4.1f deg: %5.1f %% of large-error samples, %5.1f %% of the others (%5.1f %% "
+        "moving), %5.1f %% of missed no-slip samples\n",
+        course, kSigmaThresholdsDeg[i], 100.0 * c.large_above[i] / std::max(1, c.large),
+        100.0 * c.small_above[i] / std::max(1, c.small), 100.0 * c.moving_above[i] / std::max(1, c.moving),
+        100.0 * c.missed_above[i] / std::max(1, c.missed));
+  }
+}
+
+CourseSummary MeasureCourse(const char* course, double duration_s, LoopRun base = {}) {
   CourseSummary sum;
   std::array<double, 20> worst_pod{};
+  std::array<double, 20> no_slip{};
+  int samples = 0;
+  int degraded = 0;
+  double time_sum = 0.0;
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
-    LoopRun run;
+    LoopRun run = base;
     run.course = course;
     run.seed = seed;
     run.x_end_m = 5.5;
     run.duration_s = duration_s;
     const LoopResult r = DriveClosedLoop(run);
     std::printf("%s\n", Measurements(run, r).c_str());
-    if (r.reached_end) ++sum.reached;
+    sum.control_period_s = r.control_period_s;
+    sum.calibration.Add(r.calibration);
+    samples += r.cycles;
+    degraded += r.degraded_uncertain_samples;
+    sum.worst_degraded_share = std::max(
+        sum.worst_degraded_share, static_cast<double>(r.degraded_uncertain_samples) / std::max(1, r.cycles));
+    no_slip[seed - 1] = static_cast<double>(r.cycles_rates_no_slip) / std::max(1, r.cycles);
+    if (r.reached_end) {
+      ++sum.reached;
+      time_sum += r.time_s;
+      sum.worst_time_to_end_s = std::max(sum.worst_time_to_end_s, r.time_s);
+    }
     for (double e : r.rms_gamma_pod_deg) sum.worst_gamma_deg = std::max(sum.worst_gamma_deg, e);
     worst_pod[seed - 1] = *std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end());
     sum.worst_alpha_beta_deg = std::max({sum.worst_alpha_beta_deg, r.rms_alpha_deg, r.rms_beta_deg});
@@ -455,7 +680,18 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
   }
   std::sort(worst_pod.begin(), worst_pod.end());
   sum.median_worst_pod_gamma_deg = 0.5 * (worst_pod[9] + worst_pod[10]);
-  std::printf("%s: median worst-pod gamma %.2f deg\n", course, sum.median_worst_pod_gamma_deg);
+  std::sort(no_slip.begin(), no_slip.end());
+  sum.median_no_slip_share = 0.5 * (no_slip[9] + no_slip[10]);
+  sum.degraded_share = static_cast<double>(degraded) / std::max(1, samples);
+  sum.mean_time_to_end_s = sum.reached > 0 ? time_sum / sum.reached : 0.0;
+  std::printf("%s: median worst-pod gamma %.2f deg, median no-slip %.1f %%\n", course,
+              sum.median_worst_pod_gamma_deg, 100.0 * sum.median_no_slip_share);
+  std::printf(
+      "%s: degraded on an uncertain estimate %.1f %% of the time (worst seed %.1f %%); time to the end "
+      "mean %.2f s, worst %.2f s\n",
+      course, 100.0 * sum.degraded_share, 100.0 * sum.worst_degraded_share, sum.mean_time_to_end_s,
+      sum.worst_time_to_end_s);
+  PrintCalibration(course, sum.calibration);
   std::printf(
       "%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
       "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",
@@ -479,55 +715,89 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
   std::printf("%s\n", Measurements(run, r).c_str());
 }
 
+// Measurement aid (not part of the suite): the six courses with the degraded-on-uncertain
+// mode as given in the environment (UNCERT_ENTER_DEG, UNCERT_EXIT_DEG, UNCERT_SCALE; unset:
+// the vehicle's configuration), UNCERT_COURSES a comma-separated subset.
+TEST(estimator_ClosedLoopMeasure, DISABLED_DegradedSweep) {
+  LoopRun base;
+  if (const char* e = std::getenv("UNCERT_ENTER_DEG")) base.uncertain_enter_deg = std::atof(e);
+  if (const char* e = std::getenv("UNCERT_EXIT_DEG")) base.uncertain_exit_deg = std::atof(e);
+  if (const char* e = std::getenv("UNCERT_SCALE")) base.uncertain_scale = std::atof(e);
+  const std::string courses =
+      std::getenv("UNCERT_COURSES") ? std::getenv("UNCERT_COURSES") : "step40,stairs,ramp15,flat,side,rough";
+  for (const char* c : {"step40", "stairs", "ramp15", "flat", "side", "rough"}) {
+    if (courses.find(c) == std::string::npos) continue;
+    const bool long_course =
+        std::string(c) == "step40" || std::string(c) == "stairs" || std::string(c) == "ramp15";
+    MeasureCourse(c, long_course ? 30.0 : 10.0, base);
+  }
+}
+
 // What every course asserts: the wheel acceleration limit holds on every command
 // (12 rad/s^2 x 5 ms) and the joints stay near issue 15's 0.5 deg (measured up to 0.50
 // on the step; asserted with margin, the closed loop being chaotic).
 void ExpectCommon(const CourseSummary& s) {
-  EXPECT_LE(s.worst_rate_step_radps, control::WheelShaperOptions{}.wheel_accel_limit_radps2 * kDt + 1e-9);
+  EXPECT_LE(s.worst_rate_step_radps,
+            VehicleSettings().wheel_shaper.wheel_accel_limit_radps2 * s.control_period_s + 1e-9);
   EXPECT_LE(s.worst_alpha_beta_deg, 0.5);
 }
 
 // Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity"), seeds
-// 1-20 each. Asserted where met: gamma <= 3 deg on step40 and stairs (measured worst
-// seed 2.45 / 2.62), <= 2 deg on ramp15, flat, side, rough (1.04, 1.07, 1.96, 1.83),
-// recovery <= 0.3 s (0.01), commands <= twice the no-slip rates (worst ratio 0.55 /
-// 0.59), the acceleration limit, alpha/beta <= 0.5 (0.40), 20 of 20 at the end. Not
-// met, asserted at what holds: >= 95 % no-slip cycles on step40 and stairs (worst seed
-// 92.4 / 94.6 %, median 95.9 / 96.0 %).
+// 1-20 each, on the vehicle's own control step (VehicleCycle at its 100 Hz loop rate,
+// config/vehicle.toml). Asserted where met: gamma <= 3 deg on step40 and stairs (measured
+// worst seed 2.20 / 2.86), <= 2 deg on ramp15, flat, side, rough (1.03, 1.06, 1.98,
+// 1.83), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates (worst ratio 0.55
+// / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle), alpha/beta <= 0.5
+// (0.40), 20 of 20 at the end. Not met, asserted at what holds: >= 95 % no-slip cycles
+// on step40 and stairs (worst seed 92.6 / 92.2 %, median 95.9 / 96.0 %; with the former
+// 200 Hz reimplemented law 92.4 / 94.6 %).
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.45 (median seed 1.53)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.20 (median seed 1.76)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.924
+  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.926
+  // Calibration: where the error is large the sigma says so (sigma > 5 deg on 98.1 % of
+  // the samples with a gamma error > 3 deg; the former figure: 99.7 %, but also on 99.6 %
+  // of the others where the new one is at 21.9 %).
+  const Calibration& c = s.calibration;
+  ASSERT_EQ(kSigmaThresholdsDeg[3], 5.0);
+  EXPECT_GE(c.large_above[3], 0.9 * c.large);
+  EXPECT_LE(c.small_above[3], 0.35 * c.small);
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
   const CourseSummary s = MeasureCourse("stairs", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.62 (median seed 1.08)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.86 (median seed 1.09)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.946
+  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.922
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.04 (2.11 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.03 (2.11 before the anchor's ground checks)
   EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 TEST(estimator_ClosedLoopMeasure, Flat) {
   const CourseSummary s = MeasureCourse("flat", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.07 (the odometric observer: 0.71)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.06 (the odometric observer: 0.71)
+  // No false alarm on flat ground, the start from rest included: sigma > 6 deg on none
+  // of the samples (the former figure: 13.8 % of those with an error below 3 deg, the
+  // first ~1.5 s of every start above 10 deg).
+  ASSERT_EQ(kSigmaThresholdsDeg[4], 6.0);
+  EXPECT_LE(s.calibration.small_above[4] + s.calibration.large_above[4],
+            0.01 * (s.calibration.small + s.calibration.large));
 }
 TEST(estimator_ClosedLoopMeasure, Side) {
   const CourseSummary s = MeasureCourse("side", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.96 (2.60 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.98 (2.60 before the anchor's ground checks)
 }
 TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);

@@ -66,8 +66,9 @@ struct VehicleConfig {
   double inverse_b_damping = 0.1;
   /// Degraded mode on an uncertain configuration estimate: entered when the largest
   /// gamma 1-sigma exceeds `enter`, left below `exit` [rad] (docs/CONTROL.md).
-  /// 0 = off (the default): from rest the gamma uncertainty stays above 10 deg until the
-  /// observer has seen motion, so the mode would hold every start degraded.
+  /// 0 = off (the default): measured in closed loop, driving slower on it made the worst
+  /// step and stairs seeds worse (docs/CONTROL.md). The limits then scale by
+  /// control.uncertain_limit_scale.
   double estimate_uncertain_enter_rad = 0.0;
   double estimate_uncertain_exit_rad = DegToRad(5.0);
   /// DDS plant: no sensor frame for this long -> stop (fail safe).

@@ -67,6 +67,10 @@ struct ControllerConfig {
   /// model's singular flag flickers near the boundary (climbing a step, many times a
   /// second), and the mode, the limits and the operator's banner should not.
   double degraded_hold_s = 0.3;
+  /// On an uncertain configuration estimate (Step's `uncertain`) the velocity limits
+  /// are scaled by this factor instead (docs/CONTROL.md "Degraded mode on an uncertain
+  /// estimate"): the singular scale leaves 0.3 m/s, the speed the rover usually drives.
+  double uncertain_limit_scale = 0.3;
 };
 
 struct Counters {

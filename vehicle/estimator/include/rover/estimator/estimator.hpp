@@ -212,6 +212,10 @@ class Estimator {
   std::array<double, 3> slip_{};
   std::array<bool, 3> slipping_{};
   std::array<double, 3> gamma_sigma_{};
+  /// Variance of the common rotation (vertical velocity in H) that only the level anchor
+  /// and rest observe [m^2/s^2]: what gamma_sigma_ reports (docs/ESTIMATOR.md).
+  double common_var_m2ps2_ = 0.0;
+  bool gamma_sigma_init_ = false;
   std::array<double, 3> gamma_{};
   std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
   bool central_contact_ = true;
