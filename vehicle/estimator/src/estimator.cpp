@@ -497,10 +497,6 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   }
 }
 
-// The inertial design (docs/ESTIMATOR.md "Inertial velocity"): the axle midpoint Cj stays
-// on its wheel-centre path whatever the wheels slip, so v_Cj = v_O + a_j is along the
-// path's tangent; with v_O from the IMU (fused with the wheel speeds of the pods that
-// do not slip), every moving pod's path direction is the direction of v_O + a_j.
 namespace {
 // The reported gamma 1-sigma with the inertial velocity (docs/ESTIMATOR.md "Slip and
 // uncertainty"). The vertical velocity (the common rotation of every axle's path) is
@@ -520,6 +516,10 @@ constexpr double kSigmaSpeedFloorMps = 0.15;
 constexpr double kSigmaHoldS = 0.3;
 }  // namespace
 
+// The inertial design (docs/ESTIMATOR.md "Inertial velocity"): the axle midpoint Cj stays
+// on its wheel-centre path whatever the wheels slip, so v_Cj = v_O + a_j is along the
+// path's tangent; with v_O from the IMU (fused with the wheel speeds of the pods that
+// do not slip), every moving pod's path direction is the direction of v_O + a_j.
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
   if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
@@ -718,8 +718,8 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       // Across the path: the common rotation's uncertainty (vertical velocity, projected
       // on the path normal), the filter's forward-velocity uncertainty (which turns a
       // steep path: a pod on a riser), and a margin. Not the filter's full covariance:
-      // tuned for robustness (wheel sigma 0.15 m/s, bias walk 0.04), it says ~0.025 m/s
-      // across every path (5 deg at 0.3 m/s) where the error is ~1 deg.
+      // tuned for robustness (wheel sigma 0.15 m/s, bias walk 0.04), it says ~0.02 m/s
+      // across every path (4 deg at 0.3 m/s) where the error is ~1 deg.
       const double sv = std::hypot(std::sqrt(common_var_m2ps2_) * std::abs(n.y()),
                                    std::sqrt(std::max(0.0, Pv(0, 0))) * std::abs(n.x())) +
                         (slipping_[j] ? 0.01 : 0.003);
