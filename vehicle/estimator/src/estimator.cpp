@@ -78,7 +78,57 @@ void Estimator::Reset() {
   gamma_ = {0.0, 0.0, 0.0};
   eps_ = {0.0, 0.0, 0.0};
   central_contact_ = true;
+  ResetTrace();
   out_ = EstimatorOutput{};
+}
+
+void Estimator::ResetTrace() {
+  for (auto& ring : trace_) ring.fill(TraceBin{});
+  track_x_m_ = 0.0;
+  heading_rad_ = 0.0;
+  rest_time_s_ = 0.0;
+  trace_anchored_ = {false, false, false};
+}
+
+void Estimator::RecordTrace(std::size_t pod, double x_m, double eps) {
+  const auto index = static_cast<long>(std::floor(x_m / kTraceBinM));
+  TraceBin& b = trace_[pod][static_cast<std::size_t>(((index % kTraceBins) + kTraceBins) % kTraceBins)];
+  if (b.index != index) {
+    b = TraceBin{};
+    b.index = index;
+    b.eps_min = b.eps_max = eps;
+  }
+  b.eps_min = std::min(b.eps_min, eps);
+  b.eps_max = std::max(b.eps_max, eps);
+  b.eps_sum += eps;
+  // The heading of the bin's latest sample: a bin re-traced after a turn is judged by
+  // the heading it was traced at last.
+  b.heading_rad = heading_rad_;
+  ++b.n;
+}
+
+bool Estimator::TracedDirection(std::size_t pod, double x_m, double* eps) const {
+  const double w = options_.trace_window_m;
+  const auto lo = static_cast<long>(std::floor((x_m - w) / kTraceBinM));
+  const auto hi = static_cast<long>(std::floor((x_m + w) / kTraceBinM));
+  if (hi - lo + 1 > kTraceBins) return false;
+  double e_min = std::numeric_limits<double>::infinity();
+  double e_max = -e_min;
+  double sum = 0.0;
+  int n = 0;
+  for (long i = lo; i <= hi; ++i) {
+    const TraceBin& b = trace_[pod][static_cast<std::size_t>(((i % kTraceBins) + kTraceBins) % kTraceBins)];
+    // Every bin of the window traced (a gap is ground nobody saw) at the current heading.
+    if (b.index != i || b.n == 0) return false;
+    if (std::abs(Wrap(b.heading_rad - heading_rad_)) > options_.trace_heading_tolerance_rad) return false;
+    e_min = std::min(e_min, b.eps_min);
+    e_max = std::max(e_max, b.eps_max);
+    if (e_max - e_min > options_.trace_uniform_rad) return false;
+    sum += b.eps_sum;
+    n += b.n;
+  }
+  *eps = sum / n;
+  return true;
 }
 
 template <int M>
@@ -315,6 +365,9 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     k.a[0] = {v.x(), v.z()};
     k.elev[0] = std::asin(std::clamp(R_HB(2, 0), -1.0, 1.0));
     k.pitch_speed_mps[0] = geo.wheel_radius_m * (R_HB * w_B).y();
+    const Eigen::Vector3d p = R_HB * geo.p_OC0_B;
+    k.x_m[0] = p.x();
+    k.z_m[0] = p.z();
   }
   for (int j = 1; j <= 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -328,6 +381,9 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     const Eigen::Matrix3d R_HP = R_HB * R_BP;
     k.elev[jj] = std::asin(std::clamp(R_HP(2, 0), -1.0, 1.0));
     k.pitch_speed_mps[jj] = geo.wheel_radius_m * (R_HB * (w_B + w_rel_B)).y();
+    const Eigen::Vector3d p = R_HB * p_OC;
+    k.x_m[jj] = p.x();
+    k.z_m[jj] = p.z();
   }
   return k;
 }
@@ -559,6 +615,10 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     Pi_(1, 1) += qa;
     Pi_(2, 2) += qb;
     Pi_(3, 3) += qb;
+    // The terrain trace's coordinates: along-track position of O (the fused horizontal
+    // velocity, well observed by the wheels) and the heading (for "still straight").
+    track_x_m_ += dt * xi_(0);
+    heading_rad_ = Wrap(heading_rad_ + dt * (R_HB * w_B).z());
   }
   // Scalar Kalman update of the filter with h = H x.
   auto correct = [&](const Vec4& H, double nu, double r2) {
@@ -592,7 +652,11 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     }
     slip_ = {0.0, 0.0, 0.0};
     slipping_ = {false, false, false};
+    trace_anchored_ = {false, false, false};
+    rest_time_s_ += dt;
+    if (rest_time_s_ > options_.trace_reset_after_rest_s) ResetTrace();
   } else {
+    rest_time_s_ = 0.0;
     // Slip test of every pod against the inertial prediction of its axle's speed along
     // its path (threshold widened by the prediction's own sigma, so that a drifting
     // reference does not flag rolling pods); then the wheel speeds of the pods that
@@ -658,6 +722,31 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       H.head<2>() = n;
       correct(H, -dn, ra);
     }
+    // Terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"): the central and the
+    // rear pod roll over the ground the pods ahead traced; where that trace is uniform
+    // over the window around the following axle (never at a riser or an edge, where a
+    // registration error would give a wrong direction), the axle's velocity lies along
+    // the traced tangent whatever its wheels slip. This holds the common rotation where
+    // no level anchor does (the central pod climbing: the rear pod on the bottom).
+    trace_anchored_ = {false, false, false};
+    if (options_.terrain_trace) {
+      const double rt = options_.trace_sigma_mps * options_.trace_sigma_mps;
+      for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
+        const double x_j = track_x_m_ + axles.x_m[j];
+        double eps_t = 0.0;
+        // The front pod's trace first; the rear pod also follows the central pod's.
+        if (!TracedDirection(1, x_j, &eps_t) && !(j == 2 && TracedDirection(0, x_j, &eps_t))) continue;
+        const Eigen::Vector2d n{-std::sin(eps_t), std::cos(eps_t)};
+        const double dn = n.dot(xi_.head<2>() + a[j]);
+        Vec4 H = Vec4::Zero();
+        H.head<2>() = n;
+        // Gated (chi-square, 1 dof): a pod that is not on the traced ground after all
+        // (the central pod lifted off, a wrong registration) does not pull the filter.
+        if (dn * dn > options_.gate_chi2[0] * (H.dot(Pi_ * H) + rt)) continue;
+        correct(H, -dn, rt);
+        trace_anchored_[j] = true;
+      }
+    }
   }
   if (dt > 0.0) {
     // The accelerometer corrects the inertial attitude only slowly, and only while the
@@ -696,6 +785,37 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     const double diff = Wrap(meas - gamma_[j]);
     gamma_[j] =
         std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
+  }
+  // Record the trace of the pods that lead (central, front), while the whole vehicle
+  // stands on one plane (docs/ESTIMATOR.md "The terrain trace"): then every wheel centre
+  // is at the same height over it, the chord from the rear to the front axle is
+  // parallel to it, and its elevation is the direction of the ground under the central
+  // and the front axle, from the attitude and the joint estimates alone (no integrated
+  // vertical velocity, whose start-up error the path directions carry). One plane: the
+  // end pods parallel (kink), the central axle on the chord, and (moving, not slipping)
+  // the three axles' path directions parallel, which does not depend on the common
+  // rotation.
+  if (options_.terrain_trace && !at_rest && xi_(0) > 0.5 * v_min) {
+    const double dx = axles.x_m[1] - axles.x_m[2];
+    const double dz = axles.z_m[1] - axles.z_m[2];
+    const double chord = std::atan2(dz, dx);
+    const double offset =
+        (dx * (axles.z_m[0] - axles.z_m[2]) - dz * (axles.x_m[0] - axles.x_m[2])) / std::hypot(dx, dz);
+    bool plane = std::abs(Wrap(elev[1] - elev[2])) < options_.trace_plane_kink_rad &&
+                 std::abs(offset) < options_.trace_plane_offset_m;
+    double speed0 = 0.0;
+    const Eigen::Vector2d t0 = tangent(0, &speed0);
+    for (std::size_t j = 0; j < 3 && plane; ++j) {
+      double speed_j = 0.0;
+      const Eigen::Vector2d tj = tangent(j, &speed_j);
+      const double cross = t0.x() * tj.y() - t0.y() * tj.x();
+      plane = !slipping_[j] && speed_j > v_min &&
+              std::abs(std::atan2(cross, t0.dot(tj))) < options_.trace_plane_path_rad;
+    }
+    if (plane) {
+      RecordTrace(0, track_x_m_ + axles.x_m[0], chord);
+      RecordTrace(1, track_x_m_ + axles.x_m[1], chord);
+    }
   }
 }
 
@@ -769,6 +889,7 @@ void Estimator::Publish(double stamp_s) {
   out_.slip_mps = slip_;
   out_.slipping = slipping_;
   out_.gamma_sigma_rad = gamma_sigma_;
+  out_.trace_anchored = trace_anchored_;
   out_.configuration.gamma0_rad = gamma_[0];
 }
 

@@ -57,6 +57,8 @@ struct LoopRun {
   /// constant biases) and the estimator's gravity-only tilt model: the scenario some
   /// tests' targets were set for. Default: the BMI088 with motion acceleration.
   bool legacy_imu = false;
+  /// EstimatorOptions::terrain_trace.
+  bool terrain_trace = EstimatorOptions{}.terrain_trace;
   /// Print a time series (t, truth and estimate) between these times.
   double trace_t0_s = 1e9;
   double trace_t1_s = -1.0;
@@ -82,9 +84,10 @@ struct LoopResult {
   double worst_recovery_s = 0.0;  ///< longest time from a jump to |error| < 10 deg
   int unrecovered_contacts = 0;   ///< jumps after which the error never went below 10 deg
   int cycles = 0;
-  int cycles_rates_no_slip = 0;      ///< every wheel within 0.05 rad/s or 5 % of no-slip
-  double max_rate_ratio = 0.0;       ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
-  double max_rate_step_radps = 0.0;  ///< largest change of one wheel's command per cycle
+  int cycles_rates_no_slip = 0;                ///< every wheel within 0.05 rad/s or 5 % of no-slip
+  double max_rate_ratio = 0.0;                 ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
+  double max_rate_step_radps = 0.0;            ///< largest change of one wheel's command per cycle
+  std::array<int, 3> trace_anchored_cycles{};  ///< per pod: cycles the terrain trace held it
 };
 
 double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
@@ -113,6 +116,7 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
   eo.gamma_common_sigma_mps = run.common_sigma_mps;
   eo.gamma_level_time_constant_s = run.level_time_constant_s;
   eo.inertial_velocity = run.inertial;
+  eo.terrain_trace = run.terrain_trace;
   if (run.legacy_imu) {
     eo.tilt_motion_model = false;
     eo.gyro_noise_density_radps_rthz = 3.0e-4;
@@ -186,6 +190,7 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
     const sim::GroundTruth& t = sim.Truth();
     r.travelled_m += t.v_WO_B.x() * kDt;
     const EstimatorOutput& out = est.Update(sim.LatestSensors());
+    for (std::size_t j = 0; j < 3; ++j) r.trace_anchored_cycles[j] += out.trace_anchored[j] ? 1 : 0;
     const std::array<double, 3> g_true{t.config.gamma0_rad, t.config.front.gamma_rad,
                                        t.config.rear.gamma_rad};
     const std::array<double, 3> g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
@@ -275,15 +280,16 @@ std::string Describe(const LoopRun& run, const LoopResult& r) {
 }
 
 std::string Measurements(const LoopRun& run, const LoopResult& r) {
-  char buf[500];
+  char buf[600];
   std::snprintf(buf, sizeof buf,
                 "%-7s seed %2u: gamma rms c/f/r %5.2f %5.2f %5.2f deg, alpha %.2f beta %.2f, "
                 "%d contacts worst recovery %.2f s (%d never), rates no-slip %5.1f %%, "
-                "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, %s",
+                "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, %s, trace-anchored c/r %d %d of %d",
                 run.course, run.seed, r.rms_gamma_pod_deg[0], r.rms_gamma_pod_deg[1], r.rms_gamma_pod_deg[2],
                 r.rms_alpha_deg, r.rms_beta_deg, r.riser_contacts, r.worst_recovery_s, r.unrecovered_contacts,
                 100.0 * r.cycles_rates_no_slip / std::max(1, r.cycles), r.max_rate_ratio,
-                r.max_rate_step_radps, r.reached_end ? "reached the end" : "DID NOT REACH THE END");
+                r.max_rate_step_radps, r.reached_end ? "reached the end" : "DID NOT REACH THE END",
+                r.trace_anchored_cycles[0], r.trace_anchored_cycles[2], r.cycles);
   return buf;
 }
 
@@ -360,7 +366,9 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
 // body-frame forward velocity the rates disagree with the mechanism (a level body on a
 // slope), every wheel slips alike and persistently, and gamma drifts by 15 deg or more
 // (the inertial velocity too: slip that every pod shares for seconds is inside its slip
-// gate and pulls the fused velocity along; measured 25-42 deg).
+// gate and pulls the fused velocity along; measured 25-42 deg). The terrain-trace
+// anchor closes that on uniform ground: the following pods' axles are held on the
+// traced slope whatever every wheel slips (measured 0.33-0.42 deg with it).
 TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     LoopRun run;
@@ -377,7 +385,11 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
     run.along_ground = false;
     const LoopResult body = DriveClosedLoop(run);
     std::printf("body-frame forward: %s\n", Describe(run, body).c_str());
-    EXPECT_GT(body.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, body);
+    EXPECT_LE(body.rms_gamma_deg, 3.0) << Describe(run, body);
+    run.terrain_trace = false;
+    const LoopResult untraced = DriveClosedLoop(run);
+    std::printf("body-frame forward, no terrain trace: %s\n", Describe(run, untraced).c_str());
+    EXPECT_GT(untraced.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, untraced);
   }
 }
 
@@ -488,51 +500,51 @@ void ExpectCommon(const CourseSummary& s) {
 }
 
 // Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity"), seeds
-// 1-20 each. Asserted where met: gamma <= 3 deg on step40 and stairs (measured worst
-// seed 2.45 / 2.62), <= 2 deg on ramp15, flat, side, rough (1.04, 1.07, 1.96, 1.83),
+// 1-20 each, all asserted: gamma <= 3 deg on step40 and stairs (measured worst seed
+// 1.72 / 1.79), <= 2 deg on ramp15, flat, side, rough (0.92, 1.12, 1.24, 1.48),
 // recovery <= 0.3 s (0.01), commands <= twice the no-slip rates (worst ratio 0.55 /
-// 0.59), the acceleration limit, alpha/beta <= 0.5 (0.40), 20 of 20 at the end. Not
-// met, asserted at what holds: >= 95 % no-slip cycles on step40 and stairs (worst seed
-// 92.4 / 94.6 %, median 95.9 / 96.0 %).
+// 0.59), the acceleration limit, alpha/beta <= 0.5 (0.41), 20 of 20 at the end, and
+// >= 95 % no-slip cycles on step40 and stairs (worst seed 96.6 / 95.4 %, with the
+// terrain-trace anchor; 92.4 / 94.6 % without it).
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.45 (median seed 1.53)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.72 (median seed 1.10)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.924
+  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.966
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
   const CourseSummary s = MeasureCourse("stairs", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.62 (median seed 1.08)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.79 (median seed 0.94)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.946
+  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.954
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.04 (2.11 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 0.92 (2.11 before the anchor's ground checks)
   EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 TEST(estimator_ClosedLoopMeasure, Flat) {
   const CourseSummary s = MeasureCourse("flat", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.07 (the odometric observer: 0.71)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.12 (the odometric observer: 0.71)
 }
 TEST(estimator_ClosedLoopMeasure, Side) {
   const CourseSummary s = MeasureCourse("side", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.96 (2.60 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.24 (2.60 before the anchor's ground checks)
 }
 TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.83 (2.09 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.48 (2.09 before the anchor's ground checks)
 }
 
 }  // namespace

@@ -94,6 +94,30 @@ struct EstimatorOptions {
   double inertial_anchor_kink_rad = 0.02;
   double inertial_anchor_kink_max_rad = 0.2;
   double inertial_anchor_path_gate_rad = 0.1;
+  /// Terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"): the path directions
+  /// of the pods ahead (front; central for the rear pod), recorded against an
+  /// along-track coordinate integrated from the fused horizontal velocity, give the
+  /// tangent a following pod's axle moves along where the trace is uniform around it
+  /// (n_trace . (v_O + a_j) = 0, this sigma per sample [m/s]). Only while driving
+  /// nearly straight. Needs the inertial velocity.
+  bool terrain_trace = true;
+  double trace_sigma_mps = 0.05;
+  /// Half-width of the window around the following axle in which the traced direction
+  /// must be uniform (registration uncertainty plus margin) [m], and that uniformity
+  /// (largest minus smallest traced direction in the window) [rad].
+  double trace_window_m = 0.08;
+  double trace_uniform_rad = 0.03;
+  /// The trace is recorded while the vehicle stands on one plane: the end pods' x axes
+  /// parallel within this [rad], the central axle on the chord of the end axles within
+  /// this [m], the three axles' path directions parallel within this [rad].
+  double trace_plane_kink_rad = 0.02;
+  double trace_plane_offset_m = 0.01;
+  double trace_plane_path_rad = 0.05;
+  /// Heading change between the recording and the use of a sample beyond which the
+  /// pods no longer follow one path [rad]; the trace is forgotten after this long at
+  /// rest [s] (the rover may have been moved).
+  double trace_heading_tolerance_rad = 0.03;
+  double trace_reset_after_rest_s = 10.0;
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
   /// when the specific force is within 2 % of g and the fused velocity is steady).
   double inertial_tilt_time_constant_s = 5.0;
@@ -140,6 +164,9 @@ struct EstimatorOutput {
   std::array<bool, 3> slipping{};
   /// 1-sigma uncertainty of gamma per pod [central, front, rear] [rad].
   std::array<double, 3> gamma_sigma_rad{};
+  /// Per pod [central, front, rear]: the terrain-trace anchor held its path direction
+  /// in this update (docs/ESTIMATOR.md "The terrain trace").
+  std::array<bool, 3> trace_anchored{};
   long gated_updates = 0;  ///< measurement updates rejected by the gates so far
 
   [[nodiscard]] const PodEstimate& pod(int j) const { return j == 1 ? front : rear; }
@@ -180,11 +207,30 @@ class Estimator {
     std::array<Eigen::Vector2d, 3> a;
     std::array<double, 3> elev{};
     std::array<double, 3> pitch_speed_mps{};
+    std::array<double, 3> x_m{};  ///< position of the axle from O: forward, up [m]
+    std::array<double, 3> z_m{};
   };
   [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
   void Publish(double stamp_s);
+  /// The terrain trace: per tracing pod (central, front) a ring of along-track bins
+  /// (kTraceBinM wide), each with the traced path directions it saw and the heading.
+  struct TraceBin {
+    long index = std::numeric_limits<long>::min();  ///< along-track bin it holds
+    double eps_min = 0.0;
+    double eps_max = 0.0;
+    double eps_sum = 0.0;
+    double heading_rad = 0.0;
+    int n = 0;
+  };
+  static constexpr int kTraceBins = 256;
+  static constexpr double kTraceBinM = 0.01;
+  void RecordTrace(std::size_t pod, double x_m, double eps);
+  /// The traced direction at along-track position x_m from pod `pod`'s trace, if it is
+  /// uniform over the window around it and was recorded at the current heading.
+  [[nodiscard]] bool TracedDirection(std::size_t pod, double x_m, double* eps) const;
+  void ResetTrace();
 
   EstimatorOptions options_;
   std::array<PodFilter, 3> pods_;                       ///< [1], [2] used
@@ -215,6 +261,11 @@ class Estimator {
   std::array<double, 3> gamma_{};
   std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
   bool central_contact_ = true;
+  std::array<std::array<TraceBin, kTraceBins>, 2> trace_{};  ///< [central, front]
+  double track_x_m_ = 0.0;                                   ///< along-track position of O [m]
+  double heading_rad_ = 0.0;                                 ///< integrated yaw [rad]
+  double rest_time_s_ = 0.0;                                 ///< time at rest so far [s]
+  std::array<bool, 3> trace_anchored_{};
   EstimatorOutput out_;
 };
 
