@@ -7,8 +7,8 @@
 
 namespace {
 // One Update() on recorded stair-climbing frames (recorded first, so only the
-// estimator is timed).
-void BM_EstimatorUpdate(benchmark::State& state) {
+// estimator is timed), with the given options.
+void RunUpdates(benchmark::State& state, const rover::estimator::EstimatorOptions& options) {
   rover::sim::SimOptions o;
   o.course = rover::sim::BuiltinCourse("stairs").value();
   o.joint_encoders_enabled = false;
@@ -18,7 +18,7 @@ void BM_EstimatorUpdate(benchmark::State& state) {
     sim.Step(sim.NoSlipWheelRates(0.3), 0.005);
     frames.push_back(sim.LatestSensors());
   }
-  rover::estimator::Estimator est;
+  rover::estimator::Estimator est(options);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(est.Update(frames[i]));
@@ -30,7 +30,15 @@ void BM_EstimatorUpdate(benchmark::State& state) {
     }
   }
 }
+void BM_EstimatorUpdate(benchmark::State& state) { RunUpdates(state, {}); }
+// The reference in the same run: the defaults without the terrain-trace anchor.
+void BM_EstimatorUpdateWithoutTrace(benchmark::State& state) {
+  rover::estimator::EstimatorOptions o;
+  o.terrain_trace = false;
+  RunUpdates(state, o);
+}
 BENCHMARK(BM_EstimatorUpdate);
+BENCHMARK(BM_EstimatorUpdateWithoutTrace);
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -357,3 +357,83 @@ TEST(estimator_Estimator, InitialisesFromTheFirstFrame) {
 
 }  // namespace
 }  // namespace rover::estimator
+
+namespace rover::estimator {
+namespace {
+
+// The terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"), open loop on the
+// default IMU (motion acceleration, drifting biases) and the default options: while the
+// central pod climbs the step it holds the rear pod, which is on the flat bottom that
+// the pods ahead traced; and it holds a pod only where that pod's true path runs along
+// the traced ground (never on the riser or its edge: the registration is right).
+TEST(estimator_Estimator, TerrainTraceHoldsTheRearPodOnlyOnTracedGround) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    Scenario run;
+    run.sim.course = sim::BuiltinCourse("step40").value();
+    run.sim.seed = seed;
+    run.sim.joint_encoders_enabled = false;
+    run.est = EstimatorOptions{};
+    run.est.use_joint_encoders = false;
+    int climbing = 0;
+    int climbing_held = 0;
+    int held = 0;
+    double worst_held_path_deg = 0.0;
+    Eigen::Vector3d p_rear_prev = Eigen::Vector3d::Zero();
+    run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int k) {
+      const Eigen::Vector3d d = t.p_WC[2] - p_rear_prev;
+      p_rear_prev = t.p_WC[2];
+      if (k == 0 || d.norm() < 1e-4) return;  // the true path direction needs motion
+      const double path_deg = std::atan2(d.z(), d.head<2>().norm()) / kDeg;
+      if (std::abs(t.config.gamma0_rad) > 20.0 * kDeg) {
+        ++climbing;
+        if (out.trace_anchored[2]) ++climbing_held;
+      }
+      if (out.trace_anchored[2]) {
+        ++held;
+        worst_held_path_deg = std::max(worst_held_path_deg, std::abs(path_deg));
+      }
+    };
+    const Errors e = Drive(run);
+    std::printf(
+        "step40 seed %u: %s; central climbing %d samples, rear held %d of them; rear held %d "
+        "samples, worst true path there %.2f deg\n",
+        seed, Describe(e).c_str(), climbing, climbing_held, held, worst_held_path_deg);
+    EXPECT_GT(climbing, 100);
+    EXPECT_GT(climbing_held, climbing / 2);
+    EXPECT_GT(held, 500);
+    EXPECT_LT(worst_held_path_deg, 2.0);
+    EXPECT_LE(e.rms_gamma_deg, 2.0);
+  }
+}
+
+// Turning, the pods do not follow one path: the trace is taken only at the heading it
+// was recorded at, so the anchor stops once the rover has turned (a yaw rate added to
+// every gyro from 3 s on; flat ground, so nothing else changes).
+TEST(estimator_Estimator, TerrainTraceStopsWhileTurning) {
+  Scenario run;
+  run.sim.course = sim::BuiltinCourse("flat").value();
+  run.sim.seed = 1;
+  run.sim.joint_encoders_enabled = false;
+  run.est = EstimatorOptions{};
+  run.est.use_joint_encoders = false;
+  run.x_end_m = 3.0;
+  int held_straight = 0;
+  int held_turning = 0;
+  run.edit_frame = [](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
+    if (t.time_s < 3.0) return;
+    f.body_imu.gyro_radps.z() += 0.3;
+    f.front_imu.gyro_radps.z() += 0.3;
+    f.rear_imu.gyro_radps.z() += 0.3;
+  };
+  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+    const bool h = out.trace_anchored[0] || out.trace_anchored[2];
+    if (t.time_s > 2.0 && t.time_s < 3.0 && h) ++held_straight;
+    if (t.time_s > 3.2 && h) ++held_turning;
+  };
+  Drive(run);
+  EXPECT_GT(held_straight, 150);
+  EXPECT_EQ(held_turning, 0);
+}
+
+}  // namespace
+}  // namespace rover::estimator
