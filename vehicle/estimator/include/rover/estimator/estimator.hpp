@@ -7,7 +7,9 @@
 //  * gamma per pod (default): the direction of each axle's velocity v_O + a_j, with v_O
 //    a strap-down inertial velocity fused with the wheel speeds of the pods that do not
 //    slip (4-state Kalman filter); option: the odometric contact observer (wheel speeds
-//    only, priors on the common rotation and a weak level anchor);
+//    only, priors on the common rotation and a weak level anchor); the common rotation
+//    held by a level anchor of the end pods and by the terrain trace (the direction of
+//    the ground the pods ahead rolled over, where the following axle now is);
 //  * per pod: a slip estimate, the slip flag and the gamma uncertainty (outputs).
 // Design, the reasons for each choice, and the measurements: docs/ESTIMATOR.md.
 #include <Eigen/Core>
