@@ -557,8 +557,11 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
 // do not slip), every moving pod's path direction is the direction of v_O + a_j.
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
+  // A frame without the velocity update also leaves a gap in the trace's along-track
+  // coordinate (the rover moves on): the trace is forgotten rather than misregistered.
   if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
       !body_tilt_init_) {
+    ResetTrace();
     return;
   }
   const model::Geometry& geo = options_.geometry;
@@ -569,7 +572,10 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   for (std::size_t j = 0; j < 3; ++j) {
     const double wr = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
     const double wl = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
-    if (!std::isfinite(wr) || !std::isfinite(wl)) return;
+    if (!std::isfinite(wr) || !std::isfinite(wl)) {
+      ResetTrace();
+      return;
+    }
     s[j] = 0.5 * geo.wheel_radius_m * (wr + wl);
   }
   const double v_min = options_.gamma_min_speed_mps;
