@@ -437,3 +437,47 @@ TEST(estimator_Estimator, TerrainTraceStopsWhileTurning) {
 
 }  // namespace
 }  // namespace rover::estimator
+
+namespace rover::estimator {
+namespace {
+
+// One frame without a valid body IMU leaves a gap in the trace's along-track coordinate:
+// the trace is forgotten (no anchor until the pods ahead have traced the ground under
+// the following axles again, ~0.55 m later), not used misregistered.
+TEST(estimator_Estimator, TerrainTraceForgottenAfterAFrameGap) {
+  Scenario run;
+  run.sim.course = sim::BuiltinCourse("flat").value();
+  run.sim.seed = 2;
+  run.sim.joint_encoders_enabled = false;
+  run.est = EstimatorOptions{};
+  run.est.use_joint_encoders = false;
+  run.x_end_m = 3.5;
+  double gap_s = -1.0;
+  int held_before = 0;
+  int held_soon_after = 0;
+  int held_later = 0;
+  run.edit_frame = [&](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
+    if (gap_s < 0.0 && t.time_s >= 3.0) {
+      gap_s = t.time_s;
+      f.body_imu.valid = false;
+    }
+  };
+  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+    const bool h = out.trace_anchored[0] || out.trace_anchored[2];
+    if (!h) return;
+    if (gap_s < 0.0) {
+      ++held_before;
+    } else if (t.time_s < gap_s + 1.0) {
+      ++held_soon_after;
+    } else {
+      ++held_later;
+    }
+  };
+  Drive(run);
+  EXPECT_GT(held_before, 100);
+  EXPECT_EQ(held_soon_after, 0);
+  EXPECT_GT(held_later, 100);
+}
+
+}  // namespace
+}  // namespace rover::estimator
