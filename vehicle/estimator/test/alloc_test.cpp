@@ -27,7 +27,8 @@ TEST(estimator_NoAllocation, CountingOperatorNewSeesTestAllocations) {
 }
 
 // Recorded stair frames (with motion acceleration, impacts, slip-free rates), then
-// every update path: both tilt models, the inertial option, a Reset.
+// every update path: both tilt models, the inertial option (with the terrain trace
+// recorded and used), a Reset.
 TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   sim::SimOptions so;
   so.course = sim::BuiltinCourse("stairs").value();
@@ -48,8 +49,10 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   control::WheelShaper shaper;
   const long before = AllocationCount();
   double sum = 0.0;
+  bool traced = false;
   for (const hw::SensorFrame& f : frames) {
     sum += ea.Update(f).front.gamma_rad + eb.Update(f).rear.alpha_rad;
+    traced = traced || ea.Output().trace_anchored[2];
     sum += shaper.Step(control::WheelVector::Constant(1.0), false, 1.0, true, 0.005)(0);
   }
   ea.Reset();
@@ -58,6 +61,7 @@ TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   const long after = AllocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_TRUE(traced);
   EXPECT_TRUE(ea.Output().initialized);
 }
 
