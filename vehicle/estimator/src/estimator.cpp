@@ -746,9 +746,15 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
         const double dn = n.dot(xi_.head<2>() + a[j]);
         Vec4 H = Vec4::Zero();
         H.head<2>() = n;
-        // Gated (chi-square, 1 dof): a pod that is not on the traced ground after all
-        // (the central pod lifted off, a wrong registration) does not pull the filter.
-        if (dn * dn > options_.gate_chi2[0] * (H.dot(Pi_ * H) + rt)) continue;
+        // Gated (chi-square, 1 dof, and an absolute bound): a pod that is not on the
+        // traced ground after all (the central pod lifted off, a wrong registration, an
+        // impact sample) does not pull the filter. Without the absolute bound the live
+        // stack showed single-cycle front-pod gamma spikes at the riser (a slow axle's
+        // direction turned by one large, strongly weighted correction).
+        if (dn * dn > options_.gate_chi2[0] * (H.dot(Pi_ * H) + rt) ||
+            std::abs(dn) > options_.trace_gate_mps) {
+          continue;
+        }
         correct(H, -dn, rt);
         trace_anchored_[j] = true;
       }

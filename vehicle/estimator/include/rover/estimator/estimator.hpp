@@ -109,6 +109,9 @@ struct EstimatorOptions {
   /// (largest minus smallest traced direction in the window) [rad].
   double trace_window_m = 0.08;
   double trace_uniform_rad = 0.03;
+  /// Largest normal velocity of a following axle against the trace that is still used
+  /// (besides the chi-square gate) [m/s].
+  double trace_gate_mps = 0.03;
   /// The trace is recorded while the vehicle stands on one plane: the end pods' x axes
   /// parallel within this [rad], the central axle on the chord of the end axles within
   /// this [m], the three axles' path directions parallel within this [rad].
