@@ -501,9 +501,9 @@ void ExpectCommon(const CourseSummary& s) {
 
 // Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity"), seeds
 // 1-20 each, all asserted: gamma <= 3 deg on step40 and stairs (measured worst seed
-// 1.72 / 1.79), <= 2 deg on ramp15, flat, side, rough (0.92, 1.12, 1.24, 1.48),
+// 1.66 / 1.73), <= 2 deg on ramp15, flat, side, rough (0.92, 1.12, 1.24, 1.48),
 // recovery <= 0.3 s (0.01), commands <= twice the no-slip rates (worst ratio 0.55 /
-// 0.59), the acceleration limit, alpha/beta <= 0.5 (0.41), 20 of 20 at the end, and
+// 0.59), the acceleration limit, alpha/beta <= 0.5 (0.40), 20 of 20 at the end, and
 // >= 95 % no-slip cycles on step40 and stairs (worst seed 96.6 / 95.4 %, with the
 // terrain-trace anchor; 92.4 / 94.6 % without it).
 TEST(estimator_ClosedLoopMeasure, Step40) {
@@ -511,7 +511,7 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.72 (median seed 1.10)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.66 (median seed 1.45)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.966
 }
@@ -520,7 +520,7 @@ TEST(estimator_ClosedLoopMeasure, Stairs) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.79 (median seed 0.94)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.73 (median seed 0.98)
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.954
 }
