@@ -94,6 +94,8 @@ struct LoopRun {
   /// constant biases) and the estimator's gravity-only tilt model: the scenario some
   /// tests' targets were set for. Default: the BMI088 with motion acceleration.
   bool legacy_imu = false;
+  /// EstimatorOptions::terrain_trace.
+  bool terrain_trace = EstimatorOptions{}.terrain_trace;
   /// Print a time series (t, truth and estimate) between these times.
   double trace_t0_s = 1e9;
   double trace_t1_s = -1.0;
@@ -155,6 +157,8 @@ struct LoopResult {
   double control_period_s = kDt;       ///< the period the commands change at
   int degraded_uncertain_samples = 0;  ///< samples driven degraded on an uncertain estimate
   int uncertain_transitions = 0;       ///< changes of the vehicle's uncertain flag
+  std::array<int, 3> trace_anchored_samples{};  ///< per pod: estimator samples the terrain trace held it
+  int estimator_samples = 0;
   Calibration calibration;
 };
 
@@ -212,6 +216,7 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
   eo.gamma_common_sigma_mps = run.common_sigma_mps;
   eo.gamma_level_time_constant_s = run.level_time_constant_s;
   eo.inertial_velocity = run.inertial;
+  eo.terrain_trace = run.terrain_trace;
   if (run.legacy_imu) {
     eo.tilt_motion_model = false;
     eo.gyro_noise_density_radps_rthz = 3.0e-4;
@@ -345,6 +350,8 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       est.Update(sim.LatestSensors());
     }
     const EstimatorOutput& out = est.Output();
+    ++r.estimator_samples;
+    for (std::size_t j = 0; j < 3; ++j) r.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
     const std::array<double, 3> g_true{t.config.gamma0_rad, t.config.front.gamma_rad,
                                        t.config.rear.gamma_rad};
     const std::array<double, 3> g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
@@ -459,13 +466,13 @@ std::string Measurements(const LoopRun& run, const LoopResult& r) {
                 "%-7s seed %2u: gamma rms c/f/r %5.2f %5.2f %5.2f deg, alpha %.2f beta %.2f, "
                 "%d contacts worst recovery %.2f s (%d never), rates no-slip %5.1f %%, "
                 "max |cmd|/2|no-slip| %.2f, max step %.2f rad/s, degraded (uncertain) %4.1f %% "
-                "(%d transitions), %s at %.2f s",
+                "(%d transitions), %s at %.2f s, trace-anchored c/r %d %d of %d samples",
                 run.course, run.seed, r.rms_gamma_pod_deg[0], r.rms_gamma_pod_deg[1], r.rms_gamma_pod_deg[2],
                 r.rms_alpha_deg, r.rms_beta_deg, r.riser_contacts, r.worst_recovery_s, r.unrecovered_contacts,
                 100.0 * r.cycles_rates_no_slip / std::max(1, r.cycles), r.max_rate_ratio,
                 r.max_rate_step_radps, 100.0 * r.degraded_uncertain_samples / std::max(1, r.cycles),
                 r.uncertain_transitions, r.reached_end ? "reached the end" : "DID NOT REACH THE END",
-                r.time_s);
+                r.time_s, r.trace_anchored_samples[0], r.trace_anchored_samples[2], r.estimator_samples);
   return buf;
 }
 
@@ -542,7 +549,9 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
 // body-frame forward velocity the rates disagree with the mechanism (a level body on a
 // slope), every wheel slips alike and persistently, and gamma drifts by 15 deg or more
 // (the inertial velocity too: slip that every pod shares for seconds is inside its slip
-// gate and pulls the fused velocity along; measured 25-42 deg).
+// gate and pulls the fused velocity along; measured 25-42 deg). The terrain-trace
+// anchor closes that on uniform ground: the following pods' axles are held on the
+// traced slope whatever every wheel slips (measured 0.33-0.42 deg with it).
 TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     LoopRun run;
@@ -560,7 +569,11 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
     run.vehicle_cycle = false;  // the vehicle always drives along the ground
     const LoopResult body = DriveClosedLoop(run);
     std::printf("body-frame forward: %s\n", Describe(run, body).c_str());
-    EXPECT_GT(body.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, body);
+    EXPECT_LE(body.rms_gamma_deg, 3.0) << Describe(run, body);
+    run.terrain_trace = false;
+    const LoopResult untraced = DriveClosedLoop(run);
+    std::printf("body-frame forward, no terrain trace: %s\n", Describe(run, untraced).c_str());
+    EXPECT_GT(untraced.rms_gamma_deg, 3.0 * along.rms_gamma_deg) << Describe(run, untraced);
   }
 }
 
@@ -742,51 +755,51 @@ void ExpectCommon(const CourseSummary& s) {
   EXPECT_LE(s.worst_alpha_beta_deg, 0.5);
 }
 
-// Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity"), seeds
-// 1-20 each, on the vehicle's own control step (VehicleCycle at its 100 Hz loop rate,
-// config/vehicle.toml). Asserted where met: gamma <= 3 deg on step40 and stairs (measured
-// worst seed 2.20 / 2.86), <= 2 deg on ramp15, flat, side, rough (1.03, 1.06, 1.98,
-// 1.83), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates (worst ratio 0.55
-// / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle), alpha/beta <= 0.5
-// (0.40), 20 of 20 at the end. Not met, asserted at what holds: >= 95 % no-slip cycles
-// on step40 and stairs (worst seed 92.6 / 92.2 %, median 95.9 / 96.0 %; with the former
-// 200 Hz reimplemented law 92.4 / 94.6 %).
+// Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity", "The
+// terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
+// its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
+// stairs (measured worst seed 1.71 / 2.00), <= 2 deg on ramp15, flat, side, rough (0.93,
+// 1.11, 1.22, 1.48), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates
+// (worst ratio 0.54 / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle),
+// alpha/beta <= 0.5 (0.40), 20 of 20 at the end, and >= 95 % no-slip cycles on step40
+// and stairs (worst seed 96.7 / 95.0 %; without the terrain trace 92.6 / 92.2 %).
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.20 (median seed 1.76)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.71
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.926
-  // Calibration: where the error is large the sigma says so (sigma > 5 deg on 98.1 % of
-  // the samples with a gamma error > 3 deg; the former figure: 99.7 %, but also on 99.6 %
-  // of the others where the new one is at 21.9 %).
+  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.967
+  // Calibration: where the error is large the sigma says so (sigma > 5 deg on 85.4 % of
+  // the samples with a gamma error > 3 deg, which the terrain trace made rare: 1.7 % of
+  // the samples; on 12.7 % of the others. The sigma before issue 15's calibration work:
+  // above 5 deg on 99.7 % of the large-error and 99.6 % of the other samples).
   const Calibration& c = s.calibration;
   ASSERT_EQ(kSigmaThresholdsDeg[3], 5.0);
-  EXPECT_GE(c.large_above[3], 0.9 * c.large);
-  EXPECT_LE(c.small_above[3], 0.35 * c.small);
+  EXPECT_GE(c.large_above[3], 0.8 * c.large);
+  EXPECT_LE(c.small_above[3], 0.2 * c.small);
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
   const CourseSummary s = MeasureCourse("stairs", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.86 (median seed 1.09)
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.00
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.90);  // target 0.95; measured 0.922
+  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.950 (seed 9; the next 0.954)
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.03 (2.11 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 0.93 (2.11 before the anchor's ground checks)
   EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 TEST(estimator_ClosedLoopMeasure, Flat) {
   const CourseSummary s = MeasureCourse("flat", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.06 (the odometric observer: 0.71)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.11 (the odometric observer: 0.71)
   // No false alarm on flat ground, the start from rest included: sigma > 6 deg on none
   // of the samples (the former figure: 13.8 % of those with an error below 3 deg, the
   // first ~1.5 s of every start above 10 deg).
@@ -797,12 +810,12 @@ TEST(estimator_ClosedLoopMeasure, Flat) {
 TEST(estimator_ClosedLoopMeasure, Side) {
   const CourseSummary s = MeasureCourse("side", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.98 (2.60 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.22 (2.60 before the anchor's ground checks)
 }
 TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.83 (2.09 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.48 (2.09 before the anchor's ground checks)
 }
 
 }  // namespace
