@@ -151,12 +151,12 @@ struct LoopResult {
   double worst_recovery_s = 0.0;  ///< longest time from a jump to |error| < 10 deg
   int unrecovered_contacts = 0;   ///< jumps after which the error never went below 10 deg
   int cycles = 0;
-  int cycles_rates_no_slip = 0;        ///< every wheel within 0.05 rad/s or 5 % of no-slip
-  double max_rate_ratio = 0.0;         ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
-  double max_rate_step_radps = 0.0;    ///< largest change of one wheel's command per cycle
-  double control_period_s = kDt;       ///< the period the commands change at
-  int degraded_uncertain_samples = 0;  ///< samples driven degraded on an uncertain estimate
-  int uncertain_transitions = 0;       ///< changes of the vehicle's uncertain flag
+  int cycles_rates_no_slip = 0;                 ///< every wheel within 0.05 rad/s or 5 % of no-slip
+  double max_rate_ratio = 0.0;                  ///< max |cmd| / (2 max |no-slip|) (floor 0.1 rad/s)
+  double max_rate_step_radps = 0.0;             ///< largest change of one wheel's command per cycle
+  double control_period_s = kDt;                ///< the period the commands change at
+  int degraded_uncertain_samples = 0;           ///< samples driven degraded on an uncertain estimate
+  int uncertain_transitions = 0;                ///< changes of the vehicle's uncertain flag
   std::array<int, 3> trace_anchored_samples{};  ///< per pod: estimator samples the terrain trace held it
   int estimator_samples = 0;
   Calibration calibration;
