@@ -19,6 +19,19 @@
 # it, fails. (The body's height alone would not do: with the front and central pods on
 # top the body is already most of the way up.)
 #
+# Wheel commands (issue 15), from the same recording: every recorded rt/rover/state is
+# joined by seq with its rt/rover/sim/truth; no commanded wheel rate may exceed twice the
+# largest no-slip wheel rate of the motion that happened (with a 0.1 rad/s floor, as in
+# the closed-loop harness), and while driving (both states DRIVING or DEGRADED) no wheel
+# command may change between two successive states (consecutive seq) by more than
+# [command] wheel_accel_limit_radps2 of config/vehicle.toml times the loop period times
+# the cycles per state slot (rate_hz / state_rate_hz = 2): the shaper limits every cycle
+# to the limit times the nominal period, and two successive states are at most one slot
+# apart (a mode change posts an extra one in between). So the recording checks the limit
+# over every 2 cycles, not every cycle. Stops are left out: a disable or a watchdog stop is its own fast ramp
+# (stop_decel) and a fail-safe zero is immediate, by design (docs/CONTROL.md). A run
+# that climbs but breaks either bound fails.
+#
 # Domains: each run reserves an id in 100-199 with the same machine-wide lock files as
 # the tests' FreshDomainId() (/tmp/roverlink-test-domains/<id>.lock, flock), so runs
 # never share a domain with a test or another run on this machine.
@@ -49,17 +62,26 @@ reserve_domain() {
 }
 release_domain() { exec 9>&-; }
 
-# Prints "<climbed 0|1> <rear axle rise [m]> <final course x [m]> <truth samples>" for a
-# recording.
+# Prints "<ok 0|1> <rear axle rise [m]> <final course x [m]> <truth samples> <max |cmd| /
+# (2 max |no-slip|)> <max command step / limit>" for a recording (ok: climbed, both
+# ratios <= 1).
 judge() {
   # Run from the reader's directory so that its node_modules resolve.
   local file
   file=$(realpath "$1")
-  (cd "$READER" && node --input-type=module - "$file") <<'JS'
+  local limit rate state_rate
+  limit=$(sed -n 's/^wheel_accel_limit_radps2 *= *\([0-9.]*\).*/\1/p' config/vehicle.toml)
+  rate=$(sed -n '0,/^rate_hz *= *\([0-9.]*\).*/s//\1/p' config/vehicle.toml | head -1)
+  state_rate=$(sed -n 's/^state_rate_hz *= *\([0-9.]*\).*/\1/p' config/vehicle.toml)
+  (cd "$READER" && node --input-type=module - "$limit" "$rate" "$state_rate" "$file") <<'JS'
 import { decodeTopics, withMcap } from "./mcap_open.mjs";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 const path = process.argv[process.argv.length - 1];
+const [accelLimit, loopRateHz, stateRateHz] = process.argv.slice(-4, -1).map(Number);  // [rad/s^2], [Hz]
+// The largest command change two successive states may show (one state slot of cycles).
+const maxStepRadps = accelLimit * Math.round(loopRateHz / stateRateHz) / loopRateHz;
+const DRIVING = 1, DEGRADED = 5;  // rover::msg::VehicleMode
 // Rear pod pivot and axle (config/vehicle.toml [geometry.rear]), R_BP = RotY(alpha) RotX(beta).
 const pJC = [-0.55, 0.0, 0.12];
 function rearAxleZ(t) {
@@ -77,7 +99,8 @@ function rearAxleZ(t) {
 await withMcap(path, async (reader) => {
   const decoders = new Map();
   for (const schema of reader.schemasById.values()) {
-    if (schema.encoding !== "omgidl" || !schema.name.endsWith("SimTruth")) continue;
+    if (schema.encoding !== "omgidl") continue;
+    if (!schema.name.endsWith("SimTruth") && !schema.name.endsWith("VehicleState")) continue;
     decoders.set(schema.id, new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data))));
   }
   const errors = [];
@@ -89,7 +112,30 @@ await withMcap(path, async (reader) => {
   }
   const first = truth[0].message, last = truth[truth.length - 1].message;
   const rise = rearAxleZ(last) - rearAxleZ(first);
-  process.stdout.write(`${rise >= 0.37 ? 1 : 0} ${rise.toFixed(3)} ${last.course_x_m.toFixed(3)} ${truth.length}\n`);
+  // Wheel commands against the no-slip rates of the motion (joined by seq) and against
+  // the acceleration limit between successive recorded states.
+  const noSlipBySeq = new Map(truth.map((m) => [String(m.message.seq), m.message.no_slip_wheel_rate_radps]));
+  const states = topics["rt/rover/state"]?.lastMessages ?? [];
+  const maxAbs = (v) => Math.max(...Array.from(v, Math.abs));
+  let ratio = 0, stepRatio = 0, joined = 0, prev = null;
+  for (const { message: s } of states) {
+    const cmd = s.wheel_rate_command_radps;
+    const noSlip = noSlipBySeq.get(String(s.seq));
+    if (noSlip !== undefined) {
+      ++joined;
+      ratio = Math.max(ratio, maxAbs(cmd) / Math.max(0.1, 2 * maxAbs(noSlip)));
+    }
+    const driving = (m) => m === DRIVING || m === DEGRADED;
+    const successive = prev !== null && BigInt(s.seq) === BigInt(prev.seq) + 1n;
+    if (successive && driving(prev.mode) && driving(s.mode)) {
+      const step = Math.max(...Array.from(cmd, (c, i) => Math.abs(c - prev.wheel_rate_command_radps[i])));
+      stepRatio = Math.max(stepRatio, step / maxStepRadps);
+    }
+    prev = s;
+  }
+  const ok = rise >= 0.37 && joined > 0 && ratio <= 1 && stepRatio <= 1 + 1e-9;  // at the limit: rounding
+  process.stdout.write(
+    `${ok ? 1 : 0} ${rise.toFixed(3)} ${last.course_x_m.toFixed(3)} ${truth.length} ${ratio.toFixed(2)} ${stepRatio.toFixed(2)}\n`);
 });
 JS
 }
@@ -105,14 +151,14 @@ for (( run = 1; run <= N; ++run )); do
   fi
   release_domain
   load_after=$(cut -d' ' -f1-3 /proc/loadavg)
-  verdict="0 nan nan 0"
-  [[ -f "$dir/recording.mcap" ]] && verdict=$(judge "$dir/recording.mcap" 2>>"$OUT/run-$run.log" || echo "0 nan nan 0 reader failed")
-  read -r ok rise x n rest <<<"$verdict"
+  verdict="0 nan nan 0 nan nan"
+  [[ -f "$dir/recording.mcap" ]] && verdict=$(judge "$dir/recording.mcap" 2>>"$OUT/run-$run.log" || echo "0 nan nan 0 nan nan reader failed")
+  read -r ok rise x n ratio step rest <<<"$verdict"
   [[ "$status" == ok ]] || ok=0
   climbed=$(( climbed + ok ))
-  printf 'run %2d: domain %d, %s, rear axle rose %s m, O at course x %s m (%s truth samples)%s, load %s -> %s: %s\n' \
-    "$run" "$DOMAIN" "$status" "$rise" "$x" "$n" "${rest:+ [$rest]}" "$load_before" "$load_after" \
-    "$([[ $ok == 1 ]] && echo climbed || echo 'DID NOT CLIMB')"
+  printf 'run %2d: domain %d, %s, rear axle rose %s m, O at course x %s m (%s truth samples), max |cmd| / 2 no-slip %s, max step / limit %s%s, load %s -> %s: %s\n' \
+    "$run" "$DOMAIN" "$status" "$rise" "$x" "$n" "$ratio" "$step" "${rest:+ [$rest]}" "$load_before" "$load_after" \
+    "$([[ $ok == 1 ]] && echo 'climbed, commands within bounds' || echo 'DID NOT CLIMB or a command out of bounds')"
 done
-echo "demo-climbs: climbed the step in $climbed/$N runs (outputs in $OUT/)"
+echo "demo-climbs: climbed the step, every wheel command within its bounds, in $climbed/$N runs (outputs in $OUT/)"
 [[ $climbed -eq $N ]]
