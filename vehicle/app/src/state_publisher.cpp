@@ -72,9 +72,15 @@ void StatePublisher::Write(Snapshot& snap) {
   ComputeMonitoring(config_, &snap.cycle);
   const StateExtras extras{snap.stamp_ns, snap.seq, snap.has_truth ? &snap.truth : nullptr};
   ToIdl(config_, snap.cycle, extras, &state_msg_);
+  // The truth this state was taken with, same stamp and seq (readers join on them),
+  // written BEFORE the state: when the vehicle exits right after its last state, a
+  // recorder may miss the last sample of either topic, and so a recorded state without
+  // its truth would be a recording that cannot be scored.
+  if (snap.has_truth) {
+    sim_truth_.Publish(snap.truth, snap.stamp_ns, snap.seq);
+    sim_truth_.Score(snap.truth, snap.cycle);
+  }
   endpoints_.state->Write(state_msg_);
-  // The truth this state was taken with, same stamp and seq (readers join on them).
-  if (snap.has_truth) sim_truth_.Publish(snap.truth, snap.stamp_ns, snap.seq);
   if (endpoints_.ros) endpoints_.ros->PublishState(snap.cycle, snap.stamp_ns);
 }
 

@@ -33,7 +33,6 @@ class StatePublisher final : public StateSink {
 
   void PostState(const CycleOutput& out) override;
   void PostDiagnostics(const LoopDiagnostics& diagnostics) override;
-  void OnObserved(const CycleOutput& out) override { sim_truth_.Observe(out); }
 
  private:
   struct Snapshot {

@@ -21,9 +21,8 @@ Result<std::unique_ptr<SimTruthPublisher>> SimTruthPublisher::Create(dds::Partic
   return Result<std::unique_ptr<SimTruthPublisher>>(std::move(self));
 }
 
-void SimTruthPublisher::Observe(const CycleOutput& out) {
+void SimTruthPublisher::Score(const sim::GroundTruth& t, const CycleOutput& out) {
   if (truth_ == nullptr || !out.estimate.valid) return;
-  const sim::GroundTruth& t = *truth_;
   const model::Configuration& e = out.estimate.config;
   // Wire order [front, central, rear]; the simulator indexes [central, front, rear].
   const std::array<double, 3> truth_rad{t.config.front.gamma_rad, t.config.gamma0_rad,
@@ -66,7 +65,7 @@ void SimTruthPublisher::LogSummary() const {
   const sim::GammaErrorSummary s = Summary();
   // One line, key=value, so that a test or a script can parse it.
   ROVER_LOG_INFO(
-      "gamma error vs simulator truth (in-contact cycles, {:.1f} s after a > {:.0f} deg truth jump "
+      "gamma error vs simulator truth (in-contact published states, {:.1f} s after a > {:.0f} deg truth jump "
       "excluded): rms_deg front={:.3f} central={:.3f} rear={:.3f} max_deg front={:.2f} "
       "central={:.2f} rear={:.2f} samples={}/{}/{} excluded={}/{}/{} jumps={}/{}/{}",
       accumulator_.options().exclusion_s,

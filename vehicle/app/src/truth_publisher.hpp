@@ -4,9 +4,8 @@
 // that knows no truth (real drivers) it is inert: no writer, so the topic does not
 // exist, and nothing is scored.
 //
-// Threads: Observe runs on the control loop (once per cycle, no allocation, a short
-// priority-inheriting lock); Publish, AddDiagnostics and LogSummary on the state
-// thread or at shutdown.
+// Threads: Publish, Score and AddDiagnostics run on the state thread, LogSummary on it
+// or at shutdown (a short priority-inheriting lock guards the figure).
 #include <memory>
 #include <string>
 
@@ -22,17 +21,20 @@ namespace rover::vehicle {
 
 class SimTruthPublisher {
  public:
-  /// `truth` is the plant's (Plant::Truth(), nullptr for real drivers), read by Observe
-  /// on the loop thread. The writer's error when it cannot be created.
+  /// `truth` is the plant's (Plant::Truth(), nullptr for real drivers), read by the
+  /// state thread with each state. The writer's error when it cannot be created.
   [[nodiscard]] static Result<std::unique_ptr<SimTruthPublisher>> Create(dds::Participant& participant,
                                                                          const VehicleConfig& config,
                                                                          const sim::GroundTruth* truth);
 
   [[nodiscard]] bool active() const { return truth_ != nullptr; }
 
-  /// Loop thread, after the cycle observed the plant's new sensor frames: scores the
-  /// estimate the cycle now holds against the truth of the same instant.
-  void Observe(const CycleOutput& out);
+  /// State thread, for every state it publishes: scores the state's estimate against
+  /// the truth taken with it. Scored on the published states (the state rate, not every
+  /// cycle), so that a reader of a recording, which holds exactly these pairs, computes
+  /// the same figure; per cycle the figure also caught one-cycle estimate outliers that
+  /// no recording can show (docs/ROS2.md, "Simulator truth").
+  void Score(const sim::GroundTruth& truth, const CycleOutput& out);
 
   /// State thread, right after the VehicleState of this stamp and seq was written:
   /// the truth that state was taken with.
