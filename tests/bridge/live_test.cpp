@@ -293,8 +293,17 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
       "stalled client: %ld dropped; healthy client %.1f Hz, slowest second %d; bridge VmRSS %ld -> max %ld "
       "KiB\n",
       max_dropped, seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), min_bucket, rss_start, rss_max);
-  // Bounded: the send buffer is 64 KiB; allow generous slack for allocator noise.
-  EXPECT_LT(rss_max - rss_start, 32 * 1024)
+  // Bounded: the send buffer is 64 KiB; allow generous slack for allocator noise. Under
+  // AddressSanitizer the bridge's freed blocks stay in ASan's quarantine (256 MB by
+  // default) instead of being reused, so its RSS grows with what it freed: measured
+  // 33.5 MiB in the sanitizer stage. Twice the slack there; still far below a stalled
+  // client's unbounded queue.
+#ifdef __SANITIZE_ADDRESS__
+  constexpr long kRssSlackKib = 64 * 1024;
+#else
+  constexpr long kRssSlackKib = 32 * 1024;
+#endif
+  EXPECT_LT(rss_max - rss_start, kRssSlackKib)
       << "bridge RSS grew from " << rss_start << " to " << rss_max << " KiB";
   // After the stall the stalled client is served again.
   EXPECT_GT(s["stats"]["rt/rover/state"]["count"].get<int>(), s["stalledCount"].get<int>()) << s.dump(1);
