@@ -8,18 +8,24 @@
 
 namespace rover::vehicle {
 
+/// The vehicle's view of one estimator output (the fields its cycle and state use).
+inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorOutput& out) {
+  ConfigurationEstimate e;
+  e.config = out.configuration;
+  e.front = out.front;
+  e.rear = out.rear;
+  e.valid = out.initialized;
+  e.slip_mps = out.slip_mps;
+  e.slipping = out.slipping;
+  e.gamma_sigma_rad = out.gamma_sigma_rad;
+  return e;
+}
+
 class EstimatorSource final : public ConfigurationSource {
  public:
   explicit EstimatorSource(estimator::EstimatorOptions options) : estimator_(std::move(options)) {}
   void Update(const hw::SensorFrame& frame) override {
-    const auto& out = estimator_.Update(frame);
-    estimate_.config = out.configuration;
-    estimate_.front = out.front;
-    estimate_.rear = out.rear;
-    estimate_.valid = out.initialized;
-    estimate_.slip_mps = out.slip_mps;
-    estimate_.slipping = out.slipping;
-    estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
+    estimate_ = ToConfigurationEstimate(estimator_.Update(frame));
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   void Rehearse(const hw::SensorFrame& frame) override {

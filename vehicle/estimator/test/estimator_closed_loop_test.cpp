@@ -27,6 +27,7 @@
 #include "rover/common/units.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
+#include "estimator_source.hpp"
 
 namespace rover::estimator {
 namespace {
@@ -171,14 +172,7 @@ class HarnessSource final : public vehicle::ConfigurationSource {
  public:
   HarnessSource(Estimator* est, const sim::GroundTruth* truth) : est_(est), truth_(truth) {}
   void Update(const hw::SensorFrame& frame) override {
-    const EstimatorOutput& out = est_->Update(frame);
-    estimate_.config = out.configuration;
-    estimate_.front = out.front;
-    estimate_.rear = out.rear;
-    estimate_.valid = out.initialized;
-    estimate_.slip_mps = out.slip_mps;
-    estimate_.slipping = out.slipping;
-    estimate_.gamma_sigma_rad = out.gamma_sigma_rad;
+    estimate_ = vehicle::ToConfigurationEstimate(est_->Update(frame));
     if (truth_ != nullptr) {
       estimate_.config = truth_->config;
       estimate_.gamma_sigma_rad = {0.0, 0.0, 0.0};
