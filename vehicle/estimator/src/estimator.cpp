@@ -63,6 +63,7 @@ void Estimator::Reset() {
   u_B_raw_ = Eigen::Vector3d::UnitZ();
   raw_body_ok_ = false;
   w_P_prev_ok_ = {false, false, false};
+  pod_gyro_ok_ = {false, false, false};
   body_tilt_init_ = false;
   v_O_H_.setZero();
   v_init_ = false;
@@ -200,14 +201,19 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
   Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
   const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
   imu_ok_[jj] = pod_ok;
+  // A gyro sample is good whatever its accelerometer reads: at an impact (a wheel
+  // meeting a riser) the specific force fails the tilt plausibility test while the pod
+  // turns fastest.
+  const bool pod_gyro_ok = imu.valid && Finite(imu);
+  pod_gyro_ok_[jj] = pod_gyro_ok;
   // The previous pod gyro sample, if the last frame had a valid one (angular
   // acceleration for the tilt update).
-  const bool prev_gyro_ok = w_P_prev_ok_[jj] && pod_ok;
-  if (pod_ok) {
+  const bool prev_gyro_ok = w_P_prev_ok_[jj] && pod_gyro_ok;
+  if (pod_gyro_ok) {
     w_P_prev_[jj] = w_P_[jj];
     w_P_[jj] = imu.gyro_radps;
   }
-  w_P_prev_ok_[jj] = pod_ok;
+  w_P_prev_ok_[jj] = pod_gyro_ok;
   if (!f.initialized) {
     if (body_ok || options_.initial_guess) InitPod(j, frame, u_B);
     if (!f.initialized) return;
@@ -234,11 +240,9 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
   const Eigen::Matrix3d R_BP = Ry(alpha) * Rx(beta);
   const double dt_noise = dt > 0.0 ? dt : 0.005;
 
-  // Rates: relative gyro rates, or the dropout pseudo-measurement. A gyro sample is
-  // good whatever its accelerometer reads: at an impact (a wheel meeting a riser) the
-  // specific force fails the tilt plausibility test while the pod turns fastest, and
-  // the dropout pseudo-measurement (the pod keeps its world attitude) was then wrong.
-  const bool pod_gyro_ok = imu.valid && Finite(imu);
+  // Rates: relative gyro rates (pod_gyro_ok above: at an impact the dropout
+  // pseudo-measurement, the pod keeping its world attitude, was wrong), or the dropout
+  // pseudo-measurement.
   if (body_gyro_ok_ && body_tilt_init_) {
     Eigen::Vector3d w_rel;
     double sigma2 = 0.0;
@@ -377,7 +381,14 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
     const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
     const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
-    const Eigen::Vector3d w_rel_B = R_BP * RelativeRate(x(1), x(2), x(3));
+    // The pod's rotation relative to the body as this frame's two gyros measure it; the
+    // joint filter's rate only when the pod IMU is out. The filter's rate lags a step
+    // change by a few samples: when a riser under the central pod pitches the body at
+    // once while an end pod rolls on, that lag turned the end axle's velocity, and so
+    // its gamma, by up to 90 deg for one cycle (docs/ESTIMATOR.md).
+    const Eigen::Vector3d w_rel_B = pod_gyro_ok_[jj] && body_gyro_ok_
+                                        ? Eigen::Vector3d(R_BP * w_P_[jj] - w_B)
+                                        : Eigen::Vector3d(R_BP * RelativeRate(x(1), x(2), x(3)));
     const Eigen::Vector3d v = R_HB * (w_B.cross(p_OC) + w_rel_B.cross(R_BP * p_JC));
     k.a[jj] = {v.x(), v.z()};
     const Eigen::Matrix3d R_HP = R_HB * R_BP;

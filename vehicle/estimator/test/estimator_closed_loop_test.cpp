@@ -100,6 +100,8 @@ struct LoopRun {
   /// Print a time series (t, truth and estimate) between these times.
   double trace_t0_s = 1e9;
   double trace_t1_s = -1.0;
+  /// Stand still (zero command) for this long before driving.
+  double rest_s = 0.0;
 };
 
 // Calibration of the reported gamma sigma against the actual error (per sample, the
@@ -137,6 +139,9 @@ struct LoopResult {
   double rms_beta_deg = 0.0;
   double rms_gamma_deg = 0.0;
   double max_gamma_deg = 0.0;
+  double max_gamma_time_s = 0.0;              ///< when max_gamma_deg happened
+  int max_gamma_pod = -1;                     ///< and on which pod [central, front, rear]
+  std::array<double, 3> max_gamma_pod_deg{};  ///< per pod [central, front, rear]
   int gamma_samples = 0;
   int gamma_excluded = 0;
   double commanded_m = 0.0;  ///< integral of the (ramped) commanded vx
@@ -275,8 +280,9 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
         c.operator_id = "closed-loop-harness";
         c.seq = ++seq;
         c.stamp_ns = clock.WallNs();
-        c.twist[control::kVx] = run.vx_mps;
-        c.twist[control::kWz] = run.wz_radps;
+        const bool resting = t0.time_s < run.rest_s;
+        c.twist[control::kVx] = resting ? 0.0 : run.vx_mps;
+        c.twist[control::kWz] = resting ? 0.0 : run.wz_radps;
         c.enable = true;
         cycle.controller().OnCommand(c);
         clock.AdvanceS(period_s);
@@ -408,7 +414,12 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       se_g += e * e;
       se_pod[j] += e * e;
       ++r.gamma_pod_samples[j];
-      r.max_gamma_deg = std::max(r.max_gamma_deg, std::abs(e));
+      r.max_gamma_pod_deg[j] = std::max(r.max_gamma_pod_deg[j], std::abs(e));
+      if (std::abs(e) > r.max_gamma_deg) {
+        r.max_gamma_deg = std::abs(e);
+        r.max_gamma_time_s = t.time_s;
+        r.max_gamma_pod = static_cast<int>(j);
+      }
       ++r.gamma_samples;
       worst_err_deg = std::max(worst_err_deg, std::abs(e));
       scored = true;
@@ -537,6 +548,37 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
     // Measured when written: 20 of 20 on each course (body-frame forward: 20, 15, 20).
     EXPECT_GE(reached, 18) << course;
   }
+}
+
+// The start delayed by 0 .. 0.30 s in 10 ms steps (the phase of the riser contacts
+// against the sensor and control periods, as a live run's start gives it): when the
+// central pod meets the riser the body pitches at once while the front pod rolls on at
+// the top, and the pod IMU's accelerometer reads an impact (> 1.5 g). Its gyro sample
+// used to be dropped with it, so the front axle's velocity missed the pod's rotation
+// for that sample and its gamma was 77-91 deg off for one cycle in 7 of these 31 starts
+// (seed 3; the live stack's sim_truth_test saw it in ~1 of 8 runs). Measured since: the
+// worst end-pod error 6.7 deg (front) and 12.0 deg (rear). The central pod is not
+// asserted: its first sample after landing from a hop (contact again, the estimate
+// still on the falling path) is up to 30 deg off, one sample a landing.
+TEST(estimator_ClosedLoop, EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase) {
+  double worst_front_deg = 0.0;
+  double worst_rear_deg = 0.0;
+  for (int i = 0; i <= 30; ++i) {
+    LoopRun run;
+    run.course = "step40";
+    run.seed = 3;
+    run.x_end_m = 5.5;
+    run.duration_s = 30.0;
+    run.rest_s = 0.01 * i;
+    const LoopResult r = DriveClosedLoop(run);
+    EXPECT_TRUE(r.reached_end) << "start delayed " << run.rest_s << " s";
+    EXPECT_LE(r.max_gamma_pod_deg[1], 20.0) << "front, start delayed " << run.rest_s << " s";
+    EXPECT_LE(r.max_gamma_pod_deg[2], 20.0) << "rear, start delayed " << run.rest_s << " s";
+    worst_front_deg = std::max(worst_front_deg, r.max_gamma_pod_deg[1]);
+    worst_rear_deg = std::max(worst_rear_deg, r.max_gamma_pod_deg[2]);
+  }
+  std::printf("worst in-contact gamma error over 31 start phases: front %.2f deg, rear %.2f deg\n",
+              worst_front_deg, worst_rear_deg);
 }
 
 // On the ramp the closed loop now holds gamma near its open-loop accuracy; with a
@@ -714,12 +756,32 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
   run.seed =
       std::getenv("TRACE_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("TRACE_SEED"))) : 1u;
   if (const char* e = std::getenv("TRACE_INERTIAL")) run.inertial = std::atoi(e) != 0;
+  if (const char* e = std::getenv("TRACE_REST")) run.rest_s = std::atof(e);
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
   run.trace_t0_s = std::getenv("TRACE_T0") ? std::atof(std::getenv("TRACE_T0")) : 0.0;
   run.trace_t1_s = std::getenv("TRACE_T1") ? std::atof(std::getenv("TRACE_T1")) : 30.0;
   const LoopResult r = DriveClosedLoop(run);
   std::printf("%s\n", Measurements(run, r).c_str());
+}
+
+// Debugging aid (not part of the suite): step40 (SWEEP_COURSE, SWEEP_SEED) from rest
+// with the start delayed by 0 .. SWEEP_N x 10 ms, the worst in-contact gamma error of each.
+TEST(estimator_ClosedLoopMeasure, DISABLED_StartSweep) {
+  const int n = std::getenv("SWEEP_N") ? std::atoi(std::getenv("SWEEP_N")) : 50;
+  for (int i = 0; i <= n; ++i) {
+    LoopRun run;
+    run.course = std::getenv("SWEEP_COURSE") ? std::getenv("SWEEP_COURSE") : "step40";
+    run.seed =
+        std::getenv("SWEEP_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("SWEEP_SEED"))) : 3u;
+    run.x_end_m = 5.5;
+    run.duration_s = 30.0;
+    run.rest_s = 0.01 * i;
+    const LoopResult r = DriveClosedLoop(run);
+    std::printf("rest %.2f s: worst gamma error %.2f deg at t=%.3f s pod %d (c/f/r %.2f %.2f %.2f) | %s\n",
+                run.rest_s, r.max_gamma_deg, r.max_gamma_time_s, r.max_gamma_pod, r.max_gamma_pod_deg[0],
+                r.max_gamma_pod_deg[1], r.max_gamma_pod_deg[2], Measurements(run, r).c_str());
+  }
 }
 
 // Measurement aid (not part of the suite): the six courses with the degraded-on-uncertain

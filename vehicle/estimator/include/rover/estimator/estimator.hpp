@@ -249,7 +249,8 @@ class Estimator {
   bool body_tilt_init_ = false;
   Eigen::Vector3d w_B_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 3> w_P_{};
-  std::array<bool, 3> imu_ok_{};
+  std::array<bool, 3> imu_ok_{};       ///< the pod IMU passed this frame (gyro and accelerometer)
+  std::array<bool, 3> pod_gyro_ok_{};  ///< this frame has a valid pod gyro sample
   Eigen::Vector2d v_O_H_ = Eigen::Vector2d::Zero();
   bool v_init_ = false;
   Eigen::Vector2d v_I_ = Eigen::Vector2d::Zero();  ///< inertial velocity of O in H
