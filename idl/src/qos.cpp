@@ -27,6 +27,9 @@ fdds::DataWriterQos WriterQos(const topics::QosSpec& spec) {
   Apply(spec, &qos);
   // Preallocated payloads with realloc: the generated types hold strings/sequences.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (spec.reliability == topics::Reliability::kReliable && spec.heartbeat_period_s > 0.0) {
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(spec.heartbeat_period_s);
+  }
   return qos;
 }
 

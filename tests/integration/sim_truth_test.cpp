@@ -22,6 +22,7 @@
 #include <mutex>
 #include <regex>
 #include <sstream>
+#include <vector>
 
 #include "process.hpp"
 #include "rover/dds/endpoint.hpp"
@@ -206,20 +207,35 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
   const uint64_t first_truth = rec.truths.begin()->first;
   std::size_t states_after = 0;
   std::size_t joined = 0;
+  std::vector<uint64_t> missing;
   for (const auto& [seq, s] : rec.states) {
     if (seq < first_truth) continue;
     ++states_after;
     const auto it = rec.truths.find(seq);
-    if (it == rec.truths.end()) continue;
+    if (it == rec.truths.end()) {
+      missing.push_back(seq);
+      continue;
+    }
     ++joined;
     EXPECT_EQ(it->second.stamp_ns(), s.stamp_ns()) << "seq " << seq;
   }
-  EXPECT_EQ(joined, states_after);
+  EXPECT_EQ(joined, states_after) << "states without their truth: " << ::testing::PrintToString(missing)
+                                  << "; truths " << first_truth << ".." << rec.truths.rbegin()->first << " ("
+                                  << rec.truths.size() << "), states " << rec.states.begin()->first << ".."
+                                  << rec.states.rbegin()->first << " (" << rec.states.size() << ")";
   EXPECT_GT(joined, 300u);
 
   // Score the recording as the vehicle scores itself, in simulator time order.
   sim::GammaErrorAccumulator acc;
   double last_time = -1.0;
+  struct Worst {
+    double error_deg = 0.0;
+    double sim_time_s = 0.0;
+    uint64_t seq = 0;
+    double truth_rad = 0.0;
+    double estimate_rad = 0.0;
+  };
+  std::array<Worst, 3> worst{};
   double max_x = -1e9;
   double min_x = 1e9;
   for (const auto& [seq, t] : rec.truths) {
@@ -231,6 +247,14 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
     acc.Add(t.sim_time_s(), {t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()},
             {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()},
             {t.in_contact()[0], t.in_contact()[1], t.in_contact()[2]});
+    const std::array<double, 3> truth_rad{t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()};
+    const std::array<double, 3> estimate_rad{s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()};
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double error_deg = std::abs(estimate_rad[j] - truth_rad[j]) * 180.0 / M_PI;
+      if (t.in_contact()[j] && error_deg > worst[j].error_deg) {
+        worst[j] = {error_deg, t.sim_time_s(), seq, truth_rad[j], estimate_rad[j]};
+      }
+    }
     max_x = std::max(max_x, t.course_x_m());
     min_x = std::min(min_x, t.course_x_m());
   }
@@ -250,6 +274,10 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
         static_cast<unsigned long long>(recorded.samples[j]),
         static_cast<unsigned long long>(recorded.excluded[j]),
         static_cast<unsigned long long>(recorded.jumps[j]));
+    std::printf(
+        "  worst in-contact sample: %.2f deg at t=%.2f s (seq %llu, truth %.2f deg, estimate %.2f deg)\n",
+        worst[j].error_deg, worst[j].sim_time_s, static_cast<unsigned long long>(worst[j].seq),
+        worst[j].truth_rad * 180.0 / M_PI, worst[j].estimate_rad * 180.0 / M_PI);
     EXPECT_GT(recorded.samples[j], 200u);
     EXPECT_NEAR(recorded.rms_deg[j], vehicle_rms[j], 1.0) << "pod " << j;
   }

@@ -21,6 +21,22 @@ Result<std::unique_ptr<SimTruthPublisher>> SimTruthPublisher::Create(dds::Partic
   return Result<std::unique_ptr<SimTruthPublisher>>(std::move(self));
 }
 
+SimTruthPublisher::~SimTruthPublisher() {
+  if (!writer_) return;
+  const auto start = std::chrono::steady_clock::now();
+  const bool acked = writer_->WaitForAcknowledgments(kFlushTimeout);
+  const double waited_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (acked) {
+    ROVER_LOG_DEBUG("{}: every sample acknowledged by its readers ({:.1f} ms)", topics::kSimTruth.name,
+                    waited_ms);
+  } else {
+    ROVER_LOG_WARN(
+        "{}: not every sample acknowledged by its readers within {} ms; a recorder may miss the last",
+        topics::kSimTruth.name, kFlushTimeout.count());
+  }
+}
+
 void SimTruthPublisher::Score(const sim::GroundTruth& t, const CycleOutput& out) {
   if (truth_ == nullptr || !out.estimate.valid) return;
   const model::Configuration& e = out.estimate.config;

@@ -6,6 +6,7 @@
 //
 // Threads: Publish, Score and AddDiagnostics run on the state thread, LogSummary on it
 // or at shutdown (a short priority-inheriting lock guards the figure).
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,15 @@ class SimTruthPublisher {
                                                                          const VehicleConfig& config,
                                                                          const sim::GroundTruth* truth);
 
+  /// Waits (at most kFlushTimeout) until the matched reliable readers, a recorder,
+  /// acknowledged every truth written: the last truth, written right before the
+  /// shutdown state, is otherwise lost with the writer about half the time.
+  ~SimTruthPublisher();
+  SimTruthPublisher(const SimTruthPublisher&) = delete;
+  SimTruthPublisher& operator=(const SimTruthPublisher&) = delete;
+
+  static constexpr std::chrono::milliseconds kFlushTimeout{1000};
+
   [[nodiscard]] bool active() const { return truth_ != nullptr; }
 
   /// State thread, for every state it publishes: scores the state's estimate against
@@ -36,7 +46,7 @@ class SimTruthPublisher {
   /// no recording can show (docs/ROS2.md, "Simulator truth").
   void Score(const sim::GroundTruth& truth, const CycleOutput& out);
 
-  /// State thread, right after the VehicleState of this stamp and seq was written:
+  /// State thread, right before the VehicleState of this stamp and seq is written:
   /// the truth that state was taken with.
   void Publish(const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq);
 

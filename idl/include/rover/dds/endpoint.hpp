@@ -80,6 +80,16 @@ class Writer {
 
   [[nodiscard]] int MatchedReaders() const { return listener_.matched.load(); }
 
+  /// Reliable topics: waits until every matched reliable reader acknowledged every
+  /// sample written so far (a writer deleted earlier takes unacknowledged samples with
+  /// it: the last ones a recorder was still to receive); false on timeout. Best effort:
+  /// returns true at once.
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
+    const auto ms = static_cast<double>(timeout.count());
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(ms / 1000.0)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
   /// Waits until at least `count` readers matched; false on timeout.
   bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
     const auto end = std::chrono::steady_clock::now() + timeout;

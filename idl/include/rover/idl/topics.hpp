@@ -25,6 +25,10 @@ struct QosSpec {
   Durability durability = Durability::kVolatile;
   int history_depth = 1;    ///< KEEP_LAST depth (per instance for keyed topics)
   double deadline_s = 0.0;  ///< 0 = no deadline QoS
+  /// Reliable writers: the heartbeat period, how soon a reader learns of a sample it
+  /// missed (and acknowledges, which a flush at shutdown waits for); 0 = Fast DDS's
+  /// default (3 s).
+  double heartbeat_period_s = 0.0;
 };
 
 /// Who owns a topic.
@@ -129,10 +133,12 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
     // plots and recorded gamma errors are computed from, so unlike the state it is
     // reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s history at 50 Hz
     // (50 samples per vehicle), so a reader that stalls briefly loses nothing; volatile:
-    // a late joiner needs no old truth.
+    // a late joiner needs no old truth. Heartbeats every 0.1 s: a lost sample is repaired
+    // within 0.1 s, and the vehicle's flush of the last truths at shutdown (it waits for
+    // the readers' acknowledgments) takes about that long instead of Fast DDS's 3 s.
     {"rt/rover/sim/truth",
      "rover::msg::SimTruth",
-     {Reliability::kReliable, Durability::kVolatile, 50, 0.0},
+     {Reliability::kReliable, Durability::kVolatile, 50, 0.0, 0.1},
      TopicGroup::kStack,
      TopicId::kSimTruth},
 
