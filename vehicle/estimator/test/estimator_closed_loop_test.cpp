@@ -814,7 +814,7 @@ void ExpectCommon(const CourseSummary& s) {
 // Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
-// stairs (measured worst seed 1.71 / 2.00), <= 2 deg on ramp15, flat, side, rough (0.93,
+// stairs (measured worst seed 1.51 / 2.00), <= 2 deg on ramp15, flat, side, rough (0.93,
 // 1.11, 1.22, 1.48), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates
 // (worst ratio 0.54 / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle),
 // alpha/beta <= 0.5 (0.40), 20 of 20 at the end, and >= 95 % no-slip cycles on step40
@@ -824,7 +824,7 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.71
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 1.51
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.967
   // Calibration: where the error is large the sigma says so (sigma > 5 deg on 85.4 % of
