@@ -32,9 +32,11 @@ const CycleOutput& VehicleCycle::Compute(double dt_s, const hw::Health& plant) {
   // Degraded mode on an uncertain estimate, with hysteresis on the largest gamma sigma.
   const auto& sig = out_.estimate.gamma_sigma_rad;
   const double worst = std::max({sig[0], sig[1], sig[2]});
-  const bool check_uncertain = config_.estimate_uncertain_enter_rad > 0.0;
+  // Only a valid estimate is judged: without one the vehicle stands anyway ("waiting
+  // for sensor data"), and the estimator's start-up sigma would say DEGRADED there.
+  const bool check_uncertain = config_.estimate_uncertain_enter_rad > 0.0 && out_.estimate.valid;
   if (check_uncertain && !uncertain_ && worst > config_.estimate_uncertain_enter_rad) uncertain_ = true;
-  if (uncertain_ && worst < config_.estimate_uncertain_exit_rad) uncertain_ = false;
+  if (uncertain_ && (!out_.estimate.valid || worst < config_.estimate_uncertain_exit_rad)) uncertain_ = false;
   out_.estimate_uncertain = uncertain_;
   out_.control = controller_.Step(step_s, last_singular_, uncertain_);
   GateAndShape(out_.estimate, plant, step_s, &out_.control, &out_.inverse, &out_.wheel_command_radps,

@@ -106,7 +106,7 @@ class ScriptedSource final : public ConfigurationSource {
 // degraded_hold_s; the mode changes once per transition, not per cycle.
 TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   VehicleConfig config = TestVehicleConfig();
-  config.estimate_uncertain_enter_rad = rover::DegToRad(10.0);  // off by default
+  config.estimate_uncertain_enter_rad = rover::DegToRad(10.0);  // not the default 12 / 8 deg
   config.estimate_uncertain_exit_rad = rover::DegToRad(5.0);
   config.control.degraded_limit_scale = 0.3;
   config.control.uncertain_limit_scale = 0.2;  // its own scale, not the singular one
@@ -148,6 +148,37 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   EXPECT_FALSE(cycle.uncertain());
   EXPECT_EQ(last, control::Mode::kDriving);
   EXPECT_EQ(transitions, 2);
+}
+
+// Without a valid estimate the vehicle stands ("waiting for sensor data") whatever the
+// sigma says (an estimator that has not started reports its start-up sigma, ~29 deg):
+// the default thresholds (12 / 8 deg) do not turn that into DEGRADED, and a valid
+// estimate with that sigma does.
+TEST(CycleUncertainty, OnlyAValidEstimateIsJudgedUncertain) {
+  const VehicleConfig config = TestVehicleConfig();
+  ASSERT_GT(config.estimate_uncertain_enter_rad, 0.0);  // on by default
+  ManualClock clock;
+  auto src = std::make_unique<ScriptedSource>();
+  ScriptedSource* source = src.get();
+  VehicleCycle cycle(config, clock, std::move(src));
+  source->estimate_.valid = false;
+  source->estimate_.gamma_sigma_rad = {0.5, 0.5, 0.5};
+  uint64_t seq = 0;
+  for (int i = 0; i < 10; ++i) {
+    cycle.controller().OnCommand(TestCommand(config, clock, ++seq, 0.3));
+    clock.AdvanceS(kDt);
+    const CycleOutput& out = cycle.Compute(kDt, hw::Health::Ok());
+    EXPECT_FALSE(out.estimate_uncertain);
+    EXPECT_FALSE(out.wheels_enabled);
+    EXPECT_EQ(out.control.mode, control::Mode::kStopped);
+    EXPECT_STREQ(out.control.detail, "waiting for sensor data");
+  }
+  source->estimate_.valid = true;
+  cycle.controller().OnCommand(TestCommand(config, clock, ++seq, 0.3));
+  clock.AdvanceS(kDt);
+  const CycleOutput& out = cycle.Compute(kDt, hw::Health::Ok());
+  EXPECT_TRUE(out.estimate_uncertain);
+  EXPECT_EQ(out.control.mode, control::Mode::kDegraded);
 }
 
 // The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two

@@ -814,11 +814,13 @@ void ExpectCommon(const CourseSummary& s) {
 // Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
-// stairs (measured worst seed 1.51 / 2.00), <= 2 deg on ramp15, flat, side, rough (0.93,
+// stairs (measured worst seed 1.51 / 2.12), <= 2 deg on ramp15, flat, side, rough (0.93,
 // 1.11, 1.22, 1.48), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates
 // (worst ratio 0.54 / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle),
 // alpha/beta <= 0.5 (0.40), 20 of 20 at the end, and >= 95 % no-slip cycles on step40
-// and stairs (worst seed 96.7 / 95.0 %; without the terrain trace 92.6 / 92.2 %).
+// and stairs (worst seed 96.7 / 95.1 %; without the terrain trace 92.6 / 92.2 %). The
+// degraded mode on an uncertain estimate is on (config/vehicle.toml 12 / 8 deg): it
+// drives degraded 5.2 % of the stairs (two transitions per seed), none of the rest.
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
@@ -841,9 +843,9 @@ TEST(estimator_ClosedLoopMeasure, Stairs) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.00
+  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.12
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.950 (seed 9; the next 0.954)
+  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.951
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);

@@ -65,12 +65,13 @@ struct VehicleConfig {
   control::WheelShaperOptions wheel_shaper;
   double inverse_b_damping = 0.1;
   /// Degraded mode on an uncertain configuration estimate: entered when the largest
-  /// gamma 1-sigma exceeds `enter`, left below `exit` [rad] (docs/CONTROL.md).
-  /// 0 = off (the default): measured in closed loop, driving slower on it made the worst
-  /// step and stairs seeds worse (docs/CONTROL.md). The limits then scale by
-  /// control.uncertain_limit_scale.
-  double estimate_uncertain_enter_rad = 0.0;
-  double estimate_uncertain_exit_rad = DegToRad(5.0);
+  /// gamma 1-sigma exceeds `enter`, left below `exit` [rad]; enter = 0 turns it off.
+  /// The limits then scale by control.uncertain_limit_scale. 12 / 8 deg: the estimate's
+  /// sigma is above 12 deg only where the stairs' risers leave it uncertain (5 % of that
+  /// course, none of the others), and measured in closed loop the mode costs nothing
+  /// there (docs/CONTROL.md "Degraded mode on an uncertain estimate").
+  double estimate_uncertain_enter_rad = DegToRad(12.0);
+  double estimate_uncertain_exit_rad = DegToRad(8.0);
   /// DDS plant: no sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
   double climb_step_height_m = 0.40;  ///< step height the published climb margin assumes

@@ -69,8 +69,9 @@ struct ControllerConfig {
   double degraded_hold_s = 0.3;
   /// On an uncertain configuration estimate (Step's `uncertain`) the velocity limits
   /// are scaled by this factor instead (docs/CONTROL.md "Degraded mode on an uncertain
-  /// estimate"): the singular scale leaves 0.3 m/s, the speed the rover usually drives.
-  double uncertain_limit_scale = 0.3;
+  /// estimate"): the singular scale leaves 0.3 m/s, the speed the rover usually drives;
+  /// this one 0.25 m/s.
+  double uncertain_limit_scale = 0.25;
 };
 
 struct Counters {
