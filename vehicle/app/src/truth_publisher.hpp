@@ -30,7 +30,8 @@ class SimTruthPublisher {
 
   /// Waits (at most kFlushTimeout) until the matched reliable readers, a recorder,
   /// acknowledged every truth written: the last truth, written right before the
-  /// shutdown state, is otherwise lost with the writer about half the time.
+  /// shutdown state, was otherwise lost with the writer in about 1 of 6 runs of
+  /// sim_truth_test (docs/ROS2.md "Simulator truth").
   ~SimTruthPublisher();
   SimTruthPublisher(const SimTruthPublisher&) = delete;
   SimTruthPublisher& operator=(const SimTruthPublisher&) = delete;
