@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "rover/common/units.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/idl/topics.hpp"
 #include "rover/mcap/reader.hpp"
@@ -244,13 +245,12 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
     if (t.sim_time_s() <= last_time) continue;  // the shutdown state repeats the last instant
     last_time = t.sim_time_s();
     const msg::VehicleState& s = it->second;
-    acc.Add(t.sim_time_s(), {t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()},
-            {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()},
-            {t.in_contact()[0], t.in_contact()[1], t.in_contact()[2]});
     const std::array<double, 3> truth_rad{t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()};
     const std::array<double, 3> estimate_rad{s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()};
+    acc.Add(t.sim_time_s(), truth_rad, estimate_rad,
+            {t.in_contact()[0], t.in_contact()[1], t.in_contact()[2]});
     for (std::size_t j = 0; j < 3; ++j) {
-      const double error_deg = std::abs(estimate_rad[j] - truth_rad[j]) * 180.0 / M_PI;
+      const double error_deg = std::abs(RadToDeg(std::remainder(estimate_rad[j] - truth_rad[j], 2.0 * kPi)));
       if (t.in_contact()[j] && error_deg > worst[j].error_deg) {
         worst[j] = {error_deg, t.sim_time_s(), seq, truth_rad[j], estimate_rad[j]};
       }
@@ -277,7 +277,7 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
     std::printf(
         "  worst in-contact sample: %.2f deg at t=%.2f s (seq %llu, truth %.2f deg, estimate %.2f deg)\n",
         worst[j].error_deg, worst[j].sim_time_s, static_cast<unsigned long long>(worst[j].seq),
-        worst[j].truth_rad * 180.0 / M_PI, worst[j].estimate_rad * 180.0 / M_PI);
+        RadToDeg(worst[j].truth_rad), RadToDeg(worst[j].estimate_rad));
     EXPECT_GT(recorded.samples[j], 200u);
     EXPECT_NEAR(recorded.rms_deg[j], vehicle_rms[j], 1.0) << "pod " << j;
   }

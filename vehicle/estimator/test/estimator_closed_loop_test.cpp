@@ -140,7 +140,6 @@ struct LoopResult {
   double rms_gamma_deg = 0.0;
   double max_gamma_deg = 0.0;
   double max_gamma_time_s = 0.0;              ///< when max_gamma_deg happened
-  int max_gamma_pod = -1;                     ///< and on which pod [central, front, rear]
   std::array<double, 3> max_gamma_pod_deg{};  ///< per pod [central, front, rear]
   int gamma_samples = 0;
   int gamma_excluded = 0;
@@ -418,7 +417,6 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
       if (std::abs(e) > r.max_gamma_deg) {
         r.max_gamma_deg = std::abs(e);
         r.max_gamma_time_s = t.time_s;
-        r.max_gamma_pod = static_cast<int>(j);
       }
       ++r.gamma_samples;
       worst_err_deg = std::max(worst_err_deg, std::abs(e));
@@ -557,19 +555,25 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
 // used to be dropped with it, so the front axle's velocity missed the pod's rotation
 // for that sample and its gamma was 77-91 deg off for one cycle in 7 of these 31 starts
 // (seed 3; the live stack's sim_truth_test saw it in ~1 of 8 runs). Measured since: the
-// worst end-pod error 6.7 deg (front) and 12.0 deg (rear). The central pod is not
+// worst end-pod error 5.9 deg (front) and 9.9 deg (rear). The central pod is not
 // asserted: its first sample after landing from a hop (contact again, the estimate
 // still on the falling path) is up to 30 deg off, one sample a landing.
+// A run from rest to x = 5.5 m with the start delayed by `phase` x 10 ms.
+LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase) {
+  LoopRun run;
+  run.course = course;
+  run.seed = seed;
+  run.x_end_m = 5.5;
+  run.duration_s = 30.0;
+  run.rest_s = 0.01 * phase;
+  return run;
+}
+
 TEST(estimator_ClosedLoop, EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase) {
   double worst_front_deg = 0.0;
   double worst_rear_deg = 0.0;
   for (int i = 0; i <= 30; ++i) {
-    LoopRun run;
-    run.course = "step40";
-    run.seed = 3;
-    run.x_end_m = 5.5;
-    run.duration_s = 30.0;
-    run.rest_s = 0.01 * i;
+    const LoopRun run = StartPhaseRun("step40", 3, i);
     const LoopResult r = DriveClosedLoop(run);
     EXPECT_TRUE(r.reached_end) << "start delayed " << run.rest_s << " s";
     EXPECT_LE(r.max_gamma_pod_deg[1], 20.0) << "front, start delayed " << run.rest_s << " s";
@@ -769,17 +773,14 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
 // with the start delayed by 0 .. SWEEP_N x 10 ms, the worst in-contact gamma error of each.
 TEST(estimator_ClosedLoopMeasure, DISABLED_StartSweep) {
   const int n = std::getenv("SWEEP_N") ? std::atoi(std::getenv("SWEEP_N")) : 50;
+  const char* course = std::getenv("SWEEP_COURSE") ? std::getenv("SWEEP_COURSE") : "step40";
+  const std::uint32_t seed =
+      std::getenv("SWEEP_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("SWEEP_SEED"))) : 3u;
   for (int i = 0; i <= n; ++i) {
-    LoopRun run;
-    run.course = std::getenv("SWEEP_COURSE") ? std::getenv("SWEEP_COURSE") : "step40";
-    run.seed =
-        std::getenv("SWEEP_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("SWEEP_SEED"))) : 3u;
-    run.x_end_m = 5.5;
-    run.duration_s = 30.0;
-    run.rest_s = 0.01 * i;
+    const LoopRun run = StartPhaseRun(course, seed, i);
     const LoopResult r = DriveClosedLoop(run);
-    std::printf("rest %.2f s: worst gamma error %.2f deg at t=%.3f s pod %d (c/f/r %.2f %.2f %.2f) | %s\n",
-                run.rest_s, r.max_gamma_deg, r.max_gamma_time_s, r.max_gamma_pod, r.max_gamma_pod_deg[0],
+    std::printf("rest %.2f s: worst gamma error %.2f deg at t=%.3f s (c/f/r %.2f %.2f %.2f) | %s\n",
+                run.rest_s, r.max_gamma_deg, r.max_gamma_time_s, r.max_gamma_pod_deg[0],
                 r.max_gamma_pod_deg[1], r.max_gamma_pod_deg[2], Measurements(run, r).c_str());
   }
 }
