@@ -225,7 +225,8 @@ TEST(CdrRoundTrip, DescriptionDiagnosticsAndPlantTypes) {
   f.Imu(s.imu_rear());
   f.A(s.wheel_angle_rad());
   f.A(s.wheel_rate_radps());
-  s.joint_encoders_valid(true);
+  s.wheels_valid(true);
+  s.joint_encoders_valid({true, false});
   f.A(s.joint_alpha_rad());
   f.A(s.joint_beta_rad());
   EXPECT_EQ(RoundTrip<rover::msg::SensorFramePubSubType>(s), s);

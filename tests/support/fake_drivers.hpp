@@ -65,7 +65,8 @@ class FakeDrivers {
       imu->valid(true);
       imu->accel_mps2().z(9.8);
     }
-    f.joint_encoders_valid(true);
+    f.wheels_valid(true);
+    f.joint_encoders_valid({true, true});
     uint64_t seq = 0;
     int64_t next = clock.MonotonicNs();
     while (!stop_.load()) {

@@ -28,7 +28,7 @@ add_executable(rover_vehicle
   src/truth_publisher.cpp)
 set_target_properties(rover_vehicle PROPERTIES OUTPUT_NAME rover-vehicle
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli rover::ros)
+target_link_libraries(rover_vehicle PRIVATE rover::vehicle_core rover::dds rover::dds_cli rover::ros rover::hw_wire)
 rover_target_warnings(rover_vehicle)
 
 rover_cc_test(NAME vehicle_core_test

@@ -33,13 +33,6 @@ void ToIdl(const PodEstimate& p, msg::EndPodEstimate* out) {
   out->gamma_variance_rad2(0.0);  // the gamma observer reports no variance
   out->in_contact(p.in_contact);
 }
-hw::ImuSample FromIdl(const msg::ImuSample& s) {
-  hw::ImuSample out;
-  out.valid = s.valid();
-  out.gyro_radps = {s.gyro_radps().x(), s.gyro_radps().y(), s.gyro_radps().z()};
-  out.accel_mps2 = {s.accel_mps2().x(), s.accel_mps2().y(), s.accel_mps2().z()};
-  return out;
-}
 template <class Array>
 void Copy3x3(const Eigen::Matrix3d& m, Array& out) {
   for (int c = 0; c < 3; ++c) {
@@ -122,26 +115,6 @@ control::EmergencyStop FromIdl(const msg::EmergencyStop& in) {
   out.operator_id = in.operator_id();
   out.engaged = in.engaged();
   out.reason = in.reason();
-  return out;
-}
-
-hw::SensorFrame FromIdl(const msg::SensorFrame& in) {
-  hw::SensorFrame out;
-  out.stamp_s = static_cast<double>(in.stamp_ns()) * 1e-9;
-  out.body_imu = FromIdl(in.imu_body());
-  out.front_imu = FromIdl(in.imu_front());
-  out.rear_imu = FromIdl(in.imu_rear());
-  out.wheels.valid = true;
-  for (std::size_t i = 0; i < 6; ++i) {
-    out.wheels.angle_rad[i] = in.wheel_angle_rad()[i];
-    out.wheels.rate_radps[i] = in.wheel_rate_radps()[i];
-  }
-  out.front_joints.valid = in.joint_encoders_valid();
-  out.rear_joints.valid = in.joint_encoders_valid();
-  out.front_joints.alpha_rad = in.joint_alpha_rad()[0];
-  out.front_joints.beta_rad = in.joint_beta_rad()[0];
-  out.rear_joints.alpha_rad = in.joint_alpha_rad()[1];
-  out.rear_joints.beta_rad = in.joint_beta_rad()[1];
   return out;
 }
 

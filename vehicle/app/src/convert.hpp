@@ -15,8 +15,6 @@ namespace rover::vehicle {
 control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in);
 control::CmdVel FromIdl(const geometry_msgs::msg::dds_::Twist_& in);
 control::EmergencyStop FromIdl(const msg::EmergencyStop& in);
-/// Sensor frame from real drivers; stamp_s from stamp_ns.
-hw::SensorFrame FromIdl(const msg::SensorFrame& in);
 
 struct StateExtras {
   int64_t stamp_ns = 0;

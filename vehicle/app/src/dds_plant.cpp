@@ -1,6 +1,6 @@
 #include "dds_plant.hpp"
 
-#include "convert.hpp"
+#include "rover/hw/wire.hpp"
 
 namespace rover::vehicle {
 
@@ -18,7 +18,7 @@ Result<std::unique_ptr<DdsPlant>> DdsPlant::Create(dds::Participant& participant
         std::lock_guard<rover::PiMutex> lock(raw->mutex_);
         // Bounded: if the loop stalls, keep the newest frames only.
         if (raw->pending_.size() >= 64) raw->pending_.erase(raw->pending_.begin());
-        raw->pending_.push_back(FromIdl(frame));
+        raw->pending_.push_back(hw::FromWire(frame));
         raw->last_frame_mono_ns_ = raw->clock_.MonotonicNs();
       });
   if (!reader.ok()) return Status(StatusCode::kUnavailable, "DDS plant: " + reader.status().message());

@@ -51,6 +51,7 @@ enum class TopicId {
   kSensors,
   kDashboardImage,
   kSimTruth,
+  kSimTerrain,
   kSceneTransforms,
   kSceneUpdate,
   kLiveStatus,
@@ -128,19 +129,28 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
      TopicGroup::kStack,
      TopicId::kDashboardImage},
-    // The simulator's ground truth (rover::msg::SimTruth), one sample per VehicleState
-    // and only with the built-in simulator: it is the reference that estimate-vs-truth
-    // plots and recorded gamma errors are computed from, so unlike the state it is
-    // reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s history at 50 Hz
-    // (50 samples per vehicle), so a reader that stalls briefly loses nothing; volatile:
-    // a late joiner needs no old truth. Heartbeats every 0.1 s: a lost sample is repaired
-    // within 0.1 s, and the vehicle's flush of the last truths at shutdown (it waits for
-    // the readers' acknowledgments) takes about that long instead of Fast DDS's 3 s.
+    // The simulator's ground truth (rover::msg::SimTruth), one sample per sensor frame
+    // (rover-sim) or per VehicleState (the in-process simulator), keyed by the sensor
+    // frame's seq, which the state names as sensor_seq: the reference that
+    // estimate-vs-truth plots and recorded gamma errors are computed from, so unlike the
+    // state it is reliable (the recorder matches it reliably, KEEP_ALL) with a 1 s
+    // history at the 200 Hz frame rate, so a reader that stalls briefly loses nothing;
+    // volatile: a late joiner needs no old truth. Heartbeats every 0.1 s: a lost sample
+    // is repaired within 0.1 s, and the flush of the last truths at shutdown (the writer
+    // waits for the readers' acknowledgments) takes about that long instead of Fast
+    // DDS's 3 s.
     {"rt/rover/sim/truth",
      "rover::msg::SimTruth",
-     {Reliability::kReliable, Durability::kVolatile, 50, 0.0, 0.1},
+     {Reliability::kReliable, Durability::kVolatile, 200, 0.0, 0.1},
      TopicGroup::kStack,
      TopicId::kSimTruth},
+    // The simulated course's profile for display (rover-sim, once): transient local for
+    // late joiners, as the description.
+    {"rt/rover/sim/terrain",
+     "rover::msg::TerrainProfile",
+     {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kSimTerrain},
 
     // The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
     // scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate
@@ -242,6 +252,7 @@ inline constexpr const TopicSpec& kWheelCmd = Topic(TopicId::kWheelCmd);
 inline constexpr const TopicSpec& kSensors = Topic(TopicId::kSensors);
 inline constexpr const TopicSpec& kDashboardImage = Topic(TopicId::kDashboardImage);
 inline constexpr const TopicSpec& kSimTruth = Topic(TopicId::kSimTruth);
+inline constexpr const TopicSpec& kSimTerrain = Topic(TopicId::kSimTerrain);
 inline constexpr const TopicSpec& kSceneTransforms = Topic(TopicId::kSceneTransforms);
 inline constexpr const TopicSpec& kSceneUpdate = Topic(TopicId::kSceneUpdate);
 inline constexpr const TopicSpec& kLiveStatus = Topic(TopicId::kLiveStatus);

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 
 namespace rover::hw {
 
@@ -34,6 +35,7 @@ struct JointEncoderSample {
 struct SensorFrame {
   double stamp_s = 0.0;  ///< sample time on the plant's clock [s]
   double dt_s = 0.0;     ///< time since the previous frame [s] (0 for the first)
+  uint64_t seq = 0;      ///< the plant's frame counter (+1 per frame; 0: none)
   ImuSample body_imu;
   ImuSample front_imu;  ///< IMU on pod 1
   ImuSample rear_imu;   ///< IMU on pod 2
