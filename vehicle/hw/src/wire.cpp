@@ -27,8 +27,8 @@ ImuSample FromWire(const msg::ImuSample& s) {
 
 void ToWire(const SensorFrame& frame, const std::string& vehicle_id, msg::SensorFrame* out) {
   out->vehicle_id(vehicle_id);
-  // Stamps in seconds keep ~0.2 us resolution at today's epoch: the round trip through
-  // a double loses nothing a 200 Hz frame needs, but it must round, not truncate.
+  // A stamp in seconds since the epoch resolves about 0.24 us in a double: far below
+  // what a frame's dt needs; rounded, not truncated, so that a round trip is stable.
   out->stamp_ns(static_cast<int64_t>(std::llround(frame.stamp_s * 1e9)));
   out->seq(frame.seq);
   ToWire(frame.body_imu, &out->imu_body());
