@@ -33,9 +33,10 @@ COPY idl/ /src/idl/
 COPY vehicle/ /src/vehicle/
 COPY operator/ /src/operator/
 COPY bridge/ /src/bridge/
-# ROVER_TARGETS: which executables to build (all three and rover-keystore by default;
-# the smoke test can narrow it while a component is missing). JOBS: parallel compile jobs.
-ARG ROVER_TARGETS="rover_vehicle rover_operator rover_bridge rover_keystore"
+# ROVER_TARGETS: which executables to build (all three, the simulator's plant module that
+# rover-vehicle loads for `--plant sim`, and rover-keystore by default; the smoke test can
+# narrow it while a component is missing). JOBS: parallel compile jobs.
+ARG ROVER_TARGETS="rover_vehicle rover_plant_sim rover_operator rover_bridge rover_keystore"
 ARG JOBS=2
 ARG BUILD_TYPE=Release
 # Tests are not configured here: they run on the host (scripts/test.sh), and the
@@ -46,7 +47,9 @@ RUN cmake -S /src -B /build -G Ninja \
     && cmake --build /build -j ${JOBS} --target ${ROVER_TARGETS} \
     && mkdir -p /out/bin \
     && for exe in /build/bin/rover-*; do strip --strip-unneeded -o "/out/bin/${exe##*/}" "$exe"; done \
-    && ls -l /out/bin
+    && mkdir -p /out/lib/roverlink/plants \
+    && for m in /build/lib/roverlink/plants/*.so; do strip --strip-unneeded -o "/out/lib/roverlink/plants/${m##*/}" "$m"; done \
+    && ls -l /out/bin /out/lib/roverlink/plants
 
 # ---------------------------------------------------------------------------
 FROM ${BASE_IMAGE} AS runtime
@@ -65,13 +68,15 @@ RUN apt-get update -qq \
     && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/debconf/*-old /var/log/*
 
 COPY --from=build /out/bin/ /usr/local/bin/
+# Plant modules: lib/roverlink/plants beside the executables' bin/ (docs/VEHICLE.md "Plants").
+COPY --from=build /out/lib/roverlink/plants/ /usr/local/lib/roverlink/plants/
 COPY config/ /opt/roverlink/config/
 COPY missions/ /opt/roverlink/missions/
 COPY docker/dds/ /opt/roverlink/dds/
 COPY docker/entrypoint.sh /usr/local/bin/roverlink-entrypoint
 
 # Fail the image build, not the first run, when a shared library is missing.
-RUN set -e; for exe in /usr/local/bin/rover-*; do \
+RUN set -e; for exe in /usr/local/bin/rover-* /usr/local/lib/roverlink/plants/*.so; do \
         if ldd "$exe" | grep -q 'not found'; then echo "missing libraries for $exe:"; ldd "$exe" | grep 'not found'; exit 1; fi; \
     done
 

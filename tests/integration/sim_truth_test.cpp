@@ -55,8 +55,10 @@ bool Decode(const mcap::Message& m, typename PubSubT::type* out) {
 }
 
 struct Recording {
-  std::map<uint64_t, msg::VehicleState> states;  ///< by seq
-  std::map<uint64_t, msg::SimTruth> truths;      ///< by seq
+  /// By the sensor frame they name (sensor_seq), the first state of each; a state on the
+  /// same frame as the one before it (the shutdown state) adds nothing to score.
+  std::map<uint64_t, msg::VehicleState> states;
+  std::map<uint64_t, msg::SimTruth> truths;  ///< by seq: the sensor frame's
   std::vector<msg::Diagnostics> diagnostics;
   bool truth_channel = false;
   std::string truth_schema;
@@ -82,7 +84,7 @@ Recording Read(const std::string& path) {
                                   if (m.channel.topic == topics::kState.name) {
                                     msg::VehicleState s;
                                     if (Decode<msg::VehicleStatePubSubType>(m.message, &s))
-                                      r.states[s.seq()] = s;
+                                      r.states.emplace(s.sensor_seq(), s);
                                     else
                                       ++r.undecodable;
                                   } else if (m.channel.topic == topics::kSimTruth.name) {
@@ -218,7 +220,7 @@ TEST_F(SimTruth, RecordedGammaErrorMatchesTheVehiclesInProcessFigure) {
       continue;
     }
     ++joined;
-    EXPECT_EQ(it->second.stamp_ns(), s.stamp_ns()) << "seq " << seq;
+    EXPECT_EQ(it->second.stamp_ns(), s.sensor_stamp_ns()) << "seq " << seq;
   }
   EXPECT_EQ(joined, states_after) << "states without their truth: " << ::testing::PrintToString(missing)
                                   << "; truths " << first_truth << ".." << rec.truths.rbegin()->first << " ("

@@ -6,7 +6,7 @@ add_library(rover_hw INTERFACE)
 add_library(rover::hw ALIAS rover_hw)
 target_include_directories(rover_hw INTERFACE
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_hw INTERFACE rover::model_geometry Eigen3::Eigen)
+target_link_libraries(rover_hw INTERFACE rover::model_geometry rover::common Eigen3::Eigen)
 
 # rover::hw_wire: the plant contract on the wire (rt/rover/sensors, rt/rover/wheel_cmd):
 # conversions between rover::hw's types and the IDL's, shared by the vehicle's DDS

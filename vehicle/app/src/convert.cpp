@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <fmt/format.h>
 
 #include <string>
@@ -155,16 +156,20 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& c, const StateExtras&
   t.sagittal_major_angle_rad(c.traction.sagittal.major_axis_elevation_rad);
   out->climb_step_height_m(config.climb_step_height_m);
   out->climb_margin(c.climb.margin);
-  if (extras.truth != nullptr) {
-    const Eigen::Vector3d p = extras.truth->X_WB.translation();
+  if (extras.odometry != nullptr) {
+    const Eigen::Vector3d& p = extras.odometry->position_m();
     Set(out->position_w_m(), p.x(), p.y(), p.z());
-    const Eigen::Quaterniond q(extras.truth->X_WB.rotation());
+    const Eigen::Quaterniond& q = extras.odometry->orientation();
     out->orientation_wb().w(q.w());
     out->orientation_wb().x(q.x());
     out->orientation_wb().y(q.y());
     out->orientation_wb().z(q.z());
   } else {
+    Set(out->position_w_m(), 0.0, 0.0, 0.0);
     out->orientation_wb().w(1.0);
+    out->orientation_wb().x(0.0);
+    out->orientation_wb().y(0.0);
+    out->orientation_wb().z(0.0);
   }
   out->command_age_s(c.control.command_age_s);
   out->command_source(control::SourceName(c.control.source));
@@ -178,45 +183,8 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& c, const StateExtras&
     out->gamma_sigma_rad()[k] = c.estimate.gamma_sigma_rad[kWirePod[k]];
   }
   out->estimate_uncertain(c.estimate_uncertain);
-}
-
-void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq,
-           msg::SimTruth* out) {
-  out->vehicle_id(config.vehicle_id);
-  out->stamp_ns(stamp_ns);
-  out->seq(seq);
-  out->sim_time_s(truth.time_s);
-  const auto end_pod = [](const model::EndPodAngles& a, msg::EndPodTruth* p) {
-    p->alpha_rad(a.alpha_rad);
-    p->beta_rad(a.beta_rad);
-    p->gamma_rad(a.gamma_rad);
-  };
-  end_pod(truth.config.front, &out->front());
-  end_pod(truth.config.rear, &out->rear());
-  out->gamma0_rad(truth.config.gamma0_rad);
-  out->central_clearance_m(truth.central_clearance_m);
-  const Eigen::Vector3d p = truth.X_WB.translation();
-  Set(out->position_w_m(), p.x(), p.y(), p.z());
-  const Eigen::Quaterniond q(truth.X_WB.rotation());
-  out->orientation_wb().w(q.w());
-  out->orientation_wb().x(q.x());
-  out->orientation_wb().y(q.y());
-  out->orientation_wb().z(q.z());
-  Set(out->twist().angular_radps(), truth.w_WB_B.x(), truth.w_WB_B.y(), truth.w_WB_B.z());
-  Set(out->twist().linear_mps(), truth.v_WO_B.x(), truth.v_WO_B.y(), truth.v_WO_B.z());
-  out->course_x_m(truth.course_x_m);
-  // The simulator indexes pods [central, front, rear]; the wire uses the wheel order.
-  // Its slip is the axle's rolled speed minus the wheels' (PodSlip); the wire's is the
-  // state's convention, wheels minus axle, so that estimate and truth plot alike.
-  constexpr std::array<std::size_t, 3> kWirePod{1, 0, 2};
-  for (std::size_t k = 0; k < 3; ++k) {
-    out->in_contact()[k] = truth.in_contact[kWirePod[k]];
-    out->pod_slip_mps()[k] = -truth.slip[kWirePod[k]].longitudinal_mps;
-    out->pod_yaw_slip_radps()[k] = truth.slip[kWirePod[k]].yaw_radps;
-  }
-  for (std::size_t i = 0; i < 6; ++i) {
-    out->no_slip_wheel_rate_radps()[i] = truth.no_slip_wheel_rates_radps[static_cast<Eigen::Index>(i)];
-  }
+  out->sensor_seq(c.sensor_seq);
+  out->sensor_stamp_ns(static_cast<int64_t>(std::llround(c.sensor_stamp_s * 1e9)));
 }
 
 void ToIdl(const VehicleConfig& config, const std::vector<double>& terrain_x_m,

@@ -1,11 +1,12 @@
 #pragma once
 // Conversions at the DDS edge of the vehicle: IDL <-> the pure libraries' types.
 #include "geometry_msgsPubSubTypes.h"
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 #include "rover/common/stats.hpp"
 #include "rover/control/command.hpp"
 #include "rover/control/controller.hpp"
 #include "rover/hw/sensor_frame.hpp"
+#include "rover/ros/odometry.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -19,7 +20,7 @@ control::EmergencyStop FromIdl(const msg::EmergencyStop& in);
 struct StateExtras {
   int64_t stamp_ns = 0;
   uint64_t seq = 0;
-  const sim::GroundTruth* truth = nullptr;  ///< pose source with the simulator
+  const ros::DeadReckoning* odometry = nullptr;  ///< the pose (identity without one)
 };
 void ToIdl(const VehicleConfig& config, const CycleOutput& cycle, const StateExtras& extras,
            msg::VehicleState* out);
@@ -31,10 +32,5 @@ void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char*
            msg::Diagnostics* out);
 
 msg::VehicleMode ToIdl(control::Mode mode);
-
-/// rt/rover/sim/truth from the simulator's truth, stamped with the stamp and seq of
-/// the VehicleState it pairs with (docs/ROS2.md "Simulator truth").
-void ToIdl(const VehicleConfig& config, const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq,
-           msg::SimTruth* out);
 
 }  // namespace rover::vehicle

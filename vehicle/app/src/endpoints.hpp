@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 #include "ros_outputs.hpp"
 #include "rover/common/status.hpp"
 #include "rover/dds/endpoint.hpp"

@@ -13,7 +13,7 @@
 #include <cstdio>
 
 #include "endpoints.hpp"
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 #include "plant_factory.hpp"
 #include "realtime.hpp"
 #include "rover/common/cli_config.hpp"
@@ -25,7 +25,6 @@
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "state_publisher.hpp"
-#include "truth_publisher.hpp"
 
 namespace {
 
@@ -60,8 +59,9 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
   app.add_option("--cmd-timeout", config.control.cmd_timeout_s,
                  "stop when no valid command for this long [s]")
       ->check(CLI::Range(0.01, 10.0));
-  app.add_option("--plant", config.plant, "sim (built-in simulator) or dds (real drivers)")
-      ->check(CLI::IsMember({"sim", "dds"}));
+  app.add_option("--plant", config.plant,
+                 "sim (the simulator's plant module) or dds (real drivers over DDS, built in); "
+                 "another name loads the plant module rover_plant_NAME.so (docs/VEHICLE.md)");
   app.add_option("--course", config.sim.course,
                  "simulator terrain: built-in name (flat, ramp15, step40, stairs, side, rough) "
                  "or a terrain file");
@@ -131,7 +131,8 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   auto setup = vehicle::MakePlant(config, *participant, clock);
   if (!setup.ok()) return Fail(setup.status());
   rover::hw::Plant& plant = *setup->plant;
-  auto source = vehicle::MakeConfigurationSource(config, options.estimator, setup->truth);
+  if (const rover::Status configured = plant.Configure(); !configured.ok()) return Fail(configured);
+  auto source = vehicle::MakeConfigurationSource(config, options.estimator, &*setup);
   if (!source.ok()) return Fail(source.status());
   vehicle::VehicleCycle cycle(config, clock, std::move(source).value());
   // The listeners' side of the loop, from the moment the readers exist.
@@ -143,13 +144,8 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   ROVER_LOG_INFO("vehicle '{}' up: domain {}, plant {}, loop {} Hz, state {} Hz, cmd_timeout {} s",
                  config.vehicle_id, participant->domain_id(), plant.Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / schedule.state_every, config.control.cmd_timeout_s);
-  // rt/rover/sim/truth and the in-process gamma error (inert without the simulator).
-  auto created_truth = vehicle::SimTruthPublisher::Create(*participant, config, setup->truth);
-  if (!created_truth.ok()) {
-    return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + created_truth.status().message()));
-  }
-  const std::unique_ptr<vehicle::SimTruthPublisher> sim_truth = std::move(created_truth).value();
-  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), setup->truth, clock, *sim_truth);
+  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), clock, setup->tap.get());
+  if (const rover::Status active = plant.Activate(); !active.ok()) return Fail(active);
   // After every other thread exists (the DDS threads, the publisher's): they keep
   // normal scheduling.
   vehicle::ConfigureRealtimeLoopThread(config);
@@ -157,7 +153,10 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   // Returns with the wheels commanded to zero and the final state posted; throws with
   // the wheels commanded to zero.
   loop.Run(g_stop);
-  sim_truth->LogSummary();
+  if (const rover::Status inactive = plant.Deactivate(); !inactive.ok()) {
+    ROVER_LOG_WARN("plant: {}", inactive.message());
+  }
+  if (setup->tap) setup->tap->LogSummary();
   ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
                  config.vehicle_id, loop.cycles(), loop.missed_deadlines());
   return 0;

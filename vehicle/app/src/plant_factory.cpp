@@ -1,61 +1,89 @@
 #include "plant_factory.hpp"
 
-#include <cmath>
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
 
 #include "dds_plant.hpp"
-#include "estimator_source.hpp"
-#include "rover/sim/sim_plant.hpp"
-#include "rover/sim/terrain.hpp"
+#include "rover/common/log.hpp"
+#include "rover/vehicle/estimator_source.hpp"
 
 namespace rover::vehicle {
 namespace {
 
-Result<PlantSetup> MakeSimPlant(const VehicleConfig& config) {
-  sim::SimOptions sim;
-  sim.geometry = config.geometry;
-  auto course = sim::BuiltinCourse(config.sim.course);
-  if (!course.ok()) course = sim::LoadTerrainFile(config.sim.course);
-  // kNotFound: neither a built-in name nor a readable file; kParseError: a malformed file.
-  if (!course.ok()) return Annotate(course.status(), "terrain");
-  sim.course = *course;
-  sim.seed = config.sim.seed;
-  sim.sensor_noise = config.sim.sensor_noise;
-  sim.joint_encoders_enabled = config.sim.joint_encoders;
-  sim.start_x_m = config.sim.start_x_m;
-  PlantSetup setup;
-  // The simulator's W starts at the body's start on the course (x along the unrolled
-  // track), so the published profile is shifted into W as well.
-  const double start_x = std::isnan(sim.start_x_m) ? sim.course.start_x_m : sim.start_x_m;
-  for (const auto& p : sim.course.left) {
-    setup.terrain_x_m.push_back(p.x_m - start_x);
-    setup.terrain_z_m.push_back(p.z_m);
+std::string ExecutableDir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+// Loads rover_plant_<name>.so from the first directory that has it and lets it
+// register its plants. The module stays loaded for the life of the process: the plant
+// it makes runs its code until the end.
+Status LoadPlantModule(const std::string& name, PlantRegistry* registry) {
+  const std::string file = "rover_plant_" + name + ".so";
+  std::string searched;
+  for (const auto& dir : PlantModuleDirs()) {
+    const std::filesystem::path path = std::filesystem::path(dir) / file;
+    searched += (searched.empty() ? "" : ", ") + dir;
+    if (!std::filesystem::exists(path)) continue;
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      return Status(StatusCode::kUnavailable, "plant module " + path.string() + ": " + dlerror());
+    }
+    auto* entry = reinterpret_cast<PlantModuleEntry>(dlsym(handle, kPlantModuleEntry));
+    if (entry == nullptr) {
+      return Status(StatusCode::kUnavailable,
+                    "plant module " + path.string() + " has no " + kPlantModuleEntry);
+    }
+    entry(*registry);
+    ROVER_LOG_DEBUG("plant module {} loaded", path.string());
+    return Status::Ok();
   }
-  auto plant = std::make_unique<sim::SimPlant>(sim, config.loop_rate_hz, config.sim.rate_hz);
-  setup.truth = plant->Truth();
-  setup.plant = std::move(plant);
-  return Result<PlantSetup>(std::move(setup));
+  return Status(StatusCode::kNotFound, "no plant named '" + name + "': built in is 'dds', and no " + file +
+                                           " in " + (searched.empty() ? "(no plant directory)" : searched));
 }
 
 }  // namespace
 
+std::vector<std::string> PlantModuleDirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("ROVER_PLANT_PATH"); env != nullptr) {
+    std::stringstream list(env);
+    for (std::string dir; std::getline(list, dir, ':');) {
+      if (!dir.empty()) dirs.push_back(dir);
+    }
+  }
+  if (const std::string exe_dir = ExecutableDir(); !exe_dir.empty()) {
+    dirs.push_back(
+        (std::filesystem::path(exe_dir) / ".." / "lib" / "roverlink" / "plants").lexically_normal());
+  }
+  return dirs;
+}
+
 Result<PlantSetup> MakePlant(const VehicleConfig& config, dds::Participant& participant, const Clock& clock) {
-  if (config.plant == "sim") return MakeSimPlant(config);
-  auto plant = DdsPlant::Create(participant, config.vehicle_id, config.sensor_timeout_s, clock);
-  if (!plant.ok()) return plant.status();
-  PlantSetup setup;
-  setup.plant = std::move(plant).value();
-  return Result<PlantSetup>(std::move(setup));
+  PlantRegistry registry;
+  registry.Register("dds", MakeDdsPlant);
+  if (!registry.Has(config.plant)) {
+    if (Status loaded = LoadPlantModule(config.plant, &registry); !loaded.ok()) return loaded;
+  }
+  return registry.Make(config.plant, PlantContext{config, &participant, clock});
 }
 
 Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(const VehicleConfig& config,
                                                                      const std::string& estimator,
-                                                                     const sim::GroundTruth* truth) {
+                                                                     PlantSetup* setup) {
   using Source = std::unique_ptr<ConfigurationSource>;
   if (estimator != "truth") return Source(MakeEstimatorSource(config));
-  if (truth == nullptr) {
-    return Status(StatusCode::kInvalidArgument, "--estimator truth needs the simulator plant");
+  if (setup->truth_source == nullptr) {
+    return Status(
+        StatusCode::kInvalidArgument,
+        "--estimator truth needs a plant that knows the truth (the simulator), not '" + config.plant + "'");
   }
-  return Source(std::make_unique<TruthConfigurationSource>(truth));
+  return std::move(setup->truth_source);
 }
 
 int ExitCodeFor(const Status& status) {
@@ -64,11 +92,12 @@ int ExitCodeFor(const Status& status) {
     case StatusCode::kNotFound:
     case StatusCode::kParseError: return 2;
     // Everything else is the machine's failure, not the user's: kUnavailable (DDS, a
-    // device), kIoError, and kInternal, which includes running out of memory while
-    // the terrain parses (sim::ParseTerrain). The parser bounds every course (length,
-    // height, stair count), so no valid-looking file can ask for that much memory: the
-    // same file may load on the next try, and exit code 2 would wrongly tell the user
-    // to change the configuration. A resource failure is a runtime failure: 1.
+    // device, a plant module that does not load), kIoError, and kInternal, which
+    // includes running out of memory while the terrain parses (sim::ParseTerrain). The
+    // parser bounds every course (length, height, stair count), so no valid-looking
+    // file can ask for that much memory: the same file may load on the next try, and
+    // exit code 2 would wrongly tell the user to change the configuration. A resource
+    // failure is a runtime failure: 1.
     default: return 1;
   }
 }

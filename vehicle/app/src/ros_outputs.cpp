@@ -85,51 +85,23 @@ Result<std::unique_ptr<RosOutputs>> RosOutputs::Create(dds::Participant& partici
   return Result<std::unique_ptr<RosOutputs>>(std::move(self));
 }
 
-void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
+void RosOutputs::PublishState(const CycleOutput& out, const ros::DeadReckoning& odometry, int64_t stamp_ns) {
   const auto stamp = RosTime(stamp_ns);
   const ros::JointInputs joints = Joints(out);
-
-  // Dead reckoning over the wheel-angle increments since the previous snapshot: the
-  // forward model is linear in the wheel rates, so the mean rates over the interval
-  // give the mean twist, whatever the snapshots' timing.
-  if (out.wheel_stamp_s >= 0.0) {
-    if (has_previous_ && out.wheel_stamp_s > previous_stamp_s_) {
-      const double dt = out.wheel_stamp_s - previous_stamp_s_;
-      model::WheelRates mean_rates;
-      for (std::size_t i = 0; i < model::kNumWheels; ++i) {
-        mean_rates[static_cast<Eigen::Index>(i)] = (out.wheel_angle_rad[i] - previous_angle_rad_[i]) / dt;
-      }
-      const model::ForwardResult fwd =
-          model::ForwardVelocity(config_.geometry, out.estimate.config, mean_rates);
-      ros::OdometryInput in;
-      in.V_WB_B = fwd.V_WB_B;
-      in.dt_s = dt;
-      in.slip_residual_mps = fwd.residual_norm;
-      const auto& sigma = out.estimate.gamma_sigma_rad;
-      const double gamma_sigma_max = std::max({sigma[0], sigma[1], sigma[2]});
-      in.gamma_variance_rad2 = gamma_sigma_max * gamma_sigma_max;
-      odometry_.Update(in);
-    }
-    if (!has_previous_ || out.wheel_stamp_s > previous_stamp_s_) {
-      previous_angle_rad_ = out.wheel_angle_rad;
-      previous_stamp_s_ = out.wheel_stamp_s;
-      has_previous_ = true;
-    }
-  }
 
   const std::string base = tree_.Frame(config_.ros.base_frame);
   odom_msg_.header().stamp(stamp);
   odom_msg_.header().frame_id(config_.ros.odom_frame);
   odom_msg_.child_frame_id(base);
   auto& pose = odom_msg_.pose().pose();
-  pose.position().x(odometry_.position_m().x());
-  pose.position().y(odometry_.position_m().y());
-  pose.position().z(odometry_.position_m().z());
-  pose.orientation().x(odometry_.orientation().x());
-  pose.orientation().y(odometry_.orientation().y());
-  pose.orientation().z(odometry_.orientation().z());
-  pose.orientation().w(odometry_.orientation().w());
-  Copy6x6(odometry_.PoseCovariance(), &odom_msg_.pose().covariance());
+  pose.position().x(odometry.position_m().x());
+  pose.position().y(odometry.position_m().y());
+  pose.position().z(odometry.position_m().z());
+  pose.orientation().x(odometry.orientation().x());
+  pose.orientation().y(odometry.orientation().y());
+  pose.orientation().z(odometry.orientation().z());
+  pose.orientation().w(odometry.orientation().w());
+  Copy6x6(odometry.PoseCovariance(), &odom_msg_.pose().covariance());
   // The twist measured now: the forward model on the newest measured wheel rates
   // (ComputeMonitoring), in base_link; lateral velocity and roll rate zero, as the
   // dead reckoning holds them (rover::ros::DeadReckoning).
@@ -141,13 +113,13 @@ void RosOutputs::PublishState(const CycleOutput& out, int64_t stamp_ns) {
   tw.angular().x(0.0);
   tw.angular().y(V.angular().y());
   tw.angular().z(V.angular().z());
-  Copy6x6(odometry_.TwistCovariance(), &odom_msg_.twist().covariance());
+  Copy6x6(odometry.TwistCovariance(), &odom_msg_.twist().covariance());
   odom_->Write(odom_msg_);
 
   // TF: odom -> base_link, then the moving joints.
   const auto moving = tree_.MovingTransforms(joints);
   tf_msg_.transforms().resize(1 + moving.size());
-  Fill(ros::Transform{config_.ros.odom_frame, base, odometry_.position_m(), odometry_.orientation()}, stamp,
+  Fill(ros::Transform{config_.ros.odom_frame, base, odometry.position_m(), odometry.orientation()}, stamp,
        &tf_msg_.transforms()[0]);
   for (std::size_t i = 0; i < moving.size(); ++i) Fill(moving[i], stamp, &tf_msg_.transforms()[i + 1]);
   tf_->Write(tf_msg_);

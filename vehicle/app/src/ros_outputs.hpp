@@ -26,8 +26,9 @@ class RosOutputs {
                                                                   const VehicleConfig& config,
                                                                   int64_t stamp_ns);
 
-  /// One state snapshot (after ComputeMonitoring): odometry, TF, joint states.
-  void PublishState(const CycleOutput& out, int64_t stamp_ns);
+  /// One state snapshot (after ComputeMonitoring) and the vehicle's odometry after it:
+  /// rt/odom, TF, joint states.
+  void PublishState(const CycleOutput& out, const ros::DeadReckoning& odometry, int64_t stamp_ns);
   /// Once per diagnostics period, with the newest state snapshot.
   void PublishDiagnostics(const LoopDiagnostics& loop, const CycleOutput& latest, const char* plant_kind,
                           int64_t stamp_ns);
@@ -39,10 +40,6 @@ class RosOutputs {
 
   VehicleConfig config_;
   ros::RobotTree tree_;
-  ros::DeadReckoning odometry_;
-  bool has_previous_ = false;
-  std::array<double, model::kNumWheels> previous_angle_rad_{};
-  double previous_stamp_s_ = 0.0;
   control::Counters previous_counters_;
   uint64_t previous_missed_ = 0;
 

@@ -1,5 +1,6 @@
 #include "state_publisher.hpp"
 
+#include <algorithm>
 #include <mutex>
 
 #include "convert.hpp"
@@ -7,14 +8,13 @@
 namespace rover::vehicle {
 
 StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
-                               const char* plant_kind, const sim::GroundTruth* truth, const Clock& clock,
-                               SimTruthPublisher& sim_truth)
+                               const char* plant_kind, const Clock& clock, StateTap* tap)
     : config_(config),
       endpoints_(endpoints),
       plant_kind_(plant_kind),
-      truth_(truth),
       clock_(clock),
-      sim_truth_(sim_truth),
+      tap_(tap),
+      odometry_(config.geometry),
       thread_([this] { Loop(); }) {}
 
 StatePublisher::~StatePublisher() {
@@ -31,8 +31,6 @@ void StatePublisher::PostState(const CycleOutput& out) {
   {
     std::lock_guard<rover::PiMutex> lock(mutex_);
     state_.cycle = out;
-    state_.has_truth = truth_ != nullptr;
-    if (state_.has_truth) state_.truth = *truth_;
     state_.stamp_ns = clock_.WallNs();
     state_.seq = ++state_seq_;
     state_pending_ = true;
@@ -70,23 +68,34 @@ void StatePublisher::Loop() {
 
 void StatePublisher::Write(Snapshot& snap) {
   ComputeMonitoring(config_, &snap.cycle);
-  const StateExtras extras{snap.stamp_ns, snap.seq, snap.has_truth ? &snap.truth : nullptr};
-  ToIdl(config_, snap.cycle, extras, &state_msg_);
-  // The truth this state was taken with, same stamp and seq (readers join on them),
-  // written BEFORE the state: when the vehicle exits right after its last state, a
-  // recorder may miss the last sample of either topic, and so a recorded state without
-  // its truth would be a recording that cannot be scored.
-  if (snap.has_truth) {
-    sim_truth_.Publish(snap.truth, snap.stamp_ns, snap.seq);
-    sim_truth_.Score(snap.truth, snap.cycle);
-  }
+  const CycleOutput& c = snap.cycle;
+  const auto& sigma = c.estimate.gamma_sigma_rad;
+  odometry_.Update({c.wheel_angle_rad, c.wheel_stamp_s, c.estimate.config,
+                    std::max({sigma[0], sigma[1], sigma[2]}), c.estimate.valid, c.estimate.body_pitch_rad,
+                    c.estimate.body_roll_rad});
+  const StateExtras extras{snap.stamp_ns, snap.seq, &odometry_.dead_reckoning()};
+  ToIdl(config_, c, extras, &state_msg_);
+  // What the plant publishes with this state (a simulator's truth) goes BEFORE the
+  // state: when the vehicle exits right after its last state, a recorder may miss the
+  // last sample of either topic, and a recorded state without its truth would be a
+  // recording that cannot be scored.
+  if (tap_ != nullptr) tap_->OnState(c, snap.stamp_ns);
   endpoints_.state->Write(state_msg_);
-  if (endpoints_.ros) endpoints_.ros->PublishState(snap.cycle, snap.stamp_ns);
+  if (endpoints_.ros) endpoints_.ros->PublishState(c, odometry_.dead_reckoning(), snap.stamp_ns);
 }
 
 void StatePublisher::Write(const LoopDiagnostics& loop, const Snapshot& latest) {
   ToIdl(config_, loop, plant_kind_, ++diag_seq_, &diag_msg_);
-  sim_truth_.AddDiagnostics(&diag_msg_);
+  if (tap_ != nullptr) {
+    tap_values_.clear();
+    tap_->AddDiagnostics(&tap_values_);
+    for (auto& [key, value] : tap_values_) {
+      msg::DiagnosticValue kv;
+      kv.key(key);
+      kv.value(value);
+      diag_msg_.values().push_back(std::move(kv));
+    }
+  }
   endpoints_.diagnostics->Write(diag_msg_);
   if (endpoints_.ros) {
     endpoints_.ros->PublishDiagnostics(loop, latest.cycle, plant_kind_, loop.stamp_ns);

@@ -7,26 +7,28 @@
 // newest one. The destructor writes what is still pending, then joins the thread.
 #include <condition_variable>
 #include <cstdint>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "endpoints.hpp"
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/pi_mutex.hpp"
-#include "rover/sim/simulator.hpp"
+#include "rover/ros/odometry.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
-#include "truth_publisher.hpp"
+#include "rover/vehicle/plant_registry.hpp"
 
 namespace rover::vehicle {
 
 class StatePublisher final : public StateSink {
  public:
-  /// `truth` (the simulator's, else nullptr) is read by PostState on the loop thread,
-  /// the one that steps the simulator. `endpoints` and `sim_truth` (rt/rover/sim/truth
-  /// and the in-process gamma error; inert without a simulator) must outlive it.
+  /// `endpoints` and `tap` (what the plant publishes with each state, nullptr for
+  /// none) must outlive it.
   StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints, const char* plant_kind,
-                 const sim::GroundTruth* truth, const Clock& clock, SimTruthPublisher& sim_truth);
+                 const Clock& clock, StateTap* tap);
   ~StatePublisher() override;
   StatePublisher(const StatePublisher&) = delete;
   StatePublisher& operator=(const StatePublisher&) = delete;
@@ -37,8 +39,6 @@ class StatePublisher final : public StateSink {
  private:
   struct Snapshot {
     CycleOutput cycle;
-    sim::GroundTruth truth;
-    bool has_truth = false;
     int64_t stamp_ns = 0;
     uint64_t seq = 0;
   };
@@ -49,9 +49,8 @@ class StatePublisher final : public StateSink {
   const VehicleConfig& config_;
   VehicleEndpoints& endpoints_;
   const char* plant_kind_;
-  const sim::GroundTruth* truth_;
   const Clock& clock_;
-  SimTruthPublisher& sim_truth_;
+  StateTap* tap_;
   uint64_t state_seq_ = 0;  // loop thread
   // The mailbox between the loop and the thread.
   rover::PiMutex mutex_;
@@ -62,8 +61,10 @@ class StatePublisher final : public StateSink {
   Snapshot state_;
   LoopDiagnostics diag_;
   // The thread's own.
+  ros::WheelOdometry odometry_;
   msg::VehicleState state_msg_;
   msg::Diagnostics diag_msg_;
+  std::vector<std::pair<std::string, std::string>> tap_values_;
   uint64_t diag_seq_ = 0;
   std::thread thread_;  // last: starts once everything above exists
 };

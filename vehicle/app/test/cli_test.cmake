@@ -6,6 +6,8 @@
 #   missing_config  config file that does not exist -> exit 2 naming the file
 #   flag_overrides  a config file's loop.rate_hz, then --rate over it (runs 0.3 s on
 #                   DOMAIN, loopback only) -> exit 0 and the rate it logs
+#   unknown_plant   --plant that is neither built in nor a plant module -> exit 2
+#                   naming the plant and where it looked
 cmake_minimum_required(VERSION 3.22)
 
 function(run)
@@ -62,6 +64,11 @@ elseif(MODE STREQUAL "flag_overrides")
   run(--config "${dir}/rate.toml" --rate 120 --domain ${DOMAIN} --duration 0.3)
   expect_rc(0)
   expect_text("loop 120 Hz")
+elseif(MODE STREQUAL "unknown_plant")
+  run(--plant nosuchplant --domain ${DOMAIN} --duration 0.3)
+  expect_rc(2)
+  expect_text("no plant named 'nosuchplant'")
+  expect_text("rover_plant_nosuchplant.so")
 else()
   message(FATAL_ERROR "unknown MODE ${MODE}")
 endif()

@@ -1,14 +1,12 @@
-// The vehicle's IDL conversions: what the estimator and the simulator produce reaches
-// the wire (VehicleState's confidence fields, rt/rover/sim/truth), in the wire's pod
-// order and sign conventions, through a CDR round trip of the generated type support.
+// The vehicle's IDL conversions: what the estimator produces reaches the wire
+// (VehicleState's confidence fields, the frame its estimate saw, the odometry's pose),
+// in the wire's pod order and sign conventions, through a CDR round trip of the
+// generated type support.
 #include "convert.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
-
-#include "rover/sim/simulator.hpp"
-#include "rover/sim/terrain.hpp"
 
 namespace rover::vehicle {
 namespace {
@@ -54,61 +52,30 @@ TEST(vehicle_Convert, StateCarriesSlipSigmaAndUncertaintyInTheWireOrder) {
   EXPECT_FALSE(RoundTrip<msg::VehicleStatePubSubType>(state).estimate_uncertain());
 }
 
-TEST(vehicle_Convert, SimTruthCarriesThePlantsTruthWithThePairedStampAndSeq) {
+TEST(vehicle_Convert, StateNamesItsSensorFrameAndCarriesTheOdometrysPose) {
   VehicleConfig config;
-  config.vehicle_id = "rover7";
-  sim::SimOptions so;
-  so.geometry = config.geometry;
-  so.course = sim::BuiltinCourse("step40").value();
-  sim::Simulator sim(so);
-  // Equal wheel rates over the riser: the pods slip and the central pod lifts.
-  bool checked_slip = false;
-  bool checked_lifted = false;
-  for (int k = 0; k < 1400 && !(checked_slip && checked_lifted); ++k) {
-    ASSERT_EQ(sim.Step(model::WheelRates::Constant(1.25), 0.005), sim::StepStatus::kOk);
-    const sim::GroundTruth& t = sim.Truth();
-    msg::SimTruth out;
-    ToIdl(config, t, 1000 + k, static_cast<uint64_t>(k), &out);
-    const msg::SimTruth w = RoundTrip<msg::SimTruthPubSubType>(out);
-    ASSERT_EQ(w.vehicle_id(), "rover7");
-    ASSERT_EQ(w.stamp_ns(), 1000 + k);
-    ASSERT_EQ(w.seq(), static_cast<uint64_t>(k));
-    ASSERT_DOUBLE_EQ(w.sim_time_s(), t.time_s);
-    ASSERT_DOUBLE_EQ(w.front().alpha_rad(), t.config.front.alpha_rad);
-    ASSERT_DOUBLE_EQ(w.front().beta_rad(), t.config.front.beta_rad);
-    ASSERT_DOUBLE_EQ(w.front().gamma_rad(), t.config.front.gamma_rad);
-    ASSERT_DOUBLE_EQ(w.rear().gamma_rad(), t.config.rear.gamma_rad);
-    ASSERT_DOUBLE_EQ(w.gamma0_rad(), t.config.gamma0_rad);
-    ASSERT_DOUBLE_EQ(w.course_x_m(), t.course_x_m);
-    ASSERT_DOUBLE_EQ(w.position_w_m().x(), t.X_WB.translation().x());
-    ASSERT_DOUBLE_EQ(w.position_w_m().z(), t.X_WB.translation().z());
-    const Eigen::Quaterniond q(w.orientation_wb().w(), w.orientation_wb().x(), w.orientation_wb().y(),
-                               w.orientation_wb().z());
-    ASSERT_LT((q.toRotationMatrix() - t.X_WB.rotation()).norm(), 1e-12);
-    ASSERT_DOUBLE_EQ(w.twist().angular_radps().y(), t.w_WB_B.y());
-    ASSERT_DOUBLE_EQ(w.twist().linear_mps().x(), t.v_WO_B.x());
-    ASSERT_DOUBLE_EQ(w.twist().linear_mps().z(), t.v_WO_B.z());
-    // [front, central, rear] on the wire, [central, front, rear] in the simulator; the
-    // wire's slip is the state's convention (wheels minus axle).
-    const std::size_t sim_pod[3] = {1, 0, 2};
-    for (std::size_t k3 = 0; k3 < 3; ++k3) {
-      ASSERT_EQ(w.in_contact()[k3], t.in_contact[sim_pod[k3]]);
-      ASSERT_DOUBLE_EQ(w.pod_slip_mps()[k3], -t.slip[sim_pod[k3]].longitudinal_mps);
-      ASSERT_DOUBLE_EQ(w.pod_yaw_slip_radps()[k3], t.slip[sim_pod[k3]].yaw_radps);
-    }
-    for (int i = 0; i < 6; ++i) {
-      ASSERT_DOUBLE_EQ(w.no_slip_wheel_rate_radps()[static_cast<std::size_t>(i)],
-                       t.no_slip_wheel_rates_radps(i));
-    }
-    if (std::abs(t.slip[1].longitudinal_mps) > 0.05) checked_slip = true;
-    if (!t.in_contact[0]) {
-      EXPECT_FALSE(w.in_contact()[1]);
-      EXPECT_GT(w.central_clearance_m(), 0.0);
-      checked_lifted = true;
-    }
-  }
-  EXPECT_TRUE(checked_slip);
-  EXPECT_TRUE(checked_lifted);
+  CycleOutput c;
+  c.sensor_seq = 4242;
+  c.sensor_stamp_s = 1766393621.25;
+  ros::DeadReckoning odometry;
+  ros::OdometryInput in;
+  in.V_WB_B = model::Twist(Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0.5, 0, 0));
+  in.dt_s = 1.0;
+  odometry.Update(in);
+  msg::VehicleState state;
+  ToIdl(config, c, StateExtras{123, 7, &odometry}, &state);
+  const msg::VehicleState wire = RoundTrip<msg::VehicleStatePubSubType>(state);
+  EXPECT_EQ(wire.sensor_seq(), 4242u);
+  EXPECT_NEAR(static_cast<double>(wire.sensor_stamp_ns() - 1766393621250000000LL), 0.0, 500.0);
+  EXPECT_DOUBLE_EQ(wire.position_w_m().x(), odometry.position_m().x());
+  EXPECT_DOUBLE_EQ(wire.position_w_m().y(), odometry.position_m().y());
+  EXPECT_GT(wire.position_w_m().x(), 0.4);
+  EXPECT_DOUBLE_EQ(wire.orientation_wb().z(), odometry.orientation().z());
+  EXPECT_DOUBLE_EQ(wire.orientation_wb().w(), odometry.orientation().w());
+  // Without odometry the pose is the identity, never the truth.
+  ToIdl(config, c, StateExtras{124, 8, nullptr}, &state);
+  EXPECT_EQ(state.position_w_m().x(), 0.0);
+  EXPECT_EQ(state.orientation_wb().w(), 1.0);
 }
 
 }  // namespace

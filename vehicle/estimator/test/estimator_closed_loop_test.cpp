@@ -27,7 +27,7 @@
 #include "rover/common/units.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
-#include "estimator_source.hpp"
+#include "rover/vehicle/estimator_source.hpp"
 
 namespace rover::estimator {
 namespace {

@@ -24,10 +24,25 @@ void DeadReckoning::Update(const OdometryInput& in) {
   v.y() = 0.0;
   // The translation is taken at the interval's mid rotation: exact for a constant
   // twist on a circle to second order.
-  const Eigen::Quaterniond q_mid = q_ * Exp(0.5 * dt * w);
-  const Eigen::Vector3d dp = q_mid * (v * dt);
+  Eigen::Vector3d dp;
+  if (in.tilt_valid && std::isfinite(in.body_pitch_rad) && std::isfinite(in.body_roll_rad)) {
+    // The estimator's tilt holds where integrating the wheels' pitch rate drifts (a
+    // slipping pod, a riser contact); the heading has no other source than the wheels.
+    const Eigen::Quaterniond q_tilt = Eigen::AngleAxisd(in.body_pitch_rad, Eigen::Vector3d::UnitY()) *
+                                      Eigen::AngleAxisd(in.body_roll_rad, Eigen::Vector3d::UnitX());
+    const double yaw_rate_radps = (q_tilt * w).z();
+    const double yaw_mid = yaw_rad_ + 0.5 * dt * yaw_rate_radps;
+    dp = Eigen::AngleAxisd(yaw_mid, Eigen::Vector3d::UnitZ()) * (q_tilt * (v * dt));
+    yaw_rad_ += dt * yaw_rate_radps;
+    q_ = (Eigen::AngleAxisd(yaw_rad_, Eigen::Vector3d::UnitZ()) * q_tilt).normalized();
+  } else {
+    const Eigen::Quaterniond q_mid = q_ * Exp(0.5 * dt * w);
+    dp = q_mid * (v * dt);
+    q_ = (q_ * Exp(dt * w)).normalized();
+    const Eigen::Vector3d x_W = q_ * Eigen::Vector3d::UnitX();
+    yaw_rad_ = std::atan2(x_W.y(), x_W.x());
+  }
   p_ += dp;
-  q_ = (q_ * Exp(dt * w)).normalized();
   const double ds = dp.norm();
   distance_m_ += ds;
   twist_ = model::Twist(w, v);
@@ -49,6 +64,31 @@ void DeadReckoning::Update(const OdometryInput& in) {
   pose_var_(3) += noise_.heading_rad2_per_m * ds;
   pose_var_(4) += noise_.heading_rad2_per_m * ds + gamma_var_ * ds;
   pose_var_(5) += q_yaw;
+}
+
+void WheelOdometry::Update(const Sample& sample) {
+  if (sample.wheel_stamp_s < 0.0) return;
+  if (has_previous_ && sample.wheel_stamp_s <= previous_stamp_s_) return;
+  if (has_previous_) {
+    const double dt = sample.wheel_stamp_s - previous_stamp_s_;
+    model::WheelRates mean_rates;
+    for (std::size_t i = 0; i < model::kNumWheels; ++i) {
+      mean_rates[static_cast<Eigen::Index>(i)] = (sample.wheel_angle_rad[i] - previous_angle_rad_[i]) / dt;
+    }
+    const model::ForwardResult fwd = model::ForwardVelocity(geometry_, sample.configuration, mean_rates);
+    OdometryInput in;
+    in.V_WB_B = fwd.V_WB_B;
+    in.dt_s = dt;
+    in.slip_residual_mps = fwd.residual_norm;
+    in.gamma_variance_rad2 = sample.gamma_sigma_max_rad * sample.gamma_sigma_max_rad;
+    in.tilt_valid = sample.tilt_valid;
+    in.body_pitch_rad = sample.body_pitch_rad;
+    in.body_roll_rad = sample.body_roll_rad;
+    dead_reckoning_.Update(in);
+  }
+  previous_angle_rad_ = sample.wheel_angle_rad;
+  previous_stamp_s_ = sample.wheel_stamp_s;
+  has_previous_ = true;
 }
 
 Eigen::Matrix<double, 6, 6> DeadReckoning::PoseCovariance() const { return pose_var_.asDiagonal(); }

@@ -32,6 +32,33 @@ TEST(DeadReckoning, StraightLineAndFullCircle) {
   EXPECT_NEAR(circle.distance_m(), 2 * rover::kPi, 1e-3);
 }
 
+TEST(DeadReckoning, TheEstimatedTiltSetsPitchAndRollAndTheClimb) {
+  // Up a 15 deg ramp (nose up: pitch -15 deg in the + nose-down convention), turning
+  // slowly: the height gained is the distance times sin 15 deg, the heading the turn.
+  DeadReckoning ramp;
+  const double pitch_rad = DegToRad(-15.0);
+  for (int i = 0; i < 500; ++i) {
+    OdometryInput in = In(0.4, 0.0, 0.02);
+    in.tilt_valid = true;
+    in.body_pitch_rad = pitch_rad;
+    ramp.Update(in);
+  }
+  EXPECT_NEAR(ramp.position_m().z(), 4.0 * std::sin(DegToRad(15.0)), 1e-9);
+  EXPECT_NEAR(ramp.position_m().x(), 4.0 * std::cos(DegToRad(15.0)), 1e-9);
+  const Eigen::Vector3d x_W = ramp.orientation() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::asin(x_W.z()), DegToRad(15.0), 1e-9);
+  // A yaw rate about the tilted body's z turns the heading by its W-vertical part.
+  DeadReckoning turn;
+  for (int i = 0; i < 100; ++i) {
+    OdometryInput in = In(0.0, 0.1, 0.02);
+    in.tilt_valid = true;
+    in.body_pitch_rad = pitch_rad;
+    turn.Update(in);
+  }
+  const Eigen::Vector3d heading = turn.orientation() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(heading.y(), heading.x()), 0.2 * std::cos(pitch_rad), 1e-6);
+}
+
 TEST(DeadReckoning, CovarianceGrowsWithDistanceAndMoreWithSlip) {
   DeadReckoning calm, slipping;
   double last = 0.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace rover::sim {
 
@@ -11,17 +12,36 @@ SimPlant::SimPlant(SimOptions options, double loop_rate_hz, double sensor_rate_h
   pending_.reserve(static_cast<std::size_t>(substeps_) * 4);
 }
 
-void SimPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) {
+Status SimPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) {
+  if (dt_s == 0.0) return Status::Ok();  // a setpoint with no plant time: nothing moves
   const model::WheelRates rates = enable ? wheel_rates_radps : model::WheelRates::Zero();
   const double sub_dt = dt_s / substeps_;
   for (int k = 0; k < substeps_; ++k) {
-    if (sim_.Step(rates, sub_dt) == StepStatus::kOk) pending_.push_back(sim_.LatestSensors());
+    if (sim_.Step(rates, sub_dt) != StepStatus::kOk) {
+      return Status(StatusCode::kInvalidArgument, "simulator: a step needs 0 < dt <= 1 s");
+    }
+    hw::SensorFrame frame = sim_.LatestSensors();
+    frame.seq = ++seq_;
+    pending_.push_back(frame);
+    std::lock_guard<PiMutex> lock(history_mutex_);
+    const std::size_t slot = seq_ % kTruthHistory;
+    history_[slot] = sim_.Truth();
+    history_seq_[slot] = seq_;
   }
+  return Status::Ok();
 }
 
 void SimPlant::TakeSensorFrames(std::vector<hw::SensorFrame>* frames) {
   frames->insert(frames->end(), pending_.begin(), pending_.end());
   pending_.clear();
+}
+
+bool SimPlant::TruthOfFrame(uint64_t seq, GroundTruth* out) const {
+  std::lock_guard<PiMutex> lock(history_mutex_);
+  const std::size_t slot = seq % kTruthHistory;
+  if (seq == 0 || history_seq_[slot] != seq) return false;
+  *out = history_[slot];
+  return true;
 }
 
 }  // namespace rover::sim

@@ -1,10 +1,12 @@
 #pragma once
 // The plant contract: where the vehicle's wheel rates go and its sensor frames come
 // from. The control loop sees only this interface; the built-in simulator
-// (rover/sim/sim_plant.hpp) and real drivers over DDS (vehicle/app/src/dds_plant.hpp)
-// are adapters of it (docs/VEHICLE.md). No DDS, no simulator, no allocation here.
+// (rover/sim/sim_plant.hpp, loaded as a plant module) and real drivers over DDS
+// (vehicle/app/src/dds_plant.hpp) are adapters of it (docs/VEHICLE.md, docs/DRIVERS.md).
+// No DDS, no simulator, no allocation on the ok paths here.
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/hw/sensor_frame.hpp"
 #include "rover/model/geometry.hpp"
 
@@ -22,12 +24,22 @@ struct Health {
   [[nodiscard]] static constexpr Health Fault(const char* reason) { return {false, reason}; }
 };
 
+/// The lifecycle follows ros2_control's SystemInterface: the vehicle calls Configure
+/// once (connect, allocate: no motion possible yet), Activate before its loop's first
+/// cycle, Apply / TakeSensorFrames / CheckHealth while active, and Deactivate after the
+/// last zero setpoint (the drivers brake and stop). Each returns a Status whose message
+/// names the device; the vehicle refuses to start on a failed Configure or Activate.
 class Plant {
  public:
   virtual ~Plant() = default;
+  [[nodiscard]] virtual Status Configure() { return Status::Ok(); }
+  [[nodiscard]] virtual Status Activate() { return Status::Ok(); }
+  [[nodiscard]] virtual Status Deactivate() { return Status::Ok(); }
   /// Applies wheel rates [rad/s] for one control period of dt_s. enable = false
-  /// asks the drivers to brake to zero.
-  virtual void Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) = 0;
+  /// asks the drivers to brake to zero. An error (the setpoint did not reach the
+  /// drivers, a non-finite rate) makes the vehicle stop as for an unhealthy plant.
+  [[nodiscard]] virtual Status Apply(const model::WheelRates& wheel_rates_radps, bool enable,
+                                     double dt_s) = 0;
   /// Moves the sensor frames that arrived since the last call into *frames
   /// (appended; the caller clears). Never blocks.
   virtual void TakeSensorFrames(std::vector<SensorFrame>* frames) = 0;

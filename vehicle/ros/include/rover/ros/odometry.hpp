@@ -5,6 +5,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
+
+#include "rover/model/geometry.hpp"
+#include "rover/model/model.hpp"
 #include "rover/model/spatial.hpp"
 
 namespace rover::ros {
@@ -26,6 +30,12 @@ struct OdometryInput {
   double dt_s = 0.0;
   double slip_residual_mps = 0.0;    ///< forward-model residual norm
   double gamma_variance_rad2 = 0.0;  ///< largest contact-angle variance of the pods
+  /// The body's pitch and roll [rad] from the estimator (its IMU's gravity direction),
+  /// when tilt_valid: the pose takes them as they are (R = Rz(yaw) Ry(pitch) Rx(roll))
+  /// and only the heading is integrated. Otherwise the whole rotation is integrated.
+  bool tilt_valid = false;
+  double body_pitch_rad = 0.0;
+  double body_roll_rad = 0.0;
 };
 
 class DeadReckoning {
@@ -49,11 +59,45 @@ class DeadReckoning {
   OdometryNoise noise_;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  double yaw_rad_ = 0.0;  ///< heading, integrated about W's z (with an estimated tilt)
   double distance_m_ = 0.0;
   Eigen::Matrix<double, 6, 1> pose_var_ = Eigen::Matrix<double, 6, 1>::Zero();
   model::Twist twist_;
   double slip_ = 0.0;
   double gamma_var_ = 0.0;
+};
+
+/// Dead reckoning from the wheel encoders: the wheel-angle increments between two
+/// samples give the mean wheel rates over the interval, and the forward model on the
+/// configuration estimate gives the mean twist, whatever the samples' timing (the model
+/// is linear in the wheel rates). The one odometry of the vehicle: rt/rover/state's pose,
+/// rt/odom and TF all read it.
+class WheelOdometry {
+ public:
+  explicit WheelOdometry(model::Geometry geometry, OdometryNoise noise = {})
+      : geometry_(std::move(geometry)), dead_reckoning_(noise) {}
+
+  struct Sample {
+    std::array<double, model::kNumWheels> wheel_angle_rad{};  ///< accumulated encoder angles
+    double wheel_stamp_s = -1.0;                              ///< their sample time (< 0: none)
+    model::Configuration configuration;                       ///< the estimate's
+    double gamma_sigma_max_rad = 0.0;                         ///< largest contact-angle 1-sigma
+    bool tilt_valid = false;                                  ///< the estimator's body tilt
+    double body_pitch_rad = 0.0;
+    double body_roll_rad = 0.0;
+  };
+
+  /// Integrates from the previous sample to this one; a sample that is not newer than
+  /// the previous one changes nothing.
+  void Update(const Sample& sample);
+  [[nodiscard]] const DeadReckoning& dead_reckoning() const { return dead_reckoning_; }
+
+ private:
+  model::Geometry geometry_;
+  DeadReckoning dead_reckoning_;
+  bool has_previous_ = false;
+  std::array<double, model::kNumWheels> previous_angle_rad_{};
+  double previous_stamp_s_ = 0.0;
 };
 
 }  // namespace rover::ros

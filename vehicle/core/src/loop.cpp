@@ -1,4 +1,4 @@
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,20 @@ CommandPath::CommandPath(VehicleCycle& cycle, hw::Plant& plant, bool event_drive
 void CommandPath::ApplyNowLocked() {
   if (!event_path_ || shutting_down_) return;
   const auto& a = cycle_.ApplyNow();
-  plant_.Apply(a.wheel_command_radps, a.wheels_enabled, 0.0);
+  Apply(a.wheel_command_radps, a.wheels_enabled, 0.0);
+}
+
+void CommandPath::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) {
+  const Status applied = plant_.Apply(wheel_rates_radps, enable, dt_s);
+  // Logged once per change: a driver that keeps refusing must not flood the log.
+  if (applied.ok() == apply_failed_.load()) {
+    if (applied.ok()) {
+      ROVER_LOG_INFO("plant: the drivers take wheel setpoints again");
+    } else {
+      ROVER_LOG_ERROR("plant: {}", applied.message());
+    }
+  }
+  apply_failed_.store(!applied.ok());
 }
 
 void CommandPath::OnCommand(const control::BodyTwistCommand& cmd) {
@@ -58,7 +71,7 @@ void CommandPath::OnEmergencyStop(const control::EmergencyStop& estop) {
 void CommandPath::StopWheels(double dt_s) {
   std::lock_guard<rover::PiMutex> lock(mutex_);
   shutting_down_ = true;  // no event-driven setpoint after the zero one
-  plant_.Apply(model::WheelRates::Zero(), false, dt_s);
+  Apply(model::WheelRates::Zero(), false, dt_s);
 }
 
 void WheelZeroGuard::StopWheels() {
@@ -135,7 +148,11 @@ void ControlLoop::Step(int64_t wake_ns) {
   period_stats_.Add(NsToS(wake_ns - last_cycle_ns_));
   last_cycle_ns_ = wake_ns;
   const double period_s = schedule_.period_s;
-  const hw::Health health = plant_.CheckHealth();
+  hw::Health health = plant_.CheckHealth();
+  // A setpoint the drivers refused: stop as for an unhealthy plant until one is taken.
+  if (health.ok && commands_.last_apply_failed()) {
+    health = hw::Health::Fault("plant: the drivers refused the last wheel setpoint");
+  }
   ++cycles_;
   const bool state_slot = cycles_ % static_cast<uint64_t>(schedule_.state_every) == 0;
   const bool diag_due = wake_ns >= next_diag_ns_;
@@ -151,14 +168,14 @@ void ControlLoop::Step(int64_t wake_ns) {
     if (diag_due) counters_ = cycle_.controller().counters();
     // With the event path the setpoint write is serialised with the callbacks' writes.
     plant_start_ns = clock_.MonotonicNs();
-    if (event_path) plant_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
+    if (event_path) commands_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
   }
   const control::Mode mode = computed->control.mode;
   // The plant's time (the simulator's substeps, or a DDS write) is measured apart
   // from the vehicle's own compute: with real drivers it is not ours.
   if (!event_path) {
     plant_start_ns = clock_.MonotonicNs();
-    plant_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
+    commands_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
   }
   frames_.clear();
   plant_.TakeSensorFrames(&frames_);

@@ -50,7 +50,7 @@ struct VehicleConfig {
   int loop_cpu = -1;
   control::ControllerConfig control;  ///< vehicle_id is kept equal to the one above
   model::Geometry geometry;
-  std::string plant = "sim";  ///< "sim" (built-in simulator) or "dds" (drivers)
+  std::string plant = "sim";  ///< a plant by name: "sim" (simulator module) or "dds" (drivers)
   SimConfig sim;
   bool estimator_use_joint_encoders = true;
   /// Contact-angle observer settings (rover::estimator::EstimatorOptions). The
@@ -72,8 +72,11 @@ struct VehicleConfig {
   /// there (docs/CONTROL.md "Degraded mode on an uncertain estimate").
   double estimate_uncertain_enter_rad = DegToRad(12.0);
   double estimate_uncertain_exit_rad = DegToRad(8.0);
-  /// DDS plant: no sensor frame for this long -> stop (fail safe).
+  /// DDS plant: no accepted sensor frame for this long -> stop (fail safe).
   double sensor_timeout_s = 0.1;
+  /// DDS plant: the drivers' frame rate [Hz] (docs/DRIVERS.md); the frame gate's
+  /// nominal period for frames whose stamps cannot be trusted.
+  double frame_rate_hz = 200.0;
   double climb_step_height_m = 0.40;  ///< step height the published climb margin assumes
   double duration_s = 0.0;            ///< stop after this long (0 = until a signal)
   std::string log_level = "info";

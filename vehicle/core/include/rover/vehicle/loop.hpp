@@ -65,6 +65,12 @@ class CommandPath {
   /// it. May throw what the plant's Apply throws.
   void StopWheels(double dt_s);
 
+  /// The setpoint to the plant, its refusal kept (last_apply_failed) and logged once per
+  /// change. With the event path, call with the lock held (setpoints in order).
+  void Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s);
+  /// The plant refused the last setpoint: the loop stops as for an unhealthy plant.
+  [[nodiscard]] bool last_apply_failed() const { return apply_failed_.load(); }
+
   [[nodiscard]] rover::PiMutex& mutex() { return mutex_; }
   [[nodiscard]] bool event_path() const { return event_path_; }
   [[nodiscard]] uint64_t commands_received() const { return commands_received_.load(); }
@@ -79,6 +85,7 @@ class CommandPath {
   const bool event_path_;
   rover::PiMutex mutex_;
   bool shutting_down_ = false;  // under mutex_
+  std::atomic<bool> apply_failed_{false};
   std::atomic<uint64_t> commands_received_{0};
 };
 

@@ -17,7 +17,6 @@
 #include "rover/model/model.hpp"
 #include "rover/hw/plant.hpp"
 #include "rover/hw/sensor_frame.hpp"
-#include "rover/sim/simulator.hpp"
 #include "rover/vehicle/config.hpp"
 
 namespace rover::vehicle {
@@ -34,10 +33,15 @@ struct ConfigurationEstimate {
   std::array<double, 3> slip_mps{};
   std::array<bool, 3> slipping{};
   std::array<double, 3> gamma_sigma_rad{};
+  /// The body's pitch (+ nose down) and roll [rad] from the body IMU (valid with the
+  /// estimate): the attitude of the vehicle's odometry.
+  double body_pitch_rad = 0.0;
+  double body_roll_rad = 0.0;
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the
-/// passive-joint estimator (rover::estimator); tests may use simulator truth.
+/// passive-joint estimator (rover::estimator); a simulator plant offers its truth
+/// (rover/sim_plant/truth_source.hpp) for tests and `--estimator truth`.
 class ConfigurationSource {
  public:
   virtual ~ConfigurationSource() = default;
@@ -65,6 +69,10 @@ struct CycleOutput {
   /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
   std::array<double, model::kNumWheels> wheel_angle_rad{};
   double wheel_stamp_s = -1.0;
+  /// The newest sensor frame the estimate has seen: its seq (0: none yet) and sample
+  /// time on the plant's clock [s]. The key of the plant's truth, where it has one.
+  uint64_t sensor_seq = 0;
+  double sensor_stamp_s = 0.0;
 };
 
 /// What the event-driven command path computed (VehicleCycle::ApplyNow).
@@ -155,17 +163,5 @@ class VehicleCycle {
 /// traction ellipsoid. The vehicle runs it on its state-publishing thread, off the
 /// control loop: no control decision depends on it.
 void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out);
-
-/// The simulator's truth as the configuration source (for tests and `--estimator truth`).
-class TruthConfigurationSource final : public ConfigurationSource {
- public:
-  explicit TruthConfigurationSource(const sim::GroundTruth* truth) : truth_(truth) {}
-  void Update(const hw::SensorFrame& frame) override;
-  [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
-
- private:
-  const sim::GroundTruth* truth_;
-  ConfigurationEstimate estimate_;
-};
 
 }  // namespace rover::vehicle

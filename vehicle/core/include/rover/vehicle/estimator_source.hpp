@@ -18,6 +18,8 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
   e.slip_mps = out.slip_mps;
   e.slipping = out.slipping;
   e.gamma_sigma_rad = out.gamma_sigma_rad;
+  e.body_pitch_rad = out.body_pitch_rad;
+  e.body_roll_rad = out.body_roll_rad;
   return e;
 }
 

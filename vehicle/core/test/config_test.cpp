@@ -103,7 +103,10 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
 TEST(VehicleConfig, ValidationCatchesInconsistentSettings) {
   VehicleConfig config;
   std::string error;
+  // A plant is any name (the registry resolves it at start-up), but never a path.
   config.plant = "hardware";
+  EXPECT_TRUE(ValidateVehicleConfig(config).ok());
+  config.plant = "../lib/evil";
   error = Error(ValidateVehicleConfig(config));
   EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("plant"), std::string::npos);

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "estimator_source.hpp"
+#include "rover/vehicle/estimator_source.hpp"
 #include "rover/common/units.hpp"
 #include "sim_vehicle_fixture.hpp"
 
@@ -199,7 +199,7 @@ TEST(CycleRehearse, ChangesNoOutputBitForBit) {
     if (rehearse) c.Rehearse();
     clk.AdvanceS(kDt);
     const auto& out = c.Compute(kDt, hw::Health::Ok());
-    p.Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+    EXPECT_TRUE(p.Apply(out.wheel_command_radps, out.wheels_enabled, kDt).ok());
     frames.clear();
     p.TakeSensorFrames(&frames);
     return c.Observe(frames);

@@ -2,7 +2,7 @@
 // injected fault: whatever ends the loop (an exception from the plant, a stop request
 // as the signal handler makes it, the configured duration), the last wheel command
 // the plant saw is zero wheels, disabled.
-#include "loop.hpp"
+#include "rover/vehicle/loop.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,13 +24,18 @@ class FaultyPlant final : public hw::Plant {
   enum class Site { kApply, kTakeSensorFrames };
   explicit FaultyPlant(const VehicleConfig& config)
       : sim_(TestSimOptions(config, "flat", 7), config.loop_rate_hz, config.sim.rate_hz) {}
-  void Apply(const model::WheelRates& rates, bool enable, double dt_s) override {
+  Status Apply(const model::WheelRates& rates, bool enable, double dt_s) override {
     ++applies;
     if (fault) fault(Site::kApply, applies);
     last_rates = rates;
     last_enable = enable;
     if (enable) largest_norm = std::max(largest_norm, rates.norm());
-    sim_.Apply(rates, enable, dt_s);
+    if (enable) enabled_after_refusal += refuse_from > 0 && applies > refuse_from ? 1 : 0;
+    const Status stepped = sim_.Apply(rates, enable, dt_s);
+    if (refuse_from > 0 && applies >= refuse_from) {
+      return Status(StatusCode::kUnavailable, "injected: wheel drivers refuse setpoints");
+    }
+    return stepped;
   }
   void TakeSensorFrames(std::vector<hw::SensorFrame>* frames) override {
     if (fault) fault(Site::kTakeSensorFrames, applies);
@@ -42,6 +47,8 @@ class FaultyPlant final : public hw::Plant {
   [[nodiscard]] const sim::GroundTruth* Truth() const { return sim_.Truth(); }
 
   std::function<void(Site, int)> fault;
+  int refuse_from = 0;            ///< Apply returns an error from this call on (0: never)
+  int enabled_after_refusal = 0;  ///< enabled setpoints after the first refusal
   bool between_cycles = false;
   int applies = 0;
   model::WheelRates last_rates = model::WheelRates::Constant(-1.0);
@@ -80,8 +87,8 @@ class LoopTest : public ::testing::Test {
   }
   // Builds the vehicle around the plant and drives it at 0.3 m/s.
   void Start() {
-    cycle_ = std::make_unique<VehicleCycle>(config_, clock_,
-                                            std::make_unique<TruthConfigurationSource>(plant_.Truth()));
+    cycle_ = std::make_unique<VehicleCycle>(
+        config_, clock_, std::make_unique<sim_plant::TruthConfigurationSource>(plant_.Truth()));
     commands_ = std::make_unique<CommandPath>(*cycle_, plant_, config_.event_driven);
     loop_ = std::make_unique<ControlLoop>(config_, clock_, *commands_, sink_);
     commands_->OnCommand(TestCommand(config_, clock_, 1, 0.3));
@@ -125,6 +132,19 @@ TEST_F(LoopTest, AThrowFromTheWheelDriversLeavesTheWheelsCommandedToZero) {
   EXPECT_THROW(loop_->Run(stop_), std::runtime_error);
   EXPECT_EQ(plant_.applies, 61);
   ExpectWheelsCommandedToZero();
+}
+
+TEST_F(LoopTest, SetpointsTheDriversRefuseStopTheVehicleAsAnUnhealthyPlant) {
+  // From the 60th setpoint on the drivers answer with an error (not a throw): every
+  // cycle after it brakes, and the state says why.
+  plant_.refuse_from = 60;
+  config_.duration_s = 1.0;
+  Start();
+  loop_->Run(stop_);
+  EXPECT_GT(plant_.applies, 70);
+  EXPECT_EQ(plant_.enabled_after_refusal, 0);
+  ExpectWheelsCommandedToZero();
+  EXPECT_TRUE(commands_->last_apply_failed());
 }
 
 TEST_F(LoopTest, AStopRequestLeavesZeroWheelsAndPostsTheShutdownState) {

@@ -69,7 +69,7 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
       const auto& out = cycle_->Compute(kDt, hw::Health::Ok());
       ++cycles;
       check(out.control.limited);
-      plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+      EXPECT_TRUE(plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt).ok());
       Observe();
       advance_ns = 500000;  // back on the 1 ms event grid
     }

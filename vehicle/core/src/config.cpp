@@ -132,8 +132,9 @@ Status LoadClimb(const toml::table& t, VehicleConfig* c) {
 }
 
 Status LoadDdsPlant(const toml::table& t, VehicleConfig* c) {
-  return FirstError({CheckKnownKeys(t, "dds_plant", {"sensor_timeout_s"}),
-                     ReadDouble(t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c->sensor_timeout_s)});
+  return FirstError({CheckKnownKeys(t, "dds_plant", {"sensor_timeout_s", "frame_rate_hz"}),
+                     ReadDouble(t, "dds_plant", "sensor_timeout_s", 0.001, 10, &c->sensor_timeout_s),
+                     ReadDouble(t, "dds_plant", "frame_rate_hz", 1, 10000, &c->frame_rate_hz)});
 }
 
 Status LoadCmdVel(const toml::table& t, VehicleConfig* c) {
@@ -198,8 +199,11 @@ Status ValidateVehicleConfig(const VehicleConfig& c) {
   if (c.vehicle_id.empty()) {
     return Status(StatusCode::kInvalidArgument, "vehicle_id must not be empty");
   }
-  if (c.plant != "sim" && c.plant != "dds") {
-    return Status(StatusCode::kInvalidArgument, "plant must be 'sim' or 'dds', got '" + c.plant + "'");
+  // A plant is a name the registry resolves at start-up (built in, or a plant module);
+  // here only its form: it names a module file, so no path separators.
+  if (c.plant.empty() || c.plant.find_first_of("/\\. ") != std::string::npos) {
+    return Status(StatusCode::kInvalidArgument,
+                  "plant must be a plant name such as 'sim' or 'dds', got '" + c.plant + "'");
   }
   if (c.state_rate_hz > c.loop_rate_hz) {
     return Status(StatusCode::kInvalidArgument,

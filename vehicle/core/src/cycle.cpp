@@ -82,6 +82,8 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<hw::SensorFrame>& fra
   if (!frames.empty()) {
     last_frame_ = frames.back();
     has_frame_ = true;
+    out_.sensor_seq = last_frame_.seq;
+    out_.sensor_stamp_s = last_frame_.stamp_s;
   }
   out_.estimate = estimator_->Estimate();
   return out_;
@@ -125,21 +127,6 @@ void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {
   out->forward = model::ForwardVelocity(config.geometry, out->estimate.config, out->wheel_measured_radps);
   out->traction =
       model::Traction(config.geometry, out->estimate.config, config.geometry.wheel_torque_limit_nm);
-}
-
-void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
-  if (truth_ == nullptr) return;
-  estimate_.config = truth_->config;
-  auto fill = [](const model::EndPodAngles& a, bool contact, PodEstimate* p) {
-    p->alpha_rad = a.alpha_rad;
-    p->beta_rad = a.beta_rad;
-    p->gamma_rad = a.gamma_rad;
-    p->in_contact = contact;
-    p->covariance.fill(0.0);
-  };
-  fill(truth_->config.front, truth_->in_contact[1], &estimate_.front);
-  fill(truth_->config.rear, truth_->in_contact[2], &estimate_.rear);
-  estimate_.valid = true;
 }
 
 }  // namespace rover::vehicle

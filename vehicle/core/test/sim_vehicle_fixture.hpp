@@ -8,9 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "estimator_source.hpp"
+#include "rover/vehicle/estimator_source.hpp"
 #include "rover/sim/sim_plant.hpp"
 #include "rover/sim/terrain.hpp"
+#include "rover/sim_plant/truth_source.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 
@@ -75,12 +76,12 @@ class SimVehicleTest : public ::testing::Test {
                                              config_.sim.rate_hz);
     std::unique_ptr<ConfigurationSource> source;
     if (truth) {
-      source = std::make_unique<TruthConfigurationSource>(plant_->Truth());
+      source = std::make_unique<sim_plant::TruthConfigurationSource>(plant_->Truth());
     } else {
       source = MakeEstimatorSource(config_);
     }
     cycle_ = std::make_unique<VehicleCycle>(config_, clock_, std::move(source));
-    plant_->Apply(model::WheelRates::Zero(), false, kDt);
+    ASSERT_TRUE(plant_->Apply(model::WheelRates::Zero(), false, kDt).ok());
     Observe();
   }
   /// The plant's new frames into the estimator, and the estimate shared with the event
@@ -99,7 +100,7 @@ class SimVehicleTest : public ::testing::Test {
   const CycleOutput& Tick() {
     clock_.AdvanceS(kDt);
     const auto& out = cycle_->Compute(kDt, hw::Health::Ok());
-    plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt);
+    EXPECT_TRUE(plant_->Apply(out.wheel_command_radps, out.wheels_enabled, kDt).ok());
     return Observe();
   }
 

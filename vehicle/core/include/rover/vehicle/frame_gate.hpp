@@ -1,0 +1,66 @@
+#pragma once
+// What the vehicle accepts from real drivers' sensor frames (docs/DRIVERS.md "What the
+// vehicle does with each fault"), before anything reaches the estimator: finite values
+// in every device marked valid, a seq above the last accepted one, and a plausible time
+// step. It gives each accepted frame its dt_s from the frames' own stamps, and counts
+// every frame it rejects, by reason. Pure: no DDS, no clock, no allocation.
+#include <cstdint>
+
+#include "rover/hw/sensor_frame.hpp"
+
+namespace rover::vehicle {
+
+struct FrameGateOptions {
+  /// The drivers' frame period [s] (docs/DRIVERS.md: 200 Hz): the dt of a frame whose
+  /// stamp cannot be trusted is the seq gap times this.
+  double nominal_period_s = 0.005;
+  /// A stamp step longer than this many nominal periods per seq step is a clock step,
+  /// not a late frame (stamps are sample times: delivery jitter does not move them).
+  double max_period_ratio = 4.0;
+  /// Longest dt handed to the estimator [s]: after a longer gap (a stalled driver) the
+  /// frames resume with this dt instead of integrating across the gap.
+  double max_dt_s = 0.05;
+  /// After this many consecutive frames with a seq at or below the last accepted one,
+  /// each following the other, the driver restarted: its stream is taken anew.
+  int restart_after = 10;
+};
+
+/// Counts, from the start (they only grow).
+struct FrameGateCounters {
+  uint64_t accepted = 0;
+  uint64_t rejected_nonfinite = 0;  ///< a non-finite value in a device marked valid
+  uint64_t rejected_old_seq = 0;    ///< seq at or below the last accepted (duplicate, late, back)
+  uint64_t missed = 0;              ///< frames never seen: the sum of the seq gaps
+  uint64_t clock_steps = 0;         ///< stamps that jumped: dt from the seq gap instead
+  uint64_t gaps_clamped = 0;        ///< dt longer than max_dt_s, handed over as max_dt_s
+  uint64_t restarts = 0;            ///< driver restarts (seq started over)
+};
+
+enum class FrameVerdict { kAccepted, kNonFinite, kOldSeq };
+
+class FrameGate {
+ public:
+  explicit FrameGate(FrameGateOptions options = {}) : options_(options) {}
+
+  /// Judges `frame` (stamp_s and seq as the wire had them, dt_s ignored) and, when it
+  /// is accepted, sets its dt_s (0 for the first frame, and for the first after a
+  /// restart).
+  FrameVerdict Admit(hw::SensorFrame* frame);
+
+  [[nodiscard]] const FrameGateCounters& counters() const { return counters_; }
+
+ private:
+  [[nodiscard]] static bool Finite(const hw::SensorFrame& frame);
+  [[nodiscard]] double StepFor(const hw::SensorFrame& frame);
+
+  FrameGateOptions options_;
+  FrameGateCounters counters_;
+  bool has_last_ = false;
+  uint64_t last_seq_ = 0;
+  double last_stamp_s_ = 0.0;
+  // Consecutive old-seq frames that follow each other (a restarted driver).
+  int old_run_ = 0;
+  uint64_t old_run_last_seq_ = 0;
+};
+
+}  // namespace rover::vehicle

@@ -1,0 +1,139 @@
+// The frame gate (rover/vehicle/frame_gate.hpp): what a driver's frame must satisfy
+// before it reaches the estimator, and the dt it gets.
+#include "rover/vehicle/frame_gate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace rover::vehicle {
+namespace {
+
+constexpr double kPeriodS = 0.005;
+constexpr double kT0S = 1766393621.0;  // an epoch-scale stamp, as drivers send
+
+hw::SensorFrame Frame(uint64_t seq, double stamp_s) {
+  hw::SensorFrame f;
+  f.seq = seq;
+  f.stamp_s = stamp_s;
+  for (auto* imu : {&f.body_imu, &f.front_imu, &f.rear_imu}) {
+    imu->valid = true;
+    imu->accel_mps2 = {0.0, 0.0, 9.81};
+  }
+  f.wheels.valid = true;
+  return f;
+}
+
+TEST(FrameGate, RegularFramesGetTheirStampDifferenceAsDt) {
+  FrameGate gate;
+  for (uint64_t k = 1; k <= 10; ++k) {
+    hw::SensorFrame f = Frame(k, kT0S + static_cast<double>(k) * kPeriodS + (k % 2 ? 1e-4 : -1e-4));
+    ASSERT_EQ(gate.Admit(&f), FrameVerdict::kAccepted);
+    if (k == 1) {
+      EXPECT_EQ(f.dt_s, 0.0);
+    } else {
+      EXPECT_NEAR(f.dt_s, kPeriodS + (k % 2 ? 2e-4 : -2e-4), 1e-6);
+    }
+  }
+  EXPECT_EQ(gate.counters().accepted, 10u);
+  EXPECT_EQ(gate.counters().missed, 0u);
+}
+
+TEST(FrameGate, NonFiniteValuesInAValidDeviceAreRejected) {
+  FrameGate gate;
+  hw::SensorFrame first = Frame(1, kT0S);
+  ASSERT_EQ(gate.Admit(&first), FrameVerdict::kAccepted);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  hw::SensorFrame imu = Frame(2, kT0S + kPeriodS);
+  imu.front_imu.gyro_radps.y() = nan;
+  EXPECT_EQ(gate.Admit(&imu), FrameVerdict::kNonFinite);
+  hw::SensorFrame wheel = Frame(3, kT0S + 2 * kPeriodS);
+  wheel.wheels.rate_radps[4] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(gate.Admit(&wheel), FrameVerdict::kNonFinite);
+  hw::SensorFrame joint = Frame(4, kT0S + 3 * kPeriodS);
+  joint.rear_joints = {true, nan, 0.0};
+  EXPECT_EQ(gate.Admit(&joint), FrameVerdict::kNonFinite);
+  hw::SensorFrame stamp = Frame(5, nan);
+  EXPECT_EQ(gate.Admit(&stamp), FrameVerdict::kNonFinite);
+  EXPECT_EQ(gate.counters().rejected_nonfinite, 4u);
+  // A device marked invalid may carry anything: the estimator never reads it.
+  hw::SensorFrame invalid = Frame(6, kT0S + 5 * kPeriodS);
+  invalid.rear_imu = {false, {nan, nan, nan}, {nan, nan, nan}};
+  invalid.wheels.valid = false;
+  invalid.wheels.angle_rad[0] = nan;
+  EXPECT_EQ(gate.Admit(&invalid), FrameVerdict::kAccepted);
+  // The rejected frames count as missed: their dt spans them.
+  EXPECT_NEAR(invalid.dt_s, 5 * kPeriodS, 1e-6);
+  EXPECT_EQ(gate.counters().missed, 4u);
+}
+
+TEST(FrameGate, DuplicatesAndLateFramesAreRejected) {
+  FrameGate gate;
+  for (uint64_t k : {1, 2, 4}) {
+    hw::SensorFrame f = Frame(k, kT0S + static_cast<double>(k) * kPeriodS);
+    ASSERT_EQ(gate.Admit(&f), FrameVerdict::kAccepted);
+  }
+  hw::SensorFrame duplicate = Frame(4, kT0S + 4 * kPeriodS);
+  EXPECT_EQ(gate.Admit(&duplicate), FrameVerdict::kOldSeq);
+  hw::SensorFrame late = Frame(3, kT0S + 3 * kPeriodS);  // reordered: arrives after 4
+  EXPECT_EQ(gate.Admit(&late), FrameVerdict::kOldSeq);
+  hw::SensorFrame next = Frame(5, kT0S + 5 * kPeriodS);
+  ASSERT_EQ(gate.Admit(&next), FrameVerdict::kAccepted);
+  EXPECT_NEAR(next.dt_s, kPeriodS, 1e-6);
+  EXPECT_EQ(gate.counters().rejected_old_seq, 2u);
+  EXPECT_EQ(gate.counters().missed, 1u);  // seq 3 never made it in time
+}
+
+TEST(FrameGate, AClockStepGetsTheSeqGapTimesTheNominalPeriod) {
+  FrameGate gate;
+  hw::SensorFrame a = Frame(1, kT0S);
+  ASSERT_EQ(gate.Admit(&a), FrameVerdict::kAccepted);
+  hw::SensorFrame back = Frame(2, kT0S - 3.0);  // the drivers' clock stepped back 3 s
+  ASSERT_EQ(gate.Admit(&back), FrameVerdict::kAccepted);
+  EXPECT_NEAR(back.dt_s, kPeriodS, 1e-12);
+  hw::SensorFrame after = Frame(3, kT0S - 3.0 + kPeriodS);  // and runs on from there
+  ASSERT_EQ(gate.Admit(&after), FrameVerdict::kAccepted);
+  EXPECT_NEAR(after.dt_s, kPeriodS, 1e-6);
+  hw::SensorFrame forward = Frame(4, kT0S + 100.0);  // and forward 103 s
+  ASSERT_EQ(gate.Admit(&forward), FrameVerdict::kAccepted);
+  EXPECT_NEAR(forward.dt_s, kPeriodS, 1e-12);
+  EXPECT_EQ(gate.counters().clock_steps, 2u);
+}
+
+TEST(FrameGate, AfterAStallTheDtIsBounded) {
+  FrameGate gate;
+  hw::SensorFrame a = Frame(1, kT0S);
+  ASSERT_EQ(gate.Admit(&a), FrameVerdict::kAccepted);
+  hw::SensorFrame b = Frame(201, kT0S + 1.0);  // 1 s of frames lost
+  ASSERT_EQ(gate.Admit(&b), FrameVerdict::kAccepted);
+  EXPECT_EQ(b.dt_s, FrameGateOptions{}.max_dt_s);
+  EXPECT_EQ(gate.counters().missed, 199u);
+  EXPECT_EQ(gate.counters().gaps_clamped, 1u);
+  EXPECT_EQ(gate.counters().clock_steps, 0u);
+}
+
+TEST(FrameGate, ARestartedDriverIsTakenAnewAfterARunOfFrames) {
+  FrameGate gate;
+  for (uint64_t k = 1; k <= 500; ++k) {
+    hw::SensorFrame f = Frame(k, kT0S + static_cast<double>(k) * kPeriodS);
+    ASSERT_EQ(gate.Admit(&f), FrameVerdict::kAccepted);
+  }
+  // The driver restarts and counts from 1 again.
+  const int run = FrameGateOptions{}.restart_after;
+  for (int k = 1; k <= run + 5; ++k) {
+    hw::SensorFrame f = Frame(static_cast<uint64_t>(k), kT0S + 3.0 + k * kPeriodS);
+    const FrameVerdict v = gate.Admit(&f);
+    if (k < run) {
+      EXPECT_EQ(v, FrameVerdict::kOldSeq) << k;
+    } else {
+      EXPECT_EQ(v, FrameVerdict::kAccepted) << k;
+      EXPECT_EQ(f.dt_s, k == run ? 0.0 : f.dt_s);
+    }
+  }
+  EXPECT_EQ(gate.counters().restarts, 1u);
+  EXPECT_EQ(gate.counters().rejected_old_seq, static_cast<uint64_t>(run - 1));
+}
+
+}  // namespace
+}  // namespace rover::vehicle
