@@ -26,6 +26,17 @@ rover_cc_test(NAME sim_driver_parts_alloc_test
   SOURCES test/driver_parts_alloc_test.cpp
   LIBS rover::sim rover::alloc_counter)
 
+# rover::sim_wire: the simulator's truth and course as the IDL types of
+# rt/rover/sim/truth and rt/rover/sim/terrain (rover-sim, the vehicle).
+add_library(rover_sim_wire src/sim_wire.cpp)
+add_library(rover::sim_wire ALIAS rover_sim_wire)
+target_link_libraries(rover_sim_wire PUBLIC rover::sim rover::idl)
+rover_target_warnings(rover_sim_wire)
+
+rover_cc_test(NAME sim_wire_test
+  SOURCES test/sim_wire_test.cpp
+  LIBS rover::sim_wire)
+
 rover_cc_benchmark(NAME sim_bench
   SOURCES bench/sim_bench.cpp
   LIBS rover::sim)
