@@ -45,3 +45,6 @@ rover_cc_benchmark(NAME sim_bench
 rover_cc_test(NAME sim_loop_test
   SOURCES test/loop_test.cpp
   LIBS rover::sim rover::model)
+
+# rover-sim: the simulator as its own process behind the driver contract (docs/SIM.md).
+add_subdirectory(app)

@@ -1,0 +1,92 @@
+#pragma once
+// rover-sim's driver side (docs/SIM.md): the simulator behind the same DDS contract
+// as a real robot's drivers. Setpoints in on rt/rover/wheel_cmd (its vehicle id
+// only), the motors (sim::Drivetrain) between them and the simulator, one sensor frame
+// per step out on rt/rover/sensors through the faults (sim::FrameFaults), the truth of
+// every frame on rt/rover/sim/truth and the course once on rt/rover/sim/terrain.
+//
+// Threads: the DDS listener thread only stores the newest setpoint (under a mutex);
+// the thread that calls Run steps, samples and publishes.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+
+#include "rover/common/clock.hpp"
+#include "rover/common/status.hpp"
+#include "rover/dds/endpoint.hpp"
+#include "rover/hw/wire.hpp"
+#include "rover/sim/drivetrain.hpp"
+#include "rover/sim/frame_faults.hpp"
+#include "rover/sim/simulator.hpp"
+#include "rover_msgsPubSubTypes.h"
+#include "sim_config.hpp"
+
+namespace rover::sim_app {
+
+/// What a run did, for the summary line and tests.
+struct SimDriverCounters {
+  uint64_t steps = 0;
+  uint64_t write_failures = 0;     ///< sensor frames or truths DDS refused
+  uint64_t truths = 0;             ///< truths published (one per simulated frame)
+  uint64_t setpoints = 0;          ///< accepted (this vehicle's)
+  uint64_t setpoints_other = 0;    ///< ignored: another vehicle's
+  uint64_t setpoint_timeouts = 0;  ///< times the watchdog started braking
+  uint64_t missed_deadlines = 0;   ///< steps that started more than a period late
+};
+
+class SimDriver {
+ public:
+  /// The endpoints and the simulator; kInternal when DDS refuses an endpoint.
+  /// `config` must have passed FinishSimConfig.
+  [[nodiscard]] static Result<std::unique_ptr<SimDriver>> Create(dds::Participant& participant,
+                                                                 const SimAppConfig& config,
+                                                                 sim::TerrainCourse course,
+                                                                 const Clock& clock);
+  ~SimDriver();
+  SimDriver(const SimDriver&) = delete;
+  SimDriver& operator=(const SimDriver&) = delete;
+
+  /// Publishes the course, then steps at the configured rate on absolute monotonic
+  /// deadlines until `stop` or the configured duration.
+  void Run(const std::atomic<bool>& stop);
+  /// One line: frames stepped, published and what the faults did to them.
+  void LogSummary() const;
+
+ private:
+  SimDriver(const SimAppConfig& config, sim::TerrainCourse course, const Clock& clock);
+  void OnSetpoint(const msg::WheelCommand& command);
+  /// The setpoint to apply now and whether it is enabled (false: brake): the newest
+  /// one, if it is this recent and enabled.
+  bool CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
+  void Step(int64_t deadline_ns);
+  void PublishDue(double t_s);
+
+  SimAppConfig config_;
+  sim::TerrainCourse course_;
+  const Clock& clock_;
+  sim::Simulator sim_;
+  sim::Drivetrain drivetrain_;
+  std::unique_ptr<sim::FrameFaults> faults_;  // a large fixed queue: on the heap
+  double dt_s_;
+  int64_t period_ns_;
+  int64_t start_ns_ = 0;
+  uint64_t seq_ = 0;
+  bool braking_ = true;
+
+  mutable std::mutex mutex_;  // guards setpoint_, setpoint_received_ns_, have_setpoint_, counters_.setpoints*
+  hw::WheelSetpoint setpoint_;
+  int64_t setpoint_received_ns_ = 0;
+  bool have_setpoint_ = false;
+  SimDriverCounters counters_;
+
+  msg::SensorFrame wire_frame_;
+  msg::SimTruth wire_truth_;
+  hw::SensorFrame frame_;
+  std::unique_ptr<dds::Writer<msg::SensorFramePubSubType>> sensors_;
+  std::unique_ptr<dds::Writer<msg::SimTruthPubSubType>> truth_;
+  std::unique_ptr<dds::Writer<msg::TerrainProfilePubSubType>> terrain_;
+  std::unique_ptr<dds::Reader<msg::WheelCommandPubSubType>> wheel_cmd_;  // last: goes first
+};
+
+}  // namespace rover::sim_app
