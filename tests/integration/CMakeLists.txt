@@ -65,3 +65,15 @@ rover_stack_test(NAME sim_truth_test
   LIBS rover::dds rover::mcap rover::sim rover::test_support
   TIMEOUT 180
   USES rover_bridge rover_test_commander)
+
+# rover-sim behind the driver contract (docs/SIM.md), this test as the vehicle: frame
+# rate, seq and stamps, truth per frame, the terrain, the motors' lag, another vehicle's
+# setpoints ignored, the drivers' own watchdog. Needs rover-sim only, not the vehicle.
+rover_cc_test(NAME rover_sim_test
+  SOURCES rover_sim_test.cpp
+  LIBS rover::dds rover::test_support
+  LABELS integration TIMEOUT 120 RESOURCE_LOCK rover_stack)
+if(TARGET rover_sim_test)
+  target_compile_definitions(rover_sim_test PRIVATE ROVER_SIM_BIN="$<TARGET_FILE:rover_sim_app>")
+  add_dependencies(rover_sim_test rover_sim_app)
+endif()
