@@ -57,37 +57,41 @@ Result<std::unique_ptr<SimDriver>> SimDriver::Create(dds::Participant& participa
 }
 
 void SimDriver::OnSetpoint(const msg::WheelCommand& command) {
-  const int64_t now_ns = clock_.MonotonicNs();
-  std::lock_guard<std::mutex> lock(mutex_);
   // Drivers answer to their own vehicle only: the topic is shared by every vehicle.
   if (command.vehicle_id() != config_.vehicle_id) {
-    ++counters_.setpoints_other;
+    setpoints_other_.fetch_add(1);
     return;
   }
+  const int64_t now_ns = clock_.MonotonicNs();
+  std::lock_guard<std::mutex> lock(mutex_);
   setpoint_ = hw::FromWire(command);
   setpoint_received_ns_ = now_ns;
   have_setpoint_ = true;
-  ++counters_.setpoints;
+  setpoints_.fetch_add(1);
 }
 
-bool SimDriver::CurrentSetpoint(int64_t now_ns, model::WheelRates* rates) {
+SetpointState SimDriver::CurrentSetpoint(int64_t now_ns, model::WheelRates* rates) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const bool fresh = have_setpoint_ && NsToS(now_ns - setpoint_received_ns_) <= config_.setpoint_timeout_s;
-  if (!fresh) return false;
+  // Timed from its arrival, on this process's clock: the vehicle's stamp is another
+  // process's clock, which a driver need not trust.
+  if (!have_setpoint_ || NsToS(now_ns - setpoint_received_ns_) > config_.setpoint_timeout_s) {
+    return SetpointState::kTimedOut;
+  }
+  if (!setpoint_.enable) return SetpointState::kDisabled;
   for (std::size_t i = 0; i < 6; ++i) (*rates)(static_cast<Eigen::Index>(i)) = setpoint_.wheel_rate_radps[i];
-  return setpoint_.enable;
+  return SetpointState::kEnabled;
 }
 
 void SimDriver::Step(int64_t deadline_ns) {
   const double t_s = NsToS(deadline_ns - start_ns_);
   model::WheelRates setpoint = model::WheelRates::Zero();
-  const bool enable = CurrentSetpoint(clock_.MonotonicNs(), &setpoint);
-  if (!enable && !braking_) {
-    ROVER_LOG_DEBUG("rover-sim: no enabled setpoint within {} s: braking", config_.setpoint_timeout_s);
-    std::lock_guard<std::mutex> lock(mutex_);
+  const SetpointState state = CurrentSetpoint(clock_.MonotonicNs(), &setpoint);
+  if (state == SetpointState::kTimedOut && setpoint_state_ != SetpointState::kTimedOut) {
+    ROVER_LOG_INFO("rover-sim: no setpoint for {} s: braking to zero", config_.setpoint_timeout_s);
     ++counters_.setpoint_timeouts;
   }
-  braking_ = !enable;
+  setpoint_state_ = state;
+  const bool enable = state == SetpointState::kEnabled;
   // The simulator turns the wheels at the motors' actual rates, so its encoders (angles
   // and the drivers' speed estimate) measure those, never the setpoint.
   const model::WheelRates& actual = drivetrain_.Step(setpoint, enable, dt_s_);
@@ -151,18 +155,14 @@ void SimDriver::Run(const std::atomic<bool>& stop) {
 
 void SimDriver::LogSummary() const {
   const sim::FrameFaultStats& f = faults_->Stats();
-  SimDriverCounters c;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    c = counters_;
-  }
+  const SimDriverCounters& c = counters_;
   ROVER_LOG_INFO(
       "rover-sim '{}' stopped: {} steps, {} frames published, {} truths; faults: {} dropped, {} stalled, {} "
       "duplicated, {} reordered, {} corrupted, {} overflowed, {} still queued; {} write failures, {} missed "
       "deadlines; setpoints: {} taken, {} of other vehicles ignored, {} timeouts",
       config_.vehicle_id, c.steps, f.published, c.truths, f.dropped, f.stalled, f.duplicated, f.reordered,
-      f.corrupted, f.overflowed, faults_->Queued(), c.write_failures, c.missed_deadlines, c.setpoints,
-      c.setpoints_other, c.setpoint_timeouts);
+      f.corrupted, f.overflowed, faults_->Queued(), c.write_failures, c.missed_deadlines, setpoints_.load(),
+      setpoints_other_.load(), c.setpoint_timeouts);
 }
 
 }  // namespace rover::sim_app

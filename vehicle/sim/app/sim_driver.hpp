@@ -24,16 +24,17 @@
 
 namespace rover::sim_app {
 
-/// What a run did, for the summary line and tests.
+/// What a run did, for the summary line: counted by the stepping thread.
 struct SimDriverCounters {
   uint64_t steps = 0;
   uint64_t write_failures = 0;     ///< sensor frames or truths DDS refused
   uint64_t truths = 0;             ///< truths published (one per simulated frame)
-  uint64_t setpoints = 0;          ///< accepted (this vehicle's)
-  uint64_t setpoints_other = 0;    ///< ignored: another vehicle's
   uint64_t setpoint_timeouts = 0;  ///< times the watchdog started braking
   uint64_t missed_deadlines = 0;   ///< steps that started more than a period late
 };
+
+/// What the newest setpoint asks for at a given time.
+enum class SetpointState { kEnabled, kDisabled, kTimedOut };
 
 class SimDriver {
  public:
@@ -56,9 +57,9 @@ class SimDriver {
  private:
   SimDriver(const SimAppConfig& config, sim::TerrainCourse course, const Clock& clock);
   void OnSetpoint(const msg::WheelCommand& command);
-  /// The setpoint to apply now and whether it is enabled (false: brake): the newest
-  /// one, if it is this recent and enabled.
-  bool CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
+  /// The newest setpoint's rates into *rates and whether to follow them: only when it
+  /// is enabled and within the setpoint timeout.
+  SetpointState CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
   void Step(int64_t deadline_ns);
   void PublishDue(double t_s);
 
@@ -72,13 +73,15 @@ class SimDriver {
   int64_t period_ns_;
   int64_t start_ns_ = 0;
   uint64_t seq_ = 0;
-  bool braking_ = true;
+  SetpointState setpoint_state_ = SetpointState::kTimedOut;  // none yet
+  SimDriverCounters counters_;
 
-  mutable std::mutex mutex_;  // guards setpoint_, setpoint_received_ns_, have_setpoint_, counters_.setpoints*
+  std::mutex mutex_;  // guards setpoint_, setpoint_received_ns_, have_setpoint_
   hw::WheelSetpoint setpoint_;
   int64_t setpoint_received_ns_ = 0;
   bool have_setpoint_ = false;
-  SimDriverCounters counters_;
+  std::atomic<uint64_t> setpoints_{0};        ///< taken (this vehicle's)
+  std::atomic<uint64_t> setpoints_other_{0};  ///< ignored: another vehicle's
 
   msg::SensorFrame wire_frame_;
   msg::SimTruth wire_truth_;
