@@ -2,7 +2,8 @@
 // (setpoints out on rt/rover/wheel_cmd; frames, truth and terrain in). Frames come at
 // the configured rate with increasing seq and stamps, each with its truth; the wheels
 // follow a setpoint through the motors' lag; another vehicle's setpoints are ignored;
-// when the setpoints stop, the drivers' own watchdog brakes the wheels to zero.
+// when the setpoints stop, the drivers' own watchdog brakes the wheels to zero; the
+// fault flags reach the stream.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -264,6 +265,43 @@ TEST(RoverSim, DrivesLikeARealDriver) {
   const std::string log = ReadFile(sim->log_path());
   EXPECT_NE(log.find("frames published"), std::string::npos) << log;
   EXPECT_NE(log.find("of other vehicles ignored"), std::string::npos) << log;
+}
+
+// The fault flags reach the stream: a fifth of the frames dropped (seq gaps, the truth
+// still for every frame), wheel 2's encoder stuck from the start while the others turn.
+TEST(RoverSim, FaultFlagsShapeTheStream) {
+  const int domain = FreshDomainId();
+  dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = "rover_sim_test";
+  auto created = dds::Participant::Create(options);
+  ASSERT_TRUE(created.ok()) << created.status().message();
+  auto participant = std::move(created).value();
+  SimPeer peer(*participant);
+  ASSERT_TRUE(peer.ok());
+  auto sim =
+      Process::Start({ROVER_SIM_BIN, "--domain", std::to_string(domain), "--no-sensor-noise", "--duration",
+                      "60", "--fault-drop", "0.2", "--fault-stuck-encoder", "2", "--fault-stuck-at", "0"});
+  ASSERT_TRUE(sim);
+  ASSERT_TRUE(peer.writer().WaitForReaders(1, 20s)) << sim->LogTail();
+  ASSERT_TRUE(WaitUntil([&] { return peer.FrameCount() > 20; }, 20s)) << sim->LogTail();
+  const std::size_t from = peer.FrameCount();
+  peer.Send("rover1", true, 1.0, 1500ms);
+  const std::vector<Frame> frames = Since(peer.Frames(), from);
+  ASSERT_GT(frames.size(), 100u);
+  const double span = static_cast<double>(frames.back().seq - frames.front().seq + 1);
+  EXPECT_NEAR(static_cast<double>(frames.size()) / span, 0.8, 0.06);
+  EXPECT_NEAR(frames.back().rate_radps[0], 1.0, 0.02);
+  for (const Frame& f : frames) EXPECT_EQ(f.rate_radps[2], 0.0) << "seq " << f.seq;
+  std::this_thread::sleep_for(300ms);  // the last truths' delivery
+  const auto truths = peer.Truths();
+  for (uint64_t seq = frames.front().seq; seq <= frames.back().seq; ++seq) {
+    EXPECT_EQ(truths.count(seq), 1u) << "no truth for seq " << seq;
+  }
+  sim->Signal(SIGTERM);
+  const auto code = sim->Wait(10s);
+  ASSERT_TRUE(code.has_value()) << sim->LogTail();
+  EXPECT_EQ(*code, 0) << sim->LogTail();
 }
 
 }  // namespace
