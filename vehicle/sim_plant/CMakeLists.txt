@@ -10,7 +10,7 @@ add_library(rover_sim_plant
 add_library(rover::sim_plant ALIAS rover_sim_plant)
 target_include_directories(rover_sim_plant PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_sim_plant PUBLIC rover::sim rover::vehicle_core rover::dds rover::idl)
+target_link_libraries(rover_sim_plant PUBLIC rover::sim rover::sim_wire rover::vehicle_core rover::dds rover::idl)
 rover_target_warnings(rover_sim_plant)
 
 # The module: one exported symbol (rover_register_plants); everything else it links

@@ -8,56 +8,9 @@
 #include "rover/common/log.hpp"
 #include "rover/common/units.hpp"
 #include "rover/idl/topics.hpp"
+#include "rover/sim/sim_wire.hpp"
 
 namespace rover::sim_plant {
-namespace {
-
-void Set(msg::Vector3& v, double x, double y, double z) {
-  v.x(x);
-  v.y(y);
-  v.z(z);
-}
-
-void ToIdl(const std::string& vehicle_id, const sim::GroundTruth& truth, int64_t stamp_ns, uint64_t seq,
-           msg::SimTruth* out) {
-  out->vehicle_id(vehicle_id);
-  out->stamp_ns(stamp_ns);
-  out->seq(seq);
-  out->sim_time_s(truth.time_s);
-  const auto end_pod = [](const model::EndPodAngles& a, msg::EndPodTruth* p) {
-    p->alpha_rad(a.alpha_rad);
-    p->beta_rad(a.beta_rad);
-    p->gamma_rad(a.gamma_rad);
-  };
-  end_pod(truth.config.front, &out->front());
-  end_pod(truth.config.rear, &out->rear());
-  out->gamma0_rad(truth.config.gamma0_rad);
-  out->central_clearance_m(truth.central_clearance_m);
-  const Eigen::Vector3d p = truth.X_WB.translation();
-  Set(out->position_w_m(), p.x(), p.y(), p.z());
-  const Eigen::Quaterniond q(truth.X_WB.rotation());
-  out->orientation_wb().w(q.w());
-  out->orientation_wb().x(q.x());
-  out->orientation_wb().y(q.y());
-  out->orientation_wb().z(q.z());
-  Set(out->twist().angular_radps(), truth.w_WB_B.x(), truth.w_WB_B.y(), truth.w_WB_B.z());
-  Set(out->twist().linear_mps(), truth.v_WO_B.x(), truth.v_WO_B.y(), truth.v_WO_B.z());
-  out->course_x_m(truth.course_x_m);
-  // The simulator indexes pods [central, front, rear]; the wire uses the wheel order.
-  // Its slip is the axle's rolled speed minus the wheels' (PodSlip); the wire's is the
-  // state's convention, wheels minus axle, so that estimate and truth plot alike.
-  constexpr std::array<std::size_t, 3> kWirePod{1, 0, 2};
-  for (std::size_t k = 0; k < 3; ++k) {
-    out->in_contact()[k] = truth.in_contact[kWirePod[k]];
-    out->pod_slip_mps()[k] = -truth.slip[kWirePod[k]].longitudinal_mps;
-    out->pod_yaw_slip_radps()[k] = truth.slip[kWirePod[k]].yaw_radps;
-  }
-  for (std::size_t i = 0; i < 6; ++i) {
-    out->no_slip_wheel_rate_radps()[i] = truth.no_slip_wheel_rates_radps[static_cast<Eigen::Index>(i)];
-  }
-}
-
-}  // namespace
 
 Result<std::unique_ptr<SimTruthTap>> SimTruthTap::Create(dds::Participant& participant,
                                                          const std::string& vehicle_id,
@@ -91,8 +44,8 @@ void SimTruthTap::OnState(const vehicle::CycleOutput& out, int64_t /*stamp_ns*/)
     return;
   }
   last_seq_ = out.sensor_seq;
-  ToIdl(vehicle_id_, truth_, static_cast<int64_t>(std::llround(out.sensor_stamp_s * 1e9)), out.sensor_seq,
-        &msg_);
+  sim::ToWire(truth_, vehicle_id_, static_cast<int64_t>(std::llround(out.sensor_stamp_s * 1e9)),
+              out.sensor_seq, &msg_);
   writer_->Write(msg_);
   Score(truth_, out);
 }
