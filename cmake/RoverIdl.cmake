@@ -3,13 +3,20 @@
 # committed) and builds the generated types into a static library. The IDL text
 # is also embedded (rover_idl_schemas()) so the recorder can write it as the
 # MCAP omgidl schema of each type.
+#
+# Installed (roverlink's package, cmake/RoverInstall.cmake): the library and its
+# generated headers, into include/rover/idl/generated (the generated headers include
+# each other by bare name, so they stay together in one directory of their own).
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+include(GNUInstallDirs)
+set(ROVER_IDL_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/rover/idl/generated")
 
 function(rover_idl_library target)
   cmake_parse_arguments(I "" "" "IDL" ${ARGN})
   set(out_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
   file(MAKE_DIRECTORY "${out_dir}")
   set(sources "")
+  set(headers "")
   set(embedded_decls "")
   set(embedded_entries "")
   foreach(idl IN LISTS I_IDL)
@@ -32,10 +39,15 @@ function(rover_idl_library target)
       COMMENT "fastddsgen ${base}.idl"
       VERBATIM)
     list(APPEND sources "${out_dir}/${base}.cxx" "${out_dir}/${base}PubSubTypes.cxx")
+    list(APPEND headers "${out_dir}/${base}.h" "${out_dir}/${base}PubSubTypes.h")
   endforeach()
   add_library(${target} STATIC ${sources})
   # SYSTEM: our warning flags do not apply to generated headers included by our code.
   target_include_directories(${target} SYSTEM PUBLIC "$<BUILD_INTERFACE:${out_dir}>")
+  # Not SYSTEM here: CMake would export that list without the install prefix, and an
+  # imported target's include directories are system includes for its users anyway.
+  target_include_directories(${target} INTERFACE "$<INSTALL_INTERFACE:${ROVER_IDL_INSTALL_INCLUDEDIR}>")
   target_link_libraries(${target} PUBLIC fastcdr fastrtps)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  install(FILES ${headers} DESTINATION "${ROVER_IDL_INSTALL_INCLUDEDIR}")
 endfunction()

@@ -32,6 +32,10 @@ add_library(rover_cli_config INTERFACE)
 add_library(rover::cli_config ALIAS rover_cli_config)
 target_link_libraries(rover_cli_config INTERFACE rover::common CLI11::CLI11)
 
+# In roverlink's package (cmake/RoverInstall.cmake): what drivers link, with rover::dds.
+rover_install_targets(rover_units rover_common rover_toml_config rover_cli_config)
+rover_install_headers(include)
+
 rover_cc_test(NAME common_test
   SOURCES test/atomic_file_test.cpp test/clock_test.cpp test/stats_test.cpp test/status_test.cpp
     test/toml_config_test.cpp

@@ -58,6 +58,11 @@ add_library(rover_dds_cli INTERFACE)
 add_library(rover::dds_cli ALIAS rover_dds_cli)
 target_link_libraries(rover_dds_cli INTERFACE rover::dds rover::cli_config CLI11::CLI11)
 
+# In roverlink's package (cmake/RoverInstall.cmake); rover_idl_library installs the
+# generated headers.
+rover_install_targets(rover_idl rover_schemas rover_topics rover_dds rover_dds_cli)
+rover_install_headers(include)
+
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp
     test/security_options_test.cpp

@@ -8,6 +8,9 @@ add_library(rover::security ALIAS rover_security)
 target_include_directories(rover_security PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_security PUBLIC rover::common PRIVATE OpenSSL::Crypto)
 rover_target_warnings(rover_security)
+# In the package because the static rover::dds links it (cmake/RoverInstall.cmake).
+rover_install_targets(rover_security)
+rover_install_headers(include)
 
 add_executable(rover_keystore app/src/main.cpp)
 target_link_libraries(rover_keystore PRIVATE rover::security rover::cli_config CLI11::CLI11)

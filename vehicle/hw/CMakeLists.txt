@@ -17,6 +17,10 @@ target_include_directories(rover_hw_wire PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRE
 target_link_libraries(rover_hw_wire PUBLIC rover::hw rover::idl)
 rover_target_warnings(rover_hw_wire)
 
+# The driver contract in roverlink's package (cmake/RoverInstall.cmake, docs/DRIVERS.md).
+rover_install_targets(rover_hw rover_hw_wire)
+rover_install_headers(include)
+
 rover_cc_test(NAME hw_wire_test
   SOURCES test/wire_test.cpp
   LIBS rover::hw_wire)

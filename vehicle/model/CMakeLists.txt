@@ -30,6 +30,12 @@ target_link_libraries(rover_model_config PUBLIC rover::model_geometry rover::tom
 set_target_properties(rover_model_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 rover_target_warnings(rover_model_config)
 
+# In roverlink's package (cmake/RoverInstall.cmake): the geometry for rover::hw, and the
+# model itself (pure Eigen) and its [geometry] config reader for drivers that want them.
+# One include/ tree for all three.
+rover_install_targets(rover_model_geometry rover_model rover_model_config)
+rover_install_headers(include)
+
 # rover-model: evaluates the model for one configuration and twist, prints JSON.
 add_executable(rover_model_tool tool/rover_model_main.cpp)
 target_link_libraries(rover_model_tool PRIVATE
