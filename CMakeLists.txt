@@ -57,6 +57,9 @@ add_subdirectory(vehicle)
 rover_sanitize_optimize(vehicle/model vehicle/hw vehicle/sim vehicle/estimator vehicle/control)
 add_subdirectory(operator)
 add_subdirectory(bridge)
+# The reference driver, built in tree from the same targets its own CMakeLists.txt
+# finds out of tree with find_package(roverlink) (docs/DRIVERS.md).
+add_subdirectory(drivers/reference)
 # roverlink's package: every library installed above (rover_install_targets).
 rover_install_package()
 if(ROVERLINK_BUILD_TESTS)
