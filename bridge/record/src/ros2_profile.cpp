@@ -46,8 +46,13 @@ RosName RosNameOf(std::string_view dds_type) {
   }
   out.name = kept.empty() ? type : kept.back();
   if (mangled && !out.name.empty() && out.name.back() == '_') out.name.pop_back();
-  // A contract type: the package is the IDL file that defines it ("rover_msgs.idl").
-  if (const auto schema = idl::SchemaForType(type)) {
+  if (mangled && kept.size() > 1) {
+    // ROS 2's own naming, wherever it is defined: the package is the first module
+    // ("tf2_msgs::msg::dds_::TFMessage_" -> tf2_msgs), whichever IDL file holds it.
+    out.package = kept.front();
+  } else if (const auto schema = idl::SchemaForType(type)) {
+    // A contract type of roverlink's own: the package is the IDL file that defines it
+    // ("rover::msg::VehicleState" in rover_msgs.idl -> rover_msgs).
     const std::string& file = schema->file_name;
     const std::size_t slash = file.find_last_of('/');
     const std::string base = slash == std::string::npos ? file : file.substr(slash + 1);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "rover/idl/schemas.hpp"
 
 namespace rover::record {
@@ -15,7 +17,7 @@ TEST(Ros2Profile, TopicNamesFollowRos2sMapping) {
   EXPECT_EQ(DdsTopicName("/cmd_vel"), "rt/cmd_vel");
 }
 
-TEST(Ros2Profile, TypeNamesTakeThePackageOfTheirIdlFileAndUndoRos2Mangling) {
+TEST(Ros2Profile, RoverTypeNamesTakeThePackageOfTheirIdlFileAndRos2OnesUndoTheMangling) {
   EXPECT_EQ(Ros2TypeName("rover::msg::VehicleState"), "rover_msgs/msg/VehicleState");
   EXPECT_EQ(Ros2TypeName("::rover::msg::VehicleDescription"), "rover_msgs/msg/VehicleDescription");
   EXPECT_EQ(Ros2TypeName("geometry_msgs::msg::dds_::Twist_"), "geometry_msgs/msg/Twist");
@@ -26,6 +28,56 @@ TEST(Ros2Profile, TypeNamesTakeThePackageOfTheirIdlFileAndUndoRos2Mangling) {
   EXPECT_EQ(DdsTypeName("sensor_msgs/msg/Imu").value_or(""), "sensor_msgs::msg::dds_::Imu_");
   EXPECT_FALSE(DdsTypeName("rover::msg::VehicleState").has_value());
   EXPECT_FALSE(DdsTypeName("pkg/srv/Thing").has_value());
+}
+
+TEST(Ros2Profile, Ros2StandardTypesTakeThePackageOfTheirModulesNotOfTheirIdlFile) {
+  // ros2_msgs.idl holds several ROS 2 packages: each type is named by its own modules,
+  // as ROS 2 tools and Foxglove look them up (tf2_msgs/msg/TFMessage for the 3D panel).
+  const std::map<std::string, std::string> expected = {
+      {"tf2_msgs::msg::dds_::TFMessage_", "tf2_msgs/msg/TFMessage"},
+      {"nav_msgs::msg::dds_::Odometry_", "nav_msgs/msg/Odometry"},
+      {"sensor_msgs::msg::dds_::JointState_", "sensor_msgs/msg/JointState"},
+      {"diagnostic_msgs::msg::dds_::DiagnosticArray_", "diagnostic_msgs/msg/DiagnosticArray"},
+      {"diagnostic_msgs::msg::dds_::DiagnosticStatus_", "diagnostic_msgs/msg/DiagnosticStatus"},
+      {"diagnostic_msgs::msg::dds_::KeyValue_", "diagnostic_msgs/msg/KeyValue"},
+      {"std_msgs::msg::dds_::String_", "std_msgs/msg/String"},
+      {"std_msgs::msg::dds_::Header_", "std_msgs/msg/Header"},
+      {"builtin_interfaces::msg::dds_::Time_", "builtin_interfaces/msg/Time"},
+      {"geometry_msgs::msg::dds_::TransformStamped_", "geometry_msgs/msg/TransformStamped"},
+      {"geometry_msgs::msg::dds_::TwistStamped_", "geometry_msgs/msg/TwistStamped"},
+      {"geometry_msgs::msg::dds_::PoseWithCovariance_", "geometry_msgs/msg/PoseWithCovariance"},
+      {"geometry_msgs::msg::dds_::Vector3_", "geometry_msgs/msg/Vector3"},
+      {"foxglove::FrameTransforms", "foxglove_msgs/msg/FrameTransforms"},
+      {"foxglove::SceneUpdate", "foxglove_msgs/msg/SceneUpdate"},
+      {"rover::msg::SimTruth", "rover_msgs/msg/SimTruth"},
+  };
+  for (const auto& [dds, ros] : expected) {
+    EXPECT_EQ(Ros2TypeName(dds), ros) << dds;
+    EXPECT_EQ(DdsTypeName(ros).value_or(""), dds) << ros;
+  }
+  // Every mangled type of the contract: "pkg::msg::dds_::T_" <-> "pkg/msg/T".
+  int mangled = 0;
+  for (const std::string& t : idl::KnownTypeNames()) {
+    const std::size_t at = t.find("::msg::dds_::");
+    if (at == std::string::npos) continue;
+    ++mangled;
+    const std::string leaf = t.substr(at + 13);
+    EXPECT_EQ(Ros2TypeName(t), t.substr(0, at) + "/msg/" + leaf.substr(0, leaf.size() - 1)) << t;
+  }
+  EXPECT_GE(mangled, 19);  // ros2_msgs.idl and geometry_msgs.idl
+  // The dependencies inside a schema carry the same names.
+  const auto odom = Ros2IdlSchema("nav_msgs::msg::dds_::Odometry_");
+  ASSERT_TRUE(odom.has_value());
+  EXPECT_EQ(
+      odom->rfind(
+          "module nav_msgs {\n  module msg {\n    struct Odometry {\n      std_msgs::msg::Header header;", 0),
+      0u)
+      << *odom;
+  for (const char* dep : {"std_msgs/msg/Header", "builtin_interfaces/msg/Time",
+                          "geometry_msgs/msg/PoseWithCovariance", "geometry_msgs/msg/TwistWithCovariance"}) {
+    EXPECT_NE(odom->find("\nIDL: " + std::string(dep) + "\n"), std::string::npos) << dep;
+  }
+  EXPECT_EQ(odom->find("ros2_msgs"), std::string::npos) << *odom;
 }
 
 TEST(Ros2Profile, Ros2idlSchemaHoldsTheTypeThenEachDependencyOnceInRosNaming) {

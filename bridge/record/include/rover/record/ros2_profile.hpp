@@ -26,9 +26,11 @@ inline constexpr std::string_view kOfferedQosKey = "offered_qos_profiles";
 /// "/rover/state" -> "rt/rover/state" (the DDS topic ROS 2 publishes /rover/state on).
 [[nodiscard]] std::string DdsTopicName(std::string_view ros2_topic);
 
-/// The ROS type name of a DDS type name. Contract types take their package from the IDL
-/// file that defines them ("rover::msg::VehicleState" -> "rover_msgs/msg/VehicleState");
-/// ROS 2's own mangling is undone ("pkg::msg::dds_::T_" -> "pkg/msg/T").
+/// The ROS type name of a DDS type name. ROS 2's mangling is undone, the package being
+/// the type's first module ("tf2_msgs::msg::dds_::TFMessage_" -> "tf2_msgs/msg/TFMessage",
+/// whichever IDL file defines it); roverlink's own contract types take their package from
+/// the IDL file that defines them ("rover::msg::VehicleState" -> "rover_msgs/msg/VehicleState",
+/// "foxglove::SceneUpdate" -> "foxglove_msgs/msg/SceneUpdate").
 [[nodiscard]] std::string Ros2TypeName(std::string_view dds_type);
 /// The DDS type name of a ROS type name: the contract's type if it defines one, else
 /// ROS 2's mangling ("pkg/msg/T" -> "pkg::msg::dds_::T_"); nullopt if not "pkg/msg/T".
