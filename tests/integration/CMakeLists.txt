@@ -44,13 +44,14 @@ rover_stack_test(NAME bridge_recording_test
   TIMEOUT 300
   USES rover_bridge)
 
-# ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recording with
-# tests/interop/mcap_reader/read_ros2_std.mjs (Node).
+# ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recordings with
+# tests/interop/mcap_reader/read_ros2_std.mjs and read_ros2.mjs (Node); the whole
+# stack's ros2-profile recording and its playback onto the standard DDS types.
 rover_stack_test(NAME ros2_outputs_test
   SOURCES ros2_outputs_test.cpp
   LIBS rover::dds rover::model rover::test_support nlohmann_json::nlohmann_json
-  TIMEOUT 180
-  USES rover_bridge rover_test_commander)
+  TIMEOUT 300
+  USES rover_bridge rover_test_commander rover_operator)
 
 # The event-driven command path on the real process with the DDS plant: a 1 kHz burst.
 rover_stack_test(NAME event_path_integration_test

@@ -6,7 +6,13 @@
 //     centres are the model's geometry at the published joint angles (1 mm); odometry
 //     on `flat` tracks the simulator's truth within 2 % of the distance travelled; the
 //     URDF parses (check_urdf) and its moving joints are rt/joint_states' names.
-//  2. cmd_vel.stamped: fresh TwistStamped samples drive the vehicle; a stale-stamped
+//  2. The whole stack (vehicle on step40, operator mission, bridge with the 3D scene)
+//     recorded with `--profile ros2`: every channel has its ROS 2 topic and type name
+//     (tf2_msgs/msg/TFMessage, ...), a ros2idl schema Foxglove's readers parse and
+//     decode, and offered_qos_profiles as rosbag2 writes them; `play` of that file is
+//     received by readers of the standard DDS types (tf2_msgs::msg::dds_::TFMessage_,
+//     ...), every /tf, /odom and /joint_states sample equal to the recorded one.
+//  3. cmd_vel.stamped: fresh TwistStamped samples drive the vehicle; a stale-stamped
 //     stream never moves it, and the rejections are counted in rt/diagnostics.
 #include <signal.h>
 
@@ -17,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <regex>
 #include <set>
 
@@ -234,6 +241,225 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   EXPECT_EQ(diag[1]["level"], 1) << diag[1];
   EXPECT_LT(diag[3]["level"].get<int>(), 2) << diag[3];  // the estimator has an estimate
   EXPECT_EQ(diag[4]["level"], 0) << diag[4];             // plant healthy
+}
+
+// The ROS 2 type of every DDS type the stack publishes, as ROS 2 tools name them: the
+// test's own table, not the recorder's mapping.
+const std::map<std::string, std::string>& Ros2TypeOf() {
+  static const std::map<std::string, std::string> kTypes = {
+      {"rover::msg::BodyTwistCommand", "rover_msgs/msg/BodyTwistCommand"},
+      {"rover::msg::EmergencyStop", "rover_msgs/msg/EmergencyStop"},
+      {"rover::msg::VehicleState", "rover_msgs/msg/VehicleState"},
+      {"rover::msg::VehicleDescription", "rover_msgs/msg/VehicleDescription"},
+      {"rover::msg::Diagnostics", "rover_msgs/msg/Diagnostics"},
+      {"rover::msg::WheelCommand", "rover_msgs/msg/WheelCommand"},
+      {"rover::msg::SensorFrame", "rover_msgs/msg/SensorFrame"},
+      {"rover::msg::SimTruth", "rover_msgs/msg/SimTruth"},
+      {"foxglove::CompressedImage", "foxglove_msgs/msg/CompressedImage"},
+      {"foxglove::FrameTransforms", "foxglove_msgs/msg/FrameTransforms"},
+      {"foxglove::SceneUpdate", "foxglove_msgs/msg/SceneUpdate"},
+      {"geometry_msgs::msg::dds_::Twist_", "geometry_msgs/msg/Twist"},
+      {"geometry_msgs::msg::dds_::TwistStamped_", "geometry_msgs/msg/TwistStamped"},
+      {"nav_msgs::msg::dds_::Odometry_", "nav_msgs/msg/Odometry"},
+      {"tf2_msgs::msg::dds_::TFMessage_", "tf2_msgs/msg/TFMessage"},
+      {"sensor_msgs::msg::dds_::JointState_", "sensor_msgs/msg/JointState"},
+      {"diagnostic_msgs::msg::dds_::DiagnosticArray_", "diagnostic_msgs/msg/DiagnosticArray"},
+      {"std_msgs::msg::dds_::String_", "std_msgs/msg/String"},
+  };
+  return kTypes;
+}
+
+// offered_qos_profiles as rosbag2_storage_mcap writes one discovered publisher (numeric
+// rmw enums: reliability 1 reliable / 2 best effort, durability 1 transient local / 2
+// volatile; history unknown, depth 0, infinite durations).
+std::string Rosbag2OfferedQos(const topics::QosSpec& qos) {
+  const std::string infinite = "\n    sec: 2147483647\n    nsec: 4294967295";
+  return "- history: 3\n  depth: 0\n  reliability: " +
+         std::string(qos.reliability == topics::Reliability::kReliable ? "1" : "2") +
+         "\n  durability: " + std::string(qos.durability == topics::Durability::kVolatile ? "2" : "1") +
+         "\n  deadline:" + infinite + "\n  lifespan:" + infinite + "\n  liveliness: 1" +
+         "\n  liveliness_lease_duration:" + infinite + "\n  avoid_ros_namespace_conventions: false";
+}
+
+// Every channel of read_ros2.mjs's `topics` is a topic of the stack (kTopics) under its
+// ROS name, with its ROS 2 type, ros2idl schema, cdr messages and the QoS its writer
+// offers; `required` must all be there.
+void ExpectChannelsAsRosbag2Writes(const nlohmann::json& channels, const std::set<std::string>& required) {
+  for (const std::string& topic : required) EXPECT_TRUE(channels.contains(topic)) << topic << " not recorded";
+  for (const auto& [topic, c] : channels.items()) {
+    SCOPED_TRACE(topic);
+    const topics::TopicSpec* spec = nullptr;
+    for (const auto& row : topics::kTopics) {
+      if (topic == "/" + std::string(row.name.substr(3)) && spec == nullptr) spec = &row;
+    }
+    ASSERT_NE(spec, nullptr) << "not a topic of the stack";
+    const auto type = Ros2TypeOf().find(std::string(spec->type_name));
+    ASSERT_NE(type, Ros2TypeOf().end()) << spec->type_name;
+    EXPECT_EQ(c["schemaName"].get<std::string>(), type->second);
+    EXPECT_EQ(c["schemaEncoding"].get<std::string>(), "ros2idl");
+    EXPECT_EQ(c["messageEncoding"].get<std::string>(), "cdr");
+    ASSERT_TRUE(c["metadata"].contains("offered_qos_profiles"));
+    EXPECT_EQ(c["metadata"]["offered_qos_profiles"].get<std::string>(), Rosbag2OfferedQos(spec->qos));
+    EXPECT_EQ(c["decoded"].get<int>(), c["count"].get<int>());
+    EXPECT_GT(c["count"].get<int>(), 0);
+  }
+}
+
+// rt/tf, rt/odom and rt/joint_states read with the standard DDS types (the ROS 2
+// mangled names), kept in read_ros2_std.mjs's JSON form, by header stamp.
+class StandardTopicReaders {
+ public:
+  explicit StandardTopicReaders(dds::Participant& participant) {
+    auto tf = dds::Reader<tf2_msgs::msg::dds_::TFMessage_PubSubType>::Create(
+        participant, topics::kTf, [this](const tf2_msgs::msg::dds_::TFMessage_& m, const dds::SampleMeta&) {
+          nlohmann::json transforms = nlohmann::json::array();
+          for (const auto& t : m.transforms()) {
+            const auto& x = t.transform();
+            transforms.push_back(
+                {{"parent", t.header().frame_id()},
+                 {"child", t.child_frame_id()},
+                 {"t", {x.translation().x(), x.translation().y(), x.translation().z()}},
+                 {"q", {x.rotation().x(), x.rotation().y(), x.rotation().z(), x.rotation().w()}}});
+          }
+          if (!m.transforms().empty())
+            Add("tf", StampNs(m.transforms()[0].header()), {{"transforms", transforms}});
+        });
+    auto odom = dds::Reader<nav_msgs::msg::dds_::Odometry_PubSubType>::Create(
+        participant, topics::kOdom, [this](const nav_msgs::msg::dds_::Odometry_& m, const dds::SampleMeta&) {
+          const auto& p = m.pose().pose();
+          Add("odom", StampNs(m.header()),
+              {{"frame", m.header().frame_id()},
+               {"child", m.child_frame_id()},
+               {"p", {p.position().x(), p.position().y(), p.position().z()}},
+               {"q", {p.orientation().x(), p.orientation().y(), p.orientation().z(), p.orientation().w()}},
+               {"twist_vx", m.twist().twist().linear().x()}});
+        });
+    auto joints = dds::Reader<sensor_msgs::msg::dds_::JointState_PubSubType>::Create(
+        participant, topics::kJointStates,
+        [this](const sensor_msgs::msg::dds_::JointState_& m, const dds::SampleMeta&) {
+          Add("joint_states", StampNs(m.header()),
+              {{"name", m.name()}, {"position", m.position()}, {"velocity", m.velocity()}});
+        });
+    ok_ = tf.ok() && odom.ok() && joints.ok();
+    if (!ok_) return;
+    tf_ = std::move(tf).value();
+    odom_ = std::move(odom).value();
+    joints_ = std::move(joints).value();
+  }
+  bool ok() const { return ok_; }
+  /// topic ("tf", "odom", "joint_states") -> stamp_ns -> the samples with that stamp.
+  std::map<std::string, std::map<std::string, std::vector<nlohmann::json>>> Received() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return received_;
+  }
+
+ private:
+  static std::string StampNs(const std_msgs::msg::dds_::Header_& h) {
+    return std::to_string(static_cast<int64_t>(h.stamp().sec()) * 1000000000 + h.stamp().nanosec());
+  }
+  void Add(const std::string& topic, const std::string& stamp_ns, nlohmann::json value) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    received_[topic][stamp_ns].push_back(std::move(value));
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, std::map<std::string, std::vector<nlohmann::json>>> received_;
+  bool ok_ = false;
+  std::unique_ptr<dds::Reader<tf2_msgs::msg::dds_::TFMessage_PubSubType>> tf_;
+  std::unique_ptr<dds::Reader<nav_msgs::msg::dds_::Odometry_PubSubType>> odom_;
+  std::unique_ptr<dds::Reader<sensor_msgs::msg::dds_::JointState_PubSubType>> joints_;
+};
+
+// Each sample received on `topic` equals the recorded one with its header stamp
+// (`recorded`: read_ros2_std.mjs's list for the topic) in `fields`, and every recorded
+// sample came back once.
+void ExpectPlayedAsRecorded(const nlohmann::json& recorded,
+                            const std::map<std::string, std::vector<nlohmann::json>>& received,
+                            const std::string& topic, const std::vector<std::string>& fields) {
+  SCOPED_TRACE(topic);
+  std::map<std::string, const nlohmann::json*> by_stamp;
+  for (const auto& r : recorded) by_stamp[r["stamp_ns"].get<std::string>()] = &r;
+  std::size_t samples = 0;
+  for (const auto& [stamp, values] : received) {
+    const auto it = by_stamp.find(stamp);
+    ASSERT_NE(it, by_stamp.end()) << "played a sample that was not recorded, stamp " << stamp;
+    for (const auto& v : values) {
+      ++samples;
+      for (const std::string& f : fields) EXPECT_EQ(v[f], (*it->second)[f]) << f << " at stamp " << stamp;
+    }
+  }
+  EXPECT_EQ(samples, recorded.size());
+  EXPECT_GT(samples, 100u);
+  std::printf("%s: %zu of %zu recorded samples played back equal\n", topic.c_str(), samples, recorded.size());
+}
+
+TEST_F(Ros2Outputs, Ros2RecordingOfTheStackNamesTheRos2TypesAndPlaysBackOnTheStandardDdsTypes) {
+  ROVER_REQUIRE_NODE_READERS();
+  // The stack as a user runs it: the vehicle with its ROS 2 outputs over the step, the
+  // operator's mission, the bridge recording the ros2 profile with the 3D scene (which
+  // the bridge publishes from its live session: --live on any free port).
+  const std::string recording = (out_ / "stack_ros2.mcap").string();
+  auto bridge = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording, "--profile",
+                                "ros2", "--live", "--port", "0", "--scene"});
+  auto vehicle = Process::Start(Vehicle({"--course", "step40"}));
+  ASSERT_TRUE(bridge && vehicle);
+  ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();
+  auto op = Process::Start({ROVER_OPERATOR_BIN, "--domain", D(), "--mission",
+                            std::string(ROVER_SOURCE_DIR) + "/missions/step_climb.mission", "--output-dir",
+                            (out_ / "snapshots").string(), "--wait-for-vehicle", "20"});
+  ASSERT_TRUE(op);
+  const auto op_code = op->Wait(60s);
+  ASSERT_TRUE(op_code.has_value()) << op->LogTail();
+  EXPECT_EQ(*op_code, 0) << op->LogTail();
+  ASSERT_TRUE(WaitAtRest(*monitor_, 10s)) << vehicle->LogTail();
+  vehicle->Signal(SIGINT);
+  ASSERT_TRUE(vehicle->Wait(10s).has_value());
+  bridge->Signal(SIGINT);
+  ASSERT_EQ(bridge->Wait(20s).value_or(-1), 0) << bridge->LogTail();
+
+  // Foxglove's ROS 2 readers: every channel parses (ros2idl) and decodes.
+  nlohmann::json channels;
+  const CommandResult read = RunNodeReader("read_ros2.mjs", recording, "--last 0", &channels);
+  ASSERT_EQ(read.exit_code, 0) << read.output.substr(0, 3000);
+  ASSERT_FALSE(channels.is_discarded()) << read.output.substr(0, 2000);
+  EXPECT_EQ(channels["profile"].get<std::string>(), "ros2");
+  ExpectChannelsAsRosbag2Writes(
+      channels["topics"],
+      {"/odom", "/tf", "/tf_static", "/joint_states", "/diagnostics", "/robot_description", "/rover/state",
+       "/rover/description", "/rover/cmd", "/rover/diagnostics", "/rover/sim/truth",
+       "/rover/scene/transforms", "/rover/scene/update"});
+  // ... and the standard topics with ROS 2's own definitions.
+  nlohmann::json recorded;
+  const CommandResult read_std = RunNodeReader("read_ros2_std.mjs", recording, "", &recorded);
+  ASSERT_EQ(read_std.exit_code, 0) << read_std.output.substr(0, 3000);
+  ASSERT_FALSE(recorded.is_discarded()) << read_std.output.substr(0, 2000);
+
+  // play publishes the file on the DDS names and standard DDS types ROS 2 uses.
+  const int play_domain = FreshDomainId();
+  dds::ParticipantOptions options;
+  options.domain_id = play_domain;
+  options.name = "ros2_outputs_test_play";
+  auto play_participant_created = dds::Participant::Create(options);
+  ASSERT_TRUE(play_participant_created.ok()) << play_participant_created.status().message();
+  auto play_participant = std::move(play_participant_created).value();
+  StandardTopicReaders readers(*play_participant);
+  ASSERT_TRUE(readers.ok());
+  auto play = Process::Start({ROVER_BRIDGE_BIN, "play", recording, "--domain", std::to_string(play_domain),
+                              "--rate", "2", "--topic", "/tf", "--topic", "/odom", "--topic", "/joint_states",
+                              "--wait-subscribers", "1"});
+  ASSERT_TRUE(play);
+  const auto play_code = play->Wait(90s);
+  ASSERT_TRUE(play_code.has_value()) << play->LogTail();
+  EXPECT_EQ(*play_code, 0) << play->LogTail();
+  const std::string log = ReadFile(play->log_path());
+  for (const char* type : {"tf2_msgs::msg::dds_::TFMessage_", "nav_msgs::msg::dds_::Odometry_",
+                           "sensor_msgs::msg::dds_::JointState_"})
+    EXPECT_NE(log.find(type), std::string::npos) << type << "\n" << log;
+  auto received = readers.Received();
+  ExpectPlayedAsRecorded(recorded["tf"], received["tf"], "tf", {"transforms"});
+  ExpectPlayedAsRecorded(recorded["odom"], received["odom"], "odom",
+                         {"frame", "child", "p", "q", "twist_vx"});
+  ExpectPlayedAsRecorded(recorded["joint_states"], received["joint_states"], "joint_states",
+                         {"name", "position", "velocity"});
 }
 
 class StampedCmdVel {

@@ -3,13 +3,15 @@
 //
 //   node read_ros2_std.mjs <file.mcap>
 //
+// Either profile: the DDS topic names of a dds recording (rt/odom) or the ROS topic
+// names of a ros2 one (/odom); the output names them by their DDS topic either way.
 // Opens a recording with @mcap/core and decodes the vehicle's ROS 2 standard topics
 // with Foxglove's ROS 2 CDR deserializer (@foxglove/rosmsg2-serialization) and the
 // standard message definitions of @foxglove/rosmsg-msgs-common (ROS 2 Humble): the
 // recording's own schemas are not used, so this checks the wire layout against ROS 2's
 // definitions. Prints one JSON object:
 //   counts            decoded messages per topic
-//   odom              every rt/odom: stamp, position, orientation, covariance diagonals
+//   odom              every rt/odom: stamp (s and ns), position, orientation, covariance diagonals
 //   tf                every rt/tf: stamp + transforms; tf_static: transforms
 //   joint_states      every rt/joint_states: stamp, name, position, velocity
 //   diagnostics       the last rt/diagnostics (statuses with level, name, values)
@@ -55,8 +57,9 @@ async function main() {
   await withMcap(path, async (reader) => {
     const channels = new Map();
     for (const ch of reader.channelsById.values()) {
-      const type = TOPICS[ch.topic];
-      if (type) channels.set(ch.id, { topic: ch.topic, reader: readerFor(type) });
+      const topic = ch.topic.startsWith("/") ? `rt${ch.topic}` : ch.topic;
+      const type = TOPICS[topic];
+      if (type) channels.set(ch.id, { topic, reader: readerFor(type) });
     }
     for await (const m of reader.readMessages()) {
       const ch = channels.get(m.channelId);
@@ -72,7 +75,7 @@ async function main() {
       switch (ch.topic) {
         case "rt/odom":
           out.odom.push({
-            stamp: stamp(msg.header), frame: msg.header.frame_id, child: msg.child_frame_id,
+            stamp: stamp(msg.header), stamp_ns: stampNs(msg.header), frame: msg.header.frame_id, child: msg.child_frame_id,
             p: [msg.pose.pose.position.x, msg.pose.pose.position.y, msg.pose.pose.position.z],
             q: [msg.pose.pose.orientation.x, msg.pose.pose.orientation.y,
                 msg.pose.pose.orientation.z, msg.pose.pose.orientation.w],
