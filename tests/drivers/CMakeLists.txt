@@ -1,6 +1,6 @@
 # The reference driver (drivers/reference, docs/DRIVERS.md): its watchdog alone, the
-# process on a private domain, and the whole out-of-tree path through roverlink's
-# installed package.
+# process on a private domain, the process as the vehicle's plant, and the whole
+# out-of-tree path through roverlink's installed package.
 set(ROVER_REFERENCE_DRIVER_SRC "${PROJECT_SOURCE_DIR}/drivers/reference/src")
 
 rover_cc_test(NAME reference_driver_watchdog_test
@@ -24,6 +24,13 @@ if(TARGET reference_driver_test)
     ROVER_REFERENCE_DRIVER_BIN="$<TARGET_FILE:rover_reference_driver>")
   add_dependencies(reference_driver_test rover_reference_driver)
 endif()
+
+# The reference driver as rover-vehicle's plant (--plant dds), with the test commander.
+rover_stack_test(NAME reference_driver_vehicle_test
+  SOURCES reference_driver_vehicle_test.cpp
+  LIBS rover::dds rover::hw_wire rover::test_support
+  TIMEOUT 180
+  USES rover_reference_driver rover_test_commander)
 
 # cmake --install of this build into a scratch prefix, then drivers/reference configured,
 # built and run (--help) as an out-of-tree project that sees only that prefix. Label slow
