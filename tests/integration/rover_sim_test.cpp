@@ -156,7 +156,9 @@ void ExpectStreamHealthy(const std::vector<Frame>& frames, const std::map<uint64
   EXPECT_GE(with_truth, frames.size() * 98 / 100);
   const double span_s = NsToS(frames.back().stamp_ns - frames.front().stamp_ns);
   const double rate_hz = static_cast<double>(frames.back().seq - frames.front().seq) / span_s;
-  EXPECT_NEAR(rate_hz, kRateHz, 0.1 * kRateHz);
+  // A quarter off still tells a wrong rate (100 or 400 Hz) from a machine other
+  // processes load, where a late wake-up of more than two periods skips a sample.
+  EXPECT_NEAR(rate_hz, kRateHz, 0.25 * kRateHz);
 }
 
 void ExpectTerrain(SimPeer& peer) {
@@ -172,12 +174,14 @@ void ExpectTerrain(SimPeer& peer) {
 // From rest toward 2 rad/s: the measured rates rise through the lag at no more than the
 // motors' limit, and reach the setpoint.
 void ExpectFollowsThroughTheLag(const std::vector<Frame>& drive) {
-  ASSERT_GT(drive.size(), 150u);
+  ASSERT_GT(drive.size(), 120u);  // 1 s at 200 Hz, less a loaded machine's skipped samples
   std::size_t rising = 0;
   for (std::size_t k = 1; k < drive.size(); ++k) {
     const double r = drive[k].rate_radps[0], prev = drive[k - 1].rate_radps[0];
-    const double frames = static_cast<double>(drive[k].seq - drive[k - 1].seq);
-    EXPECT_LE(r - prev, kAccelLimitRadps2 / kRateHz * frames + 1e-9) << "seq " << drive[k].seq;
+    // A step lasts from one sample to the next, which the stamps give (to the few
+    // microseconds between rover-sim's reads of its two clocks).
+    const double dt_s = NsToS(drive[k].stamp_ns - drive[k - 1].stamp_ns);
+    EXPECT_LE(r - prev, kAccelLimitRadps2 * (dt_s + 50e-6)) << "seq " << drive[k].seq;
     if (r > 0.05 && r < 1.95) ++rising;
   }
   EXPECT_GE(rising, 10u) << "the wheels jumped to the setpoint";

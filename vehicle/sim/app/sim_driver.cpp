@@ -82,10 +82,14 @@ SetpointState SimDriver::CurrentSetpoint(int64_t now_ns, model::WheelRates* rate
   return SetpointState::kEnabled;
 }
 
-void SimDriver::Step(int64_t deadline_ns) {
-  const double t_s = NsToS(deadline_ns - start_ns_);
+void SimDriver::Step(int64_t sample_ns) {
+  const double t_s = NsToS(sample_ns - start_ns_);
+  // A late wake-up or a stopped process lengthens the step rather than losing the time:
+  // the vehicle derives dt from the stamps. The simulator takes at most 1 s per step.
+  const double dt_s = last_sample_ns_ == 0 ? dt_s_ : std::min(1.0, NsToS(sample_ns - last_sample_ns_));
+  last_sample_ns_ = sample_ns;
   model::WheelRates setpoint = model::WheelRates::Zero();
-  const SetpointState state = CurrentSetpoint(clock_.MonotonicNs(), &setpoint);
+  const SetpointState state = CurrentSetpoint(sample_ns, &setpoint);
   if (state == SetpointState::kTimedOut && setpoint_state_ != SetpointState::kTimedOut) {
     ROVER_LOG_INFO("rover-sim: no setpoint for {} s: braking to zero", config_.setpoint_timeout_s);
     ++counters_.setpoint_timeouts;
@@ -94,8 +98,8 @@ void SimDriver::Step(int64_t deadline_ns) {
   const bool enable = state == SetpointState::kEnabled;
   // The simulator turns the wheels at the motors' actual rates, so its encoders (angles
   // and the drivers' speed estimate) measure those, never the setpoint.
-  const model::WheelRates& actual = drivetrain_.Step(setpoint, enable, dt_s_);
-  if (sim_.Step(actual, dt_s_) != sim::StepStatus::kOk) return;
+  const model::WheelRates& actual = drivetrain_.Step(setpoint, enable, dt_s);
+  if (sim_.Step(actual, dt_s) != sim::StepStatus::kOk) return;
   ++counters_.steps;
   frame_ = sim_.LatestSensors();
   frame_.seq = ++seq_;
@@ -132,7 +136,7 @@ void SimDriver::Run(const std::atomic<bool>& stop) {
     const int64_t now_ns = clock_.MonotonicNs();
     if (now_ns >= end_ns) break;
     if (now_ns >= next_step_ns) {
-      Step(next_step_ns);
+      Step(now_ns);
       next_step_ns += period_ns_;
       // Far behind (a stopped process, an overloaded machine): start again from now
       // instead of a burst of catch-up steps.

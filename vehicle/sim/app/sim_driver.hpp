@@ -60,7 +60,9 @@ class SimDriver {
   /// The newest setpoint's rates into *rates and whether to follow them: only when it
   /// is enabled and within the setpoint timeout.
   SetpointState CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
-  void Step(int64_t deadline_ns);
+  /// One step and sample at `sample_ns` (monotonic): the world advances by the time
+  /// since the previous sample, so that the physics agrees with the stamps.
+  void Step(int64_t sample_ns);
   void PublishDue(double t_s);
 
   SimAppConfig config_;
@@ -69,8 +71,9 @@ class SimDriver {
   sim::Simulator sim_;
   sim::Drivetrain drivetrain_;
   std::unique_ptr<sim::FrameFaults> faults_;  // a large fixed queue: on the heap
-  double dt_s_;
+  double dt_s_;                               ///< the nominal step (the first one's length)
   int64_t period_ns_;
+  int64_t last_sample_ns_ = 0;  ///< 0: no sample yet
   int64_t start_ns_ = 0;
   uint64_t seq_ = 0;
   SetpointState setpoint_state_ = SetpointState::kTimedOut;  // none yet
