@@ -30,7 +30,7 @@ struct SimDriverCounters {
   uint64_t write_failures = 0;     ///< sensor frames or truths DDS refused
   uint64_t truths = 0;             ///< truths published (one per simulated frame)
   uint64_t setpoint_timeouts = 0;  ///< times the watchdog started braking
-  uint64_t missed_deadlines = 0;   ///< steps that started more than a period late
+  uint64_t missed_deadlines = 0;   ///< times the loop fell two periods behind and restarted from now
 };
 
 /// What the newest setpoint asks for at a given time.
