@@ -82,14 +82,14 @@ SetpointState SimDriver::CurrentSetpoint(int64_t now_ns, model::WheelRates* rate
   return SetpointState::kEnabled;
 }
 
-void SimDriver::Step(int64_t sample_ns) {
-  const double t_s = NsToS(sample_ns - start_ns_);
-  // A late wake-up or a stopped process lengthens the step rather than losing the time:
-  // the vehicle derives dt from the stamps. The simulator takes at most 1 s per step.
-  const double dt_s = last_sample_ns_ == 0 ? dt_s_ : std::min(1.0, NsToS(sample_ns - last_sample_ns_));
-  last_sample_ns_ = sample_ns;
+void SimDriver::Step(int64_t deadline_ns) {
+  const double t_s = NsToS(deadline_ns - start_ns_);
+  // After a missed deadline the step covers the time the loop skipped instead of losing
+  // it; the simulator takes at most 1 s per step.
+  const double dt_s = last_deadline_ns_ == 0 ? dt_s_ : std::min(1.0, NsToS(deadline_ns - last_deadline_ns_));
+  last_deadline_ns_ = deadline_ns;
   model::WheelRates setpoint = model::WheelRates::Zero();
-  const SetpointState state = CurrentSetpoint(sample_ns, &setpoint);
+  const SetpointState state = CurrentSetpoint(clock_.MonotonicNs(), &setpoint);
   if (state == SetpointState::kTimedOut && setpoint_state_ != SetpointState::kTimedOut) {
     ROVER_LOG_INFO("rover-sim: no setpoint for {} s: braking to zero", config_.setpoint_timeout_s);
     ++counters_.setpoint_timeouts;
@@ -136,7 +136,7 @@ void SimDriver::Run(const std::atomic<bool>& stop) {
     const int64_t now_ns = clock_.MonotonicNs();
     if (now_ns >= end_ns) break;
     if (now_ns >= next_step_ns) {
-      Step(now_ns);
+      Step(next_step_ns);
       next_step_ns += period_ns_;
       // Far behind (a stopped process, an overloaded machine): start again from now
       // instead of a burst of catch-up steps.

@@ -60,9 +60,10 @@ class SimDriver {
   /// The newest setpoint's rates into *rates and whether to follow them: only when it
   /// is enabled and within the setpoint timeout.
   SetpointState CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
-  /// One step and sample at `sample_ns` (monotonic): the world advances by the time
-  /// since the previous sample, so that the physics agrees with the stamps.
-  void Step(int64_t sample_ns);
+  /// One step and sample for the deadline `deadline_ns` (monotonic): the world advances
+  /// by the time since the previous deadline, one period unless the loop restarted
+  /// after a missed deadline, so that the physics agrees with the stamps.
+  void Step(int64_t deadline_ns);
   void PublishDue(double t_s);
 
   SimAppConfig config_;
@@ -71,9 +72,8 @@ class SimDriver {
   sim::Simulator sim_;
   sim::Drivetrain drivetrain_;
   std::unique_ptr<sim::FrameFaults> faults_;  // a large fixed queue: on the heap
-  double dt_s_;                               ///< the nominal step (the first one's length)
+  double dt_s_;
   int64_t period_ns_;
-  int64_t last_sample_ns_ = 0;  ///< 0: no sample yet
   int64_t start_ns_ = 0;
   uint64_t seq_ = 0;
   SetpointState setpoint_state_ = SetpointState::kTimedOut;  // none yet
@@ -85,6 +85,8 @@ class SimDriver {
   bool have_setpoint_ = false;
   std::atomic<uint64_t> setpoints_{0};        ///< taken (this vehicle's)
   std::atomic<uint64_t> setpoints_other_{0};  ///< ignored: another vehicle's
+
+  int64_t last_deadline_ns_ = 0;  ///< of the previous step; 0: none yet
 
   msg::SensorFrame wire_frame_;
   msg::SimTruth wire_truth_;
