@@ -103,8 +103,10 @@ void SimDriver::Step(int64_t deadline_ns) {
   ++counters_.steps;
   frame_ = sim_.LatestSensors();
   frame_.seq = ++seq_;
-  // The stamp is the drivers' clock at the sample: the wall clock, as the wire says.
-  frame_.stamp_s = NsToS(clock_.WallNs());
+  // The stamp is the drivers' clock at the sample: the wall clock of the step's own
+  // instant (the start plus the simulated time), so that the stamps' steps are exactly
+  // the simulated dt however late this thread woke, as a driver that stamps at sampling.
+  frame_.stamp_s = NsToS(start_wall_ns_ + (deadline_ns - start_ns_));
   faults_->Corrupt(&frame_, t_s);
   // The truth names the frame as it goes on the wire (after a clock-step fault too).
   hw::ToWire(frame_, config_.vehicle_id, &wire_frame_);
@@ -129,6 +131,7 @@ void SimDriver::Run(const std::atomic<bool>& stop) {
   sim::ToWire(course_, config_.start_x_m, config_.course, config_.vehicle_id, clock_.WallNs(), &profile);
   if (!terrain_->Write(profile)) ROVER_LOG_WARN("rover-sim: rt/rover/sim/terrain was not written");
   start_ns_ = clock_.MonotonicNs();
+  start_wall_ns_ = clock_.WallNs();
   const int64_t end_ns =
       config_.duration_s > 0.0 ? start_ns_ + SToNs(config_.duration_s) : std::numeric_limits<int64_t>::max();
   int64_t next_step_ns = start_ns_;

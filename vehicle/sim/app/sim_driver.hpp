@@ -75,6 +75,7 @@ class SimDriver {
   double dt_s_;
   int64_t period_ns_;
   int64_t start_ns_ = 0;
+  int64_t start_wall_ns_ = 0;  ///< the wall clock at start_ns_: the frames' stamps count from it
   uint64_t seq_ = 0;
   SetpointState setpoint_state_ = SetpointState::kTimedOut;  // none yet
   SimDriverCounters counters_;
