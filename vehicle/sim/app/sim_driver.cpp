@@ -84,6 +84,10 @@ SetpointState SimDriver::CurrentSetpoint(int64_t now_ns, model::WheelRates* rate
 
 void SimDriver::Step(int64_t deadline_ns) {
   const double t_s = NsToS(deadline_ns - start_ns_);
+  // After a missed deadline the step covers the time the loop skipped instead of losing
+  // it; the simulator takes at most 1 s per step.
+  const double dt_s = last_deadline_ns_ == 0 ? dt_s_ : std::min(1.0, NsToS(deadline_ns - last_deadline_ns_));
+  last_deadline_ns_ = deadline_ns;
   model::WheelRates setpoint = model::WheelRates::Zero();
   const SetpointState state = CurrentSetpoint(clock_.MonotonicNs(), &setpoint);
   if (state == SetpointState::kTimedOut && setpoint_state_ != SetpointState::kTimedOut) {
@@ -94,8 +98,8 @@ void SimDriver::Step(int64_t deadline_ns) {
   const bool enable = state == SetpointState::kEnabled;
   // The simulator turns the wheels at the motors' actual rates, so its encoders (angles
   // and the drivers' speed estimate) measure those, never the setpoint.
-  const model::WheelRates& actual = drivetrain_.Step(setpoint, enable, dt_s_);
-  if (sim_.Step(actual, dt_s_) != sim::StepStatus::kOk) return;
+  const model::WheelRates& actual = drivetrain_.Step(setpoint, enable, dt_s);
+  if (sim_.Step(actual, dt_s) != sim::StepStatus::kOk) return;
   ++counters_.steps;
   frame_ = sim_.LatestSensors();
   frame_.seq = ++seq_;

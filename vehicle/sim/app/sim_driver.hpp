@@ -30,7 +30,7 @@ struct SimDriverCounters {
   uint64_t write_failures = 0;     ///< sensor frames or truths DDS refused
   uint64_t truths = 0;             ///< truths published (one per simulated frame)
   uint64_t setpoint_timeouts = 0;  ///< times the watchdog started braking
-  uint64_t missed_deadlines = 0;   ///< steps that started more than a period late
+  uint64_t missed_deadlines = 0;   ///< times the loop fell two periods behind and restarted from now
 };
 
 /// What the newest setpoint asks for at a given time.
@@ -60,6 +60,9 @@ class SimDriver {
   /// The newest setpoint's rates into *rates and whether to follow them: only when it
   /// is enabled and within the setpoint timeout.
   SetpointState CurrentSetpoint(int64_t now_ns, model::WheelRates* rates);
+  /// One step and sample for the deadline `deadline_ns` (monotonic): the world advances
+  /// by the time since the previous deadline, one period unless the loop restarted
+  /// after a missed deadline, so that the physics agrees with the stamps.
   void Step(int64_t deadline_ns);
   void PublishDue(double t_s);
 
@@ -83,6 +86,8 @@ class SimDriver {
   bool have_setpoint_ = false;
   std::atomic<uint64_t> setpoints_{0};        ///< taken (this vehicle's)
   std::atomic<uint64_t> setpoints_other_{0};  ///< ignored: another vehicle's
+
+  int64_t last_deadline_ns_ = 0;  ///< of the previous step; 0: none yet
 
   msg::SensorFrame wire_frame_;
   msg::SimTruth wire_truth_;
