@@ -31,3 +31,10 @@ add_executable(secure_bench secure_bench.cpp)
 target_link_libraries(secure_bench PRIVATE rover_bench_harness CLI11::CLI11)
 set_target_properties(secure_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(secure_bench)
+
+# The vehicle over rover-sim against the in-process simulator, every course (docs/BENCHMARKS.md).
+add_executable(closed_loop_dds closed_loop_dds.cpp)
+target_link_libraries(closed_loop_dds PRIVATE rover::live_run CLI11::CLI11)
+set_target_properties(closed_loop_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(closed_loop_dds)
+add_dependencies(closed_loop_dds rover_vehicle rover_sim_app rover_bridge rover_test_commander)

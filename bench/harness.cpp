@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -102,29 +103,49 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
   bool waiting = false;
   double noise = 0.0;
   bool last_enable = false;
-  testing::FakeDrivers drivers(participant, [&](const msg::WheelCommand& w, int64_t now) {
-    std::lock_guard<std::mutex> lock(m);
-    // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
-    // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
-    // machine) are not jitter.
-    if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
-      noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
-    }
-    last_enable = w.enable();
-    last_wheel = w.wheel_rate_radps()[0];
-    // The first setpoint that moved toward the new target. The rate limit allows
-    // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
-    // application moves it by 3.3 dt: the threshold must be far below one loop
-    // period's step (0.033 rad/s) or the event path's first setpoint is missed,
-    // and above the setpoints' jitter at a steady command (reported).
-    const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-    if (waiting && toward > options.moved_radps) {
-      latencies.push_back(NsToS(now - toggle_ns));
-      waiting = false;
-    }
-  });
+  // Frame seq -> when it was written (a ring: a state names a frame of the last 50 ms).
+  std::array<std::atomic<int64_t>, 1024> frame_sent_ns{};
+  std::vector<double> frame_to_state;
+  uint64_t last_state_frame = 0;
+  auto states = dds::Reader<msg::VehicleStatePubSubType>::Create(
+      participant, topics::kState, [&](const msg::VehicleState& s, const dds::SampleMeta&) {
+        const int64_t now = Clock().MonotonicNs();
+        const uint64_t k = s.sensor_seq();
+        std::lock_guard<std::mutex> lock(m);
+        if (k == 0 || k == last_state_frame) return;
+        last_state_frame = k;
+        const int64_t sent = frame_sent_ns[k % frame_sent_ns.size()].load();
+        if (sent > 0 && toggle_ns != 0) frame_to_state.push_back(NsToS(now - sent));
+      });
+  const auto on_frame = [&](uint64_t seq, int64_t sent_ns) {
+    frame_sent_ns[seq % frame_sent_ns.size()].store(sent_ns);
+  };
+  testing::FakeDrivers drivers(
+      participant,
+      [&](const msg::WheelCommand& w, int64_t now) {
+        std::lock_guard<std::mutex> lock(m);
+        // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
+        // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
+        // machine) are not jitter.
+        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
+          noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
+        }
+        last_enable = w.enable();
+        last_wheel = w.wheel_rate_radps()[0];
+        // The first setpoint that moved toward the new target. The rate limit allows
+        // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
+        // application moves it by 3.3 dt: the threshold must be far below one loop
+        // period's step (0.033 rad/s) or the event path's first setpoint is missed,
+        // and above the setpoints' jitter at a steady command (reported).
+        const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
+        if (waiting && toward > options.moved_radps) {
+          latencies.push_back(NsToS(now - toggle_ns));
+          waiting = false;
+        }
+      },
+      200.0, on_frame);
   auto created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd);
-  if (!drivers.ok() || !created.ok()) {
+  if (!drivers.ok() || !created.ok() || !states.ok()) {
     std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(),
                  created.status().message().c_str());
     std::exit(1);
@@ -165,6 +186,7 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
   std::lock_guard<std::mutex> lock(m);
   result.noise_radps = noise;
   result.latency_s = Summarise(latencies);
+  result.frame_to_state_s = Summarise(frame_to_state);
   return result;
 }
 

@@ -65,6 +65,9 @@ struct WheelLatencyOptions {
 
 struct WheelLatency {
   Percentiles latency_s;
+  /// A sensor frame written by the drivers -> the first rt/rover/state whose estimate
+  /// has seen it (its sensor_seq), received here: the state rate's slot included.
+  Percentiles frame_to_state_s;
   std::optional<msg::Diagnostics> diagnostics;  ///< the vehicle's last of the run
   /// The largest change between two successive enabled setpoints at a steady command:
   /// the detector's floor (it must stay well under moved_radps).
@@ -74,7 +77,8 @@ struct WheelLatency {
 /// Drives rover-vehicle (started here with options.vehicle_argv on `participant`'s
 /// domain) at 50 Hz, toggling vx between 0.2 and 0.3 m/s every 0.5 s plus a seeded
 /// random part (a fixed interval would lock the toggles to one phase of the loop), and
-/// times each toggle to the first setpoint that moved toward the new target.
+/// times each toggle to the first setpoint that moved toward the new target; and each
+/// frame it sends as the drivers to the first state that names it.
 WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLatencyOptions& options);
 
 /// Starts rover-vehicle (`vehicle_argv`, on `participant`'s domain) and returns the

@@ -233,6 +233,12 @@ int main(int argc, char** argv) {
       loop_bound.n, loop_bound.p50, loop_bound.p99, loop_bound.max);
   std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50 / raw.p50,
               loop_bound.p99 / raw.p99);
+  const Percentiles frame = us(event_run.frame_to_state_s);
+  std::printf(
+      "| sensor frame -> first rt/rover/state that saw it (DDS plant, 50 Hz state slots) | %zu | %.0f us | "
+      "%.0f us | %.0f us |\n",
+      frame.n, frame.p50, frame.p99, frame.max);
+  std::printf("| ratio frame -> state / raw | | %.1f | %.1f | |\n", frame.p50 / raw.p50, frame.p99 / raw.p99);
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
               start.n, start.p50 / 1000, start.p99 / 1000, start.max / 1000);
   std::printf(

@@ -62,11 +62,12 @@ endfunction()
 # sharing the two cores (their real-time loops would measure the machine). rover_vehicle
 # and every executable named in USES are built first and passed in as
 # ROVER_<NAME>_BIN (rover_test_commander -> ROVER_TEST_COMMANDER_BIN), with
-# ROVER_SOURCE_DIR for configs and courses.
+# ROVER_SOURCE_DIR for configs and courses. LABELS adds labels (e.g. slow: a
+# measurement the sanitizer stage leaves out).
 function(rover_stack_test)
-  cmake_parse_arguments(S "" "NAME;TIMEOUT" "SOURCES;LIBS;USES" ${ARGN})
+  cmake_parse_arguments(S "" "NAME;TIMEOUT" "SOURCES;LIBS;USES;LABELS" ${ARGN})
   rover_cc_test(NAME ${S_NAME} SOURCES ${S_SOURCES} LIBS ${S_LIBS}
-    LABELS integration TIMEOUT ${S_TIMEOUT} RESOURCE_LOCK rover_stack)
+    LABELS integration ${S_LABELS} TIMEOUT ${S_TIMEOUT} RESOURCE_LOCK rover_stack)
   if(NOT TARGET ${S_NAME})
     return()
   endif()

@@ -33,10 +33,11 @@ COPY idl/ /src/idl/
 COPY vehicle/ /src/vehicle/
 COPY operator/ /src/operator/
 COPY bridge/ /src/bridge/
+COPY drivers/ /src/drivers/
 # ROVER_TARGETS: which executables to build (all three, the simulator's plant module that
 # rover-vehicle loads for `--plant sim`, and rover-keystore by default; the smoke test can
 # narrow it while a component is missing). JOBS: parallel compile jobs.
-ARG ROVER_TARGETS="rover_vehicle rover_plant_sim rover_operator rover_bridge rover_keystore"
+ARG ROVER_TARGETS="rover_vehicle rover_plant_sim rover_sim_app rover_operator rover_bridge rover_keystore"
 ARG JOBS=2
 ARG BUILD_TYPE=Release
 # Tests are not configured here: they run on the host (scripts/test.sh), and the

@@ -1,4 +1,6 @@
-# roverlink stack on one host: vehicle (simulated, step40 course), operator (runs
+# roverlink stack on one host, deployed like a robot's: sim (rover-sim, the simulator
+# behind the driver contract, on the step40 course, as a robot's drivers would be),
+# vehicle (rover-vehicle --plant dds on its frames), operator (runs
 # missions/step_climb.mission, writes PNG dashboard snapshots, exits) and recorder
 # (rover-bridge record: every topic into one MCAP file until stopped).
 #
@@ -33,13 +35,24 @@ x-rover: &rover
   restart: "no"
 
 services:
+  sim:
+    <<: *rover
+    # The drivers: frames on rt/rover/sensors, setpoints from rt/rover/wheel_cmd, until
+    # stopped (SIGTERM: clean stop, exit 0).
+    command:
+      - sim
+      - --config=/opt/roverlink/config/sim.toml
+      - --course=${ROVER_COURSE:-step40}
+
   vehicle:
     <<: *rover
     # Runs until stopped (SIGTERM: clean stop, exit 0).
     command:
       - vehicle
       - --config=/opt/roverlink/config/vehicle.toml
-      - --course=${ROVER_COURSE:-step40}
+      - --plant=dds
+    depends_on:
+      - sim
 
   recorder:
     <<: *rover

@@ -9,7 +9,7 @@
 #   rover-* ARGS...    that executable;  anything else is run as given (e.g. sh)
 set -eu
 usage() {
-  echo "usage: <image> vehicle|operator|bridge [ARGS...]   (installed: $(cd /usr/local/bin && ls rover-* 2>/dev/null | tr '\n' ' '))"
+  echo "usage: <image> vehicle|sim|operator|bridge [ARGS...]   (installed: $(cd /usr/local/bin && ls rover-* 2>/dev/null | tr '\n' ' '))"
 }
 if [ "$#" -eq 0 ] || [ "$1" = "--help" ] || [ "$1" = "-h" ]; then
   usage
@@ -18,7 +18,7 @@ fi
 name=$1
 shift
 case "$name" in
-  vehicle|operator|bridge) exe=/usr/local/bin/rover-$name ;;
+  vehicle|sim|operator|bridge) exe=/usr/local/bin/rover-$name ;;
   rover-*) exe=/usr/local/bin/$name ;;
   *) exec "$name" "$@" ;;
 esac

@@ -41,7 +41,7 @@ BUILD_IMAGE=${BUILD_IMAGE:-roverlink/roverlink-build:local}
 ROVER_DOMAIN_ID=${ROVER_DOMAIN_ID:-77}
 ROVER_OUTPUT_DIR=${ROVER_OUTPUT_DIR:-$here/docker-output}
 JOBS=${JOBS:-2}
-ROVER_TARGETS=${ROVER_TARGETS:-rover_vehicle rover_operator rover_bridge}
+ROVER_TARGETS=${ROVER_TARGETS:-rover_vehicle rover_sim_app rover_operator rover_bridge}
 OPERATOR_TIMEOUT_S=${OPERATOR_TIMEOUT_S:-180}
 PROJECT=${COMPOSE_PROJECT_NAME:-roverlink-smoke}
 ROVER_UID=10001
@@ -235,10 +235,10 @@ if [[ $mode == vehicle ]]; then
   exit 0
 fi
 
-step "compose: vehicle + recorder up (domain $ROVER_DOMAIN_ID, outputs in $ROVER_OUTPUT_DIR)"
+step "compose: sim + vehicle (--plant dds) + recorder up (domain $ROVER_DOMAIN_ID, outputs in $ROVER_OUTPUT_DIR)"
 started_stack=1
-compose up -d --no-build vehicle recorder >>"$LOG_DIR/compose-up.log" 2>&1 \
-    || { cat "$LOG_DIR/compose-up.log" >&2; fail "compose up vehicle recorder"; }
+compose up -d --no-build sim vehicle recorder >>"$LOG_DIR/compose-up.log" 2>&1 \
+    || { cat "$LOG_DIR/compose-up.log" >&2; fail "compose up sim vehicle recorder"; }
 sleep 2  # let the recorder discover the vehicle before the mission starts
 step "compose: operator up (missions/step_climb.mission), waiting up to ${OPERATOR_TIMEOUT_S} s"
 compose up -d --no-build --no-deps operator >>"$LOG_DIR/compose-up.log" 2>&1 \
@@ -248,16 +248,20 @@ op_rc=$(timeout "$OPERATOR_TIMEOUT_S" docker wait "$oid") || fail "operator stil
 step "operator exited with $op_rc; stopping recorder and vehicle (SIGTERM)"
 rid=$(compose ps -q recorder)
 vid=$(compose ps -q vehicle)
+sid=$(compose ps -q sim)
 compose stop -t 15 recorder vehicle >/dev/null 2>&1 || true
+compose stop -t 15 sim >/dev/null 2>&1 || true
 compose logs --no-color >"$LOG_DIR/compose.log" 2>&1 || true
 read -r _ rec_rc < <(state_of "$rid")
 read -r _ veh_rc < <(state_of "$vid")
+read -r _ sim_rc < <(state_of "$sid")
 timing[run]=$(( $(date +%s) - t ))
-step "exit codes: operator $op_rc, recorder $rec_rc, vehicle $veh_rc"
+step "exit codes: operator $op_rc, recorder $rec_rc, vehicle $veh_rc, sim $sim_rc"
 
 # --- 6. checks -----------------------------------------------------------------
 [[ $op_rc == 0 ]] || fail "operator exit code $op_rc"
 [[ $rec_rc == 0 ]] || fail "recorder exit code $rec_rc after SIGTERM"
+[[ $sim_rc == 0 ]] || fail "sim exit code $sim_rc after SIGTERM"
 [[ $veh_rc == 0 ]] || fail "vehicle exit code $veh_rc after SIGTERM"
 
 magic_png="89504e470d0a1a0a"

@@ -7,6 +7,8 @@
 # Everything stays on this machine (localhost-only DDS profile).
 # DEMO_SECURE=1: the same, secured with DDS Security (docs/SECURITY.md): a throw-away
 # keystore in demo-output/keystore, one enclave per process.
+# DEMO_PLANT=dds: the simulator as its own process behind the driver contract, as a
+# robot's drivers are: rover-sim on the course, rover-vehicle --plant dds (docs/SIM.md).
 # DEMO_BUILD=0: skip the build (scripts/demo-climbs.sh builds once for all its runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,6 +18,15 @@ BIN="$BUILD_DIR/bin"
 OUT=${DEMO_OUTPUT:-demo-output}
 DOMAIN=${DEMO_DOMAIN:-$(( 10 + RANDOM % 90 ))}
 COURSE=${DEMO_COURSE:-step40}
+PLANT=${DEMO_PLANT:-sim}
+case "$PLANT" in
+  sim | dds) ;;
+  *) echo "demo: DEMO_PLANT must be sim or dds, got '$PLANT'" >&2; exit 2 ;;
+esac
+if [[ "$PLANT" == dds && "${DEMO_SECURE:-0}" == 1 ]]; then
+  echo "demo: DEMO_PLANT=dds with DEMO_SECURE=1 is not offered (the keystore has no drivers' enclave)" >&2
+  exit 2
+fi
 MISSION=${DEMO_MISSION:-missions/step_climb.mission}
 rm -rf "$OUT" && mkdir -p "$OUT/snapshots"
 
@@ -41,13 +52,19 @@ cleanup() {
 }
 trap cleanup EXIT
 
-echo "demo: DDS domain $DOMAIN, course $COURSE, mission $MISSION, output $OUT/"
+echo "demo: DDS domain $DOMAIN, course $COURSE, plant $PLANT, mission $MISSION, output $OUT/"
 "$BIN/rover-bridge" record --domain "$DOMAIN" ${sec_recorder[@]+"${sec_recorder[@]}"} -o "$OUT/recording.mcap" >"$OUT/bridge.log" 2>&1 &
 pids+=($!)
 # The vehicle drives the model on its own estimate (DEMO_ESTIMATOR=truth: on the
 # simulator's configuration instead); scripts/demo-climbs.sh counts how many runs get
 # the rover over the step (docs/BENCHMARKS.md).
-"$BIN/rover-vehicle" --domain "$DOMAIN" --course "$COURSE" --config config/vehicle.toml \
+plant_args=(--course "$COURSE")
+if [[ "$PLANT" == dds ]]; then
+  "$BIN/rover-sim" --domain "$DOMAIN" --course "$COURSE" --config config/sim.toml >"$OUT/sim.log" 2>&1 &
+  pids+=($!)
+  plant_args=(--plant dds)
+fi
+"$BIN/rover-vehicle" --domain "$DOMAIN" "${plant_args[@]}" --config config/vehicle.toml \
   --estimator "${DEMO_ESTIMATOR:-estimator}" ${sec_vehicle[@]+"${sec_vehicle[@]}"} \
   >"$OUT/vehicle.log" 2>&1 &
 pids+=($!)

@@ -9,6 +9,14 @@ add_library(rover::test_support ALIAS rover_test_support)
 target_include_directories(rover_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_link_libraries(rover_test_support PUBLIC nlohmann_json::nlohmann_json)
 
+# A closed-loop run of the live stack scored from its recording (support/live_run.hpp,
+# support/run_score.hpp), for the integration tests and the closed-loop benchmark.
+add_library(rover_live_run support/run_score.cpp support/live_run.cpp)
+add_library(rover::live_run ALIAS rover_live_run)
+target_link_libraries(rover_live_run PUBLIC rover_test_support rover::sim rover::mcap rover::idl rover::dds
+  fmt::fmt)
+rover_target_warnings(rover_live_run)
+
 # Gives a non-C++ test (a CMake script) its domain id from FreshDomainId().
 add_executable(rover_with_fresh_domain support/with_fresh_domain.cpp)
 target_link_libraries(rover_with_fresh_domain PRIVATE rover_test_support)

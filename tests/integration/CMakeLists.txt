@@ -78,3 +78,22 @@ if(TARGET rover_sim_test)
   target_compile_definitions(rover_sim_test PRIVATE ROVER_SIM_BIN="$<TARGET_FILE:rover_sim_app>")
   add_dependencies(rover_sim_test rover_sim_app)
 endif()
+
+# Each of rover-sim's faults, a driver that dies and one for another vehicle: the
+# vehicle's reaction read from the recorded plant interface and its diagnostics.
+rover_stack_test(NAME driver_faults_test
+  SOURCES driver_faults_test.cpp
+  LIBS rover::live_run
+  TIMEOUT 120
+  USES rover_sim_app rover_bridge rover_test_commander)
+
+# The vehicle over rover-sim as a second process against the in-process simulator, and
+# its odometry's pose, scored from recordings (support/live_run.hpp). Closed-loop
+# figures: slow, so the sanitizer stage leaves them out (their processes' code runs
+# instrumented in driver_faults_test).
+rover_stack_test(NAME closed_loop_dds_test
+  SOURCES closed_loop_dds_test.cpp
+  LIBS rover::live_run
+  TIMEOUT 300
+  LABELS slow
+  USES rover_sim_app rover_bridge rover_test_commander)

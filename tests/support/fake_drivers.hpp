@@ -21,9 +21,12 @@ class FakeDrivers {
  public:
   /// Called on the DDS thread with each setpoint and its arrival (monotonic ns).
   using SetpointCallback = std::function<void(const msg::WheelCommand&, int64_t received_ns)>;
+  /// Called on the drivers' thread right before each frame is written (its seq, monotonic ns).
+  using FrameCallback = std::function<void(uint64_t seq, int64_t sent_ns)>;
 
-  FakeDrivers(dds::Participant& participant, SetpointCallback on_setpoint, double frame_rate_hz = 200.0)
-      : on_setpoint_(std::move(on_setpoint)), frame_rate_hz_(frame_rate_hz) {
+  FakeDrivers(dds::Participant& participant, SetpointCallback on_setpoint, double frame_rate_hz = 200.0,
+              FrameCallback on_frame = nullptr)
+      : on_setpoint_(std::move(on_setpoint)), on_frame_(std::move(on_frame)), frame_rate_hz_(frame_rate_hz) {
     auto reader = dds::Reader<msg::WheelCommandPubSubType>::Create(
         participant, topics::kWheelCmd, [this](const msg::WheelCommand& w, const dds::SampleMeta&) {
           const int64_t now = SystemClock::Instance().MonotonicNs();
@@ -76,6 +79,7 @@ class FakeDrivers {
         std::lock_guard<std::mutex> lock(mutex_);
         f.wheel_rate_radps(echo_);
       }
+      if (on_frame_) on_frame_(seq, clock.MonotonicNs());
       writer_->Write(f);
       next += SToNs(1.0 / frame_rate_hz_);
       SleepUntilMonotonicNs(next);
@@ -83,6 +87,7 @@ class FakeDrivers {
   }
 
   SetpointCallback on_setpoint_;
+  FrameCallback on_frame_;
   double frame_rate_hz_;
   std::string error_;
   std::mutex mutex_;

@@ -12,11 +12,19 @@ namespace {
 
 model::WheelRates All(double v) { return model::WheelRates::Constant(v); }
 
+// A slow speed loop (20 ms) against the 20 rad/s^2 limit, so that lag and limit each
+// show; the default is faster (5 ms).
+DrivetrainOptions Slow() {
+  DrivetrainOptions o;
+  o.time_constant_s = 0.02;
+  return o;
+}
+
 TEST(Drivetrain, LagReaches63PercentInOneTimeConstant) {
   // 0.2 rad/s: the lag's initial slope (0.2 / 0.02 = 10 rad/s^2) is below the 20 rad/s^2
   // limit, so the lag alone shapes the response.
   for (const double dt_s : {0.001, 0.005}) {
-    Drivetrain motors{DrivetrainOptions{}};
+    Drivetrain motors{Slow()};
     const int steps = static_cast<int>(std::lround(0.02 / dt_s));
     for (int k = 0; k < steps; ++k) motors.Step(All(0.2), true, dt_s);
     for (int i = 0; i < 6; ++i) {
@@ -26,14 +34,14 @@ TEST(Drivetrain, LagReaches63PercentInOneTimeConstant) {
 }
 
 TEST(Drivetrain, NotAtTheSetpointAfterOneStep) {
-  Drivetrain motors{DrivetrainOptions{}};
+  Drivetrain motors{Slow()};
   motors.Step(All(1.0), true, 0.005);
   EXPECT_GT(motors.Rates()(0), 0.0);
   EXPECT_LT(motors.Rates()(0), 0.5);
 }
 
 TEST(Drivetrain, AccelerationLimitHolds) {
-  Drivetrain motors{DrivetrainOptions{}};
+  Drivetrain motors{Slow()};
   const double dt_s = 0.005;
   model::WheelRates setpoint = All(5.0);
   setpoint(1) = -5.0;
@@ -53,7 +61,7 @@ TEST(Drivetrain, AccelerationLimitHolds) {
 }
 
 TEST(Drivetrain, DisableBrakesToZeroAtTheLimit) {
-  Drivetrain motors{DrivetrainOptions{}};
+  Drivetrain motors{Slow()};
   model::WheelRates setpoint = All(4.0);
   setpoint(3) = -4.0;
   for (int k = 0; k < 400; ++k) motors.Step(setpoint, true, 0.005);

@@ -1,0 +1,101 @@
+// The vehicle drives the same closed loop over real drivers as over its in-process
+// simulator: rover-sim as a second process behind the driver contract (DDS between the
+// two, the default localhost transport), joint encoders off, from rest, scored from a
+// recording (rt/rover/state joined with rt/rover/sim/truth on sensor_seq). The small case
+// of the closed-loop benchmark (bench/closed_loop_dds.cpp: every course, five seeds,
+// and frames with jitter and drops; docs/BENCHMARKS.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "live_run.hpp"
+#include "process.hpp"
+
+namespace rover::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ClosedLoopOverDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    out_ = fs::temp_directory_path() / ("roverlink_closed_loop_dds_" + std::to_string(::getpid()));
+    fs::remove_all(out_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(out_);
+  }
+  LiveRunResult Run(LiveRunOptions options) {
+    options.domain = FreshDomainId();
+    options.out_dir = out_.string();
+    const LiveBinaries binaries{ROVER_VEHICLE_BIN, ROVER_SIM_APP_BIN, ROVER_BRIDGE_BIN, ROVER_TEST_COMMANDER_BIN};
+    LiveRunResult r = RunClosedLoop(binaries, options);
+    std::printf("%s %s seed %u: %s (%.1f s driving)\n", options.plant.c_str(), options.course.c_str(),
+                options.seed, r.score.Describe().c_str(), r.driving_s);
+    return r;
+  }
+  static void ExpectComplete(const LiveRunResult& r) {
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.score.undecodable, 0u);
+    EXPECT_GT(r.score.joined, 200u);
+    EXPECT_TRUE(r.score.states_without_truth.empty())
+        << "states without their truth: " << ::testing::PrintToString(r.score.states_without_truth) << "; truths "
+        << r.score.first_truth_seq << ".." << r.score.last_truth_seq << ", last state's frame "
+        << r.score.last_state_seq;
+    EXPECT_EQ(r.score.nan_wheel_commands, 0u);
+  }
+  fs::path out_;
+};
+
+TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
+  LiveRunOptions o;
+  o.course = "step40";
+  o.seed = 1;
+  o.distance_m = 4.5;  // all three pods over the 0.40 m step
+  o.plant = "sim";
+  const LiveRunResult in_process = Run(o);
+  o.plant = "dds";
+  const LiveRunResult over_dds = Run(o);
+  ExpectComplete(in_process);
+  ExpectComplete(over_dds);
+  for (const LiveRunResult* r : {&in_process, &over_dds}) {
+    EXPECT_GE(r->score.travelled_m(), 4.5);
+    EXPECT_LE(r->score.worst_gamma_rms_deg(), 3.0);  // the in-process target
+    // Measured 95.9-96.9 %; the 95 % target is the benchmark's, over five seeds a course.
+    EXPECT_GE(r->score.no_slip_share(), 0.93);
+  }
+  // Two live runs of the same seed are not the same run: the riser contacts fall at
+  // other phases of the control cycle (two in-process runs of this seed: rear pod 0.53
+  // and 0.92 deg). The benchmark compares five seeds per course (docs/BENCHMARKS.md).
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(over_dds.score.gamma.rms_deg[j], in_process.score.gamma.rms_deg[j], 1.0) << "pod " << j;
+  }
+  // The plant's counters: every frame the vehicle took came through the gate.
+  EXPECT_NE(over_dds.vehicle_log.find("plant dds"), std::string::npos);
+}
+
+TEST_F(ClosedLoopOverDds, PoseIsTheVehiclesOwnOdometryOverRoverSim) {
+  // 10 m up and over the 15 deg ramp on rover-sim: the pose on rt/rover/state is the
+  // vehicle's odometry, never the truth; against the truth it drifts by a few per cent
+  // of the path, mostly in height (five runs: 1.2-4.5 % of 10.2 m, heading 0.3-1.4 deg;
+  // docs/BENCHMARKS.md "Closed loop over rover-sim"). The bounds here are what no run
+  // of it exceeds; the target (2 %, 2 deg) is open.
+  LiveRunOptions o;
+  o.plant = "dds";
+  o.course = "ramp15";
+  o.seed = 2;
+  o.distance_m = 10.0;
+  o.timeout_s = 90.0;
+  const LiveRunResult r = Run(o);
+  ExpectComplete(r);
+  EXPECT_GE(r.score.path_m, 10.0);
+  EXPECT_GT(r.score.odometry_displacement_m[0], 9.5);  // the odometry moved with the rover
+  EXPECT_LE(r.score.position_error_m, 0.07 * r.score.path_m);
+  EXPECT_LE(std::abs(r.score.heading_error_deg), 3.0);
+}
+
+}  // namespace
+}  // namespace rover::testing

@@ -1,0 +1,78 @@
+#pragma once
+// A closed-loop run scored from its recording, as anyone can score one: every recorded
+// rt/rover/state joined to its rt/rover/sim/truth on the frame it names
+// (VehicleState.sensor_seq == SimTruth.seq), then the gamma error per pod
+// (sim::GammaErrorAccumulator, the vehicle's own rules), the share of driving states whose
+// wheel commands are within 0.05 rad/s or 5 % of the no-slip rates, the distance covered
+// on the course and the vehicle's pose (its odometry) against the true pose. The one
+// scorer of the live-stack tests and benchmarks.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rover/sim/gamma_error.hpp"
+
+namespace rover::testing {
+
+struct RunScore {
+  std::size_t states = 0;        ///< recorded states (one per frame they name)
+  std::size_t truths = 0;        ///< recorded truths
+  std::size_t joined = 0;        ///< states with their truth
+  std::size_t undecodable = 0;   ///< messages that did not decode
+  std::vector<uint64_t> states_without_truth;  ///< sensor_seq of each (after the first truth)
+  uint64_t first_truth_seq = 0, last_truth_seq = 0;  ///< the truths' seq range
+  uint64_t last_state_seq = 0;                        ///< the newest frame a state named
+  sim::GammaErrorSummary gamma;  ///< pods [front, central, rear]
+  std::size_t driving = 0;       ///< joined states in DRIVING or DEGRADED
+  std::size_t no_slip = 0;       ///< of those, every wheel within 0.05 rad/s or 5 % of no-slip
+  double course_x_start_m = 0.0;
+  double course_x_end_m = 0.0;
+  double path_m = 0.0;               ///< the true path length of O
+  double position_error_m = 0.0;     ///< |odometry displacement - true displacement| at the end
+  double max_position_error_m = 0.0;  ///< the largest along the run
+  double heading_error_deg = 0.0;    ///< odometry heading - true heading at the end
+  double max_pitch_error_deg = 0.0;  ///< |odometry pitch - true pitch|, the largest
+  std::array<double, 3> odometry_displacement_m{};  ///< at the end, in the odometry frame
+  std::array<double, 3> true_displacement_m{};      ///< at the end, in the simulator's W
+  std::size_t nan_wheel_commands = 0;  ///< states with a non-finite wheel command
+
+  [[nodiscard]] double no_slip_share() const {
+    return driving == 0 ? 0.0 : static_cast<double>(no_slip) / static_cast<double>(driving);
+  }
+  [[nodiscard]] double travelled_m() const { return course_x_end_m - course_x_start_m; }
+  [[nodiscard]] double worst_gamma_rms_deg() const;
+  /// One line: per pod gamma RMS and worst, no-slip share, travelled, pose errors.
+  [[nodiscard]] std::string Describe() const;
+};
+
+/// Scores the recording at `mcap_path` (states and truths of `vehicle_id`). A file that
+/// cannot be read scores nothing (states == 0).
+RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle_id = "rover1");
+
+/// The plant interface as a recording holds it (rt/rover/wheel_cmd, rt/rover/sensors,
+/// rt/rover/diagnostics), by receive time: what the drivers were sent and sent.
+struct PlantStream {
+  struct Setpoint {
+    int64_t log_time_ns = 0;
+    bool enable = false;
+    std::array<double, 6> wheel_rate_radps{};
+    [[nodiscard]] bool zero() const;
+    [[nodiscard]] bool finite() const;
+  };
+  struct Frame {
+    int64_t log_time_ns = 0;
+    uint64_t seq = 0;
+    std::string vehicle_id;
+    bool finite = true;  ///< every IMU reading finite
+  };
+  std::vector<Setpoint> setpoints;
+  std::vector<Frame> frames;
+  /// The vehicle's last rt/rover/diagnostics values (plant_frames_* ...), by key.
+  std::vector<std::pair<std::string, std::string>> last_diagnostics;
+  [[nodiscard]] uint64_t Counter(const std::string& key) const;  ///< 0 when absent
+};
+PlantStream ReadPlantStream(const std::string& mcap_path);
+
+}  // namespace rover::testing
