@@ -31,10 +31,10 @@ struct Variant {
 };
 
 struct CourseWorst {
-  double gamma_deg = 0.0;           ///< worst pod RMS of any run
-  double delta_dds_deg = 0.0;       ///< largest |dds - in process|, any pod and seed
-  double delta_jitter_deg = 0.0;    ///< the same with jitter and drops
-  double no_slip_share = 1.0;       ///< lowest
+  double gamma_deg = 0.0;         ///< worst pod RMS of any run
+  double delta_dds_deg = 0.0;     ///< largest |dds - in process|, any pod and seed
+  double delta_jitter_deg = 0.0;  ///< the same with jitter and drops
+  double no_slip_share = 1.0;     ///< lowest
   int reached = 0, runs = 0;
   double position_error_share = 0.0;  ///< largest end position error / path
   double heading_error_deg = 0.0;
@@ -49,7 +49,8 @@ double Distance(const std::string& course) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"closed_loop_dds: the vehicle over rover-sim against the in-process simulator", "closed_loop_dds"};
+  CLI::App app{"closed_loop_dds: the vehicle over rover-sim against the in-process simulator",
+               "closed_loop_dds"};
   std::string bin_dir = "build/bin";
   std::string out_dir = "bench-results/closed_loop_dds";
   std::vector<std::string> courses{"step40", "stairs", "ramp15", "flat", "side", "rough"};
@@ -64,13 +65,15 @@ int main(int argc, char** argv) {
   app.add_option("--plant", only, "only these plants: sim, dds, dds-jitter (default: all three)");
   CLI11_PARSE(app, argc, argv);
   const rover::testing::LiveBinaries binaries{bin_dir + "/rover-vehicle", bin_dir + "/rover-sim",
-                                               bin_dir + "/rover-bridge", bin_dir + "/test_commander"};
+                                              bin_dir + "/rover-bridge", bin_dir + "/test_commander"};
   const std::vector<Variant> variants{
       {"in process", "sim", {}},
       {"rover-sim", "dds", {}},
       {"rover-sim, 2 ms jitter, 1 % dropped", "dds", {"--fault-jitter-s", "0.002", "--fault-drop", "0.01"}}};
   const std::vector<std::string> keys{"sim", "dds", "dds-jitter"};
-  std::printf("| course | seed | plant | gamma RMS front / central / rear [deg] | no-slip | travelled [m] | pose error | heading error |\n");
+  std::printf(
+      "| course | seed | plant | gamma RMS front / central / rear [deg] | no-slip | travelled [m] | pose "
+      "error | heading error |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const std::string& course : courses) {
     CourseWorst worst;
@@ -97,7 +100,8 @@ int main(int argc, char** argv) {
         const auto& g = r.score.gamma.rms_deg;
         std::printf("| %s | %u | %s | %.2f / %.2f / %.2f | %.1f %% | %.2f | %.3f m / %.2f m | %.2f deg |\n",
                     course.c_str(), seed, variants[v].name, g[0], g[1], g[2], 100.0 * r.score.no_slip_share(),
-                    r.score.travelled_m(), r.score.position_error_m, r.score.path_m, r.score.heading_error_deg);
+                    r.score.travelled_m(), r.score.position_error_m, r.score.path_m,
+                    r.score.heading_error_deg);
         std::fflush(stdout);
         ++worst.runs;
         worst.reached += r.score.travelled_m() >= o.distance_m - 0.05 ? 1 : 0;
@@ -114,7 +118,8 @@ int main(int argc, char** argv) {
       }
     }
     std::printf(
-        "| **%s** | %u seeds | worst | gamma %.2f deg; rover-sim - in process <= %.2f deg, with jitter and drops <= %.2f deg "
+        "| **%s** | %u seeds | worst | gamma %.2f deg; rover-sim - in process <= %.2f deg, with jitter and "
+        "drops <= %.2f deg "
         "| %.1f %% | %d / %d reached | position <= %.1f %% of the path | <= %.2f deg |\n",
         course.c_str(), seeds, worst.gamma_deg, worst.delta_dds_deg, worst.delta_jitter_deg,
         100.0 * worst.no_slip_share, worst.reached, worst.runs, 100.0 * worst.position_error_share,

@@ -31,7 +31,8 @@ class ClosedLoopOverDds : public ::testing::Test {
   LiveRunResult Run(LiveRunOptions options) {
     options.domain = FreshDomainId();
     options.out_dir = out_.string();
-    const LiveBinaries binaries{ROVER_VEHICLE_BIN, ROVER_SIM_APP_BIN, ROVER_BRIDGE_BIN, ROVER_TEST_COMMANDER_BIN};
+    const LiveBinaries binaries{ROVER_VEHICLE_BIN, ROVER_SIM_APP_BIN, ROVER_BRIDGE_BIN,
+                                ROVER_TEST_COMMANDER_BIN};
     LiveRunResult r = RunClosedLoop(binaries, options);
     std::printf("%s %s seed %u: %s (%.1f s driving)\n", options.plant.c_str(), options.course.c_str(),
                 options.seed, r.score.Describe().c_str(), r.driving_s);
@@ -42,8 +43,8 @@ class ClosedLoopOverDds : public ::testing::Test {
     EXPECT_EQ(r.score.undecodable, 0u);
     EXPECT_GT(r.score.joined, 200u);
     EXPECT_TRUE(r.score.states_without_truth.empty())
-        << "states without their truth: " << ::testing::PrintToString(r.score.states_without_truth) << "; truths "
-        << r.score.first_truth_seq << ".." << r.score.last_truth_seq << ", last state's frame "
+        << "states without their truth: " << ::testing::PrintToString(r.score.states_without_truth)
+        << "; truths " << r.score.first_truth_seq << ".." << r.score.last_truth_seq << ", last state's frame "
         << r.score.last_state_seq;
     EXPECT_EQ(r.score.nan_wheel_commands, 0u);
   }

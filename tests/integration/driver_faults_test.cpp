@@ -51,22 +51,26 @@ class DriverFaults : public ::testing::Test {
     o.during_drive_after_s = during_after_s;
     o.domain = FreshDomainId();
     o.out_dir = out_.string();
-    const LiveBinaries binaries{ROVER_VEHICLE_BIN, ROVER_SIM_APP_BIN, ROVER_BRIDGE_BIN, ROVER_TEST_COMMANDER_BIN};
+    const LiveBinaries binaries{ROVER_VEHICLE_BIN, ROVER_SIM_APP_BIN, ROVER_BRIDGE_BIN,
+                                ROVER_TEST_COMMANDER_BIN};
     run_ = RunClosedLoop(binaries, o);
     EXPECT_TRUE(run_.ok) << run_.error;
     PlantStream stream = ReadPlantStream(run_.recording);
     std::printf("%zu frames, %zu setpoints; %s\n", stream.frames.size(), stream.setpoints.size(),
                 run_.score.Describe().c_str());
-    for (const auto& [key, value] : stream.last_diagnostics) std::printf("  %s = %s\n", key.c_str(), value.c_str());
+    for (const auto& [key, value] : stream.last_diagnostics)
+      std::printf("  %s = %s\n", key.c_str(), value.c_str());
     return stream;
   }
   // Every setpoint received in [t0_ns, t1_ns) is a brake; at least `min_count` of them.
-  static void ExpectBrakingBetween(const PlantStream& s, int64_t t0_ns, int64_t t1_ns, std::size_t min_count) {
+  static void ExpectBrakingBetween(const PlantStream& s, int64_t t0_ns, int64_t t1_ns,
+                                   std::size_t min_count) {
     std::size_t count = 0;
     for (const auto& sp : s.setpoints) {
       if (sp.log_time_ns < t0_ns || sp.log_time_ns >= t1_ns) continue;
       ++count;
-      EXPECT_TRUE(sp.zero() && !sp.enable) << "a setpoint " << static_cast<double>(sp.log_time_ns - t0_ns) / 1e6 << " ms in";
+      EXPECT_TRUE(sp.zero() && !sp.enable)
+          << "a setpoint " << static_cast<double>(sp.log_time_ns - t0_ns) / 1e6 << " ms in";
     }
     EXPECT_GE(count, min_count);
   }
@@ -83,8 +87,8 @@ class DriverFaults : public ::testing::Test {
 };
 
 TEST_F(DriverFaults, JitterDropsDuplicatesAndReorderingAreCountedAndTheRoverDrives) {
-  const PlantStream s =
-      Drive({"--fault-jitter-s", "0.002", "--fault-drop", "0.01", "--fault-duplicate", "0.02", "--fault-reorder", "0.02"});
+  const PlantStream s = Drive({"--fault-jitter-s", "0.002", "--fault-drop", "0.01", "--fault-duplicate",
+                               "0.02", "--fault-reorder", "0.02"});
   ExpectFiniteSetpoints(s);
   EXPECT_GE(run_.score.travelled_m(), 1.0);
   EXPECT_GT(s.Counter("plant_frames_rejected_old_seq"), 10u);  // duplicates and late frames
@@ -117,10 +121,9 @@ TEST_F(DriverFaults, AStalledDriverBringsTheWheelsToZeroWithinTheSensorTimeoutAn
 }
 
 TEST_F(DriverFaults, FramesWithNanReadingsAreRejectedCountedAndStopTheWheels) {
-  const PlantStream s =
-      Drive({"--fault-invalid-imu", "body", "--fault-invalid-imu-at", "5", "--fault-invalid-imu-for", "1.0",
-             "--fault-imu-nan"},
-            9.0);
+  const PlantStream s = Drive({"--fault-invalid-imu", "body", "--fault-invalid-imu-at", "5",
+                               "--fault-invalid-imu-for", "1.0", "--fault-imu-nan"},
+                              9.0);
   ExpectFiniteSetpoints(s);
   int64_t first_nan = -1, last_nan = -1;
   std::size_t nan_frames = 0;
@@ -138,8 +141,8 @@ TEST_F(DriverFaults, FramesWithNanReadingsAreRejectedCountedAndStopTheWheels) {
 }
 
 TEST_F(DriverFaults, AnImuMarkedInvalidIsDrivenThrough) {
-  const PlantStream s =
-      Drive({"--fault-invalid-imu", "front", "--fault-invalid-imu-at", "4", "--fault-invalid-imu-for", "1.0"});
+  const PlantStream s = Drive(
+      {"--fault-invalid-imu", "front", "--fault-invalid-imu-at", "4", "--fault-invalid-imu-for", "1.0"});
   ExpectFiniteSetpoints(s);
   EXPECT_EQ(s.Counter("plant_frames_rejected_nonfinite"), 0u);
   EXPECT_GE(run_.score.travelled_m(), 1.5);
@@ -163,7 +166,8 @@ TEST_F(DriverFaults, AClockStepIsCountedAndTheRoverDrivesOn) {
 }
 
 TEST_F(DriverFaults, ADriverThatDiesStopsTheWheelsWithinTheSensorTimeout) {
-  const PlantStream s = Drive({}, 8.0, [](Process* sim) { sim->Signal(SIGKILL); }, 4.0);
+  const PlantStream s = Drive(
+      {}, 8.0, [](Process* sim) { sim->Signal(SIGKILL); }, 4.0);
   ExpectFiniteSetpoints(s);
   ASSERT_FALSE(s.frames.empty());
   const int64_t last_frame = s.frames.back().log_time_ns;

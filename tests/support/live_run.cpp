@@ -91,8 +91,8 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
     options.log_path = o.out_dir + "/" + tag + "_" + name + ".log";
     return options;
   };
-  std::vector<std::string> record{b.bridge, "record", "--domain", d, "--flush-interval", "0.2", "--topic",
-                                  "rt/rover/state", "--topic", "rt/rover/sim/truth"};
+  std::vector<std::string> record{b.bridge, "record",  "--domain",       d,         "--flush-interval",
+                                  "0.2",    "--topic", "rt/rover/state", "--topic", "rt/rover/sim/truth"};
   if (o.record_plant) {
     record.insert(record.end(), {"--topic", "rt/rover/wheel_cmd", "--topic", "rt/rover/sensors", "--topic",
                                  "rt/rover/diagnostics"});
@@ -101,8 +101,8 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
   auto bridge = Process::Start(record, log("bridge"));
   std::unique_ptr<Process> sim;
   if (o.plant == "dds") {
-    std::vector<std::string> argv{b.sim, "--domain", d, "--course", o.course, "--seed", std::to_string(o.seed),
-                                  "--no-joint-encoders"};
+    std::vector<std::string> argv{
+        b.sim, "--domain", d, "--course", o.course, "--seed", std::to_string(o.seed), "--no-joint-encoders"};
     argv.insert(argv.end(), o.sim_args.begin(), o.sim_args.end());
     sim = Process::Start(argv, log("sim"));
   }
@@ -111,16 +111,19 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
     r.error = "a process did not start";
     return r;
   }
-  const bool recording = WaitUntil(
-      [&] { return Records(*bridge, "rt/rover/state") && Records(*bridge, "rt/rover/sim/truth"); }, seconds(30));
+  const bool recording =
+      WaitUntil([&] { return Records(*bridge, "rt/rover/state") && Records(*bridge, "rt/rover/sim/truth"); },
+                seconds(30));
   TruthWatch watch;
   if (!recording || !watch.Start(o.domain)) {
-    r.error = Fail("the recorder never saw rt/rover/state and rt/rover/sim/truth", {bridge.get(), vehicle.get(), sim.get()});
+    r.error = Fail("the recorder never saw rt/rover/state and rt/rover/sim/truth",
+                   {bridge.get(), vehicle.get(), sim.get()});
     return r;
   }
   std::this_thread::sleep_for(seconds(1));  // the readers match; the vehicle stands meanwhile
   const auto start = std::chrono::steady_clock::now();
-  auto commander = Process::Start({b.commander, "--domain", d, "--vx", std::to_string(o.vx_mps)}, log("commander"));
+  auto commander =
+      Process::Start({b.commander, "--domain", d, "--vx", std::to_string(o.vx_mps)}, log("commander"));
   const auto drive_for = [&](double seconds_to_drive, double distance_m) {
     WaitUntil([&] { return watch.travelled_m() >= distance_m; },
               milliseconds(static_cast<int64_t>(seconds_to_drive * 1000)), milliseconds(50));

@@ -26,8 +26,8 @@ struct LiveRunOptions {
   std::string course = "step40";
   uint32_t seed = 1;
   double vx_mps = 0.3;
-  double distance_m = 5.0;  ///< stop once O moved this far along the course
-  double timeout_s = 60.0;  ///< ... or after this long driving
+  double distance_m = 5.0;                ///< stop once O moved this far along the course
+  double timeout_s = 60.0;                ///< ... or after this long driving
   std::vector<std::string> sim_args;      ///< rover-sim's extra arguments (faults)
   std::vector<std::string> vehicle_args;  ///< rover-vehicle's extra arguments
   /// Record the plant interface and the diagnostics too (ReadPlantStream).

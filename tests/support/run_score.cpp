@@ -89,7 +89,8 @@ std::string RunScore::Describe() const {
   return fmt::format(
       "gamma rms [deg] front {:.2f} central {:.2f} rear {:.2f} (max {:.1f}/{:.1f}/{:.1f}, samples "
       "{}/{}/{}), no-slip {:.1f} % of {} driving states, travelled {:.2f} m, pose error {:.3f} m "
-      "(max {:.3f}; odometry ({:.3f}, {:.3f}, {:.3f}) m, truth ({:.3f}, {:.3f}, {:.3f}) m; pitch <= {:.1f} deg) "
+      "(max {:.3f}; odometry ({:.3f}, {:.3f}, {:.3f}) m, truth ({:.3f}, {:.3f}, {:.3f}) m; pitch <= {:.1f} "
+      "deg) "
       "heading {:.2f} deg "
       "over {:.2f} m, joined {}/{} states, {} truths",
       gamma.rms_deg[0], gamma.rms_deg[1], gamma.rms_deg[2], gamma.max_abs_deg[0], gamma.max_abs_deg[1],
@@ -158,8 +159,8 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
       score.true_displacement_m[static_cast<std::size_t>(k)] = (truth_p - truth_p0)[k];
     }
     score.max_position_error_m = std::max(score.max_position_error_m, score.position_error_m);
-    score.heading_error_deg = RadToDeg(
-        std::remainder((Yaw(s.orientation_wb()) - state_yaw0) - (Yaw(t.orientation_wb()) - truth_yaw0), 2 * kPi));
+    score.heading_error_deg = RadToDeg(std::remainder(
+        (Yaw(s.orientation_wb()) - state_yaw0) - (Yaw(t.orientation_wb()) - truth_yaw0), 2 * kPi));
   }
   score.gamma = acc.Summary();
   return score;
@@ -170,7 +171,8 @@ bool PlantStream::Setpoint::zero() const {
 }
 
 bool PlantStream::Setpoint::finite() const {
-  return std::all_of(wheel_rate_radps.begin(), wheel_rate_radps.end(), [](double w) { return std::isfinite(w); });
+  return std::all_of(wheel_rate_radps.begin(), wheel_rate_radps.end(),
+                     [](double w) { return std::isfinite(w); });
 }
 
 uint64_t PlantStream::Counter(const std::string& key) const {

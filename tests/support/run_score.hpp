@@ -17,26 +17,26 @@
 namespace rover::testing {
 
 struct RunScore {
-  std::size_t states = 0;        ///< recorded states (one per frame they name)
-  std::size_t truths = 0;        ///< recorded truths
-  std::size_t joined = 0;        ///< states with their truth
-  std::size_t undecodable = 0;   ///< messages that did not decode
-  std::vector<uint64_t> states_without_truth;  ///< sensor_seq of each (after the first truth)
+  std::size_t states = 0;                            ///< recorded states (one per frame they name)
+  std::size_t truths = 0;                            ///< recorded truths
+  std::size_t joined = 0;                            ///< states with their truth
+  std::size_t undecodable = 0;                       ///< messages that did not decode
+  std::vector<uint64_t> states_without_truth;        ///< sensor_seq of each (after the first truth)
   uint64_t first_truth_seq = 0, last_truth_seq = 0;  ///< the truths' seq range
-  uint64_t last_state_seq = 0;                        ///< the newest frame a state named
-  sim::GammaErrorSummary gamma;  ///< pods [front, central, rear]
-  std::size_t driving = 0;       ///< joined states in DRIVING or DEGRADED
-  std::size_t no_slip = 0;       ///< of those, every wheel within 0.05 rad/s or 5 % of no-slip
+  uint64_t last_state_seq = 0;                       ///< the newest frame a state named
+  sim::GammaErrorSummary gamma;                      ///< pods [front, central, rear]
+  std::size_t driving = 0;                           ///< joined states in DRIVING or DEGRADED
+  std::size_t no_slip = 0;  ///< of those, every wheel within 0.05 rad/s or 5 % of no-slip
   double course_x_start_m = 0.0;
   double course_x_end_m = 0.0;
-  double path_m = 0.0;               ///< the true path length of O
-  double position_error_m = 0.0;     ///< |odometry displacement - true displacement| at the end
+  double path_m = 0.0;                ///< the true path length of O
+  double position_error_m = 0.0;      ///< |odometry displacement - true displacement| at the end
   double max_position_error_m = 0.0;  ///< the largest along the run
-  double heading_error_deg = 0.0;    ///< odometry heading - true heading at the end
-  double max_pitch_error_deg = 0.0;  ///< |odometry pitch - true pitch|, the largest
+  double heading_error_deg = 0.0;     ///< odometry heading - true heading at the end
+  double max_pitch_error_deg = 0.0;   ///< |odometry pitch - true pitch|, the largest
   std::array<double, 3> odometry_displacement_m{};  ///< at the end, in the odometry frame
   std::array<double, 3> true_displacement_m{};      ///< at the end, in the simulator's W
-  std::size_t nan_wheel_commands = 0;  ///< states with a non-finite wheel command
+  std::size_t nan_wheel_commands = 0;               ///< states with a non-finite wheel command
 
   [[nodiscard]] double no_slip_share() const {
     return driving == 0 ? 0.0 : static_cast<double>(no_slip) / static_cast<double>(driving);
