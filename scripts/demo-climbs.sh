@@ -20,7 +20,7 @@
 # top the body is already most of the way up.)
 #
 # Wheel commands (issue 15), from the same recording: every recorded rt/rover/state is
-# joined by seq with its rt/rover/sim/truth; no commanded wheel rate may exceed twice the
+# joined by its sensor_seq with its rt/rover/sim/truth; no commanded wheel rate may exceed twice the
 # largest no-slip wheel rate of the motion that happened (with a 0.1 rad/s floor, as in
 # the closed-loop harness), and while driving (both states DRIVING or DEGRADED) no wheel
 # command may change between two successive states (consecutive seq) by more than
@@ -120,7 +120,7 @@ await withMcap(path, async (reader) => {
   let ratio = 0, stepRatio = 0, joined = 0, prev = null;
   for (const { message: s } of states) {
     const cmd = s.wheel_rate_command_radps;
-    const noSlip = noSlipBySeq.get(String(s.seq));
+    const noSlip = noSlipBySeq.get(String(s.sensor_seq));
     if (noSlip !== undefined) {
       ++joined;
       ratio = Math.max(ratio, maxAbs(cmd) / Math.max(0.1, 2 * maxAbs(noSlip)));

@@ -32,7 +32,7 @@ rover_stack_test(NAME scenarios_test
 
 rover_stack_test(NAME stack_scenarios_test
   SOURCES stack_scenarios_test.cpp
-  LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
+  LIBS rover::dds rover::mcap rover::test_support rover::live_run nlohmann_json::nlohmann_json
   TIMEOUT 300
   USES rover_operator rover_bridge)
 
@@ -49,7 +49,7 @@ rover_stack_test(NAME bridge_recording_test
 # stack's ros2-profile recording and its playback onto the standard DDS types.
 rover_stack_test(NAME ros2_outputs_test
   SOURCES ros2_outputs_test.cpp
-  LIBS rover::dds rover::model rover::test_support nlohmann_json::nlohmann_json
+  LIBS rover::dds rover::model rover::test_support rover::live_run nlohmann_json::nlohmann_json
   TIMEOUT 300
   USES rover_bridge rover_test_commander rover_operator)
 

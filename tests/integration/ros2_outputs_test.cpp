@@ -30,6 +30,7 @@
 #include "rover/common/clock.hpp"
 #include "ros2_msgsPubSubTypes.h"
 #include "rover/model/screws.hpp"
+#include "run_score.hpp"
 #include "stack_test.hpp"
 
 namespace rover::testing {
@@ -121,27 +122,26 @@ TEST_F(Ros2Outputs, RecordingDecodesWithRos2DecodersAndMatchesTheModelAndTheTrut
   EXPECT_GT(json["counts"]["rt/joint_states"].get<int>(), 100);
   EXPECT_GE(json["counts"]["rt/diagnostics"].get<int>(), 2);
 
-  // Odometry against the simulator's truth (rt/rover/state's pose with the built-in
-  // plant), both at rest after the drive; both start at the origin.
-  const auto states = monitor_->Snapshot();
-  ASSERT_FALSE(states.empty());
-  double travelled = 0.0;
-  for (std::size_t i = 1; i < states.size(); ++i) {
-    const auto& a = states[i - 1].position_w_m();
-    const auto& b = states[i].position_w_m();
-    travelled += std::hypot(b.x() - a.x(), b.y() - a.y());
-  }
-  const auto& truth = states.back().position_w_m();
+  // Odometry against the simulator's truth (rt/rover/sim/truth in the recording, joined
+  // to the states on sensor_seq), both at rest after the drive; both start at the origin.
+  const RunScore score = ScoreRecording(recording);
+  ASSERT_GT(score.joined, 100u) << score.Describe();
+  const double travelled = score.path_m;
   const auto& odom = json["odom"].back();
   EXPECT_EQ(odom["frame"], "odom");
   EXPECT_EQ(odom["child"], "base_link");
-  const double err =
-      std::hypot(odom["p"][0].get<double>() - truth.x(), odom["p"][1].get<double>() - truth.y());
+  const double err = std::hypot(odom["p"][0].get<double>() - score.true_displacement_m[0],
+                                odom["p"][1].get<double>() - score.true_displacement_m[1]);
   EXPECT_GT(travelled, 1.5);
-  EXPECT_LE(err, 0.02 * travelled) << "odometry " << odom["p"] << " truth (" << truth.x() << ", " << truth.y()
-                                   << "), travelled " << travelled << " m";
+  EXPECT_LE(err, 0.02 * travelled) << "odometry " << odom["p"] << " truth (" << score.true_displacement_m[0]
+                                   << ", " << score.true_displacement_m[1] << "), travelled " << travelled
+                                   << " m";
   std::printf("odometry error %.4f m over %.3f m travelled (%.2f %%)\n", err, travelled,
               100.0 * err / travelled);
+  // rt/rover/state's pose is that odometry.
+  const auto states = monitor_->Snapshot();
+  ASSERT_FALSE(states.empty());
+  EXPECT_NEAR(states.back().position_w_m().x(), odom["p"][0].get<double>(), 0.01);
   if (std::getenv("ROS2_OUTPUTS_DEBUG") != nullptr) {
     for (std::size_t i = 0; i < json["odom"].size(); i += 25)
       std::printf("odom %s\n", json["odom"][i].dump().c_str());

@@ -17,6 +17,7 @@
 #include <map>
 
 #include "rover/mcap/reader.hpp"
+#include "run_score.hpp"
 #include "stack_test.hpp"
 
 namespace rover::testing {
@@ -72,15 +73,18 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   EXPECT_TRUE(WaitAtRest(*monitor_, 10s)) << vehicle->LogTail();
   msg::VehicleState end;
   ASSERT_TRUE(monitor_->HasLatest(&end));
-  // The step (0.40 m, at course x = 2.5 m) is behind all three pods and O is 0.40 m
-  // higher: the rover climbed it.
+  // The vehicle's own pose (its odometry) went forward.
   EXPECT_GT(end.position_w_m().x() - start.position_w_m().x(), 2.5) << vehicle->LogTail();
-  EXPECT_NEAR(end.position_w_m().z() - start.position_w_m().z(), 0.40, 0.05) << vehicle->LogTail();
   EXPECT_GT(CountPngs(out_ / "snapshots-demo"), 5);
 
   // Stop the recorder cleanly, then read the file back.
   bridge->Signal(SIGINT);
   ASSERT_EQ(bridge->Wait(20s).value_or(-1), 0) << bridge->LogTail();
+  // The step (0.40 m, at course x = 2.5 m) is behind all three pods and O is 0.40 m
+  // higher: the rover climbed it, as the recorded truth says.
+  const RunScore score = ScoreRecording(recording);
+  EXPECT_GT(score.travelled_m(), 2.5) << score.Describe();
+  EXPECT_NEAR(score.true_displacement_m[2], 0.40, 0.05) << score.Describe();
   rover::mcap::Reader reader;
   ASSERT_TRUE(reader.Open(recording).ok()) << bridge->LogTail();
   std::map<std::string, uint64_t> counts;
