@@ -1,5 +1,6 @@
 #include "rover/vehicle/frame_gate.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rover::vehicle {
@@ -33,8 +34,9 @@ double FrameGate::StepFor(const hw::SensorFrame& frame) {
   const double expected_s = static_cast<double>(seq_gap) * options_.nominal_period_s;
   double dt_s = frame.stamp_s - last_stamp_s_;
   // Stamps are sample times, so a frame's stamp step matches its seq step but for the
-  // drivers' own sampling jitter; anything else is the drivers' clock stepping.
-  if (!(dt_s > 0.0) || dt_s > options_.max_period_ratio * expected_s) {
+  // drivers' own sampling delays; anything beyond is the drivers' clock stepping.
+  const double plausible_s = std::max(options_.max_period_ratio * expected_s, options_.max_sample_gap_s);
+  if (!(dt_s > 0.0) || dt_s > plausible_s) {
     ++counters_.clock_steps;
     dt_s = expected_s;
   }

@@ -101,6 +101,23 @@ TEST(FrameGate, AClockStepGetsTheSeqGapTimesTheNominalPeriod) {
   EXPECT_EQ(gate.counters().clock_steps, 2u);
 }
 
+TEST(FrameGate, ADriverThatSampledLateKeepsItsStampsDt) {
+  // The driver's thread was preempted: the next sample, seq + 1, came 30 ms later. Its
+  // stamp says so; it is no clock step.
+  FrameGate gate;
+  hw::SensorFrame a = Frame(1, kT0S);
+  ASSERT_EQ(gate.Admit(&a), FrameVerdict::kAccepted);
+  hw::SensorFrame late = Frame(2, kT0S + 0.030);
+  ASSERT_EQ(gate.Admit(&late), FrameVerdict::kAccepted);
+  EXPECT_NEAR(late.dt_s, 0.030, 1e-6);
+  EXPECT_EQ(gate.counters().clock_steps, 0u);
+  // Beyond max_sample_gap_s it is a clock step.
+  hw::SensorFrame jumped = Frame(3, kT0S + 0.030 + 0.5);
+  ASSERT_EQ(gate.Admit(&jumped), FrameVerdict::kAccepted);
+  EXPECT_NEAR(jumped.dt_s, kPeriodS, 1e-12);
+  EXPECT_EQ(gate.counters().clock_steps, 1u);
+}
+
 TEST(FrameGate, AfterAStallTheDtIsBounded) {
   FrameGate gate;
   hw::SensorFrame a = Frame(1, kT0S);

@@ -14,9 +14,12 @@ struct FrameGateOptions {
   /// The drivers' frame period [s] (docs/DRIVERS.md: 200 Hz): the dt of a frame whose
   /// stamp cannot be trusted is the seq gap times this.
   double nominal_period_s = 0.005;
-  /// A stamp step longer than this many nominal periods per seq step is a clock step,
-  /// not a late frame (stamps are sample times: delivery jitter does not move them).
+  /// A stamp step that is not positive, or longer than both this many nominal periods
+  /// per seq step and max_sample_gap_s, is a clock step. Stamps are sample times, so
+  /// delivery jitter does not move them; a driver that sampled late (its thread
+  /// preempted) does, and its stamps say by how much, up to max_sample_gap_s.
   double max_period_ratio = 4.0;
+  double max_sample_gap_s = 0.1;
   /// Longest dt handed to the estimator [s]: after a longer gap (a stalled driver) the
   /// frames resume with this dt instead of integrating across the gap.
   double max_dt_s = 0.05;
