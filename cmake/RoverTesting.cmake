@@ -62,12 +62,16 @@ endfunction()
 # sharing the two cores (their real-time loops would measure the machine). rover_vehicle
 # and every executable named in USES are built first and passed in as
 # ROVER_<NAME>_BIN (rover_test_commander -> ROVER_TEST_COMMANDER_BIN), with
-# ROVER_SOURCE_DIR for configs and courses. LABELS adds labels (e.g. slow: a
-# measurement the sanitizer stage leaves out).
+# ROVER_SOURCE_DIR for configs and courses. LABEL replaces the label "integration" (e.g.
+# slow: a measurement the sanitizer stage leaves out). One label only: with PRE_TEST
+# discovery a list of labels loses its escaping and swallows the RESOURCE_LOCK after it.
 function(rover_stack_test)
-  cmake_parse_arguments(S "" "NAME;TIMEOUT" "SOURCES;LIBS;USES;LABELS" ${ARGN})
+  cmake_parse_arguments(S "" "NAME;TIMEOUT;LABEL" "SOURCES;LIBS;USES" ${ARGN})
+  if(NOT S_LABEL)
+    set(S_LABEL integration)
+  endif()
   rover_cc_test(NAME ${S_NAME} SOURCES ${S_SOURCES} LIBS ${S_LIBS}
-    LABELS integration ${S_LABELS} TIMEOUT ${S_TIMEOUT} RESOURCE_LOCK rover_stack)
+    LABELS ${S_LABEL} TIMEOUT ${S_TIMEOUT} RESOURCE_LOCK rover_stack)
   if(NOT TARGET ${S_NAME})
     return()
   endif()

@@ -80,11 +80,15 @@ if(TARGET rover_sim_test)
 endif()
 
 # Each of rover-sim's faults, a driver that dies and one for another vehicle: the
-# vehicle's reaction read from the recorded plant interface and its diagnostics.
+# vehicle's reaction read from the recorded plant interface and its diagnostics. Eight
+# live runs of four processes: slow, so the sanitizer stage leaves them out (the frame
+# gate and the DDS plant run instrumented in vehicle_core_test and vehicle_dds_plant_test,
+# rover-sim in rover_sim_test).
 rover_stack_test(NAME driver_faults_test
   SOURCES driver_faults_test.cpp
   LIBS rover::live_run
   TIMEOUT 120
+  LABEL slow
   USES rover_sim_app rover_bridge rover_test_commander)
 
 # The vehicle over rover-sim as a second process against the in-process simulator, and
@@ -95,5 +99,5 @@ rover_stack_test(NAME closed_loop_dds_test
   SOURCES closed_loop_dds_test.cpp
   LIBS rover::live_run
   TIMEOUT 300
-  LABELS slow
+  LABEL slow
   USES rover_sim_app rover_bridge rover_test_commander)
