@@ -5,7 +5,7 @@ rover_target_warnings(dds_test_peer)
 
 # Its two-process cases take the stack lock: a multi-process stack test beside them
 # (four instrumented processes under ASan) starved the reliable 500-sample run of its
-# acknowledgments (404 of 500 in 30 s).
+# acknowledgments.
 rover_cc_test(NAME dds_layer_test
   SOURCES dds_layer_test.cpp
   LIBS rover::dds rover::test_support

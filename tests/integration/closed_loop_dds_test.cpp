@@ -65,12 +65,12 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
   for (const LiveRunResult* r : {&in_process, &over_dds}) {
     EXPECT_GE(r->score.travelled_m(), 4.5);
     EXPECT_LE(r->score.worst_gamma_rms_deg(), 3.0);  // the in-process target
-    // Measured 95.9-96.9 %; the 95 % target is the benchmark's, over five seeds a course.
+    // A margin below the 95 % target, which is the benchmark's (docs/BENCHMARKS.md).
     EXPECT_GE(r->score.no_slip_share(), 0.93);
   }
   // Two live runs of the same seed are not the same run: the riser contacts fall at
-  // other phases of the control cycle (two in-process runs of this seed: rear pod 0.53
-  // and 0.92 deg). The benchmark compares five seeds per course (docs/BENCHMARKS.md).
+  // other phases of the control cycle (docs/BENCHMARKS.md "Closed loop over rover-sim"
+  // gives the spread), so the per-seed comparison is the benchmark's.
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_NEAR(over_dds.score.gamma.rms_deg[j], in_process.score.gamma.rms_deg[j], 1.0) << "pod " << j;
   }
@@ -81,9 +81,8 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
 TEST_F(ClosedLoopOverDds, PoseIsTheVehiclesOwnOdometryOverRoverSim) {
   // 10 m up and over the 15 deg ramp on rover-sim: the pose on rt/rover/state is the
   // vehicle's odometry, never the truth; against the truth it drifts by a few per cent
-  // of the path, mostly in height (five runs: 1.2-4.5 % of 10.2 m, heading 0.3-1.4 deg;
-  // docs/BENCHMARKS.md "Closed loop over rover-sim"). The bounds here are what no run
-  // of it exceeds; the target (2 %, 2 deg) is open.
+  // of the path, mostly in height (docs/BENCHMARKS.md "Closed loop over rover-sim").
+  // The bounds here hold for every run measured; the 2 % target is not met yet.
   LiveRunOptions o;
   o.plant = "dds";
   o.course = "ramp15";
