@@ -148,6 +148,18 @@ void ControlLoop::Step(int64_t wake_ns) {
   period_stats_.Add(NsToS(wake_ns - last_cycle_ns_));
   last_cycle_ns_ = wake_ns;
   const double period_s = schedule_.period_s;
+  // Read, update, write (ros2_control's order): the command comes from the newest frames.
+  // Real drivers publish on their own clock, so computing before reading would act on
+  // frames up to a whole period older; the simulator steps inside Apply, so its frames
+  // are the previous application's either way. The plant's time (the simulator's
+  // substeps, or a DDS write) is measured apart from the vehicle's own compute: with
+  // real drivers it is not ours.
+  int64_t plant_ns = 0;
+  const int64_t read_start_ns = clock_.MonotonicNs();
+  frames_.clear();
+  plant_.TakeSensorFrames(&frames_);
+  plant_ns += clock_.MonotonicNs() - read_start_ns;
+  cycle_.Observe(frames_);
   hw::Health health = plant_.CheckHealth();
   // A setpoint the drivers refused: stop as for an unhealthy plant until one is taken.
   if (health.ok && commands_.last_apply_failed()) {
@@ -157,34 +169,25 @@ void ControlLoop::Step(int64_t wake_ns) {
   const bool state_slot = cycles_ % static_cast<uint64_t>(schedule_.state_every) == 0;
   const bool diag_due = wake_ns >= next_diag_ns_;
   const bool event_path = commands_.event_path();
-  // The lock covers what the DDS callbacks share (the controller; with the event path
-  // also the setpoint write and the estimate copy) and nothing else: the estimator and
-  // the cycle's output are this thread's alone.
+  // The lock covers what the DDS callbacks share (the controller, the estimate Compute
+  // hands them; with the event path also the setpoint write) and nothing else: the
+  // estimator and the cycle's output are this thread's alone.
   const CycleOutput* computed = nullptr;
-  int64_t plant_start_ns = 0;
+  int64_t apply_start_ns = 0;
   {
     std::lock_guard<rover::PiMutex> lock(commands_.mutex());
     computed = &cycle_.Compute(period_s, health);
     if (diag_due) counters_ = cycle_.controller().counters();
     // With the event path the setpoint write is serialised with the callbacks' writes.
-    plant_start_ns = clock_.MonotonicNs();
+    apply_start_ns = clock_.MonotonicNs();
     if (event_path) commands_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
   }
   const control::Mode mode = computed->control.mode;
-  // The plant's time (the simulator's substeps, or a DDS write) is measured apart
-  // from the vehicle's own compute: with real drivers it is not ours.
   if (!event_path) {
-    plant_start_ns = clock_.MonotonicNs();
+    apply_start_ns = clock_.MonotonicNs();
     commands_.Apply(computed->wheel_command_radps, computed->wheels_enabled, period_s);
   }
-  frames_.clear();
-  plant_.TakeSensorFrames(&frames_);
-  const int64_t plant_ns = clock_.MonotonicNs() - plant_start_ns;
-  cycle_.Observe(frames_);
-  if (event_path) {
-    std::lock_guard<rover::PiMutex> lock(commands_.mutex());
-    cycle_.ShareEstimate();
-  }
+  plant_ns += clock_.MonotonicNs() - apply_start_ns;
   compute_stats_.Add(NsToS(clock_.MonotonicNs() - wake_ns - plant_ns));
   plant_stats_.Add(NsToS(plant_ns));
   const auto& out = cycle_.output();  // only this thread calls Compute/Observe

@@ -154,7 +154,9 @@ TEST_F(LoopTest, AStopRequestLeavesZeroWheelsAndPostsTheShutdownState) {
   };
   Start();
   loop_->Run(stop_);
-  EXPECT_EQ(loop_->cycles(), 60u);
+  // The request comes while the 61st cycle reads its frames (after 60 writes): that
+  // cycle ends, then the loop stops.
+  EXPECT_EQ(loop_->cycles(), 61u);
   ExpectWheelsCommandedToZero();
   EXPECT_EQ(sink_.last_mode, control::Mode::kStopped);
   EXPECT_EQ(sink_.last_detail, "vehicle shutting down");
