@@ -106,12 +106,16 @@ Status LoadGeometry(const toml::table& t, VehicleConfig* c) {
 Status LoadSim(const toml::table& t, VehicleConfig* c) {
   long long seed = c->sim.seed;
   ROVER_RETURN_IF_ERROR(FirstError(
-      {CheckKnownKeys(t, "sim", {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz"}),
+      {CheckKnownKeys(t, "sim",
+                      {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz",
+                       "motor_time_constant_s", "motor_accel_limit_radps2"}),
        ReadString(t, "sim", "course", &c->sim.course), ReadInt(t, "sim", "seed", 0, 4294967295LL, &seed),
        ReadBool(t, "sim", "sensor_noise", &c->sim.sensor_noise),
        ReadBool(t, "sim", "joint_encoders", &c->sim.joint_encoders),
        ReadDouble(t, "sim", "start_x_m", -1e4, 1e4, &c->sim.start_x_m),
-       ReadDouble(t, "sim", "rate_hz", 1, 10000, &c->sim.rate_hz)}));
+       ReadDouble(t, "sim", "rate_hz", 1, 10000, &c->sim.rate_hz),
+       ReadDouble(t, "sim", "motor_time_constant_s", 0, 1, &c->sim.motor_time_constant_s),
+       ReadDouble(t, "sim", "motor_accel_limit_radps2", 1e-3, 1e6, &c->sim.motor_accel_limit_radps2)}));
   c->sim.seed = static_cast<uint32_t>(seed);
   return Status::Ok();
 }

@@ -6,18 +6,24 @@
 
 namespace rover::sim {
 
-SimPlant::SimPlant(SimOptions options, double loop_rate_hz, double sensor_rate_hz)
+SimPlant::SimPlant(SimOptions options, double loop_rate_hz, double sensor_rate_hz,
+                   const DrivetrainOptions& drivetrain)
     : sim_(std::move(options)),
+      drivetrain_(drivetrain),
       substeps_(std::max(1, static_cast<int>(std::lround(sensor_rate_hz / loop_rate_hz)))) {
   pending_.reserve(static_cast<std::size_t>(substeps_) * 4);
 }
 
 Status SimPlant::Apply(const model::WheelRates& wheel_rates_radps, bool enable, double dt_s) {
   if (dt_s == 0.0) return Status::Ok();  // a setpoint with no plant time: nothing moves
-  const model::WheelRates rates = enable ? wheel_rates_radps : model::WheelRates::Zero();
   const double sub_dt = dt_s / substeps_;
+  if (!(sub_dt > 0.0 && sub_dt <= 1.0)) {
+    return Status(StatusCode::kInvalidArgument, "simulator: a step needs 0 < dt <= 1 s");
+  }
   for (int k = 0; k < substeps_; ++k) {
-    if (sim_.Step(rates, sub_dt) != StepStatus::kOk) {
+    // The encoders measure the motors' actual rates, never the setpoint.
+    const model::WheelRates& actual = drivetrain_.Step(wheel_rates_radps, enable, sub_dt);
+    if (sim_.Step(actual, sub_dt) != StepStatus::kOk) {
       return Status(StatusCode::kInvalidArgument, "simulator: a step needs 0 < dt <= 1 s");
     }
     hw::SensorFrame frame = sim_.LatestSensors();

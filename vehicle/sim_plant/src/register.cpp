@@ -31,7 +31,11 @@ Result<vehicle::PlantSetup> MakeSimPlant(const vehicle::PlantContext& context) {
     setup.terrain_x_m.push_back(p.x_m - start_x);
     setup.terrain_z_m.push_back(p.z_m);
   }
-  auto plant = std::make_unique<sim::SimPlant>(sim, config.loop_rate_hz, config.sim.rate_hz);
+  sim::DrivetrainOptions drivetrain;
+  drivetrain.time_constant_s = config.sim.motor_time_constant_s;
+  drivetrain.accel_limit_radps2 = config.sim.motor_accel_limit_radps2;
+  drivetrain.rate_limit_radps = config.geometry.wheel_rate_limit_radps;
+  auto plant = std::make_unique<sim::SimPlant>(sim, config.loop_rate_hz, config.sim.rate_hz, drivetrain);
   setup.truth_source = std::make_unique<TruthConfigurationSource>(plant->Truth());
   if (context.participant != nullptr) {
     auto tap = SimTruthTap::Create(*context.participant, config.vehicle_id, *plant);

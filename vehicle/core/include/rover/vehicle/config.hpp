@@ -20,6 +20,10 @@ struct SimConfig {
   bool joint_encoders = true;                                   ///< simulate passive-joint encoders
   double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = course start
   double rate_hz = 200.0;  ///< sensor/plant rate (substeps of the control loop)
+  /// The simulated motors (rover-sim's [drivetrain] and its defaults): first-order lag
+  /// of each speed loop [s] (0 = none) and the motors' own acceleration limit.
+  double motor_time_constant_s = 0.005;
+  double motor_accel_limit_radps2 = 20.0;
 };
 
 /// The ROS 2 standard outputs (docs/ROS2.md): frame names per REP-105.
