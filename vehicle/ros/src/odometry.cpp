@@ -32,7 +32,13 @@ void DeadReckoning::Update(const OdometryInput& in) {
                                       Eigen::AngleAxisd(in.body_roll_rad, Eigen::Vector3d::UnitX());
     const double yaw_rate_radps = (q_tilt * w).z();
     const double yaw_mid = yaw_rad_ + 0.5 * dt * yaw_rate_radps;
-    dp = Eigen::AngleAxisd(yaw_mid, Eigen::Vector3d::UnitZ()) * (q_tilt * (v * dt));
+    // The path: the estimator's fused velocity of O where it has one. The forward
+    // model's least squares over six wheels is thrown off while a pod changes slope
+    // (a ramp's foot: the odometry then sank where the rover climbed); the fusion
+    // follows the wheels that roll and the IMUs.
+    const bool fused = in.velocity_valid && std::isfinite(in.v_O_H_mps[0]) && std::isfinite(in.v_O_H_mps[1]);
+    const Eigen::Vector3d v_H = fused ? Eigen::Vector3d(in.v_O_H_mps[0], 0.0, in.v_O_H_mps[1]) : q_tilt * v;
+    dp = Eigen::AngleAxisd(yaw_mid, Eigen::Vector3d::UnitZ()) * (v_H * dt);
     yaw_rad_ += dt * yaw_rate_radps;
     q_ = (Eigen::AngleAxisd(yaw_rad_, Eigen::Vector3d::UnitZ()) * q_tilt).normalized();
   } else {
@@ -84,6 +90,8 @@ void WheelOdometry::Update(const Sample& sample) {
     in.tilt_valid = sample.tilt_valid;
     in.body_pitch_rad = sample.body_pitch_rad;
     in.body_roll_rad = sample.body_roll_rad;
+    in.velocity_valid = sample.velocity_valid;
+    in.v_O_H_mps = sample.v_O_H_mps;
     dead_reckoning_.Update(in);
   }
   previous_angle_rad_ = sample.wheel_angle_rad;

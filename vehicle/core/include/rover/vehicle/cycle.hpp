@@ -37,6 +37,10 @@ struct ConfigurationEstimate {
   /// estimate): the attitude of the vehicle's odometry.
   double body_pitch_rad = 0.0;
   double body_roll_rad = 0.0;
+  /// Velocity of O along its path (forward, up) in the level heading frame [m/s]: the
+  /// estimator's fusion of the wheels and the IMUs (velocity_valid with the estimate).
+  std::array<double, 2> v_O_H_mps{};
+  bool velocity_valid = false;
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the

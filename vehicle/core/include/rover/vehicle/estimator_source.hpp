@@ -20,6 +20,8 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
   e.gamma_sigma_rad = out.gamma_sigma_rad;
   e.body_pitch_rad = out.body_pitch_rad;
   e.body_roll_rad = out.body_roll_rad;
+  e.v_O_H_mps = out.v_inertial_H_mps;
+  e.velocity_valid = out.initialized;
   return e;
 }
 

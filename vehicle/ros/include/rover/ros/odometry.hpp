@@ -1,5 +1,6 @@
 #pragma once
-// Dead reckoning for rt/odom: the forward model's body twist, integrated on SE(3), with
+// Dead reckoning for rt/odom: the heading from the forward model's yaw rate, the path from
+// the estimator's fused velocity of O (the forward model's twist without one), with
 // a covariance that grows with distance, turning, slip and the contact-angle
 // uncertainty (docs/ROS2.md gives the model and its constants). Pure.
 #include <Eigen/Core>
@@ -36,6 +37,11 @@ struct OdometryInput {
   bool tilt_valid = false;
   double body_pitch_rad = 0.0;
   double body_roll_rad = 0.0;
+  /// With tilt_valid: O's velocity (forward, up) in the level heading frame, fused by
+  /// the estimator from the wheels and the IMUs [m/s], when velocity_valid; then the
+  /// position follows it and the forward model gives only the heading.
+  bool velocity_valid = false;
+  std::array<double, 2> v_O_H_mps{};
 };
 
 class DeadReckoning {
@@ -85,6 +91,8 @@ class WheelOdometry {
     bool tilt_valid = false;                                  ///< the estimator's body tilt
     double body_pitch_rad = 0.0;
     double body_roll_rad = 0.0;
+    bool velocity_valid = false;        ///< the estimator's fused velocity of O
+    std::array<double, 2> v_O_H_mps{};  ///< (forward, up) in the level heading frame
   };
 
   /// Integrates from the previous sample to this one; a sample that is not newer than
