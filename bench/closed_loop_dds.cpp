@@ -56,12 +56,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> courses{"step40", "stairs", "ramp15", "flat", "side", "rough"};
   unsigned seeds = 5;
   std::vector<std::string> sim_extra;
+  std::vector<std::string> vehicle_extra;
   std::vector<std::string> only;
   app.add_option("--bin-dir", bin_dir, "where rover-vehicle, rover-sim, rover-bridge and test_commander are");
   app.add_option("--out-dir", out_dir, "recordings and logs");
   app.add_option("--course", courses, "courses (default: all six)");
   app.add_option("--seeds", seeds, "seeds 1..N per course")->check(CLI::Range(1u, 20u));
   app.add_option("--sim-arg", sim_extra, "an extra rover-sim argument for every rover-sim run (repeat)");
+  app.add_option("--vehicle-arg", vehicle_extra, "an extra rover-vehicle argument for every run (repeat)");
   app.add_option("--plant", only, "only these plants: sim, dds, dds-jitter (default: all three)");
   CLI11_PARSE(app, argc, argv);
   const rover::testing::LiveBinaries binaries{bin_dir + "/rover-vehicle", bin_dir + "/rover-sim",
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
         LiveRunOptions o;
         o.plant = variants[v].plant;
         o.sim_args = variants[v].sim_args;
+        o.vehicle_args = vehicle_extra;
         if (o.plant == "dds") o.sim_args.insert(o.sim_args.end(), sim_extra.begin(), sim_extra.end());
         o.course = course;
         o.seed = seed;
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "closed_loop_dds: %s\n", r.error.c_str());
           return 1;
         }
+        std::fprintf(stderr, "closed_loop_dds: %s\n", r.score.Describe().c_str());
         const auto& g = r.score.gamma.rms_deg;
         std::printf("| %s | %u | %s | %.2f / %.2f / %.2f | %.1f %% | %.2f | %.3f m / %.2f m | %.2f deg |\n",
                     course.c_str(), seed, variants[v].name, g[0], g[1], g[2], 100.0 * r.score.no_slip_share(),
