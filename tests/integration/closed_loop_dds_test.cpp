@@ -78,14 +78,15 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
   EXPECT_NE(over_dds.vehicle_log.find("plant dds"), std::string::npos);
 }
 
-TEST_F(ClosedLoopOverDds, PoseIsTheVehiclesOwnOdometryOverRoverSim) {
-  // 10 m up and over the 15 deg ramp on rover-sim: the pose on rt/rover/state is the
-  // vehicle's odometry, never the truth; against the truth it drifts by a few per cent
-  // of the path, mostly in height (docs/BENCHMARKS.md "Closed loop over rover-sim").
-  // The bounds here hold for every run measured; the 2 % target is not met yet.
+class PoseOverRoverSim : public ClosedLoopOverDds, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(PoseOverRoverSim, IsTheVehiclesOwnOdometryWithin2PercentOfThePath) {
+  // 10 m on rover-sim (on ramp15: up the 15 deg ramp and on over its top): the pose on
+  // rt/rover/state is the vehicle's odometry, never the truth, and it stays within 2 %
+  // of the path and 2 deg of heading of the truth.
   LiveRunOptions o;
   o.plant = "dds";
-  o.course = "ramp15";
+  o.course = GetParam();
   o.seed = 2;
   o.distance_m = 10.0;
   o.timeout_s = 90.0;
@@ -93,9 +94,11 @@ TEST_F(ClosedLoopOverDds, PoseIsTheVehiclesOwnOdometryOverRoverSim) {
   ExpectComplete(r);
   EXPECT_GE(r.score.path_m, 10.0);
   EXPECT_GT(r.score.odometry_displacement_m[0], 9.5);  // the odometry moved with the rover
-  EXPECT_LE(r.score.position_error_m, 0.07 * r.score.path_m);
-  EXPECT_LE(std::abs(r.score.heading_error_deg), 3.0);
+  EXPECT_LE(r.score.position_error_m, 0.02 * r.score.path_m);
+  EXPECT_LE(std::abs(r.score.heading_error_deg), 2.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Courses, PoseOverRoverSim, ::testing::Values("flat", "ramp15"));
 
 }  // namespace
 }  // namespace rover::testing

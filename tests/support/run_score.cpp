@@ -88,16 +88,19 @@ double RunScore::worst_gamma_rms_deg() const {
 std::string RunScore::Describe() const {
   return fmt::format(
       "gamma rms [deg] front {:.2f} central {:.2f} rear {:.2f} (max {:.1f}/{:.1f}/{:.1f}, samples "
-      "{}/{}/{}), no-slip {:.1f} % of {} driving states, travelled {:.2f} m, pose error {:.3f} m "
+      "{}/{}/{}; after the drive max {:.1f}/{:.1f}/{:.1f}), no-slip {:.1f} % of {} driving states, "
+      "travelled {:.2f} m, pose error {:.3f} m "
       "(max {:.3f}; odometry ({:.3f}, {:.3f}, {:.3f}) m, truth ({:.3f}, {:.3f}, {:.3f}) m; pitch <= {:.1f} "
       "deg) "
       "heading {:.2f} deg "
       "over {:.2f} m, joined {}/{} states, {} truths",
       gamma.rms_deg[0], gamma.rms_deg[1], gamma.rms_deg[2], gamma.max_abs_deg[0], gamma.max_abs_deg[1],
-      gamma.max_abs_deg[2], gamma.samples[0], gamma.samples[1], gamma.samples[2], 100.0 * no_slip_share(),
-      driving, travelled_m(), position_error_m, max_position_error_m, odometry_displacement_m[0],
-      odometry_displacement_m[1], odometry_displacement_m[2], true_displacement_m[0], true_displacement_m[1],
-      true_displacement_m[2], max_pitch_error_deg, heading_error_deg, path_m, joined, states, truths);
+      gamma.max_abs_deg[2], gamma.samples[0], gamma.samples[1], gamma.samples[2],
+      gamma_after_drive.max_abs_deg[0], gamma_after_drive.max_abs_deg[1], gamma_after_drive.max_abs_deg[2],
+      100.0 * no_slip_share(), driving, travelled_m(), position_error_m, max_position_error_m,
+      odometry_displacement_m[0], odometry_displacement_m[1], odometry_displacement_m[2],
+      true_displacement_m[0], true_displacement_m[1], true_displacement_m[2], max_pitch_error_deg,
+      heading_error_deg, path_m, joined, states, truths);
 }
 
 RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle_id) {
@@ -111,7 +114,8 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
   score.first_truth_seq = first_truth;
   score.last_truth_seq = streams.truths.rbegin()->first;
   if (!streams.states.empty()) score.last_state_seq = streams.states.rbegin()->first;
-  sim::GammaErrorAccumulator acc;
+  sim::GammaErrorAccumulator acc, acc_after;
+  bool drove = false;
   double last_time = -1.0;
   bool first = true;
   Eigen::Vector3d state_p0 = Eigen::Vector3d::Zero(), truth_p0 = Eigen::Vector3d::Zero();
@@ -127,15 +131,18 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
     const msg::SimTruth& t = it->second;
     ++score.joined;
     for (double w : s.wheel_rate_command_radps()) score.nan_wheel_commands += std::isfinite(w) ? 0 : 1;
-    if (Driving(s)) {
+    const bool driving = Driving(s);
+    if (driving) {
+      drove = true;
       ++score.driving;
       score.no_slip += WithinNoSlip(s, t) ? 1 : 0;
     }
-    if (t.sim_time_s() > last_time) {
+    if (t.sim_time_s() > last_time && (driving || drove)) {
       last_time = t.sim_time_s();
-      acc.Add(t.sim_time_s(), {t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()},
-              {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()},
-              {t.in_contact()[0], t.in_contact()[1], t.in_contact()[2]});
+      (driving ? acc : acc_after)
+          .Add(t.sim_time_s(), {t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()},
+               {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()},
+               {t.in_contact()[0], t.in_contact()[1], t.in_contact()[2]});
     }
     const Eigen::Vector3d state_p = P(s.position_w_m());
     const Eigen::Vector3d truth_p = P(t.position_w_m());
@@ -163,6 +170,7 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
         (Yaw(s.orientation_wb()) - state_yaw0) - (Yaw(t.orientation_wb()) - truth_yaw0), 2 * kPi));
   }
   score.gamma = acc.Summary();
+  score.gamma_after_drive = acc_after.Summary();
   return score;
 }
 

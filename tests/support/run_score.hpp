@@ -1,9 +1,11 @@
 #pragma once
 // A closed-loop run scored from its recording, as anyone can score one: every recorded
 // rt/rover/state joined to its rt/rover/sim/truth on the frame it names
-// (VehicleState.sensor_seq == SimTruth.seq), then the gamma error per pod
-// (sim::GammaErrorAccumulator, the vehicle's own rules), the share of driving states whose
-// wheel commands are within 0.05 rad/s or 5 % of the no-slip rates, the distance covered
+// (VehicleState.sensor_seq == SimTruth.seq), then over the driving states (DRIVING or
+// DEGRADED: the mission, as the in-process targets score it) the gamma error per pod
+// (sim::GammaErrorAccumulator, the vehicle's own rules) and the share whose wheel
+// commands are within 0.05 rad/s or 5 % of the no-slip rates; the gamma error of the
+// states after the drive apart (the stop and the standing rover); the distance covered
 // on the course and the vehicle's pose (its odometry) against the true pose. The one
 // scorer of the live-stack tests and benchmarks.
 #include <array>
@@ -24,7 +26,8 @@ struct RunScore {
   std::vector<uint64_t> states_without_truth;        ///< sensor_seq of each (after the first truth)
   uint64_t first_truth_seq = 0, last_truth_seq = 0;  ///< the truths' seq range
   uint64_t last_state_seq = 0;                       ///< the newest frame a state named
-  sim::GammaErrorSummary gamma;                      ///< pods [front, central, rear]
+  sim::GammaErrorSummary gamma;                      ///< pods [front, central, rear], driving
+  sim::GammaErrorSummary gamma_after_drive;          ///< the same, states after the drive
   std::size_t driving = 0;                           ///< joined states in DRIVING or DEGRADED
   std::size_t no_slip = 0;  ///< of those, every wheel within 0.05 rad/s or 5 % of no-slip
   double course_x_start_m = 0.0;

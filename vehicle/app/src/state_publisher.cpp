@@ -72,7 +72,8 @@ void StatePublisher::Write(Snapshot& snap) {
   const auto& sigma = c.estimate.gamma_sigma_rad;
   odometry_.Update({c.wheel_angle_rad, c.wheel_stamp_s, c.estimate.config,
                     std::max({sigma[0], sigma[1], sigma[2]}), c.estimate.valid, c.estimate.body_pitch_rad,
-                    c.estimate.body_roll_rad, c.estimate.velocity_valid, c.estimate.v_O_H_mps});
+                    c.estimate.body_roll_rad, c.body_gyro_valid, c.body_gyro_radps, c.estimate.velocity_valid,
+                    c.estimate.v_O_H_mps});
   const StateExtras extras{snap.stamp_ns, snap.seq, &odometry_.dead_reckoning()};
   ToIdl(config_, c, extras, &state_msg_);
   // What the plant publishes with this state (a simulator's truth) goes BEFORE the

@@ -30,7 +30,16 @@ void DeadReckoning::Update(const OdometryInput& in) {
     // slipping pod, a riser contact); the heading has no other source than the wheels.
     const Eigen::Quaterniond q_tilt = Eigen::AngleAxisd(in.body_pitch_rad, Eigen::Vector3d::UnitY()) *
                                       Eigen::AngleAxisd(in.body_roll_rad, Eigen::Vector3d::UnitX());
-    const double yaw_rate_radps = (q_tilt * w).z();
+    // The wheels give the heading's rate, free of a gyro's bias; where the gyro disagrees
+    // (a pod changing slope: the least squares turned the rover by a degree in half a
+    // second on a straight ramp; a skid) the gyro does.
+    double yaw_rate_radps = (q_tilt * w).z();
+    if (in.gyro_valid) {
+      const double gyro_yaw_rate_radps = (q_tilt * in.gyro_radps).z();
+      if (std::abs(gyro_yaw_rate_radps - yaw_rate_radps) > noise_.heading_gyro_disagreement_radps) {
+        yaw_rate_radps = gyro_yaw_rate_radps;
+      }
+    }
     const double yaw_mid = yaw_rad_ + 0.5 * dt * yaw_rate_radps;
     // The path: the estimator's fused velocity of O where it has one. The forward
     // model's least squares over six wheels is thrown off while a pod changes slope
@@ -78,8 +87,11 @@ void WheelOdometry::Update(const Sample& sample) {
   if (has_previous_) {
     const double dt = sample.wheel_stamp_s - previous_stamp_s_;
     model::WheelRates mean_rates;
+    bool turned = false;
     for (std::size_t i = 0; i < model::kNumWheels; ++i) {
-      mean_rates[static_cast<Eigen::Index>(i)] = (sample.wheel_angle_rad[i] - previous_angle_rad_[i]) / dt;
+      const double increment_rad = sample.wheel_angle_rad[i] - previous_angle_rad_[i];
+      mean_rates[static_cast<Eigen::Index>(i)] = increment_rad / dt;
+      turned = turned || increment_rad != 0.0;
     }
     const model::ForwardResult fwd = model::ForwardVelocity(geometry_, sample.configuration, mean_rates);
     OdometryInput in;
@@ -90,8 +102,12 @@ void WheelOdometry::Update(const Sample& sample) {
     in.tilt_valid = sample.tilt_valid;
     in.body_pitch_rad = sample.body_pitch_rad;
     in.body_roll_rad = sample.body_roll_rad;
-    in.velocity_valid = sample.velocity_valid;
+    // No encoder count in the interval: the rover stands (a zero-velocity update), and the
+    // fused velocity's noise must not move a parked rover.
+    in.velocity_valid = sample.velocity_valid && turned;
     in.v_O_H_mps = sample.v_O_H_mps;
+    in.gyro_valid = sample.gyro_valid;
+    in.gyro_radps = sample.gyro_radps;
     dead_reckoning_.Update(in);
   }
   previous_angle_rad_ = sample.wheel_angle_rad;

@@ -73,6 +73,10 @@ struct CycleOutput {
   /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
   std::array<double, model::kNumWheels> wheel_angle_rad{};
   double wheel_stamp_s = -1.0;
+  /// The newest valid body-IMU angular rate, in B [rad/s] (body_gyro_valid): the
+  /// odometry's heading while the wheels slip.
+  Eigen::Vector3d body_gyro_radps = Eigen::Vector3d::Zero();
+  bool body_gyro_valid = false;
   /// The newest sensor frame the estimate has seen: its seq (0: none yet) and sample
   /// time on the plant's clock [s]. The key of the plant's truth, where it has one.
   uint64_t sensor_seq = 0;

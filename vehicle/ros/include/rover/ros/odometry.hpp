@@ -24,6 +24,11 @@ struct OdometryNoise {
   double twist_base_mps = 0.01;        ///< std of a measured linear rate without slip
   double twist_base_radps = 0.01;      ///< std of a measured angular rate without slip
   double unobservable_variance = 1e3;  ///< roll rate: not measured by the wheels
+  /// Yaw-rate disagreement [rad/s] between the wheels (forward model) and the body gyro
+  /// above which the heading follows the gyro: a pod changing slope or slipping makes
+  /// the six-wheel least squares turn the rover; below it the wheels, free of the
+  /// gyro's bias, are kept.
+  double heading_gyro_disagreement_radps = 0.01;
 };
 
 struct OdometryInput {
@@ -42,6 +47,10 @@ struct OdometryInput {
   /// position follows it and the forward model gives only the heading.
   bool velocity_valid = false;
   std::array<double, 2> v_O_H_mps{};
+  /// The body gyro [rad/s] in B (gyro_valid): the heading's rate where the wheels' one
+  /// disagrees with it (OdometryNoise::heading_gyro_disagreement_radps).
+  bool gyro_valid = false;
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
 };
 
 class DeadReckoning {
@@ -91,8 +100,10 @@ class WheelOdometry {
     bool tilt_valid = false;                                  ///< the estimator's body tilt
     double body_pitch_rad = 0.0;
     double body_roll_rad = 0.0;
-    bool velocity_valid = false;        ///< the estimator's fused velocity of O
-    std::array<double, 2> v_O_H_mps{};  ///< (forward, up) in the level heading frame
+    bool gyro_valid = false;                               ///< the newest body gyro sample
+    Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  ///< in B [rad/s]
+    bool velocity_valid = false;                           ///< the estimator's fused velocity of O
+    std::array<double, 2> v_O_H_mps{};                     ///< (forward, up) in the level heading frame
   };
 
   /// Integrates from the previous sample to this one; a sample that is not newer than
