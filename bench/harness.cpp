@@ -120,37 +120,60 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
   const auto on_frame = [&](uint64_t seq, int64_t sent_ns) {
     frame_sent_ns[seq % frame_sent_ns.size()].store(sent_ns);
   };
-  testing::FakeDrivers drivers(
-      participant,
-      [&](const msg::WheelCommand& w, int64_t now) {
-        std::lock_guard<std::mutex> lock(m);
-        // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
-        // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
-        // machine) are not jitter.
-        if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
-          noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
-        }
-        last_enable = w.enable();
-        last_wheel = w.wheel_rate_radps()[0];
-        // The first setpoint that moved toward the new target. The rate limit allows
-        // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
-        // application moves it by 3.3 dt: the threshold must be far below one loop
-        // period's step (0.033 rad/s) or the event path's first setpoint is missed,
-        // and above the setpoints' jitter at a steady command (reported).
-        const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-        if (waiting && toward > options.moved_radps) {
-          latencies.push_back(NsToS(now - toggle_ns));
-          waiting = false;
-        }
-      },
-      200.0, on_frame);
+  const auto on_setpoint = [&](const msg::WheelCommand& w, int64_t now) {
+    std::lock_guard<std::mutex> lock(m);
+    // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
+    // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
+    // machine) are not jitter.
+    if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
+      noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
+    }
+    last_enable = w.enable();
+    last_wheel = w.wheel_rate_radps()[0];
+    // The first setpoint that moved toward the new target. The rate limit allows
+    // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
+    // application moves it by 3.3 dt: the threshold must be far below one loop
+    // period's step (0.033 rad/s) or the event path's first setpoint is missed,
+    // and above the setpoints' jitter at a steady command (reported).
+    const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
+    if (waiting && toward > options.moved_radps) {
+      latencies.push_back(NsToS(now - toggle_ns));
+      waiting = false;
+    }
+  };
+  // This process as the drivers, or beside rover-sim reading what crosses the wire.
+  const bool over_sim = !options.sim_argv.empty();
+  std::unique_ptr<testing::FakeDrivers> drivers;
+  std::unique_ptr<dds::Reader<msg::WheelCommandPubSubType>> setpoints;
+  std::unique_ptr<dds::Reader<msg::SensorFramePubSubType>> frames;
+  std::string error;
+  if (over_sim) {
+    auto s = dds::Reader<msg::WheelCommandPubSubType>::Create(
+        participant, topics::kWheelCmd,
+        [&](const msg::WheelCommand& w, const dds::SampleMeta&) { on_setpoint(w, Clock().MonotonicNs()); });
+    auto f = dds::Reader<msg::SensorFramePubSubType>::Create(
+        participant, topics::kSensors, [&](const msg::SensorFrame& frame, const dds::SampleMeta&) {
+          on_frame(frame.seq(), Clock().MonotonicNs());
+        });
+    if (s.ok() && f.ok()) {
+      setpoints = std::move(s).value();
+      frames = std::move(f).value();
+    } else {
+      error = s.ok() ? f.status().message() : s.status().message();
+    }
+  } else {
+    drivers = std::make_unique<testing::FakeDrivers>(participant, on_setpoint, 200.0, on_frame);
+    if (!drivers->ok()) error = drivers->error();
+  }
   auto created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd);
-  if (!drivers.ok() || !created.ok() || !states.ok()) {
-    std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), drivers.error().c_str(),
+  if (!error.empty() || !created.ok() || !states.ok()) {
+    std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), error.c_str(),
                  created.status().message().c_str());
     std::exit(1);
   }
   const auto commands = std::move(created).value();
+  std::unique_ptr<testing::Process> sim;
+  if (over_sim) sim = testing::Process::Start(options.sim_argv);
   auto vehicle = testing::Process::Start(options.vehicle_argv);
   commands->WaitForReaders(1, options.discovery_timeout);
   msg::BodyTwistCommand c;

@@ -56,7 +56,10 @@ class LatestDiagnostics {
 struct WheelLatencyOptions {
   std::string tool;                       ///< for messages
   std::vector<std::string> vehicle_argv;  ///< rover-vehicle with --domain, --plant dds, ...
-  double seconds = 20.0;                  ///< length of the run
+  /// rover-sim with --domain ...: it is the drivers, and this process only listens to the
+  /// wheel setpoints and sensor frames on the wire. Empty: this process is the drivers.
+  std::vector<std::string> sim_argv;
+  double seconds = 20.0;  ///< length of the run
   /// A setpoint "moved" when it is this far toward the new target [rad/s].
   double moved_radps = 1e-4;
   unsigned seed = 20261213;  ///< the toggles' seeded jitter
@@ -78,7 +81,8 @@ struct WheelLatency {
 /// domain) at 50 Hz, toggling vx between 0.2 and 0.3 m/s every 0.5 s plus a seeded
 /// random part (a fixed interval would lock the toggles to one phase of the loop), and
 /// times each toggle to the first setpoint that moved toward the new target; and each
-/// frame it sends as the drivers to the first state that names it.
+/// frame (written by this process as the drivers, or received here from rover-sim) to
+/// the first state that names it.
 WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLatencyOptions& options);
 
 /// Starts rover-vehicle (`vehicle_argv`, on `participant`'s domain) and returns the

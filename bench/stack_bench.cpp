@@ -4,6 +4,8 @@
 //     process plays the drivers, publishing sensor frames and reading
 //     rt/rover/wheel_cmd), against a raw Fast DDS ping-pong of the same payload
 //     (BodyTwistCommand) over the same transport (localhost profile);
+//     and the same over rover-sim as the drivers (this process beside it on the wire:
+//     the setpoints it receives, and its frames to the first state that names them);
 //  2. time from process start to the first rt/rover/state received;
 //  3. CPU per process at nominal rates (vehicle on the simulator, operator
 //     driving a mission, bridge recording), and the vehicle's own loop timing
@@ -113,8 +115,8 @@ Percentiles MeasurePingPong(const std::string& self, int samples) {
 // event_driven: the vehicle's default (a command reaches the drivers from the DDS
 // callback); false runs it with --no-event-driven (the setpoint waits for the next cycle).
 constexpr double kMovedRadps = 1e-4;
-rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, double seconds,
-                                               bool event_driven) {
+rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, double seconds, bool event_driven,
+                                               bool over_sim = false) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = MakeParticipant(domain, "stack_bench_drivers");
   rover::bench::WheelLatencyOptions options;
@@ -122,6 +124,9 @@ rover::bench::WheelLatency MeasureStackLatency(const std::string& bin_dir, doubl
   options.vehicle_argv =
       VehicleArgv(bin_dir, {"--domain", std::to_string(domain), "--plant", "dds", "--log-level", "warn"});
   if (!event_driven) options.vehicle_argv.push_back("--no-event-driven");
+  if (over_sim) {
+    options.sim_argv = {bin_dir + "/rover-sim", "--domain", std::to_string(domain), "--log-level", "warn"};
+  }
   options.seconds = seconds;
   options.moved_radps = kMovedRadps;
   options.seed = 20261213;
@@ -186,7 +191,7 @@ int main(int argc, char** argv) {
   rover::log::Init("stack_bench", rover::log::Level::kWarn);
   if (*pong) return RunPong(domain);
 
-  for (const char* exe : {"rover-vehicle", "rover-operator", "rover-bridge"}) {
+  for (const char* exe : {"rover-vehicle", "rover-sim", "rover-operator", "rover-bridge"}) {
     const std::string path = bin_dir + "/" + exe;
     if (access(path.c_str(), X_OK) != 0) {
       std::fprintf(stderr,
@@ -207,6 +212,9 @@ int main(int argc, char** argv) {
   const rover::bench::WheelLatency event_run = MeasureStackLatency(bin_dir, seconds, true);
   std::fprintf(stderr, "stack_bench: the same, loop-bound (--no-event-driven) ...\n");
   const rover::bench::WheelLatency loop_run = MeasureStackLatency(bin_dir, seconds, false);
+  std::fprintf(stderr,
+               "stack_bench: the same over rover-sim (the wire to it, its frames to the state) ...\n");
+  const rover::bench::WheelLatency sim_run = MeasureStackLatency(bin_dir, seconds, true, true);
   // In microseconds for the report.
   const auto us = [](Percentiles p) { return Percentiles{p.p50 * 1e6, p.p99 * 1e6, p.max * 1e6, p.n}; };
   const Percentiles stack = us(event_run.latency_s), loop_bound = us(loop_run.latency_s);
@@ -239,6 +247,18 @@ int main(int argc, char** argv) {
       "%.0f us | %.0f us |\n",
       frame.n, frame.p50, frame.p99, frame.max);
   std::printf("| ratio frame -> state / raw | | %.1f | %.1f | |\n", frame.p50 / raw.p50, frame.p99 / raw.p99);
+  const Percentiles sim_cmd = us(sim_run.latency_s), sim_frame = us(sim_run.frame_to_state_s);
+  std::printf(
+      "| command -> wheel setpoint on the wire to rover-sim (event-driven) | %zu | %.0f us | %.0f us | %.0f "
+      "us |\n",
+      sim_cmd.n, sim_cmd.p50, sim_cmd.p99, sim_cmd.max);
+  std::printf("| ratio / raw | | %.1f | %.1f | |\n", sim_cmd.p50 / raw.p50, sim_cmd.p99 / raw.p99);
+  std::printf(
+      "| rover-sim's sensor frame (received here) -> first rt/rover/state that saw it | %zu | %.0f us | %.0f "
+      "us "
+      "| %.0f us |\n",
+      sim_frame.n, sim_frame.p50, sim_frame.p99, sim_frame.max);
+  std::printf("| ratio / raw | | %.1f | %.1f | |\n", sim_frame.p50 / raw.p50, sim_frame.p99 / raw.p99);
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
               start.n, start.p50 / 1000, start.p99 / 1000, start.max / 1000);
   std::printf(
