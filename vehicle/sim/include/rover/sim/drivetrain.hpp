@@ -13,8 +13,7 @@ namespace rover::sim {
 
 struct DrivetrainOptions {
   /// First-order lag of each motor's speed loop (0 = none): a ~30 Hz speed loop. The
-  /// vehicle does not compensate the lag; slower loops cost it no-slip share
-  /// (docs/BENCHMARKS.md "Closed loop over rover-sim").
+  /// vehicle does not compensate the lag.
   double time_constant_s = 0.005;
   double accel_limit_radps2 = 20.0;  ///< the motors' own |d rate / dt| limit (> 0)
   double rate_limit_radps = 8.0;     ///< |rate| limit (the geometry's wheel_rate_limit_radps)
