@@ -1,4 +1,4 @@
-// End-to-end measurements of the running stack (issue 8 / issue 5 benchmarks),
+// End-to-end measurements of the running stack (docs/BENCHMARKS.md "Whole stack"),
 // side by side in one run:
 //  1. command -> wheel setpoint latency through rover-vehicle (DDS plant: this
 //     process plays the drivers, publishing sensor frames and reading

@@ -19,7 +19,7 @@
 # it, fails. (The body's height alone would not do: with the front and central pods on
 # top the body is already most of the way up.)
 #
-# Wheel commands (issue 15), from the same recording: every recorded rt/rover/state is
+# Wheel commands, from the same recording: every recorded rt/rover/state is
 # joined by its sensor_seq with its rt/rover/sim/truth; no commanded wheel rate may exceed twice the
 # largest no-slip wheel rate of the motion that happened (with a 0.1 rad/s floor, as in
 # the closed-loop harness), and while driving (both states DRIVING or DEGRADED) no wheel

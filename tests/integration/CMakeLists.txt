@@ -59,7 +59,7 @@ rover_stack_test(NAME event_path_integration_test
   LIBS rover::dds rover::test_support
   TIMEOUT 120)
 
-# rt/rover/sim/truth (issue 15): the recorded gamma error (state joined with truth)
+# rt/rover/sim/truth: the recorded gamma error (state joined with truth)
 # against the vehicle's in-process figure; absent with --plant dds.
 rover_stack_test(NAME sim_truth_test
   SOURCES sim_truth_test.cpp

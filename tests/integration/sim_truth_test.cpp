@@ -1,4 +1,4 @@
-// rt/rover/sim/truth end to end (issue 15): the vehicle on the simulated step, on its
+// rt/rover/sim/truth end to end: the vehicle on the simulated step, on its
 // own estimate (joint encoders off), driven forward by a commander while rover-bridge
 // records; the test then joins rt/rover/state with rt/rover/sim/truth in the MCAP file
 // (on seq, checking the stamps agree), scores gamma per pod with the vehicle's own

@@ -41,7 +41,7 @@ rover_cc_benchmark(NAME sim_bench
   SOURCES bench/sim_bench.cpp
   LIBS rover::sim)
 
-# The loop with the kineto-static model (issue 3): the simulator checks the model.
+# The loop with the kineto-static model: the simulator checks the model.
 rover_cc_test(NAME sim_loop_test
   SOURCES test/loop_test.cpp
   LIBS rover::sim rover::model)

@@ -91,7 +91,7 @@ struct LoopRun {
   double uncertain_scale = kUnset;
   /// EstimatorOptions::inertial_velocity.
   bool inertial = EstimatorOptions{}.inertial_velocity;
-  /// The IMU model the simulator had before issue 15 (gravity-only accelerometers,
+  /// The simulator's earlier IMU model (gravity-only accelerometers,
   /// constant biases) and the estimator's gravity-only tilt model: the scenario some
   /// tests' targets were set for. Default: the BMI088 with motion acceleration.
   bool legacy_imu = false;
@@ -538,7 +538,7 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
       const LoopResult r = DriveClosedLoop(run);
       std::printf("%s\n", Describe(run, r).c_str());
       if (r.reached_end) ++reached;
-      // Issue 15's 0.5 deg; measured up to 0.54 on one stairs seed (one of those that
+      // The 0.5 deg target; measured up to 0.54 on one stairs seed (one of those that
       // lose the common rotation, docs/ESTIMATOR.md), asserted with margin.
       EXPECT_LE(r.rms_beta_deg, 0.6) << Describe(run, r);
     }
@@ -804,7 +804,7 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_DegradedSweep) {
 }
 
 // What every course asserts: the wheel acceleration limit holds on every command
-// (12 rad/s^2 x 5 ms) and the joints stay near issue 15's 0.5 deg (measured up to 0.50
+// (12 rad/s^2 x 5 ms) and the joints stay near the 0.5 deg target (measured up to 0.50
 // on the step; asserted with margin, the closed loop being chaotic).
 void ExpectCommon(const CourseSummary& s) {
   EXPECT_LE(s.worst_rate_step_radps,
@@ -812,7 +812,7 @@ void ExpectCommon(const CourseSummary& s) {
   EXPECT_LE(s.worst_alpha_beta_deg, 0.5);
 }
 
-// Issue 15's closed-loop acceptance (docs/ESTIMATOR.md "Inertial velocity", "The
+// The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
 // stairs (measured worst seed 1.51 / 2.12), <= 2 deg on ramp15, flat, side, rough (0.93,
@@ -832,7 +832,7 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.967
   // Calibration: where the error is large the sigma says so (sigma > 5 deg on 85.4 % of
   // the samples with a gamma error > 3 deg, which the terrain trace made rare: 1.7 % of
-  // the samples; on 12.7 % of the others. The sigma before issue 15's calibration work:
+  // the samples; on 12.7 % of the others. The sigma before its calibration:
   // above 5 deg on 99.7 % of the large-error and 99.6 % of the other samples).
   const Calibration& c = s.calibration;
   ASSERT_EQ(kSigmaThresholdsDeg[3], 5.0);

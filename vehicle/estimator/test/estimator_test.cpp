@@ -55,7 +55,7 @@ sim::SimOptions Course(const char* name, std::uint32_t seed) {
   o.course = sim::BuiltinCourse(name).value();
   o.seed = seed;
   o.joint_encoders_enabled = false;
-  // The accuracy targets here (issue 4) are for the IMU model the simulator had then:
+  // The accuracy targets here are for the simulator's earlier IMU model:
   // gravity-only accelerometers, constant biases, these densities. The default since is
   // a BMI088 with the motion acceleration of each IMU's point and drifting biases; the
   // estimator on it is measured in closed loop (estimator_closed_loop_test.cpp) and

@@ -1,4 +1,4 @@
-// Per-cycle costs of the kineto-static model (targets from issue 3 on the 2-core CI
+// Per-cycle costs of the kineto-static model (targets on the 2-core CI
 // machine): full inverse path <= 2 us, planar closed form <= 0.2 us, ellipsoid
 // (traction) <= 10 us; plus the forward model and the numeric null-space B, D.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Closing the loop with the kineto-static model (rover::model, issue 3): the simulator is
+// Closing the loop with the kineto-static model (rover::model): the simulator is
 // its independent check (it shares only the geometry data, not the screw model).
 #include <gtest/gtest.h>
 

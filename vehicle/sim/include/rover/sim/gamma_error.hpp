@@ -1,6 +1,6 @@
 #pragma once
 // The contact-angle (gamma) error of a configuration estimate against the simulator's
-// truth, scored as issue 15's acceptance and the estimator's closed-loop test score
+// truth, scored as the closed-loop targets and the estimator's closed-loop test score
 // it: per pod, the RMS of the wrapped error over the samples where the pod is in
 // contact, except within `exclusion_s` after the pod's true gamma jumped by more than
 // `jump_threshold_rad` between two consecutive samples (a wheel meeting a riser

@@ -1,6 +1,6 @@
 #pragma once
 // Terrain courses as data (docs/TERRAIN.md): a line-oriented text format, a parser that
-// never throws and never crashes, and the built-in courses of issue 4.
+// never throws and never crashes, and the built-in courses.
 //
 // A course is two height profiles along the course axis x: one under the left wheel
 // track and one under the right wheel track (z up, x forward, metres). Everything the
