@@ -175,6 +175,25 @@ CpuReport MeasureCpu(const std::string& bin_dir, double seconds) {
   return report;
 }
 
+// One markdown row per latency [us] and its ratio to the raw one-way of the same run.
+struct LatencyRow {
+  const char* what;
+  const char* ratio_label;
+  Percentiles us;
+};
+void PrintLatencyTable(const Percentiles& raw_us, const std::vector<LatencyRow>& rows) {
+  const auto row = [](const char* what, const Percentiles& p) {
+    std::printf("| %s | %zu | %.0f us | %.0f us | %.0f us |\n", what, p.n, p.p50, p.p99, p.max);
+  };
+  std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
+  row("raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile)", raw_us);
+  for (const LatencyRow& r : rows) {
+    row(r.what, r.us);
+    std::printf("| ratio %s | | %.1f | %.1f | |\n", r.ratio_label, r.us.p50 / raw_us.p50,
+                r.us.p99 / raw_us.p99);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,40 +244,17 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "stack_bench: CPU at nominal rates ...\n");
   const CpuReport cpu = MeasureCpu(bin_dir, seconds);
 
-  std::printf("| measurement | n | p50 | p99 | max |\n|---|---:|---:|---:|---:|\n");
-  std::printf(
-      "| raw Fast DDS ping-pong, one way (BodyTwistCommand, localhost profile) | %zu | %.0f us | %.0f us | "
-      "%.0f us |\n",
-      raw.n, raw.p50, raw.p99, raw.max);
-  std::printf(
-      "| command -> wheel setpoint through rover-vehicle (event-driven, DDS plant) | %zu | %.0f us | %.0f us "
-      "| %.0f us |\n",
-      stack.n, stack.p50, stack.p99, stack.max);
-  std::printf("| ratio event-driven / raw | | %.1f | %.1f | |\n", stack.p50 / raw.p50, stack.p99 / raw.p99);
-  std::printf(
-      "| command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant) | %zu | %.0f us | "
-      "%.0f us | %.0f us |\n",
-      loop_bound.n, loop_bound.p50, loop_bound.p99, loop_bound.max);
-  std::printf("| ratio loop-bound / raw | | %.1f | %.1f | |\n", loop_bound.p50 / raw.p50,
-              loop_bound.p99 / raw.p99);
-  const Percentiles frame = us(event_run.frame_to_state_s);
-  std::printf(
-      "| sensor frame -> first rt/rover/state that saw it (DDS plant, 50 Hz state slots) | %zu | %.0f us | "
-      "%.0f us | %.0f us |\n",
-      frame.n, frame.p50, frame.p99, frame.max);
-  std::printf("| ratio frame -> state / raw | | %.1f | %.1f | |\n", frame.p50 / raw.p50, frame.p99 / raw.p99);
-  const Percentiles sim_cmd = us(sim_run.latency_s), sim_frame = us(sim_run.frame_to_state_s);
-  std::printf(
-      "| command -> wheel setpoint on the wire to rover-sim (event-driven) | %zu | %.0f us | %.0f us | %.0f "
-      "us |\n",
-      sim_cmd.n, sim_cmd.p50, sim_cmd.p99, sim_cmd.max);
-  std::printf("| ratio / raw | | %.1f | %.1f | |\n", sim_cmd.p50 / raw.p50, sim_cmd.p99 / raw.p99);
-  std::printf(
-      "| rover-sim's sensor frame (received here) -> first rt/rover/state that saw it | %zu | %.0f us | %.0f "
-      "us "
-      "| %.0f us |\n",
-      sim_frame.n, sim_frame.p50, sim_frame.p99, sim_frame.max);
-  std::printf("| ratio / raw | | %.1f | %.1f | |\n", sim_frame.p50 / raw.p50, sim_frame.p99 / raw.p99);
+  PrintLatencyTable(
+      raw, {{"command -> wheel setpoint through rover-vehicle (event-driven, DDS plant)",
+             "event-driven / raw", stack},
+            {"command -> wheel setpoint, loop-bound (--no-event-driven, 100 Hz loop, DDS plant)",
+             "loop-bound / raw", loop_bound},
+            {"sensor frame -> first rt/rover/state that saw it (DDS plant, 50 Hz state slots)",
+             "frame -> state / raw", us(event_run.frame_to_state_s)},
+            {"command -> wheel setpoint on the wire to rover-sim (event-driven)", "rover-sim command / raw",
+             us(sim_run.latency_s)},
+            {"rover-sim's sensor frame (received here) -> first rt/rover/state that saw it",
+             "rover-sim frame -> state / raw", us(sim_run.frame_to_state_s)}});
   std::printf("| process start -> first rt/rover/state received | %zu | %.0f ms | %.0f ms | %.0f ms |\n\n",
               start.n, start.p50 / 1000, start.p99 / 1000, start.max / 1000);
   std::printf(
