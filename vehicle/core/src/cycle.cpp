@@ -1,7 +1,6 @@
 #include "rover/vehicle/cycle.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 namespace rover::vehicle {
 
@@ -79,10 +78,8 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<hw::SensorFrame>& fra
       out_.wheel_angle_rad = frame.wheels.angle_rad;
       out_.wheel_stamp_s = frame.stamp_s;
     }
-    const auto& g = frame.body_imu.gyro_radps;
-    out_.body_gyro_valid =
-        frame.body_imu.valid && std::isfinite(g.x()) && std::isfinite(g.y()) && std::isfinite(g.z());
-    if (out_.body_gyro_valid) out_.body_gyro_radps = g;
+    out_.body_gyro_valid = frame.body_imu.valid && frame.body_imu.gyro_radps.allFinite();
+    if (out_.body_gyro_valid) out_.body_gyro_radps = frame.body_imu.gyro_radps;
   }
   if (!frames.empty()) {
     last_frame_ = frames.back();

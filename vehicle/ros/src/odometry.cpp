@@ -27,12 +27,12 @@ void DeadReckoning::Update(const OdometryInput& in) {
   Eigen::Vector3d dp;
   if (in.tilt_valid && std::isfinite(in.body_pitch_rad) && std::isfinite(in.body_roll_rad)) {
     // The estimator's tilt holds where integrating the wheels' pitch rate drifts (a
-    // slipping pod, a riser contact); the heading has no other source than the wheels.
+    // slipping pod, a riser contact).
     const Eigen::Quaterniond q_tilt = Eigen::AngleAxisd(in.body_pitch_rad, Eigen::Vector3d::UnitY()) *
                                       Eigen::AngleAxisd(in.body_roll_rad, Eigen::Vector3d::UnitX());
     // The wheels give the heading's rate, free of a gyro's bias; where the gyro disagrees
-    // (a pod changing slope: the least squares turned the rover by a degree in half a
-    // second on a straight ramp; a skid) the gyro does.
+    // (a pod changing slope turns the six-wheel least squares on a straight path; a
+    // skid) the gyro does.
     double yaw_rate_radps = (q_tilt * w).z();
     if (in.gyro_valid) {
       const double gyro_yaw_rate_radps = (q_tilt * in.gyro_radps).z();

@@ -129,8 +129,8 @@ class VehicleCycle {
   /// limits over the time since this application instead of a whole period.
   const CommandApplication& ApplyNow();
 
-  /// Loop thread, with the command lock held, after Observe: the estimate ApplyNow
-  /// uses (Compute shares the one it used as well).
+  /// With the command lock held, for a caller that observes after Compute (the loop
+  /// observes first, and Compute shares the estimate it used): the estimate ApplyNow uses.
   void ShareEstimate() { shared_estimate_ = out_.estimate; }
 
  private:
