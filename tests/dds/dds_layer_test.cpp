@@ -34,7 +34,7 @@ TEST(DdsTwoProcess, DeliversOrderedSamplesOverTheDefaultProfile) {
   std::vector<uint64_t> seqs;
   topics::TopicSpec spec{"rt/test/ordered",
                          topics::kRoverCmd.type_name,
-                         {topics::Reliability::kReliable, topics::Durability::kVolatile, kCount, 0}};
+                         {topics::Reliability::kReliable, topics::Durability::kTransientLocal, kCount, 0}};
   auto reader_created = dds::Reader<msg::BodyTwistCommandPubSubType>::Create(
       *participant, spec, [&](const msg::BodyTwistCommand& cmd, const dds::SampleMeta& meta) {
         EXPECT_GT(meta.reception_timestamp_ns, 0);

@@ -1,6 +1,9 @@
 // A second OS process for the DDS layer tests: publishes N ordered commands on a
 // test topic over the default (localhost) profile, then waits for the reader to
-// acknowledge them all before it exits.
+// acknowledge them all before it exits. The topic is transient-local: discovery
+// is not symmetric, so the writer can match the reader before the reader has
+// matched the writer, and a volatile reader never asks for what was written in
+// that window.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -36,7 +39,7 @@ int main(int argc, char** argv) {
   rover::topics::TopicSpec spec{
       "",
       rover::topics::kRoverCmd.type_name,
-      {rover::topics::Reliability::kReliable, rover::topics::Durability::kVolatile, count, 0.0}};
+      {rover::topics::Reliability::kReliable, rover::topics::Durability::kTransientLocal, count, 0.0}};
   spec.name = topic;
   auto writer_created =
       rover::dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(*participant, spec);
@@ -64,7 +67,11 @@ int main(int argc, char** argv) {
     }
   }
   // Reliable delivery: wait until every sample is acknowledged before leaving.
-  writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+  if (writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(20, 0)) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    ROVER_LOG_ERROR("the reader did not acknowledge all {} samples within 20 s", count);
+    return 5;
+  }
   ROVER_LOG_INFO("published {} samples", count);
   return 0;
 }
