@@ -64,6 +64,9 @@ class Filler {
     s.valid(true);
     V(s.gyro_radps());
     V(s.accel_mps2());
+    s.integrals_valid(true);
+    V(s.gyro_integral_rad());
+    V(s.accel_integral_mps());
   }
   void PodGeom(rover::msg::PodGeometry& g) {
     V(g.pivot_b_m());

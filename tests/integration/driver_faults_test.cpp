@@ -93,6 +93,8 @@ TEST_F(DriverFaults, JitterDropsDuplicatesAndReorderingAreCountedAndTheRoverDriv
   EXPECT_GE(run_.score.travelled_m(), 1.0);
   EXPECT_GT(s.Counter("plant_frames_rejected_old_seq"), 10u);  // duplicates and late frames
   EXPECT_GT(s.Counter("plant_frames_missed"), 5u);             // drops
+  // Every frame after a gap takes its IMU increments from rover-sim's integrals.
+  EXPECT_GT(s.Counter("plant_frames_gaps_bridged"), 5u);
   EXPECT_EQ(s.Counter("plant_frames_rejected_nonfinite"), 0u);
   EXPECT_EQ(s.Counter("plant_frames_clock_steps"), 0u);
   EXPECT_EQ(run_.score.nan_wheel_commands, 0u);

@@ -25,6 +25,7 @@ class StandInHardware final : public HardwareInterface {
   WheelRates commanded_radps_{};
   WheelRates angle_rad_{};
   int64_t last_read_ns_ = 0;  // monotonic; 0 before the first Read
+  double elapsed_s_ = 0.0;    // since the first Read (the IMU integrals' time)
 };
 
 }  // namespace rover::driver

@@ -152,5 +152,95 @@ TEST(FrameGate, ARestartedDriverIsTakenAnewAfterARunOfFrames) {
   EXPECT_EQ(gate.counters().rejected_old_seq, static_cast<uint64_t>(run - 1));
 }
 
+// A driver's IMU stream as rover-sim's: each sample is its period's mean and the running
+// integrals sum them. Frame 4 carries an impact (a large acceleration for one period).
+struct ImuStream {
+  Eigen::Vector3d gyro_integral = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_integral = Eigen::Vector3d::Zero();
+  hw::SensorFrame Next(uint64_t seq) {
+    hw::SensorFrame f = Frame(seq, kT0S + static_cast<double>(seq) * kPeriodS);
+    const Eigen::Vector3d gyro{0.0, 0.01 * static_cast<double>(seq), 0.0};
+    const Eigen::Vector3d accel{seq == 4 ? 60.0 : 0.1 * static_cast<double>(seq), 0.0, 9.81};
+    gyro_integral += kPeriodS * gyro;
+    accel_integral += kPeriodS * accel;
+    for (auto* imu : {&f.body_imu, &f.front_imu, &f.rear_imu}) {
+      imu->gyro_radps = gyro;
+      imu->accel_mps2 = accel;
+      imu->integrals_valid = true;
+      imu->gyro_integral_rad = gyro_integral;
+      imu->accel_integral_mps = accel_integral;
+    }
+    return f;
+  }
+};
+
+TEST(FrameGate, AfterLostFramesTheImuRatesAreTheMeanOverTheGapFromTheIntegrals) {
+  FrameGate gate;
+  ImuStream stream;
+  for (uint64_t k = 1; k <= 3; ++k) {
+    hw::SensorFrame f = stream.Next(k);
+    ASSERT_EQ(gate.Admit(&f), FrameVerdict::kAccepted);
+    EXPECT_EQ(f.body_imu.accel_mps2.x(), 0.1 * static_cast<double>(k)) << "no gap: the sample as sent";
+  }
+  (void)stream.Next(4);  // lost on the way, with the impact
+  hw::SensorFrame f5 = stream.Next(5);
+  ASSERT_EQ(gate.Admit(&f5), FrameVerdict::kAccepted);
+  EXPECT_NEAR(f5.dt_s, 2.0 * kPeriodS, 1e-6);
+  // The velocity increment over the gap is the impact's plus frame 5's: the estimator's
+  // accel * dt gets exactly that, not frame 5's sample over two periods.
+  for (const auto* imu : {&f5.body_imu, &f5.front_imu, &f5.rear_imu}) {
+    EXPECT_NEAR(imu->accel_mps2.x() * f5.dt_s, kPeriodS * (60.0 + 0.5), 1e-6);
+    // dt from epoch-scale stamps resolves ~0.24 us: the mean is good to ~1e-4 relative.
+    EXPECT_NEAR(imu->accel_mps2.z(), 9.81, 1e-3);
+    EXPECT_NEAR(imu->gyro_radps.y() * f5.dt_s, kPeriodS * (0.04 + 0.05), 1e-9);
+  }
+  EXPECT_EQ(gate.counters().gaps_bridged, 1u);
+  EXPECT_EQ(gate.counters().missed, 1u);
+}
+
+TEST(FrameGate, WithoutIntegralsOrAfterADropoutTheSampleAfterAGapIsKept) {
+  ImuStream stream;
+  FrameGate without;
+  FrameGate dropout;
+  for (uint64_t k = 1; k <= 3; ++k) {
+    hw::SensorFrame f = stream.Next(k);
+    hw::SensorFrame plain = f;
+    for (auto* imu : {&plain.body_imu, &plain.front_imu, &plain.rear_imu}) imu->integrals_valid = false;
+    if (k == 3) {
+      // The body IMU dropped out in the last frame before the gap: nothing to difference.
+      f.body_imu.valid = false;
+      f.body_imu.integrals_valid = false;
+    }
+    ASSERT_EQ(without.Admit(&plain), FrameVerdict::kAccepted);
+    ASSERT_EQ(dropout.Admit(&f), FrameVerdict::kAccepted);
+  }
+  (void)stream.Next(4);
+  hw::SensorFrame f5 = stream.Next(5);
+  hw::SensorFrame plain5 = f5;
+  for (auto* imu : {&plain5.body_imu, &plain5.front_imu, &plain5.rear_imu}) imu->integrals_valid = false;
+  ASSERT_EQ(without.Admit(&plain5), FrameVerdict::kAccepted);
+  ASSERT_EQ(dropout.Admit(&f5), FrameVerdict::kAccepted);
+  EXPECT_EQ(plain5.body_imu.accel_mps2.x(), 0.5);
+  EXPECT_EQ(without.counters().gaps_bridged, 0u);
+  EXPECT_EQ(f5.body_imu.accel_mps2.x(), 0.5) << "the body IMU has no integrals before the gap";
+  EXPECT_NEAR(f5.front_imu.accel_mps2.x() * f5.dt_s, kPeriodS * 60.5, 1e-6) << "the pods' still do";
+  EXPECT_EQ(dropout.counters().gaps_bridged, 1u);
+}
+
+TEST(FrameGate, IntegralsThatGiveAnImpossibleMeanOverTheGapAreIgnored) {
+  FrameGate gate;
+  ImuStream stream;
+  hw::SensorFrame f1 = stream.Next(1);
+  ASSERT_EQ(gate.Admit(&f1), FrameVerdict::kAccepted);
+  (void)stream.Next(2);  // lost on the way
+  hw::SensorFrame f3 = stream.Next(3);
+  // A driver that reset its sums without restarting its seq: -1 km/s over 5 ms.
+  f3.body_imu.accel_integral_mps.x() -= 1000.0;
+  ASSERT_EQ(gate.Admit(&f3), FrameVerdict::kAccepted);
+  EXPECT_DOUBLE_EQ(f3.body_imu.accel_mps2.x(), 0.3) << "the sample as sent";
+  EXPECT_NEAR(f3.front_imu.accel_mps2.x() * f3.dt_s, kPeriodS * (0.2 + 0.3), 1e-6) << "the pods' are sums";
+  EXPECT_TRUE(f3.body_imu.accel_mps2.allFinite());
+}
+
 }  // namespace
 }  // namespace rover::vehicle

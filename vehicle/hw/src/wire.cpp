@@ -5,21 +5,31 @@
 namespace rover::hw {
 namespace {
 
+void ToWire(const Eigen::Vector3d& v, msg::Vector3* out) {
+  out->x(v.x());
+  out->y(v.y());
+  out->z(v.z());
+}
+
+Eigen::Vector3d FromWire(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
 void ToWire(const ImuSample& s, msg::ImuSample* out) {
   out->valid(s.valid);
-  out->gyro_radps().x(s.gyro_radps.x());
-  out->gyro_radps().y(s.gyro_radps.y());
-  out->gyro_radps().z(s.gyro_radps.z());
-  out->accel_mps2().x(s.accel_mps2.x());
-  out->accel_mps2().y(s.accel_mps2.y());
-  out->accel_mps2().z(s.accel_mps2.z());
+  ToWire(s.gyro_radps, &out->gyro_radps());
+  ToWire(s.accel_mps2, &out->accel_mps2());
+  out->integrals_valid(s.integrals_valid);
+  ToWire(s.gyro_integral_rad, &out->gyro_integral_rad());
+  ToWire(s.accel_integral_mps, &out->accel_integral_mps());
 }
 
 ImuSample FromWire(const msg::ImuSample& s) {
   ImuSample out;
   out.valid = s.valid();
-  out.gyro_radps = {s.gyro_radps().x(), s.gyro_radps().y(), s.gyro_radps().z()};
-  out.accel_mps2 = {s.accel_mps2().x(), s.accel_mps2().y(), s.accel_mps2().z()};
+  out.gyro_radps = FromWire(s.gyro_radps());
+  out.accel_mps2 = FromWire(s.accel_mps2());
+  out.integrals_valid = s.integrals_valid();
+  out.gyro_integral_rad = FromWire(s.gyro_integral_rad());
+  out.accel_integral_mps = FromWire(s.accel_integral_mps());
   return out;
 }
 

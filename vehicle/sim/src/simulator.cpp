@@ -488,10 +488,15 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     if (s.valid) {
       s.gyro_radps = w + gyro_bias_[k] + ng;
       s.accel_mps2 = R_now.transpose() * (a_W + g_W) + accel_bias_[k] + na;
+      // Each sample is its step's mean (the increments over the step, divided by it),
+      // so the running sums are exact increments between any two frames.
+      s.gyro_integral_rad += dt_s * s.gyro_radps;
+      s.accel_integral_mps += dt_s * s.accel_mps2;
     } else {
       s.gyro_radps.setZero();
       s.accel_mps2.setZero();
     }
+    s.integrals_valid = s.valid;
   }
   const double quantum = kTwoPi / options_.wheel_encoder_counts_per_rev;
   frame_.wheels.valid = !Dropped(SensorId::kWheelEncoders);

@@ -3,7 +3,12 @@
 // vehicle does with each fault"), before anything reaches the estimator: finite values
 // in every device marked valid, a seq above the last accepted one, and a plausible time
 // step. It gives each accepted frame its dt_s from the frames' own stamps, and counts
-// every frame it rejects, by reason. Pure: no DDS, no clock, no allocation.
+// every frame it rejects, by reason. After frames lost on the way it gives the next
+// frame's IMU samples the mean rates over the whole gap, from the drivers' running
+// integrals (hw::ImuSample): a sample stands only for its own period, and an impact in
+// a lost frame would otherwise be lost with it (or, in the frame after the gap,
+// counted over the gap). Pure: no DDS, no clock, no allocation.
+#include <array>
 #include <cstdint>
 
 #include "rover/hw/sensor_frame.hpp"
@@ -37,6 +42,7 @@ struct FrameGateCounters {
   uint64_t clock_steps = 0;         ///< stamps that jumped: dt from the seq gap instead
   uint64_t gaps_clamped = 0;        ///< dt longer than max_dt_s, handed over as max_dt_s
   uint64_t restarts = 0;            ///< driver restarts (seq started over)
+  uint64_t gaps_bridged = 0;        ///< frames after a gap whose IMU rates came from the integrals
 };
 
 enum class FrameVerdict { kAccepted, kNonFinite, kOldSeq };
@@ -54,10 +60,22 @@ class FrameGate {
 
  private:
   [[nodiscard]] static bool Finite(const hw::SensorFrame& frame);
-  [[nodiscard]] double StepFor(const hw::SensorFrame& frame);
+  /// The frame's dt_s; `from_stamps` says whether its stamps gave it (no clock step,
+  /// not clamped), so that the integrals' change over it is the gap's increment.
+  [[nodiscard]] double StepFor(const hw::SensorFrame& frame, bool* from_stamps);
+  /// Replaces the IMU samples of a frame after a gap by the mean rates over it.
+  void BridgeGap(hw::SensorFrame* frame);
+  void KeepIntegrals(const hw::SensorFrame& frame);
+
+  struct Integrals {
+    bool valid = false;
+    Eigen::Vector3d gyro_rad = Eigen::Vector3d::Zero();
+    Eigen::Vector3d accel_mps = Eigen::Vector3d::Zero();
+  };
 
   FrameGateOptions options_;
   FrameGateCounters counters_;
+  std::array<Integrals, 3> last_integrals_{};  ///< [body, front, rear] of the last accepted frame
   bool has_last_ = false;
   uint64_t last_seq_ = 0;
   double last_stamp_s_ = 0.0;

@@ -14,6 +14,14 @@ struct ImuSample {
   bool valid = false;                                    ///< false during a dropout
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  ///< angular velocity of the frame in W
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  ///< specific force (+g up at rest)
+  /// Running sums of gyro_radps * dt and accel_mps2 * dt over every sample the driver
+  /// read, in this IMU's frame (as WheelEncoderSample::angle_rad is to rate_radps): the
+  /// change between two frames is the angle and velocity increment between them, also
+  /// across frames lost on the way (vehicle::FrameGate uses them there). A dropout
+  /// (valid false) clears integrals_valid for that frame: the driver read nothing.
+  bool integrals_valid = false;
+  Eigen::Vector3d gyro_integral_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_integral_mps = Eigen::Vector3d::Zero();
 };
 
 /// Six wheel encoders, in the wheel order of rover/model/geometry.hpp
