@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sim_extra;
   std::vector<std::string> vehicle_extra;
   std::vector<std::string> only;
+  bool record_plant = false;
   app.add_option("--bin-dir", bin_dir, "where rover-vehicle, rover-sim, rover-bridge and test_commander are");
   app.add_option("--out-dir", out_dir, "recordings and logs");
   app.add_option("--course", courses, "courses (default: all six)");
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--sim-arg", sim_extra, "an extra rover-sim argument for every rover-sim run (repeat)");
   app.add_option("--vehicle-arg", vehicle_extra, "an extra rover-vehicle argument for every run (repeat)");
   app.add_option("--plant", only, "only these plants: sim, dds, dds-jitter (default: all three)");
+  app.add_flag("--record-plant", record_plant,
+               "also record rt/rover/sensors, rt/rover/wheel_cmd and the diagnostics (to replay a run)");
   CLI11_PARSE(app, argc, argv);
   const rover::testing::LiveBinaries binaries{bin_dir + "/rover-vehicle", bin_dir + "/rover-sim",
                                               bin_dir + "/rover-bridge", bin_dir + "/test_commander"};
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
         o.timeout_s = 40.0;
         o.domain = rover::testing::FreshDomainId();
         o.out_dir = out_dir;
+        o.record_plant = record_plant;
         std::fprintf(stderr, "closed_loop_dds: %s seed %u, %s ...\n", course.c_str(), seed, variants[v].name);
         const LiveRunResult r = rover::testing::RunClosedLoop(binaries, o);
         if (!r.ok) {

@@ -17,6 +17,15 @@ target_link_libraries(rover_live_run PUBLIC rover_test_support rover::sim rover:
   fmt::fmt)
 rover_target_warnings(rover_live_run)
 
+# A recorded closed-loop run's sensor frames through the vehicle's frame gate and
+# estimator, offline, scored like the run (support/estimator_replay.cpp).
+add_executable(rover_estimator_replay support/estimator_replay.cpp)
+target_link_libraries(rover_estimator_replay PRIVATE rover::live_run rover::vehicle_core rover::hw_wire
+  rover::topics CLI11::CLI11)
+set_target_properties(rover_estimator_replay PROPERTIES OUTPUT_NAME estimator_replay
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+rover_target_warnings(rover_estimator_replay)
+
 # Gives a non-C++ test (a CMake script) its domain id from FreshDomainId().
 add_executable(rover_with_fresh_domain support/with_fresh_domain.cpp)
 target_link_libraries(rover_with_fresh_domain PRIVATE rover_test_support)

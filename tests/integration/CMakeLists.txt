@@ -100,4 +100,4 @@ rover_stack_test(NAME closed_loop_dds_test
   LIBS rover::live_run
   TIMEOUT 300
   LABEL slow
-  USES rover_sim_app rover_bridge rover_test_commander)
+  USES rover_sim_app rover_bridge rover_test_commander rover_estimator_replay)

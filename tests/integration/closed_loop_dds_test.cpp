@@ -48,6 +48,33 @@ class ClosedLoopOverDds : public ::testing::Test {
         << r.score.last_state_seq;
     EXPECT_EQ(r.score.nan_wheel_commands, 0u);
   }
+  // estimator_replay on the run's recording: the frames the vehicle got, through the
+  // vehicle's own gate and estimator offline, give the run's own gamma score (the
+  // recorder and the vehicle each receive every frame on loopback).
+  void ExpectTheReplayReproducesTheRun(const LiveRunResult& r) {
+    const std::string out = (out_ / "replay.txt").string();
+    ProcessOptions options;
+    options.log_path = out;
+    auto replay = Process::Start({ROVER_ESTIMATOR_REPLAY_BIN, r.recording, "--config",
+                                  std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml"},
+                                 options);
+    ASSERT_TRUE(replay);
+    const auto code = replay->Wait(std::chrono::seconds(60));
+    ASSERT_TRUE(code.has_value() && *code == 0) << replay->LogTail();
+    const std::string text = ReadFile(out);
+    double replayed[3] = {0, 0, 0}, recorded[3] = {0, 0, 0};
+    const auto at = text.find("replayed ");
+    ASSERT_NE(at, std::string::npos) << text;
+    ASSERT_EQ(std::sscanf(text.c_str() + at,
+                          "replayed %lf / %lf / %lf (max %*f / %*f / %*f), recorded %lf / %lf / %lf",
+                          &replayed[0], &replayed[1], &replayed[2], &recorded[0], &recorded[1], &recorded[2]),
+              6)
+        << text;
+    for (std::size_t j = 0; j < 3; ++j) {
+      EXPECT_NEAR(recorded[j], r.score.gamma.rms_deg[j], 0.005) << "pod " << j << ": the run's own score";
+      EXPECT_NEAR(replayed[j], recorded[j], 0.2) << "pod " << j << "\n" << text;
+    }
+  }
   fs::path out_;
 };
 
@@ -59,6 +86,7 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
   o.plant = "sim";
   const LiveRunResult in_process = Run(o);
   o.plant = "dds";
+  o.record_plant = true;  // for the replay below
   const LiveRunResult over_dds = Run(o);
   ExpectComplete(in_process);
   ExpectComplete(over_dds);
@@ -76,6 +104,7 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
   }
   // The plant's counters: every frame the vehicle took came through the gate.
   EXPECT_NE(over_dds.vehicle_log.find("plant dds"), std::string::npos);
+  ExpectTheReplayReproducesTheRun(over_dds);
 }
 
 class PoseOverRoverSim : public ClosedLoopOverDds, public ::testing::WithParamInterface<const char*> {};

@@ -1,12 +1,10 @@
 #include "run_score.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <map>
 
 #include "rover/common/units.hpp"
@@ -16,15 +14,6 @@
 
 namespace rover::testing {
 namespace {
-
-template <class PubSubT>
-bool Decode(const mcap::MessageView& m, typename PubSubT::type* out) {
-  PubSubT support;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.message.data_size));
-  std::memcpy(payload.data, m.message.data, m.message.data_size);
-  payload.length = static_cast<uint32_t>(m.message.data_size);
-  return support.deserialize(&payload, out);
-}
 
 Eigen::Vector3d P(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 double Pitch(const msg::Quaternion& q) {  // + nose down
@@ -61,14 +50,14 @@ bool Read(const std::string& path, const std::string& vehicle_id, Streams* strea
   const Status read = reader.ReadMessages(options, [&](const mcap::MessageView& m) {
     if (m.channel.topic == topics::kState.name) {
       msg::VehicleState s;
-      if (!Decode<msg::VehicleStatePubSubType>(m, &s)) {
+      if (!DecodeCdr<msg::VehicleStatePubSubType>(m, &s)) {
         ++score->undecodable;
       } else if (s.vehicle_id() == vehicle_id && s.sensor_seq() != 0) {
         streams->states.emplace(s.sensor_seq(), s);
       }
     } else {
       msg::SimTruth t;
-      if (!Decode<msg::SimTruthPubSubType>(m, &t)) {
+      if (!DecodeCdr<msg::SimTruthPubSubType>(m, &t)) {
         ++score->undecodable;
       } else if (t.vehicle_id() == vehicle_id) {
         streams->truths[t.seq()] = t;
@@ -201,12 +190,12 @@ PlantStream ReadPlantStream(const std::string& mcap_path) {
     const auto t = static_cast<int64_t>(m.message.log_time);
     if (m.channel.topic == topics::kWheelCmd.name) {
       msg::WheelCommand w;
-      if (Decode<msg::WheelCommandPubSubType>(m, &w)) {
+      if (DecodeCdr<msg::WheelCommandPubSubType>(m, &w)) {
         stream.setpoints.push_back({t, w.enable(), w.wheel_rate_radps()});
       }
     } else if (m.channel.topic == topics::kSensors.name) {
       msg::SensorFrame f;
-      if (Decode<msg::SensorFramePubSubType>(m, &f)) {
+      if (DecodeCdr<msg::SensorFramePubSubType>(m, &f)) {
         bool finite = true;
         for (const msg::ImuSample* imu : {&f.imu_body(), &f.imu_front(), &f.imu_rear()}) {
           for (const msg::Vector3* v : {&imu->gyro_radps(), &imu->accel_mps2()}) {
@@ -217,7 +206,7 @@ PlantStream ReadPlantStream(const std::string& mcap_path) {
       }
     } else {
       msg::Diagnostics d;
-      if (Decode<msg::DiagnosticsPubSubType>(m, &d)) {
+      if (DecodeCdr<msg::DiagnosticsPubSubType>(m, &d)) {
         stream.last_diagnostics.clear();
         for (const auto& kv : d.values()) stream.last_diagnostics.emplace_back(kv.key(), kv.value());
       }

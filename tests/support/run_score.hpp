@@ -8,15 +8,36 @@
 // states after the drive apart (the stop and the standing rover); the distance covered
 // on the course and the vehicle's pose (its odometry) against the true pose. The one
 // scorer of the live-stack tests and benchmarks.
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "rover/mcap/reader.hpp"
 #include "rover/sim/gamma_error.hpp"
 
 namespace rover::testing {
+
+/// One recorded message decoded as its IDL type (`PubSubT` from rover_msgsPubSubTypes.h);
+/// false for bytes that are not one (the generated code throws on some, e.g. a file
+/// recorded with an older version of the type).
+template <class PubSubT>
+bool DecodeCdr(const mcap::MessageView& m, typename PubSubT::type* out) {
+  PubSubT support;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.message.data_size));
+  std::memcpy(payload.data, m.message.data, m.message.data_size);
+  payload.length = static_cast<uint32_t>(m.message.data_size);
+  try {
+    return support.deserialize(&payload, out);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
+}
 
 struct RunScore {
   std::size_t states = 0;                            ///< recorded states (one per frame they name)
