@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
         o.distance_m = Distance(course);
         o.timeout_s = 40.0;
         o.domain = rover::testing::FreshDomainId();
-        o.out_dir = out_dir;
+        o.out_dir = out_dir + "/" + keys[v];  // one folder per plant: the recordings' names are the same
         o.record_plant = record_plant;
         std::fprintf(stderr, "closed_loop_dds: %s seed %u, %s ...\n", course.c_str(), seed, variants[v].name);
         const LiveRunResult r = rover::testing::RunClosedLoop(binaries, o);

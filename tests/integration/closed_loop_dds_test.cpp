@@ -48,9 +48,10 @@ class ClosedLoopOverDds : public ::testing::Test {
         << r.score.last_state_seq;
     EXPECT_EQ(r.score.nan_wheel_commands, 0u);
   }
-  // estimator_replay on the run's recording: the frames the vehicle got, through the
-  // vehicle's own gate and estimator offline, give the run's own gamma score (the
-  // recorder and the vehicle each receive every frame on loopback).
+  // estimator_replay on the run's recording: the frames the vehicle got, from where its
+  // stream started, through the vehicle's own gate and estimator offline, give the run's
+  // own gamma score, when the vehicle and the recorder each got every frame (both miss
+  // none on loopback, but for a loaded machine).
   void ExpectTheReplayReproducesTheRun(const LiveRunResult& r) {
     const std::string out = (out_ / "replay.txt").string();
     ProcessOptions options;
@@ -62,18 +63,33 @@ class ClosedLoopOverDds : public ::testing::Test {
     const auto code = replay->Wait(std::chrono::seconds(60));
     ASSERT_TRUE(code.has_value() && *code == 0) << replay->LogTail();
     const std::string text = ReadFile(out);
+    unsigned long long vehicle_missed = 0, replay_missed = 0;
     double replayed[3] = {0, 0, 0}, recorded[3] = {0, 0, 0};
-    const auto at = text.find("replayed ");
-    ASSERT_NE(at, std::string::npos) << text;
-    ASSERT_EQ(std::sscanf(text.c_str() + at,
+    const auto gate_at = text.find("missed ");
+    const auto frames_at = text.find("frames ");
+    const auto gamma_at = text.find("replayed ");
+    ASSERT_TRUE(gate_at != std::string::npos && frames_at != std::string::npos &&
+                gamma_at != std::string::npos)
+        << text;
+    ASSERT_EQ(std::sscanf(text.c_str() + gate_at, "missed %llu", &vehicle_missed), 1) << text;
+    ASSERT_EQ(std::sscanf(text.c_str() + frames_at, "frames %*u: accepted %*u, missed %llu", &replay_missed),
+              1)
+        << text;
+    ASSERT_EQ(std::sscanf(text.c_str() + gamma_at,
                           "replayed %lf / %lf / %lf (max %*f / %*f / %*f), recorded %lf / %lf / %lf",
                           &replayed[0], &replayed[1], &replayed[2], &recorded[0], &recorded[1], &recorded[2]),
               6)
         << text;
     for (std::size_t j = 0; j < 3; ++j) {
       EXPECT_NEAR(recorded[j], r.score.gamma.rms_deg[j], 0.005) << "pod " << j << ": the run's own score";
-      EXPECT_NEAR(replayed[j], recorded[j], 0.2) << "pod " << j << "\n" << text;
     }
+    if (vehicle_missed != replay_missed) {
+      std::printf("the vehicle missed %llu frames, the recorder %llu: the replay is another run\n%s",
+                  vehicle_missed, replay_missed, text.c_str());
+      return;
+    }
+    for (std::size_t j = 0; j < 3; ++j)
+      EXPECT_NEAR(replayed[j], recorded[j], 0.015) << "pod " << j << "\n" << text;
   }
   fs::path out_;
 };

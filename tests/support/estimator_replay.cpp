@@ -8,6 +8,7 @@
 // in the recording (bench/closed_loop_dds --record-plant records them).
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -32,8 +33,12 @@ using namespace rover;
 struct Recording {
   std::vector<msg::SensorFrame> frames;      ///< by receive time
   std::map<uint64_t, msg::SimTruth> truths;  ///< by seq
-  std::map<uint64_t, bool> driving_by_seq;   ///< the recorded states' mode, by sensor_seq
-  std::size_t undecodable = 0;               ///< messages that are not their topic's type
+  struct State {
+    bool driving = false;
+    std::array<double, 3> gamma_rad{};  ///< [front, central, rear] as the vehicle published it
+  };
+  std::map<uint64_t, State> states;  ///< the recorded states, by sensor_seq (the first of each)
+  std::size_t undecodable = 0;       ///< messages that are not their topic's type
 };
 
 bool Read(const std::string& path, const std::string& vehicle_id, Recording* r) {
@@ -62,8 +67,10 @@ bool Read(const std::string& path, const std::string& vehicle_id, Recording* r) 
     } else {
       msg::VehicleState s;
       if (testing::DecodeCdr<msg::VehicleStatePubSubType>(m, &s) && s.vehicle_id() == vehicle_id) {
-        r->driving_by_seq.emplace(s.sensor_seq(),
-                                  s.mode() == msg::MODE_DRIVING || s.mode() == msg::MODE_DEGRADED);
+        const bool driving = s.mode() == msg::MODE_DRIVING || s.mode() == msg::MODE_DEGRADED;
+        r->states.emplace(
+            s.sensor_seq(),
+            Recording::State{driving, {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()}});
       }
     }
     return true;
@@ -89,20 +96,29 @@ struct TraceWindow {
   double to_s = -1.0;  ///< empty by default
 };
 
-void PrintTrace(const msg::SimTruth& t, const hw::SensorFrame& frame,
-                const vehicle::ConfigurationEstimate& e) {
-  std::printf(
-      "t %.3f seq %llu dt %.4f x %.3f  truth %7.2f %7.2f %7.2f  estimate %7.2f %7.2f %7.2f  v_O_H %.3f %.3f"
-      "  slipping %d%d%d\n",
-      t.sim_time_s(), static_cast<unsigned long long>(frame.seq), frame.dt_s, t.course_x_m(),
-      RadToDeg(t.front().gamma_rad()), RadToDeg(t.gamma0_rad()), RadToDeg(t.rear().gamma_rad()),
-      RadToDeg(e.front.gamma_rad), RadToDeg(e.config.gamma0_rad), RadToDeg(e.rear.gamma_rad), e.v_O_H_mps[0],
-      e.v_O_H_mps[1], static_cast<int>(e.slipping[1]), static_cast<int>(e.slipping[0]),
-      static_cast<int>(e.slipping[2]));
+// One frame: the truth, the replayed estimate, and what the vehicle published for this
+// frame if a state names it ("-" otherwise), gamma [deg] front / central / rear.
+void PrintTrace(const msg::SimTruth& t, const hw::SensorFrame& frame, const vehicle::ConfigurationEstimate& e,
+                const Recording::State* recorded) {
+  std::printf("t %.3f seq %llu dt %.4f x %.3f  truth %7.2f %7.2f %7.2f  replayed %7.2f %7.2f %7.2f",
+              t.sim_time_s(), static_cast<unsigned long long>(frame.seq), frame.dt_s, t.course_x_m(),
+              RadToDeg(t.front().gamma_rad()), RadToDeg(t.gamma0_rad()), RadToDeg(t.rear().gamma_rad()),
+              RadToDeg(e.front.gamma_rad), RadToDeg(e.config.gamma0_rad), RadToDeg(e.rear.gamma_rad));
+  if (recorded != nullptr) {
+    std::printf("  recorded %7.2f %7.2f %7.2f", RadToDeg(recorded->gamma_rad[0]),
+                RadToDeg(recorded->gamma_rad[1]), RadToDeg(recorded->gamma_rad[2]));
+  } else {
+    std::printf("  recorded -");
+  }
+  std::printf("  v_O_H %.3f %.3f  slipping %d%d%d\n", e.v_O_H_mps[0], e.v_O_H_mps[1],
+              static_cast<int>(e.slipping[1]), static_cast<int>(e.slipping[0]),
+              static_cast<int>(e.slipping[2]));
 }
 
-// Gate, estimator and score over every frame, in the order the recorder got them.
-sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& config,
+// Gate, estimator and score over every frame from `first_seq` on (where the vehicle's
+// stream started: the estimator's state depends on where it started), in the order the
+// recorder got them.
+sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& config, uint64_t first_seq,
                               const TraceWindow& trace, vehicle::FrameGateCounters* gate_counters) {
   vehicle::FrameGateOptions gate_options;
   gate_options.nominal_period_s = 1.0 / config.frame_rate_hz;
@@ -111,6 +127,7 @@ sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& 
   sim::GammaErrorAccumulator acc;
   double last_time_s = -1.0;
   for (const msg::SensorFrame& wire : r.frames) {
+    if (wire.seq() < first_seq) continue;
     hw::SensorFrame frame = hw::FromWire(wire);
     if (gate.Admit(&frame) != vehicle::FrameVerdict::kAccepted) continue;
     estimator->Update(frame);
@@ -118,10 +135,11 @@ sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& 
     if (truth == r.truths.end()) continue;
     const msg::SimTruth& t = truth->second;
     const vehicle::ConfigurationEstimate& e = estimator->Estimate();
-    if (t.sim_time_s() >= trace.from_s && t.sim_time_s() <= trace.to_s) PrintTrace(t, frame, e);
+    const auto state = r.states.find(frame.seq);
+    const Recording::State* recorded = state == r.states.end() ? nullptr : &state->second;
+    if (t.sim_time_s() >= trace.from_s && t.sim_time_s() <= trace.to_s) PrintTrace(t, frame, e, recorded);
     // The run's own score takes the states the vehicle published while driving, once each.
-    const auto state = r.driving_by_seq.find(frame.seq);
-    if (state == r.driving_by_seq.end() || !state->second || !(t.sim_time_s() > last_time_s)) continue;
+    if (recorded == nullptr || !recorded->driving || !(t.sim_time_s() > last_time_s)) continue;
     last_time_s = t.sim_time_s();
     acc.Add(t.sim_time_s(), {t.front().gamma_rad(), t.gamma0_rad(), t.rear().gamma_rad()},
             {e.front.gamma_rad, e.config.gamma0_rad, e.rear.gamma_rad},
@@ -160,8 +178,20 @@ int main(int argc, char** argv) {
   }
   Recording r;
   if (!Read(recording, vehicle_id, &r)) return 1;
+  // The vehicle's own gate, from its last diagnostics: where its stream started, and what
+  // it missed (a frame the recorder got and the vehicle did not makes the replay another
+  // run than the recorded one).
+  const testing::PlantStream plant = testing::ReadPlantStream(recording);
+  const uint64_t first_seq = plant.Counter("plant_frames_first_seq");
+  std::printf(
+      "the vehicle's gate (its last diagnostics): first seq %llu, accepted %llu, missed %llu, overflowed "
+      "%llu\n",
+      static_cast<unsigned long long>(first_seq),
+      static_cast<unsigned long long>(plant.Counter("plant_frames_accepted")),
+      static_cast<unsigned long long>(plant.Counter("plant_frames_missed")),
+      static_cast<unsigned long long>(plant.Counter("plant_frames_overflowed")));
   vehicle::FrameGateCounters gate{};
-  const sim::GammaErrorSummary replayed = Replay(r, config, trace, &gate);
+  const sim::GammaErrorSummary replayed = Replay(r, config, first_seq, trace, &gate);
   const testing::RunScore recorded = testing::ScoreRecording(recording, vehicle_id);
   std::printf("frames %zu: accepted %llu, missed %llu, bridged %llu, old seq %llu\n", r.frames.size(),
               static_cast<unsigned long long>(gate.accepted), static_cast<unsigned long long>(gate.missed),

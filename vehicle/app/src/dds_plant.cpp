@@ -96,6 +96,7 @@ void DdsPlant::AddDiagnostics(std::vector<std::pair<std::string, std::string>>* 
   add("plant_frames_gaps_clamped", c.gate.gaps_clamped);
   add("plant_frames_gaps_bridged", c.gate.gaps_bridged);
   add("plant_frames_restarts", c.gate.restarts);
+  add("plant_frames_first_seq", c.gate.stream_first_seq);
   add("plant_frames_other_vehicle", c.other_vehicle);
   add("plant_frames_overflowed", c.overflowed);
   add("plant_setpoints_nonfinite", c.nonfinite_setpoints);

@@ -107,6 +107,7 @@ FrameVerdict FrameGate::Admit(hw::SensorFrame* frame) {
   frame->dt_s = has_last_ ? StepFor(*frame, &from_stamps) : 0.0;
   if (after_gap && from_stamps) BridgeGap(frame);
   KeepIntegrals(*frame);
+  if (!has_last_) counters_.stream_first_seq = frame->seq;
   has_last_ = true;
   last_seq_ = frame->seq;
   last_stamp_s_ = frame->stamp_s;

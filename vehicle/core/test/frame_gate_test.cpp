@@ -38,6 +38,7 @@ TEST(FrameGate, RegularFramesGetTheirStampDifferenceAsDt) {
   }
   EXPECT_EQ(gate.counters().accepted, 10u);
   EXPECT_EQ(gate.counters().missed, 0u);
+  EXPECT_EQ(gate.counters().stream_first_seq, 1u);
 }
 
 TEST(FrameGate, NonFiniteValuesInAValidDeviceAreRejected) {
@@ -150,6 +151,7 @@ TEST(FrameGate, ARestartedDriverIsTakenAnewAfterARunOfFrames) {
   }
   EXPECT_EQ(gate.counters().restarts, 1u);
   EXPECT_EQ(gate.counters().rejected_old_seq, static_cast<uint64_t>(run - 1));
+  EXPECT_EQ(gate.counters().stream_first_seq, static_cast<uint64_t>(run)) << "the new stream's first frame";
 }
 
 // A driver's IMU stream as rover-sim's: each sample is its period's mean and the running

@@ -43,6 +43,7 @@ struct FrameGateCounters {
   uint64_t gaps_clamped = 0;        ///< dt longer than max_dt_s, handed over as max_dt_s
   uint64_t restarts = 0;            ///< driver restarts (seq started over)
   uint64_t gaps_bridged = 0;        ///< frames after a gap whose IMU rates came from the integrals
+  uint64_t stream_first_seq = 0;    ///< seq of the first frame accepted from the current stream
 };
 
 enum class FrameVerdict { kAccepted, kNonFinite, kOldSeq };
