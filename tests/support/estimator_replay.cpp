@@ -1,11 +1,12 @@
 // A recorded closed-loop run replayed offline: its sensor frames, as the recorder got
-// them (on loopback, what the vehicle got), through the vehicle's frame gate and its
-// estimator, built from the vehicle's config as rover-vehicle builds them; the replayed
-// contact angles scored against the recorded truth on the same states and by the same
-// rules as the run's own score (tests/support/run_score.hpp). The replay is
-// deterministic: one run of the live stack, studied frame by frame, with or without a
-// change to the estimator. Needs rt/rover/sensors, rt/rover/state and rt/rover/sim/truth
-// in the recording (bench/closed_loop_dds --record-plant records them).
+// them (on loopback, what the vehicle got), from the frame the vehicle's stream started
+// at, through the vehicle's frame gate and its estimator, built from the vehicle's
+// config as rover-vehicle builds them; the replayed contact angles scored against the
+// recorded truth on the same states and by the same rules as the run's own score
+// (tests/support/run_score.hpp). The replay is deterministic: one run of the live
+// stack, studied frame by frame, with or without a change to the estimator. Needs
+// rt/rover/sensors, rt/rover/state, rt/rover/sim/truth and rt/rover/diagnostics in the
+// recording (bench/closed_loop_dds --record-plant records them).
 #include <CLI/CLI.hpp>
 
 #include <array>
