@@ -9,6 +9,9 @@
 // recording (bench/closed_loop_dds --record-plant records them).
 #include <CLI/CLI.hpp>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -68,7 +71,7 @@ bool Read(const std::string& path, const std::string& vehicle_id, Recording* r) 
     } else {
       msg::VehicleState s;
       if (testing::DecodeCdr<msg::VehicleStatePubSubType>(m, &s) && s.vehicle_id() == vehicle_id) {
-        const bool driving = s.mode() == msg::MODE_DRIVING || s.mode() == msg::MODE_DEGRADED;
+        const bool driving = testing::IsDriving(s);
         r->states.emplace(
             s.sensor_seq(),
             Recording::State{driving, {s.front().gamma_rad(), s.gamma0_rad(), s.rear().gamma_rad()}});
@@ -111,9 +114,21 @@ void PrintTrace(const msg::SimTruth& t, const hw::SensorFrame& frame, const vehi
   } else {
     std::printf("  recorded -");
   }
-  std::printf("  v_O_H %.3f %.3f  slipping %d%d%d\n", e.v_O_H_mps[0], e.v_O_H_mps[1],
-              static_cast<int>(e.slipping[1]), static_cast<int>(e.slipping[0]),
-              static_cast<int>(e.slipping[2]));
+  // The truth's velocity of O in the level frame (forward, up: as v_O_H), from its
+  // twist in B and attitude.
+  const Eigen::Quaterniond q_WB(t.orientation_wb().w(), t.orientation_wb().x(), t.orientation_wb().y(),
+                                t.orientation_wb().z());
+  const Eigen::Vector3d v_W = q_WB * Eigen::Vector3d(t.twist().linear_mps().x(), t.twist().linear_mps().y(),
+                                                     t.twist().linear_mps().z());
+  const Eigen::Vector3d x_W = q_WB * Eigen::Vector3d::UnitX();
+  const double v_fwd = std::hypot(x_W.x(), x_W.y()) > 1e-9
+                           ? (v_W.x() * x_W.x() + v_W.y() * x_W.y()) / std::hypot(x_W.x(), x_W.y())
+                           : 0.0;
+  std::printf("  v_O_H %.3f %.3f (truth %.3f %.3f)  slipping %d%d%d  central %s  z_O %.4f pitch %.3f\n",
+              e.v_O_H_mps[0], e.v_O_H_mps[1], v_fwd, v_W.z(), static_cast<int>(e.slipping[1]),
+              static_cast<int>(e.slipping[0]), static_cast<int>(e.slipping[2]),
+              t.in_contact()[0] ? "down" : "lifted", t.position_w_m().z(),
+              RadToDeg(std::asin(std::clamp(x_W.z(), -1.0, 1.0))));
 }
 
 // Gate, estimator and score over every frame from `first_seq` on (where the vehicle's

@@ -25,10 +25,6 @@ double Yaw(const msg::Quaternion& q) {
   return std::atan2(x.y(), x.x());
 }
 
-bool Driving(const msg::VehicleState& s) {
-  return s.mode() == msg::MODE_DRIVING || s.mode() == msg::MODE_DEGRADED;
-}
-
 bool WithinNoSlip(const msg::VehicleState& s, const msg::SimTruth& t) {
   for (std::size_t i = 0; i < 6; ++i) {
     const double ns = t.no_slip_wheel_rate_radps()[i];
@@ -69,6 +65,10 @@ bool Read(const std::string& path, const std::string& vehicle_id, Streams* strea
 }
 
 }  // namespace
+
+bool IsDriving(const msg::VehicleState& s) {
+  return s.mode() == msg::MODE_DRIVING || s.mode() == msg::MODE_DEGRADED;
+}
 
 double RunScore::worst_gamma_rms_deg() const {
   return *std::max_element(gamma.rms_deg.begin(), gamma.rms_deg.end());
@@ -120,7 +120,7 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
     const msg::SimTruth& t = it->second;
     ++score.joined;
     for (double w : s.wheel_rate_command_radps()) score.nan_wheel_commands += std::isfinite(w) ? 0 : 1;
-    const bool driving = Driving(s);
+    const bool driving = IsDriving(s);
     if (driving) {
       drove = true;
       ++score.driving;

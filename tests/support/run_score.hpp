@@ -21,7 +21,14 @@
 #include "rover/mcap/reader.hpp"
 #include "rover/sim/gamma_error.hpp"
 
+namespace rover::msg {
+class VehicleState;
+}  // namespace rover::msg
+
 namespace rover::testing {
+
+/// The states a run is scored on: the mission (DRIVING or DEGRADED).
+bool IsDriving(const msg::VehicleState& s);
 
 /// One recorded message decoded as its IDL type (`PubSubT` from rover_msgsPubSubTypes.h);
 /// false for bytes that are not one (the generated code throws on some, e.g. a file
