@@ -127,7 +127,7 @@ void PrintTrace(const msg::SimTruth& t, const hw::SensorFrame& frame, const vehi
   std::printf("  v_O_H %.3f %.3f (truth %.3f %.3f)  slipping %d%d%d  central %s  z_O %.4f pitch %.3f\n",
               e.v_O_H_mps[0], e.v_O_H_mps[1], v_fwd, v_W.z(), static_cast<int>(e.slipping[1]),
               static_cast<int>(e.slipping[0]), static_cast<int>(e.slipping[2]),
-              t.in_contact()[0] ? "down" : "lifted", t.position_w_m().z(),
+              t.in_contact()[1] ? "down" : "lifted", t.position_w_m().z(),
               RadToDeg(std::asin(std::clamp(x_W.z(), -1.0, 1.0))));
 }
 

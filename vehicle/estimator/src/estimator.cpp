@@ -91,6 +91,7 @@ void Estimator::ResetTrace() {
   heading_rad_ = 0.0;
   rest_time_s_ = 0.0;
   trace_anchored_ = {false, false, false};
+  trace_found_ = {false, false, false};
 }
 
 void Estimator::RecordTrace(std::size_t pod, double x_m, double eps) {
@@ -694,6 +695,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     slip_ = {0.0, 0.0, 0.0};
     slipping_ = {false, false, false};
     trace_anchored_ = {false, false, false};
+    trace_found_ = {false, false, false};
     rest_time_s_ += dt;
     if (rest_time_s_ > options_.trace_reset_after_rest_s) ResetTrace();
   } else {
@@ -773,6 +775,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     // the traced tangent whatever its wheels slip. This holds the common rotation where
     // no level anchor does (the central pod climbing: the rear pod on the bottom).
     trace_anchored_ = {false, false, false};
+    trace_found_ = {false, false, false};
     if (options_.terrain_trace) {
       const double rt = options_.trace_sigma_mps * options_.trace_sigma_mps;
       for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
@@ -780,6 +783,8 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
         double eps_t = 0.0;
         // The front pod's trace first; the rear pod also follows the central pod's.
         if (!TracedDirection(1, x_j, &eps_t) && !(j == 2 && TracedDirection(0, x_j, &eps_t))) continue;
+        trace_found_[j] = true;
+        trace_eps_[j] = eps_t;
         const Eigen::Vector2d n{-std::sin(eps_t), std::cos(eps_t)};
         const double dn = n.dot(xi_.head<2>() + a[j]);
         Vec4 H = Vec4::Zero();
@@ -828,6 +833,10 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     // direction of its axle's velocity; otherwise (the rover standing, all wheels
     // spinning) the direction is undefined and held.
     if (speed > std::max(v_min, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
+    // Over uniform traced ground the pod's path is the trace: its direction is absolute
+    // (the chord's attitude), where the axle velocity's direction carries the slow axle's
+    // noise (the rear pod while the central pod climbs) and the impacts' bounces.
+    if (options_.trace_holds_gamma && trace_found_[j]) eps_[j] = trace_eps_[j];
     const double meas = Wrap(elev[j] - eps_[j]);
     {
       // Across the path: the common rotation's uncertainty (vertical velocity, projected

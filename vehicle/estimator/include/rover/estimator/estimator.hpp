@@ -112,6 +112,10 @@ struct EstimatorOptions {
   /// Largest normal velocity of a following axle against the trace that is still used
   /// (besides the chi-square gate) [m/s].
   double trace_gate_mps = 0.03;
+  /// A following pod over uniform traced ground takes the traced direction as its path
+  /// direction for gamma, not its axle's velocity direction (which a slow axle, an
+  /// impact's bounce or a sinking wheel turns; docs/ESTIMATOR.md "The terrain trace").
+  bool trace_holds_gamma = true;
   /// The trace is recorded while the vehicle stands on one plane: the end pods' x axes
   /// parallel within this [rad], the central axle on the chord of the end axles within
   /// this [m], the three axles' path directions parallel within this [rad].
@@ -276,6 +280,10 @@ class Estimator {
   double heading_rad_ = 0.0;                                 ///< integrated yaw [rad]
   double rest_time_s_ = 0.0;                                 ///< time at rest so far [s]
   std::array<bool, 3> trace_anchored_{};
+  /// Per pod: the traced ground direction around its axle in this update [rad], valid
+  /// where trace_found_ is set.
+  std::array<double, 3> trace_eps_{};
+  std::array<bool, 3> trace_found_{};
   EstimatorOutput out_;
 };
 
