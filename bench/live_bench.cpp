@@ -25,6 +25,7 @@
 
 #include "harness.hpp"
 #include "process.hpp"
+#include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -33,12 +34,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using rover::testing::Process;
-
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::unique_ptr<rover::dds::Participant> MakeParticipant(int domain, const std::string& name) {
   return rover::bench::MakeParticipant("live_bench", domain, name);
@@ -53,7 +48,7 @@ int RunReader(int domain, double seconds, const std::string& out) {
   auto reader_created = rover::dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
       *participant, rover::topics::kState,
       [&](const rover::msg::VehicleState& s, const rover::dds::SampleMeta&) {
-        const double us = static_cast<double>(WallNs() - s.stamp_ns()) * 1e-3;
+        const double us = static_cast<double>(rover::SystemClock::Instance().WallNs() - s.stamp_ns()) * 1e-3;
         if (!measuring.load()) return;
         std::lock_guard<std::mutex> lock(mutex);
         latencies_us.push_back(us);
@@ -125,7 +120,7 @@ int main(int argc, char** argv) {
     std::uint64_t seq = 0;
     while (!stop.load()) {
       s.seq(++seq);
-      s.stamp_ns(WallNs());
+      s.stamp_ns(rover::SystemClock::Instance().WallNs());
       writer->Write(s);
       next += period;
       std::this_thread::sleep_until(next);

@@ -1,5 +1,7 @@
 #include "rover/common/clock.hpp"
 
+#include <sys/resource.h>
+
 #include <cerrno>
 #include <ctime>
 
@@ -18,6 +20,13 @@ int64_t SystemClock::WallNs() const { return Read(CLOCK_REALTIME); }
 const SystemClock& SystemClock::Instance() {
   static const SystemClock clock;
   return clock;
+}
+
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
 }
 
 void SleepUntilMonotonicNs(int64_t deadline_ns) {

@@ -1,7 +1,5 @@
 #include "live.hpp"
 
-#include <sys/resource.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +8,7 @@
 
 #include "foxglove_msgsPubSubTypes.h"
 #include "geometry_msgsPubSubTypes.h"
+#include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/dds/participant.hpp"
@@ -21,12 +20,6 @@
 
 namespace rover::bridge_app {
 namespace {
-
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // Client messages, published on DDS with each topic's own QoS (topics.hpp). Writers
 // exist only for the topics the operator allowed.
@@ -116,13 +109,6 @@ class ScenePublisher {
   std::unique_ptr<dds::Reader<rover::msg::VehicleDescriptionPubSubType>> description_;
   std::unique_ptr<dds::Reader<rover::msg::VehicleStatePubSubType>> state_;
 };
-
-double CpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
-}
 
 }  // namespace
 
@@ -260,7 +246,7 @@ void LiveSession::Tick() {
   const live::ServerStats s = impl_->server->Stats();
   rover::msg::Diagnostics d;
   d.vehicle_id("rover-bridge-live");
-  d.stamp_ns(WallNs());
+  d.stamp_ns(rover::SystemClock::Instance().WallNs());
   d.seq(++impl_->status_seq);
   auto add = [&d](const std::string& key, const std::string& value) {
     rover::msg::DiagnosticValue v;
@@ -346,7 +332,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   std::fflush(stderr);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const double cpu_start = CpuSeconds();
+  const double cpu_start = rover::ProcessCpuSeconds();
   auto next_progress =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_interval_s));
   while (!stop.load()) {
@@ -359,7 +345,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
       const auto rs = recorder->Stats();
       std::fprintf(stderr, "[%7.1f s] %llu samples on %zu topics; cpu %.1f%%; %s\n", elapsed,
                    static_cast<unsigned long long>(rs.received), rs.topics,
-                   100.0 * (CpuSeconds() - cpu_start) / std::max(elapsed, 1e-3),
+                   100.0 * (rover::ProcessCpuSeconds() - cpu_start) / std::max(elapsed, 1e-3),
                    session->ProgressLine().c_str());
       std::fflush(stderr);
       next_progress +=

@@ -10,8 +10,6 @@
 // Logs and progress go to stderr; `info --json` prints JSON on stdout.
 #include <CLI/CLI.hpp>
 
-#include <sys/resource.h>
-
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -22,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "rover/common/clock.hpp"
 #include "rover/common/cli_config.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/cli.hpp"
@@ -69,13 +68,6 @@ std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, 
     return nullptr;
   }
   return std::move(participant).value();
-}
-
-double CpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
 }
 
 double Mb(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
@@ -143,7 +135,7 @@ int RunRecord(const RecordArgs& args) {
 
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const double cpu_start = CpuSeconds();
+  const double cpu_start = rover::ProcessCpuSeconds();
   auto next_progress = start + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(args.progress_interval_s));
   while (!g_stop.load() && !recorder->Failed()) {
@@ -165,7 +157,7 @@ int RunRecord(const RecordArgs& args) {
   const rover::mcap::Status status = recorder->Stop();
   if (live) live->Stop();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  const double cpu = CpuSeconds() - cpu_start;
+  const double cpu = rover::ProcessCpuSeconds() - cpu_start;
   const auto s = recorder->Stats();
   std::fprintf(stderr, "\nrecording summary\n");
   for (const auto& file : s.files) std::fprintf(stderr, "  file: %s\n", file.c_str());

@@ -17,6 +17,7 @@
 #include <utility>
 #include <variant>
 
+#include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 
 namespace rover::live {
@@ -24,12 +25,6 @@ namespace {
 
 using websocketpp::connection_hdl;
 namespace asio = websocketpp::lib::asio;
-
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // What other threads hand to the network thread.
 struct AddEvent {
@@ -131,7 +126,7 @@ class Server::Impl {
  protected:
   explicit Impl(ServerOptions options, PublishSink* sink) : options_(std::move(options)), sink_(sink) {
     std::random_device rd;
-    session_id_ = std::to_string(WallNs()) + "-" + std::to_string(rd());
+    session_id_ = std::to_string(rover::SystemClock::Instance().WallNs()) + "-" + std::to_string(rd());
     allow_.insert(options_.allow_publish.begin(), options_.allow_publish.end());
   }
 
@@ -355,7 +350,7 @@ class Server::Impl {
     }
     const ClientChannel& channel = it->second;
     ConvertContext context;
-    context.now_ns = WallNs();
+    context.now_ns = rover::SystemClock::Instance().WallNs();
     const auto sample =
         ConvertClientMessage(channel.topic, channel.encoding, op.payload.data(), op.payload.size(), context);
     if (!sample.ok()) {

@@ -27,6 +27,7 @@
 #include <thread>
 #include <utility>
 
+#include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/idl/schemas.hpp"
 #include "rover/mcap/writer.hpp"
@@ -50,12 +51,6 @@ std::string SplitPath(const std::string& path, std::size_t index) {
 }
 
 namespace {
-
-std::int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::uint64_t ToNs(const rtps::Time_t& t) {
   const std::int64_t ns =
@@ -250,7 +245,8 @@ struct Recorder::Impl {
       Item item;
       item.topic_index = topic_index;
       const std::uint64_t reception = ToNs(info.reception_timestamp);
-      item.log_time = reception != 0 ? reception : static_cast<std::uint64_t>(WallNs());
+      item.log_time =
+          reception != 0 ? reception : static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs());
       item.publish_time = ToNs(info.source_timestamp);
       item.instance = info.instance_handle;
       if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);

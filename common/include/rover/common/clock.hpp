@@ -51,6 +51,9 @@ void SleepUntilMonotonicNs(int64_t deadline_ns);
 /// state) when the deadline comes, for the price of spin_ns of CPU per call.
 void SleepUntilMonotonicNs(int64_t deadline_ns, int64_t spin_ns);
 
+/// CPU time (user + system) this process has used so far [s].
+double ProcessCpuSeconds();
+
 constexpr double NsToS(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 constexpr int64_t SToNs(double s) { return static_cast<int64_t>(s * 1e9); }
 
