@@ -835,10 +835,9 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 0.96
   EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.966
-  // Calibration: a gamma error above 3 deg is rare (0.4 % of the samples: the pods on
-  // traced ground take the trace's direction), and where it happens (a pod on a riser)
-  // the sigma covers it (within 2 sigma on 95.5 % of them); no chronic alarm elsewhere
-  // (sigma > 5 deg on 13.6 % of the other samples).
+  // Calibration: a gamma error above 3 deg is rare (the pods on traced ground take the
+  // trace's direction), where it happens (a pod on a riser) the sigma covers it, and
+  // elsewhere the sigma raises no chronic alarm (figures: docs/ESTIMATOR.md).
   const Calibration& c = s.calibration;
   ASSERT_EQ(kSigmaThresholdsDeg[3], 5.0);
   EXPECT_LE(c.large, 0.01 * (c.large + c.small));
