@@ -1,8 +1,9 @@
 # rover-operator: the operator process.
 #   rover::operator_core     config, command seq/stamp rules, e-stop sequencing, link
 #                            health, render schedule (pure: no DDS, no OpenCV)
-#   rover::operator_convert  wire types <-> dashboard input / outgoing commands (the
-#                            generated data types only, no DDS entities)
+#   rover::operator_convert  wire types <-> dashboard input / outgoing commands, and
+#                            the e-stop output over a write function (the generated
+#                            data types only, no DDS entities)
 #   rover-operator           the executable: DDS endpoints, command loop, render thread
 add_library(rover_operator_core
   src/config.cpp
@@ -17,10 +18,10 @@ target_link_libraries(rover_operator_core
   PRIVATE rover::toml_config fmt::fmt)
 rover_target_warnings(rover_operator_core)
 
-add_library(rover_operator_convert src/convert.cpp)
+add_library(rover_operator_convert src/convert.cpp src/estop_output.cpp)
 add_library(rover::operator_convert ALIAS rover_operator_convert)
 target_link_libraries(rover_operator_convert
-  PUBLIC rover::operator_core rover::dashboard rover::idl
+  PUBLIC rover::operator_core rover::dashboard rover::idl rover::common
   PRIVATE fmt::fmt)
 rover_target_warnings(rover_operator_convert)
 
@@ -41,6 +42,7 @@ rover_target_warnings(rover_operator)
 rover_cc_test(NAME operator_core_test
   SOURCES test/config_test.cpp test/commands_test.cpp test/link_health_test.cpp
           test/render_schedule_test.cpp test/convert_test.cpp
+          test/estop_output_test.cpp
   LIBS rover::operator_convert rover::common)
 if(TARGET operator_core_test)  # absent with ROVERLINK_BUILD_TESTS=OFF
   target_compile_definitions(operator_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -17,6 +17,19 @@ namespace {
 
 using rover::NsToS;
 
+// A teleop source's e-stop request that did not go out is shown next to the
+// source on the dashboard until one goes out (the operator presses again to retry).
+class EstopFailure {
+ public:
+  void Request(EstopSender& estops, rover::input::EstopAction action, const char* why) {
+    if (action != rover::input::EstopAction::kNone) failed_ = !estops.Send(action, why).ok();
+  }
+  [[nodiscard]] std::string Suffix() const { return failed_ ? " | E-STOP NOT SENT" : ""; }
+
+ private:
+  bool failed_ = false;
+};
+
 class IdleSource final : public CommandSource {
  public:
   IdleSource() { detail_ = "monitor only"; }
@@ -35,7 +48,16 @@ class MissionSource final : public CommandSource {
     if (!started_) return WaitForVehicle(now);
     SourcePoll poll;
     const auto out = player_.Update(NsToS(now - mission_start_ns_));
-    for (const auto action : out.estop_actions) estops_.Send(action, "mission segment");
+    for (const auto action : out.estop_actions) {
+      // The mission's e-stop step did not happen: the rest of it must not run.
+      if (const Status sent = estops_.Send(action, "mission segment"); !sent.ok()) {
+        ROVER_LOG_ERROR("mission aborted: {}; stop sent", sent.message());
+        detail_ = "aborted: e-stop not sent";
+        poll.quit = true;
+        poll.exit_code = 1;
+        return poll;
+      }
+    }
     if (out.segment_index != last_segment_) {
       last_segment_ = out.segment_index;
       if (out.segment_index) {
@@ -122,11 +144,11 @@ class KeyboardSource final : public CommandSource {
         std::fprintf(stderr, "%s\r\n", keyboard_.StatusLine().c_str());
       }
     }
-    estops_.Send(keyboard_.TakeEstopAction(), "keyboard");
+    estop_.Request(estops_, keyboard_.TakeEstopAction(), "keyboard");
     SourcePoll poll;
     poll.command = keyboard_.CommandAt(t_s);
     poll.quit = keyboard_.quit_requested();
-    detail_ = keyboard_.StatusLine();
+    detail_ = keyboard_.StatusLine() + estop_.Suffix();
     return poll;
   }
 
@@ -134,6 +156,7 @@ class KeyboardSource final : public CommandSource {
   rover::input::RawTerminal terminal_;
   rover::input::KeyboardTeleop keyboard_;
   EstopSender& estops_;
+  EstopFailure estop_;
 };
 
 // A Linux joystick with a deadman button; a failed device stops the rover and
@@ -154,10 +177,10 @@ class JoystickSource final : public CommandSource {
     } else {
       joystick_.Poll(*device_);
     }
-    estops_.Send(joystick_.TakeEstopAction(), "joystick");
+    estop_.Request(estops_, joystick_.TakeEstopAction(), "joystick");
     SourcePoll poll;
     poll.command = joystick_.CurrentCommand();
-    detail_ = joystick_.deadman_held() ? "deadman held" : "deadman released";
+    detail_ = std::string(joystick_.deadman_held() ? "deadman held" : "deadman released") + estop_.Suffix();
     return poll;
   }
 
@@ -181,6 +204,7 @@ class JoystickSource final : public CommandSource {
   std::unique_ptr<rover::input::JoystickDevice> device_;
   rover::input::JoystickTeleop joystick_;
   EstopSender& estops_;
+  EstopFailure estop_;
   bool failed_logged_ = false;
   int64_t retry_ns_ = 0;
 };

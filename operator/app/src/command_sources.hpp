@@ -7,16 +7,19 @@
 #include <string>
 
 #include "app_state.hpp"
+#include "rover/common/status.hpp"
 #include "rover/input/command.hpp"
 #include "rover/input/mission.hpp"
 
 namespace rover::op::app {
 
-/// Where a source's e-stop requests go (rt/rover/estop); `why` is logged.
+/// Where a source's e-stop requests go (rt/rover/estop); `why` is logged. A
+/// request that did not go out is an error (already logged), which the source
+/// acts on: a mission ends, the keyboard and joystick show it until one goes out.
 class EstopSender {
  public:
   virtual ~EstopSender() = default;
-  virtual void Send(rover::input::EstopAction action, const std::string& why) = 0;
+  [[nodiscard]] virtual Status Send(rover::input::EstopAction action, const std::string& why) = 0;
 };
 
 /// What one poll of a source asks for.

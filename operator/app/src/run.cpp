@@ -8,6 +8,7 @@
 #include "rover/idl/topics.hpp"
 #include "rover/operator/commands.hpp"
 #include "rover/operator/convert.hpp"
+#include "rover/operator/estop_output.hpp"
 #include "rover_msgsPubSubTypes.h"
 #include "subscriptions.hpp"
 
@@ -24,38 +25,30 @@ struct CommandEndpoints {
   std::unique_ptr<EstopWriter> estop;
 };
 
-/// New e-stop samples on request of a source, and the heartbeat that
-/// re-sends the current one. Does nothing without a writer.
-class EstopOutput final : public EstopSender {
+/// The sources' e-stop requests, stamped with this machine's clocks, and the
+/// heartbeat that re-sends the current sample. Does nothing without a writer
+/// (monitor only).
+class EstopRequests final : public EstopSender {
  public:
-  EstopOutput(const OperatorConfig& config, EstopWriter* writer, int64_t start_wall_ns)
-      : config_(config), writer_(writer), sequencer_(start_wall_ns, config.estop.heartbeat_period_s) {}
+  EstopRequests(const OperatorConfig& config, EstopWriter* writer, int64_t start_wall_ns)
+      : writer_(writer),
+        output_(config.vehicle_id, config.operator_id, start_wall_ns, config.estop.heartbeat_period_s,
+                [writer](const msg::EmergencyStop& m) { return writer->Write(m); }) {}
 
-  void Send(rover::input::EstopAction action, const std::string& why) override {
-    if (action == rover::input::EstopAction::kNone || writer_ == nullptr) return;
+  Status Send(rover::input::EstopAction action, const std::string& why) override {
+    if (writer_ == nullptr) return Status::Ok();
     const auto& clock = rover::SystemClock::Instance();
-    const auto e = action == rover::input::EstopAction::kEngage
-                       ? sequencer_.Engage(clock.WallNs(), clock.MonotonicNs(), why)
-                       : sequencer_.Clear(clock.WallNs(), clock.MonotonicNs(), why);
-    ToIdl(e, config_.vehicle_id, config_.operator_id, &msg_);
-    writer_->Write(msg_);
-    ROVER_LOG_WARN("e-stop {} sent to '{}' (seq {}): {}", e.engaged ? "ENGAGE" : "CLEAR", config_.vehicle_id,
-                   e.seq, why);
+    return output_.Send(action, why, clock.WallNs(), clock.MonotonicNs());
   }
 
+  /// A failed heartbeat is logged by EstopOutput; the next one retries.
   void Heartbeat(int64_t now_mono_ns) {
-    if (writer_ == nullptr) return;
-    if (const auto hb = sequencer_.Heartbeat(now_mono_ns)) {
-      ToIdl(*hb, config_.vehicle_id, config_.operator_id, &msg_);
-      writer_->Write(msg_);
-    }
+    if (writer_ != nullptr) (void)output_.Heartbeat(now_mono_ns);
   }
 
  private:
-  const OperatorConfig& config_;
   EstopWriter* writer_;
-  EstopSequencer sequencer_;
-  msg::EmergencyStop msg_;
+  EstopOutput output_;
 };
 
 /// Sends the disabled zero command when it goes out of scope, however the
@@ -90,7 +83,7 @@ class StopOnExit {
 /// e-stop heartbeat) on the wire, the shared counters.
 class CommandLoop {
  public:
-  CommandLoop(const OperatorConfig& config, Shared& shared, CommandSource& source, EstopOutput& estops,
+  CommandLoop(const OperatorConfig& config, Shared& shared, CommandSource& source, EstopRequests& estops,
               CmdWriter* cmd_writer, CommandSequencer& commands)
       : config_(config),
         shared_(shared),
@@ -137,7 +130,7 @@ class CommandLoop {
   const OperatorConfig& config_;
   Shared& shared_;
   CommandSource& source_;
-  EstopOutput& estops_;
+  EstopRequests& estops_;
   CmdWriter* cmd_writer_;
   CommandSequencer& commands_;
   msg::BodyTwistCommand cmd_msg_;
@@ -176,7 +169,7 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
   // then the source (the keyboard restores the terminal), then the dashboard's
   // exit snapshot.
   DashboardOutput dashboard(config, shared, SourceName(options.source), *participant);
-  EstopOutput estops(config, out.estop.get(), clock.WallNs());
+  EstopRequests estops(config, out.estop.get(), clock.WallNs());
   int exit_code = 0;
   auto source = MakeCommandSource(config, options, std::move(mission), shared, estops, &exit_code);
   if (!source) return exit_code;
