@@ -150,6 +150,70 @@ bool AxesQuaternion(const std::array<double, 9>& axes_col_major, Eigen::Quaterni
 
 const char* WheelSide(int side) { return side == 0 ? "right" : "left"; }
 
+/// The central body, the three pod links, the six wheels and the contact frames,
+/// each in its own frame (SceneBuilder::Transforms places them).
+void AppendRover(const model::Geometry& geometry, const foxglove::Time& t,
+                 std::vector<foxglove::SceneEntity>* entities) {
+  const double R = geometry.wheel_radius_m;
+  const double d = geometry.half_track_m;
+  {  // the central body
+    auto e = Entity(t, "body", "body");
+    foxglove::CubePrimitive cube;
+    cube.pose(Pose({0.0, 0.0, 0.06}));
+    cube.size(Vec({0.5, 2.0 * d - 0.2, 0.22}));
+    cube.color(Rgba(0.55, 0.58, 0.62, 0.9));
+    e.cubes().push_back(cube);
+    entities->push_back(std::move(e));
+  }
+  const Eigen::Quaterniond wheel_axis_y(
+      Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
+  const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-rover::kPi / 2.0, Eigen::Vector3d::UnitY()));
+  for (int pod = 0; pod < 3; ++pod) {
+    const std::string name = kPodNames[static_cast<std::size_t>(pod)];
+    const Eigen::Vector3d C = AxleInPod(geometry, pod);
+    {  // the pod link: pivot (or O) to the axle, and the axle between the wheels
+      auto e = Entity(t, "pod_" + name, "pod_" + name);
+      foxglove::LinePrimitive line;
+      line.type(foxglove::LineType::LINE_LIST);
+      line.pose(Pose(Eigen::Vector3d::Zero()));
+      line.thickness(0.06);
+      line.scale_invariant(false);
+      line.points({Point(Eigen::Vector3d::Zero()), Point(C), Point(C - Eigen::Vector3d(0, d, 0)),
+                   Point(C + Eigen::Vector3d(0, d, 0))});
+      line.color(Rgba(0.25, 0.35, 0.8, 1.0));
+      e.lines().push_back(line);
+      entities->push_back(std::move(e));
+    }
+    for (int side = 0; side < 2; ++side) {  // wheels in their own frames
+      const std::string wheel = std::string("wheel_") + name + "_" + WheelSide(side);
+      auto e = Entity(t, wheel, wheel);
+      foxglove::CylinderPrimitive cyl;
+      cyl.pose(Pose(Eigen::Vector3d::Zero(), wheel_axis_y));
+      cyl.size(Vec({2.0 * R, 2.0 * R, 0.14}));
+      cyl.bottom_scale(1.0);
+      cyl.top_scale(1.0);
+      cyl.color(Rgba(0.12, 0.12, 0.12, 0.95));
+      e.cylinders().push_back(cyl);
+      entities->push_back(std::move(e));
+    }
+    {  // the contact frame K at the contact point G: x_K (red) and z_K (blue)
+      auto e = Entity(t, "contact_" + name, "contact_" + name);
+      const Eigen::Vector3d G(0.0, 0.0, -R);
+      for (int axis = 0; axis < 2; ++axis) {
+        foxglove::ArrowPrimitive arrow;
+        arrow.pose(Pose(G, axis == 0 ? Eigen::Quaterniond::Identity() : x_to_z));
+        arrow.shaft_length(0.3);
+        arrow.shaft_diameter(0.03);
+        arrow.head_length(0.08);
+        arrow.head_diameter(0.07);
+        arrow.color(axis == 0 ? Rgba(0.9, 0.15, 0.15, 1.0) : Rgba(0.15, 0.3, 0.95, 1.0));
+        e.arrows().push_back(arrow);
+      }
+      entities->push_back(std::move(e));
+    }
+  }
+}
+
 }  // namespace
 
 model::Geometry GeometryFromDescription(const rover::msg::VehicleDescription& d) {
@@ -221,69 +285,21 @@ foxglove::FrameTransforms SceneBuilder::Transforms(const rover::msg::VehicleStat
 
 foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state) {
   const foxglove::Time t = ToTime(state.stamp_ns());
-  const double R = geometry_.wheel_radius_m;
-  const double d = geometry_.half_track_m;
   std::vector<foxglove::SceneEntity> entities;
+  AppendRover(geometry_, t, &entities);
+  AppendTerrain(t, &entities);
+  AppendTraction(state, t, &entities);
+  foxglove::SceneUpdate update;
+  update.entities(std::move(entities));
+  return update;
+}
 
-  {  // the central body
-    auto e = Entity(t, "body", "body");
-    foxglove::CubePrimitive cube;
-    cube.pose(Pose({0.0, 0.0, 0.06}));
-    cube.size(Vec({0.5, 2.0 * d - 0.2, 0.22}));
-    cube.color(Rgba(0.55, 0.58, 0.62, 0.9));
-    e.cubes().push_back(cube);
-    entities.push_back(std::move(e));
-  }
-  const Eigen::Quaterniond wheel_axis_y(
-      Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));  // cylinder z -> y
-  const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-rover::kPi / 2.0, Eigen::Vector3d::UnitY()));
-  for (int pod = 0; pod < 3; ++pod) {
-    const std::string name = kPodNames[static_cast<std::size_t>(pod)];
-    const Eigen::Vector3d C = AxleInPod(geometry_, pod);
-    {  // the pod link: pivot (or O) to the axle, and the axle between the wheels
-      auto e = Entity(t, "pod_" + name, "pod_" + name);
-      foxglove::LinePrimitive line;
-      line.type(foxglove::LineType::LINE_LIST);
-      line.pose(Pose(Eigen::Vector3d::Zero()));
-      line.thickness(0.06);
-      line.scale_invariant(false);
-      line.points({Point(Eigen::Vector3d::Zero()), Point(C), Point(C - Eigen::Vector3d(0, d, 0)),
-                   Point(C + Eigen::Vector3d(0, d, 0))});
-      line.color(Rgba(0.25, 0.35, 0.8, 1.0));
-      e.lines().push_back(line);
-      entities.push_back(std::move(e));
-    }
-    for (int side = 0; side < 2; ++side) {  // wheels in their own frames
-      const std::string wheel = std::string("wheel_") + name + "_" + WheelSide(side);
-      auto e = Entity(t, wheel, wheel);
-      foxglove::CylinderPrimitive cyl;
-      cyl.pose(Pose(Eigen::Vector3d::Zero(), wheel_axis_y));
-      cyl.size(Vec({2.0 * R, 2.0 * R, 0.14}));
-      cyl.bottom_scale(1.0);
-      cyl.top_scale(1.0);
-      cyl.color(Rgba(0.12, 0.12, 0.12, 0.95));
-      e.cylinders().push_back(cyl);
-      entities.push_back(std::move(e));
-    }
-    {  // the contact frame K at the contact point G: x_K (red) and z_K (blue)
-      auto e = Entity(t, "contact_" + name, "contact_" + name);
-      const Eigen::Vector3d G(0.0, 0.0, -R);
-      for (int axis = 0; axis < 2; ++axis) {
-        foxglove::ArrowPrimitive arrow;
-        arrow.pose(Pose(G, axis == 0 ? Eigen::Quaterniond::Identity() : x_to_z));
-        arrow.shaft_length(0.3);
-        arrow.shaft_diameter(0.03);
-        arrow.head_length(0.08);
-        arrow.head_diameter(0.07);
-        arrow.color(axis == 0 ? Rgba(0.9, 0.15, 0.15, 1.0) : Rgba(0.15, 0.3, 0.95, 1.0));
-        e.arrows().push_back(arrow);
-      }
-      entities.push_back(std::move(e));
-    }
-  }
+/// The sagittal terrain profile, under both tracks (the courses are extruded across y).
+void SceneBuilder::AppendTerrain(const foxglove::Time& t,
+                                 std::vector<foxglove::SceneEntity>* entities) const {
+  const double d = geometry_.half_track_m;
   if (has_description_ && !description_.terrain_x_m().empty() &&
       description_.terrain_x_m().size() == description_.terrain_z_m().size()) {
-    // The sagittal profile, under both tracks (the courses are extruded across y).
     auto e = Entity(t, options_.world_frame, "terrain");
     for (const double y : {d, -d}) {
       foxglove::LinePrimitive line;
@@ -301,9 +317,14 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
       line.color(Rgba(0.45, 0.32, 0.18, 1.0));
       e.lines().push_back(std::move(line));
     }
-    entities.push_back(std::move(e));
+    entities->push_back(std::move(e));
   }
+}
 
+/// The force and moment traction ellipsoids in B, coloured by the climb margin, and
+/// their label. Tracks the largest sigma and sigma_c seen for the colour scale.
+void SceneBuilder::AppendTraction(const rover::msg::VehicleState& state, const foxglove::Time& t,
+                                  std::vector<foxglove::SceneEntity>* entities) {
   const auto& tr = state.traction();
   if (std::isfinite(state.sigma())) sigma_max_ = std::max(sigma_max_, state.sigma());
   if (std::isfinite(state.sigma_c())) sigma_c_max_ = std::max(sigma_c_max_, state.sigma_c());
@@ -322,7 +343,7 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
       s.color(TractionColor(state.climb_margin(), index, index_max, options_));
       e.spheres().push_back(s);
     }
-    entities.push_back(std::move(e));  // empty when there is nothing to draw: clears the last one
+    entities->push_back(std::move(e));  // empty when there is nothing to draw: clears the last one
   };
   add_ellipsoid("traction_force", tr.force_semi_axes_n(), tr.force_axes_b(), options_.force_scale_m_per_n,
                 options_.force_ellipsoid_height_m, state.sigma(), sigma_max_);
@@ -342,11 +363,8 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
                   state.sigma_c(), state.climb_margin());
     text.text(buf);
     e.texts().push_back(text);
-    entities.push_back(std::move(e));
+    entities->push_back(std::move(e));
   }
-  foxglove::SceneUpdate update;
-  update.entities(std::move(entities));
-  return update;
 }
 
 }  // namespace rover::scene

@@ -156,6 +156,25 @@ using namespace render_detail;  // internal header: the panels use the helpers u
 
 /// Side-view geometry in B's x-z plane [m] (MODEL.md default unless the
 /// description says otherwise).
+/// The side view's camera: world (x, z) -> panel pixels, following the body
+/// origin O at (X, Z); the body frame B is pitched by `pitch` about y.
+struct SideCamera {
+  double X;
+  double Z;
+  double pitch;
+  double cx;   ///< O's pixel column in the panel
+  double cy;   ///< O's pixel row in the panel
+  double ppm;  ///< pixels per metre
+  [[nodiscard]] cv::Point2d W2P(P2 w) const {
+    return cv::Point2d(cx + (w.x - X) * ppm, cy - (w.z - Z) * ppm);
+  }
+  [[nodiscard]] P2 B2W(P2 b) const {
+    const P2 rw = RotY(b, pitch);
+    return P2{X + rw.x, Z + rw.z};
+  }
+  [[nodiscard]] cv::Point2d B2P(P2 b) const { return W2P(B2W(b)); }
+};
+
 struct SideGeometry {
   double R = 0.24;
   P2 C0{0.0, 0.12};
@@ -225,6 +244,14 @@ class DashboardRenderer::Frame {
   void Banner();
   SideGeometry ResolveGeometry();
   void SideView();
+  void SideTerrain(cv::Mat& roi, Raster& rr, const SideCamera& cam, bool has_pos);
+  void SideScale(cv::Mat& roi, Raster& rr, const SideCamera& cam, bool has_pos);
+  void SideRover(cv::Mat& roi, Raster& rr, const SideCamera& cam, const SideGeometry& g);
+  void SideEndPodLabels(cv::Mat& roi, Raster& rr, const SideCamera& cam, const SideGeometry& g, int i, P2 c_b,
+                        bool pod_known, double alpha);
+  void SideWheel(Raster& rr, const SideCamera& cam, P2 c_b, double radius_px);
+  void SideTraction(cv::Mat& roi, Raster& rr, const SideCamera& cam, double wheel_r_m, int wire_pod, P2 c_b,
+                    double contact_elev_b, bool in_contact, std::string_view label);
   template <typename B2PFn>
   void GammaBand(cv::Mat& roi, Raster& rr, int wire_pod, P2 g_b, double elev_b, const B2PFn& b2p);
   void EllipseOverlay(cv::Mat& roi, Raster& rr, cv::Point2d o_px, double pitch);
@@ -235,6 +262,8 @@ class DashboardRenderer::Frame {
   void TwistPanel();
   void WheelPanel();
   void EstimatorPanel();
+  void EstimatorRow(int i, int x0, int y);
+  void EstimatorBottomLine(int x0, int y);
   void LinkPanel();
 
   const DashboardOptions& o_;

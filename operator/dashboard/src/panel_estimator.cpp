@@ -67,8 +67,15 @@ void DashboardRenderer::Frame::EstimatorPanel() {
   Text("slip", {x0 + kSlipColumn, yh}, kScale, kDim);
   Text("contact", {x0 + kContactColumn, yh}, kScale, kDim);
 
-  // Rows in the wire order [front, central, rear]; the central pod has no
-  // passive joints and no contact flag.
+  // Rows in the wire order [front, central, rear].
+  for (int i = 0; i < 3; ++i) EstimatorRow(i, x0, r.y + kFirstRowBaseline + i * kRowPitch);
+  EstimatorBottomLine(x0, r.y + r.height - kBottomInset);
+}
+
+/// One pod's row: alpha, beta, gamma with their sigmas, slip and contact. The
+/// central pod (row 1) has no passive joints and no contact flag.
+void DashboardRenderer::Frame::EstimatorRow(int i, int x0, int y) {
+  const ConfidenceView& c = s_.confidence;
   static constexpr const char* kNames[3] = {"front", "central", "rear"};
   static constexpr const char* kLabels[3][7] = {
       {"front.alpha", "front.alpha_sigma", "front.beta", "front.beta_sigma", "front.gamma",
@@ -77,54 +84,55 @@ void DashboardRenderer::Frame::EstimatorPanel() {
       {"rear.alpha", "rear.alpha_sigma", "rear.beta", "rear.beta_sigma", "rear.gamma", "rear.gamma_sigma",
        "rear.slip"}};
   const EndPodView* pods[3] = {&s_.front, nullptr, &s_.rear};
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const EndPodView* p = pods[i];
-    const int y = r.y + kFirstRowBaseline + i * kRowPitch;
-    Text(kNames[i], {x0, y}, kScale, kText);
-    auto pm = [&](int column, double v, double sd, const char* lv, const char* ls) {
-      const int x = x0 + column;
-      if (!Ok(v)) {
-        MarkNoData(lv);
-        Text("no data", {x, y}, kScale, kNoDataColor);
-        return;
-      }
-      TextBuf t;
-      t.Signed(v * kRadToDeg, 1);
-      if (Ok(sd)) {
-        t << " +/- ";
-        t.Fixed(sd * kRadToDeg, 2);
-      } else {
-        MarkNoData(ls);
-        t << " +/- ?";
-      }
-      Text(t, {x, y}, kScale, Ok(sd) && sd * kRadToDeg > kWarnSigmaDeg ? kWarn : kText);
-    };
-    if (p != nullptr) {
-      pm(kAlphaColumn, p->alpha_rad, p->alpha_sigma_rad, kLabels[i][0], kLabels[i][1]);
-      pm(kBetaColumn, p->beta_rad, p->beta_sigma_rad, kLabels[i][2], kLabels[i][3]);
-    } else {
-      Text("-", {x0 + kAlphaColumn, y}, kScale, kDim);
-      Text("-", {x0 + kBetaColumn, y}, kScale, kDim);
+  const auto k = static_cast<std::size_t>(i);
+  const EndPodView* p = pods[i];
+  Text(kNames[i], {x0, y}, kScale, kText);
+  auto pm = [&](int column, double v, double sd, const char* lv, const char* ls) {
+    const int x = x0 + column;
+    if (!Ok(v)) {
+      MarkNoData(lv);
+      Text("no data", {x, y}, kScale, kNoDataColor);
+      return;
     }
-    const double gamma = p != nullptr ? p->gamma_rad : s_.gamma0_rad;
-    // The state's per-pod sigma; an end pod's own estimate message as fallback.
-    double gamma_sd = c.gamma_sigma_rad[k];
-    if (!Ok(gamma_sd) && p != nullptr) gamma_sd = p->gamma_sigma_rad;
-    pm(kGammaColumn, gamma, gamma_sd, kLabels[i][4], kLabels[i][5]);
-    Value(kLabels[i][6], c.pod_slip_mps[k], 3, "", {x0 + kSlipColumn, y}, kScale,
-          c.pod_slipping[k] ? kBad : kText, true);
-    if (p == nullptr) {
-      Text("-", {x0 + kContactColumn + 10, y}, kScale, kDim);
-    } else if (p->has_contact) {
-      Text(p->in_contact ? "yes" : "NO", {x0 + kContactColumn + 10, y}, kScale,
-           p->in_contact ? kGood : kWarn);
+    TextBuf t;
+    t.Signed(v * kRadToDeg, 1);
+    if (Ok(sd)) {
+      t << " +/- ";
+      t.Fixed(sd * kRadToDeg, 2);
     } else {
-      MarkNoData(i == 0 ? "front.contact" : "rear.contact");
-      Text("no data", {x0 + kContactColumn, y}, kScale, kNoDataColor);
+      MarkNoData(ls);
+      t << " +/- ?";
     }
+    Text(t, {x, y}, kScale, Ok(sd) && sd * kRadToDeg > kWarnSigmaDeg ? kWarn : kText);
+  };
+  if (p != nullptr) {
+    pm(kAlphaColumn, p->alpha_rad, p->alpha_sigma_rad, kLabels[i][0], kLabels[i][1]);
+    pm(kBetaColumn, p->beta_rad, p->beta_sigma_rad, kLabels[i][2], kLabels[i][3]);
+  } else {
+    Text("-", {x0 + kAlphaColumn, y}, kScale, kDim);
+    Text("-", {x0 + kBetaColumn, y}, kScale, kDim);
   }
-  const int y = r.y + r.height - kBottomInset;
+  const double gamma = p != nullptr ? p->gamma_rad : s_.gamma0_rad;
+  // The state's per-pod sigma; an end pod's own estimate message as fallback.
+  double gamma_sd = c.gamma_sigma_rad[k];
+  if (!Ok(gamma_sd) && p != nullptr) gamma_sd = p->gamma_sigma_rad;
+  pm(kGammaColumn, gamma, gamma_sd, kLabels[i][4], kLabels[i][5]);
+  Value(kLabels[i][6], c.pod_slip_mps[k], 3, "", {x0 + kSlipColumn, y}, kScale,
+        c.pod_slipping[k] ? kBad : kText, true);
+  if (p == nullptr) {
+    Text("-", {x0 + kContactColumn + 10, y}, kScale, kDim);
+  } else if (p->has_contact) {
+    Text(p->in_contact ? "yes" : "NO", {x0 + kContactColumn + 10, y}, kScale, p->in_contact ? kGood : kWarn);
+  } else {
+    MarkNoData(i == 0 ? "front.contact" : "rear.contact");
+    Text("no data", {x0 + kContactColumn, y}, kScale, kNoDataColor);
+  }
+}
+
+/// The bottom line: |B|min, cond(D), and the SINGULAR and SLIPPING flags, each
+/// item placed at its column or after the previous one when that is wider.
+void DashboardRenderer::Frame::EstimatorBottomLine(int x0, int y) {
+  const ConfidenceView& c = s_.confidence;
   int line_end = x0 - kItemGap;  // right end of the last item drawn on the bottom line
   const auto item = [&](std::string_view text, int column, double scale, const cv::Scalar& color,
                         int thickness = 1) {

@@ -53,6 +53,87 @@ bool ParseNumber(std::string_view s, double& out) {
   return ec == std::errc() && ptr == last;
 }
 
+/// The leading duration of a segment line [s].
+Result<double> ParseDuration(std::string_view word, const MissionParseOptions& options) {
+  double duration = 0.0;
+  if (!ParseNumber(word, duration)) {
+    return Status(StatusCode::kParseError, "expected a duration in seconds first, got " + Quote(word));
+  }
+  if (!std::isfinite(duration) || duration < 0.0) {
+    return Status(StatusCode::kParseError, "duration must be a finite number >= 0, got " + Quote(word));
+  }
+  if (duration > options.max_duration_s) {
+    return Status(StatusCode::kParseError, "duration " + Quote(word) + " exceeds the limit of " +
+                                               std::to_string(options.max_duration_s) + " s");
+  }
+  return duration;
+}
+
+/// The key=value words after a drive segment's duration (keys vx vy vz wx wy wz,
+/// each at most once, within the options' limits) into *twist.
+Status ParseTwistWords(const std::vector<std::string_view>& words, const MissionParseOptions& options,
+                       BodyTwist* twist) {
+  static constexpr std::string_view kKeys[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+  double* const slots[6] = {&twist->vx_mps,   &twist->vy_mps,   &twist->vz_mps,
+                            &twist->wx_radps, &twist->wy_radps, &twist->wz_radps};
+  bool seen[6] = {false, false, false, false, false, false};
+  for (std::size_t w = 1; w < words.size(); ++w) {
+    const std::string_view word = words[w];
+    const std::size_t eq = word.find('=');
+    if (eq == std::string_view::npos) {
+      return Status(
+          StatusCode::kParseError,
+          "expected key=value (keys vx vy vz wx wy wz) or hold/estop/clear_estop, got " + Quote(word));
+    }
+    const std::string_view key = word.substr(0, eq);
+    const std::string_view value_text = word.substr(eq + 1);
+    int index = -1;
+    for (int k = 0; k < 6; ++k) {
+      if (key == kKeys[k]) index = k;
+    }
+    if (index < 0) {
+      return Status(StatusCode::kParseError, "unknown key " + Quote(key) + " (expected vx vy vz wx wy wz)");
+    }
+    const auto slot = static_cast<std::size_t>(index);
+    if (seen[slot]) return Status(StatusCode::kParseError, "key " + Quote(key) + " given twice");
+    seen[slot] = true;
+    double value = 0.0;
+    if (!ParseNumber(value_text, value) || !std::isfinite(value)) {
+      return Status(StatusCode::kParseError,
+                    "value of " + std::string(key) + " must be a finite number, got " + Quote(value_text));
+    }
+    const bool linear = index < 3;
+    const double limit = linear ? options.max_abs_linear_mps : options.max_abs_angular_radps;
+    if (std::abs(value) > limit) {
+      return Status(StatusCode::kParseError, std::string(key) + "=" + std::string(value_text) +
+                                                 " exceeds the limit of " + std::to_string(limit) +
+                                                 (linear ? " m/s" : " rad/s"));
+    }
+    *slots[slot] = value;
+  }
+  return Status::Ok();
+}
+
+/// One non-empty line: "<duration> hold|estop|clear_estop" or "<duration> key=value...".
+Result<MissionSegment> ParseSegment(const std::vector<std::string_view>& words,
+                                    const MissionParseOptions& options) {
+  MissionSegment segment;
+  ROVER_ASSIGN_OR_RETURN(segment.duration_s, ParseDuration(words[0], options));
+  if (words.size() >= 2 && (words[1] == "hold" || words[1] == "estop" || words[1] == "clear_estop")) {
+    segment.kind = words[1] == "hold"    ? SegmentKind::kHold
+                   : words[1] == "estop" ? SegmentKind::kEstop
+                                         : SegmentKind::kClearEstop;
+    if (words.size() > 2) {
+      return Status(StatusCode::kParseError,
+                    "unexpected " + Quote(words[2]) + " after '" + std::string(words[1]) + "'");
+    }
+    return segment;
+  }
+  segment.kind = SegmentKind::kDrive;
+  ROVER_RETURN_IF_ERROR(ParseTwistWords(words, options, &segment.twist));
+  return segment;
+}
+
 }  // namespace
 
 double Mission::TotalDurationS() const {
@@ -85,97 +166,15 @@ Result<Mission> ParseMission(std::string_view text, const MissionParseOptions& o
       line = line.substr(0, hash);
     }
     const auto words = SplitWords(line);
-    if (words.empty()) {
-      if (end == text.size()) break;
-      continue;
-    }
-
-    MissionSegment segment;
-    segment.source_line = line_number;
-    double duration = 0.0;
-    if (!ParseNumber(words[0], duration)) {
-      fail(line_number, "expected a duration in seconds first, got " + Quote(words[0]));
-      continue;
-    }
-    if (!std::isfinite(duration) || duration < 0.0) {
-      fail(line_number, "duration must be a finite number >= 0, got " + Quote(words[0]));
-      continue;
-    }
-    if (duration > options.max_duration_s) {
-      fail(line_number, "duration " + Quote(words[0]) + " exceeds the limit of " +
-                            std::to_string(options.max_duration_s) + " s");
-      continue;
-    }
-    segment.duration_s = duration;
-
-    bool line_ok = true;
-    if (words.size() >= 2 && (words[1] == "hold" || words[1] == "estop" || words[1] == "clear_estop")) {
-      segment.kind = words[1] == "hold"    ? SegmentKind::kHold
-                     : words[1] == "estop" ? SegmentKind::kEstop
-                                           : SegmentKind::kClearEstop;
-      if (words.size() > 2) {
-        fail(line_number, "unexpected " + Quote(words[2]) + " after '" + std::string(words[1]) + "'");
-        line_ok = false;
-      }
-    } else {
-      segment.kind = SegmentKind::kDrive;
-      bool seen[6] = {false, false, false, false, false, false};
-      for (std::size_t w = 1; w < words.size() && line_ok; ++w) {
-        const std::string_view word = words[w];
-        const std::size_t eq = word.find('=');
-        if (eq == std::string_view::npos) {
-          fail(line_number,
-               "expected key=value (keys vx vy vz wx wy wz) or hold/estop/"
-               "clear_estop, got " +
-                   Quote(word));
-          line_ok = false;
-          break;
-        }
-        const std::string_view key = word.substr(0, eq);
-        const std::string_view value_text = word.substr(eq + 1);
-        static constexpr std::string_view kKeys[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
-        int index = -1;
-        for (int k = 0; k < 6; ++k) {
-          if (key == kKeys[k]) index = k;
-        }
-        if (index < 0) {
-          fail(line_number, "unknown key " + Quote(key) + " (expected vx vy vz wx wy wz)");
-          line_ok = false;
-          break;
-        }
-        const auto slot = static_cast<std::size_t>(index);
-        if (seen[slot]) {
-          fail(line_number, "key " + Quote(key) + " given twice");
-          line_ok = false;
-          break;
-        }
-        seen[slot] = true;
-        double value = 0.0;
-        if (!ParseNumber(value_text, value) || !std::isfinite(value)) {
-          fail(line_number,
-               "value of " + std::string(key) + " must be a finite number, got " + Quote(value_text));
-          line_ok = false;
-          break;
-        }
-        const bool linear = index < 3;
-        const double limit = linear ? options.max_abs_linear_mps : options.max_abs_angular_radps;
-        if (std::abs(value) > limit) {
-          fail(line_number, std::string(key) + "=" + std::string(value_text) + " exceeds the limit of " +
-                                std::to_string(limit) + (linear ? " m/s" : " rad/s"));
-          line_ok = false;
-          break;
-        }
-        switch (index) {
-          case 0: segment.twist.vx_mps = value; break;
-          case 1: segment.twist.vy_mps = value; break;
-          case 2: segment.twist.vz_mps = value; break;
-          case 3: segment.twist.wx_radps = value; break;
-          case 4: segment.twist.wy_radps = value; break;
-          default: segment.twist.wz_radps = value; break;
-        }
+    if (!words.empty()) {
+      auto segment = ParseSegment(words, options);
+      if (segment.ok()) {
+        segment.value().source_line = line_number;
+        mission.segments.push_back(segment.value());
+      } else {
+        fail(line_number, segment.status().message());
       }
     }
-    if (line_ok) mission.segments.push_back(segment);
     if (end == text.size()) break;
   }
 

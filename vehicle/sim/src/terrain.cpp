@@ -161,102 +161,121 @@ class Builder {
       kind = l.tokens[1];
       first = 2;
     }
-    if (kind == "flat") {
-      if (!Arity(l, first, 1, 1, "flat <length_m>")) return false;
-      double len = 0.0;
-      if (!Number(l, first, "a positive flat length", 0.0, kMaxCourseLengthM, true, &len)) return false;
-      if (!Extend(l, len)) return false;
-      AddBoth(X() + len, Z());
-      return true;
-    }
-    if (kind == "ramp") {
-      if (!Arity(l, first, 2, 2, "ramp <length_m> <angle_deg>")) return false;
-      double len = 0.0;
-      double deg = 0.0;
-      if (!Number(l, first, "a positive ramp length", 0.0, kMaxCourseLengthM, true, &len)) return false;
-      if (!Number(l, first + 1, "a ramp angle in (-60, 60) deg", -60.0, 60.0, true, &deg)) return false;
-      if (deg >= 60.0)
-        return Error(l.number,
-                     "expected a ramp angle in (-60, 60) deg, got '" + Echo(l.tokens[first + 1]) + "'");
-      if (!Extend(l, len)) return false;
-      const double z = Z() + len * std::tan(deg * kPi / 180.0);
-      if (std::abs(z) > kMaxHeightM * 20.0) return Error(l.number, "ramp climbs too high");
-      AddBoth(X() + len, z);
-      return true;
-    }
-    if (kind == "step" || kind == "drop") {
-      if (!Arity(l, first, 1, 1, kind == "step" ? "step <height_m>" : "drop <height_m>")) return false;
-      double h = 0.0;
-      const char* what = kind == "step" ? "a positive step height" : "a positive drop height";
-      if (!Number(l, first, what, 0.0, kMaxHeightM, true, &h)) return false;
-      AddBoth(X(), Z() + (kind == "step" ? h : -h));
-      return true;
-    }
-    if (kind == "stairs") {
-      if (!Arity(l, first, 3, 3, "stairs <n> <rise_m> <tread_m>")) return false;
-      std::int64_t n = 0;
-      if (!ParseInt(l.tokens[first], &n) || n < 1 || n > kMaxStairs) {
-        return Error(l.number, "expected a number of stairs in [1, " + std::to_string(kMaxStairs) +
-                                   "], got '" + Echo(l.tokens[first]) + "'");
-      }
-      double rise = 0.0;
-      double tread = 0.0;
-      if (!Number(l, first + 1, "a positive stair rise", 0.0, kMaxHeightM, true, &rise)) return false;
-      if (!Number(l, first + 2, "a positive stair tread", 0.0, kMaxCourseLengthM, true, &tread)) {
-        return false;
-      }
-      if (!Extend(l, static_cast<double>(n) * tread)) return false;
-      for (std::int64_t i = 0; i < n; ++i) {
-        AddBoth(X(), Z() + rise);
-        AddBoth(X() + tread, Z());
-      }
-      return true;
-    }
-    if (kind == "side") {
-      if (!Arity(l, first, 3, 4, "side <left|right> <height_m> <length_m> [ramp_m]")) return false;
-      const std::string_view which = l.tokens[first];
-      if (which != "left" && which != "right") {
-        return Error(l.number, "expected 'left' or 'right', got '" + Echo(which) + "'");
-      }
-      double h = 0.0;
-      double len = 0.0;
-      double ramp = 0.0;
-      if (!Number(l, first + 1, "a side height in [-1, 1] m", -1.0, 1.0, false, &h)) return false;
-      if (!Number(l, first + 2, "a positive side length", 0.0, kMaxCourseLengthM, true, &len)) return false;
-      if (l.tokens.size() - first == 4 &&
-          !Number(l, first + 3, "a side ramp length in [0, length/2]", 0.0, 0.5 * len, false, &ramp)) {
-        return false;
-      }
-      if (!Extend(l, len)) return false;
-      const double x0 = X();
-      const double z = Z();
-      const bool left = which == "left";
-      const double zl = left ? z + h : z;
-      const double zr = left ? z : z + h;
-      Add(x0 + ramp, zl, zr);
-      Add(x0 + len - ramp, zl, zr);
-      AddBoth(x0 + len, z);
-      return true;
-    }
-    if (kind == "rough") {
-      if (!Arity(l, first, 4, 4, "rough <seed> <amplitude_m> <wavelength_m> <length_m>")) return false;
-      std::int64_t seed = 0;
-      if (!ParseInt(l.tokens[first], &seed) || seed < 0 || seed > 0xffffffffLL) {
-        return Error(l.number, "expected a seed in [0, 4294967295], got '" + Echo(l.tokens[first]) + "'");
-      }
-      double amp = 0.0;
-      double wl = 0.0;
-      double len = 0.0;
-      if (!Number(l, first + 1, "a rough amplitude in [0, 0.5] m", 0.0, 0.5, false, &amp)) return false;
-      if (!Number(l, first + 2, "a rough wavelength in [0.05, 50] m", 0.05 - 1e-12, 50.0, false, &wl)) {
-        return false;
-      }
-      if (!Number(l, first + 3, "a positive rough length", 0.0, kMaxCourseLengthM, true, &len)) return false;
-      if (!Extend(l, len)) return false;
-      AddRough(static_cast<std::uint32_t>(seed), amp, wl, len);
-      return true;
-    }
+    if (kind == "flat") return Flat(l, first);
+    if (kind == "ramp") return Ramp(l, first);
+    if (kind == "step" || kind == "drop") return StepOrDrop(l, first, kind);
+    if (kind == "stairs") return Stairs(l, first);
+    if (kind == "side") return Side(l, first);
+    if (kind == "rough") return Rough(l, first);
     return Error(l.number, "unknown directive '" + Echo(cmd) + "'");
+  }
+
+  // A level segment: flat <length_m>.
+  bool Flat(const Line& l, std::size_t first) {
+    if (!Arity(l, first, 1, 1, "flat <length_m>")) return false;
+    double len = 0.0;
+    if (!Number(l, first, "a positive flat length", 0.0, kMaxCourseLengthM, true, &len)) return false;
+    if (!Extend(l, len)) return false;
+    AddBoth(X() + len, Z());
+    return true;
+  }
+
+  // A constant slope: ramp <length_m> <angle_deg>.
+  bool Ramp(const Line& l, std::size_t first) {
+    if (!Arity(l, first, 2, 2, "ramp <length_m> <angle_deg>")) return false;
+    double len = 0.0;
+    double deg = 0.0;
+    if (!Number(l, first, "a positive ramp length", 0.0, kMaxCourseLengthM, true, &len)) return false;
+    if (!Number(l, first + 1, "a ramp angle in (-60, 60) deg", -60.0, 60.0, true, &deg)) return false;
+    if (deg >= 60.0)
+      return Error(l.number,
+                   "expected a ramp angle in (-60, 60) deg, got '" + Echo(l.tokens[first + 1]) + "'");
+    if (!Extend(l, len)) return false;
+    const double z = Z() + len * std::tan(deg * kPi / 180.0);
+    if (std::abs(z) > kMaxHeightM * 20.0) return Error(l.number, "ramp climbs too high");
+    AddBoth(X() + len, z);
+    return true;
+  }
+
+  // A vertical riser up (step) or down (drop): step|drop <height_m>.
+  bool StepOrDrop(const Line& l, std::size_t first, std::string_view kind) {
+    if (!Arity(l, first, 1, 1, kind == "step" ? "step <height_m>" : "drop <height_m>")) return false;
+    double h = 0.0;
+    const char* what = kind == "step" ? "a positive step height" : "a positive drop height";
+    if (!Number(l, first, what, 0.0, kMaxHeightM, true, &h)) return false;
+    AddBoth(X(), Z() + (kind == "step" ? h : -h));
+    return true;
+  }
+
+  // n risers, each followed by a tread: stairs <n> <rise_m> <tread_m>.
+  bool Stairs(const Line& l, std::size_t first) {
+    if (!Arity(l, first, 3, 3, "stairs <n> <rise_m> <tread_m>")) return false;
+    std::int64_t n = 0;
+    if (!ParseInt(l.tokens[first], &n) || n < 1 || n > kMaxStairs) {
+      return Error(l.number, "expected a number of stairs in [1, " + std::to_string(kMaxStairs) + "], got '" +
+                                 Echo(l.tokens[first]) + "'");
+    }
+    double rise = 0.0;
+    double tread = 0.0;
+    if (!Number(l, first + 1, "a positive stair rise", 0.0, kMaxHeightM, true, &rise)) return false;
+    if (!Number(l, first + 2, "a positive stair tread", 0.0, kMaxCourseLengthM, true, &tread)) {
+      return false;
+    }
+    if (!Extend(l, static_cast<double>(n) * tread)) return false;
+    for (std::int64_t i = 0; i < n; ++i) {
+      AddBoth(X(), Z() + rise);
+      AddBoth(X() + tread, Z());
+    }
+    return true;
+  }
+
+  // One track raised (or lowered) over a length, with optional ramps:
+  // side <left|right> <height_m> <length_m> [ramp_m].
+  bool Side(const Line& l, std::size_t first) {
+    if (!Arity(l, first, 3, 4, "side <left|right> <height_m> <length_m> [ramp_m]")) return false;
+    const std::string_view which = l.tokens[first];
+    if (which != "left" && which != "right") {
+      return Error(l.number, "expected 'left' or 'right', got '" + Echo(which) + "'");
+    }
+    double h = 0.0;
+    double len = 0.0;
+    double ramp = 0.0;
+    if (!Number(l, first + 1, "a side height in [-1, 1] m", -1.0, 1.0, false, &h)) return false;
+    if (!Number(l, first + 2, "a positive side length", 0.0, kMaxCourseLengthM, true, &len)) return false;
+    if (l.tokens.size() - first == 4 &&
+        !Number(l, first + 3, "a side ramp length in [0, length/2]", 0.0, 0.5 * len, false, &ramp)) {
+      return false;
+    }
+    if (!Extend(l, len)) return false;
+    const double x0 = X();
+    const double z = Z();
+    const bool left = which == "left";
+    const double zl = left ? z + h : z;
+    const double zr = left ? z : z + h;
+    Add(x0 + ramp, zl, zr);
+    Add(x0 + len - ramp, zl, zr);
+    AddBoth(x0 + len, z);
+    return true;
+  }
+
+  // Seeded rough ground: rough <seed> <amplitude_m> <wavelength_m> <length_m>.
+  bool Rough(const Line& l, std::size_t first) {
+    if (!Arity(l, first, 4, 4, "rough <seed> <amplitude_m> <wavelength_m> <length_m>")) return false;
+    std::int64_t seed = 0;
+    if (!ParseInt(l.tokens[first], &seed) || seed < 0 || seed > 0xffffffffLL) {
+      return Error(l.number, "expected a seed in [0, 4294967295], got '" + Echo(l.tokens[first]) + "'");
+    }
+    double amp = 0.0;
+    double wl = 0.0;
+    double len = 0.0;
+    if (!Number(l, first + 1, "a rough amplitude in [0, 0.5] m", 0.0, 0.5, false, &amp)) return false;
+    if (!Number(l, first + 2, "a rough wavelength in [0.05, 50] m", 0.05 - 1e-12, 50.0, false, &wl)) {
+      return false;
+    }
+    if (!Number(l, first + 3, "a positive rough length", 0.0, kMaxCourseLengthM, true, &len)) return false;
+    if (!Extend(l, len)) return false;
+    AddRough(static_cast<std::uint32_t>(seed), amp, wl, len);
+    return true;
   }
 
   // Seeded rough ground: per track a sum of sinusoids with wavelengths spread around

@@ -8,6 +8,7 @@
 // Frame tree: world -> body -> pod_central | pod_front | pod_rear
 //             pod_X -> wheel_X_right, wheel_X_left, contact_X (the contact frame K)
 #include <string>
+#include <vector>
 
 #include "foxglove_msgs.h"
 #include "rover/model/geometry.hpp"
@@ -55,6 +56,10 @@ class SceneBuilder {
   [[nodiscard]] foxglove::SceneUpdate Update(const rover::msg::VehicleState& state);
 
  private:
+  void AppendTerrain(const foxglove::Time& t, std::vector<foxglove::SceneEntity>* entities) const;
+  void AppendTraction(const rover::msg::VehicleState& state, const foxglove::Time& t,
+                      std::vector<foxglove::SceneEntity>* entities);
+
   SceneOptions options_;
   model::Geometry geometry_;
   rover::msg::VehicleDescription description_;
