@@ -93,78 +93,125 @@ std::optional<msg::Diagnostics> LatestDiagnostics::Get() const {
   return latest_;
 }
 
-WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLatencyOptions& options) {
-  std::mutex m;
-  LatestDiagnostics diagnostics(participant);
-  double last_wheel = 0.0;
-  std::vector<double> latencies;
-  int64_t toggle_ns = 0;
-  double value_at_toggle = 0.0, target = 0.2;
-  bool waiting = false;
-  double noise = 0.0;
-  bool last_enable = false;
-  // Frame seq -> when it was written (a ring: a state names a frame of the last 50 ms).
-  std::array<std::atomic<int64_t>, 1024> frame_sent_ns{};
-  std::vector<double> frame_to_state;
-  uint64_t last_state_frame = 0;
-  auto states = dds::Reader<msg::VehicleStatePubSubType>::Create(
-      participant, topics::kState, [&](const msg::VehicleState& s, const dds::SampleMeta&) {
-        const int64_t now = Clock().MonotonicNs();
-        const uint64_t k = s.sensor_seq();
-        std::lock_guard<std::mutex> lock(m);
-        if (k == 0 || k == last_state_frame) return;
-        last_state_frame = k;
-        const int64_t sent = frame_sent_ns[k % frame_sent_ns.size()].load();
-        if (sent > 0 && toggle_ns != 0) frame_to_state.push_back(NsToS(now - sent));
-      });
-  const auto on_frame = [&](uint64_t seq, int64_t sent_ns) {
-    frame_sent_ns[seq % frame_sent_ns.size()].store(sent_ns);
-  };
-  const auto on_setpoint = [&](const msg::WheelCommand& w, int64_t now) {
-    std::lock_guard<std::mutex> lock(m);
+namespace {
+
+/// What the command -> wheel measurement shares between the DDS listener threads
+/// (states, setpoints, frames) and the command loop.
+class WheelLatencyProbe {
+ public:
+  explicit WheelLatencyProbe(double moved_radps) : moved_radps_(moved_radps) {}
+
+  void OnState(const msg::VehicleState& s, int64_t now_ns) {
+    const uint64_t k = s.sensor_seq();
+    std::lock_guard<std::mutex> lock(m_);
+    if (k == 0 || k == last_state_frame_) return;
+    last_state_frame_ = k;
+    const int64_t sent = frame_sent_ns_[k % frame_sent_ns_.size()].load();
+    if (sent > 0 && toggle_ns_ != 0) frame_to_state_.push_back(NsToS(now_ns - sent));
+  }
+
+  void OnFrame(uint64_t seq, int64_t sent_ns) { frame_sent_ns_[seq % frame_sent_ns_.size()].store(sent_ns); }
+
+  void OnSetpoint(const msg::WheelCommand& w, int64_t now_ns) {
+    std::lock_guard<std::mutex> lock(m_);
     // Steady command, ramp long done (it takes 0.15 s): the setpoints' own jitter.
     // Disabled setpoints (the vehicle stopped: its sensor frames went stale on a loaded
     // machine) are not jitter.
-    if (!waiting && toggle_ns != 0 && NsToS(now - toggle_ns) > 0.3 && w.enable() && last_enable) {
-      noise = std::max(noise, std::abs(w.wheel_rate_radps()[0] - last_wheel));
+    if (!waiting_ && toggle_ns_ != 0 && NsToS(now_ns - toggle_ns_) > 0.3 && w.enable() && last_enable_) {
+      noise_ = std::max(noise_, std::abs(w.wheel_rate_radps()[0] - last_wheel_));
     }
-    last_enable = w.enable();
-    last_wheel = w.wheel_rate_radps()[0];
+    last_enable_ = w.enable();
+    last_wheel_ = w.wheel_rate_radps()[0];
     // The first setpoint that moved toward the new target. The rate limit allows
     // 3.3 rad/s^2 on this wheel, so a command applied dt after the previous
     // application moves it by 3.3 dt: the threshold must be far below one loop
     // period's step (0.033 rad/s) or the event path's first setpoint is missed,
     // and above the setpoints' jitter at a steady command (reported).
-    const double toward = (target > 0.25 ? 1.0 : -1.0) * (last_wheel - value_at_toggle);
-    if (waiting && toward > options.moved_radps) {
-      latencies.push_back(NsToS(now - toggle_ns));
-      waiting = false;
+    const double toward = (target_ > 0.25 ? 1.0 : -1.0) * (last_wheel_ - value_at_toggle_);
+    if (waiting_ && toward > moved_radps_) {
+      latencies_.push_back(NsToS(now_ns - toggle_ns_));
+      waiting_ = false;
     }
-  };
-  // This process as the drivers, or beside rover-sim reading what crosses the wire.
-  const bool over_sim = !options.sim_argv.empty();
+  }
+
+  /// Switches vx between 0.2 and 0.3 m/s at now_ns and returns the new target.
+  double Toggle(int64_t now_ns) {
+    std::lock_guard<std::mutex> lock(m_);
+    target_ = target_ == 0.2 ? 0.3 : 0.2;
+    value_at_toggle_ = last_wheel_;
+    toggle_ns_ = now_ns;
+    waiting_ = true;
+    return target_;
+  }
+
+  void Fill(WheelLatency* out) {
+    std::lock_guard<std::mutex> lock(m_);
+    out->noise_radps = noise_;
+    out->latency_s = Summarise(latencies_);
+    out->frame_to_state_s = Summarise(frame_to_state_);
+  }
+
+ private:
+  const double moved_radps_;
+  std::mutex m_;
+  double last_wheel_ = 0.0;
+  std::vector<double> latencies_;
+  int64_t toggle_ns_ = 0;
+  double value_at_toggle_ = 0.0;
+  double target_ = 0.2;
+  bool waiting_ = false;
+  double noise_ = 0.0;
+  bool last_enable_ = false;
+  // Frame seq -> when it was written (a ring: a state names a frame of the last 50 ms).
+  std::array<std::atomic<int64_t>, 1024> frame_sent_ns_{};
+  std::vector<double> frame_to_state_;
+  uint64_t last_state_frame_ = 0;
+};
+
+/// Where the probe hears setpoints and frames: this process as the drivers, or,
+/// beside rover-sim, readers of what crosses the wire.
+struct PlantTap {
   std::unique_ptr<testing::FakeDrivers> drivers;
   std::unique_ptr<dds::Reader<msg::WheelCommandPubSubType>> setpoints;
   std::unique_ptr<dds::Reader<msg::SensorFramePubSubType>> frames;
-  std::string error;
-  if (over_sim) {
-    auto s = dds::Reader<msg::WheelCommandPubSubType>::Create(
-        participant, topics::kWheelCmd,
-        [&](const msg::WheelCommand& w, const dds::SampleMeta&) { on_setpoint(w, Clock().MonotonicNs()); });
-    auto f = dds::Reader<msg::SensorFramePubSubType>::Create(
-        participant, topics::kSensors, [&](const msg::SensorFrame& frame, const dds::SampleMeta&) {
-          on_frame(frame.seq(), Clock().MonotonicNs());
-        });
-    if (s.ok() && f.ok()) {
-      setpoints = std::move(s).value();
-      frames = std::move(f).value();
-    } else {
-      error = s.ok() ? f.status().message() : s.status().message();
-    }
-  } else {
-    drivers = std::make_unique<testing::FakeDrivers>(participant, on_setpoint, 200.0, on_frame);
-    if (!drivers->ok()) error = drivers->error();
+};
+
+/// The tap, or the reason there is none.
+std::string ConnectPlantTap(dds::Participant& participant, bool over_sim, WheelLatencyProbe& probe,
+                            PlantTap* tap) {
+  if (!over_sim) {
+    tap->drivers = std::make_unique<testing::FakeDrivers>(
+        participant, [&probe](const msg::WheelCommand& w, int64_t now) { probe.OnSetpoint(w, now); }, 200.0,
+        [&probe](uint64_t seq, int64_t sent_ns) { probe.OnFrame(seq, sent_ns); });
+    return tap->drivers->ok() ? std::string() : tap->drivers->error();
   }
+  auto s = dds::Reader<msg::WheelCommandPubSubType>::Create(
+      participant, topics::kWheelCmd, [&probe](const msg::WheelCommand& w, const dds::SampleMeta&) {
+        probe.OnSetpoint(w, Clock().MonotonicNs());
+      });
+  auto f = dds::Reader<msg::SensorFramePubSubType>::Create(
+      participant, topics::kSensors, [&probe](const msg::SensorFrame& frame, const dds::SampleMeta&) {
+        probe.OnFrame(frame.seq(), Clock().MonotonicNs());
+      });
+  if (!s.ok()) return s.status().message();
+  if (!f.ok()) return f.status().message();
+  tap->setpoints = std::move(s).value();
+  tap->frames = std::move(f).value();
+  return {};
+}
+
+}  // namespace
+
+WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLatencyOptions& options) {
+  LatestDiagnostics diagnostics(participant);
+  WheelLatencyProbe probe(options.moved_radps);
+  auto states = dds::Reader<msg::VehicleStatePubSubType>::Create(
+      participant, topics::kState, [&probe](const msg::VehicleState& s, const dds::SampleMeta&) {
+        probe.OnState(s, Clock().MonotonicNs());
+      });
+  const bool over_sim = !options.sim_argv.empty();
+  PlantTap tap;
+  const std::string error = ConnectPlantTap(participant, over_sim, probe, &tap);
   auto created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(participant, topics::kRoverCmd);
   if (!error.empty() || !created.ok() || !states.ok()) {
     std::fprintf(stderr, "%s: %s%s\n", options.tool.c_str(), error.c_str(),
@@ -186,14 +233,11 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
   int64_t next_toggle = start + SToNs(2.0);  // let it settle first
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> phase(0.0, 0.01);
+  double target = 0.2;
   while (NsToS(Clock().MonotonicNs() - start) < options.seconds) {
     const int64_t now = Clock().MonotonicNs();
     if (now >= next_toggle) {
-      std::lock_guard<std::mutex> lock(m);
-      target = target == 0.2 ? 0.3 : 0.2;
-      value_at_toggle = last_wheel;
-      toggle_ns = Clock().MonotonicNs();
-      waiting = true;
+      target = probe.Toggle(Clock().MonotonicNs());
       next_toggle += SToNs(0.5 + phase(rng));
     }
     c.seq(++seq);
@@ -206,10 +250,7 @@ WheelLatency MeasureCommandToWheel(dds::Participant& participant, const WheelLat
   }
   WheelLatency result;
   result.diagnostics = diagnostics.Get();
-  std::lock_guard<std::mutex> lock(m);
-  result.noise_radps = noise;
-  result.latency_s = Summarise(latencies);
-  result.frame_to_state_s = Summarise(frame_to_state);
+  probe.Fill(&result);
   return result;
 }
 

@@ -72,6 +72,63 @@ nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(text, nullptr, false);
 }
 
+/// One row of the report: the WebSocket clients' and the raw DDS peer's latency
+/// over the same samples, and the bridge's CPU while they ran.
+struct Row {
+  int clients;
+  nlohmann::json ws;
+  nlohmann::json raw;
+  double cpu_pct;
+};
+
+struct Setup {
+  std::string self;  ///< this executable, for the raw DDS peer
+  std::string client_dir;
+  std::string url;  ///< the bridge's ws:// address
+  int domain;
+  double seconds;
+};
+
+/// `clients` Node clients through the bridge next to one raw DDS peer, for
+/// setup.seconds; the bridge's CPU is measured after their warm-up.
+Row MeasureClients(const Setup& setup, const Process& bridge, int clients) {
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(clients);
+  const std::string ws_out = "/tmp/live_bench_ws_" + tag + ".json";
+  const std::string raw_out = "/tmp/live_bench_raw_" + tag + ".json";
+  auto raw = Process::Start({setup.self, "reader", "--domain", std::to_string(setup.domain), "--seconds",
+                             std::to_string(setup.seconds), "--out", raw_out});
+  auto node = Process::Start({"/usr/bin/env", "node", setup.client_dir + "/ws_client.mjs", "--url", setup.url,
+                              "--mode", "bench", "--connections", std::to_string(clients), "--seconds",
+                              std::to_string(setup.seconds), "--out", ws_out});
+  std::this_thread::sleep_for(1500ms);  // connections made, warm-up under way
+  const double c0 = rover::bench::CpuSeconds(bridge.pid());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(setup.seconds - 1.0));
+  const double cpu = rover::bench::CpuSeconds(bridge.pid()) - c0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  (void)node->Wait(std::chrono::seconds(static_cast<int>(setup.seconds) + 30));
+  (void)raw->Wait(std::chrono::seconds(static_cast<int>(setup.seconds) + 30));
+  return {clients, ReadJson(ws_out), ReadJson(raw_out), 100.0 * cpu / wall};
+}
+
+void PrintReport(const std::vector<Row>& rows, double idle_cpu_pct, double rate_hz, double seconds) {
+  std::printf("### rover-bridge live (VehicleState at %.0f Hz, %.0f s per row)\n\n", rate_hz, seconds);
+  std::printf(
+      "| clients | WebSocket p50 / p99 [us] | raw DDS p50 / p99 [us] | ratio p50 / p99 | WS samples | bridge "
+      "CPU | per client |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& r : rows) {
+    const double ws50 = r.ws.value("p50_us", 0.0);
+    const double ws99 = r.ws.value("p99_us", 0.0);
+    const double raw50 = r.raw.value("p50_us", 0.0);
+    const double raw99 = r.raw.value("p99_us", 0.0);
+    std::printf("| %d | %.0f / %.0f | %.0f / %.0f | %.1f / %.1f | %d | %.2f %% | %.2f %% |\n", r.clients,
+                ws50, ws99, raw50, raw99, raw50 > 0 ? ws50 / raw50 : 0.0, raw99 > 0 ? ws99 / raw99 : 0.0,
+                r.ws.value("samples", 0), r.cpu_pct, (r.cpu_pct - idle_cpu_pct) / r.clients);
+  }
+  std::printf("\nbridge CPU with no client: %.2f %% (the per-client column subtracts it)\n", idle_cpu_pct);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -128,57 +185,19 @@ int main(int argc, char** argv) {
   });
   std::this_thread::sleep_for(2s);  // discovery
 
-  const std::string self = argv[0];
-  struct Row {
-    int clients;
-    nlohmann::json ws;
-    nlohmann::json raw;
-    double cpu_pct;
-  };
-  std::vector<Row> rows;
+  const Setup setup{argv[0], client_dir, *url, domain, seconds};
   double idle_cpu_pct = 0.0;
   {
     const double c0 = rover::bench::CpuSeconds(bridge->pid());
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
     idle_cpu_pct = 100.0 * (rover::bench::CpuSeconds(bridge->pid()) - c0) / seconds;
   }
-  for (const int clients : {1, 10}) {
-    const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(clients);
-    const std::string ws_out = "/tmp/live_bench_ws_" + tag + ".json";
-    const std::string raw_out = "/tmp/live_bench_raw_" + tag + ".json";
-    auto raw = Process::Start({self, "reader", "--domain", std::to_string(domain), "--seconds",
-                               std::to_string(seconds), "--out", raw_out});
-    auto node = Process::Start({"/usr/bin/env", "node", client_dir + "/ws_client.mjs", "--url", *url,
-                                "--mode", "bench", "--connections", std::to_string(clients), "--seconds",
-                                std::to_string(seconds), "--out", ws_out});
-    std::this_thread::sleep_for(1500ms);  // connections made, warm-up under way
-    const double c0 = rover::bench::CpuSeconds(bridge->pid());
-    const auto t0 = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds - 1.0));
-    const double cpu = rover::bench::CpuSeconds(bridge->pid()) - c0;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    (void)node->Wait(std::chrono::seconds(static_cast<int>(seconds) + 30));
-    (void)raw->Wait(std::chrono::seconds(static_cast<int>(seconds) + 30));
-    rows.push_back({clients, ReadJson(ws_out), ReadJson(raw_out), 100.0 * cpu / wall});
-  }
+  std::vector<Row> rows;
+  for (const int clients : {1, 10}) rows.push_back(MeasureClients(setup, *bridge, clients));
   stop.store(true);
   publisher.join();
   bridge->Stop();
 
-  std::printf("### rover-bridge live (VehicleState at %.0f Hz, %.0f s per row)\n\n", rate_hz, seconds);
-  std::printf(
-      "| clients | WebSocket p50 / p99 [us] | raw DDS p50 / p99 [us] | ratio p50 / p99 | WS samples | bridge "
-      "CPU | per client |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  for (const auto& r : rows) {
-    const double ws50 = r.ws.value("p50_us", 0.0);
-    const double ws99 = r.ws.value("p99_us", 0.0);
-    const double raw50 = r.raw.value("p50_us", 0.0);
-    const double raw99 = r.raw.value("p99_us", 0.0);
-    std::printf("| %d | %.0f / %.0f | %.0f / %.0f | %.1f / %.1f | %d | %.2f %% | %.2f %% |\n", r.clients,
-                ws50, ws99, raw50, raw99, raw50 > 0 ? ws50 / raw50 : 0.0, raw99 > 0 ? ws99 / raw99 : 0.0,
-                r.ws.value("samples", 0), r.cpu_pct, (r.cpu_pct - idle_cpu_pct) / r.clients);
-  }
-  std::printf("\nbridge CPU with no client: %.2f %% (the per-client column subtracts it)\n", idle_cpu_pct);
+  PrintReport(rows, idle_cpu_pct, rate_hz, seconds);
   return 0;
 }

@@ -40,7 +40,8 @@ Status EstopOutput::Heartbeat(int64_t mono_ns) {
   if (!hb) return Status::Ok();
   ToIdl(*hb, vehicle_id_, operator_id_, &msg_);
   if (write_(msg_)) {
-    if (heartbeat_failing_) ROVER_LOG_INFO("e-stop heartbeat to '{}' sent again (seq {})", vehicle_id_, hb->seq);
+    if (heartbeat_failing_)
+      ROVER_LOG_INFO("e-stop heartbeat to '{}' sent again (seq {})", vehicle_id_, hb->seq);
     heartbeat_failing_ = false;
     return Status::Ok();
   }
