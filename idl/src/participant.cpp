@@ -203,7 +203,7 @@ Participant::~Participant() {
 
 fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TopicDataType* type) {
   fdds::TypeSupport support(type);  // owns `type` from here on
-  const std::string type_name = support.get_type_name();
+  const std::string& type_name = support.get_type_name();
   if (participant_->find_type(type_name).empty()) {
     if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) return nullptr;
   }

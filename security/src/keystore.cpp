@@ -88,7 +88,7 @@ Status WriteFile(const std::string& path, const std::string& text, mode_t mode) 
       if (errno == EINTR) continue;
       const std::string why = std::strerror(errno);
       ::close(fd);
-      return Status(StatusCode::kIoError, tmp + ": write failed (" + why + ")");
+      return Status(StatusCode::kIoError, tmp + (": write failed (" + why + ")"));
     }
     done += static_cast<std::size_t>(n);
   }

@@ -138,7 +138,12 @@ Result<rover::input::Mission> LoadMission(const std::string& path) {
     // One bad line per line of the message, each after the file's name.
     std::string message = path + ": malformed mission:";
     std::istringstream lines(parsed.status().message());
-    for (std::string line; std::getline(lines, line);) message += "\n" + path + ": " + line;
+    for (std::string line; std::getline(lines, line);) {
+      message += '\n';
+      message += path;
+      message += ": ";
+      message += line;
+    }
     return Status(parsed.status().code(), message);
   }
   return parsed;
