@@ -53,6 +53,28 @@ Eigen::Vector3d RelativeRate(double beta, double alpha_rate, double beta_rate) {
   return {beta_rate, alpha_rate * std::cos(beta), -alpha_rate * std::sin(beta)};
 }
 
+// The rolling speed of each pod's wheels [central, front, rear], the mean of its right
+// and left wheel (wheel order of rover/model/geometry.hpp) [m/s]; false when a rate is
+// not finite.
+bool PodWheelSpeeds(const hw::WheelEncoderSample& wheels, double wheel_radius_m,
+                    std::array<double, 3>* s_mps) {
+  const int wheel[3][2] = {{2, 3}, {0, 1}, {4, 5}};
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double wr = wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
+    const double wl = wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
+    if (!std::isfinite(wr) || !std::isfinite(wl)) return false;
+    (*s_mps)[j] = 0.5 * wheel_radius_m * (wr + wl);
+  }
+  return true;
+}
+
+// R_HB of the level heading frame H, from the unit "up" seen in B (the body's tilt).
+inline Eigen::Matrix3d LevelHeadingRotation(const Eigen::Vector3d& up_B) {
+  const double pitch = std::atan2(-up_B.x(), std::hypot(up_B.y(), up_B.z()));
+  const double roll = std::atan2(up_B.y(), up_B.z());
+  return Ry(pitch) * Rx(roll);
+}
+
 }  // namespace
 
 Estimator::Estimator(EstimatorOptions options) : options_(std::move(options)) { Reset(); }
@@ -90,6 +112,10 @@ void Estimator::ResetTrace() {
   track_x_m_ = 0.0;
   heading_rad_ = 0.0;
   rest_time_s_ = 0.0;
+  ClearTraceAnchors();
+}
+
+inline void Estimator::ClearTraceAnchors() {
   trace_anchored_ = {false, false, false};
   trace_found_ = {false, false, false};
 }
@@ -219,129 +245,31 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
     if (body_ok || options_.initial_guess) InitPod(j, frame, u_B);
     if (!f.initialized) return;
   }
-
-  // Predict: constant rate, Gauss-Markov rates.
-  if (dt > 0.0) {
-    const double tau = options_.rate_time_constant_s;
-    const double phi = std::exp(-dt / tau);
-    Mat4 F = Mat4::Identity();
-    F(0, 2) = F(1, 3) = tau * (1.0 - phi);
-    F(2, 2) = F(3, 3) = phi;
-    const double q = options_.rate_process_density * options_.rate_process_density;
-    Mat4 Q = Mat4::Zero();
-    Q(0, 0) = Q(1, 1) = q * dt * dt * dt / 3.0;
-    Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = q * dt * dt / 2.0;
-    Q(2, 2) = Q(3, 3) = q * dt;
-    f.x = F * f.x;
-    f.P = F * f.P * F.transpose() + Q;
-  }
+  if (dt > 0.0) PredictPod(f, dt);
 
   const double alpha = f.x(0);
   const double beta = f.x(1);
   const Eigen::Matrix3d R_BP = Ry(alpha) * Rx(beta);
   const double dt_noise = dt > 0.0 ? dt : 0.005;
+  if (body_gyro_ok_ && body_tilt_init_) CorrectPodRates(f, imu, pod_gyro_ok, R_BP, dt, dt_noise);
 
-  // Rates: relative gyro rates (pod_gyro_ok above: at an impact the dropout
-  // pseudo-measurement, the pod keeping its world attitude, was wrong), or the dropout
-  // pseudo-measurement.
-  if (body_gyro_ok_ && body_tilt_init_) {
-    Eigen::Vector3d w_rel;
-    double sigma2 = 0.0;
-    if (pod_gyro_ok) {
-      w_rel = imu.gyro_radps - R_BP.transpose() * w_B_;
-      const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
-      sigma2 = 2.0 * sg * sg + 2.0 * 1e-6;  // two gyros' noise plus their biases
-    } else {
-      // Honest uncertainty: nothing measures the pod's attitude now, and the ground under
-      // it may tilt it at any time.
-      const double q = options_.dropout_angle_density * options_.dropout_angle_density * dt;
-      f.P(0, 0) += q;
-      f.P(1, 1) += q;
-      const Eigen::Vector3d w_vert = w_B_.dot(g_B_) * g_B_;
-      w_rel = -R_BP.transpose() * (w_B_ - w_vert);
-      sigma2 = options_.dropout_pseudo_sigma_radps * options_.dropout_pseudo_sigma_radps;
-    }
-    const Eigen::Vector2d z{w_rel.y() * std::cos(beta) - w_rel.z() * std::sin(beta), w_rel.x()};
-    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-    H(0, 2) = 1.0;
-    H(1, 3) = 1.0;
-    const Eigen::Vector2d nu = z - f.x.tail<2>();
-    Correct<2>(f, nu, H, sigma2 * Eigen::Matrix2d::Identity());
-  }
-
+  // The absolute references: the tilt (with the motion model or gravity-only) and the
+  // joint encoders.
   bool absolute_rejected = false;
   bool absolute_tried = false;
-  // Tilt, with the motion model (the default): both IMUs see the same specific force
-  // (gravity plus the vehicle's common acceleration) apart from the relative
-  // acceleration of their points, so the pod's specific force, corrected for its
-  // centripetal part, is compared with the body's sample of the same instant.
   if (options_.tilt_motion_model && body_ok && pod_ok && raw_body_ok_) {
-    const double a = f.x(0);
-    const double b = f.x(1);
-    const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * u_B_raw_;
-    Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
-    H.col(0) = Rx(b).transpose() * DRy(a).transpose() * u_B_raw_;
-    H.col(1) = DRx(b).transpose() * Ry(a).transpose() * u_B_raw_;
-    const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
-    // p_C - p_O = R_WB p_OJ + R_WP p_JC, so in P the relative acceleration is
-    // w_dot x p_JC + w x (w x p_JC) (w: the pod's own gyro) plus the body's rotation
-    // over p_OJ (zero for the default geometry). The centripetal parts are removed; the
-    // angular acceleration (a differenced gyro, too noisy to subtract) and a difference
-    // of the two magnitudes (a contact event felt differently by pod and body) widen
-    // the measurement's sigma.
-    const Eigen::Vector3d& p_JC = options_.geometry.end_pod(j).p_JC_P;
-    const Eigen::Vector3d& p_OJ = options_.geometry.end_pod(j).p_OJ_B;
-    const Eigen::Vector3d& w_P = imu.gyro_radps;
-    const Eigen::Vector3d f_P =
-        imu.accel_mps2 - w_P.cross(w_P.cross(p_JC)) - R_BP.transpose() * w_B_.cross(w_B_.cross(p_OJ));
-    const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
-    const double dw = dt > 0.0 && prev_gyro_ok ? (w_P - w_P_prev_[jj]).norm() : 0.0;
-    const double w_dot = std::max(0.0, dw - 4.0 * sg) / dt_noise;
-    const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
-    const double sigma2 =
-        2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad + rel * rel;
-    const Eigen::Vector3d e1 = h.unitOrthogonal();
-    const Eigen::Vector3d e2 = h.cross(e1);
-    Eigen::Matrix<double, 2, 3> E;
-    E.row(0) = e1.transpose();
-    E.row(1) = e2.transpose();
-    const Eigen::Vector2d nu = E * f_P.normalized();
-    const Eigen::Matrix<double, 2, 4> H2 = E * H;
     absolute_tried = true;
-    absolute_rejected = !Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+    absolute_rejected = !CorrectTiltMotion(j, f, imu, R_BP, prev_gyro_ok, dt, dt_noise);
   } else if (body_ok && pod_ok) {
-    // Gravity-only model: the same gravity seen by both IMUs.
-    const double a = f.x(0);
-    const double b = f.x(1);
-    const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * g_B_;
-    Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
-    H.col(0) = Rx(b).transpose() * DRy(a).transpose() * g_B_;
-    H.col(1) = DRx(b).transpose() * Ry(a).transpose() * g_B_;
-    const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
-    const double sigma2 = 1.5 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad;
-    // Innovation in the tangent plane of h: the radial part of the difference of two
-    // unit vectors is second order (1 - cos) and would fail a linear gate.
-    const Eigen::Vector3d e1 = h.unitOrthogonal();
-    const Eigen::Vector3d e2 = h.cross(e1);
-    Eigen::Matrix<double, 2, 3> E;
-    E.row(0) = e1.transpose();
-    E.row(1) = e2.transpose();
-    const Eigen::Vector2d nu = E * u_P;
-    const Eigen::Matrix<double, 2, 4> H2 = E * H;
     absolute_tried = true;
-    absolute_rejected = !Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+    absolute_rejected = !CorrectTiltGravity(f, u_P, dt_noise);
   }
   // Optional joint encoders.
   const hw::JointEncoderSample& enc = frame.pod_joints(j);
   if (options_.use_joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) &&
       std::isfinite(enc.beta_rad)) {
-    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-    H(0, 0) = 1.0;
-    H(1, 1) = 1.0;
-    const Eigen::Vector2d nu{Wrap(enc.alpha_rad - f.x(0)), Wrap(enc.beta_rad - f.x(1))};
-    const double s = options_.joint_encoder_sigma_rad;
     absolute_tried = true;
-    absolute_rejected = !Correct<2>(f, nu, H, s * s * Eigen::Matrix2d::Identity()) && absolute_rejected;
+    absolute_rejected = !CorrectJoints(f, enc) && absolute_rejected;
   }
   if (absolute_tried) {
     f.rejected_in_a_row = absolute_rejected ? f.rejected_in_a_row + 1 : 0;
@@ -355,6 +283,129 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
   }
   f.x(0) = Wrap(f.x(0));
   f.x(1) = Wrap(f.x(1));
+}
+
+// The steps of UpdatePod, UpdateGamma and UpdateGammaInertial are defined inline: each
+// serves one update path, which the compiler can then keep as one body.
+
+// Predict: constant rate, Gauss-Markov rates.
+inline void Estimator::PredictPod(PodFilter& f, double dt) const {
+  const double tau = options_.rate_time_constant_s;
+  const double phi = std::exp(-dt / tau);
+  Mat4 F = Mat4::Identity();
+  F(0, 2) = F(1, 3) = tau * (1.0 - phi);
+  F(2, 2) = F(3, 3) = phi;
+  const double q = options_.rate_process_density * options_.rate_process_density;
+  Mat4 Q = Mat4::Zero();
+  Q(0, 0) = Q(1, 1) = q * dt * dt * dt / 3.0;
+  Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = q * dt * dt / 2.0;
+  Q(2, 2) = Q(3, 3) = q * dt;
+  f.x = F * f.x;
+  f.P = F * f.P * F.transpose() + Q;
+}
+
+// Rates: relative gyro rates (pod_gyro_ok: at an impact the dropout pseudo-measurement,
+// the pod keeping its world attitude, is wrong), or the dropout pseudo-measurement.
+// R_BP is the pod's attitude after the prediction, whose beta is f.x(1) on entry.
+inline void Estimator::CorrectPodRates(PodFilter& f, const hw::ImuSample& imu, bool pod_gyro_ok,
+                                       const Eigen::Matrix3d& R_BP, double dt, double dt_noise) {
+  const double beta = f.x(1);
+  Eigen::Vector3d w_rel;
+  double sigma2 = 0.0;
+  if (pod_gyro_ok) {
+    w_rel = imu.gyro_radps - R_BP.transpose() * w_B_;
+    const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
+    sigma2 = 2.0 * sg * sg + 2.0 * 1e-6;  // two gyros' noise plus their biases
+  } else {
+    // Honest uncertainty: nothing measures the pod's attitude now, and the ground under
+    // it may tilt it at any time.
+    const double q = options_.dropout_angle_density * options_.dropout_angle_density * dt;
+    f.P(0, 0) += q;
+    f.P(1, 1) += q;
+    const Eigen::Vector3d w_vert = w_B_.dot(g_B_) * g_B_;
+    w_rel = -R_BP.transpose() * (w_B_ - w_vert);
+    sigma2 = options_.dropout_pseudo_sigma_radps * options_.dropout_pseudo_sigma_radps;
+  }
+  const Eigen::Vector2d z{w_rel.y() * std::cos(beta) - w_rel.z() * std::sin(beta), w_rel.x()};
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H(0, 2) = 1.0;
+  H(1, 3) = 1.0;
+  const Eigen::Vector2d nu = z - f.x.tail<2>();
+  Correct<2>(f, nu, H, sigma2 * Eigen::Matrix2d::Identity());
+}
+
+// Tilt, with the motion model (the default): both IMUs see the same specific force
+// (gravity plus the vehicle's common acceleration) apart from the relative
+// acceleration of their points, so the pod's specific force, corrected for its
+// centripetal part, is compared with the body's sample of the same instant.
+inline bool Estimator::CorrectTiltMotion(int j, PodFilter& f, const hw::ImuSample& imu,
+                                         const Eigen::Matrix3d& R_BP, bool prev_gyro_ok, double dt,
+                                         double dt_noise) {
+  const double g = options_.geometry.gravity_mps2;
+  const double a = f.x(0);
+  const double b = f.x(1);
+  const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * u_B_raw_;
+  Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
+  H.col(0) = Rx(b).transpose() * DRy(a).transpose() * u_B_raw_;
+  H.col(1) = DRx(b).transpose() * Ry(a).transpose() * u_B_raw_;
+  const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
+  // p_C - p_O = R_WB p_OJ + R_WP p_JC, so in P the relative acceleration is
+  // w_dot x p_JC + w x (w x p_JC) (w: the pod's own gyro) plus the body's rotation
+  // over p_OJ (zero for the default geometry). The centripetal parts are removed; the
+  // angular acceleration (a differenced gyro, too noisy to subtract) and a difference
+  // of the two magnitudes (a contact event felt differently by pod and body) widen
+  // the measurement's sigma.
+  const Eigen::Vector3d& p_JC = options_.geometry.end_pod(j).p_JC_P;
+  const Eigen::Vector3d& p_OJ = options_.geometry.end_pod(j).p_OJ_B;
+  const Eigen::Vector3d& w_P = imu.gyro_radps;
+  const Eigen::Vector3d f_P =
+      imu.accel_mps2 - w_P.cross(w_P.cross(p_JC)) - R_BP.transpose() * w_B_.cross(w_B_.cross(p_OJ));
+  const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
+  const double dw = dt > 0.0 && prev_gyro_ok ? (w_P - w_P_prev_[static_cast<std::size_t>(j)]).norm() : 0.0;
+  const double w_dot = std::max(0.0, dw - 4.0 * sg) / dt_noise;
+  const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
+  const double sigma2 =
+      2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad + rel * rel;
+  const Eigen::Vector3d e1 = h.unitOrthogonal();
+  const Eigen::Vector3d e2 = h.cross(e1);
+  Eigen::Matrix<double, 2, 3> E;
+  E.row(0) = e1.transpose();
+  E.row(1) = e2.transpose();
+  const Eigen::Vector2d nu = E * f_P.normalized();
+  const Eigen::Matrix<double, 2, 4> H2 = E * H;
+  return Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+}
+
+// Gravity-only model: the same gravity seen by both IMUs.
+inline bool Estimator::CorrectTiltGravity(PodFilter& f, const Eigen::Vector3d& u_P, double dt_noise) {
+  const double g = options_.geometry.gravity_mps2;
+  const double a = f.x(0);
+  const double b = f.x(1);
+  const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * g_B_;
+  Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
+  H.col(0) = Rx(b).transpose() * DRy(a).transpose() * g_B_;
+  H.col(1) = DRx(b).transpose() * Ry(a).transpose() * g_B_;
+  const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
+  const double sigma2 = 1.5 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad;
+  // Innovation in the tangent plane of h: the radial part of the difference of two
+  // unit vectors is second order (1 - cos) and would fail a linear gate.
+  const Eigen::Vector3d e1 = h.unitOrthogonal();
+  const Eigen::Vector3d e2 = h.cross(e1);
+  Eigen::Matrix<double, 2, 3> E;
+  E.row(0) = e1.transpose();
+  E.row(1) = e2.transpose();
+  const Eigen::Vector2d nu = E * u_P;
+  const Eigen::Matrix<double, 2, 4> H2 = E * H;
+  return Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+}
+
+inline bool Estimator::CorrectJoints(PodFilter& f, const hw::JointEncoderSample& enc) {
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H(0, 0) = 1.0;
+  H(1, 1) = 1.0;
+  const Eigen::Vector2d nu{Wrap(enc.alpha_rad - f.x(0)), Wrap(enc.beta_rad - f.x(1))};
+  const double s = options_.joint_encoder_sigma_rad;
+  return Correct<2>(f, nu, H, s * s * Eigen::Matrix2d::Identity());
 }
 
 // Both contact-angle designs need, per pod j (central, front, rear), in the level
@@ -402,24 +453,114 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
   return k;
 }
 
+namespace {
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+// The odometric contact observer's least-squares problem (Estimator::UpdateGamma), per
+// pod [central, front, rear] in the level heading frame H.
+struct ContactProblem {
+  std::array<Eigen::Vector2d, 3> a;  ///< velocity of the axle midpoint relative to O [m/s]
+  std::array<double, 3> elev{};      ///< elevation of the pod's x axis [rad]
+  std::array<double, 3> s{};         ///< rolling speed of the pod's wheels [m/s]
+  std::array<double, 3> w_along{1.0, 1.0, 1.0};
+  Eigen::Vector2d a_mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_prev = Eigen::Vector2d::Zero();  ///< the last solution's v_O [m/s]
+  std::array<double, 3> eps_prev{};                  ///< the last solution's path directions [rad]
+  double v_min = 0.0;                                ///< gamma_min_speed_mps
+  double along_weight = 1.0;                         ///< gamma_along_weight
+  double spread_sigma = 0.0;                         ///< gamma_common_sigma_mps
+  double lambda_abs = 0.0;                           ///< weight of the absolute level anchor
+};
+
+constexpr double kPriorV = 0.01;    // [1]
+constexpr double kPriorEps = 0.02;  // [m/s per rad]
+
+// The common rotation of all axle velocities (v_O + a_bar and every eps_j) is only
+// observable through the spread of the a_j; with little spread it would be driven
+// by gyro bias and noise. A prior of noise-level information along that direction
+// makes its gain spread^2 / (spread^2 + sigma^2).
+void AddCommonRotationPrior(const ContactProblem& p, const Vec5& x, Mat5* A, Vec5* b) {
+  Vec5 c;
+  const Eigen::Vector2d w = x.head<2>() + p.a_mean;
+  c << -w.y(), w.x(), 1.0, 1.0, 1.0;
+  const double c_norm = c.norm();
+  c /= c_norm;
+  Vec5 dprev;
+  dprev << x.head<2>() - p.v_prev, Wrap(x(2) - p.eps_prev[0]), Wrap(x(3) - p.eps_prev[1]),
+      Wrap(x(4) - p.eps_prev[2]);
+  const double lambda = p.spread_sigma * p.spread_sigma;
+  *A += lambda * c * c.transpose();
+  *b -= lambda * c * c.dot(dprev);
+  // Absolute anchor: the common angle phi = mean over the END pods of
+  // (eps_j - elev_j) = -their mean gamma, pulled toward 0 along c only. The end
+  // pods hang on their pitch joints and on uniform ground lie near parallel to it
+  // whatever the body's pitch; the central pod is rigid with the body, whose pitch
+  // over the ground is free (a level body on a ramp, or after a step), so it does not
+  // count.
+  if (p.lambda_abs > 0.0) {
+    const double phi = 0.5 * (Wrap(x(3) - p.elev[1]) + Wrap(x(4) - p.elev[2]));
+    *A += p.lambda_abs * c * c.transpose();
+    *b -= p.lambda_abs * c * (phi * c_norm);
+  }
+}
+
+// Unknowns x = [v_O (2), eps_0, eps_1, eps_2]; residuals v_O + a_j - s_j t(eps_j),
+// t(e) = (cos e, sin e), for the pods in contact, plus priors on the previous values.
+// Smooth everywhere (also for a pod standing still, which pins v_O = -a_j) and without
+// branch choices. The common rotation of v_O and all eps_j is unobservable while the
+// vehicle translates rigidly; the priors hold it there. Gauss-Newton from v_init.
+Vec5 SolveContact(const ContactProblem& p, bool with_central, const Eigen::Vector2d& v_init) {
+  Vec5 x;
+  x.head<2>() = v_init;
+  for (int j = 0; j < 3; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const Eigen::Vector2d c = (v_init + p.a[jj]) * (p.s[jj] < 0.0 ? -1.0 : 1.0);
+    x(2 + j) = c.norm() > p.v_min ? std::atan2(c.y(), c.x()) : p.eps_prev[jj];
+  }
+  for (int it = 0; it < 6; ++it) {
+    Mat5 A = Mat5::Zero();
+    Vec5 b = Vec5::Zero();
+    A(0, 0) = A(1, 1) = kPriorV * kPriorV;
+    b.head<2>() = -kPriorV * kPriorV * (x.head<2>() - p.v_prev);
+    for (int j = 0; j < 3; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const double e = x(2 + j);
+      A(2 + j, 2 + j) += kPriorEps * kPriorEps;
+      b(2 + j) -= kPriorEps * kPriorEps * Wrap(e - p.eps_prev[jj]);
+      if (j == 0 && !with_central) continue;
+      const Eigen::Vector2d t{std::cos(e), std::sin(e)};
+      const Eigen::Vector2d r = x.head<2>() + p.a[jj] - p.s[jj] * t;
+      Eigen::Matrix<double, 2, 5> J = Eigen::Matrix<double, 2, 5>::Zero();
+      J.block<2, 2>(0, 0).setIdentity();
+      J.col(2 + j) = -p.s[jj] * Eigen::Vector2d(-t.y(), t.x());
+      // Weight: full across the track (direction), w_along along it (speed, where slip
+      // enters): W = n n^T + w_along^2 t t^T.
+      const Eigen::Vector2d nrm{-t.y(), t.x()};
+      const double wa = p.along_weight * p.w_along[jj];
+      const Eigen::Matrix2d W = nrm * nrm.transpose() + wa * wa * t * t.transpose();
+      A += J.transpose() * W * J;
+      b -= J.transpose() * W * r;
+    }
+    AddCommonRotationPrior(p, x, &A, &b);
+    Vec5 dx = A.ldlt().solve(b);
+    if (!dx.allFinite()) break;
+    x += dx;
+    if (dx.lpNorm<Eigen::Infinity>() < 1e-10) break;
+  }
+  return x;
+}
+}  // namespace
+
 void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   if (!body_ok || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized) return;
-  const model::Geometry& geo = options_.geometry;
-  std::array<double, 3> s{};
-  const int wheel[3][2] = {{2, 3}, {0, 1}, {4, 5}};
-  for (std::size_t j = 0; j < 3; ++j) {
-    const double wr = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
-    const double wl = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
-    if (!std::isfinite(wr) || !std::isfinite(wl)) return;
-    s[j] = 0.5 * geo.wheel_radius_m * (wr + wl);
-  }
+  ContactProblem p;
+  if (!PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &p.s)) return;
   // Level heading frame H from the body's tilt.
-  const double pitch = std::atan2(-g_B_.x(), std::hypot(g_B_.y(), g_B_.z()));
-  const double roll = std::atan2(g_B_.y(), g_B_.z());
-  const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
-  const AxleKinematics axles = Axles(R_HB, w_B_);
-  const std::array<Eigen::Vector2d, 3>& a = axles.a;
-  const std::array<double, 3>& elev = axles.elev;
+  const AxleKinematics axles = Axles(LevelHeadingRotation(g_B_), w_B_);
+  p.a = axles.a;
+  p.elev = axles.elev;
+  std::array<double, 3>& s = p.s;
   for (std::size_t j = 0; j < 3; ++j) s[j] += axles.pitch_speed_mps[j];
   const double v_min = options_.gamma_min_speed_mps;
   // A pod standing still still constrains v_O (v_Cj = 0); only a vehicle at rest gives
@@ -433,98 +574,27 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
   }
   // Slip shows here only as disagreement between the pods (the last solution is the
   // reference).
-  std::array<double, 3> w_along{1.0, 1.0, 1.0};
   for (std::size_t j = 0; j < 3; ++j) {
     const Eigen::Vector2d t{std::cos(eps_[j]), std::sin(eps_[j])};
-    slip_[j] = s[j] - t.dot(v_O_H_ + a[j]);
+    slip_[j] = s[j] - t.dot(v_O_H_ + p.a[j]);
     slipping_[j] = false;
   }
-  // Unknowns x = [v_O (2), eps_0, eps_1, eps_2]; residuals v_O + a_j - s_j t(eps_j),
-  // t(e) = (cos e, sin e), for the pods in contact, plus priors on the previous values.
-  // Smooth everywhere (also for a pod standing still, which pins v_O = -a_j) and without
-  // branch choices. The common rotation of v_O and all eps_j is unobservable while the
-  // vehicle translates rigidly; the priors hold it there.
-  constexpr double kPriorV = 0.01;    // [1]
-  constexpr double kPriorEps = 0.02;  // [m/s per rad]
-  using Vec5 = Eigen::Matrix<double, 5, 1>;
-  const double kSpreadSigma = options_.gamma_common_sigma_mps;
+  p.v_min = v_min;
+  p.along_weight = options_.gamma_along_weight;
+  p.spread_sigma = options_.gamma_common_sigma_mps;
   const double dt_g = frame.dt_s > 0.0 && frame.dt_s < 0.5 ? frame.dt_s : 0.005;
   // Absolute level anchor (header, "Closed loop"); off for a non-positive or infinite tau.
   const double tau_level = options_.gamma_level_time_constant_s;
-  const double lambda_abs = tau_level > 0.0 ? kSpreadSigma * kSpreadSigma * dt_g / tau_level : 0.0;
-  const Eigen::Vector2d a_mean = (a[0] + a[1] + a[2]) / 3.0;
-  auto solve = [&](bool with_central, const Eigen::Vector2d& v_init) {
-    Vec5 x;
-    x.head<2>() = v_init;
-    for (int j = 0; j < 3; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      const Eigen::Vector2d c = (v_init + a[jj]) * (s[jj] < 0.0 ? -1.0 : 1.0);
-      x(2 + j) = c.norm() > v_min ? std::atan2(c.y(), c.x()) : eps_[jj];
-    }
-    for (int it = 0; it < 6; ++it) {
-      Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
-      Vec5 b = Vec5::Zero();
-      A(0, 0) = A(1, 1) = kPriorV * kPriorV;
-      b.head<2>() = -kPriorV * kPriorV * (x.head<2>() - v_O_H_);
-      for (int j = 0; j < 3; ++j) {
-        const auto jj = static_cast<std::size_t>(j);
-        const double e = x(2 + j);
-        A(2 + j, 2 + j) += kPriorEps * kPriorEps;
-        b(2 + j) -= kPriorEps * kPriorEps * Wrap(e - eps_[jj]);
-        if (j == 0 && !with_central) continue;
-        const Eigen::Vector2d t{std::cos(e), std::sin(e)};
-        const Eigen::Vector2d r = x.head<2>() + a[jj] - s[jj] * t;
-        Eigen::Matrix<double, 2, 5> J = Eigen::Matrix<double, 2, 5>::Zero();
-        J.block<2, 2>(0, 0).setIdentity();
-        J.col(2 + j) = -s[jj] * Eigen::Vector2d(-t.y(), t.x());
-        // Weight: full across the track (direction), w_along along it (speed, where slip
-        // enters): W = n n^T + w_along^2 t t^T.
-        const Eigen::Vector2d nrm{-t.y(), t.x()};
-        const double wa = options_.gamma_along_weight * w_along[jj];
-        const Eigen::Matrix2d W = nrm * nrm.transpose() + wa * wa * t * t.transpose();
-        A += J.transpose() * W * J;
-        b -= J.transpose() * W * r;
-      }
-      // The common rotation of all axle velocities (v_O + a_bar and every eps_j) is only
-      // observable through the spread of the a_j; with little spread it would be driven
-      // by gyro bias and noise. A prior of noise-level information along that direction
-      // makes its gain spread^2 / (spread^2 + sigma^2).
-      {
-        Vec5 c;
-        const Eigen::Vector2d w = x.head<2>() + a_mean;
-        c << -w.y(), w.x(), 1.0, 1.0, 1.0;
-        const double c_norm = c.norm();
-        c /= c_norm;
-        Vec5 dprev;
-        dprev << x.head<2>() - v_O_H_, Wrap(x(2) - eps_[0]), Wrap(x(3) - eps_[1]), Wrap(x(4) - eps_[2]);
-        const double lambda = kSpreadSigma * kSpreadSigma;
-        A += lambda * c * c.transpose();
-        b -= lambda * c * c.dot(dprev);
-        // Absolute anchor: the common angle phi = mean over the END pods of
-        // (eps_j - elev_j) = -their mean gamma, pulled toward 0 along c only. The end
-        // pods hang on their pitch joints and on uniform ground lie near parallel to it
-        // (|gamma| < 1 deg in the plant) whatever the body's pitch; the central pod is
-        // rigid with the body, whose pitch over the ground is free (a level body on the
-        // ramp: gamma0 = -15 deg; after the step: +14 deg), so it does not count.
-        if (lambda_abs > 0.0) {
-          const double phi = 0.5 * (Wrap(x(3) - elev[1]) + Wrap(x(4) - elev[2]));
-          A += lambda_abs * c * c.transpose();
-          b -= lambda_abs * c * (phi * c_norm);
-        }
-      }
-      Vec5 dx = A.ldlt().solve(b);
-      if (!dx.allFinite()) break;
-      x += dx;
-      if (dx.lpNorm<Eigen::Infinity>() < 1e-10) break;
-    }
-    return x;
-  };
+  p.lambda_abs = tau_level > 0.0 ? p.spread_sigma * p.spread_sigma * dt_g / tau_level : 0.0;
+  p.a_mean = (p.a[0] + p.a[1] + p.a[2]) / 3.0;
+  p.v_prev = v_O_H_;
+  p.eps_prev = eps_;
   // End pods first (they are always down), then the central pod is in contact if its
   // wheel speed matches the speed of its axle implied by that solution.
-  Vec5 x = solve(false, v_O_H_);
-  const double r0 = std::abs((x.head<2>() + a[0]).norm() - std::abs(s[0]));
+  Vec5 x = SolveContact(p, false, v_O_H_);
+  const double r0 = std::abs((x.head<2>() + p.a[0]).norm() - std::abs(s[0]));
   central_contact_ = r0 < 0.004 + 0.02 * std::abs(s[0]);
-  if (central_contact_) x = solve(true, x.head<2>());
+  if (central_contact_) x = SolveContact(p, true, x.head<2>());
   if (!x.allFinite()) return;
   v_O_H_ = x.head<2>();
   for (int j = 0; j < 3; ++j) {
@@ -533,36 +603,42 @@ void Estimator::UpdateGamma(const hw::SensorFrame& frame, bool body_ok) {
     // component is >= 0 (a riser is +-90 deg). The solve works with velocities, whose
     // direction can be backward (a pod slipping or driven in reverse), and an elevation
     // beyond +-100 deg would make gamma jump by half a turn and the model drive that
-    // pod's wheels backward: in closed loop that fed back until the rover stalled.
+    // pod's wheels backward, which in closed loop feeds back until the rover stalls.
     double e = Wrap(x(2 + j));
     if (std::cos(e) < -0.17) e = Wrap(e + kPi);
     eps_[static_cast<std::size_t>(j)] = e;
   }
-  for (int j = 0; j < 3; ++j) {
-    const auto jj = static_cast<std::size_t>(j);
+  for (std::size_t j = 0; j < 3; ++j) {
     if (j == 0 && !central_contact_) continue;
-    // A pod standing still keeps its path direction eps_j (held by the solver's prior),
-    // but its gamma still follows its own attitude.
-    const double eps = eps_[jj];
-    const double meas = Wrap(elev[jj] - eps);
-    // Uncertainty: the direction error of the axle's velocity, from what the solution
-    // leaves unexplained of this pod's rolling speed (the pods disagree: slip) plus a
-    // 0.01 m/s floor (0.05 while flagged slipping), over the axle's speed; held as a
-    // peak that decays with 0.5 s, so that one consistent sample does not clear it.
-    {
-      const Eigen::Vector2d v_C = v_O_H_ + a[jj];
-      const double speed = std::max(0.05, v_C.norm());
-      const Eigen::Vector2d t{std::cos(eps), std::sin(eps)};
-      const double resid = std::abs(t.dot(v_C) - s[jj]);
-      const double sv = resid + (slipping_[jj] ? 0.05 : 0.01);
-      const double inst = std::hypot(0.01, std::min(1.0, sv / speed));
-      const double decay = std::exp(-dt_g / 0.5);
-      gamma_sigma_[jj] = std::max(inst, decay * gamma_sigma_[jj] + (1.0 - decay) * inst);
-    }
-    const double diff = Wrap(meas - gamma_[jj]);
-    gamma_[jj] =
-        std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[jj] + options_.gamma_smoothing * diff);
+    UpdateOdometricGamma(j, p.a[j], s[j], p.elev[j], dt_g);
   }
+}
+
+// A pod standing still keeps its path direction eps_j (held by the solver's prior), but
+// its gamma still follows its own attitude.
+inline void Estimator::UpdateOdometricGamma(std::size_t j, const Eigen::Vector2d& a_j, double s_j,
+                                            double elev_j, double dt_g) {
+  const double eps = eps_[j];
+  const double meas = Wrap(elev_j - eps);
+  // Uncertainty: the direction error of the axle's velocity, from what the solution
+  // leaves unexplained of this pod's rolling speed (the pods disagree: slip) plus a
+  // 0.01 m/s floor (0.05 while flagged slipping), over the axle's speed; held as a
+  // peak that decays with 0.5 s, so that one consistent sample does not clear it.
+  const Eigen::Vector2d v_C = v_O_H_ + a_j;
+  const double speed = std::max(0.05, v_C.norm());
+  const Eigen::Vector2d t{std::cos(eps), std::sin(eps)};
+  const double resid = std::abs(t.dot(v_C) - s_j);
+  const double sv = resid + (slipping_[j] ? 0.05 : 0.01);
+  const double inst = std::hypot(0.01, std::min(1.0, sv / speed));
+  const double decay = std::exp(-dt_g / 0.5);
+  gamma_sigma_[j] = std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst);
+  SmoothGamma(j, meas);
+}
+
+inline void Estimator::SmoothGamma(std::size_t j, double meas) {
+  const double diff = Wrap(meas - gamma_[j]);
+  gamma_[j] =
+      std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
 }
 
 namespace {
@@ -590,303 +666,318 @@ constexpr double kSigmaHoldS = 0.3;
 // do not slip), every moving pod's path direction is the direction of v_O + a_j.
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
+  std::array<double, 3> s{};
   // A frame without the velocity update also leaves a gap in the trace's along-track
   // coordinate (the rover moves on): the trace is forgotten rather than misregistered.
   if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
-      !body_tilt_init_) {
+      !body_tilt_init_ || !PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &s)) {
     ResetTrace();
     return;
   }
-  const model::Geometry& geo = options_.geometry;
-  const double g = geo.gravity_mps2;
   const Eigen::Vector3d& w_B = imu.gyro_radps;
-  std::array<double, 3> s{};
-  const int wheel[3][2] = {{2, 3}, {0, 1}, {4, 5}};
-  for (std::size_t j = 0; j < 3; ++j) {
-    const double wr = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][0])];
-    const double wl = frame.wheels.rate_radps[static_cast<std::size_t>(wheel[j][1])];
-    if (!std::isfinite(wr) || !std::isfinite(wl)) {
-      ResetTrace();
-      return;
-    }
-    s[j] = 0.5 * geo.wheel_radius_m * (wr + wl);
-  }
-  const double v_min = options_.gamma_min_speed_mps;
   if (!inertial_init_) {
-    // The attitude from the complementary filter's first samples (at rest: exact up to
-    // the accelerometer bias); the velocity from the wheels (zero from rest).
-    g_I_ = g_B_;
-    xi_.setZero();
-    xi_(0) = 0.5 * (s[1] + s[2]);
-    Pi_.setZero();
-    Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
-    Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
-    acc_lp_.setZero();
-    common_var_m2ps2_ = Pi_(1, 1);
-    inertial_init_ = true;
+    InitInertial(s);
   } else if (dt > 0.0) {
     // Gyro-propagated attitude: no accelerometer in the short term, so that neither an
     // acceleration nor an impact tilts the frame the specific force is integrated in.
     g_I_ -= dt * w_B.cross(g_I_);
     g_I_.normalize();
   }
-  const double pitch = std::atan2(-g_I_.x(), std::hypot(g_I_.y(), g_I_.z()));
-  const double roll = std::atan2(g_I_.y(), g_I_.z());
-  const Eigen::Matrix3d R_HB = Ry(pitch) * Rx(roll);
+  const Eigen::Matrix3d R_HB = LevelHeadingRotation(g_I_);
   const AxleKinematics axles = Axles(R_HB, w_B);
-  const std::array<Eigen::Vector2d, 3>& a = axles.a;
-  const std::array<double, 3>& elev = axles.elev;
   for (std::size_t j = 0; j < 3; ++j) s[j] += axles.pitch_speed_mps[j];
 
-  // Predict: the body IMU sits at O, so its specific force in H minus gravity is O's
-  // acceleration (sagittal components; a turn's centripetal part is lateral). Impacts
-  // are integrated like any sample: the velocity change they carry is exact.
   const Eigen::Vector2d v_prev = xi_.head<2>();
-  if (dt > 0.0) {
-    const Eigen::Vector3d f_H = R_HB * imu.accel_mps2;
-    const Eigen::Vector2d a_H{f_H.x(), f_H.z() - g};
-    xi_.head<2>() += dt * (a_H - xi_.tail<2>());
-    Mat4 F = Mat4::Identity();
-    F(0, 2) = F(1, 3) = -dt;
-    Pi_ = F * Pi_ * F.transpose();
-    const double qa = options_.inertial_accel_density * options_.inertial_accel_density * dt;
-    const double qb = options_.inertial_bias_density * options_.inertial_bias_density * dt;
-    Pi_(0, 0) += qa;
-    Pi_(1, 1) += qa;
-    Pi_(2, 2) += qb;
-    Pi_(3, 3) += qb;
-    common_var_m2ps2_ += kCommonDriftVar * dt;
-    // The terrain trace's coordinates: along-track position of O (the fused horizontal
-    // velocity, well observed by the wheels) and the heading (for "still straight").
-    track_x_m_ += dt * xi_(0);
-    heading_rad_ = Wrap(heading_rad_ + dt * (R_HB * w_B).z());
-  }
-  // Scalar Kalman update of the filter with h = H x.
-  auto correct = [&](const Vec4& H, double nu, double r2) {
-    const Vec4 PH = Pi_ * H;
-    const double S = H.dot(PH) + r2;
-    const Vec4 K = PH / S;
-    xi_ += K * nu;
-    Pi_ -= K * PH.transpose();
-    Pi_ = 0.5 * (Pi_ + Pi_.transpose());
-  };
-  auto tangent = [&](std::size_t j, double* speed) {
-    const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
-    *speed = v_C.norm();
-    Eigen::Vector2d t =
-        *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed) : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
-    // Wheel-centre paths over a height profile run forward (a riser is +-90 deg).
-    if (t.x() < -0.17) t = -t;
-    return t;
-  };
-  const double w_norm = w_B.norm();
+  if (dt > 0.0) PredictInertial(imu, R_HB, dt);
+  const double v_min = options_.gamma_min_speed_mps;
   const bool at_rest =
-      std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min && w_norm < 0.02;
+      std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min && w_B.norm() < 0.02;
+  ClearTraceAnchors();
   if (at_rest) {
-    // Wheels stopped and nothing turning: the vehicle stands (zero-velocity update; it
-    // is also what teaches the filter its acceleration bias before the start).
-    const double r2 = 0.003 * 0.003;
-    for (int i = 0; i < 2; ++i) {
-      Vec4 H = Vec4::Zero();
-      H(i) = 1.0;
-      correct(H, -xi_(i), r2);
-    }
-    common_var_m2ps2_ = kCommonRestVar;
-    slip_ = {0.0, 0.0, 0.0};
-    slipping_ = {false, false, false};
-    trace_anchored_ = {false, false, false};
-    trace_found_ = {false, false, false};
+    ZeroVelocityUpdate();
     rest_time_s_ += dt;
     if (rest_time_s_ > options_.trace_reset_after_rest_s) ResetTrace();
   } else {
     rest_time_s_ = 0.0;
-    // Slip test of every pod against the inertial prediction of its axle's speed along
-    // its path (threshold widened by the prediction's own sigma, so that a drifting
-    // reference does not flag rolling pods); then the wheel speeds of the pods that
-    // roll correct the filter. When every pod disagrees (the rover blocked at a riser,
-    // all wheels spinning), the inertial prediction carries on alone.
-    const double r2 = options_.wheel_speed_sigma_mps * options_.wheel_speed_sigma_mps;
-    for (std::size_t j = 0; j < 3; ++j) {
-      double speed = 0.0;
-      const Eigen::Vector2d t = tangent(j, &speed);
-      const double pred = t.dot(xi_.head<2>() + a[j]);
-      const double sig = std::sqrt(std::max(0.0, t.dot(Pi_.block<2, 2>(0, 0) * t)));
-      slip_[j] = s[j] - pred;
-      slipping_[j] = std::abs(slip_[j]) >
-                     options_.slip_threshold_mps + options_.slip_fraction * std::abs(s[j]) + 3.0 * sig;
-    }
-    for (std::size_t j : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
-      if (slipping_[j]) continue;
-      double speed = 0.0;
-      const Eigen::Vector2d t = tangent(j, &speed);
-      Vec4 H = Vec4::Zero();
-      H.head<2>() = t;
-      correct(H, s[j] - t.dot(xi_.head<2>() + a[j]), r2);
-    }
-    // Weak anchor of what the wheel speeds cannot see while the vehicle translates
-    // rigidly (the common rotation, i.e. the vertical velocity that the accelerometer
-    // bias drifts): an end pod moving within the gate of its own x axis is taken as
-    // parallel to its ground. A pod on an edge or up a riser is outside the gate.
-    // An end pod's x axis is parallel to its ground only where the ground under it and
-    // under the central pod (which carries O) is one plane; a height or slope change
-    // between them (a ramp's foot, a plank under one side, rough ground) tilts the pod
-    // by a few degrees, inside the gate, and biased the anchor. Two signs of that, both
-    // from the sensors alone:
-    //  * the kink between the end pods (the difference of their x-axis elevations): on
-    //    one plane both are parallel to it and so to each other. The anchor's variance
-    //    grows with it. A kink beyond `inertial_anchor_kink_max_rad` is one pod up a
-    //    riser or on a step's top, which the gate already leaves out, and the other
-    //    pod's ground is usually the central pod's: full weight there;
-    //  * (below that kink) the pod's path direction against the central pod's: on one
-    //    plane all axles move in parallel. The angle between the two directions does not
-    //    depend on the common rotation the anchor is there to fix (both turn with it).
-    const double kink = std::abs(Wrap(elev[1] - elev[2]));
-    const bool kinked = kink >= options_.inertial_anchor_kink_max_rad;
-    const double kr = kinked ? 0.0 : kink / options_.inertial_anchor_kink_rad;
-    const double ra =
-        options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
-    double speed0 = 0.0;
-    const Eigen::Vector2d t0 = tangent(0, &speed0);
-    const bool central_path = !kinked && speed0 > v_min && !slipping_[0];
-    for (std::size_t j : {std::size_t{1}, std::size_t{2}}) {
-      const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
-      const double speed = v_C.norm();
-      if (speed < v_min) continue;
-      if (central_path) {
-        double speed_j = 0.0;
-        const Eigen::Vector2d tj = tangent(j, &speed_j);
-        const double cross = t0.x() * tj.y() - t0.y() * tj.x();
-        if (std::abs(std::atan2(cross, t0.dot(tj))) > options_.inertial_anchor_path_gate_rad) continue;
-      }
-      const Eigen::Vector2d n{-std::sin(elev[j]), std::cos(elev[j])};
-      const double dn = n.dot(v_C);
-      if (std::abs(dn) > std::sin(options_.inertial_anchor_gate_rad) * speed) continue;
-      Vec4 H = Vec4::Zero();
-      H.head<2>() = n;
-      correct(H, -dn, ra);
-      // The same information on the common rotation alone (n.y of it is vertical).
-      const double r_up = ra / std::max(1e-3, n.y() * n.y());
-      common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
-    }
-    // Terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"): the central and the
-    // rear pod roll over the ground the pods ahead traced; where that trace is uniform
-    // over the window around the following axle (never at a riser or an edge, where a
-    // registration error would give a wrong direction), the axle's velocity lies along
-    // the traced tangent whatever its wheels slip. This holds the common rotation where
-    // no level anchor does (the central pod climbing: the rear pod on the bottom).
-    trace_anchored_ = {false, false, false};
-    trace_found_ = {false, false, false};
-    if (options_.terrain_trace) {
-      const double rt = options_.trace_sigma_mps * options_.trace_sigma_mps;
-      for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
-        const double x_j = track_x_m_ + axles.x_m[j];
-        double eps_t = 0.0;
-        // The front pod's trace first; the rear pod also follows the central pod's.
-        if (!TracedDirection(1, x_j, &eps_t) && !(j == 2 && TracedDirection(0, x_j, &eps_t))) continue;
-        trace_found_[j] = true;
-        trace_eps_[j] = eps_t;
-        const Eigen::Vector2d n{-std::sin(eps_t), std::cos(eps_t)};
-        const double dn = n.dot(xi_.head<2>() + a[j]);
-        Vec4 H = Vec4::Zero();
-        H.head<2>() = n;
-        // Gated (chi-square, 1 dof, and an absolute bound): a pod that is not on the
-        // traced ground after all (the central pod lifted off, a wrong registration, an
-        // impact sample) does not pull the filter. Without the absolute bound the live
-        // stack showed single-cycle front-pod gamma spikes at the riser (a slow axle's
-        // direction turned by one large, strongly weighted correction).
-        if (dn * dn > options_.gate_chi2[0] * (H.dot(Pi_ * H) + rt) ||
-            std::abs(dn) > options_.trace_gate_mps) {
-          continue;
-        }
-        correct(H, -dn, rt);
-        // Like the level anchor, it informs the common rotation (gamma sigma).
-        const double r_up = rt / std::max(1e-3, n.y() * n.y());
-        common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
-        trace_anchored_[j] = true;
-      }
-    }
+    FuseWheelSpeeds(axles, s);
+    ApplyLevelAnchor(axles);
+    if (options_.terrain_trace) ApplyTraceAnchor(axles);
   }
-  if (dt > 0.0) {
-    // The accelerometer corrects the inertial attitude only slowly, and only while the
-    // specific force is g and the fused velocity steady (no motion acceleration to take
-    // for a tilt); the bias states absorb the rest (g times the tilt error).
-    const Eigen::Vector2d acc = (xi_.head<2>() - v_prev) / dt;
-    acc_lp_ += std::min(1.0, dt / 0.2) * (acc - acc_lp_);
-    const double fn = imu.accel_mps2.norm();
-    if (std::abs(fn - g) < 0.02 * g && acc_lp_.norm() < 0.05 && w_norm < 0.05) {
-      const double k = std::min(1.0, dt / options_.inertial_tilt_time_constant_s);
-      g_I_ = ((1.0 - k) * g_I_ + k * imu.accel_mps2 / fn).normalized();
-    }
-  }
+  if (dt > 0.0) CorrectInertialAttitude(imu, v_prev, dt);
   central_contact_ = !slipping_[0];
   v_O_H_ = xi_.head<2>();
   v_I_ = xi_.head<2>();
   v_init_ = true;
   const double dt_g = dt > 0.0 ? dt : 0.005;
   const Eigen::Matrix2d Pv = Pi_.block<2, 2>(0, 0);
+  for (std::size_t j = 0; j < 3; ++j) UpdateInertialGamma(j, axles, Pv, dt_g);
+  gamma_sigma_init_ = true;
+  if (options_.terrain_trace && !at_rest && xi_(0) > 0.5 * v_min) RecordPlaneTrace(axles);
+}
+
+// The attitude from the complementary filter's first samples (at rest: exact up to the
+// accelerometer bias); the velocity from the wheels (zero from rest).
+inline void Estimator::InitInertial(const std::array<double, 3>& s) {
+  g_I_ = g_B_;
+  xi_.setZero();
+  xi_(0) = 0.5 * (s[1] + s[2]);
+  Pi_.setZero();
+  Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
+  Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
+  acc_lp_.setZero();
+  common_var_m2ps2_ = Pi_(1, 1);
+  inertial_init_ = true;
+}
+
+// Predict: the body IMU sits at O, so its specific force in H minus gravity is O's
+// acceleration (sagittal components; a turn's centripetal part is lateral). Impacts
+// are integrated like any sample: the velocity change they carry is exact.
+inline void Estimator::PredictInertial(const hw::ImuSample& imu, const Eigen::Matrix3d& R_HB, double dt) {
+  const Eigen::Vector3d f_H = R_HB * imu.accel_mps2;
+  const Eigen::Vector2d a_H{f_H.x(), f_H.z() - options_.geometry.gravity_mps2};
+  xi_.head<2>() += dt * (a_H - xi_.tail<2>());
+  Mat4 F = Mat4::Identity();
+  F(0, 2) = F(1, 3) = -dt;
+  Pi_ = F * Pi_ * F.transpose();
+  const double qa = options_.inertial_accel_density * options_.inertial_accel_density * dt;
+  const double qb = options_.inertial_bias_density * options_.inertial_bias_density * dt;
+  Pi_(0, 0) += qa;
+  Pi_(1, 1) += qa;
+  Pi_(2, 2) += qb;
+  Pi_(3, 3) += qb;
+  common_var_m2ps2_ += kCommonDriftVar * dt;
+  // The terrain trace's coordinates: along-track position of O (the fused horizontal
+  // velocity, well observed by the wheels) and the heading (for "still straight").
+  track_x_m_ += dt * xi_(0);
+  heading_rad_ = Wrap(heading_rad_ + dt * (R_HB * imu.gyro_radps).z());
+}
+
+// Scalar Kalman update of the inertial filter with h = H x.
+inline void Estimator::CorrectInertial(const Vec4& H, double nu, double r2) {
+  const Vec4 PH = Pi_ * H;
+  const double S = H.dot(PH) + r2;
+  const Vec4 K = PH / S;
+  xi_ += K * nu;
+  Pi_ -= K * PH.transpose();
+  Pi_ = 0.5 * (Pi_ + Pi_.transpose());
+}
+
+inline Eigen::Vector2d Estimator::AxleTangent(const AxleKinematics& axles, std::size_t j,
+                                              double* speed) const {
+  const Eigen::Vector2d v_C = xi_.head<2>() + axles.a[j];
+  *speed = v_C.norm();
+  Eigen::Vector2d t =
+      *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed) : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
+  // Wheel-centre paths over a height profile run forward (a riser is +-90 deg).
+  if (t.x() < -0.17) t = -t;
+  return t;
+}
+
+// Wheels stopped and nothing turning: the vehicle stands (zero-velocity update; it is
+// also what teaches the filter its acceleration bias before the start).
+inline void Estimator::ZeroVelocityUpdate() {
+  const double r2 = 0.003 * 0.003;
+  for (int i = 0; i < 2; ++i) {
+    Vec4 H = Vec4::Zero();
+    H(i) = 1.0;
+    CorrectInertial(H, -xi_(i), r2);
+  }
+  common_var_m2ps2_ = kCommonRestVar;
+  slip_ = {0.0, 0.0, 0.0};
+  slipping_ = {false, false, false};
+}
+
+// Slip test of every pod against the inertial prediction of its axle's speed along its
+// path (threshold widened by the prediction's own sigma, so that a drifting reference
+// does not flag rolling pods); then the wheel speeds of the pods that roll correct the
+// filter. When every pod disagrees (the rover blocked at a riser, all wheels spinning),
+// the inertial prediction carries on alone.
+inline void Estimator::FuseWheelSpeeds(const AxleKinematics& axles, const std::array<double, 3>& s) {
+  const std::array<Eigen::Vector2d, 3>& a = axles.a;
+  const double r2 = options_.wheel_speed_sigma_mps * options_.wheel_speed_sigma_mps;
   for (std::size_t j = 0; j < 3; ++j) {
     double speed = 0.0;
-    const Eigen::Vector2d t = tangent(j, &speed);
-    const Eigen::Vector2d n{-t.y(), t.x()};
-    const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
-    // A pod moving faster than its velocity's uncertainty: its path direction is the
-    // direction of its axle's velocity; otherwise (the rover standing, all wheels
-    // spinning) the direction is undefined and held.
-    if (speed > std::max(v_min, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
-    // Over uniform traced ground the pod's path is the trace: its direction is absolute
-    // (the chord's attitude), where the axle velocity's direction carries the slow axle's
-    // noise (the rear pod while the central pod climbs) and the impacts' bounces.
-    if (options_.trace_holds_gamma && trace_found_[j]) eps_[j] = trace_eps_[j];
-    const double meas = Wrap(elev[j] - eps_[j]);
-    {
-      // Across the path: the common rotation's uncertainty (vertical velocity, projected
-      // on the path normal), the filter's forward-velocity uncertainty (which turns a
-      // steep path: a pod on a riser), and a margin. Not the filter's full covariance:
-      // tuned for robustness (wheel sigma 0.15 m/s, bias walk 0.04), it says ~0.02 m/s
-      // across every path (4 deg at 0.3 m/s) where the error is ~1 deg.
-      const double sv = std::hypot(std::sqrt(common_var_m2ps2_) * std::abs(n.y()),
-                                   std::sqrt(std::max(0.0, Pv(0, 0))) * std::abs(n.x())) +
-                        (slipping_[j] ? 0.01 : 0.003);
-      const double inst = std::hypot(0.01, std::min(1.0, sv / std::max(kSigmaSpeedFloorMps, speed)));
-      const double decay = std::exp(-dt_g / kSigmaHoldS);
-      gamma_sigma_[j] =
-          gamma_sigma_init_ ? std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst) : inst;
-    }
-    const double diff = Wrap(meas - gamma_[j]);
-    gamma_[j] =
-        std::abs(diff) > options_.gamma_jump_rad ? meas : Wrap(gamma_[j] + options_.gamma_smoothing * diff);
+    const Eigen::Vector2d t = AxleTangent(axles, j, &speed);
+    const double pred = t.dot(xi_.head<2>() + a[j]);
+    const double sig = std::sqrt(std::max(0.0, t.dot(Pi_.block<2, 2>(0, 0) * t)));
+    slip_[j] = s[j] - pred;
+    slipping_[j] = std::abs(slip_[j]) >
+                   options_.slip_threshold_mps + options_.slip_fraction * std::abs(s[j]) + 3.0 * sig;
   }
-  gamma_sigma_init_ = true;
-  // Record the trace of the pods that lead (central, front), while the whole vehicle
-  // stands on one plane (docs/ESTIMATOR.md "The terrain trace"): then every wheel centre
-  // is at the same height over it, the chord from the rear to the front axle is
-  // parallel to it, and its elevation is the direction of the ground under the central
-  // and the front axle, from the attitude and the joint estimates alone (no integrated
-  // vertical velocity, whose start-up error the path directions carry). One plane: the
-  // end pods parallel (kink), the central axle on the chord, and (moving, not slipping)
-  // the three axles' path directions parallel, which does not depend on the common
-  // rotation.
-  if (options_.terrain_trace && !at_rest && xi_(0) > 0.5 * v_min) {
-    const double dx = axles.x_m[1] - axles.x_m[2];
-    const double dz = axles.z_m[1] - axles.z_m[2];
-    const double chord = std::atan2(dz, dx);
-    const double offset =
-        (dx * (axles.z_m[0] - axles.z_m[2]) - dz * (axles.x_m[0] - axles.x_m[2])) / std::hypot(dx, dz);
-    bool plane = std::abs(Wrap(elev[1] - elev[2])) < options_.trace_plane_kink_rad &&
-                 std::abs(offset) < options_.trace_plane_offset_m;
-    double speed0 = 0.0;
-    const Eigen::Vector2d t0 = tangent(0, &speed0);
-    for (std::size_t j = 0; j < 3 && plane; ++j) {
+  for (std::size_t j : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
+    if (slipping_[j]) continue;
+    double speed = 0.0;
+    const Eigen::Vector2d t = AxleTangent(axles, j, &speed);
+    Vec4 H = Vec4::Zero();
+    H.head<2>() = t;
+    CorrectInertial(H, s[j] - t.dot(xi_.head<2>() + a[j]), r2);
+  }
+}
+
+// Weak anchor of what the wheel speeds cannot see while the vehicle translates rigidly
+// (the common rotation, i.e. the vertical velocity that the accelerometer bias drifts):
+// an end pod moving within the gate of its own x axis is taken as parallel to its
+// ground. A pod on an edge or up a riser is outside the gate.
+// An end pod's x axis is parallel to its ground only where the ground under it and
+// under the central pod (which carries O) is one plane; a height or slope change
+// between them (a ramp's foot, a plank under one side, rough ground) tilts the pod
+// by a few degrees, inside the gate, and biases the anchor. Two signs of that, both
+// from the sensors alone:
+//  * the kink between the end pods (the difference of their x-axis elevations): on
+//    one plane both are parallel to it and so to each other. The anchor's variance
+//    grows with it. A kink beyond `inertial_anchor_kink_max_rad` is one pod up a
+//    riser or on a step's top, which the gate already leaves out, and the other
+//    pod's ground is usually the central pod's: full weight there;
+//  * (below that kink) the pod's path direction against the central pod's: on one
+//    plane all axles move in parallel. The angle between the two directions does not
+//    depend on the common rotation the anchor is there to fix (both turn with it).
+inline void Estimator::ApplyLevelAnchor(const AxleKinematics& axles) {
+  const std::array<Eigen::Vector2d, 3>& a = axles.a;
+  const std::array<double, 3>& elev = axles.elev;
+  const double v_min = options_.gamma_min_speed_mps;
+  const double kink = std::abs(Wrap(elev[1] - elev[2]));
+  const bool kinked = kink >= options_.inertial_anchor_kink_max_rad;
+  const double kr = kinked ? 0.0 : kink / options_.inertial_anchor_kink_rad;
+  const double ra = options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
+  double speed0 = 0.0;
+  const Eigen::Vector2d t0 = AxleTangent(axles, 0, &speed0);
+  const bool central_path = !kinked && speed0 > v_min && !slipping_[0];
+  for (std::size_t j : {std::size_t{1}, std::size_t{2}}) {
+    const Eigen::Vector2d v_C = xi_.head<2>() + a[j];
+    const double speed = v_C.norm();
+    if (speed < v_min) continue;
+    if (central_path) {
       double speed_j = 0.0;
-      const Eigen::Vector2d tj = tangent(j, &speed_j);
+      const Eigen::Vector2d tj = AxleTangent(axles, j, &speed_j);
       const double cross = t0.x() * tj.y() - t0.y() * tj.x();
-      plane = !slipping_[j] && speed_j > v_min &&
-              std::abs(std::atan2(cross, t0.dot(tj))) < options_.trace_plane_path_rad;
+      if (std::abs(std::atan2(cross, t0.dot(tj))) > options_.inertial_anchor_path_gate_rad) continue;
     }
-    if (plane) {
-      RecordTrace(0, track_x_m_ + axles.x_m[0], chord);
-      RecordTrace(1, track_x_m_ + axles.x_m[1], chord);
+    const Eigen::Vector2d n{-std::sin(elev[j]), std::cos(elev[j])};
+    const double dn = n.dot(v_C);
+    if (std::abs(dn) > std::sin(options_.inertial_anchor_gate_rad) * speed) continue;
+    Vec4 H = Vec4::Zero();
+    H.head<2>() = n;
+    CorrectInertial(H, -dn, ra);
+    // The same information on the common rotation alone (n.y of it is vertical).
+    const double r_up = ra / std::max(1e-3, n.y() * n.y());
+    common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
+  }
+}
+
+// Terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"): the central and the
+// rear pod roll over the ground the pods ahead traced; where that trace is uniform
+// over the window around the following axle (never at a riser or an edge, where a
+// registration error would give a wrong direction), the axle's velocity lies along
+// the traced tangent whatever its wheels slip. This holds the common rotation where
+// no level anchor does (the central pod climbing: the rear pod on the bottom).
+inline void Estimator::ApplyTraceAnchor(const AxleKinematics& axles) {
+  const double rt = options_.trace_sigma_mps * options_.trace_sigma_mps;
+  for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
+    const double x_j = track_x_m_ + axles.x_m[j];
+    double eps_t = 0.0;
+    // The front pod's trace first; the rear pod also follows the central pod's.
+    if (!TracedDirection(1, x_j, &eps_t) && !(j == 2 && TracedDirection(0, x_j, &eps_t))) continue;
+    trace_found_[j] = true;
+    trace_eps_[j] = eps_t;
+    const Eigen::Vector2d n{-std::sin(eps_t), std::cos(eps_t)};
+    const double dn = n.dot(xi_.head<2>() + axles.a[j]);
+    Vec4 H = Vec4::Zero();
+    H.head<2>() = n;
+    // Gated (chi-square, 1 dof, and an absolute bound): a pod that is not on the
+    // traced ground after all (the central pod lifted off, a wrong registration, an
+    // impact sample) does not pull the filter. The absolute bound keeps a slow axle's
+    // direction from being turned by one large, strongly weighted correction (a
+    // single-cycle gamma spike of the front pod at a riser).
+    if (dn * dn > options_.gate_chi2[0] * (H.dot(Pi_ * H) + rt) || std::abs(dn) > options_.trace_gate_mps) {
+      continue;
     }
+    CorrectInertial(H, -dn, rt);
+    // Like the level anchor, it informs the common rotation (gamma sigma).
+    const double r_up = rt / std::max(1e-3, n.y() * n.y());
+    common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
+    trace_anchored_[j] = true;
+  }
+}
+
+// The accelerometer corrects the inertial attitude only slowly, and only while the
+// specific force is g and the fused velocity steady (no motion acceleration to take
+// for a tilt); the bias states absorb the rest (g times the tilt error).
+inline void Estimator::CorrectInertialAttitude(const hw::ImuSample& imu, const Eigen::Vector2d& v_prev,
+                                               double dt) {
+  const double g = options_.geometry.gravity_mps2;
+  const Eigen::Vector2d acc = (xi_.head<2>() - v_prev) / dt;
+  acc_lp_ += std::min(1.0, dt / 0.2) * (acc - acc_lp_);
+  const double fn = imu.accel_mps2.norm();
+  if (std::abs(fn - g) < 0.02 * g && acc_lp_.norm() < 0.05 && imu.gyro_radps.norm() < 0.05) {
+    const double k = std::min(1.0, dt / options_.inertial_tilt_time_constant_s);
+    g_I_ = ((1.0 - k) * g_I_ + k * imu.accel_mps2 / fn).normalized();
+  }
+}
+
+inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& axles,
+                                           const Eigen::Matrix2d& Pv, double dt_g) {
+  double speed = 0.0;
+  const Eigen::Vector2d t = AxleTangent(axles, j, &speed);
+  const Eigen::Vector2d n{-t.y(), t.x()};
+  const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
+  // A pod moving faster than its velocity's uncertainty: its path direction is the
+  // direction of its axle's velocity; otherwise (the rover standing, all wheels
+  // spinning) the direction is undefined and held.
+  if (speed > std::max(options_.gamma_min_speed_mps, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
+  // Over uniform traced ground the pod's path is the trace: its direction is absolute
+  // (the chord's attitude), where the axle velocity's direction carries the slow axle's
+  // noise (the rear pod while the central pod climbs) and the impacts' bounces.
+  if (options_.trace_holds_gamma && trace_found_[j]) eps_[j] = trace_eps_[j];
+  const double meas = Wrap(axles.elev[j] - eps_[j]);
+  UpdateInertialGammaSigma(j, n, speed, Pv, dt_g);
+  SmoothGamma(j, meas);
+}
+
+// Across the path: the common rotation's uncertainty (vertical velocity, projected on
+// the path normal), the filter's forward-velocity uncertainty (which turns a steep
+// path: a pod on a riser), and a margin. Not the filter's full covariance: tuned for
+// robustness (a wide wheel-speed sigma and bias walk), it overstates the error across
+// every path several times over.
+inline void Estimator::UpdateInertialGammaSigma(std::size_t j, const Eigen::Vector2d& n, double speed,
+                                                const Eigen::Matrix2d& Pv, double dt_g) {
+  const double sv = std::hypot(std::sqrt(common_var_m2ps2_) * std::abs(n.y()),
+                               std::sqrt(std::max(0.0, Pv(0, 0))) * std::abs(n.x())) +
+                    (slipping_[j] ? 0.01 : 0.003);
+  const double inst = std::hypot(0.01, std::min(1.0, sv / std::max(kSigmaSpeedFloorMps, speed)));
+  const double decay = std::exp(-dt_g / kSigmaHoldS);
+  gamma_sigma_[j] = gamma_sigma_init_ ? std::max(inst, decay * gamma_sigma_[j] + (1.0 - decay) * inst) : inst;
+}
+
+// Record the trace of the pods that lead (central, front), while the whole vehicle
+// stands on one plane (docs/ESTIMATOR.md "The terrain trace"): then every wheel centre
+// is at the same height over it, the chord from the rear to the front axle is
+// parallel to it, and its elevation is the direction of the ground under the central
+// and the front axle, from the attitude and the joint estimates alone (no integrated
+// vertical velocity, whose start-up error the path directions carry). One plane: the
+// end pods parallel (kink), the central axle on the chord, and (moving, not slipping)
+// the three axles' path directions parallel, which does not depend on the common
+// rotation.
+inline void Estimator::RecordPlaneTrace(const AxleKinematics& axles) {
+  const std::array<double, 3>& elev = axles.elev;
+  const double dx = axles.x_m[1] - axles.x_m[2];
+  const double dz = axles.z_m[1] - axles.z_m[2];
+  const double chord = std::atan2(dz, dx);
+  const double offset =
+      (dx * (axles.z_m[0] - axles.z_m[2]) - dz * (axles.x_m[0] - axles.x_m[2])) / std::hypot(dx, dz);
+  bool plane = std::abs(Wrap(elev[1] - elev[2])) < options_.trace_plane_kink_rad &&
+               std::abs(offset) < options_.trace_plane_offset_m;
+  double speed0 = 0.0;
+  const Eigen::Vector2d t0 = AxleTangent(axles, 0, &speed0);
+  for (std::size_t j = 0; j < 3 && plane; ++j) {
+    double speed_j = 0.0;
+    const Eigen::Vector2d tj = AxleTangent(axles, j, &speed_j);
+    const double cross = t0.x() * tj.y() - t0.y() * tj.x();
+    plane = !slipping_[j] && speed_j > options_.gamma_min_speed_mps &&
+            std::abs(std::atan2(cross, t0.dot(tj))) < options_.trace_plane_path_rad;
+  }
+  if (plane) {
+    RecordTrace(0, track_x_m_ + axles.x_m[0], chord);
+    RecordTrace(1, track_x_m_ + axles.x_m[1], chord);
   }
 }
 

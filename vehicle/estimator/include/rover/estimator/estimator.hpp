@@ -209,6 +209,16 @@ class Estimator {
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
   void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
   void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok, const Eigen::Vector3d& u_B);
+  /// The steps of UpdatePod on one pod's filter f: the prediction, the rate update, and
+  /// the absolute references (the tilt with the motion model or gravity-only, the joint
+  /// encoders), each of these returning false when its gate rejected it.
+  void PredictPod(PodFilter& f, double dt) const;
+  void CorrectPodRates(PodFilter& f, const hw::ImuSample& imu, bool pod_gyro_ok, const Eigen::Matrix3d& R_BP,
+                       double dt, double dt_noise);
+  bool CorrectTiltMotion(int j, PodFilter& f, const hw::ImuSample& imu, const Eigen::Matrix3d& R_BP,
+                         bool prev_gyro_ok, double dt, double dt_noise);
+  bool CorrectTiltGravity(PodFilter& f, const Eigen::Vector3d& u_P, double dt_noise);
+  bool CorrectJoints(PodFilter& f, const hw::JointEncoderSample& enc);
   /// Per pod [central, front, rear], in the level heading frame H: the sagittal velocity
   /// of the axle midpoint relative to O (a_j), the elevation of the pod's x axis, and
   /// the rolling-speed term of the pod's absolute pitch rate [m/s].
@@ -221,7 +231,31 @@ class Estimator {
   };
   [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
+  /// The odometric design's gamma and gamma sigma of pod j, from the solved v_O and eps_j.
+  void UpdateOdometricGamma(std::size_t j, const Eigen::Vector2d& a_j, double s_j, double elev_j,
+                            double dt_g);
+  /// Gamma of pod j toward its measurement: first order, or at once beyond gamma_jump_rad.
+  void SmoothGamma(std::size_t j, double meas);
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
+  /// The steps of UpdateGammaInertial: the inertial filter (xi_, Pi_) and attitude (g_I_),
+  /// its updates (wheel speeds, zero velocity, the level and the terrain-trace anchors),
+  /// then per pod the path direction, gamma and its sigma, and the trace's recording.
+  void InitInertial(const std::array<double, 3>& s);
+  void PredictInertial(const hw::ImuSample& imu, const Eigen::Matrix3d& R_HB, double dt);
+  void CorrectInertial(const Vec4& H, double nu, double r2);
+  /// Unit direction of axle j's velocity v_O + a_j, turned forward (the held path
+  /// direction where the axle stands), and that velocity's magnitude [m/s].
+  [[nodiscard]] Eigen::Vector2d AxleTangent(const AxleKinematics& axles, std::size_t j, double* speed) const;
+  void ZeroVelocityUpdate();
+  void FuseWheelSpeeds(const AxleKinematics& axles, const std::array<double, 3>& s);
+  void ApplyLevelAnchor(const AxleKinematics& axles);
+  void ApplyTraceAnchor(const AxleKinematics& axles);
+  void CorrectInertialAttitude(const hw::ImuSample& imu, const Eigen::Vector2d& v_prev, double dt);
+  void UpdateInertialGamma(std::size_t j, const AxleKinematics& axles, const Eigen::Matrix2d& Pv,
+                           double dt_g);
+  void UpdateInertialGammaSigma(std::size_t j, const Eigen::Vector2d& n, double speed,
+                                const Eigen::Matrix2d& Pv, double dt_g);
+  void RecordPlaneTrace(const AxleKinematics& axles);
   void Publish(double stamp_s);
   /// The terrain trace: per tracing pod (central, front) a ring of along-track bins
   /// (kTraceBinM wide), each with the traced path directions it saw and the heading.
@@ -240,6 +274,8 @@ class Estimator {
   /// uniform over the window around it and was recorded at the current heading.
   [[nodiscard]] bool TracedDirection(std::size_t pod, double x_m, double* eps) const;
   void ResetTrace();
+  /// Forgets this update's terrain-trace findings (trace_found_, trace_anchored_).
+  void ClearTraceAnchors();
 
   EstimatorOptions options_;
   std::array<PodFilter, 3> pods_;                       ///< [1], [2] used
