@@ -82,19 +82,6 @@ model::Configuration ConfigurationOf(const rover::msg::VehicleState& state) {
   return c;
 }
 
-// Pod frame P_j in B: the central pod is the body-fixed frame at O; an end pod's
-// frame sits at its pivot J_j, turned by the passive joints R_BP = Ry(alpha) Rx(beta).
-Eigen::Isometry3d PodInBody(const model::Geometry& g, const model::Configuration& c, int pod) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (pod == model::kCentralPod) return X;
-  const auto& q = c.end_pod(pod);
-  X.linear() = (Eigen::AngleAxisd(q.alpha_rad, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(q.beta_rad, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = g.end_pod(pod).p_OJ_B;
-  return X;
-}
-
 Eigen::Isometry3d ToIsometry(const model::RigidTransform& X) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = X.rotation();
@@ -265,7 +252,7 @@ foxglove::FrameTransforms SceneBuilder::Transforms(const rover::msg::VehicleStat
   for (int pod = 0; pod < 3; ++pod) {
     const std::string name = kPodNames[static_cast<std::size_t>(pod)];
     const std::string pod_frame = "pod_" + name;
-    const Eigen::Isometry3d X_BP = PodInBody(geometry_, c, pod);
+    const Eigen::Isometry3d X_BP = ToIsometry(model::PodFrameInBody(geometry_, c, pod));
     list.push_back(Transform(t, "body", pod_frame, X_BP));
     const Eigen::Vector3d C = AxleInPod(geometry_, pod);
     for (int side = 0; side < 2; ++side) {

@@ -1,6 +1,7 @@
 // The side view: terrain, the rover in x-z of W, contact directions, and the
 // traction ellipse overlay around the body origin O.
 #include "frame.hpp"
+#include "rover/model/screws.hpp"
 
 namespace rover::dashboard {
 namespace {
@@ -225,16 +226,16 @@ void DashboardRenderer::Frame::SideRover(cv::Mat& roi, Raster& rr, const SideCam
 
   // Central pod (pod 0): wheel at C0, contact angle gamma0.
   SideWheel(rr, cam, g.C0, R_px);
-  // End pods: C_j = J_j + Ry(alpha_j) Rx(beta_j) p_JC (sagittal projection).
+  // End pods: C_j = J_j + R_BP(alpha_j, beta_j) p_JC (sagittal projection).
   P2 C[2];
   bool pod_known[2];
   for (int i = 0; i < 2; ++i) {
     pod_known[i] = Ok(alpha[i]);
     const double a = pod_known[i] ? alpha[i] : 0.0;
     const double b = Ok(beta[i]) ? beta[i] : 0.0;
-    const P2 jc_rolled{g.JC[i].x, g.JC[i].z * std::cos(b)};  // Rx(beta) on (x, 0, z)
-    const P2 jc_b = RotY(jc_rolled, a);
-    C[i] = {g.J[i].x + jc_b.x, g.J[i].z + jc_b.z};
+    // The model's R_BP on p_JC = (x, 0, z), seen from the side.
+    const Eigen::Vector3d jc_b = model::PodRotation({a, b, 0.0}) * Eigen::Vector3d(g.JC[i].x, 0.0, g.JC[i].z);
+    C[i] = {g.J[i].x + jc_b.x(), g.J[i].z + jc_b.z()};
     const cv::Point2d jp = cam.B2P(g.J[i]);
     const cv::Point2d cp = cam.B2P(C[i]);
     rr.Line(Pt(jp.x, jp.y), Pt(cp.x, cp.y), 7.0, pod_known[i] ? kPod : kNoDataColor);

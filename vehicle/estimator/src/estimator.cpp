@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include "rover/common/units.hpp"
+#include "rover/model/screws.hpp"
 #include "rover/model/spatial.hpp"
 
 namespace rover::estimator {
@@ -249,7 +250,7 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
 
   const double alpha = f.x(0);
   const double beta = f.x(1);
-  const Eigen::Matrix3d R_BP = Ry(alpha) * Rx(beta);
+  const Eigen::Matrix3d R_BP = model::PodRotation({alpha, beta, 0.0});
   const double dt_noise = dt > 0.0 ? dt : 0.005;
   if (body_gyro_ok_ && body_tilt_init_) CorrectPodRates(f, imu, pod_gyro_ok, R_BP, dt, dt_noise);
 
@@ -430,7 +431,7 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
   for (int j = 1; j <= 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const Vec4& x = pods_[jj].x;
-    const Eigen::Matrix3d R_BP = Ry(x(0)) * Rx(x(1));
+    const Eigen::Matrix3d R_BP = model::PodRotation({x(0), x(1), 0.0});
     const Eigen::Vector3d& p_JC = geo.end_pod(j).p_JC_P;
     const Eigen::Vector3d p_OC = geo.end_pod(j).p_OJ_B + R_BP * p_JC;
     // The pod's rotation relative to the body as this frame's two gyros measure it; the

@@ -4,6 +4,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "rover/common/status.hpp"
+
 namespace rover::model {
 namespace {
 
@@ -40,7 +42,14 @@ void CentralRows(const PodFrames& f, ReciprocalSystem* rs) {
 
 }  // namespace
 
+RigidTransform PodFrameInBody(const Geometry& geometry, const Configuration& config, int pod) {
+  ROVER_CHECK(pod >= 0 && pod < 3, "PodFrameInBody: pod must be 0 (central), 1 (front) or 2 (rear)");
+  if (pod == kCentralPod) return RigidTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  return RigidTransform(PodRotation(config.end_pod(pod)), geometry.end_pod(pod).p_OJ_B);
+}
+
 PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config, int pod) {
+  ROVER_CHECK(pod >= 0 && pod < 3, "ComputePodFrames: pod must be 0 (central), 1 (front) or 2 (rear)");
   PodFrames f;
   if (pod == kCentralPod) {
     f.p_OJ_B = Eigen::Vector3d::Zero();
@@ -50,10 +59,9 @@ PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config
   } else {
     const EndPodGeometry& g = geometry.end_pod(pod);
     const EndPodAngles& q = config.end_pod(pod);
-    const Eigen::Matrix3d R_BL = RotY(q.alpha_rad);  // L: the link between the two joints
-    const Eigen::Matrix3d R_BP = R_BL * RotX(q.beta_rad);
+    const Eigen::Matrix3d R_BP = PodRotation(q);
     f.p_OJ_B = g.p_OJ_B;
-    f.x_link_B = R_BL.col(0);
+    f.x_link_B = RotY(q.alpha_rad).col(0);  // L: the link between the two joints
     f.p_OC_B = g.p_OJ_B + R_BP * g.p_JC_P;
     f.X_BK = RigidTransform(R_BP * RotY(q.gamma_rad), f.p_OC_B);
   }

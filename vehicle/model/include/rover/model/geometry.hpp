@@ -13,6 +13,8 @@
 #include <array>
 #include <cstddef>
 
+#include "rover/common/status.hpp"
+
 namespace rover::model {
 
 inline constexpr std::size_t kNumWheels = 6;
@@ -45,8 +47,15 @@ struct Geometry {
   double wheel_rate_limit_radps = 8.0;  ///< per-wheel |theta_dot| limit (motor)
   double wheel_torque_limit_nm = 40.0;  ///< per-wheel |tau| limit (ellipsoid scale)
 
-  [[nodiscard]] const EndPodGeometry& end_pod(int j) const { return j == kFrontPod ? front : rear; }
-  [[nodiscard]] EndPodGeometry& end_pod(int j) { return j == kFrontPod ? front : rear; }
+  /// End pod j: kFrontPod or kRearPod.
+  [[nodiscard]] const EndPodGeometry& end_pod(int j) const {
+    ROVER_CHECK(j == kFrontPod || j == kRearPod, "Geometry::end_pod: j must be kFrontPod or kRearPod");
+    return j == kFrontPod ? front : rear;
+  }
+  [[nodiscard]] EndPodGeometry& end_pod(int j) {
+    ROVER_CHECK(j == kFrontPod || j == kRearPod, "Geometry::end_pod: j must be kFrontPod or kRearPod");
+    return j == kFrontPod ? front : rear;
+  }
 };
 
 /// Passive joint and contact angles of one end pod [rad]. Rotations about y are
@@ -63,8 +72,15 @@ struct Configuration {
   EndPodAngles rear;
   double gamma0_rad = 0.0;  ///< central pod's contact angle
 
-  [[nodiscard]] const EndPodAngles& end_pod(int j) const { return j == kFrontPod ? front : rear; }
-  [[nodiscard]] EndPodAngles& end_pod(int j) { return j == kFrontPod ? front : rear; }
+  /// End pod j: kFrontPod or kRearPod.
+  [[nodiscard]] const EndPodAngles& end_pod(int j) const {
+    ROVER_CHECK(j == kFrontPod || j == kRearPod, "Configuration::end_pod: j must be kFrontPod or kRearPod");
+    return j == kFrontPod ? front : rear;
+  }
+  [[nodiscard]] EndPodAngles& end_pod(int j) {
+    ROVER_CHECK(j == kFrontPod || j == kRearPod, "Configuration::end_pod: j must be kFrontPod or kRearPod");
+    return j == kFrontPod ? front : rear;
+  }
 };
 
 using WheelRates = Eigen::Matrix<double, 6, 1>;  ///< [rad/s], in the wheel order above

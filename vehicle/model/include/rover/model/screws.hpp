@@ -21,7 +21,17 @@ struct PodFrames {
   Eigen::Vector3d x_link_B;  ///< roll-joint axis x_link = Ry(alpha) x (end pods)
 };
 
-/// Frames of pod j (0 central, 1 front, 2 rear). R_BP = Ry(alpha) Rx(beta), R_PK = Ry(gamma).
+/// R_BP: the rotation of an end pod's frame P in B through its passive joints,
+/// Ry(alpha) Rx(beta) (pitch joint, then roll joint).
+[[nodiscard]] inline Eigen::Matrix3d PodRotation(const EndPodAngles& q) {
+  return RotY(q.alpha_rad) * RotX(q.beta_rad);
+}
+
+/// X_BP: pod frame P_j in B. The central pod's (pod 0) is B itself, body-fixed at O;
+/// an end pod's sits at its pivot J_j, turned by PodRotation. Pod 0, 1 or 2.
+[[nodiscard]] RigidTransform PodFrameInBody(const Geometry& geometry, const Configuration& config, int pod);
+
+/// Frames of pod j (0 central, 1 front, 2 rear). R_BP = PodRotation, R_PK = Ry(gamma).
 [[nodiscard]] PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config, int pod);
 
 /// Unit twists of one limb at O in B, in MODEL.md's order $1..$6:
