@@ -6,6 +6,11 @@ add_library(rover_mcap
   src/info.cpp
   src/io.cpp
   src/reader.cpp
+  src/reader_block.cpp
+  src/reader_messages.cpp
+  src/reader_scan.cpp
+  src/reader_summary.cpp
+  src/reader_verify.cpp
   src/recover.cpp
   src/wire.cpp
   src/writer.cpp)

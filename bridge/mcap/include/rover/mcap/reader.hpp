@@ -134,9 +134,22 @@ class Reader {
     std::uint64_t length = 0;
   };
 
+  // The data-section scan and ReadMessages' merge, each with its own state
+  // (src/reader_scan.cpp, src/reader_messages.cpp).
+  class Scanner;
+  class MessageMerge;
+
   Status OpenImpl(std::shared_ptr<IReadable> input, const ReaderOptions& options);
   Status ReadSummary(std::uint64_t summary_start, std::uint64_t footer_offset, std::uint32_t summary_crc,
                      std::uint64_t summary_offset_start);
+  /// The summary's bytes (summary_start through the footer's summary_offset_start), CRC checked.
+  Status FetchSummary(std::uint64_t summary_start, std::uint64_t footer_offset, std::uint32_t summary_crc,
+                      std::vector<std::byte>& scratch, const std::uint8_t*& bytes);
+  Status ParseSummaryRecords(const std::uint8_t* bytes, std::uint64_t summary_start, std::uint64_t end,
+                             bool& have_chunk_indexes, bool& have_stats);
+  void ReadIndexedMetadata(std::vector<std::byte>& scratch);
+  /// One block per chunk index, in file order.
+  void BlocksFromChunkIndexes();
   std::string MissingFromSummary(bool have_chunk_indexes, bool have_stats) const;
   Status Scan();
   Status Fetch(std::uint64_t offset, std::uint64_t size, std::vector<std::byte>& scratch,
