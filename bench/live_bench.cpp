@@ -26,6 +26,7 @@
 #include "harness.hpp"
 #include "process.hpp"
 #include "rover/common/clock.hpp"
+#include "rover/common/file.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -66,10 +67,11 @@ int RunReader(int domain, double seconds, const std::string& out) {
   return 0;
 }
 
+/// The JSON a child wrote, or a discarded value (the report shows zeros) when
+/// there is none.
 nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return nlohmann::json::parse(text, nullptr, false);
+  const auto text = rover::ReadFile(path);
+  return nlohmann::json::parse(text.ok() ? *text : std::string(), nullptr, false);
 }
 
 /// One row of the report: the WebSocket clients' and the raw DDS peer's latency

@@ -7,7 +7,7 @@ target_include_directories(rover_units INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURR
 # rover::common: the one logger, clocks (injectable), small shared helpers.
 # No DDS, no OpenCV: every layer may depend on it.
 add_library(rover_common
-  src/atomic_file.cpp
+  src/file.cpp
   src/log.cpp
   src/clock.cpp
   src/stats.cpp
@@ -37,6 +37,6 @@ rover_install_targets(rover_units rover_common rover_toml_config rover_cli_confi
 rover_install_headers(include)
 
 rover_cc_test(NAME common_test
-  SOURCES test/atomic_file_test.cpp test/clock_test.cpp test/stats_test.cpp test/status_test.cpp
+  SOURCES test/file_test.cpp test/clock_test.cpp test/stats_test.cpp test/status_test.cpp
     test/toml_config_test.cpp
   LIBS rover::common rover::toml_config)

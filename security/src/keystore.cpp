@@ -24,6 +24,8 @@
 #include <memory>
 #include <sstream>
 
+#include "rover/common/file.hpp"
+
 namespace rover::security {
 namespace fs = std::filesystem;
 
@@ -54,49 +56,11 @@ std::string OpenSslError() {
   return buffer;
 }
 
-/// The file's bytes, or kIoError saying why not ("missing (No such file or
-/// directory)"); the caller puts the path before it (Annotate) or beside it (Problem).
-Result<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Status(StatusCode::kIoError, std::string(errno == ENOENT ? "missing" : "unreadable") + " (" +
-                                            std::strerror(errno) + ")");
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The Result with "prefix: " before its message when it holds none.
-template <class T>
-Result<T> Annotated(Result<T> result, const std::string& prefix) {
-  if (!result.ok()) return Annotate(result.status(), prefix);
-  return result;
-}
-
-/// Writes atomically enough for a keystore (write, then rename); `mode` is applied
-/// before any byte is written, so a private key is never readable by others.
-Status WriteFile(const std::string& path, const std::string& text, mode_t mode) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
-  if (fd < 0) return Status(StatusCode::kIoError, tmp + ": cannot create (" + std::strerror(errno) + ")");
-  ::fchmod(fd, mode);  // O_CREAT's mode is filtered by the umask; this is not
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      return Status(StatusCode::kIoError, tmp + (": write failed (" + why + ")"));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) return Status(StatusCode::kIoError, tmp + ": write failed");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    return Status(StatusCode::kIoError, path + ": cannot rename into place (" + std::strerror(errno) + ")");
-  }
-  return Status::Ok();
+/// A file problem's reason without the path ReadFile puts before it (a Problem
+/// carries the path beside its reason).
+std::string Reason(const Status& status, const std::string& path) {
+  const std::string& m = status.message();
+  return m.rfind(path + ": ", 0) == 0 ? m.substr(path.size() + 2) : m;
 }
 
 std::string BioText(BIO* bio) {
@@ -123,7 +87,7 @@ KeyPtr ParseKey(const std::string& pem) {
 CertPtr LoadCert(const std::string& path, std::vector<Problem>* problems) {
   const auto text = ReadFile(path);
   if (!text.ok()) {
-    problems->push_back({path, text.status().message()});
+    problems->push_back({path, Reason(text.status(), path)});
     return nullptr;
   }
   auto cert = ParseCert(*text);
@@ -243,7 +207,7 @@ bool VerifySmime(const std::string& path, X509* ca, int64_t now_unix_s, std::str
                  std::vector<Problem>* problems) {
   const auto text = ReadFile(path);
   if (!text.ok()) {
-    problems->push_back({path, text.status().message()});
+    problems->push_back({path, Reason(text.status(), path)});
     return false;
   }
   auto in = MemBio(*text);
@@ -328,12 +292,11 @@ Status LoadCa(const std::string& keystore, const std::string& which, Ca* ca) {
   const std::string key_path = keystore + "/private/" + which + ".key.pem";
   const auto cert_text = ReadFile(cert_path);
   if (!cert_text.ok()) {
-    return Status(cert_text.status().code(),
-                  cert_path + ": " + cert_text.status().message() + " (run rover-keystore init)");
+    return Status(cert_text.status().code(), cert_text.status().message() + " (run rover-keystore init)");
   }
   ca->cert = ParseCert(*cert_text);
   if (!ca->cert) return Status(StatusCode::kParseError, cert_path + ": not a PEM certificate");
-  ROVER_ASSIGN_OR_RETURN(const std::string key_text, Annotated(ReadFile(key_path), key_path));
+  ROVER_ASSIGN_OR_RETURN(const std::string key_text, ReadFile(key_path));
   ca->key = ParseKey(key_text);
   if (!ca->key) return Status(StatusCode::kParseError, key_path + ": not a PEM private key");
   return Status::Ok();
@@ -348,8 +311,8 @@ Status MakeDirs(const std::string& dir, mode_t mode) {
 }
 
 Status CopyInto(const std::string& from, const std::string& to) {
-  ROVER_ASSIGN_OR_RETURN(const std::string text, Annotated(ReadFile(from), from));
-  return WriteFile(to, text, 0644);
+  ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(from));
+  return WriteFileAtomically(to, text, 0644);
 }
 
 }  // namespace
@@ -378,7 +341,7 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
   auto permissions_ca = LoadCert(f.permissions_ca, &problems);
   KeyPtr key;
   if (const auto key_text = ReadFile(f.key); !key_text.ok()) {
-    problems.push_back({f.key, key_text.status().message()});
+    problems.push_back({f.key, Reason(key_text.status(), f.key)});
   } else {
     key = ParseKey(*key_text);
     // Never echo the key's content, only that it did not parse.
@@ -606,13 +569,15 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
     if (!cert)
       return Status(StatusCode::kInternal,
                     std::string("cannot create the ") + which + " certificate: " + OpenSslError());
-    if (auto s = WriteFile(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600); !s.ok())
+    if (auto s = WriteFileAtomically(keystore + "/private/" + which + ".key.pem", KeyPem(key.get()), 0600);
+        !s.ok())
       return s;
-    if (auto s = WriteFile(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644); !s.ok())
+    if (auto s = WriteFileAtomically(keystore + "/public/" + which + ".cert.pem", CertPem(cert.get()), 0644);
+        !s.ok())
       return s;
   }
-  if (auto s = WriteFile(keystore + "/enclaves/governance.xml",
-                         GovernanceXml(options.domain_min, options.domain_max), 0644);
+  if (auto s = WriteFileAtomically(keystore + "/enclaves/governance.xml",
+                                   GovernanceXml(options.domain_min, options.domain_max), 0644);
       !s.ok()) {
     return s;
   }
@@ -623,13 +588,13 @@ Status ResignGovernance(const std::string& keystore) {
   Ca ca;
   if (auto s = LoadCa(keystore, "permissions_ca", &ca); !s.ok()) return s;
   const std::string xml_path = keystore + "/enclaves/governance.xml";
-  ROVER_ASSIGN_OR_RETURN(const std::string xml, Annotated(ReadFile(xml_path), xml_path));
+  ROVER_ASSIGN_OR_RETURN(const std::string xml, ReadFile(xml_path));
   std::string signed_text;
   if (!SignSmime(xml, ca.cert.get(), ca.key.get(), &signed_text)) {
     return Status(StatusCode::kInternal, xml_path + ": cannot sign: " + OpenSslError());
   }
   const std::string p7s = keystore + "/enclaves/governance.p7s";
-  if (auto s = WriteFile(p7s, signed_text, 0644); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(p7s, signed_text, 0644); !s.ok()) return s;
   for (const auto& name : ListEnclaves(keystore)) {
     if (auto s = CopyInto(p7s, EnclavePaths(keystore, name).governance); !s.ok()) return s;
   }
@@ -674,10 +639,10 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
   if (!SignSmime(xml, permissions.cert.get(), permissions.key.get(), &signed_permissions)) {
     return Status(StatusCode::kInternal, "cannot sign the permissions of '" + name + "': " + OpenSslError());
   }
-  if (auto s = WriteFile(f.key, KeyPem(key.get()), 0600); !s.ok()) return s;
-  if (auto s = WriteFile(f.cert, CertPem(cert.get()), 0644); !s.ok()) return s;
-  if (auto s = WriteFile(f.dir + "/permissions.xml", xml, 0644); !s.ok()) return s;
-  if (auto s = WriteFile(f.permissions, signed_permissions, 0644); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(f.key, KeyPem(key.get()), 0600); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(f.cert, CertPem(cert.get()), 0644); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(f.dir + "/permissions.xml", xml, 0644); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(f.permissions, signed_permissions, 0644); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/public/identity_ca.cert.pem", f.identity_ca); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/public/permissions_ca.cert.pem", f.permissions_ca); !s.ok()) return s;
   return CopyInto(keystore + "/enclaves/governance.p7s", f.governance);

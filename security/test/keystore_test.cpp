@@ -65,7 +65,7 @@ TEST_F(Keystore, MissingCaFilesNameTheFileAndTheCure) {
   fs::create_directories(empty);
   const Status no_cert = Create(empty.string(), "operator", "operator", Valid());
   ASSERT_FALSE(no_cert.ok());
-  EXPECT_EQ(no_cert.code(), StatusCode::kIoError);
+  EXPECT_EQ(no_cert.code(), StatusCode::kNotFound);
   EXPECT_EQ(no_cert.message(), (empty / "public" / "identity_ca.cert.pem").string() +
                                    ": missing (No such file or directory) (run rover-keystore init)");
   EXPECT_FALSE(fs::exists(empty / "enclaves"));
@@ -73,7 +73,7 @@ TEST_F(Keystore, MissingCaFilesNameTheFileAndTheCure) {
   fs::remove(dir_ / "private" / "permissions_ca.key.pem");
   const Status no_key = ResignGovernance(dir_.string());
   ASSERT_FALSE(no_key.ok());
-  EXPECT_EQ(no_key.code(), StatusCode::kIoError);
+  EXPECT_EQ(no_key.code(), StatusCode::kNotFound);
   EXPECT_EQ(no_key.message(),
             (dir_ / "private" / "permissions_ca.key.pem").string() + ": missing (No such file or directory)");
 }

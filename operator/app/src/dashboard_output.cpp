@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "rover/common/atomic_file.hpp"
+#include "rover/common/file.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/idl/topics.hpp"

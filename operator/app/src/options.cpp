@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rover/common/cli_config.hpp"
+#include "rover/common/file.hpp"
 #include "rover/common/log.hpp"
 
 namespace rover::op::app {
@@ -88,15 +89,6 @@ std::optional<Source> ChooseSource(const SourceFlags& f) {
   return source;
 }
 
-bool ReadWholeFile(const std::string& path, std::string* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *out = ss.str();
-  return true;
-}
-
 }  // namespace
 
 std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* config, Options* options) {
@@ -129,11 +121,9 @@ std::optional<int> ParseCommandLine(int argc, char** argv, OperatorConfig* confi
 }
 
 Result<rover::input::Mission> LoadMission(const std::string& path) {
-  std::string text;
-  if (!ReadWholeFile(path, &text)) {
-    return Status(StatusCode::kNotFound, "cannot read mission file '" + path + "'");
-  }
-  auto parsed = rover::input::ParseMission(text);
+  const auto text = rover::ReadFile(path);
+  if (!text.ok()) return Annotate(text.status(), "mission file");
+  auto parsed = rover::input::ParseMission(*text);
   if (!parsed.ok()) {
     // One bad line per line of the message, each after the file's name.
     std::string message = path + ": malformed mission:";

@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 #include <system_error>
+
+#include "rover/common/file.hpp"
 #include "rover/common/units.hpp"
 
 namespace rover::sim {
@@ -350,11 +352,8 @@ Result<TerrainCourse> ParseTerrain(std::string_view text, std::string_view sourc
 }
 
 Result<TerrainCourse> LoadTerrainFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status(StatusCode::kNotFound, path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseTerrain(ss.str(), path);
+  ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+  return ParseTerrain(text, path);
 }
 
 std::vector<std::string> BuiltinCourseNames() {

@@ -127,7 +127,7 @@ TEST(sim_TerrainParser, MissingFileIsAnError) {
   const Result<TerrainCourse> r = LoadTerrainFile("/nonexistent/terrain.txt");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
-  EXPECT_EQ(r.status().message(), "/nonexistent/terrain.txt: cannot open file");
+  EXPECT_EQ(r.status().message(), "/nonexistent/terrain.txt: missing (No such file or directory)");
 }
 
 }  // namespace
