@@ -117,7 +117,7 @@ int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& confi
 
 int Fail(const rover::Status& status) {
   ROVER_LOG_ERROR("{}", status.message());
-  return rover::vehicle::ExitCodeFor(status);
+  return rover::cli::ExitCodeFor(status);
 }
 
 int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {

@@ -86,20 +86,4 @@ Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(const Vehic
   return std::move(setup->truth_source);
 }
 
-int ExitCodeFor(const Status& status) {
-  switch (status.code()) {
-    case StatusCode::kInvalidArgument:
-    case StatusCode::kNotFound:
-    case StatusCode::kParseError: return 2;
-    // Everything else is the machine's failure, not the user's: kUnavailable (DDS, a
-    // device, a plant module that does not load), kIoError, and kInternal, which
-    // includes running out of memory while the terrain parses (sim::ParseTerrain). The
-    // parser bounds every course (length, height, stair count), so no valid-looking
-    // file can ask for that much memory: the same file may load on the next try, and
-    // exit code 2 would wrongly tell the user to change the configuration. A resource
-    // failure is a runtime failure: 1.
-    default: return 1;
-  }
-}
-
 }  // namespace rover::vehicle

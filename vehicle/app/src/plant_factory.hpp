@@ -34,8 +34,4 @@ Result<std::unique_ptr<ConfigurationSource>> MakeConfigurationSource(const Vehic
                                                                      const std::string& estimator,
                                                                      PlantSetup* setup);
 
-/// The process's exit code for a failed factory: 2 for what the user configured
-/// (a bad value, a missing or malformed file), 1 for a runtime failure.
-int ExitCodeFor(const Status& status);
-
 }  // namespace rover::vehicle

@@ -111,7 +111,7 @@ int ParseCommandLine(int argc, char** argv, rover::sim_app::SimAppConfig& config
     return *code;
   if (const rover::Status status = rover::sim_app::FinishSimConfig(&config); !status.ok()) {
     std::fprintf(stderr, "%s: %s\n", kProgram, status.message().c_str());
-    return rover::cli::kExitUsage;
+    return rover::cli::ExitCodeFor(status);
   }
   return -1;
 }
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   auto course = rover::sim_app::LoadCourse(config.course);
   if (!course.ok()) {
     std::fprintf(stderr, "%s: %s\n", kProgram, course.status().message().c_str());
-    return rover::cli::kExitUsage;
+    return rover::cli::ExitCodeFor(course.status());
   }
   rover::log::Init(kProgram, options.log_level);
   std::signal(SIGINT, OnSignal);

@@ -346,7 +346,7 @@ Result<TerrainCourse> ParseTerrain(std::string_view text, std::string_view sourc
   } catch (const std::exception& e) {
     // Only std::bad_alloc is possible here, and the course limits above keep a file
     // from asking for it: a resource failure of the machine, hence kInternal (rover-
-    // vehicle exits 1 for it, not 2 as for a malformed file; vehicle::ExitCodeFor).
+    // vehicle exits 1 for it, not 2 as for a malformed file; cli::ExitCodeFor).
     return Status(StatusCode::kInternal, std::string(source_name) + ": " + e.what());
   }
 }
