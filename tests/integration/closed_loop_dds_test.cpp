@@ -113,8 +113,8 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
     EXPECT_GE(r->score.no_slip_share(), 0.93);
   }
   // Two live runs of the same seed are not the same run: the riser contacts fall at
-  // other phases of the control cycle (docs/BENCHMARKS.md "Closed loop over rover-sim"
-  // gives the spread), so the per-seed comparison is the benchmark's.
+  // other phases of the control cycle (docs/BENCHMARKS.md "Closed loop over rover-sim"),
+  // so the per-seed comparison is the benchmark's.
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_NEAR(over_dds.score.gamma.rms_deg[j], in_process.score.gamma.rms_deg[j], 1.0) << "pod " << j;
   }

@@ -837,7 +837,8 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
   EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.966
   // Calibration: a gamma error above 3 deg is rare (the pods on traced ground take the
   // trace's direction), where it happens (a pod on a riser) the sigma covers it, and
-  // elsewhere the sigma raises no chronic alarm (figures: docs/ESTIMATOR.md).
+  // elsewhere the sigma raises no chronic alarm (figures: docs/BENCHMARKS.md "Gamma
+  // uncertainty calibration").
   const Calibration& c = s.calibration;
   ASSERT_EQ(kSigmaThresholdsDeg[3], 5.0);
   EXPECT_LE(c.large, 0.01 * (c.large + c.small));

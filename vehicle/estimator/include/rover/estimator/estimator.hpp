@@ -11,7 +11,8 @@
 //    held by a level anchor of the end pods and by the terrain trace (the direction of
 //    the ground the pods ahead rolled over, where the following axle now is);
 //  * per pod: a slip estimate, the slip flag and the gamma uncertainty (outputs).
-// Design, the reasons for each choice, and the measurements: docs/ESTIMATOR.md.
+// Design and the reasons for each choice: docs/ESTIMATOR.md; the measurements:
+// docs/BENCHMARKS.md "Estimator".
 #include <Eigen/Core>
 
 #include <array>
