@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/input/joystick.hpp"
@@ -127,10 +128,9 @@ class MissionSource final : public CommandSource {
 // restores the terminal before the last log lines).
 class KeyboardSource final : public CommandSource {
  public:
-  KeyboardSource(const OperatorConfig& config, EstopSender& estops)
-      : terminal_(0), keyboard_(config.keyboard), estops_(estops) {}
-  [[nodiscard]] bool ok() const { return terminal_.ok(); }
-  [[nodiscard]] std::string error() const { return terminal_.error(); }
+  KeyboardSource(const OperatorConfig& config, std::unique_ptr<rover::input::RawTerminal> terminal,
+                 EstopSender& estops)
+      : terminal_(std::move(terminal)), keyboard_(config.keyboard), estops_(estops) {}
   void PrintHelp() const {
     std::fprintf(stderr, "%s\r\n%s\r\n", rover::input::KeyboardTeleop::HelpText(),
                  keyboard_.StatusLine().c_str());
@@ -138,7 +138,7 @@ class KeyboardSource final : public CommandSource {
 
   SourcePoll Poll(int64_t now) override {
     const double t_s = SecondsSinceStart(now);
-    while (const auto key = terminal_.ReadKey()) {
+    while (const auto key = terminal_->ReadKey()) {
       const auto effect = keyboard_.OnKey(*key, t_s);
       if (effect == rover::input::KeyEffect::kSpeedChange) {
         std::fprintf(stderr, "%s\r\n", keyboard_.StatusLine().c_str());
@@ -153,7 +153,7 @@ class KeyboardSource final : public CommandSource {
   }
 
  private:
-  rover::input::RawTerminal terminal_;
+  std::unique_ptr<rover::input::RawTerminal> terminal_;
   rover::input::KeyboardTeleop keyboard_;
   EstopSender& estops_;
   EstopFailure estop_;
@@ -163,13 +163,9 @@ class KeyboardSource final : public CommandSource {
 // is reopened every second.
 class JoystickSource final : public CommandSource {
  public:
-  JoystickSource(const OperatorConfig& config, std::string path, EstopSender& estops)
-      : path_(std::move(path)),
-        device_(std::make_unique<rover::input::JoystickDevice>(path_.c_str())),
-        joystick_(config.joystick),
-        estops_(estops) {}
-  [[nodiscard]] bool ok() const { return device_->ok(); }
-  [[nodiscard]] std::string error() const { return device_->error(); }
+  JoystickSource(const OperatorConfig& config, std::string path,
+                 std::unique_ptr<rover::input::JoystickDevice> device, EstopSender& estops)
+      : path_(std::move(path)), device_(std::move(device)), joystick_(config.joystick), estops_(estops) {}
 
   SourcePoll Poll(int64_t now) override {
     if (joystick_.stream_failed()) {
@@ -192,9 +188,9 @@ class JoystickSource final : public CommandSource {
     }
     if (now < retry_ns_) return;
     retry_ns_ = now + 1'000'000'000;
-    auto reopened = std::make_unique<rover::input::JoystickDevice>(path_.c_str());
-    if (!reopened->ok()) return;
-    device_ = std::move(reopened);
+    auto reopened = rover::input::JoystickDevice::Open(path_);
+    if (!reopened.ok()) return;
+    device_ = std::move(reopened).value();
     joystick_.Reset();
     failed_logged_ = false;
     ROVER_LOG_INFO("joystick {} reopened; press the deadman to drive", path_);
@@ -220,22 +216,25 @@ std::unique_ptr<CommandSource> MakeCommandSource(const OperatorConfig& config, c
     case Source::kMission:
       return std::make_unique<MissionSource>(std::move(*mission), config, shared, estops);
     case Source::kKeyboard: {
-      auto keyboard = std::make_unique<KeyboardSource>(config, estops);
-      if (!keyboard->ok()) {
-        ROVER_LOG_ERROR("--keyboard needs a terminal on stdin: {}", keyboard->error());
-        *exit_code = 2;
+      auto terminal = rover::input::RawTerminal::Open(0);
+      if (!terminal.ok()) {
+        ROVER_LOG_ERROR("--keyboard needs a terminal on stdin: {}", terminal.status().message());
+        *exit_code = rover::cli::kExitUsage;
         return nullptr;
       }
+      auto keyboard = std::make_unique<KeyboardSource>(config, std::move(terminal).value(), estops);
       keyboard->PrintHelp();
       return keyboard;
     }
     case Source::kJoystick: {
-      auto joystick = std::make_unique<JoystickSource>(config, options.joystick_path, estops);
-      if (!joystick->ok()) {
-        ROVER_LOG_ERROR("joystick: {}", joystick->error());
-        *exit_code = 1;
+      auto device = rover::input::JoystickDevice::Open(options.joystick_path);
+      if (!device.ok()) {
+        ROVER_LOG_ERROR("joystick: {}", device.status().message());
+        *exit_code = rover::cli::kExitRuntime;
         return nullptr;
       }
+      auto joystick =
+          std::make_unique<JoystickSource>(config, options.joystick_path, std::move(device).value(), estops);
       ROVER_LOG_INFO("joystick {}: hold button {} (deadman) to drive", options.joystick_path,
                      config.joystick.deadman_button);
       return joystick;

@@ -3,20 +3,20 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 #include "rover/input/joystick.hpp"
 
 namespace rover::input {
 
-JoystickDevice::JoystickDevice(const char* path) {
-  if (path == nullptr) {
-    std::snprintf(error_, sizeof error_, "no joystick path");
-    return;
+Result<std::unique_ptr<JoystickDevice>> JoystickDevice::Open(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int error = errno;
+    return Status(error == ENOENT ? StatusCode::kNotFound : StatusCode::kUnavailable,
+                  path + ": " + std::strerror(error));
   }
-  fd_ = ::open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) std::snprintf(error_, sizeof error_, "%s: %s", path, std::strerror(errno));
+  return std::unique_ptr<JoystickDevice>(new JoystickDevice(fd));
 }
 
 JoystickDevice::~JoystickDevice() {

@@ -14,17 +14,14 @@ namespace rover::input {
 
 static_assert(sizeof(termios) <= 128, "RawTerminal::saved_ too small for struct termios");
 
-RawTerminal::RawTerminal(int fd) : fd_(fd) {
+Result<std::unique_ptr<RawTerminal>> RawTerminal::Open(int fd) {
   termios saved{};
-  if (::isatty(fd_) == 0) {
-    error_ = "not a terminal (fd " + std::to_string(fd_) + ")";
-    return;
-  }
-  if (::tcgetattr(fd_, &saved) != 0) {
-    error_ = std::string("tcgetattr: ") + std::strerror(errno);
-    return;
-  }
-  std::memcpy(saved_, &saved, sizeof saved);
+  if (::isatty(fd) == 0)
+    return Status(StatusCode::kUnavailable, "not a terminal (fd " + std::to_string(fd) + ")");
+  if (::tcgetattr(fd, &saved) != 0)
+    return Status(StatusCode::kUnavailable, std::string("tcgetattr: ") + std::strerror(errno));
+  std::unique_ptr<RawTerminal> terminal(new RawTerminal(fd));
+  std::memcpy(terminal->saved_, &saved, sizeof saved);
   termios raw = saved;
   // Non-canonical, no echo; keep ISIG (Ctrl-C -> SIGINT) and output processing
   // so the app's log lines still end with a carriage return in tmux/ssh.
@@ -32,15 +29,16 @@ RawTerminal::RawTerminal(int fd) : fd_(fd) {
   raw.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL);
   raw.c_cc[VMIN] = 0;
   raw.c_cc[VTIME] = 0;
-  if (::tcsetattr(fd_, TCSANOW, &raw) != 0) {
-    error_ = std::string("tcsetattr: ") + std::strerror(errno);
-    return;
+  if (::tcsetattr(fd, TCSANOW, &raw) != 0) {
+    // Nothing changed: the destructor's restore would be harmless, but skip it.
+    terminal->fd_ = -1;
+    return Status(StatusCode::kUnavailable, std::string("tcsetattr: ") + std::strerror(errno));
   }
-  active_ = true;
+  return terminal;
 }
 
 RawTerminal::~RawTerminal() {
-  if (!active_) return;
+  if (fd_ < 0) return;
   termios saved{};
   std::memcpy(&saved, saved_, sizeof saved);
   // TCSAFLUSH drops unread keys so they do not leak into the shell prompt.

@@ -1,6 +1,8 @@
 #include "rover/input/joystick.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <linux/joystick.h>
 
 #include <cstring>
@@ -150,12 +152,23 @@ TEST(JoystickTeleop, StreamFailureDisablesUntilReset) {
   EXPECT_DOUBLE_EQ(teleop.AxisValue(1), 0.0);
 }
 
-TEST(JoystickDevice, MissingDeviceReportsAnError) {
-  JoystickDevice device("/nonexistent/js0");
-  EXPECT_FALSE(device.ok());
-  EXPECT_NE(std::string(device.error()).find("/nonexistent/js0"), std::string::npos);
+TEST(JoystickDevice, AMissingDeviceIsNotFoundNamingIt) {
+  const auto device = JoystickDevice::Open("/nonexistent/js0");
+  ASSERT_FALSE(device.ok());
+  EXPECT_EQ(device.status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(device.status().message(), "/nonexistent/js0: No such file or directory");
+}
+
+TEST(JoystickDevice, AnOpenDeviceReadsWhatIsPending) {
+  // A FIFO stands in for /dev/input/js*: non-blocking reads, nothing pending yet.
+  const std::string path = ::testing::TempDir() + "/joystick_fifo_" + std::to_string(::getpid());
+  ::unlink(path.c_str());
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  auto device = JoystickDevice::Open(path);
+  ASSERT_TRUE(device.ok()) << device.status().message();
   uint8_t buf[8];
-  EXPECT_EQ(device.Read(buf, sizeof buf), -1);
+  EXPECT_LE((*device)->Read(buf, sizeof buf), 0);  // no writer: nothing to read, no block
+  ::unlink(path.c_str());
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "rover/common/status.hpp"
 #include "rover/input/command.hpp"
 
 namespace rover::input {
@@ -96,18 +99,17 @@ class JoystickTeleop {
 /// A joystick device opened non-blocking (the app's ByteStream).
 class JoystickDevice final : public ByteStream {
  public:
-  /// Opens path (e.g. "/dev/input/js0"); check ok() / error().
-  explicit JoystickDevice(const char* path);
+  /// Opens path (e.g. "/dev/input/js0") non-blocking. kNotFound when it does not
+  /// exist, kUnavailable when it cannot be opened (permissions, busy), naming it.
+  [[nodiscard]] static Result<std::unique_ptr<JoystickDevice>> Open(const std::string& path);
   ~JoystickDevice() override;
   JoystickDevice(const JoystickDevice&) = delete;
   JoystickDevice& operator=(const JoystickDevice&) = delete;
   long Read(uint8_t* data, std::size_t size) override;
-  [[nodiscard]] bool ok() const { return fd_ >= 0; }
-  [[nodiscard]] const char* error() const { return error_; }
 
  private:
-  int fd_ = -1;
-  char error_[160] = {};
+  explicit JoystickDevice(int fd) : fd_(fd) {}
+  int fd_;
 };
 
 }  // namespace rover::input
