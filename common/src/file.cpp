@@ -7,12 +7,15 @@
 #include <cerrno>
 #include <cstring>
 
+#include <fmt/format.h>
+
 namespace rover {
 
 Result<std::string> ReadFile(const std::string& path) {
   const auto failed = [&path](int error) {
-    return Status(error == ENOENT ? StatusCode::kNotFound : StatusCode::kIoError,
-                  path + (error == ENOENT ? ": missing (" : ": unreadable (") + std::strerror(error) + ")");
+    return Status(
+        error == ENOENT ? StatusCode::kNotFound : StatusCode::kIoError,
+        fmt::format("{}: {} ({})", path, error == ENOENT ? "missing" : "unreadable", std::strerror(error)));
   };
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return failed(errno);
@@ -47,23 +50,24 @@ Status Failed(const std::string& tmp, int fd, std::string message) {
 Status WriteFileAtomically(const std::string& path, std::string_view bytes, mode_t mode) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
-  if (fd < 0) return Status(StatusCode::kIoError, tmp + ": cannot create (" + std::strerror(errno) + ")");
+  if (fd < 0)
+    return Status(StatusCode::kIoError, fmt::format("{}: cannot create ({})", tmp, std::strerror(errno)));
   ::fchmod(fd, mode);  // O_CREAT's mode is filtered by the umask; this is not
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      return Failed(tmp, fd, tmp + ": write failed (" + why + ")");
+      return Failed(tmp, fd, fmt::format("{}: write failed ({})", tmp, std::strerror(errno)));
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) return Failed(tmp, fd, tmp + ": write failed (" + std::strerror(errno) + ")");
-  if (::close(fd) != 0) return Failed(tmp, -1, tmp + ": write failed (" + std::strerror(errno) + ")");
+  if (::fsync(fd) != 0)
+    return Failed(tmp, fd, fmt::format("{}: write failed ({})", tmp, std::strerror(errno)));
+  if (::close(fd) != 0)
+    return Failed(tmp, -1, fmt::format("{}: write failed ({})", tmp, std::strerror(errno)));
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    return Failed(tmp, -1, "cannot rename " + tmp + " to " + path + " (" + why + ")");
+    return Failed(tmp, -1, fmt::format("cannot rename {} to {} ({})", tmp, path, std::strerror(errno)));
   }
   return Status::Ok();
 }
