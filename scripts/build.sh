@@ -1,39 +1,44 @@
 #!/usr/bin/env bash
-# Configures and builds roverlink (after installing what it needs).
-#   scripts/build.sh [--preset-like options via env]
-# Environment: BUILD_DIR (default build), BUILD_TYPE (RelWithDebInfo),
-#              SANITIZE ("" | address | thread), WERROR (ON in CI, else OFF), JOBS,
-#              BENCHMARKS (ON | OFF: build the Google Benchmark targets, default ON),
-#              DEBUG_INFO (full | lines: -g or -g1 in RelWithDebInfo; lines in CI, which
-#              never opens a debugger and compiles a third faster with it, README
-#              "Build and test time"; default full).
+# Configures and builds roverlink with a preset of CMakePresets.json (docs/BUILD.md).
+# The preset: asan / tsan with SANITIZE=address / thread, ci when CI is set, else default.
+# Environment, each overriding the preset: BUILD_DIR, BUILD_TYPE, WERROR (ON | OFF),
+# BENCHMARKS (ON | OFF), DEBUG_INFO (full | lines: -g or -g1 in RelWithDebInfo), JOBS.
+# SKIP_SETUP=1: the caller ran scripts/setup.sh already (the README's two commands run
+# it once for everything they call).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-if [[ -f tests/interop/mcap_reader/package-lock.json ]]; then
+if [[ "${SKIP_SETUP:-0}" != 1 ]]; then
+  bash scripts/setup.sh
   bash scripts/setup-node.sh
 fi
 
-BUILD_DIR=${BUILD_DIR:-build}
 SANITIZE=${SANITIZE:-}
-# Sanitizer builds default to the Sanitize build type (-O1 -g1, cmake/RoverSanitizers.cmake).
-if [[ -n "$SANITIZE" ]]; then BUILD_TYPE=${BUILD_TYPE:-Sanitize}; else BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo}; fi
-if [[ -n "${CI:-}" ]]; then WERROR=${WERROR:-ON}; else WERROR=${WERROR:-OFF}; fi
+case "$SANITIZE" in
+  "") if [[ -n "${CI:-}" ]]; then preset=ci; else preset=default; fi ;;
+  address) preset=asan ;;
+  thread) preset=tsan ;;
+  *) echo "build: SANITIZE must be empty, address or thread, got '$SANITIZE'" >&2; exit 2 ;;
+esac
+case "$preset" in
+  asan) BUILD_DIR=${BUILD_DIR:-build-asan} ;;
+  tsan) BUILD_DIR=${BUILD_DIR:-build-tsan} ;;
+  *) BUILD_DIR=${BUILD_DIR:-build} ;;
+esac
 JOBS=${JOBS:-$(nproc)}
-BENCHMARKS=${BENCHMARKS:-ON}
-if [[ -n "${CI:-}" ]]; then DEBUG_INFO=${DEBUG_INFO:-lines}; else DEBUG_INFO=${DEBUG_INFO:-full}; fi
-debug_flags=()
-case "$DEBUG_INFO" in
-  full) debug_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG") ;;
-  lines) debug_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG") ;;
+overrides=()
+[[ -n "${BUILD_TYPE:-}" ]] && overrides+=(-DCMAKE_BUILD_TYPE="$BUILD_TYPE")
+[[ -n "${WERROR:-}" ]] && overrides+=(-DROVERLINK_WERROR="$WERROR")
+[[ -n "${BENCHMARKS:-}" ]] && overrides+=(-DROVERLINK_BUILD_BENCHMARKS="$BENCHMARKS")
+case "${DEBUG_INFO:-}" in
+  "") ;;
+  full) overrides+=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG") ;;
+  lines) overrides+=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG") ;;
   *) echo "build: DEBUG_INFO must be full or lines, got '$DEBUG_INFO'" >&2; exit 2 ;;
 esac
 
 start=$(date +%s)
-echo "build: configuring ${BUILD_DIR} (${BUILD_TYPE}${SANITIZE:+, sanitize=$SANITIZE}, werror=${WERROR}$([[ $BUILD_TYPE == RelWithDebInfo ]] && echo ", debug info $DEBUG_INFO"))"
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
-  -DROVERLINK_SANITIZE="$SANITIZE" -DROVERLINK_WERROR="$WERROR" \
-  -DROVERLINK_BUILD_BENCHMARKS="$BENCHMARKS" "${debug_flags[@]}" >"$BUILD_DIR.configure.log" 2>&1 || {
+echo "build: configuring ${BUILD_DIR} (preset ${preset}${overrides[*]:+, ${overrides[*]}})"
+cmake --preset "$preset" -B "$BUILD_DIR" "${overrides[@]}" >"$BUILD_DIR.configure.log" 2>&1 || {
   cat "$BUILD_DIR.configure.log" >&2
   exit 1
 }

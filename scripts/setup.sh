@@ -30,8 +30,9 @@ packages=(
   # MCAP compression
   libzstd-dev liblz4-dev
   zlib1g-dev
-  # tests and benchmarks; the format check (.clang-format, scripts/check-format.sh)
-  libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  # tests and benchmarks; the format and clang-tidy checks (scripts/check-format.sh,
+  # scripts/tidy.sh)
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format clang-tidy
   # independent readers (npm) and multi-process tests
   nodejs npm procps iproute2 psmisc python3
   # DDS interop peer

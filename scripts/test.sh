@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Builds roverlink and runs every test. This is the README's test command and what CI
-# runs (.ci/run). Three stages, each failing the run:
-#   1. format: every C++ file as .clang-format says (scripts/check-format.sh);
+# runs (.ci/run). Three stages, each failing the run (docs/BUILD.md):
+#   1. static checks: every C++ file as .clang-format says (scripts/check-format.sh),
+#      no function outside the tests over 100 lines (scripts/check-function-size.py),
+#      and, after the build has its compile database, clang-tidy's committed checks
+#      (.clang-tidy) on the C++ files changed in the last TIDY_COMMITS commits
+#      (default 10; scripts/tidy.sh --all checks the whole tree);
 #   2. the normal build (RelWithDebInfo, benchmarks built) and the whole suite
 #      (unit, multi-process, interop);
 #   3. the sanitizer stage (SANITIZER_PASS=1, which .ci/run sets): an ASan + UBSan build
@@ -10,20 +14,26 @@
 #      measurements lightened, see SANITIZER_CTEST_EXCLUDE below). Any sanitizer
 #      report, from a test or from a process a test started, fails the stage
 #      (the two exceptions: scripts/sanitizer-options.sh).
-# Cost on this 2-core machine: README "Build and test time".
+# Cost on this 2-core machine: docs/BENCHMARKS.md "Build and test time".
 # Environment: as scripts/build.sh; CTEST_ARGS adds ctest options to both test runs
 # (e.g. -R model); SANITIZER_PASS=1 adds stage 3 (default 0 here, 1 in .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
 bash scripts/setup.sh
+bash scripts/setup-node.sh
+export SKIP_SETUP=1  # once for every script below
 stage_start=$(date +%s)
 bash scripts/check-format.sh
-echo "test: format check done in $(( $(date +%s) - stage_start )) s"
+python3 scripts/check-function-size.py
+echo "test: format and function-size checks done in $(( $(date +%s) - stage_start )) s"
 
 stage_start=$(date +%s)
 bash scripts/build.sh
 BUILD_DIR=${BUILD_DIR:-build}
+tidy_start=$(date +%s)
+BUILD_DIR="$BUILD_DIR" bash scripts/tidy.sh --commits "${TIDY_COMMITS:-10}"
+echo "test: clang-tidy done in $(( $(date +%s) - tidy_start )) s"
 echo "test: running ctest in $BUILD_DIR"
 # Two jobs on two cores; multi-process tests take a RESOURCE_LOCK so they do not
 # starve each other's real-time loops.
