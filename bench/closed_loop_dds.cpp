@@ -4,8 +4,9 @@
 // rover-sim as a second process (DDS between them, the default localhost transport), and
 // over rover-sim with frames jittered by up to 2 ms and 1 % dropped; each run is scored
 // from its recording (tests/support/run_score.hpp). Prints one markdown row per run and
-// per course the largest gamma difference to the in-process run of the same seed. Takes
-// about 25 s per run: 6 courses x 5 seeds x 3 plants is about 40 minutes.
+// per course the largest gamma difference to the in-process run of the same seed. Every
+// run is a live drive of several processes, so the whole set (6 courses x 5 seeds x 3
+// plants) takes a while; its duration is with the figures in docs/BENCHMARKS.md.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>

@@ -57,7 +57,8 @@ using rover::bench::Percentiles;
 using rover::bench::Summarise;
 
 // The same method as stack_bench (rover::bench::MeasureCommandToWheel); the detector
-// threshold is one ramp step (0.01 rad/s), as this comparison has always used.
+// threshold is one ramp step (0.01 rad/s), the one the DDS Security figures in
+// docs/BENCHMARKS.md are measured with.
 Percentiles MeasureLatency(bool secured, double seconds) {
   const int domain = rover::testing::FreshDomainId();
   auto participant = BenchParticipant(domain, secured);

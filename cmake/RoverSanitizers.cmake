@@ -8,9 +8,9 @@
 # libraries (rover_sanitize_optimize below).
 # project() already created CMAKE_<LANG>_FLAGS_SANITIZE, empty, in the cache (CMake
 # initializes the flags of the current build type from CMAKE_<LANG>_FLAGS_<TYPE>_INIT),
-# so a plain set(... CACHE) never took effect and the Sanitize build compiled at -O0
-# without debug information (until 2026-12-15). An empty value is filled in here; a
-# value given with -D stays.
+# so a plain set(... CACHE) would not take effect and the Sanitize build would compile
+# at -O0 without debug information. An empty value is filled in here; a value given
+# with -D stays.
 foreach(lang C CXX)
   if(NOT CMAKE_${lang}_FLAGS_SANITIZE)
     set(CMAKE_${lang}_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG" CACHE STRING "${lang} flags of the Sanitize build type" FORCE)
@@ -30,14 +30,12 @@ endif()
 
 # rover_sanitize_optimize(<dir>...): in a sanitizer build, every target defined in these
 # source directories compiles at -O2 instead of the Sanitize type's -O1. Instrumented
-# Eigen code lives on inlining: unoptimized (the Sanitize build before the fix above),
-# a simulator-driven estimator test still ran after 600 s (0.45 s uninstrumented; on a
-# shared machine), its profile flat across Eigen's small accessors (data(), cols(),
-# packet ops), and GCC inlines those fully only from -O2 (-finline-small-functions).
-# At -O2 all of estimator_test takes 24
-# CPU seconds under ASan + UBSan (1 s uninstrumented). The vehicle's real-time loop runs
-# this code in the multi-process tests, so the fixed-size math libraries and their tests
-# get -O2; the DDS code and the rest stay at -O1.
+# Eigen code lives on inlining: unoptimized, a simulator-driven estimator test spends
+# its time across Eigen's small accessors (data(), cols(), packet ops), and GCC inlines
+# those fully only from -O2 (-finline-small-functions); the cost either way is in
+# docs/BENCHMARKS.md "Estimator tests under ASan + UBSan". The vehicle's real-time loop
+# runs this code in the multi-process tests, so the fixed-size math libraries and their
+# tests get -O2; the DDS code and the rest stay at -O1.
 function(rover_sanitize_optimize)
   if(ROVERLINK_SANITIZE STREQUAL "")
     return()

@@ -130,8 +130,8 @@ std::string DateProblem(X509* cert, int64_t now_unix_s) {
 }
 
 KeyPtr NewKey() {
-  // EC P-256: key generation and signing take microseconds (RSA 2048 takes ~100 ms
-  // per key), and Fast DDS's PKI-DH accepts ECDSA-SHA256 identities.
+  // EC P-256: key generation and signing are cheap (RSA key generation is far
+  // slower), and Fast DDS's PKI-DH accepts ECDSA-SHA256 identities.
   return KeyPtr(EVP_PKEY_Q_keygen(nullptr, nullptr, "EC", "P-256"));
 }
 

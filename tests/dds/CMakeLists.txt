@@ -4,7 +4,7 @@ target_link_libraries(dds_test_peer PRIVATE rover::dds CLI11::CLI11)
 rover_target_warnings(dds_test_peer)
 
 # Its two-process cases take the stack lock: a multi-process stack test beside them
-# (four instrumented processes under ASan) starved the reliable 500-sample run of its
+# (four instrumented processes under ASan) can starve the reliable 500-sample run of its
 # acknowledgments.
 rover_cc_test(NAME dds_layer_test
   SOURCES dds_layer_test.cpp

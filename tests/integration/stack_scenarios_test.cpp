@@ -57,10 +57,11 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   const std::string recording = (out_ / "demo.mcap").string();
   auto bridge = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", recording});
   // The model runs on the simulator's configuration (--estimator truth) so that this
-  // end-to-end check is deterministic: with the vehicle's own estimate (what
-  // scripts/demo.sh runs) the live climb succeeded in 18 of 18 runs, but that closed loop
-  // depends on DDS timing and is chaotic, so it is asserted seeded, without DDS, in
-  // vehicle/estimator/test/estimator_closed_loop_test.cpp (20 of 20 seeds).
+  // end-to-end check is deterministic: the vehicle's own estimate (what scripts/demo.sh
+  // runs) climbs live too (scripts/demo-climbs.sh counts it, docs/BENCHMARKS.md
+  // "Estimator closed loop"), but that closed loop depends on DDS timing and is chaotic,
+  // so it is asserted seeded, without DDS, in
+  // vehicle/estimator/test/estimator_closed_loop_test.cpp.
   auto vehicle = Process::Start(Vehicle({"--course", "step40", "--estimator", "truth"}));
   ASSERT_TRUE(bridge && vehicle);
   ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle->LogTail();

@@ -81,7 +81,7 @@ TEST_F(VehicleFailsafe, SigtermZeroesTheWheelsAndExitsCleanly) {
 
 // With --rt-priority only the loop thread runs at SCHED_FIFO: the DDS threads and the
 // state thread (DDS writes, monitoring) keep normal scheduling. Threads inherit the
-// policy of their creator; the state thread once did not keep normal scheduling.
+// policy of their creator, so each thread's policy is checked, not the process's.
 class VehicleRealtime : public StackTest {};
 
 TEST_F(VehicleRealtime, OnlyTheLoopThreadIsRealtime) {

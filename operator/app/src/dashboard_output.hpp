@@ -1,7 +1,8 @@
 #pragma once
 // rover-operator's dashboard output: renders on demand (periodic snapshot,
 // video frame, published frame, SIGUSR1) on its own thread, so the command
-// loop never waits for a 3-5 ms render or a PNG encode.
+// loop never waits for a render or a PNG encode (their cost: docs/BENCHMARKS.md
+// "Operator app").
 #include <opencv2/videoio.hpp>
 
 #include <condition_variable>

@@ -21,7 +21,7 @@ TEST(WheelShaper, LimitsEveryWheelsChangePerCycle) {
   }
   EXPECT_TRUE(prev.isApprox(target));
   EXPECT_FALSE(s.limited());
-  // The flip from +4.1 to -5.2 rad/s of the demo recording takes 9.3 / 12 s.
+  // A flip from +4.1 to -5.2 rad/s, as in a demo recording, takes 9.3 / 12 s.
   WheelVector flip = target;
   flip(4) = flip(5) = 4.1;
   s.Step(flip, false, 1.0, true, dt);

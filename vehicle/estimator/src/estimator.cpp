@@ -35,8 +35,9 @@ Eigen::Matrix3d DRy(double a) {
 }
 // Into [-pi, pi]. std::remainder(a, 2 pi) returns a itself for |a| <= pi (the quotient
 // rounds to 0; at exactly 0.5 ties go to even, 0), so the fast path is bit-identical; it
-// matters because libm's remainder was a fifth of the update's time (perf), and
-// nearly every call here is already in range.
+// matters because libm's remainder would be a large share of the update's time
+// (docs/BENCHMARKS.md "Estimator update"), and nearly every call here is already in
+// range.
 double Wrap(double a) { return (a >= -kPi && a <= kPi) ? a : std::remainder(a, 2.0 * kPi); }
 
 bool Finite(const hw::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
@@ -437,8 +438,8 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     // The pod's rotation relative to the body as this frame's two gyros measure it; the
     // joint filter's rate only when the pod IMU is out. The filter's rate lags a step
     // change by a few samples: when a riser under the central pod pitches the body at
-    // once while an end pod rolls on, that lag turned the end axle's velocity, and so
-    // its gamma, by up to 90 deg for one cycle (docs/ESTIMATOR.md).
+    // once while an end pod rolls on, that lag would turn the end axle's velocity, and
+    // so its gamma, far off for one cycle (docs/ESTIMATOR.md).
     const Eigen::Vector3d w_rel_B = pod_gyro_ok_[jj] && body_gyro_ok_
                                         ? Eigen::Vector3d(R_BP * w_P_[jj] - w_B)
                                         : Eigen::Vector3d(R_BP * RelativeRate(x(1), x(2), x(3)));
@@ -647,8 +648,8 @@ namespace {
 // uncertainty"). The vertical velocity (the common rotation of every axle's path) is
 // observed only by the level anchor and at rest; the wheel speeds, whose slip inside the
 // slip gate is correlated over seconds, are not counted for it. Its variance grows at
-// the drift measured while no anchor holds (0.02-0.04 m/s per second: accelerometer bias
-// and the slip that the wheel fusion lets through) ...
+// the drift seen while no anchor holds (accelerometer bias and the slip that the wheel
+// fusion lets through; docs/BENCHMARKS.md "Which cycles miss the no-slip rates") ...
 constexpr double kCommonDriftVar = 0.03 * 0.03;  // [m^2/s^3]
 // ... from the zero-velocity update's sigma at rest.
 constexpr double kCommonRestVar = 0.003 * 0.003;  // [m^2/s^2]

@@ -72,9 +72,9 @@ struct LoopRun {
   /// vehicle's control law with perfect knowledge, the estimator only observing.
   bool model_on_truth = false;
   /// true (default): the vehicle's own control step (VehicleCycle) at the vehicle's loop
-  /// rate with config/vehicle.toml. false: the law this harness had before, reimplemented
-  /// at the 200 Hz sensor rate (accel-limited ramp, inverse model, wheel shaper), kept
-  /// for the variants the vehicle cannot express (body-frame forward, unshaped rates).
+  /// rate with config/vehicle.toml. false: the control law reimplemented in this harness
+  /// at the 200 Hz sensor rate (accel-limited ramp, inverse model, wheel shaper), for
+  /// the variants the vehicle cannot express (body-frame forward, unshaped rates).
   bool vehicle_cycle = true;
   /// Lay the commanded forward velocity onto the central pod's ground first
   /// (model::AlongCentralGround), as the vehicle does; false: body-frame forward.
@@ -91,9 +91,9 @@ struct LoopRun {
   double uncertain_scale = kUnset;
   /// EstimatorOptions::inertial_velocity.
   bool inertial = EstimatorOptions{}.inertial_velocity;
-  /// The simulator's earlier IMU model (gravity-only accelerometers,
+  /// The simulator's gravity-only IMU model (gravity-only accelerometers,
   /// constant biases) and the estimator's gravity-only tilt model: the scenario some
-  /// tests' targets were set for. Default: the BMI088 with motion acceleration.
+  /// tests' targets are set for. Default: the BMI088 with motion acceleration.
   bool legacy_imu = false;
   /// EstimatorOptions::terrain_trace.
   bool terrain_trace = EstimatorOptions{}.terrain_trace;
@@ -151,7 +151,7 @@ struct LoopResult {
   double time_s = 0.0;
   int singular_steps = 0;
   bool reached_end = false;  ///< O passed x_end_m
-  // The issue-15 measurements (MeasureCourse prints them per course and seed).
+  // The closed-loop measurements (MeasureCourse prints them per course and seed).
   std::array<double, 3> rms_gamma_pod_deg{};  ///< [central, front, rear], same samples
   std::array<int, 3> gamma_pod_samples{};
   int riser_contacts = 0;         ///< truth jumps > 20 deg (all pods)
@@ -511,8 +511,8 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
     run.seed = seed;
     run.duration_s = 10.0;
     run.wz_radps = 0.2;
-    // Set for the gravity-only IMU; with the BMI088 model beta is 0.54-0.70 deg RMS
-    // here (docs/BENCHMARKS.md).
+    // Set for the gravity-only IMU; beta with the BMI088 model here: docs/BENCHMARKS.md
+    // "Estimator closed loop".
     run.legacy_imu = true;
     const LoopResult r = DriveClosedLoop(run);
     ExpectAccurate(run, r);
@@ -523,12 +523,12 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
 // The rover climbs with its own estimate: the vehicle's control law (forward laid onto
 // the central pod's ground, then the inverse model on the estimate) and observer
 // settings (config/vehicle.toml [estimator]: common sigma 0.1 m/s, level anchor 1.5 s
-// on the end pods) from rest over the ramp, the step and the stairs, seeds 1..20.
-// Before the contact-path elevations were kept within +-100 deg (estimator.cpp) the
-// rover stalled at the riser in every run; with a body-frame forward velocity it still
-// stalled on the step in 5 of 20. Progress is asserted as a count with margin: the
-// closed loop is chaotic (a 1e-7 change of the observer's solver tolerance turned
-// step runs from climbing to stalling).
+// on the end pods) from rest over the ramp, the step and the stairs, seeds 1..20. The
+// contact-path elevations are kept within +-100 deg (estimator.cpp) so that a riser
+// cannot turn gamma by half a turn and stall the rover there. Progress is asserted as a
+// count with margin: the closed loop is chaotic (a tiny change of the observer's solver
+// tolerance can turn step runs from climbing to stalling; docs/BENCHMARKS.md "The
+// odometric observer").
 TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
   for (const char* course : {"ramp15", "step40", "stairs"}) {
     int reached = 0;
@@ -541,12 +541,12 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
       const LoopResult r = DriveClosedLoop(run);
       std::printf("%s\n", Describe(run, r).c_str());
       if (r.reached_end) ++reached;
-      // The 0.5 deg target; measured up to 0.54 on one stairs seed (one of those that
-      // lose the common rotation, docs/ESTIMATOR.md), asserted with margin.
+      // The 0.5 deg target, with a margin for a stairs seed that loses the common
+      // rotation (docs/ESTIMATOR.md).
       EXPECT_LE(r.rms_beta_deg, 0.6) << Describe(run, r);
     }
     std::printf("%s: reached the end in %d of 20 seeds\n", course, reached);
-    // Measured when written: 20 of 20 on each course (body-frame forward: 20, 15, 20).
+    // With the margin above; the counts: docs/BENCHMARKS.md "Estimator closed loop".
     EXPECT_GE(reached, 18) << course;
   }
 }
@@ -555,12 +555,12 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
 // against the sensor and control periods, as a live run's start gives it): when the
 // central pod meets the riser the body pitches at once while the front pod rolls on at
 // the top, and the pod IMU's accelerometer reads an impact (> 1.5 g). Its gyro sample
-// used to be dropped with it, so the front axle's velocity missed the pod's rotation
-// for that sample and its gamma was 77-91 deg off for one cycle in 7 of these 31 starts
-// (seed 3; the live stack's sim_truth_test saw it in ~1 of 8 runs). Measured since: the
-// worst end-pod error 5.9 deg (front) and 6.9 deg (rear). The central pod is not
-// asserted: its first sample after landing from a hop (contact again, the estimate
-// still on the falling path) is up to 30 deg off, one sample a landing.
+// counts all the same (docs/ESTIMATOR.md): dropped with the accelerometer's, the front
+// axle's velocity would miss the pod's rotation for that sample and its gamma would be
+// far off for one cycle at some start phases. The central pod is not asserted: its
+// first sample after landing from a hop (contact again, the estimate still on the
+// falling path) is far off, one sample a landing. The worst errors of the sweep:
+// docs/BENCHMARKS.md "Estimator closed loop".
 // A run from rest to x = 5.5 m with the start delayed by `phase` x 10 ms.
 LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase) {
   LoopRun run;
@@ -588,13 +588,13 @@ TEST(estimator_ClosedLoop, EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPh
               worst_front_deg, worst_rear_deg);
 }
 
-// On the ramp the closed loop now holds gamma near its open-loop accuracy; with a
+// On the ramp the closed loop holds gamma near its open-loop accuracy; with a
 // body-frame forward velocity the rates disagree with the mechanism (a level body on a
-// slope), every wheel slips alike and persistently, and gamma drifts by 15 deg or more
-// (the inertial velocity too: slip that every pod shares for seconds is inside its slip
-// gate and pulls the fused velocity along; measured 25-42 deg). The terrain-trace
-// anchor closes that on uniform ground: the following pods' axles are held on the
-// traced slope whatever every wheel slips (measured 0.33-0.42 deg with it).
+// slope), every wheel slips alike and persistently, and gamma drifts far (the inertial
+// velocity too: slip that every pod shares for seconds is inside its slip gate and
+// pulls the fused velocity along). The terrain-trace anchor closes that on uniform
+// ground: the following pods' axles are held on the traced slope whatever every wheel
+// slips. The figures: docs/BENCHMARKS.md "Alternatives measured against the defaults".
 TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     LoopRun run;
@@ -607,7 +607,7 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
     EXPECT_TRUE(along.reached_end);
     EXPECT_LE(along.rms_alpha_deg, 0.5);
     EXPECT_LE(along.rms_beta_deg, 0.5);
-    EXPECT_LE(along.rms_gamma_deg, 3.0) << Describe(run, along);  // measured 1.9-2.4
+    EXPECT_LE(along.rms_gamma_deg, 3.0) << Describe(run, along);
     run.along_ground = false;
     run.vehicle_cycle = false;  // the vehicle always drives along the ground
     const LoopResult body = DriveClosedLoop(run);
@@ -622,8 +622,9 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
 
 // With the TRUE configuration in the model (the observer only watching), the control
 // law alone: along the ground the observer stays within a few degrees over the step and
-// the stairs; a body-frame forward velocity makes the plant slip enough to cost it
-// 12-24 deg. (Open loop, estimator_test.cpp, drives the plant's own no-slip rates.)
+// the stairs; a body-frame forward velocity makes the plant slip enough to cost it far
+// more (docs/BENCHMARKS.md "Alternatives measured against the defaults"). (Open loop,
+// estimator_test.cpp, drives the plant's own no-slip rates.)
 TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
   for (const char* course : {"step40", "stairs"}) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {
@@ -633,9 +634,8 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
       run.x_end_m = 5.5;
       run.duration_s = 30.0;
       run.model_on_truth = true;
-      // Set for the gravity-only IMU (docs/BENCHMARKS.md has the BMI088 figures) and
-      // the harness's former 200 Hz law; at the vehicle's 100 Hz cycle the gravity-only
-      // observer measured 4.2-7.1 deg on step40 here.
+      // Set for the gravity-only IMU and the harness's own 200 Hz law; the figures,
+      // also at the vehicle's 100 Hz cycle: docs/BENCHMARKS.md "Estimator open loop".
       run.legacy_imu = true;
       run.vehicle_cycle = false;
       const LoopResult r = DriveClosedLoop(run);
@@ -654,7 +654,7 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
 namespace rover::estimator {
 namespace {
 
-// The issue-15 measurement harness: per course and seed (1-20, from rest, joint
+// The closed-loop measurement harness: per course and seed (1-20, from rest, joint
 // encoders off, the vehicle's control law and observer settings) it prints gamma RMS
 // per pod, alpha/beta RMS, the recovery after each riser contact, the share of cycles
 // whose commanded rates are within 0.05 rad/s or 5 % of the no-slip rates of the
@@ -809,8 +809,7 @@ TEST(estimator_ClosedLoopMeasure, DISABLED_DegradedSweep) {
 }
 
 // What every course asserts: the wheel acceleration limit holds on every command
-// (12 rad/s^2 x 5 ms) and the joints stay near the 0.5 deg target (measured up to 0.50
-// on the step; asserted with margin, the closed loop being chaotic).
+// (12 rad/s^2 x the control period) and the joints stay within the 0.5 deg target.
 void ExpectCommon(const CourseSummary& s) {
   EXPECT_LE(s.worst_rate_step_radps,
             VehicleSettings().wheel_shaper.wheel_accel_limit_radps2 * s.control_period_s + 1e-9);
@@ -820,21 +819,19 @@ void ExpectCommon(const CourseSummary& s) {
 // The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
-// stairs (measured worst seed 0.96 / 2.03), <= 2 deg on ramp15, flat, side, rough (0.93,
-// 1.11, 1.22, 1.51), recovery <= 0.3 s (0.01), commands <= twice the no-slip rates
-// (worst ratio 0.54 / 0.59), the acceleration limit (0.12 rad/s per 10 ms cycle),
-// alpha/beta <= 0.5 (0.40), 20 of 20 at the end, and >= 95 % no-slip cycles on step40
-// and stairs (worst seed 96.6 / 95.4 %; without the terrain trace 92.6 / 92.2 %). The
-// degraded mode on an uncertain estimate is on (config/vehicle.toml 12 / 8 deg): it
-// drives degraded 5.2 % of the stairs (two transitions per seed), none of the rest.
+// stairs, <= 2 deg on ramp15, flat, side, rough, recovery <= 0.3 s, commands <= twice the
+// no-slip rates, the acceleration limit (0.12 rad/s per 10 ms cycle), alpha/beta
+// <= 0.5 deg, 20 of 20 at the end, and >= 95 % no-slip cycles on step40 and stairs. The
+// degraded mode on an uncertain estimate is on (config/vehicle.toml 12 / 8 deg). What
+// each course measured: docs/BENCHMARKS.md "Estimator closed loop".
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 0.96
-  EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.966
+  EXPECT_LE(s.worst_gamma_deg, 3.0);
+  EXPECT_LE(s.worst_recovery_s, 0.3);
+  EXPECT_GE(s.worst_no_slip_share, 0.95);
   // Calibration: a gamma error above 3 deg is rare (the pods on traced ground take the
   // trace's direction), where it happens (a pod on a riser) the sigma covers it, and
   // elsewhere the sigma raises no chronic alarm (figures: docs/BENCHMARKS.md "Gamma
@@ -850,24 +847,23 @@ TEST(estimator_ClosedLoopMeasure, Stairs) {
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
-  EXPECT_LE(s.worst_gamma_deg, 3.0);       // measured 2.03
-  EXPECT_LE(s.worst_recovery_s, 0.3);      // measured 0.01
-  EXPECT_GE(s.worst_no_slip_share, 0.95);  // measured 0.954
+  EXPECT_LE(s.worst_gamma_deg, 3.0);
+  EXPECT_LE(s.worst_recovery_s, 0.3);
+  EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 0.93 (2.11 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
   EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 TEST(estimator_ClosedLoopMeasure, Flat) {
   const CourseSummary s = MeasureCourse("flat", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.11 (the odometric observer: 0.71)
-  // No false alarm on flat ground, the start from rest included: sigma > 6 deg on none
-  // of the samples (the former figure: 13.8 % of those with an error below 3 deg, the
-  // first ~1.5 s of every start above 10 deg).
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
+  // No false alarm on flat ground, the start from rest included: sigma > 6 deg on at
+  // most 1 % of the samples (docs/BENCHMARKS.md "Gamma uncertainty calibration").
   ASSERT_EQ(kSigmaThresholdsDeg[4], 6.0);
   EXPECT_LE(s.calibration.small_above[4] + s.calibration.large_above[4],
             0.01 * (s.calibration.small + s.calibration.large));
@@ -875,12 +871,12 @@ TEST(estimator_ClosedLoopMeasure, Flat) {
 TEST(estimator_ClosedLoopMeasure, Side) {
   const CourseSummary s = MeasureCourse("side", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.22 (2.60 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
 }
 TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
-  EXPECT_LE(s.worst_gamma_deg, 2.0);  // measured 1.51 (2.09 before the anchor's ground checks)
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
 }
 
 }  // namespace

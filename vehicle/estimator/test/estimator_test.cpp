@@ -27,7 +27,7 @@ struct Errors {
   int gamma_excluded = 0;
 };
 
-// The estimator's sensor model for Course()'s legacy IMU (see there).
+// The estimator's sensor model for Course()'s gravity-only IMU (see there).
 EstimatorOptions LegacyImuEstimatorOptions() {
   EstimatorOptions o;
   o.tilt_motion_model = false;
@@ -55,9 +55,9 @@ sim::SimOptions Course(const char* name, std::uint32_t seed) {
   o.course = sim::BuiltinCourse(name).value();
   o.seed = seed;
   o.joint_encoders_enabled = false;
-  // The accuracy targets here are for the simulator's earlier IMU model:
-  // gravity-only accelerometers, constant biases, these densities. The default since is
-  // a BMI088 with the motion acceleration of each IMU's point and drifting biases; the
+  // The accuracy targets here are for a gravity-only IMU model: gravity-only
+  // accelerometers, constant biases, these densities. The simulator's default is a
+  // BMI088 with the motion acceleration of each IMU's point and drifting biases; the
   // estimator on it is measured in closed loop (estimator_closed_loop_test.cpp) and
   // open loop in docs/BENCHMARKS.md.
   o.imu.motion_acceleration = false;
@@ -260,8 +260,9 @@ TEST(estimator_Estimator, PodImuDropoutOfOneSecond) {
 
 TEST(estimator_Estimator, PodImuDropoutWhileThatPodClimbsIsALimitation) {
   // Without its IMU (and without joint encoders) nothing observes a pod that tilts over
-  // a stair edge: the error grows (16 deg here), the covariance says so, and the first
-  // samples after the IMU returns pull the estimate back.
+  // a stair edge: the error grows (docs/BENCHMARKS.md "Estimator open loop"), the
+  // covariance says so, and the first samples after the IMU returns pull the estimate
+  // back.
   Scenario run;
   run.sim = Course("stairs", 6);
   run.sim.dropouts.push_back({sim::SensorId::kRearImu, 4.0, 5.0});

@@ -125,9 +125,10 @@ InverseResult InverseVelocity(const Geometry& geometry, const ReciprocalSystem& 
 
   // Conditioning of D over the four nominally controllable rates (vx, vz, wy, wz):
   // sigma_1 / sigma_4. The singular values come from the eigenvalues of D^T D
-  // (tridiagonal QR, about 4x cheaper than a 6x6 JacobiSVD on the hot path); squaring
-  // costs accuracy only below sqrt(eps) sigma_1 ~ 1.5e-8 sigma_1, far beneath the
-  // thresholds (max_d_condition 1e6, rank_rel_tol 1e-6).
+  // (tridiagonal QR, cheaper than a 6x6 JacobiSVD on the hot path: docs/BENCHMARKS.md
+  // "Kineto-static model"); squaring costs accuracy only below sqrt(eps) sigma_1
+  // ~ 1.5e-8 sigma_1, far beneath the thresholds (max_d_condition 1e6, rank_rel_tol
+  // 1e-6).
   Eigen::SelfAdjointEigenSolver<Matrix6> eig(rs.D.transpose() * rs.D, Eigen::EigenvaluesOnly);
   Vector6 sv;  // descending
   for (int k = 0; k < 6; ++k) sv(k) = std::sqrt(std::max(eig.eigenvalues()(5 - k), 0.0));

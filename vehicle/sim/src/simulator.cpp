@@ -23,7 +23,7 @@ constexpr double kConstraintWeight = 1.0e4;
 // about the central axle is the mechanism's "squat" freedom).
 constexpr double kPitchHoldWeight = 0.3;
 // The central wheel counts as lifted when the end pods alone leave it this far above
-// its path [m]; the solve's own error is ~1e-12 m.
+// its path [m]; orders of magnitude above the solve's own error.
 constexpr double kLiftTolerance = 1.0e-7;
 constexpr double kMaxSubstepS = 0.005;
 // Gravity stand-in while the central pod is lifted: the body "wants" to sink at this

@@ -182,8 +182,10 @@ TEST(sim_Loop, ForwardAlongTheCentralGroundKeepsTheRatesAdmissibleOnTheRamp) {
       "ramp15, model on the true configuration: rate mismatch RMS %.4f m/s along the "
       "central ground, %.4f m/s body-frame forward\n",
       along, body);
-  EXPECT_LT(along, 0.008);       // measured 0.004 (transitions at the ramp's ends)
-  EXPECT_GT(body, 3.0 * along);  // measured 0.022
+  // Along the central ground only the transitions at the ramp's ends remain; the
+  // figures: docs/BENCHMARKS.md "Alternatives measured against the defaults".
+  EXPECT_LT(along, 0.008);
+  EXPECT_GT(body, 3.0 * along);
 }
 
 }  // namespace

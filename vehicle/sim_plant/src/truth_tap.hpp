@@ -30,9 +30,8 @@ class SimTruthTap final : public vehicle::StateTap {
                                                                    const sim::SimPlant& plant);
 
   /// Waits (at most kFlushTimeout) until the matched reliable readers, a recorder,
-  /// acknowledged every truth written: the last truth, written right before the
-  /// shutdown state, was otherwise lost with the writer in about 1 of 6 runs of
-  /// sim_truth_test (docs/ROS2.md "Simulator truth").
+  /// acknowledged every truth written: otherwise the last truth, written right before
+  /// the shutdown state, can be lost with the writer (docs/ROS2.md "Simulator truth").
   ~SimTruthTap() override;
   SimTruthTap(const SimTruthTap&) = delete;
   SimTruthTap& operator=(const SimTruthTap&) = delete;

@@ -5,9 +5,9 @@
 // Why: the vehicle's control loop may run on SCHED_FIFO while DDS listener threads,
 // at normal priority, take the same lock for a few microseconds to hand over a
 // command. With a plain mutex a listener preempted while holding it (another process
-// on that core) blocks the real-time loop for as long as it stays preempted: measured
-// as multi-millisecond period outliers. With inheritance the holder runs at the
-// waiter's priority until it unlocks.
+// on that core) blocks the real-time loop for as long as it stays preempted, so each
+// such preemption shows as a late period (docs/BENCHMARKS.md "Loop timing"). With
+// inheritance the holder runs at the waiter's priority until it unlocks.
 #include <pthread.h>
 
 #include <system_error>

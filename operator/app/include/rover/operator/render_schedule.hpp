@@ -1,5 +1,6 @@
 #pragma once
-// When the dashboard must be rendered: rendering costs a few ms, so the app
+// When the dashboard must be rendered: a render is expensive next to a command
+// period (docs/BENCHMARKS.md "Dashboard renderer"), so the app
 // renders only for a periodic snapshot, a video frame or a published JPEG
 // frame (plus SIGUSR1 and exit, which the app requests itself), never per
 // command period. Pure: times are given by the caller.

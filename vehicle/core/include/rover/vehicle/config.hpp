@@ -71,9 +71,9 @@ struct VehicleConfig {
   /// Degraded mode on an uncertain configuration estimate: entered when the largest
   /// gamma 1-sigma exceeds `enter`, left below `exit` [rad]; enter = 0 turns it off.
   /// The limits then scale by control.uncertain_limit_scale. 12 / 8 deg: the estimate's
-  /// sigma is above 12 deg only where the stairs' risers leave it uncertain (5 % of that
-  /// course, none of the others), and measured in closed loop the mode costs nothing
-  /// there (docs/CONTROL.md "Degraded mode on an uncertain estimate").
+  /// sigma is above 12 deg only where the stairs' risers leave it uncertain, on none of
+  /// the other courses, so the mode slows the rover only where the estimate is poor
+  /// (docs/CONTROL.md "Degraded mode on an uncertain estimate").
   double estimate_uncertain_enter_rad = DegToRad(12.0);
   double estimate_uncertain_exit_rad = DegToRad(8.0);
   /// DDS plant: no accepted sensor frame for this long -> stop (fail safe).

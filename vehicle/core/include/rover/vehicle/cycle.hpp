@@ -111,8 +111,9 @@ class VehicleCycle {
   /// Cache warm-up, results discarded, no state changed: the inverse model on the
   /// current estimate and an estimator update of the last frame on a scratch copy. The
   /// app calls it at the start of its spin window before a deadline: the loop sleeps
-  /// ~8 ms per cycle while other processes evict its code and data, and refetching
-  /// them made the cycle's compute 2-3x its hot time (docs/BENCHMARKS.md).
+  /// through most of each period while other processes evict its code and data, and
+  /// refetching them makes the cycle's compute a multiple of its hot time
+  /// (docs/BENCHMARKS.md "Loop timing").
   void Rehearse();
 
   [[nodiscard]] const CycleOutput& output() const { return out_; }

@@ -54,7 +54,8 @@ struct EstimatorOptions {
   /// Random-walk prior on the common rotation of all axle velocities, as the spread of
   /// the a_j [m/s] that counts as informative (gain spread^2 / (spread^2 + sigma^2) per
   /// update). Larger: more robust against slip in closed loop, but slower through the
-  /// common rotation on steps (step40 open loop: 1.3 deg RMS at 0.02, 4.8 at 0.1).
+  /// common rotation on steps (docs/BENCHMARKS.md "Alternatives measured against the
+  /// defaults").
   double gamma_common_sigma_mps = 0.02;
   /// Time constant [s] of the weak absolute anchor of the common rotation toward
   /// "the end pods parallel to their ground" (their mean gamma = 0), acting along the common direction

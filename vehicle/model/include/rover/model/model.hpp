@@ -79,9 +79,9 @@ struct InverseResult {
 /// velocity is only admissible while the central ground is parallel to the body
 /// (gamma0 = 0): on a slope under a level body it pushes the central wheels into the
 /// ground, and the inverse model's rates then disagree with what the mechanism can do
-/// (slip: 0.022 m/s RMS over the ramp15 course at 0.3 m/s, 0.004 m/s laid onto the
-/// ground; estimator_closed_loop_test.cpp). The vehicle applies this before
-/// InverseVelocity; the model itself stays the paper's q_a = B^-1 D V.
+/// (the slip either way: docs/BENCHMARKS.md "Alternatives measured against the
+/// defaults"). The vehicle applies this before InverseVelocity; the model itself stays
+/// the paper's q_a = B^-1 D V.
 [[nodiscard]] Twist AlongCentralGround(const Configuration& config, const Twist& V_WB_B);
 
 /// Result of the forward model (odometry and slip).

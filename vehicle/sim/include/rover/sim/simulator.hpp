@@ -87,7 +87,7 @@ struct ImuNoise {
   double accel_noise_density_mps2_rthz = 1.72e-3;  ///< 175 ug/sqrt(Hz)
   double accel_bias_sigma_mps2 = 0.02;
   double accel_bias_walk_mps2_rts = 2.6e-4;
-  /// false: the accelerometers see gravity only (the former quasi-static model).
+  /// false: the accelerometers see gravity only (a quasi-static model).
   bool motion_acceleration = true;
 };
 
