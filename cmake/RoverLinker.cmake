@@ -2,7 +2,7 @@
 # default) takes mold, else lld, else the toolchain's default (GNU ld); "default"
 # keeps GNU ld; "mold" / "lld" / "gold" insist on one. Linking dozens of test
 # executables with full debug information is a large share of a fresh build on two
-# cores, and GNU ld is the slowest of these (docs/BENCHMARKS.md "Build and test time").
+# cores, and mold and lld link in parallel where GNU ld does not.
 include(CheckLinkerFlag)
 set(ROVERLINK_LINKER "auto" CACHE STRING "Linker: auto, default, mold, lld or gold")
 set(rover_linker_choice "")

@@ -397,9 +397,11 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
         at = end;
         if (CanonicalName(Element(grant, "subject_name")) != CanonicalName(subject)) continue;
         found = true;
-        const int64_t not_before = ParseUtc(Element(grant, "not_before"));
-        const int64_t not_after = ParseUtc(Element(grant, "not_after"));
-        if (not_before < 0 || not_after < 0) {
+        const auto parsed_before = ParseUtc(Element(grant, "not_before"));
+        const auto parsed_after = ParseUtc(Element(grant, "not_after"));
+        const int64_t not_before = parsed_before.ok() ? *parsed_before : 0;
+        const int64_t not_after = parsed_after.ok() ? *parsed_after : 0;
+        if (!parsed_before.ok() || !parsed_after.ok()) {
           problems.push_back({f.permissions, "grant for " + subject + " has no readable validity dates"});
         } else if (now_unix_s < not_before) {
           problems.push_back({f.permissions, "grant for " + subject + " not valid before " +
@@ -416,7 +418,9 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
   return problems;
 }
 
-bool RoleRules(const std::string& role, Rules* rules) {
+Result<Rules> RoleRules(const std::string& role) {
+  Rules out;
+  Rules* const rules = &out;
   // Wire names (rt/...): DDS Security matches the DDS topic name, not the ROS name.
   // The vehicle's ROS 2 standard outputs (docs/ROS2.md) are views too.
   const std::vector<std::string> ros2_outputs = {"rt/odom",         "rt/tf",          "rt/tf_static",
@@ -453,9 +457,14 @@ bool RoleRules(const std::string& role, Rules* rules) {
     rules->publish = {};
     rules->subscribe = views;
   } else {
-    return false;
+    std::string known;
+    for (const auto& name : RoleNames()) {
+      if (!known.empty()) known += ", ";
+      known += name;
+    }
+    return Status(StatusCode::kInvalidArgument, "unknown role '" + role + "' (" + known + ")");
   }
-  return true;
+  return out;
 }
 
 std::vector<std::string> RoleNames() {
@@ -672,7 +681,7 @@ std::string FormatUtc(int64_t unix_s) {
   return buffer;
 }
 
-int64_t ParseUtc(const std::string& raw) {
+Result<int64_t> ParseUtc(const std::string& raw) {
   std::string text = raw;
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())) != 0) text.pop_back();
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())) != 0)
@@ -680,7 +689,9 @@ int64_t ParseUtc(const std::string& raw) {
   if (!text.empty() && text.back() == 'Z') text.pop_back();
   std::tm tm{};
   const char* end = strptime(text.c_str(), "%Y-%m-%dT%H:%M:%S", &tm);
-  if (end == nullptr || *end != '\0') return -1;
+  if (end == nullptr || *end != '\0') {
+    return Status(StatusCode::kParseError, "'" + raw + "' is not YYYY-MM-DDTHH:MM:SS (UTC)");
+  }
   return static_cast<int64_t>(timegm(&tm));
 }
 

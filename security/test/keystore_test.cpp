@@ -35,7 +35,9 @@ class Keystore : public ::testing::Test {
   }
   Status Create(const std::string& where, const std::string& name, const std::string& role, Validity v) {
     EnclaveOptions o;
-    EXPECT_TRUE(RoleRules(role, &o.rules));
+    const auto rules = RoleRules(role);
+    EXPECT_TRUE(rules.ok()) << rules.status().message();
+    if (rules.ok()) o.rules = *rules;
     o.validity = v;
     return CreateEnclave(where, name, o);
   }
@@ -127,12 +129,17 @@ TEST_F(Keystore, SimulatorTruthIsPublishedByTheVehicleAndReadByTheViews) {
       EXPECT_GT(truth, subscribe) << xml;
     }
   }
-  Rules recorder;
-  ASSERT_TRUE(RoleRules("recorder", &recorder));
-  EXPECT_EQ(recorder.subscribe, std::vector<std::string>{"*"});
-  Rules live;
-  ASSERT_TRUE(RoleRules("live", &live));
-  EXPECT_EQ(live.subscribe, std::vector<std::string>{"*"});
+  const auto recorder = RoleRules("recorder");
+  ASSERT_TRUE(recorder.ok());
+  EXPECT_EQ(recorder->subscribe, std::vector<std::string>{"*"});
+  const auto live = RoleRules("live");
+  ASSERT_TRUE(live.ok());
+  EXPECT_EQ(live->subscribe, std::vector<std::string>{"*"});
+  const auto unknown = RoleRules("pilot");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(unknown.status().message(),
+            "unknown role 'pilot' (operator, vehicle, plant, recorder, live, player, monitor)");
 }
 
 TEST_F(Keystore, TamperedPermissionsFailTheSignature) {
@@ -194,9 +201,14 @@ TEST_F(Keystore, InitRefusesToReplaceCas) {
 }
 
 TEST(KeystoreTime, UtcRoundTrips) {
-  EXPECT_EQ(ParseUtc("1970-01-01T00:00:00"), 0);
-  EXPECT_EQ(FormatUtc(ParseUtc("2026-12-15T06:40:01")), "2026-12-15T06:40:01");
-  EXPECT_EQ(ParseUtc("2026-12-15"), -1);
+  EXPECT_EQ(*ParseUtc("1970-01-01T00:00:00"), 0);
+  EXPECT_EQ(FormatUtc(*ParseUtc("2026-12-15T06:40:01")), "2026-12-15T06:40:01");
+  // One second before the epoch is a date like any other, not an error value.
+  EXPECT_EQ(*ParseUtc("1969-12-31T23:59:59Z"), -1);
+  const auto bad = ParseUtc("2026-12-15");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kParseError);
+  EXPECT_EQ(bad.status().message(), "'2026-12-15' is not YYYY-MM-DDTHH:MM:SS (UTC)");
 }
 
 }  // namespace

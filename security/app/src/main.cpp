@@ -16,37 +16,43 @@ namespace sec = rover::security;
 
 namespace {
 
+using rover::Status;
+using rover::StatusCode;
+
 using rover::cli::kExitOk;
 constexpr int kExitFailure = rover::cli::kExitRuntime;
 using rover::cli::kExitUsage;
 constexpr int64_t kDayS = 86400;
 
-/// The validity window from --not-before/--not-after (UTC) or now + --days.
-bool ResolveValidity(const std::string& not_before, const std::string& not_after, double days,
-                     sec::Validity* v) {
+/// The validity window from --not-before/--not-after (UTC) or now + --days;
+/// kInvalidArgument / kParseError naming the flag otherwise.
+Status ResolveValidity(const std::string& not_before, const std::string& not_after, double days,
+                       sec::Validity* v) {
   const int64_t now = static_cast<int64_t>(std::time(nullptr));
   // Start a minute early: clocks of the machines sharing a domain differ a little.
-  v->not_before_unix_s = not_before.empty() ? now - 60 : sec::ParseUtc(not_before);
-  if (v->not_before_unix_s < 0) {
-    std::fprintf(stderr, "rover-keystore: --not-before '%s' is not YYYY-MM-DDTHH:MM:SS (UTC)\n",
-                 not_before.c_str());
-    return false;
+  v->not_before_unix_s = now - 60;
+  if (!not_before.empty()) {
+    const auto parsed = sec::ParseUtc(not_before);
+    if (!parsed.ok()) return rover::Annotate(parsed.status(), "--not-before");
+    v->not_before_unix_s = *parsed;
   }
   if (!not_after.empty()) {
-    v->not_after_unix_s = sec::ParseUtc(not_after);
-    if (v->not_after_unix_s < 0) {
-      std::fprintf(stderr, "rover-keystore: --not-after '%s' is not YYYY-MM-DDTHH:MM:SS (UTC)\n",
-                   not_after.c_str());
-      return false;
-    }
+    const auto parsed = sec::ParseUtc(not_after);
+    if (!parsed.ok()) return rover::Annotate(parsed.status(), "--not-after");
+    v->not_after_unix_s = *parsed;
   } else {
     v->not_after_unix_s = v->not_before_unix_s + static_cast<int64_t>(days * static_cast<double>(kDayS));
   }
   if (v->not_after_unix_s <= v->not_before_unix_s) {
-    std::fprintf(stderr, "rover-keystore: the validity ends before it starts\n");
-    return false;
+    return Status(StatusCode::kInvalidArgument, "the validity ends before it starts");
   }
-  return true;
+  return Status::Ok();
+}
+
+/// A usage error on stderr; kExitUsage.
+int Usage(const Status& status) {
+  std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+  return kExitUsage;
 }
 
 std::string Join(const std::vector<std::string>& items) {
@@ -135,7 +141,7 @@ int RunInit(const Args& a) {
     return kExitUsage;
   }
   sec::InitOptions options;
-  if (!ResolveValidity("", "", a.ca_days, &options.ca_validity)) return kExitUsage;
+  if (const Status s = ResolveValidity("", "", a.ca_days, &options.ca_validity); !s.ok()) return Usage(s);
   options.domain_min = a.domain_min;
   options.domain_max = a.domain_max;
   const auto status = sec::InitKeystore(a.keystore, options);
@@ -150,34 +156,34 @@ int RunInit(const Args& a) {
 
 /// The permissions of a new enclave: its role's (--role, else the last part of its
 /// name when that is a role), with --publish / --subscribe replacing the role's lists.
-/// False (a usage error, reported) for an unknown role or no rules at all.
-bool ResolveRules(const Args& a, sec::Rules* rules) {
-  std::string r = a.role;
-  if (r.empty()) {
+/// kInvalidArgument for an unknown role or no rules at all.
+Status ResolveRules(const Args& a, sec::Rules* rules) {
+  bool have_role = false;
+  if (!a.role.empty()) {
+    ROVER_ASSIGN_OR_RETURN(*rules, sec::RoleRules(a.role));
+    have_role = true;
+  } else {
     const auto slash = a.enclave.find_last_of('/');
-    r = slash == std::string::npos ? a.enclave : a.enclave.substr(slash + 1);
-    if (!sec::RoleRules(r, rules)) r.clear();
-  }
-  if (!r.empty() && !sec::RoleRules(r, rules)) {
-    std::fprintf(stderr, "rover-keystore: unknown role '%s' (%s)\n", r.c_str(),
-                 Join(sec::RoleNames()).c_str());
-    return false;
+    const auto named = sec::RoleRules(slash == std::string::npos ? a.enclave : a.enclave.substr(slash + 1));
+    if (named.ok()) *rules = *named;
+    have_role = named.ok();
   }
   if (a.publish_given) rules->publish = a.publish;
   if (a.subscribe_given) rules->subscribe = a.subscribe;
-  if (r.empty() && !a.publish_given && !a.subscribe_given) {
-    std::fprintf(stderr,
-                 "rover-keystore: '%s' is not a role name: give --role (%s) or --publish/--subscribe\n",
-                 a.enclave.c_str(), Join(sec::RoleNames()).c_str());
-    return false;
+  if (!have_role && !a.publish_given && !a.subscribe_given) {
+    return Status(StatusCode::kInvalidArgument, "'" + a.enclave + "' is not a role name: give --role (" +
+                                                    Join(sec::RoleNames()) + ") or --publish/--subscribe");
   }
-  return true;
+  return Status::Ok();
 }
 
 int RunCreateEnclave(const Args& a) {
   sec::EnclaveOptions options;
-  if (!ResolveValidity(a.not_before, a.not_after, a.enclave_days, &options.validity)) return kExitUsage;
-  if (!ResolveRules(a, &options.rules)) return kExitUsage;
+  if (const Status s = ResolveValidity(a.not_before, a.not_after, a.enclave_days, &options.validity);
+      !s.ok()) {
+    return Usage(s);
+  }
+  if (const Status s = ResolveRules(a, &options.rules); !s.ok()) return Usage(s);
   options.domain_min = a.domain_min;
   options.domain_max = a.domain_max;
   const auto status = sec::CreateEnclave(a.keystore, a.enclave, options);
@@ -205,9 +211,10 @@ int RunResign(const Args& a) {
 
 int RunVerify(const Args& a) {
   int64_t now = static_cast<int64_t>(std::time(nullptr));
-  if (!a.at.empty() && (now = sec::ParseUtc(a.at)) < 0) {
-    std::fprintf(stderr, "rover-keystore: --at '%s' is not YYYY-MM-DDTHH:MM:SS (UTC)\n", a.at.c_str());
-    return kExitUsage;
+  if (!a.at.empty()) {
+    const auto at = sec::ParseUtc(a.at);
+    if (!at.ok()) return Usage(rover::Annotate(at.status(), "--at"));
+    now = *at;
   }
   const std::vector<std::string> names = a.names.empty() ? sec::ListEnclaves(a.keystore) : a.names;
   if (names.empty()) {

@@ -57,8 +57,8 @@ struct Rules {
 };
 
 /// The default rules of a known role (operator, vehicle, plant, recorder, live,
-/// player, monitor); false for an unknown role.
-[[nodiscard]] bool RoleRules(const std::string& role, Rules* rules);
+/// player, monitor); kInvalidArgument naming the known roles for any other.
+[[nodiscard]] Result<Rules> RoleRules(const std::string& role);
 /// The known role names, for help texts.
 [[nodiscard]] std::vector<std::string> RoleNames();
 
@@ -112,8 +112,9 @@ Status ResignGovernance(const std::string& keystore);
                                          const Rules& rules, const Validity& validity, int domain_min,
                                          int domain_max);
 
-/// "2026-12-15T06:40:00" (UTC) <-> seconds since the epoch; -1 when unparsable.
+/// "2026-12-15T06:40:00" (UTC, a trailing Z allowed) <-> seconds since the epoch;
+/// ParseUtc gives kParseError quoting the text when it does not parse.
 [[nodiscard]] std::string FormatUtc(int64_t unix_s);
-[[nodiscard]] int64_t ParseUtc(const std::string& text);
+[[nodiscard]] Result<int64_t> ParseUtc(const std::string& text);
 
 }  // namespace rover::security
