@@ -1,19 +1,42 @@
 #include "rover/dds/qos.hpp"
 
-#include <fastdds/dds/core/policy/QosPolicies.hpp>
-
 namespace rover::dds {
 namespace fdds = eprosima::fastdds::dds;
+
+fdds::ReliabilityQosPolicyKind ToFastDds(topics::Reliability reliability) {
+  return reliability == topics::Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                       : fdds::BEST_EFFORT_RELIABILITY_QOS;
+}
+
+fdds::DurabilityQosPolicyKind ToFastDds(topics::Durability durability) {
+  switch (durability) {
+    case topics::Durability::kVolatile: return fdds::VOLATILE_DURABILITY_QOS;
+    case topics::Durability::kTransientLocal: return fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    case topics::Durability::kTransient: return fdds::TRANSIENT_DURABILITY_QOS;
+    case topics::Durability::kPersistent: return fdds::PERSISTENT_DURABILITY_QOS;
+  }
+  return fdds::VOLATILE_DURABILITY_QOS;
+}
+
+topics::Reliability FromFastDds(fdds::ReliabilityQosPolicyKind kind) {
+  return kind == fdds::RELIABLE_RELIABILITY_QOS ? topics::Reliability::kReliable
+                                                : topics::Reliability::kBestEffort;
+}
+
+topics::Durability FromFastDds(fdds::DurabilityQosPolicyKind kind) {
+  switch (kind) {
+    case fdds::TRANSIENT_LOCAL_DURABILITY_QOS: return topics::Durability::kTransientLocal;
+    case fdds::TRANSIENT_DURABILITY_QOS: return topics::Durability::kTransient;
+    case fdds::PERSISTENT_DURABILITY_QOS: return topics::Durability::kPersistent;
+    default: return topics::Durability::kVolatile;
+  }
+}
 
 namespace {
 template <class Qos>
 void Apply(const topics::QosSpec& spec, Qos* qos) {
-  qos->reliability().kind = spec.reliability == topics::Reliability::kReliable
-                                ? fdds::RELIABLE_RELIABILITY_QOS
-                                : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos->durability().kind = spec.durability == topics::Durability::kTransientLocal
-                               ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                               : fdds::VOLATILE_DURABILITY_QOS;
+  qos->reliability().kind = ToFastDds(spec.reliability);
+  qos->durability().kind = ToFastDds(spec.durability);
   qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos->history().depth = spec.history_depth;
   if (spec.deadline_s > 0.0) {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/record/qos_metadata.hpp"
 #include "rover/record/raw_type.hpp"
@@ -23,8 +24,8 @@
 namespace rover::play {
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
-using record::Durability;
-using record::Reliability;
+using topics::Durability;
+using topics::Reliability;
 
 struct Player::Impl {
   struct Listener final : fdds::DataWriterListener {
@@ -49,18 +50,16 @@ struct Player::Impl {
     }
   }
 
-  static fdds::DataWriterQos WriterQos(const record::TopicDescription& d) {
+  // A recorded topic's writer QoS: the recorded reliability and durability (through the
+  // stack's mapping, rover/dds/qos.hpp), then what replay needs on top.
+  static fdds::DataWriterQos PlaybackQos(const record::TopicDescription& d) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-    qos.reliability().kind = d.qos.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    switch (d.qos.durability) {
-      case Durability::kVolatile: qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS; break;
-      case Durability::kTransientLocal: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
-      // The player keeps nothing beyond its own lifetime: transient/persistent offered
-      // as transient local still serves late joiners while it runs.
-      case Durability::kTransient:
-      case Durability::kPersistent: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
-    }
+    qos.reliability().kind = dds::ToFastDds(d.qos.reliability);
+    // The player keeps nothing beyond its own lifetime: transient/persistent offered
+    // as transient local still serves late joiners while it runs.
+    const bool outlives_writer =
+        d.qos.durability == Durability::kTransient || d.qos.durability == Durability::kPersistent;
+    qos.durability().kind = dds::ToFastDds(outlives_writer ? Durability::kTransientLocal : d.qos.durability);
     if (d.qos.reliability == Reliability::kReliable) {
       // KEEP_ALL: a slow subscriber makes write() wait (up to max_blocking_time)
       // instead of losing samples, as a reliable original would have delivered them.
@@ -70,6 +69,8 @@ struct Player::Impl {
       qos.resource_limits().max_samples = 64 * 10000;
       qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5.0);
     } else {
+      // Best effort: nothing is resent, so the newest sample per instance is all the
+      // history a reader could use.
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = 1;
       qos.resource_limits().max_instances = 64;
@@ -77,6 +78,8 @@ struct Player::Impl {
       qos.resource_limits().max_samples = 64;
     }
     qos.resource_limits().allocated_samples = 64;
+    // Payloads are allocated at their real size per sample: a raw topic's sizes are
+    // whatever was recorded (RawType's own size is only nominal).
     qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
     return qos;
   }
@@ -164,8 +167,8 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
     }
     Impl::Output out;
     out.listener = std::make_unique<Impl::Listener>();
-    out.writer =
-        participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
+    out.writer = participant.publisher()->create_datawriter(topic, Impl::PlaybackQos(*description),
+                                                            out.listener.get());
     if (out.writer == nullptr)
       return Status(StatusCode::kInternal, channel.topic + ": cannot create a writer");
     impl->outputs.emplace(id, std::move(out));

@@ -1,6 +1,8 @@
 #include "rover/record/qos_metadata.hpp"
 
 namespace rover::record {
+using topics::Durability;
+using topics::Reliability;
 
 const char* ReliabilityName(Reliability reliability) {
   return reliability == Reliability::kReliable ? "reliable" : "best_effort";

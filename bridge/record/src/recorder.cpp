@@ -29,6 +29,7 @@
 
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
 #include "rover/idl/schemas.hpp"
 #include "rover/mcap/writer.hpp"
 #include "rover/record/qos_metadata.hpp"
@@ -38,6 +39,8 @@
 namespace rover::record {
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
+using topics::Durability;
+using topics::Reliability;
 
 std::string SplitPath(const std::string& path, std::size_t index) {
   const std::size_t slash = path.find_last_of('/');
@@ -119,17 +122,10 @@ struct Recorder::Impl {
     found.description.topic = data.topicName().to_string();
     found.description.type_name = SchemaNameOf(data.typeName().to_string());
     found.description.keyed = data.topicKind() == rtps::WITH_KEY;
-    found.description.qos.reliability = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS
-                                            ? Reliability::kReliable
-                                            : Reliability::kBestEffort;
-    switch (data.m_qos.m_durability.kind) {
-      case fdds::TRANSIENT_LOCAL_DURABILITY_QOS:
-        found.description.qos.durability = Durability::kTransientLocal;
-        break;
-      case fdds::TRANSIENT_DURABILITY_QOS: found.description.qos.durability = Durability::kTransient; break;
-      case fdds::PERSISTENT_DURABILITY_QOS: found.description.qos.durability = Durability::kPersistent; break;
-      default: found.description.qos.durability = Durability::kVolatile; break;
-    }
+    // The writer's offered QoS, as recorded (all four durabilities: the metadata keeps
+    // what was offered, the player decides what it can serve).
+    found.description.qos.reliability = dds::FromFastDds(data.m_qos.m_reliability.kind);
+    found.description.qos.durability = dds::FromFastDds(data.m_qos.m_durability.kind);
     // Entities are not created inside a Fast DDS discovery callback (it holds discovery
     // locks); the control thread does it.
     {
@@ -192,16 +188,11 @@ struct Recorder::Impl {
     state->description = description;
     state->has_schema = idl::SchemaForType(description.type_name).has_value();
 
+    // The reader asks for what the first writer offers: it matches that writer and any
+    // writer that offers at least as much (weaker ones are warned about above).
     fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-    qos.reliability().kind = description.qos.reliability == Reliability::kReliable
-                                 ? fdds::RELIABLE_RELIABILITY_QOS
-                                 : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    switch (description.qos.durability) {
-      case Durability::kVolatile: qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS; break;
-      case Durability::kTransientLocal: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
-      case Durability::kTransient: qos.durability().kind = fdds::TRANSIENT_DURABILITY_QOS; break;
-      case Durability::kPersistent: qos.durability().kind = fdds::PERSISTENT_DURABILITY_QOS; break;
-    }
+    qos.reliability().kind = dds::ToFastDds(description.qos.reliability);
+    qos.durability().kind = dds::ToFastDds(description.qos.durability);
     // KEEP_ALL: a reliable writer is never told a sample was received before we took
     // it, so nothing is overwritten in the reader; the listener takes at once.
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;

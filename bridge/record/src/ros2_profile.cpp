@@ -9,6 +9,8 @@
 #include "rover/idl/topics.hpp"
 
 namespace rover::record {
+using topics::Durability;
+using topics::Reliability;
 namespace {
 
 std::vector<std::string> SplitScoped(std::string_view name) {

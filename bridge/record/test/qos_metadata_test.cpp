@@ -4,6 +4,8 @@
 
 namespace rover::record {
 namespace {
+using topics::Durability;
+using topics::Reliability;
 
 TEST(QosMetadata, RoundTripsEveryField) {
   TopicDescription d;

@@ -8,6 +8,8 @@
 
 namespace rover::record {
 namespace {
+using topics::Durability;
+using topics::Reliability;
 
 TEST(Ros2Profile, TopicNamesFollowRos2sMapping) {
   EXPECT_EQ(Ros2TopicName("rt/rover/state"), "/rover/state");

@@ -1,11 +1,26 @@
 #pragma once
-// Turns the stack's QoS descriptions (rover/idl/topics.hpp) into Fast DDS QoS.
+// The one home of the mapping between the stack's QoS vocabulary (rover/idl/topics.hpp)
+// and Fast DDS QoS, in both directions:
+//   * the policy kinds, enum for enum (ToFastDds / FromFastDds): every endpoint that sets
+//     or reads reliability and durability goes through them, the typed endpoints here as
+//     much as the bridge's recorder (discovered writers, its readers) and player;
+//   * a whole QosSpec, the QoS of a row of topics::kTopics (WriterQos / ReaderQos).
+// Endpoints with needs of their own (the recorder's and player's KEEP_ALL histories and
+// resource limits) start from the kinds and add their own policies where they are made.
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "rover/idl/topics.hpp"
 
 namespace rover::dds {
+
+[[nodiscard]] eprosima::fastdds::dds::ReliabilityQosPolicyKind ToFastDds(topics::Reliability reliability);
+/// Each durability as the Fast DDS kind of the same name. A caller that cannot offer one
+/// (the player keeps nothing past its own run) chooses another value before it asks.
+[[nodiscard]] eprosima::fastdds::dds::DurabilityQosPolicyKind ToFastDds(topics::Durability durability);
+[[nodiscard]] topics::Reliability FromFastDds(eprosima::fastdds::dds::ReliabilityQosPolicyKind kind);
+[[nodiscard]] topics::Durability FromFastDds(eprosima::fastdds::dds::DurabilityQosPolicyKind kind);
 
 [[nodiscard]] eprosima::fastdds::dds::DataWriterQos WriterQos(const topics::QosSpec& spec);
 [[nodiscard]] eprosima::fastdds::dds::DataReaderQos ReaderQos(const topics::QosSpec& spec);

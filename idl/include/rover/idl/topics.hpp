@@ -17,8 +17,14 @@
 
 namespace rover::topics {
 
+// The QoS vocabulary of the whole stack, the one enum set for it: the rows below, the
+// bridge's recorded channel metadata and discovered writers all use it, and rover::dds
+// (rover/dds/qos.hpp) maps it to and from Fast DDS's policy kinds.
 enum class Reliability { kReliable, kBestEffort };
-enum class Durability { kVolatile, kTransientLocal };
+/// The stack's own topics are volatile or transient local; transient and persistent
+/// exist because other writers may offer them (the recorder discovers and records
+/// them, the player reads them back).
+enum class Durability { kVolatile, kTransientLocal, kTransient, kPersistent };
 
 struct QosSpec {
   Reliability reliability = Reliability::kReliable;

@@ -7,15 +7,15 @@
 #include <string>
 
 #include "rover/common/status.hpp"
+#include "rover/idl/topics.hpp"
 
 namespace rover::record {
 
-enum class Reliability { kReliable, kBestEffort };
-enum class Durability { kVolatile, kTransientLocal, kTransient, kPersistent };
-
+/// The part of a topic's QoS a recording keeps, in the stack's QoS vocabulary
+/// (topics::Reliability / Durability; rover::dds maps it to Fast DDS).
 struct TopicQos {
-  Reliability reliability = Reliability::kReliable;
-  Durability durability = Durability::kVolatile;
+  topics::Reliability reliability = topics::Reliability::kReliable;
+  topics::Durability durability = topics::Durability::kVolatile;
 };
 
 struct TopicDescription {
@@ -31,8 +31,9 @@ struct TopicDescription {
 [[nodiscard]] Result<TopicDescription> FromMetadata(const std::string& topic,
                                                     const std::map<std::string, std::string>& metadata);
 
-[[nodiscard]] const char* ReliabilityName(Reliability reliability);
-[[nodiscard]] const char* DurabilityName(Durability durability);
+/// The metadata values ("reliable", "transient_local", ...).
+[[nodiscard]] const char* ReliabilityName(topics::Reliability reliability);
+[[nodiscard]] const char* DurabilityName(topics::Durability durability);
 
 /// The MCAP schema name of a DDS type name: without a leading "::".
 [[nodiscard]] std::string SchemaNameOf(const std::string& type_name);
