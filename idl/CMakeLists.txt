@@ -2,7 +2,8 @@
 #   rover::idl      fastddsgen-generated types (build tree only, never committed)
 #   rover::schemas  the same IDL text embedded, for MCAP omgidl schemas (no DDS)
 #   rover::topics   topic names and QoS descriptions, in one place (no DDS)
-#   rover::dds      the small Fast DDS layer: participant profiles, typed writer/reader
+#   rover::dds      the small Fast DDS layer: participant profiles, QoS mapping, typed
+#                   writer/reader, raw (serialized-payload) type support
 set(ROVER_IDL_FILES
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/geometry_msgs.idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/rover_msgs.idl"
@@ -44,8 +45,10 @@ add_library(rover::topics ALIAS rover_topics)
 target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 
 add_library(rover_dds
+  src/known_types.cpp
   src/participant.cpp
   src/qos.cpp
+  src/raw_type.cpp
   src/security.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")

@@ -1,10 +1,9 @@
-# bridge/record: DDS -> MCAP recording without deserializing (raw type support,
-# topic filters, QoS as channel metadata, the recorder with its writer thread).
+# bridge/record: DDS -> MCAP recording without deserializing (topic filters, QoS as
+# channel metadata, the recorder with its writer thread; the raw type support it reads
+# with is rover::dds's).
 #   rover::bridge_record   used by bridge/play and bridge/app
 add_library(rover_bridge_record
-  src/known_types.cpp
   src/qos_metadata.cpp
-  src/raw_type.cpp
   src/recorder.cpp
   src/ros2_profile.cpp
   src/topic_filter.cpp)

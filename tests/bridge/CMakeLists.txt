@@ -1,7 +1,7 @@
 # rover-bridge across real processes: the recorder and player executables against a
 # test publisher, the project's MCAP reader and the independent Node reader.
 add_executable(bridge_test_publisher bridge_test_publisher.cpp)
-target_link_libraries(bridge_test_publisher PRIVATE rover::bridge_record rover::dds rover::idl rover::common CLI11::CLI11)
+target_link_libraries(bridge_test_publisher PRIVATE rover::dds rover::idl rover::common CLI11::CLI11)
 rover_target_warnings(bridge_test_publisher)
 
 set(BRIDGE_TEST_DEFS

@@ -22,7 +22,7 @@
 #include "rover/common/log.hpp"
 #include "rover/dds/participant.hpp"
 #include "rover/idl/topics.hpp"
-#include "rover/record/raw_type.hpp"
+#include "rover/dds/raw_type.hpp"
 #include "rover_msgsPubSubTypes.h"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
   Output unknown_out;
   if (unknown) {
     auto* topic = participant->GetTopic(rover::bridge_test::kUnknownTopic,
-                                        new rover::record::RawType(rover::bridge_test::kUnknownType, false));
+                                        new rover::dds::RawType(rover::bridge_test::kUnknownType, false));
     if (topic == nullptr) return 1;
     unknown_out.writer =
         publisher->create_datawriter(topic, Qos(true, false, true), unknown_out.listener.get());
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(1.0 / rate_hz));
   const auto start = std::chrono::steady_clock::now();
   int failed = 0;
-  rover::record::RawSample raw;
+  rover::dds::RawSample raw;
   for (int i = 1; i <= count; ++i) {
     // Paced in 1 ms steps (ten samples per step at 10 kHz): a sleep per 100 us sample
     // costs more than the write on a loaded host, and late wake-ups turn into bursts anyway.

@@ -16,9 +16,9 @@
 
 #include "rover/common/log.hpp"
 #include "rover/dds/qos.hpp"
+#include "rover/dds/raw_type.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/record/qos_metadata.hpp"
-#include "rover/record/raw_type.hpp"
 #include "rover/record/ros2_profile.hpp"
 
 namespace rover::play {
@@ -142,7 +142,7 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       }
       description->type_name = *type;
       // Keyed or not is not in a ros2 recording: the contract's type knows.
-      const auto known = record::MakeKnownTypeSupport(*type);
+      const auto known = dds::MakeKnownTypeSupport(*type);
       description->keyed = known != nullptr && known->m_isGetKeyDefined;
     } else {
       auto parsed = record::FromMetadata(channel.topic, channel.metadata);
@@ -158,7 +158,7 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       }
       description->type_name = schema->second.name;
     }
-    auto* type = new record::RawType(description->type_name, description->keyed);
+    auto* type = new dds::RawType(description->type_name, description->keyed);
     const bool exact_keys = type->has_typed_key();
     auto* topic = participant.GetTopic(dds_topic, type);
     if (topic == nullptr) {
@@ -219,7 +219,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
     }
   }
   auto next_progress = Clock::now() + std::chrono::seconds(1);
-  record::RawSample sample;
+  dds::RawSample sample;
   mcap::Status read_status;
   do {
     mcap::ReadMessagesOptions read_options;

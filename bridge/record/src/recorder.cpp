@@ -30,10 +30,10 @@
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/qos.hpp"
+#include "rover/dds/raw_type.hpp"
 #include "rover/idl/schemas.hpp"
 #include "rover/mcap/writer.hpp"
 #include "rover/record/qos_metadata.hpp"
-#include "rover/record/raw_type.hpp"
 #include "rover/record/ros2_profile.hpp"
 
 namespace rover::record {
@@ -179,7 +179,7 @@ struct Recorder::Impl {
       }
     }
     auto* topic =
-        participant.GetTopic(description.topic, new RawType(description.type_name, description.keyed));
+        participant.GetTopic(description.topic, new dds::RawType(description.type_name, description.keyed));
     if (topic == nullptr) {
       ROVER_LOG_ERROR("{}: cannot create the topic with type {}", description.topic, description.type_name);
       return;
@@ -223,7 +223,7 @@ struct Recorder::Impl {
   }
 
   void OnData(fdds::DataReader* reader, std::uint32_t topic_index) {
-    RawSample sample;
+    dds::RawSample sample;
     fdds::SampleInfo info;
     TopicState* state = nullptr;
     {

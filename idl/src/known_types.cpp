@@ -6,10 +6,10 @@
 
 #include "foxglove_msgsPubSubTypes.h"
 #include "geometry_msgsPubSubTypes.h"
-#include "rover/record/raw_type.hpp"
+#include "rover/dds/raw_type.hpp"
 #include "rover_msgsPubSubTypes.h"
 
-namespace rover::record {
+namespace rover::dds {
 
 std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeKnownTypeSupport(const std::string& type_name) {
   using Factory = std::function<std::unique_ptr<eprosima::fastdds::dds::TopicDataType>()>;
@@ -48,4 +48,4 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeKnownTypeSupport(cons
   return it == kFactories.end() ? nullptr : it->second();
 }
 
-}  // namespace rover::record
+}  // namespace rover::dds

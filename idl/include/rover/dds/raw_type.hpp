@@ -1,8 +1,10 @@
 #pragma once
 // A Fast DDS TopicDataType that never (de)serializes: a sample is the whole
-// SerializedPayload, 4-byte encapsulation header included, as a byte vector. The
-// recorder subscribes with it under the discovered type name (the endpoint matches
-// by name and key kind), and the player publishes recorded bytes back with it.
+// SerializedPayload, 4-byte encapsulation header included, as a byte vector. It lives
+// in the DDS layer next to the contract's generated types, because any endpoint may
+// carry a type without knowing it: the bridge's recorder subscribes with it under the
+// discovered type name (the endpoint matches by name and key kind), and the player
+// publishes recorded bytes back with it.
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstddef>
@@ -12,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace rover::record {
+namespace rover::dds {
 
 /// One raw sample: the CDR payload exactly as it was on the wire.
 struct RawSample {
@@ -51,4 +53,4 @@ class RawType final : public eprosima::fastdds::dds::TopicDataType {
 [[nodiscard]] std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeKnownTypeSupport(
     const std::string& type_name);
 
-}  // namespace rover::record
+}  // namespace rover::dds

@@ -1,4 +1,4 @@
-#include "rover/record/raw_type.hpp"
+#include "rover/dds/raw_type.hpp"
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstring>
 
-namespace rover::record {
+namespace rover::dds {
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
@@ -85,4 +85,4 @@ bool RawType::getKey(void* data, rtps::InstanceHandle_t* handle, bool force_md5)
   return true;
 }
 
-}  // namespace rover::record
+}  // namespace rover::dds
