@@ -3,7 +3,7 @@
 #   rover::schemas  the same IDL text embedded, for MCAP omgidl schemas (no DDS)
 #   rover::topics   topic names and QoS descriptions, in one place (no DDS)
 #   rover::dds      the small Fast DDS layer: participant profiles, QoS mapping, typed
-#                   writer/reader, raw (serialized-payload) type support
+#                   writer/reader, raw (serialized-payload) type support and writer
 set(ROVER_IDL_FILES
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/geometry_msgs.idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/rover_msgs.idl"
@@ -45,10 +45,12 @@ add_library(rover::topics ALIAS rover_topics)
 target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 
 add_library(rover_dds
+  src/endpoint.cpp
   src/known_types.cpp
   src/participant.cpp
   src/qos.cpp
   src/raw_type.cpp
+  src/raw_writer.cpp
   src/security.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")

@@ -1,11 +1,6 @@
 #include "rover/play/player.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +12,7 @@
 #include "rover/common/log.hpp"
 #include "rover/dds/qos.hpp"
 #include "rover/dds/raw_type.hpp"
+#include "rover/dds/raw_writer.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/record/qos_metadata.hpp"
 #include "rover/record/ros2_profile.hpp"
@@ -28,27 +24,7 @@ using topics::Durability;
 using topics::Reliability;
 
 struct Player::Impl {
-  struct Listener final : fdds::DataWriterListener {
-    void on_publication_matched(fdds::DataWriter* /*writer*/,
-                                const fdds::PublicationMatchedStatus& s) override {
-      matched.store(s.current_count);
-    }
-    std::atomic<int> matched{0};
-  };
-  struct Output {
-    fdds::DataWriter* writer = nullptr;
-    std::unique_ptr<Listener> listener;
-  };
-
   explicit Impl(dds::Participant& p) : participant(p) {}
-
-  ~Impl() {
-    for (auto& [id, out] : outputs) {
-      if (out.writer == nullptr) continue;
-      out.writer->set_listener(nullptr);
-      participant.publisher()->delete_datawriter(out.writer);
-    }
-  }
 
   // A recorded topic's writer QoS: the recorded reliability and durability (through the
   // stack's mapping, rover/dds/qos.hpp), then what replay needs on top.
@@ -87,7 +63,7 @@ struct Player::Impl {
   dds::Participant& participant;
   PlayerOptions options;
   mcap::Reader reader;
-  std::map<std::uint16_t, Output> outputs;  // by channel id
+  std::map<std::uint16_t, std::unique_ptr<dds::RawWriter>> outputs;  // by channel id
   std::vector<PlayedTopic> topics;
   std::set<std::string> topic_names;
   mcap::Timestamp first_time = 0;  // [ns] log time where playback starts
@@ -158,20 +134,11 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       }
       description->type_name = schema->second.name;
     }
-    auto* type = new dds::RawType(description->type_name, description->keyed);
-    const bool exact_keys = type->has_typed_key();
-    auto* topic = participant.GetTopic(dds_topic, type);
-    if (topic == nullptr) {
-      return Status(StatusCode::kInternal,
-                    dds_topic + ": cannot create the topic with type " + description->type_name);
-    }
-    Impl::Output out;
-    out.listener = std::make_unique<Impl::Listener>();
-    out.writer = participant.publisher()->create_datawriter(topic, Impl::PlaybackQos(*description),
-                                                            out.listener.get());
-    if (out.writer == nullptr)
-      return Status(StatusCode::kInternal, channel.topic + ": cannot create a writer");
-    impl->outputs.emplace(id, std::move(out));
+    ROVER_ASSIGN_OR_RETURN(auto writer,
+                           dds::RawWriter::Create(participant, dds_topic, description->type_name,
+                                                  description->keyed, Impl::PlaybackQos(*description)));
+    const bool exact_keys = writer->exact_keys();
+    impl->outputs.emplace(id, std::move(writer));
     if (impl->topic_names.insert(dds_topic).second) {
       impl->topics.push_back(
           {dds_topic, description->type_name, record::ReliabilityName(description->qos.reliability),
@@ -207,7 +174,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
                                           std::chrono::duration<double>(d.options.wait_timeout_s));
     const auto all_matched = [&d] {
       return std::all_of(d.outputs.begin(), d.outputs.end(), [&d](const auto& entry) {
-        return entry.second.listener->matched.load() >= d.options.wait_subscribers;
+        return entry.second->MatchedReaders() >= d.options.wait_subscribers;
       });
     };
     while (!all_matched() && !stop.load()) {
@@ -245,7 +212,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
           }
           if (stop.load()) return false;
           sample.bytes.assign(view.message.data, view.message.data + view.message.data_size);
-          if (it->second.writer->write(&sample)) {
+          if (it->second->Write(sample)) {
             ++d.stats.published;
           } else {
             ++d.stats.failed;
@@ -263,9 +230,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
     if (!stop.load()) ++d.stats.loops;
   } while (d.options.loop && !stop.load());
   // Reliable subscribers get the tail before the writers go away.
-  for (auto& [id, out] : d.outputs) {
-    (void)out.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0));
-  }
+  for (auto& [id, out] : d.outputs) (void)out->WaitForAcknowledgments(std::chrono::seconds(3));
   d.stats.elapsed_s = std::chrono::duration<double>(Clock::now() - run_start).count();
   return read_status;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Typed RAII DDS endpoints over fastddsgen's generated PubSubTypes.
+// Typed RAII DDS endpoints over fastddsgen's generated PubSubTypes, on an untyped
+// WriterEndpoint that the raw writer (rover/dds/raw_writer.hpp) shares.
 //
 //   auto writer = dds::Writer<rover::msg::VehicleStatePubSubType>::Create(participant, topics::kState);
 //   if (!writer.ok()) return writer.status();     // a Result (docs/ERRORS.md)
@@ -47,35 +48,25 @@ inline int64_t ToNs(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<int64_t>(t.seconds()) * 1'000'000'000 + static_cast<int64_t>(t.nanosec());
 }
 
-template <class PubSubT>
-class Writer {
+/// A DataWriter of any type and the number of readers it matched: the untyped part that
+/// every writer of the stack shares, the typed Writer below as much as RawWriter
+/// (rover/dds/raw_writer.hpp), so that matching, waiting and teardown exist once.
+class WriterEndpoint {
  public:
-  using Data = typename PubSubT::type;
+  /// The writer on `topic` (a topic of the participant), or kInternal "cannot create a
+  /// writer on <topic>" when Fast DDS refuses it.
+  [[nodiscard]] static Result<std::unique_ptr<WriterEndpoint>> Create(
+      Participant& participant, eprosima::fastdds::dds::Topic* topic,
+      const eprosima::fastdds::dds::DataWriterQos& qos);
+  /// Detaches the listener before the writer goes, so no match callback runs into it.
+  ~WriterEndpoint();
+  WriterEndpoint(const WriterEndpoint&) = delete;
+  WriterEndpoint& operator=(const WriterEndpoint&) = delete;
 
-  /// The writer, or kInternal naming the topic when Fast DDS refuses it.
-  [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(Participant& participant,
-                                                              const topics::TopicSpec& spec) {
-    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
-    if (topic == nullptr)
-      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
-    std::unique_ptr<Writer> self(new Writer(participant));
-    self->listener_.topic_name = std::string(spec.name);
-    self->writer_ = participant.publisher()->create_datawriter(topic, WriterQos(spec.qos), &self->listener_);
-    if (self->writer_ == nullptr) {
-      return Status(StatusCode::kInternal, "cannot create a writer on " + std::string(spec.name));
-    }
-    return Result<std::unique_ptr<Writer>>(std::move(self));
-  }
-
-  ~Writer() {
-    if (writer_ != nullptr) participant_.publisher()->delete_datawriter(writer_);
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-
-  /// Publishes one sample; false when Fast DDS refused it (e.g. history full).
-  bool Write(const Data& sample) {
-    return writer_->write(const_cast<Data*>(&sample));  // Fast DDS 2.x takes void*
+  /// Publishes one sample of the topic's type; false when Fast DDS refused it (e.g.
+  /// history full).
+  bool Write(const void* sample) {
+    return writer_->write(const_cast<void*>(sample));  // Fast DDS 2.x takes void*
   }
 
   [[nodiscard]] int MatchedReaders() const { return listener_.matched.load(); }
@@ -84,35 +75,19 @@ class Writer {
   /// sample written so far (a writer deleted earlier takes unacknowledged samples with
   /// it: the last ones a recorder was still to receive); false on timeout. Best effort:
   /// returns true at once.
-  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
-    const auto ms = static_cast<double>(timeout.count());
-    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(ms / 1000.0)) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-  }
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const;
 
   /// Waits until at least `count` readers matched; false on timeout.
-  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (MatchedReaders() < count) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
-  }
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const;
 
   [[nodiscard]] eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
 
  private:
-  explicit Writer(Participant& participant) : participant_(participant) {}
+  explicit WriterEndpoint(Participant& participant) : participant_(participant) {}
 
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
-      matched.store(s.current_count);
-      // Discovery problems (domain, QoS, security) show here first.
-      ROVER_LOG_DEBUG("writer {}: {} a reader, {} matched now", topic_name,
-                      s.current_count_change > 0 ? "matched" : "lost", s.current_count);
-    }
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override;
     std::string topic_name;  // set before the writer exists, read-only afterwards
     std::atomic<int> matched{0};
   };
@@ -120,6 +95,53 @@ class Writer {
   Participant& participant_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+template <class PubSubT>
+class Writer {
+ public:
+  using Data = typename PubSubT::type;
+
+  /// The writer with the topic's own QoS (WriterQos(spec.qos)), or kInternal naming the
+  /// topic when Fast DDS refuses it.
+  [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(Participant& participant,
+                                                              const topics::TopicSpec& spec) {
+    return Create(participant, spec, WriterQos(spec.qos));
+  }
+
+  /// The spec's topic and type with QoS of the caller's own (a test that needs a
+  /// history or heartbeat the contract does not give the topic).
+  [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(
+      Participant& participant, const topics::TopicSpec& spec,
+      const eprosima::fastdds::dds::DataWriterQos& qos) {
+    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
+    if (topic == nullptr)
+      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
+    ROVER_ASSIGN_OR_RETURN(auto endpoint, WriterEndpoint::Create(participant, topic, qos));
+    return Result<std::unique_ptr<Writer>>(std::unique_ptr<Writer>(new Writer(std::move(endpoint))));
+  }
+
+  /// Publishes one sample; false when Fast DDS refused it (e.g. history full).
+  bool Write(const Data& sample) { return endpoint_->Write(&sample); }
+
+  [[nodiscard]] int MatchedReaders() const { return endpoint_->MatchedReaders(); }
+
+  /// See WriterEndpoint::WaitForAcknowledgments.
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) const {
+    return endpoint_->WaitForAcknowledgments(timeout);
+  }
+
+  /// Waits until at least `count` readers matched; false on timeout.
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
+    return endpoint_->WaitForReaders(count, timeout);
+  }
+
+  [[nodiscard]] eprosima::fastdds::dds::DataWriter* native() const { return endpoint_->native(); }
+
+ private:
+  explicit Writer(std::unique_ptr<WriterEndpoint> endpoint) : endpoint_(std::move(endpoint)) {}
+
+  std::unique_ptr<WriterEndpoint> endpoint_;
 };
 
 template <class PubSubT>

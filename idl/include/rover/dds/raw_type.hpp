@@ -3,8 +3,9 @@
 // SerializedPayload, 4-byte encapsulation header included, as a byte vector. It lives
 // in the DDS layer next to the contract's generated types, because any endpoint may
 // carry a type without knowing it: the bridge's recorder subscribes with it under the
-// discovered type name (the endpoint matches by name and key kind), and the player
-// publishes recorded bytes back with it.
+// discovered type name (the endpoint matches by name and key kind), and RawWriter
+// (rover/dds/raw_writer.hpp) publishes payloads with it: the player's recorded bytes,
+// a test's type the contract does not define.
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstddef>

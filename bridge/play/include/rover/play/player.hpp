@@ -1,6 +1,6 @@
 #pragma once
-// MCAP -> DDS playback: every recorded channel (that the filter accepts) gets a raw
-// writer (RawType: the recorded CDR bytes go out as they are) with the recorded type
+// MCAP -> DDS playback: every recorded channel (that the filter accepts) gets a
+// dds::RawWriter (the recorded CDR bytes go out as they are) with the recorded type
 // name, key kind and QoS (channel metadata written by the recorder), and messages are
 // published in log_time order with their recorded spacing, scaled by the rate.
 #include <atomic>
