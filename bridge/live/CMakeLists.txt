@@ -1,6 +1,8 @@
 # bridge/live: the Foxglove WebSocket server of `rover-bridge live` (docs/LIVE.md).
 #   rover::live_protocol  pure: protocol messages and client-publish conversion (no sockets, no DDS)
-#   rover::live           the websocketpp server and its feed from the recorder
+#   rover::live           the websocketpp server, its feed from the recorder and the DDS
+#                         side of live: client publishes (DdsPublishSink), the 3D scene
+#                         publisher (ScenePublisher, over the pure rover::scene)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -15,12 +17,14 @@ target_link_libraries(rover_live_protocol
 rover_target_warnings(rover_live_protocol)
 
 add_library(rover_live
-  src/server.cpp
-  src/recorder_feed.cpp)
+  src/dds_publish_sink.cpp
+  src/recorder_feed.cpp
+  src/scene_publisher.cpp
+  src/server.cpp)
 add_library(rover::live ALIAS rover_live)
 target_include_directories(rover_live PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_live
-  PUBLIC rover::live_protocol rover::bridge_record
+  PUBLIC rover::live_protocol rover::bridge_record rover::dds rover::scene
   PRIVATE rover::schemas rover::common OpenSSL::SSL OpenSSL::Crypto Threads::Threads)
 rover_target_warnings(rover_live)
 

@@ -1,5 +1,5 @@
 # bridge/scene: the rover as a Foxglove 3D scene (pure: no DDS, no clocks).
-#   rover::scene   used by rover-bridge's scene publisher (bridge/app)
+#   rover::scene   used by rover-bridge's scene publisher (live::ScenePublisher, bridge/live)
 add_library(rover_scene src/scene.cpp)
 add_library(rover::scene ALIAS rover_scene)
 target_include_directories(rover_scene PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")

@@ -3,114 +3,20 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <mutex>
 #include <thread>
 
-#include "foxglove_msgsPubSubTypes.h"
-#include "geometry_msgsPubSubTypes.h"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/dds/participant.hpp"
 #include "rover/idl/topics.hpp"
+#include "rover/live/dds_publish_sink.hpp"
 #include "rover/live/recorder_feed.hpp"
+#include "rover/live/scene_publisher.hpp"
 #include "rover/live/server.hpp"
-#include "rover/scene/scene.hpp"
 #include "rover_msgsPubSubTypes.h"
 
 namespace rover::bridge_app {
-namespace {
-
-// Client messages, published on DDS with each topic's own QoS (topics.hpp). Writers
-// exist only for the topics the operator allowed.
-class DdsPublishSink final : public live::PublishSink {
- public:
-  Status Create(dds::Participant& participant, const std::vector<std::string>& allowed) {
-    for (const auto& topic : allowed) {
-      if (topic == topics::kCmdVel.name && !cmd_vel_) {
-        ROVER_ASSIGN_OR_RETURN(cmd_vel_, dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>::Create(
-                                             participant, topics::kCmdVel));
-      } else if (topic == topics::kRoverCmd.name && !cmd_) {
-        ROVER_ASSIGN_OR_RETURN(cmd_, dds::Writer<rover::msg::BodyTwistCommandPubSubType>::Create(
-                                         participant, topics::kRoverCmd));
-      } else if (topic == topics::kEstop.name && !estop_) {
-        ROVER_ASSIGN_OR_RETURN(
-            estop_, dds::Writer<rover::msg::EmergencyStopPubSubType>::Create(participant, topics::kEstop));
-      }
-    }
-    return Status::Ok();
-  }
-
-  Status Publish(const std::string& topic, const live::PublishSample& sample) override {
-    bool ok = false;
-    if (const auto* twist = std::get_if<geometry_msgs::msg::dds_::Twist_>(&sample)) {
-      ok = topic == topics::kCmdVel.name && cmd_vel_ && cmd_vel_->Write(*twist);
-    } else if (const auto* cmd = std::get_if<rover::msg::BodyTwistCommand>(&sample)) {
-      ok = topic == topics::kRoverCmd.name && cmd_ && cmd_->Write(*cmd);
-    } else if (const auto* estop = std::get_if<rover::msg::EmergencyStop>(&sample)) {
-      ok = topic == topics::kEstop.name && estop_ && estop_->Write(*estop);
-    }
-    if (!ok) return Status(StatusCode::kUnavailable, "the DDS writer refused the sample");
-    return Status::Ok();
-  }
-
- private:
-  std::unique_ptr<dds::Writer<geometry_msgs::msg::dds_::Twist_PubSubType>> cmd_vel_;
-  std::unique_ptr<dds::Writer<rover::msg::BodyTwistCommandPubSubType>> cmd_;
-  std::unique_ptr<dds::Writer<rover::msg::EmergencyStopPubSubType>> estop_;
-};
-
-// rt/rover/state + rt/rover/description -> the scene topics, in the bridge: the
-// vehicle's loop stays free of visualisation work, and the scene exists wherever a
-// bridge serves or records (docs/LIVE.md).
-class ScenePublisher {
- public:
-  Status Create(dds::Participant& participant, double rate_hz) {
-    period_ns_ = rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
-    ROVER_ASSIGN_OR_RETURN(transforms_, dds::Writer<foxglove::FrameTransformsPubSubType>::Create(
-                                            participant, topics::kSceneTransforms));
-    ROVER_ASSIGN_OR_RETURN(
-        update_, dds::Writer<foxglove::SceneUpdatePubSubType>::Create(participant, topics::kSceneUpdate));
-    ROVER_ASSIGN_OR_RETURN(description_,
-                           dds::Reader<rover::msg::VehicleDescriptionPubSubType>::Create(
-                               participant, topics::kDescription,
-                               [this](const rover::msg::VehicleDescription& d, const dds::SampleMeta&) {
-                                 std::lock_guard<std::mutex> lock(mutex_);
-                                 builder_.SetDescription(d);
-                               }));
-    ROVER_ASSIGN_OR_RETURN(
-        state_, dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
-                    participant, topics::kState,
-                    [this](const rover::msg::VehicleState& s, const dds::SampleMeta&) { OnState(s); }));
-    return Status::Ok();
-  }
-  ~ScenePublisher() {
-    // Readers first: no callback may run into deleted writers.
-    state_.reset();
-    description_.reset();
-  }
-
- private:
-  void OnState(const rover::msg::VehicleState& s) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    transforms_->Write(builder_.Transforms(s));
-    if (period_ns_ > 0 && s.stamp_ns() - last_update_ns_ < period_ns_ && s.stamp_ns() >= last_update_ns_)
-      return;
-    last_update_ns_ = s.stamp_ns();
-    update_->Write(builder_.Update(s));
-  }
-
-  std::mutex mutex_;
-  scene::SceneBuilder builder_;
-  std::int64_t period_ns_ = 0;
-  std::int64_t last_update_ns_ = 0;
-  std::unique_ptr<dds::Writer<foxglove::FrameTransformsPubSubType>> transforms_;
-  std::unique_ptr<dds::Writer<foxglove::SceneUpdatePubSubType>> update_;
-  std::unique_ptr<dds::Reader<rover::msg::VehicleDescriptionPubSubType>> description_;
-  std::unique_ptr<dds::Reader<rover::msg::VehicleStatePubSubType>> state_;
-};
-
-}  // namespace
 
 void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
   const std::string group = for_record ? "live serving (with --live)" : "server";
@@ -160,8 +66,8 @@ void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
 struct LiveSession::Impl {
   LiveArgs args;
   std::unique_ptr<dds::Participant> participant;  // scene, status, client publishes
-  DdsPublishSink sink;
-  std::unique_ptr<ScenePublisher> scene;
+  std::unique_ptr<live::DdsPublishSink> sink;
+  std::unique_ptr<live::ScenePublisher> scene;
   std::unique_ptr<dds::Writer<rover::msg::DiagnosticsPubSubType>> status;
   live::RecorderFeed feed;
   std::unique_ptr<live::Server> server;
@@ -196,15 +102,17 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
       dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"));
   if (!participant.ok()) return runtime(participant.status());
   impl->participant = std::move(participant).value();
-  if (const Status s = impl->sink.Create(*impl->participant, args.allow_publish); !s.ok()) return runtime(s);
+  auto sink = live::DdsPublishSink::Create(*impl->participant, args.allow_publish);
+  if (!sink.ok()) return runtime(sink.status());
+  impl->sink = std::move(sink).value();
   auto status_writer =
       dds::Writer<rover::msg::DiagnosticsPubSubType>::Create(*impl->participant, topics::kLiveStatus);
   if (!status_writer.ok()) return runtime(status_writer.status());
   impl->status = std::move(status_writer).value();
   if (args.scene) {
-    impl->scene = std::make_unique<ScenePublisher>();
-    if (const Status s = impl->scene->Create(*impl->participant, args.scene_rate_hz); !s.ok())
-      return runtime(s);
+    auto scene = live::ScenePublisher::Create(*impl->participant, args.scene_rate_hz);
+    if (!scene.ok()) return runtime(scene.status());
+    impl->scene = std::move(scene).value();
   }
   live::ServerOptions options;
   options.address = args.address;
@@ -217,7 +125,7 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   options.allow_publish = args.allow_publish;
   // Every server failure stays a runtime error (exit 1), as before the Result: the
   // option errors Server::Start also checks were refused above with exit code 2.
-  auto server = live::Server::Start(options, &impl->sink);
+  auto server = live::Server::Start(options, impl->sink.get());
   if (!server.ok()) return runtime(server.status());
   impl->server = std::move(server).value();
   impl->feed.Attach(impl->server.get());

@@ -1,7 +1,8 @@
 #pragma once
-// rover-bridge live / record --live: the Foxglove WebSocket server and the 3D scene
-// publisher, wired to the recorder through record::SampleObserver. Kept apart from
-// main.cpp so the record/play/info/recover code stays as it is.
+// rover-bridge live / record --live: the Foxglove WebSocket server, its DDS publish
+// sink and the 3D scene publisher (all bridge/live), wired to the recorder through
+// record::SampleObserver. Kept apart from main.cpp so the record/play/info/recover
+// code stays as it is.
 #include <CLI/CLI.hpp>
 
 #include <atomic>

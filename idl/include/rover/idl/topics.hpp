@@ -159,9 +159,9 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      TopicId::kSimTerrain},
 
     // The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
-    // scene publisher (bridge/scene, docs/LIVE.md): frame transforms at the state rate
-    // (newest wins), scene entities at a lower rate (reliable: a panel must not miss the
-    // entity that replaces the last one).
+    // scene publisher (live::ScenePublisher over bridge/scene, docs/LIVE.md): frame
+    // transforms at the state rate (newest wins), scene entities at a lower rate
+    // (reliable: a panel must not miss the entity that replaces the last one).
     {"rt/rover/scene/transforms",
      "foxglove::FrameTransforms",
      {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
