@@ -6,5 +6,5 @@ set_target_properties(rover_bridge PROPERTIES
 target_link_libraries(rover_bridge PRIVATE
   rover::bridge_record rover::bridge_play rover::mcap rover::dds rover::dds_cli rover::common rover::cli_config
   rover::live rover::idl
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11)
 rover_target_warnings(rover_bridge)

@@ -1,9 +1,11 @@
-# bridge/mcap: the pure MCAP writer / reader / info / recover library (zstd + lz4, no DDS).
+# bridge/mcap: the pure MCAP writer / reader / info (text and JSON) / recover library
+# (zstd + lz4, no DDS).
 #   rover::mcap   used by bridge/record, bridge/play and bridge/app
 add_library(rover_mcap
   src/compression.cpp
   src/crc32.cpp
   src/info.cpp
+  src/info_json.cpp
   src/io.cpp
   src/reader.cpp
   src/recover.cpp
@@ -12,12 +14,14 @@ add_library(rover_mcap
 add_library(rover::mcap ALIAS rover_mcap)
 target_include_directories(rover_mcap PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 find_package(ZLIB REQUIRED)  # its crc32
-target_link_libraries(rover_mcap PUBLIC rover::common PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
+target_link_libraries(rover_mcap PUBLIC rover::common nlohmann_json::nlohmann_json
+  PRIVATE zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
 rover_target_warnings(rover_mcap)
 
 rover_cc_test(NAME mcap_test
   TIMEOUT 300
   SOURCES test/test_files.cpp test/roundtrip_test.cpp test/malformed_test.cpp test/recover_test.cpp
+    test/info_json_test.cpp
   LIBS rover::mcap)
 
 # The fuzz entry point, also run by g++ builds as a bounded seeded-mutation pass.

@@ -15,7 +15,6 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,6 +25,7 @@
 #include "rover/dds/cli.hpp"
 #include "rover/dds/participant.hpp"
 #include "rover/mcap/info.hpp"
+#include "rover/mcap/info_json.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/mcap/recover.hpp"
 #include "rover/record/ros2_profile.hpp"
@@ -234,43 +234,6 @@ int RunPlay(const PlayArgs& args) {
 }
 
 // --- info -----------------------------------------------------------------------------
-nlohmann::json InfoJson(const rover::mcap::FileInfo& info) {
-  nlohmann::json j;
-  j["file_size_bytes"] = info.file_size_bytes;
-  j["profile"] = info.profile;
-  j["library"] = info.library;
-  j["complete"] = info.complete;
-  j["used_summary"] = info.used_summary;
-  j["scan_reason"] = info.scan_reason;
-  j["message_count"] = info.message_count;
-  j["start_time_ns"] = info.start_time;
-  j["end_time_ns"] = info.end_time;
-  j["duration_s"] = info.duration_s;
-  j["schema_count"] = info.schema_count;
-  j["chunk_count"] = info.chunks.size();
-  nlohmann::json channels = nlohmann::json::array();
-  for (const auto& c : info.channels) {
-    channels.push_back({{"id", c.id},
-                        {"topic", c.topic},
-                        {"schema_name", c.schema_name},
-                        {"schema_encoding", c.schema_encoding},
-                        {"message_encoding", c.message_encoding},
-                        {"message_count", c.message_count},
-                        {"rate_hz", c.rate_hz},
-                        {"metadata", c.metadata}});
-  }
-  j["channels"] = channels;
-  nlohmann::json compression = nlohmann::json::object();
-  for (const auto& [name, c] : info.compression) {
-    compression[name.empty() ? "none" : name] = {{"chunks", c.chunks},
-                                                 {"compressed_bytes", c.compressed_bytes},
-                                                 {"uncompressed_bytes", c.uncompressed_bytes}};
-  }
-  j["compression"] = compression;
-  j["warnings"] = info.warnings;
-  return j;
-}
-
 int RunInfo(const std::string& path, bool json) {
   rover::mcap::Reader reader;
   const rover::mcap::Status status = reader.Open(path);
@@ -280,7 +243,7 @@ int RunInfo(const std::string& path, bool json) {
   }
   const rover::mcap::FileInfo info = rover::mcap::Describe(reader);
   if (json) {
-    std::printf("%s\n", InfoJson(info).dump(1).c_str());
+    std::printf("%s\n", rover::mcap::InfoJson(info).dump(1).c_str());
   } else {
     std::printf("file: %s\n%s", path.c_str(), rover::mcap::FormatInfo(info).c_str());
   }

@@ -1,5 +1,6 @@
 #pragma once
-// What `rover-bridge info` shows: a pure summary of an opened file.
+// What `rover-bridge info` shows: a pure summary of an opened file (as JSON:
+// rover/mcap/info_json.hpp).
 #include <cstdint>
 #include <map>
 #include <string>
