@@ -2,7 +2,8 @@
 #   rover::idl      fastddsgen-generated types (build tree only, never committed)
 #   rover::schemas  the same IDL text embedded, for MCAP omgidl schemas (no DDS)
 #   rover::topics   topic names and QoS descriptions, in one place (no DDS)
-#   rover::dds      the small Fast DDS layer: participant profiles, typed writer/reader
+#   rover::dds      the small Fast DDS layer: participant profiles, QoS mapping, typed
+#                   writer/reader, raw (serialized-payload) type support and writer
 set(ROVER_IDL_FILES
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/geometry_msgs.idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/rover_msgs.idl"
@@ -44,8 +45,12 @@ add_library(rover::topics ALIAS rover_topics)
 target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 
 add_library(rover_dds
+  src/endpoint.cpp
+  src/known_types.cpp
   src/participant.cpp
   src/qos.cpp
+  src/raw_type.cpp
+  src/raw_writer.cpp
   src/security.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -64,6 +69,6 @@ rover_install_targets(rover_idl rover_schemas rover_topics rover_dds rover_dds_c
 rover_install_headers(include)
 
 rover_cc_test(NAME idl_test
-  SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp
+  SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp test/qos_test.cpp
     test/security_options_test.cpp
   LIBS rover::idl rover::schemas rover::topics rover::dds)

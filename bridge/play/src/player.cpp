@@ -1,11 +1,6 @@
 #include "rover/play/player.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -15,52 +10,32 @@
 #include <thread>
 
 #include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
+#include "rover/dds/raw_type.hpp"
+#include "rover/dds/raw_writer.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover/record/qos_metadata.hpp"
-#include "rover/record/raw_type.hpp"
 #include "rover/record/ros2_profile.hpp"
 
 namespace rover::play {
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
-using record::Durability;
-using record::Reliability;
+using topics::Durability;
+using topics::Reliability;
 
 struct Player::Impl {
-  struct Listener final : fdds::DataWriterListener {
-    void on_publication_matched(fdds::DataWriter* /*writer*/,
-                                const fdds::PublicationMatchedStatus& s) override {
-      matched.store(s.current_count);
-    }
-    std::atomic<int> matched{0};
-  };
-  struct Output {
-    fdds::DataWriter* writer = nullptr;
-    std::unique_ptr<Listener> listener;
-  };
-
   explicit Impl(dds::Participant& p) : participant(p) {}
 
-  ~Impl() {
-    for (auto& [id, out] : outputs) {
-      if (out.writer == nullptr) continue;
-      out.writer->set_listener(nullptr);
-      participant.publisher()->delete_datawriter(out.writer);
-    }
-  }
-
-  static fdds::DataWriterQos WriterQos(const record::TopicDescription& d) {
+  // A recorded topic's writer QoS: the recorded reliability and durability (through the
+  // stack's mapping, rover/dds/qos.hpp), then what replay needs on top.
+  static fdds::DataWriterQos PlaybackQos(const record::TopicDescription& d) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-    qos.reliability().kind = d.qos.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    switch (d.qos.durability) {
-      case Durability::kVolatile: qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS; break;
-      case Durability::kTransientLocal: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
-      // The player keeps nothing beyond its own lifetime: transient/persistent offered
-      // as transient local still serves late joiners while it runs.
-      case Durability::kTransient:
-      case Durability::kPersistent: qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS; break;
-    }
+    qos.reliability().kind = dds::ToFastDds(d.qos.reliability);
+    // The player keeps nothing beyond its own lifetime: transient/persistent offered
+    // as transient local still serves late joiners while it runs.
+    const bool outlives_writer =
+        d.qos.durability == Durability::kTransient || d.qos.durability == Durability::kPersistent;
+    qos.durability().kind = dds::ToFastDds(outlives_writer ? Durability::kTransientLocal : d.qos.durability);
     if (d.qos.reliability == Reliability::kReliable) {
       // KEEP_ALL: a slow subscriber makes write() wait (up to max_blocking_time)
       // instead of losing samples, as a reliable original would have delivered them.
@@ -70,6 +45,8 @@ struct Player::Impl {
       qos.resource_limits().max_samples = 64 * 10000;
       qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5.0);
     } else {
+      // Best effort: nothing is resent, so the newest sample per instance is all the
+      // history a reader could use.
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = 1;
       qos.resource_limits().max_instances = 64;
@@ -77,6 +54,8 @@ struct Player::Impl {
       qos.resource_limits().max_samples = 64;
     }
     qos.resource_limits().allocated_samples = 64;
+    // Payloads are allocated at their real size per sample: a raw topic's sizes are
+    // whatever was recorded (RawType's own size is only nominal).
     qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
     return qos;
   }
@@ -84,7 +63,7 @@ struct Player::Impl {
   dds::Participant& participant;
   PlayerOptions options;
   mcap::Reader reader;
-  std::map<std::uint16_t, Output> outputs;  // by channel id
+  std::map<std::uint16_t, std::unique_ptr<dds::RawWriter>> outputs;  // by channel id
   std::vector<PlayedTopic> topics;
   std::set<std::string> topic_names;
   mcap::Timestamp first_time = 0;  // [ns] log time where playback starts
@@ -139,7 +118,7 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       }
       description->type_name = *type;
       // Keyed or not is not in a ros2 recording: the contract's type knows.
-      const auto known = record::MakeKnownTypeSupport(*type);
+      const auto known = dds::MakeKnownTypeSupport(*type);
       description->keyed = known != nullptr && known->m_isGetKeyDefined;
     } else {
       auto parsed = record::FromMetadata(channel.topic, channel.metadata);
@@ -155,20 +134,11 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
       }
       description->type_name = schema->second.name;
     }
-    auto* type = new record::RawType(description->type_name, description->keyed);
-    const bool exact_keys = type->has_typed_key();
-    auto* topic = participant.GetTopic(dds_topic, type);
-    if (topic == nullptr) {
-      return Status(StatusCode::kInternal,
-                    dds_topic + ": cannot create the topic with type " + description->type_name);
-    }
-    Impl::Output out;
-    out.listener = std::make_unique<Impl::Listener>();
-    out.writer =
-        participant.publisher()->create_datawriter(topic, Impl::WriterQos(*description), out.listener.get());
-    if (out.writer == nullptr)
-      return Status(StatusCode::kInternal, channel.topic + ": cannot create a writer");
-    impl->outputs.emplace(id, std::move(out));
+    ROVER_ASSIGN_OR_RETURN(auto writer,
+                           dds::RawWriter::Create(participant, dds_topic, description->type_name,
+                                                  description->keyed, Impl::PlaybackQos(*description)));
+    const bool exact_keys = writer->exact_keys();
+    impl->outputs.emplace(id, std::move(writer));
     if (impl->topic_names.insert(dds_topic).second) {
       impl->topics.push_back(
           {dds_topic, description->type_name, record::ReliabilityName(description->qos.reliability),
@@ -204,7 +174,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
                                           std::chrono::duration<double>(d.options.wait_timeout_s));
     const auto all_matched = [&d] {
       return std::all_of(d.outputs.begin(), d.outputs.end(), [&d](const auto& entry) {
-        return entry.second.listener->matched.load() >= d.options.wait_subscribers;
+        return entry.second->MatchedReaders() >= d.options.wait_subscribers;
       });
     };
     while (!all_matched() && !stop.load()) {
@@ -216,7 +186,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
     }
   }
   auto next_progress = Clock::now() + std::chrono::seconds(1);
-  record::RawSample sample;
+  dds::RawSample sample;
   mcap::Status read_status;
   do {
     mcap::ReadMessagesOptions read_options;
@@ -242,7 +212,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
           }
           if (stop.load()) return false;
           sample.bytes.assign(view.message.data, view.message.data + view.message.data_size);
-          if (it->second.writer->write(&sample)) {
+          if (it->second->Write(sample)) {
             ++d.stats.published;
           } else {
             ++d.stats.failed;
@@ -260,9 +230,7 @@ mcap::Status Player::Run(const std::atomic<bool>& stop, const Progress& progress
     if (!stop.load()) ++d.stats.loops;
   } while (d.options.loop && !stop.load());
   // Reliable subscribers get the tail before the writers go away.
-  for (auto& [id, out] : d.outputs) {
-    (void)out.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0));
-  }
+  for (auto& [id, out] : d.outputs) (void)out->WaitForAcknowledgments(std::chrono::seconds(3));
   d.stats.elapsed_s = std::chrono::duration<double>(Clock::now() - run_start).count();
   return read_status;
 }
