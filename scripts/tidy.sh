@@ -61,7 +61,10 @@ fi
 echo "tidy: clang-tidy on ${#files[@]} source(s), ${JOBS} jobs"
 log="$BUILD_DIR/tidy.log"
 status=0
-run-clang-tidy -p "$BUILD_DIR" -j "$JOBS" -quiet "${files[@]/#/$PWD/}" >"$log" 2>&1 || status=$?
+# -w: the compiler's own warnings are the build's job (GCC, -Werror in CI); clang
+# warns on other things (Fast DDS's long double durations) and would fail here with
+# the build's -Werror. Only the checks of .clang-tidy decide.
+run-clang-tidy -p "$BUILD_DIR" -j "$JOBS" -quiet -extra-arg=-w "${files[@]/#/$PWD/}" >"$log" 2>&1 || status=$?
 # Findings only (run-clang-tidy also prints each command and the count of warnings
 # in system headers that clang-tidy suppressed).
 sed 's/\x1b\[[0-9;]*m//g' "$log" | grep -E -A3 '(warning|error): ' || true
