@@ -295,9 +295,9 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
       max_dropped, seen["stats"]["rt/rover/state"]["rateHz"].get<double>(), min_bucket, rss_start, rss_max);
   // Bounded: the send buffer is 64 KiB; allow generous slack for allocator noise. Under
   // AddressSanitizer the bridge's freed blocks stay in ASan's quarantine (256 MB by
-  // default) instead of being reused, so its RSS grows with what it freed: measured
-  // 33.5 MiB in the sanitizer stage. Twice the slack there; still far below a stalled
-  // client's unbounded queue.
+  // default) instead of being reused, so its RSS grows with what it freed
+  // (docs/BENCHMARKS.md "Live Foxglove server"). Twice the slack there; still far below
+  // a stalled client's unbounded queue.
 #ifdef __SANITIZE_ADDRESS__
   constexpr long kRssSlackKib = 64 * 1024;
 #else
