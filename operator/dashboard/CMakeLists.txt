@@ -17,8 +17,8 @@ add_library(rover_dashboard
 add_library(rover::dashboard ALIAS rover_dashboard)
 target_include_directories(rover_dashboard PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_dashboard
-  PUBLIC OpenCV::core
-  PRIVATE rover::model OpenCV::imgproc OpenCV::imgcodecs)
+  PUBLIC OpenCV::core rover::model
+  PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
 rover_target_warnings(rover_dashboard)
 
 # Registered like rover_cc_test, but with TEST_PREFIX so `ctest -R dashboard_`

@@ -11,7 +11,7 @@ add_library(rover_input
   src/joystick_device.cpp)
 add_library(rover::input ALIAS rover_input)
 target_include_directories(rover_input PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_input PUBLIC rover::common)
+target_link_libraries(rover_input PUBLIC rover::common rover::model)
 rover_target_warnings(rover_input)
 
 # rover_cc_test registers cases as "Suite.Name"; the team runs component tests

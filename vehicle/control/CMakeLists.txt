@@ -6,7 +6,7 @@ add_library(rover_control
   src/wheel_shaper.cpp)
 add_library(rover::control ALIAS rover_control)
 target_include_directories(rover_control PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_control PUBLIC Eigen3::Eigen rover::common)
+target_link_libraries(rover_control PUBLIC Eigen3::Eigen rover::common rover::model)
 rover_target_warnings(rover_control)
 
 rover_cc_test(NAME control_test

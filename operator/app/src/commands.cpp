@@ -4,12 +4,6 @@
 #include <cmath>
 
 namespace rover::op {
-namespace {
-bool Finite(const input::BodyTwist& t) {
-  return std::isfinite(t.wx_radps) && std::isfinite(t.wy_radps) && std::isfinite(t.wz_radps) &&
-         std::isfinite(t.vx_mps) && std::isfinite(t.vy_mps) && std::isfinite(t.vz_mps);
-}
-}  // namespace
 
 uint64_t InitialSeq(int64_t start_wall_ns) {
   return start_wall_ns > 0 ? static_cast<uint64_t>(start_wall_ns / 1000) : 0;
@@ -25,7 +19,7 @@ OutgoingCommand CommandSequencer::Next(const input::Command& command, int64_t wa
   out.stamp_ns = std::max(wall_ns, last_stamp_ns_);
   last_stamp_ns_ = out.stamp_ns;
   out.enable = command.enable;
-  if (command.enable && !Finite(command.twist)) {
+  if (command.enable && !command.twist.allFinite()) {
     ++nonfinite_;
     out.enable = false;
   }

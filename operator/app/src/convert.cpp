@@ -13,15 +13,10 @@ double SqrtVariance(double variance) {
   return std::isfinite(variance) && variance >= 0.0 ? std::sqrt(variance) : db::kNoData;
 }
 
-db::TwistView FromIdl(const msg::BodyTwist& t) {
-  db::TwistView v;
-  v.wx_radps = t.angular_radps().x();
-  v.wy_radps = t.angular_radps().y();
-  v.wz_radps = t.angular_radps().z();
-  v.vx_mps = t.linear_mps().x();
-  v.vy_mps = t.linear_mps().y();
-  v.vz_mps = t.linear_mps().z();
-  return v;
+model::Twist FromIdl(const msg::BodyTwist& t) {
+  const msg::Vector3& w = t.angular_radps();
+  const msg::Vector3& v = t.linear_mps();
+  return model::Twist(Eigen::Vector3d(w.x(), w.y(), w.z()), Eigen::Vector3d(v.x(), v.y(), v.z()));
 }
 
 db::EndPodView FromIdl(const msg::EndPodEstimate& p) {
@@ -180,13 +175,13 @@ void ToIdl(const OutgoingCommand& c, const std::string& vehicle_id, const std::s
   out->seq(c.seq);
   out->enable(c.enable);
   auto& a = out->twist().angular_radps();
-  a.x(c.twist.wx_radps);
-  a.y(c.twist.wy_radps);
-  a.z(c.twist.wz_radps);
+  a.x(c.twist[model::kWx]);
+  a.y(c.twist[model::kWy]);
+  a.z(c.twist[model::kWz]);
   auto& l = out->twist().linear_mps();
-  l.x(c.twist.vx_mps);
-  l.y(c.twist.vy_mps);
-  l.z(c.twist.vz_mps);
+  l.x(c.twist[model::kVx]);
+  l.y(c.twist[model::kVy]);
+  l.z(c.twist[model::kVz]);
 }
 
 void ToIdl(const OutgoingEstop& e, const std::string& vehicle_id, const std::string& operator_id,

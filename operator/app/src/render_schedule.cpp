@@ -61,13 +61,13 @@ std::string DescribeSegment(const input::Mission& mission, std::size_t index) {
       auto add = [&](const char* key, double v, const char* unit) {
         if (v != 0.0) what += fmt::format(" {}={:.2f} {}", key, v, unit);
       };
-      add("vx", t.vx_mps, "m/s");
-      add("vy", t.vy_mps, "m/s");
-      add("vz", t.vz_mps, "m/s");
-      add("wx", t.wx_radps, "rad/s");
-      add("wy", t.wy_radps, "rad/s");
-      add("wz", t.wz_radps, "rad/s");
-      if (t.IsZero()) what += " (zero twist)";
+      add("vx", t[model::kVx], "m/s");
+      add("vy", t[model::kVy], "m/s");
+      add("vz", t[model::kVz], "m/s");
+      add("wx", t[model::kWx], "rad/s");
+      add("wy", t[model::kWy], "rad/s");
+      add("wz", t[model::kWz], "rad/s");
+      if (t.isExactlyZero()) what += " (zero twist)";
       break;
     }
   }

@@ -14,8 +14,8 @@ constexpr int64_t kStartWallNs = 1'765'000'000'123'456'789;
 input::Command Drive(double vx, double wz) {
   input::Command c;
   c.enable = true;
-  c.twist.vx_mps = vx;
-  c.twist.wz_radps = wz;
+  c.twist[model::kVx] = vx;
+  c.twist[model::kWz] = wz;
   return c;
 }
 
@@ -46,23 +46,23 @@ TEST(CommandSequencer, DisabledCommandsCarryAZeroTwist) {
   c.enable = false;
   const auto out = seq.Next(c, kStartWallNs);
   EXPECT_FALSE(out.enable);
-  EXPECT_TRUE(out.twist.IsZero());
+  EXPECT_TRUE(out.twist.isExactlyZero());
 }
 
 TEST(CommandSequencer, EnabledTwistIsCopiedExactly) {
   CommandSequencer seq(kStartWallNs);
   const auto out = seq.Next(Drive(0.3, -0.2), kStartWallNs);
   EXPECT_TRUE(out.enable);
-  EXPECT_EQ(out.twist.vx_mps, 0.3);
-  EXPECT_EQ(out.twist.wz_radps, -0.2);
-  EXPECT_EQ(out.twist.vy_mps, 0.0);
+  EXPECT_EQ(out.twist[model::kVx], 0.3);
+  EXPECT_EQ(out.twist[model::kWz], -0.2);
+  EXPECT_EQ(out.twist[model::kVy], 0.0);
 }
 
 TEST(CommandSequencer, NonFiniteTwistBecomesAStopAndIsCounted) {
   CommandSequencer seq(kStartWallNs);
   const auto out = seq.Next(Drive(std::numeric_limits<double>::quiet_NaN(), 0.0), kStartWallNs);
   EXPECT_FALSE(out.enable);
-  EXPECT_TRUE(out.twist.IsZero());
+  EXPECT_TRUE(out.twist.isExactlyZero());
   EXPECT_EQ(seq.nonfinite_dropped(), 1u);
   const auto inf = seq.Next(Drive(0.1, std::numeric_limits<double>::infinity()), kStartWallNs);
   EXPECT_FALSE(inf.enable);

@@ -61,7 +61,7 @@ TEST(FromIdlState, CopiesFieldsAndTakesSquareRootsOfVariances) {
   EXPECT_DOUBLE_EQ(v.traction.sagittal_semi_axes_n[1], 150.0);
   EXPECT_DOUBLE_EQ(v.position_w_m.x, 2.5);
   EXPECT_DOUBLE_EQ(v.orientation_wb.w, 1.0);
-  EXPECT_DOUBLE_EQ(v.limited.vx_mps, 0.3);
+  EXPECT_DOUBLE_EQ(v.limited[model::kVx], 0.3);
   EXPECT_DOUBLE_EQ(v.wheel_rate_command_radps[5], 1.25);
   EXPECT_DOUBLE_EQ(v.command_age_s, 0.012);
 }
@@ -181,8 +181,8 @@ TEST(ToIdl, CommandAndEstopCarrySeqStampAndIds) {
   c.seq = 7;
   c.stamp_ns = 123;
   c.enable = true;
-  c.twist.vx_mps = 0.3;
-  c.twist.wz_radps = -0.1;
+  c.twist[model::kVx] = 0.3;
+  c.twist[model::kWz] = -0.1;
   msg::BodyTwistCommand m;
   ToIdl(c, "rover1", "op", &m);
   EXPECT_EQ(m.vehicle_id(), "rover1");

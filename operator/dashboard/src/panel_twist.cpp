@@ -26,24 +26,24 @@ void DashboardRenderer::Frame::TwistPanel() {
   struct Row {
     const char* name;
     const char* unit;
-    double TwistView::*field;
+    model::TwistAxis axis;
     double limit;
   };
   const double lin_x = d_.max_linear_mps[0];
   const double lin_z = d_.max_linear_mps[2];
   const double ang_y = d_.max_angular_radps[1];
   const double ang_z = d_.max_angular_radps[2];
-  const Row rows[4] = {{"vx", "m/s", &TwistView::vx_mps, lin_x},
-                       {"vz", "m/s", &TwistView::vz_mps, lin_z},
-                       {"wy", "rad/s", &TwistView::wy_radps, ang_y},
-                       {"wz", "rad/s", &TwistView::wz_radps, ang_z}};
+  const Row rows[4] = {{"vx", "m/s", model::kVx, lin_x},
+                       {"vz", "m/s", model::kVz, lin_z},
+                       {"wy", "rad/s", model::kWy, ang_y},
+                       {"wz", "rad/s", model::kWz, ang_z}};
   const int bar_x = r.x + kBarX;
   const int bar_w = kBarWidth;
   for (int i = 0; i < 4; ++i) {
     const Row& row = rows[i];
     const int y = r.y + kFirstRowBaseline + i * kRowPitch;
     Text(TextBuf() << row.name << " [" << row.unit << "]", {x0, y}, 0.45, kText);
-    const double v[3] = {s_.commanded.*row.field, s_.limited.*row.field, s_.measured.*row.field};
+    const double v[3] = {s_.commanded[row.axis], s_.limited[row.axis], s_.measured[row.axis]};
     const cv::Scalar col[3] = {kCmd, kLim, kMeas};
     static constexpr const char* kLabels[4][3] = {{"commanded.vx", "limited.vx", "measured.vx"},
                                                   {"commanded.vz", "limited.vz", "measured.vz"},

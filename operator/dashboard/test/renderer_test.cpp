@@ -316,9 +316,9 @@ TEST(NoData, RandomGarbageNeverCrashes) {
     VehicleView& s = in.state;
     for (double* v : {&s.b_min_abs,
                       &s.d_condition,
-                      &s.commanded.vx_mps,
-                      &s.limited.wz_radps,
-                      &s.measured.vz_mps,
+                      &s.commanded[model::kVx],
+                      &s.limited[model::kWz],
+                      &s.measured[model::kVz],
                       &s.slip_residual_mps,
                       &s.saturation_scale,
                       &s.front.alpha_rad,

@@ -46,9 +46,9 @@ DashboardInput StepClimbInput(History& history) {
   s.mode_detail = "following rover/cmd";
   s.b_min_abs = 0.41;
   s.d_condition = 4.2;
-  s.commanded = {0.0, 0.0, 0.05, 0.30, 0.0, 0.0};
-  s.limited = {0.0, 0.0, 0.05, 0.25, 0.0, 0.0};
-  s.measured = {0.0, 0.01, 0.04, 0.22, 0.0, 0.01};
+  s.commanded = model::Twist({0.0, 0.0, 0.05}, {0.30, 0.0, 0.0});
+  s.limited = model::Twist({0.0, 0.0, 0.05}, {0.25, 0.0, 0.0});
+  s.measured = model::Twist({0.0, 0.01, 0.04}, {0.22, 0.0, 0.01});
   s.slip_residual_mps = 0.012;
   s.saturation_scale = 0.83;
   s.wheel_rate_command_radps = {1.6, 0.9, 1.2, 0.8, 1.1, 0.9};

@@ -104,10 +104,10 @@ Command JoystickTeleop::CurrentCommand() const {
     return std::isfinite(v) ? v : 0.0;
   };
   command.enable = true;
-  command.twist.vx_mps = mapped(options_.vx);
-  command.twist.vz_mps = mapped(options_.vz);
-  command.twist.wy_radps = mapped(options_.wy);
-  command.twist.wz_radps = mapped(options_.wz);
+  command.twist[model::kVx] = mapped(options_.vx);
+  command.twist[model::kVz] = mapped(options_.vz);
+  command.twist[model::kWy] = mapped(options_.wy);
+  command.twist[model::kWz] = mapped(options_.wz);
   return command;
 }
 

@@ -90,9 +90,9 @@ Command KeyboardTeleop::CommandAt(double t_s) const {
   Command command;
   if (!moving_ || !(t_s <= hold_until_s_)) return command;  // NaN t also stops
   command.enable = true;
-  command.twist.vx_mps = motion_.x * linear_speed_mps_;
-  command.twist.vz_mps = motion_.z * linear_speed_mps_ * options_.vertical_fraction;
-  command.twist.wz_radps = motion_.yaw * angular_speed_radps_;
+  command.twist[model::kVx] = motion_.x * linear_speed_mps_;
+  command.twist[model::kVz] = motion_.z * linear_speed_mps_ * options_.vertical_fraction;
+  command.twist[model::kWz] = motion_.yaw * angular_speed_radps_;
   return command;
 }
 

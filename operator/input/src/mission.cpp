@@ -72,10 +72,10 @@ Result<double> ParseDuration(std::string_view word, const MissionParseOptions& o
 /// The key=value words after a drive segment's duration (keys vx vy vz wx wy wz,
 /// each at most once, within the options' limits) into *twist.
 Status ParseTwistWords(const std::vector<std::string_view>& words, const MissionParseOptions& options,
-                       BodyTwist* twist) {
+                       model::Twist* twist) {
   static constexpr std::string_view kKeys[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
-  double* const slots[6] = {&twist->vx_mps,   &twist->vy_mps,   &twist->vz_mps,
-                            &twist->wx_radps, &twist->wy_radps, &twist->wz_radps};
+  double* const slots[6] = {&(*twist)[model::kVx], &(*twist)[model::kVy], &(*twist)[model::kVz],
+                            &(*twist)[model::kWx], &(*twist)[model::kWy], &(*twist)[model::kWz]};
   bool seen[6] = {false, false, false, false, false, false};
   for (std::size_t w = 1; w < words.size(); ++w) {
     const std::string_view word = words[w];

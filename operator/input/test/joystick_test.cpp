@@ -78,21 +78,21 @@ TEST(JoystickTeleop, DeadmanMustBeHeldToDrive) {
   stream.Push(Record(0, 16384, JS_EVENT_AXIS, 0));   // half right
   ASSERT_TRUE(teleop.Poll(stream));
   EXPECT_FALSE(teleop.CurrentCommand().enable);
-  EXPECT_TRUE(teleop.CurrentCommand().twist.IsZero());
+  EXPECT_TRUE(teleop.CurrentCommand().twist.isExactlyZero());
 
   stream.Push(Record(5, 1, JS_EVENT_BUTTON, 4));
   ASSERT_TRUE(teleop.Poll(stream));
   Command cmd = teleop.CurrentCommand();
   EXPECT_TRUE(cmd.enable);
-  EXPECT_DOUBLE_EQ(cmd.twist.vx_mps, 0.5);
+  EXPECT_DOUBLE_EQ(cmd.twist[model::kVx], 0.5);
   // 16384/32767 = 0.50002, deadzone 0.1 rescaled: (0.50002 - 0.1) / 0.9.
-  EXPECT_NEAR(cmd.twist.wz_radps, -(16384.0 / 32767.0 - 0.1) / 0.9, 1e-12);
+  EXPECT_NEAR(cmd.twist[model::kWz], -(16384.0 / 32767.0 - 0.1) / 0.9, 1e-12);
 
   stream.Push(Record(9, 0, JS_EVENT_BUTTON, 4));  // released
   ASSERT_TRUE(teleop.Poll(stream));
   cmd = teleop.CurrentCommand();
   EXPECT_FALSE(cmd.enable);
-  EXPECT_TRUE(cmd.twist.IsZero());
+  EXPECT_TRUE(cmd.twist.isExactlyZero());
 }
 
 TEST(JoystickTeleop, DeadmanHeldAtOpenDoesNotCount) {
@@ -103,7 +103,7 @@ TEST(JoystickTeleop, DeadmanHeldAtOpenDoesNotCount) {
   EXPECT_FALSE(teleop.CurrentCommand().enable);
   teleop.OnEvent({1, 1, JoystickEvent::Type::kButton, 4, false});
   EXPECT_TRUE(teleop.CurrentCommand().enable);
-  EXPECT_DOUBLE_EQ(teleop.CurrentCommand().twist.vx_mps, 0.5);  // the INIT axis state counts
+  EXPECT_DOUBLE_EQ(teleop.CurrentCommand().twist[model::kVx], 0.5);  // the INIT axis state counts
 }
 
 TEST(JoystickTeleop, DeadzoneZeroesSmallDeflectionsContinuously) {

@@ -20,14 +20,14 @@ TEST(KeyboardTeleop, DirectionKeysFollowTeleopTwistKeyboard) {
     EXPECT_EQ(teleop.OnKey(c.key, 10.0), KeyEffect::kMotion) << c.key;
     const Command cmd = teleop.CommandAt(10.0);
     EXPECT_TRUE(cmd.enable) << c.key;
-    EXPECT_DOUBLE_EQ(cmd.twist.vx_mps, c.vx) << c.key;
-    EXPECT_DOUBLE_EQ(cmd.twist.wz_radps, c.wz) << c.key;
-    EXPECT_DOUBLE_EQ(cmd.twist.vz_mps, 0.0);
+    EXPECT_DOUBLE_EQ(cmd.twist[model::kVx], c.vx) << c.key;
+    EXPECT_DOUBLE_EQ(cmd.twist[model::kWz], c.wz) << c.key;
+    EXPECT_DOUBLE_EQ(cmd.twist[model::kVz], 0.0);
   }
   teleop.OnKey('t', 11.0);
-  EXPECT_DOUBLE_EQ(teleop.CommandAt(11.0).twist.vz_mps, 0.1);  // 0.2 * 0.5 m/s
+  EXPECT_DOUBLE_EQ(teleop.CommandAt(11.0).twist[model::kVz], 0.1);  // 0.2 * 0.5 m/s
   teleop.OnKey('b', 11.0);
-  EXPECT_DOUBLE_EQ(teleop.CommandAt(11.0).twist.vz_mps, -0.1);
+  EXPECT_DOUBLE_EQ(teleop.CommandAt(11.0).twist[model::kVz], -0.1);
 }
 
 TEST(KeyboardTeleop, HeldKeyStopsKeyTimeoutAfterTheLastRepeat) {
@@ -38,10 +38,10 @@ TEST(KeyboardTeleop, HeldKeyStopsKeyTimeoutAfterTheLastRepeat) {
   for (double t = 0.5; t <= 2.0 + 1e-9; t += 1.0 / 30.0) teleop.OnKey('i', t);
   const double last = 0.5 + 45.0 / 30.0;  // the last repeat fed above
   EXPECT_TRUE(teleop.CommandAt(last + 0.29).enable);
-  EXPECT_DOUBLE_EQ(teleop.CommandAt(last + 0.29).twist.vx_mps, 0.5);
+  EXPECT_DOUBLE_EQ(teleop.CommandAt(last + 0.29).twist[model::kVx], 0.5);
   const Command stopped = teleop.CommandAt(last + 0.31);
   EXPECT_FALSE(stopped.enable);
-  EXPECT_TRUE(stopped.twist.IsZero());
+  EXPECT_TRUE(stopped.twist.isExactlyZero());
 }
 
 TEST(KeyboardTeleop, SingleTapMovesForTheFirstPressGraceOnly) {
@@ -83,7 +83,7 @@ TEST(KeyboardTeleop, SpeedStepsScaleAndClamp) {
   EXPECT_NEAR(teleop.linear_speed_mps(), 0.495 * 1.1 * 0.9, 1e-12);
   // The new speed applies to the next motion key.
   teleop.OnKey('i', 1.0);
-  EXPECT_NEAR(teleop.CommandAt(1.0).twist.vx_mps, 0.495 * 1.1 * 0.9, 1e-12);
+  EXPECT_NEAR(teleop.CommandAt(1.0).twist[model::kVx], 0.495 * 1.1 * 0.9, 1e-12);
   for (int i = 0; i < 200; ++i) teleop.OnKey('q', 2.0);
   EXPECT_DOUBLE_EQ(teleop.linear_speed_mps(), 2.0);
   EXPECT_DOUBLE_EQ(teleop.angular_speed_radps(), 3.0);

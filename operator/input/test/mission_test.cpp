@@ -42,15 +42,15 @@ TEST(MissionParser, ParsesEveryKindWithCommentsAndBlankLines) {
   EXPECT_EQ(s[0].kind, SegmentKind::kHold);
   EXPECT_EQ(s[0].source_line, 3);
   EXPECT_EQ(s[1].kind, SegmentKind::kDrive);
-  EXPECT_DOUBLE_EQ(s[1].twist.vx_mps, 0.3);
+  EXPECT_DOUBLE_EQ(s[1].twist[model::kVx], 0.3);
   EXPECT_DOUBLE_EQ(s[2].duration_s, 2.5);
-  EXPECT_DOUBLE_EQ(s[2].twist.wz_radps, -0.1);
+  EXPECT_DOUBLE_EQ(s[2].twist[model::kWz], -0.1);
   EXPECT_EQ(s[3].kind, SegmentKind::kEstop);
   EXPECT_EQ(s[3].source_line, 6);
   EXPECT_EQ(s[4].kind, SegmentKind::kClearEstop);
-  EXPECT_DOUBLE_EQ(s[5].twist.vz_mps, 0.05);
-  EXPECT_DOUBLE_EQ(s[5].twist.wy_radps, 0.1);
-  EXPECT_TRUE(s[6].twist.IsZero());
+  EXPECT_DOUBLE_EQ(s[5].twist[model::kVz], 0.05);
+  EXPECT_DOUBLE_EQ(s[5].twist[model::kWy], 0.1);
+  EXPECT_TRUE(s[6].twist.isExactlyZero());
   EXPECT_EQ(s[6].kind, SegmentKind::kDrive);
   EXPECT_DOUBLE_EQ(result->TotalDurationS(), 11.5);
 }
@@ -120,7 +120,7 @@ TEST(MissionParser, NulBytesAndLastLineWithoutNewline) {
   EXPECT_EQ(LineOf(ErrorLines(result).at(0)), 2);
   const auto ok = ParseMission("1 vx=0.1\n2 wz=0.5");
   ASSERT_TRUE(ok.ok());
-  EXPECT_DOUBLE_EQ(ok->segments[1].twist.wz_radps, 0.5);
+  EXPECT_DOUBLE_EQ(ok->segments[1].twist[model::kWz], 0.5);
 }
 
 TEST(MissionParser, ErrorCountIsBounded) {
@@ -152,7 +152,7 @@ TEST(MissionParser, RandomBytesNeverCrash) {
     if (result.ok()) {
       for (const auto& s : result->segments) {
         ASSERT_TRUE(std::isfinite(s.duration_s));
-        ASSERT_TRUE(std::isfinite(s.twist.vx_mps) && std::isfinite(s.twist.wz_radps));
+        ASSERT_TRUE(std::isfinite(s.twist[model::kVx]) && std::isfinite(s.twist[model::kWz]));
       }
     }
   }
@@ -174,20 +174,20 @@ TEST(MissionPlayer, MapsElapsedTimeToSegments) {
 
   out = player.At(1.0);  // boundaries belong to the segment that starts there
   EXPECT_TRUE(out.command.enable);
-  EXPECT_DOUBLE_EQ(out.command.twist.vx_mps, 0.3);
+  EXPECT_DOUBLE_EQ(out.command.twist[model::kVx], 0.3);
   EXPECT_EQ(out.segment_index, 1u);
 
   out = player.At(2.999);
   EXPECT_EQ(out.segment_index, 1u);
   out = player.At(3.2);
   EXPECT_EQ(out.segment_index, 2u);
-  EXPECT_DOUBLE_EQ(out.command.twist.wz_radps, 0.2);
+  EXPECT_DOUBLE_EQ(out.command.twist[model::kWz], 0.2);
   EXPECT_FALSE(out.finished);
 
   out = player.At(3.5);
   EXPECT_TRUE(out.finished);
   EXPECT_FALSE(out.command.enable);
-  EXPECT_TRUE(out.command.twist.IsZero());
+  EXPECT_TRUE(out.command.twist.isExactlyZero());
   EXPECT_FALSE(out.segment_index.has_value());
   EXPECT_TRUE(player.Finished(3.5));
   EXPECT_FALSE(player.Finished(3.49));
@@ -218,7 +218,7 @@ TEST(MissionPlayer, EstopActionsAreReportedOnceEvenForZeroLengthSegments) {
   ASSERT_EQ(out.estop_actions.size(), 1u);
   EXPECT_EQ(out.estop_actions[0], EstopAction::kClear);
   EXPECT_TRUE(out.command.enable);
-  EXPECT_DOUBLE_EQ(out.command.twist.vx_mps, 0.1);
+  EXPECT_DOUBLE_EQ(out.command.twist[model::kVx], 0.1);
   // Time going backwards does not replay events.
   out = player.Update(0.5);
   EXPECT_TRUE(out.estop_actions.empty());

@@ -14,15 +14,13 @@ void Set(msg::Vector3& v, double x, double y, double z) {
   v.y(y);
   v.z(z);
 }
-void ToIdl(const control::Twist& t, msg::BodyTwist* out) {
-  Set(out->angular_radps(), t[control::kWx], t[control::kWy], t[control::kWz]);
-  Set(out->linear_mps(), t[control::kVx], t[control::kVy], t[control::kVz]);
+void ToIdl(const model::Twist& t, msg::BodyTwist* out) {
+  Set(out->angular_radps(), t[model::kWx], t[model::kWy], t[model::kWz]);
+  Set(out->linear_mps(), t[model::kVx], t[model::kVy], t[model::kVz]);
 }
-control::Twist FromIdl(const msg::BodyTwist& t) {
-  control::Twist out;
-  out << t.angular_radps().x(), t.angular_radps().y(), t.angular_radps().z(), t.linear_mps().x(),
-      t.linear_mps().y(), t.linear_mps().z();
-  return out;
+Eigen::Vector3d FromIdl(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+model::Twist FromIdl(const msg::BodyTwist& t) {
+  return model::Twist(FromIdl(t.angular_radps()), FromIdl(t.linear_mps()));
 }
 void ToIdl(const PodEstimate& p, msg::EndPodEstimate* out) {
   out->alpha_rad(p.alpha_rad);
@@ -103,8 +101,8 @@ control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in) {
 
 control::CmdVel FromIdl(const geometry_msgs::msg::dds_::Twist_& in) {
   control::CmdVel out;
-  out.twist << in.angular().x(), in.angular().y(), in.angular().z(), in.linear().x(), in.linear().y(),
-      in.linear().z();
+  out.twist = model::Twist(Eigen::Vector3d(in.angular().x(), in.angular().y(), in.angular().z()),
+                           Eigen::Vector3d(in.linear().x(), in.linear().y(), in.linear().z()));
   return out;
 }
 
@@ -131,7 +129,7 @@ void ToIdl(const VehicleConfig& config, const CycleOutput& c, const StateExtras&
   out->d_condition(c.inverse.d_condition);
   ToIdl(c.control.commanded, &out->commanded_twist());
   ToIdl(c.control.limited, &out->limited_twist());
-  ToIdl(control::Twist(c.forward.V_WB_B.coeffs()), &out->measured_twist());
+  ToIdl(c.forward.V_WB_B, &out->measured_twist());
   out->slip_residual(c.forward.residual_norm);
   out->saturation_scale(c.inverse.saturation_scale);
   for (std::size_t i = 0; i < 6; ++i) {

@@ -13,7 +13,7 @@ constexpr double kDt = 0.01;
 
 CmdVel Stamped(double vx, int64_t stamp_ns) {
   CmdVel c;
-  c.twist[kVx] = vx;
+  c.twist[model::kVx] = vx;
   c.stamped = true;
   c.stamp_ns = stamp_ns;
   return c;
@@ -29,7 +29,7 @@ TEST(CmdVelStamped, FreshStampsDriveStaleAndFutureStampsAreRejectedAndCounted) {
     out = controller.Step(kDt, false);
   }
   EXPECT_EQ(out.mode, Mode::kDriving);
-  EXPECT_GT(out.limited[kVx], 0.4);
+  EXPECT_GT(out.limited[model::kVx], 0.4);
 
   // Stamps 0.3 s old (cmd_vel_timeout 0.25 s) or 0.6 s ahead (max_stamp_future 0.5 s).
   for (int i = 0; i < 50; ++i) {
@@ -39,7 +39,7 @@ TEST(CmdVelStamped, FreshStampsDriveStaleAndFutureStampsAreRejectedAndCounted) {
     out = controller.Step(kDt, false);
   }
   EXPECT_EQ(out.mode, Mode::kStopped);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   EXPECT_EQ(controller.counters().stale_cmd_vel, 50u);
   EXPECT_EQ(controller.counters().stale, 50u);
 }
@@ -51,7 +51,7 @@ TEST(CmdVelStamped, AStaleStreamFromStartNeverMoves) {
     clock.AdvanceS(kDt);
     (void)controller.OnCmdVel(Stamped(0.8, clock.WallNs() - SToNs(1.0)));
     const auto out = controller.Step(kDt, false);
-    ASSERT_EQ(out.limited[kVx], 0.0) << i;
+    ASSERT_EQ(out.limited[model::kVx], 0.0) << i;
     ASSERT_NE(out.mode, Mode::kDriving) << i;
   }
 }
@@ -60,7 +60,7 @@ TEST(CmdVelStamped, UnstampedTwistsAreUnchecked) {
   ManualClock clock;
   Controller controller(ControllerConfig{}, clock);
   CmdVel c;
-  c.twist[kVx] = 0.5;
+  c.twist[model::kVx] = 0.5;
   c.stamp_ns = -SToNs(100.0);  // ignored without `stamped`
   EXPECT_EQ(controller.OnCmdVel(c), Verdict::kAccepted);
 }

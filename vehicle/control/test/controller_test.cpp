@@ -21,7 +21,7 @@ class ControllerTest : public ::testing::Test {
     c.operator_id = "op";
     c.seq = ++seq_;
     c.stamp_ns = clock_.WallNs();
-    c.twist[kVx] = vx;
+    c.twist[model::kVx] = vx;
     c.enable = enable;
     return c;
   }
@@ -57,8 +57,8 @@ TEST_F(ControllerTest, StartsStoppedAndDrivesOnAValidCommandWithinAccelLimits) {
   EXPECT_EQ(out.mode, Mode::kDriving);
   EXPECT_EQ(out.source, Source::kRoverCmd);
   // 10 cycles at 0.8 m/s^2: 0.08 m/s, not the commanded 0.5.
-  EXPECT_NEAR(out.limited[kVx], 0.08, 1e-9);
-  EXPECT_NEAR(Run(100, 0.5, true).limited[kVx], 0.5, 1e-9);
+  EXPECT_NEAR(out.limited[model::kVx], 0.08, 1e-9);
+  EXPECT_NEAR(Run(100, 0.5, true).limited[model::kVx], 0.5, 1e-9);
 }
 
 TEST_F(ControllerTest, NonFiniteCommandsAreRejectedCountedAndStopTheSource) {
@@ -66,24 +66,24 @@ TEST_F(ControllerTest, NonFiniteCommandsAreRejectedCountedAndStopTheSource) {
   auto bad = Cmd(std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(controller_.OnCommand(bad), Verdict::kNonFinite);
   auto inf = Cmd(0.1);
-  inf.twist[kWz] = std::numeric_limits<double>::infinity();
+  inf.twist[model::kWz] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(controller_.OnCommand(inf), Verdict::kNonFinite);
   EXPECT_EQ(controller_.counters().nonfinite, 2u);
   const auto out = Run(10);  // within cmd_timeout: the rejection, not the watchdog, stops it
   EXPECT_EQ(out.mode, Mode::kStopped);
   EXPECT_STREQ(out.detail, "rejected a non-finite (NaN/Inf) command");
-  EXPECT_EQ(out.limited[kVx], 0.0);  // ramped to zero at the stop deceleration
+  EXPECT_EQ(out.limited[model::kVx], 0.0);  // ramped to zero at the stop deceleration
 }
 
 TEST_F(ControllerTest, OutOfRangeIsClampedAndReported) {
-  auto c = Cmd(5.0);   // limit 1.0 m/s
-  c.twist[kVy] = 0.3;  // lateral velocity is not controllable: limit 0
+  auto c = Cmd(5.0);          // limit 1.0 m/s
+  c.twist[model::kVy] = 0.3;  // lateral velocity is not controllable: limit 0
   EXPECT_EQ(controller_.OnCommand(c), Verdict::kClamped);
   EXPECT_EQ(controller_.counters().clamped, 1u);
   const auto out = Run(300, 5.0, true);
-  EXPECT_NEAR(out.limited[kVx], 1.0, 1e-12);
-  EXPECT_EQ(out.limited[kVy], 0.0);
-  EXPECT_EQ(out.commanded[kVx], 5.0);  // the request is reported as it came
+  EXPECT_NEAR(out.limited[model::kVx], 1.0, 1e-12);
+  EXPECT_EQ(out.limited[model::kVy], 0.0);
+  EXPECT_EQ(out.commanded[model::kVx], 5.0);  // the request is reported as it came
 }
 
 TEST_F(ControllerTest, StaleByStampIsRejectedAndStops) {
@@ -97,7 +97,7 @@ TEST_F(ControllerTest, StaleByStampIsRejectedAndStops) {
   EXPECT_EQ(controller_.counters().stale, 2u);
   const auto out = Run(20);
   EXPECT_EQ(out.mode, Mode::kStopped);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
 }
 
 TEST_F(ControllerTest, SeqNotNewerIsIgnoredPerOperator) {
@@ -130,11 +130,11 @@ TEST_F(ControllerTest, WatchdogStopsWithinTimeoutPlusRampAndLatches) {
   // The stream stops. Until cmd_timeout (0.25 s) the last command holds.
   ControlOutput out = Run(24);
   EXPECT_EQ(out.mode, Mode::kDriving);
-  EXPECT_NEAR(out.limited[kVx], 0.3, 1e-9);
+  EXPECT_NEAR(out.limited[model::kVx], 0.3, 1e-9);
   // Past the timeout: the stop ramp (50 m/s^2) takes 0.3 m/s to zero in one cycle.
   out = Run(2);
   EXPECT_EQ(out.mode, Mode::kStoppedNoCommand);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   EXPECT_EQ(controller_.counters().watchdog_trips, 1u);
   // Still latched when the source resumes with an *old* command (replay).
   auto replay = Cmd(0.3);
@@ -142,11 +142,11 @@ TEST_F(ControllerTest, WatchdogStopsWithinTimeoutPlusRampAndLatches) {
   controller_.OnCommand(replay);
   out = Run(10);
   EXPECT_EQ(out.mode, Mode::kStopped);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   // A fresh enabled command re-arms.
   out = Run(10, 0.3, true);
   EXPECT_EQ(out.mode, Mode::kDriving);
-  EXPECT_GT(out.limited[kVx], 0.0);
+  EXPECT_GT(out.limited[model::kVx], 0.0);
 }
 
 TEST_F(ControllerTest, DisabledCommandsStopWithoutTheWatchdog) {
@@ -154,7 +154,7 @@ TEST_F(ControllerTest, DisabledCommandsStopWithoutTheWatchdog) {
   controller_.OnCommand(Cmd(0.3, /*enable=*/false));
   const auto out = Run(5);
   EXPECT_EQ(out.mode, Mode::kStopped);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   EXPECT_EQ(controller_.counters().watchdog_trips, 0u);
 }
 
@@ -164,7 +164,7 @@ TEST_F(ControllerTest, EstopZeroesAtOnceLatchesAndNeedsExplicitClearThenFreshEna
   ControlOutput out = Run(1, 0.5, true);
   EXPECT_EQ(out.mode, Mode::kEstop);
   EXPECT_TRUE(out.zero_now);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   // Commands keep arriving: still e-stopped.
   EXPECT_EQ(Run(100, 0.5, true).mode, Mode::kEstop);
   // A heartbeat (same sample again) and a replayed old clear do nothing.
@@ -184,10 +184,10 @@ TEST_F(ControllerTest, EstopZeroesAtOnceLatchesAndNeedsExplicitClearThenFreshEna
   out = Run(1);
   EXPECT_EQ(out.mode, Mode::kStopped);
   EXPECT_FALSE(out.estop_latched);
-  EXPECT_EQ(out.limited[kVx], 0.0);
+  EXPECT_EQ(out.limited[model::kVx], 0.0);
   // cmd_vel cannot re-arm after an e-stop.
   CmdVel cv;
-  cv.twist[kVx] = 0.2;
+  cv.twist[model::kVx] = 0.2;
   controller_.OnCmdVel(cv);
   EXPECT_EQ(Run(1).mode, Mode::kStopped);
   out = Run(5, 0.5, true);
@@ -197,7 +197,7 @@ TEST_F(ControllerTest, EstopZeroesAtOnceLatchesAndNeedsExplicitClearThenFreshEna
 
 TEST_F(ControllerTest, CmdVelDrivesWhenAloneAndRoverCmdWinsByPriority) {
   CmdVel cv;
-  cv.twist[kWz] = 0.4;
+  cv.twist[model::kWz] = 0.4;
   ControlOutput out;
   for (int i = 0; i < 100; ++i) {
     controller_.OnCmdVel(cv);
@@ -205,7 +205,7 @@ TEST_F(ControllerTest, CmdVelDrivesWhenAloneAndRoverCmdWinsByPriority) {
     out = controller_.Step(kDt, false);
   }
   EXPECT_EQ(out.source, Source::kCmdVel);
-  EXPECT_NEAR(out.limited[kWz], 0.4, 1e-9);
+  EXPECT_NEAR(out.limited[model::kWz], 0.4, 1e-9);
   for (int i = 0; i < 100; ++i) {
     controller_.OnCmdVel(cv);
     controller_.OnCommand(Cmd(0.2));
@@ -213,8 +213,8 @@ TEST_F(ControllerTest, CmdVelDrivesWhenAloneAndRoverCmdWinsByPriority) {
     out = controller_.Step(kDt, false);
   }
   EXPECT_EQ(out.source, Source::kRoverCmd);
-  EXPECT_NEAR(out.limited[kWz], 0.0, 1e-9);
-  EXPECT_NEAR(out.limited[kVx], 0.2, 1e-9);
+  EXPECT_NEAR(out.limited[model::kWz], 0.0, 1e-9);
+  EXPECT_NEAR(out.limited[model::kVx], 0.2, 1e-9);
   // rover/cmd goes quiet while cmd_vel continues: cmd_vel takes over, no trip.
   for (int i = 0; i < 50; ++i) {
     controller_.OnCmdVel(cv);
@@ -233,7 +233,7 @@ TEST_F(ControllerTest, SingularConfigurationDegradesLimits) {
     out = controller_.Step(kDt, /*singular=*/true);
   }
   EXPECT_EQ(out.mode, Mode::kDegraded);
-  EXPECT_NEAR(out.limited[kVx], 0.3, 1e-9);  // 1.0 m/s limit scaled by 0.3
+  EXPECT_NEAR(out.limited[model::kVx], 0.3, 1e-9);  // 1.0 m/s limit scaled by 0.3
 }
 
 TEST_F(ControllerTest, DegradedModeHoldsUntilTheConfigurationStaysRegular) {

@@ -17,7 +17,7 @@ using config::ReadString;
 Status LoadLimits(const toml::table& t, control::TwistLimits* limits) {
   ROVER_RETURN_IF_ERROR(CheckKnownKeys(t, "limits", {"wx", "wy", "wz", "vx", "vy", "vz"}));
   for (std::size_t i = 0; i < 6; ++i) {
-    const char* axis = control::kAxisNames[i];
+    const char* axis = model::kTwistAxisNames[i];
     const toml::table* a = t[axis].as_table();
     if (a == nullptr) {
       if (t.contains(axis)) {

@@ -96,7 +96,7 @@ model::InverseResult VehicleCycle::InverseOnEstimate() const {
 }
 
 model::InverseResult VehicleCycle::InverseOn(const ConfigurationEstimate& estimate,
-                                             const control::Twist& limited) const {
+                                             const model::Twist& limited) const {
   // The operator's "forward" is along the central pod's ground (model::AlongCentralGround):
   // a body-frame forward velocity on a slope under a level body asks for slip.
   const model::Twist V_WB_B = model::AlongCentralGround(estimate.config, model::Twist(limited));

@@ -27,8 +27,7 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.vehicle_id, defaults.vehicle_id);
   EXPECT_EQ(config.loop_rate_hz, defaults.loop_rate_hz);
   EXPECT_EQ(config.control.cmd_timeout_s, defaults.control.cmd_timeout_s);
-  EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs,
-            defaults.control.limits.axes[control::kVx].max_abs);
+  EXPECT_EQ(config.control.limits.axes[model::kVx].max_abs, defaults.control.limits.axes[model::kVx].max_abs);
   EXPECT_EQ(config.geometry.wheel_radius_m, defaults.geometry.wheel_radius_m);
   EXPECT_EQ(config.warm_caches, defaults.warm_caches);
   EXPECT_EQ(config.loop_cpu, defaults.loop_cpu);
@@ -73,8 +72,8 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
   EXPECT_EQ(config.spin_us, 150.0);
   EXPECT_FALSE(config.warm_caches);
   EXPECT_EQ(config.loop_cpu, 1);
-  EXPECT_EQ(config.control.limits.axes[control::kVx].max_abs, 0.5);
-  EXPECT_EQ(config.control.limits.axes[control::kVx].max_decel, 1.5);  // untouched
+  EXPECT_EQ(config.control.limits.axes[model::kVx].max_abs, 0.5);
+  EXPECT_EQ(config.control.limits.axes[model::kVx].max_decel, 1.5);  // untouched
   EXPECT_EQ(config.sim.course, "step40");
 
   VehicleConfig unchanged;

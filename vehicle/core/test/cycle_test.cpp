@@ -124,7 +124,7 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   };
   for (int i = 0; i < 200; ++i) tick(2.0);
   EXPECT_EQ(tick(2.0).mode, control::Mode::kDriving);
-  EXPECT_NEAR(tick(2.0).limited[control::kVx], 0.6, 1e-9);
+  EXPECT_NEAR(tick(2.0).limited[model::kVx], 0.6, 1e-9);
   int transitions = 0;
   control::Mode last = control::Mode::kDriving;
   auto count = [&](const control::ControlOutput& o) {
@@ -142,7 +142,7 @@ TEST(CycleUncertainty, UncertainEstimateDegradesWithHysteresis) {
   EXPECT_EQ(last, control::Mode::kDegraded);
   // vx max 1.0 x the uncertain scale 0.2 (decelerating at 1.5 m/s^2 from 0.6 m/s: 0.27 s).
   for (int i = 0; i < 30; ++i) count(tick(7.0));
-  EXPECT_NEAR(tick(7.0).limited[control::kVx], 0.2 * 1.0, 1e-9);
+  EXPECT_NEAR(tick(7.0).limited[model::kVx], 0.2 * 1.0, 1e-9);
   // Below the exit threshold: after the hold it drives at full limits again.
   for (int i = 0; i < 100; ++i) count(tick(4.0));
   EXPECT_FALSE(cycle.uncertain());

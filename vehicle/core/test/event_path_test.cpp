@@ -29,16 +29,16 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> vx(-1.0, 1.0), wz(-1.0, 1.0);
   const auto& limits = config_.control.limits.axes;
-  control::Twist previous = control::Twist::Zero();
-  control::Twist target = control::Twist::Zero();
+  model::Twist previous = model::Twist::Zero();
+  model::Twist target = model::Twist::Zero();
   int64_t previous_ns = clock_.MonotonicNs();
   int events = 0, cycles = 0, moved = 0;
-  const auto check = [&](const control::Twist& limited) {
+  const auto check = [&](const model::Twist& limited) {
     const double dt = NsToS(clock_.MonotonicNs() - previous_ns);
-    for (int axis : {control::kVx, control::kWz}) {
+    for (model::TwistAxis axis : {model::kVx, model::kWz}) {
       const double delta = std::abs(limited[axis] - previous[axis]);
       ASSERT_LE(delta, Allowed(limits[static_cast<std::size_t>(axis)], previous[axis], target[axis], dt))
-          << "axis " << control::kAxisNames[static_cast<std::size_t>(axis)] << " after " << events
+          << "axis " << model::kTwistAxisNames[static_cast<std::size_t>(axis)] << " after " << events
           << " events, " << cycles << " cycles (dt " << dt << " s)";
       if (delta > 0.0) ++moved;
     }
@@ -57,8 +57,8 @@ TEST_F(EventPathTest, OneKilohertzBurstNeverExceedsAnAccelerationLimit) {
       cmd_wz = wz(rng);
     }
     ASSERT_NE(cycle_->controller().OnCommand(Cmd(cmd_vx, cmd_wz)), control::Verdict::kStale);
-    target[control::kVx] = cmd_vx;
-    target[control::kWz] = cmd_wz;
+    target[model::kVx] = cmd_vx;
+    target[model::kWz] = cmd_wz;
     const auto& a = cycle_->ApplyNow();
     ++events;
     check(a.control.limited);
@@ -89,7 +89,7 @@ TEST_F(EventPathTest, SteadyBurstReachesTheTargetAtTheAccelerationLimit) {
     (void)cycle_->ApplyNow();
     if (ms % 10 == 0) (void)cycle_->Compute(kDt, hw::Health::Ok());
   }
-  EXPECT_NEAR(cycle_->ApplyNow().control.limited[control::kVx], 0.4, 1e-9);
+  EXPECT_NEAR(cycle_->ApplyNow().control.limited[model::kVx], 0.4, 1e-9);
 }
 
 TEST_F(EventPathTest, FailSafeGatesHoldOnTheEventPath) {

@@ -50,8 +50,8 @@ inline control::BodyTwistCommand TestCommand(const VehicleConfig& config, const 
   c.operator_id = operator_id;
   c.seq = seq;
   c.stamp_ns = clock.WallNs();
-  c.twist[control::kVx] = vx;
-  c.twist[control::kWz] = wz;
+  c.twist[model::kVx] = vx;
+  c.twist[model::kWz] = wz;
   c.enable = true;
   return c;
 }

@@ -282,8 +282,8 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
         c.seq = ++seq;
         c.stamp_ns = clock.WallNs();
         const bool resting = t0.time_s < run.rest_s;
-        c.twist[control::kVx] = resting ? 0.0 : run.vx_mps;
-        c.twist[control::kWz] = resting ? 0.0 : run.wz_radps;
+        c.twist[model::kVx] = resting ? 0.0 : run.vx_mps;
+        c.twist[model::kWz] = resting ? 0.0 : run.wz_radps;
         c.enable = true;
         cycle.controller().OnCommand(c);
         clock.AdvanceS(period_s);
@@ -291,7 +291,7 @@ LoopResult DriveClosedLoop(const LoopRun& run) {
         EXPECT_FALSE(co.inverse.invalid_input);
         if (co.inverse.singular) ++r.singular_steps;
         rates = co.wheels_enabled ? co.wheel_command_radps : model::WheelRates::Zero();
-        v_cmd = co.control.limited[control::kVx];
+        v_cmd = co.control.limited[model::kVx];
         degraded_uncertain = co.control.mode == control::Mode::kDegraded && co.estimate_uncertain;
         if (co.estimate_uncertain != last_uncertain) ++r.uncertain_transitions;
         last_uncertain = co.estimate_uncertain;

@@ -26,7 +26,7 @@ struct OutgoingCommand {
   uint64_t seq = 0;
   int64_t stamp_ns = 0;  ///< wall clock [ns since epoch]
   bool enable = false;
-  input::BodyTwist twist;  ///< zero whenever enable is false
+  model::Twist twist;  ///< zero whenever enable is false
 };
 
 /// seq before the first command: the wall clock in microseconds.

@@ -6,7 +6,10 @@
 //
 // Missing data convention: every double defaults to NaN and every has_* flag
 // to false; the renderer draws "no data" for any non-finite value or absent
-// block, never throws and never crashes.
+// block, never throws and never crashes. Twists are the model's body twist V_WB_B
+// (rover/model/spatial.hpp), every coordinate NaN until a state arrives.
+#include "rover/model/spatial.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -35,16 +38,6 @@ struct Quat {
   double x = kNoData;
   double y = kNoData;
   double z = kNoData;
-};
-
-/// Twist V_WB_B [rad/s, m/s] (rover::msg::BodyTwist).
-struct TwistView {
-  double wx_radps = kNoData;
-  double wy_radps = kNoData;
-  double wz_radps = kNoData;
-  double vx_mps = kNoData;
-  double vy_mps = kNoData;
-  double vz_mps = kNoData;
 };
 
 /// Passive-joint estimate of one end pod (rover::msg::EndPodEstimate).
@@ -92,9 +85,9 @@ struct VehicleView {
   bool singular = false;
   double b_min_abs = kNoData;
   double d_condition = kNoData;
-  TwistView commanded;
-  TwistView limited;
-  TwistView measured;
+  model::Twist commanded = model::Twist::Constant(kNoData);
+  model::Twist limited = model::Twist::Constant(kNoData);
+  model::Twist measured = model::Twist::Constant(kNoData);
   double slip_residual_mps = kNoData;
   double saturation_scale = kNoData;
   std::array<double, 6> wheel_rate_command_radps{kNoData, kNoData, kNoData, kNoData, kNoData, kNoData};

@@ -38,7 +38,7 @@ enum class SegmentKind { kDrive, kHold, kEstop, kClearEstop };
 struct MissionSegment {
   SegmentKind kind = SegmentKind::kDrive;
   double duration_s = 0.0;
-  BodyTwist twist;      ///< kDrive only; zero otherwise
+  model::Twist twist;   ///< kDrive only; zero otherwise
   int source_line = 0;  ///< 1-based line in the script, for messages
 };
 

@@ -1,19 +1,14 @@
 #pragma once
 // Plain command types of the control layer (no DDS: the app converts from IDL).
-#include <Eigen/Core>
+// Twists are model::Twist, V_WB_B, indexed by model::TwistAxis.
+#include "rover/model/spatial.hpp"
 
-#include <array>
 #include <cstdint>
 #include <string>
 
 namespace rover::control {
 
-/// Body twist V_WB_B as [omega; v] = [wx, wy, wz, vx, vy, vz] in [rad/s, m/s].
-using Twist = Eigen::Matrix<double, 6, 1>;
-
-/// Axis indices into Twist, so code says kVx instead of 3.
-enum Axis : int { kWx = 0, kWy = 1, kWz = 2, kVx = 3, kVy = 4, kVz = 5 };
-inline constexpr std::array<const char*, 6> kAxisNames{"wx", "wy", "wz", "vx", "vy", "vz"};
+using model::Twist;
 
 /// rt/rover/cmd (BodyTwistCommand), as the controller sees it.
 struct BodyTwistCommand {

@@ -138,7 +138,7 @@ class VehicleCycle {
   /// The inverse model on the current estimate and the limited command.
   [[nodiscard]] model::InverseResult InverseOnEstimate() const;
   [[nodiscard]] model::InverseResult InverseOn(const ConfigurationEstimate& estimate,
-                                               const control::Twist& limited) const;
+                                               const model::Twist& limited) const;
   /// The tail both paths share after the controller step: the inverse model on
   /// `estimate`, the fail-safe gates (e-stop, plant health, estimate valid; the mode
   /// and detail say why), the wheel shaping over `step_s` and the singular flag's

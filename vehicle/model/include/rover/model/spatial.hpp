@@ -5,10 +5,16 @@
 //   Wrench [m; f]      moment first, referred to a point, expressed in a frame
 //
 // Pinocchio orders [v; omega]; mixing the two orders corrupts results silently,
-// so code reads the halves through angular() / linear() and never by index.
+// so code reads the halves through angular() / linear(), and single coordinates
+// through named axes (twist[kVx]), never by a bare number.
 // Everything here is fixed-size and allocation-free.
+//
+// model::Twist is the one body-twist type of the stack: the model, the vehicle's
+// controller, the operator's command sources and the dashboard all use it;
+// conversions to and from the IDL messages happen only at the wire (the apps).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 
 namespace rover::model {
@@ -40,12 +46,21 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
   return s;
 }
 
+/// Coordinates of a twist [omega; v]: twist[kVx] is the x component of v [m/s].
+enum TwistAxis : int { kWx = 0, kWy = 1, kWz = 2, kVx = 3, kVy = 4, kVz = 5 };
+/// Short names of the twist axes, in TwistAxis order (config keys, messages).
+inline constexpr std::array<const char*, 6> kTwistAxisNames{"wx", "wy", "wz", "vx", "vy", "vz"};
+/// Coordinates of a wrench [m; f].
+enum WrenchAxis : int { kMx = 0, kMy = 1, kMz = 2, kFx = 3, kFy = 4, kFz = 5 };
+
 /// The shared part of the spatial vectors: six coordinates [angular; linear]. `Tag`
 /// keeps a twist and a wrench distinct types (adding one to the other, or transforming
-/// a wrench with a twist's adjoint, does not compile).
+/// a wrench with a twist's adjoint, does not compile); Tag::Axis names the coordinates.
 template <class Tag>
 class SpatialVector {
  public:
+  using Axis = typename Tag::Axis;
+
   SpatialVector() : coeffs_(Vector6::Zero()) {}
   explicit SpatialVector(const Vector6& angular_linear) : coeffs_(angular_linear) {}
   SpatialVector(const Eigen::Vector3d& angular, const Eigen::Vector3d& linear) { coeffs_ << angular, linear; }
@@ -57,14 +72,34 @@ class SpatialVector {
   /// The six coordinates [angular; linear].
   [[nodiscard]] const Vector6& coeffs() const { return coeffs_; }
   [[nodiscard]] Vector6& coeffs() { return coeffs_; }
+  /// One coordinate by its named axis (kVx, kWz, ... for a twist).
+  [[nodiscard]] double operator[](Axis axis) const { return coeffs_[axis]; }
+  [[nodiscard]] double& operator[](Axis axis) { return coeffs_[axis]; }
+
+  [[nodiscard]] static SpatialVector Zero() { return SpatialVector(); }
+  /// Every coordinate the same value (kNoData views fill a twist with NaN).
+  [[nodiscard]] static SpatialVector Constant(double value) {
+    return SpatialVector(Vector6::Constant(value));
+  }
+  void setZero() { coeffs_.setZero(); }
+  [[nodiscard]] bool allFinite() const { return coeffs_.allFinite(); }
+  /// Exactly zero in every coordinate (a stop command, not a small motion).
+  [[nodiscard]] bool isExactlyZero() const { return (coeffs_.array() == 0.0).all(); }
+  friend bool operator==(const SpatialVector& a, const SpatialVector& b) { return a.coeffs_ == b.coeffs_; }
+  friend bool operator!=(const SpatialVector& a, const SpatialVector& b) { return !(a == b); }
 
  private:
   Vector6 coeffs_;
 };
 
-struct TwistTag {};
-struct WrenchTag {};
-/// Spatial velocity [omega; v] [rad/s; m/s].
+struct TwistTag {
+  using Axis = TwistAxis;
+};
+struct WrenchTag {
+  using Axis = WrenchAxis;
+};
+/// Spatial velocity [omega; v] [rad/s; m/s]. As a body twist V_WB_B: the velocity of
+/// the body frame B at O relative to the world, expressed in B (docs/MODEL.md).
 using Twist = SpatialVector<TwistTag>;
 /// Spatial force [m; f] [N m; N].
 using Wrench = SpatialVector<WrenchTag>;
