@@ -1,6 +1,8 @@
 // Twist/wrench algebra: adjoint identities and the invariance of the reciprocal product.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "rover/model/spatial.hpp"
 #include "test_util.hpp"
 
@@ -20,6 +22,34 @@ TEST(Spatial, TwistAndWrenchAreAngularFirst) {
   EXPECT_EQ(F.linear().y(), 2.0);
   EXPECT_DOUBLE_EQ(ReciprocalProduct(Wrench(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 6)), V),
                    1 + 4 + 9 + 16 + 25 + 36);
+}
+
+TEST(Spatial, NamedAxesReadTheHalvesTheyName) {
+  Twist V(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(V[kWx], 1.0);
+  EXPECT_EQ(V[kWz], 3.0);
+  EXPECT_EQ(V[kVx], 4.0);
+  EXPECT_EQ(V[kVz], 6.0);
+  V[kVy] = -5.0;
+  EXPECT_EQ(V.linear().y(), -5.0);
+  EXPECT_STREQ(kTwistAxisNames[kVy], "vy");
+  const Wrench F(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 2, 0));
+  EXPECT_EQ(F[kMx], 1.0);
+  EXPECT_EQ(F[kFy], 2.0);
+}
+
+TEST(Spatial, ZeroMeansExactlyZeroAndNaNIsNotFinite) {
+  Twist V = Twist::Zero();
+  EXPECT_TRUE(V.isExactlyZero());
+  V[kWz] = 1e-300;  // a tiny command is still a command
+  EXPECT_FALSE(V.isExactlyZero());
+  EXPECT_TRUE(V.allFinite());
+  EXPECT_NE(V, Twist::Zero());
+  V.setZero();
+  EXPECT_EQ(V, Twist::Zero());
+  const Twist no_data = Twist::Constant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(no_data.allFinite());
+  EXPECT_FALSE(no_data.isExactlyZero());
 }
 
 TEST(Spatial, RotYIsRightHandedNoseDown) {
