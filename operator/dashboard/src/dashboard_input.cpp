@@ -1,5 +1,7 @@
 #include "rover/dashboard/dashboard_input.hpp"
 
+#include "rover/common/status.hpp"
+
 #include <algorithm>
 
 namespace rover::dashboard {
@@ -35,7 +37,8 @@ void History::Clear() {
 }
 
 const HistorySample& History::operator[](std::size_t i) const {
-  return buffer_[(head_ + std::min(i, size_ == 0 ? 0 : size_ - 1)) % buffer_.size()];
+  ROVER_CHECK(i < size_, "History: index past the newest sample");
+  return buffer_[(head_ + i) % buffer_.size()];
 }
 
 }  // namespace rover::dashboard

@@ -566,5 +566,11 @@ TEST(GlyphCache, MatchesOpenCvText) {
   }
 }
 
+TEST(HistoryDeathTest, IndexPastTheNewestSampleAborts) {
+  History h(4);
+  h.Push(HistorySample{});
+  EXPECT_DEATH((void)h[1], "index past the newest sample");
+}
+
 }  // namespace
 }  // namespace rover::dashboard

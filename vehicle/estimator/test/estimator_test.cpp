@@ -480,5 +480,14 @@ TEST(estimator_Estimator, TerrainTraceForgottenAfterAFrameGap) {
   EXPECT_GT(held_later, 100);
 }
 
+TEST(estimator_EstimatorDeathTest, EndPodAccessorsTakeOnlyTheFrontOrRearPod) {
+  EstimatorOutput out;
+  hw::SensorFrame frame;
+  EXPECT_EQ(&out.pod(model::kRearPod), &out.rear);
+  EXPECT_DEATH((void)out.pod(model::kCentralPod), "EstimatorOutput::pod");
+  EXPECT_DEATH((void)frame.pod_imu(3), "end pod j must be 1");
+  EXPECT_DEATH((void)frame.pod_joints(0), "end pod j must be 1");
+}
+
 }  // namespace
 }  // namespace rover::estimator

@@ -145,5 +145,14 @@ TEST(ReciprocalScrews, VerticalContactIsDegenerateAndFlagged) {
   EXPECT_TRUE(rs.D.allFinite());
 }
 
+TEST(ReciprocalScrewsDeathTest, PodIndicesOutsideTheRoverAbort) {
+  const Geometry g;
+  Configuration q;
+  EXPECT_DEATH((void)g.end_pod(kCentralPod), "end_pod: j must be kFrontPod or kRearPod");
+  EXPECT_DEATH((void)q.end_pod(3), "end_pod: j must be kFrontPod or kRearPod");
+  EXPECT_DEATH((void)PodFrameInBody(g, q, 3), "pod must be 0");
+  EXPECT_DEATH((void)QaIndex(kFrontPod, 2), "QaIndex");
+}
+
 }  // namespace
 }  // namespace rover::model

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "rover/common/status.hpp"
 #include "rover/model/spatial.hpp"
 
 namespace rover::ros {
@@ -48,6 +49,7 @@ RobotTree::RobotTree(const model::Geometry& geometry, FrameNames names)
 }
 
 std::string RobotTree::WheelLink(std::size_t wheel) const {
+  ROVER_CHECK(wheel < kWheelNames.size(), "RobotTree::WheelLink: wheel must be 0..5");
   return Frame(std::string(kWheelNames[wheel]) + "_wheel_link");
 }
 
@@ -96,6 +98,7 @@ std::vector<Transform> RobotTree::StaticTransforms() const {
 }
 
 Eigen::Vector3d RobotTree::WheelCentre_B(std::size_t wheel, const JointInputs& in) const {
+  ROVER_CHECK(wheel < kWheelPod.size(), "RobotTree::WheelCentre_B: wheel must be 0..5");
   const int pod = kWheelPod[wheel];
   const double side = Side(wheel) * geometry_.half_track_m;
   if (pod == model::kCentralPod) return geometry_.p_OC0_B + Eigen::Vector3d(0.0, side, 0.0);

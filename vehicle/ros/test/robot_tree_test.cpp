@@ -89,5 +89,11 @@ TEST(RobotTree, UrdfJointsMatchTheJointStatesAndTheTree) {
   EXPECT_EQ(js.velocity.size(), 10u);
 }
 
+TEST(RobotTreeDeathTest, WheelIndicesPastTheSixWheelsAbort) {
+  const RobotTree tree(model::Geometry{}, FrameNames{});
+  EXPECT_DEATH((void)tree.WheelLink(6), "wheel must be 0..5");
+  EXPECT_DEATH((void)tree.WheelCentre_B(6, JointInputs{}), "wheel must be 0..5");
+}
+
 }  // namespace
 }  // namespace rover::ros

@@ -176,8 +176,9 @@ class History {
   [[nodiscard]] std::size_t size() const { return size_; }
   [[nodiscard]] std::size_t capacity() const { return buffer_.size(); }
   [[nodiscard]] bool empty() const { return size_ == 0; }
-  /// i = 0 is the oldest sample.
+  /// i = 0 is the oldest sample; precondition (ROVER_CHECK): i < size().
   [[nodiscard]] const HistorySample& operator[](std::size_t i) const;
+  /// The newest sample; precondition: not empty().
   [[nodiscard]] const HistorySample& back() const { return (*this)[size_ - 1]; }
 
  private:

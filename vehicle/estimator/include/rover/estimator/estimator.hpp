@@ -19,6 +19,7 @@
 #include <limits>
 #include <optional>
 
+#include "rover/common/status.hpp"
 #include "rover/model/geometry.hpp"
 #include "rover/hw/sensor_frame.hpp"
 
@@ -180,8 +181,15 @@ struct EstimatorOutput {
   std::array<bool, 3> trace_anchored{};
   long gated_updates = 0;  ///< measurement updates rejected by the gates so far
 
-  [[nodiscard]] const PodEstimate& pod(int j) const { return j == 1 ? front : rear; }
-  [[nodiscard]] PodEstimate& pod(int j) { return j == 1 ? front : rear; }
+  /// j = model::kFrontPod (1) or model::kRearPod (2).
+  [[nodiscard]] const PodEstimate& pod(int j) const {
+    ROVER_CHECK(j == 1 || j == 2, "EstimatorOutput::pod: j must be 1 (front) or 2 (rear)");
+    return j == 1 ? front : rear;
+  }
+  [[nodiscard]] PodEstimate& pod(int j) {
+    ROVER_CHECK(j == 1 || j == 2, "EstimatorOutput::pod: j must be 1 (front) or 2 (rear)");
+    return j == 1 ? front : rear;
+  }
 };
 
 class Estimator {

@@ -4,6 +4,8 @@
 // No DDS, no allocation.
 #include <Eigen/Core>
 
+#include "rover/common/status.hpp"
+
 #include <array>
 #include <cstdint>
 
@@ -51,12 +53,28 @@ struct SensorFrame {
   JointEncoderSample front_joints;
   JointEncoderSample rear_joints;
 
-  [[nodiscard]] const ImuSample& pod_imu(int j) const { return j == 1 ? front_imu : rear_imu; }
-  [[nodiscard]] ImuSample& pod_imu(int j) { return j == 1 ? front_imu : rear_imu; }
+  /// The end pod j's samples: j = 1 (front) or 2 (rear), as model::kFrontPod / kRearPod.
+  [[nodiscard]] const ImuSample& pod_imu(int j) const {
+    CheckEndPod(j);
+    return j == 1 ? front_imu : rear_imu;
+  }
+  [[nodiscard]] ImuSample& pod_imu(int j) {
+    CheckEndPod(j);
+    return j == 1 ? front_imu : rear_imu;
+  }
   [[nodiscard]] const JointEncoderSample& pod_joints(int j) const {
+    CheckEndPod(j);
     return j == 1 ? front_joints : rear_joints;
   }
-  [[nodiscard]] JointEncoderSample& pod_joints(int j) { return j == 1 ? front_joints : rear_joints; }
+  [[nodiscard]] JointEncoderSample& pod_joints(int j) {
+    CheckEndPod(j);
+    return j == 1 ? front_joints : rear_joints;
+  }
+
+ private:
+  static void CheckEndPod(int j) {
+    ROVER_CHECK(j == 1 || j == 2, "SensorFrame: end pod j must be 1 (front) or 2 (rear)");
+  }
 };
 
 }  // namespace rover::hw

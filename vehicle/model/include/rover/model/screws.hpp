@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 
+#include "rover/common/status.hpp"
 #include "rover/model/geometry.hpp"
 #include "rover/model/spatial.hpp"
 
@@ -73,6 +74,7 @@ struct ReciprocalSystem {
 
 /// Index of q_a entries: row of (pod, actuated screw 3 or 4).
 [[nodiscard]] constexpr int QaIndex(int pod, int screw) {
+  ROVER_CHECK(pod >= 0 && pod < 3 && (screw == 3 || screw == 4), "QaIndex: pod 0..2, screw 3 or 4");
   const int base = pod == kFrontPod ? 0 : (pod == kCentralPod ? 2 : 4);
   return base + (screw == 3 ? 0 : 1);
 }
