@@ -3,7 +3,7 @@
 # is created (Enforce), rover-keystore to make one.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
-add_library(rover_security src/keystore.cpp)
+add_library(rover_security src/keystore.cpp src/keystore_openssl.cpp src/keystore_xml.cpp)
 add_library(rover::security ALIAS rover_security)
 target_include_directories(rover_security PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_security PUBLIC rover::common PRIVATE OpenSSL::Crypto)
