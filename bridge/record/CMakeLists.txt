@@ -5,6 +5,8 @@
 add_library(rover_bridge_record
   src/qos_metadata.cpp
   src/recorder.cpp
+  src/recorder_dds.cpp
+  src/recorder_file.cpp
   src/ros2_profile.cpp
   src/topic_filter.cpp)
 add_library(rover::bridge_record ALIAS rover_bridge_record)

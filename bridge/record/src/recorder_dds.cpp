@@ -1,0 +1,178 @@
+// The recorder's DDS side: writers discovered through the participant listener, one
+// raw reader per accepted topic (created on the control thread), every sample taken
+// into the writer thread's bounded queue.
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "recorder_internal.hpp"
+#include "rover/common/clock.hpp"
+#include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
+#include "rover/dds/raw_type.hpp"
+#include "rover/idl/schemas.hpp"
+
+namespace rover::record {
+using topics::Durability;
+using topics::Reliability;
+
+namespace {
+
+std::uint64_t ToNs(const rtps::Time_t& t) {
+  const std::int64_t ns =
+      static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+  return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
+}
+
+}  // namespace
+
+void Recorder::Impl::OnWriterDiscovered(const rtps::WriterProxyData& data) {
+  if (data.guid().guidPrefix == own_prefix) return;  // our own (there are none, but be safe)
+  DiscoveredWriter found;
+  found.description.topic = data.topicName().to_string();
+  found.description.type_name = SchemaNameOf(data.typeName().to_string());
+  found.description.keyed = data.topicKind() == rtps::WITH_KEY;
+  // The writer's offered QoS, as recorded (all four durabilities: the metadata keeps
+  // what was offered, the player decides what it can serve).
+  found.description.qos.reliability = dds::FromFastDds(data.m_qos.m_reliability.kind);
+  found.description.qos.durability = dds::FromFastDds(data.m_qos.m_durability.kind);
+  // Entities are not created inside a Fast DDS discovery callback (it holds discovery
+  // locks); the control thread does it.
+  {
+    std::lock_guard<std::mutex> lock(pending_mutex);
+    pending.push_back(std::move(found));
+  }
+  pending_cv.notify_one();
+}
+
+void Recorder::Impl::ControlLoop() {
+  std::unique_lock<std::mutex> lock(pending_mutex);
+  while (!stopping) {
+    pending_cv.wait(lock, [this] { return stopping || !pending.empty(); });
+    while (!pending.empty() && !stopping) {
+      DiscoveredWriter next = std::move(pending.front());
+      pending.pop_front();
+      lock.unlock();
+      Subscribe(next.description);
+      lock.lock();
+    }
+  }
+}
+
+void Recorder::Impl::Subscribe(const TopicDescription& description) {
+  if (!options.filter.Accepts(description.topic)) {
+    if (ignored_topics.insert(description.topic).second) {
+      ROVER_LOG_INFO("not recording {} (filtered out)", description.topic);
+    }
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(topics_mutex);
+    for (const auto& t : topics) {
+      if (t->description.topic != description.topic) continue;
+      const auto& have = t->description;
+      if (have.type_name != description.type_name) {
+        ROVER_LOG_WARN("{}: another writer uses type {} (recording {}); its samples are not recorded",
+                       description.topic, description.type_name, have.type_name);
+      } else if ((have.qos.reliability == Reliability::kReliable &&
+                  description.qos.reliability != Reliability::kReliable) ||
+                 (have.qos.durability != Durability::kVolatile &&
+                  description.qos.durability == Durability::kVolatile)) {
+        ROVER_LOG_WARN(
+            "{}: another writer offers weaker QoS ({}, {}) than the first ({}, {}); "
+            "it does not match the recorder's reader",
+            description.topic, ReliabilityName(description.qos.reliability),
+            DurabilityName(description.qos.durability), ReliabilityName(have.qos.reliability),
+            DurabilityName(have.qos.durability));
+      }
+      return;
+    }
+  }
+  auto* topic =
+      participant.GetTopic(description.topic, new dds::RawType(description.type_name, description.keyed));
+  if (topic == nullptr) {
+    ROVER_LOG_ERROR("{}: cannot create the topic with type {}", description.topic, description.type_name);
+    return;
+  }
+  auto state = std::make_unique<TopicState>();
+  state->description = description;
+  state->has_schema = idl::SchemaForType(description.type_name).has_value();
+
+  // The reader asks for what the first writer offers: it matches that writer and any
+  // writer that offers at least as much (weaker ones are warned about above).
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = dds::ToFastDds(description.qos.reliability);
+  qos.durability().kind = dds::ToFastDds(description.qos.durability);
+  // KEEP_ALL: a reliable writer is never told a sample was received before we took
+  // it, so nothing is overwritten in the reader; the listener takes at once.
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_instances = 64;
+  qos.resource_limits().max_samples_per_instance = 4096;
+  qos.resource_limits().max_samples = 64 * 4096;
+  qos.resource_limits().allocated_samples = 256;
+  qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+
+  const auto index = static_cast<std::uint32_t>(topic_count.load());
+  state->listener = std::make_unique<ReaderListener>(this, index);
+  TopicState* raw_state = state.get();
+  if (options.observer != nullptr) options.observer->OnTopic(index, description);
+  {
+    // Publish the state before the reader exists: its first callback may come at once.
+    std::lock_guard<std::mutex> lock(topics_mutex);
+    topics.push_back(std::move(state));
+    topic_count.store(topics.size());
+  }
+  raw_state->reader = participant.subscriber()->create_datareader(topic, qos, raw_state->listener.get());
+  if (raw_state->reader == nullptr) {
+    ROVER_LOG_ERROR("{}: cannot create a reader (type {})", description.topic, description.type_name);
+    return;
+  }
+  ROVER_LOG_INFO("recording {} [{}{}] {} {}", description.topic, description.type_name,
+                 raw_state->has_schema ? "" : ", no schema", ReliabilityName(description.qos.reliability),
+                 DurabilityName(description.qos.durability));
+}
+
+void Recorder::Impl::OnData(fdds::DataReader* reader, std::uint32_t topic_index) {
+  dds::RawSample sample;
+  fdds::SampleInfo info;
+  TopicState* state = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(topics_mutex);
+    state = topics[topic_index].get();
+  }
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    received.fetch_add(1, std::memory_order_relaxed);
+    Item item;
+    item.topic_index = topic_index;
+    const std::uint64_t reception = ToNs(info.reception_timestamp);
+    item.log_time =
+        reception != 0 ? reception : static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs());
+    item.publish_time = ToNs(info.source_timestamp);
+    item.instance = info.instance_handle;
+    if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);
+    if (!options.write_file) continue;
+    item.bytes = std::move(sample.bytes);
+    sample.bytes.clear();
+    const std::size_t size = item.bytes.size();
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      if (queue.size() >= options.queue_max_messages || queue_bytes + size > options.queue_max_bytes) {
+        dropped.fetch_add(1, std::memory_order_relaxed);
+        state->dropped.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      queue_bytes += size;
+      queue.push_back(std::move(item));
+      if (queue.size() > queue_high_water) queue_high_water = queue.size();
+      // No wake-up per sample (a futex call and a context switch each, 10k/s at
+      // 10 kHz): the writer polls every kWriterPollMs and is woken early only when a
+      // batch has piled up.
+      if (queue.size() != kWakeBatch) continue;
+    }
+    queue_cv.notify_one();
+  }
+}
+
+}  // namespace rover::record

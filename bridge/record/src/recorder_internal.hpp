@@ -1,0 +1,153 @@
+#pragma once
+// What the recorder's sources share (internal): Recorder::Impl, its DDS side
+// (recorder_dds.cpp: discovery, one raw reader per accepted topic, samples into the
+// queue) and its file side (recorder_file.cpp: the writer thread, MCAP files, splits),
+// which meet at the queue and the topic table.
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rover/mcap/writer.hpp"
+#include "rover/record/recorder.hpp"
+#include "rover/record/ros2_profile.hpp"
+
+namespace rover::record {
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+// The writer thread polls the queue every kWriterPollMs and is woken early once
+// kWakeBatch samples wait (recorder_dds.cpp's OnData says why).
+inline constexpr std::size_t kWakeBatch = 256;
+inline constexpr int kWriterPollMs = 10;
+
+// One sample on its way to the file.
+struct Item {
+  std::uint32_t topic_index = 0;
+  mcap::Timestamp log_time = 0;
+  mcap::Timestamp publish_time = 0;
+  std::vector<std::byte> bytes;
+  rtps::InstanceHandle_t instance;  // the sample's instance (latched topics keep one per instance)
+};
+
+struct DiscoveredWriter {
+  TopicDescription description;
+};
+
+struct Recorder::Impl {
+  // --- per topic (append-only vector, guarded by topics_mutex) ---------------------
+  struct TopicState;
+  struct ReaderListener final : fdds::DataReaderListener {
+    ReaderListener(Impl* owner, std::uint32_t index) : impl(owner), topic_index(index) {}
+    void on_data_available(fdds::DataReader* reader) override { impl->OnData(reader, topic_index); }
+    void on_subscription_matched(fdds::DataReader* /*reader*/,
+                                 const fdds::SubscriptionMatchedStatus& status) override {
+      if (impl->options.observer != nullptr)
+        impl->options.observer->OnWriters(topic_index, status.current_count);
+    }
+    Impl* impl;
+    std::uint32_t topic_index;
+  };
+  struct TopicState {
+    TopicDescription description;
+    bool has_schema = false;
+    std::unique_ptr<ReaderListener> listener;
+    fdds::DataReader* reader = nullptr;
+    std::atomic<std::uint64_t> messages{0};
+    std::atomic<std::uint64_t> bytes{0};
+    std::atomic<std::uint64_t> dropped{0};
+  };
+
+  Impl(dds::Participant& p, RecorderOptions o) : participant(p), options(std::move(o)) {}
+
+  // --- DDS side ---------------------------------------------------------------------
+  struct DiscoveryListener final : fdds::DomainParticipantListener {
+    explicit DiscoveryListener(Impl* owner) : impl(owner) {}
+    void on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
+                                rtps::WriterDiscoveryInfo&& info) override {
+      if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+      impl->OnWriterDiscovered(info.info);
+    }
+    Impl* impl;
+  };
+
+  void OnWriterDiscovered(const rtps::WriterProxyData& data);
+  void ControlLoop();
+  void Subscribe(const TopicDescription& description);
+  void OnData(fdds::DataReader* reader, std::uint32_t topic_index);
+
+  // --- file side (writer thread only, except Open of the first file) ---------------
+  mcap::Status OpenFile();
+  bool Splitting() const { return options.split_size_bytes > 0 || options.split_duration_s > 0.0; }
+  bool Ros2() const { return options.profile == kRos2Profile; }
+  bool Latched(std::uint32_t topic_index);
+  mcap::Status WriteLatched(mcap::Timestamp log_time);
+  mcap::Status CloseFile();
+  mcap::Result<std::uint16_t> ChannelFor(std::uint32_t topic_index);
+  mcap::Status WriteItem(const Item& item);
+  mcap::Status WriteToFile(const Item& item);
+  void Fail(const mcap::Status& status);
+  void WriterLoop();
+
+  dds::Participant& participant;
+  RecorderOptions options;
+  rtps::GuidPrefix_t own_prefix;
+  DiscoveryListener discovery_listener{this};
+
+  std::mutex pending_mutex;
+  std::condition_variable pending_cv;
+  std::deque<DiscoveredWriter> pending;
+  bool stopping = false;                 // guarded by pending_mutex
+  std::set<std::string> ignored_topics;  // control thread only
+
+  mutable std::mutex topics_mutex;
+  std::vector<std::unique_ptr<TopicState>> topics;
+  std::atomic<std::size_t> topic_count{0};
+
+  std::mutex queue_mutex;
+  std::condition_variable queue_cv;
+  std::deque<Item> queue;
+  std::uint64_t queue_bytes = 0;
+  std::uint64_t queue_high_water = 0;
+  bool writer_stop = false;  // guarded by queue_mutex
+
+  mcap::Writer writer;
+  // Last sample per (topic index, instance handle) of the transient-local topics, kept
+  // while splitting (writer thread only).
+  std::map<std::array<std::uint8_t, 20>, Item> latched;
+  std::vector<std::uint16_t> channel_ids;  // by topic index, for the open file (0 = not yet)
+  std::vector<std::uint32_t> sequences;
+  std::size_t file_index = 0;
+  mcap::Timestamp file_first_log_time = 0;
+  std::uint64_t closed_files_bytes = 0;
+
+  std::atomic<std::uint64_t> received{0};
+  std::atomic<std::uint64_t> written{0};
+  std::atomic<std::uint64_t> dropped{0};
+  std::atomic<std::uint64_t> payload_bytes{0};
+  std::atomic<std::uint64_t> file_bytes{0};
+  std::atomic<bool> failed{false};
+  mutable std::mutex stats_mutex;
+  std::vector<std::string> files;
+  std::string error;
+
+  std::thread control_thread;
+  std::thread writer_thread;
+  bool stopped = false;
+  mcap::Status stop_status;
+};
+
+}  // namespace rover::record
