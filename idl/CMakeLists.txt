@@ -3,7 +3,7 @@
 #   rover::schemas  the same IDL text embedded, for MCAP omgidl schemas (no DDS)
 #   rover::topics   topic names and QoS descriptions, in one place (no DDS)
 #   rover::dds      the small Fast DDS layer: participant profiles, QoS mapping, typed
-#                   writer/reader, raw (serialized-payload) type support and writer
+#                   writer/reader, raw (serialized-payload) type support, writer and reader
 set(ROVER_IDL_FILES
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/geometry_msgs.idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/msg/rover_msgs.idl"
@@ -49,6 +49,7 @@ add_library(rover_dds
   src/known_types.cpp
   src/participant.cpp
   src/qos.cpp
+  src/raw_reader.cpp
   src/raw_type.cpp
   src/raw_writer.cpp
   src/security.cpp)

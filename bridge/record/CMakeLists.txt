@@ -1,5 +1,5 @@
 # bridge/record: DDS -> MCAP recording without deserializing (topic filters, QoS as
-# channel metadata, the recorder with its writer thread; the raw type support it reads
+# channel metadata, the recorder with its writer thread; the raw reader it subscribes
 # with is rover::dds's).
 #   rover::bridge_record   used by bridge/play and bridge/app
 add_library(rover_bridge_record

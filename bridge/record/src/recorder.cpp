@@ -5,7 +5,6 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 
 #include <filesystem>
 #include <utility>
@@ -51,19 +50,15 @@ mcap::Status Recorder::Stop() {
   }
   d.pending_cv.notify_all();
   if (d.control_thread.joinable()) d.control_thread.join();
-  // No more samples: detach and delete every reader before the queue is drained.
+  // No more samples: every reader detached first, so that all topics stop at once
+  // (deleting a reader takes a while), then deleted, before the queue is drained.
   {
     std::lock_guard<std::mutex> lock(d.topics_mutex);
     for (auto& t : d.topics) {
-      if (t->reader != nullptr) t->reader->set_listener(nullptr);
+      if (t->reader != nullptr) t->reader->native()->set_listener(nullptr);
     }
   }
-  for (auto& t : d.topics) {
-    if (t->reader != nullptr) {
-      d.participant.subscriber()->delete_datareader(t->reader);
-      t->reader = nullptr;
-    }
-  }
+  for (auto& t : d.topics) t->reader.reset();
   {
     std::lock_guard<std::mutex> lock(d.queue_mutex);
     d.writer_stop = true;

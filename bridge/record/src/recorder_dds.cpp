@@ -1,10 +1,7 @@
 // The recorder's DDS side: writers discovered through the participant listener, one
 // raw reader per accepted topic (created on the control thread), every sample taken
 // into the writer thread's bounded queue.
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 
 #include "recorder_internal.hpp"
 #include "rover/common/clock.hpp"
@@ -19,10 +16,24 @@ using topics::Reliability;
 
 namespace {
 
-std::uint64_t ToNs(const rtps::Time_t& t) {
-  const std::int64_t ns =
-      static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
-  return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
+// A Fast DDS timestamp in ns; 0 for an unset or pre-epoch one.
+std::uint64_t NonNegative(std::int64_t ns) { return ns > 0 ? static_cast<std::uint64_t>(ns) : 0; }
+
+// The reader asks for what the first writer offers: it matches that writer and any
+// writer that offers at least as much (weaker ones are warned about in Subscribe).
+fdds::DataReaderQos ReaderQosFor(const TopicQos& offered) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = dds::ToFastDds(offered.reliability);
+  qos.durability().kind = dds::ToFastDds(offered.durability);
+  // KEEP_ALL: a reliable writer is never told a sample was received before we took
+  // it, so nothing is overwritten in the reader; the listener takes at once.
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_instances = 64;
+  qos.resource_limits().max_samples_per_instance = 4096;
+  qos.resource_limits().max_samples = 64 * 4096;
+  qos.resource_limits().allocated_samples = 256;
+  qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  return qos;
 }
 
 }  // namespace
@@ -89,9 +100,10 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
       return;
     }
   }
-  auto* topic =
-      participant.GetTopic(description.topic, new dds::RawType(description.type_name, description.keyed));
-  if (topic == nullptr) {
+  // The topic first, so that a type Fast DDS refuses leaves no trace (no topic index,
+  // no OnTopic); RawReader::Create then finds it.
+  if (participant.GetTopic(description.topic, new dds::RawType(description.type_name, description.keyed)) ==
+      nullptr) {
     ROVER_LOG_ERROR("{}: cannot create the topic with type {}", description.topic, description.type_name);
     return;
   }
@@ -99,22 +111,7 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
   state->description = description;
   state->has_schema = idl::SchemaForType(description.type_name).has_value();
 
-  // The reader asks for what the first writer offers: it matches that writer and any
-  // writer that offers at least as much (weaker ones are warned about above).
-  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = dds::ToFastDds(description.qos.reliability);
-  qos.durability().kind = dds::ToFastDds(description.qos.durability);
-  // KEEP_ALL: a reliable writer is never told a sample was received before we took
-  // it, so nothing is overwritten in the reader; the listener takes at once.
-  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  qos.resource_limits().max_instances = 64;
-  qos.resource_limits().max_samples_per_instance = 4096;
-  qos.resource_limits().max_samples = 64 * 4096;
-  qos.resource_limits().allocated_samples = 256;
-  qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-
   const auto index = static_cast<std::uint32_t>(topic_count.load());
-  state->listener = std::make_unique<ReaderListener>(this, index);
   TopicState* raw_state = state.get();
   if (options.observer != nullptr) options.observer->OnTopic(index, description);
   {
@@ -123,56 +120,55 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
     topics.push_back(std::move(state));
     topic_count.store(topics.size());
   }
-  raw_state->reader = participant.subscriber()->create_datareader(topic, qos, raw_state->listener.get());
-  if (raw_state->reader == nullptr) {
+  auto reader = dds::RawReader::Create(
+      participant, description.topic, description.type_name, description.keyed, ReaderQosFor(description.qos),
+      [this, raw_state, index](dds::RawSample& sample, const dds::RawSampleInfo& info) {
+        OnSample(*raw_state, index, sample, info);
+      },
+      [this, index](int writers) {
+        if (options.observer != nullptr) options.observer->OnWriters(index, writers);
+      });
+  if (!reader.ok()) {
     ROVER_LOG_ERROR("{}: cannot create a reader (type {})", description.topic, description.type_name);
     return;
   }
+  raw_state->reader = std::move(reader).value();
   ROVER_LOG_INFO("recording {} [{}{}] {} {}", description.topic, description.type_name,
                  raw_state->has_schema ? "" : ", no schema", ReliabilityName(description.qos.reliability),
                  DurabilityName(description.qos.durability));
 }
 
-void Recorder::Impl::OnData(fdds::DataReader* reader, std::uint32_t topic_index) {
-  dds::RawSample sample;
-  fdds::SampleInfo info;
-  TopicState* state = nullptr;
+void Recorder::Impl::OnSample(TopicState& state, std::uint32_t topic_index, dds::RawSample& sample,
+                              const dds::RawSampleInfo& info) {
+  received.fetch_add(1, std::memory_order_relaxed);
+  Item item;
+  item.topic_index = topic_index;
+  const std::uint64_t reception = NonNegative(info.meta.reception_timestamp_ns);
+  item.log_time =
+      reception != 0 ? reception : static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs());
+  item.publish_time = NonNegative(info.meta.source_timestamp_ns);
+  item.instance = info.instance;
+  if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);
+  if (!options.write_file) return;
+  item.bytes = std::move(sample.bytes);
+  sample.bytes.clear();
+  const std::size_t size = item.bytes.size();
   {
-    std::lock_guard<std::mutex> lock(topics_mutex);
-    state = topics[topic_index].get();
-  }
-  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    received.fetch_add(1, std::memory_order_relaxed);
-    Item item;
-    item.topic_index = topic_index;
-    const std::uint64_t reception = ToNs(info.reception_timestamp);
-    item.log_time =
-        reception != 0 ? reception : static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs());
-    item.publish_time = ToNs(info.source_timestamp);
-    item.instance = info.instance_handle;
-    if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);
-    if (!options.write_file) continue;
-    item.bytes = std::move(sample.bytes);
-    sample.bytes.clear();
-    const std::size_t size = item.bytes.size();
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex);
-      if (queue.size() >= options.queue_max_messages || queue_bytes + size > options.queue_max_bytes) {
-        dropped.fetch_add(1, std::memory_order_relaxed);
-        state->dropped.fetch_add(1, std::memory_order_relaxed);
-        continue;
-      }
-      queue_bytes += size;
-      queue.push_back(std::move(item));
-      if (queue.size() > queue_high_water) queue_high_water = queue.size();
-      // No wake-up per sample (a futex call and a context switch each, 10k/s at
-      // 10 kHz): the writer polls every kWriterPollMs and is woken early only when a
-      // batch has piled up.
-      if (queue.size() != kWakeBatch) continue;
+    std::lock_guard<std::mutex> lock(queue_mutex);
+    if (queue.size() >= options.queue_max_messages || queue_bytes + size > options.queue_max_bytes) {
+      dropped.fetch_add(1, std::memory_order_relaxed);
+      state.dropped.fetch_add(1, std::memory_order_relaxed);
+      return;
     }
-    queue_cv.notify_one();
+    queue_bytes += size;
+    queue.push_back(std::move(item));
+    if (queue.size() > queue_high_water) queue_high_water = queue.size();
+    // No wake-up per sample (a futex call and a context switch each, 10k/s at
+    // 10 kHz): the writer polls every kWriterPollMs and is woken early only when a
+    // batch has piled up.
+    if (queue.size() != kWakeBatch) return;
   }
+  queue_cv.notify_one();
 }
 
 }  // namespace rover::record

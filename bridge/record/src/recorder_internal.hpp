@@ -4,8 +4,6 @@
 // queue) and its file side (recorder_file.cpp: the writer thread, MCAP files, splits),
 // which meet at the queue and the topic table.
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
 #include <array>
@@ -21,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "rover/dds/raw_reader.hpp"
 #include "rover/mcap/writer.hpp"
 #include "rover/record/recorder.hpp"
 #include "rover/record/ros2_profile.hpp"
@@ -49,23 +48,10 @@ struct DiscoveredWriter {
 
 struct Recorder::Impl {
   // --- per topic (append-only vector, guarded by topics_mutex) ---------------------
-  struct TopicState;
-  struct ReaderListener final : fdds::DataReaderListener {
-    ReaderListener(Impl* owner, std::uint32_t index) : impl(owner), topic_index(index) {}
-    void on_data_available(fdds::DataReader* reader) override { impl->OnData(reader, topic_index); }
-    void on_subscription_matched(fdds::DataReader* /*reader*/,
-                                 const fdds::SubscriptionMatchedStatus& status) override {
-      if (impl->options.observer != nullptr)
-        impl->options.observer->OnWriters(topic_index, status.current_count);
-    }
-    Impl* impl;
-    std::uint32_t topic_index;
-  };
   struct TopicState {
     TopicDescription description;
     bool has_schema = false;
-    std::unique_ptr<ReaderListener> listener;
-    fdds::DataReader* reader = nullptr;
+    std::unique_ptr<dds::RawReader> reader;
     std::atomic<std::uint64_t> messages{0};
     std::atomic<std::uint64_t> bytes{0};
     std::atomic<std::uint64_t> dropped{0};
@@ -87,7 +73,8 @@ struct Recorder::Impl {
   void OnWriterDiscovered(const rtps::WriterProxyData& data);
   void ControlLoop();
   void Subscribe(const TopicDescription& description);
-  void OnData(fdds::DataReader* reader, std::uint32_t topic_index);
+  void OnSample(TopicState& state, std::uint32_t topic_index, dds::RawSample& sample,
+                const dds::RawSampleInfo& info);
 
   // --- file side (writer thread only, except Open of the first file) ---------------
   mcap::Status OpenFile();

@@ -2,10 +2,10 @@
 // A Fast DDS TopicDataType that never (de)serializes: a sample is the whole
 // SerializedPayload, 4-byte encapsulation header included, as a byte vector. It lives
 // in the DDS layer next to the contract's generated types, because any endpoint may
-// carry a type without knowing it: the bridge's recorder subscribes with it under the
-// discovered type name (the endpoint matches by name and key kind), and RawWriter
-// (rover/dds/raw_writer.hpp) publishes payloads with it: the player's recorded bytes,
-// a test's type the contract does not define.
+// carry a type without knowing it: RawReader (rover/dds/raw_reader.hpp) takes payloads
+// with it under a discovered type name (the endpoint matches by name and key kind), as
+// the bridge's recorder does, and RawWriter (rover/dds/raw_writer.hpp) publishes them:
+// the player's recorded bytes, a test's type the contract does not define.
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 #pragma once
 // DDS -> MCAP recorder. Discovers remote writers through the participant listener,
-// subscribes to each accepted topic with a raw reader (dds::RawType: the payload bytes as
-// received, never deserialized) whose reliability and durability mirror the writer's,
+// subscribes to each accepted topic with a raw reader (dds::RawReader: the payload bytes
+// as received, never deserialized) whose reliability and durability mirror the writer's,
 // and hands every sample through a bounded queue to one writer thread that owns the
 // MCAP file (DDS callbacks never touch the disk). Each split file opens with the last
 // sample of every transient-local topic instance (description, e-stop), re-stamped

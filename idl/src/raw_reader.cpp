@@ -1,0 +1,69 @@
+#include "rover/dds/raw_reader.hpp"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include <exception>
+#include <utility>
+
+#include "rover/common/log.hpp"
+
+namespace rover::dds {
+namespace fdds = eprosima::fastdds::dds;
+
+Result<std::unique_ptr<RawReader>> RawReader::Create(Participant& participant, const std::string& topic_name,
+                                                     const std::string& type_name, bool keyed,
+                                                     const fdds::DataReaderQos& qos, SampleCallback on_sample,
+                                                     MatchedCallback on_matched) {
+  auto* topic = participant.GetTopic(topic_name, new RawType(type_name, keyed));
+  if (topic == nullptr) {
+    return Status(StatusCode::kInternal, topic_name + ": cannot create the topic with type " + type_name);
+  }
+  std::unique_ptr<RawReader> self(
+      new RawReader(participant, topic_name, std::move(on_sample), std::move(on_matched)));
+  self->reader_ = participant.subscriber()->create_datareader(topic, qos, &self->listener_);
+  if (self->reader_ == nullptr)
+    return Status(StatusCode::kInternal, "cannot create a reader on " + topic_name);
+  return Result<std::unique_ptr<RawReader>>(std::move(self));
+}
+
+RawReader::RawReader(Participant& participant, std::string topic_name, SampleCallback on_sample,
+                     MatchedCallback on_matched)
+    : participant_(participant) {
+  listener_.topic_name = std::move(topic_name);
+  listener_.on_sample = std::move(on_sample);
+  listener_.on_matched = std::move(on_matched);
+}
+
+RawReader::~RawReader() {
+  if (reader_ == nullptr) return;
+  reader_->set_listener(nullptr);
+  participant_.subscriber()->delete_datareader(reader_);
+}
+
+void RawReader::Listener::on_data_available(fdds::DataReader* reader) {
+  RawSample sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const RawSampleInfo raw_info{{ToNs(info.source_timestamp), ToNs(info.reception_timestamp)},
+                                 info.instance_handle};
+    try {
+      on_sample(sample, raw_info);
+    } catch (const std::exception& e) {
+      ROVER_LOG_ERROR("{}: sample handler failed: {}", topic_name, e.what());
+    } catch (...) {
+      ROVER_LOG_ERROR("{}: sample handler failed with a non-standard exception", topic_name);
+    }
+  }
+}
+
+void RawReader::Listener::on_subscription_matched(fdds::DataReader* /*reader*/,
+                                                  const fdds::SubscriptionMatchedStatus& s) {
+  matched.store(s.current_count);
+  ROVER_LOG_DEBUG("reader {}: {} a writer, {} matched now", topic_name,
+                  s.current_count_change > 0 ? "matched" : "lost", s.current_count);
+  if (on_matched) on_matched(s.current_count);
+}
+
+}  // namespace rover::dds
