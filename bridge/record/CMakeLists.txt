@@ -19,3 +19,9 @@ rover_target_warnings(rover_bridge_record)
 rover_cc_test(NAME bridge_record_unit
   SOURCES test/topic_filter_test.cpp test/qos_metadata_test.cpp test/ros2_profile_test.cpp
   LIBS rover::bridge_record)
+
+# The recorder on an in-process DDS pair (a fresh domain per run).
+rover_cc_test(NAME bridge_recorder_test
+  SOURCES test/recorder_test.cpp
+  LIBS rover::bridge_record rover::dds rover::test_support
+  LABELS dds)

@@ -78,7 +78,7 @@ mcap::Status Recorder::Stop() {
       if (!ec) total += size;
     }
     d.file_bytes.store(total);
-    d.stop_status = d.error.empty() ? mcap::Status::Ok() : mcap::Status(mcap::StatusCode::kIoError, d.error);
+    d.stop_status = d.error;
   }
   return d.stop_status;
 }
@@ -98,7 +98,7 @@ RecorderStats Recorder::Stats() const {
   }
   std::lock_guard<std::mutex> lock(d.stats_mutex);
   s.files = d.files;
-  s.error = d.error;
+  s.error = d.error.ok() ? std::string() : d.error.ToString();
   return s;
 }
 

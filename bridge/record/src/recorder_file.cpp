@@ -163,9 +163,9 @@ mcap::Status Recorder::Impl::WriteToFile(const Item& item) {
 
 void Recorder::Impl::Fail(const mcap::Status& status) {
   std::lock_guard<std::mutex> lock(stats_mutex);
-  if (error.empty()) {
-    error = status.ToString();
-    ROVER_LOG_ERROR("recording stopped: {}", error);
+  if (error.ok()) {
+    error = status;
+    ROVER_LOG_ERROR("recording stopped: {}", error.ToString());
   }
   failed.store(true);
 }

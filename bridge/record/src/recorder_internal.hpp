@@ -129,7 +129,7 @@ struct Recorder::Impl {
   std::atomic<bool> failed{false};
   mutable std::mutex stats_mutex;
   std::vector<std::string> files;
-  std::string error;
+  mcap::Status error;  // the first write error, as the writer gave it (code and message)
 
   std::thread control_thread;
   std::thread writer_thread;

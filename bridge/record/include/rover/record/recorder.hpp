@@ -87,7 +87,7 @@ struct RecorderStats {
   std::uint64_t queue_high_water = 0;  ///< most messages ever waiting
   std::size_t topics = 0;
   std::vector<std::string> files;
-  std::string error;  ///< first write error ("" = none); the recorder stops writing on one
+  std::string error;  ///< first write error as text ("" = none); the recorder stops writing on one
 };
 
 class Recorder {
@@ -103,7 +103,8 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  /// Deletes the readers, writes what is queued, closes the file. Idempotent.
+  /// Deletes the readers, writes what is queued, closes the file. Idempotent. The first
+  /// write error as the MCAP writer gave it (its code and message), ok if there was none.
   [[nodiscard]] mcap::Status Stop();
 
   [[nodiscard]] RecorderStats Stats() const;
