@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "rover/common/cli_config.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
@@ -212,7 +213,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   auto started = LiveSession::Start(args, dds_options);
   if (!started.ok()) {
     std::fprintf(stderr, "rover-bridge live: %s\n", started.status().message().c_str());
-    return started.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+    return cli::ExitCodeFor(started.status());
   }
   std::unique_ptr<LiveSession> session = std::move(started).value();
   record::RecorderOptions options;
@@ -223,13 +224,13 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
       record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"));
   if (!created_participant.ok()) {
     std::fprintf(stderr, "rover-bridge live: %s\n", created_participant.status().message().c_str());
-    return 1;
+    return cli::ExitCodeFor(created_participant.status());
   }
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
   auto created_recorder = record::Recorder::Create(*participant, options);
   if (!created_recorder.ok()) {
     std::fprintf(stderr, "rover-bridge live: %s\n", created_recorder.status().message().c_str());
-    return 1;
+    return cli::ExitCodeFor(created_recorder.status());
   }
   const std::unique_ptr<record::Recorder> recorder = std::move(created_recorder).value();
   std::fprintf(

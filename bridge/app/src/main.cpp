@@ -6,7 +6,9 @@
 //   rover-bridge recover <in.mcap> [-o out.mcap]
 //   rover-bridge live [--port N] [--allow-publish TOPIC]... [--topic P]... (Foxglove WebSocket)
 //
-// Exit codes: 0 ok, 1 runtime error (unreadable/corrupt file, DDS failure), 2 usage.
+// Exit codes (rover::cli::ExitCodeFor, docs/ERRORS.md): 0 ok, 1 runtime error
+// (unreadable/corrupt file, DDS failure, any failure once recording or playback runs),
+// 2 usage or configuration (a bad option or DDS setting, a selection no channel matches).
 // Logs and progress go to stderr; `info --json` prints JSON on stdout.
 #include <CLI/CLI.hpp>
 
@@ -58,16 +60,19 @@ void InstallSignalHandlers() {
 using DdsOptions = rover::dds::DdsCliOptions;
 using rover::bridge_app::TopicSelection;
 
-std::unique_ptr<rover::dds::Participant> MakeParticipant(const DdsOptions& dds, const std::string& name,
-                                                         bool disabled = false) {
+rover::Result<std::unique_ptr<rover::dds::Participant>> MakeParticipant(const DdsOptions& dds,
+                                                                        const std::string& name,
+                                                                        bool disabled = false) {
   const rover::dds::ParticipantOptions options = rover::dds::ToParticipantOptions(dds, name);
-  auto participant =
-      disabled ? rover::record::CreateDisabledParticipant(options) : rover::dds::Participant::Create(options);
-  if (!participant.ok()) {
-    std::fprintf(stderr, "rover-bridge: %s\n", participant.status().message().c_str());
-    return nullptr;
-  }
-  return std::move(participant).value();
+  return disabled ? rover::record::CreateDisabledParticipant(options)
+                  : rover::dds::Participant::Create(options);
+}
+
+// A failure before anything runs: "<what>: <message>" on stderr, and the exit code of
+// its StatusCode.
+int Fail(const char* what, const rover::Status& status) {
+  std::fprintf(stderr, "%s: %s\n", what, status.message().c_str());
+  return rover::cli::ExitCodeFor(status);
 }
 
 double Mb(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
@@ -113,21 +118,16 @@ int RunRecord(const RecordArgs& args) {
   std::unique_ptr<rover::bridge_app::LiveSession> live;
   if (args.live) {
     auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.selection.dds);
-    if (!started.ok()) {
-      std::fprintf(stderr, "rover-bridge record --live: %s\n", started.status().message().c_str());
-      return started.status().code() == rover::StatusCode::kInvalidArgument ? kExitUsage : kExitRuntime;
-    }
+    if (!started.ok()) return Fail("rover-bridge record --live", started.status());
     live = std::move(started).value();
     options.observer = live->observer();
     std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
   }
-  auto participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
-  if (!participant) return kExitRuntime;
+  auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
+  if (!created_participant.ok()) return Fail("rover-bridge", created_participant.status());
+  const std::unique_ptr<rover::dds::Participant> participant = std::move(created_participant).value();
   auto created = rover::record::Recorder::Create(*participant, options);
-  if (!created.ok()) {
-    std::fprintf(stderr, "rover-bridge record: %s\n", created.status().message().c_str());
-    return kExitRuntime;
-  }
+  if (!created.ok()) return Fail("rover-bridge record", created.status());
   const std::unique_ptr<rover::record::Recorder> recorder = std::move(created).value();
   std::fprintf(stderr, "recording domain %d to %s (%s, flush every %.2f s); Ctrl-C to stop\n",
                participant->domain_id(), options.output_path.c_str(), args.compression.c_str(),
@@ -175,6 +175,8 @@ int RunRecord(const RecordArgs& args) {
       static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.dropped),
       static_cast<unsigned long long>(s.queue_high_water), cpu, elapsed > 0.0 ? 100.0 * cpu / elapsed : 0.0);
   if (!status.ok()) {
+    // The recording ran: a write error is a runtime failure (1) whatever the writer's
+    // code, which the message keeps.
     std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
     return kExitRuntime;
   }
@@ -199,16 +201,14 @@ int RunPlay(const PlayArgs& args) {
     if (!status.ok()) {
       std::fprintf(stderr, "rover-bridge play: cannot read %s: %s\n", options.input_path.c_str(),
                    status.ToString().c_str());
-      return kExitRuntime;
+      return rover::cli::ExitCodeFor(status);
     }
   }
-  auto participant = MakeParticipant(args.selection.dds, "rover-bridge-play");
-  if (!participant) return kExitRuntime;
+  auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-play");
+  if (!created_participant.ok()) return Fail("rover-bridge", created_participant.status());
+  const std::unique_ptr<rover::dds::Participant> participant = std::move(created_participant).value();
   auto created = rover::play::Player::Create(*participant, options);
-  if (!created.ok()) {
-    std::fprintf(stderr, "rover-bridge play: %s\n", created.status().message().c_str());
-    return kExitRuntime;
-  }
+  if (!created.ok()) return Fail("rover-bridge play", created.status());
   const std::unique_ptr<rover::play::Player> player = std::move(created).value();
   std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", options.input_path.c_str(),
                participant->domain_id(), player->duration_s(), options.rate, options.loop ? " (loop)" : "");
@@ -227,6 +227,7 @@ int RunPlay(const PlayArgs& args) {
                static_cast<unsigned long long>(s.failed), static_cast<unsigned long long>(s.loops),
                g_stop.load() ? " (interrupted)" : "");
   if (!status.ok()) {
+    // Playback ran: a failure now is a runtime failure (1) whatever its code.
     std::fprintf(stderr, "rover-bridge play: %s\n", status.ToString().c_str());
     return kExitRuntime;
   }
@@ -239,7 +240,7 @@ int RunInfo(const std::string& path, bool json) {
   const rover::mcap::Status status = reader.Open(path);
   if (!status.ok()) {
     std::fprintf(stderr, "rover-bridge info: cannot read %s: %s\n", path.c_str(), status.ToString().c_str());
-    return kExitRuntime;
+    return rover::cli::ExitCodeFor(status);
   }
   const rover::mcap::FileInfo info = rover::mcap::Describe(reader);
   if (json) {
@@ -276,7 +277,7 @@ int RunRecover(const std::string& input, std::string output) {
     std::fprintf(stderr, "rover-bridge recover: cannot recover %s: %s\n", input.c_str(),
                  report.status().ToString().c_str());
     std::remove(output.c_str());  // never leave a half-written output behind
-    return kExitRuntime;
+    return rover::cli::ExitCodeFor(report.status());
   }
   const auto& r = report.value();
   std::fprintf(stderr, "%s\n", rover::mcap::FormatRecoverReport(r).c_str());
