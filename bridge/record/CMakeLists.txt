@@ -1,10 +1,12 @@
 # bridge/record: DDS -> MCAP recording without deserializing (topic filters, QoS as
-# channel metadata, the recorder with its writer thread; the raw type support it reads
+# channel metadata, the recorder with its writer thread; the raw reader it subscribes
 # with is rover::dds's).
 #   rover::bridge_record   used by bridge/play and bridge/app
 add_library(rover_bridge_record
   src/qos_metadata.cpp
   src/recorder.cpp
+  src/recorder_dds.cpp
+  src/recorder_file.cpp
   src/ros2_profile.cpp
   src/topic_filter.cpp)
 add_library(rover::bridge_record ALIAS rover_bridge_record)
@@ -17,3 +19,9 @@ rover_target_warnings(rover_bridge_record)
 rover_cc_test(NAME bridge_record_unit
   SOURCES test/topic_filter_test.cpp test/qos_metadata_test.cpp test/ros2_profile_test.cpp
   LIBS rover::bridge_record)
+
+# The recorder on an in-process DDS pair (a fresh domain per run).
+rover_cc_test(NAME bridge_recorder_test
+  SOURCES test/recorder_test.cpp
+  LIBS rover::bridge_record rover::dds rover::test_support
+  LABELS dds)
