@@ -70,6 +70,40 @@ bool PodWheelSpeeds(const hw::WheelEncoderSample& wheels, double wheel_radius_m,
   return true;
 }
 
+// An end pod's tilt measurement: a unit "up" u_B of the body seen in P at joint angles
+// (alpha, beta), h = R_BP^T u_B = Rx(beta)^T Ry(alpha)^T u_B, and its Jacobian J in
+// (alpha, beta). The initial solve and both tilt updates share it.
+struct TiltMeasurement {
+  Eigen::Vector3d h;
+  Eigen::Matrix<double, 3, 2> J;
+};
+inline TiltMeasurement MeasureTilt(double alpha, double beta, const Eigen::Vector3d& u_B) {
+  TiltMeasurement m;
+  m.h = Rx(beta).transpose() * Ry(alpha).transpose() * u_B;
+  m.J.col(0) = Rx(beta).transpose() * DRy(alpha).transpose() * u_B;
+  m.J.col(1) = DRx(beta).transpose() * Ry(alpha).transpose() * u_B;
+  return m;
+}
+
+// A measured unit vector u_P against the tilt measurement m, in the tangent plane of h:
+// the innovation and its Jacobian in the pod filter's state [alpha, beta, rates]. The
+// radial part of the difference of two unit vectors is second order (1 - cos) and
+// would fail a linear gate.
+struct TangentInnovation {
+  Eigen::Vector2d nu;
+  Eigen::Matrix<double, 2, 4> H;
+};
+inline TangentInnovation InTangentPlane(const TiltMeasurement& m, const Eigen::Vector3d& u_P) {
+  Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
+  H.leftCols<2>() = m.J;
+  const Eigen::Vector3d e1 = m.h.unitOrthogonal();
+  const Eigen::Vector3d e2 = m.h.cross(e1);
+  Eigen::Matrix<double, 2, 3> E;
+  E.row(0) = e1.transpose();
+  E.row(1) = e2.transpose();
+  return {E * u_P, E * H};
+}
+
 // R_HB of the level heading frame H, from the unit "up" seen in B (the body's tilt).
 inline Eigen::Matrix3d LevelHeadingRotation(const Eigen::Vector3d& up_B) {
   const double pitch = std::atan2(-up_B.x(), std::hypot(up_B.y(), up_B.z()));
@@ -208,12 +242,9 @@ void Estimator::InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector
   // Solve R_BP(alpha, beta)^T u_B = u_P by Gauss-Newton from zero.
   Eigen::Vector2d ab = Eigen::Vector2d::Zero();
   for (int it = 0; it < 10; ++it) {
-    const Eigen::Vector3d h = Rx(ab(1)).transpose() * Ry(ab(0)).transpose() * u_B;
-    Eigen::Matrix<double, 3, 2> J;
-    J.col(0) = Rx(ab(1)).transpose() * DRy(ab(0)).transpose() * u_B;
-    J.col(1) = DRx(ab(1)).transpose() * Ry(ab(0)).transpose() * u_B;
-    const Eigen::Matrix2d A = J.transpose() * J + 1e-9 * Eigen::Matrix2d::Identity();
-    ab += A.inverse() * (J.transpose() * (u_P - h));
+    const TiltMeasurement m = MeasureTilt(ab(0), ab(1), u_B);
+    const Eigen::Matrix2d A = m.J.transpose() * m.J + 1e-9 * Eigen::Matrix2d::Identity();
+    ab += A.inverse() * (m.J.transpose() * (u_P - m.h));
   }
   if (!ab.allFinite()) return;
   f.x(0) = Wrap(ab(0));
@@ -344,12 +375,6 @@ inline bool Estimator::CorrectTiltMotion(int j, PodFilter& f, const hw::ImuSampl
                                          const Eigen::Matrix3d& R_BP, bool prev_gyro_ok, double dt,
                                          double dt_noise) {
   const double g = options_.geometry.gravity_mps2;
-  const double a = f.x(0);
-  const double b = f.x(1);
-  const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * u_B_raw_;
-  Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
-  H.col(0) = Rx(b).transpose() * DRy(a).transpose() * u_B_raw_;
-  H.col(1) = DRx(b).transpose() * Ry(a).transpose() * u_B_raw_;
   const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
   // p_C - p_O = R_WB p_OJ + R_WP p_JC, so in P the relative acceleration is
   // w_dot x p_JC + w x (w x p_JC) (w: the pod's own gyro) plus the body's rotation
@@ -368,37 +393,17 @@ inline bool Estimator::CorrectTiltMotion(int j, PodFilter& f, const hw::ImuSampl
   const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
   const double sigma2 =
       2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad + rel * rel;
-  const Eigen::Vector3d e1 = h.unitOrthogonal();
-  const Eigen::Vector3d e2 = h.cross(e1);
-  Eigen::Matrix<double, 2, 3> E;
-  E.row(0) = e1.transpose();
-  E.row(1) = e2.transpose();
-  const Eigen::Vector2d nu = E * f_P.normalized();
-  const Eigen::Matrix<double, 2, 4> H2 = E * H;
-  return Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+  const TangentInnovation t = InTangentPlane(MeasureTilt(f.x(0), f.x(1), u_B_raw_), f_P.normalized());
+  return Correct<2>(f, t.nu, t.H, sigma2 * Eigen::Matrix2d::Identity());
 }
 
 // Gravity-only model: the same gravity seen by both IMUs.
 inline bool Estimator::CorrectTiltGravity(PodFilter& f, const Eigen::Vector3d& u_P, double dt_noise) {
   const double g = options_.geometry.gravity_mps2;
-  const double a = f.x(0);
-  const double b = f.x(1);
-  const Eigen::Vector3d h = Rx(b).transpose() * Ry(a).transpose() * g_B_;
-  Eigen::Matrix<double, 3, 4> H = Eigen::Matrix<double, 3, 4>::Zero();
-  H.col(0) = Rx(b).transpose() * DRy(a).transpose() * g_B_;
-  H.col(1) = DRx(b).transpose() * Ry(a).transpose() * g_B_;
   const double sa = options_.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) / g;
   const double sigma2 = 1.5 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad;
-  // Innovation in the tangent plane of h: the radial part of the difference of two
-  // unit vectors is second order (1 - cos) and would fail a linear gate.
-  const Eigen::Vector3d e1 = h.unitOrthogonal();
-  const Eigen::Vector3d e2 = h.cross(e1);
-  Eigen::Matrix<double, 2, 3> E;
-  E.row(0) = e1.transpose();
-  E.row(1) = e2.transpose();
-  const Eigen::Vector2d nu = E * u_P;
-  const Eigen::Matrix<double, 2, 4> H2 = E * H;
-  return Correct<2>(f, nu, H2, sigma2 * Eigen::Matrix2d::Identity());
+  const TangentInnovation t = InTangentPlane(MeasureTilt(f.x(0), f.x(1), g_B_), u_P);
+  return Correct<2>(f, t.nu, t.H, sigma2 * Eigen::Matrix2d::Identity());
 }
 
 inline bool Estimator::CorrectJoints(PodFilter& f, const hw::JointEncoderSample& enc) {
