@@ -20,11 +20,20 @@ rover_cc_benchmark(NAME estimator_bench
   LIBS rover::estimator rover::sim)
 
 # Closed loop with the kineto-static model and the vehicle's own control step
-# (rover::vehicle_core's VehicleCycle, config/vehicle.toml): only this test links them
+# (rover::vehicle_core's VehicleCycle, config/vehicle.toml): only this harness links them
 # (the estimator library stays independent of both).
+if(ROVERLINK_BUILD_TESTS)
+  add_library(rover_estimator_closed_loop STATIC test/support/closed_loop_harness.cpp)
+  add_library(rover::estimator_closed_loop ALIAS rover_estimator_closed_loop)
+  target_include_directories(rover_estimator_closed_loop PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/test/support")
+  target_link_libraries(rover_estimator_closed_loop
+    PUBLIC rover::estimator rover::vehicle_core
+    PRIVATE rover::sim rover::model rover::control)
+  rover_target_warnings(rover_estimator_closed_loop)
+endif()
 rover_cc_test(NAME estimator_closed_loop_test
   SOURCES test/estimator_closed_loop_test.cpp
-  LIBS rover::estimator rover::sim rover::model rover::control rover::vehicle_core)
+  LIBS rover::estimator_closed_loop)
 if(TARGET estimator_closed_loop_test)
   target_compile_definitions(estimator_closed_loop_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
