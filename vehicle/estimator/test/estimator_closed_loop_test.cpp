@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <cstdint>
 #include <cstdlib>
 #include <string>
 
@@ -208,61 +207,11 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
 // RMS per pod, alpha/beta RMS, recovery, no-slip share, degraded share, calibration),
 // every model input valid and every simulator step ok. One test per course so that
 // ctest runs them in parallel.
-CourseSummary MeasureCourse(const char* course, double duration_s, LoopRun base = {}) {
-  const CourseSummary s = closed_loop::MeasureCourse(VehicleSettings(), course, duration_s, base);
+CourseSummary MeasureCourse(const char* course, double duration_s) {
+  const CourseSummary s = closed_loop::MeasureCourse(VehicleSettings(), course, duration_s);
   EXPECT_EQ(s.invalid_inputs, 0) << course;
   EXPECT_EQ(s.failed_steps, 0) << course;
   return s;
-}
-
-// Debugging aid: XP trace of one run (not part of the suite).
-TEST(estimator_ClosedLoopMeasure, DISABLED_Trace) {
-  LoopRun run;
-  run.course = std::getenv("TRACE_COURSE") ? std::getenv("TRACE_COURSE") : "step40";
-  run.seed =
-      std::getenv("TRACE_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("TRACE_SEED"))) : 1u;
-  if (const char* e = std::getenv("TRACE_INERTIAL")) run.inertial = std::atoi(e) != 0;
-  if (const char* e = std::getenv("TRACE_REST")) run.rest_s = std::atof(e);
-  run.x_end_m = 5.5;
-  run.duration_s = 30.0;
-  run.trace_t0_s = std::getenv("TRACE_T0") ? std::atof(std::getenv("TRACE_T0")) : 0.0;
-  run.trace_t1_s = std::getenv("TRACE_T1") ? std::atof(std::getenv("TRACE_T1")) : 30.0;
-  const LoopResult r = DriveClosedLoop(run);
-  std::printf("%s\n", closed_loop::Measurements(run, r).c_str());
-}
-
-// Debugging aid (not part of the suite): step40 (SWEEP_COURSE, SWEEP_SEED) from rest
-// with the start delayed by 0 .. SWEEP_N x 10 ms, the worst in-contact gamma error of each.
-TEST(estimator_ClosedLoopMeasure, DISABLED_StartSweep) {
-  const int n = std::getenv("SWEEP_N") ? std::atoi(std::getenv("SWEEP_N")) : 50;
-  const char* course = std::getenv("SWEEP_COURSE") ? std::getenv("SWEEP_COURSE") : "step40";
-  const std::uint32_t seed =
-      std::getenv("SWEEP_SEED") ? static_cast<std::uint32_t>(std::atoi(std::getenv("SWEEP_SEED"))) : 3u;
-  for (int i = 0; i <= n; ++i) {
-    const LoopRun run = StartPhaseRun(course, seed, i);
-    const LoopResult r = DriveClosedLoop(run);
-    std::printf("rest %.2f s: worst gamma error %.2f deg at t=%.3f s (c/f/r %.2f %.2f %.2f) | %s\n",
-                run.rest_s, r.max_gamma_deg, r.max_gamma_time_s, r.max_gamma_pod_deg[0],
-                r.max_gamma_pod_deg[1], r.max_gamma_pod_deg[2], closed_loop::Measurements(run, r).c_str());
-  }
-}
-
-// Measurement aid (not part of the suite): the six courses with the degraded-on-uncertain
-// mode as given in the environment (UNCERT_ENTER_DEG, UNCERT_EXIT_DEG, UNCERT_SCALE; unset:
-// the vehicle's configuration), UNCERT_COURSES a comma-separated subset.
-TEST(estimator_ClosedLoopMeasure, DISABLED_DegradedSweep) {
-  LoopRun base;
-  if (const char* e = std::getenv("UNCERT_ENTER_DEG")) base.uncertain_enter_deg = std::atof(e);
-  if (const char* e = std::getenv("UNCERT_EXIT_DEG")) base.uncertain_exit_deg = std::atof(e);
-  if (const char* e = std::getenv("UNCERT_SCALE")) base.uncertain_scale = std::atof(e);
-  const std::string courses =
-      std::getenv("UNCERT_COURSES") ? std::getenv("UNCERT_COURSES") : "step40,stairs,ramp15,flat,side,rough";
-  for (const char* c : {"step40", "stairs", "ramp15", "flat", "side", "rough"}) {
-    if (courses.find(c) == std::string::npos) continue;
-    const bool long_course =
-        std::string(c) == "step40" || std::string(c) == "stairs" || std::string(c) == "ramp15";
-    MeasureCourse(c, long_course ? 30.0 : 10.0, base);
-  }
 }
 
 // What every course asserts: the wheel acceleration limit holds on every command

@@ -5,8 +5,8 @@
 // configuration, the wheel shaping) with the vehicle's settings computes the wheel
 // rates, so an estimate error shows up in the wheel rates, the plant slips or deforms,
 // and that motion feeds back into the estimator. Starts from rest, joint encoders
-// disabled, sensor noise on; scored against the simulator's truth. The harness of
-// estimator_closed_loop_test.
+// disabled, sensor noise on; scored against the simulator's truth. The one harness of
+// estimator_closed_loop_test and the estimator_sweep tool.
 #include <array>
 #include <cstdint>
 #include <limits>
