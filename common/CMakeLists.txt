@@ -32,6 +32,14 @@ add_library(rover_cli_config INTERFACE)
 add_library(rover::cli_config ALIAS rover_cli_config)
 target_link_libraries(rover_cli_config INTERFACE rover::common CLI11::CLI11)
 
+# rover::status_testing: the GoogleTest assertion for a failed Status (tests only).
+if(ROVERLINK_BUILD_TESTS)
+  add_library(rover_status_testing INTERFACE)
+  add_library(rover::status_testing ALIAS rover_status_testing)
+  target_include_directories(rover_status_testing INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/testing")
+  target_link_libraries(rover_status_testing INTERFACE rover::common GTest::gtest)
+endif()
+
 # In roverlink's package (cmake/RoverInstall.cmake): what drivers link, with rover::dds.
 rover_install_targets(rover_units rover_common rover_toml_config rover_cli_config)
 rover_install_headers(include)

@@ -32,12 +32,29 @@ TEST(Topics, RosNamingAndUniqueNames) {
   EXPECT_EQ(topics::RosName(topics::kCmdVel.name), "/cmd_vel");
 }
 
-TEST(Topics, QosMatchesTheDesign) {
-  EXPECT_EQ(topics::kState.qos.reliability, topics::Reliability::kBestEffort);
-  EXPECT_EQ(topics::kEstop.qos.durability, topics::Durability::kTransientLocal);
-  EXPECT_EQ(topics::kDescription.qos.durability, topics::Durability::kTransientLocal);
-  EXPECT_EQ(topics::kCmdVel.qos.history_depth, 10);
-  EXPECT_GT(topics::kRoverCmd.qos.deadline_s, 0.0);
+// The rules every row of the table follows, whatever its values: a violation is a QoS
+// combination that DDS accepts but that does not do what the row's comment promises.
+TEST(Topics, EveryRowFollowsTheQosRules) {
+  for (const auto& t : topics::kTopics) {
+    // A late joiner gets the latched sample only by repair, which needs reliability.
+    if (t.qos.durability != topics::Durability::kVolatile) {
+      EXPECT_EQ(t.qos.reliability, topics::Reliability::kReliable) << t.name;
+    }
+    // Heartbeats exist only on reliable writers.
+    if (t.qos.heartbeat_period_s > 0.0) {
+      EXPECT_EQ(t.qos.reliability, topics::Reliability::kReliable) << t.name;
+    }
+    EXPECT_GE(t.qos.deadline_s, 0.0) << t.name;
+    // Rows that share a topic name (one name, two ROS 2 types) must match the same
+    // readers, so their QoS is the same.
+    for (const auto& other : topics::kTopics) {
+      if (&other == &t || other.name != t.name) continue;
+      EXPECT_EQ(other.qos.reliability, t.qos.reliability) << t.name;
+      EXPECT_EQ(other.qos.durability, t.qos.durability) << t.name;
+      EXPECT_EQ(other.qos.history_depth, t.qos.history_depth) << t.name;
+      EXPECT_EQ(other.qos.deadline_s, t.qos.deadline_s) << t.name;
+    }
+  }
 }
 
 TEST(DomainId, FlagBeatsEnvironmentAndBadValuesAreErrors) {

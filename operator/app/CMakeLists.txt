@@ -43,7 +43,7 @@ rover_cc_test(NAME operator_core_test
   SOURCES test/config_test.cpp test/commands_test.cpp test/link_health_test.cpp
           test/render_schedule_test.cpp test/convert_test.cpp
           test/estop_output_test.cpp
-  LIBS rover::operator_convert rover::common)
+  LIBS rover::operator_convert rover::common rover::status_testing)
 if(TARGET operator_core_test)  # absent with ROVERLINK_BUILD_TESTS=OFF
   target_compile_definitions(operator_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -88,8 +88,11 @@ class ClosedLoopOverDds : public ::testing::Test {
                   vehicle_missed, replay_missed, text.c_str());
       return;
     }
+    // The replay prints two decimals (0.01 apart by rounding alone), and the offline run
+    // reproduces the vehicle's gate and estimator but not its loop's timing around them:
+    // 0.03 deg allows both and stays far below an estimator change worth catching.
     for (std::size_t j = 0; j < 3; ++j)
-      EXPECT_NEAR(replayed[j], recorded[j], 0.015) << "pod " << j << "\n" << text;
+      EXPECT_NEAR(replayed[j], recorded[j], 0.03) << "pod " << j << "\n" << text;
   }
   fs::path out_;
 };

@@ -149,9 +149,15 @@ Status ValidateOperatorConfig(const OperatorConfig& c) {
   if (c.dashboard.output_dir.empty()) {
     return Invalid("dashboard.output_dir must not be empty");
   }
-  if (c.keyboard.linear_speed_mps > c.keyboard.max_linear_speed_mps ||
-      c.keyboard.angular_speed_radps > c.keyboard.max_angular_speed_radps) {
-    return Invalid("keyboard: the initial speeds must not exceed the max speeds");
+  if (c.keyboard.linear_speed_mps > c.keyboard.max_linear_speed_mps) {
+    return Invalid(
+        fmt::format("keyboard.linear_speed_mps ({}) must not exceed keyboard.max_linear_speed_mps ({})",
+                    c.keyboard.linear_speed_mps, c.keyboard.max_linear_speed_mps));
+  }
+  if (c.keyboard.angular_speed_radps > c.keyboard.max_angular_speed_radps) {
+    return Invalid(
+        fmt::format("keyboard.angular_speed_radps ({}) must not exceed keyboard.max_angular_speed_radps ({})",
+                    c.keyboard.angular_speed_radps, c.keyboard.max_angular_speed_radps));
   }
   const int buttons[] = {c.joystick.deadman_button, c.joystick.estop_button, c.joystick.clear_estop_button};
   if (buttons[0] == buttons[1] || buttons[0] == buttons[2] || (buttons[1] >= 0 && buttons[1] == buttons[2])) {

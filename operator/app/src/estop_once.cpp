@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cmath>
 
 #include "rover/common/clock.hpp"
@@ -42,11 +43,10 @@ int RunEstopOnce(const OperatorConfig& config, const Options& options, bool enga
     ROVER_LOG_ERROR("DDS refused the e-stop sample");
     return 1;
   }
-  const auto ack_s = static_cast<int32_t>(std::ceil(config.estop.ack_timeout_s));
-  if (writer->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(ack_s, 0)) !=
-      ReturnCode_t::RETCODE_OK) {
+  const auto ack_ms = static_cast<int64_t>(std::ceil(config.estop.ack_timeout_s * 1000.0));
+  if (!writer->WaitForAcknowledgments(std::chrono::milliseconds(ack_ms))) {
     ROVER_LOG_ERROR("e-stop {} for '{}' sent but not acknowledged within {} s", engage ? "engage" : "clear",
-                    config.vehicle_id, ack_s);
+                    config.vehicle_id, config.estop.ack_timeout_s);
     return 1;
   }
   ROVER_LOG_INFO("e-stop {} for '{}' acknowledged (seq {})", engage ? "ENGAGE" : "clear", config.vehicle_id,

@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include <chrono>
+
 #include "command_sources.hpp"
 #include "dashboard_output.hpp"
 #include "rover/common/clock.hpp"
@@ -66,8 +68,14 @@ class StopOnExit {
     msg::BodyTwistCommand cmd;
     ToIdl(commands_.Next(rover::input::Command{}, rover::SystemClock::Instance().WallNs()),
           config_.vehicle_id, config_.operator_id, &cmd);
-    writer_->Write(cmd);
-    writer_->native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+    if (!writer_->Write(cmd)) {
+      ROVER_LOG_ERROR("DDS refused the final stop command to '{}': the vehicle stops at its command timeout",
+                      config_.vehicle_id);
+      return;
+    }
+    if (!writer_->WaitForAcknowledgments(std::chrono::milliseconds(500))) {
+      ROVER_LOG_WARN("final stop command to '{}' not acknowledged within 0.5 s", config_.vehicle_id);
+    }
     ROVER_LOG_INFO("stop sent to '{}' (seq {}); {} command(s) sent, {} missed deadline(s)",
                    config_.vehicle_id, cmd.seq(), commands_.sent(), deadline_.missed());
   }

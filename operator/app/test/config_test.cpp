@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "rover/testing/status.hpp"
+
 namespace rover::op {
 namespace {
 
@@ -18,6 +20,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 
 // The message of a failed load or validation, "" when it succeeded.
 std::string Error(const Status& status) { return status.ok() ? "" : status.message(); }
+using rover::testing::FailsWith;
 
 TEST(OperatorConfig, CommittedFileLoadsAndEqualsTheDefaults) {
   OperatorConfig config;
@@ -62,6 +65,7 @@ struct BadCase {
   const char* name;
   const char* text;
   const char* expected;  // substring of the error
+  StatusCode code = StatusCode::kInvalidArgument;
 };
 
 // Test names and failure messages show the case name, not the struct's bytes.
@@ -74,11 +78,9 @@ TEST_P(OperatorConfigErrors, NameTheProblemAndLeaveTheConfigUnchanged) {
   const auto path = WriteTemp(c.name, c.text);
   OperatorConfig config;
   config.vehicle_id = "before";
-  std::string error;
-  error = Error(LoadOperatorConfigFile(path, &config));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find(c.expected), std::string::npos) << "error was: " << error;
-  EXPECT_NE(error.find(path), std::string::npos) << "the error names the file: " << error;
+  const Status status = LoadOperatorConfigFile(path, &config);
+  EXPECT_TRUE(FailsWith(status, c.code, c.expected));
+  EXPECT_TRUE(FailsWith(status, c.code, path)) << "the error names the file";
   EXPECT_EQ(config.vehicle_id, "before");
 }
 
@@ -92,34 +94,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"int_type", "[dashboard]\njpeg_quality = 80.5\n", "expected an integer"},
         BadCase{"section_not_table", "link = 3\n", "link: expected a table"},
         BadCase{"axis_not_table", "[joystick]\nvx = 1\n", "joystick.vx: expected a table"},
-        BadCase{"syntax", "vehicle_id = \n", ":1:"},
+        BadCase{"syntax", "vehicle_id = \n", ":1:", StatusCode::kParseError},
         BadCase{"nan", "[link]\nlost_timeout_s = nan\n", "link.lost_timeout_s: must be in"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(OperatorConfig, MissingFileIsAnError) {
   OperatorConfig config;
-  std::string error;
-  error = Error(LoadOperatorConfigFile("/nonexistent/operator.toml", &config));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("/nonexistent/operator.toml"), std::string::npos) << error;
+  EXPECT_TRUE(FailsWith(LoadOperatorConfigFile("/nonexistent/operator.toml", &config), StatusCode::kNotFound,
+                        "/nonexistent/operator.toml"));
 }
 
 TEST(OperatorConfig, ValidationRejectsInconsistentValues) {
-  std::string error;
   OperatorConfig c;
   c.vehicle_id.clear();
-  error = Error(ValidateOperatorConfig(c));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("vehicle_id"), std::string::npos);
+  EXPECT_TRUE(FailsWith(ValidateOperatorConfig(c), StatusCode::kInvalidArgument, "vehicle_id"));
   c = OperatorConfig{};
   c.keyboard.linear_speed_mps = 3.0;  // above max_linear_speed_mps = 2
-  error = Error(ValidateOperatorConfig(c));
-  EXPECT_FALSE(error.empty());
+  EXPECT_TRUE(FailsWith(ValidateOperatorConfig(c), StatusCode::kInvalidArgument, "linear_speed_mps"));
   c = OperatorConfig{};
   c.joystick.estop_button = c.joystick.deadman_button;
-  error = Error(ValidateOperatorConfig(c));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("buttons must differ"), std::string::npos);
+  EXPECT_TRUE(FailsWith(ValidateOperatorConfig(c), StatusCode::kInvalidArgument, "buttons must differ"));
 }
 
 }  // namespace

@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <fstream>
 #include "rover/common/units.hpp"
+#include "rover/testing/status.hpp"
 
 namespace rover::vehicle {
 namespace {
 
 // The message of a failed load or validation, "" when it succeeded.
 std::string Error(const Status& status) { return status.ok() ? "" : status.message(); }
+
+using rover::testing::FailsWith;
 
 std::string Write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
@@ -20,7 +23,6 @@ std::string Write(const std::string& name, const std::string& text) {
 
 TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   VehicleConfig config;
-  std::string error;
   ASSERT_EQ(Error(LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &config)),
             "");
   const VehicleConfig defaults;
@@ -42,7 +44,6 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
 
 TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
   VehicleConfig config;
-  std::string error;
   const auto good = Write("vehicle_wheels.toml",
                           "[command]\nwheel_accel_limit_radps2 = 20\ninverse_b_damping = 0.05\n"
                           "estimate_uncertain_enter_deg = 12\nestimate_uncertain_exit_deg = 6\n"
@@ -53,14 +54,12 @@ TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {
   EXPECT_NEAR(config.estimate_uncertain_enter_rad, rover::DegToRad(12.0), 1e-15);
   EXPECT_EQ(config.control.uncertain_limit_scale, 0.5);
   const auto bad = Write("vehicle_wheels_bad.toml", "[command]\ninverse_b_damping = 2\n");
-  error = Error(LoadVehicleConfigFile(bad, &config));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("command.inverse_b_damping"), std::string::npos) << error;
+  EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(bad, &config), StatusCode::kInvalidArgument,
+                        "command.inverse_b_damping"));
 }
 
 TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
   VehicleConfig config;
-  std::string error;
   const auto good = Write("vehicle_good.toml",
                           "vehicle_id = 'r7'\n[loop]\nrate_hz = 50\nstate_rate_hz = 25\nspin_us = 150\n"
                           "warm_caches = false\ncpu = 1\n"
@@ -78,45 +77,45 @@ TEST(VehicleConfig, ValuesOverrideDefaultsAndBadValuesNameTheKey) {
 
   VehicleConfig unchanged;
   const auto bad = Write("vehicle_bad.toml", "[loop]\nrate_hz = 0\n");
-  error = Error(LoadVehicleConfigFile(bad, &unchanged));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("loop.rate_hz: must be in [1, 2000], got 0"), std::string::npos) << error;
+  EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(bad, &unchanged), StatusCode::kInvalidArgument,
+                        "loop.rate_hz: must be in [1, 2000], got 0"));
   EXPECT_EQ(unchanged.loop_rate_hz, 100.0);  // nothing applied on error
 
   const auto cpu = Write("vehicle_cpu.toml", "[loop]\ncpu = -2\n");
-  error = Error(LoadVehicleConfigFile(cpu, &unchanged));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("loop.cpu"), std::string::npos) << error;
+  EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(cpu, &unchanged), StatusCode::kInvalidArgument, "loop.cpu"));
 
   const auto typo = Write("vehicle_typo.toml", "[comand]\ncmd_timeout_s = 1\n");
-  error = Error(LoadVehicleConfigFile(typo, &unchanged));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("unknown key 'comand'"), std::string::npos) << error;
+  EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(typo, &unchanged), StatusCode::kInvalidArgument,
+                        "unknown key 'comand'"));
 
   const auto geometry = Write("vehicle_geom.toml", "[geometry]\nwheel_radius_m = -1\n");
-  error = Error(LoadVehicleConfigFile(geometry, &unchanged));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("wheel_radius_m"), std::string::npos) << error;
+  EXPECT_TRUE(
+      FailsWith(LoadVehicleConfigFile(geometry, &unchanged), StatusCode::kInvalidArgument, "wheel_radius_m"));
 }
 
 TEST(VehicleConfig, ValidationCatchesInconsistentSettings) {
   VehicleConfig config;
-  std::string error;
   // A plant is any name (the registry resolves it at start-up), but never a path.
   config.plant = "hardware";
   EXPECT_TRUE(ValidateVehicleConfig(config).ok());
   config.plant = "../lib/evil";
-  error = Error(ValidateVehicleConfig(config));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("plant"), std::string::npos);
+  EXPECT_TRUE(FailsWith(ValidateVehicleConfig(config), StatusCode::kInvalidArgument, "plant"));
   config = VehicleConfig{};
   config.state_rate_hz = 500;
-  error = Error(ValidateVehicleConfig(config));
-  EXPECT_FALSE(error.empty());
+  EXPECT_TRUE(FailsWith(ValidateVehicleConfig(config), StatusCode::kInvalidArgument, "state_rate_hz"));
   config = VehicleConfig{};
   config.control.cmd_timeout_s = 0.015;  // less than two periods at 100 Hz
-  error = Error(ValidateVehicleConfig(config));
-  EXPECT_FALSE(error.empty());
+  EXPECT_TRUE(FailsWith(ValidateVehicleConfig(config), StatusCode::kInvalidArgument, "cmd_timeout_s"));
+}
+
+TEST(VehicleConfig, AMissingOrUnparsableFileIsNotFoundOrAParseErrorAndChangesNothing) {
+  VehicleConfig config;
+  EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(::testing::TempDir() + "no_such_vehicle.toml", &config),
+                        StatusCode::kNotFound, "no_such_vehicle.toml"));
+  const auto broken = Write("vehicle_broken.toml", "[loop\nrate_hz = 50\n");
+  EXPECT_TRUE(
+      FailsWith(LoadVehicleConfigFile(broken, &config), StatusCode::kParseError, "vehicle_broken.toml"));
+  EXPECT_EQ(config.loop_rate_hz, VehicleConfig{}.loop_rate_hz);
 }
 
 }  // namespace
