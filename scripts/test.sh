@@ -2,12 +2,11 @@
 # Builds roverlink and runs every test. This is the README's test command and what CI
 # runs (.ci/run). Three stages, each failing the run (docs/BUILD.md):
 #   1. static checks: every C++ file as .clang-format says (scripts/check-format.sh),
-#      no function outside the tests over 100 lines (scripts/check-function-size.py),
-#      and, after the build has its compile database, clang-tidy's committed checks
+#      no function outside the tests over 100 lines (scripts/check-function-size.py);
+#   2. the normal build (RelWithDebInfo, benchmarks built), then the whole suite (unit,
+#      multi-process, interop) and, beside it, clang-tidy's committed checks
 #      (.clang-tidy) on the C++ files changed in the last TIDY_COMMITS commits
 #      (default 10; scripts/tidy.sh --all checks the whole tree);
-#   2. the normal build (RelWithDebInfo, benchmarks built) and the whole suite
-#      (unit, multi-process, interop);
 #   3. the sanitizer stage (SANITIZER_PASS=1, which .ci/run sets): an ASan + UBSan build
 #      in build-asan (build type Sanitize, no benchmarks) and the unit and multi-process
 #      tests under it (labels interop and slow excluded, the closed-loop estimator
@@ -31,14 +30,29 @@ echo "test: format and function-size checks done in $(( $(date +%s) - stage_star
 stage_start=$(date +%s)
 bash scripts/build.sh
 BUILD_DIR=${BUILD_DIR:-build}
-tidy_start=$(date +%s)
-BUILD_DIR="$BUILD_DIR" bash scripts/tidy.sh --commits "${TIDY_COMMITS:-10}"
-echo "test: clang-tidy done in $(( $(date +%s) - tidy_start )) s"
-echo "test: running ctest in $BUILD_DIR"
+# clang-tidy needs the build's compile database and nothing the tests use: it runs
+# beside them, one job at the lowest priority, on the CPU time the multi-process
+# tests leave idle (they wait on their real-time loops), and never ahead of a test.
+tidy_log="$BUILD_DIR/tidy-stage.log"
+(
+  tidy_start=$(date +%s)
+  BUILD_DIR="$BUILD_DIR" JOBS=1 nice -n 19 bash scripts/tidy.sh --commits "${TIDY_COMMITS:-10}"
+  echo "test: clang-tidy done in $(( $(date +%s) - tidy_start )) s (beside the tests)"
+) >"$tidy_log" 2>&1 &
+tidy_pid=$!
+echo "test: running ctest in $BUILD_DIR (clang-tidy beside it: $tidy_log)"
 # Two jobs on two cores; multi-process tests take a RESOURCE_LOCK so they do not
 # starve each other's real-time loops.
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 --timeout 600 ${CTEST_ARGS:-}
-echo "test: build and tests done in $(( $(date +%s) - stage_start )) s"
+ctest_status=0
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 --timeout 600 ${CTEST_ARGS:-} || ctest_status=$?
+tidy_status=0
+wait "$tidy_pid" || tidy_status=$?
+cat "$tidy_log"
+if [[ $ctest_status != 0 || $tidy_status != 0 ]]; then
+  echo "test: stage 2 FAILED (ctest exit $ctest_status, clang-tidy exit $tidy_status)" >&2
+  exit 1
+fi
+echo "test: build, clang-tidy and tests done in $(( $(date +%s) - stage_start )) s"
 
 if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   stage_start=$(date +%s)

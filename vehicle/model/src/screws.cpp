@@ -61,7 +61,9 @@ PodFrames ComputePodFrames(const Geometry& geometry, const Configuration& config
     const EndPodAngles& q = config.end_pod(pod);
     const Eigen::Matrix3d R_BP = PodRotation(q);
     f.p_OJ_B = g.p_OJ_B;
-    f.x_link_B = RotY(q.alpha_rad).col(0);  // L: the link between the two joints
+    // L, the link between the two joints, is turned by the pitch joint only; Rx(beta)
+    // keeps x, so R_BP's first column is exactly Ry(alpha)'s (no second sin/cos).
+    f.x_link_B = R_BP.col(0);
     f.p_OC_B = g.p_OJ_B + R_BP * g.p_JC_P;
     f.X_BK = RigidTransform(R_BP * RotY(q.gamma_rad), f.p_OC_B);
   }

@@ -94,7 +94,10 @@ class [[nodiscard]] Result {
 }
 
 namespace detail {
-[[noreturn]] inline void CheckFailed(const char* file, int line, const char* condition, const char* message) {
+// Cold and out of line: a check on a hot path (the model's pod accessors) costs one
+// predicted branch, not the inlined report.
+[[noreturn, gnu::cold, gnu::noinline]] inline void CheckFailed(const char* file, int line,
+                                                               const char* condition, const char* message) {
   std::fprintf(stderr, "%s:%d: precondition failed: %s%s%s\n", file, line, condition,
                message[0] != '\0' ? ": " : "", message);
   std::abort();
@@ -106,9 +109,11 @@ namespace detail {
 /// A precondition of the calling code (a programming error if false): aborts with the
 /// location, the condition and the message, in every build type. Not for user input:
 /// that gets a Status.
-#define ROVER_CHECK(condition, message)                                                      \
-  do {                                                                                       \
-    if (!(condition)) ::rover::detail::CheckFailed(__FILE__, __LINE__, #condition, message); \
+#define ROVER_CHECK(condition, message)                                      \
+  do {                                                                       \
+    if (__builtin_expect(!(condition), 0)) {                                 \
+      ::rover::detail::CheckFailed(__FILE__, __LINE__, #condition, message); \
+    }                                                                        \
   } while (false)
 
 /// Returns the Status of `expr` from the calling function when it is not ok.

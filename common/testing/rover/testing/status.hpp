@@ -17,7 +17,8 @@ namespace rover::testing {
                                                           std::string_view what) {
   if (status.ok()) return ::testing::AssertionFailure() << "succeeded, expected " << StatusCodeName(code);
   if (status.code() != code) {
-    return ::testing::AssertionFailure() << "expected " << StatusCodeName(code) << ", got " << status.ToString();
+    return ::testing::AssertionFailure()
+           << "expected " << StatusCodeName(code) << ", got " << status.ToString();
   }
   if (status.message().find(what) == std::string::npos) {
     return ::testing::AssertionFailure() << "'" << status.message() << "' does not name '" << what << "'";
