@@ -63,9 +63,7 @@ void PrintCalibration(const char* course, const Calibration& c) {
   }
 }
 
-}  // namespace
-
-LoopResult DriveClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun& run) {
+sim::SimOptions SimOptionsFor(const LoopRun& run) {
   sim::SimOptions so;
   so.course = sim::BuiltinCourse(run.course).value();
   so.seed = run.seed;
@@ -78,8 +76,10 @@ LoopResult DriveClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun
     so.imu.gyro_bias_walk_radps_rts = 0.0;
     so.imu.accel_bias_walk_mps2_rts = 0.0;
   }
-  sim::Simulator sim(so);
-  const model::Geometry& g = sim.Options().geometry;
+  return so;
+}
+
+EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const model::Geometry& g) {
   EstimatorOptions eo;
   eo.geometry = g;
   eo.use_joint_encoders = false;
@@ -92,239 +92,307 @@ LoopResult DriveClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun
     eo.gyro_noise_density_radps_rthz = 3.0e-4;
     eo.accel_noise_density_mps2_rthz = 1.5e-3;
   }
-  Estimator est(eo);
-  control::WheelShaper shaper{control::WheelShaperOptions{}};
-  model::ModelOptions model_options;
-  if (run.shaped) model_options.b_damping = kVehicleBDamping;
-  const double x0 = sim.Truth().course_x_m;
+  return eo;
+}
 
-  // The vehicle's control step with its settings; the simulator geometry is the same
-  // (config/vehicle.toml [geometry] are the model's defaults).
+// The vehicle's control step with its settings; the simulator geometry is the same
+// (config/vehicle.toml [geometry] are the model's defaults).
+vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, const LoopRun& run,
+                                        const model::Geometry& g) {
   vehicle::VehicleConfig vc = settings;
   vc.geometry = g;
   if (!std::isnan(run.uncertain_enter_deg)) vc.estimate_uncertain_enter_rad = run.uncertain_enter_deg * kDeg;
   if (!std::isnan(run.uncertain_exit_deg)) vc.estimate_uncertain_exit_rad = run.uncertain_exit_deg * kDeg;
   if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
-  ManualClock clock;
-  vehicle::VehicleCycle cycle(
-      vc, clock, std::make_unique<HarnessSource>(&est, run.model_on_truth ? &sim.Truth() : nullptr));
-  const double period_s = run.vehicle_cycle ? 1.0 / vc.loop_rate_hz : kDt;
-  // The simulator steps at the sensor rate (config sim.rate_hz, 200 Hz): two frames per
-  // 100 Hz vehicle cycle, as SimPlant splits the vehicle's period.
-  const int substeps =
-      run.vehicle_cycle ? std::max(1, static_cast<int>(std::lround(vc.sim.rate_hz / vc.loop_rate_hz))) : 1;
-  std::vector<hw::SensorFrame> frames(1);
-  std::uint64_t seq = 0;
-  bool last_uncertain = false;
+  return vc;
+}
 
-  LoopResult r;
-  r.control_period_s = period_s;
-  double se_a = 0.0;
-  double se_b = 0.0;
-  double se_g = 0.0;
-  int n_ab = 0;
-  std::array<double, 3> jump_time{-1.0, -1.0, -1.0};
-  std::array<double, 3> se_pod{};
-  std::array<bool, 3> recovering{false, false, false};
-  model::WheelRates last_rates = model::WheelRates::Zero();
-  if (run.vehicle_cycle) {
-    frames[0] = sim.LatestSensors();
-    cycle.Observe(frames);
-  } else {
-    est.Update(sim.LatestSensors());
+using PodAngles = std::array<double, 3>;  ///< [central, front, rear] contact angles [rad]
+
+// One closed-loop run: the simulator, the estimator and the control step, stepped
+// together at the sensor rate, and the scores the run accumulates.
+class ClosedLoop {
+ public:
+  ClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun& run)
+      : run_(run),
+        sim_(SimOptionsFor(run)),
+        g_(sim_.Options().geometry),
+        est_(EstimatorOptionsFor(run, g_)),
+        x0_(sim_.Truth().course_x_m),
+        vc_(VehicleConfigFor(settings, run, g_)),
+        cycle_(vc_, clock_,
+               std::make_unique<HarnessSource>(&est_, run.model_on_truth ? &sim_.Truth() : nullptr)),
+        period_s_(run.vehicle_cycle ? 1.0 / vc_.loop_rate_hz : kDt),
+        // The simulator steps at the sensor rate (config sim.rate_hz, 200 Hz): two frames
+        // per 100 Hz vehicle cycle, as SimPlant splits the vehicle's period.
+        substeps_(run.vehicle_cycle
+                      ? std::max(1, static_cast<int>(std::lround(vc_.sim.rate_hz / vc_.loop_rate_hz)))
+                      : 1) {
+    if (run.shaped) model_options_.b_damping = kVehicleBDamping;
+    r_.control_period_s = period_s_;
   }
-  double v_cmd = 0.0;
-  double w_cmd = 0.0;
-  model::WheelRates rates = model::WheelRates::Zero();
-  bool degraded_uncertain = false;
-  // The previous sample's wheel centres and rear alpha, for the printed time series.
-  std::array<Eigen::Vector3d, 3> trace_p_prev{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                              Eigen::Vector3d::Zero()};
-  double trace_a2_prev = 0.0;
-  for (int k = 0; k < 100000; ++k) {
-    const sim::GroundTruth& t0 = sim.Truth();
-    if (t0.time_s >= run.duration_s - 1e-9 || t0.course_x_m >= run.x_end_m) break;
-    std::array<double, 3> last_gamma{t0.config.gamma0_rad, t0.config.front.gamma_rad,
-                                     t0.config.rear.gamma_rad};
-    if (run.vehicle_cycle) {
-      if (k % substeps == 0) {
-        // One vehicle cycle: a fresh operator command, the controller, the inverse model
-        // on the estimate, the gates and the wheel shaping.
-        control::BodyTwistCommand c;
-        c.vehicle_id = vc.vehicle_id;
-        c.operator_id = "closed-loop-harness";
-        c.seq = ++seq;
-        c.stamp_ns = clock.WallNs();
-        const bool resting = t0.time_s < run.rest_s;
-        c.twist[model::kVx] = resting ? 0.0 : run.vx_mps;
-        c.twist[model::kWz] = resting ? 0.0 : run.wz_radps;
-        c.enable = true;
-        cycle.controller().OnCommand(c);
-        clock.AdvanceS(period_s);
-        const vehicle::CycleOutput& co = cycle.Compute(period_s, hw::Health::Ok());
-        if (co.inverse.invalid_input) ++r.invalid_inputs;
-        if (co.inverse.singular) ++r.singular_steps;
-        rates = co.wheels_enabled ? co.wheel_command_radps : model::WheelRates::Zero();
-        v_cmd = co.control.limited[model::kVx];
-        degraded_uncertain = co.control.mode == control::Mode::kDegraded && co.estimate_uncertain;
-        if (co.estimate_uncertain != last_uncertain) ++r.uncertain_transitions;
-        last_uncertain = co.estimate_uncertain;
+
+  LoopResult Run() {
+    Observe();
+    for (int k = 0; k < 100000; ++k) {
+      const sim::GroundTruth& t0 = sim_.Truth();
+      if (t0.time_s >= run_.duration_s - 1e-9 || t0.course_x_m >= run_.x_end_m) break;
+      const PodAngles last_gamma{t0.config.gamma0_rad, t0.config.front.gamma_rad, t0.config.rear.gamma_rad};
+      if (run_.vehicle_cycle) {
+        if (k % substeps_ == 0) VehicleCommand(t0);
+      } else {
+        HarnessCommand(t0);
       }
+      if (degraded_uncertain_) ++r_.degraded_uncertain_samples;
+      if (sim_.Step(rates_, period_s_ / substeps_) != sim::StepStatus::kOk) ++r_.failed_steps;
+      const bool sample_missed = ScoreNoSlip();
+      r_.commanded_m += v_cmd_ * (period_s_ / substeps_);
+      const sim::GroundTruth& t = sim_.Truth();
+      r_.travelled_m += t.v_WO_B.x() * (period_s_ / substeps_);
+      Observe();
+      const EstimatorOutput& out = est_.Output();
+      ++r_.estimator_samples;
+      for (std::size_t j = 0; j < 3; ++j) r_.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
+      const PodAngles g_true{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+      const PodAngles g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
+      ScoreRecoveries(t, g_true, g_est, last_gamma);
+      if (t.time_s >= run_.trace_t0_s && t.time_s <= run_.trace_t1_s) PrintTrace(t, out, g_true, g_est);
+      trace_p_prev_ = t.p_WC;
+      trace_a2_prev_ = t.config.rear.alpha_rad;
+      ScoreAngles(t, out, g_true, g_est, sample_missed);
+    }
+    return Finish();
+  }
+
+ private:
+  // The newest sensor frame to the vehicle's cycle (which updates the estimator) or,
+  // without the cycle, to the estimator directly.
+  void Observe() {
+    if (run_.vehicle_cycle) {
+      frames_[0] = sim_.LatestSensors();
+      cycle_.Observe(frames_);
     } else {
-      // Accel-limited ramp of both components, like the vehicle's controller.
-      const double dv = kAccelMps2 * kDt;
-      v_cmd = std::clamp(run.vx_mps, v_cmd - dv, v_cmd + dv);
-      w_cmd = std::clamp(run.wz_radps, w_cmd - dv, w_cmd + dv);
-      const EstimatorOutput& prev = est.Output();
-      rates = model::WheelRates::Zero();
-      if (prev.initialized) {
-        const model::Configuration& used = run.model_on_truth ? t0.config : prev.configuration;
-        const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd), Eigen::Vector3d(v_cmd, 0.0, 0.0));
-        const model::Twist V = run.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
-        const model::InverseResult inv =
-            model::InverseVelocity(g, used, V, g.wheel_rate_limit_radps, model_options);
-        if (inv.invalid_input) ++r.invalid_inputs;
-        if (inv.singular) ++r.singular_steps;
-        rates = run.shaped ? model::WheelRates(
-                                 shaper.Step(inv.wheel_rates_radps, inv.singular, inv.b_min_abs, true, kDt))
-                           : inv.wheel_rates_radps;
-      }
+      est_.Update(sim_.LatestSensors());
     }
-    if (degraded_uncertain) ++r.degraded_uncertain_samples;
-    if (sim.Step(rates, period_s / substeps) != sim::StepStatus::kOk) ++r.failed_steps;
-    bool sample_missed = false;
-    {
-      // The rates that would have rolled without slip for the motion that happened:
-      // the command plus each pod's longitudinal slip speed over the wheel radius.
-      const sim::GroundTruth& ts = sim.Truth();
-      const int wheel_pod[6] = {1, 1, 0, 0, 2, 2};
-      bool ok = true;
-      double max_ns = 0.0;
-      double max_cmd = 0.0;
-      for (int i = 0; i < 6; ++i) {
-        const double ns =
-            rates(i) + ts.slip[static_cast<std::size_t>(wheel_pod[i])].longitudinal_mps / g.wheel_radius_m;
-        if (std::abs(rates(i) - ns) > std::max(0.05, 0.05 * std::abs(ns))) ok = false;
-        max_ns = std::max(max_ns, std::abs(ns));
-        max_cmd = std::max(max_cmd, std::abs(rates(i)));
-        r.max_rate_step_radps = std::max(r.max_rate_step_radps, std::abs(rates(i) - last_rates(i)));
-      }
-      last_rates = rates;
-      ++r.cycles;
-      if (ok) ++r.cycles_rates_no_slip;
-      sample_missed = !ok;
-      r.max_rate_ratio = std::max(r.max_rate_ratio, max_cmd / std::max(0.1, 2.0 * max_ns));
+  }
+
+  // One vehicle cycle: a fresh operator command, the controller, the inverse model on
+  // the estimate, the gates and the wheel shaping.
+  void VehicleCommand(const sim::GroundTruth& t0) {
+    control::BodyTwistCommand c;
+    c.vehicle_id = vc_.vehicle_id;
+    c.operator_id = "closed-loop-harness";
+    c.seq = ++seq_;
+    c.stamp_ns = clock_.WallNs();
+    const bool resting = t0.time_s < run_.rest_s;
+    c.twist[model::kVx] = resting ? 0.0 : run_.vx_mps;
+    c.twist[model::kWz] = resting ? 0.0 : run_.wz_radps;
+    c.enable = true;
+    cycle_.controller().OnCommand(c);
+    clock_.AdvanceS(period_s_);
+    const vehicle::CycleOutput& co = cycle_.Compute(period_s_, hw::Health::Ok());
+    if (co.inverse.invalid_input) ++r_.invalid_inputs;
+    if (co.inverse.singular) ++r_.singular_steps;
+    rates_ = co.wheels_enabled ? co.wheel_command_radps : model::WheelRates::Zero();
+    v_cmd_ = co.control.limited[model::kVx];
+    degraded_uncertain_ = co.control.mode == control::Mode::kDegraded && co.estimate_uncertain;
+    if (co.estimate_uncertain != last_uncertain_) ++r_.uncertain_transitions;
+    last_uncertain_ = co.estimate_uncertain;
+  }
+
+  // The control law reimplemented at the sensor rate: an accel-limited ramp of both
+  // components, like the vehicle's controller, then the inverse model (and shaping).
+  void HarnessCommand(const sim::GroundTruth& t0) {
+    const double dv = kAccelMps2 * kDt;
+    v_cmd_ = std::clamp(run_.vx_mps, v_cmd_ - dv, v_cmd_ + dv);
+    w_cmd_ = std::clamp(run_.wz_radps, w_cmd_ - dv, w_cmd_ + dv);
+    const EstimatorOutput& prev = est_.Output();
+    rates_ = model::WheelRates::Zero();
+    if (!prev.initialized) return;
+    const model::Configuration& used = run_.model_on_truth ? t0.config : prev.configuration;
+    const model::Twist V_cmd(Eigen::Vector3d(0.0, 0.0, w_cmd_), Eigen::Vector3d(v_cmd_, 0.0, 0.0));
+    const model::Twist V = run_.along_ground ? model::AlongCentralGround(used, V_cmd) : V_cmd;
+    const model::InverseResult inv =
+        model::InverseVelocity(g_, used, V, g_.wheel_rate_limit_radps, model_options_);
+    if (inv.invalid_input) ++r_.invalid_inputs;
+    if (inv.singular) ++r_.singular_steps;
+    rates_ =
+        run_.shaped
+            ? model::WheelRates(shaper_.Step(inv.wheel_rates_radps, inv.singular, inv.b_min_abs, true, kDt))
+            : inv.wheel_rates_radps;
+  }
+
+  // The rates that would have rolled without slip for the motion that happened: the
+  // command plus each pod's longitudinal slip speed over the wheel radius. True when
+  // this step's command missed them.
+  bool ScoreNoSlip() {
+    const sim::GroundTruth& ts = sim_.Truth();
+    const int wheel_pod[6] = {1, 1, 0, 0, 2, 2};
+    bool ok = true;
+    double max_ns = 0.0;
+    double max_cmd = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const double ns =
+          rates_(i) + ts.slip[static_cast<std::size_t>(wheel_pod[i])].longitudinal_mps / g_.wheel_radius_m;
+      if (std::abs(rates_(i) - ns) > std::max(0.05, 0.05 * std::abs(ns))) ok = false;
+      max_ns = std::max(max_ns, std::abs(ns));
+      max_cmd = std::max(max_cmd, std::abs(rates_(i)));
+      r_.max_rate_step_radps = std::max(r_.max_rate_step_radps, std::abs(rates_(i) - last_rates_(i)));
     }
-    r.commanded_m += v_cmd * (period_s / substeps);
-    const sim::GroundTruth& t = sim.Truth();
-    r.travelled_m += t.v_WO_B.x() * (period_s / substeps);
-    if (run.vehicle_cycle) {
-      frames[0] = sim.LatestSensors();
-      cycle.Observe(frames);
-    } else {
-      est.Update(sim.LatestSensors());
-    }
-    const EstimatorOutput& out = est.Output();
-    ++r.estimator_samples;
-    for (std::size_t j = 0; j < 3; ++j) r.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
-    const std::array<double, 3> g_true{t.config.gamma0_rad, t.config.front.gamma_rad,
-                                       t.config.rear.gamma_rad};
-    const std::array<double, 3> g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
+    last_rates_ = rates_;
+    ++r_.cycles;
+    if (ok) ++r_.cycles_rates_no_slip;
+    r_.max_rate_ratio = std::max(r_.max_rate_ratio, max_cmd / std::max(0.1, 2.0 * max_ns));
+    return !ok;
+  }
+
+  // A contact-angle jump of more than 20 deg is a new contact (a riser); recovered
+  // once the estimate is within 10 deg again.
+  void ScoreRecoveries(const sim::GroundTruth& t, const PodAngles& g_true, const PodAngles& g_est,
+                       const PodAngles& last_gamma) {
     for (std::size_t j = 0; j < 3; ++j) {
       if (std::abs(g_true[j] - last_gamma[j]) > 20.0 * kDeg) {
-        if (recovering[j]) ++r.unrecovered_contacts;  // a new jump before recovery
-        jump_time[j] = t.time_s;
-        recovering[j] = true;
-        ++r.riser_contacts;
+        if (recovering_[j]) ++r_.unrecovered_contacts;  // a new jump before recovery
+        jump_time_[j] = t.time_s;
+        recovering_[j] = true;
+        ++r_.riser_contacts;
       }
-      if (recovering[j] && std::abs(Wrap(g_est[j] - g_true[j])) < 10.0 * kDeg) {
-        recovering[j] = false;
-        r.worst_recovery_s = std::max(r.worst_recovery_s, t.time_s - jump_time[j]);
+      if (recovering_[j] && std::abs(Wrap(g_est[j] - g_true[j])) < 10.0 * kDeg) {
+        recovering_[j] = false;
+        r_.worst_recovery_s = std::max(r_.worst_recovery_s, t.time_s - jump_time_[j]);
       }
     }
-    if (t.time_s >= run.trace_t0_s && t.time_s <= run.trace_t1_s) {
-      std::printf(
-          "   C dir true %6.1f %6.1f %6.1f | rear alpha rate est %6.3f true %6.3f | contact %d%d%d\n",
-          std::atan2((t.p_WC[0] - trace_p_prev[0]).z(), (t.p_WC[0] - trace_p_prev[0]).head<2>().norm()) /
-              kDeg,
-          std::atan2((t.p_WC[1] - trace_p_prev[1]).z(), (t.p_WC[1] - trace_p_prev[1]).head<2>().norm()) /
-              kDeg,
-          std::atan2((t.p_WC[2] - trace_p_prev[2]).z(), (t.p_WC[2] - trace_p_prev[2]).head<2>().norm()) /
-              kDeg,
-          out.rear.alpha_rate_radps, (t.config.rear.alpha_rad - trace_a2_prev) / kDt, t.in_contact[0],
-          t.in_contact[1], t.in_contact[2]);
-    }
-    trace_p_prev = t.p_WC;
-    trace_a2_prev = t.config.rear.alpha_rad;
-    if (t.time_s >= run.trace_t0_s && t.time_s <= run.trace_t1_s) {
-      const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
-      std::printf(
-          "t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f "
-          "%.3f est %.3f %.3f in %.3f %.3f | slip true %.3f %.3f %.3f est %.3f %.3f %.3f %d%d%d | cmd %.2f "
-          "%.2f %.2f\n",
-          t.time_s, t.course_x_m, g_true[0] / kDeg, g_true[1] / kDeg, g_true[2] / kDeg, g_est[0] / kDeg,
-          g_est[1] / kDeg, g_est[2] / kDeg, out.front.alpha_rad / kDeg, t.config.front.alpha_rad / kDeg,
-          v_H.x(), v_H.z(), out.v_O_H_mps[0], out.v_O_H_mps[1], out.v_inertial_H_mps[0],
-          out.v_inertial_H_mps[1], t.slip[0].longitudinal_mps, t.slip[1].longitudinal_mps,
-          t.slip[2].longitudinal_mps, out.slip_mps[0], out.slip_mps[1], out.slip_mps[2], out.slipping[0],
-          out.slipping[1], out.slipping[2], rates(2), rates(0), rates(4));
-    }
+  }
+
+  // The printed time series between run.trace_t0_s and trace_t1_s.
+  void PrintTrace(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
+                  const PodAngles& g_est) const {
+    const auto dir_deg = [&](std::size_t j) {
+      const Eigen::Vector3d d = t.p_WC[j] - trace_p_prev_[j];
+      return std::atan2(d.z(), d.head<2>().norm()) / kDeg;
+    };
+    std::printf("   C dir true %6.1f %6.1f %6.1f | rear alpha rate est %6.3f true %6.3f | contact %d%d%d\n",
+                dir_deg(0), dir_deg(1), dir_deg(2), out.rear.alpha_rate_radps,
+                (t.config.rear.alpha_rad - trace_a2_prev_) / kDt, t.in_contact[0], t.in_contact[1],
+                t.in_contact[2]);
+    const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
+    std::printf(
+        "t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f "
+        "%.3f est %.3f %.3f in %.3f %.3f | slip true %.3f %.3f %.3f est %.3f %.3f %.3f %d%d%d | cmd %.2f "
+        "%.2f %.2f\n",
+        t.time_s, t.course_x_m, g_true[0] / kDeg, g_true[1] / kDeg, g_true[2] / kDeg, g_est[0] / kDeg,
+        g_est[1] / kDeg, g_est[2] / kDeg, out.front.alpha_rad / kDeg, t.config.front.alpha_rad / kDeg,
+        v_H.x(), v_H.z(), out.v_O_H_mps[0], out.v_O_H_mps[1], out.v_inertial_H_mps[0],
+        out.v_inertial_H_mps[1], t.slip[0].longitudinal_mps, t.slip[1].longitudinal_mps,
+        t.slip[2].longitudinal_mps, out.slip_mps[0], out.slip_mps[1], out.slip_mps[2], out.slipping[0],
+        out.slipping[1], out.slipping[2], rates_(2), rates_(0), rates_(4));
+  }
+
+  // The joint-angle errors, the in-contact gamma errors (not within 0.1 s of a new
+  // contact) and the sigma calibration of this sample.
+  void ScoreAngles(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
+                   const PodAngles& g_est, bool sample_missed) {
     for (int j = 1; j <= 2; ++j) {
-      se_a += std::pow((out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg, 2);
-      se_b += std::pow((out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg, 2);
-      ++n_ab;
+      se_a_ += std::pow((out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg, 2);
+      se_b_ += std::pow((out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg, 2);
+      ++n_ab_;
     }
     double worst_err_deg = 0.0;
     bool scored = false;
     for (std::size_t j = 0; j < 3; ++j) {
       if (!t.in_contact[j]) continue;
-      if (jump_time[j] >= 0.0 && t.time_s - jump_time[j] < 0.1) {
-        ++r.gamma_excluded;
+      if (jump_time_[j] >= 0.0 && t.time_s - jump_time_[j] < 0.1) {
+        ++r_.gamma_excluded;
         continue;
       }
       const double e = Wrap(g_est[j] - g_true[j]) / kDeg;
-      se_g += e * e;
-      se_pod[j] += e * e;
-      ++r.gamma_pod_samples[j];
-      r.max_gamma_pod_deg[j] = std::max(r.max_gamma_pod_deg[j], std::abs(e));
-      if (std::abs(e) > r.max_gamma_deg) {
-        r.max_gamma_deg = std::abs(e);
-        r.max_gamma_time_s = t.time_s;
+      se_g_ += e * e;
+      se_pod_[j] += e * e;
+      ++r_.gamma_pod_samples[j];
+      r_.max_gamma_pod_deg[j] = std::max(r_.max_gamma_pod_deg[j], std::abs(e));
+      if (std::abs(e) > r_.max_gamma_deg) {
+        r_.max_gamma_deg = std::abs(e);
+        r_.max_gamma_time_s = t.time_s;
       }
-      ++r.gamma_samples;
+      ++r_.gamma_samples;
       worst_err_deg = std::max(worst_err_deg, std::abs(e));
       scored = true;
     }
-    {
-      Calibration& c = r.calibration;
-      const double sigma_deg =
-          std::max({out.gamma_sigma_rad[0], out.gamma_sigma_rad[1], out.gamma_sigma_rad[2]}) / kDeg;
-      const bool large = scored && worst_err_deg > kLargeErrorDeg;
-      const bool moving = t.v_WO_B.norm() > 0.05;
-      if (scored) ++(large ? c.large : c.small);
-      if (scored && !large && moving) ++c.moving;
-      if (sample_missed) ++c.missed;
-      if (large && worst_err_deg <= 2.0 * sigma_deg) ++c.large_within_2sigma;
-      for (std::size_t i = 0; i < kSigmaThresholdsDeg.size(); ++i) {
-        if (sigma_deg <= kSigmaThresholdsDeg[i]) continue;
-        if (scored) ++(large ? c.large_above[i] : c.small_above[i]);
-        if (scored && !large && moving) ++c.moving_above[i];
-        if (sample_missed) ++c.missed_above[i];
-      }
+    Calibrate(t, out, scored, worst_err_deg, sample_missed);
+  }
+
+  void Calibrate(const sim::GroundTruth& t, const EstimatorOutput& out, bool scored, double worst_err_deg,
+                 bool sample_missed) {
+    Calibration& c = r_.calibration;
+    const double sigma_deg =
+        std::max({out.gamma_sigma_rad[0], out.gamma_sigma_rad[1], out.gamma_sigma_rad[2]}) / kDeg;
+    const bool large = scored && worst_err_deg > kLargeErrorDeg;
+    const bool moving = t.v_WO_B.norm() > 0.05;
+    if (scored) ++(large ? c.large : c.small);
+    if (scored && !large && moving) ++c.moving;
+    if (sample_missed) ++c.missed;
+    if (large && worst_err_deg <= 2.0 * sigma_deg) ++c.large_within_2sigma;
+    for (std::size_t i = 0; i < kSigmaThresholdsDeg.size(); ++i) {
+      if (sigma_deg <= kSigmaThresholdsDeg[i]) continue;
+      if (scored) ++(large ? c.large_above[i] : c.small_above[i]);
+      if (scored && !large && moving) ++c.moving_above[i];
+      if (sample_missed) ++c.missed_above[i];
     }
   }
-  r.rms_alpha_deg = std::sqrt(se_a / std::max(1, n_ab));
-  r.rms_beta_deg = std::sqrt(se_b / std::max(1, n_ab));
-  r.rms_gamma_deg = std::sqrt(se_g / std::max(1, r.gamma_samples));
-  for (std::size_t j = 0; j < 3; ++j) {
-    r.rms_gamma_pod_deg[j] = std::sqrt(se_pod[j] / std::max(1, r.gamma_pod_samples[j]));
-    if (recovering[j]) ++r.unrecovered_contacts;
+
+  LoopResult Finish() {
+    r_.rms_alpha_deg = std::sqrt(se_a_ / std::max(1, n_ab_));
+    r_.rms_beta_deg = std::sqrt(se_b_ / std::max(1, n_ab_));
+    r_.rms_gamma_deg = std::sqrt(se_g_ / std::max(1, r_.gamma_samples));
+    for (std::size_t j = 0; j < 3; ++j) {
+      r_.rms_gamma_pod_deg[j] = std::sqrt(se_pod_[j] / std::max(1, r_.gamma_pod_samples[j]));
+      if (recovering_[j]) ++r_.unrecovered_contacts;
+    }
+    r_.final_course_x_m = sim_.Truth().course_x_m - x0_;
+    r_.time_s = sim_.Truth().time_s;
+    r_.reached_end = sim_.Truth().course_x_m >= run_.x_end_m;
+    return r_;
   }
-  r.final_course_x_m = sim.Truth().course_x_m - x0;
-  r.time_s = sim.Truth().time_s;
-  r.reached_end = sim.Truth().course_x_m >= run.x_end_m;
-  return r;
+
+  const LoopRun& run_;
+  sim::Simulator sim_;
+  const model::Geometry& g_;
+  Estimator est_;
+  control::WheelShaper shaper_{control::WheelShaperOptions{}};
+  model::ModelOptions model_options_;
+  const double x0_;
+  const vehicle::VehicleConfig vc_;
+  ManualClock clock_;
+  vehicle::VehicleCycle cycle_;
+  const double period_s_;
+  const int substeps_;
+  std::vector<hw::SensorFrame> frames_ = std::vector<hw::SensorFrame>(1);
+  std::uint64_t seq_ = 0;
+  bool last_uncertain_ = false;
+  LoopResult r_;
+  double se_a_ = 0.0;
+  double se_b_ = 0.0;
+  double se_g_ = 0.0;
+  int n_ab_ = 0;
+  std::array<double, 3> jump_time_{-1.0, -1.0, -1.0};
+  std::array<double, 3> se_pod_{};
+  std::array<bool, 3> recovering_{false, false, false};
+  model::WheelRates last_rates_ = model::WheelRates::Zero();
+  double v_cmd_ = 0.0;
+  double w_cmd_ = 0.0;
+  model::WheelRates rates_ = model::WheelRates::Zero();
+  bool degraded_uncertain_ = false;
+  // The previous sample's wheel centres and rear alpha, for the printed time series.
+  std::array<Eigen::Vector3d, 3> trace_p_prev_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                               Eigen::Vector3d::Zero()};
+  double trace_a2_prev_ = 0.0;
+};
+
+}  // namespace
+
+LoopResult DriveClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun& run) {
+  return ClosedLoop(settings, run).Run();
 }
 
 std::string Describe(const LoopRun& run, const LoopResult& r) {
