@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include <fmt/format.h>
+#include "rover/common/format.hpp"
 
 namespace rover {
 

@@ -1,10 +1,10 @@
 #include "rover/common/toml_config.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "rover/common/format.hpp"
 
 namespace rover::config {
 namespace {

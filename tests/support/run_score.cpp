@@ -1,12 +1,11 @@
 #include "run_score.hpp"
 
-#include <fmt/format.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "rover/common/format.hpp"
 #include "rover/common/units.hpp"
 #include "rover/idl/topics.hpp"
 #include "rover/mcap/reader.hpp"

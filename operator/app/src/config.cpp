@@ -1,7 +1,6 @@
 #include "rover/operator/config.hpp"
 
-#include <fmt/format.h>
-
+#include "rover/common/format.hpp"
 #include "rover/common/toml_config.hpp"
 
 namespace rover::op {

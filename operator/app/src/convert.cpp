@@ -1,9 +1,9 @@
 #include "rover/operator/convert.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include "rover/common/format.hpp"
 
 namespace rover::op {
 namespace {

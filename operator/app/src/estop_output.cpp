@@ -1,9 +1,8 @@
 #include "rover/operator/estop_output.hpp"
 
-#include <fmt/format.h>
-
 #include <utility>
 
+#include "rover/common/format.hpp"
 #include "rover/common/log.hpp"
 #include "rover/operator/convert.hpp"
 

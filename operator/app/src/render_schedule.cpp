@@ -1,9 +1,9 @@
 #include "rover/operator/render_schedule.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <climits>
+
+#include "rover/common/format.hpp"
 
 namespace rover::op {
 namespace {

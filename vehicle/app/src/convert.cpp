@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
-
 #include <string>
+
+#include "rover/common/format.hpp"
 
 namespace rover::vehicle {
 namespace {

@@ -1,9 +1,8 @@
 #include "dds_plant.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 
+#include "rover/common/format.hpp"
 #include "rover/hw/wire.hpp"
 
 namespace rover::vehicle {

@@ -1,7 +1,6 @@
 #include "rover/vehicle/config.hpp"
 
-#include <fmt/format.h>
-
+#include "rover/common/format.hpp"
 #include "rover/common/toml_config.hpp"
 #include "rover/model/config.hpp"
 #include "rover/common/units.hpp"

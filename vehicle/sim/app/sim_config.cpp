@@ -1,9 +1,8 @@
 #include "sim_config.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 
+#include "rover/common/format.hpp"
 #include "rover/common/toml_config.hpp"
 #include "rover/model/config.hpp"
 

@@ -1,10 +1,9 @@
 #include "truth_tap.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <mutex>
 
+#include "rover/common/format.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/units.hpp"
 #include "rover/idl/topics.hpp"

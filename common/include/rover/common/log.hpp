@@ -16,6 +16,8 @@
 #include <string>
 #include <string_view>
 
+#include "rover/common/format.hpp"  // before any log call: fmt's engine from libfmt
+
 namespace rover::log {
 
 enum class Level { kTrace, kDebug, kInfo, kWarn, kError, kOff };
