@@ -9,7 +9,7 @@
 
 #include "rover/common/log.hpp"
 #include "rover/dashboard/dashboard_input.hpp"
-#include "rover/dds/cli.hpp"
+#include "rover/dds/cli_options.hpp"
 #include "rover/operator/config.hpp"
 #include "rover/operator/link_health.hpp"
 #include "rover_msgs.h"

@@ -1,11 +1,10 @@
 #include "command_sources.hpp"
 
-#include <fmt/format.h>
-
 #include <cstdio>
 
-#include "rover/common/cli_config.hpp"
+#include "rover/common/exit_code.hpp"
 #include "rover/common/clock.hpp"
+#include "rover/common/format.hpp"
 #include "rover/common/log.hpp"
 #include "rover/input/joystick.hpp"
 #include "rover/input/keyboard_teleop.hpp"

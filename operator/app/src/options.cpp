@@ -9,6 +9,7 @@
 #include "rover/common/cli_config.hpp"
 #include "rover/common/file.hpp"
 #include "rover/common/log.hpp"
+#include "rover/dds/cli.hpp"
 
 namespace rover::op::app {
 namespace {

@@ -23,31 +23,11 @@
 #include <string_view>
 #include <utility>
 
+#include "rover/common/exit_code.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/status.hpp"
 
 namespace rover::cli {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitRuntime = 1;
-inline constexpr int kExitUsage = 2;
-
-/// The exit code for a failure, the same in every executable (docs/ERRORS.md): 2 for
-/// what the user must change (a bad value, a file that does not exist or does not
-/// parse, credentials missing or invalid), 1 for the machine's failures: kUnavailable
-/// (DDS, a device, a module that does not load), kIoError, and kInternal, which
-/// includes running out of memory. A resource failure may pass on the next try, and
-/// 2 would wrongly tell the user to change the configuration.
-[[nodiscard]] inline int ExitCodeFor(const Status& status) {
-  switch (status.code()) {
-    case StatusCode::kOk: return kExitOk;
-    case StatusCode::kInvalidArgument:
-    case StatusCode::kNotFound:
-    case StatusCode::kParseError:
-    case StatusCode::kPermissionDenied: return kExitUsage;
-    default: return kExitRuntime;
-  }
-}
 
 /// The value of --config on the command line, before the real parse (so that the file
 /// is loaded first and every flag, parsed afterwards into the same variables, overrides

@@ -1,7 +1,8 @@
 #pragma once
 // The DDS command-line options every roverlink process shares, so that
 // `--domain`, `--network`, `--interface`, `--peer`, `--no-shm`, `--dds-profile` and
-// `--security-keystore`/`--security-enclave` mean the same everywhere. Header-only (CLI11).
+// `--security-keystore`/`--security-enclave` mean the same everywhere. Header-only (CLI11);
+// the values they fill and their translation are rover/dds/cli_options.hpp.
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
@@ -11,24 +12,9 @@
 #include <vector>
 
 #include "rover/common/cli_config.hpp"
-#include "rover/dds/participant.hpp"
+#include "rover/dds/cli_options.hpp"
 
 namespace rover::dds {
-
-struct DdsCliOptions {
-  int domain_id = -1;
-  std::string network = "localhost";
-  std::vector<std::string> interfaces;
-  std::vector<std::string> peers;
-  bool no_shm = false;
-  std::string profile_file;
-  std::string profile_name = "roverlink";
-  std::string security_keystore;
-  std::string security_enclave;
-  /// Resolved from the two flags and the ROS 2 environment when the command line
-  /// is parsed (AddDdsOptions' parse-complete check).
-  SecurityOptions security;
-};
 
 inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--domain", o->domain_id, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
@@ -70,29 +56,6 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
     }
     if (!status.ok()) throw CLI::ValidationError("security", status.message());
   });
-}
-
-inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std::string& name) {
-  ParticipantOptions p;
-  p.domain_id = o.domain_id;
-  p.name = name;
-  p.shared_memory = !o.no_shm;
-  p.security = o.security;
-  if (!p.security.enabled() && !o.security_keystore.empty()) {
-    // Filled in without a parse (e.g. from a config file): still secured, and
-    // Participant::Create checks the enclave, so a mistake fails closed.
-    p.security = {o.security_keystore, o.security_enclave};
-  }
-  if (!o.profile_file.empty()) {
-    p.mode = NetworkMode::kProfile;
-    p.profile_file = o.profile_file;
-    p.profile_name = o.profile_name;
-  } else if (o.network == "udp") {
-    p.mode = NetworkMode::kNetwork;
-    p.interfaces = o.interfaces;
-    p.peers = o.peers;
-  }
-  return p;
 }
 
 /// The value of --config before the real parse (rover/common/cli_config.hpp).
