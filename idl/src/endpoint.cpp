@@ -14,6 +14,16 @@ Result<std::unique_ptr<WriterEndpoint>> WriterEndpoint::Create(Participant& part
   return Result<std::unique_ptr<WriterEndpoint>>(std::move(self));
 }
 
+Result<std::unique_ptr<WriterEndpoint>> WriterEndpoint::Create(Participant& participant, fdds::Topic* topic,
+                                                               const topics::QosSpec& qos) {
+  return Create(participant, topic, WriterQos(qos));
+}
+
+fdds::DataReader* CreateDataReader(Participant& participant, fdds::Topic* topic, const topics::QosSpec& qos,
+                                   fdds::DataReaderListener* listener) {
+  return participant.subscriber()->create_datareader(topic, ReaderQos(qos), listener);
+}
+
 WriterEndpoint::~WriterEndpoint() {
   if (writer_ == nullptr) return;
   writer_->set_listener(nullptr);

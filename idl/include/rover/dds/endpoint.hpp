@@ -58,6 +58,12 @@ class WriterEndpoint {
   [[nodiscard]] static Result<std::unique_ptr<WriterEndpoint>> Create(
       Participant& participant, eprosima::fastdds::dds::Topic* topic,
       const eprosima::fastdds::dds::DataWriterQos& qos);
+  /// The same with the QoS of a row of the topic table (WriterQos(qos)), made here
+  /// rather than in the caller: Fast DDS's QoS classes are all inline, and every source
+  /// that builds one compiles them.
+  [[nodiscard]] static Result<std::unique_ptr<WriterEndpoint>> Create(Participant& participant,
+                                                                      eprosima::fastdds::dds::Topic* topic,
+                                                                      const topics::QosSpec& qos);
   /// Detaches the listener before the writer goes, so no match callback runs into it.
   ~WriterEndpoint();
   WriterEndpoint(const WriterEndpoint&) = delete;
@@ -97,6 +103,13 @@ class WriterEndpoint {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
+/// A DataReader on `topic` with the QoS of a row of the topic table (ReaderQos(qos)) and
+/// `listener`, or nullptr when Fast DDS refuses it. Out of line for the reason given at
+/// WriterEndpoint::Create.
+[[nodiscard]] eprosima::fastdds::dds::DataReader* CreateDataReader(
+    Participant& participant, eprosima::fastdds::dds::Topic* topic, const topics::QosSpec& qos,
+    eprosima::fastdds::dds::DataReaderListener* listener);
+
 template <class PubSubT>
 class Writer {
  public:
@@ -106,7 +119,9 @@ class Writer {
   /// topic when Fast DDS refuses it.
   [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(Participant& participant,
                                                               const topics::TopicSpec& spec) {
-    return Create(participant, spec, WriterQos(spec.qos));
+    ROVER_ASSIGN_OR_RETURN(auto* topic, TopicOf(participant, spec));
+    ROVER_ASSIGN_OR_RETURN(auto endpoint, WriterEndpoint::Create(participant, topic, spec.qos));
+    return Result<std::unique_ptr<Writer>>(std::unique_ptr<Writer>(new Writer(std::move(endpoint))));
   }
 
   /// The spec's topic and type with QoS of the caller's own (a test that needs a
@@ -114,9 +129,7 @@ class Writer {
   [[nodiscard]] static Result<std::unique_ptr<Writer>> Create(
       Participant& participant, const topics::TopicSpec& spec,
       const eprosima::fastdds::dds::DataWriterQos& qos) {
-    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
-    if (topic == nullptr)
-      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
+    ROVER_ASSIGN_OR_RETURN(auto* topic, TopicOf(participant, spec));
     ROVER_ASSIGN_OR_RETURN(auto endpoint, WriterEndpoint::Create(participant, topic, qos));
     return Result<std::unique_ptr<Writer>>(std::unique_ptr<Writer>(new Writer(std::move(endpoint))));
   }
@@ -141,6 +154,14 @@ class Writer {
  private:
   explicit Writer(std::unique_ptr<WriterEndpoint> endpoint) : endpoint_(std::move(endpoint)) {}
 
+  static Result<eprosima::fastdds::dds::Topic*> TopicOf(Participant& participant,
+                                                        const topics::TopicSpec& spec) {
+    auto* topic = participant.GetTopic(std::string(spec.name), new PubSubT());
+    if (topic == nullptr)
+      return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
+    return topic;
+  }
+
   std::unique_ptr<WriterEndpoint> endpoint_;
 };
 
@@ -159,7 +180,7 @@ class Reader {
       return Status(StatusCode::kInternal, "cannot create topic " + std::string(spec.name));
     std::unique_ptr<Reader> self(new Reader(participant, std::move(on_sample)));
     self->topic_name_ = std::string(spec.name);
-    self->reader_ = participant.subscriber()->create_datareader(topic, ReaderQos(spec.qos), &self->listener_);
+    self->reader_ = CreateDataReader(participant, topic, spec.qos, &self->listener_);
     if (self->reader_ == nullptr) {
       return Status(StatusCode::kInternal, "cannot create a reader on " + std::string(spec.name));
     }
