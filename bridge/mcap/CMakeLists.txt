@@ -30,17 +30,12 @@ rover_cc_test(NAME mcap_test
   LIBS rover::mcap)
 
 # The fuzz entry point, also run by g++ builds as a bounded seeded-mutation pass.
-# Instrumented, it keeps one core busy for minutes: it takes the stack tests' lock so
-# that it never runs beside a multi-process test's real-time loops.
-set(fuzz_lock)
-if(NOT ROVERLINK_SANITIZE STREQUAL "")
-  set(fuzz_lock RESOURCE_LOCK rover_stack)
-endif()
+# Instrumented, it keeps one core busy for minutes, at the lowest priority (the test
+# lowers its own), so it runs beside the multi-process tests without taking their lock.
 rover_cc_test(NAME mcap_fuzz_smoke
   TIMEOUT 300
   SOURCES test/test_files.cpp test/reader_fuzz.cpp test/fuzz_smoke_test.cpp
-  LIBS rover::mcap
-  ${fuzz_lock})
+  LIBS rover::mcap)
 if(TARGET mcap_fuzz_smoke)
   target_compile_definitions(mcap_fuzz_smoke PRIVATE
     ROVER_MCAP_FEATURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../tests/interop/mcap_features")

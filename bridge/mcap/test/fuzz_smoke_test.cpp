@@ -1,5 +1,6 @@
 // The fuzz entry point run over a bounded number of seeded mutations of valid files, so
 // every build (g++ included) gets a fuzz pass without libFuzzer.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,12 @@ std::vector<std::vector<std::uint8_t>> FeatureFileSeeds() {
 }
 
 TEST(McapFuzzSmoke, TwentyThousandSeededMutationsNeverCrash) {
+  // A CPU-bound batch job that ctest runs beside the multi-process tests: at the lowest
+  // priority it takes only the CPU time their real-time loops leave idle, so that it
+  // never makes a vehicle miss its stop deadline (instrumented, it keeps a core busy
+  // for minutes). Lowering one's own priority needs no privilege; if it fails anyway,
+  // the test still runs, only less politely.
+  (void)setpriority(PRIO_PROCESS, 0, 19);
   std::vector<std::vector<std::uint8_t>> seeds = {
       Seed(Compression::kNone, true), Seed(Compression::kZstd, true), Seed(Compression::kLz4, true),
       Seed(Compression::kZstd, false)};
