@@ -483,5 +483,52 @@ TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
   EXPECT_EQ(info.exit_code, 0) << info.log;
 }
 
+// Each subcommand refuses an option that would do nothing, before anything starts: the
+// live server's options in record without --live, a scene rate without the scene, a
+// wait timeout without a wait, a transport option beside a profile that sets the
+// transports, --interface or --peer without --network udp; info and recover take no
+// DDS option at all.
+TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
+  const std::string good = WriteSmallRecording();
+  const std::string domain = std::to_string(rover::testing::FreshDomainId());
+  struct Case {
+    std::vector<std::string> argv;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"record", "--scene", "--domain", domain}, "--scene requires --live"},
+      {{"record", "--port", "0", "--domain", domain}, "--port requires --live"},
+      {{"record", "--allow-publish", "rt/cmd_vel", "--domain", domain}, "--allow-publish requires --live"},
+      {{"record", "--live", "--scene-rate", "5", "--domain", domain}, "--scene-rate requires --scene"},
+      {{"record", "--peer", "127.0.0.1", "--domain", domain}, "applies only with --network udp"},
+      {{"play", good, "--wait-timeout", "5", "--domain", domain},
+       "--wait-timeout requires --wait-subscribers"},
+      {{"play", good, "--dds-profile-name", "x", "--domain", domain},
+       "--dds-profile-name requires --dds-profile"},
+      {{"play", good, "--dds-profile", good, "--no-shm", "--domain", domain},
+       "--no-shm excludes --dds-profile"},
+      {{"live", "--no-scene", "--scene-rate", "5", "--domain", domain},
+       "--scene-rate: applies only with the scene"},
+      {{"live", "--interface", "127.0.0.1", "--domain", domain},
+       "--interface: applies only with --network udp"},
+      {{"live", "--dds-profile", good, "--network", "udp", "--domain", domain},
+       "--network excludes --dds-profile"},
+      {{"info", good, "--domain", domain}, "--domain"},
+      {{"recover", good, "-o", TempPath("unused.mcap"), "--topic", "rt/rover/state"}, "--topic"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> argv = {ROVER_BRIDGE_EXE};
+    argv.insert(argv.end(), c.argv.begin(), c.argv.end());
+    std::string joined;
+    for (const auto& a : c.argv) joined += a + " ";
+    SCOPED_TRACE(joined);
+    const auto result = RunCommand(argv, 30s);
+    ASSERT_TRUE(result.exit_code.has_value()) << "hung: " << result.log;
+    EXPECT_EQ(*result.exit_code, 2) << result.log;
+    EXPECT_NE(result.log.find(c.says), std::string::npos) << result.log;
+  }
+  EXPECT_FALSE(std::filesystem::exists(TempPath("unused.mcap")));
+}
+
 }  // namespace
 }  // namespace rover::bridge_test

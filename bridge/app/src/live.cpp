@@ -19,49 +19,63 @@
 
 namespace rover::bridge_app {
 
-void AddLiveOptions(CLI::App* app, LiveArgs* a, bool for_record) {
+void AddLiveOptions(CLI::App* app, LiveArgs* a, CLI::Option* live_flag) {
+  const bool for_record = live_flag != nullptr;
   const std::string group = for_record ? "live serving (with --live)" : "server";
-  app->add_option("--address", a->address,
-                  "bind address (default 127.0.0.1; anything else is reachable from the network)")
-      ->group(group);
-  app->add_option("--port", a->port, "TCP port (0 = any free port, printed at start)")
-      ->check(CLI::Range(0, 65535))
-      ->group(group);
-  app->add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve wss:// (with --tls-key)")
-      ->check(CLI::ExistingFile)
-      ->group(group);
-  app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")
-      ->check(CLI::ExistingFile)
-      ->group(group);
-  app->add_option("--max-clients", a->max_clients, "connections beyond this are refused")
-      ->check(CLI::Range(1, 1000))
-      ->group(group);
-  app->add_option("--send-buffer", a->send_buffer_kib,
-                  "[KiB] per-client unsent data limit; messages beyond it are dropped for that client")
-      ->check(CLI::Range(16.0, 1048576.0))
-      ->group(group);
-  app->add_option("--max-client-message", a->max_client_message_kib,
-                  "[KiB] larger client messages are refused with a status")
-      ->check(CLI::Range(1.0, 65536.0))
-      ->group(group);
-  app->add_option("--allow-publish", a->allow_publish,
-                  "let clients publish on TOPIC (rt/cmd_vel, rt/rover/cmd or rt/rover/estop), repeatable; "
-                  "default: clients cannot publish")
-      ->group(group);
+  std::vector<CLI::Option*> options;
+  options.push_back(
+      app->add_option("--address", a->address,
+                      "bind address (default 127.0.0.1; anything else is reachable from the network)"));
+  options.push_back(app->add_option("--port", a->port, "TCP port (0 = any free port, printed at start)")
+                        ->check(CLI::Range(0, 65535)));
+  options.push_back(
+      app->add_option("--tls-cert", a->tls_cert, "PEM certificate chain: serve wss:// (with --tls-key)")
+          ->check(CLI::ExistingFile));
+  options.push_back(
+      app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile));
+  options.push_back(app->add_option("--max-clients", a->max_clients, "connections beyond this are refused")
+                        ->check(CLI::Range(1, 1000)));
+  options.push_back(
+      app->add_option("--send-buffer", a->send_buffer_kib,
+                      "[KiB] per-client unsent data limit; messages beyond it are dropped for that client")
+          ->check(CLI::Range(16.0, 1048576.0)));
+  options.push_back(app->add_option("--max-client-message", a->max_client_message_kib,
+                                    "[KiB] larger client messages are refused with a status")
+                        ->check(CLI::Range(1.0, 65536.0)));
+  options.push_back(
+      app->add_option("--allow-publish", a->allow_publish,
+                      "let clients publish on TOPIC (rt/cmd_vel, rt/rover/cmd or rt/rover/estop), "
+                      "repeatable; default: clients cannot publish"));
+  CLI::Option* scene = nullptr;
   if (for_record) {
     a->scene = false;
-    app->add_flag("--scene", a->scene,
-                  "also publish the 3D scene topics (rt/rover/scene/*) so they are recorded")
-        ->group(group);
+    scene = app->add_flag("--scene", a->scene,
+                          "also publish the 3D scene topics (rt/rover/scene/*) so they are recorded");
   } else {
-    app->add_flag("--scene,!--no-scene", a->scene,
-                  "publish the 3D scene topics rt/rover/scene/* (default on)")
-        ->group(group);
+    scene = app->add_flag("--scene,!--no-scene", a->scene,
+                          "publish the 3D scene topics rt/rover/scene/* (default on)");
   }
-  app->add_option("--scene-rate", a->scene_rate_hz,
-                  "[Hz] SceneUpdate rate (transforms follow every state sample); 0 = every state")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->group(group);
+  options.push_back(scene);
+  CLI::Option* scene_rate =
+      app->add_option("--scene-rate", a->scene_rate_hz,
+                      "[Hz] SceneUpdate rate (transforms follow every state sample); 0 = every state")
+          ->check(CLI::Range(0.0, 1000.0));
+  options.push_back(scene_rate);
+  // An option that would do nothing is a usage error: in record, every server option
+  // without --live, and the scene rate without --scene; in live, the rate with --no-scene.
+  for (CLI::Option* option : options) {
+    option->group(group);
+    if (for_record) option->needs(live_flag);
+  }
+  if (for_record) {
+    scene_rate->needs(scene);
+  } else {
+    app->final_callback([a, scene_rate] {
+      if (!a->scene && scene_rate->count() > 0) {
+        throw CLI::ValidationError("--scene-rate", "applies only with the scene on (not with --no-scene)");
+      }
+    });
+  }
 }
 
 struct LiveSession::Impl {

@@ -32,8 +32,9 @@ struct LiveArgs {
   double status_interval_s = 1.0;
 };
 
-/// The server and scene options; `record` adds them behind --live (scene off by default there).
-void AddLiveOptions(CLI::App* app, LiveArgs* args, bool for_record);
+/// The server and scene options of `live` (live_flag null), or of `record` behind its
+/// --live flag (each needs it; the scene is off by default there).
+void AddLiveOptions(CLI::App* app, LiveArgs* args, CLI::Option* live_flag);
 
 class LiveSession {
  public:

@@ -322,8 +322,9 @@ CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
                    "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
                    "offered_qos_profiles)")
       ->check(CLI::IsMember({"dds", "ros2"}));
-  record->add_flag("--live", a->live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
-  rover::bridge_app::AddLiveOptions(record, &a->live_args, /*for_record=*/true);
+  CLI::Option* live = record->add_flag(
+      "--live", a->live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
+  rover::bridge_app::AddLiveOptions(record, &a->live_args, live);
   return record;
 }
 
@@ -336,11 +337,12 @@ CLI::App* AddPlayCommand(CLI::App& app, PlayArgs* a) {
   play->add_option("--start-offset", a->player.start_offset_s, "[s] skip this much of the start")
       ->check(CLI::NonNegativeNumber);
   play->add_flag("--loop", a->player.loop, "repeat until Ctrl-C");
-  play->add_option("--wait-subscribers", a->player.wait_subscribers,
-                   "wait until every topic has this many subscribers before starting")
-      ->check(CLI::NonNegativeNumber);
+  CLI::Option* wait = play->add_option("--wait-subscribers", a->player.wait_subscribers,
+                                       "wait until every topic has this many subscribers before starting")
+                          ->check(CLI::NonNegativeNumber);
   play->add_option("--wait-timeout", a->player.wait_timeout_s, "[s] for --wait-subscribers")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->needs(wait);
   play->add_flag("--allow-incomplete", a->player.allow_incomplete,
                  "play an unfinished recording (skipping corrupt chunks) instead of refusing");
   return play;
@@ -357,7 +359,7 @@ CLI::App* AddLiveCommand(CLI::App& app, LiveCommandArgs* a) {
   auto* live =
       app.add_subcommand("live", "serve DDS topics live to Foxglove (WebSocket, foxglove.websocket.v1)");
   rover::bridge_app::AddTopicSelection(live, &a->selection, "serve");
-  rover::bridge_app::AddLiveOptions(live, &a->live, /*for_record=*/false);
+  rover::bridge_app::AddLiveOptions(live, &a->live, /*live_flag=*/nullptr);
   live->add_option("--duration", a->duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   live->add_option("--progress-interval", a->progress_s,

@@ -20,21 +20,35 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--domain", o->domain_id, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
       ->check(CLI::Range(0, 232))
       ->group("DDS");
-  app.add_option("--network", o->network,
-                 "localhost: shared memory + UDP on 127.0.0.1 only (default); "
-                 "udp: UDPv4 on --interface addresses with --peer discovery")
-      ->check(CLI::IsMember({"localhost", "udp"}))
-      ->group("DDS");
-  app.add_option("--interface", o->interfaces,
-                 "with --network udp: IPv4 address of an interface to use (repeatable)")
-      ->group("DDS");
-  app.add_option("--peer", o->peers, "with --network udp: IPv4 address of a discovery peer (repeatable)")
-      ->group("DDS");
-  app.add_flag("--no-shm", o->no_shm, "disable the shared-memory transport")->group("DDS");
-  app.add_option("--dds-profile", o->profile_file, "Fast DDS XML profile file (overrides --network)")
-      ->check(CLI::ExistingFile)
-      ->group("DDS");
+  CLI::Option* network = app.add_option("--network", o->network,
+                                        "localhost: shared memory + UDP on 127.0.0.1 only (default); "
+                                        "udp: UDPv4 on --interface addresses with --peer discovery")
+                             ->check(CLI::IsMember({"localhost", "udp"}))
+                             ->group("DDS");
+  CLI::Option* interface =
+      app.add_option("--interface", o->interfaces,
+                     "with --network udp: IPv4 address of an interface to use (repeatable)")
+          ->group("DDS");
+  CLI::Option* peer =
+      app.add_option("--peer", o->peers, "with --network udp: IPv4 address of a discovery peer (repeatable)")
+          ->group("DDS");
+  CLI::Option* no_shm =
+      app.add_flag("--no-shm", o->no_shm, "disable the shared-memory transport")->group("DDS");
+  // A profile sets the transports itself: the options that would choose them instead
+  // would do nothing beside it, so giving both is a usage error, as is a profile name
+  // without a profile.
+  CLI::Option* profile =
+      app.add_option("--dds-profile", o->profile_file,
+                     "Fast DDS XML profile file: its transports replace --network, --interface, --peer, "
+                     "--no-shm")
+          ->check(CLI::ExistingFile)
+          ->excludes(network)
+          ->excludes(interface)
+          ->excludes(peer)
+          ->excludes(no_shm)
+          ->group("DDS");
   app.add_option("--dds-profile-name", o->profile_name, "participant profile name in --dds-profile")
+      ->needs(profile)
       ->group("DDS");
   app.add_option("--security-keystore", o->security_keystore,
                  "DDS Security keystore directory (rover-keystore init); turns security on "
@@ -44,11 +58,16 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
                  "enclave in the keystore whose identity and permissions to use "
                  "(default: $ROS_SECURITY_ENCLAVE_OVERRIDE)")
       ->group("Security");
-  // Security is checked when parsing completes, before any participant exists: a
+  // --interface and --peer are checked when parsing completes (they depend on
+  // --network's value), and so is security, before any participant exists: a
   // missing, unreadable, mis-signed or expired file is then a usage/configuration
   // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
   // (This takes the app's parse-complete callback: a main must not set its own.)
   app.parse_complete_callback([o] {
+    if (o->network != "udp" && (!o->interfaces.empty() || !o->peers.empty())) {
+      throw CLI::ValidationError(!o->interfaces.empty() ? "--interface" : "--peer",
+                                 "applies only with --network udp (the default, localhost, uses 127.0.0.1)");
+    }
     const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
     Status status = ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security);
     if (status.ok() && o->security.enabled()) {
