@@ -14,6 +14,7 @@ add_library(rover_mcap
   src/reader_summary.cpp
   src/reader_verify.cpp
   src/recover.cpp
+  src/rewrite.cpp
   src/wire.cpp
   src/writer.cpp)
 add_library(rover::mcap ALIAS rover_mcap)
@@ -26,7 +27,7 @@ rover_target_warnings(rover_mcap)
 rover_cc_test(NAME mcap_test
   TIMEOUT 300
   SOURCES test/test_files.cpp test/roundtrip_test.cpp test/malformed_test.cpp test/recover_test.cpp
-    test/info_json_test.cpp
+    test/info_json_test.cpp test/rewrite_test.cpp
   LIBS rover::mcap)
 
 # The fuzz entry point, also run by g++ builds as a bounded seeded-mutation pass.

@@ -172,10 +172,31 @@ TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
 }
 
 // --- 2. the independent reader ------------------------------------------------------
-TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
+bool HaveNodeReader() {
+  return fs::exists(fs::path(ROVER_MCAP_NODE_READER_DIR) / "node_modules" / "@mcap" / "core");
+}
+
+// What @mcap/core's indexed reader (tests/interop/mcap_reader/read_mcap.mjs) makes of a
+// file: its JSON, with the process's failure as a test failure.
+void ReadWithNode(const std::string& path, int last, nlohmann::json* json) {
   const fs::path reader_dir = ROVER_MCAP_NODE_READER_DIR;
-  if (!fs::exists(reader_dir / "node_modules" / "@mcap" / "core")) {
-    GTEST_SKIP() << "node_modules missing in " << reader_dir
+  const std::string command = "node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + path +
+                              "' --last " + std::to_string(last) + " 2>&1";
+  std::string out;
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  *json = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(json->is_discarded()) << out;
+}
+
+TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
+  if (!HaveNodeReader()) {
+    GTEST_SKIP() << "node_modules missing in " << ROVER_MCAP_NODE_READER_DIR
                  << ": run `npm ci --prefix tests/interop/mcap_reader`";
   }
   PublisherRun run;
@@ -186,18 +207,8 @@ TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
   RecordingResult rec;
   ASSERT_TRUE(RecordPublisherRun(run, &rec));
 
-  const std::string command =
-      "node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + rec.path + "' --last 60 2>&1";
-  std::string out;
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
-  const auto json = nlohmann::json::parse(out, nullptr, false);
-  ASSERT_FALSE(json.is_discarded()) << out;
+  nlohmann::json json;
+  ASSERT_NO_FATAL_FAILURE(ReadWithNode(rec.path, 60, &json));
   EXPECT_TRUE(json["summaryMatches"].get<bool>());
   EXPECT_EQ(json["messagesRead"].get<int>(), 66);  // 60 states + 6 unknown
   const auto& topic = json["topics"]["rt/rover/state"];
@@ -481,6 +492,133 @@ TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
   for (std::size_t i = 0; i < states.size(); ++i) EXPECT_EQ(states[i].state.seq(), i + 1);
   const auto info = RunCommand({ROVER_BRIDGE_EXE, "info", recovered});
   EXPECT_EQ(info.exit_code, 0) << info.log;
+}
+
+// --- 6. cut, filter, merge ---------------------------------------------------------------
+// The messages of one topic of a file, in log-time order.
+std::vector<rover::mcap::Timestamp> LogTimes(const std::string& path, const std::string& topic) {
+  rover::mcap::Reader reader;
+  EXPECT_TRUE(reader.Open(path).ok()) << path;
+  EXPECT_TRUE(reader.complete()) << path;
+  rover::mcap::ReadMessagesOptions options;
+  options.topics = {topic};
+  std::vector<rover::mcap::Timestamp> times;
+  EXPECT_TRUE(reader
+                  .ReadMessages(options,
+                                [&](const rover::mcap::MessageView& v) {
+                                  times.push_back(v.message.log_time);
+                                  return true;
+                                })
+                  .ok());
+  return times;
+}
+
+// Plays the e-stop topic of `path` to a subscriber of this process; the e-stops it got.
+std::size_t PlayedEstops(const std::string& path) {
+  const int domain = rover::testing::FreshDomainId();
+  rover::dds::ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = "bridge_test_estop_subscriber";
+  auto participant = rover::dds::Participant::Create(options);
+  EXPECT_TRUE(participant.ok()) << participant.status().message();
+  if (!participant.ok()) return 0;
+  std::atomic<std::size_t> received{0};
+  auto reader = rover::dds::Reader<rover::msg::EmergencyStopPubSubType>::Create(
+      **participant, rover::topics::kEstop,
+      [&received](const rover::msg::EmergencyStop&, const rover::dds::SampleMeta&) { ++received; });
+  EXPECT_TRUE(reader.ok()) << reader.status().message();
+  const auto play = RunCommand({ROVER_BRIDGE_EXE, "play", path, "--domain", std::to_string(domain), "--topic",
+                                "rt/rover/estop", "--wait-subscribers", "1", "--wait-timeout", "20"},
+                               60s);
+  EXPECT_EQ(play.exit_code, 0) << play.log;
+  EXPECT_TRUE(rover::testing::WaitUntil([&] { return received.load() >= 1; }, 10s)) << play.log;
+  return received.load();
+}
+
+// A recording split in 1 s files merges back into one file with every message; a cut of
+// it from 1 s on starts with the e-stop published before the recording began (latched)
+// and plays it back; a filter keeps the topics chosen; @mcap/core's indexed reader
+// opens all three with a consistent summary.
+TEST(BridgeFileTools, SplitFilesMergeBackAndCutsAndFiltersOpenInTheOfficialReader) {
+  if (!HaveNodeReader()) GTEST_SKIP() << "node_modules missing in " << ROVER_MCAP_NODE_READER_DIR;
+  PublisherRun run;
+  run.count = 200;
+  run.rate_hz = 100.0;  // 2 s -> two or three 1 s files
+  run.estop = true;
+  run.unknown = true;
+  run.recorder_args = {"--split-duration", "1"};
+  RecordingResult rec;
+  ASSERT_TRUE(RecordPublisherRun(run, &rec));
+  const std::string stem = rec.path.substr(0, rec.path.size() - std::string(".mcap").size());
+  std::vector<std::string> merge = {ROVER_BRIDGE_EXE, "merge"};
+  for (std::size_t i = 0; i < 10; ++i) {
+    char suffix[16];
+    std::snprintf(suffix, sizeof(suffix), "_%03zu.mcap", i);
+    if (fs::exists(stem + suffix)) merge.push_back(stem + suffix);
+  }
+  ASSERT_GE(merge.size(), 4u) << rec.recorder_log;  // two or more files
+  const std::string merged = TempPath("merged.mcap");
+  merge.insert(merge.end(), {"-o", merged});
+  const auto merge_run = RunCommand(merge);
+  ASSERT_EQ(merge_run.exit_code, 0) << merge_run.log;
+  // Every split file after the first starts with the recorder's copy of the e-stop.
+  EXPECT_NE(merge_run.log.find(std::to_string(merge.size() - 5) + " repeated latched samples written once"),
+            std::string::npos)
+      << merge_run.log;
+  nlohmann::json json;
+  ASSERT_NO_FATAL_FAILURE(ReadWithNode(merged, 0, &json));
+  EXPECT_TRUE(json["summaryMatches"].get<bool>());
+  EXPECT_EQ(json["messagesRead"].get<int>(), 221);  // 200 states, 20 unknown, 1 e-stop
+  EXPECT_EQ(json["topics"]["rt/rover/state"]["decoded"].get<int>(), 200);
+  EXPECT_EQ(json["topics"].size(), 3u);  // one channel per topic across the files
+  const auto states = LogTimes(merged, "rt/rover/state");
+  ASSERT_EQ(states.size(), 200u);
+  EXPECT_TRUE(std::is_sorted(states.begin(), states.end()));
+
+  const std::string cut = TempPath("cut.mcap");
+  const auto cut_run = RunCommand({ROVER_BRIDGE_EXE, "cut", merged, "--from", "1", "-o", cut});
+  ASSERT_EQ(cut_run.exit_code, 0) << cut_run.log;
+  EXPECT_NE(cut_run.log.find("1 latched repeated"), std::string::npos) << cut_run.log;
+  rover::mcap::Reader merged_reader;
+  ASSERT_TRUE(merged_reader.Open(merged).ok());
+  const rover::mcap::Timestamp start = merged_reader.statistics().message_start_time + 1'000'000'000;
+  const auto cut_estops = LogTimes(cut, "rt/rover/estop");
+  ASSERT_EQ(cut_estops.size(), 1u);
+  EXPECT_EQ(cut_estops.front(), start);
+  const auto cut_states = LogTimes(cut, "rt/rover/state");
+  EXPECT_EQ(cut_states, std::vector<rover::mcap::Timestamp>(
+                            std::lower_bound(states.begin(), states.end(), start), states.end()));
+  ASSERT_NO_FATAL_FAILURE(ReadWithNode(cut, 0, &json));
+  EXPECT_TRUE(json["summaryMatches"].get<bool>());
+  EXPECT_EQ(json["topics"]["rt/rover/estop"]["decoded"].get<int>(), 1);
+  EXPECT_EQ(RunCommand({ROVER_BRIDGE_EXE, "info", cut}).exit_code, 0);
+  EXPECT_EQ(PlayedEstops(cut), 1u);
+
+  const std::string filtered = TempPath("filtered.mcap");
+  const auto filter_run = RunCommand({ROVER_BRIDGE_EXE, "filter", merged, "--regex", "rt/.*", "--exclude",
+                                      "rt/rover/estop", "-o", filtered});
+  ASSERT_EQ(filter_run.exit_code, 0) << filter_run.log;
+  ASSERT_NO_FATAL_FAILURE(ReadWithNode(filtered, 0, &json));
+  EXPECT_TRUE(json["summaryMatches"].get<bool>());
+  EXPECT_EQ(json["messagesRead"].get<int>(), 220);
+  EXPECT_EQ(json["topics"].size(), 2u);
+  EXPECT_EQ(json["topics"].count("rt/rover/estop"), 0u);
+
+  // Usage errors: nothing written.
+  for (const std::vector<std::string>& argv : std::vector<std::vector<std::string>>{
+           {"cut", merged, "-o", TempPath("x.mcap")},
+           {"filter", merged, "-o", TempPath("x.mcap")},
+           {"merge", merged, "-o", TempPath("x.mcap")},
+           {"cut", merged, "--from", "2", "--to", "1", "-o", TempPath("x.mcap")},
+           {"filter", merged, "--regex", "(", "-o", TempPath("x.mcap")},
+           {"cut", merged, "--from", "1", "-o", merged}}) {
+    std::vector<std::string> full = {ROVER_BRIDGE_EXE};
+    full.insert(full.end(), argv.begin(), argv.end());
+    const auto result = RunCommand(full);
+    EXPECT_EQ(result.exit_code, 2) << argv[0] << ": " << result.log;
+  }
+  EXPECT_FALSE(fs::exists(TempPath("x.mcap")));
+  EXPECT_EQ(LogTimes(merged, "rt/rover/state").size(), 200u);
 }
 
 // Each subcommand refuses an option that would do nothing, before anything starts: the

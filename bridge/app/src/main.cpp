@@ -1,10 +1,15 @@
-// rover-bridge: record DDS traffic to MCAP, play it back, inspect and repair files.
+// rover-bridge: record DDS traffic to MCAP, play it back, inspect, repair, cut, filter
+// and merge files.
 //
 //   rover-bridge record [-o out.mcap] [--topic PATTERN]... [--exclude PATTERN]...
 //   rover-bridge play <file.mcap> [--rate F] [--start-offset S] [--loop] [--topic P]...
 //   rover-bridge info <file.mcap> [--json]
 //   rover-bridge recover <in.mcap> [-o out.mcap]
 //   rover-bridge live [--port N] [--allow-publish TOPIC]... [--topic P]... (Foxglove WebSocket)
+//   rover-bridge cut <in.mcap> -o out.mcap [--from S] [--to S]
+//   rover-bridge filter <in.mcap> -o out.mcap [--topic P]... [--regex R]... [--exclude P]...
+//   rover-bridge merge <a.mcap> <b.mcap>... -o out.mcap
+//   (cut, filter and merge take each other's options too: file_tools.hpp)
 //
 // Exit codes (rover::cli::ExitCodeFor, docs/ERRORS.md): 0 ok, 1 runtime error
 // (unreadable/corrupt file, DDS failure, any failure once recording or playback runs),
@@ -33,6 +38,7 @@
 #include "rover/record/ros2_profile.hpp"
 #include "rover/play/player.hpp"
 #include "rover/record/recorder.hpp"
+#include "file_tools.hpp"
 #include "live.hpp"
 #include "topic_selection.hpp"
 
@@ -393,11 +399,14 @@ CLI::App* AddRecoverCommand(CLI::App& app, FileArgs* a) {
 bool IsKnownSubcommand(int argc, char** argv) {
   if (argc <= 1 || argv[1][0] == '-') return true;
   const std::string name = argv[1];
-  if (name == "record" || name == "play" || name == "info" || name == "recover" || name == "live")
-    return true;
-  std::fprintf(stderr,
-               "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live; see --help)\n",
-               name.c_str());
+  for (const char* known : {"record", "play", "info", "recover", "live", "cut", "filter", "merge"}) {
+    if (name == known) return true;
+  }
+  std::fprintf(
+      stderr,
+      "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live, cut, filter, merge; "
+      "see --help)\n",
+      name.c_str());
   return false;
 }
 
@@ -405,8 +414,8 @@ bool IsKnownSubcommand(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect files, "
-      "serve them live to Foxglove"};
+      "rover-bridge: record DDS topics to MCAP (Foxglove-compatible), play them back, inspect, repair, "
+      "cut, filter and merge files, serve them live to Foxglove"};
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
@@ -419,6 +428,12 @@ int main(int argc, char** argv) {
   const CLI::App* live = AddLiveCommand(app, &live_args);
   const CLI::App* info = AddInfoCommand(app, &file_args);
   const CLI::App* recover = AddRecoverCommand(app, &file_args);
+  using rover::bridge_app::FileTool;
+  std::vector<std::pair<FileTool, rover::bridge_app::FileToolArgs>> tool_args = {
+      {FileTool::kCut, {}}, {FileTool::kFilter, {}}, {FileTool::kMerge, {}}};
+  std::vector<const CLI::App*> tools;
+  for (auto& [tool, args] : tool_args)
+    tools.push_back(rover::bridge_app::AddFileToolCommand(app, tool, &args));
 
   if (!IsKnownSubcommand(argc, argv)) return kExitUsage;
   if (const auto code = rover::cli::ParseFlags(app, argc, argv)) return *code;
@@ -441,5 +456,8 @@ int main(int argc, char** argv) {
   }
   if (*info) return RunInfo(file_args.info_path, file_args.info_json);
   if (*recover) return RunRecover(file_args.recover_in, file_args.recover_out);
+  for (std::size_t i = 0; i < tools.size(); ++i) {
+    if (*tools[i]) return rover::bridge_app::RunFileTool(tool_args[i].first, tool_args[i].second, *tools[i]);
+  }
   return kExitUsage;
 }

@@ -56,6 +56,33 @@ Status FileWritable::Close() {
   return Status::Ok();
 }
 
+Result<std::unique_ptr<AtomicFileWritable>> AtomicFileWritable::Create(const std::string& path) {
+  auto file = FileWritable::Create(path + ".partial");
+  if (!file.ok()) return file.status();
+  return std::unique_ptr<AtomicFileWritable>(new AtomicFileWritable(std::move(file).value(), path));
+}
+
+AtomicFileWritable::AtomicFileWritable(std::unique_ptr<FileWritable> file, std::string path)
+    : file_(std::move(file)), path_(std::move(path)) {}
+
+AtomicFileWritable::~AtomicFileWritable() {
+  if (committed_) return;
+  (void)file_->Close();
+  std::remove((path_ + ".partial").c_str());
+}
+
+Status AtomicFileWritable::Close() {
+  if (committed_) return Status::Ok();
+  if (Status s = file_->Flush(/*sync=*/true); !s.ok()) return s;
+  if (Status s = file_->Close(); !s.ok()) return s;
+  const std::string partial = path_ + ".partial";
+  if (std::rename(partial.c_str(), path_.c_str()) != 0) {
+    return Status(StatusCode::kIoError, "cannot rename '" + partial + "' to '" + path_ + "': " + Errno());
+  }
+  committed_ = true;
+  return Status::Ok();
+}
+
 Status BufferWritable::Write(const std::byte* data, std::size_t size) {
   bytes_.insert(bytes_.end(), data, data + size);
   return Status::Ok();

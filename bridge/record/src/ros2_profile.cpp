@@ -350,4 +350,15 @@ Result<TopicQos> ParseOfferedQosProfiles(std::string_view yaml) {
   return qos;
 }
 
+Result<TopicQos> RecordedQos(const std::string& topic, const std::map<std::string, std::string>& metadata) {
+  const auto offered = metadata.find(std::string(kOfferedQosKey));
+  if (offered != metadata.end()) {
+    auto qos = ParseOfferedQosProfiles(offered->second);
+    if (!qos.ok()) return Annotate(qos.status(), topic);
+    return qos;
+  }
+  ROVER_ASSIGN_OR_RETURN(const TopicDescription description, FromMetadata(topic, metadata));
+  return description.qos;
+}
+
 }  // namespace rover::record

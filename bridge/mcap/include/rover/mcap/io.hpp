@@ -61,6 +61,31 @@ class FileWritable final : public IWritable {
   std::uint64_t size_ = 0;
 };
 
+/// A file that appears under its name only once complete: written as "<path>.partial"
+/// in the same directory; Close() fsyncs it and renames it over <path> (atomic on one
+/// file system). Destroyed before a successful Close(), it removes the partial file, so
+/// a failed or abandoned write leaves nothing behind (a killed process leaves only the
+/// ".partial", never a half-written <path>).
+class AtomicFileWritable final : public IWritable {
+ public:
+  [[nodiscard]] static Result<std::unique_ptr<AtomicFileWritable>> Create(const std::string& path);
+  ~AtomicFileWritable() override;
+  AtomicFileWritable(const AtomicFileWritable&) = delete;
+  AtomicFileWritable& operator=(const AtomicFileWritable&) = delete;
+
+  Status Write(const std::byte* data, std::size_t size) override { return file_->Write(data, size); }
+  Status Flush(bool sync) override { return file_->Flush(sync); }
+  Status Close() override;
+  std::uint64_t Size() const override { return file_->Size(); }
+
+ private:
+  AtomicFileWritable(std::unique_ptr<FileWritable> file, std::string path);
+
+  std::unique_ptr<FileWritable> file_;
+  std::string path_;
+  bool committed_ = false;
+};
+
 /// Bytes kept in memory (tests, fuzzing, benchmarks).
 class BufferWritable final : public IWritable {
  public:

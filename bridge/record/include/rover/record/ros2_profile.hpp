@@ -7,6 +7,7 @@
 // "IDL: <type>"), and the channel metadata `offered_qos_profiles` in rosbag2's YAML.
 // The CDR payloads are the same bytes in both profiles. Pure, no DDS. Design notes:
 // docs/MCAP.md.
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -48,5 +49,11 @@ inline constexpr std::string_view kOfferedQosKey = "offered_qos_profiles";
 /// numeric or named ("reliable", "transient_local", ...); a kParseError naming the
 /// field and its value when it cannot be read.
 [[nodiscard]] Result<TopicQos> ParseOfferedQosProfiles(std::string_view yaml);
+
+/// The QoS a channel was recorded with, whichever profile wrote it: from
+/// offered_qos_profiles when the metadata has it, else from the DDS profile's keys
+/// (FromMetadata). Errors name the topic.
+[[nodiscard]] Result<TopicQos> RecordedQos(const std::string& topic,
+                                           const std::map<std::string, std::string>& metadata);
 
 }  // namespace rover::record
