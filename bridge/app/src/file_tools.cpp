@@ -44,7 +44,8 @@ struct ChannelSelection {
     return chosen && excluded.Accepts(topic);
   }
   [[nodiscard]] bool Keeps(const mcap::Channel& channel) const {
-    return Matches(channel.topic) || (channel.topic.rfind('/', 0) == 0 && Matches(record::DdsTopicName(channel.topic)));
+    return Matches(channel.topic) ||
+           (channel.topic.rfind('/', 0) == 0 && Matches(record::DdsTopicName(channel.topic)));
   }
 };
 
@@ -64,7 +65,8 @@ CLI::App* AddFileToolCommand(CLI::App& app, FileTool tool, FileToolArgs* a) {
   command->add_option("--to", a->to_s, "[s] from the first message: end here, inclusive (default: the end)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--topic", a->topics, "keep topics matching (wildcards * ?), repeatable");
-  command->add_option("--regex", a->regexes, "keep topics matching this regular expression (whole name), repeatable");
+  command->add_option("--regex", a->regexes,
+                      "keep topics matching this regular expression (whole name), repeatable");
   command->add_option("--exclude", a->exclude, "drop topics matching (wildcards * ?), repeatable; wins");
   command->add_option("--compression", a->compression, "chunk compression of the output")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
@@ -80,11 +82,14 @@ int RunFileTool(FileTool tool, const FileToolArgs& a, const CLI::App& command) {
   const bool has_range = command.count("--from") > 0 || command.count("--to") > 0;
   const bool has_topics = !a.topics.empty() || !a.regexes.empty() || !a.exclude.empty();
   if (tool == FileTool::kCut && !has_range) return Usage(tool, "give the range: --from and/or --to");
-  if (tool == FileTool::kFilter && !has_topics) return Usage(tool, "give the topics: --topic, --regex or --exclude");
+  if (tool == FileTool::kFilter && !has_topics)
+    return Usage(tool, "give the topics: --topic, --regex or --exclude");
   if (tool == FileTool::kMerge && a.inputs.size() < 2) return Usage(tool, "give two or more files to merge");
   if (command.count("--to") > 0 && a.to_s < a.from_s) return Usage(tool, "--to is before --from");
 
-  ChannelSelection selection{record::TopicFilter(a.topics, a.exclude), record::TopicFilter({}, a.exclude), {},
+  ChannelSelection selection{record::TopicFilter(a.topics, a.exclude),
+                             record::TopicFilter({}, a.exclude),
+                             {},
                              a.topics.empty() && a.regexes.empty()};
   for (const std::string& pattern : a.regexes) {
     try {

@@ -16,8 +16,8 @@ enum class FileTool { kCut, kFilter, kMerge };
 struct FileToolArgs {
   std::vector<std::string> inputs;
   std::string output;
-  double from_s = 0.0;  ///< [s] from the inputs' first message
-  double to_s = 0.0;    ///< [s] from the inputs' first message (0 with --to unset: the end)
+  double from_s = 0.0;               ///< [s] from the inputs' first message
+  double to_s = 0.0;                 ///< [s] from the inputs' first message (0 with --to unset: the end)
   std::vector<std::string> topics;   ///< wildcard patterns (* ?)
   std::vector<std::string> regexes;  ///< ECMAScript regular expressions, whole topic
   std::vector<std::string> exclude;  ///< wildcard patterns; win over the two above

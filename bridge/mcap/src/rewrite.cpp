@@ -33,7 +33,8 @@ class LatchedRepeats {
     const auto channel = written_.find(message.channel_id);
     if (channel == written_.end()) return false;
     return !channel->second
-                .emplace(message.publish_time, std::vector<std::byte>(message.data, message.data + message.data_size))
+                .emplace(message.publish_time,
+                         std::vector<std::byte>(message.data, message.data + message.data_size))
                 .second;
   }
 
@@ -99,7 +100,8 @@ Status OpenInputs(const std::vector<std::string>& paths, const std::string& outp
     auto input = std::make_unique<Input>();
     input->path = path;
     if (Status s = input->reader.Open(path); !s.ok()) return Annotate(s, "cannot read " + path);
-    for (const std::string& w : input->reader.warnings()) report->notes.push_back(fmt::format("{}: {}", path, w));
+    for (const std::string& w : input->reader.warnings())
+      report->notes.push_back(fmt::format("{}: {}", path, w));
     if (!inputs->empty() && input->reader.header().profile != inputs->front()->reader.header().profile) {
       return Status(StatusCode::kInvalidArgument,
                     fmt::format("{} has profile '{}' and {} '{}': one output holds one profile", path,
@@ -127,7 +129,8 @@ Status AddChannels(Writer& writer, const RewriteOptions& options, std::vector<st
       if (channel.schema_id != 0) {
         const auto schema = input->reader.schemas().find(channel.schema_id);
         if (schema == input->reader.schemas().end()) {
-          report->notes.push_back(input->path + ": channel '" + channel.topic + "' lost its schema; kept schema-less");
+          report->notes.push_back(input->path + ": channel '" + channel.topic +
+                                  "' lost its schema; kept schema-less");
         } else {
           Schema s = schema->second;
           s.id = 0;  // the writer gives identical schemas one id
@@ -154,7 +157,8 @@ Status AddChannels(Writer& writer, const RewriteOptions& options, std::vector<st
   return Status::Ok();
 }
 
-Status CopyMetadata(Writer& writer, const std::vector<std::unique_ptr<Input>>& inputs, RewriteReport* report) {
+Status CopyMetadata(Writer& writer, const std::vector<std::unique_ptr<Input>>& inputs,
+                    RewriteReport* report) {
   std::set<std::pair<std::string, KeyValueMap>> written;
   for (const auto& input : inputs) {
     for (const Metadata& metadata : input->reader.metadata()) {
@@ -167,9 +171,9 @@ Status CopyMetadata(Writer& writer, const std::vector<std::unique_ptr<Input>>& i
 }
 
 // ReadMessages of one input, its kept channels only, mapped to their output ids.
-Status ReadKept(Input& input, const RewriteOptions& options, const std::set<std::string>& topics, Timestamp start,
-                Timestamp end, const std::function<void(const Message&, std::uint16_t)>& on_message,
-                RewriteReport* report) {
+Status ReadKept(Input& input, const RewriteOptions& options, const std::set<std::string>& topics,
+                Timestamp start, Timestamp end,
+                const std::function<void(const Message&, std::uint16_t)>& on_message, RewriteReport* report) {
   ReadMessagesOptions read;
   read.topics = topics;
   read.start_time = start;
@@ -192,8 +196,9 @@ Status ReadKept(Input& input, const RewriteOptions& options, const std::set<std:
 // The newest message of each latched channel from before start_time, written again at
 // start_time (in their own log-time order). Latched topics are few and slow, so each
 // is copied on its own.
-Status WriteLatched(Writer& writer, const RewriteOptions& options, std::vector<std::unique_ptr<Input>>& inputs,
-                    LatchedRepeats& repeats, RewriteReport* report) {
+Status WriteLatched(Writer& writer, const RewriteOptions& options,
+                    std::vector<std::unique_ptr<Input>>& inputs, LatchedRepeats& repeats,
+                    RewriteReport* report) {
   if (options.start_time == 0) return Status::Ok();
   struct Newest {
     Message message;
@@ -216,8 +221,9 @@ Status WriteLatched(Writer& writer, const RewriteOptions& options, std::vector<s
   }
   std::vector<Newest*> order;
   for (auto& entry : newest) order.push_back(&entry.second);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Newest* a, const Newest* b) { return a->message.log_time < b->message.log_time; });
+  std::stable_sort(order.begin(), order.end(), [](const Newest* a, const Newest* b) {
+    return a->message.log_time < b->message.log_time;
+  });
   for (Newest* n : order) {
     n->message.log_time = options.start_time;
     n->message.data = n->bytes.data();
@@ -230,8 +236,8 @@ Status WriteLatched(Writer& writer, const RewriteOptions& options, std::vector<s
 
 // The log-time span of the inputs' messages within the options' range; false when
 // there is none.
-bool MessageSpan(const std::vector<std::unique_ptr<Input>>& inputs, const RewriteOptions& options, Timestamp* first,
-                 Timestamp* last) {
+bool MessageSpan(const std::vector<std::unique_ptr<Input>>& inputs, const RewriteOptions& options,
+                 Timestamp* first, Timestamp* last) {
   bool any = false;
   for (const auto& input : inputs) {
     const Statistics& stats = input->reader.statistics();
@@ -248,8 +254,9 @@ bool MessageSpan(const std::vector<std::unique_ptr<Input>>& inputs, const Rewrit
 
 // One input: its messages stream straight from the reader to the writer. Several:
 // merged one window of log time at a time.
-Status CopyMessages(Writer& writer, const RewriteOptions& options, std::vector<std::unique_ptr<Input>>& inputs,
-                    LatchedRepeats& repeats, RewriteReport* report) {
+Status CopyMessages(Writer& writer, const RewriteOptions& options,
+                    std::vector<std::unique_ptr<Input>>& inputs, LatchedRepeats& repeats,
+                    RewriteReport* report) {
   Status write_status = Status::Ok();
   if (inputs.size() == 1) {
     Input& input = *inputs.front();
@@ -294,8 +301,8 @@ Status CopyMessages(Writer& writer, const RewriteOptions& options, std::vector<s
 Result<RewriteReport> Rewrite(const std::vector<std::string>& input_paths, const std::string& output_path,
                               const RewriteOptions& options) {
   if (options.start_time > options.end_time) {
-    return Status(StatusCode::kInvalidArgument,
-                  fmt::format("the range ends ({} ns) before it starts ({} ns)", options.end_time, options.start_time));
+    return Status(StatusCode::kInvalidArgument, fmt::format("the range ends ({} ns) before it starts ({} ns)",
+                                                            options.end_time, options.start_time));
   }
   RewriteReport report;
   std::vector<std::unique_ptr<Input>> inputs;
@@ -337,8 +344,8 @@ std::string FormatRewriteReport(const RewriteReport& report, const std::string& 
   std::string text = fmt::format(
       "wrote {} messages ({} latched repeated at the start) on {} channels, {} schemas, {} metadata records, "
       "{:.3f} s of log time, from {} input file{} into {}",
-      report.messages_written, report.latched_repeated, report.channels, report.schemas, report.metadata, span_s,
-      report.inputs, report.inputs == 1 ? "" : "s", output_path);
+      report.messages_written, report.latched_repeated, report.channels, report.schemas, report.metadata,
+      span_s, report.inputs, report.inputs == 1 ? "" : "s", output_path);
   if (report.latched_repeats_dropped > 0) {
     text += fmt::format("; {} repeated latched samples written once", report.latched_repeats_dropped);
   }

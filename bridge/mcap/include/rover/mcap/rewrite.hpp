@@ -56,8 +56,8 @@ struct RewriteReport {
   std::uint64_t channels = 0;  ///< in the output
   std::uint64_t metadata = 0;  ///< metadata records copied
   std::uint64_t chunks_skipped = 0;
-  Timestamp first_log_time = 0;  ///< [ns] of the output's first message (0: none)
-  Timestamp last_log_time = 0;   ///< [ns]
+  Timestamp first_log_time = 0;    ///< [ns] of the output's first message (0: none)
+  Timestamp last_log_time = 0;     ///< [ns]
   std::vector<std::string> notes;  ///< the inputs' warnings and skipped chunks, by file
 };
 
