@@ -108,9 +108,7 @@ int RunFileTool(FileTool tool, const FileToolArgs& a, const CLI::App& command) {
     const auto qos = record::RecordedQos(c.topic, c.metadata);
     return qos.ok() && qos->durability != topics::Durability::kVolatile;
   };
-  options.writer.compression = a.compression == "lz4"    ? mcap::Compression::kLz4
-                               : a.compression == "none" ? mcap::Compression::kNone
-                                                         : mcap::Compression::kZstd;
+  options.writer.compression = mcap::CompressionFromName(a.compression).value_or(mcap::Compression::kZstd);
   options.writer.chunk_size_bytes = static_cast<std::uint64_t>(a.chunk_size_kb * 1024.0);
   options.skip_corrupt_chunks = a.skip_corrupt;
 

@@ -112,9 +112,8 @@ int RunRecord(const RecordArgs& args) {
   rover::record::RecorderOptions options;
   options.output_path = args.output.empty() ? DefaultOutputName() : args.output;
   options.filter = args.selection.Filter();
-  options.compression = args.compression == "lz4"    ? rover::mcap::Compression::kLz4
-                        : args.compression == "none" ? rover::mcap::Compression::kNone
-                                                     : rover::mcap::Compression::kZstd;
+  options.compression =
+      rover::mcap::CompressionFromName(args.compression).value_or(rover::mcap::Compression::kZstd);
   options.flush_interval_s = args.flush_interval_s;
   options.split_size_bytes = static_cast<std::uint64_t>(args.split_size_mb * 1024.0 * 1024.0);
   options.split_duration_s = args.split_duration_s;

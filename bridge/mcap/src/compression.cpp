@@ -16,6 +16,13 @@ const char* CompressionName(Compression compression) {
   return "";
 }
 
+std::optional<Compression> CompressionFromName(std::string_view name) {
+  if (name.empty() || name == "none") return Compression::kNone;
+  if (name == "zstd") return Compression::kZstd;
+  if (name == "lz4") return Compression::kLz4;
+  return std::nullopt;
+}
+
 Compressor::Compressor(Compression compression, int level) : compression_(compression), level_(level) {
   if (compression_ == Compression::kZstd) zstd_cctx_ = ZSTD_createCCtx();
 }

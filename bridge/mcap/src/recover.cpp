@@ -36,10 +36,8 @@ Result<RecoverReport> Recover(std::shared_ptr<IReadable> input, IWritable& outpu
   WriterOptions writer_options = options.writer;
   writer_options.profile = reader.header().profile;
   if (options.keep_input_compression && !reader.chunk_indexes().empty()) {
-    const std::string& c = reader.chunk_indexes().front().compression;
-    writer_options.compression = c == "zstd"  ? Compression::kZstd
-                                 : c == "lz4" ? Compression::kLz4
-                                              : Compression::kNone;
+    writer_options.compression =
+        CompressionFromName(reader.chunk_indexes().front().compression).value_or(Compression::kNone);
   }
   Writer writer;
   if (Status s = writer.Open(std::make_unique<BorrowedWritable>(output), writer_options); !s.ok()) return s;

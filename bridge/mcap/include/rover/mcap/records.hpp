@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rover::mcap {
@@ -38,6 +40,9 @@ enum class Compression { kNone, kZstd, kLz4 };
 
 /// The spec's name of a compression: "", "zstd", "lz4".
 [[nodiscard]] const char* CompressionName(Compression compression);
+/// The compression of a name: the spec's ("", "zstd", "lz4") or the command line's
+/// "none"; nullopt for any other.
+[[nodiscard]] std::optional<Compression> CompressionFromName(std::string_view name);
 
 struct Header {
   std::string profile;  ///< "" for roverlink's DDS recordings (omgidl + cdr, not the ros2 profile)
