@@ -103,12 +103,7 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
     if (ros2) {
       description = record::TopicDescription{};
       description->topic = dds_topic;
-      const auto qos = channel.metadata.find(std::string(record::kOfferedQosKey));
-      if (qos != channel.metadata.end()) {
-        auto parsed = record::ParseOfferedQosProfiles(qos->second);
-        if (!parsed.ok()) return Annotate(parsed.status(), channel.topic);
-        description->qos = *parsed;
-      }
+      ROVER_ASSIGN_OR_RETURN(description->qos, record::RecordedQos(channel.topic, channel.metadata));
       const auto schema = impl->reader.schemas().find(channel.schema_id);
       const auto type =
           schema != impl->reader.schemas().end() ? record::DdsTypeName(schema->second.name) : std::nullopt;
