@@ -14,13 +14,13 @@ namespace fdds = eprosima::fastdds::dds;
 Result<std::unique_ptr<RawReader>> RawReader::Create(Participant& participant, const std::string& topic_name,
                                                      const std::string& type_name, bool keyed,
                                                      const fdds::DataReaderQos& qos, SampleCallback on_sample,
-                                                     MatchedCallback on_matched) {
+                                                     MatchedCallback on_matched, LostCallback on_lost) {
   auto* topic = participant.GetTopic(topic_name, new RawType(type_name, keyed));
   if (topic == nullptr) {
     return Status(StatusCode::kInternal, topic_name + ": cannot create the topic with type " + type_name);
   }
-  std::unique_ptr<RawReader> self(
-      new RawReader(participant, topic_name, std::move(on_sample), std::move(on_matched)));
+  std::unique_ptr<RawReader> self(new RawReader(participant, topic_name, std::move(on_sample),
+                                                std::move(on_matched), std::move(on_lost)));
   self->reader_ = participant.subscriber()->create_datareader(topic, qos, &self->listener_);
   if (self->reader_ == nullptr)
     return Status(StatusCode::kInternal, "cannot create a reader on " + topic_name);
@@ -28,11 +28,12 @@ Result<std::unique_ptr<RawReader>> RawReader::Create(Participant& participant, c
 }
 
 RawReader::RawReader(Participant& participant, std::string topic_name, SampleCallback on_sample,
-                     MatchedCallback on_matched)
+                     MatchedCallback on_matched, LostCallback on_lost)
     : participant_(participant) {
   listener_.topic_name = std::move(topic_name);
   listener_.on_sample = std::move(on_sample);
   listener_.on_matched = std::move(on_matched);
+  listener_.on_lost = std::move(on_lost);
 }
 
 RawReader::~RawReader() {
@@ -64,6 +65,18 @@ void RawReader::Listener::on_subscription_matched(fdds::DataReader* /*reader*/,
   ROVER_LOG_DEBUG("reader {}: {} a writer, {} matched now", topic_name,
                   s.current_count_change > 0 ? "matched" : "lost", s.current_count);
   if (on_matched) on_matched(s.current_count);
+}
+
+void RawReader::Listener::on_sample_lost(fdds::DataReader* /*reader*/, const fdds::SampleLostStatus& s) {
+  ROVER_LOG_DEBUG("reader {}: {} samples lost ({} in all)", topic_name, s.total_count_change, s.total_count);
+  if (on_lost && s.total_count_change > 0) on_lost(s.total_count_change);
+}
+
+void RawReader::Listener::on_sample_rejected(fdds::DataReader* /*reader*/,
+                                             const eprosima::fastrtps::SampleRejectedStatus& s) {
+  ROVER_LOG_DEBUG("reader {}: {} samples rejected ({} in all)", topic_name, s.total_count_change,
+                  s.total_count);
+  if (on_lost && s.total_count_change > 0) on_lost(static_cast<int>(s.total_count_change));
 }
 
 }  // namespace rover::dds

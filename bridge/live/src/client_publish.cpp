@@ -1,8 +1,5 @@
 #include "rover/live/client_publish.hpp"
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -11,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "rover/dds/cdr.hpp"
 #include "rover/idl/topics.hpp"
 
 namespace rover::live {
@@ -191,27 +189,6 @@ bool Finite(const rover::msg::Vector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
-// CDR with its 4-byte encapsulation header, as DDS carries it and as Foxglove's
-// Publish panel produces for a cdr channel.
-template <class T>
-Result<T> FromCdr(const std::byte* data, std::size_t size) {
-  if (size < 4) return Invalid("cdr message shorter than its 4-byte encapsulation header");
-  const auto kind = std::to_integer<std::uint8_t>(data[1]);
-  if (std::to_integer<std::uint8_t>(data[0]) != 0 || kind > 1) {
-    return Invalid("cdr message: unsupported encapsulation (plain CDR, big or little endian, expected)");
-  }
-  eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(const_cast<std::byte*>(data)), size);
-  eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  T value;
-  try {
-    cdr.read_encapsulation();
-    value.deserialize(cdr);
-  } catch (const std::exception& e) {
-    return Invalid(std::string("cdr message does not decode: ") + e.what());
-  }
-  return value;
-}
-
 }  // namespace
 
 const std::vector<std::string>& PublishableTopics() {
@@ -249,18 +226,18 @@ Result<PublishSample> ConvertClientMessage(std::string_view topic, std::string_v
                   "unsupported encoding '" + std::string(encoding).substr(0, 32) + "' (json or cdr)");
   }
   if (topic == topics::kCmdVel.name) {
-    ROVER_ASSIGN_OR_RETURN(const auto twist, FromCdr<geometry_msgs::msg::dds_::Twist_>(data, size));
+    ROVER_ASSIGN_OR_RETURN(const auto twist, dds::FromCdr<geometry_msgs::msg::dds_::Twist_>(data, size));
     if (!Finite(twist.linear()) || !Finite(twist.angular())) return Invalid("Twist: non-finite value");
     return PublishSample{twist};
   }
   if (topic == topics::kRoverCmd.name) {
-    ROVER_ASSIGN_OR_RETURN(const auto cmd, FromCdr<rover::msg::BodyTwistCommand>(data, size));
+    ROVER_ASSIGN_OR_RETURN(const auto cmd, dds::FromCdr<rover::msg::BodyTwistCommand>(data, size));
     if (!Finite(cmd.twist().linear_mps()) || !Finite(cmd.twist().angular_radps())) {
       return Invalid("BodyTwistCommand: non-finite value");
     }
     return PublishSample{cmd};
   }
-  ROVER_ASSIGN_OR_RETURN(const auto estop, FromCdr<rover::msg::EmergencyStop>(data, size));
+  ROVER_ASSIGN_OR_RETURN(const auto estop, dds::FromCdr<rover::msg::EmergencyStop>(data, size));
   return PublishSample{estop};
 }
 

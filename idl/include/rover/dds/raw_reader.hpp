@@ -37,15 +37,19 @@ class RawReader {
   using SampleCallback = std::function<void(RawSample& sample, const RawSampleInfo& info)>;
   /// The number of writers matched to the reader changed (0: the last one left).
   using MatchedCallback = std::function<void(int writers)>;
+  /// DDS reported `count` more samples lost on the way (sample-lost status) or refused
+  /// at the reader's resource limits (sample-rejected status).
+  using LostCallback = std::function<void(int count)>;
 
   /// The reader on `topic_name` with type `type_name` (as discovered, no leading "::")
   /// and key kind `keyed` (a writer of the other kind never matches), or kInternal:
   /// "<topic>: cannot create the topic with type <type>" or "cannot create a reader on
-  /// <topic>". Callbacks may come before Create returns. `on_matched` may be empty.
+  /// <topic>". Callbacks may come before Create returns. `on_matched` and `on_lost` may
+  /// be empty.
   [[nodiscard]] static Result<std::unique_ptr<RawReader>> Create(
       Participant& participant, const std::string& topic_name, const std::string& type_name, bool keyed,
       const eprosima::fastdds::dds::DataReaderQos& qos, SampleCallback on_sample,
-      MatchedCallback on_matched = {});
+      MatchedCallback on_matched = {}, LostCallback on_lost = {});
   /// Detaches the listener before the reader goes, so no callback runs into it.
   ~RawReader();
   RawReader(const RawReader&) = delete;
@@ -56,15 +60,20 @@ class RawReader {
 
  private:
   RawReader(Participant& participant, std::string topic_name, SampleCallback on_sample,
-            MatchedCallback on_matched);
+            MatchedCallback on_matched, LostCallback on_lost);
 
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
     void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override;
+    void on_sample_lost(eprosima::fastdds::dds::DataReader* reader,
+                        const eprosima::fastdds::dds::SampleLostStatus& s) override;
+    void on_sample_rejected(eprosima::fastdds::dds::DataReader* reader,
+                            const eprosima::fastrtps::SampleRejectedStatus& s) override;
     std::string topic_name;  // set before the reader exists, read-only afterwards
     SampleCallback on_sample;
     MatchedCallback on_matched;
+    LostCallback on_lost;
     std::atomic<int> matched{0};
   };
 
