@@ -84,7 +84,8 @@ Result<Rules> RoleRules(const std::string& role) {
                                     "rt/rover/dashboard/*", "rt/rover/sim/truth"};
   views.insert(views.end(), ros2_outputs.begin(), ros2_outputs.end());
   if (role == "operator") {
-    rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*"};
+    rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*",
+                      "rt/rover/bridge/snapshot"};
     rules->subscribe = views;
   } else if (role == "vehicle") {
     rules->publish = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics", "rt/rover/wheel_cmd",

@@ -40,7 +40,7 @@ struct QosSpec {
 /// Who owns a topic.
 enum class TopicGroup {
   kStack,  ///< roverlink's own stack: vehicle, operator, drivers, simulator
-  kLive,   ///< rover-bridge live's own (the 3D scene, its health)
+  kLive,   ///< rover-bridge's own (the 3D scene, the live server's health, snapshot requests)
   kRos2,   ///< the vehicle's ROS 2 standard outputs (docs/ROS2.md)
   kOther,  ///< not in the table (a test's own topic)
 };
@@ -61,6 +61,7 @@ enum class TopicId {
   kSceneTransforms,
   kSceneUpdate,
   kLiveStatus,
+  kSnapshotRequest,
   kCmdVelStamped,
   kOdom,
   kTf,
@@ -178,6 +179,14 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
      TopicGroup::kLive,
      TopicId::kLiveStatus},
+    // Snapshot requests to the recorders in snapshot mode (rover-bridge snapshot):
+    // reliable, so a request reaches every matched recorder; volatile, so a recorder
+    // that starts later never writes for an old one.
+    {"rt/rover/bridge/snapshot",
+     "rover::msg::SnapshotRequest",
+     {Reliability::kReliable, Durability::kVolatile, 10, 0.0},
+     TopicGroup::kLive,
+     TopicId::kSnapshotRequest},
 
     // ROS 2 standard outputs of the vehicle (docs/ROS2.md), written by its state thread.
     // rt/cmd_vel as geometry_msgs/msg/TwistStamped when the vehicle runs with
@@ -262,6 +271,7 @@ inline constexpr const TopicSpec& kSimTerrain = Topic(TopicId::kSimTerrain);
 inline constexpr const TopicSpec& kSceneTransforms = Topic(TopicId::kSceneTransforms);
 inline constexpr const TopicSpec& kSceneUpdate = Topic(TopicId::kSceneUpdate);
 inline constexpr const TopicSpec& kLiveStatus = Topic(TopicId::kLiveStatus);
+inline constexpr const TopicSpec& kSnapshotRequest = Topic(TopicId::kSnapshotRequest);
 inline constexpr const TopicSpec& kCmdVelStamped = Topic(TopicId::kCmdVelStamped);
 inline constexpr const TopicSpec& kOdom = Topic(TopicId::kOdom);
 inline constexpr const TopicSpec& kTf = Topic(TopicId::kTf);
