@@ -38,3 +38,14 @@ target_link_libraries(closed_loop_dds PRIVATE rover::live_run CLI11::CLI11)
 set_target_properties(closed_loop_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(closed_loop_dds)
 add_dependencies(closed_loop_dds rover_vehicle rover_sim_app rover_bridge rover_test_commander)
+
+# rover-bridge record: camera-sized throughput against the disk floor, and the snapshot
+# memory's soak (docs/BENCHMARKS.md "Recording from DDS").
+add_executable(record_bench record_bench.cpp)
+target_link_libraries(record_bench PRIVATE rover_bench_harness rover::mcap rover::bridge_record CLI11::CLI11)
+target_compile_definitions(record_bench PRIVATE
+  ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>"
+  ROVER_BLOB_PUBLISHER="$<TARGET_FILE:blob_publisher>")
+set_target_properties(record_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(record_bench)
+add_dependencies(record_bench rover_bridge blob_publisher)

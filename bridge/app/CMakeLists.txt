@@ -1,6 +1,6 @@
-# bridge/app: the rover-bridge executable (record, play, info, recover, live, cut, filter,
-# merge).
-add_executable(rover_bridge src/main.cpp src/live.cpp src/file_tools.cpp)
+# bridge/app: the rover-bridge executable (record, snapshot, play, info, recover, live, cut,
+# filter, merge).
+add_executable(rover_bridge src/main.cpp src/live.cpp src/file_tools.cpp src/record.cpp)
 set_target_properties(rover_bridge PROPERTIES
   OUTPUT_NAME rover-bridge
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -25,7 +25,7 @@ TEST(BridgeRecordLoad, TenKilohertzForTenSecondsWithZeroLoss) {
   ASSERT_NE(summary, std::string::npos) << rec.recorder_log;
   // Printed for docs/BENCHMARKS.md (throughput, CPU, queue high water).
   std::printf("%s\n%s\n", rec.recorder_log.substr(summary).c_str(), rec.publisher_log.c_str());
-  EXPECT_NE(rec.recorder_log.find("dropped 0"), std::string::npos) << rec.recorder_log;
+  EXPECT_NE(rec.recorder_log.find("lost 0;"), std::string::npos) << rec.recorder_log;
 
   rover::mcap::Reader reader;
   ASSERT_TRUE(reader.Open(rec.path).ok());

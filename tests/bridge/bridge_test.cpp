@@ -129,7 +129,7 @@ TEST(BridgeRecord, RecordsPublisherRunWithExactCountsSchemasAndQos) {
     EXPECT_GE(m.log_time, static_cast<std::uint64_t>(before_ns));
     EXPECT_LE(m.log_time, static_cast<std::uint64_t>(after_ns));
   }
-  EXPECT_NE(rec.recorder_log.find("dropped 0"), std::string::npos) << rec.recorder_log;
+  EXPECT_NE(rec.recorder_log.find("lost 0;"), std::string::npos) << rec.recorder_log;
 
   // `info` prints it and exits 0 for a complete file.
   const auto info = RunCommand({ROVER_BRIDGE_EXE, "info", rec.path});
@@ -172,28 +172,6 @@ TEST(BridgeRecord, SplitsByDurationIntoNumberedFilesAndAppliesTopicFilters) {
 }
 
 // --- 2. the independent reader ------------------------------------------------------
-bool HaveNodeReader() {
-  return fs::exists(fs::path(ROVER_MCAP_NODE_READER_DIR) / "node_modules" / "@mcap" / "core");
-}
-
-// What @mcap/core's indexed reader (tests/interop/mcap_reader/read_mcap.mjs) makes of a
-// file: its JSON, with the process's failure as a test failure.
-void ReadWithNode(const std::string& path, int last, nlohmann::json* json) {
-  const fs::path reader_dir = ROVER_MCAP_NODE_READER_DIR;
-  const std::string command = "node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + path +
-                              "' --last " + std::to_string(last) + " 2>&1";
-  std::string out;
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
-  *json = nlohmann::json::parse(out, nullptr, false);
-  ASSERT_FALSE(json->is_discarded()) << out;
-}
-
 TEST(BridgeRecord, NodeReaderDecodesRecordedVehicleStateFields) {
   if (!HaveNodeReader()) {
     GTEST_SKIP() << "node_modules missing in " << ROVER_MCAP_NODE_READER_DIR
@@ -639,6 +617,19 @@ TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
       {{"record", "--allow-publish", "rt/cmd_vel", "--domain", domain}, "--allow-publish requires --live"},
       {{"record", "--live", "--scene-rate", "5", "--domain", domain}, "--scene-rate requires --scene"},
       {{"record", "--peer", "127.0.0.1", "--domain", domain}, "applies only with --network udp"},
+      {{"record", "--snapshot-after", "5", "--domain", domain},
+       "--snapshot-after requires --snapshot-duration"},
+      {{"record", "--snapshot-on", "estop", "--domain", domain},
+       "--snapshot-on requires --snapshot-duration"},
+      {{"record", "--snapshot-duration", "10", "--split-duration", "5", "--domain", domain},
+       "--split-duration: applies to the continuous recording"},
+      {{"record", "--snapshot-duration", "10", "--flush-interval", "0.5", "--domain", domain},
+       "--flush-interval: applies to the continuous recording"},
+      {{"record", "--snapshot-duration", "10", "--snapshot-on", "estop,tipover", "--domain", domain},
+       "unknown snapshot trigger 'tipover'"},
+      {{"record", "--snapshot-duration", "10", "--snapshot-max-bytes", "lots", "--domain", domain},
+       "--snapshot-max-bytes"},
+      {{"snapshot", "--domain", domain, "--timeout", "0"}, "--timeout"},
       {{"play", good, "--wait-timeout", "5", "--domain", domain},
        "--wait-timeout requires --wait-subscribers"},
       {{"play", good, "--dds-profile-name", "x", "--domain", domain},

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstdio>
+#include <filesystem>
 #include <csignal>
 #include <cstring>
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -139,6 +144,27 @@ double MedianSpacing(const std::vector<double>& times) {
   for (std::size_t i = 1; i < times.size(); ++i) d.push_back(times[i] - times[i - 1]);
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
   return d[d.size() / 2];
+}
+
+bool HaveNodeReader() {
+  return std::filesystem::exists(std::filesystem::path(ROVER_MCAP_NODE_READER_DIR) / "node_modules" /
+                                 "@mcap" / "core");
+}
+
+void ReadWithNode(const std::string& path, int last, nlohmann::json* json) {
+  const std::filesystem::path reader_dir = ROVER_MCAP_NODE_READER_DIR;
+  const std::string command = "node '" + (reader_dir / "read_mcap.mjs").string() + "' '" + path +
+                              "' --last " + std::to_string(last) + " 2>&1";
+  std::string out;
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  *json = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(json->is_discarded()) << out;
 }
 
 }  // namespace rover::bridge_test

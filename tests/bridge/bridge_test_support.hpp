@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "process.hpp"
 #include "rover_msgs.h"
 
@@ -55,6 +57,13 @@ struct StateMessage {
 /// Every message of `topic` in a file, decoded as VehicleState (log_time order).
 /// Empty with a failure on a read or decode error.
 std::vector<StateMessage> ReadStates(const std::string& path, const std::string& topic = "rt/rover/state");
+
+/// Whether the independent Node reader's packages are installed (tests/interop/mcap_reader).
+bool HaveNodeReader();
+
+/// What @mcap/core's indexed reader (tests/interop/mcap_reader/read_mcap.mjs) makes of a
+/// file: its JSON, with the process's failure as a test failure (use in ASSERT_NO_FATAL_FAILURE).
+void ReadWithNode(const std::string& path, int last, nlohmann::json* json);
 
 /// Median of the differences of consecutive values [same unit].
 double MedianSpacing(const std::vector<double>& times);

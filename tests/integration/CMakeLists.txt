@@ -37,12 +37,13 @@ rover_stack_test(NAME stack_scenarios_test
   USES rover_operator rover_bridge)
 
 # rover-bridge on the running vehicle: split files each with the latched description;
-# the ros2 profile decoded by Foxglove's ROS 2 decoders (tests/interop/mcap_reader/read_ros2.mjs).
+# the ros2 profile decoded by Foxglove's ROS 2 decoders (tests/interop/mcap_reader/read_ros2.mjs);
+# a snapshot around an operator mission's e-stop.
 rover_stack_test(NAME bridge_recording_test
   SOURCES bridge_recording_test.cpp
   LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
   TIMEOUT 300
-  USES rover_bridge)
+  USES rover_operator rover_bridge)
 
 # ROS 2 standard outputs and TwistStamped (docs/ROS2.md); decodes the recordings with
 # tests/interop/mcap_reader/read_ros2_std.mjs and read_ros2.mjs (Node); the whole

@@ -6,6 +6,9 @@
 //     tests/interop/mcap_reader/read_ros2.mjs) decode /rover/state field by field as the
 //     vehicle published it, and /cmd_vel as the test published it; `play` publishes the
 //     ros2 recording back on DDS.
+//  3. Snapshot mode through a mission with an e-stop: one file, spanning [t_estop - S,
+//     t_estop + S2] to within a state period, opening with rt/rover/description and the
+//     other latched topics, decoded by @mcap/core and Foxglove's CDR reader.
 #include <signal.h>
 
 #include <gtest/gtest.h>
@@ -17,6 +20,7 @@
 #include <map>
 
 #include "geometry_msgsPubSubTypes.h"
+#include "rover/dds/cdr.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/mcap/reader.hpp"
 #include "stack_test.hpp"
@@ -202,6 +206,95 @@ TEST_F(BridgeRecording, Ros2ProfileDecodesWithFoxglovesRos2DecodersAndPlaysBack)
     if (it != published.end() && it->second == s) ++same;
   }
   EXPECT_GT(same, 100) << "played states differ from the published ones";
+}
+
+TEST_F(BridgeRecording, AnEstopInAMissionLeavesOneSnapshotAroundItOpeningWithTheLatchedTopics) {
+  constexpr double kBeforeS = 2.0;
+  constexpr double kAfterS = 1.0;
+  const fs::path dir = out_ / "snapshots";
+  fs::create_directories(dir);
+  // The e-stop trigger alone, so that the span is the e-stop's own (the vehicle's stop
+  // and its diagnostics would extend it, docs/MCAP.md).
+  bridge_ = Process::Start({ROVER_BRIDGE_BIN, "record", "--domain", D(), "--snapshot-duration",
+                            std::to_string(kBeforeS), "--snapshot-after", std::to_string(kAfterS),
+                            "--snapshot-dir", dir.string(), "--snapshot-on", "estop"});
+  vehicle_ = Process::Start(Vehicle({"--course", "flat"}));
+  ASSERT_TRUE(bridge_ && vehicle_);
+  ASSERT_TRUE(WaitUntil([&] { return monitor_->Count() > 0; }, 20s)) << vehicle_->LogTail();
+  auto op = Process::Start({ROVER_OPERATOR_BIN, "--domain", D(), "--mission",
+                            std::string(ROVER_SOURCE_DIR) + "/missions/estop_demo.mission", "--output-dir",
+                            (out_ / "operator").string(), "--wait-for-vehicle", "20"});
+  ASSERT_TRUE(op);
+  ASSERT_EQ(op->Wait(90s), 0) << op->LogTail();
+  std::this_thread::sleep_for(1500ms);  // the snapshot closes kAfterS after the e-stop
+  bridge_->Signal(SIGINT);
+  ASSERT_EQ(bridge_->Wait(20s), 0) << bridge_->LogTail();
+
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u) << bridge_->LogTail();
+  const std::string file = files[0].string();
+  EXPECT_NE(file.find("_estop.mcap"), std::string::npos) << file;
+  mcap::Reader reader;
+  ASSERT_TRUE(reader.Open(file).ok());
+  EXPECT_TRUE(reader.complete() && reader.warnings().empty());
+  std::map<std::string, std::string> snapshot;
+  for (const auto& m : reader.metadata()) {
+    if (m.name == "roverlink.snapshot") snapshot = m.metadata;
+  }
+  ASSERT_EQ(snapshot["triggers"], "1");
+  EXPECT_EQ(snapshot["trigger_0_kind"], "estop");
+  const std::uint64_t t_estop = std::stoull(snapshot["trigger_0_time_ns"]);
+  const std::uint64_t start = std::stoull(snapshot["start_ns"]);
+  const std::uint64_t end = std::stoull(snapshot["end_ns"]);
+  EXPECT_EQ(start, t_estop - static_cast<std::uint64_t>(kBeforeS * 1e9));
+  EXPECT_EQ(end, t_estop + static_cast<std::uint64_t>(kAfterS * 1e9));
+
+  std::vector<std::string> at_start;  // topics stamped with the start: the latched ones
+  std::vector<std::uint64_t> state_times;
+  bool estop_seen = false;
+  ASSERT_TRUE(reader
+                  .ReadMessages({},
+                                [&](const mcap::MessageView& v) {
+                                  const std::string& topic = v.channel.topic;
+                                  if (v.message.log_time == start && state_times.empty())
+                                    at_start.push_back(topic);
+                                  if (topic == "rt/rover/state") state_times.push_back(v.message.log_time);
+                                  if (topic == "rt/rover/estop" && v.message.log_time == t_estop) {
+                                    const auto e =
+                                        dds::FromCdr<msg::EmergencyStop>(v.message.data, v.message.data_size);
+                                    estop_seen = e.ok() && e->engaged();
+                                  }
+                                  return true;
+                                })
+                  .ok());
+  EXPECT_TRUE(estop_seen) << "the engaging e-stop is not in the snapshot at its trigger time";
+  ASSERT_FALSE(at_start.empty());
+  EXPECT_EQ(at_start.front(), "rt/rover/description");
+  for (const std::string& topic : at_start) {
+    const bool latched = topic == "rt/rover/description" || topic == "rt/tf_static" ||
+                         topic == "rt/robot_description" || topic == "rt/rover/estop";
+    EXPECT_TRUE(latched) << topic << " opens the snapshot but is not latched";
+  }
+  // The states cover the span to within one state period at either end (plus 5 ms of
+  // scheduling on a loaded host).
+  ASSERT_GT(state_times.size(), static_cast<std::size_t>((kBeforeS + kAfterS) * kStateRateHz * 0.9));
+  const double period_ns = 1e9 / kStateRateHz;
+  std::string latched;
+  for (const std::string& topic : at_start) latched += " " + topic;
+  std::printf(
+      "snapshot: %zu states; first %.1f ms after the start, last %.1f ms before the end; opens with%s\n",
+      state_times.size(), static_cast<double>(state_times.front() - start) * 1e-6,
+      static_cast<double>(end - state_times.back()) * 1e-6, latched.c_str());
+  EXPECT_LE(static_cast<double>(state_times.front() - start), period_ns + 5e6);
+  EXPECT_LE(static_cast<double>(end - state_times.back()), period_ns + 5e6);
+
+  ROVER_REQUIRE_NODE_READERS();
+  nlohmann::json json;
+  const CommandResult read = RunNodeReader("read_mcap.mjs", file, "--last 10", &json);
+  ASSERT_EQ(read.exit_code, 0) << read.output.substr(0, 3000);
+  EXPECT_TRUE(json["summaryMatches"].get<bool>());
+  EXPECT_EQ(json["topics"]["rt/rover/state"]["decoded"].get<std::size_t>(), state_times.size());
 }
 
 }  // namespace

@@ -124,6 +124,15 @@ std::string Process::LogTail(std::size_t max_bytes) const {
   return "---- " + log_path_ + " ----\n" + text;
 }
 
+double ResidentMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;  // "... kB"
+  }
+  return 0.0;
+}
+
 int FreshDomainId() {
   // Each id is reserved machine-wide by an exclusive flock on a lock file that this
   // process keeps open until it exits (the kernel drops the lock then, even after a

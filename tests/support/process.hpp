@@ -67,6 +67,9 @@ int RemoveStaleSharedMemory();
 /// Reads a whole file; empty if missing.
 std::string ReadFile(const std::string& path);
 
+/// A process's resident set size [MiB] (VmRSS); 0 when it is gone.
+double ResidentMiB(pid_t pid);
+
 /// Waits until the process's log matches `pattern` (ECMAScript) and returns the match's
 /// first group (the whole match if it has none); nullopt on timeout. For what a process
 /// prints once and a test needs, e.g. the URL of a server started on port 0.

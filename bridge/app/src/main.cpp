@@ -2,6 +2,8 @@
 // and merge files.
 //
 //   rover-bridge record [-o out.mcap] [--topic PATTERN]... [--exclude PATTERN]...
+//                       [--snapshot-duration S [--snapshot-after S2] ...]   (record.hpp)
+//   rover-bridge snapshot [--reason TEXT]    (ask the recorders in snapshot mode)
 //   rover-bridge play <file.mcap> [--rate F] [--start-offset S] [--loop] [--topic P]...
 //   rover-bridge info <file.mcap> [--json]
 //   rover-bridge recover <in.mcap> [-o out.mcap]
@@ -40,6 +42,8 @@
 #include "rover/record/recorder.hpp"
 #include "file_tools.hpp"
 #include "live.hpp"
+#include "record.hpp"
+#include "run_support.hpp"
 #include "topic_selection.hpp"
 
 namespace {
@@ -49,8 +53,16 @@ using rover::cli::kExitRuntime;
 using rover::cli::kExitUsage;
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_snapshot_signals{0};  // SIGUSR1s: a snapshot each (record)
+static_assert(std::atomic<int>::is_always_lock_free, "touched from a signal handler");
 
-extern "C" void OnSignal(int /*signal*/) { g_stop.store(true); }
+extern "C" void OnSignal(int signal) {
+  if (signal == SIGUSR1) {
+    g_snapshot_signals.fetch_add(1);
+  } else {
+    g_stop.store(true);
+  }
+}
 
 void InstallSignalHandlers() {
   struct sigaction action {};
@@ -58,6 +70,8 @@ void InstallSignalHandlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A recorder must not die of a SIGUSR1 sent outside snapshot mode: it is counted.
+  sigaction(SIGUSR1, &action, nullptr);
 }
 
 // The DDS options every roverlink process shares (--domain, --network, --interface,
@@ -66,127 +80,9 @@ void InstallSignalHandlers() {
 using DdsOptions = rover::dds::DdsCliOptions;
 using rover::bridge_app::TopicSelection;
 
-rover::Result<std::unique_ptr<rover::dds::Participant>> MakeParticipant(const DdsOptions& dds,
-                                                                        const std::string& name,
-                                                                        bool disabled = false) {
-  const rover::dds::ParticipantOptions options = rover::dds::ToParticipantOptions(dds, name);
-  return disabled ? rover::record::CreateDisabledParticipant(options)
-                  : rover::dds::Participant::Create(options);
-}
+using rover::bridge_app::MakeParticipant;
 
-// A failure before anything runs: "<what>: <message>" on stderr, and the exit code of
-// its StatusCode.
-int Fail(const char* what, const rover::Status& status) {
-  std::fprintf(stderr, "%s: %s\n", what, status.message().c_str());
-  return rover::cli::ExitCodeFor(status);
-}
-
-double Mb(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
-
-std::string DefaultOutputName() {
-  const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  localtime_r(&now, &local);
-  char name[64];
-  std::strftime(name, sizeof(name), "rover_%Y%m%d_%H%M%S.mcap", &local);
-  return name;
-}
-
-// --- record ---------------------------------------------------------------------------
-struct RecordArgs {
-  TopicSelection selection;
-  std::string output;
-  std::string compression = "zstd";
-  double flush_interval_s = 1.0;
-  double split_size_mb = 0.0;
-  double split_duration_s = 0.0;
-  double duration_s = 0.0;
-  double progress_interval_s = 5.0;
-  double chunk_size_kb = 1024.0;
-  std::string profile = "dds";
-  bool live = false;  // --live: serve Foxglove while recording (live.hpp)
-  rover::bridge_app::LiveArgs live_args;
-};
-
-int RunRecord(const RecordArgs& args) {
-  rover::record::RecorderOptions options;
-  options.output_path = args.output.empty() ? DefaultOutputName() : args.output;
-  options.filter = args.selection.Filter();
-  options.compression =
-      rover::mcap::CompressionFromName(args.compression).value_or(rover::mcap::Compression::kZstd);
-  options.flush_interval_s = args.flush_interval_s;
-  options.split_size_bytes = static_cast<std::uint64_t>(args.split_size_mb * 1024.0 * 1024.0);
-  options.split_duration_s = args.split_duration_s;
-  options.chunk_size_bytes = static_cast<std::uint64_t>(args.chunk_size_kb * 1024.0);
-  options.profile = args.profile == "ros2" ? std::string(rover::record::kRos2Profile) : std::string();
-
-  std::unique_ptr<rover::bridge_app::LiveSession> live;
-  if (args.live) {
-    auto started = rover::bridge_app::LiveSession::Start(args.live_args, args.selection.dds);
-    if (!started.ok()) return Fail("rover-bridge record --live", started.status());
-    live = std::move(started).value();
-    options.observer = live->observer();
-    std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
-  }
-  auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
-  if (!created_participant.ok()) return Fail("rover-bridge", created_participant.status());
-  const std::unique_ptr<rover::dds::Participant> participant = std::move(created_participant).value();
-  auto created = rover::record::Recorder::Create(*participant, options);
-  if (!created.ok()) return Fail("rover-bridge record", created.status());
-  const std::unique_ptr<rover::record::Recorder> recorder = std::move(created).value();
-  std::fprintf(stderr, "recording domain %d to %s (%s, flush every %.2f s); Ctrl-C to stop\n",
-               participant->domain_id(), options.output_path.c_str(), args.compression.c_str(),
-               options.flush_interval_s);
-
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  const double cpu_start = rover::ProcessCpuSeconds();
-  auto next_progress = start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(args.progress_interval_s));
-  while (!g_stop.load() && !recorder->Failed()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (live) live->Tick();
-    const auto now = Clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start).count();
-    if (args.duration_s > 0.0 && elapsed >= args.duration_s) break;
-    if (args.progress_interval_s > 0.0 && now >= next_progress) {
-      const auto s = recorder->Stats();
-      std::fprintf(stderr, "[%7.1f s] %llu msgs  %.2f MB  %zu topics  %llu dropped\n", elapsed,
-                   static_cast<unsigned long long>(s.written), Mb(s.file_bytes), s.topics,
-                   static_cast<unsigned long long>(s.dropped));
-      if (live) std::fprintf(stderr, "          %s\n", live->ProgressLine().c_str());
-      next_progress += std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(args.progress_interval_s));
-    }
-  }
-  const rover::mcap::Status status = recorder->Stop();
-  if (live) live->Stop();
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  const double cpu = rover::ProcessCpuSeconds() - cpu_start;
-  const auto s = recorder->Stats();
-  std::fprintf(stderr, "\nrecording summary\n");
-  for (const auto& file : s.files) std::fprintf(stderr, "  file: %s\n", file.c_str());
-  for (const auto& t : recorder->Topics()) {
-    std::fprintf(stderr, "  %-32s %-36s %8llu msgs  %9.3f MB  %s/%s%s%s\n", t.topic.c_str(),
-                 t.type_name.c_str(), static_cast<unsigned long long>(t.messages), Mb(t.bytes),
-                 t.reliability.c_str(), t.durability.c_str(), t.has_schema ? "" : "  (no schema)",
-                 t.dropped > 0 ? ("  DROPPED " + std::to_string(t.dropped)).c_str() : "");
-  }
-  std::fprintf(
-      stderr,
-      "  recorded %llu messages (%.3f MB payload, %.3f MB on disk) on %zu topics in %.2f s; "
-      "received %llu, dropped %llu; queue high water %llu; cpu %.2f s (%.1f%%)\n",
-      static_cast<unsigned long long>(s.written), Mb(s.payload_bytes), Mb(s.file_bytes), s.topics, elapsed,
-      static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.dropped),
-      static_cast<unsigned long long>(s.queue_high_water), cpu, elapsed > 0.0 ? 100.0 * cpu / elapsed : 0.0);
-  if (!status.ok()) {
-    // The recording ran: a write error is a runtime failure (1) whatever the writer's
-    // code, which the message keeps.
-    std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
-    return kExitRuntime;
-  }
-  return kExitOk;
-}
+using rover::bridge_app::FailBeforeRun;
 
 // --- play -----------------------------------------------------------------------------
 // The flags fill the player's own options; only the topic patterns need a step (the
@@ -210,10 +106,10 @@ int RunPlay(const PlayArgs& args) {
     }
   }
   auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-play");
-  if (!created_participant.ok()) return Fail("rover-bridge", created_participant.status());
+  if (!created_participant.ok()) return FailBeforeRun("rover-bridge", created_participant.status());
   const std::unique_ptr<rover::dds::Participant> participant = std::move(created_participant).value();
   auto created = rover::play::Player::Create(*participant, options);
-  if (!created.ok()) return Fail("rover-bridge play", created.status());
+  if (!created.ok()) return FailBeforeRun("rover-bridge play", created.status());
   const std::unique_ptr<rover::play::Player> player = std::move(created).value();
   std::fprintf(stderr, "playing %s on domain %d: %.2f s at rate %.2f%s\n", options.input_path.c_str(),
                participant->domain_id(), player->duration_s(), options.rate, options.loop ? " (loop)" : "");
@@ -302,37 +198,6 @@ int RunRecover(const std::string& input, std::string output) {
 
 // --- the command line ------------------------------------------------------------------
 // The option tables of the subcommands: each fills its own arguments.
-CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
-  auto* record = app.add_subcommand("record", "record DDS topics into MCAP (raw CDR, omgidl schemas)");
-  rover::bridge_app::AddTopicSelection(record, &a->selection, "record");
-  record->add_option("-o,--output", a->output, "output file (default rover_<date>_<time>.mcap)");
-  record->add_option("--compression", a->compression, "chunk compression")
-      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
-  record
-      ->add_option("--flush-interval", a->flush_interval_s,
-                   "[s] flush at least this often (bounds the loss on a crash)")
-      ->check(CLI::Range(0.01, 3600.0));
-  record->add_option("--split-size", a->split_size_mb, "[MB] start a new numbered file at this size")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--split-duration", a->split_duration_s, "[s] start a new numbered file after this span")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--duration", a->duration_s, "[s] stop by itself after this long (0 = until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--progress-interval", a->progress_interval_s, "[s] progress lines (0 = none)")
-      ->check(CLI::NonNegativeNumber);
-  record->add_option("--chunk-size", a->chunk_size_kb, "[KiB] uncompressed chunk size")
-      ->check(CLI::Range(1.0, 1048576.0));
-  record
-      ->add_option("--profile", a->profile,
-                   "dds: DDS names, omgidl schemas; ros2: as rosbag2 writes (ROS names, ros2idl, "
-                   "offered_qos_profiles)")
-      ->check(CLI::IsMember({"dds", "ros2"}));
-  CLI::Option* live = record->add_flag(
-      "--live", a->live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
-  rover::bridge_app::AddLiveOptions(record, &a->live_args, live);
-  return record;
-}
-
 CLI::App* AddPlayCommand(CLI::App& app, PlayArgs* a) {
   auto* play = app.add_subcommand("play", "publish a recording back with its original timing and QoS");
   rover::bridge_app::AddTopicSelection(play, &a->selection, "play");
@@ -398,14 +263,15 @@ CLI::App* AddRecoverCommand(CLI::App& app, FileArgs* a) {
 bool IsKnownSubcommand(int argc, char** argv) {
   if (argc <= 1 || argv[1][0] == '-') return true;
   const std::string name = argv[1];
-  for (const char* known : {"record", "play", "info", "recover", "live", "cut", "filter", "merge"}) {
+  for (const char* known :
+       {"record", "snapshot", "play", "info", "recover", "live", "cut", "filter", "merge"}) {
     if (name == known) return true;
   }
-  std::fprintf(
-      stderr,
-      "rover-bridge: unknown subcommand '%s' (record, play, info, recover, live, cut, filter, merge; "
-      "see --help)\n",
-      name.c_str());
+  std::fprintf(stderr,
+               "rover-bridge: unknown subcommand '%s' (record, snapshot, play, info, recover, live, cut, "
+               "filter, merge; "
+               "see --help)\n",
+               name.c_str());
   return false;
 }
 
@@ -418,11 +284,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off");
-  RecordArgs record_args;
+  rover::bridge_app::RecordArgs record_args;
+  rover::bridge_app::SnapshotRequestArgs snapshot_args;
   PlayArgs play_args;
   LiveCommandArgs live_args;
   FileArgs file_args;
-  const CLI::App* record = AddRecordCommand(app, &record_args);
+  const CLI::App* record = rover::bridge_app::AddRecordCommand(app, &record_args);
+  const CLI::App* snapshot = rover::bridge_app::AddSnapshotCommand(app, &snapshot_args);
   const CLI::App* play = AddPlayCommand(app, &play_args);
   const CLI::App* live = AddLiveCommand(app, &live_args);
   const CLI::App* info = AddInfoCommand(app, &file_args);
@@ -442,8 +310,9 @@ int main(int argc, char** argv) {
 
   if (*record) {
     InstallSignalHandlers();
-    return RunRecord(record_args);
+    return rover::bridge_app::RunRecord(record_args, g_stop, g_snapshot_signals);
   }
+  if (*snapshot) return rover::bridge_app::RunSnapshotRequest(snapshot_args);
   if (*play) {
     InstallSignalHandlers();
     return RunPlay(play_args);

@@ -24,6 +24,7 @@ FileInfo Describe(const Reader& reader) {
   info.schema_count = static_cast<std::uint32_t>(reader.schemas().size());
   info.attachment_count = static_cast<std::uint32_t>(reader.attachment_indexes().size());
   info.metadata_count = static_cast<std::uint32_t>(reader.metadata().size());
+  info.metadata = reader.metadata();
   for (const auto& [id, channel] : reader.channels()) {
     ChannelInfo c;
     c.id = id;
@@ -90,6 +91,12 @@ std::string FormatInfo(const FileInfo& info) {
     Append(out, "  (%u) %-32s %-36s %10" PRIu64 " msgs %9.2f Hz  %s\n", static_cast<unsigned>(c.id),
            c.topic.c_str(), c.schema_name.empty() ? "(no schema)" : c.schema_name.c_str(), c.message_count,
            c.rate_hz, c.message_encoding.c_str());
+  }
+  for (const Metadata& m : info.metadata) {
+    Append(out, "metadata:    %s\n", m.name.c_str());
+    for (const auto& [key, value] : m.metadata) {
+      out.append("  ").append(key).append(": ").append(value).append("\n");
+    }
   }
   for (const std::string& w : info.warnings) out += "warning: " + w + "\n";
   return out;

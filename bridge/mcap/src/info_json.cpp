@@ -35,6 +35,9 @@ nlohmann::json InfoJson(const FileInfo& info) {
                                                  {"uncompressed_bytes", c.uncompressed_bytes}};
   }
   j["compression"] = compression;
+  nlohmann::json metadata = nlohmann::json::array();
+  for (const auto& m : info.metadata) metadata.push_back({{"name", m.name}, {"metadata", m.metadata}});
+  j["metadata"] = metadata;
   j["warnings"] = info.warnings;
   return j;
 }

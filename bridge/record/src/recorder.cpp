@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "recorder_internal.hpp"
+#include "rover/common/clock.hpp"
 
 namespace rover::record {
 
@@ -20,8 +21,15 @@ Result<std::unique_ptr<Recorder>> Recorder::Create(dds::Participant& participant
   if (!status.ok()) {
     return Status(status.code(), "cannot create " + options.output_path + ": " + status.ToString());
   }
+  if (impl->SnapshotMode()) {
+    const SnapshotOptions& snapshot = options.snapshot;
+    impl->snapshot_buffer = std::make_unique<SnapshotBuffer>(
+        static_cast<std::uint64_t>(snapshot.duration_s * 1e9), snapshot.max_bytes);
+    impl->detector = std::make_unique<TriggerDetector>(
+        snapshot.triggers, static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs()));
+  }
   impl->own_prefix = participant.native()->guid().guidPrefix;
-  if (options.write_file) impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
+  if (impl->Queued()) impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
   impl->control_thread = std::thread([p = impl.get()] { p->ControlLoop(); });
   // Discovery callbacks need no status mask; they are delivered to any listener.
   participant.native()->set_listener(&impl->discovery_listener, fdds::StatusMask::none());
@@ -66,7 +74,7 @@ mcap::Status Recorder::Stop() {
   d.queue_cv.notify_all();
   if (d.writer_thread.joinable()) d.writer_thread.join();
   if (d.options.write_file) {
-    mcap::Status status = d.writer.Close();
+    mcap::Status status = d.CloseFile();
     if (!status.ok()) d.Fail(status);
   }
   {
@@ -96,8 +104,13 @@ RecorderStats Recorder::Stats() const {
     std::lock_guard<std::mutex> lock(const_cast<Impl&>(d).queue_mutex);
     s.queue_high_water = d.queue_high_water;
   }
+  for (const TopicStats& t : Topics()) {
+    s.snapshot_dropped += t.loss.snapshot_dropped;
+    s.lost += t.loss.Total();
+  }
   std::lock_guard<std::mutex> lock(d.stats_mutex);
   s.files = d.files;
+  s.snapshots = d.snapshots;
   s.error = d.error.ok() ? std::string() : d.error.ToString();
   return s;
 }
@@ -106,15 +119,20 @@ std::vector<TopicStats> Recorder::Topics() const {
   std::vector<TopicStats> out;
   std::lock_guard<std::mutex> lock(impl_->topics_mutex);
   for (const auto& t : impl_->topics) {
+    if (t->trigger_only) continue;
     TopicStats s;
     s.topic = t->description.topic;
     s.type_name = t->description.type_name;
     s.has_schema = t->has_schema;
     s.reliability = ReliabilityName(t->description.qos.reliability);
     s.durability = DurabilityName(t->description.qos.durability);
+    s.received = t->received.load();
     s.messages = t->messages.load();
     s.bytes = t->bytes.load();
-    s.dropped = t->dropped.load();
+    s.loss.dds_lost = t->dds_lost.load();
+    s.loss.queue_dropped = t->dropped.load();
+    s.loss.snapshot_dropped = t->snapshot_dropped.load();
+    s.loss.seq_gaps = t->seq_gaps.load();
     out.push_back(std::move(s));
   }
   return out;

@@ -72,34 +72,16 @@ void Recorder::Impl::ControlLoop() {
 }
 
 void Recorder::Impl::Subscribe(const TopicDescription& description) {
-  if (!options.filter.Accepts(description.topic)) {
+  // A topic the filter leaves out is still watched for snapshot triggers (never
+  // written, never served live).
+  const bool trigger_only = !options.filter.Accepts(description.topic);
+  if (trigger_only && (detector == nullptr || !detector->Watches(description.topic))) {
     if (ignored_topics.insert(description.topic).second) {
       ROVER_LOG_INFO("not recording {} (filtered out)", description.topic);
     }
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(topics_mutex);
-    for (const auto& t : topics) {
-      if (t->description.topic != description.topic) continue;
-      const auto& have = t->description;
-      if (have.type_name != description.type_name) {
-        ROVER_LOG_WARN("{}: another writer uses type {} (recording {}); its samples are not recorded",
-                       description.topic, description.type_name, have.type_name);
-      } else if ((have.qos.reliability == Reliability::kReliable &&
-                  description.qos.reliability != Reliability::kReliable) ||
-                 (have.qos.durability != Durability::kVolatile &&
-                  description.qos.durability == Durability::kVolatile)) {
-        ROVER_LOG_WARN(
-            "{}: another writer offers weaker QoS ({}, {}) than the first ({}, {}); "
-            "it does not match the recorder's reader",
-            description.topic, ReliabilityName(description.qos.reliability),
-            DurabilityName(description.qos.durability), ReliabilityName(have.qos.reliability),
-            DurabilityName(have.qos.durability));
-      }
-      return;
-    }
-  }
+  if (KnownTopic(description)) return;
   // The topic first, so that a type Fast DDS refuses leaves no trace (no topic index,
   // no OnTopic); RawReader::Create then finds it.
   if (participant.GetTopic(description.topic, new dds::RawType(description.type_name, description.keyed)) ==
@@ -110,10 +92,13 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
   auto state = std::make_unique<TopicState>();
   state->description = description;
   state->has_schema = idl::SchemaForType(description.type_name).has_value();
+  state->latched = description.qos.durability != Durability::kVolatile;
+  state->trigger_only = trigger_only;
 
   const auto index = static_cast<std::uint32_t>(topic_count.load());
   TopicState* raw_state = state.get();
-  if (options.observer != nullptr) options.observer->OnTopic(index, description);
+  SampleObserver* const observer = trigger_only ? nullptr : options.observer;
+  if (observer != nullptr) observer->OnTopic(index, description);
   {
     // Publish the state before the reader exists: its first callback may come at once.
     std::lock_guard<std::mutex> lock(topics_mutex);
@@ -125,22 +110,50 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
       [this, raw_state, index](dds::RawSample& sample, const dds::RawSampleInfo& info) {
         OnSample(*raw_state, index, sample, info);
       },
-      [this, index](int writers) {
-        if (options.observer != nullptr) options.observer->OnWriters(index, writers);
-      });
+      [observer, index](int writers) {
+        if (observer != nullptr) observer->OnWriters(index, writers);
+      },
+      [raw_state](int count) { raw_state->dds_lost.fetch_add(static_cast<std::uint64_t>(count)); });
   if (!reader.ok()) {
     ROVER_LOG_ERROR("{}: cannot create a reader (type {})", description.topic, description.type_name);
     return;
   }
   raw_state->reader = std::move(reader).value();
-  ROVER_LOG_INFO("recording {} [{}{}] {} {}", description.topic, description.type_name,
-                 raw_state->has_schema ? "" : ", no schema", ReliabilityName(description.qos.reliability),
-                 DurabilityName(description.qos.durability));
+  ROVER_LOG_INFO("{} {} [{}{}] {} {}", trigger_only ? "watching (snapshot triggers only)" : "recording",
+                 description.topic, description.type_name, raw_state->has_schema ? "" : ", no schema",
+                 ReliabilityName(description.qos.reliability), DurabilityName(description.qos.durability));
+}
+
+// Whether the topic has a reader already (a second writer of it): warns when that
+// writer cannot match it.
+bool Recorder::Impl::KnownTopic(const TopicDescription& description) const {
+  std::lock_guard<std::mutex> lock(topics_mutex);
+  for (const auto& t : topics) {
+    if (t->description.topic != description.topic) continue;
+    const auto& have = t->description;
+    if (have.type_name != description.type_name) {
+      ROVER_LOG_WARN("{}: another writer uses type {} (recording {}); its samples are not recorded",
+                     description.topic, description.type_name, have.type_name);
+    } else if ((have.qos.reliability == Reliability::kReliable &&
+                description.qos.reliability != Reliability::kReliable) ||
+               (have.qos.durability != Durability::kVolatile &&
+                description.qos.durability == Durability::kVolatile)) {
+      ROVER_LOG_WARN(
+          "{}: another writer offers weaker QoS ({}, {}) than the first ({}, {}); "
+          "it does not match the recorder's reader",
+          description.topic, ReliabilityName(description.qos.reliability),
+          DurabilityName(description.qos.durability), ReliabilityName(have.qos.reliability),
+          DurabilityName(have.qos.durability));
+    }
+    return true;
+  }
+  return false;
 }
 
 void Recorder::Impl::OnSample(TopicState& state, std::uint32_t topic_index, dds::RawSample& sample,
                               const dds::RawSampleInfo& info) {
   received.fetch_add(1, std::memory_order_relaxed);
+  state.received.fetch_add(1, std::memory_order_relaxed);
   Item item;
   item.topic_index = topic_index;
   const std::uint64_t reception = NonNegative(info.meta.reception_timestamp_ns);
@@ -148,8 +161,10 @@ void Recorder::Impl::OnSample(TopicState& state, std::uint32_t topic_index, dds:
       reception != 0 ? reception : static_cast<std::uint64_t>(rover::SystemClock::Instance().WallNs());
   item.publish_time = NonNegative(info.meta.source_timestamp_ns);
   item.instance = info.instance;
-  if (options.observer != nullptr) options.observer->OnSample(topic_index, item.log_time, sample.bytes);
-  if (!options.write_file) return;
+  if (options.observer != nullptr && !state.trigger_only) {
+    options.observer->OnSample(topic_index, item.log_time, sample.bytes);
+  }
+  if (!Queued()) return;
   item.bytes = std::move(sample.bytes);
   sample.bytes.clear();
   const std::size_t size = item.bytes.size();

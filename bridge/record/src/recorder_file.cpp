@@ -12,7 +12,6 @@
 #include "rover/record/ros2_profile.hpp"
 
 namespace rover::record {
-using topics::Durability;
 
 std::string SplitPath(const std::string& path, std::size_t index) {
   const std::size_t slash = path.find_last_of('/');
@@ -31,21 +30,56 @@ mcap::Status Recorder::Impl::OpenFile() {
   writer_options.profile = options.profile;
   writer_options.compression = options.compression;
   writer_options.chunk_size_bytes = options.chunk_size_bytes;
-  mcap::Status status = writer.Open(path, writer_options);
+  mcap::Status status = file.writer.Open(path, writer_options);
   if (!status.ok()) return status;
   {
     std::lock_guard<std::mutex> lock(stats_mutex);
     files.push_back(path);
   }
-  channel_ids.clear();
-  sequences.clear();
-  file_first_log_time = 0;
+  StartSink(file);
   return mcap::Status::Ok();
 }
 
-bool Recorder::Impl::Latched(std::uint32_t topic_index) {
+// A sink just opened: no channels yet, and the loss counters it will subtract.
+void Recorder::Impl::StartSink(FileSink& sink) {
+  sink.channel_ids.clear();
+  sink.sequences.clear();
+  sink.first_log_time = 0;
+  sink.gaps = SeqGaps();
+  sink.messages = 0;
+  const auto count = static_cast<std::uint32_t>(topic_count.load());
+  sink.loss_at_open.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) sink.loss_at_open[i] = CumulativeLoss(i);
+}
+
+Recorder::Impl::TopicState& Recorder::Impl::Topic(std::uint32_t topic_index) const {
   std::lock_guard<std::mutex> lock(topics_mutex);
-  return topics[topic_index]->description.qos.durability != Durability::kVolatile;
+  return *topics[topic_index];
+}
+
+TopicLoss Recorder::Impl::CumulativeLoss(std::uint32_t topic_index) const {
+  const TopicState& t = Topic(topic_index);
+  TopicLoss loss;
+  loss.dds_lost = t.dds_lost.load(std::memory_order_relaxed);
+  loss.queue_dropped = t.dropped.load(std::memory_order_relaxed);
+  loss.snapshot_dropped = t.snapshot_dropped.load(std::memory_order_relaxed);
+  return loss;
+}
+
+// The file's loss record, just before its summary: per recorded topic, what was lost
+// while the file was open and the seq gaps between its own messages.
+mcap::Status Recorder::Impl::WriteLoss(FileSink& sink) {
+  std::vector<std::pair<std::string, TopicLoss>> rows;
+  const auto count = static_cast<std::uint32_t>(topic_count.load());
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const TopicState& t = Topic(i);
+    if (t.trigger_only) continue;
+    TopicLoss loss = CumulativeLoss(i);
+    if (i < sink.loss_at_open.size()) loss -= sink.loss_at_open[i];
+    loss.seq_gaps = sink.gaps.Gaps(i);
+    rows.emplace_back(Ros2() ? Ros2TopicName(t.description.topic) : t.description.topic, loss);
+  }
+  return sink.writer.WriteMetadata(LossMetadata(rows));
 }
 
 // A new split file first gets the last sample of every latched topic instance, in the
@@ -57,31 +91,26 @@ mcap::Status Recorder::Impl::WriteLatched(mcap::Timestamp log_time) {
   std::stable_sort(items.begin(), items.end(),
                    [](const Item* a, const Item* b) { return a->log_time < b->log_time; });
   for (const Item* item : items) {
-    Item copy;
-    copy.topic_index = item->topic_index;
-    copy.log_time = log_time;
-    copy.publish_time = item->publish_time;
-    copy.instance = item->instance;
-    copy.bytes = item->bytes;
-    if (mcap::Status status = WriteToFile(copy); !status.ok()) return status;
+    BufferedMessage copy = ViewOf(*item);
+    copy.log_time_ns = log_time;
+    if (mcap::Status status = WriteToSink(file, copy); !status.ok()) return status;
   }
   return mcap::Status::Ok();
 }
 
 mcap::Status Recorder::Impl::CloseFile() {
-  const std::uint64_t size = writer.BytesWritten();
-  mcap::Status status = writer.Close();
+  const std::uint64_t size = file.writer.BytesWritten();
+  mcap::Status status = WriteLoss(file);
+  if (status.ok()) status = file.writer.Close();
   closed_files_bytes += size;
   return status;
 }
 
-mcap::Result<std::uint16_t> Recorder::Impl::ChannelFor(std::uint32_t topic_index) {
-  if (topic_index < channel_ids.size() && channel_ids[topic_index] != 0) return channel_ids[topic_index];
-  TopicDescription description;
-  {
-    std::lock_guard<std::mutex> lock(topics_mutex);
-    description = topics[topic_index]->description;
+mcap::Result<std::uint16_t> Recorder::Impl::ChannelFor(FileSink& sink, std::uint32_t topic_index) {
+  if (topic_index < sink.channel_ids.size() && sink.channel_ids[topic_index] != 0) {
+    return sink.channel_ids[topic_index];
   }
+  const TopicDescription description = Topic(topic_index).description;
   std::uint16_t schema_id = 0;
   mcap::Channel channel_record{0, 0, description.topic, "cdr", ToMetadata(description)};
   if (Ros2()) {
@@ -90,32 +119,33 @@ mcap::Result<std::uint16_t> Recorder::Impl::ChannelFor(std::uint32_t topic_index
     channel_record.topic = Ros2TopicName(description.topic);
     channel_record.metadata = {{std::string(kOfferedQosKey), OfferedQosProfilesYaml(description.qos)}};
     if (const auto text = Ros2IdlSchema(description.type_name)) {
-      auto id = writer.AddSchema({0, Ros2TypeName(description.type_name), "ros2idl", *text});
+      auto id = sink.writer.AddSchema({0, Ros2TypeName(description.type_name), "ros2idl", *text});
       if (!id.ok()) return id.status();
       schema_id = id.value();
     }
   } else if (const auto schema = idl::SchemaForType(description.type_name)) {
-    auto id = writer.AddSchema({0, schema->name, schema->encoding, schema->text});
+    auto id = sink.writer.AddSchema({0, schema->name, schema->encoding, schema->text});
     if (!id.ok()) return id.status();
     schema_id = id.value();
   }
   channel_record.schema_id = schema_id;
-  auto channel = writer.AddChannel(channel_record);
+  auto channel = sink.writer.AddChannel(channel_record);
   if (!channel.ok()) return channel.status();
-  if (channel_ids.size() <= topic_index) {
-    channel_ids.resize(topic_index + 1, 0);
-    sequences.resize(topic_index + 1, 0);
+  if (sink.channel_ids.size() <= topic_index) {
+    sink.channel_ids.resize(topic_index + 1, 0);
+    sink.sequences.resize(topic_index + 1, 0);
   }
-  channel_ids[topic_index] = channel.value();
+  sink.channel_ids[topic_index] = channel.value();
   return channel.value();
 }
 
 mcap::Status Recorder::Impl::WriteItem(const Item& item) {
-  if (Splitting() && file_first_log_time != 0) {
-    const bool by_size = options.split_size_bytes > 0 && writer.BytesWritten() >= options.split_size_bytes;
+  if (Splitting() && file.first_log_time != 0) {
+    const bool by_size =
+        options.split_size_bytes > 0 && file.writer.BytesWritten() >= options.split_size_bytes;
     const bool by_time =
-        options.split_duration_s > 0.0 && item.log_time > file_first_log_time &&
-        static_cast<double>(item.log_time - file_first_log_time) * 1e-9 >= options.split_duration_s;
+        options.split_duration_s > 0.0 && item.log_time > file.first_log_time &&
+        static_cast<double>(item.log_time - file.first_log_time) * 1e-9 >= options.split_duration_s;
     if (by_size || by_time) {
       mcap::Status status = CloseFile();
       if (!status.ok()) return status;
@@ -126,7 +156,8 @@ mcap::Status Recorder::Impl::WriteItem(const Item& item) {
       if (!status.ok()) return status;
     }
   }
-  if (Splitting() && Latched(item.topic_index)) {
+  TopicState& state = Topic(item.topic_index);
+  if (Splitting() && state.latched) {
     std::array<std::uint8_t, 20> key{};
     std::memcpy(key.data(), &item.topic_index, 4);
     std::memcpy(key.data() + 4, item.instance.value, 16);
@@ -137,27 +168,31 @@ mcap::Status Recorder::Impl::WriteItem(const Item& item) {
     kept.instance = item.instance;
     kept.bytes = item.bytes;
   }
-  return WriteToFile(item);
-}
-
-// Writes one sample into the open file (no split decision).
-mcap::Status Recorder::Impl::WriteToFile(const Item& item) {
-  auto channel = ChannelFor(item.topic_index);
-  if (!channel.ok()) return channel.status();
-  if (file_first_log_time == 0) file_first_log_time = item.log_time;
-  const std::uint32_t sequence = ++sequences[item.topic_index];
-  mcap::Status status = writer.Write(
-      {channel.value(), sequence, item.log_time, item.publish_time, item.bytes.data(), item.bytes.size()});
+  const std::uint64_t gaps_before = file.gaps.Gaps(item.topic_index);
+  mcap::Status status = WriteToSink(file, ViewOf(item));
   if (!status.ok()) return status;
+  state.seq_gaps.fetch_add(file.gaps.Gaps(item.topic_index) - gaps_before, std::memory_order_relaxed);
   written.fetch_add(1, std::memory_order_relaxed);
   payload_bytes.fetch_add(item.bytes.size(), std::memory_order_relaxed);
-  TopicState* state = nullptr;
-  {
-    std::lock_guard<std::mutex> lock(topics_mutex);
-    state = topics[item.topic_index].get();
+  state.messages.fetch_add(1, std::memory_order_relaxed);
+  state.bytes.fetch_add(item.bytes.size(), std::memory_order_relaxed);
+  return mcap::Status::Ok();
+}
+
+// Writes one message into a sink (no split decision) and counts its seq.
+mcap::Status Recorder::Impl::WriteToSink(FileSink& sink, const BufferedMessage& message) {
+  auto channel = ChannelFor(sink, message.topic_index);
+  if (!channel.ok()) return channel.status();
+  if (sink.first_log_time == 0) sink.first_log_time = message.log_time_ns;
+  const std::uint32_t sequence = ++sink.sequences[message.topic_index];
+  mcap::Status status = sink.writer.Write(
+      {channel.value(), sequence, message.log_time_ns, message.publish_time_ns, message.data, message.size});
+  if (!status.ok()) return status;
+  ++sink.messages;
+  const std::string& type_name = Topic(message.topic_index).description.type_name;
+  if (const auto seq = CountingSeq(type_name, message.data, message.size)) {
+    sink.gaps.Observe(message.topic_index, message.instance, *seq);
   }
-  state->messages.fetch_add(1, std::memory_order_relaxed);
-  state->bytes.fetch_add(item.bytes.size(), std::memory_order_relaxed);
   return mcap::Status::Ok();
 }
 
@@ -170,13 +205,29 @@ void Recorder::Impl::Fail(const mcap::Status& status) {
   failed.store(true);
 }
 
+// One batch from the queue: into the continuous file, into the snapshot memory (and
+// the open snapshot), through the triggers.
+void Recorder::Impl::WriteBatch(const std::deque<Item>& batch) {
+  for (const Item& item : batch) {
+    if (failed.load()) return;
+    if (options.write_file && !Topic(item.topic_index).trigger_only) {
+      const mcap::Status status = WriteItem(item);
+      if (!status.ok()) {
+        Fail(status);
+        return;
+      }
+    }
+    if (SnapshotMode()) SnapshotItem(item);
+  }
+}
+
 void Recorder::Impl::WriterLoop() {
   using Clock = std::chrono::steady_clock;
   const auto flush_period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(options.flush_interval_s > 0.0 ? options.flush_interval_s : 1.0));
   auto next_flush = Clock::now() + flush_period;
   std::deque<Item> batch;
-  bool dirty = false;
+  std::uint64_t flushed = 0;  // messages written when the file was last flushed
   for (;;) {
     bool finish = false;
     {
@@ -187,24 +238,16 @@ void Recorder::Impl::WriterLoop() {
       queue_bytes = 0;
       finish = writer_stop && batch.empty();
     }
-    if (!failed.load()) {
-      for (const Item& item : batch) {
-        const mcap::Status status = WriteItem(item);
-        if (!status.ok()) {
-          Fail(status);
-          break;
-        }
-        dirty = true;
-      }
-    }
+    WriteBatch(batch);
     batch.clear();
-    file_bytes.store(closed_files_bytes + writer.BytesWritten(), std::memory_order_relaxed);
+    if (SnapshotMode() && !failed.load()) ServeSnapshots(finish);
+    file_bytes.store(closed_files_bytes + file.writer.BytesWritten(), std::memory_order_relaxed);
     if (Clock::now() >= next_flush) {
       // Bounded loss: what is flushed survives a SIGKILL (the kernel has it).
-      if (dirty && !failed.load() && writer.IsOpen()) {
-        const mcap::Status status = writer.Flush();
+      if (!failed.load() && file.writer.IsOpen() && written.load() != flushed) {
+        const mcap::Status status = file.writer.Flush();
         if (!status.ok()) Fail(status);
-        dirty = false;
+        flushed = written.load();
       }
       next_flush = Clock::now() + flush_period;
     }

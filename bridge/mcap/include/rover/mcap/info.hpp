@@ -43,6 +43,8 @@ struct FileInfo {
   std::uint32_t schema_count = 0;
   std::uint32_t attachment_count = 0;
   std::uint32_t metadata_count = 0;
+  /// The metadata records (e.g. a recording's "roverlink.loss", a snapshot's triggers).
+  std::vector<Metadata> metadata;
   std::vector<ChannelInfo> channels;                   ///< by channel id
   std::vector<ChunkIndex> chunks;                      ///< per-chunk compression and sizes
   std::map<std::string, CompressionInfo> compression;  ///< by compression name ("" = none)

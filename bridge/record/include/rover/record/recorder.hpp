@@ -5,7 +5,13 @@
 // and hands every sample through a bounded queue to one writer thread that owns the
 // MCAP file (DDS callbacks never touch the disk). Each split file opens with the last
 // sample of every transient-local topic instance (description, e-stop), re-stamped
-// with the file's first log time, so that every file stands on its own.
+// with the file's first log time, so that every file stands on its own. Every file
+// ends with what was lost on its way (loss.hpp).
+//
+// Snapshot mode (SnapshotOptions) keeps the last seconds of every topic in memory
+// (snapshot_buffer.hpp) and writes them to a file of their own when a trigger fires
+// (snapshot_triggers.hpp, TriggerSnapshot), beside a continuous recording or instead
+// of it.
 //
 //   auto recorder = record::Recorder::Create(participant, options);  // a Result
 //   ... (*recorder)->Stats() ...
@@ -18,7 +24,9 @@
 #include "rover/dds/participant.hpp"
 #include "rover/mcap/records.hpp"
 #include "rover/mcap/status.hpp"
+#include "rover/record/loss.hpp"
 #include "rover/record/qos_metadata.hpp"
+#include "rover/record/snapshot_triggers.hpp"
 #include "rover/record/topic_filter.hpp"
 
 namespace rover::record {
@@ -37,6 +45,21 @@ class SampleObserver {
   /// One raw sample (CDR, encapsulation header included) with its receive time.
   virtual void OnSample(std::uint32_t index, std::uint64_t log_time_ns,
                         const std::vector<std::byte>& bytes) = 0;
+};
+
+/// Snapshot mode (docs/MCAP.md "Snapshot mode"). Each snapshot holds [t - duration_s,
+/// t + after_s] around the trigger at t, opens with the latched topics, carries its
+/// triggers in a "roverlink.snapshot" metadata record and is written under a temporary
+/// name, renamed when complete. A trigger within a snapshot's span extends it; a later
+/// one waits for the next file.
+struct SnapshotOptions {
+  double duration_s = 0.0;  ///< [s] the past each snapshot holds; 0 = no snapshot mode
+  double after_s = 2.0;     ///< [s] recorded into the snapshot after its trigger
+  std::uint64_t max_bytes = std::uint64_t{256} * 1024 * 1024;  ///< [bytes] memory bound
+  /// Files are "<directory>/<prefix>_<local time>_<trigger kind>.mcap".
+  std::string directory = ".";
+  std::string prefix = "snapshot";
+  AutoTriggers triggers;
 };
 
 struct RecorderOptions {
@@ -62,9 +85,10 @@ struct RecorderOptions {
   std::string profile;
   /// Live serving hook (not owned; must outlive the recorder); nullptr = none.
   SampleObserver* observer = nullptr;
-  /// false: no file at all (rover-bridge live): discovery and readers only, every
-  /// sample goes to the observer.
+  /// false: no continuous file (rover-bridge live; snapshot mode alone): discovery and
+  /// readers, every sample to the observer and the snapshot memory.
   bool write_file = true;
+  SnapshotOptions snapshot;
 };
 
 struct TopicStats {
@@ -73,9 +97,10 @@ struct TopicStats {
   bool has_schema = false;  ///< false = recorded schema-less (type unknown to the contract)
   std::string reliability;
   std::string durability;
-  std::uint64_t messages = 0;  ///< written to the file(s)
+  std::uint64_t received = 0;  ///< taken from DDS
+  std::uint64_t messages = 0;  ///< written to the continuous file(s)
   std::uint64_t bytes = 0;     ///< [bytes] payload
-  std::uint64_t dropped = 0;   ///< queue full
+  TopicLoss loss;              ///< so far (seq gaps: over the continuous files)
 };
 
 struct RecorderStats {
@@ -87,6 +112,9 @@ struct RecorderStats {
   std::uint64_t queue_high_water = 0;  ///< most messages ever waiting
   std::size_t topics = 0;
   std::vector<std::string> files;
+  std::vector<std::string> snapshots;  ///< snapshot files written so far
+  std::uint64_t snapshot_dropped = 0;  ///< evicted from the snapshot memory inside its window
+  std::uint64_t lost = 0;              ///< every topic's TopicLoss::Total()
   std::string error;  ///< first write error as text ("" = none); the recorder stops writing on one
 };
 
@@ -106,6 +134,10 @@ class Recorder {
   /// Deletes the readers, writes what is queued, closes the file. Idempotent. The first
   /// write error as the MCAP writer gave it (its code and message), ok if there was none.
   [[nodiscard]] mcap::Status Stop();
+
+  /// Fires a snapshot now ("signal" with this reason); a no-op outside snapshot mode.
+  /// Safe from any thread but a signal handler.
+  void TriggerSnapshot(const std::string& reason);
 
   [[nodiscard]] RecorderStats Stats() const;
   [[nodiscard]] std::vector<TopicStats> Topics() const;

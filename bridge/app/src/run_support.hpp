@@ -1,0 +1,30 @@
+#pragma once
+// What every rover-bridge subcommand that talks DDS does before it runs: make its
+// participant from the shared DDS options, and report a failure before anything ran.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "rover/common/exit_code.hpp"
+#include "rover/dds/cli_options.hpp"
+#include "rover/dds/participant.hpp"
+#include "rover/record/recorder.hpp"
+
+namespace rover::bridge_app {
+
+/// `disabled`: created not yet enabled, for a recorder (record::CreateDisabledParticipant).
+inline Result<std::unique_ptr<dds::Participant>> MakeParticipant(const dds::DdsCliOptions& options,
+                                                                 const std::string& name,
+                                                                 bool disabled = false) {
+  const dds::ParticipantOptions participant = dds::ToParticipantOptions(options, name);
+  return disabled ? record::CreateDisabledParticipant(participant) : dds::Participant::Create(participant);
+}
+
+/// A failure before anything runs: "<what>: <message>" on stderr, and the exit code of
+/// its StatusCode.
+inline int FailBeforeRun(const char* what, const Status& status) {
+  std::fprintf(stderr, "%s: %s\n", what, status.message().c_str());
+  return cli::ExitCodeFor(status);
+}
+
+}  // namespace rover::bridge_app
