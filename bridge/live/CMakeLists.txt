@@ -17,6 +17,7 @@ target_link_libraries(rover_live_protocol
 rover_target_warnings(rover_live_protocol)
 
 add_library(rover_live
+  src/access.cpp
   src/dds_publish_sink.cpp
   src/recorder_feed.cpp
   src/scene_publisher.cpp
@@ -31,10 +32,11 @@ rover_target_warnings(rover_live)
 rover_cc_test(NAME live_unit
   SOURCES test/protocol_test.cpp test/client_publish_test.cpp
   LIBS rover::live_protocol nlohmann_json::nlohmann_json)
-# Server::Start's refusals (options, TLS files, a port in use) on 127.0.0.1 only.
+# Server::Start's refusals (options, TLS files, a port in use) and the handshake's
+# access checks (a websocketpp client) on 127.0.0.1 only.
 rover_cc_test(NAME live_server_unit
-  SOURCES test/server_test.cpp
+  SOURCES test/server_test.cpp test/access_test.cpp
   LIBS rover::live)
 # asio's scheduler trips -Wnull-dereference after inlining (a false positive inside
 # the system headers, reported at our call site); keep the warning everywhere else.
-set_source_files_properties(src/server.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")
+set_source_files_properties(src/server.cpp test/access_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")

@@ -22,7 +22,7 @@ if(ROVERLINK_SANITIZE STREQUAL "address")
 endif()
 rover_cc_test(NAME secure_stack_test
   SOURCES secure_stack_test.cpp
-  LIBS rover::dds rover::mcap rover::test_support
+  LIBS rover::dds rover::mcap rover::test_support nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300
   RESOURCE_LOCK rover_stack
@@ -33,7 +33,11 @@ target_compile_definitions(secure_stack_test PRIVATE
   ROVER_OPERATOR_BIN="$<TARGET_FILE:rover_operator>"
   ROVER_BRIDGE_BIN="$<TARGET_FILE:rover_bridge>"
   ROVER_TEST_COMMANDER_BIN="$<TARGET_FILE:rover_test_commander>"
-  ROVER_STATE_PROBE_BIN="$<TARGET_FILE:rover_state_probe>")
+  ROVER_STATE_PROBE_BIN="$<TARGET_FILE:rover_state_probe>"
+  ROVER_WS_CLIENT_DIR="${PROJECT_SOURCE_DIR}/tests/interop/ws_client")
+# nlohmann::json's accessors trip GCC 12's -Wnull-dereference after inlining (a false
+# positive inside the header), as in live_test.
+target_compile_options(secure_stack_test PRIVATE -Wno-null-dereference)
 add_dependencies(secure_stack_test rover_keystore rover_vehicle rover_operator rover_bridge
   rover_test_commander rover_state_probe)
 if(TARGET cyclone_peer)

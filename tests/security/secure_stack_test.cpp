@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <cstdio>
 #include <cstring>
@@ -461,6 +463,90 @@ TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
       EXPECT_GT(capture.with_marker(), 100) << "the capture did not see the commands";
     }
   }
+}
+
+// The live WebSocket server on a secured domain is no side door: clients that could
+// publish, or a server reachable from the network, need client authentication (exit 2
+// otherwise); with --token-file, Foxglove's own client (tests/interop/ws_client) gets
+// HTTP 401 without the token or with a wrong one, 403 from another site's page, and the
+// vehicle's state with the token.
+TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherSites) {
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "live"}), 0);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> unauthenticated = {
+      {{"--allow-publish", "rt/cmd_vel"}, "--allow-publish on a secured domain needs client authentication"},
+      {{"--address", "0.0.0.0"}, "--address 0.0.0.0 on a secured domain needs client authentication"}};
+  for (const auto& [extra, says] : unauthenticated) {
+    auto refused = Process::Start(
+        Cat(Cat({ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0"}, extra), Sec("live")));
+    ASSERT_EQ(refused->Wait(30s).value_or(-1), 2) << refused->LogTail();
+    EXPECT_NE(ReadFile(refused->log_path()).find(says), std::string::npos) << refused->LogTail();
+  }
+  if (!fs::exists(fs::path(ROVER_WS_CLIENT_DIR) / "node_modules")) {
+    if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
+    GTEST_SKIP() << "node_modules missing in " << ROVER_WS_CLIENT_DIR;
+  }
+  const std::string token_file = (dir_ / "live.token").string();
+  auto vehicle = Vehicle(Sec("vehicle"));
+  auto live = Process::Start(Cat(
+      {ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0", "--no-scene", "--token-file", token_file},
+      Sec("live")));
+  const auto printed = WaitForLogMatch(*live, R"(ws://127\.0\.0\.1:[0-9]+/\?token=[0-9a-f]{64})", 30s);
+  ASSERT_TRUE(printed) << live->LogTail();
+  const std::string url = printed->substr(0, printed->find("/?token="));
+  const std::string token = printed->substr(printed->find("=") + 1);
+  EXPECT_EQ(ReadFile(token_file), token + "\n");
+  EXPECT_EQ(fs::status(token_file).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+
+  // One Foxglove client run: its exit code and its JSON.
+  const auto client = [&](const std::string& client_url, const std::vector<std::string>& extra) {
+    const std::string out = (dir_ / ("ws_" + std::to_string(std::rand()) + ".json")).string();
+    std::vector<std::string> argv = {"/usr/bin/env",
+                                     "node",
+                                     std::string(ROVER_WS_CLIENT_DIR) + "/ws_client.mjs",
+                                     "--url",
+                                     client_url,
+                                     "--mode",
+                                     "watch",
+                                     "--topics",
+                                     "rt/rover/state",
+                                     "--seconds",
+                                     "2",
+                                     "--out",
+                                     out};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto p = Process::Start(argv);
+    const int code = p->Wait(60s).value_or(-1);
+    return std::make_pair(code, ReadFile(out));
+  };
+  const auto no_token = client(url, {});
+  EXPECT_EQ(no_token.first, 1);
+  EXPECT_NE(no_token.second.find("401"), std::string::npos) << no_token.second;
+  const auto wrong = client(url + "/?token=" + std::string(64, '0'), {});
+  EXPECT_EQ(wrong.first, 1);
+  EXPECT_NE(wrong.second.find("401"), std::string::npos) << wrong.second;
+  const auto cross_site = client(*printed, {"--origin", "https://evil.example"});
+  EXPECT_EQ(cross_site.first, 1);
+  EXPECT_NE(cross_site.second.find("403"), std::string::npos) << cross_site.second;
+  // With the token: the vehicle's secured state, decoded. (Retried while the vehicle
+  // is still being discovered.)
+  std::pair<int, std::string> right;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        right = client(*printed, {"--wait-topics", "rt/rover/state"});
+        const auto j = nlohmann::json::parse(right.second, nullptr, false);
+        if (right.first != 0 || j.is_discarded() || !j.contains("stats")) return false;
+        const auto& state = j["stats"]["rt/rover/state"];
+        std::printf("with the token: %d states decoded in 2 s\n", state.value("count", 0));
+        return state.value("count", 0) > 0 && state.value("decodeErrors", 1) == 0;
+      },
+      60s, 1s))
+      << right.second << "\n"
+      << live->LogTail();
+  const std::string log = ReadFile(live->log_path());
+  EXPECT_NE(log.find("refused a connection from 127.0.0.1"), std::string::npos) << log;
+  EXPECT_EQ(log.find(token, log.find(*printed) + printed->size()), std::string::npos)
+      << "the token is printed once, in the URL, and nowhere else";
 }
 
 }  // namespace

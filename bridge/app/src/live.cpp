@@ -7,6 +7,7 @@
 
 #include "rover/common/cli_config.hpp"
 #include "rover/common/clock.hpp"
+#include "rover/common/file.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/dds/participant.hpp"
@@ -33,6 +34,12 @@ void AddLiveOptions(CLI::App* app, LiveArgs* a, CLI::Option* live_flag) {
           ->check(CLI::ExistingFile));
   options.push_back(
       app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile));
+  options.push_back(app->add_option("--token-file", a->token_file,
+                                    "ask every client for a random token made at start, written to this file "
+                                    "(mode 0600); the URL to open is printed (…/?token=…)"));
+  options.push_back(app->add_option("--allow-origin", a->allow_origins,
+                                    "a browser origin that may connect besides loopback pages (e.g. "
+                                    "https://app.foxglove.dev; * = any), repeatable"));
   options.push_back(app->add_option("--max-clients", a->max_clients, "connections beyond this are refused")
                         ->check(CLI::Range(1, 1000)));
   options.push_back(
@@ -88,6 +95,7 @@ struct LiveSession::Impl {
   std::unique_ptr<live::Server> server;
   std::chrono::steady_clock::time_point next_status;
   std::uint64_t status_seq = 0;
+  std::string token;  // "" = none
 };
 
 LiveSession::LiveSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -104,6 +112,18 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   }
   if (args.tls_cert.empty() != args.tls_key.empty()) {
     return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
+  }
+  // On a secured domain the server must not be an unauthenticated door into it.
+  if (dds_options.security.enabled() && args.token_file.empty()) {
+    if (!args.allow_publish.empty()) {
+      return Status(StatusCode::kInvalidArgument,
+                    "--allow-publish on a secured domain needs client authentication: give --token-file");
+    }
+    if (!live::IsLoopbackAddress(args.address)) {
+      return Status(StatusCode::kInvalidArgument,
+                    "--address " + args.address +
+                        " on a secured domain needs client authentication: give --token-file");
+    }
   }
   // DDS and socket failures below are runtime errors (kUnavailable: exit code 1).
   const auto runtime = [](const Status& status) {
@@ -138,6 +158,14 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   options.send_buffer_limit_bytes = static_cast<std::size_t>(args.send_buffer_kib * 1024.0);
   options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);
   options.allow_publish = args.allow_publish;
+  options.access.allowed_origins = args.allow_origins;
+  if (!args.token_file.empty()) {
+    options.access.token = live::NewAccessToken();
+    if (options.access.token.empty()) return Status(StatusCode::kInternal, "cannot make a random token");
+    const Status written = WriteFileAtomically(args.token_file, options.access.token + "\n", 0600);
+    if (!written.ok()) return Status(StatusCode::kInvalidArgument, "--token-file: " + written.message());
+    impl->token = options.access.token;
+  }
   // Every server failure stays a runtime error (exit 1), as before the Result: the
   // option errors Server::Start also checks were refused above with exit code 2.
   auto server = live::Server::Start(options, impl->sink.get());
@@ -159,6 +187,10 @@ std::string LiveSession::Url() const {
   const bool v6 = impl_->args.address.find(':') != std::string::npos;
   return std::string(impl_->server->tls() ? "wss://" : "ws://") + (v6 ? "[" : "") + impl_->args.address +
          (v6 ? "]" : "") + ":" + std::to_string(impl_->server->port());
+}
+
+std::string LiveSession::ConnectUrl() const {
+  return impl_->token.empty() ? Url() : Url() + "/?token=" + impl_->token;
 }
 
 void LiveSession::Tick() {
@@ -250,7 +282,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   std::fprintf(
       stderr,
       "serving domain %d on %s (Foxglove: Open connection -> Foxglove WebSocket); %s; Ctrl-C to stop\n",
-      participant->domain_id(), session->Url().c_str(),
+      participant->domain_id(), session->ConnectUrl().c_str(),
       args.allow_publish.empty() ? "clients cannot publish" : "clients may publish on the allowed topics");
   std::fflush(stderr);
   using Clock = std::chrono::steady_clock;

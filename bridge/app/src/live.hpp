@@ -30,6 +30,10 @@ struct LiveArgs {
   bool scene = true;
   double scene_rate_hz = 10.0;
   double status_interval_s = 1.0;
+  /// "" = no token; else a random token per start is written here (mode 0600) and
+  /// every client must give it (live::AccessPolicy).
+  std::string token_file;
+  std::vector<std::string> allow_origins;  ///< browser origins beyond loopback ("*" = any)
 };
 
 /// The server and scene options of `live` (live_flag null), or of `record` behind its
@@ -52,7 +56,10 @@ class LiveSession {
   void Tick();
   /// One line for --progress output: clients, per-client sent / dropped / buffered.
   [[nodiscard]] std::string ProgressLine() const;
+  /// The server's address (ws://127.0.0.1:8765), as the status topic names it.
   [[nodiscard]] std::string Url() const;
+  /// What a client opens: the address with the token (printed on the terminal only).
+  [[nodiscard]] std::string ConnectUrl() const;
   void Stop();
 
   struct Impl;

@@ -135,7 +135,7 @@ int RunRecord(const RecordArgs& args, const std::atomic<bool>& stop, std::atomic
     if (!started.ok()) return FailBeforeRun("rover-bridge record --live", started.status());
     live = std::move(started).value();
     with_live.observer = live->observer();
-    std::fprintf(stderr, "serving live on %s\n", live->Url().c_str());
+    std::fprintf(stderr, "serving live on %s\n", live->ConnectUrl().c_str());
   }
   auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge", created_participant.status());

@@ -548,6 +548,21 @@ class TransportImpl final : public Server::Impl {
     std::error_code ec;
     auto con = endpoint_.get_con_from_hdl(hdl, ec);
     if (ec) return false;
+    const AccessDecision access = CheckHandshake(
+        options_.access,
+        {con->get_resource(), con->get_request_header("Origin"), con->get_request_header("Authorization")});
+    if (!access.allowed()) {
+      // Once per client host and reason: a viewer retrying every second must not flood the log.
+      const std::string remote = con->get_remote_endpoint();
+      if (refusals_logged_.insert(remote.substr(0, remote.rfind(':')) + " " + access.reason).second) {
+        ROVER_LOG_WARN("live: refused a connection from {}: {} (HTTP {})", remote, access.reason,
+                       access.http_status);
+      }
+      con->set_status(access.http_status == 401 ? websocketpp::http::status_code::unauthorized
+                                                : websocketpp::http::status_code::forbidden);
+      Rejected();
+      return false;
+    }
     bool offered = false;
     for (const auto& p : con->get_requested_subprotocols()) offered = offered || p == kSubprotocol;
     if (!offered) {
@@ -583,6 +598,7 @@ class TransportImpl final : public Server::Impl {
   Endpoint endpoint_;
   std::shared_ptr<asio::ssl::context> tls_context_;
   std::uint16_t port_ = 0;
+  std::set<std::string> refusals_logged_;  // "<host> <reason>", network thread only
 };
 
 template <>

@@ -14,6 +14,9 @@
 //   bad      send every kind of bad input in turn and record the status replies.
 //   bench    --connections N clients subscribe to rt/rover/state; latency of each
 //            sample = receive wall time - its stamp_ns (same machine clock).
+// --origin ORIGIN sends that Origin header, as a browser page of that site would. A
+// handshake the server refuses fails with its HTTP status in "failure"
+// ("Unexpected server response: 401").
 import { writeFileSync } from "node:fs";
 import process from "node:process";
 import { performance } from "node:perf_hooks";
@@ -34,6 +37,7 @@ const url = arg("url");
 const mode = arg("mode", "watch");
 const out = arg("out");
 const seconds = Number(arg("seconds", "5"));
+const origin = arg("origin");
 if (!url || !out) {
   process.stderr.write("usage: node ws_client.mjs --url URL --mode MODE --out FILE [options]\n");
   process.exit(2);
@@ -55,7 +59,8 @@ function toJson(value) {
 // One connection: serverInfo, channels by topic, decoders, statuses.
 function connect() {
   return new Promise((resolve, reject) => {
-    const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], { rejectUnauthorized: false });
+    const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL],
+                             { rejectUnauthorized: false, ...(origin ? { origin } : {}) });
     const client = new FoxgloveClient({ ws });
     const c = { ws, client, serverInfo: null, channels: new Map(), byId: new Map(), statuses: [], unadvertised: [],
                 closed: false, errors: [] };

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rover/common/status.hpp"
+#include "rover/live/access.hpp"
 #include "rover/live/client_publish.hpp"
 #include "rover/live/protocol.hpp"
 
@@ -42,6 +43,9 @@ struct ServerOptions {
   std::size_t inbox_limit_bytes = std::size_t{64} * 1024 * 1024;
   /// Topics clients may publish on (each must be IsPublishable); empty = no clientPublish.
   std::vector<std::string> allow_publish;
+  /// Who may connect: a token, browser origins (access.hpp); refused at the handshake
+  /// with HTTP 401 / 403.
+  AccessPolicy access;
 };
 
 /// Publishes a converted client message on DDS; runs on the network thread. A refusal
@@ -68,7 +72,7 @@ struct ClientStats {
 struct ServerStats {
   std::size_t channels = 0;
   std::uint64_t connections = 0;  ///< accepted since start
-  std::uint64_t rejected = 0;     ///< handshakes refused (subprotocol, max clients)
+  std::uint64_t rejected = 0;     ///< handshakes refused (access, subprotocol, max clients)
   std::uint64_t inbox_dropped = 0;
   std::uint64_t published = 0;
   std::uint64_t refused = 0;
