@@ -221,6 +221,16 @@ TEST_F(LiveTest, PublishIsRefusedByDefault) {
       RunClient("publish", {"--publish-topic", "rt/cmd_vel", "--vx", "0.3", "--seconds", "2"}, 30s);
   ASSERT_TRUE(j["after"].is_object()) << j.dump(1);
   EXPECT_TRUE(HasStatusContaining(j["newStatuses"], "client publish is disabled")) << j.dump(1);
+  // The refused advertisement is a warning, not an error (a viewer's panels advertise
+  // topics they never publish on); the messages sent anyway are errors.
+  int advertise_warnings = 0;
+  for (const auto& status : j["newStatuses"]) {
+    if (status.value("message", "").rfind("advertise rt/cmd_vel: client publish is disabled", 0) == 0) {
+      EXPECT_EQ(status["level"], 1) << status.dump();
+      ++advertise_warnings;
+    }
+  }
+  EXPECT_EQ(advertise_warnings, 1) << j.dump(1);
   EXPECT_NE(j["after"]["command_source"], "cmd_vel");
   EXPECT_LT(std::abs(j["after"]["position_x"].get<double>() - j["before"]["position_x"].get<double>()), 0.02);
 }

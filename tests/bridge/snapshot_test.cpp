@@ -4,9 +4,10 @@
 //     incident (the second signal extends the first file), each opening with the latched
 //     e-stop at its start, the triggers in its metadata, every state of its span with no
 //     seq missing, decoded by @mcap/core and Foxglove's CDR reader.
-//  2. SIGKILL while a snapshot is being written: no file under its final name, only
+//  2. A continuous recording (-o) beside snapshot mode: both files, each complete.
+//  3. SIGKILL while a snapshot is being written: no file under its final name, only
 //     the temporary ".partial".
-//  3. The memory bound B under twice its traffic (blob_publisher, camera-sized): the
+//  4. The memory bound B under twice its traffic (blob_publisher, camera-sized): the
 //     recorder's resident size stays within B + 32 MiB, the evictions are counted (the
 //     10-minute soak is bench/record_bench soak).
 #include <signal.h>
@@ -56,8 +57,8 @@ struct SnapshotRun {
   std::unique_ptr<testing::Process> recorder;
   std::unique_ptr<testing::Process> publisher;
 
-  // The recorder in snapshot mode alone (no -o), automatic triggers off, then the
-  // publisher: `count` states at 50 Hz after a latched e-stop.
+  // The recorder in snapshot mode (alone unless the arguments give -o), automatic
+  // triggers off, then the publisher: `count` states at 50 Hz after a latched e-stop.
   bool Start(const std::vector<std::string>& snapshot_args, int count) {
     domain = testing::FreshDomainId();
     dir = TempPath("snapshots");
@@ -162,6 +163,34 @@ TEST(BridgeSnapshot, SignalsAndARequestEachWriteOneCompleteFileAndTwoTriggersHal
       EXPECT_EQ(json["messagesRead"].get<std::size_t>(), order.size()) << json.dump();
       EXPECT_EQ(json["topics"]["rt/rover/state"]["decoded"].get<std::size_t>(), states.size()) << json.dump();
     }
+  }
+}
+
+TEST(BridgeSnapshot, AContinuousRecordingAndSnapshotsRunTogetherFromTheSameReaders) {
+  SnapshotRun run;
+  const std::string continuous = TempPath("continuous.mcap");
+  ASSERT_TRUE(
+      run.Start({"-o", continuous, "--snapshot-duration", "1", "--snapshot-after", "0.2"}, /*count=*/150))
+      << "no match";
+  std::this_thread::sleep_for(1500ms);
+  run.recorder->Signal(SIGUSR1);
+  ASSERT_TRUE(run.publisher->Wait(60s).has_value()) << run.publisher->LogTail();
+  run.recorder->Signal(SIGINT);
+  ASSERT_EQ(run.recorder->Wait(20s), 0) << run.recorder->LogTail();
+  // Every state in the continuous file, a second and a fifth of them in the snapshot.
+  const auto all = ReadStates(continuous);
+  EXPECT_EQ(all.size(), 150u) << run.recorder->LogTail();
+  const auto snapshots = Files(run.dir, "_signal.mcap");
+  ASSERT_EQ(snapshots.size(), 1u) << run.recorder->LogTail();
+  const auto some = ReadStates(snapshots[0].string());
+  EXPECT_GE(some.size(), 50u);
+  EXPECT_LE(some.size(), 65u);
+  for (const std::string& file : {continuous, snapshots[0].string()}) {
+    mcap::Reader reader;
+    ASSERT_TRUE(reader.Open(file).ok()) << file;
+    const mcap::Metadata* loss = FindMetadata(reader, std::string(record::kLossMetadataName));
+    ASSERT_NE(loss, nullptr) << file;
+    EXPECT_EQ(record::ParseLossMetadata(*loss).at("rt/rover/state").Total(), 0u) << file;
   }
 }
 

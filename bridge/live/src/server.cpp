@@ -50,6 +50,7 @@ struct ClientState {
   std::map<std::uint32_t, std::uint32_t> subscription_by_channel;  // channel id -> subscription id
   std::map<std::uint32_t, std::uint32_t> channel_by_subscription;
   std::map<std::uint32_t, ClientChannel> client_channels;  // client channel id -> advertisement
+  std::set<std::string> refused_advertisements;            // topics already told so
   ClientStats stats;
 };
 
@@ -232,13 +233,28 @@ class Server::Impl {
   }
 
   void Refuse(connection_hdl hdl, ClientState& client, const std::string& message) {
+    CountRefusal(client, message);
+    SendStatus(hdl, client, StatusLevel::kError, message);
+  }
+
+  void CountRefusal(ClientState& client, const std::string& message) {
     ++client.stats.refused;
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       ++stats_.refused;
     }
     ROVER_LOG_DEBUG("live: client {}: {}", client.id, message);
-    SendStatus(hdl, client, StatusLevel::kError, message);
+  }
+
+  // A viewer advertises its panels' default publish topics on every connect (a 3D
+  // panel's /clicked_point, /initialpose, ...) without meaning to publish: a warning,
+  // once per topic and client, not an error on every attempt.
+  void RefuseAdvertisement(connection_hdl hdl, ClientState& client, const std::string& topic,
+                           const std::string& message) {
+    CountRefusal(client, message);
+    if (client.refused_advertisements.insert(topic.substr(0, 128)).second) {
+      SendStatus(hdl, client, StatusLevel::kWarning, message);
+    }
   }
 
   void Handle(connection_hdl hdl, ClientState& client, const ClientOp& op) {
@@ -302,17 +318,19 @@ class Server::Impl {
   }
 
   void ClientAdvertise(connection_hdl hdl, ClientState& client, const ClientAdvertiseOp& op) {
-    if (allow_.empty()) {
-      return Refuse(
-          hdl, client,
-          "client publish is disabled on this server (rover-bridge live --allow-publish TOPIC enables it "
-          "for rt/cmd_vel, rt/rover/cmd, rt/rover/estop)");
-    }
     for (const auto& channel : op.channels) {
+      if (allow_.empty()) {
+        RefuseAdvertisement(
+            hdl, client, channel.topic,
+            "advertise " + channel.topic.substr(0, 128) +
+                ": client publish is disabled on this server (rover-bridge live --allow-publish "
+                "TOPIC enables it for rt/cmd_vel, rt/rover/cmd, rt/rover/estop)");
+        continue;
+      }
       if (allow_.count(channel.topic) == 0) {
-        Refuse(hdl, client,
-               "advertise: publishing on '" + channel.topic.substr(0, 128) +
-                   "' is not allowed (allowed: " + AllowedList() + ")");
+        RefuseAdvertisement(hdl, client, channel.topic,
+                            "advertise: publishing on '" + channel.topic.substr(0, 128) +
+                                "' is not allowed (allowed: " + AllowedList() + ")");
         continue;
       }
       if (channel.encoding != "json" && channel.encoding != "cdr") {

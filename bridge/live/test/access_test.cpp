@@ -11,6 +11,7 @@
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
 #include <string>
+#include <vector>
 
 #include "rover/live/protocol.hpp"
 #include "rover/live/server.hpp"
@@ -109,6 +110,48 @@ TEST(AccessHandshake, ARealClientIsRefusedWithTheHttpStatusBeforeTheUpgrade) {
   const ServerStats stats = (*server)->Stats();
   EXPECT_EQ(stats.rejected, 3u);
   EXPECT_EQ(stats.connections, 2u);
+  (*server)->Stop();
+}
+
+// A viewer's default publish topics, advertised on a server that takes none, twice (a
+// reconnecting panel): one warning per topic, never an error.
+TEST(AccessHandshake, RefusedAdvertisementsAreOneWarningPerTopic) {
+  ServerOptions options;
+  options.address = "127.0.0.1";
+  options.port = 0;
+  auto server = Server::Start(options, nullptr);
+  ASSERT_TRUE(server.ok()) << server.status().ToString();
+  Client client;
+  client.clear_access_channels(websocketpp::log::alevel::all);
+  client.clear_error_channels(websocketpp::log::elevel::all);
+  client.init_asio();
+  std::vector<std::string> statuses;
+  const std::string advertise =
+      R"({"op":"advertise","channels":[{"id":1,"topic":"/clicked_point","encoding":"json","schemaName":"x"},)"
+      R"({"id":2,"topic":"/initialpose","encoding":"json","schemaName":"x"}]})";
+  client.set_open_handler([&](websocketpp::connection_hdl hdl) {
+    client.send(hdl, advertise, websocketpp::frame::opcode::text);
+    client.send(hdl, advertise, websocketpp::frame::opcode::text);
+    client.set_timer(
+        500, [&, hdl](const std::error_code&) { client.close(hdl, websocketpp::close::status::normal, ""); });
+  });
+  client.set_message_handler([&](websocketpp::connection_hdl, Client::message_ptr message) {
+    if (message->get_payload().find("\"op\":\"status\"") != std::string::npos) {
+      statuses.push_back(message->get_payload());
+    }
+  });
+  std::error_code ec;
+  auto connection = client.get_connection("ws://127.0.0.1:" + std::to_string((*server)->port()) + "/", ec);
+  ASSERT_FALSE(ec) << ec.message();
+  connection->add_subprotocol(std::string(kSubprotocol));
+  client.connect(connection);
+  client.run();
+  ASSERT_EQ(statuses.size(), 2u) << (statuses.empty() ? "" : statuses.front());
+  for (const std::string& status : statuses) {
+    EXPECT_NE(status.find("\"level\":1"), std::string::npos) << status;
+    EXPECT_NE(status.find("client publish is disabled"), std::string::npos) << status;
+  }
+  EXPECT_EQ((*server)->Stats().refused, 4u);  // every refusal counted
   (*server)->Stop();
 }
 
