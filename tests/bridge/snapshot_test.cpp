@@ -6,7 +6,7 @@
 //     seq missing, decoded by @mcap/core and Foxglove's CDR reader.
 //  2. A continuous recording (-o) beside snapshot mode: both files, each complete.
 //  3. SIGKILL while a snapshot is being written: no file under its final name, only
-//     the temporary ".partial".
+//     the temporary ".partial", which `recover` rebuilds up to its last flush.
 //  4. The memory bound B under twice its traffic (blob_publisher, camera-sized): the
 //     recorder's resident size stays within B + 32 MiB, the evictions are counted (the
 //     10-minute soak is bench/record_bench soak).
@@ -200,14 +200,26 @@ TEST(BridgeSnapshot, AProcessKilledWhileWritingLeavesNoFileUnderTheFinalName) {
       << "no match";
   std::this_thread::sleep_for(1500ms);
   run.recorder->Signal(SIGUSR1);
-  ASSERT_TRUE(testing::WaitUntil([&] { return !Files(run.dir, ".partial").empty(); }, 10s))
+  // Killed once the snapshot has been flushed at least once (every 1 s, --flush-interval).
+  ASSERT_TRUE(testing::WaitUntil(
+      [&] {
+        const auto partial = Files(run.dir, ".partial");
+        return !partial.empty() && fs::file_size(partial.front()) > 0;
+      },
+      10s))
       << run.recorder->LogTail();
-  std::this_thread::sleep_for(500ms);
   run.recorder->Signal(SIGKILL);
   (void)run.recorder->Wait(10s);
   run.publisher->Stop();
   EXPECT_TRUE(Files(run.dir, ".mcap").empty());
-  EXPECT_EQ(Files(run.dir, ".mcap.partial").size(), 1u);
+  const auto partial = Files(run.dir, ".mcap.partial");
+  ASSERT_EQ(partial.size(), 1u);
+  // What was flushed comes back: the incident survives the crash.
+  const std::string recovered = TempPath("recovered.mcap");
+  const RunResult recover =
+      RunCommand({ROVER_BRIDGE_EXE, "recover", partial[0].string(), "-o", recovered}, 60s);
+  ASSERT_EQ(recover.exit_code, 0) << recover.log;
+  EXPECT_GE(ReadStates(recovered).size(), 40u) << recover.log;  // at least the second before the trigger
 }
 
 TEST(BridgeSnapshot, TheMemoryStaysWithinItsBoundUnderTwiceItsTraffic) {

@@ -222,7 +222,7 @@ int RunSnapshotRequest(const SnapshotRequestArgs& args) {
 namespace {
 
 // Snapshot mode's options, each of which needs --snapshot-duration; with snapshot mode
-// on and no -o there is no continuous file, so its options (flush, split) are refused.
+// on and no -o there is no continuous file, so its split options are refused.
 void AddSnapshotOptions(CLI::App* record, RecordArgs* a, const std::vector<CLI::Option*>& continuous) {
   const std::string group = "Snapshot mode (a black box: the last seconds before each incident)";
   CLI::Option* duration =
@@ -288,10 +288,11 @@ CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
       "output file (default rover_<date>_<time>.mcap; in snapshot mode, none unless given)");
   record->add_option("--compression", a->compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
-  CLI::Option* flush = record
-                           ->add_option("--flush-interval", a->flush_interval_s,
-                                        "[s] flush at least this often (bounds the loss on a crash)")
-                           ->check(CLI::Range(0.01, 3600.0));
+  record
+      ->add_option(
+          "--flush-interval", a->flush_interval_s,
+          "[s] flush the open files (a snapshot's too) at least this often: bounds the loss on a crash")
+      ->check(CLI::Range(0.01, 3600.0));
   CLI::Option* split_size =
       record->add_option("--split-size", a->split_size_mb, "[MB] start a new numbered file at this size")
           ->check(CLI::NonNegativeNumber);
@@ -313,7 +314,7 @@ CLI::App* AddRecordCommand(CLI::App& app, RecordArgs* a) {
   CLI::Option* live = record->add_flag(
       "--live", a->live, "also serve the topics to Foxglove over WebSocket (see `live --help`)");
   AddLiveOptions(record, &a->live_args, live);
-  AddSnapshotOptions(record, a, {output, flush, split_size, split_duration});
+  AddSnapshotOptions(record, a, {output, split_size, split_duration});
   return record;
 }
 

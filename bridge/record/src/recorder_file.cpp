@@ -249,6 +249,12 @@ void Recorder::Impl::WriterLoop() {
         if (!status.ok()) Fail(status);
         flushed = written.load();
       }
+      // The open snapshot too: a crash during the incident leaves a .partial that
+      // `recover` rebuilds, up to the last flush.
+      if (!failed.load() && snapshot != nullptr) {
+        const mcap::Status status = snapshot->sink.writer.Flush();
+        if (!status.ok()) Fail(mcap::Status(status.code(), "snapshot: " + status.ToString()));
+      }
       next_flush = Clock::now() + flush_period;
     }
     if (finish) break;

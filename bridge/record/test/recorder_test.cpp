@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -184,6 +185,9 @@ TEST_F(RecorderLoss, ARecorderThatFallsBehindCountsWhatItDroppedInTheFile) {
   const rover::record::TopicLoss loss = StopAndReadLoss();
   const auto stats = recorder_->Stats();
   EXPECT_GT(stats.dropped, 0u) << "the burst never overflowed the queue";
+  std::printf("burst of %llu: %llu written, %llu dropped at the queue, %llu seq gaps in the file\n",
+              static_cast<unsigned long long>(kBurst + 1), static_cast<unsigned long long>(stats.written),
+              static_cast<unsigned long long>(stats.dropped), static_cast<unsigned long long>(loss.seq_gaps));
   EXPECT_EQ(stats.received, kBurst + 1);
   EXPECT_EQ(stats.written + stats.dropped, stats.received);
   EXPECT_EQ(loss.queue_dropped, stats.dropped);

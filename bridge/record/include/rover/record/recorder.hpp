@@ -69,8 +69,8 @@ struct RecorderOptions {
   mcap::Compression compression = mcap::Compression::kZstd;
   /// [bytes] uncompressed chunk size target.
   std::uint64_t chunk_size_bytes = 1024 * 1024;
-  /// [s] the open chunk is closed and handed to the OS at least this often, which bounds
-  /// what a SIGKILL can lose.
+  /// [s] the open chunk of every open file (the continuous one, a snapshot) is closed and
+  /// handed to the OS at least this often, which bounds what a SIGKILL can lose.
   double flush_interval_s = 1.0;
   /// [bytes] start a new file once this size is reached; 0 = never.
   std::uint64_t split_size_bytes = 0;
