@@ -45,6 +45,28 @@ Status ResolveSecurityOptions(const std::string& keystore_flag, const std::strin
   return Status::Ok();
 }
 
+std::string UnusedSecurityEnvironment(const SecurityOptions& resolved, const EnvLookup& env) {
+  if (resolved.enabled()) return "";
+  std::string set;
+  for (const char* name : {"ROS_SECURITY_KEYSTORE", "ROS_SECURITY_ENCLAVE_OVERRIDE"}) {
+    const char* value = env(name);
+    if (value != nullptr && *value != '\0') set += std::string(set.empty() ? "" : " and ") + name;
+  }
+  if (set.empty()) return "";
+  return set +
+         " set but ROS_SECURITY_ENABLE is not true: DDS Security is OFF (set ROS_SECURITY_ENABLE=true, "
+         "or give --security-keystore)";
+}
+
+Status CheckProfileHasNoSecurity(const std::string& xml, const std::string& path) {
+  if (xml.find("dds.sec.") == std::string::npos) return Status::Ok();
+  return Status(
+      StatusCode::kInvalidArgument,
+      "--dds-profile " + path +
+          " sets dds.sec.* properties: DDS Security comes only from --security-keystore / "
+          "--security-enclave (or ROS_SECURITY_*), whose files are checked before start; remove them");
+}
+
 Status CheckEnclave(const SecurityOptions& options, int64_t now_unix_s) {
   const auto problems =
       security::VerifyEnclave(security::EnclavePaths(options.keystore, options.enclave), now_unix_s);

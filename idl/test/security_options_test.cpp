@@ -83,5 +83,32 @@ TEST(SecurityOptions, MissingEnclaveIsNamed) {
       << error;
 }
 
+TEST(SecurityOptions, ROS2VariablesThatDoNotTurnSecurityOnAreNamedInAWarning) {
+  SecurityOptions off;
+  EXPECT_EQ(UnusedSecurityEnvironment(off, Env{}.lookup()), "");
+  const Env keystore_only{{{"ROS_SECURITY_KEYSTORE", "/ks"}}};
+  const std::string warning = UnusedSecurityEnvironment(off, keystore_only.lookup());
+  EXPECT_NE(warning.find("ROS_SECURITY_KEYSTORE set but ROS_SECURITY_ENABLE is not true"), std::string::npos)
+      << warning;
+  EXPECT_NE(warning.find("DDS Security is OFF"), std::string::npos);
+  const Env both{{{"ROS_SECURITY_KEYSTORE", "/ks"}, {"ROS_SECURITY_ENCLAVE_OVERRIDE", "operator"}}};
+  EXPECT_NE(UnusedSecurityEnvironment(off, both.lookup())
+                .find("ROS_SECURITY_KEYSTORE and ROS_SECURITY_ENCLAVE_OVERRIDE"),
+            std::string::npos);
+  // Security on: nothing to warn about.
+  EXPECT_EQ(UnusedSecurityEnvironment(SecurityOptions{"/ks", "operator"}, both.lookup()), "");
+}
+
+TEST(SecurityOptions, AProfileThatSetsSecurityPropertiesIsRefused) {
+  EXPECT_TRUE(
+      CheckProfileHasNoSecurity("<profiles><participant profile_name=\"p\"/></profiles>", "p.xml").ok());
+  const Status refused = CheckProfileHasNoSecurity(
+      "<property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>", "secure.xml");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.message().find("--dds-profile secure.xml sets dds.sec.* properties"), std::string::npos)
+      << refused.message();
+}
+
 }  // namespace
 }  // namespace rover::dds

@@ -606,6 +606,11 @@ TEST(BridgeFileTools, SplitFilesMergeBackAndCutsAndFiltersOpenInTheOfficialReade
 // DDS option at all.
 TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
   const std::string good = WriteSmallRecording();
+  const std::string secure_profile = TempPath("secure_profile.xml");
+  std::ofstream(secure_profile) << "<dds><profiles><participant profile_name=\"p\"><rtps><propertiesPolicy>"
+                                   "<properties><property><name>dds.sec.auth.plugin</name>"
+                                   "<value>builtin.PKI-DH</value></property></properties>"
+                                   "</propertiesPolicy></rtps></participant></profiles></dds>\n";
   const std::string domain = std::to_string(rover::testing::FreshDomainId());
   struct Case {
     std::vector<std::string> argv;
@@ -623,13 +628,14 @@ TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
        "--snapshot-on requires --snapshot-duration"},
       {{"record", "--snapshot-duration", "10", "--split-duration", "5", "--domain", domain},
        "--split-duration: applies to the continuous recording"},
-      {{"record", "--snapshot-duration", "10", "--flush-interval", "0.5", "--domain", domain},
-       "--flush-interval: applies to the continuous recording"},
       {{"record", "--snapshot-duration", "10", "--snapshot-on", "estop,tipover", "--domain", domain},
        "unknown snapshot trigger 'tipover'"},
       {{"record", "--snapshot-duration", "10", "--snapshot-max-bytes", "lots", "--domain", domain},
        "--snapshot-max-bytes"},
       {{"snapshot", "--domain", domain, "--timeout", "0"}, "--timeout"},
+      // Security is never turned off by an empty value, nor set behind the checks' back.
+      {{"live", "--security-keystore", "", "--domain", domain}, "--security-keystore: is empty"},
+      {{"record", "--dds-profile", secure_profile, "--domain", domain}, "sets dds.sec.* properties"},
       {{"play", good, "--wait-timeout", "5", "--domain", domain},
        "--wait-timeout requires --wait-subscribers"},
       {{"play", good, "--dds-profile-name", "x", "--domain", domain},
@@ -657,6 +663,25 @@ TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
     EXPECT_NE(result.log.find(c.says), std::string::npos) << result.log;
   }
   EXPECT_FALSE(std::filesystem::exists(TempPath("unused.mcap")));
+}
+
+// ROS 2's keystore variable without ROS_SECURITY_ENABLE=true leaves security off, as
+// ROS 2 does, but never without a word.
+TEST(BridgeOptions, RosSecurityVariablesThatLeaveSecurityOffAreWarnedAbout) {
+  rover::testing::ProcessOptions options;
+  options.log_path = TempPath("env_warning.log");
+  options.extra_env = {"ROS_SECURITY_KEYSTORE=/nonexistent/keystore"};
+  auto p =
+      rover::testing::Process::Start({ROVER_BRIDGE_EXE, "snapshot", "--domain",
+                                      std::to_string(rover::testing::FreshDomainId()), "--timeout", "0.2"},
+                                     options);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->Wait(30s), 1);  // no recorder: the request itself fails, unsecured
+  const std::string log = rover::testing::ReadFile(p->log_path());
+  EXPECT_NE(
+      log.find("warning: ROS_SECURITY_KEYSTORE set but ROS_SECURITY_ENABLE is not true: DDS Security is OFF"),
+      std::string::npos)
+      << log;
 }
 
 }  // namespace

@@ -5,13 +5,16 @@
 // the values they fill and their translation are rover/dds/cli_options.hpp.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rover/common/cli_config.hpp"
+#include "rover/common/file.hpp"
 #include "rover/dds/cli_options.hpp"
 
 namespace rover::dds {
@@ -50,23 +53,36 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--dds-profile-name", o->profile_name, "participant profile name in --dds-profile")
       ->needs(profile)
       ->group("DDS");
-  app.add_option("--security-keystore", o->security_keystore,
-                 "DDS Security keystore directory (rover-keystore init); turns security on "
-                 "(default: $ROS_SECURITY_KEYSTORE when ROS_SECURITY_ENABLE=true)")
-      ->group("Security");
-  app.add_option("--security-enclave", o->security_enclave,
-                 "enclave in the keystore whose identity and permissions to use "
-                 "(default: $ROS_SECURITY_ENCLAVE_OVERRIDE)")
-      ->group("Security");
+  CLI::Option* keystore =
+      app.add_option("--security-keystore", o->security_keystore,
+                     "DDS Security keystore directory (rover-keystore init); turns security on "
+                     "(default: $ROS_SECURITY_KEYSTORE when ROS_SECURITY_ENABLE=true)")
+          ->group("Security");
+  CLI::Option* enclave = app.add_option("--security-enclave", o->security_enclave,
+                                        "enclave in the keystore whose identity and permissions to use "
+                                        "(default: $ROS_SECURITY_ENCLAVE_OVERRIDE)")
+                             ->group("Security");
   // --interface and --peer are checked when parsing completes (they depend on
   // --network's value), and so is security, before any participant exists: a
   // missing, unreadable, mis-signed or expired file is then a usage/configuration
   // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
   // (This takes the app's parse-complete callback: a main must not set its own.)
-  app.parse_complete_callback([o] {
+  app.parse_complete_callback([o, keystore, enclave] {
     if (o->network != "udp" && (!o->interfaces.empty() || !o->peers.empty())) {
       throw CLI::ValidationError(!o->interfaces.empty() ? "--interface" : "--peer",
                                  "applies only with --network udp (the default, localhost, uses 127.0.0.1)");
+    }
+    // An empty value never turns security off (a script's unset variable).
+    for (const auto& [option, value] :
+         {std::pair{keystore, &o->security_keystore}, std::pair{enclave, &o->security_enclave}}) {
+      if (option->count() > 0 && value->empty()) {
+        throw CLI::ValidationError(option->get_name(), "is empty: give a value or leave the option out");
+      }
+    }
+    if (!o->profile_file.empty()) {
+      const Result<std::string> xml = ReadFile(o->profile_file);
+      const Status clean = xml.ok() ? CheckProfileHasNoSecurity(*xml, o->profile_file) : xml.status();
+      if (!clean.ok()) throw CLI::ValidationError("--dds-profile", clean.message());
     }
     const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
     Status status = ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security);
@@ -74,6 +90,9 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
       status = CheckEnclave(o->security, static_cast<int64_t>(std::time(nullptr)));
     }
     if (!status.ok()) throw CLI::ValidationError("security", status.message());
+    if (const std::string warning = UnusedSecurityEnvironment(o->security, env); !warning.empty()) {
+      std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    }
   });
 }
 

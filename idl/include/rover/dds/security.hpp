@@ -30,6 +30,16 @@ using EnvLookup = std::function<const char*(const char*)>;
 [[nodiscard]] Status ResolveSecurityOptions(const std::string& keystore_flag, const std::string& enclave_flag,
                                             const EnvLookup& env, SecurityOptions* out);
 
+/// What to warn about when security stays off although ROS 2's security variables are
+/// set (ROS_SECURITY_KEYSTORE or ROS_SECURITY_ENCLAVE_OVERRIDE without
+/// ROS_SECURITY_ENABLE=true): "" when nothing is set or security is on.
+[[nodiscard]] std::string UnusedSecurityEnvironment(const SecurityOptions& resolved, const EnvLookup& env);
+
+/// kInvalidArgument when a Fast DDS XML profile sets DDS Security's own properties
+/// (dds.sec.*): they would replace the files the pre-check verified (Fast DDS takes the
+/// profile's first). `xml` is the profile's text, `path` names it in the message.
+[[nodiscard]] Status CheckProfileHasNoSecurity(const std::string& xml, const std::string& path);
+
 /// Checks every file the enclave needs at `now_unix_s` (rover::security::VerifyEnclave);
 /// a kPermissionDenied Status with one "file: reason" line per problem.
 [[nodiscard]] Status CheckEnclave(const SecurityOptions& options, int64_t now_unix_s);
