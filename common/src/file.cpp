@@ -49,10 +49,16 @@ Status Failed(const std::string& tmp, int fd, std::string message) {
 
 Status WriteFileAtomically(const std::string& path, std::string_view bytes, mode_t mode) {
   const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
+  // A new file of our own: a stale temporary (or a symlink planted in its place) is
+  // removed, never followed, and the open fails if one reappears in between.
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
   if (fd < 0)
     return Status(StatusCode::kIoError, fmt::format("{}: cannot create ({})", tmp, std::strerror(errno)));
-  ::fchmod(fd, mode);  // O_CREAT's mode is filtered by the umask; this is not
+  // O_CREAT's mode is filtered by the umask; this is not.
+  if (::fchmod(fd, mode) != 0) {
+    return Failed(tmp, fd, fmt::format("{}: cannot set mode {:o} ({})", tmp, mode, std::strerror(errno)));
+  }
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);

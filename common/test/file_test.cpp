@@ -67,6 +67,24 @@ TEST_F(File, TheModeIsAppliedWhateverTheUmask) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
 }
 
+TEST_F(File, APlantedSymlinkAtTheTemporaryIsNeverFollowed) {
+  const std::string path = (dir_ / "key.pem").string();
+  const std::string victim = (dir_ / "victim").string();
+  std::ofstream(victim) << "untouched";
+  std::filesystem::create_symlink(victim, path + ".tmp");
+  const Status s = WriteFileAtomically(path, std::string_view("secret"), 0600);
+  ASSERT_TRUE(s.ok()) << s.message();
+  std::ifstream in(victim);
+  std::stringstream victim_text;
+  victim_text << in.rdbuf();
+  EXPECT_EQ(victim_text.str(), "untouched");
+  EXPECT_FALSE(std::filesystem::is_symlink(path));
+  std::ifstream written(path);
+  std::stringstream text;
+  text << written.rdbuf();
+  EXPECT_EQ(text.str(), "secret");
+}
+
 TEST_F(File, ReadsBinaryBytesWhole) {
   const std::string path = (dir_ / "bytes").string();
   const std::string bytes("a\0b\nc", 5);

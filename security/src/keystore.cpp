@@ -10,6 +10,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -62,12 +65,43 @@ Status LoadCa(const std::string& keystore, const std::string& which, Ca* ca) {
   return Status::Ok();
 }
 
+// Every level it creates gets `mode` explicitly (not whatever the umask leaves: the
+// keystore root and nested enclave folders would be group-writable under umask 002);
+// the last level gets it even if it existed.
 Status MakeDirs(const std::string& dir, mode_t mode) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return Status(StatusCode::kIoError, dir + ": cannot create directory (" + ec.message() + ")");
+  fs::path level;
+  for (const fs::path& part : fs::path(dir)) {
+    level /= part;
+    std::error_code ec;
+    if (fs::exists(level, ec)) continue;
+    if (::mkdir(level.c_str(), mode) != 0 && errno != EEXIST) {
+      return Status(StatusCode::kIoError,
+                    level.string() + ": cannot create directory (" + std::strerror(errno) + ")");
+    }
+    if (::chmod(level.c_str(), mode) != 0)
+      return Status(StatusCode::kIoError, level.string() + ": cannot chmod");
+  }
   if (::chmod(dir.c_str(), mode) != 0) return Status(StatusCode::kIoError, dir + ": cannot chmod");
   return Status::Ok();
+}
+
+// As ssh's StrictModes: a private key others can read is no longer private, and a
+// directory others can write lets them replace the enclave's files.
+void CheckModes(const EnclaveFiles& f, std::vector<Problem>* problems) {
+  struct stat st {};
+  if (::stat(f.key.c_str(), &st) == 0 && (st.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof(mode), "%03o", static_cast<unsigned>(st.st_mode & 0777));
+    problems->push_back(
+        {f.key, std::string("readable by group or others (mode ") + mode + "): chmod 600 it"});
+  }
+  for (fs::path dir = f.dir; !dir.empty(); dir = dir.parent_path()) {
+    if (::stat(dir.c_str(), &st) == 0 && (st.st_mode & 022) != 0 && (st.st_mode & S_ISVTX) == 0) {
+      problems->push_back({dir.string(), "writable by group or others: chmod go-w it"});
+      break;
+    }
+    if (dir == dir.parent_path()) break;
+  }
 }
 
 Status CopyInto(const std::string& from, const std::string& to) {
@@ -96,6 +130,7 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
     problems.push_back({f.dir, "missing enclave directory (create it with rover-keystore create-enclave)"});
     return problems;
   }
+  CheckModes(f, &problems);
   auto identity_ca = LoadCert(f.identity_ca, &problems);
   auto cert = LoadCert(f.cert, &problems);
   auto permissions_ca = LoadCert(f.permissions_ca, &problems);

@@ -102,6 +102,38 @@ TEST_F(Keystore, PrivateKeysAreOwnerOnly) {
   }
 }
 
+TEST_F(Keystore, EveryDirectoryLevelGetsItsModeWhateverTheUmask) {
+  const mode_t old_umask = ::umask(002);  // a group-sharing desktop's default
+  const fs::path fresh = dir_ / "shared" / "ks";
+  const Status init = Init(fresh.string());
+  const Status created = Create(fresh.string(), "rover1/vehicle", "vehicle", Valid());
+  ::umask(old_umask);
+  ASSERT_TRUE(init.ok()) << init.message();
+  ASSERT_TRUE(created.ok()) << created.message();
+  for (const fs::path& d : {dir_ / "shared", fresh, fresh / "enclaves", fresh / "enclaves/rover1",
+                            fresh / "enclaves/rover1/vehicle", fresh / "private", fresh / "public"}) {
+    struct stat st {};
+    ASSERT_EQ(::stat(d.c_str(), &st), 0) << d;
+    EXPECT_EQ(st.st_mode & 022, 0u) << d << " is writable by group or others";
+  }
+  struct stat key {};
+  ASSERT_EQ(::stat(EnclavePaths(fresh.string(), "rover1/vehicle").key.c_str(), &key), 0);
+  EXPECT_EQ(key.st_mode & 0777, 0600u);
+}
+
+TEST_F(Keystore, AKeyOthersCanReadOrAnEnclaveOthersCanWriteIsRefused) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  ASSERT_TRUE(VerifyEnclave(f, now_).empty());
+  ASSERT_EQ(::chmod(f.key.c_str(), 0644), 0);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.key, "readable by group or others (mode 644)"));
+  ASSERT_EQ(::chmod(f.key.c_str(), 0600), 0);
+  ASSERT_EQ(::chmod(f.dir.c_str(), 0777), 0);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.dir, "writable by group or others"));
+  ASSERT_EQ(::chmod(f.dir.c_str(), 0755), 0);
+  EXPECT_TRUE(VerifyEnclave(f, now_).empty());
+}
+
 TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
   ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok());
   const std::string xml = Slurp(EnclavePaths(dir_.string(), "monitor").dir + "/permissions.xml");

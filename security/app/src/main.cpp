@@ -2,6 +2,7 @@
 // executable takes with --security-keystore DIR --security-enclave NAME
 // (docs/SECURITY.md). Private keys are written 0600 and never printed.
 #include <CLI/CLI.hpp>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <ctime>
@@ -238,6 +239,9 @@ int RunVerify(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Nothing the tool creates is for others unless it says so (each file and directory
+  // then gets its explicit mode).
+  ::umask(077);
   CLI::App app{
       "rover-keystore: DDS Security keystore (identity CA, permissions CA, signed governance and "
       "per-enclave permissions) for roverlink, laid out like an SROS2 keystore"};
