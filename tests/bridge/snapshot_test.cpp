@@ -150,9 +150,15 @@ TEST(BridgeSnapshot, SignalsAndARequestEachWriteOneCompleteFileAndTwoTriggersHal
     }
     EXPECT_GE(states.front().log_time, start);
     EXPECT_LE(states.back().log_time, end);
-    // The first and last state lie within one state period (20 ms) of the span's ends.
-    EXPECT_LE(states.front().log_time - start, 20'000'000u + 5'000'000u);
-    EXPECT_LE(end - states.back().log_time, 20'000'000u + 5'000'000u);
+    // The first and last state lie within one state period (20 ms) of the span's ends
+    // (plus scheduling: 5 ms, 45 ms under AddressSanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+    constexpr std::uint64_t kSlackNs = 45'000'000;
+#else
+    constexpr std::uint64_t kSlackNs = 5'000'000;
+#endif
+    EXPECT_LE(states.front().log_time - start, 20'000'000u + kSlackNs);
+    EXPECT_LE(end - states.back().log_time, 20'000'000u + kSlackNs);
     const mcap::Metadata* loss = FindMetadata(reader, std::string(record::kLossMetadataName));
     ASSERT_NE(loss, nullptr);
     EXPECT_EQ(record::ParseLossMetadata(*loss).at("rt/rover/state").Total(), 0u);

@@ -269,15 +269,17 @@ TEST_F(BridgeRecording, AnEstopInAMissionLeavesOneSnapshotAroundItOpeningWithThe
                                 })
                   .ok());
   EXPECT_TRUE(estop_seen) << "the engaging e-stop is not in the snapshot at its trigger time";
-  ASSERT_FALSE(at_start.empty());
-  EXPECT_EQ(at_start.front(), "rt/rover/description");
+  // The latched topics open the file, in the order they were received (the vehicle
+  // publishes the description and tf_static within a millisecond: either comes first).
+  EXPECT_NE(std::find(at_start.begin(), at_start.end(), "rt/rover/description"), at_start.end());
   for (const std::string& topic : at_start) {
     const bool latched = topic == "rt/rover/description" || topic == "rt/tf_static" ||
                          topic == "rt/robot_description" || topic == "rt/rover/estop";
     EXPECT_TRUE(latched) << topic << " opens the snapshot but is not latched";
   }
   // The states cover the span to within one state period at either end (plus 5 ms of
-  // scheduling on a loaded host).
+  // scheduling on a loaded host; three periods under AddressSanitizer, whose build's
+  // timing is not the product's).
   ASSERT_GT(state_times.size(), static_cast<std::size_t>((kBeforeS + kAfterS) * kStateRateHz * 0.9));
   const double period_ns = 1e9 / kStateRateHz;
   std::string latched;
@@ -286,8 +288,13 @@ TEST_F(BridgeRecording, AnEstopInAMissionLeavesOneSnapshotAroundItOpeningWithThe
       "snapshot: %zu states; first %.1f ms after the start, last %.1f ms before the end; opens with%s\n",
       state_times.size(), static_cast<double>(state_times.front() - start) * 1e-6,
       static_cast<double>(end - state_times.back()) * 1e-6, latched.c_str());
-  EXPECT_LE(static_cast<double>(state_times.front() - start), period_ns + 5e6);
-  EXPECT_LE(static_cast<double>(end - state_times.back()), period_ns + 5e6);
+#if defined(__SANITIZE_ADDRESS__)
+  const double slack_ns = 2.0 * period_ns + 5e6;
+#else
+  const double slack_ns = 5e6;
+#endif
+  EXPECT_LE(static_cast<double>(state_times.front() - start), period_ns + slack_ns);
+  EXPECT_LE(static_cast<double>(end - state_times.back()), period_ns + slack_ns);
 
   ROVER_REQUIRE_NODE_READERS();
   nlohmann::json json;
