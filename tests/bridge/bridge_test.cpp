@@ -633,6 +633,8 @@ TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
       {{"record", "--snapshot-duration", "10", "--snapshot-max-bytes", "lots", "--domain", domain},
        "--snapshot-max-bytes"},
       {{"snapshot", "--domain", domain, "--timeout", "0"}, "--timeout"},
+      {{"record", "--snapshot-duration", "10", "--snapshot-dir", good + "/under-a-file", "--domain", domain},
+       "cannot create the snapshot directory"},
       // Security is never turned off by an empty value, nor set behind the checks' back.
       {{"live", "--security-keystore", "", "--domain", domain}, "--security-keystore: is empty"},
       {{"record", "--dds-profile", secure_profile, "--domain", domain}, "sets dds.sec.* properties"},

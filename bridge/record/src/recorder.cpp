@@ -23,6 +23,15 @@ Result<std::unique_ptr<Recorder>> Recorder::Create(dds::Participant& participant
   }
   if (impl->SnapshotMode()) {
     const SnapshotOptions& snapshot = options.snapshot;
+    // Made now, so that a directory that cannot be is a usage error at start, not a
+    // failed write at the first incident.
+    std::error_code ec;
+    std::filesystem::create_directories(snapshot.directory, ec);
+    if (ec || !std::filesystem::is_directory(snapshot.directory)) {
+      return Status(StatusCode::kInvalidArgument, "cannot create the snapshot directory " +
+                                                      snapshot.directory +
+                                                      (ec ? ": " + ec.message() : ": not a directory"));
+    }
     impl->snapshot_buffer = std::make_unique<SnapshotBuffer>(
         static_cast<std::uint64_t>(snapshot.duration_s * 1e9), snapshot.max_bytes);
     impl->detector = std::make_unique<TriggerDetector>(

@@ -120,10 +120,11 @@ struct RecorderStats {
 
 class Recorder {
  public:
-  /// Opens the first output file and starts listening for writers (enabling the
-  /// participant if it was created disabled, see CreateDisabledParticipant). The file's
-  /// error ("cannot create <path>: ...") when it cannot be created, kUnavailable when
-  /// the participant cannot be enabled.
+  /// Opens the first output file (and the snapshot directory, created if missing) and
+  /// starts listening for writers (enabling the participant if it was created disabled,
+  /// see CreateDisabledParticipant). The file's error ("cannot create <path>: ...") when
+  /// it cannot be created, kInvalidArgument for a snapshot directory that cannot be,
+  /// kUnavailable when the participant cannot be enabled.
   [[nodiscard]] static Result<std::unique_ptr<Recorder>> Create(dds::Participant& participant,
                                                                 const RecorderOptions& options);
   /// Stops (as Stop()) if still running.
