@@ -392,6 +392,28 @@ void WriteBytes(const std::string& path, const std::vector<char>& bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
+// Runs rover-bridge with `args`: it must exit with `exit_code` (a crash would be 128 +
+// signal) and say `says` (in any case when `ignore_case`).
+void ExpectExitsWith(const std::vector<std::string>& args, int exit_code, const std::string& says,
+                     bool ignore_case) {
+  std::vector<std::string> argv = {ROVER_BRIDGE_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::string joined;
+  for (const auto& a : args) joined += a + " ";
+  SCOPED_TRACE(joined);
+  const auto result = RunCommand(argv, 30s);
+  ASSERT_TRUE(result.exit_code.has_value()) << "hung: " << result.log;
+  EXPECT_EQ(*result.exit_code, exit_code) << result.log;
+  const auto lowered = [ignore_case](std::string text) {
+    if (ignore_case) {
+      std::transform(text.begin(), text.end(), text.begin(),
+                     [](unsigned char ch) { return std::tolower(ch); });
+    }
+    return text;
+  };
+  EXPECT_NE(lowered(result.log).find(lowered(says)), std::string::npos) << result.log;
+}
+
 TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
   const std::string good = WriteSmallRecording();
   const auto bytes = ReadBytes(good);
@@ -443,22 +465,7 @@ TEST(BridgeMalformed, MissingRandomTruncatedAndCorruptFilesGiveClearErrors) {
       {{"frobnicate"}, 2, "frobnicate"},
       {{"recover", good, "-o", good}, 2, "differ"},
   };
-  for (const auto& c : cases) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE};
-    argv.insert(argv.end(), c.argv.begin(), c.argv.end());
-    std::string joined;
-    for (const auto& a : c.argv) joined += a + " ";
-    SCOPED_TRACE(joined);
-    const auto result = RunCommand(argv, 30s);
-    ASSERT_TRUE(result.exit_code.has_value()) << "hung: " << result.log;
-    EXPECT_EQ(*result.exit_code, c.exit_code) << result.log;  // a crash would be 128 + signal
-    std::string lower = result.log;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char ch) { return std::tolower(ch); });
-    std::string says = c.says;
-    std::transform(says.begin(), says.end(), says.begin(), [](unsigned char ch) { return std::tolower(ch); });
-    EXPECT_NE(lower.find(says), std::string::npos) << result.log;
-  }
+  for (const auto& c : cases) ExpectExitsWith(c.argv, c.exit_code, c.says, /*ignore_case=*/true);
 
   // A truncated recording is what recover is for: it keeps the intact chunks.
   const std::string recovered = TempPath("truncated-recovered.mcap");
@@ -653,17 +660,7 @@ TEST(BridgeOptions, AnOptionThatWouldDoNothingIsAUsageErrorInEverySubcommand) {
       {{"info", good, "--domain", domain}, "--domain"},
       {{"recover", good, "-o", TempPath("unused.mcap"), "--topic", "rt/rover/state"}, "--topic"},
   };
-  for (const auto& c : cases) {
-    std::vector<std::string> argv = {ROVER_BRIDGE_EXE};
-    argv.insert(argv.end(), c.argv.begin(), c.argv.end());
-    std::string joined;
-    for (const auto& a : c.argv) joined += a + " ";
-    SCOPED_TRACE(joined);
-    const auto result = RunCommand(argv, 30s);
-    ASSERT_TRUE(result.exit_code.has_value()) << "hung: " << result.log;
-    EXPECT_EQ(*result.exit_code, 2) << result.log;
-    EXPECT_NE(result.log.find(c.says), std::string::npos) << result.log;
-  }
+  for (const auto& c : cases) ExpectExitsWith(c.argv, 2, c.says, /*ignore_case=*/false);
   EXPECT_FALSE(std::filesystem::exists(TempPath("unused.mcap")));
 }
 
