@@ -24,7 +24,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -44,13 +43,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMiB = 1024.0 * 1024.0;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Floor {
   double buffered_mb_s = 0.0;
@@ -151,14 +143,14 @@ Step RunStep(const ThroughputArgs& a, double rate_hz, bool reference) {
   if (!sink || !publisher) return step;
   const double cpu_start = rover::bench::CpuSeconds(sink->pid());
   (void)publisher->Wait(std::chrono::seconds(static_cast<int>(a.seconds) + 120));
-  const std::string published = ReadAll(publisher->log_path());
+  const std::string published = rover::testing::ReadFile(publisher->log_path());
   step.published = static_cast<std::uint64_t>(JsonNumber(published, "published"));
   const double seconds = std::max(JsonNumber(published, "seconds"), 0.001);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const double cpu_s = rover::bench::CpuSeconds(sink->pid()) - cpu_start;
   if (reference) {
     (void)sink->Wait(std::chrono::seconds(30));  // it stops 2 s after the last sample
-    const std::string counted = ReadAll(sink->log_path());
+    const std::string counted = rover::testing::ReadFile(sink->log_path());
     step.recorded = static_cast<std::uint64_t>(JsonNumber(counted, "received"));
     step.lost = static_cast<std::uint64_t>(JsonNumber(counted, "lost"));
   } else {

@@ -17,6 +17,7 @@
 #include "rover/live/scene_publisher.hpp"
 #include "rover/live/server.hpp"
 #include "rover_msgsPubSubTypes.h"
+#include "run_support.hpp"
 
 namespace rover::bridge_app {
 
@@ -257,27 +258,17 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
             double progress_interval_s, const std::atomic<bool>& stop) {
   const dds::DdsCliOptions& dds_options = selection.dds;
   auto started = LiveSession::Start(args, dds_options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", started.status().message().c_str());
-    return cli::ExitCodeFor(started.status());
-  }
+  if (!started.ok()) return FailBeforeRun("rover-bridge live", started.status());
   std::unique_ptr<LiveSession> session = std::move(started).value();
   record::RecorderOptions options;
   options.filter = selection.Filter();
   options.observer = session->observer();
   options.write_file = false;
-  auto created_participant =
-      record::CreateDisabledParticipant(dds::ToParticipantOptions(dds_options, "rover-bridge-live"));
-  if (!created_participant.ok()) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", created_participant.status().message().c_str());
-    return cli::ExitCodeFor(created_participant.status());
-  }
+  auto created_participant = MakeParticipant(dds_options, "rover-bridge-live", /*disabled=*/true);
+  if (!created_participant.ok()) return FailBeforeRun("rover-bridge live", created_participant.status());
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
   auto created_recorder = record::Recorder::Create(*participant, options);
-  if (!created_recorder.ok()) {
-    std::fprintf(stderr, "rover-bridge live: %s\n", created_recorder.status().message().c_str());
-    return cli::ExitCodeFor(created_recorder.status());
-  }
+  if (!created_recorder.ok()) return FailBeforeRun("rover-bridge live", created_recorder.status());
   const std::unique_ptr<record::Recorder> recorder = std::move(created_recorder).value();
   std::fprintf(
       stderr,
