@@ -22,12 +22,17 @@ std::uint64_t Load(const std::byte* p, std::size_t n, bool little_endian) {
 
 }  // namespace
 
+bool HasCountingSeq(std::string_view type_name) {
+  return std::find(std::begin(kCountingTypes), std::end(kCountingTypes), type_name) !=
+         std::end(kCountingTypes);
+}
+
 std::optional<std::uint64_t> CountingSeq(std::string_view type_name, const std::byte* data,
                                          std::size_t size) {
-  if (std::find(std::begin(kCountingTypes), std::end(kCountingTypes), type_name) ==
-      std::end(kCountingTypes)) {
-    return std::nullopt;
-  }
+  return HasCountingSeq(type_name) ? SeqAfterKey(data, size) : std::nullopt;
+}
+
+std::optional<std::uint64_t> SeqAfterKey(const std::byte* data, std::size_t size) {
   // Plain CDR (XCDR1): a 4-byte encapsulation header, then the body, aligned from the
   // body's start: the string's uint32 length (its characters and NUL follow), the
   // int64 stamp at the next multiple of 8, the uint64 seq after it.

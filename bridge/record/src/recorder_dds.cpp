@@ -94,6 +94,7 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
   state->has_schema = idl::SchemaForType(description.type_name).has_value();
   state->latched = description.qos.durability != Durability::kVolatile;
   state->trigger_only = trigger_only;
+  state->counting_seq = HasCountingSeq(description.type_name);
 
   const auto index = static_cast<std::uint32_t>(topic_count.load());
   TopicState* raw_state = state.get();

@@ -189,9 +189,10 @@ mcap::Status Recorder::Impl::WriteToSink(FileSink& sink, const BufferedMessage& 
       {channel.value(), sequence, message.log_time_ns, message.publish_time_ns, message.data, message.size});
   if (!status.ok()) return status;
   ++sink.messages;
-  const std::string& type_name = Topic(message.topic_index).description.type_name;
-  if (const auto seq = CountingSeq(type_name, message.data, message.size)) {
-    sink.gaps.Observe(message.topic_index, message.instance, *seq);
+  if (Topic(message.topic_index).counting_seq) {
+    if (const auto seq = SeqAfterKey(message.data, message.size)) {
+      sink.gaps.Observe(message.topic_index, message.instance, *seq);
+    }
   }
   return mcap::Status::Ok();
 }

@@ -92,6 +92,7 @@ struct Recorder::Impl {
     std::unique_ptr<dds::RawReader> reader;
     bool latched = false;       // transient local or stronger: kept per instance
     bool trigger_only = false;  // filtered out, subscribed only for its snapshot triggers
+    bool counting_seq = false;  // its type's seq counts +1 per sample (loss.hpp)
     std::atomic<std::uint64_t> received{0};
     std::atomic<std::uint64_t> messages{0};
     std::atomic<std::uint64_t> bytes{0};
@@ -141,6 +142,7 @@ struct Recorder::Impl {
   void WriterLoop();
 
   // --- snapshots (writer thread only, but TriggerSnapshot) --------------------------
+  void PublishEvictions();
   void SnapshotItem(const Item& item);
   void HandleTrigger(const SnapshotTrigger& trigger);
   mcap::Status OpenSnapshotFile(const SnapshotTrigger& trigger);

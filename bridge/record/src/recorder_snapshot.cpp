@@ -68,18 +68,17 @@ void Recorder::TriggerSnapshot(const std::string& reason) {
   impl_->requested_triggers.push_back({WallNs(), TriggerKind::kSignal, reason});
 }
 
+// The memory's evictions, per topic, for Stats() and the loss records: copied once per
+// batch and when a snapshot opens, not per push (with the bound full every push evicts).
+void Recorder::Impl::PublishEvictions() {
+  const auto& evicted = snapshot_buffer->dropped();
+  for (std::uint32_t i = 0; i < evicted.size(); ++i) Topic(i).snapshot_dropped.store(evicted[i]);
+}
+
 void Recorder::Impl::SnapshotItem(const Item& item) {
   TopicState& state = Topic(item.topic_index);
   const BufferedMessage message = ViewOf(item);
-  if (!state.trigger_only) {
-    const std::uint64_t dropped_before = snapshot_buffer->dropped_total();
-    snapshot_buffer->Push(message, state.latched);
-    if (snapshot_buffer->dropped_total() != dropped_before) {
-      // Push evicts from any topic: recount them all from the buffer's own counts.
-      const auto& by_topic = snapshot_buffer->dropped();
-      for (std::uint32_t i = 0; i < by_topic.size(); ++i) Topic(i).snapshot_dropped.store(by_topic[i]);
-    }
-  }
+  if (!state.trigger_only) snapshot_buffer->Push(message, state.latched);
   if (snapshot != nullptr && !state.trigger_only && item.log_time >= snapshot->start &&
       item.log_time <= snapshot->end) {
     if (const mcap::Status status = WriteToSink(snapshot->sink, message); !status.ok()) {
@@ -138,6 +137,7 @@ mcap::Status Recorder::Impl::OpenSnapshotFile(const SnapshotTrigger& trigger) {
   writer_options.compression = options.compression;
   writer_options.chunk_size_bytes = options.chunk_size_bytes;
   ROVER_RETURN_IF_ERROR(open->sink.writer.Open(std::move(output), writer_options));
+  PublishEvictions();
   StartSink(open->sink);
   // The latched topics as they stood at the start, stamped with it, then the past.
   for (BufferedMessage m : snapshot_buffer->LatchedAt(open->start)) {
@@ -169,6 +169,7 @@ mcap::Status Recorder::Impl::CloseSnapshotFile() {
 // After each batch: the requested triggers, then the open snapshot closed once its end
 // has passed (at once when finishing), then the triggers that waited for it.
 void Recorder::Impl::ServeSnapshots(bool finishing) {
+  PublishEvictions();
   std::vector<SnapshotTrigger> requested;
   {
     std::lock_guard<std::mutex> lock(trigger_mutex);

@@ -25,6 +25,11 @@ namespace rover::record {
 [[nodiscard]] std::optional<std::uint64_t> CountingSeq(std::string_view type_name, const std::byte* data,
                                                        std::size_t size);
 
+/// Whether the type is one of those (checked once per topic, not per sample).
+[[nodiscard]] bool HasCountingSeq(std::string_view type_name);
+/// The seq of a sample of such a type (the type not checked again).
+[[nodiscard]] std::optional<std::uint64_t> SeqAfterKey(const std::byte* data, std::size_t size);
+
 /// Seq gaps per topic index over the samples one file holds, per instance. A seq that
 /// goes back (a writer restarted) starts the count again without a gap.
 class SeqGaps {
