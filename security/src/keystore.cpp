@@ -109,6 +109,70 @@ Status CopyInto(const std::string& from, const std::string& to) {
   return WriteFileAtomically(to, text, 0644);
 }
 
+std::string CrlPath(const std::string& keystore) { return keystore + "/public/crl.pem"; }
+
+// The enclave's CRL (when it has one) must come from its identity CA and be current:
+// Fast DDS checks every certificate against it, so an expired CRL would refuse every
+// peer. A certificate on it is refused here as Fast DDS's peers will refuse it.
+void CheckRevocation(const EnclaveFiles& f, X509* identity_ca, X509* cert, int64_t now_unix_s,
+                     std::vector<Problem>* problems) {
+  if (!fs::exists(f.crl)) return;
+  const auto text = ReadFile(f.crl);
+  if (!text.ok()) {
+    problems->push_back({f.crl, Reason(text.status(), f.crl)});
+    return;
+  }
+  CrlPtr crl = ParseCrl(*text);
+  if (!crl) {
+    problems->push_back({f.crl, "not a PEM certificate revocation list: " + OpenSslError()});
+    return;
+  }
+  if (identity_ca != nullptr && X509_CRL_verify(crl.get(), X509_get0_pubkey(identity_ca)) != 1) {
+    ERR_clear_error();
+    problems->push_back({f.crl, "not signed by the identity CA in " + f.identity_ca});
+    return;
+  }
+  if (const int64_t next = CrlNextUpdateUnix(crl.get()); next != 0 && now_unix_s > next) {
+    problems->push_back({f.crl, "expired on " + FormatUtc(next) + " UTC (peers would refuse everyone)"});
+  }
+  if (cert == nullptr) return;
+  X509_REVOKED* entry = nullptr;
+  if (X509_CRL_get0_by_serial(crl.get(), &entry, X509_get0_serialNumber(cert)) == 1) {
+    problems->push_back({f.cert, "certificate revoked (serial " + SerialHex(cert) +
+                                     "): create a new one with rover-keystore create-enclave"});
+  }
+}
+
+// Adds `serial_hex` to the keystore's CRL (created when missing), re-signs it, and
+// copies it into every enclave.
+Status AddRevocation(const std::string& keystore, const Revocation& revocation) {
+  Ca ca;
+  if (auto s = LoadCa(keystore, "identity_ca", &ca); !s.ok()) return s;
+  std::vector<Revocation> revoked;
+  uint64_t number = 0;
+  if (fs::exists(CrlPath(keystore))) {
+    ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(CrlPath(keystore)));
+    CrlPtr old = ParseCrl(text);
+    if (!old) return Status(StatusCode::kParseError, CrlPath(keystore) + ": not a PEM CRL");
+    revoked = CrlEntries(old.get());
+    number = CrlNumber(old.get());
+  }
+  const bool known = std::any_of(revoked.begin(), revoked.end(),
+                                 [&](const Revocation& r) { return r.serial_hex == revocation.serial_hex; });
+  if (!known && !revocation.serial_hex.empty()) revoked.push_back(revocation);
+  // Valid as long as the CA that signs it: revocations only ever add to it.
+  // Issued a minute early (as certificates are): the clocks sharing a domain differ a
+  // little, and a CRL not yet valid fails every check.
+  CrlPtr crl = MakeCrl(ca.cert.get(), ca.key.get(), revoked, revocation.revoked_unix_s - 60,
+                       NotAfterUnix(ca.cert.get()), number + 1);
+  if (!crl) return Status(StatusCode::kInternal, "cannot sign the CRL: " + OpenSslError());
+  if (auto s = WriteFileAtomically(CrlPath(keystore), CrlPem(crl.get()), 0644); !s.ok()) return s;
+  for (const auto& name : ListEnclaves(keystore)) {
+    if (auto s = CopyInto(CrlPath(keystore), EnclavePaths(keystore, name).crl); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 EnclaveFiles EnclavePaths(const std::string& keystore, const std::string& name) {
@@ -120,6 +184,7 @@ EnclaveFiles EnclavePaths(const std::string& keystore, const std::string& name) 
   f.permissions_ca = f.dir + "/permissions_ca.cert.pem";
   f.governance = f.dir + "/governance.p7s";
   f.permissions = f.dir + "/permissions.p7s";
+  f.crl = f.dir + "/crl.pem";
   return f;
 }
 
@@ -158,6 +223,7 @@ std::vector<Problem> VerifyEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
       ERR_clear_error();
       problems.push_back({f.key, "does not belong to the certificate " + f.cert});
     }
+    CheckRevocation(f, identity_ca.get(), cert.get(), now_unix_s, &problems);
     if (identity_ca) {
       auto store = StoreWith(identity_ca.get(), now_unix_s);
       StoreCtxPtr ctx(X509_STORE_CTX_new());
@@ -224,6 +290,8 @@ Status InitKeystore(const std::string& keystore, const InitOptions& options) {
       !s.ok()) {
     return s;
   }
+  // An empty CRL from the start, so every enclave hands Fast DDS one.
+  if (auto s = AddRevocation(keystore, {"", options.ca_validity.not_before_unix_s}); !s.ok()) return s;
   return ResignGovernance(keystore);
 }
 
@@ -259,6 +327,10 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
   if (auto s = LoadCa(keystore, "permissions_ca", &permissions); !s.ok()) return s;
   const EnclaveFiles f = EnclavePaths(keystore, name);
   if (auto s = MakeDirs(f.dir, 0755); !s.ok()) return s;
+  std::string replaced_serial;  // a rotation's old certificate, revoked below
+  if (const auto old = ReadFile(f.cert); old.ok()) {
+    if (CertPtr old_cert = ParseCert(*old)) replaced_serial = SerialHex(old_cert.get());
+  }
 
   auto key = NewKey();
   if (!key)
@@ -288,7 +360,79 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
   if (auto s = WriteFileAtomically(f.permissions, signed_permissions, 0644); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/public/identity_ca.cert.pem", f.identity_ca); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/public/permissions_ca.cert.pem", f.permissions_ca); !s.ok()) return s;
-  return CopyInto(keystore + "/enclaves/governance.p7s", f.governance);
+  if (auto s = CopyInto(keystore + "/enclaves/governance.p7s", f.governance); !s.ok()) return s;
+  if (!replaced_serial.empty()) {
+    const int64_t now = options.now_unix_s != 0 ? options.now_unix_s : options.validity.not_before_unix_s;
+    return AddRevocation(keystore, {replaced_serial, now});
+  }
+  if (fs::exists(CrlPath(keystore))) return CopyInto(CrlPath(keystore), f.crl);
+  return Status::Ok();
+}
+
+Status RevokeEnclave(const std::string& keystore, const std::string& name, int64_t now_unix_s,
+                     Revocation* revoked) {
+  const EnclaveFiles f = EnclavePaths(keystore, name);
+  ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(f.cert));
+  CertPtr cert = ParseCert(text);
+  if (!cert) return Status(StatusCode::kParseError, f.cert + ": not a PEM certificate");
+  const Revocation entry{SerialHex(cert.get()), now_unix_s};
+  if (revoked != nullptr) *revoked = entry;
+  return AddRevocation(keystore, entry);
+}
+
+Result<std::vector<Revocation>> ListRevocations(const std::string& keystore) {
+  if (!fs::exists(CrlPath(keystore))) return std::vector<Revocation>{};
+  ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(CrlPath(keystore)));
+  CrlPtr crl = ParseCrl(text);
+  if (!crl) return Status(StatusCode::kParseError, CrlPath(keystore) + ": not a PEM CRL");
+  return CrlEntries(crl.get());
+}
+
+Result<Grant> ReadGrant(const EnclaveFiles& f, int64_t now_unix_s) {
+  std::vector<Problem> problems;
+  CertPtr cert = LoadCert(f.cert, &problems);
+  CertPtr permissions_ca = LoadCert(f.permissions_ca, &problems);
+  std::string xml;
+  const bool verified =
+      cert && permissions_ca && VerifySmime(f.permissions, permissions_ca.get(), now_unix_s, &xml, &problems);
+  if (!verified || !problems.empty()) {
+    return Status(StatusCode::kPermissionDenied, problems.front().file + ": " + problems.front().reason);
+  }
+  const std::string subject = NameRfc2253(X509_get_subject_name(cert.get()));
+  auto grant = FindGrant(xml, subject);
+  if (!grant) return Status(StatusCode::kPermissionDenied, f.permissions + ": no grant for " + subject);
+  return *grant;
+}
+
+Result<EnclaveStatus> DescribeEnclave(const EnclaveFiles& f, int64_t now_unix_s) {
+  std::vector<Problem> problems;
+  CertPtr cert = LoadCert(f.cert, &problems);
+  CertPtr identity_ca = LoadCert(f.identity_ca, &problems);
+  CertPtr permissions_ca = LoadCert(f.permissions_ca, &problems);
+  if (!problems.empty()) {
+    return Status(StatusCode::kPermissionDenied, problems.front().file + ": " + problems.front().reason);
+  }
+  EnclaveStatus out;
+  out.serial_hex = SerialHex(cert.get());
+  out.certificate = {NotBeforeUnix(cert.get()), NotAfterUnix(cert.get())};
+  ROVER_ASSIGN_OR_RETURN(out.grant, ReadGrant(f, now_unix_s));
+  std::vector<Problem> revocation;
+  CheckRevocation(f, identity_ca.get(), cert.get(), now_unix_s, &revocation);
+  out.revoked =
+      std::any_of(revocation.begin(), revocation.end(), [&](const Problem& p) { return p.file == f.cert; });
+  const std::pair<int64_t, const char*> ends[] = {{out.certificate.not_after_unix_s, "certificate"},
+                                                  {out.grant.validity.not_after_unix_s, "grant"},
+                                                  {NotAfterUnix(identity_ca.get()), "identity CA"},
+                                                  {NotAfterUnix(permissions_ca.get()), "permissions CA"}};
+  out.expires_unix_s = ends[0].first;
+  out.expires_what = ends[0].second;
+  for (const auto& [when, what] : ends) {
+    if (when < out.expires_unix_s) {
+      out.expires_unix_s = when;
+      out.expires_what = what;
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> ListEnclaves(const std::string& keystore) {

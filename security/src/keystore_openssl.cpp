@@ -146,6 +146,108 @@ CertPtr MakeCert(const std::string& common_name, const std::string& organization
   return cert;
 }
 
+std::string SerialHex(const X509* cert) {
+  BIGNUM* bn = ASN1_INTEGER_to_BN(X509_get0_serialNumber(cert), nullptr);
+  if (bn == nullptr) return "";
+  char* hex = BN_bn2hex(bn);
+  std::string out = hex != nullptr ? hex : "";
+  OPENSSL_free(hex);
+  BN_free(bn);
+  return out;
+}
+
+int64_t NotAfterUnix(const X509* cert) { return AsnTimeUnix(X509_get0_notAfter(cert)); }
+int64_t NotBeforeUnix(const X509* cert) { return AsnTimeUnix(X509_get0_notBefore(cert)); }
+
+namespace {
+
+// One CRL entry: the serial (hex) revoked at a time; false on a bad serial.
+bool AddRevoked(X509_CRL* crl, const Revocation& r) {
+  BIGNUM* bn = nullptr;
+  if (BN_hex2bn(&bn, r.serial_hex.c_str()) == 0) return false;
+  ASN1_INTEGER* serial = BN_to_ASN1_INTEGER(bn, nullptr);
+  BN_free(bn);
+  ASN1_TIME* when = ASN1_TIME_set(nullptr, static_cast<time_t>(r.revoked_unix_s));
+  X509_REVOKED* entry = X509_REVOKED_new();
+  const bool ok = serial != nullptr && when != nullptr && entry != nullptr &&
+                  X509_REVOKED_set_serialNumber(entry, serial) == 1 &&
+                  X509_REVOKED_set_revocationDate(entry, when) == 1 && X509_CRL_add0_revoked(crl, entry) == 1;
+  if (!ok) X509_REVOKED_free(entry);  // added entries belong to the CRL
+  ASN1_INTEGER_free(serial);
+  ASN1_TIME_free(when);
+  return ok;
+}
+
+}  // namespace
+
+CrlPtr MakeCrl(X509* ca, EVP_PKEY* ca_key, const std::vector<Revocation>& revoked, int64_t this_update_unix_s,
+               int64_t next_update_unix_s, uint64_t number) {
+  CrlPtr crl(X509_CRL_new());
+  if (!crl || X509_CRL_set_version(crl.get(), 1) != 1 ||  // v2: extensions
+      X509_CRL_set_issuer_name(crl.get(), X509_get_subject_name(ca)) != 1) {
+    return nullptr;
+  }
+  ASN1_TIME* last = ASN1_TIME_set(nullptr, static_cast<time_t>(this_update_unix_s));
+  ASN1_TIME* next = ASN1_TIME_set(nullptr, static_cast<time_t>(next_update_unix_s));
+  const bool dated = last != nullptr && next != nullptr && X509_CRL_set1_lastUpdate(crl.get(), last) == 1 &&
+                     X509_CRL_set1_nextUpdate(crl.get(), next) == 1;
+  ASN1_TIME_free(last);
+  ASN1_TIME_free(next);
+  if (!dated) return nullptr;
+  for (const auto& r : revoked) {
+    if (!AddRevoked(crl.get(), r)) return nullptr;
+  }
+  ASN1_INTEGER* n = ASN1_INTEGER_new();
+  const bool numbered = n != nullptr && ASN1_INTEGER_set_uint64(n, number) == 1 &&
+                        X509_CRL_add1_ext_i2d(crl.get(), NID_crl_number, n, 0, 0) == 1;
+  ASN1_INTEGER_free(n);
+  if (!numbered || X509_CRL_sort(crl.get()) != 1) return nullptr;
+  if (X509_CRL_sign(crl.get(), ca_key, EVP_sha256()) == 0) return nullptr;
+  return crl;
+}
+
+CrlPtr ParseCrl(const std::string& pem) {
+  auto bio = MemBio(pem);
+  return CrlPtr(PEM_read_bio_X509_CRL(bio.get(), nullptr, nullptr, nullptr));
+}
+
+std::string CrlPem(X509_CRL* crl) {
+  BioPtr bio(BIO_new(BIO_s_mem()));
+  PEM_write_bio_X509_CRL(bio.get(), crl);
+  return BioText(bio.get());
+}
+
+std::vector<Revocation> CrlEntries(X509_CRL* crl) {
+  std::vector<Revocation> out;
+  STACK_OF(X509_REVOKED)* entries = X509_CRL_get_REVOKED(crl);
+  for (int i = 0; entries != nullptr && i < sk_X509_REVOKED_num(entries); ++i) {
+    const X509_REVOKED* entry = sk_X509_REVOKED_value(entries, i);
+    Revocation r;
+    if (BIGNUM* bn = ASN1_INTEGER_to_BN(X509_REVOKED_get0_serialNumber(entry), nullptr); bn != nullptr) {
+      char* hex = BN_bn2hex(bn);
+      r.serial_hex = hex != nullptr ? hex : "";
+      OPENSSL_free(hex);
+      BN_free(bn);
+    }
+    r.revoked_unix_s = AsnTimeUnix(X509_REVOKED_get0_revocationDate(entry));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+uint64_t CrlNumber(X509_CRL* crl) {
+  auto* n = static_cast<ASN1_INTEGER*>(X509_CRL_get_ext_d2i(crl, NID_crl_number, nullptr, nullptr));
+  uint64_t value = 0;
+  if (n != nullptr && ASN1_INTEGER_get_uint64(&value, n) != 1) value = 0;
+  ASN1_INTEGER_free(n);
+  return value;
+}
+
+int64_t CrlNextUpdateUnix(const X509_CRL* crl) {
+  const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl);
+  return next == nullptr ? 0 : AsnTimeUnix(next);
+}
+
 bool SignSmime(const std::string& text, X509* cert, EVP_PKEY* key, std::string* out) {
   const int flags = PKCS7_DETACHED | PKCS7_TEXT;
   auto data = MemBio(text);

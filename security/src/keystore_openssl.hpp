@@ -32,6 +32,7 @@ using KeyPtr = std::unique_ptr<EVP_PKEY, FreeWith<EVP_PKEY_free>>;
 using Pkcs7Ptr = std::unique_ptr<PKCS7, FreeWith<PKCS7_free>>;
 using StorePtr = std::unique_ptr<X509_STORE, FreeWith<X509_STORE_free>>;
 using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, FreeWith<X509_STORE_CTX_free>>;
+using CrlPtr = std::unique_ptr<X509_CRL, FreeWith<X509_CRL_free>>;
 
 /// The oldest OpenSSL error on this thread's queue (and clears the queue), for messages.
 [[nodiscard]] std::string OpenSslError();
@@ -61,6 +62,23 @@ using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, FreeWith<X509_STORE_CTX_free
 /// when `issuer` is null (a CA), else signed by `issuer`/`issuer_key`.
 [[nodiscard]] CertPtr MakeCert(const std::string& common_name, const std::string& organization, EVP_PKEY* key,
                                X509* issuer, EVP_PKEY* issuer_key, const Validity& validity, bool is_ca);
+
+/// The certificate's serial number as upper-case hex ("3F2A...").
+[[nodiscard]] std::string SerialHex(const X509* cert);
+/// Seconds since the epoch of the certificate's notAfter.
+[[nodiscard]] int64_t NotAfterUnix(const X509* cert);
+[[nodiscard]] int64_t NotBeforeUnix(const X509* cert);
+
+/// A v2 CRL issued by `ca` listing `revoked`, valid [this_update, next_update],
+/// carrying `number` as its CRL number; nullptr on failure.
+[[nodiscard]] CrlPtr MakeCrl(X509* ca, EVP_PKEY* ca_key, const std::vector<Revocation>& revoked,
+                             int64_t this_update_unix_s, int64_t next_update_unix_s, uint64_t number);
+[[nodiscard]] CrlPtr ParseCrl(const std::string& pem);
+[[nodiscard]] std::string CrlPem(X509_CRL* crl);
+/// The CRL's entries, its number (0 when it has none) and its nextUpdate.
+[[nodiscard]] std::vector<Revocation> CrlEntries(X509_CRL* crl);
+[[nodiscard]] uint64_t CrlNumber(X509_CRL* crl);
+[[nodiscard]] int64_t CrlNextUpdateUnix(const X509_CRL* crl);
 
 /// Signs `text` as a detached S/MIME text document (what `openssl smime -sign -text`
 /// writes and what DDS Security's builtin access control reads).

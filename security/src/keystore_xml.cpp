@@ -3,8 +3,12 @@
 // the documents' validity windows.
 #include "keystore_xml.hpp"
 
+#include <fnmatch.h>
+
+#include <algorithm>
 #include <cctype>
 #include <ctime>
+#include <limits>
 #include <sstream>
 
 #include "rover/security/keystore.hpp"
@@ -49,28 +53,114 @@ std::string XmlEscape(const std::string& text) {
 
 }  // namespace
 
-std::string GrantProblem(const std::string& permissions_xml, const std::string& subject, int64_t now_unix_s) {
+namespace {
+
+constexpr int64_t kNoDate = std::numeric_limits<int64_t>::min();
+
+/// The <topic> entries of the first <tag>...</tag> block of a rule.
+std::vector<std::string> Topics(const std::string& rule, const std::string& tag) {
+  std::vector<std::string> out;
+  const std::string block = Element(rule, tag);
+  std::size_t at = 0;
+  const std::string open = "<topic>";
+  while ((at = block.find(open, at)) != std::string::npos) {
+    const auto end = block.find("</topic>", at);
+    if (end == std::string::npos) break;
+    out.push_back(block.substr(at + open.size(), end - at - open.size()));
+    at = end;
+  }
+  return out;
+}
+
+/// The allow and deny rules of one <grant> body, in order.
+std::vector<GrantRule> ParseRules(const std::string& grant) {
+  std::vector<GrantRule> rules;
+  std::size_t at = 0;
+  while (true) {
+    const auto allow = grant.find("<allow_rule>", at);
+    const auto deny = grant.find("<deny_rule>", at);
+    if (allow == std::string::npos && deny == std::string::npos) break;
+    GrantRule rule;
+    rule.allow = allow < deny;
+    const std::string tag = rule.allow ? "allow_rule" : "deny_rule";
+    const auto begin = rule.allow ? allow : deny;
+    const auto end = grant.find("</" + tag + ">", begin);
+    if (end == std::string::npos) break;
+    const std::string body = grant.substr(begin, end - begin);
+    rule.publish = Topics(body, "publish");
+    rule.subscribe = Topics(body, "subscribe");
+    rules.push_back(std::move(rule));
+    at = end;
+  }
+  return rules;
+}
+
+// Fast DDS matches topic expressions with fnmatch (no flags): '*' spans '/'.
+bool Decides(const std::vector<GrantRule>& rules, bool publish, const std::string& topic, bool* allowed) {
+  for (const auto& rule : rules) {
+    for (const auto& pattern : publish ? rule.publish : rule.subscribe) {
+      if (::fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) {
+        *allowed = rule.allow;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool Grant::MayPublish(const std::string& topic) const {
+  bool allowed = default_allow;
+  Decides(rules, true, topic, &allowed);
+  return allowed;
+}
+
+bool Grant::MaySubscribe(const std::string& topic) const {
+  bool allowed = default_allow;
+  Decides(rules, false, topic, &allowed);
+  return allowed;
+}
+
+std::optional<Grant> FindGrant(const std::string& permissions_xml, const std::string& subject) {
   std::size_t at = 0;
   while ((at = permissions_xml.find("<grant", at)) != std::string::npos) {
     const auto end = permissions_xml.find("</grant>", at);
     if (end == std::string::npos) break;
-    const std::string grant = permissions_xml.substr(at, end - at);
+    const std::string body = permissions_xml.substr(at, end - at);
     at = end;
-    if (CanonicalName(Element(grant, "subject_name")) != CanonicalName(subject)) continue;
-    const auto parsed_before = ParseUtc(Element(grant, "not_before"));
-    const auto parsed_after = ParseUtc(Element(grant, "not_after"));
-    const int64_t not_before = parsed_before.ok() ? *parsed_before : 0;
-    const int64_t not_after = parsed_after.ok() ? *parsed_after : 0;
-    if (!parsed_before.ok() || !parsed_after.ok()) {
-      return "grant for " + subject + " has no readable validity dates";
-    }
-    if (now_unix_s < not_before)
-      return "grant for " + subject + " not valid before " + FormatUtc(not_before) + " UTC";
-    if (now_unix_s > not_after)
-      return "grant for " + subject + " expired on " + FormatUtc(not_after) + " UTC";
-    return "";
+    if (CanonicalName(Element(body, "subject_name")) != CanonicalName(subject)) continue;
+    Grant grant;
+    grant.subject = subject;
+    const auto before = ParseUtc(Element(body, "not_before"));
+    const auto after = ParseUtc(Element(body, "not_after"));
+    // Unreadable dates stay kNoDate (GrantProblem reports them).
+    grant.validity = {before.ok() ? *before : kNoDate, after.ok() ? *after : kNoDate};
+    grant.rules = ParseRules(body);
+    std::string fallback = Element(body, "default");
+    for (char& c : fallback) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    grant.default_allow = fallback.find("ALLOW") != std::string::npos;
+    return grant;
   }
-  return "no grant for the certificate's subject " + subject;
+  return std::nullopt;
+}
+
+std::string GrantProblem(const std::string& permissions_xml, const std::string& subject, int64_t now_unix_s) {
+  const auto grant = FindGrant(permissions_xml, subject);
+  if (!grant) return "no grant for the certificate's subject " + subject;
+  if (grant->validity.not_before_unix_s == kNoDate || grant->validity.not_after_unix_s == kNoDate) {
+    return "grant for " + subject + " has no readable validity dates";
+  }
+  if (now_unix_s < grant->validity.not_before_unix_s)
+    return "grant for " + subject + " not valid before " + FormatUtc(grant->validity.not_before_unix_s) +
+           " UTC";
+  if (now_unix_s > grant->validity.not_after_unix_s)
+    return "grant for " + subject + " expired on " + FormatUtc(grant->validity.not_after_unix_s) + " UTC";
+  return "";
+}
+
+std::vector<std::string> GuardedTopics() {
+  return {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/wheel_cmd", "rt/rover/sensors"};
 }
 
 Result<Rules> RoleRules(const std::string& role) {
@@ -100,13 +190,18 @@ Result<Rules> RoleRules(const std::string& role) {
     rules->publish = {};
     rules->subscribe = {"*"};
   } else if (role == "live") {
-    // rover-bridge live (Foxglove WebSocket server): reads everything, publishes its
-    // 3D scene and its own health. Letting its WebSocket clients drive is a decision
-    // to make explicitly (--publish rt/cmd_vel ...): it turns every client into an operator.
-    rules->publish = {"rt/rover/scene/*", "rt/rover/bridge/*"};
-    rules->subscribe = {"*"};
+    // rover-bridge live (Foxglove WebSocket server): the views and the bridge's own
+    // topics, its 3D scene and health out. A WebSocket client sees what this grant
+    // reads; letting clients drive is a decision to make explicitly (--publish
+    // rt/cmd_vel ...): it turns every client into an operator.
+    rules->publish = {"rt/rover/scene/*", "rt/rover/bridge/live"};
+    rules->subscribe = views;
+    rules->subscribe.insert(rules->subscribe.end(), {"rt/rover/scene/*", "rt/rover/bridge/*"});
   } else if (role == "player") {
-    rules->publish = {"*"};
+    // Replays the views; a player that feeds commands or sensors into a test rig is
+    // asked for by name (--also-publish rt/rover/sensors ...).
+    rules->publish = views;
+    rules->publish.insert(rules->publish.end(), {"rt/rover/scene/*", "rt/rover/bridge/live"});
     rules->subscribe = {};
   } else if (role == "monitor") {
     // Read-only: dashboards and tests that watch the vehicle.
@@ -190,6 +285,21 @@ std::string PermissionsXml(const std::string& grant_name, const std::string& sub
     << FormatUtc(validity.not_after_unix_s)
     << "</not_after>\n"
        "      </validity>\n";
+  // Deny first: Fast DDS takes the first rule that matches.
+  std::vector<std::string> denied;
+  for (const auto& topic : GuardedTopics()) {
+    if (std::find(rules.publish.begin(), rules.publish.end(), topic) == rules.publish.end())
+      denied.push_back(topic);
+  }
+  if (!denied.empty()) {
+    x << "      <deny_rule>\n"
+         "        <domains><id_range><min>"
+      << domain_min << "</min><max>" << domain_max
+      << "</max></id_range></domains>\n"
+         "        <publish>\n          <topics>\n";
+    for (const auto& t : denied) x << "            <topic>" << XmlEscape(t) << "</topic>\n";
+    x << "          </topics>\n        </publish>\n      </deny_rule>\n";
+  }
   if (!rules.publish.empty() || !rules.subscribe.empty()) {
     x << "      <allow_rule>\n"
          "        <domains><id_range><min>"

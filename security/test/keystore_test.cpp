@@ -8,6 +8,8 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "rover/security/keystore.hpp"
@@ -136,37 +138,176 @@ TEST_F(Keystore, AKeyOthersCanReadOrAnEnclaveOthersCanWriteIsRefused) {
 
 TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
   ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok());
-  const std::string xml = Slurp(EnclavePaths(dir_.string(), "monitor").dir + "/permissions.xml");
-  EXPECT_NE(xml.find("<subject_name>CN=monitor,O=roverlink</subject_name>"), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<topic>rt/rover/state</topic>"), std::string::npos);
-  EXPECT_EQ(xml.find("<publish>"), std::string::npos) << "a monitor publishes nothing";
-  EXPECT_NE(xml.find("<default>DENY</default>"), std::string::npos);
+  const auto grant = ReadGrant(EnclavePaths(dir_.string(), "monitor"), now_);
+  ASSERT_TRUE(grant.ok()) << grant.status().message();
+  EXPECT_EQ(grant->subject, "CN=monitor,O=roverlink");
+  EXPECT_TRUE(grant->MaySubscribe("rt/rover/state"));
+  EXPECT_FALSE(grant->MaySubscribe("rt/rover/cmd"));
+  for (const char* topic : {"rt/rover/state", "rt/rover/cmd", "rt/anything"}) {
+    EXPECT_FALSE(grant->MayPublish(topic)) << "a monitor publishes nothing: " << topic;
+  }
+  EXPECT_FALSE(grant->default_allow);
+  // The deny rule comes first and names every guarded topic.
+  ASSERT_EQ(grant->rules.size(), 2u);
+  EXPECT_FALSE(grant->rules[0].allow);
+  EXPECT_EQ(grant->rules[0].publish, GuardedTopics());
+  EXPECT_TRUE(grant->rules[1].allow);
+}
+
+// Every role publishes only what it names, and a topic that moves the rover or feeds
+// its estimate only when it names that topic exactly.
+TEST_F(Keystore, RolesGetLeastPrivilegeAndWildcardsNeverGrantAGuardedTopic) {
+  const std::vector<std::string> guarded = GuardedTopics();
+  const std::map<std::string, std::set<std::string>> may_publish_guarded = {
+      {"operator", {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop"}},
+      {"vehicle", {"rt/rover/wheel_cmd"}},
+      {"plant", {"rt/rover/sensors"}},
+      {"recorder", {}},
+      {"live", {}},
+      {"player", {}},
+      {"monitor", {}}};
+  for (const auto& [role, allowed] : may_publish_guarded) {
+    ASSERT_TRUE(Create(dir_.string(), role, role, Valid()).ok()) << role;
+    const auto grant = ReadGrant(EnclavePaths(dir_.string(), role), now_);
+    ASSERT_TRUE(grant.ok()) << role << ": " << grant.status().message();
+    for (const auto& topic : guarded) {
+      EXPECT_EQ(grant->MayPublish(topic), allowed.count(topic) > 0) << role << " publishing " << topic;
+    }
+  }
+  // The live server reads the views, not the commands or the plant's topics.
+  const auto live = ReadGrant(EnclavePaths(dir_.string(), "live"), now_);
+  ASSERT_TRUE(live.ok());
+  EXPECT_TRUE(live->MaySubscribe("rt/rover/state"));
+  EXPECT_TRUE(live->MaySubscribe("rt/rover/dashboard/compressed"));
+  EXPECT_TRUE(live->MayPublish("rt/rover/scene/update"));
+  for (const auto& topic : guarded) EXPECT_FALSE(live->MaySubscribe(topic)) << topic;
+  // The player replays the views.
+  const auto player = ReadGrant(EnclavePaths(dir_.string(), "player"), now_);
+  ASSERT_TRUE(player.ok());
+  EXPECT_TRUE(player->MayPublish("rt/rover/state"));
+  EXPECT_FALSE(player->MaySubscribe("rt/rover/state"));
+
+  EnclaveOptions wide;
+  wide.validity = Valid();
+  wide.rules.publish = {"rt/rover/*", "*"};
+  ASSERT_TRUE(CreateEnclave(dir_.string(), "wide", wide).ok());
+  const auto w = ReadGrant(EnclavePaths(dir_.string(), "wide"), now_);
+  ASSERT_TRUE(w.ok());
+  EXPECT_TRUE(w->MayPublish("rt/rover/state"));
+  EXPECT_TRUE(w->MayPublish("rt/odom"));
+  for (const auto& topic : guarded) EXPECT_FALSE(w->MayPublish(topic)) << "a wildcard granted " << topic;
+  wide.rules.publish.push_back("rt/rover/estop");
+  ASSERT_TRUE(CreateEnclave(dir_.string(), "wide", wide).ok());
+  const auto named = ReadGrant(EnclavePaths(dir_.string(), "wide"), now_);
+  ASSERT_TRUE(named.ok());
+  EXPECT_TRUE(named->MayPublish("rt/rover/estop")) << "named exactly";
+  EXPECT_FALSE(named->MayPublish("rt/rover/cmd"));
+}
+
+// Revocation: the identity CA's CRL gains the serial, every enclave gets the CRL, the
+// revoked enclave fails its own check and the others still pass.
+TEST_F(Keystore, ARevokedCertificateIsRefusedAndTheCrlReachesEveryEnclave) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
+  ASSERT_TRUE(Create(dir_.string(), "vehicle", "vehicle", Valid()).ok());
+  const auto op = EnclavePaths(dir_.string(), "operator");
+  const auto vehicle = EnclavePaths(dir_.string(), "vehicle");
+  ASSERT_TRUE(fs::exists(op.crl)) << "init issues an empty CRL";
+  ASSERT_TRUE(ListRevocations(dir_.string()).ok());
+  EXPECT_TRUE(ListRevocations(dir_.string())->empty());
+
+  Revocation revoked;
+  ASSERT_TRUE(RevokeEnclave(dir_.string(), "operator", now_, &revoked).ok());
+  const auto described = DescribeEnclave(op, now_);
+  ASSERT_TRUE(described.ok());
+  EXPECT_EQ(revoked.serial_hex, described->serial_hex);
+  EXPECT_TRUE(described->revoked);
+  EXPECT_TRUE(
+      Mentions(VerifyEnclave(op, now_), op.cert, "certificate revoked (serial " + revoked.serial_hex));
+  EXPECT_TRUE(VerifyEnclave(vehicle, now_).empty());
+  EXPECT_EQ(Slurp(vehicle.crl), Slurp(op.crl));
+  const auto listed = ListRevocations(dir_.string());
+  ASSERT_TRUE(listed.ok());
+  ASSERT_EQ(listed->size(), 1u);
+  EXPECT_EQ(listed->front().serial_hex, revoked.serial_hex);
+  // Revoking again adds nothing.
+  ASSERT_TRUE(RevokeEnclave(dir_.string(), "operator", now_).ok());
+  EXPECT_EQ(ListRevocations(dir_.string())->size(), 1u);
+}
+
+// Rotation: a new serial, and the certificate it replaces (with its grant) revoked:
+// a stolen copy of the old enclave fails as soon as it holds the new CRL.
+TEST_F(Keystore, RotationChangesTheSerialAndRevokesTheOldCertificate) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  const std::string old_serial = DescribeEnclave(f, now_)->serial_hex;
+  const fs::path stolen_root = dir_ / "stolen";
+  fs::create_directories(stolen_root / "enclaves");
+  fs::copy(f.dir, stolen_root / "enclaves" / "operator", fs::copy_options::recursive);
+  const auto stolen = EnclavePaths(stolen_root.string(), "operator");
+  ASSERT_TRUE(VerifyEnclave(stolen, now_).empty());
+
+  EnclaveOptions narrower;
+  narrower.validity = Valid();
+  narrower.now_unix_s = now_;
+  narrower.rules.publish = {"rt/rover/estop"};
+  narrower.rules.subscribe = {"rt/rover/state"};
+  ASSERT_TRUE(CreateEnclave(dir_.string(), "operator", narrower).ok());
+  const auto rotated = DescribeEnclave(f, now_);
+  ASSERT_TRUE(rotated.ok());
+  EXPECT_NE(rotated->serial_hex, old_serial);
+  EXPECT_FALSE(rotated->revoked);
+  EXPECT_FALSE(rotated->grant.MayPublish("rt/rover/cmd")) << "the grant narrowed";
+  EXPECT_TRUE(VerifyEnclave(f, now_).empty());
+  const auto listed = ListRevocations(dir_.string());
+  ASSERT_TRUE(listed.ok());
+  ASSERT_EQ(listed->size(), 1u);
+  EXPECT_EQ(listed->front().serial_hex, old_serial);
+  fs::copy_file(f.crl, stolen.crl, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Mentions(VerifyEnclave(stolen, now_), stolen.cert, "certificate revoked"));
+}
+
+TEST_F(Keystore, ACrlFromAnotherCaOrTamperedIsNamed) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  const fs::path other = dir_.string() + "_other_crl";
+  fs::remove_all(other);
+  ASSERT_TRUE(Init(other.string()).ok());
+  fs::copy_file(other / "public" / "crl.pem", f.crl, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.crl, "not signed by the identity CA"));
+  fs::remove_all(other);
+  std::ofstream(f.crl) << "-----BEGIN X509 CRL-----\nAAAA\n-----END X509 CRL-----\n";
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.crl, "not a PEM certificate revocation list"));
+}
+
+// What a running participant watches: the first end among certificate, grant and CAs.
+TEST_F(Keystore, DescribeNamesWhatExpiresFirst) {
+  ASSERT_TRUE(Create(dir_.string(), "short", "operator", Valid()).ok());
+  const auto shortlived = DescribeEnclave(EnclavePaths(dir_.string(), "short"), now_);
+  ASSERT_TRUE(shortlived.ok());
+  EXPECT_EQ(shortlived->expires_unix_s, Valid().not_after_unix_s);
+  EXPECT_EQ(shortlived->expires_what, "certificate");
+  // Longer than the CAs (10 days here): the identity CA ends first.
+  ASSERT_TRUE(Create(dir_.string(), "long", "operator", {now_ - 60, now_ + 20 * kDayS}).ok());
+  const auto longlived = DescribeEnclave(EnclavePaths(dir_.string(), "long"), now_);
+  ASSERT_TRUE(longlived.ok());
+  EXPECT_EQ(longlived->expires_unix_s, now_ + 10 * kDayS);
+  EXPECT_EQ(longlived->expires_what, "identity CA");
 }
 
 TEST_F(Keystore, SimulatorTruthIsPublishedByTheVehicleAndReadByTheViews) {
   // rt/rover/sim/truth (the simulator's ground truth): the vehicle writes it; operator,
-  // monitor, recorder and live read it (the last two read every topic).
-  for (const char* role : {"vehicle", "operator", "monitor"}) {
+  // monitor, recorder and live read it (the recorder reads every topic).
+  for (const char* role : {"vehicle", "operator", "monitor", "live", "recorder"}) {
     ASSERT_TRUE(Create(dir_.string(), role, role, Valid()).ok()) << role;
-    const std::string xml = Slurp(EnclavePaths(dir_.string(), role).dir + "/permissions.xml");
-    const auto truth = xml.find("<topic>rt/rover/sim/truth</topic>");
-    ASSERT_NE(truth, std::string::npos) << role;
-    const auto subscribe = xml.find("<subscribe>");
-    ASSERT_NE(subscribe, std::string::npos) << role;
-    // The vehicle's grant lists it under <publish> (before <subscribe>), the views' under <subscribe>.
-    if (std::string(role) == "vehicle") {
-      EXPECT_LT(truth, subscribe) << xml;
-      EXPECT_EQ(xml.find("<topic>rt/rover/sim/truth</topic>", subscribe), std::string::npos) << xml;
-    } else {
-      EXPECT_GT(truth, subscribe) << xml;
-    }
+    const auto grant = ReadGrant(EnclavePaths(dir_.string(), role), now_);
+    ASSERT_TRUE(grant.ok()) << role;
+    const bool vehicle = std::string(role) == "vehicle";
+    EXPECT_EQ(grant->MayPublish("rt/rover/sim/truth"), vehicle) << role;
+    EXPECT_EQ(grant->MaySubscribe("rt/rover/sim/truth"), !vehicle) << role;
   }
   const auto recorder = RoleRules("recorder");
   ASSERT_TRUE(recorder.ok());
   EXPECT_EQ(recorder->subscribe, std::vector<std::string>{"*"});
-  const auto live = RoleRules("live");
-  ASSERT_TRUE(live.ok());
-  EXPECT_EQ(live->subscribe, std::vector<std::string>{"*"});
   const auto unknown = RoleRules("pilot");
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.status().code(), StatusCode::kInvalidArgument);

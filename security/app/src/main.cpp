@@ -71,8 +71,9 @@ struct Args {
   // create-enclave
   std::string enclave, role;
   std::vector<std::string> publish, subscribe;
-  bool publish_given = false, subscribe_given = false;  // (replace the role's lists)
-  double enclave_days = 365.0;
+  bool publish_given = false, subscribe_given = false;    // (replace the role's lists)
+  std::vector<std::string> also_publish, also_subscribe;  // (added to them)
+  double enclave_days = 90.0;
   // verify
   std::vector<std::string> names;
   std::string at;
@@ -84,6 +85,8 @@ struct Subcommands {
   CLI::App* resign = nullptr;
   CLI::App* list = nullptr;
   CLI::App* verify = nullptr;
+  CLI::App* status = nullptr;
+  CLI::App* revoke = nullptr;
 };
 
 // The option tables of every subcommand.
@@ -110,6 +113,10 @@ Subcommands AddSubcommands(CLI::App& app, Args& a) {
                      "replaces the role's list)");
   create->add_option("--subscribe", a.subscribe,
                      "topic the enclave may subscribe (repeatable; replaces the role's list)");
+  create->add_option("--also-publish", a.also_publish,
+                     "topic added to the role's publish list (repeatable; a guarded topic such as "
+                     "rt/rover/cmd must be named, a wildcard never grants it)");
+  create->add_option("--also-subscribe", a.also_subscribe, "topic added to the role's subscribe list");
   create->add_option("--days", a.enclave_days, "validity of certificate and permissions [days]")
       ->check(CLI::PositiveNumber);
   create->add_option("--not-before", a.not_before, "validity start, YYYY-MM-DDTHH:MM:SS UTC (default now)");
@@ -124,8 +131,21 @@ Subcommands AddSubcommands(CLI::App& app, Args& a) {
                                   "copy it into every enclave");
   sub.resign->add_option("keystore", a.keystore, "keystore directory")->required();
 
-  sub.list = app.add_subcommand("list", "list the enclaves");
+  sub.list = app.add_subcommand("list", "list the enclaves and what each one's grant allows");
   sub.list->add_option("keystore", a.keystore, "keystore directory")->required();
+
+  sub.status = app.add_subcommand("status",
+                                  "each enclave's certificate serial, validity, days left and "
+                                  "revocation (all when none is named)");
+  sub.status->add_option("keystore", a.keystore, "keystore directory")->required();
+  sub.status->add_option("names", a.names, "enclaves to show");
+  sub.status->add_option("--at", a.at, "as of this time, YYYY-MM-DDTHH:MM:SS UTC (default now)");
+
+  sub.revoke = app.add_subcommand("revoke",
+                                  "revoke an enclave's certificate: the identity CA's CRL gains its serial "
+                                  "and is copied into every enclave");
+  sub.revoke->add_option("keystore", a.keystore, "keystore directory")->required();
+  sub.revoke->add_option("name", a.enclave, "enclave to revoke")->required();
 
   sub.verify = app.add_subcommand("verify",
                                   "check chains, signatures and validity dates of enclaves "
@@ -171,6 +191,8 @@ Status ResolveRules(const Args& a, sec::Rules* rules) {
   }
   if (a.publish_given) rules->publish = a.publish;
   if (a.subscribe_given) rules->subscribe = a.subscribe;
+  rules->publish.insert(rules->publish.end(), a.also_publish.begin(), a.also_publish.end());
+  rules->subscribe.insert(rules->subscribe.end(), a.also_subscribe.begin(), a.also_subscribe.end());
   if (!have_role && !a.publish_given && !a.subscribe_given) {
     return Status(StatusCode::kInvalidArgument, "'" + a.enclave + "' is not a role name: give --role (" +
                                                     Join(sec::RoleNames()) + ") or --publish/--subscribe");
@@ -185,12 +207,18 @@ int RunCreateEnclave(const Args& a) {
     return Usage(s);
   }
   if (const Status s = ResolveRules(a, &options.rules); !s.ok()) return Usage(s);
+  options.now_unix_s = static_cast<int64_t>(std::time(nullptr));
   options.domain_min = a.domain_min;
   options.domain_max = a.domain_max;
+  const auto before = sec::DescribeEnclave(sec::EnclavePaths(a.keystore, a.enclave), options.now_unix_s);
   const auto status = sec::CreateEnclave(a.keystore, a.enclave, options);
   if (!status.ok()) {
     std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
     return kExitFailure;
+  }
+  if (before.ok()) {
+    std::printf("enclave %s: rotated; the certificate it replaces (serial %s) is revoked\n",
+                a.enclave.c_str(), before->serial_hex.c_str());
   }
   std::printf("enclave %s: %s (valid %s .. %s UTC; publish [%s], subscribe [%s])\n", a.enclave.c_str(),
               sec::EnclavePaths(a.keystore, a.enclave).dir.c_str(),
@@ -236,6 +264,93 @@ int RunVerify(const Args& a) {
   return bad == 0 ? kExitOk : kExitFailure;
 }
 
+int64_t NowOr(const std::string& at, Status* status) {
+  if (at.empty()) return static_cast<int64_t>(std::time(nullptr));
+  const auto parsed = sec::ParseUtc(at);
+  if (!parsed.ok()) {
+    *status = rover::Annotate(parsed.status(), "--at");
+    return 0;
+  }
+  return *parsed;
+}
+
+int RunList(const Args& a) {
+  const int64_t now = static_cast<int64_t>(std::time(nullptr));
+  for (const auto& name : sec::ListEnclaves(a.keystore)) {
+    std::printf("%s\n", name.c_str());
+    const auto grant = sec::ReadGrant(sec::EnclavePaths(a.keystore, name), now);
+    if (!grant.ok()) {
+      std::printf("  (grant unreadable: %s)\n", grant.status().message().c_str());
+      continue;
+    }
+    for (const auto& rule : grant->rules) {
+      const char* verb = rule.allow ? "allows" : "denies";
+      if (!rule.publish.empty()) std::printf("  %s publish:   %s\n", verb, Join(rule.publish).c_str());
+      if (!rule.subscribe.empty()) std::printf("  %s subscribe: %s\n", verb, Join(rule.subscribe).c_str());
+    }
+    std::printf("  otherwise:        %s\n", grant->default_allow ? "ALLOW" : "DENY");
+  }
+  return kExitOk;
+}
+
+// One enclave's status line; false when it is unusable (revoked, expired, unreadable).
+bool PrintStatus(const std::string& keystore, const std::string& name, int64_t now) {
+  const auto st = sec::DescribeEnclave(sec::EnclavePaths(keystore, name), now);
+  if (!st.ok()) {
+    std::printf("%s: UNREADABLE: %s\n", name.c_str(), st.status().message().c_str());
+    return false;
+  }
+  const double days_left = static_cast<double>(st->expires_unix_s - now) / static_cast<double>(kDayS);
+  const char* verdict = st->revoked                ? "REVOKED"
+                        : now > st->expires_unix_s ? "EXPIRED"
+                        : days_left < 7.0          ? "expires soon"
+                                                   : "ok";
+  std::printf(
+      "%s: %s, serial %s, certificate %s .. %s UTC, grant until %s UTC, %.1f days left (%s ends first)\n",
+      name.c_str(), verdict, st->serial_hex.c_str(),
+      sec::FormatUtc(st->certificate.not_before_unix_s).c_str(),
+      sec::FormatUtc(st->certificate.not_after_unix_s).c_str(),
+      sec::FormatUtc(st->grant.validity.not_after_unix_s).c_str(), days_left, st->expires_what.c_str());
+  return !st->revoked && now <= st->expires_unix_s;
+}
+
+int RunStatus(const Args& a) {
+  Status bad_at = Status::Ok();
+  const int64_t now = NowOr(a.at, &bad_at);
+  if (!bad_at.ok()) return Usage(bad_at);
+  const std::vector<std::string> names = a.names.empty() ? sec::ListEnclaves(a.keystore) : a.names;
+  if (names.empty()) {
+    std::fprintf(stderr, "rover-keystore: %s holds no enclaves\n", a.keystore.c_str());
+    return kExitFailure;
+  }
+  bool all_usable = true;
+  for (const auto& name : names) all_usable = PrintStatus(a.keystore, name, now) && all_usable;
+  const auto revoked = sec::ListRevocations(a.keystore);
+  if (!revoked.ok()) {
+    std::printf("CRL: %s\n", revoked.status().message().c_str());
+    return kExitFailure;
+  }
+  std::printf("CRL: %zu revoked certificate(s)\n", revoked->size());
+  for (const auto& r : *revoked)
+    std::printf("  serial %s on %s UTC\n", r.serial_hex.c_str(), sec::FormatUtc(r.revoked_unix_s).c_str());
+  return all_usable ? kExitOk : kExitFailure;
+}
+
+int RunRevoke(const Args& a) {
+  sec::Revocation revoked;
+  const auto status =
+      sec::RevokeEnclave(a.keystore, a.enclave, static_cast<int64_t>(std::time(nullptr)), &revoked);
+  if (!status.ok()) {
+    std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+    return kExitFailure;
+  }
+  std::printf(
+      "enclave %s: certificate serial %s revoked; the CRL (public/crl.pem) is copied into %zu enclaves: "
+      "copy it to every machine that runs one (peers read it when their participant starts)\n",
+      a.enclave.c_str(), revoked.serial_hex.c_str(), sec::ListEnclaves(a.keystore).size());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -255,10 +370,9 @@ int main(int argc, char** argv) {
   if (*sub.init) return RunInit(args);
   if (*sub.create) return RunCreateEnclave(args);
   if (*sub.resign) return RunResign(args);
-  if (*sub.list) {
-    for (const auto& name : sec::ListEnclaves(args.keystore)) std::printf("%s\n", name.c_str());
-    return kExitOk;
-  }
+  if (*sub.list) return RunList(args);
   if (*sub.verify) return RunVerify(args);
+  if (*sub.status) return RunStatus(args);
+  if (*sub.revoke) return RunRevoke(args);
   return kExitUsage;
 }
