@@ -110,6 +110,10 @@ void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticip
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.cert));
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.key));
+  // The identity CA's revocations: Fast DDS then checks every peer's certificate
+  // against it (and refuses all when it is expired, which the enclave check rules out).
+  if (std::filesystem::exists(f.crl))
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", uri(f.crl));
   props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
@@ -151,9 +155,12 @@ Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantOption
     const Status status = CheckEnclave(options.security, static_cast<int64_t>(std::time(nullptr)));
     if (!status.ok()) return Annotate(status, "security");
   }
+  auto lifetime = ReadCredentialsLifetime(options.security, static_cast<int64_t>(std::time(nullptr)));
+  if (!lifetime.ok()) return Annotate(lifetime.status(), "security");
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::unique_ptr<Participant> self(new Participant());
+  self->credentials_ = std::move(lifetime).value();
   self->domain_id_ = *domain;
   const auto domain_id = static_cast<fdds::DomainId_t>(*domain);
   const char* const secured = options.security.enabled() ? " with security (see its log above)" : "";

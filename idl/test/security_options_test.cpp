@@ -2,8 +2,12 @@
 // every contradiction refused (security is never silently off when it was asked for).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <ctime>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "rover/dds/security.hpp"
 
@@ -108,6 +112,45 @@ TEST(SecurityOptions, AProfileThatSetsSecurityPropertiesIsRefused) {
   EXPECT_EQ(refused.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(refused.message().find("--dds-profile secure.xml sets dds.sec.* properties"), std::string::npos)
       << refused.message();
+}
+
+// The process's own credentials: the watch acts when they run out, not before, and
+// a process that ends first never hears of it.
+TEST(CredentialsWatch, ActsAtExpiryAndNotBefore) {
+  std::atomic<int> calls{0};
+  const auto now = static_cast<int64_t>(std::time(nullptr));
+  {
+    CredentialsWatch watch({"operator", now + 2, "certificate"}, [&] { calls.fetch_add(1); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_FALSE(watch.expired());
+    EXPECT_EQ(calls.load(), 0);
+    for (int i = 0; i < 60 && calls.load() == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_TRUE(watch.expired());
+    EXPECT_EQ(calls.load(), 1);
+  }
+  {
+    // A long way off: the destructor wakes the thread at once.
+    const auto start = std::chrono::steady_clock::now();
+    {
+      CredentialsWatch watch({"operator", now + 30 * 86400, "grant"}, [&] { calls.fetch_add(1); });
+    }
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+    EXPECT_EQ(calls.load(), 1);
+  }
+  // Unsecured: no thread, never expired.
+  const CredentialsWatch none(CredentialsLifetime{}, [&] { calls.fetch_add(1); });
+  EXPECT_FALSE(none.expired());
+}
+
+TEST(TopicAccess, UnsecuredAllowsEverything) {
+  const auto access = ReadTopicAccess(SecurityOptions{}, 0);
+  ASSERT_TRUE(access.ok());
+  EXPECT_FALSE(access->may_publish);
+  EXPECT_FALSE(access->may_subscribe);
+  const auto lifetime = ReadCredentialsLifetime(SecurityOptions{}, 0);
+  ASSERT_TRUE(lifetime.ok());
+  EXPECT_EQ(lifetime->expires_unix_s, 0);
 }
 
 }  // namespace

@@ -1,12 +1,12 @@
 # DDS Security with the real executables and a keystore made by rover-keystore.
 #
-# In the ASan build the two cases whose processes meet a peer certificate that the
-# library rejects (one that expired while running, one from another CA) are ctest
+# In the ASan build the cases whose processes meet a peer certificate that the
+# library rejects (one that expired while running, one from another CA, one revoked) are ctest
 # entries of their own (and left out of the discovered cases): Debian's libfastrtps
 # 2.9.1 leaks the X509 it rejects (scripts/sanitizer-lsan.supp says where and how to
 # remove this). Suppressing that frame needs the slow unwinder (libcrypto, between
 # malloc and the library frame, has no frame pointers), which is too slow for the
-# other secured tests; so both go to these two entries only. ctest's environment, not
+# other secured tests; so they go to these entries only. ctest's environment, not
 # the test code, carries them: the test's own process runs a participant that can meet
 # the rejected peer too, and its options are read before main(); every child (keystore
 # tool, vehicle, commander) inherits them. The options are appended, so test.sh's
@@ -14,6 +14,7 @@
 # still fails.
 set(rejected_cert_cases
   SecureStack.CertificateThatExpiredWhileRunningIsRejectedByPeers
+  SecureStack.ARevokedEnclaveNeitherDrivesNorStarts
   SecureStack.WithoutPublishPermissionOrFromAnotherCaNothingDrives)
 set(rejected_cert_filter)
 if(ROVERLINK_SANITIZE STREQUAL "address")

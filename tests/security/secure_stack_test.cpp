@@ -6,6 +6,9 @@
 //  - an enclave without permission to publish rt/rover/cmd, an identity from another
 //    CA and a certificate that expired while its process ran get nowhere; the
 //    executable whose own files are bad (expired, tampered) exits 2 naming the file;
+//  - a revoked enclave (even a stolen copy with the old CRL) drives nothing, and the
+//    vehicle whose own credentials expire while it drives stops, wheels first;
+//  - the player and live roles take only the topics their grants allow;
 //  - on the wire (UDP on loopback, no shared memory): a marker in operator_id is in
 //    the datagrams of an unsecured run and in none of a secured run.
 #include <arpa/inet.h>
@@ -180,6 +183,100 @@ TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
   EXPECT_GT(states, 150);
   EXPECT_GT(commands, 150);
   EXPECT_GT(driving, 100);
+
+  // Played back by a player enclave: the views go out, the commands stay in the file
+  // (the role may not publish them), and the player says so.
+  vehicle->Signal(SIGINT);
+  ASSERT_EQ(vehicle->Wait(20s).value_or(-1), 0) << vehicle->LogTail();
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "player"}), 0);
+  const long before = watch.count();
+  auto player = Process::Start(Cat({ROVER_BRIDGE_BIN, "play", recording, "--domain", D()}, Sec("player")));
+  ASSERT_TRUE(player);
+  ASSERT_EQ(player->Wait(60s).value_or(-1), 0) << player->LogTail();
+  EXPECT_GT(watch.count() - before, 100) << "the player enclave did not replay the state";
+  const std::string log = ReadFile(player->log_path());
+  EXPECT_NE(log.find("rt/rover/cmd: not played, the enclave's grant does not allow publishing it"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("cannot create"), std::string::npos) << log;
+}
+
+// A stolen enclave, revoked after the theft: the thief's copy still holds the old
+// (empty) CRL, so its own check passes, but every peer with the new CRL refuses it
+// (Fast DDS checks the certificate against identity_crl). The revoked enclave itself
+// no longer starts.
+TEST_F(SecureStack, ARevokedEnclaveNeitherDrivesNorStarts) {
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "laptop", "--role", "operator"}), 0);
+  const fs::path stolen = dir_ / "stolen";
+  fs::create_directories(stolen / "enclaves");
+  fs::copy(fs::path(keystore_) / "enclaves" / "laptop", stolen / "enclaves" / "laptop",
+           fs::copy_options::recursive);
+  std::string said;
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "revoke", keystore_, "laptop"}, &said), 0) << said;
+  EXPECT_NE(said.find("revoked"), std::string::npos) << said;
+
+  auto vehicle = Vehicle(Sec("vehicle"));
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(vehicle && monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+  auto thief = Process::Start(
+      Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("laptop", stolen.string())));
+  ASSERT_TRUE(thief);
+  const long before = watch.count();
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() - before >= static_cast<long>(4 * kStateRateHz); }, 30s));
+  EXPECT_TRUE(thief->Running()) << "the stolen copy passes its own (stale) check: " << thief->LogTail();
+  EXPECT_EQ(watch.max_wheel(), 0.0) << "a revoked certificate drove the vehicle";
+
+  auto revoked = Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D()}, Sec("laptop")));
+  ASSERT_EQ(revoked->Wait(20s).value_or(-1), 2) << revoked->LogTail();
+  EXPECT_NE(ReadFile(revoked->log_path()).find("laptop/cert.pem: certificate revoked (serial"),
+            std::string::npos)
+      << revoked->LogTail();
+  // The rotated enclave drives again.
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "laptop", "--role", "operator"}), 0);
+  auto rotated =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"}, Sec("laptop")));
+  ASSERT_TRUE(rotated);
+  EXPECT_TRUE(WaitUntil([&] { return watch.max_wheel() > 0.5; }, 30s))
+      << rotated->LogTail() << vehicle->LogTail();
+}
+
+// The vehicle's own credentials run out while it drives: it warns at start (fewer than
+// 7 days left), stops with the wheels at zero when they expire, and exits 1 saying why.
+TEST_F(SecureStack, CredentialsThatExpireWhileTheVehicleDrivesStopItWheelsFirst) {
+  const auto utc = [](std::chrono::system_clock::time_point t) {
+    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+    std::tm tm{};
+    gmtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    return std::string(buf);
+  };
+  const auto now = std::chrono::system_clock::now();
+  const auto expiry = now + 10s;
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "rover1/vehicle", "--not-before",
+                     utc(now - 60s), "--not-after", utc(expiry)}),
+            0);
+  auto vehicle = Vehicle(Sec("rover1/vehicle"));
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(vehicle && monitor_participant);
+  StateWatch watch(*monitor_participant);
+  auto commander =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.3"}, Sec("operator")));
+  ASSERT_TRUE(commander);
+  ASSERT_TRUE(WaitUntil([&] { return watch.last_wheel() > 0.5; }, 20s)) << vehicle->LogTail();
+  EXPECT_LT(std::chrono::system_clock::now(), expiry) << "drove too late to see the expiry";
+  const auto code = vehicle->Wait(30s);
+  ASSERT_TRUE(code.has_value()) << "the vehicle outlived its credentials: " << vehicle->LogTail();
+  EXPECT_GE(std::chrono::system_clock::now(), expiry);
+  EXPECT_EQ(*code, 1) << vehicle->LogTail();
+  const std::string log = ReadFile(vehicle->log_path());
+  EXPECT_NE(log.find("the certificate of enclave 'rover1/vehicle' expires on"), std::string::npos) << log;
+  EXPECT_NE(log.find("the certificate of enclave 'rover1/vehicle' expired at"), std::string::npos) << log;
+  EXPECT_NE(log.find("wheels at zero"), std::string::npos) << log;
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(watch.last_wheel(), 0.0) << "the last state the vehicle sent still commanded the wheels";
 }
 
 TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
@@ -487,6 +584,9 @@ TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherS
   }
   const std::string token_file = (dir_ / "live.token").string();
   auto vehicle = Vehicle(Sec("vehicle"));
+  // An operator's commands exist on the domain, but the live role reads the views only.
+  auto commander =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.2"}, Sec("operator")));
   auto live = Process::Start(Cat(
       {ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0", "--no-scene", "--token-file", token_file},
       Sec("live")));
@@ -547,6 +647,10 @@ TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherS
   EXPECT_NE(log.find("refused a connection from 127.0.0.1"), std::string::npos) << log;
   EXPECT_EQ(log.find(token, log.find(*printed) + printed->size()), std::string::npos)
       << "the token is printed once, in the URL, and nowhere else";
+  EXPECT_NE(log.find("not subscribing rt/rover/cmd: the enclave's grant does not allow it"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("cannot create a reader"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -267,6 +267,10 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   auto created_participant = MakeParticipant(dds_options, "rover-bridge-live", /*disabled=*/true);
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge live", created_participant.status());
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
+  const dds::CredentialsWatch credentials(participant->credentials());
+  auto granted = GrantedTopics(dds_options);
+  if (!granted.ok()) return FailBeforeRun("rover-bridge live", granted.status());
+  options.may_subscribe = granted->may_subscribe;
   auto created_recorder = record::Recorder::Create(*participant, options);
   if (!created_recorder.ok()) return FailBeforeRun("rover-bridge live", created_recorder.status());
   const std::unique_ptr<record::Recorder> recorder = std::move(created_recorder).value();
@@ -302,7 +306,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   const std::string last = session->ProgressLine();
   session->Stop();
   std::fprintf(stderr, "live summary: %s\n", last.c_str());
-  return 0;
+  return ExitAfterRun(credentials, 0);
 }
 
 }  // namespace rover::bridge_app

@@ -108,6 +108,10 @@ int RunPlay(const PlayArgs& args) {
   auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-play");
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge", created_participant.status());
   const std::unique_ptr<rover::dds::Participant> participant = std::move(created_participant).value();
+  const rover::dds::CredentialsWatch credentials(participant->credentials());
+  auto granted = rover::bridge_app::GrantedTopics(args.selection.dds);
+  if (!granted.ok()) return FailBeforeRun("rover-bridge play", granted.status());
+  options.may_publish = granted->may_publish;
   auto created = rover::play::Player::Create(*participant, options);
   if (!created.ok()) return FailBeforeRun("rover-bridge play", created.status());
   const std::unique_ptr<rover::play::Player> player = std::move(created).value();
@@ -132,7 +136,7 @@ int RunPlay(const PlayArgs& args) {
     std::fprintf(stderr, "rover-bridge play: %s\n", status.ToString().c_str());
     return kExitRuntime;
   }
-  return kExitOk;
+  return rover::bridge_app::ExitAfterRun(credentials, kExitOk);
 }
 
 // --- info -----------------------------------------------------------------------------

@@ -140,6 +140,10 @@ int RunRecord(const RecordArgs& args, const std::atomic<bool>& stop, std::atomic
   auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge", created_participant.status());
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
+  const dds::CredentialsWatch credentials(participant->credentials());
+  auto granted = GrantedTopics(args.selection.dds);
+  if (!granted.ok()) return FailBeforeRun("rover-bridge record", granted.status());
+  with_live.may_subscribe = granted->may_subscribe;
   auto created = record::Recorder::Create(*participant, with_live);
   if (!created.ok()) return FailBeforeRun("rover-bridge record", created.status());
   const std::unique_ptr<record::Recorder> recorder = std::move(created).value();
@@ -181,7 +185,7 @@ int RunRecord(const RecordArgs& args, const std::atomic<bool>& stop, std::atomic
     std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
     return cli::kExitRuntime;
   }
-  return cli::kExitOk;
+  return ExitAfterRun(credentials, cli::kExitOk);
 }
 
 int RunSnapshotRequest(const SnapshotRequestArgs& args) {

@@ -2,6 +2,7 @@
 // What every rover-bridge subcommand that talks DDS does before it runs: make its
 // participant from the shared DDS options, and report a failure before anything ran.
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,18 @@ inline Result<std::unique_ptr<dds::Participant>> MakeParticipant(const dds::DdsC
                                                                  bool disabled = false) {
   const dds::ParticipantOptions participant = dds::ToParticipantOptions(options, name);
   return disabled ? record::CreateDisabledParticipant(participant) : dds::Participant::Create(participant);
+}
+
+/// The topics the enclave's grant allows (everything when unsecured); the enclave was
+/// checked when the participant was made, so a failure here is a usage error too.
+inline Result<dds::TopicAccess> GrantedTopics(const dds::DdsCliOptions& options) {
+  return dds::ReadTopicAccess(options.security, static_cast<int64_t>(std::time(nullptr)));
+}
+
+/// The process's exit code once its credentials ran out while it ran
+/// (dds::CredentialsWatch): a runtime failure, whatever the run returned.
+inline int ExitAfterRun(const dds::CredentialsWatch& credentials, int code) {
+  return credentials.expired() ? cli::kExitRuntime : code;
 }
 
 /// A failure before anything runs: "<what>: <message>" on stderr, and the exit code of

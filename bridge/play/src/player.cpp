@@ -94,6 +94,13 @@ Result<std::unique_ptr<Player>> Player::Create(dds::Participant& participant, co
     const bool ros2 = ros2_file || channel.metadata.count(std::string(record::kOfferedQosKey)) > 0;
     const std::string dds_topic = ros2 ? record::DdsTopicName(channel.topic) : channel.topic;
     if (!options.filter.Accepts(channel.topic) && !options.filter.Accepts(dds_topic)) continue;
+    if (options.may_publish && !options.may_publish(dds_topic)) {
+      ROVER_LOG_WARN(
+          "{}: not played, the enclave's grant does not allow publishing it (an enclave made "
+          "with --also-publish {} may)",
+          dds_topic, dds_topic);
+      continue;
+    }
     if (channel.message_encoding != "cdr") {
       ROVER_LOG_WARN("{}: message encoding '{}' is not cdr, skipped", channel.topic,
                      channel.message_encoding);

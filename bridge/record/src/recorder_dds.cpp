@@ -72,6 +72,12 @@ void Recorder::Impl::ControlLoop() {
 }
 
 void Recorder::Impl::Subscribe(const TopicDescription& description) {
+  if (options.may_subscribe && !options.may_subscribe(description.topic)) {
+    if (ignored_topics.insert(description.topic).second) {
+      ROVER_LOG_INFO("not subscribing {}: the enclave's grant does not allow it", description.topic);
+    }
+    return;
+  }
   // A topic the filter leaves out is still watched for snapshot triggers (never
   // written, never served live).
   const bool trigger_only = !options.filter.Accepts(description.topic);

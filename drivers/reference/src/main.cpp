@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     ROVER_LOG_ERROR("{}", participant.status().message());
     return rover::cli::kExitRuntime;
   }
+  const rover::dds::CredentialsWatch credentials((*participant)->credentials());
   // Replace the stand-in with your hardware (HardwareInterface).
   rover::driver::StandInHardware hardware;
   if (const rover::Status opened = hardware.Open(); !opened.ok()) {
@@ -73,5 +74,5 @@ int main(int argc, char** argv) {
                  (*participant)->domain_id(), options.rate_hz, options.setpoint_timeout_s);
   (*driver)->Run(g_stop);
   LogCounters((*driver)->counters());
-  return rover::cli::kExitOk;
+  return credentials.expired() ? rover::cli::kExitRuntime : rover::cli::kExitOk;
 }

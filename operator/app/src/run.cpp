@@ -4,6 +4,7 @@
 
 #include "command_sources.hpp"
 #include "dashboard_output.hpp"
+#include "rover/common/exit_code.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
 #include "rover/dds/endpoint.hpp"
@@ -162,6 +163,7 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
     return 1;
   }
   const std::unique_ptr<rover::dds::Participant> participant = std::move(created).value();
+  const rover::dds::CredentialsWatch credentials(participant->credentials());
   Shared shared(config);
   Subscriptions subs;
   CommandEndpoints out;
@@ -202,7 +204,7 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
     if (!loop.Step(clock.MonotonicNs())) break;
     deadline.Advance(clock.MonotonicNs());
   }
-  return loop.exit_code();
+  return credentials.expired() ? rover::cli::kExitRuntime : loop.exit_code();
 }
 
 }  // namespace rover::op::app

@@ -128,6 +128,8 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   if (!created.ok())
     return Fail(rover::Status(rover::StatusCode::kUnavailable, "DDS: " + created.status().message()));
   const std::unique_ptr<rover::dds::Participant> participant = std::move(created).value();
+  // Credentials that run out stop the vehicle as a signal would: wheels to zero first.
+  const rover::dds::CredentialsWatch credentials(participant->credentials());
   auto setup = vehicle::MakePlant(config, *participant, clock);
   if (!setup.ok()) return Fail(setup.status());
   rover::hw::Plant& plant = *setup->plant;
@@ -159,7 +161,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   if (setup->tap) setup->tap->LogSummary();
   ROVER_LOG_INFO("vehicle '{}' stopped after {} cycles ({} missed deadlines): wheels at zero",
                  config.vehicle_id, loop.cycles(), loop.missed_deadlines());
-  return 0;
+  return credentials.expired() ? rover::cli::kExitRuntime : 0;
 }
 
 }  // namespace

@@ -125,6 +125,7 @@ int Run(const rover::sim_app::SimAppConfig& config, rover::sim::TerrainCourse co
     ROVER_LOG_ERROR("DDS: {}", participant.status().message());
     return rover::cli::kExitRuntime;
   }
+  const rover::dds::CredentialsWatch credentials((*participant)->credentials());
   auto driver = rover::sim_app::SimDriver::Create(**participant, config, std::move(course), clock);
   if (!driver.ok()) {
     ROVER_LOG_ERROR("DDS: {}", driver.status().message());
@@ -137,7 +138,7 @@ int Run(const rover::sim_app::SimAppConfig& config, rover::sim::TerrainCourse co
       config.setpoint_timeout_s, config.drivetrain.time_constant_s, config.drivetrain.accel_limit_radps2);
   (*driver)->Run(g_stop);
   (*driver)->LogSummary();
-  return rover::cli::kExitOk;
+  return credentials.expired() ? rover::cli::kExitRuntime : rover::cli::kExitOk;
 }
 
 }  // namespace

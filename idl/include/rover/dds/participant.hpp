@@ -77,6 +77,9 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   [[nodiscard]] int domain_id() const { return domain_id_; }
+  /// When this participant's credentials expire (expires_unix_s 0 when unsecured):
+  /// what a process's CredentialsWatch watches.
+  [[nodiscard]] const CredentialsLifetime& credentials() const { return credentials_; }
   [[nodiscard]] eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
   [[nodiscard]] eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   [[nodiscard]] eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
@@ -89,6 +92,7 @@ class Participant {
  private:
   Participant() = default;
   int domain_id_ = 0;
+  CredentialsLifetime credentials_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

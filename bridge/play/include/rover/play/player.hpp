@@ -29,6 +29,9 @@ struct PlayerOptions {
   double wait_timeout_s = 10.0;
   /// Play a file without a valid summary (unfinished recording) instead of refusing.
   bool allow_incomplete = false;
+  /// Which DDS topics this participant may publish (its enclave's grant); empty =
+  /// every topic. A channel on any other topic is left out with a warning.
+  std::function<bool(const std::string&)> may_publish;
 };
 
 struct PlayerStats {

@@ -16,6 +16,7 @@
 //   auto recorder = record::Recorder::Create(participant, options);  // a Result
 //   ... (*recorder)->Stats() ...
 //   (*recorder)->Stop();   // drains the queue, writes the summary, closes the file
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -89,6 +90,10 @@ struct RecorderOptions {
   /// readers, every sample to the observer and the snapshot memory.
   bool write_file = true;
   SnapshotOptions snapshot;
+  /// Which DDS topics this participant may subscribe (its enclave's grant); empty =
+  /// every topic. Any other is neither recorded nor watched (access control would
+  /// refuse the reader).
+  std::function<bool(const std::string&)> may_subscribe;
 };
 
 struct TopicStats {
