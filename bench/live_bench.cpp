@@ -8,6 +8,8 @@
 // markdown report; numbers, no pass/fail.
 //
 //   live_bench --bin-dir build/bin --client-dir tests/interop/ws_client [--seconds 10]
+//   live_bench ... --access   (one client, a plain server against TLS + token + client
+//                              certificate: what client authentication costs)
 //   live_bench reader --domain N --seconds S --out FILE   (the raw DDS peer)
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -16,6 +18,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -25,6 +29,7 @@
 
 #include "harness.hpp"
 #include "process.hpp"
+#include "tls_certs.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/file.hpp"
 #include "rover/common/log.hpp"
@@ -89,6 +94,7 @@ struct Setup {
   std::string url;  ///< the bridge's ws:// address
   int domain;
   double seconds;
+  std::vector<std::string> client_identity;  ///< --cert/--key for a mutual-TLS server
 };
 
 /// `clients` Node clients through the bridge next to one raw DDS peer, for
@@ -99,9 +105,21 @@ Row MeasureClients(const Setup& setup, const Process& bridge, int clients) {
   const std::string raw_out = "/tmp/live_bench_raw_" + tag + ".json";
   auto raw = Process::Start({setup.self, "reader", "--domain", std::to_string(setup.domain), "--seconds",
                              std::to_string(setup.seconds), "--out", raw_out});
-  auto node = Process::Start({"/usr/bin/env", "node", setup.client_dir + "/ws_client.mjs", "--url", setup.url,
-                              "--mode", "bench", "--connections", std::to_string(clients), "--seconds",
-                              std::to_string(setup.seconds), "--out", ws_out});
+  std::vector<std::string> node_argv = {"/usr/bin/env",
+                                        "node",
+                                        setup.client_dir + "/ws_client.mjs",
+                                        "--url",
+                                        setup.url,
+                                        "--mode",
+                                        "bench",
+                                        "--connections",
+                                        std::to_string(clients),
+                                        "--seconds",
+                                        std::to_string(setup.seconds),
+                                        "--out",
+                                        ws_out};
+  node_argv.insert(node_argv.end(), setup.client_identity.begin(), setup.client_identity.end());
+  auto node = Process::Start(node_argv);
   std::this_thread::sleep_for(1500ms);  // connections made, warm-up under way
   const double c0 = rover::bench::CpuSeconds(bridge.pid());
   const auto t0 = std::chrono::steady_clock::now();
@@ -131,75 +149,182 @@ void PrintReport(const std::vector<Row>& rows, double idle_cpu_pct, double rate_
   std::printf("\nbridge CPU with no client: %.2f %% (the per-client column subtracts it)\n", idle_cpu_pct);
 }
 
-}  // namespace
+/// A bridge serving `domain` with `extra` options, and the URL it printed; nullopt
+/// when it did not start.
+struct Bridge {
+  std::unique_ptr<Process> process;
+  std::string url;
+};
+std::optional<Bridge> StartBridge(const std::string& bin_dir, int domain,
+                                  const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {bin_dir + "/rover-bridge",
+                                   "--log-level",
+                                   "warn",
+                                   "live",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--port",
+                                   "0",
+                                   "--no-scene",
+                                   "--progress-interval",
+                                   "0",
+                                   "--max-clients",
+                                   "16"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  Bridge b{Process::Start(argv), ""};
+  // The URL to open: with a token it carries it.
+  const auto url = b.process ? rover::testing::WaitForLogMatch(
+                                   *b.process, R"((wss?://127\.0\.0\.1:[0-9]+(/\?token=[0-9a-f]+)?))", 15s)
+                             : std::nullopt;
+  if (!url) return std::nullopt;
+  b.url = *url;
+  return b;
+}
 
-int main(int argc, char** argv) {
-  CLI::App app{"live_bench: rover-bridge live latency and CPU per client"};
-  std::string bin_dir = "build/bin";
-  std::string client_dir = "tests/interop/ws_client";
-  double seconds = 10.0;
-  double rate_hz = 50.0;
-  app.add_option("--bin-dir", bin_dir);
-  app.add_option("--client-dir", client_dir);
-  app.add_option("--seconds", seconds)->check(CLI::Range(1.0, 600.0));
-  app.add_option("--rate", rate_hz)->check(CLI::Range(1.0, 2000.0));
-  int reader_domain = 0;
-  std::string reader_out;
-  auto* reader = app.add_subcommand("reader", "raw DDS peer");
-  reader->add_option("--domain", reader_domain)->required();
-  reader->add_option("--seconds", seconds);
-  reader->add_option("--out", reader_out)->required();
-  CLI11_PARSE(app, argc, argv);
-  rover::log::Init("live_bench", rover::log::Level::kWarn);
-  if (*reader) return RunReader(reader_domain, seconds, reader_out);
-
-  const int domain = rover::testing::FreshDomainId();
-  auto bridge = Process::Start({bin_dir + "/rover-bridge", "--log-level", "warn", "live", "--domain",
-                                std::to_string(domain), "--port", "0", "--no-scene", "--progress-interval",
-                                "0", "--max-clients", "16"});
-  const auto url =
-      bridge ? rover::testing::WaitForLogMatch(*bridge, R"((ws://127\.0\.0\.1:[0-9]+))", 15s) : std::nullopt;
-  if (!url) {
-    std::fprintf(stderr, "live_bench: the bridge did not start\n");
-    return 1;
+/// Publishes rt/rover/state at `rate_hz` until destroyed.
+class StatePublisher {
+ public:
+  StatePublisher(int domain, double rate_hz) {
+    participant_ = MakeParticipant(domain, "live-bench-publisher");
+    if (!participant_) return;
+    auto created =
+        rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant_, rover::topics::kState);
+    if (!created.ok()) return;
+    writer_ = std::move(created).value();
+    thread_ = std::thread([this, rate_hz] { Run(rate_hz); });
   }
-  auto participant = MakeParticipant(domain, "live-bench-publisher");
-  if (!participant) return 1;
-  auto writer_created =
-      rover::dds::Writer<rover::msg::VehicleStatePubSubType>::Create(*participant, rover::topics::kState);
-  if (!writer_created.ok()) return 1;
-  auto writer = std::move(writer_created).value();
-  std::atomic<bool> stop{false};
-  std::thread publisher([&] {
+  ~StatePublisher() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  StatePublisher(const StatePublisher&) = delete;
+  StatePublisher& operator=(const StatePublisher&) = delete;
+  [[nodiscard]] bool ok() const { return writer_ != nullptr; }
+
+ private:
+  void Run(double rate_hz) {
     rover::msg::VehicleState s;
     s.vehicle_id("bench");
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(1.0 / rate_hz));
     auto next = std::chrono::steady_clock::now();
     std::uint64_t seq = 0;
-    while (!stop.load()) {
+    while (!stop_.load()) {
       s.seq(++seq);
       s.stamp_ns(rover::SystemClock::Instance().WallNs());
-      writer->Write(s);
+      writer_->Write(s);
       next += period;
       std::this_thread::sleep_until(next);
     }
-  });
-  std::this_thread::sleep_for(2s);  // discovery
+  }
 
-  const Setup setup{argv[0], client_dir, *url, domain, seconds};
+  std::unique_ptr<rover::dds::Participant> participant_;
+  std::unique_ptr<rover::dds::Writer<rover::msg::VehicleStatePubSubType>> writer_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+struct Args {
+  std::string self;
+  std::string bin_dir = "build/bin";
+  std::string client_dir = "tests/interop/ws_client";
+  double seconds = 10.0;
+  double rate_hz = 50.0;
+  bool access = false;
+};
+
+// 1 and 10 clients on a plain server, with the bridge's CPU per client.
+int RunClients(const Args& a, int domain) {
+  auto bridge = StartBridge(a.bin_dir, domain, {});
+  if (!bridge) {
+    std::fprintf(stderr, "live_bench: the bridge did not start\n");
+    return 1;
+  }
+  const Setup setup{a.self, a.client_dir, bridge->url, domain, a.seconds, {}};
   double idle_cpu_pct = 0.0;
   {
-    const double c0 = rover::bench::CpuSeconds(bridge->pid());
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-    idle_cpu_pct = 100.0 * (rover::bench::CpuSeconds(bridge->pid()) - c0) / seconds;
+    const double c0 = rover::bench::CpuSeconds(bridge->process->pid());
+    std::this_thread::sleep_for(std::chrono::duration<double>(a.seconds));
+    idle_cpu_pct = 100.0 * (rover::bench::CpuSeconds(bridge->process->pid()) - c0) / a.seconds;
   }
   std::vector<Row> rows;
-  for (const int clients : {1, 10}) rows.push_back(MeasureClients(setup, *bridge, clients));
-  stop.store(true);
-  publisher.join();
-  bridge->Stop();
-
-  PrintReport(rows, idle_cpu_pct, rate_hz, seconds);
+  for (const int clients : {1, 10}) rows.push_back(MeasureClients(setup, *bridge->process, clients));
+  bridge->process->Stop();
+  PrintReport(rows, idle_cpu_pct, a.rate_hz, a.seconds);
   return 0;
+}
+
+// One client on a plain server, then on one with TLS, a token and a client
+// certificate (mutual TLS): what client authentication costs per sample.
+int RunAccess(const Args& a, int domain) {
+  const std::string dir = "/tmp/live_bench_tls_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  if (!rover::testing::MakeTlsCa(dir, "ca") || !rover::testing::MakeTlsLeaf(dir, "server", "ca") ||
+      !rover::testing::MakeTlsLeaf(dir, "client", "ca")) {
+    std::fprintf(stderr, "live_bench: openssl could not make the certificates\n");
+    return 1;
+  }
+  const std::vector<std::pair<std::string, std::vector<std::string>>> servers = {
+      {"ws://, no authentication", {}},
+      {"wss:// + token + client certificate",
+       {"--tls-cert", dir + "/server.pem", "--tls-key", dir + "/server.key", "--tls-client-ca",
+        dir + "/ca.pem", "--token-file", dir + "/token"}}};
+  std::vector<Row> rows;
+  for (const auto& [name, extra] : servers) {
+    auto bridge = StartBridge(a.bin_dir, domain, extra);
+    if (!bridge) {
+      std::fprintf(stderr, "live_bench: the bridge (%s) did not start\n", name.c_str());
+      return 1;
+    }
+    std::vector<std::string> identity;
+    if (!extra.empty()) identity = {"--cert", dir + "/client.pem", "--key", dir + "/client.key"};
+    const Setup setup{a.self, a.client_dir, bridge->url, domain, a.seconds, identity};
+    rows.push_back(MeasureClients(setup, *bridge->process, 1));
+    bridge->process->Stop();
+  }
+  std::filesystem::remove_all(dir);
+  std::printf("### rover-bridge live, client authentication (VehicleState at %.0f Hz, %.0f s, 1 client)\n\n",
+              a.rate_hz, a.seconds);
+  std::printf(
+      "| server | WebSocket p50 / p99 [us] | raw DDS p50 / p99 [us] | against ws:// p50 / p99 | bridge CPU "
+      "|\n");
+  std::printf("|---|---|---|---|---|\n");
+  const double base50 = rows[0].ws.value("p50_us", 0.0), base99 = rows[0].ws.value("p99_us", 0.0);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    const double p50 = r.ws.value("p50_us", 0.0), p99 = r.ws.value("p99_us", 0.0);
+    std::printf("| %s | %.0f / %.0f | %.0f / %.0f | %.2f / %.2f | %.2f %% |\n", servers[i].first.c_str(), p50,
+                p99, r.raw.value("p50_us", 0.0), r.raw.value("p99_us", 0.0), base50 > 0 ? p50 / base50 : 0.0,
+                base99 > 0 ? p99 / base99 : 0.0, r.cpu_pct);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"live_bench: rover-bridge live latency and CPU per client"};
+  Args a;
+  a.self = argv[0];
+  app.add_option("--bin-dir", a.bin_dir);
+  app.add_option("--client-dir", a.client_dir);
+  app.add_option("--seconds", a.seconds)->check(CLI::Range(1.0, 600.0));
+  app.add_option("--rate", a.rate_hz)->check(CLI::Range(1.0, 2000.0));
+  app.add_flag("--access", a.access,
+               "compare a plain server with one asking for TLS, a token and a client certificate");
+  int reader_domain = 0;
+  std::string reader_out;
+  auto* reader = app.add_subcommand("reader", "raw DDS peer");
+  reader->add_option("--domain", reader_domain)->required();
+  reader->add_option("--seconds", a.seconds);
+  reader->add_option("--out", reader_out)->required();
+  CLI11_PARSE(app, argc, argv);
+  rover::log::Init("live_bench", rover::log::Level::kWarn);
+  if (*reader) return RunReader(reader_domain, a.seconds, reader_out);
+
+  const int domain = rover::testing::FreshDomainId();
+  StatePublisher publisher(domain, a.rate_hz);
+  if (!publisher.ok()) return 1;
+  std::this_thread::sleep_for(2s);  // discovery
+  return a.access ? RunAccess(a, domain) : RunClients(a, domain);
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "tls_certs.hpp"
 #include "vehicle_args.hpp"
 
 namespace {
@@ -338,6 +339,46 @@ TEST_F(LiveTest, ServesOverTlsWithASelfSignedCertificate) {
   ASSERT_TRUE(client);
   const auto code = client->Wait(20s);
   EXPECT_NE(code.value_or(0), 0);
+}
+
+// Mutual TLS: with --tls-client-ca the TLS handshake itself asks for a client
+// certificate; none, or one from another CA, gets no connection (logged once per host
+// and reason), the right one gets the state.
+TEST_F(LiveTest, MutualTlsServesOnlyClientsWithACertificateFromItsCa) {
+  const std::string dir = fs::path(Temp("x")).parent_path().string();
+  ASSERT_TRUE(rover::testing::MakeTlsCa(dir, "client_ca") && rover::testing::MakeTlsCa(dir, "other_ca"));
+  ASSERT_TRUE(rover::testing::MakeTlsLeaf(dir, "server", "client_ca") &&
+              rover::testing::MakeTlsLeaf(dir, "laptop", "client_ca") &&
+              rover::testing::MakeTlsLeaf(dir, "stranger", "other_ca"))
+      << "openssl failed";
+  StartVehicle();
+  StartBridge({"--tls-cert", Temp("server.pem"), "--tls-key", Temp("server.key"), "--tls-client-ca",
+               Temp("client_ca.pem")});
+  ASSERT_EQ(url_.rfind("wss://", 0), 0u) << url_;
+  const auto refused = [&](const std::vector<std::string>& identity) {
+    const std::string out = Temp("mtls_" + std::to_string(++runs_) + ".json");
+    std::vector<std::string> extra = {"--seconds", "1"};
+    extra.insert(extra.end(), identity.begin(), identity.end());
+    auto client = StartClient("watch", out, extra);
+    return client && client->Wait(30s).value_or(0) == 1;
+  };
+  EXPECT_TRUE(refused({})) << "a client without a certificate connected";
+  EXPECT_TRUE(refused({"--cert", Temp("stranger.pem"), "--key", Temp("stranger.key")}))
+      << "a certificate from another CA connected";
+  const json j = RunClient("watch",
+                           {"--topics", "rt/rover/state", "--seconds", "2", "--wait-topics", "rt/rover/state",
+                            "--cert", Temp("laptop.pem"), "--key", Temp("laptop.key")},
+                           30s);
+  EXPECT_GT(j["stats"]["rt/rover/state"]["count"].get<int>(), 40) << j.dump(1);
+  const std::string log = rover::testing::ReadFile(bridge_->log_path());
+  EXPECT_NE(log.find("refused a TLS connection from 127.0.0.1"), std::string::npos) << log;
+  // A client CA without TLS is a usage error.
+  auto no_tls = Process::Start({ROVER_BRIDGE_BIN, "live", "--domain", std::to_string(domain_), "--port", "0",
+                                "--tls-client-ca", Temp("client_ca.pem")});
+  ASSERT_TRUE(no_tls);
+  EXPECT_EQ(no_tls->Wait(20s).value_or(-1), 2) << no_tls->LogTail();
+  EXPECT_NE(rover::testing::ReadFile(no_tls->log_path()).find("--tls-client-ca needs TLS"),
+            std::string::npos);
 }
 
 TEST_F(LiveTest, MaxClientsAndOptionErrors) {

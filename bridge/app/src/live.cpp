@@ -35,6 +35,10 @@ void AddLiveOptions(CLI::App* app, LiveArgs* a, CLI::Option* live_flag) {
           ->check(CLI::ExistingFile));
   options.push_back(
       app->add_option("--tls-key", a->tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile));
+  options.push_back(app->add_option("--tls-client-ca", a->tls_client_ca,
+                                    "PEM CA certificate(s): every client must present a certificate signed "
+                                    "by one (mutual TLS; needs --tls-cert)")
+                        ->check(CLI::ExistingFile));
   options.push_back(app->add_option("--token-file", a->token_file,
                                     "ask every client for a random token made at start, written to this file "
                                     "(mode 0600); the URL to open is printed (…/?token=…)"));
@@ -114,16 +118,22 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   if (args.tls_cert.empty() != args.tls_key.empty()) {
     return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
   }
-  // On a secured domain the server must not be an unauthenticated door into it.
-  if (dds_options.security.enabled() && args.token_file.empty()) {
+  if (!args.tls_client_ca.empty() && args.tls_cert.empty()) {
+    return Status(StatusCode::kInvalidArgument, "--tls-client-ca needs TLS: give --tls-cert and --tls-key");
+  }
+  // On a secured domain the server must not be an unauthenticated door into it: a
+  // token, a client certificate, or both.
+  if (dds_options.security.enabled() && args.token_file.empty() && args.tls_client_ca.empty()) {
     if (!args.allow_publish.empty()) {
       return Status(StatusCode::kInvalidArgument,
-                    "--allow-publish on a secured domain needs client authentication: give --token-file");
+                    "--allow-publish on a secured domain needs client authentication: give --token-file "
+                    "and/or --tls-client-ca");
     }
     if (!live::IsLoopbackAddress(args.address)) {
       return Status(StatusCode::kInvalidArgument,
                     "--address " + args.address +
-                        " on a secured domain needs client authentication: give --token-file");
+                        " on a secured domain needs client authentication: give --token-file and/or "
+                        "--tls-client-ca");
     }
   }
   // DDS and socket failures below are runtime errors (kUnavailable: exit code 1).
@@ -155,6 +165,7 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   options.port = static_cast<std::uint16_t>(args.port);
   options.tls_cert_path = args.tls_cert;
   options.tls_key_path = args.tls_key;
+  options.tls_client_ca_path = args.tls_client_ca;
   options.max_clients = args.max_clients;
   options.send_buffer_limit_bytes = static_cast<std::size_t>(args.send_buffer_kib * 1024.0);
   options.max_client_message_bytes = static_cast<std::size_t>(args.max_client_message_kib * 1024.0);

@@ -23,6 +23,7 @@ struct LiveArgs {
   int port = 8765;
   std::string tls_cert;
   std::string tls_key;
+  std::string tls_client_ca;  ///< "" = no client certificate asked (live::ServerOptions)
   int max_clients = 8;
   double send_buffer_kib = 4096.0;
   double max_client_message_kib = 64.0;

@@ -504,7 +504,7 @@ class TransportImpl final : public Server::Impl {
       OnOpen(hdl, e ? std::string("?") : con->get_remote_endpoint());
     });
     endpoint_.set_close_handler([this](connection_hdl hdl) { OnClose(hdl); });
-    endpoint_.set_fail_handler([](connection_hdl) {});
+    endpoint_.set_fail_handler([this](connection_hdl hdl) { OnFail(hdl); });
     endpoint_.set_message_handler([this](connection_hdl hdl, MessagePtr msg) {
       if (msg->get_opcode() == websocketpp::frame::opcode::text) {
         OnText(hdl, msg->get_payload());
@@ -562,6 +562,24 @@ class TransportImpl final : public Server::Impl {
   }
 
  private:
+  // A connection that never opened. Only a TLS handshake the server refused (no or
+  // an untrusted client certificate) is news: the handshake refusals of Validate are
+  // logged there.
+  void OnFail(connection_hdl hdl) {
+    if (options_.tls_client_ca_path.empty()) return;
+    std::error_code ec;
+    auto con = endpoint_.get_con_from_hdl(hdl, ec);
+    if (ec || !con->get_transport_ec()) return;
+    const std::string remote = con->get_remote_endpoint();
+    const std::string reason = con->get_transport_ec().message();
+    if (refusals_logged_.insert(remote.substr(0, remote.rfind(':')) + " tls " + reason).second) {
+      ROVER_LOG_WARN(
+          "live: refused a TLS connection from {}: {} (a client certificate signed by {} is needed)", remote,
+          reason, options_.tls_client_ca_path);
+    }
+    Rejected();
+  }
+
   bool Validate(connection_hdl hdl) {
     std::error_code ec;
     auto con = endpoint_.get_con_from_hdl(hdl, ec);
@@ -642,6 +660,9 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options, Publ
   if (options.tls_cert_path.empty() != options.tls_key_path.empty()) {
     return Status(StatusCode::kInvalidArgument, "TLS needs both --tls-cert and --tls-key");
   }
+  if (!options.tls_client_ca_path.empty() && options.tls_cert_path.empty()) {
+    return Status(StatusCode::kInvalidArgument, "--tls-client-ca needs TLS: give --tls-cert and --tls-key");
+  }
   std::unique_ptr<Impl> impl;
   if (!options.tls_cert_path.empty()) {
     auto context = std::make_shared<asio::ssl::context>(asio::ssl::context::tls_server);
@@ -659,6 +680,15 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options, Publ
     if (ec) {
       return Status(StatusCode::kPermissionDenied,
                     "cannot load the TLS key " + options.tls_key_path + ": " + ec.message());
+    }
+    if (!options.tls_client_ca_path.empty()) {
+      context->load_verify_file(options.tls_client_ca_path, ec);
+      if (ec) {
+        return Status(StatusCode::kPermissionDenied,
+                      "cannot load the client CA " + options.tls_client_ca_path + ": " + ec.message());
+      }
+      context->set_verify_mode(asio::ssl::verify_peer | asio::ssl::verify_fail_if_no_peer_cert, ec);
+      if (ec) return Status(StatusCode::kInternal, "cannot ask for client certificates: " + ec.message());
     }
     impl = std::make_unique<TransportImpl<websocketpp::config::asio_tls>>(options, sink, std::move(context));
   } else {

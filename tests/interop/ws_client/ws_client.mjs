@@ -16,8 +16,9 @@
 //            sample = receive wall time - its stamp_ns (same machine clock).
 // --origin ORIGIN sends that Origin header, as a browser page of that site would. A
 // handshake the server refuses fails with its HTTP status in "failure"
-// ("Unexpected server response: 401").
-import { writeFileSync } from "node:fs";
+// ("Unexpected server response: 401"). --cert FILE --key FILE present a TLS client
+// certificate (a server with --tls-client-ca asks for one).
+import { readFileSync, writeFileSync } from "node:fs";
 import process from "node:process";
 import { performance } from "node:perf_hooks";
 
@@ -38,6 +39,9 @@ const mode = arg("mode", "watch");
 const out = arg("out");
 const seconds = Number(arg("seconds", "5"));
 const origin = arg("origin");
+const clientCert = arg("cert");
+const clientKey = arg("key");
+const tlsIdentity = clientCert && clientKey ? { cert: readFileSync(clientCert), key: readFileSync(clientKey) } : {};
 if (!url || !out) {
   process.stderr.write("usage: node ws_client.mjs --url URL --mode MODE --out FILE [options]\n");
   process.exit(2);
@@ -60,7 +64,7 @@ function toJson(value) {
 function connect() {
   return new Promise((resolve, reject) => {
     const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL],
-                             { rejectUnauthorized: false, ...(origin ? { origin } : {}) });
+                             { rejectUnauthorized: false, ...tlsIdentity, ...(origin ? { origin } : {}) });
     const client = new FoxgloveClient({ ws });
     const c = { ws, client, serverInfo: null, channels: new Map(), byId: new Map(), statuses: [], unadvertised: [],
                 closed: false, errors: [] };

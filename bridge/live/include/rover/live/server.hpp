@@ -27,7 +27,10 @@ struct ServerOptions {
   std::string name = "rover-bridge";
   std::string tls_cert_path;  ///< PEM certificate chain; with tls_key_path: wss://
   std::string tls_key_path;   ///< PEM private key
-  int max_clients = 8;        ///< more are refused at the handshake (HTTP 503)
+  /// PEM CA certificate(s): with TLS, every client must present a certificate one of
+  /// them signed (mutual TLS); refused in the TLS handshake otherwise. "" = none asked.
+  std::string tls_client_ca_path;
+  int max_clients = 8;  ///< more are refused at the handshake (HTTP 503)
   /// [bytes] per client: a message that would push the client's unsent data past this
   /// is dropped for that client and counted.
   std::size_t send_buffer_limit_bytes = std::size_t{4} * 1024 * 1024;
