@@ -35,6 +35,7 @@
 
 #include "geometry_msgsPubSubTypes.h"
 #include "process.hpp"
+#include "tls_certs.hpp"
 #include "rover/dds/endpoint.hpp"
 #include "rover/mcap/reader.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -67,18 +68,21 @@ class StateWatch {
           count_.fetch_add(1);
           max_wheel_.store(std::max(max_wheel_.load(), m));
           last_wheel_.store(m);
+          last_mode_.store(static_cast<int>(s.mode()));
         });
     if (reader.ok()) reader_ = std::move(reader).value();
   }
   [[nodiscard]] long count() const { return count_.load(); }
   [[nodiscard]] double max_wheel() const { return max_wheel_.load(); }
   [[nodiscard]] double last_wheel() const { return last_wheel_.load(); }
+  [[nodiscard]] int last_mode() const { return last_mode_.load(); }
   void ResetMax() { max_wheel_.store(0.0); }
 
  private:
   std::atomic<long> count_{0};
   std::atomic<double> max_wheel_{0.0};
   std::atomic<double> last_wheel_{0.0};
+  std::atomic<int> last_mode_{-1};
   std::unique_ptr<dds::Reader<msg::VehicleStatePubSubType>> reader_;
 };
 
@@ -254,7 +258,8 @@ TEST_F(SecureStack, CredentialsThatExpireWhileTheVehicleDrivesStopItWheelsFirst)
     return std::string(buf);
   };
   const auto now = std::chrono::system_clock::now();
-  const auto expiry = now + 10s;
+  // Whole seconds, as the certificate holds it.
+  const auto expiry = std::chrono::system_clock::from_time_t(std::chrono::system_clock::to_time_t(now + 10s));
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "rover1/vehicle", "--not-before",
                      utc(now - 60s), "--not-after", utc(expiry)}),
             0);
@@ -345,6 +350,62 @@ TEST_F(SecureStack, RoguePeersNeitherDriveNorReadState) {
   EXPECT_TRUE(WaitUntil([&] { return watch.last_wheel() > 1.0; }, 20s)) << commander->LogTail();
 }
 
+// An e-stop engaged by the secured operator stays engaged against a rogue's clear (a
+// newer seq, the same operator_id, and commands to drive); the operator's own clear
+// then releases it, which shows the rogue's would have, had it been authorised.
+TEST_F(SecureStack, ARogueCannotClearAnEstop) {
+  auto vehicle = Vehicle(Sec("vehicle"));
+  auto monitor_participant = Participant("monitor");
+  ASSERT_TRUE(vehicle && monitor_participant);
+  StateWatch watch(*monitor_participant);
+  ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
+  auto engage = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--estop"}, Sec("operator")));
+  ASSERT_EQ(engage->Wait(30s).value_or(-1), 0) << engage->LogTail();
+  ASSERT_TRUE(WaitUntil([&] { return watch.last_mode() == msg::MODE_ESTOP; }, 10s));
+
+  auto rogue = Participant("");
+  ASSERT_TRUE(rogue);
+  auto estop_created = dds::Writer<msg::EmergencyStopPubSubType>::Create(*rogue, topics::kEstop);
+  auto cmd_created = dds::Writer<msg::BodyTwistCommandPubSubType>::Create(*rogue, topics::kRoverCmd);
+  ASSERT_TRUE(estop_created.ok() && cmd_created.ok());
+  auto estop = std::move(estop_created).value();
+  auto cmd_writer = std::move(cmd_created).value();
+  const auto now_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  };
+  msg::EmergencyStop clear;
+  clear.vehicle_id("rover1");
+  clear.operator_id("operator");
+  clear.engaged(false);
+  clear.reason("rogue clear");
+  msg::BodyTwistCommand cmd;
+  cmd.vehicle_id("rover1");
+  cmd.operator_id("operator");
+  cmd.enable(true);
+  cmd.twist().linear_mps().x(0.5);
+  auto seq = static_cast<uint64_t>(now_ns());
+  watch.ResetMax();
+  for (int i = 0; i < 150; ++i) {  // 3 s at 50 Hz
+    clear.seq(++seq);
+    clear.stamp_ns(now_ns());
+    cmd.seq(seq);
+    cmd.stamp_ns(now_ns());
+    estop->Write(clear);
+    cmd_writer->Write(cmd);
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(watch.last_mode(), msg::MODE_ESTOP) << "a rogue cleared the e-stop";
+  EXPECT_EQ(watch.max_wheel(), 0.0);
+  EXPECT_EQ(estop->MatchedReaders(), 0);
+
+  auto release = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--clear-estop"}, Sec("operator")));
+  ASSERT_EQ(release->Wait(30s).value_or(-1), 0) << release->LogTail();
+  EXPECT_TRUE(WaitUntil([&] { return watch.last_mode() != msg::MODE_ESTOP; }, 10s))
+      << "the operator's own clear did not release it";
+}
+
 TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
   auto vehicle = Vehicle(Sec("vehicle"));
   auto monitor_participant = Participant("monitor");
@@ -375,7 +436,10 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
   auto probe =
       Process::Start(Cat({ROVER_STATE_PROBE_BIN, "--domain", D(), "--duration", "5"}, Sec("monitor", other)));
   ASSERT_TRUE(foreign && probe);
-  ASSERT_TRUE(probe->Wait(30s).has_value()) << probe->LogTail();
+  const auto probe_code = probe->Wait(30s);
+  ASSERT_TRUE(probe_code.has_value()) << probe->LogTail();
+  EXPECT_EQ(*probe_code, 0) << "the foreign probe ran its 5 s (its own keystore is consistent): "
+                            << probe->LogTail();
   EXPECT_TRUE(foreign->Running()) << "the foreign operator runs (its own keystore is consistent)"
                                   << foreign->LogTail();
   EXPECT_GT(watch.count() - before, 150);
@@ -458,6 +522,21 @@ TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
             std::string::npos)
       << op->LogTail();
 
+  // A tampered governance (discovery in clear text): the signature no longer verifies.
+  const std::string governance = keystore_ + "/enclaves/recorder/governance.p7s";
+  text = ReadFile(governance);
+  const auto protection = text.find("<discovery_protection_kind>ENCRYPT");
+  ASSERT_NE(protection, std::string::npos);
+  text.replace(protection, 34, "<discovery_protection_kind>NONE   ");
+  std::ofstream(governance) << text;
+  auto tampered = Process::Start(
+      Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", (dir_ / "t.mcap").string()}, Sec("recorder")));
+  ASSERT_EQ(tampered->Wait(20s).value_or(-1), 2) << tampered->LogTail();
+  EXPECT_NE(ReadFile(tampered->log_path()).find("recorder/governance.p7s: signature does not verify"),
+            std::string::npos)
+      << tampered->LogTail();
+  EXPECT_FALSE(fs::exists(dir_ / "t.mcap"));
+
   // A missing enclave, a missing keystore, Permissive: usage errors, never an unsecured start.
   auto recorder = Process::Start(
       Cat({ROVER_BRIDGE_BIN, "record", "--domain", D(), "-o", (dir_ / "x.mcap").string()}, Sec("nobody")));
@@ -475,11 +554,26 @@ TEST_F(SecureStack, BadOwnCredentialsExitTwoNamingTheFile) {
   EXPECT_EQ(no_keystore->Wait(20s).value_or(-1), 2) << no_keystore->LogTail();
 }
 
+/// `text` as CDR serialises a string field (little-endian length with the NUL, then
+/// the bytes): found only where a sample's payload carries it, not inside a longer
+/// string such as the participant name "rover-operator/<text>".
+std::string CdrString(const std::string& text) {
+  const auto n = static_cast<std::uint32_t>(text.size() + 1);
+  std::string out;
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((n >> (8 * i)) & 0xff));
+  return out + text;
+}
+
 /// Captures IPv4/UDP datagrams on the loopback interface (AF_PACKET: needs
-/// CAP_NET_RAW) and counts those to the domain's ports and those holding `marker`.
+/// CAP_NET_RAW) and counts those to the domain's ports, those holding `marker`
+/// anywhere, those holding it as a payload's string field, and those naming one of
+/// the contract's types (only endpoint discovery carries those: topic names are in
+/// the permissions documents that the authentication handshake sends in clear text,
+/// signed, by the standard).
 class LoopbackCapture {
  public:
-  LoopbackCapture(std::string marker, int domain) : marker_(std::move(marker)), domain_(domain) {
+  LoopbackCapture(std::string marker, int domain)
+      : marker_(std::move(marker)), payload_marker_(CdrString(marker_)), domain_(domain) {
     fd_ = ::socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_IP));
     if (fd_ < 0) return;
     sockaddr_ll addr{};
@@ -503,6 +597,8 @@ class LoopbackCapture {
   [[nodiscard]] bool ok() const { return fd_ >= 0; }
   [[nodiscard]] long domain_datagrams() const { return domain_datagrams_.load(); }
   [[nodiscard]] long with_marker() const { return with_marker_.load(); }
+  [[nodiscard]] long with_payload_marker() const { return with_payload_marker_.load(); }
+  [[nodiscard]] long with_type_name() const { return with_type_name_.load(); }
 
  private:
   void Loop() {
@@ -522,17 +618,35 @@ class LoopbackCapture {
       const std::string payload(reinterpret_cast<const char*>(buf.data() + ihl + 8),
                                 static_cast<std::size_t>(n) - ihl - 8);
       if (payload.find(marker_) != std::string::npos) with_marker_.fetch_add(1);
+      if (payload.find(payload_marker_) != std::string::npos) with_payload_marker_.fetch_add(1);
+      if (payload.find("rover::msg::") != std::string::npos) with_type_name_.fetch_add(1);
     }
   }
 
   std::string marker_;
+  std::string payload_marker_;
   int domain_;
   int fd_ = -1;
   std::atomic<bool> stop_{false};
   std::atomic<long> domain_datagrams_{0};
   std::atomic<long> with_marker_{0};
+  std::atomic<long> with_payload_marker_{0};
+  std::atomic<long> with_type_name_{0};
   std::thread thread_;
 };
+
+/// Fast DDS's shared-memory files now (/dev/shm/fastrtps_*): how many exist and how
+/// many hold `needle`.
+std::pair<int, int> ShmFilesHolding(const std::string& needle) {
+  int files = 0, holding = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/dev/shm", ec)) {
+    if (entry.path().filename().string().rfind("fastrtps_", 0) != 0 || !entry.is_regular_file(ec)) continue;
+    ++files;
+    if (ReadFile(entry.path().string()).find(needle) != std::string::npos) ++holding;
+  }
+  return {files, holding};
+}
 
 TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
   const std::string marker = "ZQX-roverlink-marker-" + D();
@@ -550,14 +664,56 @@ TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
     ASSERT_TRUE(vehicle && op);
     ASSERT_EQ(op->Wait(60s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
     EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();
-    std::printf("%s run: %ld UDP datagrams of the domain on lo, %ld with the marker\n",
-                secured ? "secured" : "unsecured", capture.domain_datagrams(), capture.with_marker());
-    // Both runs put a lot of DDS traffic on loopback; only the unsecured one shows the marker.
+    std::printf(
+        "%s run: %ld UDP datagrams of the domain on lo, %ld with the marker (%ld as a payload string), "
+        "%ld naming a type\n",
+        secured ? "secured" : "unsecured", capture.domain_datagrams(), capture.with_marker(),
+        capture.with_payload_marker(), capture.with_type_name());
+    // Both runs put a lot of DDS traffic on loopback; only the unsecured one shows the
+    // marker in the commands' payloads and the type names of endpoint discovery.
     EXPECT_GT(capture.domain_datagrams(), 200);
     if (secured) {
       EXPECT_EQ(capture.with_marker(), 0) << "the marker crossed the wire in clear text";
+      EXPECT_EQ(capture.with_type_name(), 0) << "endpoint discovery named a type in clear text";
     } else {
-      EXPECT_GT(capture.with_marker(), 100) << "the capture did not see the commands";
+      EXPECT_GT(capture.with_payload_marker(), 100) << "the capture did not see the commands";
+      EXPECT_GT(capture.with_type_name(), 0) << "the capture did not see endpoint discovery";
+    }
+  }
+}
+
+// The same over shared memory (the default between processes on one host): while the
+// mission runs, Fast DDS's /dev/shm files hold the marker as a payload string only in
+// the unsecured run.
+TEST_F(SecureStack, OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured) {
+  const std::string marker = "ZQS-roverlink-shm-" + D();
+  const std::string needle = CdrString(marker);
+  const std::string mission = WriteMission("0.3 hold\n3 vx=0.2\n0.3 hold\n");
+  for (const bool secured : {false, true}) {
+    SCOPED_TRACE(secured ? "secured" : "unsecured");
+    auto vehicle = Vehicle(secured ? Sec("vehicle") : std::vector<std::string>{});
+    auto op =
+        Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--operator-id", marker, "--mission",
+                            mission, "--output-dir", (dir_ / "snap").string(), "--wait-for-vehicle", "20"},
+                           secured ? Sec("operator") : std::vector<std::string>{}));
+    ASSERT_TRUE(vehicle && op);
+    int files = 0, holding = 0, scans = 0;
+    while (op->Running()) {
+      const auto [f, h] = ShmFilesHolding(needle);
+      files = std::max(files, f);
+      holding = std::max(holding, h);
+      ++scans;
+      std::this_thread::sleep_for(200ms);
+    }
+    ASSERT_EQ(op->Wait(10s).value_or(-1), 0) << op->LogTail() << vehicle->LogTail();
+    EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();
+    std::printf("%s run: %d scans, up to %d fastrtps_* files in /dev/shm, up to %d with the marker\n",
+                secured ? "secured" : "unsecured", scans, files, holding);
+    EXPECT_GT(files, 0) << "no shared-memory transport in use";
+    if (secured) {
+      EXPECT_EQ(holding, 0) << "the marker is in shared memory in clear text";
+    } else {
+      EXPECT_GT(holding, 0) << "the scan did not see the commands";
     }
   }
 }
@@ -578,6 +734,19 @@ TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherS
     ASSERT_EQ(refused->Wait(30s).value_or(-1), 2) << refused->LogTail();
     EXPECT_NE(ReadFile(refused->log_path()).find(says), std::string::npos) << refused->LogTail();
   }
+  // A client certificate is client authentication too: the same options then start
+  // (on an enclave whose grant names what its clients may publish).
+  ASSERT_TRUE(MakeTlsCa(dir_.string(), "client_ca") && MakeTlsLeaf(dir_.string(), "server", "client_ca"));
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "driving_live", "--role", "live",
+                     "--also-publish", "rt/cmd_vel"}),
+            0);
+  auto mutual = Process::Start(
+      Cat({ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0", "--allow-publish", "rt/cmd_vel",
+           "--tls-cert", (dir_ / "server.pem").string(), "--tls-key", (dir_ / "server.key").string(),
+           "--tls-client-ca", (dir_ / "client_ca.pem").string()},
+          Sec("driving_live")));
+  EXPECT_TRUE(WaitForLogMatch(*mutual, R"(wss://127\.0\.0\.1:[0-9]+)", 30s)) << mutual->LogTail();
+  EXPECT_EQ(mutual->Stop(), 0) << mutual->LogTail();
   if (!fs::exists(fs::path(ROVER_WS_CLIENT_DIR) / "node_modules")) {
     if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
     GTEST_SKIP() << "node_modules missing in " << ROVER_WS_CLIENT_DIR;
