@@ -6,7 +6,9 @@
 # Output: demo-output/ with PNG snapshots, a video, recording.mcap and logs.
 # Everything stays on this machine (localhost-only DDS profile).
 # DEMO_SECURE=1: the same, secured with DDS Security (docs/SECURITY.md): a throw-away
-# keystore in demo-output/keystore, one enclave per process.
+# keystore in demo-output/keystore, one enclave per process, and the Foxglove live
+# server (rover-bridge live) on the `live` enclave asking every client for its token
+# (demo-output/live.token; the URL to open is printed).
 # DEMO_PLANT=dds: the simulator as its own process behind the driver contract, as a
 # robot's drivers are: rover-sim on the course, rover-vehicle --plant dds (docs/SIM.md).
 # DEMO_BUILD=0: skip the build (scripts/demo-climbs.sh builds once for all its runs).
@@ -23,27 +25,37 @@ case "$PLANT" in
   sim | dds) ;;
   *) echo "demo: DEMO_PLANT must be sim or dds, got '$PLANT'" >&2; exit 2 ;;
 esac
-if [[ "$PLANT" == dds && "${DEMO_SECURE:-0}" == 1 ]]; then
-  echo "demo: DEMO_PLANT=dds with DEMO_SECURE=1 is not offered (the keystore has no drivers' enclave)" >&2
-  exit 2
-fi
 MISSION=${DEMO_MISSION:-missions/step_climb.mission}
 rm -rf "$OUT" && mkdir -p "$OUT/snapshots"
 
 # Security: empty arrays = unsecured; with DEMO_SECURE=1 each process gets its enclave.
-sec_vehicle=() sec_operator=() sec_recorder=()
+sec_vehicle=() sec_operator=() sec_recorder=() sec_sim=() sec_live=()
 if [[ "${DEMO_SECURE:-0}" == 1 ]]; then
   KEYSTORE="$OUT/keystore"
   "$BIN/rover-keystore" init "$KEYSTORE" >"$OUT/keystore.log"
-  for enclave in vehicle operator recorder; do
-    "$BIN/rover-keystore" create-enclave "$KEYSTORE" "$enclave" --days 1 >>"$OUT/keystore.log"
+  for enclave in vehicle operator recorder sim live; do
+    "$BIN/rover-keystore" create-enclave "$KEYSTORE" "$enclave" >>"$OUT/keystore.log"
   done
   "$BIN/rover-keystore" verify "$KEYSTORE" >>"$OUT/keystore.log"
   sec_vehicle=(--security-keystore "$KEYSTORE" --security-enclave vehicle)
   sec_operator=(--security-keystore "$KEYSTORE" --security-enclave operator)
   sec_recorder=(--security-keystore "$KEYSTORE" --security-enclave recorder)
-  echo "demo: secured (DDS Security, keystore $KEYSTORE: enclaves vehicle, operator, recorder)"
+  sec_sim=(--security-keystore "$KEYSTORE" --security-enclave sim)
+  sec_live=(--security-keystore "$KEYSTORE" --security-enclave live)
+  echo "demo: secured (DDS Security, keystore $KEYSTORE: enclaves vehicle, operator, recorder, sim, live)"
 fi
+
+# The status line a WebSocket handshake to the live server gets, with token $2 (or
+# none): "101" when it is let in, "401" when it is refused (bash's /dev/tcp, no tools).
+handshake_status() {
+  local port=$1 token=${2:-} status
+  exec 3<>"/dev/tcp/127.0.0.1/$port" || { echo none; return; }
+  printf 'GET /%s HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: cm92ZXJsaW5rLWRlbW8tMQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n' \
+    "${token:+?token=$token}" >&3
+  read -r -t 5 _ status _ <&3 || status=none
+  exec 3<&- 3>&-
+  echo "$status"
+}
 
 pids=()
 cleanup() {
@@ -60,7 +72,8 @@ pids+=($!)
 # the rover over the step (docs/BENCHMARKS.md).
 plant_args=(--course "$COURSE")
 if [[ "$PLANT" == dds ]]; then
-  "$BIN/rover-sim" --domain "$DOMAIN" --course "$COURSE" --config config/sim.toml >"$OUT/sim.log" 2>&1 &
+  "$BIN/rover-sim" --domain "$DOMAIN" --course "$COURSE" --config config/sim.toml \
+    ${sec_sim[@]+"${sec_sim[@]}"} >"$OUT/sim.log" 2>&1 &
   pids+=($!)
   plant_args=(--plant dds)
 fi
@@ -68,6 +81,20 @@ fi
   --estimator "${DEMO_ESTIMATOR:-estimator}" ${sec_vehicle[@]+"${sec_vehicle[@]}"} \
   >"$OUT/vehicle.log" 2>&1 &
 pids+=($!)
+if [[ "${DEMO_SECURE:-0}" == 1 ]]; then
+  "$BIN/rover-bridge" live --domain "$DOMAIN" --port 0 --token-file "$OUT/live.token" \
+    "${sec_live[@]}" >"$OUT/live.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 50); do grep -q '?token=' "$OUT/live.log" 2>/dev/null && break; sleep 0.2; done
+  live_url=$(grep -o 'ws://127\.0\.0\.1:[0-9]*/?token=[0-9a-f]*' "$OUT/live.log" | head -n 1 || true)
+  [[ -n "$live_url" ]] || { echo "demo: the live server did not start:" >&2; tail -n 20 "$OUT/live.log" >&2; exit 1; }
+  live_port=${live_url#ws://127.0.0.1:}
+  live_port=${live_port%%/*}
+  without=$(handshake_status "$live_port")
+  with=$(handshake_status "$live_port" "$(cat "$OUT/live.token")")
+  echo "demo: live server $live_url (Foxglove: Open connection); a client without the token gets HTTP $without, with it $with"
+  [[ "$without" == 401 && "$with" == 101 ]] || { echo "demo: the live server's authentication misbehaves" >&2; exit 1; }
+fi
 sleep 1
 echo "demo: operator driving (progress in $OUT/operator.log)"
 if ! "$BIN/rover-operator" --domain "$DOMAIN" ${sec_operator[@]+"${sec_operator[@]}"} --mission "$MISSION" --output-dir "$OUT/snapshots" \

@@ -170,8 +170,8 @@ Result<Rules> RoleRules(const std::string& role) {
   // The vehicle's ROS 2 standard outputs (docs/ROS2.md) are views too.
   const std::vector<std::string> ros2_outputs = {"rt/odom",         "rt/tf",          "rt/tf_static",
                                                  "rt/joint_states", "rt/diagnostics", "rt/robot_description"};
-  std::vector<std::string> views = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics",
-                                    "rt/rover/dashboard/*", "rt/rover/sim/truth"};
+  std::vector<std::string> views = {"rt/rover/state",       "rt/rover/description", "rt/rover/diagnostics",
+                                    "rt/rover/dashboard/*", "rt/rover/sim/truth",   "rt/rover/sim/terrain"};
   views.insert(views.end(), ros2_outputs.begin(), ros2_outputs.end());
   if (role == "operator") {
     rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*",
@@ -185,6 +185,10 @@ Result<Rules> RoleRules(const std::string& role) {
   } else if (role == "plant") {
     // A real drive/sensor driver on the plant topics.
     rules->publish = {"rt/rover/sensors"};
+    rules->subscribe = {"rt/rover/wheel_cmd"};
+  } else if (role == "sim") {
+    // rover-sim: a plant that also knows the truth and the course (for scoring only).
+    rules->publish = {"rt/rover/sensors", "rt/rover/sim/truth", "rt/rover/sim/terrain"};
     rules->subscribe = {"rt/rover/wheel_cmd"};
   } else if (role == "recorder") {
     rules->publish = {};
@@ -219,7 +223,7 @@ Result<Rules> RoleRules(const std::string& role) {
 }
 
 std::vector<std::string> RoleNames() {
-  return {"operator", "vehicle", "plant", "recorder", "live", "player", "monitor"};
+  return {"operator", "vehicle", "plant", "sim", "recorder", "live", "player", "monitor"};
 }
 
 std::string GovernanceXml(int domain_min, int domain_max) {

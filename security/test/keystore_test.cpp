@@ -162,6 +162,7 @@ TEST_F(Keystore, RolesGetLeastPrivilegeAndWildcardsNeverGrantAGuardedTopic) {
       {"operator", {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop"}},
       {"vehicle", {"rt/rover/wheel_cmd"}},
       {"plant", {"rt/rover/sensors"}},
+      {"sim", {"rt/rover/sensors"}},
       {"recorder", {}},
       {"live", {}},
       {"player", {}},
@@ -312,7 +313,7 @@ TEST_F(Keystore, SimulatorTruthIsPublishedByTheVehicleAndReadByTheViews) {
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(unknown.status().message(),
-            "unknown role 'pilot' (operator, vehicle, plant, recorder, live, player, monitor)");
+            "unknown role 'pilot' (operator, vehicle, plant, sim, recorder, live, player, monitor)");
 }
 
 TEST_F(Keystore, TamperedPermissionsFailTheSignature) {

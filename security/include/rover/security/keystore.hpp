@@ -113,7 +113,7 @@ struct EnclaveStatus {
 };
 [[nodiscard]] Result<EnclaveStatus> DescribeEnclave(const EnclaveFiles& files, int64_t now_unix_s);
 
-/// The default rules of a known role (operator, vehicle, plant, recorder, live,
+/// The default rules of a known role (operator, vehicle, plant, sim, recorder, live,
 /// player, monitor); kInvalidArgument naming the known roles for any other.
 [[nodiscard]] Result<Rules> RoleRules(const std::string& role);
 /// The known role names, for help texts.
