@@ -56,6 +56,16 @@ int RunTool(const std::vector<std::string>& argv, std::string* log = nullptr) {
   return code;
 }
 
+/// A time as rover-keystore's --not-before / --not-after take it (UTC, whole seconds).
+std::string Utc(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
+
 /// Keeps every rt/rover/state sample of rover1 that one participant receives.
 class StateWatch {
  public:
@@ -218,6 +228,14 @@ TEST_F(SecureStack, ARevokedEnclaveNeitherDrivesNorStarts) {
   std::string said;
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "revoke", keystore_, "laptop"}, &said), 0) << said;
   EXPECT_NE(said.find("revoked"), std::string::npos) << said;
+  // status: the revoked one, the others with the default 90 days; exit 1 for the revoked.
+  std::string status;
+  EXPECT_EQ(RunTool({ROVER_KEYSTORE_BIN, "status", keystore_}, &status), 1) << status;
+  EXPECT_NE(status.find("laptop: REVOKED, serial "), std::string::npos) << status;
+  EXPECT_TRUE(
+      std::regex_search(status, std::regex(R"(operator: ok, serial [0-9A-F]+, .* (89\.9|90\.0) days left)")))
+      << status;
+  EXPECT_NE(status.find("CRL: 1 revoked certificate(s)"), std::string::npos) << status;
 
   auto vehicle = Vehicle(Sec("vehicle"));
   auto monitor_participant = Participant("monitor");
@@ -249,19 +267,11 @@ TEST_F(SecureStack, ARevokedEnclaveNeitherDrivesNorStarts) {
 // The vehicle's own credentials run out while it drives: it warns at start (fewer than
 // 7 days left), stops with the wheels at zero when they expire, and exits 1 saying why.
 TEST_F(SecureStack, CredentialsThatExpireWhileTheVehicleDrivesStopItWheelsFirst) {
-  const auto utc = [](std::chrono::system_clock::time_point t) {
-    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
-    std::tm tm{};
-    gmtime_r(&tt, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-    return std::string(buf);
-  };
   const auto now = std::chrono::system_clock::now();
   // Whole seconds, as the certificate holds it.
   const auto expiry = std::chrono::system_clock::from_time_t(std::chrono::system_clock::to_time_t(now + 10s));
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "rover1/vehicle", "--not-before",
-                     utc(now - 60s), "--not-after", utc(expiry)}),
+                     Utc(now - 60s), "--not-after", Utc(expiry)}),
             0);
   auto vehicle = Vehicle(Sec("rover1/vehicle"));
   auto monitor_participant = Participant("monitor");
@@ -424,6 +434,18 @@ TEST_F(SecureStack, WithoutPublishPermissionOrFromAnotherCaNothingDrives) {
   EXPECT_NE(ReadFile(spectator->log_path()).find("cannot create a writer on rt/rover/cmd"), std::string::npos)
       << spectator->LogTail();
 
+  // A grant whose publish list is a wildcard over rt/rover/*: Fast DDS's access
+  // control takes the deny rule first, so rt/rover/cmd stays refused.
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "wildcard", "--role", "monitor",
+                     "--publish", "rt/rover/*"}),
+            0);
+  auto wildcard =
+      Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("wildcard")));
+  ASSERT_TRUE(wildcard);
+  EXPECT_EQ(wildcard->Wait(20s).value_or(-1), 1) << wildcard->LogTail();
+  EXPECT_NE(ReadFile(wildcard->log_path()).find("cannot create a writer on rt/rover/cmd"), std::string::npos)
+      << wildcard->LogTail();
+
   // An operator and a probe whose identities come from another keystore's CAs.
   const std::string other = (dir_ / "other").string();
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "init", other}), 0);
@@ -452,18 +474,10 @@ TEST_F(SecureStack, CertificateThatExpiredWhileRunningIsRejectedByPeers) {
   // Fast DDS refuses to create a participant on an expired identity, so the only way
   // to meet a peer with an expired certificate is a participant that outlives it: an
   // operator whose certificate and grant end a few seconds from now.
-  const auto utc = [](std::chrono::system_clock::time_point t) {
-    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
-    std::tm tm{};
-    gmtime_r(&tt, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-    return std::string(buf);
-  };
   const auto now = std::chrono::system_clock::now();
   const auto expiry = now + 4s;
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "shortlived", "--role", "operator",
-                     "--not-before", utc(now - 60s), "--not-after", utc(expiry)}),
+                     "--not-before", Utc(now - 60s), "--not-after", Utc(expiry)}),
             0);
   auto commander =
       Process::Start(Cat({ROVER_TEST_COMMANDER_BIN, "--domain", D(), "--vx", "0.5"}, Sec("shortlived")));
@@ -566,10 +580,11 @@ std::string CdrString(const std::string& text) {
 
 /// Captures IPv4/UDP datagrams on the loopback interface (AF_PACKET: needs
 /// CAP_NET_RAW) and counts those to the domain's ports, those holding `marker`
-/// anywhere, those holding it as a payload's string field, and those naming one of
-/// the contract's types (only endpoint discovery carries those: topic names are in
-/// the permissions documents that the authentication handshake sends in clear text,
-/// signed, by the standard).
+/// anywhere, those holding it as a payload's string field, those naming one of the
+/// contract's types (only endpoint discovery carries those), and those naming a topic
+/// outside the authentication handshake (whose messages carry the permissions
+/// documents, and so topic names, in clear text, signed, as the standard has it; they
+/// come from the stateless message writer, entity id 00 02 01 c3).
 class LoopbackCapture {
  public:
   LoopbackCapture(std::string marker, int domain)
@@ -599,6 +614,7 @@ class LoopbackCapture {
   [[nodiscard]] long with_marker() const { return with_marker_.load(); }
   [[nodiscard]] long with_payload_marker() const { return with_payload_marker_.load(); }
   [[nodiscard]] long with_type_name() const { return with_type_name_.load(); }
+  [[nodiscard]] long with_topic_name() const { return with_topic_name_.load(); }
 
  private:
   void Loop() {
@@ -620,6 +636,10 @@ class LoopbackCapture {
       if (payload.find(marker_) != std::string::npos) with_marker_.fetch_add(1);
       if (payload.find(payload_marker_) != std::string::npos) with_payload_marker_.fetch_add(1);
       if (payload.find("rover::msg::") != std::string::npos) with_type_name_.fetch_add(1);
+      static const std::string kStatelessWriter("\x00\x02\x01\xc3", 4);
+      if (payload.find("rt/rover/") != std::string::npos &&
+          payload.find(kStatelessWriter) == std::string::npos)
+        with_topic_name_.fetch_add(1);
     }
   }
 
@@ -632,6 +652,7 @@ class LoopbackCapture {
   std::atomic<long> with_marker_{0};
   std::atomic<long> with_payload_marker_{0};
   std::atomic<long> with_type_name_{0};
+  std::atomic<long> with_topic_name_{0};
   std::thread thread_;
 };
 
@@ -666,18 +687,20 @@ TEST_F(SecureStack, OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured) {
     EXPECT_EQ(vehicle->Stop(), 0) << vehicle->LogTail();
     std::printf(
         "%s run: %ld UDP datagrams of the domain on lo, %ld with the marker (%ld as a payload string), "
-        "%ld naming a type\n",
+        "%ld naming a type, %ld a topic outside the handshake\n",
         secured ? "secured" : "unsecured", capture.domain_datagrams(), capture.with_marker(),
-        capture.with_payload_marker(), capture.with_type_name());
+        capture.with_payload_marker(), capture.with_type_name(), capture.with_topic_name());
     // Both runs put a lot of DDS traffic on loopback; only the unsecured one shows the
     // marker in the commands' payloads and the type names of endpoint discovery.
     EXPECT_GT(capture.domain_datagrams(), 200);
     if (secured) {
       EXPECT_EQ(capture.with_marker(), 0) << "the marker crossed the wire in clear text";
       EXPECT_EQ(capture.with_type_name(), 0) << "endpoint discovery named a type in clear text";
+      EXPECT_EQ(capture.with_topic_name(), 0) << "a topic name crossed the wire outside the handshake";
     } else {
       EXPECT_GT(capture.with_payload_marker(), 100) << "the capture did not see the commands";
       EXPECT_GT(capture.with_type_name(), 0) << "the capture did not see endpoint discovery";
+      EXPECT_GT(capture.with_topic_name(), 0) << "the capture did not see endpoint discovery's topics";
     }
   }
 }
