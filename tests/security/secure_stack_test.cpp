@@ -757,6 +757,17 @@ TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherS
     ASSERT_EQ(refused->Wait(30s).value_or(-1), 2) << refused->LogTail();
     EXPECT_NE(ReadFile(refused->log_path()).find(says), std::string::npos) << refused->LogTail();
   }
+  // Clients may publish only what the enclave may: the live role may not publish
+  // rt/cmd_vel (exit 2 naming the cure).
+  auto ungranted =
+      Process::Start(Cat({ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0", "--token-file",
+                          (dir_ / "t.token").string(), "--allow-publish", "rt/cmd_vel"},
+                         Sec("live")));
+  ASSERT_EQ(ungranted->Wait(30s).value_or(-1), 2) << ungranted->LogTail();
+  EXPECT_NE(ReadFile(ungranted->log_path())
+                .find("--allow-publish rt/cmd_vel: the enclave 'live' may not publish it"),
+            std::string::npos)
+      << ungranted->LogTail();
   // A client certificate is client authentication too: the same options then start
   // (on an enclave whose grant names what its clients may publish).
   ASSERT_TRUE(MakeTlsCa(dir_.string(), "client_ca") && MakeTlsLeaf(dir_.string(), "server", "client_ca"));

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <thread>
 
 #include "rover/common/cli_config.hpp"
@@ -146,8 +147,23 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   // the scene and status topics must be served like any other.
   auto participant =
       dds::Participant::Create(dds::ToParticipantOptions(dds_options, "rover-bridge-live-publisher"));
-  if (!participant.ok()) return runtime(participant.status());
+  // As it comes: unusable credentials or options are usage errors (exit 2), Fast DDS's
+  // own refusal a runtime one (kUnavailable).
+  if (!participant.ok()) return participant.status();
   impl->participant = std::move(participant).value();
+  // What clients may publish must be what the enclave may: say so now, not as a
+  // writer access control refuses.
+  const auto granted = dds::ReadTopicAccess(dds_options.security, static_cast<int64_t>(std::time(nullptr)));
+  if (!granted.ok()) return granted.status();
+  for (const auto& topic : args.allow_publish) {
+    if (granted->may_publish && !granted->may_publish(topic)) {
+      return Status(
+          StatusCode::kInvalidArgument,
+          "--allow-publish " + topic + ": the enclave '" + dds_options.security.enclave +
+              "' may not publish it (make it with rover-keystore create-enclave ... --also-publish " + topic +
+              ")");
+    }
+  }
   auto sink = live::DdsPublishSink::Create(*impl->participant, args.allow_publish);
   if (!sink.ok()) return runtime(sink.status());
   impl->sink = std::move(sink).value();
