@@ -157,11 +157,10 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   if (!granted.ok()) return granted.status();
   for (const auto& topic : args.allow_publish) {
     if (granted->may_publish && !granted->may_publish(topic)) {
-      return Status(
-          StatusCode::kInvalidArgument,
-          "--allow-publish " + topic + ": the enclave '" + dds_options.security.enclave +
-              "' may not publish it (make it with rover-keystore create-enclave ... --also-publish " + topic +
-              ")");
+      std::string message = "--allow-publish " + topic;
+      message += ": the enclave '" + dds_options.security.enclave + "' may not publish it (make it with ";
+      message += "rover-keystore create-enclave ... --also-publish " + topic + ")";
+      return Status(StatusCode::kInvalidArgument, message);
     }
   }
   auto sink = live::DdsPublishSink::Create(*impl->participant, args.allow_publish);
