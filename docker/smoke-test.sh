@@ -7,6 +7,11 @@
 #   docker/smoke-test.sh --build-only    stop after the images
 #   docker/smoke-test.sh --vehicle-only  run only the vehicle service (~10 s) as the check
 #   docker/smoke-test.sh --no-build      reuse the images as they are
+#   docker/smoke-test.sh --secure        the stack secured (compose.secure.yaml): a
+#                                        keystore made with the image's rover-keystore,
+#                                        every service on its enclave, and the live
+#                                        server checked to refuse a client without its
+#                                        token (HTTP 401) and let one with it in (101)
 #
 # Steps, each skipped when already done (so re-runs are cheap and it is idempotent):
 #   1. apt-get installs docker.io and docker-compose (and debootstrap when the base
@@ -41,7 +46,7 @@ BUILD_IMAGE=${BUILD_IMAGE:-roverlink/roverlink-build:local}
 ROVER_DOMAIN_ID=${ROVER_DOMAIN_ID:-77}
 ROVER_OUTPUT_DIR=${ROVER_OUTPUT_DIR:-$here/docker-output}
 JOBS=${JOBS:-2}
-ROVER_TARGETS=${ROVER_TARGETS:-rover_vehicle rover_sim_app rover_operator rover_bridge}
+ROVER_TARGETS=${ROVER_TARGETS:-rover_vehicle rover_sim_app rover_operator rover_bridge rover_keystore}
 OPERATOR_TIMEOUT_S=${OPERATOR_TIMEOUT_S:-180}
 PROJECT=${COMPOSE_PROJECT_NAME:-roverlink-smoke}
 ROVER_UID=10001
@@ -50,13 +55,15 @@ export ROVER_IMAGE ROVER_DOMAIN_ID ROVER_OUTPUT_DIR
 
 mode=all
 build=1
+secure=0
 for arg in "$@"; do
   case "$arg" in
     --base-only) mode=base ;;
     --build-only) mode=build ;;
     --vehicle-only) mode=vehicle ;;
     --no-build) build=0 ;;
-    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
+    --secure) secure=1 ;;
+    -h|--help) sed -n '2,38p' "$0"; exit 0 ;;
     *) echo "smoke-test: unknown option '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -91,7 +98,9 @@ if command -v docker-compose >/dev/null 2>&1; then
 else
   compose_cmd=(docker compose)
 fi
-compose() { "${compose_cmd[@]}" -p "$PROJECT" -f "$here/compose.yaml" "$@"; }
+compose_files=(-f "$here/compose.yaml")
+if [[ $secure == 1 ]]; then compose_files+=(-f "$here/compose.secure.yaml"); fi
+compose() { "${compose_cmd[@]}" -p "$PROJECT" "${compose_files[@]}" "$@"; }
 timing[tools]=$(( $(date +%s) - t ))
 
 # --- 2. daemon -----------------------------------------------------------------
@@ -235,11 +244,37 @@ if [[ $mode == vehicle ]]; then
   exit 0
 fi
 
-step "compose: sim + vehicle (--plant dds) + recorder up (domain $ROVER_DOMAIN_ID, outputs in $ROVER_OUTPUT_DIR)"
+services=(sim vehicle recorder)
+if [[ $secure == 1 ]]; then
+  # The keystore, made by the image's own tool as the containers' user; only its
+  # enclaves are mounted into the services.
+  export ROVER_KEYSTORE_DIR=$ROVER_OUTPUT_DIR/keystore ROVER_LIVE_PORT=${ROVER_LIVE_PORT:-18765}
+  $SUDO rm -rf "$ROVER_KEYSTORE_DIR" "$ROVER_OUTPUT_DIR/live"
+  mkdir -p "$ROVER_KEYSTORE_DIR" "$ROVER_OUTPUT_DIR/live"
+  $SUDO chown "$ROVER_UID:$ROVER_UID" "$ROVER_KEYSTORE_DIR" "$ROVER_OUTPUT_DIR/live"
+  keystore() {
+    docker run --rm --network none --user "$ROVER_UID:$ROVER_UID" -v "$ROVER_KEYSTORE_DIR:/keystore" \
+        "$ROVER_IMAGE" rover-keystore "$@" >>"$LOG_DIR/keystore.log" 2>&1 || fail "rover-keystore $*"
+  }
+  keystore init /keystore
+  for e in sim vehicle operator recorder live; do keystore create-enclave /keystore "$e"; done
+  keystore verify /keystore
+  step "keystore: $ROVER_KEYSTORE_DIR (enclaves sim, vehicle, operator, recorder, live; log $LOG_DIR/keystore.log)"
+  services+=(live)
+fi
+step "compose: ${services[*]} up (domain $ROVER_DOMAIN_ID, outputs in $ROVER_OUTPUT_DIR)"
 started_stack=1
-compose up -d --no-build sim vehicle recorder >>"$LOG_DIR/compose-up.log" 2>&1 \
-    || { cat "$LOG_DIR/compose-up.log" >&2; fail "compose up sim vehicle recorder"; }
+compose up -d --no-build "${services[@]}" >>"$LOG_DIR/compose-up.log" 2>&1 \
+    || { cat "$LOG_DIR/compose-up.log" >&2; fail "compose up ${services[*]}"; }
 sleep 2  # let the recorder discover the vehicle before the mission starts
+if [[ $secure == 1 ]]; then
+  for _ in $(seq 60); do [[ -s $ROVER_OUTPUT_DIR/live/token ]] && break; sleep 0.5; done
+  [[ -s $ROVER_OUTPUT_DIR/live/token ]] || fail "the live server wrote no token"
+  without=$(bash "$repo/scripts/live-handshake.sh" "$ROVER_LIVE_PORT")
+  with=$(bash "$repo/scripts/live-handshake.sh" "$ROVER_LIVE_PORT" "$($SUDO cat "$ROVER_OUTPUT_DIR/live/token")")
+  step "live server on 127.0.0.1:$ROVER_LIVE_PORT: HTTP $without without the token, $with with it"
+  [[ $without == 401 && $with == 101 ]] || fail "live server authentication: $without without the token, $with with it"
+fi
 step "compose: operator up (missions/step_climb.mission), waiting up to ${OPERATOR_TIMEOUT_S} s"
 compose up -d --no-build --no-deps operator >>"$LOG_DIR/compose-up.log" 2>&1 \
     || { cat "$LOG_DIR/compose-up.log" >&2; fail "compose up operator"; }
@@ -249,6 +284,12 @@ step "operator exited with $op_rc; stopping recorder and vehicle (SIGTERM)"
 rid=$(compose ps -q recorder)
 vid=$(compose ps -q vehicle)
 sid=$(compose ps -q sim)
+if [[ $secure == 1 ]]; then
+  lid=$(compose ps -q live)
+  compose stop -t 15 live >/dev/null 2>&1 || true
+  read -r _ live_rc < <(state_of "$lid")
+  [[ $live_rc == 0 ]] || fail "live exit code $live_rc after SIGTERM"
+fi
 compose stop -t 15 recorder vehicle >/dev/null 2>&1 || true
 compose stop -t 15 sim >/dev/null 2>&1 || true
 compose logs --no-color >"$LOG_DIR/compose.log" 2>&1 || true

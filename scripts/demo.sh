@@ -45,18 +45,6 @@ if [[ "${DEMO_SECURE:-0}" == 1 ]]; then
   echo "demo: secured (DDS Security, keystore $KEYSTORE: enclaves vehicle, operator, recorder, sim, live)"
 fi
 
-# The status line a WebSocket handshake to the live server gets, with token $2 (or
-# none): "101" when it is let in, "401" when it is refused (bash's /dev/tcp, no tools).
-handshake_status() {
-  local port=$1 token=${2:-} status
-  exec 3<>"/dev/tcp/127.0.0.1/$port" || { echo none; return; }
-  printf 'GET /%s HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: cm92ZXJsaW5rLWRlbW8tMQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n' \
-    "${token:+?token=$token}" >&3
-  read -r -t 5 _ status _ <&3 || status=none
-  exec 3<&- 3>&-
-  echo "$status"
-}
-
 pids=()
 cleanup() {
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
@@ -90,8 +78,8 @@ if [[ "${DEMO_SECURE:-0}" == 1 ]]; then
   [[ -n "$live_url" ]] || { echo "demo: the live server did not start:" >&2; tail -n 20 "$OUT/live.log" >&2; exit 1; }
   live_port=${live_url#ws://127.0.0.1:}
   live_port=${live_port%%/*}
-  without=$(handshake_status "$live_port")
-  with=$(handshake_status "$live_port" "$(cat "$OUT/live.token")")
+  without=$(bash scripts/live-handshake.sh "$live_port")
+  with=$(bash scripts/live-handshake.sh "$live_port" "$(cat "$OUT/live.token")")
   echo "demo: live server $live_url (Foxglove: Open connection); a client without the token gets HTTP $without, with it $with"
   [[ "$without" == 401 && "$with" == 101 ]] || { echo "demo: the live server's authentication misbehaves" >&2; exit 1; }
 fi
