@@ -110,10 +110,9 @@ void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticip
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.cert));
   props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.key));
-  // The identity CA's revocations: Fast DDS then checks every peer's certificate
-  // against it (and refuses all when it is expired, which the enclave check rules out).
-  if (std::filesystem::exists(f.crl))
-    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", uri(f.crl));
+  // The identity CA's revocations (the enclave check requires the file): Fast DDS then
+  // checks every peer's certificate against it.
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", uri(f.crl));
   props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));

@@ -126,7 +126,7 @@ bool CredentialsWatch::expired() const {
 void CredentialsWatch::Run() {
   using Clock = std::chrono::system_clock;
   const auto at = [](int64_t unix_s) { return Clock::time_point(std::chrono::seconds(unix_s)); };
-  const int64_t warn_unix_s = lifetime_.expires_unix_s - int64_t{kExpiryWarningDays} * 86400;
+  const int64_t warn_unix_s = lifetime_.expires_unix_s - int64_t{security::kExpiryWarningDays} * 86400;
   std::unique_lock<std::mutex> lock(mutex_);
   if (wake_.wait_until(lock, at(warn_unix_s), [this] { return stopping_; })) return;
   const double days_left =

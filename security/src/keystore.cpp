@@ -116,7 +116,13 @@ std::string CrlPath(const std::string& keystore) { return keystore + "/public/cr
 // peer. A certificate on it is refused here as Fast DDS's peers will refuse it.
 void CheckRevocation(const EnclaveFiles& f, X509* identity_ca, X509* cert, int64_t now_unix_s,
                      std::vector<Problem>* problems) {
-  if (!fs::exists(f.crl)) return;
+  // Required: without it Fast DDS would accept every revoked peer, without a word.
+  if (!fs::exists(f.crl)) {
+    problems->push_back({f.crl,
+                         "missing: copy the keystore's public/crl.pem here (rover-keystore refresh-crl "
+                         "issues one and copies it into every enclave)"});
+    return;
+  }
   const auto text = ReadFile(f.crl);
   if (!text.ok()) {
     problems->push_back({f.crl, Reason(text.status(), f.crl)});
@@ -134,6 +140,10 @@ void CheckRevocation(const EnclaveFiles& f, X509* identity_ca, X509* cert, int64
   }
   if (const int64_t next = CrlNextUpdateUnix(crl.get()); next != 0 && now_unix_s > next) {
     problems->push_back({f.crl, "expired on " + FormatUtc(next) + " UTC (peers would refuse everyone)"});
+  }
+  if (const int64_t last = CrlLastUpdateUnix(crl.get()); now_unix_s < last) {
+    problems->push_back(
+        {f.crl, "not valid before " + FormatUtc(last) + " UTC: is this machine's clock behind?"});
   }
   if (cert == nullptr) return;
   X509_REVOKED* entry = nullptr;
@@ -154,19 +164,27 @@ Status AddRevocation(const std::string& keystore, const Revocation& revocation) 
     ROVER_ASSIGN_OR_RETURN(const std::string text, ReadFile(CrlPath(keystore)));
     CrlPtr old = ParseCrl(text);
     if (!old) return Status(StatusCode::kParseError, CrlPath(keystore) + ": not a PEM CRL");
+    // Its entries are signed again below: only ever those the CA itself signed.
+    if (X509_CRL_verify(old.get(), X509_get0_pubkey(ca.cert.get())) != 1) {
+      ERR_clear_error();
+      return Status(
+          StatusCode::kPermissionDenied,
+          CrlPath(keystore) + ": not signed by this keystore's identity CA; refusing to re-sign it");
+    }
     revoked = CrlEntries(old.get());
     number = CrlNumber(old.get());
   }
   const bool known = std::any_of(revoked.begin(), revoked.end(),
                                  [&](const Revocation& r) { return r.serial_hex == revocation.serial_hex; });
   if (!known && !revocation.serial_hex.empty()) revoked.push_back(revocation);
-  // Valid as long as the CA that signs it: revocations only ever add to it.
-  // Issued a minute early (as certificates are): the clocks sharing a domain differ a
-  // little, and a CRL not yet valid fails every check.
-  CrlPtr crl = MakeCrl(ca.cert.get(), ca.key.get(), revoked, revocation.revoked_unix_s - 60,
+  // Revocations only ever add to it. Dated from the CA's own start, valid as long as the CA: a CRL that is
+  // not yet valid on a machine whose clock lags (a rover without a real-time clock) would fail every
+  // certificate check there, its own included.
+  CrlPtr crl = MakeCrl(ca.cert.get(), ca.key.get(), revoked, NotBeforeUnix(ca.cert.get()),
                        NotAfterUnix(ca.cert.get()), number + 1);
-  if (!crl) return Status(StatusCode::kInternal, "cannot sign the CRL: " + OpenSslError());
-  if (auto s = WriteFileAtomically(CrlPath(keystore), CrlPem(crl.get()), 0644); !s.ok()) return s;
+  const std::string pem = crl ? CrlPem(crl.get()) : "";
+  if (pem.empty()) return Status(StatusCode::kInternal, "cannot sign the CRL: " + OpenSslError());
+  if (auto s = WriteFileAtomically(CrlPath(keystore), pem, 0644); !s.ok()) return s;
   for (const auto& name : ListEnclaves(keystore)) {
     if (auto s = CopyInto(CrlPath(keystore), EnclavePaths(keystore, name).crl); !s.ok()) return s;
   }
@@ -327,9 +345,13 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
   if (auto s = LoadCa(keystore, "permissions_ca", &permissions); !s.ok()) return s;
   const EnclaveFiles f = EnclavePaths(keystore, name);
   if (auto s = MakeDirs(f.dir, 0755); !s.ok()) return s;
-  std::string replaced_serial;  // a rotation's old certificate, revoked below
+  // A rotation revokes the certificate it replaces before anything is written: a
+  // failure later leaves the enclave unusable, never the old certificate valid.
   if (const auto old = ReadFile(f.cert); old.ok()) {
-    if (CertPtr old_cert = ParseCert(*old)) replaced_serial = SerialHex(old_cert.get());
+    if (CertPtr old_cert = ParseCert(*old)) {
+      const int64_t now = options.now_unix_s != 0 ? options.now_unix_s : options.validity.not_before_unix_s;
+      if (auto s = AddRevocation(keystore, {SerialHex(old_cert.get()), now}); !s.ok()) return s;
+    }
   }
 
   auto key = NewKey();
@@ -361,13 +383,12 @@ Status CreateEnclave(const std::string& keystore, const std::string& raw_name,
   if (auto s = CopyInto(keystore + "/public/identity_ca.cert.pem", f.identity_ca); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/public/permissions_ca.cert.pem", f.permissions_ca); !s.ok()) return s;
   if (auto s = CopyInto(keystore + "/enclaves/governance.p7s", f.governance); !s.ok()) return s;
-  if (!replaced_serial.empty()) {
-    const int64_t now = options.now_unix_s != 0 ? options.now_unix_s : options.validity.not_before_unix_s;
-    return AddRevocation(keystore, {replaced_serial, now});
-  }
-  if (fs::exists(CrlPath(keystore))) return CopyInto(CrlPath(keystore), f.crl);
-  return Status::Ok();
+  // A keystore from before CRLs gets its first one here.
+  if (!fs::exists(CrlPath(keystore))) return AddRevocation(keystore, {"", options.now_unix_s});
+  return CopyInto(CrlPath(keystore), f.crl);
 }
+
+Status RefreshCrl(const std::string& keystore) { return AddRevocation(keystore, {"", 0}); }
 
 Status RevokeEnclave(const std::string& keystore, const std::string& name, int64_t now_unix_s,
                      Revocation* revoked) {
@@ -416,10 +437,10 @@ Result<EnclaveStatus> DescribeEnclave(const EnclaveFiles& f, int64_t now_unix_s)
   out.serial_hex = SerialHex(cert.get());
   out.certificate = {NotBeforeUnix(cert.get()), NotAfterUnix(cert.get())};
   ROVER_ASSIGN_OR_RETURN(out.grant, ReadGrant(f, now_unix_s));
-  std::vector<Problem> revocation;
-  CheckRevocation(f, identity_ca.get(), cert.get(), now_unix_s, &revocation);
-  out.revoked =
-      std::any_of(revocation.begin(), revocation.end(), [&](const Problem& p) { return p.file == f.cert; });
+  out.problems = VerifyEnclave(f, now_unix_s);
+  out.revoked = std::any_of(out.problems.begin(), out.problems.end(), [&](const Problem& p) {
+    return p.file == f.cert && p.reason.rfind("certificate revoked", 0) == 0;
+  });
   const std::pair<int64_t, const char*> ends[] = {{out.certificate.not_after_unix_s, "certificate"},
                                                   {out.grant.validity.not_after_unix_s, "grant"},
                                                   {NotAfterUnix(identity_ca.get()), "identity CA"},

@@ -128,6 +128,13 @@ CertPtr MakeCert(const std::string& common_name, const std::string& organization
   X509_NAME* name = X509_get_subject_name(cert.get());
   X509_NAME_add_entry_by_txt(name, "O", MBSTRING_UTF8,
                              reinterpret_cast<const unsigned char*>(organization.c_str()), -1, -1, 0);
+  if (!is_ca) {
+    // The serial in the subject too: a grant names its certificate's subject, so the
+    // grant of a rotated (replaced) certificate matches no later one.
+    const std::string unit = SerialHex(cert.get());
+    X509_NAME_add_entry_by_txt(name, "OU", MBSTRING_UTF8,
+                               reinterpret_cast<const unsigned char*>(unit.c_str()), -1, -1, 0);
+  }
   X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8,
                              reinterpret_cast<const unsigned char*>(common_name.c_str()), -1, -1, 0);
   X509* signer = issuer != nullptr ? issuer : cert.get();
@@ -146,8 +153,10 @@ CertPtr MakeCert(const std::string& common_name, const std::string& organization
   return cert;
 }
 
-std::string SerialHex(const X509* cert) {
-  BIGNUM* bn = ASN1_INTEGER_to_BN(X509_get0_serialNumber(cert), nullptr);
+namespace {
+
+std::string IntegerHex(const ASN1_INTEGER* value) {
+  BIGNUM* bn = ASN1_INTEGER_to_BN(value, nullptr);
   if (bn == nullptr) return "";
   char* hex = BN_bn2hex(bn);
   std::string out = hex != nullptr ? hex : "";
@@ -155,6 +164,10 @@ std::string SerialHex(const X509* cert) {
   BN_free(bn);
   return out;
 }
+
+}  // namespace
+
+std::string SerialHex(const X509* cert) { return IntegerHex(X509_get0_serialNumber(cert)); }
 
 int64_t NotAfterUnix(const X509* cert) { return AsnTimeUnix(X509_get0_notAfter(cert)); }
 int64_t NotBeforeUnix(const X509* cert) { return AsnTimeUnix(X509_get0_notBefore(cert)); }
@@ -213,8 +226,13 @@ CrlPtr ParseCrl(const std::string& pem) {
 
 std::string CrlPem(X509_CRL* crl) {
   BioPtr bio(BIO_new(BIO_s_mem()));
-  PEM_write_bio_X509_CRL(bio.get(), crl);
+  if (PEM_write_bio_X509_CRL(bio.get(), crl) != 1) return "";
   return BioText(bio.get());
+}
+
+int64_t CrlLastUpdateUnix(const X509_CRL* crl) {
+  const ASN1_TIME* last = X509_CRL_get0_lastUpdate(crl);
+  return last == nullptr ? 0 : AsnTimeUnix(last);
 }
 
 std::vector<Revocation> CrlEntries(X509_CRL* crl) {
@@ -223,12 +241,7 @@ std::vector<Revocation> CrlEntries(X509_CRL* crl) {
   for (int i = 0; entries != nullptr && i < sk_X509_REVOKED_num(entries); ++i) {
     const X509_REVOKED* entry = sk_X509_REVOKED_value(entries, i);
     Revocation r;
-    if (BIGNUM* bn = ASN1_INTEGER_to_BN(X509_REVOKED_get0_serialNumber(entry), nullptr); bn != nullptr) {
-      char* hex = BN_bn2hex(bn);
-      r.serial_hex = hex != nullptr ? hex : "";
-      OPENSSL_free(hex);
-      BN_free(bn);
-    }
+    r.serial_hex = IntegerHex(X509_REVOKED_get0_serialNumber(entry));
     r.revoked_unix_s = AsnTimeUnix(X509_REVOKED_get0_revocationDate(entry));
     out.push_back(std::move(r));
   }

@@ -50,7 +50,8 @@ using CrlPtr = std::unique_ptr<X509_CRL, FreeWith<X509_CRL_free>>;
 /// Certificate / private key (unencrypted) -> PEM text.
 [[nodiscard]] std::string CertPem(X509* cert);
 [[nodiscard]] std::string KeyPem(EVP_PKEY* key);
-/// The name as RFC 2253 text ("CN=vehicle,O=roverlink"), as Fast DDS compares subjects.
+/// The name as RFC 2253 text ("CN=vehicle,OU=3F2A...,O=roverlink"), as Fast DDS
+/// compares subjects.
 [[nodiscard]] std::string NameRfc2253(const X509_NAME* name);
 
 /// "not valid before/after ..." when `now_unix_s` is outside the certificate's window.
@@ -58,7 +59,8 @@ using CrlPtr = std::unique_ptr<X509_CRL, FreeWith<X509_CRL_free>>;
 
 /// A fresh EC P-256 key pair; nullptr on failure.
 [[nodiscard]] KeyPtr NewKey();
-/// A certificate for `key` named CN=<common_name>, O=<organization>; self-signed
+/// A certificate for `key` named CN=<common_name>, O=<organization> (and, unless a CA,
+/// OU=<its serial>); self-signed
 /// when `issuer` is null (a CA), else signed by `issuer`/`issuer_key`.
 [[nodiscard]] CertPtr MakeCert(const std::string& common_name, const std::string& organization, EVP_PKEY* key,
                                X509* issuer, EVP_PKEY* issuer_key, const Validity& validity, bool is_ca);
@@ -79,6 +81,7 @@ using CrlPtr = std::unique_ptr<X509_CRL, FreeWith<X509_CRL_free>>;
 [[nodiscard]] std::vector<Revocation> CrlEntries(X509_CRL* crl);
 [[nodiscard]] uint64_t CrlNumber(X509_CRL* crl);
 [[nodiscard]] int64_t CrlNextUpdateUnix(const X509_CRL* crl);
+[[nodiscard]] int64_t CrlLastUpdateUnix(const X509_CRL* crl);
 
 /// Signs `text` as a detached S/MIME text document (what `openssl smime -sign -text`
 /// writes and what DDS Security's builtin access control reads).

@@ -57,17 +57,22 @@ namespace {
 
 constexpr int64_t kNoDate = std::numeric_limits<int64_t>::min();
 
-/// The <topic> entries of the first <tag>...</tag> block of a rule.
+/// The <topic> entries of every <tag>...</tag> block of a rule (a rule may have several).
 std::vector<std::string> Topics(const std::string& rule, const std::string& tag) {
   std::vector<std::string> out;
-  const std::string block = Element(rule, tag);
-  std::size_t at = 0;
+  const std::string open_block = "<" + tag + ">";
+  const std::string close_block = "</" + tag + ">";
   const std::string open = "<topic>";
-  while ((at = block.find(open, at)) != std::string::npos) {
-    const auto end = block.find("</topic>", at);
-    if (end == std::string::npos) break;
-    out.push_back(block.substr(at + open.size(), end - at - open.size()));
-    at = end;
+  for (std::size_t from = rule.find(open_block); from != std::string::npos;
+       from = rule.find(open_block, from + 1)) {
+    const auto to = rule.find(close_block, from);
+    if (to == std::string::npos) break;
+    const std::string block = rule.substr(from, to - from);
+    for (std::size_t at = block.find(open); at != std::string::npos; at = block.find(open, at + 1)) {
+      const auto end = block.find("</topic>", at);
+      if (end == std::string::npos) break;
+      out.push_back(block.substr(at + open.size(), end - at - open.size()));
+    }
   }
   return out;
 }

@@ -140,7 +140,9 @@ TEST_F(Keystore, PermissionsGrantTheRoleTopicsToTheCertificateSubject) {
   ASSERT_TRUE(Create(dir_.string(), "monitor", "monitor", Valid()).ok());
   const auto grant = ReadGrant(EnclavePaths(dir_.string(), "monitor"), now_);
   ASSERT_TRUE(grant.ok()) << grant.status().message();
-  EXPECT_EQ(grant->subject, "CN=monitor,O=roverlink");
+  const auto described = DescribeEnclave(EnclavePaths(dir_.string(), "monitor"), now_);
+  ASSERT_TRUE(described.ok());
+  EXPECT_EQ(grant->subject, "CN=monitor,OU=" + described->serial_hex + ",O=roverlink");
   EXPECT_TRUE(grant->MaySubscribe("rt/rover/state"));
   EXPECT_FALSE(grant->MaySubscribe("rt/rover/cmd"));
   for (const char* topic : {"rt/rover/state", "rt/rover/cmd", "rt/anything"}) {
@@ -265,6 +267,43 @@ TEST_F(Keystore, RotationChangesTheSerialAndRevokesTheOldCertificate) {
   EXPECT_EQ(listed->front().serial_hex, old_serial);
   fs::copy_file(f.crl, stolen.crl, fs::copy_options::overwrite_existing);
   EXPECT_TRUE(Mentions(VerifyEnclave(stolen, now_), stolen.cert, "certificate revoked"));
+}
+
+// The grant of a replaced certificate names that certificate's subject (its serial is
+// in it): kept beside the new key, it grants nothing.
+TEST_F(Keystore, AnOlderGrantMatchesNoLaterCertificate) {
+  ASSERT_TRUE(Create(dir_.string(), "live", "live", Valid()).ok());
+  const auto f = EnclavePaths(dir_.string(), "live");
+  const std::string wider = Slurp(f.permissions);
+  ASSERT_TRUE(Create(dir_.string(), "live", "monitor", Valid()).ok());  // rotated, narrower
+  ASSERT_TRUE(VerifyEnclave(f, now_).empty());
+  std::ofstream(f.permissions) << wider;
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.permissions, "no grant for the certificate's subject"));
+}
+
+// Every enclave needs its CRL (without one Fast DDS would accept revoked peers);
+// refresh-crl gives it back, and never re-signs a CRL the CA did not sign.
+TEST_F(Keystore, AMissingCrlIsRefusedAndRefreshRestoresIt) {
+  ASSERT_TRUE(Create(dir_.string(), "operator", "operator", Valid()).ok());
+  const auto f = EnclavePaths(dir_.string(), "operator");
+  fs::remove(f.crl);
+  EXPECT_TRUE(Mentions(VerifyEnclave(f, now_), f.crl, "missing"));
+  const auto st = DescribeEnclave(f, now_);
+  ASSERT_TRUE(st.ok());
+  EXPECT_FALSE(st->problems.empty()) << "status must not say ok";
+  EXPECT_FALSE(st->revoked);
+  ASSERT_TRUE(RefreshCrl(dir_.string()).ok());
+  EXPECT_TRUE(VerifyEnclave(f, now_).empty());
+
+  const fs::path other = dir_.string() + "_other_refresh";
+  fs::remove_all(other);
+  ASSERT_TRUE(Init(other.string()).ok());
+  fs::copy_file(other / "public" / "crl.pem", dir_ / "public" / "crl.pem",
+                fs::copy_options::overwrite_existing);
+  const Status refused = RevokeEnclave(dir_.string(), "operator", now_);
+  EXPECT_EQ(refused.code(), StatusCode::kPermissionDenied) << refused.message();
+  EXPECT_NE(refused.message().find("not signed by this keystore's identity CA"), std::string::npos);
+  fs::remove_all(other);
 }
 
 TEST_F(Keystore, ACrlFromAnotherCaOrTamperedIsNamed) {

@@ -741,22 +741,10 @@ TEST_F(SecureStack, OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured) {
   }
 }
 
-// The live WebSocket server on a secured domain is no side door: clients that could
-// publish, or a server reachable from the network, need client authentication (exit 2
-// otherwise); with --token-file, Foxglove's own client (tests/interop/ws_client) gets
-// HTTP 401 without the token or with a wrong one, 403 from another site's page, and the
-// vehicle's state with the token.
-TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherSites) {
+// On a secured domain a client certificate is client authentication too, and clients
+// may publish only what the server's enclave may.
+TEST_F(SecureStack, TheLiveServerTakesClientCertificatesAndOnlyGrantedPublishTopics) {
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "live"}), 0);
-  const std::vector<std::pair<std::vector<std::string>, std::string>> unauthenticated = {
-      {{"--allow-publish", "rt/cmd_vel"}, "--allow-publish on a secured domain needs client authentication"},
-      {{"--address", "0.0.0.0"}, "--address 0.0.0.0 on a secured domain needs client authentication"}};
-  for (const auto& [extra, says] : unauthenticated) {
-    auto refused = Process::Start(
-        Cat(Cat({ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0"}, extra), Sec("live")));
-    ASSERT_EQ(refused->Wait(30s).value_or(-1), 2) << refused->LogTail();
-    EXPECT_NE(ReadFile(refused->log_path()).find(says), std::string::npos) << refused->LogTail();
-  }
   // Clients may publish only what the enclave may: the live role may not publish
   // rt/cmd_vel (exit 2 naming the cure).
   auto ungranted =
@@ -781,6 +769,24 @@ TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherS
           Sec("driving_live")));
   EXPECT_TRUE(WaitForLogMatch(*mutual, R"(wss://127\.0\.0\.1:[0-9]+)", 30s)) << mutual->LogTail();
   EXPECT_EQ(mutual->Stop(), 0) << mutual->LogTail();
+}
+
+// The live WebSocket server on a secured domain is no side door: clients that could
+// publish, or a server reachable from the network, need client authentication (exit 2
+// otherwise); with --token-file, Foxglove's own client (tests/interop/ws_client) gets
+// HTTP 401 without the token or with a wrong one, 403 from another site's page, and the
+// vehicle's state with the token.
+TEST_F(SecureStack, TheLiveServerOnASecuredDomainAsksForItsTokenAndRefusesOtherSites) {
+  ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "live"}), 0);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> unauthenticated = {
+      {{"--allow-publish", "rt/cmd_vel"}, "--allow-publish on a secured domain needs client authentication"},
+      {{"--address", "0.0.0.0"}, "--address 0.0.0.0 on a secured domain needs client authentication"}};
+  for (const auto& [extra, says] : unauthenticated) {
+    auto refused = Process::Start(
+        Cat(Cat({ROVER_BRIDGE_BIN, "live", "--domain", D(), "--port", "0"}, extra), Sec("live")));
+    ASSERT_EQ(refused->Wait(30s).value_or(-1), 2) << refused->LogTail();
+    EXPECT_NE(ReadFile(refused->log_path()).find(says), std::string::npos) << refused->LogTail();
+  }
   if (!fs::exists(fs::path(ROVER_WS_CLIENT_DIR) / "node_modules")) {
     if (std::getenv("CI") != nullptr) FAIL() << "node_modules missing: scripts/setup-node.sh";
     GTEST_SKIP() << "node_modules missing in " << ROVER_WS_CLIENT_DIR;

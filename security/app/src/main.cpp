@@ -87,6 +87,7 @@ struct Subcommands {
   CLI::App* verify = nullptr;
   CLI::App* status = nullptr;
   CLI::App* revoke = nullptr;
+  CLI::App* refresh_crl = nullptr;
 };
 
 // The option tables of every subcommand.
@@ -146,6 +147,12 @@ Subcommands AddSubcommands(CLI::App& app, Args& a) {
                                   "and is copied into every enclave");
   sub.revoke->add_option("keystore", a.keystore, "keystore directory")->required();
   sub.revoke->add_option("name", a.enclave, "enclave to revoke")->required();
+
+  sub.refresh_crl =
+      app.add_subcommand("refresh-crl",
+                         "sign the CRL again (issuing one when the keystore has none) and copy it "
+                         "into every enclave");
+  sub.refresh_crl->add_option("keystore", a.keystore, "keystore directory")->required();
 
   sub.verify = app.add_subcommand("verify",
                                   "check chains, signatures and validity dates of enclaves "
@@ -301,17 +308,23 @@ bool PrintStatus(const std::string& keystore, const std::string& name, int64_t n
     return false;
   }
   const double days_left = static_cast<double>(st->expires_unix_s - now) / static_cast<double>(kDayS);
-  const char* verdict = st->revoked                ? "REVOKED"
-                        : now > st->expires_unix_s ? "EXPIRED"
-                        : days_left < 7.0          ? "expires soon"
-                                                   : "ok";
+  std::string verdict = "ok";
+  if (st->revoked) {
+    verdict = "REVOKED";
+  } else if (now > st->expires_unix_s) {
+    verdict = "EXPIRED";
+  } else if (!st->problems.empty()) {
+    verdict = "UNUSABLE (" + st->problems.front().file + ": " + st->problems.front().reason + ")";
+  } else if (days_left < sec::kExpiryWarningDays) {
+    verdict = "expires soon";
+  }
   std::printf(
       "%s: %s, serial %s, certificate %s .. %s UTC, grant until %s UTC, %.1f days left (%s ends first)\n",
-      name.c_str(), verdict, st->serial_hex.c_str(),
+      name.c_str(), verdict.c_str(), st->serial_hex.c_str(),
       sec::FormatUtc(st->certificate.not_before_unix_s).c_str(),
       sec::FormatUtc(st->certificate.not_after_unix_s).c_str(),
       sec::FormatUtc(st->grant.validity.not_after_unix_s).c_str(), days_left, st->expires_what.c_str());
-  return !st->revoked && now <= st->expires_unix_s;
+  return st->problems.empty();
 }
 
 int RunStatus(const Args& a) {
@@ -374,5 +387,13 @@ int main(int argc, char** argv) {
   if (*sub.verify) return RunVerify(args);
   if (*sub.status) return RunStatus(args);
   if (*sub.revoke) return RunRevoke(args);
+  if (*sub.refresh_crl) {
+    if (const auto status = sec::RefreshCrl(args.keystore); !status.ok()) {
+      std::fprintf(stderr, "rover-keystore: %s\n", status.message().c_str());
+      return kExitFailure;
+    }
+    std::printf("CRL signed again and copied into %zu enclaves\n", sec::ListEnclaves(args.keystore).size());
+    return kExitOk;
+  }
   return kExitUsage;
 }

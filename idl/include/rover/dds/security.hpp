@@ -71,11 +71,8 @@ struct TopicAccess {
 };
 [[nodiscard]] Result<TopicAccess> ReadTopicAccess(const SecurityOptions& options, int64_t now_unix_s);
 
-/// Days before its credentials expire from which a process warns.
-inline constexpr int kExpiryWarningDays = 7;
-
 /// Acts on a process's own credentials running out: a warning once fewer than
-/// kExpiryWarningDays are left (at once, or when that time comes), and at expiry an
+/// security::kExpiryWarningDays (7) are left (at once, or when that time comes), and at expiry an
 /// error and `on_expiry`, by default raise(SIGTERM), so the process runs its own
 /// orderly stop (the vehicle commands zero wheels first). One sleeping thread; none
 /// when unsecured.

@@ -103,13 +103,18 @@ struct Revocation {
 /// What `rover-keystore status` shows of an enclave and what a running participant
 /// watches: its certificate, its grant, and when the first of them (or of the CAs
 /// behind them) stops being valid.
+/// Days before its credentials expire from which a process warns and `status` says
+/// "expires soon".
+inline constexpr int kExpiryWarningDays = 7;
+
 struct EnclaveStatus {
   std::string serial_hex;
   Validity certificate;
   Grant grant;
   bool revoked = false;
-  int64_t expires_unix_s = 0;  ///< the earliest end of the four validity windows
-  std::string expires_what;    ///< which one: "certificate", "grant", "identity CA", ...
+  int64_t expires_unix_s = 0;     ///< the earliest end of the four validity windows
+  std::string expires_what;       ///< which one: "certificate", "grant", "identity CA", ...
+  std::vector<Problem> problems;  ///< VerifyEnclave's, now: empty when it is usable
 };
 [[nodiscard]] Result<EnclaveStatus> DescribeEnclave(const EnclaveFiles& files, int64_t now_unix_s);
 
@@ -144,7 +149,8 @@ using ::rover::StatusCode;
 Status InitKeystore(const std::string& keystore, const InitOptions& options);
 
 /// Creates (or re-creates, which rotates the key) enclave `name`: a fresh key pair,
-/// a certificate for subject CN=<name> with a new random serial signed by the
+/// a certificate for subject CN=<name>,OU=<serial>,O=<org> with a new random serial
+/// (in its subject too, so an older grant names no later certificate) signed by the
 /// identity CA, permissions with `options.rules` signed by the permissions CA, and
 /// copies of the CA certificates, the governance and the CRL. Rotation revokes the
 /// certificate it replaces (RevokeEnclave), so the old key and its older, perhaps
@@ -157,6 +163,10 @@ Status CreateEnclave(const std::string& keystore, const std::string& name, const
 /// certificate against it. `revoked` (optional) receives the entry.
 Status RevokeEnclave(const std::string& keystore, const std::string& name, int64_t now_unix_s,
                      Revocation* revoked = nullptr);
+
+/// Signs the keystore's CRL again (issuing an empty one when it has none) and copies it
+/// into every enclave: for a keystore from before CRLs, or an enclave that lost its copy.
+Status RefreshCrl(const std::string& keystore);
 
 /// The certificates the keystore's CRL revokes (empty when it has none).
 [[nodiscard]] Result<std::vector<Revocation>> ListRevocations(const std::string& keystore);
