@@ -7,7 +7,7 @@
 set -uo pipefail
 port=${1:?usage: live-handshake.sh PORT [TOKEN]}
 token=${2:-}
-exec 3<>"/dev/tcp/127.0.0.1/$port" 2>/dev/null || { echo none; exit 0; }
+{ exec 3<>"/dev/tcp/127.0.0.1/$port"; } 2>/dev/null || { echo none; exit 0; }
 printf 'GET /%s HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: cm92ZXJsaW5rLWxpdmUtMQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n' \
   "${token:+?token=$token}" >&3
 read -r -t 5 _ status _ <&3 || status=none

@@ -321,11 +321,10 @@ TEST_F(LiveTest, StalledClientIsDroppedForAloneMemoryStaysBounded) {
 }
 
 TEST_F(LiveTest, ServesOverTlsWithASelfSignedCertificate) {
-  const std::string cert = Temp("cert.pem");
-  const std::string key = Temp("key.pem");
-  const std::string cmd = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=127.0.0.1 -keyout '" +
-                          key + "' -out '" + cert + "' >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "openssl failed";
+  const std::string dir = fs::path(Temp("x")).parent_path().string();
+  ASSERT_TRUE(rover::testing::MakeTlsCa(dir, "self_signed")) << "openssl failed";
+  const std::string cert = Temp("self_signed.pem");
+  const std::string key = Temp("self_signed.key");
   StartVehicle();
   StartBridge({"--tls-cert", cert, "--tls-key", key});
   ASSERT_EQ(url_.rfind("wss://", 0), 0u) << url_;

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <thread>
 
 #include "rover/common/cli_config.hpp"
@@ -107,8 +106,11 @@ struct LiveSession::Impl {
 LiveSession::LiveSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LiveSession::~LiveSession() { Stop(); }
 
-Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
-                                                        const dds::DdsCliOptions& dds_options) {
+namespace {
+
+// The option combinations LiveSession::Start refuses before anything exists
+// (kInvalidArgument: exit code 2).
+Status CheckOptions(const LiveArgs& args, const dds::DdsCliOptions& dds_options) {
   for (const auto& topic : args.allow_publish) {
     if (!live::IsPublishable(topic)) {
       return Status(StatusCode::kInvalidArgument,
@@ -137,6 +139,29 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
                         "--tls-client-ca");
     }
   }
+  return Status::Ok();
+}
+
+// What clients may publish must be what the enclave may: said now, not when access
+// control refuses a writer.
+Status CheckGrantedPublish(const LiveArgs& args, const dds::DdsCliOptions& dds_options) {
+  ROVER_ASSIGN_OR_RETURN(const dds::TopicAccess granted, GrantedTopics(dds_options));
+  for (const auto& topic : args.allow_publish) {
+    if (granted.may_publish && !granted.may_publish(topic)) {
+      std::string message = "--allow-publish " + topic;
+      message += ": the enclave '" + dds_options.security.enclave + "' may not publish it (make it with ";
+      message += "rover-keystore create-enclave ... --also-publish " + topic + ")";
+      return Status(StatusCode::kInvalidArgument, message);
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
+                                                        const dds::DdsCliOptions& dds_options) {
+  ROVER_RETURN_IF_ERROR(CheckOptions(args, dds_options));
   // DDS and socket failures below are runtime errors (kUnavailable: exit code 1).
   const auto runtime = [](const Status& status) {
     return Status(StatusCode::kUnavailable, status.message());
@@ -151,18 +176,7 @@ Result<std::unique_ptr<LiveSession>> LiveSession::Start(const LiveArgs& args,
   // own refusal a runtime one (kUnavailable).
   if (!participant.ok()) return participant.status();
   impl->participant = std::move(participant).value();
-  // What clients may publish must be what the enclave may: say so now, not as a
-  // writer access control refuses.
-  const auto granted = dds::ReadTopicAccess(dds_options.security, static_cast<int64_t>(std::time(nullptr)));
-  if (!granted.ok()) return granted.status();
-  for (const auto& topic : args.allow_publish) {
-    if (granted->may_publish && !granted->may_publish(topic)) {
-      std::string message = "--allow-publish " + topic;
-      message += ": the enclave '" + dds_options.security.enclave + "' may not publish it (make it with ";
-      message += "rover-keystore create-enclave ... --also-publish " + topic + ")";
-      return Status(StatusCode::kInvalidArgument, message);
-    }
-  }
+  ROVER_RETURN_IF_ERROR(CheckGrantedPublish(args, dds_options));
   auto sink = live::DdsPublishSink::Create(*impl->participant, args.allow_publish);
   if (!sink.ok()) return runtime(sink.status());
   impl->sink = std::move(sink).value();

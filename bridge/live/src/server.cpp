@@ -689,6 +689,13 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options, Publ
       }
       context->set_verify_mode(asio::ssl::verify_peer | asio::ssl::verify_fail_if_no_peer_cert, ec);
       if (ec) return Status(StatusCode::kInternal, "cannot ask for client certificates: " + ec.message());
+      // With client verification OpenSSL resumes a session only under a session id
+      // context; without one a browser's second connection (a resumption) would fail.
+      static constexpr unsigned char kSessionContext[] = "rover-bridge-live";
+      if (SSL_CTX_set_session_id_context(context->native_handle(), kSessionContext,
+                                         sizeof kSessionContext - 1) != 1) {
+        return Status(StatusCode::kInternal, "cannot set the TLS session id context");
+      }
     }
     impl = std::make_unique<TransportImpl<websocketpp::config::asio_tls>>(options, sink, std::move(context));
   } else {
