@@ -1,6 +1,7 @@
 # rover::estimator: passive-joint Kalman filters and the contact-angle observer (pure).
 add_library(rover_estimator
-  src/estimator.cpp)
+  src/estimator.cpp
+  src/imu_calibration.cpp)
 add_library(rover::estimator ALIAS rover_estimator)
 target_include_directories(rover_estimator PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -12,7 +13,7 @@ if(CMAKE_BUILD_TYPE MATCHES "Rel")
 endif()
 
 rover_cc_test(NAME estimator_test
-  SOURCES test/estimator_test.cpp
+  SOURCES test/estimator_test.cpp test/imu_calibration_test.cpp
   LIBS rover::estimator rover::sim)
 
 rover_cc_benchmark(NAME estimator_bench

@@ -5,6 +5,7 @@
 add_library(rover_sim
   src/terrain.cpp
   src/simulator.cpp
+  src/imu_model.cpp
   src/sim_plant.cpp
   src/gamma_error.cpp
   src/drivetrain.cpp
@@ -15,7 +16,7 @@ target_link_libraries(rover_sim PUBLIC rover::hw rover::model_geometry rover::co
 rover_target_warnings(rover_sim)
 
 rover_cc_test(NAME sim_test
-  SOURCES test/terrain_test.cpp test/simulator_test.cpp test/gamma_error_test.cpp
+  SOURCES test/terrain_test.cpp test/simulator_test.cpp test/gamma_error_test.cpp test/imu_model_test.cpp
   LIBS rover::sim)
 
 rover_cc_test(NAME sim_driver_parts_test

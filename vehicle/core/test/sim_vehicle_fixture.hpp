@@ -37,6 +37,7 @@ inline VehicleConfig TestVehicleConfig() {
 
 inline sim::SimOptions TestSimOptions(const VehicleConfig& config, const std::string& course, uint32_t seed) {
   sim::SimOptions sim;
+  sim::UseCalibratedSensors(&sim);
   sim.geometry = config.geometry;
   sim.course = sim::BuiltinCourse(course).value();
   sim.seed = seed;

@@ -10,6 +10,7 @@ namespace {
 // estimator is timed), with the given options.
 void RunUpdates(benchmark::State& state, const rover::estimator::EstimatorOptions& options) {
   rover::sim::SimOptions o;
+  rover::sim::UseCalibratedSensors(&o);
   o.course = rover::sim::BuiltinCourse("stairs").value();
   o.joint_encoders_enabled = false;
   rover::sim::Simulator sim(o);

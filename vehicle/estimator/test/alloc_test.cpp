@@ -31,6 +31,7 @@ TEST(estimator_NoAllocation, CountingOperatorNewSeesTestAllocations) {
 // recorded and used), a Reset.
 TEST(estimator_NoAllocation, UpdateDoesNotAllocate) {
   sim::SimOptions so;
+  sim::UseCalibratedSensors(&so);
   so.course = sim::BuiltinCourse("stairs").value();
   so.joint_encoders_enabled = false;
   sim::Simulator sim(so);

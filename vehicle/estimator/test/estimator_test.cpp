@@ -36,8 +36,15 @@ EstimatorOptions LegacyImuEstimatorOptions() {
   return o;
 }
 
+// The sensors these accuracy targets were set for: calibrated IMUs sampled together.
+sim::SimOptions CalibratedSensors() {
+  sim::SimOptions o;
+  sim::UseCalibratedSensors(&o);
+  return o;
+}
+
 struct Scenario {
-  sim::SimOptions sim;
+  sim::SimOptions sim = CalibratedSensors();
   EstimatorOptions est = LegacyImuEstimatorOptions();
   double speed_mps = 0.3;
   double x_end_m = 5.5;
@@ -52,6 +59,7 @@ double Sq(double x) { return x * x; }
 
 sim::SimOptions Course(const char* name, std::uint32_t seed) {
   sim::SimOptions o;
+  sim::UseCalibratedSensors(&o);
   o.course = sim::BuiltinCourse(name).value();
   o.seed = seed;
   o.joint_encoders_enabled = false;

@@ -14,6 +14,7 @@ namespace {
 
 sim::SimOptions MakeSimOptions(const SimAppConfig& c, const sim::TerrainCourse& course) {
   sim::SimOptions o;
+  sim::UseCalibratedSensors(&o);
   o.geometry = c.geometry;
   o.course = course;
   o.start_x_m = c.start_x_m;

@@ -5,6 +5,7 @@
 namespace {
 void BM_SimStep(benchmark::State& state) {
   rover::sim::SimOptions o;
+  rover::sim::UseCalibratedSensors(&o);
   o.course = rover::sim::BuiltinCourse("stairs").value();
   rover::sim::Simulator sim(o);
   const rover::sim::WheelRates cmd = rover::sim::WheelRates::Constant(1.25);

@@ -132,19 +132,15 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), rng_(op
   u_ = r.u;
   central_contact_ = r.central_contact;
 
-  for (int k = 0; k < 3; ++k) {
-    std::normal_distribution<double> n01(0.0, 1.0);
-    auto vec = [&](double sigma) {
-      return options_.sensor_noise ? Eigen::Vector3d(sigma * n01(rng_), sigma * n01(rng_), sigma * n01(rng_))
-                                   : Eigen::Vector3d::Zero();
-    };
-    gyro_bias_[static_cast<std::size_t>(k)] = vec(options_.imu.gyro_bias_sigma_radps);
-    accel_bias_[static_cast<std::size_t>(k)] = vec(options_.imu.accel_bias_sigma_mps2);
+  std::mt19937 unit_rng(options_.imu_unit_seed);
+  for (std::size_t k = 0; k < 3; ++k) {
+    imus_[k] = ImuModel(options_.imu, options_.imu_mounting[k], options_.imu_time_offset_s[k],
+                        options_.sensor_noise, unit_rng, rng_);
   }
   const WheelRates zero = WheelRates::Zero();
   UpdateTruth(u_, central_contact_, 0.0, zero, {0.0, 0.0, 0.0});
   for (std::size_t k = 0; k < 3; ++k) R_prev_[k] = truth_.R_WP[k];
-  p_imu_prev_ = {truth_.X_WB.translation(), truth_.p_WC[1], truth_.p_WC[2]};
+  p_imu_prev_ = ImuPoints();
   for (auto& v : v_imu_prev_) v.setZero();
   Sample(0.0, zero);
 }
@@ -438,25 +434,20 @@ bool Simulator::Dropped(SensorId id) const {
   return false;
 }
 
+std::array<Eigen::Vector3d, 3> Simulator::ImuPoints() const {
+  const hw::ImuMountings& m = options_.imu_mounting;
+  return {truth_.X_WB.translation() + truth_.R_WP[0] * m[0].p_FI_F_m,
+          truth_.p_WC[1] + truth_.R_WP[1] * m[1].p_FI_F_m, truth_.p_WC[2] + truth_.R_WP[2] * m[2].p_FI_F_m};
+}
+
 void Simulator::Sample(double dt_s, const WheelRates& cmd) {
-  const bool noisy = options_.sensor_noise;
-  const double dt_noise = dt_s > 0.0 ? dt_s : kMaxSubstepS;
-  const double sg = noisy ? options_.imu.gyro_noise_density_radps_rthz / std::sqrt(dt_noise) : 0.0;
-  const double sa = noisy ? options_.imu.accel_noise_density_mps2_rthz / std::sqrt(dt_noise) : 0.0;
   std::normal_distribution<double> n01(0.0, 1.0);
-  auto noise3 = [&](double sigma) {
-    // Always draw, so the random sequence does not depend on dropouts or options.
-    const Eigen::Vector3d v(n01(rng_), n01(rng_), n01(rng_));
-    return Eigen::Vector3d(sigma * v);
-  };
   frame_.stamp_s = truth_.time_s;
   frame_.dt_s = dt_s;
   const Eigen::Vector3d g_W{0.0, 0.0, options_.geometry.gravity_mps2};
   const SensorId ids[3] = {SensorId::kBodyImu, SensorId::kFrontImu, SensorId::kRearImu};
   hw::ImuSample* imus[3] = {&frame_.body_imu, &frame_.front_imu, &frame_.rear_imu};
-  const std::array<Eigen::Vector3d, 3> p_imu{truth_.X_WB.translation(), truth_.p_WC[1], truth_.p_WC[2]};
-  const double walk_g = noisy ? options_.imu.gyro_bias_walk_radps_rts * std::sqrt(dt_s) : 0.0;
-  const double walk_a = noisy ? options_.imu.accel_bias_walk_mps2_rts * std::sqrt(dt_s) : 0.0;
+  const std::array<Eigen::Vector3d, 3> p_imu = ImuPoints();
   for (std::size_t k = 0; k < 3; ++k) {
     // Motion acceleration of the IMU's point: the change of its mean velocity over the
     // last two frames (what an integrating accelerometer's velocity increments give).
@@ -469,10 +460,6 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     }
     if (!options_.imu.motion_acceleration) a_W.setZero();
     truth_.a_W[k] = a_W;
-    // Drawn only with a drift model (an option fixed per run), so that a run without
-    // drift keeps the random sequence of the constant-bias model.
-    if (walk_g > 0.0) gyro_bias_[k] += noise3(walk_g);
-    if (walk_a > 0.0) accel_bias_[k] += noise3(walk_a);
     const Eigen::Matrix3d& R_now = truth_.R_WP[k];
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
     if (dt_s > 0.0) {
@@ -481,13 +468,20 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     }
     R_prev_[k] = R_now;
     if (k == 0) truth_.w_WB_B = w;
+    // The IMU's pod (the body IMU sits on the central pod's frame) drives its vibration.
+    const std::array<int, 2> pw = PodWheels(static_cast<int>(k));
+    const auto r = static_cast<std::size_t>(pw[0]);
+    const auto l = static_cast<std::size_t>(pw[1]);
+    const ImuTruth in{w, R_now.transpose() * (a_W + g_W), 0.5 * (wheel_angle_rad_[r] + wheel_angle_rad_[l]),
+                      0.5 * (cmd(pw[0]) + cmd(pw[1]))};
+    Eigen::Vector3d gyro;
+    Eigen::Vector3d accel;
+    imus_[k].Measure(in, dt_s, rng_, n01, &gyro, &accel);
     hw::ImuSample& s = *imus[k];
-    const Eigen::Vector3d ng = noise3(sg);
-    const Eigen::Vector3d na = noise3(sa);
     s.valid = !Dropped(ids[k]);
     if (s.valid) {
-      s.gyro_radps = w + gyro_bias_[k] + ng;
-      s.accel_mps2 = R_now.transpose() * (a_W + g_W) + accel_bias_[k] + na;
+      s.gyro_radps = gyro;
+      s.accel_mps2 = accel;
       // Each sample is its step's mean (the increments over the step, divided by it),
       // so the running sums are exact increments between any two frames.
       s.gyro_integral_rad += dt_s * s.gyro_radps;
@@ -498,13 +492,25 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     }
     s.integrals_valid = s.valid;
   }
+  SampleEncoders(dt_s, cmd, n01);
+}
+
+void Simulator::SampleEncoders(double dt_s, const WheelRates& cmd, std::normal_distribution<double>& n01) {
+  const bool noisy = options_.sensor_noise;
+  const bool counted_rate = noisy && options_.wheel_rate_from_counts;
   const double quantum = kTwoPi / options_.wheel_encoder_counts_per_rev;
   frame_.wheels.valid = !Dropped(SensorId::kWheelEncoders);
   for (std::size_t i = 0; i < 6; ++i) {
     const double nr = n01(rng_);
-    frame_.wheels.angle_rad[i] = std::round(wheel_angle_rad_[i] / quantum) * quantum;
-    frame_.wheels.rate_radps[i] =
-        cmd(static_cast<Eigen::Index>(i)) + (noisy ? options_.wheel_rate_noise_radps * nr : 0.0);
+    const double counted = std::round(wheel_angle_rad_[i] / quantum) * quantum;
+    frame_.wheels.angle_rad[i] = counted;
+    if (counted_rate) {
+      frame_.wheels.rate_radps[i] = dt_s > 0.0 ? (counted - counted_angle_prev_rad_[i]) / dt_s : 0.0;
+    } else {
+      frame_.wheels.rate_radps[i] =
+          cmd(static_cast<Eigen::Index>(i)) + (noisy ? options_.wheel_rate_noise_radps * nr : 0.0);
+    }
+    counted_angle_prev_rad_[i] = counted;
   }
   const SensorId jid[2] = {SensorId::kFrontJoints, SensorId::kRearJoints};
   for (int j = 1; j <= 2; ++j) {
@@ -517,6 +523,12 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
     je.alpha_rad = je.valid ? a.alpha_rad + sj * na : 0.0;
     je.beta_rad = je.valid ? a.beta_rad + sj * nb : 0.0;
   }
+}
+
+void UseCalibratedSensors(SimOptions* options) {
+  options->imu = ImuNoise::Calibrated();
+  options->imu_time_offset_s = {0.0, 0.0, 0.0};
+  options->wheel_rate_from_counts = false;
 }
 
 WheelRates Simulator::NoSlipWheelRates(double speed_mps, double yaw_rate_radps, double dt_s) const {

@@ -21,6 +21,7 @@ constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name) {
   SimOptions o;
+  UseCalibratedSensors(&o);
   o.course = BuiltinCourse(name).value();
   return o;
 }

@@ -17,6 +17,7 @@ constexpr double kDeg = rover::kDegToRad;
 
 SimOptions Course(const char* name, std::uint32_t seed = 1) {
   SimOptions o;
+  UseCalibratedSensors(&o);
   const Result<TerrainCourse> r = BuiltinCourse(name);
   EXPECT_TRUE(r.ok()) << r.status().ToString();
   if (r.ok()) o.course = *r;

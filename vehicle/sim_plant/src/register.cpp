@@ -13,6 +13,7 @@ namespace {
 Result<vehicle::PlantSetup> MakeSimPlant(const vehicle::PlantContext& context) {
   const vehicle::VehicleConfig& config = context.config;
   sim::SimOptions sim;
+  sim::UseCalibratedSensors(&sim);
   sim.geometry = config.geometry;
   auto course = sim::BuiltinCourse(config.sim.course);
   if (!course.ok()) course = sim::LoadTerrainFile(config.sim.course);

@@ -65,6 +65,7 @@ void PrintCalibration(const char* course, const Calibration& c) {
 
 sim::SimOptions SimOptionsFor(const LoopRun& run) {
   sim::SimOptions so;
+  sim::UseCalibratedSensors(&so);
   so.course = sim::BuiltinCourse(run.course).value();
   so.seed = run.seed;
   so.joint_encoders_enabled = false;

@@ -40,14 +40,16 @@
 //  * Truth orientations R_WB = Rz(yaw) Ry(theta) Rx(roll_body), R_WPj = R_WB Ry(alpha_j)
 //    Rx(beta_j) (MODEL.md "Mechanism") are exact for the mechanism; the IMU samples are
 //    generated from them. Accelerometers measure the specific force of their frame's
-//    point (body IMU at O, pod IMUs at the axle midpoints Cj): R^T (a + g), with a
+//    IMU's point (the body's O, a pod's axle midpoint Cj, plus the IMU's lever arm):
+//    R^T (a + g), with a
 //    the point's acceleration from the plant's own trajectory (the change of the mean
 //    velocity over the last two frames, as an integrating IMU reports it), plus bias
-//    (a residual after at-rest calibration, drifting as a random walk) and white noise
-//    (docs/TERRAIN.md "Sensors": figures of a Bosch BMI088).
+//    and the other errors of rover/sim/imu_model.hpp (docs/SENSORS.md: a Bosch BMI088
+//    out of the box), each IMU at its mounting (lever arm, rotation, sampling offset).
 //
-// Deterministic for a seed: all noise comes from one std::mt19937 seeded from
-// SimOptions::seed. Step() does not allocate.
+// Deterministic for its seeds: a run's noise comes from one std::mt19937 seeded from
+// SimOptions::seed, the IMU units' fixed errors from imu_unit_seed. Step() does not
+// allocate.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -60,6 +62,7 @@
 #include "rover/model/geometry.hpp"
 #include "rover/common/units.hpp"
 #include "rover/hw/sensor_frame.hpp"
+#include "rover/sim/imu_model.hpp"
 #include "rover/sim/terrain.hpp"
 
 namespace rover::sim {
@@ -76,37 +79,36 @@ struct Dropout {
   double t1_s = 0.0;
 };
 
-/// IMU error model (defaults: a Bosch BMI088, docs/TERRAIN.md "Sensors"); white noise
-/// as a density (per-sample sigma = density / sqrt(dt)); the initial bias is drawn from
-/// N(0, sigma) with the run's seed (the residual after an at-rest calibration), then
-/// drifts as a random walk (density * sqrt(dt) per sample).
-struct ImuNoise {
-  double gyro_noise_density_radps_rthz = 2.44e-4;  ///< 0.014 deg/s/sqrt(Hz)
-  double gyro_bias_sigma_radps = 1.0e-3;
-  double gyro_bias_walk_radps_rts = 3.5e-5;
-  double accel_noise_density_mps2_rthz = 1.72e-3;  ///< 175 ug/sqrt(Hz)
-  double accel_bias_sigma_mps2 = 0.02;
-  double accel_bias_walk_mps2_rts = 2.6e-4;
-  /// false: the accelerometers see gravity only (a quasi-static model).
-  bool motion_acceleration = true;
-};
-
 struct SimOptions {
   model::Geometry geometry;
   /// The course; an empty course (no profile) is flat ground.
   TerrainCourse course;
   /// Body origin's start on the course axis; NaN = course.start_x_m.
   double start_x_m = std::numeric_limits<double>::quiet_NaN();
-  std::uint32_t seed = 1;
+  std::uint32_t seed = 1;            ///< this run's noise and turn-on offsets
+  std::uint32_t imu_unit_seed = 1;   ///< the IMU units' own fixed errors (the same hardware)
   double path_resolution_m = 0.002;  ///< sampling of the wheel-centre paths
   bool sensor_noise = true;          ///< false: exact sensors (no noise, no bias)
-  ImuNoise imu;
+  ImuNoise imu;                      ///< a BMI088 out of the box (docs/SENSORS.md)
+  /// Where each IMU sits [body, front, rear] (the vehicle's config names the same).
+  hw::ImuMountings imu_mounting{};
+  /// How long before the frame's instant each IMU sampled [s] (<= one frame): three
+  /// IMUs read on their own clocks are never sampled together.
+  std::array<double, 3> imu_time_offset_s{0.0, 0.002, 0.004};
   bool joint_encoders_enabled = true;
   double joint_encoder_noise_rad = DegToRad(0.1);
   double wheel_encoder_counts_per_rev = 65536.0;
-  double wheel_rate_noise_radps = 0.002;
+  /// true: the drivers' rate is the change of the quantised angle over the frame (what a
+  /// count-differencing motor driver reports); false: the actual rate plus white noise.
+  bool wheel_rate_from_counts = true;
+  double wheel_rate_noise_radps = 0.002;  ///< with wheel_rate_from_counts = false
   std::vector<Dropout> dropouts;
 };
+
+/// The kinder sensors of a rover whose IMUs are calibrated (ImuNoise::Calibrated()),
+/// sampled together, with wheel rates as the actual rate plus white noise: for
+/// comparison with the default.
+void UseCalibratedSensors(SimOptions* options);
 
 /// Slip of one pod: what its wheels commanded minus what the mechanism did.
 struct PodSlip {
@@ -133,7 +135,8 @@ struct GroundTruth {
   double central_clearance_m = 0.0;                  ///< central wheel above its path (0 in contact)
   Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero();  ///< body angular velocity [rad/s]
   Eigen::Vector3d v_WO_B = Eigen::Vector3d::Zero();  ///< velocity of O, in B [m/s]
-  /// Acceleration of each IMU's point (O, C1, C2) in W that the accelerometers saw [m/s^2].
+  /// Acceleration of each IMU's point (O, C1, C2 plus its lever arm) in W that the
+  /// accelerometers saw [m/s^2].
   std::array<Eigen::Vector3d, 3> a_W{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                      Eigen::Vector3d::Zero()};
   /// The wheel rates (model wheel order) that would have rolled without slip for the
@@ -161,6 +164,9 @@ class Simulator {
   [[nodiscard]] const GroundTruth& Truth() const { return truth_; }
   [[nodiscard]] const hw::SensorFrame& LatestSensors() const { return frame_; }
   [[nodiscard]] const SimOptions& Options() const { return options_; }
+  /// IMU k [body, front, rear] as built (its offsets and alignment: for scoring a
+  /// calibration, never for the vehicle).
+  [[nodiscard]] const ImuModel& Imu(std::size_t k) const { return imus_.at(k); }
 
   /// The simulator's own no-slip wheel rates for a forward path speed [m/s] and yaw rate
   /// [rad/s] from the current state (a test oracle, derived from the plant's constraint
@@ -200,6 +206,9 @@ class Simulator {
   void UpdateTruth(const Vec8& u, bool central_contact, double dt_s, const WheelRates& cmd,
                    const std::array<double, 3>& ds_cmd);
   void Sample(double dt_s, const WheelRates& cmd);
+  void SampleEncoders(double dt_s, const WheelRates& cmd, std::normal_distribution<double>& n01);
+  /// Each IMU's point in W: its frame's reference point plus its lever arm.
+  [[nodiscard]] std::array<Eigen::Vector3d, 3> ImuPoints() const;
   [[nodiscard]] bool Dropped(SensorId id) const;
 
   SimOptions options_;
@@ -225,8 +234,8 @@ class Simulator {
   hw::SensorFrame frame_;
   std::array<Eigen::Matrix3d, 3> R_prev_;
   std::mt19937 rng_;
-  std::array<Eigen::Vector3d, 3> gyro_bias_;
-  std::array<Eigen::Vector3d, 3> accel_bias_;
+  std::array<ImuModel, 3> imus_;
+  std::array<double, 6> counted_angle_prev_rad_{};
   // The IMU points' previous positions and mean velocities (motion acceleration).
   std::array<Eigen::Vector3d, 3> p_imu_prev_;
   std::array<Eigen::Vector3d, 3> v_imu_prev_;

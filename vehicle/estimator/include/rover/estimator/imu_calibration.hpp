@@ -1,0 +1,88 @@
+#pragma once
+// The IMUs as the estimator needs them (docs/SENSORS.md "Calibration"): samples in the
+// frames B and Pj, at the frames' reference points, without the offsets a calibration
+// knows. Two parts, both pure (no DDS, no clock: time is the frames' dt), allocation-free:
+//  * ImuCalibration: what is known of each IMU (its mounting from the vehicle's config,
+//    its offsets from a calibration file and from the start-up calibration) and
+//    CorrectFrame, which applies it to a frame before the estimator sees it.
+//  * ImuCalibrator: the at-rest calibration. It averages each gyro while the rover
+//    stands still, for `startup_s` before the estimate is trusted (a power-up's gyro
+//    offset is up to several deg/s: the estimator cannot run on raw gyros), restarts
+//    when the rover moves, then goes on refining the gyro offsets slowly whenever the
+//    rover stands (the offsets drift with temperature).
+// At rest the gyro offsets are fully observable (the true rate is zero). Of the
+// accelerometers' errors only the component along gravity is: the horizontal offsets are
+// indistinguishable from a tilt of the IMU, so they stay as the calibration file has
+// them (rover-vehicle --calibrate, docs/SENSORS.md).
+#include <Eigen/Core>
+
+#include <array>
+
+#include "rover/hw/imu_mounting.hpp"
+#include "rover/hw/sensor_frame.hpp"
+
+namespace rover::estimator {
+
+struct ImuCalibration {
+  hw::ImuMountings mounting{};  ///< [body, front, rear], as the vehicle's config has them
+  /// Offsets in each IMU's own axes, subtracted from its samples [rad/s], [m/s^2].
+  std::array<Eigen::Vector3d, 3> gyro_bias_I_radps{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                   Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 3> accel_bias_I_mps2{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                   Eigen::Vector3d::Zero()};
+};
+
+/// The valid IMU samples of `frame` with the offsets removed, turned into their frames
+/// (B, Pj), and each accelerometer moved to its frame's reference point (minus the
+/// centripetal acceleration of its lever arm at the sample's rate; the angular
+/// acceleration's share is left: it is second order at a rover's rates). The running
+/// integrals are left raw.
+void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame);
+
+struct ImuCalibratorOptions {
+  double startup_s = 1.0;  ///< at rest this long before the estimate is trusted [s]
+  /// The rover stands while every wheel rate is below this [rad/s] and every gyro
+  /// and accelerometer sample stays this close to its running mean.
+  double wheel_rest_radps = 0.02;
+  double gyro_rest_radps = 0.03;         ///< ~9 sigma of a BMI088's noise at 200 Hz
+  double accel_rest_mps2 = 0.3;          ///< ~12 sigma
+  double refine_time_constant_s = 20.0;  ///< the slow at-rest refinement after start-up
+  double refine_after_rest_s = 0.5;      ///< standing this long before it refines
+};
+
+class ImuCalibrator {
+ public:
+  enum class Phase { kCalibrating, kReady };
+
+  explicit ImuCalibrator(ImuCalibratorOptions options = {});
+
+  /// One raw frame (before CorrectFrame). Updates `calibration`'s gyro offsets when the
+  /// start-up average completes, and slowly while the rover stands afterwards.
+  Phase Add(const hw::SensorFrame& frame, ImuCalibration* calibration);
+
+  [[nodiscard]] Phase phase() const { return phase_; }
+  /// Why the vehicle may not drive yet (static text), or "" when ready.
+  [[nodiscard]] const char* Reason() const;
+  /// How often the start-up average was restarted because the rover moved.
+  [[nodiscard]] int restarts() const { return restarts_; }
+  /// Mean accelerometer sample of the last start-up average, in each IMU's axes.
+  [[nodiscard]] const std::array<Eigen::Vector3d, 3>& AtRestAccelI() const { return accel_rest_mean_; }
+
+ private:
+  [[nodiscard]] bool AtRest(const hw::SensorFrame& frame) const;
+  void Restart();
+
+  ImuCalibratorOptions options_;
+  Phase phase_ = Phase::kCalibrating;
+  bool moved_ = false;  ///< the current start-up average was restarted
+  int restarts_ = 0;
+  double rest_s_ = 0.0;  ///< standing still this long
+  int samples_ = 0;
+  std::array<Eigen::Vector3d, 3> gyro_sum_{};
+  std::array<Eigen::Vector3d, 3> accel_sum_{};
+  std::array<Eigen::Vector3d, 3> gyro_mean_{};  ///< running means for the rest test
+  std::array<Eigen::Vector3d, 3> accel_mean_{};
+  std::array<Eigen::Vector3d, 3> accel_rest_mean_{};
+};
+
+}  // namespace rover::estimator

@@ -1,0 +1,120 @@
+#include "rover/estimator/imu_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rover::estimator {
+namespace {
+
+constexpr double kRestMeanTimeConstantS = 0.5;  ///< the accelerometers' running mean, once ready
+
+std::array<const hw::ImuSample*, 3> Imus(const hw::SensorFrame& frame) {
+  return {&frame.body_imu, &frame.front_imu, &frame.rear_imu};
+}
+
+bool Usable(const hw::ImuSample& s) {
+  return s.valid && s.gyro_radps.allFinite() && s.accel_mps2.allFinite();
+}
+
+}  // namespace
+
+void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame) {
+  hw::ImuSample* imus[3] = {&frame->body_imu, &frame->front_imu, &frame->rear_imu};
+  for (std::size_t k = 0; k < 3; ++k) {
+    hw::ImuSample& s = *imus[k];
+    if (!s.valid) continue;
+    const hw::ImuMounting& m = calibration.mounting[k];
+    const Eigen::Matrix3d R_FI = m.R_FI();
+    const Eigen::Vector3d w_F = R_FI * (s.gyro_radps - calibration.gyro_bias_I_radps[k]);
+    const Eigen::Vector3d f_F = R_FI * (s.accel_mps2 - calibration.accel_bias_I_mps2[k]);
+    s.gyro_radps = w_F;
+    s.accel_mps2 = f_F - w_F.cross(w_F.cross(m.p_FI_F_m));
+  }
+}
+
+ImuCalibrator::ImuCalibrator(ImuCalibratorOptions options) : options_(options) { Restart(); }
+
+void ImuCalibrator::Restart() {
+  samples_ = 0;
+  rest_s_ = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    gyro_sum_[k].setZero();
+    accel_sum_[k].setZero();
+    gyro_mean_[k].setZero();
+    accel_mean_[k].setZero();
+  }
+}
+
+bool ImuCalibrator::AtRest(const hw::SensorFrame& frame) const {
+  if (!frame.wheels.valid) return false;
+  for (double r : frame.wheels.rate_radps) {
+    if (!(std::abs(r) < options_.wheel_rest_radps)) return false;
+  }
+  if (samples_ == 0) return true;  // nothing to compare the IMUs with yet
+  const auto imus = Imus(frame);
+  for (std::size_t k = 0; k < 3; ++k) {
+    if ((imus[k]->gyro_radps - gyro_mean_[k]).norm() >= options_.gyro_rest_radps) return false;
+    if ((imus[k]->accel_mps2 - accel_mean_[k]).norm() >= options_.accel_rest_mps2) return false;
+  }
+  return true;
+}
+
+ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibration* calibration) {
+  const auto imus = Imus(frame);
+  // A frame without all three IMUs says nothing about rest: skipped (a dropout neither
+  // restarts nor completes the average).
+  if (!Usable(*imus[0]) || !Usable(*imus[1]) || !Usable(*imus[2])) return phase_;
+  const double dt = std::max(0.0, frame.dt_s);
+  const bool rest = AtRest(frame);
+  if (phase_ == Phase::kCalibrating) {
+    if (!rest) {
+      if (samples_ > 0) ++restarts_;
+      moved_ = true;
+      Restart();
+      return phase_;
+    }
+    ++samples_;
+    rest_s_ += dt;
+    const double n = samples_;
+    for (std::size_t k = 0; k < 3; ++k) {
+      gyro_sum_[k] += imus[k]->gyro_radps;
+      accel_sum_[k] += imus[k]->accel_mps2;
+      gyro_mean_[k] = gyro_sum_[k] / n;
+      accel_mean_[k] = accel_sum_[k] / n;
+    }
+    if (rest_s_ >= options_.startup_s) {
+      calibration->gyro_bias_I_radps = gyro_mean_;
+      accel_rest_mean_ = accel_mean_;
+      phase_ = Phase::kReady;
+      rest_s_ = 0.0;
+    }
+    return phase_;
+  }
+  // Ready: the rest test compares the gyros with their offsets and the accelerometers
+  // with a running mean; standing long enough, each offset follows its gyro slowly.
+  const double a = std::min(1.0, dt / kRestMeanTimeConstantS);
+  bool still = frame.wheels.valid;
+  for (double r : frame.wheels.rate_radps) still = still && std::abs(r) < options_.wheel_rest_radps;
+  for (std::size_t k = 0; k < 3; ++k) {
+    still = still &&
+            (imus[k]->gyro_radps - calibration->gyro_bias_I_radps[k]).norm() < options_.gyro_rest_radps &&
+            (imus[k]->accel_mps2 - accel_mean_[k]).norm() < options_.accel_rest_mps2;
+    accel_mean_[k] += a * (imus[k]->accel_mps2 - accel_mean_[k]);
+  }
+  rest_s_ = still ? rest_s_ + dt : 0.0;
+  if (rest_s_ > options_.refine_after_rest_s) {
+    const double b = std::min(1.0, dt / options_.refine_time_constant_s);
+    for (std::size_t k = 0; k < 3; ++k) {
+      calibration->gyro_bias_I_radps[k] += b * (imus[k]->gyro_radps - calibration->gyro_bias_I_radps[k]);
+    }
+  }
+  return phase_;
+}
+
+const char* ImuCalibrator::Reason() const {
+  if (phase_ == Phase::kReady) return "";
+  return moved_ ? "IMU calibration: the rover moved; calibrating again, keep it still"
+                : "calibrating the IMUs: keep the rover still";
+}
+
+}  // namespace rover::estimator

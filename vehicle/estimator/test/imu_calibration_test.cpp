@@ -1,0 +1,148 @@
+// The at-rest IMU calibration and the frame correction (rover/estimator/imu_calibration.hpp)
+// on the simulator's out-of-the-box IMUs.
+#include "rover/estimator/imu_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rover/common/units.hpp"
+#include "rover/sim/simulator.hpp"
+
+namespace rover::estimator {
+namespace {
+
+constexpr double kDt = 0.005;
+
+sim::SimOptions Flat(std::uint32_t seed) {
+  sim::SimOptions o;
+  o.course = sim::BuiltinCourse("flat").value();
+  o.seed = seed;
+  o.imu_unit_seed = seed + 100;
+  return o;
+}
+
+// Standing still for the start-up time, each gyro's offset (up to several deg/s raw) is
+// known to the noise's share of the average; corrected, the gyros read almost nothing.
+TEST(estimator_ImuCalibrator, StartUpAverageFindsEachGyroOffset) {
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    sim::Simulator sim(Flat(seed));
+    ImuCalibrator calibrator;
+    ImuCalibration cal;
+    int frames = 0;
+    while (calibrator.Add(sim.LatestSensors(), &cal) != ImuCalibrator::Phase::kReady) {
+      EXPECT_STREQ(calibrator.Reason(), "calibrating the IMUs: keep the rover still");
+      ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+      ASSERT_LT(++frames, 1000);
+    }
+    EXPECT_NEAR(frames * kDt, 1.0, 2 * kDt);
+    EXPECT_STREQ(calibrator.Reason(), "");
+    double raw_max = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_LT((cal.gyro_bias_I_radps[k] - sim.Imu(k).GyroBias()).norm(), 1e-3)
+          << "seed " << seed << " imu " << k;
+      raw_max = std::max(raw_max, sim.Imu(k).GyroBias().norm());
+    }
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    CorrectFrame(cal, &f);
+    EXPECT_LT(f.body_imu.gyro_radps.norm(), 0.02);
+    EXPECT_GT(raw_max, 0.01);  // there was an offset to find
+  }
+}
+
+// Wheels turning, or the rover knocked, during the average: it starts again and says so.
+TEST(estimator_ImuCalibrator, MovingDuringCalibrationRestartsItAndSaysSo) {
+  sim::Simulator sim(Flat(3));
+  ImuCalibrator calibrator;
+  ImuCalibration cal;
+  for (int k = 0; k < 100; ++k) {  // 0.5 s still ...
+    ASSERT_EQ(calibrator.Add(sim.LatestSensors(), &cal), ImuCalibrator::Phase::kCalibrating);
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+  }
+  EXPECT_EQ(calibrator.restarts(), 0);
+  for (int k = 0; k < 100; ++k) {  // ... then driven for 0.5 s
+    ASSERT_EQ(calibrator.Add(sim.LatestSensors(), &cal), ImuCalibrator::Phase::kCalibrating);
+    ASSERT_EQ(sim.Step(model::WheelRates::Constant(1.0), kDt), sim::StepStatus::kOk);
+  }
+  EXPECT_GE(calibrator.restarts(), 1);
+  EXPECT_EQ(std::string(calibrator.Reason()),
+            "IMU calibration: the rover moved; calibrating again, keep it still");
+  // A knock with the wheels still: one gyro sample far from the others.
+  for (int k = 0; k < 150; ++k) ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+  const int before = calibrator.restarts();
+  for (int k = 0; k < 60; ++k) {
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    if (k == 50) f.front_imu.gyro_radps.x() += 0.2;
+    EXPECT_EQ(calibrator.Add(f, &cal), ImuCalibrator::Phase::kCalibrating);
+  }
+  EXPECT_EQ(calibrator.restarts(), before + 1);
+  int frames = 0;
+  while (calibrator.Add(sim.LatestSensors(), &cal) != ImuCalibrator::Phase::kReady) {
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    ASSERT_LT(++frames, 1000);
+  }
+  EXPECT_LT((cal.gyro_bias_I_radps[1] - sim.Imu(1).GyroBias()).norm(), 1e-3);
+}
+
+// Once ready, standing still refines the offsets slowly (they drift with temperature);
+// driving leaves them alone.
+TEST(estimator_ImuCalibrator, OffsetsFollowADriftWhileStanding) {
+  sim::Simulator sim(Flat(4));
+  ImuCalibrator calibrator;
+  ImuCalibration cal;
+  while (calibrator.Add(sim.LatestSensors(), &cal) != ImuCalibrator::Phase::kReady) {
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+  }
+  const Eigen::Vector3d start = cal.gyro_bias_I_radps[0];
+  const Eigen::Vector3d drift(0.004, -0.003, 0.002);  // rad/s, within the rest test
+  for (int k = 0; k < 2000; ++k) {                    // 10 s driving: no refinement
+    ASSERT_EQ(sim.Step(model::WheelRates::Constant(1.0), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    f.body_imu.gyro_radps += drift;
+    calibrator.Add(f, &cal);
+  }
+  EXPECT_LT((cal.gyro_bias_I_radps[0] - start).norm(), 1e-9);
+  for (int k = 0; k < 12000; ++k) {  // 60 s standing: three time constants
+    ASSERT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    f.body_imu.gyro_radps += drift;
+    calibrator.Add(f, &cal);
+  }
+  const Eigen::Vector3d followed = cal.gyro_bias_I_radps[0] - start;
+  EXPECT_LT((followed - drift).norm(), 0.15 * drift.norm()) << followed.transpose();
+}
+
+// A rotated IMU with a lever arm, corrected with its mounting, reads what an IMU at the
+// frame's reference point in the frame's axes reads (spinning in place: the lever arm's
+// centripetal acceleration is taken out).
+TEST(estimator_ImuCalibrator, CorrectFrameUndoesTheMounting) {
+  sim::SimOptions exact = Flat(1);
+  exact.sensor_noise = false;
+  sim::SimOptions mounted = exact;
+  hw::ImuMounting m;
+  m.rpy_FI_rad = {0.1, -0.2, 1.5};
+  m.p_FI_F_m = {0.05, 0.15, 0.03};
+  mounted.imu_mounting = {m, m, m};
+  sim::Simulator a(exact);
+  sim::Simulator b(mounted);
+  ImuCalibration cal;
+  cal.mounting = {m, m, m};
+  model::WheelRates spin;
+  spin << 0.6, -0.6, 0.6, -0.6, 0.6, -0.6;
+  for (int k = 0; k < 600; ++k) {
+    ASSERT_EQ(a.Step(spin, kDt), sim::StepStatus::kOk);
+    ASSERT_EQ(b.Step(spin, kDt), sim::StepStatus::kOk);
+  }
+  hw::SensorFrame f = b.LatestSensors();
+  EXPECT_GT((f.front_imu.accel_mps2 - a.LatestSensors().front_imu.accel_mps2).norm(), 1.0);
+  CorrectFrame(cal, &f);
+  const hw::SensorFrame& ref = a.LatestSensors();
+  EXPECT_LT((f.body_imu.gyro_radps - ref.body_imu.gyro_radps).norm(), 1e-9);
+  EXPECT_LT((f.body_imu.accel_mps2 - ref.body_imu.accel_mps2).norm(), 1e-3);
+  EXPECT_LT((f.rear_imu.accel_mps2 - ref.rear_imu.accel_mps2).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace rover::estimator
