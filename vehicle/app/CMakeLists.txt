@@ -4,6 +4,7 @@
 # rover_plant_sim (vehicle/sim_plant) at run time.
 add_executable(rover_vehicle
   src/main.cpp
+  src/calibrate.cpp
   src/convert.cpp
   src/dds_plant.cpp
   src/endpoints.cpp
@@ -49,11 +50,12 @@ endif()
 # The command line as a user meets it: --help, unknown or bad options, a bad or
 # missing config file (exit 2 with a message naming the culprit), flags over the file.
 if(ROVERLINK_BUILD_TESTS)
-  foreach(mode help unknown_option bad_flag bad_config missing_config flag_overrides unknown_plant)
+  foreach(mode help unknown_option bad_flag bad_config missing_config flag_overrides unknown_plant calibrate
+               bad_calibration)
     add_test(NAME vehicle_cli_${mode}
       COMMAND $<TARGET_FILE:rover_with_fresh_domain>
               ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rover_vehicle> -DMODE=${mode} -DDOMAIN=@DOMAIN@
               -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
   endforeach()
-  set_tests_properties(vehicle_cli_flag_overrides PROPERTIES RESOURCE_LOCK rover_stack)
+  set_tests_properties(vehicle_cli_flag_overrides vehicle_cli_calibrate PROPERTIES RESOURCE_LOCK rover_stack)
 endif()

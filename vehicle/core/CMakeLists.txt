@@ -4,6 +4,7 @@
 # (the plant contract itself is rover::hw). A public include folder only.
 add_library(rover_vehicle_core
   src/config.cpp
+  src/imu_config.cpp
   src/cycle.cpp
   src/frame_gate.cpp
   src/loop.cpp)

@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "calibrate.hpp"
 #include "endpoints.hpp"
 #include "rover/vehicle/loop.hpp"
 #include "plant_factory.hpp"
@@ -35,7 +36,8 @@ struct Options {
   std::string config_file;
   std::string estimator = "estimator";  // or "truth" (simulator only)
   rover::dds::DdsCliOptions dds;
-  rover::log::Level log_level{};  // parsed from config.log_level
+  rover::log::Level log_level{};               // parsed from config.log_level
+  rover::vehicle::CalibrateOptions calibrate;  // --calibrate FILE: the procedure instead of the loop
 };
 
 // The command line: a declarative option table.
@@ -70,6 +72,19 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
   app.add_flag("!--no-joint-encoders", config.sim.joint_encoders,
                "simulate no passive-joint encoders (IMU-only estimation)");
   app.add_flag("!--no-sensor-noise", config.sim.sensor_noise, "simulate exact sensors");
+  app.add_option("--sim-imu", config.sim.imu,
+                 "simulated IMUs: datasheet (out of the box) or calibrated (the kinder model)")
+      ->check(CLI::IsMember({"datasheet", "calibrated"}));
+  app.add_option("--imu-calibration", config.imu.calibration_file,
+                 "the IMU calibration file to load (written by --calibrate)");
+  app.add_option("--startup-calibration", config.imu.startup_calibration_s,
+                 "at start, stand still this long averaging the gyros before driving [s] (0 = off)")
+      ->check(CLI::Range(0.0, 600.0));
+  app.add_option("--calibrate", options.calibrate.file,
+                 "run the calibration procedure instead of driving: wheels braked, keep the rover "
+                 "still on a flat floor; writes the IMU offsets to this file (docs/SENSORS.md)");
+  app.add_option("--calibrate-s", options.calibrate.duration_s, "with --calibrate: at rest this long [s]")
+      ->check(CLI::Range(0.5, 600.0));
   app.add_option("--estimator", options.estimator,
                  "configuration source: estimator (default) or truth (simulator truth)")
       ->check(CLI::IsMember({"estimator", "truth"}));
@@ -112,12 +127,27 @@ int ParseCommandLine(int argc, char** argv, rover::vehicle::VehicleConfig& confi
     std::fprintf(stderr, "rover-vehicle: %s\n", status.message().c_str());
     return rover::cli::kExitUsage;
   }
+  if (const rover::Status status = rover::vehicle::LoadReferencedFiles(&config); !status.ok()) {
+    std::fprintf(stderr, "rover-vehicle: %s\n", status.message().c_str());
+    return rover::cli::kExitUsage;
+  }
   return -1;
 }
 
 int Fail(const rover::Status& status) {
   ROVER_LOG_ERROR("{}", status.message());
   return rover::cli::ExitCodeFor(status);
+}
+
+// --calibrate: the procedure on the configured plant, then out.
+int CalibrateOn(const rover::vehicle::VehicleConfig& config, const Options& options,
+                rover::hw::Plant& plant) {
+  if (const rover::Status active = plant.Activate(); !active.ok()) return Fail(active);
+  const int code = rover::vehicle::Calibrate(config, options.calibrate, plant, g_stop);
+  if (const rover::Status inactive = plant.Deactivate(); !inactive.ok()) {
+    ROVER_LOG_WARN("plant: {}", inactive.message());
+  }
+  return code;
 }
 
 int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
@@ -134,6 +164,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   if (!setup.ok()) return Fail(setup.status());
   rover::hw::Plant& plant = *setup->plant;
   if (const rover::Status configured = plant.Configure(); !configured.ok()) return Fail(configured);
+  if (!options.calibrate.file.empty()) return CalibrateOn(config, options, plant);
   auto source = vehicle::MakeConfigurationSource(config, options.estimator, &*setup);
   if (!source.ok()) return Fail(source.status());
   vehicle::VehicleCycle cycle(config, clock, std::move(source).value());

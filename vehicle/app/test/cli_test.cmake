@@ -8,6 +8,11 @@
 #                   DOMAIN, loopback only) -> exit 0 and the rate it logs
 #   unknown_plant   --plant that is neither built in nor a plant module -> exit 2
 #                   naming the plant and where it looked
+#   calibrate       --calibrate over the simulator's out-of-the-box IMUs (1 s, DOMAIN) ->
+#                   exit 0, a calibration file with each IMU's offsets, which the vehicle
+#                   then loads (--imu-calibration)
+#   bad_calibration --imu-calibration naming a missing or malformed file -> exit 2 naming
+#                   the key and the file
 cmake_minimum_required(VERSION 3.22)
 
 function(run)
@@ -69,6 +74,31 @@ elseif(MODE STREQUAL "unknown_plant")
   expect_rc(2)
   expect_text("no plant named 'nosuchplant'")
   expect_text("rover_plant_nosuchplant.so")
+elseif(MODE STREQUAL "calibrate")
+  file(REMOVE "${dir}/imu.toml")
+  run(--calibrate "${dir}/imu.toml" --calibrate-s 1 --sim-imu datasheet --domain ${DOMAIN})
+  expect_rc(0)
+  expect_text("calibrating the IMUs for 1 s")
+  expect_text("imu.toml (set imu.calibration_file to it)")
+  expect_text("front gyro offset")
+  file(READ "${dir}/imu.toml" written)
+  foreach(needle "[body]" "[front]" "[rear]" "gyro_bias_radps = [" "accel_bias_mps2 = [")
+    string(FIND "${written}" "${needle}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "expected '${needle}' in the calibration file:\n${written}")
+    endif()
+  endforeach()
+  run(--imu-calibration "${dir}/imu.toml" --sim-imu datasheet --domain ${DOMAIN} --duration 0.3)
+  expect_rc(0)
+elseif(MODE STREQUAL "bad_calibration")
+  run(--imu-calibration "${dir}/missing.toml" --domain ${DOMAIN} --duration 0.3)
+  expect_rc(2)
+  expect_text("imu.calibration_file")
+  expect_text("missing.toml")
+  file(WRITE "${dir}/bad.toml" "[body]\ngyro_bias_radps = [0, 0]\n")
+  run(--imu-calibration "${dir}/bad.toml" --domain ${DOMAIN} --duration 0.3)
+  expect_rc(2)
+  expect_text("bad.toml: body.gyro_bias_radps")
 else()
   message(FATAL_ERROR "unknown MODE ${MODE}")
 endif()

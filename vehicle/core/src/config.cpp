@@ -106,9 +106,10 @@ Status LoadSim(const toml::table& t, VehicleConfig* c) {
   long long seed = c->sim.seed;
   ROVER_RETURN_IF_ERROR(FirstError(
       {CheckKnownKeys(t, "sim",
-                      {"course", "seed", "sensor_noise", "joint_encoders", "start_x_m", "rate_hz",
+                      {"course", "seed", "sensor_noise", "imu", "joint_encoders", "start_x_m", "rate_hz",
                        "motor_time_constant_s", "motor_accel_limit_radps2"}),
-       ReadString(t, "sim", "course", &c->sim.course), ReadInt(t, "sim", "seed", 0, 4294967295LL, &seed),
+       ReadString(t, "sim", "imu", &c->sim.imu), ReadString(t, "sim", "course", &c->sim.course),
+       ReadInt(t, "sim", "seed", 0, 4294967295LL, &seed),
        ReadBool(t, "sim", "sensor_noise", &c->sim.sensor_noise),
        ReadBool(t, "sim", "joint_encoders", &c->sim.joint_encoders),
        ReadDouble(t, "sim", "start_x_m", -1e4, 1e4, &c->sim.start_x_m),
@@ -116,6 +117,10 @@ Status LoadSim(const toml::table& t, VehicleConfig* c) {
        ReadDouble(t, "sim", "motor_time_constant_s", 0, 1, &c->sim.motor_time_constant_s),
        ReadDouble(t, "sim", "motor_accel_limit_radps2", 1e-3, 1e6, &c->sim.motor_accel_limit_radps2)}));
   c->sim.seed = static_cast<uint32_t>(seed);
+  if (c->sim.imu != "datasheet" && c->sim.imu != "calibrated") {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("sim.imu: expected \"datasheet\" or \"calibrated\", got \"{}\"", c->sim.imu));
+  }
   return Status::Ok();
 }
 
@@ -128,6 +133,8 @@ Status LoadEstimator(const toml::table& t, VehicleConfig* c) {
        ReadDouble(t, "estimator", "gamma_level_time_constant_s", 1e-3, 1e9,
                   &c->estimator_gamma_level_time_constant_s)});
 }
+
+Status LoadImu(const toml::table& t, VehicleConfig* c) { return LoadImuTable(t, &c->imu); }
 
 Status LoadClimb(const toml::table& t, VehicleConfig* c) {
   return FirstError({CheckKnownKeys(t, "climb", {"step_height_m"}),
@@ -160,16 +167,10 @@ struct Section {
   Status (*load)(const toml::table&, VehicleConfig*);
 };
 constexpr Section kSections[] = {
-    {"loop", LoadLoop},
-    {"command", LoadCommand},
-    {"limits", LoadLimitsTable},
-    {"geometry", LoadGeometry},
-    {"sim", LoadSim},
-    {"estimator", LoadEstimator},
-    {"climb", LoadClimb},
-    {"dds_plant", LoadDdsPlant},
-    {"cmd_vel", LoadCmdVel},
-    {"ros", LoadRos},
+    {"loop", LoadLoop},         {"command", LoadCommand}, {"limits", LoadLimitsTable},
+    {"geometry", LoadGeometry}, {"sim", LoadSim},         {"estimator", LoadEstimator},
+    {"imu", LoadImu},           {"climb", LoadClimb},     {"dds_plant", LoadDdsPlant},
+    {"cmd_vel", LoadCmdVel},    {"ros", LoadRos},
 };
 
 }  // namespace
@@ -183,7 +184,7 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
       FirstError(
           {CheckKnownKeys(root, "",
                           {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command", "limits",
-                           "geometry", "sim", "estimator", "climb", "dds_plant", "cmd_vel", "ros"}),
+                           "geometry", "sim", "estimator", "imu", "climb", "dds_plant", "cmd_vel", "ros"}),
            ReadString(root, "", "vehicle_id", &c.vehicle_id), ReadString(root, "", "log_level", &c.log_level),
            ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
            ReadString(root, "", "plant", &c.plant)}),
@@ -196,6 +197,12 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
   c.control.vehicle_id = c.vehicle_id;
   *out = std::move(c);
   return Status::Ok();
+}
+
+Status LoadReferencedFiles(VehicleConfig* config) {
+  if (config->imu.calibration_file.empty()) return Status::Ok();
+  return Annotate(LoadImuCalibrationFile(config->imu.calibration_file, &config->imu.calibration),
+                  "imu.calibration_file");
 }
 
 Status ValidateVehicleConfig(const VehicleConfig& c) {

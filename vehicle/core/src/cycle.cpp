@@ -54,9 +54,20 @@ void VehicleCycle::GateAndShape(const ConfigurationEstimate& estimate, const hw:
   if (!plant.ok) {
     control->mode = control::Mode::kStopped;
     control->detail = plant.reason;
-  } else if (!estimate.valid && control->mode == control::Mode::kDriving) {
-    control->mode = control::Mode::kStopped;
-    control->detail = "waiting for sensor data";
+  } else if (!estimate.valid) {
+    // Not driving, and saying why (waiting for sensors, calibrating the IMUs) instead of
+    // the controller's "driving" or "no command yet"; the reasons of the other modes
+    // (e-stop, watchdog, a stop command) come first.
+    if (control->mode == control::Mode::kDriving || control->mode == control::Mode::kDegraded) {
+      control->mode = control::Mode::kStopped;
+      control->detail = estimate.not_ready_reason;
+    } else if (control->mode == control::Mode::kStarting) {
+      control->detail = estimate.not_ready_reason;
+    }
+  }
+  if (!plant.ok || !estimate.valid) {
+    controller_.HoldAtRest();
+    control->limited = model::Twist::Zero();
   }
   *wheels_enabled = allow;
   // Every wheel command through the acceleration limit (a stop is immediate); the

@@ -39,7 +39,75 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_enter_rad, defaults.estimate_uncertain_enter_rad);
   EXPECT_DOUBLE_EQ(config.estimate_uncertain_exit_rad, defaults.estimate_uncertain_exit_rad);
   EXPECT_EQ(config.control.uncertain_limit_scale, defaults.control.uncertain_limit_scale);
+  EXPECT_EQ(config.sim.imu, defaults.sim.imu);
+  EXPECT_EQ(config.imu.startup_calibration_s, defaults.imu.startup_calibration_s);
+  EXPECT_EQ(config.imu.calibration_file, defaults.imu.calibration_file);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(config.imu.calibration.mounting[k].p_FI_F_m, defaults.imu.calibration.mounting[k].p_FI_F_m);
+    EXPECT_EQ(config.imu.calibration.mounting[k].rpy_FI_rad, defaults.imu.calibration.mounting[k].rpy_FI_rad);
+  }
   EXPECT_EQ(Error(ValidateVehicleConfig(config)), "");
+}
+
+// [imu]: the mountings and the start-up calibration; bad values name their key.
+TEST(VehicleConfig, ImuMountingsLoadAndBadValuesNameTheKey) {
+  VehicleConfig config;
+  const auto good = Write("vehicle_imu.toml",
+                          "[sim]\nimu = \"datasheet\"\n[imu]\nstartup_calibration_s = 2.5\n"
+                          "[imu.front]\nlever_arm_m = [0.05, -0.1, 0.02]\nrpy_deg = [0, 0, 90]\n");
+  ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
+  EXPECT_EQ(config.sim.imu, "datasheet");
+  EXPECT_EQ(config.imu.startup_calibration_s, 2.5);
+  EXPECT_EQ(config.imu.calibration.mounting[1].p_FI_F_m, Eigen::Vector3d(0.05, -0.1, 0.02));
+  EXPECT_NEAR(config.imu.calibration.mounting[1].rpy_FI_rad.z(), rover::kPi / 2.0, 1e-15);
+  EXPECT_EQ(config.imu.calibration.mounting[0].p_FI_F_m, Eigen::Vector3d::Zero());
+  const std::pair<const char*, const char*> bad[] = {
+      {"[imu.rear]\nrpy_deg = [0, 200, 0]\n", "imu.rear.rpy_deg"},
+      {"[imu.body]\nlever_arm_m = [3, 0, 0]\n", "imu.body.lever_arm_m"},
+      {"[imu.body]\nlever = [0, 0, 0]\n", "imu.body.lever"},
+      {"[imu]\nfront = 1\n", "imu.front: expected a table"},
+      {"[imu]\nstartup_calibration_s = -1\n", "imu.startup_calibration_s"},
+      {"[sim]\nimu = \"perfect\"\n", "sim.imu"},
+  };
+  for (const auto& [text, key] : bad) {
+    EXPECT_TRUE(FailsWith(LoadVehicleConfigFile(Write("vehicle_imu_bad.toml", text), &config),
+                          StatusCode::kInvalidArgument, key))
+        << text;
+  }
+}
+
+// A calibration file written is the calibration read back; a missing, malformed or
+// implausible one is an error naming the file (and the key), and changes nothing.
+TEST(VehicleConfig, ImuCalibrationFilesRoundTripAndBadOnesAreErrors) {
+  estimator::ImuCalibration written;
+  written.gyro_bias_I_radps[0] = {0.0123, -0.0045, 0.00071};
+  written.accel_bias_I_mps2[2] = {0.12, -0.2, 0.031};
+  const std::string path = ::testing::TempDir() + "imu_calibration.toml";
+  ASSERT_EQ(Error(WriteImuCalibrationFile(path, written, "# test\n")), "");
+  VehicleConfig config;
+  config.imu.calibration_file = path;
+  ASSERT_EQ(Error(LoadReferencedFiles(&config)), "");
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LT((config.imu.calibration.gyro_bias_I_radps[k] - written.gyro_bias_I_radps[k]).norm(), 1e-12);
+    EXPECT_LT((config.imu.calibration.accel_bias_I_mps2[k] - written.accel_bias_I_mps2[k]).norm(), 1e-12);
+  }
+  const std::pair<std::string, std::string> bad[] = {
+      {"[body]\ngyro_bias_radps = [0, 0, 0]\n[front]\n", "no [rear] table"},
+      {"[body]\n[front]\n[rear]\ngyro_bias_radps = [1, 0, 0]\n", "rear: offsets beyond"},
+      {"[body]\n[front]\n[rear]\ngyro = [0, 0, 0]\n", "rear.gyro"},
+      {"[body\n", "imu.calibration_file: "},
+  };
+  for (const auto& [text, message] : bad) {
+    VehicleConfig c;
+    c.imu.calibration_file = Write("imu_calibration_bad.toml", text);
+    EXPECT_TRUE(FailsWith(LoadReferencedFiles(&c), StatusCode::kInvalidArgument, message) ||
+                FailsWith(LoadReferencedFiles(&c), StatusCode::kParseError, message))
+        << text;
+    EXPECT_EQ(c.imu.calibration.gyro_bias_I_radps[2], Eigen::Vector3d::Zero());
+  }
+  VehicleConfig missing;
+  missing.imu.calibration_file = ::testing::TempDir() + "no_such_calibration.toml";
+  EXPECT_TRUE(FailsWith(LoadReferencedFiles(&missing), StatusCode::kNotFound, "imu.calibration_file"));
 }
 
 TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {

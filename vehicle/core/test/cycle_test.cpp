@@ -32,6 +32,8 @@ TEST_F(CycleTest, ClosedLoopWithTheEstimatorFollowsTheCommandFromRest) {
 }
 
 void CycleTest::DriveForwardAndCheck(double dx_tol, double wheel_tol) {
+  // The estimator first calibrates its IMUs at rest (StandsWhileTheImusCalibrateAndSaysSo).
+  for (int i = 0; i < 1000 && !cycle_->output().estimate.valid; ++i) Tick();
   const double x0 = plant_->Truth()->X_WB.translation().x();
   for (int i = 0; i < 300; ++i) {
     cycle_->controller().OnCommand(Cmd(0.3));
@@ -179,6 +181,25 @@ TEST(CycleUncertainty, OnlyAValidEstimateIsJudgedUncertain) {
   const CycleOutput& out = cycle.Compute(kDt, hw::Health::Ok());
   EXPECT_TRUE(out.estimate_uncertain);
   EXPECT_EQ(out.control.mode, control::Mode::kDegraded);
+}
+
+// At start the vehicle stands while it calibrates its IMUs, saying so, however it is
+// commanded; then it drives.
+TEST_F(SimVehicleTest, StandsWhileTheImusCalibrateAndSaysSo) {
+  ASSERT_GT(config_.imu.startup_calibration_s, 0.0);
+  Make(false);
+  int calibrating = 0;
+  for (int i = 0; i < 300; ++i) {
+    cycle_->controller().OnCommand(Cmd(0.3));
+    const CycleOutput& out = Tick();
+    if (out.estimate.valid) continue;
+    ++calibrating;
+    EXPECT_FALSE(out.wheels_enabled);
+    EXPECT_EQ(out.control.mode, control::Mode::kStopped);
+    EXPECT_STREQ(out.control.detail, "calibrating the IMUs: keep the rover still");
+  }
+  EXPECT_NEAR(calibrating * kDt, config_.imu.startup_calibration_s, 3.0 * kDt);
+  EXPECT_GT(plant_->Truth()->v_WO_B.x(), 0.25);  // driving after it
 }
 
 // The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two

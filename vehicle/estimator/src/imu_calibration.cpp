@@ -32,7 +32,13 @@ void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame) {
   }
 }
 
-ImuCalibrator::ImuCalibrator(ImuCalibratorOptions options) : options_(options) { Restart(); }
+ImuCalibrator::ImuCalibrator(ImuCalibratorOptions options) : options_(options) {
+  Restart();
+  for (std::size_t k = 0; k < 3; ++k) {
+    gyro_rest_mean_[k].setZero();
+    accel_rest_mean_[k].setZero();
+  }
+}
 
 void ImuCalibrator::Restart() {
   samples_ = 0;
@@ -84,6 +90,7 @@ ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibra
     }
     if (rest_s_ >= options_.startup_s) {
       calibration->gyro_bias_I_radps = gyro_mean_;
+      gyro_rest_mean_ = gyro_mean_;
       accel_rest_mean_ = accel_mean_;
       phase_ = Phase::kReady;
       rest_s_ = 0.0;
@@ -115,6 +122,23 @@ const char* ImuCalibrator::Reason() const {
   if (phase_ == Phase::kReady) return "";
   return moved_ ? "IMU calibration: the rover moved; calibrating again, keep it still"
                 : "calibrating the IMUs: keep the rover still";
+}
+
+ImuCalibration AtRestFileCalibration(const ImuCalibrator& done, const ImuCalibration& previous,
+                                     double gravity_mps2) {
+  ImuCalibration c = previous;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Eigen::Vector3d& m = done.AtRestAccelI()[k];
+    if (!(m.norm() > 0.5 * gravity_mps2)) continue;  // no average: nothing learnt
+    const Eigen::Vector3d up = m.normalized();
+    const Eigen::Vector3d& b = previous.accel_bias_I_mps2[k];
+    // The reading is the (unknown) tilt's gravity plus the offset: only its magnitude
+    // against g tells the offset's share along the reading.
+    c.accel_bias_I_mps2[k] = b - b.dot(up) * up + (m.norm() - gravity_mps2) * up;
+  }
+  c.gyro_bias_I_radps =
+      done.phase() == ImuCalibrator::Phase::kReady ? done.GyroMeanI() : previous.gyro_bias_I_radps;
+  return c;
 }
 
 }  // namespace rover::estimator

@@ -46,6 +46,8 @@ void AddSimOptions(CLI::App& app, rover::sim_app::SimAppConfig& c, Options& opti
   app.add_option("--seed", c.seed, "seed of the sensor noise and the faults");
   app.add_option("--start-x", c.start_x_m, "start position on the course [m] (default: the course's)");
   app.add_flag("!--no-sensor-noise", c.sensor_noise, "exact sensors (no noise, no bias)");
+  app.add_option("--imu", c.imu, "IMU model: datasheet (out of the box) or calibrated (docs/SENSORS.md)")
+      ->check(CLI::IsMember({"datasheet", "calibrated"}));
   app.add_flag("!--no-joint-encoders", c.joint_encoders, "no passive-joint encoders (frames say not fitted)");
   app.add_option("--motor-time-constant", c.drivetrain.time_constant_s, "first-order lag of each motor [s]")
       ->check(CLI::Range(0.0, 1.0))

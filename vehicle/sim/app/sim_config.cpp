@@ -25,13 +25,22 @@ Status LoadDriver(const toml::table& t, SimAppConfig* c) {
 
 Status LoadSim(const toml::table& t, SimAppConfig* c) {
   long long seed = c->seed;
+  long long unit_seed = c->imu_unit_seed;
   ROVER_RETURN_IF_ERROR(FirstError(
-      {CheckKnownKeys(t, "sim", {"course", "seed", "start_x_m", "sensor_noise", "joint_encoders"}),
+      {CheckKnownKeys(
+           t, "sim",
+           {"course", "seed", "start_x_m", "sensor_noise", "imu", "imu_unit_seed", "joint_encoders"}),
+       ReadString(t, "sim", "imu", &c->imu), ReadInt(t, "sim", "imu_unit_seed", 0, 4294967295LL, &unit_seed),
        ReadString(t, "sim", "course", &c->course), ReadInt(t, "sim", "seed", 0, 4294967295LL, &seed),
        ReadDouble(t, "sim", "start_x_m", -1e4, 1e4, &c->start_x_m),
        ReadBool(t, "sim", "sensor_noise", &c->sensor_noise),
        ReadBool(t, "sim", "joint_encoders", &c->joint_encoders)}));
   c->seed = static_cast<uint32_t>(seed);
+  c->imu_unit_seed = static_cast<uint32_t>(unit_seed);
+  if (c->imu != "datasheet" && c->imu != "calibrated") {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("sim.imu: expected \"datasheet\" or \"calibrated\", got \"{}\"", c->imu));
+  }
   return Status::Ok();
 }
 

@@ -14,7 +14,8 @@ namespace {
 
 sim::SimOptions MakeSimOptions(const SimAppConfig& c, const sim::TerrainCourse& course) {
   sim::SimOptions o;
-  sim::UseCalibratedSensors(&o);
+  if (c.imu == "calibrated") sim::UseCalibratedSensors(&o);
+  o.imu_unit_seed = c.imu_unit_seed;
   o.geometry = c.geometry;
   o.course = course;
   o.start_x_m = c.start_x_m;

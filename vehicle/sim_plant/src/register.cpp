@@ -13,7 +13,8 @@ namespace {
 Result<vehicle::PlantSetup> MakeSimPlant(const vehicle::PlantContext& context) {
   const vehicle::VehicleConfig& config = context.config;
   sim::SimOptions sim;
-  sim::UseCalibratedSensors(&sim);
+  if (config.sim.imu == "calibrated") sim::UseCalibratedSensors(&sim);
+  sim.imu_mounting = config.imu.calibration.mounting;  // the IMUs sit where the config says
   sim.geometry = config.geometry;
   auto course = sim::BuiltinCourse(config.sim.course);
   if (!course.ok()) course = sim::LoadTerrainFile(config.sim.course);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -25,23 +26,26 @@ constexpr double kVehicleBDamping = 0.1;  // [command] inverse_b_damping
 
 double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
-// The estimator the harness owns (so that it can read every output) as the vehicle's
-// configuration source, filled like the vehicle's EstimatorSource; with `truth` the
-// model runs on the simulator's true configuration instead (the estimator watching).
+// The vehicle's own estimator source (vehicle::EstimatorSource: the IMU calibration,
+// then the estimator) as the cycle's configuration source; with `truth` the model runs
+// on the simulator's true configuration instead (the estimator watching).
 class HarnessSource final : public vehicle::ConfigurationSource {
  public:
-  HarnessSource(Estimator* est, const sim::GroundTruth* truth) : est_(est), truth_(truth) {}
+  HarnessSource(std::unique_ptr<vehicle::EstimatorSource> inner, const sim::GroundTruth* truth)
+      : inner_(std::move(inner)), truth_(truth) {}
   void Update(const hw::SensorFrame& frame) override {
-    estimate_ = vehicle::ToConfigurationEstimate(est_->Update(frame));
-    if (truth_ != nullptr) {
+    inner_->Update(frame);
+    estimate_ = inner_->Estimate();
+    if (truth_ != nullptr && estimate_.valid) {
       estimate_.config = truth_->config;
       estimate_.gamma_sigma_rad = {0.0, 0.0, 0.0};
     }
   }
   [[nodiscard]] const vehicle::ConfigurationEstimate& Estimate() const override { return estimate_; }
+  [[nodiscard]] const vehicle::EstimatorSource& inner() const { return *inner_; }
 
  private:
-  Estimator* est_;
+  std::unique_ptr<vehicle::EstimatorSource> inner_;
   const sim::GroundTruth* truth_;
   vehicle::ConfigurationEstimate estimate_;
 };
@@ -63,11 +67,29 @@ void PrintCalibration(const char* course, const Calibration& c) {
   }
 }
 
-sim::SimOptions SimOptionsFor(const LoopRun& run) {
+// Every length of the mechanism times `scale` (masses, limits and g unchanged).
+model::Geometry ScaledGeometry(model::Geometry g, double scale) {
+  g.wheel_radius_m *= scale;
+  g.half_track_m *= scale;
+  g.p_OC0_B *= scale;
+  for (model::EndPodGeometry* pod : {&g.front, &g.rear}) {
+    pod->p_OJ_B *= scale;
+    pod->p_JC_P *= scale;
+  }
+  return g;
+}
+
+// The simulator: the vehicle's geometry (times run.sim_geometry_scale: a plant that is
+// not what the vehicle believes) and IMU mountings, its IMU model unless the run names one.
+sim::SimOptions SimOptionsFor(const LoopRun& run, const vehicle::VehicleConfig& vc) {
   sim::SimOptions so;
-  sim::UseCalibratedSensors(&so);
+  const std::string imu = run.sim_imu != nullptr ? run.sim_imu : vc.sim.imu;
+  if (imu == "calibrated" || run.legacy_imu) sim::UseCalibratedSensors(&so);
+  so.geometry = ScaledGeometry(vc.geometry, run.sim_geometry_scale);
+  so.imu_mounting = vc.imu.calibration.mounting;
   so.course = sim::BuiltinCourse(run.course).value();
   so.seed = run.seed;
+  so.imu_unit_seed = run.seed + 1000;  // another unit with every seed
   so.joint_encoders_enabled = false;
   so.sensor_noise = true;
   if (run.legacy_imu) {
@@ -80,12 +102,11 @@ sim::SimOptions SimOptionsFor(const LoopRun& run) {
   return so;
 }
 
-EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const model::Geometry& g) {
-  EstimatorOptions eo;
-  eo.geometry = g;
+// The vehicle's estimator options (vehicle::EstimatorOptionsFor), joint encoders off,
+// with the run's variants.
+EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const vehicle::VehicleConfig& vc) {
+  EstimatorOptions eo = vehicle::EstimatorOptionsFor(vc);
   eo.use_joint_encoders = false;
-  eo.gamma_common_sigma_mps = run.common_sigma_mps;
-  eo.gamma_level_time_constant_s = run.level_time_constant_s;
   eo.inertial_velocity = run.inertial;
   eo.terrain_trace = run.terrain_trace;
   if (run.legacy_imu) {
@@ -96,16 +117,22 @@ EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const model::Geometry& 
   return eo;
 }
 
-// The vehicle's control step with its settings; the simulator geometry is the same
-// (config/vehicle.toml [geometry] are the model's defaults).
-vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, const LoopRun& run,
-                                        const model::Geometry& g) {
+// The vehicle's settings with the run's degraded-mode variants.
+vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, const LoopRun& run) {
   vehicle::VehicleConfig vc = settings;
-  vc.geometry = g;
+  vc.estimator_use_joint_encoders = false;
   if (!std::isnan(run.uncertain_enter_deg)) vc.estimate_uncertain_enter_rad = run.uncertain_enter_deg * kDeg;
   if (!std::isnan(run.uncertain_exit_deg)) vc.estimate_uncertain_exit_rad = run.uncertain_exit_deg * kDeg;
   if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
+  if (!std::isnan(run.startup_calibration_s)) vc.imu.startup_calibration_s = run.startup_calibration_s;
   return vc;
+}
+
+std::unique_ptr<HarnessSource> MakeHarnessSource(const LoopRun& run, const vehicle::VehicleConfig& vc,
+                                                 const sim::Simulator& sim) {
+  return std::make_unique<HarnessSource>(
+      std::make_unique<vehicle::EstimatorSource>(EstimatorOptionsFor(run, vc), vc.imu),
+      run.model_on_truth ? &sim.Truth() : nullptr);
 }
 
 using PodAngles = std::array<double, 3>;  ///< [central, front, rear] contact angles [rad]
@@ -116,13 +143,13 @@ class ClosedLoop {
  public:
   ClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun& run)
       : run_(run),
-        sim_(SimOptionsFor(run)),
-        g_(sim_.Options().geometry),
-        est_(EstimatorOptionsFor(run, g_)),
+        vc_(VehicleConfigFor(settings, run)),
+        sim_(SimOptionsFor(run, vc_)),
+        g_(vc_.geometry),
         x0_(sim_.Truth().course_x_m),
-        vc_(VehicleConfigFor(settings, run, g_)),
-        cycle_(vc_, clock_,
-               std::make_unique<HarnessSource>(&est_, run.model_on_truth ? &sim_.Truth() : nullptr)),
+        pending_source_(MakeHarnessSource(run, vc_, sim_)),
+        source_(pending_source_.get()),
+        cycle_(vc_, clock_, std::move(pending_source_)),
         period_s_(run.vehicle_cycle ? 1.0 / vc_.loop_rate_hz : kDt),
         // The simulator steps at the sensor rate (config sim.rate_hz, 200 Hz): two frames
         // per 100 Hz vehicle cycle, as SimPlant splits the vehicle's period.
@@ -151,7 +178,7 @@ class ClosedLoop {
       const sim::GroundTruth& t = sim_.Truth();
       r_.travelled_m += t.v_WO_B.x() * (period_s_ / substeps_);
       Observe();
-      const EstimatorOutput& out = est_.Output();
+      const EstimatorOutput& out = Est().Output();
       ++r_.estimator_samples;
       for (std::size_t j = 0; j < 3; ++j) r_.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
       const PodAngles g_true{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
@@ -173,7 +200,7 @@ class ClosedLoop {
       frames_[0] = sim_.LatestSensors();
       cycle_.Observe(frames_);
     } else {
-      est_.Update(sim_.LatestSensors());
+      source_->Update(sim_.LatestSensors());
     }
   }
 
@@ -207,7 +234,7 @@ class ClosedLoop {
     const double dv = kAccelMps2 * kDt;
     v_cmd_ = std::clamp(run_.vx_mps, v_cmd_ - dv, v_cmd_ + dv);
     w_cmd_ = std::clamp(run_.wz_radps, w_cmd_ - dv, w_cmd_ + dv);
-    const EstimatorOutput& prev = est_.Output();
+    const EstimatorOutput& prev = Est().Output();
     rates_ = model::WheelRates::Zero();
     if (!prev.initialized) return;
     const model::Configuration& used = run_.model_on_truth ? t0.config : prev.configuration;
@@ -356,15 +383,19 @@ class ClosedLoop {
     return r_;
   }
 
+  // The estimator inside the vehicle's source, whose every output the scores read.
+  [[nodiscard]] const Estimator& Est() const { return source_->inner().estimator(); }
+
   const LoopRun& run_;
+  const vehicle::VehicleConfig vc_;
   sim::Simulator sim_;
-  const model::Geometry& g_;
-  Estimator est_;
+  const model::Geometry& g_;  ///< what the vehicle believes (the model's geometry)
   control::WheelShaper shaper_{control::WheelShaperOptions{}};
   model::ModelOptions model_options_;
   const double x0_;
-  const vehicle::VehicleConfig vc_;
   ManualClock clock_;
+  std::unique_ptr<HarnessSource> pending_source_;  ///< until cycle_ owns it
+  HarnessSource* source_;
   vehicle::VehicleCycle cycle_;
   const double period_s_;
   const int substeps_;

@@ -20,9 +20,6 @@ namespace rover::estimator::closed_loop {
 
 constexpr double kDeg = rover::kDegToRad;
 constexpr double kDt = 0.005;  // the sensor rate (200 Hz)
-// The vehicle's observer settings (config/vehicle.toml [estimator]).
-constexpr double kVehicleCommonSigmaMps = 0.1;
-constexpr double kVehicleLevelTimeConstantS = 1.5;
 
 constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
@@ -33,9 +30,14 @@ struct LoopRun {
   double wz_radps = 0.0;
   double duration_s = 1e9;  ///< stop after this time ...
   double x_end_m = 1e9;     ///< ... or when O passes this course position
-  /// Observer tuning (EstimatorOptions): the vehicle's, as every run here uses them.
-  double common_sigma_mps = kVehicleCommonSigmaMps;
-  double level_time_constant_s = kVehicleLevelTimeConstantS;
+  /// The simulator's IMU model, "datasheet" or "calibrated" (docs/SENSORS.md); nullptr:
+  /// the vehicle's settings' (sim.imu).
+  const char* sim_imu = nullptr;
+  /// Every length of the simulator's mechanism times this: a plant that is not quite
+  /// what the vehicle's config says (the vehicle keeps its own geometry).
+  double sim_geometry_scale = 1.0;
+  /// The vehicle's start-up IMU calibration [s] (NaN: the settings').
+  double startup_calibration_s = kUnset;
   /// The model runs on the simulator's TRUE configuration instead of the estimate: the
   /// vehicle's control law with perfect knowledge, the estimator only observing.
   bool model_on_truth = false;

@@ -112,6 +112,9 @@ class Controller {
   /// `uncertain`: the configuration estimate is uncertain beyond the vehicle's
   /// threshold (with hysteresis, the vehicle's); it degrades the limits like `singular`.
   ControlOutput Step(double dt_s, bool singular, bool uncertain = false);
+  /// The wheels could not move this cycle (no estimate yet, a plant fault): the ramp
+  /// starts again from rest, so that motion, once allowed, keeps the acceleration limits.
+  void HoldAtRest() { limited_.setZero(); }
 
   [[nodiscard]] const Counters& counters() const { return counters_; }
   [[nodiscard]] const ControllerConfig& config() const { return config_; }

@@ -8,6 +8,7 @@
 #include "rover/control/controller.hpp"
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/model/geometry.hpp"
+#include "rover/vehicle/imu_config.hpp"
 #include "rover/common/status.hpp"
 #include "rover/common/units.hpp"
 
@@ -17,6 +18,9 @@ struct SimConfig {
   std::string course = "flat";  ///< built-in course name or a terrain file path
   uint32_t seed = 1;
   bool sensor_noise = true;
+  /// The simulated IMUs: "calibrated" (offsets, scale factors and alignment calibrated
+  /// out) or "datasheet" (out of the box; docs/SENSORS.md).
+  std::string imu = "calibrated";
   bool joint_encoders = true;                                   ///< simulate passive-joint encoders
   double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = course start
   double rate_hz = 200.0;  ///< sensor/plant rate (substeps of the control loop)
@@ -56,6 +60,7 @@ struct VehicleConfig {
   model::Geometry geometry;
   std::string plant = "sim";  ///< a plant by name: "sim" (simulator module) or "dds" (drivers)
   SimConfig sim;
+  ImuConfig imu;  ///< mountings, start-up calibration, calibration file
   bool estimator_use_joint_encoders = true;
   /// Contact-angle observer settings (rover::estimator::EstimatorOptions). The
   /// vehicle runs it in closed loop (its wheel rates come from the estimate), where
@@ -95,6 +100,9 @@ struct VehicleConfig {
 /// names the file and, for syntax errors, line:col (kParseError), or the key's dotted
 /// name for bad values or unknown keys (kInvalidArgument).
 [[nodiscard]] Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* config);
+
+/// Reads the files the config names (imu.calibration_file), after flags were applied.
+[[nodiscard]] Status LoadReferencedFiles(VehicleConfig* config);
 
 /// Checks cross-field consistency after flags were applied (rates, plant kind).
 [[nodiscard]] Status ValidateVehicleConfig(const VehicleConfig& config);

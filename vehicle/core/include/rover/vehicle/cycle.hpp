@@ -28,6 +28,8 @@ struct ConfigurationEstimate {
   PodEstimate front;
   PodEstimate rear;
   bool valid = false;  ///< false until the estimator has seen sensor data
+  /// While not valid: why (static text), the detail of the mode the vehicle stands in.
+  const char* not_ready_reason = "waiting for sensor data";
   /// Per pod [central, front, rear]: estimated longitudinal slip [m/s] and gamma
   /// 1-sigma [rad] (estimator::EstimatorOutput; zero from the truth source).
   std::array<double, 3> slip_mps{};

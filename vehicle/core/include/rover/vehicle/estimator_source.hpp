@@ -1,5 +1,6 @@
 #pragma once
-// The passive-joint estimator (rover::estimator) as the vehicle's configuration source.
+// The passive-joint estimator (rover::estimator), behind the IMU calibration, as the
+// vehicle's configuration source.
 #include <memory>
 
 #include "rover/estimator/estimator.hpp"
@@ -25,31 +26,65 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
   return e;
 }
 
+/// The estimator behind the IMU calibration: the start-up calibration first (no valid
+/// estimate while it runs: the vehicle stands and says why), then every frame corrected
+/// (offsets, mountings) before the estimator sees it.
 class EstimatorSource final : public ConfigurationSource {
  public:
-  explicit EstimatorSource(estimator::EstimatorOptions options) : estimator_(std::move(options)) {}
+  EstimatorSource(estimator::EstimatorOptions options, const ImuConfig& imu)
+      : estimator_(std::move(options)),
+        calibration_(imu.calibration),
+        calibrator_(CalibratorOptions(imu)),
+        calibrate_(imu.startup_calibration_s > 0.0) {}
   void Update(const hw::SensorFrame& frame) override {
-    estimate_ = ToConfigurationEstimate(estimator_.Update(frame));
+    if (calibrate_ && calibrator_.Add(frame, &calibration_) != estimator::ImuCalibrator::Phase::kReady) {
+      estimate_.valid = false;
+      estimate_.not_ready_reason = calibrator_.Reason();
+      return;
+    }
+    corrected_ = frame;
+    estimator::CorrectFrame(calibration_, &corrected_);
+    estimate_ = ToConfigurationEstimate(estimator_.Update(corrected_));
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   void Rehearse(const hw::SensorFrame& frame) override {
     scratch_ = estimator_;  // fixed-size members only: a copy, no allocation
-    scratch_.Update(frame);
+    hw::SensorFrame corrected = frame;
+    estimator::CorrectFrame(calibration_, &corrected);
+    scratch_.Update(corrected);
   }
+  [[nodiscard]] const estimator::Estimator& estimator() const { return estimator_; }
+  [[nodiscard]] const estimator::ImuCalibration& calibration() const { return calibration_; }
+  [[nodiscard]] const estimator::ImuCalibrator& calibrator() const { return calibrator_; }
 
  private:
+  static estimator::ImuCalibratorOptions CalibratorOptions(const ImuConfig& imu) {
+    estimator::ImuCalibratorOptions o;
+    o.startup_s = imu.startup_calibration_s;
+    return o;
+  }
+
   estimator::Estimator estimator_;
   estimator::Estimator scratch_{estimator_};
+  estimator::ImuCalibration calibration_;
+  estimator::ImuCalibrator calibrator_;
+  bool calibrate_;
+  hw::SensorFrame corrected_;
   ConfigurationEstimate estimate_;
 };
 
-inline std::unique_ptr<ConfigurationSource> MakeEstimatorSource(const VehicleConfig& config) {
+/// The estimator's options from the vehicle's settings: the one place that maps them.
+inline estimator::EstimatorOptions EstimatorOptionsFor(const VehicleConfig& config) {
   estimator::EstimatorOptions options;
   options.geometry = config.geometry;
   options.use_joint_encoders = config.estimator_use_joint_encoders;
   options.gamma_common_sigma_mps = config.estimator_gamma_common_sigma_mps;
   options.gamma_level_time_constant_s = config.estimator_gamma_level_time_constant_s;
-  return std::make_unique<EstimatorSource>(std::move(options));
+  return options;
+}
+
+inline std::unique_ptr<EstimatorSource> MakeEstimatorSource(const VehicleConfig& config) {
+  return std::make_unique<EstimatorSource>(EstimatorOptionsFor(config), config.imu);
 }
 
 }  // namespace rover::vehicle

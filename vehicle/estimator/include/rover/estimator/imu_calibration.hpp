@@ -65,7 +65,9 @@ class ImuCalibrator {
   [[nodiscard]] const char* Reason() const;
   /// How often the start-up average was restarted because the rover moved.
   [[nodiscard]] int restarts() const { return restarts_; }
-  /// Mean accelerometer sample of the last start-up average, in each IMU's axes.
+  /// Mean gyro sample of the completed start-up average, in each IMU's axes.
+  [[nodiscard]] const std::array<Eigen::Vector3d, 3>& GyroMeanI() const { return gyro_rest_mean_; }
+  /// Mean accelerometer sample of the completed start-up average, in each IMU's axes.
   [[nodiscard]] const std::array<Eigen::Vector3d, 3>& AtRestAccelI() const { return accel_rest_mean_; }
 
  private:
@@ -82,7 +84,15 @@ class ImuCalibrator {
   std::array<Eigen::Vector3d, 3> accel_sum_{};
   std::array<Eigen::Vector3d, 3> gyro_mean_{};  ///< running means for the rest test
   std::array<Eigen::Vector3d, 3> accel_mean_{};
+  std::array<Eigen::Vector3d, 3> gyro_rest_mean_{};
   std::array<Eigen::Vector3d, 3> accel_rest_mean_{};
 };
+
+/// What a calibration file records after a completed at-rest average (`done` ready):
+/// the gyro offsets it found and, of each accelerometer's offset, the share along
+/// gravity (its mean reading's magnitude against `gravity_mps2`); the horizontal shares
+/// are not observable at rest and stay as `previous` has them. Mountings from `previous`.
+[[nodiscard]] ImuCalibration AtRestFileCalibration(const ImuCalibrator& done, const ImuCalibration& previous,
+                                                   double gravity_mps2);
 
 }  // namespace rover::estimator

@@ -1,0 +1,36 @@
+#pragma once
+// The vehicle's IMUs in its configuration (docs/SENSORS.md "Calibration"): their
+// mountings ([imu.body], [imu.front], [imu.rear] in config/vehicle.toml), the start-up
+// calibration's duration, and the calibration file that rover-vehicle --calibrate writes
+// and the vehicle loads (the offsets that cannot be found at every start). Pure: files
+// only, no DDS.
+#include <toml++/toml.h>
+
+#include <string>
+
+#include "rover/common/status.hpp"
+#include "rover/estimator/imu_calibration.hpp"
+
+namespace rover::vehicle {
+
+struct ImuConfig {
+  /// Mountings from the config; offsets from the calibration file (zero without one).
+  estimator::ImuCalibration calibration;
+  std::string calibration_file;        ///< "" = none
+  double startup_calibration_s = 1.0;  ///< at rest this long before driving [s]; 0 = off
+};
+
+/// The [imu] table of vehicle.toml (kInvalidArgument naming the key on a bad value).
+[[nodiscard]] Status LoadImuTable(const toml::table& imu, ImuConfig* config);
+
+/// Reads a calibration file's offsets into `calibration` (its mountings untouched):
+/// kNotFound / kParseError / kInvalidArgument naming the file and the key.
+[[nodiscard]] Status LoadImuCalibrationFile(const std::string& path, estimator::ImuCalibration* calibration);
+
+/// Writes `calibration`'s offsets as a calibration file, `header` as its leading
+/// comment lines, atomically (rover/common/file.hpp: kIoError naming the file).
+[[nodiscard]] Status WriteImuCalibrationFile(const std::string& path,
+                                             const estimator::ImuCalibration& calibration,
+                                             const std::string& header);
+
+}  // namespace rover::vehicle
