@@ -1,6 +1,11 @@
 # rover::estimator: passive-joint Kalman filters and the contact-angle observer (pure).
 add_library(rover_estimator
-  src/estimator.cpp)
+  src/estimator.cpp
+  src/pod_filter.cpp
+  src/axle_kinematics.cpp
+  src/inertial_filter.cpp
+  src/odometric_observer.cpp
+  src/terrain_trace.cpp)
 add_library(rover::estimator ALIAS rover_estimator)
 target_include_directories(rover_estimator PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")

@@ -90,11 +90,11 @@ TEST(estimator_ClosedLoop, FlatTurnFromRestFollowsTheCommand) {
 // the central pod's ground, then the inverse model on the estimate) and observer
 // settings (config/vehicle.toml [estimator]: common sigma 0.1 m/s, level anchor 1.5 s
 // on the end pods) from rest over the ramp, the step and the stairs, seeds 1..20. The
-// contact-path elevations are kept within +-100 deg (estimator.cpp) so that a riser
-// cannot turn gamma by half a turn and stall the rover there. Progress is asserted as a
-// count with margin: the closed loop is chaotic (a tiny change of the observer's solver
-// tolerance can turn step runs from climbing to stalling; docs/BENCHMARKS.md "The
-// odometric observer").
+// contact-path elevations are kept within +-100 deg (inertial_filter.cpp,
+// odometric_observer.cpp) so that a riser cannot turn gamma by half a turn and stall the
+// rover there. Progress is asserted as a count with margin: the closed loop is chaotic
+// (a tiny change of the observer's solver tolerance can turn step runs from climbing to
+// stalling; docs/BENCHMARKS.md "The odometric observer").
 TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
   for (const char* course : {"ramp15", "step40", "stairs"}) {
     int reached = 0;

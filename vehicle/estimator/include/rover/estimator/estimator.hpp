@@ -207,6 +207,8 @@ class Estimator {
  private:
   using Vec4 = Eigen::Matrix<double, 4, 1>;
   using Mat4 = Eigen::Matrix<double, 4, 4>;
+
+  // The joint filters of the end pods (src/pod_filter.cpp).
   struct PodFilter {
     Vec4 x = Vec4::Zero();
     Mat4 P = Mat4::Identity();
@@ -229,6 +231,9 @@ class Estimator {
                          bool prev_gyro_ok, double dt, double dt_noise);
   bool CorrectTiltGravity(PodFilter& f, const Eigen::Vector3d& u_P, double dt_noise);
   bool CorrectJoints(PodFilter& f, const hw::JointEncoderSample& enc);
+
+  // What both contact-angle designs share: the axle kinematics (src/axle_kinematics.cpp)
+  // and the gamma smoothing (src/estimator_internal.hpp).
   /// Per pod [central, front, rear], in the level heading frame H: the sagittal velocity
   /// of the axle midpoint relative to O (a_j), the elevation of the pod's x axis, and
   /// the rolling-speed term of the pod's absolute pitch rate [m/s].
@@ -240,12 +245,16 @@ class Estimator {
     std::array<double, 3> z_m{};
   };
   [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
+  /// Gamma of pod j toward its measurement: first order, or at once beyond gamma_jump_rad.
+  void SmoothGamma(std::size_t j, double meas);
+
+  // The odometric contact observer (src/odometric_observer.cpp).
   void UpdateGamma(const hw::SensorFrame& frame, bool body_ok);
   /// The odometric design's gamma and gamma sigma of pod j, from the solved v_O and eps_j.
   void UpdateOdometricGamma(std::size_t j, const Eigen::Vector2d& a_j, double s_j, double elev_j,
                             double dt_g);
-  /// Gamma of pod j toward its measurement: first order, or at once beyond gamma_jump_rad.
-  void SmoothGamma(std::size_t j, double meas);
+
+  // The inertial velocity and the path directions it gives (src/inertial_filter.cpp).
   void UpdateGammaInertial(const hw::SensorFrame& frame, double dt);
   /// The steps of UpdateGammaInertial: the inertial filter (xi_, Pi_) and attitude (g_I_),
   /// its updates (wheel speeds, zero velocity, the level and the terrain-trace anchors),
@@ -266,26 +275,58 @@ class Estimator {
   void UpdateInertialGammaSigma(std::size_t j, const Eigen::Vector2d& n, double speed,
                                 const Eigen::Matrix2d& Pv, double dt_g);
   void RecordPlaneTrace(const AxleKinematics& axles);
-  void Publish(double stamp_s);
-  /// The terrain trace: per tracing pod (central, front) a ring of along-track bins
-  /// (kTraceBinM wide), each with the traced path directions it saw and the heading.
-  struct TraceBin {
-    long index = std::numeric_limits<long>::min();  ///< along-track bin it holds
-    double eps_min = 0.0;
-    double eps_max = 0.0;
-    double eps_sum = 0.0;
-    double heading_rad = 0.0;
-    int n = 0;
-  };
-  static constexpr int kTraceBins = 256;
-  static constexpr double kTraceBinM = 0.01;
-  void RecordTrace(std::size_t pod, double x_m, double eps);
-  /// The traced direction at along-track position x_m from pod `pod`'s trace, if it is
-  /// uniform over the window around it and was recorded at the current heading.
-  [[nodiscard]] bool TracedDirection(std::size_t pod, double x_m, double* eps) const;
+  /// Forgets the terrain trace and this update's findings on it.
   void ResetTrace();
   /// Forgets this update's terrain-trace findings (trace_found_, trace_anchored_).
   void ClearTraceAnchors();
+
+  // The output (src/estimator.cpp, with the constructor, Reset and Update).
+  void Publish(double stamp_s);
+
+  /// The terrain trace (src/terrain_trace.cpp; docs/ESTIMATOR.md "The terrain trace"):
+  /// per tracing pod (central, front) a ring of along-track bins (kTraceBinM wide), each
+  /// with the traced path directions it saw and the heading, and the coordinates they
+  /// are recorded against: the along-track position of O, the heading, the time at rest.
+  class TerrainTrace {
+   public:
+    explicit TerrainTrace(const EstimatorOptions& options);
+    /// Forgets every sample, and the coordinates start again from zero.
+    void Reset();
+    /// One prediction step of the coordinates: O moves on along the track by
+    /// dt * v_forward_mps, the heading turns by dt * yaw_rate_radps (both in H).
+    void Advance(double dt, double v_forward_mps, double yaw_rate_radps);
+    /// Time at rest: the trace is forgotten after trace_reset_after_rest_s (the rover
+    /// may have been moved); EndRest restarts the count.
+    void CountRest(double dt);
+    void EndRest() { rest_time_s_ = 0.0; }
+    /// Records path direction eps in pod `pod`'s trace (0 central, 1 front) at the
+    /// along-track position of O plus x_from_O_m.
+    void Record(std::size_t pod, double x_from_O_m, double eps);
+    /// The traced direction at the along-track position of O plus x_from_O_m from pod
+    /// `pod`'s trace, if it is uniform over the window around it and was recorded at the
+    /// current heading.
+    [[nodiscard]] bool Direction(std::size_t pod, double x_from_O_m, double* eps) const;
+
+   private:
+    struct TraceBin {
+      long index = std::numeric_limits<long>::min();  ///< along-track bin it holds
+      double eps_min = 0.0;
+      double eps_max = 0.0;
+      double eps_sum = 0.0;
+      double heading_rad = 0.0;
+      int n = 0;
+    };
+    static constexpr int kTraceBins = 256;
+    static constexpr double kTraceBinM = 0.01;
+    double window_m_;                                         ///< trace_window_m
+    double uniform_rad_;                                      ///< trace_uniform_rad
+    double heading_tolerance_rad_;                            ///< trace_heading_tolerance_rad
+    double reset_after_rest_s_;                               ///< trace_reset_after_rest_s
+    std::array<std::array<TraceBin, kTraceBins>, 2> bins_{};  ///< [central, front]
+    double track_x_m_ = 0.0;                                  ///< along-track position of O [m]
+    double heading_rad_ = 0.0;                                ///< integrated yaw [rad]
+    double rest_time_s_ = 0.0;                                ///< time at rest so far [s]
+  };
 
   EstimatorOptions options_;
   std::array<PodFilter, 3> pods_;                       ///< [1], [2] used
@@ -321,10 +362,7 @@ class Estimator {
   std::array<double, 3> gamma_{};
   std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
   bool central_contact_ = true;
-  std::array<std::array<TraceBin, kTraceBins>, 2> trace_{};  ///< [central, front]
-  double track_x_m_ = 0.0;                                   ///< along-track position of O [m]
-  double heading_rad_ = 0.0;                                 ///< integrated yaw [rad]
-  double rest_time_s_ = 0.0;                                 ///< time at rest so far [s]
+  TerrainTrace trace_;  ///< recorded by the leading pods, anchoring the following ones
   std::array<bool, 3> trace_anchored_{};
   /// Per pod: the traced ground direction around its axle in this update [rad], valid
   /// where trace_found_ is set.
