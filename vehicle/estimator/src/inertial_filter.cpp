@@ -94,6 +94,11 @@ inline void Estimator::InitInertial(const std::array<double, 3>& s) {
   g_I_ = g_B_;
   xi_.setZero();
   xi_(0) = 0.5 * (s[1] + s[2]);
+  // At rest the level frame is the specific force's direction, so the accelerometer's
+  // offset along it is all of the vertical bias there is: the reading's magnitude
+  // against g (docs/SENSORS.md "What is observable at rest"). Left at zero it would
+  // drift the vertical velocity by the offset (20 mg out of the box: 0.2 m/s per s).
+  xi_(3) = raw_body_norm_ - options_.geometry.gravity_mps2;
   Pi_.setZero();
   Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
   Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
