@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "closed_loop_harness.hpp"
 #include "rover/vehicle/config.hpp"
@@ -283,6 +284,44 @@ TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
+}
+
+}  // namespace
+}  // namespace rover::estimator
+
+namespace rover::estimator {
+namespace {
+
+// IMUs out of the box (docs/SENSORS.md): the vehicle's start-up calibration takes out
+// the gyro offsets (up to several deg/s) before the estimate is trusted. On the stairs,
+// seeds 1-6, the worst pod's gamma RMS with and without it (docs/BENCHMARKS.md "IMUs out
+// of the box" has seeds 1-20 on three courses). The estimate does not yet hold to the
+// calibrated IMUs' figures: the accelerometers' horizontal offsets are left.
+TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
+  auto median_worst_pod = [](double startup_s) {
+    std::vector<double> worst;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      LoopRun run;
+      run.course = "stairs";
+      run.seed = seed;
+      run.duration_s = 30.0;
+      run.x_end_m = 5.5;
+      run.sim_imu = "datasheet";
+      run.startup_calibration_s = startup_s;
+      const LoopResult r = DriveClosedLoop(run);
+      worst.push_back(*std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end()));
+    }
+    std::sort(worst.begin(), worst.end());
+    return 0.5 * (worst[2] + worst[3]);
+  };
+  const double with = median_worst_pod(closed_loop::kUnset);  // the vehicle's 1 s
+  const double without = median_worst_pod(0.0);
+  std::printf(
+      "stairs, IMUs out of the box, seeds 1-6: worst pod gamma RMS median %.2f deg with the start-up "
+      "calibration, %.2f deg without\n",
+      with, without);
+  EXPECT_LT(with, 5.0);
+  EXPECT_GT(without, 3.0 * with);
 }
 
 }  // namespace

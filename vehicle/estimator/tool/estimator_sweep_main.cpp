@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "closed_loop_harness.hpp"
+#include "rover/common/format.hpp"
 #include "rover/common/cli_config.hpp"
 #include "rover/sim/terrain.hpp"
 #include "rover/vehicle/config.hpp"
@@ -51,12 +52,15 @@ struct Args {
   double exit_deg = rover::estimator::closed_loop::kUnset;
   double scale = rover::estimator::closed_loop::kUnset;
   std::vector<std::string> courses{"step40", "stairs", "ramp15", "flat", "side", "rough"};
+  // imu-sweep
+  std::vector<std::string> imu_courses{"flat", "step40", "stairs"};
 };
 
 struct Subcommands {
   CLI::App* trace = nullptr;
   CLI::App* start_sweep = nullptr;
   CLI::App* degraded_sweep = nullptr;
+  CLI::App* imu_sweep = nullptr;
 };
 
 Subcommands AddSubcommands(CLI::App& app, Args* a) {
@@ -95,6 +99,14 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
                                "the mode's limit scale (default: the vehicle's "
                                "configuration)");
   s.degraded_sweep->add_option("--courses", a->courses, "comma-separated built-in courses")
+      ->delimiter(',')
+      ->check(course)
+      ->capture_default_str();
+  s.imu_sweep = app.add_subcommand(
+      "imu-sweep",
+      "seeds 1-20 per course on three IMU conditions: calibrated IMUs; out of the box with the "
+      "vehicle's start-up calibration; out of the box without it");
+  s.imu_sweep->add_option("--courses", a->imu_courses, "comma-separated built-in courses")
       ->delimiter(',')
       ->check(course)
       ->capture_default_str();
@@ -163,6 +175,43 @@ int RunDegradedSweep(const rover::vehicle::VehicleConfig& settings, const Args& 
   return Verdict(invalid, failed);
 }
 
+// Each condition's per-course summary line: median and worst pod gamma RMS, worst alpha /
+// beta RMS, seeds that reached the end.
+int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
+  struct Condition {
+    const char* name;
+    const char* imu;
+    double startup_s;
+  };
+  const Condition conditions[] = {
+      {"calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset},
+      {"out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset},
+      {"out of the box, no start-up calibration", "datasheet", 0.0}};
+  int invalid = 0;
+  int failed = 0;
+  std::vector<std::string> lines;
+  for (const Condition& c : conditions) {
+    for (const std::string& course : a.imu_courses) {
+      LoopRun base;
+      base.sim_imu = c.imu;
+      base.startup_calibration_s = c.startup_s;
+      const bool long_course = course == "step40" || course == "stairs" || course == "ramp15";
+      const CourseSummary r = rover::estimator::closed_loop::MeasureCourse(settings, course.c_str(),
+                                                                           long_course ? 30.0 : 10.0, base);
+      invalid += r.invalid_inputs;
+      failed += r.failed_steps;
+      lines.push_back(fmt::format(
+          "{:40} {:7}: the worst pod's gamma RMS median {:6.2f} deg, worst seed {:6.2f} deg; alpha/beta RMS "
+          "worst seed {:5.2f} deg; reached the end {}/20",
+          c.name, course, r.median_worst_pod_gamma_deg, r.worst_gamma_deg, r.worst_alpha_beta_deg,
+          r.reached));
+    }
+  }
+  std::printf("\nimu-sweep summary (seeds 1-20, joint encoders off):\n");
+  for (const std::string& line : lines) std::printf("%s\n", line.c_str());
+  return Verdict(invalid, failed);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,6 +225,7 @@ int main(int argc, char** argv) {
       "  estimator_sweep trace --course step40 --seed 1 --from 6.4 --to 7.6\n"
       "  estimator_sweep start-sweep --course step40 --seed 3 --phases 50\n"
       "  estimator_sweep degraded-sweep --enter-deg 12 --exit-deg 8 --scale 0.25 --courses step40,stairs\n"
+      "  estimator_sweep imu-sweep --courses flat,step40\n"
       "Exit codes: 0 ok, 1 an invalid model input or a failed simulator step, 2 bad command line or "
       "bad --config file.");
   app.require_subcommand(1);
@@ -192,5 +242,6 @@ int main(int argc, char** argv) {
   if (*sub.trace) return RunTrace(settings, args);
   if (*sub.start_sweep) return RunStartSweep(settings, args);
   if (*sub.degraded_sweep) return RunDegradedSweep(settings, args);
+  if (*sub.imu_sweep) return RunImuSweep(settings, args);
   return kExitUsage;
 }
