@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -208,8 +209,10 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
 // RMS per pod, alpha/beta RMS, recovery, no-slip share, degraded share, calibration),
 // every model input valid and every simulator step ok. One test per course so that
 // ctest runs them in parallel.
-CourseSummary MeasureCourse(const char* course, double duration_s) {
-  const CourseSummary s = closed_loop::MeasureCourse(VehicleSettings(), course, duration_s);
+CourseSummary MeasureCourse(const char* course, double duration_s, double x_end_m = closed_loop::kUnset) {
+  LoopRun base;
+  if (!std::isnan(x_end_m)) base.x_end_m = x_end_m;
+  const CourseSummary s = closed_loop::MeasureCourse(VehicleSettings(), course, duration_s, base);
   EXPECT_EQ(s.invalid_inputs, 0) << course;
   EXPECT_EQ(s.failed_steps, 0) << course;
   return s;
@@ -217,10 +220,17 @@ CourseSummary MeasureCourse(const char* course, double duration_s) {
 
 // What every course asserts: the wheel acceleration limit holds on every command
 // (12 rad/s^2 x the control period) and the joints stay within the 0.5 deg target.
-void ExpectCommon(const CourseSummary& s) {
+// Every course: the acceleration limit, alpha/beta, every pod scored on enough samples,
+// the rover getting where it was sent (course distance within 10 % of the commanded),
+// and the worst in-contact sample of each pod [central, front, rear] within `worst_deg`
+// (docs/BENCHMARKS.md "Estimator closed loop" has the figures these bounds are set at).
+void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg = {10.0, 10.0, 10.0}) {
   EXPECT_LE(s.worst_rate_step_radps,
             VehicleSettings().wheel_shaper.wheel_accel_limit_radps2 * s.control_period_s + 1e-9);
   EXPECT_LE(s.worst_alpha_beta_deg, 0.5);
+  EXPECT_GE(s.fewest_pod_samples, 1500);
+  EXPECT_GE(s.worst_progress, 0.9);
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_LE(s.worst_sample_pod_deg[j], worst_deg[j]) << "pod " << j;
 }
 
 // The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
@@ -233,7 +243,7 @@ void ExpectCommon(const CourseSummary& s) {
 // each course measured: docs/BENCHMARKS.md "Estimator closed loop".
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
-  ExpectCommon(s);
+  ExpectCommon(s, {16.0, 10.0, 10.0});  // the central pod on the riser
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
   EXPECT_LE(s.worst_gamma_deg, 3.0);
@@ -251,7 +261,7 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
   const CourseSummary s = MeasureCourse("stairs", 30.0);
-  ExpectCommon(s);
+  ExpectCommon(s, {27.0, 10.0, 10.0});  // the central pod on the treads
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
   EXPECT_LE(s.worst_gamma_deg, 3.0);
@@ -260,7 +270,7 @@ TEST(estimator_ClosedLoopMeasure, Stairs) {
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15) {
   const CourseSummary s = MeasureCourse("ramp15", 30.0);
-  ExpectCommon(s);
+  ExpectCommon(s, {10.0, 10.0, 13.0});  // the rear pod at the ramp's foot
   EXPECT_EQ(s.reached, 20);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
   EXPECT_GE(s.worst_no_slip_share, 0.95);
@@ -276,14 +286,34 @@ TEST(estimator_ClosedLoopMeasure, Flat) {
             0.01 * (s.calibration.small + s.calibration.large));
 }
 TEST(estimator_ClosedLoopMeasure, Side) {
-  const CourseSummary s = MeasureCourse("side", 10.0);
-  ExpectCommon(s);
+  // Past the plank and the dip: the rear axle leaves the dip at O = 9.05 m.
+  const CourseSummary s = MeasureCourse("side", 40.0, 9.5);
+  ExpectCommon(s, {11.0, 10.0, 11.0});
+  EXPECT_EQ(s.reached, 20);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
 }
 TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
+}
+// Descents: down a 0.15 m drop and a 15 deg ramp.
+TEST(estimator_ClosedLoopMeasure, Drop15) {
+  const CourseSummary s = MeasureCourse("drop15", 30.0);
+  // The central pod's first samples after it lands from the drop are far off (README,
+  // known limitations); the end pods hold.
+  ExpectCommon(s, {75.0, 10.0, 10.0});
+  EXPECT_EQ(s.reached, 20);
+  EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
+  EXPECT_GE(s.worst_no_slip_share, 0.95);
+}
+TEST(estimator_ClosedLoopMeasure, Ramp15Down) {
+  const CourseSummary s = MeasureCourse("ramp15down", 30.0);
+  ExpectCommon(s, {10.0, 13.0, 10.0});  // the front pod at the ramp's foot
+  EXPECT_EQ(s.reached, 20);
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
+  EXPECT_GE(s.worst_no_slip_share, 0.95);
 }
 
 }  // namespace

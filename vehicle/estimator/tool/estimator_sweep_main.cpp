@@ -195,7 +195,7 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       LoopRun base;
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
-      const bool long_course = course == "step40" || course == "stairs" || course == "ramp15";
+      const bool long_course = course != "flat" && course != "side" && course != "rough";
       const CourseSummary r = rover::estimator::closed_loop::MeasureCourse(settings, course.c_str(),
                                                                            long_course ? 30.0 : 10.0, base);
       invalid += r.invalid_inputs;

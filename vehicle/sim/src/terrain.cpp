@@ -357,7 +357,7 @@ Result<TerrainCourse> LoadTerrainFile(const std::string& path) {
 }
 
 std::vector<std::string> BuiltinCourseNames() {
-  return {"flat", "ramp15", "step40", "stairs", "side", "rough"};
+  return {"flat", "ramp15", "step40", "stairs", "side", "rough", "drop15", "ramp15down"};
 }
 
 std::string BuiltinCourseText(std::string_view name) {
@@ -375,6 +375,11 @@ std::string BuiltinCourseText(std::string_view name) {
            "start 1.0\nflat 2.5\nside left 0.12 2.0 0.3\nflat 1.0\nside right -0.10 2.0 0.3\nflat 10\n";
   }
   if (name == "rough") return "name rough\nstart 1.0\nflat 2.0\nrough 7 0.05 0.8 12\nflat 10\n";
+  if (name == "drop15") return "name drop15\n# down a 0.15 m drop\nstart 1.0\nflat 2.5\ndrop 0.15\nflat 10\n";
+  if (name == "ramp15down") {
+    return "name ramp15down\n# 15 deg ramp down to a lower level\nstart 1.0\nflat 2.5\nramp 3.0 -15\nflat "
+           "10\n";
+  }
   return {};
 }
 

@@ -476,7 +476,7 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
     LoopRun run = base;
     run.course = course;
     run.seed = seed;
-    run.x_end_m = 5.5;
+    if (!(base.x_end_m < 1e8)) run.x_end_m = 5.5;  // unless the base names its own end
     run.duration_s = duration_s;
     const LoopResult r = DriveClosedLoop(settings, run);
     std::printf("%s\n", Measurements(run, r).c_str());
@@ -495,6 +495,11 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       sum.worst_time_to_end_s = std::max(sum.worst_time_to_end_s, r.time_s);
     }
     for (double e : r.rms_gamma_pod_deg) sum.worst_gamma_deg = std::max(sum.worst_gamma_deg, e);
+    for (std::size_t j = 0; j < 3; ++j) {
+      sum.worst_sample_pod_deg[j] = std::max(sum.worst_sample_pod_deg[j], r.max_gamma_pod_deg[j]);
+      sum.fewest_pod_samples = std::min(sum.fewest_pod_samples, r.gamma_pod_samples[j]);
+    }
+    sum.worst_progress = std::min(sum.worst_progress, r.final_course_x_m / std::max(1e-3, r.commanded_m));
     worst_pod[seed - 1] = *std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end());
     sum.worst_alpha_beta_deg = std::max({sum.worst_alpha_beta_deg, r.rms_alpha_deg, r.rms_beta_deg});
     sum.worst_recovery_s = std::max(sum.worst_recovery_s, r.worst_recovery_s);
@@ -518,6 +523,11 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       course, 100.0 * sum.degraded_share, 100.0 * sum.worst_degraded_share, sum.mean_time_to_end_s,
       sum.worst_time_to_end_s);
   PrintCalibration(course, sum.calibration);
+  std::printf(
+      "%s: worst in-contact sample c/f/r %.2f %.2f %.2f deg; fewest samples of a pod %d; worst progress "
+      "%.3f of the commanded distance\n",
+      course, sum.worst_sample_pod_deg[0], sum.worst_sample_pod_deg[1], sum.worst_sample_pod_deg[2],
+      sum.fewest_pod_samples, sum.worst_progress);
   std::printf(
       "%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
       "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",

@@ -167,7 +167,12 @@ LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase);
 // prints what it measured, per seed and per course.
 struct CourseSummary {
   int reached = 0;
-  double worst_gamma_deg = 0.0;
+  double worst_gamma_deg = 0.0;  ///< the worst pod's gamma RMS, worst seed
+  /// Per pod [central, front, rear], worst seed: the largest in-contact gamma error (the
+  /// samples LoopResult scores), and the fewest in-contact samples a pod had.
+  std::array<double, 3> worst_sample_pod_deg{};
+  int fewest_pod_samples = std::numeric_limits<int>::max();
+  double worst_progress = 1e9;  ///< course distance over commanded distance, worst seed
   double worst_alpha_beta_deg = 0.0;
   double worst_recovery_s = 0.0;
   double worst_no_slip_share = 1.0;
@@ -186,8 +191,8 @@ struct CourseSummary {
   int failed_steps = 0;
 };
 
-/// Seeds 1-20 of `course` from `base` (to x = 5.5 m or `duration_s`), printed per seed
-/// and summed up.
+/// Seeds 1-20 of `course` from `base` (to x = 5.5 m, or base.x_end_m if it sets one, or
+/// `duration_s`), printed per seed and summed up.
 CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* course, double duration_s,
                             LoopRun base = {});
 
