@@ -356,3 +356,91 @@ TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
 
 }  // namespace
 }  // namespace rover::estimator
+
+namespace rover::estimator {
+namespace {
+
+// IMUs mounted turned and off their frames' points, with the vehicle's config saying so:
+// the frame correction puts every sample back into its frame, and the estimate holds as
+// on IMUs mounted at the points (step40, seeds 1-3).
+TEST(estimator_ClosedLoop, MountedImusHoldTheEstimateWhenTheConfigNamesTheMounting) {
+  vehicle::VehicleConfig mounted = VehicleSettings();
+  mounted.imu.calibration.mounting[0].rpy_FI_rad = {0.0, 0.0, kPi / 2.0};
+  mounted.imu.calibration.mounting[0].p_FI_F_m = {0.10, -0.05, 0.08};
+  mounted.imu.calibration.mounting[1].rpy_FI_rad = {kPi, 0.0, 0.0};  // upside down
+  mounted.imu.calibration.mounting[1].p_FI_F_m = {-0.05, 0.12, 0.03};
+  mounted.imu.calibration.mounting[2].rpy_FI_rad = {0.0, 0.3, -2.0};
+  mounted.imu.calibration.mounting[2].p_FI_F_m = {0.04, -0.10, 0.06};
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    LoopRun run;
+    run.course = "step40";
+    run.seed = seed;
+    run.duration_s = 30.0;
+    run.x_end_m = 5.5;
+    const LoopResult plain = DriveClosedLoop(run);
+    const LoopResult r = closed_loop::DriveClosedLoop(mounted, run);
+    std::printf("mounted: %s\n", Describe(run, r).c_str());
+    EXPECT_TRUE(r.reached_end);
+    EXPECT_LE(r.rms_gamma_deg, plain.rms_gamma_deg + 0.2);
+    EXPECT_LE(std::max(r.rms_alpha_deg, r.rms_beta_deg), 0.5);
+  }
+}
+
+// Turning while climbing and on rough and side ground (vx 0.3 m/s, wz +-0.1 rad/s, from
+// rest), seeds 1-5 each: docs/BENCHMARKS.md "Turning and a plant off its config".
+TEST(estimator_ClosedLoop, TurningMissions) {
+  for (const char* course : {"side", "rough", "step40"}) {
+    for (double wz : {0.1, -0.1}) {
+      double worst_rms = 0.0;
+      double worst_ab = 0.0;
+      double worst_sample = 0.0;
+      for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+        LoopRun run;
+        run.course = course;
+        run.seed = seed;
+        run.wz_radps = wz;
+        run.duration_s = 20.0;
+        run.x_end_m = 5.5;
+        const LoopResult r = DriveClosedLoop(run);
+        for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
+        worst_ab = std::max({worst_ab, r.rms_alpha_deg, r.rms_beta_deg});
+        worst_sample = std::max(worst_sample, r.max_gamma_deg);
+        EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
+      }
+      std::printf(
+          "turning %s wz %+.1f: worst pod gamma RMS %.2f deg, worst sample %.2f deg, alpha/beta %.2f deg "
+          "(seeds "
+          "1-5)\n",
+          course, wz, worst_rms, worst_sample, worst_ab);
+      EXPECT_LE(worst_rms, 2.5) << course << " wz " << wz;
+      EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
+    }
+  }
+}
+
+// The simulator's mechanism 2 % larger than the vehicle's config says (every length):
+// the estimate still holds: the worst pod's gamma RMS within 1.5 deg (step40 and
+// stairs, seeds 1-5; docs/BENCHMARKS.md "Turning and a plant off its config").
+TEST(estimator_ClosedLoop, APlantTwoPercentOffItsConfig) {
+  for (const char* course : {"step40", "stairs"}) {
+    for (double scale : {1.02, 0.98}) {
+      double worst_rms = 0.0;
+      for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+        LoopRun run;
+        run.course = course;
+        run.seed = seed;
+        run.duration_s = 30.0;
+        run.x_end_m = 5.5;
+        run.sim_geometry_scale = scale;
+        const LoopResult r = DriveClosedLoop(run);
+        for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
+        EXPECT_TRUE(r.reached_end) << course << " scale " << scale << " seed " << seed;
+      }
+      std::printf("geometry x%.2f %s: worst pod gamma RMS %.2f deg (seeds 1-5)\n", scale, course, worst_rms);
+      EXPECT_LE(worst_rms, 1.5) << course << " scale " << scale;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rover::estimator
