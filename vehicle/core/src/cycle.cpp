@@ -137,7 +137,8 @@ void VehicleCycle::Rehearse() {
 }
 
 void ComputeMonitoring(const VehicleConfig& config, CycleOutput* out) {
-  out->forward = model::ForwardVelocity(config.geometry, out->estimate.config, out->wheel_measured_radps);
+  out->forward = model::ForwardVelocity(config.geometry, out->estimate.config, out->wheel_measured_radps,
+                                        model::MeasuredRatesOptions());
   out->traction =
       model::Traction(config.geometry, out->estimate.config, config.geometry.wheel_torque_limit_nm);
 }

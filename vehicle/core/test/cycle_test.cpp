@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "rover/vehicle/estimator_source.hpp"
 #include "rover/common/units.hpp"
@@ -200,6 +203,28 @@ TEST_F(SimVehicleTest, StandsWhileTheImusCalibrateAndSaysSo) {
   }
   EXPECT_NEAR(calibrating * kDt, config_.imu.startup_calibration_s, 3.0 * kDt);
   EXPECT_GT(plant_->Truth()->v_WO_B.x(), 0.25);  // driving after it
+}
+
+// Standing still after the calibration, the measured twist (the forward model on the
+// measured wheel rates) is quiet: p99 of its speed and turn rate within 0.01 m/s and
+// 0.01 rad/s over 3 s, on the simulator's IMUs and encoders as configured.
+TEST_F(SimVehicleTest, TheMeasuredTwistIsQuietAtRest) {
+  Make(false, "ramp15");
+  for (int i = 0; i < 1000 && !cycle_->output().estimate.valid; ++i) Tick();
+  std::vector<double> speed;
+  std::vector<double> turn;
+  for (int i = 0; i < 300; ++i) {
+    CycleOutput out = Tick();
+    ComputeMonitoring(config_, &out);
+    speed.push_back(out.forward.V_WB_B.linear().norm());
+    turn.push_back(out.forward.V_WB_B.angular().norm());
+  }
+  std::sort(speed.begin(), speed.end());
+  std::sort(turn.begin(), turn.end());
+  const std::size_t p99 = speed.size() * 99 / 100;
+  std::printf("at rest: measured twist p99 %.4f m/s, %.4f rad/s\n", speed[p99], turn[p99]);
+  EXPECT_LE(speed[p99], 0.01);
+  EXPECT_LE(turn[p99], 0.01);
 }
 
 // The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two

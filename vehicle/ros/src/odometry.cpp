@@ -93,7 +93,8 @@ void WheelOdometry::Update(const Sample& sample) {
       mean_rates[static_cast<Eigen::Index>(i)] = increment_rad / dt;
       turned = turned || increment_rad != 0.0;
     }
-    const model::ForwardResult fwd = model::ForwardVelocity(geometry_, sample.configuration, mean_rates);
+    const model::ForwardResult fwd =
+        model::ForwardVelocity(geometry_, sample.configuration, mean_rates, model::MeasuredRatesOptions());
     OdometryInput in;
     in.V_WB_B = fwd.V_WB_B;
     in.dt_s = dt;

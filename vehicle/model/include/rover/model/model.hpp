@@ -98,6 +98,16 @@ struct ForwardResult {
 [[nodiscard]] ForwardResult ForwardVelocity(const Geometry& geometry, const Configuration& config,
                                             const WheelRates& wheel_rates_radps,
                                             const ModelOptions& options = ModelOptions{});
+/// The forward model's options for MEASURED wheel rates (encoder noise, a configuration
+/// from an estimate): a direction of D weaker than 1 % of the strongest counts as
+/// uncontrollable, so that the lateral and roll rates of nearly level ground, whose
+/// singular values an estimate's small errors lift just above zero, cannot turn the
+/// encoders' noise into metres per second.
+[[nodiscard]] inline ModelOptions MeasuredRatesOptions() {
+  ModelOptions o;
+  o.rank_rel_tol = 1e-2;
+  return o;
+}
 [[nodiscard]] ForwardResult ForwardVelocity(const Geometry& geometry, const ReciprocalSystem& rs,
                                             const WheelRates& wheel_rates_radps,
                                             const ModelOptions& options = ModelOptions{});
