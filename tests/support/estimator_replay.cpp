@@ -135,7 +135,8 @@ void PrintTrace(const msg::SimTruth& t, const hw::SensorFrame& frame, const vehi
 // stream started: the estimator's state depends on where it started), in the order the
 // recorder got them.
 sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& config, uint64_t first_seq,
-                              const TraceWindow& trace, vehicle::FrameGateCounters* gate_counters) {
+                              const TraceWindow& trace, vehicle::FrameGateCounters* gate_counters,
+                              uint64_t* first_replayed_seq) {
   vehicle::FrameGateOptions gate_options;
   gate_options.nominal_period_s = 1.0 / config.frame_rate_hz;
   vehicle::FrameGate gate(gate_options);
@@ -144,6 +145,7 @@ sim::GammaErrorSummary Replay(const Recording& r, const vehicle::VehicleConfig& 
   double last_time_s = -1.0;
   for (const msg::SensorFrame& wire : r.frames) {
     if (wire.seq() < first_seq) continue;
+    if (*first_replayed_seq == 0) *first_replayed_seq = wire.seq();
     hw::SensorFrame frame = hw::FromWire(wire);
     if (gate.Admit(&frame) != vehicle::FrameVerdict::kAccepted) continue;
     estimator->Update(frame);
@@ -207,10 +209,20 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(plant.Counter("plant_frames_missed")),
       static_cast<unsigned long long>(plant.Counter("plant_frames_overflowed")));
   vehicle::FrameGateCounters gate{};
-  const sim::GammaErrorSummary replayed = Replay(r, config, first_seq, trace, &gate);
+  uint64_t first_replayed = 0;
+  const sim::GammaErrorSummary replayed = Replay(r, config, first_seq, trace, &gate, &first_replayed);
+  // Frames of the vehicle's stream that the recording lacks at its start (the recorder
+  // matched later) count as missed: the estimator's start (its IMU calibration at rest)
+  // then ran on other frames, and the replay is another run.
+  const uint64_t missed_at_start = first_replayed > first_seq ? first_replayed - first_seq : 0;
+  if (missed_at_start > 0) {
+    std::printf("the recording starts %llu frames into the vehicle's stream\n",
+                static_cast<unsigned long long>(missed_at_start));
+  }
   const testing::RunScore recorded = testing::ScoreRecording(recording, vehicle_id);
   std::printf("frames %zu: accepted %llu, missed %llu, bridged %llu, old seq %llu\n", r.frames.size(),
-              static_cast<unsigned long long>(gate.accepted), static_cast<unsigned long long>(gate.missed),
+              static_cast<unsigned long long>(gate.accepted),
+              static_cast<unsigned long long>(gate.missed + missed_at_start),
               static_cast<unsigned long long>(gate.gaps_bridged),
               static_cast<unsigned long long>(gate.rejected_old_seq));
   const auto& g = recorded.gamma;
