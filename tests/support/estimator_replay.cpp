@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
   // then ran on other frames, and the replay is another run.
   const uint64_t missed_at_start = first_replayed > first_seq ? first_replayed - first_seq : 0;
   if (missed_at_start > 0) {
-    std::printf("the recording starts %llu frames into the vehicle's stream\n",
+    std::printf("the recording begins %llu sensor samples after the vehicle's stream began\n",
                 static_cast<unsigned long long>(missed_at_start));
   }
   const testing::RunScore recorded = testing::ScoreRecording(recording, vehicle_id);

@@ -105,6 +105,12 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
         b.sim, "--domain", d, "--course", o.course, "--seed", std::to_string(o.seed), "--no-joint-encoders"};
     argv.insert(argv.end(), o.sim_args.begin(), o.sim_args.end());
     sim = Process::Start(argv, log("sim"));
+    // The vehicle starts once the recorder takes the drivers' frames, so the recording
+    // holds the vehicle's whole stream: its estimator begins with an IMU calibration at
+    // rest on the first frames, and a replay must see the same ones.
+    if (sim && o.record_plant) {
+      WaitUntil([&] { return Records(*bridge, "rt/rover/sensors"); }, seconds(30));
+    }
   }
   auto vehicle = Process::Start(VehicleArgv(b, o, d), log("vehicle"));
   if (!bridge || !vehicle || (o.plant == "dds" && !sim)) {
