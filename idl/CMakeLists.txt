@@ -45,6 +45,7 @@ add_library(rover::topics ALIAS rover_topics)
 target_include_directories(rover_topics INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 
 add_library(rover_dds
+  src/discovery.cpp
   src/endpoint.cpp
   src/known_types.cpp
   src/participant.cpp
@@ -52,7 +53,8 @@ add_library(rover_dds
   src/raw_reader.cpp
   src/raw_type.cpp
   src/raw_writer.cpp
-  src/security.cpp)
+  src/security.cpp
+  src/server_watch.cpp)
 add_library(rover::dds ALIAS rover_dds)
 target_include_directories(rover_dds PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_dds PUBLIC rover::idl rover::topics rover::common fastrtps fastcdr
@@ -71,5 +73,5 @@ rover_install_headers(include)
 
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp test/qos_test.cpp
-    test/security_options_test.cpp
+    test/security_options_test.cpp test/discovery_test.cpp
   LIBS rover::idl rover::schemas rover::topics rover::dds)

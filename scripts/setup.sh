@@ -21,8 +21,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   # a fast linker (cmake/RoverLinker.cmake; the build falls back to GNU ld without it)
   mold
-  # DDS: Fast DDS 2.9 and its IDL code generator (needs a JRE)
-  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  # DDS: Fast DDS 2.9 and its IDL code generator (needs a JRE); the discovery server
+  # (`fastdds discovery`, docs/DEPLOYMENT.md)
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless fastdds-tools
   # math, logging, CLI, config, JSON
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   # images (dashboard): only the OpenCV modules we link

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -21,9 +22,11 @@
 
 #include "rover/common/log.hpp"
 #include "rover/security/keystore.hpp"
+#include "server_watch.hpp"
 
 namespace rover::dds {
 namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 
@@ -63,10 +66,17 @@ Status BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* q
   udp->receiveBufferSize = options.socket_buffer_bytes;
   udp->sendBufferSize = options.socket_buffer_bytes;
 
+  const bool servers = !options.discovery_servers.empty();
   if (options.mode == NetworkMode::kLocalhost) {
-    // Bind and send on loopback only; discover peers by unicast on 127.0.0.1.
+    if (servers && !AllOnLoopback(options.discovery_servers)) {
+      return Status(StatusCode::kInvalidArgument, "discovery server " + Describe(options.discovery_servers) +
+                                                      " is not on 127.0.0.0/8: the localhost network cannot "
+                                                      "reach it (use --network udp)");
+    }
+    // Bind and send on loopback only; discover peers by unicast on 127.0.0.1 (or
+    // through the servers, also there).
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
-    builtin.initialPeersList.push_back(UdpLocator("127.0.0.1"));
+    if (!servers) builtin.initialPeersList.push_back(UdpLocator("127.0.0.1"));
     // Discovery traffic on UDP loopback only (no multicast locators at all). User
     // data keeps Fast DDS's defaults: shared memory between local processes, UDP on
     // the allowed interface (127.0.0.1) otherwise.
@@ -86,13 +96,62 @@ Status BuildQos(const ParticipantOptions& options, fdds::DomainParticipantQos* q
       }
       builtin.initialPeersList.push_back(UdpLocator(peer));
     }
-    if (!options.peers.empty() && options.interfaces.size() == 1) {
+    if ((!options.peers.empty() || servers) && options.interfaces.size() == 1) {
       // Unicast-only discovery on one interface: listen there, no multicast.
       builtin.metatrafficUnicastLocatorList.push_back(UdpLocator(options.interfaces.front()));
       qos->wire_protocol().default_unicast_locator_list.push_back(UdpLocator(options.interfaces.front()));
+    } else if (servers) {
+      // A client needs no multicast: its servers answer on the unicast locators it
+      // announces, here every allowed interface (the "any" address, which Fast DDS
+      // expands), so a server on loopback and one across a link both reach it.
+      builtin.metatrafficUnicastLocatorList.push_back(UdpLocator("0.0.0.0"));
     }
   }
   transport.user_transports.push_back(udp);
+  return Status::Ok();
+}
+
+/// Makes the participant a client (or super client) of the options' servers, each
+/// named by Fast DDS's GUID prefix for its id and reached on its UDP address. The
+/// discovery protocol is then not SIMPLE, so Fast DDS does not apply
+/// ROS_DISCOVERY_SERVER on top (it does so only for SIMPLE participants): the list
+/// the options carry is the one used.
+void AddDiscoveryServers(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  auto& config = qos->wire_protocol().builtin.discovery_config;
+  config.discoveryProtocol = options.discovery_role == DiscoveryRole::kSuperClient
+                                 ? DiscoveryProtocol_t::SUPER_CLIENT
+                                 : DiscoveryProtocol_t::CLIENT;
+  config.m_DiscoveryServers.clear();
+  for (const auto& server : options.discovery_servers) {
+    eprosima::fastdds::rtps::RemoteServerAttributes remote;
+    remote.ReadguidPrefix(DiscoveryServerGuidPrefix(server.id).c_str());
+    Locator_t locator = UdpLocator(server.address);
+    locator.port = server.port;
+    remote.metatrafficUnicastLocatorList.push_back(locator);
+    config.m_DiscoveryServers.push_back(remote);
+  }
+}
+
+/// A profile participant and the options' servers: the servers apply to a profile that
+/// leaves discovery SIMPLE; a profile with its own discovery keeps it (the command line
+/// refuses --discovery-server beside it), except that a recorder's plain CLIENT becomes
+/// a SUPER_CLIENT, without which it would hear of no topic.
+Status ApplyDiscoveryToProfile(const ParticipantOptions& options, fdds::DomainParticipantQos* qos) {
+  auto& protocol = qos->wire_protocol().builtin.discovery_config.discoveryProtocol;
+  if (protocol == DiscoveryProtocol_t::SIMPLE) {
+    if (!options.discovery_servers.empty()) AddDiscoveryServers(options, qos);
+    return Status::Ok();
+  }
+  if (!options.discovery_servers.empty()) {
+    return Status(StatusCode::kInvalidArgument, "profile '" + options.profile_name + "' in '" +
+                                                    options.profile_file +
+                                                    "' sets its own discovery: give the servers there only");
+  }
+  if (protocol == DiscoveryProtocol_t::CLIENT && options.discovery_role == DiscoveryRole::kSuperClient) {
+    ROVER_LOG_INFO("profile '{}': CLIENT discovery made SUPER_CLIENT (this participant takes every topic)",
+                   options.profile_name);
+    protocol = DiscoveryProtocol_t::SUPER_CLIENT;
+  }
   return Status::Ok();
 }
 
@@ -124,6 +183,54 @@ void AddSecurityProperties(const SecurityOptions& security, fdds::DomainParticip
   qos->name("roverlink/" + security.enclave);
 }
 
+Status LoadProfile(const std::string& file, const std::string& name, fdds::DomainParticipantQos* qos) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    return Status(StatusCode::kInvalidArgument, "cannot load DDS profile file '" + file + "'");
+  }
+  if (factory->get_participant_qos_from_profile(name, *qos) != ReturnCode_t::RETCODE_OK) {
+    return Status(StatusCode::kInvalidArgument, "no participant profile '" + name + "' in '" + file + "'");
+  }
+  return Status::Ok();
+}
+
+/// The participant's QoS: from the profile or built from the options, then security.
+Result<fdds::DomainParticipantQos> MakeQos(const ParticipantOptions& options) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  if (options.mode == NetworkMode::kProfile) {
+    ROVER_RETURN_IF_ERROR(LoadProfile(options.profile_file, options.profile_name, &qos));
+    ROVER_RETURN_IF_ERROR(ApplyDiscoveryToProfile(options, &qos));
+  } else {
+    ROVER_RETURN_IF_ERROR(BuildQos(options, &qos));
+    if (!options.discovery_servers.empty()) AddDiscoveryServers(options, &qos);
+  }
+  if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
+  return qos;
+}
+
+/// What the watch looks for: each server the QoS names (the options' or a profile's),
+/// by GUID prefix, named by its first locator and, for Fast DDS's default prefixes, id.
+std::vector<ServerWatch::Server> WatchedServers(const fdds::DomainParticipantQos& qos) {
+  std::vector<ServerWatch::Server> watched;
+  for (const auto& remote : qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers) {
+    ServerWatch::Server server{remote.guidPrefix, "?"};
+    if (!remote.metatrafficUnicastLocatorList.empty()) {
+      const Locator_t& locator = *remote.metatrafficUnicastLocatorList.begin();
+      server.name = IPLocator::ip_to_string(locator) + ":" + std::to_string(locator.port);
+    }
+    for (int id = 0; id < kMaxDiscoveryServers; ++id) {
+      eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+      if (eprosima::fastdds::rtps::get_server_client_default_guidPrefix(id, prefix) &&
+          prefix == remote.guidPrefix) {
+        server.name += " (id " + std::to_string(id) + ")";
+        break;
+      }
+    }
+    watched.push_back(std::move(server));
+  }
+  return watched;
+}
+
 }  // namespace
 
 Result<int> ResolveDomainId(int requested) {
@@ -146,6 +253,12 @@ Result<int> ResolveDomainId(int requested) {
   return id;
 }
 
+Result<bool> ProfileSetsDiscovery(const std::string& profile_file, const std::string& profile_name) {
+  fdds::DomainParticipantQos qos;
+  ROVER_RETURN_IF_ERROR(LoadProfile(profile_file, profile_name, &qos));
+  return qos.wire_protocol().builtin.discovery_config.discoveryProtocol != DiscoveryProtocol_t::SIMPLE;
+}
+
 Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantOptions& options) {
   const Result<int> domain = ResolveDomainId(options.domain_id);
   if (!domain.ok()) return domain.status();
@@ -157,38 +270,30 @@ Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantOption
   auto lifetime = ReadCredentialsLifetime(options.security, static_cast<int64_t>(std::time(nullptr)));
   if (!lifetime.ok()) return Annotate(lifetime.status(), "security");
 
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (options.security.enabled() && !options.discovery_servers.empty()) {
+    return Status(StatusCode::kInvalidArgument, kNoSecureDiscoveryServer);
+  }
+  auto qos = MakeQos(options);
+  if (!qos.ok()) return qos.status();
   std::unique_ptr<Participant> self(new Participant());
   self->credentials_ = std::move(lifetime).value();
   self->domain_id_ = *domain;
-  const auto domain_id = static_cast<fdds::DomainId_t>(*domain);
-  const char* const secured = options.security.enabled() ? " with security (see its log above)" : "";
-
-  if (options.mode == NetworkMode::kProfile) {
-    if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
-      return Status(StatusCode::kInvalidArgument,
-                    "cannot load DDS profile file '" + options.profile_file + "'");
-    }
-    fdds::DomainParticipantQos qos;
-    if (factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
-      return Status(StatusCode::kInvalidArgument, "no participant profile '" + options.profile_name +
-                                                      "' in '" + options.profile_file + "'");
-    }
-    if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
-    self->participant_ = factory->create_participant(domain_id, qos);
-    if (self->participant_ == nullptr) {
-      return Status(StatusCode::kUnavailable, "Fast DDS could not create a participant from profile '" +
-                                                  options.profile_name + "'" + secured);
-    }
-  } else {
-    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-    ROVER_RETURN_IF_ERROR(BuildQos(options, &qos));
-    if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
-    self->participant_ = factory->create_participant(domain_id, qos);
-    if (self->participant_ == nullptr) {
-      return Status(StatusCode::kUnavailable,
-                    "Fast DDS could not create a participant on domain " + std::to_string(*domain) + secured);
-    }
+  std::vector<ServerWatch::Server> watched = WatchedServers(*qos);
+  for (const auto& server : watched) {
+    self->discovery_servers_ += (self->discovery_servers_.empty() ? "" : ", ") + server.name;
+  }
+  if (!watched.empty())
+    self->watch_ = std::make_unique<ServerWatch>(std::move(watched), options.discovery_timeout_s);
+  // The watch's callbacks are discovery callbacks, which no status mask gates.
+  self->participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(*domain), *qos, self->watch_.get(), fdds::StatusMask::none());
+  if (self->participant_ == nullptr) {
+    const std::string what = options.mode == NetworkMode::kProfile
+                                 ? "from profile '" + options.profile_name + "'"
+                                 : "on domain " + std::to_string(*domain);
+    return Status(StatusCode::kUnavailable,
+                  "Fast DDS could not create a participant " + what +
+                      (options.security.enabled() ? " with security (see its log above)" : ""));
   }
   self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -196,8 +301,21 @@ Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantOption
     return Status(StatusCode::kUnavailable, "Fast DDS could not create a publisher/subscriber");
   }
   ROVER_LOG_DEBUG("participant '{}' on domain {}", options.name, *domain);
+  if (!self->discovery_servers_.empty()) {
+    ROVER_LOG_INFO(
+        "discovery through server {} as a {}", self->discovery_servers_,
+        qos->wire_protocol().builtin.discovery_config.discoveryProtocol == DiscoveryProtocol_t::SUPER_CLIENT
+            ? "super client"
+            : "client");
+  }
   return Result<std::unique_ptr<Participant>>(std::move(self));
 }
+
+Participant::Participant() = default;
+
+bool Participant::discovery_server_answered() const { return watch_ == nullptr || watch_->answered(); }
+
+fdds::DomainParticipantListener* Participant::listener() const { return watch_.get(); }
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;

@@ -304,7 +304,7 @@ int RunLive(const LiveArgs& args, const TopicSelection& selection, double durati
   options.filter = selection.Filter();
   options.observer = session->observer();
   options.write_file = false;
-  auto created_participant = MakeParticipant(dds_options, "rover-bridge-live", /*disabled=*/true);
+  auto created_participant = MakeParticipant(dds_options, "rover-bridge-live", /*every_topic=*/true);
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge live", created_participant.status());
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
   const dds::CredentialsWatch credentials(participant->credentials());

@@ -137,7 +137,7 @@ int RunRecord(const RecordArgs& args, const std::atomic<bool>& stop, std::atomic
     with_live.observer = live->observer();
     std::fprintf(stderr, "serving live on %s\n", live->ConnectUrl().c_str());
   }
-  auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*disabled=*/true);
+  auto created_participant = MakeParticipant(args.selection.dds, "rover-bridge-record", /*every_topic=*/true);
   if (!created_participant.ok()) return FailBeforeRun("rover-bridge", created_participant.status());
   const std::unique_ptr<dds::Participant> participant = std::move(created_participant).value();
   const dds::CredentialsWatch credentials(participant->credentials());
@@ -183,6 +183,13 @@ int RunRecord(const RecordArgs& args, const std::atomic<bool>& stop, std::atomic
     // The recording ran: a write error is a runtime failure (1) whatever the writer's
     // code, which the message keeps.
     std::fprintf(stderr, "rover-bridge record: %s\n", status.ToString().c_str());
+    return cli::kExitRuntime;
+  }
+  if (!participant->discovery_server_answered()) {
+    // A recorder that never reached a server discovered nothing: the run failed, even
+    // if the file is a valid, empty recording.
+    std::fprintf(stderr, "rover-bridge record: no discovery server answered during the run (%s)\n",
+                 participant->discovery_servers().c_str());
     return cli::kExitRuntime;
   }
   return ExitAfterRun(credentials, cli::kExitOk);

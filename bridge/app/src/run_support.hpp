@@ -13,12 +13,17 @@
 
 namespace rover::bridge_app {
 
-/// `disabled`: created not yet enabled, for a recorder (record::CreateDisabledParticipant).
+/// `every_topic`: the participant of a recorder or live bridge, which subscribes to
+/// whatever it discovers: created not yet enabled (record::CreateDisabledParticipant)
+/// and, with discovery servers, a super client, which hears of every endpoint (a plain
+/// client hears only of those its own endpoints match, and it has none yet).
 inline Result<std::unique_ptr<dds::Participant>> MakeParticipant(const dds::DdsCliOptions& options,
                                                                  const std::string& name,
-                                                                 bool disabled = false) {
-  const dds::ParticipantOptions participant = dds::ToParticipantOptions(options, name);
-  return disabled ? record::CreateDisabledParticipant(participant) : dds::Participant::Create(participant);
+                                                                 bool every_topic = false) {
+  dds::ParticipantOptions participant = dds::ToParticipantOptions(options, name);
+  if (!every_topic) return dds::Participant::Create(participant);
+  participant.discovery_role = dds::DiscoveryRole::kSuperClient;
+  return record::CreateDisabledParticipant(participant);
 }
 
 /// The topics the enclave's grant allows (everything when unsecured); the enclave was

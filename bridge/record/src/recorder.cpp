@@ -41,6 +41,7 @@ Result<std::unique_ptr<Recorder>> Recorder::Create(dds::Participant& participant
   if (impl->Queued()) impl->writer_thread = std::thread([p = impl.get()] { p->WriterLoop(); });
   impl->control_thread = std::thread([p = impl.get()] { p->ControlLoop(); });
   // Discovery callbacks need no status mask; they are delivered to any listener.
+  impl->discovery_listener.next = participant.listener();
   participant.native()->set_listener(&impl->discovery_listener, fdds::StatusMask::none());
   // A participant created disabled (CreateDisabledParticipant) starts discovery only
   // now, with the listener in place, so no writer can be discovered unseen.
@@ -60,7 +61,7 @@ mcap::Status Recorder::Stop() {
   Impl& d = *impl_;
   if (d.stopped) return d.stop_status;
   d.stopped = true;
-  d.participant.native()->set_listener(nullptr);
+  d.participant.native()->set_listener(d.discovery_listener.next, fdds::StatusMask::none());
   {
     std::lock_guard<std::mutex> lock(d.pending_mutex);
     d.stopping = true;

@@ -112,7 +112,13 @@ struct Recorder::Impl {
       if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
       impl->OnWriterDiscovered(info.info);
     }
+    // The participant's own listener watches its discovery servers (Participant::listener).
+    void on_participant_discovery(fdds::DomainParticipant* participant,
+                                  rtps::ParticipantDiscoveryInfo&& info) override {
+      if (next != nullptr) next->on_participant_discovery(participant, std::move(info));
+    }
     Impl* impl;
+    fdds::DomainParticipantListener* next = nullptr;
   };
 
   void OnWriterDiscovered(const rtps::WriterProxyData& data);

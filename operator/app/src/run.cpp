@@ -204,6 +204,10 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
     if (!loop.Step(clock.MonotonicNs())) break;
     deadline.Advance(clock.MonotonicNs());
   }
+  if (loop.exit_code() != 0 && !participant->discovery_server_answered()) {
+    ROVER_LOG_ERROR("no discovery server answered during the run ({}): no vehicle could be discovered",
+                    participant->discovery_servers());
+  }
   return credentials.expired() ? rover::cli::kExitRuntime : loop.exit_code();
 }
 

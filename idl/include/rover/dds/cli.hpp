@@ -1,7 +1,8 @@
 #pragma once
 // The DDS command-line options every roverlink process shares, so that
-// `--domain`, `--network`, `--interface`, `--peer`, `--no-shm`, `--dds-profile` and
-// `--security-keystore`/`--security-enclave` mean the same everywhere. Header-only (CLI11);
+// `--domain`, `--network`, `--interface`, `--peer`, `--no-shm`, `--dds-profile`,
+// `--discovery-server` and `--security-keystore`/`--security-enclave` mean the same
+// everywhere. Header-only (CLI11);
 // the values they fill and their translation are rover/dds/cli_options.hpp.
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,46 @@
 #include "rover/dds/cli_options.hpp"
 
 namespace rover::dds {
+
+/// The discovery servers from --discovery-server, else ROS_DISCOVERY_SERVER, checked
+/// against the other DDS options (part of AddDdsOptions' parse-complete check; throws
+/// CLI's ValidationError, exit 2). A server off loopback needs UDP beyond 127.0.0.1:
+/// --network defaults to udp then, and an explicit --network localhost is refused.
+/// Beside a profile that sets its own discovery the flag is refused and the variable
+/// ignored, with a warning (Fast DDS ignores it there too).
+inline void ResolveDiscoveryOptions(DdsCliOptions* o, const CLI::Option* network, const EnvLookup& env) {
+  const Result<DiscoveryServers> resolved = ResolveDiscoveryServers(o->discovery_server, env);
+  if (!resolved.ok()) throw CLI::ValidationError("discovery server", resolved.status().message());
+  if (!resolved->note.empty()) std::fprintf(stderr, "warning: %s\n", resolved->note.c_str());
+  o->discovery_servers = resolved->servers;
+  if (o->discovery_servers.empty()) return;
+  const std::string& source = resolved->source;
+  if (!o->profile_file.empty()) {
+    const Result<bool> own = ProfileSetsDiscovery(o->profile_file, o->profile_name);
+    if (!own.ok()) throw CLI::ValidationError("--dds-profile", own.status().message());
+    if (!*own) return;
+    if (source == "--discovery-server") {
+      throw CLI::ValidationError("--discovery-server",
+                                 "profile '" + o->profile_name + "' in " + o->profile_file +
+                                     " sets its own discovery: give the servers in one place");
+    }
+    std::fprintf(stderr, "warning: ROS_DISCOVERY_SERVER ignored: profile '%s' sets its own discovery\n",
+                 o->profile_name.c_str());
+    o->discovery_servers.clear();
+    return;
+  }
+  if (!o->peers.empty()) {
+    throw CLI::ValidationError("--peer", "is for simple discovery; with discovery servers (" + source +
+                                             ") the servers are the only peers");
+  }
+  if (AllOnLoopback(o->discovery_servers)) return;
+  if (network->count() > 0 && o->network == "localhost") {
+    throw CLI::ValidationError("--network localhost", "cannot reach discovery server " +
+                                                          Describe(o->discovery_servers) + " (" + source +
+                                                          "): use --network udp or leave --network out");
+  }
+  o->network = "udp";
+}
 
 inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--domain", o->domain_id, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
@@ -53,6 +94,16 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   app.add_option("--dds-profile-name", o->profile_name, "participant profile name in --dds-profile")
       ->needs(profile)
       ->group("DDS");
+  app.add_option(
+         "--discovery-server", o->discovery_server,
+         "ADDR:PORT[,ADDR:PORT...]: discover through Fast DDS Discovery Servers (`fastdds discovery`; "
+         "position = server id, an empty entry skips one) instead of peer-to-peer "
+         "(default: $ROS_DISCOVERY_SERVER, ';'-separated)")
+      ->group("DDS");
+  app.add_option("--discovery-timeout", o->discovery_timeout_s,
+                 "[s] with discovery servers: warn when none has answered after this long")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->group("DDS");
   CLI::Option* keystore =
       app.add_option("--security-keystore", o->security_keystore,
                      "DDS Security keystore directory (rover-keystore init); turns security on "
@@ -67,7 +118,10 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
   // missing, unreadable, mis-signed or expired file is then a usage/configuration
   // error (exit 2) that names the file; Fast DDS's own refusal later is vague.
   // (This takes the app's parse-complete callback: a main must not set its own.)
-  app.parse_complete_callback([o, keystore, enclave] {
+  app.parse_complete_callback([o, network, keystore, enclave] {
+    const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
+    // First: servers off loopback choose --network udp, which --interface needs.
+    ResolveDiscoveryOptions(o, network, env);
     if (o->network != "udp" && (!o->interfaces.empty() || !o->peers.empty())) {
       throw CLI::ValidationError(!o->interfaces.empty() ? "--interface" : "--peer",
                                  "applies only with --network udp (the default, localhost, uses 127.0.0.1)");
@@ -84,12 +138,14 @@ inline void AddDdsOptions(CLI::App& app, DdsCliOptions* o) {
       const Status clean = xml.ok() ? CheckProfileHasNoSecurity(*xml, o->profile_file) : xml.status();
       if (!clean.ok()) throw CLI::ValidationError("--dds-profile", clean.message());
     }
-    const EnvLookup env = [](const char* name) -> const char* { return std::getenv(name); };
     Status status = ResolveSecurityOptions(o->security_keystore, o->security_enclave, env, &o->security);
     if (status.ok() && o->security.enabled()) {
       status = CheckEnclave(o->security, static_cast<int64_t>(std::time(nullptr)));
     }
     if (!status.ok()) throw CLI::ValidationError("security", status.message());
+    if (o->security.enabled() && !o->discovery_servers.empty()) {
+      throw CLI::ValidationError("discovery server", kNoSecureDiscoveryServer);
+    }
     if (const std::string warning = UnusedSecurityEnvironment(o->security, env); !warning.empty()) {
       std::fprintf(stderr, "warning: %s\n", warning.c_str());
     }

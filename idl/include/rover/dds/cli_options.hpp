@@ -22,6 +22,15 @@ struct DdsCliOptions {
   /// Resolved from the two flags and the ROS 2 environment when the command line
   /// is parsed (AddDdsOptions' parse-complete check).
   SecurityOptions security;
+  /// --discovery-server values as given (comma lists, the flag may repeat).
+  std::vector<std::string> discovery_server;
+  double discovery_timeout_s = 5.0;
+  /// Resolved when the command line is parsed: the flag's servers, else
+  /// ROS_DISCOVERY_SERVER's (rover/dds/discovery.hpp); empty = simple discovery.
+  std::vector<DiscoveryServer> discovery_servers;
+  /// Set by the program before it makes its participant: a recorder or live bridge is a
+  /// super client (it takes every topic), everything else a client.
+  DiscoveryRole discovery_role = DiscoveryRole::kClient;
 };
 
 inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std::string& name) {
@@ -30,6 +39,9 @@ inline ParticipantOptions ToParticipantOptions(const DdsCliOptions& o, const std
   p.name = name;
   p.shared_memory = !o.no_shm;
   p.security = o.security;
+  p.discovery_servers = o.discovery_servers;
+  p.discovery_role = o.discovery_role;
+  p.discovery_timeout_s = o.discovery_timeout_s;
   if (!p.security.enabled() && !o.security_keystore.empty()) {
     // Filled in without a parse (e.g. from a config file): still secured, and
     // Participant::Create checks the enclave, so a mistake fails closed.

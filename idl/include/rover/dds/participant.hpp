@@ -6,17 +6,20 @@
 // 127.0.0.1, with unicast discovery to 127.0.0.1 (loopback has no multicast), like
 // ROS_LOCALHOST_ONLY=1: nothing leaves the machine. Real networks are explicit:
 // a list of interface addresses to use and/or a list of discovery peers, or a
-// Fast DDS XML profile file.
+// Fast DDS XML profile file. Discovery is peer-to-peer (simple) unless discovery
+// servers are given (rover/dds/discovery.hpp, docs/DEPLOYMENT.md).
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rover/common/status.hpp"
+#include "rover/dds/discovery.hpp"
 #include "rover/dds/security.hpp"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantListener;
 class Topic;
 class TopicDataType;
 class Publisher;
@@ -58,14 +61,30 @@ struct ParticipantOptions {
   /// enclave; off when security.keystore is empty. Create() checks the enclave's
   /// files first and fails naming the file rather than start unsecured.
   SecurityOptions security;
+  /// Fast DDS Discovery Servers: discovery through them (as a client) instead of
+  /// peer-to-peer; empty = simple discovery. kLocalhost reaches only servers on
+  /// 127.0.0.0/8; with a profile, the profile must leave discovery SIMPLE.
+  std::vector<DiscoveryServer> discovery_servers;
+  DiscoveryRole discovery_role = DiscoveryRole::kClient;
+  /// With servers (the options' or a profile's): warn when none has answered after this
+  /// long, then again at growing intervals while none does.
+  double discovery_timeout_s = 5.0;
 };
 
 /// Resolves the domain id: an explicit value >= 0 wins, else $ROS_DOMAIN_ID, else 0.
 /// kInvalidArgument naming the value for an id outside 0..232 or a non-numeric env value.
 [[nodiscard]] Result<int> ResolveDomainId(int requested);
 
+/// Whether participant profile `profile_name` in the Fast DDS XML file sets its own
+/// discovery (a protocol other than SIMPLE): the command line then refuses
+/// --discovery-server beside it. kInvalidArgument when the file or profile does not load.
+[[nodiscard]] Result<bool> ProfileSetsDiscovery(const std::string& profile_file,
+                                                const std::string& profile_name);
+
 /// One DDS participant and its publisher/subscriber. Owns every entity created
 /// through it; destruction deletes them in order (clean shutdown).
+class ServerWatch;
+
 class Participant {
  public:
   /// Creates the participant, or the reason there is none: kInvalidArgument for a bad
@@ -80,6 +99,15 @@ class Participant {
   /// When this participant's credentials expire (expires_unix_s 0 when unsecured):
   /// what a process's CredentialsWatch watches.
   [[nodiscard]] const CredentialsLifetime& credentials() const { return credentials_; }
+  /// Whether a discovery server has answered since the start; true with simple discovery.
+  [[nodiscard]] bool discovery_server_answered() const;
+  /// The participant's own listener, which tracks the servers (nullptr with simple
+  /// discovery): code that sets another listener on native() forwards
+  /// on_participant_discovery to it, and puts it back when done.
+  [[nodiscard]] eprosima::fastdds::dds::DomainParticipantListener* listener() const;
+  /// The servers this participant is a client of ("10.0.0.1:11811 (id 0), ..."), "" with
+  /// simple discovery: for messages.
+  [[nodiscard]] const std::string& discovery_servers() const { return discovery_servers_; }
   [[nodiscard]] eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
   [[nodiscard]] eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   [[nodiscard]] eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
@@ -90,8 +118,10 @@ class Participant {
                                           eprosima::fastdds::dds::TopicDataType* type);
 
  private:
-  Participant() = default;
+  Participant();
   int domain_id_ = 0;
+  std::string discovery_servers_;
+  std::unique_ptr<ServerWatch> watch_;  // the participant's listener: outlives it
   CredentialsLifetime credentials_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
