@@ -4,7 +4,8 @@
 
 # Child-process management shared by every multi-process test, and (header-only, for
 # the tests that also link rover::dds) the stack tests' fixture and stop checks.
-add_library(rover_test_support support/process.cpp support/command.cpp support/tls_certs.cpp)
+add_library(rover_test_support support/process.cpp support/command.cpp support/tls_certs.cpp
+  support/netns.cpp)
 add_library(rover::test_support ALIAS rover_test_support)
 target_include_directories(rover_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_link_libraries(rover_test_support PUBLIC nlohmann_json::nlohmann_json)

@@ -1,6 +1,6 @@
 // Whole-stack scenarios with real processes on a private DDS domain each:
 // e-stop latching, two vehicles on one domain, and two "hosts" (network
-// namespaces joined by a veth pair) with the link cut and restored.
+// namespaces on one bridge, support/netns.hpp) with the link cut and restored.
 #include <signal.h>
 #include <unistd.h>
 
@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "netns.hpp"
 #include "stack_test.hpp"
 
 namespace rover::testing {
@@ -92,43 +93,6 @@ TEST_F(Stack, TwoVehiclesOnOneDomainOnlyTheCommandedOneMoves) {
   EXPECT_NEAR(s2.position_w_m().x(), two.Snapshot().front().position_w_m().x(), 1e-6);
 }
 
-// Two hosts on one machine: network namespaces joined by a veth pair, each with its
-// own address; DDS uses only that link (UDP on the veth addresses, no shared memory).
-class NetnsPair {
- public:
-  NetnsPair() {
-    const std::string tag = std::to_string(::getpid() % 100000);
-    a_ = "rl_a_" + tag;
-    b_ = "rl_b_" + tag;
-    va_ = "rlva" + tag;
-    vb_ = "rlvb" + tag;
-    ok_ = Run("ip netns add " + a_) && Run("ip netns add " + b_) &&
-          Run("ip link add " + va_ + " type veth peer name " + vb_) &&
-          Run("ip link set " + va_ + " netns " + a_) && Run("ip link set " + vb_ + " netns " + b_) &&
-          Run(In(a_) + "ip addr add " + kAddrA + "/24 dev " + va_) &&
-          Run(In(b_) + "ip addr add " + kAddrB + "/24 dev " + vb_) && Run(In(a_) + "ip link set lo up") &&
-          Run(In(b_) + "ip link set lo up") && LinkUp(true);
-  }
-  ~NetnsPair() {
-    Run("ip netns del " + a_ + " 2>/dev/null");
-    Run("ip netns del " + b_ + " 2>/dev/null");
-  }
-  bool ok() const { return ok_; }
-  bool LinkUp(bool up) {
-    const std::string state = up ? " up" : " down";
-    return Run(In(a_) + "ip link set " + va_ + state) && Run(In(b_) + "ip link set " + vb_ + state);
-  }
-  std::vector<std::string> ExecIn(bool host_a) const { return {"ip", "netns", "exec", host_a ? a_ : b_}; }
-  static constexpr const char* kAddrA = "10.231.77.1";
-  static constexpr const char* kAddrB = "10.231.77.2";
-
- private:
-  static std::string In(const std::string& ns) { return "ip netns exec " + ns + " "; }
-  static bool Run(const std::string& cmd) { return std::system(cmd.c_str()) == 0; }
-  std::string a_, b_, va_, vb_;
-  bool ok_ = false;
-};
-
 // state_probe's lines: "state <stamp_ns> <mode> <max|wheel cmd|> <x_m> <z_m> <seq>".
 struct ProbeState {
   int mode = -1;
@@ -155,22 +119,25 @@ int CountLines(const std::string& text, const std::string& needle) {
 }
 
 TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
-  if (::geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
-  NetnsPair hosts;
-  ASSERT_TRUE(hosts.ok()) << "could not create the network namespaces";
+  if (const std::string why = NetnsHosts::Unavailable(); !why.empty()) GTEST_SKIP() << why;
+  // Two hosts: each its own namespace and address; DDS uses only that link (UDP on the
+  // hosts' addresses, no shared memory).
+  NetnsHosts hosts(2);
+  ASSERT_TRUE(hosts.ok()) << hosts.error();
   const std::string d = std::to_string(domain_);
-  auto udp = [&](const char* self, const char* peer) {
+  const std::string a = hosts.Address(0), b = hosts.Address(1);
+  auto udp = [&](const std::string& self, const std::string& peer) {
     return std::vector<std::string>{"--network", "udp", "--interface", self, "--peer", peer, "--no-shm"};
   };
   std::vector<std::string> vargv = Vehicle({"--course", "flat"});
-  for (auto& a : udp(NetnsPair::kAddrA, NetnsPair::kAddrB)) vargv.push_back(a);
-  auto vehicle = Process::Start(vargv, ProcessOptions{"", {}, hosts.ExecIn(true)});
+  for (auto& arg : udp(a, b)) vargv.push_back(arg);
+  auto vehicle = Process::Start(vargv, ProcessOptions{"", {}, hosts.ExecIn(0)});
   std::vector<std::string> cargv{ROVER_TEST_COMMANDER_BIN, "--domain", d, "--vx", "0.3"};
-  for (auto& a : udp(NetnsPair::kAddrB, NetnsPair::kAddrA)) cargv.push_back(a);
-  auto commander = Process::Start(cargv, ProcessOptions{"", {}, hosts.ExecIn(false)});
+  for (auto& arg : udp(b, a)) cargv.push_back(arg);
+  auto commander = Process::Start(cargv, ProcessOptions{"", {}, hosts.ExecIn(1)});
   std::vector<std::string> pargv{ROVER_STATE_PROBE_BIN, "--domain", d, "--every", "5"};
-  for (auto& a : udp(NetnsPair::kAddrB, NetnsPair::kAddrA)) pargv.push_back(a);
-  auto probe = Process::Start(pargv, ProcessOptions{"", {}, hosts.ExecIn(false)});
+  for (auto& arg : udp(b, a)) pargv.push_back(arg);
+  auto probe = Process::Start(pargv, ProcessOptions{"", {}, hosts.ExecIn(1)});
   ASSERT_TRUE(vehicle && commander && probe);
 
   // Host B sees the vehicle's published state through the probe; while the link is cut
@@ -186,7 +153,7 @@ TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
   ASSERT_TRUE(WaitUntil([&] { return driving_seen(0); }, 30s))
       << vehicle->LogTail() << commander->LogTail() << probe->LogTail();
 
-  ASSERT_TRUE(hosts.LinkUp(false));
+  ASSERT_TRUE(hosts.LinkUp(0, false));
   auto vehicle_log = [&] { return ReadFile(vehicle->log_path()); };
   EXPECT_TRUE(WaitUntil([&] { return CountLines(vehicle_log(), "-> STOPPED_NO_COMMAND") >= 1; }, 5s))
       << vehicle->LogTail();
@@ -195,7 +162,7 @@ TEST_F(Stack, TwoHostsOverAVethLinkStopOnCutAndRecover) {
   std::this_thread::sleep_for(1s);
   EXPECT_LE(probe_states().size(), probe_lines_at_cut + 1) << "state still crossing a cut link?";
 
-  ASSERT_TRUE(hosts.LinkUp(true));
+  ASSERT_TRUE(hosts.LinkUp(0, true));
   // Restored: state crosses again, and the commander's fresh commands drive the vehicle
   // (host B sees it stopped first, then driving).
   EXPECT_TRUE(WaitUntil([&] { return probe_states().size() > probe_lines_at_cut + 5; }, 30s))
