@@ -30,6 +30,15 @@ rover_stack_test(NAME scenarios_test
   TIMEOUT 240
   USES rover_test_commander rover_state_probe)
 
+# Discovery through `fastdds discovery` (docs/DEPLOYMENT.md): on loopback, and on hosts
+# made of network namespaces (root; skipped without): two vehicle hosts and a recorder
+# host through a server host, a wrong server address, the server restarted.
+rover_stack_test(NAME discovery_server_test
+  SOURCES discovery_server_test.cpp
+  LIBS rover::dds rover::mcap rover::test_support
+  TIMEOUT 180
+  USES rover_bridge rover_test_commander rover_keystore)
+
 rover_stack_test(NAME stack_scenarios_test
   SOURCES stack_scenarios_test.cpp
   LIBS rover::dds rover::mcap rover::test_support rover::live_run nlohmann_json::nlohmann_json
