@@ -1,7 +1,7 @@
 // Discovery through a Fast DDS Discovery Server (`fastdds discovery`) with the real
-// executables: a server on loopback (the variable and the flag), usage errors for
-// malformed lists, and on separate hosts (network namespaces, support/netns.hpp) a
-// server host, two vehicle hosts and a recorder host; a wrong server address named
+// executables: a server on loopback (the variable and the flag), a redundant pair with
+// one server down, usage errors for malformed lists, and on separate hosts (network namespaces,
+// support/netns.hpp) a server host, two vehicle hosts and a recorder host; a wrong server address named
 // within the timeout; the server killed and restarted under a driving vehicle.
 #include <signal.h>
 
@@ -117,6 +117,28 @@ TEST_F(DiscoveryServer, OnLoopbackTheVehicleAndTheRecorderMeetThroughIt) {
   EXPECT_NE(vlog.find("discovery server " + server + " (id 0) answered"), std::string::npos) << vlog;
   EXPECT_NE(ReadFile(recorder->log_path()).find("as a super client"), std::string::npos)
       << recorder->LogTail();
+}
+
+TEST_F(DiscoveryServer, OfTwoRedundantServersOneIsEnoughAndTheSilentOneIsNamed) {
+  // Server 0 is down, server 1 up: every client lists both, as a redundant pair.
+  const std::string down = "127.0.0.1:" + std::to_string(6000 + domain_);
+  const std::string up = "127.0.0.1:" + std::to_string(6500 + domain_);
+  auto ds = Process::Start(DiscoveryServerArgv(tool_, "127.0.0.1", 6500 + domain_, 1));
+  const std::vector<std::string> both{"--discovery-server", down + "," + up, "--discovery-timeout", "2"};
+  std::vector<std::string> vargv{"--vehicle-id", "rover1", "--course", "flat"};
+  vargv.insert(vargv.end(), both.begin(), both.end());
+  auto vehicle = Process::Start(Vehicle(vargv));
+  auto recorder = Process::Start(Recorder("redundant.mcap", 5.0, both));
+  ASSERT_TRUE(ds && vehicle && recorder);
+  ExpectExit(*recorder, 0, 30s, "rover-bridge record");
+  const auto states = RecordedStates((out_ / "redundant.mcap").string());
+  ASSERT_TRUE(states.count("rover1")) << recorder->LogTail() << vehicle->LogTail();
+  EXPECT_GT(states.at("rover1").size(), 75u);
+  const std::string vlog = ReadFile(vehicle->log_path());
+  EXPECT_NE(vlog.find("discovery server " + up + " (id 1) answered"), std::string::npos) << vlog;
+  EXPECT_NE(vlog.find("discovery server " + down + " (id 0) has not answered within 2 s (another one did)"),
+            std::string::npos)
+      << vlog;
 }
 
 class DiscoveryServerHosts : public DiscoveryServer {
