@@ -49,3 +49,11 @@ target_compile_definitions(record_bench PRIVATE
 set_target_properties(record_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(record_bench)
 add_dependencies(record_bench rover_bridge blob_publisher)
+
+# A Fast DDS Discovery Server against simple discovery on namespace hosts (root;
+# scripts/bench-discovery.sh, docs/BENCHMARKS.md "Discovery server").
+add_executable(discovery_bench discovery_bench.cpp)
+target_link_libraries(discovery_bench PRIVATE rover_bench_harness rover::mcap CLI11::CLI11)
+set_target_properties(discovery_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(discovery_bench)
+add_dependencies(discovery_bench rover_vehicle rover_bridge)
