@@ -13,7 +13,9 @@
 //    vehicles are recorded and restarted 5 s later; the longest gap in any vehicle's recorded states and the
 //    start -> first recorded state of a vehicle started after the restart.
 // Every process runs with --no-shm, so that all of its traffic crosses the counted
-// interfaces. Prints markdown. Not a test: numbers, no pass/fail.
+// interfaces. Prints markdown. Not a test: numbers, no pass/fail. A process that dies
+// during the window stops the bench (rover::bench::MeasureCpuPercent exits); its
+// namespaces are then removed by the next NetnsHosts made on this machine.
 //
 //   discovery_bench --bin-dir build/bin [--vehicles 8] [--hosts 4] [--seconds 20]
 //                   [--case both|server|simple] [--restart] [--stagger-ms 0]
