@@ -73,12 +73,13 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   rm -rf "$reports" && mkdir -p "$reports"
   export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$reports/asan"
   # The closed-loop estimator measurements (20 seeds on each of three courses, and on
-  # six in ClosedLoopMeasure; 31 start phases of one step run) are left out: instrumented
+  # eight in ClosedLoopMeasure; 31 start phases of one step run; the turning, geometry
+  # and start-up calibration sets, 10-30 runs each) are left out: instrumented
   # they cost many times their stage-2 time (docs/BENCHMARKS.md "Estimator tests under
   # ASan + UBSan"). The same closed loop still runs under the sanitizer in the other
   # closed-loop tests (flat, ramp with 3 seeds, step and stairs with 3 seeds), and all
   # of them run in stage 2.
-  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase)$'}
+  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
   status=0
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
     ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} 2>&1 |
