@@ -13,8 +13,6 @@
 namespace rover::vehicle {
 namespace {
 
-constexpr const char* kImuNames[3] = {"body", "front", "rear"};
-
 void LogResult(const estimator::ImuCalibration& c) {
   for (std::size_t k = 0; k < 3; ++k) {
     const Eigen::Vector3d g = c.gyro_bias_I_radps[k] * kRadToDeg;

@@ -10,8 +10,6 @@
 namespace rover::vehicle {
 namespace {
 
-constexpr const char* kImuNames[3] = {"body", "front", "rear"};
-
 Status ReadEigen3(const toml::table& t, const std::string& prefix, const char* key, Eigen::Vector3d* out) {
   std::array<double, 3> v{out->x(), out->y(), out->z()};
   ROVER_RETURN_IF_ERROR(config::ReadVector3(t, prefix, key, &v));

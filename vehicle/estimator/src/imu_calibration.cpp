@@ -51,11 +51,16 @@ void ImuCalibrator::Restart() {
   }
 }
 
-bool ImuCalibrator::AtRest(const hw::SensorFrame& frame) const {
+bool ImuCalibrator::WheelsAtRest(const hw::SensorFrame& frame) const {
   if (!frame.wheels.valid) return false;
   for (double r : frame.wheels.rate_radps) {
     if (!(std::abs(r) < options_.wheel_rest_radps)) return false;
   }
+  return true;
+}
+
+bool ImuCalibrator::AtRest(const hw::SensorFrame& frame) const {
+  if (!WheelsAtRest(frame)) return false;
   if (samples_ == 0) return true;  // nothing to compare the IMUs with yet
   const auto imus = Imus(frame);
   for (std::size_t k = 0; k < 3; ++k) {
@@ -100,8 +105,7 @@ ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibra
   // Ready: the rest test compares the gyros with their offsets and the accelerometers
   // with a running mean; standing long enough, each offset follows its gyro slowly.
   const double a = std::min(1.0, dt / kRestMeanTimeConstantS);
-  bool still = frame.wheels.valid;
-  for (double r : frame.wheels.rate_radps) still = still && std::abs(r) < options_.wheel_rest_radps;
+  bool still = WheelsAtRest(frame);
   for (std::size_t k = 0; k < 3; ++k) {
     still = still &&
             (imus[k]->gyro_radps - calibration->gyro_bias_I_radps[k]).norm() < options_.gyro_rest_radps &&

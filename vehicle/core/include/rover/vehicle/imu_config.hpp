@@ -13,6 +13,9 @@
 
 namespace rover::vehicle {
 
+/// The IMUs' names in the config and the calibration file, [body, front, rear].
+inline constexpr const char* kImuNames[3] = {"body", "front", "rear"};
+
 struct ImuConfig {
   /// Mountings from the config; offsets from the calibration file (zero without one).
   estimator::ImuCalibration calibration;

@@ -71,6 +71,7 @@ class ImuCalibrator {
   [[nodiscard]] const std::array<Eigen::Vector3d, 3>& AtRestAccelI() const { return accel_rest_mean_; }
 
  private:
+  [[nodiscard]] bool WheelsAtRest(const hw::SensorFrame& frame) const;
   [[nodiscard]] bool AtRest(const hw::SensorFrame& frame) const;
   void Restart();
 
