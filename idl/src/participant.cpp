@@ -8,19 +8,23 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <arpa/inet.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
 #include "rover/security/keystore.hpp"
 #include "server_watch.hpp"
 
@@ -194,6 +198,19 @@ Status LoadProfile(const std::string& file, const std::string& name, fdds::Domai
   return Status::Ok();
 }
 
+/// The bulk writers' flow controller: a period of 20 ms (a packet of bytes_per_s / 50 at
+/// most: 500 bytes at 200 kbit/s, a few ms on a 500 kbit/s radio), FIFO among them.
+void AddBulkFlowController(double bytes_per_s, fdds::DomainParticipantQos* qos) {
+  constexpr uint64_t kPeriodMs = 20;
+  auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+  controller->name = kBulkFlowController;
+  controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::FIFO;
+  controller->period_ms = kPeriodMs;
+  controller->max_bytes_per_period =
+      std::max<int32_t>(200, static_cast<int32_t>(bytes_per_s * static_cast<double>(kPeriodMs) * 1e-3));
+  qos->flow_controllers().push_back(controller);
+}
+
 /// The participant's QoS: from the profile or built from the options, then security.
 Result<fdds::DomainParticipantQos> MakeQos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -205,6 +222,7 @@ Result<fdds::DomainParticipantQos> MakeQos(const ParticipantOptions& options) {
     if (!options.discovery_servers.empty()) AddDiscoveryServers(options, &qos);
   }
   if (options.security.enabled()) AddSecurityProperties(options.security, &qos);
+  if (options.bulk_limit_bytes_per_s > 0.0) AddBulkFlowController(options.bulk_limit_bytes_per_s, &qos);
   return qos;
 }
 

@@ -56,6 +56,13 @@ fdds::DataWriterQos WriterQos(const topics::QosSpec& spec) {
   return qos;
 }
 
+fdds::DataWriterQos BulkWriterQos(const topics::QosSpec& spec) {
+  fdds::DataWriterQos qos = WriterQos(spec);
+  qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  qos.publish_mode().flow_controller_name = kBulkFlowController;
+  return qos;
+}
+
 fdds::DataReaderQos ReaderQos(const topics::QosSpec& spec) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   Apply(spec, &qos);

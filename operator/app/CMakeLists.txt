@@ -9,7 +9,8 @@ add_library(rover_operator_core
   src/config.cpp
   src/commands.cpp
   src/link_health.cpp
-  src/render_schedule.cpp)
+  src/render_schedule.cpp
+  src/vehicle_directory.cpp)
 add_library(rover::operator_core ALIAS rover_operator_core)
 target_include_directories(rover_operator_core PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -32,7 +33,8 @@ add_executable(rover_operator
   src/subscriptions.cpp
   src/dashboard_output.cpp
   src/run.cpp
-  src/estop_once.cpp)
+  src/estop_once.cpp
+  src/list_vehicles.cpp)
 set_target_properties(rover_operator PROPERTIES OUTPUT_NAME rover-operator
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(rover_operator PRIVATE
@@ -42,7 +44,7 @@ rover_target_warnings(rover_operator)
 rover_cc_test(NAME operator_core_test
   SOURCES test/config_test.cpp test/commands_test.cpp test/link_health_test.cpp
           test/render_schedule_test.cpp test/convert_test.cpp
-          test/estop_output_test.cpp
+          test/estop_output_test.cpp test/vehicle_directory_test.cpp
   LIBS rover::operator_convert rover::common rover::status_testing)
 if(TARGET operator_core_test)  # absent with ROVERLINK_BUILD_TESTS=OFF
   target_compile_definitions(operator_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

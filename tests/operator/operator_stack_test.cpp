@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "foxglove_msgsPubSubTypes.h"
 #include "process.hpp"
@@ -301,6 +302,35 @@ TEST_F(OperatorStack, OneShotEstopLatchesAndClearReleasesAndNoVehicleFails) {
   code = lonely->Wait(30s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 1) << lonely->LogTail();
+}
+
+TEST_F(OperatorStack, ListShowsEveryVehicleAndTheDecimatedStreamCarriesATenthOfTheStates) {
+  StartVehicle();
+  auto rover2 = Process::Start(
+      VehicleArgv(VehicleBin(), domain_,
+                  {"--vehicle-id", "rover2", "--course", "step40", "--decimated-state-rate", "10"}));
+  ASSERT_TRUE(rover2);
+  auto list = Process::Start(OperatorArgs({"--list", "--list-duration", "3"}));
+  ASSERT_TRUE(list);
+  const auto code = list->Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << list->LogTail();
+  const std::string out = ReadFile(list->log_path());
+  EXPECT_NE(out.find("ID      MODE"), std::string::npos) << out;
+  EXPECT_TRUE(std::regex_search(
+      out, std::regex("rover1  STARTING  0\\.[0-9]{2} s    (49|50)\\.[0-9] Hz  sim    flat")))
+      << out;
+  EXPECT_NE(out.find("step40"), std::string::npos) << out;
+
+  // Monitoring rover2 on the decimated stream: every 5th state (seq step 5), 10 Hz.
+  auto op = Process::Start(OperatorArgs({"--idle", "--vehicle-id", "rover2", "--state-stream", "decimated",
+                                         "--snapshot-period", "0", "--link-log-period", "1"}));
+  ASSERT_TRUE(op);
+  ASSERT_TRUE(WaitForLogMatch(
+      *op, "link to rover2: no round trip yet .* state loss 0\\.0 % at (9|10)\\.[0-9] Hz", 20s))
+      << op->LogTail();
+  op->Signal(SIGTERM);
+  ASSERT_TRUE(op->Wait(10s).has_value());
 }
 
 }  // namespace

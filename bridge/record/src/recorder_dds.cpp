@@ -9,6 +9,7 @@
 #include "rover/dds/qos.hpp"
 #include "rover/dds/raw_type.hpp"
 #include "rover/idl/schemas.hpp"
+#include "rover/idl/topics.hpp"
 
 namespace rover::record {
 using topics::Durability;
@@ -100,7 +101,7 @@ void Recorder::Impl::Subscribe(const TopicDescription& description) {
   state->has_schema = idl::SchemaForType(description.type_name).has_value();
   state->latched = description.qos.durability != Durability::kVolatile;
   state->trigger_only = trigger_only;
-  state->counting_seq = HasCountingSeq(description.type_name);
+  state->counting_seq = HasCountingSeq(description.type_name) && !topics::IsDecimatedCopy(description.topic);
 
   const auto index = static_cast<std::uint32_t>(topic_count.load());
   TopicState* raw_state = state.get();

@@ -21,7 +21,7 @@ extern std::atomic<bool> g_stop;
 extern std::atomic<bool> g_snapshot_request;
 void InstallSignalHandlers();
 
-enum class Source { kMission, kKeyboard, kJoystick, kIdle, kEstopOnce, kClearEstopOnce };
+enum class Source { kMission, kKeyboard, kJoystick, kIdle, kEstopOnce, kClearEstopOnce, kList };
 [[nodiscard]] const char* SourceName(Source s);
 
 /// The flags that are not part of OperatorConfig.
@@ -33,6 +33,8 @@ struct Options {
   bool idle = false;
   bool estop = false;
   bool clear_estop = false;
+  bool list = false;
+  double list_s = 2.0;  ///< --list: listen this long
   std::string reason;
   rover::dds::DdsCliOptions dds;
   Source source = Source::kIdle;

@@ -44,6 +44,17 @@ Status LoadAxis(const toml::table& t, const char* key, input::AxisMapping* axis)
                      ReadDouble(*a, prefix, "scale", -5, 5, &axis->scale)});
 }
 
+// link.state_stream: "full" (rt/rover/state) or "decimated" (rt/rover/state/decimated).
+Status ReadStateStream(const toml::table& t, bool* decimated) {
+  std::string stream = *decimated ? "decimated" : "full";
+  ROVER_RETURN_IF_ERROR(ReadString(t, "link", "state_stream", &stream));
+  if (stream != "full" && stream != "decimated") {
+    return Invalid(fmt::format("link.state_stream: expected \"full\" or \"decimated\", got \"{}\"", stream));
+  }
+  *decimated = stream == "decimated";
+  return Status::Ok();
+}
+
 // The loader proper; LoadOperatorConfigFile prefixes its errors with the file.
 Status LoadTables(const toml::table& root, OperatorConfig& c) {
   ROVER_RETURN_IF_ERROR(FirstError(
@@ -61,9 +72,14 @@ Status LoadTables(const toml::table& root, OperatorConfig& c) {
   ROVER_RETURN_IF_ERROR(Section(root, "link", &t));
   if (t != nullptr) {
     ROVER_RETURN_IF_ERROR(
-        FirstError({CheckKnownKeys(*t, "link", {"lost_timeout_s", "rate_window_s"}),
+        FirstError({CheckKnownKeys(*t, "link",
+                                   {"lost_timeout_s", "rate_window_s", "state_stream", "bulk_limit_kbit_s",
+                                    "log_period_s"}),
                     ReadDouble(*t, "link", "lost_timeout_s", 0.01, 60, &c.link.lost_timeout_s),
-                    ReadDouble(*t, "link", "rate_window_s", 0.05, 60, &c.link.rate_window_s)}));
+                    ReadDouble(*t, "link", "rate_window_s", 0.05, 60, &c.link.rate_window_s),
+                    ReadStateStream(*t, &c.link.decimated_state),
+                    ReadDouble(*t, "link", "bulk_limit_kbit_s", 0, 1e6, &c.link.bulk_limit_kbit_s),
+                    ReadDouble(*t, "link", "log_period_s", 0, 86400, &c.link.log_period_s)}));
   }
   ROVER_RETURN_IF_ERROR(Section(root, "estop", &t));
   if (t != nullptr) {

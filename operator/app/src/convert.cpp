@@ -156,6 +156,13 @@ db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz, ui
     h.state_rate_hz = link.state_rate_hz;
     h.state_latency_s = link.latency_s;
     h.state_age_s = link.state_age_s;
+    h.clock_synced = link.clock_synced;
+    if (link.clock_synced) {
+      h.clock_offset_s = link.clock_offset_s;
+      h.rtt_s = link.rtt_s;
+    }
+    h.state_loss = link.state_loss;
+    h.state_stride = std::max<int>(1, static_cast<int>(link.state_stride));
   }
   h.command_rate_hz = command_rate_hz;
   h.commands_sent = commands_sent;

@@ -6,6 +6,7 @@
 #include "rover/common/file.hpp"
 #include "rover/common/clock.hpp"
 #include "rover/common/log.hpp"
+#include "rover/dds/qos.hpp"
 #include "rover/idl/topics.hpp"
 #include "rover/operator/convert.hpp"
 
@@ -47,8 +48,16 @@ Status DashboardOutput::Open() {
     }
   }
   if (config_.dashboard.publish_frames_hz > 0.0) {
-    ROVER_ASSIGN_OR_RETURN(frame_writer_, rover::dds::Writer<foxglove::CompressedImagePubSubType>::Create(
-                                              participant_, topics::kDashboardImage));
+    // With a bulk cap the frames go out through the participant's flow controller (Run
+    // made it), in small packets behind which a command waits at most a few ms.
+    using FrameWriter = rover::dds::Writer<foxglove::CompressedImagePubSubType>;
+    if (config_.link.bulk_limit_kbit_s > 0.0) {
+      ROVER_ASSIGN_OR_RETURN(frame_writer_,
+                             FrameWriter::Create(participant_, topics::kDashboardImage,
+                                                 rover::dds::BulkWriterQos(topics::kDashboardImage.qos)));
+    } else {
+      ROVER_ASSIGN_OR_RETURN(frame_writer_, FrameWriter::Create(participant_, topics::kDashboardImage));
+    }
   }
   return Status::Ok();
 }
@@ -97,8 +106,9 @@ void DashboardOutput::CopyInput(int64_t now_mono, int64_t now_wall) {
     input_.description = shared_.description;
     input_.diagnostics = shared_.diagnostics;
     history_ = shared_.history;
-    input_.link = ToLinkHealth(shared_.link.Snapshot(now_mono), shared_.command_rate.RateHz(now_mono),
-                               shared_.commands_sent, source_name_, shared_.input_detail);
+    input_.link =
+        ToLinkHealth(shared_.link.Snapshot(now_mono, now_wall), shared_.command_rate.RateHz(now_mono),
+                     shared_.commands_sent, source_name_, shared_.input_detail);
   }
   input_.history = &history_;
   input_.wall_ns = now_wall;

@@ -3,7 +3,8 @@
 // published on rt/rover/cmd at a steady rate; the vehicle's state, description
 // and diagnostics rendered as the traction dashboard (PNG snapshots, optional
 // video and JPEG frames on DDS); link health with LINK LOST / restored logs.
-// One-shot --estop / --clear-estop send the e-stop message and exit.
+// One-shot --estop / --clear-estop send the e-stop message and exit; --list prints
+// the vehicles it hears (list_vehicles.cpp).
 // The parts: options.cpp (command line), command_sources.cpp (one class per
 // source), subscriptions.cpp, dashboard_output.cpp (render thread), run.cpp
 // (command loop, stop on exit), estop_once.cpp.
@@ -45,6 +46,7 @@ const char* SourceName(Source s) {
     case Source::kIdle: return "idle";
     case Source::kEstopOnce: return "estop";
     case Source::kClearEstopOnce: return "clear-estop";
+    case Source::kList: return "list";
   }
   return "?";
 }
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
     if (options.source == app::Source::kEstopOnce || options.source == app::Source::kClearEstopOnce) {
       return app::RunEstopOnce(config, options, options.source == app::Source::kEstopOnce);
     }
+    if (options.source == app::Source::kList) return app::RunList(config, options);
     return app::Run(config, options, std::move(mission));
   } catch (const std::exception& e) {
     ROVER_LOG_ERROR("fatal: {}", e.what());

@@ -21,6 +21,7 @@ struct SourceFlags {
   CLI::Option* idle = nullptr;
   CLI::Option* estop = nullptr;
   CLI::Option* clear_estop = nullptr;
+  CLI::Option* list = nullptr;
 };
 
 // The declarative option table: every flag and where it goes.
@@ -38,6 +39,11 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
   f.estop = app.add_flag("--estop", options.estop, "send one e-stop ENGAGE and exit (0 = acknowledged)");
   f.clear_estop =
       app.add_flag("--clear-estop", options.clear_estop, "send one e-stop clear and exit (0 = acknowledged)");
+  f.list =
+      app.add_flag("--list", options.list,
+                   "list the vehicles on this domain (id, mode, link age, rate, plant, course) and exit");
+  app.add_option("--list-duration", options.list_s, "--list: listen this long [s]")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--reason", options.reason, "reason text of --estop/--clear-estop");
   app.add_option("--estop-timeout", config.estop.ack_timeout_s,
                  "--estop/--clear-estop: wait this long for a reader and its ack [s]")
@@ -48,6 +54,17 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
   app.add_option("--rate", config.command_rate_hz, "rt/rover/cmd rate [Hz]")->check(CLI::Range(1.0, 1000.0));
   app.add_option("--link-timeout", config.link.lost_timeout_s, "LINK LOST after no state for this long [s]")
       ->check(CLI::Range(0.01, 60.0));
+  app.add_option_function<std::string>(
+         "--state-stream",
+         [&config](const std::string& v) { config.link.decimated_state = v == "decimated"; },
+         "full: rt/rover/state (50 Hz); decimated: rt/rover/state/decimated (10 Hz), for a slow link")
+      ->check(CLI::IsMember({"full", "decimated"}));
+  app.add_option("--bulk-limit", config.link.bulk_limit_kbit_s,
+                 "cap of the dashboard frames on the wire [kbit/s], small packets (0 = no cap)")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--link-log-period", config.link.log_period_s,
+                 "the link's figures in the log this often, and at exit [s] (0 = at exit only)")
+      ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--wait-for-vehicle", config.mission.wait_for_vehicle_s,
                  "mission: wait this long for the first state before giving up [s] (0 = start at once)")
       ->check(CLI::Range(0.0, 3600.0));
@@ -71,7 +88,8 @@ std::optional<Source> ChooseSource(const SourceFlags& f) {
   const std::pair<CLI::Option*, Source> flags[] = {
       {f.mission, Source::kMission},   {f.keyboard, Source::kKeyboard},
       {f.joystick, Source::kJoystick}, {f.idle, Source::kIdle},
-      {f.estop, Source::kEstopOnce},   {f.clear_estop, Source::kClearEstopOnce}};
+      {f.estop, Source::kEstopOnce},   {f.clear_estop, Source::kClearEstopOnce},
+      {f.list, Source::kList}};
   int count = 0;
   Source source = Source::kIdle;
   for (const auto& [option, s] : flags) {
@@ -83,7 +101,7 @@ std::optional<Source> ChooseSource(const SourceFlags& f) {
   if (count != 1) {
     std::fprintf(stderr,
                  "rover-operator: choose exactly one of --mission FILE, --keyboard, --joystick DEV, "
-                 "--idle, --estop, --clear-estop (got %d)\nRun with --help for more information.\n",
+                 "--idle, --estop, --clear-estop, --list (got %d)\nRun with --help for more information.\n",
                  count);
     return std::nullopt;
   }

@@ -28,6 +28,17 @@ struct CommandEndpoints {
   std::unique_ptr<EstopWriter> estop;
 };
 
+/// The link's figures in one log line (docs/DEPLOYMENT.md "Teleop over a radio link").
+void LogLink(const OperatorConfig& config, Shared& shared, const char* when) {
+  const auto& clock = rover::SystemClock::Instance();
+  LinkSnapshot link;
+  {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    link = shared.link.Snapshot(clock.MonotonicNs(), clock.WallNs());
+  }
+  ROVER_LOG_INFO("link to {}{}: {}", config.vehicle_id, when, FormatLinkSummary(link));
+}
+
 /// The sources' e-stop requests, stamped with this machine's clocks, and the
 /// heartbeat that re-sends the current sample. Does nothing without a writer
 /// (monitor only).
@@ -116,7 +127,10 @@ class CommandLoop {
       cmd_writer_->Write(cmd_msg_);
     }
     std::lock_guard<std::mutex> lock(shared_.mutex);
-    if (cmd_writer_ != nullptr) shared_.command_rate.Add(now);
+    if (cmd_writer_ != nullptr) {
+      shared_.command_rate.Add(now);
+      shared_.link.OnCommandSent(cmd_msg_.seq(), cmd_msg_.stamp_ns());
+    }
     shared_.commands_sent = commands_.sent();
     shared_.input_detail = source_.detail();
     return true;
@@ -134,6 +148,11 @@ class CommandLoop {
       ROVER_LOG_WARN("link to {} lost (no state for more than {} s)", config_.vehicle_id,
                      config_.link.lost_timeout_s);
     }
+    const int64_t period_ns = rover::SToNs(config_.link.log_period_s);
+    if (period_ns > 0 && now - last_link_log_ns_ >= period_ns) {
+      if (last_link_log_ns_ != 0) LogLink(config_, shared_, "");
+      last_link_log_ns_ = now;
+    }
   }
 
   const OperatorConfig& config_;
@@ -144,6 +163,7 @@ class CommandLoop {
   CommandSequencer& commands_;
   msg::BodyTwistCommand cmd_msg_;
   int exit_code_ = 0;
+  int64_t last_link_log_ns_ = 0;
 };
 
 Status CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpoints* out) {
@@ -156,8 +176,10 @@ Status CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpo
 
 int Run(const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission) {
   const auto& clock = rover::SystemClock::Instance();
-  auto created = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id));
+  rover::dds::ParticipantOptions participant_options =
+      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id);
+  participant_options.bulk_limit_bytes_per_s = config.link.bulk_limit_kbit_s * 1000.0 / 8.0;
+  auto created = rover::dds::Participant::Create(participant_options);
   if (!created.ok()) {
     ROVER_LOG_ERROR("DDS: {}", created.status().message());
     return 1;
@@ -204,6 +226,7 @@ int Run(const OperatorConfig& config, const Options& options, std::optional<rove
     if (!loop.Step(clock.MonotonicNs())) break;
     deadline.Advance(clock.MonotonicNs());
   }
+  LogLink(config, shared, " at exit");
   if (loop.exit_code() != 0 && !participant->discovery_server_answered()) {
     ROVER_LOG_ERROR("no discovery server answered during the run ({}): no vehicle could be discovered",
                     participant->discovery_servers());

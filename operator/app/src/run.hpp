@@ -1,6 +1,6 @@
 #pragma once
-// rover-operator's two ways to run: the command loop with the dashboard, and
-// the one-shot --estop / --clear-estop.
+// rover-operator's ways to run: the command loop with the dashboard, the one-shot
+// --estop / --clear-estop, and --list.
 #include <optional>
 
 #include "app_state.hpp"
@@ -16,5 +16,10 @@ namespace rover::op::app {
 /// --estop / --clear-estop: one new sample, then wait until a reader (the
 /// vehicle) matched and acknowledged it. Returns the exit code.
 [[nodiscard]] int RunEstopOnce(const OperatorConfig& config, const Options& options, bool engage);
+
+/// --list: listens for options.list_s, then prints one line per vehicle heard or
+/// described (id, mode, link age, state rate, plant, course). 0, also when none is
+/// heard (it says so on stderr); 1 on a DDS failure.
+[[nodiscard]] int RunList(const OperatorConfig& config, const Options& options);
 
 }  // namespace rover::op::app

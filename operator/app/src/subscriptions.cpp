@@ -23,7 +23,8 @@ void OnState(Shared& shared, const std::string& id, const msg::VehicleState& s) 
   bool estop_changed = false;
   {
     std::lock_guard<std::mutex> lock(shared.mutex);
-    event = shared.link.OnState(mono, wall, s.stamp_ns(), s.command_age_s());
+    event = shared.link.OnState(
+        mono, wall, StateLinkStamps{s.stamp_ns(), s.seq(), s.command_age_s(), s.last_command_seq()});
     shared.state = FromIdl(s);
     shared.history.Push(db::HistorySample{rover::NsToS(mono), s.sigma(), s.sigma_c()});
     if (!shared.have_mode || s.mode() != shared.last_mode) {
@@ -47,8 +48,9 @@ void OnState(Shared& shared, const std::string& id, const msg::VehicleState& s) 
 Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& config, Shared& shared,
                  Subscriptions* subs) {
   const std::string id = config.vehicle_id;
+  const auto& state_topic = config.link.decimated_state ? topics::kStateDecimated : topics::kState;
   ROVER_ASSIGN_OR_RETURN(subs->state, Reader<msg::VehicleStatePubSubType>::Create(
-                                          participant, topics::kState,
+                                          participant, state_topic,
                                           [&shared, id](const msg::VehicleState& s, const SampleMeta&) {
                                             if (s.vehicle_id() == id) OnState(shared, id, s);
                                           }));

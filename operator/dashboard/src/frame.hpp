@@ -265,6 +265,8 @@ class DashboardRenderer::Frame {
   void EstimatorRow(int i, int x0, int y);
   void EstimatorBottomLine(int x0, int y);
   void LinkPanel();
+  void LinkOperatorRow(int x0, int xv, int y);
+  void LinkVehicleLoopRow(int x0, int xv, int y);
 
   const DashboardOptions& o_;
   const DashboardInput& in_;

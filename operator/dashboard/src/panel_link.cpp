@@ -1,4 +1,5 @@
-// The link health panel: command age, state rate and latency, operator, vehicle loop.
+// The link health panel: command age; state rate and loss; one-way latency, round trip
+// and clock offset; state age; operator; vehicle loop.
 #include "frame.hpp"
 
 namespace rover::dashboard {
@@ -9,7 +10,8 @@ void DashboardRenderer::Frame::LinkPanel() {
   const int x0 = r.x + 8;
   const int xv = r.x + 130;
   const LinkHealth& l = in_.link;
-  int y = r.y + 40;
+  constexpr int kRow = 17;  // six rows in the panel
+  int y = r.y + 36;
   Text("command age", {x0, y}, 0.42, kDim);
   const double age = s_.has_state ? s_.command_age_s : kNoData;
   const double timeout = d_.cmd_timeout_s;
@@ -35,9 +37,10 @@ void DashboardRenderer::Frame::LinkPanel() {
     t.Int(s_.last_command_seq);
     Text(t, {xv + 230, y}, 0.4, kDim);
   }
-  y += 20;
+  y += kRow;
   Text("state rate", {x0, y}, 0.42, kDim);
-  const double nominal = d_.state_rate_hz;
+  // The decimated stream's nominal rate: the vehicle's state rate over its stride.
+  const double nominal = Ok(d_.state_rate_hz) ? d_.state_rate_hz / l.state_stride : kNoData;
   const cv::Scalar rate_col =
       Ok(l.state_rate_hz) && Ok(nominal) ? (l.state_rate_hz < 0.8 * nominal ? kWarn : kGood) : kText;
   Value("state_rate", l.state_rate_hz, 1, "Hz", {xv, y}, 0.42, rate_col);
@@ -47,10 +50,20 @@ void DashboardRenderer::Frame::LinkPanel() {
     t.Fixed(nominal, 0) << ")";
     Text(t, {xv + 80, y}, 0.4, kDim);
   }
-  Text("latency", {xv + 190, y}, 0.42, kDim);
-  Value("state_latency", Ok(l.state_latency_s) ? l.state_latency_s * 1e3 : kNoData, 1, "ms", {xv + 255, y},
+  Text("loss", {xv + 190, y}, 0.42, kDim);
+  Value("state_loss", Ok(l.state_loss) ? l.state_loss * 1e2 : kNoData, 1, "%", {xv + 255, y}, 0.42,
+        Ok(l.state_loss) && l.state_loss > 0.1 ? kWarn : kText);
+  y += kRow;
+  // One-way latency with the clock offset taken out once a round trip measured it;
+  // before that "(+offset)" says the figure still holds the two clocks' difference.
+  Text(l.clock_synced ? "latency" : "latency (+offset)", {x0, y}, 0.42, kDim);
+  Value("state_latency", Ok(l.state_latency_s) ? l.state_latency_s * 1e3 : kNoData, 1, "ms", {xv, y}, 0.42);
+  Text("RTT", {xv + 100, y}, 0.42, kDim);
+  Value("rtt", Ok(l.rtt_s) ? l.rtt_s * 1e3 : kNoData, 0, "ms", {xv + 135, y}, 0.42);
+  Text("clock", {xv + 215, y}, 0.42, kDim);
+  Value("clock_offset", Ok(l.clock_offset_s) ? l.clock_offset_s * 1e3 : kNoData, 1, "ms", {xv + 260, y},
         0.42);
-  y += 20;
+  y += kRow;
   Text("state age", {x0, y}, 0.42, kDim);
   Value("state_age", Ok(l.state_age_s) ? l.state_age_s * 1e3 : kNoData, 0, "ms", {xv, y}, 0.42,
         Ok(l.state_age_s) && l.state_age_s > 0.5 ? kBad : kText);
@@ -60,7 +73,13 @@ void DashboardRenderer::Frame::LinkPanel() {
   } else {
     Text("no data", {xv + 255, y}, 0.42, kNoDataColor);
   }
-  y += 20;
+  y += kRow;
+  LinkOperatorRow(x0, xv, y);
+  LinkVehicleLoopRow(x0, xv, y + kRow);
+}
+
+void DashboardRenderer::Frame::LinkOperatorRow(int x0, int xv, int y) {
+  const LinkHealth& l = in_.link;
   Text("operator", {x0, y}, 0.42, kDim);
   {
     TextBuf op;
@@ -77,7 +96,9 @@ void DashboardRenderer::Frame::LinkPanel() {
     }
     Text(sent, {xv + 250, y}, 0.36, kDim);
   }
-  y += 20;
+}
+
+void DashboardRenderer::Frame::LinkVehicleLoopRow(int x0, int xv, int y) {
   Text("vehicle loop", {x0, y}, 0.42, kDim);
   const DiagnosticsView& dg = in_.diagnostics;
   if (dg.has_diagnostics) {

@@ -82,6 +82,10 @@ DashboardInput StepClimbInput(History& history) {
   in.diagnostics = {true, 100.0, 0.0102, 0.00031, 0, 0, 2};
   in.link.state_rate_hz = 49.8;
   in.link.state_latency_s = 0.0021;
+  in.link.clock_synced = true;
+  in.link.clock_offset_s = 0.0004;
+  in.link.rtt_s = 0.0049;
+  in.link.state_loss = 0.004;
   in.link.state_age_s = 0.008;
   in.link.command_rate_hz = 50.0;
   in.link.commands_sent = 1203;

@@ -25,6 +25,11 @@ Result<VehicleEndpoints> VehicleEndpoints::Create(dds::Participant& participant,
   VehicleEndpoints e;
   ROVER_RETURN_IF_ERROR(
       Take(Writer<msg::VehicleStatePubSubType>::Create(participant, topics::kState), &e.state));
+  if (config.decimated_state_rate_hz > 0.0) {
+    ROVER_RETURN_IF_ERROR(
+        Take(Writer<msg::VehicleStatePubSubType>::Create(participant, topics::kStateDecimated),
+             &e.state_decimated));
+  }
   ROVER_RETURN_IF_ERROR(Take(
       Writer<msg::VehicleDescriptionPubSubType>::Create(participant, topics::kDescription), &e.description));
   ROVER_RETURN_IF_ERROR(

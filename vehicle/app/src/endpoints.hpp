@@ -16,6 +16,8 @@ namespace rover::vehicle {
 
 struct VehicleEndpoints {
   std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state;
+  /// rt/rover/state/decimated; nullptr with `decimated_state_rate_hz = 0`.
+  std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_decimated;
   std::unique_ptr<dds::Writer<msg::VehicleDescriptionPubSubType>> description;
   std::unique_ptr<dds::Writer<msg::DiagnosticsPubSubType>> diagnostics;
   std::unique_ptr<RosOutputs> ros;  ///< nullptr with `ros.enabled = false`

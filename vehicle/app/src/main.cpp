@@ -58,6 +58,9 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
                "window, so the deadline's compute runs on warm caches (default on)");
   app.add_option("--state-rate", config.state_rate_hz, "rt/rover/state rate [Hz]")
       ->check(CLI::Range(0.1, 2000.0));
+  app.add_option("--decimated-state-rate", config.decimated_state_rate_hz,
+                 "rt/rover/state/decimated rate for slow links [Hz]; 0 = off")
+      ->check(CLI::Range(0.0, 2000.0));
   app.add_option("--cmd-timeout", config.control.cmd_timeout_s,
                  "stop when no valid command for this long [s]")
       ->check(CLI::Range(0.01, 10.0));

@@ -1,11 +1,22 @@
 #include "state_publisher.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 
 #include "convert.hpp"
 
 namespace rover::vehicle {
+namespace {
+
+// Every Nth state goes to rt/rover/state/decimated: N from the two rates, at least 1.
+uint64_t DecimationOf(const VehicleConfig& config) {
+  if (config.decimated_state_rate_hz <= 0.0) return 1;
+  return std::max<uint64_t>(
+      1, static_cast<uint64_t>(std::lround(config.state_rate_hz / config.decimated_state_rate_hz)));
+}
+
+}  // namespace
 
 StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
                                const char* plant_kind, const Clock& clock, StateTap* tap)
@@ -14,6 +25,7 @@ StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& en
       plant_kind_(plant_kind),
       clock_(clock),
       tap_(tap),
+      decimation_(DecimationOf(config)),
       odometry_(config.geometry),
       thread_([this] { Loop(); }) {}
 
@@ -82,6 +94,8 @@ void StatePublisher::Write(Snapshot& snap) {
   // recording that cannot be scored.
   if (tap_ != nullptr) tap_->OnState(c, snap.stamp_ns);
   endpoints_.state->Write(state_msg_);
+  if (endpoints_.state_decimated && snap.seq % decimation_ == 0)
+    endpoints_.state_decimated->Write(state_msg_);
   if (endpoints_.ros) endpoints_.ros->PublishState(c, odometry_.dead_reckoning(), snap.stamp_ns);
 }
 

@@ -51,7 +51,8 @@ class StatePublisher final : public StateSink {
   const char* plant_kind_;
   const Clock& clock_;
   StateTap* tap_;
-  uint64_t state_seq_ = 0;  // loop thread
+  uint64_t state_seq_ = 0;     // loop thread
+  const uint64_t decimation_;  // every Nth state to rt/rover/state/decimated
   // The mailbox between the loop and the thread.
   rover::PiMutex mutex_;
   std::condition_variable_any ready_;

@@ -52,13 +52,14 @@ Status LoadLoop(const toml::table& t, VehicleConfig* c) {
   long long cpu = c->loop_cpu;
   ROVER_RETURN_IF_ERROR(FirstError(
       {CheckKnownKeys(t, "loop",
-                      {"rate_hz", "state_rate_hz", "diagnostics_rate_hz", "realtime_priority", "spin_us",
-                       "warm_caches", "cpu"}),
+                      {"rate_hz", "state_rate_hz", "decimated_state_rate_hz", "diagnostics_rate_hz",
+                       "realtime_priority", "spin_us", "warm_caches", "cpu"}),
        ReadDouble(t, "loop", "spin_us", 0, 5000, &c->spin_us),
        ReadBool(t, "loop", "warm_caches", &c->warm_caches),
        ReadInt(t, "loop", "realtime_priority", 0, 99, &rt), ReadInt(t, "loop", "cpu", -1, 1023, &cpu),
        ReadDouble(t, "loop", "rate_hz", 1, 2000, &c->loop_rate_hz),
        ReadDouble(t, "loop", "state_rate_hz", 0.1, 2000, &c->state_rate_hz),
+       ReadDouble(t, "loop", "decimated_state_rate_hz", 0, 2000, &c->decimated_state_rate_hz),
        ReadDouble(t, "loop", "diagnostics_rate_hz", 0.01, 100, &c->diagnostics_rate_hz)}));
   c->realtime_priority = static_cast<int>(rt);
   c->loop_cpu = static_cast<int>(cpu);
@@ -219,6 +220,11 @@ Status ValidateVehicleConfig(const VehicleConfig& c) {
     return Status(StatusCode::kInvalidArgument,
                   fmt::format("loop.state_rate_hz ({}) must not exceed loop.rate_hz ({})", c.state_rate_hz,
                               c.loop_rate_hz));
+  }
+  if (c.decimated_state_rate_hz > c.state_rate_hz) {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("loop.decimated_state_rate_hz ({}) must not exceed loop.state_rate_hz ({})",
+                              c.decimated_state_rate_hz, c.state_rate_hz));
   }
   if (c.sim.rate_hz < c.loop_rate_hz) {
     return Status(

@@ -69,6 +69,10 @@ struct ParticipantOptions {
   /// With servers (the options' or a profile's): warn when none has answered after this
   /// long, then again at growing intervals while none does.
   double discovery_timeout_s = 5.0;
+  /// > 0: a flow controller (kBulkFlowController, rover/dds/qos.hpp) that lets the
+  /// writers made with BulkWriterQos send this many bytes per second, in packets of at
+  /// most a fiftieth of it (one period of 20 ms); 0 = none.
+  double bulk_limit_bytes_per_s = 0.0;
 };
 
 /// Resolves the domain id: an explicit value >= 0 wins, else $ROS_DOMAIN_ID, else 0.

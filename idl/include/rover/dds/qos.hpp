@@ -25,4 +25,13 @@ namespace rover::dds {
 [[nodiscard]] eprosima::fastdds::dds::DataWriterQos WriterQos(const topics::QosSpec& spec);
 [[nodiscard]] eprosima::fastdds::dds::DataReaderQos ReaderQos(const topics::QosSpec& spec);
 
+/// The name of the participant's bulk flow controller (ParticipantOptions::
+/// bulk_limit_bytes_per_s).
+inline constexpr const char* kBulkFlowController = "roverlink_bulk";
+/// WriterQos(spec) published asynchronously through the bulk flow controller: for large
+/// samples (dashboard frames) on a slow link, so that they go out in small packets at a
+/// capped rate and a small sample of another writer never waits behind a whole one.
+/// Only on a participant made with bulk_limit_bytes_per_s > 0.
+[[nodiscard]] eprosima::fastdds::dds::DataWriterQos BulkWriterQos(const topics::QosSpec& spec);
+
 }  // namespace rover::dds

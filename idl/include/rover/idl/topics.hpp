@@ -51,6 +51,7 @@ enum class TopicId {
   kRoverCmd,
   kEstop,
   kState,
+  kStateDecimated,
   kDescription,
   kDiagnostics,
   kWheelCmd,
@@ -107,6 +108,14 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
      TopicGroup::kStack,
      TopicId::kState},
+    // The same states decimated to `loop.decimated_state_rate_hz` (10 Hz): every Nth
+    // state, its seq unchanged (so its gaps are by design), for operators behind a
+    // slow link (docs/DEPLOYMENT.md "Teleop over a radio link").
+    {"rt/rover/state/decimated",
+     "rover::msg::VehicleState",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kStateDecimated},
     // Geometry and limits, published once: transient local for late joiners.
     {"rt/rover/description",
      "rover::msg::VehicleDescription",
@@ -261,6 +270,7 @@ inline constexpr const TopicSpec& kCmdVel = Topic(TopicId::kCmdVel);
 inline constexpr const TopicSpec& kRoverCmd = Topic(TopicId::kRoverCmd);
 inline constexpr const TopicSpec& kEstop = Topic(TopicId::kEstop);
 inline constexpr const TopicSpec& kState = Topic(TopicId::kState);
+inline constexpr const TopicSpec& kStateDecimated = Topic(TopicId::kStateDecimated);
 inline constexpr const TopicSpec& kDescription = Topic(TopicId::kDescription);
 inline constexpr const TopicSpec& kDiagnostics = Topic(TopicId::kDiagnostics);
 inline constexpr const TopicSpec& kWheelCmd = Topic(TopicId::kWheelCmd);
@@ -279,6 +289,10 @@ inline constexpr const TopicSpec& kTfStatic = Topic(TopicId::kTfStatic);
 inline constexpr const TopicSpec& kJointStates = Topic(TopicId::kJointStates);
 inline constexpr const TopicSpec& kRosDiagnostics = Topic(TopicId::kRosDiagnostics);
 inline constexpr const TopicSpec& kRobotDescription = Topic(TopicId::kRobotDescription);
+
+/// Whether a topic carries every Nth sample of another (its seq has gaps by design, so
+/// a gap there is no loss).
+constexpr bool IsDecimatedCopy(std::string_view dds_name) { return dds_name == kStateDecimated.name; }
 
 /// The ROS 2 topic name of a DDS topic name ("rt/rover/state" -> "/rover/state").
 constexpr std::string_view RosName(std::string_view dds_name) {

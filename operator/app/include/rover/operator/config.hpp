@@ -25,6 +25,15 @@ struct DashboardConfig {
 struct LinkConfig {
   double lost_timeout_s = 0.5;  ///< no state for longer than this -> LINK LOST
   double rate_window_s = 1.0;   ///< state/command rates are counted over this window [s]
+  /// Subscribe to rt/rover/state/decimated (the vehicle's 10 Hz copy) instead of the
+  /// 50 Hz rt/rover/state: for a slow link (docs/DEPLOYMENT.md). TOML: state_stream.
+  bool decimated_state = false;
+  /// Cap of the bulk writers (dashboard frames) [kbit/s]: they go through a flow
+  /// controller in packets of at most a few hundred bytes, so a command never queues
+  /// behind a whole frame; 0 = no cap.
+  double bulk_limit_kbit_s = 0.0;
+  double log_period_s =
+      10.0;  ///< the link's figures in the log this often, and at exit [s]; 0 = at exit only
 };
 
 struct EstopConfig {

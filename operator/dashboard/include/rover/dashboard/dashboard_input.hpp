@@ -150,8 +150,15 @@ struct DiagnosticsView {
 
 /// Link health as the operator measures it (the app fills this).
 struct LinkHealth {
-  double state_rate_hz = kNoData;    ///< received rt/rover/state rate
-  double state_latency_s = kNoData;  ///< receive time - stamp_ns (clock offset included)
+  double state_rate_hz = kNoData;  ///< received state rate
+  /// One-way latency of the newest state: receive time - stamp_ns, corrected by the
+  /// clock offset when clock_synced (else with the offset in it).
+  double state_latency_s = kNoData;
+  bool clock_synced = false;
+  double clock_offset_s = kNoData;   ///< the vehicle's clock minus ours
+  double rtt_s = kNoData;            ///< median round trip command -> state
+  double state_loss = kNoData;       ///< lost share of states (seq gaps), 0..1
+  int state_stride = 1;              ///< seq step of the stream (N on the decimated one)
   double state_age_s = kNoData;      ///< now - last state received
   double command_rate_hz = kNoData;  ///< operator's own publish rate
   uint64_t commands_sent = 0;

@@ -43,6 +43,9 @@ struct VehicleConfig {
   std::string vehicle_id = "rover1";
   double loop_rate_hz = 100.0;
   double state_rate_hz = 50.0;
+  /// rt/rover/state/decimated: every Nth state, N = round(state_rate_hz / this), for
+  /// operators behind a slow link (docs/DEPLOYMENT.md); 0 = not published.
+  double decimated_state_rate_hz = 10.0;
   double diagnostics_rate_hz = 1.0;
   /// SCHED_FIFO priority of the loop thread (1..99; 0 = normal scheduling). Needs
   /// root or CAP_SYS_NICE; without it the vehicle warns and runs normally.
