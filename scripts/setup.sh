@@ -36,6 +36,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format clang-tidy
   # independent readers (npm) and multi-process tests
   nodejs npm procps iproute2 psmisc python3
+  # the emulated radio link of the multi-host tests (tests/link, docs/LINKS.md): its
+  # NFQUEUE rules and queue reader
+  iptables libnetfilter-queue-dev
   # DDS interop peer
   cyclonedds-dev cyclonedds-tools
   # live Foxglove WebSocket server (rover-bridge live): websocketpp on standalone asio, TLS
