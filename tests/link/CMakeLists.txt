@@ -19,3 +19,33 @@ target_link_libraries(rover_link_emulator PRIVATE rover::link_model rover::cli_c
 set_target_properties(rover_link_emulator PROPERTIES OUTPUT_NAME rover-link-emulator
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 rover_target_warnings(rover_link_emulator)
+
+# UDP echo, ping, blast and sink run inside the test hosts.
+add_executable(rover_link_probe link_probe.cpp)
+target_link_libraries(rover_link_probe PRIVATE rover::cli_config nlohmann_json::nlohmann_json)
+set_target_properties(rover_link_probe PROPERTIES OUTPUT_NAME link_probe
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+rover_target_warnings(rover_link_probe)
+
+# rover::testing::EmulatedLink (emulated_link.hpp): the emulator in a host of a
+# NetnsHosts. Linking it builds the emulator first and knows where it is.
+add_library(rover_emulated_link emulated_link.cpp)
+add_library(rover::emulated_link ALIAS rover_emulated_link)
+target_include_directories(rover_emulated_link PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rover_emulated_link PUBLIC rover_test_support)
+target_compile_definitions(rover_emulated_link PRIVATE
+  ROVER_LINK_EMULATOR_BIN="$<TARGET_FILE:rover_link_emulator>")
+add_dependencies(rover_emulated_link rover_link_emulator)
+rover_target_warnings(rover_emulated_link)
+
+# The emulated link measured between two hosts (root; skipped without): round trip,
+# order, loss, rate, cuts; and the emulator's command line (no root needed). Labelled
+# and locked like the other multi-host tests: a timing measurement on two cores.
+rover_cc_test(NAME link_emulation_test
+  SOURCES link_emulation_test.cpp
+  LIBS rover::emulated_link nlohmann_json::nlohmann_json
+  LABELS integration TIMEOUT 120 RESOURCE_LOCK rover_stack)
+if(TARGET link_emulation_test)
+  target_compile_definitions(link_emulation_test PRIVATE ROVER_LINK_PROBE_BIN="$<TARGET_FILE:rover_link_probe>")
+  add_dependencies(link_emulation_test rover_link_probe)
+endif()
