@@ -59,7 +59,7 @@ class EmulatedLink {
   [[nodiscard]] static std::string Unavailable();
 
   /// Starts the emulator in host k and waits for "link: ready". nullptr when it exited or
-  /// timed out instead, with *error (if given) saying why (its log's tail).
+  /// timed out instead, with *error (if given) saying why (the last line it printed).
   [[nodiscard]] static std::unique_ptr<EmulatedLink> Start(const NetnsHosts& hosts, int k,
                                                            const EmulatedLinkOptions& options = {},
                                                            std::string* error = nullptr);
