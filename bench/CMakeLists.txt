@@ -57,3 +57,11 @@ target_link_libraries(discovery_bench PRIVATE rover_bench_harness rover::mcap CL
 set_target_properties(discovery_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 rover_target_warnings(discovery_bench)
 add_dependencies(discovery_bench rover_vehicle rover_bridge)
+
+# Teleop over an emulated radio link, with and without dashboard frames (root;
+# scripts/bench-link.sh, docs/BENCHMARKS.md "Teleop over a radio link").
+add_executable(link_bench link_bench.cpp)
+target_link_libraries(link_bench PRIVATE rover_bench_harness rover::teleop_run CLI11::CLI11)
+set_target_properties(link_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+rover_target_warnings(link_bench)
+add_dependencies(link_bench rover_vehicle rover_operator rover_bridge rover_link_emulator)

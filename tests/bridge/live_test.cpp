@@ -28,7 +28,6 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 using rover::testing::Process;
-using rover::testing::WaitUntil;
 namespace fs = std::filesystem;
 
 const fs::path kClientDir = ROVER_WS_CLIENT_DIR;
@@ -181,6 +180,22 @@ TEST_F(LiveTest, StreamsStateAtFullRateAndTheScene) {
   EXPECT_NE(std::find(frames.begin(), frames.end(), "world->body"), frames.end()) << frames.dump();
   EXPECT_NE(std::find(frames.begin(), frames.end(), "pod_front->contact_front"), frames.end())
       << frames.dump();
+}
+
+TEST_F(LiveTest, EveryVehicleOfTheDomainIsServedOnItsKeyedTopics) {
+  StartVehicle();
+  auto rover2 = Process::Start(rover::testing::VehicleArgv(ROVER_VEHICLE_BIN, domain_,
+                                                           {"--vehicle-id", "rover2", "--course", "step40"}));
+  ASSERT_TRUE(rover2);
+  StartBridge({});
+  WaitForState();
+  const json j =
+      RunClient("watch", {"--topics", "rt/rover/state,rt/rover/description", "--seconds", "3"}, 30s);
+  ASSERT_TRUE(j.contains("stats")) << j.dump(1);
+  for (const char* id : {"rover1", "rover2"}) {
+    const auto& state = j["stats"]["rt/rover/state"]["vehicles"];
+    EXPECT_GT(state.value(id, 0), 100) << id << ": " << state.dump();  // 3 s at 50 Hz each
+  }
 }
 
 TEST_F(LiveTest, AllowedPublishDrivesTheVehicleOtherTopicsAreRefused) {

@@ -39,6 +39,16 @@ rover_stack_test(NAME discovery_server_test
   TIMEOUT 180
   USES rover_bridge rover_test_commander rover_keystore)
 
+# Teleop over an emulated radio link (docs/DEPLOYMENT.md "Teleop over a radio link";
+# root and NFQUEUE, skipped without): the step mission with dashboard frames on, and a cut.
+# Label slow: timing through a userspace delay, left out of the sanitizer stage.
+rover_stack_test(NAME teleop_link_test
+  SOURCES teleop_link_test.cpp
+  LIBS rover::teleop_run rover::test_support
+  TIMEOUT 300
+  LABEL slow
+  USES rover_operator rover_bridge)
+
 rover_stack_test(NAME stack_scenarios_test
   SOURCES stack_scenarios_test.cpp
   LIBS rover::dds rover::mcap rover::test_support rover::live_run nlohmann_json::nlohmann_json

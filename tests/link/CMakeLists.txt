@@ -38,13 +38,22 @@ target_compile_definitions(rover_emulated_link PRIVATE
 add_dependencies(rover_emulated_link rover_link_emulator)
 rover_target_warnings(rover_emulated_link)
 
+# One teleop run over an emulated link, scored from its recording (teleop_run.hpp), for
+# tests/integration/teleop_link_test.cpp and bench/link_bench.cpp.
+add_library(rover_teleop_run teleop_run.cpp)
+add_library(rover::teleop_run ALIAS rover_teleop_run)
+target_include_directories(rover_teleop_run PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rover_teleop_run PUBLIC rover_emulated_link rover::mcap rover::dds rover::idl)
+rover_target_warnings(rover_teleop_run)
+
 # The emulated link measured between two hosts (root; skipped without): round trip,
-# order, loss, rate, cuts; and the emulator's command line (no root needed). Labelled
-# and locked like the other multi-host tests: a timing measurement on two cores.
+# order, loss, rate, cuts; and the emulator's command line (no root needed). Locked
+# like the other multi-host tests; label slow: a timing measurement, which the sanitizer
+# stage leaves out.
 rover_cc_test(NAME link_emulation_test
   SOURCES link_emulation_test.cpp
   LIBS rover::emulated_link nlohmann_json::nlohmann_json
-  LABELS integration TIMEOUT 120 RESOURCE_LOCK rover_stack)
+  LABELS slow TIMEOUT 120 RESOURCE_LOCK rover_stack)
 if(TARGET link_emulation_test)
   target_compile_definitions(link_emulation_test PRIVATE ROVER_LINK_PROBE_BIN="$<TARGET_FILE:rover_link_probe>")
   add_dependencies(link_emulation_test rover_link_probe)

@@ -47,7 +47,8 @@ inline LinkRecording ReadLinkRecording(const std::string& path, const std::strin
   (void)reader.ReadMessages(options, [&](const mcap::MessageView& m) {
     if (m.channel.topic == topics::kRoverCmd.name) {
       const auto c = dds::FromCdr<msg::BodyTwistCommand>(m.message.data, m.message.data_size);
-      if (c.ok() && c->vehicle_id() == vehicle_id) out.commands.push_back({c->seq(), c->stamp_ns(), c->enable()});
+      if (c.ok() && c->vehicle_id() == vehicle_id)
+        out.commands.push_back({c->seq(), c->stamp_ns(), c->enable()});
       return true;
     }
     const auto s = dds::FromCdr<msg::VehicleState>(m.message.data, m.message.data_size);
@@ -64,11 +65,21 @@ inline LinkRecording ReadLinkRecording(const std::string& path, const std::strin
 /// Command -> wheels [s], one per command a state names (directly or through a newer
 /// one): the first state whose last_command_seq is at least the command's, minus the
 /// command's stamp. A command lost on the link counts with the delay of the one that
-/// replaced it, as the vehicle saw that intent.
+/// replaced it, as the vehicle saw that intent. Commands from before the vehicle's first
+/// accepted one are left out: they were sent while the two were still discovering each
+/// other.
 inline std::vector<double> CommandToWheelS(const LinkRecording& r) {
   std::vector<double> delays;
+  std::uint64_t first_accepted = 0;
+  for (const LinkState& s : r.states) {
+    if (s.last_command_seq != 0) {
+      first_accepted = s.last_command_seq;
+      break;
+    }
+  }
   std::size_t k = 0;
   for (const LinkCommand& c : r.commands) {
+    if (first_accepted == 0 || c.seq < first_accepted) continue;
     while (k < r.states.size() && r.states[k].last_command_seq < c.seq) ++k;
     if (k == r.states.size()) break;
     delays.push_back(static_cast<double>(r.states[k].stamp_ns - c.stamp_ns) * 1e-9);

@@ -32,7 +32,8 @@ int RunList(const OperatorConfig& config, const Options& options) {
         directory.OnState(s.vehicle_id(), ModeText(s.mode()), s.mode_detail(), now);
       });
   auto description = rover::dds::Reader<msg::VehicleDescriptionPubSubType>::Create(
-      **participant, topics::kDescription, [&](const msg::VehicleDescription& d, const rover::dds::SampleMeta&) {
+      **participant, topics::kDescription,
+      [&](const msg::VehicleDescription& d, const rover::dds::SampleMeta&) {
         std::lock_guard<std::mutex> lock(mutex);
         directory.OnDescription(d.vehicle_id(), d.plant(), d.terrain_name());
       });
@@ -41,7 +42,8 @@ int RunList(const OperatorConfig& config, const Options& options) {
     return 1;
   }
   const int64_t end = clock.MonotonicNs() + rover::SToNs(options.list_s);
-  while (!g_stop.load() && clock.MonotonicNs() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (!g_stop.load() && clock.MonotonicNs() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::vector<VehicleRow> rows;
   {
     std::lock_guard<std::mutex> lock(mutex);

@@ -47,7 +47,8 @@ std::string FormatVehicleTable(const std::vector<VehicleRow>& rows) {
   cells.push_back({"ID", "MODE", "LINK AGE", "RATE", "PLANT", "COURSE", "DETAIL"});
   for (const VehicleRow& r : rows) {
     const bool heard = r.states > 0;
-    cells.push_back({r.vehicle_id, heard ? r.mode : "-", heard ? fmt::format("{:.2f} s", r.link_age_s) : "never",
+    cells.push_back({r.vehicle_id, heard ? r.mode : "-",
+                     heard ? fmt::format("{:.2f} s", r.link_age_s) : "never",
                      heard ? fmt::format("{:.1f} Hz", r.state_rate_hz) : "-", r.plant.empty() ? "-" : r.plant,
                      r.terrain.empty() ? "-" : r.terrain, r.mode_detail});
   }

@@ -114,7 +114,8 @@ function watch(c, topics) {
   const bySub = new Map();
   for (const topic of topics) {
     const ch = c.channels.get(topic);
-    stats[topic] = { advertised: !!ch, count: 0, decodeErrors: 0, firstMs: null, lastMs: null, last: null };
+    stats[topic] = { advertised: !!ch, count: 0, decodeErrors: 0, firstMs: null, lastMs: null, last: null,
+                     vehicles: {} };
     if (!ch) continue;
     bySub.set(c.client.subscribe(ch.id), { topic, ch });
   }
@@ -127,6 +128,10 @@ function watch(c, topics) {
       const bytes = new Uint8Array(m.data.buffer, m.data.byteOffset, m.data.byteLength);
       s.last = decoderFor(entry.ch).readMessage(bytes);
       s.count += 1;
+      // Keyed topics: messages per vehicle_id (every vehicle's instance is served).
+      if (typeof s.last.vehicle_id === "string") {
+        s.vehicles[s.last.vehicle_id] = (s.vehicles[s.last.vehicle_id] ?? 0) + 1;
+      }
       s.firstMs ??= now;
       s.lastMs = now;
       s.lastReceiveTimestamp = m.timestamp;
@@ -142,7 +147,7 @@ function summarize(stats, windowS) {
   const result = {};
   for (const [topic, s] of Object.entries(stats)) {
     result[topic] = { advertised: s.advertised, count: s.count, decodeErrors: s.decodeErrors,
-                      decodeError: s.decodeError, rateHz: s.count / windowS };
+                      decodeError: s.decodeError, rateHz: s.count / windowS, vehicles: s.vehicles };
     if (topic === "rt/rover/state" && s.last) {
       result[topic].last = { seq: s.last.seq, command_source: s.last.command_source,
                              measured_vx: s.last.measured_twist.linear_mps.x,

@@ -11,18 +11,19 @@ namespace rover::op {
 
 struct VehicleRow {
   std::string vehicle_id;
-  std::string mode;         ///< ModeText of the newest state ("" before a state)
+  std::string mode;  ///< ModeText of the newest state ("" before a state)
   std::string mode_detail;
-  double link_age_s = -1.0;  ///< since the newest state arrived; -1 = described, never heard
+  double link_age_s = -1.0;    ///< since the newest state arrived; -1 = described, never heard
   double state_rate_hz = 0.0;  ///< states heard / the time since the first
   uint64_t states = 0;
-  std::string plant;         ///< from its description ("" when none arrived)
+  std::string plant;  ///< from its description ("" when none arrived)
   std::string terrain;
 };
 
 class VehicleDirectory {
  public:
-  void OnState(const std::string& vehicle_id, std::string mode, std::string mode_detail, int64_t receive_mono_ns);
+  void OnState(const std::string& vehicle_id, std::string mode, std::string mode_detail,
+               int64_t receive_mono_ns);
   void OnDescription(const std::string& vehicle_id, std::string plant, std::string terrain);
   /// Every vehicle heard or described, by vehicle_id.
   [[nodiscard]] std::vector<VehicleRow> Rows(int64_t now_mono_ns) const;
