@@ -21,6 +21,9 @@ set(ROVERLINK_SANITIZE "" CACHE STRING
     "Sanitizer build: empty, 'address' (ASan+UBSan) or 'thread' (TSan)")
 option(ROVERLINK_BUILD_TESTS "Build unit, integration and interop tests" ON)
 option(ROVERLINK_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+# OFF: the tests labelled slow or interop (measurements, other vendors) are not built;
+# the sanitizer stage leaves them out (scripts/test.sh) and so need not compile them.
+option(ROVERLINK_BUILD_MEASUREMENT_TESTS "Build the tests labelled slow and interop" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RoverWarnings)

@@ -1,5 +1,7 @@
 # rover_cc_test(NAME <name> SOURCES <src...> LIBS <lib...> [LABELS <label...>] [TIMEOUT <s>]
 #               [RESOURCE_LOCK <name>] [GTEST_FILTER <expr>])
+# With ROVERLINK_BUILD_MEASUREMENT_TESTS=OFF a test labelled slow or interop is not
+# made at all: callers that add to the target check if(TARGET <name>).
 # One GoogleTest executable registered with CTest next to the library it tests
 # (Abseil's absl_cc_test pattern). Test cases are discovered when ctest runs, not at
 # build time, so a sanitizer build does not run tests while it compiles. GTEST_FILTER
@@ -10,6 +12,9 @@ function(rover_cc_test)
     return()
   endif()
   cmake_parse_arguments(T "" "NAME;TIMEOUT;RESOURCE_LOCK;GTEST_FILTER" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ROVERLINK_BUILD_MEASUREMENT_TESTS AND ("slow" IN_LIST T_LABELS OR "interop" IN_LIST T_LABELS))
+    return()
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()

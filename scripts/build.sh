@@ -2,7 +2,8 @@
 # Configures and builds roverlink with a preset of CMakePresets.json (docs/BUILD.md).
 # The preset: asan / tsan with SANITIZE=address / thread, ci when CI is set, else default.
 # Environment, each overriding the preset: BUILD_DIR, BUILD_TYPE, WERROR (ON | OFF),
-# BENCHMARKS (ON | OFF), DEBUG_INFO (full | lines: -g or -g1 in RelWithDebInfo), JOBS.
+# BENCHMARKS (ON | OFF), MEASUREMENT_TESTS (ON | OFF: the tests labelled slow and interop),
+# DEBUG_INFO (full | lines: -g or -g1 in RelWithDebInfo), JOBS.
 # SKIP_SETUP=1: the caller ran scripts/setup.sh already (the README's two commands run
 # it once for everything they call).
 set -euo pipefail
@@ -29,6 +30,7 @@ overrides=()
 [[ -n "${BUILD_TYPE:-}" ]] && overrides+=(-DCMAKE_BUILD_TYPE="$BUILD_TYPE")
 [[ -n "${WERROR:-}" ]] && overrides+=(-DROVERLINK_WERROR="$WERROR")
 [[ -n "${BENCHMARKS:-}" ]] && overrides+=(-DROVERLINK_BUILD_BENCHMARKS="$BENCHMARKS")
+[[ -n "${MEASUREMENT_TESTS:-}" ]] && overrides+=(-DROVERLINK_BUILD_MEASUREMENT_TESTS="$MEASUREMENT_TESTS")
 case "${DEBUG_INFO:-}" in
   "") ;;
   full) overrides+=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG") ;;

@@ -61,7 +61,8 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # Warnings as errors stay the normal build's job: -O1 (Sanitize) and -O2 warn about
   # different things (-Wmaybe-uninitialized depends on inlining), and this stage checks
   # run-time behaviour.
-  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF WERROR=OFF bash scripts/build.sh
+  # The tests labelled slow and interop are not run here (below), so not built either.
+  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF MEASUREMENT_TESTS=OFF WERROR=OFF bash scripts/build.sh
   # shellcheck source=scripts/sanitizer-options.sh
   . scripts/sanitizer-options.sh
   # Every instrumented process (tests and the executables they start, whose stderr a
@@ -78,8 +79,9 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # they cost many times their stage-2 time (docs/BENCHMARKS.md "Estimator tests under
   # ASan + UBSan"). The same closed loop still runs under the sanitizer in the other
   # closed-loop tests (flat, ramp with 3 seeds, step and stairs with 3 seeds), and all
-  # of them run in stage 2.
-  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
+  # of them run in stage 2. So are the discovery tests on namespace hosts: discovery
+  # timing across hosts; the same participants with servers run here on loopback.
+  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^discovery_server_test\.DiscoveryServerHosts\.|^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
   status=0
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
     ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} 2>&1 |

@@ -175,16 +175,17 @@ Result<Rules> RoleRules(const std::string& role) {
   // The vehicle's ROS 2 standard outputs (docs/ROS2.md) are views too.
   const std::vector<std::string> ros2_outputs = {"rt/odom",         "rt/tf",          "rt/tf_static",
                                                  "rt/joint_states", "rt/diagnostics", "rt/robot_description"};
-  std::vector<std::string> views = {"rt/rover/state",       "rt/rover/description", "rt/rover/diagnostics",
-                                    "rt/rover/dashboard/*", "rt/rover/sim/truth",   "rt/rover/sim/terrain"};
+  std::vector<std::string> views = {
+      "rt/rover/state",       "rt/rover/state/decimated", "rt/rover/description", "rt/rover/diagnostics",
+      "rt/rover/dashboard/*", "rt/rover/sim/truth",       "rt/rover/sim/terrain"};
   views.insert(views.end(), ros2_outputs.begin(), ros2_outputs.end());
   if (role == "operator") {
     rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*",
                       "rt/rover/bridge/snapshot"};
     rules->subscribe = views;
   } else if (role == "vehicle") {
-    rules->publish = {"rt/rover/state", "rt/rover/description", "rt/rover/diagnostics", "rt/rover/wheel_cmd",
-                      "rt/rover/sim/truth"};
+    rules->publish = {"rt/rover/state",       "rt/rover/state/decimated", "rt/rover/description",
+                      "rt/rover/diagnostics", "rt/rover/wheel_cmd",       "rt/rover/sim/truth"};
     rules->publish.insert(rules->publish.end(), ros2_outputs.begin(), ros2_outputs.end());
     rules->subscribe = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/sensors"};
   } else if (role == "plant") {

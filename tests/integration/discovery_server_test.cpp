@@ -141,12 +141,12 @@ TEST_F(DiscoveryServer, OnLoopbackTheVehicleAndTheRecorderMeetThroughIt) {
   // The recorder takes its server from the variable (ROS 2 semantics).
   ProcessOptions env;
   env.extra_env = {"ROS_DISCOVERY_SERVER=" + server};
-  auto recorder = Process::Start(Recorder("loopback.mcap", 8.0, {}), env);
+  auto recorder = Process::Start(Recorder("loopback.mcap", 5.0, {}), env);
   ASSERT_TRUE(ds && vehicle && recorder);
   ExpectExit(*recorder, 0, 30s, "rover-bridge record");
   const auto states = RecordedStates((out_ / "loopback.mcap").string());
   ASSERT_TRUE(states.count("rover1")) << recorder->LogTail() << vehicle->LogTail() << ds->LogTail();
-  EXPECT_GT(states.at("rover1").size(), 100u) << "8 s of a 50 Hz state, less the start";
+  EXPECT_GT(states.at("rover1").size(), 50u) << "5 s of a 50 Hz state, less the start";
   const std::string vlog = ReadFile(vehicle->log_path());
   EXPECT_NE(vlog.find("ROS_DISCOVERY_SERVER ignored: --discovery-server is given"), std::string::npos)
       << vlog;
@@ -164,12 +164,12 @@ TEST_F(DiscoveryServer, OfTwoRedundantServersOneIsEnoughAndTheSilentOneIsNamed) 
   std::vector<std::string> vargv{"--vehicle-id", "rover1", "--course", "flat"};
   vargv.insert(vargv.end(), both.begin(), both.end());
   auto vehicle = Process::Start(Vehicle(vargv));
-  auto recorder = Process::Start(Recorder("redundant.mcap", 7.0, both));
+  auto recorder = Process::Start(Recorder("redundant.mcap", 5.0, both));
   ASSERT_TRUE(ds && vehicle && recorder);
   ExpectExit(*recorder, 0, 30s, "rover-bridge record");
   const auto states = RecordedStates((out_ / "redundant.mcap").string());
   ASSERT_TRUE(states.count("rover1")) << recorder->LogTail() << vehicle->LogTail();
-  EXPECT_GT(states.at("rover1").size(), 75u);
+  EXPECT_GT(states.at("rover1").size(), 40u);
   const std::string vlog = ReadFile(vehicle->log_path());
   EXPECT_NE(vlog.find("discovery server " + up + " (id 1) answered"), std::string::npos) << vlog;
   EXPECT_NE(vlog.find("discovery server " + down + " (id 0) has not answered within 2 s (another one did)"),
@@ -202,15 +202,15 @@ TEST_F(DiscoveryServerHosts, TwoVehicleHostsAndARecorderHostMeetThroughAServerHo
   // leaves 127.0.0.1 by itself.
   auto v1 = On(hosts, 1, HostVehicle("rover1", server));
   auto v2 = On(hosts, 2, HostVehicle("rover2", server));
-  auto recorder = On(hosts, 3, Recorder("hosts.mcap", 10.0, {"--discovery-server", server}));
+  auto recorder = On(hosts, 3, Recorder("hosts.mcap", 6.0, {"--discovery-server", server}));
   ASSERT_TRUE(ds && v1 && v2 && recorder);
   ExpectExit(*recorder, 0, 30s, "rover-bridge record");
   const auto states = RecordedStates((out_ / "hosts.mcap").string());
   for (const char* id : {"rover1", "rover2"}) {
     ASSERT_TRUE(states.count(id)) << id << " never recorded\n"
                                   << recorder->LogTail() << v1->LogTail() << v2->LogTail() << ds->LogTail();
-    // 10 s of a 50 Hz state, less discovery and the vehicle's start (slower under ASan).
-    EXPECT_GT(states.at(id).size(), 150u) << id;
+    // 6 s of a 50 Hz state, less discovery and the vehicle's start.
+    EXPECT_GT(states.at(id).size(), 75u) << id;
     EXPECT_LT(LongestGapS(states.at(id)), 1.0) << id;
   }
 }

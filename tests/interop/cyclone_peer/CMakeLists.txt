@@ -19,8 +19,10 @@ rover_cc_test(NAME interop_cyclone_test
   LABELS interop
   TIMEOUT 120
   RESOURCE_LOCK rover_stack)
-target_compile_definitions(interop_cyclone_test PRIVATE
-  ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
-  ROVER_CYCLONE_PEER_BIN="$<TARGET_FILE:cyclone_peer>"
-  ROVER_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml")
-add_dependencies(interop_cyclone_test rover_vehicle cyclone_peer)
+if(TARGET interop_cyclone_test)
+  target_compile_definitions(interop_cyclone_test PRIVATE
+    ROVER_VEHICLE_BIN="$<TARGET_FILE:rover_vehicle>"
+    ROVER_CYCLONE_PEER_BIN="$<TARGET_FILE:cyclone_peer>"
+    ROVER_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml")
+  add_dependencies(interop_cyclone_test rover_vehicle cyclone_peer)
+endif()
