@@ -76,6 +76,8 @@ TEST_F(TeleopOverLink, TheStepMissionCompletesOverTheRadioWithFramesOn) {
   RecordProperty("command_to_wheel_p50_ms", std::to_string(p50 * 1e3));
   RecordProperty("command_to_wheel_p99_ms", std::to_string(p99 * 1e3));
   EXPECT_LE(p50, 1.5 * kOneWayS) << "p99 " << p99;
+  RecordProperty("operator_one_way_ms", std::to_string(r.operator_one_way_s * 1e3));
+  RecordProperty("operator_rtt_ms", std::to_string(r.operator_rtt_s * 1e3));
   EXPECT_NEAR(r.operator_one_way_s, kOneWayS, 0.2 * kOneWayS) << r.logs;
   EXPECT_NEAR(r.operator_rtt_s, 2 * kOneWayS, 0.2 * 2 * kOneWayS) << r.logs;
 }
@@ -105,8 +107,11 @@ TEST_F(TeleopOverLink, ACutStopsTheWheelsAndOnlyACommandAfterTheStopDrivesAgain)
   ASSERT_TRUE(WaitForLogMatch(*op, "link to rover1 lost", 5s)) << op->LogTail();
   const double lost_after_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - cut_mono).count();
+  RecordProperty("link_lost_after_cut_ms", std::to_string(lost_after_s * 1e3));
   EXPECT_LE(lost_after_s, 1.0);
-  std::this_thread::sleep_for(3s);
+  // Shorter than the participants' 3 s lease: the peers stay matched, so the recorder
+  // hears the first commands after the link returns as the vehicle does.
+  std::this_thread::sleep_for(2s);
   const int64_t restore_ns = WallNowNs();
   ASSERT_TRUE(CutAll(links, false));
   ASSERT_TRUE(WaitForLogMatch(*op, "link to rover1 restored", 10s)) << op->LogTail();
@@ -135,6 +140,8 @@ TEST_F(TeleopOverLink, ACutStopsTheWheelsAndOnlyACommandAfterTheStopDrivesAgain)
   }
   ASSERT_GT(zero_ns, 0);
   ASSERT_GT(stop_ns, 0);
+  RecordProperty("wheels_zero_after_last_command_ms",
+                 std::to_string(static_cast<double>(zero_ns - accepted_ns) * 1e-6));
   EXPECT_LE(static_cast<double>(zero_ns - accepted_ns) * 1e-9, kCmdTimeoutS + 0.05);
   // Once stopped, the wheels turn again only on a command the operator produced after
   // the stop, and only after the link returned.

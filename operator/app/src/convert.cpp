@@ -160,6 +160,7 @@ db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz, ui
     if (link.clock_synced) {
       h.clock_offset_s = link.clock_offset_s;
       h.rtt_s = link.rtt_s;
+      if (link.newest_state_age_s >= 0.0) h.newest_state_age_s = link.newest_state_age_s;
     }
     h.state_loss = link.state_loss;
     h.state_stride = std::max<int>(1, static_cast<int>(link.state_stride));

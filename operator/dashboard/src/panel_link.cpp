@@ -67,6 +67,13 @@ void DashboardRenderer::Frame::LinkPanel() {
   Text("state age", {x0, y}, 0.42, kDim);
   Value("state_age", Ok(l.state_age_s) ? l.state_age_s * 1e3 : kNoData, 0, "ms", {xv, y}, 0.42,
         Ok(l.state_age_s) && l.state_age_s > 0.5 ? kBad : kText);
+  // How old what the dashboard shows is: the newest state's stamp on our clock (once
+  // the clock offset is known), the link's latency included.
+  if (Ok(l.newest_state_age_s)) {
+    Text("data", {xv + 70, y}, 0.4, kDim);
+    Value("newest_state_age", l.newest_state_age_s * 1e3, 0, "ms old", {xv + 106, y}, 0.42,
+          l.newest_state_age_s > 0.5 ? kBad : kText);
+  }
   Text("e-stop", {xv + 190, y}, 0.42, kDim);
   if (s_.has_state) {
     Text(s_.estop_latched ? "LATCHED" : "clear", {xv + 255, y}, 0.42, s_.estop_latched ? kBad : kGood);

@@ -87,6 +87,7 @@ DashboardInput StepClimbInput(History& history) {
   in.link.rtt_s = 0.0049;
   in.link.state_loss = 0.004;
   in.link.state_age_s = 0.008;
+  in.link.newest_state_age_s = 0.0101;
   in.link.command_rate_hz = 50.0;
   in.link.commands_sent = 1203;
   in.link.input_source = "mission";

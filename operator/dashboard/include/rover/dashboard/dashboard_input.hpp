@@ -155,12 +155,13 @@ struct LinkHealth {
   /// clock offset when clock_synced (else with the offset in it).
   double state_latency_s = kNoData;
   bool clock_synced = false;
-  double clock_offset_s = kNoData;   ///< the vehicle's clock minus ours
-  double rtt_s = kNoData;            ///< median round trip command -> state
-  double state_loss = kNoData;       ///< lost share of states (seq gaps), 0..1
-  int state_stride = 1;              ///< seq step of the stream (N on the decimated one)
-  double state_age_s = kNoData;      ///< now - last state received
-  double command_rate_hz = kNoData;  ///< operator's own publish rate
+  double clock_offset_s = kNoData;      ///< the vehicle's clock minus ours
+  double rtt_s = kNoData;               ///< median round trip command -> state
+  double state_loss = kNoData;          ///< lost share of states (seq gaps), 0..1
+  int state_stride = 1;                 ///< seq step of the stream (N on the decimated one)
+  double state_age_s = kNoData;         ///< now - last state received
+  double newest_state_age_s = kNoData;  ///< now - the newest state's stamp + the offset (clock_synced)
+  double command_rate_hz = kNoData;     ///< operator's own publish rate
   uint64_t commands_sent = 0;
   std::string input_source;  ///< "mission", "keyboard", "joystick"
   std::string input_detail;  ///< e.g. "segment 3/7", speed line
