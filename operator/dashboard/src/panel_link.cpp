@@ -71,7 +71,7 @@ void DashboardRenderer::Frame::LinkPanel() {
   // the clock offset is known), the link's latency included.
   if (Ok(l.newest_state_age_s)) {
     Text("data", {xv + 70, y}, 0.4, kDim);
-    Value("newest_state_age", l.newest_state_age_s * 1e3, 0, "ms old", {xv + 106, y}, 0.42,
+    Value("newest_state_age", l.newest_state_age_s * 1e3, 0, "ms", {xv + 106, y}, 0.42,
           l.newest_state_age_s > 0.5 ? kBad : kText);
   }
   Text("e-stop", {xv + 190, y}, 0.42, kDim);
