@@ -71,8 +71,8 @@ TEST_F(TeleopOverLink, TheStepMissionCompletesOverTheRadioWithFramesOn) {
   ASSERT_GT(r.recording.states.size(), 500u) << r.logs;
   EXPECT_GT(r.recording.states.back().x_m, 3.0) << "the rover did not make the step mission's distance";
   ASSERT_GT(r.command_to_wheel_s.size(), 300u);
-  const double p50 = Quantile(r.command_to_wheel_s, 0.5);
-  const double p99 = Quantile(r.command_to_wheel_s, 0.99);
+  const double p50 = Percentile(r.command_to_wheel_s, 50);
+  const double p99 = Percentile(r.command_to_wheel_s, 99);
   RecordProperty("command_to_wheel_p50_ms", std::to_string(p50 * 1e3));
   RecordProperty("command_to_wheel_p99_ms", std::to_string(p99 * 1e3));
   EXPECT_LE(p50, 1.5 * kOneWayS) << "p99 " << p99;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rover/common/stats.hpp"
 #include "rover/dds/cdr.hpp"
 #include "rover/idl/topics.hpp"
 #include "rover/mcap/reader.hpp"
@@ -85,14 +86,6 @@ inline std::vector<double> CommandToWheelS(const LinkRecording& r) {
     delays.push_back(static_cast<double>(r.states[k].stamp_ns - c.stamp_ns) * 1e-9);
   }
   return delays;
-}
-
-/// The p-quantile (0..1) of `v`; 0 for none.
-inline double Quantile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto at = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(at), v.end());
-  return v[at];
 }
 
 }  // namespace rover::testing

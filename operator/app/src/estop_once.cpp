@@ -14,8 +14,7 @@ namespace rover::op::app {
 
 int RunEstopOnce(const OperatorConfig& config, const Options& options, bool engage) {
   const auto& clock = rover::SystemClock::Instance();
-  auto participant = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id));
+  auto participant = CreateOperatorParticipant(config, options);
   if (!participant.ok()) {
     ROVER_LOG_ERROR("DDS: {}", participant.status().message());
     return 1;

@@ -33,6 +33,18 @@ constexpr std::size_t kMaxWindowEntries = 4096;  // bounds the windows at any ra
 
 int64_t WindowNs(double window_s) { return std::max<int64_t>(1, static_cast<int64_t>(window_s * 1e9)); }
 
+// The median [s] of one figure [ns] of the window's round trips; 0 for none.
+template <class Figure>
+double MedianS(const std::deque<RoundTrip>& trips, Figure figure_ns) {
+  if (trips.empty()) return 0.0;
+  std::vector<int64_t> values;
+  values.reserve(trips.size());
+  for (const RoundTrip& t : trips) values.push_back(figure_ns(t));
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return static_cast<double>(*mid) * 1e-9;
+}
+
 }  // namespace
 
 ClockOffsetEstimator::ClockOffsetEstimator(double window_s) : window_ns_(WindowNs(window_s)) {}
@@ -54,13 +66,7 @@ double ClockOffsetEstimator::OffsetS() const {
 }
 
 double ClockOffsetEstimator::MedianRttS() const {
-  if (trips_.empty()) return 0.0;
-  std::vector<int64_t> rtt;
-  rtt.reserve(trips_.size());
-  for (const RoundTrip& t : trips_) rtt.push_back(t.RttNs());
-  const auto mid = rtt.begin() + static_cast<std::ptrdiff_t>(rtt.size() / 2);
-  std::nth_element(rtt.begin(), mid, rtt.end());
-  return static_cast<double>(*mid) * 1e-9;
+  return MedianS(trips_, [](const RoundTrip& t) { return t.RttNs(); });
 }
 
 double ClockOffsetEstimator::MinRttS() const {
@@ -72,12 +78,7 @@ double ClockOffsetEstimator::MinRttS() const {
 
 double ClockOffsetEstimator::MedianStateLatencyS() const {
   if (trips_.empty()) return 0.0;
-  std::vector<int64_t> down;
-  down.reserve(trips_.size());
-  for (const RoundTrip& t : trips_) down.push_back(t.t4_ns - t.t3_ns);
-  const auto mid = down.begin() + static_cast<std::ptrdiff_t>(down.size() / 2);
-  std::nth_element(down.begin(), mid, down.end());
-  return static_cast<double>(*mid) * 1e-9 + OffsetS();
+  return MedianS(trips_, [](const RoundTrip& t) { return t.t4_ns - t.t3_ns; }) + OffsetS();
 }
 
 SeqLossMeter::SeqLossMeter(double window_s) : window_ns_(WindowNs(window_s)) {}

@@ -16,8 +16,7 @@ namespace rover::op::app {
 
 int RunList(const OperatorConfig& config, const Options& options) {
   const auto& clock = rover::SystemClock::Instance();
-  auto participant = rover::dds::Participant::Create(
-      rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id));
+  auto participant = CreateOperatorParticipant(config, options);
   if (!participant.ok()) {
     ROVER_LOG_ERROR("DDS: {}", participant.status().message());
     return 1;

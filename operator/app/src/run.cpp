@@ -174,12 +174,17 @@ Status CreateCommandEndpoints(rover::dds::Participant& participant, CommandEndpo
 
 }  // namespace
 
-int Run(const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission) {
-  const auto& clock = rover::SystemClock::Instance();
+Result<std::unique_ptr<rover::dds::Participant>> CreateOperatorParticipant(const OperatorConfig& config,
+                                                                           const Options& options) {
   rover::dds::ParticipantOptions participant_options =
       rover::dds::ToParticipantOptions(options.dds, "rover-operator/" + config.operator_id);
   participant_options.bulk_limit_bytes_per_s = config.link.bulk_limit_kbit_s * 1000.0 / 8.0;
-  auto created = rover::dds::Participant::Create(participant_options);
+  return rover::dds::Participant::Create(participant_options);
+}
+
+int Run(const OperatorConfig& config, const Options& options, std::optional<rover::input::Mission> mission) {
+  const auto& clock = rover::SystemClock::Instance();
+  auto created = CreateOperatorParticipant(config, options);
   if (!created.ok()) {
     ROVER_LOG_ERROR("DDS: {}", created.status().message());
     return 1;

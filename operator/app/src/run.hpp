@@ -1,12 +1,19 @@
 #pragma once
 // rover-operator's ways to run: the command loop with the dashboard, the one-shot
 // --estop / --clear-estop, and --list.
+#include <memory>
 #include <optional>
 
 #include "app_state.hpp"
+#include "rover/dds/participant.hpp"
 #include "rover/input/mission.hpp"
 
 namespace rover::op::app {
+
+/// The operator's participant, named after its operator_id, with the bulk flow
+/// controller when `link.bulk_limit_kbit_s` > 0: every way to run makes it here.
+[[nodiscard]] Result<std::unique_ptr<rover::dds::Participant>> CreateOperatorParticipant(
+    const OperatorConfig& config, const Options& options);
 
 /// The source in options.source published on rt/rover/cmd until it quits or
 /// a signal arrives; returns the exit code.
