@@ -288,19 +288,33 @@ ClimbLoads DefaultClimbLoads(const Geometry& geometry) {
   return loads;
 }
 
-ClimbCheck StepClimb(const Geometry& geometry, double step_height_m, const ClimbLoads& loads) {
+ClimbLoads PodClimbLoads(const Geometry& geometry, int pod) {
+  ROVER_CHECK(pod >= 0 && pod < 3, "PodClimbLoads: pod 0..2");
+  const double m[3] = {geometry.central_mass_kg, geometry.front.mass_kg, geometry.rear.mass_kg};
+  ClimbLoads loads;
+  loads.front_pod_load_n = m[pod] * geometry.gravity_mps2;
+  loads.pushing_normal_load_n = (m[0] + m[1] + m[2] - m[pod]) * geometry.gravity_mps2;
+  return loads;
+}
+
+ClimbCheck PodClimb(const Geometry& geometry, double axle_x_m, double axle_z_m, double riser_height_m,
+                    const ClimbLoads& loads) {
   ClimbCheck out;
   const double R = geometry.wheel_radius_m;
   const double mu = geometry.friction_mu;
-  out.lever_l_m = std::abs(geometry.front.p_JC_P.x());
-  // Pivot height above flat ground: O is a0 above G0.
-  const double pivot_height_m = FlatA0(geometry) + geometry.front.p_OJ_B.z();
-  out.eq11_valid = step_height_m >= R;
-  const double contact_height_m = std::min(step_height_m, R);
-  out.h_m = contact_height_m - pivot_height_m;
+  out.lever_l_m = std::abs(axle_x_m);
+  out.eq11_valid = riser_height_m >= R;
+  // The contact: R ahead of the axle, at axle height on a face at least R high, else at
+  // the edge, riser_height above the wheel's ground (the axle is R above that ground).
+  const double x_c = axle_x_m + R;
+  out.h_m = axle_z_m - R + std::min(riser_height_m, R);
   out.available_push_n = mu * loads.pushing_normal_load_n;
-  const double denom = mu * (out.lever_l_m + R) + out.h_m;
-  if (!(std::isfinite(step_height_m) && step_height_m > 0.0) || !(denom > 0.0)) {
+  // The friction on the face may act up or down: the push needed is least with it
+  // turning the pod the way its load must be turned (s = sign(x_a)).
+  const double s = axle_x_m >= 0.0 ? 1.0 : -1.0;
+  const double denom = s * out.h_m + mu * std::abs(x_c);
+  const bool finite = std::isfinite(riser_height_m) && std::isfinite(axle_x_m) && std::isfinite(axle_z_m);
+  if (!finite || !(riser_height_m > 0.0) || !(denom > 0.0)) {
     out.required_push_n = std::numeric_limits<double>::infinity();
     out.margin = 0.0;
     out.climbable = false;
@@ -311,6 +325,14 @@ ClimbCheck StepClimb(const Geometry& geometry, double step_height_m, const Climb
                                          : std::numeric_limits<double>::infinity();
   out.climbable = out.margin >= 1.0;
   return out;
+}
+
+ClimbCheck StepClimb(const Geometry& geometry, double step_height_m, const ClimbLoads& loads) {
+  // The front pod on flat ground: its axle L ahead of the pivot and R above the ground,
+  // the pivot a0 + its offset above the ground (O is a0 above G0).
+  const double pivot_height_m = FlatA0(geometry) + geometry.front.p_OJ_B.z();
+  return PodClimb(geometry, std::abs(geometry.front.p_JC_P.x()), geometry.wheel_radius_m - pivot_height_m,
+                  step_height_m, loads);
 }
 
 }  // namespace rover::model

@@ -146,5 +146,43 @@ TEST(StepClimb, BadStepHeightIsNotClimbable) {
   }
 }
 
+// The rear pod meeting a riser with its pivot ahead and above (the front and central
+// pods already up): moments about the pivot give (L - R) ft + |dz| fn = P L.
+TEST(PodClimb, ARearPodMirrorsTheFrontPodAboutItsPivot) {
+  const Geometry g;
+  const ClimbLoads loads = PodClimbLoads(g, kRearPod);
+  EXPECT_NEAR(loads.front_pod_load_n, 490.0, 1e-9);
+  EXPECT_NEAR(loads.pushing_normal_load_n, 980.0, 1e-9);
+  const double L = 0.487;
+  const double dz = -0.28;  // the axle 0.28 m below the pivot
+  const ClimbCheck cc = PodClimb(g, -L, dz, 0.40, loads);
+  EXPECT_NEAR(cc.lever_l_m, L, 1e-12);
+  EXPECT_NEAR(cc.h_m, dz, 1e-12);
+  EXPECT_NEAR(cc.required_push_n, 490.0 * L / (0.6 * (L - 0.24) + 0.28), 1e-9);
+  EXPECT_TRUE(cc.climbable);
+  // The same pose mirrored (pivot behind the axle, the face ahead) is the front pod's
+  // case with the friction's lever L + R.
+  const ClimbCheck front = PodClimb(g, L, -dz, 0.40, loads);
+  EXPECT_NEAR(front.required_push_n, 490.0 * L / (0.6 * (L + 0.24) + 0.28), 1e-9);
+}
+
+TEST(PodClimb, StepClimbIsTheFrontPodOnFlatGround) {
+  const Geometry g;
+  const ClimbCheck a = StepClimb(g, 0.40, DefaultClimbLoads(g));
+  const ClimbCheck b = PodClimb(g, 0.55, 0.12, 0.40, PodClimbLoads(g, kFrontPod));
+  EXPECT_DOUBLE_EQ(a.margin, b.margin);
+  EXPECT_DOUBLE_EQ(a.h_m, b.h_m);
+}
+
+TEST(PodClimb, AnAxleAboveItsPivotNeedsNoPushAndABadPoseIsNotClimbable) {
+  const Geometry g;
+  const ClimbCheck above = PodClimb(g, 0.0, 0.12, 0.40, PodClimbLoads(g, kCentralPod));
+  EXPECT_TRUE(std::isinf(above.margin));
+  EXPECT_TRUE(above.climbable);
+  // A rear axle far below its pivot's lever: the face's push turns the pod down.
+  EXPECT_FALSE(PodClimb(g, -0.55, 0.30, 0.40, PodClimbLoads(g, kRearPod)).climbable);
+  EXPECT_FALSE(PodClimb(g, std::nan(""), 0.1, 0.40, PodClimbLoads(g, kRearPod)).climbable);
+}
+
 }  // namespace
 }  // namespace rover::model

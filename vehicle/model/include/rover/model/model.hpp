@@ -169,6 +169,22 @@ struct ClimbCheck {
 };
 [[nodiscard]] ClimbCheck StepClimb(const Geometry& geometry, double step_height_m, const ClimbLoads& loads);
 
+/// Loads of pod j (kCentralPod, kFrontPod, kRearPod) meeting a riser: its own weight,
+/// and the other two pods' normal loads pushing (each pod carries its own weight).
+[[nodiscard]] ClimbLoads PodClimbLoads(const Geometry& geometry, int pod);
+
+/// Eq. 11 for any pod in any sagittal pose (docs/MODEL.md "Step climbing"): the pod's
+/// axle at (axle_x_m, axle_z_m) from the point its load turns about (its pivot J_j; for
+/// the central pod, rigid with the body, the end pods' pivots), x along the travel, z
+/// up, and a riser of riser_height_m ahead of its wheels. The face touches the wheel R
+/// ahead of the axle, at axle height (riser >= R) or at the edge (riser < R, the
+/// approximation StepClimb makes). Moments about the pivot, fn z_c + ft x_c = P x_a with
+/// |ft| <= mu fn, give fn >= P |x_a| / (s z_c + mu |x_c|), s = sign(x_a): the paper's
+/// front pod for a pivot behind the axle, a rear pod for one ahead of it. An axle above
+/// its pivot (x_a = 0) needs no push: the margin is infinite. lever_l_m is |x_a|, h_m z_c.
+[[nodiscard]] ClimbCheck PodClimb(const Geometry& geometry, double axle_x_m, double axle_z_m,
+                                  double riser_height_m, const ClimbLoads& loads);
+
 /// Planar flat-ground closed form (paper eq. 10 and control model, MODEL.md check 1):
 /// alpha = beta = gamma = 0; wz_j = wz, vx1 = vx + tan(lambda1) vz, vx0 = vx - a0 wy,
 /// vx2 = vx + tan(lambda2) vz, then Ja^-1. No saturation. For the benchmark and as

@@ -1,0 +1,183 @@
+#include "prediction_scorer.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+namespace rover::assist::testing {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+double RelativeError(double predicted, double computed) {
+  if (std::isinf(predicted) && std::isinf(computed)) return 0.0;
+  if (!(std::abs(computed) > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::abs(predicted - computed) / std::abs(computed);
+}
+
+}  // namespace
+
+EstimateSample FromTruth(const sim::GroundTruth& t, double dt_s) {
+  EstimateSample s;
+  s.valid = true;
+  s.dt_s = dt_s;
+  const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
+  s.v_forward_mps = v_H.x();
+  s.v_up_mps = v_H.z();
+  s.yaw_rate_radps = t.w_WB_B.z();
+  s.body_pitch_rad = t.pitch_rad;
+  s.body_roll_rad = t.roll_rad;
+  s.config = t.config;
+  s.in_contact = t.in_contact;
+  return s;
+}
+
+Pose2 PoseOf(const sim::GroundTruth& t) {
+  return Pose2{t.X_WB.translation().x(), t.X_WB.translation().y(), t.yaw_rad};
+}
+
+double Score::MinLeadS() const {
+  double m = std::numeric_limits<double>::infinity();
+  for (const Contact& c : contacts) m = std::min(m, c.lead_s);
+  return m;
+}
+
+double Score::WorstMarginError() const {
+  double w = 0.0;
+  for (const Contact& c : contacts) w = std::max(w, RelativeError(c.predicted_margin, c.computed_margin));
+  return w;
+}
+
+std::string Score::Describe() const {
+  std::string out;
+  char line[256];
+  for (const Contact& c : contacts) {
+    std::snprintf(line, sizeof line,
+                  "  %s pod meets a %.2f m riser at t %.2f s (x %.2f m): announced %.2f s before, margin "
+                  "predicted %.3f, at contact %.3f\n",
+                  c.pod == 0 ? "central" : "rear", c.final_height_m, c.time_s, c.x_m, c.lead_s,
+                  c.predicted_margin, c.computed_margin);
+    out += line;
+  }
+  std::snprintf(line, sizeof line,
+                "  %d pod angles compared: gamma p95 %.2f deg (max %.1f), alpha p95 %.2f deg\n", compared,
+                gamma_p95_deg, gamma_max_deg, alpha_p95_deg);
+  out += line;
+  return out;
+}
+
+PredictionScorer::PredictionScorer(const model::Geometry& geometry) : g_(geometry) {}
+
+void PredictionScorer::OnPrediction(const sim::GroundTruth& t, const Prediction& p) {
+  if (!p.valid) return;
+  Stored s;
+  s.time_s = t.time_s;
+  s.s0_m = t.path_s_m[0];
+  s.n = p.n_samples;
+  s.samples = p.samples;
+  stored_.push_back(s);
+  for (std::size_t i = 0; i < p.n_risers; ++i) {
+    const RiserAhead& r = p.risers[i];
+    if (r.height_m <= 0.0) continue;
+    auto it = std::find_if(announced_.begin(), announced_.end(), [&](const Announced& a) {
+      return a.pod == r.pod && std::abs(a.x_m - r.x_m) < 0.1;
+    });
+    if (it == announced_.end()) {
+      announced_.push_back(Announced{r.pod, r.x_m, t.time_s, {}});
+      it = announced_.end() - 1;
+    }
+    it->history.push_back({t.time_s, r.climb.margin, r.height_m});
+  }
+}
+
+void PredictionScorer::Compare(const sim::GroundTruth& t) {
+  for (const Stored& s : stored_) {
+    const double travelled = t.path_s_m[0] - s.s0_m;
+    const double k = std::round(travelled / 0.05);
+    if (k < 1.0 || k >= static_cast<double>(s.n) || std::abs(travelled - 0.05 * k) > 0.0015) continue;
+    const PredictedSample& p = s.samples[static_cast<std::size_t>(k)];
+    if (!p.placed) continue;
+    const double g_true[3] = {t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+    const double g_pred[3] = {p.config.gamma0_rad, p.config.front.gamma_rad, p.config.rear.gamma_rad};
+    for (const std::size_t j : {std::size_t{0}, std::size_t{2}}) {
+      if (!p.known[j] || !t.in_contact[j]) continue;
+      if (jump_s_[j] >= 0.0 && t.time_s - jump_s_[j] < 0.1) continue;
+      gamma_err_deg_.push_back(std::abs(g_pred[j] - g_true[j]) / kDeg);
+      if (std::getenv("ROVER_SCORER_TRACE") != nullptr &&
+          (j == 2 || std::abs(g_pred[j] - g_true[j]) > 5 * kDeg))
+        std::printf(
+            "t %.2f from %.2f k %d pod %zu gamma pred %.1f true %.1f | a2 pred %.1f true %.1f | pitch %.1f "
+            "pred %.1f | a1 true %.1f\n",
+            t.time_s, s.time_s, static_cast<int>(k), j, g_pred[j] / kDeg, g_true[j] / kDeg,
+            p.config.rear.alpha_rad / kDeg, t.config.rear.alpha_rad / kDeg, t.pitch_rad / kDeg,
+            p.body_pitch_rad / kDeg, t.config.front.alpha_rad / kDeg);
+      if (j == 2)
+        alpha_err_deg_.push_back(std::abs(p.config.rear.alpha_rad - t.config.rear.alpha_rad) / kDeg);
+    }
+  }
+}
+
+void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& memory,
+                               const Predictor& predictor) {
+  if (!started_) {
+    started_ = true;
+    x_start_m_ = t.X_WB.translation().x();
+    last_gamma_ = {t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+  }
+  const std::array<double, 3> g{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+  for (const int pod : {0, 2}) {
+    const auto j = static_cast<std::size_t>(pod);
+    const bool jump = std::abs(g[j] - last_gamma_[j]) > 20.0 * kDeg;
+    if (jump) jump_s_[j] = t.time_s;
+    // A riser: the contact angle jumps toward the face (nose-down angles: negative).
+    if (!jump || g[j] > last_gamma_[j]) continue;
+    Contact c;
+    c.pod = pod;
+    c.time_s = t.time_s;
+    c.x_m = t.p_WC[j].x() - x_start_m_;
+    for (const Announced& a : announced_) {
+      if (a.pod != pod || std::abs(a.x_m - c.x_m) > 0.1 || a.first_s > c.time_s) continue;
+      c.lead_s = c.time_s - a.first_s;
+      for (const auto& h : a.history) {
+        c.final_height_m = h[2];
+        if (h[0] <= c.time_s - 1.0) {
+          c.predicted_margin = h[1];
+          c.height_m = h[2];
+        }
+      }
+      // What the vehicle computes when the pod gets there: eq. 11 on its estimate.
+      const EstimateSample& e = memory.latest();
+      const SagittalPose pose =
+          PoseFromPitches(g_, e.body_pitch_rad, e.body_pitch_rad + e.config.front.alpha_rad,
+                          e.body_pitch_rad + e.config.rear.alpha_rad);
+      c.computed_margin = predictor.ClimbAt(pose, pod, c.final_height_m).margin;
+    }
+    contacts_.push_back(c);
+  }
+  last_gamma_ = g;
+  Compare(t);
+}
+
+Score PredictionScorer::Finish() const {
+  Score s;
+  s.contacts = contacts_;
+  s.compared = static_cast<int>(gamma_err_deg_.size());
+  s.gamma_p95_deg = Quantile(gamma_err_deg_, 0.95);
+  s.gamma_max_deg =
+      gamma_err_deg_.empty() ? 0.0 : *std::max_element(gamma_err_deg_.begin(), gamma_err_deg_.end());
+  s.alpha_p95_deg = Quantile(alpha_err_deg_, 0.95);
+  return s;
+}
+
+}  // namespace rover::assist::testing
