@@ -177,7 +177,7 @@ Result<Rules> RoleRules(const std::string& role) {
                                                  "rt/joint_states", "rt/diagnostics", "rt/robot_description"};
   std::vector<std::string> views = {
       "rt/rover/state",       "rt/rover/state/decimated", "rt/rover/description", "rt/rover/diagnostics",
-      "rt/rover/dashboard/*", "rt/rover/sim/truth",       "rt/rover/sim/terrain"};
+      "rt/rover/dashboard/*", "rt/rover/sim/truth",       "rt/rover/sim/terrain", "rt/rover/prediction"};
   views.insert(views.end(), ros2_outputs.begin(), ros2_outputs.end());
   if (role == "operator") {
     rules->publish = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/dashboard/*",
@@ -185,7 +185,8 @@ Result<Rules> RoleRules(const std::string& role) {
     rules->subscribe = views;
   } else if (role == "vehicle") {
     rules->publish = {"rt/rover/state",       "rt/rover/state/decimated", "rt/rover/description",
-                      "rt/rover/diagnostics", "rt/rover/wheel_cmd",       "rt/rover/sim/truth"};
+                      "rt/rover/diagnostics", "rt/rover/wheel_cmd",       "rt/rover/sim/truth",
+                      "rt/rover/prediction"};
     rules->publish.insert(rules->publish.end(), ros2_outputs.begin(), ros2_outputs.end());
     rules->subscribe = {"rt/rover/cmd", "rt/cmd_vel", "rt/rover/estop", "rt/rover/sensors"};
   } else if (role == "plant") {

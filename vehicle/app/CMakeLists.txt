@@ -6,6 +6,7 @@ add_executable(rover_vehicle
   src/main.cpp
   src/calibrate.cpp
   src/convert.cpp
+  src/prediction_convert.cpp
   src/dds_plant.cpp
   src/endpoints.cpp
   src/plant_factory.cpp
@@ -22,7 +23,7 @@ add_dependencies(rover_vehicle rover_plant_sim)
 
 # The IDL conversions at the vehicle's DDS edge (no DDS entities: CDR round trips).
 rover_cc_test(NAME vehicle_convert_test
-  SOURCES test/convert_test.cpp src/convert.cpp
+  SOURCES test/convert_test.cpp src/convert.cpp src/prediction_convert.cpp
   LIBS rover::vehicle_core rover::idl rover::ros)
 
 # The DDS plant against a test's own drivers on a private domain: the frame gate's

@@ -28,3 +28,14 @@ rover_cc_benchmark(NAME predictor_bench
 if(TARGET assist_test)
   target_include_directories(assist_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/test/support")
 endif()
+
+# The same on the vehicle's own estimate in closed loop (the estimator's harness, the
+# vehicle core's Assistance): the acceptance figures of docs/ASSIST.md.
+rover_cc_test(NAME assist_closed_loop_test
+  SOURCES test/assist_closed_loop_test.cpp test/support/prediction_scorer.cpp
+  LIBS rover::estimator_closed_loop rover::vehicle_core rover::sim rover::assist
+  TIMEOUT 300)
+if(TARGET assist_closed_loop_test)
+  target_include_directories(assist_closed_loop_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/test/support")
+  target_compile_definitions(assist_closed_loop_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -7,12 +7,13 @@ add_library(rover_vehicle_core
   src/imu_config.cpp
   src/cycle.cpp
   src/frame_gate.cpp
-  src/loop.cpp)
+  src/loop.cpp
+  src/assistance.cpp)
 add_library(rover::vehicle_core ALIAS rover_vehicle_core)
 target_include_directories(rover_vehicle_core PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
 target_link_libraries(rover_vehicle_core
-  PUBLIC rover::hw rover::control rover::model rover::estimator rover::common
+  PUBLIC rover::hw rover::control rover::model rover::estimator rover::assist rover::common
   PRIVATE rover::model_config rover::toml_config)
 rover_target_warnings(rover_vehicle_core)
 

@@ -7,6 +7,9 @@
 #include "rover/control/controller.hpp"
 #include "rover/hw/sensor_frame.hpp"
 #include "rover/ros/odometry.hpp"
+#include "rover/assist/predictor.hpp"
+#include "rover/assist/terrain_memory.hpp"
+#include "rover/assist/warnings.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "rover_msgsPubSubTypes.h"
@@ -32,5 +35,21 @@ void ToIdl(const VehicleConfig& config, const LoopDiagnostics& loop, const char*
            msg::Diagnostics* out);
 
 msg::VehicleMode ToIdl(control::Mode mode);
+
+/// What a prediction message needs besides the prediction (src/prediction_convert.cpp):
+/// its stamp and seqs, the memory it was made on, the odometry pose it starts from
+/// (the memory's along-track frame is laid along today's heading from it), the warning.
+struct PredictionExtras {
+  int64_t stamp_ns = 0;
+  uint64_t seq = 0;
+  uint64_t state_seq = 0;
+  const assist::TerrainMemory* memory = nullptr;
+  Eigen::Vector3d p_odom_m = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  const assist::Warning* warning = nullptr;
+  model::Twist command;
+};
+void ToIdl(const VehicleConfig& config, const assist::Prediction& p, const PredictionExtras& extras,
+           msg::Prediction* out);
 
 }  // namespace rover::vehicle

@@ -34,6 +34,10 @@ Result<VehicleEndpoints> VehicleEndpoints::Create(dds::Participant& participant,
       Writer<msg::VehicleDescriptionPubSubType>::Create(participant, topics::kDescription), &e.description));
   ROVER_RETURN_IF_ERROR(
       Take(Writer<msg::DiagnosticsPubSubType>::Create(participant, topics::kDiagnostics), &e.diagnostics));
+  if (config.assist.prediction_rate_hz > 0.0) {
+    ROVER_RETURN_IF_ERROR(
+        Take(Writer<msg::PredictionPubSubType>::Create(participant, topics::kPrediction), &e.prediction));
+  }
   ROVER_RETURN_IF_ERROR(Take(Reader<msg::BodyTwistCommandPubSubType>::Create(
                                  participant, topics::kRoverCmd,
                                  [&commands](const msg::BodyTwistCommand& in, const SampleMeta&) {

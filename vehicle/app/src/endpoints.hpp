@@ -20,6 +20,8 @@ struct VehicleEndpoints {
   std::unique_ptr<dds::Writer<msg::VehicleStatePubSubType>> state_decimated;
   std::unique_ptr<dds::Writer<msg::VehicleDescriptionPubSubType>> description;
   std::unique_ptr<dds::Writer<msg::DiagnosticsPubSubType>> diagnostics;
+  /// rt/rover/prediction; nullptr with `assist.prediction_rate_hz = 0`.
+  std::unique_ptr<dds::Writer<msg::PredictionPubSubType>> prediction;
   std::unique_ptr<RosOutputs> ros;  ///< nullptr with `ros.enabled = false`
   std::unique_ptr<dds::Reader<msg::BodyTwistCommandPubSubType>> command;
   /// One of the two, as `cmd_vel_stamped` says (one type per topic).

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "convert.hpp"
+#include "rover/common/log.hpp"
 
 namespace rover::vehicle {
 namespace {
@@ -27,6 +28,7 @@ StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& en
       tap_(tap),
       decimation_(DecimationOf(config)),
       odometry_(config.geometry),
+      assistance_(config),
       thread_([this] { Loop(); }) {}
 
 StatePublisher::~StatePublisher() {
@@ -97,6 +99,37 @@ void StatePublisher::Write(Snapshot& snap) {
   if (endpoints_.state_decimated && snap.seq % decimation_ == 0)
     endpoints_.state_decimated->Write(state_msg_);
   if (endpoints_.ros) endpoints_.ros->PublishState(c, odometry_.dead_reckoning(), snap.stamp_ns);
+  Assist(snap);
+}
+
+void StatePublisher::Assist(const Snapshot& snap) {
+  const CycleOutput& c = snap.cycle;
+  if (!assistance_.Observe(c) || !endpoints_.prediction) return;
+  const ros::DeadReckoning& odom = odometry_.dead_reckoning();
+  const Eigen::Quaterniond& q = odom.orientation();
+  const double yaw =
+      std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+  const assist::Prediction& p =
+      assistance_.Predict(c, assist::Pose2{odom.position_m().x(), odom.position_m().y(), yaw});
+  const assist::Warning& w = assistance_.warning();
+  if (w.new_event) {
+    if (w.level == assist::WarningLevel::kCritical) {
+      spdlog::warn("{}", w.text.data());
+    } else {
+      spdlog::info("{}", w.text.data());
+    }
+  }
+  PredictionExtras extras;
+  extras.stamp_ns = clock_.WallNs();
+  extras.seq = ++prediction_seq_;
+  extras.state_seq = snap.seq;
+  extras.memory = &assistance_.memory();
+  extras.p_odom_m = odom.position_m();
+  extras.yaw_rad = yaw;
+  extras.warning = &w;
+  extras.command = c.control.limited;
+  ToIdl(config_, p, extras, &prediction_msg_);
+  endpoints_.prediction->Write(prediction_msg_);
 }
 
 void StatePublisher::Write(const LoopDiagnostics& loop, const Snapshot& latest) {

@@ -17,6 +17,7 @@
 #include "rover/common/clock.hpp"
 #include "rover/common/pi_mutex.hpp"
 #include "rover/ros/odometry.hpp"
+#include "rover/vehicle/assistance.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 #include "rover/vehicle/plant_registry.hpp"
@@ -45,6 +46,9 @@ class StatePublisher final : public StateSink {
   void Loop();
   void Write(Snapshot& snap);
   void Write(const LoopDiagnostics& loop, const Snapshot& latest);
+  /// The memory takes every state's estimate; a due prediction is published (and its
+  /// warning logged once per event).
+  void Assist(const Snapshot& snap);
 
   const VehicleConfig& config_;
   VehicleEndpoints& endpoints_;
@@ -65,6 +69,9 @@ class StatePublisher final : public StateSink {
   ros::WheelOdometry odometry_;
   msg::VehicleState state_msg_;
   msg::Diagnostics diag_msg_;
+  Assistance assistance_;
+  msg::Prediction prediction_msg_;
+  uint64_t prediction_seq_ = 0;
   std::vector<std::pair<std::string, std::string>> tap_values_;
   uint64_t diag_seq_ = 0;
   std::thread thread_;  // last: starts once everything above exists

@@ -293,6 +293,13 @@ void Predictor::FindRisers(double speed_mps) {
         }
         if (r.placed) {
           r.config_at_contact = at.config;
+          const double pod_pitch = pod == model::kCentralPod
+                                       ? at.body_pitch_rad
+                                       : at.body_pitch_rad + at.config.end_pod(pod).alpha_rad;
+          // The direction the wheel centre takes first: over 1-5 cm past the foot.
+          const Path path{*this};
+          const Eigen::Vector2d first = path.At(arc_[i] + 0.05) - path.At(arc_[i] + 0.01);
+          r.gamma_at_contact_rad = WrapRad(PitchOf(first) - pod_pitch);
           SagittalPose pose;
           const Eigen::Vector2d O = at.axle_m[0] - Pitched(at.body_pitch_rad, g_.p_OC0_B);
           for (std::size_t j = 0; j < 3; ++j) pose.axle_m[j] = at.axle_m[j] - O;
@@ -366,7 +373,9 @@ const Prediction& Predictor::Predict(const TerrainMemory& memory, double vx_mps,
     s.time_s = speed >= options_.min_speed_mps ? std::abs(d) / speed : (k == 0 ? 0.0 : kInf);
     s.placed = Place(d, &s, &arcs);
     if (s.placed) Score(vx_mps, wz_radps, &s);
-    if (s.placed && s.stability < out_.min_stability) {
+    // The least stability where the body's place is known (the front pod's ground ahead
+    // continues the traced one's direction and roll).
+    if (s.placed && s.known[0] && s.stability < out_.min_stability) {
       out_.min_stability = s.stability;
       out_.min_stability_distance_m = d;
     }

@@ -32,7 +32,8 @@ const Warning& WarningTracker::Update(const Prediction& p) {
   for (std::size_t i = 0; i < p.n_risers; ++i) {
     const RiserAhead& r = p.risers[i];
     const WarningLevel level = r.climb.climbable ? WarningLevel::kWarn : WarningLevel::kCritical;
-    if (riser == nullptr || level > riser_level || (level == riser_level && r.distance_m < riser->distance_m)) {
+    if (riser == nullptr || level > riser_level ||
+        (level == riser_level && r.distance_m < riser->distance_m)) {
       riser = &r;
       riser_level = level;
     }

@@ -115,9 +115,10 @@ TEST(Predictor, OnStep40EveryRiserIsAnnouncedASecondAheadAndThePoseIsThePlants) 
   }
   EXPECT_EQ(central, 1);
   EXPECT_EQ(rear, 1);
+  EXPECT_LE(run.score.WorstContactGammaErrorDeg(), 5.0);
   EXPECT_GT(run.score.compared, 1000);
-  EXPECT_LE(run.score.gamma_p95_deg, 5.0);
-  EXPECT_LE(run.score.alpha_p95_deg, 5.0);
+  EXPECT_LE(run.score.gamma_p95_deg, 2.0);
+  EXPECT_LE(run.score.alpha_p95_deg, 2.0);
 }
 
 TEST(Predictor, OnStairsEveryRiserIsAnnouncedASecondAhead) {
@@ -127,7 +128,8 @@ TEST(Predictor, OnStairsEveryRiserIsAnnouncedASecondAhead) {
     EXPECT_GE(c.lead_s, 1.0) << c.pod << " at " << c.time_s;
     EXPECT_LE(std::abs(c.predicted_margin - c.computed_margin), 0.10 * c.computed_margin) << c.pod;
   }
-  EXPECT_LE(run.score.gamma_p95_deg, 5.0);
+  EXPECT_LE(run.score.WorstContactGammaErrorDeg(), 5.0);
+  EXPECT_LE(run.score.gamma_p95_deg, 2.0);
 }
 
 }  // namespace

@@ -162,6 +162,15 @@ Status LoadRos(const toml::table& t, VehicleConfig* c) {
        ReadString(t, "ros", "robot_name", &c->ros.robot_name)});
 }
 
+Status LoadAssist(const toml::table& t, VehicleConfig* c) {
+  AssistConfig& a = c->assist;
+  return FirstError(
+      {CheckKnownKeys(t, "assist", {"prediction_rate_hz", "stability_warn", "stability_critical"}),
+       ReadDouble(t, "assist", "prediction_rate_hz", 0, 50, &a.prediction_rate_hz),
+       ReadDouble(t, "assist", "stability_warn", 0, 1, &a.stability_warn),
+       ReadDouble(t, "assist", "stability_critical", 0, 1, &a.stability_critical)});
+}
+
 // The tables of vehicle.toml, in the order they are read.
 struct Section {
   const char* name;
@@ -171,7 +180,7 @@ constexpr Section kSections[] = {
     {"loop", LoadLoop},         {"command", LoadCommand}, {"limits", LoadLimitsTable},
     {"geometry", LoadGeometry}, {"sim", LoadSim},         {"estimator", LoadEstimator},
     {"imu", LoadImu},           {"climb", LoadClimb},     {"dds_plant", LoadDdsPlant},
-    {"cmd_vel", LoadCmdVel},    {"ros", LoadRos},
+    {"cmd_vel", LoadCmdVel},    {"ros", LoadRos},         {"assist", LoadAssist},
 };
 
 }  // namespace
@@ -181,15 +190,16 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
   if (!parsed.ok()) return parsed.status();
   const toml::table& root = *parsed;
   VehicleConfig c = *out;
-  ROVER_RETURN_IF_ERROR(Annotate(
-      FirstError(
-          {CheckKnownKeys(root, "",
-                          {"vehicle_id", "log_level", "duration_s", "plant", "loop", "command", "limits",
-                           "geometry", "sim", "estimator", "imu", "climb", "dds_plant", "cmd_vel", "ros"}),
-           ReadString(root, "", "vehicle_id", &c.vehicle_id), ReadString(root, "", "log_level", &c.log_level),
-           ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
-           ReadString(root, "", "plant", &c.plant)}),
-      path));
+  ROVER_RETURN_IF_ERROR(
+      Annotate(FirstError({CheckKnownKeys(root, "",
+                                          {"vehicle_id", "log_level", "duration_s", "plant", "loop",
+                                           "command", "limits", "geometry", "sim", "estimator", "imu",
+                                           "climb", "dds_plant", "cmd_vel", "ros", "assist"}),
+                           ReadString(root, "", "vehicle_id", &c.vehicle_id),
+                           ReadString(root, "", "log_level", &c.log_level),
+                           ReadDouble(root, "", "duration_s", 0, 1e7, &c.duration_s),
+                           ReadString(root, "", "plant", &c.plant)}),
+               path));
   for (const Section& section : kSections) {
     if (const toml::table* t = root[section.name].as_table()) {
       ROVER_RETURN_IF_ERROR(Annotate(section.load(*t, &c), path));
@@ -225,6 +235,11 @@ Status ValidateVehicleConfig(const VehicleConfig& c) {
     return Status(StatusCode::kInvalidArgument,
                   fmt::format("loop.decimated_state_rate_hz ({}) must not exceed loop.state_rate_hz ({})",
                               c.decimated_state_rate_hz, c.state_rate_hz));
+  }
+  if (c.assist.stability_critical > c.assist.stability_warn) {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("assist.stability_critical ({}) must not exceed assist.stability_warn ({})",
+                              c.assist.stability_critical, c.assist.stability_warn));
   }
   if (c.sim.rate_hz < c.loop_rate_hz) {
     return Status(

@@ -59,6 +59,7 @@ enum class TopicId {
   kDashboardImage,
   kSimTruth,
   kSimTerrain,
+  kPrediction,
   kSceneTransforms,
   kSceneUpdate,
   kLiveStatus,
@@ -167,6 +168,13 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      {Reliability::kReliable, Durability::kTransientLocal, 1, 0.0},
      TopicGroup::kStack,
      TopicId::kSimTerrain},
+    // The vehicle's margin prediction (docs/ASSIST.md) at 5 Hz: best effort, only the
+    // newest matters (about 8 kB each: an operator behind a radio does without it).
+    {"rt/rover/prediction",
+     "rover::msg::Prediction",
+     {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},
+     TopicGroup::kStack,
+     TopicId::kPrediction},
 
     // The 3D scene of the rover in Foxglove's own schemas, published by rover-bridge's
     // scene publisher (live::ScenePublisher over bridge/scene, docs/LIVE.md): frame
@@ -278,6 +286,7 @@ inline constexpr const TopicSpec& kSensors = Topic(TopicId::kSensors);
 inline constexpr const TopicSpec& kDashboardImage = Topic(TopicId::kDashboardImage);
 inline constexpr const TopicSpec& kSimTruth = Topic(TopicId::kSimTruth);
 inline constexpr const TopicSpec& kSimTerrain = Topic(TopicId::kSimTerrain);
+inline constexpr const TopicSpec& kPrediction = Topic(TopicId::kPrediction);
 inline constexpr const TopicSpec& kSceneTransforms = Topic(TopicId::kSceneTransforms);
 inline constexpr const TopicSpec& kSceneUpdate = Topic(TopicId::kSceneUpdate);
 inline constexpr const TopicSpec& kLiveStatus = Topic(TopicId::kLiveStatus);

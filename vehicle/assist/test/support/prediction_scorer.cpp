@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace rover::assist::testing {
@@ -59,15 +58,21 @@ double Score::WorstMarginError() const {
   return w;
 }
 
+double Score::WorstContactGammaErrorDeg() const {
+  double w = 0.0;
+  for (const Contact& c : contacts) w = std::max(w, std::abs(c.predicted_gamma_deg - c.true_gamma_deg));
+  return w;
+}
+
 std::string Score::Describe() const {
   std::string out;
   char line[256];
   for (const Contact& c : contacts) {
     std::snprintf(line, sizeof line,
                   "  %s pod meets a %.2f m riser at t %.2f s (x %.2f m): announced %.2f s before, margin "
-                  "predicted %.3f, at contact %.3f\n",
+                  "predicted %.3f, at contact %.3f; gamma at contact predicted %.1f, true %.1f deg\n",
                   c.pod == 0 ? "central" : "rear", c.final_height_m, c.time_s, c.x_m, c.lead_s,
-                  c.predicted_margin, c.computed_margin);
+                  c.predicted_margin, c.computed_margin, c.predicted_gamma_deg, c.true_gamma_deg);
     out += line;
   }
   std::snprintf(line, sizeof line,
@@ -97,7 +102,7 @@ void PredictionScorer::OnPrediction(const sim::GroundTruth& t, const Prediction&
       announced_.push_back(Announced{r.pod, r.x_m, t.time_s, {}});
       it = announced_.end() - 1;
     }
-    it->history.push_back({t.time_s, r.climb.margin, r.height_m});
+    it->history.push_back({t.time_s, r.climb.margin, r.height_m, r.gamma_at_contact_rad / kDeg});
   }
 }
 
@@ -112,18 +117,11 @@ void PredictionScorer::Compare(const sim::GroundTruth& t) {
     const double g_pred[3] = {p.config.gamma0_rad, p.config.front.gamma_rad, p.config.rear.gamma_rad};
     for (const std::size_t j : {std::size_t{0}, std::size_t{2}}) {
       if (!p.known[j] || !t.in_contact[j]) continue;
-      if (jump_s_[j] >= 0.0 && t.time_s - jump_s_[j] < 0.1) continue;
-      gamma_err_deg_.push_back(std::abs(g_pred[j] - g_true[j]) / kDeg);
-      if (std::getenv("ROVER_SCORER_TRACE") != nullptr &&
-          (j == 2 || std::abs(g_pred[j] - g_true[j]) > 5 * kDeg))
-        std::printf(
-            "t %.2f from %.2f k %d pod %zu gamma pred %.1f true %.1f | a2 pred %.1f true %.1f | pitch %.1f "
-            "pred %.1f | a1 true %.1f\n",
-            t.time_s, s.time_s, static_cast<int>(k), j, g_pred[j] / kDeg, g_true[j] / kDeg,
-            p.config.rear.alpha_rad / kDeg, t.config.rear.alpha_rad / kDeg, t.pitch_rad / kDeg,
-            p.body_pitch_rad / kDeg, t.config.front.alpha_rad / kDeg);
+      const double pod = static_cast<double>(j);
+      gamma_err_.push_back({t.time_s, pod, std::abs(g_pred[j] - g_true[j]) / kDeg});
       if (j == 2)
-        alpha_err_deg_.push_back(std::abs(p.config.rear.alpha_rad - t.config.rear.alpha_rad) / kDeg);
+        alpha_err_.push_back(
+            {t.time_s, pod, std::abs(p.config.rear.alpha_rad - t.config.rear.alpha_rad) / kDeg});
     }
   }
 }
@@ -139,18 +137,23 @@ void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& m
   for (const int pod : {0, 2}) {
     const auto j = static_cast<std::size_t>(pod);
     const bool jump = std::abs(g[j] - last_gamma_[j]) > 20.0 * kDeg;
-    if (jump) jump_s_[j] = t.time_s;
+    if (jump) {
+      jump_s_[j] = t.time_s;
+      jumps_.push_back({t.time_s, static_cast<double>(pod)});
+    }
     // A riser: the contact angle jumps toward the face (nose-down angles: negative).
     if (!jump || g[j] > last_gamma_[j]) continue;
     Contact c;
     c.pod = pod;
     c.time_s = t.time_s;
     c.x_m = t.p_WC[j].x() - x_start_m_;
+    c.true_gamma_deg = g[j] / kDeg;
     for (const Announced& a : announced_) {
       if (a.pod != pod || std::abs(a.x_m - c.x_m) > 0.1 || a.first_s > c.time_s) continue;
       c.lead_s = c.time_s - a.first_s;
       for (const auto& h : a.history) {
         c.final_height_m = h[2];
+        c.predicted_gamma_deg = h[3];
         if (h[0] <= c.time_s - 1.0) {
           c.predicted_margin = h[1];
           c.height_m = h[2];
@@ -170,13 +173,24 @@ void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& m
 }
 
 Score PredictionScorer::Finish() const {
+  const auto kept = [&](const std::vector<std::array<double, 3>>& errs) {
+    std::vector<double> out;
+    for (const auto& e : errs) {
+      const bool near_jump =
+          std::any_of(jumps_.begin(), jumps_.end(), [&](const std::array<double, 2>& jump) {
+            return jump[1] == e[1] && std::abs(jump[0] - e[0]) < 0.1;
+          });
+      if (!near_jump) out.push_back(e[2]);
+    }
+    return out;
+  };
+  const std::vector<double> gamma = kept(gamma_err_);
   Score s;
   s.contacts = contacts_;
-  s.compared = static_cast<int>(gamma_err_deg_.size());
-  s.gamma_p95_deg = Quantile(gamma_err_deg_, 0.95);
-  s.gamma_max_deg =
-      gamma_err_deg_.empty() ? 0.0 : *std::max_element(gamma_err_deg_.begin(), gamma_err_deg_.end());
-  s.alpha_p95_deg = Quantile(alpha_err_deg_, 0.95);
+  s.compared = static_cast<int>(gamma.size());
+  s.gamma_p95_deg = Quantile(gamma, 0.95);
+  s.gamma_max_deg = gamma.empty() ? 0.0 : *std::max_element(gamma.begin(), gamma.end());
+  s.alpha_p95_deg = Quantile(kept(alpha_err_), 0.95);
   return s;
 }
 

@@ -23,12 +23,14 @@ Pose2 PoseOf(const sim::GroundTruth& t);
 struct Contact {
   int pod = 0;
   double time_s = 0.0;
-  double x_m = 0.0;               ///< the axle at contact, from the start, along the course
-  double lead_s = -1.0;           ///< contact time minus the first announcement (< 0: none)
-  double predicted_margin = 0.0;  ///< by the latest prediction >= 1 s before contact
-  double computed_margin = 0.0;   ///< from the estimate at contact
-  double height_m = 0.0;          ///< as that prediction had it (the front pod may be on it)
-  double final_height_m = 0.0;    ///< as the last prediction before contact had it
+  double x_m = 0.0;                  ///< the axle at contact, from the start, along the course
+  double lead_s = -1.0;              ///< contact time minus the first announcement (< 0: none)
+  double predicted_margin = 0.0;     ///< by the latest prediction >= 1 s before contact
+  double computed_margin = 0.0;      ///< from the estimate at contact
+  double height_m = 0.0;             ///< as that prediction had it (the front pod may be on it)
+  double final_height_m = 0.0;       ///< as the last prediction before contact had it
+  double predicted_gamma_deg = 0.0;  ///< at contact, by the last prediction before it
+  double true_gamma_deg = 0.0;       ///< the pod's true contact angle once it touched
 };
 
 struct Score {
@@ -39,6 +41,7 @@ struct Score {
   double alpha_p95_deg = 0.0;
   [[nodiscard]] double MinLeadS() const;
   [[nodiscard]] double WorstMarginError() const;  ///< relative, over the contacts
+  [[nodiscard]] double WorstContactGammaErrorDeg() const;
   [[nodiscard]] std::string Describe() const;
 };
 
@@ -62,7 +65,7 @@ class PredictionScorer {
     int pod = 0;
     double x_m = 0.0;
     double first_s = 0.0;
-    std::vector<std::array<double, 3>> history;  ///< (time, margin, height) per prediction
+    std::vector<std::array<double, 4>> history;  ///< (time, margin, height, gamma) per prediction
   };
   void Compare(const sim::GroundTruth& t);
 
@@ -74,8 +77,12 @@ class PredictionScorer {
   std::vector<Contact> contacts_;
   std::array<double, 3> last_gamma_{};
   std::array<double, 3> jump_s_{-1.0, -1.0, -1.0};
-  std::vector<double> gamma_err_deg_;
-  std::vector<double> alpha_err_deg_;
+  // (time, pod, error [deg]) of each comparison, and the true contact-angle jumps:
+  // comparisons within 0.1 s of a jump of that pod are left out (a wheel meeting a face
+  // touches two at once: gamma is set-valued there, and 3 cm of distance decide it).
+  std::vector<std::array<double, 3>> gamma_err_;
+  std::vector<std::array<double, 3>> alpha_err_;
+  std::vector<std::array<double, 2>> jumps_;
 };
 
 }  // namespace rover::assist::testing

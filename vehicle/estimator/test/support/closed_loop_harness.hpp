@@ -9,12 +9,20 @@
 // estimator_closed_loop_test and the estimator_sweep tool.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 
 #include "rover/common/units.hpp"
 #include "rover/estimator/estimator.hpp"
 #include "rover/vehicle/config.hpp"
+
+namespace rover::sim {
+struct GroundTruth;
+}  // namespace rover::sim
+namespace rover::vehicle {
+struct CycleOutput;
+}  // namespace rover::vehicle
 
 namespace rover::estimator::closed_loop {
 
@@ -72,6 +80,10 @@ struct LoopRun {
   double trace_t1_s = -1.0;
   /// Stand still (zero command) for this long before driving.
   double rest_s = 0.0;
+  /// Called after every vehicle cycle (vehicle_cycle only) with the truth after the
+  /// plant's steps and the cycle's output with the estimate they fed: what a consumer
+  /// of the vehicle's estimate (the operator assistance) sees, scored on the truth.
+  std::function<void(const sim::GroundTruth&, const vehicle::CycleOutput&)> on_cycle;
 };
 
 // Calibration of the reported gamma sigma against the actual error (per sample, the

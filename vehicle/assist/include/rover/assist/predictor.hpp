@@ -85,7 +85,10 @@ struct RiserAhead {
   double distance_m = 0.0;  ///< of the pod's axle to it, along the path
   double time_s = 0.0;      ///< at the commanded speed (infinite while standing)
   model::ClimbCheck climb;  ///< eq. 11 in the configuration predicted at contact
-  bool placed = false;      ///< the contact configuration was found
+  /// The pod's contact angle once its wheel touches the riser (the path's direction
+  /// just past the foot, in the pod's predicted pitch) [rad].
+  double gamma_at_contact_rad = 0.0;
+  bool placed = false;  ///< the contact configuration was found
   model::Configuration config_at_contact;
 };
 

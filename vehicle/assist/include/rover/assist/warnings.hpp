@@ -37,8 +37,8 @@ class WarningTracker {
 
  private:
   struct Event {
-    int kind = -1;    ///< pod (0, 2) of a riser, 3 for stability
-    double x_m = 0.0; ///< where (the riser's foot in the memory; unused for stability)
+    int kind = -1;     ///< pod (0, 2) of a riser, 3 for stability
+    double x_m = 0.0;  ///< where (the riser's foot in the memory; unused for stability)
   };
   [[nodiscard]] bool Seen(const Event& e) const;
   void Remember(const Event& e);

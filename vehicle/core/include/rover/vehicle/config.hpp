@@ -39,6 +39,15 @@ struct RosConfig {
   std::string robot_name = "roverlink_rover";  ///< the URDF's robot name
 };
 
+/// Operator assistance (docs/ASSIST.md): the margin prediction and its warnings.
+struct AssistConfig {
+  double prediction_rate_hz = 5.0;  ///< rt/rover/prediction (0 = off)
+  /// Stability (force-angle measure over its flat-ground value) below these warns / is
+  /// critical.
+  double stability_warn = 0.5;
+  double stability_critical = 0.25;
+};
+
 struct VehicleConfig {
   std::string vehicle_id = "rover1";
   double loop_rate_hz = 100.0;
@@ -97,6 +106,7 @@ struct VehicleConfig {
   /// Accepted commands reach the (DDS) plant at once instead of at the next cycle.
   bool event_driven = true;
   RosConfig ros;
+  AssistConfig assist;
 };
 
 /// Loads a TOML file over the defaults in *config (unchanged on an error). The error

@@ -1,0 +1,85 @@
+// The operator assistance on the vehicle's own estimate, in closed loop (the estimator's
+// closed-loop harness: the vehicle's control step with config/vehicle.toml on the
+// estimate, the simulator under it, joint encoders off, from rest): the memory takes
+// every cycle's estimate as the vehicle's state thread hands it over, the predictor
+// runs at the vehicle's prediction rate, and the truth only scores.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "closed_loop_harness.hpp"
+#include "prediction_scorer.hpp"
+#include "rover/sim/simulator.hpp"
+#include "rover/vehicle/assistance.hpp"
+#include "rover/vehicle/config.hpp"
+
+namespace rover::assist {
+namespace {
+
+const vehicle::VehicleConfig& VehicleSettings() {
+  static const vehicle::VehicleConfig config = [] {
+    vehicle::VehicleConfig c;
+    const Status st =
+        vehicle::LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &c);
+    if (!st.ok()) {
+      std::fprintf(stderr, "config/vehicle.toml: %s\n", st.message().c_str());
+      std::abort();
+    }
+    return c;
+  }();
+  return config;
+}
+
+testing::Score DriveWithAssistance(const char* course, std::uint32_t seed, double x_end_m) {
+  const vehicle::VehicleConfig& settings = VehicleSettings();
+  vehicle::Assistance assistance(settings);
+  testing::PredictionScorer scorer(settings.geometry);
+  estimator::closed_loop::LoopRun run;
+  run.course = course;
+  run.seed = seed;
+  run.x_end_m = x_end_m;
+  run.duration_s = 40.0;
+  run.on_cycle = [&](const sim::GroundTruth& t, const vehicle::CycleOutput& out) {
+    if (assistance.Observe(out)) scorer.OnPrediction(t, assistance.Predict(out, testing::PoseOf(t)));
+    scorer.OnTruth(t, assistance.memory(), assistance.predictor());
+  };
+  const estimator::closed_loop::LoopResult r = estimator::closed_loop::DriveClosedLoop(settings, run);
+  EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
+  const testing::Score score = scorer.Finish();
+  std::printf("%s seed %u on the estimate:\n%s", course, seed, score.Describe().c_str());
+  return score;
+}
+
+void ExpectEveryRiserAnnouncedInTime(const testing::Score& s, std::size_t min_contacts) {
+  EXPECT_GE(s.contacts.size(), min_contacts);
+  for (const testing::Contact& c : s.contacts) {
+    EXPECT_GE(c.lead_s, 1.0) << (c.pod == 0 ? "central" : "rear") << " at t " << c.time_s;
+    EXPECT_LE(std::abs(c.predicted_margin - c.computed_margin), 0.10 * c.computed_margin)
+        << (c.pod == 0 ? "central" : "rear") << " at t " << c.time_s;
+  }
+  EXPECT_LE(s.WorstContactGammaErrorDeg(), 5.0);
+  // Every sample against the truth when the rover got there: the body pitch the
+  // predictor holds is the estimate's, which lags by up to 2-3 deg after the start's
+  // acceleration (docs/ASSIST.md "What limits it").
+  EXPECT_GT(s.compared, 500);
+  EXPECT_LE(s.gamma_p95_deg, 10.0);
+}
+
+TEST(AssistClosedLoop, OnStep40TheCentralAndRearRisersAreAnnouncedASecondAhead) {
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE(seed);
+    ExpectEveryRiserAnnouncedInTime(DriveWithAssistance("step40", seed, 4.0), 2);
+  }
+}
+
+TEST(AssistClosedLoop, OnStairsEveryRiserIsAnnouncedASecondAhead) {
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE(seed);
+    ExpectEveryRiserAnnouncedInTime(DriveWithAssistance("stairs", seed, 4.5), 6);
+  }
+}
+
+}  // namespace
+}  // namespace rover::assist
