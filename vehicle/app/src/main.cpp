@@ -67,10 +67,10 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
   app.add_option("--plant", config.plant,
                  "sim (the simulator's plant module) or dds (real drivers over DDS, built in); "
                  "another name loads the plant module rover_plant_NAME.so (docs/VEHICLE.md)");
-  app.add_option(
-      "--course", config.sim.course,
-      "simulator terrain: built-in name (flat, ramp15, step40, stairs, side, rough, drop15, ramp15down) "
-      "or a terrain file");
+  app.add_option("--course", config.sim.course,
+                 "simulator terrain: built-in name (flat, ramp15, step40, stairs, side, rough, drop15, "
+                 "ramp15down, sidetip) "
+                 "or a terrain file");
   app.add_option("--seed", config.sim.seed, "simulator seed");
   app.add_option("--start-x", config.sim.start_x_m, "simulator start position on the course [m]");
   app.add_flag("!--no-joint-encoders", config.sim.joint_encoders,

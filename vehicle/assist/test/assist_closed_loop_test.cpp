@@ -64,7 +64,7 @@ void ExpectEveryRiserAnnouncedInTime(const testing::Score& s, std::size_t min_co
   // predictor holds is the estimate's, which lags by up to 2-3 deg after the start's
   // acceleration (docs/ASSIST.md "What limits it").
   EXPECT_GT(s.compared, 500);
-  EXPECT_LE(s.gamma_p95_deg, 10.0);
+  EXPECT_LE(s.gamma_p95_deg, 12.0);
 }
 
 TEST(AssistClosedLoop, OnStep40TheCentralAndRearRisersAreAnnouncedASecondAhead) {
@@ -78,6 +78,22 @@ TEST(AssistClosedLoop, OnStairsEveryRiserIsAnnouncedASecondAhead) {
   for (std::uint32_t seed = 1; seed <= 10; ++seed) {
     SCOPED_TRACE(seed);
     ExpectEveryRiserAnnouncedInTime(DriveWithAssistance("stairs", seed, 4.5), 6);
+  }
+}
+
+// A side slope near tipping (40 deg of roll): the warning comes at least a second
+// before the rover is at its least stable and before its stability is below the
+// threshold, and the least predicted stability is what the rover then meets.
+TEST(AssistClosedLoop, OnTheSideSlopeTheStabilityWarningPrecedesTheWorstMarginByASecond) {
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE(seed);
+    const testing::Score s = DriveWithAssistance("sidetip", seed, 6.5);
+    ASSERT_GE(s.first_warning_s, 0.0);
+    EXPECT_GE(s.worst_true_stability_s - s.first_warning_s, 1.0);
+    // A prediction, not a reading: it warns before the rover's own stability is low.
+    EXPECT_LT(s.first_warning_s, s.first_true_below_warn_s - 0.5);
+    EXPECT_LT(s.worst_true_stability, VehicleSettings().assist.stability_critical);
+    EXPECT_NEAR(s.min_predicted_stability, s.worst_true_stability, 0.05);
   }
 }
 

@@ -41,9 +41,10 @@ void AddSimOptions(CLI::App& app, rover::sim_app::SimAppConfig& c, Options& opti
       ->check(CLI::Range(0.001, 10.0));
   app.add_option("--duration", c.duration_s, "stop after this long [s] (0 = until a signal)")
       ->check(CLI::Range(0.0, 1e7));
-  app.add_option("--course", c.course,
-                 "terrain: built-in name (flat, ramp15, step40, stairs, side, rough, drop15, ramp15down) or "
-                 "a terrain file");
+  app.add_option(
+      "--course", c.course,
+      "terrain: built-in name (flat, ramp15, step40, stairs, side, rough, drop15, ramp15down, sidetip) or "
+      "a terrain file");
   app.add_option("--seed", c.seed, "seed of the sensor noise and the faults");
   app.add_option("--start-x", c.start_x_m, "start position on the course [m] (default: the course's)");
   app.add_flag("!--no-sensor-noise", c.sensor_noise, "exact sensors (no noise, no bias)");

@@ -357,7 +357,7 @@ Result<TerrainCourse> LoadTerrainFile(const std::string& path) {
 }
 
 std::vector<std::string> BuiltinCourseNames() {
-  return {"flat", "ramp15", "step40", "stairs", "side", "rough", "drop15", "ramp15down"};
+  return {"flat", "ramp15", "step40", "stairs", "side", "rough", "drop15", "ramp15down", "sidetip"};
 }
 
 std::string BuiltinCourseText(std::string_view name) {
@@ -379,6 +379,11 @@ std::string BuiltinCourseText(std::string_view name) {
   if (name == "ramp15down") {
     return "name ramp15down\n# 15 deg ramp down to a lower level\nstart 1.0\nflat 2.5\nramp 3.0 -15\nflat "
            "10\n";
+  }
+  if (name == "sidetip") {
+    return "name sidetip\n# a side slope near tipping: the left track rises 0.39 m (40 deg of roll) over 1.5 "
+           "m, "
+           "holds 1 m, falls back\nstart 1.0\nflat 2.5\nside left 0.39 4.0 1.5\nflat 10\n";
   }
   return {};
 }

@@ -46,6 +46,29 @@ Pose2 PoseOf(const sim::GroundTruth& t) {
   return Pose2{t.X_WB.translation().x(), t.X_WB.translation().y(), t.yaw_rad};
 }
 
+double TrueForceAngle(const model::Geometry& g, const sim::GroundTruth& t) {
+  std::array<Eigen::Vector3d, kMaxContacts> contacts{};
+  const double mass[3] = {g.central_mass_kg, g.front.mass_kg, g.rear.mass_kg};
+  const double gamma[3] = {t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < 3; ++j) {
+    const Eigen::Matrix3d R_WK =
+        t.R_WP[j] * Eigen::AngleAxisd(gamma[j], Eigen::Vector3d::UnitY()).toRotationMatrix();
+    for (int w = 0; w < 2; ++w) {
+      const Eigen::Vector3d centre =
+          t.p_WC[j] + t.R_WP[j] * Eigen::Vector3d(0.0, w == 0 ? g.half_track_m : -g.half_track_m, 0.0);
+      contacts[2 * j + static_cast<std::size_t>(w)] =
+          centre - R_WK * Eigen::Vector3d(0.0, 0.0, g.wheel_radius_m);
+    }
+    com += mass[j] * t.p_WC[j];
+  }
+  const double total = mass[0] + mass[1] + mass[2];
+  com /= total;
+  const ForceAngleResult fa =
+      ForceAngle(contacts, 6, com, Eigen::Vector3d(0.0, 0.0, -total * g.gravity_mps2));
+  return fa.valid ? fa.measure : 0.0;
+}
+
 double Score::MinLeadS() const {
   double m = std::numeric_limits<double>::infinity();
   for (const Contact& c : contacts) m = std::min(m, c.lead_s);
@@ -76,16 +99,26 @@ std::string Score::Describe() const {
     out += line;
   }
   std::snprintf(line, sizeof line,
+                "  tip-over: first warning at %.2f s (the truth below the threshold at %.2f s), least true "
+                "stability %.3f "
+                "at %.2f s, least predicted %.3f\n",
+                first_warning_s, first_true_below_warn_s, worst_true_stability, worst_true_stability_s,
+                min_predicted_stability);
+  out += line;
+  std::snprintf(line, sizeof line,
                 "  %d pod angles compared: gamma p95 %.2f deg (max %.1f), alpha p95 %.2f deg\n", compared,
                 gamma_p95_deg, gamma_max_deg, alpha_p95_deg);
   out += line;
   return out;
 }
 
-PredictionScorer::PredictionScorer(const model::Geometry& geometry) : g_(geometry) {}
+PredictionScorer::PredictionScorer(const model::Geometry& geometry, double stability_warn)
+    : g_(geometry), stability_warn_(stability_warn) {}
 
 void PredictionScorer::OnPrediction(const sim::GroundTruth& t, const Prediction& p) {
   if (!p.valid) return;
+  if (tip_.first_warning_s < 0.0 && p.min_stability < stability_warn_) tip_.first_warning_s = t.time_s;
+  tip_.min_predicted_stability = std::min(tip_.min_predicted_stability, p.min_stability);
   Stored s;
   s.time_s = t.time_s;
   s.s0_m = t.path_s_m[0];
@@ -132,6 +165,14 @@ void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& m
     started_ = true;
     x_start_m_ = t.X_WB.translation().x();
     last_gamma_ = {t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
+    flat_measure_ = TrueForceAngle(g_, t);
+  }
+  const double stability = flat_measure_ > 0.0 ? TrueForceAngle(g_, t) / flat_measure_ : 0.0;
+  if (tip_.first_true_below_warn_s < 0.0 && stability < stability_warn_)
+    tip_.first_true_below_warn_s = t.time_s;
+  if (stability < tip_.worst_true_stability) {
+    tip_.worst_true_stability = stability;
+    tip_.worst_true_stability_s = t.time_s;
   }
   const std::array<double, 3> g{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
   for (const int pod : {0, 2}) {
@@ -185,7 +226,7 @@ Score PredictionScorer::Finish() const {
     return out;
   };
   const std::vector<double> gamma = kept(gamma_err_);
-  Score s;
+  Score s = tip_;
   s.contacts = contacts_;
   s.compared = static_cast<int>(gamma.size());
   s.gamma_p95_deg = Quantile(gamma, 0.95);

@@ -19,6 +19,9 @@ namespace rover::assist::testing {
 EstimateSample FromTruth(const sim::GroundTruth& t, double dt_s);
 /// The truth's pose in the odometry plane.
 Pose2 PoseOf(const sim::GroundTruth& t);
+/// The force-angle measure of the true configuration (the six wheels' contacts below
+/// their true wheel centres, each pod's mass at its true axle), not normalised [N m].
+double TrueForceAngle(const model::Geometry& g, const sim::GroundTruth& t);
 
 struct Contact {
   int pod = 0;
@@ -43,11 +46,18 @@ struct Score {
   [[nodiscard]] double WorstMarginError() const;  ///< relative, over the contacts
   [[nodiscard]] double WorstContactGammaErrorDeg() const;
   [[nodiscard]] std::string Describe() const;
+  /// Tip-over: the first prediction whose least stability was below `stability_warn`,
+  /// the least true stability (over its flat-ground value) and when.
+  double first_warning_s = -1.0;
+  double worst_true_stability = 1.0;
+  double worst_true_stability_s = 0.0;
+  double first_true_below_warn_s = -1.0;  ///< when the true stability first fell below it
+  double min_predicted_stability = 1.0;
 };
 
 class PredictionScorer {
  public:
-  explicit PredictionScorer(const model::Geometry& geometry);
+  explicit PredictionScorer(const model::Geometry& geometry, double stability_warn = 0.5);
   /// A prediction made at truth t.
   void OnPrediction(const sim::GroundTruth& t, const Prediction& p);
   /// Every step after the memory took its estimate.
@@ -70,6 +80,9 @@ class PredictionScorer {
   void Compare(const sim::GroundTruth& t);
 
   model::Geometry g_;
+  double stability_warn_;
+  double flat_measure_ = 0.0;  ///< TrueForceAngle at the start (flat ground, at rest)
+  Score tip_;                  ///< the tip-over fields of the score
   bool started_ = false;
   double x_start_m_ = 0.0;
   std::vector<Stored> stored_;
