@@ -5,7 +5,8 @@ add_library(rover_assist
   src/terrain_memory.cpp
   src/stability.cpp
   src/predictor.cpp
-  src/warnings.cpp)
+  src/warnings.cpp
+  src/speed_assist.cpp)
 add_library(rover::assist ALIAS rover_assist)
 target_include_directories(rover_assist PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -19,6 +20,7 @@ endif()
 # simulator's truth (a plant driven at its no-slip rates, the memory fed the truth).
 rover_cc_test(NAME assist_test
   SOURCES test/terrain_memory_test.cpp test/stability_test.cpp test/predictor_test.cpp test/warnings_test.cpp
+    test/speed_assist_test.cpp
     test/support/prediction_scorer.cpp
   LIBS rover::assist rover::sim)
 

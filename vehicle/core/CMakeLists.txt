@@ -21,7 +21,7 @@ rover_target_warnings(rover_vehicle_core)
 # link the simulator; rover-vehicle does not.
 rover_cc_test(NAME vehicle_core_test
   SOURCES test/config_test.cpp test/cycle_test.cpp test/event_path_test.cpp test/loop_test.cpp
-    test/frame_gate_test.cpp
+    test/frame_gate_test.cpp test/assistance_test.cpp
   LIBS rover::vehicle_core rover::sim_plant rover::status_testing)
 if(TARGET vehicle_core_test)
   target_compile_definitions(vehicle_core_test PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -96,6 +96,7 @@ control::BodyTwistCommand FromIdl(const msg::BodyTwistCommand& in) {
   out.operator_id = in.operator_id();
   out.twist = FromIdl(in.twist());
   out.enable = in.enable();
+  out.assist_override = in.assist_override();
   return out;
 }
 

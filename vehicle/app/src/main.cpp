@@ -94,6 +94,11 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
       ->check(CLI::IsMember({"estimator", "truth"}));
   app.add_option("--step-height", config.climb_step_height_m,
                  "step height assumed by the published climb margin [m]");
+  app.add_option("--prediction-rate", config.assist.prediction_rate_hz,
+                 "rt/rover/prediction: the margins over the next 1.5 m, per second (0 = off; docs/ASSIST.md)")
+      ->check(CLI::Range(0.0, 50.0));
+  app.add_flag("--speed-assist,!--no-speed-assist", config.assist.speed_assist,
+               "cap the forward speed where the prediction says the rover must not go (docs/ASSIST.md)");
   app.add_flag("--cmd-vel-stamped,!--no-cmd-vel-stamped", config.cmd_vel_stamped,
                "rt/cmd_vel is a geometry_msgs/msg/TwistStamped (stamp checked against "
                "cmd_vel_timeout_s and max_stamp_future_s) instead of a Twist");
@@ -181,7 +186,8 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   ROVER_LOG_INFO("vehicle '{}' up: domain {}, plant {}, loop {} Hz, state {} Hz, cmd_timeout {} s",
                  config.vehicle_id, participant->domain_id(), plant.Kind(), config.loop_rate_hz,
                  config.loop_rate_hz / schedule.state_every, config.control.cmd_timeout_s);
-  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), clock, setup->tap.get());
+  vehicle::StatePublisher publisher(config, *endpoints, plant.Kind(), clock, setup->tap.get(),
+                                    cycle.controller());
   if (const rover::Status active = plant.Activate(); !active.ok()) return Fail(active);
   // After every other thread exists (the DDS threads, the publisher's): they keep
   // normal scheduling.

@@ -20,12 +20,14 @@ uint64_t DecimationOf(const VehicleConfig& config) {
 }  // namespace
 
 StatePublisher::StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints,
-                               const char* plant_kind, const Clock& clock, StateTap* tap)
+                               const char* plant_kind, const Clock& clock, StateTap* tap,
+                               control::Controller& controller)
     : config_(config),
       endpoints_(endpoints),
       plant_kind_(plant_kind),
       clock_(clock),
       tap_(tap),
+      controller_(controller),
       decimation_(DecimationOf(config)),
       odometry_(config.geometry),
       assistance_(config),
@@ -111,6 +113,9 @@ void StatePublisher::Assist(const Snapshot& snap) {
       std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
   const assist::Prediction& p =
       assistance_.Predict(c, assist::Pose2{odom.position_m().x(), odom.position_m().y(), yaw});
+  if (config_.assist.speed_assist) {
+    controller_.SetAssistSpeedLimit(assistance_.speed_limit().vx_max_mps, assistance_.speed_limit().reason);
+  }
   const assist::Warning& w = assistance_.warning();
   if (w.new_event) {
     if (w.level == assist::WarningLevel::kCritical) {

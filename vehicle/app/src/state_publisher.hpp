@@ -28,8 +28,9 @@ class StatePublisher final : public StateSink {
  public:
   /// `endpoints` and `tap` (what the plant publishes with each state, nullptr for
   /// none) must outlive it.
+  /// `controller` takes the speed assistance's limit (assist.speed_assist).
   StatePublisher(const VehicleConfig& config, VehicleEndpoints& endpoints, const char* plant_kind,
-                 const Clock& clock, StateTap* tap);
+                 const Clock& clock, StateTap* tap, control::Controller& controller);
   ~StatePublisher() override;
   StatePublisher(const StatePublisher&) = delete;
   StatePublisher& operator=(const StatePublisher&) = delete;
@@ -55,6 +56,7 @@ class StatePublisher final : public StateSink {
   const char* plant_kind_;
   const Clock& clock_;
   StateTap* tap_;
+  control::Controller& controller_;
   uint64_t state_seq_ = 0;     // loop thread
   const uint64_t decimation_;  // every Nth state to rt/rover/state/decimated
   // The mailbox between the loop and the thread.

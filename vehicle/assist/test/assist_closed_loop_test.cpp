@@ -32,8 +32,16 @@ const vehicle::VehicleConfig& VehicleSettings() {
   return config;
 }
 
-testing::Score DriveWithAssistance(const char* course, std::uint32_t seed, double x_end_m) {
-  const vehicle::VehicleConfig& settings = VehicleSettings();
+struct AssistedRun {
+  testing::Score score;
+  estimator::closed_loop::LoopResult loop;
+};
+
+// One closed-loop run from rest to x_end_m with the vehicle's assistance fed every cycle
+// (as its state thread is); with `speed_assist` its limit reaches the controller.
+AssistedRun Drive(const char* course, std::uint32_t seed, double x_end_m, bool speed_assist = false) {
+  vehicle::VehicleConfig settings = VehicleSettings();
+  settings.assist.speed_assist = speed_assist;
   vehicle::Assistance assistance(settings);
   testing::PredictionScorer scorer(settings.geometry);
   estimator::closed_loop::LoopRun run;
@@ -41,15 +49,28 @@ testing::Score DriveWithAssistance(const char* course, std::uint32_t seed, doubl
   run.seed = seed;
   run.x_end_m = x_end_m;
   run.duration_s = 40.0;
-  run.on_cycle = [&](const sim::GroundTruth& t, const vehicle::CycleOutput& out) {
-    if (assistance.Observe(out)) scorer.OnPrediction(t, assistance.Predict(out, testing::PoseOf(t)));
+  run.on_cycle = [&](const sim::GroundTruth& t, vehicle::VehicleCycle& cycle) {
+    if (assistance.Observe(cycle.output())) {
+      scorer.OnPrediction(t, assistance.Predict(cycle.output(), testing::PoseOf(t)));
+      if (speed_assist) {
+        cycle.controller().SetAssistSpeedLimit(assistance.speed_limit().vx_max_mps,
+                                               assistance.speed_limit().reason);
+      }
+    }
     scorer.OnTruth(t, assistance.memory(), assistance.predictor());
   };
-  const estimator::closed_loop::LoopResult r = estimator::closed_loop::DriveClosedLoop(settings, run);
-  EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
-  const testing::Score score = scorer.Finish();
-  std::printf("%s seed %u on the estimate:\n%s", course, seed, score.Describe().c_str());
-  return score;
+  AssistedRun out;
+  out.loop = estimator::closed_loop::DriveClosedLoop(settings, run);
+  out.score = scorer.Finish();
+  std::printf("%s seed %u on the estimate%s:\n%s", course, seed, speed_assist ? ", speed assistance on" : "",
+              out.score.Describe().c_str());
+  return out;
+}
+
+testing::Score DriveWithAssistance(const char* course, std::uint32_t seed, double x_end_m) {
+  const AssistedRun r = Drive(course, seed, x_end_m);
+  EXPECT_TRUE(r.loop.reached_end) << course << " seed " << seed;
+  return r.score;
 }
 
 void ExpectEveryRiserAnnouncedInTime(const testing::Score& s, std::size_t min_contacts) {
@@ -94,6 +115,33 @@ TEST(AssistClosedLoop, OnTheSideSlopeTheStabilityWarningPrecedesTheWorstMarginBy
     EXPECT_LT(s.first_warning_s, s.first_true_below_warn_s - 0.5);
     EXPECT_LT(s.worst_true_stability, VehicleSettings().assist.stability_critical);
     EXPECT_NEAR(s.min_predicted_stability, s.worst_true_stability, 0.05);
+  }
+}
+
+// Speed assistance on: the rover stops before the slope's stability is critical and
+// stands there (the operator overrides it to go on); off, the control is untouched:
+// the same run with the prediction running and without it drive the same wheels.
+TEST(AssistClosedLoop, SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChangesNothing) {
+  const vehicle::VehicleConfig& settings = VehicleSettings();
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const AssistedRun on = Drive("sidetip", seed, 6.5, true);
+    EXPECT_FALSE(on.loop.reached_end);
+    EXPECT_GT(on.score.worst_true_stability, settings.assist.stability_critical);
+    EXPECT_GT(on.loop.final_course_x_m, 1.5);  // it drove onto the slope first
+    const AssistedRun off = Drive("sidetip", seed, 6.5, false);
+    estimator::closed_loop::LoopRun plain;
+    plain.course = "sidetip";
+    plain.seed = seed;
+    plain.x_end_m = 6.5;
+    plain.duration_s = 40.0;
+    const estimator::closed_loop::LoopResult without =
+        estimator::closed_loop::DriveClosedLoop(settings, plain);
+    EXPECT_TRUE(off.loop.reached_end);
+    EXPECT_EQ(off.loop.cycles, without.cycles);
+    EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
+    EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);
+    EXPECT_EQ(off.loop.rms_gamma_deg, without.rms_gamma_deg);
   }
 }
 

@@ -113,6 +113,7 @@ Verdict Controller::OnCommand(const BodyTwistCommand& command) {
   rover_cmd_.stamp_ns = command.stamp_ns;
   rover_cmd_.twist = command.twist;
   rover_cmd_.enable = command.enable;
+  rover_cmd_.assist_override = command.assist_override;
   rover_cmd_.stop_reason = command.enable ? "" : "operator sent enable = false";
   // A latched stop is left only by a command produced after the stop event.
   if (latched_ && command.enable && command.stamp_ns > latch_wall_ns_) latched_ = false;
@@ -269,6 +270,15 @@ ControlOutput Controller::Step(double dt_s, bool singular, bool uncertain) {
       out.detail = !degraded                  ? ""
                    : degraded_by_uncertainty_ ? "configuration estimate uncertain: limits scaled down"
                                               : "near a singular configuration: limits scaled down";
+      // Speed assistance caps forward speed only (the prediction looks forward); the
+      // rate limits then brake to it as to any lower command.
+      const double vx_max = assist_vx_max_mps_.load(std::memory_order_acquire);
+      const bool overridden = selected == &rover_cmd_ && selected->assist_override;
+      if (!overridden && target[model::kVx] > vx_max) {
+        target[model::kVx] = std::max(0.0, vx_max);
+        out.mode = Mode::kDegraded;
+        out.detail = assist_reason_.load(std::memory_order_relaxed);
+      }
     }
   }
   limited_ = RateLimit(limited_, target, dt_s, limits, stopping);

@@ -20,11 +20,28 @@ assist::EstimateSample EstimateSampleOf(const CycleOutput& out, double dt_s) {
   return s;
 }
 
+namespace {
+
+// The vehicle's own forward limits and the assistance's thresholds.
+assist::SpeedAssistOptions SpeedAssistOptionsOf(const VehicleConfig& config) {
+  const control::AxisLimit& vx = config.control.limits.axes[model::kVx];
+  assist::SpeedAssistOptions o;
+  o.decel_mps2 = vx.max_decel;
+  o.cruise_mps = vx.max_abs;
+  o.stop_margin_m = config.assist.stop_margin_m;
+  o.stability_warn = config.assist.stability_warn;
+  o.stability_critical = config.assist.stability_critical;
+  return o;
+}
+
+}  // namespace
+
 Assistance::Assistance(const VehicleConfig& config)
     : config_(config),
       memory_(config.geometry),
       predictor_(config.geometry),
-      warnings_(assist::WarningOptions{config.assist.stability_warn, config.assist.stability_critical}) {}
+      warnings_(assist::WarningOptions{config.assist.stability_warn, config.assist.stability_critical}),
+      speed_(SpeedAssistOptionsOf(config)) {}
 
 bool Assistance::Observe(const CycleOutput& out) {
   const double t = out.sensor_stamp_s;
@@ -45,6 +62,7 @@ const assist::Prediction& Assistance::Predict(const CycleOutput& out, const assi
   const assist::Prediction& p = predictor_.Predict(memory_, out.control.limited[model::kVx],
                                                    out.control.limited[model::kWz], pose, 0.0);
   warnings_.Update(p);
+  if (config_.assist.speed_assist) speed_limit_ = speed_.Update(p);
   return p;
 }
 

@@ -164,11 +164,14 @@ Status LoadRos(const toml::table& t, VehicleConfig* c) {
 
 Status LoadAssist(const toml::table& t, VehicleConfig* c) {
   AssistConfig& a = c->assist;
-  return FirstError(
-      {CheckKnownKeys(t, "assist", {"prediction_rate_hz", "stability_warn", "stability_critical"}),
-       ReadDouble(t, "assist", "prediction_rate_hz", 0, 50, &a.prediction_rate_hz),
-       ReadDouble(t, "assist", "stability_warn", 0, 1, &a.stability_warn),
-       ReadDouble(t, "assist", "stability_critical", 0, 1, &a.stability_critical)});
+  return FirstError({CheckKnownKeys(t, "assist",
+                                    {"prediction_rate_hz", "stability_warn", "stability_critical",
+                                     "speed_assist", "stop_margin_m"}),
+                     ReadDouble(t, "assist", "prediction_rate_hz", 0, 50, &a.prediction_rate_hz),
+                     ReadBool(t, "assist", "speed_assist", &a.speed_assist),
+                     ReadDouble(t, "assist", "stop_margin_m", 0, 2, &a.stop_margin_m),
+                     ReadDouble(t, "assist", "stability_warn", 0, 1, &a.stability_warn),
+                     ReadDouble(t, "assist", "stability_critical", 0, 1, &a.stability_critical)});
 }
 
 // The tables of vehicle.toml, in the order they are read.
@@ -235,6 +238,10 @@ Status ValidateVehicleConfig(const VehicleConfig& c) {
     return Status(StatusCode::kInvalidArgument,
                   fmt::format("loop.decimated_state_rate_hz ({}) must not exceed loop.state_rate_hz ({})",
                               c.decimated_state_rate_hz, c.state_rate_hz));
+  }
+  if (c.assist.speed_assist && c.assist.prediction_rate_hz <= 0.0) {
+    return Status(StatusCode::kInvalidArgument,
+                  "assist.speed_assist needs the prediction: assist.prediction_rate_hz must be above 0");
   }
   if (c.assist.stability_critical > c.assist.stability_warn) {
     return Status(StatusCode::kInvalidArgument,

@@ -46,7 +46,34 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
     EXPECT_EQ(config.imu.calibration.mounting[k].p_FI_F_m, defaults.imu.calibration.mounting[k].p_FI_F_m);
     EXPECT_EQ(config.imu.calibration.mounting[k].rpy_FI_rad, defaults.imu.calibration.mounting[k].rpy_FI_rad);
   }
+  EXPECT_EQ(config.assist.prediction_rate_hz, defaults.assist.prediction_rate_hz);
+  EXPECT_EQ(config.assist.speed_assist, defaults.assist.speed_assist);
+  EXPECT_EQ(config.assist.stability_warn, defaults.assist.stability_warn);
+  EXPECT_EQ(config.assist.stability_critical, defaults.assist.stability_critical);
   EXPECT_EQ(Error(ValidateVehicleConfig(config)), "");
+}
+
+// [assist]: the prediction, its warnings and the speed assistance.
+TEST(VehicleConfig, AssistKeysLoadAndInconsistentOnesAreErrors) {
+  VehicleConfig config;
+  const auto good = Write("vehicle_assist.toml",
+                          "[assist]\nprediction_rate_hz = 10\nspeed_assist = true\nstop_margin_m = 0.2\n"
+                          "stability_warn = 0.6\nstability_critical = 0.3\n");
+  ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
+  EXPECT_EQ(config.assist.prediction_rate_hz, 10.0);
+  EXPECT_TRUE(config.assist.speed_assist);
+  EXPECT_EQ(config.assist.stop_margin_m, 0.2);
+  EXPECT_EQ(config.assist.stability_critical, 0.3);
+  const auto unknown = Write("vehicle_assist_unknown.toml", "[assist]\nspeed_asist = true\n");
+  EXPECT_TRUE(
+      FailsWith(LoadVehicleConfigFile(unknown, &config), StatusCode::kInvalidArgument, "speed_asist"));
+  VehicleConfig c;
+  c.assist.speed_assist = true;
+  c.assist.prediction_rate_hz = 0.0;  // assistance without the prediction it acts on
+  EXPECT_TRUE(FailsWith(ValidateVehicleConfig(c), StatusCode::kInvalidArgument, "assist.speed_assist"));
+  c = VehicleConfig{};
+  c.assist.stability_critical = 0.7;
+  EXPECT_TRUE(FailsWith(ValidateVehicleConfig(c), StatusCode::kInvalidArgument, "assist.stability_critical"));
 }
 
 // [imu]: the mountings and the start-up calibration; bad values name their key.

@@ -188,7 +188,7 @@ class ClosedLoop {
       trace_p_prev_ = t.p_WC;
       trace_a2_prev_ = t.config.rear.alpha_rad;
       ScoreAngles(t, out, g_true, g_est, sample_missed);
-      if (run_.on_cycle && run_.vehicle_cycle && (k + 1) % substeps_ == 0) run_.on_cycle(t, cycle_.output());
+      if (run_.on_cycle && run_.vehicle_cycle && (k + 1) % substeps_ == 0) run_.on_cycle(t, cycle_);
     }
     return Finish();
   }

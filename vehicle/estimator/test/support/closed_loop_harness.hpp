@@ -21,7 +21,7 @@ namespace rover::sim {
 struct GroundTruth;
 }  // namespace rover::sim
 namespace rover::vehicle {
-struct CycleOutput;
+class VehicleCycle;
 }  // namespace rover::vehicle
 
 namespace rover::estimator::closed_loop {
@@ -81,9 +81,10 @@ struct LoopRun {
   /// Stand still (zero command) for this long before driving.
   double rest_s = 0.0;
   /// Called after every vehicle cycle (vehicle_cycle only) with the truth after the
-  /// plant's steps and the cycle's output with the estimate they fed: what a consumer
-  /// of the vehicle's estimate (the operator assistance) sees, scored on the truth.
-  std::function<void(const sim::GroundTruth&, const vehicle::CycleOutput&)> on_cycle;
+  /// plant's steps and the vehicle's cycle (its output with the estimate they fed, its
+  /// controller): what a consumer of the vehicle's estimate (the operator assistance)
+  /// sees and may act on, scored on the truth.
+  std::function<void(const sim::GroundTruth&, vehicle::VehicleCycle&)> on_cycle;
 };
 
 // Calibration of the reported gamma sigma against the actual error (per sample, the

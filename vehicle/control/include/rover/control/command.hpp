@@ -18,6 +18,8 @@ struct BodyTwistCommand {
   std::string operator_id;
   Twist twist = Twist::Zero();
   bool enable = false;
+  /// The operator overrides the vehicle's speed assistance (docs/ASSIST.md).
+  bool assist_override = false;
 };
 
 /// rt/cmd_vel (ROS 2 Twist): no id, stamp or seq; freshness is by arrival only.

@@ -26,6 +26,8 @@
 //   cmd_vel sample that arrives after the stop event. A replayed or old-stamped
 //   sample never restarts the vehicle.
 #include <cstdint>
+#include <atomic>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -112,6 +114,18 @@ class Controller {
   /// `uncertain`: the configuration estimate is uncertain beyond the vehicle's
   /// threshold (with hysteresis, the vehicle's); it degrades the limits like `singular`.
   ControlOutput Step(double dt_s, bool singular, bool uncertain = false);
+  /// The vehicle's speed assistance (docs/ASSIST.md "Speed assistance"): forward speed
+  /// at most vx_max_mps [m/s] (infinity: none) for every command that does not
+  /// override it; `reason` (static text) is the detail of the degraded mode it drives
+  /// in. Any thread: the state thread sets it while the loop steps.
+  void SetAssistSpeedLimit(double vx_max_mps, const char* reason) {
+    assist_reason_.store(reason, std::memory_order_relaxed);
+    assist_vx_max_mps_.store(vx_max_mps, std::memory_order_release);
+  }
+  [[nodiscard]] double assist_speed_limit_mps() const {
+    return assist_vx_max_mps_.load(std::memory_order_acquire);
+  }
+
   /// The wheels could not move this cycle (no estimate yet, a plant fault): the ramp
   /// starts again from rest, so that motion, once allowed, keeps the acceleration limits.
   void HoldAtRest() { limited_.setZero(); }
@@ -127,6 +141,7 @@ class Controller {
     int64_t stamp_ns = 0;  // sender stamp (rover/cmd), arrival wall time (cmd_vel)
     Twist twist = Twist::Zero();
     bool enable = false;
+    bool assist_override = false;  // rover/cmd only: the speed assistance does not limit it
     const char* stop_reason = "";  // why enable is false
   };
 
@@ -135,6 +150,8 @@ class Controller {
 
   ControllerConfig config_;
   const Clock& clock_;
+  std::atomic<double> assist_vx_max_mps_{std::numeric_limits<double>::infinity()};
+  std::atomic<const char*> assist_reason_{""};
   SourceState rover_cmd_;
   SourceState cmd_vel_;
   std::map<std::string, uint64_t> last_seq_by_operator_;

@@ -42,6 +42,10 @@ struct RosConfig {
 /// Operator assistance (docs/ASSIST.md): the margin prediction and its warnings.
 struct AssistConfig {
   double prediction_rate_hz = 5.0;  ///< rt/rover/prediction (0 = off)
+  /// Speed assistance (docs/ASSIST.md "Speed assistance"): cap the forward speed from
+  /// each prediction. Off by default; needs the prediction.
+  bool speed_assist = false;
+  double stop_margin_m = 0.10;  ///< it stops this far short of where it must not go
   /// Stability (force-angle measure over its flat-ground value) below these warns / is
   /// critical.
   double stability_warn = 0.5;

@@ -1,0 +1,44 @@
+#pragma once
+// Speed assistance (docs/ASSIST.md "Speed assistance"; off unless the vehicle's
+// `assist.speed_assist` is set): from each prediction, the forward speed at which the
+// rover can still stop, at its deceleration limit, a margin short of where the
+// prediction says it must not go (a riser a pod cannot climb or cannot reach, ground
+// where the tip-over stability is critical), and slower where the stability is low.
+// The vehicle's controller caps forward speed at it unless the operator's command
+// overrides it. Pure, no allocation.
+#include "rover/assist/predictor.hpp"
+
+namespace rover::assist {
+
+struct SpeedAssistOptions {
+  double decel_mps2 = 1.5;        ///< the vehicle's forward deceleration limit
+  double stop_margin_m = 0.10;    ///< stop this far short of the place
+  double stability_warn = 0.5;    ///< below: slow down ...
+  double stability_critical = 0.25;  ///< ... to min_speed_mps at this; below it: stop before
+  double hysteresis = 0.05;       ///< a slow-down ends once the stability ahead is this much above warn
+  double cruise_mps = 1.0;        ///< the speed that needs no assistance (the vehicle's limit)
+  double min_speed_mps = 0.05;    ///< the slowest it slows to in the warning band
+};
+
+struct SpeedLimit {
+  double vx_max_mps = 0.0;  ///< infinity: no limit
+  const char* reason = "";  ///< static text (the vehicle's mode detail)
+};
+
+class SpeedAssist {
+ public:
+  explicit SpeedAssist(SpeedAssistOptions options = {}) : options_(options) {}
+  /// The limit for this prediction (none for an invalid one: the vehicle's other
+  /// fail-safes cover a vehicle without an estimate).
+  const SpeedLimit& Update(const Prediction& p);
+  [[nodiscard]] const SpeedLimit& limit() const { return out_; }
+
+ private:
+  [[nodiscard]] double StopSpeed(double distance_m) const;
+
+  SpeedAssistOptions options_;
+  SpeedLimit out_;
+  bool slowing_ = false;
+};
+
+}  // namespace rover::assist

@@ -1,0 +1,74 @@
+// Speed assistance on hand-made predictions: where it stops, where it slows, what it
+// leaves alone.
+#include "rover/assist/speed_assist.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace rover::assist {
+namespace {
+
+Prediction Flat(double stability = 1.0) {
+  Prediction p;
+  p.valid = true;
+  p.n_samples = kMaxSamples;
+  for (std::size_t k = 0; k < kMaxSamples; ++k) {
+    PredictedSample& s = p.samples[k];
+    s.distance_m = 0.05 * static_cast<double>(k);
+    s.placed = true;
+    s.known = {k <= 11, k == 0, k <= 11};
+    s.stability = stability;
+  }
+  return p;
+}
+
+TEST(SpeedAssist, NothingAheadLeavesTheSpeedAlone) {
+  SpeedAssist a;
+  EXPECT_TRUE(std::isinf(a.Update(Flat()).vx_max_mps));
+  Prediction invalid = Flat(0.0);
+  invalid.valid = false;
+  EXPECT_TRUE(std::isinf(a.Update(invalid).vx_max_mps));
+}
+
+TEST(SpeedAssist, ARiserAPodCannotClimbStopsTheRoverAMarginShortOfIt) {
+  SpeedAssist a;
+  Prediction p = Flat();
+  p.n_risers = 1;
+  p.risers[0].pod = 0;
+  p.risers[0].distance_m = 0.60;
+  p.risers[0].placed = true;
+  p.risers[0].climb.climbable = false;
+  const SpeedLimit& l = a.Update(p);
+  EXPECT_NEAR(l.vx_max_mps, std::sqrt(2.0 * 1.5 * 0.50), 1e-12);  // stops 0.1 m short at 1.5 m/s^2
+  EXPECT_EQ(std::string(l.reason), "speed assistance: stopping before a riser a pod cannot climb");
+  p.risers[0].distance_m = 0.05;  // within the margin: stand still
+  EXPECT_EQ(a.Update(p).vx_max_mps, 0.0);
+  p.risers[0].climb.climbable = true;  // a riser it can climb: no limit
+  EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
+}
+
+TEST(SpeedAssist, LowStabilitySlowsWithHysteresisAndCriticalStabilityStops) {
+  SpeedAssist a;
+  const double slow = a.Update(Flat(0.375)).vx_max_mps;  // halfway between critical and warn
+  EXPECT_NEAR(slow, 0.05 + 0.5 * 0.95, 1e-12);
+  // Within the hysteresis the slow-down still names itself (no flapping mode), then ends.
+  EXPECT_EQ(std::string(a.Update(Flat(0.52)).reason), "speed assistance: slowing for low tip-over stability ahead");
+  EXPECT_TRUE(std::isinf(a.Update(Flat(0.56)).vx_max_mps));
+  // Critical stability ahead: slow to the least speed, and stand still a margin short of it.
+  Prediction p = Flat();
+  p.samples[8].stability = 0.2;  // 0.40 m ahead
+  EXPECT_NEAR(a.Update(p).vx_max_mps, 0.05, 1e-12);
+  p.samples[8].stability = 1.0;
+  p.samples[2].stability = 0.2;  // 0.10 m ahead: within the margin
+  EXPECT_EQ(a.Update(p).vx_max_mps, 0.0);
+  EXPECT_EQ(std::string(a.limit().reason), "speed assistance: stopping before critical tip-over stability");
+  // Beyond the body's known ground nothing is judged.
+  Prediction far = Flat();
+  far.samples[20].stability = 0.0;
+  EXPECT_TRUE(std::isinf(a.Update(far).vx_max_mps));
+}
+
+}  // namespace
+}  // namespace rover::assist
