@@ -112,6 +112,23 @@ TEST_F(StackScenario, DemoClimbsTheStepWhileTheBridgeRecords) {
   EXPECT_EQ(topic["schemaName"].get<std::string>(), "rover::msg::VehicleState");
   const int compared = ForEachRecordedState(topic["lastMessages"], *monitor_, ExpectSameStateFields);
   EXPECT_GT(compared, 150) << "too few recorded states matched what the vehicle published";
+
+  // The margin prediction (docs/ASSIST.md) is recorded like any topic and decodes with
+  // Foxglove's readers: every sample, at the vehicle's 5 Hz, valid once the rover drives;
+  // the vehicle announced the step to the rear pod once, in its log.
+  const auto& prediction = json["topics"]["rt/rover/prediction"];
+  EXPECT_EQ(prediction["schemaName"].get<std::string>(), "rover::msg::Prediction");
+  EXPECT_EQ(prediction["decoded"].get<uint64_t>(), counts["rt/rover/prediction"]);
+  const auto& last = prediction["lastMessages"];
+  ASSERT_GT(last.size(), 50u);
+  const double span_s = (std::stod(last.back()["logTime"].get<std::string>()) -
+                         std::stod(last.front()["logTime"].get<std::string>())) *
+                        1e-9;
+  EXPECT_GE(static_cast<double>(last.size() - 1) / span_s, 4.9);
+  EXPECT_TRUE(last.back()["message"]["valid"].get<bool>());
+  EXPECT_EQ(last.back()["message"]["samples"].size(), 31u);
+  const std::string log = ReadFile(vehicle->log_path());
+  EXPECT_NE(log.find("rear pod meets a "), std::string::npos) << vehicle->LogTail();
 }
 
 TEST_F(StackScenario, VehicleRestartedTheOperatorShowsLinkLossAndRecovery) {

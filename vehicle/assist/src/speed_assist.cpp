@@ -19,7 +19,8 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
   };
   for (std::size_t i = 0; i < p.n_risers; ++i) {
     const RiserAhead& r = p.risers[i];
-    if (!r.placed) cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser out of the pods' reach");
+    if (!r.placed)
+      cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser out of the pods' reach");
     if (r.placed && !r.climb.climbable) {
       cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser a pod cannot climb");
     }
@@ -30,7 +31,8 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
     const PredictedSample& s = p.samples[k];
     if (!s.known[0]) break;
     if (!s.placed) {
-      cap(StopSpeed(std::abs(s.distance_m)), "speed assistance: stopping before a configuration out of reach");
+      cap(StopSpeed(std::abs(s.distance_m)),
+          "speed assistance: stopping before a configuration out of reach");
       break;
     }
     least = std::min(least, s.stability);
@@ -42,8 +44,9 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
   const double release = options_.stability_warn + (slowing_ ? options_.hysteresis : 0.0);
   slowing_ = least < release;
   if (slowing_) {
-    const double f = std::clamp((least - options_.stability_critical) /
-                                    (options_.stability_warn - options_.stability_critical), 0.0, 1.0);
+    const double f = std::clamp(
+        (least - options_.stability_critical) / (options_.stability_warn - options_.stability_critical), 0.0,
+        1.0);
     cap(options_.min_speed_mps + f * (options_.cruise_mps - options_.min_speed_mps),
         "speed assistance: slowing for low tip-over stability ahead");
   }

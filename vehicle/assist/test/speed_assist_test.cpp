@@ -54,7 +54,8 @@ TEST(SpeedAssist, LowStabilitySlowsWithHysteresisAndCriticalStabilityStops) {
   const double slow = a.Update(Flat(0.375)).vx_max_mps;  // halfway between critical and warn
   EXPECT_NEAR(slow, 0.05 + 0.5 * 0.95, 1e-12);
   // Within the hysteresis the slow-down still names itself (no flapping mode), then ends.
-  EXPECT_EQ(std::string(a.Update(Flat(0.52)).reason), "speed assistance: slowing for low tip-over stability ahead");
+  EXPECT_EQ(std::string(a.Update(Flat(0.52)).reason),
+            "speed assistance: slowing for low tip-over stability ahead");
   EXPECT_TRUE(std::isinf(a.Update(Flat(0.56)).vx_max_mps));
   // Critical stability ahead: slow to the least speed, and stand still a margin short of it.
   Prediction p = Flat();

@@ -1,5 +1,7 @@
 #include "rover/sim_plant/truth_source.hpp"
 
+#include <Eigen/Geometry>
+
 namespace rover::sim_plant {
 
 void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
@@ -14,6 +16,15 @@ void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
   };
   fill(truth_->config.front, truth_->in_contact[1], &estimate_.front);
   fill(truth_->config.rear, truth_->in_contact[2], &estimate_.rear);
+  // The body's attitude and the velocity of O in the level heading frame, as the
+  // estimator gives them: what the odometry and the terrain memory integrate.
+  estimate_.body_pitch_rad = truth_->pitch_rad;
+  estimate_.body_roll_rad = truth_->roll_rad;
+  const Eigen::Matrix3d R_HW =
+      Eigen::AngleAxisd(-truth_->yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d v_H = R_HW * truth_->X_WB.linear() * truth_->v_WO_B;
+  estimate_.v_O_H_mps = {v_H.x(), v_H.z()};
+  estimate_.velocity_valid = true;
   estimate_.valid = true;
 }
 

@@ -11,13 +11,13 @@
 namespace rover::assist {
 
 struct SpeedAssistOptions {
-  double decel_mps2 = 1.5;        ///< the vehicle's forward deceleration limit
-  double stop_margin_m = 0.10;    ///< stop this far short of the place
-  double stability_warn = 0.5;    ///< below: slow down ...
+  double decel_mps2 = 1.5;           ///< the vehicle's forward deceleration limit
+  double stop_margin_m = 0.10;       ///< stop this far short of the place
+  double stability_warn = 0.5;       ///< below: slow down ...
   double stability_critical = 0.25;  ///< ... to min_speed_mps at this; below it: stop before
-  double hysteresis = 0.05;       ///< a slow-down ends once the stability ahead is this much above warn
-  double cruise_mps = 1.0;        ///< the speed that needs no assistance (the vehicle's limit)
-  double min_speed_mps = 0.05;    ///< the slowest it slows to in the warning band
+  double hysteresis = 0.05;          ///< a slow-down ends once the stability ahead is this much above warn
+  double cruise_mps = 1.0;           ///< the speed that needs no assistance (the vehicle's limit)
+  double min_speed_mps = 0.05;       ///< the slowest it slows to in the warning band
 };
 
 struct SpeedLimit {
