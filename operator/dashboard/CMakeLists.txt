@@ -6,6 +6,7 @@ add_library(rover_dashboard
   src/renderer.cpp
   src/panel_banner.cpp
   src/panel_side_view.cpp
+  src/panel_prediction.cpp
   src/panel_sigma.cpp
   src/panel_twist.cpp
   src/panel_wheels.cpp

@@ -140,8 +140,9 @@ inline P2 RotY(P2 p, double angle_rad) {
 /// are named at the top of its panel_*.cpp.
 namespace layout {
 inline const cv::Rect kBanner{0, 0, render_detail::kWidth, 50};
-inline const cv::Rect kSideView{8, 56, 752, 420};
-inline const cv::Rect kSigmaPanel{8, 482, 752, 230};
+inline const cv::Rect kSideView{8, 56, 752, 330};
+inline const cv::Rect kPredictionPanel{8, 392, 752, 120};
+inline const cv::Rect kSigmaPanel{8, 518, 752, 194};
 inline const cv::Rect kTwistPanel{768, 56, 504, 176};
 inline const cv::Rect kWheelPanel{768, 238, 504, 186};
 inline const cv::Rect kEstimatorPanel{768, 430, 504, 140};
@@ -257,6 +258,12 @@ class DashboardRenderer::Frame {
   void EllipseOverlay(cv::Mat& roi, Raster& rr, cv::Point2d o_px, double pitch);
   static void DrawEllipse(Raster& roi, cv::Point2d c, double a, double b, double e_img,
                           const cv::Scalar& color, int thickness);
+  void PredictionPanel();
+  void PredictionWarning(const cv::Rect& box);
+  void PredictionAxes(const cv::Rect& plot, double horizon_m);
+  void PredictionCurve(const cv::Rect& plot, double horizon_m);
+  void PredictionRisers(const cv::Rect& plot, double horizon_m);
+  void PredictionSummary(int x, int y);
   void SigmaPanel();
   void Timeline(const cv::Rect& plot);
   void TwistPanel();

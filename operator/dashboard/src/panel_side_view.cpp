@@ -86,7 +86,7 @@ void DashboardRenderer::Frame::SideView() {
                        has_pos ? s_.position_w_m.z : 0.12,
                        pitch,
                        r.width * 0.42,
-                       r.height * 0.56,
+                       r.height * 0.66,  // low enough that the pods' labels clear the legend
                        ppm};
 
   SideTerrain(roi, rr, cam, has_pos);
@@ -182,7 +182,7 @@ void DashboardRenderer::Frame::SideScale(cv::Mat& roi, Raster& rr, const SideCam
          has_pos ? kDim : kNoDataColor);
   if (!has_pos) MarkNoData("position");
   const int bar = static_cast<int>(std::lround(0.5 * cam.ppm));
-  const int y0 = 185;
+  const int y0 = static_cast<int>(std::lround(0.44 * r.height));  // below the legend, above the labels
   rr.Line(cv::Point2d(14, y0), cv::Point2d(14, y0 + bar), 2.0, kText, false);
   rr.FillRect(cv::Point(10, y0), cv::Point(18, y0), kText);
   rr.FillRect(cv::Point(10, y0 + bar), cv::Point(18, y0 + bar), kText);

@@ -8,7 +8,7 @@ void DashboardRenderer::Frame::SigmaPanel() {
   PanelFrame(r, "traction index (paper eq. 12)");
   // Gauge: sigma_c on its fixed range [0, 1.5] (three unit directions in 2-D).
   const int gx = r.x + 12;
-  const int gy = r.y + 58;
+  const int gy = r.y + 50;
   const int gw = 230;
   const double sc = s_.has_state ? s_.sigma_c : kNoData;
   Text("sigma_c (contact directions)", {gx, gy - 14}, 0.42, kDim);
@@ -25,17 +25,17 @@ void DashboardRenderer::Frame::SigmaPanel() {
     Text(TextBuf().Fixed(0.5 * k, 1), {x - 8, gy + 42}, 0.35, kDim);
   }
   Value("sigma_c", sc, 3, "", {gx + gw + 8, gy + 17}, 0.5);
-  Text("sigma (physical)", {gx, gy + 70}, 0.42, kDim);
+  Text("sigma (physical)", {gx, gy + 62}, 0.42, kDim);
   const double sg = s_.has_state ? s_.sigma : kNoData;
   if (Ok(sg)) {
     TextBuf t;
     t.Sci(sg) << " " << o_.sigma_unit;
-    Text(t, {gx, gy + 92}, 0.55, kSigma, 1);
+    Text(t, {gx, gy + 84}, 0.55, kSigma, 1);
   } else {
     MarkNoData("sigma");
-    Text("no data", {gx, gy + 92}, 0.55, kNoDataColor);
+    Text("no data", {gx, gy + 84}, 0.55, kNoDataColor);
   }
-  Text("climb margin (>= 1 climbable)", {gx, gy + 118}, 0.42, kDim);
+  Text("climb margin (>= 1 climbable)", {gx, gy + 106}, 0.42, kDim);
   const double cm = s_.has_state ? s_.climb_margin : kNoData;
   const double step = s_.has_state ? s_.climb_step_height_m : kNoData;
   if (Ok(cm)) {
@@ -45,12 +45,12 @@ void DashboardRenderer::Frame::SigmaPanel() {
       t << "  (step ";
       t.Fixed(step, 2) << " m)";
     }
-    Text(t, {gx, gy + 140}, 0.5, cm >= 1.0 ? kGood : kBad);
+    Text(t, {gx, gy + 128}, 0.5, cm >= 1.0 ? kGood : kBad);
   } else {
     MarkNoData("climb_margin");
-    Text("no data", {gx, gy + 140}, 0.5, kNoDataColor);
+    Text("no data", {gx, gy + 128}, 0.5, kNoDataColor);
   }
-  Timeline({r.x + 330, r.y + 34, r.width - 390, r.height - 70});
+  Timeline({r.x + 330, r.y + 30, r.width - 390, r.height - 68});
 }
 
 void DashboardRenderer::Frame::Timeline(const cv::Rect& plot) {

@@ -66,6 +66,7 @@ void DashboardRenderer::Frame::Draw() {
   layout_ = Layout{};
   layout_.banner = layout::kBanner;
   layout_.side_view = layout::kSideView;
+  layout_.prediction_panel = layout::kPredictionPanel;
   layout_.sigma_panel = layout::kSigmaPanel;
   layout_.twist_panel = layout::kTwistPanel;
   layout_.wheel_panel = layout::kWheelPanel;
@@ -73,6 +74,7 @@ void DashboardRenderer::Frame::Draw() {
   layout_.link_panel = layout::kLinkPanel;
   Banner();
   SideView();
+  PredictionPanel();
   SigmaPanel();
   TwistPanel();
   WheelPanel();

@@ -42,6 +42,13 @@ void Advance(DashboardInput& in, History& history, int i) {
   in.state.command_age_s = 0.01 + 0.001 * i;
   in.link.state_age_s = 0.005 + 0.001 * i;
   in.link.commands_sent += 1;
+  if (in.prediction.has_prediction) {
+    in.prediction.age_s += 0.02;
+    in.prediction.seq += 1;
+    if (in.prediction.n_samples > 0)
+      in.prediction.samples[static_cast<std::size_t>(i) % in.prediction.n_samples].stability -= 0.01;
+    if (in.prediction.n_risers > 0) in.prediction.risers[0].distance_m -= 0.005;
+  }
 }
 
 /// Renders `frames` frames after one warm-up frame and returns the
@@ -77,12 +84,12 @@ TEST_P(SteadyState, FramesDoNotAllocate) {
 
 INSTANTIATE_TEST_SUITE_P(EveryConfiguration, SteadyState,
                          ::testing::Values("sample", "nodata", "uncertain", "slipping", "estop_singular",
-                                           "stale", "no_description", "nan_fields", "lost_contact",
-                                           "stopped"));
+                                           "stale", "no_description", "nan_fields", "lost_contact", "stopped",
+                                           "prediction_critical", "prediction_invalid", "prediction_stale"));
 
 TEST(RendererAllocations, EveryConfigurationIsCovered) {
   History history;
-  EXPECT_EQ(dashboard::testing::AllConfigurations(history).size(), 10u)
+  EXPECT_EQ(dashboard::testing::AllConfigurations(history).size(), 13u)
       << "add the new configuration to SteadyState's list";
 }
 

@@ -209,7 +209,7 @@ TEST(NoData, EmptyInputRendersNoDataEverywhere) {
   const auto& nd = renderer.no_data_fields();
   for (const char* f :
        {"state", "description", "force_ellipse", "moment_ellipse", "sigma", "sigma_c", "history", "twist",
-        "wheel_rates", "estimator", "command_age", "state_rate", "diagnostics"}) {
+        "wheel_rates", "estimator", "command_age", "state_rate", "diagnostics", "prediction"}) {
     EXPECT_TRUE(Contains(nd, f)) << f;
   }
   EXPECT_EQ(renderer.layout().px_per_newton, 0.0);
@@ -570,6 +570,157 @@ TEST(HistoryDeathTest, IndexPastTheNewestSampleAborts) {
   History h(4);
   h.Push(HistorySample{});
   EXPECT_DEATH((void)h[1], "index past the newest sample");
+}
+
+}  // namespace
+}  // namespace rover::dashboard
+
+namespace rover::dashboard {
+namespace {
+
+int CountNearColor(const cv::Mat& img, const cv::Rect& region, const cv::Scalar& color, double max_dist) {
+  int n = 0;
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    for (int x = region.x; x < region.x + region.width; ++x) {
+      const cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
+      const double d = std::sqrt(std::pow(p[0] - color[0], 2) + std::pow(p[1] - color[1], 2) +
+                                 std::pow(p[2] - color[2], 2));
+      if (d <= max_dist) ++n;
+    }
+  }
+  return n;
+}
+
+/// A prediction with nothing ahead: flat, every sample traced, no riser, no warning.
+PredictionView FlatPrediction() {
+  PredictionView p = testing::StepPrediction(false);
+  for (std::size_t k = 0; k < p.n_samples; ++k) {
+    p.samples[k].stability = 1.0;
+    p.samples[k].known = {true, true, true};
+  }
+  p.min_stability = 1.0;
+  p.n_risers = 0;
+  p.warning.clear();
+  p.warning_level = 0;
+  p.known_ahead_m = 1.5;
+  return p;
+}
+
+// The acceptance test of the strip: a riser the rear pod cannot climb and a stability
+// falling below the critical threshold show as red curve, riser markers and the
+// critical warning line; a flat prediction shows none of them.
+TEST(PredictionStrip, RiserAndLowStabilityShowTheStripAndTheWarning) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.prediction = testing::StepPrediction(true);
+  DashboardRenderer renderer;
+  const cv::Mat img = renderer.Render(in).clone();
+  const Layout L = renderer.layout();
+  EXPECT_TRUE(renderer.no_data_fields().empty())
+      << "first: " << (renderer.no_data_fields().empty() ? "" : renderer.no_data_fields()[0]);
+  EXPECT_TRUE(L.prediction_panel.contains(L.prediction_plot.tl()));
+  EXPECT_FALSE(L.prediction_stale);
+  // The warning line: a red box (white text on it) inside the strip.
+  ASSERT_FALSE(L.prediction_warning.empty());
+  EXPECT_EQ(L.prediction_warning & L.prediction_panel, L.prediction_warning);
+  EXPECT_GT(CountNearColor(img, L.prediction_warning, colors::kPredictionCritical, 10.0),
+            L.prediction_warning.area() / 2);
+  EXPECT_EQ(L.prediction_riser_markers, 2);
+  // Stability 0.18 at 1.0 m: the curve enters the critical band there.
+  const int red = CountNearColor(img, L.prediction_plot, colors::kPredictionCritical, 10.0);
+  EXPECT_GT(red, 30);
+
+  in.prediction = FlatPrediction();
+  const cv::Mat flat = renderer.Render(in).clone();
+  EXPECT_TRUE(renderer.layout().prediction_warning.empty());
+  EXPECT_EQ(renderer.layout().prediction_riser_markers, 0);
+  EXPECT_EQ(CountNearColor(flat, L.prediction_plot, colors::kPredictionCritical, 10.0), 0);
+  EXPECT_EQ(CountNearColor(flat, L.prediction_plot, colors::kPredictionWarn, 10.0), 0);
+  EXPECT_GT(CountNearColor(flat, L.prediction_plot, colors::kPredictionOk, 10.0), 100);
+  // Only the strip changed.
+  EXPECT_GT(RegionDiff(img, flat, L.prediction_panel), 0.0);
+  EXPECT_EQ(RegionDiff(img, flat, L.side_view), 0.0);
+  EXPECT_EQ(RegionDiff(img, flat, L.sigma_panel), 0.0);
+}
+
+// A warn-level warning is an amber box with dark text; the curve stays out of red.
+TEST(PredictionStrip, WarnLevelIsAmber) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);  // its prediction warns of a riser
+  DashboardRenderer renderer;
+  const cv::Mat img = renderer.Render(in).clone();
+  const Layout& L = renderer.layout();
+  ASSERT_FALSE(L.prediction_warning.empty());
+  EXPECT_GT(CountNearColor(img, L.prediction_warning, colors::kPredictionWarn, 10.0),
+            L.prediction_warning.area() / 2);
+  EXPECT_EQ(CountNearColor(img, L.prediction_plot, colors::kPredictionCritical, 10.0), 0);
+}
+
+// Ground nobody traced is greyed: the sample's prediction is traced 0.60 m ahead of
+// the central axle, so the critical band's bottom row is grey at 1.3 m but not at
+// 0.3 m; the curve keeps its band's colour there (no riser markers here: they are
+// green or red wherever they stand).
+TEST(PredictionStrip, UntracedGroundIsGreyed) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.prediction.n_risers = 0;
+  DashboardRenderer renderer;
+  const cv::Mat img = renderer.Render(in).clone();
+  const cv::Rect plot = renderer.layout().prediction_plot;
+  auto px = [&](double d_m) { return plot.x + static_cast<int>(std::lround(d_m / 1.5 * (plot.width - 1))); };
+  const cv::Vec3b& untraced = img.at<cv::Vec3b>(plot.y + plot.height - 4, px(1.3));
+  const cv::Vec3b& traced = img.at<cv::Vec3b>(plot.y + plot.height - 4, px(0.3));
+  EXPECT_EQ(untraced, cv::Vec3b(58, 58, 58));
+  EXPECT_NE(traced, untraced);
+  const cv::Rect right(px(0.7), plot.y, px(1.5) - px(0.7), plot.height);
+  EXPECT_GT(CountNearColor(img, right, cv::Scalar(58, 58, 58), 1.0), right.area() / 2);
+  EXPECT_GT(CountNearColor(img, right, colors::kPredictionOk, 10.0), 30);
+}
+
+// No prediction received, and one the vehicle could not make: the strip says so and
+// the frame records "prediction" as missing; the reason is shown.
+TEST(PredictionStrip, AbsentOrInvalidPredictionSaysSo) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  DashboardRenderer renderer;
+  const cv::Mat valid = renderer.Render(in).clone();
+  const Layout L = renderer.layout();
+  EXPECT_FALSE(Contains(renderer.no_data_fields(), "prediction"));
+
+  in.prediction = PredictionView{};
+  const cv::Mat absent = renderer.Render(in).clone();
+  EXPECT_EQ(renderer.no_data_fields(), std::vector<std::string>{"prediction"});
+  EXPECT_GT(CountNearColor(absent, L.prediction_panel, cv::Scalar(110, 110, 200), 10.0), 10);
+  EXPECT_TRUE(renderer.layout().prediction_warning.empty());
+  EXPECT_EQ(renderer.layout().prediction_riser_markers, 0);
+  EXPECT_EQ(CountNearColor(absent, L.prediction_plot, colors::kPredictionOk, 10.0), 0);
+  EXPECT_EQ(RegionDiff(valid, absent, L.side_view), 0.0);
+
+  in.prediction.has_prediction = true;
+  in.prediction.valid = false;
+  in.prediction.reason = "no terrain memory yet";
+  const cv::Mat invalid = renderer.Render(in).clone();
+  EXPECT_EQ(renderer.no_data_fields(), std::vector<std::string>{"prediction"});
+  EXPECT_GT(RegionDiff(absent, invalid, L.prediction_panel), 0.0);  // the reason, not "received"
+  in.prediction.reason = "another reason";
+  EXPECT_GT(RegionDiff(invalid, renderer.Render(in), L.prediction_panel), 0.0);
+}
+
+// A prediction older than kPredictionStaleS says so in a grey warning box.
+TEST(PredictionStrip, StalePredictionIsMarked) {
+  History history;
+  DashboardInput in = testing::StepClimbInput(history);
+  in.prediction.age_s = 0.9 * kPredictionStaleS;
+  DashboardRenderer renderer;
+  renderer.Render(in);
+  EXPECT_FALSE(renderer.layout().prediction_stale);
+  in.prediction.age_s = 3.4;
+  const cv::Mat img = renderer.Render(in).clone();
+  const Layout& L = renderer.layout();
+  EXPECT_TRUE(L.prediction_stale);
+  ASSERT_FALSE(L.prediction_warning.empty());
+  EXPECT_GT(CountNearColor(img, L.prediction_warning, colors::kPredictionUnknown, 10.0),
+            L.prediction_warning.area() / 2);
 }
 
 }  // namespace

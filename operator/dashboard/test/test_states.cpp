@@ -34,6 +34,46 @@ DescriptionView DefaultDescription() {
   return d;
 }
 
+PredictionView StepPrediction(bool critical) {
+  PredictionView p;
+  p.has_prediction = true;
+  p.valid = true;
+  p.seq = 812;
+  p.age_s = 0.12;
+  p.known_ahead_m = 0.60;
+  constexpr double kSpeedMps = 0.25;
+  p.n_samples = kMaxPredictedSamples;
+  double min_stability = 2.0;
+  for (std::size_t k = 0; k < p.n_samples; ++k) {
+    PredictedSampleView& s = p.samples[k];
+    s.distance_m = 0.05 * static_cast<double>(k);
+    s.placed = true;
+    s.known = {k == 0, s.distance_m <= 0.60 + 1e-9, s.distance_m <= 1.15 + 1e-9};
+    // Dips where the central (0.45 m) and the rear (1.00 m) pod climb the step.
+    const double central = std::exp(-std::pow((s.distance_m - 0.45) / 0.10, 2));
+    const double rear = std::exp(-std::pow((s.distance_m - 1.00) / 0.12, 2));
+    s.stability = 1.0 - 0.38 * central - (critical ? 0.82 : 0.30) * rear;
+    s.sigma_c = 1.2 - 0.6 * central - 0.5 * rear;
+    s.saturates = critical && std::abs(s.distance_m - 1.00) < 0.06;
+    if (s.stability < min_stability) {
+      min_stability = s.stability;
+      p.min_stability_distance_m = s.distance_m;
+    }
+  }
+  p.min_stability = min_stability;
+  p.n_risers = 2;
+  p.risers[0] = {0, 0.30, true, 0.45, 0.45 / kSpeedMps, 1.60, true};
+  p.risers[1] = {2, 0.30, true, 1.00, 1.00 / kSpeedMps, critical ? 0.80 : 1.30, !critical};
+  if (critical) {
+    p.warning = "rear pod meets a 0.30 m riser in 4.0 s: climb margin 0.80";
+    p.warning_level = 2;
+  } else {
+    p.warning = "central pod meets a 0.30 m riser in 1.8 s: climb margin 1.60";
+    p.warning_level = 1;
+  }
+  return p;
+}
+
 DashboardInput StepClimbInput(History& history) {
   DashboardInput in;
   in.description = DefaultDescription();
@@ -93,6 +133,7 @@ DashboardInput StepClimbInput(History& history) {
   in.link.input_source = "mission";
   in.link.input_detail = "segment 3/7 (vx=0.3)";
   in.wall_ns = s.stamp_ns;
+  in.prediction = StepPrediction(false);
 
   std::mt19937 rng(42);
   std::normal_distribution<double> noise(0.0, 0.01);
@@ -105,6 +146,33 @@ DashboardInput StepClimbInput(History& history) {
   in.history = &history;
   return in;
 }
+
+namespace {
+
+// The prediction strip's own cases: critical, not valid, stale.
+void AppendPredictionConfigurations(const DashboardInput& base, std::vector<NamedInput>* out) {
+  {
+    DashboardInput in = base;
+    in.prediction = StepPrediction(true);
+    out->push_back({"prediction_critical", in});
+  }
+  {
+    DashboardInput in = base;
+    in.prediction = PredictionView{};
+    in.prediction.has_prediction = true;
+    in.prediction.valid = false;
+    in.prediction.reason = "no terrain memory yet";
+    in.prediction.age_s = 0.05;
+    out->push_back({"prediction_invalid", in});
+  }
+  {
+    DashboardInput in = base;
+    in.prediction.age_s = 3.4;
+    out->push_back({"prediction_stale", in});
+  }
+}
+
+}  // namespace
 
 std::vector<NamedInput> AllConfigurations(History& history) {
   const DashboardInput base = StepClimbInput(history);
@@ -196,6 +264,7 @@ std::vector<NamedInput> AllConfigurations(History& history) {
     in.link.input_detail.clear();
     out.push_back({"stopped", in});
   }
+  AppendPredictionConfigurations(base, &out);
   return out;
 }
 

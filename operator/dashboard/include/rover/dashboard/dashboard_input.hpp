@@ -1,6 +1,6 @@
 #pragma once
 // Plain input of the dashboard renderer. These structs mirror the wire types
-// rover::msg::VehicleState, VehicleDescription and Diagnostics
+// rover::msg::VehicleState, VehicleDescription, Diagnostics and Prediction
 // (idl/msg/rover_msgs.idl) field by field, without depending on DDS or the
 // generated code: the operator app converts at the edge.
 //
@@ -148,6 +148,58 @@ struct DiagnosticsView {
   uint64_t rejected_total = 0;  ///< nonfinite + stale + old seq
 };
 
+/// Capacities of the prediction's sequences (rover::msg::Prediction's bounds): fixed
+/// arrays, so copying a prediction into the input allocates nothing for them.
+inline constexpr std::size_t kMaxPredictedSamples = 31;  ///< 1.5 m every 5 cm, both ends
+inline constexpr std::size_t kMaxRisersAhead = 6;
+
+/// Thresholds of the tip-over stability (the force-angle measure over its flat-ground
+/// value, docs/ASSIST.md "Warnings"): the vehicle warns below the first and is critical
+/// below the second; the strip draws its bands at the same values.
+inline constexpr double kStabilityWarn = 0.5;
+inline constexpr double kStabilityCritical = 0.25;
+
+/// One rover::msg::PredictedConfiguration, the fields the strip draws.
+struct PredictedSampleView {
+  double distance_m = kNoData;  ///< the central axle's travel from now [m]
+  bool placed = false;          ///< false: no configuration reaches the path
+  /// Each pod stands on traced ground (else extrapolated), [front, central, rear].
+  std::array<bool, 3> known{false, false, false};
+  double stability = kNoData;  ///< 1 = as on flat ground, 0 = tipping
+  double sigma_c = kNoData;
+  bool saturates = false;  ///< the command needs more than the wheel rate limit there
+};
+
+/// One rover::msg::RiserAhead.
+struct RiserView {
+  int pod = 0;                    ///< 0 central, 2 rear (the model's pod index)
+  double height_m = kNoData;      ///< > 0 riser, < 0 drop
+  bool complete = true;           ///< false: the front pod is still on it
+  double distance_m = kNoData;    ///< of the pod's axle to its foot [m]
+  double time_s = kNoData;        ///< < 0: the rover stands
+  double climb_margin = kNoData;  ///< >= 1 climbable, capped at 10
+  bool climbable = false;
+};
+
+/// rover::msg::Prediction (rt/rover/prediction) of the selected vehicle.
+struct PredictionView {
+  bool has_prediction = false;  ///< false: none received yet ("no prediction")
+  bool valid = false;           ///< false: the vehicle has none; reason says why
+  std::string reason;
+  uint64_t seq = 0;
+  /// now - when the newest prediction was received [s] (the app fills it).
+  double age_s = kNoData;
+  double known_ahead_m = kNoData;  ///< traced path ahead of the central axle [m]
+  double min_stability = kNoData;
+  double min_stability_distance_m = kNoData;
+  std::size_t n_samples = 0;  ///< samples[0, n_samples) are filled, ordered by distance
+  std::array<PredictedSampleView, kMaxPredictedSamples> samples{};
+  std::size_t n_risers = 0;
+  std::array<RiserView, kMaxRisersAhead> risers{};
+  std::string warning;    ///< the most urgent warning line ("" when none)
+  int warning_level = 0;  ///< 0 none, 1 warn, 2 critical
+};
+
 /// Link health as the operator measures it (the app fills this).
 struct LinkHealth {
   double state_rate_hz = kNoData;  ///< received state rate
@@ -200,6 +252,7 @@ struct DashboardInput {
   VehicleView state;
   DescriptionView description;
   DiagnosticsView diagnostics;
+  PredictionView prediction;
   LinkHealth link;
   const History* history = nullptr;  ///< not owned; null = no timeline data
   int64_t wall_ns = 0;               ///< clock shown in the banner (0 = hidden)

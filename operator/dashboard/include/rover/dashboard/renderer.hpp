@@ -44,6 +44,7 @@ struct Ellipse2d {
 struct Layout {
   cv::Rect banner;
   cv::Rect side_view;
+  cv::Rect prediction_panel;  ///< the strip "ahead of the rover"
   cv::Rect sigma_panel;
   cv::Rect twist_panel;
   cv::Rect wheel_panel;
@@ -70,6 +71,13 @@ struct Layout {
   /// from the baseline up by the text height.
   cv::Rect condition_value;
   cv::Rect singular_label;
+  /// The prediction strip: its plot (distance 0 at the left edge), the warning
+  /// line's coloured box (empty when there is no warning), how many riser markers
+  /// were drawn, and whether the prediction was drawn as stale.
+  cv::Rect prediction_plot;
+  cv::Rect prediction_warning;
+  int prediction_riser_markers = 0;
+  bool prediction_stale = false;
   /// Strings drawn in a font size the glyph cache does not hold (drawn in
   /// the nearest size it does); 0 unless a panel uses a new size.
   int uncached_text = 0;
@@ -82,7 +90,17 @@ inline const cv::Scalar kBackground{24, 24, 24};
 inline const cv::Scalar kForceEllipse{255, 0, 255};    // magenta
 inline const cv::Scalar kMomentEllipse{255, 255, 0};   // cyan
 inline const cv::Scalar kUncertainBadge{0, 120, 255};  // orange
+/// The prediction strip's stability curve and warning line, by band: ok
+/// (>= kStabilityWarn), warn, critical (< kStabilityCritical); grey for the stale
+/// box.
+inline const cv::Scalar kPredictionOk{90, 200, 90};        // green
+inline const cv::Scalar kPredictionWarn{0, 190, 255};      // amber
+inline const cv::Scalar kPredictionCritical{40, 40, 220};  // red
+inline const cv::Scalar kPredictionUnknown{120, 120, 120};
 }  // namespace colors
+
+/// A prediction older than this is drawn as stale [s] (the vehicle sends 5 Hz).
+inline constexpr double kPredictionStaleS = 1.0;
 
 /// Banner color per mode: DRIVING green, STOPPED / STOPPED_NO_COMMAND amber,
 /// ESTOP red, DEGRADED orange, STARTING and NO DATA grey.
