@@ -1,7 +1,8 @@
 // rover-operator driving a real rover-vehicle (simulator, flat course): the
 // mission moves the rover by about speed x time, snapshots exist and decode as
 // PNG, the mission end exits 0; a malformed mission exits 2 naming the line;
-// link lost / restored are logged; the one-shot e-stop latches and clears.
+// link lost / restored are logged; the one-shot e-stop latches and clears; the
+// vehicle's margin prediction reaches the operator.
 #include <signal.h>
 
 #include <gtest/gtest.h>
@@ -118,6 +119,8 @@ TEST_F(OperatorStack, MissionAdvancesTheRoverByAboutSpeedTimesTimeAndSnapshotsAr
   EXPECT_NE(log.find("segment 2/3 (line 3): drive vx=0.30 m/s for 3.0 s"), std::string::npos) << log;
   EXPECT_NE(log.find("mission finished"), std::string::npos) << log;
   EXPECT_NE(log.find("mode STOPPED -> DRIVING"), std::string::npos) << log;
+  // The strip's input: the operator subscribed to the vehicle's margin prediction.
+  EXPECT_NE(log.find("vehicle rover1: first margin prediction"), std::string::npos) << log;
 
   // Periodic snapshots (1 s over a ~4.5 s run) and the exit one, all valid PNGs.
   const auto pngs = PngFiles(out_dir_);

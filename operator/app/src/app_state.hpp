@@ -52,6 +52,8 @@ struct Shared {
   rover::dashboard::VehicleView state;
   rover::dashboard::DescriptionView description;
   rover::dashboard::DiagnosticsView diagnostics;
+  rover::dashboard::PredictionView prediction;
+  int64_t prediction_received_mono_ns = 0;  ///< when `prediction` arrived (its age on the dashboard)
   rover::dashboard::History history;
   LinkMonitor link;
   RateMeter command_rate;

@@ -149,6 +149,38 @@ db::DiagnosticsView FromIdl(const msg::Diagnostics& d) {
   return v;
 }
 
+db::PredictionView FromIdl(const msg::Prediction& p) {
+  db::PredictionView v;
+  v.has_prediction = true;
+  v.valid = p.valid();
+  v.reason = p.reason();
+  v.seq = p.seq();
+  v.known_ahead_m = p.known_ahead_m();
+  v.min_stability = p.min_stability();
+  v.min_stability_distance_m = p.min_stability_distance_m();
+  v.warning = p.warning();
+  v.warning_level = std::min<int>(p.warning_level(), 2);
+  if (!v.valid) return v;  // an invalid prediction's numbers mean nothing
+  v.n_samples = std::min(p.samples().size(), db::kMaxPredictedSamples);
+  for (std::size_t k = 0; k < v.n_samples; ++k) {
+    const msg::PredictedConfiguration& s = p.samples()[k];
+    db::PredictedSampleView& out = v.samples[k];
+    out.distance_m = s.distance_m();
+    out.placed = s.placed();
+    out.known = {s.known()[0], s.known()[1], s.known()[2]};
+    out.stability = s.stability();
+    out.sigma_c = s.sigma_c();
+    out.saturates = s.saturates();
+  }
+  v.n_risers = std::min(p.risers().size(), db::kMaxRisersAhead);
+  for (std::size_t i = 0; i < v.n_risers; ++i) {
+    const msg::RiserAhead& r = p.risers()[i];
+    v.risers[i] = db::RiserView{r.pod(),    r.height_m(),     r.complete(), r.distance_m(),
+                                r.time_s(), r.climb_margin(), r.climbable()};
+  }
+  return v;
+}
+
 db::LinkHealth ToLinkHealth(const LinkSnapshot& link, double command_rate_hz, uint64_t commands_sent,
                             std::string input_source, std::string input_detail) {
   db::LinkHealth h;

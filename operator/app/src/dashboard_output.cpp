@@ -105,6 +105,10 @@ void DashboardOutput::CopyInput(int64_t now_mono, int64_t now_wall) {
     input_.state = shared_.state;
     input_.description = shared_.description;
     input_.diagnostics = shared_.diagnostics;
+    input_.prediction = shared_.prediction;
+    if (input_.prediction.has_prediction) {
+      input_.prediction.age_s = rover::NsToS(now_mono - shared_.prediction_received_mono_ns);
+    }
     history_ = shared_.history;
     input_.link =
         ToLinkHealth(shared_.link.Snapshot(now_mono, now_wall), shared_.command_rate.RateHz(now_mono),

@@ -43,6 +43,19 @@ void OnState(Shared& shared, const std::string& id, const msg::VehicleState& s) 
   }
 }
 
+// One prediction: kept with its receive time, so the dashboard can tell its age.
+void OnPrediction(Shared& shared, const std::string& id, const msg::Prediction& p) {
+  const int64_t mono = rover::SystemClock::Instance().MonotonicNs();
+  bool first = false;
+  {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    first = !shared.prediction.has_prediction;
+    shared.prediction = FromIdl(p);
+    shared.prediction_received_mono_ns = mono;
+  }
+  if (first) ROVER_LOG_INFO("vehicle {}: first margin prediction (valid: {})", id, p.valid());
+}
+
 }  // namespace
 
 Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& config, Shared& shared,
@@ -73,6 +86,11 @@ Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& con
                                                   std::lock_guard<std::mutex> lock(shared.mutex);
                                                   shared.diagnostics = FromIdl(d);
                                                 }));
+  ROVER_ASSIGN_OR_RETURN(subs->prediction, Reader<msg::PredictionPubSubType>::Create(
+                                               participant, topics::kPrediction,
+                                               [&shared, id](const msg::Prediction& p, const SampleMeta&) {
+                                                 if (p.vehicle_id() == id) OnPrediction(shared, id, p);
+                                               }));
   return Status::Ok();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The vehicle-side subscriptions of rover-operator: state (link health,
-// history, mode and e-stop logs), description, diagnostics, all filtered by
-// vehicle_id, writing into Shared.
+// history, mode and e-stop logs), description, diagnostics and the margin
+// prediction, all filtered by vehicle_id, writing into Shared.
 #include <memory>
 #include <string>
 
@@ -15,9 +15,10 @@ struct Subscriptions {
   std::unique_ptr<rover::dds::Reader<msg::VehicleStatePubSubType>> state;
   std::unique_ptr<rover::dds::Reader<msg::VehicleDescriptionPubSubType>> description;
   std::unique_ptr<rover::dds::Reader<msg::DiagnosticsPubSubType>> diagnostics;
+  std::unique_ptr<rover::dds::Reader<msg::PredictionPubSubType>> prediction;
 };
 
-/// All three readers, or the reader's error. `shared` must outlive *subs.
+/// All four readers, or the reader's error. `shared` must outlive *subs.
 [[nodiscard]] Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& config,
                                Shared& shared, Subscriptions* subs);
 

@@ -155,6 +155,90 @@ TEST(FromIdlDiagnostics, RejectedTotalSumsTheThreeRejectCounters) {
   EXPECT_EQ(v.watchdog_trips, 3u);
 }
 
+msg::Prediction PredictionWithARiser() {
+  msg::Prediction p;
+  p.vehicle_id("rover1");
+  p.seq(9);
+  p.valid(true);
+  p.known_ahead_m(0.6);
+  p.min_stability(0.2);
+  p.min_stability_distance_m(1.05);
+  for (int k = 0; k <= 30; ++k) {
+    msg::PredictedConfiguration c;
+    c.distance_m(0.05 * k);
+    c.placed(k != 7);
+    c.known({false, k <= 12, true});
+    c.stability(1.0 - 0.02 * k);
+    c.sigma_c(1.1);
+    c.saturates(k == 21);
+    p.samples().push_back(c);
+  }
+  msg::RiserAhead r;
+  r.pod(2);
+  r.height_m(-0.2);
+  r.complete(false);
+  r.distance_m(1.1);
+  r.time_s(-1.0);
+  r.climb_margin(0.7);
+  r.climbable(false);
+  p.risers().push_back(r);
+  p.warning("rear pod meets a 0.20 m drop: climb margin 0.70");
+  p.warning_level(2);
+  return p;
+}
+
+TEST(FromIdlPrediction, CopiesSamplesRisersAndTheWarning) {
+  const auto v = FromIdl(PredictionWithARiser());
+  EXPECT_TRUE(v.has_prediction);
+  EXPECT_TRUE(v.valid);
+  EXPECT_EQ(v.seq, 9u);
+  EXPECT_TRUE(std::isnan(v.age_s)) << "the receiver fills the age";
+  EXPECT_DOUBLE_EQ(v.known_ahead_m, 0.6);
+  EXPECT_DOUBLE_EQ(v.min_stability, 0.2);
+  EXPECT_DOUBLE_EQ(v.min_stability_distance_m, 1.05);
+  ASSERT_EQ(v.n_samples, 31u);
+  EXPECT_DOUBLE_EQ(v.samples[20].distance_m, 1.0);
+  EXPECT_DOUBLE_EQ(v.samples[20].stability, 0.6);
+  EXPECT_FALSE(v.samples[7].placed);
+  EXPECT_TRUE(v.samples[12].known[1]);
+  EXPECT_FALSE(v.samples[13].known[1]);
+  EXPECT_FALSE(v.samples[0].known[0]);
+  EXPECT_TRUE(v.samples[0].known[2]);
+  EXPECT_TRUE(v.samples[21].saturates);
+  ASSERT_EQ(v.n_risers, 1u);
+  EXPECT_EQ(v.risers[0].pod, 2);
+  EXPECT_DOUBLE_EQ(v.risers[0].height_m, -0.2);
+  EXPECT_FALSE(v.risers[0].complete);
+  EXPECT_DOUBLE_EQ(v.risers[0].time_s, -1.0);
+  EXPECT_DOUBLE_EQ(v.risers[0].climb_margin, 0.7);
+  EXPECT_FALSE(v.risers[0].climbable);
+  EXPECT_EQ(v.warning, "rear pod meets a 0.20 m drop: climb margin 0.70");
+  EXPECT_EQ(v.warning_level, 2);
+}
+
+TEST(FromIdlPrediction, InvalidKeepsTheReasonAndDropsTheNumbers) {
+  auto p = PredictionWithARiser();
+  p.valid(false);
+  p.reason("no terrain memory yet");
+  const auto v = FromIdl(p);
+  EXPECT_TRUE(v.has_prediction);
+  EXPECT_FALSE(v.valid);
+  EXPECT_EQ(v.reason, "no terrain memory yet");
+  EXPECT_EQ(v.n_samples, 0u);
+  EXPECT_EQ(v.n_risers, 0u);
+}
+
+TEST(FromIdlPrediction, OversizedSequencesAndLevelsAreCut) {
+  auto p = PredictionWithARiser();
+  for (int k = 0; k < 10; ++k) p.samples().push_back(p.samples().back());
+  for (int k = 0; k < 10; ++k) p.risers().push_back(p.risers().back());
+  p.warning_level(7);
+  const auto v = FromIdl(p);
+  EXPECT_EQ(v.n_samples, dashboard::kMaxPredictedSamples);
+  EXPECT_EQ(v.n_risers, dashboard::kMaxRisersAhead);
+  EXPECT_EQ(v.warning_level, 2);
+}
+
 TEST(ToLinkHealth, BeforeAnyStateTheLinkValuesAreNoData) {
   LinkSnapshot never;
   const auto h = ToLinkHealth(never, 50.0, 10, "mission", "waiting for the vehicle");

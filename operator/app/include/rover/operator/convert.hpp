@@ -25,6 +25,10 @@ namespace rover::op {
 /// Terrain profiles of unequal length are cut to the shorter one.
 [[nodiscard]] dashboard::DescriptionView FromIdl(const msg::VehicleDescription& description);
 [[nodiscard]] dashboard::DiagnosticsView FromIdl(const msg::Diagnostics& diagnostics);
+/// The prediction's samples and risers up to the dashboard's capacities (the IDL's
+/// bounds); an invalid prediction keeps its reason and drops any samples it carries;
+/// warning_level outside 0..2 is clamped. age_s stays NaN: the receiver's clock fills it.
+[[nodiscard]] dashboard::PredictionView FromIdl(const msg::Prediction& prediction);
 
 /// The operator's own link measurement for the dashboard: values that do not
 /// exist yet (no state received) are NaN ("no data").
