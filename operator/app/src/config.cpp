@@ -66,8 +66,9 @@ Status LoadTables(const toml::table& root, OperatorConfig& c) {
   const toml::table* t = nullptr;
   ROVER_RETURN_IF_ERROR(Section(root, "command", &t));
   if (t != nullptr) {
-    ROVER_RETURN_IF_ERROR(FirstError({CheckKnownKeys(*t, "command", {"rate_hz"}),
-                                      ReadDouble(*t, "command", "rate_hz", 1, 1000, &c.command_rate_hz)}));
+    ROVER_RETURN_IF_ERROR(FirstError({CheckKnownKeys(*t, "command", {"rate_hz", "assist_override"}),
+                                      ReadDouble(*t, "command", "rate_hz", 1, 1000, &c.command_rate_hz),
+                                      ReadBool(*t, "command", "assist_override", &c.assist_override)}));
   }
   ROVER_RETURN_IF_ERROR(Section(root, "link", &t));
   if (t != nullptr) {

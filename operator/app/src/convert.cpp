@@ -214,6 +214,7 @@ void ToIdl(const OutgoingCommand& c, const std::string& vehicle_id, const std::s
   out->stamp_ns(c.stamp_ns);
   out->seq(c.seq);
   out->enable(c.enable);
+  out->assist_override(c.assist_override);
   auto& a = out->twist().angular_radps();
   a.x(c.twist[model::kWx]);
   a.y(c.twist[model::kWy]);

@@ -52,6 +52,8 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
   app.add_option("--vehicle-id", config.vehicle_id, "vehicle to command and monitor");
   app.add_option("--operator-id", config.operator_id, "operator_id of every command");
   app.add_option("--rate", config.command_rate_hz, "rt/rover/cmd rate [Hz]")->check(CLI::Range(1.0, 1000.0));
+  app.add_flag("--assist-override,!--no-assist-override", config.assist_override,
+               "the commands override the vehicle's speed assistance (docs/ASSIST.md)");
   app.add_option("--link-timeout", config.link.lost_timeout_s, "LINK LOST after no state for this long [s]")
       ->check(CLI::Range(0.01, 60.0));
   app.add_option_function<std::string>(

@@ -123,7 +123,9 @@ class CommandLoop {
     const auto& clock = rover::SystemClock::Instance();
     if (cmd_writer_ != nullptr) {
       estops_.Heartbeat(now);
-      ToIdl(commands_.Next(poll.command, clock.WallNs()), config_.vehicle_id, config_.operator_id, &cmd_msg_);
+      OutgoingCommand command = commands_.Next(poll.command, clock.WallNs());
+      command.assist_override = config_.assist_override && command.enable;
+      ToIdl(command, config_.vehicle_id, config_.operator_id, &cmd_msg_);
       cmd_writer_->Write(cmd_msg_);
     }
     std::lock_guard<std::mutex> lock(shared_.mutex);

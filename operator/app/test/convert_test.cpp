@@ -274,6 +274,7 @@ TEST(ToIdl, CommandAndEstopCarrySeqStampAndIds) {
   EXPECT_EQ(m.seq(), 7u);
   EXPECT_EQ(m.stamp_ns(), 123);
   EXPECT_TRUE(m.enable());
+  EXPECT_FALSE(m.assist_override());
   EXPECT_DOUBLE_EQ(m.twist().linear_mps().x(), 0.3);
   EXPECT_DOUBLE_EQ(m.twist().angular_radps().z(), -0.1);
 

@@ -61,6 +61,31 @@ TEST_F(ControllerTest, StartsStoppedAndDrivesOnAValidCommandWithinAccelLimits) {
   EXPECT_NEAR(Run(100, 0.5, true).limited[model::kVx], 0.5, 1e-9);
 }
 
+// Speed assistance: forward speed capped (the rate limits brake to it), the mode
+// degraded with the reason; a command that overrides it and backward motion pass.
+TEST_F(ControllerTest, TheAssistSpeedLimitCapsForwardSpeedUnlessTheCommandOverridesIt) {
+  Run(200, 0.5, true);  // 0.5 m/s reached
+  controller_.SetAssistSpeedLimit(0.1, "speed assistance: test");
+  ControlOutput out = Run(100, 0.5, true);
+  EXPECT_NEAR(out.limited[model::kVx], 0.1, 1e-9);
+  EXPECT_EQ(out.mode, Mode::kDegraded);
+  EXPECT_STREQ(out.detail, "speed assistance: test");
+  for (int i = 0; i < 100; ++i) {
+    BodyTwistCommand c = Cmd(0.5);
+    c.assist_override = true;
+    controller_.OnCommand(c);
+    clock_.AdvanceS(kDt);
+    out = controller_.Step(kDt, false);
+  }
+  EXPECT_NEAR(out.limited[model::kVx], 0.5, 1e-9);
+  EXPECT_EQ(out.mode, Mode::kDriving);
+  controller_.SetAssistSpeedLimit(0.0, "speed assistance: stop");
+  EXPECT_NEAR(Run(200, -0.3, true).limited[model::kVx], -0.3, 1e-9);  // backing away is never limited
+  EXPECT_NEAR(Run(200, 0.3, true).limited[model::kVx], 0.0, 1e-9);
+  controller_.SetAssistSpeedLimit(std::numeric_limits<double>::infinity(), "");
+  EXPECT_NEAR(Run(200, 0.3, true).limited[model::kVx], 0.3, 1e-9);
+}
+
 TEST_F(ControllerTest, NonFiniteCommandsAreRejectedCountedAndStopTheSource) {
   Run(100, 0.5, true);
   auto bad = Cmd(std::numeric_limits<double>::quiet_NaN());

@@ -27,6 +27,8 @@ struct OutgoingCommand {
   int64_t stamp_ns = 0;  ///< wall clock [ns since epoch]
   bool enable = false;
   model::Twist twist;  ///< zero whenever enable is false
+  /// The vehicle's speed assistance does not limit it (docs/ASSIST.md).
+  bool assist_override = false;
 };
 
 /// seq before the first command: the wall clock in microseconds.

@@ -54,6 +54,8 @@ struct OperatorConfig {
   std::string operator_id = "operator";
   std::string log_level = "info";
   double command_rate_hz = 50.0;  ///< rt/rover/cmd publish rate (absolute deadlines)
+  /// Every command overrides the vehicle's speed assistance (docs/ASSIST.md).
+  bool assist_override = false;
   LinkConfig link;
   EstopConfig estop;
   DashboardConfig dashboard;
