@@ -255,6 +255,7 @@ const std::map<std::string, std::string>& Ros2TypeOf() {
       {"rover::msg::WheelCommand", "rover_msgs/msg/WheelCommand"},
       {"rover::msg::SensorFrame", "rover_msgs/msg/SensorFrame"},
       {"rover::msg::SimTruth", "rover_msgs/msg/SimTruth"},
+      {"rover::msg::Prediction", "rover_msgs/msg/Prediction"},
       {"foxglove::CompressedImage", "foxglove_msgs/msg/CompressedImage"},
       {"foxglove::FrameTransforms", "foxglove_msgs/msg/FrameTransforms"},
       {"foxglove::SceneUpdate", "foxglove_msgs/msg/SceneUpdate"},

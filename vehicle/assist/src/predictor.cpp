@@ -182,12 +182,16 @@ bool Predictor::Place(double d, PredictedSample* s, std::array<double, 3>* arc) 
   const double rolls[3] = {path.RollAt((*arc)[0]), 0.0, 0.0};
   s->body_roll_rad = rolls[0];
   s->config.gamma0_rad = PitchOf(path.Tangent((*arc)[0])) - theta;
+  s->pod_placed = {true, false, false};
   for (int j = model::kFrontPod; j <= model::kRearPod; ++j) {
     const auto k = static_cast<std::size_t>(j);
     const model::EndPodGeometry& pod = g_.end_pod(j);
     const Eigen::Vector2d J = O + Pitched(theta, pod.p_OJ_B);
     const double side = pod.p_JC_P.x() >= 0.0 ? 1.0 : -1.0;
-    if (!path.CircleHit(J, SagittalLength(pod.p_JC_P), side, arc_now_[k] + d, &(*arc)[k])) return false;
+    // A pod whose circle misses the path leaves the sample unplaced; the other is still
+    // placed (the rear pod's place does not depend on the front pod's).
+    if (!path.CircleHit(J, SagittalLength(pod.p_JC_P), side, arc_now_[k] + d, &(*arc)[k])) continue;
+    s->pod_placed[k] = true;
     s->axle_m[k] = path.At((*arc)[k]);
     const double pod_pitch =
         PitchOf(s->axle_m[k] - J) - PitchOf(Eigen::Vector2d(pod.p_JC_P.x(), pod.p_JC_P.z()));
@@ -202,7 +206,7 @@ bool Predictor::Place(double d, PredictedSample* s, std::array<double, 3>* arc) 
   // An end pod's place follows from the body's, which the central axle's ground sets.
   s->known[1] = s->known[1] && s->known[0];
   s->known[2] = s->known[2] && s->known[0];
-  return true;
+  return s->pod_placed[1] && s->pod_placed[2];
 }
 
 void Predictor::Score(double vx_mps, double wz_radps, PredictedSample* s) const {
@@ -287,10 +291,13 @@ void Predictor::FindRisers(double speed_mps) {
         std::array<double, 3> arcs{};
         double d = r.distance_m;
         for (int it = 0; it < 4; ++it) {
-          r.placed = Place(d, &at, &arcs);
+          (void)Place(d, &at, &arcs);
+          r.placed = at.pod_placed[k];
           if (!r.placed) break;
           d += arc_[i] - arcs[k];
         }
+        // The pod's margin and contact angle depend on its own place and the body's only.
+        r.known_at_contact = r.placed && at.known[0] && at.known[k];
         if (r.placed) {
           r.config_at_contact = at.config;
           const double pod_pitch = pod == model::kCentralPod

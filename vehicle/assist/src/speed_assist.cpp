@@ -17,11 +17,11 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
   const auto cap = [&](double v, const char* reason) {
     if (v < out_.vx_max_mps) out_ = SpeedLimit{v, reason};
   };
+  // Only what the traced ground says: a riser whose contact configuration stands on
+  // it, and a pod eq. 11 says cannot climb there.
   for (std::size_t i = 0; i < p.n_risers; ++i) {
     const RiserAhead& r = p.risers[i];
-    if (!r.placed)
-      cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser out of the pods' reach");
-    if (r.placed && !r.climb.climbable) {
+    if (r.known_at_contact && !r.climb.climbable) {
       cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser a pod cannot climb");
     }
   }
@@ -30,11 +30,7 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
   for (std::size_t k = 0; k < p.n_samples; ++k) {
     const PredictedSample& s = p.samples[k];
     if (!s.known[0]) break;
-    if (!s.placed) {
-      cap(StopSpeed(std::abs(s.distance_m)),
-          "speed assistance: stopping before a configuration out of reach");
-      break;
-    }
+    if (!s.placed) continue;  // the front pod's ground ahead is extrapolated: no verdict
     least = std::min(least, s.stability);
     if (s.stability < options_.stability_critical) {
       cap(StopSpeed(std::abs(s.distance_m)), "speed assistance: stopping before critical tip-over stability");

@@ -31,7 +31,8 @@ const Warning& WarningTracker::Update(const Prediction& p) {
   WarningLevel riser_level = WarningLevel::kNone;
   for (std::size_t i = 0; i < p.n_risers; ++i) {
     const RiserAhead& r = p.risers[i];
-    const WarningLevel level = r.climb.climbable ? WarningLevel::kWarn : WarningLevel::kCritical;
+    const WarningLevel level =
+        !r.known_at_contact || r.climb.climbable ? WarningLevel::kWarn : WarningLevel::kCritical;
     if (riser == nullptr || level > riser_level ||
         (level == riser_level && r.distance_m < riser->distance_m)) {
       riser = &r;
@@ -60,7 +61,10 @@ const Warning& WarningTracker::Update(const Prediction& p) {
   } else {
     std::snprintf(when, sizeof when, "%.2f m ahead", riser->distance_m);
   }
-  if (riser->height_m > 0.0) {
+  if (riser->height_m > 0.0 && !riser->known_at_contact) {
+    std::snprintf(out_.text.data(), out_.text.size(), "%s pod meets a %s%.2f m %s %s", PodName(riser->pod),
+                  at_least, riser->height_m, what, when);
+  } else if (riser->height_m > 0.0) {
     std::snprintf(out_.text.data(), out_.text.size(), "%s pod meets a %s%.2f m %s %s: climb margin %.2f%s",
                   PodName(riser->pod), at_least, riser->height_m, what, when, riser->climb.margin,
                   riser->climb.climbable ? "" : " (cannot climb)");

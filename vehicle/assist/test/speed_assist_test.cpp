@@ -39,12 +39,16 @@ TEST(SpeedAssist, ARiserAPodCannotClimbStopsTheRoverAMarginShortOfIt) {
   p.risers[0].pod = 0;
   p.risers[0].distance_m = 0.60;
   p.risers[0].placed = true;
+  p.risers[0].known_at_contact = true;
   p.risers[0].climb.climbable = false;
   const SpeedLimit& l = a.Update(p);
   EXPECT_NEAR(l.vx_max_mps, std::sqrt(2.0 * 1.5 * 0.50), 1e-12);  // stops 0.1 m short at 1.5 m/s^2
   EXPECT_EQ(std::string(l.reason), "speed assistance: stopping before a riser a pod cannot climb");
   p.risers[0].distance_m = 0.05;  // within the margin: stand still
   EXPECT_EQ(a.Update(p).vx_max_mps, 0.0);
+  p.risers[0].known_at_contact = false;  // its contact configuration not on traced ground yet
+  EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
+  p.risers[0].known_at_contact = true;
   p.risers[0].climb.climbable = true;  // a riser it can climb: no limit
   EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
 }

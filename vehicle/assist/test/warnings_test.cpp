@@ -20,6 +20,8 @@ Prediction WithRiser(int pod, double height_m, double time_s, double margin, dou
   r.x_m = x_m;
   r.climb.margin = margin;
   r.climb.climbable = margin >= 1.0;
+  r.placed = true;
+  r.known_at_contact = true;
   return p;
 }
 
@@ -42,6 +44,16 @@ TEST(Warnings, ARiserThePodCannotClimbIsCriticalAndADropIsNamedAsSuch) {
   EXPECT_NE(std::string(a.text.data()).find("(cannot climb)"), std::string::npos);
   const Warning& d = w.Update(WithRiser(2, -0.15, 3.0, 10.0, 4.0));
   EXPECT_EQ(std::string(d.text.data()), "rear pod meets a 0.15 m drop in 3.0 s");
+}
+
+TEST(Warnings, ARiserWhoseContactIsNotOnTracedGroundClaimsNoMargin) {
+  WarningTracker w;
+  Prediction p = WithRiser(0, 0.11, 1.5, 0.0);
+  p.risers[0].known_at_contact = false;  // the front pod still on it
+  p.risers[0].complete = false;
+  const Warning& a = w.Update(p);
+  EXPECT_EQ(a.level, WarningLevel::kWarn);
+  EXPECT_EQ(std::string(a.text.data()), "central pod meets a >= 0.11 m riser in 1.5 s");
 }
 
 TEST(Warnings, LowStabilityOutranksAnAnnouncedRiserAndNothingValidSaysNothing) {

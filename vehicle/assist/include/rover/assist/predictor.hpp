@@ -58,10 +58,11 @@ struct Pose2 {
 };
 
 struct PredictedSample {
-  double distance_m = 0.0;      ///< the central axle's travel along the path from now
-  double time_s = 0.0;          ///< at the commanded speed (infinite while standing)
-  bool placed = false;          ///< a configuration reaches the path (false: out of reach)
-  std::array<bool, 3> known{};  ///< [central, front, rear] on traced ground
+  double distance_m = 0.0;           ///< the central axle's travel along the path from now
+  double time_s = 0.0;               ///< at the commanded speed (infinite while standing)
+  bool placed = false;               ///< a configuration reaches the path (false: out of reach)
+  std::array<bool, 3> known{};       ///< [central, front, rear] on traced ground
+  std::array<bool, 3> pod_placed{};  ///< [central, front, rear] reached the path
   model::Configuration config;
   double body_pitch_rad = 0.0;
   double body_roll_rad = 0.0;
@@ -89,6 +90,10 @@ struct RiserAhead {
   /// just past the foot, in the pod's predicted pitch) [rad].
   double gamma_at_contact_rad = 0.0;
   bool placed = false;  ///< the contact configuration was found
+  /// Every pod of the contact configuration stands on traced ground: only then do the
+  /// margin and the contact angle say something (while the front pod is still on the
+  /// riser, or beyond the traced path, they do not).
+  bool known_at_contact = false;
   model::Configuration config_at_contact;
 };
 
