@@ -75,12 +75,17 @@ Status LoadTables(const toml::table& root, OperatorConfig& c) {
     ROVER_RETURN_IF_ERROR(
         FirstError({CheckKnownKeys(*t, "link",
                                    {"lost_timeout_s", "rate_window_s", "state_stream", "bulk_limit_kbit_s",
-                                    "log_period_s"}),
+                                    "log_period_s", "prediction"}),
                     ReadDouble(*t, "link", "lost_timeout_s", 0.01, 60, &c.link.lost_timeout_s),
                     ReadDouble(*t, "link", "rate_window_s", 0.05, 60, &c.link.rate_window_s),
                     ReadStateStream(*t, &c.link.decimated_state),
                     ReadDouble(*t, "link", "bulk_limit_kbit_s", 0, 1e6, &c.link.bulk_limit_kbit_s),
                     ReadDouble(*t, "link", "log_period_s", 0, 86400, &c.link.log_period_s)}));
+    if (t->contains("prediction")) {
+      bool prediction = true;
+      ROVER_RETURN_IF_ERROR(ReadBool(*t, "link", "prediction", &prediction));
+      c.link.prediction = prediction;
+    }
   }
   ROVER_RETURN_IF_ERROR(Section(root, "estop", &t));
   if (t != nullptr) {

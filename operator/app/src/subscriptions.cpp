@@ -86,6 +86,7 @@ Status Subscribe(rover::dds::Participant& participant, const OperatorConfig& con
                                                   std::lock_guard<std::mutex> lock(shared.mutex);
                                                   shared.diagnostics = FromIdl(d);
                                                 }));
+  if (!config.link.SubscribesPrediction()) return Status::Ok();
   ROVER_ASSIGN_OR_RETURN(subs->prediction, Reader<msg::PredictionPubSubType>::Create(
                                                participant, topics::kPrediction,
                                                [&shared, id](const msg::Prediction& p, const SampleMeta&) {

@@ -2,6 +2,7 @@
 // rover-operator's configuration: a TOML file (config/operator.toml documents
 // every key and its default) loaded first, then command-line flags override it.
 // Pure: no DDS, no files other than the one read.
+#include <optional>
 #include <string>
 
 #include "rover/common/status.hpp"
@@ -28,6 +29,11 @@ struct LinkConfig {
   /// Subscribe to rt/rover/state/decimated (the vehicle's 10 Hz copy) instead of the
   /// 50 Hz rt/rover/state: for a slow link (docs/DEPLOYMENT.md). TOML: state_stream.
   bool decimated_state = false;
+  /// Subscribe to the vehicle's margin prediction (rt/rover/prediction, about 8 kB at
+  /// 5 Hz, 320 kbit/s). Unset: with the full state stream, not with the decimated one (a
+  /// slow link has no room for it). TOML: prediction.
+  std::optional<bool> prediction;
+  [[nodiscard]] bool SubscribesPrediction() const { return prediction.value_or(!decimated_state); }
   /// Cap of the bulk writers (dashboard frames) [kbit/s]: they go through a flow
   /// controller in packets of at most a few hundred bytes, so a command never queues
   /// behind a whole frame; 0 = no cap.
