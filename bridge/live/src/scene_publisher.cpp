@@ -24,10 +24,16 @@ Result<std::unique_ptr<ScenePublisher>> ScenePublisher::Create(dds::Participant&
       p->state_, dds::Reader<rover::msg::VehicleStatePubSubType>::Create(
                      participant, topics::kState,
                      [p](const rover::msg::VehicleState& s, const dds::SampleMeta&) { p->OnState(s); }));
+  ROVER_ASSIGN_OR_RETURN(p->prediction_, dds::Reader<rover::msg::PredictionPubSubType>::Create(
+                                             participant, topics::kPrediction,
+                                             [p](const rover::msg::Prediction& m, const dds::SampleMeta&) {
+                                               p->OnPrediction(m);
+                                             }));
   return Result<std::unique_ptr<ScenePublisher>>(std::move(self));
 }
 
 ScenePublisher::~ScenePublisher() {
+  prediction_.reset();
   state_.reset();
   description_.reset();
 }
@@ -39,6 +45,11 @@ void ScenePublisher::OnState(const rover::msg::VehicleState& s) {
     return;
   last_update_ns_ = s.stamp_ns();
   update_->Write(builder_.Update(s));
+}
+
+void ScenePublisher::OnPrediction(const rover::msg::Prediction& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  builder_.SetPrediction(p);  // drawn with the next scene update
 }
 
 }  // namespace rover::live

@@ -9,63 +9,13 @@
 
 #include "rover/model/screws.hpp"
 #include "rover/common/units.hpp"
+#include "primitives.hpp"
 
 namespace rover::scene {
 namespace {
+using namespace detail;  // the internal helpers (primitives.hpp), unqualified
 
 constexpr std::array<const char*, 3> kPodNames{"central", "front", "rear"};  // model pod index j
-
-foxglove::Time ToTime(std::int64_t stamp_ns) {
-  foxglove::Time t;
-  if (stamp_ns < 0) stamp_ns = 0;
-  t.sec(static_cast<std::uint32_t>(stamp_ns / 1'000'000'000));
-  t.nsec(static_cast<std::uint32_t>(stamp_ns % 1'000'000'000));
-  return t;
-}
-
-double Finite(double v, double fallback = 0.0) { return std::isfinite(v) ? v : fallback; }
-
-foxglove::Vector3 Vec(const Eigen::Vector3d& v) {
-  foxglove::Vector3 out;
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-  return out;
-}
-
-foxglove::Quaternion Quat(const Eigen::Quaterniond& q) {
-  foxglove::Quaternion out;
-  out.x(q.x());
-  out.y(q.y());
-  out.z(q.z());
-  out.w(q.w());
-  return out;
-}
-
-foxglove::ObjectPose Pose(const Eigen::Vector3d& p,
-                          const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
-  foxglove::ObjectPose pose;
-  pose.position(Vec(p));
-  pose.orientation(Quat(q));
-  return pose;
-}
-
-foxglove::RgbaColor Rgba(double r, double g, double b, double a) {
-  foxglove::RgbaColor c;
-  c.r(r);
-  c.g(g);
-  c.b(b);
-  c.a(a);
-  return c;
-}
-
-foxglove::Point3 Point(const Eigen::Vector3d& p) {
-  foxglove::Point3 out;
-  out.x(p.x());
-  out.y(p.y());
-  out.z(p.z());
-  return out;
-}
 
 Eigen::Vector3d FromMsg(const rover::msg::Vector3& v, const Eigen::Vector3d& fallback) {
   if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z())) return fallback;
@@ -103,15 +53,6 @@ foxglove::FrameTransform Transform(const foxglove::Time& t, const std::string& p
   tf.translation(Vec(X.translation()));
   tf.rotation(Quat(Eigen::Quaterniond(X.linear()).normalized()));
   return tf;
-}
-
-foxglove::SceneEntity Entity(const foxglove::Time& t, const std::string& frame, const std::string& id) {
-  foxglove::SceneEntity e;
-  e.timestamp(t);
-  e.frame_id(frame);
-  e.id(id);
-  e.frame_locked(true);
-  return e;
 }
 
 // Orientation whose x, y, z axes are the ellipsoid's principal axes (columns of a
@@ -276,6 +217,7 @@ foxglove::SceneUpdate SceneBuilder::Update(const rover::msg::VehicleState& state
   AppendRover(geometry_, t, &entities);
   AppendTerrain(t, &entities);
   AppendTraction(state, t, &entities);
+  AppendPrediction(state, t, &entities);
   foxglove::SceneUpdate update;
   update.entities(std::move(entities));
   return update;
