@@ -1,4 +1,4 @@
-// rt/rover/prediction as scene entities: the predicted wheel poses as ghosts, the
+// rt/rover/prediction as scene entities: the predicted axle poses as ghosts, the
 // command's path and the risers ahead (docs/LIVE.md "The prediction in the scene").
 #include <algorithm>
 #include <array>
@@ -19,8 +19,9 @@ using namespace detail;  // the internal helpers (primitives.hpp), unqualified
 constexpr std::size_t kFront = 0;
 constexpr std::size_t kCentral = 1;
 constexpr std::size_t kRear = 2;
-constexpr double kWheelWidthM = 0.14;  ///< as the rover's own wheels (AppendRover)
-constexpr double kPathLiftM = 0.02;    ///< the path just above the ground, not in it
+constexpr double kWheelWidthM = 0.14;         ///< as the rover's own wheels (AppendRover)
+constexpr double kGhostAxleDiameterM = 0.12;  ///< a ghost axle bar's thickness
+constexpr double kPathLiftM = 0.02;           ///< the path just above the ground, not in it
 
 bool Finite3(const rover::msg::Vector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
@@ -101,13 +102,14 @@ void SceneBuilder::AppendPrediction(const rover::msg::VehicleState& state, const
     entities->push_back(Entity(t, options_.world_frame, id));
 }
 
-/// Every ghost_every_m of travel: both wheels of each axle (cylinders across the
-/// track, turned by the heading and the predicted body roll) and a line through the
-/// three axles, each pod coloured by the sample's stability, grey on untraced ground.
+/// Every ghost_every_m of travel: each axle as a translucent bar across the track
+/// (wheel to wheel, turned by the heading and the predicted body roll) and a line
+/// through the three axles, each pod coloured by the sample's stability, grey on
+/// untraced ground. Bars rather than whole wheels: the configurations are closer
+/// together than a wheel's diameter, and overlapping ghost wheels read as a tube.
 foxglove::SceneEntity SceneBuilder::Ghosts(const rover::msg::Prediction& p, const foxglove::Time& t) const {
   auto e = Entity(t, options_.world_frame, "prediction_ghosts");
-  const double R = geometry_.wheel_radius_m;
-  const double d = geometry_.half_track_m;
+  const double track_m = 2.0 * geometry_.half_track_m + kWheelWidthM;
   const double every = std::max(options_.ghost_every_m, 0.01);
   double next_m = 0.0;
   for (const auto& s : p.samples()) {
@@ -117,14 +119,13 @@ foxglove::SceneEntity SceneBuilder::Ghosts(const rover::msg::Prediction& p, cons
     const Eigen::Quaterniond q_yaw_roll(
         Eigen::AngleAxisd(SampleYaw(s, p), Eigen::Vector3d::UnitZ()) *
         Eigen::AngleAxisd(Finite(s.body_roll_rad()), Eigen::Vector3d::UnitX()));
-    const Eigen::Vector3d lateral = q_yaw_roll * Eigen::Vector3d::UnitY();
-    // A cylinder's axis is its z: turned onto the body's y, the wheel axle.
-    const Eigen::Quaterniond q_wheel =
+    // A cylinder's axis is its z: turned onto the body's y, the axle.
+    const Eigen::Quaterniond q_axle =
         q_yaw_roll * Eigen::Quaterniond(Eigen::AngleAxisd(rover::kPi / 2.0, Eigen::Vector3d::UnitX()));
     foxglove::LinePrimitive chain;
     chain.type(foxglove::LineType::LINE_STRIP);
     chain.pose(Pose(Eigen::Vector3d::Zero()));
-    chain.thickness(0.03);
+    chain.thickness(0.04);
     chain.scale_invariant(false);
     chain.color(GhostColor(s.stability(), s.known()[kCentral], options_));
     std::vector<foxglove::Point3> points;
@@ -132,15 +133,13 @@ foxglove::SceneEntity SceneBuilder::Ghosts(const rover::msg::Prediction& p, cons
       if (!Finite3(s.axle_odom_m()[pod])) continue;
       const Eigen::Vector3d axle = ToEigen(s.axle_odom_m()[pod]);
       points.push_back(Point(axle));
-      for (const double side : {-1.0, 1.0}) {
-        foxglove::CylinderPrimitive wheel;
-        wheel.pose(Pose(axle + side * d * lateral, q_wheel));
-        wheel.size(Vec({2.0 * R, 2.0 * R, kWheelWidthM}));
-        wheel.bottom_scale(1.0);
-        wheel.top_scale(1.0);
-        wheel.color(GhostColor(s.stability(), s.known()[pod], options_));
-        e.cylinders().push_back(wheel);
-      }
+      foxglove::CylinderPrimitive bar;
+      bar.pose(Pose(axle, q_axle));
+      bar.size(Vec({kGhostAxleDiameterM, kGhostAxleDiameterM, track_m}));
+      bar.bottom_scale(1.0);
+      bar.top_scale(1.0);
+      bar.color(GhostColor(s.stability(), s.known()[pod], options_));
+      e.cylinders().push_back(bar);
     }
     chain.points(std::move(points));
     if (chain.points().size() >= 2) e.lines().push_back(std::move(chain));

@@ -238,9 +238,9 @@ TEST(ScenePrediction, GhostColourBands) {
   EXPECT_NEAR(GhostColor(0.9, true, o).a(), o.ghost_alpha, 1e-12);
 }
 
-// Every 25 cm of travel a wheel pair at each predicted axle, in the fixed frame, with
-// the colour of the sample's stability band per pod (grey where the pod's ground was
-// not traced); the sample out of reach has no ghost.
+// Every 25 cm of travel a bar at each predicted axle, across the track, in the fixed
+// frame, with the colour of the sample's stability band per pod (grey where the pod's
+// ground was not traced); the sample out of reach has no ghost.
 TEST(ScenePrediction, GhostsEveryQuarterMetreAtThePredictedAxles) {
   SceneBuilder builder;
   const auto p = MakePrediction();
@@ -249,33 +249,28 @@ TEST(ScenePrediction, GhostsEveryQuarterMetreAtThePredictedAxles) {
   const auto* ghosts = Find(update, "prediction_ghosts");
   ASSERT_NE(ghosts, nullptr);
   EXPECT_EQ(ghosts->frame_id(), "world");
-  // d = 0, 0.25, ..., 1.25 (1.5 is out of reach): 6 configurations x 3 axles x 2 wheels.
-  ASSERT_EQ(ghosts->cylinders().size(), 36u);
+  // d = 0, 0.25, ..., 1.25 (1.5 is out of reach): 6 configurations x 3 axles.
+  ASSERT_EQ(ghosts->cylinders().size(), 18u);
   ASSERT_EQ(ghosts->lines().size(), 6u);
   const model::Geometry g;
   const std::array<double, 6> distances{0.0, 0.25, 0.5, 0.75, 1.0, 1.25};
-  // Cylinders per configuration in the order rear, central, front; right (-y) then left.
+  // Bars per configuration in the order rear, central, front.
   for (std::size_t n = 0; n < distances.size(); ++n) {
     const auto& sample = p.samples()[static_cast<std::size_t>(std::lround(distances[n] / 0.05))];
     for (std::size_t a = 0; a < 3; ++a) {
       const std::size_t pod = 2 - a;  // IDL order [front, central, rear]
       const auto& axle = sample.axle_odom_m()[pod];
-      for (std::size_t side = 0; side < 2; ++side) {
-        const auto& c = ghosts->cylinders()[n * 6 + a * 2 + side];
-        const Eigen::Vector3d expected(axle.x(), axle.y() + (side == 0 ? -1.0 : 1.0) * g.half_track_m,
-                                       axle.z());
-        EXPECT_LT((At(c.pose()) - expected).norm(), 1e-9) << "d " << distances[n] << " pod " << pod;
-        EXPECT_NEAR(c.size().x(), 2.0 * g.wheel_radius_m, 1e-12);
-        // The cylinder's axis (its z) is the wheel axle: along the body's y.
-        const auto& o = c.pose().orientation();
-        const Eigen::Quaterniond q(o.w(), o.x(), o.y(), o.z());
-        EXPECT_NEAR(std::abs((q * Eigen::Vector3d::UnitZ()).dot(Eigen::Vector3d::UnitY())), 1.0, 1e-9);
-      }
+      const auto& c = ghosts->cylinders()[n * 3 + a];
+      EXPECT_LT((At(c.pose()) - Eigen::Vector3d(axle.x(), axle.y(), axle.z())).norm(), 1e-9)
+          << "d " << distances[n] << " pod " << pod;
+      EXPECT_NEAR(c.size().z(), 2.0 * g.half_track_m + 0.14, 1e-12);  // wheel to wheel
+      // The cylinder's axis (its z) is the axle: along the body's y.
+      const auto& o = c.pose().orientation();
+      const Eigen::Quaterniond q(o.w(), o.x(), o.y(), o.z());
+      EXPECT_NEAR(std::abs((q * Eigen::Vector3d::UnitZ()).dot(Eigen::Vector3d::UnitY())), 1.0, 1e-9);
     }
   }
-  auto band = [&](std::size_t n, std::size_t a) {
-    return BandOf(ghosts->cylinders()[n * 6 + a * 2].color());
-  };
+  auto band = [&](std::size_t n, std::size_t a) { return BandOf(ghosts->cylinders()[n * 3 + a].color()); };
   EXPECT_EQ(band(0, 0), Band::kGreen);  // d 0: every pod traced, stability 1
   EXPECT_EQ(band(0, 2), Band::kGreen);
   EXPECT_EQ(band(1, 2), Band::kGrey);  // d 0.25: the front pod on untraced ground
@@ -289,20 +284,20 @@ TEST(ScenePrediction, GhostsEveryQuarterMetreAtThePredictedAxles) {
   EXPECT_EQ(BandOf(ghosts->lines()[5].color()), Band::kGrey);
 }
 
-// A heading other than +x turns the ghosts: the wheels sit across the path.
-TEST(ScenePrediction, GhostWheelsFollowThePredictedHeading) {
+// A heading other than +x turns the ghosts: the bars lie across the path.
+TEST(ScenePrediction, GhostAxlesFollowThePredictedHeading) {
   SceneBuilder builder;
   builder.SetPrediction(MakePrediction(rover::kPi / 2.0));
   const auto update = builder.Update(StateOf("rover1"));
   const auto* ghosts = Find(update, "prediction_ghosts");
   ASSERT_NE(ghosts, nullptr);
-  ASSERT_GE(ghosts->cylinders().size(), 2u);
-  const Eigen::Vector3d right = At(ghosts->cylinders()[0].pose());
-  const Eigen::Vector3d left = At(ghosts->cylinders()[1].pose());
-  const model::Geometry g;
-  // Heading +y: the body's left (+y_B) is -x of the odometry frame.
-  EXPECT_NEAR(left.x() - right.x(), -2.0 * g.half_track_m, 1e-9);
-  EXPECT_NEAR(left.y() - right.y(), 0.0, 1e-9);
+  ASSERT_GE(ghosts->cylinders().size(), 3u);
+  const auto& o = ghosts->cylinders()[0].pose().orientation();
+  const Eigen::Quaterniond q(o.w(), o.x(), o.y(), o.z());
+  // Heading +y: the body's y (the axle) is the odometry frame's x.
+  EXPECT_NEAR(std::abs((q * Eigen::Vector3d::UnitZ()).dot(Eigen::Vector3d::UnitX())), 1.0, 1e-9);
+  // The rear axle is behind the central one along +y.
+  EXPECT_LT(At(ghosts->cylinders()[0].pose()).y(), At(ghosts->cylinders()[1].pose()).y());
 }
 
 // The command's path at its poses, on the ground predicted under the central axle.

@@ -30,7 +30,7 @@ struct SceneOptions {
   /// Climb margins (available / required push) mapped to red (<= low) and green (>= high).
   double margin_red = 0.8;
   double margin_green = 1.2;
-  /// Prediction ghosts: one set of six wheels every this much of the central axle's
+  /// Prediction ghosts: one set of three axles every this much of the central axle's
   /// travel [m] (the prediction has a sample every 5 cm), and their opacity.
   double ghost_every_m = 0.25;
   double ghost_alpha = 0.35;
@@ -73,8 +73,8 @@ class SceneBuilder {
   /// The prediction is drawn in the fixed frame (world_frame): the state's pose and
   /// the prediction's axle_odom_m and path are both in the vehicle's odometry frame,
   /// so no transform is applied. Its entities: "prediction_ghosts" (every
-  /// ghost_every_m a translucent wheel pair at each axle and a line through the three
-  /// axles, coloured by GhostColor), "prediction_path" (the command's path over 2 s,
+  /// ghost_every_m a translucent bar across the track at each axle and a line
+  /// through the three axles, coloured by GhostColor), "prediction_path" (the command's path over 2 s,
   /// on the ground predicted under the central axle) and "prediction_risers" (a post
   /// and a label per riser). They are sent empty, clearing what was drawn, while
   /// there is no prediction of the state's vehicle_id, it is not valid, or it was
