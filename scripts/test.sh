@@ -79,13 +79,14 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # they cost many times their stage-2 time (docs/BENCHMARKS.md "Estimator tests under
   # ASan + UBSan"). The same closed loop still runs under the sanitizer in the other
   # closed-loop tests (flat, ramp with 3 seeds, step and stairs with 3 seeds), and all
-  # of them run in stage 2. So are the discovery tests on namespace hosts (discovery
+  # of them run in stage 2. Likewise the operator assistance's closed-loop sets but its
+  # step40 one (10 seeds each, 8-12 s instrumented). So are the discovery tests on namespace hosts (discovery
   # timing across hosts; the same participants with servers run here on loopback), the
   # memory bounds (the sanitizer's shadow memory is in every RSS), the recorded gamma
   # figure, and the secured peers' refusals, which are Fast DDS's access control (not
   # instrumented; the vehicle's own side of security, its credentials and their expiry,
   # still runs here).
-  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^discovery_server_test\.DiscoveryServerHosts\.|^bridge_snapshot_test\.BridgeSnapshot\.TheMemoryStaysWithinItsBoundUnderTwiceItsTraffic$|^live_test\.LiveTest\.StalledClientIsDroppedForAloneMemoryStaysBounded$|^sim_truth_test\.SimTruth\.RecordedGammaErrorMatchesTheVehiclesInProcessFigure$|^secure_stack_test\.SecureStack\.(CertificateThatExpiredWhileRunningIsRejectedByPeers|WithoutPublishPermissionOrFromAnotherCaNothingDrives|ARevokedEnclaveNeitherDrivesNorStarts|OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured|OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured)$|^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
+  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^discovery_server_test\.DiscoveryServerHosts\.|^bridge_snapshot_test\.BridgeSnapshot\.TheMemoryStaysWithinItsBoundUnderTwiceItsTraffic$|^live_test\.LiveTest\.StalledClientIsDroppedForAloneMemoryStaysBounded$|^sim_truth_test\.SimTruth\.RecordedGammaErrorMatchesTheVehiclesInProcessFigure$|^secure_stack_test\.SecureStack\.(CertificateThatExpiredWhileRunningIsRejectedByPeers|WithoutPublishPermissionOrFromAnotherCaNothingDrives|ARevokedEnclaveNeitherDrivesNorStarts|OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured|OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured)$|^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^assist_closed_loop_test\.AssistClosedLoop\.(OnStairsEveryRiserIsAnnouncedASecondAhead|OnTheSideSlopeTheStabilityWarningPrecedesTheWorstMarginByASecond|SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChangesNothing)$|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
   status=0
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
     ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} 2>&1 |
