@@ -80,7 +80,7 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # ASan + UBSan"). The same closed loop still runs under the sanitizer in the other
   # closed-loop tests (flat, ramp with 3 seeds, step and stairs with 3 seeds), and all
   # of them run in stage 2. Likewise the operator assistance's closed-loop sets but its
-  # step40 one (10 seeds each, 8-12 s instrumented). So are the discovery tests on namespace hosts (discovery
+  # step40 one (10 seeds each). So are the discovery tests on namespace hosts (discovery
   # timing across hosts; the same participants with servers run here on loopback), the
   # memory bounds (the sanitizer's shadow memory is in every RSS), the recorded gamma
   # figure, and the secured peers' refusals, which are Fast DDS's access control (not

@@ -63,7 +63,8 @@ SourceFlags AddOptions(CLI::App& app, OperatorConfig& config, Options& options) 
       ->check(CLI::IsMember({"full", "decimated"}));
   app.add_flag_function(
       "--prediction,!--no-prediction", [&config](std::int64_t n) { config.link.prediction = n > 0; },
-      "subscribe to rt/rover/prediction (default: with the full state stream only; 320 kbit/s)");
+      "subscribe to rt/rover/prediction (default: with the full state stream only; too big for a radio "
+      "link)");
   app.add_option("--bulk-limit", config.link.bulk_limit_kbit_s,
                  "cap of the dashboard frames on the wire [kbit/s], small packets (0 = no cap)")
       ->check(CLI::Range(0.0, 1e6));

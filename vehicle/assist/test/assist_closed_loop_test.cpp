@@ -19,17 +19,7 @@ namespace rover::assist {
 namespace {
 
 const vehicle::VehicleConfig& VehicleSettings() {
-  static const vehicle::VehicleConfig config = [] {
-    vehicle::VehicleConfig c;
-    const Status st =
-        vehicle::LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &c);
-    if (!st.ok()) {
-      std::fprintf(stderr, "config/vehicle.toml: %s\n", st.message().c_str());
-      std::abort();
-    }
-    return c;
-  }();
-  return config;
+  return estimator::closed_loop::ShippedVehicleSettings(ROVER_SOURCE_DIR);
 }
 
 struct AssistedRun {
@@ -81,9 +71,8 @@ void ExpectEveryRiserAnnouncedInTime(const testing::Score& s, std::size_t min_co
         << (c.pod == 0 ? "central" : "rear") << " at t " << c.time_s;
   }
   EXPECT_LE(s.WorstContactGammaErrorDeg(), 5.0);
-  // Every sample against the truth when the rover got there: the body pitch the
-  // predictor holds is the estimate's, which lags by up to 2-3 deg after the start's
-  // acceleration (docs/ASSIST.md "What limits it").
+  // Every sample against the truth when the rover got there: looser, the body pitch
+  // the predictor holds is the estimate's (docs/ASSIST.md "What limits it").
   EXPECT_GT(s.compared, 500);
   EXPECT_LE(s.gamma_p95_deg, 12.0);
 }

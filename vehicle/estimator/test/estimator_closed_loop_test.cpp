@@ -28,17 +28,7 @@ using closed_loop::StartPhaseRun;
 
 // The vehicle's settings as shipped: config/vehicle.toml over the defaults.
 const vehicle::VehicleConfig& VehicleSettings() {
-  static const vehicle::VehicleConfig config = [] {
-    vehicle::VehicleConfig c;
-    const Status st =
-        vehicle::LoadVehicleConfigFile(std::string(ROVER_SOURCE_DIR) + "/config/vehicle.toml", &c);
-    if (!st.ok()) {
-      std::fprintf(stderr, "config/vehicle.toml: %s\n", st.message().c_str());
-      std::abort();
-    }
-    return c;
-  }();
-  return config;
+  return closed_loop::ShippedVehicleSettings(ROVER_SOURCE_DIR);
 }
 
 // One harness run with the vehicle's settings: every model input valid, every

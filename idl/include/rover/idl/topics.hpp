@@ -169,7 +169,8 @@ inline constexpr std::array<TopicSpec, static_cast<std::size_t>(TopicId::kCount)
      TopicGroup::kStack,
      TopicId::kSimTerrain},
     // The vehicle's margin prediction (docs/ASSIST.md) at 5 Hz: best effort, only the
-    // newest matters (about 8 kB each: an operator behind a radio does without it).
+    // newest matters (31 configurations each: an operator behind a radio does without
+    // it, docs/DEPLOYMENT.md).
     {"rt/rover/prediction",
      "rover::msg::Prediction",
      {Reliability::kBestEffort, Durability::kVolatile, 1, 0.0},

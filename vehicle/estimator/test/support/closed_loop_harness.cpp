@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <memory>
 #include <vector>
@@ -423,6 +424,19 @@ class ClosedLoop {
 };
 
 }  // namespace
+
+const vehicle::VehicleConfig& ShippedVehicleSettings(const std::string& source_dir) {
+  static const vehicle::VehicleConfig config = [&source_dir] {
+    vehicle::VehicleConfig c;
+    const Status st = vehicle::LoadVehicleConfigFile(source_dir + "/config/vehicle.toml", &c);
+    if (!st.ok()) {
+      std::fprintf(stderr, "config/vehicle.toml: %s\n", st.message().c_str());
+      std::abort();
+    }
+    return c;
+  }();
+  return config;
+}
 
 LoopResult DriveClosedLoop(const vehicle::VehicleConfig& settings, const LoopRun& run) {
   return ClosedLoop(settings, run).Run();

@@ -154,6 +154,10 @@ struct LoopResult {
   int failed_steps = 0;    ///< simulator steps that did not return kOk
 };
 
+/// The vehicle's settings as shipped: config/vehicle.toml under `source_dir` over the
+/// defaults, loaded once (a test cannot run without them: a bad file aborts, naming it).
+const vehicle::VehicleConfig& ShippedVehicleSettings(const std::string& source_dir);
+
 /// One run with the vehicle's settings `settings` (config/vehicle.toml over the
 /// defaults). Scores like estimator_test.cpp's Drive(): gamma while the pod is in
 /// contact, except within 0.1 s after its true value jumped by more than 20 deg in one

@@ -29,9 +29,9 @@ struct LinkConfig {
   /// Subscribe to rt/rover/state/decimated (the vehicle's 10 Hz copy) instead of the
   /// 50 Hz rt/rover/state: for a slow link (docs/DEPLOYMENT.md). TOML: state_stream.
   bool decimated_state = false;
-  /// Subscribe to the vehicle's margin prediction (rt/rover/prediction, about 8 kB at
-  /// 5 Hz, 320 kbit/s). Unset: with the full state stream, not with the decimated one (a
-  /// slow link has no room for it). TOML: prediction.
+  /// Subscribe to the vehicle's margin prediction (rt/rover/prediction). Unset: with the
+  /// full state stream, not with the decimated one: a slow link has no room for it
+  /// (docs/DEPLOYMENT.md "Teleop over a radio link"). TOML: prediction.
   std::optional<bool> prediction;
   [[nodiscard]] bool SubscribesPrediction() const { return prediction.value_or(!decimated_state); }
   /// Cap of the bulk writers (dashboard frames) [kbit/s]: they go through a flow
