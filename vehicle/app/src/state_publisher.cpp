@@ -108,9 +108,7 @@ void StatePublisher::Assist(const Snapshot& snap) {
   const CycleOutput& c = snap.cycle;
   if (!assistance_.Observe(c) || !endpoints_.prediction) return;
   const ros::DeadReckoning& odom = odometry_.dead_reckoning();
-  const Eigen::Quaterniond& q = odom.orientation();
-  const double yaw =
-      std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+  const double yaw = odom.yaw_rad();
   const assist::Prediction& p =
       assistance_.Predict(c, assist::Pose2{odom.position_m().x(), odom.position_m().y(), yaw});
   if (config_.assist.speed_assist) {

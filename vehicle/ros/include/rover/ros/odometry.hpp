@@ -63,6 +63,8 @@ class DeadReckoning {
 
   [[nodiscard]] const Eigen::Vector3d& position_m() const { return p_; }
   [[nodiscard]] const Eigen::Quaterniond& orientation() const { return q_; }
+  /// The heading it integrates (about W's z) [rad].
+  [[nodiscard]] double yaw_rad() const { return yaw_rad_; }
   [[nodiscard]] double distance_m() const { return distance_m_; }
   /// Row-major 6x6 over (x, y, z, rot x, rot y, rot z), as nav_msgs/Odometry.
   [[nodiscard]] Eigen::Matrix<double, 6, 6> PoseCovariance() const;
