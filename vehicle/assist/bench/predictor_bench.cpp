@@ -21,8 +21,9 @@ void BM_PredictOnStep40(benchmark::State& state) {
     EstimateSample s;
     s.valid = true;
     s.dt_s = dt;
-    s.v_forward_mps = t.v_WO_B.x();
-    s.v_up_mps = (t.X_WB.linear() * t.v_WO_B).z();
+    const Eigen::Vector3d v_H = rover::sim::VelocityOfOInLevelHeading(t);
+    s.v_forward_mps = v_H.x();
+    s.v_up_mps = v_H.z();
     s.body_pitch_rad = t.pitch_rad;
     s.config = t.config;
     return s;

@@ -549,4 +549,9 @@ WheelRates Simulator::NoSlipWheelRates(double speed_mps, double yaw_rate_radps, 
   return out;
 }
 
+Eigen::Vector3d VelocityOfOInLevelHeading(const GroundTruth& truth) {
+  const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-truth.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return R_HW * truth.X_WB.linear() * truth.v_WO_B;
+}
+
 }  // namespace rover::sim

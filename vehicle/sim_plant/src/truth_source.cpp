@@ -20,9 +20,7 @@ void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
   // estimator gives them: what the odometry and the terrain memory integrate.
   estimate_.body_pitch_rad = truth_->pitch_rad;
   estimate_.body_roll_rad = truth_->roll_rad;
-  const Eigen::Matrix3d R_HW =
-      Eigen::AngleAxisd(-truth_->yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d v_H = R_HW * truth_->X_WB.linear() * truth_->v_WO_B;
+  const Eigen::Vector3d v_H = sim::VelocityOfOInLevelHeading(*truth_);
   estimate_.v_O_H_mps = {v_H.x(), v_H.z()};
   estimate_.velocity_valid = true;
   estimate_.valid = true;

@@ -30,8 +30,7 @@ EstimateSample FromTruth(const sim::GroundTruth& t, double dt_s) {
   EstimateSample s;
   s.valid = true;
   s.dt_s = dt_s;
-  const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
+  const Eigen::Vector3d v_H = sim::VelocityOfOInLevelHeading(t);
   s.v_forward_mps = v_H.x();
   s.v_up_mps = v_H.z();
   s.yaw_rate_radps = t.w_WB_B.z();

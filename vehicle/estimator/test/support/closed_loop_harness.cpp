@@ -305,8 +305,7 @@ class ClosedLoop {
                 dir_deg(0), dir_deg(1), dir_deg(2), out.rear.alpha_rate_radps,
                 (t.config.rear.alpha_rad - trace_a2_prev_) / kDt, t.in_contact[0], t.in_contact[1],
                 t.in_contact[2]);
-    const Eigen::Matrix3d R_HW = Eigen::AngleAxisd(-t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d v_H = R_HW * t.X_WB.linear() * t.v_WO_B;
+    const Eigen::Vector3d v_H = sim::VelocityOfOInLevelHeading(t);
     std::printf(
         "t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f "
         "%.3f est %.3f %.3f in %.3f %.3f | slip true %.3f %.3f %.3f est %.3f %.3f %.3f %d%d%d | cmd %.2f "

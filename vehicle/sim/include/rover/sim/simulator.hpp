@@ -148,6 +148,11 @@ struct GroundTruth {
   WheelRates no_slip_wheel_rates_radps = WheelRates::Zero();
 };
 
+/// The velocity of O in the level heading frame H (x forward along the heading, z up)
+/// [m/s]: the frame the estimator gives its velocity in (`v_O_H_mps` is its x and z), so
+/// that a truth can stand in for an estimate or score one.
+[[nodiscard]] Eigen::Vector3d VelocityOfOInLevelHeading(const GroundTruth& truth);
+
 enum class StepStatus { kOk, kInvalidInput };
 
 class Simulator {
