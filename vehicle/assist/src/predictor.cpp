@@ -219,33 +219,22 @@ void Predictor::Score(double vx_mps, double wz_radps, PredictedSample* s) const 
       model::InverseVelocity(g_, rs, model::AlongCentralGround(s->config, cmd), g_.wheel_rate_limit_radps);
   s->wheel_demand_radps = inv.wheel_rates_radps.cwiseAbs().maxCoeff() / std::max(inv.saturation_scale, 1e-9);
   s->saturates = inv.saturated;
-  // Tip-over: six wheel contacts below their wheel centres, normal to the path under
-  // each pod; each pod's mass at its axle midpoint (the body's with the central pod's).
-  std::array<Eigen::Vector3d, kMaxContacts> contacts{};
+  // Tip-over: each pod's contact frame normal to the path under it, turned by the
+  // predicted roll.
+  std::array<Eigen::Vector3d, 3> p_C{};
+  std::array<Eigen::Matrix3d, 3> R_K{};
   const double pitch[3] = {s->config.gamma0_rad + s->body_pitch_rad,
                            s->config.front.gamma_rad + s->config.front.alpha_rad + s->body_pitch_rad,
                            s->config.rear.gamma_rad + s->config.rear.alpha_rad + s->body_pitch_rad};
   const double roll[3] = {s->body_roll_rad, s->body_roll_rad + s->config.front.beta_rad,
                           s->body_roll_rad + s->config.rear.beta_rad};
-  const double mass[3] = {g_.central_mass_kg, g_.front.mass_kg, g_.rear.mass_kg};
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
   for (std::size_t j = 0; j < 3; ++j) {
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(pitch[j], Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll[j], Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-    const Eigen::Vector3d c(s->axle_m[j].x(), 0.0, s->axle_m[j].y());
-    for (int w = 0; w < 2; ++w) {
-      const Eigen::Vector3d centre =
-          c + R * Eigen::Vector3d(0.0, w == 0 ? g_.half_track_m : -g_.half_track_m, 0.0);
-      contacts[2 * j + static_cast<std::size_t>(w)] =
-          centre - R * Eigen::Vector3d(0.0, 0.0, g_.wheel_radius_m);
-    }
-    com += mass[j] * c;
+    R_K[j] = (Eigen::AngleAxisd(pitch[j], Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(roll[j], Eigen::Vector3d::UnitX()))
+                 .toRotationMatrix();
+    p_C[j] = Eigen::Vector3d(s->axle_m[j].x(), 0.0, s->axle_m[j].y());
   }
-  const double total_kg = mass[0] + mass[1] + mass[2];
-  com /= total_kg;
-  const ForceAngleResult fa =
-      ForceAngle(contacts, 6, com, Eigen::Vector3d(0.0, 0.0, -total_kg * g_.gravity_mps2));
+  const ForceAngleResult fa = RoverForceAngle(g_, p_C, R_K);
   s->stability = fa.valid ? fa.measure / flat_measure_ : 0.0;
   s->tip_angle_rad = fa.valid ? fa.angle_rad : 0.0;
 }

@@ -76,4 +76,23 @@ ForceAngleResult ForceAngle(const std::array<Eigen::Vector3d, kMaxContacts>& con
   return out;
 }
 
+ForceAngleResult RoverForceAngle(const model::Geometry& geometry, const std::array<Eigen::Vector3d, 3>& p_C,
+                                 const std::array<Eigen::Matrix3d, 3>& R_K) {
+  std::array<Eigen::Vector3d, kMaxContacts> contacts{};
+  const double mass[3] = {geometry.central_mass_kg, geometry.front.mass_kg, geometry.rear.mass_kg};
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < 3; ++j) {
+    for (std::size_t w = 0; w < 2; ++w) {
+      const Eigen::Vector3d centre =
+          p_C[j] +
+          R_K[j] * Eigen::Vector3d(0.0, w == 0 ? geometry.half_track_m : -geometry.half_track_m, 0.0);
+      contacts[2 * j + w] = centre - R_K[j] * Eigen::Vector3d(0.0, 0.0, geometry.wheel_radius_m);
+    }
+    com += mass[j] * p_C[j];
+  }
+  const double total_kg = mass[0] + mass[1] + mass[2];
+  com /= total_kg;
+  return ForceAngle(contacts, 6, com, Eigen::Vector3d(0.0, 0.0, -total_kg * geometry.gravity_mps2));
+}
+
 }  // namespace rover::assist

@@ -46,25 +46,11 @@ Pose2 PoseOf(const sim::GroundTruth& t) {
 }
 
 double TrueForceAngle(const model::Geometry& g, const sim::GroundTruth& t) {
-  std::array<Eigen::Vector3d, kMaxContacts> contacts{};
-  const double mass[3] = {g.central_mass_kg, g.front.mass_kg, g.rear.mass_kg};
   const double gamma[3] = {t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < 3; ++j) {
-    const Eigen::Matrix3d R_WK =
-        t.R_WP[j] * Eigen::AngleAxisd(gamma[j], Eigen::Vector3d::UnitY()).toRotationMatrix();
-    for (int w = 0; w < 2; ++w) {
-      const Eigen::Vector3d centre =
-          t.p_WC[j] + t.R_WP[j] * Eigen::Vector3d(0.0, w == 0 ? g.half_track_m : -g.half_track_m, 0.0);
-      contacts[2 * j + static_cast<std::size_t>(w)] =
-          centre - R_WK * Eigen::Vector3d(0.0, 0.0, g.wheel_radius_m);
-    }
-    com += mass[j] * t.p_WC[j];
-  }
-  const double total = mass[0] + mass[1] + mass[2];
-  com /= total;
-  const ForceAngleResult fa =
-      ForceAngle(contacts, 6, com, Eigen::Vector3d(0.0, 0.0, -total * g.gravity_mps2));
+  std::array<Eigen::Matrix3d, 3> R_WK{};
+  for (std::size_t j = 0; j < 3; ++j)
+    R_WK[j] = t.R_WP[j] * Eigen::AngleAxisd(gamma[j], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const ForceAngleResult fa = RoverForceAngle(g, t.p_WC, R_WK);
   return fa.valid ? fa.measure : 0.0;
 }
 

@@ -12,6 +12,8 @@
 #include <array>
 #include <cstddef>
 
+#include "rover/model/geometry.hpp"
+
 namespace rover::assist {
 
 inline constexpr std::size_t kMaxContacts = 6;
@@ -30,5 +32,15 @@ struct ForceAngleResult {
 [[nodiscard]] ForceAngleResult ForceAngle(const std::array<Eigen::Vector3d, kMaxContacts>& contacts,
                                           int n_contacts, const Eigen::Vector3d& com,
                                           const Eigen::Vector3d& f);
+
+/// The force-angle measure of the rover on its six wheels under gravity, in any frame
+/// with z up: pods [central, front, rear] with axle midpoints p_C and contact frames R_K
+/// (x the traction direction, y along the axle, z the contact normal); each pod's two
+/// contacts a wheel radius below its wheel centres (half a track along y from p_C)
+/// along its normal, each pod's mass at its axle midpoint (the body's with the central
+/// pod's). The one tip-over computation of the predictor and of its scorers.
+[[nodiscard]] ForceAngleResult RoverForceAngle(const model::Geometry& geometry,
+                                               const std::array<Eigen::Vector3d, 3>& p_C,
+                                               const std::array<Eigen::Matrix3d, 3>& R_K);
 
 }  // namespace rover::assist
