@@ -73,11 +73,12 @@ const rover::msg::PredictedConfiguration* NearestSample(const rover::msg::Predic
 
 }  // namespace
 
-foxglove::RgbaColor GhostColor(double stability, bool known, const SceneOptions& o) {
+foxglove::RgbaColor GhostColor(double stability, bool known, const rover::msg::Prediction& p,
+                               const SceneOptions& o) {
   const double a = o.ghost_alpha;
   if (!known || !std::isfinite(stability)) return Rgba(0.55, 0.55, 0.55, a);
-  if (stability < o.stability_critical) return Rgba(0.9, 0.12, 0.1, a);
-  if (stability < o.stability_warn) return Rgba(1.0, 0.7, 0.0, a);
+  if (stability < p.stability_critical()) return Rgba(0.9, 0.12, 0.1, a);
+  if (stability < p.stability_warn()) return Rgba(1.0, 0.7, 0.0, a);
   return Rgba(0.15, 0.8, 0.25, a);
 }
 
@@ -127,7 +128,7 @@ foxglove::SceneEntity SceneBuilder::Ghosts(const rover::msg::Prediction& p, cons
     chain.pose(Pose(Eigen::Vector3d::Zero()));
     chain.thickness(0.04);
     chain.scale_invariant(false);
-    chain.color(GhostColor(s.stability(), s.known()[kCentral], options_));
+    chain.color(GhostColor(s.stability(), s.known()[kCentral], p, options_));
     std::vector<foxglove::Point3> points;
     for (const std::size_t pod : {kRear, kCentral, kFront}) {
       if (!Finite3(s.axle_odom_m()[pod])) continue;
@@ -138,7 +139,7 @@ foxglove::SceneEntity SceneBuilder::Ghosts(const rover::msg::Prediction& p, cons
       bar.size(Vec({kGhostAxleDiameterM, kGhostAxleDiameterM, track_m}));
       bar.bottom_scale(1.0);
       bar.top_scale(1.0);
-      bar.color(GhostColor(s.stability(), s.known()[pod], options_));
+      bar.color(GhostColor(s.stability(), s.known()[pod], p, options_));
       e.cylinders().push_back(bar);
     }
     chain.points(std::move(points));

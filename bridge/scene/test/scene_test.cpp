@@ -163,6 +163,8 @@ rover::msg::Prediction MakePrediction(double yaw = 0.0) {
   p.vehicle_id("rover1");
   p.stamp_ns(1'700'000'000'100'000'000);
   p.valid(true);
+  p.stability_warn(0.5);
+  p.stability_critical(0.25);
   const Eigen::Vector3d origin(1.5, 0.0, 0.0);
   const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0.0);
   for (int k = 0; k <= 30; ++k) {
@@ -229,13 +231,18 @@ Band BandOf(const foxglove::RgbaColor& c) {
 
 TEST(ScenePrediction, GhostColourBands) {
   SceneOptions o;
-  EXPECT_EQ(BandOf(GhostColor(0.9, true, o)), Band::kGreen);
-  EXPECT_EQ(BandOf(GhostColor(0.5, true, o)), Band::kGreen);  // the warn threshold itself is ok
-  EXPECT_EQ(BandOf(GhostColor(0.49, true, o)), Band::kAmber);
-  EXPECT_EQ(BandOf(GhostColor(0.24, true, o)), Band::kRed);
-  EXPECT_EQ(BandOf(GhostColor(0.9, false, o)), Band::kGrey);
-  EXPECT_EQ(BandOf(GhostColor(NAN, true, o)), Band::kGrey);
-  EXPECT_NEAR(GhostColor(0.9, true, o).a(), o.ghost_alpha, 1e-12);
+  const rover::msg::Prediction p = MakePrediction();  // the vehicle's 0.5 / 0.25
+  EXPECT_EQ(BandOf(GhostColor(0.9, true, p, o)), Band::kGreen);
+  EXPECT_EQ(BandOf(GhostColor(0.5, true, p, o)), Band::kGreen);  // the warn threshold itself is ok
+  EXPECT_EQ(BandOf(GhostColor(0.49, true, p, o)), Band::kAmber);
+  EXPECT_EQ(BandOf(GhostColor(0.24, true, p, o)), Band::kRed);
+  EXPECT_EQ(BandOf(GhostColor(0.9, false, p, o)), Band::kGrey);
+  EXPECT_EQ(BandOf(GhostColor(NAN, true, p, o)), Band::kGrey);
+  EXPECT_NEAR(GhostColor(0.9, true, p, o).a(), o.ghost_alpha, 1e-12);
+  // The bands are the vehicle's: a vehicle configured to warn below 0.7 colours 0.6 amber.
+  rover::msg::Prediction cautious = p;
+  cautious.stability_warn(0.7);
+  EXPECT_EQ(BandOf(GhostColor(0.6, true, cautious, o)), Band::kAmber);
 }
 
 // Every 25 cm of travel a bar at each predicted axle, across the track, in the fixed

@@ -158,6 +158,8 @@ db::PredictionView FromIdl(const msg::Prediction& p) {
   v.known_ahead_m = p.known_ahead_m();
   v.min_stability = p.min_stability();
   v.min_stability_distance_m = p.min_stability_distance_m();
+  v.stability_warn = p.stability_warn();
+  v.stability_critical = p.stability_critical();
   v.warning = p.warning();
   v.warning_level = std::min<int>(p.warning_level(), 2);
   if (!v.valid) return v;  // an invalid prediction's numbers mean nothing

@@ -163,6 +163,8 @@ msg::Prediction PredictionWithARiser() {
   p.known_ahead_m(0.6);
   p.min_stability(0.2);
   p.min_stability_distance_m(1.05);
+  p.stability_warn(0.45);
+  p.stability_critical(0.2);
   for (int k = 0; k <= 30; ++k) {
     msg::PredictedConfiguration c;
     c.distance_m(0.05 * k);
@@ -196,6 +198,8 @@ TEST(FromIdlPrediction, CopiesSamplesRisersAndTheWarning) {
   EXPECT_DOUBLE_EQ(v.known_ahead_m, 0.6);
   EXPECT_DOUBLE_EQ(v.min_stability, 0.2);
   EXPECT_DOUBLE_EQ(v.min_stability_distance_m, 1.05);
+  EXPECT_DOUBLE_EQ(v.stability_warn, 0.45);
+  EXPECT_DOUBLE_EQ(v.stability_critical, 0.2);
   ASSERT_EQ(v.n_samples, 31u);
   EXPECT_DOUBLE_EQ(v.samples[20].distance_m, 1.0);
   EXPECT_DOUBLE_EQ(v.samples[20].stability, 0.6);

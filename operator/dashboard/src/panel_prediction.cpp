@@ -25,10 +25,10 @@ inline const cv::Scalar kUntracedColumn{58, 58, 58};
 inline const cv::Scalar kTrackKnown{70, 140, 70};
 inline const cv::Scalar kTrackUnknown{70, 70, 70};
 
-cv::Scalar StabilityColor(double stability) {
+cv::Scalar StabilityColor(double stability, const PredictionView& p) {
   if (!Ok(stability)) return colors::kPredictionUnknown;
-  if (stability < kStabilityCritical) return colors::kPredictionCritical;
-  if (stability < kStabilityWarn) return colors::kPredictionWarn;
+  if (Ok(p.stability_critical) && stability < p.stability_critical) return colors::kPredictionCritical;
+  if (Ok(p.stability_warn) && stability < p.stability_warn) return colors::kPredictionWarn;
   return colors::kPredictionOk;
 }
 
@@ -102,17 +102,30 @@ void DashboardRenderer::Frame::PredictionWarning(const cv::Rect& box) {
 
 /// Bands of the stability axis (critical, warn, ok), the distance grid and labels.
 void DashboardRenderer::Frame::PredictionAxes(const cv::Rect& plot, double horizon_m) {
-  auto y_of = [&](double v) { return plot.y + plot.height - static_cast<int>(std::lround(v * plot.height)); };
-  rs_.FillRect(cv::Point(plot.x, y_of(1.0)), cv::Point(plot.x + plot.width - 1, y_of(kStabilityWarn)),
-               kBandOk);
-  rs_.FillRect(cv::Point(plot.x, y_of(kStabilityWarn)),
-               cv::Point(plot.x + plot.width - 1, y_of(kStabilityCritical)), kBandWarn);
-  rs_.FillRect(cv::Point(plot.x, y_of(kStabilityCritical)), cv::Point(plot.x + plot.width - 1, y_of(0.0) - 1),
-               kBandCritical);
+  auto y_of = [&](double v) {
+    return plot.y + plot.height - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * plot.height));
+  };
+  // The bands at the vehicle's own thresholds (in its prediction); none before one came.
+  const PredictionView& p = in_.prediction;
+  const bool bands = Ok(p.stability_warn) && Ok(p.stability_critical);
+  const double warn = bands ? p.stability_warn : 0.0;
+  const double critical = bands ? std::min(p.stability_critical, warn) : 0.0;
+  rs_.FillRect(cv::Point(plot.x, y_of(1.0)), cv::Point(plot.x + plot.width - 1, y_of(warn)), kBandOk);
+  if (bands) {
+    rs_.FillRect(cv::Point(plot.x, y_of(warn)), cv::Point(plot.x + plot.width - 1, y_of(critical)),
+                 kBandWarn);
+    rs_.FillRect(cv::Point(plot.x, y_of(critical)), cv::Point(plot.x + plot.width - 1, y_of(0.0) - 1),
+                 kBandCritical);
+  }
   rs_.StrokeRect(plot, kBorder);
   Text("1", {plot.x - 14, y_of(1.0) + 8}, 0.35, kDim);
-  Text("0.5", {plot.x - 26, y_of(kStabilityWarn) + 4}, 0.35, kDim);
-  Text("0.25", {plot.x - 34, y_of(kStabilityCritical) + 4}, 0.35, kDim);
+  if (bands) {
+    for (const double v : {warn, critical}) {
+      TextBuf t;
+      t.Fixed(v, 2);
+      Text(t, {plot.x - 34, y_of(v) + 4}, 0.35, kDim);
+    }
+  }
   const int bottom = plot.y + plot.height + 3 * kTrackRowPx + 2;
   Text("pods", {plot.x - 36, bottom}, 0.35, kDim);
   for (int k = 0; k <= 20; ++k) {
@@ -175,10 +188,10 @@ void DashboardRenderer::Frame::PredictionCurve(const cv::Rect& plot, double hori
       if (b.placed && Ok(b.stability) && Ok(b.distance_m)) {
         // A segment takes the worse end's colour: a band is entered where it is drawn.
         rs_.Line(pa, {x_of(b.distance_m), y_of(b.stability, 1.0)}, 2.0,
-                 StabilityColor(std::min(a.stability, b.stability)));
+                 StabilityColor(std::min(a.stability, b.stability), p));
       }
     }
-    rs_.Disc(pa, 2.0, StabilityColor(a.stability));
+    rs_.Disc(pa, 2.0, StabilityColor(a.stability, p));
   }
 }
 
@@ -225,7 +238,7 @@ void DashboardRenderer::Frame::PredictionSummary(int x, int y) {
       t << " at ";
       t.Fixed(p.min_stability_distance_m, 2) << " m";
     }
-    Text(t, {x, y + 16}, 0.45, StabilityColor(p.min_stability));
+    Text(t, {x, y + 16}, 0.45, StabilityColor(p.min_stability, p));
   } else {
     MarkNoData("min_stability");
     Text("no data", {x, y + 16}, 0.45, kNoDataColor);

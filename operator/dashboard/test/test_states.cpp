@@ -41,6 +41,8 @@ PredictionView StepPrediction(bool critical) {
   p.seq = 812;
   p.age_s = 0.12;
   p.known_ahead_m = 0.60;
+  p.stability_warn = 0.5;
+  p.stability_critical = 0.25;
   constexpr double kSpeedMps = 0.25;
   p.n_samples = kMaxPredictedSamples;
   double min_stability = 2.0;

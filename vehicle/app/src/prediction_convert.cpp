@@ -60,6 +60,8 @@ void ToIdl(const VehicleConfig& config, const assist::Prediction& p, const Predi
   out->known_ahead_m(p.known_ahead_m);
   out->min_stability(p.min_stability);
   out->min_stability_distance_m(p.min_stability_distance_m);
+  out->stability_warn(config.assist.stability_warn);
+  out->stability_critical(config.assist.stability_critical);
   out->samples().resize(p.valid ? p.n_samples : 0);
   for (std::size_t k = 0; k < out->samples().size(); ++k) ToIdl(p.samples[k], e, &out->samples()[k]);
   out->risers().resize(p.valid ? p.n_risers : 0);

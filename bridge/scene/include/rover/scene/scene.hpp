@@ -34,10 +34,6 @@ struct SceneOptions {
   /// travel [m] (the prediction has a sample every 5 cm), and their opacity.
   double ghost_every_m = 0.25;
   double ghost_alpha = 0.35;
-  /// Tip-over stability (over its flat-ground value) below these is amber / red: the
-  /// vehicle's warn and critical thresholds (assist::WarningOptions).
-  double stability_warn = 0.5;
-  double stability_critical = 0.25;
   /// A prediction stamped this long before the state is no longer drawn [s].
   double prediction_max_age_s = 1.0;
 };
@@ -51,10 +47,13 @@ struct SceneOptions {
 [[nodiscard]] foxglove::RgbaColor TractionColor(double climb_margin, double sigma, double sigma_max,
                                                 const SceneOptions& options);
 
-/// Colour of a prediction ghost: green at stability >= stability_warn, amber below it,
-/// red below stability_critical, grey where the pod stands on ground nobody traced
-/// (known false) or the stability is not finite; alpha is ghost_alpha.
-[[nodiscard]] foxglove::RgbaColor GhostColor(double stability, bool known, const SceneOptions& options);
+/// Colour of a prediction ghost: green at stability >= the prediction's stability_warn,
+/// amber below it, red below its stability_critical (the vehicle's thresholds), grey
+/// where the pod stands on ground nobody traced (known false) or the stability is not
+/// finite; alpha is the options' ghost_alpha.
+[[nodiscard]] foxglove::RgbaColor GhostColor(double stability, bool known,
+                                             const rover::msg::Prediction& prediction,
+                                             const SceneOptions& options);
 
 class SceneBuilder {
  public:

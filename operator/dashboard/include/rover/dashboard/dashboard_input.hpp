@@ -153,12 +153,6 @@ struct DiagnosticsView {
 inline constexpr std::size_t kMaxPredictedSamples = 31;  ///< 1.5 m every 5 cm, both ends
 inline constexpr std::size_t kMaxRisersAhead = 6;
 
-/// Thresholds of the tip-over stability (the force-angle measure over its flat-ground
-/// value, docs/ASSIST.md "Warnings"): the vehicle warns below the first and is critical
-/// below the second; the strip draws its bands at the same values.
-inline constexpr double kStabilityWarn = 0.5;
-inline constexpr double kStabilityCritical = 0.25;
-
 /// One rover::msg::PredictedConfiguration, the fields the strip draws.
 struct PredictedSampleView {
   double distance_m = kNoData;  ///< the central axle's travel from now [m]
@@ -192,6 +186,11 @@ struct PredictionView {
   double known_ahead_m = kNoData;  ///< traced path ahead of the central axle [m]
   double min_stability = kNoData;
   double min_stability_distance_m = kNoData;
+  /// The vehicle's thresholds of the tip-over stability (the force-angle measure over its
+  /// flat-ground value, docs/ASSIST.md "Warnings"): it warns below the first and is
+  /// critical below the second. The strip draws its bands at these values.
+  double stability_warn = kNoData;
+  double stability_critical = kNoData;
   std::size_t n_samples = 0;  ///< samples[0, n_samples) are filled, ordered by distance
   std::array<PredictedSampleView, kMaxPredictedSamples> samples{};
   std::size_t n_risers = 0;

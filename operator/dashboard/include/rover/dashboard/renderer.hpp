@@ -90,9 +90,9 @@ inline const cv::Scalar kBackground{24, 24, 24};
 inline const cv::Scalar kForceEllipse{255, 0, 255};    // magenta
 inline const cv::Scalar kMomentEllipse{255, 255, 0};   // cyan
 inline const cv::Scalar kUncertainBadge{0, 120, 255};  // orange
-/// The prediction strip's stability curve and warning line, by band: ok
-/// (>= kStabilityWarn), warn, critical (< kStabilityCritical); grey for the stale
-/// box.
+/// The prediction strip's stability curve and warning line, by band: ok (at or above
+/// the prediction's stability_warn), warn, critical (below its stability_critical);
+/// grey for the stale box.
 inline const cv::Scalar kPredictionOk{90, 200, 90};        // green
 inline const cv::Scalar kPredictionWarn{0, 190, 255};      // amber
 inline const cv::Scalar kPredictionCritical{40, 40, 220};  // red
