@@ -14,7 +14,7 @@ target_link_libraries(rover_test_support PUBLIC nlohmann_json::nlohmann_json)
 # support/run_score.hpp), for the integration tests and the closed-loop benchmark.
 add_library(rover_live_run support/run_score.cpp support/live_run.cpp)
 add_library(rover::live_run ALIAS rover_live_run)
-target_link_libraries(rover_live_run PUBLIC rover_test_support rover::sim rover::mcap rover::idl rover::dds
+target_link_libraries(rover_live_run PUBLIC rover_test_support rover::sim rover::assist rover::mcap rover::idl rover::dds
   fmt::fmt)
 rover_target_warnings(rover_live_run)
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "live_run.hpp"
+#include "rover_msgs.h"
 #include "process.hpp"
 
 namespace rover::testing {
@@ -124,6 +125,50 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
   // The plant's counters: every frame the vehicle took came through the gate.
   EXPECT_NE(over_dds.vehicle_log.find("plant dds"), std::string::npos);
   ExpectTheReplayReproducesTheRun(over_dds);
+  // The operator assistance on both plants (docs/ASSIST.md): the central and the rear
+  // pod's riser each announced a second before that pod meets it, the margin a second
+  // ahead within 10 % of the one at contact, at the prediction's 5 Hz.
+  for (const LiveRunResult* r : {&in_process, &over_dds}) {
+    const PredictionScore p = ScorePredictions(r->recording);
+    std::printf("%s\n", p.Describe().c_str());
+    EXPECT_EQ(p.undecodable, 0u);
+    EXPECT_GE(p.valid_rate_hz, 4.5);
+    EXPECT_GE(p.valid, 50u);                           // 10 s and more of the drive
+    ASSERT_EQ(p.contacts.size(), 2u) << p.Describe();  // the central pod's, then the rear pod's
+    EXPECT_EQ(p.contacts[0].pod, 0);
+    EXPECT_EQ(p.contacts[1].pod, 2);
+    for (const PredictionScore::Contact& c : p.contacts) {
+      EXPECT_GE(c.lead_s, 1.0) << p.Describe();
+      EXPECT_NEAR(c.height_m, 0.40, 0.03) << p.Describe();
+      EXPECT_LE(c.MarginError(), 0.10) << p.Describe();
+    }
+  }
+}
+
+TEST_F(ClosedLoopOverDds, SpeedAssistanceStopsShortOfTippingOverRoverSim) {
+  // The side slope near tipping (40 deg of roll) with speed assistance on: the vehicle
+  // stops on its prediction, over real drivers as in process (assist_closed_loop_test),
+  // while the commander still asks for 0.3 m/s; the truth, from the recording, says how
+  // close it came.
+  LiveRunOptions o;
+  o.plant = "dds";
+  o.course = "sidetip";
+  o.seed = 1;
+  o.distance_m = 6.5;  // over the slope and down again, were it not stopped
+  o.timeout_s = 22.0;
+  o.vehicle_args = {"--speed-assist"};
+  const LiveRunResult r = Run(o);
+  ExpectComplete(r);
+  std::printf(
+      "least true stability %.3f at course x %.2f m; last driving state: mode %d '%s', wheels %.3f rad/s\n",
+      r.score.min_true_stability, r.score.min_true_stability_course_x_m, r.score.last_driving_mode,
+      r.score.last_driving_detail.c_str(), r.score.last_driving_wheel_command_radps);
+  EXPECT_GT(r.score.travelled_m(), 1.5);  // it drove onto the slope first
+  EXPECT_LT(r.score.travelled_m(), 6.5);
+  EXPECT_GT(r.score.min_true_stability, 0.25);  // [assist] stability_critical
+  EXPECT_EQ(r.score.last_driving_mode, static_cast<int>(msg::MODE_DEGRADED));
+  EXPECT_NE(r.score.last_driving_detail.find("speed assistance"), std::string::npos);
+  EXPECT_LT(r.score.last_driving_wheel_command_radps, 0.01);  // standing, not spinning
 }
 
 class PoseOverRoverSim : public ClosedLoopOverDds, public ::testing::WithParamInterface<const char*> {};

@@ -91,8 +91,9 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
     options.log_path = o.out_dir + "/" + tag + "_" + name + ".log";
     return options;
   };
-  std::vector<std::string> record{b.bridge, "record",  "--domain",       d,         "--flush-interval",
-                                  "0.2",    "--topic", "rt/rover/state", "--topic", "rt/rover/sim/truth"};
+  std::vector<std::string> record{
+      b.bridge,         "record",  "--domain",           d,         "--flush-interval",   "0.2", "--topic",
+      "rt/rover/state", "--topic", "rt/rover/sim/truth", "--topic", "rt/rover/prediction"};
   if (o.record_plant) {
     record.insert(record.end(), {"--topic", "rt/rover/wheel_cmd", "--topic", "rt/rover/sensors", "--topic",
                                  "rt/rover/diagnostics"});

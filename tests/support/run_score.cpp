@@ -3,12 +3,16 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <utility>
 
 #include "rover/common/format.hpp"
 #include "rover/common/units.hpp"
 #include "rover/idl/topics.hpp"
+#include "rover/assist/stability.hpp"
 #include "rover/mcap/reader.hpp"
+#include "rover/model/screws.hpp"
 #include "rover_msgsPubSubTypes.h"
 
 namespace rover::testing {
@@ -22,6 +26,30 @@ double Pitch(const msg::Quaternion& q) {  // + nose down
 double Yaw(const msg::Quaternion& q) {
   const Eigen::Vector3d x = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()) * Eigen::Vector3d::UnitX();
   return std::atan2(x.y(), x.x());
+}
+
+/// The force-angle measure of the true configuration of `t` [N m] (0 when not valid).
+double TrueForceAngle(const model::Geometry& g, const msg::SimTruth& t) {
+  model::Configuration config;
+  for (auto [wire, pod] : {std::pair{&t.front(), &config.front}, std::pair{&t.rear(), &config.rear}}) {
+    pod->alpha_rad = wire->alpha_rad();
+    pod->beta_rad = wire->beta_rad();
+    pod->gamma_rad = wire->gamma_rad();
+  }
+  config.gamma0_rad = t.gamma0_rad();
+  const Eigen::Matrix3d R_WB = Eigen::Quaterniond(t.orientation_wb().w(), t.orientation_wb().x(),
+                                                  t.orientation_wb().y(), t.orientation_wb().z())
+                                   .normalized()
+                                   .toRotationMatrix();
+  std::array<Eigen::Vector3d, 3> p_WC{};
+  std::array<Eigen::Matrix3d, 3> R_WK{};
+  for (int j = 0; j < 3; ++j) {
+    const model::PodFrames f = model::ComputePodFrames(g, config, j);
+    p_WC[static_cast<std::size_t>(j)] = P(t.position_w_m()) + R_WB * f.X_BK.translation();
+    R_WK[static_cast<std::size_t>(j)] = R_WB * f.X_BK.rotation();
+  }
+  const assist::ForceAngleResult fa = assist::RoverForceAngle(g, p_WC, R_WK);
+  return fa.valid ? fa.measure : 0.0;
 }
 
 bool WithinNoSlip(const msg::VehicleState& s, const msg::SimTruth& t) {
@@ -109,6 +137,8 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
   Eigen::Vector3d state_p0 = Eigen::Vector3d::Zero(), truth_p0 = Eigen::Vector3d::Zero();
   Eigen::Vector3d truth_prev = Eigen::Vector3d::Zero();
   double state_yaw0 = 0.0, truth_yaw0 = 0.0;
+  const model::Geometry geometry;
+  const double flat_measure = TrueForceAngle(geometry, streams.truths.begin()->second);
   for (const auto& [seq, s] : streams.states) {
     if (seq < first_truth) continue;
     const auto it = streams.truths.find(seq);
@@ -119,8 +149,21 @@ RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle
     const msg::SimTruth& t = it->second;
     ++score.joined;
     for (double w : s.wheel_rate_command_radps()) score.nan_wheel_commands += std::isfinite(w) ? 0 : 1;
+    if (flat_measure > 0.0) {
+      const double stability = TrueForceAngle(geometry, t) / flat_measure;
+      if (stability < score.min_true_stability) {
+        score.min_true_stability = stability;
+        score.min_true_stability_course_x_m = t.course_x_m();
+      }
+    }
     const bool driving = IsDriving(s);
     if (driving) {
+      score.last_driving_mode = static_cast<int>(s.mode());
+      score.last_driving_detail = s.mode_detail();
+      score.last_driving_wheel_command_radps = 0.0;
+      for (double w : s.wheel_rate_command_radps())
+        score.last_driving_wheel_command_radps =
+            std::max(score.last_driving_wheel_command_radps, std::abs(w));
       drove = true;
       ++score.driving;
       score.no_slip += WithinNoSlip(s, t) ? 1 : 0;
@@ -176,6 +219,111 @@ uint64_t PlantStream::Counter(const std::string& key) const {
     if (k == key) return std::stoull(v);
   }
   return 0;
+}
+
+double PredictionScore::Contact::MarginError() const {
+  return margin_at_contact > 0.0 ? std::abs(margin_ahead - margin_at_contact) / margin_at_contact
+                                 : std::numeric_limits<double>::infinity();
+}
+
+std::string PredictionScore::Describe() const {
+  std::string out = fmt::format("{} predictions ({} valid, {:.2f} Hz, {} undecodable)", predictions, valid,
+                                valid_rate_hz, undecodable);
+  for (const Contact& c : contacts) {
+    out += fmt::format(
+        "; {} pod meets a {:.2f} m riser at {:.2f} s: announced {:.2f} s before, margin {:.3f} "
+        ">= 1 s ahead, {:.3f} at contact",
+        c.pod == 0 ? "central" : "rear", c.height_m, c.time_s, c.lead_s, c.margin_ahead, c.margin_at_contact);
+  }
+  return out;
+}
+
+namespace {
+
+// Each message with the time the recorder received it: the one clock both plants share
+// (the in-process simulator stamps its frames on its own).
+struct PredictionStreams {
+  std::vector<std::pair<int64_t, msg::Prediction>> predictions;  ///< of the vehicle, valid, by time
+  std::vector<std::pair<int64_t, msg::SimTruth>> truths;         ///< of the vehicle, by seq
+};
+
+PredictionStreams ReadPredictionStreams(const std::string& path, const std::string& vehicle_id,
+                                        PredictionScore* score) {
+  PredictionStreams streams;
+  std::map<uint64_t, std::pair<int64_t, msg::SimTruth>> truths;
+  mcap::Reader reader;
+  if (!reader.Open(path).ok()) return streams;
+  mcap::ReadMessagesOptions options;
+  options.topics = {std::string(topics::kPrediction.name), std::string(topics::kSimTruth.name)};
+  (void)reader.ReadMessages(options, [&](const mcap::MessageView& m) {
+    const auto received_ns = static_cast<int64_t>(m.message.log_time);
+    if (m.channel.topic == topics::kPrediction.name) {
+      msg::Prediction p;
+      if (!DecodeCdr<msg::PredictionPubSubType>(m, &p)) {
+        ++score->undecodable;
+      } else if (p.vehicle_id() == vehicle_id) {
+        ++score->predictions;
+        if (p.valid()) streams.predictions.emplace_back(received_ns, p);
+      }
+    } else {
+      msg::SimTruth t;
+      if (DecodeCdr<msg::SimTruthPubSubType>(m, &t) && t.vehicle_id() == vehicle_id)
+        truths[t.seq()] = {received_ns, t};
+    }
+    return true;
+  });
+  std::sort(streams.predictions.begin(), streams.predictions.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [seq, t] : truths) streams.truths.push_back(std::move(t));
+  return streams;
+}
+
+/// The predictions before `contact_ns` that name a riser (height > 0) ahead of `pod`.
+void ScoreContact(const std::vector<std::pair<int64_t, msg::Prediction>>& predictions, int64_t contact_ns,
+                  PredictionScore::Contact* c) {
+  for (const auto& [received_ns, p] : predictions) {
+    if (received_ns >= contact_ns) break;
+    for (const msg::RiserAhead& r : p.risers()) {
+      if (r.pod() != c->pod || r.height_m() <= 0.0) continue;
+      if (c->lead_s < 0.0) c->lead_s = 1e-9 * static_cast<double>(contact_ns - received_ns);
+      if (received_ns <= contact_ns - 1'000'000'000) c->margin_ahead = r.climb_margin();
+      c->margin_at_contact = r.climb_margin();
+      c->height_m = r.height_m();
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+PredictionScore ScorePredictions(const std::string& mcap_path, const std::string& vehicle_id) {
+  PredictionScore score;
+  const PredictionStreams streams = ReadPredictionStreams(mcap_path, vehicle_id, &score);
+  score.valid = streams.predictions.size();
+  if (score.valid >= 2) {
+    // The predictions' own stamps: their rate as the vehicle made them.
+    const double span_s = 1e-9 * static_cast<double>(streams.predictions.back().second.stamp_ns() -
+                                                     streams.predictions.front().second.stamp_ns());
+    score.valid_rate_hz = span_s > 0.0 ? static_cast<double>(score.valid - 1) / span_s : 0.0;
+  }
+  if (streams.truths.empty()) return score;
+  const int64_t t0_ns = streams.truths.front().first;
+  for (std::size_t i = 1; i < streams.truths.size(); ++i) {
+    const msg::SimTruth& prev = streams.truths[i - 1].second;
+    const auto& [received_ns, t] = streams.truths[i];
+    // A riser: the contact angle jumps toward the face (nose-down angles: negative).
+    const double jump[3] = {t.gamma0_rad() - prev.gamma0_rad(), 0.0,
+                            t.rear().gamma_rad() - prev.rear().gamma_rad()};
+    for (const int pod : {0, 2}) {
+      if (jump[pod] > -DegToRad(20.0)) continue;
+      PredictionScore::Contact c;
+      c.pod = pod;
+      c.time_s = 1e-9 * static_cast<double>(received_ns - t0_ns);
+      ScoreContact(streams.predictions, received_ns, &c);
+      score.contacts.push_back(c);
+    }
+  }
+  return score;
 }
 
 PlantStream ReadPlantStream(const std::string& mcap_path) {

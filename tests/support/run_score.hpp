@@ -68,6 +68,16 @@ struct RunScore {
   std::array<double, 3> odometry_displacement_m{};  ///< at the end, in the odometry frame
   std::array<double, 3> true_displacement_m{};      ///< at the end, in the simulator's W
   std::size_t nan_wheel_commands = 0;               ///< states with a non-finite wheel command
+  /// The true tip-over stability (assist::RoverForceAngle of the true configuration, the
+  /// default geometry, over its value at the first truth: 1 as at the start, 0 tipping),
+  /// the least over the joined states, and the course x there.
+  double min_true_stability = 1.0;
+  double min_true_stability_course_x_m = 0.0;
+  /// The last driving state (DRIVING or DEGRADED): its mode, its mode's detail, and its
+  /// largest wheel command [rad/s].
+  int last_driving_mode = -1;
+  std::string last_driving_detail;
+  double last_driving_wheel_command_radps = 0.0;
 
   [[nodiscard]] double no_slip_share() const {
     return driving == 0 ? 0.0 : static_cast<double>(no_slip) / static_cast<double>(driving);
@@ -81,6 +91,32 @@ struct RunScore {
 /// Scores the recording at `mcap_path` (states and truths of `vehicle_id`). A file that
 /// cannot be read scores nothing (states == 0).
 RunScore ScoreRecording(const std::string& mcap_path, const std::string& vehicle_id = "rover1");
+
+/// The vehicle's margin prediction (rt/rover/prediction) against the truth of the same
+/// recording: each riser contact of the central and rear pods (a jump of that pod's true
+/// contact angle toward a face by more than 20 deg, stamped by its frame) against the
+/// predictions made before it that name a riser ahead of that pod. Times are when the
+/// recorder received each message (the truth of a frame a few ms after its sample, a
+/// prediction as it was published), the one clock of both plants; the rate is from the
+/// predictions' own stamps.
+struct PredictionScore {
+  struct Contact {
+    int pod = 0;                     ///< 0 central, 2 rear
+    double time_s = 0.0;             ///< since the first truth was received
+    double lead_s = -1.0;            ///< contact minus the first prediction naming it (< 0: none)
+    double margin_ahead = 0.0;       ///< climb margin by the newest prediction >= 1 s before contact
+    double margin_at_contact = 0.0;  ///< ... and by the newest prediction before contact
+    double height_m = 0.0;           ///< riser height by the newest prediction before contact
+    [[nodiscard]] double MarginError() const;  ///< |ahead - at contact| / at contact
+  };
+  std::size_t predictions = 0;  ///< of the vehicle, decoded
+  std::size_t valid = 0;
+  std::size_t undecodable = 0;
+  double valid_rate_hz = 0.0;  ///< valid predictions over their stamps' span
+  std::vector<Contact> contacts;
+  [[nodiscard]] std::string Describe() const;
+};
+PredictionScore ScorePredictions(const std::string& mcap_path, const std::string& vehicle_id = "rover1");
 
 /// The plant interface as a recording holds it (rt/rover/wheel_cmd, rt/rover/sensors,
 /// rt/rover/diagnostics), by receive time: what the drivers were sent and sent.
