@@ -8,7 +8,8 @@
 #      (.clang-tidy) on the C++ files changed in the last TIDY_COMMITS commits
 #      (default 10; scripts/tidy.sh --all checks the whole tree);
 #   3. the sanitizer stage (SANITIZER_PASS=1, which .ci/run sets): an ASan + UBSan build
-#      in build-asan (build type Sanitize, no benchmarks) and the unit and multi-process
+#      in build-asan (build type Sanitize, no benchmarks; compiled at nice 19 beside
+#      stage 2's suite, on the CPU time it leaves idle) and the unit and multi-process
 #      tests under it (labels interop and slow excluded, the closed-loop estimator
 #      measurements lightened, see SANITIZER_CTEST_EXCLUDE below). Any sanitizer
 #      report, from a test or from a process a test started, fails the stage
@@ -30,6 +31,25 @@ echo "test: format and function-size checks done in $(( $(date +%s) - stage_star
 stage_start=$(date +%s)
 bash scripts/build.sh
 BUILD_DIR=${BUILD_DIR:-build}
+ASAN_DIR=${ASAN_BUILD_DIR:-build-asan}
+# The sanitizer build starts now, at the lowest priority, beside the suite and
+# clang-tidy: the multi-process tests wait on their real-time loops most of the time
+# (most of the two cores stay idle during the suite: docs/BENCHMARKS.md "Build and
+# test time"), and a waking test process preempts a nice-19 compiler at once. Its output goes to a log shown in stage 3.
+# Warnings as errors stay the normal build's job: -O1 (Sanitize) and -O2 warn about
+# different things (-Wmaybe-uninitialized depends on inlining), and this stage checks
+# run-time behaviour. The tests labelled slow and interop are not run there (below), so
+# not built either.
+asan_pid=""
+asan_log="$ASAN_DIR.build.log"
+if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
+  # Its own process group, so that a failed stage 2 or an interrupt stops all of it.
+  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF MEASUREMENT_TESTS=OFF WERROR=OFF \
+    setsid nice -n 19 bash scripts/build.sh >"$asan_log" 2>&1 &
+  asan_pid=$!
+  trap '[[ -z "$asan_pid" ]] || kill -- -"$asan_pid" 2>/dev/null || true' EXIT
+  echo "test: sanitizer build started beside the suite at nice 19 ($asan_log)"
+fi
 # clang-tidy needs the build's compile database and nothing the tests use: it runs
 # beside them, one job at the lowest priority, on the CPU time the multi-process
 # tests leave idle (they wait on their real-time loops), and never ahead of a test.
@@ -56,13 +76,16 @@ echo "test: build, clang-tidy and tests done in $(( $(date +%s) - stage_start ))
 
 if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   stage_start=$(date +%s)
-  ASAN_DIR=${ASAN_BUILD_DIR:-build-asan}
-  echo "test: sanitizer stage (ASan + UBSan) in $ASAN_DIR"
-  # Warnings as errors stay the normal build's job: -O1 (Sanitize) and -O2 warn about
-  # different things (-Wmaybe-uninitialized depends on inlining), and this stage checks
-  # run-time behaviour.
-  # The tests labelled slow and interop are not run here (below), so not built either.
-  BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF MEASUREMENT_TESTS=OFF WERROR=OFF bash scripts/build.sh
+  echo "test: sanitizer stage (ASan + UBSan) in $ASAN_DIR: waiting for its build"
+  asan_status=0
+  wait "$asan_pid" || asan_status=$?
+  asan_pid=""
+  cat "$asan_log"
+  if [[ $asan_status != 0 ]]; then
+    echo "test: sanitizer build FAILED (exit $asan_status)" >&2
+    exit 1
+  fi
+  echo "test: sanitizer build done $(( $(date +%s) - stage_start )) s after the suite"
   # shellcheck source=scripts/sanitizer-options.sh
   . scripts/sanitizer-options.sh
   # Every instrumented process (tests and the executables they start, whose stderr a
