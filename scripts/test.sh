@@ -43,9 +43,13 @@ ASAN_DIR=${ASAN_BUILD_DIR:-build-asan}
 asan_pid=""
 asan_log="$ASAN_DIR.build.log"
 if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
-  # Its own process group, so that a failed stage 2 or an interrupt stops all of it.
+  # Its own process group, so that a failed stage 2 or an interrupt stops all of it. A
+  # new session is also a new scheduler autogroup (Linux's autogroup: groups share
+  # the CPU as equals whatever their processes' nice), so the group itself is set to
+  # nice 19 as well where the kernel has autogroups.
   BUILD_DIR="$ASAN_DIR" SANITIZE=address BENCHMARKS=OFF MEASUREMENT_TESTS=OFF WERROR=OFF \
-    setsid nice -n 19 bash scripts/build.sh >"$asan_log" 2>&1 &
+    setsid bash -c '{ echo 19 >/proc/self/autogroup; } 2>/dev/null; exec nice -n 19 bash scripts/build.sh' \
+    >"$asan_log" 2>&1 &
   asan_pid=$!
   trap '[[ -z "$asan_pid" ]] || kill -- -"$asan_pid" 2>/dev/null || true' EXIT
   echo "test: sanitizer build started beside the suite at nice 19 ($asan_log)"
