@@ -311,11 +311,12 @@ PredictionScore ScorePredictions(const std::string& mcap_path, const std::string
   for (std::size_t i = 1; i < streams.truths.size(); ++i) {
     const msg::SimTruth& prev = streams.truths[i - 1].second;
     const auto& [received_ns, t] = streams.truths[i];
-    // A riser: the contact angle jumps toward the face (nose-down angles: negative).
+    // A riser: the contact angle jumps toward the face (nose-down angles: negative) by
+    // more than the gamma scorer's jump (a wheel meeting a face).
     const double jump[3] = {t.gamma0_rad() - prev.gamma0_rad(), 0.0,
                             t.rear().gamma_rad() - prev.rear().gamma_rad()};
     for (const int pod : {0, 2}) {
-      if (jump[pod] > -DegToRad(20.0)) continue;
+      if (jump[pod] > -sim::GammaErrorOptions{}.jump_threshold_rad) continue;
       PredictionScore::Contact c;
       c.pod = pod;
       c.time_s = 1e-9 * static_cast<double>(received_ns - t0_ns);

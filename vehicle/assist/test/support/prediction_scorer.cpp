@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "rover/sim/gamma_error.hpp"
+
 namespace rover::assist::testing {
 namespace {
 
@@ -162,7 +164,8 @@ void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& m
   const std::array<double, 3> g{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
   for (const int pod : {0, 2}) {
     const auto j = static_cast<std::size_t>(pod);
-    const bool jump = std::abs(g[j] - last_gamma_[j]) > 20.0 * kDeg;
+    // A wheel meeting a face, as the gamma scorer has it.
+    const bool jump = std::abs(g[j] - last_gamma_[j]) > sim::GammaErrorOptions{}.jump_threshold_rad;
     if (jump) {
       jump_s_[j] = t.time_s;
       jumps_.push_back({t.time_s, static_cast<double>(pod)});
