@@ -7,7 +7,7 @@ namespace rover::vehicle {
 namespace {
 
 bool FiniteImu(const hw::ImuSample& s) {
-  return !s.valid || (s.gyro_radps.allFinite() && s.accel_mps2.allFinite());
+  return !s.valid || (s.gyro_radps.allFinite() && s.accel_mps2.allFinite() && std::isfinite(s.sample_age_s));
 }
 
 // Beyond the full scale of any IMU a rover carries (16 g, 2000 deg/s): integrals that

@@ -57,7 +57,10 @@ TEST(FrameGate, NonFiniteValuesInAValidDeviceAreRejected) {
   EXPECT_EQ(gate.Admit(&joint), FrameVerdict::kNonFinite);
   hw::SensorFrame stamp = Frame(5, nan);
   EXPECT_EQ(gate.Admit(&stamp), FrameVerdict::kNonFinite);
-  EXPECT_EQ(gate.counters().rejected_nonfinite, 4u);
+  hw::SensorFrame age = Frame(5, kT0S + 4 * kPeriodS);
+  age.rear_imu.sample_age_s = nan;
+  EXPECT_EQ(gate.Admit(&age), FrameVerdict::kNonFinite);
+  EXPECT_EQ(gate.counters().rejected_nonfinite, 5u);
   // A device marked invalid may carry anything: the estimator never reads it.
   hw::SensorFrame invalid = Frame(6, kT0S + 5 * kPeriodS);
   invalid.rear_imu = {false, {nan, nan, nan}, {nan, nan, nan}};

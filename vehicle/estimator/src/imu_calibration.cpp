@@ -32,6 +32,33 @@ void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame) {
   }
 }
 
+void ImuAligner::Align(hw::SensorFrame* frame) {
+  hw::ImuSample* imus[3] = {&frame->body_imu, &frame->front_imu, &frame->rear_imu};
+  const double dt = frame->dt_s;
+  double oldest_s = 0.0;
+  for (const hw::ImuSample* s : imus) {
+    if (s->valid) oldest_s = std::max(oldest_s, std::clamp(s->sample_age_s, 0.0, std::max(0.0, dt)));
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    hw::ImuSample& s = *imus[k];
+    Previous& prev = previous_[k];
+    if (!s.valid) {
+      prev.valid = false;
+      continue;
+    }
+    const Eigen::Vector3d gyro_radps = s.gyro_radps;
+    const Eigen::Vector3d accel_mps2 = s.accel_mps2;
+    const double age_s = std::clamp(s.sample_age_s, 0.0, std::max(0.0, dt));
+    if (prev.valid && dt > 0.0 && oldest_s > age_s) {
+      const double back = (oldest_s - age_s) / dt;
+      s.gyro_radps += back * (prev.gyro_radps - gyro_radps);
+      s.accel_mps2 += back * (prev.accel_mps2 - accel_mps2);
+      s.sample_age_s = oldest_s;
+    }
+    prev = {true, gyro_radps, accel_mps2};
+  }
+}
+
 ImuCalibrator::ImuCalibrator(ImuCalibratorOptions options) : options_(options) {
   Restart();
   for (std::size_t k = 0; k < 3; ++k) {

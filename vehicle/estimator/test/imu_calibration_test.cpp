@@ -144,5 +144,68 @@ TEST(estimator_ImuCalibrator, CorrectFrameUndoesTheMounting) {
   EXPECT_LT((f.rear_imu.accel_mps2 - ref.rear_imu.accel_mps2).norm(), 1e-3);
 }
 
+// Three IMUs sampled 0, 2 and 4 ms before each frame (the simulator's default) disagree
+// by a fraction of a frame's change; aligned, each reads what IMUs sampled together 4 ms
+// before the frame read (exactly for a rate that changes linearly: the interpolation of
+// an already interpolated sample is exact there).
+TEST(estimator_ImuAligner, BringsTheThreeSamplesToTheOldestInstant) {
+  sim::SimOptions o = Flat(1);
+  o.sensor_noise = false;
+  sim::SimOptions together = o;
+  together.imu_time_offset_s = {0.004, 0.004, 0.004};
+  sim::Simulator apart(o);
+  sim::Simulator same(together);
+  ImuAligner aligner;
+  model::WheelRates rates = model::WheelRates::Zero();
+  double before = 0.0;
+  double after = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    // A turn on the spot whose rate grows every frame (right wheels forward).
+    const double w = 0.004 * k;
+    rates << w, -w, w, -w, w, -w;
+    ASSERT_EQ(apart.Step(rates, kDt), sim::StepStatus::kOk);
+    ASSERT_EQ(same.Step(rates, kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = apart.LatestSensors();
+    ASSERT_DOUBLE_EQ(f.front_imu.sample_age_s, 0.002);
+    const hw::SensorFrame& ref = same.LatestSensors();
+    aligner.Align(&f);
+    if (k == 0) continue;  // no previous sample to interpolate toward
+    EXPECT_DOUBLE_EQ(f.body_imu.sample_age_s, 0.004);
+    if (k < 50) continue;  // the motors' lag settles into the ramp
+    before = std::max(before, (apart.LatestSensors().body_imu.gyro_radps - ref.body_imu.gyro_radps).norm());
+    after = std::max({after, (f.body_imu.gyro_radps - ref.body_imu.gyro_radps).norm(),
+                      (f.front_imu.gyro_radps - ref.front_imu.gyro_radps).norm(),
+                      (f.rear_imu.gyro_radps - ref.rear_imu.gyro_radps).norm()});
+  }
+  EXPECT_GT(before, 1e-3);
+  EXPECT_LT(after, 1e-6);
+}
+
+// An IMU that dropped out has no previous sample: its first sample back stays as read.
+TEST(estimator_ImuAligner, AfterADropoutTheFirstSampleStaysAsRead) {
+  ImuAligner aligner;
+  hw::SensorFrame f;
+  f.dt_s = kDt;
+  f.body_imu = {true, {0.0, 0.0, 0.0}, {0.0, 0.0, 9.8}};
+  f.rear_imu = {true, {0.0, 0.0, 0.0}, {0.0, 0.0, 9.8}};
+  f.rear_imu.sample_age_s = 0.004;
+  aligner.Align(&f);
+  f.body_imu.gyro_radps = {1.0, 0.0, 0.0};
+  f.rear_imu.valid = false;
+  aligner.Align(&f);  // the rear IMU is out: nothing to align to
+  EXPECT_EQ(f.body_imu.gyro_radps.x(), 1.0);
+  f.rear_imu.valid = true;
+  f.body_imu.gyro_radps = {2.0, 0.0, 0.0};
+  aligner.Align(&f);  // back: the body moves 4 of 5 ms back toward its 1.0
+  EXPECT_NEAR(f.body_imu.gyro_radps.x(), 1.2, 1e-12);
+  EXPECT_EQ(f.rear_imu.gyro_radps.x(), 0.0);
+  // Ages beyond the frame are clamped to it.
+  f.rear_imu.sample_age_s = 1.0;
+  f.body_imu.sample_age_s = 0.0;
+  f.body_imu.gyro_radps = {3.0, 0.0, 0.0};
+  aligner.Align(&f);
+  EXPECT_NEAR(f.body_imu.gyro_radps.x(), 2.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace rover::estimator

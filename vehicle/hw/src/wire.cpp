@@ -17,6 +17,7 @@ void ToWire(const ImuSample& s, msg::ImuSample* out) {
   out->valid(s.valid);
   ToWire(s.gyro_radps, &out->gyro_radps());
   ToWire(s.accel_mps2, &out->accel_mps2());
+  out->sample_age_s(s.sample_age_s);
   out->integrals_valid(s.integrals_valid);
   ToWire(s.gyro_integral_rad, &out->gyro_integral_rad());
   ToWire(s.accel_integral_mps, &out->accel_integral_mps());
@@ -27,6 +28,7 @@ ImuSample FromWire(const msg::ImuSample& s) {
   out.valid = s.valid();
   out.gyro_radps = FromWire(s.gyro_radps());
   out.accel_mps2 = FromWire(s.accel_mps2());
+  out.sample_age_s = s.sample_age_s();
   out.integrals_valid = s.integrals_valid();
   out.gyro_integral_rad = FromWire(s.gyro_integral_rad());
   out.accel_integral_mps = FromWire(s.accel_integral_mps());

@@ -11,7 +11,7 @@ SensorFrame AFrame() {
   f.seq = 42;
   f.body_imu = {true, {0.1, 0.2, 0.3}, {0.4, 0.5, 9.8}};
   f.front_imu = {false, {1.1, 1.2, 1.3}, {1.4, 1.5, 1.6}};
-  f.rear_imu = {true, {2.1, 2.2, 2.3}, {2.4, 2.5, 2.6}, true, {3.1, 3.2, 3.3}, {3.4, 3.5, 3.6}};
+  f.rear_imu = {true, {2.1, 2.2, 2.3}, {2.4, 2.5, 2.6}, true, {3.1, 3.2, 3.3}, {3.4, 3.5, 3.6}, 0.004};
   f.wheels.valid = true;
   for (std::size_t i = 0; i < 6; ++i) {
     f.wheels.angle_rad[i] = 0.5 * static_cast<double>(i);
@@ -44,6 +44,8 @@ TEST(Wire, SensorFrameRoundTripKeepsEveryDeviceAndItsOwnValidity) {
   EXPECT_TRUE(out.rear_imu.integrals_valid);
   EXPECT_EQ(out.rear_imu.gyro_integral_rad, in.rear_imu.gyro_integral_rad);
   EXPECT_EQ(out.rear_imu.accel_integral_mps, in.rear_imu.accel_integral_mps);
+  EXPECT_EQ(out.rear_imu.sample_age_s, 0.004);
+  EXPECT_EQ(out.body_imu.sample_age_s, 0.0);
   EXPECT_FALSE(out.body_imu.integrals_valid);
   EXPECT_EQ(out.wheels.angle_rad, in.wheels.angle_rad);
   EXPECT_EQ(out.wheels.rate_radps, in.wheels.rate_radps);

@@ -491,6 +491,8 @@ void Simulator::Sample(double dt_s, const WheelRates& cmd) {
       s.accel_mps2.setZero();
     }
     s.integrals_valid = s.valid;
+    // The model interpolates its inputs back by at most one step (none before the first).
+    s.sample_age_s = std::clamp(options_.imu_time_offset_s[k], 0.0, dt_s);
   }
   SampleEncoders(dt_s, cmd, n01);
 }

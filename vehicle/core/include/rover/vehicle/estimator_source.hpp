@@ -26,9 +26,10 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
   return e;
 }
 
-/// The estimator behind the IMU calibration: the start-up calibration first (no valid
-/// estimate while it runs: the vehicle stands and says why), then every frame corrected
-/// (offsets, mountings) before the estimator sees it.
+/// The estimator behind the IMU calibration: every frame's IMU samples brought to one
+/// instant, the start-up calibration first (no valid estimate while it runs: the vehicle
+/// stands and says why), then every frame corrected (offsets, mountings) before the
+/// estimator sees it.
 class EstimatorSource final : public ConfigurationSource {
  public:
   EstimatorSource(estimator::EstimatorOptions options, const ImuConfig& imu)
@@ -37,12 +38,13 @@ class EstimatorSource final : public ConfigurationSource {
         calibrator_(CalibratorOptions(imu)),
         calibrate_(imu.startup_calibration_s > 0.0) {}
   void Update(const hw::SensorFrame& frame) override {
-    if (calibrate_ && calibrator_.Add(frame, &calibration_) != estimator::ImuCalibrator::Phase::kReady) {
+    corrected_ = frame;
+    aligner_.Align(&corrected_);
+    if (calibrate_ && calibrator_.Add(corrected_, &calibration_) != estimator::ImuCalibrator::Phase::kReady) {
       estimate_.valid = false;
       estimate_.not_ready_reason = calibrator_.Reason();
       return;
     }
-    corrected_ = frame;
     estimator::CorrectFrame(calibration_, &corrected_);
     estimate_ = ToConfigurationEstimate(estimator_.Update(corrected_));
   }
@@ -50,6 +52,8 @@ class EstimatorSource final : public ConfigurationSource {
   void Rehearse(const hw::SensorFrame& frame) override {
     scratch_ = estimator_;  // fixed-size members only: a copy, no allocation
     hw::SensorFrame corrected = frame;
+    estimator::ImuAligner aligner = aligner_;
+    aligner.Align(&corrected);
     estimator::CorrectFrame(calibration_, &corrected);
     scratch_.Update(corrected);
   }
@@ -66,6 +70,7 @@ class EstimatorSource final : public ConfigurationSource {
 
   estimator::Estimator estimator_;
   estimator::Estimator scratch_{estimator_};
+  estimator::ImuAligner aligner_;
   estimator::ImuCalibration calibration_;
   estimator::ImuCalibrator calibrator_;
   bool calibrate_;

@@ -39,6 +39,27 @@ struct ImuCalibration {
 /// integrals are left raw.
 void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame);
 
+/// The three IMU samples of each frame brought to one instant, the oldest sample's
+/// (hw::ImuSample::sample_age_s): IMUs read on their own clocks sample a few ms apart,
+/// and over a riser the pods' accelerations change within one frame, so samples a
+/// fraction of a frame apart disagree on what the mechanism did. Each younger sample is
+/// interpolated back toward the same IMU's previous sample (linear: a sample is its
+/// period's mean); the estimator then lags by the oldest age. Ages are clamped to
+/// [0, dt]; an IMU without a valid previous sample is left as it is. Raw samples in,
+/// raw samples out (before CorrectFrame); the running integrals are not touched.
+class ImuAligner {
+ public:
+  void Align(hw::SensorFrame* frame);
+
+ private:
+  struct Previous {
+    bool valid = false;
+    Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
+    Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
+  };
+  std::array<Previous, 3> previous_{};
+};
+
 struct ImuCalibratorOptions {
   double startup_s = 1.0;  ///< at rest this long before the estimate is trusted [s]
   /// The rover stands while every wheel rate is below this [rad/s] and every gyro

@@ -24,6 +24,10 @@ struct ImuSample {
   bool integrals_valid = false;
   Eigen::Vector3d gyro_integral_rad = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_integral_mps = Eigen::Vector3d::Zero();
+  /// How long before the frame's stamp this IMU sampled [s]: IMUs read on their own
+  /// clocks are not sampled together (0: at the stamp). The vehicle brings the three to
+  /// one instant before it uses them (estimator::ImuAligner).
+  double sample_age_s = 0.0;
 };
 
 /// Six wheel encoders, in the wheel order of rover/model/geometry.hpp
