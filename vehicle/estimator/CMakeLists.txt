@@ -6,7 +6,8 @@ add_library(rover_estimator
   src/inertial_filter.cpp
   src/odometric_observer.cpp
   src/terrain_trace.cpp
-  src/imu_calibration.cpp)
+  src/imu_calibration.cpp
+  src/calibration_procedure.cpp)
 add_library(rover::estimator ALIAS rover_estimator)
 target_include_directories(rover_estimator PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
@@ -18,8 +19,8 @@ if(CMAKE_BUILD_TYPE MATCHES "Rel")
 endif()
 
 rover_cc_test(NAME estimator_test
-  SOURCES test/estimator_test.cpp test/imu_calibration_test.cpp
-  LIBS rover::estimator rover::sim)
+  SOURCES test/estimator_test.cpp test/imu_calibration_test.cpp test/calibration_procedure_test.cpp
+  LIBS rover::estimator rover::sim rover::model)
 
 rover_cc_benchmark(NAME estimator_bench
   SOURCES bench/estimator_bench.cpp

@@ -7,7 +7,9 @@
 #include "rover/common/format.hpp"
 #include "rover/common/log.hpp"
 #include "rover/common/units.hpp"
+#include "rover/estimator/calibration_procedure.hpp"
 #include "rover/estimator/imu_calibration.hpp"
+#include "rover/model/model.hpp"
 #include "rover/vehicle/imu_config.hpp"
 
 namespace rover::vehicle {
@@ -23,56 +25,98 @@ void LogResult(const estimator::ImuCalibration& c) {
   }
 }
 
+// The wheel rates of one control period: braked at rest, a turn on the spot while the
+// procedure turns.
+Status ApplyTurn(const VehicleConfig& config, hw::Plant& plant, double yaw_rate_radps, double period_s) {
+  const bool turning = yaw_rate_radps != 0.0;
+  const model::WheelRates rates =
+      turning ? model::PlanarFlatWheelRates(config.geometry, 0.0, 0.0, 0.0, yaw_rate_radps)
+              : model::WheelRates::Zero();
+  return plant.Apply(rates, turning, period_s);
+}
+
+int WriteResult(const VehicleConfig& config, const CalibrateOptions& options, const hw::Plant& plant,
+                const estimator::ImuCalibration& file) {
+  const std::string header = fmt::format(
+      "# IMU calibration of vehicle '{}': rover-vehicle --calibrate, {} s at rest{} on the {} plant.\n",
+      config.vehicle_id, options.duration_s, options.turn ? ", half a turn, at rest again" : "",
+      plant.Kind());
+  if (const Status written = WriteImuCalibrationFile(options.file, file, header); !written.ok()) {
+    ROVER_LOG_ERROR("{}", written.message());
+    return 1;
+  }
+  ROVER_LOG_INFO("wrote {} (set imu.calibration_file to it):", options.file);
+  LogResult(file);
+  return 0;
+}
+
 }  // namespace
 
 int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::Plant& plant,
               const std::atomic<bool>& stop) {
-  estimator::ImuCalibratorOptions co;
-  co.startup_s = options.duration_s;
-  estimator::ImuCalibrator calibrator(co);
-  estimator::ImuCalibration found = config.imu.calibration;
+  estimator::CalibrationProcedureOptions po;
+  po.rest_s = options.duration_s;
+  po.turn = options.turn;
+  po.gravity_mps2 = config.geometry.gravity_mps2;
+  estimator::CalibrationProcedure procedure(po, config.imu.calibration);
+  estimator::ImuAligner aligner;
   const double period_s = 1.0 / config.loop_rate_hz;
   const auto period = std::chrono::duration<double>(period_s);
-  const int max_cycles = static_cast<int>(3.0 * options.duration_s / period_s) + 1;
+  const double turn_s = options.turn ? po.turn_time_factor * po.turn_rad / po.turn_rate_radps + 5.0 : 0.0;
+  const double budget_s = 3.0 * options.duration_s * (options.turn ? 2.0 : 1.0) + turn_s;
+  const int max_cycles = static_cast<int>(budget_s / period_s) + 1;
   ROVER_LOG_INFO("calibrating the IMUs for {} s: keep the rover still on a flat floor, wheels braked",
                  options.duration_s);
+  if (options.turn) {
+    ROVER_LOG_WARN("then the rover turns on the spot by half a revolution: keep 1.5 m around it clear");
+  }
   std::vector<hw::SensorFrame> frames;
   frames.reserve(64);
   int restarts_logged = 0;
+  auto announced = estimator::CalibrationProcedure::Step::kFirstRest;
+  double yaw_rate_radps = 0.0;
   auto next = std::chrono::steady_clock::now();
   for (int cycle = 0; cycle < max_cycles && !stop.load(); ++cycle) {
-    if (const Status applied = plant.Apply(model::WheelRates::Zero(), false, period_s); !applied.ok()) {
+    if (const Status applied = ApplyTurn(config, plant, yaw_rate_radps, period_s); !applied.ok()) {
       ROVER_LOG_ERROR("plant: {}", applied.message());
       return 1;
     }
     plant.TakeSensorFrames(&frames);
-    for (const hw::SensorFrame& f : frames) calibrator.Add(f, &found);
+    for (hw::SensorFrame& f : frames) {
+      aligner.Align(&f);
+      yaw_rate_radps = procedure.Add(f);
+    }
     frames.clear();
-    if (calibrator.restarts() > restarts_logged) {
-      restarts_logged = calibrator.restarts();
+    if (procedure.restarts() > restarts_logged) {
+      restarts_logged = procedure.restarts();
       ROVER_LOG_WARN("the rover moved during the calibration: started again ({} so far)", restarts_logged);
     }
-    if (calibrator.phase() == estimator::ImuCalibrator::Phase::kReady) {
-      const estimator::ImuCalibration file =
-          estimator::AtRestFileCalibration(calibrator, config.imu.calibration, config.geometry.gravity_mps2);
-      const std::string header = fmt::format(
-          "# IMU calibration of vehicle '{}': rover-vehicle --calibrate, {} s at rest on the {} plant.\n",
-          config.vehicle_id, options.duration_s, plant.Kind());
-      if (const Status written = WriteImuCalibrationFile(options.file, file, header); !written.ok()) {
-        ROVER_LOG_ERROR("{}", written.message());
-        return 1;
+    if (procedure.step() != announced) {
+      announced = procedure.step();
+      if (announced == estimator::CalibrationProcedure::Step::kSecondRest) {
+        ROVER_LOG_INFO("turned {:.1f} deg: keep the rover still again", procedure.turned_rad() * kRadToDeg);
+      } else if (announced == estimator::CalibrationProcedure::Step::kTurning) {
+        ROVER_LOG_INFO("{}", procedure.Status());
       }
-      ROVER_LOG_INFO("wrote {} (set imu.calibration_file to it):", options.file);
-      LogResult(file);
-      return 0;
+    }
+    if (procedure.step() == estimator::CalibrationProcedure::Step::kDone) {
+      (void)ApplyTurn(config, plant, 0.0, period_s);
+      return WriteResult(config, options, plant, procedure.result());
+    }
+    if (procedure.step() == estimator::CalibrationProcedure::Step::kFailed) {
+      (void)ApplyTurn(config, plant, 0.0, period_s);
+      ROVER_LOG_ERROR("{} (turned {:.1f} deg); nothing written", procedure.Status(),
+                      procedure.turned_rad() * kRadToDeg);
+      return 1;
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
+  (void)ApplyTurn(config, plant, 0.0, period_s);
   ROVER_LOG_ERROR(
-      "calibration failed: the rover did not stand still for {} s within {} s ({} restarts); "
+      "calibration failed: the rover did not stand still for {} s within {:.0f} s ({} restarts); "
       "nothing written",
-      options.duration_s, 3.0 * options.duration_s, calibrator.restarts());
+      options.duration_s, budget_s, procedure.restarts());
   return 1;
 }
 

@@ -84,11 +84,16 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
   app.add_option("--startup-calibration", config.imu.startup_calibration_s,
                  "at start, stand still this long averaging the gyros before driving [s] (0 = off)")
       ->check(CLI::Range(0.0, 600.0));
-  app.add_option("--calibrate", options.calibrate.file,
-                 "run the calibration procedure instead of driving: wheels braked, keep the rover "
-                 "still on a flat floor; writes the IMU offsets to this file (docs/SENSORS.md)");
+  CLI::Option* calibrate =
+      app.add_option("--calibrate", options.calibrate.file,
+                     "run the calibration procedure instead of driving: wheels braked, keep the rover "
+                     "still on a flat floor; writes the IMU offsets to this file (docs/SENSORS.md)");
   app.add_option("--calibrate-s", options.calibrate.duration_s, "with --calibrate: at rest this long [s]")
       ->check(CLI::Range(0.5, 600.0));
+  app.add_flag("--calibrate-turn", options.calibrate.turn,
+               "with --calibrate: then turn on the spot by half a revolution and average again, "
+               "for the accelerometers' horizontal offsets (the rover moves: keep 1.5 m clear)")
+      ->needs(calibrate);
   app.add_option("--estimator", options.estimator,
                  "configuration source: estimator (default) or truth (simulator truth)")
       ->check(CLI::IsMember({"estimator", "truth"}));

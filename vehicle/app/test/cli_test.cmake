@@ -10,7 +10,9 @@
 #                   naming the plant and where it looked
 #   calibrate       --calibrate over the simulator's out-of-the-box IMUs (1 s, DOMAIN) ->
 #                   exit 0, a calibration file with each IMU's offsets, which the vehicle
-#                   then loads (--imu-calibration)
+#                   then loads (--imu-calibration); with --calibrate-turn the rover turns
+#                   half a revolution between two averages (exit 0, the turn logged and
+#                   named in the file); --calibrate-turn alone -> exit 2
 #   bad_calibration --imu-calibration naming a missing or malformed file -> exit 2 naming
 #                   the key and the file
 cmake_minimum_required(VERSION 3.22)
@@ -90,6 +92,19 @@ elseif(MODE STREQUAL "calibrate")
   endforeach()
   run(--imu-calibration "${dir}/imu.toml" --sim-imu datasheet --domain ${DOMAIN} --duration 0.3)
   expect_rc(0)
+  file(REMOVE "${dir}/imu_turn.toml")
+  run(--calibrate "${dir}/imu_turn.toml" --calibrate-s 1 --calibrate-turn --sim-imu datasheet --domain ${DOMAIN})
+  expect_rc(0)
+  expect_text("turns on the spot by half a revolution")
+  expect_text("turned 18")
+  file(READ "${dir}/imu_turn.toml" written)
+  string(FIND "${written}" "half a turn, at rest again" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected the turn in the calibration file's header:\n${written}")
+  endif()
+  run(--calibrate-turn)
+  expect_rc(2)
+  expect_text("--calibrate-turn requires --calibrate")
 elseif(MODE STREQUAL "bad_calibration")
   run(--imu-calibration "${dir}/missing.toml" --domain ${DOMAIN} --duration 0.3)
   expect_rc(2)

@@ -315,8 +315,8 @@ namespace {
 // IMUs out of the box (docs/SENSORS.md): the vehicle's start-up calibration takes out
 // the gyro offsets (up to several deg/s) before the estimate is trusted. On the stairs,
 // seeds 1-6, the worst pod's gamma RMS with and without it (docs/BENCHMARKS.md "IMUs out
-// of the box" has seeds 1-20 on three courses). The estimate does not yet hold to the
-// calibrated IMUs' figures: the accelerometers' horizontal offsets are left.
+// of the box" has seeds 1-20 on three courses). The accelerometers' horizontal offsets
+// are left: the next test takes them out.
 TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
   auto median_worst_pod = [](double startup_s) {
     std::vector<double> worst;
@@ -342,6 +342,50 @@ TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
       with, without);
   EXPECT_LT(with, 5.0);
   EXPECT_GT(without, 3.0 * with);
+}
+
+// The calibration file of the procedure with the half turn (rover-vehicle --calibrate
+// --calibrate-turn, made in another power-up of the same IMUs) takes out what a level
+// IMU reads as a tilt: the accelerometers' horizontal offsets and the level share of
+// their misalignment. Step40 and stairs, seeds 1-6, IMUs out of the box, the start-up
+// calibration in both: the worst seed's alpha / beta RMS and the worst pod's gamma RMS
+// median, with the file and without it.
+TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometerOffsets) {
+  struct Figures {
+    double alpha_beta_deg = 0.0;
+    double median_gamma_deg = 0.0;
+  };
+  auto measure = [](const char* course, bool file) {
+    Figures f;
+    std::vector<double> worst;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      LoopRun run;
+      run.course = course;
+      run.seed = seed;
+      run.duration_s = 30.0;
+      run.x_end_m = 5.5;
+      run.sim_imu = "datasheet";
+      run.calibration_file_with_turn = file;
+      const LoopResult r = DriveClosedLoop(run);
+      EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
+      f.alpha_beta_deg = std::max({f.alpha_beta_deg, r.rms_alpha_deg, r.rms_beta_deg});
+      worst.push_back(*std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end()));
+    }
+    std::sort(worst.begin(), worst.end());
+    f.median_gamma_deg = 0.5 * (worst[2] + worst[3]);
+    return f;
+  };
+  for (const char* course : {"step40", "stairs"}) {
+    const Figures with = measure(course, true);
+    const Figures without = measure(course, false);
+    std::printf(
+        "%s, IMUs out of the box, seeds 1-6: alpha/beta RMS worst seed %.2f deg with the calibration file, "
+        "%.2f without; worst pod gamma RMS median %.2f / %.2f deg\n",
+        course, with.alpha_beta_deg, without.alpha_beta_deg, with.median_gamma_deg, without.median_gamma_deg);
+    EXPECT_LT(with.alpha_beta_deg, 1.0) << course;
+    EXPECT_GT(without.alpha_beta_deg, 2.0 * with.alpha_beta_deg) << course;
+    EXPECT_LT(with.median_gamma_deg, 2.0) << course;
+  }
 }
 
 }  // namespace

@@ -182,11 +182,13 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
     const char* name;
     const char* imu;
     double startup_s;
+    bool file_with_turn;
   };
   const Condition conditions[] = {
-      {"calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset},
-      {"out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset},
-      {"out of the box, no start-up calibration", "datasheet", 0.0}};
+      {"calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset, false},
+      {"out of the box, file with turn + start-up", "datasheet", rover::estimator::closed_loop::kUnset, true},
+      {"out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset, false},
+      {"out of the box, no start-up calibration", "datasheet", 0.0, false}};
   int invalid = 0;
   int failed = 0;
   std::vector<std::string> lines;
@@ -195,6 +197,7 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       LoopRun base;
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
+      base.calibration_file_with_turn = c.file_with_turn;
       const bool long_course = course != "flat" && course != "side" && course != "rough";
       const CourseSummary r = rover::estimator::closed_loop::MeasureCourse(settings, course.c_str(),
                                                                            long_course ? 30.0 : 10.0, base);

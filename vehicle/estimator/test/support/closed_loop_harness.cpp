@@ -13,6 +13,7 @@
 
 #include "rover/common/clock.hpp"
 #include "rover/control/wheel_shaper.hpp"
+#include "rover/estimator/calibration_procedure.hpp"
 #include "rover/model/model.hpp"
 #include "rover/sim/simulator.hpp"
 #include "rover/vehicle/cycle.hpp"
@@ -118,6 +119,35 @@ EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const vehicle::VehicleC
   return eo;
 }
 
+// The calibration file of the procedure with the turn, made on the run's IMU units (the
+// same imu_unit_seed) on flat ground in another power-up, as rover-vehicle --calibrate
+// makes it: aligned frames, the procedure's yaw rate as a turn on the spot.
+ImuCalibration CalibrationFileWithTurn(const LoopRun& run, const vehicle::VehicleConfig& vc) {
+  LoopRun flat = run;
+  flat.course = "flat";
+  sim::SimOptions so = SimOptionsFor(flat, vc);
+  so.seed = run.seed + 7000;  // another power-up: other turn-on offsets and noise
+  sim::Simulator sim(so);
+  CalibrationProcedureOptions po;
+  po.rest_s = 10.0;  // the procedure's default (--calibrate-s)
+  po.turn = true;
+  po.gravity_mps2 = vc.geometry.gravity_mps2;
+  CalibrationProcedure procedure(po, vc.imu.calibration);
+  ImuAligner aligner;
+  double yaw_rate_radps = 0.0;
+  for (int k = 0; k < static_cast<int>(120.0 / kDt) && procedure.step() != CalibrationProcedure::Step::kDone;
+       ++k) {
+    const model::WheelRates rates = model::PlanarFlatWheelRates(vc.geometry, 0.0, 0.0, 0.0, yaw_rate_radps);
+    if (sim.Step(rates, kDt) != sim::StepStatus::kOk) break;
+    hw::SensorFrame f = sim.LatestSensors();
+    aligner.Align(&f);
+    yaw_rate_radps = procedure.Add(f);
+  }
+  ROVER_CHECK(procedure.step() == CalibrationProcedure::Step::kDone,
+              "closed-loop harness: the calibration procedure did not complete on flat ground");
+  return procedure.result();
+}
+
 // The vehicle's settings with the run's degraded-mode variants.
 vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, const LoopRun& run) {
   vehicle::VehicleConfig vc = settings;
@@ -126,6 +156,7 @@ vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, 
   if (!std::isnan(run.uncertain_exit_deg)) vc.estimate_uncertain_exit_rad = run.uncertain_exit_deg * kDeg;
   if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
   if (!std::isnan(run.startup_calibration_s)) vc.imu.startup_calibration_s = run.startup_calibration_s;
+  if (run.calibration_file_with_turn) vc.imu.calibration = CalibrationFileWithTurn(run, vc);
   return vc;
 }
 

@@ -46,6 +46,10 @@ struct LoopRun {
   double sim_geometry_scale = 1.0;
   /// The vehicle's start-up IMU calibration [s] (NaN: the settings').
   double startup_calibration_s = kUnset;
+  /// Before the run, the calibration procedure with the turn (rover-vehicle --calibrate
+  /// --calibrate-turn) on the same IMU units on flat ground, in another power-up (its
+  /// own turn-on offsets); the run loads the file it writes.
+  bool calibration_file_with_turn = false;
   /// The model runs on the simulator's TRUE configuration instead of the estimate: the
   /// vehicle's control law with perfect knowledge, the estimator only observing.
   bool model_on_truth = false;

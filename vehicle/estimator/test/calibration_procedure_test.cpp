@@ -1,0 +1,119 @@
+// The calibration procedure (rover/estimator/calibration_procedure.hpp) over the
+// simulator's out-of-the-box IMUs on flat ground, as rover-vehicle --calibrate runs it.
+#include "rover/estimator/calibration_procedure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rover/common/units.hpp"
+#include "rover/model/model.hpp"
+#include "rover/sim/simulator.hpp"
+
+namespace rover::estimator {
+namespace {
+
+constexpr double kDt = 0.005;
+
+sim::SimOptions Flat(std::uint32_t seed) {
+  sim::SimOptions o;
+  o.course = sim::BuiltinCourse("flat").value();
+  o.seed = seed;
+  o.imu_unit_seed = seed + 100;
+  return o;
+}
+
+// Runs the procedure over `sim` (the yaw rate it asks for as a turn on the spot, unless
+// `ignore_turn`) until it ends or `limit_s` passes.
+CalibrationProcedure RunProcedure(sim::Simulator& sim, const CalibrationProcedureOptions& options, double limit_s,
+                         bool ignore_turn = false) {
+  CalibrationProcedure procedure(options, ImuCalibration{});
+  ImuAligner aligner;
+  double yaw_rate_radps = 0.0;
+  const model::Geometry geometry;
+  for (int k = 0; k < static_cast<int>(limit_s / kDt); ++k) {
+    const double wz = ignore_turn ? 0.0 : yaw_rate_radps;
+    EXPECT_EQ(sim.Step(model::PlanarFlatWheelRates(geometry, 0.0, 0.0, 0.0, wz), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    aligner.Align(&f);
+    yaw_rate_radps = procedure.Add(f);
+    if (procedure.step() == CalibrationProcedure::Step::kDone ||
+        procedure.step() == CalibrationProcedure::Step::kFailed) {
+      break;
+    }
+  }
+  return procedure;
+}
+
+// The tilt each IMU's corrected accelerometer reads with the rover standing on level
+// ground, the largest of the three [rad].
+double WorstLevelTilt(sim::Simulator& sim, const ImuCalibration& calibration) {
+  double worst = 0.0;
+  Eigen::Vector3d sum[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (int k = 0; k < 400; ++k) {
+    EXPECT_EQ(sim.Step(model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    hw::SensorFrame f = sim.LatestSensors();
+    CorrectFrame(calibration, &f);
+    sum[0] += f.body_imu.accel_mps2;
+    sum[1] += f.front_imu.accel_mps2;
+    sum[2] += f.rear_imu.accel_mps2;
+  }
+  for (const Eigen::Vector3d& s : sum) worst = std::max(worst, std::atan2(s.head<2>().norm(), s.z()));
+  return worst;
+}
+
+// At rest alone, a level IMU's horizontal offsets (20 mg, about 1.1 deg each) look like
+// a tilt and stay; with the half turn they come out: the corrected accelerometers read
+// level to the noise of the averages, in the same power-up.
+TEST(estimator_CalibrationProcedure, TheTurnFindsTheAccelerometersHorizontalOffsets) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    CalibrationProcedureOptions options;
+    options.rest_s = 5.0;
+    sim::Simulator at_rest_sim(Flat(seed));
+    const CalibrationProcedure at_rest = RunProcedure(at_rest_sim, options, 20.0);
+    ASSERT_EQ(at_rest.step(), CalibrationProcedure::Step::kDone);
+    options.turn = true;
+    sim::Simulator turned_sim(Flat(seed));
+    const CalibrationProcedure turned = RunProcedure(turned_sim, options, 60.0);
+    ASSERT_EQ(turned.step(), CalibrationProcedure::Step::kDone) << turned.Status();
+    EXPECT_NEAR(std::abs(turned.turned_rad()), kPi, 0.1);
+    const double tilt_at_rest = WorstLevelTilt(at_rest_sim, at_rest.result());
+    const double tilt_turned = WorstLevelTilt(turned_sim, turned.result());
+    std::printf("seed %u: level IMUs read a worst tilt of %.3f deg calibrated at rest, %.3f deg with the turn\n",
+                seed, tilt_at_rest * kRadToDeg, tilt_turned * kRadToDeg);
+    EXPECT_GT(tilt_at_rest, DegToRad(0.5));
+    EXPECT_LT(tilt_turned, DegToRad(0.05));
+  }
+}
+
+// A rover that does not turn (blocked, or its wheels slipping on the spot) fails the
+// procedure, saying so, instead of writing offsets from two readings of one heading.
+TEST(estimator_CalibrationProcedure, ARoverThatDoesNotTurnFailsAndSaysSo) {
+  CalibrationProcedureOptions options;
+  options.rest_s = 1.0;
+  options.turn = true;
+  sim::Simulator sim(Flat(1));
+  const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_turn=*/true);
+  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
+  EXPECT_NE(std::string(p.Status()).find("did not turn"), std::string::npos) << p.Status();
+  EXPECT_LT(std::abs(p.turned_rad()), DegToRad(5.0));
+}
+
+// Moving during an average restarts it and counts it, whichever average it is.
+TEST(estimator_CalibrationProcedure, MovingDuringAnAverageRestartsIt) {
+  CalibrationProcedureOptions options;
+  options.rest_s = 1.0;
+  CalibrationProcedure procedure(options, ImuCalibration{});
+  sim::Simulator sim(Flat(2));
+  model::WheelRates push;
+  push << 0.5, 0.5, 0.5, 0.5, 0.5, 0.5;
+  for (int k = 0; k < 500; ++k) {
+    ASSERT_EQ(sim.Step(k >= 100 && k < 120 ? push : model::WheelRates::Zero(), kDt), sim::StepStatus::kOk);
+    procedure.Add(sim.LatestSensors());
+  }
+  EXPECT_GE(procedure.restarts(), 1);
+  EXPECT_EQ(procedure.step(), CalibrationProcedure::Step::kDone);
+}
+
+}  // namespace
+}  // namespace rover::estimator
