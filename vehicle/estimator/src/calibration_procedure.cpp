@@ -18,7 +18,8 @@ ImuCalibratorOptions RestOptions(const CalibrationProcedureOptions& o) {
 
 }  // namespace
 
-CalibrationProcedure::CalibrationProcedure(CalibrationProcedureOptions options, const ImuCalibration& previous)
+CalibrationProcedure::CalibrationProcedure(CalibrationProcedureOptions options,
+                                           const ImuCalibration& previous)
     : options_(options),
       previous_(previous),
       first_(RestOptions(options)),
@@ -63,8 +64,7 @@ double CalibrationProcedure::Add(const hw::SensorFrame& frame) {
       if (second_.Add(frame, &scratch_) == ImuCalibrator::Phase::kReady) Finish();
       return 0.0;
     case Step::kDone:
-    case Step::kFailed:
-      return 0.0;
+    case Step::kFailed: return 0.0;
   }
   return 0.0;
 }
@@ -80,14 +80,10 @@ void CalibrationProcedure::Finish() {
 
 const char* CalibrationProcedure::Status() const {
   switch (step_) {
-    case Step::kFirstRest:
-      return first_.Reason();
-    case Step::kTurning:
-      return "IMU calibration: turning on the spot by half a revolution";
-    case Step::kSecondRest:
-      return second_.Reason();
-    case Step::kDone:
-      return "";
+    case Step::kFirstRest: return first_.Reason();
+    case Step::kTurning: return "IMU calibration: turning on the spot by half a revolution";
+    case Step::kSecondRest: return second_.Reason();
+    case Step::kDone: return "";
     case Step::kFailed:
       return turning_s_ > 0.0 && std::abs(turned_rad_) < options_.turn_rad
                  ? "IMU calibration failed: the rover did not turn (blocked, or its wheels slip on the spot)"

@@ -25,8 +25,8 @@ sim::SimOptions Flat(std::uint32_t seed) {
 
 // Runs the procedure over `sim` (the yaw rate it asks for as a turn on the spot, unless
 // `ignore_turn`) until it ends or `limit_s` passes.
-CalibrationProcedure RunProcedure(sim::Simulator& sim, const CalibrationProcedureOptions& options, double limit_s,
-                         bool ignore_turn = false) {
+CalibrationProcedure RunProcedure(sim::Simulator& sim, const CalibrationProcedureOptions& options,
+                                  double limit_s, bool ignore_turn = false) {
   CalibrationProcedure procedure(options, ImuCalibration{});
   ImuAligner aligner;
   double yaw_rate_radps = 0.0;
@@ -79,8 +79,9 @@ TEST(estimator_CalibrationProcedure, TheTurnFindsTheAccelerometersHorizontalOffs
     EXPECT_NEAR(std::abs(turned.turned_rad()), kPi, 0.1);
     const double tilt_at_rest = WorstLevelTilt(at_rest_sim, at_rest.result());
     const double tilt_turned = WorstLevelTilt(turned_sim, turned.result());
-    std::printf("seed %u: level IMUs read a worst tilt of %.3f deg calibrated at rest, %.3f deg with the turn\n",
-                seed, tilt_at_rest * kRadToDeg, tilt_turned * kRadToDeg);
+    std::printf(
+        "seed %u: level IMUs read a worst tilt of %.3f deg calibrated at rest, %.3f deg with the turn\n",
+        seed, tilt_at_rest * kRadToDeg, tilt_turned * kRadToDeg);
     EXPECT_GT(tilt_at_rest, DegToRad(0.5));
     EXPECT_LT(tilt_turned, DegToRad(0.05));
   }

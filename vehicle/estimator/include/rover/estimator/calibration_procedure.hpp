@@ -70,9 +70,10 @@ class CalibrationProcedure {
 /// The two-position accelerometer offsets: `first` and `second` completed averages at
 /// rest, half a revolution apart on a planar floor. Each IMU's offset, in its own axes:
 /// horizontally (in its frame, by `previous`'s mounting) the mean of the two readings;
-/// along the frame's z what makes the first reading's magnitude g. Gyro offsets from
+/// along the frame's z what makes each reading's magnitude g (the mean of the two). Gyro offsets from
 /// `second`, mountings from `previous`.
-[[nodiscard]] ImuCalibration TwoPositionFileCalibration(const ImuCalibrator& first, const ImuCalibrator& second,
+[[nodiscard]] ImuCalibration TwoPositionFileCalibration(const ImuCalibrator& first,
+                                                        const ImuCalibrator& second,
                                                         const ImuCalibration& previous, double gravity_mps2);
 
 }  // namespace rover::estimator
