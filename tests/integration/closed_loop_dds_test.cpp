@@ -171,6 +171,50 @@ TEST_F(ClosedLoopOverDds, SpeedAssistanceStopsShortOfTippingOverRoverSim) {
   EXPECT_LT(r.score.last_driving_wheel_command_radps, 0.01);  // standing, not spinning
 }
 
+// IMUs out of the box over real drivers (docs/SENSORS.md): rover-sim with the datasheet
+// IMU model, calibrated once by the procedure with the half turn over the driver
+// contract (the vehicle turns rover-sim's rover on the spot), then another power-up
+// (another seed: other turn-on offsets) driving step40 with the file. The in-process
+// figures are estimator_ClosedLoop.TheCalibrationFileWithTheTurnTakesOutTheAccelerometerOffsets.
+TEST_F(ClosedLoopOverDds, DatasheetImusCalibratedWithTheTurnOverRoverSim) {
+  fs::create_directories(out_);
+  const std::string file = (out_ / "imu_calibration.toml").string();
+  const std::string d = std::to_string(FreshDomainId());
+  ProcessOptions sim_log;
+  sim_log.log_path = (out_ / "calibrate_sim.log").string();
+  auto sim = Process::Start({ROVER_SIM_APP_BIN, "--domain", d, "--course", "flat", "--seed", "2", "--imu",
+                             "datasheet", "--no-joint-encoders"},
+                            sim_log);
+  ASSERT_TRUE(sim);
+  ProcessOptions vehicle_log;
+  vehicle_log.log_path = (out_ / "calibrate_vehicle.log").string();
+  auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", d, "--plant", "dds", "--calibrate", file,
+                                 "--calibrate-turn", "--calibrate-s", "3"},
+                                vehicle_log);
+  ASSERT_TRUE(vehicle);
+  const auto code = vehicle->Wait(std::chrono::seconds(90));
+  sim->Stop();
+  ASSERT_TRUE(code.has_value() && *code == 0) << vehicle->LogTail() << sim->LogTail();
+  EXPECT_NE(ReadFile(vehicle_log.log_path).find("turned 18"), std::string::npos) << vehicle->LogTail();
+  EXPECT_NE(ReadFile(file).find("half a turn"), std::string::npos);
+
+  LiveRunOptions o;
+  o.plant = "dds";
+  o.course = "step40";
+  o.seed = 1;
+  o.distance_m = 4.5;
+  o.sim_args = {"--imu", "datasheet"};
+  o.vehicle_args = {"--imu-calibration", file};
+  const LiveRunResult r = Run(o);
+  ExpectComplete(r);
+  EXPECT_GE(r.score.travelled_m(), 4.5);
+  EXPECT_LE(r.score.worst_gamma_rms_deg(), 3.0);  // the calibrated IMUs' target
+  EXPECT_GE(r.score.no_slip_share(), 0.93);
+  // The odometry turns with the calibrated body gyro, not the raw one (1 deg/s off).
+  EXPECT_LE(std::abs(r.score.heading_error_deg), 1.0);
+  EXPECT_LE(r.score.position_error_m, 0.02 * r.score.path_m);
+}
+
 class PoseOverRoverSim : public ClosedLoopOverDds, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(PoseOverRoverSim, IsTheVehiclesOwnOdometryWithin2PercentOfThePath) {

@@ -89,8 +89,6 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<hw::SensorFrame>& fra
       out_.wheel_angle_rad = frame.wheels.angle_rad;
       out_.wheel_stamp_s = frame.stamp_s;
     }
-    out_.body_gyro_valid = frame.body_imu.valid && frame.body_imu.gyro_radps.allFinite();
-    if (out_.body_gyro_valid) out_.body_gyro_radps = frame.body_imu.gyro_radps;
   }
   if (!frames.empty()) {
     last_frame_ = frames.back();
@@ -99,6 +97,8 @@ const CycleOutput& VehicleCycle::Observe(const std::vector<hw::SensorFrame>& fra
     out_.sensor_stamp_s = last_frame_.stamp_s;
   }
   out_.estimate = estimator_->Estimate();
+  out_.body_gyro_valid = out_.estimate.body_rate_valid;
+  if (out_.body_gyro_valid) out_.body_gyro_radps = out_.estimate.w_B_radps;
   return out_;
 }
 

@@ -227,6 +227,34 @@ TEST_F(SimVehicleTest, TheMeasuredTwistIsQuietAtRest) {
   EXPECT_LE(turn[p99], 0.01);
 }
 
+// The odometry's heading integrates the body IMU's rate as the estimator sees it: its
+// offsets out and its mounting undone, not as the driver read it (a BMI088's raw
+// zero-rate offset, up to 1 deg/s, turns the odometry by a degree per second).
+TEST(CycleBodyRate, IsTheCalibratedBodyImuRate) {
+  VehicleConfig config = TestVehicleConfig();
+  config.imu.startup_calibration_s = 0.0;
+  hw::ImuMounting& m = config.imu.calibration.mounting[0];
+  m.rpy_FI_rad = {0.0, 0.0, kPi / 2.0};  // turned 90 deg in yaw
+  const Eigen::Vector3d bias_I{0.02, -0.01, 0.0175};
+  config.imu.calibration.gyro_bias_I_radps[0] = bias_I;
+  ManualClock clock;
+  VehicleCycle cycle(config, clock, MakeEstimatorSource(config));
+  const Eigen::Vector3d w_B{0.01, -0.02, 0.3};
+  hw::SensorFrame f;
+  f.seq = 1;
+  f.dt_s = 0.005;
+  f.body_imu.valid = true;
+  f.body_imu.gyro_radps = m.R_FI().transpose() * w_B + bias_I;
+  f.body_imu.accel_mps2 = m.R_FI().transpose() * Eigen::Vector3d(0.0, 0.0, 9.8);
+  const CycleOutput& out = cycle.Observe({f});
+  ASSERT_TRUE(out.body_gyro_valid);
+  EXPECT_LT((out.body_gyro_radps - w_B).norm(), 1e-12);
+  // A frame without a body IMU keeps the newest valid rate.
+  f.seq = 2;
+  f.body_imu.valid = false;
+  EXPECT_LT((cycle.Observe({f}).body_gyro_radps - w_B).norm(), 1e-12);
+}
+
 // The cache warm-up before a deadline (VehicleCycle::Rehearse) must change nothing: two
 // identical vehicles on identical plants (same seed, course with a step, so the
 // estimator's contact observer and the model's ground-following turn are exercised),

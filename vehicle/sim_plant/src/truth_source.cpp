@@ -23,6 +23,8 @@ void TruthConfigurationSource::Update(const hw::SensorFrame& /*frame*/) {
   const Eigen::Vector3d v_H = sim::VelocityOfOInLevelHeading(*truth_);
   estimate_.v_O_H_mps = {v_H.x(), v_H.z()};
   estimate_.velocity_valid = true;
+  estimate_.w_B_radps = truth_->w_WB_B;
+  estimate_.body_rate_valid = true;
   estimate_.valid = true;
 }
 

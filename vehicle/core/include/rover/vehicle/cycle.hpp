@@ -43,6 +43,11 @@ struct ConfigurationEstimate {
   /// estimator's fusion of the wheels and the IMUs (velocity_valid with the estimate).
   std::array<double, 2> v_O_H_mps{};
   bool velocity_valid = false;
+  /// The body's angular rate in B [rad/s] from the newest valid body-IMU sample, with
+  /// its calibration applied (offsets out, mounting undone): what the odometry's heading
+  /// integrates. body_rate_valid once there is one and the calibration is done.
+  Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();
+  bool body_rate_valid = false;
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the
@@ -75,8 +80,8 @@ struct CycleOutput {
   /// (wheel_stamp_s < 0: none yet): joint states, TF and odometry increments.
   std::array<double, model::kNumWheels> wheel_angle_rad{};
   double wheel_stamp_s = -1.0;
-  /// The newest valid body-IMU angular rate, in B [rad/s] (body_gyro_valid): the
-  /// odometry's heading while the wheels slip.
+  /// The newest valid body-IMU angular rate, in B [rad/s] (body_gyro_valid), calibrated
+  /// (ConfigurationEstimate::w_B_radps): the odometry's heading while the wheels slip.
   Eigen::Vector3d body_gyro_radps = Eigen::Vector3d::Zero();
   bool body_gyro_valid = false;
   /// The newest sensor frame the estimate has seen: its seq (0: none yet) and sample

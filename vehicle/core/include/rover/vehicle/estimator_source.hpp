@@ -46,7 +46,12 @@ class EstimatorSource final : public ConfigurationSource {
       return;
     }
     estimator::CorrectFrame(calibration_, &corrected_);
+    const Eigen::Vector3d w_B_radps = estimate_.w_B_radps;
+    const bool body_rate_valid = estimate_.body_rate_valid;
     estimate_ = ToConfigurationEstimate(estimator_.Update(corrected_));
+    const hw::ImuSample& body = corrected_.body_imu;
+    estimate_.body_rate_valid = body_rate_valid || (body.valid && body.gyro_radps.allFinite());
+    estimate_.w_B_radps = body.valid && body.gyro_radps.allFinite() ? body.gyro_radps : w_B_radps;
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   void Rehearse(const hw::SensorFrame& frame) override {
