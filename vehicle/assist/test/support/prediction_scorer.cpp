@@ -7,12 +7,11 @@
 #include <cstdio>
 #include <limits>
 
+#include "rover/common/units.hpp"
 #include "rover/sim/gamma_error.hpp"
 
 namespace rover::assist::testing {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -122,7 +121,7 @@ void PredictionScorer::OnPrediction(const sim::GroundTruth& t, const Prediction&
       announced_.push_back(Announced{r.pod, r.x_m, t.time_s, {}});
       it = announced_.end() - 1;
     }
-    it->history.push_back({t.time_s, r.climb.margin, r.height_m, r.gamma_at_contact_rad / kDeg});
+    it->history.push_back({t.time_s, r.climb.margin, r.height_m, r.gamma_at_contact_rad * kRadToDeg});
   }
 }
 
@@ -138,10 +137,10 @@ void PredictionScorer::Compare(const sim::GroundTruth& t) {
     for (const std::size_t j : {std::size_t{0}, std::size_t{2}}) {
       if (!p.known[j] || !t.in_contact[j]) continue;
       const double pod = static_cast<double>(j);
-      gamma_err_.push_back({t.time_s, pod, std::abs(g_pred[j] - g_true[j]) / kDeg});
+      gamma_err_.push_back({t.time_s, pod, std::abs(g_pred[j] - g_true[j]) * kRadToDeg});
       if (j == 2)
         alpha_err_.push_back(
-            {t.time_s, pod, std::abs(p.config.rear.alpha_rad - t.config.rear.alpha_rad) / kDeg});
+            {t.time_s, pod, std::abs(p.config.rear.alpha_rad - t.config.rear.alpha_rad) * kRadToDeg});
     }
   }
 }
@@ -176,7 +175,7 @@ void PredictionScorer::OnTruth(const sim::GroundTruth& t, const TerrainMemory& m
     c.pod = pod;
     c.time_s = t.time_s;
     c.x_m = t.p_WC[j].x() - x_start_m_;
-    c.true_gamma_deg = g[j] / kDeg;
+    c.true_gamma_deg = g[j] * kRadToDeg;
     for (const Announced& a : announced_) {
       if (a.pod != pod || std::abs(a.x_m - c.x_m) > 0.1 || a.first_s > c.time_s) continue;
       c.lead_s = c.time_s - a.first_s;
