@@ -40,6 +40,8 @@ struct Args {
   std::string trace_course = "step40";
   std::uint32_t trace_seed = 1;
   bool inertial = rover::estimator::EstimatorOptions{}.inertial_velocity;
+  std::string trace_imu = "config";  // the vehicle settings' [sim] imu
+  bool trace_file_with_turn = false;
   double rest_s = 0.0;
   double from_s = 0.0;
   double to_s = 30.0;
@@ -75,6 +77,14 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
   s.trace->add_option("--inertial", a->inertial, "the inertial velocity (false: the odometric observer)")
       ->capture_default_str();
   s.trace->add_option("--rest", a->rest_s, "stand still this long before driving [s]")->capture_default_str();
+  s.trace
+      ->add_option("--imu", a->trace_imu,
+                   "the simulator's IMU model: config (the settings'), datasheet, calibrated")
+      ->check(CLI::IsMember({"config", "datasheet", "calibrated"}))
+      ->capture_default_str();
+  s.trace->add_flag("--calibration-file-with-turn", a->trace_file_with_turn,
+                    "first the calibration procedure with the half turn on the same IMUs (rover-vehicle "
+                    "--calibrate --calibrate-turn), and the run loads its file");
   s.trace->add_option("--from", a->from_s, "print every sample from this simulated time [s]")
       ->capture_default_str();
   s.trace->add_option("--to", a->to_s, "... up to this one [s]")->capture_default_str();
@@ -128,6 +138,8 @@ int RunTrace(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   run.seed = a.trace_seed;
   run.inertial = a.inertial;
   run.rest_s = a.rest_s;
+  if (a.trace_imu != "config") run.sim_imu = a.trace_imu.c_str();
+  run.calibration_file_with_turn = a.trace_file_with_turn;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
   run.trace_t0_s = a.from_s;
