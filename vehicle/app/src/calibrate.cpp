@@ -62,7 +62,7 @@ int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::
   estimator::ImuAligner aligner;
   const double period_s = 1.0 / config.loop_rate_hz;
   const auto period = std::chrono::duration<double>(period_s);
-  const double turn_s = options.turn ? po.turn_time_factor * po.turn_rad / po.turn_rate_radps + 5.0 : 0.0;
+  const double turn_s = options.turn ? po.TurnLimitS() : 0.0;
   const double budget_s = 3.0 * options.duration_s * (options.turn ? 2.0 : 1.0) + turn_s;
   const int max_cycles = static_cast<int>(budget_s / period_s) + 1;
   ROVER_LOG_INFO("calibrating the IMUs for {} s: keep the rover still on a flat floor, wheels braked",

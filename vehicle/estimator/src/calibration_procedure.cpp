@@ -53,8 +53,7 @@ double CalibrationProcedure::Add(const hw::SensorFrame& frame) {
         step_ = Step::kSecondRest;
         return 0.0;
       }
-      const double nominal_s = options_.turn_rad / std::abs(options_.turn_rate_radps);
-      if (turning_s_ > options_.turn_time_factor * nominal_s + 5.0) {
+      if (turning_s_ > options_.TurnLimitS()) {
         step_ = Step::kFailed;
         return 0.0;
       }

@@ -8,20 +8,14 @@
 
 #include "rover/common/units.hpp"
 #include "rover/model/model.hpp"
+#include "flat_ground.hpp"
 #include "rover/sim/simulator.hpp"
 
 namespace rover::estimator {
 namespace {
 
-constexpr double kDt = 0.005;
-
-sim::SimOptions Flat(std::uint32_t seed) {
-  sim::SimOptions o;
-  o.course = sim::BuiltinCourse("flat").value();
-  o.seed = seed;
-  o.imu_unit_seed = seed + 100;
-  return o;
-}
+using testing::Flat;
+using testing::kDt;
 
 // Runs the procedure over `sim` (the yaw rate it asks for as a turn on the spot, unless
 // `ignore_turn`) until it ends or `limit_s` passes.

@@ -19,6 +19,7 @@ namespace rover::estimator {
 namespace {
 
 using closed_loop::Calibration;
+using closed_loop::CourseSectionRun;
 using closed_loop::CourseSummary;
 using closed_loop::Describe;
 using closed_loop::kSigmaThresholdsDeg;
@@ -91,11 +92,7 @@ TEST(estimator_ClosedLoop, ClimbsRamp15StepAndStairsFromRest) {
   for (const char* course : {"ramp15", "step40", "stairs"}) {
     int reached = 0;
     for (std::uint32_t seed = 1; seed <= 20; ++seed) {
-      LoopRun run;
-      run.course = course;
-      run.seed = seed;
-      run.x_end_m = 5.5;      // same course section as estimator_test.cpp
-      run.duration_s = 30.0;  // 4.5 m at 0.3 m/s is 15 s
+      LoopRun run = CourseSectionRun(course, seed);
       const LoopResult r = DriveClosedLoop(run);
       std::printf("%s\n", Describe(run, r).c_str());
       if (r.reached_end) ++reached;
@@ -144,11 +141,7 @@ TEST(estimator_ClosedLoop, EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPh
 // slips. The figures: docs/BENCHMARKS.md "Alternatives measured against the defaults".
 TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
-    LoopRun run;
-    run.course = "ramp15";
-    run.seed = seed;
-    run.x_end_m = 5.5;
-    run.duration_s = 30.0;
+    LoopRun run = CourseSectionRun("ramp15", seed);
     const LoopResult along = DriveClosedLoop(run);
     std::printf("along the ground: %s\n", Describe(run, along).c_str());
     EXPECT_TRUE(along.reached_end);
@@ -175,11 +168,7 @@ TEST(estimator_ClosedLoop, RampGammaAlongTheGroundVersusBodyFrameForward) {
 TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
   for (const char* course : {"step40", "stairs"}) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {
-      LoopRun run;
-      run.course = course;
-      run.seed = seed;
-      run.x_end_m = 5.5;
-      run.duration_s = 30.0;
+      LoopRun run = CourseSectionRun(course, seed);
       run.model_on_truth = true;
       // Set for the gravity-only IMU and the harness's own 200 Hz law; the figures,
       // also at the vehicle's 100 Hz cycle: docs/BENCHMARKS.md "Estimator open loop".
@@ -321,11 +310,7 @@ TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
   auto median_worst_pod = [](double startup_s) {
     std::vector<double> worst;
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-      LoopRun run;
-      run.course = "stairs";
-      run.seed = seed;
-      run.duration_s = 30.0;
-      run.x_end_m = 5.5;
+      LoopRun run = CourseSectionRun("stairs", seed);
       run.sim_imu = "datasheet";
       run.startup_calibration_s = startup_s;
       const LoopResult r = DriveClosedLoop(run);
@@ -359,11 +344,7 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
     Figures f;
     std::vector<double> worst;
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-      LoopRun run;
-      run.course = course;
-      run.seed = seed;
-      run.duration_s = 30.0;
-      run.x_end_m = 5.5;
+      LoopRun run = CourseSectionRun(course, seed);
       run.sim_imu = "datasheet";
       run.calibration_file_with_turn = file;
       const LoopResult r = DriveClosedLoop(run);
@@ -406,11 +387,7 @@ TEST(estimator_ClosedLoop, MountedImusHoldTheEstimateWhenTheConfigNamesTheMounti
   mounted.imu.calibration.mounting[2].rpy_FI_rad = {0.0, 0.3, -2.0};
   mounted.imu.calibration.mounting[2].p_FI_F_m = {0.04, -0.10, 0.06};
   for (std::uint32_t seed : {1u, 2u, 3u}) {
-    LoopRun run;
-    run.course = "step40";
-    run.seed = seed;
-    run.duration_s = 30.0;
-    run.x_end_m = 5.5;
+    LoopRun run = CourseSectionRun("step40", seed);
     const LoopResult plain = DriveClosedLoop(run);
     const LoopResult r = closed_loop::DriveClosedLoop(mounted, run);
     std::printf("mounted: %s\n", Describe(run, r).c_str());
@@ -460,11 +437,7 @@ TEST(estimator_ClosedLoop, APlantTwoPercentOffItsConfig) {
     for (double scale : {1.02, 0.98}) {
       double worst_rms = 0.0;
       for (std::uint32_t seed = 1; seed <= 5; ++seed) {
-        LoopRun run;
-        run.course = course;
-        run.seed = seed;
-        run.duration_s = 30.0;
-        run.x_end_m = 5.5;
+        LoopRun run = CourseSectionRun(course, seed);
         run.sim_geometry_scale = scale;
         const LoopResult r = DriveClosedLoop(run);
         for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);

@@ -7,20 +7,14 @@
 #include <string>
 
 #include "rover/common/units.hpp"
+#include "flat_ground.hpp"
 #include "rover/sim/simulator.hpp"
 
 namespace rover::estimator {
 namespace {
 
-constexpr double kDt = 0.005;
-
-sim::SimOptions Flat(std::uint32_t seed) {
-  sim::SimOptions o;
-  o.course = sim::BuiltinCourse("flat").value();
-  o.seed = seed;
-  o.imu_unit_seed = seed + 100;
-  return o;
-}
+using testing::Flat;
+using testing::kDt;
 
 // Standing still for the start-up time, each gyro's offset (up to several deg/s raw) is
 // known to the noise's share of the average; corrected, the gyros read almost nothing.

@@ -499,12 +499,17 @@ std::string Measurements(const LoopRun& run, const LoopResult& r) {
   return buf;
 }
 
-LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase) {
+LoopRun CourseSectionRun(const char* course, std::uint32_t seed) {
   LoopRun run;
   run.course = course;
   run.seed = seed;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
+  return run;
+}
+
+LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase) {
+  LoopRun run = CourseSectionRun(course, seed);
   run.rest_s = 0.01 * phase;
   return run;
 }

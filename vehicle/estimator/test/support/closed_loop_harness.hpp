@@ -174,7 +174,10 @@ std::string Describe(const LoopRun& run, const LoopResult& r);
 /// One line: what MeasureCourse prints per seed.
 std::string Measurements(const LoopRun& run, const LoopResult& r);
 
-/// A run from rest to x = 5.5 m with the start delayed by `phase` x 10 ms.
+/// A run from rest to x = 5.5 m (4.5 m at 0.3 m/s is 15 s; at most 30 s): the course
+/// section the closed-loop tests score.
+LoopRun CourseSectionRun(const char* course, std::uint32_t seed);
+/// CourseSectionRun with the start delayed by `phase` x 10 ms.
 LoopRun StartPhaseRun(const char* course, std::uint32_t seed, int phase);
 
 // The closed-loop measurement harness: per course and seed (1-20, from rest, joint

@@ -13,6 +13,8 @@
 // left: its horizontal part is that error, which a start-up at rest cannot see.
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include "rover/estimator/imu_calibration.hpp"
 #include "rover/hw/sensor_frame.hpp"
 
@@ -29,6 +31,11 @@ struct CalibrationProcedureOptions {
   /// plus 5 s (wheels slipping on the spot, a blocked rover).
   double turn_time_factor = 2.0;
   double gravity_mps2 = 9.8;
+
+  /// How long the turn may take before it fails [s].
+  [[nodiscard]] double TurnLimitS() const {
+    return turn_time_factor * turn_rad / std::abs(turn_rate_radps) + 5.0;
+  }
 };
 
 class CalibrationProcedure {
