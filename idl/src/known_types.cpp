@@ -34,6 +34,8 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeKnownTypeSupport(cons
        [] { return std::make_unique<rover::msg::DiagnosticValuePubSubType>(); }},
       {"rover::msg::ImuSample", [] { return std::make_unique<rover::msg::ImuSamplePubSubType>(); }},
       {"rover::msg::SimTruth", [] { return std::make_unique<rover::msg::SimTruthPubSubType>(); }},
+      {"rover::msg::TerrainProfile", [] { return std::make_unique<rover::msg::TerrainProfilePubSubType>(); }},
+      {"rover::msg::Prediction", [] { return std::make_unique<rover::msg::PredictionPubSubType>(); }},
       {"rover::msg::SnapshotRequest",
        [] { return std::make_unique<rover::msg::SnapshotRequestPubSubType>(); }},
       {"rover::msg::EndPodTruth", [] { return std::make_unique<rover::msg::EndPodTruthPubSubType>(); }},
