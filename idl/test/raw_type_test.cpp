@@ -46,8 +46,8 @@ TEST(RawType, EveryKeyedTopicTypeHasItsGeneratedTypeSupport) {
 
 RawSample Serialized(const msg::Prediction& p) {
   msg::PredictionPubSubType support;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(
-      const_cast<msg::Prediction*>(&p))());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      support.getSerializedSizeProvider(const_cast<msg::Prediction*>(&p))());
   EXPECT_TRUE(support.serialize(const_cast<msg::Prediction*>(&p), &payload));
   RawSample raw;
   raw.bytes.resize(payload.length);
