@@ -43,6 +43,7 @@ struct Args {
   std::string trace_imu = "config";  // the vehicle settings' [sim] imu
   bool trace_file_with_turn = false;
   double rest_s = 0.0;
+  double trace_wz_radps = 0.0;
   double from_s = 0.0;
   double to_s = 30.0;
   // start-sweep
@@ -56,6 +57,8 @@ struct Args {
   std::vector<std::string> courses{"step40", "stairs", "ramp15", "flat", "side", "rough"};
   // imu-sweep
   std::vector<std::string> imu_courses{"flat", "step40", "stairs"};
+  std::vector<std::string> imu_conditions{"calibrated", "file", "startup", "none"};
+  double imu_wz_radps = 0.0;
 };
 
 struct Subcommands {
@@ -77,6 +80,9 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
   s.trace->add_option("--inertial", a->inertial, "the inertial velocity (false: the odometric observer)")
       ->capture_default_str();
   s.trace->add_option("--rest", a->rest_s, "stand still this long before driving [s]")->capture_default_str();
+  s.trace->add_option("--wz", a->trace_wz_radps, "the commanded yaw rate (a turning mission) [rad/s]")
+      ->check(CLI::Range(-0.5, 0.5))
+      ->capture_default_str();
   s.trace
       ->add_option("--imu", a->trace_imu,
                    "the simulator's IMU model: config (the settings'), datasheet, calibrated")
@@ -120,6 +126,17 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
       ->delimiter(',')
       ->check(course)
       ->capture_default_str();
+  s.imu_sweep
+      ->add_option("--conditions", a->imu_conditions,
+                   "comma-separated IMU conditions: calibrated, file (the file of the half turn and the "
+                   "start-up calibration), startup (the start-up calibration alone), none")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"calibrated", "file", "startup", "none"}))
+      ->capture_default_str();
+  s.imu_sweep
+      ->add_option("--wz", a->imu_wz_radps, "the commanded yaw rate of every run (a turning mission) [rad/s]")
+      ->check(CLI::Range(-0.5, 0.5))
+      ->capture_default_str();
   return s;
 }
 
@@ -138,6 +155,7 @@ int RunTrace(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   run.seed = a.trace_seed;
   run.inertial = a.inertial;
   run.rest_s = a.rest_s;
+  run.wz_radps = a.trace_wz_radps;
   if (a.trace_imu != "config") run.sim_imu = a.trace_imu.c_str();
   run.calibration_file_with_turn = a.trace_file_with_turn;
   run.x_end_m = 5.5;
@@ -191,22 +209,29 @@ int RunDegradedSweep(const rover::vehicle::VehicleConfig& settings, const Args& 
 // beta RMS, seeds that reached the end.
 int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   struct Condition {
+    const char* key;
     const char* name;
     const char* imu;
     double startup_s;
     bool file_with_turn;
   };
   const Condition conditions[] = {
-      {"calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset, false},
-      {"out of the box, file with turn + start-up", "datasheet", rover::estimator::closed_loop::kUnset, true},
-      {"out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset, false},
-      {"out of the box, no start-up calibration", "datasheet", 0.0, false}};
+      {"calibrated", "calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset, false},
+      {"file", "out of the box, file with turn + start-up", "datasheet",
+       rover::estimator::closed_loop::kUnset, true},
+      {"startup", "out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset,
+       false},
+      {"none", "out of the box, no start-up calibration", "datasheet", 0.0, false}};
   int invalid = 0;
   int failed = 0;
   std::vector<std::string> lines;
   for (const Condition& c : conditions) {
+    bool listed = false;
+    for (const std::string& key : a.imu_conditions) listed = listed || key == c.key;
+    if (!listed) continue;
     for (const std::string& course : a.imu_courses) {
       LoopRun base;
+      base.wz_radps = a.imu_wz_radps;
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
       base.calibration_file_with_turn = c.file_with_turn;
@@ -217,12 +242,14 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       failed += r.failed_steps;
       lines.push_back(fmt::format(
           "{:40} {:7}: the worst pod's gamma RMS median {:6.2f} deg, worst seed {:6.2f} deg; alpha/beta RMS "
-          "worst seed {:5.2f} deg; reached the end {}/20",
+          "worst seed {:5.2f} deg; worst sample c/f/r {:5.1f} {:5.1f} {:5.1f} deg; no-slip worst {:5.1f} %; "
+          "rate ratio worst {:4.2f}; reached the end {}/20",
           c.name, course, r.median_worst_pod_gamma_deg, r.worst_gamma_deg, r.worst_alpha_beta_deg,
-          r.reached));
+          r.worst_sample_pod_deg[0], r.worst_sample_pod_deg[1], r.worst_sample_pod_deg[2],
+          100.0 * r.worst_no_slip_share, r.worst_rate_ratio, r.reached));
     }
   }
-  std::printf("\nimu-sweep summary (seeds 1-20, joint encoders off):\n");
+  std::printf("\nimu-sweep summary (seeds 1-20, joint encoders off, wz %+.2f rad/s):\n", a.imu_wz_radps);
   for (const std::string& line : lines) std::printf("%s\n", line.c_str());
   return Verdict(invalid, failed);
 }

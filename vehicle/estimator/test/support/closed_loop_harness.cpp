@@ -332,10 +332,15 @@ class ClosedLoop {
       const Eigen::Vector3d d = t.p_WC[j] - trace_p_prev_[j];
       return std::atan2(d.z(), d.head<2>().norm()) / kDeg;
     };
-    std::printf("   C dir true %6.1f %6.1f %6.1f | rear alpha rate est %6.3f true %6.3f | contact %d%d%d\n",
-                dir_deg(0), dir_deg(1), dir_deg(2), out.rear.alpha_rate_radps,
-                (t.config.rear.alpha_rad - trace_a2_prev_) / kDt, t.in_contact[0], t.in_contact[1],
-                t.in_contact[2]);
+    std::printf(
+        "   C dir true %6.1f %6.1f %6.1f | rear alpha est %5.1f true %5.1f, rate est %6.3f true %6.3f | "
+        "contact %d%d%d | trace-anchored c/r %d%d | body pitch true %6.2f est %6.2f roll true %6.2f est "
+        "%6.2f | yaw %6.1f\n",
+        dir_deg(0), dir_deg(1), dir_deg(2), out.rear.alpha_rad / kDeg, t.config.rear.alpha_rad / kDeg,
+        out.rear.alpha_rate_radps, (t.config.rear.alpha_rad - trace_a2_prev_) / kDt, t.in_contact[0],
+        t.in_contact[1], t.in_contact[2], static_cast<int>(out.trace_anchored[0]),
+        static_cast<int>(out.trace_anchored[2]), t.pitch_rad / kDeg, out.body_pitch_rad / kDeg,
+        t.roll_rad / kDeg, out.body_roll_rad / kDeg, t.yaw_rad / kDeg);
     const Eigen::Vector3d v_H = sim::VelocityOfOInLevelHeading(t);
     std::printf(
         "t %.3f x %.3f | g true %6.1f %6.1f %6.1f est %6.1f %6.1f %6.1f | a1 %5.1f/%5.1f | v true %.3f "
