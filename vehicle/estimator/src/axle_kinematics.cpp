@@ -15,6 +15,13 @@ Eigen::Vector3d RelativeRate(double beta, double alpha_rate, double beta_rate) {
   return {beta_rate, alpha_rate * std::cos(beta), -alpha_rate * std::sin(beta)};
 }
 
+// The slope across the heading (rise to the left) of a pod's x-y plane, R_HP its
+// attitude in H: from the plane's normal.
+double CrossSlope(const Eigen::Matrix3d& R_HP) {
+  const Eigen::Vector3d n_H = R_HP.col(2);
+  return -n_H.y() / std::max(1e-3, n_H.z());
+}
+
 }  // namespace
 
 // Both contact-angle designs need, per pod j (central, front, rear), in the level
@@ -35,6 +42,7 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     const Eigen::Vector3d p = R_HB * geo.p_OC0_B;
     k.x_m[0] = p.x();
     k.z_m[0] = p.z();
+    k.cross_slope[0] = CrossSlope(R_HB);
   }
   for (int j = 1; j <= 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -58,6 +66,7 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     const Eigen::Vector3d p = R_HB * p_OC;
     k.x_m[jj] = p.x();
     k.z_m[jj] = p.z();
+    k.cross_slope[jj] = CrossSlope(R_HP);
   }
   return k;
 }

@@ -284,10 +284,17 @@ inline void Estimator::CorrectInertialAttitude(const hw::ImuSample& imu, const E
   const double g = options_.geometry.gravity_mps2;
   const Eigen::Vector2d acc = (xi_.head<2>() - v_prev) / dt;
   acc_lp_ += std::min(1.0, dt / 0.2) * (acc - acc_lp_);
-  const double fn = imu.accel_mps2.norm();
-  if (std::abs(fn - g) < 0.02 * g && acc_lp_.norm() < 0.05 && imu.gyro_radps.norm() < 0.05) {
+  // A turn at steady speed is no acceleration along the path: its yaw rate (about up)
+  // does not shut the correction out, and its centripetal part w x v is taken out of
+  // the specific force (B at O; v_B from the fused sagittal velocity).
+  const Eigen::Vector3d& w_B = imu.gyro_radps;
+  const Eigen::Vector3d w_tilt_B = w_B - w_B.dot(g_I_) * g_I_;
+  const Eigen::Vector3d v_B = LevelHeadingRotation(g_I_).transpose() * Eigen::Vector3d(xi_(0), 0.0, xi_(1));
+  const Eigen::Vector3d f_B = imu.accel_mps2 - w_B.cross(v_B);
+  const double fn = f_B.norm();
+  if (std::abs(fn - g) < 0.02 * g && acc_lp_.norm() < 0.05 && w_tilt_B.norm() < 0.05) {
     const double k = std::min(1.0, dt / options_.inertial_tilt_time_constant_s);
-    g_I_ = ((1.0 - k) * g_I_ + k * imu.accel_mps2 / fn).normalized();
+    g_I_ = ((1.0 - k) * g_I_ + k * f_B / fn).normalized();
   }
 }
 
@@ -353,8 +360,8 @@ inline void Estimator::RecordPlaneTrace(const AxleKinematics& axles) {
             std::abs(std::atan2(cross, t0.dot(tj))) < options_.trace_plane_path_rad;
   }
   if (plane) {
-    trace_.Record(0, axles.x_m[0], chord);
-    trace_.Record(1, axles.x_m[1], chord);
+    trace_.Record(0, axles.x_m[0], chord, axles.cross_slope[0]);
+    trace_.Record(1, axles.x_m[1], chord, axles.cross_slope[1]);
   }
 }
 

@@ -398,33 +398,45 @@ TEST(estimator_ClosedLoop, MountedImusHoldTheEstimateWhenTheConfigNamesTheMounti
 }
 
 // Turning while climbing and on rough and side ground (vx 0.3 m/s, wz +-0.1 rad/s, from
-// rest), seeds 1-5 each: docs/BENCHMARKS.md "Turning and a plant off its config".
+// rest), seeds 1-5 each, on the calibrated IMUs and on IMUs out of the box with the file
+// of the half-turn calibration: docs/BENCHMARKS.md "Turning and a plant off its config".
+// The terrain trace holds the following pods on a turn this gentle (the rear axle on the
+// front axle's circle, the central one 5 cm inside it).
 TEST(estimator_ClosedLoop, TurningMissions) {
-  for (const char* course : {"side", "rough", "step40"}) {
-    for (double wz : {0.1, -0.1}) {
-      double worst_rms = 0.0;
-      double worst_ab = 0.0;
-      double worst_sample = 0.0;
-      for (std::uint32_t seed = 1; seed <= 5; ++seed) {
-        LoopRun run;
-        run.course = course;
-        run.seed = seed;
-        run.wz_radps = wz;
-        run.duration_s = 20.0;
-        run.x_end_m = 5.5;
-        const LoopResult r = DriveClosedLoop(run);
-        for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
-        worst_ab = std::max({worst_ab, r.rms_alpha_deg, r.rms_beta_deg});
-        worst_sample = std::max(worst_sample, r.max_gamma_deg);
-        EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
+  for (const bool out_of_the_box : {false, true}) {
+    for (const char* course : {"side", "rough", "step40"}) {
+      // Out of the box the side course's plank is still beyond reach (docs/BENCHMARKS.md).
+      if (out_of_the_box && std::string(course) == "side") continue;
+      for (double wz : {0.1, -0.1}) {
+        double worst_rms = 0.0;
+        double worst_ab = 0.0;
+        double worst_sample = 0.0;
+        for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+          LoopRun run;
+          run.course = course;
+          run.seed = seed;
+          run.wz_radps = wz;
+          run.duration_s = 20.0;
+          run.x_end_m = 5.5;
+          if (out_of_the_box) {
+            run.sim_imu = "datasheet";
+            run.calibration_file_with_turn = true;
+          }
+          const LoopResult r = DriveClosedLoop(run);
+          for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
+          worst_ab = std::max({worst_ab, r.rms_alpha_deg, r.rms_beta_deg});
+          worst_sample = std::max(worst_sample, r.max_gamma_deg);
+          EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
+          EXPECT_TRUE(r.reached_end) << course << " wz " << wz << " seed " << seed;
+        }
+        std::printf(
+            "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg, alpha/beta %.2f "
+            "deg (seeds 1-5)\n",
+            course, wz, out_of_the_box ? "out of the box + file" : "calibrated", worst_rms, worst_sample,
+            worst_ab);
+        EXPECT_LE(worst_rms, out_of_the_box ? 2.5 : 2.0) << course << " wz " << wz;
+        EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
       }
-      std::printf(
-          "turning %s wz %+.1f: worst pod gamma RMS %.2f deg, worst sample %.2f deg, alpha/beta %.2f deg "
-          "(seeds "
-          "1-5)\n",
-          course, wz, worst_rms, worst_sample, worst_ab);
-      EXPECT_LE(worst_rms, 2.5) << course << " wz " << wz;
-      EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
     }
   }
 }

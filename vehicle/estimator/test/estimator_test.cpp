@@ -415,33 +415,90 @@ TEST(estimator_Estimator, TerrainTraceHoldsTheRearPodOnlyOnTracedGround) {
   }
 }
 
-// Turning, the pods do not follow one path: the trace is taken only at the heading it
-// was recorded at, so the anchor stops once the rover has turned (a yaw rate added to
-// every gyro from 3 s on; flat ground, so nothing else changes).
-TEST(estimator_Estimator, TerrainTraceStopsWhileTurning) {
-  Scenario run;
-  run.sim.course = sim::BuiltinCourse("flat").value();
-  run.sim.seed = 1;
-  run.sim.joint_encoders_enabled = false;
-  run.est = EstimatorOptions{};
-  run.est.use_joint_encoders = false;
-  run.x_end_m = 3.0;
-  int held_straight = 0;
-  int held_turning = 0;
-  run.edit_frame = [](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
-    if (t.time_s < 3.0) return;
-    f.body_imu.gyro_radps.z() += 0.3;
-    f.front_imu.gyro_radps.z() += 0.3;
-    f.rear_imu.gyro_radps.z() += 0.3;
-  };
-  run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
-    const bool h = out.trace_anchored[0] || out.trace_anchored[2];
-    if (t.time_s > 2.0 && t.time_s < 3.0 && h) ++held_straight;
-    if (t.time_s > 3.2 && h) ++held_turning;
-  };
-  Drive(run);
-  EXPECT_GT(held_straight, 150);
-  EXPECT_EQ(held_turning, 0);
+// The trace counts the ground an axle passes over, wherever the heading points: on a
+// steady turn the rear axle follows the front axle's circle and the central axle runs
+// L^2 / (2 R) inside it. A yaw rate added to every gyro from 3 s on makes the estimator
+// believe it turns (flat ground, so nothing else changes): at 0.1 rad/s (R = 3 m, the
+// central axle 5 cm inside) both following pods keep the trace; at 0.5 rad/s (R = 0.6 m,
+// 21 cm inside) neither does.
+TEST(estimator_Estimator, TerrainTraceFollowsAGentleTurnNotATightOne) {
+  for (double yaw_rate_radps : {0.1, 0.5}) {
+    Scenario run;
+    run.sim.course = sim::BuiltinCourse("flat").value();
+    run.sim.seed = 1;
+    run.sim.joint_encoders_enabled = false;
+    run.est = EstimatorOptions{};
+    run.est.use_joint_encoders = false;
+    run.x_end_m = 5.5;
+    int held_straight = 0;
+    std::array<int, 3> held_turning{};
+    run.edit_frame = [yaw_rate_radps](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
+      if (t.time_s < 3.0) return;
+      f.body_imu.gyro_radps.z() += yaw_rate_radps;
+      f.front_imu.gyro_radps.z() += yaw_rate_radps;
+      f.rear_imu.gyro_radps.z() += yaw_rate_radps;
+    };
+    run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+      if (t.time_s > 2.0 && t.time_s < 3.0 && (out.trace_anchored[0] || out.trace_anchored[2]))
+        ++held_straight;
+      // From when the pods meet ground traced during the turn (1.1 m, 3.7 s, after it began).
+      for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
+        if (t.time_s > 7.0 && out.trace_anchored[j]) ++held_turning[j];
+      }
+    };
+    Drive(run);
+    std::printf("yaw rate %.1f rad/s: held straight %d, turning central %d rear %d\n", yaw_rate_radps,
+                held_straight, held_turning[0], held_turning[2]);
+    EXPECT_GT(held_straight, 150);
+    if (yaw_rate_radps < 0.2) {
+      EXPECT_GT(held_turning[0], 500);
+      EXPECT_GT(held_turning[2], 500);
+    } else {
+      EXPECT_EQ(held_turning[0], 0);
+      EXPECT_EQ(held_turning[2], 0);
+    }
+  }
+}
+
+// On a cross slope a turn changes the direction a pod meets on the traced ground (the
+// slope along its heading): with the same gentle turn (0.1 rad/s from 2 s on, the
+// rear pod 0.37 rad from the front pod's heading there) the rear pod uses no bin where
+// it rolls by 11.5 deg on the side course's plank, and still uses those on the level
+// ground after it; driving straight it uses both.
+TEST(estimator_Estimator, TerrainTraceTurningLeavesOutACrossSlope) {
+  for (double yaw_rate_radps : {0.0, 0.1}) {
+    Scenario run;
+    run.sim.course = sim::BuiltinCourse("side").value();
+    run.sim.seed = 1;
+    run.sim.joint_encoders_enabled = false;
+    run.est = EstimatorOptions{};
+    run.est.use_joint_encoders = false;
+    int held_rolled = 0;
+    int held_level = 0;
+    // About the world's up (the rover rolls on the plank), seen in each IMU's pod.
+    run.edit_frame = [yaw_rate_radps](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
+      if (t.time_s < 2.0) return;  // after the start-up calibration
+      const Eigen::Vector3d w_W{0.0, 0.0, yaw_rate_radps};
+      f.body_imu.gyro_radps += t.R_WP[0].transpose() * w_W;
+      f.front_imu.gyro_radps += t.R_WP[1].transpose() * w_W;
+      f.rear_imu.gyro_radps += t.R_WP[2].transpose() * w_W;
+    };
+    run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
+      if (t.time_s < 6.0 || !out.trace_anchored[2]) return;
+      const double rear_roll_rad = std::atan2(t.R_WP[2](2, 1), t.R_WP[2](2, 2));
+      if (std::abs(rear_roll_rad) > 10.0 * kDeg) ++held_rolled;
+      if (std::abs(rear_roll_rad) < 0.5 * kDeg) ++held_level;
+    };
+    Drive(run);
+    std::printf("yaw rate %.1f rad/s: rear held rolled %d, level %d\n", yaw_rate_radps, held_rolled,
+                held_level);
+    EXPECT_GT(held_level, 50);
+    if (yaw_rate_radps > 0.0) {
+      EXPECT_EQ(held_rolled, 0);
+    } else {
+      EXPECT_GT(held_rolled, 200);
+    }
+  }
 }
 
 }  // namespace

@@ -103,8 +103,8 @@ struct EstimatorOptions {
   /// of the pods ahead (front; central for the rear pod), recorded against an
   /// along-track coordinate integrated from the fused horizontal velocity, give the
   /// tangent a following pod's axle moves along where the trace is uniform around it
-  /// (n_trace . (v_O + a_j) = 0, this sigma per sample [m/s]). Only while driving
-  /// nearly straight. Needs the inertial velocity.
+  /// (n_trace . (v_O + a_j) = 0, this sigma per sample [m/s]). Straight and on gentle
+  /// turns (trace_offset_tolerance_m). Needs the inertial velocity.
   bool terrain_trace = true;
   double trace_sigma_mps = 0.05;
   /// Half-width of the window around the following axle in which the traced direction
@@ -125,13 +125,19 @@ struct EstimatorOptions {
   double trace_plane_kink_rad = 0.02;
   double trace_plane_offset_m = 0.01;
   double trace_plane_path_rad = 0.05;
-  /// Heading change between the recording and the use of a sample beyond which the
-  /// pods no longer follow one path [rad]; the trace is forgotten after this long at
-  /// rest [s] (the rover may have been moved).
-  double trace_heading_tolerance_rad = 0.03;
+  /// A following axle uses a traced bin only where it passes within this of where the
+  /// bin was traced, across its heading [m] (on a steady turn the rear axle follows
+  /// the front axle's circle; the central axle runs inside it; an assumed quarter of a
+  /// wheel's width), and where the heading
+  /// turned since then changes the traced direction on the traced plane (its slope
+  /// along and across) by no more than this [rad]. The trace is forgotten after this
+  /// long at rest [s] (the rover may have been moved).
+  double trace_offset_tolerance_m = 0.06;
+  double trace_turned_slope_rad = 0.01;
   double trace_reset_after_rest_s = 10.0;
   /// Time constant [s] of the accelerometer's correction of the inertial attitude (only
-  /// when the specific force is within 2 % of g and the fused velocity is steady).
+  /// when the specific force, less a turn's centripetal part, is within 2 % of g, the
+  /// fused velocity is steady and the body does not tilt).
   double inertial_tilt_time_constant_s = 5.0;
   double body_tilt_gain = 0.02;  ///< complementary filter gain (accel vs gyro)
   /// The accelerometers measure the motion acceleration of their points too (a real
@@ -243,6 +249,9 @@ class Estimator {
     std::array<double, 3> pitch_speed_mps{};
     std::array<double, 3> x_m{};  ///< position of the axle from O: forward, up [m]
     std::array<double, 3> z_m{};
+    /// The slope across the heading of the plane the pod's wheels stand on (its x-y
+    /// plane), rise to the left per metre.
+    std::array<double, 3> cross_slope{};
   };
   [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   /// Gamma of pod j toward its measurement: first order, or at once beyond gamma_jump_rad.
@@ -285,8 +294,10 @@ class Estimator {
 
   /// The terrain trace (src/terrain_trace.cpp; docs/ESTIMATOR.md "The terrain trace"):
   /// per tracing pod (central, front) a ring of along-track bins (kTraceBinM wide), each
-  /// with the traced path directions it saw and the heading, and the coordinates they
-  /// are recorded against: the along-track position of O, the heading, the time at rest.
+  /// with the traced path directions it saw, the heading, the position in the odometric
+  /// plane and the traced plane's slope across the heading; and the coordinates they are
+  /// recorded against: the along-track position of O, the heading, O's position in that
+  /// plane, the time at rest.
   class TerrainTrace {
    public:
     explicit TerrainTrace(const EstimatorOptions& options);
@@ -300,11 +311,13 @@ class Estimator {
     void CountRest(double dt);
     void EndRest() { rest_time_s_ = 0.0; }
     /// Records path direction eps in pod `pod`'s trace (0 central, 1 front) at the
-    /// along-track position of O plus x_from_O_m.
-    void Record(std::size_t pod, double x_from_O_m, double eps);
+    /// along-track position of O plus x_from_O_m, with the traced plane's slope across
+    /// the heading (rise to the left per metre).
+    void Record(std::size_t pod, double x_from_O_m, double eps, double cross_slope);
     /// The traced direction at the along-track position of O plus x_from_O_m from pod
-    /// `pod`'s trace, if it is uniform over the window around it and was recorded at the
-    /// current heading.
+    /// `pod`'s trace, if it is uniform over the window around it, the axle passes where
+    /// it was traced (trace_offset_tolerance_m) and the heading turned since then does
+    /// not change it (trace_turned_slope_rad).
     [[nodiscard]] bool Direction(std::size_t pod, double x_from_O_m, double* eps) const;
 
    private:
@@ -313,19 +326,31 @@ class Estimator {
       double eps_min = 0.0;
       double eps_max = 0.0;
       double eps_sum = 0.0;
-      double heading_rad = 0.0;
+      /// Of the latest sample: the heading (cos, sin), where it was traced in the
+      /// odometric plane [m], and the traced plane's slopes along that heading (tan of
+      /// the direction) and across it (rise to the left per metre).
+      double cos_heading = 1.0;
+      double sin_heading = 0.0;
+      double x_m = 0.0;
+      double y_m = 0.0;
+      double slope = 0.0;
+      double cross_slope = 0.0;
       int n = 0;
     };
+    [[nodiscard]] bool SameGround(const TraceBin& b, double x_m, double y_m, double c, double s) const;
     static constexpr int kTraceBins = 256;
     static constexpr double kTraceBinM = 0.01;
     double window_m_;                                         ///< trace_window_m
     double uniform_rad_;                                      ///< trace_uniform_rad
-    double heading_tolerance_rad_;                            ///< trace_heading_tolerance_rad
+    double offset_tolerance_m_;                               ///< trace_offset_tolerance_m
+    double turned_slope_tan_;                                 ///< tan(trace_turned_slope_rad)
     double reset_after_rest_s_;                               ///< trace_reset_after_rest_s
     std::array<std::array<TraceBin, kTraceBins>, 2> bins_{};  ///< [central, front]
     double track_x_m_ = 0.0;                                  ///< along-track position of O [m]
     double heading_rad_ = 0.0;                                ///< integrated yaw [rad]
-    double rest_time_s_ = 0.0;                                ///< time at rest so far [s]
+    double x_O_m_ = 0.0;  ///< O in the odometric plane (heading 0 along x) [m]
+    double y_O_m_ = 0.0;
+    double rest_time_s_ = 0.0;  ///< time at rest so far [s]
   };
 
   EstimatorOptions options_;
