@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include "estimator_internal.hpp"
@@ -22,6 +23,9 @@ void Estimator::Reset() {
   u_B_raw_ = Eigen::Vector3d::UnitZ();
   raw_body_ok_ = false;
   w_P_prev_ok_ = {false, false, false};
+  f_prev_ok_ = {false, false, false};
+  f_change_mps2_ = {0.0, 0.0, 0.0};
+  imu_age_fraction_ = 0.0;
   pod_gyro_ok_ = {false, false, false};
   body_tilt_init_ = false;
   v_O_H_.setZero();
@@ -44,10 +48,29 @@ void Estimator::Reset() {
   out_ = EstimatorOutput{};
 }
 
+// How much each IMU's specific force changed since the last frame, and how far apart
+// this frame's IMUs sampled (their oldest age: the aligner moved the others to it).
+void Estimator::NoteSpecificForceChanges(const hw::SensorFrame& frame, double dt) {
+  const hw::ImuSample* imus[3] = {&frame.body_imu, &frame.front_imu, &frame.rear_imu};
+  double oldest_s = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const hw::ImuSample& s = *imus[k];
+    const bool ok = s.valid && Finite(s);
+    f_change_mps2_[k] = ok && f_prev_ok_[k] ? (s.accel_mps2 - f_prev_[k]).norm() : 0.0;
+    if (ok) {
+      f_prev_[k] = s.accel_mps2;
+      if (std::isfinite(s.sample_age_s)) oldest_s = std::max(oldest_s, s.sample_age_s);
+    }
+    f_prev_ok_[k] = ok;
+  }
+  imu_age_fraction_ = dt > 0.0 ? std::clamp(oldest_s / dt, 0.0, 1.0) : 0.0;
+}
+
 const EstimatorOutput& Estimator::Update(const hw::SensorFrame& frame) {
   const double g = options_.geometry.gravity_mps2;
   double dt = frame.dt_s;
   if (!(dt > 0.0 && dt < 0.5)) dt = 0.0;
+  NoteSpecificForceChanges(frame, dt);
   Eigen::Vector3d u_B;
   const bool body_ok = frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
   raw_body_ok_ = body_ok;

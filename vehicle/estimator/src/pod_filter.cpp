@@ -257,7 +257,13 @@ inline bool Estimator::CorrectTiltMotion(int j, PodFilter& f, const hw::ImuSampl
   const double sg = options_.gyro_noise_density_radps_rthz / std::sqrt(dt_noise);
   const double dw = dt > 0.0 && prev_gyro_ok ? (w_P - w_P_prev_[static_cast<std::size_t>(j)]).norm() : 0.0;
   const double w_dot = std::max(0.0, dw - 4.0 * sg) / dt_noise;
-  const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_)) / g;
+  // IMUs sampled apart (ImuAligner interpolated them to one instant) can disagree by up
+  // to that fraction of a frame's change of the specific force: the pulses a stepped
+  // wheel command gives while the rover speeds up, which a line between two frames'
+  // means does not follow.
+  const double align =
+      imu_age_fraction_ * std::max(f_change_mps2_[0], f_change_mps2_[static_cast<std::size_t>(j)]);
+  const double rel = (w_dot * p_JC.norm() + std::abs(f_P.norm() - raw_body_norm_) + align) / g;
   const double sigma2 =
       2.0 * sa * sa + options_.tilt_bias_sigma_rad * options_.tilt_bias_sigma_rad + rel * rel;
   const TangentInnovation t = InTangentPlane(MeasureTilt(f.x(0), f.x(1), u_B_raw_), f_P.normalized());

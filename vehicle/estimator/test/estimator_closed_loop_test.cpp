@@ -329,6 +329,39 @@ TEST(estimator_ClosedLoop, TheStartUpCalibrationTakesOutTheGyroOffsets) {
   EXPECT_GT(without, 3.0 * with);
 }
 
+// IMUs that sample apart (0, 2 and 4 ms before the stamp, as out of the box; the
+// calibrated model otherwise) against the same IMUs sampled together, step40 seeds 1-6:
+// the aligner brings the samples to one instant, and the joint filters allow for what a
+// line between two frames cannot follow (the pulses of a stepped wheel command while the
+// rover speeds up). Without that allowance the front pod's tilt comparison is rejected
+// through the start and its estimate jumps when the filter re-opens.
+TEST(estimator_ClosedLoop, ImusSampledApartHoldTheEstimateAsImusSampledTogether) {
+  double worst_together = 0.0;
+  double worst_apart = 0.0;
+  double ab_together = 0.0;
+  double ab_apart = 0.0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    for (const bool apart : {false, true}) {
+      LoopRun run = CourseSectionRun("step40", seed);
+      run.sim_imu = "calibrated";
+      run.sim_imu_time_offset_s =
+          apart ? std::array<double, 3>{0.0, 0.002, 0.004} : std::array<double, 3>{0.0, 0.0, 0.0};
+      const LoopResult r = DriveClosedLoop(run);
+      EXPECT_TRUE(r.reached_end) << "seed " << seed;
+      const double worst = *std::max_element(r.max_gamma_pod_deg.begin() + 1, r.max_gamma_pod_deg.end());
+      const double ab = std::max(r.rms_alpha_deg, r.rms_beta_deg);
+      (apart ? worst_apart : worst_together) = std::max(apart ? worst_apart : worst_together, worst);
+      (apart ? ab_apart : ab_together) = std::max(apart ? ab_apart : ab_together, ab);
+    }
+  }
+  std::printf(
+      "step40 seeds 1-6, end pods' worst in-contact gamma error: %.2f deg sampled together, %.2f deg "
+      "apart; alpha / beta RMS worst seed %.2f / %.2f deg\n",
+      worst_together, worst_apart, ab_together, ab_apart);
+  EXPECT_LE(worst_apart, worst_together + 1.0);
+  EXPECT_LE(ab_apart, ab_together + 0.1);
+}
+
 // The calibration file of the procedure with the half turn (rover-vehicle --calibrate
 // --calibrate-turn, made in another power-up of the same IMUs) takes out what a level
 // IMU reads as a tilt: the accelerometers' horizontal offsets and the level share of

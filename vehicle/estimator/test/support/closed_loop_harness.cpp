@@ -89,6 +89,9 @@ sim::SimOptions SimOptionsFor(const LoopRun& run, const vehicle::VehicleConfig& 
   if (imu == "calibrated" || run.legacy_imu) sim::UseCalibratedSensors(&so);
   so.geometry = ScaledGeometry(vc.geometry, run.sim_geometry_scale);
   so.imu_mounting = vc.imu.calibration.mounting;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (std::isfinite(run.sim_imu_time_offset_s[k])) so.imu_time_offset_s[k] = run.sim_imu_time_offset_s[k];
+  }
   so.course = sim::BuiltinCourse(run.course).value();
   so.seed = run.seed;
   so.imu_unit_seed = run.seed + 1000;  // another unit with every seed

@@ -41,6 +41,9 @@ struct LoopRun {
   /// The simulator's IMU model, "datasheet" or "calibrated" (docs/SENSORS.md); nullptr:
   /// the vehicle's settings' (sim.imu).
   const char* sim_imu = nullptr;
+  /// How long before each frame's stamp the simulator's IMUs [body, front, rear] sample
+  /// [s] (NaN: the IMU model's own; docs/SENSORS.md "Mounting and timing").
+  std::array<double, 3> sim_imu_time_offset_s{kUnset, kUnset, kUnset};
   /// Every length of the simulator's mechanism times this: a plant that is not quite
   /// what the vehicle's config says (the vehicle keeps its own geometry).
   double sim_geometry_scale = 1.0;

@@ -226,6 +226,7 @@ class Estimator {
   bool Correct(PodFilter& f, const Eigen::Matrix<double, M, 1>& innovation,
                const Eigen::Matrix<double, M, 4>& H, const Eigen::Matrix<double, M, M>& R);
   void InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector3d& u_B);
+  void NoteSpecificForceChanges(const hw::SensorFrame& frame, double dt);
   void UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool body_ok, const Eigen::Vector3d& u_B);
   /// The steps of UpdatePod on one pod's filter f: the prediction, the rate update, and
   /// the absolute references (the tilt with the motion model or gravity-only, the joint
@@ -362,6 +363,15 @@ class Estimator {
   bool body_gyro_ok_ = false;  ///< this frame has a valid body gyro sample
   std::array<Eigen::Vector3d, 3> w_P_prev_{};
   std::array<bool, 3> w_P_prev_ok_{};  ///< the last frame had a valid pod gyro sample
+  /// Each IMU's specific force in the last frame [body, front, rear], whether it was
+  /// valid, and this frame's change of it: what the alignment of IMUs sampled apart may
+  /// have got wrong (CorrectTiltMotion).
+  std::array<Eigen::Vector3d, 3> f_prev_{};
+  std::array<bool, 3> f_prev_ok_{};
+  std::array<double, 3> f_change_mps2_{};
+  /// The frame's oldest IMU sample age over its period, 0..1 (ImuAligner brought the
+  /// others to it): how far apart the IMUs may have sampled.
+  double imu_age_fraction_ = 0.0;
   bool body_tilt_init_ = false;
   Eigen::Vector3d w_B_ = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 3> w_P_{};
