@@ -128,10 +128,10 @@ struct EstimatorOptions {
   /// A following axle uses a traced bin only where it passes within this of where the
   /// bin was traced, across its heading [m] (on a steady turn the rear axle follows
   /// the front axle's circle; the central axle runs inside it; an assumed quarter of a
-  /// wheel's width), and where the heading
-  /// turned since then changes the traced direction on the traced plane (its slope
-  /// along and across) by no more than this [rad]. The trace is forgotten after this
-  /// long at rest [s] (the rover may have been moved).
+  /// wheel's width), and where the heading turned since then changes the traced
+  /// direction on the traced plane (its slope along and across) by no more than this
+  /// [rad]. The trace is forgotten after this long at rest [s] (the rover may have been
+  /// moved).
   double trace_offset_tolerance_m = 0.06;
   double trace_turned_slope_rad = 0.01;
   double trace_reset_after_rest_s = 10.0;
