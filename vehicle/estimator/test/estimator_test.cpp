@@ -415,29 +415,38 @@ TEST(estimator_Estimator, TerrainTraceHoldsTheRearPodOnlyOnTracedGround) {
   }
 }
 
+// The estimator made to believe the rover turns: from `from_s` on, a yaw rate about the
+// world's up (seen in each IMU's pod) added to every gyro, while the simulator drives
+// straight. Joint encoders off, the estimator's defaults.
+Scenario BelievedTurnScenario(const char* course, double yaw_rate_radps, double from_s) {
+  Scenario run;
+  run.sim.course = sim::BuiltinCourse(course).value();
+  run.sim.seed = 1;
+  run.sim.joint_encoders_enabled = false;
+  run.est = EstimatorOptions{};
+  run.est.use_joint_encoders = false;
+  run.edit_frame = [yaw_rate_radps, from_s](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
+    if (t.time_s < from_s) return;
+    const Eigen::Vector3d w_W{0.0, 0.0, yaw_rate_radps};
+    f.body_imu.gyro_radps += t.R_WP[0].transpose() * w_W;
+    f.front_imu.gyro_radps += t.R_WP[1].transpose() * w_W;
+    f.rear_imu.gyro_radps += t.R_WP[2].transpose() * w_W;
+  };
+  return run;
+}
+
 // The trace counts the ground an axle passes over, wherever the heading points: on a
 // steady turn the rear axle follows the front axle's circle and the central axle runs
 // L^2 / (2 R) inside it. A yaw rate added to every gyro from 3 s on makes the estimator
-// believe it turns (flat ground, so nothing else changes): at 0.1 rad/s (R = 3 m, the
+// believe it turns (BelievedTurnScenario; flat ground, so nothing else changes): at 0.1 rad/s (R = 3 m, the
 // central axle 5 cm inside) both following pods keep the trace; at 0.5 rad/s (R = 0.6 m,
 // 21 cm inside) neither does.
 TEST(estimator_Estimator, TerrainTraceFollowsAGentleTurnNotATightOne) {
   for (double yaw_rate_radps : {0.1, 0.5}) {
-    Scenario run;
-    run.sim.course = sim::BuiltinCourse("flat").value();
-    run.sim.seed = 1;
-    run.sim.joint_encoders_enabled = false;
-    run.est = EstimatorOptions{};
-    run.est.use_joint_encoders = false;
+    Scenario run = BelievedTurnScenario("flat", yaw_rate_radps, 3.0);
     run.x_end_m = 5.5;
     int held_straight = 0;
     std::array<int, 3> held_turning{};
-    run.edit_frame = [yaw_rate_radps](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
-      if (t.time_s < 3.0) return;
-      f.body_imu.gyro_radps.z() += yaw_rate_radps;
-      f.front_imu.gyro_radps.z() += yaw_rate_radps;
-      f.rear_imu.gyro_radps.z() += yaw_rate_radps;
-    };
     run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
       if (t.time_s > 2.0 && t.time_s < 3.0 && (out.trace_anchored[0] || out.trace_anchored[2]))
         ++held_straight;
@@ -467,22 +476,10 @@ TEST(estimator_Estimator, TerrainTraceFollowsAGentleTurnNotATightOne) {
 // ground after it; driving straight it uses both.
 TEST(estimator_Estimator, TerrainTraceTurningLeavesOutACrossSlope) {
   for (double yaw_rate_radps : {0.0, 0.1}) {
-    Scenario run;
-    run.sim.course = sim::BuiltinCourse("side").value();
-    run.sim.seed = 1;
-    run.sim.joint_encoders_enabled = false;
-    run.est = EstimatorOptions{};
-    run.est.use_joint_encoders = false;
+    // From 2 s on: after the start-up calibration, which would take it for an offset.
+    Scenario run = BelievedTurnScenario("side", yaw_rate_radps, 2.0);
     int held_rolled = 0;
     int held_level = 0;
-    // About the world's up (the rover rolls on the plank), seen in each IMU's pod.
-    run.edit_frame = [yaw_rate_radps](const sim::GroundTruth& t, hw::SensorFrame& f, int) {
-      if (t.time_s < 2.0) return;  // after the start-up calibration
-      const Eigen::Vector3d w_W{0.0, 0.0, yaw_rate_radps};
-      f.body_imu.gyro_radps += t.R_WP[0].transpose() * w_W;
-      f.front_imu.gyro_radps += t.R_WP[1].transpose() * w_W;
-      f.rear_imu.gyro_radps += t.R_WP[2].transpose() * w_W;
-    };
     run.check = [&](const sim::GroundTruth& t, const EstimatorOutput& out, int) {
       if (t.time_s < 6.0 || !out.trace_anchored[2]) return;
       const double rear_roll_rad = std::atan2(t.R_WP[2](2, 1), t.R_WP[2](2, 2));
