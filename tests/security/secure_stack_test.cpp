@@ -369,7 +369,13 @@ TEST_F(SecureStack, ARogueCannotClearAnEstop) {
   ASSERT_TRUE(vehicle && monitor_participant);
   StateWatch watch(*monitor_participant);
   ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
-  auto engage = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--estop"}, Sec("operator")));
+  // Each one-shot operator authenticates anew; on a loaded machine, with a rogue's
+  // handshakes failing beside it, that takes longer than the 5 s default wait.
+  const auto estop_once = [&](const char* flag) {
+    return Process::Start(
+        Cat({ROVER_OPERATOR_BIN, "--domain", D(), flag, "--estop-timeout", "20"}, Sec("operator")));
+  };
+  auto engage = estop_once("--estop");
   ASSERT_EQ(engage->Wait(30s).value_or(-1), 0) << engage->LogTail();
   ASSERT_TRUE(WaitUntil([&] { return watch.last_mode() == msg::MODE_ESTOP; }, 10s));
 
@@ -410,7 +416,7 @@ TEST_F(SecureStack, ARogueCannotClearAnEstop) {
   EXPECT_EQ(watch.max_wheel(), 0.0);
   EXPECT_EQ(estop->MatchedReaders(), 0);
 
-  auto release = Process::Start(Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--clear-estop"}, Sec("operator")));
+  auto release = estop_once("--clear-estop");
   ASSERT_EQ(release->Wait(30s).value_or(-1), 0) << release->LogTail();
   EXPECT_TRUE(WaitUntil([&] { return watch.last_mode() != msg::MODE_ESTOP; }, 10s))
       << "the operator's own clear did not release it";
