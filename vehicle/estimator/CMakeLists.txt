@@ -7,6 +7,7 @@ add_library(rover_estimator
   src/odometric_observer.cpp
   src/terrain_trace.cpp
   src/imu_calibration.cpp
+  src/vibration_canceller.cpp
   src/calibration_procedure.cpp)
 add_library(rover::estimator ALIAS rover_estimator)
 target_include_directories(rover_estimator PUBLIC
@@ -20,6 +21,7 @@ endif()
 
 rover_cc_test(NAME estimator_test
   SOURCES test/estimator_test.cpp test/imu_calibration_test.cpp test/calibration_procedure_test.cpp
+    test/vibration_canceller_test.cpp
   LIBS rover::estimator rover::sim rover::model)
 
 rover_cc_benchmark(NAME estimator_bench

@@ -222,7 +222,7 @@ void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg
 // each course measured: docs/BENCHMARKS.md "Estimator closed loop".
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
-  ExpectCommon(s, {16.0, 10.0, 10.0});  // the central pod on the riser
+  ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
   EXPECT_LE(s.worst_gamma_deg, 3.0);
@@ -240,7 +240,7 @@ TEST(estimator_ClosedLoopMeasure, Step40) {
 }
 TEST(estimator_ClosedLoopMeasure, Stairs) {
   const CourseSummary s = MeasureCourse("stairs", 30.0);
-  ExpectCommon(s, {27.0, 10.0, 10.0});  // the central pod on the treads
+  ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
   EXPECT_LE(s.worst_gamma_deg, 3.0);
@@ -279,9 +279,7 @@ TEST(estimator_ClosedLoopMeasure, Rough) {
 // Descents: down a 0.15 m drop and a 15 deg ramp.
 TEST(estimator_ClosedLoopMeasure, Drop15) {
   const CourseSummary s = MeasureCourse("drop15", 30.0);
-  // The central pod's first samples after it lands from the drop are far off (README,
-  // known limitations); the end pods hold.
-  ExpectCommon(s, {75.0, 10.0, 10.0});
+  ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
   EXPECT_EQ(s.seeds_rate_ratio_ok, 20);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
@@ -399,6 +397,38 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
     EXPECT_LT(with.alpha_beta_deg, 1.0) << course;
     EXPECT_GT(without.alpha_beta_deg, 2.0 * with.alpha_beta_deg) << course;
     EXPECT_LT(with.median_gamma_deg, 2.0) << course;
+  }
+}
+
+// The wheels' vibration (0.15 m/s^2 per rad/s of wheel rate, near 7 Hz at 0.3 m/s) is
+// what the joint filters would read as tilt; the vehicle's canceller takes it out.
+// Flat and step40, seeds 1-6, IMUs out of the box with the calibration file: the worst
+// pod's gamma RMS median with the canceller and without it.
+TEST(estimator_ClosedLoop, TheVibrationCancellerKeepsTheWheelsVibrationOutOfTheEstimate) {
+  vehicle::VehicleConfig without_canceller = VehicleSettings();
+  without_canceller.imu.vibration_cycles_per_rev = 0.0;
+  auto median_gamma_deg = [](const vehicle::VehicleConfig& settings, const char* course) {
+    std::vector<double> worst;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      LoopRun run = CourseSectionRun(course, seed);
+      run.sim_imu = "datasheet";
+      run.calibration_file_with_turn = true;
+      const LoopResult r = closed_loop::DriveClosedLoop(settings, run);
+      EXPECT_TRUE(r.reached_end || std::string(course) == "flat") << course << " seed " << seed;
+      worst.push_back(*std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end()));
+    }
+    std::sort(worst.begin(), worst.end());
+    return 0.5 * (worst[2] + worst[3]);
+  };
+  for (const char* course : {"flat", "step40"}) {
+    const double with = median_gamma_deg(VehicleSettings(), course);
+    const double without = median_gamma_deg(without_canceller, course);
+    std::printf(
+        "%s, IMUs out of the box, seeds 1-6: worst pod gamma RMS median %.2f deg with the vibration "
+        "canceller, %.2f without\n",
+        course, with, without);
+    EXPECT_LT(with, 0.8) << course;
+    EXPECT_GT(without, 1.3 * with) << course;
   }
 }
 

@@ -120,8 +120,9 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
       ->capture_default_str();
   s.imu_sweep = app.add_subcommand(
       "imu-sweep",
-      "seeds 1-20 per course on three IMU conditions: calibrated IMUs; out of the box with the "
-      "vehicle's start-up calibration; out of the box without it");
+      "seeds 1-20 per course on four IMU conditions: calibrated IMUs; out of the box with the calibration "
+      "file of the half turn and the start-up calibration; with the start-up calibration alone; with "
+      "neither");
   s.imu_sweep->add_option("--courses", a->imu_courses, "comma-separated built-in courses")
       ->delimiter(',')
       ->check(course)

@@ -310,12 +310,16 @@ class ClosedLoop {
     return !ok;
   }
 
-  // A contact-angle jump of more than 20 deg is a new contact (a riser); recovered
-  // once the estimate is within 10 deg again.
+  // A new contact: a contact-angle jump of more than 20 deg (a riser), or a pod touching
+  // down after it was off the ground (the truth's angle of a pod in the air is the ground
+  // below it, not its path's direction, which jumps at the landing). Recovered once the
+  // estimate is within 10 deg again.
   void ScoreRecoveries(const sim::GroundTruth& t, const PodAngles& g_true, const PodAngles& g_est,
                        const PodAngles& last_gamma) {
     for (std::size_t j = 0; j < 3; ++j) {
-      if (std::abs(g_true[j] - last_gamma[j]) > 20.0 * kDeg) {
+      const bool touchdown = t.in_contact[j] && !was_in_contact_[j];
+      was_in_contact_[j] = t.in_contact[j];
+      if (std::abs(g_true[j] - last_gamma[j]) > 20.0 * kDeg || touchdown) {
         if (recovering_[j]) ++r_.unrecovered_contacts;  // a new jump before recovery
         jump_time_[j] = t.time_s;
         recovering_[j] = true;
@@ -450,6 +454,7 @@ class ClosedLoop {
   std::array<double, 3> jump_time_{-1.0, -1.0, -1.0};
   std::array<double, 3> se_pod_{};
   std::array<bool, 3> recovering_{false, false, false};
+  std::array<bool, 3> was_in_contact_{true, true, true};
   model::WheelRates last_rates_ = model::WheelRates::Zero();
   double v_cmd_ = 0.0;
   double w_cmd_ = 0.0;

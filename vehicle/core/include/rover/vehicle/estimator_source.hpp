@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "rover/estimator/estimator.hpp"
+#include "rover/estimator/vibration_canceller.hpp"
 #include "rover/vehicle/config.hpp"
 #include "rover/vehicle/cycle.hpp"
 
@@ -28,14 +29,15 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
 
 /// The estimator behind the IMU calibration: every frame's IMU samples brought to one
 /// instant, the start-up calibration first (no valid estimate while it runs: the vehicle
-/// stands and says why), then every frame corrected (offsets, mountings) before the
-/// estimator sees it.
+/// stands and says why), then every frame corrected (offsets, mountings) and the wheels'
+/// vibration taken out before the estimator sees it.
 class EstimatorSource final : public ConfigurationSource {
  public:
   EstimatorSource(estimator::EstimatorOptions options, const ImuConfig& imu)
       : estimator_(std::move(options)),
         calibration_(imu.calibration),
         calibrator_(CalibratorOptions(imu)),
+        canceller_(CancellerOptions(imu)),
         calibrate_(imu.startup_calibration_s > 0.0) {}
   void Update(const hw::SensorFrame& frame) override {
     corrected_ = frame;
@@ -46,6 +48,7 @@ class EstimatorSource final : public ConfigurationSource {
       return;
     }
     estimator::CorrectFrame(calibration_, &corrected_);
+    canceller_.Cancel(&corrected_);
     const Eigen::Vector3d w_B_radps = estimate_.w_B_radps;
     const bool body_rate_valid = estimate_.body_rate_valid;
     estimate_ = ToConfigurationEstimate(estimator_.Update(corrected_));
@@ -60,16 +63,24 @@ class EstimatorSource final : public ConfigurationSource {
     estimator::ImuAligner aligner = aligner_;
     aligner.Align(&corrected);
     estimator::CorrectFrame(calibration_, &corrected);
+    estimator::VibrationCanceller canceller = canceller_;
+    canceller.Cancel(&corrected);
     scratch_.Update(corrected);
   }
   [[nodiscard]] const estimator::Estimator& estimator() const { return estimator_; }
   [[nodiscard]] const estimator::ImuCalibration& calibration() const { return calibration_; }
   [[nodiscard]] const estimator::ImuCalibrator& calibrator() const { return calibrator_; }
+  [[nodiscard]] const estimator::VibrationCanceller& canceller() const { return canceller_; }
 
  private:
   static estimator::ImuCalibratorOptions CalibratorOptions(const ImuConfig& imu) {
     estimator::ImuCalibratorOptions o;
     o.startup_s = imu.startup_calibration_s;
+    return o;
+  }
+  static estimator::VibrationCancellerOptions CancellerOptions(const ImuConfig& imu) {
+    estimator::VibrationCancellerOptions o;
+    o.cycles_per_rev = imu.vibration_cycles_per_rev;
     return o;
   }
 
@@ -78,6 +89,7 @@ class EstimatorSource final : public ConfigurationSource {
   estimator::ImuAligner aligner_;
   estimator::ImuCalibration calibration_;
   estimator::ImuCalibrator calibrator_;
+  estimator::VibrationCanceller canceller_;
   bool calibrate_;
   hw::SensorFrame corrected_;
   ConfigurationEstimate estimate_;

@@ -21,6 +21,9 @@ struct ImuConfig {
   estimator::ImuCalibration calibration;
   std::string calibration_file;        ///< "" = none
   double startup_calibration_s = 1.0;  ///< at rest this long before driving [s]; 0 = off
+  /// The wheels' vibration cycles per revolution, cancelled from the IMU samples
+  /// (estimator::VibrationCanceller); 0 = off.
+  double vibration_cycles_per_rev = 48.0;
 };
 
 /// The [imu] table of vehicle.toml (kInvalidArgument naming the key on a bad value).
