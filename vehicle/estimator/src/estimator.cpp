@@ -26,6 +26,9 @@ void Estimator::Reset() {
   f_prev_ok_ = {false, false, false};
   f_change_mps2_ = {0.0, 0.0, 0.0};
   imu_age_fraction_ = 0.0;
+  a_C_ok_ = {false, false, false};
+  v_C_prev_ok_ = {false, false, false};
+  v_C_unfelt_ = {0, 0, 0};
   pod_gyro_ok_ = {false, false, false};
   body_tilt_init_ = false;
   v_O_H_.setZero();

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include "estimator_internal.hpp"
+#include "rover/model/screws.hpp"
 
 namespace rover::estimator {
 
@@ -29,6 +30,12 @@ constexpr double kCommonRestVar = 0.003 * 0.003;  // [m^2/s^2]
 constexpr double kSigmaSpeedFloorMps = 0.15;
 // Peak hold of the figure (decay time constant) so that it does not flicker per sample.
 constexpr double kSigmaHoldS = 0.3;
+// An end axle's velocity v_O + a_j may change within a frame by this much more than its
+// pod's own accelerometer says before the change is not believed [m/s]: 6 m/s^2 over a
+// 5 ms frame, far beyond what attitude and accelerometer errors make of it.
+constexpr double kUnfeltVelocityStepMps = 0.03;
+// ... for at most this many frames in a row (then v_O + a_j is taken as it is).
+constexpr int kUnfeltMaxFrames = 2;
 }  // namespace
 
 // The inertial design (docs/ESTIMATOR.md "Inertial velocity"): the axle midpoint Cj stays
@@ -43,6 +50,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
       !body_tilt_init_ || !PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &s)) {
     ResetTrace();
+    v_C_prev_ok_ = {false, false, false};
     return;
   }
   const Eigen::Vector3d& w_B = imu.gyro_radps;
@@ -80,6 +88,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   v_init_ = true;
   const double dt_g = dt > 0.0 ? dt : 0.005;
   const Eigen::Matrix2d Pv = Pi_.block<2, 2>(0, 0);
+  NotePodAccelerations(frame, R_HB);
   for (std::size_t j = 0; j < 3; ++j) UpdateInertialGamma(j, axles, Pv, dt_g);
   gamma_sigma_init_ = true;
   if (options_.terrain_trace && !at_rest && xi_(0) > 0.5 * v_min) RecordPlaneTrace(axles);
@@ -298,10 +307,51 @@ inline void Estimator::CorrectInertialAttitude(const hw::ImuSample& imu, const E
   }
 }
 
+inline void Estimator::NotePodAccelerations(const hw::SensorFrame& frame, const Eigen::Matrix3d& R_HB) {
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    // Whatever its tilt test says: at an impact the specific force is far from g.
+    const hw::ImuSample& imu = frame.pod_imu(j);
+    a_C_ok_[jj] = imu.valid && Finite(imu);
+    if (!a_C_ok_[jj]) continue;
+    const Vec4& x = pods_[jj].x;
+    const Eigen::Vector3d f_H = R_HB * model::PodRotation({x(0), x(1), 0.0}) * imu.accel_mps2;
+    a_C_H_mps2_[jj] = {f_H.x(), f_H.z() - options_.geometry.gravity_mps2};
+  }
+}
+
+// IMUs sampled apart: over a frame in which another pod's velocity changes at once (the
+// central pod landing behind an end pod), the aligner's line between two samples of each
+// IMU cannot follow the step, and the gyros' relative rate in a_j can be off by a large
+// share of it for a frame: the end axle's v_O + a_j then swings by tens of degrees while
+// the pod rolls on. Its own accelerometer, at Cj, says how much its velocity really
+// changed; a change it did not feel is not believed for up to kUnfeltMaxFrames frames.
+inline Eigen::Vector2d Estimator::FeltAxleVelocity(std::size_t j, const Eigen::Vector2d& v_C, double dt) {
+  Eigen::Vector2d v = v_C;
+  if (j != 0 && a_C_ok_[j] && v_C_prev_ok_[j] && dt > 0.0) {
+    const Eigen::Vector2d felt = v_C_prev_H_mps_[j] + dt * a_C_H_mps2_[j];
+    if ((v_C - felt).norm() > kUnfeltVelocityStepMps && v_C_unfelt_[j] < kUnfeltMaxFrames) {
+      v = felt;
+      ++v_C_unfelt_[j];
+    } else {
+      v_C_unfelt_[j] = 0;
+    }
+  }
+  v_C_prev_H_mps_[j] = v;
+  v_C_prev_ok_[j] = true;
+  return v;
+}
+
 inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& axles,
                                            const Eigen::Matrix2d& Pv, double dt_g) {
   double speed = 0.0;
-  const Eigen::Vector2d t = AxleTangent(axles, j, &speed);
+  Eigen::Vector2d t = AxleTangent(axles, j, &speed);
+  const Eigen::Vector2d v_felt = FeltAxleVelocity(j, xi_.head<2>() + axles.a[j], dt_g);
+  if (v_felt.norm() > 1e-6 && v_C_unfelt_[j] > 0) {
+    speed = v_felt.norm();
+    t = v_felt / speed;
+    if (t.x() < -0.17) t = -t;
+  }
   const Eigen::Vector2d n{-t.y(), t.x()};
   const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
   // A pod moving faster than its velocity's uncertainty: its path direction is the

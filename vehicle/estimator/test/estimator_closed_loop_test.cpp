@@ -400,6 +400,28 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
   }
 }
 
+// IMUs sampled apart (0, 2, 4 ms): where another pod's velocity changes at once (the
+// central pod landing behind the front pod, a riser under it), the gyros' relative rate
+// is off for a frame and the front axle's velocity v_O + a_1 swings while the pod rolls
+// on; its own accelerometer did not feel that, so the swing is not believed. Seeds 1-20,
+// IMUs out of the box with the calibration file: the front pod's worst in-contact
+// sample (72.4 deg on drop15 and 13.6 on the stairs when the swing was believed).
+TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel) {
+  LoopRun base;
+  base.sim_imu = "datasheet";
+  base.calibration_file_with_turn = true;
+  const CourseSummary drop = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
+  const CourseSummary stairs = closed_loop::MeasureCourse(VehicleSettings(), "stairs", 30.0, base);
+  std::printf(
+      "IMUs out of the box, seeds 1-20: the front pod's worst in-contact sample %.1f deg on drop15, "
+      "%.1f on the stairs\n",
+      drop.worst_sample_pod_deg[1], stairs.worst_sample_pod_deg[1]);
+  EXPECT_LE(drop.worst_sample_pod_deg[1], 25.0);
+  EXPECT_LE(stairs.worst_sample_pod_deg[1], 10.0);
+  EXPECT_EQ(drop.reached, 20);
+  EXPECT_EQ(stairs.reached, 20);
+}
+
 // The wheels' vibration (0.15 m/s^2 per rad/s of wheel rate, near 7 Hz at 0.3 m/s) is
 // what the joint filters would read as tilt; the vehicle's canceller takes it out.
 // Flat and step40, seeds 1-6, IMUs out of the box with the calibration file: the worst

@@ -282,6 +282,11 @@ class Estimator {
   void CorrectInertialAttitude(const hw::ImuSample& imu, const Eigen::Vector2d& v_prev, double dt);
   void UpdateInertialGamma(std::size_t j, const AxleKinematics& axles, const Eigen::Matrix2d& Pv,
                            double dt_g);
+  /// The end pods' accelerations from their own IMUs (a_C_H_mps2_).
+  void NotePodAccelerations(const hw::SensorFrame& frame, const Eigen::Matrix3d& R_HB);
+  /// Axle j's velocity the path direction is taken from: v_O + a_j, unless the pod's own
+  /// accelerometer did not feel the change since the previous frame.
+  [[nodiscard]] Eigen::Vector2d FeltAxleVelocity(std::size_t j, const Eigen::Vector2d& v_C, double dt);
   void UpdateInertialGammaSigma(std::size_t j, const Eigen::Vector2d& n, double speed,
                                 const Eigen::Matrix2d& Pv, double dt_g);
   void RecordPlaneTrace(const AxleKinematics& axles);
@@ -396,6 +401,15 @@ class Estimator {
   bool gamma_sigma_init_ = false;
   std::array<double, 3> gamma_{};
   std::array<double, 3> eps_{};  ///< elevation of each axle's velocity in H
+  /// Per end pod: the acceleration of Cj in H from its own IMU this frame (sagittal x,
+  /// z), and the axle velocity the path direction was last taken from.
+  std::array<Eigen::Vector2d, 3> a_C_H_mps2_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                             Eigen::Vector2d::Zero()};
+  std::array<bool, 3> a_C_ok_{};
+  std::array<Eigen::Vector2d, 3> v_C_prev_H_mps_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                                 Eigen::Vector2d::Zero()};
+  std::array<bool, 3> v_C_prev_ok_{};
+  std::array<int, 3> v_C_unfelt_{};  ///< frames in a row the pod's IMU did not feel its velocity's change
   bool central_contact_ = true;
   TerrainTrace trace_;  ///< recorded by the leading pods, anchoring the following ones
   std::array<bool, 3> trace_anchored_{};
