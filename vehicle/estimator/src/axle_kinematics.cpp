@@ -43,6 +43,7 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     k.x_m[0] = p.x();
     k.z_m[0] = p.z();
     k.cross_slope[0] = CrossSlope(R_HB);
+    k.R_HP[0] = R_HB;
   }
   for (int j = 1; j <= 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -67,6 +68,7 @@ Estimator::AxleKinematics Estimator::Axles(const Eigen::Matrix3d& R_HB, const Ei
     k.x_m[jj] = p.x();
     k.z_m[jj] = p.z();
     k.cross_slope[jj] = CrossSlope(R_HP);
+    k.R_HP[jj] = R_HP;
   }
   return k;
 }

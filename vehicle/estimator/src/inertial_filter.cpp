@@ -9,7 +9,6 @@
 #include <array>
 #include <cmath>
 #include "estimator_internal.hpp"
-#include "rover/model/screws.hpp"
 
 namespace rover::estimator {
 
@@ -88,7 +87,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   v_init_ = true;
   const double dt_g = dt > 0.0 ? dt : 0.005;
   const Eigen::Matrix2d Pv = Pi_.block<2, 2>(0, 0);
-  NotePodAccelerations(frame, R_HB);
+  NotePodAccelerations(frame, axles);
   for (std::size_t j = 0; j < 3; ++j) UpdateInertialGamma(j, axles, Pv, dt_g);
   gamma_sigma_init_ = true;
   if (options_.terrain_trace && !at_rest && xi_(0) > 0.5 * v_min) RecordPlaneTrace(axles);
@@ -150,7 +149,10 @@ inline void Estimator::CorrectInertial(const Vec4& H, double nu, double r2) {
 
 inline Eigen::Vector2d Estimator::AxleTangent(const AxleKinematics& axles, std::size_t j,
                                               double* speed) const {
-  const Eigen::Vector2d v_C = xi_.head<2>() + axles.a[j];
+  return ForwardTangent(xi_.head<2>() + axles.a[j], j, speed);
+}
+
+inline Eigen::Vector2d Estimator::ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j, double* speed) const {
   *speed = v_C.norm();
   Eigen::Vector2d t =
       *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed) : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));
@@ -307,15 +309,14 @@ inline void Estimator::CorrectInertialAttitude(const hw::ImuSample& imu, const E
   }
 }
 
-inline void Estimator::NotePodAccelerations(const hw::SensorFrame& frame, const Eigen::Matrix3d& R_HB) {
+inline void Estimator::NotePodAccelerations(const hw::SensorFrame& frame, const AxleKinematics& axles) {
   for (int j = 1; j <= 2; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     // Whatever its tilt test says: at an impact the specific force is far from g.
     const hw::ImuSample& imu = frame.pod_imu(j);
     a_C_ok_[jj] = imu.valid && Finite(imu);
     if (!a_C_ok_[jj]) continue;
-    const Vec4& x = pods_[jj].x;
-    const Eigen::Vector3d f_H = R_HB * model::PodRotation({x(0), x(1), 0.0}) * imu.accel_mps2;
+    const Eigen::Vector3d f_H = axles.R_HP[jj] * imu.accel_mps2;
     a_C_H_mps2_[jj] = {f_H.x(), f_H.z() - options_.geometry.gravity_mps2};
   }
 }
@@ -345,13 +346,7 @@ inline Eigen::Vector2d Estimator::FeltAxleVelocity(std::size_t j, const Eigen::V
 inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& axles,
                                            const Eigen::Matrix2d& Pv, double dt_g) {
   double speed = 0.0;
-  Eigen::Vector2d t = AxleTangent(axles, j, &speed);
-  const Eigen::Vector2d v_felt = FeltAxleVelocity(j, xi_.head<2>() + axles.a[j], dt_g);
-  if (v_felt.norm() > 1e-6 && v_C_unfelt_[j] > 0) {
-    speed = v_felt.norm();
-    t = v_felt / speed;
-    if (t.x() < -0.17) t = -t;
-  }
+  const Eigen::Vector2d t = ForwardTangent(FeltAxleVelocity(j, xi_.head<2>() + axles.a[j], dt_g), j, &speed);
   const Eigen::Vector2d n{-t.y(), t.x()};
   const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
   // A pod moving faster than its velocity's uncertainty: its path direction is the

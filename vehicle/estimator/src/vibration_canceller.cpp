@@ -33,8 +33,8 @@ void VibrationCanceller::Filter(Channel* channel, double s, double c, double rat
   if (r < options_.learn_min_wheel_rate_radps || residual.cwiseAbs().maxCoeff() > max_residual) return;
   // Normalised LMS on the references r sin, r cos: sin^2 averages 1/2, so the gain 2 dt/tau
   // gives the amplitude's error a time constant tau. Until it has learned for tau, tau is
-  // the time learned so far (an average of everything seen): it converges within a
-  // second of the first roll, and then holds against what is not vibration.
+  // the time learned so far (an average of everything seen): it converges soon after
+  // the first roll, and then holds against what is not vibration.
   channel->learned_s += dt_s;
   const double tau_s = std::clamp(channel->learned_s, kFastestLearningS, options_.learn_time_constant_s);
   const double gain = std::min(1.0, 2.0 * dt_s / tau_s) / r;

@@ -405,7 +405,7 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
 // is off for a frame and the front axle's velocity v_O + a_1 swings while the pod rolls
 // on; its own accelerometer did not feel that, so the swing is not believed. Seeds 1-20,
 // IMUs out of the box with the calibration file: the front pod's worst in-contact
-// sample (72.4 deg on drop15 and 13.6 on the stairs when the swing was believed).
+// sample (docs/BENCHMARKS.md "IMUs out of the box" has it with the swing believed).
 TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel) {
   LoopRun base;
   base.sim_imu = "datasheet";
@@ -422,8 +422,8 @@ TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidN
   EXPECT_EQ(stairs.reached, 20);
 }
 
-// The wheels' vibration (0.15 m/s^2 per rad/s of wheel rate, near 7 Hz at 0.3 m/s) is
-// what the joint filters would read as tilt; the vehicle's canceller takes it out.
+// The wheels' vibration (docs/SENSORS.md) is what the joint filters would read as tilt;
+// the vehicle's canceller takes it out.
 // Flat and step40, seeds 1-6, IMUs out of the box with the calibration file: the worst
 // pod's gamma RMS median with the canceller and without it.
 TEST(estimator_ClosedLoop, TheVibrationCancellerKeepsTheWheelsVibrationOutOfTheEstimate) {

@@ -70,7 +70,6 @@ class EstimatorSource final : public ConfigurationSource {
   [[nodiscard]] const estimator::Estimator& estimator() const { return estimator_; }
   [[nodiscard]] const estimator::ImuCalibration& calibration() const { return calibration_; }
   [[nodiscard]] const estimator::ImuCalibrator& calibrator() const { return calibrator_; }
-  [[nodiscard]] const estimator::VibrationCanceller& canceller() const { return canceller_; }
 
  private:
   static estimator::ImuCalibratorOptions CalibratorOptions(const ImuConfig& imu) {

@@ -253,6 +253,8 @@ class Estimator {
     /// The slope across the heading of the plane the pod's wheels stand on (its x-y
     /// plane), rise to the left per metre.
     std::array<double, 3> cross_slope{};
+    /// Each pod's attitude in H (the central pod's is the body's).
+    std::array<Eigen::Matrix3d, 3> R_HP{};
   };
   [[nodiscard]] AxleKinematics Axles(const Eigen::Matrix3d& R_HB, const Eigen::Vector3d& w_B) const;
   /// Gamma of pod j toward its measurement: first order, or at once beyond gamma_jump_rad.
@@ -275,6 +277,8 @@ class Estimator {
   /// Unit direction of axle j's velocity v_O + a_j, turned forward (the held path
   /// direction where the axle stands), and that velocity's magnitude [m/s].
   [[nodiscard]] Eigen::Vector2d AxleTangent(const AxleKinematics& axles, std::size_t j, double* speed) const;
+  /// The same for any velocity v_C of axle j.
+  [[nodiscard]] Eigen::Vector2d ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j, double* speed) const;
   void ZeroVelocityUpdate();
   void FuseWheelSpeeds(const AxleKinematics& axles, const std::array<double, 3>& s);
   void ApplyLevelAnchor(const AxleKinematics& axles);
@@ -283,7 +287,7 @@ class Estimator {
   void UpdateInertialGamma(std::size_t j, const AxleKinematics& axles, const Eigen::Matrix2d& Pv,
                            double dt_g);
   /// The end pods' accelerations from their own IMUs (a_C_H_mps2_).
-  void NotePodAccelerations(const hw::SensorFrame& frame, const Eigen::Matrix3d& R_HB);
+  void NotePodAccelerations(const hw::SensorFrame& frame, const AxleKinematics& axles);
   /// Axle j's velocity the path direction is taken from: v_O + a_j, unless the pod's own
   /// accelerometer did not feel the change since the previous frame.
   [[nodiscard]] Eigen::Vector2d FeltAxleVelocity(std::size_t j, const Eigen::Vector2d& v_C, double dt);

@@ -2,8 +2,7 @@
 // The wheels' vibration taken out of the IMU samples before the estimator sees them
 // (docs/SENSORS.md "Vibration"). Tread lugs and gear mesh shake each pod at a fixed
 // number of cycles per wheel revolution, with an amplitude that grows with the wheel
-// rate: on a BMI088 at 1.5 rad/s that is a few tenths of a m/s^2 near 7 Hz, which the
-// joint filters would read as tilt. Since the wheel encoders give the vibration's
+// rate, which the joint filters would read as tilt. Since the wheel encoders give the vibration's
 // phase, it can be subtracted without any lag: per IMU and axis, an adaptive canceller
 // learns the amplitude and phase of one sinusoid at `cycles_per_rev` times its pod's mean
 // wheel angle (the body IMU sits on the central pod). Anything not synchronous with the
