@@ -152,7 +152,8 @@ inline Eigen::Vector2d Estimator::AxleTangent(const AxleKinematics& axles, std::
   return ForwardTangent(xi_.head<2>() + axles.a[j], j, speed);
 }
 
-inline Eigen::Vector2d Estimator::ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j, double* speed) const {
+inline Eigen::Vector2d Estimator::ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j,
+                                                 double* speed) const {
   *speed = v_C.norm();
   Eigen::Vector2d t =
       *speed > 1e-6 ? Eigen::Vector2d(v_C / *speed) : Eigen::Vector2d(std::cos(eps_[j]), std::sin(eps_[j]));

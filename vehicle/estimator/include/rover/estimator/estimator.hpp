@@ -278,7 +278,8 @@ class Estimator {
   /// direction where the axle stands), and that velocity's magnitude [m/s].
   [[nodiscard]] Eigen::Vector2d AxleTangent(const AxleKinematics& axles, std::size_t j, double* speed) const;
   /// The same for any velocity v_C of axle j.
-  [[nodiscard]] Eigen::Vector2d ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j, double* speed) const;
+  [[nodiscard]] Eigen::Vector2d ForwardTangent(const Eigen::Vector2d& v_C, std::size_t j,
+                                               double* speed) const;
   void ZeroVelocityUpdate();
   void FuseWheelSpeeds(const AxleKinematics& axles, const std::array<double, 3>& s);
   void ApplyLevelAnchor(const AxleKinematics& axles);
