@@ -157,7 +157,7 @@ TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
   StateWatch watch(*monitor_participant);
   ASSERT_TRUE(WaitUntil([&] { return watch.count() > 0; }, 20s)) << vehicle->LogTail();
   auto op = Process::Start(
-      Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", WriteMission("0.5 hold\n3 vx=0.3\n0.5 hold\n"),
+      Cat({ROVER_OPERATOR_BIN, "--domain", D(), "--mission", WriteMission("2 hold\n3 vx=0.3\n0.5 hold\n"),
            "--output-dir", (dir_ / "snapshots").string(), "--wait-for-vehicle", "20"},
           Sec("operator")));
   ASSERT_TRUE(op);
@@ -193,7 +193,8 @@ TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
   });
   ASSERT_TRUE(read.ok()) << read.ToString();
   EXPECT_FALSE(decode_failed) << "a recorded payload does not decode";
-  // ~4 s of mission at 50 Hz each.
+  // 5.5 s of mission at 50 Hz each; the first hold leaves the recorder's own handshake
+  // with the operator 2 s.
   EXPECT_GT(states, 150);
   EXPECT_GT(commands, 150);
   EXPECT_GT(driving, 100);
@@ -204,7 +205,12 @@ TEST_F(SecureStack, SecuredStackDrivesAMissionAndTheRecorderEnclaveRecordsIt) {
   ASSERT_EQ(vehicle->Wait(20s).value_or(-1), 0) << vehicle->LogTail();
   ASSERT_EQ(RunTool({ROVER_KEYSTORE_BIN, "create-enclave", keystore_, "player"}), 0);
   const long before = watch.count();
-  auto player = Process::Start(Cat({ROVER_BRIDGE_BIN, "play", recording, "--domain", D()}, Sec("player")));
+  // The player starts once the monitor's reader has matched: on a loaded machine the
+  // secured handshake can outlast a good part of the 4 s recording.
+  auto player =
+      Process::Start(Cat({ROVER_BRIDGE_BIN, "play", recording, "--domain", D(), "--topic", "rt/rover/state",
+                          "--topic", "rt/rover/cmd", "--wait-subscribers", "1", "--wait-timeout", "30"},
+                         Sec("player")));
   ASSERT_TRUE(player);
   ASSERT_EQ(player->Wait(60s).value_or(-1), 0) << player->LogTail();
   EXPECT_GT(watch.count() - before, 100) << "the player enclave did not replay the state";
