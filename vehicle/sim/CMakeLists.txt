@@ -12,7 +12,8 @@ add_library(rover_sim
   src/frame_faults.cpp)
 add_library(rover::sim ALIAS rover_sim)
 target_include_directories(rover_sim PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>")
-target_link_libraries(rover_sim PUBLIC rover::hw rover::model_geometry rover::common Eigen3::Eigen)
+target_link_libraries(rover_sim PUBLIC rover::hw rover::model_geometry rover::common Eigen3::Eigen
+  PRIVATE rover::model)
 rover_target_warnings(rover_sim)
 
 rover_cc_test(NAME sim_test

@@ -19,6 +19,9 @@ constexpr double kExtensionM = 3.0;
 constexpr double kTangentHalfM = 0.02;
 // A riser ends where its path flattens below this elevation (the arc over the edge).
 constexpr double kRiserEndRad = 0.17;  // 10 deg
+// How far past the traced end a riser's top is taken to continue for the rear pod's
+// contact configuration [m] (about a pod's length).
+constexpr double kTopContinuesM = 0.5;
 
 double Elevation(const Eigen::Vector2d& d) { return std::atan2(d.y(), d.x()); }
 
@@ -244,6 +247,9 @@ model::ClimbCheck Predictor::ClimbAt(const SagittalPose& pose, int pod, double h
   const Eigen::Vector2d axle = pose.axle_m[k] - pose.pivot_m[k];
   model::ClimbCheck c = model::PodClimb(g_, axle.x(), axle.y(), height_m, model::PodClimbLoads(g_, pod));
   c.margin = std::min(c.margin, kMaxClimbMargin);
+  // Eq. 11 holds on a face at least R high; an edge below the axle lifts the wheel by
+  // itself (the simulator's rule too, docs/TERRAIN.md): only a face stops a pod.
+  c.climbable = c.climbable || !c.eq11_valid;
   return c;
 }
 
@@ -286,7 +292,12 @@ void Predictor::FindRisers(double speed_mps) {
           d += arc_[i] - arcs[k];
         }
         // The pod's margin and contact angle depend on its own place and the body's only.
-        r.known_at_contact = r.placed && at.known[0] && at.known[k];
+        // The rear pod meets a riser with the central pod on its top, just past the
+        // front pod's trace: once the front pod has traced over the top, the top is
+        // taken to continue as it began for up to a pod's length.
+        const bool top_continues = pod == model::kRearPod && complete && height > 0.0 &&
+                                   arcs[0] - arc_[n_ - 1] < kTopContinuesM && arcs[k] >= arc_[first_known_];
+        r.known_at_contact = r.placed && (at.known[k] || top_continues);
         if (r.placed) {
           r.config_at_contact = at.config;
           const double pod_pitch = pod == model::kCentralPod

@@ -6,6 +6,12 @@
 #include <limits>
 
 namespace rover::assist {
+namespace {
+
+// Two pods' risers this close along the path are the same riser [m].
+constexpr double kSameRiserM = 0.05;
+
+}  // namespace
 
 double SpeedAssist::StopSpeed(double distance_m) const {
   return std::sqrt(2.0 * options_.decel_mps2 * std::max(0.0, distance_m - options_.stop_margin_m));
@@ -18,12 +24,17 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
     if (v < out_.vx_max_mps) out_ = SpeedLimit{v, reason};
   };
   // Only what the traced ground says: a riser whose contact configuration stands on
-  // it, and a pod eq. 11 says cannot climb there.
+  // it, and a pod eq. 11 says cannot climb there. The rover stops before the first pod
+  // still to meet it: a central pod that climbed a riser the rear pod cannot would leave
+  // the rover straddling it.
   for (std::size_t i = 0; i < p.n_risers; ++i) {
     const RiserAhead& r = p.risers[i];
-    if (r.known_at_contact && !r.climb.climbable) {
-      cap(StopSpeed(r.distance_m), "speed assistance: stopping before a riser a pod cannot climb");
+    if (!r.known_at_contact || r.climb.climbable) continue;
+    double distance_m = r.distance_m;
+    for (std::size_t k = 0; k < p.n_risers; ++k) {
+      if (std::abs(p.risers[k].x_m - r.x_m) < kSameRiserM) distance_m = std::min(distance_m, p.risers[k].distance_m);
     }
+    cap(StopSpeed(distance_m), "speed assistance: stopping before a riser a pod cannot climb");
   }
   // Where the body's ground is known: the first critical place, and the least stability.
   double least = std::numeric_limits<double>::infinity();

@@ -5,6 +5,7 @@
 // runs at the vehicle's prediction rate, and the truth only scores.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -25,6 +26,14 @@ const vehicle::VehicleConfig& VehicleSettings() {
 struct AssistedRun {
   testing::Score score;
   estimator::closed_loop::LoopResult loop;
+  /// The first "cannot climb" warning line and when it came (-1: none).
+  std::string cannot_climb_line;
+  double cannot_climb_s = -1.0;
+  /// The plant: the most any pod stood stalled at a face it cannot climb [s], and the
+  /// central axle's furthest course position [m].
+  double stalled_s = 0.0;
+  double max_central_axle_x_m = -1e9;
+  sim::GroundTruth final_truth;
 };
 
 // One closed-loop run from rest to x_end_m with the vehicle's assistance fed every cycle
@@ -39,9 +48,20 @@ AssistedRun Drive(const char* course, std::uint32_t seed, double x_end_m, bool s
   run.seed = seed;
   run.x_end_m = x_end_m;
   run.duration_s = 40.0;
+  AssistedRun out;
   run.on_cycle = [&](const sim::GroundTruth& t, vehicle::VehicleCycle& cycle) {
+    if (std::any_of(t.climb_blocked.begin(), t.climb_blocked.end(), [](bool b) { return b; })) {
+      out.stalled_s += t.time_s - out.final_truth.time_s;
+    }
+    out.max_central_axle_x_m = std::max(out.max_central_axle_x_m, t.p_WC[0].x());
+    out.final_truth = t;
     if (assistance.Observe(cycle.output())) {
       scorer.OnPrediction(t, assistance.Predict(cycle.output(), testing::PoseOf(t)));
+      const std::string line = assistance.warning().text.data();
+      if (out.cannot_climb_s < 0.0 && line.find("(cannot climb)") != std::string::npos) {
+        out.cannot_climb_s = t.time_s;
+        out.cannot_climb_line = line;
+      }
       if (speed_assist) {
         cycle.controller().SetAssistSpeedLimit(assistance.speed_limit().vx_max_mps,
                                                assistance.speed_limit().reason);
@@ -49,7 +69,6 @@ AssistedRun Drive(const char* course, std::uint32_t seed, double x_end_m, bool s
     }
     scorer.OnTruth(t, assistance.memory(), assistance.predictor());
   };
-  AssistedRun out;
   out.loop = estimator::closed_loop::DriveClosedLoop(settings, run);
   out.score = scorer.Finish();
   std::printf("%s seed %u on the estimate%s:\n%s", course, seed, speed_assist ? ", speed assistance on" : "",
@@ -127,6 +146,57 @@ TEST(AssistClosedLoop, SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChang
     const estimator::closed_loop::LoopResult without =
         estimator::closed_loop::DriveClosedLoop(settings, plain);
     EXPECT_TRUE(off.loop.reached_end);
+    EXPECT_EQ(off.loop.cycles, without.cycles);
+    EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
+    EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);
+    EXPECT_EQ(off.loop.rms_gamma_deg, without.rms_gamma_deg);
+  }
+}
+
+// step30: the rear pod cannot climb a 0.30 m riser behind the others (eq. 11, margin
+// 0.8), and the plant stalls it there. The vehicle says so before the central pod meets
+// the riser; with speed assistance it stops before the central pod's contact, its wheels
+// at rest; without it the control is untouched and the rover ends stalled, wheels
+// spinning against the riser.
+TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBeforeTheCentralPodTries) {
+  const double riser_foot_x_m = 1.5 - VehicleSettings().geometry.wheel_radius_m;  // axle at the face (world)
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE(seed);
+    const AssistedRun off = Drive("step30", seed, 5.0, false);
+    EXPECT_FALSE(off.loop.reached_end);
+    EXPECT_TRUE(off.final_truth.climb_blocked[model::kRearPod]);
+    EXPECT_GT(off.stalled_s, 10.0);
+    EXPECT_LT(off.final_truth.slip[model::kRearPod].longitudinal_mps, -0.2) << "the wheels spin against it";
+    ASSERT_GE(off.cannot_climb_s, 0.0);
+    EXPECT_NE(off.cannot_climb_line.find("rear pod meets a 0.30 m riser"), std::string::npos)
+        << off.cannot_climb_line;
+    double central_contact_s = -1.0;
+    for (const testing::Contact& c : off.score.contacts) {
+      if (c.pod == model::kCentralPod && central_contact_s < 0.0) central_contact_s = c.time_s;
+    }
+    ASSERT_GT(central_contact_s, 0.0);
+    // Known once the front pod has traced over the riser's top, 0.3 m before the central
+    // pod's contact, less the time the memory needs to see the top flatten.
+    EXPECT_GE(central_contact_s - off.cannot_climb_s, 0.3) << off.cannot_climb_line;
+    std::printf("step30 seed %u: \"%s\" %.2f s before the central pod's contact\n", seed,
+                off.cannot_climb_line.c_str(), central_contact_s - off.cannot_climb_s);
+
+    const AssistedRun on = Drive("step30", seed, 5.0, true);
+    EXPECT_LT(on.max_central_axle_x_m, riser_foot_x_m) << "the central pod met the riser";
+    EXPECT_GT(on.max_central_axle_x_m, riser_foot_x_m - 0.25) << "it stopped too early";
+    EXPECT_EQ(on.stalled_s, 0.0);
+    std::printf("step30 seed %u, speed assistance on: the central axle stops %.3f m short of the riser's foot\n",
+                seed, riser_foot_x_m - on.max_central_axle_x_m);
+    for (const sim::PodSlip& slip : on.final_truth.slip) EXPECT_LT(std::abs(slip.longitudinal_mps), 0.01);
+    EXPECT_LT(on.final_truth.v_WO_B.norm(), 0.01);
+
+    estimator::closed_loop::LoopRun plain;
+    plain.course = "step30";
+    plain.seed = seed;
+    plain.x_end_m = 5.0;
+    plain.duration_s = 40.0;
+    const estimator::closed_loop::LoopResult without =
+        estimator::closed_loop::DriveClosedLoop(VehicleSettings(), plain);
     EXPECT_EQ(off.loop.cycles, without.cycles);
     EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
     EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);

@@ -53,6 +53,31 @@ TEST(SpeedAssist, ARiserAPodCannotClimbStopsTheRoverAMarginShortOfIt) {
   EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
 }
 
+// A riser the rear pod cannot climb stops the rover before the central pod meets it,
+// not only before the rear pod: the central pod up and the rear pod stuck would leave
+// the rover straddling the riser. Another riser's central pod is not this one's.
+TEST(SpeedAssist, ARiserTheRearPodCannotClimbStopsTheRoverBeforeTheCentralPodMeetsIt) {
+  SpeedAssist a;
+  Prediction p = Flat();
+  p.n_risers = 2;
+  p.risers[0].pod = 0;
+  p.risers[0].x_m = 3.26;
+  p.risers[0].distance_m = 0.60;
+  p.risers[0].known_at_contact = true;
+  p.risers[0].climb.climbable = true;
+  p.risers[1].pod = 2;
+  p.risers[1].x_m = 3.27;
+  p.risers[1].distance_m = 1.15;
+  p.risers[1].known_at_contact = true;
+  p.risers[1].climb.climbable = false;
+  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 0.50), 1e-12);
+  p.risers[0].x_m = 2.0;  // the central pod's riser is another one
+  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 1.05), 1e-12);
+  p.n_risers = 1;  // the central pod is past it: stop before the rear pod
+  p.risers[0] = p.risers[1];
+  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 1.05), 1e-12);
+}
+
 TEST(SpeedAssist, LowStabilitySlowsWithHysteresisAndCriticalStabilityStops) {
   SpeedAssist a;
   const double slow = a.Update(Flat(0.375)).vx_max_mps;  // halfway between critical and warn

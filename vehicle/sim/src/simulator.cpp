@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "rover/common/status.hpp"
+#include "rover/model/model.hpp"
 #include "rover/model/spatial.hpp"
 
 namespace rover::sim {
@@ -32,6 +33,15 @@ constexpr double kMaxSubstepS = 0.005;
 // hanging on spread-in pods settles back onto its central wheels by slipping them apart.
 constexpr double kSinkSpeedMps = 0.1;
 constexpr double kSinkWeight = 0.3;
+
+// A path cell rising this much per unit of x starts a face (84 deg; a wheel meeting a
+// face at least R high makes the path vertical there).
+constexpr double kFaceRisePerRun = 10.0;
+// A pod within this of a face's foot [m] stands at it (the solve holds it there to far
+// less); past it, it has started up the face.
+constexpr double kFootToleranceM = 1.0e-4;
+// A pod stalled at a face tries again once it has backed this far away from it [m].
+constexpr double kBackOffM = 0.01;
 
 // Sagittal rotation by a pitch theta (right-handed about y, + nose down) of (x, z).
 Eigen::Vector2d Rot(double th, const Eigen::Vector2d& v) {
@@ -119,6 +129,7 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), rng_(op
     zc_mid_[i] = 0.5 * (zc_left_[i] + zc_right_[i]);
     path_s_[i] = i == 0 ? 0.0 : path_s_[i - 1] + std::hypot(dx_, zc_mid_[i] - zc_mid_[i - 1]);
   }
+  FindFaces();
 
   // Initial configuration: level body, pods at the start, then a static solve.
   Vec8 u = Vec8::Zero();
@@ -167,6 +178,47 @@ double Simulator::PathSAtX(double x_m) const {
   return path_s_[i] + t * (path_s_[i + 1] - path_s_[i]);
 }
 
+void Simulator::FindFaces() {
+  faces_.clear();
+  if (!options_.climb_limit) return;
+  const double R = options_.geometry.wheel_radius_m;
+  for (std::size_t i = 0; i + 1 < zc_mid_.size(); ++i) {
+    if (!(zc_mid_[i + 1] - zc_mid_[i] > kFaceRisePerRun * dx_)) continue;
+    // The face, then the arc over its edge while the path still rises.
+    std::size_t top = i + 1;
+    while (top + 1 < zc_mid_.size() && zc_mid_[top + 1] > zc_mid_[top]) ++top;
+    const double height = zc_mid_[top] - zc_mid_[i];
+    if (height >= R) faces_.push_back(Face{path_s_[i], height});
+    i = top;
+  }
+}
+
+void Simulator::UpdateClimbLimits(const Vec8& u, double ds_max_m) {
+  const model::Geometry& g = options_.geometry;
+  for (int j = model::kFrontPod; j <= model::kRearPod; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const double s = u(PodSIndex(j));
+    // A stalled pod stays stalled until it backs away: wheels spinning against a face
+    // do not lift it, whatever the others' slipping does to the pose meanwhile.
+    if (truth_.climb_blocked[jj] && s > s_max_[jj] - kBackOffM) continue;
+    s_max_[jj] = std::numeric_limits<double>::infinity();
+    truth_.climb_blocked[jj] = false;
+    for (const Face& f : faces_) {
+      if (f.s_foot_m < s - kFootToleranceM) continue;  // behind it, or on its way up
+      if (f.s_foot_m > s + ds_max_m + kFootToleranceM) break;
+      // At its foot: the pod's load turns about its pivot. (The central pod, rigid with
+      // the body, has none of its own: the end pods' pivots carry it up.)
+      const Eigen::Vector2d pivot = Eigen::Vector2d(u(kX), u(kZ)) + Rot(u(kTh), p_OJ_[j]);
+      const Eigen::Vector2d axle = AxleC(u, j) - pivot;
+      if (!model::PodClimb(g, axle.x(), axle.y(), f.height_m, model::PodClimbLoads(g, j)).climbable) {
+        s_max_[jj] = f.s_foot_m;
+        truth_.climb_blocked[jj] = true;
+      }
+      break;
+    }
+  }
+}
+
 Simulator::PathPoint Simulator::PathAt(double s) const {
   PathPoint out;
   if (!(s > 0.0)) {
@@ -200,8 +252,13 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
                       double z_ref, double sink_weight, double pitch_weight) const {
   const double s0_fixed = u(kS0);
   const double R = options_.geometry.wheel_radius_m;
-  Eigen::Matrix<double, 10, 1> r;
-  Eigen::Matrix<double, 10, 8> J;
+  // A pod stalled at a face stalls the mechanism: the body's pitch, the free direction,
+  // is held as stiffly as the constraints, so what the others' wheels roll is all slip.
+  if (std::any_of(s_max_.begin(), s_max_.end(), [](double s) { return std::isfinite(s); })) {
+    pitch_weight = kConstraintWeight;
+  }
+  Eigen::Matrix<double, 13, 1> r;
+  Eigen::Matrix<double, 13, 8> J;
   for (int it = 0; it < 8; ++it) {
     r.setZero();
     J.setZero();
@@ -235,6 +292,15 @@ void Simulator::Solve(Vec8& u, const std::array<double, 3>& s_target, bool centr
     }
     r(9) = pitch_weight * (th - theta_ref);
     J(9, kTh) = pitch_weight;
+    // A pod at the foot of a face it cannot climb goes no further (one-sided).
+    for (int j = 0; j < 3; ++j) {
+      const int is = PodSIndex(j);
+      const double over = u(is) - s_max_[static_cast<std::size_t>(j)];
+      if (over > 0.0) {
+        r(10 + j) = kConstraintWeight * over;
+        J(10 + j, is) = kConstraintWeight;
+      }
+    }
     r(6) = Rolled(u, 1) - s_target[1];
     J(6, kS1) = 1.0;
     J(6, kTh) = J(6, kA1) = -R;
@@ -407,7 +473,9 @@ StepStatus Simulator::Step(const WheelRates& cmd_in, double dt_s) {
   const int n = std::clamp(static_cast<int>(std::ceil(dt_s / kMaxSubstepS - 1e-9)), 1, 200);
   const double h = dt_s / n;
   const double yaw_start = yaw_;
+  const double ds_max_m = std::max({std::abs(v_path[0]), std::abs(v_path[1]), std::abs(v_path[2])}) * h;
   for (int k = 0; k < n; ++k) {
+    if (!faces_.empty()) UpdateClimbLimits(u_, ds_max_m);
     const Result r = Advance(u_, {v_path[0] * h, v_path[1] * h, v_path[2] * h}, h, false);
     // Yaw rate: mean of the in-contact pods' differential yaw rates.
     const double yaw_rate = r.central_contact ? (wz[0] + wz[1] + wz[2]) / 3.0 : 0.5 * (wz[1] + wz[2]);

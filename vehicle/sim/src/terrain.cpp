@@ -357,7 +357,7 @@ Result<TerrainCourse> LoadTerrainFile(const std::string& path) {
 }
 
 std::vector<std::string> BuiltinCourseNames() {
-  return {"flat", "ramp15", "step40", "stairs", "side", "rough", "drop15", "ramp15down", "sidetip"};
+  return {"flat", "ramp15", "step40", "step30", "stairs", "side", "rough", "drop15", "ramp15down", "sidetip"};
 }
 
 std::string BuiltinCourseText(std::string_view name) {
@@ -366,6 +366,10 @@ std::string BuiltinCourseText(std::string_view name) {
     return "name ramp15\n# 15 deg ramp up to a plateau\nstart 1.0\nflat 2.5\nramp 3.0 15\nflat 10\n";
   }
   if (name == "step40") return "name step40\nstart 1.0\nflat 2.5\nstep 0.40\nflat 10\n";
+  if (name == "step30") {
+    return "name step30\n# a 0.30 m riser: the front and central pods climb it, the rear pod cannot (eq. 11)\n"
+           "start 1.0\nflat 2.5\nstep 0.30\nflat 10\n";
+  }
   if (name == "stairs") {
     return "name stairs\n# five steps, 0.17 m rise, 0.28 m tread, landing on top\n"
            "start 1.0\nflat 2.5\nstairs 5 0.17 0.28\nflat 10\n";

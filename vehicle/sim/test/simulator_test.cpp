@@ -121,6 +121,34 @@ TEST(sim_Simulator, EqualRatesOnTheStepShowAsSlip) {
   EXPECT_GT(max_slip, 0.05);  // the geometry cannot follow equal wheel speeds over a riser
 }
 
+// step30: eq. 11 lets the front pod (margin 1.3) and the central pod climb the 0.30 m
+// face, not the rear pod behind them (0.8). The plant stalls it at the foot: the rover
+// stands, every wheel spinning; without the climb limit the kinematic plant climbs it.
+TEST(sim_Simulator, APodStallsAtAFaceEq11SaysItCannotClimbAndTheWheelsSpin) {
+  const auto drive = [](Simulator& sim, int steps) {
+    for (int k = 0; k < steps; ++k) ASSERT_EQ(sim.Step(WheelRates::Constant(0.3 / 0.24), 0.005), StepStatus::kOk);
+  };
+  Simulator sim(Course("step30"));
+  drive(sim, 2400);  // 12 s
+  const GroundTruth stalled = sim.Truth();
+  EXPECT_TRUE(stalled.climb_blocked[model::kRearPod]);
+  EXPECT_FALSE(stalled.climb_blocked[model::kFrontPod] || stalled.climb_blocked[model::kCentralPod]);
+  EXPECT_NEAR(stalled.p_WC[1].z(), 0.30 + 0.24, 1e-6);  // the front pod is up
+  EXPECT_NEAR(stalled.p_WC[2].z(), 0.24, 1e-6);         // the rear pod is not
+  drive(sim, 400);
+  EXPECT_NEAR(sim.Truth().course_x_m, stalled.course_x_m, 1e-6) << "a stalled rover stands";
+  EXPECT_NEAR(sim.Truth().pitch_rad, stalled.pitch_rad, 1e-6);
+  for (const PodSlip& slip : sim.Truth().slip) EXPECT_NEAR(slip.longitudinal_mps, -0.3, 1e-3);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(sim.Truth().no_slip_wheel_rates_radps(i), 0.0, 1e-3);
+
+  SimOptions no_limit = Course("step30");
+  no_limit.climb_limit = false;
+  Simulator kinematic(no_limit);
+  drive(kinematic, 2800);
+  EXPECT_NEAR(kinematic.Truth().p_WC[2].z(), 0.30 + 0.24, 1e-6);
+  EXPECT_FALSE(kinematic.Truth().climb_blocked[model::kRearPod]);
+}
+
 TEST(sim_Simulator, CentralPodUnloadsWhileTheFrontPodClimbs) {
   Simulator sim(Course("step40"));
   bool lifted = false;

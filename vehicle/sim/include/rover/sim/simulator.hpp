@@ -2,7 +2,8 @@
 // Quasi-static kinematic plant of the articulated six-wheel rover over a terrain course
 // (docs/TERRAIN.md "The plant"). It is the independent check of the kineto-static
 // model: it uses only the mechanism's geometry data (rover/model/geometry.hpp), never
-// the reciprocal-screw model.
+// the reciprocal-screw model; its one use of the model library is the paper's statics of
+// a step climb (eq. 11), for its climb limit.
 //
 // How a step is solved (all of it sagittal, plus a per-pod roll):
 //  * Wheel-centre paths. For each wheel track (left, right) the set of positions where a
@@ -30,6 +31,15 @@
 //    body, for pivots at O); if that leaves the central wheel above its path, the
 //    central pod is lifted and its wheels spin freely; otherwise the step is re-solved
 //    with the central wheel on the ground. Quasi-static: no dynamics, no loads.
+//  * Climb limit. An end pod's wheels meeting a face at least R high (the wheel-centre
+//    path turns vertical: the face touches the wheel at axle height, so only friction
+//    can lift it) start up it only if the paper's eq. 11 on the true pose allows it
+//    (model::PodClimb: the push the other two pods' friction can give against the push
+//    the pod needs about its pivot). Otherwise the pod stays at the face's foot, the
+//    mechanism stalls and the wheels spin. The statics are checked at the foot, where
+//    the wheel leaves the ground (eq. 11's moment); once started a pod completes the
+//    face. A lower edge lifts the wheel by itself and always passes; the central pod,
+//    rigid with the body, is carried up by the end pods' pivots.
 //  * Roll. The pod's world roll is asin((zc_left - zc_right) / 2d) at its axle, the
 //    body's from the central axle; beta_j = roll_j - roll_body (decoupled from the
 //    sagittal solve: a small-roll simplification).
@@ -103,6 +113,8 @@ struct SimOptions {
   bool wheel_rate_from_counts = true;
   double wheel_rate_noise_radps = 0.002;  ///< with wheel_rate_from_counts = false
   std::vector<Dropout> dropouts;
+  /// false: the plant climbs every face its mechanism reaches (no statics).
+  bool climb_limit = true;
 };
 
 /// The kinder sensors of a rover whose IMUs are calibrated (ImuNoise::Calibrated()),
@@ -127,6 +139,8 @@ struct GroundTruth {
                                       Eigen::Matrix3d::Identity()};  ///< [0] = R_WB
   model::Configuration config;  ///< alpha, beta, gamma per end pod and gamma0
   std::array<bool, 3> in_contact{true, true, true};
+  /// The end pod stands at the foot of a face it cannot climb (SimOptions::climb_limit).
+  std::array<bool, 3> climb_blocked{};
   std::array<PodSlip, 3> slip{};
   std::array<Eigen::Vector3d, 3> p_WC{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                       Eigen::Vector3d::Zero()};  ///< axle midpoints
@@ -196,7 +210,17 @@ class Simulator {
     bool central_contact = true;
   };
 
+  /// A face of the wheel-centre path: where a wheel meets a riser at least R high.
+  struct Face {
+    double s_foot_m = 0.0;  ///< arc length where the path turns up the face
+    double height_m = 0.0;  ///< the riser's height (the path's rise up to the top)
+  };
+
   [[nodiscard]] PathPoint PathAt(double s) const;
+  void FindFaces();
+  /// Blocks (s_max_) each pod about to start up a face that eq. 11 on the pose u says it
+  /// cannot climb; ds_max_m: the most a pod can advance in the coming substep.
+  void UpdateClimbLimits(const Vec8& u, double ds_max_m);
   [[nodiscard]] double PathSAtX(double x_m) const;
   [[nodiscard]] double TrackHeightAt(const std::vector<double>& zc, double x_m) const;
   void Solve(Vec8& u, const std::array<double, 3>& s_target, bool central_contact, double theta_ref,
@@ -226,6 +250,10 @@ class Simulator {
   double dx_ = 0.002;
   std::vector<double> zc_left_, zc_right_, zc_mid_;
   std::vector<double> path_s_;  ///< cumulative arc length of the mean path at x_i
+  std::vector<Face> faces_;     ///< in path order
+  /// Each pod's path position may not pass this (the foot of a face it cannot climb).
+  std::array<double, 3> s_max_{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::infinity()};
 
   Vec8 u_ = Vec8::Zero();
   bool central_contact_ = true;
