@@ -171,6 +171,40 @@ TEST_F(ClosedLoopOverDds, SpeedAssistanceStopsShortOfTippingOverRoverSim) {
   EXPECT_LT(r.score.last_driving_wheel_command_radps, 0.01);  // standing, not spinning
 }
 
+TEST_F(ClosedLoopOverDds,
+       SpeedAssistanceStopsBeforeTheCentralPodMeetsARiserTheRearPodCannotClimbOverRoverSim) {
+  // step30 (docs/TERRAIN.md): rover-sim's plant stalls a rear pod at the 0.30 m riser
+  // (eq. 11, margin 0.8). With speed assistance the vehicle says so and stops before its
+  // central pod meets the riser, over real drivers as in process (assist_closed_loop_test),
+  // while the commander still asks to go on. At 0.2 m/s: the verdict comes once the front
+  // pod is over the riser's top, the central axle 0.13 m from the foot (docs/ASSIST.md
+  // "What limits it"), and the room left must hold a loaded machine's prediction delay.
+  LiveRunOptions o;
+  o.plant = "dds";
+  o.course = "step30";
+  o.seed = 1;
+  o.vx_mps = 0.2;
+  o.distance_m = 4.5;  // all three pods over the riser, were it not stopped
+  o.timeout_s = 22.0;
+  o.vehicle_args = {"--speed-assist"};
+  const LiveRunResult r = Run(o);
+  ExpectComplete(r);
+  const PredictionScore p = ScorePredictions(r.recording);
+  std::printf("travelled %.3f m; last driving state: mode %d '%s', wheels %.3f rad/s\n%s\n",
+              r.score.travelled_m(), r.score.last_driving_mode, r.score.last_driving_detail.c_str(),
+              r.score.last_driving_wheel_command_radps, p.Describe().c_str());
+  EXPECT_NE(r.vehicle_log.find("warning rear pod meets a 0.3"), std::string::npos) << r.vehicle_log;
+  EXPECT_NE(r.vehicle_log.find("(cannot climb)"), std::string::npos) << r.vehicle_log;
+  // The front pod went up (its wheels meet the face after 0.71 m), the central axle
+  // stopped short of the riser's foot (1.26 m).
+  EXPECT_GT(r.score.travelled_m(), 0.9);
+  EXPECT_LT(r.score.travelled_m(), 1.26);
+  EXPECT_TRUE(p.contacts.empty()) << p.Describe();
+  EXPECT_EQ(r.score.last_driving_mode, static_cast<int>(msg::MODE_DEGRADED));
+  EXPECT_NE(r.score.last_driving_detail.find("a riser a pod cannot climb"), std::string::npos);
+  EXPECT_LT(r.score.last_driving_wheel_command_radps, 0.01);  // standing, not spinning
+}
+
 // IMUs out of the box over real drivers (docs/SENSORS.md): rover-sim with the datasheet
 // IMU model, calibrated once by the procedure with the half turn over the driver
 // contract (the vehicle turns rover-sim's rover on the spot), then another power-up

@@ -32,7 +32,8 @@ const SpeedLimit& SpeedAssist::Update(const Prediction& p) {
     if (!r.known_at_contact || r.climb.climbable) continue;
     double distance_m = r.distance_m;
     for (std::size_t k = 0; k < p.n_risers; ++k) {
-      if (std::abs(p.risers[k].x_m - r.x_m) < kSameRiserM) distance_m = std::min(distance_m, p.risers[k].distance_m);
+      if (std::abs(p.risers[k].x_m - r.x_m) < kSameRiserM)
+        distance_m = std::min(distance_m, p.risers[k].distance_m);
     }
     cap(StopSpeed(distance_m), "speed assistance: stopping before a riser a pod cannot climb");
   }

@@ -185,8 +185,9 @@ TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBefor
     EXPECT_LT(on.max_central_axle_x_m, riser_foot_x_m) << "the central pod met the riser";
     EXPECT_GT(on.max_central_axle_x_m, riser_foot_x_m - 0.25) << "it stopped too early";
     EXPECT_EQ(on.stalled_s, 0.0);
-    std::printf("step30 seed %u, speed assistance on: the central axle stops %.3f m short of the riser's foot\n",
-                seed, riser_foot_x_m - on.max_central_axle_x_m);
+    std::printf(
+        "step30 seed %u, speed assistance on: the central axle stops %.3f m short of the riser's foot\n",
+        seed, riser_foot_x_m - on.max_central_axle_x_m);
     for (const sim::PodSlip& slip : on.final_truth.slip) EXPECT_LT(std::abs(slip.longitudinal_mps), 0.01);
     EXPECT_LT(on.final_truth.v_WO_B.norm(), 0.01);
 

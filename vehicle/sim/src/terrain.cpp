@@ -367,7 +367,8 @@ std::string BuiltinCourseText(std::string_view name) {
   }
   if (name == "step40") return "name step40\nstart 1.0\nflat 2.5\nstep 0.40\nflat 10\n";
   if (name == "step30") {
-    return "name step30\n# a 0.30 m riser: the front and central pods climb it, the rear pod cannot (eq. 11)\n"
+    return "name step30\n# a 0.30 m riser: the front and central pods climb it, the rear pod cannot (eq. "
+           "11)\n"
            "start 1.0\nflat 2.5\nstep 0.30\nflat 10\n";
   }
   if (name == "stairs") {

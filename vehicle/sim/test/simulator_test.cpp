@@ -126,7 +126,8 @@ TEST(sim_Simulator, EqualRatesOnTheStepShowAsSlip) {
 // stands, every wheel spinning; without the climb limit the kinematic plant climbs it.
 TEST(sim_Simulator, APodStallsAtAFaceEq11SaysItCannotClimbAndTheWheelsSpin) {
   const auto drive = [](Simulator& sim, int steps) {
-    for (int k = 0; k < steps; ++k) ASSERT_EQ(sim.Step(WheelRates::Constant(0.3 / 0.24), 0.005), StepStatus::kOk);
+    for (int k = 0; k < steps; ++k)
+      ASSERT_EQ(sim.Step(WheelRates::Constant(0.3 / 0.24), 0.005), StepStatus::kOk);
   };
   Simulator sim(Course("step30"));
   drive(sim, 2400);  // 12 s

@@ -252,7 +252,8 @@ class Simulator {
   std::vector<double> path_s_;  ///< cumulative arc length of the mean path at x_i
   std::vector<Face> faces_;     ///< in path order
   /// Each pod's path position may not pass this (the foot of a face it cannot climb).
-  std::array<double, 3> s_max_{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+  std::array<double, 3> s_max_{std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::infinity(),
                                std::numeric_limits<double>::infinity()};
 
   Vec8 u_ = Vec8::Zero();
