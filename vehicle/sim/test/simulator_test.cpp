@@ -141,6 +141,14 @@ TEST(sim_Simulator, APodStallsAtAFaceEq11SaysItCannotClimbAndTheWheelsSpin) {
   EXPECT_NEAR(sim.Truth().pitch_rad, stalled.pitch_rad, 1e-6);
   for (const PodSlip& slip : sim.Truth().slip) EXPECT_NEAR(slip.longitudinal_mps, -0.3, 1e-3);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(sim.Truth().no_slip_wheel_rates_radps(i), 0.0, 1e-3);
+  // Backing away frees it; driving on, it stalls at the foot again.
+  for (int k = 0; k < 100; ++k)
+    ASSERT_EQ(sim.Step(WheelRates::Constant(-0.3 / 0.24), 0.005), StepStatus::kOk);
+  EXPECT_FALSE(sim.Truth().climb_blocked[model::kRearPod]);
+  EXPECT_LT(sim.Truth().course_x_m, stalled.course_x_m - 0.1);
+  drive(sim, 400);
+  EXPECT_TRUE(sim.Truth().climb_blocked[model::kRearPod]);
+  EXPECT_NEAR(sim.Truth().course_x_m, stalled.course_x_m, 1e-3);
 
   SimOptions no_limit = Course("step30");
   no_limit.climb_limit = false;
