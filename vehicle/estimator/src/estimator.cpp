@@ -58,7 +58,7 @@ void Estimator::NoteSpecificForceChanges(const hw::SensorFrame& frame, double dt
   double oldest_s = 0.0;
   for (std::size_t k = 0; k < 3; ++k) {
     const hw::ImuSample& s = *imus[k];
-    const bool ok = s.valid && Finite(s);
+    const bool ok = Usable(s);
     f_change_mps2_[k] = ok && f_prev_ok_[k] ? (s.accel_mps2 - f_prev_[k]).norm() : 0.0;
     if (ok) {
       f_prev_[k] = s.accel_mps2;
@@ -75,9 +75,9 @@ const EstimatorOutput& Estimator::Update(const hw::SensorFrame& frame) {
   if (!(dt > 0.0 && dt < 0.5)) dt = 0.0;
   NoteSpecificForceChanges(frame, dt);
   Eigen::Vector3d u_B;
-  const bool body_ok = frame.body_imu.valid && Finite(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
+  const bool body_ok = Usable(frame.body_imu) && UnitUp(frame.body_imu, g, &u_B);
   raw_body_ok_ = body_ok;
-  body_gyro_ok_ = frame.body_imu.valid && Finite(frame.body_imu);
+  body_gyro_ok_ = Usable(frame.body_imu);
   if (body_gyro_ok_) w_B_ = frame.body_imu.gyro_radps;
   if (body_ok) {
     u_B_raw_ = u_B;

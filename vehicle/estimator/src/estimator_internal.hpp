@@ -25,6 +25,8 @@ inline constexpr auto* Ry = &model::RotY;
 inline double Wrap(double a) { return (a >= -kPi && a <= kPi) ? a : std::remainder(a, 2.0 * kPi); }
 
 inline bool Finite(const hw::ImuSample& s) { return s.gyro_radps.allFinite() && s.accel_mps2.allFinite(); }
+// A sample the filters take: the driver calls it valid and its readings are finite.
+inline bool Usable(const hw::ImuSample& s) { return s.valid && Finite(s); }
 
 // Unit specific force of a plausible quasi-static accelerometer sample, or nothing.
 inline bool UnitUp(const hw::ImuSample& s, double g, Eigen::Vector3d* u) {

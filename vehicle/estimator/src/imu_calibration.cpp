@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator_internal.hpp"
+
 namespace rover::estimator {
 namespace {
 
@@ -10,10 +12,6 @@ constexpr double kRestMeanTimeConstantS = 0.5;  ///< the accelerometers' running
 
 std::array<const hw::ImuSample*, 3> Imus(const hw::SensorFrame& frame) {
   return {&frame.body_imu, &frame.front_imu, &frame.rear_imu};
-}
-
-bool Usable(const hw::ImuSample& s) {
-  return s.valid && s.gyro_radps.allFinite() && s.accel_mps2.allFinite();
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   std::array<double, 3> s{};
   // A frame without the velocity update also leaves a gap in the trace's along-track
   // coordinate (the rover moves on): the trace is forgotten rather than misregistered.
-  if (!imu.valid || !Finite(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
+  if (!Usable(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
       !body_tilt_init_ || !PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &s)) {
     ResetTrace();
     v_C_prev_ok_ = {false, false, false};
@@ -315,7 +315,7 @@ inline void Estimator::NotePodAccelerations(const hw::SensorFrame& frame, const 
     const auto jj = static_cast<std::size_t>(j);
     // Whatever its tilt test says: at an impact the specific force is far from g.
     const hw::ImuSample& imu = frame.pod_imu(j);
-    a_C_ok_[jj] = imu.valid && Finite(imu);
+    a_C_ok_[jj] = Usable(imu);
     if (!a_C_ok_[jj]) continue;
     const Eigen::Vector3d f_H = axles.R_HP[jj] * imu.accel_mps2;
     a_C_H_mps2_[jj] = {f_H.x(), f_H.z() - options_.geometry.gravity_mps2};

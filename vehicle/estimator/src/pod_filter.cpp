@@ -105,7 +105,7 @@ void Estimator::InitPod(int j, const hw::SensorFrame& frame, const Eigen::Vector
   }
   Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
   const hw::ImuSample& imu = frame.pod_imu(j);
-  if (!imu.valid || !Finite(imu) || !UnitUp(imu, options_.geometry.gravity_mps2, &u_P)) return;
+  if (!Usable(imu) || !UnitUp(imu, options_.geometry.gravity_mps2, &u_P)) return;
   // Solve R_BP(alpha, beta)^T u_B = u_P by Gauss-Newton from zero.
   Eigen::Vector2d ab = Eigen::Vector2d::Zero();
   for (int it = 0; it < 10; ++it) {
@@ -126,12 +126,12 @@ void Estimator::UpdatePod(int j, const hw::SensorFrame& frame, double dt, bool b
   const hw::ImuSample& imu = frame.pod_imu(j);
   const double g = options_.geometry.gravity_mps2;
   Eigen::Vector3d u_P = Eigen::Vector3d::UnitZ();
-  const bool pod_ok = imu.valid && Finite(imu) && UnitUp(imu, g, &u_P);
+  const bool pod_ok = Usable(imu) && UnitUp(imu, g, &u_P);
   imu_ok_[jj] = pod_ok;
   // A gyro sample is good whatever its accelerometer reads: at an impact (a wheel
   // meeting a riser) the specific force fails the tilt plausibility test while the pod
   // turns fastest.
-  const bool pod_gyro_ok = imu.valid && Finite(imu);
+  const bool pod_gyro_ok = Usable(imu);
   pod_gyro_ok_[jj] = pod_gyro_ok;
   // The previous pod gyro sample, if the last frame had a valid one (angular
   // acceleration for the tilt update).

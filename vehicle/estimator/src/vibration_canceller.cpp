@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator_internal.hpp"
+
 namespace rover::estimator {
 namespace {
 
@@ -47,7 +49,7 @@ void VibrationCanceller::Cancel(hw::SensorFrame* frame) {
   hw::ImuSample* imus[3] = {&frame->body_imu, &frame->front_imu, &frame->rear_imu};
   for (std::size_t k = 0; k < 3; ++k) {
     hw::ImuSample& imu = *imus[k];
-    if (!imu.valid || !imu.gyro_radps.allFinite() || !imu.accel_mps2.allFinite()) continue;
+    if (!Usable(imu)) continue;
     const auto [right, left] = kPodWheels[k];
     const double angle_rad = 0.5 * (frame->wheels.angle_rad[right] + frame->wheels.angle_rad[left]);
     const double rate_radps = 0.5 * (frame->wheels.rate_radps[right] + frame->wheels.rate_radps[left]);
