@@ -19,6 +19,9 @@ constexpr double kExtensionM = 3.0;
 constexpr double kTangentHalfM = 0.02;
 // A riser ends where its path flattens below this elevation (the arc over the edge).
 constexpr double kRiserEndRad = 0.17;  // 10 deg
+// A riser stays ahead of a pod until the pod's axle is this far past its foot [m]: a
+// pod stopped at the foot of one it cannot climb keeps its verdict (and its stop).
+constexpr double kPastFootM = 0.02;
 // How far past the traced end a riser's top is taken to continue for the rear pod's
 // contact configuration [m] (about a pod's length).
 constexpr double kTopContinuesM = 0.5;
@@ -271,7 +274,7 @@ void Predictor::FindRisers(double speed_mps) {
     if (std::abs(height) >= options_.riser_min_height_m) {
       for (const int pod : {model::kCentralPod, model::kRearPod}) {
         const auto k = static_cast<std::size_t>(pod);
-        if (arc_now_[k] > arc_[i] - 0.01 || out_.n_risers >= kMaxRisers) continue;
+        if (arc_now_[k] > arc_[i] + kPastFootM || out_.n_risers >= kMaxRisers) continue;
         RiserAhead& r = out_.risers[out_.n_risers++];
         r = RiserAhead{};
         r.pod = pod;

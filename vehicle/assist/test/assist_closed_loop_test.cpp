@@ -205,5 +205,18 @@ TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBefor
   }
 }
 
+// Speed assistance on, on the steps the rover can climb: it climbs them (the stairs'
+// last tread, margin 0.66 on an edge lower than the axle, included).
+TEST(AssistClosedLoop, SpeedAssistanceLetsTheRoverClimbTheStepsItCan) {
+  for (const char* course : {"step40", "stairs"}) {
+    for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+      SCOPED_TRACE(std::string(course) + " seed " + std::to_string(seed));
+      const AssistedRun on = Drive(course, seed, 5.0, true);
+      EXPECT_TRUE(on.loop.reached_end);
+      EXPECT_EQ(on.stalled_s, 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rover::assist

@@ -24,6 +24,27 @@ Prediction Flat(double stability = 1.0) {
   return p;
 }
 
+// The speed from which the rover, going on at it until the next prediction (0.2 s),
+// then braking at 1.5 m/s^2, stops within d [m]: v 0.2 + v^2 / 3 = d.
+double StopSpeed(double d) {
+  const double aT = 1.5 * 0.2;
+  return std::sqrt(aT * aT + 2.0 * 1.5 * d) - aT;
+}
+
+TEST(SpeedAssist, TheLimitLeavesRoomForTheTimeItStands) {
+  SpeedAssist a;
+  Prediction p = Flat();
+  p.n_risers = 1;
+  p.risers[0].distance_m = 1.10;
+  p.risers[0].known_at_contact = true;
+  p.risers[0].climb.climbable = false;
+  const double v = a.Update(p).vx_max_mps;
+  EXPECT_NEAR(v * 0.2 + v * v / (2.0 * 1.5), 1.0, 1e-12);  // 0.1 m short
+  SpeedAssistOptions instant;
+  instant.update_period_s = 0.0;
+  EXPECT_NEAR(SpeedAssist(instant).Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 1.0), 1e-12);
+}
+
 TEST(SpeedAssist, NothingAheadLeavesTheSpeedAlone) {
   SpeedAssist a;
   EXPECT_TRUE(std::isinf(a.Update(Flat()).vx_max_mps));
@@ -42,7 +63,7 @@ TEST(SpeedAssist, ARiserAPodCannotClimbStopsTheRoverAMarginShortOfIt) {
   p.risers[0].known_at_contact = true;
   p.risers[0].climb.climbable = false;
   const SpeedLimit& l = a.Update(p);
-  EXPECT_NEAR(l.vx_max_mps, std::sqrt(2.0 * 1.5 * 0.50), 1e-12);  // stops 0.1 m short at 1.5 m/s^2
+  EXPECT_NEAR(l.vx_max_mps, StopSpeed(0.50), 1e-12);  // stops 0.1 m short at 1.5 m/s^2
   EXPECT_EQ(std::string(l.reason), "speed assistance: stopping before a riser a pod cannot climb");
   p.risers[0].distance_m = 0.05;  // within the margin: stand still
   EXPECT_EQ(a.Update(p).vx_max_mps, 0.0);
@@ -70,12 +91,41 @@ TEST(SpeedAssist, ARiserTheRearPodCannotClimbStopsTheRoverBeforeTheCentralPodMee
   p.risers[1].distance_m = 1.15;
   p.risers[1].known_at_contact = true;
   p.risers[1].climb.climbable = false;
-  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 0.50), 1e-12);
+  EXPECT_NEAR(a.Update(p).vx_max_mps, StopSpeed(0.50), 1e-12);
   p.risers[0].x_m = 2.0;  // the central pod's riser is another one
-  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 1.05), 1e-12);
+  EXPECT_NEAR(a.Update(p).vx_max_mps, StopSpeed(1.05), 1e-12);
   p.n_risers = 1;  // the central pod is past it: stop before the rear pod
   p.risers[0] = p.risers[1];
-  EXPECT_NEAR(a.Update(p).vx_max_mps, std::sqrt(2.0 * 1.5 * 1.05), 1e-12);
+  EXPECT_NEAR(a.Update(p).vx_max_mps, StopSpeed(1.05), 1e-12);
+}
+
+// The margin rides on the estimate's body pitch, which moves while the rover stands
+// before the riser: once judged, the riser stays one the pod cannot climb until its
+// margin clears 1 by the hysteresis (0.10), and an edge lower than the axle never is.
+TEST(SpeedAssist, ARiserJudgedUnclimbableStaysSoUntilItsMarginClearsTheHysteresis) {
+  SpeedAssist a;
+  Prediction p = Flat();
+  p.n_risers = 1;
+  RiserAhead& r = p.risers[0];
+  r.pod = 2;
+  r.x_m = 3.0;
+  r.distance_m = 0.05;
+  r.known_at_contact = true;
+  r.climb.eq11_valid = true;
+  r.climb.margin = 0.95;
+  r.climb.climbable = false;
+  EXPECT_EQ(a.Update(p).vx_max_mps, 0.0);
+  r.climb.margin = 1.05;
+  r.climb.climbable = true;
+  EXPECT_EQ(a.Update(p).vx_max_mps, 0.0) << "a flicker above 1 does not drive it on";
+  r.climb.margin = 1.12;
+  EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
+  r.climb.margin = 1.05;  // once cleared, a margin above 1 is climbable again
+  EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
+  r.climb.margin = 0.66;  // an edge: climbable whatever the margin (the predictor says so)
+  r.climb.eq11_valid = false;
+  r.climb.climbable = true;
+  EXPECT_TRUE(std::isinf(a.Update(p).vx_max_mps));
 }
 
 TEST(SpeedAssist, LowStabilitySlowsWithHysteresisAndCriticalStabilityStops) {

@@ -27,6 +27,7 @@ assist::SpeedAssistOptions SpeedAssistOptionsOf(const VehicleConfig& config) {
   const control::AxisLimit& vx = config.control.limits.axes[model::kVx];
   assist::SpeedAssistOptions o;
   o.decel_mps2 = vx.max_decel;
+  o.update_period_s = config.assist.prediction_rate_hz > 0.0 ? 1.0 / config.assist.prediction_rate_hz : 0.0;
   o.cruise_mps = vx.max_abs;
   o.stop_margin_m = config.assist.stop_margin_m;
   o.stability_warn = config.assist.stability_warn;
