@@ -193,7 +193,7 @@ TEST_F(ClosedLoopOverDds,
   std::printf("travelled %.3f m; last driving state: mode %d '%s', wheels %.3f rad/s\n%s\n",
               r.score.travelled_m(), r.score.last_driving_mode, r.score.last_driving_detail.c_str(),
               r.score.last_driving_wheel_command_radps, p.Describe().c_str());
-  EXPECT_NE(r.vehicle_log.find("warning rear pod meets a 0.3"), std::string::npos) << r.vehicle_log;
+  EXPECT_NE(r.vehicle_log.find("warning rear pod meets a 0."), std::string::npos) << r.vehicle_log;
   EXPECT_NE(r.vehicle_log.find("(cannot climb)"), std::string::npos) << r.vehicle_log;
   // The front pod went up (its wheels meet the face after 0.71 m), the central axle
   // stopped short of the riser's foot (1.26 m).

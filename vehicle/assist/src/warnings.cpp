@@ -13,7 +13,7 @@ const char* PodName(int pod) { return pod == model::kCentralPod ? "central" : "r
 
 bool WarningTracker::Seen(const Event& e) const {
   for (const Event& s : seen_) {
-    if (s.kind == e.kind && std::abs(s.x_m - e.x_m) < 0.1) return true;
+    if (s.kind == e.kind && s.level == e.level && std::abs(s.x_m - e.x_m) < 0.1) return true;
   }
   return false;
 }
@@ -73,7 +73,7 @@ const Warning& WarningTracker::Update(const Prediction& p) {
                   at_least, -riser->height_m, what, when);
   }
   out_.level = riser_level;
-  const Event e{riser->pod, riser->x_m};
+  const Event e{riser->pod, riser->x_m, riser_level};
   out_.new_event = !Seen(e);
   if (out_.new_event) Remember(e);
   return out_;

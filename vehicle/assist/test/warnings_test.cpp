@@ -35,6 +35,11 @@ TEST(Warnings, ARiserIsAnnouncedOnceWithItsPodHeightTimeAndMargin) {
   const Warning& b = w.Update(WithRiser(2, 0.40, 1.0, 1.3, 2.02));
   EXPECT_FALSE(b.new_event);
   EXPECT_TRUE(w.Update(WithRiser(0, 0.40, 1.0, 1.3, 2.02)).new_event);  // another pod
+  // Found one the pod cannot climb once nearer: that is news, logged once more.
+  const Warning& c = w.Update(WithRiser(2, 0.40, 0.8, 0.9, 2.03));
+  EXPECT_EQ(c.level, WarningLevel::kCritical);
+  EXPECT_TRUE(c.new_event);
+  EXPECT_FALSE(w.Update(WithRiser(2, 0.40, 0.7, 0.9, 2.03)).new_event);
 }
 
 TEST(Warnings, ARiserThePodCannotClimbIsCriticalAndADropIsNamedAsSuch) {

@@ -39,6 +39,8 @@ class WarningTracker {
   struct Event {
     int kind = -1;     ///< pod (0, 2) of a riser, 3 for stability
     double x_m = 0.0;  ///< where (the riser's foot in the memory; unused for stability)
+    /// A riser first announced, then found one the pod cannot climb, is logged twice.
+    WarningLevel level = WarningLevel::kNone;
   };
   [[nodiscard]] bool Seen(const Event& e) const;
   void Remember(const Event& e);
