@@ -174,10 +174,10 @@ TEST_F(ClosedLoopOverDds, SpeedAssistanceStopsShortOfTippingOverRoverSim) {
 TEST_F(ClosedLoopOverDds,
        SpeedAssistanceStopsBeforeTheCentralPodMeetsARiserTheRearPodCannotClimbOverRoverSim) {
   // step30 (docs/TERRAIN.md): rover-sim's plant stalls a rear pod at the 0.30 m riser
-  // (eq. 11, margin 0.8). With speed assistance the vehicle says so and stops before its
+  // (eq. 11 says it cannot climb it). With speed assistance the vehicle says so and stops before its
   // central pod meets the riser, over real drivers as in process (assist_closed_loop_test),
-  // while the commander still asks to go on. At 0.2 m/s: the verdict comes once the front
-  // pod is over the riser's top, the central axle 0.13 m from the foot (docs/ASSIST.md
+  // while the commander still asks to go on. At 0.2 m/s: the verdict comes only once the
+  // front pod is over the riser's top, just before the central pod's foot (docs/ASSIST.md
   // "What limits it"), and the room left must hold a loaded machine's prediction delay.
   LiveRunOptions o;
   o.plant = "dds";

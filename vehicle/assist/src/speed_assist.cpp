@@ -6,12 +6,6 @@
 #include <limits>
 
 namespace rover::assist {
-namespace {
-
-// Two pods' risers this close along the path are the same riser [m].
-constexpr double kSameRiserM = 0.05;
-
-}  // namespace
 
 double SpeedAssist::StopSpeed(double distance_m) const {
   // v T + v^2 / 2a = d - margin: driving at the limit until the next one, then braking.

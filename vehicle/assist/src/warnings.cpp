@@ -13,7 +13,7 @@ const char* PodName(int pod) { return pod == model::kCentralPod ? "central" : "r
 
 bool WarningTracker::Seen(const Event& e) const {
   for (const Event& s : seen_) {
-    if (s.kind == e.kind && s.level == e.level && std::abs(s.x_m - e.x_m) < 0.1) return true;
+    if (s.kind == e.kind && s.level == e.level && std::abs(s.x_m - e.x_m) < kSameRiserM) return true;
   }
   return false;
 }

@@ -82,6 +82,23 @@ testing::Score DriveWithAssistance(const char* course, std::uint32_t seed, doubl
   return r.score;
 }
 
+// Speed assistance off, the control is untouched: the run with the prediction running
+// drives the same wheels as the same run without it.
+void ExpectTheSameControlAsWithoutThePrediction(const AssistedRun& off, const char* course,
+                                                std::uint32_t seed, double x_end_m) {
+  estimator::closed_loop::LoopRun plain;
+  plain.course = course;
+  plain.seed = seed;
+  plain.x_end_m = x_end_m;
+  plain.duration_s = 40.0;
+  const estimator::closed_loop::LoopResult without =
+      estimator::closed_loop::DriveClosedLoop(VehicleSettings(), plain);
+  EXPECT_EQ(off.loop.cycles, without.cycles);
+  EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
+  EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);
+  EXPECT_EQ(off.loop.rms_gamma_deg, without.rms_gamma_deg);
+}
+
 void ExpectEveryRiserAnnouncedInTime(const testing::Score& s, std::size_t min_contacts) {
   EXPECT_GE(s.contacts.size(), min_contacts);
   for (const testing::Contact& c : s.contacts) {
@@ -138,26 +155,15 @@ TEST(AssistClosedLoop, SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChang
     EXPECT_GT(on.score.worst_true_stability, settings.assist.stability_critical);
     EXPECT_GT(on.loop.final_course_x_m, 1.5);  // it drove onto the slope first
     const AssistedRun off = Drive("sidetip", seed, 6.5, false);
-    estimator::closed_loop::LoopRun plain;
-    plain.course = "sidetip";
-    plain.seed = seed;
-    plain.x_end_m = 6.5;
-    plain.duration_s = 40.0;
-    const estimator::closed_loop::LoopResult without =
-        estimator::closed_loop::DriveClosedLoop(settings, plain);
     EXPECT_TRUE(off.loop.reached_end);
-    EXPECT_EQ(off.loop.cycles, without.cycles);
-    EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
-    EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);
-    EXPECT_EQ(off.loop.rms_gamma_deg, without.rms_gamma_deg);
+    ExpectTheSameControlAsWithoutThePrediction(off, "sidetip", seed, 6.5);
   }
 }
 
-// step30: the rear pod cannot climb a 0.30 m riser behind the others (eq. 11, margin
-// 0.8), and the plant stalls it there. The vehicle says so before the central pod meets
-// the riser; with speed assistance it stops before the central pod's contact, its wheels
-// at rest; without it the control is untouched and the rover ends stalled, wheels
-// spinning against the riser.
+// step30: the rear pod cannot climb a 0.30 m riser behind the others (eq. 11,
+// docs/ASSIST.md "Climb margin"), and the plant stalls it there. The vehicle says so before the central pod
+// meets the riser; with speed assistance it stops before the central pod's contact, its wheels at rest;
+// without it the control is untouched and the rover ends stalled, wheels spinning against the riser.
 TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBeforeTheCentralPodTries) {
   const double riser_foot_x_m = 1.5 - VehicleSettings().geometry.wheel_radius_m;  // axle at the face (world)
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
@@ -175,8 +181,8 @@ TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBefor
       if (c.pod == model::kCentralPod && central_contact_s < 0.0) central_contact_s = c.time_s;
     }
     ASSERT_GT(central_contact_s, 0.0);
-    // Known once the front pod has traced over the riser's top, 0.3 m before the central
-    // pod's contact, less the time the memory needs to see the top flatten.
+    // Known once the front pod has traced over the riser's top, a little before the
+    // central pod's contact, less the time the memory needs to see the top flatten.
     EXPECT_GE(central_contact_s - off.cannot_climb_s, 0.3) << off.cannot_climb_line;
     std::printf("step30 seed %u: \"%s\" %.2f s before the central pod's contact\n", seed,
                 off.cannot_climb_line.c_str(), central_contact_s - off.cannot_climb_s);
@@ -191,22 +197,12 @@ TEST(AssistClosedLoop, OnAStepTheRearPodCannotClimbTheVehicleSaysSoAndStopsBefor
     for (const sim::PodSlip& slip : on.final_truth.slip) EXPECT_LT(std::abs(slip.longitudinal_mps), 0.01);
     EXPECT_LT(on.final_truth.v_WO_B.norm(), 0.01);
 
-    estimator::closed_loop::LoopRun plain;
-    plain.course = "step30";
-    plain.seed = seed;
-    plain.x_end_m = 5.0;
-    plain.duration_s = 40.0;
-    const estimator::closed_loop::LoopResult without =
-        estimator::closed_loop::DriveClosedLoop(VehicleSettings(), plain);
-    EXPECT_EQ(off.loop.cycles, without.cycles);
-    EXPECT_EQ(off.loop.travelled_m, without.travelled_m);
-    EXPECT_EQ(off.loop.max_rate_step_radps, without.max_rate_step_radps);
-    EXPECT_EQ(off.loop.rms_gamma_deg, without.rms_gamma_deg);
+    ExpectTheSameControlAsWithoutThePrediction(off, "step30", seed, 5.0);
   }
 }
 
 // Speed assistance on, on the steps the rover can climb: it climbs them (the stairs'
-// last tread, margin 0.66 on an edge lower than the axle, included).
+// last tread, whose margin is below 1 on an edge lower than the axle, included).
 TEST(AssistClosedLoop, SpeedAssistanceLetsTheRoverClimbTheStepsItCan) {
   for (const char* course : {"step40", "stairs"}) {
     for (std::uint32_t seed = 1; seed <= 5; ++seed) {

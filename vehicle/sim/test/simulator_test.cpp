@@ -121,8 +121,8 @@ TEST(sim_Simulator, EqualRatesOnTheStepShowAsSlip) {
   EXPECT_GT(max_slip, 0.05);  // the geometry cannot follow equal wheel speeds over a riser
 }
 
-// step30: eq. 11 lets the front pod (margin 1.3) and the central pod climb the 0.30 m
-// face, not the rear pod behind them (0.8). The plant stalls it at the foot: the rover
+// step30: eq. 11 lets the front pod and the central pod climb the 0.30 m face, not the
+// rear pod behind them (docs/ASSIST.md "Climb margin"). The plant stalls it at the foot: the rover
 // stands, every wheel spinning; without the climb limit the kinematic plant climbs it.
 TEST(sim_Simulator, APodStallsAtAFaceEq11SaysItCannotClimbAndTheWheelsSpin) {
   const auto drive = [](Simulator& sim, int steps) {

@@ -34,6 +34,9 @@ inline constexpr std::size_t kPathPoses = 21;  ///< 2 s every 0.1 s
 /// Climb margins read at most this: an axle (almost) above its pivot needs (almost) no
 /// push, and beyond 10 the wheels' friction cannot tell margins apart.
 inline constexpr double kMaxClimbMargin = 10.0;
+/// Two risers (of two pods, or of two predictions) whose feet lie this close along the
+/// memory's x are the same riser [m]: the feet of a path's risers are far further apart.
+inline constexpr double kSameRiserM = 0.1;
 
 struct PredictorOptions {
   double horizon_m = 1.5;
