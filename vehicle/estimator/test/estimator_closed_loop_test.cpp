@@ -215,11 +215,12 @@ void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg
 // The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
-// stairs, <= 2 deg on ramp15, flat, side, rough, recovery <= 0.3 s, commands <= twice the
-// no-slip rates, the acceleration limit (0.12 rad/s per 10 ms cycle), alpha/beta
-// <= 0.5 deg, 20 of 20 at the end, and >= 95 % no-slip cycles on step40 and stairs. The
-// degraded mode on an uncertain estimate is on (config/vehicle.toml 12 / 8 deg). What
-// each course measured: docs/BENCHMARKS.md "Estimator closed loop".
+// stairs, <= 2 deg on ramp15, flat, side, rough (2.5 on sidetip), recovery <= 0.3 s,
+// commands <= twice the no-slip rates, the acceleration limit (0.12 rad/s per 10 ms
+// cycle), alpha/beta <= 0.5 deg, 20 of 20 at the end, and >= 95 % no-slip cycles on
+// step40 and stairs. The degraded mode on an uncertain estimate is on
+// (config/vehicle.toml 12 / 8 deg). What each course measured: docs/BENCHMARKS.md
+// "Estimator closed loop".
 TEST(estimator_ClosedLoopMeasure, Step40) {
   const CourseSummary s = MeasureCourse("step40", 30.0);
   ExpectCommon(s);
@@ -275,6 +276,16 @@ TEST(estimator_ClosedLoopMeasure, Rough) {
   const CourseSummary s = MeasureCourse("rough", 10.0);
   ExpectCommon(s);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
+}
+// A cross slope rising to 40 deg of roll and back, the one course above the 2 deg
+// target: while the roll changes, the simulator's axles swing sideways about O and the
+// pods' joints, and the estimate reads the vertical share of that swing as a change of
+// contact angle (docs/BENCHMARKS.md "Estimator closed loop").
+TEST(estimator_ClosedLoopMeasure, Sidetip) {
+  const CourseSummary s = MeasureCourse("sidetip", 30.0);
+  ExpectCommon(s);
+  EXPECT_EQ(s.reached, 20);
+  EXPECT_LE(s.worst_gamma_deg, 2.5);
 }
 // Descents: down a 0.15 m drop and a 15 deg ramp.
 TEST(estimator_ClosedLoopMeasure, Drop15) {
