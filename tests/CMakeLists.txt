@@ -16,6 +16,7 @@ add_library(rover_live_run support/run_score.cpp support/live_run.cpp)
 add_library(rover::live_run ALIAS rover_live_run)
 target_link_libraries(rover_live_run PUBLIC rover_test_support rover::sim rover::assist rover::mcap rover::idl rover::dds
   fmt::fmt)
+target_compile_definitions(rover_live_run PRIVATE ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rover_target_warnings(rover_live_run)
 
 # A recorded closed-loop run's sensor frames through the vehicle's frame gate and

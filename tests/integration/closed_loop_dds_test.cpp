@@ -238,7 +238,7 @@ TEST_F(ClosedLoopOverDds, DatasheetImusCalibratedWithTheTurnOverRoverSim) {
   o.seed = 1;
   o.distance_m = 4.5;
   o.sim_args = {"--imu", "datasheet"};
-  o.vehicle_args = {"--imu-calibration", file};
+  o.imu_calibration_file = file;
   const LiveRunResult r = Run(o);
   ExpectComplete(r);
   EXPECT_GE(r.score.travelled_m(), 4.5);

@@ -190,8 +190,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   vehicle::VehicleConfig config;
+  // The config and the files it names (its IMU calibration), as rover-vehicle loads them.
   if (const Status loaded = vehicle::LoadVehicleConfigFile(config_path, &config); !loaded.ok()) {
     std::fprintf(stderr, "estimator_replay: %s\n", loaded.ToString().c_str());
+    return 2;
+  }
+  if (const Status named = vehicle::LoadReferencedFiles(&config); !named.ok()) {
+    std::fprintf(stderr, "estimator_replay: %s\n", named.ToString().c_str());
     return 2;
   }
   Recording r;

@@ -66,6 +66,7 @@ std::vector<std::string> VehicleArgv(const LiveBinaries& b, const LiveRunOptions
   if (o.plant == "sim") {
     argv.insert(argv.end(), {"--course", o.course, "--seed", std::to_string(o.seed), "--no-joint-encoders"});
   }
+  if (!o.imu_calibration_file.empty()) argv.insert(argv.end(), {"--imu-calibration", o.imu_calibration_file});
   argv.insert(argv.end(), o.vehicle_args.begin(), o.vehicle_args.end());
   return argv;
 }
@@ -79,6 +80,10 @@ std::string Fail(const std::string& what, const std::vector<const Process*>& pro
 }
 
 }  // namespace
+
+std::string ShippedImuCalibrationFile() {
+  return std::string(ROVER_SOURCE_DIR) + "/config/imu-calibration.toml";
+}
 
 LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
   LiveRunResult r;

@@ -21,6 +21,9 @@ struct LiveBinaries {
   std::string vehicle, sim, bridge, commander;
 };
 
+/// config/imu-calibration.toml of the source tree: the simulated IMU units' calibration.
+std::string ShippedImuCalibrationFile();
+
 struct LiveRunOptions {
   std::string plant = "sim";  ///< "sim": in process; "dds": over rover-sim
   std::string course = "step40";
@@ -30,6 +33,10 @@ struct LiveRunOptions {
   double timeout_s = 60.0;                ///< ... or after this long driving
   std::vector<std::string> sim_args;      ///< rover-sim's extra arguments (faults)
   std::vector<std::string> vehicle_args;  ///< rover-vehicle's extra arguments
+  /// The vehicle's IMU calibration file (--imu-calibration): by default the shipped one
+  /// of the simulated IMU units (config/imu-calibration.toml), which both plants fit;
+  /// "" for none.
+  std::string imu_calibration_file = ShippedImuCalibrationFile();
   /// Record the plant interface and the diagnostics too (ReadPlantStream).
   bool record_plant = false;
   /// A driver misbehaving in a way the sim cannot: called `after_s` into the drive with

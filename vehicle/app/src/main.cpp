@@ -179,6 +179,12 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
   rover::hw::Plant& plant = *setup->plant;
   if (const rover::Status configured = plant.Configure(); !configured.ok()) return Fail(configured);
   if (!options.calibrate.file.empty()) return CalibrateOn(config, options, plant);
+  if (config.imu.calibration_file.empty() && !(config.plant == "sim" && config.sim.imu == "calibrated")) {
+    ROVER_LOG_WARN(
+        "no IMU calibration file (imu.calibration_file, --imu-calibration): the accelerometers' "
+        "horizontal offsets read as joint angles, degrees off; make one with rover-vehicle --calibrate "
+        "FILE --calibrate-turn (docs/SENSORS.md)");
+  }
   auto source = vehicle::MakeConfigurationSource(config, options.estimator, &*setup);
   if (!source.ok()) return Fail(source.status());
   vehicle::VehicleCycle cycle(config, clock, std::move(source).value());

@@ -10,7 +10,8 @@
 #                   naming the plant and where it looked
 #   calibrate       --calibrate over the simulator's out-of-the-box IMUs (1 s, DOMAIN) ->
 #                   exit 0, a calibration file with each IMU's offsets, which the vehicle
-#                   then loads (--imu-calibration); with --calibrate-turn the rover turns
+#                   then loads (--imu-calibration; without a file on these IMUs the
+#                   vehicle warns, on the calibrated model it does not); with --calibrate-turn the rover turns
 #                   half a revolution between two averages (exit 0, the turn logged and
 #                   named in the file); --calibrate-turn alone -> exit 2
 #   bad_calibration --imu-calibration naming a missing or malformed file -> exit 2 naming
@@ -27,6 +28,13 @@ endfunction()
 function(expect_rc want)
   if(NOT rc STREQUAL "${want}")
     message(FATAL_ERROR "expected exit ${want}, got ${rc}:\n${text}")
+  endif()
+endfunction()
+
+function(expect_no_text needle)
+  string(FIND "${text}" "${needle}" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "did not expect '${needle}' in:\n${text}")
   endif()
 endfunction()
 
@@ -92,6 +100,15 @@ elseif(MODE STREQUAL "calibrate")
   endforeach()
   run(--imu-calibration "${dir}/imu.toml" --sim-imu datasheet --domain ${DOMAIN} --duration 0.3)
   expect_rc(0)
+  expect_no_text("no IMU calibration file")
+  # Out-of-the-box IMUs without a file drive, but the vehicle says what that costs; the
+  # simulator's calibrated model needs none.
+  run(--sim-imu datasheet --domain ${DOMAIN} --duration 0.3)
+  expect_rc(0)
+  expect_text("no IMU calibration file (imu.calibration_file, --imu-calibration)")
+  run(--sim-imu calibrated --domain ${DOMAIN} --duration 0.3)
+  expect_rc(0)
+  expect_no_text("no IMU calibration file")
   file(REMOVE "${dir}/imu_turn.toml")
   run(--calibrate "${dir}/imu_turn.toml" --calibrate-s 1 --calibrate-turn --sim-imu datasheet --domain ${DOMAIN})
   expect_rc(0)

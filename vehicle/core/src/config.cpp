@@ -1,5 +1,7 @@
 #include "rover/vehicle/config.hpp"
 
+#include <filesystem>
+
 #include "rover/common/format.hpp"
 #include "rover/common/toml_config.hpp"
 #include "rover/model/config.hpp"
@@ -207,6 +209,12 @@ Status LoadVehicleConfigFile(const std::string& path, VehicleConfig* out) {
     if (const toml::table* t = root[section.name].as_table()) {
       ROVER_RETURN_IF_ERROR(Annotate(section.load(*t, &c), path));
     }
+  }
+  // A file the config names sits beside the config, wherever the process runs from
+  // (the calibration file travels with the config into a container).
+  const std::filesystem::path named = c.imu.calibration_file;
+  if (root["imu"]["calibration_file"] && !named.empty() && named.is_relative()) {
+    c.imu.calibration_file = (std::filesystem::path(path).parent_path() / named).string();
   }
   c.control.vehicle_id = c.vehicle_id;
   *out = std::move(c);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include "rover/common/units.hpp"
 #include "rover/testing/status.hpp"
@@ -41,7 +42,10 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.control.uncertain_limit_scale, defaults.control.uncertain_limit_scale);
   EXPECT_EQ(config.sim.imu, defaults.sim.imu);
   EXPECT_EQ(config.imu.startup_calibration_s, defaults.imu.startup_calibration_s);
-  EXPECT_EQ(config.imu.calibration_file, defaults.imu.calibration_file);
+  // Its calibration file, the simulated IMU units', sits beside it and loads.
+  EXPECT_EQ(config.imu.calibration_file, std::string(ROVER_SOURCE_DIR) + "/config/imu-calibration.toml");
+  EXPECT_EQ(Error(LoadReferencedFiles(&config)), "");
+  EXPECT_GT(config.imu.calibration.accel_bias_I_mps2[0].norm(), 0.0);
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(config.imu.calibration.mounting[k].p_FI_F_m, defaults.imu.calibration.mounting[k].p_FI_F_m);
     EXPECT_EQ(config.imu.calibration.mounting[k].rpy_FI_rad, defaults.imu.calibration.mounting[k].rpy_FI_rad);
@@ -135,6 +139,29 @@ TEST(VehicleConfig, ImuCalibrationFilesRoundTripAndBadOnesAreErrors) {
   VehicleConfig missing;
   missing.imu.calibration_file = ::testing::TempDir() + "no_such_calibration.toml";
   EXPECT_TRUE(FailsWith(LoadReferencedFiles(&missing), StatusCode::kNotFound, "imu.calibration_file"));
+}
+
+// A relative calibration file in a config file is beside that config, wherever the
+// process runs from; an absolute one, or one a flag gives later, is taken as written.
+TEST(VehicleConfig, ARelativeCalibrationFileIsBesideItsConfig) {
+  const std::string dir = ::testing::TempDir() + "config_dir_test";
+  std::filesystem::create_directories(dir);
+  const std::string cal = dir + "/units.toml";
+  ASSERT_EQ(Error(WriteImuCalibrationFile(cal, estimator::ImuCalibration{}, "# test\n")), "");
+  const std::string path = dir + "/vehicle.toml";
+  std::ofstream(path) << "[imu]\ncalibration_file = \"units.toml\"\n";
+  VehicleConfig config;
+  ASSERT_EQ(Error(LoadVehicleConfigFile(path, &config)), "");
+  EXPECT_EQ(std::filesystem::path(config.imu.calibration_file), std::filesystem::path(cal));
+  EXPECT_EQ(Error(LoadReferencedFiles(&config)), "");
+  std::ofstream(path) << "[imu]\ncalibration_file = \"/abs/units.toml\"\n";
+  ASSERT_EQ(Error(LoadVehicleConfigFile(path, &config)), "");
+  EXPECT_EQ(config.imu.calibration_file, "/abs/units.toml");
+  std::ofstream(path) << "[imu]\nstartup_calibration_s = 1.0\n";
+  VehicleConfig flagged;
+  flagged.imu.calibration_file = "from_a_flag.toml";
+  ASSERT_EQ(Error(LoadVehicleConfigFile(path, &flagged)), "");
+  EXPECT_EQ(flagged.imu.calibration_file, "from_a_flag.toml");
 }
 
 TEST(VehicleConfig, WheelCommandKeysLoadAndBadValuesNameTheKey) {

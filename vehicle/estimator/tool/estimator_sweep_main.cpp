@@ -40,7 +40,7 @@ struct Args {
   std::string trace_course = "step40";
   std::uint32_t trace_seed = 1;
   bool inertial = rover::estimator::EstimatorOptions{}.inertial_velocity;
-  std::string trace_imu = "config";  // the vehicle settings' [sim] imu
+  std::string trace_imu = "calibrated";  // as the harness's runs
   bool trace_file_with_turn = false;
   double rest_s = 0.0;
   double trace_wz_radps = 0.0;
@@ -85,7 +85,8 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
       ->capture_default_str();
   s.trace
       ->add_option("--imu", a->trace_imu,
-                   "the simulator's IMU model: config (the settings'), datasheet, calibrated")
+                   "the simulator's IMU model: calibrated, datasheet, or config (the settings', without "
+                   "their calibration file: it is not these units')")
       ->check(CLI::IsMember({"config", "datasheet", "calibrated"}))
       ->capture_default_str();
   s.trace->add_flag("--calibration-file-with-turn", a->trace_file_with_turn,
@@ -157,7 +158,7 @@ int RunTrace(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   run.inertial = a.inertial;
   run.rest_s = a.rest_s;
   run.wz_radps = a.trace_wz_radps;
-  if (a.trace_imu != "config") run.sim_imu = a.trace_imu.c_str();
+  run.sim_imu = a.trace_imu == "config" ? nullptr : a.trace_imu.c_str();
   run.calibration_file_with_turn = a.trace_file_with_turn;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;

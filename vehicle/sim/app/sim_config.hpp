@@ -25,9 +25,9 @@ struct SimAppConfig {
   uint32_t seed = 1;            ///< the simulator's noise and the faults' draws
   double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = the course's start
   bool sensor_noise = true;
-  /// "calibrated": offsets, scale factors and alignment calibrated out; "datasheet":
-  /// IMUs out of the box (docs/SENSORS.md).
-  std::string imu = "calibrated";
+  /// "datasheet": IMUs out of the box (docs/SENSORS.md); "calibrated": offsets, scale
+  /// factors and alignment calibrated out (the kinder model).
+  std::string imu = "datasheet";
   uint32_t imu_unit_seed = 1;  ///< which IMU units are fitted (their fixed errors)
   bool joint_encoders = true;
   model::Geometry geometry;

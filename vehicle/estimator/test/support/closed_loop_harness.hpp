@@ -39,8 +39,10 @@ struct LoopRun {
   double duration_s = 1e9;  ///< stop after this time ...
   double x_end_m = 1e9;     ///< ... or when O passes this course position
   /// The simulator's IMU model, "datasheet" or "calibrated" (docs/SENSORS.md); nullptr:
-  /// the vehicle's settings' (sim.imu).
-  const char* sim_imu = nullptr;
+  /// the vehicle's settings' (sim.imu). The kinder model by default: every seed runs
+  /// other IMU units (imu_unit_seed), so the settings' calibration file is not theirs;
+  /// datasheet runs make their own (calibration_file_with_turn).
+  const char* sim_imu = "calibrated";
   /// How long before each frame's stamp the simulator's IMUs [body, front, rear] sample
   /// [s] (NaN: the IMU model's own; docs/SENSORS.md "Mounting and timing").
   std::array<double, 3> sim_imu_time_offset_s{kUnset, kUnset, kUnset};

@@ -18,9 +18,9 @@ struct SimConfig {
   std::string course = "flat";  ///< built-in course name or a terrain file path
   uint32_t seed = 1;
   bool sensor_noise = true;
-  /// The simulated IMUs: "calibrated" (offsets, scale factors and alignment calibrated
-  /// out) or "datasheet" (out of the box; docs/SENSORS.md).
-  std::string imu = "calibrated";
+  /// The simulated IMUs: "datasheet" (out of the box; docs/SENSORS.md) or "calibrated"
+  /// (offsets, scale factors and alignment calibrated out: the kinder model).
+  std::string imu = "datasheet";
   bool joint_encoders = true;                                   ///< simulate passive-joint encoders
   double start_x_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN = course start
   double rate_hz = 200.0;  ///< sensor/plant rate (substeps of the control loop)

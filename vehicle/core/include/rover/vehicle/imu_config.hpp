@@ -19,7 +19,8 @@ inline constexpr const char* kImuNames[3] = {"body", "front", "rear"};
 struct ImuConfig {
   /// Mountings from the config; offsets from the calibration file (zero without one).
   estimator::ImuCalibration calibration;
-  std::string calibration_file;        ///< "" = none
+  /// "" = none; relative in a config file: beside that file.
+  std::string calibration_file;
   double startup_calibration_s = 1.0;  ///< at rest this long before driving [s]; 0 = off
   /// The wheels' vibration cycles per revolution, cancelled from the IMU samples
   /// (estimator::VibrationCanceller); 0 = off.
