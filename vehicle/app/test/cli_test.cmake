@@ -11,9 +11,10 @@
 #   calibrate       --calibrate over the simulator's out-of-the-box IMUs (1 s, DOMAIN) ->
 #                   exit 0, a calibration file with each IMU's offsets, which the vehicle
 #                   then loads (--imu-calibration; without a file on these IMUs the
-#                   vehicle warns, on the calibrated model it does not); with --calibrate-turn the rover turns
-#                   half a revolution between two averages (exit 0, the turn logged and
-#                   named in the file); --calibrate-turn alone -> exit 2
+#                   vehicle warns, on the calibrated model it does not); with
+#                   --calibrate-turn the rover turns half a revolution between two
+#                   averages (exit 0, the turn logged and named in the file);
+#                   --calibrate-turn alone -> exit 2
 #   bad_calibration --imu-calibration naming a missing or malformed file -> exit 2 naming
 #                   the key and the file
 cmake_minimum_required(VERSION 3.22)
