@@ -73,5 +73,5 @@ rover_install_headers(include)
 
 rover_cc_test(NAME idl_test
   SOURCES test/cdr_roundtrip_test.cpp test/schemas_test.cpp test/topics_test.cpp test/qos_test.cpp test/raw_type_test.cpp
-    test/security_options_test.cpp test/discovery_test.cpp
+    test/security_options_test.cpp test/discovery_test.cpp test/raw_reader_test.cpp
   LIBS rover::idl rover::schemas rover::topics rover::dds)

@@ -72,11 +72,19 @@ void RawReader::Listener::on_sample_lost(fdds::DataReader* /*reader*/, const fdd
   if (on_lost && s.total_count_change > 0) on_lost(s.total_count_change);
 }
 
-void RawReader::Listener::on_sample_rejected(fdds::DataReader* /*reader*/,
+bool RejectionLosesTheSample(fdds::ReliabilityQosPolicyKind reliability,
+                             fdds::SampleRejectedStatusKind reason) {
+  if (reason == fdds::NOT_REJECTED) return false;
+  return reliability != fdds::RELIABLE_RELIABILITY_QOS || reason == fdds::REJECTED_BY_INSTANCES_LIMIT;
+}
+
+// Fast DDS calls this once per refused sample, so last_reason is that sample's reason.
+void RawReader::Listener::on_sample_rejected(fdds::DataReader* reader,
                                              const eprosima::fastrtps::SampleRejectedStatus& s) {
-  ROVER_LOG_DEBUG("reader {}: {} samples rejected ({} in all)", topic_name, s.total_count_change,
-                  s.total_count);
-  if (on_lost && s.total_count_change > 0) on_lost(static_cast<int>(s.total_count_change));
+  const bool lost = RejectionLosesTheSample(reader->get_qos().reliability().kind, s.last_reason);
+  ROVER_LOG_DEBUG("reader {}: {} samples rejected ({} in all), {}", topic_name, s.total_count_change,
+                  s.total_count, lost ? "lost" : "to be sent again");
+  if (lost && on_lost && s.total_count_change > 0) on_lost(static_cast<int>(s.total_count_change));
 }
 
 }  // namespace rover::dds

@@ -84,8 +84,10 @@ bool RecordPublisherRun(const PublisherRun& run, RecordingResult* out) {
   if (!publisher || !recorder) return ADD_FAILURE() << "cannot start a child process", false;
   const auto publish_time = std::chrono::milliseconds(static_cast<int>(1000.0 * run.count / run.rate_hz));
   // Generous: on a loaded host reliable repairs can stretch the run well past its
-  // nominal length; the tests check counts, not speed.
-  const auto publisher_exit = publisher->Wait(publish_time * 3 + 40s);
+  // nominal length (a reader whose history fills behind a missing sample refuses the
+  // rest, and the writer sends them again a NACK at a time); the tests check counts,
+  // not speed.
+  const auto publisher_exit = publisher->Wait(publish_time * 8 + 40s);
   out->publisher_log = rover::testing::ReadFile(publisher->log_path());
   recorder->Signal(SIGINT);
   const auto recorder_exit = recorder->Wait(20s);

@@ -31,6 +31,14 @@ struct RawSampleInfo {
   eprosima::fastrtps::rtps::InstanceHandle_t instance;  ///< the sample's instance (keyed topics)
 };
 
+/// Whether a sample the reader rejected at its resource limits is lost. A reliable
+/// reader leaves a sample it refused for want of room (samples or samples-per-instance
+/// limit) unacknowledged, so the writer sends it again; should the writer drop it
+/// first, the sample-lost status counts it. A best-effort reader gets no second copy,
+/// and a sample refused at the instances limit is never taken by any reader.
+[[nodiscard]] bool RejectionLosesTheSample(eprosima::fastdds::dds::ReliabilityQosPolicyKind reliability,
+                                           eprosima::fastdds::dds::SampleRejectedStatusKind reason);
+
 class RawReader {
  public:
   /// One valid sample. The callback may take the bytes (std::move(sample.bytes)).
@@ -38,7 +46,8 @@ class RawReader {
   /// The number of writers matched to the reader changed (0: the last one left).
   using MatchedCallback = std::function<void(int writers)>;
   /// DDS reported `count` more samples lost on the way (sample-lost status) or refused
-  /// at the reader's resource limits (sample-rejected status).
+  /// for good at the reader's resource limits (sample-rejected status, where
+  /// RejectionLosesTheSample says so).
   using LostCallback = std::function<void(int count)>;
 
   /// The reader on `topic_name` with type `type_name` (as discovered, no leading "::")
