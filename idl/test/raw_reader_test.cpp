@@ -22,8 +22,8 @@ TEST(RawReaderRejection, TheInstancesLimitLosesTheSampleOnEitherReliability) {
 
 TEST(RawReaderRejection, ABestEffortReaderLosesEveryRefusedSample) {
   EXPECT_TRUE(RejectionLosesTheSample(fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::REJECTED_BY_SAMPLES_LIMIT));
-  EXPECT_TRUE(
-      RejectionLosesTheSample(fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::REJECTED_BY_SAMPLES_PER_INSTANCE_LIMIT));
+  EXPECT_TRUE(RejectionLosesTheSample(fdds::BEST_EFFORT_RELIABILITY_QOS,
+                                      fdds::REJECTED_BY_SAMPLES_PER_INSTANCE_LIMIT));
 }
 
 TEST(RawReaderRejection, NotRejectedIsNoLoss) {
