@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -44,9 +45,12 @@ TEST(DdsTwoProcess, DeliversOrderedSamplesOverTheDefaultProfile) {
   ASSERT_TRUE(reader_created.ok()) << reader_created.status().message();
   auto reader = std::move(reader_created).value();
 
-  auto peer = testing::Process::Start(
-      {ROVER_DDS_TEST_PEER, "--domain", std::to_string(domain), "--count", std::to_string(kCount)});
+  auto peer = testing::Process::Start({ROVER_DDS_TEST_PEER, "--domain", std::to_string(domain), "--count",
+                                       std::to_string(kCount), "--go-signal"});
   ASSERT_TRUE(peer);
+  // Both sides matched before the burst (the peer's header says why).
+  ASSERT_TRUE(reader->WaitForWriters(1, 20s)) << peer->LogTail();
+  peer->Signal(SIGUSR1);
   const bool all = testing::WaitUntil(
       [&] {
         std::lock_guard<std::mutex> lock(mutex);

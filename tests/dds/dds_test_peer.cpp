@@ -1,9 +1,12 @@
 // A second OS process for the DDS layer tests: publishes N ordered commands on a
 // test topic over the default (localhost) profile, then waits for the reader to
-// acknowledge them all before it exits. The topic is transient-local: discovery
-// is not symmetric, so the writer can match the reader before the reader has
-// matched the writer, and a volatile reader never asks for what was written in
-// that window.
+// acknowledge them all before it exits. Discovery is not symmetric: the writer can
+// match the reader before the reader has matched the writer. With --go-signal the
+// peer publishes only once the reader's process says its side has matched too
+// (SIGUSR1): a burst written inside that window can be left undelivered by Fast DDS
+// 2.9 even on a transient-local reader (docs/TOPICS.md "Writing right after a match").
+#include <signal.h>
+
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -22,9 +25,19 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->required();
   app.add_option("--count", count, "samples to publish")->check(CLI::PositiveNumber);
   app.add_option("--topic", topic, "topic name");
-  app.add_option("--match-timeout", match_timeout_s, "seconds to wait for the reader");
+  bool go_signal = false;
+  app.add_option("--match-timeout", match_timeout_s,
+                 "seconds to wait for the reader (and for the go signal)");
+  app.add_flag("--go-signal", go_signal,
+               "after the match, publish only on SIGUSR1 (the reader has matched too)");
   CLI11_PARSE(app, argc, argv);
   rover::log::Init("dds_test_peer");
+  // Blocked before Fast DDS starts its threads, so that they inherit the mask and the
+  // signal stays pending for sigtimedwait, however early it comes.
+  sigset_t go;
+  sigemptyset(&go);
+  sigaddset(&go, SIGUSR1);
+  if (go_signal) pthread_sigmask(SIG_BLOCK, &go, nullptr);
 
   ROVER_LOG_INFO("starting");
   rover::dds::ParticipantOptions options;
@@ -54,6 +67,14 @@ int main(int argc, char** argv) {
     return 3;
   }
   ROVER_LOG_INFO("reader matched");
+  if (go_signal) {
+    const auto whole_s = static_cast<time_t>(match_timeout_s);
+    const timespec wait{whole_s, static_cast<long>((match_timeout_s - static_cast<double>(whole_s)) * 1e9)};
+    if (sigtimedwait(&go, nullptr, &wait) != SIGUSR1) {
+      ROVER_LOG_ERROR("no go signal within {} s", match_timeout_s);
+      return 3;
+    }
+  }
   for (int i = 1; i <= count; ++i) {
     rover::msg::BodyTwistCommand cmd;
     cmd.vehicle_id("test");
