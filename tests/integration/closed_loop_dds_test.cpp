@@ -143,6 +143,8 @@ TEST_F(ClosedLoopOverDds, Step40OverRoverSimMatchesTheInProcessSimulator) {
       EXPECT_LE(c.MarginError(), 0.10) << p.Describe();
     }
   }
+  // A failed run on a CI machine leaves nothing else behind: the vehicle's own account.
+  if (HasFailure()) std::printf("---- rover-vehicle over rover-sim ----\n%s\n", over_dds.vehicle_log.c_str());
 }
 
 TEST_F(ClosedLoopOverDds, SpeedAssistanceStopsShortOfTippingOverRoverSim) {
