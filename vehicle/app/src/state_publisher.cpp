@@ -90,6 +90,13 @@ void StatePublisher::Write(Snapshot& snap) {
                     std::max({sigma[0], sigma[1], sigma[2]}), c.estimate.valid, c.estimate.body_pitch_rad,
                     c.estimate.body_roll_rad, c.body_gyro_valid, c.body_gyro_radps, c.estimate.velocity_valid,
                     c.estimate.v_O_H_mps});
+  if (c.estimate.inertial_restarts > inertial_restarts_) {
+    inertial_restarts_ = c.estimate.inertial_restarts;
+    spdlog::warn(
+        "estimator: the inertial velocity was lost (every pod slipping, or every pod's path far from its "
+        "axis); started again from the wheels ({} time(s) so far)",
+        inertial_restarts_);
+  }
   const StateExtras extras{snap.stamp_ns, snap.seq, &odometry_.dead_reckoning()};
   ToIdl(config_, c, extras, &state_msg_);
   // What the plant publishes with this state (a simulator's truth) goes BEFORE the
@@ -137,6 +144,10 @@ void StatePublisher::Assist(const Snapshot& snap) {
 
 void StatePublisher::Write(const LoopDiagnostics& loop, const Snapshot& latest) {
   ToIdl(config_, loop, plant_kind_, ++diag_seq_, &diag_msg_);
+  msg::DiagnosticValue restarts;
+  restarts.key("estimator_inertial_restarts");
+  restarts.value(fmt::format("{}", latest.cycle.estimate.inertial_restarts));
+  diag_msg_.values().push_back(std::move(restarts));
   if (tap_ != nullptr) {
     tap_values_.clear();
     tap_->AddDiagnostics(&tap_values_);

@@ -76,7 +76,8 @@ class StatePublisher final : public StateSink {
   uint64_t prediction_seq_ = 0;
   std::vector<std::pair<std::string, std::string>> tap_values_;
   uint64_t diag_seq_ = 0;
-  std::thread thread_;  // last: starts once everything above exists
+  long inertial_restarts_ = 0;  ///< the estimator's count last logged
+  std::thread thread_;          // last: starts once everything above exists
 };
 
 }  // namespace rover::vehicle

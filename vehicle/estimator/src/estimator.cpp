@@ -39,6 +39,7 @@ void Estimator::Reset() {
   g_I_ = Eigen::Vector3d::UnitZ();
   acc_lp_.setZero();
   inertial_init_ = false;
+  inertial_lost_s_ = 0.0;
   slip_ = {0.0, 0.0, 0.0};
   slipping_ = {false, false, false};
   gamma_sigma_ = {0.5, 0.5, 0.5};

@@ -74,11 +74,13 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   if (at_rest) {
     ZeroVelocityUpdate();
     trace_.CountRest(dt);
+    inertial_lost_s_ = 0.0;
   } else {
     trace_.EndRest();
     FuseWheelSpeeds(axles, s);
     ApplyLevelAnchor(axles);
     if (options_.terrain_trace) ApplyTraceAnchor(axles);
+    GuardInertialVelocity(axles, s, dt);
   }
   if (dt > 0.0) CorrectInertialAttitude(imu, v_prev, dt);
   central_contact_ = !slipping_[0];
@@ -286,6 +288,59 @@ inline void Estimator::ApplyTraceAnchor(const AxleKinematics& axles) {
     common_var_m2ps2_ = common_var_m2ps2_ * r_up / (common_var_m2ps2_ + r_up);
     trace_anchored_[j] = true;
   }
+}
+
+// Two states the filter cannot leave by itself once a velocity error is larger than the
+// prediction's sigma (one accelerometer sample far off, an impact integrated wrong):
+//  * every pod slips against the prediction, so no wheel speed corrects it;
+//  * the velocity turned toward the vertical with the wheels' speed: a wheel speed
+//    measures the axle's speed along its own path, which any direction satisfies, and
+//    the level anchor leaves out a pod whose path is far from its x axis (a pod on a
+//    face), so nothing turns it back. Every pod's path far from its x axis at once is
+//    no ground the rover meets: one pod on a face, the other two roll on.
+// Lasting inertial_lost_after_s while the wheels turn, either is taken as the velocity
+// lost. A rover blocked with every wheel spinning looks the same as the first, and is
+// then taken as moving at its wheels' speed, as wheel odometry takes it.
+inline void Estimator::GuardInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s,
+                                             double dt) {
+  const double wheels = std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])});
+  bool all_slip = true;
+  bool all_off_axis = true;
+  for (std::size_t j = 0; j < 3; ++j) {
+    all_slip = all_slip && slipping_[j];
+    all_off_axis = all_off_axis && std::abs(gamma_[j]) > options_.inertial_lost_gamma_rad;
+  }
+  const bool lost = wheels > options_.gamma_min_speed_mps && (all_slip || all_off_axis);
+  inertial_lost_s_ = lost ? inertial_lost_s_ + dt : 0.0;
+  if (inertial_lost_s_ < options_.inertial_lost_after_s) return;
+  RestartInertialVelocity(axles, s);
+  inertial_lost_s_ = 0.0;
+  ++out_.inertial_restarts;
+}
+
+// Each axle on its pod's ground, at its wheels' speed: v_O + a_j = s_j x_j (x_j the pod's
+// x axis in the sagittal plane of H), averaged over the pods; the velocity's and the
+// bias's variances as at the start, so that the wheels and the anchors set them again.
+inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s) {
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  for (std::size_t j = 0; j < 3; ++j) {
+    const Eigen::Vector2d x_j{std::cos(axles.elev[j]), std::sin(axles.elev[j])};
+    v += (s[j] * x_j - axles.a[j]) / 3.0;
+    eps_[j] = axles.elev[j];
+  }
+  xi_.head<2>() = v;
+  // The trace's along-track coordinate came from the lost velocity: it is forgotten
+  // rather than misregistered.
+  ResetTrace();
+  const Vec4 bias_var = Pi_.diagonal();
+  Pi_.setZero();
+  Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
+  Pi_(2, 2) = std::max(bias_var(2), 0.03 * 0.03);
+  Pi_(3, 3) = std::max(bias_var(3), 0.03 * 0.03);
+  common_var_m2ps2_ = Pi_(1, 1);
+  acc_lp_.setZero();
+  v_C_prev_ok_ = {false, false, false};
+  slipping_ = {false, false, false};
 }
 
 // The accelerometer corrects the inertial attitude only slowly, and only while the

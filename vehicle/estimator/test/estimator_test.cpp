@@ -551,5 +551,64 @@ TEST(estimator_EstimatorDeathTest, EndPodAccessorsTakeOnlyTheFrontOrRearPod) {
   EXPECT_DEATH((void)frame.pod_joints(0), "end pod j must be 1");
 }
 
+// One body-accelerometer sample far off (a glitch within a BMI088's 24 g) carries a
+// velocity change of 0.3-0.6 m/s that did not happen. Every pod then slips against the
+// inertial prediction, or the wheels pull the velocity toward the vertical, where no
+// anchor turns it back (docs/ESTIMATOR.md "Losing the inertial velocity"): a second of
+// that, and the velocity starts again from the wheels. Worst velocity error of O from
+// 3 s after the sample to the end [m/s], and the restarts.
+struct GlitchRun {
+  double worst_error_mps = 0.0;
+  long restarts = 0;
+};
+
+GlitchRun DriveThroughAnAccelerometerGlitch(const char* course, double glitch_mps2, double lost_after_s) {
+  Scenario run;
+  run.sim = sim::SimOptions{};
+  sim::UseCalibratedSensors(&run.sim);
+  run.sim.course = sim::BuiltinCourse(course).value();
+  run.sim.seed = 3;
+  run.sim.joint_encoders_enabled = false;
+  run.est = EstimatorOptions{};
+  run.est.use_joint_encoders = false;
+  run.est.inertial_lost_after_s = lost_after_s;
+  constexpr int kGlitchFrame = 1000;  // 5 s in: on step40 the front pod is on the riser
+  run.edit_frame = [glitch_mps2](const sim::GroundTruth&, hw::SensorFrame& f, int k) {
+    if (k == kGlitchFrame) f.body_imu.accel_mps2.x() += glitch_mps2;
+  };
+  GlitchRun r;
+  run.check = [&r](const sim::GroundTruth& t, const EstimatorOutput& out, int k) {
+    const Eigen::Vector3d v = sim::VelocityOfOInLevelHeading(t);
+    if (k > kGlitchFrame + 600) {
+      r.worst_error_mps =
+          std::max(r.worst_error_mps, std::hypot(out.v_O_H_mps[0] - v.x(), out.v_O_H_mps[1] - v.z()));
+    }
+    r.restarts = out.inertial_restarts;
+  };
+  Drive(run);
+  return r;
+}
+
+TEST(estimator_Estimator, OneAccelerometerSampleFarOffDoesNotLoseTheVelocity) {
+  double worst_without = 0.0;
+  for (const char* course : {"flat", "step40"}) {
+    for (double glitch_mps2 : {60.0, -60.0, 120.0, -120.0}) {
+      SCOPED_TRACE(std::string(course) + " " + std::to_string(glitch_mps2));
+      const GlitchRun with = DriveThroughAnAccelerometerGlitch(course, glitch_mps2, 1.0);
+      const GlitchRun without =
+          DriveThroughAnAccelerometerGlitch(course, glitch_mps2, std::numeric_limits<double>::infinity());
+      std::printf(
+          "%s, %+.0f m/s^2 for one sample: worst velocity error %.3f m/s (%ld restart(s)); never "
+          "restarted %.3f m/s\n",
+          course, glitch_mps2, with.worst_error_mps, with.restarts, without.worst_error_mps);
+      EXPECT_LT(with.worst_error_mps, 0.05);
+      EXPECT_LE(with.restarts, 2);
+      EXPECT_EQ(without.restarts, 0);
+      worst_without = std::max(worst_without, without.worst_error_mps);
+    }
+  }
+  EXPECT_GT(worst_without, 0.2) << "without the restart the velocity stays lost";
+}
+
 }  // namespace
 }  // namespace rover::estimator

@@ -43,6 +43,9 @@ struct ConfigurationEstimate {
   /// estimator's fusion of the wheels and the IMUs (velocity_valid with the estimate).
   std::array<double, 2> v_O_H_mps{};
   bool velocity_valid = false;
+  /// Times the estimator lost its inertial velocity and started it again from the wheels
+  /// (estimator::EstimatorOutput::inertial_restarts; docs/ESTIMATOR.md).
+  long inertial_restarts = 0;
   /// The body's angular rate in B [rad/s] from the newest valid body-IMU sample, with
   /// its calibration applied (offsets out, mounting undone): what the odometry's heading
   /// integrates. body_rate_valid once there is one and the calibration is done.

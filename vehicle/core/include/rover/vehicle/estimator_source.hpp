@@ -24,6 +24,7 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
   e.body_roll_rad = out.body_roll_rad;
   e.v_O_H_mps = out.v_inertial_H_mps;
   e.velocity_valid = out.initialized;
+  e.inertial_restarts = out.inertial_restarts;
   return e;
 }
 

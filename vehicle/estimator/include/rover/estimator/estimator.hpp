@@ -99,6 +99,13 @@ struct EstimatorOptions {
   double inertial_anchor_kink_rad = 0.02;
   double inertial_anchor_kink_max_rad = 0.2;
   double inertial_anchor_path_gate_rad = 0.1;
+  /// The inertial velocity lost (docs/ESTIMATOR.md "Losing the inertial velocity"): for
+  /// this long [s] while the wheels turn, either every pod slips against the inertial
+  /// prediction or every pod's path departs from its own x axis by more than
+  /// `inertial_lost_gamma_rad` (no ground the courses have puts all three pods on a face
+  /// at once). Then the velocity starts again from the wheels, along the pods' x axes.
+  double inertial_lost_after_s = 1.0;
+  double inertial_lost_gamma_rad = 0.35;
   /// Terrain-trace anchor (docs/ESTIMATOR.md "The terrain trace"): the path directions
   /// of the pods ahead (front; central for the rear pod), recorded against an
   /// along-track coordinate integrated from the fused horizontal velocity, give the
@@ -186,6 +193,9 @@ struct EstimatorOutput {
   /// in this update (docs/ESTIMATOR.md "The terrain trace").
   std::array<bool, 3> trace_anchored{};
   long gated_updates = 0;  ///< measurement updates rejected by the gates so far
+  /// Times the inertial velocity was lost and started again from the wheels so far
+  /// (EstimatorOptions::inertial_lost_after_s).
+  long inertial_restarts = 0;
 
   /// j = model::kFrontPod (1) or model::kRearPod (2).
   [[nodiscard]] const PodEstimate& pod(int j) const {
@@ -284,6 +294,11 @@ class Estimator {
   void FuseWheelSpeeds(const AxleKinematics& axles, const std::array<double, 3>& s);
   void ApplyLevelAnchor(const AxleKinematics& axles);
   void ApplyTraceAnchor(const AxleKinematics& axles);
+  /// Counts the time the inertial velocity looks lost (every pod slipping, or every
+  /// pod's path far from its x axis) and, after inertial_lost_after_s, restarts it from
+  /// the wheel speeds s along the pods' x axes.
+  void GuardInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s, double dt);
+  void RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s);
   void CorrectInertialAttitude(const hw::ImuSample& imu, const Eigen::Vector2d& v_prev, double dt);
   void UpdateInertialGamma(std::size_t j, const AxleKinematics& axles, const Eigen::Matrix2d& Pv,
                            double dt_g);
@@ -397,6 +412,7 @@ class Estimator {
   Eigen::Vector3d g_I_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector2d acc_lp_ = Eigen::Vector2d::Zero();
   bool inertial_init_ = false;
+  double inertial_lost_s_ = 0.0;  ///< how long the inertial velocity has looked lost [s]
   std::array<double, 3> slip_{};
   std::array<bool, 3> slipping_{};
   std::array<double, 3> gamma_sigma_{};
