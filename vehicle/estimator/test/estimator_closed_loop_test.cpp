@@ -186,14 +186,16 @@ TEST(estimator_ClosedLoop, ModelOnTrueConfigurationStepAndStairs) {
 
 // Seeds 1-20 of a course with the vehicle's settings (closed_loop::MeasureCourse: gamma
 // RMS per pod, alpha/beta RMS, recovery, no-slip share, degraded share, calibration),
-// every model input valid and every simulator step ok. One test per course so that
-// ctest runs them in parallel.
+// every model input valid, every simulator step ok, and the inertial velocity never lost
+// (docs/ESTIMATOR.md "Losing the inertial velocity": a restart is for faults, not for
+// the ground). One test per course so that ctest runs them in parallel.
 CourseSummary MeasureCourse(const char* course, double duration_s, double x_end_m = closed_loop::kUnset) {
   LoopRun base;
   if (!std::isnan(x_end_m)) base.x_end_m = x_end_m;
   const CourseSummary s = closed_loop::MeasureCourse(VehicleSettings(), course, duration_s, base);
   EXPECT_EQ(s.invalid_inputs, 0) << course;
   EXPECT_EQ(s.failed_steps, 0) << course;
+  EXPECT_EQ(s.inertial_restarts, 0) << course;
   return s;
 }
 
@@ -524,6 +526,7 @@ TEST(estimator_ClosedLoop, TurningMissions) {
           worst_sample = std::max(worst_sample, r.max_gamma_deg);
           EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
           EXPECT_TRUE(r.reached_end) << course << " wz " << wz << " seed " << seed;
+          EXPECT_EQ(r.inertial_restarts, 0) << course << " wz " << wz << " seed " << seed;
         }
         std::printf(
             "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg, alpha/beta %.2f "

@@ -215,6 +215,7 @@ class ClosedLoop {
       Observe();
       const EstimatorOutput& out = Est().Output();
       ++r_.estimator_samples;
+      r_.inertial_restarts = out.inertial_restarts;
       for (std::size_t j = 0; j < 3; ++j) r_.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
       const PodAngles g_true{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
       const PodAngles g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
@@ -546,6 +547,7 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
     sum.control_period_s = r.control_period_s;
     sum.calibration.Add(r.calibration);
     sum.invalid_inputs += r.invalid_inputs;
+    sum.inertial_restarts += r.inertial_restarts;
     sum.failed_steps += r.failed_steps;
     samples += r.cycles;
     degraded += r.degraded_uncertain_samples;

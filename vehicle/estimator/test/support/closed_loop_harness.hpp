@@ -159,8 +159,9 @@ struct LoopResult {
   std::array<int, 3> trace_anchored_samples{};  ///< per pod: estimator samples the terrain trace held it
   int estimator_samples = 0;
   Calibration calibration;
-  int invalid_inputs = 0;  ///< cycles whose inverse model rejected its input
-  int failed_steps = 0;    ///< simulator steps that did not return kOk
+  int invalid_inputs = 0;      ///< cycles whose inverse model rejected its input
+  int failed_steps = 0;        ///< simulator steps that did not return kOk
+  long inertial_restarts = 0;  ///< EstimatorOutput::inertial_restarts at the end
 };
 
 /// The vehicle's settings as shipped: config/vehicle.toml under `source_dir` over the
@@ -218,6 +219,7 @@ struct CourseSummary {
   Calibration calibration;
   int invalid_inputs = 0;  ///< over the seeds (LoopResult)
   int failed_steps = 0;
+  long inertial_restarts = 0;
 };
 
 /// Seeds 1-20 of `course` from `base` (to x = 5.5 m, or base.x_end_m if it sets one, or
