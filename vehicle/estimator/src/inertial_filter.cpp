@@ -35,6 +35,10 @@ constexpr double kSigmaHoldS = 0.3;
 constexpr double kUnfeltVelocityStepMps = 0.03;
 // ... for at most this many frames in a row (then v_O + a_j is taken as it is).
 constexpr int kUnfeltMaxFrames = 2;
+// The inertial filter's variances at its start (and at a restart): velocity [m^2/s^2]
+// and accelerometer bias [m^2/s^4].
+constexpr double kStartVelocityVar = 0.05 * 0.05;
+constexpr double kStartBiasVar = 0.03 * 0.03;
 }  // namespace
 
 // The inertial design (docs/ESTIMATOR.md "Inertial velocity"): the axle midpoint Cj stays
@@ -109,12 +113,17 @@ inline void Estimator::InitInertial(const std::array<double, 3>& s) {
   // against g (docs/SENSORS.md "What is observable at rest"). Left at zero it would
   // drift the vertical velocity by the offset (20 mg out of the box: 0.2 m/s per s).
   xi_(3) = raw_body_norm_ - options_.geometry.gravity_mps2;
+  StartInertialCovariance();
+  inertial_init_ = true;
+}
+
+// The start's uncertainty, uncorrelated (kStartVelocityVar, kStartBiasVar).
+inline void Estimator::StartInertialCovariance() {
   Pi_.setZero();
-  Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
-  Pi_(2, 2) = Pi_(3, 3) = 0.03 * 0.03;
+  Pi_(0, 0) = Pi_(1, 1) = kStartVelocityVar;
+  Pi_(2, 2) = Pi_(3, 3) = kStartBiasVar;
   acc_lp_.setZero();
   common_var_m2ps2_ = Pi_(1, 1);
-  inertial_init_ = true;
 }
 
 // Predict: the body IMU sits at O, so its specific force in H minus gravity is O's
@@ -332,13 +341,10 @@ inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, cons
   // The trace's along-track coordinate came from the lost velocity: it is forgotten
   // rather than misregistered.
   ResetTrace();
-  const Vec4 bias_var = Pi_.diagonal();
-  Pi_.setZero();
-  Pi_(0, 0) = Pi_(1, 1) = 0.05 * 0.05;
-  Pi_(2, 2) = std::max(bias_var(2), 0.03 * 0.03);
-  Pi_(3, 3) = std::max(bias_var(3), 0.03 * 0.03);
-  common_var_m2ps2_ = Pi_(1, 1);
-  acc_lp_.setZero();
+  const Vec4 var = Pi_.diagonal();
+  StartInertialCovariance();
+  Pi_(2, 2) = std::max(var(2), kStartBiasVar);
+  Pi_(3, 3) = std::max(var(3), kStartBiasVar);
   v_C_prev_ok_ = {false, false, false};
   slipping_ = {false, false, false};
 }

@@ -282,6 +282,8 @@ class Estimator {
   /// its updates (wheel speeds, zero velocity, the level and the terrain-trace anchors),
   /// then per pod the path direction, gamma and its sigma, and the trace's recording.
   void InitInertial(const std::array<double, 3>& s);
+  /// Pi_ (and what follows it: acc_lp_, common_var_m2ps2_) as at the start.
+  void StartInertialCovariance();
   void PredictInertial(const hw::ImuSample& imu, const Eigen::Matrix3d& R_HB, double dt);
   void CorrectInertial(const Vec4& H, double nu, double r2);
   /// Unit direction of axle j's velocity v_O + a_j, turned forward (the held path
