@@ -106,6 +106,7 @@ FrameVerdict FrameGate::Admit(hw::SensorFrame* frame) {
   const bool after_gap = has_last_ && frame->seq > last_seq_ + 1;
   frame->dt_s = has_last_ ? StepFor(*frame, &from_stamps) : 0.0;
   if (after_gap && from_stamps) BridgeGap(frame);
+  frame->continuous = from_stamps;
   KeepIntegrals(*frame);
   if (!has_last_) counters_.stream_first_seq = frame->seq;
   has_last_ = true;

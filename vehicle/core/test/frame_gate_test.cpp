@@ -32,8 +32,10 @@ TEST(FrameGate, RegularFramesGetTheirStampDifferenceAsDt) {
     ASSERT_EQ(gate.Admit(&f), FrameVerdict::kAccepted);
     if (k == 1) {
       EXPECT_EQ(f.dt_s, 0.0);
+      EXPECT_FALSE(f.continuous) << "nothing before the first frame";
     } else {
       EXPECT_NEAR(f.dt_s, kPeriodS + (k % 2 ? 2e-4 : -2e-4), 1e-6);
+      EXPECT_TRUE(f.continuous);
     }
   }
   EXPECT_EQ(gate.counters().accepted, 10u);
@@ -96,9 +98,11 @@ TEST(FrameGate, AClockStepGetsTheSeqGapTimesTheNominalPeriod) {
   hw::SensorFrame back = Frame(2, kT0S - 3.0);  // the drivers' clock stepped back 3 s
   ASSERT_EQ(gate.Admit(&back), FrameVerdict::kAccepted);
   EXPECT_NEAR(back.dt_s, kPeriodS, 1e-12);
+  EXPECT_FALSE(back.continuous) << "a stand-in dt: the step may as well have been a stall";
   hw::SensorFrame after = Frame(3, kT0S - 3.0 + kPeriodS);  // and runs on from there
   ASSERT_EQ(gate.Admit(&after), FrameVerdict::kAccepted);
   EXPECT_NEAR(after.dt_s, kPeriodS, 1e-6);
+  EXPECT_TRUE(after.continuous);
   hw::SensorFrame forward = Frame(4, kT0S + 100.0);  // and forward 103 s
   ASSERT_EQ(gate.Admit(&forward), FrameVerdict::kAccepted);
   EXPECT_NEAR(forward.dt_s, kPeriodS, 1e-12);
@@ -114,11 +118,13 @@ TEST(FrameGate, ADriverThatSampledLateKeepsItsStampsDt) {
   hw::SensorFrame late = Frame(2, kT0S + 0.030);
   ASSERT_EQ(gate.Admit(&late), FrameVerdict::kAccepted);
   EXPECT_NEAR(late.dt_s, 0.030, 1e-6);
+  EXPECT_TRUE(late.continuous);
   EXPECT_EQ(gate.counters().clock_steps, 0u);
   // Beyond max_sample_gap_s it is a clock step.
   hw::SensorFrame jumped = Frame(3, kT0S + 0.030 + 0.5);
   ASSERT_EQ(gate.Admit(&jumped), FrameVerdict::kAccepted);
   EXPECT_NEAR(jumped.dt_s, kPeriodS, 1e-12);
+  EXPECT_FALSE(jumped.continuous);
   EXPECT_EQ(gate.counters().clock_steps, 1u);
 }
 
@@ -129,6 +135,7 @@ TEST(FrameGate, AfterAStallTheDtIsBounded) {
   hw::SensorFrame b = Frame(201, kT0S + 1.0);  // 1 s of frames lost
   ASSERT_EQ(gate.Admit(&b), FrameVerdict::kAccepted);
   EXPECT_EQ(b.dt_s, FrameGateOptions{}.max_dt_s);
+  EXPECT_FALSE(b.continuous) << "the estimator cannot integrate over the second lost";
   EXPECT_EQ(gate.counters().missed, 199u);
   EXPECT_EQ(gate.counters().gaps_clamped, 1u);
   EXPECT_EQ(gate.counters().clock_steps, 0u);
@@ -150,6 +157,7 @@ TEST(FrameGate, ARestartedDriverIsTakenAnewAfterARunOfFrames) {
     } else {
       EXPECT_EQ(v, FrameVerdict::kAccepted) << k;
       EXPECT_EQ(f.dt_s, k == run ? 0.0 : f.dt_s);
+      EXPECT_EQ(f.continuous, k != run) << "the new stream starts without a past";
     }
   }
   EXPECT_EQ(gate.counters().restarts, 1u);
@@ -191,6 +199,7 @@ TEST(FrameGate, AfterLostFramesTheImuRatesAreTheMeanOverTheGapFromTheIntegrals) 
   hw::SensorFrame f5 = stream.Next(5);
   ASSERT_EQ(gate.Admit(&f5), FrameVerdict::kAccepted);
   EXPECT_NEAR(f5.dt_s, 2.0 * kPeriodS, 1e-6);
+  EXPECT_TRUE(f5.continuous) << "a bridged gap is integrated over";
   // The velocity increment over the gap is the impact's plus frame 5's: the estimator's
   // accel * dt gets exactly that, not frame 5's sample over two periods.
   for (const auto* imu : {&f5.body_imu, &f5.front_imu, &f5.rear_imu}) {

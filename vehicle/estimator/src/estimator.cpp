@@ -40,6 +40,7 @@ void Estimator::Reset() {
   acc_lp_.setZero();
   inertial_init_ = false;
   inertial_lost_s_ = 0.0;
+  inertial_gap_ = false;
   slip_ = {0.0, 0.0, 0.0};
   slipping_ = {false, false, false};
   gamma_sigma_ = {0.5, 0.5, 0.5};

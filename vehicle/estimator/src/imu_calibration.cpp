@@ -47,7 +47,7 @@ void ImuAligner::Align(hw::SensorFrame* frame) {
     const Eigen::Vector3d gyro_radps = s.gyro_radps;
     const Eigen::Vector3d accel_mps2 = s.accel_mps2;
     const double age_s = std::clamp(s.sample_age_s, 0.0, std::max(0.0, dt));
-    if (prev.valid && dt > 0.0 && oldest_s > age_s) {
+    if (prev.valid && frame->continuous && dt > 0.0 && oldest_s > age_s) {
       const double back = (oldest_s - age_s) / dt;
       s.gyro_radps += back * (prev.gyro_radps - gyro_radps);
       s.accel_mps2 += back * (prev.accel_mps2 - accel_mps2);

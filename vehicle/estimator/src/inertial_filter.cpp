@@ -47,6 +47,7 @@ constexpr double kStartBiasVar = 0.03 * 0.03;
 // do not slip), every moving pod's path direction is the direction of v_O + a_j.
 void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   const hw::ImuSample& imu = frame.body_imu;
+  inertial_gap_ = inertial_gap_ || !frame.continuous;
   std::array<double, 3> s{};
   // A frame without the velocity update also leaves a gap in the trace's along-track
   // coordinate (the rover moves on): the trace is forgotten rather than misregistered.
@@ -57,6 +58,8 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
     return;
   }
   const Eigen::Vector3d& w_B = imu.gyro_radps;
+  const bool after_gap = inertial_init_ && inertial_gap_;
+  inertial_gap_ = false;
   if (!inertial_init_) {
     InitInertial(s);
   } else if (dt > 0.0) {
@@ -70,7 +73,16 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   for (std::size_t j = 0; j < 3; ++j) s[j] += axles.pitch_speed_mps[j];
 
   const Eigen::Vector2d v_prev = xi_.head<2>();
-  if (dt > 0.0) PredictInertial(imu, R_HB, dt);
+  if (after_gap) {
+    // Over a gap the IMUs were not integrated across (a stalled driver), the rover may
+    // have stopped or started: the velocity is the wheels' again. Kept, its jump would be
+    // the next update's innovation, which the velocity-bias correlation puts into the
+    // bias, and the velocity would then run off (docs/ESTIMATOR.md "Losing the inertial
+    // velocity").
+    RestartInertialVelocity(axles, s, true);
+  } else if (dt > 0.0) {
+    PredictInertial(imu, R_HB, dt);
+  }
   const double v_min = options_.gamma_min_speed_mps;
   const bool at_rest =
       std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2])}) < 0.5 * v_min && w_B.norm() < 0.02;
@@ -322,25 +334,30 @@ inline void Estimator::GuardInertialVelocity(const AxleKinematics& axles, const 
   const bool lost = wheels > options_.gamma_min_speed_mps && (all_slip || all_off_axis);
   inertial_lost_s_ = lost ? inertial_lost_s_ + dt : 0.0;
   if (inertial_lost_s_ < options_.inertial_lost_after_s) return;
-  RestartInertialVelocity(axles, s);
+  RestartInertialVelocity(axles, s, false);
   inertial_lost_s_ = 0.0;
   ++out_.inertial_restarts;
 }
 
-// Each axle on its pod's ground, at its wheels' speed: v_O + a_j = s_j x_j (x_j the pod's
-// x axis in the sagittal plane of H), averaged over the pods; the velocity's and the
-// bias's variances as at the start, so that the wheels and the anchors set them again.
-inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s) {
+// Each axle at its wheels' speed along its path: v_O + a_j = s_j x_j, averaged over the
+// pods; the velocity's and the bias's variances as at the start, so that the wheels and
+// the anchors set them again. With `paths_known` (after a gap: the paths were not in
+// doubt) x_j is the path's last estimated direction and the paths and the trace are
+// kept; otherwise (a lost velocity, which the paths came from) x_j is the pod's x axis
+// in the sagittal plane of H, which becomes the path, and the trace is forgotten.
+inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s,
+                                               bool paths_known) {
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
   for (std::size_t j = 0; j < 3; ++j) {
-    const Eigen::Vector2d x_j{std::cos(axles.elev[j]), std::sin(axles.elev[j])};
+    if (!paths_known) eps_[j] = axles.elev[j];
+    const Eigen::Vector2d x_j{std::cos(eps_[j]), std::sin(eps_[j])};
     v += (s[j] * x_j - axles.a[j]) / 3.0;
-    eps_[j] = axles.elev[j];
   }
   xi_.head<2>() = v;
   // The trace's along-track coordinate came from the lost velocity: it is forgotten
-  // rather than misregistered.
-  ResetTrace();
+  // rather than misregistered. (After a gap it is off by what the rover rolled unseen,
+  // at most a braking distance.)
+  if (!paths_known) ResetTrace();
   const Vec4 var = Pi_.diagonal();
   StartInertialCovariance();
   Pi_(2, 2) = std::max(var(2), kStartBiasVar);

@@ -610,5 +610,108 @@ TEST(estimator_Estimator, OneAccelerometerSampleFarOffDoesNotLoseTheVelocity) {
   EXPECT_GT(worst_without, 0.2) << "without the restart the velocity stays lost";
 }
 
+struct StallRun {
+  double worst_error_mps = 0.0;  ///< from 1 s after the drive resumed
+  long restarts = 0;
+  double gamma_rms_deg = 0.0;  ///< pods in contact, from the stall to the end
+  double gamma_max_deg = 0.0;
+};
+
+// rover-sim stopped for 0.9 s (an overloaded machine) while the rover drove at 0.3 m/s:
+// the vehicle braked its wheels meanwhile, and rover-sim, on waking, steps the whole
+// pause at once (the rover at rest after it) and sends it as one frame with seq + 1 and a
+// stamp 0.9 s on; the vehicle's gate takes that for a clock step (a 5 ms stand-in dt,
+// not continuous). The vehicle then drives off again, to the course's end.
+StallRun DriveThroughAStalledDriver(const char* course, double stall_at_s, bool mark_the_gap) {
+  sim::SimOptions so;
+  sim::UseCalibratedSensors(&so);
+  so.course = sim::BuiltinCourse(course).value();
+  so.seed = 3;
+  so.joint_encoders_enabled = false;
+  sim::Simulator sim(so);
+  EstimatorOptions eo;
+  eo.use_joint_encoders = false;
+  Estimator est(eo);
+  StallRun r;
+  est.Update(sim.LatestSensors());
+  constexpr double kDtS = 0.005;
+  constexpr double kStallS = 0.9;
+  constexpr double kResumeS = 0.1;  // standing after the stall, then 0.4 s to full speed
+  double stalled_at_s = -1.0;
+  double se_gamma = 0.0;
+  int n_gamma = 0;
+  for (int k = 0; k < 6000 && sim.Truth().course_x_m < 5.5; ++k) {
+    const double t_s = sim.Truth().time_s;
+    const bool stall = stalled_at_s < 0.0 && t_s >= stall_at_s;
+    if (stall) stalled_at_s = t_s;
+    double speed_mps = 0.3;
+    if (stalled_at_s >= 0.0) {
+      speed_mps = 0.3 * std::clamp((t_s - stalled_at_s - kStallS - kResumeS) / 0.4, 0.0, 1.0);
+    }
+    EXPECT_EQ(sim.Step(sim.NoSlipWheelRates(stall ? 0.0 : speed_mps), stall ? kStallS : kDtS),
+              sim::StepStatus::kOk);
+    hw::SensorFrame frame = sim.LatestSensors();
+    if (stall) {
+      frame.dt_s = kDtS;
+      frame.continuous = !mark_the_gap;
+    }
+    const EstimatorOutput& out = est.Update(frame);
+    const sim::GroundTruth& t = sim.Truth();
+    r.restarts = out.inertial_restarts;
+    if (t.time_s < 3.0) continue;
+    if (stalled_at_s >= 0.0 && t.time_s > stalled_at_s + kStallS + kResumeS + 1.0) {
+      const Eigen::Vector3d v = sim::VelocityOfOInLevelHeading(t);
+      r.worst_error_mps =
+          std::max(r.worst_error_mps, std::hypot(out.v_O_H_mps[0] - v.x(), out.v_O_H_mps[1] - v.z()));
+    }
+    for (int j = 0; j < 3; ++j) {
+      if (!t.in_contact[static_cast<std::size_t>(j)]) continue;
+      const double g_true = j == 0 ? t.config.gamma0_rad : t.config.end_pod(j).gamma_rad;
+      const double g_est = j == 0 ? out.gamma0_rad : out.pod(j).gamma_rad;
+      const double e_deg = std::abs(std::remainder(g_est - g_true, 2.0 * rover::kPi)) / kDeg;
+      se_gamma += e_deg * e_deg;
+      ++n_gamma;
+      r.gamma_max_deg = std::max(r.gamma_max_deg, e_deg);
+    }
+  }
+  r.gamma_rms_deg = std::sqrt(se_gamma / std::max(1, n_gamma));
+  return r;
+}
+
+TEST(estimator_Estimator, AfterAStalledDriverTheVelocityStartsAgainFromTheWheels) {
+  const StallRun marked = DriveThroughAStalledDriver("flat", 3.0, true);
+  const StallRun unmarked = DriveThroughAStalledDriver("flat", 3.0, false);
+  std::printf(
+      "flat, 0.9 s stall at 3 s: worst velocity error %.3f m/s (%ld restart(s)); the gap taken as a 5 ms "
+      "step %.3f m/s (%ld restart(s))\n",
+      marked.worst_error_mps, marked.restarts, unmarked.worst_error_mps, unmarked.restarts);
+  EXPECT_LT(marked.worst_error_mps, 0.03);
+  EXPECT_EQ(marked.restarts, 0) << "the velocity was never lost";
+  // Integrated over a 5 ms stand-in, the 0.3 m/s the rover lost in the pause are the
+  // zero-velocity update's innovation, and through the velocity-bias correlation an
+  // accelerometer bias: the velocity is lost once the rover drives off.
+  EXPECT_GT(unmarked.worst_error_mps, 0.1);
+
+  // On step40 the paths (and the terrain trace) are kept over the gap: a pod on the riser
+  // is still on it. From 2 s (the front pod at the riser) to 9 s (the rear pod over it).
+  const StallRun none = DriveThroughAStalledDriver("step40", 1e9, true);
+  std::printf("step40 without a stall: gamma rms %.2f deg from 3 s\n", none.gamma_rms_deg);
+  int lost_unmarked = 0;
+  for (double at_s : {2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0}) {
+    SCOPED_TRACE("step40, stall at " + std::to_string(at_s) + " s");
+    const StallRun m = DriveThroughAStalledDriver("step40", at_s, true);
+    const StallRun u = DriveThroughAStalledDriver("step40", at_s, false);
+    std::printf(
+        "step40, 0.9 s stall at %.0f s: velocity %.3f m/s, gamma rms %.2f deg (%ld restart(s)); the gap "
+        "taken as a 5 ms step %.3f m/s, %.2f deg (%ld)\n",
+        at_s, m.worst_error_mps, m.gamma_rms_deg, m.restarts, u.worst_error_mps, u.gamma_rms_deg, u.restarts);
+    EXPECT_LT(m.worst_error_mps, 0.03);
+    EXPECT_EQ(m.restarts, 0);
+    EXPECT_LE(m.gamma_rms_deg, 3.0);
+    lost_unmarked += u.restarts > 0 ? 1 : 0;
+  }
+  EXPECT_GE(lost_unmarked, 3) << "without the mark the velocity is lost";
+}
+
 }  // namespace
 }  // namespace rover::estimator

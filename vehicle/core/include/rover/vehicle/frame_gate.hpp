@@ -54,7 +54,8 @@ class FrameGate {
 
   /// Judges `frame` (stamp_s and seq as the wire had them, dt_s ignored) and, when it
   /// is accepted, sets its dt_s (0 for the first frame, and for the first after a
-  /// restart).
+  /// restart) and its `continuous` (whether dt_s came from the stamps: false for those
+  /// first frames, after a clock step and after a clamped gap).
   FrameVerdict Admit(hw::SensorFrame* frame);
 
   [[nodiscard]] const FrameGateCounters& counters() const { return counters_; }

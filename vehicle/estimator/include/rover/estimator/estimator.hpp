@@ -300,7 +300,7 @@ class Estimator {
   /// pod's path far from its x axis) and, after inertial_lost_after_s, restarts it from
   /// the wheel speeds s along the pods' x axes.
   void GuardInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s, double dt);
-  void RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s);
+  void RestartInertialVelocity(const AxleKinematics& axles, const std::array<double, 3>& s, bool paths_known);
   void CorrectInertialAttitude(const hw::ImuSample& imu, const Eigen::Vector2d& v_prev, double dt);
   void UpdateInertialGamma(std::size_t j, const AxleKinematics& axles, const Eigen::Matrix2d& Pv,
                            double dt_g);
@@ -415,6 +415,9 @@ class Estimator {
   Eigen::Vector2d acc_lp_ = Eigen::Vector2d::Zero();
   bool inertial_init_ = false;
   double inertial_lost_s_ = 0.0;  ///< how long the inertial velocity has looked lost [s]
+  /// A frame that was not continuous (hw::SensorFrame::continuous) came since the
+  /// inertial velocity was last usable: it starts again from the wheels.
+  bool inertial_gap_ = false;
   std::array<double, 3> slip_{};
   std::array<bool, 3> slipping_{};
   std::array<double, 3> gamma_sigma_{};

@@ -45,7 +45,8 @@ void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame);
 /// fraction of a frame apart disagree on what the mechanism did. Each younger sample is
 /// interpolated back toward the same IMU's previous sample (linear: a sample is its
 /// period's mean); the estimator then lags by the oldest age. Ages are clamped to
-/// [0, dt]; an IMU without a valid previous sample is left as it is. Raw samples in,
+/// [0, dt]; an IMU without a valid previous sample, or in a frame that is not
+/// continuous (hw::SensorFrame::continuous), is left as it is. Raw samples in,
 /// raw samples out (before CorrectFrame); the running integrals are not touched.
 class ImuAligner {
  public:

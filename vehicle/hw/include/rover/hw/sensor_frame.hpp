@@ -49,7 +49,12 @@ struct JointEncoderSample {
 struct SensorFrame {
   double stamp_s = 0.0;  ///< sample time on the plant's clock [s]
   double dt_s = 0.0;     ///< time since the previous frame [s] (0 for the first)
-  uint64_t seq = 0;      ///< the plant's frame counter (+1 per frame; 0: none)
+  /// False when dt_s is a stand-in (vehicle::FrameGate: the first frame of a stream, a
+  /// clock step, a gap longer than the estimator integrates over): the IMU samples do
+  /// not stand for the time since the previous frame, so what integrates them over time
+  /// starts again from the other sensors. A plant that steps its frames itself keeps true.
+  bool continuous = true;
+  uint64_t seq = 0;  ///< the plant's frame counter (+1 per frame; 0: none)
   ImuSample body_imu;
   ImuSample front_imu;  ///< IMU on pod 1
   ImuSample rear_imu;   ///< IMU on pod 2
