@@ -33,9 +33,11 @@ void DdsPlant::OnFrame(const msg::SensorFrame& wire) {
   }
   hw::SensorFrame frame = hw::FromWire(wire);
   if (gate_.Admit(&frame) != FrameVerdict::kAccepted) return;
-  // Bounded: if the loop stalls, keep the newest frames only.
+  // Bounded: if the loop stalls, keep the newest frames only. The gate gave the oldest
+  // kept frame its dt from the one dropped before it, which the estimator never sees.
   if (pending_.size() >= kMaxPending) {
     pending_.erase(pending_.begin());
+    pending_.front().continuous = false;
     ++counters_.overflowed;
   }
   pending_.push_back(frame);

@@ -109,6 +109,23 @@ TEST_F(DdsPlantTest, OnlyTheVehiclesOwnWellFormedFramesReachTheEstimator) {
   EXPECT_FALSE(plant_->CheckHealth().ok);
 }
 
+TEST_F(DdsPlantTest, FramesTheLoopDidNotTakeInTimeLeaveTheNextNotContinuous) {
+  // The vehicle's loop stalled: more frames came than the plant keeps. The oldest go, and
+  // the first frame kept, whose dt the gate took from a dropped one, is not continuous.
+  const double t0 = 1766393621.0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // discovery
+  const uint64_t n = DdsPlant::kMaxPending + 10;
+  for (uint64_t k = 1; k <= n; ++k) Send("rover1", k, t0 + 0.005 * static_cast<double>(k));
+  WaitFor(n);
+  std::vector<hw::SensorFrame> frames;
+  plant_->TakeSensorFrames(&frames);
+  ASSERT_EQ(frames.size(), DdsPlant::kMaxPending);
+  EXPECT_EQ(plant_->counters().overflowed, 10u);
+  EXPECT_EQ(frames.front().seq, 11u);
+  EXPECT_FALSE(frames.front().continuous) << "frames 1-10 were never estimated";
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_TRUE(frames[i].continuous) << frames[i].seq;
+}
+
 TEST_F(DdsPlantTest, ANonFiniteSetpointReachesTheDriversAsABrake) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // discovery
   model::WheelRates rates = model::WheelRates::Constant(1.0);
