@@ -9,6 +9,12 @@ Eigen::Quaterniond Exp(const Eigen::Vector3d& rotation_vector) {
   if (angle < 1e-12) return Eigen::Quaterniond::Identity();
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation_vector / angle));
 }
+
+// The fused velocity is one instant's, the wheels' increments the mean over the whole
+// interval: over an interval far longer than a state period (50 Hz), a driver or the
+// vehicle stalled, and the rover may have braked or started meanwhile, so the wheels
+// carry the position across it.
+constexpr double kMaxFusedIntervalS = 0.1;
 }  // namespace
 
 void DeadReckoning::Update(const OdometryInput& in) {
@@ -105,7 +111,7 @@ void WheelOdometry::Update(const Sample& sample) {
     in.body_roll_rad = sample.body_roll_rad;
     // No encoder count in the interval: the rover stands (a zero-velocity update), and the
     // fused velocity's noise must not move a parked rover.
-    in.velocity_valid = sample.velocity_valid && turned;
+    in.velocity_valid = sample.velocity_valid && turned && dt <= kMaxFusedIntervalS;
     in.v_O_H_mps = sample.v_O_H_mps;
     in.gyro_valid = sample.gyro_valid;
     in.gyro_radps = sample.gyro_radps;

@@ -86,5 +86,35 @@ TEST(DeadReckoning, BadInputKeepsThePose) {
   EXPECT_NEAR(d.position_m().x(), 0.05, 1e-12);
 }
 
+TEST(WheelOdometry, AcrossAStallTheWheelsCarryThePositionNotTheNewestVelocity) {
+  // 1 s at 0.3 m/s at 50 Hz on the fused velocity, then one interval of 0.9 s (a stalled
+  // driver) over which the rover braked and rolled 0.06 m: the newest fused velocity,
+  // at rest, says nothing of those 0.06 m, the wheel increments do.
+  const model::Geometry geometry;
+  WheelOdometry odometry(geometry);
+  WheelOdometry::Sample sample;
+  sample.tilt_valid = true;
+  sample.velocity_valid = true;
+  const double rate_radps = 0.3 / geometry.wheel_radius_m;
+  for (int k = 0; k <= 50; ++k) {
+    sample.wheel_stamp_s = 0.02 * k;
+    sample.wheel_angle_rad.fill(rate_radps * sample.wheel_stamp_s);
+    sample.v_O_H_mps = {0.3, 0.0};
+    odometry.Update(sample);
+  }
+  EXPECT_NEAR(odometry.dead_reckoning().position_m().x(), 0.3, 1e-9);
+  sample.wheel_stamp_s += 0.9;
+  for (double& angle : sample.wheel_angle_rad) angle += 0.06 / geometry.wheel_radius_m;
+  sample.v_O_H_mps = {0.0, 0.0};
+  odometry.Update(sample);
+  EXPECT_NEAR(odometry.dead_reckoning().position_m().x(), 0.36, 1e-6);
+  // Back at the state rate, the fused velocity again.
+  sample.wheel_stamp_s += 0.02;
+  for (double& angle : sample.wheel_angle_rad) angle += 0.1 * 0.02 / geometry.wheel_radius_m;
+  sample.v_O_H_mps = {0.2, 0.0};
+  odometry.Update(sample);
+  EXPECT_NEAR(odometry.dead_reckoning().position_m().x(), 0.36 + 0.2 * 0.02, 1e-6);
+}
+
 }  // namespace
 }  // namespace rover::ros
