@@ -8,11 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <limits>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "live_run.hpp"
 #include "process.hpp"
@@ -38,7 +40,8 @@ class DriverFaults : public ::testing::Test {
   }
   // Drives for `drive_s` with rover-sim's `sim_args`; the recording's plant stream.
   PlantStream Drive(std::vector<std::string> sim_args, double drive_s = 8.0,
-                    std::function<void(Process*)> during = nullptr, double during_after_s = 0.0) {
+                    std::function<void(Process* sim, Process* vehicle)> during = nullptr,
+                    double during_after_s = 0.0) {
     LiveRunOptions o;
     o.plant = "dds";
     o.course = "flat";
@@ -169,13 +172,50 @@ TEST_F(DriverFaults, AClockStepIsCountedAndTheRoverDrivesOn) {
 
 TEST_F(DriverFaults, ADriverThatDiesStopsTheWheelsWithinTheSensorTimeout) {
   const PlantStream s = Drive(
-      {}, 8.0, [](Process* sim) { sim->Signal(SIGKILL); }, 4.0);
+      {}, 8.0, [](Process* sim, Process*) { sim->Signal(SIGKILL); }, 4.0);
   ExpectFiniteSetpoints(s);
   ASSERT_FALSE(s.frames.empty());
   const int64_t last_frame = s.frames.back().log_time_ns;
   ExpectBrakingBetween(s, last_frame + static_cast<int64_t>(kZeroWithinS * kNsPerS),
                        std::numeric_limits<int64_t>::max(), 100);
   EXPECT_GT(Enabled(s, 0), 100u) << "it drove before";
+}
+
+// Stops `p` for 0.9 s, what an overloaded machine does to a process.
+void Pause(Process* p) {
+  p->Signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(900));
+  p->Signal(SIGCONT);
+}
+
+TEST_F(DriverFaults, ADriverProcessStoppedForASecondLosesNeitherTheVelocityNorThePose) {
+  // On waking rover-sim steps the pause at once and sends it as one frame, seq + 1 with
+  // its stamp 0.9 s on, which the vehicle takes for a clock step. The vehicle braked
+  // meanwhile; it drives off again with its velocity started again from the wheels, not
+  // integrated over a 5 ms stand-in (then every pod reads as slipping, and the odometry
+  // loses ~0.3 m).
+  const PlantStream s = Drive(
+      {}, 10.0, [](Process* sim, Process*) { Pause(sim); }, 4.0);
+  ExpectFiniteSetpoints(s);
+  EXPECT_GE(s.Counter("plant_frames_clock_steps"), 1u) << "the frame after the pause";
+  EXPECT_EQ(s.Counter("estimator_inertial_restarts"), 0u) << "the velocity was never lost";
+  EXPECT_GE(run_.score.travelled_m(), 2.0);
+  EXPECT_LE(run_.score.position_error_m, 0.01 * run_.score.path_m);
+  EXPECT_GE(run_.score.no_slip_share(), 0.97);
+}
+
+TEST_F(DriverFaults, AVehicleProcessStoppedForASecondLosesNeitherTheVelocityNorThePose) {
+  // rover-sim brakes on its setpoint timeout and runs on; the vehicle wakes to more
+  // frames than it keeps, drops the oldest, and starts its velocity again from the
+  // wheels at the first it keeps. Its odometry crosses the pause on the wheels' angles.
+  const PlantStream s = Drive(
+      {}, 10.0, [](Process*, Process* vehicle) { Pause(vehicle); }, 4.0);
+  ExpectFiniteSetpoints(s);
+  EXPECT_GE(s.Counter("plant_frames_overflowed"), 1u) << "the frames of the pause";
+  EXPECT_EQ(s.Counter("estimator_inertial_restarts"), 0u) << "the velocity was never lost";
+  EXPECT_GE(run_.score.travelled_m(), 2.0);
+  EXPECT_LE(run_.score.position_error_m, 0.01 * run_.score.path_m);
+  EXPECT_GE(run_.score.no_slip_share(), 0.97);
 }
 
 TEST_F(DriverFaults, ADriverForAnotherVehicleNeverMovesTheWheels) {

@@ -142,7 +142,7 @@ LiveRunResult RunClosedLoop(const LiveBinaries& b, const LiveRunOptions& o) {
   };
   if (o.during_drive) {
     drive_for(o.during_drive_after_s, 1e9);
-    o.during_drive(sim.get());
+    o.during_drive(sim.get(), vehicle.get());
     drive_for(o.timeout_s - o.during_drive_after_s, o.distance_m);
   } else {
     drive_for(o.timeout_s, o.distance_m);

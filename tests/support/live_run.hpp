@@ -39,9 +39,10 @@ struct LiveRunOptions {
   std::string imu_calibration_file = ShippedImuCalibrationFile();
   /// Record the plant interface and the diagnostics too (ReadPlantStream).
   bool record_plant = false;
-  /// A driver misbehaving in a way the sim cannot: called `after_s` into the drive with
-  /// rover-sim's process (nullptr with plant "sim"), e.g. to kill it.
-  std::function<void(Process*)> during_drive;
+  /// A process misbehaving in a way the sim cannot: called `after_s` into the drive with
+  /// rover-sim's process (nullptr with plant "sim") and rover-vehicle's, e.g. to kill
+  /// the driver or to stop one of them for a while.
+  std::function<void(Process* sim, Process* vehicle)> during_drive;
   double during_drive_after_s = 0.0;
   int domain = 0;
   std::string out_dir;  ///< the recording and the logs go here
