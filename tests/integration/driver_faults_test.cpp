@@ -85,6 +85,14 @@ class DriverFaults : public ::testing::Test {
   static void ExpectFiniteSetpoints(const PlantStream& s) {
     for (const auto& sp : s.setpoints) ASSERT_TRUE(sp.finite());
   }
+  // After a pause the rover drove on with its velocity never lost, its odometry on the
+  // truth and its wheels rolling.
+  void ExpectDroveOnAsIfNoPause(const PlantStream& s) const {
+    EXPECT_EQ(s.Counter("estimator_inertial_restarts"), 0u) << "the velocity was never lost";
+    EXPECT_GE(run_.score.travelled_m(), 2.0);
+    EXPECT_LE(run_.score.position_error_m, 0.01 * run_.score.path_m);
+    EXPECT_GE(run_.score.no_slip_share(), 0.97);
+  }
   fs::path out_;
   LiveRunResult run_;
 };
@@ -198,10 +206,7 @@ TEST_F(DriverFaults, ADriverProcessStoppedForASecondLosesNeitherTheVelocityNorTh
       {}, 10.0, [](Process* sim, Process*) { Pause(sim); }, 4.0);
   ExpectFiniteSetpoints(s);
   EXPECT_GE(s.Counter("plant_frames_clock_steps"), 1u) << "the frame after the pause";
-  EXPECT_EQ(s.Counter("estimator_inertial_restarts"), 0u) << "the velocity was never lost";
-  EXPECT_GE(run_.score.travelled_m(), 2.0);
-  EXPECT_LE(run_.score.position_error_m, 0.01 * run_.score.path_m);
-  EXPECT_GE(run_.score.no_slip_share(), 0.97);
+  ExpectDroveOnAsIfNoPause(s);
 }
 
 TEST_F(DriverFaults, AVehicleProcessStoppedForASecondLosesNeitherTheVelocityNorThePose) {
@@ -212,10 +217,7 @@ TEST_F(DriverFaults, AVehicleProcessStoppedForASecondLosesNeitherTheVelocityNorT
       {}, 10.0, [](Process*, Process* vehicle) { Pause(vehicle); }, 4.0);
   ExpectFiniteSetpoints(s);
   EXPECT_GE(s.Counter("plant_frames_overflowed"), 1u) << "the frames of the pause";
-  EXPECT_EQ(s.Counter("estimator_inertial_restarts"), 0u) << "the velocity was never lost";
-  EXPECT_GE(run_.score.travelled_m(), 2.0);
-  EXPECT_LE(run_.score.position_error_m, 0.01 * run_.score.path_m);
-  EXPECT_GE(run_.score.no_slip_share(), 0.97);
+  ExpectDroveOnAsIfNoPause(s);
 }
 
 TEST_F(DriverFaults, ADriverForAnotherVehicleNeverMovesTheWheels) {
