@@ -613,8 +613,7 @@ TEST(estimator_Estimator, OneAccelerometerSampleFarOffDoesNotLoseTheVelocity) {
 struct StallRun {
   double worst_error_mps = 0.0;  ///< from 1 s after the drive resumed
   long restarts = 0;
-  double gamma_rms_deg = 0.0;  ///< pods in contact, from the stall to the end
-  double gamma_max_deg = 0.0;
+  double gamma_rms_deg = 0.0;  ///< pods in contact, from 3 s to the end
 };
 
 // rover-sim stopped for 0.9 s (an overloaded machine) while the rover drove at 0.3 m/s:
@@ -671,7 +670,6 @@ StallRun DriveThroughAStalledDriver(const char* course, double stall_at_s, bool 
       const double e_deg = std::abs(std::remainder(g_est - g_true, 2.0 * rover::kPi)) / kDeg;
       se_gamma += e_deg * e_deg;
       ++n_gamma;
-      r.gamma_max_deg = std::max(r.gamma_max_deg, e_deg);
     }
   }
   r.gamma_rms_deg = std::sqrt(se_gamma / std::max(1, n_gamma));
