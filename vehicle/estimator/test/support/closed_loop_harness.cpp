@@ -221,9 +221,10 @@ class ClosedLoop {
       const PodAngles g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
       ScoreRecoveries(t, g_true, g_est, last_gamma);
       if (t.time_s >= run_.trace_t0_s && t.time_s <= run_.trace_t1_s) PrintTrace(t, out, g_true, g_est);
+      const PodAngles turn = FrameTurns(t, g_true);
       trace_p_prev_ = t.p_WC;
       trace_a2_prev_ = t.config.rear.alpha_rad;
-      ScoreAngles(t, out, g_true, g_est, sample_missed);
+      ScoreAngles(t, out, g_true, g_est, turn, sample_missed);
       if (run_.on_cycle && run_.vehicle_cycle && (k + 1) % substeps_ == 0) run_.on_cycle(t, cycle_);
     }
     return Finish();
@@ -362,10 +363,28 @@ class ClosedLoop {
         out.slipping[1], out.slipping[2], rates_(2), rates_(0), rates_(4));
   }
 
+  // Per pod, the angle between the truth's path tangent at this frame's end and the
+  // axle's displacement over the frame (LoopResult::max_frame_turn_pod_deg): the
+  // contact angle of a pod moving along its displacement, against the truth's. Zero
+  // where the axle did not move (no direction to compare) and on the first frame.
+  PodAngles FrameTurns(const sim::GroundTruth& t, const PodAngles& g_true) const {
+    PodAngles turn{};
+    if (r_.estimator_samples <= 1) return turn;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const Eigen::Vector3d d = t.p_WC[j] - trace_p_prev_[j];
+      if (d.norm() < 1e-5) continue;
+      const double elev = std::asin(std::clamp(t.R_WP[j](2, 0), -1.0, 1.0));
+      const double gamma_along_displacement = elev - std::atan2(d.z(), d.head<2>().norm());
+      turn[j] = std::abs(Wrap(gamma_along_displacement - g_true[j]));
+    }
+    return turn;
+  }
+
   // The joint-angle errors, the in-contact gamma errors (not within 0.1 s of a new
-  // contact) and the sigma calibration of this sample.
+  // contact), their excess over the frame's turn, and the sigma calibration of this
+  // sample.
   void ScoreAngles(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
-                   const PodAngles& g_est, bool sample_missed) {
+                   const PodAngles& g_est, const PodAngles& frame_turn, bool sample_missed) {
     for (int j = 1; j <= 2; ++j) {
       se_a_ += std::pow((out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg, 2);
       se_b_ += std::pow((out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg, 2);
@@ -384,6 +403,9 @@ class ClosedLoop {
       se_pod_[j] += e * e;
       ++r_.gamma_pod_samples[j];
       r_.max_gamma_pod_deg[j] = std::max(r_.max_gamma_pod_deg[j], std::abs(e));
+      r_.max_frame_turn_pod_deg[j] = std::max(r_.max_frame_turn_pod_deg[j], frame_turn[j] / kDeg);
+      r_.max_excess_over_frame_turn_pod_deg[j] =
+          std::max(r_.max_excess_over_frame_turn_pod_deg[j], std::abs(e) - frame_turn[j] / kDeg);
       if (std::abs(e) > r_.max_gamma_deg) {
         r_.max_gamma_deg = std::abs(e);
         r_.max_gamma_time_s = t.time_s;
@@ -562,6 +584,10 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
     for (double e : r.rms_gamma_pod_deg) sum.worst_gamma_deg = std::max(sum.worst_gamma_deg, e);
     for (std::size_t j = 0; j < 3; ++j) {
       sum.worst_sample_pod_deg[j] = std::max(sum.worst_sample_pod_deg[j], r.max_gamma_pod_deg[j]);
+      sum.worst_frame_turn_pod_deg[j] =
+          std::max(sum.worst_frame_turn_pod_deg[j], r.max_frame_turn_pod_deg[j]);
+      sum.worst_excess_over_frame_turn_pod_deg[j] =
+          std::max(sum.worst_excess_over_frame_turn_pod_deg[j], r.max_excess_over_frame_turn_pod_deg[j]);
       sum.fewest_pod_samples = std::min(sum.fewest_pod_samples, r.gamma_pod_samples[j]);
     }
     sum.worst_progress = std::min(sum.worst_progress, r.final_course_x_m / std::max(1e-3, r.commanded_m));
@@ -593,6 +619,12 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       "%.3f of the commanded distance\n",
       course, sum.worst_sample_pod_deg[0], sum.worst_sample_pod_deg[1], sum.worst_sample_pod_deg[2],
       sum.fewest_pod_samples, sum.worst_progress);
+  std::printf(
+      "%s: the path's turn within a frame (tangent at its end against the axle's displacement) c/f/r "
+      "%.2f %.2f %.2f deg; worst sample less its frame's turn c/f/r %.2f %.2f %.2f deg\n",
+      course, sum.worst_frame_turn_pod_deg[0], sum.worst_frame_turn_pod_deg[1],
+      sum.worst_frame_turn_pod_deg[2], sum.worst_excess_over_frame_turn_pod_deg[0],
+      sum.worst_excess_over_frame_turn_pod_deg[1], sum.worst_excess_over_frame_turn_pod_deg[2]);
   std::printf(
       "%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
       "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",

@@ -135,6 +135,14 @@ struct LoopResult {
   double max_gamma_deg = 0.0;
   double max_gamma_time_s = 0.0;              ///< when max_gamma_deg happened
   std::array<double, 3> max_gamma_pod_deg{};  ///< per pod [central, front, rear]
+  /// Per pod, over the same samples: the largest angle between the truth's path tangent
+  /// at a frame's end and the axle's displacement over the frame. Sensors integrated over
+  /// a frame can only tell that displacement: where the path turns at a kink (the foot
+  /// of a ramp), the truth has turned before any motion along the new tangent exists.
+  std::array<double, 3> max_frame_turn_pod_deg{};
+  /// Per pod: the largest |gamma error| less that sample's frame turn (the error an
+  /// estimate knowing each frame's displacement exactly would not have had).
+  std::array<double, 3> max_excess_over_frame_turn_pod_deg{};
   int gamma_samples = 0;
   int gamma_excluded = 0;
   double commanded_m = 0.0;  ///< integral of the (ramped) commanded vx
@@ -201,6 +209,8 @@ struct CourseSummary {
   /// Per pod [central, front, rear], worst seed: the largest in-contact gamma error (the
   /// samples LoopResult scores), and the fewest in-contact samples a pod had.
   std::array<double, 3> worst_sample_pod_deg{};
+  std::array<double, 3> worst_frame_turn_pod_deg{};              ///< LoopResult::max_frame_turn_pod_deg
+  std::array<double, 3> worst_excess_over_frame_turn_pod_deg{};  ///< the same, of the excess
   int fewest_pod_samples = std::numeric_limits<int>::max();
   double worst_progress = 1e9;  ///< course distance over commanded distance, worst seed
   double worst_alpha_beta_deg = 0.0;
