@@ -35,6 +35,16 @@ constexpr double kSigmaHoldS = 0.3;
 constexpr double kUnfeltVelocityStepMps = 0.03;
 // ... for at most this many frames in a row (then v_O + a_j is taken as it is).
 constexpr int kUnfeltMaxFrames = 2;
+// An axle's velocity v_O + a_j that is a small share of |v_O| + |a_j| is the difference
+// of two large velocities: an end pod all but standing while the body pivots about it
+// (the central pod falling from a drop, then landing). The errors of both (gyro scale
+// and misalignment, the accelerometers' through the fall and the impact) then turn its
+// direction by tens of degrees, so the path direction is held from a share below the
+// first figure until the share is above the second (the landing's frame is still
+// ill-conditioned). docs/BENCHMARKS.md "IMUs out of the box" has the sweep: held from
+// 0.4, the rear pod's direction freezes while it rolls over the drop's edge.
+constexpr double kIllConditionedEnterShare = 0.2;
+constexpr double kIllConditionedExitShare = 0.5;
 // The inertial filter's variances at its start (and at a restart): velocity [m^2/s^2]
 // and accelerometer bias [m^2/s^4].
 constexpr double kStartVelocityVar = 0.05 * 0.05;
@@ -428,10 +438,17 @@ inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& 
   const Eigen::Vector2d t = ForwardTangent(FeltAxleVelocity(j, xi_.head<2>() + axles.a[j], dt_g), j, &speed);
   const Eigen::Vector2d n{-t.y(), t.x()};
   const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
-  // A pod moving faster than its velocity's uncertainty: its path direction is the
-  // direction of its axle's velocity; otherwise (the rover standing, all wheels
-  // spinning) the direction is undefined and held.
-  if (speed > std::max(options_.gamma_min_speed_mps, 3.0 * sig_n)) eps_[j] = std::atan2(t.y(), t.x());
+  // A pod moving faster than its velocity's uncertainty, its velocity not a small
+  // difference of large ones: its path direction is the direction of its axle's
+  // velocity; otherwise (the rover standing, all wheels spinning, an end pod all but
+  // standing while the body pivots about it) the direction is ill-defined and held.
+  const double parts_mps = xi_.head<2>().norm() + axles.a[j].norm();
+  const double share = parts_mps > 0.0 ? speed / parts_mps : 1.0;
+  eps_ill_conditioned_[j] =
+      share < (eps_ill_conditioned_[j] ? kIllConditionedExitShare : kIllConditionedEnterShare);
+  if (!eps_ill_conditioned_[j] && speed > std::max(options_.gamma_min_speed_mps, 3.0 * sig_n)) {
+    eps_[j] = std::atan2(t.y(), t.x());
+  }
   // Over uniform traced ground the pod's path is the trace: its direction is absolute
   // (the chord's attitude), where the axle velocity's direction carries the slow axle's
   // noise (the rear pod while the central pod climbs) and the impacts' bounces.

@@ -203,15 +203,20 @@ CourseSummary MeasureCourse(const char* course, double duration_s, double x_end_
 // (12 rad/s^2 x the control period) and the joints stay within the 0.5 deg target.
 // Every course: the acceleration limit, alpha/beta, every pod scored on enough samples,
 // the rover getting where it was sent (course distance within 10 % of the commanded),
-// and the worst in-contact sample of each pod [central, front, rear] within `worst_deg`
-// (docs/BENCHMARKS.md "Estimator closed loop" has the figures these bounds are set at).
+// the worst in-contact sample of each pod [central, front, rear] within `worst_deg`
+// (docs/BENCHMARKS.md "Estimator closed loop" has the figures these bounds are set at),
+// and within 10 deg once the sample's frame turn is taken off (the truth's tangent at a
+// kink turns before any motion along it exists: LoopResult::max_frame_turn_pod_deg).
 void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg = {10.0, 10.0, 10.0}) {
   EXPECT_LE(s.worst_rate_step_radps,
             VehicleSettings().wheel_shaper.wheel_accel_limit_radps2 * s.control_period_s + 1e-9);
   EXPECT_LE(s.worst_alpha_beta_deg, 0.5);
   EXPECT_GE(s.fewest_pod_samples, 1500);
   EXPECT_GE(s.worst_progress, 0.9);
-  for (std::size_t j = 0; j < 3; ++j) EXPECT_LE(s.worst_sample_pod_deg[j], worst_deg[j]) << "pod " << j;
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LE(s.worst_sample_pod_deg[j], worst_deg[j]) << "pod " << j;
+    EXPECT_LE(s.worst_excess_over_frame_turn_pod_deg[j], 10.0) << "pod " << j;
+  }
 }
 
 // The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
@@ -416,9 +421,12 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
 // IMUs sampled apart (0, 2, 4 ms): where another pod's velocity changes at once (the
 // central pod landing behind the front pod, a riser under it), the gyros' relative rate
 // is off for a frame and the front axle's velocity v_O + a_1 swings while the pod rolls
-// on; its own accelerometer did not feel that, so the swing is not believed. Seeds 1-20,
-// IMUs out of the box with the calibration file: the front pod's worst in-contact
-// sample (docs/BENCHMARKS.md "IMUs out of the box" has it with the swing believed).
+// on; its own accelerometer did not feel that, so the swing is not believed. While the
+// central pod falls from the drop the front pod all but stands and v_O + a_1 is a small
+// difference of large velocities: its direction is held until the landing is over.
+// Seeds 1-20, IMUs out of the box with the calibration file: the front pod's worst
+// in-contact sample (docs/BENCHMARKS.md "IMUs out of the box" has it with the swing
+// believed and with the direction not held).
 TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel) {
   LoopRun base;
   base.sim_imu = "datasheet";
@@ -429,7 +437,7 @@ TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidN
       "IMUs out of the box, seeds 1-20: the front pod's worst in-contact sample %.1f deg on drop15, "
       "%.1f on the stairs\n",
       drop.worst_sample_pod_deg[1], stairs.worst_sample_pod_deg[1]);
-  EXPECT_LE(drop.worst_sample_pod_deg[1], 25.0);
+  EXPECT_LE(drop.worst_sample_pod_deg[1], 10.0);
   EXPECT_LE(stairs.worst_sample_pod_deg[1], 10.0);
   EXPECT_EQ(drop.reached, 20);
   EXPECT_EQ(stairs.reached, 20);
@@ -509,6 +517,7 @@ TEST(estimator_ClosedLoop, TurningMissions) {
         double worst_rms = 0.0;
         double worst_ab = 0.0;
         double worst_sample = 0.0;
+        double worst_excess = 0.0;
         for (std::uint32_t seed = 1; seed <= 5; ++seed) {
           LoopRun run;
           run.course = course;
@@ -524,16 +533,18 @@ TEST(estimator_ClosedLoop, TurningMissions) {
           for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
           worst_ab = std::max({worst_ab, r.rms_alpha_deg, r.rms_beta_deg});
           worst_sample = std::max(worst_sample, r.max_gamma_deg);
+          for (double e : r.max_excess_over_frame_turn_pod_deg) worst_excess = std::max(worst_excess, e);
           EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
           EXPECT_TRUE(r.reached_end) << course << " wz " << wz << " seed " << seed;
           EXPECT_EQ(r.inertial_restarts, 0) << course << " wz " << wz << " seed " << seed;
         }
         std::printf(
-            "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg, alpha/beta %.2f "
-            "deg (seeds 1-5)\n",
+            "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg (%.2f less its "
+            "frame's turn), alpha/beta %.2f deg (seeds 1-5)\n",
             course, wz, out_of_the_box ? "out of the box + file" : "calibrated", worst_rms, worst_sample,
-            worst_ab);
+            worst_excess, worst_ab);
         EXPECT_LE(worst_rms, out_of_the_box ? 2.5 : 2.0) << course << " wz " << wz;
+        EXPECT_LE(worst_excess, 10.0) << course << " wz " << wz;
         EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
       }
     }

@@ -436,6 +436,8 @@ class Estimator {
                                                  Eigen::Vector2d::Zero()};
   std::array<bool, 3> v_C_prev_ok_{};
   std::array<int, 3> v_C_unfelt_{};  ///< frames in a row the pod's IMU did not feel its velocity's change
+  /// per pod: its axle velocity is a small difference of large ones, its direction held
+  std::array<bool, 3> eps_ill_conditioned_{};
   bool central_contact_ = true;
   TerrainTrace trace_;  ///< recorded by the leading pods, anchoring the following ones
   std::array<bool, 3> trace_anchored_{};
