@@ -35,16 +35,6 @@ constexpr double kSigmaHoldS = 0.3;
 constexpr double kUnfeltVelocityStepMps = 0.03;
 // ... for at most this many frames in a row (then v_O + a_j is taken as it is).
 constexpr int kUnfeltMaxFrames = 2;
-// An axle's velocity v_O + a_j that is a small share of |v_O| + |a_j| is the difference
-// of two large velocities: an end pod all but standing while the body pivots about it
-// (the central pod falling from a drop, then landing). The errors of both (gyro scale
-// and misalignment, the accelerometers' through the fall and the impact) then turn its
-// direction by tens of degrees, so the path direction is held from a share below the
-// first figure until the share is above the second (the landing's frame is still
-// ill-conditioned). docs/BENCHMARKS.md "IMUs out of the box" has the sweep: held from
-// 0.4, the rear pod's direction freezes while it rolls over the drop's edge.
-constexpr double kIllConditionedEnterShare = 0.2;
-constexpr double kIllConditionedExitShare = 0.5;
 // The inertial filter's variances at its start (and at a restart): velocity [m^2/s^2]
 // and accelerometer bias [m^2/s^4].
 constexpr double kStartVelocityVar = 0.05 * 0.05;
@@ -65,6 +55,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
       !body_tilt_init_ || !PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &s)) {
     ResetTrace();
     v_C_prev_ok_ = {false, false, false};
+    eps_ill_conditioned_ = {false, false, false};
     return;
   }
   const Eigen::Vector3d& w_B = imu.gyro_radps;
@@ -373,6 +364,7 @@ inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, cons
   Pi_(2, 2) = std::max(var(2), kStartBiasVar);
   Pi_(3, 3) = std::max(var(3), kStartBiasVar);
   v_C_prev_ok_ = {false, false, false};
+  eps_ill_conditioned_ = {false, false, false};
   slipping_ = {false, false, false};
 }
 
@@ -435,17 +427,23 @@ inline Eigen::Vector2d Estimator::FeltAxleVelocity(std::size_t j, const Eigen::V
 inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& axles,
                                            const Eigen::Matrix2d& Pv, double dt_g) {
   double speed = 0.0;
-  const Eigen::Vector2d t = ForwardTangent(FeltAxleVelocity(j, xi_.head<2>() + axles.a[j], dt_g), j, &speed);
+  const Eigen::Vector2d v_C = xi_.head<2>() + axles.a[j];
+  const Eigen::Vector2d t = ForwardTangent(FeltAxleVelocity(j, v_C, dt_g), j, &speed);
   const Eigen::Vector2d n{-t.y(), t.x()};
   const double sig_n = std::sqrt(std::max(0.0, n.dot(Pv * n)));
   // A pod moving faster than its velocity's uncertainty, its velocity not a small
   // difference of large ones: its path direction is the direction of its axle's
   // velocity; otherwise (the rover standing, all wheels spinning, an end pod all but
-  // standing while the body pivots about it) the direction is ill-defined and held.
+  // standing while the body pivots about it as the central pod falls from a drop) the
+  // direction is ill-defined and held. There the IMUs' errors (gyro scale and
+  // misalignment, the accelerometers' through the fall and the impact) turn the small
+  // sum by tens of degrees. The landing's frame, at a share of about 0.4, is still
+  // ill-conditioned, hence the higher exit; entering there would also hold the rear pod
+  // while it rolls over the drop's edge, where its path really turns.
   const double parts_mps = xi_.head<2>().norm() + axles.a[j].norm();
-  const double share = parts_mps > 0.0 ? speed / parts_mps : 1.0;
-  eps_ill_conditioned_[j] =
-      share < (eps_ill_conditioned_[j] ? kIllConditionedExitShare : kIllConditionedEnterShare);
+  const double share = parts_mps > 0.0 ? v_C.norm() / parts_mps : 1.0;
+  eps_ill_conditioned_[j] = share < (eps_ill_conditioned_[j] ? options_.gamma_ill_conditioned_exit_share
+                                                             : options_.gamma_ill_conditioned_enter_share);
   if (!eps_ill_conditioned_[j] && speed > std::max(options_.gamma_min_speed_mps, 3.0 * sig_n)) {
     eps_[j] = std::atan2(t.y(), t.x());
   }

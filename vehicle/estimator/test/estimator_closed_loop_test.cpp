@@ -205,8 +205,9 @@ CourseSummary MeasureCourse(const char* course, double duration_s, double x_end_
 // the rover getting where it was sent (course distance within 10 % of the commanded),
 // the worst in-contact sample of each pod [central, front, rear] within `worst_deg`
 // (docs/BENCHMARKS.md "Estimator closed loop" has the figures these bounds are set at),
-// and within 10 deg once the sample's frame turn is taken off (the truth's tangent at a
-// kink turns before any motion along it exists: LoopResult::max_frame_turn_pod_deg).
+// and within 10 deg of the nearer of the truth and the frame's displacement (the
+// truth's tangent at a kink turns before any motion along it exists:
+// LoopResult::max_gamma_frame_limited_pod_deg).
 void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg = {10.0, 10.0, 10.0}) {
   EXPECT_LE(s.worst_rate_step_radps,
             VehicleSettings().wheel_shaper.wheel_accel_limit_radps2 * s.control_period_s + 1e-9);
@@ -215,7 +216,7 @@ void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg
   EXPECT_GE(s.worst_progress, 0.9);
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_LE(s.worst_sample_pod_deg[j], worst_deg[j]) << "pod " << j;
-    EXPECT_LE(s.worst_excess_over_frame_turn_pod_deg[j], 10.0) << "pod " << j;
+    EXPECT_LE(s.worst_frame_limited_pod_deg[j], 10.0) << "pod " << j;
   }
 }
 
@@ -421,12 +422,9 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
 // IMUs sampled apart (0, 2, 4 ms): where another pod's velocity changes at once (the
 // central pod landing behind the front pod, a riser under it), the gyros' relative rate
 // is off for a frame and the front axle's velocity v_O + a_1 swings while the pod rolls
-// on; its own accelerometer did not feel that, so the swing is not believed. While the
-// central pod falls from the drop the front pod all but stands and v_O + a_1 is a small
-// difference of large velocities: its direction is held until the landing is over.
-// Seeds 1-20, IMUs out of the box with the calibration file: the front pod's worst
-// in-contact sample (docs/BENCHMARKS.md "IMUs out of the box" has it with the swing
-// believed and with the direction not held).
+// on; its own accelerometer did not feel that, so the swing is not believed. Seeds 1-20,
+// IMUs out of the box with the calibration file: the front pod's worst in-contact
+// sample (docs/BENCHMARKS.md "IMUs out of the box" has it with the swing believed).
 TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel) {
   LoopRun base;
   base.sim_imu = "datasheet";
@@ -441,6 +439,30 @@ TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidN
   EXPECT_LE(stairs.worst_sample_pod_deg[1], 10.0);
   EXPECT_EQ(drop.reached, 20);
   EXPECT_EQ(stairs.reached, 20);
+}
+
+// While the central pod falls from the drop the front pod all but stands and the body
+// pivots about it: v_O + a_1 is a small difference of large velocities, which the IMUs'
+// errors out of the box turn by tens of degrees, and its direction is held until the
+// landing is over. Drop15, seeds 1-20, IMUs out of the box with the calibration file:
+// the front pod's worst in-contact sample and the worst pod's gamma RMS (worst seed),
+// with the hold and without it.
+TEST(estimator_ClosedLoop, APathDirectionIsHeldWhileItsAxleVelocityIsASmallDifferenceOfLargeOnes) {
+  LoopRun base;
+  base.sim_imu = "datasheet";
+  base.calibration_file_with_turn = true;
+  const CourseSummary held = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
+  base.hold_ill_conditioned_direction = false;
+  const CourseSummary not_held = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
+  std::printf(
+      "drop15, IMUs out of the box, seeds 1-20: the front pod's worst in-contact sample %.1f deg with the "
+      "hold, %.1f without; worst pod gamma RMS, worst seed %.2f / %.2f deg\n",
+      held.worst_sample_pod_deg[1], not_held.worst_sample_pod_deg[1], held.worst_gamma_deg,
+      not_held.worst_gamma_deg);
+  EXPECT_LE(held.worst_sample_pod_deg[1], 10.0);
+  EXPECT_GT(not_held.worst_sample_pod_deg[1], 2.0 * held.worst_sample_pod_deg[1]);
+  EXPECT_LE(held.worst_gamma_deg, not_held.worst_gamma_deg);
+  EXPECT_EQ(held.reached, 20);
 }
 
 // The wheels' vibration (docs/SENSORS.md) is what the joint filters would read as tilt;
@@ -517,7 +539,7 @@ TEST(estimator_ClosedLoop, TurningMissions) {
         double worst_rms = 0.0;
         double worst_ab = 0.0;
         double worst_sample = 0.0;
-        double worst_excess = 0.0;
+        double worst_frame_limited = 0.0;
         for (std::uint32_t seed = 1; seed <= 5; ++seed) {
           LoopRun run;
           run.course = course;
@@ -533,18 +555,19 @@ TEST(estimator_ClosedLoop, TurningMissions) {
           for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);
           worst_ab = std::max({worst_ab, r.rms_alpha_deg, r.rms_beta_deg});
           worst_sample = std::max(worst_sample, r.max_gamma_deg);
-          for (double e : r.max_excess_over_frame_turn_pod_deg) worst_excess = std::max(worst_excess, e);
+          for (double e : r.max_gamma_frame_limited_pod_deg)
+            worst_frame_limited = std::max(worst_frame_limited, e);
           EXPECT_GE(*std::min_element(r.gamma_pod_samples.begin(), r.gamma_pod_samples.end()), 1000);
           EXPECT_TRUE(r.reached_end) << course << " wz " << wz << " seed " << seed;
           EXPECT_EQ(r.inertial_restarts, 0) << course << " wz " << wz << " seed " << seed;
         }
         std::printf(
-            "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg (%.2f less its "
-            "frame's turn), alpha/beta %.2f deg (seeds 1-5)\n",
+            "turning %s wz %+.1f %s: worst pod gamma RMS %.2f deg, worst sample %.2f deg (frame-limited "
+            "%.2f), alpha/beta %.2f deg (seeds 1-5)\n",
             course, wz, out_of_the_box ? "out of the box + file" : "calibrated", worst_rms, worst_sample,
-            worst_excess, worst_ab);
+            worst_frame_limited, worst_ab);
         EXPECT_LE(worst_rms, out_of_the_box ? 2.5 : 2.0) << course << " wz " << wz;
-        EXPECT_LE(worst_excess, 10.0) << course << " wz " << wz;
+        EXPECT_LE(worst_frame_limited, 10.0) << course << " wz " << wz;
         EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
       }
     }

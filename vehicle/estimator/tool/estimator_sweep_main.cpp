@@ -244,14 +244,13 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       failed += r.failed_steps;
       lines.push_back(fmt::format(
           "{:40} {:7}: the worst pod's gamma RMS median {:6.2f} deg, worst seed {:6.2f} deg; alpha/beta RMS "
-          "worst seed {:5.2f} deg; worst sample c/f/r {:5.1f} {:5.1f} {:5.1f} deg, less its frame's turn "
-          "{:5.1f} {:5.1f} {:5.1f} deg; no-slip worst {:5.1f} %; rate ratio worst {:4.2f}; reached the end "
+          "worst seed {:5.2f} deg; worst sample c/f/r {:5.1f} {:5.1f} {:5.1f} deg (frame-limited "
+          "{:5.1f} {:5.1f} {:5.1f}); no-slip worst {:5.1f} %; rate ratio worst {:4.2f}; reached the end "
           "{}/20",
           c.name, course, r.median_worst_pod_gamma_deg, r.worst_gamma_deg, r.worst_alpha_beta_deg,
           r.worst_sample_pod_deg[0], r.worst_sample_pod_deg[1], r.worst_sample_pod_deg[2],
-          r.worst_excess_over_frame_turn_pod_deg[0], r.worst_excess_over_frame_turn_pod_deg[1],
-          r.worst_excess_over_frame_turn_pod_deg[2], 100.0 * r.worst_no_slip_share, r.worst_rate_ratio,
-          r.reached));
+          r.worst_frame_limited_pod_deg[0], r.worst_frame_limited_pod_deg[1],
+          r.worst_frame_limited_pod_deg[2], 100.0 * r.worst_no_slip_share, r.worst_rate_ratio, r.reached));
     }
   }
   std::printf("\nimu-sweep summary (seeds 1-20, joint encoders off, wz %+.2f rad/s):\n", a.imu_wz_radps);

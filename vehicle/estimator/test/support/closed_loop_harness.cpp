@@ -114,6 +114,7 @@ EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const vehicle::VehicleC
   eo.use_joint_encoders = false;
   eo.inertial_velocity = run.inertial;
   eo.terrain_trace = run.terrain_trace;
+  if (!run.hold_ill_conditioned_direction) eo.gamma_ill_conditioned_enter_share = 0.0;
   if (run.legacy_imu) {
     eo.tilt_motion_model = false;
     eo.gyro_noise_density_radps_rthz = 3.0e-4;
@@ -193,6 +194,7 @@ class ClosedLoop {
                       : 1) {
     if (run.shaped) model_options_.b_damping = kVehicleBDamping;
     r_.control_period_s = period_s_;
+    p_WC_prev_ = sim_.Truth().p_WC;
   }
 
   LoopResult Run() {
@@ -221,10 +223,10 @@ class ClosedLoop {
       const PodAngles g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
       ScoreRecoveries(t, g_true, g_est, last_gamma);
       if (t.time_s >= run_.trace_t0_s && t.time_s <= run_.trace_t1_s) PrintTrace(t, out, g_true, g_est);
-      const PodAngles turn = FrameTurns(t, g_true);
-      trace_p_prev_ = t.p_WC;
+      const FrameDirections frame = FrameDirectionsOf(t, g_true);
+      p_WC_prev_ = t.p_WC;
       trace_a2_prev_ = t.config.rear.alpha_rad;
-      ScoreAngles(t, out, g_true, g_est, turn, sample_missed);
+      ScoreAngles(t, out, g_true, g_est, frame, sample_missed);
       if (run_.on_cycle && run_.vehicle_cycle && (k + 1) % substeps_ == 0) run_.on_cycle(t, cycle_);
     }
     return Finish();
@@ -338,7 +340,7 @@ class ClosedLoop {
   void PrintTrace(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
                   const PodAngles& g_est) const {
     const auto dir_deg = [&](std::size_t j) {
-      const Eigen::Vector3d d = t.p_WC[j] - trace_p_prev_[j];
+      const Eigen::Vector3d d = t.p_WC[j] - p_WC_prev_[j];
       return std::atan2(d.z(), d.head<2>().norm()) / kDeg;
     };
     std::printf(
@@ -363,28 +365,32 @@ class ClosedLoop {
         out.slipping[1], out.slipping[2], rates_(2), rates_(0), rates_(4));
   }
 
-  // Per pod, the angle between the truth's path tangent at this frame's end and the
-  // axle's displacement over the frame (LoopResult::max_frame_turn_pod_deg): the
-  // contact angle of a pod moving along its displacement, against the truth's. Zero
-  // where the axle did not move (no direction to compare) and on the first frame.
-  PodAngles FrameTurns(const sim::GroundTruth& t, const PodAngles& g_true) const {
+  // Per pod, the contact angle of a pod moving along the axle's displacement over this
+  // frame, and its angle to the truth's, whose tangent is the path's at the frame's end
+  // (LoopResult::max_frame_turn_pod_deg). Where the axle did not move there is no
+  // direction to compare: the truth stands in and the turn is zero.
+  struct FrameDirections {
+    PodAngles gamma_along_displacement{};
     PodAngles turn{};
-    if (r_.estimator_samples <= 1) return turn;
+  };
+  [[nodiscard]] FrameDirections FrameDirectionsOf(const sim::GroundTruth& t, const PodAngles& g_true) const {
+    FrameDirections f;
+    f.gamma_along_displacement = g_true;
     for (std::size_t j = 0; j < 3; ++j) {
-      const Eigen::Vector3d d = t.p_WC[j] - trace_p_prev_[j];
+      const Eigen::Vector3d d = t.p_WC[j] - p_WC_prev_[j];
       if (d.norm() < 1e-5) continue;
       const double elev = std::asin(std::clamp(t.R_WP[j](2, 0), -1.0, 1.0));
-      const double gamma_along_displacement = elev - std::atan2(d.z(), d.head<2>().norm());
-      turn[j] = std::abs(Wrap(gamma_along_displacement - g_true[j]));
+      f.gamma_along_displacement[j] = elev - std::atan2(d.z(), d.head<2>().norm());
+      f.turn[j] = std::abs(Wrap(f.gamma_along_displacement[j] - g_true[j]));
     }
-    return turn;
+    return f;
   }
 
   // The joint-angle errors, the in-contact gamma errors (not within 0.1 s of a new
-  // contact), their excess over the frame's turn, and the sigma calibration of this
-  // sample.
+  // contact), the same against the nearer of the truth and the frame's displacement,
+  // and the sigma calibration of this sample.
   void ScoreAngles(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
-                   const PodAngles& g_est, const PodAngles& frame_turn, bool sample_missed) {
+                   const PodAngles& g_est, const FrameDirections& frame, bool sample_missed) {
     for (int j = 1; j <= 2; ++j) {
       se_a_ += std::pow((out.pod(j).alpha_rad - t.config.end_pod(j).alpha_rad) / kDeg, 2);
       se_b_ += std::pow((out.pod(j).beta_rad - t.config.end_pod(j).beta_rad) / kDeg, 2);
@@ -403,9 +409,10 @@ class ClosedLoop {
       se_pod_[j] += e * e;
       ++r_.gamma_pod_samples[j];
       r_.max_gamma_pod_deg[j] = std::max(r_.max_gamma_pod_deg[j], std::abs(e));
-      r_.max_frame_turn_pod_deg[j] = std::max(r_.max_frame_turn_pod_deg[j], frame_turn[j] / kDeg);
-      r_.max_excess_over_frame_turn_pod_deg[j] =
-          std::max(r_.max_excess_over_frame_turn_pod_deg[j], std::abs(e) - frame_turn[j] / kDeg);
+      r_.max_frame_turn_pod_deg[j] = std::max(r_.max_frame_turn_pod_deg[j], frame.turn[j] / kDeg);
+      const double e_displacement = Wrap(g_est[j] - frame.gamma_along_displacement[j]) / kDeg;
+      r_.max_gamma_frame_limited_pod_deg[j] =
+          std::max(r_.max_gamma_frame_limited_pod_deg[j], std::min(std::abs(e), std::abs(e_displacement)));
       if (std::abs(e) > r_.max_gamma_deg) {
         r_.max_gamma_deg = std::abs(e);
         r_.max_gamma_time_s = t.time_s;
@@ -484,8 +491,8 @@ class ClosedLoop {
   model::WheelRates rates_ = model::WheelRates::Zero();
   bool degraded_uncertain_ = false;
   // The previous sample's wheel centres and rear alpha, for the printed time series.
-  std::array<Eigen::Vector3d, 3> trace_p_prev_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                               Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 3> p_WC_prev_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                            Eigen::Vector3d::Zero()};
   double trace_a2_prev_ = 0.0;
 };
 
@@ -586,8 +593,8 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       sum.worst_sample_pod_deg[j] = std::max(sum.worst_sample_pod_deg[j], r.max_gamma_pod_deg[j]);
       sum.worst_frame_turn_pod_deg[j] =
           std::max(sum.worst_frame_turn_pod_deg[j], r.max_frame_turn_pod_deg[j]);
-      sum.worst_excess_over_frame_turn_pod_deg[j] =
-          std::max(sum.worst_excess_over_frame_turn_pod_deg[j], r.max_excess_over_frame_turn_pod_deg[j]);
+      sum.worst_frame_limited_pod_deg[j] =
+          std::max(sum.worst_frame_limited_pod_deg[j], r.max_gamma_frame_limited_pod_deg[j]);
       sum.fewest_pod_samples = std::min(sum.fewest_pod_samples, r.gamma_pod_samples[j]);
     }
     sum.worst_progress = std::min(sum.worst_progress, r.final_course_x_m / std::max(1e-3, r.commanded_m));
@@ -621,10 +628,11 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       sum.fewest_pod_samples, sum.worst_progress);
   std::printf(
       "%s: the path's turn within a frame (tangent at its end against the axle's displacement) c/f/r "
-      "%.2f %.2f %.2f deg; worst sample less its frame's turn c/f/r %.2f %.2f %.2f deg\n",
+      "%.2f %.2f %.2f deg; worst sample against the nearer of the truth and the frame's "
+      "displacement c/f/r %.2f %.2f %.2f deg\n",
       course, sum.worst_frame_turn_pod_deg[0], sum.worst_frame_turn_pod_deg[1],
-      sum.worst_frame_turn_pod_deg[2], sum.worst_excess_over_frame_turn_pod_deg[0],
-      sum.worst_excess_over_frame_turn_pod_deg[1], sum.worst_excess_over_frame_turn_pod_deg[2]);
+      sum.worst_frame_turn_pod_deg[2], sum.worst_frame_limited_pod_deg[0], sum.worst_frame_limited_pod_deg[1],
+      sum.worst_frame_limited_pod_deg[2]);
   std::printf(
       "%s: reached %d of 20; worst gamma %.2f deg, alpha/beta %.2f deg, recovery %.2f s, "
       "rates no-slip %.1f %%, max |cmd|/2|no-slip| %.2f\n",

@@ -84,6 +84,9 @@ struct LoopRun {
   bool legacy_imu = false;
   /// EstimatorOptions::terrain_trace.
   bool terrain_trace = EstimatorOptions{}.terrain_trace;
+  /// false: a path direction is never held as ill-conditioned
+  /// (EstimatorOptions::gamma_ill_conditioned_enter_share = 0).
+  bool hold_ill_conditioned_direction = true;
   /// Print a time series (t, truth and estimate) between these times.
   double trace_t0_s = 1e9;
   double trace_t1_s = -1.0;
@@ -140,9 +143,10 @@ struct LoopResult {
   /// a frame can only tell that displacement: where the path turns at a kink (the foot
   /// of a ramp), the truth has turned before any motion along the new tangent exists.
   std::array<double, 3> max_frame_turn_pod_deg{};
-  /// Per pod: the largest |gamma error| less that sample's frame turn (the error an
-  /// estimate knowing each frame's displacement exactly would not have had).
-  std::array<double, 3> max_excess_over_frame_turn_pod_deg{};
+  /// Per pod, over the same samples: the largest error against the nearer of the truth
+  /// and the contact angle of a pod moving along the frame's displacement (what an
+  /// estimate from frame-integrated sensors could at best have said).
+  std::array<double, 3> max_gamma_frame_limited_pod_deg{};
   int gamma_samples = 0;
   int gamma_excluded = 0;
   double commanded_m = 0.0;  ///< integral of the (ramped) commanded vx
@@ -209,8 +213,8 @@ struct CourseSummary {
   /// Per pod [central, front, rear], worst seed: the largest in-contact gamma error (the
   /// samples LoopResult scores), and the fewest in-contact samples a pod had.
   std::array<double, 3> worst_sample_pod_deg{};
-  std::array<double, 3> worst_frame_turn_pod_deg{};              ///< LoopResult::max_frame_turn_pod_deg
-  std::array<double, 3> worst_excess_over_frame_turn_pod_deg{};  ///< the same, of the excess
+  std::array<double, 3> worst_frame_turn_pod_deg{};     ///< LoopResult::max_frame_turn_pod_deg
+  std::array<double, 3> worst_frame_limited_pod_deg{};  ///< LoopResult::max_gamma_frame_limited_pod_deg
   int fewest_pod_samples = std::numeric_limits<int>::max();
   double worst_progress = 1e9;  ///< course distance over commanded distance, worst seed
   double worst_alpha_beta_deg = 0.0;

@@ -52,6 +52,13 @@ struct EstimatorOptions {
   std::optional<model::Configuration> initial_guess;
   double gamma_min_speed_mps = 0.03;
   double gamma_jump_rad = 0.25;
+  /// With the inertial velocity: a pod's path direction is held while its axle velocity
+  /// v_O + a_j is a small share of |v_O| + |a_j| (a small difference of large velocities:
+  /// an end pod all but standing while the body pivots about it), from a share below
+  /// `enter` until it is above `exit`; enter = 0 never holds (docs/ESTIMATOR.md "Inertial
+  /// velocity", the sweep in docs/BENCHMARKS.md "IMUs out of the box").
+  double gamma_ill_conditioned_enter_share = 0.2;
+  double gamma_ill_conditioned_exit_share = 0.5;
   /// Random-walk prior on the common rotation of all axle velocities, as the spread of
   /// the a_j [m/s] that counts as informative (gain spread^2 / (spread^2 + sigma^2) per
   /// update). Larger: more robust against slip in closed loop, but slower through the
