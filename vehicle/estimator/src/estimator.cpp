@@ -27,9 +27,8 @@ void Estimator::Reset() {
   f_change_mps2_ = {0.0, 0.0, 0.0};
   imu_age_fraction_ = 0.0;
   a_C_ok_ = {false, false, false};
-  v_C_prev_ok_ = {false, false, false};
+  ForgetAxleVelocities();
   v_C_unfelt_ = {0, 0, 0};
-  eps_ill_conditioned_ = {false, false, false};
   pod_gyro_ok_ = {false, false, false};
   body_tilt_init_ = false;
   v_O_H_.setZero();

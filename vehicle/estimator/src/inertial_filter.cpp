@@ -54,8 +54,7 @@ void Estimator::UpdateGammaInertial(const hw::SensorFrame& frame, double dt) {
   if (!Usable(imu) || !frame.wheels.valid || !pods_[1].initialized || !pods_[2].initialized ||
       !body_tilt_init_ || !PodWheelSpeeds(frame.wheels, options_.geometry.wheel_radius_m, &s)) {
     ResetTrace();
-    v_C_prev_ok_ = {false, false, false};
-    eps_ill_conditioned_ = {false, false, false};
+    ForgetAxleVelocities();
     return;
   }
   const Eigen::Vector3d& w_B = imu.gyro_radps;
@@ -363,8 +362,7 @@ inline void Estimator::RestartInertialVelocity(const AxleKinematics& axles, cons
   StartInertialCovariance();
   Pi_(2, 2) = std::max(var(2), kStartBiasVar);
   Pi_(3, 3) = std::max(var(3), kStartBiasVar);
-  v_C_prev_ok_ = {false, false, false};
-  eps_ill_conditioned_ = {false, false, false};
+  ForgetAxleVelocities();
   slipping_ = {false, false, false};
 }
 
@@ -502,6 +500,11 @@ inline void Estimator::RecordPlaneTrace(const AxleKinematics& axles) {
     trace_.Record(0, axles.x_m[0], chord, axles.cross_slope[0]);
     trace_.Record(1, axles.x_m[1], chord, axles.cross_slope[1]);
   }
+}
+
+void Estimator::ForgetAxleVelocities() {
+  v_C_prev_ok_ = {false, false, false};
+  eps_ill_conditioned_ = {false, false, false};
 }
 
 void Estimator::ResetTrace() {

@@ -339,10 +339,7 @@ class ClosedLoop {
   // The printed time series between run.trace_t0_s and trace_t1_s.
   void PrintTrace(const sim::GroundTruth& t, const EstimatorOutput& out, const PodAngles& g_true,
                   const PodAngles& g_est) const {
-    const auto dir_deg = [&](std::size_t j) {
-      const Eigen::Vector3d d = t.p_WC[j] - p_WC_prev_[j];
-      return std::atan2(d.z(), d.head<2>().norm()) / kDeg;
-    };
+    const auto dir_deg = [&](std::size_t j) { return DisplacementElevationRad(t, j) / kDeg; };
     std::printf(
         "   C dir true %6.1f %6.1f %6.1f | rear alpha est %5.1f true %5.1f, rate est %6.3f true %6.3f | "
         "contact %d%d%d | trace-anchored c/r %d%d | body pitch true %6.2f est %6.2f roll true %6.2f est "
@@ -365,6 +362,12 @@ class ClosedLoop {
         out.slipping[1], out.slipping[2], rates_(2), rates_(0), rates_(4));
   }
 
+  // The elevation of axle midpoint j's displacement over this frame.
+  [[nodiscard]] double DisplacementElevationRad(const sim::GroundTruth& t, std::size_t j) const {
+    const Eigen::Vector3d d = t.p_WC[j] - p_WC_prev_[j];
+    return std::atan2(d.z(), d.head<2>().norm());
+  }
+
   // Per pod, the contact angle of a pod moving along the axle's displacement over this
   // frame, and its angle to the truth's, whose tangent is the path's at the frame's end
   // (LoopResult::max_frame_turn_pod_deg). Where the axle did not move there is no
@@ -377,10 +380,9 @@ class ClosedLoop {
     FrameDirections f;
     f.gamma_along_displacement = g_true;
     for (std::size_t j = 0; j < 3; ++j) {
-      const Eigen::Vector3d d = t.p_WC[j] - p_WC_prev_[j];
-      if (d.norm() < 1e-5) continue;
+      if ((t.p_WC[j] - p_WC_prev_[j]).norm() < 1e-5) continue;
       const double elev = std::asin(std::clamp(t.R_WP[j](2, 0), -1.0, 1.0));
-      f.gamma_along_displacement[j] = elev - std::atan2(d.z(), d.head<2>().norm());
+      f.gamma_along_displacement[j] = elev - DisplacementElevationRad(t, j);
       f.turn[j] = std::abs(Wrap(f.gamma_along_displacement[j] - g_true[j]));
     }
     return f;
@@ -490,7 +492,8 @@ class ClosedLoop {
   double w_cmd_ = 0.0;
   model::WheelRates rates_ = model::WheelRates::Zero();
   bool degraded_uncertain_ = false;
-  // The previous sample's wheel centres and rear alpha, for the printed time series.
+  // The previous sample's axle midpoints (the frame's displacement, scored and printed)
+  // and rear alpha (printed).
   std::array<Eigen::Vector3d, 3> p_WC_prev_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                             Eigen::Vector3d::Zero()};
   double trace_a2_prev_ = 0.0;

@@ -316,6 +316,9 @@ class Estimator {
   /// Axle j's velocity the path direction is taken from: v_O + a_j, unless the pod's own
   /// accelerometer did not feel the change since the previous frame.
   [[nodiscard]] Eigen::Vector2d FeltAxleVelocity(std::size_t j, const Eigen::Vector2d& v_C, double dt);
+  /// Forgets each axle's velocity history: the previous felt velocity and whether its
+  /// direction was held as ill-conditioned (after a gap, a restart, a reset).
+  void ForgetAxleVelocities();
   void UpdateInertialGammaSigma(std::size_t j, const Eigen::Vector2d& n, double speed,
                                 const Eigen::Matrix2d& Pv, double dt_g);
   void RecordPlaneTrace(const AxleKinematics& axles);
