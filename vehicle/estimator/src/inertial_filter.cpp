@@ -435,9 +435,9 @@ inline void Estimator::UpdateInertialGamma(std::size_t j, const AxleKinematics& 
   // standing while the body pivots about it as the central pod falls from a drop) the
   // direction is ill-defined and held. There the IMUs' errors (gyro scale and
   // misalignment, the accelerometers' through the fall and the impact) turn the small
-  // sum by tens of degrees. The landing's frame, at a share of about 0.4, is still
-  // ill-conditioned, hence the higher exit; entering there would also hold the rear pod
-  // while it rolls over the drop's edge, where its path really turns.
+  // sum far off. The landing's frame is still ill-conditioned but above the entry, hence
+  // the higher exit; a higher entry would also hold the rear pod while it rolls over the
+  // drop's edge, where its path really turns (docs/BENCHMARKS.md "IMUs out of the box").
   const double parts_mps = xi_.head<2>().norm() + axles.a[j].norm();
   const double share = parts_mps > 0.0 ? v_C.norm() / parts_mps : 1.0;
   eps_ill_conditioned_[j] = share < (eps_ill_conditioned_[j] ? options_.gamma_ill_conditioned_exit_share
