@@ -239,7 +239,13 @@ inline void Estimator::FuseWheelSpeeds(const AxleKinematics& axles, const std::a
 //    one plane both are parallel to it and so to each other. The anchor's variance
 //    grows with it. A kink beyond `inertial_anchor_kink_max_rad` is one pod up a
 //    riser or on a step's top, which the gate already leaves out, and the other
-//    pod's ground is usually the central pod's: full weight there;
+//    pod's ground is usually the central pod's: full weight there. Below that, a
+//    pod far more parallel to the central pod than to the other end pod shares the
+//    central pod's plane, and the other is on another (a plank's ramp or a ramp's
+//    foot, met straight or at a slant): the pod is weighed by its own kink against
+//    the central pod, `inertial_anchor_central_kink_scale` times, where that is the
+//    smaller. On ground uneven everywhere (rough ground) a pod is parallel to the
+//    body only by chance and seldom by that margin, so the end pods' kink weighs it;
 //  * (below that kink) the pod's path direction against the central pod's: on one
 //    plane all axles move in parallel. The angle between the two directions does not
 //    depend on the common rotation the anchor is there to fix (both turn with it).
@@ -249,8 +255,6 @@ inline void Estimator::ApplyLevelAnchor(const AxleKinematics& axles) {
   const double v_min = options_.gamma_min_speed_mps;
   const double kink = std::abs(Wrap(elev[1] - elev[2]));
   const bool kinked = kink >= options_.inertial_anchor_kink_max_rad;
-  const double kr = kinked ? 0.0 : kink / options_.inertial_anchor_kink_rad;
-  const double ra = options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
   double speed0 = 0.0;
   const Eigen::Vector2d t0 = AxleTangent(axles, 0, &speed0);
   const bool central_path = !kinked && speed0 > v_min && !slipping_[0];
@@ -264,6 +268,11 @@ inline void Estimator::ApplyLevelAnchor(const AxleKinematics& axles) {
       const double cross = t0.x() * tj.y() - t0.y() * tj.x();
       if (std::abs(std::atan2(cross, t0.dot(tj))) > options_.inertial_anchor_path_gate_rad) continue;
     }
+    const double kink_j =
+        std::min(kink, options_.inertial_anchor_central_kink_scale * std::abs(Wrap(elev[j] - elev[0])));
+    const double kr = kinked ? 0.0 : kink_j / options_.inertial_anchor_kink_rad;
+    const double ra =
+        options_.inertial_anchor_sigma_mps * options_.inertial_anchor_sigma_mps * (1.0 + kr * kr);
     const Eigen::Vector2d n{-std::sin(elev[j]), std::cos(elev[j])};
     const double dn = n.dot(v_C);
     if (std::abs(dn) > std::sin(options_.inertial_anchor_gate_rad) * speed) continue;

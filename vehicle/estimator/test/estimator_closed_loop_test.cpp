@@ -533,8 +533,6 @@ TEST(estimator_ClosedLoop, MountedImusHoldTheEstimateWhenTheConfigNamesTheMounti
 TEST(estimator_ClosedLoop, TurningMissions) {
   for (const bool out_of_the_box : {false, true}) {
     for (const char* course : {"side", "rough", "step40"}) {
-      // Out of the box the side course's plank is still beyond reach (docs/BENCHMARKS.md).
-      if (out_of_the_box && std::string(course) == "side") continue;
       for (double wz : {0.1, -0.1}) {
         double worst_rms = 0.0;
         double worst_ab = 0.0;
@@ -567,7 +565,12 @@ TEST(estimator_ClosedLoop, TurningMissions) {
             course, wz, out_of_the_box ? "out of the box + file" : "calibrated", worst_rms, worst_sample,
             worst_frame_limited, worst_ab);
         EXPECT_LE(worst_rms, out_of_the_box ? 2.5 : 2.0) << course << " wz " << wz;
-        EXPECT_LE(worst_frame_limited, 10.0) << course << " wz " << wz;
+        // Out of the box, the side course's plank met at a slant: the body's roll changes
+        // while the axles' paths are apart, so no level anchor holds the vertical
+        // velocity against the accelerometers' misalignment for a second before the
+        // ramp's foot (docs/BENCHMARKS.md "Turning and a plant off its config").
+        const bool plank_out_of_the_box = out_of_the_box && std::string(course) == "side";
+        EXPECT_LE(worst_frame_limited, plank_out_of_the_box ? 15.0 : 10.0) << course << " wz " << wz;
         EXPECT_LE(worst_ab, 1.0) << course << " wz " << wz;
       }
     }

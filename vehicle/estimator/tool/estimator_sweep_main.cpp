@@ -237,7 +237,10 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
       base.calibration_file_with_turn = c.file_with_turn;
-      const bool long_course = course != "flat" && course != "side" && course != "rough";
+      // A turning mission runs to the end of the course whatever its ground (the side
+      // course's plank and what follows it are met at a slant).
+      const bool long_course =
+          a.imu_wz_radps != 0.0 || (course != "flat" && course != "side" && course != "rough");
       const CourseSummary r = rover::estimator::closed_loop::MeasureCourse(settings, course.c_str(),
                                                                            long_course ? 30.0 : 10.0, base);
       invalid += r.invalid_inputs;

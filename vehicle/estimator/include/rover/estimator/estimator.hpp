@@ -106,6 +106,9 @@ struct EstimatorOptions {
   double inertial_anchor_kink_rad = 0.02;
   double inertial_anchor_kink_max_rad = 0.2;
   double inertial_anchor_path_gate_rad = 0.1;
+  /// A pod's own kink against the central pod, times this, weighs it in place of the
+  /// end pods' kink where that is smaller (the pod shares the central pod's plane).
+  double inertial_anchor_central_kink_scale = 5.0;
   /// The inertial velocity lost (docs/ESTIMATOR.md "Losing the inertial velocity"): for
   /// this long [s] while the wheels turn, either every pod slips against the inertial
   /// prediction or every pod's path departs from its own x axis by more than
