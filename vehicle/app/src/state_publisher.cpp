@@ -6,6 +6,7 @@
 
 #include "convert.hpp"
 #include "rover/common/log.hpp"
+#include "rover/common/units.hpp"
 
 namespace rover::vehicle {
 namespace {
@@ -97,6 +98,7 @@ void StatePublisher::Write(Snapshot& snap) {
         "axis); started again from the wheels ({} time(s) so far)",
         inertial_restarts_);
   }
+  LogJointZero(c.estimate.joint_zero);
   const StateExtras extras{snap.stamp_ns, snap.seq, &odometry_.dead_reckoning()};
   ToIdl(config_, c, extras, &state_msg_);
   // What the plant publishes with this state (a simulator's truth) goes BEFORE the
@@ -109,6 +111,36 @@ void StatePublisher::Write(Snapshot& snap) {
     endpoints_.state_decimated->Write(state_msg_);
   if (endpoints_.ros) endpoints_.ros->PublishState(c, odometry_.dead_reckoning(), snap.stamp_ns);
   Assist(snap);
+}
+
+// Once, when the start-up calibration has looked at the joints: a rover that did not
+// stand on one plane keeps the file's offsets, and its joint angles carry their change.
+void StatePublisher::LogJointZero(const estimator::JointZero& zero) {
+  if (joint_zero_logged_ || zero.result == estimator::JointZero::Result::kNotYet) return;
+  joint_zero_logged_ = true;
+  const double tilt_deg = zero.largest_tilt_rad * kRadToDeg;
+  const double max_deg = config_.imu.startup_joint_zero_max_rad * kRadToDeg;
+  if (zero.result == estimator::JointZero::Result::kZeroed) {
+    spdlog::info(
+        "IMU calibration: the joints zeroed at rest (the pods' accelerometers within {:.2f} deg of the "
+        "body's)",
+        tilt_deg);
+  } else if (zero.by_joint_encoders) {
+    spdlog::warn(
+        "IMU calibration: a pod's accelerometer at rest is {:.2f} deg off what the body's and the joint "
+        "encoders "
+        "say, more than imu.startup_joint_zero_max_deg ({:.2f}): an encoder or an IMU is off; the joints "
+        "were not "
+        "zeroed and the calibration file's offsets stay",
+        tilt_deg, max_deg);
+  } else {
+    spdlog::warn(
+        "IMU calibration: a pod's accelerometer at rest is {:.2f} deg off the body's, more than "
+        "imu.startup_joint_zero_max_deg ({:.2f}): not standing on one plane, so the joints were not zeroed "
+        "and "
+        "the calibration file's offsets stay (joint angles may be off by their change since it was made)",
+        tilt_deg, max_deg);
+  }
 }
 
 void StatePublisher::Assist(const Snapshot& snap) {

@@ -50,6 +50,7 @@ class StatePublisher final : public StateSink {
   /// The memory takes every state's estimate; a due prediction is published (and its
   /// warning logged once per event).
   void Assist(const Snapshot& snap);
+  void LogJointZero(const estimator::JointZero& zero);
 
   const VehicleConfig& config_;
   VehicleEndpoints& endpoints_;
@@ -77,7 +78,8 @@ class StatePublisher final : public StateSink {
   std::vector<std::pair<std::string, std::string>> tap_values_;
   uint64_t diag_seq_ = 0;
   long inertial_restarts_ = 0;  ///< the estimator's count last logged
-  std::thread thread_;          // last: starts once everything above exists
+  bool joint_zero_logged_ = false;
+  std::thread thread_;  // last: starts once everything above exists
 };
 
 }  // namespace rover::vehicle

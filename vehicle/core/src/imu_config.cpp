@@ -50,13 +50,16 @@ Status LoadMounting(const toml::table& t, const std::string& prefix, hw::ImuMoun
 
 Status LoadImuTable(const toml::table& imu, ImuConfig* config) {
   ImuConfig c = *config;
+  double joint_zero_max_deg = c.startup_joint_zero_max_rad * kRadToDeg;
   ROVER_RETURN_IF_ERROR(FirstError(
       {config::CheckKnownKeys(imu, "imu",
-                              {"calibration_file", "startup_calibration_s", "vibration_cycles_per_rev",
-                               "body", "front", "rear"}),
+                              {"calibration_file", "startup_calibration_s", "startup_joint_zero_max_deg",
+                               "vibration_cycles_per_rev", "body", "front", "rear"}),
        config::ReadString(imu, "imu", "calibration_file", &c.calibration_file),
        config::ReadDouble(imu, "imu", "startup_calibration_s", 0, 600, &c.startup_calibration_s),
+       config::ReadDouble(imu, "imu", "startup_joint_zero_max_deg", 0, 10, &joint_zero_max_deg),
        config::ReadDouble(imu, "imu", "vibration_cycles_per_rev", 0, 1000, &c.vibration_cycles_per_rev)}));
+  c.startup_joint_zero_max_rad = joint_zero_max_deg * kDegToRad;
   for (std::size_t k = 0; k < 3; ++k) {
     const toml::table* t = nullptr;
     ROVER_RETURN_IF_ERROR(SubTable(imu, "imu.", kImuNames[k], &t));

@@ -42,6 +42,7 @@ TEST(VehicleConfig, TheShippedConfigFileLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.control.uncertain_limit_scale, defaults.control.uncertain_limit_scale);
   EXPECT_EQ(config.sim.imu, defaults.sim.imu);
   EXPECT_EQ(config.imu.startup_calibration_s, defaults.imu.startup_calibration_s);
+  EXPECT_NEAR(config.imu.startup_joint_zero_max_rad, defaults.imu.startup_joint_zero_max_rad, 1e-15);
   // Its calibration file, the simulated IMU units', sits beside it and loads.
   EXPECT_EQ(config.imu.calibration_file, std::string(ROVER_SOURCE_DIR) + "/config/imu-calibration.toml");
   EXPECT_EQ(Error(LoadReferencedFiles(&config)), "");
@@ -85,10 +86,12 @@ TEST(VehicleConfig, ImuMountingsLoadAndBadValuesNameTheKey) {
   VehicleConfig config;
   const auto good = Write("vehicle_imu.toml",
                           "[sim]\nimu = \"datasheet\"\n[imu]\nstartup_calibration_s = 2.5\n"
+                          "startup_joint_zero_max_deg = 2.0\n"
                           "[imu.front]\nlever_arm_m = [0.05, -0.1, 0.02]\nrpy_deg = [0, 0, 90]\n");
   ASSERT_EQ(Error(LoadVehicleConfigFile(good, &config)), "");
   EXPECT_EQ(config.sim.imu, "datasheet");
   EXPECT_EQ(config.imu.startup_calibration_s, 2.5);
+  EXPECT_NEAR(config.imu.startup_joint_zero_max_rad, 2.0 * rover::kDegToRad, 1e-15);
   EXPECT_EQ(config.imu.calibration.mounting[1].p_FI_F_m, Eigen::Vector3d(0.05, -0.1, 0.02));
   EXPECT_NEAR(config.imu.calibration.mounting[1].rpy_FI_rad.z(), rover::kPi / 2.0, 1e-15);
   EXPECT_EQ(config.imu.calibration.mounting[0].p_FI_F_m, Eigen::Vector3d::Zero());
@@ -98,6 +101,7 @@ TEST(VehicleConfig, ImuMountingsLoadAndBadValuesNameTheKey) {
       {"[imu.body]\nlever = [0, 0, 0]\n", "imu.body.lever"},
       {"[imu]\nfront = 1\n", "imu.front: expected a table"},
       {"[imu]\nstartup_calibration_s = -1\n", "imu.startup_calibration_s"},
+      {"[imu]\nstartup_joint_zero_max_deg = 11\n", "imu.startup_joint_zero_max_deg"},
       {"[sim]\nimu = \"perfect\"\n", "sim.imu"},
   };
   for (const auto& [text, key] : bad) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "estimator_internal.hpp"
+#include "rover/model/screws.hpp"
 
 namespace rover::estimator {
 namespace {
@@ -119,6 +120,7 @@ ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibra
       accel_mean_[k] = accel_sum_[k] / n;
     }
     if (rest_s_ >= options_.startup_s) {
+      if (options_.joint_zero_max_rad > 0.0) ZeroJoints(frame, calibration);
       calibration->gyro_bias_I_radps = gyro_mean_;
       gyro_rest_mean_ = gyro_mean_;
       accel_rest_mean_ = accel_mean_;
@@ -145,6 +147,45 @@ ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibra
     }
   }
   return phase_;
+}
+
+// Each end pod's mean reading, corrected as the frame will be, against the body's gravity
+// direction turned into the pod by the joints' angles: the part across it is the pods'
+// offset change since the file (or a rover not on one plane). Both pods or neither: one
+// zeroed and one not would leave the joints' errors unlike each other.
+void ImuCalibrator::ZeroJoints(const hw::SensorFrame& frame, ImuCalibration* calibration) {
+  const Eigen::Vector3d f_B =
+      calibration->mounting[0].R_FI() * (accel_mean_[0] - calibration->accel_bias_I_mps2[0]);
+  if (!(f_B.norm() > 0.0)) {  // a body accelerometer reading nothing: no direction to zero on
+    joint_zero_.result = JointZero::Result::kNotOnOnePlane;
+    return;
+  }
+  const Eigen::Vector3d up_B = f_B.normalized();
+  std::array<Eigen::Vector3d, 3> across_I{};
+  joint_zero_.largest_tilt_rad = 0.0;
+  joint_zero_.by_joint_encoders = false;
+  for (int j = 1; j <= 2; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const hw::JointEncoderSample& enc = frame.pod_joints(j);
+    const bool read =
+        options_.joint_encoders && enc.valid && std::isfinite(enc.alpha_rad) && std::isfinite(enc.beta_rad);
+    joint_zero_.by_joint_encoders = joint_zero_.by_joint_encoders || read;
+    const Eigen::Matrix3d R_BP =
+        read ? model::PodRotation({enc.alpha_rad, enc.beta_rad, 0.0}) : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d R_FI = calibration->mounting[jj].R_FI();
+    const Eigen::Vector3d f_P = R_FI * (accel_mean_[jj] - calibration->accel_bias_I_mps2[jj]);
+    const Eigen::Vector3d across_P = f_P - f_P.norm() * (R_BP.transpose() * up_B);
+    const double tilt_rad =
+        2.0 * std::asin(std::min(1.0, 0.5 * across_P.norm() / std::max(1e-9, f_P.norm())));
+    joint_zero_.largest_tilt_rad = std::max(joint_zero_.largest_tilt_rad, tilt_rad);
+    across_I[jj] = R_FI.transpose() * across_P;
+  }
+  if (joint_zero_.largest_tilt_rad > options_.joint_zero_max_rad) {
+    joint_zero_.result = JointZero::Result::kNotOnOnePlane;
+    return;
+  }
+  for (std::size_t j = 1; j <= 2; ++j) calibration->accel_bias_I_mps2[j] += across_I[j];
+  joint_zero_.result = JointZero::Result::kZeroed;
 }
 
 const char* ImuCalibrator::Reason() const {

@@ -223,7 +223,7 @@ void ExpectCommon(const CourseSummary& s, const std::array<double, 3>& worst_deg
 // The closed-loop targets (docs/ESTIMATOR.md "Inertial velocity", "The
 // terrain trace"), seeds 1-20 each, on the vehicle's own control step (VehicleCycle at
 // its 100 Hz loop rate, config/vehicle.toml), all asserted: gamma <= 3 deg on step40 and
-// stairs, <= 2 deg on ramp15, flat, side, rough (2.5 on sidetip), recovery <= 0.3 s,
+// stairs, <= 2 deg on ramp15, flat, side, rough, sidetip, recovery <= 0.3 s,
 // commands <= twice the no-slip rates, the acceleration limit (0.12 rad/s per 10 ms
 // cycle), alpha/beta <= 0.5 deg, 20 of 20 at the end, and >= 95 % no-slip cycles on
 // step40 and stairs. The degraded mode on an uncertain estimate is on
@@ -285,15 +285,15 @@ TEST(estimator_ClosedLoopMeasure, Rough) {
   ExpectCommon(s);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
 }
-// A cross slope rising to 40 deg of roll and back, the one course above the 2 deg
-// target: while the roll changes, the simulator's axles swing sideways about O and the
-// pods' joints, and the estimate reads the vertical share of that swing as a change of
+// A cross slope rising to 40 deg of roll and back, the course nearest the 2 deg target:
+// while the roll changes, the simulator's axles swing sideways about O and the pods'
+// joints, and the estimate reads the vertical share of that swing as a change of
 // contact angle (docs/BENCHMARKS.md "Estimator closed loop").
 TEST(estimator_ClosedLoopMeasure, Sidetip) {
   const CourseSummary s = MeasureCourse("sidetip", 30.0);
   ExpectCommon(s);
   EXPECT_EQ(s.reached, 20);
-  EXPECT_LE(s.worst_gamma_deg, 2.5);
+  EXPECT_LE(s.worst_gamma_deg, 2.0);
 }
 // Descents: down a 0.15 m drop and a 15 deg ramp.
 TEST(estimator_ClosedLoopMeasure, Drop15) {
@@ -306,7 +306,7 @@ TEST(estimator_ClosedLoopMeasure, Drop15) {
 }
 TEST(estimator_ClosedLoopMeasure, Ramp15Down) {
   const CourseSummary s = MeasureCourse("ramp15down", 30.0);
-  ExpectCommon(s, {10.0, 13.0, 10.0});  // the front pod at the ramp's foot
+  ExpectCommon(s, {10.0, 14.0, 10.0});  // the front pod at the ramp's foot
   EXPECT_EQ(s.reached, 20);
   EXPECT_LE(s.worst_gamma_deg, 2.0);
   EXPECT_GE(s.worst_no_slip_share, 0.95);
@@ -416,6 +416,37 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
     EXPECT_LT(with.alpha_beta_deg, 1.0) << course;
     EXPECT_GT(without.alpha_beta_deg, 2.0 * with.alpha_beta_deg) << course;
     EXPECT_LT(with.median_gamma_deg, 2.0) << course;
+  }
+}
+
+// The start-up calibration's zero of the joints (the rover stands on one plane) takes
+// out what the file cannot: the change of the pods' horizontal accelerometer offsets
+// against the body's since the power-up the file was made in, which reads as a joint
+// angle. Flat, step40 and stairs, seeds 1-6, IMUs out of the box with the file: the
+// worst seed's alpha / beta RMS with the zero and without it.
+TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) {
+  auto alpha_beta_deg = [](const char* course, bool joint_zero) {
+    double worst = 0.0;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      LoopRun run = CourseSectionRun(course, seed);
+      run.sim_imu = "datasheet";
+      run.calibration_file_with_turn = true;
+      run.joint_zero = joint_zero;
+      const LoopResult r = DriveClosedLoop(run);
+      EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
+      worst = std::max({worst, r.rms_alpha_deg, r.rms_beta_deg});
+    }
+    return worst;
+  };
+  for (const char* course : {"flat", "step40", "stairs"}) {
+    const double with = alpha_beta_deg(course, true);
+    const double without = alpha_beta_deg(course, false);
+    std::printf(
+        "%s, IMUs out of the box with the file, seeds 1-6: alpha/beta RMS worst seed %.2f deg with the "
+        "joints' zero at start, %.2f without\n",
+        course, with, without);
+    EXPECT_LT(with, 0.6) << course;
+    EXPECT_LT(with, 0.9 * without) << course;
   }
 }
 

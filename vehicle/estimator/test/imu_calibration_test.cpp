@@ -4,10 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cmath>
 #include <string>
 
 #include "rover/common/units.hpp"
 #include "flat_ground.hpp"
+#include "rover/model/screws.hpp"
 #include "rover/sim/simulator.hpp"
 
 namespace rover::estimator {
@@ -106,6 +111,113 @@ TEST(estimator_ImuCalibrator, OffsetsFollowADriftWhileStanding) {
   }
   const Eigen::Vector3d followed = cal.gyro_bias_I_radps[0] - start;
   EXPECT_LT((followed - drift).norm(), 0.15 * drift.norm()) << followed.transpose();
+}
+
+// A frame at rest: the body's accelerometer reads g straight up, each end pod's the body's
+// reading turned by `tilt_P[j]` (what the joints' angles and the pods' offset changes
+// make of it), the gyros nothing.
+hw::SensorFrame RestFrame(const std::array<Eigen::Matrix3d, 3>& tilt_P, double alpha_rad = 0.0,
+                          double beta_rad = 0.0) {
+  hw::SensorFrame f;
+  f.dt_s = kDt;
+  f.wheels.valid = true;
+  const Eigen::Vector3d up_B(0.0, 0.0, 9.81);
+  hw::ImuSample* imus[3] = {&f.body_imu, &f.front_imu, &f.rear_imu};
+  for (std::size_t k = 0; k < 3; ++k) {
+    imus[k]->valid = true;
+    imus[k]->accel_mps2 = tilt_P[k] * up_B;
+  }
+  f.front_joints = {true, alpha_rad, beta_rad};
+  f.rear_joints = {true, 0.0, 0.0};
+  return f;
+}
+
+Eigen::Matrix3d Turn(double rx_rad, double ry_rad) {
+  return (Eigen::AngleAxisd(rx_rad, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(ry_rad, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
+// The angle between two readings [rad].
+double Between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Calibrates at rest on `frame` and returns the calibrator (the offsets in `cal`).
+ImuCalibrator CalibrateAtRest(const hw::SensorFrame& frame, ImuCalibratorOptions options,
+                              ImuCalibration* cal) {
+  ImuCalibrator calibrator(options);
+  for (int k = 0; k < 1000 && calibrator.Add(frame, cal) != ImuCalibrator::Phase::kReady; ++k) {
+  }
+  EXPECT_EQ(calibrator.phase(), ImuCalibrator::Phase::kReady);
+  return calibrator;
+}
+
+// On one plane the joints are straight: a pod accelerometer that reads 0.6 deg off the
+// body's (its offsets changed since the file) is aligned with the body's, the reading's
+// magnitude kept; the body's offsets are untouched.
+TEST(estimator_ImuCalibrator, OnOnePlaneThePodsAccelerometersAreAlignedWithTheBodys) {
+  const hw::SensorFrame f =
+      RestFrame({Eigen::Matrix3d::Identity(), Turn(0.0, 0.6 * kDegToRad), Turn(-0.4 * kDegToRad, 0.0)});
+  ImuCalibratorOptions options;
+  options.joint_zero_max_rad = 1.5 * kDegToRad;
+  ImuCalibration cal;
+  const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
+  EXPECT_EQ(calibrator.joint_zero().result, JointZero::Result::kZeroed);
+  EXPECT_NEAR(calibrator.joint_zero().largest_tilt_rad, 0.6 * kDegToRad, 1e-9);
+  hw::SensorFrame corrected = f;
+  CorrectFrame(cal, &corrected);
+  EXPECT_LT(Between(corrected.front_imu.accel_mps2, corrected.body_imu.accel_mps2), 1e-9);
+  EXPECT_LT(Between(corrected.rear_imu.accel_mps2, corrected.body_imu.accel_mps2), 1e-9);
+  EXPECT_NEAR(corrected.front_imu.accel_mps2.norm(), 9.81, 1e-9);
+  EXPECT_EQ(cal.accel_bias_I_mps2[0], Eigen::Vector3d::Zero());
+  // Off, nothing changes.
+  ImuCalibration untouched;
+  EXPECT_EQ(CalibrateAtRest(f, ImuCalibratorOptions{}, &untouched).joint_zero().result,
+            JointZero::Result::kNotYet);
+  EXPECT_EQ(untouched.accel_bias_I_mps2[1], Eigen::Vector3d::Zero());
+}
+
+// A pod tilted 4 deg against the body at rest is a rover not on one plane (a pod on a
+// slope): neither pod's offsets change, and the calibrator says what it found.
+TEST(estimator_ImuCalibrator, APodTiltedBeyondTheLimitIsARoverNotOnOnePlane) {
+  const hw::SensorFrame f =
+      RestFrame({Eigen::Matrix3d::Identity(), Turn(0.0, 4.0 * kDegToRad), Turn(0.3 * kDegToRad, 0.0)});
+  ImuCalibratorOptions options;
+  options.joint_zero_max_rad = 1.5 * kDegToRad;
+  ImuCalibration cal;
+  const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
+  EXPECT_EQ(calibrator.joint_zero().result, JointZero::Result::kNotOnOnePlane);
+  EXPECT_NEAR(calibrator.joint_zero().largest_tilt_rad, 4.0 * kDegToRad, 1e-9);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(cal.accel_bias_I_mps2[k], Eigen::Vector3d::Zero());
+}
+
+// With joint encoders the joints are as they read: a front pod pitched 5 deg by its
+// joint and 0.5 deg off by its offsets is aligned with the body's gravity turned by the
+// joint, not with the body's reading.
+TEST(estimator_ImuCalibrator, WithJointEncodersTheJointsAreAsTheyRead) {
+  const double alpha_rad = 5.0 * kDegToRad;
+  const Eigen::Matrix3d R_BP = model::PodRotation({alpha_rad, 0.0, 0.0});
+  const hw::SensorFrame f =
+      RestFrame({Eigen::Matrix3d::Identity(), Turn(0.5 * kDegToRad, 0.0) * R_BP.transpose(),
+                 Eigen::Matrix3d::Identity()},
+                alpha_rad);
+  ImuCalibratorOptions options;
+  options.joint_zero_max_rad = 1.5 * kDegToRad;
+  options.joint_encoders = true;
+  ImuCalibration cal;
+  const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
+  EXPECT_EQ(calibrator.joint_zero().result, JointZero::Result::kZeroed);
+  const Eigen::Vector3d expected_P = R_BP.transpose() * f.body_imu.accel_mps2;
+  EXPECT_NEAR(calibrator.joint_zero().largest_tilt_rad, Between(f.front_imu.accel_mps2, expected_P), 1e-9);
+  EXPECT_GT(calibrator.joint_zero().largest_tilt_rad, 0.49 * kDegToRad);
+  hw::SensorFrame corrected = f;
+  CorrectFrame(cal, &corrected);
+  EXPECT_LT(Between(corrected.front_imu.accel_mps2, expected_P), 1e-9);
+  // Without the encoders the same pod is 5 deg off the body's: not on one plane.
+  options.joint_encoders = false;
+  ImuCalibration without;
+  EXPECT_EQ(CalibrateAtRest(f, options, &without).joint_zero().result, JointZero::Result::kNotOnOnePlane);
 }
 
 // A rotated IMU with a lever arm, corrected with its mounting, reads what an IMU at the

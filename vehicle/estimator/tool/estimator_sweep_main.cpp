@@ -59,6 +59,7 @@ struct Args {
   std::vector<std::string> imu_courses{"flat", "step40", "stairs"};
   std::vector<std::string> imu_conditions{"calibrated", "file", "startup", "none"};
   double imu_wz_radps = 0.0;
+  bool imu_no_joint_zero = false;
 };
 
 struct Subcommands {
@@ -139,6 +140,9 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
       ->add_option("--wz", a->imu_wz_radps, "the commanded yaw rate of every run (a turning mission) [rad/s]")
       ->check(CLI::Range(-0.5, 0.5))
       ->capture_default_str();
+  s.imu_sweep->add_flag(
+      "--no-joint-zero", a->imu_no_joint_zero,
+      "without the start-up calibration's zero of the joints (imu.startup_joint_zero_max_deg = 0)");
   return s;
 }
 
@@ -234,6 +238,7 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
     for (const std::string& course : a.imu_courses) {
       LoopRun base;
       base.wz_radps = a.imu_wz_radps;
+      base.joint_zero = !a.imu_no_joint_zero;
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
       base.calibration_file_with_turn = c.file_with_turn;
@@ -249,11 +254,12 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
           "{:40} {:7}: the worst pod's gamma RMS median {:6.2f} deg, worst seed {:6.2f} deg; alpha/beta RMS "
           "worst seed {:5.2f} deg; worst sample c/f/r {:5.1f} {:5.1f} {:5.1f} deg (frame-limited "
           "{:5.1f} {:5.1f} {:5.1f}); no-slip worst {:5.1f} %; rate ratio worst {:4.2f}; reached the end "
-          "{}/20",
+          "{}/20; the joints' zero: pods' tilt median {:4.2f} deg, worst {:4.2f}, refused {}/20",
           c.name, course, r.median_worst_pod_gamma_deg, r.worst_gamma_deg, r.worst_alpha_beta_deg,
           r.worst_sample_pod_deg[0], r.worst_sample_pod_deg[1], r.worst_sample_pod_deg[2],
           r.worst_frame_limited_pod_deg[0], r.worst_frame_limited_pod_deg[1],
-          r.worst_frame_limited_pod_deg[2], 100.0 * r.worst_no_slip_share, r.worst_rate_ratio, r.reached));
+          r.worst_frame_limited_pod_deg[2], 100.0 * r.worst_no_slip_share, r.worst_rate_ratio, r.reached,
+          r.median_joint_zero_tilt_deg, r.worst_joint_zero_tilt_deg, r.joint_zero_refused));
     }
   }
   std::printf("\nimu-sweep summary (seeds 1-20, joint encoders off, wz %+.2f rad/s):\n", a.imu_wz_radps);

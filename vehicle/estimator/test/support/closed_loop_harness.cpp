@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rover/common/clock.hpp"
+#include "rover/common/units.hpp"
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/calibration_procedure.hpp"
 #include "rover/model/model.hpp"
@@ -160,6 +161,7 @@ vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, 
   if (!std::isnan(run.uncertain_exit_deg)) vc.estimate_uncertain_exit_rad = run.uncertain_exit_deg * kDeg;
   if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
   if (!std::isnan(run.startup_calibration_s)) vc.imu.startup_calibration_s = run.startup_calibration_s;
+  if (!run.joint_zero) vc.imu.startup_joint_zero_max_rad = 0.0;
   if (run.calibration_file_with_turn) vc.imu.calibration = CalibrationFileWithTurn(run, vc);
   return vc;
 }
@@ -218,6 +220,7 @@ class ClosedLoop {
       const EstimatorOutput& out = Est().Output();
       ++r_.estimator_samples;
       r_.inertial_restarts = out.inertial_restarts;
+      r_.joint_zero = source_->inner().Estimate().joint_zero;
       for (std::size_t j = 0; j < 3; ++j) r_.trace_anchored_samples[j] += out.trace_anchored[j] ? 1 : 0;
       const PodAngles g_true{t.config.gamma0_rad, t.config.front.gamma_rad, t.config.rear.gamma_rad};
       const PodAngles g_est{out.gamma0_rad, out.front.gamma_rad, out.rear.gamma_rad};
@@ -565,6 +568,7 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
   CourseSummary sum;
   std::array<double, 20> worst_pod{};
   std::array<double, 20> no_slip{};
+  std::array<double, 20> zero_tilt_deg{};
   int samples = 0;
   int degraded = 0;
   double time_sum = 0.0;
@@ -586,6 +590,8 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
     sum.worst_degraded_share = std::max(
         sum.worst_degraded_share, static_cast<double>(r.degraded_uncertain_samples) / std::max(1, r.cycles));
     no_slip[seed - 1] = static_cast<double>(r.cycles_rates_no_slip) / std::max(1, r.cycles);
+    zero_tilt_deg[seed - 1] = r.joint_zero.largest_tilt_rad * kRadToDeg;
+    if (r.joint_zero.result == JointZero::Result::kNotOnOnePlane) ++sum.joint_zero_refused;
     if (r.reached_end) {
       ++sum.reached;
       time_sum += r.time_s;
@@ -614,6 +620,9 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
   sum.median_worst_pod_gamma_deg = 0.5 * (worst_pod[9] + worst_pod[10]);
   std::sort(no_slip.begin(), no_slip.end());
   sum.median_no_slip_share = 0.5 * (no_slip[9] + no_slip[10]);
+  std::sort(zero_tilt_deg.begin(), zero_tilt_deg.end());
+  sum.median_joint_zero_tilt_deg = 0.5 * (zero_tilt_deg[9] + zero_tilt_deg[10]);
+  sum.worst_joint_zero_tilt_deg = zero_tilt_deg[19];
   sum.degraded_share = static_cast<double>(degraded) / std::max(1, samples);
   sum.mean_time_to_end_s = sum.reached > 0 ? time_sum / sum.reached : 0.0;
   std::printf("%s: median worst-pod gamma %.2f deg, median no-slip %.1f %%\n", course,
@@ -624,6 +633,10 @@ CourseSummary MeasureCourse(const vehicle::VehicleConfig& settings, const char* 
       course, 100.0 * sum.degraded_share, 100.0 * sum.worst_degraded_share, sum.mean_time_to_end_s,
       sum.worst_time_to_end_s);
   PrintCalibration(course, sum.calibration);
+  std::printf(
+      "%s: the joints' zero at start: the pods' tilt against the body median %.2f deg, worst seed %.2f deg, "
+      "refused in %d of 20\n",
+      course, sum.median_joint_zero_tilt_deg, sum.worst_joint_zero_tilt_deg, sum.joint_zero_refused);
   std::printf(
       "%s: worst in-contact sample c/f/r %.2f %.2f %.2f deg; fewest samples of a pod %d; worst progress "
       "%.3f of the commanded distance\n",

@@ -51,6 +51,9 @@ struct LoopRun {
   double sim_geometry_scale = 1.0;
   /// The vehicle's start-up IMU calibration [s] (NaN: the settings').
   double startup_calibration_s = kUnset;
+  /// The start-up calibration's zero of the joints as the settings have it
+  /// (ImuConfig::startup_joint_zero_max_rad); false: off.
+  bool joint_zero = true;
   /// Before the run, the calibration procedure with the turn (rover-vehicle --calibrate
   /// --calibrate-turn) on the same IMU units on flat ground, in another power-up (its
   /// own turn-on offsets); the run loads the file it writes.
@@ -174,6 +177,7 @@ struct LoopResult {
   int invalid_inputs = 0;      ///< cycles whose inverse model rejected its input
   int failed_steps = 0;        ///< simulator steps that did not return kOk
   long inertial_restarts = 0;  ///< EstimatorOutput::inertial_restarts at the end
+  JointZero joint_zero;        ///< what the start-up calibration's zero of the joints found
 };
 
 /// The vehicle's settings as shipped: config/vehicle.toml under `source_dir` over the
@@ -234,6 +238,11 @@ struct CourseSummary {
   int invalid_inputs = 0;  ///< over the seeds (LoopResult)
   int failed_steps = 0;
   long inertial_restarts = 0;
+  /// The pods' tilt against the body at the joints' zero, median and worst seed [deg],
+  /// and the seeds it refused (JointZero::Result::kNotOnOnePlane).
+  double median_joint_zero_tilt_deg = 0.0;
+  double worst_joint_zero_tilt_deg = 0.0;
+  int joint_zero_refused = 0;
 };
 
 /// Seeds 1-20 of `course` from `base` (to x = 5.5 m, or base.x_end_m if it sets one, or

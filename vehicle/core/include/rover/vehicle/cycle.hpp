@@ -14,6 +14,7 @@
 #include "rover/control/controller.hpp"
 #include "rover/control/wheel_shaper.hpp"
 #include "rover/estimator/estimator.hpp"
+#include "rover/estimator/imu_calibration.hpp"
 #include "rover/model/model.hpp"
 #include "rover/hw/plant.hpp"
 #include "rover/hw/sensor_frame.hpp"
@@ -51,6 +52,9 @@ struct ConfigurationEstimate {
   /// integrates. body_rate_valid once there is one and the calibration is done.
   Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();
   bool body_rate_valid = false;
+  /// What the start-up calibration's zero of the joints found (EstimatorSource;
+  /// ImuConfig::startup_joint_zero_max_rad): the vehicle's log says it once.
+  estimator::JointZero joint_zero;
 };
 
 /// Turns sensor frames into the configuration estimate. The vehicle uses the

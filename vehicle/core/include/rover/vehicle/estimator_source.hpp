@@ -34,10 +34,10 @@ inline ConfigurationEstimate ToConfigurationEstimate(const estimator::EstimatorO
 /// vibration taken out before the estimator sees it.
 class EstimatorSource final : public ConfigurationSource {
  public:
-  EstimatorSource(estimator::EstimatorOptions options, const ImuConfig& imu)
-      : estimator_(std::move(options)),
+  EstimatorSource(const estimator::EstimatorOptions& options, const ImuConfig& imu)
+      : estimator_(options),
         calibration_(imu.calibration),
-        calibrator_(CalibratorOptions(imu)),
+        calibrator_(CalibratorOptions(imu, options.use_joint_encoders)),
         canceller_(CancellerOptions(imu)),
         calibrate_(imu.startup_calibration_s > 0.0) {}
   void Update(const hw::SensorFrame& frame) override {
@@ -56,6 +56,7 @@ class EstimatorSource final : public ConfigurationSource {
     const hw::ImuSample& body = corrected_.body_imu;
     estimate_.body_rate_valid = body_rate_valid || (body.valid && body.gyro_radps.allFinite());
     estimate_.w_B_radps = body.valid && body.gyro_radps.allFinite() ? body.gyro_radps : w_B_radps;
+    estimate_.joint_zero = calibrator_.joint_zero();
   }
   [[nodiscard]] const ConfigurationEstimate& Estimate() const override { return estimate_; }
   void Rehearse(const hw::SensorFrame& frame) override {
@@ -73,9 +74,11 @@ class EstimatorSource final : public ConfigurationSource {
   [[nodiscard]] const estimator::ImuCalibrator& calibrator() const { return calibrator_; }
 
  private:
-  static estimator::ImuCalibratorOptions CalibratorOptions(const ImuConfig& imu) {
+  static estimator::ImuCalibratorOptions CalibratorOptions(const ImuConfig& imu, bool joint_encoders) {
     estimator::ImuCalibratorOptions o;
     o.startup_s = imu.startup_calibration_s;
+    o.joint_zero_max_rad = imu.startup_joint_zero_max_rad;
+    o.joint_encoders = joint_encoders;
     return o;
   }
   static estimator::VibrationCancellerOptions CancellerOptions(const ImuConfig& imu) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "rover/common/status.hpp"
+#include "rover/common/units.hpp"
 #include "rover/estimator/imu_calibration.hpp"
 
 namespace rover::vehicle {
@@ -22,6 +23,11 @@ struct ImuConfig {
   /// "" = none; relative in a config file: beside that file.
   std::string calibration_file;
   double startup_calibration_s = 1.0;  ///< at rest this long before driving [s]; 0 = off
+  /// At the start-up calibration's end, the end pods' accelerometers are aligned with
+  /// the body's when tilted against it by at most this much: the rover starts on one
+  /// plane (estimator::ImuCalibratorOptions::joint_zero_max_rad) [rad]; 0 = off, and off
+  /// with the start-up calibration.
+  double startup_joint_zero_max_rad = 1.5 * kDegToRad;
   /// The wheels' vibration cycles per revolution, cancelled from the IMU samples
   /// (estimator::VibrationCanceller); 0 = off.
   double vibration_cycles_per_rev = 48.0;

@@ -13,7 +13,10 @@
 // At rest the gyro offsets are fully observable (the true rate is zero). Of the
 // accelerometers' errors only the component along gravity is: the horizontal offsets are
 // indistinguishable from a tilt of the IMU, so they stay as the calibration file has
-// them (rover-vehicle --calibrate, docs/SENSORS.md).
+// them (rover-vehicle --calibrate, docs/SENSORS.md). Where the joints' angles are known
+// at rest (straight: the rover stands on one plane; or as the joint encoders read), a
+// pod's tilt against the body is observable, and with it the change of the pods'
+// horizontal offsets since the file against the body's (`joint_zero_max_rad`).
 #include <Eigen/Core>
 
 #include <array>
@@ -70,6 +73,25 @@ struct ImuCalibratorOptions {
   double accel_rest_mps2 = 0.3;          ///< ~12 sigma
   double refine_time_constant_s = 20.0;  ///< the slow at-rest refinement after start-up
   double refine_after_rest_s = 0.5;      ///< standing this long before it refines
+  /// The joints' zero at the start-up average's end (0 = off): the rover stands on one
+  /// plane, so its joints are straight (or as the joint encoders read, with
+  /// `joint_encoders`), and each end pod's accelerometer reads the body's gravity
+  /// direction but for the change of their offsets across gravity since the calibration
+  /// file. A pod tilted against the body by at most this much has that change taken out
+  /// of its offset; a larger tilt is a rover not on one plane, and the offsets stay
+  /// [rad].
+  double joint_zero_max_rad = 0.0;
+  bool joint_encoders = false;
+};
+
+/// What the joints' zero at the start-up average's end found.
+struct JointZero {
+  /// kNotOnOnePlane: a pod tilted beyond the limit against the body (turned by the
+  /// joint encoders' angles when `by_joint_encoders`), and no offset changed.
+  enum class Result { kNotYet, kZeroed, kNotOnOnePlane };
+  Result result = Result::kNotYet;
+  double largest_tilt_rad = 0.0;   ///< the end pods' larger tilt against the body
+  bool by_joint_encoders = false;  ///< a pod's joints taken as its encoders read
 };
 
 class ImuCalibrator {
@@ -79,7 +101,8 @@ class ImuCalibrator {
   explicit ImuCalibrator(ImuCalibratorOptions options = {});
 
   /// One raw frame (before CorrectFrame). Updates `calibration`'s gyro offsets when the
-  /// start-up average completes, and slowly while the rover stands afterwards.
+  /// start-up average completes, and slowly while the rover stands afterwards; with
+  /// `joint_zero_max_rad`, the end pods' accelerometer offsets once, at that completion.
   Phase Add(const hw::SensorFrame& frame, ImuCalibration* calibration);
 
   [[nodiscard]] Phase phase() const { return phase_; }
@@ -91,11 +114,13 @@ class ImuCalibrator {
   [[nodiscard]] const std::array<Eigen::Vector3d, 3>& GyroMeanI() const { return gyro_rest_mean_; }
   /// Mean accelerometer sample of the completed start-up average, in each IMU's axes.
   [[nodiscard]] const std::array<Eigen::Vector3d, 3>& AtRestAccelI() const { return accel_rest_mean_; }
+  [[nodiscard]] const JointZero& joint_zero() const { return joint_zero_; }
 
  private:
   [[nodiscard]] bool WheelsAtRest(const hw::SensorFrame& frame) const;
   [[nodiscard]] bool AtRest(const hw::SensorFrame& frame) const;
   void Restart();
+  void ZeroJoints(const hw::SensorFrame& frame, ImuCalibration* calibration);
 
   ImuCalibratorOptions options_;
   Phase phase_ = Phase::kCalibrating;
@@ -109,6 +134,7 @@ class ImuCalibrator {
   std::array<Eigen::Vector3d, 3> accel_mean_{};
   std::array<Eigen::Vector3d, 3> gyro_rest_mean_{};
   std::array<Eigen::Vector3d, 3> accel_rest_mean_{};
+  JointZero joint_zero_;
 };
 
 /// What a calibration file records after a completed at-rest average (`done` ready):
