@@ -153,16 +153,21 @@ ImuCalibrator CalibrateAtRest(const hw::SensorFrame& frame, ImuCalibratorOptions
   return calibrator;
 }
 
+// The calibrator with the joints' zero at the vehicle's default limit (1.5 deg).
+ImuCalibratorOptions JointZeroOptions() {
+  ImuCalibratorOptions options;
+  options.joint_zero_max_rad = 1.5 * kDegToRad;
+  return options;
+}
+
 // On one plane the joints are straight: a pod accelerometer that reads 0.6 deg off the
 // body's (its offsets changed since the file) is aligned with the body's, the reading's
 // magnitude kept; the body's offsets are untouched.
 TEST(estimator_ImuCalibrator, OnOnePlaneThePodsAccelerometersAreAlignedWithTheBodys) {
   const hw::SensorFrame f =
       RestFrame({Eigen::Matrix3d::Identity(), Turn(0.0, 0.6 * kDegToRad), Turn(-0.4 * kDegToRad, 0.0)});
-  ImuCalibratorOptions options;
-  options.joint_zero_max_rad = 1.5 * kDegToRad;
   ImuCalibration cal;
-  const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
+  const ImuCalibrator calibrator = CalibrateAtRest(f, JointZeroOptions(), &cal);
   EXPECT_EQ(calibrator.joint_zero().result, JointZero::Result::kZeroed);
   EXPECT_NEAR(calibrator.joint_zero().largest_tilt_rad, 0.6 * kDegToRad, 1e-9);
   hw::SensorFrame corrected = f;
@@ -183,10 +188,8 @@ TEST(estimator_ImuCalibrator, OnOnePlaneThePodsAccelerometersAreAlignedWithTheBo
 TEST(estimator_ImuCalibrator, APodTiltedBeyondTheLimitIsARoverNotOnOnePlane) {
   const hw::SensorFrame f =
       RestFrame({Eigen::Matrix3d::Identity(), Turn(0.0, 4.0 * kDegToRad), Turn(0.3 * kDegToRad, 0.0)});
-  ImuCalibratorOptions options;
-  options.joint_zero_max_rad = 1.5 * kDegToRad;
   ImuCalibration cal;
-  const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
+  const ImuCalibrator calibrator = CalibrateAtRest(f, JointZeroOptions(), &cal);
   EXPECT_EQ(calibrator.joint_zero().result, JointZero::Result::kNotOnOnePlane);
   EXPECT_NEAR(calibrator.joint_zero().largest_tilt_rad, 4.0 * kDegToRad, 1e-9);
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(cal.accel_bias_I_mps2[k], Eigen::Vector3d::Zero());
@@ -202,8 +205,7 @@ TEST(estimator_ImuCalibrator, WithJointEncodersTheJointsAreAsTheyRead) {
       RestFrame({Eigen::Matrix3d::Identity(), Turn(0.5 * kDegToRad, 0.0) * R_BP.transpose(),
                  Eigen::Matrix3d::Identity()},
                 alpha_rad);
-  ImuCalibratorOptions options;
-  options.joint_zero_max_rad = 1.5 * kDegToRad;
+  ImuCalibratorOptions options = JointZeroOptions();
   options.joint_encoders = true;
   ImuCalibration cal;
   const ImuCalibrator calibrator = CalibrateAtRest(f, options, &cal);
