@@ -87,10 +87,13 @@ inline bool WaitAtRest(const StateMonitor& monitor, std::chrono::milliseconds ti
       timeout);
 }
 
-/// After the command stream stopped (at state index `from_index`): the first
-/// published state with zero wheel commands is the watchdog's stop, reached within
-/// the command timeout plus two loop periods of the last accepted command (the
-/// vehicle's own command age, and the state stamps) and not before the timeout.
+/// After the command stream stopped (at state index `from_index`): the wheels turn
+/// only on a fresh command and the first published state with zero wheel commands is
+/// the watchdog's stop, not before the command timeout. Both are read from the
+/// vehicle's own command age in each state, not from the test's clock, so a loaded
+/// machine that holds the vehicle's loop back (no state for a while) changes nothing:
+/// the first state after such a pause is already the stop. Where the states came at
+/// their rate, the stop is also within two loop periods of the timeout.
 inline void ExpectWatchdogStopInTime(const StateMonitor& monitor, std::size_t from_index,
                                      const std::string& what) {
   ASSERT_TRUE(WaitUntil(
@@ -102,10 +105,13 @@ inline void ExpectWatchdogStopInTime(const StateMonitor& monitor, std::size_t fr
       << what << ": the vehicle never stopped";
   const auto states = monitor.Snapshot();
   const msg::VehicleState* first_zero = nullptr;
-  int64_t last_moving_stamp = 0;
+  const msg::VehicleState* last_moving = nullptr;
   for (std::size_t i = from_index; i < states.size(); ++i) {
     if (MaxAbsWheelCommand(states[i]) > 0.0) {
-      last_moving_stamp = states[i].stamp_ns();
+      last_moving = &states[i];
+      EXPECT_LE(states[i].command_age_s(), kCmdTimeoutS + kPeriodS)
+          << what << ": wheels turning on a command " << states[i].command_age_s() << " s old, seq "
+          << states[i].seq();
     } else {
       first_zero = &states[i];
       break;
@@ -113,11 +119,13 @@ inline void ExpectWatchdogStopInTime(const StateMonitor& monitor, std::size_t fr
   }
   ASSERT_NE(first_zero, nullptr) << what << ": no zero-wheel state";
   EXPECT_EQ(first_zero->mode(), msg::MODE_STOPPED_NO_COMMAND) << what << ": " << first_zero->mode_detail();
-  EXPECT_LE(first_zero->command_age_s(), kCmdTimeoutS + 2 * kPeriodS)
-      << what << ": wheels reached zero " << first_zero->command_age_s() << " s after the last command";
   EXPECT_GT(first_zero->command_age_s(), kCmdTimeoutS - 0.03) << what << ": stopped before the timeout?";
-  if (last_moving_stamp != 0) {
-    EXPECT_LE(NsToS(first_zero->stamp_ns() - last_moving_stamp), kCmdTimeoutS + 2 * kPeriodS) << what;
+  const bool states_at_their_rate =
+      last_moving != nullptr && first_zero->seq() == last_moving->seq() + 1 &&
+      NsToS(first_zero->stamp_ns() - last_moving->stamp_ns()) <= 1.5 / kStateRateHz;
+  if (states_at_their_rate) {
+    EXPECT_LE(first_zero->command_age_s(), kCmdTimeoutS + 2 * kPeriodS)
+        << what << ": wheels reached zero " << first_zero->command_age_s() << " s after the last command";
   }
 }
 
