@@ -102,7 +102,9 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$reports/asan"
   # The closed-loop estimator measurements (20 seeds on each of three courses, and on
   # eight in ClosedLoopMeasure; 31 start phases of one step run; the turning, geometry
-  # and start-up calibration sets, 10-30 runs each) are left out: instrumented
+  # and start-up calibration sets, 10-30 runs each; the end pods' path sets on drop15
+  # and stairs, the joints' zero, the vibration canceller and the calibration file
+  # sets, 12-40 runs each) are left out: instrumented
   # they cost many times their stage-2 time (docs/BENCHMARKS.md "Estimator tests under
   # ASan + UBSan"). The same closed loop still runs under the sanitizer in the other
   # closed-loop tests (flat, ramp with 3 seeds, step and stairs with 3 seeds), and all
@@ -113,7 +115,7 @@ if [[ "${SANITIZER_PASS:-0}" == 1 ]]; then
   # figure, and the secured peers' refusals, which are Fast DDS's access control (not
   # instrumented; the vehicle's own side of security, its credentials and their expiry,
   # still runs here).
-  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^discovery_server_test\.DiscoveryServerHosts\.|^bridge_snapshot_test\.BridgeSnapshot\.TheMemoryStaysWithinItsBoundUnderTwiceItsTraffic$|^live_test\.LiveTest\.StalledClientIsDroppedForAloneMemoryStaysBounded$|^sim_truth_test\.SimTruth\.RecordedGammaErrorMatchesTheVehiclesInProcessFigure$|^secure_stack_test\.SecureStack\.(CertificateThatExpiredWhileRunningIsRejectedByPeers|WithoutPublishPermissionOrFromAnotherCaNothingDrives|ARevokedEnclaveNeitherDrivesNorStarts|OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured|OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured)$|^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^assist_closed_loop_test\.AssistClosedLoop\.(OnStairsEveryRiserIsAnnouncedASecondAhead|OnTheSideSlopeTheStabilityWarningPrecedesTheWorstMarginByASecond|SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChangesNothing)$|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets)$'}
+  SANITIZER_CTEST_EXCLUDE=${SANITIZER_CTEST_EXCLUDE-'^discovery_server_test\.DiscoveryServerHosts\.|^bridge_snapshot_test\.BridgeSnapshot\.TheMemoryStaysWithinItsBoundUnderTwiceItsTraffic$|^live_test\.LiveTest\.StalledClientIsDroppedForAloneMemoryStaysBounded$|^sim_truth_test\.SimTruth\.RecordedGammaErrorMatchesTheVehiclesInProcessFigure$|^secure_stack_test\.SecureStack\.(CertificateThatExpiredWhileRunningIsRejectedByPeers|WithoutPublishPermissionOrFromAnotherCaNothingDrives|ARevokedEnclaveNeitherDrivesNorStarts|OperatorIdMarkerIsInNoSharedMemoryFileWhenSecured|OperatorIdMarkerIsOnTheWireOnlyWhenUnsecured)$|^estimator_closed_loop_test\.estimator_ClosedLoopMeasure\.|^assist_closed_loop_test\.AssistClosedLoop\.(OnStairsEveryRiserIsAnnouncedASecondAhead|OnTheSideSlopeTheStabilityWarningPrecedesTheWorstMarginByASecond|SpeedAssistanceStopsShortOfCriticalStabilityAndOffItChangesNothing)$|^estimator_closed_loop_test\.estimator_ClosedLoop\.(ClimbsRamp15StepAndStairsFromRest|EndPodsHoldWhenTheCentralPodMeetsTheRiserAtAnyStartPhase|TurningMissions|APlantTwoPercentOffItsConfig|TheStartUpCalibrationTakesOutTheGyroOffsets|AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel|APathDirectionIsHeldWhileItsAxleVelocityIsASmallDifferenceOfLargeOnes|TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange|TheVibrationCancellerKeepsTheWheelsVibrationOutOfTheEstimate|TheCalibrationFileWithTheTurnTakesOutTheAccelerometerOffsets)$'}
   status=0
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j 2 -LE 'interop|slow' \
     ${SANITIZER_CTEST_EXCLUDE:+-E "$SANITIZER_CTEST_EXCLUDE"} ${CTEST_ARGS:-} 2>&1 |
