@@ -212,7 +212,7 @@ TEST_F(ClosedLoopOverDds,
 // contract (the vehicle turns rover-sim's rover on the spot), then another power-up
 // (another seed: other turn-on offsets) driving step40 with the file. The in-process
 // figures are estimator_ClosedLoop.TheCalibrationFileWithTheTurnTakesOutTheAccelerometerOffsets.
-TEST_F(ClosedLoopOverDds, DatasheetImusCalibratedWithTheTurnOverRoverSim) {
+TEST_F(ClosedLoopOverDds, DatasheetImusCalibratedWithTheTurnAndTheDriveOverRoverSim) {
   fs::create_directories(out_);
   const std::string file = (out_ / "imu_calibration.toml").string();
   const std::string d = std::to_string(FreshDomainId());
@@ -225,14 +225,17 @@ TEST_F(ClosedLoopOverDds, DatasheetImusCalibratedWithTheTurnOverRoverSim) {
   ProcessOptions vehicle_log;
   vehicle_log.log_path = (out_ / "calibrate_vehicle.log").string();
   auto vehicle = Process::Start({ROVER_VEHICLE_BIN, "--domain", d, "--plant", "dds", "--calibrate", file,
-                                 "--calibrate-turn", "--calibrate-s", "3"},
+                                 "--calibrate-turn", "--calibrate-drive", "--calibrate-s", "3"},
                                 vehicle_log);
   ASSERT_TRUE(vehicle);
   const auto code = vehicle->Wait(std::chrono::seconds(90));
   sim->Stop();
   ASSERT_TRUE(code.has_value() && *code == 0) << vehicle->LogTail() << sim->LogTail();
   EXPECT_NE(ReadFile(vehicle_log.log_path).find("turned 18"), std::string::npos) << vehicle->LogTail();
-  EXPECT_NE(ReadFile(file).find("half a turn"), std::string::npos);
+  const std::string written = ReadFile(file);
+  EXPECT_NE(written.find("half a turn"), std::string::npos) << written;
+  EXPECT_NE(written.find("straight forward and back"), std::string::npos) << written;
+  EXPECT_NE(written.find("yaw_alignment_rad"), std::string::npos) << written;
 
   LiveRunOptions o;
   o.plant = "dds";

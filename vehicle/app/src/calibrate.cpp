@@ -20,27 +20,29 @@ void LogResult(const estimator::ImuCalibration& c) {
     const Eigen::Vector3d g = c.gyro_bias_I_radps[k] * kRadToDeg;
     const Eigen::Vector3d a = c.accel_bias_I_mps2[k] * 1000.0 / 9.80665;
     ROVER_LOG_INFO(
-        "  {:5} gyro offset [{:+.3f}, {:+.3f}, {:+.3f}] deg/s, accel offset [{:+.1f}, {:+.1f}, {:+.1f}] mg",
-        kImuNames[k], g.x(), g.y(), g.z(), a.x(), a.y(), a.z());
+        "  {:5} gyro offset [{:+.3f}, {:+.3f}, {:+.3f}] deg/s, accel offset [{:+.1f}, {:+.1f}, {:+.1f}] mg, "
+        "yaw alignment {:+.2f} deg",
+        kImuNames[k], g.x(), g.y(), g.z(), a.x(), a.y(), a.z(), c.yaw_alignment_rad[k] * kRadToDeg);
   }
 }
 
-// The wheel rates of one control period: braked at rest, a turn on the spot while the
-// procedure turns.
-Status ApplyTurn(const VehicleConfig& config, hw::Plant& plant, double yaw_rate_radps, double period_s) {
-  const bool turning = yaw_rate_radps != 0.0;
+// The wheel rates of one control period: braked at rest, the flat-floor rates of the
+// procedure's motion while it turns or drives.
+Status ApplyMotion(const VehicleConfig& config, hw::Plant& plant, const estimator::CalibrationMotion& motion,
+                   double period_s) {
+  const bool moving = motion.vx_mps != 0.0 || motion.wz_radps != 0.0;
   const model::WheelRates rates =
-      turning ? model::PlanarFlatWheelRates(config.geometry, 0.0, 0.0, 0.0, yaw_rate_radps)
-              : model::WheelRates::Zero();
-  return plant.Apply(rates, turning, period_s);
+      moving ? model::PlanarFlatWheelRates(config.geometry, motion.vx_mps, 0.0, 0.0, motion.wz_radps)
+             : model::WheelRates::Zero();
+  return plant.Apply(rates, moving, period_s);
 }
 
 int WriteResult(const VehicleConfig& config, const CalibrateOptions& options, const hw::Plant& plant,
                 const estimator::ImuCalibration& file) {
   const std::string header = fmt::format(
-      "# IMU calibration of vehicle '{}': rover-vehicle --calibrate, {} s at rest{} on the {} plant.\n",
+      "# IMU calibration of vehicle '{}': rover-vehicle --calibrate, {} s at rest{}{} on the {} plant.\n",
       config.vehicle_id, options.duration_s, options.turn ? ", half a turn, at rest again" : "",
-      plant.Kind());
+      options.drive ? ", straight forward and back" : "", plant.Kind());
   if (const Status written = WriteImuCalibrationFile(options.file, file, header); !written.ok()) {
     ROVER_LOG_ERROR("{}", written.message());
     return 1;
@@ -57,34 +59,41 @@ int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::
   estimator::CalibrationProcedureOptions po;
   po.rest_s = options.duration_s;
   po.turn = options.turn;
+  po.drive = options.drive;
   po.gravity_mps2 = config.geometry.gravity_mps2;
   estimator::CalibrationProcedure procedure(po, config.imu.calibration);
   estimator::ImuAligner aligner;
   const double period_s = 1.0 / config.loop_rate_hz;
   const auto period = std::chrono::duration<double>(period_s);
   const double turn_s = options.turn ? po.TurnLimitS() : 0.0;
-  const double budget_s = 3.0 * options.duration_s * (options.turn ? 2.0 : 1.0) + turn_s;
+  const double drive_s = options.drive ? po.DriveS() : 0.0;
+  const double budget_s = 3.0 * options.duration_s * (options.turn ? 2.0 : 1.0) + turn_s + drive_s;
   const int max_cycles = static_cast<int>(budget_s / period_s) + 1;
   ROVER_LOG_INFO("calibrating the IMUs for {} s: keep the rover still on a flat floor, wheels braked",
                  options.duration_s);
   if (options.turn) {
     ROVER_LOG_WARN("then the rover turns on the spot by half a revolution: keep 1.5 m around it clear");
   }
+  if (options.drive) {
+    ROVER_LOG_WARN(
+        "then the rover drives {:.2f} m straight forward and back, twice: keep 1 m ahead and behind clear",
+        po.DriveLegM());
+  }
   std::vector<hw::SensorFrame> frames;
   frames.reserve(64);
   int restarts_logged = 0;
   auto announced = estimator::CalibrationProcedure::Step::kFirstRest;
-  double yaw_rate_radps = 0.0;
+  estimator::CalibrationMotion motion;
   auto next = std::chrono::steady_clock::now();
   for (int cycle = 0; cycle < max_cycles && !stop.load(); ++cycle) {
-    if (const Status applied = ApplyTurn(config, plant, yaw_rate_radps, period_s); !applied.ok()) {
+    if (const Status applied = ApplyMotion(config, plant, motion, period_s); !applied.ok()) {
       ROVER_LOG_ERROR("plant: {}", applied.message());
       return 1;
     }
     plant.TakeSensorFrames(&frames);
     for (hw::SensorFrame& f : frames) {
       aligner.Align(&f);
-      yaw_rate_radps = procedure.Add(f);
+      motion = procedure.Add(f);
     }
     frames.clear();
     if (procedure.restarts() > restarts_logged) {
@@ -95,16 +104,17 @@ int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::
       announced = procedure.step();
       if (announced == estimator::CalibrationProcedure::Step::kSecondRest) {
         ROVER_LOG_INFO("turned {:.1f} deg: keep the rover still again", procedure.turned_rad() * kRadToDeg);
-      } else if (announced == estimator::CalibrationProcedure::Step::kTurning) {
+      } else if (announced == estimator::CalibrationProcedure::Step::kTurning ||
+                 announced == estimator::CalibrationProcedure::Step::kDriving) {
         ROVER_LOG_INFO("{}", procedure.Status());
       }
     }
     if (procedure.step() == estimator::CalibrationProcedure::Step::kDone) {
-      (void)ApplyTurn(config, plant, 0.0, period_s);
+      (void)ApplyMotion(config, plant, {}, period_s);
       return WriteResult(config, options, plant, procedure.result());
     }
     if (procedure.step() == estimator::CalibrationProcedure::Step::kFailed) {
-      (void)ApplyTurn(config, plant, 0.0, period_s);
+      (void)ApplyMotion(config, plant, {}, period_s);
       ROVER_LOG_ERROR("{} (turned {:.1f} deg); nothing written", procedure.Status(),
                       procedure.turned_rad() * kRadToDeg);
       return 1;
@@ -112,7 +122,7 @@ int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
-  (void)ApplyTurn(config, plant, 0.0, period_s);
+  (void)ApplyMotion(config, plant, {}, period_s);
   ROVER_LOG_ERROR(
       "calibration failed: the rover did not stand still for {} s within {:.0f} s ({} restarts); "
       "nothing written",

@@ -94,6 +94,10 @@ void AddOptions(CLI::App& app, rover::vehicle::VehicleConfig& config, Options& o
                "with --calibrate: then turn on the spot by half a revolution and average again, "
                "for the accelerometers' horizontal offsets (the rover moves: keep 1.5 m clear)")
       ->needs(calibrate);
+  app.add_flag("--calibrate-drive", options.calibrate.drive,
+               "with --calibrate: then drive 0.3 m straight forward and back, twice, for each IMU's yaw "
+               "alignment (the rover moves: keep 1 m ahead and behind clear)")
+      ->needs(calibrate);
   app.add_option("--estimator", options.estimator,
                  "configuration source: estimator (default) or truth (simulator truth)")
       ->check(CLI::IsMember({"estimator", "truth"}));
@@ -183,7 +187,7 @@ int Run(const rover::vehicle::VehicleConfig& config, const Options& options) {
     ROVER_LOG_WARN(
         "no IMU calibration file (imu.calibration_file, --imu-calibration): the accelerometers' "
         "horizontal offsets read as joint angles, degrees off; make one with rover-vehicle --calibrate "
-        "FILE --calibrate-turn (docs/SENSORS.md)");
+        "FILE --calibrate-turn --calibrate-drive (docs/SENSORS.md)");
   }
   auto source = vehicle::MakeConfigurationSource(config, options.estimator, &*setup);
   if (!source.ok()) return Fail(source.status());

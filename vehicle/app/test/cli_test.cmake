@@ -13,8 +13,9 @@
 #                   then loads (--imu-calibration; without a file on these IMUs the
 #                   vehicle warns, on the calibrated model it does not); with
 #                   --calibrate-turn the rover turns half a revolution between two
-#                   averages (exit 0, the turn logged and named in the file);
-#                   --calibrate-turn alone -> exit 2
+#                   averages, with --calibrate-drive it then drives forward and back
+#                   (exit 0, both logged and named in the file, each IMU's yaw
+#                   alignment in it); --calibrate-turn or --calibrate-drive alone -> exit 2
 #   bad_calibration --imu-calibration naming a missing or malformed file -> exit 2 naming
 #                   the key and the file
 cmake_minimum_required(VERSION 3.22)
@@ -111,18 +112,26 @@ elseif(MODE STREQUAL "calibrate")
   expect_rc(0)
   expect_no_text("no IMU calibration file")
   file(REMOVE "${dir}/imu_turn.toml")
-  run(--calibrate "${dir}/imu_turn.toml" --calibrate-s 1 --calibrate-turn --sim-imu datasheet --domain ${DOMAIN})
+  run(--calibrate "${dir}/imu_turn.toml" --calibrate-s 1 --calibrate-turn --calibrate-drive --sim-imu datasheet
+      --domain ${DOMAIN})
   expect_rc(0)
   expect_text("turns on the spot by half a revolution")
   expect_text("turned 18")
+  expect_text("drives 0.36 m straight forward and back")
+  expect_text("yaw alignment")
   file(READ "${dir}/imu_turn.toml" written)
-  string(FIND "${written}" "half a turn, at rest again" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "expected the turn in the calibration file's header:\n${written}")
-  endif()
+  foreach(want "half a turn, at rest again" "straight forward and back" "yaw_alignment_rad = ")
+    string(FIND "${written}" "${want}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "expected '${want}' in the calibration file:\n${written}")
+    endif()
+  endforeach()
   run(--calibrate-turn)
   expect_rc(2)
   expect_text("--calibrate-turn requires --calibrate")
+  run(--calibrate-drive)
+  expect_rc(2)
+  expect_text("--calibrate-drive requires --calibrate")
 elseif(MODE STREQUAL "bad_calibration")
   run(--imu-calibration "${dir}/missing.toml" --domain ${DOMAIN} --duration 0.3)
   expect_rc(2)

@@ -5,6 +5,7 @@
 #include "rover/common/file.hpp"
 #include "rover/common/format.hpp"
 #include "rover/common/toml_config.hpp"
+#include "rover/estimator/calibration_procedure.hpp"
 #include "rover/common/units.hpp"
 
 namespace rover::vehicle {
@@ -76,6 +77,7 @@ Status LoadImuCalibrationFile(const std::string& path, estimator::ImuCalibration
   if (!parsed.ok()) return parsed.status();
   const toml::table& root = *parsed;
   estimator::ImuCalibration c = *calibration;
+  const double max_yaw_rad = estimator::CalibrationProcedureOptions{}.drive_max_yaw_alignment_rad;
   ROVER_RETURN_IF_ERROR(Annotate(config::CheckKnownKeys(root, "", {"body", "front", "rear"}), path));
   for (std::size_t k = 0; k < 3; ++k) {
     const toml::table* t = nullptr;
@@ -84,11 +86,15 @@ Status LoadImuCalibrationFile(const std::string& path, estimator::ImuCalibration
       return Status(StatusCode::kInvalidArgument, fmt::format("{}: no [{}] table", path, kImuNames[k]));
     }
     const std::string prefix = kImuNames[k];
-    ROVER_RETURN_IF_ERROR(
-        Annotate(FirstError({config::CheckKnownKeys(*t, prefix, {"gyro_bias_radps", "accel_bias_mps2"}),
-                             ReadEigen3(*t, prefix, "gyro_bias_radps", &c.gyro_bias_I_radps[k]),
-                             ReadEigen3(*t, prefix, "accel_bias_mps2", &c.accel_bias_I_mps2[k])}),
-                 path));
+    ROVER_RETURN_IF_ERROR(Annotate(
+        FirstError(
+            {config::CheckKnownKeys(*t, prefix, {"gyro_bias_radps", "accel_bias_mps2", "yaw_alignment_rad"}),
+             ReadEigen3(*t, prefix, "gyro_bias_radps", &c.gyro_bias_I_radps[k]),
+             ReadEigen3(*t, prefix, "accel_bias_mps2", &c.accel_bias_I_mps2[k]),
+             // Beyond the procedure's own limit (5 deg): a mounting to fix in the config.
+             config::ReadDouble(*t, prefix, "yaw_alignment_rad", -max_yaw_rad, max_yaw_rad,
+                                &c.yaw_alignment_rad[k])}),
+        path));
     // Far beyond any MEMS offset: a file of another unit, or not a calibration.
     if (c.gyro_bias_I_radps[k].cwiseAbs().maxCoeff() > 0.5 ||
         c.accel_bias_I_mps2[k].cwiseAbs().maxCoeff() > 2.0) {
@@ -104,13 +110,16 @@ Status LoadImuCalibrationFile(const std::string& path, estimator::ImuCalibration
 Status WriteImuCalibrationFile(const std::string& path, const estimator::ImuCalibration& calibration,
                                const std::string& header) {
   std::string text = header;
-  text += "# Offsets in each IMU's own axes, subtracted from its samples (docs/SENSORS.md).\n";
+  text +=
+      "# Offsets in each IMU's own axes, subtracted from its samples; the yaw alignment turns its axes\n"
+      "# about its frame's z after the mounting (docs/SENSORS.md).\n";
   auto vec = [](const Eigen::Vector3d& v) {
     return fmt::format("[{:.9g}, {:.9g}, {:.9g}]", v.x(), v.y(), v.z());
   };
   for (std::size_t k = 0; k < 3; ++k) {
-    text += fmt::format("\n[{}]\ngyro_bias_radps = {}\naccel_bias_mps2 = {}\n", kImuNames[k],
-                        vec(calibration.gyro_bias_I_radps[k]), vec(calibration.accel_bias_I_mps2[k]));
+    text += fmt::format("\n[{}]\ngyro_bias_radps = {}\naccel_bias_mps2 = {}\nyaw_alignment_rad = {:.9g}\n",
+                        kImuNames[k], vec(calibration.gyro_bias_I_radps[k]),
+                        vec(calibration.accel_bias_I_mps2[k]), calibration.yaw_alignment_rad[k]);
   }
   return WriteFileAtomically(path, text);
 }

@@ -117,6 +117,7 @@ TEST(VehicleConfig, ImuCalibrationFilesRoundTripAndBadOnesAreErrors) {
   estimator::ImuCalibration written;
   written.gyro_bias_I_radps[0] = {0.0123, -0.0045, 0.00071};
   written.accel_bias_I_mps2[2] = {0.12, -0.2, 0.031};
+  written.yaw_alignment_rad[1] = -0.0123;
   const std::string path = ::testing::TempDir() + "imu_calibration.toml";
   ASSERT_EQ(Error(WriteImuCalibrationFile(path, written, "# test\n")), "");
   VehicleConfig config;
@@ -125,11 +126,13 @@ TEST(VehicleConfig, ImuCalibrationFilesRoundTripAndBadOnesAreErrors) {
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_LT((config.imu.calibration.gyro_bias_I_radps[k] - written.gyro_bias_I_radps[k]).norm(), 1e-12);
     EXPECT_LT((config.imu.calibration.accel_bias_I_mps2[k] - written.accel_bias_I_mps2[k]).norm(), 1e-12);
+    EXPECT_NEAR(config.imu.calibration.yaw_alignment_rad[k], written.yaw_alignment_rad[k], 1e-12);
   }
   const std::pair<std::string, std::string> bad[] = {
       {"[body]\ngyro_bias_radps = [0, 0, 0]\n[front]\n", "no [rear] table"},
       {"[body]\n[front]\n[rear]\ngyro_bias_radps = [1, 0, 0]\n", "rear: offsets beyond"},
       {"[body]\n[front]\n[rear]\ngyro = [0, 0, 0]\n", "rear.gyro"},
+      {"[body]\n[front]\nyaw_alignment_rad = 0.2\n[rear]\n", "front.yaw_alignment_rad: must be in"},
       {"[body\n", "imu.calibration_file: "},
   };
   for (const auto& [text, message] : bad) {

@@ -1,5 +1,7 @@
 #include "rover/estimator/imu_calibration.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -17,13 +19,19 @@ std::array<const hw::ImuSample*, 3> Imus(const hw::SensorFrame& frame) {
 
 }  // namespace
 
+Eigen::Matrix3d ImuCalibration::R_FI(std::size_t k) const {
+  const Eigen::Matrix3d R_mounting = mounting[k].R_FI();
+  if (yaw_alignment_rad[k] == 0.0) return R_mounting;
+  return Eigen::AngleAxisd(yaw_alignment_rad[k], Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_mounting;
+}
+
 void CorrectFrame(const ImuCalibration& calibration, hw::SensorFrame* frame) {
   hw::ImuSample* imus[3] = {&frame->body_imu, &frame->front_imu, &frame->rear_imu};
   for (std::size_t k = 0; k < 3; ++k) {
     hw::ImuSample& s = *imus[k];
     if (!s.valid) continue;
     const hw::ImuMounting& m = calibration.mounting[k];
-    const Eigen::Matrix3d R_FI = m.R_FI();
+    const Eigen::Matrix3d R_FI = calibration.R_FI(k);
     const Eigen::Vector3d w_F = R_FI * (s.gyro_radps - calibration.gyro_bias_I_radps[k]);
     const Eigen::Vector3d f_F = R_FI * (s.accel_mps2 - calibration.accel_bias_I_mps2[k]);
     s.gyro_radps = w_F;
@@ -154,8 +162,7 @@ ImuCalibrator::Phase ImuCalibrator::Add(const hw::SensorFrame& frame, ImuCalibra
 // offset change since the file (or a rover not on one plane). Both pods or neither: one
 // zeroed and one not would leave the joints' errors unlike each other.
 void ImuCalibrator::ZeroJoints(const hw::SensorFrame& frame, ImuCalibration* calibration) {
-  const Eigen::Vector3d f_B =
-      calibration->mounting[0].R_FI() * (accel_mean_[0] - calibration->accel_bias_I_mps2[0]);
+  const Eigen::Vector3d f_B = calibration->R_FI(0) * (accel_mean_[0] - calibration->accel_bias_I_mps2[0]);
   if (!(f_B.norm() > 0.0)) {  // a body accelerometer reading nothing: no direction to zero on
     joint_zero_.result = JointZero::Result::kNotOnOnePlane;
     return;
@@ -172,7 +179,7 @@ void ImuCalibrator::ZeroJoints(const hw::SensorFrame& frame, ImuCalibration* cal
     joint_zero_.by_joint_encoders = joint_zero_.by_joint_encoders || read;
     const Eigen::Matrix3d R_BP =
         read ? model::PodRotation({enc.alpha_rad, enc.beta_rad, 0.0}) : Eigen::Matrix3d::Identity();
-    const Eigen::Matrix3d R_FI = calibration->mounting[jj].R_FI();
+    const Eigen::Matrix3d R_FI = calibration->R_FI(jj);
     const Eigen::Vector3d f_P = R_FI * (accel_mean_[jj] - calibration->accel_bias_I_mps2[jj]);
     const Eigen::Vector3d across_P = f_P - f_P.norm() * (R_BP.transpose() * up_B);
     const double tilt_rad =

@@ -17,20 +17,21 @@ namespace {
 using testing::Flat;
 using testing::kDt;
 
-// Runs the procedure over `sim` (the yaw rate it asks for as a turn on the spot, unless
-// `ignore_turn`) until it ends or `limit_s` passes.
+// Runs the procedure over `sim` (the motion it asks for as the flat-floor wheel rates,
+// unless `ignore_motion`: a blocked rover) until it ends or `limit_s` passes.
 CalibrationProcedure RunProcedure(sim::Simulator& sim, const CalibrationProcedureOptions& options,
-                                  double limit_s, bool ignore_turn = false) {
+                                  double limit_s, bool ignore_motion = false) {
   CalibrationProcedure procedure(options, ImuCalibration{});
   ImuAligner aligner;
-  double yaw_rate_radps = 0.0;
+  CalibrationMotion motion;
   const model::Geometry geometry;
   for (int k = 0; k < static_cast<int>(limit_s / kDt); ++k) {
-    const double wz = ignore_turn ? 0.0 : yaw_rate_radps;
-    EXPECT_EQ(sim.Step(model::PlanarFlatWheelRates(geometry, 0.0, 0.0, 0.0, wz), kDt), sim::StepStatus::kOk);
+    if (ignore_motion) motion = {};
+    EXPECT_EQ(sim.Step(model::PlanarFlatWheelRates(geometry, motion.vx_mps, 0.0, 0.0, motion.wz_radps), kDt),
+              sim::StepStatus::kOk);
     hw::SensorFrame f = sim.LatestSensors();
     aligner.Align(&f);
-    yaw_rate_radps = procedure.Add(f);
+    motion = procedure.Add(f);
     if (procedure.step() == CalibrationProcedure::Step::kDone ||
         procedure.step() == CalibrationProcedure::Step::kFailed) {
       break;
@@ -88,10 +89,64 @@ TEST(estimator_CalibrationProcedure, ARoverThatDoesNotTurnFailsAndSaysSo) {
   options.rest_s = 1.0;
   options.turn = true;
   sim::Simulator sim(Flat(1));
-  const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_turn=*/true);
+  const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_motion=*/true);
   EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
   EXPECT_NE(std::string(p.Status()).find("did not turn"), std::string::npos) << p.Status();
   EXPECT_LT(std::abs(p.turned_rad()), DegToRad(5.0));
+}
+
+// The drive finds each IMU's turn about its frame's z, which no reading at rest shows:
+// IMUs mounted 1.5, -1.0 and 2.0 deg off in yaw from what the config says (the kinder
+// IMU model otherwise, so that turn is all there is to find), found within 0.15 deg,
+// seeds 1-5.
+TEST(estimator_CalibrationProcedure, TheDriveFindsEachImusYawAlignment) {
+  const double yaw_deg[3] = {1.5, -1.0, 2.0};
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    sim::SimOptions so = Flat(seed);
+    sim::UseCalibratedSensors(&so);
+    for (std::size_t k = 0; k < 3; ++k) so.imu_mounting[k].rpy_FI_rad.z() = DegToRad(yaw_deg[k]);
+    CalibrationProcedureOptions options;
+    options.rest_s = 2.0;
+    options.turn = true;
+    options.drive = true;
+    sim::Simulator sim(so);
+    const CalibrationProcedure p = RunProcedure(sim, options, 90.0);
+    ASSERT_EQ(p.step(), CalibrationProcedure::Step::kDone) << p.Status();
+    double worst_deg = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double error_deg = p.result().yaw_alignment_rad[k] * kRadToDeg - yaw_deg[k];
+      EXPECT_LE(std::abs(error_deg), 0.15) << "seed " << seed << " imu " << k;
+      worst_deg = std::max(worst_deg, std::abs(error_deg));
+    }
+    std::printf("seed %u: the drive's yaw alignments within %.3f deg of the mountings' turns\n", seed,
+                worst_deg);
+  }
+}
+
+// A rover that does not drive (blocked, its wheels slipping) fails the drive, saying so,
+// instead of writing alignments from readings of no motion.
+TEST(estimator_CalibrationProcedure, ARoverThatDoesNotDriveFailsAndSaysSo) {
+  CalibrationProcedureOptions options;
+  options.rest_s = 1.0;
+  options.drive = true;
+  sim::Simulator sim(Flat(1));
+  const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_motion=*/true);
+  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
+  EXPECT_NE(std::string(p.Status()).find("did not drive"), std::string::npos) << p.Status();
+}
+
+// An IMU turned far beyond any board's misalignment is a mounting the config has wrong:
+// the drive fails and says so rather than write it as an alignment.
+TEST(estimator_CalibrationProcedure, AnImuFarOffItsConfiguredMountingFailsTheDrive) {
+  sim::SimOptions so = Flat(3);
+  so.imu_mounting[2].rpy_FI_rad.z() = DegToRad(8.0);
+  CalibrationProcedureOptions options;
+  options.rest_s = 1.0;
+  options.drive = true;
+  sim::Simulator sim(so);
+  const CalibrationProcedure p = RunProcedure(sim, options, 60.0);
+  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
+  EXPECT_NE(std::string(p.Status()).find("more than 5 deg"), std::string::npos) << p.Status();
 }
 
 // Moving during an average restarts it and counts it, whichever average it is.

@@ -396,7 +396,7 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
       LoopRun run = CourseSectionRun(course, seed);
       run.sim_imu = "datasheet";
-      run.calibration_file_with_turn = file;
+      run.calibration_file = file;
       const LoopResult r = DriveClosedLoop(run);
       EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
       f.alpha_beta_deg = std::max({f.alpha_beta_deg, r.rms_alpha_deg, r.rms_beta_deg});
@@ -430,7 +430,7 @@ TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) 
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
       LoopRun run = CourseSectionRun(course, seed);
       run.sim_imu = "datasheet";
-      run.calibration_file_with_turn = true;
+      run.calibration_file = true;
       run.joint_zero = joint_zero;
       const LoopResult r = DriveClosedLoop(run);
       EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
@@ -450,6 +450,37 @@ TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) 
   }
 }
 
+// The calibration procedure's drive finds each IMU's yaw alignment (the board's turn in
+// its mounting about z, and the coupling of x into y), which a level IMU cannot read:
+// tilted, the rover reads part of its roll as pitch and of its pitch as roll. The stairs
+// (31 deg of pitch) and sidetip (40 deg of roll), seeds 1-6, IMUs out of the box with the
+// file: the worst seed's alpha / beta RMS with the drive in the procedure and without.
+TEST(estimator_ClosedLoop, TheCalibrationDriveTakesOutTheImusYawAlignment) {
+  auto alpha_beta_deg = [](const char* course, bool drive) {
+    double worst = 0.0;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      LoopRun run = CourseSectionRun(course, seed);
+      run.sim_imu = "datasheet";
+      run.calibration_file = true;
+      run.calibration_drive = drive;
+      const LoopResult r = DriveClosedLoop(run);
+      EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
+      worst = std::max({worst, r.rms_alpha_deg, r.rms_beta_deg});
+    }
+    return worst;
+  };
+  for (const char* course : {"stairs", "sidetip"}) {
+    const double with = alpha_beta_deg(course, true);
+    const double without = alpha_beta_deg(course, false);
+    std::printf(
+        "%s, IMUs out of the box with the file, seeds 1-6: alpha/beta RMS worst seed %.2f deg with the "
+        "procedure's drive, %.2f without\n",
+        course, with, without);
+    EXPECT_LE(with, 0.5) << course;
+    EXPECT_LT(with, 0.8 * without) << course;
+  }
+}
+
 // IMUs sampled apart (0, 2, 4 ms): where another pod's velocity changes at once (the
 // central pod landing behind the front pod, a riser under it), the gyros' relative rate
 // is off for a frame and the front axle's velocity v_O + a_1 swings while the pod rolls
@@ -459,7 +490,7 @@ TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) 
 TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidNotFeel) {
   LoopRun base;
   base.sim_imu = "datasheet";
-  base.calibration_file_with_turn = true;
+  base.calibration_file = true;
   const CourseSummary drop = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
   const CourseSummary stairs = closed_loop::MeasureCourse(VehicleSettings(), "stairs", 30.0, base);
   std::printf(
@@ -474,14 +505,14 @@ TEST(estimator_ClosedLoop, AnEndPodsPathDoesNotTurnByAChangeItsAccelerometerDidN
 
 // While the central pod falls from the drop the front pod all but stands and the body
 // pivots about it: v_O + a_1 is a small difference of large velocities, which the IMUs'
-// errors out of the box turn by tens of degrees, and its direction is held until the
+// errors out of the box turn by over 15 degrees, and its direction is held until the
 // landing is over. Drop15, seeds 1-20, IMUs out of the box with the calibration file:
 // the front pod's worst in-contact sample and the worst pod's gamma RMS (worst seed),
 // with the hold and without it.
 TEST(estimator_ClosedLoop, APathDirectionIsHeldWhileItsAxleVelocityIsASmallDifferenceOfLargeOnes) {
   LoopRun base;
   base.sim_imu = "datasheet";
-  base.calibration_file_with_turn = true;
+  base.calibration_file = true;
   const CourseSummary held = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
   base.hold_ill_conditioned_direction = false;
   const CourseSummary not_held = closed_loop::MeasureCourse(VehicleSettings(), "drop15", 30.0, base);
@@ -491,7 +522,7 @@ TEST(estimator_ClosedLoop, APathDirectionIsHeldWhileItsAxleVelocityIsASmallDiffe
       held.worst_sample_pod_deg[1], not_held.worst_sample_pod_deg[1], held.worst_gamma_deg,
       not_held.worst_gamma_deg);
   EXPECT_LE(held.worst_sample_pod_deg[1], 10.0);
-  EXPECT_GT(not_held.worst_sample_pod_deg[1], 2.0 * held.worst_sample_pod_deg[1]);
+  EXPECT_GT(not_held.worst_sample_pod_deg[1], 1.5 * held.worst_sample_pod_deg[1]);
   EXPECT_LE(held.worst_gamma_deg, not_held.worst_gamma_deg);
   EXPECT_EQ(held.reached, 20);
 }
@@ -508,7 +539,7 @@ TEST(estimator_ClosedLoop, TheVibrationCancellerKeepsTheWheelsVibrationOutOfTheE
     for (std::uint32_t seed = 1; seed <= 6; ++seed) {
       LoopRun run = CourseSectionRun(course, seed);
       run.sim_imu = "datasheet";
-      run.calibration_file_with_turn = true;
+      run.calibration_file = true;
       const LoopResult r = closed_loop::DriveClosedLoop(settings, run);
       EXPECT_TRUE(r.reached_end || std::string(course) == "flat") << course << " seed " << seed;
       worst.push_back(*std::max_element(r.rms_gamma_pod_deg.begin(), r.rms_gamma_pod_deg.end()));
@@ -578,7 +609,7 @@ TEST(estimator_ClosedLoop, TurningMissions) {
           run.x_end_m = 5.5;
           if (out_of_the_box) {
             run.sim_imu = "datasheet";
-            run.calibration_file_with_turn = true;
+            run.calibration_file = true;
           }
           const LoopResult r = DriveClosedLoop(run);
           for (double e : r.rms_gamma_pod_deg) worst_rms = std::max(worst_rms, e);

@@ -41,7 +41,7 @@ struct Args {
   std::uint32_t trace_seed = 1;
   bool inertial = rover::estimator::EstimatorOptions{}.inertial_velocity;
   std::string trace_imu = "calibrated";  // as the harness's runs
-  bool trace_file_with_turn = false;
+  bool trace_calibration_file = false;
   double rest_s = 0.0;
   double trace_wz_radps = 0.0;
   double from_s = 0.0;
@@ -60,6 +60,7 @@ struct Args {
   std::vector<std::string> imu_conditions{"calibrated", "file", "startup", "none"};
   double imu_wz_radps = 0.0;
   bool imu_no_joint_zero = false;
+  bool imu_no_calibration_drive = false;
 };
 
 struct Subcommands {
@@ -90,9 +91,10 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
                    "their calibration file: it is not these units')")
       ->check(CLI::IsMember({"config", "datasheet", "calibrated"}))
       ->capture_default_str();
-  s.trace->add_flag("--calibration-file-with-turn", a->trace_file_with_turn,
-                    "first the calibration procedure with the half turn on the same IMUs (rover-vehicle "
-                    "--calibrate --calibrate-turn), and the run loads its file");
+  s.trace->add_flag("--calibration-file", a->trace_calibration_file,
+                    "first the calibration procedure with the half turn and the drive on the same IMUs "
+                    "(rover-vehicle --calibrate --calibrate-turn --calibrate-drive), and the run loads its "
+                    "file");
   s.trace->add_option("--from", a->from_s, "print every sample from this simulated time [s]")
       ->capture_default_str();
   s.trace->add_option("--to", a->to_s, "... up to this one [s]")->capture_default_str();
@@ -123,15 +125,15 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
   s.imu_sweep = app.add_subcommand(
       "imu-sweep",
       "seeds 1-20 per course on four IMU conditions: calibrated IMUs; out of the box with the calibration "
-      "file of the half turn and the start-up calibration; with the start-up calibration alone; with "
-      "neither");
+      "procedure's file (half a turn, the drive) and the start-up calibration; with the start-up "
+      "calibration alone; with neither");
   s.imu_sweep->add_option("--courses", a->imu_courses, "comma-separated built-in courses")
       ->delimiter(',')
       ->check(course)
       ->capture_default_str();
   s.imu_sweep
       ->add_option("--conditions", a->imu_conditions,
-                   "comma-separated IMU conditions: calibrated, file (the file of the half turn and the "
+                   "comma-separated IMU conditions: calibrated, file (the procedure's file and the "
                    "start-up calibration), startup (the start-up calibration alone), none")
       ->delimiter(',')
       ->check(CLI::IsMember({"calibrated", "file", "startup", "none"}))
@@ -143,6 +145,8 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
   s.imu_sweep->add_flag(
       "--no-joint-zero", a->imu_no_joint_zero,
       "without the start-up calibration's zero of the joints (imu.startup_joint_zero_max_deg = 0)");
+  s.imu_sweep->add_flag("--no-calibration-drive", a->imu_no_calibration_drive,
+                        "the file condition's procedure without the drive (no yaw alignments)");
   return s;
 }
 
@@ -163,7 +167,7 @@ int RunTrace(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   run.rest_s = a.rest_s;
   run.wz_radps = a.trace_wz_radps;
   run.sim_imu = a.trace_imu == "config" ? nullptr : a.trace_imu.c_str();
-  run.calibration_file_with_turn = a.trace_file_with_turn;
+  run.calibration_file = a.trace_calibration_file;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
   run.trace_t0_s = a.from_s;
@@ -219,12 +223,11 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
     const char* name;
     const char* imu;
     double startup_s;
-    bool file_with_turn;
+    bool calibration_file;
   };
   const Condition conditions[] = {
       {"calibrated", "calibrated IMUs", "calibrated", rover::estimator::closed_loop::kUnset, false},
-      {"file", "out of the box, file with turn + start-up", "datasheet",
-       rover::estimator::closed_loop::kUnset, true},
+      {"file", "out of the box, file + start-up", "datasheet", rover::estimator::closed_loop::kUnset, true},
       {"startup", "out of the box, start-up calibration", "datasheet", rover::estimator::closed_loop::kUnset,
        false},
       {"none", "out of the box, no start-up calibration", "datasheet", 0.0, false}};
@@ -241,7 +244,8 @@ int RunImuSweep(const rover::vehicle::VehicleConfig& settings, const Args& a) {
       base.joint_zero = !a.imu_no_joint_zero;
       base.sim_imu = c.imu;
       base.startup_calibration_s = c.startup_s;
-      base.calibration_file_with_turn = c.file_with_turn;
+      base.calibration_file = c.calibration_file;
+      base.calibration_drive = !a.imu_no_calibration_drive;
       // A turning mission runs to the end of the course whatever its ground (the side
       // course's plank and what follows it are met at a slant).
       const bool long_course =

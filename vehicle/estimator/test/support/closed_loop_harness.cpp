@@ -124,10 +124,11 @@ EstimatorOptions EstimatorOptionsFor(const LoopRun& run, const vehicle::VehicleC
   return eo;
 }
 
-// The calibration file of the procedure with the turn, made on the run's IMU units (the
-// same imu_unit_seed) on flat ground in another power-up, as rover-vehicle --calibrate
-// makes it: aligned frames, the procedure's yaw rate as a turn on the spot.
-ImuCalibration CalibrationFileWithTurn(const LoopRun& run, const vehicle::VehicleConfig& vc) {
+// The calibration file of the procedure with the turn and the drive, made on the run's
+// IMU units (the same imu_unit_seed) on flat ground in another power-up, as
+// rover-vehicle --calibrate makes it: aligned frames, the procedure's motion as the
+// flat-floor wheel rates.
+ImuCalibration ProcedureCalibrationFile(const LoopRun& run, const vehicle::VehicleConfig& vc) {
   LoopRun flat = run;
   flat.course = "flat";
   sim::SimOptions so = SimOptionsFor(flat, vc);
@@ -136,17 +137,19 @@ ImuCalibration CalibrationFileWithTurn(const LoopRun& run, const vehicle::Vehicl
   CalibrationProcedureOptions po;
   po.rest_s = 10.0;  // the procedure's default (--calibrate-s)
   po.turn = true;
+  po.drive = run.calibration_drive;
   po.gravity_mps2 = vc.geometry.gravity_mps2;
   CalibrationProcedure procedure(po, vc.imu.calibration);
   ImuAligner aligner;
-  double yaw_rate_radps = 0.0;
+  CalibrationMotion motion;
   for (int k = 0; k < static_cast<int>(120.0 / kDt) && procedure.step() != CalibrationProcedure::Step::kDone;
        ++k) {
-    const model::WheelRates rates = model::PlanarFlatWheelRates(vc.geometry, 0.0, 0.0, 0.0, yaw_rate_radps);
+    const model::WheelRates rates =
+        model::PlanarFlatWheelRates(vc.geometry, motion.vx_mps, 0.0, 0.0, motion.wz_radps);
     if (sim.Step(rates, kDt) != sim::StepStatus::kOk) break;
     hw::SensorFrame f = sim.LatestSensors();
     aligner.Align(&f);
-    yaw_rate_radps = procedure.Add(f);
+    motion = procedure.Add(f);
   }
   ROVER_CHECK(procedure.step() == CalibrationProcedure::Step::kDone,
               "closed-loop harness: the calibration procedure did not complete on flat ground");
@@ -162,7 +165,7 @@ vehicle::VehicleConfig VehicleConfigFor(const vehicle::VehicleConfig& settings, 
   if (!std::isnan(run.uncertain_scale)) vc.control.uncertain_limit_scale = run.uncertain_scale;
   if (!std::isnan(run.startup_calibration_s)) vc.imu.startup_calibration_s = run.startup_calibration_s;
   if (!run.joint_zero) vc.imu.startup_joint_zero_max_rad = 0.0;
-  if (run.calibration_file_with_turn) vc.imu.calibration = CalibrationFileWithTurn(run, vc);
+  if (run.calibration_file) vc.imu.calibration = ProcedureCalibrationFile(run, vc);
   return vc;
 }
 

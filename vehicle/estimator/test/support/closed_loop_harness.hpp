@@ -41,7 +41,7 @@ struct LoopRun {
   /// The simulator's IMU model, "datasheet" or "calibrated" (docs/SENSORS.md); nullptr:
   /// the vehicle's settings' (sim.imu). The kinder model by default: every seed runs
   /// other IMU units (imu_unit_seed), so the settings' calibration file is not theirs;
-  /// datasheet runs make their own (calibration_file_with_turn).
+  /// datasheet runs make their own (calibration_file).
   const char* sim_imu = "calibrated";
   /// How long before each frame's stamp the simulator's IMUs [body, front, rear] sample
   /// [s] (NaN: the IMU model's own; docs/SENSORS.md "Mounting and timing").
@@ -54,10 +54,13 @@ struct LoopRun {
   /// The start-up calibration's zero of the joints as the settings have it
   /// (ImuConfig::startup_joint_zero_max_rad); false: off.
   bool joint_zero = true;
-  /// Before the run, the calibration procedure with the turn (rover-vehicle --calibrate
-  /// --calibrate-turn) on the same IMU units on flat ground, in another power-up (its
-  /// own turn-on offsets); the run loads the file it writes.
-  bool calibration_file_with_turn = false;
+  /// Before the run, the calibration procedure with the turn and the drive
+  /// (rover-vehicle --calibrate --calibrate-turn --calibrate-drive) on the same IMU units
+  /// on flat ground, in another power-up (its own turn-on offsets); the run loads the
+  /// file it writes.
+  bool calibration_file = false;
+  /// false: that procedure without the drive (no yaw alignments in the file).
+  bool calibration_drive = true;
   /// The model runs on the simulator's TRUE configuration instead of the estimate: the
   /// vehicle's control law with perfect knowledge, the estimator only observing.
   bool model_on_truth = false;

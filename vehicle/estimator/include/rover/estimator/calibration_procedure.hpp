@@ -11,7 +11,16 @@
 // of its misalignment and cross-axis coupling that a level IMU reads as a tilt). The mean
 // of the two readings, turned into the frame by the configured mounting, has no tilt
 // left: its horizontal part is that error, which a start-up at rest cannot see.
+//
+// With the drive, the rover then drives straight forward and back a little on the same
+// floor. Its attitude does not change, so each accelerometer's reading changes only by
+// the acceleration, along its frame's x: what the IMU reads across x, in proportion, is
+// the turn of its axes about its frame's z (its yaw alignment), which no reading at rest
+// shows and which, on a slope or a tilted rover, reads part of the tilt as one about the
+// other axis.
 #include <Eigen/Core>
+
+#include <array>
 
 #include <cmath>
 
@@ -30,23 +39,66 @@ struct CalibrationProcedureOptions {
   /// The turn fails when it has not got there after this many times its nominal time
   /// plus 5 s (wheels slipping on the spot, a blocked rover).
   double turn_time_factor = 2.0;
+  /// Drive straight forward and back after the averages (the rover moves).
+  bool drive = false;
+  double drive_speed_mps = 0.3;
+  double drive_accel_mps2 = 1.0;
+  double drive_leg_s = 1.5;  ///< each leg's commanded time, then as long at rest [s]
+  int drive_legs = 4;        ///< forward, back, forward, back
+  /// The drive fails when the accelerations along x it saw are below this (RMS about
+  /// their mean): a rover that did not move [m/s^2].
+  double drive_min_accel_rms_mps2 = 0.05;
+  /// ... or when an IMU's yaw alignment comes out beyond this: a mounting in the config
+  /// that is not the IMU's, or a rover that turned while it drove [rad].
+  double drive_max_yaw_alignment_rad = 0.0873;  // 5 deg
   double gravity_mps2 = 9.8;
 
   /// How long the turn may take before it fails [s].
   [[nodiscard]] double TurnLimitS() const {
     return turn_time_factor * turn_rad / std::abs(turn_rate_radps) + 5.0;
   }
+  /// How long the drive takes [s].
+  [[nodiscard]] double DriveS() const { return 2.0 * drive_leg_s * drive_legs; }
+  /// How far each leg goes [m].
+  [[nodiscard]] double DriveLegM() const {
+    return drive_speed_mps * std::max(0.0, drive_leg_s - drive_speed_mps / drive_accel_mps2);
+  }
+};
+
+/// What the procedure commands until the next frame: a body twist on the floor's plane.
+struct CalibrationMotion {
+  double vx_mps = 0.0;
+  double wz_radps = 0.0;
+};
+
+/// Least squares of one IMU's reading across its frame's x (its y) on the readings
+/// along x and along z, all about their means. The rover's pitching as it speeds up and
+/// slows down moves the reading along z with the one along x; an IMU's coupling of z
+/// into y (the board's roll, its cross-axis sensitivity) would read as a yaw without z
+/// in the fit.
+class YawAlignmentFit {
+ public:
+  void Add(const Eigen::Vector3d& f_F);
+  /// The turn of the IMU's axes about its frame's z that the readings show [rad].
+  [[nodiscard]] double YawRad() const;
+  /// The RMS about its mean of the reading along x [m/s^2].
+  [[nodiscard]] double AlongRms() const;
+
+ private:
+  double n_ = 0.0;
+  Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_outer_ = Eigen::Matrix3d::Zero();  ///< of (x, y, z) with itself
 };
 
 class CalibrationProcedure {
  public:
-  enum class Step { kFirstRest, kTurning, kSecondRest, kDone, kFailed };
+  enum class Step { kFirstRest, kTurning, kSecondRest, kDriving, kDone, kFailed };
 
   CalibrationProcedure(CalibrationProcedureOptions options, const ImuCalibration& previous);
 
-  /// One raw frame, aligned (ImuAligner) but not corrected. Returns the yaw rate of B to
-  /// command until the next frame [rad/s]: 0 but while turning.
-  double Add(const hw::SensorFrame& frame);
+  /// One raw frame, aligned (ImuAligner) but not corrected. Returns the motion of B to
+  /// command until the next frame: at rest but while turning or driving.
+  CalibrationMotion Add(const hw::SensorFrame& frame);
 
   [[nodiscard]] Step step() const { return step_; }
   /// What the procedure waits for, or why it failed (static text).
@@ -57,11 +109,14 @@ class CalibrationProcedure {
   [[nodiscard]] double turned_rad() const { return turned_rad_; }
   /// What the file records (kDone): mountings from `previous`, gyro offsets from the last
   /// average; without the turn the horizontal accelerometer shares stay as `previous`
-  /// has them, with it they come from the two readings.
+  /// has them, with it they come from the two readings; with the drive, the yaw
+  /// alignments are `previous`'s plus what the drive showed.
   [[nodiscard]] const ImuCalibration& result() const { return result_; }
 
  private:
-  void Finish();
+  void FinishAverages();
+  CalibrationMotion Drive(const hw::SensorFrame& frame, double dt);
+  void FinishDrive();
 
   CalibrationProcedureOptions options_;
   ImuCalibration previous_;
@@ -71,6 +126,9 @@ class CalibrationProcedure {
   Step step_ = Step::kFirstRest;
   double turned_rad_ = 0.0;
   double turning_s_ = 0.0;
+  double driving_s_ = 0.0;
+  const char* failure_ = "";
+  std::array<YawAlignmentFit, 3> yaw_fits_{};
   ImuCalibration result_;
 };
 

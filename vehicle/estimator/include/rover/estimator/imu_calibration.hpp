@@ -33,6 +33,14 @@ struct ImuCalibration {
                                                    Eigen::Vector3d::Zero()};
   std::array<Eigen::Vector3d, 3> accel_bias_I_mps2{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                    Eigen::Vector3d::Zero()};
+  /// Each IMU's yaw alignment: the small turn about its frame's z between its axes as
+  /// mounted and its frame's, which a level IMU cannot read (gravity is along that z)
+  /// and the calibration procedure's straight drive does [rad]. Applied after the
+  /// mounting.
+  std::array<double, 3> yaw_alignment_rad{};
+
+  /// The rotation from IMU k's axes into its frame: the mounting, then the yaw alignment.
+  [[nodiscard]] Eigen::Matrix3d R_FI(std::size_t k) const;
 };
 
 /// The valid IMU samples of `frame` with the offsets removed, turned into their frames
