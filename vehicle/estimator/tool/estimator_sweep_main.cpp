@@ -42,6 +42,7 @@ struct Args {
   bool inertial = rover::estimator::EstimatorOptions{}.inertial_velocity;
   std::string trace_imu = "calibrated";  // as the harness's runs
   bool trace_calibration_file = false;
+  bool trace_no_calibration_drive = false;
   double rest_s = 0.0;
   double trace_wz_radps = 0.0;
   double from_s = 0.0;
@@ -95,6 +96,8 @@ Subcommands AddSubcommands(CLI::App& app, Args* a) {
                     "first the calibration procedure with the half turn and the drive on the same IMUs "
                     "(rover-vehicle --calibrate --calibrate-turn --calibrate-drive), and the run loads its "
                     "file");
+  s.trace->add_flag("--no-calibration-drive", a->trace_no_calibration_drive,
+                    "with --calibration-file: the procedure without the drive (no yaw alignments)");
   s.trace->add_option("--from", a->from_s, "print every sample from this simulated time [s]")
       ->capture_default_str();
   s.trace->add_option("--to", a->to_s, "... up to this one [s]")->capture_default_str();
@@ -168,6 +171,7 @@ int RunTrace(const rover::vehicle::VehicleConfig& settings, const Args& a) {
   run.wz_radps = a.trace_wz_radps;
   run.sim_imu = a.trace_imu == "config" ? nullptr : a.trace_imu.c_str();
   run.calibration_file = a.trace_calibration_file;
+  run.calibration_drive = !a.trace_no_calibration_drive;
   run.x_end_m = 5.5;
   run.duration_s = 30.0;
   run.trace_t0_s = a.from_s;
