@@ -35,6 +35,7 @@ using nlohmann::json;
 
 using rover::testing::CommandResult;
 using rover::testing::RunCommand;
+using test::Buf;
 
 std::vector<std::byte> ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -47,10 +48,6 @@ std::vector<std::byte> ReadBytes(const fs::path& path) {
 void WriteBytes(const fs::path& path, const std::vector<std::byte>& bytes) {
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-}
-
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
-  return std::make_shared<BufferReadable>(std::move(b));
 }
 
 test::ExpectedMessage FromJson(const json& m) {

@@ -11,11 +11,8 @@
 namespace rover::mcap {
 namespace {
 
+using test::Buf;
 using test::ExpectedMessage;
-
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
-  return std::make_shared<BufferReadable>(std::move(b));
-}
 
 // Messages read from a damaged file must be genuine: each equals the original with
 // the same sequence number (sequences are unique in the test files).

@@ -11,9 +11,7 @@
 namespace rover::mcap {
 namespace {
 
-std::shared_ptr<IReadable> Buf(std::vector<std::byte> b) {
-  return std::make_shared<BufferReadable>(std::move(b));
-}
+using test::Buf;
 
 struct Recovered {
   RecoverReport report;

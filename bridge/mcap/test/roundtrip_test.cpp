@@ -12,14 +12,11 @@
 namespace rover::mcap {
 namespace {
 
+using test::Buf;
 using test::ExpectedMessage;
 using test::MakeTestFile;
 using test::ReadAll;
 using test::TestFileSpec;
-
-std::shared_ptr<IReadable> Buf(const std::vector<std::byte>& b) {
-  return std::make_shared<BufferReadable>(b);
-}
 
 TEST(Crc32, MatchesTheIeeeCheckValue) {
   // The standard check value of CRC-32/ISO-HDLC for "123456789".

@@ -2,8 +2,13 @@
 
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 namespace rover::mcap::test {
+
+std::shared_ptr<IReadable> Buf(std::vector<std::byte> bytes) {
+  return std::make_shared<BufferReadable>(std::move(bytes));
+}
 
 TestFile MakeTestFile(const TestFileSpec& spec, bool close) {
   TestFile out;

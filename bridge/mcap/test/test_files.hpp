@@ -2,6 +2,7 @@
 // Seeded test recordings built with the writer, kept in memory.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct TestFile {
 /// random payload sizes 0..200 bytes, strictly increasing log times with random gaps.
 /// close = false leaves it as a killed recorder would (no Data End, summary or footer).
 TestFile MakeTestFile(const TestFileSpec& spec, bool close = true);
+
+/// A reader's input over these bytes, in memory.
+std::shared_ptr<IReadable> Buf(std::vector<std::byte> bytes);
 
 /// Every message of an open reader, in delivery order; status into *status.
 std::vector<ExpectedMessage> ReadAll(Reader& reader, Status* status, const ReadMessagesOptions& options = {});
