@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace rover::sim {
+#include "rover/common/units.hpp"
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-}  // namespace
+namespace rover::sim {
 
 void GammaErrorAccumulator::Add(double time_s, const std::array<double, 3>& truth_rad,
                                 const std::array<double, 3>& estimate_rad,
@@ -30,7 +27,7 @@ void GammaErrorAccumulator::Add(double time_s, const std::array<double, 3>& trut
       ++summary_.excluded[j];
       continue;
     }
-    const double e_deg = std::remainder(estimate_rad[j] - truth, 2.0 * kPi) / kDeg;
+    const double e_deg = std::remainder(estimate_rad[j] - truth, 2.0 * kPi) / kDegToRad;
     sum_sq_deg2_[j] += e_deg * e_deg;
     summary_.max_abs_deg[j] = std::max(summary_.max_abs_deg[j], std::abs(e_deg));
     ++summary_.samples[j];
