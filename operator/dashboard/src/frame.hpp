@@ -15,6 +15,7 @@
 
 #include "glyphs.hpp"
 #include "raster.hpp"
+#include "rover/common/units.hpp"
 #include "rover/dashboard/renderer.hpp"
 
 namespace rover::dashboard {
@@ -22,8 +23,6 @@ namespace render_detail {
 
 constexpr int kWidth = 1280;
 constexpr int kHeight = 720;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 
 inline const cv::Scalar kPanel{36, 36, 36};
 inline const cv::Scalar kBorder{80, 80, 80};

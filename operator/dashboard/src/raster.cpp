@@ -8,14 +8,15 @@
 #include <cmath>
 #include <cstring>
 
+#include "rover/common/units.hpp"
+
 namespace rover::dashboard::render_detail {
 namespace {
 
 constexpr int kSubRows = 4;             ///< sub-scanlines per pixel row of a filled polygon
 constexpr int kMaxCrossings = 256;      ///< edge crossings kept per sub-scanline (more are dropped)
 constexpr int kMaxOutlinePoints = 720;  ///< ellipse outline resolution cap
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kFar = 1e6;  ///< coordinates beyond this are clamped (absurd inputs)
+constexpr double kFar = 1e6;            ///< coordinates beyond this are clamped (absurd inputs)
 
 /// Half width of an anti-aliased stroke: strokes of 2 px and more get half a
 /// pixel more on each side, which is how wide OpenCV's LINE_AA strokes look
