@@ -12,7 +12,7 @@
 namespace rover::dds {
 namespace {
 
-EnvLookup Env(const std::map<std::string, std::string>& vars) {
+EnvLookup FakeEnv(const std::map<std::string, std::string>& vars) {
   return [vars](const char* name) -> const char* {
     const auto it = vars.find(name);
     return it == vars.end() ? nullptr : it->second.c_str();
@@ -69,7 +69,7 @@ TEST(DiscoveryServers, FastDdsPrefixCarriesTheIdInTheThirdOctet) {
 }
 
 TEST(DiscoveryServers, FlagWinsOverTheEnvironmentVariable) {
-  const EnvLookup env = Env({{"ROS_DISCOVERY_SERVER", "10.0.0.5:11811;10.0.0.6:11811"}});
+  const EnvLookup env = FakeEnv({{"ROS_DISCOVERY_SERVER", "10.0.0.5:11811;10.0.0.6:11811"}});
   const auto from_env = ResolveDiscoveryServers({}, env);
   ASSERT_TRUE(from_env.ok());
   EXPECT_EQ(from_env->source, "ROS_DISCOVERY_SERVER");
@@ -90,14 +90,15 @@ TEST(DiscoveryServers, FlagWinsOverTheEnvironmentVariable) {
   ASSERT_TRUE(empty_flag.ok());
   EXPECT_TRUE(empty_flag->servers.empty());
 
-  const auto nothing = ResolveDiscoveryServers({}, Env({}));
+  const auto nothing = ResolveDiscoveryServers({}, FakeEnv({}));
   ASSERT_TRUE(nothing.ok());
   EXPECT_TRUE(nothing->servers.empty());
   EXPECT_TRUE(nothing->source.empty());
 }
 
 TEST(DiscoveryServers, AMalformedEnvironmentVariableIsNamed) {
-  const auto bad = ResolveDiscoveryServers({}, Env({{"ROS_DISCOVERY_SERVER", "10.0.0.1:11811;rover-ds"}}));
+  const auto bad =
+      ResolveDiscoveryServers({}, FakeEnv({{"ROS_DISCOVERY_SERVER", "10.0.0.1:11811;rover-ds"}}));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("ROS_DISCOVERY_SERVER: 'rover-ds'"), std::string::npos)
       << bad.status().message();

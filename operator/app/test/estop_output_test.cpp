@@ -9,7 +9,7 @@ namespace {
 
 using input::EstopAction;
 
-constexpr int64_t kStartWallNs = 1'765'000'000'000'000'000;
+constexpr int64_t kEstopStartWallNs = 1'765'000'000'000'000'000;
 constexpr double kHeartbeatPeriodS = 0.5;
 
 // Records what reached the "wire"; `accept` says whether DDS takes the next sample.
@@ -26,8 +26,8 @@ struct FakeWire {
 
 TEST(EstopOutput, EngageGoesOutWithIdsAndReason) {
   FakeWire wire;
-  EstopOutput out("rover1", "op1", kStartWallNs, kHeartbeatPeriodS, wire.Fn());
-  const Status sent = out.Send(EstopAction::kEngage, "keyboard", kStartWallNs + 1, 0);
+  EstopOutput out("rover1", "op1", kEstopStartWallNs, kHeartbeatPeriodS, wire.Fn());
+  const Status sent = out.Send(EstopAction::kEngage, "keyboard", kEstopStartWallNs + 1, 0);
   ASSERT_TRUE(sent.ok()) << sent.message();
   ASSERT_EQ(wire.taken.size(), 1u);
   EXPECT_TRUE(wire.taken[0].engaged());
@@ -39,16 +39,16 @@ TEST(EstopOutput, EngageGoesOutWithIdsAndReason) {
 
 TEST(EstopOutput, NoActionWritesNothing) {
   FakeWire wire;
-  EstopOutput out("rover1", "op1", kStartWallNs, kHeartbeatPeriodS, wire.Fn());
-  EXPECT_TRUE(out.Send(EstopAction::kNone, "keyboard", kStartWallNs + 1, 0).ok());
+  EstopOutput out("rover1", "op1", kEstopStartWallNs, kHeartbeatPeriodS, wire.Fn());
+  EXPECT_TRUE(out.Send(EstopAction::kNone, "keyboard", kEstopStartWallNs + 1, 0).ok());
   EXPECT_TRUE(wire.taken.empty());
 }
 
 TEST(EstopOutput, AWriteDdsRefusesIsAnErrorNamingTheActionAndVehicle) {
   FakeWire wire;
   wire.accept = false;
-  EstopOutput out("rover1", "op1", kStartWallNs, kHeartbeatPeriodS, wire.Fn());
-  const Status sent = out.Send(EstopAction::kEngage, "mission segment", kStartWallNs + 1, 0);
+  EstopOutput out("rover1", "op1", kEstopStartWallNs, kHeartbeatPeriodS, wire.Fn());
+  const Status sent = out.Send(EstopAction::kEngage, "mission segment", kEstopStartWallNs + 1, 0);
   EXPECT_EQ(sent.code(), StatusCode::kUnavailable);
   EXPECT_NE(sent.message().find("e-stop ENGAGE to 'rover1'"), std::string::npos) << sent.message();
   EXPECT_NE(sent.message().find("NOT sent"), std::string::npos) << sent.message();
@@ -56,15 +56,15 @@ TEST(EstopOutput, AWriteDdsRefusesIsAnErrorNamingTheActionAndVehicle) {
 
   // The retry is a new sample (new seq) and goes out once DDS takes it.
   wire.accept = true;
-  ASSERT_TRUE(out.Send(EstopAction::kEngage, "mission segment", kStartWallNs + 2, 1).ok());
+  ASSERT_TRUE(out.Send(EstopAction::kEngage, "mission segment", kEstopStartWallNs + 2, 1).ok());
   ASSERT_EQ(wire.taken.size(), 1u);
   EXPECT_TRUE(wire.taken[0].engaged());
 }
 
 TEST(EstopOutput, AFailedHeartbeatIsReturnedAndTheNextOneRetries) {
   FakeWire wire;
-  EstopOutput out("rover1", "op1", kStartWallNs, kHeartbeatPeriodS, wire.Fn());
-  ASSERT_TRUE(out.Send(EstopAction::kEngage, "keyboard", kStartWallNs + 1, 0).ok());
+  EstopOutput out("rover1", "op1", kEstopStartWallNs, kHeartbeatPeriodS, wire.Fn());
+  ASSERT_TRUE(out.Send(EstopAction::kEngage, "keyboard", kEstopStartWallNs + 1, 0).ok());
   const int64_t period_ns = 500'000'000;
   EXPECT_TRUE(out.Heartbeat(period_ns / 2).ok());  // not due: nothing written
   EXPECT_EQ(wire.taken.size(), 1u);

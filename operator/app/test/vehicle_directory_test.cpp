@@ -5,15 +5,15 @@
 namespace rover::op {
 namespace {
 
-constexpr int64_t kMs = 1'000'000;
+constexpr int64_t kNsPerMs = 1'000'000;
 
 TEST(VehicleDirectory, OneRowPerVehicleWithModeAgeRateAndDescription) {
   VehicleDirectory d;
-  for (int i = 0; i <= 50; ++i) d.OnState("rover2", "DRIVING", "", i * 20 * kMs);  // 50 Hz for 1 s
-  d.OnState("rover1", "STOPPED", "waiting for a fresh enable", 500 * kMs);
+  for (int i = 0; i <= 50; ++i) d.OnState("rover2", "DRIVING", "", i * 20 * kNsPerMs);  // 50 Hz for 1 s
+  d.OnState("rover1", "STOPPED", "waiting for a fresh enable", 500 * kNsPerMs);
   d.OnDescription("rover2", "dds", "step");
   d.OnDescription("rover3", "sim", "flat");  // described (transient local) but silent
-  const auto rows = d.Rows(1500 * kMs);
+  const auto rows = d.Rows(1500 * kNsPerMs);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].vehicle_id, "rover1");
   EXPECT_EQ(rows[0].mode, "STOPPED");

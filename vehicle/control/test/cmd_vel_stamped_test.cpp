@@ -9,7 +9,7 @@
 namespace rover::control {
 namespace {
 
-constexpr double kDt = 0.01;
+constexpr double kCycleS = 0.01;  // 100 Hz
 
 CmdVel Stamped(double vx, int64_t stamp_ns) {
   CmdVel c;
@@ -24,19 +24,19 @@ TEST(CmdVelStamped, FreshStampsDriveStaleAndFutureStampsAreRejectedAndCounted) {
   Controller controller(ControllerConfig{}, clock);
   ControlOutput out;
   for (int i = 0; i < 100; ++i) {
-    clock.AdvanceS(kDt);
+    clock.AdvanceS(kCycleS);
     EXPECT_EQ(controller.OnCmdVel(Stamped(0.5, clock.WallNs())), Verdict::kAccepted);
-    out = controller.Step(kDt, false);
+    out = controller.Step(kCycleS, false);
   }
   EXPECT_EQ(out.mode, Mode::kDriving);
   EXPECT_GT(out.limited[model::kVx], 0.4);
 
   // Stamps 0.3 s old (cmd_vel_timeout 0.25 s) or 0.6 s ahead (max_stamp_future 0.5 s).
   for (int i = 0; i < 50; ++i) {
-    clock.AdvanceS(kDt);
+    clock.AdvanceS(kCycleS);
     const int64_t stamp = clock.WallNs() + (i % 2 == 0 ? -SToNs(0.3) : SToNs(0.6));
     EXPECT_EQ(controller.OnCmdVel(Stamped(0.5, stamp)), Verdict::kStale);
-    out = controller.Step(kDt, false);
+    out = controller.Step(kCycleS, false);
   }
   EXPECT_EQ(out.mode, Mode::kStopped);
   EXPECT_EQ(out.limited[model::kVx], 0.0);
@@ -48,9 +48,9 @@ TEST(CmdVelStamped, AStaleStreamFromStartNeverMoves) {
   ManualClock clock;
   Controller controller(ControllerConfig{}, clock);
   for (int i = 0; i < 200; ++i) {
-    clock.AdvanceS(kDt);
+    clock.AdvanceS(kCycleS);
     (void)controller.OnCmdVel(Stamped(0.8, clock.WallNs() - SToNs(1.0)));
-    const auto out = controller.Step(kDt, false);
+    const auto out = controller.Step(kCycleS, false);
     ASSERT_EQ(out.limited[model::kVx], 0.0) << i;
     ASSERT_NE(out.mode, Mode::kDriving) << i;
   }

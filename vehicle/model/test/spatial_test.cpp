@@ -10,7 +10,7 @@ namespace rover::model {
 namespace {
 
 // Products of a few O(1) matrices: 1e-12 leaves a wide margin over double rounding.
-constexpr double kTol = 1e-12;
+constexpr double kProductTol = 1e-12;
 
 TEST(Spatial, TwistAndWrenchAreAngularFirst) {
   const Twist V(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 6));
@@ -54,7 +54,7 @@ TEST(Spatial, ZeroMeansExactlyZeroAndNaNIsNotFinite) {
 
 TEST(Spatial, RotYIsRightHandedNoseDown) {
   const Eigen::Vector3d x = RotY(0.3) * Eigen::Vector3d::UnitX();
-  EXPECT_NEAR(x.z(), -std::sin(0.3), kTol);  // nose goes down for positive angle
+  EXPECT_NEAR(x.z(), -std::sin(0.3), kProductTol);  // nose goes down for positive angle
 }
 
 TEST(Spatial, AdjointOfCompositionIsProductOfAdjoints) {
@@ -62,9 +62,9 @@ TEST(Spatial, AdjointOfCompositionIsProductOfAdjoints) {
   for (int n = 0; n < 50; ++n) {
     const RigidTransform X_AB = testing::RandomTransform(&rng);
     const RigidTransform X_BC = testing::RandomTransform(&rng);
-    EXPECT_TRUE(Adjoint(X_AB * X_BC).isApprox(Adjoint(X_AB) * Adjoint(X_BC), kTol));
-    EXPECT_TRUE(AdjointDual(X_AB * X_BC).isApprox(AdjointDual(X_AB) * AdjointDual(X_BC), kTol));
-    EXPECT_TRUE((Adjoint(X_AB) * Adjoint(X_AB.inverse())).isApprox(Matrix6::Identity(), kTol));
+    EXPECT_TRUE(Adjoint(X_AB * X_BC).isApprox(Adjoint(X_AB) * Adjoint(X_BC), kProductTol));
+    EXPECT_TRUE(AdjointDual(X_AB * X_BC).isApprox(AdjointDual(X_AB) * AdjointDual(X_BC), kProductTol));
+    EXPECT_TRUE((Adjoint(X_AB) * Adjoint(X_AB.inverse())).isApprox(Matrix6::Identity(), kProductTol));
     EXPECT_TRUE(AdjointDual(X_AB).isApprox(Adjoint(X_AB).inverse().transpose(), 1e-10));
   }
 }
@@ -75,8 +75,8 @@ TEST(Spatial, TransformMatchesAdjointMatrices) {
     const RigidTransform X_AB = testing::RandomTransform(&rng);
     const Twist V_B(testing::RandomVector6(&rng, 1.0));
     const Wrench F_B(testing::RandomVector6(&rng, 1.0));
-    EXPECT_TRUE(Transform(X_AB, V_B).coeffs().isApprox(Adjoint(X_AB) * V_B.coeffs(), kTol));
-    EXPECT_TRUE(Transform(X_AB, F_B).coeffs().isApprox(AdjointDual(X_AB) * F_B.coeffs(), kTol));
+    EXPECT_TRUE(Transform(X_AB, V_B).coeffs().isApprox(Adjoint(X_AB) * V_B.coeffs(), kProductTol));
+    EXPECT_TRUE(Transform(X_AB, F_B).coeffs().isApprox(AdjointDual(X_AB) * F_B.coeffs(), kProductTol));
   }
 }
 
@@ -96,9 +96,9 @@ TEST(Spatial, ShiftedWrenchKeepsPowerOfTwistShiftedTheSameWay) {
   // A force through the point Q has no moment about Q.
   const Eigen::Vector3d p_OQ(0.3, -0.2, 0.5);
   const Wrench F_O = ForceWrench(Eigen::Vector3d(1, 2, 3), p_OQ);
-  EXPECT_TRUE(ShiftWrench(F_O, p_OQ).angular().isZero(kTol));
+  EXPECT_TRUE(ShiftWrench(F_O, p_OQ).angular().isZero(kProductTol));
   // A rotation about an axis through Q is reciprocal to any force through Q.
-  EXPECT_NEAR(ReciprocalProduct(F_O, RevoluteTwist(Eigen::Vector3d(0, 0.6, 0.8), p_OQ)), 0.0, kTol);
+  EXPECT_NEAR(ReciprocalProduct(F_O, RevoluteTwist(Eigen::Vector3d(0, 0.6, 0.8), p_OQ)), 0.0, kProductTol);
 }
 
 }  // namespace
