@@ -206,13 +206,22 @@ TEST(BridgeSnapshot, AProcessKilledWhileWritingLeavesNoFileUnderTheFinalName) {
       << "no match";
   std::this_thread::sleep_for(1500ms);
   run.recorder->Signal(SIGUSR1);
-  // Killed once the snapshot has been flushed at least once (every 1 s, --flush-interval).
+  // Killed once the snapshot's first flush (every 1 s, --flush-interval) is on disk whole:
+  // a file with bytes in it may be caught in the middle of that write, so a copy of it is
+  // recovered until the second before the trigger comes back.
+  const std::string probe = TempPath("probe.mcap.partial");
+  const std::string probe_recovered = TempPath("probe-recovered.mcap");
   ASSERT_TRUE(testing::WaitUntil(
       [&] {
         const auto partial = Files(run.dir, ".partial");
-        return !partial.empty() && fs::file_size(partial.front()) > 0;
+        if (partial.empty()) return false;
+        std::error_code copy_error;
+        fs::copy_file(partial.front(), probe, fs::copy_options::overwrite_existing, copy_error);
+        if (copy_error) return false;
+        const RunResult r = RunCommand({ROVER_BRIDGE_EXE, "recover", probe, "-o", probe_recovered}, 30s);
+        return r.exit_code == 0 && ReadStates(probe_recovered).size() >= 40u;
       },
-      10s))
+      20s))
       << run.recorder->LogTail();
   run.recorder->Signal(SIGKILL);
   (void)run.recorder->Wait(10s);
