@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "rover/common/units.hpp"
 #include "rover/model/model.hpp"
@@ -38,6 +39,12 @@ CalibrationProcedure RunProcedure(sim::Simulator& sim, const CalibrationProcedur
     }
   }
   return procedure;
+}
+
+// The procedure failed, and its status says why in these words.
+void ExpectFailedSaying(const CalibrationProcedure& p, const std::string& words) {
+  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
+  EXPECT_NE(std::string(p.Status()).find(words), std::string::npos) << p.Status();
 }
 
 // The tilt each IMU's corrected accelerometer reads with the rover standing on level
@@ -90,8 +97,7 @@ TEST(estimator_CalibrationProcedure, ARoverThatDoesNotTurnFailsAndSaysSo) {
   options.turn = true;
   sim::Simulator sim(Flat(1));
   const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_motion=*/true);
-  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
-  EXPECT_NE(std::string(p.Status()).find("did not turn"), std::string::npos) << p.Status();
+  ExpectFailedSaying(p, "did not turn");
   EXPECT_LT(std::abs(p.turned_rad()), DegToRad(5.0));
 }
 
@@ -131,8 +137,7 @@ TEST(estimator_CalibrationProcedure, ARoverThatDoesNotDriveFailsAndSaysSo) {
   options.drive = true;
   sim::Simulator sim(Flat(1));
   const CalibrationProcedure p = RunProcedure(sim, options, 60.0, /*ignore_motion=*/true);
-  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
-  EXPECT_NE(std::string(p.Status()).find("did not drive"), std::string::npos) << p.Status();
+  ExpectFailedSaying(p, "did not drive");
 }
 
 // An IMU turned far beyond any board's misalignment is a mounting the config has wrong:
@@ -145,8 +150,7 @@ TEST(estimator_CalibrationProcedure, AnImuFarOffItsConfiguredMountingFailsTheDri
   options.drive = true;
   sim::Simulator sim(so);
   const CalibrationProcedure p = RunProcedure(sim, options, 60.0);
-  EXPECT_EQ(p.step(), CalibrationProcedure::Step::kFailed);
-  EXPECT_NE(std::string(p.Status()).find("more than 5 deg"), std::string::npos) << p.Status();
+  ExpectFailedSaying(p, "more than 5 deg");
 }
 
 // Moving during an average restarts it and counts it, whichever average it is.

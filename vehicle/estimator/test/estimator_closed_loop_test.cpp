@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -419,28 +420,36 @@ TEST(estimator_ClosedLoop, TheCalibrationFileWithTheTurnTakesOutTheAccelerometer
   }
 }
 
+namespace {
+
+// Seeds 1-6 of `course` on IMUs out of the box with the calibration procedure's file,
+// each run as `vary` sets it: the worst seed's alpha / beta RMS [deg]. Every run reaches
+// the end.
+double WorstAlphaBetaWithTheFileDeg(const char* course, const std::function<void(LoopRun&)>& vary) {
+  double worst = 0.0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    LoopRun run = CourseSectionRun(course, seed);
+    run.sim_imu = "datasheet";
+    run.calibration_file = true;
+    vary(run);
+    const LoopResult r = DriveClosedLoop(run);
+    EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
+    worst = std::max({worst, r.rms_alpha_deg, r.rms_beta_deg});
+  }
+  return worst;
+}
+
+}  // namespace
+
 // The start-up calibration's zero of the joints (the rover stands on one plane) takes
 // out what the file cannot: the change of the pods' horizontal accelerometer offsets
 // against the body's since the power-up the file was made in, which reads as a joint
 // angle. Flat, step40 and stairs, seeds 1-6, IMUs out of the box with the file: the
 // worst seed's alpha / beta RMS with the zero and without it.
 TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) {
-  auto alpha_beta_deg = [](const char* course, bool joint_zero) {
-    double worst = 0.0;
-    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-      LoopRun run = CourseSectionRun(course, seed);
-      run.sim_imu = "datasheet";
-      run.calibration_file = true;
-      run.joint_zero = joint_zero;
-      const LoopResult r = DriveClosedLoop(run);
-      EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
-      worst = std::max({worst, r.rms_alpha_deg, r.rms_beta_deg});
-    }
-    return worst;
-  };
   for (const char* course : {"flat", "step40", "stairs"}) {
-    const double with = alpha_beta_deg(course, true);
-    const double without = alpha_beta_deg(course, false);
+    const double with = WorstAlphaBetaWithTheFileDeg(course, [](LoopRun& run) { run.joint_zero = true; });
+    const double without = WorstAlphaBetaWithTheFileDeg(course, [](LoopRun& run) { run.joint_zero = false; });
     std::printf(
         "%s, IMUs out of the box with the file, seeds 1-6: alpha/beta RMS worst seed %.2f deg with the "
         "joints' zero at start, %.2f without\n",
@@ -456,22 +465,11 @@ TEST(estimator_ClosedLoop, TheJointsZeroAtStartTakesOutThePowerUpsOffsetChange) 
 // (31 deg of pitch) and sidetip (40 deg of roll), seeds 1-6, IMUs out of the box with the
 // file: the worst seed's alpha / beta RMS with the drive in the procedure and without.
 TEST(estimator_ClosedLoop, TheCalibrationDriveTakesOutTheImusYawAlignment) {
-  auto alpha_beta_deg = [](const char* course, bool drive) {
-    double worst = 0.0;
-    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-      LoopRun run = CourseSectionRun(course, seed);
-      run.sim_imu = "datasheet";
-      run.calibration_file = true;
-      run.calibration_drive = drive;
-      const LoopResult r = DriveClosedLoop(run);
-      EXPECT_TRUE(r.reached_end) << course << " seed " << seed;
-      worst = std::max({worst, r.rms_alpha_deg, r.rms_beta_deg});
-    }
-    return worst;
-  };
   for (const char* course : {"stairs", "sidetip"}) {
-    const double with = alpha_beta_deg(course, true);
-    const double without = alpha_beta_deg(course, false);
+    const double with =
+        WorstAlphaBetaWithTheFileDeg(course, [](LoopRun& run) { run.calibration_drive = true; });
+    const double without =
+        WorstAlphaBetaWithTheFileDeg(course, [](LoopRun& run) { run.calibration_drive = false; });
     std::printf(
         "%s, IMUs out of the box with the file, seeds 1-6: alpha/beta RMS worst seed %.2f deg with the "
         "procedure's drive, %.2f without\n",
