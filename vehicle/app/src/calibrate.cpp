@@ -76,8 +76,8 @@ int Calibrate(const VehicleConfig& config, const CalibrateOptions& options, hw::
   }
   if (options.drive) {
     ROVER_LOG_WARN(
-        "then the rover drives {:.2f} m straight forward and back, twice: keep 1 m ahead and behind clear",
-        po.DriveLegM());
+        "then the rover drives {:.2f} m straight forward and back, {} times: keep 1 m ahead and behind clear",
+        po.DriveLegM(), po.drive_legs / 2);
   }
   std::vector<hw::SensorFrame> frames;
   frames.reserve(64);
